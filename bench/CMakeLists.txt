@@ -1,0 +1,8 @@
+# Benchmarks: throughput per stage, time-to-accuracy, stability, the LAMMPS side-by-side.
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE granular_engine benchmark::benchmark Threads::Threads)
+endforeach()

@@ -1,0 +1,69 @@
+#pragma once
+// The physical parameters of one run, in the units of DESIGN.md §2:
+// mean grain diameter d = 1, mean grain mass m = 1, confining pressure P = 1.
+// Then the stiffness S = k_n / P is k_n itself and the inertial number I = γ̇ sqrt(m/P) is γ̇.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace granular::engine {
+
+// The three axes of the paper's phase space.
+struct StatePoint {
+  double stiffness = 1000.0;      // S = k_n / P
+  double inertial_number = 0.01;  // target I = γ̇ sqrt(m/P); the measured I is reported
+  double friction = 0.4;          // μp, Coulomb coefficient of grain-grain and grain-wall contacts
+};
+
+struct SystemParameters {
+  int grains = 2000;               // N free grains
+  double height = 50.0;            // H / d, gap between the centre lines of the wall rows
+  double polydispersity = 0.2;     // w: diameters uniform in [1-w, 1+w] d
+  double restitution = 0.5;        // e, the same for every pair
+  double kt_over_kn = 0.5;         // k_t / k_n
+  std::uint64_t seed = 1;          // grain sizes, positions and wall roughness
+  double dt_fraction = 0.02;       // dt = dt_fraction * t_c(lightest pair)
+  double bulk_margin = 5.0;        // width (in d) next to each wall excluded from the bulk
+  double wall_mass_ratio = 1.0;    // M_w / (sum of the masses of the top wall's grains)
+};
+
+struct ConvergenceParameters {
+  double transient_strain = 2.0;  // discarded after the start of shear
+  double min_strain = 5.0;        // measured strain (after the transient) before stopping
+  double max_strain = 50.0;       // total shear strain at which the run stops `unconverged`
+  double rel_tol = 0.01;          // target relative standard error of μ; 0 runs to max_strain
+};
+
+struct MeasureParameters {
+  double sample_strain = 0.01;  // strain between two samples
+  bool gamma_pdf = true;        // measure the local shear rate Γ̇ (costly)
+};
+
+struct RunParameters {
+  StatePoint point;
+  SystemParameters system;
+  ConvergenceParameters convergence;
+  MeasureParameters measure;
+};
+
+// A parameter that breaks a rule. `field` is the canonical snake_case name used in sweep files
+// ("S", "I", "mu_p", "grains", "height", "polydispersity", "restitution", "kt_over_kn", "seed",
+// "dt_fraction", "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",
+// "max_strain", "rel_tol", "sample_strain"); the edges translate it to a flag or a JSON path.
+class ParameterError : public std::invalid_argument {
+ public:
+  ParameterError(std::string field, std::string value, std::string rule)
+      : std::invalid_argument(field + " " + value + ": " + rule),
+        field_(std::move(field)), value_(std::move(value)), rule_(std::move(rule)) {}
+  const std::string& field() const { return field_; }
+  const std::string& value() const { return value_; }
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string field_, value_, rule_;
+};
+
+// Checks every rule once, at the boundary; throws ParameterError for the first broken one.
+void validate(const RunParameters& parameters);
+
+}  // namespace granular::engine

@@ -1,0 +1,55 @@
+#pragma once
+// Plain results of a run: every statistic with its block-averaging standard error.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace granular::engine {
+
+enum class RunStatus { running, converged, unconverged, unstable };
+const char* to_string(RunStatus status);
+
+enum class Phase { preparing, transient, measuring, finished };
+const char* to_string(Phase phase);
+
+// A time average and its standard error (Flyvbjerg–Petersen block averaging).
+struct Estimate {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Histogram of |Γ̇ − γ̇|/γ̇ on logarithmic bins: density[k] is the p.d.f. on [edges[k], edges[k+1]).
+struct GammaHistogram {
+  std::vector<double> edges;
+  std::vector<double> density;
+};
+
+// One sample of the run's time series (taken every sample_strain).
+struct Sample {
+  double strain = 0, mu = 0, mu_bulk = 0, phi = 0, Z = 0, H = 0, Ek = 0, Ep = 0;
+};
+
+struct RunResults {
+  RunStatus status = RunStatus::running;
+  std::string message;                // why it stopped (convergence, max_strain, instability)
+  double strain = 0;                  // shear strain done, transient included
+  std::uint64_t steps = 0;            // shear steps
+  std::uint64_t preparation_steps = 0;
+  double dt = 0;                      // time step in sqrt(m/P)
+  double wall_mass = 0;               // M_w, which δH depends on
+  Estimate mu, mu_top, mu_bot, mu_bulk;
+  Estimate phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H;
+  double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
+  double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
+  double wall_pressure_ratio = NaN();            // <P_wall>/P
+  double energy_balance_residual = NaN();        // (W_walls − D − ΔE)/W_walls over the window
+  GammaHistogram gamma_pdf;
+  std::vector<Sample> series;  // every sample after the start of shear
+
+ private:
+  static double NaN() { return std::numeric_limits<double>::quiet_NaN(); }
+};
+
+}  // namespace granular::engine

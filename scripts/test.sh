@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The whole test suite from nothing: setup, Release build, every test; then the fast tests
+# again under AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+scripts/build.sh
+(cd build && ctest --output-on-failure -j"$(nproc)" --timeout 1200)
+
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGRANULAR_SANITIZE=ON >/dev/null
+cmake --build build-asan -j"$(nproc)"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -L fast -j"$(nproc)" --timeout 1200)
+echo "all tests passed"

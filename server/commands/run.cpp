@@ -1,0 +1,11 @@
+// Placeholder until its issue lands; replaced by the real command.
+#include <iostream>
+
+#include "server/commands.hpp"
+
+namespace granular::commands {
+int run(int, char**) {
+  std::cerr << "granular run: not built yet\n";
+  return 1;
+}
+}  // namespace granular::commands
