@@ -1,0 +1,20 @@
+#pragma once
+// Run identity: the same physical run (same parameters, seed and engine version) gets the same
+// id everywhere, so that two campaigns sharing a point simulate it once.
+#include <string>
+
+#include "engine/parameters.hpp"
+
+namespace granular::engine {
+
+// One line of "key=value;" pairs in a fixed order, doubles in their shortest round-trip form,
+// prefixed by kEngineVersion. It contains every parameter that can change a result EXCEPT
+// convergence.max_strain: a run continued to a larger max_strain from its checkpoint is
+// bit-identical to one started with that max_strain, so raising it (extend, or a second campaign
+// asking for more strain) keeps the run's identity.
+std::string canonical_text(const RunParameters& parameters);
+
+// 16 lower-case hex digits: FNV-1a 64 of canonical_text(parameters).
+std::string run_identity(const RunParameters& parameters);
+
+}  // namespace granular::engine

@@ -1,0 +1,9 @@
+#pragma once
+// The engine's version as it enters every run's identity (engine/identity.hpp): bump it whenever
+// a change to the engine can change a result, so that stored runs of the old engine are not
+// mistaken for runs of the new one.
+namespace granular::engine {
+
+inline constexpr const char* kEngineVersion = "granular-engine-1";
+
+}  // namespace granular::engine

@@ -1,0 +1,353 @@
+#pragma once
+// The project's persistence: campaigns, runs, statistics, series, checkpoints, packings,
+// provenance, Slurm jobs and worker leases in one SQLite file. Nothing else talks SQL.
+//
+// Threads and connections
+// - A Store is one SQLite connection. Use it from one thread at a time. SharedStore (below) is
+//   a Store behind a mutex for callers that share the writer between threads.
+// - The service is the only writer (one read-write Store). Readers (HTTP handlers) open their
+//   own read-only Store with Store::open_read_only; the file is in WAL mode, so readers never
+//   block the writer and the writer never blocks readers. busy_timeout (5 s) covers the rare
+//   second writer (e.g. `granular campaigns` next to a running `granular run`).
+// - Every logical write is one transaction (BEGIN IMMEDIATE ... COMMIT); on an exception it is
+//   rolled back and the file is as before.
+//
+// Time: every timestamp is Unix time in milliseconds (UTC), from StoreOptions::clock (tests
+// inject a fake clock to expire leases without sleeping); iso8601_utc() formats one.
+//
+// Doubles are stored bit-exactly (finite values, ±0, ±inf and NaN payloads): a RunResults read
+// back equals the one written, bit for bit, except that the time series is decimated to at most
+// kMaxSeriesSamples (see finish_run).
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "engine/parameters.hpp"
+#include "engine/results.hpp"
+
+namespace granular::store {
+
+// ---------------------------------------------------------------------------------------------
+// Errors. Every message names the file and says what to do.
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// The file is not a SQLite database, not a granular database, or of a newer schema.
+class BadFileError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+// A campaign or run id that does not exist (HTTP 404).
+class NotFoundError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+// The same campaign name with a different definition (HTTP 409).
+class ConflictError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Values.
+
+// The life of a run in the store. Terminal: converged, unconverged, unstable, failed, cancelled.
+enum class RunState { pending, running, converged, unconverged, unstable, failed, cancelled };
+const char* to_string(RunState state);
+RunState run_state_from_string(std::string_view text);  // throws StoreError on an unknown name
+bool is_terminal(RunState state);
+
+enum class CampaignStatus { active, cancelled, done };
+const char* to_string(CampaignStatus status);
+
+// Counts of a campaign's runs by state. done = converged; failed = unstable + failed.
+struct CampaignProgress {
+  int total = 0, pending = 0, running = 0, done = 0, unconverged = 0, failed = 0, cancelled = 0;
+};
+
+struct Campaign {
+  std::int64_t id = 0;
+  std::string name;
+  std::string definition;  // the sweep text exactly as given to create_campaign
+  CampaignStatus status = CampaignStatus::active;
+  std::int64_t created_ms = 0, updated_ms = 0;
+  CampaignProgress progress;
+};
+
+struct CampaignCreated {
+  std::int64_t id = 0;
+  int runs = 0;         // distinct runs linked to the campaign (duplicates in the list count once)
+  int new_runs = 0;     // runs that did not exist in the store before
+  bool resumed = false; // the campaign existed with the same name and definition
+};
+
+// One run as stored. `parameters.convergence.max_strain` is the run's current max_strain (it
+// only grows: extend, or a campaign asking for more).
+struct RunRecord {
+  std::string run_id;
+  engine::RunParameters parameters;
+  RunState state = RunState::pending;
+  int attempts = 0;                        // how many times the run was claimed
+  std::string message;                     // why it ended, failed or was reset
+  std::string worker;                      // who holds or last held it
+  std::int64_t lease_id = 0;               // grows by one per claim (see LeaseRef)
+  std::optional<std::int64_t> lease_expires_ms;  // none: a local run (never expires)
+  std::int64_t created_ms = 0, updated_ms = 0;
+  std::optional<std::int64_t> started_ms, finished_ms;
+  double strain = 0;                       // latest known: checkpoint or result
+  int priority = 0;                        // higher first with ClaimOrder::priority
+  double cost = 0;                         // estimated_cost(parameters)
+  // The statistics of the latest result, without series and gamma_pdf (load_results has them).
+  // Kept when an unconverged run is extended, until the new result replaces them.
+  std::optional<engine::RunResults> statistics;
+};
+
+// The handle a claim gives out. Every later write about the run (checkpoint, result, failure,
+// release, renew) carries it; a write whose lease_id is not the run's current one comes from a
+// worker that lost the run (lease expired and re-claimed) and is refused.
+struct LeaseRef {
+  std::string run_id;
+  std::int64_t lease_id = 0;
+};
+
+struct Checkpoint {
+  double strain = 0;             // shear strain the state was taken at
+  std::vector<std::byte> data;   // engine::Simulation::checkpoint()
+  std::int64_t saved_ms = 0;
+};
+
+struct ClaimedRun {
+  LeaseRef lease;
+  engine::RunParameters parameters;
+  std::optional<std::int64_t> lease_expires_ms;
+  int attempts = 0;                       // including this claim
+  std::optional<Checkpoint> checkpoint;   // continue from here if present
+};
+
+enum class ClaimOrder {
+  cheapest_first,  // by estimated_cost ascending (ties: run_id)
+  priority,        // by priority descending, then cheapest first
+};
+
+struct ClaimRequest {
+  std::string worker;                      // e.g. "local-1" or "node12:4711/2"
+  // Lease length. Zero: a local run that never expires (reset_interrupted_runs at start-up
+  // hands it out again after a crash). Positive: a remote worker that must renew in time.
+  std::chrono::milliseconds lease{0};
+  ClaimOrder order = ClaimOrder::cheapest_first;
+  std::optional<std::int64_t> campaign;    // only this campaign's runs (`granular run`)
+};
+
+// What a write from a worker did. Anything but `stored` changed nothing.
+enum class WriteOutcome {
+  stored,
+  duplicate,      // already stored (same or newer checkpoint, result already in): idempotent
+  stale_lease,    // the lease is not the run's current one (the worker lost the run)
+  run_finished,   // the run is terminal: a checkpoint/renew/release arrives too late
+};
+const char* to_string(WriteOutcome outcome);
+
+// Cache key of a prepared packing (DESIGN.md: shared by runs with the same grains, height,
+// polydispersity, S, μp and seed; restitution and k_t/k_n change the preparation too).
+struct PackingKey {
+  int grains = 0;
+  double height = 0, polydispersity = 0, stiffness = 0, friction = 0;
+  std::uint64_t seed = 0;
+  double restitution = 0, kt_over_kn = 0;
+};
+PackingKey packing_key(const engine::RunParameters& parameters);
+
+// Where a run's numbers came from. One run may have several records (resumed on another host,
+// with another build); they are kept in order.
+struct Provenance {
+  std::string code_version;    // git describe at build time (GRANULAR_GIT_VERSION)
+  std::string compiler_flags;  // GRANULAR_COMPILER_FLAGS
+  std::string host;
+  std::uint64_t seed = 0;
+  std::string note;            // free text, e.g. "started from packing 3f2a…" or "resumed at 12.5"
+  std::int64_t recorded_ms = 0;
+};
+// This build on this host: code version, compiler flags, host name; seed and note as given.
+Provenance local_provenance(std::uint64_t seed, std::string note);
+
+struct SlurmJob {
+  std::string job_id;           // as printed by sbatch (an array job id)
+  int workers = 0;
+  std::string state;            // the service's own view, e.g. "submitted", "running", "done"
+  std::string detail;           // free text: partition, time limit, last squeue line
+  std::int64_t submitted_ms = 0, updated_ms = 0;
+};
+
+struct StoreOptions {
+  std::function<std::int64_t()> clock;  // Unix ms; empty: the system clock
+  std::chrono::milliseconds busy_timeout{5000};
+};
+
+// The series kept per run: at most this many samples (see finish_run / append_series).
+inline constexpr int kMaxSeriesSamples = 2000;
+
+// ∝ sqrt(S)/I × grains × max_strain: steps per unit strain grow as sqrt(k_n)/γ̇ (dt ∝ 1/sqrt(S)
+// and strain rate I), each step costs ∝ grains.
+double estimated_cost(const engine::RunParameters& parameters);
+
+std::string iso8601_utc(std::int64_t unix_ms);  // "2026-12-15T02:13:04.250Z"
+
+// The schema version this build writes (and the newest it can open).
+int latest_schema_version();
+
+// ---------------------------------------------------------------------------------------------
+// The store.
+
+class Store {
+ public:
+  // Opens or creates the file read-write: WAL, foreign keys, busy_timeout; creates the schema in
+  // a new file and migrates an older one (each step in its own transaction). Throws
+  // BadFileError for a file that is not a SQLite database, a SQLite database that is not a
+  // granular one, or one written by a newer build.
+  static Store open(const std::string& path, StoreOptions options = {});
+  // A reader's connection: never writes, never migrates; refuses a file whose schema is not
+  // latest_schema_version() (BadFileError; the writer migrates it on its next start).
+  static Store open_read_only(const std::string& path, StoreOptions options = {});
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  const std::string& path() const;
+  int schema_version() const;
+
+  // --- campaigns -----------------------------------------------------------------------------
+
+  // One transaction: the campaign row and its runs. A run whose run_identity already exists is
+  // linked, not duplicated; if this campaign asks for a larger max_strain the run's max_strain is
+  // raised and, if it was unconverged or cancelled, it becomes pending again. Same name and the
+  // same definition text: resumes (returns the existing id, links any missing runs, reactivates
+  // a cancelled campaign and its cancelled runs). Same name, different definition: ConflictError.
+  // Pass a canonical definition text (e.g. the parsed sweep dumped again) if whitespace should
+  // not matter. `priority` is given to new runs and raises that of existing ones.
+  CampaignCreated create_campaign(const std::string& name, const std::string& definition,
+                                  std::span<const engine::RunParameters> runs, int priority = 0);
+
+  std::optional<Campaign> find_campaign(std::int64_t id) const;
+  // By exact name first; otherwise, if the text is a decimal number, by id.
+  std::optional<Campaign> find_campaign(std::string_view id_or_name) const;
+  std::vector<Campaign> list_campaigns() const;  // by id, each with progress
+
+  // Pending runs of the campaign that no other active campaign wants become cancelled; the
+  // campaign becomes cancelled. Running runs finish (see run_wanted). Returns the runs
+  // cancelled. NotFoundError for an unknown id.
+  int cancel_campaign(std::int64_t id);
+  // Raises max_strain to `max_strain` for the campaign's unconverged runs whose max_strain is
+  // lower and makes them pending (their checkpoints are kept, so they continue); the campaign
+  // becomes active. Returns the runs reopened. NotFoundError for an unknown id; StoreError if
+  // max_strain is not a positive finite number.
+  int extend_campaign(std::int64_t id, double max_strain);
+  // Makes the campaign's unstable and failed runs pending again (retry only when asked).
+  int retry_failed_runs(std::int64_t id);
+
+  // --- runs ----------------------------------------------------------------------------------
+
+  std::optional<RunRecord> find_run(const std::string& run_id) const;
+  // The campaign's runs by (S, I, μp) with parameters, state and statistics.
+  std::vector<RunRecord> runs_of_campaign(std::int64_t campaign_id) const;
+  std::vector<RunRecord> runs_in_state(RunState state) const;  // e.g. running: who runs what
+  std::vector<std::int64_t> campaigns_of_run(const std::string& run_id) const;
+  // False once every campaign of the run is cancelled: a running run may stop early.
+  bool run_wanted(const std::string& run_id) const;
+  void set_run_priority(const std::string& run_id, int priority);
+
+  // The full latest result: statistics, gamma_pdf and the (decimated) series.
+  std::optional<engine::RunResults> load_results(const std::string& run_id) const;
+  std::vector<engine::Sample> load_series(const std::string& run_id) const;
+
+  // --- claiming and leases (local scheduler and remote workers alike) -------------------------
+
+  // Atomically takes the next ready run of an active campaign: pending, or running with an
+  // expired lease (its worker vanished). It becomes running for request.worker with a new
+  // lease_id and attempts + 1; the latest checkpoint comes with it. None if nothing is ready.
+  std::optional<ClaimedRun> claim_next_run(const ClaimRequest& request);
+  // Local service start-up: runs left `running` without a lease expiry (local runs of a process
+  // that died) become pending again; remote leases are left to expire. Returns how many.
+  int reset_interrupted_runs();
+  // Extends the lease by `lease` from now.
+  WriteOutcome renew_lease(const LeaseRef& lease, std::chrono::milliseconds duration);
+  // Gives the run back (worker stopping): pending again, checkpoint kept.
+  WriteOutcome release_run(const LeaseRef& lease);
+
+  // Replaces the run's checkpoint (one per run) and records its strain. A checkpoint at a
+  // strain not above the stored one is a duplicate (sent twice or out of order) and ignored.
+  WriteOutcome save_checkpoint(const LeaseRef& lease, double strain,
+                               std::span<const std::byte> data);
+  std::optional<Checkpoint> load_checkpoint(const std::string& run_id) const;
+
+  // Appends live samples for the run page; `first_index` is the index of samples[0] in the run's
+  // series (RunResults::series), so a batch sent twice is stored once. The stored series keeps
+  // every stride-th sample; when it would exceed kMaxSeriesSamples the stride doubles and every
+  // other stored sample is dropped.
+  WriteOutcome append_series(const LeaseRef& lease, std::uint64_t first_index,
+                             std::span<const engine::Sample> samples);
+
+  // One transaction: state from results.status (converged/unconverged/unstable; `running` is
+  // refused with std::invalid_argument), message, strain, statistics, gamma_pdf
+  // (edges.size() == density.size() + 1, or both empty) and the series, decimated with the same
+  // rule as append_series to at most kMaxSeriesSamples. Campaigns whose runs are then all
+  // terminal become done. A result sent twice is a duplicate.
+  WriteOutcome finish_run(const LeaseRef& lease, const engine::RunResults& results);
+  // The run failed outside the physics (exception, lost checkpoint...): state failed + message.
+  WriteOutcome fail_run(const LeaseRef& lease, const std::string& message);
+
+  // --- prepared packings ----------------------------------------------------------------------
+
+  std::optional<std::vector<std::byte>> load_packing(const PackingKey& key) const;
+  // Keeps the first packing stored for a key (they are deterministic); returns whether stored.
+  bool save_packing(const PackingKey& key, std::span<const std::byte> data);
+
+  // --- provenance ------------------------------------------------------------------------------
+
+  void add_provenance(const std::string& run_id, const Provenance& provenance);
+  std::vector<Provenance> provenance_of(const std::string& run_id) const;  // oldest first
+
+  // --- Slurm jobs started by the service ------------------------------------------------------
+
+  // Inserts or replaces the job (submitted_ms/updated_ms default to now when 0).
+  void record_slurm_job(const SlurmJob& job);
+  // One transaction for a whole squeue poll: (job_id, state) pairs; unknown ids are ignored.
+  void update_slurm_job_states(std::span<const std::pair<std::string, std::string>> states);
+  std::vector<SlurmJob> list_slurm_jobs() const;  // newest first
+
+ private:
+  struct Impl;
+  explicit Store(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// A Store shared between threads: every call runs under one mutex.
+//   SharedStore shared(Store::open(path));
+//   auto claimed = shared.with([&](Store& s) { return s.claim_next_run(request); });
+class SharedStore {
+ public:
+  explicit SharedStore(Store store) : store_(std::move(store)) {}
+  template <class Function>
+  decltype(auto) with(Function&& function) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::forward<Function>(function)(store_);
+  }
+
+ private:
+  std::mutex mutex_;
+  Store store_;
+};
+
+}  // namespace granular::store
