@@ -1,0 +1,57 @@
+#pragma once
+// The mean velocity profile u(y) across the gap and what follows from it: the bulk shear rate
+// (the measured inertial number, I = γ̇ sqrt(m/P) = γ̇ in these units), the fluctuating kinetic
+// energy, the slip at the walls, and the bulk packing fraction.
+#include <vector>
+
+#include "engine/measure/snapshot.hpp"
+
+namespace granular::engine::measure {
+
+// Bins of width bin_width from y0 = y_bottom upward; bin k covers [y0 + k w, y0 + (k+1) w).
+// mean_vx[k] is the mean x velocity of the grains whose centre lies in bin k, count[k] their
+// number (double so that profiles of many samples can be merged, see merge_profile).
+struct VelocityProfile {
+  double y0 = 0, bin_width = 1;
+  std::vector<double> mean_vx;
+  std::vector<double> count;
+};
+
+// Instantaneous profile of one snapshot, bins spanning [y_bottom, y_top].
+VelocityProfile velocity_profile(const GrainsView& grains, const CellGeometry& cell, double bin_width);
+
+// Adds a sample profile (same y0 and bin_width) into a running mean profile, count-weighted:
+// ū_k ← (n_k ū_k + n'_k u'_k) / (n_k + n'_k). Grows `total` if the sample has more bins.
+void merge_profile(VelocityProfile& total, const VelocityProfile& sample);
+
+// u(y): linear interpolation between the centres of the occupied bins, constant beyond the
+// first and last occupied bin; 0 for an empty profile.
+double profile_velocity(const VelocityProfile& profile, double y);
+
+// Straight line u(y) = a + γ̇ y fitted in the bulk (bins whose centre is in [bulk_low, bulk_high]),
+// least squares weighted by the grain count of each bin.
+struct LinearFit {
+  double intercept = 0, slope = 0;
+};
+LinearFit bulk_linear_fit(const VelocityProfile& profile, const CellGeometry& cell);
+
+// γ̇_bulk: the slope of bulk_linear_fit.
+double bulk_shear_rate(const VelocityProfile& profile, const CellGeometry& cell);
+
+// δE_k = (1/N) Σ_i ½ m_i |v_i − u(y_i) e_x|²  (translational, u from profile_velocity)
+double fluctuating_kinetic_energy(const GrainsView& grains, const VelocityProfile& profile);
+
+// Velocity jump at each wall over V, from the bulk line extrapolated to the wall centre lines:
+//   bottom = (u_fit(y_bottom) − 0) / V,   top = (V − u_fit(y_top)) / V.
+// 0 for a linear profile that meets both walls; positive when the flow lags the moving wall or
+// is dragged along the fixed one. It includes any boundary layer between the bulk and the wall.
+struct WallSlip {
+  double bottom = 0, top = 0;
+};
+WallSlip wall_slip(const VelocityProfile& profile, const CellGeometry& cell);
+
+// φ = (area of the disks inside [bulk_low, bulk_high]) / (W (bulk_high − bulk_low)), each disk
+// cut exactly by the two lines (circular segments), so no disk counts all-or-nothing.
+double bulk_packing_fraction(const GrainsView& grains, const CellGeometry& cell);
+
+}  // namespace granular::engine::measure

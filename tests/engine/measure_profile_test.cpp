@@ -1,0 +1,117 @@
+// Velocity profile, bulk shear rate, wall slip, fluctuating kinetic energy, packing fraction.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "engine/measure/profile.hpp"
+
+namespace granular::engine::measure {
+namespace {
+
+struct Grains {
+  std::vector<double> x, y, vx, vy, omega, radius, mass;
+  void add(double px, double py, double u, double v = 0, double r = 0.5) {
+    x.push_back(px), y.push_back(py), vx.push_back(u), vy.push_back(v), omega.push_back(0);
+    radius.push_back(r), mass.push_back(1);
+  }
+  GrainsView view() const { return GrainsView{x, y, vx, vy, omega, radius, mass}; }
+};
+
+// Gap of height H = 30 between y = 0 and y = 30, bulk 5 d away from each wall.
+CellGeometry cell(double V) {
+  CellGeometry c;
+  c.width = 20, c.y_bottom = 0, c.y_top = 30, c.bulk_low = 5, c.bulk_high = 25, c.wall_velocity = V;
+  return c;
+}
+
+TEST(VelocityProfile, BulkSlopeRecoversAnImposedGradientDespiteNoise) {
+  const double gamma_dot = 0.01, V = 0.3;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> where(0.0, 1.0);
+  std::normal_distribution<double> agitation(0.0, 0.01);
+  Grains grains;
+  for (int k = 0; k < 20000; ++k) {
+    const double y = 30.0 * where(rng);
+    grains.add(20.0 * where(rng), y, 0.02 + gamma_dot * y + agitation(rng));
+  }
+  const VelocityProfile profile = velocity_profile(grains.view(), cell(V), 1.0);
+  ASSERT_EQ(profile.count.size(), 30u);
+  // Noise 0.01 over ~13000 bulk grains spanning 20 d: slope error ~ 0.01/(√13000 · 5.8) ≈ 1.5e-5
+  EXPECT_NEAR(bulk_shear_rate(profile, cell(V)), gamma_dot, 1e-4);
+}
+
+TEST(VelocityProfile, ExactLinearFieldOnBinCentresIsRecoveredExactly) {
+  Grains grains;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) grains.add(col + 0.5, row + 0.5, 0.1 + 0.02 * (row + 0.5));
+  const VelocityProfile profile = velocity_profile(grains.view(), cell(0.6), 1.0);
+  EXPECT_NEAR(bulk_shear_rate(profile, cell(0.6)), 0.02, 1e-14);
+  EXPECT_NEAR(profile_velocity(profile, 10.0), 0.1 + 0.02 * 10.0, 1e-14);  // interpolated
+}
+
+TEST(WallSlip, ImposedJumpsAtBothWallsAreMeasured) {
+  // Bulk flow u = s_b V + γ̇ y with the top jump s_t V: γ̇ = V (1 − s_b − s_t) / H. Inside the
+  // 5 d margins the grains do something else (a boundary layer), which must not matter.
+  const double V = 0.3, H = 30, s_b = 0.1, s_t = 0.2;
+  const double gamma_dot = V * (1 - s_b - s_t) / H;
+  Grains grains;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) {
+      const double y = row + 0.5;
+      const bool near_wall = y < 5 || y > 25;
+      grains.add(col + 0.5, y, near_wall ? (y < 5 ? 0.0 : V) : s_b * V + gamma_dot * y);
+    }
+  const VelocityProfile profile = velocity_profile(grains.view(), cell(V), 1.0);
+  const WallSlip slip = wall_slip(profile, cell(V));
+  EXPECT_NEAR(slip.bottom, s_b, 1e-12);
+  EXPECT_NEAR(slip.top, s_t, 1e-12);
+  // A profile meeting both walls has no slip.
+  Grains affine;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) affine.add(col + 0.5, row + 0.5, V * (row + 0.5) / H);
+  const WallSlip none = wall_slip(velocity_profile(affine.view(), cell(V), 1.0), cell(V));
+  EXPECT_NEAR(none.bottom, 0.0, 1e-12);
+  EXPECT_NEAR(none.top, 0.0, 1e-12);
+}
+
+TEST(FluctuatingKineticEnergy, CountsOnlyVelocitiesRelativeToTheMeanProfile) {
+  const double c = 0.05, c_y = 0.02, gamma_dot = 0.01;
+  Grains grains;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) {
+      const double sign = col % 2 == 0 ? 1.0 : -1.0;
+      grains.add(col + 0.5, row + 0.5, gamma_dot * (row + 0.5) + sign * c, sign * c_y);
+    }
+  const VelocityProfile profile = velocity_profile(grains.view(), cell(0.3), 1.0);
+  // ½ m (c² + c_y²) per grain, the shear itself contributing nothing
+  EXPECT_NEAR(fluctuating_kinetic_energy(grains.view(), profile), 0.5 * (c * c + c_y * c_y), 1e-14);
+}
+
+TEST(VelocityProfile, MergingIsCountWeighted) {
+  VelocityProfile total{0, 1, {1.0, 2.0}, {1, 3}};
+  merge_profile(total, VelocityProfile{0, 1, {3.0, 0.0, 5.0}, {3, 0, 2}});
+  ASSERT_EQ(total.count.size(), 3u);
+  EXPECT_DOUBLE_EQ(total.mean_vx[0], (1.0 * 1 + 3.0 * 3) / 4);
+  EXPECT_DOUBLE_EQ(total.mean_vx[1], 2.0);
+  EXPECT_DOUBLE_EQ(total.mean_vx[2], 5.0);
+  EXPECT_DOUBLE_EQ(total.count[0], 4.0);
+}
+
+TEST(PackingFraction, SquareLatticeOfTouchingDisksIsPiOverFourForAnySlabOfWholePeriods) {
+  Grains grains;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) grains.add(col + 0.5, row + 0.5, 0.0);
+  CellGeometry c = cell(0.3);
+  // Slab edges through rows of disk centres, between rows, and at an arbitrary offset: the
+  // disks cut by the edges must count by their area inside.
+  for (double low : {5.0, 5.5, 5.3}) {
+    c.bulk_low = low, c.bulk_high = low + 20;
+    EXPECT_NEAR(bulk_packing_fraction(grains.view(), c), std::numbers::pi / 4, 1e-12) << low;
+  }
+}
+
+}  // namespace
+}  // namespace granular::engine::measure
