@@ -1,0 +1,46 @@
+// Hash router and the 2-second poll that keeps the shown page live.
+import { createListView } from "./views/list.js";
+import { createCampaignView } from "./views/campaign.js";
+import { createRunView } from "./views/run.js";
+
+const POLL_MS = 2000;
+const root = document.getElementById("view");
+const status = document.getElementById("live-status");
+
+let view = null;
+let timer = null;
+let generation = 0; // bumps on navigation so a stale poll never draws into the new page
+
+function route() {
+  const [, kind, id] = location.hash.match(/^#\/(campaign|run)\/(.+)$/) ?? [];
+  const decoded = id ? decodeURIComponent(id) : "";
+  if (kind === "campaign") return createCampaignView(root, decoded);
+  if (kind === "run") return createRunView(root, decoded);
+  return createListView(root);
+}
+
+async function poll(mine) {
+  try {
+    await view.refresh();
+    if (mine !== generation) return;
+    status.textContent = `live · updated ${new Date().toLocaleTimeString()}`;
+    status.className = "live ok";
+  } catch (error) {
+    if (mine !== generation) return;
+    status.textContent = error.status ? `error ${error.status}: ${error.message}` : `server unreachable (${error.message}); retrying`;
+    status.className = "live bad";
+  }
+  if (mine === generation) timer = setTimeout(() => poll(mine), POLL_MS);
+}
+
+function navigate() {
+  clearTimeout(timer);
+  view?.dispose();
+  generation += 1;
+  view = route();
+  window.scrollTo(0, 0);
+  poll(generation);
+}
+
+window.addEventListener("hashchange", navigate);
+navigate();

@@ -1,0 +1,352 @@
+// The paper's figures (Favier de Coulomb et al. 2017) built from a campaign's runs, fits and
+// crossovers. Each builder returns {traces, x, y, notes, emptyReason} for plot.js.
+import { stiffnessColour, frictionSymbol, CROSSOVER_STYLE } from "./colors.js";
+import { isNumber, withError, plain } from "./format.js";
+
+const FINISHED = new Set(["done", "unconverged"]);
+const FIT_DASHES = ["solid", "dash", "dot", "dashdot", "longdash"];
+
+// The part of the data every figure needs: finished runs grouped by μp and S.
+export function campaignData(runs, fits, crossovers) {
+  const finished = runs.filter((r) => FINISHED.has(r.status) && isNumber(r.mu));
+  const allS = [...new Set(runs.map((r) => r.S))].sort((a, b) => a - b);
+  const allMuP = [...new Set(runs.map((r) => r.mu_p))].sort((a, b) => a - b);
+  const fitsByMuP = new Map((fits?.by_mu_p ?? []).map((f) => [f.mu_p, f]));
+  const crossoversByMuP = new Map((crossovers?.by_mu_p ?? []).map((c) => [c.mu_p, c]));
+  return { runs, finished, allS, allMuP, fitsByMuP, crossoversByMuP };
+}
+
+function measuredI(run) {
+  return isNumber(run.I) && run.I > 0 ? run.I : run.I_target;
+}
+
+function runsAt(data, muP, S) {
+  return data.finished.filter((r) => r.mu_p === muP && r.S === S).sort((a, b) => measuredI(a) - measuredI(b));
+}
+
+function usable(fit) {
+  return fit && !fit.insufficient_data;
+}
+
+function why(fit) {
+  return fit?.reason ? ` (${fit.reason})` : "";
+}
+
+function muPLabel(muP) {
+  return `μp=${plain(muP)}`;
+}
+
+// A data trace: one marker per run, error bars, open markers for unconverged runs, click = run page.
+function runTrace(data, muP, S, rows, y, yErr, extra = {}) {
+  const symbol = frictionSymbol(muP, data.allMuP);
+  const colour = stiffnessColour(S, data.allS);
+  return {
+    type: "scatter",
+    mode: "markers",
+    name: `S=${plain(S)}, ${muPLabel(muP)}`,
+    showlegend: false, // the shared S colour / μp symbol legend above the figures names them
+    x: rows.map(extra.x ?? measuredI),
+    y: rows.map(y),
+    error_y: { type: "data", array: rows.map((r) => (yErr ? (yErr(r) ?? 0) : 0)), visible: Boolean(yErr), thickness: 1, width: 2 },
+    marker: {
+      color: colour,
+      size: 8,
+      symbol: rows.map((r) => (r.status === "unconverged" ? `${symbol}-open` : symbol)),
+      line: { color: colour, width: 1.5 },
+    },
+    customdata: rows.map((r) => r.run_id),
+    text: rows.map((r) => `run ${r.run_id} · ${r.status}<br>S=${plain(r.S)} I=${plain(measuredI(r))} ${muPLabel(r.mu_p)}`),
+    hovertemplate: "%{text}<br>y=%{y:.4g}<extra></extra>",
+  };
+}
+
+function logSpace(lo, hi, count = 60) {
+  const a = Math.log(lo);
+  const b = Math.log(hi);
+  return Array.from({ length: count }, (_, i) => Math.exp(a + ((b - a) * i) / (count - 1)));
+}
+
+function fitTrace(name, xs, f, colour, dash) {
+  return {
+    type: "scatter",
+    mode: "lines",
+    name,
+    isFit: true,
+    x: xs,
+    y: xs.map(f),
+    line: { color: colour, width: 1.5, dash },
+    hoverinfo: "name",
+  };
+}
+
+function rangeOf(values) {
+  const v = values.filter((x) => isNumber(x) && x > 0);
+  return v.length ? [Math.min(...v), Math.max(...v)] : null;
+}
+
+function iRange(data, muP) {
+  return rangeOf(data.finished.filter((r) => muP === undefined || r.mu_p === muP).map(measuredI));
+}
+
+// Fig. 1a: μ − μc against I, μc from the global (all-S) fit per μp, with the fitted a·I^α.
+export function figMuI(data) {
+  const traces = [];
+  const notes = [];
+  const reduced = data.allMuP.filter((m) => usable(data.fitsByMuP.get(m)?.mu_I?.global));
+  const raw = reduced.length === 0;
+  data.allMuP.forEach((muP, k) => {
+    const global = data.fitsByMuP.get(muP)?.mu_I?.global;
+    if (!raw && !usable(global)) {
+      notes.push(`${muPLabel(muP)}: μc not fitted yet${why(global)}.`);
+      return;
+    }
+    for (const S of data.allS) {
+      const rows = runsAt(data, muP, S);
+      if (rows.length) traces.push(runTrace(data, muP, S, rows, (r) => (raw ? r.mu : r.mu - global.mu_c), (r) => r.mu_err));
+    }
+    const range = iRange(data, muP);
+    if (!raw && range && isNumber(global.a) && isNumber(global.alpha)) {
+      traces.push(fitTrace(`${muPLabel(muP)}: a·I^α, α=${withError(global.alpha, global.alpha_err)}`,
+        logSpace(range[0], range[1]), (I) => global.a * I ** global.alpha, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    }
+  });
+  if (raw) notes.unshift("μc not fitted yet: showing μ itself.");
+  return { traces, x: { title: "I", log: true }, y: { title: raw ? "μ" : "μ − μc", log: !raw }, notes, emptyReason: "no finished run yet" };
+}
+
+// Fig. 1b: μc(S) per μp from the per-S fits, with the global μc as a dotted line.
+export function figMuC(data) {
+  const traces = [];
+  const notes = [];
+  data.allMuP.forEach((muP, k) => {
+    const muI = data.fitsByMuP.get(muP)?.mu_I;
+    const perS = (muI?.per_S ?? []).filter((f) => usable(f) && isNumber(f.mu_c));
+    if (perS.length) {
+      traces.push(seriesTrace(`${muPLabel(muP)}`, perS.map((f) => f.S), perS.map((f) => f.mu_c), perS.map((f) => f.mu_c_err),
+        frictionSymbol(muP, data.allMuP), perS.map((f) => stiffnessColour(f.S, data.allS))));
+    }
+    const global = muI?.global;
+    const range = rangeOf(data.allS);
+    if (usable(global) && isNumber(global.mu_c) && range && perS.length) {
+      traces.push(fitTrace(`${muPLabel(muP)} global μc=${withError(global.mu_c, global.mu_c_err)}`, [range[0], range[1]],
+        () => global.mu_c, "#555", FIT_DASHES[(k + 2) % FIT_DASHES.length]));
+    }
+    const missing = (muI?.per_S ?? []).filter((f) => !usable(f));
+    if (missing.length) notes.push(`${muPLabel(muP)}: no μc for S=${missing.map((f) => plain(f.S)).join(", ")}${why(missing[0])}.`);
+  });
+  return { traces, x: { title: "S", log: true }, y: { title: "μc" }, notes, emptyReason: "no per-S μ(I) fit yet" };
+}
+
+// A trace of fitted quantities (not runs): markers coloured per point, with error bars.
+function seriesTrace(name, x, y, err, symbol, colours) {
+  return {
+    type: "scatter",
+    mode: "markers",
+    name,
+    showlegend: false,
+    x,
+    y,
+    error_y: { type: "data", array: err.map((e) => (isNumber(e) ? e : 0)), visible: true, thickness: 1, width: 3 },
+    marker: { color: colours, size: 9, symbol, line: { color: "#333", width: 0.5 } },
+    hovertemplate: "x=%{x:.4g}<br>y=%{y:.4g}<extra>" + name + "</extra>",
+  };
+}
+
+// Fig. 1c: the exponent α of μ(I) = μc + a·I^α against μp.
+export function figAlpha(data) {
+  const points = data.allMuP
+    .map((muP) => ({ muP, g: data.fitsByMuP.get(muP)?.mu_I?.global }))
+    .filter(({ g }) => usable(g) && isNumber(g.alpha));
+  const notes = data.allMuP
+    .filter((m) => !points.some((p) => p.muP === m))
+    .map((m) => `${muPLabel(m)}: α not fitted${why(data.fitsByMuP.get(m)?.mu_I?.global)}.`);
+  const traces = points.length
+    ? [seriesTrace("α", points.map((p) => p.muP), points.map((p) => p.g.alpha), points.map((p) => p.g.alpha_err), "circle", "#333")]
+    : [];
+  return { traces, x: { title: "μp" }, y: { title: "α" }, notes, showlegend: false, emptyReason: "no global μ(I) fit yet" };
+}
+
+// Fig. 2a: φc − φ against I, φc per S, with the fitted b·I^β per S.
+export function figPhiI(data) {
+  const traces = [];
+  const notes = [];
+  for (const muP of data.allMuP) {
+    const perS = new Map((data.fitsByMuP.get(muP)?.phi_I?.per_S ?? []).map((f) => [f.S, f]));
+    const unfitted = [];
+    for (const S of data.allS) {
+      const rows = runsAt(data, muP, S).filter((r) => isNumber(r.phi));
+      const fit = perS.get(S);
+      if (!rows.length) continue;
+      if (!usable(fit) || !isNumber(fit.phi_c)) {
+        unfitted.push(plain(S));
+        continue;
+      }
+      traces.push(runTrace(data, muP, S, rows, (r) => fit.phi_c - r.phi, (r) => r.phi_err));
+      const range = rangeOf(rows.map(measuredI));
+      if (isNumber(fit.b) && isNumber(fit.beta)) {
+        traces.push({ ...fitTrace(`fit S=${plain(S)}, β=${withError(fit.beta, fit.beta_err)}`, logSpace(range[0], range[1]),
+          (I) => fit.b * I ** fit.beta, stiffnessColour(S, data.allS), "solid"), showlegend: false });
+      }
+    }
+    if (unfitted.length) notes.push(`${muPLabel(muP)}: φc not fitted for S=${unfitted.join(", ")}.`);
+  }
+  return { traces, x: { title: "I", log: true }, y: { title: "φc − φ", log: true }, notes, emptyReason: "no φ(I) fit yet" };
+}
+
+// Fig. 2b: φc(S) per μp.
+export function figPhiC(data) {
+  const traces = [];
+  for (const muP of data.allMuP) {
+    const perS = (data.fitsByMuP.get(muP)?.phi_I?.per_S ?? []).filter((f) => usable(f) && isNumber(f.phi_c));
+    if (perS.length) {
+      traces.push(seriesTrace(muPLabel(muP), perS.map((f) => f.S), perS.map((f) => f.phi_c), perS.map((f) => f.phi_c_err),
+        frictionSymbol(muP, data.allMuP), perS.map((f) => stiffnessColour(f.S, data.allS))));
+    }
+  }
+  return { traces, x: { title: "S", log: true }, y: { title: "φc" }, emptyReason: "no φ(I) fit yet" };
+}
+
+// Fig. 3: p.d.f. of |Γ̇ − γ̇|/γ̇ per run (log bins), with the appendix fit when the server gives it:
+// f(x) = A·exp(−B·x²)/(1 + C·x^(a/b))^b, x = ln(|Γ̇ − γ̇|/γ̇).
+export function figGammaPdf(data) {
+  const traces = [];
+  const rows = data.finished.filter((r) => r.gamma_pdf?.density?.length && r.gamma_pdf?.edges?.length > 1);
+  for (const r of rows) {
+    const { edges, density, fit } = r.gamma_pdf;
+    const x = [];
+    const y = [];
+    for (let i = 0; i < density.length && i + 1 < edges.length; ++i) {
+      if (!(density[i] > 0)) continue;
+      const lo = edges[i];
+      const hi = edges[i + 1];
+      x.push(lo > 0 ? Math.sqrt(lo * hi) : (lo + hi) / 2);
+      y.push(density[i]);
+    }
+    if (!x.length) continue;
+    const colour = stiffnessColour(r.S, data.allS);
+    traces.push({
+      type: "scatter",
+      mode: "markers+lines",
+      name: `S=${plain(r.S)}, I=${plain(measuredI(r))}, ${muPLabel(r.mu_p)}`,
+      showlegend: false,
+      x,
+      y,
+      line: { color: colour, width: 1 },
+      marker: { color: colour, size: 5, symbol: frictionSymbol(r.mu_p, data.allMuP) },
+      customdata: x.map(() => r.run_id),
+      hovertemplate: `run ${r.run_id}: S=${plain(r.S)} I=${plain(measuredI(r))}<br>x=%{x:.3g} p=%{y:.3g}<extra></extra>`,
+    });
+    if (fit && ["A", "B", "C", "a", "b"].every((k) => isNumber(fit[k]))) {
+      const curve = (v) => {
+        const lx = Math.log(v);
+        return (fit.A * Math.exp(-fit.B * lx * lx)) / (1 + fit.C * Math.abs(lx) ** (fit.a / fit.b)) ** fit.b;
+      };
+      traces.push({ ...fitTrace("fit", logSpace(x[0], x[x.length - 1]), curve, colour, "dot"), showlegend: false });
+    }
+  }
+  return {
+    traces,
+    x: { title: "|Γ̇ − γ̇| / γ̇", log: true },
+    y: { title: "p.d.f.", log: true },
+    emptyReason: "no finished run with a Γ̇ histogram (measure.gamma_pdf)",
+  };
+}
+
+// Fig. 3 inset: fluctuating kinetic energy δE_k against I; the paper predicts δE_k ∝ I.
+export function figDEk(data) {
+  const traces = [];
+  data.allMuP.forEach((muP, k) => {
+    for (const S of data.allS) {
+      const rows = runsAt(data, muP, S).filter((r) => isNumber(r.dEk) && r.dEk > 0);
+      if (rows.length) traces.push(runTrace(data, muP, S, rows, (r) => r.dEk, (r) => r.dEk_err));
+    }
+    const fit = data.fitsByMuP.get(muP)?.dEk_I?.global;
+    const range = iRange(data, muP);
+    if (usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range) {
+      traces.push(fitTrace(`${muPLabel(muP)}: δE_k ∝ I^${withError(fit.exponent, fit.exponent_err)}`, logSpace(range[0], range[1]),
+        (I) => fit.prefactor * I ** fit.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    }
+  });
+  return { traces, x: { title: "I", log: true }, y: { title: "δE_k", log: true }, emptyReason: "no finished run yet" };
+}
+
+// Fig. 4a: distance to isostaticity δZ against I, with δZ0 + c·I^γ per S; δZ = 0 marked.
+export function figDZ(data) {
+  const traces = [];
+  for (const muP of data.allMuP) {
+    const perS = new Map((data.fitsByMuP.get(muP)?.dZ_I?.per_S ?? []).map((f) => [f.S, f]));
+    for (const S of data.allS) {
+      const rows = runsAt(data, muP, S).filter((r) => isNumber(r.dZ));
+      if (!rows.length) continue;
+      traces.push(runTrace(data, muP, S, rows, (r) => r.dZ, (r) => r.dZ_err));
+      const fit = perS.get(S);
+      const range = rangeOf(rows.map(measuredI));
+      if (usable(fit) && ["dZ0", "c", "gamma"].every((key) => isNumber(fit[key])) && range) {
+        traces.push({ ...fitTrace(`fit S=${plain(S)}: γ=${withError(fit.gamma, fit.gamma_err)}`, logSpace(range[0], range[1]),
+          (I) => fit.dZ0 + fit.c * I ** fit.gamma, stiffnessColour(S, data.allS), "solid"), showlegend: false });
+      }
+    }
+  }
+  const shapes = [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: 0, y1: 0, line: { color: "#000", width: 1, dash: "dot" } }];
+  return { traces, shapes, x: { title: "I", log: true }, y: { title: "δZ" }, emptyReason: "no finished run yet" };
+}
+
+// Fig. 4b: −δZ0 against S per μp, with the power-law fit (the paper finds S^(−1/2)).
+export function figDZ0(data) {
+  const traces = [];
+  const notes = [];
+  data.allMuP.forEach((muP, k) => {
+    const dZI = data.fitsByMuP.get(muP)?.dZ_I;
+    const perS = (dZI?.per_S ?? []).filter((f) => usable(f) && isNumber(f.dZ0) && f.dZ0 < 0);
+    if (!perS.length) return;
+    traces.push(seriesTrace(muPLabel(muP), perS.map((f) => f.S), perS.map((f) => -f.dZ0), perS.map((f) => f.dZ0_err),
+      frictionSymbol(muP, data.allMuP), perS.map((f) => stiffnessColour(f.S, data.allS))));
+    const law = dZI?.dZ0_vs_S;
+    const range = rangeOf(perS.map((f) => f.S));
+    if (usable(law) && isNumber(law.prefactor) && isNumber(law.exponent) && range) {
+      traces.push(fitTrace(`${muPLabel(muP)}: −δZ0 ∝ S^${withError(law.exponent, law.exponent_err)}`, logSpace(range[0], range[1]),
+        (S) => law.prefactor * S ** law.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    } else if (law) {
+      notes.push(`${muPLabel(muP)}: δZ0(S) law not fitted${why(law)}.`);
+    }
+  });
+  return { traces, x: { title: "S", log: true }, y: { title: "−δZ0", log: true }, notes, emptyReason: "no δZ(I) fit with δZ0 < 0 yet" };
+}
+
+// Fig. 5: crossover lines in the (S, I) plane for one μp, each with its fit I = prefactor·S^exponent.
+export function figCrossovers(data, muP) {
+  const traces = [];
+  const notes = [];
+  for (const line of data.crossoversByMuP.get(muP)?.lines ?? []) {
+    const style = CROSSOVER_STYLE[line.name] ?? { label: line.name, colour: "#444", symbol: "x" };
+    const points = (line.points ?? []).filter((p) => isNumber(p.S) && isNumber(p.I) && p.I > 0);
+    const fit = line.fit;
+    const range = rangeOf(points.map((p) => p.S).concat(data.allS));
+    const fitted = usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range;
+    const name = fitted ? `${style.label}: I ∝ S^${withError(fit.exponent, fit.exponent_err)}` : style.label;
+    if (points.length) {
+      traces.push({
+        type: "scatter",
+        mode: "markers",
+        name,
+        legendgroup: line.name,
+        x: points.map((p) => p.S),
+        y: points.map((p) => p.I),
+        error_y: { type: "data", array: points.map((p) => (isNumber(p.I_err) ? p.I_err : 0)), visible: true, thickness: 1, width: 3 },
+        marker: { color: style.colour, symbol: style.symbol, size: 10, line: { color: "#222", width: 0.5 } },
+        hovertemplate: `${style.label}<br>S=%{x:.4g} I=%{y:.3g}<extra></extra>`,
+      });
+    }
+    if (fitted) {
+      traces.push({ ...fitTrace(name, logSpace(range[0], range[1]), (S) => fit.prefactor * S ** fit.exponent, style.colour, "solid"),
+        legendgroup: line.name, showlegend: !points.length });
+    } else {
+      notes.push(`${style.label}: ${points.length} point${points.length === 1 ? "" : "s"}, no fit${why(fit)}.`);
+    }
+  }
+  return {
+    traces, notes, emptyReason: "no crossover located yet",
+    x: { title: "S", log: true }, y: { title: "I", log: true },
+    legend: { orientation: "v", x: 1.02, xanchor: "left", y: 1, yanchor: "top" },
+  };
+}

@@ -1,0 +1,27 @@
+// Number formatting for values with standard errors.
+
+export function isNumber(value) {
+  return typeof value === "number" && Number.isFinite(value);
+}
+
+// "0.2781 ± 0.0012": the error with two significant digits, the value to the same decimal.
+export function withError(value, error) {
+  if (!isNumber(value)) return "–";
+  if (!isNumber(error) || error <= 0) return plain(value);
+  const decimals = Math.max(0, 1 - Math.floor(Math.log10(error)));
+  if (decimals > 8 || Math.abs(value) >= 1e5 || (Math.abs(value) < 1e-3 && value !== 0)) {
+    return `${value.toExponential(2)} ± ${error.toExponential(1)}`;
+  }
+  return `${value.toFixed(decimals)} ± ${error.toFixed(decimals)}`;
+}
+
+export function plain(value, digits = 4) {
+  if (!isNumber(value)) return "–";
+  if (value !== 0 && (Math.abs(value) >= 1e5 || Math.abs(value) < 1e-3)) return value.toExponential(2);
+  return Number(value.toPrecision(digits)).toString();
+}
+
+export function escapeHtml(text) {
+  return String(text ?? "").replace(/[&<>"']/g, (c) =>
+    ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
+}

@@ -1,0 +1,187 @@
+// A campaign: progress, actions, Slurm jobs, the grid's state and the paper's figures, live.
+import { api } from "../api.js";
+import { escapeHtml, isNumber, plain, withError } from "../format.js";
+import { progressBar } from "../progress.js";
+import { stiffnessColour, statusColour, frictionSymbol, STATUS_COLOURS } from "../colors.js";
+import { drawFigure } from "../plot.js";
+import * as fig from "../figures.js";
+
+const FIGURES = [
+  ["fig-1a", "Fig. 1a · μ − μc against I", "μc from the global fit over all S; lines: μc + a·I^α.", fig.figMuI],
+  ["fig-1b", "Fig. 1b · μc(S)", "Per-S fits of μ(I); dotted: the global μc.", fig.figMuC],
+  ["fig-1c", "Fig. 1c · α(μp)", "Exponent of μ(I) = μc + a·I^α against grain friction.", fig.figAlpha],
+  ["fig-2a", "Fig. 2a · φc − φ against I", "φc per S; lines: b·I^β per S.", fig.figPhiI],
+  ["fig-2b", "Fig. 2b · φc(S)", "Critical packing fraction from the per-S fits.", fig.figPhiC],
+  ["fig-3", "Fig. 3 · p.d.f. of |Γ̇ − γ̇| / γ̇", "Local shear rate (Gaussian coarse graining), one curve per run.", fig.figGammaPdf],
+  ["fig-3-inset", "Fig. 3 inset · δE_k against I", "Fluctuating kinetic energy per grain; the paper finds δE_k ∝ I.", fig.figDEk],
+  ["fig-4a", "Fig. 4a · δZ against I", "Distance to isostaticity; lines: δZ0 + c·I^γ per S; dotted: δZ = 0.", fig.figDZ],
+  ["fig-4b", "Fig. 4b · −δZ0(S)", "The paper finds −δZ0 ∝ S^(−1/2).", fig.figDZ0],
+];
+
+// Unicode stand-ins for Plotly's marker symbols, for the legend above the figures.
+const GLYPHS = { circle: "●", square: "■", diamond: "◆", "triangle-up": "▲", "triangle-down": "▼", pentagon: "⬟", star: "★", hexagon: "⬢" };
+
+function card(id, title, caption, extraClass = "") {
+  return `<figure class="card ${extraClass}" id="${id}"><figcaption><h3>${escapeHtml(title)}</h3><p class="muted small">${escapeHtml(caption)}</p></figcaption>
+    <div class="plot"></div><p class="note"></p></figure>`;
+}
+
+export function createCampaignView(root, campaignId) {
+  const base = `/api/campaigns/${encodeURIComponent(campaignId)}`;
+  root.innerHTML = `
+    <p class="crumbs"><a href="#/">← all campaigns</a></p>
+    <section class="panel" id="campaign-header">
+      <div id="campaign-summary"><p class="muted">Loading campaign ${escapeHtml(campaignId)}…</p></div>
+      <div class="form-row actions">
+        <button type="button" id="cancel-button" class="danger">Cancel campaign</button>
+        <label>max strain <input type="number" id="extend-max-strain" min="0" step="any" placeholder="e.g. 100"></label>
+        <button type="button" id="extend-button">Extend unconverged runs</button>
+        <span id="action-result" class="result" aria-live="polite"></span>
+      </div>
+    </section>
+    <section class="panel" id="slurm-panel"><h2>Slurm jobs</h2><div id="slurm-jobs"></div></section>
+    <section class="panel"><h2>Grid</h2><div id="grid-legend" class="legend"></div><div id="grid"></div></section>
+    <section class="panel"><h2>Figures</h2><div id="stiffness-legend" class="legend"></div>
+      <div class="figures" id="figures">${FIGURES.map(([id, title, caption]) => card(id, title, caption)).join("")}</div>
+      <div class="figures two" id="figures-5"></div>
+    </section>
+    <section class="panel"><h2>Fits</h2><div id="fits-table"></div></section>
+    <section class="panel"><details><summary>Sweep definition</summary><pre id="definition"></pre></details></section>`;
+
+  const header = root.querySelector("#campaign-summary");
+  const actionResult = root.querySelector("#action-result");
+
+  async function act(path, body, label) {
+    actionResult.textContent = `${label}…`;
+    try {
+      await api.post(`${base}/${path}`, JSON.stringify(body));
+      actionResult.textContent = `${label}: accepted.`;
+      lastProgress = ""; // force a full refresh
+      await refresh();
+    } catch (error) {
+      actionResult.textContent = `${label} refused: ${error.message}${error.path ? ` (${error.path})` : ""}`;
+    }
+  }
+  root.querySelector("#cancel-button").addEventListener("click", () => {
+    if (confirm("Cancel this campaign? Pending runs will not start.")) act("cancel", {}, "Cancel");
+  });
+  root.querySelector("#extend-button").addEventListener("click", () => {
+    const value = Number(root.querySelector("#extend-max-strain").value);
+    act("extend", value > 0 ? { max_strain: value } : {}, "Extend");
+  });
+
+  let lastProgress = "";
+  let lastHeader = "";
+  let pollsSinceFull = 0;
+
+  function renderHeader(campaign) {
+    const text = JSON.stringify(campaign);
+    if (text === lastHeader) return;
+    lastHeader = text;
+    header.innerHTML = `<h2>${escapeHtml(campaign.name || "(unnamed)")} <span class="badge status-${escapeHtml(campaign.status)}">${escapeHtml(campaign.status)}</span></h2>
+      <p class="muted small">id ${escapeHtml(campaign.id)}${campaign.created ? ` · created ${escapeHtml(campaign.created)}` : ""}</p>
+      ${progressBar(campaign.progress)}`;
+    root.querySelector("#definition").textContent = JSON.stringify(campaign.definition ?? {}, null, 2);
+    const jobs = campaign.slurm_jobs ?? [];
+    root.querySelector("#slurm-panel").hidden = false;
+    root.querySelector("#slurm-jobs").innerHTML = jobs.length
+      ? `<table class="slurm"><thead><tr><th>job id</th><th>state</th><th>workers</th></tr></thead><tbody>${jobs
+          .map((j) => `<tr><td><code>${escapeHtml(j.job_id)}</code></td><td>${escapeHtml(j.state)}</td><td>${escapeHtml(j.workers ?? "")}</td></tr>`)
+          .join("")}</tbody></table>`
+      : `<p class="muted small">No Slurm jobs for this campaign (runs use the server's local workers or remote workers).</p>`;
+  }
+
+  function renderGrid(runs) {
+    const byMuP = new Map();
+    for (const r of runs) {
+      if (!byMuP.has(r.mu_p)) byMuP.set(r.mu_p, []);
+      byMuP.get(r.mu_p).push(r);
+    }
+    const html = [...byMuP.keys()].sort((a, b) => a - b).map((muP) => {
+      const rows = byMuP.get(muP);
+      const Ss = [...new Set(rows.map((r) => r.S))].sort((a, b) => a - b);
+      const Is = [...new Set(rows.map((r) => r.I_target))].sort((a, b) => a - b);
+      const cell = (S, I) => rows.filter((r) => r.S === S && r.I_target === I).map((r) => {
+        const label = isNumber(r.mu) && (r.status === "done" || r.status === "unconverged") ? plain(r.mu, 3) : r.status[0]?.toUpperCase() ?? "?";
+        return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
+          style="background:${statusColour(r.status)}" title="run ${escapeHtml(r.run_id)}: ${escapeHtml(r.status)}, S=${plain(S)}, I=${plain(I)}, μ=${withError(r.mu, r.mu_err)}">${escapeHtml(label)}</a>`;
+      }).join("");
+      return `<div class="grid-block"><h4>μp = ${plain(muP)}</h4><table class="grid">
+        <thead><tr><th>S \\ I</th>${Is.map((I) => `<th>${plain(I, 3)}</th>`).join("")}</tr></thead>
+        <tbody>${Ss.map((S) => `<tr><th><span class="swatch" style="background:${stiffnessColour(S, Ss)}"></span>${plain(S)}</th>${Is.map((I) => `<td>${cell(S, I)}</td>`).join("")}</tr>`).join("")}</tbody>
+      </table></div>`;
+    });
+    root.querySelector("#grid").innerHTML = html.join("") || `<p class="muted">No runs.</p>`;
+    root.querySelector("#grid-legend").innerHTML = Object.entries(STATUS_COLOURS)
+      .filter(([k]) => k !== "unstable")
+      .map(([k, c]) => `<span><i style="background:${c}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
+  }
+
+  function renderStiffnessLegend(data) {
+    root.querySelector("#stiffness-legend").innerHTML = `<span class="muted">colour = S</span>` +
+      data.allS.map((S) => `<span><i style="background:${stiffnessColour(S, data.allS)}"></i>${plain(S)}</span>`).join("") +
+      `<span class="muted sep">symbol = μp</span>` +
+      data.allMuP.map((m) => `<span><b class="glyph">${GLYPHS[frictionSymbol(m, data.allMuP)] ?? "?"}</b>${plain(m)}</span>`).join("") +
+      `<span class="muted sep">open symbol = unconverged run · click a point to open its run</span>`;
+  }
+
+  function renderFigures(data, notes) {
+    for (const [id, , , build] of FIGURES) drawFigure(root.querySelector(`#${id}`), build(data));
+    const container = root.querySelector("#figures-5");
+    for (const muP of data.allMuP) {
+      const id = `fig-5-${String(muP).replace(/[^0-9a-z]/gi, "_")}`;
+      if (!container.querySelector(`#${id}`)) {
+        container.insertAdjacentHTML("beforeend", card(id, `Fig. 5 · crossovers in the (S, I) plane, μp = ${plain(muP)}`,
+          "Each line with its power-law fit I ∝ S^exponent (the paper, frictionless: isostatic S^−1.7, δE_k = δE_p at S^−1)."));
+      }
+      const figure = fig.figCrossovers(data, muP);
+      if (notes.crossovers) figure.notes = [notes.crossovers, ...(figure.notes ?? [])];
+      drawFigure(container.querySelector(`#${id}`), figure);
+    }
+    if (notes.fits) root.querySelector("#fits-table").insertAdjacentHTML("afterbegin", `<p class="note">${escapeHtml(notes.fits)}</p>`);
+  }
+
+  function renderFits(data) {
+    const row = (label, f) => usableRow(label, f);
+    const rows = [];
+    for (const muP of data.allMuP) {
+      const muI = data.fitsByMuP.get(muP)?.mu_I;
+      rows.push(row(`μp = ${plain(muP)} · all S`, muI?.global));
+      for (const f of muI?.per_S ?? []) rows.push(row(`μp = ${plain(muP)} · S = ${plain(f.S)}`, f));
+    }
+    root.querySelector("#fits-table").innerHTML = `<table class="fits"><caption>μ(I) = μc + a·I^α, weighted by the runs' errors</caption>
+      <thead><tr><th></th><th>μc</th><th>a</th><th>α</th><th>n</th><th>χ²/dof</th><th></th></tr></thead>
+      <tbody>${rows.join("") || `<tr><td colspan="7" class="muted">No fits yet.</td></tr>`}</tbody></table>`;
+  }
+
+  function usableRow(label, f) {
+    if (!f) return `<tr><th>${escapeHtml(label)}</th><td colspan="6" class="muted">not available</td></tr>`;
+    if (f.insufficient_data) return `<tr><th>${escapeHtml(label)}</th><td colspan="6" class="muted">insufficient data${f.reason ? `: ${escapeHtml(f.reason)}` : ""}</td></tr>`;
+    return `<tr><th>${escapeHtml(label)}</th><td>${withError(f.mu_c, f.mu_c_err)}</td><td>${withError(f.a, f.a_err)}</td>
+      <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td><td></td></tr>`;
+  }
+
+  async function refresh() {
+    const campaign = await api.get(base);
+    renderHeader(campaign);
+    const progressKey = JSON.stringify(campaign.progress);
+    // Runs, fits and crossovers change only when a run finishes; refetch them then, and every ~10 s
+    // anyway so that a running campaign's extend/cancel shows up.
+    if (progressKey === lastProgress && ++pollsSinceFull < 5) return;
+    lastProgress = progressKey;
+    pollsSinceFull = 0;
+    const [runs, fits, crossovers] = await Promise.allSettled([api.get(`${base}/runs`), api.get(`${base}/fits`), api.get(`${base}/crossovers`)]);
+    if (runs.status === "rejected") throw runs.reason;
+    const notes = {
+      fits: fits.status === "rejected" ? `Fits unavailable: ${fits.reason.message}` : "",
+      crossovers: crossovers.status === "rejected" ? `Crossovers unavailable: ${crossovers.reason.message}` : "",
+    };
+    const data = fig.campaignData(runs.value, fits.value ?? null, crossovers.value ?? null);
+    renderGrid(runs.value);
+    renderStiffnessLegend(data);
+    renderFits(data);
+    renderFigures(data, notes);
+  }
+
+  return { refresh, dispose() {} };
+}

@@ -1,0 +1,84 @@
+// The start page: a form to submit a sweep, and every campaign with its progress.
+import { api, ApiError } from "../api.js";
+import { escapeHtml } from "../format.js";
+import { progressBar } from "../progress.js";
+
+const EXAMPLE_SWEEP = {
+  name: "demo",
+  grid: { S: [100, 1000], I: { logspace: [0.001, 0.1], count: 3 }, mu_p: [0.0, 0.4] },
+  system: { grains: 500, height: 25, polydispersity: 0.2, restitution: 0.5, kt_over_kn: 0.5, seed: 1 },
+  convergence: { transient_strain: 1, min_strain: 2, max_strain: 20, rel_tol: 0.02 },
+  measure: { sample_strain: 0.01, gamma_pdf: true },
+};
+
+export function createListView(root) {
+  root.innerHTML = `
+    <section class="panel">
+      <h2>Campaigns</h2>
+      <div id="campaign-list"><p class="muted">Loading…</p></div>
+    </section>
+    <section class="panel">
+      <h2>Submit a sweep</h2>
+      <form id="sweep-form">
+        <p class="muted">Paste a sweep file (JSON, see DESIGN §3): grid over S, I and μp, system, convergence, measure.</p>
+        <textarea id="sweep-input" rows="12" spellcheck="false" placeholder="${escapeHtml(JSON.stringify(EXAMPLE_SWEEP, null, 2))}"></textarea>
+        <div class="form-row">
+          <button type="submit" id="sweep-submit">Submit campaign</button>
+          <button type="button" id="sweep-example" class="secondary">Insert example</button>
+          <div id="sweep-result" class="result" aria-live="polite"></div>
+        </div>
+        <div id="sweep-error" class="error" role="alert" hidden>
+          <span class="error-label">Rejected:</span>
+          <code class="error-path"></code>
+          <span class="error-message"></span>
+        </div>
+      </form>
+    </section>`;
+
+  const form = root.querySelector("#sweep-form");
+  const input = root.querySelector("#sweep-input");
+  const result = root.querySelector("#sweep-result");
+  const errorBox = root.querySelector("#sweep-error");
+  root.querySelector("#sweep-example").addEventListener("click", () => {
+    input.value = JSON.stringify(EXAMPLE_SWEEP, null, 2);
+  });
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    errorBox.hidden = true;
+    result.textContent = "Submitting…";
+    try {
+      const created = await api.post("/api/campaigns", input.value);
+      result.innerHTML = `Created <a href="#/campaign/${encodeURIComponent(created.id)}" id="sweep-created">campaign ${escapeHtml(created.id)}</a> with ${escapeHtml(created.runs)} runs.`;
+      refresh();
+    } catch (error) {
+      result.textContent = "";
+      errorBox.querySelector(".error-path").textContent = error instanceof ApiError ? error.path || "(no path)" : "";
+      errorBox.querySelector(".error-message").textContent = error.message;
+      errorBox.hidden = false;
+    }
+  });
+
+  const list = root.querySelector("#campaign-list");
+  let shown = "";
+  async function refresh() {
+    const campaigns = await api.get("/api/campaigns");
+    const text = JSON.stringify(campaigns);
+    if (text === shown) return;
+    shown = text;
+    if (!campaigns.length) {
+      list.innerHTML = `<p class="muted">No campaign yet: submit a sweep below.</p>`;
+      return;
+    }
+    list.innerHTML = `<table class="campaigns">
+      <thead><tr><th>Campaign</th><th>Status</th><th>Created</th><th class="wide">Progress</th></tr></thead>
+      <tbody>${campaigns
+        .map((c) => `<tr class="campaign-row" data-campaign-id="${escapeHtml(c.id)}">
+          <td><a href="#/campaign/${encodeURIComponent(c.id)}">${escapeHtml(c.name || "(unnamed)")}</a><div class="muted small">id ${escapeHtml(c.id)}</div></td>
+          <td><span class="badge status-${escapeHtml(c.status)}">${escapeHtml(c.status)}</span></td>
+          <td class="small">${escapeHtml(c.created ?? "")}</td>
+          <td>${progressBar(c.progress)}</td></tr>`)
+        .join("")}</tbody></table>`;
+  }
+
+  return { refresh, dispose() {} };
+}

@@ -1,0 +1,108 @@
+// One run: its statistics, its time series against strain, and the convergence of μ.
+import { api } from "../api.js";
+import { escapeHtml, isNumber, plain, withError } from "../format.js";
+import { statusColour } from "../colors.js";
+import { drawFigure } from "../plot.js";
+import { runningMean } from "../stats.js";
+
+const SERIES = [
+  ["mu", "μ", "Macroscopic friction τ/P from the wall forces."],
+  ["phi", "φ", "Packing fraction in the bulk."],
+  ["Z", "Z", "Coordination number 2·contacts/grains."],
+  ["H", "H", "Gap between the walls; its fluctuations give δE_g."],
+];
+
+// Keys shown in the statistics table, with their error key where the run has one.
+const STATS = [
+  ["S", null], ["I_target", null], ["I", "I_err"], ["mu_p", null], ["strain", null], ["steps", null],
+  ["mu", "mu_err"], ["mu_top", "mu_top_err"], ["mu_bot", "mu_bot_err"], ["mu_bulk", "mu_bulk_err"],
+  ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
+  ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", null], ["H", "H_err"], ["dH", null], ["dEg", null],
+  ["dGamma", null], ["slip", null], ["wall_seconds", null], ["particle_steps_per_second", null],
+];
+
+function card(id, title, caption) {
+  return `<figure class="card" id="${id}"><figcaption><h3>${escapeHtml(title)}</h3><p class="muted small">${escapeHtml(caption)}</p></figcaption>
+    <div class="plot"></div><p class="note"></p></figure>`;
+}
+
+function line(name, x, y, colour) {
+  return { type: "scatter", mode: "lines", name, x, y, line: { color: colour, width: 1.2 } };
+}
+
+export function createRunView(root, runId) {
+  root.innerHTML = `
+    <p class="crumbs"><a href="#/" id="back-link">← all campaigns</a></p>
+    <section class="panel" id="run-header"><p class="muted">Loading run ${escapeHtml(runId)}…</p></section>
+    <section class="panel"><h2>Time series</h2><div class="figures">
+      ${SERIES.map(([key, label, caption]) => card(`series-${key}`, `${label} against strain`, caption)).join("")}
+    </div></section>
+    <section class="panel"><h2>Convergence</h2><div class="figures wide">
+      ${card("convergence", "Running mean of μ ± standard error", "Block-averaged (Flyvbjerg–Petersen) error of the running mean; the band is the stored result.")}
+    </div></section>
+    <section class="panel"><h2>Statistics</h2><div id="run-stats"></div></section>`;
+
+  let shown = "";
+
+  function renderHeader(run) {
+    const campaignLink = run.campaign_id !== undefined
+      ? `<a href="#/campaign/${encodeURIComponent(run.campaign_id)}">← campaign ${escapeHtml(run.campaign_id)}</a>` : `<a href="#/">← all campaigns</a>`;
+    root.querySelector(".crumbs").innerHTML = campaignLink;
+    root.querySelector("#run-header").innerHTML = `<h2>Run ${escapeHtml(run.run_id)}
+        <span class="badge" style="background:${statusColour(run.status)}">${escapeHtml(run.status)}</span></h2>
+      <p>S = ${plain(run.S)} · I = ${plain(run.I_target)} (measured ${withError(run.I, run.I_err)}) · μp = ${plain(run.mu_p)}
+        · strain ${plain(run.strain)} · μ = ${withError(run.mu, run.mu_err)}</p>
+      ${run.message ? `<p class="error-text">${escapeHtml(run.message)}</p>` : ""}`;
+    root.querySelector("#run-stats").innerHTML = `<table class="stats"><tbody>${STATS.filter(([k]) => run[k] !== undefined)
+      .map(([k, e]) => `<tr><th>${k}</th><td>${e && isNumber(run[e]) ? withError(run[k], run[e]) : isNumber(run[k]) ? plain(run[k], 6) : escapeHtml(run[k])}</td></tr>`)
+      .join("")}</tbody></table>`;
+  }
+
+  function renderSeries(run) {
+    const series = run.series ?? {};
+    const strain = series.strain ?? [];
+    for (const [key] of SERIES) {
+      const values = series[key] ?? [];
+      drawFigure(root.querySelector(`#series-${key}`), {
+        traces: values.length ? [line(key, strain.slice(0, values.length), values, "#2a6fdb")] : [],
+        x: { title: "strain γ" },
+        y: { title: key },
+        showlegend: false,
+        emptyReason: "no samples stored for this run yet",
+      });
+    }
+    // The server may send the running mean itself (series.mu_mean, series.mu_mean_err); otherwise
+    // it is computed here from the samples.
+    const running = series.mu_mean?.length
+      ? { strain: strain.slice(-series.mu_mean.length), mean: series.mu_mean, error: series.mu_mean_err ?? [] }
+      : runningMean(strain, series.mu ?? []);
+    const traces = [];
+    if (running.mean.length) {
+      const upper = running.mean.map((m, i) => m + (running.error[i] ?? 0));
+      const lower = running.mean.map((m, i) => m - (running.error[i] ?? 0));
+      traces.push({ type: "scatter", mode: "lines", name: "mean + err", x: running.strain, y: upper, line: { width: 0 }, showlegend: false, hoverinfo: "skip" });
+      traces.push({ type: "scatter", mode: "lines", name: "± error", x: running.strain, y: lower, fill: "tonexty", fillcolor: "rgba(42,111,219,0.2)", line: { width: 0 }, hoverinfo: "skip" });
+      traces.push(line("running mean μ", running.strain, running.mean, "#2a6fdb"));
+    }
+    const shapes = [];
+    if (isNumber(run.mu) && running.mean.length) {
+      const err = isNumber(run.mu_err) ? run.mu_err : 0;
+      shapes.push({ type: "rect", xref: "paper", x0: 0, x1: 1, y0: run.mu - err, y1: run.mu + err, fillcolor: "rgba(58,166,85,0.15)", line: { width: 0 } });
+      shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, y0: run.mu, y1: run.mu, line: { color: "#3aa655", width: 1, dash: "dash" } });
+    }
+    drawFigure(root.querySelector("#convergence"), {
+      traces, shapes, x: { title: "strain γ" }, y: { title: "⟨μ⟩" }, emptyReason: "fewer than 8 samples",
+    });
+  }
+
+  async function refresh() {
+    const run = await api.get(`/api/runs/${encodeURIComponent(runId)}`);
+    const text = JSON.stringify(run);
+    if (text === shown) return;
+    shown = text;
+    renderHeader(run);
+    renderSeries(run);
+  }
+
+  return { refresh, dispose() {} };
+}
