@@ -1,0 +1,112 @@
+#pragma once
+// The analysis of a campaign: for every μp, the paper's fits (Figs. 1–4) and crossovers (Fig. 5)
+// from the finished runs, each parameter as value ± standard error. Pure: plain structs in and out.
+//
+// Which runs enter: status "converged" or "unconverged" (an unconverged run keeps honest block-
+// averaging errors, only larger); others ("unstable", "failed", "running", …) are skipped.
+// Weighted fits use 1/σ² from the runs' errors; a run whose error is zero or non-finite is left
+// out of that fit (counted in FitStatus::n_excluded). See fit_types.hpp for the error scaling.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "engine/results.hpp"
+#include "sweeps/analysis/crossovers.hpp"
+#include "sweeps/analysis/fit_types.hpp"
+#include "sweeps/analysis/gamma_pdf_fit.hpp"
+#include "sweeps/analysis/power_laws.hpp"
+
+namespace granular::analysis {
+
+// One finished run, as the analysis needs it.
+struct RunPoint {
+  double S = 0;
+  double I = 0;  // the measured bulk inertial number (not the target)
+  double mu_p = 0;
+  engine::Estimate mu, phi, dZ, dEk, Ep;
+  double dEp = std::numeric_limits<double>::quiet_NaN();
+  double dEg = std::numeric_limits<double>::quiet_NaN();
+  double dGamma = std::numeric_limits<double>::quiet_NaN();
+  engine::GammaHistogram gamma_pdf;
+  std::string status;
+};
+
+// μ(I) = μc + a·I^α (paper Fig. 1).
+struct MuFit {
+  FitStatus fit;
+  Parameter mu_c, a, alpha;
+};
+
+// The collapse: one μc per S, a and α shared by every S (the paper's Fig. 1a reduces μ − μc(S)).
+struct MuCollapseFit {
+  FitStatus fit;
+  std::vector<double> S;          // the S values that entered, ascending
+  std::vector<Parameter> mu_c;    // μc at each of them
+  Parameter a, alpha;
+};
+
+// φc − φ = b·I^β (paper Fig. 2).
+struct PhiFit {
+  FitStatus fit;
+  Parameter phi_c, b, beta;
+};
+
+// δZ(I) = δZ0 + c·I^γ (paper Fig. 4a).
+struct DeltaZFit {
+  FitStatus fit;
+  Parameter dZ0, c, gamma;
+};
+
+template <class Fit>
+struct AtS {
+  double S = 0;
+  int n_runs = 0;  // usable runs at this S
+  Fit fit;
+};
+
+struct RunGammaPdfFit {
+  double S = 0, I = 0;
+  GammaPdfFit fit;
+};
+
+struct Crossovers {
+  CrossoverLine isostatic;            // δZ = 0
+  CrossoverLine kinetic_potential;    // δE_k = δE_p
+  CrossoverLine potential_geometric;  // δE_p = δE_g
+  CrossoverLine gamma_tails;          // δΓ̇ = γ̇ (dGamma = 1): the Γ̇ tails disappear
+  CrossoverLine mu_doubling;          // μ = 2μc
+};
+
+struct MuPAnalysis {
+  double mu_p = 0;
+  int n_runs = 0;     // runs of this μp
+  int n_usable = 0;   // of which converged/unconverged
+  std::vector<double> S_values;  // distinct S among the usable runs, ascending
+
+  MuFit mu_global;               // one μc, a, α over all S
+  MuCollapseFit mu_collapse;     // μc(S) with shared a, α
+  std::vector<AtS<MuFit>> mu_per_S;     // μc(S) (Fig. 1b) from independent per-S fits
+  std::vector<AtS<PhiFit>> phi_per_S;   // φc(S) (Fig. 2b)
+  PowerLawFit dEk_vs_I;                 // δE_k = c·I^p over all S (Fig. 3 inset; paper p = 1)
+  std::vector<AtS<DeltaZFit>> dZ_per_S;
+  PowerLawFit minus_dZ0_vs_S;           // −δZ0 = K·S^p over the per-S fits (Fig. 4b; paper p = −1/2)
+  std::vector<RunGammaPdfFit> gamma_pdf; // per run with a histogram (Fig. 3)
+  Crossovers crossovers;
+};
+
+struct CampaignAnalysis {
+  std::vector<MuPAnalysis> by_mu_p;  // ascending μp
+  int n_runs = 0;
+  int n_skipped = 0;  // runs whose status keeps them out
+};
+
+// True for the run statuses whose statistics enter the fits.
+bool usable_status(const std::string& status);
+
+// One μp's runs (all with that μp); runs with another status are counted and skipped.
+MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& runs);
+
+// Groups the runs by μp and S (relative tolerance 1e-9) and analyses each μp.
+CampaignAnalysis analyse_campaign(const std::vector<RunPoint>& runs);
+
+}  // namespace granular::analysis

@@ -1,0 +1,145 @@
+#include "sweeps/analysis/gamma_pdf_fit.hpp"
+
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "sweeps/analysis/least_squares.hpp"
+
+namespace granular::analysis {
+namespace {
+
+constexpr int kParameters = 5;  // θ = (ln A, B, ln C, ln a, ln b)
+
+struct Bins {
+  Eigen::VectorXd x, log_density;
+  int n_excluded = 0;
+};
+
+Bins usable_bins(const engine::GammaHistogram& h) {
+  std::vector<double> xs, ys;
+  int excluded = 0;
+  const std::size_t n = h.edges.empty() ? 0 : std::min(h.density.size(), h.edges.size() - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double lo = h.edges[k], hi = h.edges[k + 1], density = h.density[k];
+    if (!(lo > 0) || !(hi > lo) || !std::isfinite(hi) || !std::isfinite(density) || !(density > 0)) {
+      ++excluded;
+      continue;
+    }
+    // x at the geometric centre of a logarithmic bin: the mean of ln lo and ln hi.
+    xs.push_back(0.5 * (std::log(lo) + std::log(hi)));
+    ys.push_back(std::log(density));
+  }
+  excluded += static_cast<int>(h.density.size()) - static_cast<int>(n);
+  Bins bins{Eigen::Map<Eigen::VectorXd>(xs.data(), Eigen::Index(xs.size())),
+            Eigen::Map<Eigen::VectorXd>(ys.data(), Eigen::Index(ys.size())), excluded};
+  return bins;
+}
+
+// ln f(x) = ln A − B x² − b·ln(1 + C u),  u = |x|^q,  q = a/b; and its gradient in θ.
+void log_model(const Eigen::VectorXd& theta, const Eigen::VectorXd& x, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
+  const double B = theta[1], C = std::exp(theta[2]), b = std::exp(theta[4]);
+  const double q = std::exp(theta[3]) / b;
+  f.resize(x.size());
+  jac.resize(x.size(), kParameters);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double abs_x = std::abs(x[i]);
+    const double log_abs_x = abs_x > 0 ? std::log(abs_x) : 0.0;
+    const double u = abs_x > 0 ? std::exp(q * log_abs_x) : 0.0;
+    const double one_plus = 1 + C * u;
+    // ∂u/∂q = u ln|x|; q depends on ln a (∂q = q) and ln b (∂q = −q).
+    const double du_dq = u * log_abs_x;
+    f[i] = theta[0] - B * x[i] * x[i] - b * std::log(one_plus);
+    jac(i, 0) = 1;
+    jac(i, 1) = -x[i] * x[i];
+    jac(i, 2) = -b * C * u / one_plus;
+    jac(i, 3) = -b * C * du_dq * q / one_plus;
+    jac(i, 4) = -b * std::log(one_plus) + b * C * du_dq * q / one_plus;
+  }
+}
+
+Parameter exp_parameter(double log_value, double log_error) {
+  const double value = std::exp(log_value);
+  return {value, value * log_error};
+}
+
+}  // namespace
+
+double gamma_pdf_model(const GammaPdfParameters& p, double x) {
+  // f(x) = A e^{−B x²} / (1 + C |x|^{a/b})^b
+  return p.A * std::exp(-p.B * x * x) / std::pow(1 + p.C * std::pow(std::abs(x), p.a / p.b), p.b);
+}
+
+GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
+  const Bins bins = usable_bins(histogram);
+  GammaPdfFit out;
+  const int n = static_cast<int>(bins.x.size());
+  out.fit.n_points = n;
+  out.fit.n_excluded = bins.n_excluded;
+  out.fit.weighted = false;
+  if (n < 3) {
+    out.fit.reason = "need at least 3 bins with density > 0, have " + std::to_string(n);
+    return out;
+  }
+  const Eigen::VectorXd unit = Eigen::VectorXd::Ones(n);
+
+  // The Gaussian part first: ln y = ln A − B x², linear in (ln A, B).
+  Eigen::MatrixXd design(n, 2);
+  design.col(0).setOnes();
+  design.col(1) = -bins.x.array().square().matrix();
+  const LinearSolution gaussian = solve_weighted_linear(design, bins.log_density, unit);
+  if (!gaussian.ok) {
+    out.fit.reason = "the bins do not constrain a Gaussian in x (all at one x?)";
+    return out;
+  }
+
+  // Five parameters from several tail shapes; the best converged, non-degenerate fit wins.
+  LeastSquaresFit best;
+  best.status.chi2 = std::numeric_limits<double>::infinity();
+  if (n > kParameters) {
+    const ModelFunction model = [&bins](const Eigen::VectorXd& theta, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
+      log_model(theta, bins.x, f, jac);
+    };
+    for (double C : {0.1, 1.0, 10.0}) {
+      for (double a : {1.0, 2.0, 4.0}) {
+        for (double b : {0.5, 1.0, 2.0}) {
+          Eigen::VectorXd start(kParameters);
+          start << gaussian.beta[0], std::max(gaussian.beta[1], 1e-3), std::log(C), std::log(a), std::log(b);
+          LeastSquaresFit trial = fit_least_squares(bins.log_density, unit, false, model, start);
+          if (!trial.status.insufficient_data && trial.status.chi2 < best.status.chi2) best = std::move(trial);
+        }
+      }
+    }
+  }
+  if (std::isfinite(best.status.chi2)) {
+    out.fit = best.status;
+    out.fit.n_excluded = bins.n_excluded;
+    const Eigen::VectorXd err = best.covariance.diagonal().cwiseSqrt();
+    out.A = exp_parameter(best.theta[0], err[0]);
+    out.B = {best.theta[1], err[1]};
+    out.C = exp_parameter(best.theta[2], err[2]);
+    out.a = exp_parameter(best.theta[3], err[3]);
+    out.b = exp_parameter(best.theta[4], err[4]);
+    out.tail_constrained = true;
+    return out;
+  }
+
+  // No tail the data can constrain: report the Gaussian, errors scaled by its χ²/dof.
+  const int dof = n - 2;
+  const double chi2_per_dof = gaussian.chi2 / dof;
+  const Eigen::MatrixXd covariance = (design.transpose() * design).inverse() * chi2_per_dof;
+  out.fit.insufficient_data = false;
+  out.fit.reason.clear();
+  out.fit.dof = dof;
+  out.fit.chi2 = gaussian.chi2;
+  out.fit.chi2_per_dof = chi2_per_dof;
+  out.fit.error_scale = chi2_per_dof;
+  out.A = exp_parameter(gaussian.beta[0], std::sqrt(covariance(0, 0)));
+  out.B = {gaussian.beta[1], std::sqrt(covariance(1, 1))};
+  out.tail_constrained = false;
+  out.note = n > kParameters ? "tail parameters C, a, b not constrained by the data: pure Gaussian fit"
+                             : "too few bins for the tail parameters: pure Gaussian fit";
+  return out;
+}
+
+}  // namespace granular::analysis
