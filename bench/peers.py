@@ -1,0 +1,98 @@
+"""Running the two codes of the side-by-side benchmark: LAMMPS on bench/lammps/shear_cell.in and
+our `granular simulate --json`. Standard library only."""
+import json
+import math
+import os
+import re
+import subprocess
+import time
+
+BENCH = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(BENCH)
+DECK = os.path.join(BENCH, "lammps", "shear_cell.in")
+MAKE_PACKING = os.path.join(BENCH, "lammps", "make_packing.py")
+LAMMPS = os.environ.get("LAMMPS", "lmp")
+GRANULAR = os.environ.get("GRANULAR", os.path.join(ROOT, "build", "bin", "granular"))
+
+ONE_CORE = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_hwloc_base_binding_policy="none")
+
+
+def time_step(S, dt_fraction=0.02, e=0.5, w=0.2):
+    """Our dt: dt_fraction * t_c of the lightest free pair with the e-consistent dashpot."""
+    zeta = -math.log(e) / math.sqrt(math.pi ** 2 + math.log(e) ** 2)
+    m_r = (1 - w) ** 2 / (1 + w * w / 3) / 2
+    return dt_fraction * math.pi * math.sqrt(m_r / S) / math.sqrt(1 - zeta * zeta)
+
+
+def lammps_vars(**values):
+    args = []
+    for key, value in values.items():
+        args += ["-var", key, str(value)]
+    return args
+
+
+def lammps_run(workdir, variables, log_name):
+    """Runs the deck; returns (wall seconds of the process, log text)."""
+    log = os.path.join(workdir, log_name)
+    command = [LAMMPS, "-in", DECK, "-log", log, "-screen", "none", "-nocite"] + lammps_vars(**variables)
+    start = time.perf_counter()
+    result = subprocess.run(command, cwd=workdir, env=ONE_CORE, capture_output=True, text=True)
+    seconds = time.perf_counter() - start
+    text = open(log).read() if os.path.exists(log) else ""
+    if result.returncode != 0 or "ERROR" in text:
+        tail = "\n".join((text or result.stdout + result.stderr).splitlines()[-15:])
+        raise RuntimeError(f"LAMMPS failed ({' '.join(command)}):\n{tail}")
+    return seconds, text
+
+
+def loop_times(log_text):
+    """[(seconds, steps, atoms)] for each 'Loop time' line of a LAMMPS log."""
+    pattern = r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms"
+    return [(float(s), int(n), int(a)) for s, n, a in re.findall(pattern, log_text)]
+
+
+def make_data(workdir, grains, seed=1, height=50.0, width=None):
+    """The loose initial configuration; returns the data file's name (in workdir)."""
+    name = f"cell_N{grains}_s{seed}.data"
+    command = ["python3", MAKE_PACKING, "--grains", str(grains), "--seed", str(seed),
+               "--height", str(height), "--out", os.path.join(workdir, name)]
+    if width:
+        command += ["--width", str(width)]
+    subprocess.run(command, check=True, capture_output=True)
+    return name
+
+
+def lammps_prepare(workdir, S, mu_p, grains, seed=1, reuse=True, **extra):
+    """Compresses the packing under P at rest; returns (restart name, seconds or None if reused)."""
+    pair = "gran/hooke/history"
+    restart = f"cell_N{grains}_s{seed}_S{S:g}_mu{mu_p:g}.restart"
+    if reuse and os.path.exists(os.path.join(workdir, restart)):
+        return restart, None
+    data = make_data(workdir, grains, seed)
+    seconds, _ = lammps_run(workdir, dict(mode="prepare", data=data, restart=restart, S=S,
+                                          mu_p=mu_p, pair=pair, **extra),
+                            f"prepare_{restart}.log")
+    return restart, seconds
+
+
+def lammps_shear(workdir, restart, S, I, mu_p, steps, pair="gran/hooke/history",
+                 grain_fix="nve/sphere disc", **extra):
+    """Shears for a fixed number of steps; returns free-grain particle-steps per second (from
+    LAMMPS's own Loop time, start-up and file reading excluded) and the grain count."""
+    _, log = lammps_run(workdir, dict(mode="shear", restart=restart, S=S, I=I, mu_p=mu_p,
+                                      steps=steps, pair=pair, grain_fix=grain_fix, **extra),
+                        "shear.log")
+    seconds, done_steps, atoms = loop_times(log)[-1]
+    free = int(re.search(r"(\d+) atoms in group free", log).group(1))
+    return free * done_steps / seconds, free
+
+
+def ours_simulate(arguments, timeout=3600):
+    """Runs `granular simulate ... --json`; returns (parsed JSON, wall seconds of the process)."""
+    command = [GRANULAR, "simulate"] + [str(a) for a in arguments] + ["--json"]
+    start = time.perf_counter()
+    result = subprocess.run(command, env=ONE_CORE, capture_output=True, text=True, timeout=timeout)
+    seconds = time.perf_counter() - start
+    if result.returncode not in (0, 1):
+        raise RuntimeError(f"granular simulate failed ({' '.join(command)}): {result.stderr[-2000:]}")
+    return json.loads(result.stdout), seconds
