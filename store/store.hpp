@@ -34,31 +34,9 @@
 
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
+#include "store/errors.hpp"
 
 namespace granular::store {
-
-// ---------------------------------------------------------------------------------------------
-// Errors. Every message names the file and says what to do.
-
-class StoreError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-// The file is not a SQLite database, not a granular database, or of a newer schema.
-class BadFileError : public StoreError {
- public:
-  using StoreError::StoreError;
-};
-// A campaign or run id that does not exist (HTTP 404).
-class NotFoundError : public StoreError {
- public:
-  using StoreError::StoreError;
-};
-// The same campaign name with a different definition (HTTP 409).
-class ConflictError : public StoreError {
- public:
-  using StoreError::StoreError;
-};
 
 // ---------------------------------------------------------------------------------------------
 // Values.
@@ -291,6 +269,8 @@ class Store {
   WriteOutcome save_checkpoint(const LeaseRef& lease, double strain,
                                std::span<const std::byte> data);
   std::optional<Checkpoint> load_checkpoint(const std::string& run_id) const;
+  // Drops the run's checkpoint (it failed to restore): the run starts over from its packing.
+  WriteOutcome discard_checkpoint(const LeaseRef& lease);
 
   // Appends live samples for the run page; `first_index` is the index of samples[0] in the run's
   // series (RunResults::series), so a batch sent twice is stored once. The stored series keeps

@@ -1,0 +1,27 @@
+#pragma once
+// The store's exceptions. Every message names the file and says what to do.
+#include <stdexcept>
+
+namespace granular::store {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// The file is not a SQLite database, not a granular database, or of a newer schema.
+class BadFileError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+// A campaign or run id that does not exist (HTTP 404).
+class NotFoundError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+// The same campaign name with a different definition (HTTP 409).
+class ConflictError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
+}  // namespace granular::store

@@ -1,0 +1,28 @@
+#pragma once
+// The versioned schema: an ordered list of migration steps, each taking the file from version
+// N-1 to N. A new file runs them all; an older file runs the missing ones; a file newer than
+// the last step is refused. Steps are history: never edit one, append a new one.
+#include <span>
+
+#include "store/sqlite.hpp"
+
+namespace granular::store::schema {
+
+struct Migration {
+  int version;          // the version the file has after this step
+  const char* summary;  // what it adds, for the error messages and the log
+  const char* sql;      // fixed SQL text
+};
+
+// All steps, by version 1, 2, ... in order.
+std::span<const Migration> migrations();
+
+// 0 for an empty file. BadFileError for a SQLite file with tables but no schema_version (not a
+// granular database).
+int read_version(sqlite::Database& database);
+
+// Applies the steps up to `target` (default: the last), each in its own write transaction.
+// BadFileError if the file is newer than the last known step.
+void migrate(sqlite::Database& database, int target = -1);
+
+}  // namespace granular::store::schema

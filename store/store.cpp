@@ -1,0 +1,291 @@
+// Opening a store, and the campaigns: create/resume, find, list with progress, cancel, extend.
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "engine/identity.hpp"
+#include "store/codec.hpp"
+#include "store/schema.hpp"
+#include "store/store_impl.hpp"
+
+namespace granular::store {
+
+namespace {
+
+CampaignStatus campaign_status_from(std::string_view text) {
+  for (CampaignStatus status :
+       {CampaignStatus::active, CampaignStatus::cancelled, CampaignStatus::done})
+    if (text == to_string(status)) return status;
+  throw StoreError("unknown campaign status '" + std::string(text) + "'");
+}
+
+// id, name, definition, status, created, updated, then the seven progress counts.
+constexpr const char* kCampaignSelect = R"sql(
+SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
+       count(r.run_id),
+       coalesce(sum(r.status = 'pending'), 0),
+       coalesce(sum(r.status = 'running'), 0),
+       coalesce(sum(r.status = 'converged'), 0),
+       coalesce(sum(r.status = 'unconverged'), 0),
+       coalesce(sum(r.status IN ('unstable', 'failed')), 0),
+       coalesce(sum(r.status = 'cancelled'), 0)
+FROM campaigns c
+LEFT JOIN campaign_runs cr ON cr.campaign_id = c.id
+LEFT JOIN runs r ON r.run_id = cr.run_id
+)sql";
+
+Campaign read_campaign(const sqlite::Statement& row) {
+  Campaign campaign;
+  campaign.id = row.integer(0);
+  campaign.name = row.text(1);
+  campaign.definition = row.text(2);
+  campaign.status = campaign_status_from(row.text(3));
+  campaign.created_ms = row.integer(4);
+  campaign.updated_ms = row.integer(5);
+  auto count = [&](int column) { return static_cast<int>(row.integer(column)); };
+  campaign.progress = {count(6), count(7), count(8), count(9), count(10), count(11), count(12)};
+  return campaign;
+}
+
+void require_campaign(sqlite::Database& database, std::int64_t id) {
+  sqlite::Statement exists(database, "SELECT 1 FROM campaigns WHERE id = ?1");
+  if (!exists.bind_all(id).step())
+    throw NotFoundError(database.path() + ": no campaign with id " + std::to_string(id));
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------
+// Opening.
+
+std::int64_t Store::Impl::now() const {
+  if (options.clock) return options.clock();
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+void Store::Impl::refresh_campaign(std::optional<std::int64_t> campaign_id) {
+  // done <-> active follows whether any run is still pending or running; cancelled stays.
+  sqlite::Statement update(database, R"sql(
+UPDATE campaigns SET
+  status = CASE WHEN EXISTS (SELECT 1 FROM campaign_runs cr JOIN runs r ON r.run_id = cr.run_id
+                             WHERE cr.campaign_id = campaigns.id
+                               AND r.status IN ('pending', 'running'))
+                THEN 'active' ELSE 'done' END,
+  updated_at = ?2
+WHERE (?1 IS NULL OR id = ?1) AND status != 'cancelled'
+)sql");
+  update.bind_all(campaign_id, now()).run();
+}
+
+void Store::Impl::refresh_campaigns_of_run(const std::string& run_id) {
+  sqlite::Statement campaigns(database, "SELECT campaign_id FROM campaign_runs WHERE run_id = ?1");
+  campaigns.bind_all(run_id);
+  std::vector<std::int64_t> ids;
+  while (campaigns.step()) ids.push_back(campaigns.integer(0));
+  for (const auto id : ids) refresh_campaign(id);
+}
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+Store Store::open(const std::string& path, StoreOptions options) {
+  sqlite::Database database(path, sqlite::Database::Mode::read_write_create, options.busy_timeout);
+  schema::migrate(database);
+  const int version = schema::read_version(database);
+  return Store(std::make_unique<Impl>(Impl{std::move(database), std::move(options), version}));
+}
+
+Store Store::open_read_only(const std::string& path, StoreOptions options) {
+  sqlite::Database database(path, sqlite::Database::Mode::read_only, options.busy_timeout);
+  const int version = schema::read_version(database);
+  if (version != latest_schema_version())
+    throw BadFileError(path + ": schema version " + std::to_string(version) + ", this build reads " +
+                       std::to_string(latest_schema_version()) +
+                       (version < latest_schema_version()
+                            ? "; open it once read-write (granular serve/run) to migrate it"
+                            : "; use a newer granular"));
+  return Store(std::make_unique<Impl>(Impl{std::move(database), std::move(options), version}));
+}
+
+const std::string& Store::path() const { return impl_->database.path(); }
+
+int Store::schema_version() const { return impl_->schema_version; }
+
+// ------------------------------------------------------------------------------------------
+// Campaigns.
+
+CampaignCreated Store::create_campaign(const std::string& name, const std::string& definition,
+                                       std::span<const engine::RunParameters> runs,
+                                       int priority) {
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  CampaignCreated created;
+
+  sqlite::Statement existing(db, "SELECT id, definition, status FROM campaigns WHERE name = ?1");
+  if (existing.bind_all(name).step()) {
+    created.id = existing.integer(0);
+    if (existing.text(1) != definition)
+      throw ConflictError(db.path() + ": a campaign named '" + name + "' (id " +
+                          std::to_string(created.id) +
+                          ") exists with a different definition; choose another name, or resume "
+                          "it with its original file");
+    created.resumed = true;
+    if (existing.text(2) == "cancelled") {
+      sqlite::Statement reactivate(db, R"sql(
+UPDATE runs SET status = 'pending', updated_at = ?2
+WHERE status = 'cancelled' AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
+)sql");
+      reactivate.bind_all(created.id, now).run();
+      sqlite::Statement activate(db,
+                                 "UPDATE campaigns SET status = 'active', updated_at = ?2 WHERE id = ?1");
+      activate.bind_all(created.id, now).run();
+    }
+  } else {
+    sqlite::Statement insert(db, R"sql(
+INSERT INTO campaigns (name, definition, status, created_at, updated_at)
+VALUES (?1, ?2, 'active', ?3, ?3)
+)sql");
+    insert.bind_all(name, definition, now).run();
+    created.id = db.last_insert_rowid();
+  }
+
+  sqlite::Statement find(db, "SELECT status, max_strain, priority FROM runs WHERE run_id = ?1");
+  // An existing run asked for with more strain grows; unconverged/cancelled ones run again.
+  sqlite::Statement raise(db, R"sql(
+UPDATE runs SET max_strain = max(max_strain, ?2), cost = ?3, priority = max(priority, ?4),
+  status = CASE WHEN status = 'cancelled' OR (status = 'unconverged' AND ?2 > max_strain)
+                THEN 'pending' ELSE status END,
+  updated_at = ?5
+WHERE run_id = ?1
+)sql");
+  sqlite::Statement link(db,
+                         "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
+  std::set<std::string> linked;
+  for (const auto& parameters : runs) {
+    const std::string run_id = engine::run_identity(parameters);
+    if (!linked.insert(run_id).second) continue;
+    find.reset();
+    if (!find.bind_all(run_id).step()) {
+      codec::insert_run(db, run_id, parameters, priority, now);
+      ++created.new_runs;
+    } else {
+      auto grown = parameters;
+      grown.convergence.max_strain = std::max(find.real(1), parameters.convergence.max_strain);
+      raise.reset();
+      raise.bind_all(run_id, grown.convergence.max_strain, estimated_cost(grown), priority, now)
+          .run();
+    }
+    link.reset();
+    link.bind_all(created.id, run_id).run();
+  }
+  created.runs = static_cast<int>(linked.size());
+  if (created.resumed) {
+    sqlite::Statement count(db, "SELECT count(*) FROM campaign_runs WHERE campaign_id = ?1");
+    count.bind_all(created.id).step();
+    created.runs = static_cast<int>(count.integer(0));
+  }
+  impl_->refresh_campaign(std::nullopt);
+  transaction.commit();
+  return created;
+}
+
+std::optional<Campaign> Store::find_campaign(std::int64_t id) const {
+  sqlite::Statement select(impl_->database,
+                           std::string(kCampaignSelect) + "WHERE c.id = ?1 GROUP BY c.id");
+  if (!select.bind_all(id).step()) return std::nullopt;
+  return read_campaign(select);
+}
+
+std::optional<Campaign> Store::find_campaign(std::string_view id_or_name) const {
+  sqlite::Statement select(impl_->database,
+                           std::string(kCampaignSelect) + "WHERE c.name = ?1 GROUP BY c.id");
+  if (select.bind_all(id_or_name).step()) return read_campaign(select);
+  if (id_or_name.empty() || id_or_name.size() > 18 ||
+      id_or_name.find_first_not_of("0123456789") != std::string_view::npos)
+    return std::nullopt;
+  return find_campaign(static_cast<std::int64_t>(std::stoll(std::string(id_or_name))));
+}
+
+std::vector<Campaign> Store::list_campaigns() const {
+  sqlite::Statement select(impl_->database,
+                           std::string(kCampaignSelect) + "GROUP BY c.id ORDER BY c.id");
+  std::vector<Campaign> campaigns;
+  while (select.step()) campaigns.push_back(read_campaign(select));
+  return campaigns;
+}
+
+int Store::cancel_campaign(std::int64_t id) {
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  require_campaign(db, id);
+  sqlite::Statement cancel(db,
+                           "UPDATE campaigns SET status = 'cancelled', updated_at = ?2 WHERE id = ?1");
+  cancel.bind_all(id, now).run();
+  // Pending runs that no other active campaign wants.
+  sqlite::Statement runs(db, R"sql(
+UPDATE runs SET status = 'cancelled', message = 'campaign cancelled', updated_at = ?2
+WHERE status = 'pending'
+  AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
+  AND NOT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
+                  WHERE cr.run_id = runs.run_id AND c.status = 'active')
+)sql");
+  runs.bind_all(id, now).run();
+  const int cancelled = static_cast<int>(db.changes());
+  transaction.commit();
+  return cancelled;
+}
+
+int Store::extend_campaign(std::int64_t id, double max_strain) {
+  if (!std::isfinite(max_strain) || max_strain <= 0)
+    throw StoreError("max_strain " + std::to_string(max_strain) + ": must be a positive number");
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  require_campaign(db, id);
+  sqlite::Statement select(db, "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
+FROM runs r JOIN campaign_runs cr ON cr.run_id = r.run_id
+WHERE cr.campaign_id = ?1 AND r.status = 'unconverged' AND r.max_strain < ?2
+)sql");
+  select.bind_all(id, max_strain);
+  std::vector<std::pair<std::string, engine::RunParameters>> unconverged;
+  while (select.step()) unconverged.emplace_back(select.text(0), codec::read_parameters(select, 1));
+  sqlite::Statement reopen(db, R"sql(
+UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
+  message = 'extended', updated_at = ?4
+WHERE run_id = ?1
+)sql");
+  for (auto& [run_id, parameters] : unconverged) {
+    parameters.convergence.max_strain = max_strain;
+    reopen.reset();
+    reopen.bind_all(run_id, max_strain, estimated_cost(parameters), now).run();
+  }
+  const int reopened = static_cast<int>(unconverged.size());
+  impl_->refresh_campaign(std::nullopt);
+  transaction.commit();
+  return reopened;
+}
+
+int Store::retry_failed_runs(std::int64_t id) {
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  require_campaign(db, id);
+  sqlite::Statement retry(db, R"sql(
+UPDATE runs SET status = 'pending', finished_at = NULL, updated_at = ?2
+WHERE status IN ('unstable', 'failed')
+  AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
+)sql");
+  retry.bind_all(id, now).run();
+  const int retried = static_cast<int>(db.changes());
+  impl_->refresh_campaign(std::nullopt);
+  transaction.commit();
+  return retried;
+}
+
+}  // namespace granular::store

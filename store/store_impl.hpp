@@ -1,0 +1,24 @@
+#pragma once
+// What a Store holds; shared by the store/*.cpp files that implement its parts.
+#include <optional>
+#include <string>
+
+#include "store/sqlite.hpp"
+#include "store/store.hpp"
+
+namespace granular::store {
+
+struct Store::Impl {
+  sqlite::Database database;
+  StoreOptions options;
+  int schema_version = 0;
+
+  std::int64_t now() const;
+  // Marks campaigns that contain `run_id` done when none of their runs is pending or running,
+  // and done campaigns active again when one is.
+  void refresh_campaigns_of_run(const std::string& run_id);
+  // The same for one campaign, or for all (none): after writes that may reopen shared runs.
+  void refresh_campaign(std::optional<std::int64_t> campaign_id);
+};
+
+}  // namespace granular::store

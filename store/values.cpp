@@ -1,0 +1,100 @@
+// The store's plain values: names of states, cost estimate, time format, build provenance.
+#include <unistd.h>
+
+#include <cmath>
+#include <ctime>
+#include <string>
+
+#include "store/schema.hpp"
+#include "store/store.hpp"
+
+#ifndef GRANULAR_GIT_VERSION
+#define GRANULAR_GIT_VERSION "unknown"
+#endif
+#ifndef GRANULAR_COMPILER_FLAGS
+#define GRANULAR_COMPILER_FLAGS "unknown"
+#endif
+
+namespace granular::store {
+
+const char* to_string(RunState state) {
+  switch (state) {
+    case RunState::pending: return "pending";
+    case RunState::running: return "running";
+    case RunState::converged: return "converged";
+    case RunState::unconverged: return "unconverged";
+    case RunState::unstable: return "unstable";
+    case RunState::failed: return "failed";
+    case RunState::cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+RunState run_state_from_string(std::string_view text) {
+  for (RunState state : {RunState::pending, RunState::running, RunState::converged,
+                         RunState::unconverged, RunState::unstable, RunState::failed,
+                         RunState::cancelled})
+    if (text == to_string(state)) return state;
+  throw StoreError("unknown run state '" + std::string(text) +
+                   "' (pending, running, converged, unconverged, unstable, failed, cancelled)");
+}
+
+bool is_terminal(RunState state) {
+  return state != RunState::pending && state != RunState::running;
+}
+
+const char* to_string(CampaignStatus status) {
+  switch (status) {
+    case CampaignStatus::active: return "active";
+    case CampaignStatus::cancelled: return "cancelled";
+    case CampaignStatus::done: return "done";
+  }
+  return "unknown";
+}
+
+const char* to_string(WriteOutcome outcome) {
+  switch (outcome) {
+    case WriteOutcome::stored: return "stored";
+    case WriteOutcome::duplicate: return "duplicate";
+    case WriteOutcome::stale_lease: return "stale_lease";
+    case WriteOutcome::run_finished: return "run_finished";
+  }
+  return "unknown";
+}
+
+PackingKey packing_key(const engine::RunParameters& p) {
+  return PackingKey{p.system.grains,        p.system.height,  p.system.polydispersity,
+                    p.point.stiffness,      p.point.friction, p.system.seed,
+                    p.system.restitution,   p.system.kt_over_kn};
+}
+
+Provenance local_provenance(std::uint64_t seed, std::string note) {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  Provenance provenance;
+  provenance.code_version = GRANULAR_GIT_VERSION;
+  provenance.compiler_flags = GRANULAR_COMPILER_FLAGS;
+  provenance.host = host;
+  provenance.seed = seed;
+  provenance.note = std::move(note);
+  return provenance;
+}
+
+double estimated_cost(const engine::RunParameters& p) {
+  // cost ∝ sqrt(S)/I × N × γ_max: steps per unit strain ∝ 1/(dt·γ̇) with dt ∝ 1/sqrt(S), γ̇ = I.
+  return std::sqrt(p.point.stiffness) / p.point.inertial_number * p.system.grains *
+         p.convergence.max_strain;
+}
+
+std::string iso8601_utc(std::int64_t unix_ms) {
+  const std::time_t seconds = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[40];
+  const auto length = std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  return std::string(text, length) + "." + std::to_string(1000 + unix_ms % 1000).substr(1) + "Z";
+}
+
+int latest_schema_version() { return static_cast<int>(schema::migrations().size()); }
+
+}  // namespace granular::store
