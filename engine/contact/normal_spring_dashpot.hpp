@@ -1,0 +1,25 @@
+#pragma once
+// Normal contact law: linear spring-dashpot without attraction.
+namespace granular::engine::contact {
+
+struct NormalSpringDashpot {
+  double kn;
+
+  // F_n = max(0, k_n δ + γ_n δ̇), δ̇ > 0 while loading. The clip (as LIGGGHTS' limitForce) removes
+  // the dashpot's pull at the end of a collision: no attraction, and the measured restitution
+  // is slightly above the formula's e (tests/engine/contact_law_test.cpp measures it).
+  double force(double overlap, double overlap_rate, double gamma_n) const {
+    const double f = kn * overlap + gamma_n * overlap_rate;
+    return f > 0.0 ? f : 0.0;
+  }
+
+  // Power taken out of the motion beyond the spring's storage: (F_n − k_n δ) δ̇.
+  double dissipated_power(double force, double overlap, double overlap_rate) const {
+    return (force - kn * overlap) * overlap_rate;
+  }
+
+  // ½ k_n δ²
+  double energy(double overlap) const { return 0.5 * kn * overlap * overlap; }
+};
+
+}  // namespace granular::engine::contact

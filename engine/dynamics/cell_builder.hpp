@@ -1,0 +1,31 @@
+#pragma once
+// Builds the shear cell of DESIGN.md §2: polydisperse free grains on a loose lattice (no
+// overlap), two rough walls of glued polydisperse grains, the constants of the contact laws and
+// the time step.
+#include "engine/parameters.hpp"
+#include "engine/rng.hpp"
+#include "engine/system.hpp"
+
+namespace granular::engine {
+
+// Packing fraction assumed when choosing the width W from N and H: W = N π⟨d²⟩/4 / (φ₀ (H − d)).
+// The prepared gap then comes out close to (not exactly) the requested height.
+inline constexpr double kAssumedPackingFraction = 0.80;
+// Verlet skin in d: pairs closer than r_i + r_j + skin are listed.
+inline constexpr double kSkin = 0.3;
+// A contact overlapping more than this fraction of its smaller grain's radius means the linear
+// law is far outside its range (or the time step is too long): the run is unstable.
+inline constexpr double kOverlapLimit = 0.5;
+
+double cell_width(const SystemParameters& system);
+
+// dt = dt_fraction · t_c(lightest pair), t_c = π / (sqrt(k_n/m_r) sqrt(1 − ζ²)).
+double time_step(double kn, double restitution, double lightest_reduced_mass, double dt_fraction);
+
+System build_cell(const RunParameters& parameters, Random& random);
+
+// The parameters that may differ between runs sharing a prepared packing: contact-law
+// constants, the time step, the wall mass and every pair's damping.
+void configure_dynamics(System& system, const RunParameters& parameters);
+
+}  // namespace granular::engine

@@ -1,0 +1,39 @@
+#pragma once
+// Velocity Verlet stages for the free grains and the pressure-controlled top wall.
+#include "engine/system.hpp"
+
+namespace granular::engine {
+
+// v += (F/m) dt/2 (and ω += (τ/I) dt/2 when frictional); the top wall: M_w v_y += (F_y − P W −
+// c v_y) dt/2, where c is the wall's drag (nonzero only during preparation).
+template <bool Frictional>
+void half_kick(System& s) {
+  Bodies& b = s.bodies;
+  const double half_dt = 0.5 * s.constants.dt;
+  const int n = s.grains();
+  for (int i = 0; i < n; ++i) {
+    b.vx[i] += b.fx[i] * b.inverse_mass[i] * half_dt;
+    b.vy[i] += b.fy[i] * b.inverse_mass[i] * half_dt;
+  }
+  if constexpr (Frictional) {
+    for (int i = 0; i < n; ++i) b.omega[i] += b.torque[i] * b.inverse_inertia[i] * half_dt;
+  }
+  TopWall& top = s.top;
+  const double load = s.constants.pressure * s.constants.width;
+  top.vy += (top.force_y - load - top.drag * top.vy) / top.mass * half_dt;
+}
+
+// x += v dt (x wrapped into [0, W)); the walls carry their grains along.
+void drift(System& s);
+
+// Sums the contact forces on each wall's grains into the wall (the wall grains' own
+// accelerations are not integrated: they are glued).
+void wall_forces(System& s);
+
+// Places the wall grains where their walls are and gives them the walls' velocities.
+void place_wall_grains(System& s);
+
+// ½ Σ m v² + ½ Σ I ω² of the free grains.
+double kinetic_energy(const System& s);
+
+}  // namespace granular::engine

@@ -1,0 +1,536 @@
+// One shear-cell run: preparation under P, shear at the target I, samples, convergence.
+#include "engine/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "engine/checkpoint/archive.hpp"
+#include "engine/checkpoint/system_fields.hpp"
+#include "engine/dynamics/cell_builder.hpp"
+#include "engine/dynamics/coarse_pairs.hpp"
+#include "engine/dynamics/instability.hpp"
+#include "engine/dynamics/integrator.hpp"
+#include "engine/dynamics/pair_loop.hpp"
+#include "engine/measure/contacts.hpp"
+#include "engine/measure/local_shear_rate.hpp"
+#include "engine/measure/profile.hpp"
+#include "engine/measure/stress.hpp"
+#include "engine/neighbour/verlet_list.hpp"
+#include "engine/statistics/block_average.hpp"
+#include "engine/statistics/convergence.hpp"
+
+namespace granular::engine {
+namespace {
+
+// Preparation is over when the packing is at rest: kinetic energy per grain below
+// kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); spinning rattlers keep
+// their rotation forever, so a much lower bar is never reached), the wall nearly still and
+// carrying P W within kRestLoadTolerance. Checked every kRestCheckTime (in sqrt(m/P)).
+constexpr double kRestKineticEnergy = 1e-6;
+constexpr double kRestWallSpeed = 1e-4;
+constexpr double kRestLoadTolerance = 1e-3;
+constexpr double kRestCheckTime = 0.5;
+// Preparation gives up waiting for rest after this time and shears what it has.
+constexpr double kMaxPreparationTime = 2000.0;
+// During preparation only, the wall's fall is braked by a drag c = P W / v_fall with the terminal
+// speed v_fall = min(1, 0.05 sqrt(S)) sqrt(P/m): an impact at v_fall overlaps by about
+// v_fall sqrt(m/k_n) <= 0.05 d, whatever S.
+double preparation_wall_speed(double stiffness) { return std::min(1.0, 0.05 * std::sqrt(stiffness)); }
+// The state is scanned for NaN, escaped grains and a runaway wall every kScanSteps steps.
+constexpr std::uint64_t kScanSteps = 64;
+// Bin width (in d) of the velocity profile u(y).
+constexpr double kProfileBin = 1.0;
+// κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
+constexpr double kCoarseGrainingWidth = 1.0;
+
+}  // namespace
+
+struct Simulation::State {
+  RunParameters parameters;
+  System system;
+  Random random{1};
+  double built_height = 0;
+
+  Phase phase = Phase::preparing;
+  RunStatus status = RunStatus::running;
+  std::string message;
+  std::uint64_t steps = 0, preparation_steps = 0, shear_steps = 0;
+
+  // Shear: V/⟨H⟩ = I. V follows I·⟨H⟩ during the transient (⟨H⟩ over its second half) and is
+  // frozen when measuring starts.
+  double strain = 0;
+  std::uint64_t samples_taken = 0;
+  double measure_start_strain = 0;
+
+  // Wall forces summed over the steps since the last sample.
+  double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
+  std::uint64_t wall_sum_steps = 0;
+
+  // The measuring window: wall load and the energy balance.
+  double window_top_fy_sum = 0;
+  std::uint64_t window_steps = 0;
+  double wall_work = 0, dissipated_normal = 0, dissipated_tangential = 0;
+  double energy_at_window_start = 0, energy_now = 0;
+
+  // Samples in the measuring window.
+  std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
+  std::vector<double> slip_bottom, slip_top;
+  std::vector<Sample> series;
+  measure::GammaAccumulator gamma;
+  std::vector<std::byte> prepared;
+
+  // Scratch, rebuilt before every use (never part of the state).
+  CellGrid grid, coarse_grid;
+  std::vector<measure::Contact> contacts;
+  std::vector<measure::NeighbourPair> neighbours;
+  std::vector<double> rates, bulk_rates;
+
+  template <class A>
+  void fields(A& a) {
+    a(parameters); a(system); a(random); a(built_height);
+    a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
+    a(strain); a(samples_taken); a(measure_start_strain);
+    a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
+    a(window_top_fy_sum); a(window_steps); a(wall_work); a(dissipated_normal); a(dissipated_tangential);
+    a(energy_at_window_start); a(energy_now);
+    for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
+                    &slip_bottom, &slip_top})
+      a(*v);
+    a(series); a(gamma); a(prepared);
+  }
+
+  bool frictional() const { return parameters.point.friction > 0; }
+  double load() const { return system.constants.pressure * system.constants.width; }
+  double target_rate() const { return parameters.point.inertial_number; }
+
+  void start() {
+    system = build_cell(parameters, random);
+    built_height = system.height();
+    system.top.drag = load() / preparation_wall_speed(parameters.point.stiffness);
+    rebuild_pairs(system, grid);
+    contact_forces_now();
+  }
+
+  // Forces of the current positions, so that the first half kick uses them.
+  void contact_forces_now() {
+    if (frictional())
+      contact_forces<true>(system);
+    else
+      contact_forces<false>(system);
+    wall_forces(system);
+  }
+
+  // ---- one time step -------------------------------------------------------------------
+  template <bool Frictional>
+  void step() {
+    const double strain_increment = phase == Phase::preparing ? 0.0 : system.top.vx * system.constants.dt / system.height();
+    const bool sample_now = phase != Phase::preparing && strain + strain_increment >= next_sample_strain();
+    half_kick<Frictional>(system);
+    drift(system);
+    neighbours_if_moved_beyond_skin();
+    const PairLoopTotals totals = contact_forces_stage<Frictional>(sample_now);
+    wall_forces(system);
+    half_kick<Frictional>(system);
+    account(totals, strain_increment);
+    if (status == RunStatus::running && sample_now) measure_sample<Frictional>();
+    if (status == RunStatus::running) next_phase_if_due();
+  }
+
+  double next_sample_strain() const {
+    return static_cast<double>(samples_taken + 1) * parameters.measure.sample_strain;
+  }
+
+  void neighbours_if_moved_beyond_skin() {
+    if (moved_beyond_skin(system)) rebuild_pairs(system, grid);
+  }
+
+  template <bool Frictional>
+  PairLoopTotals contact_forces_stage(bool record) {
+    if (!record) return contact_forces<Frictional>(system);
+    contacts.clear();
+    const int grains = system.grains(), first_top = system.first_top();
+    return contact_forces<Frictional>(system, [&](const ContactRecord& r) {
+      const int j = r.j < grains ? r.j : (r.j < first_top ? measure::kBottomWall : measure::kTopWall);
+      contacts.push_back({r.i, j, r.nx, r.ny, r.dx, r.dy, r.fn, r.ft, r.overlap, r.sliding});
+    });
+  }
+
+  StabilityContext stability_context() const {
+    return {parameters.point.stiffness, strain, built_height};
+  }
+
+  void fail(std::string why) {
+    status = RunStatus::unstable;
+    phase = Phase::finished;
+    message = std::move(why);
+  }
+
+  void account(const PairLoopTotals& totals, double strain_increment) {
+    ++steps;
+    if (phase == Phase::preparing) {
+      ++preparation_steps;
+    } else {
+      ++shear_steps;
+      strain += strain_increment;
+    }
+    top_fx_sum += system.top.force_x;
+    top_fy_sum += system.top.force_y;
+    bottom_fx_sum += system.bottom.force_x;
+    bottom_fy_sum += system.bottom.force_y;
+    ++wall_sum_steps;
+    if (phase == Phase::measuring) {
+      window_top_fy_sum += system.top.force_y;
+      ++window_steps;
+      wall_work += system.top.power * system.constants.dt;
+      dissipated_normal += totals.dissipated_normal;
+      dissipated_tangential += totals.dissipated_tangential;
+    }
+    if (totals.worst_overlap_excess > 0) return fail(overlap_message(system, stability_context()));
+    if (steps % kScanSteps == 0) {
+      if (auto problem = find_instability(system, stability_context())) fail(*problem);
+    }
+  }
+
+  // ---- phases --------------------------------------------------------------------------
+  void next_phase_if_due() {
+    if (phase == Phase::preparing) {
+      const auto check_every = static_cast<std::uint64_t>(std::ceil(kRestCheckTime / system.constants.dt));
+      if (preparation_steps % check_every == 0 && (at_rest() || system.time >= kMaxPreparationTime)) finish_preparation();
+      return;
+    }
+    if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) {
+      phase = Phase::finished;
+      status = RunStatus::unconverged;
+      std::ostringstream out;
+      out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
+      if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
+      const auto verdict = statistics::check_convergence(mu, strain - measure_start_strain, parameters.convergence);
+      out << "; " << verdict.reason;
+      message = out.str();
+    }
+  }
+
+  bool at_rest() const {
+    const double kinetic_per_grain = kinetic_energy(system) / system.grains();
+    return kinetic_per_grain < kRestKineticEnergy && std::abs(system.top.vy) < kRestWallSpeed &&
+           std::abs(system.top.force_y / load() - 1.0) < kRestLoadTolerance;
+  }
+
+  void finish_preparation() {
+    prepared = packing_blob();
+    start_shear();
+  }
+
+  void start_shear() {
+    phase = Phase::transient;
+    system.top.drag = 0;
+    system.top.vx = target_rate() * system.height();
+    place_wall_grains(system);
+    reset_wall_sums();
+    if (parameters.convergence.transient_strain <= 0) begin_measuring();
+  }
+
+  void reset_wall_sums() {
+    top_fx_sum = top_fy_sum = bottom_fx_sum = bottom_fy_sum = 0;
+    wall_sum_steps = 0;
+  }
+
+  double total_energy(double elastic) const { return kinetic_energy(system) + elastic; }
+
+  void begin_measuring() {
+    phase = Phase::measuring;
+    measure_start_strain = strain;
+    energy_at_window_start = energy_now = total_energy(elastic_energy_now());
+    wall_work = dissipated_normal = dissipated_tangential = 0;
+    window_top_fy_sum = 0;
+    window_steps = 0;
+  }
+
+  // Elastic energy in the springs of the current positions (used at the window start).
+  double elastic_energy_now() const {
+    const Bodies& b = system.bodies;
+    double energy = 0;
+    for (std::size_t k = 0; k < system.pairs.i.size(); ++k) {
+      const int i = system.pairs.i[k], j = system.pairs.j[k];
+      const double dx = nearest_image(b.x[j] - b.x[i], system.constants.width), dy = b.y[j] - b.y[i];
+      const double overlap = b.radius[i] + b.radius[j] - std::sqrt(dx * dx + dy * dy);
+      if (overlap <= 0) continue;
+      const double xi = system.pairs.spring[k];
+      // ½ k_n δ² + ½ k_t ξ²
+      energy += 0.5 * system.constants.kn * overlap * overlap + 0.5 * system.constants.kt * xi * xi;
+    }
+    return energy;
+  }
+
+  // During the transient V follows I·⟨H⟩, ⟨H⟩ over the second half of the transient so far.
+  void adapt_wall_velocity() {
+    double sum = 0;
+    int count = 0;
+    for (const Sample& s : series) {
+      if (s.strain >= 0.5 * strain) sum += s.H, ++count;
+    }
+    if (count > 0) system.top.vx = target_rate() * sum / count;
+  }
+
+  // ---- measurements at a sample step -----------------------------------------------------
+  measure::GrainsView grains_view() const {
+    const Bodies& b = system.bodies;
+    const auto n = static_cast<std::size_t>(system.grains());
+    auto first = [n](const std::vector<double>& v) { return std::span<const double>(v.data(), n); };
+    return {first(b.x), first(b.y), first(b.vx), first(b.vy), first(b.omega), first(b.radius), first(b.mass)};
+  }
+
+  measure::CellGeometry cell_geometry() const {
+    const double margin = parameters.system.bulk_margin;
+    return {system.constants.width, system.bottom.y, system.top.y, system.bottom.y + margin, system.top.y - margin,
+            system.top.vx};
+  }
+
+  template <bool Frictional>
+  void measure_sample() {
+    ++samples_taken;
+    if (auto problem = find_instability(system, stability_context())) return fail(*problem);
+
+    const double scale = 1.0 / (load() * static_cast<double>(wall_sum_steps));
+    // μ = τ/P at each wall: the grains drag the top wall back (−x) and the bottom one forward.
+    const double sample_mu_top = -top_fx_sum * scale, sample_mu_bot = bottom_fx_sum * scale;
+    const double sample_mu = 0.5 * (sample_mu_top + sample_mu_bot);
+    reset_wall_sums();
+
+    const measure::GrainsView grains = grains_view();
+    const measure::CellGeometry cell = cell_geometry();
+    const measure::VelocityProfile profile = measure::velocity_profile(grains, cell, kProfileBin);
+    const double sample_rate = measure::bulk_shear_rate(profile, cell);
+    const double sample_dEk = measure::fluctuating_kinetic_energy(grains, profile);
+    const double sample_mu_bulk = measure::bulk_friction(measure::bulk_stress(grains, contacts, cell, profile));
+    const measure::ContactCounts counts = measure::count_contacts(system.grains(), contacts, Frictional);
+    const double sample_dZ = measure::distance_to_isostaticity(counts, Frictional);
+    const double sample_phi = measure::bulk_packing_fraction(grains, cell);
+    const double sample_Ep =
+        measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, system.constants.kt);
+    const measure::WallSlip slip = measure::wall_slip(profile, cell);
+    const double height = system.height();
+    series.push_back({strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep});
+
+    if (phase == Phase::transient) {
+      if (strain >= parameters.convergence.transient_strain) {
+        adapt_wall_velocity();
+        begin_measuring();
+      } else {
+        adapt_wall_velocity();
+      }
+      return;
+    }
+
+    mu.push_back(sample_mu);
+    mu_top.push_back(sample_mu_top);
+    mu_bot.push_back(sample_mu_bot);
+    mu_bulk.push_back(sample_mu_bulk);
+    phi.push_back(sample_phi);
+    inertial.push_back(sample_rate);
+    Z.push_back(counts.Z);
+    Z_nr.push_back(counts.Z_nr);
+    zeta.push_back(counts.zeta);
+    dZ.push_back(sample_dZ);
+    dEk.push_back(sample_dEk);
+    Ep.push_back(sample_Ep);
+    H.push_back(height);
+    slip_bottom.push_back(slip.bottom);
+    slip_top.push_back(slip.top);
+    energy_now = total_energy(sample_Ep * system.grains());
+    if (parameters.measure.gamma_pdf) measure_local_shear_rates(grains, cell);
+
+    const auto verdict = statistics::check_convergence(mu, strain - measure_start_strain, parameters.convergence);
+    if (verdict.converged) {
+      phase = Phase::finished;
+      status = RunStatus::converged;
+      message = verdict.reason;
+    }
+  }
+
+  // Γ̇ of the bulk grains, against the imposed mean rate γ̇ = I.
+  void measure_local_shear_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell) {
+    pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid, neighbours);
+    measure::local_shear_rates(grains, neighbours, kCoarseGrainingWidth, rates);
+    bulk_rates.clear();
+    for (int i = 0; i < system.grains(); ++i) {
+      if (grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high) bulk_rates.push_back(rates[i]);
+    }
+    measure::accumulate(gamma, bulk_rates, target_rate());
+  }
+
+  // ---- results ---------------------------------------------------------------------------
+  RunResults results() const {
+    RunResults r;
+    r.status = status;
+    r.message = message;
+    r.strain = strain;
+    r.steps = shear_steps;
+    r.preparation_steps = preparation_steps;
+    r.dt = system.constants.dt;
+    r.wall_mass = system.top.mass;
+    using statistics::block_average;
+    r.mu = block_average(mu);
+    r.mu_top = block_average(mu_top);
+    r.mu_bot = block_average(mu_bot);
+    r.mu_bulk = block_average(mu_bulk);
+    r.phi = block_average(phi);
+    r.I = block_average(inertial);
+    r.Z = block_average(Z);
+    r.Z_nr = block_average(Z_nr);
+    r.zeta = block_average(zeta);
+    r.dZ = block_average(dZ);
+    r.dEk = block_average(dEk);
+    r.Ep = block_average(Ep);
+    r.H = block_average(H);
+    if (!H.empty()) {
+      r.dEp = statistics::standard_deviation(Ep);
+      r.dH = statistics::standard_deviation(H);
+      // δE_g = P W δH / N
+      r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
+      r.slip_bottom = block_average(slip_bottom).mean;
+      r.slip_top = block_average(slip_top).mean;
+    }
+    if (window_steps > 0) {
+      r.wall_pressure_ratio = window_top_fy_sum / static_cast<double>(window_steps) / load();
+      // (W_walls − D − ΔE)/W_walls over the window
+      const double stored_change = energy_now - energy_at_window_start;
+      r.energy_balance_residual =
+          (wall_work - dissipated_normal - dissipated_tangential - stored_change) / wall_work;
+    }
+    if (parameters.measure.gamma_pdf && gamma.samples > 0) {
+      r.gamma_pdf = measure::histogram(gamma);
+      r.dGamma = measure::relative_spread(gamma);
+    }
+    r.series = series;
+    return r;
+  }
+
+  Progress progress() const {
+    Progress p;
+    p.phase = phase;
+    p.status = status;
+    p.strain = strain;
+    p.target_strain = parameters.convergence.max_strain;
+    p.steps = steps;
+    const Estimate e = statistics::block_average(mu);
+    p.mu = e.mean;
+    p.mu_err = e.error;
+    return p;
+  }
+
+  // ---- packings --------------------------------------------------------------------------
+  std::vector<std::byte> packing_blob() const {
+    checkpoint::Writer w;
+    RunParameters key = parameters;
+    w(key);
+    System packed = system;
+    w(packed);
+    double height = built_height;
+    w(height);
+    std::uint64_t prep = preparation_steps;
+    w(prep);
+    return w.finish(checkpoint::Kind::prepared_packing);
+  }
+
+  void load_packing(std::span<const std::byte> blob) {
+    checkpoint::Reader r(blob, checkpoint::Kind::prepared_packing);
+    RunParameters made_for;
+    r(made_for);
+    r(system);
+    r(built_height);
+    r(preparation_steps);
+    r.expect_end();
+    check_same_preparation(made_for);
+    steps = preparation_steps;
+    prepared.assign(blob.begin(), blob.end());
+    configure_dynamics(system, parameters);
+    start_shear();
+  }
+
+  void check_same_preparation(const RunParameters& made_for) const {
+    const auto& a = made_for;
+    const auto& b = parameters;
+    auto mismatch = [](const char* field, double was, double is) {
+      std::ostringstream out;
+      out << "prepared packing: made with " << field << " = " << was << ", this run has " << is;
+      throw CheckpointError(out.str());
+    };
+    if (a.system.grains != b.system.grains) mismatch("grains", a.system.grains, b.system.grains);
+    if (a.system.height != b.system.height) mismatch("height", a.system.height, b.system.height);
+    if (a.system.polydispersity != b.system.polydispersity)
+      mismatch("polydispersity", a.system.polydispersity, b.system.polydispersity);
+    if (a.point.stiffness != b.point.stiffness) mismatch("S", a.point.stiffness, b.point.stiffness);
+    if (a.point.friction != b.point.friction) mismatch("mu_p", a.point.friction, b.point.friction);
+    if (a.system.seed != b.system.seed)
+      mismatch("seed", static_cast<double>(a.system.seed), static_cast<double>(b.system.seed));
+  }
+};
+
+// ---- the public face ---------------------------------------------------------------------
+Simulation::Simulation(const RunParameters& parameters) : state_(std::make_unique<State>()) {
+  validate(parameters);
+  state_->parameters = parameters;
+  state_->random = Random(parameters.system.seed);
+  state_->start();
+}
+
+Simulation::Simulation(const RunParameters& parameters, std::span<const std::byte> prepared_packing)
+    : state_(std::make_unique<State>()) {
+  validate(parameters);
+  state_->parameters = parameters;
+  state_->random = Random(parameters.system.seed);
+  state_->load_packing(prepared_packing);
+}
+
+Simulation::Simulation(std::unique_ptr<State> state) : state_(std::move(state)) {}
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+Simulation::~Simulation() = default;
+
+Simulation Simulation::restore(std::span<const std::byte> blob) {
+  checkpoint::Reader r(blob, checkpoint::Kind::full_state);
+  auto state = std::make_unique<State>();
+  state->fields(r);
+  r.expect_end();
+  return Simulation(std::move(state));
+}
+
+std::vector<std::byte> Simulation::checkpoint() const {
+  checkpoint::Writer w;
+  state_->fields(w);
+  return w.finish(checkpoint::Kind::full_state);
+}
+
+std::vector<std::byte> Simulation::prepared_packing() const { return state_->prepared; }
+
+Progress Simulation::advance(std::uint64_t max_steps) {
+  State& s = *state_;
+  if (s.frictional()) {
+    for (std::uint64_t k = 0; k < max_steps && s.phase != Phase::finished; ++k) s.step<true>();
+  } else {
+    for (std::uint64_t k = 0; k < max_steps && s.phase != Phase::finished; ++k) s.step<false>();
+  }
+  return s.progress();
+}
+
+bool Simulation::done() const { return state_->phase == Phase::finished; }
+Progress Simulation::progress() const { return state_->progress(); }
+RunResults Simulation::results() const { return state_->results(); }
+const RunParameters& Simulation::parameters() const { return state_->parameters; }
+
+void Simulation::extend(double max_strain) {
+  State& s = *state_;
+  RunParameters raised = s.parameters;
+  raised.convergence.max_strain = std::max(max_strain, s.parameters.convergence.max_strain);
+  validate(raised);
+  s.parameters = raised;
+  if (s.phase == Phase::finished && s.status != RunStatus::unstable && s.strain < raised.convergence.max_strain) {
+    s.phase = Phase::measuring;
+    s.status = RunStatus::running;
+    s.message.clear();
+  }
+}
+
+}  // namespace granular::engine
