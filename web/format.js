@@ -17,6 +17,7 @@ export function withError(value, error) {
 
 export function plain(value, digits = 4) {
   if (!isNumber(value)) return "–";
+  if (Number.isInteger(value) && Math.abs(value) >= 1e5 && Math.abs(value) < 1e15) return value.toLocaleString("en-US");
   if (value !== 0 && (Math.abs(value) >= 1e5 || Math.abs(value) < 1e-3)) return value.toExponential(2);
   return Number(value.toPrecision(digits)).toString();
 }

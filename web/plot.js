@@ -43,12 +43,12 @@ export function drawFigure(card, figure) {
     if (plotEl.data) window.Plotly.purge(plotEl);
     plotEl.hidden = true;
     card.classList.add("empty");
-    noteEl.textContent = ["Insufficient data" + (figure.emptyReason ? `: ${figure.emptyReason}` : "."), ...notes].join(" ");
+    noteEl.textContent = ["Insufficient data" + (figure.emptyReason ? `: ${figure.emptyReason}.` : "."), ...notes].join("\n");
     return;
   }
   card.classList.remove("empty");
   plotEl.hidden = false;
-  noteEl.textContent = notes.join(" ");
+  noteEl.textContent = notes.join("\n");
   const layout = {
     ...BASE_LAYOUT,
     xaxis: axis(figure.x, valuesOf(figure.traces, "x")),

@@ -21,7 +21,7 @@ export function createListView(root) {
       <h2>Submit a sweep</h2>
       <form id="sweep-form">
         <p class="muted">Paste a sweep file (JSON, see DESIGN §3): grid over S, I and μp, system, convergence, measure.</p>
-        <textarea id="sweep-input" rows="12" spellcheck="false" placeholder="${escapeHtml(JSON.stringify(EXAMPLE_SWEEP, null, 2))}"></textarea>
+        <textarea id="sweep-input" rows="12" spellcheck="false" placeholder="Paste a sweep file here, or click “Insert example”."></textarea>
         <div class="form-row">
           <button type="submit" id="sweep-submit">Submit campaign</button>
           <button type="button" id="sweep-example" class="secondary">Insert example</button>

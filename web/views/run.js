@@ -34,7 +34,7 @@ export function createRunView(root, runId) {
   root.innerHTML = `
     <p class="crumbs"><a href="#/" id="back-link">← all campaigns</a></p>
     <section class="panel" id="run-header"><p class="muted">Loading run ${escapeHtml(runId)}…</p></section>
-    <section class="panel"><h2>Time series</h2><div class="figures">
+    <section class="panel"><h2>Time series</h2><div class="figures two">
       ${SERIES.map(([key, label, caption]) => card(`series-${key}`, `${label} against strain`, caption)).join("")}
     </div></section>
     <section class="panel"><h2>Convergence</h2><div class="figures wide">
@@ -53,20 +53,20 @@ export function createRunView(root, runId) {
       <p>S = ${plain(run.S)} · I = ${plain(run.I_target)} (measured ${withError(run.I, run.I_err)}) · μp = ${plain(run.mu_p)}
         · strain ${plain(run.strain)} · μ = ${withError(run.mu, run.mu_err)}</p>
       ${run.message ? `<p class="error-text">${escapeHtml(run.message)}</p>` : ""}`;
-    root.querySelector("#run-stats").innerHTML = `<table class="stats"><tbody>${STATS.filter(([k]) => run[k] !== undefined)
-      .map(([k, e]) => `<tr><th>${k}</th><td>${e && isNumber(run[e]) ? withError(run[k], run[e]) : isNumber(run[k]) ? plain(run[k], 6) : escapeHtml(run[k])}</td></tr>`)
-      .join("")}</tbody></table>`;
+    root.querySelector("#run-stats").innerHTML = `<dl class="stats">${STATS.filter(([k]) => run[k] !== undefined && run[k] !== null)
+      .map(([k, e]) => `<div><dt>${k}</dt><dd>${e && isNumber(run[e]) ? withError(run[k], run[e]) : isNumber(run[k]) ? plain(run[k], 6) : escapeHtml(run[k])}</dd></div>`)
+      .join("")}</dl>`;
   }
 
   function renderSeries(run) {
     const series = run.series ?? {};
     const strain = series.strain ?? [];
-    for (const [key] of SERIES) {
+    for (const [key, label] of SERIES) {
       const values = series[key] ?? [];
       drawFigure(root.querySelector(`#series-${key}`), {
         traces: values.length ? [line(key, strain.slice(0, values.length), values, "#2a6fdb")] : [],
         x: { title: "strain γ" },
-        y: { title: key },
+        y: { title: label },
         showlegend: false,
         emptyReason: "no samples stored for this run yet",
       });
