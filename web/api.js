@@ -48,7 +48,7 @@ function askForToken(rejected) {
   return tokenPrompt;
 }
 
-async function request(method, path, body) {
+async function request(method, path, body, asText = false) {
   for (let attempt = 0; ; ++attempt) {
     const token = storedToken();
     const headers = {};
@@ -60,6 +60,7 @@ async function request(method, path, body) {
       continue;
     }
     const text = await response.text();
+    if (asText && response.ok) return text;
     let payload = null;
     try {
       payload = text ? JSON.parse(text) : null;
@@ -76,6 +77,7 @@ async function request(method, path, body) {
 
 export const api = {
   get: (path) => request("GET", path),
+  getText: (path) => request("GET", path, undefined, true),
   // The body is sent as the user typed it, so the server's error paths refer to their text.
   post: (path, bodyText = "{}") => request("POST", path, bodyText),
 };

@@ -36,6 +36,7 @@ export function createCampaignView(root, campaignId) {
         <button type="button" id="cancel-button" class="danger">Cancel campaign</button>
         <label>max strain <input type="number" id="extend-max-strain" min="0" step="any" placeholder="e.g. 100"></label>
         <button type="button" id="extend-button">Extend unconverged runs</button>
+        <button type="button" id="csv-button" class="secondary">Download runs (CSV)</button>
         <span id="action-result" class="result" aria-live="polite"></span>
       </div>
     </section>
@@ -65,6 +66,19 @@ export function createCampaignView(root, campaignId) {
   root.querySelector("#cancel-button").addEventListener("click", () => {
     if (confirm("Cancel this campaign? Pending runs will not start.")) act("cancel", {}, "Cancel");
   });
+  // Fetched with the token header (a plain link could not send it), then saved from a blob.
+  root.querySelector("#csv-button").addEventListener("click", async () => {
+    try {
+      const csv = await api.getText(`${base}/runs?format=csv`);
+      const link = document.createElement("a");
+      link.href = URL.createObjectURL(new Blob([csv], { type: "text/csv" }));
+      link.download = `campaign-${campaignId}-runs.csv`;
+      link.click();
+      URL.revokeObjectURL(link.href);
+    } catch (error) {
+      actionResult.textContent = `CSV export failed: ${error.message}`;
+    }
+  });
   root.querySelector("#extend-button").addEventListener("click", () => {
     const value = Number(root.querySelector("#extend-max-strain").value);
     act("extend", value > 0 ? { max_strain: value } : {}, "Extend");
@@ -92,6 +106,7 @@ export function createCampaignView(root, campaignId) {
   }
 
   function renderGrid(runs) {
+    const allS = [...new Set(runs.map((r) => r.S))];
     const byMuP = new Map();
     for (const r of runs) {
       if (!byMuP.has(r.mu_p)) byMuP.set(r.mu_p, []);
@@ -108,7 +123,7 @@ export function createCampaignView(root, campaignId) {
       }).join("");
       return `<div class="grid-block"><h4>μp = ${plain(muP)}</h4><table class="grid">
         <thead><tr><th>S \\ I</th>${Is.map((I) => `<th>${plain(I, 3)}</th>`).join("")}</tr></thead>
-        <tbody>${Ss.map((S) => `<tr><th><span class="swatch" style="background:${stiffnessColour(S, Ss)}"></span>${plain(S)}</th>${Is.map((I) => `<td>${cell(S, I)}</td>`).join("")}</tr>`).join("")}</tbody>
+        <tbody>${Ss.map((S) => `<tr><th><span class="swatch" style="background:${stiffnessColour(S, allS)}"></span>${plain(S)}</th>${Is.map((I) => `<td>${cell(S, I)}</td>`).join("")}</tr>`).join("")}</tbody>
       </table></div>`;
     });
     root.querySelector("#grid").innerHTML = html.join("") || `<p class="muted">No runs.</p>`;
@@ -142,27 +157,35 @@ export function createCampaignView(root, campaignId) {
   }
 
   function renderFits(data) {
-    const row = (label, f) => usableRow(label, f);
-    const rows = [];
+    const globalRows = [];
+    const perSRows = [];
     for (const muP of data.allMuP) {
       const muI = data.fitsByMuP.get(muP)?.mu_I;
-      rows.push(row(`μp = ${plain(muP)} · all S`, muI?.global));
-      for (const f of muI?.per_S ?? []) rows.push(row(`μp = ${plain(muP)} · S = ${plain(f.S)}`, f));
+      globalRows.push(usableRow(`μp = ${plain(muP)} · all S`, muI?.global));
+      for (const f of muI?.per_S ?? []) perSRows.push(usableRow(`μp = ${plain(muP)} · S = ${plain(f.S)}`, f));
     }
-    root.querySelector("#fits-table").innerHTML = `<table class="fits"><caption>μ(I) = μc + a·I^α, weighted by the runs' errors</caption>
-      <thead><tr><th></th><th>μc</th><th>a</th><th>α</th><th>n</th><th>χ²/dof</th><th></th></tr></thead>
-      <tbody>${rows.join("") || `<tr><td colspan="7" class="muted">No fits yet.</td></tr>`}</tbody></table>`;
+    const table = (rows, caption) => `<table class="fits"><caption>${caption}</caption>
+      <thead><tr><th></th><th>μc</th><th>a</th><th>α</th><th>n</th><th>χ²/dof</th></tr></thead>
+      <tbody>${rows.join("") || `<tr><td colspan="6" class="muted">No fits yet.</td></tr>`}</tbody></table>`;
+    root.querySelector("#fits-table").innerHTML = table(globalRows, "μ(I) = μc + a·I^α over all S of each μp (the collapse), weighted by the runs' errors") +
+      `<details><summary>per-S fits (${perSRows.length})</summary>${table(perSRows, "μ(I) = μc + a·I^α for each S")}</details>`;
   }
 
   function usableRow(label, f) {
-    if (!f) return `<tr><th>${escapeHtml(label)}</th><td colspan="6" class="muted">not available</td></tr>`;
-    if (f.insufficient_data) return `<tr><th>${escapeHtml(label)}</th><td colspan="6" class="muted">insufficient data${f.reason ? `: ${escapeHtml(f.reason)}` : ""}</td></tr>`;
+    if (!f) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">not available</td></tr>`;
+    if (f.insufficient_data) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">insufficient data${f.reason ? `: ${escapeHtml(f.reason)}` : ""}</td></tr>`;
     return `<tr><th>${escapeHtml(label)}</th><td>${withError(f.mu_c, f.mu_c_err)}</td><td>${withError(f.a, f.a_err)}</td>
-      <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td><td></td></tr>`;
+      <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td></tr>`;
   }
 
   async function refresh() {
-    const campaign = await api.get(base);
+    let campaign;
+    try {
+      campaign = await api.get(base);
+    } catch (error) {
+      if (error.status === 404) header.innerHTML = `<p class="error-text">No campaign ${escapeHtml(campaignId)}: ${escapeHtml(error.message)}</p>`;
+      throw error;
+    }
     renderHeader(campaign);
     const progressKey = JSON.stringify(campaign.progress);
     // Runs, fits and crossovers change only when a run finishes; refetch them then, and every ~10 s

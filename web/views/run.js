@@ -96,7 +96,13 @@ export function createRunView(root, runId) {
   }
 
   async function refresh() {
-    const run = await api.get(`/api/runs/${encodeURIComponent(runId)}`);
+    let run;
+    try {
+      run = await api.get(`/api/runs/${encodeURIComponent(runId)}`);
+    } catch (error) {
+      if (error.status === 404) root.querySelector("#run-header").innerHTML = `<p class="error-text">No run ${escapeHtml(runId)}: ${escapeHtml(error.message)}</p>`;
+      throw error;
+    }
     const text = JSON.stringify(run);
     if (text === shown) return;
     shown = text;
