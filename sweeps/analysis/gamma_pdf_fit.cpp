@@ -100,12 +100,15 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
     const ModelFunction model = [&bins](const Eigen::VectorXd& theta, Eigen::VectorXd& f, Eigen::MatrixXd& jac) {
       log_model(theta, bins.x, f, jac);
     };
-    for (double C : {0.1, 1.0, 10.0}) {
-      for (double a : {1.0, 2.0, 4.0}) {
-        for (double b : {0.5, 1.0, 2.0}) {
+    // A start near the optimum converges in tens of evaluations; a degenerate one (no tail)
+    // drifts towards C → 0 and is cut off.
+    const int max_evaluations = 300;
+    for (double C : {0.2, 2.0}) {
+      for (double a : {1.0, 3.0}) {
+        for (double b : {0.5, 2.0}) {
           Eigen::VectorXd start(kParameters);
           start << gaussian.beta[0], std::max(gaussian.beta[1], 1e-3), std::log(C), std::log(a), std::log(b);
-          LeastSquaresFit trial = fit_least_squares(bins.log_density, unit, false, model, start);
+          LeastSquaresFit trial = fit_least_squares(bins.log_density, unit, false, model, start, max_evaluations);
           if (!trial.status.insufficient_data && trial.status.chi2 < best.status.chi2) best = std::move(trial);
         }
       }

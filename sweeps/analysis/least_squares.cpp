@@ -59,7 +59,8 @@ bool converged(Eigen::LevenbergMarquardtSpace::Status status) {
 }  // namespace
 
 LeastSquaresFit fit_least_squares(const Eigen::VectorXd& y, const Eigen::VectorXd& sigma, bool weighted,
-                                  const ModelFunction& model, const Eigen::VectorXd& start) {
+                                  const ModelFunction& model, const Eigen::VectorXd& start,
+                                  int max_evaluations) {
   const int n = static_cast<int>(y.size());
   const int k = static_cast<int>(start.size());
   LeastSquaresFit fit;
@@ -74,7 +75,7 @@ LeastSquaresFit fit_least_squares(const Eigen::VectorXd& y, const Eigen::VectorX
 
   WeightedResiduals residuals{y, sigma, model, k};
   Eigen::LevenbergMarquardt<WeightedResiduals> lm(residuals);
-  lm.parameters.maxfev = 2000;
+  lm.parameters.maxfev = max_evaluations;
   lm.parameters.xtol = 1e-12;
   lm.parameters.ftol = 1e-12;
   const auto outcome = lm.minimize(fit.theta);

@@ -21,8 +21,10 @@ struct LeastSquaresFit {
 // Minimises χ² = Σ ((y_i − f_i(θ))/σ_i)² from start. Needs n > k (the caller checks the data).
 // weighted = true: σ are the runs' standard errors, covariance scaled by max(1, χ²/dof);
 // weighted = false: σ are relative weights only, covariance scaled by χ²/dof.
+// Not converged within max_evaluations model calls: insufficient_data.
 LeastSquaresFit fit_least_squares(const Eigen::VectorXd& y, const Eigen::VectorXd& sigma, bool weighted,
-                                  const ModelFunction& model, const Eigen::VectorXd& start);
+                                  const ModelFunction& model, const Eigen::VectorXd& start,
+                                  int max_evaluations = 2000);
 
 struct LinearSolution {
   Eigen::VectorXd beta;
