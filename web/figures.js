@@ -3,7 +3,12 @@
 import { stiffnessColour, frictionSymbol, CROSSOVER_STYLE } from "./colors.js";
 import { isNumber, withError, plain } from "./format.js";
 
-const FINISHED = new Set(["done", "unconverged"]);
+// Runs with statistics: "converged" is the store's name for "done".
+const FINISHED = new Set(["done", "converged", "unconverged"]);
+
+export function hasStatistics(run) {
+  return FINISHED.has(run.status);
+}
 const FIT_DASHES = ["solid", "dash", "dot", "dashdot", "longdash"];
 
 // The part of the data every figure needs: finished runs grouped by μp and S.
@@ -88,26 +93,41 @@ function iRange(data, muP) {
   return rangeOf(data.finished.filter((r) => muP === undefined || r.mu_p === muP).map(measuredI));
 }
 
-// Fig. 1a: μ − μc against I, μc from the global (all-S) fit per μp, with the fitted a·I^α.
+// The μ(I) law that reduces the data of one μp: the collapse (one μc per S, shared a and α, as
+// in the paper's Fig. 1a) when the server has it, otherwise the global fit (one μc for all S).
+function muReduction(data, muP) {
+  const muI = data.fitsByMuP.get(muP)?.mu_I;
+  const collapse = muI?.collapse;
+  if (usable(collapse) && isNumber(collapse.alpha) && (collapse.per_S ?? []).some((f) => isNumber(f.mu_c))) {
+    const muC = new Map(collapse.per_S.filter((f) => isNumber(f.mu_c)).map((f) => [f.S, f.mu_c]));
+    return { law: collapse, muCAt: (S) => muC.get(S), kind: "μc(S) from the collapse fit" };
+  }
+  const global = muI?.global;
+  if (usable(global) && isNumber(global.mu_c)) return { law: global, muCAt: () => global.mu_c, kind: "global μc" };
+  return { law: collapse ?? global, muCAt: null };
+}
+
+// Fig. 1a: μ − μc against I with the fitted a·I^α per μp.
 export function figMuI(data) {
   const traces = [];
   const notes = [];
-  const reduced = data.allMuP.filter((m) => usable(data.fitsByMuP.get(m)?.mu_I?.global));
-  const raw = reduced.length === 0;
+  const reductions = new Map(data.allMuP.map((m) => [m, muReduction(data, m)]));
+  const raw = [...reductions.values()].every((r) => !r.muCAt);
   data.allMuP.forEach((muP, k) => {
-    const global = data.fitsByMuP.get(muP)?.mu_I?.global;
-    if (!raw && !usable(global)) {
-      notes.push(`${muPLabel(muP)}: μc not fitted yet${why(global)}.`);
+    const { law, muCAt, kind } = reductions.get(muP);
+    if (!raw && !muCAt) {
+      notes.push(`${muPLabel(muP)}: μc not fitted yet${why(law)}.`);
       return;
     }
     for (const S of data.allS) {
+      const muC = raw ? 0 : muCAt(S);
       const rows = runsAt(data, muP, S);
-      if (rows.length) traces.push(runTrace(data, muP, S, rows, (r) => (raw ? r.mu : r.mu - global.mu_c), (r) => r.mu_err));
+      if (rows.length && isNumber(muC)) traces.push(runTrace(data, muP, S, rows, (r) => r.mu - muC, (r) => r.mu_err));
     }
     const range = iRange(data, muP);
-    if (!raw && range && isNumber(global.a) && isNumber(global.alpha)) {
-      traces.push(fitTrace(`${muPLabel(muP)}: a·I^α, α=${withError(global.alpha, global.alpha_err)}`,
-        logSpace(range[0], range[1]), (I) => global.a * I ** global.alpha, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    if (!raw && range && isNumber(law.a) && isNumber(law.alpha)) {
+      traces.push(fitTrace(`${muPLabel(muP)}: a·I^α, α=${withError(law.alpha, law.alpha_err)} (${kind})`,
+        logSpace(range[0], range[1]), (I) => law.a * I ** law.alpha, "#222", FIT_DASHES[k % FIT_DASHES.length]));
     }
   });
   if (raw) notes.unshift("μc not fitted yet: showing μ itself.");
@@ -155,7 +175,7 @@ function seriesTrace(name, x, y, err, symbol, colours) {
 // Fig. 1c: the exponent α of μ(I) = μc + a·I^α against μp.
 export function figAlpha(data) {
   const points = data.allMuP
-    .map((muP) => ({ muP, g: data.fitsByMuP.get(muP)?.mu_I?.global }))
+    .map((muP) => ({ muP, g: muReduction(data, muP).law }))
     .filter(({ g }) => usable(g) && isNumber(g.alpha));
   const notes = data.allMuP
     .filter((m) => !points.some((p) => p.muP === m))
@@ -212,7 +232,8 @@ export function figGammaPdf(data) {
   const traces = [];
   const rows = data.finished.filter((r) => r.gamma_pdf?.density?.length && r.gamma_pdf?.edges?.length > 1);
   for (const r of rows) {
-    const { edges, density, fit } = r.gamma_pdf;
+    const { edges, density } = r.gamma_pdf;
+    const fit = r.gamma_pdf.fit ?? gammaPdfFitOf(data, r);
     const x = [];
     const y = [];
     for (let i = 0; i < density.length && i + 1 < edges.length; ++i) {
@@ -236,7 +257,7 @@ export function figGammaPdf(data) {
       customdata: x.map(() => r.run_id),
       hovertemplate: `run ${r.run_id}: S=${plain(r.S)} I=${plain(measuredI(r))}<br>x=%{x:.3g} p=%{y:.3g}<extra></extra>`,
     });
-    if (fit && ["A", "B", "C", "a", "b"].every((k) => isNumber(fit[k]))) {
+    if (usable(fit) && ["A", "B", "C", "a", "b"].every((k) => isNumber(fit[k]))) {
       const curve = (v) => {
         const lx = Math.log(v);
         return (fit.A * Math.exp(-fit.B * lx * lx)) / (1 + fit.C * Math.abs(lx) ** (fit.a / fit.b)) ** fit.b;
@@ -250,6 +271,14 @@ export function figGammaPdf(data) {
     y: { title: "p.d.f.", log: true },
     emptyReason: "no finished run with a Γ̇ histogram (measure.gamma_pdf)",
   };
+}
+
+// The appendix fit of a run's histogram from /fits (by_mu_p[].gamma_pdf, matched by S and I).
+function gammaPdfFitOf(data, run) {
+  const close = (u, v) => Math.abs(u - v) <= 1e-9 * Math.max(Math.abs(u), Math.abs(v));
+  const list = data.fitsByMuP.get(run.mu_p)?.gamma_pdf ?? [];
+  return list.find((f) => (f.run_id !== undefined && f.run_id === run.run_id) ||
+    (close(f.S, run.S) && (close(f.I, measuredI(run)) || close(f.I, run.I_target))));
 }
 
 // Fig. 3 inset: fluctuating kinetic energy δE_k against I; the paper predicts δE_k ∝ I.
@@ -342,6 +371,10 @@ export function figCrossovers(data, muP) {
         legendgroup: line.name, showlegend: !points.length });
     } else {
       notes.push(`${style.label}: ${points.length} point${points.length === 1 ? "" : "s"}, no fit${why(fit)}.`);
+    }
+    const missing = line.missing ?? [];
+    if (missing.length) {
+      notes.push(`${style.label}: no crossing at ${missing.map((m) => `S=${plain(m.S)}${m.reason ? ` (${m.reason})` : ""}`).join("; ")}.`);
     }
   }
   return {

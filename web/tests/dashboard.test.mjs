@@ -134,7 +134,7 @@ async function main() {
     if (!campaignId) {
       campaignId = await page.evaluate(() => {
         const rows = [...document.querySelectorAll(".campaign-row")];
-        const running = rows.find((r) => r.querySelector(".badge")?.textContent === "running");
+        const running = rows.find((r) => ["running", "active"].includes(r.querySelector(".badge")?.textContent));
         return (running ?? rows[0])?.dataset.campaignId ?? "";
       });
     }
@@ -179,7 +179,7 @@ async function main() {
     check(fs.existsSync(screenshotPath) && fs.statSync(screenshotPath).size > 10000, "screenshot saved", screenshotPath);
 
     // 7. A finished run's page shows its time series.
-    const cell = page.locator('#grid .cell[data-status="done"], #grid .cell[data-status="unconverged"]').first();
+    const cell = page.locator('#grid .cell[data-status="done"], #grid .cell[data-status="converged"], #grid .cell[data-status="unconverged"]').first();
     if (await cell.count()) {
       await cell.click();
       const drawn = await waitFor(async () => {

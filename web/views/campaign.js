@@ -117,7 +117,7 @@ export function createCampaignView(root, campaignId) {
       const Ss = [...new Set(rows.map((r) => r.S))].sort((a, b) => a - b);
       const Is = [...new Set(rows.map((r) => r.I_target))].sort((a, b) => a - b);
       const cell = (S, I) => rows.filter((r) => r.S === S && r.I_target === I).map((r) => {
-        const label = isNumber(r.mu) && (r.status === "done" || r.status === "unconverged") ? plain(r.mu, 3) : r.status[0]?.toUpperCase() ?? "?";
+        const label = isNumber(r.mu) && fig.hasStatistics(r) ? plain(r.mu, 3) : r.status?.[0]?.toUpperCase() ?? "?";
         return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
           style="background:${statusColour(r.status)}" title="run ${escapeHtml(r.run_id)}: ${escapeHtml(r.status)}, S=${plain(S)}, I=${plain(I)}, μ=${withError(r.mu, r.mu_err)}">${escapeHtml(label)}</a>`;
       }).join("");
@@ -128,7 +128,7 @@ export function createCampaignView(root, campaignId) {
     });
     root.querySelector("#grid").innerHTML = html.join("") || `<p class="muted">No runs.</p>`;
     root.querySelector("#grid-legend").innerHTML = Object.entries(STATUS_COLOURS)
-      .filter(([k]) => k !== "unstable")
+      .filter(([k]) => k !== "unstable" && k !== "converged")
       .map(([k, c]) => `<span><i style="background:${c}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
   }
 
@@ -162,6 +162,7 @@ export function createCampaignView(root, campaignId) {
     for (const muP of data.allMuP) {
       const muI = data.fitsByMuP.get(muP)?.mu_I;
       globalRows.push(usableRow(`μp = ${plain(muP)} · all S`, muI?.global));
+      if (muI?.collapse) globalRows.push(usableRow(`μp = ${plain(muP)} · collapse (μc per S)`, muI.collapse));
       for (const f of muI?.per_S ?? []) perSRows.push(usableRow(`μp = ${plain(muP)} · S = ${plain(f.S)}`, f));
     }
     const table = (rows, caption) => `<table class="fits"><caption>${caption}</caption>
@@ -174,7 +175,8 @@ export function createCampaignView(root, campaignId) {
   function usableRow(label, f) {
     if (!f) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">not available</td></tr>`;
     if (f.insufficient_data) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">insufficient data${f.reason ? `: ${escapeHtml(f.reason)}` : ""}</td></tr>`;
-    return `<tr><th>${escapeHtml(label)}</th><td>${withError(f.mu_c, f.mu_c_err)}</td><td>${withError(f.a, f.a_err)}</td>
+    const muC = isNumber(f.mu_c) ? withError(f.mu_c, f.mu_c_err) : f.per_S ? "per S (Fig. 1a)" : "–";
+    return `<tr><th>${escapeHtml(label)}</th><td>${muC}</td><td>${withError(f.a, f.a_err)}</td>
       <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td></tr>`;
   }
 

@@ -6,7 +6,7 @@ import { drawFigure } from "../plot.js";
 import { runningMean } from "../stats.js";
 
 const SERIES = [
-  ["mu", "μ", "Macroscopic friction τ/P from the wall forces."],
+  ["mu", "μ", "Macroscopic friction τ/P from the wall forces; grey: the transient."],
   ["phi", "φ", "Packing fraction in the bulk."],
   ["Z", "Z", "Coordination number 2·contacts/grains."],
   ["H", "H", "Gap between the walls; its fluctuations give δE_g."],
@@ -61,10 +61,18 @@ export function createRunView(root, runId) {
   function renderSeries(run) {
     const series = run.series ?? {};
     const strain = series.strain ?? [];
+    // Samples start with the shear, transient included; the statistics (and so the running mean)
+    // use only the samples after transient_strain when the server tells it.
+    const transient = isNumber(run.transient_strain) ? run.transient_strain : null;
+    const transientShade = transient !== null && strain.length && strain[0] < transient
+      ? [{ type: "rect", xref: "x", yref: "paper", x0: strain[0], x1: transient, y0: 0, y1: 1, fillcolor: "rgba(0,0,0,0.06)", line: { width: 0 } }]
+      : [];
+    const first = transient === null ? 0 : Math.max(0, strain.findIndex((g) => g >= transient));
     for (const [key, label] of SERIES) {
       const values = series[key] ?? [];
       drawFigure(root.querySelector(`#series-${key}`), {
         traces: values.length ? [line(key, strain.slice(0, values.length), values, "#2a6fdb")] : [],
+        shapes: transientShade,
         x: { title: "strain γ" },
         y: { title: label },
         showlegend: false,
@@ -75,7 +83,7 @@ export function createRunView(root, runId) {
     // it is computed here from the samples.
     const running = series.mu_mean?.length
       ? { strain: strain.slice(-series.mu_mean.length), mean: series.mu_mean, error: series.mu_mean_err ?? [] }
-      : runningMean(strain, series.mu ?? []);
+      : runningMean(strain.slice(first), (series.mu ?? []).slice(first));
     const traces = [];
     if (running.mean.length) {
       const upper = running.mean.map((m, i) => m + (running.error[i] ?? 0));
