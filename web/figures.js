@@ -292,7 +292,7 @@ export function figDEk(data) {
     const fit = data.fitsByMuP.get(muP)?.dEk_I?.global;
     const range = iRange(data, muP);
     if (usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range) {
-      traces.push(fitTrace(`${muPLabel(muP)}: δE_k ∝ I^${withError(fit.exponent, fit.exponent_err)}`, logSpace(range[0], range[1]),
+      traces.push(fitTrace(`${muPLabel(muP)}: δE_k ∝ I^(${withError(fit.exponent, fit.exponent_err)})`, logSpace(range[0], range[1]),
         (I) => fit.prefactor * I ** fit.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
     }
   });
@@ -333,7 +333,7 @@ export function figDZ0(data) {
     const law = dZI?.dZ0_vs_S;
     const range = rangeOf(perS.map((f) => f.S));
     if (usable(law) && isNumber(law.prefactor) && isNumber(law.exponent) && range) {
-      traces.push(fitTrace(`${muPLabel(muP)}: −δZ0 ∝ S^${withError(law.exponent, law.exponent_err)}`, logSpace(range[0], range[1]),
+      traces.push(fitTrace(`${muPLabel(muP)}: −δZ0 ∝ S^(${withError(law.exponent, law.exponent_err)})`, logSpace(range[0], range[1]),
         (S) => law.prefactor * S ** law.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
     } else if (law) {
       notes.push(`${muPLabel(muP)}: δZ0(S) law not fitted${why(law)}.`);
@@ -352,7 +352,7 @@ export function figCrossovers(data, muP) {
     const fit = line.fit;
     const range = rangeOf(points.map((p) => p.S).concat(data.allS));
     const fitted = usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range;
-    const name = fitted ? `${style.label}: I ∝ S^${withError(fit.exponent, fit.exponent_err)}` : style.label;
+    const name = fitted ? `${style.label}: I ∝ S^(${withError(fit.exponent, fit.exponent_err)})` : style.label;
     if (points.length) {
       traces.push({
         type: "scatter",

@@ -5,7 +5,16 @@ export function isNumber(value) {
 }
 
 // "0.2781 ± 0.0012": the error with two significant digits, the value to the same decimal.
+// Typographic minus signs for display ("−0.5", "2.0e−3").
+function minus(text) {
+  return text.replace(/-/g, "−");
+}
+
 export function withError(value, error) {
+  return minus(withErrorAscii(value, error));
+}
+
+function withErrorAscii(value, error) {
   if (!isNumber(value)) return "–";
   if (!isNumber(error) || error <= 0) return plain(value);
   const decimals = Math.max(0, 1 - Math.floor(Math.log10(error)));
@@ -16,6 +25,10 @@ export function withError(value, error) {
 }
 
 export function plain(value, digits = 4) {
+  return minus(plainAscii(value, digits));
+}
+
+function plainAscii(value, digits) {
   if (!isNumber(value)) return "–";
   if (Number.isInteger(value) && Math.abs(value) >= 1e5 && Math.abs(value) < 1e15) return value.toLocaleString("en-US");
   if (value !== 0 && (Math.abs(value) >= 1e5 || Math.abs(value) < 1e-3)) return value.toExponential(2);

@@ -1,0 +1,96 @@
+// Unit tests of the dashboard's data reduction (no browser): node --test web/tests/figures.test.mjs
+import test from "node:test";
+import assert from "node:assert/strict";
+import { blockedStandardError, runningMean } from "../stats.js";
+import { campaignData, figMuI, figAlpha, figCrossovers, figDZ0 } from "../figures.js";
+import { stiffnessColour } from "../colors.js";
+
+// Deterministic normal deviates (Park–Miller + Box–Muller).
+function normals(seed) {
+  let state = seed;
+  const uniform = () => (state = (state * 16807) % 2147483647) / 2147483647;
+  return () => Math.sqrt(-2 * Math.log(uniform())) * Math.cos(2 * Math.PI * uniform());
+}
+
+test("block averaging recovers the error of the mean of a correlated AR(1) series", () => {
+  // x_t = ρ x_{t−1} + ε_t, Var ε = 1: Var x = 1/(1−ρ²), integrated correlation (1+ρ)/(1−ρ), so
+  // σ_mean² ≈ Var x · (1+ρ)/(1−ρ) / n.
+  const rho = 0.9;
+  const n = 1 << 15;
+  const next = normals(12345);
+  const xs = [];
+  let x = 0;
+  for (let i = 0; i < n; ++i) xs.push((x = rho * x + next()));
+  const expected = Math.sqrt(((1 / (1 - rho * rho)) * ((1 + rho) / (1 - rho))) / n);
+  const naive = Math.sqrt(xs.reduce((s, v) => s + v * v, 0) / n / n);
+  const blocked = blockedStandardError(xs);
+  assert.ok(Math.abs(blocked / expected - 1) < 0.25, `blocked ${blocked} vs expected ${expected}`);
+  assert.ok(naive < 0.5 * expected, "the naive error underestimates a correlated series");
+});
+
+test("running mean ends at the mean of the whole series", () => {
+  const strain = Array.from({ length: 500 }, (_, i) => i * 0.01);
+  const next = normals(7);
+  const mu = strain.map(() => 0.3 + 0.01 * next());
+  const running = runningMean(strain, mu);
+  const mean = mu.reduce((s, v) => s + v, 0) / mu.length;
+  assert.equal(running.strain.at(-1), strain.at(-1));
+  assert.ok(Math.abs(running.mean.at(-1) - mean) < 1e-12);
+  assert.ok(running.error.at(-1) > 0 && running.error.at(-1) < running.error[0]);
+});
+
+function run(id, S, I, mu, status = "converged") {
+  return { run_id: String(id), status, S, I_target: I, I, mu_p: 0, mu, mu_err: 0.001, dZ: -0.1, dEk: I };
+}
+
+const RUNS = [run(1, 100, 0.001, 0.30), run(2, 100, 0.01, 0.33), run(3, 1000, 0.001, 0.29), run(4, 1000, 0.01, 0.32, "unconverged"),
+  { run_id: "5", status: "pending", S: 1000, I_target: 0.1, mu_p: 0 }];
+
+test("Fig. 1a without fits shows μ itself and says so", () => {
+  const figure = figMuI(campaignData(RUNS, null, null));
+  const points = figure.traces.filter((t) => !t.isFit).flatMap((t) => t.y);
+  assert.deepEqual(points.sort(), [0.29, 0.3, 0.32, 0.33]);
+  assert.equal(figure.y.log, false);
+  assert.match(figure.notes.join(" "), /μc not fitted/);
+});
+
+test("Fig. 1a subtracts μc(S) of the collapse fit, else the global μc", () => {
+  const collapse = { insufficient_data: false, a: 1, alpha: 0.5, per_S: [{ S: 100, mu_c: 0.28 }, { S: 1000, mu_c: 0.27 }] };
+  const global = { insufficient_data: false, mu_c: 0.25, a: 1, alpha: 0.5 };
+  const withCollapse = figMuI(campaignData(RUNS, { by_mu_p: [{ mu_p: 0, mu_I: { global, collapse } }] }, null));
+  const reduced = Object.fromEntries(withCollapse.traces.filter((t) => !t.isFit).map((t) => [t.name, t.y.map((v) => +v.toFixed(6))]));
+  assert.deepEqual(reduced["S=100, μp=0"], [0.02, 0.05]);
+  assert.deepEqual(reduced["S=1000, μp=0"], [0.02, 0.05]);
+  const globalOnly = figMuI(campaignData(RUNS, { by_mu_p: [{ mu_p: 0, mu_I: { global } }] }, null));
+  const y = globalOnly.traces.filter((t) => !t.isFit).flatMap((t) => t.y.map((v) => +v.toFixed(6)));
+  assert.deepEqual(y.sort(), [0.04, 0.05, 0.07, 0.08]);
+  // The unconverged run is drawn with an open marker.
+  const s1000 = globalOnly.traces.find((t) => t.name === "S=1000, μp=0");
+  assert.deepEqual(s1000.marker.symbol, ["circle", "circle-open"]);
+});
+
+test("insufficient fits give notes and no points, never a broken figure", () => {
+  const insufficient = { insufficient_data: true, reason: "2 runs, need 4" };
+  const fits = { by_mu_p: [{ mu_p: 0, mu_I: { global: insufficient }, dZ_I: { per_S: [], dZ0_vs_S: insufficient } }] };
+  const alpha = figAlpha(campaignData(RUNS, fits, null));
+  assert.equal(alpha.traces.length, 0);
+  assert.match(alpha.notes.join(" "), /2 runs, need 4/);
+  assert.equal(figDZ0(campaignData(RUNS, fits, null)).traces.length, 0);
+});
+
+test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {
+  const crossovers = { by_mu_p: [{ mu_p: 0, lines: [{ name: "isostatic", points: [{ S: 100, I: 0.01, I_err: 0.001 }, { S: 1000, I: 0.0002, I_err: 0.00002 }],
+    fit: { insufficient_data: false, prefactor: 25, exponent: -1.7, exponent_err: 0.1 } }] }] };
+  const figure = figCrossovers(campaignData(RUNS, null, crossovers), 0);
+  const points = figure.traces.find((t) => !t.isFit);
+  const line = figure.traces.find((t) => t.isFit);
+  assert.deepEqual(points.y, [0.01, 0.0002]);
+  assert.ok(Math.abs(line.y[0] - 25 * line.x[0] ** -1.7) < 1e-12);
+  assert.match(line.name, /S\^\(−1\.70 ± 0\.10\)/);
+});
+
+test("S colours run from red at the smallest S to pink at the largest", () => {
+  const all = [20, 200, 2000, 20000];
+  assert.equal(stiffnessColour(20, all), "hsl(0, 85%, 48%)");
+  assert.equal(stiffnessColour(20000, all), "hsl(320, 85%, 48%)");
+});
