@@ -70,7 +70,8 @@ def main():
     for S, mu_p in parse_points(args.points):
         setups = ["hooke/history"] + (["hooke+nve"] if mu_p == 0 else [])
         row = dict(S=S, mu_p=mu_p, I=args.I, grains=args.grains, steps=args.steps,
-                   lammps={name: [] for name in setups}, ours=[], lammps_prepare_seconds=None)
+                   lammps={name: [] for name in setups}, lammps_cpu={}, ours=[],
+                   lammps_prepare_seconds=None, load=[])
         restart = None
         if not args.no_lammps:
             restart, prep = peers.lammps_prepare(args.workdir, S, mu_p, args.grains)
@@ -78,13 +79,15 @@ def main():
         for rep in range(args.reps):
             if not args.no_lammps:
                 for name in setups:
-                    rate, _ = peers.lammps_shear(args.workdir, restart, S, args.I, mu_p,
-                                                 args.steps, **LAMMPS_SETUPS[name])
+                    rate, cpu_rate, _ = peers.lammps_shear(args.workdir, restart, S, args.I, mu_p,
+                                                           args.steps, **LAMMPS_SETUPS[name])
                     row["lammps"][name].append(rate)
+                    row["lammps_cpu"].setdefault(name, []).append(cpu_rate)
             if not args.no_ours:
                 result, _ = peers.ours_simulate(
                     ours_arguments(S, args.I, mu_p, args.grains, args.steps, extra))
                 row["ours"].append(result["particle_steps_per_second"])
+            row["load"].append(os.getloadavg()[0])
             print(f"S={S:g} mu_p={mu_p:g} rep {rep + 1}/{args.reps}: "
                   + " ".join(f"lammps[{k}]={v[-1] / 1e6:.2f}M" for k, v in row["lammps"].items() if v)
                   + (f" ours={row['ours'][-1] / 1e6:.2f}M" if row["ours"] else ""),

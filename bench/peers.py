@@ -52,14 +52,17 @@ def loop_times(log_text):
 
 
 def make_data(workdir, grains, seed=1, height=50.0, width=None):
-    """The loose initial configuration; returns the data file's name (in workdir)."""
+    """The loose initial configuration; returns the data file's name (in workdir) and the
+    sample's mean squared diameter (for the deck's mass normalisation)."""
     name = f"cell_N{grains}_s{seed}.data"
     command = ["python3", MAKE_PACKING, "--grains", str(grains), "--seed", str(seed),
                "--height", str(height), "--out", os.path.join(workdir, name)]
     if width:
         command += ["--width", str(width)]
     subprocess.run(command, check=True, capture_output=True)
-    return name
+    with open(os.path.join(workdir, name)) as f:
+        mean_d2 = float(re.search(r"mean_d2=([0-9.eE+-]+)", f.readline()).group(1))
+    return name, mean_d2
 
 
 def lammps_prepare(workdir, S, mu_p, grains, seed=1, reuse=True, **extra):
@@ -68,23 +71,27 @@ def lammps_prepare(workdir, S, mu_p, grains, seed=1, reuse=True, **extra):
     restart = f"cell_N{grains}_s{seed}_S{S:g}_mu{mu_p:g}.restart"
     if reuse and os.path.exists(os.path.join(workdir, restart)):
         return restart, None
-    data = make_data(workdir, grains, seed)
+    data, mean_d2 = make_data(workdir, grains, seed)
     seconds, _ = lammps_run(workdir, dict(mode="prepare", data=data, restart=restart, S=S,
-                                          mu_p=mu_p, pair=pair, **extra),
+                                          mu_p=mu_p, pair=pair, mean_d2=mean_d2, **extra),
                             f"prepare_{restart}.log")
     return restart, seconds
 
 
 def lammps_shear(workdir, restart, S, I, mu_p, steps, pair="gran/hooke/history",
                  grain_fix="nve/sphere disc", **extra):
-    """Shears for a fixed number of steps; returns free-grain particle-steps per second (from
-    LAMMPS's own Loop time, start-up and file reading excluded) and the grain count."""
+    """Shears for a fixed number of steps. Returns free-grain particle-steps per second from
+    LAMMPS's own Loop time (wall clock; start-up and file reading excluded), the same per CPU
+    second (Loop time x LAMMPS's "% CPU use": what the rate would be on an idle core), and the
+    free grain count."""
     _, log = lammps_run(workdir, dict(mode="shear", restart=restart, S=S, I=I, mu_p=mu_p,
                                       steps=steps, pair=pair, grain_fix=grain_fix, **extra),
                         "shear.log")
     seconds, done_steps, atoms = loop_times(log)[-1]
+    cpu_share = float(re.findall(r"([0-9.]+)% CPU use with", log)[-1]) / 100.0
     free = int(re.search(r"(\d+) atoms in group free", log).group(1))
-    return free * done_steps / seconds, free
+    wall_rate = free * done_steps / seconds
+    return wall_rate, wall_rate / min(1.0, cpu_share), free
 
 
 def ours_simulate(arguments, timeout=3600):
