@@ -12,6 +12,7 @@
 //   SCREENSHOT          where to save a full-page PNG of the campaign page (default /tmp/dashboard.png)
 //   TIMEOUT_S           how long to wait for finished runs / plot data / progress (default 600)
 //   REQUIRE_FITS=1      also require the fitted figures (1b, 1c, 2a, 2b, 4b) to have data
+//   EXPECT_SLURM_JOBS=1 require the campaign page to list at least one Slurm job id
 //   CHROMIUM            browser binary (default /usr/bin/chromium)
 import { chromium } from "playwright-core";
 import fs from "node:fs";
@@ -170,6 +171,9 @@ async function main() {
       if (requireFits) check(s.dataPoints > 0 && s.svgPoints > 0, `${id} renders fitted data`, s.note);
       else console.log(`# ${id}: ${s.dataPoints ?? 0} points${s.note ? `; ${s.note}` : ""}`);
     }
+    const jobIds = await page.$$eval("#slurm-jobs .slurm-job", (rows) => rows.map((r) => r.dataset.jobId));
+    if (process.env.EXPECT_SLURM_JOBS === "1") check(jobIds.length > 0, "campaign page lists its Slurm jobs", jobIds.join(", "));
+    else console.log(`# Slurm jobs shown: ${jobIds.join(", ") || "none"}`);
     const grid = await page.locator("#grid .cell").count();
     check(first && grid === first.total, "grid shows one cell per run", `${grid} cells, ${first?.total} runs`);
 

@@ -7,7 +7,7 @@ import { drawFigure } from "../plot.js";
 import * as fig from "../figures.js";
 
 const FIGURES = [
-  ["fig-1a", "Fig. 1a · μ − μc against I", "μc from the global fit over all S; lines: μc + a·I^α.", fig.figMuI],
+  ["fig-1a", "Fig. 1a · μ − μc against I", "μc(S) from the collapse fit (else the global μc); lines: a·I^α.", fig.figMuI],
   ["fig-1b", "Fig. 1b · μc(S)", "Per-S fits of μ(I); dotted: the global μc.", fig.figMuC],
   ["fig-1c", "Fig. 1c · α(μp)", "Exponent of μ(I) = μc + a·I^α against grain friction.", fig.figAlpha],
   ["fig-2a", "Fig. 2a · φc − φ against I", "φc per S; lines: b·I^β per S.", fig.figPhiI],
@@ -100,7 +100,7 @@ export function createCampaignView(root, campaignId) {
     root.querySelector("#slurm-panel").hidden = false;
     root.querySelector("#slurm-jobs").innerHTML = jobs.length
       ? `<table class="slurm"><thead><tr><th>job id</th><th>state</th><th>workers</th></tr></thead><tbody>${jobs
-          .map((j) => `<tr><td><code>${escapeHtml(j.job_id)}</code></td><td>${escapeHtml(j.state)}</td><td>${escapeHtml(j.workers ?? "")}</td></tr>`)
+          .map((j) => `<tr class="slurm-job" data-job-id="${escapeHtml(j.job_id)}"><td><code>${escapeHtml(j.job_id)}</code></td><td>${escapeHtml(j.state)}</td><td>${escapeHtml(j.workers ?? "")}</td></tr>`)
           .join("")}</tbody></table>`
       : `<p class="muted small">No Slurm jobs for this campaign (runs use the server's local workers or remote workers).</p>`;
   }
@@ -168,7 +168,7 @@ export function createCampaignView(root, campaignId) {
     const table = (rows, caption) => `<table class="fits"><caption>${caption}</caption>
       <thead><tr><th></th><th>μc</th><th>a</th><th>α</th><th>n</th><th>χ²/dof</th></tr></thead>
       <tbody>${rows.join("") || `<tr><td colspan="6" class="muted">No fits yet.</td></tr>`}</tbody></table>`;
-    root.querySelector("#fits-table").innerHTML = table(globalRows, "μ(I) = μc + a·I^α over all S of each μp (the collapse), weighted by the runs' errors") +
+    root.querySelector("#fits-table").innerHTML = table(globalRows, "μ(I) = μc + a·I^α for each μp: one μc for all S, and the collapse (one μc per S, shared a and α) when the server gives it; weighted by the runs' errors") +
       `<details><summary>per-S fits (${perSRows.length})</summary>${table(perSRows, "μ(I) = μc + a·I^α for each S")}</details>`;
   }
 
