@@ -9,6 +9,12 @@ packages=(build-essential cmake git pkg-config libeigen3-dev libsqlite3-dev sqli
 packages+=("$@")   # extra packages a caller needs (e.g. lammps for the peer benchmark)
 missing=()
 for p in "${packages[@]}"; do
+  # A Node.js from another source (e.g. a repacked nodejs that bundles npm) conflicts with
+  # Debian's npm package: a working command is enough.
+  case "$p" in
+    npm) command -v npm >/dev/null && continue ;;
+    nodejs) command -v node >/dev/null && continue ;;
+  esac
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]})); then
