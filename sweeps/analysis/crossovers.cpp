@@ -55,6 +55,9 @@ CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, do
     // Bracket resolution: u* uniform on [u₁, u₂].
     sigma_u = delta / std::sqrt(12.0);
   }
+  const bool poorly_resolved =
+      propagated && std::abs(d) < 2 * std::sqrt(lo.g_error * lo.g_error + hi.g_error * hi.g_error);
+  if (poorly_resolved) sigma_u = std::max(sigma_u, delta / std::sqrt(12.0));
   if (changes.size() > 1) {
     // Several sign changes: the crossing is only known to lie within all of them.
     const double span = std::log(samples[changes.back() + 1].I) - u1;
@@ -69,6 +72,7 @@ CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, do
   out.point.I_above = hi.I;
   out.point.error_from_bracket = !propagated;
   out.point.sign_changes = static_cast<int>(changes.size());
+  out.point.poorly_resolved = poorly_resolved;
   return out;
 }
 

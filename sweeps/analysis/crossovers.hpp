@@ -28,6 +28,9 @@ struct CrossingPoint {
   // the two runs, σ_lnI = ln(I_above/I_below)/√12.
   bool error_from_bracket = false;
   int sign_changes = 1;  // > 1: noisy or non-monotone g; the first is reported, the error spans all
+  // true when the step g₁ − g₂ across the bracket is below twice its own error: the linearised
+  // error is then unreliable and I_error is at least the bracket's resolution.
+  bool poorly_resolved = false;
 };
 
 struct CrossingSearch {
