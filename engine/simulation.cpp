@@ -12,6 +12,7 @@
 #include "engine/dynamics/instability.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
+#include "engine/dynamics/verlet_step.hpp"
 #include "engine/measure/contacts.hpp"
 #include "engine/measure/local_shear_rate.hpp"
 #include "engine/measure/profile.hpp"
@@ -126,12 +127,8 @@ struct Simulation::State {
   void step() {
     const double strain_increment = phase == Phase::preparing ? 0.0 : system.top.vx * system.constants.dt / system.height();
     const bool sample_now = phase != Phase::preparing && strain + strain_increment >= next_sample_strain();
-    half_kick<Frictional>(system);
-    drift(system);
-    neighbours_if_moved_beyond_skin();
-    const PairLoopTotals totals = contact_forces_stage<Frictional>(sample_now);
-    wall_forces(system);
-    half_kick<Frictional>(system);
+    const PairLoopTotals totals = sample_now ? verlet_step<Frictional>(system, grid, contact_recorder())
+                                             : verlet_step<Frictional>(system, grid);
     account(totals, strain_increment);
     if (status == RunStatus::running && sample_now) measure_sample<Frictional>();
     if (status == RunStatus::running) next_phase_if_due();
@@ -141,19 +138,13 @@ struct Simulation::State {
     return static_cast<double>(samples_taken + 1) * parameters.measure.sample_strain;
   }
 
-  void neighbours_if_moved_beyond_skin() {
-    if (moved_beyond_skin(system)) rebuild_pairs(system, grid);
-  }
-
-  template <bool Frictional>
-  PairLoopTotals contact_forces_stage(bool record) {
-    if (!record) return contact_forces<Frictional>(system);
+  // Keeps the force-carrying contacts of a sample step for the measurements.
+  auto contact_recorder() {
     contacts.clear();
-    const int grains = system.grains(), first_top = system.first_top();
-    return contact_forces<Frictional>(system, [&](const ContactRecord& r) {
+    return [this, grains = system.grains(), first_top = system.first_top()](const ContactRecord& r) {
       const int j = r.j < grains ? r.j : (r.j < first_top ? measure::kBottomWall : measure::kTopWall);
       contacts.push_back({r.i, j, r.nx, r.ny, r.dx, r.dy, r.fn, r.ft, r.overlap, r.sliding});
-    });
+    };
   }
 
   StabilityContext stability_context() const {

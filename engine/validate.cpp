@@ -2,6 +2,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/contact/restitution.hpp"
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/parameters.hpp"
 
@@ -41,10 +42,11 @@ void validate(const RunParameters& p) {
   require(std::isfinite(s.polydispersity), "polydispersity", s.polydispersity, "must be a finite number");
   require(s.polydispersity >= 0 && s.polydispersity <= 0.5, "polydispersity", s.polydispersity,
           "must be in [0, 0.5]");
-  // e <= 0 is (over)critical damping: no rebound, no contact time; e > 1 creates energy.
+  // e > 1 creates energy; a clipped linear contact needs overcritical damping for e <= e^-2.
   require(std::isfinite(s.restitution), "restitution", s.restitution, "must be a finite number");
-  require(s.restitution > 0 && s.restitution <= 1, "restitution", s.restitution,
-          "must be in (0, 1] (e <= 0 is overdamped)");
+  require(s.restitution > 0 && s.restitution <= 1, "restitution", s.restitution, "must be in (0, 1]");
+  require(s.restitution > contact::kMinimumRestitution, "restitution", s.restitution,
+          "must be > e^-2 = 0.1353 (smaller needs an overdamped contact, refused)");
   require(std::isfinite(s.kt_over_kn), "kt_over_kn", s.kt_over_kn, "must be a finite number");
   require(s.kt_over_kn > 0 && s.kt_over_kn <= 1, "kt_over_kn", s.kt_over_kn, "must be in (0, 1]");
   // The tangential mode is up to sqrt(1 + 2 kt/kn) faster than the normal one: keep >= 20 steps

@@ -1,0 +1,20 @@
+#pragma once
+// One velocity-Verlet step of the shear cell, stage by stage.
+#include "engine/dynamics/integrator.hpp"
+#include "engine/dynamics/pair_loop.hpp"
+#include "engine/neighbour/verlet_list.hpp"
+
+namespace granular::engine {
+
+template <bool Frictional, class Observer = IgnoreContacts>
+PairLoopTotals verlet_step(System& system, CellGrid& grid, Observer&& observe = {}) {
+  half_kick<Frictional>(system);
+  drift(system);
+  if (moved_beyond_skin(system)) rebuild_pairs(system, grid);
+  const PairLoopTotals totals = contact_forces<Frictional>(system, observe);
+  wall_forces(system);
+  half_kick<Frictional>(system);
+  return totals;
+}
+
+}  // namespace granular::engine
