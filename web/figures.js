@@ -98,8 +98,9 @@ function iRange(data, muP) {
 function muReduction(data, muP) {
   const muI = data.fitsByMuP.get(muP)?.mu_I;
   const collapse = muI?.collapse;
-  if (usable(collapse) && isNumber(collapse.alpha) && (collapse.per_S ?? []).some((f) => isNumber(f.mu_c))) {
-    const muC = new Map(collapse.per_S.filter((f) => isNumber(f.mu_c)).map((f) => [f.S, f.mu_c]));
+  const collapseMuC = (collapse?.mu_c_by_S ?? collapse?.per_S ?? []).filter((f) => isNumber(f.mu_c));
+  if (usable(collapse) && isNumber(collapse.alpha) && collapseMuC.length) {
+    const muC = new Map(collapseMuC.map((f) => [f.S, f.mu_c]));
     return { law: collapse, muCAt: (S) => muC.get(S), kind: "μc(S) from the collapse fit" };
   }
   const global = muI?.global;

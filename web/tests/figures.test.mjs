@@ -55,7 +55,7 @@ test("Fig. 1a without fits shows μ itself and says so", () => {
 });
 
 test("Fig. 1a subtracts μc(S) of the collapse fit, else the global μc", () => {
-  const collapse = { insufficient_data: false, a: 1, alpha: 0.5, per_S: [{ S: 100, mu_c: 0.28 }, { S: 1000, mu_c: 0.27 }] };
+  const collapse = { insufficient_data: false, a: 1, alpha: 0.5, mu_c_by_S: [{ S: 100, mu_c: 0.28 }, { S: 1000, mu_c: 0.27 }] };
   const global = { insufficient_data: false, mu_c: 0.25, a: 1, alpha: 0.5 };
   const withCollapse = figMuI(campaignData(RUNS, { by_mu_p: [{ mu_p: 0, mu_I: { global, collapse } }] }, null));
   const reduced = Object.fromEntries(withCollapse.traces.filter((t) => !t.isFit).map((t) => [t.name, t.y.map((v) => +v.toFixed(6))]));

@@ -85,6 +85,31 @@ export function createCampaignView(root, campaignId) {
   });
 
   let lastProgress = "";
+  // Γ̇ histograms fetched from /api/runs/{id} for runs whose /runs entry has none, by run id:
+  // {key: status and strain they were fetched at, gamma_pdf}.
+  const histograms = new Map();
+  let histogramsPending = false;
+  const HISTOGRAMS_PER_REFRESH = 24;
+
+  async function fillHistograms(runs) {
+    const key = (r) => `${r.status}/${r.strain}`;
+    const missing = runs.filter((r) => fig.hasStatistics(r) && !r.gamma_pdf && histograms.get(r.run_id)?.key !== key(r));
+    const batch = missing.slice(0, HISTOGRAMS_PER_REFRESH);
+    histogramsPending = missing.length > batch.length;
+    // Four requests at a time, so that a large campaign does not flood the server.
+    for (let i = 0; i < batch.length; i += 4) {
+      await Promise.all(batch.slice(i, i + 4).map(async (r) => {
+        try {
+          const full = await api.get(`/api/runs/${encodeURIComponent(r.run_id)}`);
+          histograms.set(r.run_id, { key: key(r), gamma_pdf: full.gamma_pdf ?? null });
+        } catch {
+          histograms.set(r.run_id, { key: key(r), gamma_pdf: null });
+        }
+      }));
+    }
+    return runs.map((r) => (r.gamma_pdf || !histograms.get(r.run_id)?.gamma_pdf ? r : { ...r, gamma_pdf: histograms.get(r.run_id).gamma_pdf }));
+  }
+
   let lastHeader = "";
   let pollsSinceFull = 0;
 
@@ -175,7 +200,7 @@ export function createCampaignView(root, campaignId) {
   function usableRow(label, f) {
     if (!f) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">not available</td></tr>`;
     if (f.insufficient_data) return `<tr><th>${escapeHtml(label)}</th><td colspan="5" class="muted">insufficient data${f.reason ? `: ${escapeHtml(f.reason)}` : ""}</td></tr>`;
-    const muC = isNumber(f.mu_c) ? withError(f.mu_c, f.mu_c_err) : f.per_S ? "per S (Fig. 1a)" : "–";
+    const muC = isNumber(f.mu_c) ? withError(f.mu_c, f.mu_c_err) : f.mu_c_by_S || f.per_S ? "per S (Fig. 1a)" : "–";
     return `<tr><th>${escapeHtml(label)}</th><td>${muC}</td><td>${withError(f.a, f.a_err)}</td>
       <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td></tr>`;
   }
@@ -192,7 +217,7 @@ export function createCampaignView(root, campaignId) {
     const progressKey = JSON.stringify(campaign.progress);
     // Runs, fits and crossovers change only when a run finishes; refetch them then, and every ~10 s
     // anyway so that a running campaign's extend/cancel shows up.
-    if (progressKey === lastProgress && ++pollsSinceFull < 5) return;
+    if (progressKey === lastProgress && !histogramsPending && ++pollsSinceFull < 5) return;
     lastProgress = progressKey;
     pollsSinceFull = 0;
     const [runs, fits, crossovers] = await Promise.allSettled([api.get(`${base}/runs`), api.get(`${base}/fits`), api.get(`${base}/crossovers`)]);
@@ -201,7 +226,8 @@ export function createCampaignView(root, campaignId) {
       fits: fits.status === "rejected" ? `Fits unavailable: ${fits.reason.message}` : "",
       crossovers: crossovers.status === "rejected" ? `Crossovers unavailable: ${crossovers.reason.message}` : "",
     };
-    const data = fig.campaignData(runs.value, fits.value ?? null, crossovers.value ?? null);
+    const withHistograms = await fillHistograms(runs.value);
+    const data = fig.campaignData(withHistograms, fits.value ?? null, crossovers.value ?? null);
     renderGrid(runs.value);
     renderStiffnessLegend(data);
     renderFits(data);

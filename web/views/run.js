@@ -18,7 +18,9 @@ const STATS = [
   ["mu", "mu_err"], ["mu_top", "mu_top_err"], ["mu_bot", "mu_bot_err"], ["mu_bulk", "mu_bulk_err"],
   ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
   ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", null], ["H", "H_err"], ["dH", null], ["dEg", null],
-  ["dGamma", null], ["slip", null], ["wall_seconds", null], ["particle_steps_per_second", null],
+  ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
+  ["energy_balance_residual", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
+  ["transient_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
 ];
 
 function card(id, title, caption) {
