@@ -1,0 +1,158 @@
+// Claiming: order, leases that expire and are renewed, idempotent writes, checkpoints.
+#include "engine/identity.hpp"
+#include "store_fixture.hpp"
+
+namespace granular::store {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::point;
+using testing::StoreTest;
+
+class Leases : public StoreTest {};
+
+TEST_F(Leases, CheapestFirstThenByPriority) {
+  Store store = open();
+  // cost ∝ sqrt(S)/I × grains × max_strain
+  const auto expensive = point(10000, 0.001, 0.4);  // 100/0.001 = 1e5
+  const auto cheap = point(100, 0.1, 0.4);          // 10/0.1 = 100
+  const auto middle = point(1000, 0.01, 0.4);       // 31.6/0.01 = 3162
+  auto big = point(100, 0.1, 0.0);                  // as cheap, but 4x the grains
+  big.system.grains = 2000;
+  store.create_campaign("c", "{}", std::vector{expensive, cheap, middle, big});
+  EXPECT_LT(estimated_cost(cheap), estimated_cost(big));
+
+  std::vector<std::string> order;
+  for (int k = 0; k < 2; ++k)
+    order.push_back(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})->lease.run_id);
+  EXPECT_EQ(order[0], engine::run_identity(cheap));
+  EXPECT_EQ(order[1], engine::run_identity(big));
+
+  store.set_run_priority(engine::run_identity(expensive), 5);
+  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})->lease.run_id,
+            engine::run_identity(middle));
+  store.create_campaign("d", "{}", std::vector{point(100, 0.1, 1.0)});  // cheapest of all
+  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::priority, {}})->lease.run_id,
+            engine::run_identity(expensive));
+  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::priority, {}})->lease.run_id,
+            engine::run_identity(point(100, 0.1, 1.0)));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::priority, {}}));
+}
+
+TEST_F(Leases, ClaimIsLimitedToTheRequestedCampaign) {
+  Store store = open();
+  const auto a = store.create_campaign("a", "{}", std::vector{point(10000, 0.001, 0)});
+  store.create_campaign("b", "{}", std::vector{point(100, 0.1, 0)});
+  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id});
+  ASSERT_TRUE(claimed);
+  EXPECT_EQ(claimed->lease.run_id, engine::run_identity(point(10000, 0.001, 0)));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id}));
+}
+
+TEST_F(Leases, ExpiredLeaseIsHandedToAnotherWorkerWithTheCheckpoint) {
+  Store store = open();
+  store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
+  const auto first = store.claim_next_run({"node1", 60s, ClaimOrder::cheapest_first, {}});
+  ASSERT_TRUE(first);
+  ASSERT_TRUE(first->lease_expires_ms);
+  const std::vector<std::byte> state(64, std::byte{1});
+  ASSERT_EQ(store.save_checkpoint(first->lease, 3.5, state), WriteOutcome::stored);
+
+  advance_clock(59'000);
+  EXPECT_FALSE(store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}}));
+  EXPECT_EQ(store.renew_lease(first->lease, 60s), WriteOutcome::stored);
+  advance_clock(59'000);  // 118 s after the claim, 59 s after the renewal
+  EXPECT_FALSE(store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}}));
+  advance_clock(2'000);
+
+  const auto second = store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}});
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->lease.run_id, first->lease.run_id);
+  EXPECT_GT(second->lease.lease_id, first->lease.lease_id);
+  EXPECT_EQ(second->attempts, 2);
+  ASSERT_TRUE(second->checkpoint);
+  EXPECT_EQ(second->checkpoint->strain, 3.5);
+  EXPECT_EQ(second->checkpoint->data, state);
+  EXPECT_EQ(store.find_run(first->lease.run_id)->worker, "node2");
+
+  // The first worker comes back: everything it sends is refused and changes nothing.
+  const std::vector<std::byte> late(64, std::byte{2});
+  EXPECT_EQ(store.save_checkpoint(first->lease, 4.0, late), WriteOutcome::stale_lease);
+  EXPECT_EQ(store.renew_lease(first->lease, 60s), WriteOutcome::stale_lease);
+  EXPECT_EQ(store.finish_run(first->lease, testing::distinct_results(1)),
+            WriteOutcome::stale_lease);
+  EXPECT_EQ(store.release_run(first->lease), WriteOutcome::stale_lease);
+  EXPECT_EQ(store.load_checkpoint(first->lease.run_id)->data, state);
+  EXPECT_EQ(store.find_run(first->lease.run_id)->state, RunState::running);
+}
+
+TEST_F(Leases, ResultSentTwiceChangesNothing) {
+  Store store = open();
+  store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
+  const auto claimed = store.claim_next_run({"w", 60s, ClaimOrder::cheapest_first, {}});
+  const auto results = testing::distinct_results(5);
+  ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  const auto after_first = store.find_run(claimed->lease.run_id);
+  advance_clock(1000);
+  auto different = testing::distinct_results(6);
+  EXPECT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::duplicate);
+  EXPECT_EQ(store.finish_run(claimed->lease, different), WriteOutcome::duplicate);
+  EXPECT_EQ(store.fail_run(claimed->lease, "late failure"), WriteOutcome::duplicate);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 99, std::vector<std::byte>(3)),
+            WriteOutcome::run_finished);
+  EXPECT_EQ(store.renew_lease(claimed->lease, 60s), WriteOutcome::run_finished);
+  const auto after_second = store.find_run(claimed->lease.run_id);
+  EXPECT_EQ(after_second->updated_ms, after_first->updated_ms);
+  EXPECT_EQ(after_second->state, RunState::converged);
+  EXPECT_EQ(testing::all_bits(*store.load_results(claimed->lease.run_id)),
+            testing::all_bits(results));
+  EXPECT_FALSE(store.load_checkpoint(claimed->lease.run_id));
+}
+
+TEST_F(Leases, CheckpointIsReplacedAndNeverGoesBack) {
+  Store store = open();
+  store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
+  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  const std::vector<std::byte> at1(1000, std::byte{1}), at2(10, std::byte{2}), at3(500, std::byte{3});
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 1.0, at1), WriteOutcome::stored);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 2.0, at2), WriteOutcome::stored);
+  EXPECT_EQ(store.load_checkpoint(claimed->lease.run_id)->data, at2);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 2.0, at2), WriteOutcome::duplicate);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 1.0, at1), WriteOutcome::duplicate);
+  EXPECT_EQ(store.load_checkpoint(claimed->lease.run_id)->data, at2);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, 3.0, at3), WriteOutcome::stored);
+  const auto checkpoint = store.load_checkpoint(claimed->lease.run_id);
+  EXPECT_EQ(checkpoint->strain, 3.0);
+  EXPECT_EQ(checkpoint->data, at3);
+  EXPECT_EQ(store.find_run(claimed->lease.run_id)->strain, 3.0);
+  EXPECT_EQ(store.discard_checkpoint(claimed->lease), WriteOutcome::stored);
+  EXPECT_FALSE(store.load_checkpoint(claimed->lease.run_id));
+}
+
+TEST_F(Leases, LocalRunsAreResetAtStartUpRemoteLeasesAreNot) {
+  const auto local_point = point(100, 0.01, 0.4), remote_point = point(100, 0.1, 0.4);
+  LeaseRef remote;
+  {
+    Store store = open();
+    store.create_campaign("c", "{}", std::vector{local_point, remote_point});
+    remote = store.claim_next_run({"node1", 60s, ClaimOrder::cheapest_first, {}})->lease;
+    EXPECT_EQ(remote.run_id, engine::run_identity(remote_point));
+    const auto local = store.claim_next_run({"local-1", {}, ClaimOrder::cheapest_first, {}});
+    EXPECT_FALSE(local->lease_expires_ms);
+    store.save_checkpoint(local->lease, 1.25, std::vector<std::byte>(8, std::byte{7}));
+    // The process dies here.
+  }
+  Store store = open();
+  EXPECT_EQ(store.reset_interrupted_runs(), 1);
+  const auto again = store.claim_next_run({"local-1", {}, ClaimOrder::cheapest_first, {}});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->lease.run_id, engine::run_identity(local_point));
+  EXPECT_EQ(again->checkpoint->strain, 1.25);
+  // The remote worker carries on with its lease.
+  EXPECT_EQ(store.renew_lease(remote, 60s), WriteOutcome::stored);
+  EXPECT_EQ(store.release_run(remote), WriteOutcome::stored);
+  EXPECT_EQ(store.find_run(remote.run_id)->state, RunState::pending);
+}
+
+}  // namespace
+}  // namespace granular::store
