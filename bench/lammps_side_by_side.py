@@ -70,7 +70,7 @@ def main():
     for S, mu_p in parse_points(args.points):
         setups = ["hooke/history"] + (["hooke+nve"] if mu_p == 0 else [])
         row = dict(S=S, mu_p=mu_p, I=args.I, grains=args.grains, steps=args.steps,
-                   lammps={name: [] for name in setups}, lammps_cpu={}, ours=[],
+                   lammps={name: [] for name in setups}, lammps_cpu={}, ours=[], ours_cpu=[],
                    lammps_prepare_seconds=None, load=[])
         restart = None
         if not args.no_lammps:
@@ -84,13 +84,18 @@ def main():
                     row["lammps"][name].append(rate)
                     row["lammps_cpu"].setdefault(name, []).append(cpu_rate)
             if not args.no_ours:
-                result, _ = peers.ours_simulate(
+                result, wall, cpu = peers.ours_simulate(
                     ours_arguments(S, args.I, mu_p, args.grains, args.steps, extra))
-                row["ours"].append(result["particle_steps_per_second"])
+                rate = result["particle_steps_per_second"]
+                row["ours"].append(rate)
+                # per CPU second: the process's CPU share (cpu/wall) taken as the shear phase's
+                row["ours_cpu"].append(rate * wall / cpu if cpu > 0 else rate)
             row["load"].append(os.getloadavg()[0])
             print(f"S={S:g} mu_p={mu_p:g} rep {rep + 1}/{args.reps}: "
                   + " ".join(f"lammps[{k}]={v[-1] / 1e6:.2f}M" for k, v in row["lammps"].items() if v)
-                  + (f" ours={row['ours'][-1] / 1e6:.2f}M" if row["ours"] else ""),
+                  + " " + " ".join(f"lammps_cpu[{k}]={v[-1] / 1e6:.2f}M" for k, v in row["lammps_cpu"].items() if v)
+                  + (f" ours={row['ours'][-1] / 1e6:.2f}M ours_cpu={row['ours_cpu'][-1] / 1e6:.2f}M" if row["ours"] else "")
+                  + f" load={row['load'][-1]:.1f}",
                   file=sys.stderr, flush=True)
         rows.append(row)
 
@@ -108,20 +113,31 @@ def main():
 
 
 def render(report):
+    """Both ratio tables: per wall second and per CPU second."""
+    return (render_table(report, "lammps", "ours", "per wall-clock second (each code's own timer)")
+            + "\n" + render_table(report, "lammps_cpu", "ours_cpu",
+                                   "per CPU second (wall rate / the process's CPU share: robust to load "
+                                   "from other processes on the shared 2-core machine)"))
+
+
+def render_table(report, lammps_key, ours_key, what):
     """The ratio table: medians in millions of particle-steps per second (one core)."""
     lines = [f"Throughput, one core, N = {report['rows'][0]['grains']}, I = {report['rows'][0]['I']:g}, "
              f"dt = t_c/50, {report['rows'][0]['steps']} shear steps per repetition, "
              f"medians of {len(report['rows'][0]['ours'] or next(iter(report['rows'][0]['lammps'].values())))} "
-             f"alternating repetitions ({report['lammps']}; {report['date']}).",
+             f"alternating repetitions ({report['lammps']}; {report['date']}); {what}; "
+             f"load average during the runs {min(min(r['load']) for r in report['rows']):.1f}–"
+             f"{max(max(r['load']) for r in report['rows']):.1f}.",
              "",
              "| S | μp | LAMMPS gran/hooke/history [M p-steps/s] | LAMMPS best [M p-steps/s] | ours [M p-steps/s] | ours / LAMMPS best |",
              "|---:|---:|---:|---:|---:|---:|"]
     for row in report["rows"]:
-        history = median(row["lammps"].get("hooke/history", []))
-        best = max(median(v) for v in row["lammps"].values()) if row["lammps"] else float("nan")
-        best_name = max(row["lammps"], key=lambda k: median(row["lammps"][k])) if row["lammps"] else ""
-        ours = median(row["ours"])
-        ratio = ours / best if row["ours"] and best == best else float("nan")
+        lammps = row[lammps_key]
+        history = median(lammps.get("hooke/history", []))
+        best = max(median(v) for v in lammps.values()) if lammps else float("nan")
+        best_name = max(lammps, key=lambda k: median(lammps[k])) if lammps else ""
+        ours = median(row[ours_key])
+        ratio = ours / best if row[ours_key] and best == best else float("nan")
         lines.append(f"| {row['S']:g} | {row['mu_p']:g} | {history / 1e6:.2f} | {best / 1e6:.2f} ({best_name}) | "
                      f"{ours / 1e6:.2f} | {ratio:.2f} |")
     return "\n".join(lines) + "\n"

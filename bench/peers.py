@@ -4,6 +4,7 @@ import json
 import math
 import os
 import re
+import resource
 import subprocess
 import time
 
@@ -12,9 +13,18 @@ ROOT = os.path.dirname(BENCH)
 DECK = os.path.join(BENCH, "lammps", "shear_cell.in")
 MAKE_PACKING = os.path.join(BENCH, "lammps", "make_packing.py")
 LAMMPS = os.environ.get("LAMMPS", "lmp")
-GRANULAR = os.environ.get("GRANULAR", os.path.join(ROOT, "build", "bin", "granular"))
+# $GRANULAR, else the README's build/, else the benchmark helper's own build directory
+GRANULAR = os.environ.get("GRANULAR") or next(
+    (p for p in (os.path.join(ROOT, d, "bin", "granular") for d in ("build", "build-bench")) if os.path.exists(p)),
+    os.path.join(ROOT, "build", "bin", "granular"))
 
 ONE_CORE = dict(os.environ, OMP_NUM_THREADS="1", OMPI_MCA_hwloc_base_binding_policy="none")
+
+
+def children_cpu_seconds():
+    """User + system CPU seconds of all waited-for child processes so far."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def time_step(S, dt_fraction=0.02, e=0.5, w=0.2):
@@ -95,11 +105,14 @@ def lammps_shear(workdir, restart, S, I, mu_p, steps, pair="gran/hooke/history",
 
 
 def ours_simulate(arguments, timeout=3600):
-    """Runs `granular simulate ... --json`; returns (parsed JSON, wall seconds of the process)."""
+    """Runs `granular simulate ... --json`; returns (parsed JSON, wall seconds of the process,
+    CPU seconds of the process)."""
     command = [GRANULAR, "simulate"] + [str(a) for a in arguments] + ["--json"]
+    cpu_before = children_cpu_seconds()
     start = time.perf_counter()
     result = subprocess.run(command, env=ONE_CORE, capture_output=True, text=True, timeout=timeout)
     seconds = time.perf_counter() - start
+    cpu = children_cpu_seconds() - cpu_before
     if result.returncode not in (0, 1):
         raise RuntimeError(f"granular simulate failed ({' '.join(command)}): {result.stderr[-2000:]}")
-    return json.loads(result.stdout), seconds
+    return json.loads(result.stdout), seconds, cpu

@@ -49,11 +49,13 @@ def read_series(path, step0, I, dt, width):
 def lammps_to_accuracy(workdir, S, I, mu_p, grains, seed, rel_tol, transient, min_strain,
                        max_strain):
     start = time.perf_counter()
+    cpu_start = peers.children_cpu_seconds()
     data, mean_d2 = peers.make_data(workdir, grains, seed)
     restart = f"tta_N{grains}_s{seed}_S{S:g}_mu{mu_p:g}.restart"
     _, prep_log = peers.lammps_run(workdir, dict(mode="prepare", data=data, restart=restart, S=S,
                                                  mu_p=mu_p, mean_d2=mean_d2), f"tta_prepare_{restart}.log")
     prepared = time.perf_counter() - start
+    prepared_cpu = peers.children_cpu_seconds() - cpu_start
     # the shear run's step numbers continue from the restart; W is the box width
     step0 = float(re.search(r"PREPARED steps=(\d+)", prep_log).group(1))
     width = float(re.search(r"PREPARED .* W=([0-9.eE+-]+)", prep_log).group(1))
@@ -90,24 +92,26 @@ def lammps_to_accuracy(workdir, S, I, mu_p, grains, seed, rel_tol, transient, mi
     seconds = time.perf_counter() - start
     if process.poll() is None:
         process.kill()
-        process.wait()
+    process.wait()
+    cpu = peers.children_cpu_seconds() - cpu_start
     if not verdict["converged"]:
         rows = read_series(series, step0, I, dt, width)
         window = [mu for strain, mu, _ in rows if strain > transient]
         mean, error, n_eff = blocking.block_average(window)
         verdict.update(strain=rows[-1][0] if rows else 0, mu=mean, mu_err=error,
                        independent_samples=n_eff)
-    verdict.update(seconds=seconds, prepare_seconds=prepared, seed=seed)
+    verdict.update(seconds=seconds, prepare_seconds=prepared, cpu_seconds=cpu,
+                   prepare_cpu_seconds=prepared_cpu, seed=seed)
     return verdict
 
 
 def ours_to_accuracy(S, I, mu_p, grains, seed, rel_tol, transient, min_strain, max_strain, extra):
-    result, seconds = peers.ours_simulate(
+    result, seconds, cpu = peers.ours_simulate(
         ["--S", S, "--I", I, "--mu-p", mu_p, "--grains", grains, "--seed", seed,
          "--rel-tol", rel_tol, "--transient-strain", transient, "--min-strain", min_strain,
          "--max-strain", max_strain] + extra, timeout=7200)
     return dict(converged=result["status"] == "converged", strain=result["strain"],
-                mu=result["mu"], mu_err=result["mu_err"], seconds=seconds,
+                mu=result["mu"], mu_err=result["mu_err"], seconds=seconds, cpu_seconds=cpu,
                 wall_seconds=result.get("wall_seconds"), seed=seed)
 
 
@@ -154,23 +158,25 @@ def render(report):
              f"wall seconds from nothing until rel. error of μ <= {p['rel_tol']:g} "
              f"(medians of {max(len(v) for v in report['runs'].values())} run(s), one core each).",
              "",
-             "| code | wall s | preparation s | strain | μ | μ error | converged |",
-             "|---|---:|---:|---:|---:|---:|---|"]
+             "| code | wall s | CPU s | preparation wall s | strain | μ | μ error | converged |",
+             "|---|---:|---:|---:|---:|---:|---:|---|"]
     medians = {}
     for code, runs in report["runs"].items():
         if not runs:
             continue
         seconds = blocking.median([r["seconds"] for r in runs])
-        medians[code] = seconds
+        cpu = blocking.median([r["cpu_seconds"] for r in runs])
+        medians[code] = (seconds, cpu)
         prep = blocking.median([r.get("prepare_seconds", float("nan")) for r in runs])
         strain = blocking.median([r.get("strain", float("nan")) for r in runs])
         mu = blocking.median([r.get("mu", float("nan")) for r in runs])
         err = blocking.median([r.get("mu_err", float("nan")) for r in runs])
         ok = sum(r["converged"] for r in runs)
-        lines.append(f"| {code} | {seconds:.1f} | {prep:.1f} | {strain:.2f} | {mu:.4f} | {err:.4f} | "
+        lines.append(f"| {code} | {seconds:.1f} | {cpu:.1f} | {prep:.1f} | {strain:.2f} | {mu:.4f} | {err:.4f} | "
                      f"{ok}/{len(runs)} |")
     if len(medians) == 2:
-        lines += ["", f"LAMMPS / ours wall time: **{medians['lammps'] / medians['ours']:.2f}×**"]
+        lines += ["", f"LAMMPS / ours: wall time **{medians['lammps'][0] / medians['ours'][0]:.2f}×**, "
+                      f"CPU time **{medians['lammps'][1] / medians['ours'][1]:.2f}×**"]
     return "\n".join(lines) + "\n"
 
 
