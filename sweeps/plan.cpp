@@ -1,0 +1,116 @@
+#include "sweeps/plan.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace granular::sweeps {
+
+const char* to_string(RunState state) {
+  switch (state) {
+    case RunState::pending: return "pending";
+    case RunState::running: return "running";
+    case RunState::finished: return "finished";
+    case RunState::failed: return "failed";
+    case RunState::cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(options) {
+  for (auto& run : runs) {
+    if (index_.count(run.id)) continue;
+    // A run still marked running belongs to a process that is gone: it resumes.
+    if (run.state == RunState::running) run.state = RunState::pending;
+    index_[run.id] = runs_.size();
+    runs_.push_back(std::move(run));
+  }
+}
+
+bool Plan::is_ready(const RunDescription& run) const {
+  if (run.state == RunState::pending) return true;
+  return run.state == RunState::failed && options_.retry_failed &&
+         run.attempts < options_.max_attempts;
+}
+
+bool Plan::before(const RunDescription& a, const RunDescription& b) const {
+  if (options_.order == Order::priority && a.priority != b.priority) return a.priority > b.priority;
+  if (a.cost != b.cost) return a.cost < b.cost;
+  return a.id < b.id;  // a total order: the same plan always starts runs in the same order
+}
+
+std::optional<RunTicket> Plan::next() {
+  RunDescription* best = nullptr;
+  for (auto& run : runs_)
+    if (is_ready(run) && (best == nullptr || before(run, *best))) best = &run;
+  if (best == nullptr) return std::nullopt;
+  best->state = RunState::running;
+  return RunTicket{best->id, best->attempts + 1};
+}
+
+std::vector<std::string> Plan::ready() const {
+  std::vector<const RunDescription*> candidates;
+  for (const auto& run : runs_)
+    if (is_ready(run)) candidates.push_back(&run);
+  std::sort(candidates.begin(), candidates.end(),
+            [this](const RunDescription* a, const RunDescription* b) { return before(*a, *b); });
+  std::vector<std::string> ids;
+  for (const auto* run : candidates) ids.push_back(run->id);
+  return ids;
+}
+
+void Plan::complete(const std::string& id, Outcome outcome) {
+  auto it = index_.find(id);
+  if (it == index_.end()) throw std::logic_error("completion of unknown run " + id);
+  RunDescription& run = runs_[it->second];
+  if (run.state != RunState::running) throw std::logic_error("completion of run " + id + " that is not running");
+  switch (outcome) {
+    case Outcome::finished: run.state = RunState::finished; break;
+    case Outcome::failed:
+      run.state = RunState::failed;
+      ++run.attempts;
+      break;
+    case Outcome::interrupted: run.state = RunState::pending; break;
+  }
+  if (cancel_requested_.erase(id) && run.state != RunState::finished) run.state = RunState::cancelled;
+}
+
+void Plan::cancel(const std::string& id) {
+  auto it = index_.find(id);
+  if (it == index_.end()) throw std::logic_error("cancel of unknown run " + id);
+  RunDescription& run = runs_[it->second];
+  if (run.state == RunState::running) cancel_requested_[id] = true;
+  else if (run.state == RunState::pending || run.state == RunState::failed) run.state = RunState::cancelled;
+}
+
+void Plan::cancel_all() {
+  for (const auto& run : runs_) cancel(run.id);
+}
+
+bool Plan::done() const {
+  return std::none_of(runs_.begin(), runs_.end(), [this](const RunDescription& run) {
+    return run.state == RunState::running || is_ready(run);
+  });
+}
+
+PlanCounts Plan::counts() const {
+  PlanCounts counts;
+  counts.total = runs_.size();
+  for (const auto& run : runs_) {
+    switch (run.state) {
+      case RunState::pending: ++counts.pending; break;
+      case RunState::running: ++counts.running; break;
+      case RunState::finished: ++counts.finished; break;
+      case RunState::failed: ++counts.failed; break;
+      case RunState::cancelled: ++counts.cancelled; break;
+    }
+  }
+  return counts;
+}
+
+const RunDescription& Plan::run(const std::string& id) const {
+  auto it = index_.find(id);
+  if (it == index_.end()) throw std::logic_error("unknown run " + id);
+  return runs_[it->second];
+}
+
+}  // namespace granular::sweeps

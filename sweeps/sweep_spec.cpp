@@ -1,0 +1,459 @@
+#include "sweeps/sweep_spec.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "sweeps/spelling.hpp"
+
+namespace granular::sweeps {
+
+using nlohmann::json;
+
+namespace {
+
+std::string format_message(const std::string& path, const std::string& value,
+                           const std::string& rule) {
+  return (path.empty() ? std::string("/") : path) + ": " + (value.empty() ? "" : value + " ") + rule;
+}
+
+// A value as the user wrote it, short enough for one line of error message.
+std::string shown(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+// RFC 6901: '~' and '/' inside a key are escaped.
+std::string child(const std::string& path, const std::string& key) {
+  std::string escaped;
+  for (char c : key) {
+    if (c == '~') escaped += "~0";
+    else if (c == '/') escaped += "~1";
+    else escaped += c;
+  }
+  return path + "/" + escaped;
+}
+std::string child(const std::string& path, std::size_t index) {
+  return path + "/" + std::to_string(index);
+}
+
+const char* type_name(const json& value) {
+  switch (value.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::string: return "a string";
+    case json::value_t::array: return "a list";
+    case json::value_t::object: return "an object";
+    default: return "a number";
+  }
+}
+
+[[noreturn]] void wrong_type(const std::string& path, const json& value, const std::string& wanted) {
+  throw SweepError(path, shown(value), "must be " + wanted + ", not " + type_name(value));
+}
+
+// Checks that `object` is an object whose keys are all in `allowed`.
+void require_object(const std::string& path, const json& object,
+                    const std::vector<std::string>& allowed) {
+  if (!object.is_object()) wrong_type(path, object, "an object");
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string hint = closest_name(key, allowed);
+    std::string known;
+    for (const auto& name : allowed) known += (known.empty() ? "" : ", ") + name;
+    throw SweepError(child(path, key), "",
+                     "unknown key" + (hint.empty() ? " (known keys: " + known + ")"
+                                                   : " (did you mean \"" + hint + "\"?)"));
+  }
+}
+
+double number(const std::string& path, const json& value) {
+  if (!value.is_number()) wrong_type(path, value, "a number");
+  double x = value.get<double>();
+  if (!std::isfinite(x)) throw SweepError(path, shown(value), "must be finite");
+  return x;
+}
+
+// Integers may be written 500 or 500.0; 2.5 is refused.
+std::int64_t integer(const std::string& path, const json& value, std::int64_t minimum,
+                     std::int64_t maximum) {
+  if (value.is_number_unsigned()) {
+    auto x = value.get<std::uint64_t>();
+    if (minimum > 0 && x < static_cast<std::uint64_t>(minimum))
+      throw SweepError(path, shown(value), "must be >= " + std::to_string(minimum));
+    if (x > static_cast<std::uint64_t>(maximum))
+      throw SweepError(path, shown(value), "must be <= " + std::to_string(maximum));
+    return static_cast<std::int64_t>(x);
+  }
+  if (value.is_number_integer()) {
+    auto x = value.get<std::int64_t>();
+    if (x < minimum) throw SweepError(path, shown(value), "must be >= " + std::to_string(minimum));
+    if (x > maximum) throw SweepError(path, shown(value), "must be <= " + std::to_string(maximum));
+    return x;
+  }
+  double x = number(path, value);
+  if (x != std::floor(x)) throw SweepError(path, shown(value), "must be an integer");
+  if (x < static_cast<double>(minimum))
+    throw SweepError(path, shown(value), "must be >= " + std::to_string(minimum));
+  // 9e18: below 2^63, so the conversion below is defined.
+  if (x > static_cast<double>(maximum) || x >= 9e18)
+    throw SweepError(path, shown(value), "must be <= " + std::to_string(maximum));
+  return static_cast<std::int64_t>(x);
+}
+
+bool boolean(const std::string& path, const json& value) {
+  if (!value.is_boolean()) wrong_type(path, value, "true or false");
+  return value.get<bool>();
+}
+
+// One field of a section: its key (also the engine's ParameterError field name), how to read it
+// from JSON into the run, and how to write the run's value back for the canonical definition.
+struct Field {
+  std::string key;
+  std::function<void(const std::string&, const json&, engine::RunParameters&)> read;
+  std::function<json(const engine::RunParameters&)> write;
+};
+
+template <typename Member>
+Field real_field(std::string key, Member member) {
+  return {key,
+          [member](const std::string& path, const json& value, engine::RunParameters& run) {
+            run.*member.first.*member.second = number(path, value);
+          },
+          [member](const engine::RunParameters& run) { return json(run.*member.first.*member.second); }};
+}
+
+// Pointer pairs (section member, field member) so one table drives read, write and error paths.
+#define GRANULAR_FIELD(section, field) \
+  std::make_pair(&engine::RunParameters::section, &decltype(engine::RunParameters::section)::field)
+
+struct Section {
+  std::string key;
+  std::vector<Field> fields;
+};
+
+const std::vector<Section>& sections() {
+  static const std::vector<Section> table = [] {
+    constexpr std::int64_t kMaxGrains = 10'000'000;
+    Field grains{"grains",
+                 [](const std::string& path, const json& value, engine::RunParameters& run) {
+                   run.system.grains = static_cast<int>(integer(path, value, 1, kMaxGrains));
+                 },
+                 [](const engine::RunParameters& run) { return json(run.system.grains); }};
+    Field seed{"seed",
+               [](const std::string& path, const json& value, engine::RunParameters& run) {
+                 run.system.seed = value.is_number_unsigned()
+                                       ? value.get<std::uint64_t>()
+                                       : static_cast<std::uint64_t>(integer(
+                                             path, value, 0, std::numeric_limits<std::int64_t>::max()));
+               },
+               [](const engine::RunParameters& run) { return json(run.system.seed); }};
+    Field gamma_pdf{"gamma_pdf",
+                    [](const std::string& path, const json& value, engine::RunParameters& run) {
+                      run.measure.gamma_pdf = boolean(path, value);
+                    },
+                    [](const engine::RunParameters& run) { return json(run.measure.gamma_pdf); }};
+    return std::vector<Section>{
+        {"system",
+         {grains, real_field("height", GRANULAR_FIELD(system, height)),
+          real_field("polydispersity", GRANULAR_FIELD(system, polydispersity)),
+          real_field("restitution", GRANULAR_FIELD(system, restitution)),
+          real_field("kt_over_kn", GRANULAR_FIELD(system, kt_over_kn)), seed,
+          real_field("dt_fraction", GRANULAR_FIELD(system, dt_fraction)),
+          real_field("bulk_margin", GRANULAR_FIELD(system, bulk_margin)),
+          real_field("wall_mass_ratio", GRANULAR_FIELD(system, wall_mass_ratio))}},
+        {"convergence",
+         {real_field("transient_strain", GRANULAR_FIELD(convergence, transient_strain)),
+          real_field("min_strain", GRANULAR_FIELD(convergence, min_strain)),
+          real_field("max_strain", GRANULAR_FIELD(convergence, max_strain)),
+          real_field("rel_tol", GRANULAR_FIELD(convergence, rel_tol))}},
+        {"measure", {real_field("sample_strain", GRANULAR_FIELD(measure, sample_strain)), gamma_pdf}},
+    };
+  }();
+  return table;
+}
+#undef GRANULAR_FIELD
+
+const std::vector<std::string> kAxes = {"S", "I", "mu_p"};
+const std::vector<std::string> kRootKeys = {"name",   "comment", "priority",    "grid",
+                                            "points", "system",  "convergence", "measure"};
+
+double& axis_value(engine::StatePoint& point, const std::string& axis) {
+  if (axis == "S") return point.stiffness;
+  if (axis == "I") return point.inertial_number;
+  return point.friction;
+}
+
+// The values of one grid axis, each with the JSON path it came from (a generated value points
+// at its axis).
+struct AxisValues {
+  std::vector<double> values;
+  std::vector<std::string> paths;
+  std::vector<std::string> texts;  // as written, "" for generated values
+};
+
+AxisValues read_axis(const std::string& path, const json& axis) {
+  AxisValues out;
+  if (axis.is_array()) {
+    if (axis.empty()) throw SweepError(path, "[]", "must not be empty");
+    if (axis.size() > static_cast<std::size_t>(kMaxAxisCount))
+      throw SweepError(path, "", "has " + std::to_string(axis.size()) + " values, more than " +
+                                     std::to_string(kMaxAxisCount));
+    for (std::size_t k = 0; k < axis.size(); ++k) {
+      out.values.push_back(number(child(path, k), axis[k]));
+      out.paths.push_back(child(path, k));
+      out.texts.push_back(shown(axis[k]));
+    }
+  } else if (axis.is_object()) {
+    require_object(path, axis, {"logspace", "linspace", "count"});
+    bool log = axis.contains("logspace");
+    if (log == axis.contains("linspace"))
+      throw SweepError(path, shown(axis),
+                       log ? "must have one of \"logspace\" or \"linspace\", not both"
+                           : "must have \"logspace\": [a, b] or \"linspace\": [a, b]");
+    if (!axis.contains("count")) throw SweepError(path, shown(axis), "needs \"count\": n");
+    const std::string range_key = log ? "logspace" : "linspace";
+    const std::string range_path = child(path, range_key);
+    const json& range = axis.at(range_key);
+    if (!range.is_array()) wrong_type(range_path, range, "a list [a, b]");
+    if (range.size() != 2) throw SweepError(range_path, shown(range), "must have exactly 2 values [a, b]");
+    double a = number(child(range_path, 0), range[0]);
+    double b = number(child(range_path, 1), range[1]);
+    if (log) {
+      if (a <= 0) throw SweepError(child(range_path, 0), shown(range[0]), "must be > 0 for logspace");
+      if (b <= 0) throw SweepError(child(range_path, 1), shown(range[1]), "must be > 0 for logspace");
+    }
+    auto count = integer(child(path, "count"), axis.at("count"), 1, kMaxAxisCount);
+    if (count > 1 && a == b)
+      throw SweepError(range_path, shown(range), "needs a != b when count > 1");
+    for (std::int64_t k = 0; k < count; ++k) {
+      double t = count == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(count - 1);
+      // Endpoints are exact; inner points: a (b/a)^t for logspace, a + (b − a) t for linspace.
+      double x = k == 0 ? a : k == count - 1 ? b
+                 : log  ? a * std::pow(b / a, t)
+                        : a + (b - a) * t;
+      out.values.push_back(x);
+      out.paths.push_back(path);
+      out.texts.push_back("");
+    }
+  } else {
+    wrong_type(path, axis, "a list of numbers or {\"logspace\"|\"linspace\": [a, b], \"count\": n}");
+  }
+  for (std::size_t i = 0; i < out.values.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (out.values[i] == out.values[j])
+        throw SweepError(out.paths[i], out.texts[i].empty() ? json(out.values[i]).dump() : out.texts[i],
+                         "appears twice in the axis (runs must differ)");
+  return out;
+}
+
+// Where a value came from: its JSON path and, if the user wrote it there, its text.
+struct Source {
+  std::string path, text;
+};
+using Sources = std::map<std::string, Source>;  // ParameterError field -> source
+
+// A run with, for each ParameterError field, where its value came from.
+struct SourcedRun {
+  engine::RunParameters parameters;
+  Sources sources;  // "S" -> {"/grid/S/1", "-5"}, ...
+};
+
+// Section paths a ParameterError field maps to when the run's own map does not have it.
+std::string section_path_of(const std::string& field) {
+  for (const auto& section : sections())
+    for (const auto& f : section.fields)
+      if (f.key == field) return "/" + section.key + "/" + field;
+  return "";
+}
+
+void validate_run(const SourcedRun& run) {
+  try {
+    engine::validate(run.parameters);
+  } catch (const engine::ParameterError& error) {
+    Source source{section_path_of(error.field()), error.value()};
+    if (auto it = run.sources.find(error.field()); it != run.sources.end()) source = it->second;
+    if (source.path.empty()) source.path = "/" + error.field();
+    if (source.text.empty()) source.text = error.value();
+    throw SweepError(source.path, source.text, error.rule());
+  }
+}
+
+}  // namespace
+
+SweepError::SweepError(std::string path, std::string value, std::string rule)
+    : std::invalid_argument(format_message(path, value, rule)),
+      path_(std::move(path)), value_(std::move(value)), rule_(std::move(rule)) {}
+
+engine::RunParameters default_sweep_run() {
+  engine::RunParameters run;  // engine defaults, then the DESIGN.md §3 example's values
+  run.system.grains = 500;
+  run.system.height = 25;
+  run.system.polydispersity = 0.2;
+  run.system.restitution = 0.5;
+  run.system.kt_over_kn = 0.5;
+  run.system.seed = 1;
+  run.convergence = {.transient_strain = 1, .min_strain = 2, .max_strain = 20, .rel_tol = 0.02};
+  run.measure = {.sample_strain = 0.01, .gamma_pdf = true};
+  return run;
+}
+
+SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name) {
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::exception& error) {  // syntax errors, and numbers beyond double range
+    std::string what = error.what();
+    // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    if (auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
+    throw SweepError("", "", "not valid JSON: " + what);
+  }
+  require_object("", root, kRootKeys);
+
+  SweepSpec spec;
+  json canonical = json::object();
+
+  spec.name = default_name;
+  if (root.contains("name")) {
+    const json& name = root["name"];
+    if (!name.is_string()) wrong_type("/name", name, "a string");
+    spec.name = name.get<std::string>();
+  }
+  if (spec.name.empty()) throw SweepError("/name", "\"\"", "must not be empty");
+  if (spec.name.size() > 200) throw SweepError("/name", shown(root["name"]), "must be at most 200 characters");
+  canonical["name"] = spec.name;
+
+  if (root.contains("comment")) {
+    if (!root["comment"].is_string()) wrong_type("/comment", root["comment"], "a string");
+    spec.comment = root["comment"].get<std::string>();
+    canonical["comment"] = spec.comment;
+  }
+  if (root.contains("priority"))
+    spec.priority = static_cast<int>(integer("/priority", root["priority"], -1000000, 1000000));
+  canonical["priority"] = spec.priority;
+
+  // Sections: every key known, every value of the right type; the rules are the engine's.
+  engine::RunParameters base = default_sweep_run();
+  Sources base_sources;
+  for (const auto& section : sections()) {
+    std::vector<std::string> keys;
+    for (const auto& field : section.fields) keys.push_back(field.key);
+    const std::string section_path = "/" + section.key;
+    if (root.contains(section.key)) {
+      const json& given = root[section.key];
+      require_object(section_path, given, keys);
+      for (const auto& field : section.fields) {
+        if (!given.contains(field.key)) continue;
+        field.read(child(section_path, field.key), given[field.key], base);
+        base_sources[field.key] = {child(section_path, field.key), shown(given[field.key])};
+      }
+    }
+    json filled = json::object();
+    for (const auto& field : section.fields) filled[field.key] = field.write(base);
+    canonical[section.key] = filled;
+  }
+
+  if (!root.contains("grid") && !root.contains("points"))
+    throw SweepError("/grid", "", "is missing: give \"grid\" (axes S, I, mu_p) or \"points\"");
+
+  std::vector<SourcedRun> runs;
+  if (root.contains("grid")) {
+    const json& grid = root["grid"];
+    require_object("/grid", grid, kAxes);
+    if (grid.empty()) throw SweepError("/grid", "{}", "must not be empty: give at least one of S, I, mu_p");
+    std::map<std::string, AxisValues> axes;
+    std::size_t total = 1;
+    json canonical_grid = json::object();
+    for (const auto& axis : kAxes) {
+      if (grid.contains(axis)) {
+        axes[axis] = read_axis("/grid/" + axis, grid[axis]);
+        canonical_grid[axis] = grid[axis];
+      } else {
+        // An axis left out stays at the engine's default state point.
+        engine::StatePoint default_point;
+        axes[axis] = AxisValues{{axis_value(default_point, axis)}, {"/grid"}, {""}};
+      }
+      total *= axes[axis].values.size();
+    }
+    if (total > kMaxRuns)
+      throw SweepError("/grid", "", "expands to " + std::to_string(total) + " runs, more than " +
+                                        std::to_string(kMaxRuns));
+    canonical["grid"] = canonical_grid;
+    const auto &S = axes["S"], &I = axes["I"], &mu_p = axes["mu_p"];
+    for (std::size_t s = 0; s < S.values.size(); ++s)
+      for (std::size_t i = 0; i < I.values.size(); ++i)
+        for (std::size_t m = 0; m < mu_p.values.size(); ++m) {
+          SourcedRun run{base, base_sources};
+          run.parameters.point = {S.values[s], I.values[i], mu_p.values[m]};
+          run.sources["S"] = {S.paths[s], S.texts[s]};
+          run.sources["I"] = {I.paths[i], I.texts[i]};
+          run.sources["mu_p"] = {mu_p.paths[m], mu_p.texts[m]};
+          runs.push_back(std::move(run));
+        }
+  }
+  if (root.contains("points")) {
+    const json& points = root["points"];
+    if (!points.is_array()) wrong_type("/points", points, "a list of {\"S\", \"I\", \"mu_p\"}");
+    if (points.empty()) throw SweepError("/points", "[]", "must not be empty");
+    if (runs.size() + points.size() > kMaxRuns)
+      throw SweepError("/points", "", "the sweep has more than " + std::to_string(kMaxRuns) + " runs");
+    json canonical_points = json::array();
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const std::string path = child("/points", k);
+      require_object(path, points[k], kAxes);
+      SourcedRun run{base, base_sources};
+      json canonical_point = json::object();
+      for (const auto& axis : kAxes) {
+        if (!points[k].contains(axis))
+          throw SweepError(path, shown(points[k]), "needs \"" + axis + "\" (a point gives S, I and mu_p)");
+        axis_value(run.parameters.point, axis) = number(child(path, axis), points[k][axis]);
+        run.sources[axis] = {child(path, axis), shown(points[k][axis])};
+        canonical_point[axis] = axis_value(run.parameters.point, axis);
+      }
+      canonical_points.push_back(canonical_point);
+      runs.push_back(std::move(run));
+    }
+    canonical["points"] = canonical_points;
+  }
+
+  for (const auto& run : runs) validate_run(run);
+  spec.runs.reserve(runs.size());
+  for (auto& run : runs) spec.runs.push_back(run.parameters);
+  spec.definition = canonical.dump(2);
+  return spec;
+}
+
+SweepSpec load_sweep_file(const std::string& file_path) {
+  std::ifstream in(file_path, std::ios::binary);
+  if (!in) throw SweepError("", "", "cannot read sweep file " + file_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string stem = file_path;
+  if (auto slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
+  if (auto dot = stem.rfind('.'); dot != std::string::npos && dot > 0) stem = stem.substr(0, dot);
+  return parse_sweep(text.str(), stem.empty() ? "sweep" : stem);
+}
+
+std::string single_run_sweep(const engine::RunParameters& run) {
+  // The same field table that reads sweep files writes the run back, so every parameter
+  // round-trips through parse_sweep.
+  json sweep = json::object();
+  sweep["name"] = "run";
+  for (const auto& section : sections()) {
+    json values = json::object();
+    for (const auto& field : section.fields) values[field.key] = field.write(run);
+    sweep[section.key] = values;
+  }
+  sweep["points"] = json::array(
+      {{{"S", run.point.stiffness}, {"I", run.point.inertial_number}, {"mu_p", run.point.friction}}});
+  return sweep.dump();
+}
+
+}  // namespace granular::sweeps

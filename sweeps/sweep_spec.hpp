@@ -1,0 +1,59 @@
+#pragma once
+// A sweep file (DESIGN.md §3) parsed, validated as a whole and expanded into runs.
+//
+//   {"name": "demo",
+//    "grid": {"S": [100, 1000], "I": {"logspace": [0.001, 0.1], "count": 3}, "mu_p": [0, 0.4]},
+//    "points": [{"S": 1e4, "I": 1e-3, "mu_p": 0.4}],          (optional, added to the grid)
+//    "system": {...}, "convergence": {...}, "measure": {...},  (optional, defaults below)
+//    "priority": 0, "comment": "free text, e.g. the cost in core-hours"}
+//
+// Nothing runs before the whole file has passed: every value is checked for its type and its
+// rule, every expanded run passes engine::validate(), and the first broken rule is reported as
+// "<JSON pointer>: <value> <rule>", e.g. "/grid/S/1: -5 must be > 0".
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/parameters.hpp"
+
+namespace granular::sweeps {
+
+class SweepError : public std::invalid_argument {
+ public:
+  SweepError(std::string path, std::string value, std::string rule);
+  const std::string& path() const { return path_; }    // JSON pointer, "" for the whole file
+  const std::string& value() const { return value_; }  // the offending value as JSON text
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string path_, value_, rule_;
+};
+
+// Defaults of a sweep file: the values of the DESIGN.md §3 example where it gives them (a small
+// cell, moderate strains), the engine's defaults otherwise.
+engine::RunParameters default_sweep_run();
+
+struct SweepSpec {
+  std::string name;
+  std::string comment;
+  int priority = 0;                         // higher runs first when the scheduler orders by it
+  std::vector<engine::RunParameters> runs;  // grid (S outer, I, mu_p inner), then points
+  std::string definition;                   // canonical JSON (defaults filled in) for the store
+};
+
+// `default_name` is used when the file has no "name" (e.g. the file's stem).
+SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name = "sweep");
+
+// Reads and parses a file; unreadable files are a SweepError with an empty path.
+SweepSpec load_sweep_file(const std::string& file_path);
+
+// A sweep file describing exactly this one run ("points" with one point, every section in
+// full): what a remote worker receives; parse_sweep() of it gives the run back bit-exactly.
+std::string single_run_sweep(const engine::RunParameters& run);
+
+// Limits that keep a typo (count 1e9) from filling the disk.
+inline constexpr int kMaxAxisCount = 1000;
+inline constexpr std::size_t kMaxRuns = 100000;
+
+}  // namespace granular::sweeps

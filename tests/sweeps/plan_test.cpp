@@ -1,0 +1,209 @@
+// The scheduling plan driven by a fake runner: no physics, only the order and bookkeeping.
+#include "sweeps/plan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <deque>
+#include <map>
+
+namespace granular::sweeps {
+namespace {
+
+// Runs tickets "instantly": wait() ends the oldest running ticket with the next outcome scripted
+// for its id (finished when nothing is scripted). It records what it saw.
+class FakeRunner : public Runner {
+ public:
+  explicit FakeRunner(std::size_t slots) : slots_(slots) {}
+  std::size_t slots() const override { return slots_; }
+  void start(const RunTicket& ticket) override {
+    started.push_back(ticket);
+    running_.push_back(ticket.id);
+    max_concurrent = std::max(max_concurrent, running_.size());
+  }
+  Completion wait() override {
+    std::string id = running_.front();
+    running_.pop_front();
+    Outcome outcome = Outcome::finished;
+    if (stopping_) outcome = Outcome::interrupted;
+    else if (auto& script = scripted[id]; !script.empty()) outcome = script.front(), script.pop_front();
+    if (outcome == Outcome::finished) ++finished_count[id];
+    ++completions;
+    return {id, outcome};
+  }
+  void stop() override { stopping_ = true; }
+
+  std::map<std::string, std::deque<Outcome>> scripted;
+  std::vector<RunTicket> started;
+  std::map<std::string, int> finished_count;
+  std::size_t max_concurrent = 0, completions = 0;
+
+ private:
+  std::size_t slots_;
+  std::deque<std::string> running_;
+  bool stopping_ = false;
+};
+
+std::vector<std::string> ids_of(const std::vector<RunTicket>& tickets) {
+  std::vector<std::string> ids;
+  for (const auto& t : tickets) ids.push_back(t.id);
+  return ids;
+}
+
+auto never = [] { return false; };
+
+std::string numbered(int k) {
+  std::string id = "r";
+  id.append(std::to_string(k));  // not "r" + to_string(k): GCC 12 -O3 warns falsely (PR 105651)
+  return id;
+}
+
+TEST(Plan, StartsCheapestFirstByDefault) {
+  Plan plan({{"c", 30}, {"a", 10}, {"d", 40}, {"b", 20}});
+  FakeRunner runner(1);
+  EXPECT_EQ(drive(plan, runner, never), 4u);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_TRUE(plan.done());
+  EXPECT_EQ(plan.counts().finished, 4u);
+}
+
+TEST(Plan, OrdersByPriorityThenCost) {
+  Plan plan({{"cheap-low", 1, 0}, {"dear-high", 100, 5}, {"cheap-high", 2, 5}, {"mid", 50, 1}},
+            {.order = Order::priority});
+  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
+  FakeRunner runner(1);
+  drive(plan, runner, never);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
+}
+
+TEST(Plan, EqualCostsStartInIdOrderSoThePlanIsReproducible) {
+  Plan plan({{"z", 1}, {"m", 1}, {"a", 1}});
+  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"a", "m", "z"}));
+}
+
+TEST(Plan, IdenticalRunIdsAreOneRun) {
+  Plan plan({{"x", 5}, {"y", 1}, {"x", 1}, {"y", 9}});
+  EXPECT_EQ(plan.size(), 2u);
+  EXPECT_EQ(plan.run("x").cost, 5);  // the first description wins
+  FakeRunner runner(2);
+  EXPECT_EQ(drive(plan, runner, never), 2u);
+  EXPECT_EQ(runner.finished_count["x"], 1);
+  EXPECT_EQ(runner.finished_count["y"], 1);
+}
+
+TEST(Plan, NeverRunsMoreThanTheRunnerHasSlots) {
+  std::vector<RunDescription> runs;
+  for (int k = 0; k < 10; ++k) runs.push_back({numbered(k), double(k)});
+  Plan plan(runs);
+  FakeRunner runner(3);
+  drive(plan, runner, never);
+  EXPECT_EQ(runner.max_concurrent, 3u);
+  EXPECT_EQ(runner.started.size(), 10u);
+}
+
+TEST(Plan, FailedRunsAreNotRetriedUnlessAsked) {
+  Plan plan({{"bad", 1}, {"good", 2}});
+  FakeRunner runner(1);
+  runner.scripted["bad"] = {Outcome::failed};
+  EXPECT_EQ(drive(plan, runner, never), 2u);
+  EXPECT_EQ(plan.run("bad").state, RunState::failed);
+  EXPECT_EQ(plan.run("bad").attempts, 1);
+  EXPECT_EQ(plan.run("good").state, RunState::finished);  // the campaign went on
+  EXPECT_TRUE(plan.done());
+}
+
+TEST(Plan, RetryGivesAFailedRunMoreAttemptsUpToTheMaximum) {
+  Plan plan({{"flaky", 1}, {"hopeless", 2}}, {.retry_failed = true, .max_attempts = 3});
+  FakeRunner runner(1);
+  runner.scripted["flaky"] = {Outcome::failed, Outcome::failed};  // third attempt succeeds
+  runner.scripted["hopeless"] = {Outcome::failed, Outcome::failed, Outcome::failed, Outcome::failed};
+  drive(plan, runner, never);
+  EXPECT_EQ(plan.run("flaky").state, RunState::finished);
+  EXPECT_EQ(plan.run("hopeless").state, RunState::failed);
+  EXPECT_EQ(plan.run("hopeless").attempts, 3);
+  std::vector<int> attempts;
+  for (const auto& t : runner.started)
+    if (t.id == "hopeless") attempts.push_back(t.attempt);
+  EXPECT_EQ(attempts, (std::vector<int>{1, 2, 3}));
+}
+
+TEST(Plan, RetryAppliesToRunsThatFailedInAnEarlierSession) {
+  std::vector<RunDescription> stored = {{"old-failure", 1, 0, RunState::failed, 1},
+                                        {"exhausted", 1, 0, RunState::failed, 3}};
+  EXPECT_TRUE(Plan(stored).ready().empty());
+  Plan retrying(stored, {.retry_failed = true, .max_attempts = 3});
+  EXPECT_EQ(retrying.ready(), (std::vector<std::string>{"old-failure"}));
+  EXPECT_EQ(retrying.next()->attempt, 2);
+}
+
+TEST(Plan, CancelledPendingRunsNeverStart) {
+  Plan plan({{"a", 1}, {"b", 2}, {"c", 3}});
+  plan.cancel("b");
+  FakeRunner runner(1);
+  drive(plan, runner, never);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "c"}));
+  EXPECT_EQ(plan.run("b").state, RunState::cancelled);
+  EXPECT_EQ(plan.counts().cancelled, 1u);
+}
+
+TEST(Plan, ARunCancelledWhileRunningIsCancelledWhenItStopsUnlessItFinished) {
+  Plan plan({{"a", 1}, {"b", 2}});
+  auto a = plan.next(), b = plan.next();
+  ASSERT_TRUE(a && b);
+  plan.cancel_all();
+  plan.complete("a", Outcome::interrupted);
+  plan.complete("b", Outcome::finished);
+  EXPECT_EQ(plan.run("a").state, RunState::cancelled);
+  EXPECT_EQ(plan.run("b").state, RunState::finished);
+  EXPECT_TRUE(plan.done());
+}
+
+TEST(Plan, CompletingARunThatIsNotRunningIsAProgrammingError) {
+  Plan plan({{"a", 1}});
+  EXPECT_THROW(plan.complete("a", Outcome::finished), std::logic_error);
+  EXPECT_THROW(plan.complete("nope", Outcome::finished), std::logic_error);
+}
+
+TEST(Plan, StopInterruptsRunningRunsWhichStayPendingWithoutSpendingAnAttempt) {
+  Plan plan({{"a", 1}, {"b", 2}, {"c", 3}, {"d", 4}});
+  FakeRunner runner(2);
+  std::size_t polls = 0;
+  // Stop on the third poll: two runs have finished by then, two are left.
+  drive(plan, runner, [&] { return ++polls > 2; });
+  auto counts = plan.counts();
+  EXPECT_EQ(counts.running, 0u);
+  EXPECT_EQ(counts.finished + counts.pending, 4u);
+  EXPECT_GE(counts.pending, 2u);
+  for (const auto& id : {"a", "b", "c", "d"}) EXPECT_EQ(plan.run(id).attempts, 0);
+}
+
+TEST(Plan, ResumeAfterInterruptionRunsEveryRunExactlyOnce) {
+  std::vector<RunDescription> stored;
+  for (int k = 0; k < 12; ++k) stored.push_back({numbered(k), double(12 - k)});
+  FakeRunner runner(2);
+  // Several sessions, each stopped after a few polls; a session rebuilds its plan from the
+  // stored states, as `granular run` does after a crash or a SIGTERM.
+  for (int session = 0; session < 20; ++session) {
+    Plan plan(stored);
+    if (plan.done()) break;
+    std::size_t polls = 0;
+    FakeRunner session_runner(2);
+    drive(plan, session_runner, [&] { return ++polls > 3; });
+    for (auto& run : stored) run.state = plan.run(run.id).state;
+    for (const auto& [id, count] : session_runner.finished_count) runner.finished_count[id] += count;
+  }
+  for (const auto& run : stored) {
+    EXPECT_EQ(run.state, RunState::finished) << run.id;
+    EXPECT_EQ(runner.finished_count[run.id], 1) << run.id;
+  }
+}
+
+TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
+  Plan plan({{"orphan", 1, 0, RunState::running}, {"done", 1, 0, RunState::finished}});
+  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"orphan"}));
+  EXPECT_EQ(plan.counts().pending, 1u);
+  EXPECT_EQ(plan.counts().finished, 1u);
+}
+
+}  // namespace
+}  // namespace granular::sweeps

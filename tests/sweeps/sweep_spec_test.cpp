@@ -1,0 +1,388 @@
+// Sweep files: expansion, defaults, the canonical definition, every refusal rule with its
+// message, and a fuzz pass over mutated example files.
+#include "sweeps/sweep_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace granular::sweeps {
+namespace {
+
+using nlohmann::json;
+
+std::string example_path(const std::string& name) {
+  return std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/" + name + ".json";
+}
+
+json example(const std::string& name) {
+  std::ifstream in(example_path(name));
+  return json::parse(in);
+}
+
+// The message of the refusal of `text`, or "" if it was accepted.
+std::string refusal(const std::string& text) {
+  try {
+    parse_sweep(text);
+  } catch (const SweepError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+std::string refusal(const json& sweep) { return refusal(sweep.dump()); }
+std::string refusal(const char* text) { return refusal(std::string(text)); }
+
+const json kMinimal = json::parse(R"({"grid": {"S": [1000], "I": [0.01], "mu_p": [0.4]}})");
+
+json with(json base, const std::string& pointer, const json& value) {
+  base[json::json_pointer(pointer)] = value;
+  return base;
+}
+
+json without(json base, const std::string& pointer) {
+  json::json_pointer p(pointer);
+  base[p.parent_pointer()].erase(p.back());
+  return base;
+}
+
+TEST(SweepSpec, TheDemoExpandsToTheGridWithSOuterAndMuPInner) {
+  SweepSpec spec = load_sweep_file(example_path("demo"));
+  EXPECT_EQ(spec.name, "demo");
+  json demo = example("demo");
+  const std::size_t n_I = demo["grid"]["I"]["count"];
+  ASSERT_EQ(spec.runs.size(), 2 * n_I * 2);
+  EXPECT_EQ(spec.runs.front().point.stiffness, 100);
+  EXPECT_EQ(spec.runs.front().point.friction, 0.0);
+  EXPECT_EQ(spec.runs[1].point.friction, 0.4);
+  EXPECT_EQ(spec.runs.back().point.stiffness, 1000);
+  EXPECT_EQ(spec.runs.back().point.inertial_number, demo["grid"]["I"]["logspace"][1].get<double>());
+  for (const auto& run : spec.runs) EXPECT_EQ(run.system.grains, demo["system"]["grains"].get<int>());
+}
+
+TEST(SweepSpec, EveryExampleIsValidAndSaysWhatItCosts) {
+  for (const auto* name : {"demo", "paper_frictionless", "paper_frictional", "paper_full"}) {
+    SweepSpec spec = load_sweep_file(example_path(name));
+    EXPECT_FALSE(spec.runs.empty()) << name;
+    EXPECT_NE(spec.comment.find("core-hour"), std::string::npos) << name << ": " << spec.comment;
+  }
+  SweepSpec full = load_sweep_file(example_path("paper_full"));
+  std::set<double> S, I, mu_p;
+  for (const auto& run : full.runs) {
+    S.insert(run.point.stiffness), I.insert(run.point.inertial_number), mu_p.insert(run.point.friction);
+  }
+  EXPECT_EQ(*S.begin(), 20);
+  EXPECT_EQ(*S.rbegin(), 2e4);
+  EXPECT_EQ(*I.begin(), 1e-5);
+  EXPECT_EQ(*I.rbegin(), 0.1);
+  EXPECT_EQ(mu_p.size(), 8u);
+  EXPECT_EQ(*mu_p.begin(), 0);
+  EXPECT_EQ(*mu_p.rbegin(), 4);
+}
+
+TEST(SweepSpec, LogspaceIsGeometricWithExactEndpoints) {
+  auto spec = parse_sweep(with(kMinimal, "/grid/I", json::parse(R"({"logspace": [1e-5, 0.1], "count": 5})")).dump());
+  ASSERT_EQ(spec.runs.size(), 5u);
+  EXPECT_EQ(spec.runs[0].point.inertial_number, 1e-5);
+  EXPECT_EQ(spec.runs[4].point.inertial_number, 0.1);
+  for (int k = 1; k < 5; ++k)
+    EXPECT_NEAR(spec.runs[k].point.inertial_number / spec.runs[k - 1].point.inertial_number, 10.0, 1e-9);
+}
+
+TEST(SweepSpec, LinspaceIsEvenlySpaced) {
+  auto spec = parse_sweep(with(kMinimal, "/grid/mu_p", json::parse(R"({"linspace": [0, 1], "count": 5})")).dump());
+  ASSERT_EQ(spec.runs.size(), 5u);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(spec.runs[k].point.friction, 0.25 * k, 1e-15);
+  auto single = parse_sweep(with(kMinimal, "/grid/mu_p", json::parse(R"({"linspace": [0.3, 0.3], "count": 1})")).dump());
+  ASSERT_EQ(single.runs.size(), 1u);
+  EXPECT_EQ(single.runs[0].point.friction, 0.3);
+}
+
+TEST(SweepSpec, EverythingButTheGridHasADefault) {
+  auto spec = parse_sweep(R"({"grid": {"I": [0.01, 0.1]}})");
+  ASSERT_EQ(spec.runs.size(), 2u);
+  engine::RunParameters defaults = default_sweep_run();
+  engine::StatePoint engine_point;
+  for (const auto& run : spec.runs) {
+    EXPECT_EQ(run.point.stiffness, engine_point.stiffness);  // an axis left out: engine default
+    EXPECT_EQ(run.point.friction, engine_point.friction);
+    EXPECT_EQ(run.system.grains, 500);  // DESIGN.md §3 example
+    EXPECT_EQ(run.system.height, 25);
+    EXPECT_EQ(run.convergence.max_strain, 20);
+    EXPECT_EQ(run.convergence.rel_tol, 0.02);
+    EXPECT_EQ(run.system.dt_fraction, engine::SystemParameters{}.dt_fraction);  // engine default
+    EXPECT_EQ(run.system.seed, defaults.system.seed);
+  }
+  EXPECT_EQ(spec.name, "sweep");
+  EXPECT_EQ(spec.priority, 0);
+}
+
+TEST(SweepSpec, GivenSectionValuesReachEveryRun) {
+  json sweep = kMinimal;
+  sweep["system"] = {{"grains", 300}, {"seed", 7}, {"dt_fraction", 0.01}};
+  sweep["convergence"] = {{"max_strain", 12}, {"rel_tol", 0}};
+  sweep["measure"] = {{"gamma_pdf", false}, {"sample_strain", 0.02}};
+  sweep["priority"] = 3;
+  sweep["name"] = "mine";
+  auto spec = parse_sweep(sweep.dump());
+  ASSERT_EQ(spec.runs.size(), 1u);
+  const auto& run = spec.runs[0];
+  EXPECT_EQ(run.system.grains, 300);
+  EXPECT_EQ(run.system.seed, 7u);
+  EXPECT_EQ(run.system.dt_fraction, 0.01);
+  EXPECT_EQ(run.convergence.max_strain, 12);
+  EXPECT_EQ(run.convergence.rel_tol, 0);
+  EXPECT_FALSE(run.measure.gamma_pdf);
+  EXPECT_EQ(run.measure.sample_strain, 0.02);
+  EXPECT_EQ(spec.priority, 3);
+  EXPECT_EQ(spec.name, "mine");
+}
+
+TEST(SweepSpec, PointsAreAnExplicitSetAddedAfterTheGrid) {
+  json sweep = kMinimal;
+  sweep["points"] = json::parse(R"([{"S": 50, "I": 0.001, "mu_p": 0}, {"S": 2e4, "I": 0.1, "mu_p": 4}])");
+  auto spec = parse_sweep(sweep.dump());
+  ASSERT_EQ(spec.runs.size(), 3u);
+  EXPECT_EQ(spec.runs[1].point.stiffness, 50);
+  EXPECT_EQ(spec.runs[2].point.friction, 4);
+  auto only_points = parse_sweep(without(sweep, "/grid").dump());
+  EXPECT_EQ(only_points.runs.size(), 2u);
+}
+
+TEST(SweepSpec, IntegersMayBeWrittenAsIntegralNumbers) {
+  auto spec = parse_sweep(with(kMinimal, "/system/grains", 300.0).dump());
+  EXPECT_EQ(spec.runs[0].system.grains, 300);
+}
+
+TEST(SweepSpec, TheCanonicalDefinitionIgnoresLayoutAndKeyOrderAndReparsesToTheSameRuns) {
+  std::string a = R"({"name":"x","grid":{"S":[100,1000],"I":[0.01]},"system":{"seed":3,"grains":300}})";
+  std::string b = "{\n  \"system\": {\"grains\": 300, \"seed\": 3},\n  \"grid\": {\"I\": [0.01], \"S\": [100, 1000]},\n  \"name\": \"x\"\n}";
+  auto spec_a = parse_sweep(a), spec_b = parse_sweep(b);
+  EXPECT_EQ(spec_a.definition, spec_b.definition);
+  auto again = parse_sweep(spec_a.definition);
+  EXPECT_EQ(again.definition, spec_a.definition);
+  ASSERT_EQ(again.runs.size(), spec_a.runs.size());
+  json definition = json::parse(spec_a.definition);
+  EXPECT_EQ(definition["convergence"]["max_strain"], 20);  // defaults written out
+  EXPECT_EQ(definition["system"]["grains"], 300);
+}
+
+TEST(SweepSpec, ANamelessFileIsNamedAfterItsFile) {
+  std::string path = ::testing::TempDir() + "/my_sweep.json";
+  std::ofstream(path) << kMinimal.dump();
+  EXPECT_EQ(load_sweep_file(path).name, "my_sweep");
+  EXPECT_EQ(refusal(kMinimal), "");
+}
+
+// ---- refusals: path, value, rule ----
+
+struct Case {
+  json sweep;
+  std::string message;
+};
+
+TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
+  const std::vector<Case> cases = {
+      {with(kMinimal, "/grid/S", json::parse("[100, -5]")), "/grid/S/1: -5 must be > 0"},
+      {with(kMinimal, "/gird", 1), "/gird: unknown key (did you mean \"grid\"?)"},
+      {with(kMinimal, "/system", {{"grain", 10}}), "/system/grain: unknown key (did you mean \"grains\"?)"},
+      {with(kMinimal, "/convergence", {{"maxstrain", 10}}),
+       "/convergence/maxstrain: unknown key (did you mean \"max_strain\"?)"},
+      {with(kMinimal, "/grid/mu", json::array({0})), "/grid/mu: unknown key (did you mean \"mu_p\"?)"},
+      {with(kMinimal, "/zzzzzz", 1),
+       "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure)"},
+      {with(kMinimal, "/system/grains", "500"), "/system/grains: \"500\" must be a number, not a string"},
+      {with(kMinimal, "/system/grains", 2.5), "/system/grains: 2.5 must be an integer"},
+      {with(kMinimal, "/system/grains", -3), "/system/grains: -3 must be >= 1"},
+      {with(kMinimal, "/system/seed", -1), "/system/seed: -1 must be >= 0"},
+      {with(kMinimal, "/system/height", "NaN"), "/system/height: \"NaN\" must be a number, not a string"},
+      {with(kMinimal, "/system/height", nullptr), "/system/height: null must be a number, not null"},
+      {with(kMinimal, "/measure/gamma_pdf", 1), "/measure/gamma_pdf: 1 must be true or false, not a number"},
+      {with(kMinimal, "/system", json::array()), "/system: [] must be an object, not a list"},
+      {with(kMinimal, "/grid", json::object()), "/grid: {} must not be empty: give at least one of S, I, mu_p"},
+      {with(kMinimal, "/grid/S", json::array()), "/grid/S: [] must not be empty"},
+      {with(kMinimal, "/grid/S", 1000),
+       "/grid/S: 1000 must be a list of numbers or {\"logspace\"|\"linspace\": [a, b], \"count\": n}, not a number"},
+      {with(kMinimal, "/grid/S", json::parse("[100, 100]")), "/grid/S/1: 100 appears twice in the axis (runs must differ)"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0, 0.1], "count": 3})")),
+       "/grid/I/logspace/0: 0 must be > 0 for logspace"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.1], "count": 3})")),
+       "/grid/I/logspace: [0.1] must have exactly 2 values [a, b]"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.001, 0.1]})")),
+       "/grid/I: {\"logspace\":[0.001,0.1]} needs \"count\": n"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.001, 0.1], "count": 0})")),
+       "/grid/I/count: 0 must be >= 1"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.001, 0.1], "count": 100000})")),
+       "/grid/I/count: 100000 must be <= 1000"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.1, 0.1], "count": 3})")),
+       "/grid/I/logspace: [0.1,0.1] needs a != b when count > 1"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.001, 0.1], "linspace": [0, 1], "count": 3})")),
+       "/grid/I: {\"count\":3,\"linspace\":[0,1],\"logspace\":[0.001,0.1]} must have one of \"logspace\" or \"linspace\", not both"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"count": 3})")),
+       "/grid/I: {\"count\":3} must have \"logspace\": [a, b] or \"linspace\": [a, b]"},
+      {with(kMinimal, "/grid/I", json::parse(R"({"logspace": [0.001, 0.1], "cout": 3})")),
+       "/grid/I/cout: unknown key (did you mean \"count\"?)"},
+      {without(kMinimal, "/grid"), "/grid: is missing: give \"grid\" (axes S, I, mu_p) or \"points\""},
+      {with(kMinimal, "/points", json::object()),
+       "/points: {} must be a list of {\"S\", \"I\", \"mu_p\"}, not an object"},
+      {with(kMinimal, "/points", json::array()), "/points: [] must not be empty"},
+      {with(kMinimal, "/points", json::parse(R"([{"S": 100, "I": 0.01}])")),
+       "/points/0: {\"I\":0.01,\"S\":100} needs \"mu_p\" (a point gives S, I and mu_p)"},
+      {with(kMinimal, "/name", 5), "/name: 5 must be a string, not a number"},
+      {with(kMinimal, "/name", ""), "/name: \"\" must not be empty"},
+      {with(kMinimal, "/comment", json::array()), "/comment: [] must be a string, not a list"},
+      {with(kMinimal, "/priority", 0.5), "/priority: 0.5 must be an integer"},
+      {with(with(kMinimal, "/grid/S", json::parse(R"({"logspace": [10, 1e4], "count": 1000})")), "/grid/I",
+            json::parse(R"({"logspace": [1e-5, 0.1], "count": 1000})")),
+       "/grid: expands to 1000000 runs, more than 100000"},
+  };
+  for (const auto& c : cases) EXPECT_EQ(refusal(c.sweep), c.message) << c.sweep.dump();
+}
+
+TEST(SweepSpecRefusal, EngineRulesAreReportedAtTheJsonPathOfTheValue) {
+  // The rule's words are the engine's; the path and the value are the sweep file's.
+  auto expect_at = [](const json& sweep, const std::string& prefix) {
+    std::string message = refusal(sweep);
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+    EXPECT_GT(message.size(), prefix.size()) << "no rule in: " << message;
+  };
+  expect_at(with(kMinimal, "/system/restitution", 1.5), "/system/restitution: 1.5 ");
+  expect_at(with(kMinimal, "/system/polydispersity", 1.2), "/system/polydispersity: 1.2 ");
+  expect_at(with(kMinimal, "/grid/I/0", -0.01), "/grid/I/0: -0.01 ");
+  expect_at(with(kMinimal, "/measure/sample_strain", -1), "/measure/sample_strain: -1 ");
+  expect_at(with(kMinimal, "/system/height", 0), "/system/height: 0 ");
+  expect_at(with(kMinimal, "/points", json::parse(R"([{"S": 100, "I": 0.01, "mu_p": -1}])")), "/points/0/mu_p: -1 ");
+  // A generated value points at its axis.
+  expect_at(with(kMinimal, "/grid/I", json::parse(R"({"linspace": [-0.1, 0.1], "count": 3})")), "/grid/I: ");
+}
+
+TEST(SweepSpecRefusal, SyntaxErrorsAndNonObjectsAreRefusedAsTheWholeFile) {
+  EXPECT_EQ(refusal("[1, 2]"), "/: [1,2] must be an object, not a list");
+  std::string broken = refusal("{\"grid\": {\"S\": [1,}");
+  EXPECT_EQ(broken.rfind("/: not valid JSON: parse error at line 1, column 19", 0), 0u) << broken;
+  EXPECT_EQ(refusal("{\"grid\": {\"S\": [1e400]}}"), "/: not valid JSON: number overflow parsing '1e400'");
+  EXPECT_THROW(load_sweep_file("/nonexistent/sweep.json"), SweepError);
+}
+
+// ---- fuzz: thousands of mutated example files ----
+
+class Mutator {
+ public:
+  explicit Mutator(std::uint32_t seed) : random_(seed) {}
+
+  void mutate(json& document) {
+    std::vector<json::json_pointer> places;
+    collect(document, json::json_pointer(), places);
+    const auto& place = places[pick(places.size())];
+    json& target = document[place];
+    switch (pick(7)) {
+      case 0:  // delete a key or an element
+        if (!place.empty()) {
+          json& parent = document[place.parent_pointer()];
+          if (parent.is_object()) parent.erase(place.back());
+          else parent.erase(parent.begin() + static_cast<long>(pick(parent.size())));
+        }
+        break;
+      case 1: target = swapped_type(); break;  // a value of another type
+      case 2:                                   // a key with a typo
+        if (!place.empty() && document[place.parent_pointer()].is_object()) {
+          json& parent = document[place.parent_pointer()];
+          std::string key = place.back();
+          json value = parent[key];
+          parent.erase(key);
+          parent[typo(key)] = value;
+        }
+        break;
+      case 3:  // negative
+        if (target.is_number()) target = -target.get<double>();
+        break;
+      case 4:  // huge or tiny
+        if (target.is_number()) target = target.get<double>() * (pick(2) ? 1e300 : 1e-300);
+        break;
+      case 5:  // zero or an odd integer
+        target = pick(2) ? json(0) : json(std::int64_t(-9000000000000000000));
+        break;
+      default:  // an unknown key
+        if (target.is_object()) target[typo("grid")] = 1;
+        break;
+    }
+  }
+
+ private:
+  std::size_t pick(std::size_t n) { return n == 0 ? 0 : random_() % n; }
+
+  void collect(const json& value, const json::json_pointer& here, std::vector<json::json_pointer>& out) {
+    out.push_back(here);
+    if (value.is_object())
+      for (const auto& [key, item] : value.items()) collect(item, here / key, out);
+    else if (value.is_array())
+      for (std::size_t k = 0; k < value.size(); ++k) collect(value[k], here / k, out);
+  }
+
+  json swapped_type() {
+    switch (pick(8)) {
+      case 0: return "NaN";
+      case 1: return "-inf";
+      case 2: return nullptr;
+      case 3: return true;
+      case 4: return json::array();
+      case 5: return json::object();
+      case 6: return "1000";
+      default: return json::array({1, "x", nullptr});
+    }
+  }
+
+  std::string typo(std::string key) {
+    if (key.empty()) return "x";
+    std::size_t at = pick(key.size());
+    switch (pick(3)) {
+      case 0: key.erase(at, 1); break;
+      case 1: key.insert(at, 1, 'x'); break;
+      default: key[at] = key[at] == 'q' ? 'z' : 'q'; break;
+    }
+    return key.empty() ? "x" : key;
+  }
+
+  std::mt19937 random_;
+};
+
+TEST(SweepSpecFuzz, MutatedExamplesAreAcceptedOrRefusedWithAJsonPath) {
+  const std::vector<std::string> names = {"demo", "paper_frictionless", "paper_frictional"};
+  std::vector<json> originals;
+  for (const auto& name : names) originals.push_back(example(name));
+  std::set<std::string> roots = {"name", "comment", "priority", "grid", "points", "system", "convergence", "measure"};
+  Mutator mutator(12345);
+  std::size_t accepted = 0, refused = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    json document = originals[trial % originals.size()];
+    for (int m = 0, n = 1 + trial % 3; m < n; ++m) mutator.mutate(document);
+    if (!document.is_object()) document = json::object();
+    const std::string text = document.dump();
+    try {
+      SweepSpec spec = parse_sweep(text);
+      ++accepted;
+      ASSERT_FALSE(spec.runs.empty()) << text;
+      for (const auto& run : spec.runs) ASSERT_NO_THROW(engine::validate(run)) << text;
+    } catch (const SweepError& error) {
+      ++refused;
+      const std::string message = error.what();
+      ASSERT_FALSE(error.path().empty()) << message << "\n" << text;
+      ASSERT_EQ(error.path()[0], '/') << message;
+      ASSERT_EQ(message.rfind(error.path() + ": ", 0), 0u) << message;
+      ASSERT_GT(error.rule().size(), 5u) << message;
+      // The path points into the file: its first segment is a key the file has, or the one it lacks.
+      std::string first = error.path().substr(1, error.path().find('/', 1) - 1);
+      ASSERT_TRUE(document.contains(first) || roots.count(first)) << message << "\n" << text;
+    }
+  }
+  EXPECT_GT(accepted, 100u);
+  EXPECT_GT(refused, 1000u);
+}
+
+}  // namespace
+}  // namespace granular::sweeps
