@@ -1,0 +1,82 @@
+// Checkpoints: a run stopped anywhere and restored finishes bit-identical; damaged blobs are
+// refused with a reason.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "engine/simulation.hpp"
+#include "tests/engine/run_fixture.hpp"
+
+namespace granular::engine {
+namespace {
+
+using testing::expect_identical;
+using testing::run_to_end;
+using testing::small_run;
+
+// Steps at which a small run first is in each phase (found by stepping one at a time).
+std::map<Phase, std::uint64_t> phase_starts() {
+  Simulation probe(small_run());
+  std::map<Phase, std::uint64_t> starts{{Phase::preparing, 0}};
+  while (!probe.done()) {
+    const Progress p = probe.advance(1);
+    starts.emplace(p.phase, p.steps);
+  }
+  return starts;
+}
+
+TEST(Checkpoint, RestoredRunFinishesBitIdenticalFromAnyStopPoint) {
+  Simulation reference(small_run());
+  run_to_end(reference);
+  const std::vector<std::byte> final_state = reference.checkpoint();
+
+  // Stop points in preparation, right after it, in the transient, at and after the start of
+  // measuring.
+  auto starts = phase_starts();
+  ASSERT_TRUE(starts.count(Phase::transient) && starts.count(Phase::measuring));
+  const std::uint64_t transient = starts[Phase::transient], measuring = starts[Phase::measuring];
+  const std::uint64_t stops[] = {1, transient / 2, transient, (transient + measuring) / 2, measuring,
+                                 measuring + 123};
+  for (std::uint64_t stop : stops) {
+    Simulation first(small_run());
+    first.advance(stop);
+    ASSERT_FALSE(first.done());
+    const std::vector<std::byte> blob = first.checkpoint();
+    Simulation restored = Simulation::restore(blob);
+    EXPECT_EQ(restored.checkpoint(), blob) << "stop " << stop;
+    EXPECT_EQ(restored.progress().steps, stop);
+    run_to_end(restored);
+    EXPECT_EQ(restored.checkpoint(), final_state) << "stop " << stop << " phase " << to_string(first.progress().phase);
+    expect_identical(restored.results(), reference.results());
+  }
+}
+
+TEST(Checkpoint, DamagedBlobsAreRefused) {
+  Simulation simulation(small_run());
+  simulation.advance(100);
+  const std::vector<std::byte> blob = simulation.checkpoint();
+
+  std::vector<std::byte> flipped = blob;
+  flipped[flipped.size() / 2] ^= std::byte{1};
+  EXPECT_THROW(Simulation::restore(flipped), CheckpointError);
+
+  const std::vector<std::byte> truncated(blob.begin(), blob.end() - 8);
+  EXPECT_THROW(Simulation::restore(truncated), CheckpointError);
+
+  std::vector<std::byte> foreign = blob;
+  foreign[0] = std::byte{'X'};
+  EXPECT_THROW(Simulation::restore(foreign), CheckpointError);
+
+  EXPECT_THROW(Simulation::restore({}), CheckpointError);
+
+  run_to_end(simulation);
+  EXPECT_THROW(Simulation::restore(simulation.prepared_packing()), CheckpointError);  // a packing, not a state
+  try {
+    Simulation::restore(flipped);
+  } catch (const CheckpointError& error) {
+    EXPECT_NE(std::string(error.what()).find("checksum"), std::string::npos) << error.what();
+  }
+}
+
+}  // namespace
+}  // namespace granular::engine

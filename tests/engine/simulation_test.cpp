@@ -1,0 +1,191 @@
+// Whole runs: determinism, chunking, phases, statuses, validation, prepared packings, extend.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/simulation.hpp"
+#include "tests/engine/run_fixture.hpp"
+
+namespace granular::engine {
+namespace {
+
+using testing::expect_identical;
+using testing::run_to_end;
+using testing::small_run;
+
+TEST(Simulation, RunsThroughItsPhasesAndReportsFiniteStatistics) {
+  Simulation simulation(small_run());
+  EXPECT_EQ(simulation.progress().phase, Phase::preparing);
+  bool saw_transient = false, saw_measuring = false;
+  while (!simulation.done()) {
+    const Progress p = simulation.advance(200);
+    saw_transient |= p.phase == Phase::transient;
+    saw_measuring |= p.phase == Phase::measuring;
+  }
+  EXPECT_TRUE(saw_transient);
+  EXPECT_TRUE(saw_measuring);
+  const RunResults r = simulation.results();
+  EXPECT_EQ(r.status, RunStatus::unconverged);  // 10 samples: too few independent ones
+  EXPECT_GE(r.strain, 0.3);
+  EXPECT_GT(r.preparation_steps, 0u);
+  for (const Estimate& e : {r.mu, r.mu_top, r.mu_bot, r.mu_bulk, r.phi, r.I, r.Z, r.Z_nr, r.zeta, r.dZ, r.dEk, r.Ep, r.H}) {
+    EXPECT_TRUE(std::isfinite(e.mean));
+    EXPECT_TRUE(std::isfinite(e.error));
+  }
+  EXPECT_GT(r.mu.mean, 0.05);
+  EXPECT_GT(r.phi.mean, 0.5);
+  EXPECT_LT(r.phi.mean, 0.95);
+  EXPECT_TRUE(std::isfinite(r.dGamma));
+  EXPECT_FALSE(r.gamma_pdf.density.empty());
+  // One sample per sample_strain from the start of shear.
+  EXPECT_NEAR(static_cast<double>(r.series.size()), 0.3 / 0.02, 1.0);
+  for (const Sample& s : r.series) EXPECT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H) && std::isfinite(s.Ep));
+}
+
+TEST(Simulation, SameInputsGiveBitIdenticalRuns) {
+  Simulation a(small_run()), b(small_run());
+  run_to_end(a);
+  run_to_end(b);
+  EXPECT_EQ(a.checkpoint(), b.checkpoint());
+  expect_identical(a.results(), b.results());
+}
+
+TEST(Simulation, ADifferentSeedGivesADifferentRun) {
+  RunParameters other = small_run();
+  other.system.seed = 2;
+  Simulation a(small_run()), b(other);
+  run_to_end(a);
+  run_to_end(b);
+  EXPECT_NE(a.results().mu.mean, b.results().mu.mean);
+}
+
+TEST(Simulation, ChunkingNeverChangesTheResult) {
+  Simulation whole(small_run()), pieces(small_run());
+  run_to_end(whole);
+  std::uint64_t chunk = 1;
+  while (!pieces.done()) {
+    pieces.advance(chunk);
+    chunk = chunk * 3 % 997 + 1;  // uneven chunks
+  }
+  EXPECT_EQ(whole.checkpoint(), pieces.checkpoint());
+}
+
+TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
+  Simulation simulation(small_run(0.0));
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  EXPECT_EQ(r.zeta.mean, 0.0);
+  EXPECT_NEAR(r.dZ.mean, 4.0 - r.Z.mean, 1e-12);
+}
+
+TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
+  RunParameters p = small_run();
+  p.convergence.max_strain = 3.0;
+  p.convergence.min_strain = 0.5;
+  p.convergence.rel_tol = 0.2;
+  p.measure.sample_strain = 0.005;
+  p.measure.gamma_pdf = false;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  EXPECT_EQ(r.status, RunStatus::converged) << r.message;
+  EXPECT_LT(r.strain, 3.0);
+  EXPECT_LE(r.mu.error / r.mu.mean, 0.2);
+  EXPECT_TRUE(std::isnan(r.dGamma));  // not asked for, not computed
+}
+
+TEST(Simulation, ExtendingAFinishedRunEqualsRunningLongerFromTheStart) {
+  RunParameters longer = small_run();
+  longer.convergence.max_strain = 0.4;
+  Simulation extended(small_run()), direct(longer);
+  run_to_end(extended);
+  EXPECT_EQ(extended.results().status, RunStatus::unconverged);
+  extended.extend(0.4);
+  EXPECT_FALSE(extended.done());
+  run_to_end(extended);
+  run_to_end(direct);
+  expect_identical(extended.results(), direct.results());
+}
+
+TEST(Simulation, PreparedPackingStartsAnotherRunBitIdentically) {
+  Simulation first(small_run());
+  EXPECT_TRUE(first.prepared_packing().empty());
+  run_to_end(first);
+  const std::vector<std::byte> packing = first.prepared_packing();
+  ASSERT_FALSE(packing.empty());
+
+  RunParameters faster = small_run();
+  faster.point.inertial_number = 0.2;  // preparation does not depend on I
+  Simulation reused(faster, packing), fresh(faster);
+  EXPECT_EQ(reused.progress().phase, Phase::transient);
+  run_to_end(reused);
+  run_to_end(fresh);
+  expect_identical(reused.results(), fresh.results());
+  EXPECT_EQ(reused.results().preparation_steps, first.results().preparation_steps);
+
+  RunParameters stiffer = small_run();
+  stiffer.point.stiffness = 200;
+  EXPECT_THROW(Simulation(stiffer, packing), CheckpointError);
+}
+
+TEST(Simulation, TooSoftGrainsEndUnstableWithAdvice) {
+  RunParameters p = small_run();
+  p.point.stiffness = 2;
+  p.point.inertial_number = 0.5;
+  p.system.dt_fraction = 0.05;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  ASSERT_EQ(r.status, RunStatus::unstable);
+  EXPECT_NE(r.message.find("raise S"), std::string::npos) << r.message;
+  for (const Sample& s : r.series) EXPECT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H));
+}
+
+struct BadParameter {
+  const char* field;
+  void (*spoil)(RunParameters&);
+};
+
+TEST(Validation, NamesTheFieldTheValueAndTheRule) {
+  const BadParameter cases[] = {
+      {"S", [](RunParameters& p) { p.point.stiffness = -5; }},
+      {"S", [](RunParameters& p) { p.point.stiffness = std::nan(""); }},
+      {"I", [](RunParameters& p) { p.point.inertial_number = 0; }},
+      {"mu_p", [](RunParameters& p) { p.point.friction = -0.1; }},
+      {"grains", [](RunParameters& p) { p.system.grains = 1; }},
+      {"grains", [](RunParameters& p) { p.system.grains = 10; }},  // too narrow for H = 50
+      {"height", [](RunParameters& p) { p.system.height = 2; }},
+      {"polydispersity", [](RunParameters& p) { p.system.polydispersity = 0.7; }},
+      {"restitution", [](RunParameters& p) { p.system.restitution = 0; }},
+      {"restitution", [](RunParameters& p) { p.system.restitution = 1.2; }},
+      {"restitution", [](RunParameters& p) { p.system.restitution = 0.1; }},  // overdamped
+      {"kt_over_kn", [](RunParameters& p) { p.system.kt_over_kn = 0; }},
+      {"dt_fraction", [](RunParameters& p) { p.system.dt_fraction = 0.5; }},
+      {"bulk_margin", [](RunParameters& p) { p.system.bulk_margin = 30; }},
+      {"wall_mass_ratio", [](RunParameters& p) { p.system.wall_mass_ratio = 0; }},
+      {"transient_strain", [](RunParameters& p) { p.convergence.transient_strain = -1; }},
+      {"min_strain", [](RunParameters& p) { p.convergence.min_strain = -1; }},
+      {"max_strain", [](RunParameters& p) { p.convergence.max_strain = 1; }},
+      {"rel_tol", [](RunParameters& p) { p.convergence.rel_tol = -0.1; }},
+      {"sample_strain", [](RunParameters& p) { p.measure.sample_strain = 0; }},
+  };
+  validate(RunParameters{});  // the defaults are valid
+  for (const BadParameter& c : cases) {
+    RunParameters p;
+    c.spoil(p);
+    try {
+      validate(p);
+      ADD_FAILURE() << c.field << " accepted";
+    } catch (const ParameterError& error) {
+      EXPECT_EQ(error.field(), c.field);
+      EXPECT_FALSE(error.value().empty());
+      EXPECT_FALSE(error.rule().empty());
+    }
+  }
+  RunParameters bad;
+  bad.point.stiffness = -5;
+  EXPECT_THROW(Simulation{bad}, ParameterError);
+}
+
+}  // namespace
+}  // namespace granular::engine
