@@ -1,11 +1,114 @@
-// Placeholder until its issue lands; replaced by the real command.
-#include <iostream>
+// `granular serve`: the HTTP API and dashboard, local workers, and the Slurm job poller, all on
+// one SQLite file of which this process is the only writer.
+#include <httplib.h>
+#include <signal.h>
 
+#include <atomic>
+#include <iostream>
+#include <thread>
+
+#include "server/cli_args.hpp"
 #include "server/commands.hpp"
+#include "server/http/api.hpp"
+#include "server/local_workers.hpp"
+#include "server/slurm_poller.hpp"
+#include "sweeps/sweep_spec.hpp"
 
 namespace granular::commands {
-int serve(int, char**) {
-  std::cerr << "granular serve: not built yet\n";
-  return 1;
+namespace {
+
+bool is_loopback(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
+
+}  // namespace
+
+int serve(int argc, char** argv) {
+  cli::Args args("granular serve [--db granular.db] [--host 127.0.0.1] [--port 8080] [--jobs N] [--token T] [--sweep FILE]",
+                 "Serves the HTTP API (DESIGN.md §3) and the dashboard, runs campaigns with local workers, hands\n"
+                 "runs to remote workers (granular worker), and resumes unfinished campaigns on start.\n"
+                 "SIGINT/SIGTERM: running runs are checkpointed, then the server exits 0.");
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  args.option("db", "granular.db", "SQLite file (created if missing)")
+      .option("host", "127.0.0.1", "address to bind; any non-loopback address requires --token")
+      .option("port", "8080", "TCP port")
+      .option("jobs", std::to_string(cores), "local workers (one run each); 0: only remote workers")
+      .option("token", "", "bearer token required on every /api/ route but /api/health (or env GRANULAR_TOKEN)")
+      .option("sweep", "", "a sweep file to submit at start (resumed if already there), e.g. sweeps/examples/demo.json")
+      .option("web", GRANULAR_SOURCE_DIR "/web", "the dashboard's folder")
+      .option("checkpoint-seconds", "120", "wall seconds between checkpoints of a running run")
+      .option("lease-seconds", "180", "a remote worker's lease expires unless renewed within this");
+  if (!args.parse(argc, argv)) return 0;
+
+  std::string host = args.text("host");
+  std::int64_t port = args.integer("port");
+  if (port < 1 || port > 65535) throw cli::UsageError("--port " + args.text("port") + ": must be in 1..65535");
+  std::int64_t jobs = args.integer("jobs");
+  if (jobs < 0) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 0");
+  std::string token = args.text("token");
+  if (token.empty())
+    if (const char* env = std::getenv("GRANULAR_TOKEN")) token = env;
+  if (!is_loopback(host) && token.empty())
+    throw cli::UsageError("--host " + host + ": binding a non-loopback address requires --token");
+  double checkpoint_seconds = args.positive("checkpoint-seconds");
+  double lease_seconds = args.positive("lease-seconds");
+
+  // Signals are taken by one thread (sigwait), so no handler runs inside SQLite or httplib.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  store::SharedStore writer(store::Store::open(args.text("db")));
+  int interrupted = writer.with([](store::Store& s) { return s.reset_interrupted_runs(); });
+  if (interrupted > 0) std::cerr << "serve: resuming " << interrupted << " interrupted run(s) from their checkpoints\n";
+  if (!args.text("sweep").empty()) {
+    sweeps::SweepSpec spec = sweeps::load_sweep_file(args.text("sweep"));
+    auto created = writer.with([&](store::Store& s) {
+      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+    });
+    std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' " << (created.resumed ? "resumed" : "created")
+              << ", " << created.runs << " runs\n";
+  }
+
+  LocalWorkerOptions worker_options;
+  worker_options.jobs = static_cast<int>(jobs);
+  worker_options.checkpoint_interval = std::chrono::duration<double>(checkpoint_seconds);
+  LocalWorkers workers(writer, worker_options);
+
+  server::ApiOptions api_options;
+  api_options.db_path = args.text("db");
+  api_options.token = token;
+  api_options.web_root = args.text("web");
+  api_options.lease = std::chrono::seconds(static_cast<std::int64_t>(lease_seconds));
+  server::Api api(api_options, writer, [&workers] { workers.wake(); });
+  httplib::Server http;
+  api.mount(http);
+  if (!http.bind_to_port(host, static_cast<int>(port))) {
+    std::cerr << "serve: cannot bind " << host << ":" << port << " (in use, or not an address of this machine)\n";
+    workers.stop();
+    return 1;
+  }
+
+  SlurmPoller slurm_poller(writer);
+  workers.start();
+  slurm_poller.start();
+  std::thread http_thread([&http] { http.listen_after_bind(); });
+  std::cerr << "serve: dashboard and API on http://" << host << ":" << port << "/ with " << jobs
+            << " local worker(s)" << (token.empty() ? "" : ", token required") << "\n";
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  std::cerr << "serve: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
+            << ": checkpointing running runs and stopping\n";
+  slurm_poller.stop();
+  workers.stop();
+  http.stop();
+  http_thread.join();
+  std::cerr << "serve: stopped cleanly\n";
+  return 0;
+}
+
 }  // namespace granular::commands

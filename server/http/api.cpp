@@ -1,0 +1,390 @@
+#include "server/http/api.hpp"
+
+#include <httplib.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "engine/simulation.hpp"
+#include "server/http/api_json.hpp"
+#include "server/results_json.hpp"
+#include "server/run_parameters_json.hpp"
+#include "sweeps/sweep_spec.hpp"
+
+namespace granular::server {
+namespace {
+
+using nlohmann::json;
+
+// An error the client caused: status code, message and the JSON path it concerns.
+struct HttpError {
+  int status;
+  std::string message;
+  std::string path;
+};
+
+void send_json(httplib::Response& response, const json& body, int status = 200) {
+  response.status = status;
+  response.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& response, int status, const std::string& message, const std::string& path = "") {
+  send_json(response, {{"error", message}, {"path", path}}, status);
+}
+
+std::int64_t parse_id(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    long long id = std::stoll(text, &used);
+    if (used == text.size() && id > 0) return id;
+  } catch (const std::exception&) {
+  }
+  throw HttpError{404, "no campaign " + text, ""};
+}
+
+json parse_body(const httplib::Request& request) {
+  if (request.body.empty()) return json::object();
+  json body = json::parse(request.body, nullptr, /*allow_exceptions=*/false);
+  if (body.is_discarded()) throw HttpError{400, "the body is not valid JSON", ""};
+  return body;
+}
+
+// The lease a worker write carries: ?lease=N on the URL.
+store::LeaseRef lease_of(const httplib::Request& request) {
+  store::LeaseRef lease{request.matches[1], 0};
+  std::string text = request.get_param_value("lease");
+  try {
+    lease.lease_id = std::stoll(text);
+  } catch (const std::exception&) {
+    throw HttpError{400, "lease " + text + ": must be the lease_id the lease answer gave", "lease"};
+  }
+  return lease;
+}
+
+std::span<const std::byte> bytes_of(const std::string& body) {
+  return {reinterpret_cast<const std::byte*>(body.data()), body.size()};
+}
+
+json outcome_json(store::WriteOutcome outcome, bool wanted) {
+  return {{"outcome", store::to_string(outcome)}, {"continue", wanted && outcome != store::WriteOutcome::stale_lease &&
+                                                                   outcome != store::WriteOutcome::run_finished}};
+}
+
+// Wraps a handler: client errors become their status, store errors their HTTP meaning.
+template <class Handler>
+httplib::Server::Handler guarded(Handler handler) {
+  return [handler](const httplib::Request& request, httplib::Response& response) {
+    try {
+      handler(request, response);
+    } catch (const HttpError& e) {
+      send_error(response, e.status, e.message, e.path);
+    } catch (const sweeps::SweepError& e) {
+      send_error(response, 400, e.what(), e.path());
+    } catch (const store::NotFoundError& e) {
+      send_error(response, 404, e.what());
+    } catch (const store::ConflictError& e) {
+      send_error(response, 409, e.what());
+    } catch (const engine::CheckpointError& e) {
+      send_error(response, 400, std::string("checkpoint refused: ") + e.what(), "body");
+    } catch (const std::exception& e) {
+      send_error(response, 500, e.what());
+    }
+  };
+}
+
+}  // namespace
+
+Api::Api(ApiOptions options, store::SharedStore& writer, std::function<void()> work_added)
+    : options_(std::move(options)), writer_(writer), work_added_(std::move(work_added)) {}
+
+store::Store& Api::reader() {
+  // One read-only connection per server thread, per database file.
+  thread_local std::map<std::string, store::Store> readers;
+  auto it = readers.find(options_.db_path);
+  if (it == readers.end()) it = readers.emplace(options_.db_path, store::Store::open_read_only(options_.db_path)).first;
+  return it->second;
+}
+
+analysis::CampaignAnalysis Api::analysis_of(std::int64_t campaign_id) {
+  auto campaign = reader().find_campaign(campaign_id);
+  if (!campaign) throw HttpError{404, "no campaign " + std::to_string(campaign_id), ""};
+  const auto& p = campaign->progress;
+  std::ostringstream signature;
+  signature << p.done << '/' << p.unconverged << '/' << p.failed << '/' << p.total << '/' << campaign->updated_ms;
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    auto it = analysis_cache_.find(campaign_id);
+    if (it != analysis_cache_.end() && it->second.signature == signature.str()) return it->second.analysis;
+  }
+  std::vector<analysis::RunPoint> points;
+  for (const auto& run : reader().runs_of_campaign(campaign_id)) {
+    engine::GammaHistogram histogram;
+    if (run.statistics && analysis::usable_status(store::to_string(run.state)))
+      if (auto full = reader().load_results(run.run_id)) histogram = full->gamma_pdf;
+    points.push_back(run_point(run, histogram));
+  }
+  analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  analysis_cache_[campaign_id] = {signature.str(), result};
+  return result;
+}
+
+void Api::mount(httplib::Server& server) {
+  server.set_payload_max_length(options_.max_body_bytes);
+
+  // Authentication: with a token, every /api/ route but /api/health needs the bearer header.
+  // Static files stay public so that the page can load and ask for the token.
+  server.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
+    if (options_.token.empty() || request.path.rfind("/api/", 0) != 0 || request.path == "/api/health")
+      return httplib::Server::HandlerResponse::Unhandled;
+    if (request.get_header_value("Authorization") == "Bearer " + options_.token)
+      return httplib::Server::HandlerResponse::Unhandled;
+    send_error(response, 401, "missing or wrong bearer token (Authorization: Bearer <token>)");
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  server.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
+    if (!response.body.empty()) return;
+    if (response.status == 413)
+      send_error(response, 413, "request body too large");
+    else if (response.status == 404)
+      send_error(response, 404, "no such route: " + request.method + " " + request.path);
+    else
+      send_error(response, response.status, "HTTP error " + std::to_string(response.status));
+  });
+
+  server.Get("/api/health", [](const httplib::Request&, httplib::Response& response) {
+    send_json(response, {{"status", "ok"}, {"version", GRANULAR_GIT_VERSION}});
+  });
+
+  // --- campaigns -------------------------------------------------------------------------------
+  server.Get("/api/campaigns", guarded([this](const httplib::Request&, httplib::Response& response) {
+    json list = json::array();
+    for (const auto& campaign : reader().list_campaigns()) list.push_back(campaign_summary_json(campaign));
+    send_json(response, list);
+  }));
+
+  server.Post("/api/campaigns", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "campaign");
+    store::CampaignCreated created = writer_.with([&](store::Store& s) {
+      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+    });
+    if (work_added_) work_added_();
+    send_json(response, {{"id", created.id}, {"runs", created.runs}, {"new_runs", created.new_runs},
+                         {"resumed", created.resumed}},
+              created.resumed ? 200 : 201);
+  }));
+
+  server.Get(R"(/api/campaigns/([^/]+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto campaign = reader().find_campaign(std::string(request.matches[1]));
+    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    send_json(response, campaign_json(*campaign, reader().list_slurm_jobs()));
+  }));
+
+  server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto campaign = reader().find_campaign(std::string(request.matches[1]));
+    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    auto runs = reader().runs_of_campaign(campaign->id);
+    if (request.get_param_value("format") == "csv") {
+      std::ostringstream csv;
+      std::vector<std::string> keys = scalar_keys();
+      keys.insert(keys.begin(), "run_id");
+      for (std::size_t k = 0; k < keys.size(); ++k) csv << (k ? "," : "") << keys[k];
+      csv << "\n";
+      for (const auto& run : runs) {
+        json row = run_json(run);
+        for (std::size_t k = 0; k < keys.size(); ++k) {
+          const json& value = row.contains(keys[k]) ? row[keys[k]] : json(nullptr);
+          csv << (k ? "," : "");
+          if (value.is_string()) {
+            std::string text = value.get<std::string>();
+            std::string quoted;
+            for (char c : text) quoted += (c == '"') ? std::string("\"\"") : std::string(1, c);
+            csv << '"' << quoted << '"';
+          } else if (!value.is_null()) {
+            csv << value.dump();
+          }
+        }
+        csv << "\n";
+      }
+      response.set_content(csv.str(), "text/csv");
+      return;
+    }
+    json list = json::array();
+    for (const auto& run : runs) {
+      json entry = run_json(run);
+      entry["campaign_id"] = campaign->id;
+      list.push_back(std::move(entry));
+    }
+    send_json(response, list);
+  }));
+
+  server.Get(R"(/api/campaigns/([^/]+)/fits)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto campaign = reader().find_campaign(std::string(request.matches[1]));
+    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    send_json(response, fits_json(analysis_of(campaign->id)));
+  }));
+
+  server.Get(R"(/api/campaigns/([^/]+)/crossovers)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto campaign = reader().find_campaign(std::string(request.matches[1]));
+    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    send_json(response, crossovers_json(analysis_of(campaign->id)));
+  }));
+
+  server.Post(R"(/api/campaigns/([^/]+)/cancel)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    std::int64_t id = parse_id(request.matches[1]);
+    int cancelled = writer_.with([&](store::Store& s) { return s.cancel_campaign(id); });
+    send_json(response, {{"id", id}, {"cancelled_runs", cancelled}});
+  }));
+
+  server.Post(R"(/api/campaigns/([^/]+)/extend)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    std::int64_t id = parse_id(request.matches[1]);
+    json body = parse_body(request);
+    if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"max_strain\": 100}", ""};
+    std::optional<double> max_strain;
+    if (body.contains("max_strain")) {
+      const json& value = body["max_strain"];
+      if (!value.is_number() || !(value.get<double>() > 0) || !std::isfinite(value.get<double>()))
+        throw HttpError{400, "/max_strain: " + value.dump() + " must be a number > 0", "/max_strain"};
+      max_strain = value.get<double>();
+    }
+    int reopened = writer_.with([&](store::Store& s) {
+      double target = 0;
+      if (max_strain) {
+        target = *max_strain;
+      } else {
+        // No target given: twice the largest max_strain among the campaign's runs.
+        for (const auto& run : s.runs_of_campaign(id))
+          target = std::max(target, run.parameters.convergence.max_strain * options_.default_extend_factor);
+      }
+      if (target <= 0) throw store::NotFoundError("no campaign " + std::to_string(id));
+      return s.extend_campaign(id, target);
+    });
+    if (work_added_) work_added_();
+    send_json(response, {{"id", id}, {"reopened_runs", reopened}});
+  }));
+
+  server.Post(R"(/api/campaigns/([^/]+)/retry)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    std::int64_t id = parse_id(request.matches[1]);
+    int retried = writer_.with([&](store::Store& s) { return s.retry_failed_runs(id); });
+    if (work_added_) work_added_();
+    send_json(response, {{"id", id}, {"retried_runs", retried}});
+  }));
+
+  // --- runs ------------------------------------------------------------------------------------
+  server.Get(R"(/api/runs/([0-9a-f]+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto run = reader().find_run(request.matches[1]);
+    if (!run) throw HttpError{404, "no run " + std::string(request.matches[1]), ""};
+    json out = run_with_series_json(*run, reader().load_series(run->run_id));
+    if (run->statistics)
+      if (auto full = reader().load_results(run->run_id)) out["gamma_pdf"] = results_to_json(run->parameters, *full, {})["gamma_pdf"];
+    json provenance = json::array();
+    for (const auto& p : reader().provenance_of(run->run_id))
+      provenance.push_back({{"code_version", p.code_version}, {"compiler_flags", p.compiler_flags},
+                            {"host", p.host}, {"seed", p.seed}, {"note", p.note},
+                            {"recorded", store::iso8601_utc(p.recorded_ms)}});
+    out["provenance"] = std::move(provenance);
+    out["campaigns"] = reader().campaigns_of_run(run->run_id);
+    send_json(response, out);
+  }));
+
+  // --- worker protocol (issue 6) -----------------------------------------------------------------
+  // lease -> {run_id, lease_id, parameters (a one-run sweep), has_checkpoint, lease_seconds}; 204
+  // when nothing is ready. Checkpoints and results travel as the engine's binary blobs: the
+  // result is the finished simulation's checkpoint, from which the server reads the statistics
+  // itself, so they are bit-identical to a local run's.
+  server.Post("/api/work/lease", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    json body = parse_body(request);
+    std::string worker = body.is_object() && body.contains("worker") && body["worker"].is_string()
+                             ? body["worker"].get<std::string>()
+                             : request.remote_addr;
+    store::ClaimRequest claim;
+    claim.worker = "remote:" + worker;
+    claim.lease = std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease);
+    auto claimed = writer_.with([&](store::Store& s) {
+      auto c = s.claim_next_run(claim);
+      if (c) s.add_provenance(c->lease.run_id, store::local_provenance(c->parameters.system.seed,
+                                                                          "leased by " + claim.worker));
+      return c;
+    });
+    if (!claimed) {
+      response.status = 204;
+      return;
+    }
+    send_json(response, {{"run_id", claimed->lease.run_id},
+                         {"lease_id", claimed->lease.lease_id},
+                         {"attempts", claimed->attempts},
+                         {"lease_seconds", options_.lease.count()},
+                         {"has_checkpoint", claimed->checkpoint.has_value()},
+                         {"parameters", run_parameters_to_json(claimed->parameters)}});
+  }));
+
+  server.Get(R"(/api/work/([0-9a-f]+)/checkpoint)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    auto checkpoint = reader().load_checkpoint(request.matches[1]);
+    if (!checkpoint) throw HttpError{404, "no checkpoint for run " + std::string(request.matches[1]), ""};
+    response.set_header("X-Strain", std::to_string(checkpoint->strain));
+    response.set_content(std::string(reinterpret_cast<const char*>(checkpoint->data.data()), checkpoint->data.size()),
+                         "application/octet-stream");
+  }));
+
+  // A checkpoint also renews the lease; `continue: false` tells the worker to stop (cancelled).
+  server.Post(R"(/api/work/([0-9a-f]+)/checkpoint)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    double strain = 0;
+    try {
+      strain = std::stod(request.get_param_value("strain"));
+    } catch (const std::exception&) {
+      throw HttpError{400, "strain " + request.get_param_value("strain") + ": must be a number", "strain"};
+    }
+    // Refuse a blob that is not a checkpoint before it replaces a good one.
+    engine::Simulation::restore(bytes_of(request.body));
+    auto [outcome, wanted] = writer_.with([&](store::Store& s) {
+      store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
+      store::WriteOutcome saved = renewed == store::WriteOutcome::stored ? s.save_checkpoint(lease, strain, bytes_of(request.body)) : renewed;
+      return std::pair{saved, s.run_wanted(lease.run_id)};
+    });
+    send_json(response, outcome_json(outcome, wanted));
+  }));
+
+  server.Post(R"(/api/work/([0-9a-f]+)/heartbeat)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    auto [outcome, wanted] = writer_.with([&](store::Store& s) {
+      return std::pair{s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease)),
+                       s.run_wanted(lease.run_id)};
+    });
+    send_json(response, outcome_json(outcome, wanted));
+  }));
+
+  server.Post(R"(/api/work/([0-9a-f]+)/result)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    engine::Simulation finished = engine::Simulation::restore(bytes_of(request.body));
+    if (!finished.done()) throw HttpError{400, "the simulation in the body has not finished", "body"};
+    engine::RunResults results = finished.results();
+    store::WriteOutcome outcome = writer_.with([&](store::Store& s) { return s.finish_run(lease, results); });
+    send_json(response, outcome_json(outcome, false));
+  }));
+
+  server.Post(R"(/api/work/([0-9a-f]+)/release)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    store::WriteOutcome outcome = writer_.with([&](store::Store& s) { return s.release_run(lease); });
+    if (work_added_) work_added_();
+    send_json(response, outcome_json(outcome, false));
+  }));
+
+  server.Post(R"(/api/work/([0-9a-f]+)/fail)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    json body = parse_body(request);
+    std::string message = body.is_object() && body.contains("message") && body["message"].is_string()
+                              ? body["message"].get<std::string>()
+                              : "failed on the worker";
+    store::WriteOutcome outcome = writer_.with([&](store::Store& s) { return s.fail_run(lease, message); });
+    send_json(response, outcome_json(outcome, false));
+  }));
+
+  // --- the dashboard ---------------------------------------------------------------------------
+  // Static files only from web/ (httplib refuses ".." in mounted paths) and the plotting library.
+  server.set_mount_point("/vendor/plotly", options_.web_root + "/node_modules/plotly.js-dist-min");
+  server.set_mount_point("/", options_.web_root);
+}
+
+}  // namespace granular::server

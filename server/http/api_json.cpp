@@ -1,0 +1,256 @@
+#include "server/http/api_json.hpp"
+
+#include <cmath>
+
+#include "server/results_json.hpp"
+
+namespace granular::server {
+namespace {
+
+using nlohmann::json;
+
+json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+// A fit's bookkeeping: points used, χ²/dof, and why it is missing.
+void put_status(json& out, const analysis::FitStatus& fit) {
+  out["n"] = fit.n_points;
+  out["n_excluded"] = fit.n_excluded;
+  out["chi2_dof"] = number(fit.chi2_per_dof);
+  out["insufficient_data"] = fit.insufficient_data;
+  out["reason"] = fit.insufficient_data ? fit.reason : "";
+}
+
+void put_parameter(json& out, const std::string& key, const analysis::Parameter& p, bool missing) {
+  out[key] = missing ? json(nullptr) : number(p.value);
+  out[key + "_err"] = missing ? json(nullptr) : number(p.error);
+}
+
+json mu_fit_json(const analysis::MuFit& f) {
+  json out;
+  put_status(out, f.fit);
+  bool missing = f.fit.insufficient_data;
+  put_parameter(out, "mu_c", f.mu_c, missing);
+  put_parameter(out, "a", f.a, missing);
+  put_parameter(out, "alpha", f.alpha, missing);
+  return out;
+}
+
+json phi_fit_json(const analysis::PhiFit& f) {
+  json out;
+  put_status(out, f.fit);
+  bool missing = f.fit.insufficient_data;
+  put_parameter(out, "phi_c", f.phi_c, missing);
+  put_parameter(out, "b", f.b, missing);
+  put_parameter(out, "beta", f.beta, missing);
+  return out;
+}
+
+json dZ_fit_json(const analysis::DeltaZFit& f) {
+  json out;
+  put_status(out, f.fit);
+  bool missing = f.fit.insufficient_data;
+  put_parameter(out, "dZ0", f.dZ0, missing);
+  put_parameter(out, "c", f.c, missing);
+  put_parameter(out, "gamma", f.gamma, missing);
+  return out;
+}
+
+json power_law_json(const analysis::PowerLawFit& f) {
+  json out;
+  put_status(out, f.fit);
+  bool missing = f.fit.insufficient_data;
+  put_parameter(out, "prefactor", f.prefactor, missing);
+  put_parameter(out, "exponent", f.exponent, missing);
+  return out;
+}
+
+template <class Fit, class ToJson>
+json per_S_json(const std::vector<analysis::AtS<Fit>>& fits, ToJson to_json) {
+  json out = json::array();
+  for (const auto& at : fits) {
+    json entry = to_json(at.fit);
+    entry["S"] = number(at.S);
+    entry["runs"] = at.n_runs;
+    out.push_back(std::move(entry));
+  }
+  return out;
+}
+
+json collapse_json(const analysis::MuCollapseFit& f) {
+  json out;
+  put_status(out, f.fit);
+  bool missing = f.fit.insufficient_data;
+  put_parameter(out, "a", f.a, missing);
+  put_parameter(out, "alpha", f.alpha, missing);
+  json mu_c = json::array();
+  for (std::size_t k = 0; k < f.S.size() && k < f.mu_c.size(); ++k)
+    mu_c.push_back({{"S", number(f.S[k])}, {"mu_c", number(f.mu_c[k].value)}, {"mu_c_err", number(f.mu_c[k].error)}});
+  out["mu_c_by_S"] = std::move(mu_c);
+  return out;
+}
+
+json line_json(const analysis::CrossoverLine& line, const char* name) {
+  json points = json::array();
+  for (const auto& p : line.points)
+    points.push_back({{"S", number(p.S)},
+                      {"I", number(p.I)},
+                      {"I_err", number(p.I_error)},
+                      {"I_below", number(p.I_below)},
+                      {"I_above", number(p.I_above)},
+                      {"error_from_bracket", p.error_from_bracket}});
+  json missing = json::array();
+  for (const auto& m : line.missing) missing.push_back({{"S", number(m.S)}, {"reason", m.reason}});
+  json fit = power_law_json(line.fit);
+  put_parameter(fit, "beta", line.beta, line.fit.fit.insufficient_data);
+  return {{"name", name},          {"definition", line.definition}, {"note", line.note},
+          {"points", points},      {"missing", missing},            {"fit", fit}};
+}
+
+}  // namespace
+
+json progress_json(const store::CampaignProgress& p) {
+  return {{"total", p.total},           {"pending", p.pending}, {"running", p.running},
+          {"done", p.done},             {"unconverged", p.unconverged},
+          {"failed", p.failed},         {"cancelled", p.cancelled}};
+}
+
+json campaign_summary_json(const store::Campaign& c) {
+  return {{"id", c.id},
+          {"name", c.name},
+          {"status", store::to_string(c.status)},
+          {"created", store::iso8601_utc(c.created_ms)},
+          {"updated", store::iso8601_utc(c.updated_ms)},
+          {"progress", progress_json(c.progress)}};
+}
+
+json campaign_json(const store::Campaign& c, const std::vector<store::SlurmJob>& jobs) {
+  json out = campaign_summary_json(c);
+  out["definition"] = json::parse(c.definition, nullptr, /*allow_exceptions=*/false);
+  json slurm = json::array();
+  for (const auto& job : jobs)
+    slurm.push_back({{"job_id", job.job_id},
+                     {"workers", job.workers},
+                     {"state", job.state},
+                     {"detail", job.detail},
+                     {"submitted", store::iso8601_utc(job.submitted_ms)},
+                     {"updated", store::iso8601_utc(job.updated_ms)}});
+  out["slurm_jobs"] = std::move(slurm);
+  return out;
+}
+
+json run_json(const store::RunRecord& run) {
+  json out;
+  if (run.statistics) {
+    // Wall time from the store's clock (claims to result, across resumptions).
+    RunCost cost;
+    if (run.started_ms && run.finished_ms) cost.wall_seconds = (*run.finished_ms - *run.started_ms) / 1000.0;
+    if (cost.wall_seconds > 0)
+      cost.particle_steps_per_second =
+          static_cast<double>(run.parameters.system.grains) * run.statistics->steps / cost.wall_seconds;
+    out = results_to_json(run.parameters, *run.statistics, cost);
+    out.erase("gamma_pdf");
+  } else {
+    out["S"] = run.parameters.point.stiffness;
+    out["I_target"] = run.parameters.point.inertial_number;
+    out["mu_p"] = run.parameters.point.friction;
+    out["grains"] = run.parameters.system.grains;
+    out["strain"] = run.strain;
+    out["message"] = run.message;
+  }
+  // The store's state is the run's status (pending, running, converged, ...).
+  out["status"] = store::to_string(run.state);
+  out["run_id"] = run.run_id;
+  out["attempts"] = run.attempts;
+  out["worker"] = run.worker;
+  out["max_strain"] = run.parameters.convergence.max_strain;
+  return out;
+}
+
+json run_with_series_json(const store::RunRecord& run, const std::vector<engine::Sample>& series) {
+  json out = run_json(run);
+  json strain = json::array(), mu = json::array(), mu_bulk = json::array(), phi = json::array(),
+       Z = json::array(), H = json::array(), Ek = json::array(), Ep = json::array();
+  for (const auto& s : series) {
+    strain.push_back(number(s.strain));
+    mu.push_back(number(s.mu));
+    mu_bulk.push_back(number(s.mu_bulk));
+    phi.push_back(number(s.phi));
+    Z.push_back(number(s.Z));
+    H.push_back(number(s.H));
+    Ek.push_back(number(s.Ek));
+    Ep.push_back(number(s.Ep));
+  }
+  out["series"] = {{"strain", strain}, {"mu", mu}, {"mu_bulk", mu_bulk}, {"phi", phi},
+                   {"Z", Z},           {"H", H},   {"Ek", Ek},           {"Ep", Ep}};
+  out["transient_strain"] = run.parameters.convergence.transient_strain;
+  return out;
+}
+
+analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf) {
+  analysis::RunPoint point;
+  point.S = run.parameters.point.stiffness;
+  point.mu_p = run.parameters.point.friction;
+  point.status = store::to_string(run.state);
+  if (!run.statistics) return point;
+  const engine::RunResults& r = *run.statistics;
+  point.I = r.I.mean;
+  point.mu = r.mu;
+  point.phi = r.phi;
+  point.dZ = r.dZ;
+  point.dEk = r.dEk;
+  point.Ep = r.Ep;
+  point.dEp = r.dEp;
+  point.dEg = r.dEg;
+  point.dGamma = r.dGamma;
+  point.gamma_pdf = gamma_pdf;
+  return point;
+}
+
+json fits_json(const analysis::CampaignAnalysis& analysis) {
+  json by_mu_p = json::array();
+  for (const auto& m : analysis.by_mu_p) {
+    json gamma = json::array();
+    for (const auto& g : m.gamma_pdf) {
+      json fit;
+      put_status(fit, g.fit.fit);
+      bool missing = g.fit.fit.insufficient_data;
+      for (auto [key, p] : {std::pair{"A", g.fit.A}, {"B", g.fit.B}, {"C", g.fit.C}, {"a", g.fit.a}, {"b", g.fit.b}})
+        put_parameter(fit, key, p, missing);
+      fit["tail_constrained"] = g.fit.tail_constrained;
+      fit["S"] = number(g.S);
+      fit["I"] = number(g.I);
+      gamma.push_back(std::move(fit));
+    }
+    by_mu_p.push_back({
+        {"mu_p", m.mu_p},
+        {"runs", m.n_runs},
+        {"usable_runs", m.n_usable},
+        {"S_values", m.S_values},
+        {"mu_I", {{"global", mu_fit_json(m.mu_global)},
+                  {"collapse", collapse_json(m.mu_collapse)},
+                  {"per_S", per_S_json(m.mu_per_S, mu_fit_json)}}},
+        {"phi_I", {{"per_S", per_S_json(m.phi_per_S, phi_fit_json)}}},
+        {"dZ_I", {{"per_S", per_S_json(m.dZ_per_S, dZ_fit_json)},
+                  {"dZ0_vs_S", power_law_json(m.minus_dZ0_vs_S)}}},
+        {"dEk_I", {{"global", power_law_json(m.dEk_vs_I)}}},
+        {"gamma_pdf", gamma},
+    });
+  }
+  return {{"by_mu_p", by_mu_p}, {"runs", analysis.n_runs}, {"skipped_runs", analysis.n_skipped}};
+}
+
+json crossovers_json(const analysis::CampaignAnalysis& analysis) {
+  json by_mu_p = json::array();
+  for (const auto& m : analysis.by_mu_p) {
+    const auto& c = m.crossovers;
+    by_mu_p.push_back({{"mu_p", m.mu_p},
+                       {"lines", json::array({line_json(c.isostatic, "isostatic"),
+                                              line_json(c.kinetic_potential, "dEk_eq_dEp"),
+                                              line_json(c.potential_geometric, "dEp_eq_dEg"),
+                                              line_json(c.gamma_tails, "gamma_tails"),
+                                              line_json(c.mu_doubling, "mu_eq_2muc")})}});
+  }
+  return {{"by_mu_p", by_mu_p}};
+}
+
+}  // namespace granular::server

@@ -1,0 +1,41 @@
+#pragma once
+// The service's own workers: `jobs` threads, each claiming the next ready run from the store
+// (cheapest first), executing it (sweeps/run_executor.hpp) and storing its result. stop()
+// checkpoints every running run and returns once all threads have ended.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "store/store.hpp"
+
+namespace granular {
+
+struct LocalWorkerOptions {
+  int jobs = 1;
+  std::chrono::duration<double> checkpoint_interval{120};
+  std::chrono::seconds idle_poll{2};  // how often an idle worker looks for new runs
+};
+
+class LocalWorkers {
+ public:
+  LocalWorkers(store::SharedStore& store, LocalWorkerOptions options);
+  ~LocalWorkers();
+  void start();
+  void wake();  // new runs may be ready
+  void stop();
+
+ private:
+  void work(int index);
+
+  store::SharedStore& store_;
+  LocalWorkerOptions options_;
+  std::vector<std::thread> threads_;
+  std::atomic<bool> stopping_{false};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+};
+
+}  // namespace granular

@@ -1,0 +1,77 @@
+#include "sweeps/run_executor.hpp"
+
+namespace granular::sweeps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+engine::Simulation start_simulation(const engine::RunParameters& parameters,
+                                    std::optional<std::vector<std::byte>>& checkpoint, RunSink& sink,
+                                    std::string* restore_error) {
+  if (checkpoint) {
+    try {
+      engine::Simulation restored = engine::Simulation::restore(*checkpoint);
+      // The run may have been extended since the checkpoint was taken (extend, or a campaign
+      // asking for more strain): continue to the larger max_strain.
+      if (parameters.convergence.max_strain > restored.parameters().convergence.max_strain)
+        restored.extend(parameters.convergence.max_strain);
+      return restored;
+    } catch (const engine::CheckpointError& e) {
+      if (restore_error) *restore_error = e.what();
+    }
+  }
+  if (auto packing = sink.prepared_packing()) {
+    try {
+      return engine::Simulation(parameters, *packing);
+    } catch (const engine::CheckpointError&) {
+      // A damaged cached packing: prepare again.
+    }
+  }
+  return engine::Simulation(parameters);
+}
+
+}  // namespace
+
+ExecuteOutcome execute_run(const engine::RunParameters& parameters,
+                           std::optional<std::vector<std::byte>> checkpoint, RunSink& sink,
+                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options,
+                           std::string* restore_error) {
+  try {
+    engine::Simulation simulation = start_simulation(parameters, checkpoint, sink, restore_error);
+    bool was_preparing = simulation.progress().phase == engine::Phase::preparing;
+    Clock::time_point last_checkpoint = Clock::now(), last_progress = Clock::time_point{};
+    while (!simulation.done()) {
+      if (stop_requested.load()) {
+        sink.checkpoint(simulation.progress().strain, simulation.checkpoint());
+        return ExecuteOutcome::interrupted;
+      }
+      engine::Progress progress = simulation.advance(options.steps_per_chunk);
+      if (was_preparing && progress.phase != engine::Phase::preparing) {
+        was_preparing = false;
+        sink.packing_prepared(simulation.prepared_packing());
+      }
+      Clock::time_point now = Clock::now();
+      if (now - last_progress >= options.progress_interval) {
+        sink.progress(progress);
+        last_progress = now;
+      }
+      if (!simulation.done() && now - last_checkpoint >= options.checkpoint_interval) {
+        if (!sink.checkpoint(progress.strain, simulation.checkpoint())) return ExecuteOutcome::abandoned;
+        last_checkpoint = now;
+      }
+    }
+    sink.progress(simulation.progress());
+    // An unconverged run may be extended later: keep its end state so it continues from there.
+    if (simulation.progress().status == engine::RunStatus::unconverged)
+      sink.checkpoint(simulation.progress().strain, simulation.checkpoint());
+    sink.finished(simulation);
+    return ExecuteOutcome::finished;
+  } catch (const engine::ParameterError& e) {
+    sink.failed(std::string("bad parameters: ") + e.what());
+  } catch (const std::exception& e) {
+    sink.failed(e.what());
+  }
+  return ExecuteOutcome::failed;
+}
+
+}  // namespace granular::sweeps

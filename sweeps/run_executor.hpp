@@ -1,0 +1,58 @@
+#pragma once
+// Executes one run from wherever it stands (nothing, a prepared packing, or a checkpoint) until
+// it finishes, fails, or is asked to stop, checkpointing every few minutes of wall time. The
+// same loop serves `granular run`, the local workers of `granular serve` and remote
+// `granular worker`s; only the RunSink differs (the store directly, or the server over HTTP).
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+
+namespace granular::sweeps {
+
+// Where a run's progress goes.
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  // A packing prepared earlier for the same (grains, height, polydispersity, S, μp, seed, e,
+  // k_t/k_n), if any: the run then skips preparation.
+  virtual std::optional<std::vector<std::byte>> prepared_packing() { return std::nullopt; }
+  // Called once when this run prepared a packing itself, so later runs can reuse it.
+  virtual void packing_prepared(std::span<const std::byte> /*packing*/) {}
+  // Saves the state; returns false when the run is no longer wanted (cancelled, lease lost):
+  // the executor then stops without a result.
+  virtual bool checkpoint(double strain, std::span<const std::byte> state) = 0;
+  // Live progress, at most every `progress_interval`.
+  virtual void progress(const engine::Progress& /*progress*/) {}
+  // The run ended (converged, unconverged or unstable): store its results.
+  virtual void finished(const engine::Simulation& simulation) = 0;
+  // The run could not go on (exception outside the physics).
+  virtual void failed(const std::string& message) = 0;
+};
+
+struct ExecuteOptions {
+  std::chrono::duration<double> checkpoint_interval{120};
+  std::chrono::duration<double> progress_interval{0.5};
+  std::uint64_t steps_per_chunk = 2000;  // between two looks at the clock and the stop flag
+};
+
+enum class ExecuteOutcome {
+  finished,     // results handed to the sink
+  failed,       // sink.failed() was called
+  interrupted,  // stop requested: checkpoint saved, the run can continue later
+  abandoned,    // the sink said the run is no longer wanted
+};
+
+// `checkpoint`: continue from it if present (a blob that does not restore is reported through
+// `restore_error` and the run starts over from its packing).
+ExecuteOutcome execute_run(const engine::RunParameters& parameters,
+                           std::optional<std::vector<std::byte>> checkpoint, RunSink& sink,
+                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options = {},
+                           std::string* restore_error = nullptr);
+
+}  // namespace granular::sweeps

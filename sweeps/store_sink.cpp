@@ -1,0 +1,49 @@
+#include "sweeps/store_sink.hpp"
+
+namespace granular::sweeps {
+
+StoreSink::StoreSink(store::SharedStore& store, store::LeaseRef lease, engine::RunParameters parameters)
+    : store_(store), lease_(std::move(lease)), parameters_(std::move(parameters)) {}
+
+std::optional<std::vector<std::byte>> StoreSink::prepared_packing() {
+  auto packing = store_.with([&](store::Store& s) { return s.load_packing(store::packing_key(parameters_)); });
+  if (packing)
+    store_.with([&](store::Store& s) {
+      s.add_provenance(lease_.run_id, store::local_provenance(parameters_.system.seed, "started from a cached packing"));
+    });
+  return packing;
+}
+
+void StoreSink::packing_prepared(std::span<const std::byte> packing) {
+  store_.with([&](store::Store& s) { s.save_packing(store::packing_key(parameters_), packing); });
+}
+
+bool StoreSink::checkpoint(double strain, std::span<const std::byte> state) {
+  store::WriteOutcome outcome = store_.with([&](store::Store& s) {
+    store::WriteOutcome saved = s.save_checkpoint(lease_, strain, state);
+    if (live_series && saved == store::WriteOutcome::stored) {
+      // Restoring the blob we just wrote gives the samples so far without touching the
+      // running simulation.
+      engine::RunResults so_far = engine::Simulation::restore(state).results();
+      s.append_series(lease_, 0, so_far.series);
+    }
+    return saved;
+  });
+  if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished) return false;
+  return store_.with([&](store::Store& s) { return s.run_wanted(lease_.run_id); });
+}
+
+void StoreSink::progress(const engine::Progress& progress) {
+  if (on_progress) on_progress(progress);
+}
+
+void StoreSink::finished(const engine::Simulation& simulation) {
+  engine::RunResults results = simulation.results();
+  store_.with([&](store::Store& s) { s.finish_run(lease_, results); });
+}
+
+void StoreSink::failed(const std::string& message) {
+  store_.with([&](store::Store& s) { s.fail_run(lease_, message); });
+}
+
+}  // namespace granular::sweeps
