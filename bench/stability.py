@@ -48,15 +48,23 @@ CASES = [
     case("mu_p = 0 (frictionless kernel)", quick=True, **{"mu-p": 0}),
     case("mu_p = 1", **{"mu-p": 1}),
     case("mu_p = 4", **{"mu-p": 4}),
-    case("e = 0.1 (strong damping)", **{"restitution": 0.1}),
+    case("e = 0.14 (strongest damping allowed)", **{"restitution": 0.14}),
+    case("e = 0.1 (overdamped: refused)", quick=True, **{"restitution": 0.1}),
     case("e = 0.9", **{"restitution": 0.9}),
     case("e = 1 (elastic)", quick=True, **{"restitution": 1.0}),
     case("polydispersity 0 (monodisperse)", **{"polydispersity": 0}),
     case("polydispersity 0.5", **{"polydispersity": 0.5}),
     case("soft and gaseous: S = 10, I = 0.5", S=10, I=0.5, strain=3),
     case("rigid and slow: S = 1e5, I = 1e-4", S=1e5, I=1e-4, strain=0.01, **{"sample-strain": 0.001}),
-] + [case(f"dt = t_c/{1 / f:g}", quick=f >= 0.2, **{"dt-fraction": f})
-     for f in (0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0)]
+    case("soft, gaseous, longest dt: S = 10, I = 0.5, t_c/20", quick=True, S=10, I=0.5, strain=3,
+         **{"dt-fraction": 0.05}),
+    case("rigid, longest dt: S = 1e5, t_c/20", S=1e5, strain=0.1, **{"dt-fraction": 0.05}),
+] + [case(f"dt = t_c/{1 / f:g}", quick=f == 0.05, **{"dt-fraction": f})
+     for f in (0.03, 0.04, 0.05)] + [
+    # validation stops here: dt_fraction <= 0.05 (>= 20 steps per contact, so that the tangential
+    # mode, up to sqrt(1 + 2 kt/kn) faster, is resolved too)
+    case("dt = t_c/12.5 (refused)", quick=True, **{"dt-fraction": 0.08}),
+]
 
 FINITE_KEYS = ("mu", "mu_err", "phi", "Z", "H", "I", "wall_pressure_ratio", "energy_balance_residual")
 
@@ -138,8 +146,9 @@ def main():
         detail = r["detail"].replace("|", "/")
         lines.append(f"| {r['name']} | {r['status']} | {r['verdict']} | {strain} | {mu} | {detail} | {r['seconds']:.0f} |")
     failures = sum(r["verdict"] == "FAIL" for r in rows)
+    refused = sum(r["verdict"] == "refused" for r in rows)
     lines += ["", f"{len(rows)} cases, {failures} failures (NaN, hang, unstable without message, or a stable run "
-              "outside the 1 % tolerances)."]
+              f"outside the 1 % tolerances); {refused} refused at validation (exit 2, by design)."]
     markdown = "\n".join(lines) + "\n"
     with open(os.path.join(args.out_dir, "stability.md"), "w") as out:
         out.write(markdown)

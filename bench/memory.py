@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""Peak resident memory of `granular simulate` against N (H = 50 d, a short shear after the
+preparation), from the kernel's per-process accounting (os.wait4 -> ru_maxrss).
+
+  bench/memory.py [--grains 500,1000,2000,4000,8000] [--json bench/out/memory.json]
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import peers  # noqa: E402
+
+
+def peak_rss_mb(command):
+    process = subprocess.Popen(command, env=peers.ONE_CORE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    out = process.stdout.read()
+    _, status, usage = os.wait4(process.pid, 0)
+    process.returncode = os.waitstatus_to_exitcode(status)
+    return usage.ru_maxrss / 1024.0, json.loads(out) if out.strip() else {}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--grains", default="500,1000,2000,4000,8000")
+    parser.add_argument("--json", default=os.path.join(peers.BENCH, "out", "memory.json"))
+    args = parser.parse_args()
+    rows = []
+    for grains in (int(g) for g in args.grains.split(",")):
+        command = [peers.GRANULAR, "simulate", "--grains", str(grains), "--height", "50", "--S", "1000",
+                   "--I", "0.01", "--mu-p", "0.4", "--transient-strain", "0.02", "--min-strain", "0.02",
+                   "--max-strain", "0.05", "--rel-tol", "0", "--json"]
+        start = time.perf_counter()
+        rss, result = peak_rss_mb(command)
+        rows.append(dict(grains=grains, peak_rss_mb=rss, seconds=time.perf_counter() - start,
+                         status=result.get("status")))
+        print(json.dumps(rows[-1]), file=sys.stderr, flush=True)
+    with open(args.json, "w") as out:
+        json.dump(dict(command=" ".join(sys.argv), rows=rows), out, indent=1)
+    base = rows[0]
+    lines = ["| N | peak RSS [MB] | growth per 1000 grains [MB] |", "|---:|---:|---:|"]
+    for r in rows:
+        slope = (r["peak_rss_mb"] - base["peak_rss_mb"]) / (r["grains"] - base["grains"]) * 1000 \
+            if r is not base else float("nan")
+        lines.append(f"| {r['grains']} | {r['peak_rss_mb']:.1f} | {slope:.2f} |")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,85 @@
+// The quick corners of the numerical stability suite (the full one is bench/stability.sh): tiny
+// cells at the edges of the parameter space either run stably -- finite statistics, the wall
+// carrying the imposed pressure, energy accounted for -- or stop `unstable` with a message.
+// Never NaN in the results, never a run that does not end.
+#include <cmath>
+#include <string>
+
+#include "engine/simulation.hpp"
+#include "tests/engine/run_fixture.hpp"
+
+namespace granular::engine::testing {
+namespace {
+
+struct Corner {
+  const char* name;
+  void (*apply)(RunParameters&);
+};
+
+void PrintTo(const Corner& corner, std::ostream* out) { *out << corner.name; }
+
+// Whatever the corner, a run ends within this many steps (preparation is capped in time,
+// shear by max_strain): more means a hang.
+constexpr std::uint64_t kStepBudget = 3'000'000;
+// Wall pressure and energy balance of a stable tiny run (40 grains, a strain window of 0.2):
+// loose bounds that still catch a wall that does not hold P or energy that leaks.
+constexpr double kPressureTolerance = 0.05;
+constexpr double kEnergyTolerance = 0.05;
+
+class StabilityCorner : public ::testing::TestWithParam<Corner> {};
+
+TEST_P(StabilityCorner, RunsStablyOrStopsUnstableWithAMessage) {
+  RunParameters p = small_run();
+  p.convergence.rel_tol = 0;  // run the whole window
+  GetParam().apply(p);
+  Simulation simulation(p);
+  std::uint64_t steps = 0;
+  while (!simulation.done() && steps < kStepBudget) steps = simulation.advance(10000).steps;
+  ASSERT_TRUE(simulation.done()) << "no end after " << steps << " steps";
+
+  const RunResults r = simulation.results();
+  for (const Sample& s : r.series) {
+    ASSERT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H) && std::isfinite(s.phi)) << "NaN at strain " << s.strain;
+  }
+  if (r.status == RunStatus::unstable) {
+    EXPECT_FALSE(r.message.empty());
+    return;
+  }
+  EXPECT_EQ(r.status, RunStatus::unconverged) << r.message;  // rel_tol 0 runs to max_strain
+  for (const Estimate* e : {&r.mu, &r.phi, &r.Z, &r.H, &r.I}) EXPECT_TRUE(std::isfinite(e->mean));
+  EXPECT_NEAR(r.wall_pressure_ratio, 1.0, kPressureTolerance);
+  EXPECT_LT(std::abs(r.energy_balance_residual), kEnergyTolerance);
+  EXPECT_GT(r.phi.mean, 0.3);  // still a packing, not grains escaped through a wall
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Corners, StabilityCorner,
+    ::testing::Values(
+        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }},
+        Corner{"stiff_S1e4", [](RunParameters& p) { p.point.stiffness = 1e4; }},
+        Corner{"gaseous_I0_5", [](RunParameters& p) { p.point.inertial_number = 0.5; }},
+        Corner{"slow_I1e_3",
+               [](RunParameters& p) {
+                 p.point.inertial_number = 1e-3;
+                 p.convergence.transient_strain = 0.02;
+                 p.convergence.min_strain = 0.02;
+                 p.convergence.max_strain = 0.06;
+                 p.measure.sample_strain = 0.005;
+               }},
+        Corner{"frictionless", [](RunParameters& p) { p.point.friction = 0; }},
+        Corner{"friction_4", [](RunParameters& p) { p.point.friction = 4; }},
+        Corner{"strong_damping_e0_14", [](RunParameters& p) { p.system.restitution = 0.14; }},
+        Corner{"elastic_e1", [](RunParameters& p) { p.system.restitution = 1.0; }},
+        Corner{"monodisperse", [](RunParameters& p) { p.system.polydispersity = 0; }},
+        Corner{"polydispersity_0_5", [](RunParameters& p) { p.system.polydispersity = 0.5; }},
+        Corner{"longest_dt", [](RunParameters& p) { p.system.dt_fraction = 0.05; }},
+        Corner{"soft_gaseous_long_dt",
+               [](RunParameters& p) {
+                 p.point.stiffness = 10;
+                 p.point.inertial_number = 0.5;
+                 p.system.dt_fraction = 0.05;
+               }}),
+    [](const ::testing::TestParamInfo<Corner>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace granular::engine::testing
