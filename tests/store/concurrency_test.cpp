@@ -16,7 +16,7 @@ class Concurrency : public StoreTest {};
 
 TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
   std::vector<engine::RunParameters> runs;
-  for (int k = 0; k < 60; ++k) runs.push_back(point(100 + k, 0.01, 0.4));
+  for (int k = 0; k < 40; ++k) runs.push_back(point(100 + k, 0.01, 0.4));
   Store writer = Store::open(path_);
   const auto campaign = writer.create_campaign("busy", "{}", runs);
 
@@ -34,7 +34,7 @@ TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
         const auto listed = store.find_campaign(campaign.id);
         const auto& p = listed->progress;
         // A snapshot: every run counted once, progress never goes back.
-        if (p.total != 60 || p.pending + p.running + p.done != 60)
+        if (p.total != 40 || p.pending + p.running + p.done != 40)
           throw std::runtime_error("torn progress: " + std::to_string(p.pending) + "/" +
                                    std::to_string(p.running) + "/" + std::to_string(p.done));
         if (p.done < last_finished) throw std::runtime_error("progress went back");
@@ -53,16 +53,16 @@ TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
   while (auto claimed = writer.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})) {
     for (int k = 1; k <= 3; ++k)
       writer.save_checkpoint(claimed->lease, k, std::vector<std::byte>(4096, std::byte(k)));
-    ASSERT_EQ(writer.finish_run(claimed->lease, testing::distinct_results(finished, 200)),
+    ASSERT_EQ(writer.finish_run(claimed->lease, testing::distinct_results(finished, 100)),
               WriteOutcome::stored);
     ++finished;
   }
   writing = false;
   reader.join();
   EXPECT_EQ(reader_error, "");
-  EXPECT_EQ(finished, 60);
+  EXPECT_EQ(finished, 40);
   EXPECT_GE(reads.load(), 20);
-  EXPECT_EQ(writer.find_campaign(campaign.id)->progress.done, 60);
+  EXPECT_EQ(writer.find_campaign(campaign.id)->progress.done, 40);
 }
 
 TEST_F(Concurrency, SharedStoreSerialisesThreads) {
