@@ -93,7 +93,9 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
     return out;
   }
 
-  // Five parameters from several tail shapes; the best converged, non-degenerate fit wins.
+  // Five parameters from several tail shapes, the most generic first; the best converged,
+  // non-degenerate fit wins. The further starts only run when the first two both fail, which is
+  // what a histogram without a visible tail does.
   LeastSquaresFit best;
   best.status.chi2 = std::numeric_limits<double>::infinity();
   if (n > kParameters) {
@@ -102,16 +104,19 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
     };
     // A start near the optimum converges in tens of evaluations; a degenerate one (no tail)
     // drifts towards C → 0 and is cut off.
-    const int max_evaluations = 300;
-    for (double C : {0.2, 2.0}) {
-      for (double a : {1.0, 3.0}) {
-        for (double b : {0.5, 2.0}) {
-          Eigen::VectorXd start(kParameters);
-          start << gaussian.beta[0], std::max(gaussian.beta[1], 1e-3), std::log(C), std::log(a), std::log(b);
-          LeastSquaresFit trial = fit_least_squares(bins.log_density, unit, false, model, start, max_evaluations);
-          if (!trial.status.insufficient_data && trial.status.chi2 < best.status.chi2) best = std::move(trial);
-        }
-      }
+    const int max_evaluations = 200;
+    const std::array<std::array<double, 3>, 4> starts = {{// C, a, b
+                                                          {1.0, 2.0, 1.0},
+                                                          {0.2, 3.0, 2.0},
+                                                          {2.0, 1.0, 0.5},
+                                                          {10.0, 4.0, 1.0}}};
+    for (std::size_t s = 0; s < starts.size(); ++s) {
+      if (s == 2 && std::isfinite(best.status.chi2)) break;
+      Eigen::VectorXd start(kParameters);
+      start << gaussian.beta[0], std::max(gaussian.beta[1], 1e-3), std::log(starts[s][0]), std::log(starts[s][1]),
+          std::log(starts[s][2]);
+      LeastSquaresFit trial = fit_least_squares(bins.log_density, unit, false, model, start, max_evaluations);
+      if (!trial.status.insufficient_data && trial.status.chi2 < best.status.chi2) best = std::move(trial);
     }
   }
   if (std::isfinite(best.status.chi2)) {

@@ -129,9 +129,10 @@ OffsetPowerLawFit fit_offset_power_law(const std::vector<Observation>& points, i
   // Start: profile χ²(p) over a log grid of exponents; at fixed p the model is linear in (c, a).
   double best_chi2 = std::numeric_limits<double>::infinity();
   Eigen::VectorXd start = Eigen::VectorXd::Zero(k);
-  const int grid = 48;
+  // 16 exponents, 0.02 … 4, a factor 1.42 apart: LM refines from the best of them.
+  const int grid = 16;
   for (int j = 0; j < grid; ++j) {
-    const double exponent = 0.02 * std::pow(200.0, double(j) / (grid - 1));  // 0.02 … 4
+    const double exponent = 0.02 * std::pow(200.0, double(j) / (grid - 1));
     Eigen::MatrixXd design(n, k - 1);
     design << indicator, (exponent * log_x).exp().matrix();
     const LinearSolution linear = solve_weighted_linear(design, c.y, c.sigma);

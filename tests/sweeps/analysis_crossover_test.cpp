@@ -27,7 +27,7 @@ std::vector<CrossingSample> linear_in_log_I(double I_star, double slope, double 
 double isostatic_I(double S) { return 0.5 * std::pow(S, -1.7); }
 const std::vector<double> kS = {20, 50, 100, 200, 500, 1000};
 
-TEST(AnalysisCrossover, LocatesKnownCrossingWithHonestError) {
+TEST(AnalysisPullsSlow, CrossingErrorIsHonestOverReplicas) {
   std::mt19937_64 rng(8);
   std::vector<double> pulls;
   for (int replica = 0; replica < 200; ++replica) {
@@ -45,7 +45,7 @@ TEST(AnalysisCrossover, LocatesKnownCrossingWithHonestError) {
   EXPECT_LT(std::abs(s.mean), 0.3);
 }
 
-TEST(AnalysisCrossover, CommonOffsetErrorIsPropagated) {
+TEST(AnalysisPullsSlow, CrossingCommonOffsetErrorIsPropagated) {
   // μ − 2μc with a fitted μc whose error is shared by all runs of the S.
   std::mt19937_64 rng(21);
   std::normal_distribution<double> unit(0.0, 1.0);
@@ -92,7 +92,7 @@ TEST(AnalysisCrossover, NoSignChangeSaysWhere) {
   EXPECT_FALSE(nan.found);
 }
 
-TEST(AnalysisCrossover, RecoversPowerLawOfTheLine) {
+TEST(AnalysisPullsSlow, CrossoverLineExponentErrorIsHonest) {
   std::mt19937_64 rng(17);
   std::vector<double> pulls;
   for (int replica = 0; replica < 200; ++replica) {

@@ -46,7 +46,7 @@ TEST(AnalysisGammaPdf, RecoversTailedDistributionWithinThreeErrors) {
   }
 }
 
-TEST(AnalysisGammaPdf, AmplitudeAndWidthErrorsAreHonest) {
+TEST(AnalysisPullsSlow, GammaPdfAmplitudeAndWidthErrorsAreHonest) {
   std::mt19937_64 rng(11);
   std::vector<double> pull_A, pull_B;
   for (int replica = 0; replica < 60; ++replica) {

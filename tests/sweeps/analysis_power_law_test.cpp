@@ -37,7 +37,7 @@ TEST(AnalysisOffsetPowerLaw, RecoversMuOfIWithinThreeErrors) {
   EXPECT_LT(fit.exponent.error, 0.2);
 }
 
-TEST(AnalysisOffsetPowerLaw, ErrorsAreHonestOverReplicas) {
+TEST(AnalysisPullsSlow, OffsetPowerLawErrorsAreHonestOverReplicas) {
   std::mt19937_64 rng(777);
   std::vector<double> pull_c, pull_a, pull_alpha;
   for (int replica = 0; replica < 200; ++replica) {
@@ -91,7 +91,7 @@ TEST(AnalysisOffsetPowerLaw, NegativeAmplitudeForPackingFraction) {
   EXPECT_NEAR(fit.exponent.value, 0.6, 3 * fit.exponent.error);
 }
 
-TEST(AnalysisPowerLaw, RecoversKineticEnergyLawWithHonestErrors) {
+TEST(AnalysisPullsSlow, PowerLawErrorsAreHonestOverReplicas) {
   // δE_k = c·I^p with the paper's p = 1 and 5 % errors.
   std::mt19937_64 rng(2024);
   std::normal_distribution<double> unit(0.0, 1.0);
@@ -115,7 +115,7 @@ TEST(AnalysisPowerLaw, RecoversKineticEnergyLawWithHonestErrors) {
   }
 }
 
-TEST(AnalysisPowerLaw, UnderestimatedErrorsAreWidenedByReducedChiSquare) {
+TEST(AnalysisPullsSlow, UnderestimatedErrorsAreWidenedByReducedChiSquare) {
   // The runs claim errors 5x too small: χ²/dof ≈ 25, the covariance is scaled by it, and the
   // pulls of the exponent stay honest (Student-t with 10 dof: std ≈ 1.1).
   std::mt19937_64 rng(31);
