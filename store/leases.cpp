@@ -118,6 +118,21 @@ WriteOutcome Store::renew_lease(const LeaseRef& lease, std::chrono::milliseconds
   return WriteOutcome::stored;
 }
 
+WriteOutcome Store::report_progress(const LeaseRef& lease, double strain) {
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  const auto check = check_lease(db, lease);
+  if (check.refusal != WriteOutcome::stored) return check.refusal;
+  sqlite::Statement update(db, R"sql(
+UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1 AND strain < ?2
+)sql");
+  update.bind_all(lease.run_id, strain, now).run();
+  const bool moved = db.changes() > 0;
+  transaction.commit();
+  return moved ? WriteOutcome::stored : WriteOutcome::duplicate;
+}
+
 WriteOutcome Store::release_run(const LeaseRef& lease) {
   auto& db = impl_->database;
   const auto now = impl_->now();

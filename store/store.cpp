@@ -4,6 +4,7 @@
 #include <set>
 
 #include "engine/identity.hpp"
+#include "engine/version.hpp"
 #include "store/codec.hpp"
 #include "store/schema.hpp"
 #include "store/store_impl.hpp"
@@ -135,6 +136,14 @@ CampaignCreated Store::create_campaign(const std::string& name, const std::strin
                           ") exists with a different definition; choose another name, or resume "
                           "it with its original file");
     created.resumed = true;
+    sqlite::Statement other_engine(db, R"sql(
+SELECT r.engine_version FROM runs r JOIN campaign_runs cr ON cr.run_id = r.run_id
+WHERE cr.campaign_id = ?1 AND r.engine_version != ?2 LIMIT 1
+)sql");
+    if (other_engine.bind_all(created.id, engine::kEngineVersion).step())
+      throw ConflictError(db.path() + ": campaign '" + name + "' was computed by " +
+                          other_engine.text(0) + ", this build is " + engine::kEngineVersion +
+                          "; its runs would all be simulated again: start it under a new name");
     if (existing.text(2) == "cancelled") {
       sqlite::Statement reactivate(db, R"sql(
 UPDATE runs SET status = 'pending', updated_at = ?2

@@ -259,8 +259,10 @@ class Store {
   // Local service start-up: runs left `running` without a lease expiry (local runs of a process
   // that died) become pending again; remote leases are left to expire. Returns how many.
   int reset_interrupted_runs();
-  // Extends the lease by `lease` from now.
+  // Extends the lease to now + duration (zero: never expires).
   WriteOutcome renew_lease(const LeaseRef& lease, std::chrono::milliseconds duration);
+  // Live progress between checkpoints (for the dashboard): the run's strain, if larger.
+  WriteOutcome report_progress(const LeaseRef& lease, double strain);
   // Gives the run back (worker stopping): pending again, checkpoint kept.
   WriteOutcome release_run(const LeaseRef& lease);
 

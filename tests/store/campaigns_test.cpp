@@ -1,5 +1,6 @@
 // Campaigns: identity and dedup of runs, resume, conflicts, progress, cancel, extend, retry.
 #include "engine/identity.hpp"
+#include "store/sqlite.hpp"
 #include "store_fixture.hpp"
 
 namespace granular::store {
@@ -91,6 +92,29 @@ TEST_F(Campaigns, SameNameSameDefinitionResumesDifferentDefinitionConflicts) {
     EXPECT_NE(std::string(error.what()).find("'demo'"), std::string::npos) << error.what();
   }
   EXPECT_EQ(store.list_campaigns().size(), 1u);
+}
+
+TEST_F(Campaigns, ResumingRunsOfAnotherEngineVersionIsRefused) {
+  const auto runs = grid({100}, {0.01}, 0.4);
+  {
+    Store store = open();
+    store.create_campaign("old", "{}", runs);
+  }
+  {
+    // As if an older build had written the run.
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create,
+                         std::chrono::milliseconds(1000));
+    raw.exec("UPDATE runs SET engine_version = 'granular-engine-0'");
+  }
+  Store store = open();
+  try {
+    store.create_campaign("old", "{}", runs);
+    FAIL() << "resumed over runs of another engine";
+  } catch (const ConflictError& error) {
+    EXPECT_NE(std::string(error.what()).find("granular-engine-0"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_EQ(store.create_campaign("new", "{}", runs).runs, 1);
 }
 
 TEST_F(Campaigns, FindByIdOrNameAndListWithProgress) {

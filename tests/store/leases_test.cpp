@@ -129,6 +129,18 @@ TEST_F(Leases, CheckpointIsReplacedAndNeverGoesBack) {
   EXPECT_FALSE(store.load_checkpoint(claimed->lease.run_id));
 }
 
+TEST_F(Leases, ProgressOnlyMovesForward) {
+  Store store = open();
+  store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
+  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  EXPECT_EQ(store.report_progress(claimed->lease, 0.75), WriteOutcome::stored);
+  EXPECT_EQ(store.report_progress(claimed->lease, 0.5), WriteOutcome::duplicate);
+  EXPECT_EQ(store.find_run(claimed->lease.run_id)->strain, 0.75);
+  EXPECT_EQ(store.report_progress({claimed->lease.run_id, claimed->lease.lease_id + 1}, 9),
+            WriteOutcome::stale_lease);
+  EXPECT_THROW(store.report_progress({"no-such-run", 1}, 1), NotFoundError);
+}
+
 TEST_F(Leases, LocalRunsAreResetAtStartUpRemoteLeasesAreNot) {
   const auto local_point = point(100, 0.01, 0.4), remote_point = point(100, 0.1, 0.4);
   LeaseRef remote;
