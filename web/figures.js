@@ -370,13 +370,11 @@ export function figCrossovers(data, muP) {
     if (fitted) {
       traces.push({ ...fitTrace(name, logSpace(range[0], range[1]), (S) => fit.prefactor * S ** fit.exponent, style.colour, "solid"),
         legendgroup: line.name, showlegend: !points.length });
-    } else {
-      notes.push(`${style.label}: ${points.length} point${points.length === 1 ? "" : "s"}, no fit${why(fit)}.`);
     }
     const missing = line.missing ?? [];
-    if (missing.length) {
-      notes.push(`${style.label}: no crossing at ${missing.map((m) => `S=${plain(m.S)}${m.reason ? ` (${m.reason})` : ""}`).join("; ")}.`);
-    }
+    const unfitted = fitted ? "" : ` ${points.length} point${points.length === 1 ? "" : "s"}, no fit${why(fit)}.`;
+    const misses = missing.length ? ` No crossing at ${missing.map((m) => `S=${plain(m.S)}${m.reason ? ` (${m.reason})` : ""}`).join("; ")}.` : "";
+    if (unfitted || misses) notes.push(`${style.label}:${unfitted}${misses}`);
   }
   return {
     traces, notes, emptyReason: "no crossover located yet",

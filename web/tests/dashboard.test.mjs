@@ -101,11 +101,20 @@ async function main() {
   });
   const page = context.pages()[0] ?? (await context.newPage());
   const pageErrors = [];
+  // Requests still open, to say what a load that does not finish is waiting for.
+  const openRequests = new Set();
+  page.on("request", (r) => openRequests.add(r.url()));
+  page.on("requestfinished", (r) => openRequests.delete(r.url()));
+  page.on("requestfailed", (r) => openRequests.delete(r.url()));
   page.on("pageerror", (error) => pageErrors.push(error.message));
   page.on("dialog", (dialog) => dialog.dismiss());
   try {
     // 1. The campaign list shows a campaign with a progress bar.
-    await page.goto(`${baseUrl}/#/`);
+    try {
+      await page.goto(`${baseUrl}/#/`, { timeout: 60000 });
+    } catch (error) {
+      throw new Error(`${error.message.split("\n")[0]}; still loading: ${[...openRequests].join(", ") || "nothing"}`);
+    }
     await waitFor(async () => (await page.locator("#token-dialog").isVisible()) || (await page.locator(".campaign-row").count()) > 0, 30000, 300);
     await answerTokenForm(page);
     await page.waitForSelector(".campaign-row .progress .bar", { timeout: 30000 }).catch(() => {});
