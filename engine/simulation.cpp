@@ -9,6 +9,7 @@
 #include "engine/checkpoint/system_fields.hpp"
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/coarse_pairs.hpp"
+#include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/instability.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
@@ -24,10 +25,10 @@
 namespace granular::engine {
 namespace {
 
-// Preparation is over when the packing is at rest: kinetic energy per grain below
-// kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); spinning rattlers keep
-// their rotation forever, so a much lower bar is never reached), the wall nearly still and
-// carrying P W within kRestLoadTolerance. Checked every kRestCheckTime (in sqrt(m/P)).
+// Preparation is over when the packing is at rest: translational kinetic energy per grain
+// below kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); rotation is left out
+// because a spinning rattler keeps its spin forever), the wall nearly still and carrying P W
+// within kRestLoadTolerance. Checked every kRestCheckTime (in sqrt(m/P)).
 constexpr double kRestKineticEnergy = 1e-6;
 constexpr double kRestWallSpeed = 1e-4;
 constexpr double kRestLoadTolerance = 1e-3;
@@ -127,8 +128,8 @@ struct Simulation::State {
   void step() {
     const double strain_increment = phase == Phase::preparing ? 0.0 : system.top.vx * system.constants.dt / system.height();
     const bool sample_now = phase != Phase::preparing && strain + strain_increment >= next_sample_strain();
-    const PairLoopTotals totals = sample_now ? verlet_step<Frictional>(system, grid, contact_recorder())
-                                             : verlet_step<Frictional>(system, grid);
+    const PairLoopTotals totals = phase == Phase::measuring ? step_and_account<Frictional, true>(sample_now)
+                                                            : step_and_account<Frictional, false>(sample_now);
     account(totals, strain_increment);
     if (status == RunStatus::running && sample_now) measure_sample<Frictional>();
     if (status == RunStatus::running) next_phase_if_due();
@@ -136,6 +137,15 @@ struct Simulation::State {
 
   double next_sample_strain() const {
     return static_cast<double>(samples_taken + 1) * parameters.measure.sample_strain;
+  }
+
+  // The Verlet step; while measuring (Accounting) it also collects the energy ledger's sums.
+  template <bool Frictional, bool Accounting>
+  PairLoopTotals step_and_account(bool sample_now) {
+    PairLoopTotals totals = sample_now ? verlet_step<Frictional, Accounting>(system, grid, contact_recorder())
+                                       : verlet_step<Frictional, Accounting>(system, grid);
+    if constexpr (Accounting) totals.dissipated_normal += dissipation_correction(system);
+    return totals;
   }
 
   // Keeps the force-carrying contacts of a sample step for the measurements.
@@ -173,7 +183,8 @@ struct Simulation::State {
     if (phase == Phase::measuring) {
       window_top_fy_sum += system.top.force_y;
       ++window_steps;
-      wall_work += system.top.power * system.constants.dt;
+      // Work of the top wall on the grains, at its full-step velocity (see energy_ledger.hpp).
+      wall_work -= (system.top.force_x * system.top.vx + system.top.force_y * system.top.vy) * system.constants.dt;
       dissipated_normal += totals.dissipated_normal;
       dissipated_tangential += totals.dissipated_tangential;
     }
@@ -203,7 +214,7 @@ struct Simulation::State {
   }
 
   bool at_rest() const {
-    const double kinetic_per_grain = kinetic_energy(system) / system.grains();
+    const double kinetic_per_grain = translational_kinetic_energy(system) / system.grains();
     return kinetic_per_grain < kRestKineticEnergy && std::abs(system.top.vy) < kRestWallSpeed &&
            std::abs(system.top.force_y / load() - 1.0) < kRestLoadTolerance;
   }

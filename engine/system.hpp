@@ -34,7 +34,6 @@ struct TopWall {
   double vx = 0;           // imposed V
   double mass = 0;         // M_w
   double force_x = 0, force_y = 0;  // from the grains, this step
-  double power = 0;        // work per time done by the wall on the grains, this step
   double drag = 0;         // viscous coefficient c of the wall's y motion
 };
 
@@ -51,6 +50,12 @@ struct PairList {
   std::vector<double> x_at_build, y_at_build;  // per body, for the skin criterion
   double top_shift_at_build = 0, top_y_at_build = 0;
   std::uint64_t rebuilds = 0;
+};
+
+// Per-body sums of the non-stored contact forces of the last step (scratch for the energy
+// ledger, recomputed every accounting step, not part of the state).
+struct DissipativeForces {
+  std::vector<double> x, y, torque;
 };
 
 struct Constants {
@@ -71,6 +76,7 @@ struct System {
   BottomWall bottom;
   PairList pairs;
   double time = 0;
+  DissipativeForces dissipative;
 
   int grains() const { return constants.grains; }
   int first_top() const { return constants.grains + constants.bottom_grains; }

@@ -19,7 +19,7 @@ template <class A> void serialize_value(A& a, Bodies& b) {
   a(b.inverse_mass); a(b.inverse_inertia);
 }
 template <class A> void serialize_value(A& a, TopWall& w) {
-  a(w.y); a(w.vy); a(w.x_shift); a(w.vx); a(w.mass); a(w.force_x); a(w.force_y); a(w.power); a(w.drag);
+  a(w.y); a(w.vy); a(w.x_shift); a(w.vx); a(w.mass); a(w.force_x); a(w.force_y); a(w.drag);
 }
 template <class A> void serialize_value(A& a, BottomWall& w) { a(w.y); a(w.force_x); a(w.force_y); }
 template <class A> void serialize_value(A& a, PairList& p) {

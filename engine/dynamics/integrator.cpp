@@ -45,8 +45,13 @@ void wall_forces(System& s) {
   }
   s.top.force_x = fx;
   s.top.force_y = fy;
-  // Work done by the top wall on the grains at the velocity the forces were computed with.
-  s.top.power = -(fx * s.top.vx + fy * s.top.vy);
+}
+
+double translational_kinetic_energy(const System& s) {
+  const Bodies& b = s.bodies;
+  double energy = 0;
+  for (int i = 0; i < s.grains(); ++i) energy += b.mass[i] * (b.vx[i] * b.vx[i] + b.vy[i] * b.vy[i]);
+  return 0.5 * energy;
 }
 
 double kinetic_energy(const System& s) {

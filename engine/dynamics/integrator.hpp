@@ -35,5 +35,7 @@ void place_wall_grains(System& s);
 
 // ½ Σ m v² + ½ Σ I ω² of the free grains.
 double kinetic_energy(const System& s);
+// ½ Σ m v² of the free grains.
+double translational_kinetic_energy(const System& s);
 
 }  // namespace granular::engine

@@ -31,7 +31,9 @@ struct PairLoopTotals {
   double worst_overlap_excess = -std::numeric_limits<double>::infinity();  // max δ − limit·r_min
 };
 
-template <bool Frictional, class Observer = IgnoreContacts>
+// Accounting = true also collects, per body, what engine/dynamics/energy_ledger.hpp needs to
+// evaluate the dissipation at full-step velocities (used while measuring the energy balance).
+template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
 PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
   const Constants& c = s.constants;
   Bodies& b = s.bodies;
@@ -42,6 +44,12 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
   std::fill_n(b.fx.begin(), bodies, 0.0);
   std::fill_n(b.fy.begin(), bodies, 0.0);
   if constexpr (Frictional) std::fill_n(b.torque.begin(), bodies, 0.0);
+  DissipativeForces& ledger = s.dissipative;
+  if constexpr (Accounting) {
+    ledger.x.assign(bodies, 0.0);
+    ledger.y.assign(bodies, 0.0);
+    ledger.torque.assign(bodies, 0.0);
+  }
 
   const double* __restrict x = b.x.data();
   const double* __restrict y = b.y.data();
@@ -88,9 +96,11 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
 
     double ft = 0.0;
     bool sliding = false;
+    double arm_i = 0.0, arm_j = 0.0;
     if constexpr (Frictional) {
       // Lever arms to the contact point (LAMMPS pair granular): R − δ/2.
-      const double arm_i = radius[i] - 0.5 * overlap, arm_j = radius[j] - 0.5 * overlap;
+      arm_i = radius[i] - 0.5 * overlap;
+      arm_j = radius[j] - 0.5 * overlap;
       // v_t = (v_j − v_i)·t − (a_i ω_i + a_j ω_j), t = (−n_y, n_x)
       const double tangential_velocity = (-vrx * ny + vry * nx) - (arm_i * omega[i] + arm_j * omega[j]);
       const double old_spring = spring[k];
@@ -111,6 +121,18 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
     fy[i] -= force_y;
     fx[j] += force_x;
     fy[j] += force_y;
+    if constexpr (Accounting) {
+      // w = (F_n − k_n δ) n + F_t t, the part of the force whose work is not stored in a spring
+      // of this step; see energy_ledger.hpp.
+      const double dashpot = fn - normal.kn * overlap;
+      const double wx = dashpot * nx - ft * ny, wy = dashpot * ny + ft * nx;
+      ledger.x[i] += wx;
+      ledger.y[i] += wy;
+      ledger.x[j] -= wx;
+      ledger.y[j] -= wy;
+      ledger.torque[i] += ft * arm_i;
+      ledger.torque[j] += ft * arm_j;
+    }
     observe(ContactRecord{i, j, nx, ny, dx, dy, fn, ft, overlap, Frictional ? spring[k] : 0.0, sliding});
   }
   totals.dissipated_normal = dissipated_normal * c.dt;

@@ -6,12 +6,12 @@
 
 namespace granular::engine {
 
-template <bool Frictional, class Observer = IgnoreContacts>
+template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
 PairLoopTotals verlet_step(System& system, CellGrid& grid, Observer&& observe = {}) {
   half_kick<Frictional>(system);
   drift(system);
   if (moved_beyond_skin(system)) rebuild_pairs(system, grid);
-  const PairLoopTotals totals = contact_forces<Frictional>(system, observe);
+  const PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
   wall_forces(system);
   half_kick<Frictional>(system);
   return totals;

@@ -23,8 +23,8 @@ TEST(WallControl, PreparationEndsWithTheGapNearTheRequestedHeight) {
   EXPECT_GT(r.wall_mass, 0.0);
 }
 
-// A steady shear run of 200 grains at S = 1000, I = 0.03.
-RunResults steady_shear(double dt_fraction, double friction) {
+// A steady shear run of 200 grains at S = 1000, I = 0.03, the default dt.
+RunResults run_steady_shear(double friction) {
   RunParameters p;
   p.point.stiffness = 1000;
   p.point.inertial_number = 0.03;
@@ -32,7 +32,6 @@ RunResults steady_shear(double dt_fraction, double friction) {
   p.system.grains = 200;
   p.system.height = 10;
   p.system.bulk_margin = 2;
-  p.system.dt_fraction = dt_fraction;
   p.convergence.transient_strain = 1;
   p.convergence.max_strain = 4;
   p.convergence.rel_tol = 0;
@@ -42,9 +41,16 @@ RunResults steady_shear(double dt_fraction, double friction) {
   return simulation.results();
 }
 
+// Both slow tests look at the same two runs: computed once.
+const RunResults& steady_shear(double friction) {
+  static const RunResults frictional = run_steady_shear(0.4);
+  static const RunResults frictionless = run_steady_shear(0.0);
+  return friction > 0 ? frictional : frictionless;
+}
+
 TEST(SlowWallControl, MeanWallPressureEqualsPWithinOnePercentInSteadyShear) {
   for (double friction : {0.4, 0.0}) {
-    const RunResults r = steady_shear(0.02, friction);
+    const RunResults& r = steady_shear(friction);
     EXPECT_NEAR(r.wall_pressure_ratio, 1.0, 0.01) << "mu_p " << friction;
     // Momentum balance: both walls carry the same shear stress within the errors.
     EXPECT_NEAR(r.mu_top.mean, r.mu_bot.mean, 3 * std::hypot(r.mu_top.error, r.mu_bot.error) + 1e-3)
@@ -53,11 +59,11 @@ TEST(SlowWallControl, MeanWallPressureEqualsPWithinOnePercentInSteadyShear) {
 }
 
 TEST(SlowWallControl, WallWorkEqualsDissipationPlusStoredEnergyWithinOnePercent) {
-  // The dashpot sees half-step velocities, so the dissipation it reports is O(ζ ω dt) high:
-  // residual −1.1 % at dt_fraction 0.02, −0.6 % at 0.01 (I = 0.03, μp = 0.4), halving with dt
-  // as a discretisation error must. Checked at 0.01.
+  // The ledger evaluates the dissipation at full-step velocities (energy_ledger.hpp); without
+  // that correction the residual was −1.1 % at this dt. Measured now: 5e-5 (μp = 0.4) and
+  // 3e-4 (μp = 0). The bound is the design's 1 %.
   for (double friction : {0.4, 0.0}) {
-    const RunResults r = steady_shear(0.01, friction);
+    const RunResults& r = steady_shear(friction);
     EXPECT_LT(std::abs(r.energy_balance_residual), 0.01) << "mu_p " << friction;
   }
 }
