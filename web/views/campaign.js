@@ -213,11 +213,13 @@ export function createCampaignView(root, campaignId) {
       if (error.status === 404) header.innerHTML = `<p class="error-text">No campaign ${escapeHtml(campaignId)}: ${escapeHtml(error.message)}</p>`;
       throw error;
     }
-    renderHeader(campaign);
     const progressKey = JSON.stringify(campaign.progress);
     // Runs, fits and crossovers change only when a run finishes; refetch them then, and every ~10 s
     // anyway so that a running campaign's extend/cancel shows up.
-    if (progressKey === lastProgress && !histogramsPending && ++pollsSinceFull < 5) return;
+    if (progressKey === lastProgress && !histogramsPending && ++pollsSinceFull < 5) {
+      renderHeader(campaign);
+      return;
+    }
     lastProgress = progressKey;
     pollsSinceFull = 0;
     const [runs, fits, crossovers] = await Promise.allSettled([api.get(`${base}/runs`), api.get(`${base}/fits`), api.get(`${base}/crossovers`)]);
@@ -228,6 +230,8 @@ export function createCampaignView(root, campaignId) {
     };
     const withHistograms = await fillHistograms(runs.value);
     const data = fig.campaignData(withHistograms, fits.value ?? null, crossovers.value ?? null);
+    // The header's counts and the grid are drawn together, so that they agree.
+    renderHeader(campaign);
     renderGrid(runs.value);
     renderStiffnessLegend(data);
     renderFits(data);
