@@ -1,3 +1,11 @@
+import { escapeHtml } from "./format.js";
+
+// The HTML of an empty figure card that drawFigure fills.
+export function figureCard(id, title, caption) {
+  return `<figure class="card" id="${id}"><figcaption><h3>${escapeHtml(title)}</h3><p class="muted small">${escapeHtml(caption)}</p></figcaption>
+    <div class="plot"></div><p class="note"></p></figure>`;
+}
+
 // Draws one figure into its card with Plotly, or says why there is nothing to draw.
 // Plotly is the global from /vendor/plotly/plotly.min.js (a classic script, not a module).
 

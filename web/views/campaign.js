@@ -3,7 +3,7 @@ import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
 import { stiffnessColour, statusColour, frictionSymbol, STATUS_COLOURS } from "../colors.js";
-import { drawFigure } from "../plot.js";
+import { drawFigure, figureCard as card } from "../plot.js";
 import * as fig from "../figures.js";
 
 const FIGURES = [
@@ -21,10 +21,6 @@ const FIGURES = [
 // Unicode stand-ins for Plotly's marker symbols, for the legend above the figures.
 const GLYPHS = { circle: "●", square: "■", diamond: "◆", "triangle-up": "▲", "triangle-down": "▼", pentagon: "⬟", star: "★", hexagon: "⬢" };
 
-function card(id, title, caption, extraClass = "") {
-  return `<figure class="card ${extraClass}" id="${id}"><figcaption><h3>${escapeHtml(title)}</h3><p class="muted small">${escapeHtml(caption)}</p></figcaption>
-    <div class="plot"></div><p class="note"></p></figure>`;
-}
 
 export function createCampaignView(root, campaignId) {
   const base = `/api/campaigns/${encodeURIComponent(campaignId)}`;

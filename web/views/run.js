@@ -2,7 +2,7 @@
 import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { statusColour } from "../colors.js";
-import { drawFigure } from "../plot.js";
+import { drawFigure, figureCard as card } from "../plot.js";
 import { runningMean } from "../stats.js";
 
 const SERIES = [
@@ -23,10 +23,6 @@ const STATS = [
   ["transient_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
 ];
 
-function card(id, title, caption) {
-  return `<figure class="card" id="${id}"><figcaption><h3>${escapeHtml(title)}</h3><p class="muted small">${escapeHtml(caption)}</p></figcaption>
-    <div class="plot"></div><p class="note"></p></figure>`;
-}
 
 function line(name, x, y, colour) {
   return { type: "scatter", mode: "lines", name, x, y, line: { color: colour, width: 1.2 } };
