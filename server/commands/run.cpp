@@ -1,11 +1,283 @@
-// Placeholder until its issue lands; replaced by the real command.
-#include <iostream>
+// `granular run SWEEP.json`: runs or resumes a campaign into the store, with a live progress
+// display on stderr and a summary table on stdout.
+//
+// Resume: running the same file again continues the campaign (finished runs are kept,
+// interrupted ones continue from their last checkpoint). SIGINT/SIGTERM: every running run
+// checkpoints and is given back, then the command exits 0 ("interrupted; run again to resume").
+// Exit codes: 0 ok (or cleanly interrupted), 1 a run failed or ended unstable, 2 bad input.
+#include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "server/cli_args.hpp"
 #include "server/commands.hpp"
+#include "store/store.hpp"
+#include "sweeps/campaign_runner.hpp"
+#include "sweeps/plan.hpp"
+#include "sweeps/sweep_spec.hpp"
+#include "sweeps/thread_pool_runner.hpp"
 
 namespace granular::commands {
-int run(int, char**) {
-  std::cerr << "granular run: not built yet\n";
-  return 1;
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+void request_stop(int) { g_stop_requested = true; }
+
+using Clock = std::chrono::steady_clock;
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  long s = std::lround(seconds);
+  std::ostringstream out;
+  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+  else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+  else out << s << "s";
+  return out.str();
 }
+
+std::string number_text(double x, int precision = 4) {
+  if (!std::isfinite(x)) return "-";
+  std::ostringstream out;
+  out << std::setprecision(precision) << x;
+  return out.str();
+}
+
+// Wraps the pool: while waiting for a completion it redraws the display (at most ~2/s), and it
+// reports each completion. Everything here runs on the main thread, as does the plan.
+class DisplayingRunner : public sweeps::Runner {
+ public:
+  DisplayingRunner(sweeps::ThreadPoolRunner& pool, const sweeps::Plan& plan, const sweeps::ProgressBoard& board,
+                   std::string name, std::map<std::string, double> costs)
+      : pool_(pool), plan_(plan), board_(board), name_(std::move(name)), costs_(std::move(costs)),
+        tty_(isatty(STDERR_FILENO) == 1), started_(Clock::now()) {
+    for (const auto& [id, cost] : costs_) {
+      total_cost_ += cost;
+      auto state = plan_.run(id).state;
+      if (state == sweeps::RunState::finished || state == sweeps::RunState::failed) done_cost_at_start_ += cost;
+    }
+    done_cost_ = done_cost_at_start_;
+  }
+
+  std::size_t slots() const override { return pool_.slots(); }
+  void start(const sweeps::RunTicket& ticket) override { pool_.start(ticket); }
+  void stop() override { pool_.stop(); }
+  Completion wait() override {
+    for (;;) {
+      if (auto completion = pool_.wait_for(std::chrono::milliseconds(500))) {
+        if (completion->outcome != sweeps::Outcome::interrupted) done_cost_ += costs_[completion->id];
+        if (!tty_) report(*completion);
+        return *completion;
+      }
+      if (tty_) redraw();
+      else if (Clock::now() - last_plain_ > std::chrono::seconds(30)) plain_status();
+    }
+  }
+
+  void finish() {
+    if (tty_) clear();
+  }
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
+
+  // Cost done so far, running runs counted by their strain.
+  double cost_done_now(const std::vector<sweeps::LiveRun>& live) const {
+    double done = done_cost_;
+    for (const auto& run : live) {
+      auto it = costs_.find(run.run_id);
+      if (it != costs_.end() && run.progress.target_strain > 0)
+        done += it->second * std::min(1.0, run.progress.strain / run.progress.target_strain);
+    }
+    return done;
+  }
+
+  std::string eta(const std::vector<sweeps::LiveRun>& live) const {
+    double gained = cost_done_now(live) - done_cost_at_start_;
+    if (gained <= 0) return "?";
+    return duration_text(elapsed() * (total_cost_ - cost_done_now(live)) / gained);
+  }
+
+  std::string counts_line(const std::vector<sweeps::LiveRun>& live) const {
+    sweeps::PlanCounts c = plan_.counts();
+    std::ostringstream out;
+    out << c.finished + c.failed << "/" << c.total << " done (" << c.failed << " failed), " << c.running
+        << " running, " << c.pending << " pending";
+    if (c.cancelled) out << ", " << c.cancelled << " cancelled";
+    out << "  elapsed " << duration_text(elapsed()) << "  ETA " << eta(live);
+    return out.str();
+  }
+
+  static std::string run_line(const sweeps::LiveRun& run) {
+    std::ostringstream out;
+    out << "  S=" << number_text(run.point.stiffness) << " I=" << number_text(run.point.inertial_number)
+        << " mu_p=" << number_text(run.point.friction) << "  " << engine::to_string(run.progress.phase)
+        << "  strain " << number_text(run.progress.strain, 3) << "/" << number_text(run.progress.target_strain, 3);
+    if (std::isfinite(run.progress.mu)) out << "  mu " << number_text(run.progress.mu) << " +- " << number_text(run.progress.mu_err, 2);
+    return out.str();
+  }
+
+  void clear() {
+    if (lines_drawn_ > 0) std::cerr << "\x1b[" << lines_drawn_ << "F\x1b[J";
+    lines_drawn_ = 0;
+  }
+
+  void redraw() {
+    auto live = board_.running();
+    double fraction = total_cost_ > 0 ? cost_done_now(live) / total_cost_ : 1;
+    const int width = 30;
+    int filled = std::clamp(static_cast<int>(fraction * width), 0, width);
+    std::ostringstream frame;
+    frame << name_ << " [" << std::string(filled, '#') << std::string(width - filled, '-') << "] "
+          << counts_line(live) << "\x1b[K\n";
+    for (const auto& run : live) frame << run_line(run) << "\x1b[K\n";
+    clear();
+    std::cerr << frame.str() << std::flush;
+    lines_drawn_ = 1 + static_cast<int>(live.size());
+  }
+
+  void plain_status() {
+    last_plain_ = Clock::now();
+    auto live = board_.running();
+    std::cerr << name_ << ": " << counts_line(live) << "\n";
+    for (const auto& run : live) std::cerr << run_line(run) << "\n";
+  }
+
+  void report(const Completion& completion) {
+    const char* what = completion.outcome == sweeps::Outcome::finished ? "finished"
+                       : completion.outcome == sweeps::Outcome::failed ? "FAILED"
+                                                                       : "interrupted";
+    std::cerr << name_ << ": run " << completion.id << " " << what << "\n";
+  }
+
+  sweeps::ThreadPoolRunner& pool_;
+  const sweeps::Plan& plan_;
+  const sweeps::ProgressBoard& board_;
+  std::string name_;
+  std::map<std::string, double> costs_;
+  bool tty_;
+  Clock::time_point started_, last_plain_ = Clock::now();
+  double total_cost_ = 0, done_cost_ = 0, done_cost_at_start_ = 0;
+  int lines_drawn_ = 0;
+};
+
+void print_summary(const std::vector<store::RunRecord>& records) {
+  std::printf("%-10s %-10s %-6s %-12s %-20s %-8s %-8s %-7s\n", "S", "I", "mu_p", "status", "mu +- err", "phi", "Z",
+              "strain");
+  for (const auto& r : records) {
+    std::string mu = "-", phi = "-", Z = "-";
+    if (r.statistics) {
+      mu = number_text(r.statistics->mu.mean) + " +- " + number_text(r.statistics->mu.error, 2);
+      phi = number_text(r.statistics->phi.mean);
+      Z = number_text(r.statistics->Z.mean);
+    }
+    std::printf("%-10s %-10s %-6s %-12s %-20s %-8s %-8s %-7s\n", number_text(r.parameters.point.stiffness).c_str(),
+                number_text(r.parameters.point.inertial_number).c_str(),
+                number_text(r.parameters.point.friction).c_str(), store::to_string(r.state), mu.c_str(),
+                phi.c_str(), Z.c_str(), number_text(r.strain, 3).c_str());
+  }
+  for (const auto& r : records)
+    if ((r.state == store::RunState::unstable || r.state == store::RunState::failed) && !r.message.empty())
+      std::printf("S=%s I=%s mu_p=%s %s: %s\n", number_text(r.parameters.point.stiffness).c_str(),
+                  number_text(r.parameters.point.inertial_number).c_str(),
+                  number_text(r.parameters.point.friction).c_str(), store::to_string(r.state), r.message.c_str());
+}
+
+}  // namespace
+
+int run(int argc, char** argv) {
+  cli::Args args("granular run SWEEP.json [--db granular.db] [--jobs N] [--checkpoint-seconds S] [--retry-failed] "
+                 "[--extend-max-strain X]",
+                 "Runs a campaign from a sweep file (DESIGN.md §3), or resumes it: running the same file again\n"
+                 "keeps finished runs and continues interrupted ones from their last checkpoint. A live display\n"
+                 "goes to stderr, a summary table to stdout. SIGINT/SIGTERM checkpoint every running run and\n"
+                 "exit 0; run again to resume. Exit 1 if a run failed or ended unstable, 2 on bad input.");
+  args.positional("SWEEP.json", "the sweep file")
+      .option("db", "granular.db", "SQLite database file (created if missing)")
+      .option("jobs", "0", "runs at once; 0 means one per core")
+      .option("checkpoint-seconds", "120", "wall seconds between two checkpoints of a run")
+      .flag("retry-failed", "run again the campaign's unstable and failed runs")
+      .option("extend-max-strain", "", "raise max_strain of the campaign's unconverged runs to X and continue them "
+                                       "from their checkpoints");
+  if (!args.parse(argc, argv)) return 0;
+  const std::int64_t jobs_flag = args.integer("jobs");
+  if (jobs_flag < 0) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 0");
+  const double checkpoint_seconds = args.positive("checkpoint-seconds");
+  std::optional<double> extend_to;
+  if (args.given("extend-max-strain")) extend_to = args.positive("extend-max-strain");
+
+  sweeps::SweepSpec spec;
+  try {
+    spec = sweeps::load_sweep_file(args.positionals()[0]);
+  } catch (const sweeps::SweepError& error) {
+    throw cli::UsageError(args.positionals()[0] + ": " + error.what());
+  }
+
+  store::SharedStore shared(store::Store::open(args.text("db")));
+  store::CampaignCreated created;
+  try {
+    created = shared.with([&](store::Store& s) {
+      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+    });
+  } catch (const store::ConflictError& error) {
+    throw cli::UsageError(std::string(error.what()) + " (rename the sweep, or use another --db)");
+  }
+  const std::int64_t campaign = created.id;
+  shared.with([&](store::Store& s) {
+    s.reset_interrupted_runs();
+    if (args.is_set("retry-failed")) s.retry_failed_runs(campaign);
+    if (extend_to) s.extend_campaign(campaign, *extend_to);
+  });
+  auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
+  std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
+            << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
+
+  sweeps::Plan plan(sweeps::describe_runs(records));
+  std::map<std::string, double> costs;
+  for (const auto& r : records) costs[r.run_id] = r.cost;
+
+  sweeps::CampaignRunOptions options;
+  options.jobs = jobs_flag == 0 ? sweeps::ThreadPoolRunner::default_jobs() : static_cast<std::size_t>(jobs_flag);
+  options.checkpoint_interval = std::chrono::duration<double>(checkpoint_seconds);
+  sweeps::ProgressBoard board;
+  sweeps::CampaignExecutor executor(shared, campaign, board, options);
+
+  g_stop_requested = false;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  {
+    sweeps::ThreadPoolRunner pool(
+        options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
+        g_stop_requested);
+    DisplayingRunner display(pool, plan, board, spec.name, costs);
+    sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); });
+    display.finish();
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  if (executor.conflict()) {
+    std::cerr << "granular run: another process is running campaign " << campaign << "; stopped\n";
+    return 1;
+  }
+  records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
+  print_summary(records);
+  if (g_stop_requested) {
+    std::cerr << "interrupted: running runs checkpointed; run the same command again to resume\n";
+    return 0;
+  }
+  bool any_failed = std::any_of(records.begin(), records.end(), [](const store::RunRecord& r) {
+    return r.state == store::RunState::unstable || r.state == store::RunState::failed;
+  });
+  return any_failed ? 1 : 0;
+}
+
 }  // namespace granular::commands

@@ -1,0 +1,108 @@
+#include "sweeps/campaign_runner.hpp"
+
+#include <unistd.h>
+
+#include "sweeps/run_executor.hpp"
+#include "sweeps/store_sink.hpp"
+
+namespace granular::sweeps {
+
+RunState plan_state(store::RunState state) {
+  switch (state) {
+    case store::RunState::pending:
+    case store::RunState::running: return RunState::pending;  // running: left by a dead process
+    case store::RunState::converged:
+    case store::RunState::unconverged: return RunState::finished;
+    case store::RunState::unstable:
+    case store::RunState::failed: return RunState::failed;
+    case store::RunState::cancelled: return RunState::cancelled;
+  }
+  return RunState::cancelled;
+}
+
+std::vector<RunDescription> describe_runs(const std::vector<store::RunRecord>& records) {
+  std::vector<RunDescription> runs;
+  runs.reserve(records.size());
+  for (const auto& record : records) {
+    RunState state = plan_state(record.state);
+    runs.push_back({record.run_id, record.cost, record.priority, state, state == RunState::failed ? 1 : 0});
+  }
+  return runs;
+}
+
+void ProgressBoard::update(const std::string& run_id, const engine::StatePoint& point,
+                           const engine::Progress& progress) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  runs_[run_id] = {run_id, point, progress};
+}
+
+void ProgressBoard::remove(const std::string& run_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  runs_.erase(run_id);
+}
+
+std::vector<LiveRun> ProgressBoard::running() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<LiveRun> out;
+  for (const auto& [id, run] : runs_) out.push_back(run);
+  return out;
+}
+
+CampaignExecutor::CampaignExecutor(store::SharedStore& store, std::int64_t campaign_id,
+                                   ProgressBoard& board, CampaignRunOptions options)
+    : store_(store), campaign_id_(campaign_id), board_(board), options_(options) {}
+
+Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<bool>& stop) {
+  if (stop) return Outcome::interrupted;
+  store::ClaimRequest request;
+  request.worker = "run-" + std::to_string(getpid()) + "/" + std::to_string(next_worker_++);
+  request.campaign = campaign_id_;
+  // The plan and the store order ready runs the same way (cost, then run id), and this process
+  // is the campaign's only claimer: the claimed run is the ticket's.
+  auto claimed = store_.with([&](store::Store& s) { return s.claim_next_run(request); });
+  if (!claimed || claimed->lease.run_id != ticket.id) {
+    if (claimed) store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
+    conflict_ = true;
+    return Outcome::interrupted;
+  }
+  const engine::StatePoint point = claimed->parameters.point;
+  std::optional<std::vector<std::byte>> checkpoint;
+  std::string note = "started";
+  if (claimed->checkpoint) {
+    note = "resumed at strain " + std::to_string(claimed->checkpoint->strain);
+    checkpoint = std::move(claimed->checkpoint->data);
+  }
+  store_.with([&](store::Store& s) {
+    s.add_provenance(ticket.id, store::local_provenance(claimed->parameters.system.seed, note));
+  });
+
+  StoreSink sink(store_, claimed->lease, claimed->parameters);
+  sink.on_progress = [&](const engine::Progress& progress) { board_.update(ticket.id, point, progress); };
+  ExecuteOptions execute;
+  execute.checkpoint_interval = options_.checkpoint_interval;
+  std::string restore_error;
+  ExecuteOutcome outcome = execute_run(claimed->parameters, std::move(checkpoint), sink, stop, execute, &restore_error);
+  board_.remove(ticket.id);
+  if (!restore_error.empty())
+    store_.with([&](store::Store& s) {
+      s.add_provenance(ticket.id, store::local_provenance(claimed->parameters.system.seed,
+                                                          "checkpoint did not restore (" + restore_error +
+                                                              "); started over"));
+    });
+  switch (outcome) {
+    case ExecuteOutcome::finished: {
+      auto record = store_.with([&](store::Store& s) { return s.find_run(ticket.id); });
+      return record && record->state == store::RunState::unstable ? Outcome::failed : Outcome::finished;
+    }
+    case ExecuteOutcome::failed: return Outcome::failed;
+    case ExecuteOutcome::interrupted:
+      store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
+      return Outcome::interrupted;
+    case ExecuteOutcome::abandoned:  // no campaign wants it any more (cancelled elsewhere)
+      store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
+      return Outcome::interrupted;
+  }
+  return Outcome::failed;
+}
+
+}  // namespace granular::sweeps
