@@ -144,6 +144,7 @@ struct Simulation::State {
   PairLoopTotals step_and_account(bool sample_now) {
     PairLoopTotals totals = sample_now ? verlet_step<Frictional, Accounting>(system, grid, contact_recorder())
                                        : verlet_step<Frictional, Accounting>(system, grid);
+    // The full-step correction covers dashpots and friction together (only their sum is reported).
     if constexpr (Accounting) totals.dissipated_normal += dissipation_correction(system);
     return totals;
   }
