@@ -100,7 +100,9 @@ TEST_F(SlowSlurmSubmit, EveryArrayTaskRunsTheWorkerWithTheTokenFromItsEnvironmen
   std::string id = submit(binary, 2);
   slurm::JobStatus status = wait_for(id, [](const slurm::JobStatus& s) { return !s.active(); });
   EXPECT_TRUE(status.state() == "completed" || status.state() == "gone") << status.detail();
-  if (status.listed()) EXPECT_EQ(status.detail(), "2 completed");
+  if (status.listed()) {
+    EXPECT_EQ(status.detail(), "2 completed");
+  }
   for (int task : {0, 1})
     EXPECT_EQ(log_of(id, task), "task=" + std::to_string(task) +
                                     " token=e2e-token args=worker --server http://127.0.0.1:9 --jobs 1\n");
@@ -128,7 +130,13 @@ TEST_F(SlowSlurmSubmit, TheTimeLimitSignalReachesTheWorkerWhichEndsCleanly) {
   ASSERT_TRUE(process::run({{"scancel", "--batch", "--signal=TERM", id}, "", {}, 20s}).ok());
   slurm::JobStatus status = wait_for(id, [](const slurm::JobStatus& s) { return !s.active(); });
   EXPECT_TRUE(status.state() == "completed" || status.state() == "gone") << status.detail();
-  for (int task : {0, 1}) EXPECT_EQ(log_of(id, task), "started\ncheckpointed\n");
+  // Exit 0 after the trap; slurmstepd logs a "*** JOB ... CANCELLED ***" banner when it
+  // delivers the signal, but the task ends COMPLETED.
+  for (int task : {0, 1}) {
+    std::string log = log_of(id, task);
+    EXPECT_EQ(log.rfind("started\n", 0), 0u) << log;
+    EXPECT_TRUE(log.ends_with("\ncheckpointed\n")) << log;
+  }
 }
 
 TEST_F(SlowSlurmSubmit, CancelEndsAWholeArray) {

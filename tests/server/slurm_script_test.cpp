@@ -56,7 +56,9 @@ TEST(WorkerScript, AsksSlurmForAnArrayThatCheckpointsBeforeTheLimit) {
   bool seen_command = false;
   for (const auto& line : lines) {
     if (!line.empty() && line[0] != '#') seen_command = true;
-    if (line.rfind("#SBATCH", 0) == 0) EXPECT_FALSE(seen_command) << line;
+    if (line.rfind("#SBATCH", 0) == 0) {
+      EXPECT_FALSE(seen_command) << line;
+    }
   }
   EXPECT_EQ(lines.back(), "exec '/opt/granular/bin/granular' worker --server 'http://login1:8080' --jobs 2");
 }
