@@ -1,0 +1,211 @@
+// `granular run` end to end with the real binary: a campaign killed with SIGKILL at random
+// moments and resumed, or stopped with SIGTERM and resumed, ends bit-identical to one that ran
+// uninterrupted, with every run exactly once.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "store/store.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Four small runs (N = 150, strain 1.5) that take a few seconds in all.
+constexpr const char* kSweep = R"({
+  "name": "resume-test",
+  "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0, 0.4]},
+  "system": {"grains": 150, "height": 12, "seed": 3},
+  "convergence": {"transient_strain": 0.5, "min_strain": 0.5, "max_strain": 1.5, "rel_tol": 0.001},
+  "measure": {"sample_strain": 0.01, "gamma_pdf": true}
+})";
+
+class Workspace {
+ public:
+  Workspace() {
+    dir_ = fs::temp_directory_path() / ("granular_campaign_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(sweep()) << kSweep;
+  }
+  ~Workspace() { fs::remove_all(dir_); }
+  std::string sweep() const { return (dir_ / "sweep.json").string(); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  fs::path dir_;
+};
+
+// Starts `granular args...` with stdout and stderr to files; returns the pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
+  std::vector<std::string> argv_text = {GRANULAR_BINARY};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  pid_t pid = 0;
+  int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  EXPECT_EQ(rc, 0) << "cannot start " << GRANULAR_BINARY;
+  return pid;
+}
+
+// Waits for the process; returns its exit code, or 128 + signal.
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int run_to_end(const Workspace& w, const std::string& db) {
+  return wait_for(spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
+                        w.path("run.out"), w.path("run.err")));
+}
+
+// The exported statistics without the wall-clock fields (they differ from run to run).
+json exported(const Workspace& w, const std::string& db) {
+  int rc = wait_for(spawn({"export", "--db", db, "--campaign", "resume-test", "--format", "json"},
+                          w.path("export.json"), w.path("export.err")));
+  EXPECT_EQ(rc, 0) << slurp(w.path("export.err"));
+  json rows = json::parse(slurp(w.path("export.json")));
+  for (auto& row : rows) {
+    row.erase("wall_seconds");
+    row.erase("particle_steps_per_second");
+  }
+  return rows;
+}
+
+json reference_export(const Workspace& w) {
+  EXPECT_EQ(run_to_end(w, w.path("reference.db")), 0) << slurp(w.path("run.err"));
+  return exported(w, w.path("reference.db"));
+}
+
+void expect_every_run_once(const json& rows) {
+  std::set<std::string> ids;
+  for (const auto& row : rows) ids.insert(row["run_id"].get<std::string>());
+  EXPECT_EQ(rows.size(), 4u);
+  EXPECT_EQ(ids.size(), rows.size());
+  for (const auto& row : rows) EXPECT_NE(row["status"], "running");
+}
+
+TEST(SlowCampaignResume, KilledAtRandomMomentsAndResumedEndsBitIdentical) {
+  Workspace w;
+  auto started = std::chrono::steady_clock::now();
+  json reference = reference_export(w);
+  const double reference_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  expect_every_run_once(reference);
+
+  // Kill at random moments within the first third of a full run's duration, so that each
+  // session gets somewhere and several kills land in the middle of the work.
+  const std::string db = w.path("killed.db");
+  std::mt19937 random(20261215);
+  std::uniform_real_distribution<double> delay(0.1 * reference_ms, 0.35 * reference_ms);
+  int killed_mid_campaign = 0;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    pid_t pid = spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
+                      w.path("run.out"), w.path("run.err"));
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay(random)));
+    kill(pid, SIGKILL);
+    if (wait_for(pid) == 128 + SIGKILL) ++killed_mid_campaign;  // it had not finished
+  }
+  EXPECT_GE(killed_mid_campaign, 2);
+  ASSERT_EQ(run_to_end(w, db), 0) << slurp(w.path("run.err"));
+  {
+    // At least one run continued from a checkpoint rather than starting over.
+    auto store = granular::store::Store::open_read_only(db);
+    int resumed_from_checkpoint = 0;
+    for (const auto& run : store.runs_of_campaign(1))
+      for (const auto& record : store.provenance_of(run.run_id))
+        if (record.note.rfind("resumed at strain", 0) == 0) ++resumed_from_checkpoint;
+    EXPECT_GT(resumed_from_checkpoint, 0);
+  }
+  json resumed = exported(w, db);
+  expect_every_run_once(resumed);
+  // Bit-identical: doubles are exported in their shortest round-trip form.
+  EXPECT_EQ(resumed.dump(), reference.dump());
+
+  // Running it once more simulates nothing and changes nothing.
+  ASSERT_EQ(run_to_end(w, db), 0);
+  EXPECT_EQ(exported(w, db).dump(), reference.dump());
+  EXPECT_NE(slurp(w.path("run.err")).find("resumed"), std::string::npos);
+}
+
+TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
+  Workspace w;
+  const std::string db = w.path("stopped.db");
+  pid_t pid = spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
+                    w.path("run.out"), w.path("run.err"));
+  // Wait until a run has reached the shear phase and checkpointed (its strain is > 0).
+  bool sheared = false;
+  for (int poll = 0; poll < 600 && !sheared; ++poll) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (!fs::exists(db)) continue;
+    try {
+      auto store = granular::store::Store::open_read_only(db);
+      for (const auto& run : store.runs_in_state(granular::store::RunState::running))
+        if (run.strain > 0) sheared = true;
+    } catch (const std::exception&) {
+      // The writer may still be creating the schema.
+    }
+  }
+  ASSERT_TRUE(sheared) << "no run reached the shear phase";
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  EXPECT_EQ(wait_for(pid), 0) << slurp(w.path("run.err"));
+  EXPECT_NE(slurp(w.path("run.err")).find("interrupted"), std::string::npos) << slurp(w.path("run.err"));
+
+  {
+    auto store = granular::store::Store::open_read_only(db);
+    EXPECT_TRUE(store.runs_in_state(granular::store::RunState::running).empty());
+    int checkpointed = 0;
+    for (const auto& run : store.runs_in_state(granular::store::RunState::pending))
+      if (auto checkpoint = store.load_checkpoint(run.run_id); checkpoint && checkpoint->strain > 0) ++checkpointed;
+    EXPECT_GE(checkpointed, 1);
+  }
+
+  ASSERT_EQ(run_to_end(w, db), 0) << slurp(w.path("run.err"));
+  json resumed = exported(w, db);
+  expect_every_run_once(resumed);
+  EXPECT_EQ(resumed.dump(), reference_export(w).dump());
+}
+
+TEST(CampaignRun, ABadSweepIsRefusedWithExitTwoAndItsJsonPath) {
+  Workspace w;
+  std::ofstream(w.path("bad.json")) << R"({"grid": {"S": [100, -5]}})";
+  int rc = wait_for(spawn({"run", w.path("bad.json"), "--db", w.path("bad.db")}, w.path("out"), w.path("err")));
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(slurp(w.path("err")).find("/grid/S/1: -5 must be > 0"), std::string::npos) << slurp(w.path("err"));
+  EXPECT_FALSE(fs::exists(w.path("bad.db")));  // refused before anything was written
+}
+
+}  // namespace
