@@ -63,7 +63,6 @@ struct Simulation::State {
   // frozen when measuring starts.
   double strain = 0;
   std::uint64_t samples_taken = 0;
-  double measure_start_strain = 0;
 
   // Wall forces summed over the steps since the last sample.
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
@@ -92,7 +91,7 @@ struct Simulation::State {
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
-    a(strain); a(samples_taken); a(measure_start_strain);
+    a(strain); a(samples_taken);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(dissipated_normal); a(dissipated_tangential);
     a(energy_at_window_start); a(energy_now);
@@ -208,11 +207,16 @@ struct Simulation::State {
       std::ostringstream out;
       out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
       if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-      const auto verdict = statistics::check_convergence(mu, strain - measure_start_strain, parameters.convergence);
+      const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
       out << "; " << verdict.reason;
       message = out.str();
     }
   }
+
+  // The strain the window's samples stand for, one sample_strain each: the window starts at the
+  // first sample at or after transient_strain, so the raw strain difference can fall a step
+  // short of min_strain even when the window holds min_strain/sample_strain samples.
+  double measured_strain() const { return static_cast<double>(mu.size()) * parameters.measure.sample_strain; }
 
   bool at_rest() const {
     const double kinetic_per_grain = translational_kinetic_energy(system) / system.grains();
@@ -243,7 +247,6 @@ struct Simulation::State {
 
   void begin_measuring() {
     phase = Phase::measuring;
-    measure_start_strain = strain;
     energy_at_window_start = energy_now = total_energy(elastic_energy_now());
     wall_work = dissipated_normal = dissipated_tangential = 0;
     window_top_fy_sum = 0;
@@ -344,7 +347,7 @@ struct Simulation::State {
     energy_now = total_energy(sample_Ep * system.grains());
     if (parameters.measure.gamma_pdf) measure_local_shear_rates(grains, cell);
 
-    const auto verdict = statistics::check_convergence(mu, strain - measure_start_strain, parameters.convergence);
+    const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
     if (verdict.converged) {
       phase = Phase::finished;
       status = RunStatus::converged;
