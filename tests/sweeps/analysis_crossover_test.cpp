@@ -9,7 +9,7 @@ namespace granular::analysis {
 namespace {
 
 using testing::logspace;
-using testing::summarise;
+using testing::expect_honest_pulls;
 
 // g = slope·ln(I/I*) + noise: linear in ln I, so interpolation between neighbours is unbiased
 // and only the noise moves the crossing.
@@ -39,10 +39,7 @@ TEST(AnalysisPullsSlow, CrossingErrorIsHonestOverReplicas) {
     EXPECT_GE(search.point.I_above, search.point.I);
     pulls.push_back((search.point.I - I_star) / search.point.I_error);
   }
-  const auto s = summarise(pulls);
-  EXPECT_GT(s.std, 0.7);
-  EXPECT_LT(s.std, 1.4);
-  EXPECT_LT(std::abs(s.mean), 0.3);
+  expect_honest_pulls(pulls, "I* at one S");
 }
 
 TEST(AnalysisPullsSlow, CrossingCommonOffsetErrorIsPropagated) {
@@ -64,10 +61,7 @@ TEST(AnalysisPullsSlow, CrossingCommonOffsetErrorIsPropagated) {
     // a √I curve between runs 0.77 decades apart, below 2 % here.
     pulls.push_back((search.point.I - 0.04) / search.point.I_error);
   }
-  const auto s = summarise(pulls);
-  EXPECT_GT(s.std, 0.7);
-  EXPECT_LT(s.std, 1.4);
-  EXPECT_LT(std::abs(s.mean), 0.4);
+  expect_honest_pulls(pulls, "I* with a common offset error", 0.4);
 }
 
 TEST(AnalysisCrossover, WithoutStoredErrorsUsesTheBracket) {
@@ -109,10 +103,7 @@ TEST(AnalysisPullsSlow, CrossoverLineExponentErrorIsHonest) {
       EXPECT_NEAR(line.fit.prefactor.value, 0.5, 3 * line.fit.prefactor.error);
     }
   }
-  const auto s = summarise(pulls);
-  EXPECT_GT(s.std, 0.7);
-  EXPECT_LT(s.std, 1.4);
-  EXPECT_LT(std::abs(s.mean), 0.3);
+  expect_honest_pulls(pulls, "beta of the line");
 }
 
 TEST(AnalysisCrossover, TwoCrossingsAreNotALine) {

@@ -9,7 +9,7 @@ namespace granular::analysis {
 namespace {
 
 using testing::logspace;
-using testing::summarise;
+using testing::expect_honest_pulls;
 
 // Density of r = |Γ̇ − γ̇|/γ̇ on 40 log bins over r ∈ [1e-3, 1e3], each multiplied by (1 + noise·N(0,1)).
 engine::GammaHistogram synthetic_histogram(const GammaPdfParameters& truth, double noise, std::mt19937_64& rng) {
@@ -55,11 +55,8 @@ TEST(AnalysisPullsSlow, GammaPdfAmplitudeAndWidthErrorsAreHonest) {
     pull_A.push_back((fit.A.value - kTailed.A) / fit.A.error);
     pull_B.push_back((fit.B.value - kTailed.B) / fit.B.error);
   }
-  for (const auto& pulls : {pull_A, pull_B}) {
-    const auto s = summarise(pulls);
-    EXPECT_GT(s.std, 0.7);
-    EXPECT_LT(s.std, 1.4);
-  }
+  expect_honest_pulls(pull_A, "A of the Gamma-dot p.d.f.");
+  expect_honest_pulls(pull_B, "B of the Gamma-dot p.d.f.");
 }
 
 TEST(AnalysisGammaPdf, PureGaussianGivesItsWidth) {

@@ -10,7 +10,7 @@ namespace granular::analysis {
 namespace {
 
 using testing::logspace;
-using testing::summarise;
+using testing::expect_honest_pulls;
 
 // μ(I) = μc + a·I^α for frictionless grains (paper: α ≈ 0.5), 1 % of μ as error.
 std::vector<Observation> noisy_mu(std::mt19937_64& rng, double mu_c, double a, double alpha, int group = 0) {
@@ -47,12 +47,9 @@ TEST(AnalysisPullsSlow, OffsetPowerLawErrorsAreHonestOverReplicas) {
     pull_a.push_back((fit.amplitude.value - 0.7) / fit.amplitude.error);
     pull_alpha.push_back((fit.exponent.value - 1.0) / fit.exponent.error);
   }
-  for (const auto& pulls : {pull_c, pull_a, pull_alpha}) {
-    const auto s = summarise(pulls);
-    EXPECT_GT(s.std, 0.7);
-    EXPECT_LT(s.std, 1.4);
-    EXPECT_LT(std::abs(s.mean), 0.3);
-  }
+  expect_honest_pulls(pull_c, "mu_c");
+  expect_honest_pulls(pull_a, "a");
+  expect_honest_pulls(pull_alpha, "alpha");
 }
 
 TEST(AnalysisOffsetPowerLaw, CollapseFitsOneOffsetPerGroupAndSharedShape) {
@@ -107,12 +104,8 @@ TEST(AnalysisPullsSlow, PowerLawErrorsAreHonestOverReplicas) {
     pull_c.push_back((fit.prefactor.value - 0.8) / fit.prefactor.error);
     pull_p.push_back((fit.exponent.value - 1.0) / fit.exponent.error);
   }
-  for (const auto& pulls : {pull_c, pull_p}) {
-    const auto s = summarise(pulls);
-    EXPECT_GT(s.std, 0.7);
-    EXPECT_LT(s.std, 1.4);
-    EXPECT_LT(std::abs(s.mean), 0.3);
-  }
+  expect_honest_pulls(pull_c, "prefactor of dEk(I)");
+  expect_honest_pulls(pull_p, "exponent of dEk(I)");
 }
 
 TEST(AnalysisPullsSlow, UnderestimatedErrorsAreWidenedByReducedChiSquare) {
@@ -135,9 +128,7 @@ TEST(AnalysisPullsSlow, UnderestimatedErrorsAreWidenedByReducedChiSquare) {
     pulls.push_back((fit.exponent.value - 1.0) / fit.exponent.error);
   }
   EXPECT_NEAR(mean_chi2_per_dof, 25, 5);
-  const auto s = summarise(pulls);
-  EXPECT_GT(s.std, 0.7);
-  EXPECT_LT(s.std, 1.4);
+  expect_honest_pulls(pulls, "exponent with errors 5x too small, rescaled");
 }
 
 }  // namespace
