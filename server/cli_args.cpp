@@ -1,5 +1,6 @@
 #include "server/cli_args.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -82,7 +83,7 @@ bool Args::parse(int argc, char** argv) {
       }
       if (it->second.is_flag) {
         if (inline_value) throw UsageError("--" + name + ": takes no value");
-        values_[name] = "1";
+        values_[name] = std::string(1, '1');  // not = "1": GCC 12 -Wrestrict false positive (PR105329)
         continue;
       }
       if (inline_value) {

@@ -1,0 +1,98 @@
+// `granular simulate` as a user runs it: the real binary, its exit codes, messages and JSON.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "server/subprocess.hpp"
+
+namespace {
+
+granular::process::Result simulate(std::vector<std::string> arguments) {
+  granular::process::Request request;
+  request.argv = {GRANULAR_BINARY, "simulate"};
+  request.argv.insert(request.argv.end(), arguments.begin(), arguments.end());
+  request.timeout = std::chrono::minutes(10);
+  return granular::process::run(request);
+}
+
+void expect_usage_error(const std::vector<std::string>& arguments, const std::string& message) {
+  const auto result = simulate(arguments);
+  EXPECT_EQ(result.exit_code, 2) << result.standard_error;
+  EXPECT_NE(result.standard_error.find(message), std::string::npos)
+      << "expected \"" << message << "\" in: " << result.standard_error;
+  EXPECT_TRUE(result.standard_output.empty()) << result.standard_output;
+}
+
+TEST(SimulateCommand, BadValuesExitTwoNamingFlagValueAndRule) {
+  expect_usage_error({"--S", "-5"}, "--S -5: must be > 0");
+  expect_usage_error({"--mu-p", "abc"}, "--mu-p abc: not a number");
+  expect_usage_error({"--grains", "2.5"}, "--grains 2.5: not an integer");
+  // Rules checked by the engine come back under the flag's name, with the value as typed.
+  expect_usage_error({"--rel-tol", "2"}, "--rel-tol 2: must be in [0, 1)");
+  expect_usage_error({"--transient-strain", "3", "--max-strain", "2.5"}, "--max-strain 2.5: must be > transient_strain");
+}
+
+TEST(SimulateCommand, UnknownFlagSuggestsTheClosestOne) {
+  expect_usage_error({"--grians", "100"}, "--grians: unknown option (did you mean --grains?)");
+}
+
+TEST(SimulateCommand, HelpListsEveryFlagWithItsDefault) {
+  const auto result = simulate({"--help"});
+  EXPECT_EQ(result.exit_code, 0);
+  for (const char* flag : {"--S VALUE  (default 1000)", "--I VALUE  (default 0.01)", "--mu-p VALUE  (default 0.4)",
+                           "--grains VALUE  (default 2000)", "--height VALUE  (default 50)", "--seed", "--polydispersity",
+                           "--restitution", "--kt-over-kn", "--transient-strain VALUE  (default 2)",
+                           "--min-strain VALUE  (default 5)", "--max-strain VALUE  (default 50)",
+                           "--rel-tol VALUE  (default 0.01)", "--dt-fraction VALUE  (default 0.02)", "--sample-strain",
+                           "--bulk-margin", "--no-gamma-pdf", "--json"})
+    EXPECT_NE(result.standard_output.find(flag), std::string::npos) << flag;
+}
+
+TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
+  const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S", "100", "--I", "0.05",
+                                "--transient-strain", "0.2", "--min-strain", "0.3", "--max-strain", "0.6",
+                                "--sample-strain", "0.01", "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const nlohmann::json json = nlohmann::json::parse(result.standard_output);
+  const std::string status = json.at("status");
+  EXPECT_TRUE(status == "converged" || status == "unconverged") << status;
+  // DESIGN.md §3 keys, and the error of every estimate among them
+  for (const char* key : {"S", "I_target", "I", "mu_p", "strain", "steps", "mu", "mu_err", "mu_top", "mu_bot",
+                          "mu_bulk", "phi", "phi_err", "Z", "Z_nr", "zeta", "dZ", "dEk", "Ep", "dEp", "H", "dH", "dEg",
+                          "dGamma", "slip", "wall_seconds", "particle_steps_per_second", "I_err", "mu_top_err",
+                          "mu_bot_err", "mu_bulk_err", "Z_err", "Z_nr_err", "zeta_err", "dZ_err", "dEk_err", "Ep_err",
+                          "H_err", "slip_bottom", "slip_top", "wall_pressure_ratio"}) {
+    ASSERT_TRUE(json.contains(key)) << key;
+    ASSERT_TRUE(json[key].is_number()) << key << " = " << json[key].dump();
+    EXPECT_TRUE(std::isfinite(json[key].get<double>())) << key;
+  }
+  EXPECT_TRUE(json.contains("energy_balance_residual"));
+  EXPECT_TRUE(json.contains("message"));
+  // The physics of the short run is plausible, not just present.
+  EXPECT_DOUBLE_EQ(json["S"].get<double>(), 100.0);
+  EXPECT_DOUBLE_EQ(json["I_target"].get<double>(), 0.05);
+  EXPECT_GE(json["strain"].get<double>(), 0.3);
+  EXPECT_LE(json["strain"].get<double>(), 0.6 + 0.05);
+  EXPECT_GT(json["mu"].get<double>(), 0.0);
+  EXPECT_LT(json["mu"].get<double>(), 1.5);
+  EXPECT_GT(json["phi"].get<double>(), 0.5);
+  EXPECT_LT(json["phi"].get<double>(), 0.95);
+  EXPECT_NEAR(json["H"].get<double>(), 12.0, 3.0);
+  EXPECT_GT(json["particle_steps_per_second"].get<double>(), 0.0);
+  EXPECT_GT(json["wall_seconds"].get<double>(), 0.0);
+  // The histogram of |Γ̇ − γ̇|/γ̇: log bins with one density each, integrating to at most 1
+  const auto& edges = json.at("gamma_pdf").at("edges");
+  const auto& density = json.at("gamma_pdf").at("density");
+  ASSERT_EQ(edges.size(), density.size() + 1);
+  ASSERT_GT(density.size(), 0u);
+  double integral = 0;
+  for (std::size_t k = 0; k < density.size(); ++k)
+    integral += density[k].get<double>() * (edges[k + 1].get<double>() - edges[k].get<double>());
+  EXPECT_GT(integral, 0.5);
+  EXPECT_LE(integral, 1.0 + 1e-9);
+}
+
+}  // namespace
