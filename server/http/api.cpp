@@ -26,7 +26,9 @@ struct HttpError {
 
 void send_json(httplib::Response& response, const json& body, int status = 200) {
   response.status = status;
-  response.set_content(body.dump(), "application/json");
+  // With a charset, httplib 0.11 does not brotli-compress the answer at its slowest setting
+  // (which takes seconds for a large JSON); see web/API_SHAPES.md.
+  response.set_content(body.dump(), "application/json; charset=utf-8");
 }
 
 void send_error(httplib::Response& response, int status, const std::string& message, const std::string& path = "") {
@@ -383,6 +385,9 @@ void Api::mount(httplib::Server& server) {
 
   // --- the dashboard ---------------------------------------------------------------------------
   // Static files only from web/ (httplib refuses ".." in mounted paths) and the plotting library.
+  // Same reason as in send_json: plotly.min.js (4.8 MB) would take ~100 s to compress.
+  server.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");
+  server.set_file_extension_and_mimetype_mapping("mjs", "application/javascript; charset=utf-8");
   server.set_mount_point("/vendor/plotly", options_.web_root + "/node_modules/plotly.js-dist-min");
   server.set_mount_point("/", options_.web_root);
 }

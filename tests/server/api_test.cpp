@@ -1,0 +1,218 @@
+// The HTTP API against a real SQLite file and a real cpp-httplib server on loopback.
+#include "server/http/api.hpp"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "engine/simulation.hpp"
+#include "server/run_parameters_json.hpp"
+
+namespace granular::server {
+namespace {
+
+using nlohmann::json;
+
+// A tiny campaign: two cheap runs.
+const char* kSweep = R"({"name": "tiny", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "min_strain": 0.3, "max_strain": 0.6, "rel_tol": 0}})";
+
+class ApiTest : public ::testing::Test {
+ protected:
+  void SetUp() override { start(""); }
+  void TearDown() override { shutdown(); }
+
+  void start(const std::string& token) {
+    db_path_ = (std::filesystem::temp_directory_path() / ("granular_api_" + std::to_string(getpid()) + ".db")).string();
+    std::filesystem::remove(db_path_);
+    writer_ = std::make_unique<store::SharedStore>(store::Store::open(db_path_));
+    ApiOptions options;
+    options.db_path = db_path_;
+    options.token = token;
+    options.web_root = GRANULAR_SOURCE_DIR "/web";
+    options.max_body_bytes = 1 << 20;
+    api_ = std::make_unique<Api>(options, *writer_, [] {});
+    http_ = std::make_unique<httplib::Server>();
+    api_->mount(*http_);
+    port_ = http_->bind_to_any_port("127.0.0.1");
+    thread_ = std::thread([this] { http_->listen_after_bind(); });
+    while (!http_->is_running()) std::this_thread::yield();
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+  }
+
+  void shutdown() {
+    http_->stop();
+    thread_.join();
+    client_.reset();
+    api_.reset();
+    writer_.reset();
+    std::filesystem::remove(db_path_);
+    std::filesystem::remove(db_path_ + "-wal");
+    std::filesystem::remove(db_path_ + "-shm");
+  }
+
+  json post(const std::string& path, const std::string& body, int expected_status) {
+    auto result = client_->Post(path.c_str(), headers_, body, "application/json");
+    EXPECT_TRUE(result) << path;
+    if (!result) return {};
+    EXPECT_EQ(result->status, expected_status) << path << ": " << result->body;
+    return result->body.empty() ? json() : json::parse(result->body);
+  }
+  json get(const std::string& path, int expected_status = 200) {
+    auto result = client_->Get(path.c_str(), headers_);
+    EXPECT_TRUE(result) << path;
+    if (!result) return {};
+    EXPECT_EQ(result->status, expected_status) << path << ": " << result->body;
+    return json::parse(result->body, nullptr, false);
+  }
+
+  std::string db_path_;
+  std::unique_ptr<store::SharedStore> writer_;
+  std::unique_ptr<Api> api_;
+  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<httplib::Client> client_;
+  httplib::Headers headers_;
+  std::thread thread_;
+  int port_ = 0;
+};
+
+TEST_F(ApiTest, CreatesListsAndDescribesACampaign) {
+  json created = post("/api/campaigns", kSweep, 201);
+  EXPECT_EQ(created["runs"], 2);
+  json list = get("/api/campaigns");
+  ASSERT_EQ(list.size(), 1u);
+  EXPECT_EQ(list[0]["name"], "tiny");
+  EXPECT_EQ(list[0]["progress"]["total"], 2);
+  EXPECT_EQ(list[0]["progress"]["pending"], 2);
+  json campaign = get("/api/campaigns/" + created["id"].dump());
+  EXPECT_EQ(campaign["definition"]["system"]["grains"], 60);
+  json runs = get("/api/campaigns/tiny/runs");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0]["status"], "pending");
+  // Posting the same sweep again resumes it (200, same id).
+  json again = post("/api/campaigns", kSweep, 200);
+  EXPECT_EQ(again["id"], created["id"]);
+}
+
+TEST_F(ApiTest, BadSweepIs400WithThePath) {
+  json error = post("/api/campaigns", R"({"grid": {"S": [100, -5]}})", 400);
+  EXPECT_EQ(error["path"], "/grid/S/1");
+  EXPECT_NE(error["error"].get<std::string>().find("must be > 0"), std::string::npos);
+  json typo = post("/api/campaigns", R"({"grid": {"S": [100]}, "sytem": {}})", 400);
+  EXPECT_NE(typo["error"].get<std::string>().find("did you mean"), std::string::npos);
+  json not_json = post("/api/campaigns", "{", 400);
+  EXPECT_TRUE(not_json.contains("error"));
+}
+
+TEST_F(ApiTest, UnknownIdsAre404AndBigBodiesAre413) {
+  get("/api/campaigns/99", 404);
+  get("/api/campaigns/nope/runs", 404);
+  get("/api/runs/0123abcd", 404);
+  post("/api/campaigns/99/cancel", "{}", 404);
+  auto result = client_->Post("/api/campaigns", std::string(2 << 20, ' '), "application/json");
+  ASSERT_TRUE(result);
+  EXPECT_EQ(result->status, 413);
+}
+
+TEST_F(ApiTest, StaticFilesOnlyFromWeb) {
+  auto index = client_->Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  for (const char* path : {"/../CMakeLists.txt", "/%2e%2e/CMakeLists.txt", "/..%2fCMakeLists.txt"}) {
+    auto result = client_->Get(path);
+    if (result) {
+      EXPECT_NE(result->status, 200) << path;
+    }
+  }
+}
+
+TEST_F(ApiTest, TokenGuardsEveryApiRouteButHealth) {
+  shutdown();
+  start("s3cret");
+  EXPECT_EQ(client_->Get("/api/health")->status, 200);
+  EXPECT_EQ(client_->Get("/api/campaigns")->status, 401);
+  EXPECT_EQ(client_->Post("/api/work/lease", "{}", "application/json")->status, 401);
+  headers_ = {{"Authorization", "Bearer wrong"}};
+  EXPECT_EQ(client_->Get("/api/campaigns", headers_)->status, 401);
+  headers_ = {{"Authorization", "Bearer s3cret"}};
+  EXPECT_EQ(client_->Get("/api/campaigns", headers_)->status, 200);
+}
+
+TEST_F(ApiTest, CancelAndExtend) {
+  json created = post("/api/campaigns", kSweep, 201);
+  std::string id = created["id"].dump();
+  json cancelled = post("/api/campaigns/" + id + "/cancel", "{}", 200);
+  EXPECT_EQ(cancelled["cancelled_runs"], 2);
+  EXPECT_EQ(get("/api/campaigns/" + id)["progress"]["cancelled"], 2);
+  json bad = post("/api/campaigns/" + id + "/extend", R"({"max_strain": -1})", 400);
+  EXPECT_EQ(bad["path"], "/max_strain");
+}
+
+// The worker protocol end to end with a real (tiny) simulation: lease, checkpoint, result;
+// results sent twice change nothing; a stale lease is refused.
+TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
+  post("/api/campaigns", kSweep, 201);
+  json lease = post("/api/work/lease", R"({"worker": "test"})", 200);
+  std::string run_id = lease["run_id"];
+  std::string lease_id = lease["lease_id"].dump();
+  EXPECT_FALSE(lease["has_checkpoint"].get<bool>());
+  engine::RunParameters parameters = run_parameters_from_json(lease["parameters"]);
+  EXPECT_EQ(parameters.system.grains, 60);
+
+  engine::Simulation simulation(parameters);
+  simulation.advance(3000);
+  std::vector<std::byte> state = simulation.checkpoint();
+  std::string blob(reinterpret_cast<const char*>(state.data()), state.size());
+  std::string strain = std::to_string(simulation.progress().strain + 1e-9);
+  auto saved = client_->Post(("/api/work/" + run_id + "/checkpoint?lease=" + lease_id + "&strain=" + strain).c_str(),
+                             headers_, blob, "application/octet-stream");
+  ASSERT_TRUE(saved);
+  EXPECT_EQ(saved->status, 200) << saved->body;
+  EXPECT_EQ(json::parse(saved->body)["outcome"], "stored");
+  auto fetched = client_->Get(("/api/work/" + run_id + "/checkpoint").c_str(), headers_);
+  ASSERT_TRUE(fetched);
+  EXPECT_EQ(fetched->body, blob);
+  // Garbage is not a checkpoint.
+  auto garbage = client_->Post(("/api/work/" + run_id + "/checkpoint?lease=" + lease_id + "&strain=99").c_str(),
+                               headers_, std::string("not a checkpoint"), "application/octet-stream");
+  ASSERT_TRUE(garbage);
+  EXPECT_EQ(garbage->status, 400);
+
+  while (!simulation.done()) simulation.advance(100000);
+  std::vector<std::byte> final_state = simulation.checkpoint();
+  std::string final_blob(reinterpret_cast<const char*>(final_state.data()), final_state.size());
+  std::string result_path = "/api/work/" + run_id + "/result?lease=" + lease_id;
+  auto first = client_->Post(result_path.c_str(), headers_, final_blob, "application/octet-stream");
+  ASSERT_TRUE(first);
+  EXPECT_EQ(json::parse(first->body)["outcome"], "stored");
+  auto second = client_->Post(result_path.c_str(), headers_, final_blob, "application/octet-stream");
+  ASSERT_TRUE(second);
+  EXPECT_EQ(json::parse(second->body)["outcome"], "duplicate");
+  auto stale = client_->Post(("/api/work/" + run_id + "/result?lease=" + std::to_string(std::stoll(lease_id) + 7)).c_str(),
+                             headers_, final_blob, "application/octet-stream");
+  ASSERT_TRUE(stale);
+  EXPECT_NE(json::parse(stale->body)["outcome"], "stored");
+
+  // The stored statistics are the simulation's, bit for bit.
+  json run = get("/api/runs/" + run_id);
+  engine::RunResults expected = simulation.results();
+  EXPECT_EQ(run["mu"].get<double>(), expected.mu.mean);
+  EXPECT_EQ(run["status"], engine::to_string(expected.status));
+  EXPECT_FALSE(run["series"]["strain"].empty());
+}
+
+TEST_F(ApiTest, FitsAndCrossoversAnswerWithInsufficientDataOnATinyCampaign) {
+  json created = post("/api/campaigns", kSweep, 201);
+  json fits = get("/api/campaigns/" + created["id"].dump() + "/fits");
+  ASSERT_EQ(fits["by_mu_p"].size(), 0u);  // nothing finished yet
+  json crossovers = get("/api/campaigns/" + created["id"].dump() + "/crossovers");
+  EXPECT_TRUE(crossovers["by_mu_p"].is_array());
+}
+
+}  // namespace
+}  // namespace granular::server
