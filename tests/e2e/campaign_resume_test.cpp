@@ -199,6 +199,27 @@ TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
   EXPECT_EQ(resumed.dump(), reference_export(w).dump());
 }
 
+TEST(SlowCampaignResume, ExtendingUnconvergedRunsEqualsRunningToTheLargerStrainAtOnce) {
+  Workspace w;
+  const std::string extended = w.path("extended.db");
+  ASSERT_EQ(run_to_end(w, extended), 0) << slurp(w.path("run.err"));
+  ASSERT_EQ(wait_for(spawn({"run", w.sweep(), "--db", extended, "--jobs", "2", "--extend-max-strain", "2.5"},
+                           w.path("run.out"), w.path("run.err"))),
+            0)
+      << slurp(w.path("run.err"));
+  json continued = exported(w, extended);
+
+  std::string longer = kSweep;
+  const std::string from = "\"max_strain\": 1.5";
+  longer.replace(longer.find(from), from.size(), "\"max_strain\": 2.5");
+  std::ofstream(w.sweep()) << longer;
+  ASSERT_EQ(run_to_end(w, w.path("direct.db")), 0) << slurp(w.path("run.err"));
+  json direct = exported(w, w.path("direct.db"));
+  ASSERT_EQ(continued.size(), 4u);
+  for (const auto& row : continued) EXPECT_GT(row["strain"].get<double>(), 2.4);
+  EXPECT_EQ(continued.dump(), direct.dump());
+}
+
 TEST(CampaignRun, ABadSweepIsRefusedWithExitTwoAndItsJsonPath) {
   Workspace w;
   std::ofstream(w.path("bad.json")) << R"({"grid": {"S": [100, -5]}})";
