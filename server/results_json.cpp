@@ -6,13 +6,15 @@ namespace granular::server {
 namespace {
 
 // NaN and ±inf have no JSON spelling: null means "not measured".
-nlohmann::json number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+nlohmann::json number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
-std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(const engine::RunParameters& parameters,
-                                                                  const engine::RunResults& results,
-                                                                  const RunCost& cost) {
+std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
+    const engine::RunParameters& parameters, const engine::RunResults& results,
+    const RunCost& cost) {
   std::vector<std::pair<std::string, nlohmann::json>> fields;
   auto scalar = [&](const char* key, double value) { fields.emplace_back(key, number(value)); };
   auto estimate = [&](const std::string& key, const engine::Estimate& e) {
@@ -70,10 +72,11 @@ std::vector<std::string> scalar_keys() {
   return keys;
 }
 
-nlohmann::json results_to_json(const engine::RunParameters& parameters, const engine::RunResults& results,
-                               const RunCost& cost) {
+nlohmann::json results_to_json(const engine::RunParameters& parameters,
+                               const engine::RunResults& results, const RunCost& cost) {
   nlohmann::json object = nlohmann::json::object();
-  for (auto& [key, value] : scalar_fields(parameters, results, cost)) object[key] = std::move(value);
+  for (auto& [key, value] : scalar_fields(parameters, results, cost))
+    object[key] = std::move(value);
   nlohmann::json edges = nlohmann::json::array(), density = nlohmann::json::array();
   for (double e : results.gamma_pdf.edges) edges.push_back(number(e));
   for (double d : results.gamma_pdf.density) density.push_back(number(d));

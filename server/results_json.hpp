@@ -4,17 +4,16 @@
 // so the keys are the same everywhere (DESIGN.md §3).
 //
 // Keys: the state point (S, I_target, mu_p) and system (grains, height_target, seed), the outcome
-// (status, message, strain, transient_strain, steps, preparation_steps, dt, wall_mass), every Estimate as `key` and
-// `key_err` (mu, mu_top, mu_bot, mu_bulk, phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H), the fluctuation
-// amplitudes (dEp, dH, dEg, dGamma), the wall checks (slip = slip_bottom + slip_top, the share of
-// V taken up at the walls rather than by the bulk; wall_pressure_ratio; energy_balance_residual),
-// the cost (wall_seconds, particle_steps_per_second over the shear phase), and gamma_pdf
-// {edges, density}. A value that was not measured (NaN) is written as null.
+// (status, message, strain, transient_strain, steps, preparation_steps, dt, wall_mass), every
+// Estimate as `key` and `key_err` (mu, mu_top, mu_bot, mu_bulk, phi, I, Z, Z_nr, zeta, dZ, dEk, Ep,
+// H), the fluctuation amplitudes (dEp, dH, dEg, dGamma), the wall checks (slip = slip_bottom +
+// slip_top, the share of V taken up at the walls rather than by the bulk; wall_pressure_ratio;
+// energy_balance_residual), the cost (wall_seconds, particle_steps_per_second over the shear
+// phase), and gamma_pdf {edges, density}. A value that was not measured (NaN) is written as null.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
@@ -28,16 +27,16 @@ struct RunCost {
 
 // The scalar columns in their display/CSV order, with their values (numbers, or strings for
 // status and message).
-std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(const engine::RunParameters& parameters,
-                                                                  const engine::RunResults& results,
-                                                                  const RunCost& cost);
+std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
+    const engine::RunParameters& parameters, const engine::RunResults& results,
+    const RunCost& cost);
 
 // The ordered scalar keys (the CSV header): exactly the keys of scalar_fields.
 std::vector<std::string> scalar_keys();
 
 // Every scalar field plus "gamma_pdf": {"edges": [...], "density": [...]}.
-nlohmann::json results_to_json(const engine::RunParameters& parameters, const engine::RunResults& results,
-                               const RunCost& cost);
+nlohmann::json results_to_json(const engine::RunParameters& parameters,
+                               const engine::RunResults& results, const RunCost& cost);
 
 // The sampled time series (every sample after the start of shear), one array per quantity, all
 // of the same length: {"strain": [...], "mu": [...], "mu_bulk", "phi", "Z", "H", "Ek", "Ep"}.

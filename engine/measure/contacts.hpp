@@ -17,10 +17,10 @@
 namespace granular::engine::measure {
 
 struct ContactCounts {
-  double Z = 0;     // (2 N_gg + N_gw) / N over all free grains
-  double Z_nr = 0;  // the same over the grains left after iterative rattler removal (0 if none)
-  double zeta = 0;  // sliding contacts per free grain
-  int rattlers = 0; // grains removed as rattlers
+  double Z = 0;      // (2 N_gg + N_gw) / N over all free grains
+  double Z_nr = 0;   // the same over the grains left after iterative rattler removal (0 if none)
+  double zeta = 0;   // sliding contacts per free grain
+  int rattlers = 0;  // grains removed as rattlers
 };
 
 // Rattler threshold: a grain with fewer than this many contacts cannot be in mechanical

@@ -30,11 +30,13 @@ void local_shear_rates(const GrainsView& grains, std::span<const NeighbourPair> 
   }
   rates_out.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    rates_out[i] = denominator[i] > 0 ? numerator[i] / denominator[i] : std::numeric_limits<double>::quiet_NaN();
+    rates_out[i] = denominator[i] > 0 ? numerator[i] / denominator[i]
+                                      : std::numeric_limits<double>::quiet_NaN();
 }
 
 void accumulate(GammaAccumulator& accumulator, std::span<const double> rates, double gamma_dot) {
-  assert(gamma_dot > 0 && accumulator.bins_per_decade > 0 && accumulator.log10_max > accumulator.log10_min);
+  assert(gamma_dot > 0 && accumulator.bins_per_decade > 0 &&
+         accumulator.log10_max > accumulator.log10_min);
   auto& a = accumulator;
   const double bins = std::round((a.log10_max - a.log10_min) * a.bins_per_decade);
   if (a.counts.empty()) a.counts.assign(static_cast<std::size_t>(bins), 0.0);
@@ -66,7 +68,8 @@ GammaHistogram histogram(const GammaAccumulator& accumulator) {
     h.edges[k] = std::pow(10.0, a.log10_min + static_cast<double>(k) / a.bins_per_decade);
   h.density.assign(bins, 0.0);
   if (!(a.samples > 0)) return h;
-  for (std::size_t k = 0; k < bins; ++k) h.density[k] = a.counts[k] / (a.samples * (h.edges[k + 1] - h.edges[k]));
+  for (std::size_t k = 0; k < bins; ++k)
+    h.density[k] = a.counts[k] / (a.samples * (h.edges[k + 1] - h.edges[k]));
   return h;
 }
 

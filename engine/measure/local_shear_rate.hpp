@@ -34,9 +34,9 @@ void local_shear_rates(const GrainsView& grains, std::span<const NeighbourPair> 
 struct GammaAccumulator {
   double log10_min = -3.0, log10_max = 3.0;
   int bins_per_decade = 10;
-  std::vector<double> counts;   // sized on first use
-  double below = 0, above = 0;  // out of range
-  double samples = 0;           // all accumulated values, in range or not
+  std::vector<double> counts;       // sized on first use
+  double below = 0, above = 0;      // out of range
+  double samples = 0;               // all accumulated values, in range or not
   double sum = 0, sum_squares = 0;  // of Γ̇/γ̇, for the mean and the spread
 };
 

@@ -7,7 +7,8 @@
 
 namespace granular::engine::measure {
 
-VelocityProfile velocity_profile(const GrainsView& grains, const CellGeometry& cell, double bin_width) {
+VelocityProfile velocity_profile(const GrainsView& grains, const CellGeometry& cell,
+                                 double bin_width) {
   assert(bin_width > 0 && cell.y_top > cell.y_bottom);
   VelocityProfile profile;
   profile.y0 = cell.y_bottom;
@@ -41,7 +42,8 @@ void merge_profile(VelocityProfile& total, const VelocityProfile& sample) {
     const double n = total.count[k] + sample.count[k];
     if (n == 0) continue;
     // ū ← (n ū + n' u') / (n + n')
-    total.mean_vx[k] = (total.count[k] * total.mean_vx[k] + sample.count[k] * sample.mean_vx[k]) / n;
+    total.mean_vx[k] =
+        (total.count[k] * total.mean_vx[k] + sample.count[k] * sample.mean_vx[k]) / n;
     total.count[k] = n;
   }
 }
@@ -81,9 +83,7 @@ LinearFit bulk_linear_fit(const VelocityProfile& profile, const CellGeometry& ce
         visit(profile.count[k], centre, profile.mean_vx[k]);
     }
   };
-  for_bulk_bins([&](double n, double y, double u) {
-    weight += n, sum_y += n * y, sum_u += n * u;
-  });
+  for_bulk_bins([&](double n, double y, double u) { weight += n, sum_y += n * y, sum_u += n * u; });
   LinearFit fit;
   if (!(weight > 0)) return fit;
   const double mean_y = sum_y / weight, mean_u = sum_u / weight;
@@ -137,7 +137,8 @@ double bulk_packing_fraction(const GrainsView& grains, const CellGeometry& cell)
   double area = 0;
   for (std::size_t i = 0; i < grains.y.size(); ++i) {
     const double r = grains.radius[i];
-    area += disk_area_below(r, cell.bulk_high - grains.y[i]) - disk_area_below(r, cell.bulk_low - grains.y[i]);
+    area += disk_area_below(r, cell.bulk_high - grains.y[i]) -
+            disk_area_below(r, cell.bulk_low - grains.y[i]);
   }
   // φ = A_disks / (W (y_high − y_low))
   return area / (cell.width * height);

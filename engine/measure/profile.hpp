@@ -18,7 +18,8 @@ struct VelocityProfile {
 };
 
 // Instantaneous profile of one snapshot, bins spanning [y_bottom, y_top].
-VelocityProfile velocity_profile(const GrainsView& grains, const CellGeometry& cell, double bin_width);
+VelocityProfile velocity_profile(const GrainsView& grains, const CellGeometry& cell,
+                                 double bin_width);
 
 // Adds a sample profile (same y0 and bin_width) into a running mean profile, count-weighted:
 // ū_k ← (n_k ū_k + n'_k u'_k) / (n_k + n'_k). Grows `total` if the sample has more bins.

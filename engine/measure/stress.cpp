@@ -22,7 +22,8 @@ double slab_area(const CellGeometry& cell) {
 
 }  // namespace
 
-Stress contact_stress(std::span<const Contact> contacts, const GrainsView& grains, const CellGeometry& cell) {
+Stress contact_stress(std::span<const Contact> contacts, const GrainsView& grains,
+                      const CellGeometry& cell) {
   Stress s;
   for (const Contact& c : contacts) {
     const double w = fraction_inside(grains.y[c.i], c.branch_y, cell.bulk_low, cell.bulk_high);
@@ -40,7 +41,8 @@ Stress contact_stress(std::span<const Contact> contacts, const GrainsView& grain
   return Stress{s.xx / area, s.xy / area, s.yx / area, s.yy / area};
 }
 
-Stress kinetic_stress(const GrainsView& grains, const CellGeometry& cell, const VelocityProfile& mean_profile) {
+Stress kinetic_stress(const GrainsView& grains, const CellGeometry& cell,
+                      const VelocityProfile& mean_profile) {
   Stress s;
   for (std::size_t i = 0; i < grains.y.size(); ++i) {
     if (grains.y[i] < cell.bulk_low || grains.y[i] > cell.bulk_high) continue;
@@ -57,8 +59,8 @@ Stress kinetic_stress(const GrainsView& grains, const CellGeometry& cell, const 
   return Stress{s.xx / area, s.xy / area, s.yx / area, s.yy / area};
 }
 
-Stress bulk_stress(const GrainsView& grains, std::span<const Contact> contacts, const CellGeometry& cell,
-                   const VelocityProfile& mean_profile) {
+Stress bulk_stress(const GrainsView& grains, std::span<const Contact> contacts,
+                   const CellGeometry& cell, const VelocityProfile& mean_profile) {
   const Stress c = contact_stress(contacts, grains, cell);
   const Stress k = kinetic_stress(grains, cell, mean_profile);
   return Stress{c.xx + k.xx, c.xy + k.xy, c.yx + k.yx, c.yy + k.yy};
@@ -69,7 +71,8 @@ double bulk_friction(const Stress& stress) {
   return -stress.xy / stress.yy;
 }
 
-double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, double kn, double kt) {
+double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, double kn,
+                                double kt) {
   assert(grains > 0 && kn > 0);
   double energy = 0;
   for (const Contact& c : contacts) {

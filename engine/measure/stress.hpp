@@ -21,12 +21,14 @@ struct Stress {
   double xx = 0, xy = 0, yx = 0, yy = 0;
 };
 
-Stress contact_stress(std::span<const Contact> contacts, const GrainsView& grains, const CellGeometry& cell);
-Stress kinetic_stress(const GrainsView& grains, const CellGeometry& cell, const VelocityProfile& mean_profile);
+Stress contact_stress(std::span<const Contact> contacts, const GrainsView& grains,
+                      const CellGeometry& cell);
+Stress kinetic_stress(const GrainsView& grains, const CellGeometry& cell,
+                      const VelocityProfile& mean_profile);
 
 // contact_stress + kinetic_stress
-Stress bulk_stress(const GrainsView& grains, std::span<const Contact> contacts, const CellGeometry& cell,
-                   const VelocityProfile& mean_profile);
+Stress bulk_stress(const GrainsView& grains, std::span<const Contact> contacts,
+                   const CellGeometry& cell, const VelocityProfile& mean_profile);
 
 // μ_bulk = −σxy / σyy: with compression positive, the top wall moving at V > 0 (always, since
 // V = I H > 0) drags the material along +x and σxy < 0, so μ_bulk > 0 in steady shear, equal to
@@ -36,6 +38,7 @@ double bulk_friction(const Stress& stress);
 // Elastic energy per free grain stored in the contacts:
 //   E_p = (1/N) Σ_c [ ½ k_n δ_c² + ½ ft_c² / k_t ]   (the tangential term is absent when k_t = 0)
 // The normal part uses the overlap, not fn, because fn includes the dashpot.
-double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, double kn, double kt);
+double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, double kn,
+                                double kt);
 
 }  // namespace granular::engine::measure

@@ -72,7 +72,8 @@ BlockAnalysis analyse_blocks(std::span<const double> samples) {
   const std::size_t d = levels.size();
   std::vector<double> tail_statistic(d + 1, 0.0);  // M_k, with M_d = 0
   for (std::size_t j = d; j-- > 0;) {
-    const double rho = levels[j].variance > 0 ? levels[j].lag_one_covariance / levels[j].variance : 0.0;
+    const double rho =
+        levels[j].variance > 0 ? levels[j].lag_one_covariance / levels[j].variance : 0.0;
     tail_statistic[j] = tail_statistic[j + 1] + static_cast<double>(levels[j].blocks) * rho * rho;
   }
   std::size_t chosen = d - 1;
@@ -87,8 +88,8 @@ BlockAnalysis analyse_blocks(std::span<const double> samples) {
   analysis.estimate.error = levels[chosen].error;
   // n_eff = c0_0 / σ²(x̄); a constant series (zero error) counts all its samples as independent.
   const double error_squared = analysis.estimate.error * analysis.estimate.error;
-  analysis.independent_samples = error_squared > 0 ? levels[0].variance / error_squared
-                                                   : static_cast<double>(samples.size());
+  analysis.independent_samples =
+      error_squared > 0 ? levels[0].variance / error_squared : static_cast<double>(samples.size());
   return analysis;
 }
 

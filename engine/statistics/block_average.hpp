@@ -15,13 +15,13 @@ struct BlockingLevel {
   std::size_t blocks = 0;         // n_k, number of blocks (odd leftovers dropped at each halving)
   double variance = 0;            // c0_k, population variance of the block means
   double lag_one_covariance = 0;  // c1_k, covariance of neighbouring block means
-  double error = 0;               // sqrt(c0_k / (n_k − 1)), the error of the mean read at this level
+  double error = 0;  // sqrt(c0_k / (n_k − 1)), the error of the mean read at this level
 };
 
 struct BlockAnalysis {
-  Estimate estimate;           // mean of all samples, error at the chosen level
-  std::size_t level = 0;       // chosen blocking level k*
-  std::size_t blocks = 0;      // n_k* blocks at that level
+  Estimate estimate;       // mean of all samples, error at the chosen level
+  std::size_t level = 0;   // chosen blocking level k*
+  std::size_t blocks = 0;  // n_k* blocks at that level
   // Effective number of independent samples n_eff = c0_0 / error² (= n / statistical
   // inefficiency): how many uncorrelated samples the series is worth. Equals n for white noise.
   double independent_samples = 0;

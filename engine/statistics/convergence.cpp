@@ -23,11 +23,13 @@ ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double 
   const BlockAnalysis whole = analyse_blocks(mu_samples);
   // relative error = e(μ̄) / |μ̄|
   verdict.relative_error = whole.estimate.error / std::abs(whole.estimate.mean);
-  if (std::isnan(whole.estimate.error)) verdict.relative_error = std::numeric_limits<double>::quiet_NaN();
+  if (std::isnan(whole.estimate.error))
+    verdict.relative_error = std::numeric_limits<double>::quiet_NaN();
   verdict.independent_samples = whole.independent_samples;
 
   if (!(measured_strain >= policy.min_strain)) {
-    verdict.reason = format("measured strain %.3g < min_strain %.3g", measured_strain, policy.min_strain);
+    verdict.reason =
+        format("measured strain %.3g < min_strain %.3g", measured_strain, policy.min_strain);
     return verdict;
   }
   if (!(policy.rel_tol > 0)) {
@@ -39,12 +41,13 @@ ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double 
     return verdict;
   }
   if (!(verdict.relative_error <= policy.rel_tol)) {
-    verdict.reason = format("relative error of mu %.3g > rel_tol %.3g", verdict.relative_error, policy.rel_tol);
+    verdict.reason =
+        format("relative error of mu %.3g > rel_tol %.3g", verdict.relative_error, policy.rel_tol);
     return verdict;
   }
   if (!(whole.independent_samples >= kMinIndependentSamples)) {
-    verdict.reason = format("only %.1f independent samples of mu (< %.0f)", whole.independent_samples,
-                            kMinIndependentSamples);
+    verdict.reason = format("only %.1f independent samples of mu (< %.0f)",
+                            whole.independent_samples, kMinIndependentSamples);
     return verdict;
   }
   const std::size_t half = mu_samples.size() / 2;
@@ -54,13 +57,13 @@ ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double 
   const double difference = std::abs(first.mean - second.mean);
   const double combined = std::hypot(first.error, second.error);
   if (!(difference <= kHalvesAgreement * combined)) {
-    verdict.reason = format("halves disagree: mu %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error,
-                            second.mean, second.error);
+    verdict.reason = format("halves disagree: mu %.4g +- %.2g then %.4g +- %.2g", first.mean,
+                            first.error, second.mean, second.error);
     return verdict;
   }
   verdict.converged = true;
-  verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples", verdict.relative_error,
-                          policy.rel_tol, whole.independent_samples) +
+  verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples",
+                          verdict.relative_error, policy.rel_tol, whole.independent_samples) +
                    format(", halves %.4g and %.4g agree", first.mean, second.mean);
   return verdict;
 }

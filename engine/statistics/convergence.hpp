@@ -18,9 +18,9 @@ inline constexpr double kHalvesAgreement = 2.0;
 
 struct ConvergenceVerdict {
   bool converged = false;
-  double relative_error = 0;        // block-averaged error of μ / |mean μ| (NaN if < 2 samples)
-  std::string reason;               // human-readable: what passed or the first rule that failed
-  double independent_samples = 0;   // n_eff of the μ series
+  double relative_error = 0;       // block-averaged error of μ / |mean μ| (NaN if < 2 samples)
+  std::string reason;              // human-readable: what passed or the first rule that failed
+  double independent_samples = 0;  // n_eff of the μ series
 };
 
 // converged iff, in this order,

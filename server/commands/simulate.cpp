@@ -34,28 +34,42 @@ std::string shortest(double value) {
 
 cli::Args declare_flags() {
   const engine::RunParameters d;
-  cli::Args args("granular simulate [options] [--json]",
-                 "Runs one state point (S, I, mu_p) of the 2D plane-shear cell: prepares a packing under the\n"
-                 "confining pressure P, shears it at the target inertial number, and stops when the\n"
-                 "relative error of mu is below --rel-tol (status converged) or at --max-strain\n"
-                 "(unconverged). Units: d = m = P = 1. Exit 0 converged/unconverged, 1 unstable, 2 bad input.");
+  cli::Args args(
+      "granular simulate [options] [--json]",
+      "Runs one state point (S, I, mu_p) of the 2D plane-shear cell: prepares a packing under the\n"
+      "confining pressure P, shears it at the target inertial number, and stops when the\n"
+      "relative error of mu is below --rel-tol (status converged) or at --max-strain\n"
+      "(unconverged). Units: d = m = P = 1. Exit 0 converged/unconverged, 1 unstable, 2 bad "
+      "input.");
   args.option("S", shortest(d.point.stiffness), "stiffness S = k_n / P")
-      .option("I", shortest(d.point.inertial_number), "target inertial number I = shear rate * sqrt(m/P)")
-      .option("mu-p", shortest(d.point.friction), "grain friction coefficient mu_p (0: frictionless kernel)")
+      .option("I", shortest(d.point.inertial_number),
+              "target inertial number I = shear rate * sqrt(m/P)")
+      .option("mu-p", shortest(d.point.friction),
+              "grain friction coefficient mu_p (0: frictionless kernel)")
       .option("grains", std::to_string(d.system.grains), "number N of free grains")
       .option("height", shortest(d.system.height), "gap H between the wall rows, in mean diameters")
-      .option("seed", std::to_string(d.system.seed), "seed of grain sizes, positions and wall roughness")
-      .option("polydispersity", shortest(d.system.polydispersity), "w: diameters uniform in [1-w, 1+w] d")
-      .option("restitution", shortest(d.system.restitution), "restitution coefficient e of every pair")
-      .option("kt-over-kn", shortest(d.system.kt_over_kn), "tangential over normal stiffness k_t / k_n")
+      .option("seed", std::to_string(d.system.seed),
+              "seed of grain sizes, positions and wall roughness")
+      .option("polydispersity", shortest(d.system.polydispersity),
+              "w: diameters uniform in [1-w, 1+w] d")
+      .option("restitution", shortest(d.system.restitution),
+              "restitution coefficient e of every pair")
+      .option("kt-over-kn", shortest(d.system.kt_over_kn),
+              "tangential over normal stiffness k_t / k_n")
       .option("wall-mass-ratio", shortest(d.system.wall_mass_ratio),
               "top wall mass over the mass of its grains (delta H depends on it)")
-      .option("dt-fraction", shortest(d.system.dt_fraction), "time step as a fraction of the lightest pair's contact time")
-      .option("bulk-margin", shortest(d.system.bulk_margin), "width next to each wall excluded from the bulk, in d")
-      .option("transient-strain", shortest(d.convergence.transient_strain), "shear strain discarded before measuring")
-      .option("min-strain", shortest(d.convergence.min_strain), "measured strain before the run may stop")
-      .option("max-strain", shortest(d.convergence.max_strain), "total strain at which the run stops unconverged")
-      .option("rel-tol", shortest(d.convergence.rel_tol), "target relative standard error of mu; 0 runs to --max-strain")
+      .option("dt-fraction", shortest(d.system.dt_fraction),
+              "time step as a fraction of the lightest pair's contact time")
+      .option("bulk-margin", shortest(d.system.bulk_margin),
+              "width next to each wall excluded from the bulk, in d")
+      .option("transient-strain", shortest(d.convergence.transient_strain),
+              "shear strain discarded before measuring")
+      .option("min-strain", shortest(d.convergence.min_strain),
+              "measured strain before the run may stop")
+      .option("max-strain", shortest(d.convergence.max_strain),
+              "total strain at which the run stops unconverged")
+      .option("rel-tol", shortest(d.convergence.rel_tol),
+              "target relative standard error of mu; 0 runs to --max-strain")
       .option("sample-strain", shortest(d.measure.sample_strain), "strain between two samples")
       .flag("no-gamma-pdf", "skip the local shear rate (Gamma) histogram and dGamma")
       .flag("json", "print the statistics as one JSON object on stdout");
@@ -68,7 +82,8 @@ engine::RunParameters read_parameters(const cli::Args& args) {
   p.point.inertial_number = args.number("I");
   p.point.friction = args.number("mu-p");
   const std::int64_t grains = args.integer("grains");
-  if (grains < 0 || grains > 2'000'000'000) throw cli::UsageError("--grains " + args.text("grains") + ": must be >= 2");
+  if (grains < 0 || grains > 2'000'000'000)
+    throw cli::UsageError("--grains " + args.text("grains") + ": must be >= 2");
   p.system.grains = static_cast<int>(grains);
   p.system.height = args.number("height");
   const std::int64_t seed = args.integer("seed");
@@ -120,22 +135,25 @@ class ProgressLine {
  public:
   ProgressLine() : terminal_(isatty(fileno(stderr)) != 0), interval_(terminal_ ? 0.5 : 5.0) {}
 
-  void report(const engine::Progress& p, Clock::time_point now, std::optional<Clock::time_point> shear_start,
-              double strain_at_shear_start) {
+  void report(const engine::Progress& p, Clock::time_point now,
+              std::optional<Clock::time_point> shear_start, double strain_at_shear_start) {
     if (seconds_between(last_, now) < interval_) return;
     last_ = now;
     char line[256];
     if (p.phase == engine::Phase::preparing) {
-      std::snprintf(line, sizeof line, "preparing  step %llu", static_cast<unsigned long long>(p.steps));
+      std::snprintf(line, sizeof line, "preparing  step %llu",
+                    static_cast<unsigned long long>(p.steps));
     } else {
-      // ETA from the strain rate since the start of shear; an upper bound since the run may converge earlier.
+      // ETA from the strain rate since the start of shear; an upper bound since the run may
+      // converge earlier.
       double eta = NAN;
       if (shear_start) {
         const double rate = (p.strain - strain_at_shear_start) / seconds_between(*shear_start, now);
         if (rate > 0) eta = (p.target_strain - p.strain) / rate;
       }
-      std::snprintf(line, sizeof line, "%-10s strain %.3g/%.3g  mu %.4g +- %.2g  ETA <= %s", engine::to_string(p.phase),
-                    p.strain, p.target_strain, p.mu, p.mu_err, duration_text(eta).c_str());
+      std::snprintf(line, sizeof line, "%-10s strain %.3g/%.3g  mu %.4g +- %.2g  ETA <= %s",
+                    engine::to_string(p.phase), p.strain, p.target_strain, p.mu, p.mu_err,
+                    duration_text(eta).c_str());
     }
     if (terminal_) {
       std::fprintf(stderr, "\r%-79s", line);
@@ -214,8 +232,9 @@ int simulate(int argc, char** argv) {
       straddle_first_step = steps_before, straddle_last_step = p.steps, straddle_seconds = took;
     }
     steps_before = p.steps;
-    chunk = std::clamp<std::uint64_t>(static_cast<std::uint64_t>(static_cast<double>(chunk) * 0.2 / std::max(took, 1e-4)),
-                                      100, 10'000'000);
+    chunk = std::clamp<std::uint64_t>(
+        static_cast<std::uint64_t>(static_cast<double>(chunk) * 0.2 / std::max(took, 1e-4)), 100,
+        10'000'000);
     progress_line.report(p, after, shear_start, strain_at_shear_start);
   }
   progress_line.finish();
@@ -230,8 +249,8 @@ int simulate(int argc, char** argv) {
         static_cast<double>(straddle_last_step) -
         static_cast<double>(std::max(results.preparation_steps, straddle_first_step));
     const double shear_seconds =
-        later_shear_seconds +
-        straddle_seconds * straddle_shear_steps / static_cast<double>(straddle_last_step - straddle_first_step);
+        later_shear_seconds + straddle_seconds * straddle_shear_steps /
+                                  static_cast<double>(straddle_last_step - straddle_first_step);
     // particle-steps/s = N · shear steps / t_shear
     if (shear_seconds > 0)
       cost.particle_steps_per_second =

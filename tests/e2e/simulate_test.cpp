@@ -32,7 +32,8 @@ TEST(SimulateCommand, BadValuesExitTwoNamingFlagValueAndRule) {
   expect_usage_error({"--grains", "2.5"}, "--grains 2.5: not an integer");
   // Rules checked by the engine come back under the flag's name, with the value as typed.
   expect_usage_error({"--rel-tol", "2"}, "--rel-tol 2: must be in [0, 1)");
-  expect_usage_error({"--transient-strain", "3", "--max-strain", "2.5"}, "--max-strain 2.5: must be > transient_strain");
+  expect_usage_error({"--transient-strain", "3", "--max-strain", "2.5"},
+                     "--max-strain 2.5: must be > transient_strain");
 }
 
 TEST(SimulateCommand, UnknownFlagSuggestsTheClosestOne) {
@@ -42,29 +43,66 @@ TEST(SimulateCommand, UnknownFlagSuggestsTheClosestOne) {
 TEST(SimulateCommand, HelpListsEveryFlagWithItsDefault) {
   const auto result = simulate({"--help"});
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* flag : {"--S VALUE  (default 1000)", "--I VALUE  (default 0.01)", "--mu-p VALUE  (default 0.4)",
-                           "--grains VALUE  (default 2000)", "--height VALUE  (default 50)", "--seed", "--polydispersity",
+  for (const char* flag : {"--S VALUE  (default 1000)", "--I VALUE  (default 0.01)",
+                           "--mu-p VALUE  (default 0.4)", "--grains VALUE  (default 2000)",
+                           "--height VALUE  (default 50)", "--seed", "--polydispersity",
                            "--restitution", "--kt-over-kn", "--transient-strain VALUE  (default 2)",
                            "--min-strain VALUE  (default 5)", "--max-strain VALUE  (default 50)",
-                           "--rel-tol VALUE  (default 0.01)", "--dt-fraction VALUE  (default 0.02)", "--sample-strain",
-                           "--bulk-margin", "--no-gamma-pdf", "--json"})
+                           "--rel-tol VALUE  (default 0.01)", "--dt-fraction VALUE  (default 0.02)",
+                           "--sample-strain", "--bulk-margin", "--no-gamma-pdf", "--json"})
     EXPECT_NE(result.standard_output.find(flag), std::string::npos) << flag;
 }
 
 TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
-  const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S", "100", "--I", "0.05",
-                                "--transient-strain", "0.2", "--min-strain", "0.3", "--max-strain", "0.6",
-                                "--sample-strain", "0.01", "--json"});
+  const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S",
+                                "100", "--I", "0.05", "--transient-strain", "0.2", "--min-strain",
+                                "0.3", "--max-strain", "0.6", "--sample-strain", "0.01", "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   const nlohmann::json json = nlohmann::json::parse(result.standard_output);
   const std::string status = json.at("status");
   EXPECT_TRUE(status == "converged" || status == "unconverged") << status;
   // DESIGN.md §3 keys, and the error of every estimate among them
-  for (const char* key : {"S", "I_target", "I", "mu_p", "strain", "steps", "mu", "mu_err", "mu_top", "mu_bot",
-                          "mu_bulk", "phi", "phi_err", "Z", "Z_nr", "zeta", "dZ", "dEk", "Ep", "dEp", "H", "dH", "dEg",
-                          "dGamma", "slip", "wall_seconds", "particle_steps_per_second", "I_err", "mu_top_err",
-                          "mu_bot_err", "mu_bulk_err", "Z_err", "Z_nr_err", "zeta_err", "dZ_err", "dEk_err", "Ep_err",
-                          "H_err", "slip_bottom", "slip_top", "wall_pressure_ratio"}) {
+  for (const char* key : {"S",
+                          "I_target",
+                          "I",
+                          "mu_p",
+                          "strain",
+                          "steps",
+                          "mu",
+                          "mu_err",
+                          "mu_top",
+                          "mu_bot",
+                          "mu_bulk",
+                          "phi",
+                          "phi_err",
+                          "Z",
+                          "Z_nr",
+                          "zeta",
+                          "dZ",
+                          "dEk",
+                          "Ep",
+                          "dEp",
+                          "H",
+                          "dH",
+                          "dEg",
+                          "dGamma",
+                          "slip",
+                          "wall_seconds",
+                          "particle_steps_per_second",
+                          "I_err",
+                          "mu_top_err",
+                          "mu_bot_err",
+                          "mu_bulk_err",
+                          "Z_err",
+                          "Z_nr_err",
+                          "zeta_err",
+                          "dZ_err",
+                          "dEk_err",
+                          "Ep_err",
+                          "H_err",
+                          "slip_bottom",
+                          "slip_top",
+                          "wall_pressure_ratio"}) {
     ASSERT_TRUE(json.contains(key)) << key;
     ASSERT_TRUE(json[key].is_number()) << key << " = " << json[key].dump();
     EXPECT_TRUE(std::isfinite(json[key].get<double>())) << key;

@@ -49,7 +49,8 @@ TEST(ContactCounting, SquareLatticeIsIsostaticForFrictionlessDisks) {
   EXPECT_DOUBLE_EQ(counts.zeta, 0.0);
   EXPECT_DOUBLE_EQ(distance_to_isostaticity(counts, false), 0.0);
   // With friction the same network is hyperstatic by one: 3 + 0 − 4
-  EXPECT_DOUBLE_EQ(distance_to_isostaticity(count_contacts(L * L, square_lattice(L), true), true), -1.0);
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity(count_contacts(L * L, square_lattice(L), true), true),
+                   -1.0);
 }
 
 TEST(ContactCounting, TriangularLatticeIsHyperstaticUnlessEveryContactSlides) {
@@ -84,7 +85,7 @@ TEST(ContactCounting, KnownRattlersInAPackingAreRemovedAndTheBackboneKept) {
   const int L = 6, backbone = L * L;
   std::vector<Contact> contacts = square_lattice(L);
   const int loose = backbone, dangling_a = backbone + 1, dangling_b = backbone + 2;
-  contacts.push_back(touching(loose, 0));        // 2 contacts: a rattler for frictionless disks
+  contacts.push_back(touching(loose, 0));  // 2 contacts: a rattler for frictionless disks
   contacts.push_back(touching(loose, 7));
   contacts.push_back(touching(dangling_a, 14));  // 3 contacts until b goes, then 2
   contacts.push_back(touching(dangling_a, 15));
@@ -100,7 +101,8 @@ TEST(ContactCounting, KnownRattlersInAPackingAreRemovedAndTheBackboneKept) {
 
 TEST(ContactCounting, WallContactsCountOnceForTheirFreeGrainAndSupportIt) {
   // Two grains on the bottom wall, touching each other: each has 1 grain + 1 wall contact.
-  std::vector<Contact> contacts{touching(0, 1), touching(0, kBottomWall), touching(1, kBottomWall, true)};
+  std::vector<Contact> contacts{touching(0, 1), touching(0, kBottomWall),
+                                touching(1, kBottomWall, true)};
   const ContactCounts counts = count_contacts(2, contacts, true);
   EXPECT_DOUBLE_EQ(counts.Z, 2.0);  // (2·1 + 2) / 2
   EXPECT_EQ(counts.rattlers, 0);    // 2 contacts each suffice with friction

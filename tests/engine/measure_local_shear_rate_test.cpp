@@ -22,7 +22,8 @@ Grains random_grains(int n, double W, double H, std::uint64_t seed) {
   Grains g;
   for (int k = 0; k < n; ++k) {
     g.x.push_back(W * unit(rng)), g.y.push_back(H * unit(rng));
-    g.vx.push_back(0), g.vy.push_back(0), g.omega.push_back(0), g.radius.push_back(0.5), g.mass.push_back(1);
+    g.vx.push_back(0), g.vy.push_back(0), g.omega.push_back(0), g.radius.push_back(0.5),
+        g.mass.push_back(1);
   }
   return g;
 }
@@ -93,8 +94,8 @@ TEST(GammaHistogram, IsTheDensityOfTheRelativeDeviationOnLogBins) {
   GammaAccumulator acc;
   const double gamma_dot = 0.01;
   // x = |Γ̇ − γ̇|/γ̇ = 0.5 (twice, from both sides), 20, 0 (below range), 1e4 (above), NaN (skipped)
-  const std::vector<double> rates{1.5 * gamma_dot, 0.5 * gamma_dot, 21 * gamma_dot, gamma_dot, 1e4 * gamma_dot,
-                                  std::nan("")};
+  const std::vector<double> rates{1.5 * gamma_dot, 0.5 * gamma_dot, 21 * gamma_dot,
+                                  gamma_dot,       1e4 * gamma_dot, std::nan("")};
   accumulate(acc, rates, gamma_dot);
   const GammaHistogram h = histogram(acc);
   ASSERT_EQ(h.edges.size(), 61u);  // 1e-3 … 1e3, 10 bins per decade

@@ -16,7 +16,8 @@ struct Lattice {
     for (int row = 0; row < L; ++row)
       for (int col = 0; col < L; ++col) {
         x.push_back(col + 0.5), y.push_back(row + 0.5);
-        vx.push_back(0), vy.push_back(0), omega.push_back(0), radius.push_back(0.5), mass.push_back(1);
+        vx.push_back(0), vy.push_back(0), omega.push_back(0), radius.push_back(0.5),
+            mass.push_back(1);
       }
   }
   GrainsView view() const { return GrainsView{x, y, vx, vy, omega, radius, mass}; }
@@ -32,7 +33,8 @@ Contact contact(int i, int j, double nx, double ny, double fn, double ft) {
 
 CellGeometry slab(double width, double low, double high) {
   CellGeometry cell;
-  cell.width = width, cell.y_bottom = 0, cell.y_top = 10, cell.bulk_low = low, cell.bulk_high = high;
+  cell.width = width, cell.y_bottom = 0, cell.y_top = 10, cell.bulk_low = low,
+  cell.bulk_high = high;
   cell.wall_velocity = 1;
   return cell;
 }
@@ -45,8 +47,11 @@ TEST(LoveWeberStress, StaticLatticeGivesTheAnalyticTensor) {
   std::vector<Contact> contacts;
   for (int row = 0; row < lattice.L; ++row)
     for (int col = 0; col < lattice.L; ++col) {
-      contacts.push_back(contact(lattice.index(row, col), lattice.index(row, col + 1), 1, 0, Fx, -T));
-      if (row + 1 < lattice.L) contacts.push_back(contact(lattice.index(row, col), lattice.index(row + 1, col), 0, 1, Fy, T));
+      contacts.push_back(
+          contact(lattice.index(row, col), lattice.index(row, col + 1), 1, 0, Fx, -T));
+      if (row + 1 < lattice.L)
+        contacts.push_back(
+            contact(lattice.index(row, col), lattice.index(row + 1, col), 0, 1, Fy, T));
     }
   // A slab of 4 rows between row boundaries: per unit area, one horizontal and one vertical
   // contact of unit branch, so σxx = Fx, σyy = Fy, σxy = σyx = −T (compression positive).
@@ -62,7 +67,8 @@ TEST(LoveWeberStress, StaticLatticeGivesTheAnalyticTensor) {
 TEST(LoveWeberStress, ContactStraddlingTheBulkEdgeCountsByTheFractionInside) {
   const Lattice lattice(4);
   // One vertical contact from y = 1.5 to 2.5, slab starting at y = 2: half of it is inside.
-  const std::vector<Contact> contacts{contact(lattice.index(1, 0), lattice.index(2, 0), 0, 1, 1.0, 0.0)};
+  const std::vector<Contact> contacts{
+      contact(lattice.index(1, 0), lattice.index(2, 0), 0, 1, 1.0, 0.0)};
   const CellGeometry cell = slab(4, 2.0, 4.0);
   const Stress s = contact_stress(contacts, lattice.view(), cell);
   EXPECT_NEAR(s.yy, 0.5 * 1.0 / (4 * 2.0), 1e-12);

@@ -28,7 +28,8 @@ std::vector<double> ar1_series(double phi, std::size_t n, std::uint64_t seed) {
 double ar1_error_of_mean(double phi, std::size_t n) {
   const double nn = static_cast<double>(n);
   const double variance = 1.0 / (1.0 - phi * phi);
-  const double factor = (1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, nn)) / (nn * (1 - phi) * (1 - phi));
+  const double factor =
+      (1 + phi) / (1 - phi) - 2 * phi * (1 - std::pow(phi, nn)) / (nn * (1 - phi) * (1 - phi));
   return std::sqrt(variance / nn * factor);
 }
 
@@ -42,7 +43,9 @@ TEST(BlockAverage, WhiteNoiseGivesSigmaOverSqrtN) {
     const auto x = ar1_series(0.0, n, seed);
     const BlockAnalysis analysis = analyse_blocks(x);
     // σ/√n with σ = 1; the estimate of σ itself is good to 1/√(2n) ≈ 0.6 %
-    EXPECT_NEAR(analysis.estimate.error, 1.0 / std::sqrt(static_cast<double>(n)), 0.1 / std::sqrt(n)) << seed;
+    EXPECT_NEAR(analysis.estimate.error, 1.0 / std::sqrt(static_cast<double>(n)),
+                0.1 / std::sqrt(n))
+        << seed;
     EXPECT_NEAR(analysis.independent_samples / static_cast<double>(n), 1.0, 0.25) << seed;
   }
 }

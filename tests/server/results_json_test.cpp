@@ -1,10 +1,10 @@
 // The single JSON/CSV mapping of a run's statistics.
+#include "server/results_json.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include "server/results_json.hpp"
 
 namespace granular::server {
 namespace {
@@ -37,15 +37,41 @@ TEST(ResultsJson, EveryEstimateCarriesItsErrorAndTheDesignKeysArePresent) {
   EXPECT_DOUBLE_EQ(json.at("slip").get<double>(), 0.04);
   EXPECT_EQ(json.at("gamma_pdf").at("edges").size(), 3u);
   EXPECT_DOUBLE_EQ(json.at("gamma_pdf").at("density")[1].get<double>(), 0.05);
-  for (const char* key : {"S", "I_target", "I", "mu_p", "status", "strain", "steps", "mu", "mu_err", "mu_top",
-                          "mu_bot", "mu_bulk", "phi", "phi_err", "Z", "Z_nr", "zeta", "dZ", "dEk", "Ep", "dEp", "H",
-                          "dH", "dEg", "dGamma", "slip", "wall_seconds", "particle_steps_per_second"})
+  for (const char* key : {"S",
+                          "I_target",
+                          "I",
+                          "mu_p",
+                          "status",
+                          "strain",
+                          "steps",
+                          "mu",
+                          "mu_err",
+                          "mu_top",
+                          "mu_bot",
+                          "mu_bulk",
+                          "phi",
+                          "phi_err",
+                          "Z",
+                          "Z_nr",
+                          "zeta",
+                          "dZ",
+                          "dEk",
+                          "Ep",
+                          "dEp",
+                          "H",
+                          "dH",
+                          "dEg",
+                          "dGamma",
+                          "slip",
+                          "wall_seconds",
+                          "particle_steps_per_second"})
     EXPECT_TRUE(json.contains(key)) << key;
 }
 
 TEST(ResultsJson, UnmeasuredValuesAreNullNotNaN) {
-  const nlohmann::json json = results_to_json(engine::RunParameters{}, measured_results(), RunCost{});
-  EXPECT_TRUE(json.at("Z").is_null());       // never set: NaN
+  const nlohmann::json json =
+      results_to_json(engine::RunParameters{}, measured_results(), RunCost{});
+  EXPECT_TRUE(json.at("Z").is_null());  // never set: NaN
   EXPECT_TRUE(json.at("dGamma").is_null());
   EXPECT_NO_THROW(nlohmann::json::parse(json.dump()));
 }
@@ -57,7 +83,8 @@ TEST(ResultsJson, CsvKeysAreTheScalarFieldsInOrderWithoutTheHistogram) {
   for (std::size_t k = 0; k < keys.size(); ++k) EXPECT_EQ(keys[k], fields[k].first);
   EXPECT_EQ(std::find(keys.begin(), keys.end(), "gamma_pdf"), keys.end());
   EXPECT_EQ(keys.front(), "S");
-  const nlohmann::json json = results_to_json(engine::RunParameters{}, measured_results(), RunCost{});
+  const nlohmann::json json =
+      results_to_json(engine::RunParameters{}, measured_results(), RunCost{});
   EXPECT_EQ(json.size(), keys.size() + 1);  // every scalar plus gamma_pdf, no duplicates
 }
 
