@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Peak resident memory of `granular simulate` against N (H = 50 d, a short shear after the
-preparation), from the kernel's per-process accounting (os.wait4 -> ru_maxrss).
+preparation), from GNU time's "%M" (maximum resident set size of the exec'ed process; a
+Python-forked child's own ru_maxrss would include the forked interpreter's pages).
 
   bench/memory.py [--grains 500,1000,2000,4000,8000] [--json bench/out/memory.json]
 """
@@ -16,11 +17,11 @@ import peers  # noqa: E402
 
 
 def peak_rss_mb(command):
-    process = subprocess.Popen(command, env=peers.ONE_CORE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
-    out = process.stdout.read()
-    _, status, usage = os.wait4(process.pid, 0)
-    process.returncode = os.waitstatus_to_exitcode(status)
-    return usage.ru_maxrss / 1024.0, json.loads(out) if out.strip() else {}
+    report = os.path.join(peers.BENCH, "out", "memory_time.txt")
+    p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", report] + command, env=peers.ONE_CORE,
+                       capture_output=True, text=True)
+    kilobytes = float(open(report).read().split()[-1])
+    return kilobytes / 1024.0, json.loads(p.stdout) if p.stdout.strip() else {}
 
 
 def main():

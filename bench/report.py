@@ -16,8 +16,11 @@ OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "out")
 
 
 def load(name):
-    path = os.path.join(OUT, name)
-    return json.load(open(path)) if os.path.exists(path) else None
+    """The JSON result, or None when missing or still being written."""
+    try:
+        return json.load(open(os.path.join(OUT, name)))
+    except (OSError, json.JSONDecodeError):
+        return None
 
 
 def benchmarks(report):
@@ -69,22 +72,25 @@ def step_section(report):
 
 def skips(table):
     """What each skip buys, per particle-step of the N = 2000, S = 1000, I = 0.01 scene."""
-    def ns(name):
-        v = table.get(name)
+    def entry(prefix):
+        return next((v for name, v in table.items() if name.startswith(prefix)), None)
+
+    def ns(prefix):
+        v = entry(prefix)
         return v[1]["ns_per_particle_step"] if v else math.nan
 
     steps_per_sample = 0.01 / (0.01 * 0.00114340529711675)  # sample_strain / (I dt)
     step = ns("BM_ShearStep/N:2000/mu_p_x1000:400/gamma_pdf:0")
     step_gamma = ns("BM_ShearStep/N:2000/mu_p_x1000:400/gamma_pdf:1")
-    rebuild_entry = table.get("BM_ShearStep/N:2000/mu_p_x1000:400/gamma_pdf:0")
+    rebuild_entry = entry("BM_ShearStep/N:2000/mu_p_x1000:400/gamma_pdf:0")
     steps_per_rebuild = rebuild_entry[1].get("steps_per_rebuild", math.nan) if rebuild_entry else math.nan
-    friction = ns("BM_Stage_ContactForces<true>/N:2000/mu_p_x1000:400/min_time:1.000")
-    frictionless = ns("BM_Stage_ContactForces<false>/N:2000/mu_p_x1000:400/min_time:1.000")
+    friction = ns("BM_Stage_ContactForces<true>/N:2000/mu_p_x1000:400")
+    frictionless = ns("BM_Stage_ContactForces<false>/N:2000/mu_p_x1000:400")
     recording = ns("BM_Stage_ContactForcesRecording<true>/N:2000/mu_p_x1000:400")
-    measure = ns("BM_Stage_MeasureSample/N:2000/mu_p_x1000:400/min_time:1.000")
-    gamma = ns("BM_Stage_LocalShearRate/N:2000/mu_p_x1000:400/min_time:1.000")
-    rebuild = ns("BM_Stage_Rebuild/N:2000/mu_p_x1000:400/min_time:1.000")
-    check = ns("BM_Stage_SkinCheck/N:2000/mu_p_x1000:400/min_time:1.000")
+    measure = ns("BM_Stage_MeasureSample/N:2000/mu_p_x1000:400")
+    gamma = ns("BM_Stage_LocalShearRate/N:2000/mu_p_x1000:400")
+    rebuild = ns("BM_Stage_Rebuild/N:2000/mu_p_x1000:400")
+    check = ns("BM_Stage_SkinCheck/N:2000/mu_p_x1000:400")
     sorted_small = ns("BM_Order_ContactForces/N:2000/mu_p_x1000:400/sorted:1")
     random_small = ns("BM_Order_ContactForces/N:2000/mu_p_x1000:400/sorted:0")
     sorted_big = ns("BM_Order_ContactForces/N:20000/mu_p_x1000:400/sorted:1")
@@ -127,6 +133,9 @@ def main():
     if tta:
         parts += ["## Time to accuracy", "", time_to_accuracy.render(tta)]
     step = load("engine_step_bench.json")
+    scaling = load("engine_step_bench_scaling.json")
+    if step and scaling:  # the scaling run is a separate benchmark invocation
+        step["benchmarks"] += [b for b in scaling["benchmarks"] if b["name"].startswith("BM_ShearStepScaling")]
     if step:
         parts += ["## The step, its stages, scaling and skips", "", step_section(step)]
     memory = load("memory.json")
