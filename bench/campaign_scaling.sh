@@ -21,17 +21,23 @@ cat > "$work/scaling.json" <<JSON
  "measure": {"sample_strain": 0.01, "gamma_pdf": true}}
 JSON
 
-seconds() {  # wall seconds of `granular run` with --jobs $1
-  local start end
-  start=$(date +%s.%N)
-  "$granular" run "$work/scaling.json" --db "$work/jobs$1.db" --jobs "$1" > /dev/null 2> "$work/jobs$1.err"
-  end=$(date +%s.%N)
-  python3 -c "print(f'{$end - $start:.2f}')"
+measure() {  # "wall_seconds cpu_seconds" of `granular run` with --jobs $1
+  python3 - "$granular" "$work/scaling.json" "$work/jobs$1.db" "$1" <<'PY'
+import resource, subprocess, sys, time
+granular, sweep, db, jobs = sys.argv[1:]
+start = time.monotonic()
+subprocess.run([granular, "run", sweep, "--db", db, "--jobs", jobs], check=True,
+               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+wall = time.monotonic() - start
+usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(f"{wall:.2f} {usage.ru_utime + usage.ru_stime:.2f}")
+PY
 }
 
-t1=$(seconds 1)
-t2=$(seconds 2)
-echo "runs=$runs grains=$grains max_strain=$max_strain cores=$(nproc) load=$(cut -d' ' -f1 /proc/loadavg)"
-echo "jobs 1: ${t1} s"
-echo "jobs 2: ${t2} s"
-python3 -c "print(f'speed-up: {$t1 / $t2:.2f}x')"
+read -r wall1 cpu1 < <(measure 1)
+read -r wall2 cpu2 < <(measure 2)
+echo "runs=$runs grains=$grains max_strain=$max_strain cores=$(nproc) load before=$(cut -d' ' -f1 /proc/loadavg)"
+echo "jobs 1: ${wall1} s wall, ${cpu1} s CPU"
+echo "jobs 2: ${wall2} s wall, ${cpu2} s CPU"
+python3 -c "print(f'speed-up (wall): {$wall1 / $wall2:.2f}x   CPU jobs2/jobs1: {$cpu2 / $cpu1:.2f} (1.00 = no parallel overhead)')"
+echo "(the wall-clock speed-up only means something on an otherwise idle machine: check the load)"

@@ -202,14 +202,14 @@ int run(int argc, char** argv) {
                  "exit 0; run again to resume. Exit 1 if a run failed or ended unstable, 2 on bad input.");
   args.positional("SWEEP.json", "the sweep file")
       .option("db", "granular.db", "SQLite database file (created if missing)")
-      .option("jobs", "0", "runs at once; 0 means one per core")
+      .option("jobs", std::to_string(sweeps::ThreadPoolRunner::default_jobs()), "runs at once (default: one per core)")
       .option("checkpoint-seconds", "120", "wall seconds between two checkpoints of a run")
       .flag("retry-failed", "run again the campaign's unstable and failed runs")
       .option("extend-max-strain", "", "raise max_strain of the campaign's unconverged runs to X and continue them "
                                        "from their checkpoints");
   if (!args.parse(argc, argv)) return 0;
   const std::int64_t jobs_flag = args.integer("jobs");
-  if (jobs_flag < 0) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 0");
+  if (jobs_flag < 1) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 1 (granular run runs locally)");
   const double checkpoint_seconds = args.positive("checkpoint-seconds");
   std::optional<double> extend_to;
   if (args.given("extend-max-strain")) extend_to = args.positive("extend-max-strain");
@@ -245,7 +245,7 @@ int run(int argc, char** argv) {
   for (const auto& r : records) costs[r.run_id] = r.cost;
 
   sweeps::CampaignRunOptions options;
-  options.jobs = jobs_flag == 0 ? sweeps::ThreadPoolRunner::default_jobs() : static_cast<std::size_t>(jobs_flag);
+  options.jobs = static_cast<std::size_t>(jobs_flag);
   options.checkpoint_interval = std::chrono::duration<double>(checkpoint_seconds);
   sweeps::ProgressBoard board;
   sweeps::CampaignExecutor executor(shared, campaign, board, options);
