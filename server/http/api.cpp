@@ -134,6 +134,12 @@ analysis::CampaignAnalysis Api::analysis_of(std::int64_t campaign_id) {
 
 void Api::mount(httplib::Server& server) {
   server.set_payload_max_length(options_.max_body_bytes);
+  // httplib writes headers and body separately: with Nagle on, every answer after the first on
+  // a keep-alive connection waits for the client's delayed ACK (~40 ms; 29 req/s per connection).
+  server.set_tcp_nodelay(true);
+  // httplib holds one pool thread per open keep-alive connection and has 8 by default: a browser
+  // (6 connections) plus a few remote workers or load clients would queue behind idle ones.
+  server.new_task_queue = [] { return new httplib::ThreadPool(64); };
 
   // Authentication: with a token, every /api/ route but /api/health needs the bearer header.
   // Static files stay public so that the page can load and ask for the token.
@@ -381,6 +387,30 @@ void Api::mount(httplib::Server& server) {
                               : "failed on the worker";
     store::WriteOutcome outcome = writer_.with([&](store::Store& s) { return s.fail_run(lease, message); });
     send_json(response, outcome_json(outcome, false));
+  }));
+
+  // --- Slurm jobs (issue 6) ----------------------------------------------------------------------
+  // `granular slurm submit` records the job array it started, so the service polls it (one
+  // batched squeue) and the campaign page lists it. Body {"job_id", "workers", "detail"}.
+  server.Post("/api/slurm/jobs", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    json body = parse_body(request);
+    if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"job_id\": \"123\", \"workers\": 2}", ""};
+    store::SlurmJob job;
+    const json& job_id = body.value("job_id", json());
+    if (!job_id.is_string() || job_id.get<std::string>().empty() ||
+        job_id.get<std::string>().find_first_not_of("0123456789_") != std::string::npos)
+      throw HttpError{400, "/job_id: " + job_id.dump() + " must be a Slurm job id like \"1234\"", "/job_id"};
+    job.job_id = job_id.get<std::string>();
+    const json& workers = body.value("workers", json(1));
+    if (!workers.is_number_integer() || workers.get<std::int64_t>() < 1)
+      throw HttpError{400, "/workers: " + workers.dump() + " must be an integer >= 1", "/workers"};
+    job.workers = static_cast<int>(workers.get<std::int64_t>());
+    const json& detail = body.value("detail", json(""));
+    if (!detail.is_string()) throw HttpError{400, "/detail: " + detail.dump() + " must be a string", "/detail"};
+    job.detail = detail.get<std::string>();
+    job.state = "submitted";
+    writer_.with([&](store::Store& s) { s.record_slurm_job(job); });
+    send_json(response, {{"job_id", job.job_id}, {"workers", job.workers}, {"state", job.state}}, 201);
   }));
 
   // --- the dashboard ---------------------------------------------------------------------------
