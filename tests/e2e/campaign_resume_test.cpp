@@ -110,6 +110,20 @@ json reference_export(const Workspace& w) {
   return exported(w, w.path("reference.db"));
 }
 
+// The strain recorded in the store over all runs (checkpoints and results); 0 before the file exists.
+double stored_strain(const std::string& db) {
+  if (!fs::exists(db)) return 0;
+  try {
+    auto store = granular::store::Store::open_read_only(db);
+    double total = 0;
+    for (const auto& campaign : store.list_campaigns())
+      for (const auto& run : store.runs_of_campaign(campaign.id)) total += run.strain;
+    return total;
+  } catch (const std::exception&) {
+    return 0;  // the writer may still be creating the schema
+  }
+}
+
 void expect_every_run_once(const json& rows) {
   std::set<std::string> ids;
   for (const auto& row : rows) ids.insert(row["run_id"].get<std::string>());
@@ -126,15 +140,19 @@ TEST(SlowCampaignResume, KilledAtRandomMomentsAndResumedEndsBitIdentical) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   expect_every_run_once(reference);
 
-  // Kill at random moments within the first third of a full run's duration, so that each
+  // Kill at random moments shortly after each session's first new checkpoint, so that each
   // session gets somewhere and several kills land in the middle of the work.
   const std::string db = w.path("killed.db");
   std::mt19937 random(20261215);
-  std::uniform_real_distribution<double> delay(0.1 * reference_ms, 0.35 * reference_ms);
+  std::uniform_real_distribution<double> delay(0.0, 0.2 * reference_ms);
   int killed_mid_campaign = 0;
   for (int attempt = 0; attempt < 5; ++attempt) {
     pid_t pid = spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
                       w.path("run.out"), w.path("run.err"));
+    // Let this session checkpoint something new first, so that every session makes progress.
+    const double before = stored_strain(db);
+    for (int poll = 0; poll < 400 && stored_strain(db) <= before; ++poll)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay(random)));
     kill(pid, SIGKILL);
     if (wait_for(pid) == 128 + SIGKILL) ++killed_mid_campaign;  // it had not finished
