@@ -5,6 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
+# A real single-node Slurm for the Slurm tests (they skip themselves without SLURM_CONF). The
+# assignment makes a failed start fail the script (a bare eval "$(...)" would hide it).
+slurm_environment="$(scripts/slurm-start.sh)"
+eval "$slurm_environment"
+trap scripts/slurm-stop.sh EXIT
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 1200)
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGRANULAR_SANITIZE=ON >/dev/null

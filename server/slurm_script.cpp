@@ -54,7 +54,10 @@ std::string render_worker_script(const WorkerArray& array) {
        "# The token travels in the environment, never on a command line (visible in ps).\n"
     << "export GRANULAR_TOKEN=" << shell_quote(array.token) << "\n"
     << "exec " << shell_quote(array.granular_binary) << " worker --server " << shell_quote(array.server_url)
-    << " --jobs " << array.jobs << "\n";
+    << " --jobs " << array.jobs;
+  if (array.checkpoint_seconds) s << " --checkpoint-seconds " << *array.checkpoint_seconds;
+  if (array.idle_exit_seconds) s << " --idle-exit " << *array.idle_exit_seconds;
+  s << "\n";
   return s.str();
 }
 

@@ -22,6 +22,8 @@ struct WorkerArray {
   std::string time_limit;       // "HH:MM:SS", or empty for the partition's default
   std::string partition;        // empty: the cluster's default partition
   std::string log_directory;    // absolute; one log per task, granular-worker-<job>_<task>.out
+  std::optional<double> checkpoint_seconds;  // worker --checkpoint-seconds (none: its default)
+  std::optional<double> idle_exit_seconds;   // worker --idle-exit (none: workers wait for work)
 };
 
 // The script. Preconditions (checked by the command line): workers, jobs >= 1; partition,

@@ -1,11 +1,13 @@
 // `granular slurm submit`: starts N workers on a Slurm cluster as one job array, each pulling
 // runs from a `granular serve` over HTTP. Prints the job id (or, with --dry-run, the script).
+#include <httplib.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "server/cli_args.hpp"
@@ -19,7 +21,8 @@ namespace {
 using cli::UsageError;
 
 constexpr const char* kUsage = "granular slurm submit --server URL --token T --workers N [--time HH:MM:SS] "
-                               "[--partition P] [--jobs J] [--logs DIR] [--dry-run]";
+                               "[--partition P] [--jobs J] [--logs DIR] [--checkpoint-seconds S] "
+                               "[--idle-exit S] [--dry-run]";
 
 bool has_space(const std::string& text) {
   for (char c : text)
@@ -75,9 +78,32 @@ slurm::WorkerArray worker_array_from(const cli::Args& args) {
   array.log_directory = std::filesystem::absolute(logs).lexically_normal().string();
   if (array.log_directory.size() > 1 && array.log_directory.back() == '/') array.log_directory.pop_back();
 
+  if (args.given("checkpoint-seconds")) array.checkpoint_seconds = args.positive("checkpoint-seconds");
+  if (args.given("idle-exit")) array.idle_exit_seconds = args.non_negative("idle-exit");
+
   // The nodes run this very executable: clusters share the file system the binary lives on.
   array.granular_binary = std::filesystem::read_symlink("/proc/self/exe").string();
   return array;
+}
+
+// Tells the server about the job (POST /api/slurm/jobs) so that it polls it and the campaign
+// page lists it. Best effort: the workers run whether or not the server heard of them.
+void record_on_server(const slurm::WorkerArray& array, const std::string& job_id) {
+  httplib::Client client(array.server_url);
+  client.set_bearer_token_auth(array.token);
+  client.set_connection_timeout(5);
+  client.set_read_timeout(10);
+  std::string detail = "submitted by granular slurm submit";
+  if (!array.partition.empty()) detail += ", partition " + array.partition;
+  if (!array.time_limit.empty()) detail += ", time " + array.time_limit;
+  nlohmann::json body = {{"job_id", job_id}, {"workers", array.workers}, {"detail", detail}};
+  auto result = client.Post("/api/slurm/jobs", body.dump(), "application/json");
+  if (!result)
+    std::cerr << "granular slurm: warning: the server at " << array.server_url << " did not answer ("
+              << httplib::to_string(result.error()) << "); it will not list job " << job_id << "\n";
+  else if (result->status != 201)
+    std::cerr << "granular slurm: warning: the server refused to record job " << job_id << ": HTTP "
+              << result->status << " " << result->body << "\n";
 }
 
 int submit(int argc, char** argv) {
@@ -94,6 +120,8 @@ int submit(int argc, char** argv) {
       .option("time", "", "time limit per worker, HH:MM:SS (default: the partition's)")
       .option("partition", "", "Slurm partition (default: the cluster's default)")
       .option("logs", "slurm-logs", "directory for the workers' logs (created)")
+      .option("checkpoint-seconds", "", "the workers' --checkpoint-seconds (default: theirs, 120)")
+      .option("idle-exit", "", "the workers' --idle-exit: end a worker after this many idle seconds")
       .flag("dry-run", "print the sbatch script instead of submitting it");
   if (!args.parse(argc, argv)) return 0;
   slurm::WorkerArray array = worker_array_from(args);
@@ -109,6 +137,7 @@ int submit(int argc, char** argv) {
   std::cerr << "granular slurm: submitted " << array.workers << " worker" << (array.workers == 1 ? "" : "s")
             << " as job " << job_id << "; logs in " << array.log_directory << "; stop with scancel "
             << job_id << "\n";
+  record_on_server(array, job_id);
   std::cout << job_id << "\n";
   return 0;
 }

@@ -1,11 +1,255 @@
-// Placeholder until its issue lands; replaced by the real command.
-#include <iostream>
+// `granular worker`: pulls runs from a `granular serve` over HTTP and computes them. N threads
+// each lease a run (with its latest checkpoint), run it with the same executor as a local run,
+// checkpoint to the server, and deliver the finished state, in a loop. A server that goes away
+// is waited for with back-off; a result is kept in memory until the server has taken it.
+// SIGTERM/SIGINT: running runs are checkpointed and handed back, then exit 0.
+#include <signal.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "server/cli_args.hpp"
 #include "server/commands.hpp"
+#include "server/remote_sink.hpp"
+#include "server/work_client.hpp"
 
 namespace granular::commands {
-int worker(int, char**) {
-  std::cerr << "granular worker: not built yet\n";
-  return 1;
+namespace {
+
+using server::Reach;
+using Clock = std::chrono::steady_clock;
+
+// After SIGTERM, a finished result is still worth delivering for this long.
+constexpr std::chrono::seconds kResultPatienceAfterStop{20};
+
+struct WorkerSettings {
+  std::string server_url, token, name;
+  double checkpoint_seconds = 120;
+  std::optional<double> idle_exit_seconds;
+};
+
+class Worker {
+ public:
+  explicit Worker(WorkerSettings settings) : settings_(std::move(settings)) {}
+
+  void stop() { stopping_ = true; }
+  bool stopping() const { return stopping_; }
+  bool unauthorized() const { return unauthorized_; }
+
+  // One thread's loop; `slot` names it in the logs and on the server.
+  void run_slot(int slot) {
+    std::string name = settings_.name + "/" + std::to_string(slot);
+    server::WorkClient client(settings_.server_url, settings_.token, name);
+    try {
+      while (!stopping_) {
+        auto lease = next_lease(client, name);
+        if (!lease) break;
+        work_on(client, *lease, name);
+      }
+    } catch (const server::UnauthorizedError& e) {
+      log(name, e.what());
+      unauthorized_ = true;
+      stopping_ = true;
+    }
+  }
+
+ private:
+  void log(const std::string& who, const std::string& message) {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%H:%M:%S", std::gmtime(&now));
+    std::cerr << stamp << " worker " << who << ": " << message << std::endl;
+  }
+
+  // The next run, or none when stopping or idle for longer than --idle-exit.
+  std::optional<server::WorkLease> next_lease(server::WorkClient& client, const std::string& name) {
+    Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
+    Clock::time_point idle_since = Clock::now();
+    bool reported_unreachable = false;
+    while (!stopping_) {
+      if (backoff.ready(Clock::now())) {
+        auto reply = client.lease();
+        if (reply.reach == Reach::answered && reply.value) {
+          if (reported_unreachable) log(name, "server answers again");
+          return reply.value;
+        }
+        if (reply.reach == Reach::answered) {
+          backoff.succeeded();
+          if (reported_unreachable) log(name, "server answers again");
+          reported_unreachable = false;
+        } else {
+          if (!reported_unreachable || reply.reach == Reach::refused)
+            log(name, reply.error + "; retrying with back-off");
+          reported_unreachable = true;
+          backoff.failed(Clock::now());
+        }
+      }
+      double idle = std::chrono::duration<double>(Clock::now() - idle_since).count();
+      if (settings_.idle_exit_seconds && idle >= *settings_.idle_exit_seconds) {
+        log(name, "nothing to lease for " + std::to_string(static_cast<int>(idle)) + " s: exiting (--idle-exit)");
+        return std::nullopt;
+      }
+      // Nothing ready: ask again soon (the poll interval stays short so new work starts quickly).
+      std::this_thread::sleep_for(std::chrono::milliseconds(backoff.consecutive_failures() ? 50 : 500));
+    }
+    return std::nullopt;
+  }
+
+  void work_on(server::WorkClient& client, const server::WorkLease& lease, const std::string& name) {
+    log(name, "leased run " + lease.run_id + " (attempt " + std::to_string(lease.attempts) + ", lease " +
+                  std::to_string(lease.lease_length.count()) + " s)");
+    Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
+    std::optional<std::vector<std::byte>> checkpoint;
+    if (lease.has_checkpoint) {
+      auto reply = server::call_until_reached([&] { return client.checkpoint_of(lease.run_id); }, backoff,
+                                              [&] { return !stopping_.load(); });
+      if (reply.reach != Reach::answered) {
+        // Stopping before the checkpoint came: hand the run back (if the server listens).
+        client.release(lease);
+        return;
+      }
+      checkpoint = std::move(reply.value);
+    }
+
+    std::atomic<bool> run_stop = false;
+    server::RemoteSink sink(client, lease, stopping_, run_stop, [this, name](const std::string& m) { log(name, m); });
+    sweeps::ExecuteOptions options;
+    options.checkpoint_interval = std::chrono::duration<double>(settings_.checkpoint_seconds);
+    // Progress reports carry the heartbeats: look often enough for three per lease.
+    options.progress_interval = std::min(std::chrono::duration<double>(0.5), sink.renewal_interval() / 2);
+    std::string restore_error;
+    sweeps::ExecuteOutcome outcome = sweeps::execute_run(lease.parameters, checkpoint, sink, run_stop, options, &restore_error);
+    if (!restore_error.empty()) log(name, "checkpoint of run " + lease.run_id + " refused (" + restore_error + "): started over");
+    if (checkpoint && restore_error.empty()) log(name, "run " + lease.run_id + " continued from its checkpoint");
+
+    switch (outcome) {
+      case sweeps::ExecuteOutcome::finished:
+        deliver(name, lease, [&] { return client.result(lease, *sink.finished_state); }, "result");
+        break;
+      case sweeps::ExecuteOutcome::failed:
+        deliver(name, lease, [&] { return client.fail(lease, *sink.failure); }, "failure");
+        break;
+      case sweeps::ExecuteOutcome::interrupted:
+        if (sink.abandoned()) break;
+        deliver(name, lease, [&] { return client.release(lease); }, "release");
+        break;
+      case sweeps::ExecuteOutcome::abandoned:
+        break;
+    }
+  }
+
+  // Sends a final word about a run until the server takes it; after SIGTERM, for a while only.
+  template <class Call>
+  void deliver(const std::string& name, const server::WorkLease& lease, Call call, const std::string& what) {
+    Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
+    std::optional<Clock::time_point> deadline;
+    auto reply = server::call_until_reached(call, backoff, [&] {
+      if (!stopping_) return true;
+      if (!deadline) deadline = Clock::now() + kResultPatienceAfterStop;
+      return Clock::now() < *deadline;
+    });
+    if (reply.reach == Reach::answered)
+      log(name, what + " of run " + lease.run_id + ": " + reply.value.outcome);
+    else
+      log(name, what + " of run " + lease.run_id + " not delivered (" + reply.error + ")");
+  }
+
+  WorkerSettings settings_;
+  std::atomic<bool> stopping_ = false;
+  std::atomic<bool> unauthorized_ = false;
+  std::mutex log_mutex_;
+};
+
+std::string worker_name() {
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
+  std::string name = std::string(host) + ":" + std::to_string(getpid());
+  if (const char* job = std::getenv("SLURM_JOB_ID")) {
+    name += ":slurm-" + std::string(job);
+    if (const char* array_job = std::getenv("SLURM_ARRAY_JOB_ID"))
+      if (const char* task = std::getenv("SLURM_ARRAY_TASK_ID"))
+        name += "(" + std::string(array_job) + "_" + std::string(task) + ")";
+  }
+  return name;
 }
+
+}  // namespace
+
+int worker(int argc, char** argv) {
+  cli::Args args("granular worker --server URL [--token T] [--jobs N] [--checkpoint-seconds S] [--idle-exit SECONDS]",
+                 "Pulls runs from a granular serve over HTTP and computes them, N at a time: leases a run\n"
+                 "with its latest checkpoint, checkpoints to the server (renewing the lease, with heartbeats\n"
+                 "in between), uploads the finished state, and asks for the next. If the server goes away it\n"
+                 "keeps computing and retries with back-off. SIGINT/SIGTERM: checkpoints running runs, hands\n"
+                 "them back to the server (another worker continues them) and exits 0. Exit 2 on a wrong token.");
+  unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  args.option("server", "", "URL of the granular serve (http://HOST:PORT)")
+      .option("token", "", "the server's token (or env GRANULAR_TOKEN)")
+      .option("jobs", std::to_string(cores), "runs computed at once (one thread each)")
+      .option("checkpoint-seconds", "120", "wall seconds between checkpoints sent to the server")
+      .option("idle-exit", "", "exit 0 after this many seconds with nothing to lease (default: never)");
+  if (!args.parse(argc, argv)) return 0;
+
+  WorkerSettings settings;
+  settings.server_url = args.text("server");
+  if (settings.server_url.empty()) throw cli::UsageError("--server: required (the URL of a granular serve)");
+  if (settings.server_url.rfind("http://", 0) != 0 && settings.server_url.rfind("https://", 0) != 0)
+    throw cli::UsageError("--server " + settings.server_url + ": must be an http:// or https:// URL");
+  while (settings.server_url.size() > 8 && settings.server_url.back() == '/') settings.server_url.pop_back();
+  settings.token = args.text("token");
+  if (settings.token.empty())
+    if (const char* env = std::getenv("GRANULAR_TOKEN")) settings.token = env;
+  std::int64_t jobs = args.integer("jobs");
+  if (jobs < 1) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 1");
+  settings.checkpoint_seconds = args.positive("checkpoint-seconds");
+  if (args.given("idle-exit")) settings.idle_exit_seconds = args.non_negative("idle-exit");
+  settings.name = worker_name();
+
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  Worker worker(settings);
+  std::cerr << "worker " << settings.name << ": " << jobs << " slot(s) pulling from " << settings.server_url << "\n";
+  std::atomic<int> slots_running = static_cast<int>(jobs);
+  std::vector<std::thread> slots;
+  for (int slot = 0; slot < jobs; ++slot)
+    slots.emplace_back([&worker, &slots_running, slot] {
+      worker.run_slot(slot);
+      --slots_running;
+    });
+
+  // Signals are taken here (sigtimedwait), so the loop also notices the slots ending on their own
+  // (--idle-exit, wrong token).
+  timespec poll{0, 200'000'000};
+  while (slots_running > 0) {
+    int signal_number = sigtimedwait(&stop_signals, nullptr, &poll);
+    if (signal_number == SIGINT || signal_number == SIGTERM) {
+      std::cerr << "worker " << settings.name << ": " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
+                << ": checkpointing and handing runs back\n";
+      worker.stop();
+      break;
+    }
+  }
+  for (auto& slot : slots) slot.join();
+  if (worker.unauthorized()) {
+    std::cerr << "granular worker: 401 from server: wrong or missing token\n";
+    return 2;
+  }
+  std::cerr << "worker " << settings.name << ": stopped\n";
+  return 0;
+}
+
 }  // namespace granular::commands
