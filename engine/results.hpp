@@ -40,7 +40,11 @@ struct RunResults {
   double dt = 0;                      // time step in sqrt(m/P)
   double wall_mass = 0;               // M_w, which δH depends on
   Estimate mu, mu_top, mu_bot, mu_bulk;
+  // Z_nr is averaged over the samples whose packing keeps a non-rattler backbone (see
+  // measure/contacts.hpp); non_rattler_fraction, the mean share of grains that are not rattlers
+  // (0 for a sample with no backbone), says how much of the packing it describes.
   Estimate phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H;
+  Estimate non_rattler_fraction;
   double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
   double wall_pressure_ratio = NaN();            // <P_wall>/P

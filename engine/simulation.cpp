@@ -76,7 +76,10 @@ struct Simulation::State {
 
   // Samples in the measuring window.
   std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
-  std::vector<double> slip_bottom, slip_top;
+  std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
+  // u(y) averaged over the window's samples so far (DESIGN: δE_k and the kinetic stress take
+  // velocities relative to the mean profile, not to each snapshot's own profile).
+  measure::VelocityProfile mean_profile;
   std::vector<Sample> series;
   measure::GammaAccumulator gamma;
   std::vector<std::byte> prepared;
@@ -96,8 +99,9 @@ struct Simulation::State {
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(dissipated_normal); a(dissipated_tangential);
     a(energy_at_window_start); a(energy_now);
     for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-                    &slip_bottom, &slip_top})
+                    &slip_bottom, &slip_top, &non_rattler_fraction})
       a(*v);
+    a(mean_profile);
     a(series); a(gamma); a(prepared);
   }
 
@@ -250,6 +254,7 @@ struct Simulation::State {
     energy_at_window_start = energy_now = total_energy(elastic_energy_now());
     wall_work = dissipated_normal = dissipated_tangential = 0;
     window_top_fy_sum = 0;
+    mean_profile = {};
     window_steps = 0;
   }
 
@@ -308,8 +313,14 @@ struct Simulation::State {
     const measure::CellGeometry cell = cell_geometry();
     const measure::VelocityProfile profile = measure::velocity_profile(grains, cell, kProfileBin);
     const double sample_rate = measure::bulk_shear_rate(profile, cell);
-    const double sample_dEk = measure::fluctuating_kinetic_energy(grains, profile);
-    const double sample_mu_bulk = measure::bulk_friction(measure::bulk_stress(grains, contacts, cell, profile));
+    // While measuring, fluctuations are taken against the mean profile of the window (this
+    // sample included); the transient's series uses the snapshot's own profile, as u(y) is
+    // still changing there.
+    if (phase == Phase::measuring) measure::merge_profile(mean_profile, profile);
+    const measure::VelocityProfile& reference = phase == Phase::measuring ? mean_profile : profile;
+    const double sample_dEk = measure::fluctuating_kinetic_energy(grains, reference);
+    const double sample_mu_bulk =
+        measure::bulk_friction(measure::bulk_stress(grains, contacts, cell, reference));
     const measure::ContactCounts counts = measure::count_contacts(system.grains(), contacts, Frictional);
     const double sample_dZ = measure::distance_to_isostaticity(counts, Frictional);
     const double sample_phi = measure::bulk_packing_fraction(grains, cell);
@@ -336,7 +347,9 @@ struct Simulation::State {
     phi.push_back(sample_phi);
     inertial.push_back(sample_rate);
     Z.push_back(counts.Z);
-    Z_nr.push_back(counts.Z_nr);
+    // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
+    if (std::isfinite(counts.Z_nr)) Z_nr.push_back(counts.Z_nr);
+    non_rattler_fraction.push_back(counts.non_rattler_fraction);
     zeta.push_back(counts.zeta);
     dZ.push_back(sample_dZ);
     dEk.push_back(sample_dEk);
@@ -385,6 +398,7 @@ struct Simulation::State {
     r.I = block_average(inertial);
     r.Z = block_average(Z);
     r.Z_nr = block_average(Z_nr);
+    r.non_rattler_fraction = block_average(non_rattler_fraction);
     r.zeta = block_average(zeta);
     r.dZ = block_average(dZ);
     r.dEk = block_average(dEk);

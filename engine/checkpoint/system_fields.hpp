@@ -3,6 +3,7 @@
 // can influence a later step is listed; a field missing here breaks bit-identical restore
 // (tests/engine/checkpoint_test.cpp).
 #include "engine/measure/local_shear_rate.hpp"
+#include "engine/measure/profile.hpp"
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
 #include "engine/rng.hpp"
@@ -44,6 +45,9 @@ template <class A> void serialize_value(A& a, RunParameters& p) {
 }
 
 namespace measure {
+template <class A> void serialize_value(A& a, VelocityProfile& p) {
+  a(p.y0); a(p.bin_width); a(p.mean_vx); a(p.count);
+}
 template <class A> void serialize_value(A& a, GammaAccumulator& g) {
   a(g.log10_min); a(g.log10_max); a(g.bins_per_decade); a(g.counts); a(g.below); a(g.above);
   a(g.samples); a(g.sum); a(g.sum_squares);

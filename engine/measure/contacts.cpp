@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <limits>
 #include <vector>
 
 namespace granular::engine::measure {
@@ -63,8 +64,9 @@ ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool
   for (int g = 0; g < grains; ++g)
     if (!removed[g]) kept_ends += degree[g];
   const int kept = grains - counts.rattlers;
-  // Z_nr = (2 N_gg' + N_gw') / N' over the N' grains that are not rattlers
-  counts.Z_nr = kept > 0 ? kept_ends / kept : 0.0;
+  // Z_nr = (2 N_gg' + N_gw') / N' over the N' grains that are not rattlers; undefined if N' = 0
+  counts.Z_nr = kept > 0 ? kept_ends / kept : std::numeric_limits<double>::quiet_NaN();
+  counts.non_rattler_fraction = static_cast<double>(kept) / grains;
   return counts;
 }
 

@@ -1,6 +1,7 @@
 // Coordination, rattlers and Maxwell counting on constructed contact networks.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "engine/measure/contacts.hpp"
@@ -73,7 +74,9 @@ TEST(ContactCounting, AnOpenChainIsRemovedEntirelyByIterativeRattlerRemoval) {
   EXPECT_DOUBLE_EQ(counts.Z, 2.0 * (n - 1) / n);
   // The ends have one contact; removing them exposes new ends, until nothing is left.
   EXPECT_EQ(counts.rattlers, n);
-  EXPECT_DOUBLE_EQ(counts.Z_nr, 0.0);
+  // No backbone is left: Z_nr is undefined (NaN), not 0, so that time averages can leave it out.
+  EXPECT_TRUE(std::isnan(counts.Z_nr));
+  EXPECT_DOUBLE_EQ(counts.non_rattler_fraction, 0.0);
   // Closed into a ring, every grain has the 2 contacts a frictional disk needs.
   chain.push_back(touching(n - 1, 0));
   const ContactCounts ring = count_contacts(n, chain, true);
@@ -95,6 +98,7 @@ TEST(ContactCounting, KnownRattlersInAPackingAreRemovedAndTheBackboneKept) {
   EXPECT_EQ(counts.rattlers, 4);
   // The backbone keeps exactly its own lattice contacts: Z_nr = 4
   EXPECT_DOUBLE_EQ(counts.Z_nr, 4.0);
+  EXPECT_DOUBLE_EQ(counts.non_rattler_fraction, static_cast<double>(backbone) / grains);
   // Z over everyone: (2·2L² + 2·(2 + 3)) / (L² + 4)
   EXPECT_DOUBLE_EQ(counts.Z, (4.0 * backbone + 10.0) / grains);
 }
@@ -118,6 +122,32 @@ TEST(ContactCounting, ContactsWithoutNormalForceDoNotCount) {
   separating.fn = 0.0;
   contacts.push_back(separating);
   EXPECT_DOUBLE_EQ(count_contacts(16, contacts, false).Z, 4.0);
+}
+
+}  // namespace
+}  // namespace granular::engine::measure
+
+namespace granular::engine::measure {
+namespace {
+
+// A hypostatic frictionless network, as in a flowing packing at Z ≈ 3.2: a closed strip of
+// triangles where every grain has 3 or 4 contacts would survive, but a ring with chords on
+// every other grain (Z = 3) loses the 2-contact grains first and then dissolves completely.
+TEST(ContactCounting, AHypostaticFrictionlessNetworkDissolvesAndHasNoZnr) {
+  const int n = 20;
+  std::vector<Contact> contacts;
+  for (int g = 0; g < n; ++g) contacts.push_back(touching(g, (g + 1) % n));
+  for (int g = 0; g < n; g += 4) contacts.push_back(touching(g, g + 2));  // chords: Z = 2 + 10/20
+  const ContactCounts counts = count_contacts(n, contacts, false);
+  EXPECT_DOUBLE_EQ(counts.Z, 2.0 + 2.0 * (n / 4) / n);
+  EXPECT_EQ(counts.rattlers, n);
+  EXPECT_TRUE(std::isnan(counts.Z_nr));
+  EXPECT_DOUBLE_EQ(counts.non_rattler_fraction, 0.0);
+  // The same frictional grains need only 2 contacts: nothing is removed and Z_nr = Z.
+  const ContactCounts frictional = count_contacts(n, contacts, true);
+  EXPECT_EQ(frictional.rattlers, 0);
+  EXPECT_DOUBLE_EQ(frictional.Z_nr, frictional.Z);
+  EXPECT_DOUBLE_EQ(frictional.non_rattler_fraction, 1.0);
 }
 
 }  // namespace

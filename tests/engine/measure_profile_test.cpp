@@ -90,6 +90,36 @@ TEST(FluctuatingKineticEnergy, CountsOnlyVelocitiesRelativeToTheMeanProfile) {
   EXPECT_NEAR(fluctuating_kinetic_energy(grains.view(), profile), 0.5 * (c * c + c_y * c_y), 1e-14);
 }
 
+// A flow with known mean profile u(y) = γ̇ y and two kinds of fluctuation: every layer (bin)
+// moving together by ±a, alternating in sign from snapshot to snapshot and from layer to layer,
+// and grain-by-grain ±b within each layer. Against the time-averaged profile the fluctuating
+// energy is ½(a² + b²) per grain; against each snapshot's own profile the layer motion is
+// absorbed and only ½ b² is left, which is why the run measures against the mean profile.
+TEST(FluctuatingKineticEnergy, MeasuredAgainstTheMeanProfileOfManySnapshots) {
+  const double gamma_dot = 0.01, a = 0.03, b = 0.02;
+  const int snapshots = 4;
+  std::vector<Grains> taken(snapshots);
+  VelocityProfile mean;
+  for (int s = 0; s < snapshots; ++s) {
+    for (int layer = 0; layer < 30; ++layer) {
+      const double y = layer + 0.5;
+      const double layer_shift = ((s + layer) % 2 == 0 ? a : -a);
+      for (int g = 0; g < 10; ++g) {
+        const double grain_shift = (g % 2 == 0 ? b : -b);
+        taken[s].add(2.0 * g, y, gamma_dot * y + layer_shift + grain_shift);
+      }
+    }
+    merge_profile(mean, velocity_profile(taken[s].view(), cell(0.3), 1.0));
+  }
+  for (std::size_t k = 0; k < mean.mean_vx.size(); ++k)
+    EXPECT_NEAR(mean.mean_vx[k], gamma_dot * (k + 0.5), 1e-12);
+  for (const Grains& snapshot : taken) {
+    const VelocityProfile own = velocity_profile(snapshot.view(), cell(0.3), 1.0);
+    EXPECT_NEAR(fluctuating_kinetic_energy(snapshot.view(), mean), 0.5 * (a * a + b * b), 1e-12);
+    EXPECT_NEAR(fluctuating_kinetic_energy(snapshot.view(), own), 0.5 * b * b, 1e-12);
+  }
+}
+
 TEST(VelocityProfile, MergingIsCountWeighted) {
   VelocityProfile total{0, 1, {1.0, 2.0}, {1, 3}};
   merge_profile(total, VelocityProfile{0, 1, {3.0, 0.0, 5.0}, {3, 0, 2}});
