@@ -124,8 +124,9 @@ class Worker {
     server::RemoteSink sink(client, lease, stopping_, run_stop, [this, name](const std::string& m) { log(name, m); });
     sweeps::ExecuteOptions options;
     options.checkpoint_interval = std::chrono::duration<double>(settings_.checkpoint_seconds);
-    // Progress reports carry the heartbeats: look often enough for three per lease.
-    options.progress_interval = std::min(std::chrono::duration<double>(0.5), sink.renewal_interval() / 2);
+    // Progress reports carry the heartbeats (throttled to renewal_interval by the sink) and pass
+    // SIGTERM on to this run: look often.
+    options.progress_interval = std::min(std::chrono::duration<double>(0.05), sink.renewal_interval() / 2);
     std::string restore_error;
     sweeps::ExecuteOutcome outcome = sweeps::execute_run(lease.parameters, checkpoint, sink, run_stop, options, &restore_error);
     if (!restore_error.empty()) log(name, "checkpoint of run " + lease.run_id + " refused (" + restore_error + "): started over");

@@ -33,13 +33,13 @@ namespace worker_harness {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Four small runs (N = 120, strain 2) of a few seconds each, so that checkpoints every 0.3 s
+// Four small runs (N = 150, height 12, strain 15) of a few seconds each, so that checkpoints every 0.3 s
 // land mid-run.
 constexpr const char* kSweep = R"({
   "name": "worker-test",
   "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0, 0.4]},
-  "system": {"grains": 120, "height": 10, "seed": 5},
-  "convergence": {"transient_strain": 0.5, "min_strain": 0.5, "max_strain": 2, "rel_tol": 0.001},
+  "system": {"grains": 150, "height": 12, "seed": 5},
+  "convergence": {"transient_strain": 0.5, "min_strain": 0.5, "max_strain": 15, "rel_tol": 0.001},
   "measure": {"sample_strain": 0.01, "gamma_pdf": true}
 })";
 constexpr int kRuns = 4;
@@ -54,12 +54,12 @@ inline std::string slurp(const std::string& path) {
 
 class Workspace {
  public:
-  explicit Workspace(const std::string& sweep = kSweep) {
+  explicit Workspace(const std::string& suffix = "") {
     dir_ = fs::temp_directory_path() / ("granular_worker_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    std::ofstream(this->sweep()) << sweep;
+    std::ofstream(this->sweep()) << kSweep;
   }
   ~Workspace() {
     if (!::testing::Test::HasFailure()) fs::remove_all(dir_);
@@ -184,17 +184,46 @@ inline pid_t start_worker(const Workspace& w, const Server& server, const std::s
   return spawn(args, w.path(name + ".out"), w.path(name + ".err"));
 }
 
-// The exported statistics without the wall-clock fields (they differ from run to run).
+// One CSV line split into fields ("" inside quotes is a quote).
+inline std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+// The exported statistics (CSV: doubles in their shortest round-trip text) as rows of
+// column -> text, without the wall-clock fields (they differ from run to run).
 inline json exported(const Workspace& w, const std::string& db) {
-  std::string out = w.path("export-" + fs::path(db).stem().string() + ".json");
+  std::string out = w.path("export-" + fs::path(db).stem().string() + ".csv");
   fs::remove(out);
-  int rc = wait_for(spawn({"export", "--db", db, "--campaign", "worker-test", "--format", "json"}, out,
+  int rc = wait_for(spawn({"export", "--db", db, "--campaign", "worker-test", "--format", "csv"}, out,
                           w.path("export.err")));
   EXPECT_EQ(rc, 0) << slurp(w.path("export.err"));
-  json rows = json::parse(slurp(out));
-  for (auto& row : rows) {
-    row.erase("wall_seconds");
-    row.erase("particle_steps_per_second");
+  std::istringstream lines(slurp(out));
+  std::string line;
+  std::getline(lines, line);
+  std::vector<std::string> header = csv_fields(line);
+  json rows = json::array();
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> fields = csv_fields(line);
+    json row = json::object();
+    for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k)
+      if (header[k] != "wall_seconds" && header[k] != "particle_steps_per_second") row[header[k]] = fields[k];
+    rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -202,7 +231,7 @@ inline json exported(const Workspace& w, const std::string& db) {
 // The same sweep run locally by `granular run`, once per test program.
 inline const json& reference_statistics() {
   static json reference = [] {
-    Workspace w;
+    Workspace w("_reference");
     int rc = wait_for(spawn({"run", w.sweep(), "--db", w.path("reference.db"), "--jobs", "2"}, w.path("run.out"),
                             w.path("run.err")));
     EXPECT_EQ(rc, 0) << slurp(w.path("run.err"));
