@@ -114,6 +114,9 @@ analysis::CampaignAnalysis Api::analysis_of(std::int64_t campaign_id) {
   const auto& p = campaign->progress;
   std::ostringstream signature;
   signature << p.done << '/' << p.unconverged << '/' << p.failed << '/' << p.total << '/' << campaign->updated_ms;
+  // One computation per signature: concurrent requests wait for it instead of all fitting the
+  // same campaign at once (the load benchmark's /fits timeouts).
+  std::lock_guard<std::mutex> compute_lock(compute_mutex_);
   {
     std::lock_guard<std::mutex> lock(cache_mutex_);
     auto it = analysis_cache_.find(campaign_id);

@@ -48,6 +48,7 @@ class Api {
     std::string signature;  // what the analysis was computed from (progress + update time)
     analysis::CampaignAnalysis analysis;
   };
+  std::mutex compute_mutex_;  // held while an analysis is computed
   std::mutex cache_mutex_;
   std::map<std::int64_t, CachedAnalysis> analysis_cache_;
 };
