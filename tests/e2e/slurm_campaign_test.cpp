@@ -60,9 +60,10 @@ TEST(SlowSlurmCampaign, TwoArrayWorkersFinishEveryRunOnceAndACancelledTasksRunCo
 
   // The service knows the job: the campaign page lists it.
   bool listed = false;
-  for (const auto& job : server.get("/api/campaigns/1")["slurm_jobs"])
+  json page = server.get("/api/campaigns/1");
+  for (const auto& job : page["slurm_jobs"])
     if (job["job_id"] == job_id && job["workers"] == 2) listed = true;
-  EXPECT_TRUE(listed) << server.get("/api/campaigns/1").dump();
+  EXPECT_TRUE(listed) << page.dump();
 
   // Cancel the array task that holds a run past its first checkpoint.
   auto run_id = wait_for_checkpointed_run(server.db(), 120s);
