@@ -45,6 +45,7 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   estimate("phi", results.phi);
   estimate("Z", results.Z);
   estimate("Z_nr", results.Z_nr);
+  estimate("non_rattler_fraction", results.non_rattler_fraction);
   estimate("zeta", results.zeta);
   estimate("dZ", results.dZ);
   estimate("dEk", results.dEk);

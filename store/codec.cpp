@@ -21,7 +21,7 @@ constexpr EstimateColumn kEstimates[] = {
     {"mu_bulk", &RunResults::mu_bulk}, {"phi", &RunResults::phi}, {"I", &RunResults::I},
     {"Z", &RunResults::Z},     {"Z_nr", &RunResults::Z_nr},     {"zeta", &RunResults::zeta},
     {"dZ", &RunResults::dZ},   {"dEk", &RunResults::dEk},       {"Ep", &RunResults::Ep},
-    {"H", &RunResults::H},
+    {"H", &RunResults::H},     {"non_rattler_fraction", &RunResults::non_rattler_fraction},
 };
 
 struct ScalarColumn {

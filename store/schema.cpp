@@ -151,6 +151,10 @@ CREATE TABLE slurm_jobs (
   updated_at    INTEGER NOT NULL
 );
 )sql"},
+    {4, "non-rattler fraction (engine 2)", R"sql(
+ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
+ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));
