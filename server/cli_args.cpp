@@ -1,5 +1,7 @@
 #include "server/cli_args.hpp"
 
+#include "sweeps/spelling.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -35,31 +37,6 @@ const Args::Spec& Args::spec(const std::string& name) const {
   return it->second;
 }
 
-static std::string closest(const std::string& word, const std::vector<std::string>& candidates) {
-  // Levenshtein distance, for "did you mean".
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-      size_t diagonal = row[0];
-      row[0] = i;
-      for (size_t j = 1; j <= b.size(); ++j) {
-        size_t above = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-        diagonal = above;
-      }
-    }
-    return row[b.size()];
-  };
-  std::string best;
-  size_t best_distance = 3;
-  for (const auto& c : candidates) {
-    size_t dist = distance(word, c);
-    if (dist < best_distance) best_distance = dist, best = c;
-  }
-  return best;
-}
-
 bool Args::parse(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     std::string arg = argv[i];
@@ -76,7 +53,7 @@ bool Args::parse(int argc, char** argv) {
       }
       auto it = specs_.find(name);
       if (it == specs_.end()) {
-        std::string hint = closest(name, order_);
+        std::string hint = sweeps::closest_name(name, order_);
         throw UsageError("--" + name + ": unknown option" +
                          (hint.empty() ? "" : " (did you mean --" + hint + "?)") +
                          "; see --help");
