@@ -50,6 +50,8 @@ class RemoteSink : public sweeps::RunSink {
 
   // The server said the run is no longer this worker's (cancelled, or the lease was lost).
   bool abandoned() const { return abandoned_; }
+  // The last call of this run did not reach the server (the next answer is a recovery).
+  bool server_lost() const { return server_lost_; }
   // Heartbeats come at most this often: three chances per lease.
   std::chrono::duration<double> renewal_interval() const { return lease_.lease_length / 3.0; }
 

@@ -132,16 +132,18 @@ class Worker {
     if (!restore_error.empty()) log(name, "checkpoint of run " + lease.run_id + " refused (" + restore_error + "): started over");
     if (checkpoint && restore_error.empty()) log(name, "run " + lease.run_id + " continued from its checkpoint");
 
+    // A result that reaches a server the run had lost: say that it answers again.
+    const bool lost = sink.server_lost();
     switch (outcome) {
       case sweeps::ExecuteOutcome::finished:
-        deliver(name, lease, [&] { return client.result(lease, *sink.finished_state); }, "result");
+        deliver(name, lease, [&] { return client.result(lease, *sink.finished_state); }, "result", lost);
         break;
       case sweeps::ExecuteOutcome::failed:
-        deliver(name, lease, [&] { return client.fail(lease, *sink.failure); }, "failure");
+        deliver(name, lease, [&] { return client.fail(lease, *sink.failure); }, "failure", lost);
         break;
       case sweeps::ExecuteOutcome::interrupted:
         if (sink.abandoned()) break;
-        deliver(name, lease, [&] { return client.release(lease); }, "release");
+        deliver(name, lease, [&] { return client.release(lease); }, "release", lost);
         break;
       case sweeps::ExecuteOutcome::abandoned:
         break;
@@ -150,7 +152,8 @@ class Worker {
 
   // Sends a final word about a run until the server takes it; after SIGTERM, for a while only.
   template <class Call>
-  void deliver(const std::string& name, const server::WorkLease& lease, Call call, const std::string& what) {
+  void deliver(const std::string& name, const server::WorkLease& lease, Call call, const std::string& what,
+               bool server_was_lost) {
     Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
     std::optional<Clock::time_point> deadline;
     auto reply = server::call_until_reached(call, backoff, [&] {
@@ -159,7 +162,8 @@ class Worker {
       return Clock::now() < *deadline;
     });
     if (reply.reach == Reach::answered)
-      log(name, what + " of run " + lease.run_id + ": " + reply.value.outcome);
+      log(name, std::string(server_was_lost ? "server answers again; " : "") + what + " of run " + lease.run_id + ": " +
+                    reply.value.outcome);
     else
       log(name, what + " of run " + lease.run_id + " not delivered (" + reply.error + ")");
   }
