@@ -182,12 +182,13 @@ TEST(SlowCampaignResume, KilledAtRandomMomentsAndResumedEndsBitIdentical) {
 TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
   Workspace w;
   const std::string db = w.path("stopped.db");
-  pid_t pid = spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
+  // Frequent checkpoints and polls: on an idle machine a run of this tiny sweep lasts about a second.
+  pid_t pid = spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.03"},
                     w.path("run.out"), w.path("run.err"));
   // Wait until a run has reached the shear phase and checkpointed (its strain is > 0).
   bool sheared = false;
-  for (int poll = 0; poll < 600 && !sheared; ++poll) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int poll = 0; poll < 6000 && !sheared; ++poll) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!fs::exists(db)) continue;
     try {
       auto store = granular::store::Store::open_read_only(db);
@@ -205,10 +206,15 @@ TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
   {
     auto store = granular::store::Store::open_read_only(db);
     EXPECT_TRUE(store.runs_in_state(granular::store::RunState::running).empty());
-    int checkpointed = 0;
-    for (const auto& run : store.runs_in_state(granular::store::RunState::pending))
-      if (auto checkpoint = store.load_checkpoint(run.run_id); checkpoint && checkpoint->strain > 0) ++checkpointed;
-    EXPECT_GE(checkpointed, 1);
+    // Every run the stop interrupted (started, given back pending) kept a checkpoint; a run may
+    // have been interrupted while still preparing (strain 0), so the strain is not required.
+    int interrupted = 0;
+    for (const auto& run : store.runs_in_state(granular::store::RunState::pending)) {
+      if (run.attempts == 0) continue;
+      ++interrupted;
+      EXPECT_TRUE(store.load_checkpoint(run.run_id).has_value()) << run.run_id;
+    }
+    EXPECT_GE(interrupted, 1);
   }
 
   ASSERT_EQ(run_to_end(w, db), 0) << slurp(w.path("run.err"));
