@@ -35,6 +35,13 @@ void send_error(httplib::Response& response, int status, const std::string& mess
   send_json(response, {{"error", message}, {"path", path}}, status);
 }
 
+// The campaign a route's {id or name} names, or 404.
+store::Campaign campaign_or_404(const store::Store& reader, const std::string& id_or_name) {
+  auto campaign = reader.find_campaign(std::string_view(id_or_name));
+  if (!campaign) throw HttpError{404, "no campaign " + id_or_name, ""};
+  return *campaign;
+}
+
 std::int64_t parse_id(const std::string& text) {
   try {
     std::size_t used = 0;
@@ -187,15 +194,13 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Get(R"(/api/campaigns/([^/]+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = reader().find_campaign(std::string(request.matches[1]));
-    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    send_json(response, campaign_json(*campaign, reader().list_slurm_jobs()));
+    auto campaign = campaign_or_404(reader(), request.matches[1]);
+    send_json(response, campaign_json(campaign, reader().list_slurm_jobs()));
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = reader().find_campaign(std::string(request.matches[1]));
-    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    auto runs = reader().runs_of_campaign(campaign->id);
+    auto campaign = campaign_or_404(reader(), request.matches[1]);
+    auto runs = reader().runs_of_campaign(campaign.id);
     if (request.get_param_value("format") == "csv") {
       std::ostringstream csv;
       std::vector<std::string> keys = scalar_keys();
@@ -224,22 +229,20 @@ void Api::mount(httplib::Server& server) {
     json list = json::array();
     for (const auto& run : runs) {
       json entry = run_json(run);
-      entry["campaign_id"] = campaign->id;
+      entry["campaign_id"] = campaign.id;
       list.push_back(std::move(entry));
     }
     send_json(response, list);
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/fits)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = reader().find_campaign(std::string(request.matches[1]));
-    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    send_json(response, fits_json(analysis_of(campaign->id)));
+    auto campaign = campaign_or_404(reader(), request.matches[1]);
+    send_json(response, fits_json(analysis_of(campaign.id)));
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/crossovers)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = reader().find_campaign(std::string(request.matches[1]));
-    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    send_json(response, crossovers_json(analysis_of(campaign->id)));
+    auto campaign = campaign_or_404(reader(), request.matches[1]);
+    send_json(response, crossovers_json(analysis_of(campaign.id)));
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/cancel)", guarded([this](const httplib::Request& request, httplib::Response& response) {
