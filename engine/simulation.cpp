@@ -68,10 +68,11 @@ struct Simulation::State {
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
   std::uint64_t wall_sum_steps = 0;
 
-  // The measuring window: wall load and the energy balance.
+  // The measuring window: wall load and the energy balance. The energies are kinetic plus the
+  // normal springs' (the tangential springs' energy cancels out of the balance: see results()).
   double window_top_fy_sum = 0;
   std::uint64_t window_steps = 0;
-  double wall_work = 0, dissipated_normal = 0, dissipated_tangential = 0;
+  double wall_work = 0, non_stored_work_sum = 0;
   double energy_at_window_start = 0, energy_now = 0;
 
   // Samples in the measuring window.
@@ -96,7 +97,7 @@ struct Simulation::State {
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
     a(strain); a(samples_taken);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
-    a(window_top_fy_sum); a(window_steps); a(wall_work); a(dissipated_normal); a(dissipated_tangential);
+    a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
     a(energy_at_window_start); a(energy_now);
     for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
                     &slip_bottom, &slip_top, &non_rattler_fraction})
@@ -145,10 +146,9 @@ struct Simulation::State {
   // The Verlet step; while measuring (Accounting) it also collects the energy ledger's sums.
   template <bool Frictional, bool Accounting>
   PairLoopTotals step_and_account(bool sample_now) {
-    PairLoopTotals totals = sample_now ? verlet_step<Frictional, Accounting>(system, grid, contact_recorder())
-                                       : verlet_step<Frictional, Accounting>(system, grid);
-    // The full-step correction covers dashpots and friction together (only their sum is reported).
-    if constexpr (Accounting) totals.dissipated_normal += dissipation_correction(system);
+    const PairLoopTotals totals = sample_now ? verlet_step<Frictional, Accounting>(system, grid, contact_recorder())
+                                             : verlet_step<Frictional, Accounting>(system, grid);
+    if constexpr (Accounting) non_stored_work_sum += non_stored_work(system);
     return totals;
   }
 
@@ -189,8 +189,6 @@ struct Simulation::State {
       ++window_steps;
       // Work of the top wall on the grains, at its full-step velocity (see energy_ledger.hpp).
       wall_work -= (system.top.force_x * system.top.vx + system.top.force_y * system.top.vy) * system.constants.dt;
-      dissipated_normal += totals.dissipated_normal;
-      dissipated_tangential += totals.dissipated_tangential;
     }
     if (totals.worst_overlap_excess > 0) return fail(overlap_message(system, stability_context()));
     if (steps % kScanSteps == 0) {
@@ -247,19 +245,19 @@ struct Simulation::State {
     wall_sum_steps = 0;
   }
 
-  double total_energy(double elastic) const { return kinetic_energy(system) + elastic; }
+  double total_energy(double normal_elastic) const { return kinetic_energy(system) + normal_elastic; }
 
   void begin_measuring() {
     phase = Phase::measuring;
-    energy_at_window_start = energy_now = total_energy(elastic_energy_now());
-    wall_work = dissipated_normal = dissipated_tangential = 0;
+    energy_at_window_start = energy_now = total_energy(normal_elastic_energy_now());
+    wall_work = non_stored_work_sum = 0;
     window_top_fy_sum = 0;
     mean_profile = {};
     window_steps = 0;
   }
 
-  // Elastic energy in the springs of the current positions (used at the window start).
-  double elastic_energy_now() const {
+  // Energy in the normal springs of the current positions (used at the window start).
+  double normal_elastic_energy_now() const {
     const Bodies& b = system.bodies;
     double energy = 0;
     for (std::size_t k = 0; k < system.pairs.i.size(); ++k) {
@@ -267,9 +265,8 @@ struct Simulation::State {
       const double dx = nearest_image(b.x[j] - b.x[i], system.constants.width), dy = b.y[j] - b.y[i];
       const double overlap = b.radius[i] + b.radius[j] - std::sqrt(dx * dx + dy * dy);
       if (overlap <= 0) continue;
-      const double xi = system.pairs.spring[k];
-      // ½ k_n δ² + ½ k_t ξ²
-      energy += 0.5 * system.constants.kn * overlap * overlap + 0.5 * system.constants.kt * xi * xi;
+      // ½ k_n δ²
+      energy += 0.5 * system.constants.kn * overlap * overlap;
     }
     return energy;
   }
@@ -357,7 +354,9 @@ struct Simulation::State {
     H.push_back(height);
     slip_bottom.push_back(slip.bottom);
     slip_top.push_back(slip.top);
-    energy_now = total_energy(sample_Ep * system.grains());
+    // k_t = 0: the normal springs' part of E_p only.
+    energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
+                              system.grains());
     if (parameters.measure.gamma_pdf) measure_local_shear_rates(grains, cell);
 
     const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
@@ -414,10 +413,11 @@ struct Simulation::State {
     }
     if (window_steps > 0) {
       r.wall_pressure_ratio = window_top_fy_sum / static_cast<double>(window_steps) / load();
-      // (W_walls − D − ΔE)/W_walls over the window
+      // (W_walls − D_dashpot − D_friction − ΔE_stored)/W_walls over the window, where
+      // D_dashpot + D_friction = D_non-stored − ΔE_t (friction's work, less what went into the
+      // tangential springs) and ΔE_stored = ΔE_k + ΔE_n + ΔE_t: ΔE_t cancels.
       const double stored_change = energy_now - energy_at_window_start;
-      r.energy_balance_residual =
-          (wall_work - dissipated_normal - dissipated_tangential - stored_change) / wall_work;
+      r.energy_balance_residual = (wall_work - non_stored_work_sum - stored_change) / wall_work;
     }
     if (parameters.measure.gamma_pdf && gamma.samples > 0) {
       r.gamma_pdf = measure::histogram(gamma);

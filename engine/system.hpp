@@ -49,13 +49,34 @@ struct PairList {
   std::vector<double> spring;   // tangential spring ξ (0 when not touching or μp = 0)
   std::vector<double> x_at_build, y_at_build;  // per body, for the skin criterion
   double top_shift_at_build = 0, top_y_at_build = 0;
+  // Σ over the steps since the build of the largest body speed × dt: no body can have moved
+  // farther, so the exact skin check is needed only once this exceeds skin/2.
+  double displacement_bound = 0;
   std::uint64_t rebuilds = 0;
 };
 
 // Per-body sums of the non-stored contact forces of the last step (scratch for the energy
 // ledger, recomputed every accounting step, not part of the state).
 struct DissipativeForces {
-  std::vector<double> x, y, torque;
+  std::vector<double> x, y;
+  void clear(int bodies) {
+    x.assign(static_cast<std::size_t>(bodies), 0.0);
+    y.assign(static_cast<std::size_t>(bodies), 0.0);
+  }
+};
+
+// The listed pairs that overlap at this step, with their geometry (scratch of the pair loop,
+// rebuilt every step, not part of the state). Sized to the pair list; the first `count` are used.
+struct TouchingPairs {
+  std::vector<std::int32_t> pair;  // index into PairList
+  std::vector<double> dx, dy, r2;  // r_j − r_i (nearest image) and its square length
+  std::vector<double> nx, ny, r;   // unit normal i -> j and the distance
+  std::size_t count = 0;
+  void resize(std::size_t pairs) {
+    if (pair.size() >= pairs) return;
+    pair.resize(pairs);
+    for (auto* v : {&dx, &dy, &r2, &nx, &ny, &r}) v->resize(pairs);
+  }
 };
 
 struct Constants {
@@ -77,6 +98,7 @@ struct System {
   PairList pairs;
   double time = 0;
   DissipativeForces dissipative;
+  TouchingPairs touching;
 
   int grains() const { return constants.grains; }
   int first_top() const { return constants.grains + constants.bottom_grains; }

@@ -25,7 +25,7 @@ template <class A> void serialize_value(A& a, TopWall& w) {
 template <class A> void serialize_value(A& a, BottomWall& w) { a(w.y); a(w.force_x); a(w.force_y); }
 template <class A> void serialize_value(A& a, PairList& p) {
   a(p.i); a(p.j); a(p.damping); a(p.spring); a(p.x_at_build); a(p.y_at_build); a(p.top_shift_at_build);
-  a(p.top_y_at_build); a(p.rebuilds);
+  a(p.top_y_at_build); a(p.displacement_bound); a(p.rebuilds);
 }
 template <class A> void serialize_value(A& a, System& s) {
   a(s.constants); a(s.bodies); a(s.top_wall_x0); a(s.top); a(s.bottom); a(s.pairs); a(s.time);

@@ -1,29 +1,36 @@
 #pragma once
-// The energy taken by the dashpots and friction in one step, at full-step velocities.
+// The work done in one step by the non-stored part of the contact forces (dashpots and
+// friction), at full-step velocities.
 //
-// Velocity Verlet changes the kinetic energy by exactly F_n·v_n dt per step (v_n the full-step
-// velocity, after the second half kick), but the pair loop only knows the half-step velocity
-// v_{n−½} = v_n − F_n dt/2m. Its dissipation estimate (F_n − k δ) δ̇_{n−½} + friction is therefore
-// O(ζ ω dt) off (about 1 % at dt = t_c/50). The correction is linear in the velocity change
-// Δv_i = F_i dt/2m_i, Δω_i = τ_i dt/2I_i, so it reduces to per-body sums (DissipativeForces):
-//   ΔD = dt Σ_i (U_i · Δv_i + A_i Δω_i),
-// with U_i = Σ_c ±[(F_n − k_n δ) n + F_t t] (+ for the contact's grain i, − for j) and
-// A_i = Σ_c F_t a_i (a the lever arm).
+// Velocity Verlet changes the kinetic energy by F·v dt per step with v the full-step velocity
+// (after the second half kick), but the pair loop only sees the half-step velocity v_{n+½}; a
+// dissipation evaluated there is O(ζ ω dt) off (about 1 % at dt = t_c/50). The work of a
+// contact's non-stored force w = (F_n − k_n δ) n + F_t t (on j; −w on i) is linear in the
+// velocities, so it is summed per body in the pair loop (U_i = Σ_c ±w, + for the contact's
+// grain i) and evaluated here, once the full-step velocities are known:
+//   D = dt Σ_i (U_i · v_i + A_i ω_i),   A_i = Σ_c a_i F_t = −τ_i
+// (friction is the only torque). D includes the work friction's force puts into the
+// tangential springs; that part is stored, not dissipated, and it cancels against the springs'
+// energy in the energy balance (Simulation's results, energy_balance_residual).
 #include "engine/system.hpp"
 
 namespace granular::engine {
 
-// ΔD of the last step; call after the second half kick, forces of the step still in place.
-inline double dissipation_correction(const System& s) {
+// D of the last step; call after the second half kick, forces of the step still in place.
+inline double non_stored_work(const System& s) {
   const Bodies& b = s.bodies;
-  const DissipativeForces& d = s.dissipative;
-  const double half_dt = 0.5 * s.constants.dt;
-  double correction = 0;
-  for (int i = 0; i < s.grains(); ++i) {
-    correction += (d.x[i] * b.fx[i] + d.y[i] * b.fy[i]) * b.inverse_mass[i] * half_dt +
-                  d.torque[i] * b.torque[i] * b.inverse_inertia[i] * half_dt;
+  const DissipativeForces& u = s.dissipative;
+  double power = 0;
+  for (int i = 0; i < s.grains(); ++i)
+    power += u.x[i] * b.vx[i] + u.y[i] * b.vy[i] - b.torque[i] * b.omega[i];
+  // Wall grains do not rotate; the bottom wall is at rest and the top wall moves as one body.
+  double top_x = 0, top_y = 0;
+  for (int body = s.first_top(); body < s.body_count(); ++body) {
+    top_x += u.x[body];
+    top_y += u.y[body];
   }
-  return correction * s.constants.dt;
+  power += top_x * s.top.vx + top_y * s.top.vy;
+  return power * s.constants.dt;
 }
 
 }  // namespace granular::engine

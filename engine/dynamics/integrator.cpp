@@ -1,15 +1,22 @@
 #include "engine/dynamics/integrator.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace granular::engine {
 
 void drift(System& s) {
   Bodies& b = s.bodies;
   const double dt = s.constants.dt, width = s.constants.width;
   const int n = s.grains();
+  double fastest2 = s.top.vx * s.top.vx + s.top.vy * s.top.vy;
   for (int i = 0; i < n; ++i) {
     b.x[i] = wrap(b.x[i] + b.vx[i] * dt, width);
     b.y[i] += b.vy[i] * dt;
+    fastest2 = std::max(fastest2, b.vx[i] * b.vx[i] + b.vy[i] * b.vy[i]);
   }
+  // No body moved farther than max|v| dt this step (the Verlet list's skin bound).
+  s.pairs.displacement_bound += std::sqrt(fastest2) * dt;
   s.top.y += s.top.vy * dt;
   s.top.x_shift += s.top.vx * dt;
   s.time += dt;

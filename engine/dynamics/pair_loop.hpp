@@ -3,6 +3,13 @@
 // list, from the stateless laws of engine/contact/. Frictional = false (μp = 0) compiles to a
 // kernel without tangential springs, torques or rotation. The observer sees each force-carrying
 // contact; the default one does nothing and compiles away (it is used only at sample steps).
+//
+// Three passes, because about half of the listed pairs touch and which half is unpredictable:
+// a narrow phase keeps the touching pairs (branch-free: the "does it touch" test would be
+// mispredicted every other pair); a geometry pass takes their square roots and divisions over
+// contiguous arrays (it vectorizes); then the force pass, without data-dependent branches, runs
+// over the touching pairs only. Each pass is a short dependency chain per pair, so successive
+// pairs overlap in the pipeline.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -26,50 +33,39 @@ struct IgnoreContacts {
 };
 
 struct PairLoopTotals {
-  double dissipated_normal = 0;      // energy taken by the dashpots this step
-  double dissipated_tangential = 0;  // energy taken by friction this step
   double worst_overlap_excess = -std::numeric_limits<double>::infinity();  // max δ − limit·r_min
 };
 
-// Accounting = true also collects, per body, what engine/dynamics/energy_ledger.hpp needs to
-// evaluate the dissipation at full-step velocities (used while measuring the energy balance).
-template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
-PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
-  const Constants& c = s.constants;
+// F = 0 (and τ = 0) on every body, before the pair loop adds the contact forces.
+inline void clear_forces(System& s) {
   Bodies& b = s.bodies;
-  const contact::NormalSpringDashpot normal{c.kn};
-  const contact::CundallStrack tangential{c.kt, c.friction, c.dt};
-
   const int bodies = s.body_count();
   std::fill_n(b.fx.begin(), bodies, 0.0);
   std::fill_n(b.fy.begin(), bodies, 0.0);
-  if constexpr (Frictional) std::fill_n(b.torque.begin(), bodies, 0.0);
-  DissipativeForces& ledger = s.dissipative;
-  if constexpr (Accounting) {
-    ledger.x.assign(bodies, 0.0);
-    ledger.y.assign(bodies, 0.0);
-    ledger.torque.assign(bodies, 0.0);
-  }
+  std::fill_n(b.torque.begin(), bodies, 0.0);
+}
 
+// Narrow phase: the listed pairs that overlap now, into s.touching. A pair that separated loses
+// its tangential history (ξ = 0).
+template <bool Frictional>
+void find_touching_pairs(System& s) {
+  const Bodies& b = s.bodies;
   const double* __restrict x = b.x.data();
   const double* __restrict y = b.y.data();
-  const double* __restrict vx = b.vx.data();
-  const double* __restrict vy = b.vy.data();
-  const double* __restrict omega = b.omega.data();
   const double* __restrict radius = b.radius.data();
-  double* __restrict fx = b.fx.data();
-  double* __restrict fy = b.fy.data();
-  double* __restrict torque = b.torque.data();
   const std::int32_t* __restrict pi = s.pairs.i.data();
   const std::int32_t* __restrict pj = s.pairs.j.data();
-  const double* __restrict damping = s.pairs.damping.data();
   double* __restrict spring = s.pairs.spring.data();
-  const double width = c.width, half_width = 0.5 * c.width;
-
-  PairLoopTotals totals;
-  double dissipated_normal = 0, dissipated_tangential = 0;
-  double worst_excess = totals.worst_overlap_excess;
   const std::size_t pairs = s.pairs.i.size();
+  TouchingPairs& t = s.touching;
+  t.resize(pairs);
+  std::int32_t* __restrict index = t.pair.data();
+  double* __restrict tdx = t.dx.data();
+  double* __restrict tdy = t.dy.data();
+  double* __restrict tr2 = t.r2.data();
+  const double width = s.constants.width, half_width = 0.5 * width;
+
+  std::size_t count = 0;
   for (std::size_t k = 0; k < pairs; ++k) {
     const int i = pi[k], j = pj[k];
     double dx = x[j] - x[i];
@@ -77,40 +73,95 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
     const double dy = y[j] - y[i];
     const double reach = radius[i] + radius[j];
     const double r2 = dx * dx + dy * dy;
-    if (r2 >= reach * reach) {
-      // The pair separated: its history ends.
-      if constexpr (Frictional) spring[k] = 0.0;
-      continue;
-    }
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;
-    const double overlap = reach - r;
+    const bool touching = r2 < reach * reach;
+    // ξ × 0 or ξ × 1, a multiplication rather than a select: gcc turns the select into a branch.
+    if constexpr (Frictional) spring[k] *= static_cast<double>(touching);
+    // Written unconditionally, kept only when touching (the slot is reused otherwise).
+    index[count] = static_cast<std::int32_t>(k);
+    tdx[count] = dx;
+    tdy[count] = dy;
+    tr2[count] = r2;
+    count += touching ? 1 : 0;
+  }
+  t.count = count;
+}
+
+// n = (r_j − r_i)/r for the touching pairs: independent iterations over contiguous arrays. The
+// arrays are restrict parameters, not restrict locals: gcc 12 honours only the former, and with
+// six streams it gives up on run-time alias checks.
+inline void contact_normals(std::size_t count, const double* __restrict dx, const double* __restrict dy,
+                            const double* __restrict r2, double* __restrict nx, double* __restrict ny,
+                            double* __restrict r) {
+  for (std::size_t n = 0; n < count; ++n) {
+    const double distance = std::sqrt(r2[n]);
+    r[n] = distance;
+    const double inverse_r = 1.0 / distance;
+    nx[n] = dx[n] * inverse_r;
+    ny[n] = dy[n] * inverse_r;
+  }
+}
+
+inline void contact_normals(TouchingPairs& t) {
+  contact_normals(t.count, t.dx.data(), t.dy.data(), t.r2.data(), t.nx.data(), t.ny.data(), t.r.data());
+}
+
+// Accounting = true also collects, per body, the non-stored part of the contact forces, which
+// engine/dynamics/energy_ledger.hpp turns into the energy dissipated at full-step velocities
+// (used while measuring the energy balance).
+template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
+PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
+  const Constants& c = s.constants;
+  Bodies& b = s.bodies;
+  const contact::NormalSpringDashpot normal{c.kn};
+  const contact::CundallStrack tangential{c.kt, c.friction, c.dt};
+
+  clear_forces(s);
+  DissipativeForces& ledger = s.dissipative;
+  if constexpr (Accounting) ledger.clear(s.body_count());
+  find_touching_pairs<Frictional>(s);
+  contact_normals(s.touching);
+
+  const double* __restrict vx = b.vx.data();
+  const double* __restrict vy = b.vy.data();
+  const double* __restrict omega = b.omega.data();
+  const double* __restrict radius = b.radius.data();
+  double* __restrict fx = b.fx.data();
+  double* __restrict fy = b.fy.data();
+  double* __restrict torque = b.torque.data();
+  double* __restrict ux = ledger.x.data();
+  double* __restrict uy = ledger.y.data();
+  const std::int32_t* __restrict pi = s.pairs.i.data();
+  const std::int32_t* __restrict pj = s.pairs.j.data();
+  const double* __restrict damping = s.pairs.damping.data();
+  double* __restrict spring = s.pairs.spring.data();
+  const TouchingPairs& touching = s.touching;
+
+  double worst_excess = -std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < touching.count; ++n) {
+    const std::size_t k = static_cast<std::size_t>(touching.pair[n]);
+    const int i = pi[k], j = pj[k];
+    const double nx = touching.nx[n], ny = touching.ny[n];
+    const double overlap = radius[i] + radius[j] - touching.r[n];
     worst_excess = std::max(worst_excess, overlap - c.overlap_limit * std::min(radius[i], radius[j]));
 
     const double vrx = vx[j] - vx[i], vry = vy[j] - vy[i];
     // δ̇ = −(v_j − v_i)·n
     const double overlap_rate = -(vrx * nx + vry * ny);
     const double fn = normal.force(overlap, overlap_rate, damping[k]);
-    dissipated_normal += normal.dissipated_power(fn, overlap, overlap_rate);
     double force_x = fn * nx, force_y = fn * ny;  // on j
 
     double ft = 0.0;
     bool sliding = false;
-    double arm_i = 0.0, arm_j = 0.0;
     if constexpr (Frictional) {
       // Lever arms to the contact point (LAMMPS pair granular): R − δ/2.
-      arm_i = radius[i] - 0.5 * overlap;
-      arm_j = radius[j] - 0.5 * overlap;
+      const double arm_i = radius[i] - 0.5 * overlap;
+      const double arm_j = radius[j] - 0.5 * overlap;
       // v_t = (v_j − v_i)·t − (a_i ω_i + a_j ω_j), t = (−n_y, n_x)
       const double tangential_velocity = (-vrx * ny + vry * nx) - (arm_i * omega[i] + arm_j * omega[j]);
-      const double old_spring = spring[k];
-      const contact::TangentialResult t = tangential.update(old_spring, tangential_velocity, fn);
+      const contact::TangentialResult t = tangential.update(spring[k], tangential_velocity, fn);
       spring[k] = t.spring;
       ft = t.force;
       sliding = t.sliding;
-      // Friction's dissipation: −F_t v_t dt minus the change of the spring's energy.
-      dissipated_tangential += -ft * tangential_velocity * c.dt -
-                               (tangential.energy(t.spring) - tangential.energy(old_spring));
       force_x -= ft * ny;
       force_y += ft * nx;
       // τ = r × F with r = ±a n and F = ±F_t t: both grains get −a F_t.
@@ -122,21 +173,19 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
     fx[j] += force_x;
     fy[j] += force_y;
     if constexpr (Accounting) {
-      // w = (F_n − k_n δ) n + F_t t, the part of the force whose work is not stored in a spring
-      // of this step; see energy_ledger.hpp.
+      // w = (F_n − k_n δ) n + F_t t, the part of the force on j whose work is not stored in the
+      // normal spring; see energy_ledger.hpp.
       const double dashpot = fn - normal.kn * overlap;
       const double wx = dashpot * nx - ft * ny, wy = dashpot * ny + ft * nx;
-      ledger.x[i] += wx;
-      ledger.y[i] += wy;
-      ledger.x[j] -= wx;
-      ledger.y[j] -= wy;
-      ledger.torque[i] += ft * arm_i;
-      ledger.torque[j] += ft * arm_j;
+      ux[i] += wx;
+      uy[i] += wy;
+      ux[j] -= wx;
+      uy[j] -= wy;
     }
-    observe(ContactRecord{i, j, nx, ny, dx, dy, fn, ft, overlap, Frictional ? spring[k] : 0.0, sliding});
+    observe(ContactRecord{i, j, nx, ny, touching.dx[n], touching.dy[n], fn, ft, overlap, Frictional ? spring[k] : 0.0,
+                          sliding});
   }
-  totals.dissipated_normal = dissipated_normal * c.dt;
-  totals.dissipated_tangential = dissipated_tangential;
+  PairLoopTotals totals;
   totals.worst_overlap_excess = worst_excess;
   return totals;
 }

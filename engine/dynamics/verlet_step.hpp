@@ -10,7 +10,7 @@ template <bool Frictional, bool Accounting = false, class Observer = IgnoreConta
 PairLoopTotals verlet_step(System& system, CellGrid& grid, Observer&& observe = {}) {
   half_kick<Frictional>(system);
   drift(system);
-  if (moved_beyond_skin(system)) rebuild_pairs(system, grid);
+  if (may_have_moved_beyond_skin(system) && moved_beyond_skin(system)) rebuild_pairs(system, grid);
   const PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
   wall_forces(system);
   half_kick<Frictional>(system);

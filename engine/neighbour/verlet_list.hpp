@@ -10,6 +10,12 @@ namespace granular::engine {
 // True when a body moved more than skin/2 since the last build (periodic images resolved).
 bool moved_beyond_skin(const System& system);
 
+// False when no body can have moved more than skin/2 since the last build (the bound kept by
+// drift): the exact check above can then be skipped.
+inline bool may_have_moved_beyond_skin(const System& system) {
+  return system.pairs.displacement_bound > 0.5 * system.constants.skin;
+}
+
 // Rebuilds system.pairs from the current positions, carrying every surviving pair's spring.
 void rebuild_pairs(System& system, CellGrid& grid);
 
