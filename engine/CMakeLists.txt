@@ -4,4 +4,11 @@ add_library(granular_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # -fno-math-errno: the engine never reads errno, and without it std::sqrt keeps a branch to the
 # libm call for negative arguments, which stops the pair loop's geometry pass from vectorizing.
-target_compile_options(granular_engine PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=x86-64-v2>)
+# Release builds target x86-64-v3 (AVX2 + FMA: every x86 server since 2013–2015): 20 % faster
+# than x86-64-v2 on the paper's scene (bench/engine_step_bench, docs/perf). FMA changes the last
+# bits of results, so a Release and a Debug/sanitizer build do not agree bit for bit; every run
+# of one binary is still bit-reproducible. `granular` checks the CPU at start-up
+# (server/main.cpp). For an older CPU: -DGRANULAR_MARCH=x86-64-v2.
+set(GRANULAR_MARCH "x86-64-v3" CACHE STRING "-march of the engine in Release builds")
+target_compile_options(granular_engine PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=${GRANULAR_MARCH}>)
+target_compile_definitions(granular_engine PUBLIC $<$<CONFIG:Release>:GRANULAR_ENGINE_MARCH="${GRANULAR_MARCH}">)

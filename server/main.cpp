@@ -28,9 +28,24 @@ void print_usage(std::ostream& out) {
          "2D DEM plane-shear campaigns over (S, I, mu_p), version " GRANULAR_GIT_VERSION "\n\ncommands:\n";
   for (const auto& c : kCommands) out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
 }
+
+// The engine of a Release build is compiled for GRANULAR_ENGINE_MARCH (engine/CMakeLists.txt);
+// on a CPU without AVX2/FMA it would die of SIGILL mid-run, so say it plainly up front.
+bool cpu_runs_the_engine() {
+#if defined(GRANULAR_ENGINE_MARCH) && defined(__x86_64__)
+  if (std::strcmp(GRANULAR_ENGINE_MARCH, "x86-64-v3") == 0 &&
+      !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) {
+    std::cerr << "granular: this build's engine needs AVX2 and FMA (-march=x86-64-v3), which this CPU lacks; "
+                 "rebuild with: cmake -DGRANULAR_MARCH=x86-64-v2 ...\n";
+    return false;
+  }
+#endif
+  return true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (!cpu_runs_the_engine()) return 2;
   if (argc < 2) {
     print_usage(std::cerr);
     return 2;

@@ -125,9 +125,11 @@ WallSlip wall_slip(const VelocityProfile& profile, const CellGeometry& cell) {
 namespace {
 // Area of the part of a disk of radius r below the line y' = t (y' measured from its centre):
 //   A(t) = r² (π − acos(t/r)) + t sqrt(r² − t²),  t clamped to [−r, r]
+// r² − t² is taken as (r − t)(r + t): exactly 0 at |t| = r, where r·r − t·t contracted to an FMA
+// (Release builds) is the rounding error of t·t, possibly negative, and its square root NaN.
 double disk_area_below(double r, double t) {
   t = std::clamp(t, -r, r);
-  return r * r * (std::numbers::pi - std::acos(t / r)) + t * std::sqrt(r * r - t * t);
+  return r * r * (std::numbers::pi - std::acos(t / r)) + t * std::sqrt((r - t) * (r + t));
 }
 }  // namespace
 

@@ -17,6 +17,7 @@ class CellGrid {
   // The distinct cells of the 3×3 block around body `body`'s cell (fewer when the grid is
   // narrower than 3 cells), written to `out`.
   void neighbour_cells(int body, std::vector<int>& out) const;
+  int cell_count() const { return columns_ * rows_; }
   std::span<const std::int32_t> bodies_in(int cell) const {
     return {items_.data() + start_[cell], items_.data() + start_[cell + 1]};
   }
