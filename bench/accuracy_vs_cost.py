@@ -11,7 +11,7 @@ Writes accuracy_vs_cost.json, accuracy_vs_cost.md and accuracy_vs_cost.svg into 
 Scaled down for a shared 2-core machine (see --help and the defaults): the reference point is
 I = 0.1 (10x fewer steps per strain than I = 0.01), the base cell is N = 500 (H = 25 d, the
 paper's W/H) and the reference run is that cell at dt = t_c/200 over 40 strain units
-(--reference-strain); the N-runs therefore measure the finite-size error too. dt varies from t_c/20 (the longest the
+(--reference-strain); the N-runs therefore measure the finite-size error too. dt varies from t_c/10 (the longest the
 engine accepts) to t_c/100. When N varies, H = 50 sqrt(N/2000) so that W/H stays that of the
 paper's cell.
 """
@@ -47,10 +47,10 @@ def plan(quick):
     base = {"grains": 500, "height": height_for(500), "transient-strain": 2, "min-strain": 5, "max-strain": 12,
             "rel-tol": 0}
     runs = []
-    # the engine refuses dt_fraction > 0.05 (fewer than 20 steps per contact): t_c/20 is the longest
-    for fraction in ([0.05, 0.03, 0.02, 0.01] if not quick else [0.05, 0.01]):
+    # the engine refuses dt_fraction > 0.1 (fewer than 10 steps per contact): t_c/10 is the longest
+    for fraction in ([0.1, 0.07, 0.05, 0.03, 0.02, 0.01] if not quick else [0.1, 0.01]):
         runs.append(("dt", dict(base, **{"dt-fraction": fraction})))
-    for grains in ([250, 1000, 2000, 4000] if not quick else [2000]):
+    for grains in ([250, 1000, 2000, 4000, 8000] if not quick else [2000]):
         runs.append(("N", dict(base, grains=grains, height=height_for(grains))))
     for window in ([2, 5, 20] if not quick else [2]):
         runs.append(("strain window", dict(base, **{"min-strain": min(window, 5), "max-strain": 2 + window})))

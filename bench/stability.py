@@ -56,14 +56,16 @@ CASES = [
     case("polydispersity 0.5", **{"polydispersity": 0.5}),
     case("soft and gaseous: S = 10, I = 0.5", S=10, I=0.5, strain=3),
     case("rigid and slow: S = 1e5, I = 1e-4", S=1e5, I=1e-4, strain=0.01, **{"sample-strain": 0.001}),
-    case("soft, gaseous, longest dt: S = 10, I = 0.5, t_c/20", quick=True, S=10, I=0.5, strain=3,
+    case("soft, gaseous, long dt: S = 10, I = 0.5, t_c/20", quick=True, S=10, I=0.5, strain=3,
          **{"dt-fraction": 0.05}),
-    case("rigid, longest dt: S = 1e5, t_c/20", S=1e5, strain=0.1, **{"dt-fraction": 0.05}),
-] + [case(f"dt = t_c/{1 / f:g}", quick=f == 0.05, **{"dt-fraction": f})
-     for f in (0.03, 0.04, 0.05)] + [
-    # validation stops here: dt_fraction <= 0.05 (>= 20 steps per contact, so that the tangential
-    # mode, up to sqrt(1 + 2 kt/kn) faster, is resolved too)
-    case("dt = t_c/12.5 (refused)", quick=True, **{"dt-fraction": 0.08}),
+    case("soft, gaseous, longest dt: S = 10, I = 0.5, t_c/10", S=10, I=0.5, strain=3, **{"dt-fraction": 0.1}),
+    case("rigid, longest dt: S = 1e5, t_c/10", S=1e5, strain=0.1, **{"dt-fraction": 0.1}),
+    case("e = 1, longest dt: t_c/10", **{"restitution": 1.0, "dt-fraction": 0.1}),
+] + [case(f"dt = t_c/{1 / f:g}", quick=f == 0.1, **{"dt-fraction": f})
+     for f in (0.03, 0.05, 0.07, 0.1)] + [
+    # validation stops here: dt_fraction <= 0.1 (>= 10 steps per contact; the tangential mode, up
+    # to sqrt(3) faster, still gets >= 5.8)
+    case("dt = t_c/8 (refused)", quick=True, **{"dt-fraction": 0.125}),
 ]
 
 FINITE_KEYS = ("mu", "mu_err", "phi", "Z", "H", "I", "wall_pressure_ratio", "energy_balance_residual")

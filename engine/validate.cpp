@@ -49,11 +49,13 @@ void validate(const RunParameters& p) {
           "must be > e^-2 = 0.1353 (smaller needs an overdamped contact, refused)");
   require(std::isfinite(s.kt_over_kn), "kt_over_kn", s.kt_over_kn, "must be a finite number");
   require(s.kt_over_kn > 0 && s.kt_over_kn <= 1, "kt_over_kn", s.kt_over_kn, "must be in (0, 1]");
-  // The tangential mode is up to sqrt(1 + 2 kt/kn) faster than the normal one: keep >= 20 steps
-  // per normal contact time so that both are resolved.
+  // The tangential mode is up to sqrt(1 + 2 kt/kn) <= sqrt(3) faster than the normal one: at
+  // >= 10 steps per normal contact time it still gets >= 5.8 steps per contact, far inside
+  // velocity Verlet's stability limit (ω dt < 2). What longer steps cost in accuracy is measured
+  // in bench/accuracy_vs_cost.py (README, "How accurate"); the default is t_c/50.
   require(std::isfinite(s.dt_fraction), "dt_fraction", s.dt_fraction, "must be a finite number");
-  require(s.dt_fraction > 0 && s.dt_fraction <= 0.05, "dt_fraction", s.dt_fraction,
-          "must be in (0, 0.05] (at least 20 steps per contact)");
+  require(s.dt_fraction > 0 && s.dt_fraction <= 0.1, "dt_fraction", s.dt_fraction,
+          "must be in (0, 0.1] (at least 10 steps per contact)");
   require(std::isfinite(s.bulk_margin), "bulk_margin", s.bulk_margin, "must be a finite number");
   require(s.bulk_margin >= 0, "bulk_margin", s.bulk_margin, "must be >= 0");
   require(2 * s.bulk_margin + 2 <= s.height, "bulk_margin", s.bulk_margin,
