@@ -5,4 +5,7 @@ foreach(source ${BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE granular_engine benchmark::benchmark Threads::Threads)
+  # The stage benchmarks instantiate the engine's header templates (the pair loop) here: compile
+  # them as the engine is compiled (engine/CMakeLists.txt), or they would time other code.
+  target_compile_options(${name} PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=${GRANULAR_MARCH}>)
 endforeach()

@@ -30,6 +30,7 @@
 #include "engine/measure/local_shear_rate.hpp"
 #include "engine/measure/profile.hpp"
 #include "engine/measure/stress.hpp"
+#include "engine/neighbour/spatial_order.hpp"
 #include "engine/neighbour/verlet_list.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
@@ -241,28 +242,25 @@ void BM_Stage_LocalShearRate(benchmark::State& state) {
   particle_steps(state, in.system.grains(), 1);
 }
 
-// Spatial order: the contact kernel on the same state with the free grains in their cell-grid
-// order (sorted by row, then column) against a random order. The engine keeps the order of the
-// initial lattice (row by row), which shear mixes slowly.
+// Spatial order: the contact kernel on the same state with the free grains in the engine's own
+// cell order (engine/neighbour/spatial_order.hpp, applied at every list rebuild) against a
+// random order (what shear makes of any fixed numbering after a few strain units).
 void BM_Order_ContactForces(benchmark::State& state) {
   System s = sheared_system(static_cast<int>(state.range(0)), kFriction);
   const int n = s.grains();
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
+  CellGrid grid;
   if (state.range(2) == 0) {
     Random random(7);
     for (int k = n - 1; k > 0; --k) std::swap(order[k], order[random.next() % static_cast<std::uint64_t>(k + 1)]);
   } else {
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      const int row_a = static_cast<int>(s.bodies.y[a] / 1.5), row_b = static_cast<int>(s.bodies.y[b] / 1.5);
-      return row_a != row_b ? row_a < row_b : s.bodies.x[a] < s.bodies.x[b];
-    });
+    sort_grains_by_cell(s, grid);
   }
   System permuted = s;
   for (auto field : {&Bodies::x, &Bodies::y, &Bodies::vx, &Bodies::vy, &Bodies::omega, &Bodies::fx, &Bodies::fy,
                      &Bodies::torque, &Bodies::radius, &Bodies::mass, &Bodies::inverse_mass, &Bodies::inverse_inertia})
     for (int k = 0; k < n; ++k) (permuted.bodies.*field)[k] = (s.bodies.*field)[order[k]];
-  CellGrid grid;
   permuted.pairs = PairList{};
   rebuild_pairs(permuted, grid);
   for (auto _ : state) benchmark::DoNotOptimize(contact_forces<true>(permuted));

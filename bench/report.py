@@ -106,8 +106,8 @@ def skips(table):
         ("Γ̇ only at sample steps", "every step vs every sample", step + gamma, step + gamma / steps_per_sample),
         ("rebuild only beyond the skin", f"every step vs skin check + every {steps_per_rebuild:.0f}th step",
          rebuild, check + rebuild / steps_per_rebuild),
-        ("spatial order, N = 2000", "random order vs sorted by cell row (contact stage)", random_small, sorted_small),
-        ("spatial order, N = 20000", "random order vs sorted by cell row (contact stage)", random_big, sorted_big),
+        ("spatial order, N = 2000", "random order vs the engine's cell order (contact stage)", random_small, sorted_small),
+        ("spatial order, N = 20000", "random order vs the engine's cell order (contact stage)", random_big, sorted_big),
     ]
     lines = ["**What each skip buys** (ns per particle-step; without → with the skip):", "",
              "| skip | comparison | without | with | saved |", "|---|---|---:|---:|---:|"]

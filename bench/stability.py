@@ -44,7 +44,9 @@ CASES = [
     case("I = 1e-5 (quasi-static)", I=1e-5, strain=0.03, **{"sample-strain": 0.001}),
     case("I = 1e-3", I=1e-3, strain=0.3),
     case("I = 0.1", quick=True, I=0.1, strain=2),
-    case("I = 0.5 (gaseous)", quick=True, I=0.5, strain=3),
+    # The gaseous wall bounces: ⟨F_y⟩ − P W = M_w ΔV_y / T over a window T, so the wall load
+    # converges only as 1/T (12 % off over 2 strain units, 4.8 % over 6, 0.4 % over 30 at N = 200).
+    case("I = 0.5 (gaseous)", quick=True, I=0.5, **{"transient-strain": 10, "min-strain": 10, "max-strain": 40}),
     case("mu_p = 0 (frictionless kernel)", quick=True, **{"mu-p": 0}),
     case("mu_p = 1", **{"mu-p": 1}),
     case("mu_p = 4", **{"mu-p": 4}),
