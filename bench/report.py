@@ -5,6 +5,7 @@ accuracy_vs_cost.py, stability.py). bench/report.sh runs the measurements first.
 import json
 import math
 import os
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -24,13 +25,22 @@ def load(name):
 
 
 def benchmarks(report):
-    """name -> (cpu ns per iteration, counters) of a Google Benchmark JSON report."""
+    """name -> (cpu ns per iteration, counters) of a Google Benchmark JSON report; a benchmark run
+    with --benchmark_repetitions gives the median of its repetitions (each field separately)."""
     scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
-    table = {}
+    runs = {}
     for b in report["benchmarks"]:
         if b.get("run_type") == "aggregate" or "error_occurred" in b:
             continue
-        table[b["name"]] = (b["cpu_time"] * scale[b["time_unit"]], b)
+        runs.setdefault(b.get("run_name", b["name"]), []).append(b)
+    table = {}
+    for name, reps in runs.items():
+        merged = dict(reps[0])
+        for key, value in reps[0].items():
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                merged[key] = statistics.median(r[key] for r in reps)
+        merged["repetitions"] = len(reps)
+        table[name] = (merged["cpu_time"] * scale[merged["time_unit"]], merged)
     return table
 
 
@@ -44,7 +54,8 @@ def step_section(report):
     def pick(prefix):
         return [(name, v) for name, v in table.items() if name.startswith(prefix)]
 
-    lines += ["**Whole step** (1000 steps per iteration, sample steps and their measurements included):", "",
+    lines += ["**Whole step** (1000 steps per iteration, sample steps and their measurements included; "
+              "medians of the repetitions where the benchmark was repeated):", "",
               "| benchmark | ns / particle-step | M particle-steps / CPU s | steps per rebuild |",
               "|---|---:|---:|---:|"]
     for name, (ns, b) in pick("BM_ShearStep/"):
@@ -134,8 +145,10 @@ def main():
         parts += ["## Time to accuracy", "", time_to_accuracy.render(tta)]
     step = load("engine_step_bench.json")
     scaling = load("engine_step_bench_scaling.json")
-    if step and scaling:  # the scaling run is a separate benchmark invocation
-        step["benchmarks"] += [b for b in scaling["benchmarks"] if b["name"].startswith("BM_ShearStepScaling")]
+    if step and scaling:  # a separate invocation with repetitions: its benchmarks replace the single runs
+        repeated = {b.get("run_name", b["name"]) for b in scaling["benchmarks"]}
+        step["benchmarks"] = [b for b in step["benchmarks"] if b.get("run_name", b["name"]) not in repeated]
+        step["benchmarks"] += scaling["benchmarks"]
     if step:
         parts += ["## The step, its stages, scaling and skips", "", step_section(step)]
     memory = load("memory.json")
