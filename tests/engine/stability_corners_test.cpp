@@ -64,7 +64,14 @@ INSTANTIATE_TEST_SUITE_P(
     Corners, StabilityCorner,
     ::testing::Values(
         Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }},
-        Corner{"stiff_S1e4", [](RunParameters& p) { p.point.stiffness = 1e4; }},
+        Corner{"stiff_S1e4",
+               [](RunParameters& p) {
+                 p.point.stiffness = 1e4;
+                 // Stiff contacts load the wall in sharp impulses: over the default 0.2-strain
+                 // window its mean load scatters by 5 % (tails to 15 %) from seed to seed, over
+                 // 0.8 strain by 1 % (measured over 8 seeds).
+                 p.convergence.max_strain = 0.9;
+               }},
         Corner{"gaseous_I0_5",
                [](RunParameters& p) {
                  p.point.inertial_number = 0.5;
