@@ -32,9 +32,6 @@ struct CundallStrack {
     // A contact without normal force carries no friction and is not counted as sliding.
     return {ft, xi, cap > 0.0 && std::abs(ft) >= cap * (1.0 - 1e-9)};
   }
-
-  // ½ F_t² / k_t = ½ k_t ξ²
-  double energy(double spring) const { return 0.5 * kt * spring * spring; }
 };
 
 }  // namespace granular::engine::contact

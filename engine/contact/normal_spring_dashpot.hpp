@@ -13,14 +13,6 @@ struct NormalSpringDashpot {
     const double f = kn * overlap + gamma_n * overlap_rate;
     return f > 0.0 ? f : 0.0;
   }
-
-  // Power taken out of the motion beyond the spring's storage: (F_n − k_n δ) δ̇.
-  double dissipated_power(double force, double overlap, double overlap_rate) const {
-    return (force - kn * overlap) * overlap_rate;
-  }
-
-  // ½ k_n δ²
-  double energy(double overlap) const { return 0.5 * kn * overlap * overlap; }
 };
 
 }  // namespace granular::engine::contact
