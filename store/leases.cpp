@@ -52,13 +52,14 @@ WHERE (r.status = 'pending'
   AND EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
               WHERE cr.run_id = r.run_id AND c.status = 'active'
                 AND (?2 IS NULL OR c.id = ?2))
+  AND (?3 IS NULL OR r.run_id = ?3)
 )sql";
   static const std::string by_cost = ready + "ORDER BY r.cost, r.run_id LIMIT 1";
   static const std::string by_priority = ready + "ORDER BY r.priority DESC, r.cost, r.run_id LIMIT 1";
 
   sqlite::Transaction transaction(db);
   sqlite::Statement select(db, request.order == ClaimOrder::priority ? by_priority : by_cost);
-  if (!select.bind_all(now, request.campaign).step()) return std::nullopt;
+  if (!select.bind_all(now, request.campaign, request.run_id).step()) return std::nullopt;
   ClaimedRun claimed;
   claimed.lease.run_id = select.text(0);
   claimed.parameters = codec::read_parameters(select, 1);

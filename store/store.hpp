@@ -126,6 +126,9 @@ struct ClaimRequest {
   std::chrono::milliseconds lease{0};
   ClaimOrder order = ClaimOrder::cheapest_first;
   std::optional<std::int64_t> campaign;    // only this campaign's runs (`granular run`)
+  // Only this run (`granular run` claims the run its plan scheduled: with several jobs, "the
+  // next ready run" would race between its threads).
+  std::optional<std::string> run_id = std::nullopt;
 };
 
 // What a write from a worker did. Anything but `stored` changed nothing.

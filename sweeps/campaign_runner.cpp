@@ -57,11 +57,11 @@ Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<
   store::ClaimRequest request;
   request.worker = "run-" + std::to_string(getpid()) + "/" + std::to_string(next_worker_++);
   request.campaign = campaign_id_;
-  // The plan and the store order ready runs the same way (cost, then run id), and this process
-  // is the campaign's only claimer: the claimed run is the ticket's.
+  request.run_id = ticket.id;
+  // The ticket's run is ready unless another process took it (this process is meant to be the
+  // campaign's only claimer): that is a conflict, and the campaign stops.
   auto claimed = store_.with([&](store::Store& s) { return s.claim_next_run(request); });
-  if (!claimed || claimed->lease.run_id != ticket.id) {
-    if (claimed) store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
+  if (!claimed) {
     conflict_ = true;
     return Outcome::interrupted;
   }

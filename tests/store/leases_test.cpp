@@ -49,6 +49,22 @@ TEST_F(Leases, ClaimIsLimitedToTheRequestedCampaign) {
   EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id}));
 }
 
+TEST_F(Leases, ClaimOfOneRunTakesThatRunOrNothing) {
+  Store store = open();
+  const auto expensive = point(10000, 0.001, 0);
+  const auto cheap = point(100, 0.1, 0);
+  const auto c = store.create_campaign("c", "{}", std::vector{expensive, cheap});
+  // The dearer run, although the cheaper one would come first.
+  const auto dear = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, engine::run_identity(expensive)});
+  ASSERT_TRUE(dear);
+  EXPECT_EQ(dear->lease.run_id, engine::run_identity(expensive));
+  // Taken already: nothing (not the next ready run).
+  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, engine::run_identity(expensive)}));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, std::string("no-such-run")}));
+  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, {}})->lease.run_id,
+            engine::run_identity(cheap));
+}
+
 TEST_F(Leases, ExpiredLeaseIsHandedToAnotherWorkerWithTheCheckpoint) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
