@@ -67,15 +67,17 @@ struct DissipativeForces {
 
 // The listed pairs that overlap at this step, with their geometry (scratch of the pair loop,
 // rebuilt every step, not part of the state). Sized to the pair list; the first `count` are used.
+// The narrow phase writes r_j − r_i and its square length; the normals pass turns them, in
+// place, into the unit normal n (i -> j) and the distance r: one set of arrays to stream, not two.
 struct TouchingPairs {
   std::vector<std::int32_t> pair;  // index into PairList
-  std::vector<double> dx, dy, r2;  // r_j − r_i (nearest image) and its square length
-  std::vector<double> nx, ny, r;   // unit normal i -> j and the distance
+  std::vector<double> nx, ny;      // r_j − r_i (nearest image), then n
+  std::vector<double> r;           // |r_j − r_i|², then |r_j − r_i|
   std::size_t count = 0;
   void resize(std::size_t pairs) {
     if (pair.size() >= pairs) return;
     pair.resize(pairs);
-    for (auto* v : {&dx, &dy, &r2, &nx, &ny, &r}) v->resize(pairs);
+    for (auto* v : {&nx, &ny, &r}) v->resize(pairs);
   }
 };
 

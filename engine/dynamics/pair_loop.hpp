@@ -60,9 +60,9 @@ void find_touching_pairs(System& s) {
   TouchingPairs& t = s.touching;
   t.resize(pairs);
   std::int32_t* __restrict index = t.pair.data();
-  double* __restrict tdx = t.dx.data();
-  double* __restrict tdy = t.dy.data();
-  double* __restrict tr2 = t.r2.data();
+  double* __restrict tdx = t.nx.data();
+  double* __restrict tdy = t.ny.data();
+  double* __restrict tr2 = t.r.data();
   const double width = s.constants.width, half_width = 0.5 * width;
 
   std::size_t count = 0;
@@ -86,24 +86,21 @@ void find_touching_pairs(System& s) {
   t.count = count;
 }
 
-// n = (r_j − r_i)/r for the touching pairs: independent iterations over contiguous arrays. The
-// arrays are restrict parameters, not restrict locals: gcc 12 honours only the former, and with
-// six streams it gives up on run-time alias checks.
-inline void contact_normals(std::size_t count, const double* __restrict dx, const double* __restrict dy,
-                            const double* __restrict r2, double* __restrict nx, double* __restrict ny,
-                            double* __restrict r) {
+// n = (r_j − r_i)/r and r for the touching pairs, in place: independent iterations over
+// contiguous arrays. The arrays are restrict parameters, not restrict locals: gcc 12 honours only
+// the former.
+inline void contact_normals(std::size_t count, double* __restrict x, double* __restrict y,
+                            double* __restrict length) {
   for (std::size_t n = 0; n < count; ++n) {
-    const double distance = std::sqrt(r2[n]);
-    r[n] = distance;
+    const double distance = std::sqrt(length[n]);
     const double inverse_r = 1.0 / distance;
-    nx[n] = dx[n] * inverse_r;
-    ny[n] = dy[n] * inverse_r;
+    length[n] = distance;
+    x[n] *= inverse_r;
+    y[n] *= inverse_r;
   }
 }
 
-inline void contact_normals(TouchingPairs& t) {
-  contact_normals(t.count, t.dx.data(), t.dy.data(), t.r2.data(), t.nx.data(), t.ny.data(), t.r.data());
-}
+inline void contact_normals(TouchingPairs& t) { contact_normals(t.count, t.nx.data(), t.ny.data(), t.r.data()); }
 
 // Accounting = true also collects, per body, the non-stored part of the contact forces, which
 // engine/dynamics/energy_ledger.hpp turns into the energy dissipated at full-step velocities
@@ -182,8 +179,8 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
       ux[j] -= wx;
       uy[j] -= wy;
     }
-    observe(ContactRecord{i, j, nx, ny, touching.dx[n], touching.dy[n], fn, ft, overlap, Frictional ? spring[k] : 0.0,
-                          sliding});
+    observe(ContactRecord{i, j, nx, ny, nx * touching.r[n], ny * touching.r[n], fn, ft, overlap,
+                          Frictional ? spring[k] : 0.0, sliding});
   }
   PairLoopTotals totals;
   totals.worst_overlap_excess = worst_excess;
