@@ -4,8 +4,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(source ${BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE granular_engine benchmark::benchmark Threads::Threads)
   # The stage benchmarks instantiate the engine's header templates (the pair loop) here: compile
-  # them as the engine is compiled (engine/CMakeLists.txt), or they would time other code.
-  target_compile_options(${name} PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=${GRANULAR_MARCH}>)
+  # them as the engine is compiled (granular_engine_codegen), or they would time other code.
+  target_link_libraries(${name} PRIVATE granular_engine granular_engine_codegen benchmark::benchmark Threads::Threads)
 endforeach()

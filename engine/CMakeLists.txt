@@ -10,5 +10,9 @@ target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # of one binary is still bit-reproducible. `granular` checks the CPU at start-up
 # (server/main.cpp). For an older CPU: -DGRANULAR_MARCH=x86-64-v2.
 set(GRANULAR_MARCH "x86-64-v3" CACHE STRING "-march of the engine in Release builds")
-target_compile_options(granular_engine PRIVATE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=${GRANULAR_MARCH}>)
+# The engine's code generation as a target of its own, so that whatever else compiles the
+# engine's header templates (bench/) compiles them the same way.
+add_library(granular_engine_codegen INTERFACE)
+target_compile_options(granular_engine_codegen INTERFACE -fno-math-errno $<$<CONFIG:Release>:-O3 -march=${GRANULAR_MARCH}>)
+target_link_libraries(granular_engine PRIVATE granular_engine_codegen)
 target_compile_definitions(granular_engine PUBLIC $<$<CONFIG:Release>:GRANULAR_ENGINE_MARCH="${GRANULAR_MARCH}">)

@@ -21,13 +21,15 @@
 #include <vector>
 
 #include "store/store.hpp"
-
-extern char** environ;
+#include "tests/e2e/process.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using e2e_process::slurp;
+using e2e_process::spawn;
+using e2e_process::wait_for;
 
 // Four small runs (N = 150, strain 1.5) that take a few seconds in all.
 constexpr const char* kSweep = R"({
@@ -55,38 +57,6 @@ class Workspace {
   fs::path dir_;
 };
 
-// Starts `granular args...` with stdout and stderr to files; returns the pid.
-pid_t spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
-  std::vector<std::string> argv_text = {GRANULAR_BINARY};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(rc, 0) << "cannot start " << GRANULAR_BINARY;
-  return pid;
-}
-
-// Waits for the process; returns its exit code, or 128 + signal.
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 int run_to_end(const Workspace& w, const std::string& db) {
   return wait_for(spawn({"run", w.sweep(), "--db", db, "--jobs", "2", "--checkpoint-seconds", "0.2"},
                         w.path("run.out"), w.path("run.err")));
@@ -94,6 +64,7 @@ int run_to_end(const Workspace& w, const std::string& db) {
 
 // The exported statistics without the wall-clock fields (they differ from run to run).
 json exported(const Workspace& w, const std::string& db) {
+  fs::remove(w.path("export.json"));  // spawn appends
   int rc = wait_for(spawn({"export", "--db", db, "--campaign", "resume-test", "--format", "json"},
                           w.path("export.json"), w.path("export.err")));
   EXPECT_EQ(rc, 0) << slurp(w.path("export.err"));

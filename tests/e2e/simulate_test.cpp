@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "server/subprocess.hpp"
+#include "tests/design_keys.hpp"
 
 namespace {
 
@@ -62,34 +63,8 @@ TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
   const std::string status = json.at("status");
   EXPECT_TRUE(status == "converged" || status == "unconverged") << status;
   // DESIGN.md §3 keys, and the error of every estimate among them
-  for (const char* key : {"S",
-                          "I_target",
-                          "I",
-                          "mu_p",
-                          "strain",
-                          "steps",
-                          "mu",
-                          "mu_err",
-                          "mu_top",
-                          "mu_bot",
-                          "mu_bulk",
-                          "phi",
-                          "phi_err",
-                          "Z",
-                          "Z_nr",
-                          "zeta",
-                          "dZ",
-                          "dEk",
-                          "Ep",
-                          "dEp",
-                          "H",
-                          "dH",
-                          "dEg",
-                          "dGamma",
-                          "slip",
-                          "wall_seconds",
-                          "particle_steps_per_second",
-                          "I_err",
+  std::vector<std::string> keys(granular::testing::kDesignNumericKeys.begin(), granular::testing::kDesignNumericKeys.end());
+  for (const char* key : {"I_err",
                           "mu_top_err",
                           "mu_bot_err",
                           "mu_bulk_err",
@@ -102,7 +77,9 @@ TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
                           "H_err",
                           "slip_bottom",
                           "slip_top",
-                          "wall_pressure_ratio"}) {
+                          "wall_pressure_ratio"})
+    keys.push_back(key);
+  for (const std::string& key : keys) {
     ASSERT_TRUE(json.contains(key)) << key;
     ASSERT_TRUE(json[key].is_number()) << key << " = " << json[key].dump();
     EXPECT_TRUE(std::isfinite(json[key].get<double>())) << key;

@@ -25,13 +25,16 @@
 #include <vector>
 
 #include "store/store.hpp"
-
-extern char** environ;
+#include "tests/e2e/process.hpp"
 
 namespace worker_harness {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using e2e_process::slurp;
+using e2e_process::spawn;
+using e2e_process::wait_at_most;
+using e2e_process::wait_for;
 
 // Four small runs (N = 150, height 12, strain 15) of a few seconds each, so that checkpoints every 0.3 s
 // land mid-run.
@@ -44,13 +47,6 @@ constexpr const char* kSweep = R"({
 })";
 constexpr int kRuns = 4;
 constexpr const char* kToken = "s3cret-token";
-
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 class Workspace {
  public:
@@ -70,45 +66,6 @@ class Workspace {
  private:
   fs::path dir_;
 };
-
-// Starts `granular args...` with stdout and stderr appended to files; returns the pid.
-inline pid_t spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
-  std::vector<std::string> argv_text = {GRANULAR_BINARY};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  pid_t pid = 0;
-  int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  EXPECT_EQ(rc, 0) << "cannot start " << GRANULAR_BINARY;
-  return pid;
-}
-
-// Exit code, or 128 + signal.
-inline int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-// Exit code if the process ended within `limit`, else none (it is then killed).
-inline std::optional<int> wait_at_most(pid_t pid, std::chrono::seconds limit) {
-  auto deadline = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < deadline) {
-    int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid)
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  kill(pid, SIGKILL);
-  wait_for(pid);
-  return std::nullopt;
-}
 
 inline int free_port() {
   int fd = socket(AF_INET, SOCK_STREAM, 0);

@@ -1,5 +1,6 @@
 // The single JSON/CSV mapping of a run's statistics.
 #include "server/results_json.hpp"
+#include "tests/design_keys.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,35 +38,8 @@ TEST(ResultsJson, EveryEstimateCarriesItsErrorAndTheDesignKeysArePresent) {
   EXPECT_DOUBLE_EQ(json.at("slip").get<double>(), 0.04);
   EXPECT_EQ(json.at("gamma_pdf").at("edges").size(), 3u);
   EXPECT_DOUBLE_EQ(json.at("gamma_pdf").at("density")[1].get<double>(), 0.05);
-  for (const char* key : {"S",
-                          "I_target",
-                          "I",
-                          "mu_p",
-                          "status",
-                          "strain",
-                          "steps",
-                          "mu",
-                          "mu_err",
-                          "mu_top",
-                          "mu_bot",
-                          "mu_bulk",
-                          "phi",
-                          "phi_err",
-                          "Z",
-                          "Z_nr",
-                          "zeta",
-                          "dZ",
-                          "dEk",
-                          "Ep",
-                          "dEp",
-                          "H",
-                          "dH",
-                          "dEg",
-                          "dGamma",
-                          "slip",
-                          "wall_seconds",
-                          "particle_steps_per_second"})
-    EXPECT_TRUE(json.contains(key)) << key;
+  EXPECT_TRUE(json.contains("status"));
+  for (const char* key : granular::testing::kDesignNumericKeys) EXPECT_TRUE(json.contains(key)) << key;
 }
 
 TEST(ResultsJson, UnmeasuredValuesAreNullNotNaN) {
