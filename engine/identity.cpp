@@ -3,13 +3,17 @@
 #include <charconv>
 #include <cstdint>
 
+#include <type_traits>
+#include <variant>
+
+#include "engine/schema/parameter_fields.hpp"
 #include "engine/version.hpp"
 
 namespace granular::engine {
 
 namespace {
 
-void append(std::string& text, const char* key, double value) {
+void append(std::string& text, std::string_view key, double value) {
   // −0 and +0 are the same physical parameter: one identity. (x + 0.0 turns −0 into +0.)
   value += 0.0;
   char buffer[32];
@@ -17,34 +21,39 @@ void append(std::string& text, const char* key, double value) {
   text.append(key).append("=").append(buffer, end).append(";");
 }
 
-void append(std::string& text, const char* key, std::uint64_t value) {
+void append(std::string& text, std::string_view key, std::uint64_t value) {
   char buffer[24];
   const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
   text.append(key).append("=").append(buffer, end).append(";");
 }
 
+// "key=value;" for every field of the table that `included` selects, in the table's order.
+template <class Included>
+std::string field_text(const RunParameters& p, Included included) {
+  std::string text = std::string(kEngineVersion) + ";";
+  for (const schema::ParameterField& field : schema::parameter_fields()) {
+    if (!included(field)) continue;
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, double>)
+            append(text, field.name, *member);
+          else
+            append(text, field.name, static_cast<std::uint64_t>(*member));
+        },
+        field.member(const_cast<RunParameters&>(p)));
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string canonical_text(const RunParameters& p) {
-  std::string text = std::string(kEngineVersion) + ";";
-  append(text, "S", p.point.stiffness);
-  append(text, "I", p.point.inertial_number);
-  append(text, "mu_p", p.point.friction);
-  append(text, "grains", static_cast<std::uint64_t>(p.system.grains));
-  append(text, "height", p.system.height);
-  append(text, "polydispersity", p.system.polydispersity);
-  append(text, "restitution", p.system.restitution);
-  append(text, "kt_over_kn", p.system.kt_over_kn);
-  append(text, "seed", p.system.seed);
-  append(text, "dt_fraction", p.system.dt_fraction);
-  append(text, "bulk_margin", p.system.bulk_margin);
-  append(text, "wall_mass_ratio", p.system.wall_mass_ratio);
-  append(text, "transient_strain", p.convergence.transient_strain);
-  append(text, "min_strain", p.convergence.min_strain);
-  append(text, "rel_tol", p.convergence.rel_tol);
-  append(text, "sample_strain", p.measure.sample_strain);
-  append(text, "gamma_pdf", static_cast<std::uint64_t>(p.measure.gamma_pdf ? 1 : 0));
-  return text;
+  return field_text(p, [](const schema::ParameterField& field) { return field.identity; });
+}
+
+std::string preparation_text(const RunParameters& p) {
+  return field_text(p, [](const schema::ParameterField& field) { return field.preparation; });
 }
 
 std::string run_identity(const RunParameters& parameters) {

@@ -14,6 +14,10 @@ namespace granular::engine {
 // asking for more strain) keeps the run's identity.
 std::string canonical_text(const RunParameters& parameters);
 
+// The same text over the fields the prepared packing depends on (the table's `preparation`
+// column): two runs with the same preparation text can share one packing.
+std::string preparation_text(const RunParameters& parameters);
+
 // 16 lower-case hex digits: FNV-1a 64 of canonical_text(parameters).
 std::string run_identity(const RunParameters& parameters);
 

@@ -1,5 +1,6 @@
 #pragma once
-// The physical parameters of one run, in the units of DESIGN.md §2:
+// The physical parameters of one run (their defaults; names, units, ranges and what each one
+// affects are in the table engine/schema/parameter_fields.cpp), in the units of DESIGN.md §2:
 // mean grain diameter d = 1, mean grain mass m = 1, confining pressure P = 1.
 // Then the stiffness S = k_n / P is k_n itself and the inertial number I = γ̇ sqrt(m/P) is γ̇.
 #include <cstdint>
@@ -46,10 +47,9 @@ struct RunParameters {
   MeasureParameters measure;
 };
 
-// A parameter that breaks a rule. `field` is the canonical snake_case name used in sweep files
-// ("S", "I", "mu_p", "grains", "height", "polydispersity", "restitution", "kt_over_kn", "seed",
-// "dt_fraction", "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",
-// "max_strain", "rel_tol", "sample_strain"); the edges translate it to a flag or a JSON path.
+// A parameter that breaks a rule. `field` is the canonical snake_case name of the parameter
+// table (engine/schema/parameter_fields.hpp), used in sweep files; the edges translate it to a
+// flag or a JSON path.
 class ParameterError : public std::invalid_argument {
  public:
   ParameterError(std::string field, std::string value, std::string rule)

@@ -1,5 +1,6 @@
 #pragma once
-// Plain results of a run: every statistic with its block-averaging standard error.
+// Plain results of a run: every statistic with its block-averaging standard error. Each one
+// has its line in the table engine/schema/statistic_fields.cpp (key, unit, meaning).
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -47,6 +48,8 @@ struct RunResults {
   Estimate non_rattler_fraction;
   double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
+  // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile.
+  double slip = NaN();
   double wall_pressure_ratio = NaN();            // <P_wall>/P
   double energy_balance_residual = NaN();        // (W_walls − D − ΔE)/W_walls over the window
   GammaHistogram gamma_pdf;

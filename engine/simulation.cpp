@@ -19,6 +19,7 @@
 #include "engine/measure/profile.hpp"
 #include "engine/measure/stress.hpp"
 #include "engine/neighbour/verlet_list.hpp"
+#include "engine/schema/parameter_fields.hpp"
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/convergence.hpp"
 
@@ -410,6 +411,7 @@ struct Simulation::State {
       r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
       r.slip_bottom = block_average(slip_bottom).mean;
       r.slip_top = block_average(slip_top).mean;
+      r.slip = r.slip_bottom + r.slip_top;
     }
     if (window_steps > 0) {
       r.wall_pressure_ratio = window_top_fy_sum / static_cast<double>(window_steps) / load();
@@ -469,22 +471,17 @@ struct Simulation::State {
     start_shear();
   }
 
+  // Every field the table marks `preparation` must match (grains, height, polydispersity, S,
+  // mu_p, seed, e, k_t/k_n, dt_fraction, wall_mass_ratio): the packing was integrated with them.
   void check_same_preparation(const RunParameters& made_for) const {
-    const auto& a = made_for;
-    const auto& b = parameters;
-    auto mismatch = [](const char* field, double was, double is) {
+    for (const schema::ParameterField& field : schema::parameter_fields()) {
+      if (!field.preparation) continue;
+      const double was = schema::value_of(field, made_for), is = schema::value_of(field, parameters);
+      if (was == is) continue;
       std::ostringstream out;
-      out << "prepared packing: made with " << field << " = " << was << ", this run has " << is;
+      out << "prepared packing: made with " << field.name << " = " << was << ", this run has " << is;
       throw CheckpointError(out.str());
-    };
-    if (a.system.grains != b.system.grains) mismatch("grains", a.system.grains, b.system.grains);
-    if (a.system.height != b.system.height) mismatch("height", a.system.height, b.system.height);
-    if (a.system.polydispersity != b.system.polydispersity)
-      mismatch("polydispersity", a.system.polydispersity, b.system.polydispersity);
-    if (a.point.stiffness != b.point.stiffness) mismatch("S", a.point.stiffness, b.point.stiffness);
-    if (a.point.friction != b.point.friction) mismatch("mu_p", a.point.friction, b.point.friction);
-    if (a.system.seed != b.system.seed)
-      mismatch("seed", static_cast<double>(a.system.seed), static_cast<double>(b.system.seed));
+    }
   }
 };
 

@@ -1,6 +1,11 @@
 #include "server/results_json.hpp"
 
 #include <cmath>
+#include <type_traits>
+#include <variant>
+
+#include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
 
 namespace granular::server {
 namespace {
@@ -10,59 +15,48 @@ nlohmann::json number(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
+// A parameter's key in the output: its table name, except where a measured statistic or the
+// histogram has that name (the measured I, the gap H, the gamma_pdf histogram).
+std::string output_key(const engine::schema::ParameterField& field) {
+  if (field.name == "I") return "I_target";
+  if (field.name == "height") return "height_target";
+  if (field.name == "gamma_pdf") return "gamma_pdf_measured";
+  return std::string(field.name);
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
     const engine::RunParameters& parameters, const engine::RunResults& results,
     const RunCost& cost) {
   std::vector<std::pair<std::string, nlohmann::json>> fields;
-  auto scalar = [&](const char* key, double value) { fields.emplace_back(key, number(value)); };
-  auto estimate = [&](const std::string& key, const engine::Estimate& e) {
-    fields.emplace_back(key, number(e.mean));
-    fields.emplace_back(key + "_err", number(e.error));
-  };
-  const auto& point = parameters.point;
-  const auto& system = parameters.system;
-  scalar("S", point.stiffness);
-  scalar("I_target", point.inertial_number);
-  scalar("mu_p", point.friction);
-  fields.emplace_back("grains", system.grains);
-  scalar("height_target", system.height);
-  fields.emplace_back("seed", system.seed);
+  // The run's parameters (engine/schema/parameter_fields.hpp), then its outcome, then every
+  // statistic (engine/schema/statistic_fields.hpp), then the cost.
+  for (const auto& field : engine::schema::parameter_fields()) {
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, double>)
+            fields.emplace_back(output_key(field), number(*member));
+          else
+            fields.emplace_back(output_key(field), *member);
+        },
+        field.member(const_cast<engine::RunParameters&>(parameters)));
+  }
   fields.emplace_back("status", engine::to_string(results.status));
   fields.emplace_back("message", results.message);
-  scalar("strain", results.strain);
-  scalar("transient_strain", parameters.convergence.transient_strain);
   fields.emplace_back("steps", results.steps);
   fields.emplace_back("preparation_steps", results.preparation_steps);
-  scalar("dt", results.dt);
-  scalar("wall_mass", results.wall_mass);
-  estimate("I", results.I);
-  estimate("mu", results.mu);
-  estimate("mu_top", results.mu_top);
-  estimate("mu_bot", results.mu_bot);
-  estimate("mu_bulk", results.mu_bulk);
-  estimate("phi", results.phi);
-  estimate("Z", results.Z);
-  estimate("Z_nr", results.Z_nr);
-  estimate("non_rattler_fraction", results.non_rattler_fraction);
-  estimate("zeta", results.zeta);
-  estimate("dZ", results.dZ);
-  estimate("dEk", results.dEk);
-  estimate("Ep", results.Ep);
-  scalar("dEp", results.dEp);
-  estimate("H", results.H);
-  scalar("dH", results.dH);
-  scalar("dEg", results.dEg);
-  scalar("dGamma", results.dGamma);
-  // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile
-  scalar("slip", results.slip_bottom + results.slip_top);
-  scalar("slip_bottom", results.slip_bottom);
-  scalar("slip_top", results.slip_top);
-  scalar("wall_pressure_ratio", results.wall_pressure_ratio);
-  scalar("energy_balance_residual", results.energy_balance_residual);
-  scalar("wall_seconds", cost.wall_seconds);
-  scalar("particle_steps_per_second", cost.particle_steps_per_second);
+  for (const auto& field : engine::schema::statistic_fields()) {
+    if (field.estimate) {
+      fields.emplace_back(std::string(field.key), number((results.*field.estimate).mean));
+      fields.emplace_back(std::string(field.key) + "_err", number((results.*field.estimate).error));
+    } else {
+      fields.emplace_back(std::string(field.key), number(results.*field.scalar));
+    }
+  }
+  fields.emplace_back("wall_seconds", number(cost.wall_seconds));
+  fields.emplace_back("particle_steps_per_second", number(cost.particle_steps_per_second));
   return fields;
 }
 
@@ -87,19 +81,11 @@ nlohmann::json results_to_json(const engine::RunParameters& parameters,
 
 nlohmann::json series_to_json(const engine::RunResults& results) {
   nlohmann::json series = nlohmann::json::object();
-  auto column = [&](const char* key, double engine::Sample::*member) {
+  for (const auto& field : engine::schema::sample_fields()) {
     nlohmann::json values = nlohmann::json::array();
-    for (const engine::Sample& sample : results.series) values.push_back(number(sample.*member));
-    series[key] = std::move(values);
-  };
-  column("strain", &engine::Sample::strain);
-  column("mu", &engine::Sample::mu);
-  column("mu_bulk", &engine::Sample::mu_bulk);
-  column("phi", &engine::Sample::phi);
-  column("Z", &engine::Sample::Z);
-  column("H", &engine::Sample::H);
-  column("Ek", &engine::Sample::Ek);
-  column("Ep", &engine::Sample::Ep);
+    for (const engine::Sample& sample : results.series) values.push_back(number(sample.*field.member));
+    series[std::string(field.key)] = std::move(values);
+  }
   return series;
 }
 

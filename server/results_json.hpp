@@ -3,13 +3,12 @@
 // shows per-run statistics (`granular simulate --json`, campaign export, the HTTP API) uses it,
 // so the keys are the same everywhere (DESIGN.md §3).
 //
-// Keys: the state point (S, I_target, mu_p) and system (grains, height_target, seed), the outcome
-// (status, message, strain, transient_strain, steps, preparation_steps, dt, wall_mass), every
-// Estimate as `key` and `key_err` (mu, mu_top, mu_bot, mu_bulk, phi, I, Z, Z_nr, zeta, dZ, dEk, Ep,
-// H), the fluctuation amplitudes (dEp, dH, dEg, dGamma), the wall checks (slip = slip_bottom +
-// slip_top, the share of V taken up at the walls rather than by the bulk; wall_pressure_ratio;
-// energy_balance_residual), the cost (wall_seconds, particle_steps_per_second over the shear
-// phase), and gamma_pdf {edges, density}. A value that was not measured (NaN) is written as null.
+// Keys, in order: every parameter of engine/schema/parameter_fields.hpp under its table name
+// (I and height as I_target and height_target, the gamma_pdf flag as gamma_pdf_measured, since
+// the measured I, H and the histogram own those names); the outcome (status, message, steps,
+// preparation_steps); every statistic of engine/schema/statistic_fields.hpp (an estimate as
+// `key` and `key_err`); the cost (wall_seconds, particle_steps_per_second over the shear phase);
+// and gamma_pdf {edges, density}. A value that was not measured (NaN) is written as null.
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>

@@ -3,6 +3,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <type_traits>
+#include <variant>
+
+#include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "engine/version.hpp"
 
 namespace granular::store::codec {
@@ -12,62 +17,16 @@ namespace {
 using engine::RunResults;
 using engine::Sample;
 
-struct EstimateColumn {
-  const char* name;  // the mean's column; the error's is name + "_err"
-  engine::Estimate RunResults::*member;
-};
-constexpr EstimateColumn kEstimates[] = {
-    {"mu", &RunResults::mu},   {"mu_top", &RunResults::mu_top}, {"mu_bot", &RunResults::mu_bot},
-    {"mu_bulk", &RunResults::mu_bulk}, {"phi", &RunResults::phi}, {"I", &RunResults::I},
-    {"Z", &RunResults::Z},     {"Z_nr", &RunResults::Z_nr},     {"zeta", &RunResults::zeta},
-    {"dZ", &RunResults::dZ},   {"dEk", &RunResults::dEk},       {"Ep", &RunResults::Ep},
-    {"H", &RunResults::H},     {"non_rattler_fraction", &RunResults::non_rattler_fraction},
-};
-
-struct ScalarColumn {
-  const char* name;
-  double RunResults::*member;
-};
-constexpr ScalarColumn kScalars[] = {
-    {"strain", &RunResults::strain},
-    {"dt", &RunResults::dt},
-    {"wall_mass", &RunResults::wall_mass},
-    {"dEp", &RunResults::dEp},
-    {"dH", &RunResults::dH},
-    {"dEg", &RunResults::dEg},
-    {"dGamma", &RunResults::dGamma},
-    {"slip_bottom", &RunResults::slip_bottom},
-    {"slip_top", &RunResults::slip_top},
-    {"wall_pressure_ratio", &RunResults::wall_pressure_ratio},
-    {"energy_balance_residual", &RunResults::energy_balance_residual},
-};
-
-struct SampleColumn {
-  const char* name;
-  double Sample::*member;
-};
-constexpr SampleColumn kSampleColumns[] = {
-    {"strain", &Sample::strain}, {"mu", &Sample::mu}, {"mu_bulk", &Sample::mu_bulk},
-    {"phi", &Sample::phi},       {"Z", &Sample::Z},   {"H", &Sample::H},
-    {"Ek", &Sample::Ek},         {"Ep", &Sample::Ep},
-};
-
-constexpr const char* kParameterColumns[] = {
-    "S",           "I",           "mu_p",            "grains",           "height",
-    "polydispersity", "restitution", "kt_over_kn",   "seed",             "dt_fraction",
-    "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",   "max_strain",
-    "rel_tol",     "sample_strain", "gamma_pdf",
-};
-
 constexpr const char* kRunStateColumns[] = {
     "status",     "attempts",   "message",    "worker",      "lease_id", "lease_expires",
     "created_at", "updated_at", "started_at", "finished_at", "strain",   "priority",
     "cost",
 };
 
-std::string join(std::string_view alias, std::span<const char* const> names) {
+template <class Names>
+std::string join(std::string_view alias, const Names& names) {
   std::string list;
-  for (const char* name : names) {
+  for (const auto& name : names) {
     if (!list.empty()) list += ", ";
     if (!alias.empty()) list.append(alias).append(".");
     list += name;
@@ -81,19 +40,24 @@ std::string placeholders(int count) {
   return list;
 }
 
-std::vector<const char*> statistics_names() {
-  std::vector<const char*> names = {"run_id", "status", "message", "steps", "preparation_steps"};
-  for (const auto& column : kScalars) names.push_back(column.name);
+// The run-level columns ahead of the statistics table's.
+constexpr const char* kResultHeadColumns[] = {"run_id", "status", "message", "steps", "preparation_steps"};
+
+// Every column of run_statistics, in the order read_statistics and write_statistics use:
+// the head, then each statistic (an estimate as key, key_err).
+std::vector<std::string> statistics_names() {
+  std::vector<std::string> names(std::begin(kResultHeadColumns), std::end(kResultHeadColumns));
+  for (const auto& field : engine::schema::statistic_fields()) {
+    names.emplace_back(field.key);
+    if (field.estimate) names.push_back(std::string(field.key) + "_err");
+  }
   return names;
 }
 
-std::string statistics_list(std::string_view alias) {
-  std::string list = join(alias, statistics_names());
-  for (const auto& column : kEstimates) {
-    const std::string prefix = alias.empty() ? "" : std::string(alias) + ".";
-    list += ", " + prefix + column.name + ", " + prefix + column.name + "_err";
-  }
-  return list;
+std::vector<std::string> parameter_names() {
+  std::vector<std::string> names;
+  for (const auto& field : engine::schema::parameter_fields()) names.emplace_back(field.name);
+  return names;
 }
 
 engine::RunStatus result_status_from(std::string_view text) {
@@ -116,7 +80,7 @@ const char* result_status_name(engine::RunStatus status) {
 
 }  // namespace
 
-std::string parameter_columns(std::string_view alias) { return join(alias, kParameterColumns); }
+std::string parameter_columns(std::string_view alias) { return join(alias, parameter_names()); }
 
 std::string run_columns(std::string_view alias) {
   const std::string prefix = alias.empty() ? "" : std::string(alias) + ".";
@@ -126,24 +90,20 @@ std::string run_columns(std::string_view alias) {
 engine::RunParameters read_parameters(const sqlite::Statement& row, int first) {
   engine::RunParameters p;
   int c = first;
-  p.point.stiffness = row.real(c++);
-  p.point.inertial_number = row.real(c++);
-  p.point.friction = row.real(c++);
-  p.system.grains = static_cast<int>(row.integer(c++));
-  p.system.height = row.real(c++);
-  p.system.polydispersity = row.real(c++);
-  p.system.restitution = row.real(c++);
-  p.system.kt_over_kn = row.real(c++);
-  p.system.seed = static_cast<std::uint64_t>(row.integer(c++));
-  p.system.dt_fraction = row.real(c++);
-  p.system.bulk_margin = row.real(c++);
-  p.system.wall_mass_ratio = row.real(c++);
-  p.convergence.transient_strain = row.real(c++);
-  p.convergence.min_strain = row.real(c++);
-  p.convergence.max_strain = row.real(c++);
-  p.convergence.rel_tol = row.real(c++);
-  p.measure.sample_strain = row.real(c++);
-  p.measure.gamma_pdf = row.integer(c++) != 0;
+  for (const auto& field : engine::schema::parameter_fields()) {
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, double>)
+            *member = row.real(c);
+          else if constexpr (std::is_same_v<Value, bool>)
+            *member = row.integer(c) != 0;
+          else
+            *member = static_cast<Value>(row.integer(c));
+        },
+        field.member(p));
+    ++c;
+  }
   return p;
 }
 
@@ -151,7 +111,7 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
   int c = first;
   run.run_id = row.text(c++);
   run.parameters = read_parameters(row, c);
-  c += static_cast<int>(std::size(kParameterColumns));
+  c += static_cast<int>(engine::schema::parameter_fields().size());
   run.state = run_state_from_string(row.text(c++));
   run.attempts = static_cast<int>(row.integer(c++));
   run.message = row.text(c++);
@@ -170,23 +130,35 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
 
 void insert_run(sqlite::Database& database, const std::string& run_id,
                 const engine::RunParameters& p, int priority, std::int64_t now) {
-  static const std::string sql =
-      "INSERT INTO runs (run_id, engine_version, " + parameter_columns("") +
-      ", status, priority, cost, created_at, updated_at) VALUES (" +
-      placeholders(static_cast<int>(std::size(kParameterColumns)) + 7) + ")";
+  static const int parameter_count = static_cast<int>(engine::schema::parameter_fields().size());
+  static const std::string sql = "INSERT INTO runs (run_id, engine_version, " + parameter_columns("") +
+                                 ", status, priority, cost, created_at, updated_at) VALUES (" +
+                                 placeholders(parameter_count + 7) + ")";
   sqlite::Statement insert(database, sql);
-  insert.bind_all(run_id, engine::kEngineVersion, p.point.stiffness, p.point.inertial_number,
-                  p.point.friction, p.system.grains, p.system.height, p.system.polydispersity,
-                  p.system.restitution, p.system.kt_over_kn,
-                  static_cast<std::int64_t>(p.system.seed), p.system.dt_fraction,
-                  p.system.bulk_margin, p.system.wall_mass_ratio,
-                  p.convergence.transient_strain, p.convergence.min_strain,
-                  p.convergence.max_strain, p.convergence.rel_tol, p.measure.sample_strain,
-                  p.measure.gamma_pdf ? 1 : 0, "pending", priority, estimated_cost(p), now, now);
+  int c = 1;
+  insert.bind(c++, run_id);
+  insert.bind(c++, engine::kEngineVersion);
+  for (const auto& field : engine::schema::parameter_fields()) {
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, double>)
+            insert.bind(c, *member);
+          else
+            insert.bind(c, static_cast<std::int64_t>(*member));
+        },
+        field.member(const_cast<engine::RunParameters&>(p)));
+    ++c;
+  }
+  insert.bind(c++, "pending");
+  insert.bind(c++, priority);
+  insert.bind(c++, estimated_cost(p));
+  insert.bind(c++, now);
+  insert.bind(c++, now);
   insert.run();
 }
 
-std::string statistics_columns(std::string_view alias) { return statistics_list(alias); }
+std::string statistics_columns(std::string_view alias) { return join(alias, statistics_names()); }
 
 std::optional<engine::RunResults> read_statistics(const sqlite::Statement& row, int first) {
   int c = first;
@@ -197,18 +169,21 @@ std::optional<engine::RunResults> read_statistics(const sqlite::Statement& row, 
   results.message = row.text(c++);
   results.steps = static_cast<std::uint64_t>(row.integer(c++));
   results.preparation_steps = static_cast<std::uint64_t>(row.integer(c++));
-  for (const auto& column : kScalars) results.*column.member = row.real(c++);
-  for (const auto& column : kEstimates) {
-    (results.*column.member).mean = row.real(c++);
-    (results.*column.member).error = row.real(c++);
+  for (const auto& field : engine::schema::statistic_fields()) {
+    if (field.estimate) {
+      (results.*field.estimate).mean = row.real(c++);
+      (results.*field.estimate).error = row.real(c++);
+    } else {
+      results.*field.scalar = row.real(c++);
+    }
   }
   return results;
 }
 
 void write_statistics(sqlite::Database& database, const std::string& run_id,
                       const RunResults& results) {
-  static const int count = static_cast<int>(statistics_names().size() + 2 * std::size(kEstimates));
-  static const std::string sql = "INSERT OR REPLACE INTO run_statistics (" + statistics_list("") +
+  static const int count = static_cast<int>(statistics_names().size());
+  static const std::string sql = "INSERT OR REPLACE INTO run_statistics (" + statistics_columns("") +
                                  ") VALUES (" + placeholders(count) + ")";
   sqlite::Statement insert(database, sql);
   int c = 1;
@@ -217,10 +192,13 @@ void write_statistics(sqlite::Database& database, const std::string& run_id,
   insert.bind(c++, results.message);
   insert.bind(c++, static_cast<std::int64_t>(results.steps));
   insert.bind(c++, static_cast<std::int64_t>(results.preparation_steps));
-  for (const auto& column : kScalars) insert.bind(c++, results.*column.member);
-  for (const auto& column : kEstimates) {
-    insert.bind(c++, (results.*column.member).mean);
-    insert.bind(c++, (results.*column.member).error);
+  for (const auto& field : engine::schema::statistic_fields()) {
+    if (field.estimate) {
+      insert.bind(c++, (results.*field.estimate).mean);
+      insert.bind(c++, (results.*field.estimate).error);
+    } else {
+      insert.bind(c++, results.*field.scalar);
+    }
   }
   insert.run();
 }
@@ -230,9 +208,9 @@ int insert_samples(sqlite::Database& database, const std::string& run_id,
                    std::int64_t stride) {
   static const std::string sql = [] {
     std::string names = "run_id, idx";
-    for (const auto& column : kSampleColumns) names += std::string(", ") + column.name;
+    for (const auto& column : engine::schema::sample_fields()) names += ", " + std::string(column.key);
     return "INSERT OR IGNORE INTO run_series (" + names + ") VALUES (" +
-           placeholders(2 + static_cast<int>(std::size(kSampleColumns))) + ")";
+           placeholders(2 + static_cast<int>(engine::schema::sample_fields().size())) + ")";
   }();
   sqlite::Statement insert(database, sql);
   int inserted = 0;
@@ -243,7 +221,7 @@ int insert_samples(sqlite::Database& database, const std::string& run_id,
     int c = 1;
     insert.bind(c++, run_id);
     insert.bind(c++, index);
-    for (const auto& column : kSampleColumns) insert.bind(c++, samples[k].*column.member);
+    for (const auto& column : engine::schema::sample_fields()) insert.bind(c++, samples[k].*column.member);
     insert.run();
     inserted += static_cast<int>(database.changes());
   }
@@ -268,7 +246,8 @@ std::int64_t decimate_series(sqlite::Database& database, const std::string& run_
 std::vector<Sample> read_series(sqlite::Database& database, const std::string& run_id) {
   static const std::string sql = [] {
     std::string names;
-    for (const auto& column : kSampleColumns) names += (names.empty() ? "" : ", ") + std::string(column.name);
+    for (const auto& column : engine::schema::sample_fields())
+      names += (names.empty() ? "" : ", ") + std::string(column.key);
     return "SELECT " + names + " FROM run_series WHERE run_id = ?1 ORDER BY idx";
   }();
   sqlite::Statement select(database, sql);
@@ -277,7 +256,7 @@ std::vector<Sample> read_series(sqlite::Database& database, const std::string& r
   while (select.step()) {
     Sample sample;
     int c = 0;
-    for (const auto& column : kSampleColumns) sample.*column.member = select.real(c++);
+    for (const auto& column : engine::schema::sample_fields()) sample.*column.member = select.real(c++);
     series.push_back(sample);
   }
   return series;

@@ -1,7 +1,12 @@
 #include "store/schema.hpp"
 
+#include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "store/store.hpp"
 
 namespace granular::store::schema {
@@ -155,6 +160,20 @@ CREATE TABLE slurm_jobs (
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
+    // The packing key was 8 fields while the preparation also depends on dt_fraction and
+    // wall_mass_ratio: the new key is the engine's preparation text (engine/identity.hpp). The
+    // old cache is dropped (packings are recomputed on demand).
+    {5, "prepared packings keyed by every preparation parameter", R"sql(
+DROP TABLE packings;
+CREATE TABLE prepared_packings (
+  id              INTEGER PRIMARY KEY,
+  engine_version  TEXT NOT NULL,
+  preparation     TEXT NOT NULL,
+  data            BLOB NOT NULL,
+  created_at      INTEGER NOT NULL,
+  UNIQUE (engine_version, preparation)
+);
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));
@@ -182,6 +201,49 @@ int read_version(sqlite::Database& database) {
   return static_cast<int>(version.integer(0));
 }
 
+namespace {
+
+std::set<std::string> column_names(sqlite::Database& database, const std::string& table) {
+  sqlite::Statement info(database, "SELECT name FROM pragma_table_info('" + table + "')");
+  std::set<std::string> names;
+  while (info.step()) names.insert(info.text(0));
+  return names;
+}
+
+// The SQL literal of a parameter's default (RunParameters{}), for rows written before it existed.
+std::string default_literal(const engine::schema::ParameterField& field) {
+  std::ostringstream out;
+  out.precision(17);
+  out << engine::schema::value_of(field, engine::RunParameters{});
+  return out.str();
+}
+
+// The columns the tables (engine/schema/) name that the file lacks: parameters in `runs`,
+// statistics in `run_statistics`, sample columns in `run_series`. A field added to a table
+// becomes a column here, with no migration of its own. Names come from the fixed tables only.
+void complete_columns(sqlite::Database& database) {
+  std::vector<std::string> additions;
+  const auto runs = column_names(database, "runs");
+  for (const auto& field : engine::schema::parameter_fields())
+    if (!runs.count(std::string(field.name)))
+      additions.push_back("ALTER TABLE runs ADD COLUMN " + std::string(field.name) + " DEFAULT " +
+                          default_literal(field));
+  const auto statistics = column_names(database, "run_statistics");
+  for (const auto& field : engine::schema::statistic_fields()) {
+    std::vector<std::string> names = {std::string(field.key)};
+    if (field.estimate) names.push_back(std::string(field.key) + "_err");
+    for (const auto& name : names)
+      if (!statistics.count(name)) additions.push_back("ALTER TABLE run_statistics ADD COLUMN " + name);
+  }
+  const auto series = column_names(database, "run_series");
+  for (const auto& field : engine::schema::sample_fields())
+    if (!series.count(std::string(field.key)))
+      additions.push_back("ALTER TABLE run_series ADD COLUMN " + std::string(field.key));
+  for (const auto& sql : additions) database.exec(sql.c_str());
+}
+
+}  // namespace
+
 void migrate(sqlite::Database& database, int target) {
   if (target < 0) target = kLatest;
   const auto refuse_newer = [&](int version) {
@@ -205,6 +267,10 @@ void migrate(sqlite::Database& database, int target) {
     set.bind_all(step.version).run();
     transaction.commit();
   }
+  if (target < kLatest) return;
+  sqlite::Transaction transaction(database);
+  complete_columns(database);
+  transaction.commit();
 }
 
 }  // namespace granular::store::schema

@@ -140,13 +140,11 @@ enum class WriteOutcome {
 };
 const char* to_string(WriteOutcome outcome);
 
-// Cache key of a prepared packing (DESIGN.md: shared by runs with the same grains, height,
-// polydispersity, S, μp and seed; restitution and k_t/k_n change the preparation too).
+// Cache key of a prepared packing: the engine's preparation text (engine/identity.hpp), i.e.
+// every parameter the table (engine/schema/parameter_fields.hpp) marks `preparation`, so two
+// runs share a packing exactly when the engine would accept it for both.
 struct PackingKey {
-  int grains = 0;
-  double height = 0, polydispersity = 0, stiffness = 0, friction = 0;
-  std::uint64_t seed = 0;
-  double restitution = 0, kt_over_kn = 0;
+  std::string preparation;
 };
 PackingKey packing_key(const engine::RunParameters& parameters);
 

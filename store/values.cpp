@@ -5,6 +5,7 @@
 #include <ctime>
 #include <string>
 
+#include "engine/identity.hpp"
 #include "store/schema.hpp"
 #include "store/store.hpp"
 
@@ -62,11 +63,7 @@ const char* to_string(WriteOutcome outcome) {
   return "unknown";
 }
 
-PackingKey packing_key(const engine::RunParameters& p) {
-  return PackingKey{p.system.grains,        p.system.height,  p.system.polydispersity,
-                    p.point.stiffness,      p.point.friction, p.system.seed,
-                    p.system.restitution,   p.system.kt_over_kn};
-}
+PackingKey packing_key(const engine::RunParameters& p) { return PackingKey{engine::preparation_text(p)}; }
 
 Provenance local_provenance(std::uint64_t seed, std::string note) {
   char host[256] = {};

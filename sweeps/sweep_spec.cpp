@@ -10,6 +10,10 @@
 #include <optional>
 #include <sstream>
 
+#include <type_traits>
+#include <variant>
+
+#include "engine/schema/parameter_fields.hpp"
 #include "sweeps/spelling.hpp"
 
 namespace granular::sweeps {
@@ -121,65 +125,57 @@ struct Field {
   std::function<json(const engine::RunParameters&)> write;
 };
 
-template <typename Member>
-Field real_field(std::string key, Member member) {
-  return {key,
+// The JSON reading of one table field, by its type: numbers, counts, the seed, flags. The
+// ranges are the engine's (validate), checked once the whole run is read.
+Field table_field(const engine::schema::ParameterField& field) {
+  // Counts above kMaxCount are refused here: their conversion to int must be defined.
+  constexpr std::int64_t kMaxCount = 2'000'000'000;
+  auto member = field.member;
+  return {std::string(field.name),
           [member](const std::string& path, const json& value, engine::RunParameters& run) {
-            run.*member.first.*member.second = number(path, value);
+            std::visit(
+                [&](auto* target) {
+                  using Value = std::remove_cvref_t<decltype(*target)>;
+                  if constexpr (std::is_same_v<Value, double>)
+                    *target = number(path, value);
+                  else if constexpr (std::is_same_v<Value, int>)
+                    *target = static_cast<int>(integer(path, value, 1, kMaxCount));
+                  else if constexpr (std::is_same_v<Value, bool>)
+                    *target = boolean(path, value);
+                  else
+                    *target = value.is_number_unsigned()
+                                  ? value.get<std::uint64_t>()
+                                  : static_cast<std::uint64_t>(
+                                        integer(path, value, 0, std::numeric_limits<std::int64_t>::max()));
+                },
+                member(run));
           },
-          [member](const engine::RunParameters& run) { return json(run.*member.first.*member.second); }};
+          [member](const engine::RunParameters& run) {
+            return std::visit([](auto* source) { return json(*source); },
+                              member(const_cast<engine::RunParameters&>(run)));
+          }};
 }
 
-// Pointer pairs (section member, field member) so one table drives read, write and error paths.
-#define GRANULAR_FIELD(section, field) \
-  std::make_pair(&engine::RunParameters::section, &decltype(engine::RunParameters::section)::field)
-
-struct Section {
+struct SweepSection {
   std::string key;
   std::vector<Field> fields;
 };
 
-const std::vector<Section>& sections() {
-  static const std::vector<Section> table = [] {
-    constexpr std::int64_t kMaxGrains = 10'000'000;
-    Field grains{"grains",
-                 [](const std::string& path, const json& value, engine::RunParameters& run) {
-                   run.system.grains = static_cast<int>(integer(path, value, 1, kMaxGrains));
-                 },
-                 [](const engine::RunParameters& run) { return json(run.system.grains); }};
-    Field seed{"seed",
-               [](const std::string& path, const json& value, engine::RunParameters& run) {
-                 run.system.seed = value.is_number_unsigned()
-                                       ? value.get<std::uint64_t>()
-                                       : static_cast<std::uint64_t>(integer(
-                                             path, value, 0, std::numeric_limits<std::int64_t>::max()));
-               },
-               [](const engine::RunParameters& run) { return json(run.system.seed); }};
-    Field gamma_pdf{"gamma_pdf",
-                    [](const std::string& path, const json& value, engine::RunParameters& run) {
-                      run.measure.gamma_pdf = boolean(path, value);
-                    },
-                    [](const engine::RunParameters& run) { return json(run.measure.gamma_pdf); }};
-    return std::vector<Section>{
-        {"system",
-         {grains, real_field("height", GRANULAR_FIELD(system, height)),
-          real_field("polydispersity", GRANULAR_FIELD(system, polydispersity)),
-          real_field("restitution", GRANULAR_FIELD(system, restitution)),
-          real_field("kt_over_kn", GRANULAR_FIELD(system, kt_over_kn)), seed,
-          real_field("dt_fraction", GRANULAR_FIELD(system, dt_fraction)),
-          real_field("bulk_margin", GRANULAR_FIELD(system, bulk_margin)),
-          real_field("wall_mass_ratio", GRANULAR_FIELD(system, wall_mass_ratio))}},
-        {"convergence",
-         {real_field("transient_strain", GRANULAR_FIELD(convergence, transient_strain)),
-          real_field("min_strain", GRANULAR_FIELD(convergence, min_strain)),
-          real_field("max_strain", GRANULAR_FIELD(convergence, max_strain)),
-          real_field("rel_tol", GRANULAR_FIELD(convergence, rel_tol))}},
-        {"measure", {real_field("sample_strain", GRANULAR_FIELD(measure, sample_strain)), gamma_pdf}},
-    };
+// The sweep file's sections (system, convergence, measure), from the parameter table.
+const std::vector<SweepSection>& sections() {
+  static const std::vector<SweepSection> table = [] {
+    using engine::schema::Section;
+    std::vector<SweepSection> built;
+    for (Section section : {Section::system, Section::convergence, Section::measure}) {
+      SweepSection entry{std::string(engine::schema::section_name(section)), {}};
+      for (const auto& field : engine::schema::parameter_fields())
+        if (field.section == section) entry.fields.push_back(table_field(field));
+      built.push_back(std::move(entry));
+    }
+    return built;
   }();
   return table;
 }
-#undef GRANULAR_FIELD
 
 const std::vector<std::string> kAxes = {"S", "I", "mu_p"};
 const std::vector<std::string> kRootKeys = {"name",   "comment", "priority",    "grid",

@@ -7,6 +7,7 @@
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
 #include "engine/rng.hpp"
+#include "engine/schema/parameter_fields.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
@@ -35,13 +36,8 @@ template <class A> void serialize_value(A& a, Sample& s) {
   a(s.strain); a(s.mu); a(s.mu_bulk); a(s.phi); a(s.Z); a(s.H); a(s.Ek); a(s.Ep);
 }
 template <class A> void serialize_value(A& a, RunParameters& p) {
-  a(p.point.stiffness); a(p.point.inertial_number); a(p.point.friction);
-  a(p.system.grains); a(p.system.height); a(p.system.polydispersity); a(p.system.restitution);
-  a(p.system.kt_over_kn); a(p.system.seed); a(p.system.dt_fraction); a(p.system.bulk_margin);
-  a(p.system.wall_mass_ratio);
-  a(p.convergence.transient_strain); a(p.convergence.min_strain); a(p.convergence.max_strain);
-  a(p.convergence.rel_tol);
-  a(p.measure.sample_strain); a(p.measure.gamma_pdf);
+  for (const schema::ParameterField& field : schema::parameter_fields())
+    std::visit([&](auto* member) { a(*member); }, field.member(p));
 }
 
 namespace measure {

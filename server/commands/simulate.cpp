@@ -8,10 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
 
 #include "engine/parameters.hpp"
+#include "engine/schema/parameter_fields.hpp"
 #include "engine/simulation.hpp"
 #include "server/cli_args.hpp"
 #include "server/commands.hpp"
@@ -26,6 +30,13 @@ double seconds_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
+// The flag of a parameter: its table name with dashes (dt_fraction: --dt-fraction).
+std::string flag_name(const engine::schema::ParameterField& field) {
+  std::string flag(field.name);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
 std::string shortest(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", value);
@@ -33,7 +44,7 @@ std::string shortest(double value) {
 }
 
 cli::Args declare_flags() {
-  const engine::RunParameters d;
+  engine::RunParameters d;
   cli::Args args(
       "granular simulate [options] [--json]",
       "Runs one state point (S, I, mu_p) of the 2D plane-shear cell: prepares a packing under the\n"
@@ -41,66 +52,47 @@ cli::Args declare_flags() {
       "relative error of mu is below --rel-tol (status converged) or at --max-strain\n"
       "(unconverged). Units: d = m = P = 1. Exit 0 converged/unconverged, 1 unstable, 2 bad "
       "input.");
-  args.option("S", shortest(d.point.stiffness), "stiffness S = k_n / P")
-      .option("I", shortest(d.point.inertial_number),
-              "target inertial number I = shear rate * sqrt(m/P)")
-      .option("mu-p", shortest(d.point.friction),
-              "grain friction coefficient mu_p (0: frictionless kernel)")
-      .option("grains", std::to_string(d.system.grains), "number N of free grains")
-      .option("height", shortest(d.system.height), "gap H between the wall rows, in mean diameters")
-      .option("seed", std::to_string(d.system.seed),
-              "seed of grain sizes, positions and wall roughness")
-      .option("polydispersity", shortest(d.system.polydispersity),
-              "w: diameters uniform in [1-w, 1+w] d")
-      .option("restitution", shortest(d.system.restitution),
-              "restitution coefficient e of every pair")
-      .option("kt-over-kn", shortest(d.system.kt_over_kn),
-              "tangential over normal stiffness k_t / k_n")
-      .option("wall-mass-ratio", shortest(d.system.wall_mass_ratio),
-              "top wall mass over the mass of its grains (delta H depends on it)")
-      .option("dt-fraction", shortest(d.system.dt_fraction),
-              "time step as a fraction of the lightest pair's contact time")
-      .option("bulk-margin", shortest(d.system.bulk_margin),
-              "width next to each wall excluded from the bulk, in d")
-      .option("transient-strain", shortest(d.convergence.transient_strain),
-              "shear strain discarded before measuring")
-      .option("min-strain", shortest(d.convergence.min_strain),
-              "measured strain before the run may stop")
-      .option("max-strain", shortest(d.convergence.max_strain),
-              "total strain at which the run stops unconverged")
-      .option("rel-tol", shortest(d.convergence.rel_tol),
-              "target relative standard error of mu; 0 runs to --max-strain")
-      .option("sample-strain", shortest(d.measure.sample_strain), "strain between two samples")
-      .flag("no-gamma-pdf", "skip the local shear rate (Gamma) histogram and dGamma")
-      .flag("json", "print the statistics as one JSON object on stdout");
+  // One flag per parameter of the table (engine/schema/parameter_fields.hpp): --dt-fraction for
+  // dt_fraction; an on-by-default switch becomes --no-<name>.
+  for (const auto& field : engine::schema::parameter_fields()) {
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, bool>)
+            args.flag((*member ? "no-" : "") + flag_name(field), std::string(field.help));
+          else if constexpr (std::is_same_v<Value, double>)
+            args.option(flag_name(field), shortest(*member), std::string(field.help));
+          else
+            args.option(flag_name(field), std::to_string(*member), std::string(field.help));
+        },
+        field.member(d));
+  }
+  args.flag("json", "print the statistics as one JSON object on stdout");
   return args;
 }
 
 engine::RunParameters read_parameters(const cli::Args& args) {
   engine::RunParameters p;
-  p.point.stiffness = args.number("S");
-  p.point.inertial_number = args.number("I");
-  p.point.friction = args.number("mu-p");
-  const std::int64_t grains = args.integer("grains");
-  if (grains < 0 || grains > 2'000'000'000)
-    throw cli::UsageError("--grains " + args.text("grains") + ": must be >= 2");
-  p.system.grains = static_cast<int>(grains);
-  p.system.height = args.number("height");
-  const std::int64_t seed = args.integer("seed");
-  if (seed < 0) throw cli::UsageError("--seed " + args.text("seed") + ": must be >= 0");
-  p.system.seed = static_cast<std::uint64_t>(seed);
-  p.system.polydispersity = args.number("polydispersity");
-  p.system.restitution = args.number("restitution");
-  p.system.kt_over_kn = args.number("kt-over-kn");
-  p.system.wall_mass_ratio = args.number("wall-mass-ratio");
-  p.system.dt_fraction = args.number("dt-fraction");
-  p.system.bulk_margin = args.number("bulk-margin");
-  p.convergence.transient_strain = args.number("transient-strain");
-  p.convergence.min_strain = args.number("min-strain");
-  p.convergence.max_strain = args.number("max-strain");
-  p.convergence.rel_tol = args.number("rel-tol");
-  p.measure.sample_strain = args.number("sample-strain");
-  p.measure.gamma_pdf = !args.is_set("no-gamma-pdf");
+  for (const auto& field : engine::schema::parameter_fields()) {
+    const std::string flag = flag_name(field);
+    std::visit(
+        [&](auto* member) {
+          using Value = std::remove_cvref_t<decltype(*member)>;
+          if constexpr (std::is_same_v<Value, bool>) {
+            *member = *member ? !args.is_set("no-" + flag) : args.is_set(flag);
+          } else if constexpr (std::is_same_v<Value, double>) {
+            *member = args.number(flag);
+          } else {
+            // Counts and the seed: integers >= 0 that fit the member (the engine checks the range).
+            const std::int64_t value = args.integer(flag);
+            if (value < 0) throw cli::UsageError("--" + flag + " " + args.text(flag) + ": must be >= 0");
+            if (static_cast<std::uint64_t>(value) > static_cast<std::uint64_t>(std::numeric_limits<Value>::max()))
+              throw cli::UsageError("--" + flag + " " + args.text(flag) + ": too large");
+            *member = static_cast<Value>(value);
+          }
+        },
+        field.member(p));
+  }
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <gtest/gtest.h>
 
+#include "engine/schema/statistic_fields.hpp"
 #include "engine/simulation.hpp"
 
 namespace granular::engine::testing {
@@ -37,23 +38,24 @@ inline void expect_identical(const RunResults& a, const RunResults& b) {
   EXPECT_EQ(a.message, b.message);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_TRUE(same_bits(a.strain, b.strain));
-  const Estimate RunResults::*estimates[] = {&RunResults::mu,  &RunResults::mu_top, &RunResults::mu_bot,
-                                             &RunResults::mu_bulk, &RunResults::phi, &RunResults::I,
-                                             &RunResults::Z,   &RunResults::Z_nr,   &RunResults::zeta,
-                                             &RunResults::dZ,  &RunResults::dEk,    &RunResults::Ep,
-                                             &RunResults::H};
-  for (auto member : estimates) {
-    EXPECT_TRUE(same_bits((a.*member).mean, (b.*member).mean));
-    EXPECT_TRUE(same_bits((a.*member).error, (b.*member).error));
+  // Every statistic of the table, so a new one is compared without a line here.
+  for (const auto& field : schema::statistic_fields()) {
+    if (field.estimate) {
+      EXPECT_TRUE(same_bits((a.*field.estimate).mean, (b.*field.estimate).mean)) << field.key;
+      EXPECT_TRUE(same_bits((a.*field.estimate).error, (b.*field.estimate).error)) << field.key;
+    } else {
+      EXPECT_TRUE(same_bits(a.*field.scalar, b.*field.scalar)) << field.key;
+    }
   }
-  for (auto member : {&RunResults::dEp, &RunResults::dH, &RunResults::dEg, &RunResults::dGamma,
-                      &RunResults::wall_pressure_ratio, &RunResults::energy_balance_residual})
-    EXPECT_TRUE(same_bits(a.*member, b.*member));
+  ASSERT_EQ(a.gamma_pdf.edges.size(), b.gamma_pdf.edges.size());
+  for (std::size_t k = 0; k < a.gamma_pdf.edges.size(); ++k) EXPECT_TRUE(same_bits(a.gamma_pdf.edges[k], b.gamma_pdf.edges[k]));
+  ASSERT_EQ(a.gamma_pdf.density.size(), b.gamma_pdf.density.size());
+  for (std::size_t k = 0; k < a.gamma_pdf.density.size(); ++k)
+    EXPECT_TRUE(same_bits(a.gamma_pdf.density[k], b.gamma_pdf.density[k]));
   ASSERT_EQ(a.series.size(), b.series.size());
   for (std::size_t k = 0; k < a.series.size(); ++k) {
-    EXPECT_TRUE(same_bits(a.series[k].mu, b.series[k].mu));
-    EXPECT_TRUE(same_bits(a.series[k].H, b.series[k].H));
-    EXPECT_TRUE(same_bits(a.series[k].Ep, b.series[k].Ep));
+    for (const auto& field : schema::sample_fields())
+      EXPECT_TRUE(same_bits(a.series[k].*field.member, b.series[k].*field.member)) << field.key << " at " << k;
   }
 }
 

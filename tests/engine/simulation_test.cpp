@@ -36,6 +36,7 @@ TEST(Simulation, RunsThroughItsPhasesAndReportsFiniteStatistics) {
   EXPECT_GT(r.phi.mean, 0.5);
   EXPECT_LT(r.phi.mean, 0.95);
   EXPECT_TRUE(std::isfinite(r.dGamma));
+  EXPECT_DOUBLE_EQ(r.slip, r.slip_bottom + r.slip_top);
   EXPECT_FALSE(r.gamma_pdf.density.empty());
   // One sample per sample_strain from the start of shear.
   EXPECT_NEAR(static_cast<double>(r.series.size()), 0.3 / 0.02, 1.0);

@@ -18,7 +18,7 @@ engine::RunResults measured_results() {
   r.steps = 123456;
   r.mu = {0.38, 0.004};
   r.phi = {0.81, 0.001};
-  r.slip_bottom = 0.01, r.slip_top = 0.03;
+  r.slip_bottom = 0.01, r.slip_top = 0.03, r.slip = 0.04;
   r.gamma_pdf = {{0.1, 1.0, 10.0}, {0.5, 0.05}};
   return r;
 }
@@ -34,11 +34,14 @@ TEST(ResultsJson, EveryEstimateCarriesItsErrorAndTheDesignKeysArePresent) {
   EXPECT_DOUBLE_EQ(json.at("I_target").get<double>(), p.point.inertial_number);
   EXPECT_EQ(json.at("steps").get<std::uint64_t>(), 123456u);
   EXPECT_DOUBLE_EQ(json.at("particle_steps_per_second").get<double>(), 3.2e6);
-  // slip is the share of V lost at both walls
   EXPECT_DOUBLE_EQ(json.at("slip").get<double>(), 0.04);
   EXPECT_EQ(json.at("gamma_pdf").at("edges").size(), 3u);
   EXPECT_DOUBLE_EQ(json.at("gamma_pdf").at("density")[1].get<double>(), 0.05);
   EXPECT_TRUE(json.contains("status"));
+  // Every parameter of the table is in the output (I and height under their _target names).
+  for (const char* key : {"dt_fraction", "wall_mass_ratio", "restitution", "max_strain", "gamma_pdf_measured"})
+    EXPECT_TRUE(json.contains(key)) << key;
+  EXPECT_TRUE(json.at("gamma_pdf").is_object());  // the histogram keeps its key
   for (const char* key : granular::testing::kDesignNumericKeys) EXPECT_TRUE(json.contains(key)) << key;
 }
 

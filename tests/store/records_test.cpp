@@ -19,12 +19,18 @@ TEST_F(Records, PackingIsSharedByRunsThatDifferOnlyInShear) {
   EXPECT_EQ(store.load_packing(packing_key(fast)), packing);  // I and max_strain do not matter
   EXPECT_FALSE(store.save_packing(packing_key(fast), std::vector<std::byte>(1)));  // first kept
   EXPECT_EQ(store.load_packing(packing_key(fast)), packing);
-  auto other_seed = slow, frictionless = slow, elastic = slow;
+  auto other_seed = slow, frictionless = slow, elastic = slow, finer_dt = slow, heavier_wall = slow;
   other_seed.system.seed = 2;
   frictionless.point.friction = 0.0;
   elastic.system.restitution = 0.9;
-  for (const auto& other : {other_seed, frictionless, elastic})
+  // Preparation integrates with dt and the wall mass: both key the packing apart (issue 10).
+  finer_dt.system.dt_fraction = 0.01;
+  heavier_wall.system.wall_mass_ratio = 2.0;
+  for (const auto& other : {other_seed, frictionless, elastic, finer_dt, heavier_wall})
     EXPECT_FALSE(store.load_packing(packing_key(other)));
+  auto wider_bulk = slow;  // the bulk margin is a measurement choice: the packing is shared
+  wider_bulk.system.bulk_margin = 3;
+  EXPECT_EQ(store.load_packing(packing_key(wider_bulk)), packing);
 }
 
 TEST_F(Records, ProvenanceIsKeptInOrder) {

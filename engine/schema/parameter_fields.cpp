@@ -1,0 +1,128 @@
+// The parameter table (engine/schema/parameter_fields.hpp).
+#include "engine/schema/parameter_fields.hpp"
+
+#include <array>
+#include <cmath>
+#include <charconv>
+
+namespace granular::engine::schema {
+namespace {
+
+constexpr double kNone = kUnbounded;
+
+// A field's member, as a captureless lambda the table can hold.
+#define GRANULAR_MEMBER(path) [](RunParameters& p) -> ValueRef { return &p.path; }
+
+// name, section, unit, help, minimum, maximum, minimum inclusive, maximum inclusive, why,
+// preparation, identity, member.
+constexpr std::array kFields = {
+    ParameterField{"S", Section::point, "P", "stiffness S = k_n / P", 0, kNone, false, false, "", true, true,
+                   GRANULAR_MEMBER(point.stiffness)},
+    ParameterField{"I", Section::point, "", "target inertial number I = shear rate * sqrt(m/P)", 0, 1, false, true,
+                   "(dense flow)", false, true, GRANULAR_MEMBER(point.inertial_number)},
+    ParameterField{"mu_p", Section::point, "", "grain friction coefficient mu_p (0: frictionless kernel)", 0, kNone,
+                   true, false, "", true, true, GRANULAR_MEMBER(point.friction)},
+    ParameterField{"grains", Section::system, "", "number N of free grains", 2, 50'000'000, true, true, "", true,
+                   true, GRANULAR_MEMBER(system.grains)},
+    ParameterField{"height", Section::system, "d", "gap H between the wall rows, in mean diameters", 4, kNone, true,
+                   false, "(gap in mean diameters)", true, true, GRANULAR_MEMBER(system.height)},
+    ParameterField{"polydispersity", Section::system, "", "w: diameters uniform in [1-w, 1+w] d", 0, 0.5, true, true,
+                   "", true, true, GRANULAR_MEMBER(system.polydispersity)},
+    ParameterField{"restitution", Section::system, "", "restitution coefficient e of every pair", 0, 1, false, true,
+                   "", true, true, GRANULAR_MEMBER(system.restitution)},
+    ParameterField{"kt_over_kn", Section::system, "", "tangential over normal stiffness k_t / k_n", 0, 1, false, true,
+                   "", true, true, GRANULAR_MEMBER(system.kt_over_kn)},
+    ParameterField{"seed", Section::system, "", "seed of grain sizes, positions and wall roughness", 0, kNone, true,
+                   false, "", true, true, GRANULAR_MEMBER(system.seed)},
+    // The tangential mode is up to sqrt(1 + 2 kt/kn) <= sqrt(3) faster than the normal one: at
+    // >= 10 steps per normal contact time it still gets >= 5.8 steps per contact, far inside
+    // velocity Verlet's stability limit (ω dt < 2). What longer steps cost in accuracy is
+    // measured in bench/accuracy_vs_cost.py (README, "How accurate").
+    ParameterField{"dt_fraction", Section::system, "", "time step as a fraction of the lightest pair's contact time",
+                   0, 0.1, false, true, "(at least 10 steps per contact)", true, true,
+                   GRANULAR_MEMBER(system.dt_fraction)},
+    ParameterField{"bulk_margin", Section::system, "d", "width next to each wall excluded from the bulk, in d", 0,
+                   kNone, true, false, "", false, true, GRANULAR_MEMBER(system.bulk_margin)},
+    ParameterField{"wall_mass_ratio", Section::system, "",
+                   "top wall mass over the mass of its grains (delta H depends on it)", 0, kNone, false, false, "",
+                   true, true, GRANULAR_MEMBER(system.wall_mass_ratio)},
+    ParameterField{"transient_strain", Section::convergence, "", "shear strain discarded before measuring", 0, kNone,
+                   true, false, "", false, true, GRANULAR_MEMBER(convergence.transient_strain)},
+    ParameterField{"min_strain", Section::convergence, "", "measured strain before the run may stop", 0, kNone, true,
+                   false, "", false, true, GRANULAR_MEMBER(convergence.min_strain)},
+    ParameterField{"max_strain", Section::convergence, "", "total strain at which the run stops unconverged", -kNone,
+                   kNone, false, false, "", false, false, GRANULAR_MEMBER(convergence.max_strain)},
+    ParameterField{"rel_tol", Section::convergence, "",
+                   "target relative standard error of mu; 0 runs to max_strain", 0, 1, true, false,
+                   "(0 runs to max_strain)", false, true, GRANULAR_MEMBER(convergence.rel_tol)},
+    ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 0, kNone, false, false, "",
+                   false, true, GRANULAR_MEMBER(measure.sample_strain)},
+    ParameterField{"gamma_pdf", Section::measure, "", "measure the local shear rate Gamma (its p.d.f. and dGamma)", 0,
+                   1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_pdf)},
+};
+
+#undef GRANULAR_MEMBER
+
+// The shortest text that reads back as the same double.
+std::string number_text(double value) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, value).ptr;
+  return std::string(buffer, end);
+}
+
+}  // namespace
+
+std::string_view section_name(Section section) {
+  switch (section) {
+    case Section::point: return "point";
+    case Section::system: return "system";
+    case Section::convergence: return "convergence";
+    case Section::measure: return "measure";
+  }
+  return "point";
+}
+
+std::span<const ParameterField> parameter_fields() { return kFields; }
+
+const ParameterField* find_parameter(std::string_view name) {
+  for (const ParameterField& field : kFields)
+    if (field.name == name) return &field;
+  return nullptr;
+}
+
+bool is_real(const ParameterField& field) {
+  RunParameters probe;
+  return std::holds_alternative<double*>(field.member(probe));
+}
+
+double value_of(const ParameterField& field, const RunParameters& parameters) {
+  // The accessor hands out a mutable reference; reading through it leaves `parameters` as it is.
+  return std::visit([](auto* member) { return static_cast<double>(*member); },
+                    field.member(const_cast<RunParameters&>(parameters)));
+}
+
+std::string range_rule(const ParameterField& field) {
+  const bool has_minimum = std::isfinite(field.minimum), has_maximum = std::isfinite(field.maximum);
+  std::string rule;
+  if (has_minimum && has_maximum) {
+    rule = "must be in " + std::string(field.minimum_inclusive ? "[" : "(") + number_text(field.minimum) + ", " +
+           number_text(field.maximum) + (field.maximum_inclusive ? "]" : ")");
+  } else if (has_minimum) {
+    rule = std::string("must be ") + (field.minimum_inclusive ? ">= " : "> ") + number_text(field.minimum);
+  } else if (has_maximum) {
+    rule = std::string("must be ") + (field.maximum_inclusive ? "<= " : "< ") + number_text(field.maximum);
+  } else {
+    rule = "must be a finite number";
+  }
+  if (!field.why.empty()) rule.append(" ").append(field.why);
+  return rule;
+}
+
+bool within_range(const ParameterField& field, double value) {
+  if (std::isnan(value)) return false;
+  const bool above = field.minimum_inclusive ? value >= field.minimum : value > field.minimum;
+  const bool below = field.maximum_inclusive ? value <= field.maximum : value < field.maximum;
+  return above && below;
+}
+
+}  // namespace granular::engine::schema

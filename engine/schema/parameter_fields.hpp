@@ -1,0 +1,55 @@
+#pragma once
+// The one table of run parameters: name, section, unit, range, and what each field affects.
+// validate(), the run identity, the checkpoint's field list, the prepared-packing key and its
+// check, the store's columns, the sweep file's sections, the CLI flags and the JSON/CSV output
+// all walk this table, so adding a parameter is one line here plus its member in
+// engine/parameters.hpp (which holds the default) and its physics.
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+
+#include "engine/parameters.hpp"
+
+namespace granular::engine::schema {
+
+// Where a field lives in RunParameters and in the sweep file: `point` fields are the grid's
+// axes (S, I, mu_p); the others are the sweep file's sections of the same name.
+enum class Section { point, system, convergence, measure };
+std::string_view section_name(Section section);
+
+// A reference to the field's member, typed: real numbers, counts, the seed, on/off flags.
+using ValueRef = std::variant<double*, int*, std::uint64_t*, bool*>;
+
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+struct ParameterField {
+  std::string_view name;  // snake_case: sweep key, store column, ParameterError field, flag (with -)
+  Section section;
+  std::string_view unit;  // in d, m, P units; "" when dimensionless
+  std::string_view help;  // one line, for --help and the README
+  // The allowed range (real numbers must also be finite); kUnbounded where there is none.
+  double minimum, maximum;
+  bool minimum_inclusive, maximum_inclusive;
+  std::string_view why;  // appended to the range rule, e.g. "(dense flow)"
+  bool preparation;      // the prepared packing depends on it (packing key and check)
+  bool identity;         // part of the run identity (all but max_strain: see engine/identity.hpp)
+  ValueRef (*member)(RunParameters&);
+};
+
+// Every parameter, in the order of the identity text and the checkpoint.
+std::span<const ParameterField> parameter_fields();
+const ParameterField* find_parameter(std::string_view name);
+
+// Whether the field holds a real number (the others are counts, the seed and flags).
+bool is_real(const ParameterField& field);
+// The field's value in `parameters` (the seed converted to double; exact below 2^53).
+double value_of(const ParameterField& field, const RunParameters& parameters);
+// The range rule in words: "must be > 0", "must be in (0, 0.1] (at least 10 steps per contact)".
+std::string range_rule(const ParameterField& field);
+// Whether `value` keeps the field's range rule (and is finite for real fields).
+bool within_range(const ParameterField& field, double value);
+
+}  // namespace granular::engine::schema

@@ -1,0 +1,58 @@
+// The statistics table (engine/schema/statistic_fields.hpp).
+#include "engine/schema/statistic_fields.hpp"
+
+#include <array>
+
+namespace granular::engine::schema {
+namespace {
+
+using R = RunResults;
+
+StatisticField estimate(std::string_view key, std::string_view unit, std::string_view meaning, Estimate R::*member) {
+  return {key, unit, meaning, member, nullptr};
+}
+StatisticField scalar(std::string_view key, std::string_view unit, std::string_view meaning, double R::*member) {
+  return {key, unit, meaning, nullptr, member};
+}
+
+const std::array kStatistics = {
+    scalar("strain", "", "shear strain done, transient included", &R::strain),
+    scalar("dt", "sqrt(m/P)", "time step", &R::dt),
+    scalar("wall_mass", "m", "mass M_w of the top wall", &R::wall_mass),
+    estimate("I", "", "measured inertial number (bulk velocity gradient x sqrt(m/P))", &R::I),
+    estimate("mu", "", "mu = tau/P from the wall forces, mean of both walls", &R::mu),
+    estimate("mu_top", "", "mu at the top wall", &R::mu_top),
+    estimate("mu_bot", "", "mu at the bottom wall", &R::mu_bot),
+    estimate("mu_bulk", "", "-sigma_xy/sigma_yy of the bulk's Love-Weber stress", &R::mu_bulk),
+    estimate("phi", "", "packing fraction of the bulk", &R::phi),
+    estimate("Z", "", "contacts per free grain, all grains", &R::Z),
+    estimate("Z_nr", "", "contacts per grain after rattler removal", &R::Z_nr),
+    estimate("non_rattler_fraction", "", "share of grains that are not rattlers", &R::non_rattler_fraction),
+    estimate("zeta", "", "sliding contacts per grain", &R::zeta),
+    estimate("dZ", "", "distance to isostaticity (Maxwell count)", &R::dZ),
+    estimate("dEk", "P d^2", "fluctuating kinetic energy per grain", &R::dEk),
+    estimate("Ep", "P d^2", "elastic energy per grain", &R::Ep),
+    scalar("dEp", "P d^2", "standard deviation of Ep in time", &R::dEp),
+    estimate("H", "d", "gap between the wall rows", &R::H),
+    scalar("dH", "d", "standard deviation of H in time", &R::dH),
+    scalar("dEg", "P d^2", "P W dH / N", &R::dEg),
+    scalar("dGamma", "", "std of the local shear rate / shear rate", &R::dGamma),
+    scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
+    scalar("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom),
+    scalar("slip_top", "", "velocity jump at the top wall / V", &R::slip_top),
+    scalar("wall_pressure_ratio", "", "<P_wall>/P", &R::wall_pressure_ratio),
+    scalar("energy_balance_residual", "", "(W_walls - D - dE)/W_walls over the window", &R::energy_balance_residual),
+};
+
+constexpr std::array kSamples = {
+    SampleField{"strain", &Sample::strain}, SampleField{"mu", &Sample::mu}, SampleField{"mu_bulk", &Sample::mu_bulk},
+    SampleField{"phi", &Sample::phi},       SampleField{"Z", &Sample::Z},   SampleField{"H", &Sample::H},
+    SampleField{"Ek", &Sample::Ek},         SampleField{"Ep", &Sample::Ep},
+};
+
+}  // namespace
+
+std::span<const StatisticField> statistic_fields() { return kStatistics; }
+std::span<const SampleField> sample_fields() { return kSamples; }
+
+}  // namespace granular::engine::schema
