@@ -1,7 +1,11 @@
 // Opening files: new, older schema (migrated, data kept), newer schema, not a database.
+#include <cmath>
 #include <fstream>
+#include <set>
 
 #include "engine/identity.hpp"
+#include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "store/schema.hpp"
 #include "store/sqlite.hpp"
 #include "store_fixture.hpp"
@@ -69,7 +73,19 @@ VALUES (?1, 'converged', 'ok', 12.5, 1000, 10, 0.3125, 0.0025)
   EXPECT_EQ(run->statistics->mu.mean, 0.3125);
   EXPECT_EQ(run->statistics->mu.error, 0.0025);
   EXPECT_EQ(run->parameters.point.stiffness, 1000);
-  // The tables of migrations 2 and 3 work.
+  // Columns the engine's tables name and schema 1 lacked are completed on open.
+  {
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_only, std::chrono::milliseconds(100));
+    std::set<std::string> statistics, runs;
+    sqlite::Statement s(raw, "SELECT name FROM pragma_table_info('run_statistics')");
+    while (s.step()) statistics.insert(s.text(0));
+    sqlite::Statement r(raw, "SELECT name FROM pragma_table_info('runs')");
+    while (r.step()) runs.insert(r.text(0));
+    for (const auto& field : engine::schema::statistic_fields()) EXPECT_TRUE(statistics.count(std::string(field.key))) << field.key;
+    for (const auto& field : engine::schema::parameter_fields()) EXPECT_TRUE(runs.count(std::string(field.name))) << field.name;
+  }
+  EXPECT_TRUE(std::isnan(run->statistics->slip));  // not measured by the old engine
+  // The tables of migrations 2, 3 and 5 work.
   EXPECT_TRUE(store.save_packing(packing_key(parameters), std::vector<std::byte>(3)));
   store.record_slurm_job({"42", 2, "submitted", "", 0, 0});
   EXPECT_EQ(store.list_slurm_jobs().size(), 1u);
