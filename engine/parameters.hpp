@@ -1,6 +1,6 @@
 #pragma once
 // The physical parameters of one run (their defaults; names, units, ranges and what each one
-// affects are in the table engine/schema/parameter_fields.cpp), in the units of DESIGN.md §2:
+// affects are in the table engine/schema/parameter_fields.cpp), in the units of docs/design.md §2:
 // mean grain diameter d = 1, mean grain mass m = 1, confining pressure P = 1.
 // Then the stiffness S = k_n / P is k_n itself and the inertial number I = γ̇ sqrt(m/P) is γ̇.
 #include <cstdint>

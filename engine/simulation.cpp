@@ -79,7 +79,7 @@ struct Simulation::State {
   // Samples in the measuring window.
   std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
-  // u(y) averaged over the window's samples so far (DESIGN: δE_k and the kinetic stress take
+  // u(y) averaged over the window's samples so far (docs/design.md: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
   measure::VelocityProfile mean_profile;
   std::vector<Sample> series;

@@ -1,7 +1,7 @@
 #pragma once
 // The one mapping of a run's parameters and results to JSON (and to CSV columns). Every edge that
 // shows per-run statistics (`granular simulate --json`, campaign export, the HTTP API) uses it,
-// so the keys are the same everywhere (DESIGN.md §3).
+// so the keys are the same everywhere (docs/design.md §3).
 //
 // Keys, in order: every parameter of engine/schema/parameter_fields.hpp under its table name
 // (I and height as I_target and height_target, the gamma_pdf flag as gamma_pdf_measured, since

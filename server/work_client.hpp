@@ -1,5 +1,5 @@
 #pragma once
-// The worker's side of the worker protocol (/api/work/..., DESIGN.md §3) over HTTP: one call
+// The worker's side of the worker protocol (/api/work/..., docs/design.md §3) over HTTP: one call
 // per route, each answering what the server said or that it could not be reached. Retrying is
 // the caller's business (server/backoff.hpp); every write carries the lease, so the server
 // refuses a late or repeated one and a retry is always safe. JSON stays in this file's .cpp.

@@ -1,7 +1,7 @@
 #pragma once
 // What a run costs before it runs, for the scheduler's order, the ETA and the examples'
 // core-hour comments. The work is N × strain × steps per unit strain, with
-//   steps per unit strain = 1 / (I dt),  dt = dt_fraction · t_c(lightest pair)   (DESIGN.md §2),
+//   steps per unit strain = 1 / (I dt),  dt = dt_fraction · t_c(lightest pair)   (docs/design.md §2),
 // so it grows as sqrt(S)/I (notes/dem-methods.md, "Cost").
 #include "engine/parameters.hpp"
 

@@ -289,7 +289,7 @@ SweepError::SweepError(std::string path, std::string value, std::string rule)
       path_(std::move(path)), value_(std::move(value)), rule_(std::move(rule)) {}
 
 engine::RunParameters default_sweep_run() {
-  engine::RunParameters run;  // engine defaults, then the DESIGN.md §3 example's values
+  engine::RunParameters run;  // engine defaults, then the docs/design.md §3 example's values
   run.system.grains = 500;
   run.system.height = 25;
   run.system.polydispersity = 0.2;

@@ -1,5 +1,5 @@
 #pragma once
-// A sweep file (DESIGN.md §3) parsed, validated as a whole and expanded into runs.
+// A sweep file (docs/design.md §3) parsed, validated as a whole and expanded into runs.
 //
 //   {"name": "demo",
 //    "grid": {"S": [100, 1000], "I": {"logspace": [0.001, 0.1], "count": 3}, "mu_p": [0, 0.4]},
@@ -30,7 +30,7 @@ class SweepError : public std::invalid_argument {
   std::string path_, value_, rule_;
 };
 
-// Defaults of a sweep file: the values of the DESIGN.md §3 example where it gives them (a small
+// Defaults of a sweep file: the values of the docs/design.md §3 example where it gives them (a small
 // cell, moderate strains), the engine's defaults otherwise.
 engine::RunParameters default_sweep_run();
 

@@ -1,5 +1,5 @@
 #pragma once
-// The per-run statistics DESIGN.md §3 names (every one a number), shared by the tests of the
+// The per-run statistics docs/design.md §3 names (every one a number), shared by the tests of the
 // JSON mapping (tests/server/results_json_test.cpp) and of `granular simulate --json` end to end.
 #include <array>
 

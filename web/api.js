@@ -1,4 +1,4 @@
-// HTTP client for the granular service (DESIGN.md §3, shapes in API_SHAPES.md).
+// HTTP client for the granular service (docs/design.md §3, shapes in API_SHAPES.md).
 // Every request carries the bearer token once one has been entered; a 401 asks for the token
 // (once, shared by all requests waiting at that moment) and retries.
 

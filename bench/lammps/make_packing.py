@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Initial (loose) configuration of the 2D shear cell as a LAMMPS data file (atom_style sphere).
 
-The scene of DESIGN.md §2, in its units (mean diameter d = 1, mean mass m = 1, P = 1):
+The scene of docs/design.md §2, in its units (mean diameter d = 1, mean mass m = 1, P = 1):
   type 1  N free disks, diameters uniform in [1-w, 1+w], on a loose square lattice (phi ~ 0.5)
   type 2  bottom wall: one row of glued disks, centre line y = 0
   type 3  top wall:    one row of glued disks, centre line above the lattice (it is compressed

@@ -1,6 +1,6 @@
 #pragma once
 // Linear spring-dashpot damping chosen per pair so that every pair has the same restitution e
-// (DESIGN.md §2; MercuryDPM LinearViscoelasticNormalSpecies): γ_n = 2ζ sqrt(m_r k_n) with one ζ
+// (docs/design.md §2; MercuryDPM LinearViscoelasticNormalSpecies): γ_n = 2ζ sqrt(m_r k_n) with one ζ
 // for all pairs. Because the normal force is clipped at zero (no attraction), ζ is not the
 // unclipped −ln e / sqrt(π² + ln² e) but the value for which the clipped law rebounds with e.
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// Builds the shear cell of DESIGN.md §2: polydisperse free grains on a loose lattice (no
+// Builds the shear cell of docs/design.md §2: polydisperse free grains on a loose lattice (no
 // overlap), two rough walls of glued polydisperse grains, the constants of the contact laws and
 // the time step.
 #include "engine/parameters.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// When a sheared run may stop: the strain-based convergence rule of DESIGN.md §2.
+// When a sheared run may stop: the strain-based convergence rule of docs/design.md §2.
 #include <cstddef>
 #include <span>
 #include <string>

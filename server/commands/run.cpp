@@ -196,7 +196,7 @@ void print_summary(const std::vector<store::RunRecord>& records) {
 int run(int argc, char** argv) {
   cli::Args args("granular run SWEEP.json [--db granular.db] [--jobs N] [--checkpoint-seconds S] [--retry-failed] "
                  "[--extend-max-strain X]",
-                 "Runs a campaign from a sweep file (DESIGN.md §3), or resumes it: running the same file again\n"
+                 "Runs a campaign from a sweep file (docs/design.md §3), or resumes it: running the same file again\n"
                  "keeps finished runs and continues interrupted ones from their last checkpoint. A live display\n"
                  "goes to stderr, a summary table to stdout. SIGINT/SIGTERM checkpoint every running run and\n"
                  "exit 0; run again to resume. Exit 1 if a run failed or ended unstable, 2 on bad input.");

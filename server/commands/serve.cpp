@@ -25,7 +25,7 @@ bool is_loopback(const std::string& host) {
 
 int serve(int argc, char** argv) {
   cli::Args args("granular serve [--db granular.db] [--host 127.0.0.1] [--port 8080] [--jobs N] [--token T] [--sweep FILE]",
-                 "Serves the HTTP API (DESIGN.md §3) and the dashboard, runs campaigns with local workers, hands\n"
+                 "Serves the HTTP API (docs/design.md §3) and the dashboard, runs campaigns with local workers, hands\n"
                  "runs to remote workers (granular worker), and resumes unfinished campaigns on start.\n"
                  "SIGINT/SIGTERM: running runs are checkpointed, then the server exits 0.");
   unsigned cores = std::max(1u, std::thread::hardware_concurrency());

@@ -1,5 +1,5 @@
 // `granular simulate`: one state point of the shear cell from the command line. Builds the run
-// from flags (defaults: the paper's scene, DESIGN.md §3), drives it in chunks with a progress line
+// from flags (defaults: the paper's scene, docs/design.md §3), drives it in chunks with a progress line
 // on stderr, then prints the statistics as JSON (--json) or as a table.
 #include <unistd.h>
 

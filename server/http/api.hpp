@@ -1,5 +1,5 @@
 #pragma once
-// The HTTP API of DESIGN.md §3 as one route table (cpp-httplib, regex routes). Reads use a
+// The HTTP API of docs/design.md §3 as one route table (cpp-httplib, regex routes). Reads use a
 // read-only SQLite connection per server thread (WAL: they never block the campaign); writes go
 // through the service's one writer connection.
 #include <chrono>

@@ -62,7 +62,7 @@ TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
   const nlohmann::json json = nlohmann::json::parse(result.standard_output);
   const std::string status = json.at("status");
   EXPECT_TRUE(status == "converged" || status == "unconverged") << status;
-  // DESIGN.md §3 keys, and the error of every estimate among them
+  // docs/design.md §3 keys, and the error of every estimate among them
   std::vector<std::string> keys(granular::testing::kDesignNumericKeys.begin(), granular::testing::kDesignNumericKeys.end());
   for (const char* key : {"I_err",
                           "mu_top_err",

@@ -111,7 +111,7 @@ TEST(SweepSpec, EverythingButTheGridHasADefault) {
   for (const auto& run : spec.runs) {
     EXPECT_EQ(run.point.stiffness, engine_point.stiffness);  // an axis left out: engine default
     EXPECT_EQ(run.point.friction, engine_point.friction);
-    EXPECT_EQ(run.system.grains, 500);  // DESIGN.md §3 example
+    EXPECT_EQ(run.system.grains, 500);  // docs/design.md §3 example
     EXPECT_EQ(run.system.height, 25);
     EXPECT_EQ(run.convergence.max_strain, 20);
     EXPECT_EQ(run.convergence.rel_tol, 0.02);

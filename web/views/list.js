@@ -20,7 +20,7 @@ export function createListView(root) {
     <section class="panel">
       <h2>Submit a sweep</h2>
       <form id="sweep-form">
-        <p class="muted">Paste a sweep file (JSON, see DESIGN §3): grid over S, I and μp, system, convergence, measure.</p>
+        <p class="muted">Paste a sweep file (JSON, see docs/design.md §3): grid over S, I and μp, system, convergence, measure.</p>
         <textarea id="sweep-input" rows="12" spellcheck="false" placeholder="Paste a sweep file here, or click “Insert example”."></textarea>
         <div class="form-row">
           <button type="submit" id="sweep-submit">Submit campaign</button>
