@@ -4,6 +4,7 @@
 namespace granular::commands {
 int simulate(int argc, char** argv);   // server/commands/simulate.cpp
 int run(int argc, char** argv);        // server/commands/run.cpp
+int plan(int argc, char** argv);       // server/commands/plan.cpp
 int campaigns(int argc, char** argv);  // server/commands/campaigns.cpp
 int export_(int argc, char** argv);    // server/commands/export.cpp
 int serve(int argc, char** argv);      // server/commands/serve.cpp

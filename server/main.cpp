@@ -15,6 +15,7 @@ struct Command {
 };
 constexpr Command kCommands[] = {
     {"simulate", granular::commands::simulate, "run one state point and print its statistics"},
+    {"plan", granular::commands::plan, "estimate a sweep's cost (core-hours, wall time) before running it"},
     {"run", granular::commands::run, "run or resume a campaign from a sweep file"},
     {"campaigns", granular::commands::campaigns, "list campaigns with progress"},
     {"export", granular::commands::export_, "export a campaign's per-run statistics (csv|json)"},

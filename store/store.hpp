@@ -179,8 +179,8 @@ struct StoreOptions {
 // The series kept per run: at most this many samples (see finish_run / append_series).
 inline constexpr int kMaxSeriesSamples = 2000;
 
-// ∝ sqrt(S)/I × grains × max_strain: steps per unit strain grow as sqrt(k_n)/γ̇ (dt ∝ 1/sqrt(S)
-// and strain rate I), each step costs ∝ grains.
+// Particle-steps to max_strain, engine::shear_particle_steps (N γ_max/(I dt), dt the run's own):
+// the order of cheapest_first. The planner's calibrated estimate is sweeps/cost.hpp.
 double estimated_cost(const engine::RunParameters& parameters);
 
 std::string iso8601_utc(std::int64_t unix_ms);  // "2026-12-15T02:13:04.250Z"

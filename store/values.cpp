@@ -5,6 +5,7 @@
 #include <ctime>
 #include <string>
 
+#include "engine/cost.hpp"
 #include "store/schema.hpp"
 #include "store/store.hpp"
 
@@ -81,9 +82,9 @@ Provenance local_provenance(std::uint64_t seed, std::string note) {
 }
 
 double estimated_cost(const engine::RunParameters& p) {
-  // cost ∝ sqrt(S)/I × N × γ_max: steps per unit strain ∝ 1/(dt·γ̇) with dt ∝ 1/sqrt(S), γ̇ = I.
-  return std::sqrt(p.point.stiffness) / p.point.inertial_number * p.system.grains *
-         p.convergence.max_strain;
+  // The particle-steps of the longest the run may take (to max_strain), from the engine's model
+  // (engine/cost.hpp: N γ_max / (I dt) with the run's own dt); only the order matters here.
+  return engine::shear_particle_steps(p, p.convergence.max_strain);
 }
 
 std::string iso8601_utc(std::int64_t unix_ms) {

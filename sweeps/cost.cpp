@@ -2,34 +2,99 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+#include <functional>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <tuple>
+
+#include "engine/cost.hpp"
+#include "engine/dynamics/cell_builder.hpp"
+#include "store/store.hpp"
 
 namespace granular::sweeps {
+namespace {
 
-double lightest_pair_contact_time(const engine::RunParameters& run) {
-  const double w = run.system.polydispersity;
-  // Mass ∝ d² with mean mass 1: m(d) = d² / <d²>, <d²> = 1 + w²/3 for d uniform in [1−w, 1+w].
-  const double lightest_mass = (1 - w) * (1 - w) / (1 + w * w / 3);
-  const double reduced_mass = lightest_mass / 2;
-  const double k_n = run.point.stiffness;
-  const double log_e = std::log(run.system.restitution);
-  // ζ = −ln e / sqrt(π² + ln² e);  γ_n = 2ζ sqrt(m_r k_n)  ⇒  (γ_n/2m_r)² = ζ² k_n/m_r.
-  const double zeta = -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
-  // t_c = π / sqrt(k_n/m_r (1 − ζ²)).
-  return std::numbers::pi / std::sqrt(k_n / reduced_mass * (1 - zeta * zeta));
-}
+// The preparation's fall speed (engine/simulation.cpp, preparation_wall_speed): the wall is
+// braked to a terminal speed min(1, 0.05 sqrt(S)) so that soft packings are not rammed.
+double preparation_fall_speed(double stiffness) { return std::min(1.0, 0.05 * std::sqrt(stiffness)); }
 
-double steps_per_strain(const engine::RunParameters& run) {
-  const double dt = run.system.dt_fraction * lightest_pair_contact_time(run);
-  // γ̇ = I in these units, so a unit of strain takes a time 1/I.
-  return 1.0 / (run.point.inertial_number * dt);
-}
-
-CostEstimate estimated_cost(const engine::RunParameters& run) {
-  const double per_strain = steps_per_strain(run) * run.system.grains;
+double expected_strain(const engine::RunParameters& run, const CostCalibration& calibration) {
   const auto& c = run.convergence;
-  const double earliest = std::min(c.transient_strain + c.min_strain, c.max_strain);
-  return {per_strain * earliest, per_strain * c.max_strain};
+  if (c.rel_tol <= 0) return c.max_strain;
+  const double at_reference =
+      run.point.friction > 0 ? calibration.frictional_mu_variance : calibration.frictionless_mu_variance;
+  // v_μ(I) = v_μ(0.01) (I/0.01)^q
+  const double variance = at_reference * std::pow(run.point.inertial_number / 0.01, calibration.mu_variance_exponent);
+  // rel_err(μ)² = v_μ / γ_measured  ⇒  γ_measured = v_μ / rel_tol²
+  const double measured = std::max(c.min_strain, variance / (c.rel_tol * c.rel_tol));
+  return std::min(c.max_strain, c.transient_strain + measured);
+}
+
+RunEstimate estimate(const engine::RunParameters& run, bool prepares, const CostCalibration& calibration) {
+  RunEstimate e;
+  e.dt = engine::time_step(run);
+  e.steps_per_strain = engine::steps_per_strain(run);
+  e.strain = expected_strain(run, calibration);
+  const double grains = run.system.grains;
+  e.shear_particle_steps = engine::shear_particle_steps(run, e.strain);
+  // t_prep = (time per unit height) · H / v_fall(S), in steps of dt
+  const double preparation_time =
+      calibration.preparation_time_per_height * run.system.height / preparation_fall_speed(run.point.stiffness);
+  e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
+  e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
+  const double rate = run.point.friction > 0 ? calibration.frictional_rate : calibration.frictionless_rate;
+  const double samples = std::max(0.0, e.strain - run.convergence.transient_strain) / run.measure.sample_strain;
+  const double per_sample = run.measure.gamma_pdf ? calibration.gamma_pdf_sample_seconds_per_grain
+                                                  : calibration.sample_seconds_per_grain;
+  e.core_seconds = e.particle_steps / rate + samples * grains * per_sample;
+  return e;
+}
+
+}  // namespace
+
+const CostCalibration& measured_calibration() {
+  static const CostCalibration calibration;
+  return calibration;
+}
+
+RunEstimate estimate_run(const engine::RunParameters& run, const CostCalibration& calibration) {
+  return estimate(run, true, calibration);
+}
+
+CampaignEstimate estimate_campaign(const std::vector<engine::RunParameters>& runs, const CostCalibration& calibration) {
+  using Key = std::tuple<int, double, double, double, double, std::uint64_t, double, double>;
+  std::set<Key> prepared;
+  CampaignEstimate total;
+  for (const auto& run : runs) {
+    const store::PackingKey k = store::packing_key(run);
+    const bool prepares =
+        prepared.insert({k.grains, k.height, k.polydispersity, k.stiffness, k.friction, k.seed, k.restitution, k.kt_over_kn})
+            .second;
+    total.runs.push_back(estimate(run, prepares, calibration));
+    const RunEstimate& e = total.runs.back();
+    total.particle_steps += e.particle_steps;
+    total.core_seconds += e.core_seconds;
+    if (e.core_seconds > total.runs[total.longest].core_seconds) total.longest = total.runs.size() - 1;
+  }
+  return total;
+}
+
+double wall_seconds(const CampaignEstimate& estimate, int slots) {
+  std::vector<double> order;
+  for (const auto& run : estimate.runs) order.push_back(run.core_seconds);
+  std::sort(order.begin(), order.end());
+  // each core's finishing time; the next run starts on the core that frees first
+  std::priority_queue<double, std::vector<double>, std::greater<>> cores;
+  for (int k = 0; k < std::max(1, slots); ++k) cores.push(0.0);
+  double finish = 0;
+  for (double seconds : order) {
+    const double start = cores.top();
+    cores.pop();
+    cores.push(start + seconds);
+    finish = std::max(finish, start + seconds);
+  }
+  return finish;
 }
 
 }  // namespace granular::sweeps

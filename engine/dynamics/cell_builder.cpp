@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <span>
 
 #include "engine/contact/restitution.hpp"
 #include "engine/dynamics/integrator.hpp"
@@ -61,6 +62,41 @@ double time_step(double kn, double restitution, double lightest_reduced_mass, do
   return dt_fraction * contact::contact_time(lightest_reduced_mass, kn, gamma);
 }
 
+namespace {
+
+double lightest_pair_reduced_mass(std::span<const double> grain_masses) {
+  std::vector<double> masses(grain_masses.begin(), grain_masses.end());
+  std::partial_sort(masses.begin(), masses.begin() + std::min<std::size_t>(2, masses.size()), masses.end());
+  return masses.size() >= 2 ? masses[0] * masses[1] / (masses[0] + masses[1]) : masses[0];
+}
+
+std::vector<double> grain_diameters(const SystemParameters& system, Random& random) {
+  const double w = system.polydispersity;
+  std::vector<double> diameter(system.grains);
+  for (double& d : diameter) d = random.uniform(1.0 - w, 1.0 + w);
+  return diameter;
+}
+
+std::vector<double> grain_masses(const std::vector<double>& diameters) {
+  // Density such that the mean free-grain mass is 1: m_i = d_i² / ⟨d²⟩.
+  double mean_d2 = 0;
+  for (double d : diameters) mean_d2 += d * d;
+  mean_d2 /= static_cast<double>(diameters.size());
+  std::vector<double> masses;
+  masses.reserve(diameters.size());
+  for (double d : diameters) masses.push_back(d * d / mean_d2);
+  return masses;
+}
+
+}  // namespace
+
+double time_step(const RunParameters& p) {
+  // The cell is built from Random(seed) and draws the free grains' diameters first (build_cell).
+  Random random(p.system.seed);
+  const std::vector<double> masses = grain_masses(grain_diameters(p.system, random));
+  return time_step(p.point.stiffness, p.system.restitution, lightest_pair_reduced_mass(masses), p.system.dt_fraction);
+}
+
 void configure_dynamics(System& s, const RunParameters& p) {
   Constants& c = s.constants;
   const Bodies& b = s.bodies;
@@ -74,9 +110,7 @@ void configure_dynamics(System& s, const RunParameters& p) {
   s.top.mass = p.system.wall_mass_ratio * top_mass;
 
   // The lightest pair is the two lightest free grains (a wall pair has m_r = m_i, heavier).
-  std::vector<double> masses(b.mass.begin(), b.mass.begin() + s.grains());
-  std::partial_sort(masses.begin(), masses.begin() + std::min<std::size_t>(2, masses.size()), masses.end());
-  const double lightest = masses.size() >= 2 ? masses[0] * masses[1] / (masses[0] + masses[1]) : masses[0];
+  const double lightest = lightest_pair_reduced_mass({b.mass.data(), static_cast<std::size_t>(s.grains())});
   c.dt = time_step(c.kn, p.system.restitution, lightest, p.system.dt_fraction);
 
   for (std::size_t k = 0; k < s.pairs.i.size(); ++k) {
@@ -98,8 +132,7 @@ System build_cell(const RunParameters& p, Random& random) {
   c.max_radius = 0.5 * (1.0 + w);
   c.overlap_limit = kOverlapLimit;
 
-  std::vector<double> diameter(sp.grains);
-  for (double& d : diameter) d = random.uniform(1.0 - w, 1.0 + w);
+  const std::vector<double> diameter = grain_diameters(sp, random);
   const WallRow bottom = rough_wall(c.width, w, random);
   const WallRow top = rough_wall(c.width, w, random);
   c.bottom_grains = static_cast<int>(bottom.x.size());

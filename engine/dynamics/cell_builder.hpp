@@ -21,6 +21,9 @@ double cell_width(const SystemParameters& system);
 
 // dt = dt_fraction · t_c(lightest pair), t_c = π / (sqrt(k_n/m_r) sqrt(1 − ζ²)).
 double time_step(double kn, double restitution, double lightest_reduced_mass, double dt_fraction);
+// The time step a run with these parameters integrates with, without building its cell: the
+// lightest pair of the grains build_cell draws from the seed (exactly Simulation's dt).
+double time_step(const RunParameters& parameters);
 
 System build_cell(const RunParameters& parameters, Random& random);
 

@@ -7,9 +7,11 @@
 #include <sstream>
 
 #include "engine/simulation.hpp"
+#include "server/cost_json.hpp"
 #include "server/http/api_json.hpp"
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "sweeps/cost.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace granular::server {
@@ -188,8 +190,11 @@ void Api::mount(httplib::Server& server) {
       return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
     });
     if (work_added_) work_added_();
+    // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
+    // without the per-run list.
+    const json estimate = campaign_estimate_json(spec.runs, sweeps::estimate_campaign(spec.runs), {}, false);
     send_json(response, {{"id", created.id}, {"runs", created.runs}, {"new_runs", created.new_runs},
-                         {"resumed", created.resumed}},
+                         {"resumed", created.resumed}, {"estimate", estimate}},
               created.resumed ? 200 : 201);
   }));
 

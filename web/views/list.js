@@ -3,6 +3,14 @@ import { api, ApiError } from "../api.js";
 import { escapeHtml } from "../format.js";
 import { progressBar } from "../progress.js";
 
+// The server's cost estimate of the submitted campaign (granular plan's model, sweeps/cost.hpp).
+function estimateText(estimate) {
+  if (!estimate) return "";
+  const hours = (h) => (h < 1 ? `${(h * 60).toPrecision(2)} core-minutes` : `${h.toPrecision(3)} core-hours`);
+  const longest = estimate.longest ? `; longest run ${hours(estimate.longest.core_hours)} (S ${estimate.longest.S}, I ${estimate.longest.I}, μp ${estimate.longest.mu_p})` : "";
+  return ` <span id="sweep-estimate">Estimated cost: ${escapeHtml(hours(estimate.core_hours))} in total${escapeHtml(longest)}.</span>`;
+}
+
 const EXAMPLE_SWEEP = {
   name: "demo",
   grid: { S: [100, 1000], I: { logspace: [0.001, 0.1], count: 3 }, mu_p: [0.0, 0.4] },
@@ -48,7 +56,7 @@ export function createListView(root) {
     result.textContent = "Submitting…";
     try {
       const created = await api.post("/api/campaigns", input.value);
-      result.innerHTML = `Created <a href="#/campaign/${encodeURIComponent(created.id)}" id="sweep-created">campaign ${escapeHtml(created.id)}</a> with ${escapeHtml(created.runs)} runs.`;
+      result.innerHTML = `Created <a href="#/campaign/${encodeURIComponent(created.id)}" id="sweep-created">campaign ${escapeHtml(created.id)}</a> with ${escapeHtml(created.runs)} runs.` + estimateText(created.estimate);
       refresh();
     } catch (error) {
       result.textContent = "";

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""`granular plan` on every example sweep, and the full grid's estimate broken down by lever and
+by region of the grid (docs/perf/campaign_cost.md).
+
+  bench/campaign_cost.py [--out docs/perf/data/campaign_cost.json]
+
+Levers are variants of sweeps/examples/paper_full.json planned with the same model (nothing is
+run): each changes one field of the sweep, and their effect is the ratio of the totals. Regions:
+the total split by decade of I, by S and by mu_p.
+"""
+import argparse
+import copy
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from collections import defaultdict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import peers  # noqa: E402
+
+EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "sweeps", "examples")
+
+
+def plan(sweep):
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(sweep, f)
+    try:
+        out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json", "--jobs", "4", "--workers", "20"],
+                             capture_output=True, text=True, check=True)
+    finally:
+        os.unlink(f.name)
+    return json.loads(out.stdout)
+
+
+def levers(full):
+    """(name, sweep) pairs: the full grid as it is, then one change at a time, then together."""
+    def change(section, **values):
+        s = copy.deepcopy(full)
+        s.setdefault(section, {}).update(values)
+        return s
+    out = [("as defined (dt = t_c/50, transient 2, rel_tol 0.01, Γ̇ p.d.f. on)", full),
+           ("dt = t_c/10", change("system", dt_fraction=0.1)),
+           ("transient 1 (instead of 2)", change("convergence", transient_strain=1)),
+           ("Γ̇ p.d.f. off", change("measure", gamma_pdf=False)),
+           ("rel_tol 0.02 (instead of 0.01)", change("convergence", rel_tol=0.02))]
+    both = change("system", dt_fraction=0.1)
+    both["convergence"]["transient_strain"] = 1
+    out.append(("dt = t_c/10 and transient 1", both))
+    return out
+
+
+def regions(result):
+    by = {"I": defaultdict(float), "S": defaultdict(float), "mu_p": defaultdict(float)}
+    for r in result["per_run"]:
+        by["I"][f"{r['I']:.3g}"] += r["core_hours"]
+        by["S"][f"{r['S']:g}"] += r["core_hours"]
+        by["mu_p"][f"{r['mu_p']:g}"] += r["core_hours"]
+    return {k: dict(v) for k, v in by.items()}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="bench/out/campaign_cost.json")
+    args = parser.parse_args()
+    examples = {}
+    for name in sorted(os.listdir(EXAMPLES)):
+        if not name.endswith(".json"):
+            continue
+        with open(os.path.join(EXAMPLES, name)) as f:
+            sweep = json.load(f)
+        result = plan(sweep)
+        examples[name] = {k: result[k] for k in ("runs", "core_hours", "particle_steps", "longest", "wall_hours")}
+        lw = result["longest"]
+        print(f"{name:26s} {result['runs']:4d} runs  {result['particle_steps']:9.3e} particle-steps  "
+              f"{result['core_hours']:9.4g} core-hours  longest {lw['core_hours']:.3g} h (S {lw['S']:g}, I {lw['I']:g}, "
+              f"mu_p {lw['mu_p']:g})  wall {result['wall_hours']['local']:.3g} h on 4 cores, "
+              f"{result['wall_hours']['slurm']:.3g} h on 20x4")
+    with open(os.path.join(EXAMPLES, "paper_full.json")) as f:
+        full = json.load(f)
+    lever_results = []
+    for name, sweep in levers(full):
+        result = plan(sweep)
+        lever_results.append(dict(lever=name, core_hours=result["core_hours"], regions=regions(result),
+                                  longest=result["longest"]))
+        print(f"paper_full, {name}: {result['core_hours']:.4g} core-hours, longest {result['longest']['core_hours']:.3g} h")
+    base = lever_results[0]["regions"]
+    print("\nbase by I:", {k: round(v, 1) for k, v in base["I"].items()})
+    print("base by S:", {k: round(v, 1) for k, v in base["S"].items()})
+    print("base by mu_p:", {k: round(v, 1) for k, v in base["mu_p"].items()})
+    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
+    with open(args.out, "w") as f:
+        json.dump(dict(command="bench/campaign_cost.py", examples=examples, levers=lever_results), f, indent=1)
+    print("wrote", args.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""The cost model of `granular plan` (sweeps/cost.hpp) against measured runs.
+
+  bench/cost_model.py calibrate [--out docs/perf/data/cost_calibration.json]
+  bench/cost_model.py check SWEEP.json [SWEEP.json ...] [--out docs/perf/data/cost_check.json]
+
+calibrate: runs a calibration set (seed 2, S 100/1000/10000 x I 0.1/0.01 x mu_p 0/0.4, N = 400,
+H = 20, 1 + 2..5 strain, the Gamma-dot p.d.f. on) with `granular simulate --json`, one at a time,
+and fits the model's constants from the measured CPU seconds and statistics:
+  - particle-steps per core-second per kernel and the cost per sample per grain, by linear least
+    squares of  cpu = N (shear + preparation steps) / rate(kernel) + samples N s_sample;
+  - v_mu = (mu_err/mu)^2 (measured strain) = v_k (I/0.01)^q, per kernel k, by least squares in
+    logs: the relative error of mu after a measured strain gamma is sqrt(v_mu / gamma);
+  - the preparation time per unit height at fall speed 1: preparation_steps dt v_fall(S) / H.
+check: for every run of the sweeps, `granular plan --json` predicts the strain, particle-steps
+and core-seconds; each run is then simulated alone (its own packing, as `estimate_run`) and
+the measured CPU seconds, strain and steps are set against the prediction, per run and in total.
+CPU seconds, not wall: the machine is shared (and its two cores are one physical core, so load
+on one slows the other even in CPU time: say so when quoting).
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import peers  # noqa: E402
+
+
+def fall_speed(S):
+    return min(1.0, 0.05 * math.sqrt(S))
+
+
+def simulate(run, system, convergence, measure):
+    flags = ["--S", run["S"], "--I", run["I"], "--mu-p", run["mu_p"],
+             "--grains", system["grains"], "--height", system["height"], "--seed", system["seed"],
+             "--polydispersity", system["polydispersity"], "--restitution", system["restitution"],
+             "--kt-over-kn", system["kt_over_kn"], "--dt-fraction", system["dt_fraction"],
+             "--transient-strain", convergence["transient_strain"], "--min-strain", convergence["min_strain"],
+             "--max-strain", convergence["max_strain"], "--rel-tol", convergence["rel_tol"],
+             "--sample-strain", measure["sample_strain"]]
+    if not measure["gamma_pdf"]:
+        flags.append("--no-gamma-pdf")
+    result, wall, cpu = peers.ours_simulate(flags, timeout=7200)
+    return dict(S=run["S"], I=run["I"], mu_p=run["mu_p"], grains=system["grains"], height=system["height"],
+                transient=convergence["transient_strain"], sample_strain=measure["sample_strain"],
+                gamma_pdf=measure["gamma_pdf"], wall=wall, cpu=cpu, status=result["status"],
+                strain=result["strain"], steps=result["steps"], preparation_steps=result["preparation_steps"],
+                dt=result["dt"], mu=result["mu"], mu_err=result["mu_err"])
+
+
+def canonical(sweep_path):
+    """The sweep's sections with defaults filled in, as the service stores them."""
+    out = subprocess.run([peers.GRANULAR, "plan", sweep_path, "--json"], capture_output=True, text=True, check=True)
+    plan = json.loads(out.stdout)
+    with open(sweep_path) as f:
+        sweep = json.load(f)
+    defaults_system = {"grains": 500, "height": 25, "polydispersity": 0.2, "restitution": 0.5, "kt_over_kn": 0.5,
+                       "seed": 1, "dt_fraction": 0.02}
+    defaults_convergence = {"transient_strain": 1, "min_strain": 2, "max_strain": 20, "rel_tol": 0.02}
+    defaults_measure = {"sample_strain": 0.01, "gamma_pdf": True}
+    system = dict(defaults_system, **sweep.get("system", {}))
+    convergence = dict(defaults_convergence, **sweep.get("convergence", {}))
+    measure = dict(defaults_measure, **sweep.get("measure", {}))
+    return plan, system, convergence, measure
+
+
+def least_squares(a, b):
+    """x minimising |a x - b|, by the normal equations (a few columns, well scaled by the caller)."""
+    n = len(a[0])
+    scale = [max(abs(row[j]) for row in a) or 1.0 for j in range(n)]
+    a = [[row[j] / scale[j] for j in range(n)] for row in a]
+    m = [[sum(row[i] * row[j] for row in a) for j in range(n)] + [sum(row[i] * bi for row, bi in zip(a, b))]
+         for i in range(n)]
+    for i in range(n):  # Gauss-Jordan with partial pivoting
+        pivot = max(range(i, n), key=lambda k: abs(m[k][i]))
+        m[i], m[pivot] = m[pivot], m[i]
+        for k in range(n):
+            if k != i:
+                f = m[k][i] / m[i][i]
+                m[k] = [mk - f * mi for mk, mi in zip(m[k], m[i])]
+    return [m[i][n] / m[i][i] / scale[i] for i in range(n)]
+
+
+def calibrate(args):
+    system = {"grains": 400, "height": 20, "polydispersity": 0.2, "restitution": 0.5, "kt_over_kn": 0.5,
+              "seed": 2, "dt_fraction": 0.02}
+    measure = {"sample_strain": 0.01, "gamma_pdf": True}
+    runs = []
+    for S in (100, 1000, 10000):
+        for I in (0.1, 0.01):
+            for mu_p in (0.0, 0.4):
+                # fewer strain units where a strain unit costs more
+                strain = 10 if I == 0.1 else 3
+                convergence = {"transient_strain": 1, "min_strain": strain - 1, "max_strain": strain, "rel_tol": 0}
+                r = simulate(dict(S=S, I=I, mu_p=mu_p), system, convergence, measure)
+                runs.append(r)
+                print(f"S {S:6g} I {I:5g} mu_p {mu_p:3g}: {r['cpu']:7.2f} cpu-s, strain {r['strain']:.2f}, "
+                      f"steps {r['steps']} + {r['preparation_steps']} preparation, mu {r['mu']:.4f} +- {r['mu_err']:.4f}",
+                      flush=True)
+    # cpu = x0 [frictionless particle-steps] + x1 [frictional particle-steps] + x2 [samples x N]
+    rows, rhs = [], []
+    for r in runs:
+        particle_steps = r["grains"] * (r["steps"] + r["preparation_steps"])
+        samples = max(0.0, r["strain"] - r["transient"]) / r["sample_strain"]
+        rows.append([particle_steps if r["mu_p"] == 0 else 0.0, particle_steps if r["mu_p"] > 0 else 0.0,
+                     samples * r["grains"]])
+        rhs.append(r["cpu"])
+    # relative least squares: every run weighs the same whatever its length
+    a = [[v / t for v in row] for row, t in zip(rows, rhs)]
+    x = least_squares(a, [1.0] * len(rhs))
+    # ln v = ln v_k + q ln(I/0.01): one slope q, one intercept per kernel (least squares)
+    # plus the paper scene's two long runs (N = 2000, converged at rel_tol 0.01, docs/results)
+    scene = []
+    for name in ("paper_scene_mu0.4.json", "paper_scene_mu0.json"):
+        with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results", name)) as f:
+            d = json.load(f)
+        scene.append(dict(I=d["I_target"], mu_p=d["mu_p"], mu=d["mu"], mu_err=d["mu_err"], strain=d["strain"],
+                          transient=d["transient_strain"]))
+    v_rows, v_rhs = [], []
+    for r in runs + scene:
+        v = (r["mu_err"] / r["mu"]) ** 2 * (r["strain"] - r["transient"])
+        v_rows.append([1.0 if r["mu_p"] == 0 else 0.0, 1.0 if r["mu_p"] > 0 else 0.0, math.log(r["I"] / 0.01)])
+        v_rhs.append(math.log(v))
+    v_fit = least_squares(v_rows, v_rhs)
+    variance = {"frictionless": math.exp(v_fit[0]), "frictional": math.exp(v_fit[1])}
+    preparation = statistics.median(r["preparation_steps"] * r["dt"] * fall_speed(r["S"]) / r["height"] for r in runs)
+    fit = {"frictionless_rate": 1 / x[0], "frictional_rate": 1 / x[1],
+           "gamma_pdf_sample_seconds_per_grain": x[2],
+           "frictionless_mu_variance": variance["frictionless"], "frictional_mu_variance": variance["frictional"],
+           "mu_variance_exponent": v_fit[2],
+           "preparation_time_per_height": preparation}
+    residuals = [sum(ai * xi for ai, xi in zip(row, x)) - 1 for row in a]
+    print(json.dumps(fit, indent=2))
+    print("relative residuals of the cpu fit:", " ".join(f"{v:+.2f}" for v in residuals))
+    save(args.out, dict(command="bench/cost_model.py calibrate", date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+                        system=system, measure=measure, runs=runs, fit=fit, residuals=residuals))
+
+
+def check(args):
+    checked = []
+    for sweep_path in args.sweeps:
+        plan, system, convergence, measure = canonical(sweep_path)
+        calibration = plan["calibration"]
+        preparation = {}  # the plan counts a shared packing once, on its first run
+        for predicted in plan["per_run"]:
+            preparation.setdefault((predicted["S"], predicted["mu_p"]), predicted["preparation_particle_steps"])
+        for predicted in plan["per_run"]:
+            r = simulate(predicted, system, convergence, measure)
+            # alone, a run prepares its own packing: add its preparation where the plan shares it
+            rate = calibration["frictional_rate" if predicted["mu_p"] > 0 else "frictionless_rate"]
+            own_preparation = preparation[(predicted["S"], predicted["mu_p"])] - predicted["preparation_particle_steps"]
+            r["predicted_strain"] = predicted["strain"]
+            r["predicted_particle_steps"] = predicted["particle_steps"] + own_preparation
+            r["predicted_core_seconds"] = predicted["core_hours"] * 3600 + own_preparation / rate
+            r["sweep"] = os.path.basename(sweep_path)
+            checked.append(r)
+        total_predicted = plan["core_hours"] * 3600
+        measured = sum(r["cpu"] for r in checked if r["sweep"] == os.path.basename(sweep_path))
+        print(f"{sweep_path}: predicted {total_predicted:.1f} core-s (shared packings counted once), "
+              f"measured {measured:.1f} cpu-s run by run (each preparing its own packing)", flush=True)
+    for r in checked:
+        r["particle_steps"] = r["grains"] * (r["steps"] + r["preparation_steps"])
+        r["cpu_ratio"] = r["predicted_core_seconds"] / r["cpu"]
+        print(f"{r['sweep']:14s} S {r['S']:6g} I {r['I']:6g} mu_p {r['mu_p']:3g}: strain {r['strain']:5.2f} "
+              f"(pred {r['predicted_strain']:5.2f}), cpu {r['cpu']:7.2f} s (pred {r['predicted_core_seconds']:7.2f}, "
+              f"ratio {r['cpu_ratio']:.2f})", flush=True)
+    save(args.out, dict(command="bench/cost_model.py check " + " ".join(args.sweeps),
+                        date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), runs=checked))
+
+
+def save(path, data):
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(data, f, indent=1)
+    print("wrote", path)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    c = sub.add_parser("calibrate")
+    c.add_argument("--out", default="bench/out/cost_calibration.json")
+    k = sub.add_parser("check")
+    k.add_argument("sweeps", nargs="+")
+    k.add_argument("--out", default="bench/out/cost_check.json")
+    args = parser.parse_args()
+    calibrate(args) if args.command == "calibrate" else check(args)
+
+
+if __name__ == "__main__":
+    main()

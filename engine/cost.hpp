@@ -1,0 +1,16 @@
+#pragma once
+// The work of a run before it runs, in the engine's own steps (the calibrated core-seconds per
+// step live with the campaign planner, sweeps/cost.hpp). One formula for every caller: the
+// store's cheapest-first order, the planner and the examples' cost comments.
+#include "engine/parameters.hpp"
+
+namespace granular::engine {
+
+// γ̇ = I in these units, so a unit of strain takes a time 1/I, i.e. 1/(I dt) steps of the run's
+// own dt (dynamics/cell_builder.hpp: dt_fraction · t_c of the lightest pair drawn from the seed).
+double steps_per_strain(const RunParameters& parameters);
+
+// N × strain × steps_per_strain: the particle-steps of `strain` units of shear.
+double shear_particle_steps(const RunParameters& parameters, double strain);
+
+}  // namespace granular::engine

@@ -1,0 +1,55 @@
+#include "server/cost_json.hpp"
+
+namespace granular::server {
+namespace {
+constexpr double kSecondsPerHour = 3600.0;
+}
+
+nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& e) {
+  return {{"S", run.point.stiffness},
+          {"I", run.point.inertial_number},
+          {"mu_p", run.point.friction},
+          {"grains", run.system.grains},
+          {"dt", e.dt},
+          {"steps_per_strain", e.steps_per_strain},
+          {"strain", e.strain},
+          {"particle_steps", e.particle_steps},
+          {"preparation_particle_steps", e.preparation_particle_steps},
+          {"core_hours", e.core_seconds / kSecondsPerHour}};
+}
+
+nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& runs,
+                                      const sweeps::CampaignEstimate& estimate, WallTimeSlots slots, bool per_run) {
+  nlohmann::json out = {{"runs", runs.size()},
+                        {"core_hours", estimate.core_seconds / kSecondsPerHour},
+                        {"core_seconds", estimate.core_seconds},
+                        {"particle_steps", estimate.particle_steps}};
+  if (!runs.empty()) {
+    nlohmann::json longest = run_estimate_json(runs[estimate.longest], estimate.runs[estimate.longest]);
+    longest["index"] = estimate.longest;
+    out["longest"] = longest;
+  }
+  out["wall_hours"] = {
+      {"jobs", slots.jobs},
+      {"local", sweeps::wall_seconds(estimate, slots.jobs) / kSecondsPerHour},
+      {"workers", slots.workers},
+      {"slurm", slots.workers > 0 ? nlohmann::json(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour)
+                                  : nlohmann::json(nullptr)}};
+  const sweeps::CostCalibration& c = sweeps::measured_calibration();
+  out["calibration"] = {{"frictionless_rate", c.frictionless_rate},
+                        {"frictional_rate", c.frictional_rate},
+                        {"sample_seconds_per_grain", c.sample_seconds_per_grain},
+                        {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
+                        {"frictionless_mu_variance", c.frictionless_mu_variance},
+                        {"frictional_mu_variance", c.frictional_mu_variance},
+                        {"mu_variance_exponent", c.mu_variance_exponent},
+                        {"preparation_time_per_height", c.preparation_time_per_height}};
+  if (per_run) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t k = 0; k < runs.size(); ++k) list.push_back(run_estimate_json(runs[k], estimate.runs[k]));
+    out["per_run"] = list;
+  }
+  return out;
+}
+
+}  // namespace granular::server

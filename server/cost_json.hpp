@@ -1,0 +1,28 @@
+#pragma once
+// The campaign cost estimate (sweeps/cost.hpp) as JSON, the same object for `granular plan
+// --json` and POST /api/campaigns ("estimate"):
+//   {"runs": n, "core_hours", "core_seconds", "particle_steps",
+//    "longest": {"index", "S", "I", "mu_p", "core_hours", ...},
+//    "wall_hours": {"jobs": J, "local": h, "workers": W, "slurm": h|null},
+//    "calibration": {the model's measured constants, sweeps::CostCalibration},
+//    "per_run": [{"S", "I", "mu_p", "grains", "dt", "steps_per_strain", "strain",
+//                 "particle_steps", "preparation_particle_steps", "core_hours"}, ...]}
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "engine/parameters.hpp"
+#include "sweeps/cost.hpp"
+
+namespace granular::server {
+
+struct WallTimeSlots {
+  int jobs = 1;     // local cores (or runs per Slurm worker)
+  int workers = 0;  // Slurm workers, each running `jobs` runs; 0 = not asked
+};
+
+nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& estimate);
+nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& runs,
+                                      const sweeps::CampaignEstimate& estimate, WallTimeSlots slots,
+                                      bool per_run = true);
+
+}  // namespace granular::server

@@ -1,0 +1,67 @@
+// `granular plan` as a user runs it: the real binary on the example sweeps, its JSON, its errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "server/subprocess.hpp"
+
+namespace {
+
+granular::process::Result plan(std::vector<std::string> arguments) {
+  granular::process::Request request;
+  request.argv = {GRANULAR_BINARY, "plan"};
+  request.argv.insert(request.argv.end(), arguments.begin(), arguments.end());
+  request.timeout = std::chrono::minutes(2);
+  return granular::process::run(request);
+}
+
+const std::string kDemo = std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/demo.json";
+
+TEST(PlanCommand, JsonHasEveryRunTheLongestTheTotalAndTheWallTime) {
+  const auto result = plan({kDemo, "--json", "--jobs", "2", "--workers", "4"});
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const auto out = nlohmann::json::parse(result.standard_output);
+  ASSERT_EQ(out["runs"], 16);  // 2 S × 4 I × 2 μp
+  ASSERT_EQ(out["per_run"].size(), 16u);
+  double sum = 0, longest = 0;
+  for (const auto& run : out["per_run"]) {
+    EXPECT_EQ(run["grains"], 400);
+    // steps per unit strain = 1/(I dt)
+    EXPECT_NEAR(run["steps_per_strain"].get<double>(), 1 / (run["I"].get<double>() * run["dt"].get<double>()),
+                1e-9 * run["steps_per_strain"].get<double>());
+    EXPECT_GE(run["strain"].get<double>(), 1 + 2);  // transient + min_strain
+    EXPECT_LE(run["strain"].get<double>(), 6);      // max_strain
+    sum += run["core_hours"].get<double>();
+    longest = std::max(longest, run["core_hours"].get<double>());
+  }
+  EXPECT_NEAR(out["core_hours"].get<double>(), sum, 1e-9 * sum);
+  EXPECT_DOUBLE_EQ(out["longest"]["core_hours"].get<double>(), longest);
+  EXPECT_EQ(out["longest"]["I"], 0.001);  // the slowest flow takes the most steps
+  const auto& wall = out["wall_hours"];
+  EXPECT_EQ(wall["jobs"], 2);
+  // two cores: at least half the total and the longest run, at most the total
+  EXPECT_GE(wall["local"].get<double>(), std::max(sum / 2, longest) * (1 - 1e-12));
+  EXPECT_LE(wall["local"].get<double>(), sum * (1 + 1e-12));
+  EXPECT_LE(wall["slurm"].get<double>(), wall["local"].get<double>());  // 4 workers × 2 runs each
+}
+
+TEST(PlanCommand, TableNamesTheLongestRunAndTheTotal) {
+  const auto result = plan({kDemo});
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  for (const char* text : {"16 runs", "longest run:", "total:", "core-hours", "wall time on 1 local core"})
+    EXPECT_NE(result.standard_output.find(text), std::string::npos) << text << " in:\n" << result.standard_output;
+}
+
+TEST(PlanCommand, BadInputExitsTwoWithThePathAndTheRule) {
+  auto result = plan({kDemo, "--jobs", "0"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.standard_error.find("--jobs 0: must be >= 1"), std::string::npos) << result.standard_error;
+  result = plan({"/nonexistent/sweep.json"});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.standard_error.find("/nonexistent/sweep.json"), std::string::npos) << result.standard_error;
+}
+
+}  // namespace

@@ -1,0 +1,76 @@
+// The campaign cost model (sweeps/cost.hpp): the expected strain from the convergence rule, the
+// engine's step count, packings shared across I, and the wall time of list scheduling.
+#include <gtest/gtest.h>
+
+#include "engine/cost.hpp"
+#include "sweeps/cost.hpp"
+#include "sweeps/sweep_spec.hpp"
+
+namespace granular::sweeps {
+namespace {
+
+engine::RunParameters run_at(double stiffness, double inertial_number, double friction) {
+  engine::RunParameters p = default_sweep_run();
+  p.point = {stiffness, inertial_number, friction};
+  p.system.grains = 400;
+  p.system.height = 20;
+  p.convergence = {1, 2, 20, 0.02};
+  return p;
+}
+
+TEST(CostModel, StrainFollowsTheConvergenceRule) {
+  CostCalibration c;
+  c.frictional_mu_variance = 1e-2;
+  c.mu_variance_exponent = 0.5;
+  engine::RunParameters p = run_at(1000, 0.01, 0.4);
+  // γ_measured = v_μ/tol² = 1e-2/4e-4 = 25 > 20 − 1: runs to max_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 20);
+  p.convergence.rel_tol = 0.05;  // 1e-2/2.5e-3 = 4 ≥ min_strain 2
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 4, 1e-12);
+  p.point.inertial_number = 0.16;  // v_μ ∝ sqrt(I/0.01) = 4: 16 strain
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 16, 1e-12);
+  p.convergence.rel_tol = 0.5;  // 0.16 < min_strain: stops at transient + min_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 1 + 2);
+  p.convergence.rel_tol = 0;  // never converges: runs to max_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 20);
+}
+
+TEST(CostModel, ShearStepsAreTheEnginesAndCoreSecondsFollowTheRate) {
+  CostCalibration c;
+  c.sample_seconds_per_grain = c.gamma_pdf_sample_seconds_per_grain = 0;
+  c.preparation_time_per_height = 0;
+  engine::RunParameters p = run_at(1000, 0.01, 0.0);
+  const RunEstimate e = estimate_run(p, c);
+  EXPECT_DOUBLE_EQ(e.shear_particle_steps, engine::shear_particle_steps(p, e.strain));
+  EXPECT_DOUBLE_EQ(e.steps_per_strain, 1 / (0.01 * e.dt));
+  EXPECT_DOUBLE_EQ(e.core_seconds, e.particle_steps / c.frictionless_rate);
+  // cost ∝ sqrt(S)/I at fixed strain: 4× S and 10× I cost 2/10 as much
+  c.frictionless_mu_variance = 0;  // strain = transient + min_strain for both
+  const RunEstimate base = estimate_run(p, c);
+  const RunEstimate cheaper = estimate_run(run_at(4000, 0.1, 0.0), c);
+  EXPECT_NEAR(cheaper.core_seconds / base.core_seconds, 0.2, 1e-9);
+}
+
+TEST(CostModel, APackingSharedAcrossIIsPreparedOnce) {
+  CostCalibration c;
+  const std::vector<engine::RunParameters> runs = {run_at(1000, 0.1, 0.4), run_at(1000, 0.01, 0.4),
+                                                   run_at(1000, 0.1, 0.0)};
+  const CampaignEstimate e = estimate_campaign(runs, c);
+  EXPECT_GT(e.runs[0].preparation_particle_steps, 0);
+  EXPECT_EQ(e.runs[1].preparation_particle_steps, 0);  // same S, μp, seed, N: the cached packing
+  EXPECT_GT(e.runs[2].preparation_particle_steps, 0);  // another μp: a packing of its own
+  EXPECT_DOUBLE_EQ(e.core_seconds, e.runs[0].core_seconds + e.runs[1].core_seconds + e.runs[2].core_seconds);
+  EXPECT_EQ(e.longest, 1u);  // I = 0.01 takes 10× the steps of I = 0.1
+}
+
+TEST(CostModel, WallTimeIsListSchedulingOnTheSlots) {
+  CampaignEstimate e;
+  for (double seconds : {1.0, 2.0, 3.0, 10.0}) e.runs.push_back(RunEstimate{.core_seconds = seconds});
+  EXPECT_DOUBLE_EQ(wall_seconds(e, 1), 16);  // one core: the sum
+  EXPECT_DOUBLE_EQ(wall_seconds(e, 4), 10);  // as many cores as runs: the longest
+  // two cores, cheapest first: 1 | 2, then 3 on the first (ends 4), 10 on the second (ends 12)
+  EXPECT_DOUBLE_EQ(wall_seconds(e, 2), 12);
+}
+
+}  // namespace
+}  // namespace granular::sweeps
