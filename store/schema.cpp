@@ -155,6 +155,51 @@ CREATE TABLE slurm_jobs (
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
+    // Change counters for conditional reads (ETag/304) and the per-campaign analysis cache.
+    // Triggers keep them, so no write path can forget one. revision: anything a campaign page
+    // shows changed (a run's row, its statistics, the campaign's own status); results_revision:
+    // only what the analysis reads (statistics, Γ̇ histograms, run states, the set of runs).
+    {5, "campaign change counters (revision, results_revision)", R"sql(
+ALTER TABLE campaigns ADD COLUMN revision INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE campaigns ADD COLUMN results_revision INTEGER NOT NULL DEFAULT 0;
+
+CREATE TRIGGER run_changed AFTER UPDATE ON runs BEGIN
+  UPDATE campaigns SET revision = revision + 1,
+                       results_revision = results_revision + (OLD.status IS NOT NEW.status)
+  WHERE id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = NEW.run_id);
+END;
+CREATE TRIGGER run_statistics_inserted AFTER INSERT ON run_statistics BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = NEW.run_id);
+END;
+CREATE TRIGGER run_statistics_updated AFTER UPDATE ON run_statistics BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = NEW.run_id);
+END;
+CREATE TRIGGER run_statistics_deleted AFTER DELETE ON run_statistics BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = OLD.run_id);
+END;
+-- One bump per histogram written (its first bin), not one per bin.
+CREATE TRIGGER run_gamma_pdf_written AFTER INSERT ON run_gamma_pdf WHEN NEW.bin = 0 BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id IN (SELECT campaign_id FROM campaign_runs WHERE run_id = NEW.run_id);
+END;
+CREATE TRIGGER campaign_run_linked AFTER INSERT ON campaign_runs BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id = NEW.campaign_id;
+END;
+CREATE TRIGGER campaign_run_unlinked AFTER DELETE ON campaign_runs BEGIN
+  UPDATE campaigns SET revision = revision + 1, results_revision = results_revision + 1
+  WHERE id = OLD.campaign_id;
+END;
+-- Not recursive: the counters' own UPDATE does not name these columns.
+CREATE TRIGGER campaign_changed AFTER UPDATE OF status, name, definition ON campaigns
+WHEN OLD.status IS NOT NEW.status OR OLD.name IS NOT NEW.name OR OLD.definition IS NOT NEW.definition
+BEGIN
+  UPDATE campaigns SET revision = revision + 1 WHERE id = NEW.id;
+END;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

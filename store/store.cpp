@@ -20,7 +20,7 @@ CampaignStatus campaign_status_from(std::string_view text) {
   throw StoreError("unknown campaign status '" + std::string(text) + "'");
 }
 
-// id, name, definition, status, created, updated, then the seven progress counts.
+// id, name, definition, status, created, updated, the seven progress counts, the two revisions.
 constexpr const char* kCampaignSelect = R"sql(
 SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        count(r.run_id),
@@ -29,7 +29,8 @@ SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        coalesce(sum(r.status = 'converged'), 0),
        coalesce(sum(r.status = 'unconverged'), 0),
        coalesce(sum(r.status IN ('unstable', 'failed')), 0),
-       coalesce(sum(r.status = 'cancelled'), 0)
+       coalesce(sum(r.status = 'cancelled'), 0),
+       c.revision, c.results_revision
 FROM campaigns c
 LEFT JOIN campaign_runs cr ON cr.campaign_id = c.id
 LEFT JOIN runs r ON r.run_id = cr.run_id
@@ -45,6 +46,8 @@ Campaign read_campaign(const sqlite::Statement& row) {
   campaign.updated_ms = row.integer(5);
   auto count = [&](int column) { return static_cast<int>(row.integer(column)); };
   campaign.progress = {count(6), count(7), count(8), count(9), count(10), count(11), count(12)};
+  campaign.revision = row.integer(13);
+  campaign.results_revision = row.integer(14);
   return campaign;
 }
 

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -62,6 +63,10 @@ struct Campaign {
   CampaignStatus status = CampaignStatus::active;
   std::int64_t created_ms = 0, updated_ms = 0;
   CampaignProgress progress;
+  // Change counters, kept by triggers (schema version 5): `revision` grows on any change a
+  // campaign page shows (a run's row or statistics, the campaign's status); `results_revision`
+  // only on what the analysis reads (statistics, Γ̇ histograms, run states, the set of runs).
+  std::int64_t revision = 0, results_revision = 0;
 };
 
 struct CampaignCreated {
@@ -90,6 +95,12 @@ struct RunRecord {
   // The statistics of the latest result, without series and gamma_pdf (load_results has them).
   // Kept when an unconverged run is extended, until the new result replaces them.
   std::optional<engine::RunResults> statistics;
+};
+
+struct CampaignAnalysisInputs {
+  std::int64_t results_revision = 0;
+  std::vector<RunRecord> runs;
+  std::map<std::string, engine::GammaHistogram> gamma_pdfs;
 };
 
 // The handle a claim gives out. Every later write about the run (checkpoint, result, failure,
@@ -248,6 +259,14 @@ class Store {
   // False once every campaign of the run is cancelled: a running run may stop early.
   bool run_wanted(const std::string& run_id) const;
   void set_run_priority(const std::string& run_id, int priority);
+
+  // What the campaign's analysis reads, from one snapshot, without any series: the runs as
+  // runs_of_campaign gives them, the Γ̇ histograms of those that have one (by run id, one
+  // query for the whole campaign) and the campaign's results_revision they correspond to.
+  // NotFoundError for an unknown id.
+  CampaignAnalysisInputs analysis_inputs_of_campaign(std::int64_t campaign_id) const;
+  // The campaign's Γ̇ histograms by run id (runs without one are absent), in one query.
+  std::map<std::string, engine::GammaHistogram> gamma_pdfs_of_campaign(std::int64_t campaign_id) const;
 
   // The full latest result: statistics, gamma_pdf and the (decimated) series.
   std::optional<engine::RunResults> load_results(const std::string& run_id) const;

@@ -48,17 +48,25 @@ function askForToken(rejected) {
   return tokenPrompt;
 }
 
-async function request(method, path, body, asText = false) {
+// The last answer to each conditional GET: {etag, payload}. A later GET of the same path sends
+// If-None-Match and gets 304 without a body while the server's data is unchanged.
+const validated = new Map();
+
+async function request(method, path, body, asText = false, conditional = false) {
   for (let attempt = 0; ; ++attempt) {
     const token = storedToken();
     const headers = {};
     if (token) headers.Authorization = `Bearer ${token}`;
     if (body !== undefined) headers["Content-Type"] = "application/json";
+    const known = conditional ? validated.get(path) : undefined;
+    if (known) headers["If-None-Match"] = known.etag;
+    // With an If-None-Match of our own and no-store, the browser hands the 304 to us as is.
     const response = await fetch(path, { method, headers, body, cache: "no-store" });
     if (response.status === 401 && attempt < 5) {
       await askForToken(token !== "");
       continue;
     }
+    if (known && response.status === 304) return { changed: false, value: known.payload };
     const text = await response.text();
     if (asText && response.ok) return text;
     let payload = null;
@@ -71,6 +79,12 @@ async function request(method, path, body, asText = false) {
       const message = payload?.error ?? (text || `${response.status} ${response.statusText}`);
       throw new ApiError(response.status, message, payload?.path);
     }
+    if (conditional) {
+      const etag = response.headers.get("ETag");
+      if (etag) validated.set(path, { etag, payload });
+      else validated.delete(path);
+      return { changed: true, value: payload };
+    }
     return payload;
   }
 }
@@ -78,6 +92,8 @@ async function request(method, path, body, asText = false) {
 export const api = {
   get: (path) => request("GET", path),
   getText: (path) => request("GET", path, undefined, true),
+  // {changed, value}: changed false (a 304, no body) when the answer is the one got last time.
+  getIfChanged: (path) => request("GET", path, undefined, false, true),
   // The body is sent as the user typed it, so the server's error paths refer to their text.
   post: (path, bodyText = "{}") => request("POST", path, bodyText),
 };

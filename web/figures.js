@@ -229,9 +229,17 @@ export function figPhiC(data) {
 
 // Fig. 3: p.d.f. of |Γ̇ − γ̇|/γ̇ per run (log bins), with the appendix fit when the server gives it:
 // f(x) = A·exp(−B·x²)/(1 + C·x^(a/b))^b, x = ln(|Γ̇ − γ̇|/γ̇).
+// A large campaign draws at most MAX_PDF_CURVES of them, spread evenly over (μp, S, I).
+export const MAX_PDF_CURVES = 60;
 export function figGammaPdf(data) {
   const traces = [];
-  const rows = data.finished.filter((r) => r.gamma_pdf?.density?.length && r.gamma_pdf?.edges?.length > 1);
+  const all = data.finished.filter((r) => r.gamma_pdf?.density?.length && r.gamma_pdf?.edges?.length > 1);
+  let rows = all;
+  if (all.length > MAX_PDF_CURVES) {
+    const ordered = [...all].sort((a, b) => a.mu_p - b.mu_p || a.S - b.S || measuredI(a) - measuredI(b));
+    const step = ordered.length / MAX_PDF_CURVES;
+    rows = Array.from({ length: MAX_PDF_CURVES }, (_, k) => ordered[Math.floor(k * step)]);
+  }
   for (const r of rows) {
     const { edges, density } = r.gamma_pdf;
     const fit = r.gamma_pdf.fit ?? gammaPdfFitOf(data, r);
@@ -271,6 +279,7 @@ export function figGammaPdf(data) {
     x: { title: "|Γ̇ − γ̇| / γ̇", log: true },
     y: { title: "p.d.f.", log: true },
     emptyReason: "no finished run with a Γ̇ histogram (measure.gamma_pdf)",
+    notes: rows.length < all.length ? [`${rows.length} of ${all.length} runs drawn, spread evenly over μp, S and I`] : undefined,
   };
 }
 

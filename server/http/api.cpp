@@ -3,6 +3,8 @@
 #include <httplib.h>
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -33,6 +35,58 @@ void send_json(httplib::Response& response, const json& body, int status = 200) 
 
 void send_error(httplib::Response& response, int status, const std::string& message, const std::string& path = "") {
   send_json(response, {{"error", message}, {"path", path}}, status);
+}
+
+// --- conditional reads (ETag / If-None-Match -> 304 without a body) -----------------------------
+
+// A strong validator from a campaign's change counter: the route, the campaign, the counter and
+// this build (another build may shape the JSON differently).
+std::string version_tag(const char* route, std::int64_t campaign_id, std::int64_t version) {
+  static const std::string build = std::to_string(std::hash<std::string>{}(GRANULAR_GIT_VERSION) % 1000003);
+  std::string tag = "\"";
+  tag.append(route).append("-").append(std::to_string(campaign_id)).append("-").append(std::to_string(version));
+  return tag.append("-").append(build).append("\"");
+}
+
+// A validator from the body itself (FNV-1a, 64 bit), for small answers without a counter.
+std::string body_tag(const std::string& body) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : body) hash = (hash ^ c) * 1099511628211ull;
+  char text[24];
+  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+// True if the request's If-None-Match (a list of tags, or *) names `tag` (weak or strong).
+bool client_has(const httplib::Request& request, const std::string& tag) {
+  const std::string header = request.get_header_value("If-None-Match");
+  std::size_t start = 0;
+  while (start < header.size()) {
+    std::size_t end = header.find(',', start);
+    if (end == std::string::npos) end = header.size();
+    std::string item = header.substr(start, end - start);
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.rfind("W/", 0) == 0) item.erase(0, 2);
+    if (item == tag || item == "*") return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// Answers 304 with no body when the client already holds `tag`; else labels the answer with it.
+// Cache-Control no-cache: a browser may keep the answer but must ask (conditionally) every time.
+bool answered_not_modified(const httplib::Request& request, httplib::Response& response, const std::string& tag) {
+  response.set_header("ETag", tag);
+  response.set_header("Cache-Control", "no-cache");
+  if (!client_has(request, tag)) return false;
+  response.status = 304;
+  return true;
+}
+
+void send_json_text(httplib::Response& response, const std::string& body) {
+  response.status = 200;
+  response.set_content(body, "application/json; charset=utf-8");
 }
 
 // The campaign a route's {id or name} names, or 404.
@@ -115,31 +169,39 @@ store::Store& Api::reader() {
   return it->second;
 }
 
-analysis::CampaignAnalysis Api::analysis_of(std::int64_t campaign_id) {
-  auto campaign = reader().find_campaign(campaign_id);
-  if (!campaign) throw HttpError{404, "no campaign " + std::to_string(campaign_id), ""};
-  const auto& p = campaign->progress;
-  std::ostringstream signature;
-  signature << p.done << '/' << p.unconverged << '/' << p.failed << '/' << p.total << '/' << campaign->updated_ms;
-  // One computation per signature: concurrent requests wait for it instead of all fitting the
-  // same campaign at once (the load benchmark's /fits timeouts).
-  std::lock_guard<std::mutex> compute_lock(compute_mutex_);
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    auto it = analysis_cache_.find(campaign_id);
-    if (it != analysis_cache_.end() && it->second.signature == signature.str()) return it->second.analysis;
-  }
-  std::vector<analysis::RunPoint> points;
-  for (const auto& run : reader().runs_of_campaign(campaign_id)) {
-    engine::GammaHistogram histogram;
-    if (run.statistics && analysis::usable_status(store::to_string(run.state)))
-      if (auto full = reader().load_results(run.run_id)) histogram = full->gamma_pdf;
-    points.push_back(run_point(run, histogram));
-  }
-  analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
-  std::lock_guard<std::mutex> lock(cache_mutex_);
-  analysis_cache_[campaign_id] = {signature.str(), result};
-  return result;
+Api::CachedBodies Api::analysis_of(const store::Campaign& campaign) {
+  return analysis_cache_.get(campaign.id, campaign.results_revision, [&] {
+    // Statistics and histograms in one snapshot, no series: the analysis needs neither the
+    // series nor one query per run.
+    store::CampaignAnalysisInputs inputs = reader().analysis_inputs_of_campaign(campaign.id);
+    const engine::GammaHistogram none;
+    std::vector<analysis::RunPoint> points;
+    json histograms = json::object();
+    for (const auto& run : inputs.runs) {
+      auto histogram = inputs.gamma_pdfs.find(run.run_id);
+      const bool has_histogram = run.statistics && histogram != inputs.gamma_pdfs.end();
+      const bool usable = has_histogram && analysis::usable_status(store::to_string(run.state));
+      points.push_back(run_point(run, usable ? histogram->second : none));
+      if (has_histogram) histograms[run.run_id] = gamma_pdf_json(histogram->second);
+    }
+    const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
+    AnalysisBodies bodies{fits_json(result).dump(), crossovers_json(result).dump(),
+                          json{{"results_revision", inputs.results_revision}, {"gamma_pdfs", std::move(histograms)}}.dump()};
+    return CachedBodies{inputs.results_revision, std::make_shared<const AnalysisBodies>(std::move(bodies))};
+  });
+}
+
+analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::Campaign& campaign) {
+  // campaign.revision was read before the runs: the body is that revision or newer.
+  return runs_cache_.get(campaign.id, campaign.revision, [&] {
+    json list = json::array();
+    for (const auto& run : reader().runs_of_campaign(campaign.id)) {
+      json entry = run_json(run);
+      entry["campaign_id"] = campaign.id;
+      list.push_back(std::move(entry));
+    }
+    return analysis::VersionedCache<std::string>::Entry{campaign.revision, std::make_shared<const std::string>(list.dump())};
+  });
 }
 
 void Api::mount(httplib::Server& server) {
@@ -176,10 +238,11 @@ void Api::mount(httplib::Server& server) {
   });
 
   // --- campaigns -------------------------------------------------------------------------------
-  server.Get("/api/campaigns", guarded([this](const httplib::Request&, httplib::Response& response) {
+  server.Get("/api/campaigns", guarded([this](const httplib::Request& request, httplib::Response& response) {
     json list = json::array();
     for (const auto& campaign : reader().list_campaigns()) list.push_back(campaign_summary_json(campaign));
-    send_json(response, list);
+    const std::string body = list.dump();
+    if (!answered_not_modified(request, response, body_tag(body))) send_json_text(response, body);
   }));
 
   server.Post("/api/campaigns", guarded([this](const httplib::Request& request, httplib::Response& response) {
@@ -194,14 +257,16 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Get(R"(/api/campaigns/([^/]+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    // The page's poll: 304 without a body while nothing it shows changed.
     auto campaign = campaign_or_404(reader(), request.matches[1]);
-    send_json(response, campaign_json(campaign, reader().list_slurm_jobs()));
+    const std::string body = campaign_json(campaign, reader().list_slurm_jobs()).dump();
+    if (!answered_not_modified(request, response, body_tag(body))) send_json_text(response, body);
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     auto campaign = campaign_or_404(reader(), request.matches[1]);
-    auto runs = reader().runs_of_campaign(campaign.id);
     if (request.get_param_value("format") == "csv") {
+      auto runs = reader().runs_of_campaign(campaign.id);
       std::ostringstream csv;
       std::vector<std::string> keys = scalar_keys();
       keys.insert(keys.begin(), "run_id");
@@ -226,24 +291,26 @@ void Api::mount(httplib::Server& server) {
       response.set_content(csv.str(), "text/csv");
       return;
     }
-    json list = json::array();
-    for (const auto& run : runs) {
-      json entry = run_json(run);
-      entry["campaign_id"] = campaign.id;
-      list.push_back(std::move(entry));
-    }
-    send_json(response, list);
+    if (answered_not_modified(request, response, version_tag("runs", campaign.id, campaign.revision))) return;
+    auto body = runs_body_of(campaign);
+    response.set_header("ETag", version_tag("runs", campaign.id, body.version));
+    send_json_text(response, *body.value);
   }));
 
-  server.Get(R"(/api/campaigns/([^/]+)/fits)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = campaign_or_404(reader(), request.matches[1]);
-    send_json(response, fits_json(analysis_of(campaign.id)));
-  }));
-
-  server.Get(R"(/api/campaigns/([^/]+)/crossovers)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = campaign_or_404(reader(), request.matches[1]);
-    send_json(response, crossovers_json(analysis_of(campaign.id)));
-  }));
+  // The three analysis answers share one computation per campaign results_revision.
+  const auto analysis_route = [this](const char* route, std::string AnalysisBodies::*part) {
+    return guarded([this, route, part](const httplib::Request& request, httplib::Response& response) {
+      auto campaign = campaign_or_404(reader(), request.matches[1]);
+      if (answered_not_modified(request, response, version_tag(route, campaign.id, campaign.results_revision))) return;
+      CachedBodies bodies = analysis_of(campaign);
+      response.set_header("ETag", version_tag(route, campaign.id, bodies.version));
+      send_json_text(response, (*bodies.value).*part);
+    });
+  };
+  server.Get(R"(/api/campaigns/([^/]+)/fits)", analysis_route("fits", &AnalysisBodies::fits));
+  server.Get(R"(/api/campaigns/([^/]+)/crossovers)", analysis_route("crossovers", &AnalysisBodies::crossovers));
+  // Every Γ̇ histogram of the campaign in one answer (the page asked once per run before).
+  server.Get(R"(/api/campaigns/([^/]+)/gamma_pdfs)", analysis_route("gamma_pdfs", &AnalysisBodies::gamma_pdfs));
 
   server.Post(R"(/api/campaigns/([^/]+)/cancel)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     std::int64_t id = parse_id(request.matches[1]);

@@ -6,11 +6,10 @@
 #include <cstddef>
 #include <functional>
 #include <map>
-#include <mutex>
 #include <string>
 
 #include "store/store.hpp"
-#include "sweeps/analysis/campaign_analysis.hpp"
+#include "sweeps/analysis/analysis_cache.hpp"
 
 namespace httplib {
 class Server;
@@ -37,20 +36,23 @@ class Api {
   const ApiOptions& options() const { return options_; }
 
  private:
+  // What the analysis routes answer, serialised once per campaign results_revision.
+  struct AnalysisBodies {
+    std::string fits, crossovers, gamma_pdfs;
+  };
+  using CachedBodies = analysis::VersionedCache<AnalysisBodies>::Entry;
+
   store::Store& reader();
-  analysis::CampaignAnalysis analysis_of(std::int64_t campaign_id);
+  CachedBodies analysis_of(const store::Campaign& campaign);
+  analysis::VersionedCache<std::string>::Entry runs_body_of(const store::Campaign& campaign);
 
   ApiOptions options_;
   store::SharedStore& writer_;
   std::function<void()> work_added_;
 
-  struct CachedAnalysis {
-    std::string signature;  // what the analysis was computed from (progress + update time)
-    analysis::CampaignAnalysis analysis;
-  };
-  std::mutex compute_mutex_;  // held while an analysis is computed
-  std::mutex cache_mutex_;
-  std::map<std::int64_t, CachedAnalysis> analysis_cache_;
+  // Per campaign, keyed by its change counters; no lock is shared between campaigns.
+  analysis::VersionedCache<AnalysisBodies> analysis_cache_;  // by results_revision
+  analysis::VersionedCache<std::string> runs_cache_;         // by revision
 };
 
 }  // namespace granular::server

@@ -120,7 +120,9 @@ json campaign_summary_json(const store::Campaign& c) {
           {"status", store::to_string(c.status)},
           {"created", store::iso8601_utc(c.created_ms)},
           {"updated", store::iso8601_utc(c.updated_ms)},
-          {"progress", progress_json(c.progress)}};
+          {"progress", progress_json(c.progress)},
+          {"revision", c.revision},
+          {"results_revision", c.results_revision}};
 }
 
 json campaign_json(const store::Campaign& c, const std::vector<store::SlurmJob>& jobs) {
@@ -184,6 +186,13 @@ json run_with_series_json(const store::RunRecord& run, const std::vector<engine:
                    {"Z", Z},           {"H", H},   {"Ek", Ek},           {"Ep", Ep}};
   out["transient_strain"] = run.parameters.convergence.transient_strain;
   return out;
+}
+
+json gamma_pdf_json(const engine::GammaHistogram& histogram) {
+  json edges = json::array(), density = json::array();
+  for (double e : histogram.edges) edges.push_back(number(e));
+  for (double d : histogram.density) density.push_back(number(d));
+  return {{"edges", std::move(edges)}, {"density", std::move(density)}};
 }
 
 analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf) {

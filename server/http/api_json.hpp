@@ -19,6 +19,9 @@ nlohmann::json run_json(const store::RunRecord& run);
 // The run plus its time series (strain, mu, phi, Z, H, ...), for the run page.
 nlohmann::json run_with_series_json(const store::RunRecord& run, const std::vector<engine::Sample>& series);
 
+// {"edges": [...], "density": [...]}, as in a run's results.
+nlohmann::json gamma_pdf_json(const engine::GammaHistogram& histogram);
+
 // What the analysis needs of a stored run.
 analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf);
 

@@ -5,11 +5,14 @@
 #include <httplib.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "engine/simulation.hpp"
+#include "server/http/api_json.hpp"
 #include "server/run_parameters_json.hpp"
 
 namespace granular::server {
@@ -212,6 +215,129 @@ TEST_F(ApiTest, FitsAndCrossoversAnswerWithInsufficientDataOnATinyCampaign) {
   ASSERT_EQ(fits["by_mu_p"].size(), 0u);  // nothing finished yet
   json crossovers = get("/api/campaigns/" + created["id"].dump() + "/crossovers");
   EXPECT_TRUE(crossovers["by_mu_p"].is_array());
+}
+
+// --- the read path: conditional reads, bulk histograms, the cached analysis --------------------
+
+// A result with statistics near μ(I) = 0.3 + I^0.5 and a 4-bin Γ̇ histogram.
+engine::RunResults result_for(const engine::RunParameters& parameters, double shift) {
+  const double I = parameters.point.inertial_number;
+  engine::RunResults r;
+  r.status = engine::RunStatus::converged;
+  r.strain = 1;
+  r.mu = {0.3 + std::sqrt(I) + shift, 0.01};
+  r.phi = {0.8 - 0.3 * I, 0.001};
+  r.I = {I, 0.001};
+  r.dZ = {0.1 + I, 0.01};
+  r.dEk = {2 * I, 0.01};
+  r.dEp = 0.1;
+  r.dEg = 0.01;
+  r.dGamma = 1 / I;
+  r.gamma_pdf = {{0.01, 0.1, 1, 10, 100}, {1 + shift, 0.5, 0.1, 0.01}};
+  for (int k = 0; k < 5; ++k) r.series.push_back({0.2 * k, 0.4, 0.4, 0.8, 4, 8, 0.1, 0.2});
+  return r;
+}
+
+class ApiReadPath : public ApiTest {
+ protected:
+  // A conditional GET: status, body and ETag.
+  httplib::Result get_if(const std::string& path, const std::string& etag) {
+    httplib::Headers headers = headers_;
+    if (!etag.empty()) headers.emplace("If-None-Match", etag);
+    return client_->Get(path.c_str(), headers);
+  }
+  // Claims and finishes the next run of `campaign` through the writer; returns its id.
+  std::string finish_next(std::int64_t campaign, double shift) {
+    return writer_->with([&](store::Store& s) {
+      auto claimed = s.claim_next_run({"test", {}, store::ClaimOrder::cheapest_first, campaign});
+      EXPECT_TRUE(claimed);
+      EXPECT_EQ(s.finish_run(claimed->lease, result_for(claimed->parameters, shift)), store::WriteOutcome::stored);
+      return claimed->lease.run_id;
+    });
+  }
+};
+
+const char* kFourRuns = R"({"name": "four", "grid": {"S": [1000], "I": [0.01, 0.02, 0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2}})";
+
+TEST_F(ApiReadPath, UnchangedAnswersAre304WithoutABodyAndChangesAreSeen) {
+  const std::int64_t id = post("/api/campaigns", kFourRuns, 201)["id"];
+  const std::string base = "/api/campaigns/" + std::to_string(id);
+  finish_next(id, 0);
+  finish_next(id, 0);
+
+  std::map<std::string, std::string> etags;
+  for (const std::string route : {"", "/runs", "/fits", "/crossovers", "/gamma_pdfs"}) {
+    auto first = get_if(base + route, "");
+    ASSERT_TRUE(first);
+    ASSERT_EQ(first->status, 200) << route;
+    ASSERT_FALSE(first->get_header_value("ETag").empty()) << route;
+    etags[route] = first->get_header_value("ETag");
+    auto again = get_if(base + route, etags[route]);
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->status, 304) << route;
+    EXPECT_TRUE(again->body.empty()) << route;
+    EXPECT_EQ(again->get_header_value("ETag"), etags[route]) << route;
+    // A tag from elsewhere, or none, gets the body.
+    EXPECT_EQ(get_if(base + route, "\"other\"")->status, 200) << route;
+  }
+  auto list = get_if("/api/campaigns", "");
+  EXPECT_EQ(get_if("/api/campaigns", list->get_header_value("ETag"))->status, 304);
+
+  // A checkpoint changes the runs (strain) and the campaign, not what the analysis reads.
+  writer_->with([&](store::Store& s) {
+    auto claimed = s.claim_next_run({"test", {}, store::ClaimOrder::cheapest_first, id});
+    ASSERT_TRUE(claimed);
+    const std::vector<std::byte> blob(8, std::byte{1});
+    s.save_checkpoint(claimed->lease, 0.5, blob);
+  });
+  EXPECT_EQ(get_if(base, etags[""])->status, 200);
+  EXPECT_EQ(get_if(base + "/runs", etags["/runs"])->status, 200);
+  // (The claim changed a run's state, which the analysis reads: fits move too.)
+  auto fits_after_claim = get_if(base + "/fits", etags["/fits"]);
+  EXPECT_EQ(fits_after_claim->status, 200);
+  const std::string fits_tag = fits_after_claim->get_header_value("ETag");
+  const std::string runs_tag = get_if(base + "/runs", "")->get_header_value("ETag");
+  writer_->with([&](store::Store& s) {
+    auto running = s.runs_in_state(store::RunState::running);
+    ASSERT_EQ(running.size(), 1u);
+    const std::vector<std::byte> blob(8, std::byte{2});
+    s.save_checkpoint({running[0].run_id, running[0].lease_id}, 0.7, blob);
+  });
+  EXPECT_EQ(get_if(base + "/runs", runs_tag)->status, 200);
+  EXPECT_EQ(get_if(base + "/fits", fits_tag)->status, 304);
+
+  // A result changes everything the page shows.
+  const json before = json::parse(get_if(base, "")->body);
+  finish_next(id, 0);
+  const json after = json::parse(get_if(base, "")->body);
+  EXPECT_GT(after["revision"].get<std::int64_t>(), before["revision"].get<std::int64_t>());
+  EXPECT_GT(after["results_revision"].get<std::int64_t>(), before["results_revision"].get<std::int64_t>());
+  EXPECT_EQ(get_if(base + "/fits", fits_tag)->status, 200);
+  EXPECT_EQ(json::parse(get_if(base + "/gamma_pdfs", etags["/gamma_pdfs"])->body)["gamma_pdfs"].size(), 3u);
+}
+
+TEST_F(ApiReadPath, BulkHistogramsAndCachedFitsAreWhatTheFullResultsGive) {
+  const std::int64_t id = post("/api/campaigns", kFourRuns, 201)["id"];
+  const std::string base = "/api/campaigns/" + std::to_string(id);
+  for (double shift : {0.0, 0.01, -0.01, 0.02}) finish_next(id, shift);
+
+  // One request for every histogram; each equals the one /api/runs/{id} gives.
+  json bulk = get(base + "/gamma_pdfs");
+  ASSERT_EQ(bulk["gamma_pdfs"].size(), 4u);
+  for (const auto& [run_id, histogram] : bulk["gamma_pdfs"].items())
+    EXPECT_EQ(histogram, get("/api/runs/" + run_id)["gamma_pdf"]) << run_id;
+
+  // The cached analysis (from the series-free store read) equals the analysis of the full
+  // results loaded run by run, as the route computed it before.
+  auto store = store::Store::open_read_only(db_path_);
+  std::vector<analysis::RunPoint> points;
+  for (const auto& run : store.runs_of_campaign(id)) points.push_back(run_point(run, store.load_results(run.run_id)->gamma_pdf));
+  const analysis::CampaignAnalysis expected = analysis::analyse_campaign(points);
+  ASSERT_EQ(expected.by_mu_p.size(), 1u);
+  EXPECT_FALSE(expected.by_mu_p[0].mu_global.fit.insufficient_data);
+  EXPECT_EQ(get(base + "/fits"), fits_json(expected));
+  EXPECT_EQ(get(base + "/crossovers"), crossovers_json(expected));
 }
 
 }  // namespace

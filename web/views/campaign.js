@@ -53,7 +53,7 @@ export function createCampaignView(root, campaignId) {
     try {
       await api.post(`${base}/${path}`, JSON.stringify(body));
       actionResult.textContent = `${label}: accepted.`;
-      lastProgress = ""; // force a full refresh
+      drawnRevision = drawnResultsRevision = null; // redraw everything
       await refresh();
     } catch (error) {
       actionResult.textContent = `${label} refused: ${error.message}${error.path ? ` (${error.path})` : ""}`;
@@ -80,38 +80,18 @@ export function createCampaignView(root, campaignId) {
     act("extend", value > 0 ? { max_strain: value } : {}, "Extend");
   });
 
-  let lastProgress = "";
-  // Γ̇ histograms fetched from /api/runs/{id} for runs whose /runs entry has none, by run id:
-  // {key: status and strain they were fetched at, gamma_pdf}.
-  const histograms = new Map();
-  let histogramsPending = false;
-  const HISTOGRAMS_PER_REFRESH = 24;
-
-  async function fillHistograms(runs) {
-    const key = (r) => `${r.status}/${r.strain}`;
-    const missing = runs.filter((r) => fig.hasStatistics(r) && !r.gamma_pdf && histograms.get(r.run_id)?.key !== key(r));
-    const batch = missing.slice(0, HISTOGRAMS_PER_REFRESH);
-    histogramsPending = missing.length > batch.length;
-    // Four requests at a time, so that a large campaign does not flood the server.
-    for (let i = 0; i < batch.length; i += 4) {
-      await Promise.all(batch.slice(i, i + 4).map(async (r) => {
-        try {
-          const full = await api.get(`/api/runs/${encodeURIComponent(r.run_id)}`);
-          histograms.set(r.run_id, { key: key(r), gamma_pdf: full.gamma_pdf ?? null });
-        } catch {
-          histograms.set(r.run_id, { key: key(r), gamma_pdf: null });
-        }
-      }));
-    }
-    return runs.map((r) => (r.gamma_pdf || !histograms.get(r.run_id)?.gamma_pdf ? r : { ...r, gamma_pdf: histograms.get(r.run_id).gamma_pdf }));
-  }
+  // The change counters of what the page drew last (null: not drawn yet). /runs follows the
+  // campaign's revision, /fits, /crossovers and /gamma_pdfs its results_revision.
+  let drawnRevision = null;
+  let drawnResultsRevision = null;
+  let latest = { runs: [], fits: null, crossovers: null, gammaPdfs: {}, notes: {} };
 
   let lastHeader = "";
-  let pollsSinceFull = 0;
 
   function renderHeader(campaign) {
     const text = JSON.stringify(campaign);
     if (text === lastHeader) return;
+    // (The JSON of the whole answer: a change in it is what brought the page here.)
     lastHeader = text;
     header.innerHTML = `<h2>${escapeHtml(campaign.name || "(unnamed)")} <span class="badge status-${escapeHtml(campaign.status)}">${escapeHtml(campaign.status)}</span></h2>
       <p class="muted small">id ${escapeHtml(campaign.id)}${campaign.created ? ` · created ${escapeHtml(campaign.created)}` : ""}</p>
@@ -201,37 +181,50 @@ export function createCampaignView(root, campaignId) {
       <td>${withError(f.alpha, f.alpha_err)}</td><td>${f.n ?? "–"}</td><td>${plain(f.chi2_dof, 3)}</td></tr>`;
   }
 
+  // One poll. Idle, it is a single conditional GET of the campaign answered 304 without a body;
+  // when the campaign changed, only the answers whose counter moved are asked for (also
+  // conditionally), and the Γ̇ histograms come in one bulk answer.
   async function refresh() {
-    let campaign;
+    let answer;
     try {
-      campaign = await api.get(base);
+      answer = await api.getIfChanged(base);
     } catch (error) {
       if (error.status === 404) header.innerHTML = `<p class="error-text">No campaign ${escapeHtml(campaignId)}: ${escapeHtml(error.message)}</p>`;
       throw error;
     }
-    const progressKey = JSON.stringify(campaign.progress);
-    // Runs, fits and crossovers change only when a run finishes; refetch them then, and every ~10 s
-    // anyway so that a running campaign's extend/cancel shows up.
-    if (progressKey === lastProgress && !histogramsPending && ++pollsSinceFull < 5) {
-      renderHeader(campaign);
-      return;
-    }
-    lastProgress = progressKey;
-    pollsSinceFull = 0;
-    const [runs, fits, crossovers] = await Promise.allSettled([api.get(`${base}/runs`), api.get(`${base}/fits`), api.get(`${base}/crossovers`)]);
+    const campaign = answer.value;
+    if (!answer.changed && drawnRevision === campaign.revision && drawnResultsRevision === campaign.results_revision) return;
+    renderHeader(campaign); // first paint: the header does not wait for the runs
+    const wantRuns = drawnRevision !== campaign.revision;
+    const wantResults = drawnResultsRevision !== campaign.results_revision;
+    if (!wantRuns && !wantResults) return;
+    const ask = (want, path) => (want ? api.getIfChanged(`${base}/${path}`) : Promise.resolve(null));
+    const [runs, fits, crossovers, gammaPdfs] = await Promise.allSettled([
+      ask(wantRuns, "runs"), ask(wantResults, "fits"), ask(wantResults, "crossovers"), ask(wantResults, "gamma_pdfs")]);
     if (runs.status === "rejected") throw runs.reason;
-    const notes = {
-      fits: fits.status === "rejected" ? `Fits unavailable: ${fits.reason.message}` : "",
-      crossovers: crossovers.status === "rejected" ? `Crossovers unavailable: ${crossovers.reason.message}` : "",
-    };
-    const withHistograms = await fillHistograms(runs.value);
-    const data = fig.campaignData(withHistograms, fits.value ?? null, crossovers.value ?? null);
-    // The header's counts and the grid are drawn together, so that they agree.
-    renderHeader(campaign);
-    renderGrid(runs.value);
+    if (runs.value) latest.runs = runs.value.value;
+    let resultsComplete = true;
+    if (wantResults) {
+      const take = (settled, what) => {
+        if (settled.status === "fulfilled") return { value: settled.value.value, note: "" };
+        resultsComplete = false;
+        return { value: null, note: `${what} unavailable: ${settled.reason.message}` };
+      };
+      const f = take(fits, "Fits");
+      const c = take(crossovers, "Crossovers");
+      const g = take(gammaPdfs, "Γ̇ histograms");
+      latest = { ...latest, fits: f.value, crossovers: c.value, gammaPdfs: g.value?.gamma_pdfs ?? {},
+        notes: { fits: f.note || g.note, crossovers: c.note } };
+    }
+    drawnRevision = campaign.revision;
+    if (resultsComplete) drawnResultsRevision = campaign.results_revision;
+    const histograms = latest.gammaPdfs;
+    const withHistograms = latest.runs.map((r) => (histograms[r.run_id] ? { ...r, gamma_pdf: histograms[r.run_id] } : r));
+    const data = fig.campaignData(withHistograms, latest.fits, latest.crossovers);
+    renderGrid(latest.runs);
     renderStiffnessLegend(data);
     renderFits(data);
-    renderFigures(data, notes);
+    renderFigures(data, latest.notes);
   }
 
   return { refresh, dispose() {} };

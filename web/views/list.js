@@ -61,7 +61,8 @@ export function createListView(root) {
   const list = root.querySelector("#campaign-list");
   let shown = "";
   async function refresh() {
-    const campaigns = await api.get("/api/campaigns");
+    // Conditional: an unchanged list is a 304 without a body.
+    const { value: campaigns } = await api.getIfChanged("/api/campaigns");
     const text = JSON.stringify(campaigns);
     if (text === shown) return;
     shown = text;
