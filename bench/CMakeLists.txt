@@ -8,3 +8,5 @@ foreach(source ${BENCH_SOURCES})
   # them as the engine is compiled (granular_engine_codegen), or they would time other code.
   target_link_libraries(${name} PRIVATE granular_engine granular_engine_codegen benchmark::benchmark Threads::Threads)
 endforeach()
+# The read-path benchmark's data: synthetic campaigns written through the store's API.
+target_link_libraries(synthetic_campaigns PRIVATE granular_sweeps granular_store)

@@ -16,6 +16,17 @@ std::int64_t results_revision_of(sqlite::Database& database, std::int64_t campai
 
 }  // namespace
 
+std::optional<CampaignRevisions> Store::find_campaign_revisions(std::string_view id_or_name) const {
+  sqlite::Statement by_name(impl_->database, "SELECT id, revision, results_revision FROM campaigns WHERE name = ?1");
+  if (by_name.bind_all(id_or_name).step()) return CampaignRevisions{by_name.integer(0), by_name.integer(1), by_name.integer(2)};
+  if (id_or_name.empty() || id_or_name.size() > 18 ||
+      id_or_name.find_first_not_of("0123456789") != std::string_view::npos)
+    return std::nullopt;
+  sqlite::Statement by_id(impl_->database, "SELECT id, revision, results_revision FROM campaigns WHERE id = ?1");
+  if (!by_id.bind_all(static_cast<std::int64_t>(std::stoll(std::string(id_or_name)))).step()) return std::nullopt;
+  return CampaignRevisions{by_id.integer(0), by_id.integer(1), by_id.integer(2)};
+}
+
 std::map<std::string, engine::GammaHistogram> Store::gamma_pdfs_of_campaign(std::int64_t campaign_id) const {
   // Rows come ordered by run, then bin: each run's edges and densities are contiguous. The last
   // edge of a histogram has no density (NULL), as in codec::read_gamma_pdf.

@@ -194,8 +194,9 @@ CREATE TRIGGER campaign_run_unlinked AFTER DELETE ON campaign_runs BEGIN
   WHERE id = OLD.campaign_id;
 END;
 -- Not recursive: the counters' own UPDATE does not name these columns.
-CREATE TRIGGER campaign_changed AFTER UPDATE OF status, name, definition ON campaigns
+CREATE TRIGGER campaign_changed AFTER UPDATE OF status, name, definition, updated_at ON campaigns
 WHEN OLD.status IS NOT NEW.status OR OLD.name IS NOT NEW.name OR OLD.definition IS NOT NEW.definition
+  OR OLD.updated_at IS NOT NEW.updated_at
 BEGIN
   UPDATE campaigns SET revision = revision + 1 WHERE id = NEW.id;
 END;

@@ -97,6 +97,13 @@ struct RunRecord {
   std::optional<engine::RunResults> statistics;
 };
 
+// A campaign's change counters alone (see Campaign): a cheap look-up, without the progress
+// counts, for answering "unchanged" (HTTP 304) without reading the runs.
+struct CampaignRevisions {
+  std::int64_t id = 0;
+  std::int64_t revision = 0, results_revision = 0;
+};
+
 struct CampaignAnalysisInputs {
   std::int64_t results_revision = 0;
   std::vector<RunRecord> runs;
@@ -260,6 +267,8 @@ class Store {
   bool run_wanted(const std::string& run_id) const;
   void set_run_priority(const std::string& run_id, int priority);
 
+  // By exact name first, otherwise by a decimal id, as find_campaign.
+  std::optional<CampaignRevisions> find_campaign_revisions(std::string_view id_or_name) const;
   // What the campaign's analysis reads, from one snapshot, without any series: the runs as
   // runs_of_campaign gives them, the Γ̇ histograms of those that have one (by run id, one
   // query for the whole campaign) and the campaign's results_revision they correspond to.

@@ -89,6 +89,24 @@ void send_json_text(httplib::Response& response, const std::string& body) {
   response.set_content(body, "application/json; charset=utf-8");
 }
 
+// The change counters of the campaign a route's {id or name} names, or 404: cheap (no progress
+// counts), so that an unchanged answer costs one indexed look-up.
+store::CampaignRevisions revisions_or_404(const store::Store& reader, const std::string& id_or_name) {
+  auto campaign = reader.find_campaign_revisions(id_or_name);
+  if (!campaign) throw HttpError{404, "no campaign " + id_or_name, ""};
+  return *campaign;
+}
+
+// What of the (global) Slurm job list the campaign answer shows, hashed into its tag.
+std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const auto& job : jobs)
+    for (const std::string& part : {job.job_id, job.state, job.detail, std::to_string(job.workers),
+                                    std::to_string(job.submitted_ms), std::to_string(job.updated_ms)})
+      for (unsigned char c : part + '\n') hash = (hash ^ c) * 1099511628211ull;
+  return hash % 1000000007;
+}
+
 // The campaign a route's {id or name} names, or 404.
 store::Campaign campaign_or_404(const store::Store& reader, const std::string& id_or_name) {
   auto campaign = reader.find_campaign(std::string_view(id_or_name));
@@ -169,7 +187,7 @@ store::Store& Api::reader() {
   return it->second;
 }
 
-Api::CachedBodies Api::analysis_of(const store::Campaign& campaign) {
+Api::CachedBodies Api::analysis_of(const store::CampaignRevisions& campaign) {
   return analysis_cache_.get(campaign.id, campaign.results_revision, [&] {
     // Statistics and histograms in one snapshot, no series: the analysis needs neither the
     // series nor one query per run.
@@ -191,7 +209,7 @@ Api::CachedBodies Api::analysis_of(const store::Campaign& campaign) {
   });
 }
 
-analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::Campaign& campaign) {
+analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::CampaignRevisions& campaign) {
   // campaign.revision was read before the runs: the body is that revision or newer.
   return runs_cache_.get(campaign.id, campaign.revision, [&] {
     json list = json::array();
@@ -257,15 +275,21 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Get(R"(/api/campaigns/([^/]+))", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    // The page's poll: 304 without a body while nothing it shows changed.
-    auto campaign = campaign_or_404(reader(), request.matches[1]);
-    const std::string body = campaign_json(campaign, reader().list_slurm_jobs()).dump();
-    if (!answered_not_modified(request, response, body_tag(body))) send_json_text(response, body);
+    // The page's poll: 304 without a body while nothing it shows changed (the campaign's row
+    // and runs: revision; the Slurm jobs it lists).
+    const auto revisions = revisions_or_404(reader(), request.matches[1]);
+    const auto jobs = reader().list_slurm_jobs();
+    const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs));
+    if (answered_not_modified(request, response, version_tag(route.c_str(), revisions.id, revisions.revision))) return;
+    auto campaign = reader().find_campaign(revisions.id);
+    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    response.set_header("ETag", version_tag(route.c_str(), campaign->id, campaign->revision));
+    send_json_text(response, campaign_json(*campaign, jobs).dump());
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    auto campaign = campaign_or_404(reader(), request.matches[1]);
     if (request.get_param_value("format") == "csv") {
+      auto campaign = campaign_or_404(reader(), request.matches[1]);
       auto runs = reader().runs_of_campaign(campaign.id);
       std::ostringstream csv;
       std::vector<std::string> keys = scalar_keys();
@@ -291,6 +315,7 @@ void Api::mount(httplib::Server& server) {
       response.set_content(csv.str(), "text/csv");
       return;
     }
+    const auto campaign = revisions_or_404(reader(), request.matches[1]);
     if (answered_not_modified(request, response, version_tag("runs", campaign.id, campaign.revision))) return;
     auto body = runs_body_of(campaign);
     response.set_header("ETag", version_tag("runs", campaign.id, body.version));
@@ -300,7 +325,7 @@ void Api::mount(httplib::Server& server) {
   // The three analysis answers share one computation per campaign results_revision.
   const auto analysis_route = [this](const char* route, std::string AnalysisBodies::*part) {
     return guarded([this, route, part](const httplib::Request& request, httplib::Response& response) {
-      auto campaign = campaign_or_404(reader(), request.matches[1]);
+      const auto campaign = revisions_or_404(reader(), request.matches[1]);
       if (answered_not_modified(request, response, version_tag(route, campaign.id, campaign.results_revision))) return;
       CachedBodies bodies = analysis_of(campaign);
       response.set_header("ETag", version_tag(route, campaign.id, bodies.version));

@@ -43,8 +43,8 @@ class Api {
   using CachedBodies = analysis::VersionedCache<AnalysisBodies>::Entry;
 
   store::Store& reader();
-  CachedBodies analysis_of(const store::Campaign& campaign);
-  analysis::VersionedCache<std::string>::Entry runs_body_of(const store::Campaign& campaign);
+  CachedBodies analysis_of(const store::CampaignRevisions& campaign);
+  analysis::VersionedCache<std::string>::Entry runs_body_of(const store::CampaignRevisions& campaign);
 
   ApiOptions options_;
   store::SharedStore& writer_;

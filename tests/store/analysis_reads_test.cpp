@@ -79,6 +79,12 @@ TEST_F(AnalysisReads, RevisionsMoveOnlyWithWhatTheyCover) {
   const auto bystander = store.create_campaign("b", "{}", std::vector{point(10, 0.05, 0)}).id;
   const auto at = [&](std::int64_t campaign) {
     auto c = store.find_campaign(campaign);
+    // The cheap look-up (by name or id) agrees with the full one.
+    for (const std::string& key : {c->name, std::to_string(campaign)}) {
+      auto cheap = store.find_campaign_revisions(key);
+      EXPECT_TRUE(cheap && cheap->id == campaign && cheap->revision == c->revision &&
+                  cheap->results_revision == c->results_revision) << key;
+    }
     return std::pair{c->revision, c->results_revision};
   };
   const auto created = at(id);
@@ -108,6 +114,8 @@ TEST_F(AnalysisReads, RevisionsMoveOnlyWithWhatTheyCover) {
   store.cancel_campaign(id);
   EXPECT_GT(at(id).first, finished.first);
   EXPECT_GT(at(id).second, finished.second);
+  EXPECT_FALSE(store.find_campaign_revisions("nope"));
+  EXPECT_FALSE(store.find_campaign_revisions("999"));
 }
 
 }  // namespace

@@ -1,0 +1,113 @@
+// The campaign page of large campaigns in headless Chromium: how long until it paints, and what
+// an idle poll costs. Plain node script; exit code 0 = every check passed.
+//
+//   node web/tests/campaign_page.test.mjs BASE_URL TOKEN CAMPAIGN[,CAMPAIGN...]
+//
+// Per campaign it prints the times from navigation to the header (progress bar), the grid (one
+// cell per run) and the figures (Fig. 1a with points), and checks that over IDLE_S seconds
+// (default 7) of an unchanged campaign every request is the campaign's conditional poll,
+// answered 304 without a body, at most one per 2-second poll. Timings are reported, not
+// checked (bench/http_load.sh records them); CHROMIUM as in dashboard.test.mjs.
+import { chromium } from "playwright-core";
+import fs from "node:fs";
+import os from "node:os";
+import path from "node:path";
+
+const baseUrl = (process.argv[2] ?? "http://127.0.0.1:8080").replace(/\/$/, "");
+const token = process.argv[3] ?? "";
+const campaigns = (process.argv[4] ?? "1").split(",").filter(Boolean);
+const idleMs = Number(process.env.IDLE_S ?? 7) * 1000;
+const POLL_MS = 2000;
+
+let passed = 0;
+let failed = 0;
+function check(condition, what, detail = "") {
+  if (condition) passed += 1;
+  else failed += 1;
+  console.log(`${condition ? "ok" : "not ok"} - ${what}${detail ? ` (${detail})` : ""}`);
+  return condition;
+}
+const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
+
+async function timeUntil(page, start, predicate, limitMs = 60000) {
+  await page.waitForFunction(predicate, null, { timeout: limitMs, polling: 20 });
+  return Date.now() - start;
+}
+
+async function followCampaign(context, id) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on("pageerror", (error) => errors.push(error.message));
+  // The token the dashboard would ask for, already in this tab's session storage.
+  await page.addInitScript((t) => sessionStorage.setItem("granular.token", t), token);
+  // Static files first (cached by the browser as on a second visit), so the timing is the
+  // campaign's data, not plotly.min.js.
+  await page.goto(`${baseUrl}/#/none`);
+  await page.waitForLoadState("networkidle");
+  const apiRequests = [];
+  page.on("requestfinished", async (request) => {
+    if (!request.url().includes("/api/")) return;
+    const response = await request.response();
+    const sizes = await request.sizes().catch(() => ({ responseBodySize: -1 }));
+    apiRequests.push({ at: Date.now(), url: request.url().replace(baseUrl, ""), status: response?.status(), bytes: sizes.responseBodySize });
+  });
+
+  const start = Date.now();
+  await page.evaluate((hash) => { location.hash = hash; }, `#/campaign/${encodeURIComponent(id)}`);
+  const header = await timeUntil(page, start, () => document.querySelector("#campaign-header .progress"));
+  const total = await page.evaluate(() => Number(document.querySelector("#campaign-header .progress").dataset.total));
+  const grid = await timeUntil(page, start, `document.querySelectorAll("#grid .cell").length === ${total}`);
+  const figures = await timeUntil(page, start, () =>
+    (document.querySelector("#fig-1a .plot")?.querySelectorAll(".scatterlayer .point").length ?? 0) > 0 &&
+    (document.querySelector("#fig-3 .plot")?.querySelectorAll(".scatterlayer .point").length ?? 0) > 0);
+  // (The warm-up page's list poll is not the campaign page's.)
+  const campaignUrl = `/api/campaigns/${encodeURIComponent(id)}`;
+  const loaded = apiRequests.filter((r) => r.url.startsWith(campaignUrl));
+  const loadRequests = loaded.length;
+  const loadBytes = loaded.reduce((n, r) => n + Math.max(0, r.bytes), 0);
+  console.log(`# campaign ${id}: ${total} runs; header ${header} ms, grid ${grid} ms, figures ${figures} ms; ` +
+    `${loadRequests} API requests, ${(loadBytes / 1e6).toFixed(2)} MB of bodies`);
+  console.log(`# timing ${JSON.stringify({ campaign: id, runs: total, header_ms: header, grid_ms: grid, figures_ms: figures, requests: loadRequests, bytes: loadBytes })}`);
+  check(grid > 0 && total > 0, `campaign ${id}: the grid shows one cell per run`, `${total} cells`);
+  check(loadRequests <= 6, `campaign ${id}: the page loads with at most 6 API requests`,
+    loaded.map((r) => `${r.url} ${r.status}`).join(", "));
+
+  // Idle: nothing changes on the server while the page keeps polling.
+  await sleep(POLL_MS + 500);
+  const idleStart = Date.now();
+  await sleep(idleMs);
+  const idle = apiRequests.filter((r) => r.at >= idleStart && r.at < idleStart + idleMs);
+  const polls = Math.ceil(idleMs / POLL_MS);
+  check(idle.length >= 1 && idle.length <= polls, `campaign ${id}: an idle poll is one request`,
+    `${idle.length} requests in ${idleMs} ms (≤ ${polls} polls)`);
+  check(idle.every((r) => r.url === campaignUrl && r.status === 304 && r.bytes === 0),
+    `campaign ${id}: every idle request is the campaign's 304 without a body`,
+    idle.map((r) => `${r.url} ${r.status} ${r.bytes} B`).join(", "));
+  check(errors.length === 0, `campaign ${id}: no uncaught errors in the page`, errors.join(" | "));
+  await page.close();
+}
+
+async function main() {
+  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), "granular-chromium-"));
+  const context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+    headless: true,
+    viewport: { width: 1360, height: 900 },
+    args: ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+      "--disable-background-networking", "--disable-component-update", "--disable-sync"],
+  });
+  try {
+    for (const id of campaigns) await followCampaign(context, id);
+  } finally {
+    await context.close();
+    fs.rmSync(userDataDir, { recursive: true, force: true });
+  }
+}
+
+try {
+  await main();
+} catch (error) {
+  check(false, "test ran to the end", error.stack ?? String(error));
+}
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 && passed > 0 ? 0 : 1);
