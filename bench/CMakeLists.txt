@@ -1,9 +1,7 @@
 # Benchmarks: throughput per stage, time-to-accuracy, stability, the LAMMPS side-by-side.
 find_package(benchmark REQUIRED)
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-foreach(source ${BENCH_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+foreach(name engine_step_bench shear_instructions)
+  add_executable(${name} ${name}.cpp)
   # The stage benchmarks instantiate the engine's header templates (the pair loop) here: compile
   # them as the engine is compiled (granular_engine_codegen), or they would time other code.
   target_link_libraries(${name} PRIVATE granular_engine granular_engine_codegen benchmark::benchmark Threads::Threads)

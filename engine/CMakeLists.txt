@@ -1,6 +1,24 @@
 # The DEM core: a pure library (no I/O, threads, JSON, SQL or HTTP).
-file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(granular_engine STATIC ${ENGINE_SOURCES})
+add_library(granular_engine STATIC
+  checkpoint/archive.cpp
+  dynamics/cell_builder.cpp
+  dynamics/coarse_pairs.cpp
+  dynamics/instability.cpp
+  dynamics/integrator.cpp
+  identity.cpp
+  measure/contacts.cpp
+  measure/local_shear_rate.cpp
+  measure/profile.cpp
+  measure/stress.cpp
+  neighbour/cell_grid.cpp
+  neighbour/spatial_order.cpp
+  neighbour/verlet_list.cpp
+  preparation.cpp
+  results.cpp
+  simulation.cpp
+  statistics/block_average.cpp
+  statistics/convergence.cpp
+  validate.cpp)
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # -fno-math-errno: the engine never reads errno, and without it std::sqrt keeps a branch to the
 # libm call for negative arguments, which stops the pair loop's geometry pass from vectorizing.
@@ -9,7 +27,6 @@ target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # bits of results, so a Release and a Debug/sanitizer build do not agree bit for bit; every run
 # of one binary is still bit-reproducible. `granular` checks the CPU at start-up
 # (server/main.cpp). For an older CPU: -DGRANULAR_MARCH=x86-64-v2.
-set(GRANULAR_MARCH "x86-64-v3" CACHE STRING "-march of the engine in Release builds")
 # The engine's code generation as a target of its own, so that whatever else compiles the
 # engine's header templates (bench/) compiles them the same way.
 add_library(granular_engine_codegen INTERFACE)

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdint>
 
+#include "engine/preparation.hpp"
 #include "engine/version.hpp"
 
 namespace granular::engine {
@@ -23,28 +24,47 @@ void append(std::string& text, const char* key, std::uint64_t value) {
   text.append(key).append("=").append(buffer, end).append(";");
 }
 
+// Every parameter of the identity in canonical order, each with whether the preparation of a
+// packing reads it (engine/preparation.hpp): visit(key, value, prepares).
+template <class Visit>
+void for_each_identity_field(const RunParameters& p, Visit&& visit) {
+  visit("S", p.point.stiffness, true);
+  visit("I", p.point.inertial_number, false);
+  visit("mu_p", p.point.friction, true);
+  visit("grains", static_cast<std::uint64_t>(p.system.grains), true);
+  visit("height", p.system.height, true);
+  visit("polydispersity", p.system.polydispersity, true);
+  visit("restitution", p.system.restitution, true);
+  visit("kt_over_kn", p.system.kt_over_kn, true);
+  visit("seed", p.system.seed, true);
+  visit("dt_fraction", p.system.dt_fraction, true);
+  visit("bulk_margin", p.system.bulk_margin, false);
+  visit("wall_mass_ratio", p.system.wall_mass_ratio, true);
+  visit("transient_strain", p.convergence.transient_strain, false);
+  visit("min_strain", p.convergence.min_strain, false);
+  visit("rel_tol", p.convergence.rel_tol, false);
+  visit("sample_strain", p.measure.sample_strain, false);
+  visit("gamma_pdf", static_cast<std::uint64_t>(p.measure.gamma_pdf ? 1 : 0), false);
+}
+
+// kEngineVersion then the fields `keep(prepares)` selects.
+template <class Keep>
+std::string text_of(const RunParameters& p, Keep keep) {
+  std::string text = std::string(kEngineVersion) + ";";
+  for_each_identity_field(p, [&](const char* key, auto value, bool prepares) {
+    if (keep(prepares)) append(text, key, value);
+  });
+  return text;
+}
+
 }  // namespace
 
 std::string canonical_text(const RunParameters& p) {
-  std::string text = std::string(kEngineVersion) + ";";
-  append(text, "S", p.point.stiffness);
-  append(text, "I", p.point.inertial_number);
-  append(text, "mu_p", p.point.friction);
-  append(text, "grains", static_cast<std::uint64_t>(p.system.grains));
-  append(text, "height", p.system.height);
-  append(text, "polydispersity", p.system.polydispersity);
-  append(text, "restitution", p.system.restitution);
-  append(text, "kt_over_kn", p.system.kt_over_kn);
-  append(text, "seed", p.system.seed);
-  append(text, "dt_fraction", p.system.dt_fraction);
-  append(text, "bulk_margin", p.system.bulk_margin);
-  append(text, "wall_mass_ratio", p.system.wall_mass_ratio);
-  append(text, "transient_strain", p.convergence.transient_strain);
-  append(text, "min_strain", p.convergence.min_strain);
-  append(text, "rel_tol", p.convergence.rel_tol);
-  append(text, "sample_strain", p.measure.sample_strain);
-  append(text, "gamma_pdf", static_cast<std::uint64_t>(p.measure.gamma_pdf ? 1 : 0));
-  return text;
+  return text_of(p, [](bool) { return true; });
+}
+
+std::string preparation_text(const RunParameters& p) {
+  return text_of(p, [](bool prepares) { return prepares; });
 }
 
 std::string run_identity(const RunParameters& parameters) {

@@ -19,6 +19,7 @@
 #include "engine/measure/profile.hpp"
 #include "engine/measure/stress.hpp"
 #include "engine/neighbour/verlet_list.hpp"
+#include "engine/preparation.hpp"
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/convergence.hpp"
 
@@ -462,29 +463,11 @@ struct Simulation::State {
     r(built_height);
     r(preparation_steps);
     r.expect_end();
-    check_same_preparation(made_for);
+    check_same_preparation(made_for, parameters);
     steps = preparation_steps;
     prepared.assign(blob.begin(), blob.end());
     configure_dynamics(system, parameters);
     start_shear();
-  }
-
-  void check_same_preparation(const RunParameters& made_for) const {
-    const auto& a = made_for;
-    const auto& b = parameters;
-    auto mismatch = [](const char* field, double was, double is) {
-      std::ostringstream out;
-      out << "prepared packing: made with " << field << " = " << was << ", this run has " << is;
-      throw CheckpointError(out.str());
-    };
-    if (a.system.grains != b.system.grains) mismatch("grains", a.system.grains, b.system.grains);
-    if (a.system.height != b.system.height) mismatch("height", a.system.height, b.system.height);
-    if (a.system.polydispersity != b.system.polydispersity)
-      mismatch("polydispersity", a.system.polydispersity, b.system.polydispersity);
-    if (a.point.stiffness != b.point.stiffness) mismatch("S", a.point.stiffness, b.point.stiffness);
-    if (a.point.friction != b.point.friction) mismatch("mu_p", a.point.friction, b.point.friction);
-    if (a.system.seed != b.system.seed)
-      mismatch("seed", static_cast<double>(a.system.seed), static_cast<double>(b.system.seed));
   }
 };
 

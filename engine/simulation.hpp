@@ -32,8 +32,8 @@ class Simulation {
  public:
   // Validates the parameters (ParameterError), builds the cell and places the grains.
   explicit Simulation(const RunParameters& parameters);
-  // Starts shear from a packing prepared by another run with the same grains, height,
-  // polydispersity, S, μp and seed (see prepared_packing()).
+  // Starts shear from a packing prepared by another run with the same preparation_text
+  // (engine/preparation.hpp; see prepared_packing()); CheckpointError names a field that differs.
   Simulation(const RunParameters& parameters, std::span<const std::byte> prepared_packing);
   static Simulation restore(std::span<const std::byte> checkpoint);  // throws CheckpointError
 

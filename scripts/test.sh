@@ -12,7 +12,7 @@ eval "$slurm_environment"
 trap scripts/slurm-stop.sh EXIT
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 1200)
 
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGRANULAR_SANITIZE=ON >/dev/null
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGRANULAR_SANITIZE=ON -DBUILD_TESTING=ON -DGRANULAR_WERROR=ON >/dev/null
 cmake --build build-asan -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -L fast -j"$(nproc)" --timeout 1200)
 echo "all tests passed"

@@ -1,13 +1,33 @@
 # The HTTP API and the `granular` executable (CLI subcommands).
-file(GLOB_RECURSE SERVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(granular_server STATIC ${SERVER_SOURCES})
+add_library(granular_server STATIC
+  cli_args.cpp
+  commands/campaigns.cpp
+  commands/export.cpp
+  commands/run.cpp
+  commands/serve.cpp
+  commands/simulate.cpp
+  commands/slurm.cpp
+  commands/worker.cpp
+  http/api.cpp
+  http/api_json.cpp
+  local_workers.cpp
+  remote_sink.cpp
+  results_json.cpp
+  run_parameters_json.cpp
+  slurm_client.cpp
+  slurm_poller.cpp
+  slurm_script.cpp
+  slurm_squeue.cpp
+  subprocess.cpp
+  web_root.cpp
+  work_client.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 target_link_libraries(granular_server PUBLIC granular_sweeps granular_store granular_engine
                       nlohmann_json::nlohmann_json ${HTTPLIB_LIBRARY} Threads::Threads)
-target_compile_definitions(granular_server PUBLIC
-  GRANULAR_GIT_VERSION="${GRANULAR_GIT_VERSION}"
-  GRANULAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The dashboard of an installed binary, relative to its folder (see web_root.cpp).
+file(RELATIVE_PATH GRANULAR_INSTALLED_WEB_ROOT ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/granular/web)
+set_source_files_properties(web_root.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GRANULAR_INSTALLED_WEB_ROOT=\"${GRANULAR_INSTALLED_WEB_ROOT}\";GRANULAR_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 add_executable(granular main.cpp)
 target_link_libraries(granular PRIVATE granular_server)

@@ -1,10 +1,8 @@
 #include "server/local_workers.hpp"
 
 #include <iostream>
-#include <unistd.h>
 
-#include "sweeps/run_executor.hpp"
-#include "sweeps/store_sink.hpp"
+#include "sweeps/run_lifecycle.hpp"
 
 namespace granular {
 
@@ -29,9 +27,10 @@ void LocalWorkers::stop() {
 
 void LocalWorkers::work(int index) {
   store::ClaimRequest request;
-  request.worker = "local-" + std::to_string(getpid()) + "/" + std::to_string(index + 1);
-  sweeps::ExecuteOptions execute;
-  execute.checkpoint_interval = options_.checkpoint_interval;
+  request.worker = sweeps::local_worker_name("serve", index + 1);
+  sweeps::LifecycleOptions lifecycle;
+  lifecycle.checkpoint_interval = options_.checkpoint_interval;
+  lifecycle.store_progress_interval = options_.progress_interval;
   while (!stopping_) {
     std::optional<store::ClaimedRun> claimed;
     try {
@@ -44,18 +43,7 @@ void LocalWorkers::work(int index) {
       wake_.wait_for(lock, options_.idle_poll, [this] { return stopping_.load(); });
       continue;
     }
-    sweeps::StoreSink sink(store_, claimed->lease, claimed->parameters);
-    std::optional<std::vector<std::byte>> checkpoint;
-    if (claimed->checkpoint) checkpoint = std::move(claimed->checkpoint->data);
-    std::string restore_error;
-    sweeps::ExecuteOutcome outcome =
-        sweeps::execute_run(claimed->parameters, std::move(checkpoint), sink, stopping_, execute, &restore_error);
-    // Stopped with a checkpoint: give the run back so it is pending for whoever comes next.
-    if (outcome == sweeps::ExecuteOutcome::interrupted)
-      store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
-    if (!restore_error.empty())
-      std::cerr << "serve: run " << claimed->lease.run_id << ": checkpoint did not restore (" << restore_error
-                << "), started over\n";
+    sweeps::execute_claimed_run(store_, std::move(*claimed), stopping_, lifecycle);
   }
 }
 

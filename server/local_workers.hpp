@@ -1,7 +1,7 @@
 #pragma once
 // The service's own workers: `jobs` threads, each claiming the next ready run from the store
-// (cheapest first), executing it (sweeps/run_executor.hpp) and storing its result. stop()
-// checkpoints every running run and returns once all threads have ended.
+// (cheapest first) and taking it through its lifecycle (sweeps/run_lifecycle.hpp). stop()
+// checkpoints every running run, gives it back and returns once all threads have ended.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -16,7 +16,8 @@ namespace granular {
 struct LocalWorkerOptions {
   int jobs = 1;
   std::chrono::duration<double> checkpoint_interval{120};
-  std::chrono::seconds idle_poll{2};  // how often an idle worker looks for new runs
+  std::chrono::duration<double> progress_interval{2};  // live strain and μ to the store
+  std::chrono::duration<double> idle_poll{2};  // how often an idle worker looks for new runs
 };
 
 class LocalWorkers {

@@ -6,6 +6,7 @@
 
 #include "server/cli_args.hpp"
 #include "server/commands.hpp"
+#include "store/build_info.hpp"
 
 namespace {
 struct Command {
@@ -25,7 +26,8 @@ constexpr Command kCommands[] = {
 
 void print_usage(std::ostream& out) {
   out << "usage: granular <command> [options]   (granular <command> --help for each)\n\n"
-         "2D DEM plane-shear campaigns over (S, I, mu_p), version " GRANULAR_GIT_VERSION "\n\ncommands:\n";
+         "2D DEM plane-shear campaigns over (S, I, mu_p), version "
+      << granular::store::code_version() << "\n\ncommands:\n";
   for (const auto& c : kCommands) out << "  " << c.name << std::string(12 - std::strlen(c.name), ' ') << c.summary << "\n";
 }
 
@@ -56,7 +58,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (name == "--version") {
-    std::cout << GRANULAR_GIT_VERSION << "\n";
+    std::cout << granular::store::code_version() << "\n";
     return 0;
   }
   for (const auto& c : kCommands) {

@@ -46,13 +46,19 @@ bool RemoteSink::checkpoint(double strain, std::span<const std::byte> state) {
   return !abandoned_;
 }
 
-void RemoteSink::progress(const engine::Progress&) {
+bool RemoteSink::progress(const engine::Progress& progress) {
   if (worker_stopping_) run_stop_ = true;
-  if (std::chrono::steady_clock::now() - last_renewal_ < renewal_interval()) return;
-  Reply<Renewal> reply = client_.heartbeat(lease_);
+  if (std::chrono::steady_clock::now() - last_renewal_ < renewal_interval()) return !abandoned_;
+  Reply<Renewal> reply = client_.heartbeat(lease_, progress.strain, progress.mu, progress.mu_err);
   // Unreachable: try again one interval later, not at every progress report.
   if (reply.reach != Reach::answered) last_renewal_ = std::chrono::steady_clock::now();
   note_renewal(reply, "heartbeat");
+  return !abandoned_;
+}
+
+void RemoteSink::checkpoint_unusable(const std::string& why) {
+  checkpoint_refused_ = true;
+  log_("checkpoint of run " + lease_.run_id + " refused (" + why + "): started over");
 }
 
 void RemoteSink::finished(const engine::Simulation& simulation) { finished_state = simulation.checkpoint(); }

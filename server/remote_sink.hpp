@@ -44,12 +44,15 @@ class RemoteSink : public sweeps::RunSink {
              std::atomic<bool>& run_stop, std::function<void(const std::string&)> log);
 
   bool checkpoint(double strain, std::span<const std::byte> state) override;
-  void progress(const engine::Progress& progress) override;
+  bool progress(const engine::Progress& progress) override;
+  void checkpoint_unusable(const std::string& why) override;
   void finished(const engine::Simulation& simulation) override;
   void failed(const std::string& message) override;
 
   // The server said the run is no longer this worker's (cancelled, or the lease was lost).
   bool abandoned() const { return abandoned_; }
+  // The run's checkpoint did not restore: it started over.
+  bool checkpoint_refused() const { return checkpoint_refused_; }
   // The last call of this run did not reach the server (the next answer is a recovery).
   bool server_lost() const { return server_lost_; }
   // Heartbeats come at most this often: three chances per lease.
@@ -69,6 +72,7 @@ class RemoteSink : public sweeps::RunSink {
   std::chrono::steady_clock::time_point last_renewal_ = std::chrono::steady_clock::now();
   bool abandoned_ = false;
   bool server_lost_ = false;
+  bool checkpoint_refused_ = false;
 };
 
 }  // namespace granular::server

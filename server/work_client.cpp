@@ -1,5 +1,7 @@
 #include "server/work_client.hpp"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -103,8 +105,11 @@ Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std
   return post_for_renewal(lease, "checkpoint", query.str(), bytes_as_body(state), "application/octet-stream");
 }
 
-Reply<Renewal> WorkClient::heartbeat(const WorkLease& lease) {
-  return post_for_renewal(lease, "heartbeat", "", "", "application/json");
+Reply<Renewal> WorkClient::heartbeat(const WorkLease& lease, double strain, double mu, double mu_err) {
+  // NaN (no estimate yet) travels as null.
+  const auto number = [](double value) { return std::isfinite(value) ? json(value) : json(nullptr); };
+  const json progress = {{"strain", number(strain)}, {"mu", number(mu)}, {"mu_err", number(mu_err)}};
+  return post_for_renewal(lease, "heartbeat", "", progress.dump(), "application/json");
 }
 
 Reply<Renewal> WorkClient::result(const WorkLease& lease, std::span<const std::byte> finished_state) {

@@ -64,7 +64,8 @@ class WorkClient {
   // The run's latest checkpoint; none if the server has none (404).
   Reply<std::optional<std::vector<std::byte>>> checkpoint_of(const std::string& run_id);
   Reply<Renewal> checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state);
-  Reply<Renewal> heartbeat(const WorkLease& lease);
+  // Renews the lease and reports the run's strain and μ ± error (the dashboard's live progress).
+  Reply<Renewal> heartbeat(const WorkLease& lease, double strain, double mu, double mu_err);
   // `finished_state`: the finished simulation's checkpoint (the server reads the results).
   Reply<Renewal> result(const WorkLease& lease, std::span<const std::byte> finished_state);
   Reply<Renewal> release(const WorkLease& lease);

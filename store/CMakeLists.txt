@@ -1,8 +1,21 @@
 # SQLite persistence: nothing else in the project talks SQL.
-file(GLOB_RECURSE STORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(granular_store STATIC ${STORE_SOURCES})
+add_library(granular_store STATIC
+  build_info.cpp
+  codec.cpp
+  leases.cpp
+  packings.cpp
+  provenance.cpp
+  runner_lock.cpp
+  runs.cpp
+  schema.cpp
+  slurm_jobs.cpp
+  sqlite.cpp
+  store.cpp
+  values.cpp)
 target_include_directories(granular_store PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_store PUBLIC granular_engine SQLite::SQLite3)
-target_compile_definitions(granular_store PRIVATE
-  GRANULAR_GIT_VERSION="${GRANULAR_GIT_VERSION}"
-  GRANULAR_COMPILER_FLAGS="${GRANULAR_COMPILER_FLAGS}")
+# Only build_info.cpp sees the version header and the flags: a new commit recompiles that file.
+add_dependencies(granular_store granular_git_version)
+set_source_files_properties(build_info.cpp PROPERTIES
+  INCLUDE_DIRECTORIES ${GRANULAR_GENERATED_DIR}
+  COMPILE_DEFINITIONS "GRANULAR_COMPILER_FLAGS=\"${GRANULAR_COMPILER_FLAGS}\"")

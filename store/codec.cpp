@@ -62,7 +62,7 @@ constexpr const char* kParameterColumns[] = {
 constexpr const char* kRunStateColumns[] = {
     "status",     "attempts",   "message",    "worker",      "lease_id", "lease_expires",
     "created_at", "updated_at", "started_at", "finished_at", "strain",   "priority",
-    "cost",
+    "cost",       "live_mu",    "live_mu_err",
 };
 
 std::string join(std::string_view alias, std::span<const char* const> names) {
@@ -165,6 +165,10 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
   run.strain = row.real(c++);
   run.priority = static_cast<int>(row.integer(c++));
   run.cost = row.real(c++);
+  for (double* live : {&run.live_mu, &run.live_mu_err}) {
+    if (!row.is_null(c)) *live = row.real(c);
+    ++c;
+  }
   return c;
 }
 

@@ -1,6 +1,8 @@
 // Claiming runs and everything a lease holder writes: renew, release, checkpoint, series,
 // result, failure. Each is one transaction; each checks the lease first, so a write sent twice
 // or by a worker that lost the run changes nothing.
+#include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "store/codec.hpp"
@@ -119,16 +121,19 @@ WriteOutcome Store::renew_lease(const LeaseRef& lease, std::chrono::milliseconds
   return WriteOutcome::stored;
 }
 
-WriteOutcome Store::report_progress(const LeaseRef& lease, double strain) {
+WriteOutcome Store::report_progress(const LeaseRef& lease, double strain, double mu, double mu_err) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
   const auto check = check_lease(db, lease);
   if (check.refusal != WriteOutcome::stored) return check.refusal;
   sqlite::Statement update(db, R"sql(
-UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1 AND strain < ?2
+UPDATE runs SET strain = ?2, live_mu = ?4, live_mu_err = ?5, updated_at = ?3
+WHERE run_id = ?1 AND strain < ?2
 )sql");
-  update.bind_all(lease.run_id, strain, now).run();
+  // NaN (no estimate yet) is stored as NULL.
+  const auto known = [](double value) { return std::isnan(value) ? std::nullopt : std::optional(value); };
+  update.bind_all(lease.run_id, strain, now, known(mu), known(mu_err)).run();
   const bool moved = db.changes() > 0;
   transaction.commit();
   return moved ? WriteOutcome::stored : WriteOutcome::duplicate;
@@ -140,12 +145,18 @@ WriteOutcome Store::release_run(const LeaseRef& lease) {
   sqlite::Transaction transaction(db);
   const auto check = check_lease(db, lease);
   if (check.refusal != WriteOutcome::stored) return check.refusal;
+  // A run that only cancelled campaigns want is cancelled, as cancel_campaign does with pending
+  // ones: released as pending it would stay pending forever, counted as work still to do.
   sqlite::Statement release(db, R"sql(
-UPDATE runs SET status = 'pending', lease_expires = NULL, message = 'released by ' || worker,
-  updated_at = ?2
+UPDATE runs SET lease_expires = NULL, updated_at = ?2,
+  status = CASE WHEN wanted THEN 'pending' ELSE 'cancelled' END,
+  message = CASE WHEN wanted THEN 'released by ' || worker ELSE 'campaign cancelled' END
+FROM (SELECT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
+                     WHERE cr.run_id = ?1 AND c.status != 'cancelled') AS wanted)
 WHERE run_id = ?1
 )sql");
   release.bind_all(lease.run_id, now).run();
+  impl_->refresh_campaigns_of_run(lease.run_id);
   transaction.commit();
   return WriteOutcome::stored;
 }

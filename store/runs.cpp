@@ -44,13 +44,6 @@ std::vector<RunRecord> Store::runs_of_campaign(std::int64_t campaign_id) const {
   return read_all(select);
 }
 
-std::vector<RunRecord> Store::runs_in_state(RunState state) const {
-  static const std::string sql = select_runs("WHERE r.status = ?1 ORDER BY r.S, r.I, r.mu_p, r.run_id");
-  sqlite::Statement select(impl_->database, sql);
-  select.bind_all(to_string(state));
-  return read_all(select);
-}
-
 std::vector<std::int64_t> Store::campaigns_of_run(const std::string& run_id) const {
   sqlite::Statement select(impl_->database,
                            "SELECT campaign_id FROM campaign_runs WHERE run_id = ?1 ORDER BY campaign_id");
@@ -66,15 +59,6 @@ SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
 WHERE cr.run_id = ?1 AND c.status != 'cancelled' LIMIT 1
 )sql");
   return select.bind_all(run_id).step();
-}
-
-void Store::set_run_priority(const std::string& run_id, int priority) {
-  auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  sqlite::Statement update(db, "UPDATE runs SET priority = ?2, updated_at = ?3 WHERE run_id = ?1");
-  update.bind_all(run_id, priority, impl_->now()).run();
-  if (db.changes() == 0) throw NotFoundError(db.path() + ": no run with id " + run_id);
-  transaction.commit();
 }
 
 std::optional<engine::RunResults> Store::load_results(const std::string& run_id) const {

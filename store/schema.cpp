@@ -155,6 +155,20 @@ CREATE TABLE slurm_jobs (
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
+    // The old key left out dt_fraction and wall_mass_ratio, which the preparation reads: a packing
+    // cached under it may belong to another preparation, so the cache starts empty.
+    {5, "packings keyed on every parameter the preparation reads", R"sql(
+DROP TABLE packings;
+CREATE TABLE packings (
+  preparation  TEXT PRIMARY KEY,
+  data         BLOB NOT NULL,
+  created_at   INTEGER NOT NULL
+);
+)sql"},
+    {6, "live estimate of mu of a running run", R"sql(
+ALTER TABLE runs ADD COLUMN live_mu REAL;
+ALTER TABLE runs ADD COLUMN live_mu_err REAL;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -87,6 +88,9 @@ struct RunRecord {
   double strain = 0;                       // latest known: checkpoint or result
   int priority = 0;                        // higher first with ClaimOrder::priority
   double cost = 0;                         // estimated_cost(parameters)
+  // The running run's latest estimate of μ and its error (report_progress); NaN before one.
+  double live_mu = std::numeric_limits<double>::quiet_NaN();
+  double live_mu_err = std::numeric_limits<double>::quiet_NaN();
   // The statistics of the latest result, without series and gamma_pdf (load_results has them).
   // Kept when an unconverged run is extended, until the new result replaces them.
   std::optional<engine::RunResults> statistics;
@@ -140,21 +144,18 @@ enum class WriteOutcome {
 };
 const char* to_string(WriteOutcome outcome);
 
-// Cache key of a prepared packing (DESIGN.md: shared by runs with the same grains, height,
-// polydispersity, S, μp and seed; restitution and k_t/k_n change the preparation too).
+// Cache key of a prepared packing: engine::preparation_text, which holds the engine version and
+// every parameter the preparation reads (engine/preparation.hpp).
 struct PackingKey {
-  int grains = 0;
-  double height = 0, polydispersity = 0, stiffness = 0, friction = 0;
-  std::uint64_t seed = 0;
-  double restitution = 0, kt_over_kn = 0;
+  std::string preparation;
 };
 PackingKey packing_key(const engine::RunParameters& parameters);
 
 // Where a run's numbers came from. One run may have several records (resumed on another host,
 // with another build); they are kept in order.
 struct Provenance {
-  std::string code_version;    // git describe at build time (GRANULAR_GIT_VERSION)
-  std::string compiler_flags;  // GRANULAR_COMPILER_FLAGS
+  std::string code_version;    // git describe at build time (store/build_info.hpp)
+  std::string compiler_flags;  // compiler, build type and the engine's flags
   std::string host;
   std::uint64_t seed = 0;
   std::string note;            // free text, e.g. "started from packing 3f2a…" or "resumed at 12.5"
@@ -243,11 +244,9 @@ class Store {
   std::optional<RunRecord> find_run(const std::string& run_id) const;
   // The campaign's runs by (S, I, μp) with parameters, state and statistics.
   std::vector<RunRecord> runs_of_campaign(std::int64_t campaign_id) const;
-  std::vector<RunRecord> runs_in_state(RunState state) const;  // e.g. running: who runs what
   std::vector<std::int64_t> campaigns_of_run(const std::string& run_id) const;
   // False once every campaign of the run is cancelled: a running run may stop early.
   bool run_wanted(const std::string& run_id) const;
-  void set_run_priority(const std::string& run_id, int priority);
 
   // The full latest result: statistics, gamma_pdf and the (decimated) series.
   std::optional<engine::RunResults> load_results(const std::string& run_id) const;
@@ -264,9 +263,11 @@ class Store {
   int reset_interrupted_runs();
   // Extends the lease to now + duration (zero: never expires).
   WriteOutcome renew_lease(const LeaseRef& lease, std::chrono::milliseconds duration);
-  // Live progress between checkpoints (for the dashboard): the run's strain, if larger.
-  WriteOutcome report_progress(const LeaseRef& lease, double strain);
-  // Gives the run back (worker stopping): pending again, checkpoint kept.
+  // Live progress between checkpoints (for the dashboard): the run's strain, if larger, and its
+  // current estimate of μ (NaN: none yet). One row update; duplicate if the strain did not grow.
+  WriteOutcome report_progress(const LeaseRef& lease, double strain, double mu, double mu_err);
+  // Gives the run back (worker stopping, or the run no longer wanted): pending again with its
+  // checkpoint kept, or cancelled if no active campaign wants it any more.
   WriteOutcome release_run(const LeaseRef& lease);
 
   // Replaces the run's checkpoint (one per run) and records its strain. A checkpoint at a

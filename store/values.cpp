@@ -5,15 +5,10 @@
 #include <ctime>
 #include <string>
 
+#include "engine/preparation.hpp"
+#include "store/build_info.hpp"
 #include "store/schema.hpp"
 #include "store/store.hpp"
-
-#ifndef GRANULAR_GIT_VERSION
-#define GRANULAR_GIT_VERSION "unknown"
-#endif
-#ifndef GRANULAR_COMPILER_FLAGS
-#define GRANULAR_COMPILER_FLAGS "unknown"
-#endif
 
 namespace granular::store {
 
@@ -62,18 +57,14 @@ const char* to_string(WriteOutcome outcome) {
   return "unknown";
 }
 
-PackingKey packing_key(const engine::RunParameters& p) {
-  return PackingKey{p.system.grains,        p.system.height,  p.system.polydispersity,
-                    p.point.stiffness,      p.point.friction, p.system.seed,
-                    p.system.restitution,   p.system.kt_over_kn};
-}
+PackingKey packing_key(const engine::RunParameters& p) { return PackingKey{engine::preparation_text(p)}; }
 
 Provenance local_provenance(std::uint64_t seed, std::string note) {
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   Provenance provenance;
-  provenance.code_version = GRANULAR_GIT_VERSION;
-  provenance.compiler_flags = GRANULAR_COMPILER_FLAGS;
+  provenance.code_version = code_version();
+  provenance.compiler_flags = compiler_flags();
   provenance.host = host;
   provenance.seed = seed;
   provenance.note = std::move(note);

@@ -1,6 +1,20 @@
-# Campaign logic: sweep spec -> runs, plan and runners, convergence policy, fits, crossovers.
-file(GLOB_RECURSE SWEEPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(granular_sweeps STATIC ${SWEEPS_SOURCES})
+# Campaign logic: sweep spec -> runs, plan and runners, run lifecycle, fits, crossovers.
+add_library(granular_sweeps STATIC
+  analysis/campaign_analysis.cpp
+  analysis/crossovers.cpp
+  analysis/gamma_pdf_fit.cpp
+  analysis/least_squares.cpp
+  analysis/observations.cpp
+  analysis/power_laws.cpp
+  campaign_runner.cpp
+  cost.cpp
+  plan.cpp
+  run_executor.cpp
+  run_lifecycle.cpp
+  spelling.cpp
+  store_sink.cpp
+  sweep_spec.cpp
+  thread_pool_runner.cpp)
 target_include_directories(granular_sweeps PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_sweeps PUBLIC granular_engine granular_store Eigen3::Eigen
                       nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,9 +1,6 @@
 #include "sweeps/campaign_runner.hpp"
 
-#include <unistd.h>
-
-#include "sweeps/run_executor.hpp"
-#include "sweeps/store_sink.hpp"
+#include "sweeps/run_lifecycle.hpp"
 
 namespace granular::sweeps {
 
@@ -55,7 +52,7 @@ CampaignExecutor::CampaignExecutor(store::SharedStore& store, std::int64_t campa
 Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<bool>& stop) {
   if (stop) return Outcome::interrupted;
   store::ClaimRequest request;
-  request.worker = "run-" + std::to_string(getpid()) + "/" + std::to_string(next_worker_++);
+  request.worker = local_worker_name("run", next_worker_++);
   request.campaign = campaign_id_;
   request.run_id = ticket.id;
   // The ticket's run is ready unless another process took it (this process is meant to be the
@@ -66,29 +63,12 @@ Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<
     return Outcome::interrupted;
   }
   const engine::StatePoint point = claimed->parameters.point;
-  std::optional<std::vector<std::byte>> checkpoint;
-  std::string note = "started";
-  if (claimed->checkpoint) {
-    note = "resumed at strain " + std::to_string(claimed->checkpoint->strain);
-    checkpoint = std::move(claimed->checkpoint->data);
-  }
-  store_.with([&](store::Store& s) {
-    s.add_provenance(ticket.id, store::local_provenance(claimed->parameters.system.seed, note));
-  });
-
-  StoreSink sink(store_, claimed->lease, claimed->parameters);
-  sink.on_progress = [&](const engine::Progress& progress) { board_.update(ticket.id, point, progress); };
-  ExecuteOptions execute;
-  execute.checkpoint_interval = options_.checkpoint_interval;
-  std::string restore_error;
-  ExecuteOutcome outcome = execute_run(claimed->parameters, std::move(checkpoint), sink, stop, execute, &restore_error);
+  LifecycleOptions lifecycle;
+  lifecycle.checkpoint_interval = options_.checkpoint_interval;
+  const ExecuteOutcome outcome = execute_claimed_run(
+      store_, std::move(*claimed), stop, lifecycle,
+      [&](const engine::Progress& progress) { board_.update(ticket.id, point, progress); });
   board_.remove(ticket.id);
-  if (!restore_error.empty())
-    store_.with([&](store::Store& s) {
-      s.add_provenance(ticket.id, store::local_provenance(claimed->parameters.system.seed,
-                                                          "checkpoint did not restore (" + restore_error +
-                                                              "); started over"));
-    });
   switch (outcome) {
     case ExecuteOutcome::finished: {
       auto record = store_.with([&](store::Store& s) { return s.find_run(ticket.id); });
@@ -96,10 +76,7 @@ Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<
     }
     case ExecuteOutcome::failed: return Outcome::failed;
     case ExecuteOutcome::interrupted:
-      store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
-      return Outcome::interrupted;
     case ExecuteOutcome::abandoned:  // no campaign wants it any more (cancelled elsewhere)
-      store_.with([&](store::Store& s) { return s.release_run(claimed->lease); });
       return Outcome::interrupted;
   }
   return Outcome::failed;

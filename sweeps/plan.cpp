@@ -47,17 +47,6 @@ std::optional<RunTicket> Plan::next() {
   return RunTicket{best->id, best->attempts + 1};
 }
 
-std::vector<std::string> Plan::ready() const {
-  std::vector<const RunDescription*> candidates;
-  for (const auto& run : runs_)
-    if (is_ready(run)) candidates.push_back(&run);
-  std::sort(candidates.begin(), candidates.end(),
-            [this](const RunDescription* a, const RunDescription* b) { return before(*a, *b); });
-  std::vector<std::string> ids;
-  for (const auto* run : candidates) ids.push_back(run->id);
-  return ids;
-}
-
 void Plan::complete(const std::string& id, Outcome outcome) {
   auto it = index_.find(id);
   if (it == index_.end()) throw std::logic_error("completion of unknown run " + id);
@@ -71,19 +60,6 @@ void Plan::complete(const std::string& id, Outcome outcome) {
       break;
     case Outcome::interrupted: run.state = RunState::pending; break;
   }
-  if (cancel_requested_.erase(id) && run.state != RunState::finished) run.state = RunState::cancelled;
-}
-
-void Plan::cancel(const std::string& id) {
-  auto it = index_.find(id);
-  if (it == index_.end()) throw std::logic_error("cancel of unknown run " + id);
-  RunDescription& run = runs_[it->second];
-  if (run.state == RunState::running) cancel_requested_[id] = true;
-  else if (run.state == RunState::pending || run.state == RunState::failed) run.state = RunState::cancelled;
-}
-
-void Plan::cancel_all() {
-  for (const auto& run : runs_) cancel(run.id);
 }
 
 bool Plan::done() const {

@@ -63,15 +63,11 @@ class Plan {
   // (a process that died holding it) is pending again.
   explicit Plan(std::vector<RunDescription> runs, PlanOptions options = {});
 
-  // The next ready run in order, marked running; nullopt when nothing is ready.
+  // The next ready run in order, marked running; nullopt when nothing is ready. (Cancelling is
+  // the store's: a cancelled campaign's runs come in as cancelled, or give up while running.)
   std::optional<RunTicket> next();
-  // Runs ready now, in the order next() would hand them out (without starting them).
-  std::vector<std::string> ready() const;
 
   void complete(const std::string& id, Outcome outcome);
-  // A pending or failed run is cancelled; a running one is cancelled when it completes.
-  void cancel(const std::string& id);
-  void cancel_all();
 
   // Nothing is running and nothing is ready.
   bool done() const;
@@ -86,7 +82,6 @@ class Plan {
   PlanOptions options_;
   std::vector<RunDescription> runs_;
   std::map<std::string, std::size_t> index_;
-  std::map<std::string, bool> cancel_requested_;
 };
 
 // Executes tickets. start() must not block for the run's duration; wait() blocks until some

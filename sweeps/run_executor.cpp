@@ -6,8 +6,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 engine::Simulation start_simulation(const engine::RunParameters& parameters,
-                                    std::optional<std::vector<std::byte>>& checkpoint, RunSink& sink,
-                                    std::string* restore_error) {
+                                    std::optional<std::vector<std::byte>>& checkpoint, RunSink& sink) {
   if (checkpoint) {
     try {
       engine::Simulation restored = engine::Simulation::restore(*checkpoint);
@@ -17,7 +16,7 @@ engine::Simulation start_simulation(const engine::RunParameters& parameters,
         restored.extend(parameters.convergence.max_strain);
       return restored;
     } catch (const engine::CheckpointError& e) {
-      if (restore_error) *restore_error = e.what();
+      sink.checkpoint_unusable(e.what());
     }
   }
   if (auto packing = sink.prepared_packing()) {
@@ -34,10 +33,9 @@ engine::Simulation start_simulation(const engine::RunParameters& parameters,
 
 ExecuteOutcome execute_run(const engine::RunParameters& parameters,
                            std::optional<std::vector<std::byte>> checkpoint, RunSink& sink,
-                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options,
-                           std::string* restore_error) {
+                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options) {
   try {
-    engine::Simulation simulation = start_simulation(parameters, checkpoint, sink, restore_error);
+    engine::Simulation simulation = start_simulation(parameters, checkpoint, sink);
     bool was_preparing = simulation.progress().phase == engine::Phase::preparing;
     Clock::time_point last_checkpoint = Clock::now(), last_progress = Clock::time_point{};
     while (!simulation.done()) {
@@ -52,7 +50,11 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
       }
       Clock::time_point now = Clock::now();
       if (now - last_progress >= options.progress_interval) {
-        sink.progress(progress);
+        if (!sink.progress(progress)) {
+          // Not wanted any more (cancelled): keep the state, should the campaign be resumed.
+          if (!simulation.done()) sink.checkpoint(progress.strain, simulation.checkpoint());
+          return ExecuteOutcome::abandoned;
+        }
         last_progress = now;
       }
       if (!simulation.done() && now - last_checkpoint >= options.checkpoint_interval) {

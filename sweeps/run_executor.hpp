@@ -19,16 +19,19 @@ namespace granular::sweeps {
 class RunSink {
  public:
   virtual ~RunSink() = default;
-  // A packing prepared earlier for the same (grains, height, polydispersity, S, μp, seed, e,
-  // k_t/k_n), if any: the run then skips preparation.
+  // A packing prepared earlier with the same preparation (engine/preparation.hpp), if any: the
+  // run then skips preparation.
   virtual std::optional<std::vector<std::byte>> prepared_packing() { return std::nullopt; }
   // Called once when this run prepared a packing itself, so later runs can reuse it.
   virtual void packing_prepared(std::span<const std::byte> /*packing*/) {}
   // Saves the state; returns false when the run is no longer wanted (cancelled, lease lost):
   // the executor then stops without a result.
   virtual bool checkpoint(double strain, std::span<const std::byte> state) = 0;
-  // Live progress, at most every `progress_interval`.
-  virtual void progress(const engine::Progress& /*progress*/) {}
+  // Live progress, at most every `progress_interval`. Returns false when the run is no longer
+  // wanted: the executor then checkpoints and stops (abandoned).
+  virtual bool progress(const engine::Progress& /*progress*/) { return true; }
+  // The checkpoint the run was to continue from did not restore (`why`): it starts over.
+  virtual void checkpoint_unusable(const std::string& /*why*/) {}
   // The run ended (converged, unconverged or unstable): store its results.
   virtual void finished(const engine::Simulation& simulation) = 0;
   // The run could not go on (exception outside the physics).
@@ -45,14 +48,13 @@ enum class ExecuteOutcome {
   finished,     // results handed to the sink
   failed,       // sink.failed() was called
   interrupted,  // stop requested: checkpoint saved, the run can continue later
-  abandoned,    // the sink said the run is no longer wanted
+  abandoned,    // the sink said the run is no longer wanted (a checkpoint was offered first)
 };
 
-// `checkpoint`: continue from it if present (a blob that does not restore is reported through
-// `restore_error` and the run starts over from its packing).
+// `checkpoint`: continue from it if present (a blob that does not restore is reported to
+// sink.checkpoint_unusable and the run starts over from its packing).
 ExecuteOutcome execute_run(const engine::RunParameters& parameters,
                            std::optional<std::vector<std::byte>> checkpoint, RunSink& sink,
-                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options = {},
-                           std::string* restore_error = nullptr);
+                           const std::atomic<bool>& stop_requested, const ExecuteOptions& options = {});
 
 }  // namespace granular::sweeps

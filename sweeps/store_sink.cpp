@@ -33,8 +33,25 @@ bool StoreSink::checkpoint(double strain, std::span<const std::byte> state) {
   return store_.with([&](store::Store& s) { return s.run_wanted(lease_.run_id); });
 }
 
-void StoreSink::progress(const engine::Progress& progress) {
+bool StoreSink::progress(const engine::Progress& progress) {
   if (on_progress) on_progress(progress);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_stored_progress_ < store_progress_interval) return true;
+  last_stored_progress_ = now;
+  return store_.with([&](store::Store& s) {
+    const store::WriteOutcome outcome = s.report_progress(lease_, progress.strain, progress.mu, progress.mu_err);
+    if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished) return false;
+    return s.run_wanted(lease_.run_id);
+  });
+}
+
+void StoreSink::checkpoint_unusable(const std::string& why) {
+  store_.with([&](store::Store& s) {
+    // Dropped, or the checkpoints of the new start would be refused until they pass its strain.
+    s.discard_checkpoint(lease_);
+    s.add_provenance(lease_.run_id, store::local_provenance(parameters_.system.seed,
+                                                            "checkpoint did not restore (" + why + "); started over"));
+  });
 }
 
 void StoreSink::finished(const engine::Simulation& simulation) {

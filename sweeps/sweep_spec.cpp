@@ -313,6 +313,10 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     std::string what = error.what();
     // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
     if (auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
+    // The message quotes the last bytes read, which may end inside a UTF-8 sequence ("é" cut
+    // after its first byte): replace what is not valid UTF-8 (U+FFFD), so that the message can
+    // be shown and sent as JSON.
+    what = json::parse(json(what).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
     throw SweepError("", "", "not valid JSON: " + what);
   }
   require_object("", root, kRootKeys);

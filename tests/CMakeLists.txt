@@ -1,11 +1,9 @@
-# One GoogleTest executable per source folder; tests/<folder>/*.cpp mirror <folder>/.
+# One GoogleTest executable per source folder; tests/<folder>/*_test.cpp mirror <folder>/.
 # Labels: "fast" suites also run under ASan+UBSan in CI; "slow" ones only in the Release build.
+find_package(GTest REQUIRED)
 include(GoogleTest)
 function(granular_test_suite folder libs)
-  file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
-  if(NOT SOURCES)
-    return()
-  endif()
+  list(TRANSFORM ARGN PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/ OUTPUT_VARIABLE SOURCES)
   add_executable(test_${folder} ${SOURCES})
   target_link_libraries(test_${folder} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${folder} PRIVATE
@@ -17,8 +15,58 @@ function(granular_test_suite folder libs)
   gtest_discover_tests(test_${folder} TEST_FILTER "*Slow*" PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 endfunction()
 
-granular_test_suite(engine granular_engine)
-granular_test_suite(store granular_store)
-granular_test_suite(sweeps granular_sweeps)
-granular_test_suite(server granular_server)
-granular_test_suite(e2e granular_server)
+granular_test_suite(engine granular_engine
+  checkpoint_test.cpp
+  contact_law_test.cpp
+  measure_contacts_test.cpp
+  measure_local_shear_rate_test.cpp
+  measure_profile_test.cpp
+  measure_stress_test.cpp
+  pair_loop_test.cpp
+  preparation_test.cpp
+  simulation_test.cpp
+  spatial_order_test.cpp
+  stability_corners_test.cpp
+  statistics_block_average_test.cpp
+  statistics_convergence_test.cpp
+  wall_control_test.cpp)
+
+granular_test_suite(store granular_store
+  campaigns_test.cpp
+  concurrency_test.cpp
+  leases_test.cpp
+  records_test.cpp
+  results_test.cpp
+  schema_test.cpp
+  transaction_test.cpp)
+
+granular_test_suite(sweeps granular_sweeps
+  analysis_campaign_test.cpp
+  analysis_crossover_test.cpp
+  analysis_gamma_pdf_test.cpp
+  analysis_insufficient_test.cpp
+  analysis_power_law_test.cpp
+  plan_test.cpp
+  sweep_spec_test.cpp
+  thread_pool_runner_test.cpp)
+
+granular_test_suite(server granular_server
+  api_test.cpp
+  backoff_test.cpp
+  http_fuzz_test.cpp
+  local_workers_test.cpp
+  results_json_test.cpp
+  slurm_client_test.cpp
+  slurm_command_test.cpp
+  slurm_script_test.cpp
+  slurm_squeue_test.cpp
+  subprocess_test.cpp)
+
+granular_test_suite(e2e granular_server
+  campaign_resume_test.cpp
+  dashboard_browser_test.cpp
+  shared_database_test.cpp
+  simulate_test.cpp
+  slurm_campaign_test.cpp
+  slurm_submit_test.cpp
+  worker_campaign_test.cpp)

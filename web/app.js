@@ -5,6 +5,8 @@ import { createRunView } from "./views/run.js";
 
 const POLL_MS = 2000;
 const root = document.getElementById("view");
+// A build made with cmake alone has no web/node_modules: say so instead of drawing empty figures.
+document.getElementById("missing-plotly").hidden = typeof window.Plotly !== "undefined";
 const status = document.getElementById("live-status");
 
 let view = null;

@@ -20,6 +20,7 @@
 
 #include "server/cli_args.hpp"
 #include "server/commands.hpp"
+#include "store/runner_lock.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
 #include "sweeps/plan.hpp"
@@ -221,6 +222,7 @@ int run(int argc, char** argv) {
     throw cli::UsageError(args.positionals()[0] + ": " + error.what());
   }
 
+  const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular run " + spec.name);
   store::SharedStore shared(store::Store::open(args.text("db")));
   store::CampaignCreated created;
   try {

@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -12,6 +13,8 @@
 #include "server/http/api.hpp"
 #include "server/local_workers.hpp"
 #include "server/slurm_poller.hpp"
+#include "server/web_root.hpp"
+#include "store/runner_lock.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace granular::commands {
@@ -35,7 +38,7 @@ int serve(int argc, char** argv) {
       .option("jobs", std::to_string(cores), "local workers (one run each); 0: only remote workers")
       .option("token", "", "bearer token required on every /api/ route but /api/health (or env GRANULAR_TOKEN)")
       .option("sweep", "", "a sweep file to submit at start (resumed if already there), e.g. sweeps/examples/demo.json")
-      .option("web", GRANULAR_SOURCE_DIR "/web", "the dashboard's folder")
+      .option("web", server::default_web_root(), "the dashboard's folder")
       .option("checkpoint-seconds", "120", "wall seconds between checkpoints of a running run")
       .option("lease-seconds", "180", "a remote worker's lease expires unless renewed within this");
   if (!args.parse(argc, argv)) return 0;
@@ -61,6 +64,7 @@ int serve(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
+  const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular serve");
   store::SharedStore writer(store::Store::open(args.text("db")));
   int interrupted = writer.with([](store::Store& s) { return s.reset_interrupted_runs(); });
   if (interrupted > 0) std::cerr << "serve: resuming " << interrupted << " interrupted run(s) from their checkpoints\n";
@@ -91,6 +95,13 @@ int serve(int argc, char** argv) {
     workers.stop();
     return 1;
   }
+
+  // A build made with cmake alone (no npm install) serves a dashboard without its plotting
+  // library: the page says so too, but the operator reads this first.
+  const std::string plotly = api_options.web_root + "/node_modules/plotly.js-dist-min/plotly.min.js";
+  if (!std::filesystem::exists(plotly))
+    std::cerr << "serve: the dashboard's plotting library is missing (" << plotly
+              << "): its figures stay empty until you run `npm install` in " << api_options.web_root << "\n";
 
   SlurmPoller slurm_poller(writer);
   workers.start();

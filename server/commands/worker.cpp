@@ -127,10 +127,8 @@ class Worker {
     // Progress reports carry the heartbeats (throttled to renewal_interval by the sink) and pass
     // SIGTERM on to this run: look often.
     options.progress_interval = std::min(std::chrono::duration<double>(0.05), sink.renewal_interval() / 2);
-    std::string restore_error;
-    sweeps::ExecuteOutcome outcome = sweeps::execute_run(lease.parameters, checkpoint, sink, run_stop, options, &restore_error);
-    if (!restore_error.empty()) log(name, "checkpoint of run " + lease.run_id + " refused (" + restore_error + "): started over");
-    if (checkpoint && restore_error.empty()) log(name, "run " + lease.run_id + " continued from its checkpoint");
+    sweeps::ExecuteOutcome outcome = sweeps::execute_run(lease.parameters, checkpoint, sink, run_stop, options);
+    if (checkpoint && !sink.checkpoint_refused()) log(name, "run " + lease.run_id + " continued from its checkpoint");
 
     // A result that reaches a server the run had lost: say that it answers again.
     const bool lost = sink.server_lost();
@@ -141,11 +139,11 @@ class Worker {
       case sweeps::ExecuteOutcome::failed:
         deliver(name, lease, [&] { return client.fail(lease, *sink.failure); }, "failure", lost);
         break;
+      // Given back on every other outcome: pending again, or cancelled if no campaign wants it
+      // (a run left `running` would only be noticed when its lease expires, and never claimed).
       case sweeps::ExecuteOutcome::interrupted:
-        if (sink.abandoned()) break;
-        deliver(name, lease, [&] { return client.release(lease); }, "release", lost);
-        break;
       case sweeps::ExecuteOutcome::abandoned:
+        deliver(name, lease, [&] { return client.release(lease); }, "release", lost);
         break;
     }
   }

@@ -3,10 +3,12 @@
 #include <httplib.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "engine/simulation.hpp"
+#include "store/build_info.hpp"
 #include "server/http/api_json.hpp"
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
@@ -28,28 +30,19 @@ void send_json(httplib::Response& response, const json& body, int status = 200) 
   response.status = status;
   // With a charset, httplib 0.11 does not brotli-compress the answer at its slowest setting
   // (which takes seconds for a large JSON); see web/API_SHAPES.md.
-  response.set_content(body.dump(), "application/json; charset=utf-8");
+  // Invalid UTF-8 in a message (e.g. an echoed client string) becomes U+FFFD, not an exception.
+  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json; charset=utf-8");
 }
 
 void send_error(httplib::Response& response, int status, const std::string& message, const std::string& path = "") {
   send_json(response, {{"error", message}, {"path", path}}, status);
 }
 
-// The campaign a route's {id or name} names, or 404.
+// The campaign a route's {id or name} names (GET and POST alike), or 404.
 store::Campaign campaign_or_404(const store::Store& reader, const std::string& id_or_name) {
   auto campaign = reader.find_campaign(std::string_view(id_or_name));
   if (!campaign) throw HttpError{404, "no campaign " + id_or_name, ""};
   return *campaign;
-}
-
-std::int64_t parse_id(const std::string& text) {
-  try {
-    std::size_t used = 0;
-    long long id = std::stoll(text, &used);
-    if (used == text.size() && id > 0) return id;
-  } catch (const std::exception&) {
-  }
-  throw HttpError{404, "no campaign " + text, ""};
 }
 
 json parse_body(const httplib::Request& request) {
@@ -172,7 +165,7 @@ void Api::mount(httplib::Server& server) {
   });
 
   server.Get("/api/health", [](const httplib::Request&, httplib::Response& response) {
-    send_json(response, {{"status", "ok"}, {"version", GRANULAR_GIT_VERSION}});
+    send_json(response, {{"status", "ok"}, {"version", store::code_version()}});
   });
 
   // --- campaigns -------------------------------------------------------------------------------
@@ -246,13 +239,13 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/cancel)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    std::int64_t id = parse_id(request.matches[1]);
+    const std::int64_t id = campaign_or_404(reader(), request.matches[1]).id;
     int cancelled = writer_.with([&](store::Store& s) { return s.cancel_campaign(id); });
     send_json(response, {{"id", id}, {"cancelled_runs", cancelled}});
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/extend)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    std::int64_t id = parse_id(request.matches[1]);
+    const std::int64_t id = campaign_or_404(reader(), request.matches[1]).id;
     json body = parse_body(request);
     if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"max_strain\": 100}", ""};
     std::optional<double> max_strain;
@@ -279,7 +272,7 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/retry)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    std::int64_t id = parse_id(request.matches[1]);
+    const std::int64_t id = campaign_or_404(reader(), request.matches[1]).id;
     int retried = writer_.with([&](store::Store& s) { return s.retry_failed_runs(id); });
     if (work_added_) work_added_();
     send_json(response, {{"id", id}, {"retried_runs", retried}});
@@ -360,11 +353,20 @@ void Api::mount(httplib::Server& server) {
     send_json(response, outcome_json(outcome, wanted));
   }));
 
+  // Body (optional): {"strain", "mu", "mu_err"}, the run's live progress for the dashboard.
   server.Post(R"(/api/work/([0-9a-f]+)/heartbeat)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
+    const json body = parse_body(request);
+    const auto field = [&](const char* key) {
+      return body.is_object() && body.contains(key) && body[key].is_number() ? body[key].get<double>()
+                                                                             : std::numeric_limits<double>::quiet_NaN();
+    };
+    const double strain = field("strain");
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
-      return std::pair{s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease)),
-                       s.run_wanted(lease.run_id)};
+      store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
+      if (renewed == store::WriteOutcome::stored && std::isfinite(strain))
+        s.report_progress(lease, strain, field("mu"), field("mu_err"));
+      return std::pair{renewed, s.run_wanted(lease.run_id)};
     });
     send_json(response, outcome_json(outcome, wanted));
   }));

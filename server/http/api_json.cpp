@@ -156,6 +156,9 @@ json run_json(const store::RunRecord& run) {
     out["grains"] = run.parameters.system.grains;
     out["strain"] = run.strain;
     out["message"] = run.message;
+    // A running run's latest estimate (report_progress), between checkpoints.
+    out["mu"] = number(run.live_mu);
+    out["mu_err"] = number(run.live_mu_err);
   }
   // The store's state is the run's status (pending, running, converged, ...).
   out["status"] = store::to_string(run.state);

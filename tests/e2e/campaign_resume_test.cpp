@@ -22,6 +22,7 @@
 
 #include "store/store.hpp"
 #include "tests/e2e/process.hpp"
+#include "tests/e2e/stored_runs.hpp"
 
 namespace {
 
@@ -163,7 +164,7 @@ TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
     if (!fs::exists(db)) continue;
     try {
       auto store = granular::store::Store::open_read_only(db);
-      for (const auto& run : store.runs_in_state(granular::store::RunState::running))
+      for (const auto& run : e2e_store::runs_in_state(store, granular::store::RunState::running))
         if (run.strain > 0) sheared = true;
     } catch (const std::exception&) {
       // The writer may still be creating the schema.
@@ -176,11 +177,11 @@ TEST(SlowCampaignResume, SigtermCheckpointsRunningRunsAndExitsCleanly) {
 
   {
     auto store = granular::store::Store::open_read_only(db);
-    EXPECT_TRUE(store.runs_in_state(granular::store::RunState::running).empty());
+    EXPECT_TRUE(e2e_store::runs_in_state(store, granular::store::RunState::running).empty());
     // Every run the stop interrupted (started, given back pending) kept a checkpoint; a run may
     // have been interrupted while still preparing (strain 0), so the strain is not required.
     int interrupted = 0;
-    for (const auto& run : store.runs_in_state(granular::store::RunState::pending)) {
+    for (const auto& run : e2e_store::runs_in_state(store, granular::store::RunState::pending)) {
       if (run.attempts == 0) continue;
       ++interrupted;
       EXPECT_TRUE(store.load_checkpoint(run.run_id).has_value()) << run.run_id;

@@ -26,6 +26,7 @@
 
 #include "store/store.hpp"
 #include "tests/e2e/process.hpp"
+#include "tests/e2e/stored_runs.hpp"
 
 namespace worker_harness {
 
@@ -204,7 +205,7 @@ inline std::optional<std::string> wait_for_checkpointed_run(const std::string& d
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     try {
       auto store = granular::store::Store::open_read_only(db);
-      for (const auto& run : store.runs_in_state(granular::store::RunState::running))
+      for (const auto& run : e2e_store::runs_in_state(store, granular::store::RunState::running))
         if (auto checkpoint = store.load_checkpoint(run.run_id); checkpoint && checkpoint->strain > 0.2)
           return run.run_id;
     } catch (const std::exception&) {

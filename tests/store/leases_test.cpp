@@ -1,4 +1,7 @@
 // Claiming: order, leases that expire and are renewed, idempotent writes, checkpoints.
+#include <cmath>
+#include <limits>
+
 #include "engine/identity.hpp"
 #include "store_fixture.hpp"
 
@@ -28,7 +31,7 @@ TEST_F(Leases, CheapestFirstThenByPriority) {
   EXPECT_EQ(order[0], engine::run_identity(cheap));
   EXPECT_EQ(order[1], engine::run_identity(big));
 
-  store.set_run_priority(engine::run_identity(expensive), 5);
+  store.create_campaign("urgent", "{}", std::vector{expensive}, 5);  // raises its priority
   EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})->lease.run_id,
             engine::run_identity(middle));
   store.create_campaign("d", "{}", std::vector{point(100, 0.1, 1.0)});  // cheapest of all
@@ -145,16 +148,38 @@ TEST_F(Leases, CheckpointIsReplacedAndNeverGoesBack) {
   EXPECT_FALSE(store.load_checkpoint(claimed->lease.run_id));
 }
 
-TEST_F(Leases, ProgressOnlyMovesForward) {
+TEST_F(Leases, ProgressOnlyMovesForwardWithTheLiveEstimateOfMu) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
   const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
-  EXPECT_EQ(store.report_progress(claimed->lease, 0.75), WriteOutcome::stored);
-  EXPECT_EQ(store.report_progress(claimed->lease, 0.5), WriteOutcome::duplicate);
-  EXPECT_EQ(store.find_run(claimed->lease.run_id)->strain, 0.75);
-  EXPECT_EQ(store.report_progress({claimed->lease.run_id, claimed->lease.lease_id + 1}, 9),
+  EXPECT_TRUE(std::isnan(store.find_run(claimed->lease.run_id)->live_mu));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(store.report_progress(claimed->lease, 0.25, nan, nan), WriteOutcome::stored);
+  EXPECT_TRUE(std::isnan(store.find_run(claimed->lease.run_id)->live_mu));  // no samples yet
+  EXPECT_EQ(store.report_progress(claimed->lease, 0.75, 0.31, 0.02), WriteOutcome::stored);
+  EXPECT_EQ(store.report_progress(claimed->lease, 0.5, 0.5, 0.5), WriteOutcome::duplicate);
+  const auto run = store.find_run(claimed->lease.run_id);
+  EXPECT_EQ(run->strain, 0.75);
+  EXPECT_EQ(run->live_mu, 0.31);
+  EXPECT_EQ(run->live_mu_err, 0.02);
+  EXPECT_EQ(store.report_progress({claimed->lease.run_id, claimed->lease.lease_id + 1}, 9, 0, 0),
             WriteOutcome::stale_lease);
-  EXPECT_THROW(store.report_progress({"no-such-run", 1}, 1), NotFoundError);
+  EXPECT_THROW(store.report_progress({"no-such-run", 1}, 1, 0, 0), NotFoundError);
+}
+
+TEST_F(Leases, ARunReleasedAfterItsCampaignWasCancelledIsCancelledNotPending) {
+  Store store = open();
+  const auto shared = point(100, 0.01, 0.4), own = point(100, 0.02, 0.4);
+  const auto first = store.create_campaign("first", "{}", std::vector{shared, own}).id;
+  store.create_campaign("second", "{}", std::vector{shared});
+  const auto a = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}, engine::run_identity(shared)});
+  const auto b = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}, engine::run_identity(own)});
+  store.cancel_campaign(first);
+  EXPECT_EQ(store.release_run(b->lease), WriteOutcome::stored);
+  EXPECT_EQ(store.find_run(b->lease.run_id)->state, RunState::cancelled);
+  EXPECT_EQ(store.release_run(a->lease), WriteOutcome::stored);  // "second" still wants it
+  EXPECT_EQ(store.find_run(a->lease.run_id)->state, RunState::pending);
+  EXPECT_EQ(store.find_campaign(first)->progress.running, 0);
 }
 
 TEST_F(Leases, LocalRunsAreResetAtStartUpRemoteLeasesAreNot) {

@@ -27,6 +27,22 @@ TEST_F(Records, PackingIsSharedByRunsThatDifferOnlyInShear) {
     EXPECT_FALSE(store.load_packing(packing_key(other)));
 }
 
+TEST_F(Records, PackingIsKeptApartForEveryParameterThePreparationReads) {
+  Store store = open();
+  const auto base = point(1000, 0.01, 0.4);
+  store.save_packing(packing_key(base), std::vector<std::byte>(8, std::byte{1}));
+  auto finer_dt = base, heavier_wall = base, stiffer_tangent = base, wider = base;
+  finer_dt.system.dt_fraction = 0.01;       // dt of the preparation
+  heavier_wall.system.wall_mass_ratio = 2;  // the wall's fall
+  stiffer_tangent.system.kt_over_kn = 0.25;
+  wider.system.polydispersity = 0.1;
+  for (const auto& other : {finer_dt, heavier_wall, stiffer_tangent, wider})
+    EXPECT_FALSE(store.load_packing(packing_key(other))) << engine::run_identity(other);
+  auto other_margin = base;
+  other_margin.system.bulk_margin = 3;  // a measurement, not the preparation
+  EXPECT_TRUE(store.load_packing(packing_key(other_margin)));
+}
+
 TEST_F(Records, ProvenanceIsKeptInOrder) {
   Store store = open();
   const auto parameters = point(100, 0.01, 0);

@@ -69,7 +69,7 @@ VALUES (?1, 'converged', 'ok', 12.5, 1000, 10, 0.3125, 0.0025)
   EXPECT_EQ(run->statistics->mu.mean, 0.3125);
   EXPECT_EQ(run->statistics->mu.error, 0.0025);
   EXPECT_EQ(run->parameters.point.stiffness, 1000);
-  // The tables of migrations 2 and 3 work.
+  // The tables of migrations 2, 3 and 5 work.
   EXPECT_TRUE(store.save_packing(packing_key(parameters), std::vector<std::byte>(3)));
   store.record_slurm_job({"42", 2, "submitted", "", 0, 0});
   EXPECT_EQ(store.list_slurm_jobs().size(), 1u);

@@ -58,6 +58,13 @@ std::string numbered(int k) {
   return id;
 }
 
+// The ids next() hands out until nothing is ready, on a copy (the plan itself is unchanged).
+std::vector<std::string> start_order(Plan plan) {
+  std::vector<std::string> ids;
+  while (auto ticket = plan.next()) ids.push_back(ticket->id);
+  return ids;
+}
+
 TEST(Plan, StartsCheapestFirstByDefault) {
   Plan plan({{"c", 30}, {"a", 10}, {"d", 40}, {"b", 20}});
   FakeRunner runner(1);
@@ -70,7 +77,7 @@ TEST(Plan, StartsCheapestFirstByDefault) {
 TEST(Plan, OrdersByPriorityThenCost) {
   Plan plan({{"cheap-low", 1, 0}, {"dear-high", 100, 5}, {"cheap-high", 2, 5}, {"mid", 50, 1}},
             {.order = Order::priority});
-  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
+  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
   FakeRunner runner(1);
   drive(plan, runner, never);
   EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
@@ -78,7 +85,7 @@ TEST(Plan, OrdersByPriorityThenCost) {
 
 TEST(Plan, EqualCostsStartInIdOrderSoThePlanIsReproducible) {
   Plan plan({{"z", 1}, {"m", 1}, {"a", 1}});
-  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"a", "m", "z"}));
+  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"a", "m", "z"}));
 }
 
 TEST(Plan, IdenticalRunIdsAreOneRun) {
@@ -130,32 +137,10 @@ TEST(Plan, RetryGivesAFailedRunMoreAttemptsUpToTheMaximum) {
 TEST(Plan, RetryAppliesToRunsThatFailedInAnEarlierSession) {
   std::vector<RunDescription> stored = {{"old-failure", 1, 0, RunState::failed, 1},
                                         {"exhausted", 1, 0, RunState::failed, 3}};
-  EXPECT_TRUE(Plan(stored).ready().empty());
+  EXPECT_TRUE(start_order(Plan(stored)).empty());
   Plan retrying(stored, {.retry_failed = true, .max_attempts = 3});
-  EXPECT_EQ(retrying.ready(), (std::vector<std::string>{"old-failure"}));
+  EXPECT_EQ(start_order(retrying), (std::vector<std::string>{"old-failure"}));
   EXPECT_EQ(retrying.next()->attempt, 2);
-}
-
-TEST(Plan, CancelledPendingRunsNeverStart) {
-  Plan plan({{"a", 1}, {"b", 2}, {"c", 3}});
-  plan.cancel("b");
-  FakeRunner runner(1);
-  drive(plan, runner, never);
-  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "c"}));
-  EXPECT_EQ(plan.run("b").state, RunState::cancelled);
-  EXPECT_EQ(plan.counts().cancelled, 1u);
-}
-
-TEST(Plan, ARunCancelledWhileRunningIsCancelledWhenItStopsUnlessItFinished) {
-  Plan plan({{"a", 1}, {"b", 2}});
-  auto a = plan.next(), b = plan.next();
-  ASSERT_TRUE(a && b);
-  plan.cancel_all();
-  plan.complete("a", Outcome::interrupted);
-  plan.complete("b", Outcome::finished);
-  EXPECT_EQ(plan.run("a").state, RunState::cancelled);
-  EXPECT_EQ(plan.run("b").state, RunState::finished);
-  EXPECT_TRUE(plan.done());
 }
 
 TEST(Plan, CompletingARunThatIsNotRunningIsAProgrammingError) {
@@ -200,7 +185,7 @@ TEST(Plan, ResumeAfterInterruptionRunsEveryRunExactlyOnce) {
 
 TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
   Plan plan({{"orphan", 1, 0, RunState::running}, {"done", 1, 0, RunState::finished}});
-  EXPECT_EQ(plan.ready(), (std::vector<std::string>{"orphan"}));
+  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"orphan"}));
   EXPECT_EQ(plan.counts().pending, 1u);
   EXPECT_EQ(plan.counts().finished, 1u);
 }

@@ -269,6 +269,13 @@ TEST(SweepSpecRefusal, SyntaxErrorsAndNonObjectsAreRefusedAsTheWholeFile) {
   EXPECT_THROW(load_sweep_file("/nonexistent/sweep.json"), SweepError);
 }
 
+TEST(SweepSpecRefusal, ASyntaxErrorInsideAMultiByteCharacterIsReportedAsValidUtf8) {
+  // The parser stops after the first byte of the second "é" and quotes what it read.
+  const std::string message = refusal("{\"name\": \"\xc3\xa9\"\xc3\xa9}");
+  EXPECT_EQ(message.rfind("/: not valid JSON: parse error at line 1, column 14", 0), 0u) << message;
+  EXPECT_NO_THROW(json(message).dump()) << "the message is not valid UTF-8";
+}
+
 // ---- fuzz: thousands of mutated example files ----
 
 class Mutator {

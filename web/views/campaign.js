@@ -36,7 +36,8 @@ export function createCampaignView(root, campaignId) {
         <span id="action-result" class="result" aria-live="polite"></span>
       </div>
     </section>
-    <section class="panel" id="slurm-panel"><h2>Slurm jobs</h2><div id="slurm-jobs"></div></section>
+    <section class="panel" id="slurm-panel"><h2>Slurm jobs of this server</h2>
+      <p class="muted small">Slurm workers serve every campaign of this server, not only this one.</p><div id="slurm-jobs"></div></section>
     <section class="panel"><h2>Grid</h2><div id="grid-legend" class="legend"></div><div id="grid"></div></section>
     <section class="panel"><h2>Figures</h2><div id="stiffness-legend" class="legend"></div>
       <div class="figures" id="figures">${FIGURES.map(([id, title, caption]) => card(id, title, caption)).join("")}</div>
@@ -123,7 +124,7 @@ export function createCampaignView(root, campaignId) {
       ? `<table class="slurm"><thead><tr><th>job id</th><th>state</th><th>workers</th></tr></thead><tbody>${jobs
           .map((j) => `<tr class="slurm-job" data-job-id="${escapeHtml(j.job_id)}"><td><code>${escapeHtml(j.job_id)}</code></td><td>${escapeHtml(j.state)}</td><td>${escapeHtml(j.workers ?? "")}</td></tr>`)
           .join("")}</tbody></table>`
-      : `<p class="muted small">No Slurm jobs for this campaign (runs use the server's local workers or remote workers).</p>`;
+      : `<p class="muted small">No Slurm jobs on this server (runs use the server's local workers or remote workers).</p>`;
   }
 
   function renderGrid(runs) {
