@@ -220,6 +220,10 @@ BEGIN
   UPDATE campaigns SET revision = revision + 1 WHERE id = NEW.id;
 END;
 )sql"},
+    {7, "live estimate of mu of a running run", R"sql(
+ALTER TABLE runs ADD COLUMN live_mu REAL;
+ALTER TABLE runs ADD COLUMN live_mu_err REAL;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

@@ -6,11 +6,11 @@
 #include <numeric>
 #include <queue>
 #include <set>
-#include <tuple>
+#include <string>
 
 #include "engine/cost.hpp"
 #include "engine/dynamics/cell_builder.hpp"
-#include "store/store.hpp"
+#include "engine/identity.hpp"
 
 namespace granular::sweeps {
 namespace {
@@ -63,14 +63,11 @@ RunEstimate estimate_run(const engine::RunParameters& run, const CostCalibration
 }
 
 CampaignEstimate estimate_campaign(const std::vector<engine::RunParameters>& runs, const CostCalibration& calibration) {
-  using Key = std::tuple<int, double, double, double, double, std::uint64_t, double, double>;
-  std::set<Key> prepared;
+  std::set<std::string> prepared;  // the preparation texts already paid for
   CampaignEstimate total;
   for (const auto& run : runs) {
-    const store::PackingKey k = store::packing_key(run);
-    const bool prepares =
-        prepared.insert({k.grains, k.height, k.polydispersity, k.stiffness, k.friction, k.seed, k.restitution, k.kt_over_kn})
-            .second;
+    // Runs with the same preparation share one prepared packing: it is paid for once.
+    const bool prepares = prepared.insert(engine::preparation_text(run)).second;
     total.runs.push_back(estimate(run, prepares, calibration));
     const RunEstimate& e = total.runs.back();
     total.particle_steps += e.particle_steps;
