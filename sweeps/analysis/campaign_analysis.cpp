@@ -127,51 +127,48 @@ double log_ratio(double numerator, double denominator) {
 
 Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
   Crossovers c;
-  c.isostatic = {"isostatic", "dZ = 0", "g = dZ, errors from the runs", {}, {}, {}, {}};
-  c.kinetic_potential = {"kinetic_potential", "dEk = dEp",
-                         "g = ln(dEk/dEp); dEp is stored without an error, so I* errors are the bracket's resolution",
-                         {}, {}, {}, {}};
-  c.potential_geometric = {"potential_geometric", "dEp = dEg",
-                           "g = ln(dEp/dEg); stored without errors, so I* errors are the bracket's resolution",
-                           {}, {}, {}, {}};
-  c.gamma_tails = {"gamma_tails", "dGamma = 1",
-                   "g = ln(dGamma) with dGamma = std(Gamma_dot)/gamma_dot; stored without an error, so I* errors "
-                   "are the bracket's resolution",
-                   {}, {}, {}, {}};
-  c.mu_doubling = {"mu_doubling", "mu = 2 mu_c",
+  c.isostatic = named_line("isostatic", "dZ = 0", "g = dZ, errors from the runs");
+  c.kinetic_potential = named_line("kinetic_potential", "dEk = dEp",
+                         "g = ln(dEk/dEp); dEp is stored without an error, so I* errors are the bracket's resolution");
+  c.potential_geometric = named_line("potential_geometric", "dEp = dEg",
+                           "g = ln(dEp/dEg); stored without errors, so I* errors are the bracket's resolution");
+  c.gamma_tails = named_line("gamma_tails", "W(r > 3 sigma_core) = 2 W_Gauss",
+                             "g = ln(W/W_G) - ln 2: W the weight of the p.d.f. of r = |Gamma_dot - gamma_dot|/gamma_dot "
+                             "beyond 3 sigma_core (sigma_core = median(r)/0.6745), W_G = erfc(3/sqrt 2) a Gaussian's; "
+                             "errors from the tail's bin-to-bin scatter; runs without a histogram are left out");
+  c.mu_doubling = named_line("mu_doubling", "mu = 2 mu_c",
                    "g = mu - 2 mu_c(S), mu_c from the per-S fit (else the collapse fit); its error enters as a "
-                   "common offset",
-                   {}, {}, {}, {}};
-  std::vector<CrossingSearch> iso, kp, pg, tails, doubling;
-  for (double S : a.S_values) {
-    const std::vector<RunPoint> at = runs_at_S(runs, S);
-    std::vector<CrossingSample> g_iso, g_kp, g_pg, g_tails, g_mu;
-    for (const RunPoint& r : at) {
-      g_iso.push_back({r.I, r.dZ.mean, r.dZ.error});
-      // σ of ln(dEk/dEp) from dEk alone would understate it, so no error is passed: bracket.
-      g_kp.push_back({r.I, log_ratio(r.dEk.mean, r.dEp), 0});
-      g_pg.push_back({r.I, log_ratio(r.dEp, r.dEg), 0});
-      g_tails.push_back({r.I, log_ratio(r.dGamma, 1.0), 0});
-    }
-    iso.push_back(locate_crossing(S, g_iso));
-    kp.push_back(locate_crossing(S, g_kp));
-    pg.push_back(locate_crossing(S, g_pg));
-    tails.push_back(locate_crossing(S, g_tails));
-
-    Parameter mu_c;
-    std::string source;
-    if (mu_c_at(a, S, mu_c, source)) {
-      for (const RunPoint& r : at) g_mu.push_back({r.I, r.mu.mean - 2 * mu_c.value, r.mu.error});
-      doubling.push_back(locate_crossing(S, g_mu, 2 * mu_c.error));
-    } else {
-      doubling.push_back({false, {}, "no fitted mu_c at this S"});
+                   "common offset");
+  std::vector<GridSample> g_iso, g_kp, g_pg, g_tails, g_mu;
+  std::vector<double> S_without_mu_c;
+  for (const RunPoint& r : runs) {
+    g_iso.push_back({r.S, r.I, r.dZ.mean, r.dZ.error, 0});
+    // σ of ln(dEk/dEp) from dEk alone would understate it, so no error is passed: bracket.
+    g_kp.push_back({r.S, r.I, log_ratio(r.dEk.mean, r.dEp), 0, 0});
+    g_pg.push_back({r.S, r.I, log_ratio(r.dEp, r.dEg), 0, 0});
+    if (!r.gamma_pdf.density.empty()) {
+      const TailWeight tail = tail_weight(r.gamma_pdf);
+      if (tail.measured) g_tails.push_back({r.S, r.I, tail.log_excess, tail.log_excess_error, 0});
     }
   }
-  fit_crossover_line(c.isostatic, iso, a.S_values);
-  fit_crossover_line(c.kinetic_potential, kp, a.S_values);
-  fit_crossover_line(c.potential_geometric, pg, a.S_values);
-  fit_crossover_line(c.gamma_tails, tails, a.S_values);
-  fit_crossover_line(c.mu_doubling, doubling, a.S_values);
+  for (double S : a.S_values) {
+    Parameter mu_c;
+    std::string source;
+    if (!mu_c_at(a, S, mu_c, source)) {
+      S_without_mu_c.push_back(S);
+      continue;
+    }
+    for (const RunPoint& r : runs_at_S(runs, S)) g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error});
+  }
+  locate_contour(c.isostatic, g_iso);
+  locate_contour(c.kinetic_potential, g_kp);
+  locate_contour(c.potential_geometric, g_pg);
+  locate_contour(c.gamma_tails, g_tails);
+  locate_contour(c.mu_doubling, g_mu);
+  for (double S : S_without_mu_c) c.mu_doubling.missing.push_back({S, "no fitted mu_c at this S"});
+  std::sort(c.mu_doubling.missing.begin(), c.mu_doubling.missing.end(),
+            [](const MissingCrossing& l, const MissingCrossing& r) { return l.S < r.S; });
+  if (g_mu.empty()) c.mu_doubling.not_found_reason = "no fitted mu_c at any S";
   return c;
 }
 

@@ -73,7 +73,7 @@ struct Crossovers {
   CrossoverLine isostatic;            // δZ = 0
   CrossoverLine kinetic_potential;    // δE_k = δE_p
   CrossoverLine potential_geometric;  // δE_p = δE_g
-  CrossoverLine gamma_tails;          // δΓ̇ = γ̇ (dGamma = 1): the Γ̇ tails disappear
+  CrossoverLine gamma_tails;          // Γ̇ tails: weight beyond 3σ_core = twice a Gaussian's
   CrossoverLine mu_doubling;          // μ = 2μc
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace granular::analysis {
@@ -95,6 +96,207 @@ void fit_crossover_line(CrossoverLine& line, const std::vector<CrossingSearch>& 
     line.fit.fit.reason = "crossings at " + std::to_string(line.points.size()) +
                           " S values; a power law in S needs at least 3 distinct S (" + line.fit.fit.reason + ")";
     line.beta = {};
+    return;
+  }
+  line.beta = {-line.fit.exponent.value, line.fit.exponent.error};
+}
+
+namespace {
+
+bool same_S(double l, double r) { return std::abs(l - r) <= 1e-9 * std::max(std::abs(l), std::abs(r)); }
+
+// g = 0 counts as the positive side, as in locate_crossing.
+bool negative(const GridSample& s) { return s.g < 0; }
+
+// The point where g = 0 on the edge from a to b (opposite signs), in (ln S, ln I).
+CrossingPoint edge_point(const GridSample& a, const GridSample& b, bool along_S) {
+  const double s1 = std::log(a.S), s2 = std::log(b.S), u1 = std::log(a.I), u2 = std::log(b.I);
+  const double d = a.g - b.g;
+  // t* = g₁/D
+  const double t = a.g / d;
+  // Along I both ends share their column's constant; along S the two constants are independent.
+  const double common = along_S ? 0.0 : a.common_error;
+  const double own_a = along_S ? std::hypot(a.g_error, a.common_error) : a.g_error;
+  const double own_b = along_S ? std::hypot(b.g_error, b.common_error) : b.g_error;
+  const bool propagated = has_error(own_a) && has_error(own_b) && std::isfinite(common);
+  double sigma_t = 1 / std::sqrt(12.0);
+  bool poorly_resolved = false;
+  if (propagated) {
+    // σ_t² = (g₂²σ₁² + g₁²σ₂²)/D⁴ + σ_c²/D²
+    sigma_t = std::sqrt((b.g * b.g * own_a * own_a + a.g * a.g * own_b * own_b) / std::pow(d, 4) +
+                        common * common / (d * d));
+    poorly_resolved = std::abs(d) < 2 * std::hypot(own_a, own_b);
+    if (poorly_resolved) sigma_t = std::max(sigma_t, 1 / std::sqrt(12.0));
+  }
+  CrossingPoint p;
+  p.along_S = along_S;
+  p.S = std::exp(s1 + t * (s2 - s1));
+  p.I = std::exp(u1 + t * (u2 - u1));
+  // σ_S = S*·|Δs|σ_t, σ_I = I*·|Δu|σ_t
+  p.S_error = p.S * std::abs(s2 - s1) * sigma_t;
+  p.I_error = p.I * std::abs(u2 - u1) * sigma_t;
+  p.S_below = a.S;
+  p.S_above = b.S;
+  p.I_below = a.I;
+  p.I_above = b.I;
+  p.error_from_bracket = !propagated;
+  p.poorly_resolved = poorly_resolved;
+  return p;
+}
+
+std::size_t nearest_in_log_I(const std::vector<GridSample>& column, double I) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < column.size(); ++k) {
+    if (std::abs(std::log(column[k].I / I)) < std::abs(std::log(column[best].I / I))) best = k;
+  }
+  return best;
+}
+
+// S* of the along-S points outside the I range [I_lo, I_hi] spanned by the runs that bracket the
+// along-I crossings (inside it the line may be bending between two crossings), when ≥ 2 of them
+// lie between one pair of S.
+void vertical_part(CrossoverLine& line, double I_lo, double I_hi) {
+  std::vector<const CrossingPoint*> outside;
+  for (const CrossingPoint& p : line.points) {
+    if (p.along_S && (p.I < I_lo * (1 - 1e-9) || p.I > I_hi * (1 + 1e-9))) outside.push_back(&p);
+  }
+  if (outside.size() < 2) return;
+  for (const CrossingPoint* p : outside) {
+    if (!same_S(p->S_below, outside.front()->S_below)) return;  // runs across several S: not one S*
+  }
+  // Weighted mean of s = ln S, w = 1/σ_s², σ_s = σ_S/S; widened by √(χ²/dof) when the points
+  // scatter more than their errors.
+  double sum_w = 0, sum_ws = 0;
+  for (const CrossingPoint* p : outside) {
+    const double sigma_s = std::max(p->S_error / p->S, 1e-12);
+    sum_w += 1 / (sigma_s * sigma_s);
+    sum_ws += std::log(p->S) / (sigma_s * sigma_s);
+  }
+  const double mean_s = sum_ws / sum_w;
+  double chi2 = 0;
+  for (const CrossingPoint* p : outside) {
+    const double sigma_s = std::max(p->S_error / p->S, 1e-12);
+    chi2 += std::pow((std::log(p->S) - mean_s) / sigma_s, 2);
+  }
+  const double scale = std::max(1.0, std::sqrt(chi2 / double(outside.size() - 1)));
+  const double S_star = std::exp(mean_s);
+  line.S_star = {S_star, S_star * scale / std::sqrt(sum_w)};
+  line.S_star_points = static_cast<int>(outside.size());
+  line.S_star_I_min = outside.front()->I;
+  line.S_star_I_max = outside.front()->I;
+  for (const CrossingPoint* p : outside) {
+    line.S_star_I_min = std::min(line.S_star_I_min, p->I);
+    line.S_star_I_max = std::max(line.S_star_I_max, p->I);
+  }
+}
+
+}  // namespace
+
+void locate_contour(CrossoverLine& line, const std::vector<GridSample>& all_samples) {
+  line.points.clear();
+  line.missing.clear();
+  line.fit = {};
+  line.beta = {};
+  line.S_star = {};
+  line.S_star_points = 0;
+  line.shape = "not found";
+  line.not_found_reason.clear();
+
+  // Columns of runs at one S, each sorted by I.
+  std::vector<GridSample> samples = all_samples;
+  std::erase_if(samples, [](const GridSample& s) {
+    return !std::isfinite(s.g) || !std::isfinite(s.I) || !(s.I > 0) || !std::isfinite(s.S) || !(s.S > 0);
+  });
+  std::sort(samples.begin(), samples.end(),
+            [](const GridSample& l, const GridSample& r) { return l.S < r.S || (l.S == r.S && l.I < r.I); });
+  std::vector<std::vector<GridSample>> columns;
+  for (const GridSample& s : samples) {
+    if (columns.empty() || !same_S(columns.back().front().S, s.S)) columns.emplace_back();
+    columns.back().push_back(s);
+  }
+  for (auto& column : columns) {
+    std::sort(column.begin(), column.end(), [](const auto& l, const auto& r) { return l.I < r.I; });
+  }
+  if (samples.empty()) {
+    line.not_found_reason = "no run with a finite value";
+    return;
+  }
+
+  // Along I at each S.
+  std::vector<Observation> along_I;
+  std::vector<double> multiple_at;
+  double I_lo = std::numeric_limits<double>::infinity(), I_hi = -I_lo;
+  for (const auto& column : columns) {
+    const double S = column.front().S;
+    if (column.size() < 2) {
+      line.missing.push_back({S, "fewer than 2 runs with a finite value"});
+      continue;
+    }
+    int changes = 0;
+    for (std::size_t k = 0; k + 1 < column.size(); ++k) {
+      if (negative(column[k]) == negative(column[k + 1])) continue;
+      CrossingPoint p = edge_point(column[k], column[k + 1], false);
+      p.S = S;
+      p.sign_changes = 0;  // set below, once they are counted
+      line.points.push_back(p);
+      ++changes;
+    }
+    if (changes == 0) {
+      line.missing.push_back({S, std::string("no sign change over I in ") +
+                                     range_text(column.front().I, column.back().I) +
+                                     (negative(column.front()) ? ": below zero at every run" : ": above zero at every run")});
+      continue;
+    }
+    for (auto it = line.points.end() - changes; it != line.points.end(); ++it) {
+      it->sign_changes = changes;
+      I_lo = std::min(I_lo, it->I_below);
+      I_hi = std::max(I_hi, it->I_above);
+    }
+    if (changes == 1) {
+      along_I.push_back({S, line.points.back().I, line.points.back().I_error});
+    } else {
+      multiple_at.push_back(S);
+    }
+  }
+
+  // Along S between neighbouring columns, at mutually nearest I.
+  for (std::size_t c = 0; c + 1 < columns.size(); ++c) {
+    const auto& left = columns[c];
+    const auto& right = columns[c + 1];
+    for (std::size_t k = 0; k < left.size(); ++k) {
+      const std::size_t j = nearest_in_log_I(right, left[k].I);
+      if (nearest_in_log_I(left, right[j].I) != k) continue;
+      if (negative(left[k]) == negative(right[j])) continue;
+      line.points.push_back(edge_point(left[k], right[j], true));
+    }
+  }
+
+  if (line.points.empty()) {
+    line.not_found_reason = "g has one sign over the whole grid (" + std::string(negative(samples.front()) ? "below" : "above") +
+                            " zero at every run)";
+    return;
+  }
+  vertical_part(line, I_lo, I_hi);
+  if (!multiple_at.empty()) {
+    std::ostringstream s;
+    s << "g changes sign more than once along I at S =";
+    for (double S : multiple_at) s << " " << S;
+    s << ": the line is not a function of S there, no power law";
+    line.shape = "not a function of S";
+    line.not_found_reason = s.str();
+    return;
+  }
+  if (along_I.empty()) {
+    line.shape = "vertical";
+    line.not_found_reason = "the line crosses no S value (it runs between S values at every I): no power law in S";
+    return;
+  }
+  line.shape = "function of S";
+  line.fit = fit_power_law(along_I);
+  if (line.fit.fit.insufficient_data) {
+    line.not_found_reason = "crossings along I at " + std::to_string(along_I.size()) +
+                            " S values; a power law in S needs at least 3 distinct S (" + line.fit.fit.reason + ")";
+    line.fit.fit.reason = line.not_found_reason;
     return;
   }
   line.beta = {-line.fit.exponent.value, line.fit.exponent.error};

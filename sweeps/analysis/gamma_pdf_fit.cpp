@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "sweeps/analysis/least_squares.hpp"
 
@@ -147,6 +148,81 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
   out.tail_constrained = false;
   out.note = n > kParameters ? "tail parameters C, a, b not constrained by the data: pure Gaussian fit"
                              : "too few bins for the tail parameters: pure Gaussian fit";
+  return out;
+}
+
+TailWeight tail_weight(const engine::GammaHistogram& h, double k_sigma) {
+  TailWeight out;
+  out.k_sigma = k_sigma;
+  const std::size_t n = h.edges.empty() ? 0 : std::min(h.density.size(), h.edges.size() - 1);
+  // Cumulative weight at each upper edge; the median interpolated linearly inside its bin (the
+  // density is uniform in r within a bin).
+  double cumulative = 0, median = 0;
+  for (std::size_t k = 0; k < n && median == 0; ++k) {
+    const double lo = h.edges[k], hi = h.edges[k + 1];
+    if (!(lo > 0) || !(hi > lo) || !std::isfinite(h.density[k]) || h.density[k] < 0) continue;
+    const double w = h.density[k] * (hi - lo);
+    if (cumulative + w >= 0.5 && w > 0) median = lo + (0.5 - cumulative) / h.density[k];
+    cumulative += w;
+  }
+  if (!(median > 0)) {
+    out.reason = "the histogram holds less than half of the values: no median";
+    return out;
+  }
+  // σ_core = median(r)/Φ⁻¹(3/4)
+  out.sigma_core = median / 0.6744897501960817;
+  // r_t: the first bin edge at or above k·σ_core, so that no bin is split (the density varies
+  // steeply inside a bin on the Gaussian's flank); W_G is the Gaussian's weight beyond that edge.
+  out.threshold = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k <= n; ++k) {
+    if (h.edges[k] >= k_sigma * out.sigma_core) {
+      out.threshold = h.edges[k];
+      break;
+    }
+  }
+  if (!std::isfinite(out.threshold)) {
+    out.reason = "k sigma_core lies beyond the histogram's range";
+    return out;
+  }
+  // W_G = erfc(r_t/(σ_core√2))
+  out.gaussian_weight = std::erfc(out.threshold / (out.sigma_core * std::sqrt(2.0)));
+
+  double weight = 0, sum_w2 = 0;
+  std::vector<double> log_r, log_p;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double lo = h.edges[k], hi = h.edges[k + 1];
+    if (lo < out.threshold || !(hi > lo) || !std::isfinite(h.density[k])) continue;
+    const double w = h.density[k] * (hi - lo);
+    weight += w;
+    sum_w2 += w * w;
+    if (h.density[k] > 0) {
+      log_r.push_back(0.5 * (std::log(lo) + std::log(hi)));
+      log_p.push_back(std::log(h.density[k]));
+    }
+  }
+  out.measured = true;
+  out.weight = weight;
+  out.weight_error = std::numeric_limits<double>::quiet_NaN();
+  if (log_r.size() >= 3) {
+    Eigen::MatrixXd design(Eigen::Index(log_r.size()), 2);
+    Eigen::VectorXd y(Eigen::Index(log_r.size()));
+    for (std::size_t i = 0; i < log_r.size(); ++i) {
+      design(Eigen::Index(i), 0) = 1;
+      design(Eigen::Index(i), 1) = log_r[i];
+      y[Eigen::Index(i)] = log_p[i];
+    }
+    const LinearSolution line = solve_weighted_linear(design, y, Eigen::VectorXd::Ones(y.size()));
+    if (line.ok) {
+      // s² = χ²/(n − 2) of the unweighted line, σ_W = s·√Σ w_k²
+      const double s = std::sqrt(line.chi2 / double(log_r.size() - 2));
+      out.weight_error = s * std::sqrt(sum_w2);
+    }
+  }
+  // ln(W/W_G) − ln 2, σ = σ_W/W
+  out.log_excess = weight > 0 ? std::log(weight / out.gaussian_weight) - std::log(2.0)
+                              : -std::numeric_limits<double>::infinity();
+  out.log_excess_error = weight > 0 ? out.weight_error / weight : std::numeric_limits<double>::quiet_NaN();
+  if (!(weight > 0)) out.reason = "no value beyond the threshold";
   return out;
 }
 

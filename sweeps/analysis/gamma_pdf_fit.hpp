@@ -34,4 +34,30 @@ double gamma_pdf_model(const GammaPdfParameters& p, double x);
 
 GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram);
 
+// Whether the p.d.f. of r = |Γ̇ − γ̇|/γ̇ has algebraic tails, from the tail itself: the weight W
+// beyond r_t (the first bin edge ≥ k·σ_core) against the Gaussian's, W_G = erfc(r_t/(σ_core√2)).
+// The core width comes from the median,
+// σ_core = median(r)/0.6745 (r = |z|σ for a Gaussian Γ̇), so that the tail cannot inflate it the
+// way it inflates the standard deviation. A Gaussian gives W/W_G ≈ 1; Γ̇⁻² tails of weight w give
+// W ≈ w·(r₀/r_t) ≫ W_G. The error of W comes from the bin-to-bin scatter of the tail: the residual
+// standard deviation s of ln p about a straight line in ln r over the tail bins (≥ 3 with p > 0),
+// σ_W = s·√(Σ_k (p_k Δr_k)²). The share of values outside the histogram's range is not stored and
+// is left out of both the median and W.
+struct TailWeight {
+  bool measured = false;
+  std::string reason;        // why not measured
+  double k_sigma = 3;        // r_t = k·σ_core
+  double sigma_core = 0;     // median(r)/0.6745
+  double threshold = 0;      // r_t, a bin edge
+  double weight = 0;         // W = ∫_{r_t} p(r) dr
+  double weight_error = 0;   // NaN when fewer than 3 tail bins have p > 0
+  double gaussian_weight = 0;  // erfc(r_t/(σ_core√2))
+  // ln(W/W_G) − ln 2: positive when the tail carries more than twice a Gaussian's weight, the
+  // compared quantity of the tails line; error σ_W/W.
+  double log_excess = 0;
+  double log_excess_error = 0;
+};
+
+TailWeight tail_weight(const engine::GammaHistogram& histogram, double k_sigma = 3);
+
 }  // namespace granular::analysis

@@ -53,6 +53,12 @@ std::vector<RunPoint> synthetic_campaign(std::mt19937_64& rng) {
             const double x = 0.5 * std::log(r.gamma_pdf.edges[k] * r.gamma_pdf.edges[k + 1]);
             r.gamma_pdf.density.push_back(gamma_pdf_model(shape, x) * std::exp(0.03 * unit(rng)));
           }
+        } else if (law.mu_p == 0) {
+          // Γ̇⁻² tails of weight w = 3W_G/(1 − 3W_G)·(2·10⁻³/I), W_G = erfc(3/√2): beyond 3σ they
+          // weigh twice a Gaussian's at I = 2·10⁻³, for every S.
+          const double W_G = std::erfc(3 / std::sqrt(2.0));
+          const double w = std::min(0.5, 3 * W_G / (1 - 3 * W_G) * 2e-3 / I);
+          r.gamma_pdf = testing::gaussian_with_tails<engine::GammaHistogram>(0.5, w, 0.5, 0.03, rng);
         }
         runs.push_back(r);
       }
@@ -160,7 +166,10 @@ TEST_F(AnalysisCampaign, DistanceToIsostaticityAndInverseSquareRootLaw) {
 }
 
 TEST_F(AnalysisCampaign, GammaPdfFittedPerRunWithHistogram) {
-  const auto& fits = of(0.0).gamma_pdf;
+  std::vector<RunGammaPdfFit> fits;  // the runs at S = 100 carry the appendix's form
+  for (const RunGammaPdfFit& run : of(0.0).gamma_pdf) {
+    if (run.S == 100) fits.push_back(run);
+  }
   ASSERT_EQ(fits.size(), 13u);
   for (const RunGammaPdfFit& run : fits) {
     EXPECT_EQ(run.S, 100);
@@ -170,10 +179,20 @@ TEST_F(AnalysisCampaign, GammaPdfFittedPerRunWithHistogram) {
   EXPECT_TRUE(of(0.4).gamma_pdf.empty());
 }
 
+// The points where the line crosses one S (the contour also passes between S values).
+std::vector<CrossingPoint> along_I(const CrossoverLine& line) {
+  std::vector<CrossingPoint> out;
+  for (const CrossingPoint& p : line.points) {
+    if (!p.along_S) out.push_back(p);
+  }
+  return out;
+}
+
 TEST_F(AnalysisCampaign, IsostaticLine) {
   const CrossoverLine& line = of(0.0).crossovers.isostatic;
-  ASSERT_EQ(line.points.size(), kS.size());
-  for (const CrossingPoint& p : line.points) {
+  EXPECT_EQ(line.shape, "function of S");
+  ASSERT_EQ(along_I(line).size(), kS.size());
+  for (const CrossingPoint& p : along_I(line)) {
     // Interpolating the curved δZ(ln I) between runs half a decade apart biases I* by a few %.
     EXPECT_NEAR(p.I, isostatic_I(p.S), 3 * p.I_error + 0.06 * isostatic_I(p.S)) << "S = " << p.S;
     EXPECT_FALSE(p.error_from_bracket);
@@ -184,15 +203,15 @@ TEST_F(AnalysisCampaign, IsostaticLine) {
 
 TEST_F(AnalysisCampaign, EnergyLines) {
   const Crossovers& c = of(0.0).crossovers;
-  ASSERT_EQ(c.kinetic_potential.points.size(), kS.size());
-  for (const CrossingPoint& p : c.kinetic_potential.points) {
+  ASSERT_EQ(along_I(c.kinetic_potential).size(), kS.size());
+  for (const CrossingPoint& p : along_I(c.kinetic_potential)) {
     EXPECT_TRUE(p.error_from_bracket);
     EXPECT_NEAR(p.I, 0.375 / p.S, 3 * p.I_error);
   }
   EXPECT_WITHIN_3_ERRORS(c.kinetic_potential.beta, 1.0);
 
   // δE_p = δE_g at I* = (3/S)², which for S = 10⁴ is below the grid.
-  ASSERT_EQ(c.potential_geometric.points.size(), kS.size() - 1);
+  ASSERT_EQ(along_I(c.potential_geometric).size(), kS.size() - 1);
   ASSERT_EQ(c.potential_geometric.missing.size(), 1u);
   EXPECT_EQ(c.potential_geometric.missing[0].S, 10000);
   EXPECT_WITHIN_3_ERRORS(c.potential_geometric.beta, 2.0);
@@ -201,10 +220,17 @@ TEST_F(AnalysisCampaign, EnergyLines) {
 
 TEST_F(AnalysisCampaign, GammaTailsLineIsIndependentOfS) {
   const CrossoverLine& line = of(0.0).crossovers.gamma_tails;
-  ASSERT_EQ(line.points.size(), kS.size());
-  for (const CrossingPoint& p : line.points) EXPECT_NEAR(p.I, 2e-3, 3 * p.I_error);
-  EXPECT_NEAR(line.beta.value, 0.0, 3 * line.beta.error);
-  EXPECT_WITHIN_3_ERRORS(line.fit.prefactor, 2e-3);
+  int checked = 0;
+  for (const CrossingPoint& p : along_I(line)) {
+    if (p.S == 100) continue;  // its histograms follow the appendix's form, not a tail weight
+    EXPECT_NEAR(p.I, 2e-3, 3 * p.I_error + 0.1 * 2e-3) << "S = " << p.S;
+    EXPECT_FALSE(p.error_from_bracket);
+    ++checked;
+  }
+  EXPECT_EQ(checked, int(kS.size()) - 1);
+  // μp = 0.4 has no histogram: no tails line, and the reason says so.
+  EXPECT_TRUE(of(0.4).crossovers.gamma_tails.points.empty());
+  EXPECT_FALSE(of(0.4).crossovers.gamma_tails.not_found_reason.empty());
 }
 
 TEST_F(AnalysisCampaign, MuDoublingLine) {

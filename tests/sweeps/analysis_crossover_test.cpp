@@ -92,7 +92,7 @@ TEST(AnalysisPullsSlow, CrossoverLineExponentErrorIsHonest) {
   for (int replica = 0; replica < 200; ++replica) {
     std::vector<CrossingSearch> searches;
     for (double S : kS) searches.push_back(locate_crossing(S, linear_in_log_I(isostatic_I(S), 0.3, 0.05, rng)));
-    CrossoverLine line{"isostatic", "dZ = 0", "", {}, {}, {}, {}};
+    CrossoverLine line = named_line("isostatic", "dZ = 0", "");
     fit_crossover_line(line, searches, kS);
     ASSERT_FALSE(line.fit.fit.insufficient_data) << line.fit.fit.reason;
     ASSERT_EQ(line.points.size(), kS.size());
@@ -113,7 +113,7 @@ TEST(AnalysisCrossover, TwoCrossingsAreNotALine) {
   searches.push_back(locate_crossing(100, linear_in_log_I(isostatic_I(100), 0.3, 0.0, rng)));
   searches.push_back(locate_crossing(1000, linear_in_log_I(isostatic_I(1000), 0.3, 0.0, rng)));
   searches.push_back(locate_crossing(1e4, linear_in_log_I(1e-12, 0.3, 0.0, rng)));  // below the grid
-  CrossoverLine line{"isostatic", "dZ = 0", "", {}, {}, {}, {}};
+  CrossoverLine line = named_line("isostatic", "dZ = 0", "");
   fit_crossover_line(line, searches, S);
   EXPECT_EQ(line.points.size(), 2u);
   ASSERT_EQ(line.missing.size(), 1u);
@@ -121,6 +121,143 @@ TEST(AnalysisCrossover, TwoCrossingsAreNotALine) {
   EXPECT_TRUE(line.fit.fit.insufficient_data);
   EXPECT_EQ(line.beta.value, 0);
   EXPECT_EQ(line.beta.error, 0);
+}
+
+// ---- Contours over the whole (S, I) grid ----
+
+using testing::grid_of;
+
+const std::vector<double> kGridS = {10, 20, 50, 100, 200, 500, 1000};
+const std::vector<double> kGridI = logspace(1e-7, 1e-1, 13);
+
+// g linear in (ln S, ln I) vanishing on I = 0.5·S^−1.7: every edge interpolation is exact.
+double steep_g(double S, double I) { return 0.3 * (std::log(I) - std::log(isostatic_I(S))); }
+
+TEST(AnalysisContour, SteepLineIsAFunctionOfSWithItsExponent) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("isostatic", "dZ = 0", "");
+  locate_contour(line, grid_of<GridSample>(kGridS, kGridI, steep_g, 0.0, rng));
+  EXPECT_EQ(line.shape, "function of S") << line.not_found_reason;
+  ASSERT_FALSE(line.fit.fit.insufficient_data) << line.fit.fit.reason;
+  EXPECT_NEAR(line.beta.value, 1.7, 1e-9);
+  EXPECT_TRUE(line.missing.empty());
+  int along_S = 0;
+  for (const CrossingPoint& p : line.points) {
+    // Every point, along I or along S, lies on the line.
+    EXPECT_NEAR(std::log(p.I), std::log(isostatic_I(p.S)), 1e-9) << p.S;
+    along_S += p.along_S;
+  }
+  // The line falls 1.7 decades per decade of S, 3.4 rows of the grid: it passes between columns
+  // across rows as well as crossing each column.
+  EXPECT_GT(along_S, 0);
+  EXPECT_EQ(line.points.size() - along_S, kGridS.size());
+}
+
+TEST(AnalysisContour, FlatLineHasZeroExponent) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("gamma_tails", "", "");
+  locate_contour(line, grid_of<GridSample>(kGridS, kGridI, [](double, double I) { return std::log(I / 2e-3); }, 0.0, rng));
+  EXPECT_EQ(line.shape, "function of S");
+  EXPECT_NEAR(line.beta.value, 0, 1e-9);
+  for (const CrossingPoint& p : line.points) EXPECT_FALSE(p.along_S);  // it never passes between columns
+}
+
+// δE_p = δE_g in the paper: vertical at S = 30.
+double vertical_g(double S, double) { return std::log(S / 30); }
+
+TEST(AnalysisContour, VerticalLineIsFoundBetweenColumnsWithItsS) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("potential_geometric", "", "");
+  locate_contour(line, grid_of<GridSample>(kGridS, kGridI, vertical_g, 0.0, rng));
+  EXPECT_EQ(line.shape, "vertical");
+  EXPECT_TRUE(line.fit.fit.insufficient_data);
+  EXPECT_EQ(line.beta.value, 0);
+  EXPECT_FALSE(line.not_found_reason.empty());
+  EXPECT_EQ(line.missing.size(), kGridS.size());  // no S is crossed
+  ASSERT_EQ(line.points.size(), kGridI.size());   // one passage per row, between S = 20 and 50
+  for (const CrossingPoint& p : line.points) {
+    EXPECT_TRUE(p.along_S);
+    EXPECT_NEAR(p.S, 30, 1e-9);
+    EXPECT_EQ(p.S_below, 20);
+    EXPECT_EQ(p.S_above, 50);
+    EXPECT_TRUE(p.error_from_bracket);
+    // σ_lnS = ln(50/20)/√12 without stored errors
+    EXPECT_NEAR(p.S_error / p.S, std::log(2.5) / std::sqrt(12.0), 1e-12);
+  }
+  EXPECT_EQ(line.S_star_points, int(kGridI.size()));
+  EXPECT_NEAR(line.S_star.value, 30, 1e-9);
+  EXPECT_NEAR(line.S_star_I_min, kGridI.front(), 1e-15);
+}
+
+TEST(AnalysisContour, VerticalLineSErrorIsHonestOverReplicas) {
+  std::mt19937_64 rng(5);
+  std::vector<double> point_pulls, star_pulls;
+  for (int replica = 0; replica < 200; ++replica) {
+    CrossoverLine line = named_line("potential_geometric", "", "");
+    // Few rows, so that the noise rarely makes a spurious crossing along I.
+    locate_contour(line, grid_of<GridSample>(kGridS, logspace(1e-4, 1e-1, 4), vertical_g, 0.05, rng));
+    ASSERT_EQ(line.shape, "vertical") << line.not_found_reason;
+    for (const CrossingPoint& p : line.points) point_pulls.push_back((std::log(p.S) - std::log(30.0)) / (p.S_error / p.S));
+    star_pulls.push_back((std::log(line.S_star.value) - std::log(30.0)) / (line.S_star.error / line.S_star.value));
+  }
+  testing::expect_honest_pulls(point_pulls, "S* of each along-S point");
+  // The mean's error is widened by √(χ²/dof) when larger than 1, so its pulls are at most 1.
+  const testing::PullSummary star = testing::summarise(star_pulls);
+  EXPECT_LT(std::abs(star.mean), 0.3);
+  EXPECT_GT(star.std, 0.5);
+  EXPECT_LT(star.std, 1.2);
+}
+
+// Vertical at S = 30 for I < 3·10⁻³, then I = 10⁻⁴·S: the shape of the paper's δE_p = δE_g line.
+double bent_g(double S, double I) { return std::log(S / 30) - std::max(0.0, std::log(I / 3e-3)); }
+
+TEST(AnalysisContour, BentLineGivesItsVerticalPartAndItsSlope) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("potential_geometric", "", "");
+  const std::vector<double> S = {10, 20, 50, 100, 200, 500};
+  locate_contour(line, grid_of<GridSample>(S, logspace(1e-4, 1e-1, 10), bent_g, 0.0, rng));
+  EXPECT_EQ(line.shape, "function of S") << line.not_found_reason;
+  ASSERT_FALSE(line.fit.fit.insufficient_data) << line.fit.fit.reason;
+  EXPECT_NEAR(line.beta.value, -1, 1e-9);  // I ∝ S above the bend
+  EXPECT_NEAR(line.fit.prefactor.value, 1e-4, 1e-12);
+  ASSERT_GE(line.S_star_points, 2);
+  EXPECT_NEAR(line.S_star.value, 30, 1e-9);
+  EXPECT_LT(line.S_star_I_max, 3e-3);
+}
+
+TEST(AnalysisContour, LineFoldedInIIsNotAFunctionOfS) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("mu_doubling", "", "");
+  locate_contour(line, grid_of<GridSample>(kGridS, kGridI,
+                                           [](double, double I) { return std::pow(std::log(I / 1e-4), 2) - 4; }, 0.0, rng));
+  EXPECT_EQ(line.shape, "not a function of S");
+  EXPECT_TRUE(line.fit.fit.insufficient_data);
+  EXPECT_NE(line.not_found_reason.find("more than once"), std::string::npos) << line.not_found_reason;
+  EXPECT_EQ(line.points.size(), 2 * kGridS.size());
+}
+
+TEST(AnalysisContour, LineOutsideTheGridIsNotFoundWithAReason) {
+  std::mt19937_64 rng(1);
+  CrossoverLine line = named_line("isostatic", "", "");
+  locate_contour(line, grid_of<GridSample>(kGridS, kGridI, [](double, double) { return 1.0; }, 0.0, rng));
+  EXPECT_EQ(line.shape, "not found");
+  EXPECT_TRUE(line.points.empty());
+  EXPECT_NE(line.not_found_reason.find("above zero at every run"), std::string::npos) << line.not_found_reason;
+  EXPECT_EQ(line.missing.size(), kGridS.size());
+}
+
+TEST(AnalysisPullsSlow, ContourExponentErrorIsHonest) {
+  std::mt19937_64 rng(17);
+  std::vector<double> pulls;
+  for (int replica = 0; replica < 200; ++replica) {
+    CrossoverLine line = named_line("isostatic", "", "");
+    locate_contour(line, grid_of<GridSample>(kS, kGridI, steep_g, 0.05, rng));
+    if (line.shape != "function of S") continue;  // noise may fold the line at one S
+    ASSERT_FALSE(line.fit.fit.insufficient_data) << line.fit.fit.reason;
+    pulls.push_back((line.beta.value - 1.7) / line.beta.error);
+  }
+  EXPECT_GT(pulls.size(), 150u);
+  expect_honest_pulls(pulls, "beta of the contour");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // parameters of a synthetic histogram on logarithmic bins with 3 % noise per bin.
 #include <gtest/gtest.h>
 
+#include "engine/measure/local_shear_rate.hpp"
 #include "sweeps/analysis/gamma_pdf_fit.hpp"
 #include "tests/sweeps/analysis_synthetic.hpp"
 
@@ -86,6 +87,65 @@ TEST(AnalysisGammaPdf, EmptyOrDegenerateHistogramIsFlagged) {
   const GammaPdfFit b = fit_gamma_pdf(broken);
   EXPECT_TRUE(b.fit.insufficient_data);
   EXPECT_TRUE(std::isfinite(b.A.value) && std::isfinite(b.A.error));
+}
+
+// ---- Tail weight: "algebraic tails present" ----
+
+// Γ̇/γ̇ sampled like a run: Gaussian 1 + σz, and with probability w an algebraic excursion
+// 1 ± r₀/U (U uniform), whose |Γ̇ − γ̇|/γ̇ has the p.d.f. r₀/r² beyond r₀. Histogrammed by the
+// engine's own accumulator.
+engine::GammaHistogram sampled(double sigma, double w, int n, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<double> rates;
+  for (int i = 0; i < n; ++i) {
+    const double sign = uniform(rng) < 0.5 ? -1.0 : 1.0;
+    rates.push_back(uniform(rng) < w ? 1 + sign * sigma / (1 - uniform(rng)) : 1 + sigma * unit(rng));
+  }
+  engine::measure::GammaAccumulator accumulator;
+  engine::measure::accumulate(accumulator, rates, 1.0);
+  return engine::measure::histogram(accumulator);
+}
+
+TEST(AnalysisTailWeight, GaussianHasAGaussiansWeight) {
+  std::mt19937_64 rng(3);
+  const TailWeight t = tail_weight(sampled(0.5, 0.0, 200000, rng));
+  ASSERT_TRUE(t.measured) << t.reason;
+  EXPECT_NEAR(t.sigma_core, 0.5, 0.02);
+  // W/W_G ≈ 1: ln(W/W_G) − ln 2 ≈ −0.69, and the criterion says no tails.
+  EXPECT_NEAR(t.log_excess, -std::log(2.0), 0.3);
+  EXPECT_LT(t.log_excess, 0);
+}
+
+TEST(AnalysisTailWeight, AlgebraicTailsAreToldApartFromAGaussian) {
+  std::mt19937_64 rng(4);
+  const TailWeight gaussian = tail_weight(sampled(0.5, 0.0, 200000, rng));
+  const TailWeight tailed = tail_weight(sampled(0.5, 0.03, 200000, rng));
+  ASSERT_TRUE(tailed.measured) << tailed.reason;
+  // 3 % of r₀/r² tails beyond r_t ≈ 3σ weigh 1 %, several times a Gaussian's ≈ 0.2 %.
+  EXPECT_GT(tailed.log_excess, 0);
+  ASSERT_TRUE(std::isfinite(tailed.log_excess_error));
+  // A Gaussian's tail fills fewer than 3 bins beyond r_t, so its weight has no scatter error.
+  EXPECT_TRUE(std::isnan(gaussian.log_excess_error));
+  EXPECT_GT(tailed.log_excess - gaussian.log_excess, 3 * tailed.log_excess_error);
+  EXPECT_NEAR(tailed.weight, 0.97 * std::erfc(tailed.threshold / (0.5 * std::sqrt(2.0))) + 0.03 * 0.5 / tailed.threshold,
+              3 * tailed.weight_error + 1e-3);
+}
+
+TEST(AnalysisTailWeight, WeightOfAnExactTailAndItsErrorUnderNoise) {
+  // The exact p.d.f. gives the weight of its tail; 5 % noise per bin moves it within its error.
+  std::mt19937_64 rng(6);
+  const TailWeight exact = tail_weight(testing::gaussian_with_tails<engine::GammaHistogram>(0.5, 0.03, 0.5, 0.0, rng));
+  ASSERT_TRUE(exact.measured) << exact.reason;
+  EXPECT_NEAR(exact.weight, 0.97 * std::erfc(exact.threshold / (0.5 * std::sqrt(2.0))) + 0.03 * 0.5 / exact.threshold,
+              3e-4);
+  const TailWeight noisy = tail_weight(testing::gaussian_with_tails<engine::GammaHistogram>(0.5, 0.03, 0.5, 0.05, rng));
+  EXPECT_NEAR(noisy.weight, exact.weight, 3 * noisy.weight_error);
+  EXPECT_GT(noisy.log_excess, 3 * noisy.log_excess_error);
+}
+
+TEST(AnalysisTailWeight, EmptyHistogramIsNotMeasured) {
+  EXPECT_FALSE(tail_weight(engine::GammaHistogram{}).measured);
 }
 
 }  // namespace

@@ -17,6 +17,36 @@ inline std::vector<double> logspace(double lo, double hi, int count) {
   return out;
 }
 
+// Runs on the grid S_values × I_values whose value is g(S, I) + noise, stored with error noise.
+template <class Sample, class G, class Rng>
+std::vector<Sample> grid_of(const std::vector<double>& S_values, const std::vector<double>& I_values, G g,
+                            double noise, Rng& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<Sample> out;
+  for (double S : S_values) {
+    for (double I : I_values) out.push_back({S, I, g(S, I) + noise * unit(rng), noise, 0.0});
+  }
+  return out;
+}
+
+// p.d.f. of r = |Γ̇ − γ̇|/γ̇ for Γ̇ = γ̇(1 + σz), z Gaussian, with a share w of algebraic tails
+// p(r) = r₀/r² (r > r₀; Γ̇⁻² at large Γ̇): the exact mean density of each logarithmic bin of
+// [1e-3, 1e3] (10 per decade, like the engine's accumulator), times exp(noise·N(0,1)).
+template <class Histogram, class Rng>
+Histogram gaussian_with_tails(double sigma, double w, double r0, double noise, Rng& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Histogram h;
+  h.edges = logspace(1e-3, 1e3, 61);
+  for (std::size_t k = 0; k + 1 < h.edges.size(); ++k) {
+    const double lo = h.edges[k], hi = h.edges[k + 1];
+    // ∫ 2φ(r/σ)/σ dr = erf(r/σ√2);  ∫_{max(lo,r₀)} r₀/r² dr = r₀(1/max(lo, r₀) − 1/hi)
+    const double gaussian = std::erf(hi / (sigma * std::sqrt(2.0))) - std::erf(lo / (sigma * std::sqrt(2.0)));
+    const double tail = hi > r0 ? r0 * (1 / std::max(lo, r0) - 1 / hi) : 0.0;
+    h.density.push_back(((1 - w) * gaussian + w * tail) / (hi - lo) * std::exp(noise * unit(rng)));
+  }
+  return h;
+}
+
 struct PullSummary {
   double mean = 0;
   double std = 0;
