@@ -357,7 +357,8 @@ struct Simulation::State {
     // k_t = 0: the normal springs' part of E_p only.
     energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
                               system.grains());
-    if (parameters.measure.gamma_pdf) measure_local_shear_rates(grains, cell);
+    // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
+    if (parameters.measure.gamma_pdf && sample_rate > 0) measure_local_shear_rates(grains, cell, sample_rate);
 
     const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
     if (verdict.converged) {
@@ -367,15 +368,16 @@ struct Simulation::State {
     }
   }
 
-  // Γ̇ of the bulk grains, against the imposed mean rate γ̇ = I.
-  void measure_local_shear_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell) {
+  // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot.
+  void measure_local_shear_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell,
+                                 double gamma_dot) {
     pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid, neighbours);
     measure::local_shear_rates(grains, neighbours, kCoarseGrainingWidth, rates);
     bulk_rates.clear();
     for (int i = 0; i < system.grains(); ++i) {
       if (grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high) bulk_rates.push_back(rates[i]);
     }
-    measure::accumulate(gamma, bulk_rates, target_rate());
+    measure::accumulate(gamma, bulk_rates, gamma_dot);
   }
 
   // ---- results ---------------------------------------------------------------------------

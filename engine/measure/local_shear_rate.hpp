@@ -40,8 +40,9 @@ struct GammaAccumulator {
   double sum = 0, sum_squares = 0;  // of Γ̇/γ̇, for the mean and the spread
 };
 
-// Adds every finite rate of one snapshot; gamma_dot is the reference shear rate γ̇ (> 0), the
-// run's imposed mean rate, so that samples from the whole run share one scale.
+// Adds every finite rate of one snapshot; gamma_dot is the reference shear rate γ̇ (> 0): the
+// simulation passes the snapshot's measured bulk rate, so that x measures the departure from
+// the shear the grains actually undergo, not from the target.
 void accumulate(GammaAccumulator& accumulator, std::span<const double> rates, double gamma_dot);
 
 // p.d.f. of x: density[k] = counts[k] / (samples · (edges[k+1] − edges[k])), so that the

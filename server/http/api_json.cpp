@@ -97,13 +97,31 @@ json line_json(const analysis::CrossoverLine& line, const char* name) {
                       {"I_err", number(p.I_error)},
                       {"I_below", number(p.I_below)},
                       {"I_above", number(p.I_above)},
+                      {"along", p.along_S ? "S" : "I"},
+                      {"S_err", number(p.S_error)},
+                      {"S_below", number(p.S_below)},
+                      {"S_above", number(p.S_above)},
                       {"error_from_bracket", p.error_from_bracket}});
   json missing = json::array();
   for (const auto& m : line.missing) missing.push_back({{"S", number(m.S)}, {"reason", m.reason}});
   json fit = power_law_json(line.fit);
   put_parameter(fit, "beta", line.beta, line.fit.fit.insufficient_data);
-  return {{"name", name},          {"definition", line.definition}, {"note", line.note},
-          {"points", points},      {"missing", missing},            {"fit", fit}};
+  json vertical = nullptr;
+  if (line.S_star_points > 0)
+    vertical = {{"S", number(line.S_star.value)},
+                {"S_err", number(line.S_star.error)},
+                {"points", line.S_star_points},
+                {"I_min", number(line.S_star_I_min)},
+                {"I_max", number(line.S_star_I_max)}};
+  return {{"name", name},
+          {"definition", line.definition},
+          {"note", line.note},
+          {"shape", line.shape},
+          {"not_found_reason", line.not_found_reason},
+          {"vertical_part", vertical},
+          {"points", points},
+          {"missing", missing},
+          {"fit", fit}};
 }
 
 }  // namespace
