@@ -45,6 +45,10 @@ struct RunResults {
   // (0 for a sample with no backbone), says how much of the packing it describes.
   Estimate phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   Estimate non_rattler_fraction;
+  // Maxwell counts on the bulk (measure::count_set): Z_bulk/dZ_bulk over every bulk grain,
+  // Z_backbone/dZ_backbone over the bulk grains left by rattler removal (averaged over the
+  // samples that keep one), backbone_fraction the mean share of all grains they are.
+  Estimate Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
   double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
   double wall_pressure_ratio = NaN();            // <P_wall>/P

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "engine/checkpoint/archive.hpp"
 #include "engine/checkpoint/system_fields.hpp"
@@ -78,6 +79,8 @@ struct Simulation::State {
   // Samples in the measuring window.
   std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
+  // Maxwell counts on the bulk grains (measure::count_set), rattlers in and out.
+  std::vector<double> Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
   // u(y) averaged over the window's samples so far (DESIGN: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
   measure::VelocityProfile mean_profile;
@@ -100,7 +103,8 @@ struct Simulation::State {
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
     a(energy_at_window_start); a(energy_now);
     for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-                    &slip_bottom, &slip_top, &non_rattler_fraction})
+                    &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
+                    &backbone_fraction})
       a(*v);
     a(mean_profile);
     a(series); a(gamma); a(prepared);
@@ -320,6 +324,7 @@ struct Simulation::State {
         measure::bulk_friction(measure::bulk_stress(grains, contacts, cell, reference));
     const measure::ContactCounts counts = measure::count_contacts(system.grains(), contacts, Frictional);
     const double sample_dZ = measure::distance_to_isostaticity(counts, Frictional);
+    const auto [bulk_counts, backbone_counts] = bulk_contact_counts(grains, cell);
     const double sample_phi = measure::bulk_packing_fraction(grains, cell);
     const double sample_Ep =
         measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, system.constants.kt);
@@ -349,6 +354,12 @@ struct Simulation::State {
     non_rattler_fraction.push_back(counts.non_rattler_fraction);
     zeta.push_back(counts.zeta);
     dZ.push_back(sample_dZ);
+    Z_bulk.push_back(bulk_counts.Z);
+    dZ_bulk.push_back(bulk_counts.dZ);
+    // Like Z_nr: a sample whose bulk backbone dissolved has no count (left out).
+    if (std::isfinite(backbone_counts.Z)) Z_backbone.push_back(backbone_counts.Z);
+    if (std::isfinite(backbone_counts.dZ)) dZ_backbone.push_back(backbone_counts.dZ);
+    backbone_fraction.push_back(backbone_counts.fraction);
     dEk.push_back(sample_dEk);
     Ep.push_back(sample_Ep);
     H.push_back(height);
@@ -366,6 +377,17 @@ struct Simulation::State {
       status = RunStatus::converged;
       message = verdict.reason;
     }
+  }
+
+  // Maxwell counts over the bulk grains, all of them and without rattlers.
+  std::pair<measure::SetCounts, measure::SetCounts> bulk_contact_counts(const measure::GrainsView& grains,
+                                                                        const measure::CellGeometry& cell) const {
+    std::vector<bool> in_bulk(static_cast<std::size_t>(system.grains()));
+    for (int i = 0; i < system.grains(); ++i) in_bulk[i] = grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high;
+    const std::vector<bool> everyone(in_bulk.size(), true);
+    const std::vector<bool> kept = measure::non_rattlers(system.grains(), contacts, frictional());
+    return {measure::count_set(in_bulk, everyone, contacts, frictional()),
+            measure::count_set(in_bulk, kept, contacts, frictional())};
   }
 
   // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot.
@@ -402,6 +424,11 @@ struct Simulation::State {
     r.non_rattler_fraction = block_average(non_rattler_fraction);
     r.zeta = block_average(zeta);
     r.dZ = block_average(dZ);
+    r.Z_bulk = block_average(Z_bulk);
+    r.dZ_bulk = block_average(dZ_bulk);
+    r.Z_backbone = block_average(Z_backbone);
+    r.dZ_backbone = block_average(dZ_backbone);
+    r.backbone_fraction = block_average(backbone_fraction);
     r.dEk = block_average(dEk);
     r.Ep = block_average(Ep);
     r.H = block_average(H);

@@ -48,6 +48,11 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   estimate("non_rattler_fraction", results.non_rattler_fraction);
   estimate("zeta", results.zeta);
   estimate("dZ", results.dZ);
+  estimate("Z_bulk", results.Z_bulk);
+  estimate("dZ_bulk", results.dZ_bulk);
+  estimate("Z_backbone", results.Z_backbone);
+  estimate("dZ_backbone", results.dZ_backbone);
+  estimate("backbone_fraction", results.backbone_fraction);
   estimate("dEk", results.dEk);
   estimate("Ep", results.Ep);
   scalar("dEp", results.dEp);

@@ -300,6 +300,10 @@ export function figDEk(data) {
   return { traces, x: { title: "I", log: true }, y: { title: "δE_k", log: true }, emptyReason: "no finished run yet" };
 }
 
+// The counting the δZ fits and the isostatic line use (key dZ); the bulk counts are per run.
+const COUNTING_NOTE = "δZ counted over all free grains, rattlers and wall layers included (key dZ: 4 − Z or 3 + ζ − Z, " +
+  "a grain–wall contact once); the bulk counts dZ_bulk and dZ_backbone are listed per run.";
+
 // Fig. 4a: distance to isostaticity δZ against I, with δZ0 + c·I^γ per S; δZ = 0 marked.
 export function figDZ(data) {
   const traces = [];
@@ -318,7 +322,8 @@ export function figDZ(data) {
     }
   }
   const shapes = [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: 0, y1: 0, line: { color: "#000", width: 1, dash: "dot" } }];
-  return { traces, shapes, x: { title: "I", log: true }, y: { title: "δZ" }, emptyReason: "no finished run yet" };
+  const notes = [COUNTING_NOTE];
+  return { traces, shapes, notes, x: { title: "I", log: true }, y: { title: "δZ" }, emptyReason: "no finished run yet" };
 }
 
 // Fig. 4b: −δZ0 against S per μp, with the power-law fit (the paper finds S^(−1/2)).
@@ -340,6 +345,7 @@ export function figDZ0(data) {
       notes.push(`${muPLabel(muP)}: δZ0(S) law not fitted${why(law)}.`);
     }
   });
+  notes.unshift(COUNTING_NOTE);
   return { traces, x: { title: "S", log: true }, y: { title: "−δZ0", log: true }, notes, emptyReason: "no δZ(I) fit with δZ0 < 0 yet" };
 }
 
@@ -363,6 +369,7 @@ export function figCrossovers(data, muP) {
         x: points.map((p) => p.S),
         y: points.map((p) => p.I),
         error_y: { type: "data", array: points.map((p) => (isNumber(p.I_err) ? p.I_err : 0)), visible: true, thickness: 1, width: 3 },
+        error_x: { type: "data", array: points.map((p) => (isNumber(p.S_err) ? p.S_err : 0)), visible: true, thickness: 1, width: 3 },
         marker: { color: style.colour, symbol: style.symbol, size: 10, line: { color: "#222", width: 0.5 } },
         hovertemplate: `${style.label}<br>S=%{x:.4g} I=%{y:.3g}<extra></extra>`,
       });
@@ -374,7 +381,11 @@ export function figCrossovers(data, muP) {
     const missing = line.missing ?? [];
     const unfitted = fitted ? "" : ` ${points.length} point${points.length === 1 ? "" : "s"}, no fit${why(fit)}.`;
     const misses = missing.length ? ` No crossing at ${missing.map((m) => `S=${plain(m.S)}${m.reason ? ` (${m.reason})` : ""}`).join("; ")}.` : "";
-    if (unfitted || misses) notes.push(`${style.label}:${unfitted}${misses}`);
+    const shape = line.shape && line.shape !== "function of S" ? ` Shape: ${line.shape}${line.not_found_reason ? ` (${line.not_found_reason})` : ""}.` : "";
+    const vertical = line.vertical_part && isNumber(line.vertical_part.S)
+      ? ` Vertical part at S = ${withError(line.vertical_part.S, line.vertical_part.S_err)} for I in [${plain(line.vertical_part.I_min)}, ${plain(line.vertical_part.I_max)}].`
+      : "";
+    if (unfitted || misses || shape || vertical) notes.push(`${style.label}:${shape}${vertical}${unfitted}${misses}`);
   }
   return {
     traces, notes, emptyReason: "no crossover located yet",

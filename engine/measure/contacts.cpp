@@ -70,6 +70,62 @@ ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool
   return counts;
 }
 
+std::vector<bool> non_rattlers(int grains, std::span<const Contact> contacts, bool frictional) {
+  std::vector<int> degree(static_cast<std::size_t>(grains), 0);
+  std::vector<bool> kept(static_cast<std::size_t>(grains), true);
+  const int threshold = rattler_threshold(frictional);
+  bool changed = true;
+  while (changed) {
+    std::fill(degree.begin(), degree.end(), 0);
+    for (const Contact& c : contacts) {
+      if (!(c.fn > 0) || !kept[c.i]) continue;
+      if (!is_free(c.j)) {
+        ++degree[c.i];
+      } else if (kept[c.j]) {
+        ++degree[c.i];
+        ++degree[c.j];
+      }
+    }
+    changed = false;
+    for (int g = 0; g < grains; ++g) {
+      if (kept[g] && degree[g] < threshold) {
+        kept[g] = false;
+        changed = true;
+      }
+    }
+  }
+  return kept;
+}
+
+SetCounts count_set(const std::vector<bool>& in_set, const std::vector<bool>& keep, std::span<const Contact> contacts,
+                    bool frictional) {
+  assert(in_set.size() == keep.size());
+  double ends = 0, sliding_ends = 0, members = 0;
+  for (std::size_t g = 0; g < in_set.size(); ++g) members += (in_set[g] && keep[g]) ? 1 : 0;
+  for (const Contact& c : contacts) {
+    if (!(c.fn > 0) || !keep[c.i]) continue;
+    const bool wall = !is_free(c.j);
+    if (!wall && !keep[c.j]) continue;
+    // Ends in the set: both for a wall contact of a set grain, one per set grain otherwise.
+    const double at_set = wall ? (in_set[c.i] ? 2.0 : 0.0) : double(in_set[c.i]) + double(in_set[c.j]);
+    ends += at_set;
+    if (c.sliding) sliding_ends += at_set;
+  }
+  SetCounts out;
+  const std::size_t grains = in_set.size();
+  out.fraction = grains > 0 ? members / double(grains) : 0.0;
+  if (!(members > 0)) {
+    out.Z = out.zeta = out.dZ = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  // Z = ends/N_set, ζ = sliding ends/(2 N_set)
+  out.Z = ends / members;
+  out.zeta = sliding_ends / (2 * members);
+  // δZ = 2D − Z (μp = 0);  δZ = D + 1 + ζ − Z (μp > 0), D = 2
+  out.dZ = frictional ? 3.0 + out.zeta - out.Z : 4.0 - out.Z;
+  return out;
+}
+
 double distance_to_isostaticity(const ContactCounts& counts, bool frictional) {
   // δZ = 2D − Z (μp = 0);  δZ = D + 1 + ζ − Z (μp > 0), D = 2
   return frictional ? 3.0 + counts.zeta - counts.Z : 4.0 - counts.Z;

@@ -11,6 +11,7 @@
 //   contacts of a free grain:  Z = (2 N_gg + N_gw) / N.
 // - ζ = N_sliding / N, sliding contacts (grain–grain and grain–wall) per free grain.
 #include <span>
+#include <vector>
 
 #include "engine/measure/snapshot.hpp"
 
@@ -38,6 +39,27 @@ int rattler_threshold(bool frictional);
 // snapshots that have a backbone and report non_rattler_fraction = N'/N (0 for a dissolved
 // snapshot) alongside, which says how much of the packing Z_nr describes.
 ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool frictional);
+
+// Maxwell counts on one set of grains (the bulk, with or without rattlers). Each force-carrying
+// contact has two ends: a grain–grain contact gives one end to each grain, a grain–wall contact
+// gives both to its free grain (the wall is fixed: its constraints all fall on that grain, as in
+// Maxwell's 2N_c with the wall contacts included). A contact counts for the set by its ends at
+// grains of the set, so that a contact to a grain outside the set is shared half and half:
+//   Z = Σ_{ends at set grains} 1 / N_set,   ζ = Σ_{sliding ends at set grains} 1 / (2 N_set),
+// which over the whole cell without walls is Z = 2N_c/N and ζ = N_s/N. NaN when N_set = 0.
+struct SetCounts {
+  double Z = 0, zeta = 0;
+  double dZ = 0;          // distance_to_isostaticity with this Z and ζ
+  double fraction = 0;    // N_set / N
+};
+
+// The grains left by the iterative rattler removal of count_contacts (true = not a rattler).
+std::vector<bool> non_rattlers(int grains, std::span<const Contact> contacts, bool frictional);
+
+// Counts over the grains with in_set[g]; contacts to grains not in keep (rattlers) are dropped
+// first, so that a removed rattler neither counts nor is counted.
+SetCounts count_set(const std::vector<bool>& in_set, const std::vector<bool>& keep, std::span<const Contact> contacts,
+                    bool frictional);
 
 // The paper's Eq. for δZ (D = 2): δZ = 2D − Z = 4 − Z when μp = 0, and D + 1 + ζ − Z = 3 + ζ − Z
 // when μp > 0, with Z and ζ over all free grains (rattlers included, as in the paper).

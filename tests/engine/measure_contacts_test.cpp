@@ -150,5 +150,73 @@ TEST(ContactCounting, AHypostaticFrictionlessNetworkDissolvesAndHasNoZnr) {
   EXPECT_DOUBLE_EQ(frictional.non_rattler_fraction, 1.0);
 }
 
+// ---- Maxwell counts on a set of grains (the bulk backbone) ----
+
+// K4 on grains 0–3 (degree 3 each), grain 4 a rattler on grain 0, grain 5 outside the bulk
+// touching grain 1, a wall contact on grain 0, and a clipped contact (fn = 0) between 2 and 4.
+std::vector<Contact> k4_with_rattler_and_wall(bool sliding) {
+  std::vector<Contact> c = {touching(0, 1), touching(0, 2), touching(0, 3), touching(1, 2),
+                            touching(1, 3), touching(2, 3, sliding), touching(0, 4), touching(1, 5),
+                            touching(0, kBottomWall, sliding)};
+  Contact clipped = touching(2, 4);
+  clipped.fn = 0;
+  c.push_back(clipped);
+  return c;
+}
+
+const std::vector<bool> kBulk = {true, true, true, true, true, false};
+const std::vector<bool> kEveryone(6, true);
+
+TEST(MeasureContactSet, BulkWithRattlersCountsWallContactsTwiceAndSharesBoundaryContacts) {
+  const auto contacts = k4_with_rattler_and_wall(false);
+  const SetCounts bulk = count_set(kBulk, kEveryone, contacts, false);
+  // Ends at bulk grains: 0: 3 + 1 (rattler) + 2 (wall) = 6; 1: 3 + 1 (to grain 5, outside) = 4;
+  // 2: 3; 3: 3; 4: 1. Z = 17/5 = 3.4, δZ = 4 − 3.4 = 0.6.
+  EXPECT_DOUBLE_EQ(bulk.Z, 3.4);
+  EXPECT_DOUBLE_EQ(bulk.dZ, 0.6);
+  EXPECT_DOUBLE_EQ(bulk.fraction, 5.0 / 6.0);
+  // Today's all-grain Z counts the wall contact once: (2·8 + 1)/6.
+  EXPECT_DOUBLE_EQ(count_contacts(6, contacts, false).Z, 17.0 / 6.0);
+}
+
+TEST(MeasureContactSet, BackboneDropsRattlersAndTheirContacts) {
+  const auto contacts = k4_with_rattler_and_wall(false);
+  const std::vector<bool> kept = non_rattlers(6, contacts, false);
+  EXPECT_EQ(kept, (std::vector<bool>{true, true, true, true, false, false}));
+  const SetCounts backbone = count_set(kBulk, kept, contacts, false);
+  // 0: 3 + 2 (wall) = 5; 1, 2, 3: 3 each. Z = 14/4 = 3.5, δZ = 0.5.
+  EXPECT_DOUBLE_EQ(backbone.Z, 3.5);
+  EXPECT_DOUBLE_EQ(backbone.dZ, 0.5);
+  EXPECT_DOUBLE_EQ(backbone.fraction, 4.0 / 6.0);
+}
+
+TEST(MeasureContactSet, SlidingContactsEnterZetaByTheirEnds) {
+  const auto contacts = k4_with_rattler_and_wall(true);
+  const std::vector<bool> kept = non_rattlers(6, contacts, true);  // threshold 2: 4 and 5 still go
+  EXPECT_EQ(kept, (std::vector<bool>{true, true, true, true, false, false}));
+  const SetCounts backbone = count_set(kBulk, kept, contacts, true);
+  // Sliding ends: (2, 3) one at each grain, the wall contact both at grain 0: ζ = 4/(2·4) = 0.5.
+  // δZ = 3 + ζ − Z = 3 + 0.5 − 3.5 = 0: this backbone is isostatic.
+  EXPECT_DOUBLE_EQ(backbone.zeta, 0.5);
+  EXPECT_DOUBLE_EQ(backbone.dZ, 0.0);
+}
+
+TEST(MeasureContactSet, WholeLatticeAgreesWithTheAllGrainCount) {
+  const auto contacts = triangular_lattice(6, true);
+  const std::vector<bool> all(36, true);
+  const SetCounts set = count_set(all, all, contacts, true);
+  const ContactCounts counts = count_contacts(36, contacts, true);
+  EXPECT_DOUBLE_EQ(set.Z, counts.Z);
+  EXPECT_DOUBLE_EQ(set.zeta, counts.zeta);
+  EXPECT_DOUBLE_EQ(set.dZ, distance_to_isostaticity(counts, true));
+}
+
+TEST(MeasureContactSet, EmptySetHasNoCount) {
+  const auto contacts = k4_with_rattler_and_wall(false);
+  const SetCounts none = count_set(std::vector<bool>(6, false), kEveryone, contacts, false);
+  EXPECT_TRUE(std::isnan(none.Z));
+  EXPECT_DOUBLE_EQ(none.fraction, 0.0);
+}
+
 }  // namespace
 }  // namespace granular::engine::measure

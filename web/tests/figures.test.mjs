@@ -89,6 +89,20 @@ test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {
   assert.match(line.name, /S\^\(−1\.70 ± 0\.10\)/);
 });
 
+test("Fig. 5 lists a vertical line with its S* and why it has no power law", () => {
+  const crossovers = { by_mu_p: [{ mu_p: 0, lines: [{ name: "dEp_eq_dEg", shape: "vertical",
+    not_found_reason: "the line crosses no S value (it runs between S values at every I): no power law in S",
+    vertical_part: { S: 30, S_err: 3, points: 2, I_min: 0.001, I_max: 0.01 },
+    points: [{ S: 30, I: 0.001, I_err: 0, S_err: 3, along: "S" }, { S: 30, I: 0.01, I_err: 0, S_err: 3, along: "S" }],
+    fit: { insufficient_data: true, reason: "not fitted" } }] }] };
+  const figure = figCrossovers(campaignData(RUNS, null, crossovers), 0);
+  const points = figure.traces.find((t) => !t.isFit);
+  assert.deepEqual(points.error_x.array, [3, 3]);
+  const notes = figure.notes.join(" ");
+  assert.match(notes, /Shape: vertical \(the line crosses no S value/);
+  assert.match(notes, /Vertical part at S = 30/);
+});
+
 test("S colours run from red at the smallest S to pink at the largest", () => {
   const all = [20, 200, 2000, 20000];
   assert.equal(stiffnessColour(20, all), "hsl(0, 85%, 48%)");
