@@ -22,6 +22,9 @@ constexpr EstimateColumn kEstimates[] = {
     {"Z", &RunResults::Z},     {"Z_nr", &RunResults::Z_nr},     {"zeta", &RunResults::zeta},
     {"dZ", &RunResults::dZ},   {"dEk", &RunResults::dEk},       {"Ep", &RunResults::Ep},
     {"H", &RunResults::H},     {"non_rattler_fraction", &RunResults::non_rattler_fraction},
+    // Maxwell counts on the bulk (migration 5).
+    {"Z_bulk", &RunResults::Z_bulk}, {"dZ_bulk", &RunResults::dZ_bulk}, {"Z_backbone", &RunResults::Z_backbone},
+    {"dZ_backbone", &RunResults::dZ_backbone}, {"backbone_fraction", &RunResults::backbone_fraction},
 };
 
 struct ScalarColumn {

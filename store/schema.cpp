@@ -155,6 +155,18 @@ CREATE TABLE slurm_jobs (
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
+    {5, "Maxwell counts on the bulk (engine 3, checkpoint format 4)", R"sql(
+ALTER TABLE run_statistics ADD COLUMN Z_bulk;
+ALTER TABLE run_statistics ADD COLUMN Z_bulk_err;
+ALTER TABLE run_statistics ADD COLUMN dZ_bulk;
+ALTER TABLE run_statistics ADD COLUMN dZ_bulk_err;
+ALTER TABLE run_statistics ADD COLUMN Z_backbone;
+ALTER TABLE run_statistics ADD COLUMN Z_backbone_err;
+ALTER TABLE run_statistics ADD COLUMN dZ_backbone;
+ALTER TABLE run_statistics ADD COLUMN dZ_backbone_err;
+ALTER TABLE run_statistics ADD COLUMN backbone_fraction;
+ALTER TABLE run_statistics ADD COLUMN backbone_fraction_err;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));
