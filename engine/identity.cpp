@@ -40,6 +40,7 @@ std::string canonical_text(const RunParameters& p) {
   append(text, "bulk_margin", p.system.bulk_margin);
   append(text, "wall_mass_ratio", p.system.wall_mass_ratio);
   append(text, "transient_strain", p.convergence.transient_strain);
+  append(text, "max_transient_strain", p.convergence.max_transient_strain);
   append(text, "min_strain", p.convergence.min_strain);
   append(text, "rel_tol", p.convergence.rel_tol);
   append(text, "sample_strain", p.measure.sample_strain);

@@ -28,7 +28,13 @@ struct SystemParameters {
 };
 
 struct ConvergenceParameters {
-  double transient_strain = 2.0;  // discarded after the start of shear
+  // The transient lasts at least transient_strain; it ends at the first sample after that where
+  // the last transient_strain of strain is steady (walls balance, no drift of H, φ, slip and the
+  // measured I: see engine/statistics/steady_state.hpp). 0 measures from the start of shear.
+  double transient_strain = 2.0;
+  // A transient still not steady at this strain ends the run `unconverged`, naming the test that
+  // never passed. 0 turns the tests off: measuring starts at transient_strain (the old protocol).
+  double max_transient_strain = 25.0;
   double min_strain = 5.0;        // measured strain (after the transient) before stopping
   double max_strain = 50.0;       // total shear strain at which the run stops `unconverged`
   double rel_tol = 0.01;          // target relative standard error of μ; 0 runs to max_strain
@@ -48,8 +54,8 @@ struct RunParameters {
 
 // A parameter that breaks a rule. `field` is the canonical snake_case name used in sweep files
 // ("S", "I", "mu_p", "grains", "height", "polydispersity", "restitution", "kt_over_kn", "seed",
-// "dt_fraction", "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",
-// "max_strain", "rel_tol", "sample_strain"); the edges translate it to a flag or a JSON path.
+// "dt_fraction", "bulk_margin", "wall_mass_ratio", "transient_strain", "max_transient_strain",
+// "min_strain", "max_strain", "rel_tol", "sample_strain"); the edges translate it to a flag or a JSON path.
 class ParameterError : public std::invalid_argument {
  public:
   ParameterError(std::string field, std::string value, std::string rule)

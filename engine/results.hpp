@@ -35,6 +35,7 @@ struct RunResults {
   RunStatus status = RunStatus::running;
   std::string message;                // why it stopped (convergence, max_strain, instability)
   double strain = 0;                  // shear strain done, transient included
+  double measuring_start_strain = NaN();  // strain where the transient ended (NaN: never)
   std::uint64_t steps = 0;            // shear steps
   std::uint64_t preparation_steps = 0;
   double dt = 0;                      // time step in sqrt(m/P)
@@ -45,7 +46,14 @@ struct RunResults {
   // (0 for a sample with no backbone), says how much of the packing it describes.
   Estimate phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   Estimate non_rattler_fraction;
-  double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
+  // Measured I in the lower and upper halves of the bulk: equal (within errors) in simple shear,
+  // different when the flow localizes.
+  Estimate I_lower, I_upper;
+  // δE_p and δH: standard deviations in time; their errors by blocking of the squared deviations.
+  double dEp = NaN(), dEp_err = NaN(), dH = NaN(), dH_err = NaN(), dEg = NaN(), dGamma = NaN();
+  // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
+  // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
+  double wall_imbalance = NaN(), wall_imbalance_err = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
   double wall_pressure_ratio = NaN();            // <P_wall>/P
   double energy_balance_residual = NaN();        // (W_walls − D − ΔE)/W_walls over the window

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "engine/checkpoint/archive.hpp"
 #include "engine/checkpoint/system_fields.hpp"
@@ -21,9 +23,17 @@
 #include "engine/neighbour/verlet_list.hpp"
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/convergence.hpp"
+#include "engine/statistics/steady_state.hpp"
 
 namespace granular::engine {
 namespace {
+
+// Shortest round-trip text of a number, for messages.
+std::string shortest(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
 
 // Preparation is over when the packing is at rest: translational kinetic energy per grain
 // below kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); rotation is left out
@@ -43,6 +53,12 @@ double preparation_wall_speed(double stiffness) { return std::min(1.0, 0.05 * st
 constexpr std::uint64_t kScanSteps = 64;
 // Bin width (in d) of the velocity profile u(y).
 constexpr double kProfileBin = 1.0;
+// The transient ends only when the window's measured I is within kRateTolerance of the target
+// (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target).
+constexpr double kRateTolerance = 0.02;
+constexpr std::uint64_t kMaxRateCorrections = 5;
+// E_p and δE_k converge to this many times rel_tol (see convergence_verdict).
+constexpr double kFluctuationTolerance = 3.0;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 constexpr double kCoarseGrainingWidth = 1.0;
 
@@ -59,10 +75,21 @@ struct Simulation::State {
   std::string message;
   std::uint64_t steps = 0, preparation_steps = 0, shear_steps = 0;
 
-  // Shear: V/⟨H⟩ = I. V follows I·⟨H⟩ during the transient (⟨H⟩ over its second half) and is
-  // frozen when measuring starts.
+  // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the transient, the factor c
+  // corrected in steps for the slip at the walls (see end_transient_if_steady), and frozen when
+  // measuring starts.
   double strain = 0;
   std::uint64_t samples_taken = 0;
+  double measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
+  std::string transient_verdict;  // the last steady-state test's reason
+  std::string last_unconverged;   // the statistic that failed the stopping rule most recently
+  double rate_correction = 1;     // c
+  std::uint64_t rate_corrections = 0;
+  std::uint64_t window_first = 0;  // the first transient sample the steady-state window may use
+
+  // Samples of the transient, for the steady-state tests and the wall velocity.
+  std::vector<double> transient_mu_top, transient_mu_bot, transient_H, transient_phi, transient_slip_top,
+      transient_slip_bottom, transient_I;
 
   // Wall forces summed over the steps since the last sample.
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
@@ -78,6 +105,8 @@ struct Simulation::State {
   // Samples in the measuring window.
   std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
+  // Measured I in the lower and upper halves of the bulk: equal in simple shear.
+  std::vector<double> inertial_lower, inertial_upper;
   // u(y) averaged over the window's samples so far (DESIGN: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
   measure::VelocityProfile mean_profile;
@@ -95,12 +124,16 @@ struct Simulation::State {
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
-    a(strain); a(samples_taken);
+    a(strain); a(samples_taken); a(measuring_start_strain); a(transient_verdict); a(last_unconverged);
+    a(rate_correction); a(rate_corrections); a(window_first);
+    for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
+                    &transient_slip_bottom, &transient_I})
+      a(*v);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
     a(energy_at_window_start); a(energy_now);
     for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-                    &slip_bottom, &slip_top, &non_rattler_fraction})
+                    &slip_bottom, &slip_top, &non_rattler_fraction, &inertial_lower, &inertial_upper})
       a(*v);
     a(mean_profile);
     a(series); a(gamma); a(prepared);
@@ -203,14 +236,20 @@ struct Simulation::State {
       if (preparation_steps % check_every == 0 && (at_rest() || system.time >= kMaxPreparationTime)) finish_preparation();
       return;
     }
+    if (phase == Phase::transient && strain >= parameters.convergence.max_strain) {
+      phase = Phase::finished;
+      status = RunStatus::unconverged;
+      message = "reached max_strain " + shortest(parameters.convergence.max_strain) +
+                " before the flow was steady (nothing measured); " + transient_verdict;
+      return;
+    }
     if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) {
       phase = Phase::finished;
       status = RunStatus::unconverged;
       std::ostringstream out;
       out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
       if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-      const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
-      out << "; " << verdict.reason;
+      out << "; " << convergence_verdict().verdict.reason;
       message = out.str();
     }
   }
@@ -236,8 +275,30 @@ struct Simulation::State {
     system.top.drag = 0;
     system.top.vx = target_rate() * system.height();
     place_wall_grains(system);
+    start_from_affine_flow();
     reset_wall_sums();
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
+  }
+
+  // Shear starts from the flow it will have, not from rest: every free grain gets the affine
+  // velocity on top of its fluctuation, and (with friction) the mean spin of simple shear. From
+  // rest, the top wall's jump to V drives a shock into the top layer (overlaps of 0.5 r within
+  // 0.007 strain at S = 20) and momentum must diffuse across the gap, which takes tens of strain
+  // at H = 50 (docs/results/steady_state.md).
+  void start_from_affine_flow() { add_affine_flow(system.top.vx); }
+
+  // Adds the simple shear of wall speed dV to every free grain's velocity.
+  void add_affine_flow(double wall_speed) {
+    Bodies& b = system.bodies;
+    const double height = system.height();
+    // γ̇ = V/H
+    const double rate = wall_speed / height;
+    for (int i = 0; i < system.grains(); ++i) {
+      // u(y) = V (y − y_bottom)/H
+      b.vx[i] += rate * (b.y[i] - system.bottom.y);
+      // ω = ½ (∂v/∂x − ∂u/∂y) = −γ̇/2 (a frictionless grain never rotates)
+      if (frictional()) b.omega[i] += -0.5 * rate;
+    }
   }
 
   void reset_wall_sums() {
@@ -249,6 +310,10 @@ struct Simulation::State {
 
   void begin_measuring() {
     phase = Phase::measuring;
+    measuring_start_strain = strain;
+    for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
+                    &transient_slip_bottom, &transient_I})
+      *v = {};
     energy_at_window_start = energy_now = total_energy(normal_elastic_energy_now());
     wall_work = non_stored_work_sum = 0;
     window_top_fy_sum = 0;
@@ -271,14 +336,72 @@ struct Simulation::State {
     return energy;
   }
 
-  // During the transient V follows I·⟨H⟩, ⟨H⟩ over the second half of the transient so far.
-  void adapt_wall_velocity() {
+  // The samples of the steady-state window: the last transient_strain of strain (at least one).
+  std::size_t window_samples() const {
+    const double samples = std::round(parameters.convergence.transient_strain / parameters.measure.sample_strain);
+    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
+  }
+
+  static double mean_of_last(const std::vector<double>& v, std::size_t n) {
     double sum = 0;
-    int count = 0;
-    for (const Sample& s : series) {
-      if (s.strain >= 0.5 * strain) sum += s.H, ++count;
+    for (std::size_t k = v.size() - n; k < v.size(); ++k) sum += v[k];
+    return sum / static_cast<double>(n);
+  }
+
+  // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the samples since the last
+  // correction of c (at most one window).
+  void adapt_wall_velocity() {
+    const std::size_t since = transient_H.size() - window_first;
+    const std::size_t n = std::min(window_samples(), (since + 1) / 2);
+    if (n == 0) return;
+    system.top.vx = rate_correction * target_rate() * mean_of_last(transient_H, n);
+  }
+
+  // Measuring starts after transient_strain once the last window is steady and the bulk shears at
+  // the target I; a transient that never gets there ends the run at max_transient_strain, naming
+  // the test that kept failing.
+  void end_transient_if_steady() {
+    const ConvergenceParameters& c = parameters.convergence;
+    if (strain < c.transient_strain) return;
+    if (c.max_transient_strain == 0) return begin_measuring();
+    const bool last_chance = strain >= c.max_transient_strain;
+    const std::size_t since = transient_H.size() - window_first;
+    if (since < window_samples() && !last_chance) return;
+    const std::size_t n = std::min(window_samples(), since);
+    auto last = [n](const std::vector<double>& v) { return std::span<const double>(v).last(n); };
+    statistics::SteadyVerdict verdict = statistics::check_steady_state(
+        {last(transient_mu_top), last(transient_mu_bot), last(transient_H), last(transient_phi),
+         last(transient_slip_top), last(transient_slip_bottom), last(transient_I)});
+    if (verdict.steady && n > 0 && !correct_rate_if_off_target(mean_of_last(transient_I, n))) return begin_measuring();
+    if (verdict.steady) verdict.reason = transient_verdict;
+    transient_verdict = verdict.reason;
+    if (last_chance) {
+      phase = Phase::finished;
+      status = RunStatus::unconverged;
+      message = "not steady by max_transient_strain " + shortest(c.max_transient_strain) +
+                " (nothing measured): " + transient_verdict;
     }
-    if (count > 0) system.top.vx = target_rate() * sum / count;
+  }
+
+  // A steady flow whose bulk shears off the target (part of V is taken up at the walls: slip) gets
+  // V rescaled by I/Ī, and the grains the matching affine increment, so that the flow stays
+  // steady; the window starts again. At most kMaxRateCorrections times, each by a factor within
+  // [0.8, 1.25]. Returns whether it corrected.
+  bool correct_rate_if_off_target(double measured_rate) {
+    if (std::abs(measured_rate / target_rate() - 1) <= kRateTolerance || rate_corrections >= kMaxRateCorrections)
+      return false;
+    const double factor = std::clamp(target_rate() / measured_rate, 0.8, 1.25);
+    std::ostringstream out;
+    out << "measured I " << measured_rate << " off the target " << target_rate() << ": V rescaled by " << factor;
+    transient_verdict = out.str();
+    ++rate_corrections;
+    rate_correction *= factor;
+    const double old_speed = system.top.vx;
+    system.top.vx *= factor;
+    place_wall_grains(system);
+    add_affine_flow(system.top.vx - old_speed);
+    window_first = transient_H.size();
+    return true;
   }
 
   // ---- measurements at a sample step -----------------------------------------------------
@@ -328,12 +451,15 @@ struct Simulation::State {
     series.push_back({strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep});
 
     if (phase == Phase::transient) {
-      if (strain >= parameters.convergence.transient_strain) {
-        adapt_wall_velocity();
-        begin_measuring();
-      } else {
-        adapt_wall_velocity();
-      }
+      transient_mu_top.push_back(sample_mu_top);
+      transient_mu_bot.push_back(sample_mu_bot);
+      transient_H.push_back(height);
+      transient_phi.push_back(sample_phi);
+      transient_slip_top.push_back(slip.top);
+      transient_slip_bottom.push_back(slip.bottom);
+      transient_I.push_back(sample_rate);
+      adapt_wall_velocity();
+      end_transient_if_steady();
       return;
     }
 
@@ -354,17 +480,46 @@ struct Simulation::State {
     H.push_back(height);
     slip_bottom.push_back(slip.bottom);
     slip_top.push_back(slip.top);
+    const auto [rate_lower, rate_upper] = bulk_half_rates(profile, cell);
+    inertial_lower.push_back(rate_lower);
+    inertial_upper.push_back(rate_upper);
     // k_t = 0: the normal springs' part of E_p only.
     energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
                               system.grains());
     if (parameters.measure.gamma_pdf) measure_local_shear_rates(grains, cell);
 
-    const auto verdict = statistics::check_convergence(mu, measured_strain(), parameters.convergence);
-    if (verdict.converged) {
+    const statistics::MultiVerdict verdict = convergence_verdict();
+    if (verdict.verdict.converged) {
       phase = Phase::finished;
       status = RunStatus::converged;
-      message = verdict.reason;
+      // μ's figures, then what decided.
+      message = verdict.verdict.reason + "; mu, I, phi, Z, dZ, Ep and dEk all within tolerance and steady";
+      if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
+    } else if (!verdict.statistic.empty()) {
+      last_unconverged = verdict.statistic;
     }
+  }
+
+  // The stopping rule over every reported statistic, μ first. E_p and δE_k fluctuate about ten
+  // times more from sample to sample than μ does; they are held to kFluctuationTolerance rel_tol
+  // so that they do not multiply the cost of a run (README, "Convergence"). δZ can be near 0: its
+  // error is taken relative to max(|δZ|, 1).
+  statistics::MultiVerdict convergence_verdict() const {
+    const statistics::StatisticSeries all[] = {
+        {"mu", mu},   {"I", inertial},
+        {"phi", phi}, {"Z", Z},
+        {"dZ", dZ, 1.0, 1.0},
+        {"Ep", Ep, kFluctuationTolerance}, {"dEk", dEk, kFluctuationTolerance},
+    };
+    return statistics::check_convergence(all, measured_strain(), parameters.convergence);
+  }
+
+  // γ̇ fitted in the lower and upper halves of the bulk.
+  static std::pair<double, double> bulk_half_rates(const measure::VelocityProfile& profile,
+                                                   const measure::CellGeometry& cell) {
+    measure::CellGeometry lower = cell, upper = cell;
+    lower.bulk_high = upper.bulk_low = 0.5 * (cell.bulk_low + cell.bulk_high);
+    return {measure::bulk_shear_rate(profile, lower), measure::bulk_shear_rate(profile, upper)};
   }
 
   // Γ̇ of the bulk grains, against the imposed mean rate γ̇ = I.
@@ -384,6 +539,7 @@ struct Simulation::State {
     r.status = status;
     r.message = message;
     r.strain = strain;
+    r.measuring_start_strain = measuring_start_strain;
     r.steps = shear_steps;
     r.preparation_steps = preparation_steps;
     r.dt = system.constants.dt;
@@ -403,11 +559,22 @@ struct Simulation::State {
     r.dEk = block_average(dEk);
     r.Ep = block_average(Ep);
     r.H = block_average(H);
+    r.I_lower = block_average(inertial_lower);
+    r.I_upper = block_average(inertial_upper);
     if (!H.empty()) {
-      r.dEp = statistics::standard_deviation(Ep);
-      r.dH = statistics::standard_deviation(H);
+      const Estimate dEp = statistics::fluctuation_amplitude(Ep), dH = statistics::fluctuation_amplitude(H);
+      r.dEp = dEp.mean;
+      r.dEp_err = dEp.error;
+      r.dH = dH.mean;
+      r.dH_err = dH.error;
       // δE_g = P W δH / N
       r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
+      std::vector<double> imbalance(mu_top.size());
+      for (std::size_t k = 0; k < mu_top.size(); ++k) imbalance[k] = mu_top[k] - mu_bot[k];
+      const Estimate balance = block_average(imbalance);
+      // The walls' momentum balance: μ_top − μ_bot, 0 in steady simple shear.
+      r.wall_imbalance = balance.mean;
+      r.wall_imbalance_err = balance.error;
       r.slip_bottom = block_average(slip_bottom).mean;
       r.slip_top = block_average(slip_top).mean;
     }
@@ -547,7 +714,8 @@ void Simulation::extend(double max_strain) {
   validate(raised);
   s.parameters = raised;
   if (s.phase == Phase::finished && s.status != RunStatus::unstable && s.strain < raised.convergence.max_strain) {
-    s.phase = Phase::measuring;
+    // A run that ended in its transient (nothing measured) goes on with the transient.
+    s.phase = std::isnan(s.measuring_start_strain) ? Phase::transient : Phase::measuring;
     s.status = RunStatus::running;
     s.message.clear();
   }

@@ -69,6 +69,10 @@ void validate(const RunParameters& p) {
   const ConvergenceParameters& c = p.convergence;
   require(std::isfinite(c.transient_strain) && c.transient_strain >= 0, "transient_strain", c.transient_strain,
           "must be a finite number >= 0");
+  require(std::isfinite(c.max_transient_strain) && c.max_transient_strain >= 0, "max_transient_strain",
+          c.max_transient_strain, "must be a finite number >= 0");
+  require(c.max_transient_strain == 0 || c.max_transient_strain >= c.transient_strain, "max_transient_strain",
+          c.max_transient_strain, "must be 0 (fixed transient) or >= transient_strain");
   require(std::isfinite(c.min_strain) && c.min_strain >= 0, "min_strain", c.min_strain,
           "must be a finite number >= 0");
   require(std::isfinite(c.max_strain), "max_strain", c.max_strain, "must be a finite number");

@@ -33,11 +33,15 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   fields.emplace_back("message", results.message);
   scalar("strain", results.strain);
   scalar("transient_strain", parameters.convergence.transient_strain);
+  scalar("max_transient_strain", parameters.convergence.max_transient_strain);
+  scalar("measuring_start_strain", results.measuring_start_strain);
   fields.emplace_back("steps", results.steps);
   fields.emplace_back("preparation_steps", results.preparation_steps);
   scalar("dt", results.dt);
   scalar("wall_mass", results.wall_mass);
   estimate("I", results.I);
+  estimate("I_lower", results.I_lower);
+  estimate("I_upper", results.I_upper);
   estimate("mu", results.mu);
   estimate("mu_top", results.mu_top);
   estimate("mu_bot", results.mu_bot);
@@ -51,8 +55,10 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   estimate("dEk", results.dEk);
   estimate("Ep", results.Ep);
   scalar("dEp", results.dEp);
+  scalar("dEp_err", results.dEp_err);
   estimate("H", results.H);
   scalar("dH", results.dH);
+  scalar("dH_err", results.dH_err);
   scalar("dEg", results.dEg);
   scalar("dGamma", results.dGamma);
   // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile
@@ -61,6 +67,10 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   scalar("slip_top", results.slip_top);
   scalar("wall_pressure_ratio", results.wall_pressure_ratio);
   scalar("energy_balance_residual", results.energy_balance_residual);
+  // μ_top − μ_bot and its error: |wall_imbalance| > ~3 wall_imbalance_err means the flow was
+  // still accelerating (the walls' momentum balance fails).
+  scalar("wall_imbalance", results.wall_imbalance);
+  scalar("wall_imbalance_err", results.wall_imbalance_err);
   scalar("wall_seconds", cost.wall_seconds);
   scalar("particle_steps_per_second", cost.particle_steps_per_second);
   return fields;

@@ -22,6 +22,7 @@ constexpr EstimateColumn kEstimates[] = {
     {"Z", &RunResults::Z},     {"Z_nr", &RunResults::Z_nr},     {"zeta", &RunResults::zeta},
     {"dZ", &RunResults::dZ},   {"dEk", &RunResults::dEk},       {"Ep", &RunResults::Ep},
     {"H", &RunResults::H},     {"non_rattler_fraction", &RunResults::non_rattler_fraction},
+    {"I_lower", &RunResults::I_lower}, {"I_upper", &RunResults::I_upper},
 };
 
 struct ScalarColumn {
@@ -40,6 +41,11 @@ constexpr ScalarColumn kScalars[] = {
     {"slip_top", &RunResults::slip_top},
     {"wall_pressure_ratio", &RunResults::wall_pressure_ratio},
     {"energy_balance_residual", &RunResults::energy_balance_residual},
+    {"measuring_start_strain", &RunResults::measuring_start_strain},
+    {"dEp_err", &RunResults::dEp_err},
+    {"dH_err", &RunResults::dH_err},
+    {"wall_imbalance", &RunResults::wall_imbalance},
+    {"wall_imbalance_err", &RunResults::wall_imbalance_err},
 };
 
 struct SampleColumn {
@@ -56,7 +62,7 @@ constexpr const char* kParameterColumns[] = {
     "S",           "I",           "mu_p",            "grains",           "height",
     "polydispersity", "restitution", "kt_over_kn",   "seed",             "dt_fraction",
     "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",   "max_strain",
-    "rel_tol",     "sample_strain", "gamma_pdf",
+    "rel_tol",     "sample_strain", "gamma_pdf",    "max_transient_strain",
 };
 
 constexpr const char* kRunStateColumns[] = {
@@ -144,6 +150,7 @@ engine::RunParameters read_parameters(const sqlite::Statement& row, int first) {
   p.convergence.rel_tol = row.real(c++);
   p.measure.sample_strain = row.real(c++);
   p.measure.gamma_pdf = row.integer(c++) != 0;
+  p.convergence.max_transient_strain = row.real(c++);
   return p;
 }
 
@@ -182,7 +189,7 @@ void insert_run(sqlite::Database& database, const std::string& run_id,
                   p.system.bulk_margin, p.system.wall_mass_ratio,
                   p.convergence.transient_strain, p.convergence.min_strain,
                   p.convergence.max_strain, p.convergence.rel_tol, p.measure.sample_strain,
-                  p.measure.gamma_pdf ? 1 : 0, "pending", priority, estimated_cost(p), now, now);
+                  p.measure.gamma_pdf ? 1 : 0, p.convergence.max_transient_strain, "pending", priority, estimated_cost(p), now, now);
   insert.run();
 }
 

@@ -155,6 +155,20 @@ CREATE TABLE slurm_jobs (
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
+    {5, "steady state before measuring (engine 4): max_transient_strain, where measuring began, "
+        "the bulk halves' I, the walls' balance, errors of dEp and dH", R"sql(
+-- Runs of older engines measured from transient_strain on: max_transient_strain 0 says so.
+ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
+ALTER TABLE run_statistics ADD COLUMN measuring_start_strain;
+ALTER TABLE run_statistics ADD COLUMN dEp_err;
+ALTER TABLE run_statistics ADD COLUMN dH_err;
+ALTER TABLE run_statistics ADD COLUMN wall_imbalance;
+ALTER TABLE run_statistics ADD COLUMN wall_imbalance_err;
+ALTER TABLE run_statistics ADD COLUMN I_lower;
+ALTER TABLE run_statistics ADD COLUMN I_lower_err;
+ALTER TABLE run_statistics ADD COLUMN I_upper;
+ALTER TABLE run_statistics ADD COLUMN I_upper_err;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

@@ -171,6 +171,7 @@ const std::vector<Section>& sections() {
           real_field("wall_mass_ratio", GRANULAR_FIELD(system, wall_mass_ratio))}},
         {"convergence",
          {real_field("transient_strain", GRANULAR_FIELD(convergence, transient_strain)),
+          real_field("max_transient_strain", GRANULAR_FIELD(convergence, max_transient_strain)),
           real_field("min_strain", GRANULAR_FIELD(convergence, min_strain)),
           real_field("max_strain", GRANULAR_FIELD(convergence, max_strain)),
           real_field("rel_tol", GRANULAR_FIELD(convergence, rel_tol))}},

@@ -104,4 +104,17 @@ double standard_deviation(std::span<const double> samples) {
   return std::sqrt(sum / static_cast<double>(samples.size()));
 }
 
+Estimate fluctuation_amplitude(std::span<const double> samples) {
+  Estimate amplitude;
+  if (samples.empty()) return amplitude;
+  const Estimate mean = block_average(samples);
+  std::vector<double> squared(samples.size());
+  for (std::size_t k = 0; k < samples.size(); ++k) squared[k] = (samples[k] - mean.mean) * (samples[k] - mean.mean);
+  const Estimate variance = block_average(squared);
+  amplitude.mean = std::sqrt(variance.mean);
+  // e(σ) = e(σ²) / (2σ)
+  amplitude.error = amplitude.mean > 0 ? variance.error / (2 * amplitude.mean) : variance.error;
+  return amplitude;
+}
+
 }  // namespace granular::engine::statistics

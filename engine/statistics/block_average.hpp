@@ -41,4 +41,8 @@ Estimate block_average(std::span<const double> samples);
 // δE_p (not an error of the mean). NaN when empty.
 double standard_deviation(std::span<const double> samples);
 
+// The same amplitude σ with an error: σ² is the mean of the squared deviations q_k = (x_k − x̄)²,
+// whose block-averaged error e(σ²) gives e(σ) = e(σ²) / (2σ). NaN error when fewer than 2 samples.
+Estimate fluctuation_amplitude(std::span<const double> samples);
+
 }  // namespace granular::engine::statistics

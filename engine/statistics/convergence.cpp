@@ -1,5 +1,6 @@
 #include "engine/statistics/convergence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -15,14 +16,15 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0, do
   return buffer;
 }
 
-}  // namespace
-
-ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double measured_strain,
-                                     const ConvergenceParameters& policy) {
+ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_strain,
+                             const ConvergenceParameters& policy) {
+  const std::span<const double> samples = statistic.samples;
+  const std::string name = statistic.name;
+  const double tolerance = statistic.tolerance_factor * policy.rel_tol;
   ConvergenceVerdict verdict;
-  const BlockAnalysis whole = analyse_blocks(mu_samples);
-  // relative error = e(μ̄) / |μ̄|
-  verdict.relative_error = whole.estimate.error / std::abs(whole.estimate.mean);
+  const BlockAnalysis whole = analyse_blocks(samples);
+  // relative error = e(x̄) / max(|x̄|, floor)
+  verdict.relative_error = whole.estimate.error / std::max(std::abs(whole.estimate.mean), statistic.scale_floor);
   if (std::isnan(whole.estimate.error))
     verdict.relative_error = std::numeric_limits<double>::quiet_NaN();
   verdict.independent_samples = whole.independent_samples;
@@ -36,36 +38,59 @@ ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double 
     verdict.reason = "rel_tol 0: runs to max_strain";
     return verdict;
   }
-  if (mu_samples.size() < 4) {
-    verdict.reason = format("only %.0f samples of mu", static_cast<double>(mu_samples.size()));
+  if (samples.size() < 4) {
+    verdict.reason = format("only %.0f samples of ", static_cast<double>(samples.size())) + name;
     return verdict;
   }
-  if (!(verdict.relative_error <= policy.rel_tol)) {
-    verdict.reason =
-        format("relative error of mu %.3g > rel_tol %.3g", verdict.relative_error, policy.rel_tol);
+  if (!(verdict.relative_error <= tolerance)) {
+    verdict.reason = "relative error of " + name +
+                     format(" %.3g > rel_tol %.3g", verdict.relative_error, tolerance);
     return verdict;
   }
   if (!(whole.independent_samples >= kMinIndependentSamples)) {
-    verdict.reason = format("only %.1f independent samples of mu (< %.0f)",
-                            whole.independent_samples, kMinIndependentSamples);
+    verdict.reason = format("only %.1f independent samples of ", whole.independent_samples) + name +
+                     format(" (< %.0f)", kMinIndependentSamples);
     return verdict;
   }
-  const std::size_t half = mu_samples.size() / 2;
-  const Estimate first = block_average(mu_samples.first(half));
-  const Estimate second = block_average(mu_samples.subspan(half));
-  // |μ̄₁ − μ̄₂| <= z sqrt(e₁² + e₂²)
+  const std::size_t half = samples.size() / 2;
+  const Estimate first = block_average(samples.first(half));
+  const Estimate second = block_average(samples.subspan(half));
+  // |x̄₁ − x̄₂| <= z sqrt(e₁² + e₂²)
   const double difference = std::abs(first.mean - second.mean);
   const double combined = std::hypot(first.error, second.error);
   if (!(difference <= kHalvesAgreement * combined)) {
-    verdict.reason = format("halves disagree: mu %.4g +- %.2g then %.4g +- %.2g", first.mean,
-                            first.error, second.mean, second.error);
+    verdict.reason = "halves disagree: " + name +
+                     format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean, second.error);
     return verdict;
   }
   verdict.converged = true;
   verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples",
-                          verdict.relative_error, policy.rel_tol, whole.independent_samples) +
+                          verdict.relative_error, tolerance, whole.independent_samples) +
                    format(", halves %.4g and %.4g agree", first.mean, second.mean);
   return verdict;
+}
+
+}  // namespace
+
+ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double measured_strain,
+                                     const ConvergenceParameters& policy) {
+  return check_one({"mu", mu_samples}, measured_strain, policy);
+}
+
+MultiVerdict check_convergence(std::span<const StatisticSeries> statistics, double measured_strain,
+                               const ConvergenceParameters& policy) {
+  MultiVerdict result;
+  for (std::size_t k = 0; k < statistics.size(); ++k) {
+    const ConvergenceVerdict verdict = check_one(statistics[k], measured_strain, policy);
+    if (k == 0) result.verdict = verdict;
+    if (!verdict.converged) {
+      result.verdict.converged = false;
+      result.verdict.reason = verdict.reason;
+      result.statistic = statistics[k].name;
+      return result;
+    }
+  }
+  return result;
 }
 
 }  // namespace granular::engine::statistics

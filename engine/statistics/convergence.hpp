@@ -34,4 +34,24 @@ struct ConvergenceVerdict {
 ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double measured_strain,
                                      const ConvergenceParameters& policy);
 
+// One reported statistic's samples in the window and its tolerance: its relative error must be
+// <= tolerance_factor · rel_tol, relative to scale = max(|mean|, scale_floor) (a floor for a
+// statistic that can be near 0, such as δZ).
+struct StatisticSeries {
+  const char* name;
+  std::span<const double> samples;
+  double tolerance_factor = 1.0;
+  double scale_floor = 0.0;
+};
+
+// The same rules for every statistic in turn (rule 1 once); the verdict is the first failing
+// one's (named in reason and in `statistic`), and relative_error and independent_samples are
+// the first statistic's (μ, for progress).
+struct MultiVerdict {
+  ConvergenceVerdict verdict;
+  std::string statistic;  // the first statistic that failed, empty when converged
+};
+MultiVerdict check_convergence(std::span<const StatisticSeries> statistics, double measured_strain,
+                               const ConvergenceParameters& policy);
+
 }  // namespace granular::engine::statistics

@@ -63,7 +63,10 @@ cli::Args declare_flags() {
       .option("bulk-margin", shortest(d.system.bulk_margin),
               "width next to each wall excluded from the bulk, in d")
       .option("transient-strain", shortest(d.convergence.transient_strain),
-              "shear strain discarded before measuring")
+              "least shear strain discarded before measuring (measuring starts once the flow is steady)")
+      .option("max-transient-strain", shortest(d.convergence.max_transient_strain),
+              "strain at which a flow still not steady ends the run unconverged; 0: measure from "
+              "--transient-strain on, untested")
       .option("min-strain", shortest(d.convergence.min_strain),
               "measured strain before the run may stop")
       .option("max-strain", shortest(d.convergence.max_strain),
@@ -96,6 +99,7 @@ engine::RunParameters read_parameters(const cli::Args& args) {
   p.system.dt_fraction = args.number("dt-fraction");
   p.system.bulk_margin = args.number("bulk-margin");
   p.convergence.transient_strain = args.number("transient-strain");
+  p.convergence.max_transient_strain = args.number("max-transient-strain");
   p.convergence.min_strain = args.number("min-strain");
   p.convergence.max_strain = args.number("max-strain");
   p.convergence.rel_tol = args.number("rel-tol");

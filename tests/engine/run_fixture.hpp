@@ -18,6 +18,9 @@ inline RunParameters small_run(double friction = 0.4) {
   p.system.height = 6;
   p.system.bulk_margin = 1.5;
   p.convergence.transient_strain = 0.1;
+  // A fixed transient: these cells are too small and short for the steady-state tests (a window
+  // of 5 samples); steady_state_test.cpp and simulation_test.cpp test those.
+  p.convergence.max_transient_strain = 0;
   p.convergence.min_strain = 0.1;
   p.convergence.max_strain = 0.3;
   p.convergence.rel_tol = 0.01;
@@ -41,13 +44,15 @@ inline void expect_identical(const RunResults& a, const RunResults& b) {
                                              &RunResults::mu_bulk, &RunResults::phi, &RunResults::I,
                                              &RunResults::Z,   &RunResults::Z_nr,   &RunResults::zeta,
                                              &RunResults::dZ,  &RunResults::dEk,    &RunResults::Ep,
-                                             &RunResults::H};
+                                             &RunResults::H,   &RunResults::I_lower, &RunResults::I_upper};
   for (auto member : estimates) {
     EXPECT_TRUE(same_bits((a.*member).mean, (b.*member).mean));
     EXPECT_TRUE(same_bits((a.*member).error, (b.*member).error));
   }
-  for (auto member : {&RunResults::dEp, &RunResults::dH, &RunResults::dEg, &RunResults::dGamma,
-                      &RunResults::wall_pressure_ratio, &RunResults::energy_balance_residual})
+  for (auto member : {&RunResults::dEp, &RunResults::dEp_err, &RunResults::dH, &RunResults::dH_err, &RunResults::dEg,
+                      &RunResults::dGamma, &RunResults::wall_pressure_ratio, &RunResults::energy_balance_residual,
+                      &RunResults::measuring_start_strain, &RunResults::wall_imbalance,
+                      &RunResults::wall_imbalance_err})
     EXPECT_TRUE(same_bits(a.*member, b.*member));
   ASSERT_EQ(a.series.size(), b.series.size());
   for (std::size_t k = 0; k < a.series.size(); ++k) {

@@ -80,7 +80,8 @@ TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
 
 TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
   RunParameters p = small_run();
-  p.convergence.max_strain = 3.0;
+  // Every statistic must pass, I and φ included: a 40-grain cell's bulk I wanders over a strain.
+  p.convergence.max_strain = 8.0;
   p.convergence.min_strain = 0.5;
   p.convergence.rel_tol = 0.2;
   p.measure.sample_strain = 0.005;
@@ -89,9 +90,63 @@ TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
   run_to_end(simulation);
   const RunResults r = simulation.results();
   EXPECT_EQ(r.status, RunStatus::converged) << r.message;
-  EXPECT_LT(r.strain, 3.0);
+  EXPECT_LT(r.strain, 8.0);
   EXPECT_LE(r.mu.error / r.mu.mean, 0.2);
   EXPECT_TRUE(std::isnan(r.dGamma));  // not asked for, not computed
+}
+
+TEST(Simulation, ShearStartsFromTheAffineFlow) {
+  // Right after preparation the grains move with u(y) = V (y − y_bottom)/H: the first sample's
+  // measured I is already near the target, not ~0 as for a start from rest.
+  RunParameters p = small_run();
+  p.measure.sample_strain = 0.005;
+  p.convergence.transient_strain = 0.005;
+  p.convergence.min_strain = 0.005;
+  p.convergence.max_strain = 0.01;
+  p.convergence.rel_tol = 0;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  ASSERT_TRUE(std::isfinite(r.I.mean)) << r.message;
+  EXPECT_NEAR(r.I.mean, p.point.inertial_number, 0.3 * p.point.inertial_number);
+}
+
+TEST(Simulation, MeasuringStartsOnceTheTransientIsSteady) {
+  // 40 grains are too few: their gap wanders by 3 % over a strain, a drift the test rightly sees.
+  RunParameters p = small_run();
+  p.system.grains = 200;
+  p.system.height = 10;
+  p.system.bulk_margin = 2;
+  p.measure.sample_strain = 0.01;
+  p.measure.gamma_pdf = false;
+  p.convergence.transient_strain = 0.5;  // a window of 50 samples
+  p.convergence.max_transient_strain = 4;
+  p.convergence.max_strain = 4.5;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
+  EXPECT_GE(r.measuring_start_strain, 0.5);
+  EXPECT_LE(r.measuring_start_strain, 4.0 + p.measure.sample_strain);
+  // Samples of the statistics = those after the start of measuring.
+  EXPECT_TRUE(std::isfinite(r.mu.mean));
+  EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
+}
+
+TEST(Simulation, ATransientThatNeverTestsSteadyEndsTheRunAndSaysWhy) {
+  // A window of 5 samples can never pass (the tests need 8): the run ends at
+  // max_transient_strain with nothing measured and the failing test in the message.
+  RunParameters p = small_run();
+  p.convergence.max_transient_strain = 0.2;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  EXPECT_EQ(r.status, RunStatus::unconverged);
+  EXPECT_TRUE(std::isnan(r.measuring_start_strain));
+  EXPECT_TRUE(std::isnan(r.mu.mean));
+  EXPECT_NE(r.message.find("max_transient_strain 0.2"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("only 5 samples"), std::string::npos) << r.message;
+  EXPECT_LT(r.strain, 0.25);
 }
 
 TEST(Simulation, ExtendingAFinishedRunEqualsRunningLongerFromTheStart) {
@@ -164,6 +219,8 @@ TEST(Validation, NamesTheFieldTheValueAndTheRule) {
       {"bulk_margin", [](RunParameters& p) { p.system.bulk_margin = 30; }},
       {"wall_mass_ratio", [](RunParameters& p) { p.system.wall_mass_ratio = 0; }},
       {"transient_strain", [](RunParameters& p) { p.convergence.transient_strain = -1; }},
+      {"max_transient_strain", [](RunParameters& p) { p.convergence.max_transient_strain = -1; }},
+      {"max_transient_strain", [](RunParameters& p) { p.convergence.max_transient_strain = 1; }},  // < transient
       {"min_strain", [](RunParameters& p) { p.convergence.min_strain = -1; }},
       {"max_strain", [](RunParameters& p) { p.convergence.max_strain = 1; }},
       {"rel_tol", [](RunParameters& p) { p.convergence.rel_tol = -0.1; }},

@@ -33,6 +33,9 @@ RunResults run_steady_shear(double friction) {
   p.system.height = 10;
   p.system.bulk_margin = 2;
   p.convergence.transient_strain = 1;
+  // A fixed transient: the test is about the wall's load and the energy ledger over a 3-strain
+  // window, which the steady-state tests might shorten or never open in a 200-grain cell.
+  p.convergence.max_transient_strain = 0;
   p.convergence.max_strain = 4;
   p.convergence.rel_tol = 0;
   p.measure.gamma_pdf = false;

@@ -96,6 +96,13 @@ inline engine::RunResults distinct_results(std::uint64_t seed, std::size_t sampl
   r.slip_top = any();
   r.wall_pressure_ratio = any();
   r.energy_balance_residual = any();
+  r.measuring_start_strain = any();
+  r.dEp_err = any();
+  r.dH_err = any();
+  r.wall_imbalance = any();
+  r.wall_imbalance_err = any();
+  r.I_lower = estimate();
+  r.I_upper = estimate();
   for (int k = 0; k <= 5; ++k) r.gamma_pdf.edges.push_back(any());
   for (int k = 0; k < 5; ++k) r.gamma_pdf.density.push_back(any());
   for (std::size_t k = 0; k < samples; ++k)
@@ -107,12 +114,13 @@ inline std::vector<std::uint64_t> all_bits(const engine::RunResults& r) {
   std::vector<std::uint64_t> out = {bits(r.strain), r.steps, r.preparation_steps, bits(r.dt),
                                     bits(r.wall_mass)};
   for (const auto* e : {&r.mu, &r.mu_top, &r.mu_bot, &r.mu_bulk, &r.phi, &r.I, &r.Z, &r.Z_nr,
-                        &r.zeta, &r.dZ, &r.dEk, &r.Ep, &r.H}) {
+                        &r.zeta, &r.dZ, &r.dEk, &r.Ep, &r.H, &r.I_lower, &r.I_upper}) {
     out.push_back(bits(e->mean));
     out.push_back(bits(e->error));
   }
   for (double v : {r.dEp, r.dH, r.dEg, r.dGamma, r.slip_bottom, r.slip_top, r.wall_pressure_ratio,
-                   r.energy_balance_residual})
+                   r.energy_balance_residual, r.measuring_start_strain, r.dEp_err, r.dH_err,
+                   r.wall_imbalance, r.wall_imbalance_err})
     out.push_back(bits(v));
   out.push_back(0xed9e5);  // separator: edges
   for (double v : r.gamma_pdf.edges) out.push_back(bits(v));

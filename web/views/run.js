@@ -14,13 +14,13 @@ const SERIES = [
 
 // Keys shown in the statistics table, with their error key where the run has one.
 const STATS = [
-  ["S", null], ["I_target", null], ["I", "I_err"], ["mu_p", null], ["strain", null], ["steps", null],
+  ["S", null], ["I_target", null], ["I", "I_err"], ["I_lower", "I_lower_err"], ["I_upper", "I_upper_err"], ["mu_p", null], ["strain", null], ["steps", null],
   ["mu", "mu_err"], ["mu_top", "mu_top_err"], ["mu_bot", "mu_bot_err"], ["mu_bulk", "mu_bulk_err"],
   ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
-  ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", null], ["H", "H_err"], ["dH", null], ["dEg", null],
+  ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", "dEp_err"], ["H", "H_err"], ["dH", "dH_err"], ["dEg", null],
   ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
-  ["energy_balance_residual", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
-  ["transient_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
+  ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
+  ["transient_strain", null], ["max_transient_strain", null], ["measuring_start_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
 ];
 
 
@@ -60,8 +60,10 @@ export function createRunView(root, runId) {
     const series = run.series ?? {};
     const strain = series.strain ?? [];
     // Samples start with the shear, transient included; the statistics (and so the running mean)
-    // use only the samples after transient_strain when the server tells it.
-    const transient = isNumber(run.transient_strain) ? run.transient_strain : null;
+    // use only the samples after measuring_start_strain (the end of the transient, found from the
+    // data; transient_strain for runs that do not report it).
+    const transient = isNumber(run.measuring_start_strain) ? run.measuring_start_strain
+      : isNumber(run.transient_strain) ? run.transient_strain : null;
     const transientShade = transient !== null && strain.length && strain[0] < transient
       ? [{ type: "rect", xref: "x", yref: "paper", x0: strain[0], x1: transient, y0: 0, y1: 1, fillcolor: "rgba(0,0,0,0.06)", line: { width: 0 } }]
       : [];

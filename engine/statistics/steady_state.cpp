@@ -1,0 +1,70 @@
+#include "engine/statistics/steady_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "engine/statistics/block_average.hpp"
+
+namespace granular::engine::statistics {
+namespace {
+
+constexpr std::size_t kMinWindowSamples = 8;
+
+std::string format(const char* pattern, const char* name, double a, double b = 0, double c = 0, double d = 0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, pattern, name, a, b, c, d);
+  return buffer;
+}
+
+// The halves-agreement test of one series; empty when it passes.
+std::string drift(const char* name, std::span<const double> samples, double tolerance) {
+  const std::size_t half = samples.size() / 2;
+  const Estimate first = block_average(samples.first(half));
+  const Estimate second = block_average(samples.subspan(half));
+  // |x̄₁ − x̄₂| <= max(z sqrt(e₁² + e₂²), tolerance)
+  const double difference = std::abs(first.mean - second.mean);
+  const double allowed = std::max(kSteadyAgreement * std::hypot(first.error, second.error), tolerance);
+  if (difference <= allowed) return {};
+  return format("%s drifts: %.4g +- %.2g then %.4g +- %.2g", name, first.mean, first.error, second.mean,
+                second.error);
+}
+
+}  // namespace
+
+SteadyVerdict check_steady_state(const TransientWindow& w) {
+  SteadyVerdict verdict;
+  const std::size_t n = w.mu_top.size();
+  if (n < kMinWindowSamples) {
+    verdict.reason = format("%s: only %.0f samples in the window", "transient", static_cast<double>(n));
+    return verdict;
+  }
+  std::vector<double> difference(n);
+  for (std::size_t k = 0; k < n; ++k) difference[k] = w.mu_top[k] - w.mu_bot[k];
+  const Estimate balance = block_average(difference);
+  // |μ_top − μ_bot| <= max(z e, tolerance)
+  if (!(std::abs(balance.mean) <= std::max(kSteadyAgreement * balance.error, kWallBalanceTolerance))) {
+    verdict.reason = format("%s: mu_top - mu_bot = %.3g +- %.2g", "walls disagree", balance.mean, balance.error);
+    return verdict;
+  }
+  const double mean_H = block_average(w.H).mean, mean_I = block_average(w.inertial).mean;
+  // H and φ wander slowly in a small cell (a correlation time comparable to the half window, which
+  // the half windows' block errors cannot see): a shift below their own spread is not a drift.
+  const double spread_H = standard_deviation(w.H), spread_phi = standard_deviation(w.phi);
+  for (const std::string& failed : {drift("H", w.H, std::max(1e-3 * mean_H, spread_H)),
+                                    drift("phi", w.phi, std::max(1e-3, spread_phi)),
+                                    drift("slip_top", w.slip_top, 0.01), drift("slip_bottom", w.slip_bottom, 0.01),
+                                    drift("I", w.inertial, 0.01 * std::abs(mean_I))}) {
+    if (!failed.empty()) {
+      verdict.reason = failed;
+      return verdict;
+    }
+  }
+  verdict.steady = true;
+  verdict.reason = format("%s: mu_top - mu_bot = %.3g +- %.2g, no drift of H, phi, slip, I", "steady", balance.mean,
+                          balance.error);
+  return verdict;
+}
+
+}  // namespace granular::engine::statistics

@@ -1,0 +1,39 @@
+#pragma once
+// When the transient is over: the tests a window of the transient's samples must pass before
+// measuring starts (DESIGN.md §2, README "Protocol").
+#include <span>
+#include <string>
+
+namespace granular::engine::statistics {
+
+// Two means agree when they differ by at most kSteadyAgreement combined standard errors (about
+// 95 % two-sided for Gaussian errors), or by at most the test's tolerance (below which a drift
+// does not matter for any reported figure).
+inline constexpr double kSteadyAgreement = 2.0;
+// The walls balance when |μ_top − μ_bot| <= max(kSteadyAgreement σ, kWallBalanceTolerance).
+inline constexpr double kWallBalanceTolerance = 0.02;
+
+// The samples of the last window of the transient, oldest first, all of the same length.
+struct TransientWindow {
+  std::span<const double> mu_top, mu_bot;  // μ at each wall
+  std::span<const double> H, phi;          // gap and bulk packing fraction
+  std::span<const double> slip_top, slip_bottom;
+  std::span<const double> inertial;        // measured (bulk) I
+};
+
+struct SteadyVerdict {
+  bool steady = false;
+  std::string reason;  // the first test that failed, or a summary of the passing ones
+};
+
+// steady iff, in this order,
+//   walls:  the momentum balance holds: d = μ_top − μ_bot over the window has
+//           |d̄| <= max(kSteadyAgreement e(d̄), kWallBalanceTolerance) (block-averaged e);
+//   drift:  for H, φ, slip_top, slip_bottom and I the two halves of the window agree:
+//           |x̄₁ − x̄₂| <= max(kSteadyAgreement sqrt(e₁² + e₂²), tolerance), with the tolerances
+//           H: max(1e-3 H̄, σ_H), φ: max(1e-3, σ_φ) (σ the samples' spread in the window: H and
+//           φ wander slowly, and a shift below their spread is not a drift), slip: 0.01, I: 0.01 Ī.
+// Fewer than 8 samples is never steady.
+SteadyVerdict check_steady_state(const TransientWindow& window);
+
+}  // namespace granular::engine::statistics

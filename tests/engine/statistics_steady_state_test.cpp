@@ -1,0 +1,89 @@
+// The end-of-transient tests on constructed series: a stationary window passes, walls that carry
+// different stresses or a drifting gap, φ, slip or I each fail, and the reason names the test.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "engine/statistics/steady_state.hpp"
+
+namespace granular::engine::statistics {
+namespace {
+
+// x_t = mean + drift·t/n + white noise of amplitude sigma.
+std::vector<double> series(std::size_t n, double mean, double sigma, double drift, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<double> x(n);
+  for (std::size_t t = 0; t < n; ++t)
+    x[t] = mean + drift * static_cast<double>(t) / static_cast<double>(n) + sigma * noise(rng);
+  return x;
+}
+
+// A window of 200 samples of a steady flow: μ 0.35 ± 0.05 at both walls, H 50 ± 0.05, φ 0.8,
+// slips 0.02, I 0.1 ± 0.005.
+struct Flow {
+  std::vector<double> mu_top = series(200, 0.35, 0.05, 0, 1), mu_bot = series(200, 0.35, 0.05, 0, 2);
+  std::vector<double> H = series(200, 50, 0.05, 0, 3), phi = series(200, 0.8, 0.002, 0, 4);
+  std::vector<double> slip_top = series(200, 0.02, 0.01, 0, 5), slip_bottom = series(200, 0.02, 0.01, 0, 6);
+  std::vector<double> I = series(200, 0.1, 0.005, 0, 7);
+  TransientWindow window() const { return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I}; }
+};
+
+TEST(SteadyState, StationaryFlowIsSteady) {
+  const Flow flow;
+  const SteadyVerdict v = check_steady_state(flow.window());
+  EXPECT_TRUE(v.steady) << v.reason;
+}
+
+TEST(SteadyState, WallsCarryingDifferentStressesAreNotSteady) {
+  Flow flow;
+  // The unsettled run: μ_top 0.5, μ_bot 0.28 (an accelerating flow).
+  flow.mu_top = series(200, 0.50, 0.05, 0, 1);
+  flow.mu_bot = series(200, 0.28, 0.05, 0, 2);
+  const SteadyVerdict v = check_steady_state(flow.window());
+  EXPECT_FALSE(v.steady);
+  EXPECT_NE(v.reason.find("walls disagree"), std::string::npos) << v.reason;
+}
+
+TEST(SteadyState, ASmallSystematicWallDifferenceBelowTheToleranceIsSteady) {
+  Flow flow;
+  // 0.01 apart with errors of 0.0005: many σ but below kWallBalanceTolerance.
+  flow.mu_top = series(200, 0.355, 0.005, 0, 1);
+  flow.mu_bot = series(200, 0.345, 0.005, 0, 2);
+  EXPECT_TRUE(check_steady_state(flow.window()).steady);
+}
+
+TEST(SteadyState, EachDriftIsCaughtAndNamed) {
+  struct Case {
+    const char* name;
+    std::vector<double> Flow::*member;
+    std::vector<double> drifting;
+  };
+  const Case cases[] = {
+      {"H", &Flow::H, series(200, 50, 0.05, 0.5, 3)},      // the cell still dilating by 1 %
+      {"phi", &Flow::phi, series(200, 0.8, 0.002, -0.01, 4)},
+      {"slip_top", &Flow::slip_top, series(200, 0.02, 0.01, 0.1, 5)},
+      {"slip_bottom", &Flow::slip_bottom, series(200, 0.02, 0.01, 0.1, 6)},
+      {"I", &Flow::I, series(200, 0.1, 0.005, 0.01, 7)},
+  };
+  for (const Case& c : cases) {
+    Flow flow;
+    flow.*c.member = c.drifting;
+    const SteadyVerdict v = check_steady_state(flow.window());
+    EXPECT_FALSE(v.steady) << c.name;
+    EXPECT_EQ(v.reason.rfind(std::string(c.name) + " drifts", 0), 0u) << c.name << ": " << v.reason;
+  }
+}
+
+TEST(SteadyState, TooFewSamplesAreNeverSteady) {
+  const Flow flow;
+  auto first = [](const std::vector<double>& v) { return std::span<const double>(v).first(5); };
+  const SteadyVerdict v = check_steady_state({first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi),
+                                              first(flow.slip_top), first(flow.slip_bottom), first(flow.I)});
+  EXPECT_FALSE(v.steady);
+  EXPECT_NE(v.reason.find("only 5 samples"), std::string::npos) << v.reason;
+}
+
+}  // namespace
+}  // namespace granular::engine::statistics
