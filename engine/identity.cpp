@@ -39,6 +39,7 @@ std::string canonical_text(const RunParameters& p) {
   append(text, "dt_fraction", p.system.dt_fraction);
   append(text, "bulk_margin", p.system.bulk_margin);
   append(text, "wall_mass_ratio", p.system.wall_mass_ratio);
+  append(text, "overlap_limit", p.system.overlap_limit);
   append(text, "transient_strain", p.convergence.transient_strain);
   append(text, "max_transient_strain", p.convergence.max_transient_strain);
   append(text, "min_strain", p.convergence.min_strain);

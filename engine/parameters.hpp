@@ -25,6 +25,9 @@ struct SystemParameters {
   double dt_fraction = 0.02;       // dt = dt_fraction * t_c(lightest pair)
   double bulk_margin = 5.0;        // width (in d) next to each wall excluded from the bulk
   double wall_mass_ratio = 1.0;    // M_w / (sum of the masses of the top wall's grains)
+  // Validity bound of the linear contact law: a contact deeper than overlap_limit × the smaller
+  // radius ends the run (the grains are too soft for this flow). In (0, 1].
+  double overlap_limit = 0.5;
 };
 
 struct ConvergenceParameters {
@@ -54,7 +57,7 @@ struct RunParameters {
 
 // A parameter that breaks a rule. `field` is the canonical snake_case name used in sweep files
 // ("S", "I", "mu_p", "grains", "height", "polydispersity", "restitution", "kt_over_kn", "seed",
-// "dt_fraction", "bulk_margin", "wall_mass_ratio", "transient_strain", "max_transient_strain",
+// "dt_fraction", "bulk_margin", "wall_mass_ratio", "overlap_limit", "transient_strain", "max_transient_strain",
 // "min_strain", "max_strain", "rel_tol", "sample_strain"); the edges translate it to a flag or a JSON path.
 class ParameterError : public std::invalid_argument {
  public:

@@ -54,6 +54,9 @@ struct RunResults {
   // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
   // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
   double wall_imbalance = NaN(), wall_imbalance_err = NaN();
+  // Contact overlaps over the window, in radii of the smaller grain: the deepest one of any sample
+  // and the mean over every sampled contact (compare with SystemParameters::overlap_limit).
+  double overlap_max = NaN(), overlap_mean = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
   double wall_pressure_ratio = NaN();            // <P_wall>/P
   double energy_balance_residual = NaN();        // (W_walls − D − ΔE)/W_walls over the window

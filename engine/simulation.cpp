@@ -89,7 +89,7 @@ struct Simulation::State {
 
   // Samples of the transient, for the steady-state tests and the wall velocity.
   std::vector<double> transient_mu_top, transient_mu_bot, transient_H, transient_phi, transient_slip_top,
-      transient_slip_bottom, transient_I;
+      transient_slip_bottom, transient_I, transient_momentum;
 
   // Wall forces summed over the steps since the last sample.
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
@@ -107,6 +107,9 @@ struct Simulation::State {
   std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
   // Measured I in the lower and upper halves of the bulk: equal in simple shear.
   std::vector<double> inertial_lower, inertial_upper;
+  // Overlaps of the window's sampled contacts (in radii of the smaller grain): deepest, sum, count.
+  double overlap_deepest = 0, overlap_sum = 0;
+  std::uint64_t overlap_contacts = 0;
   // u(y) averaged over the window's samples so far (DESIGN: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
   measure::VelocityProfile mean_profile;
@@ -126,8 +129,9 @@ struct Simulation::State {
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
     a(strain); a(samples_taken); a(measuring_start_strain); a(transient_verdict); a(last_unconverged);
     a(rate_correction); a(rate_corrections); a(window_first);
+    a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
     for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
-                    &transient_slip_bottom, &transient_I})
+                    &transient_slip_bottom, &transient_I, &transient_momentum})
       a(*v);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
@@ -312,7 +316,7 @@ struct Simulation::State {
     phase = Phase::measuring;
     measuring_start_strain = strain;
     for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
-                    &transient_slip_bottom, &transient_I})
+                    &transient_slip_bottom, &transient_I, &transient_momentum})
       *v = {};
     energy_at_window_start = energy_now = total_energy(normal_elastic_energy_now());
     wall_work = non_stored_work_sum = 0;
@@ -369,9 +373,12 @@ struct Simulation::State {
     if (since < window_samples() && !last_chance) return;
     const std::size_t n = std::min(window_samples(), since);
     auto last = [n](const std::vector<double>& v) { return std::span<const double>(v).last(n); };
+    // T = n sample_strain / γ̇
+    const double duration = static_cast<double>(n) * parameters.measure.sample_strain / target_rate();
     statistics::SteadyVerdict verdict = statistics::check_steady_state(
         {last(transient_mu_top), last(transient_mu_bot), last(transient_H), last(transient_phi),
-         last(transient_slip_top), last(transient_slip_bottom), last(transient_I)});
+         last(transient_slip_top), last(transient_slip_bottom), last(transient_I), last(transient_momentum), duration,
+         load()});
     if (verdict.steady && n > 0 && !correct_rate_if_off_target(mean_of_last(transient_I, n))) return begin_measuring();
     if (verdict.steady) verdict.reason = transient_verdict;
     transient_verdict = verdict.reason;
@@ -458,6 +465,7 @@ struct Simulation::State {
       transient_slip_top.push_back(slip.top);
       transient_slip_bottom.push_back(slip.bottom);
       transient_I.push_back(sample_rate);
+      transient_momentum.push_back(total_momentum_x());
       adapt_wall_velocity();
       end_transient_if_steady();
       return;
@@ -483,6 +491,7 @@ struct Simulation::State {
     const auto [rate_lower, rate_upper] = bulk_half_rates(profile, cell);
     inertial_lower.push_back(rate_lower);
     inertial_upper.push_back(rate_upper);
+    accumulate_overlaps();
     // k_t = 0: the normal springs' part of E_p only.
     energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
                               system.grains());
@@ -512,6 +521,28 @@ struct Simulation::State {
         {"Ep", Ep, kFluctuationTolerance}, {"dEk", dEk, kFluctuationTolerance},
     };
     return statistics::check_convergence(all, measured_strain(), parameters.convergence);
+  }
+
+  // P_x = Σ m_i v_x,i over the free grains
+  double total_momentum_x() const {
+    double sum = 0;
+    for (int i = 0; i < system.grains(); ++i) sum += system.bodies.mass[i] * system.bodies.vx[i];
+    return sum;
+  }
+
+  // δ / min(r_i, r_j) of every touching listed pair (wall grains included).
+  void accumulate_overlaps() {
+    const Bodies& b = system.bodies;
+    for (std::size_t k = 0; k < system.pairs.i.size(); ++k) {
+      const int i = system.pairs.i[k], j = system.pairs.j[k];
+      const double dx = nearest_image(b.x[j] - b.x[i], system.constants.width), dy = b.y[j] - b.y[i];
+      const double overlap = b.radius[i] + b.radius[j] - std::sqrt(dx * dx + dy * dy);
+      if (overlap <= 0) continue;
+      const double relative = overlap / std::min(b.radius[i], b.radius[j]);
+      overlap_deepest = std::max(overlap_deepest, relative);
+      overlap_sum += relative;
+      ++overlap_contacts;
+    }
   }
 
   // γ̇ fitted in the lower and upper halves of the bulk.
@@ -559,6 +590,10 @@ struct Simulation::State {
     r.dEk = block_average(dEk);
     r.Ep = block_average(Ep);
     r.H = block_average(H);
+    if (overlap_contacts > 0) {
+      r.overlap_max = overlap_deepest;
+      r.overlap_mean = overlap_sum / static_cast<double>(overlap_contacts);
+    }
     r.I_lower = block_average(inertial_lower);
     r.I_upper = block_average(inertial_upper);
     if (!H.empty()) {

@@ -61,6 +61,9 @@ void validate(const RunParameters& p) {
   require(2 * s.bulk_margin + 2 <= s.height, "bulk_margin", s.bulk_margin,
           "must leave a bulk of at least 2 d: 2 bulk_margin + 2 <= height");
   finite_positive("wall_mass_ratio", s.wall_mass_ratio);
+  // Beyond one radius the centres of two grains can pass each other's: no contact law holds there.
+  require(std::isfinite(s.overlap_limit) && s.overlap_limit > 0 && s.overlap_limit <= 1, "overlap_limit",
+          s.overlap_limit, "must be in (0, 1] (a fraction of the smaller radius)");
   // Periodic images must not interact twice, and the cell must hold a rough wall row.
   const double width = cell_width(s);
   require(width >= 4.0 * (1.0 + s.polydispersity + kSkin), "grains", s.grains,

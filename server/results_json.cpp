@@ -71,6 +71,8 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   // still accelerating (the walls' momentum balance fails).
   scalar("wall_imbalance", results.wall_imbalance);
   scalar("wall_imbalance_err", results.wall_imbalance_err);
+  scalar("overlap_max", results.overlap_max);
+  scalar("overlap_mean", results.overlap_mean);
   scalar("wall_seconds", cost.wall_seconds);
   scalar("particle_steps_per_second", cost.particle_steps_per_second);
   return fields;

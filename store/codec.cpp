@@ -46,6 +46,8 @@ constexpr ScalarColumn kScalars[] = {
     {"dH_err", &RunResults::dH_err},
     {"wall_imbalance", &RunResults::wall_imbalance},
     {"wall_imbalance_err", &RunResults::wall_imbalance_err},
+    {"overlap_max", &RunResults::overlap_max},
+    {"overlap_mean", &RunResults::overlap_mean},
 };
 
 struct SampleColumn {
@@ -62,7 +64,7 @@ constexpr const char* kParameterColumns[] = {
     "S",           "I",           "mu_p",            "grains",           "height",
     "polydispersity", "restitution", "kt_over_kn",   "seed",             "dt_fraction",
     "bulk_margin", "wall_mass_ratio", "transient_strain", "min_strain",   "max_strain",
-    "rel_tol",     "sample_strain", "gamma_pdf",    "max_transient_strain",
+    "rel_tol",     "sample_strain", "gamma_pdf",    "max_transient_strain", "overlap_limit",
 };
 
 constexpr const char* kRunStateColumns[] = {
@@ -151,6 +153,7 @@ engine::RunParameters read_parameters(const sqlite::Statement& row, int first) {
   p.measure.sample_strain = row.real(c++);
   p.measure.gamma_pdf = row.integer(c++) != 0;
   p.convergence.max_transient_strain = row.real(c++);
+  p.system.overlap_limit = row.real(c++);
   return p;
 }
 
@@ -189,7 +192,7 @@ void insert_run(sqlite::Database& database, const std::string& run_id,
                   p.system.bulk_margin, p.system.wall_mass_ratio,
                   p.convergence.transient_strain, p.convergence.min_strain,
                   p.convergence.max_strain, p.convergence.rel_tol, p.measure.sample_strain,
-                  p.measure.gamma_pdf ? 1 : 0, p.convergence.max_transient_strain, "pending", priority, estimated_cost(p), now, now);
+                  p.measure.gamma_pdf ? 1 : 0, p.convergence.max_transient_strain, p.system.overlap_limit, "pending", priority, estimated_cost(p), now, now);
   insert.run();
 }
 

@@ -156,9 +156,12 @@ ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction;
 ALTER TABLE run_statistics ADD COLUMN non_rattler_fraction_err;
 )sql"},
     {5, "steady state before measuring (engine 4): max_transient_strain, where measuring began, "
-        "the bulk halves' I, the walls' balance, errors of dEp and dH", R"sql(
+        "the bulk halves' I, the walls' balance, errors of dEp and dH, overlap_limit and the overlaps", R"sql(
 -- Runs of older engines measured from transient_strain on: max_transient_strain 0 says so.
 ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
+ALTER TABLE run_statistics ADD COLUMN overlap_max;
+ALTER TABLE run_statistics ADD COLUMN overlap_mean;
 ALTER TABLE run_statistics ADD COLUMN measuring_start_strain;
 ALTER TABLE run_statistics ADD COLUMN dEp_err;
 ALTER TABLE run_statistics ADD COLUMN dH_err;

@@ -38,7 +38,7 @@ template <class A> void serialize_value(A& a, RunParameters& p) {
   a(p.point.stiffness); a(p.point.inertial_number); a(p.point.friction);
   a(p.system.grains); a(p.system.height); a(p.system.polydispersity); a(p.system.restitution);
   a(p.system.kt_over_kn); a(p.system.seed); a(p.system.dt_fraction); a(p.system.bulk_margin);
-  a(p.system.wall_mass_ratio);
+  a(p.system.wall_mass_ratio); a(p.system.overlap_limit);
   a(p.convergence.transient_strain); a(p.convergence.max_transient_strain); a(p.convergence.min_strain); a(p.convergence.max_strain);
   a(p.convergence.rel_tol);
   a(p.measure.sample_strain); a(p.measure.gamma_pdf);

@@ -68,6 +68,7 @@ void configure_dynamics(System& s, const RunParameters& p) {
   c.kt = p.system.kt_over_kn * p.point.stiffness;
   c.friction = p.point.friction;
   c.zeta = contact::damping_ratio(p.system.restitution);
+  c.overlap_limit = p.system.overlap_limit;
 
   double top_mass = 0;
   for (int body = s.first_top(); body < s.body_count(); ++body) top_mass += b.mass[body];
@@ -96,7 +97,7 @@ System build_cell(const RunParameters& p, Random& random) {
   c.pressure = 1.0;
   c.skin = kSkin;
   c.max_radius = 0.5 * (1.0 + w);
-  c.overlap_limit = kOverlapLimit;
+  c.overlap_limit = sp.overlap_limit;
 
   std::vector<double> diameter(sp.grains);
   for (double& d : diameter) d = random.uniform(1.0 - w, 1.0 + w);

@@ -13,8 +13,8 @@ namespace granular::engine {
 inline constexpr double kAssumedPackingFraction = 0.80;
 // Verlet skin in d: pairs closer than r_i + r_j + skin are listed.
 inline constexpr double kSkin = 0.3;
-// A contact overlapping more than this fraction of its smaller grain's radius means the linear
-// law is far outside its range (or the time step is too long): the run is unstable.
+// The default validity bound of the linear law (SystemParameters::overlap_limit): a contact
+// overlapping more than this fraction of its smaller grain's radius ends the run.
 inline constexpr double kOverlapLimit = 0.5;
 
 double cell_width(const SystemParameters& system);

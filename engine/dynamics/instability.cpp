@@ -58,8 +58,10 @@ std::string overlap_message(const System& s, const StabilityContext& context) {
   }
   std::ostringstream out;
   out.precision(2);
-  out << "overlap " << worst << " r (limit " << s.constants.overlap_limit << " r of the smaller grain) at "
-      << where(context) << ": the grains are too soft for this flow or dt too long; lower --dt-fraction or raise S";
+  out << "overlap " << worst << " r beyond the validity bound overlap_limit " << s.constants.overlap_limit
+      << " r (of the smaller grain) at " << where(context)
+      << ": the linear contact law is outside its range, the grains too soft for this flow (or dt too long); "
+         "raise S, lower I or --dt-fraction, or accept deeper overlaps with --overlap-limit (<= 1)";
   return out.str();
 }
 

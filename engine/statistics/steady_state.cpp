@@ -12,6 +12,29 @@ namespace {
 
 constexpr std::size_t kMinWindowSamples = 8;
 
+// Standard deviation of the residuals of a least-squares line through (k, x_k): the fluctuation
+// of x without its trend (a steadily accelerating flow has a trending momentum, not a wandering one).
+double detrended_spread(std::span<const double> x) {
+  const double n = static_cast<double>(x.size());
+  double mean_k = 0, mean_x = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) mean_k += static_cast<double>(k), mean_x += x[k];
+  mean_k /= n;
+  mean_x /= n;
+  double skk = 0, skx = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    skk += (static_cast<double>(k) - mean_k) * (static_cast<double>(k) - mean_k);
+    skx += (static_cast<double>(k) - mean_k) * (x[k] - mean_x);
+  }
+  // slope b = S_kx / S_kk; residual r_k = x_k − x̄ − b (k − k̄)
+  const double slope = skk > 0 ? skx / skk : 0;
+  double sum_squares = 0;
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double residual = x[k] - mean_x - slope * (static_cast<double>(k) - mean_k);
+    sum_squares += residual * residual;
+  }
+  return std::sqrt(sum_squares / n);
+}
+
 std::string format(const char* pattern, const char* name, double a, double b = 0, double c = 0, double d = 0) {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer, pattern, name, a, b, c, d);
@@ -43,9 +66,16 @@ SteadyVerdict check_steady_state(const TransientWindow& w) {
   std::vector<double> difference(n);
   for (std::size_t k = 0; k < n; ++k) difference[k] = w.mu_top[k] - w.mu_bot[k];
   const Estimate balance = block_average(difference);
-  // |μ_top − μ_bot| <= max(z e, tolerance)
-  if (!(std::abs(balance.mean) <= std::max(kSteadyAgreement * balance.error, kWallBalanceTolerance))) {
-    verdict.reason = format("%s: mu_top - mu_bot = %.3g +- %.2g", "walls disagree", balance.mean, balance.error);
+  // ΔP_x/(T P W) of a flow whose mean velocity fluctuates by σ(P_x): z sqrt(2) σ(P_x)/(T P W)
+  const double momentum_bound = w.momentum.size() >= 2 && w.duration > 0 && w.load > 0
+                                    ? kSteadyAgreement * std::sqrt(2.0) * detrended_spread(w.momentum) /
+                                          (w.duration * w.load)
+                                    : 0.0;
+  // |μ_top − μ_bot| <= max(z e, tolerance, momentum bound)
+  const double allowed = std::max({kSteadyAgreement * balance.error, kWallBalanceTolerance, momentum_bound});
+  if (!(std::abs(balance.mean) <= allowed)) {
+    verdict.reason = format("%s: mu_top - mu_bot = %.3g +- %.2g (allowed %.2g)", "walls disagree", balance.mean,
+                            balance.error, allowed);
     return verdict;
   }
   const double mean_H = block_average(w.H).mean, mean_I = block_average(w.inertial).mean;

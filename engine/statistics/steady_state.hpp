@@ -10,7 +10,8 @@ namespace granular::engine::statistics {
 // 95 % two-sided for Gaussian errors), or by at most the test's tolerance (below which a drift
 // does not matter for any reported figure).
 inline constexpr double kSteadyAgreement = 2.0;
-// The walls balance when |μ_top − μ_bot| <= max(kSteadyAgreement σ, kWallBalanceTolerance).
+// The walls balance when |μ_top − μ_bot| <= max(kSteadyAgreement σ, kWallBalanceTolerance,
+// the momentum bound below).
 inline constexpr double kWallBalanceTolerance = 0.02;
 
 // The samples of the last window of the transient, oldest first, all of the same length.
@@ -19,6 +20,13 @@ struct TransientWindow {
   std::span<const double> H, phi;          // gap and bulk packing fraction
   std::span<const double> slip_top, slip_bottom;
   std::span<const double> inertial;        // measured (bulk) I
+  // The grains' total x momentum at each sample, the window's duration T and the load P W: over
+  // the window the walls' imbalance is exactly ΔP_x / (T P W), so a flow whose mean velocity only
+  // fluctuates shows an imbalance up to ~2 sqrt(2) σ(P_x) / (T P W) (large at high I, where a
+  // 2-strain window is short in time), σ the spread of P_x about its linear trend (a trend is an
+  // acceleration, not a fluctuation). The block error of μ_top − μ_bot does not see this bound.
+  std::span<const double> momentum;
+  double duration = 0, load = 0;
 };
 
 struct SteadyVerdict {
@@ -28,7 +36,9 @@ struct SteadyVerdict {
 
 // steady iff, in this order,
 //   walls:  the momentum balance holds: d = μ_top − μ_bot over the window has
-//           |d̄| <= max(kSteadyAgreement e(d̄), kWallBalanceTolerance) (block-averaged e);
+//           |d̄| <= max(kSteadyAgreement e(d̄), kWallBalanceTolerance,
+//                      kSteadyAgreement sqrt(2) σ(P_x) / (T P W)) (block-averaged e; σ(P_x)
+//           the spread of P_x about its least-squares line);
 //   drift:  for H, φ, slip_top, slip_bottom and I the two halves of the window agree:
 //           |x̄₁ − x̄₂| <= max(kSteadyAgreement sqrt(e₁² + e₂²), tolerance), with the tolerances
 //           H: max(1e-3 H̄, σ_H), φ: max(1e-3, σ_φ) (σ the samples' spread in the window: H and

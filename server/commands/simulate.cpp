@@ -58,6 +58,8 @@ cli::Args declare_flags() {
               "tangential over normal stiffness k_t / k_n")
       .option("wall-mass-ratio", shortest(d.system.wall_mass_ratio),
               "top wall mass over the mass of its grains (delta H depends on it)")
+      .option("overlap-limit", shortest(d.system.overlap_limit),
+              "validity bound: deepest contact allowed, as a fraction of the smaller radius (<= 1)")
       .option("dt-fraction", shortest(d.system.dt_fraction),
               "time step as a fraction of the lightest pair's contact time")
       .option("bulk-margin", shortest(d.system.bulk_margin),
@@ -96,6 +98,7 @@ engine::RunParameters read_parameters(const cli::Args& args) {
   p.system.restitution = args.number("restitution");
   p.system.kt_over_kn = args.number("kt-over-kn");
   p.system.wall_mass_ratio = args.number("wall-mass-ratio");
+  p.system.overlap_limit = args.number("overlap-limit");
   p.system.dt_fraction = args.number("dt-fraction");
   p.system.bulk_margin = args.number("bulk-margin");
   p.convergence.transient_strain = args.number("transient-strain");

@@ -52,7 +52,7 @@ inline void expect_identical(const RunResults& a, const RunResults& b) {
   for (auto member : {&RunResults::dEp, &RunResults::dEp_err, &RunResults::dH, &RunResults::dH_err, &RunResults::dEg,
                       &RunResults::dGamma, &RunResults::wall_pressure_ratio, &RunResults::energy_balance_residual,
                       &RunResults::measuring_start_strain, &RunResults::wall_imbalance,
-                      &RunResults::wall_imbalance_err})
+                      &RunResults::wall_imbalance_err, &RunResults::overlap_max, &RunResults::overlap_mean})
     EXPECT_TRUE(same_bits(a.*member, b.*member));
   ASSERT_EQ(a.series.size(), b.series.size());
   for (std::size_t k = 0; k < a.series.size(); ++k) {

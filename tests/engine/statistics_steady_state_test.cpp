@@ -27,7 +27,8 @@ struct Flow {
   std::vector<double> H = series(200, 50, 0.05, 0, 3), phi = series(200, 0.8, 0.002, 0, 4);
   std::vector<double> slip_top = series(200, 0.02, 0.01, 0, 5), slip_bottom = series(200, 0.02, 0.01, 0, 6);
   std::vector<double> I = series(200, 0.1, 0.005, 0, 7);
-  TransientWindow window() const { return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I}; }
+  std::vector<double> momentum = series(200, 5000, 1, 0, 8);
+  TransientWindow window() const { return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I, momentum, 20, 40}; }
 };
 
 TEST(SteadyState, StationaryFlowIsSteady) {
@@ -44,6 +45,24 @@ TEST(SteadyState, WallsCarryingDifferentStressesAreNotSteady) {
   const SteadyVerdict v = check_steady_state(flow.window());
   EXPECT_FALSE(v.steady);
   EXPECT_NE(v.reason.find("walls disagree"), std::string::npos) << v.reason;
+}
+
+TEST(SteadyState, AnImbalanceWithinTheMomentumFluctuationsIsSteady) {
+  // The walls differ by 0.2 (many block errors), but over T = 10 the grains' momentum wanders by
+  // σ = 200: ΔP/(T P W) up to 2 sqrt(2) 200 / (10 · 40) = 1.4, so no acceleration is proven.
+  Flow flow;
+  flow.mu_top = series(200, 0.45, 0.01, 0, 1);
+  flow.mu_bot = series(200, 0.25, 0.01, 0, 2);
+  flow.momentum = series(200, 5000, 200, 0, 8);
+  TransientWindow w = flow.window();
+  w.duration = 10;
+  EXPECT_TRUE(check_steady_state(w).steady);
+  w.momentum = std::span<const double>(flow.H);  // σ 0.05: the same imbalance is now an acceleration
+  EXPECT_FALSE(check_steady_state(w).steady);
+  // A momentum that trends (the flow accelerating) widens nothing: its spread about the trend is small.
+  const std::vector<double> accelerating = series(200, 5000, 1, 800, 9);
+  w.momentum = accelerating;
+  EXPECT_FALSE(check_steady_state(w).steady);
 }
 
 TEST(SteadyState, ASmallSystematicWallDifferenceBelowTheToleranceIsSteady) {
@@ -79,8 +98,9 @@ TEST(SteadyState, EachDriftIsCaughtAndNamed) {
 TEST(SteadyState, TooFewSamplesAreNeverSteady) {
   const Flow flow;
   auto first = [](const std::vector<double>& v) { return std::span<const double>(v).first(5); };
-  const SteadyVerdict v = check_steady_state({first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi),
-                                              first(flow.slip_top), first(flow.slip_bottom), first(flow.I)});
+  const SteadyVerdict v =
+      check_steady_state({first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi), first(flow.slip_top),
+                          first(flow.slip_bottom), first(flow.I), first(flow.momentum), 0.5, 40});
   EXPECT_FALSE(v.steady);
   EXPECT_NE(v.reason.find("only 5 samples"), std::string::npos) << v.reason;
 }

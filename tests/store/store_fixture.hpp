@@ -101,6 +101,8 @@ inline engine::RunResults distinct_results(std::uint64_t seed, std::size_t sampl
   r.dH_err = any();
   r.wall_imbalance = any();
   r.wall_imbalance_err = any();
+  r.overlap_max = any();
+  r.overlap_mean = any();
   r.I_lower = estimate();
   r.I_upper = estimate();
   for (int k = 0; k <= 5; ++k) r.gamma_pdf.edges.push_back(any());
@@ -120,7 +122,7 @@ inline std::vector<std::uint64_t> all_bits(const engine::RunResults& r) {
   }
   for (double v : {r.dEp, r.dH, r.dEg, r.dGamma, r.slip_bottom, r.slip_top, r.wall_pressure_ratio,
                    r.energy_balance_residual, r.measuring_start_strain, r.dEp_err, r.dH_err,
-                   r.wall_imbalance, r.wall_imbalance_err})
+                   r.wall_imbalance, r.wall_imbalance_err, r.overlap_max, r.overlap_mean})
     out.push_back(bits(v));
   out.push_back(0xed9e5);  // separator: edges
   for (double v : r.gamma_pdf.edges) out.push_back(bits(v));

@@ -19,7 +19,7 @@ const STATS = [
   ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
   ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", "dEp_err"], ["H", "H_err"], ["dH", "dH_err"], ["dEg", null],
   ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
-  ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
+  ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["overlap_max", null], ["overlap_mean", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
   ["transient_strain", null], ["max_transient_strain", null], ["measuring_start_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
 ];
 
