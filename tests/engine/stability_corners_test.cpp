@@ -1,7 +1,7 @@
 // The quick corners of the numerical stability suite (the full one is bench/stability.sh): tiny
-// cells at the edges of the parameter space either run stably -- finite statistics, the wall
-// carrying the imposed pressure, energy accounted for -- or stop `unstable` with a message.
-// Never NaN in the results, never a run that does not end.
+// cells at the edges of the parameter space each have a pinned outcome: run stably -- finite
+// statistics, the wall carrying the imposed pressure, energy accounted for -- or stop `unstable`
+// with a message naming the bound crossed. Never NaN in the results, never a run that does not end.
 #include <cmath>
 #include <string>
 
@@ -14,6 +14,10 @@ namespace {
 struct Corner {
   const char* name;
   void (*apply)(RunParameters&);
+  // What the corner must do: run stably to max_strain (`unconverged`, rel_tol 0) or stop
+  // `unstable`, with a message naming what it crossed (`message_has`).
+  RunStatus expected = RunStatus::unconverged;
+  const char* message_has = "max_strain";
 };
 
 void PrintTo(const Corner& corner, std::ostream* out) { *out << corner.name; }
@@ -49,10 +53,9 @@ TEST_P(StabilityCorner, RunsStablyOrStopsUnstableWithAMessage) {
   for (const Sample& s : r.series) {
     ASSERT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H) && std::isfinite(s.phi)) << "NaN at strain " << s.strain;
   }
-  if (r.status == RunStatus::unstable) {
-    EXPECT_FALSE(r.message.empty());
-    return;
-  }
+  ASSERT_EQ(r.status, GetParam().expected) << r.message;
+  EXPECT_NE(r.message.find(GetParam().message_has), std::string::npos) << r.message;
+  if (r.status == RunStatus::unstable) return;
   EXPECT_EQ(r.status, RunStatus::unconverged) << r.message;  // rel_tol 0 runs to max_strain
   for (const Estimate* e : {&r.mu, &r.phi, &r.Z, &r.H, &r.I}) EXPECT_TRUE(std::isfinite(e->mean));
   EXPECT_NEAR(r.wall_pressure_ratio, 1.0, kPressureTolerance);
@@ -63,7 +66,9 @@ TEST_P(StabilityCorner, RunsStablyOrStopsUnstableWithAMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Corners, StabilityCorner,
     ::testing::Values(
-        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }},
+        // S = 10 at I = 0.1 overlaps past the linear law's validity bound (0.5 r) within 0.2 strain.
+        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }, RunStatus::unstable,
+               "validity bound overlap_limit 0.5"},
         Corner{"stiff_S1e4",
                [](RunParameters& p) {
                  p.point.stiffness = 1e4;
@@ -98,7 +103,8 @@ INSTANTIATE_TEST_SUITE_P(
                  p.point.inertial_number = 0.5;
                  p.system.dt_fraction = 0.05;
                  long_window(p);
-               }}),
+               },
+               RunStatus::unstable, "validity bound overlap_limit 0.5"}),
     [](const ::testing::TestParamInfo<Corner>& info) { return std::string(info.param.name); });
 
 }  // namespace
