@@ -56,7 +56,7 @@ TEST(SimulateCommand, HelpListsEveryFlagWithItsDefault) {
 
 TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
   const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S",
-                                "100", "--I", "0.05", "--transient-strain", "0.2", "--min-strain",
+                                "100", "--I", "0.05", "--transient-strain", "0.2", "--max-transient-strain", "0", "--min-strain",
                                 "0.3", "--max-strain", "0.6", "--sample-strain", "0.01", "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   const nlohmann::json json = nlohmann::json::parse(result.standard_output);

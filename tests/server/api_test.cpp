@@ -20,7 +20,8 @@ using nlohmann::json;
 // A tiny campaign: two cheap runs.
 const char* kSweep = R"({"name": "tiny", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
-  "convergence": {"transient_strain": 0.2, "min_strain": 0.3, "max_strain": 0.6, "rel_tol": 0}})";
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                  "rel_tol": 0}})";
 
 class ApiTest : public ::testing::Test {
  protected:
