@@ -80,8 +80,9 @@ SteadyVerdict check_steady_state(const TransientWindow& w) {
   }
   const double mean_H = block_average(w.H).mean, mean_I = block_average(w.inertial).mean;
   // H and φ wander slowly in a small cell (a correlation time comparable to the half window, which
-  // the half windows' block errors cannot see): a shift below their own spread is not a drift.
-  const double spread_H = standard_deviation(w.H), spread_phi = standard_deviation(w.phi);
+  // the half windows' block errors cannot see): a shift below their own spread about their trend
+  // is not a drift (the spread about the trend, so that a steady compaction is not hidden by itself).
+  const double spread_H = detrended_spread(w.H), spread_phi = detrended_spread(w.phi);
   for (const std::string& failed : {drift("H", w.H, std::max(1e-3 * mean_H, spread_H)),
                                     drift("phi", w.phi, std::max(1e-3, spread_phi)),
                                     drift("slip_top", w.slip_top, 0.01), drift("slip_bottom", w.slip_bottom, 0.01),

@@ -41,8 +41,9 @@ struct SteadyVerdict {
 //           the spread of P_x about its least-squares line);
 //   drift:  for H, φ, slip_top, slip_bottom and I the two halves of the window agree:
 //           |x̄₁ − x̄₂| <= max(kSteadyAgreement sqrt(e₁² + e₂²), tolerance), with the tolerances
-//           H: max(1e-3 H̄, σ_H), φ: max(1e-3, σ_φ) (σ the samples' spread in the window: H and
-//           φ wander slowly, and a shift below their spread is not a drift), slip: 0.01, I: 0.01 Ī.
+//           H: max(1e-3 H̄, σ_H), φ: max(1e-3, σ_φ) (σ the samples' spread about their
+//           least-squares line in the window: H and φ wander slowly, and a shift below that
+//           spread is not a drift), slip: 0.01, I: 0.01 Ī.
 // Fewer than 8 samples is never steady.
 SteadyVerdict check_steady_state(const TransientWindow& window);
 
