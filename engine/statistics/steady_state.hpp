@@ -19,7 +19,7 @@ struct TransientWindow {
   std::span<const double> mu_top, mu_bot;  // μ at each wall
   std::span<const double> H, phi;          // gap and bulk packing fraction
   std::span<const double> slip_top, slip_bottom;
-  std::span<const double> inertial;        // measured (bulk) I
+  std::span<const double> inertial;  // measured (bulk) I
   // The grains' total x momentum at each sample, the window's duration T and the load P W: over
   // the window the walls' imbalance is exactly ΔP_x / (T P W), so a flow whose mean velocity only
   // fluctuates shows an imbalance up to ~2 sqrt(2) σ(P_x) / (T P W) (large at high I, where a

@@ -11,7 +11,8 @@ namespace granular::engine::statistics {
 namespace {
 
 // x_t = mean + drift·t/n + white noise of amplitude sigma.
-std::vector<double> series(std::size_t n, double mean, double sigma, double drift, std::uint64_t seed) {
+std::vector<double> series(std::size_t n, double mean, double sigma, double drift,
+                           std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   std::vector<double> x(n);
@@ -23,12 +24,16 @@ std::vector<double> series(std::size_t n, double mean, double sigma, double drif
 // A window of 200 samples of a steady flow: μ 0.35 ± 0.05 at both walls, H 50 ± 0.05, φ 0.8,
 // slips 0.02, I 0.1 ± 0.005.
 struct Flow {
-  std::vector<double> mu_top = series(200, 0.35, 0.05, 0, 1), mu_bot = series(200, 0.35, 0.05, 0, 2);
+  std::vector<double> mu_top = series(200, 0.35, 0.05, 0, 1),
+                      mu_bot = series(200, 0.35, 0.05, 0, 2);
   std::vector<double> H = series(200, 50, 0.05, 0, 3), phi = series(200, 0.8, 0.002, 0, 4);
-  std::vector<double> slip_top = series(200, 0.02, 0.01, 0, 5), slip_bottom = series(200, 0.02, 0.01, 0, 6);
+  std::vector<double> slip_top = series(200, 0.02, 0.01, 0, 5),
+                      slip_bottom = series(200, 0.02, 0.01, 0, 6);
   std::vector<double> I = series(200, 0.1, 0.005, 0, 7);
   std::vector<double> momentum = series(200, 5000, 1, 0, 8);
-  TransientWindow window() const { return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I, momentum, 20, 40}; }
+  TransientWindow window() const {
+    return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I, momentum, 20, 40};
+  }
 };
 
 TEST(SteadyState, StationaryFlowIsSteady) {
@@ -57,9 +62,11 @@ TEST(SteadyState, AnImbalanceWithinTheMomentumFluctuationsIsSteady) {
   TransientWindow w = flow.window();
   w.duration = 10;
   EXPECT_TRUE(check_steady_state(w).steady);
-  w.momentum = std::span<const double>(flow.H);  // σ 0.05: the same imbalance is now an acceleration
+  w.momentum =
+      std::span<const double>(flow.H);  // σ 0.05: the same imbalance is now an acceleration
   EXPECT_FALSE(check_steady_state(w).steady);
-  // A momentum that trends (the flow accelerating) widens nothing: its spread about the trend is small.
+  // A momentum that trends (the flow accelerating) widens nothing: its spread about the trend is
+  // small.
   const std::vector<double> accelerating = series(200, 5000, 1, 800, 9);
   w.momentum = accelerating;
   EXPECT_FALSE(check_steady_state(w).steady);
@@ -80,7 +87,7 @@ TEST(SteadyState, EachDriftIsCaughtAndNamed) {
     std::vector<double> drifting;
   };
   const Case cases[] = {
-      {"H", &Flow::H, series(200, 50, 0.05, 0.5, 3)},      // the cell still dilating by 1 %
+      {"H", &Flow::H, series(200, 50, 0.05, 0.5, 3)},  // the cell still dilating by 1 %
       {"phi", &Flow::phi, series(200, 0.8, 0.002, -0.01, 4)},
       {"slip_top", &Flow::slip_top, series(200, 0.02, 0.01, 0.1, 5)},
       {"slip_bottom", &Flow::slip_bottom, series(200, 0.02, 0.01, 0.1, 6)},
@@ -98,9 +105,9 @@ TEST(SteadyState, EachDriftIsCaughtAndNamed) {
 TEST(SteadyState, TooFewSamplesAreNeverSteady) {
   const Flow flow;
   auto first = [](const std::vector<double>& v) { return std::span<const double>(v).first(5); };
-  const SteadyVerdict v =
-      check_steady_state({first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi), first(flow.slip_top),
-                          first(flow.slip_bottom), first(flow.I), first(flow.momentum), 0.5, 40});
+  const SteadyVerdict v = check_steady_state(
+      {first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi), first(flow.slip_top),
+       first(flow.slip_bottom), first(flow.I), first(flow.momentum), 0.5, 40});
   EXPECT_FALSE(v.steady);
   EXPECT_NE(v.reason.find("only 5 samples"), std::string::npos) << v.reason;
 }
