@@ -20,6 +20,7 @@ add_library(granular_engine STATIC
   simulation.cpp
   statistics/block_average.cpp
   statistics/convergence.cpp
+  statistics/steady_state.cpp
   validate.cpp)
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # -fno-math-errno: the engine never reads errno, and without it std::sqrt keeps a branch to the

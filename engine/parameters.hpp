@@ -26,10 +26,19 @@ struct SystemParameters {
   double dt_fraction = 0.02;       // dt = dt_fraction * t_c(lightest pair)
   double bulk_margin = 5.0;        // width (in d) next to each wall excluded from the bulk
   double wall_mass_ratio = 1.0;    // M_w / (sum of the masses of the top wall's grains)
+  // Validity bound of the linear contact law: a contact deeper than overlap_limit × the smaller
+  // radius ends the run (the grains are too soft for this flow). In (0, 1].
+  double overlap_limit = 0.5;
 };
 
 struct ConvergenceParameters {
-  double transient_strain = 2.0;  // discarded after the start of shear
+  // The transient lasts at least transient_strain; it ends at the first sample after that where
+  // the last transient_strain of strain is steady (walls balance, no drift of H, φ, slip and the
+  // measured I: see engine/statistics/steady_state.hpp). 0 measures from the start of shear.
+  double transient_strain = 2.0;
+  // A transient still not steady at this strain ends the run `unconverged`, naming the test that
+  // never passed. 0 turns the tests off: measuring starts at transient_strain (the old protocol).
+  double max_transient_strain = 25.0;
   double min_strain = 5.0;        // measured strain (after the transient) before stopping
   double max_strain = 50.0;       // total shear strain at which the run stops `unconverged`
   double rel_tol = 0.01;          // target relative standard error of μ; 0 runs to max_strain

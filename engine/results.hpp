@@ -36,6 +36,7 @@ struct RunResults {
   RunStatus status = RunStatus::running;
   std::string message;                // why it stopped (convergence, max_strain, instability)
   double strain = 0;                  // shear strain done, transient included
+  double measuring_start_strain = NaN();  // strain where the transient ended (NaN: never)
   std::uint64_t steps = 0;            // shear steps
   std::uint64_t preparation_steps = 0;
   double dt = 0;                      // time step in sqrt(m/P)
@@ -50,7 +51,17 @@ struct RunResults {
   // Z_backbone/dZ_backbone over the bulk grains left by rattler removal (averaged over the
   // samples that keep one), backbone_fraction the mean share of all grains they are.
   Estimate Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
-  double dEp = NaN(), dH = NaN(), dEg = NaN(), dGamma = NaN();
+  // Measured I in the lower and upper halves of the bulk: equal (within errors) in simple shear,
+  // different when the flow localizes.
+  Estimate I_lower, I_upper;
+  // δE_p and δH: standard deviations in time; their errors by blocking of the squared deviations.
+  double dEp = NaN(), dEp_err = NaN(), dH = NaN(), dH_err = NaN(), dEg = NaN(), dGamma = NaN();
+  // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
+  // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
+  double wall_imbalance = NaN(), wall_imbalance_err = NaN();
+  // Contact overlaps over the window, in radii of the smaller grain: the deepest one of any sample
+  // and the mean over every sampled contact (compare with SystemParameters::overlap_limit).
+  double overlap_max = NaN(), overlap_mean = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
   // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile.
   double slip = NaN();

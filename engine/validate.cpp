@@ -46,6 +46,8 @@ void validate(const RunParameters& p) {
           "too few for this height: the cell must be at least 4 d_max wide (raise grains or lower height)");
 
   const ConvergenceParameters& c = p.convergence;
+  require(c.max_transient_strain == 0 || c.max_transient_strain >= c.transient_strain, "max_transient_strain",
+          c.max_transient_strain, "must be 0 (fixed transient) or >= transient_strain");
   require(c.max_strain > c.transient_strain, "max_strain", c.max_strain, "must be > transient_strain");
   const double sample = p.measure.sample_strain;
   require(sample <= c.max_strain - c.transient_strain, "sample_strain", sample,

@@ -224,6 +224,13 @@ END;
 ALTER TABLE runs ADD COLUMN live_mu REAL;
 ALTER TABLE runs ADD COLUMN live_mu_err REAL;
 )sql"},
+    // Runs of older engines measured from transient_strain on: max_transient_strain 0 says so
+    // (complete_columns would give them the new default). The new statistics' columns are
+    // completed from the statistics table.
+    {8, "steady state before measuring (engine 4): max_transient_strain and overlap_limit of older runs", R"sql(
+ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
+ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

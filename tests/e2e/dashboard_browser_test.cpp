@@ -39,7 +39,7 @@ constexpr const char* kSweep = R"({
   "name": "browser-test",
   "grid": {"S": [100, 1000], "I": {"logspace": [0.005, 0.2], "count": 5}, "mu_p": [0.4]},
   "system": {"grains": 150, "height": 12, "seed": 5},
-  "convergence": {"transient_strain": 0.5, "min_strain": 1, "max_strain": 5, "rel_tol": 0.001},
+  "convergence": {"transient_strain": 0.5, "max_transient_strain": 0, "min_strain": 1, "max_strain": 5, "rel_tol": 0.001},
   "measure": {"sample_strain": 0.01, "gamma_pdf": true}
 })";
 constexpr const char* kToken = "browser-test-token";

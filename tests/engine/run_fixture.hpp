@@ -19,6 +19,9 @@ inline RunParameters small_run(double friction = 0.4) {
   p.system.height = 6;
   p.system.bulk_margin = 1.5;
   p.convergence.transient_strain = 0.1;
+  // A fixed transient: these cells are too small and short for the steady-state tests (a window
+  // of 5 samples); steady_state_test.cpp and simulation_test.cpp test those.
+  p.convergence.max_transient_strain = 0;
   p.convergence.min_strain = 0.1;
   p.convergence.max_strain = 0.3;
   p.convergence.rel_tol = 0.01;

@@ -64,10 +64,12 @@ TEST(ParameterFields, RangeRulesSpeakTheBounds) {
 }
 
 TEST(ParameterFields, TheIdentityTextOfTheDefaultsIsUnchanged) {
-  // Run ids already stored must stay the same: the table keeps the historic order and names.
+  // Run ids of one engine version must not move by accident: the table's order and names are the
+  // identity (this text changes only with a new field or an engine version).
   const std::string expected =
       "S=1000;I=0.01;mu_p=0.4;grains=2000;height=50;polydispersity=0.2;restitution=0.5;kt_over_kn=0.5;seed=1;"
-      "dt_fraction=0.02;bulk_margin=5;wall_mass_ratio=1;transient_strain=2;min_strain=5;rel_tol=0.01;"
+      "dt_fraction=0.02;bulk_margin=5;wall_mass_ratio=1;overlap_limit=0.5;transient_strain=2;"
+      "max_transient_strain=25;min_strain=5;rel_tol=0.01;"
       "sample_strain=0.01;gamma_pdf=1;";
   const std::string text = canonical_text(RunParameters{});
   EXPECT_EQ(text.substr(text.find(';') + 1), expected);
@@ -88,7 +90,8 @@ TEST(ParameterFields, EveryIdentityFieldChangesTheIdAndMaxStrainDoesNot) {
 TEST(ParameterFields, ACheckpointCarriesEveryField) {
   RunParameters p = small_run();
   for (const auto& field : schema::parameter_fields()) {
-    if (field.name == "max_strain" || field.name == "transient_strain") continue;  // tied by a rule
+    // Tied to others by a rule:
+    if (field.name == "max_strain" || field.name == "transient_strain" || field.name == "max_transient_strain") continue;
     nudge(field, p);
   }
   ASSERT_NO_THROW(validate(p));

@@ -14,7 +14,11 @@ engine::RunParameters run_at(double stiffness, double inertial_number, double fr
   p.point = {stiffness, inertial_number, friction};
   p.system.grains = 400;
   p.system.height = 20;
-  p.convergence = {1, 2, 20, 0.02};
+  p.convergence.transient_strain = 1;
+  p.convergence.max_transient_strain = 0;
+  p.convergence.min_strain = 2;
+  p.convergence.max_strain = 20;
+  p.convergence.rel_tol = 0.02;
   return p;
 }
 
