@@ -76,8 +76,14 @@ bool client_has(const httplib::Request& request, const std::string& tag) {
 
 // Answers 304 with no body when the client already holds `tag`; else labels the answer with it.
 // Cache-Control no-cache: a browser may keep the answer but must ask (conditionally) every time.
-bool answered_not_modified(const httplib::Request& request, httplib::Response& response, const std::string& tag) {
+// One ETag header (httplib's set_header adds another).
+void set_etag(httplib::Response& response, const std::string& tag) {
+  response.headers.erase("ETag");
   response.set_header("ETag", tag);
+}
+
+bool answered_not_modified(const httplib::Request& request, httplib::Response& response, const std::string& tag) {
+  set_etag(response, tag);
   response.set_header("Cache-Control", "no-cache");
   if (!client_has(request, tag)) return false;
   response.status = 304;
@@ -283,7 +289,7 @@ void Api::mount(httplib::Server& server) {
     if (answered_not_modified(request, response, version_tag(route.c_str(), revisions.id, revisions.revision))) return;
     auto campaign = reader().find_campaign(revisions.id);
     if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    response.set_header("ETag", version_tag(route.c_str(), campaign->id, campaign->revision));
+    set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
     send_json_text(response, campaign_json(*campaign, jobs).dump());
   }));
 
@@ -318,7 +324,7 @@ void Api::mount(httplib::Server& server) {
     const auto campaign = revisions_or_404(reader(), request.matches[1]);
     if (answered_not_modified(request, response, version_tag("runs", campaign.id, campaign.revision))) return;
     auto body = runs_body_of(campaign);
-    response.set_header("ETag", version_tag("runs", campaign.id, body.version));
+    set_etag(response, version_tag("runs", campaign.id, body.version));
     send_json_text(response, *body.value);
   }));
 
@@ -328,7 +334,7 @@ void Api::mount(httplib::Server& server) {
       const auto campaign = revisions_or_404(reader(), request.matches[1]);
       if (answered_not_modified(request, response, version_tag(route, campaign.id, campaign.results_revision))) return;
       CachedBodies bodies = analysis_of(campaign);
-      response.set_header("ETag", version_tag(route, campaign.id, bodies.version));
+      set_etag(response, version_tag(route, campaign.id, bodies.version));
       send_json_text(response, (*bodies.value).*part);
     });
   };

@@ -278,6 +278,7 @@ TEST_F(ApiReadPath, UnchangedAnswersAre304WithoutABodyAndChangesAreSeen) {
     EXPECT_EQ(again->status, 304) << route;
     EXPECT_TRUE(again->body.empty()) << route;
     EXPECT_EQ(again->get_header_value("ETag"), etags[route]) << route;
+    EXPECT_EQ(first->get_header_value_count("ETag"), 1u) << route;
     // A tag from elsewhere, or none, gets the body.
     EXPECT_EQ(get_if(base + route, "\"other\"")->status, 200) << route;
   }
