@@ -123,8 +123,9 @@ for id in 1 2; do
     scale_rows+=("| $runs | GET $url | 200 | $rps | $p50 | $p99 | $non2xx | $socket |")
     if ((non2xx > 0 || socket > 0)); then echo "http_load: $url: errors" >&2; failures=1; fi
     read -r rps p50 p99 non2xx socket requests < <(wrk_row "$url" "$etag")
-    scale_rows+=("| $runs | GET $url, If-None-Match | 304 | $rps | $p50 | $p99 | $((requests - non2xx)) not 304 | $socket |")
-    if ((non2xx != requests || socket > 0)); then echo "http_load: $url: a poll of an unchanged answer was not 304" >&2; failures=1; fi
+    # (wrk counts only status >= 400 as "Non-2xx or 3xx"; the 304 itself is checked by the API tests.)
+    scale_rows+=("| $runs | GET $url, If-None-Match | 304 | $rps | $p50 | $p99 | $non2xx | $socket |")
+    if ((non2xx > 0 || socket > 0)); then echo "http_load: $url: errors" >&2; failures=1; fi
   done
 done
 # The campaign page in headless Chromium (skipped without node and web/node_modules).
