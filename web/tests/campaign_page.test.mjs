@@ -29,11 +29,6 @@ function check(condition, what, detail = "") {
 }
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 
-async function timeUntil(page, start, predicate, limitMs = 60000) {
-  await page.waitForFunction(predicate, null, { timeout: limitMs, polling: 20 });
-  return Date.now() - start;
-}
-
 async function followCampaign(context, id) {
   const page = await context.newPage();
   const errors = [];
@@ -44,27 +39,49 @@ async function followCampaign(context, id) {
   // campaign's data, not plotly.min.js.
   await page.goto(`${baseUrl}/#/none`);
   await page.waitForLoadState("networkidle");
+  // Every API answer, stamped when its response arrives ("requestfinished" does not fire for a
+  // 304 without a body in Chromium, so the idle polls would go uncounted).
   const apiRequests = [];
-  page.on("requestfinished", async (request) => {
-    if (!request.url().includes("/api/")) return;
-    const response = await request.response();
-    const sizes = await request.sizes().catch(() => ({ responseBodySize: -1 }));
-    apiRequests.push({ at: Date.now(), url: request.url().replace(baseUrl, ""), status: response?.status(), bytes: sizes.responseBodySize });
+  page.on("response", (response) => {
+    if (!response.url().includes("/api/")) return;
+    const entry = { at: Date.now(), url: response.url().replace(baseUrl, ""), status: response.status(), bytes: -1 };
+    apiRequests.push(entry);
+    const declared = Number(response.headers()["content-length"] ?? 0);
+    response.body().then((body) => { entry.bytes = Math.max(body.length, declared); }, () => { entry.bytes = declared; });
   });
 
-  const start = Date.now();
-  await page.evaluate((hash) => { location.hash = hash; }, `#/campaign/${encodeURIComponent(id)}`);
-  const header = await timeUntil(page, start, () => document.querySelector("#campaign-header .progress"));
-  const total = await page.evaluate(() => Number(document.querySelector("#campaign-header .progress").dataset.total));
-  const grid = await timeUntil(page, start, `document.querySelectorAll("#grid .cell").length === ${total}`);
-  const figures = await timeUntil(page, start, () =>
-    (document.querySelector("#fig-1a .plot")?.querySelectorAll(".scatterlayer .point").length ?? 0) > 0 &&
-    (document.querySelector("#fig-3 .plot")?.querySelectorAll(".scatterlayer .point").length ?? 0) > 0);
+  // The times are taken in the page: a MutationObserver notes when the header, the full grid and
+  // the figures are in the DOM, and the first task after the next frame notes when they were
+  // painted. (A waitForFunction poll runs on the page's main thread too, so it would report
+  // the end of whatever long task follows the paint, not the paint.)
+  await page.evaluate((hash) => {
+    const start = performance.now();
+    const marks = (window.__paintMarks = {});
+    const painted = (name) => requestAnimationFrame(() => setTimeout(() => { marks[name] = performance.now() - start; }, 0));
+    const seen = new Set();
+    const observer = new MutationObserver(() => {
+      const progress = document.querySelector("#campaign-header .progress");
+      if (progress && !seen.has("header")) { seen.add("header"); painted("header"); }
+      const cells = Number(progress?.dataset.total ?? -1);
+      if (cells > 0 && !seen.has("grid") && document.querySelectorAll("#grid .cell").length === cells) { seen.add("grid"); painted("grid"); }
+      const points = (id) => document.querySelector(`${id} .plot`)?.querySelectorAll(".scatterlayer .point").length ?? 0;
+      if (!seen.has("figures") && points("#fig-1a") > 0 && points("#fig-3") > 0) { seen.add("figures"); painted("figures"); }
+      if (seen.size === 3) observer.disconnect();
+    });
+    observer.observe(document.body, { subtree: true, childList: true, attributes: true });
+    location.hash = hash;
+  }, `#/campaign/${encodeURIComponent(id)}`);
+  await page.waitForFunction(() => window.__paintMarks?.figures !== undefined, null, { timeout: 60000, polling: 100 });
+  const { header, grid, figures, cells } = await page.evaluate(() => ({
+    ...Object.fromEntries(Object.entries(window.__paintMarks).map(([k, v]) => [k, Math.round(v)])),
+    cells: Number(document.querySelector("#campaign-header .progress").dataset.total),
+  }));
   // (The warm-up page's list poll is not the campaign page's.)
   const campaignUrl = `/api/campaigns/${encodeURIComponent(id)}`;
   const loaded = apiRequests.filter((r) => r.url.startsWith(campaignUrl));
   const loadRequests = loaded.length;
   const loadBytes = loaded.reduce((n, r) => n + Math.max(0, r.bytes), 0);
+  const total = cells;
   console.log(`# campaign ${id}: ${total} runs; header ${header} ms, grid ${grid} ms, figures ${figures} ms; ` +
     `${loadRequests} API requests, ${(loadBytes / 1e6).toFixed(2)} MB of bodies`);
   console.log(`# timing ${JSON.stringify({ campaign: id, runs: total, header_ms: header, grid_ms: grid, figures_ms: figures, requests: loadRequests, bytes: loadBytes })}`);

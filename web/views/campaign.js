@@ -87,6 +87,7 @@ export function createCampaignView(root, campaignId) {
   let latest = { runs: [], fits: null, crossovers: null, gammaPdfs: {}, notes: {} };
 
   let lastHeader = "";
+  let disposed = false; // set on navigation: a drawing in progress stops at its next figure
 
   function renderHeader(campaign) {
     const text = JSON.stringify(campaign);
@@ -117,7 +118,14 @@ export function createCampaignView(root, campaignId) {
       const rows = byMuP.get(muP);
       const Ss = [...new Set(rows.map((r) => r.S))].sort((a, b) => a - b);
       const Is = [...new Set(rows.map((r) => r.I_target))].sort((a, b) => a - b);
-      const cell = (S, I) => rows.filter((r) => r.S === S && r.I_target === I).map((r) => {
+      // One pass over the runs of this μp (a filter per cell would be quadratic in the runs).
+      const atCell = new Map();
+      for (const r of rows) {
+        const key = `${r.S}|${r.I_target}`;
+        if (!atCell.has(key)) atCell.set(key, []);
+        atCell.get(key).push(r);
+      }
+      const cell = (S, I) => (atCell.get(`${S}|${I}`) ?? []).map((r) => {
         const label = isNumber(r.mu) && fig.hasStatistics(r) ? plain(r.mu, 3) : r.status?.[0]?.toUpperCase() ?? "?";
         return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
           style="background:${statusColour(r.status)}" title="run ${escapeHtml(r.run_id)}: ${escapeHtml(r.status)}, S=${plain(S)}, I=${plain(I)}, μ=${withError(r.mu, r.mu_err)}">${escapeHtml(label)}</a>`;
@@ -141,8 +149,14 @@ export function createCampaignView(root, campaignId) {
       `<span class="muted sep">open symbol = unconverged run · click a point to open its run</span>`;
   }
 
-  function renderFigures(data, notes) {
-    for (const [id, , , build] of FIGURES) drawFigure(root.querySelector(`#${id}`), build(data));
+  // One figure per task with a paint in between: Plotly takes tens to hundreds of milliseconds
+  // per figure for hundreds of runs, and the page (grid, buttons) stays responsive meanwhile.
+  async function renderFigures(data, notes) {
+    for (const [id, , , build] of FIGURES) {
+      await nextPaint();
+      if (disposed) return;
+      drawFigure(root.querySelector(`#${id}`), build(data));
+    }
     const container = root.querySelector("#figures-5");
     for (const muP of data.allMuP) {
       const id = `fig-5-${String(muP).replace(/[^0-9a-z]/gi, "_")}`;
@@ -150,6 +164,8 @@ export function createCampaignView(root, campaignId) {
         container.insertAdjacentHTML("beforeend", card(id, `Fig. 5 · crossovers in the (S, I) plane, μp = ${plain(muP)}`,
           "Each line with its power-law fit I ∝ S^exponent (the paper, frictionless: isostatic S^−1.7, δE_k = δE_p at S^−1)."));
       }
+      await nextPaint();
+      if (disposed) return;
       const figure = fig.figCrossovers(data, muP);
       if (notes.crossovers) figure.notes = [notes.crossovers, ...(figure.notes ?? [])];
       drawFigure(container.querySelector(`#${id}`), figure);
@@ -199,10 +215,16 @@ export function createCampaignView(root, campaignId) {
     const wantResults = drawnResultsRevision !== campaign.results_revision;
     if (!wantRuns && !wantResults) return;
     const ask = (want, path) => (want ? api.getIfChanged(`${base}/${path}`) : Promise.resolve(null));
-    const [runs, fits, crossovers, gammaPdfs] = await Promise.allSettled([
-      ask(wantRuns, "runs"), ask(wantResults, "fits"), ask(wantResults, "crossovers"), ask(wantResults, "gamma_pdfs")]);
-    if (runs.status === "rejected") throw runs.reason;
-    if (runs.value) latest.runs = runs.value.value;
+    // All four asked for at once; the grid is drawn (and painted) from /runs alone, without
+    // waiting for the analysis answers, which are usually the slow ones.
+    const results = Promise.allSettled([ask(wantResults, "fits"), ask(wantResults, "crossovers"), ask(wantResults, "gamma_pdfs")]);
+    const runs = await ask(wantRuns, "runs");
+    if (runs) latest.runs = runs.value;
+    if (wantRuns) {
+      renderGrid(latest.runs);
+      await nextPaint();
+    }
+    const [fits, crossovers, gammaPdfs] = await results;
     let resultsComplete = true;
     if (wantResults) {
       const take = (settled, what) => {
@@ -216,16 +238,34 @@ export function createCampaignView(root, campaignId) {
       latest = { ...latest, fits: f.value, crossovers: c.value, gammaPdfs: g.value?.gamma_pdfs ?? {},
         notes: { fits: f.note || g.note, crossovers: c.note } };
     }
-    drawnRevision = campaign.revision;
-    if (resultsComplete) drawnResultsRevision = campaign.results_revision;
     const histograms = latest.gammaPdfs;
     const withHistograms = latest.runs.map((r) => (histograms[r.run_id] ? { ...r, gamma_pdf: histograms[r.run_id] } : r));
     const data = fig.campaignData(withHistograms, latest.fits, latest.crossovers);
-    renderGrid(latest.runs);
     renderStiffnessLegend(data);
     renderFits(data);
-    renderFigures(data, latest.notes);
+    await renderFigures(data, latest.notes);
+    if (disposed) return;
+    drawnRevision = campaign.revision;
+    if (resultsComplete) drawnResultsRevision = campaign.results_revision;
   }
 
-  return { refresh, dispose() {} };
+  return {
+    refresh,
+    dispose() {
+      disposed = true;
+    },
+  };
+}
+
+// Resolves once the browser has had the chance to paint what is in the DOM now (the frame after
+// this one); the timeout keeps a background tab, where frames do not come, from stalling.
+function nextPaint() {
+  return new Promise((resolve) => {
+    const done = () => setTimeout(resolve, 0);
+    const fallback = setTimeout(done, 100);
+    requestAnimationFrame(() => {
+      clearTimeout(fallback);
+      done();
+    });
+  });
 }
