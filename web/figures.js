@@ -167,7 +167,8 @@ function seriesTrace(name, x, y, err, symbol, colours) {
     showlegend: false,
     x,
     y,
-    error_y: { type: "data", array: err.map((e) => (isNumber(e) ? e : 0)), visible: true, thickness: 1, width: 3 },
+    // error_y.color is explicit: Plotly defaults it to marker.color, here one colour per point, which it rejects.
+    error_y: { type: "data", array: err.map((e) => (isNumber(e) ? e : 0)), visible: true, thickness: 1, width: 3, color: "#555" },
     marker: { color: colours, size: 9, symbol, line: { color: "#333", width: 0.5 } },
     hovertemplate: "x=%{x:.4g}<br>y=%{y:.4g}<extra>" + name + "</extra>",
   };
