@@ -45,12 +45,14 @@ TEST(SlowCampaignPageBrowser, A720RunCampaignPaintsAndItsIdlePollIsOne304) {
   const int port = 20000 + getpid() % 20000;
   pid_t server = e2e_process::spawn({"serve", "--db", db, "--port", std::to_string(port), "--jobs", "0", "--token", kToken},
                                     (dir / "serve.out").string(), (dir / "serve.err").string());
-  httplib::Client client("127.0.0.1", port);
   bool healthy = false;
-  for (int k = 0; k < 150 && !healthy; ++k) {
-    auto answer = client.Get("/api/health");
-    healthy = answer && answer->status == 200;
-    if (!healthy) std::this_thread::sleep_for(200ms);
+  {
+    httplib::Client client("127.0.0.1", port);
+    for (int k = 0; k < 150 && !healthy; ++k) {
+      auto answer = client.Get("/api/health");
+      healthy = answer && answer->status == 200;
+      if (!healthy) std::this_thread::sleep_for(200ms);
+    }
   }
   ASSERT_TRUE(healthy) << e2e_process::slurp(dir / "serve.err");
 
