@@ -97,6 +97,10 @@ async function followCampaign(context, id) {
   const polls = Math.ceil(idleMs / POLL_MS);
   check(idle.length >= 1 && idle.length <= polls, `campaign ${id}: an idle poll is one request`,
     `${idle.length} requests in ${idleMs} ms (≤ ${polls} polls)`);
+  // One request per poll: consecutive idle requests are a poll period apart, never two in one.
+  const gaps = idle.slice(1).map((r, k) => r.at - idle[k].at);
+  check(gaps.every((gap) => gap >= POLL_MS * 0.75), `campaign ${id}: each idle poll makes a single request`,
+    `gaps ${gaps.join(", ")} ms`);
   check(idle.every((r) => r.url === campaignUrl && r.status === 304 && r.bytes === 0),
     `campaign ${id}: every idle request is the campaign's 304 without a body`,
     idle.map((r) => `${r.url} ${r.status} ${r.bytes} B`).join(", "));
