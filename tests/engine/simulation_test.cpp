@@ -121,14 +121,16 @@ TEST(Simulation, MeasuringStartsOnceTheTransientIsSteady) {
   p.measure.sample_strain = 0.01;
   p.measure.gamma_pdf = false;
   p.convergence.transient_strain = 0.5;  // a window of 50 samples
-  p.convergence.max_transient_strain = 4;
-  p.convergence.max_strain = 4.5;
+  // The strain it takes depends on the realization (Release and sanitizer builds differ in the
+  // last bits, so they shear different realizations): allow 10.
+  p.convergence.max_transient_strain = 10;
+  p.convergence.max_strain = 10.5;
   Simulation simulation(p);
   run_to_end(simulation);
   const RunResults r = simulation.results();
   ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
   EXPECT_GE(r.measuring_start_strain, 0.5);
-  EXPECT_LE(r.measuring_start_strain, 4.0 + p.measure.sample_strain);
+  EXPECT_LE(r.measuring_start_strain, 10.0 + p.measure.sample_strain);
   // Samples of the statistics = those after the start of measuring.
   EXPECT_TRUE(std::isfinite(r.mu.mean));
   EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
