@@ -1,5 +1,8 @@
 #include "engine/cost.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "engine/dynamics/cell_builder.hpp"
 
 namespace granular::engine {
@@ -12,5 +15,7 @@ double steps_per_strain(const RunParameters& parameters) {
 double shear_particle_steps(const RunParameters& parameters, double strain) {
   return parameters.system.grains * strain * steps_per_strain(parameters);
 }
+
+double preparation_wall_speed(double stiffness) { return std::min(1.0, 0.05 * std::sqrt(stiffness)); }
 
 }  // namespace granular::engine

@@ -13,4 +13,10 @@ double steps_per_strain(const RunParameters& parameters);
 // N × strain × steps_per_strain: the particle-steps of `strain` units of shear.
 double shear_particle_steps(const RunParameters& parameters, double strain);
 
+// During preparation only, the wall's fall is braked by a drag c = P W / v_fall with the terminal
+// speed v_fall = min(1, 0.05 sqrt(S)) sqrt(P/m): an impact at v_fall overlaps by about
+// v_fall sqrt(m/k_n) <= 0.05 d, whatever S. The simulation brakes with it; the planner counts
+// the preparation's steps from it.
+double preparation_wall_speed(double stiffness);
+
 }  // namespace granular::engine

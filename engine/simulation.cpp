@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "engine/checkpoint/archive.hpp"
+#include "engine/cost.hpp"
 #include "engine/checkpoint/system_fields.hpp"
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/coarse_pairs.hpp"
@@ -46,10 +47,6 @@ constexpr double kRestLoadTolerance = 1e-3;
 constexpr double kRestCheckTime = 0.5;
 // Preparation gives up waiting for rest after this time and shears what it has.
 constexpr double kMaxPreparationTime = 2000.0;
-// During preparation only, the wall's fall is braked by a drag c = P W / v_fall with the terminal
-// speed v_fall = min(1, 0.05 sqrt(S)) sqrt(P/m): an impact at v_fall overlaps by about
-// v_fall sqrt(m/k_n) <= 0.05 d, whatever S.
-double preparation_wall_speed(double stiffness) { return std::min(1.0, 0.05 * std::sqrt(stiffness)); }
 // The state is scanned for NaN, escaped grains and a runaway wall every kScanSteps steps.
 constexpr std::uint64_t kScanSteps = 64;
 // Bin width (in d) of the velocity profile u(y).

@@ -15,10 +15,6 @@
 namespace granular::sweeps {
 namespace {
 
-// The preparation's fall speed (engine/simulation.cpp, preparation_wall_speed): the wall is
-// braked to a terminal speed min(1, 0.05 sqrt(S)) so that soft packings are not rammed.
-double preparation_fall_speed(double stiffness) { return std::min(1.0, 0.05 * std::sqrt(stiffness)); }
-
 double expected_strain(const engine::RunParameters& run, const CostCalibration& calibration) {
   const auto& c = run.convergence;
   if (c.rel_tol <= 0) return c.max_strain;
@@ -40,7 +36,7 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
   e.shear_particle_steps = engine::shear_particle_steps(run, e.strain);
   // t_prep = (time per unit height) · H / v_fall(S), in steps of dt
   const double preparation_time =
-      calibration.preparation_time_per_height * run.system.height / preparation_fall_speed(run.point.stiffness);
+      calibration.preparation_time_per_height * run.system.height / engine::preparation_wall_speed(run.point.stiffness);
   e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
   e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
   const double rate = run.point.friction > 0 ? calibration.frictional_rate : calibration.frictionless_rate;
