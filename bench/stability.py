@@ -74,7 +74,7 @@ FINITE_KEYS = ("mu", "mu_err", "phi", "Z", "H", "I", "wall_pressure_ratio", "ene
 
 
 def judge(flags, returncode, result, timed_out):
-    """(verdict, detail): 'stable', 'unstable' (a clean stop), or 'FAIL' (what went wrong)."""
+    """(verdict, detail): 'stable', 'unstable' / 'overlap_bound' (a clean stop), or 'FAIL' (what went wrong)."""
     if timed_out:
         return "FAIL", "hang: timeout"
     if returncode == 2:
@@ -88,6 +88,13 @@ def judge(flags, returncode, result, timed_out):
         if not result.get("message"):
             return "FAIL", "unstable without a message"
         return "unstable", result["message"]
+    if status == "overlap_bound":
+        # The contact law's validity bound: a physical stop with exit 0 and a message naming it.
+        if returncode != 0:
+            return "FAIL", f"overlap_bound but exit {returncode}"
+        if "validity bound" not in result.get("message", ""):
+            return "FAIL", "overlap_bound without a message naming the bound"
+        return "overlap_bound", result["message"]
     if returncode != 0:
         return "FAIL", f"status {status} but exit {returncode}"
     missing = [k for k in FINITE_KEYS if not isinstance(result.get(k), (int, float)) or not math.isfinite(result[k])]

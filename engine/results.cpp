@@ -8,6 +8,7 @@ const char* to_string(RunStatus status) {
     case RunStatus::converged: return "converged";
     case RunStatus::unconverged: return "unconverged";
     case RunStatus::unstable: return "unstable";
+    case RunStatus::overlap_bound: return "overlap_bound";
   }
   return "unknown";
 }

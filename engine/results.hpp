@@ -9,7 +9,11 @@
 
 namespace granular::engine {
 
-enum class RunStatus { running, converged, unconverged, unstable };
+// unstable: the integration broke down (NaN/inf, a grain through a wall, the wall running away).
+// overlap_bound: a contact went past the linear law's validity bound (SystemParameters::
+// overlap_limit): the physics left the model's range, the statistics measured before are kept.
+// (Appended last: a checkpoint stores the status as its number.)
+enum class RunStatus { running, converged, unconverged, unstable, overlap_bound };
 const char* to_string(RunStatus status);
 
 enum class Phase { preparing, transient, measuring, finished };

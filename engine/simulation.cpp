@@ -203,8 +203,8 @@ struct Simulation::State {
     return {parameters.point.stiffness, strain, built_height};
   }
 
-  void fail(std::string why) {
-    status = RunStatus::unstable;
+  void fail(std::string why, RunStatus how = RunStatus::unstable) {
+    status = how;
     phase = Phase::finished;
     message = std::move(why);
   }
@@ -228,7 +228,8 @@ struct Simulation::State {
       // Work of the top wall on the grains, at its full-step velocity (see energy_ledger.hpp).
       wall_work -= (system.top.force_x * system.top.vx + system.top.force_y * system.top.vy) * system.constants.dt;
     }
-    if (totals.worst_overlap_excess > 0) return fail(overlap_message(system, stability_context()));
+    if (totals.worst_overlap_excess > 0)
+      return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
     if (steps % kScanSteps == 0) {
       if (auto problem = find_instability(system, stability_context())) fail(*problem);
     }
@@ -770,7 +771,9 @@ void Simulation::extend(double max_strain) {
   raised.convergence.max_strain = std::max(max_strain, s.parameters.convergence.max_strain);
   validate(raised);
   s.parameters = raised;
-  if (s.phase == Phase::finished && s.status != RunStatus::unstable && s.strain < raised.convergence.max_strain) {
+  // A run stopped by an instability or the overlap bound would stop again at once: it stays.
+  const bool stopped = s.status == RunStatus::unstable || s.status == RunStatus::overlap_bound;
+  if (s.phase == Phase::finished && !stopped && s.strain < raised.convergence.max_strain) {
     // A run that ended in its transient (nothing measured) goes on with the transient.
     s.phase = std::isnan(s.measuring_start_strain) ? Phase::transient : Phase::measuring;
     s.status = RunStatus::running;

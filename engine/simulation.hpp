@@ -48,7 +48,8 @@ class Simulation {
   Progress progress() const;
   RunResults results() const;
 
-  // Raises max_strain (and reopens a finished, non-unstable run so advance continues it).
+  // Raises max_strain (and reopens a finished run so advance continues it, unless it stopped
+  // unstable or at the overlap bound).
   void extend(double max_strain);
 
   // The complete state as a versioned, checksummed blob; restore() continues bit-identically.

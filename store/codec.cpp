@@ -64,6 +64,7 @@ engine::RunStatus result_status_from(std::string_view text) {
   if (text == "converged") return engine::RunStatus::converged;
   if (text == "unconverged") return engine::RunStatus::unconverged;
   if (text == "unstable") return engine::RunStatus::unstable;
+  if (text == "overlap_bound") return engine::RunStatus::overlap_bound;
   if (text == "running") return engine::RunStatus::running;
   throw StoreError("unknown result status '" + std::string(text) + "' in run_statistics");
 }
@@ -74,6 +75,7 @@ const char* result_status_name(engine::RunStatus status) {
     case engine::RunStatus::converged: return "converged";
     case engine::RunStatus::unconverged: return "unconverged";
     case engine::RunStatus::unstable: return "unstable";
+    case engine::RunStatus::overlap_bound: return "overlap_bound";
   }
   return "running";
 }

@@ -36,6 +36,7 @@ RunState state_of(engine::RunStatus status) {
     case engine::RunStatus::converged: return RunState::converged;
     case engine::RunStatus::unconverged: return RunState::unconverged;
     case engine::RunStatus::unstable: return RunState::unstable;
+    case engine::RunStatus::overlap_bound: return RunState::overlap_bound;
     case engine::RunStatus::running: break;
   }
   throw std::invalid_argument("finish_run: the results say the run is still running");

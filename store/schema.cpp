@@ -18,6 +18,8 @@ namespace {
 // column keeps the value exactly as bound (NaN is bound as its 8 bytes, see sqlite.hpp).
 // Timestamps are Unix milliseconds. Seeds and step counts (uint64) are stored as their int64
 // bit pattern.
+void add_overlap_bound_state(sqlite::Database& database);
+
 constexpr Migration kMigrations[] = {
     {1, "campaigns, runs, statistics, series, Γ̇ histogram, checkpoints", R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
@@ -231,7 +233,52 @@ ALTER TABLE runs ADD COLUMN live_mu_err REAL;
 ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
 ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
 )sql"},
+    // A run that crosses the overlap bound ends `overlap_bound` (engine::RunStatus), no longer
+    // `unstable`: the runs table's status CHECK is rebuilt, and engine-4 runs stored `unstable`
+    // at the bound (their message names it) are given the state the engine now reports.
+    {9, "run state overlap_bound (runs table rebuilt for its CHECK)", "", add_overlap_bound_state},
 };
+
+// SQLite cannot change a CHECK constraint in place; its documented procedure
+// (sqlite.org/lang_altertable.html#otheralter) is: the table again under a new name with the new
+// constraint, copy, drop the old one, rename, and create its indices and triggers again. The new
+// table is the file's own CREATE TABLE text with the one list changed, so every column the file
+// has (complete_columns adds some) is kept, in its order, for the `SELECT *` copy.
+void add_overlap_bound_state(sqlite::Database& database) {
+  const auto schema_text = [&](const char* sql) {
+    std::vector<std::string> texts;
+    sqlite::Statement select(database, sql);
+    while (select.step()) texts.push_back(select.text(0));
+    return texts;
+  };
+  const std::vector<std::string> table =
+      schema_text("SELECT sql FROM sqlite_master WHERE type = 'table' AND name = 'runs'");
+  const std::string old_states = "'unstable', 'failed'";
+  const std::string create = "CREATE TABLE runs (";
+  if (table.size() != 1 || table[0].rfind(create, 0) != 0 || table[0].find(old_states) == std::string::npos)
+    throw BadFileError(database.path() + ": the runs table is not the one schema 8 made; the file is damaged");
+  std::string rebuilt = table[0];
+  rebuilt.replace(rebuilt.find(old_states), old_states.size(), "'unstable', 'overlap_bound', 'failed'");
+  rebuilt.replace(0, create.size(), "CREATE TABLE runs_rebuilt (");
+  // Indices and triggers of the table (automatic indices have no SQL: the CREATE TABLE makes them).
+  const std::vector<std::string> dependents = schema_text(
+      "SELECT sql FROM sqlite_master WHERE tbl_name = 'runs' AND type IN ('index', 'trigger') AND sql IS NOT NULL");
+  database.exec(rebuilt.c_str());
+  database.exec("INSERT INTO runs_rebuilt SELECT * FROM runs");
+  database.exec("DROP TABLE runs");
+  database.exec("ALTER TABLE runs_rebuilt RENAME TO runs");
+  for (const std::string& sql : dependents) database.exec(sql.c_str());
+  database.exec(R"sql(
+UPDATE runs SET status = 'overlap_bound'
+WHERE status = 'unstable' AND message LIKE '%beyond the validity bound overlap_limit%';
+UPDATE run_statistics SET status = 'overlap_bound'
+WHERE status = 'unstable' AND message LIKE '%beyond the validity bound overlap_limit%';
+)sql");
+  sqlite::Statement check(database, "PRAGMA foreign_key_check");
+  if (check.step())
+    throw BadFileError(database.path() + ": rebuilding the runs table left a row of " + check.text(0) +
+                       " without its run; the file is damaged");
+}
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));
 
@@ -299,6 +346,23 @@ void complete_columns(sqlite::Database& database) {
   for (const auto& sql : additions) database.exec(sql.c_str());
 }
 
+// Foreign-key enforcement off for the lifetime of the guard (when `active`).
+class ForeignKeysOff {
+ public:
+  ForeignKeysOff(sqlite::Database& database, bool active) : database_(database), active_(active) {
+    if (active_) database_.exec("PRAGMA foreign_keys = OFF");
+  }
+  ~ForeignKeysOff() {
+    if (active_) sqlite3_exec(database_.handle(), "PRAGMA foreign_keys = ON", nullptr, nullptr, nullptr);
+  }
+  ForeignKeysOff(const ForeignKeysOff&) = delete;
+  ForeignKeysOff& operator=(const ForeignKeysOff&) = delete;
+
+ private:
+  sqlite::Database& database_;
+  bool active_;
+};
+
 }  // namespace
 
 void migrate(sqlite::Database& database, int target) {
@@ -314,12 +378,15 @@ void migrate(sqlite::Database& database, int target) {
   for (const Migration& step : kMigrations) {
     if (step.version <= found) continue;
     if (step.version > target) break;
+    // PRAGMA foreign_keys is a no-op inside a transaction: switched off before, on again after.
+    ForeignKeysOff foreign_keys_off(database, step.rebuild != nullptr);
     sqlite::Transaction transaction(database);
     // Read again inside the write lock: another process may have migrated meanwhile.
     const int version = read_version(database);
     refuse_newer(version);
     if (version >= step.version) continue;
     database.exec(step.sql);
+    if (step.rebuild) step.rebuild(database);
     sqlite::Statement set(database, "UPDATE schema_version SET version = ?1");
     set.bind_all(step.version).run();
     transaction.commit();

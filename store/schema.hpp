@@ -11,7 +11,11 @@ namespace granular::store::schema {
 struct Migration {
   int version;          // the version the file has after this step
   const char* summary;  // what it adds, for the error messages and the log
-  const char* sql;      // fixed SQL text
+  const char* sql;      // fixed SQL text (may be empty when `rebuild` does the work)
+  // A step that must read the file's own schema first (a table rebuilt with the columns it has,
+  // which complete_columns may have added): run after `sql`, in the same transaction, with
+  // foreign-key enforcement off (a DROP TABLE would otherwise cascade to the dependent rows).
+  void (*rebuild)(sqlite::Database&) = nullptr;
 };
 
 // All steps, by version 1, 2, ... in order.

@@ -20,7 +20,7 @@ CampaignStatus campaign_status_from(std::string_view text) {
   throw StoreError("unknown campaign status '" + std::string(text) + "'");
 }
 
-// id, name, definition, status, created, updated, the seven progress counts, the two revisions.
+// id, name, definition, status, created, updated, the eight progress counts, the two revisions.
 constexpr const char* kCampaignSelect = R"sql(
 SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        count(r.run_id),
@@ -30,6 +30,7 @@ SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        coalesce(sum(r.status = 'unconverged'), 0),
        coalesce(sum(r.status IN ('unstable', 'failed')), 0),
        coalesce(sum(r.status = 'cancelled'), 0),
+       coalesce(sum(r.status = 'overlap_bound'), 0),
        c.revision, c.results_revision
 FROM campaigns c
 LEFT JOIN campaign_runs cr ON cr.campaign_id = c.id
@@ -45,9 +46,9 @@ Campaign read_campaign(const sqlite::Statement& row) {
   campaign.created_ms = row.integer(4);
   campaign.updated_ms = row.integer(5);
   auto count = [&](int column) { return static_cast<int>(row.integer(column)); };
-  campaign.progress = {count(6), count(7), count(8), count(9), count(10), count(11), count(12)};
-  campaign.revision = row.integer(13);
-  campaign.results_revision = row.integer(14);
+  campaign.progress = {count(6), count(7), count(8), count(9), count(10), count(11), count(12), count(13)};
+  campaign.revision = row.integer(14);
+  campaign.results_revision = row.integer(15);
   return campaign;
 }
 

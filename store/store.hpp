@@ -43,8 +43,10 @@ namespace granular::store {
 // ---------------------------------------------------------------------------------------------
 // Values.
 
-// The life of a run in the store. Terminal: converged, unconverged, unstable, failed, cancelled.
-enum class RunState { pending, running, converged, unconverged, unstable, failed, cancelled };
+// The life of a run in the store. Terminal: converged, unconverged, unstable, overlap_bound
+// (engine::RunStatus::overlap_bound: a physical validity bound, statistics kept, not retried),
+// failed, cancelled.
+enum class RunState { pending, running, converged, unconverged, unstable, overlap_bound, failed, cancelled };
 const char* to_string(RunState state);
 RunState run_state_from_string(std::string_view text);  // throws StoreError on an unknown name
 bool is_terminal(RunState state);
@@ -52,9 +54,11 @@ bool is_terminal(RunState state);
 enum class CampaignStatus { active, cancelled, done };
 const char* to_string(CampaignStatus status);
 
-// Counts of a campaign's runs by state. done = converged; failed = unstable + failed.
+// Counts of a campaign's runs by state. done = converged; failed = unstable + failed;
+// overlap_bound on its own (finished at the validity bound, not a failure).
 struct CampaignProgress {
   int total = 0, pending = 0, running = 0, done = 0, unconverged = 0, failed = 0, cancelled = 0;
+  int overlap_bound = 0;
 };
 
 struct Campaign {
@@ -255,7 +259,8 @@ class Store {
   // becomes active. Returns the runs reopened. NotFoundError for an unknown id; StoreError if
   // max_strain is not a positive finite number.
   int extend_campaign(std::int64_t id, double max_strain);
-  // Makes the campaign's unstable and failed runs pending again (retry only when asked).
+  // Makes the campaign's unstable and failed runs pending again (retry only when asked). Runs at
+  // the overlap bound stay: the same run would cross it again (it is the physics, not a fault).
   int retry_failed_runs(std::int64_t id);
 
   // --- runs ----------------------------------------------------------------------------------

@@ -20,6 +20,7 @@ const char* to_string(RunState state) {
     case RunState::converged: return "converged";
     case RunState::unconverged: return "unconverged";
     case RunState::unstable: return "unstable";
+    case RunState::overlap_bound: return "overlap_bound";
     case RunState::failed: return "failed";
     case RunState::cancelled: return "cancelled";
   }
@@ -28,11 +29,12 @@ const char* to_string(RunState state) {
 
 RunState run_state_from_string(std::string_view text) {
   for (RunState state : {RunState::pending, RunState::running, RunState::converged,
-                         RunState::unconverged, RunState::unstable, RunState::failed,
-                         RunState::cancelled})
+                         RunState::unconverged, RunState::unstable, RunState::overlap_bound,
+                         RunState::failed, RunState::cancelled})
     if (text == to_string(state)) return state;
   throw StoreError("unknown run state '" + std::string(text) +
-                   "' (pending, running, converged, unconverged, unstable, failed, cancelled)");
+                   "' (pending, running, converged, unconverged, unstable, overlap_bound, failed, "
+                   "cancelled)");
 }
 
 bool is_terminal(RunState state) {

@@ -6,6 +6,7 @@ add_library(granular_sweeps STATIC
   analysis/least_squares.cpp
   analysis/observations.cpp
   analysis/power_laws.cpp
+  analysis/simple_shear.cpp
   campaign_runner.cpp
   cost.cpp
   plan.cpp

@@ -9,7 +9,8 @@ RunState plan_state(store::RunState state) {
     case store::RunState::pending:
     case store::RunState::running: return RunState::pending;  // running: left by a dead process
     case store::RunState::converged:
-    case store::RunState::unconverged: return RunState::finished;
+    case store::RunState::unconverged:
+    case store::RunState::overlap_bound: return RunState::finished;  // physics: not retried
     case store::RunState::unstable:
     case store::RunState::failed: return RunState::failed;
     case store::RunState::cancelled: return RunState::cancelled;

@@ -51,12 +51,14 @@ granular_test_suite(sweeps granular_sweeps
   analysis_gamma_pdf_test.cpp
   analysis_insufficient_test.cpp
   analysis_power_law_test.cpp
+  analysis_simple_shear_test.cpp
   cost_test.cpp
   plan_test.cpp
   sweep_spec_test.cpp
   thread_pool_runner_test.cpp)
 
 granular_test_suite(server granular_server
+  api_exclusions_test.cpp
   api_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp

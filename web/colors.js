@@ -30,6 +30,7 @@ export const STATUS_COLOURS = {
   unconverged: "#e0a526",
   failed: "#d64541",
   unstable: "#d64541",
+  overlap_bound: "#9b59b6", // stopped at the contact law's validity bound: physics, not a failure
   cancelled: "#8a8f96",
 };
 

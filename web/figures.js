@@ -3,8 +3,9 @@
 import { stiffnessColour, frictionSymbol, CROSSOVER_STYLE } from "./colors.js";
 import { isNumber, withError, plain } from "./format.js";
 
-// Runs with statistics: "converged" is the store's name for "done".
-const FINISHED = new Set(["done", "converged", "unconverged"]);
+// Runs with statistics: "converged" is the store's name for "done"; "overlap_bound" stopped at the
+// contact law's validity bound and keeps what it measured before.
+const FINISHED = new Set(["done", "converged", "unconverged", "overlap_bound"]);
 
 export function hasStatistics(run) {
   return FINISHED.has(run.status);
@@ -18,7 +19,28 @@ export function campaignData(runs, fits, crossovers) {
   const allMuP = [...new Set(runs.map((r) => r.mu_p))].sort((a, b) => a - b);
   const fitsByMuP = new Map((fits?.by_mu_p ?? []).map((f) => [f.mu_p, f]));
   const crossoversByMuP = new Map((crossovers?.by_mu_p ?? []).map((c) => [c.mu_p, c]));
-  return { runs, finished, allS, allMuP, fitsByMuP, crossoversByMuP };
+  // The finished runs the fits and crossovers left out (not simple shear, or no statistics).
+  const excludedRuns = fits?.excluded ?? crossovers?.excluded ?? [];
+  const excluded = new Map(excludedRuns.map((e) => [e.run_id, e]));
+  return { runs, finished, allS, allMuP, fitsByMuP, crossoversByMuP, excluded, excludedRuns };
+}
+
+// The lines of Fig. 5 that were not found or not fitted, with the server's reasons, per μp:
+// [{muP, label, shape, reason, missing: [{S, reason}]}].
+export function linesNotFound(data) {
+  const out = [];
+  for (const muP of data.allMuP) {
+    for (const line of data.crossoversByMuP.get(muP)?.lines ?? []) {
+      const found = (line.points ?? []).length > 0;
+      const fitted = usable(line.fit);
+      if (found && fitted) continue;
+      const label = CROSSOVER_STYLE[line.name]?.label ?? line.name;
+      const reason = !found ? line.not_found_reason || "no sign change on the grid"
+        : line.not_found_reason || `found (${line.points.length} point${line.points.length === 1 ? "" : "s"}) but no power law${why(line.fit)}`;
+      out.push({ muP, label, shape: line.shape, reason, runs: line.runs, missing: line.missing ?? [] });
+    }
+  }
+  return out;
 }
 
 function measuredI(run) {
@@ -57,10 +79,13 @@ function runTrace(data, muP, S, rows, y, yErr, extra = {}) {
       color: colour,
       size: 8,
       symbol: rows.map((r) => (r.status === "unconverged" ? `${symbol}-open` : symbol)),
+      // Faded: left out of the fits (listed under "Left out of the fits" with the reason).
+      opacity: rows.map((r) => (data.excluded?.has(r.run_id) ? 0.25 : 1)),
       line: { color: colour, width: 1.5 },
     },
     customdata: rows.map((r) => r.run_id),
-    text: rows.map((r) => `run ${r.run_id} · ${r.status}<br>S=${plain(r.S)} I=${plain(measuredI(r))} ${muPLabel(r.mu_p)}`),
+    text: rows.map((r) => `run ${r.run_id} · ${r.status}<br>S=${plain(r.S)} I=${plain(measuredI(r))} ${muPLabel(r.mu_p)}` +
+      (data.excluded?.has(r.run_id) ? `<br>left out of the fits: ${data.excluded.get(r.run_id).rule}` : "")),
     hovertemplate: "%{text}<br>y=%{y:.4g}<extra></extra>",
   };
 }

@@ -1,10 +1,11 @@
-// A campaign's progress as a stacked bar (done, unconverged, failed, running, pending) with counts.
+// A campaign's progress as a stacked bar (done, unconverged, overlap_bound, failed, running,
+// pending) with counts.
 import { statusColour } from "./colors.js";
 
-const ORDER = ["done", "unconverged", "failed", "cancelled", "running", "pending"];
+const ORDER = ["done", "unconverged", "overlap_bound", "failed", "cancelled", "running", "pending"];
 
 export function finishedCount(progress) {
-  return (progress?.done ?? 0) + (progress?.unconverged ?? 0) + (progress?.failed ?? 0);
+  return (progress?.done ?? 0) + (progress?.unconverged ?? 0) + (progress?.overlap_bound ?? 0) + (progress?.failed ?? 0);
 }
 
 export function progressBar(progress) {
@@ -13,8 +14,8 @@ export function progressBar(progress) {
   const segments = ORDER.filter((k) => (p[k] ?? 0) > 0)
     .map((k) => `<span class="seg seg-${k}" style="width:${(100 * p[k]) / Math.max(total, 1)}%;background:${statusColour(k)}" title="${k}: ${p[k]}"></span>`)
     .join("");
-  // "cancelled" is listed only when the server counts it.
-  const counts = ORDER.filter((k) => k !== "cancelled" || p.cancelled !== undefined).map((k) => `<span class="count count-${k}"><i style="background:${statusColour(k)}"></i>${k} <b>${p[k] ?? 0}</b></span>`).join("");
+  // "cancelled" and "overlap_bound" are listed only when the server counts them.
+  const counts = ORDER.filter((k) => (k !== "cancelled" && k !== "overlap_bound") || p[k] !== undefined).map((k) => `<span class="count count-${k}"><i style="background:${statusColour(k)}"></i>${k} <b>${p[k] ?? 0}</b></span>`).join("");
   const data = ["total", ...ORDER].map((k) => `data-${k}="${p[k] ?? 0}"`).join(" ");
   const percent = total ? Math.round((100 * finishedCount(p)) / total) : 0;
   return `<div class="progress" ${data}>

@@ -4,7 +4,8 @@
 // Resume: running the same file again continues the campaign (finished runs are kept,
 // interrupted ones continue from their last checkpoint). SIGINT/SIGTERM: every running run
 // checkpoints and is given back, then the command exits 0 ("interrupted; run again to resume").
-// Exit codes: 0 ok (or cleanly interrupted), 1 a run failed or ended unstable, 2 bad input.
+// Exit codes: 0 ok (or cleanly interrupted; overlap_bound is a finished run), 1 a run failed or
+// ended unstable, 2 bad input.
 #include <unistd.h>
 
 #include <algorithm>
@@ -171,7 +172,7 @@ class DisplayingRunner : public sweeps::Runner {
 };
 
 void print_summary(const std::vector<store::RunRecord>& records) {
-  std::printf("%-10s %-10s %-6s %-12s %-20s %-8s %-8s %-7s\n", "S", "I", "mu_p", "status", "mu +- err", "phi", "Z",
+  std::printf("%-10s %-10s %-6s %-14s %-20s %-8s %-8s %-7s\n", "S", "I", "mu_p", "status", "mu +- err", "phi", "Z",
               "strain");
   for (const auto& r : records) {
     std::string mu = "-", phi = "-", Z = "-";
@@ -180,13 +181,14 @@ void print_summary(const std::vector<store::RunRecord>& records) {
       phi = number_text(r.statistics->phi.mean);
       Z = number_text(r.statistics->Z.mean);
     }
-    std::printf("%-10s %-10s %-6s %-12s %-20s %-8s %-8s %-7s\n", number_text(r.parameters.point.stiffness).c_str(),
+    std::printf("%-10s %-10s %-6s %-14s %-20s %-8s %-8s %-7s\n", number_text(r.parameters.point.stiffness).c_str(),
                 number_text(r.parameters.point.inertial_number).c_str(),
                 number_text(r.parameters.point.friction).c_str(), store::to_string(r.state), mu.c_str(),
                 phi.c_str(), Z.c_str(), number_text(r.strain, 3).c_str());
   }
   for (const auto& r : records)
-    if ((r.state == store::RunState::unstable || r.state == store::RunState::failed) && !r.message.empty())
+    if ((r.state == store::RunState::unstable || r.state == store::RunState::overlap_bound ||
+         r.state == store::RunState::failed) && !r.message.empty())
       std::printf("S=%s I=%s mu_p=%s %s: %s\n", number_text(r.parameters.point.stiffness).c_str(),
                   number_text(r.parameters.point.inertial_number).c_str(),
                   number_text(r.parameters.point.friction).c_str(), store::to_string(r.state), r.message.c_str());
@@ -200,12 +202,14 @@ int run(int argc, char** argv) {
                  "Runs a campaign from a sweep file (docs/design.md §3), or resumes it: running the same file again\n"
                  "keeps finished runs and continues interrupted ones from their last checkpoint. A live display\n"
                  "goes to stderr, a summary table to stdout. SIGINT/SIGTERM checkpoint every running run and\n"
-                 "exit 0; run again to resume. Exit 1 if a run failed or ended unstable, 2 on bad input.");
+                 "exit 0; run again to resume. Exit 1 if a run failed or ended unstable, 2 on bad input (a run\n"
+                 "stopped at the overlap bound, overlap_bound, is a physical limit and keeps exit 0).");
   args.positional("SWEEP.json", "the sweep file")
       .option("db", "granular.db", "SQLite database file (created if missing)")
       .option("jobs", std::to_string(sweeps::ThreadPoolRunner::default_jobs()), "runs at once (default: one per core)")
       .option("checkpoint-seconds", "120", "wall seconds between two checkpoints of a run")
-      .flag("retry-failed", "run again the campaign's unstable and failed runs")
+      .flag("retry-failed", "run again the campaign's unstable and failed runs (not overlap_bound ones: "
+                            "the same run crosses the bound again; raise overlap_limit or S instead)")
       .option("extend-max-strain", "", "raise max_strain of the campaign's unconverged runs to X and continue them "
                                        "from their checkpoints");
   if (!args.parse(argc, argv)) return 0;

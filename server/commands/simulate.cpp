@@ -50,8 +50,9 @@ cli::Args declare_flags() {
       "Runs one state point (S, I, mu_p) of the 2D plane-shear cell: prepares a packing under the\n"
       "confining pressure P, shears it at the target inertial number, and stops when the\n"
       "relative error of mu is below --rel-tol (status converged) or at --max-strain\n"
-      "(unconverged). Units: d = m = P = 1. Exit 0 converged/unconverged, 1 unstable, 2 bad "
-      "input.");
+      "(unconverged), or at a contact deeper than --overlap-limit (overlap_bound: the linear law's\n"
+      "validity bound, statistics measured before it kept). Units: d = m = P = 1. Exit 0\n"
+      "converged/unconverged/overlap_bound, 1 unstable, 2 bad input.");
   // One flag per parameter of the table (engine/schema/parameter_fields.hpp): --dt-fraction for
   // dt_fraction; an on-by-default switch becomes --no-<name>.
   for (const auto& field : engine::schema::parameter_fields()) {
@@ -259,6 +260,9 @@ int simulate(int argc, char** argv) {
     std::cerr << "granular simulate: unstable run: " << results.message << "\n";
     return 1;
   }
+  if (results.status == engine::RunStatus::overlap_bound)
+    std::cerr << "granular simulate: stopped at the overlap bound (statistics measured before it kept): "
+              << results.message << "\n";
   return 0;
 }
 

@@ -89,6 +89,21 @@ json collapse_json(const analysis::MuCollapseFit& f) {
   return out;
 }
 
+// The finished runs the fits and crossovers left out, each with its rule and reason.
+json excluded_json(const std::vector<analysis::ExcludedRun>& excluded) {
+  json out = json::array();
+  for (const auto& e : excluded)
+    out.push_back({{"run_id", e.run_id},
+                   {"S", number(e.S)},
+                   {"I", number(e.I)},
+                   {"I_target", number(e.I_target)},
+                   {"mu_p", number(e.mu_p)},
+                   {"status", e.status},
+                   {"rule", analysis::to_string(e.exclusion.rule)},
+                   {"reason", e.exclusion.reason}});
+  return out;
+}
+
 json line_json(const analysis::CrossoverLine& line, const char* name) {
   json points = json::array();
   for (const auto& p : line.points)
@@ -119,6 +134,7 @@ json line_json(const analysis::CrossoverLine& line, const char* name) {
           {"shape", line.shape},
           {"not_found_reason", line.not_found_reason},
           {"vertical_part", vertical},
+          {"runs", line.n_runs},
           {"points", points},
           {"missing", missing},
           {"fit", fit}};
@@ -129,7 +145,8 @@ json line_json(const analysis::CrossoverLine& line, const char* name) {
 json progress_json(const store::CampaignProgress& p) {
   return {{"total", p.total},           {"pending", p.pending}, {"running", p.running},
           {"done", p.done},             {"unconverged", p.unconverged},
-          {"failed", p.failed},         {"cancelled", p.cancelled}};
+          {"failed", p.failed},         {"cancelled", p.cancelled},
+          {"overlap_bound", p.overlap_bound}};
 }
 
 json campaign_summary_json(const store::Campaign& c) {
@@ -218,12 +235,20 @@ json gamma_pdf_json(const engine::GammaHistogram& histogram) {
 
 analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf) {
   analysis::RunPoint point;
+  point.run_id = run.run_id;
   point.S = run.parameters.point.stiffness;
+  point.I_target = run.parameters.point.inertial_number;
   point.mu_p = run.parameters.point.friction;
   point.status = store::to_string(run.state);
+  point.message = run.message;
   if (!run.statistics) return point;
   const engine::RunResults& r = *run.statistics;
   point.I = r.I.mean;
+  point.I_lower = r.I_lower;
+  point.I_upper = r.I_upper;
+  point.wall_imbalance = {r.wall_imbalance, r.wall_imbalance_err};
+  point.mu_top = r.mu_top;
+  point.mu_bot = r.mu_bot;
   point.mu = r.mu;
   point.phi = r.phi;
   point.dZ = r.dZ;
@@ -255,6 +280,7 @@ json fits_json(const analysis::CampaignAnalysis& analysis) {
         {"mu_p", m.mu_p},
         {"runs", m.n_runs},
         {"usable_runs", m.n_usable},
+        {"excluded_runs", m.n_excluded},
         {"S_values", m.S_values},
         {"mu_I", {{"global", mu_fit_json(m.mu_global)},
                   {"collapse", collapse_json(m.mu_collapse)},
@@ -266,7 +292,10 @@ json fits_json(const analysis::CampaignAnalysis& analysis) {
         {"gamma_pdf", gamma},
     });
   }
-  return {{"by_mu_p", by_mu_p}, {"runs", analysis.n_runs}, {"skipped_runs", analysis.n_skipped}};
+  return {{"by_mu_p", by_mu_p},
+          {"runs", analysis.n_runs},
+          {"skipped_runs", analysis.n_skipped},
+          {"excluded", excluded_json(analysis.excluded)}};
 }
 
 json crossovers_json(const analysis::CampaignAnalysis& analysis) {
@@ -278,9 +307,11 @@ json crossovers_json(const analysis::CampaignAnalysis& analysis) {
                                               line_json(c.kinetic_potential, "dEk_eq_dEp"),
                                               line_json(c.potential_geometric, "dEp_eq_dEg"),
                                               line_json(c.gamma_tails, "gamma_tails"),
-                                              line_json(c.mu_doubling, "mu_eq_2muc")})}});
+                                              line_json(c.mu_doubling, "mu_eq_2muc")})},
+                       {"usable_runs", m.n_usable},
+                       {"excluded_runs", m.n_excluded}});
   }
-  return {{"by_mu_p", by_mu_p}};
+  return {{"by_mu_p", by_mu_p}, {"excluded", excluded_json(analysis.excluded)}};
 }
 
 }  // namespace granular::server

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 namespace granular::analysis {
 namespace {
@@ -174,7 +175,7 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
 
 }  // namespace
 
-bool usable_status(const std::string& status) { return status == "converged" || status == "unconverged"; }
+bool usable_status(const std::string& status) { return measuring_status(status); }
 
 MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
   MuPAnalysis a;
@@ -183,7 +184,11 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
   std::vector<RunPoint> runs;
   std::vector<double> S_values;
   for (const RunPoint& r : all_runs) {
-    if (!usable_status(r.status)) continue;
+    if (unfinished_status(r.status)) continue;
+    if (simple_shear_exclusion(r)) {
+      ++a.n_excluded;
+      continue;
+    }
     runs.push_back(r);
     S_values.push_back(r.S);
   }
@@ -230,6 +235,14 @@ CampaignAnalysis analyse_campaign(const std::vector<RunPoint>& runs) {
     }
     out.by_mu_p.push_back(analyse_mu_p(mu_p, of_mu_p));
   }
+  for (const RunPoint& r : runs) {
+    if (unfinished_status(r.status)) continue;
+    if (auto exclusion = simple_shear_exclusion(r))
+      out.excluded.push_back({r.run_id, r.S, r.I, r.I_target, r.mu_p, r.status, std::move(*exclusion)});
+  }
+  std::sort(out.excluded.begin(), out.excluded.end(), [](const ExcludedRun& l, const ExcludedRun& r) {
+    return std::tie(l.mu_p, l.S, l.I_target, l.run_id) < std::tie(r.mu_p, r.S, r.I_target, r.run_id);
+  });
   return out;
 }
 

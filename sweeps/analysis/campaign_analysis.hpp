@@ -2,8 +2,12 @@
 // The analysis of a campaign: for every μp, the paper's fits (Figs. 1–4) and crossovers (Fig. 5)
 // from the finished runs, each parameter as value ± standard error. Pure: plain structs in and out.
 //
-// Which runs enter: status "converged" or "unconverged" (an unconverged run keeps honest block-
-// averaging errors, only larger); others ("unstable", "failed", "running", …) are skipped.
+// Which runs enter: status "converged", "unconverged" (an unconverged run keeps honest block-
+// averaging errors, only larger) or "overlap_bound" (stopped at the linear law's validity bound:
+// what it measured before is a steady window with its own errors), and only when its flow was
+// simple shear (simple_shear.hpp: something measured, the walls agree, the bulk not localized).
+// Finished runs that fail either test are listed in `excluded` with the reason; unfinished ones
+// ("pending", "running", "cancelled") are only counted.
 // Weighted fits use 1/σ² from the runs' errors; a run whose error is zero or non-finite is left
 // out of that fit (counted in FitStatus::n_excluded). See fit_types.hpp for the error scaling.
 #include <limits>
@@ -15,21 +19,10 @@
 #include "sweeps/analysis/fit_types.hpp"
 #include "sweeps/analysis/gamma_pdf_fit.hpp"
 #include "sweeps/analysis/power_laws.hpp"
+#include "sweeps/analysis/run_point.hpp"
+#include "sweeps/analysis/simple_shear.hpp"
 
 namespace granular::analysis {
-
-// One finished run, as the analysis needs it.
-struct RunPoint {
-  double S = 0;
-  double I = 0;  // the measured bulk inertial number (not the target)
-  double mu_p = 0;
-  engine::Estimate mu, phi, dZ, dEk, Ep;
-  double dEp = std::numeric_limits<double>::quiet_NaN();
-  double dEg = std::numeric_limits<double>::quiet_NaN();
-  double dGamma = std::numeric_limits<double>::quiet_NaN();
-  engine::GammaHistogram gamma_pdf;
-  std::string status;
-};
 
 // μ(I) = μc + a·I^α (paper Fig. 1).
 struct MuFit {
@@ -77,10 +70,19 @@ struct Crossovers {
   CrossoverLine mu_doubling;          // μ = 2μc
 };
 
+// A finished run left out of the fits and crossovers, and why (simple_shear.hpp).
+struct ExcludedRun {
+  std::string run_id;
+  double S = 0, I = 0, I_target = 0, mu_p = 0;  // I: the measured one (NaN when nothing was measured)
+  std::string status;
+  Exclusion exclusion;
+};
+
 struct MuPAnalysis {
   double mu_p = 0;
   int n_runs = 0;     // runs of this μp
-  int n_usable = 0;   // of which converged/unconverged
+  int n_usable = 0;   // of which entered the fits: a measuring status and simple shear
+  int n_excluded = 0; // of which finished but left out (listed in CampaignAnalysis::excluded)
   std::vector<double> S_values;  // distinct S among the usable runs, ascending
 
   MuFit mu_global;               // one μc, a, α over all S
@@ -97,10 +99,13 @@ struct MuPAnalysis {
 struct CampaignAnalysis {
   std::vector<MuPAnalysis> by_mu_p;  // ascending μp
   int n_runs = 0;
-  int n_skipped = 0;  // runs whose status keeps them out
+  int n_skipped = 0;  // runs whose status keeps them out (unfinished, unstable, failed)
+  // Every finished run left out (status or flow), by μp, S and target I: what the fits did not see.
+  std::vector<ExcludedRun> excluded;
 };
 
-// True for the run statuses whose statistics enter the fits.
+// True for the run statuses whose statistics may enter the fits (measuring_status): converged,
+// unconverged, overlap_bound. The flow must also be simple shear (simple_shear_exclusion).
 bool usable_status(const std::string& status);
 
 // One μp's runs (all with that μp); runs with another status are counted and skipped.

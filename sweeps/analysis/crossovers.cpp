@@ -199,6 +199,7 @@ void locate_contour(CrossoverLine& line, const std::vector<GridSample>& all_samp
   line.beta = {};
   line.S_star = {};
   line.S_star_points = 0;
+  line.n_runs = 0;
   line.shape = "not found";
   line.not_found_reason.clear();
 
@@ -207,6 +208,7 @@ void locate_contour(CrossoverLine& line, const std::vector<GridSample>& all_samp
   std::erase_if(samples, [](const GridSample& s) {
     return !std::isfinite(s.g) || !std::isfinite(s.I) || !(s.I > 0) || !std::isfinite(s.S) || !(s.S > 0);
   });
+  line.n_runs = static_cast<int>(samples.size());
   std::sort(samples.begin(), samples.end(),
             [](const GridSample& l, const GridSample& r) { return l.S < r.S || (l.S == r.S && l.I < r.I); });
   std::vector<std::vector<GridSample>> columns;

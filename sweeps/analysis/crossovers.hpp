@@ -66,6 +66,7 @@ struct CrossoverLine {
   std::string note;        // how g was built, where its errors come from
   std::vector<CrossingPoint> points;
   std::vector<MissingCrossing> missing;
+  int n_runs = 0;   // runs with a finite value of the compared quantity: what the line was located from
   PowerLawFit fit;  // I* = K·S^p over points (weighted by I_error); fit.fit says if insufficient
   Parameter beta;   // β = −p, so that I* ∝ S^−β
   // How the line runs over the grid: "function of S" (at most one crossing along I at every S,

@@ -186,7 +186,9 @@ TEST(Simulation, PreparedPackingStartsAnotherRunBitIdentically) {
   EXPECT_THROW(Simulation(stiffer, packing), CheckpointError);
 }
 
-TEST(Simulation, TooSoftGrainsEndUnstableWithAdvice) {
+// The grains overlap past the linear law's validity bound: the run stops `overlap_bound` (not
+// `unstable`: the integration did not fail) with a message naming the bound and the advice.
+TEST(Simulation, TooSoftGrainsStopAtTheOverlapBoundWithAdvice) {
   RunParameters p = small_run();
   p.point.stiffness = 2;
   p.point.inertial_number = 0.5;
@@ -194,8 +196,13 @@ TEST(Simulation, TooSoftGrainsEndUnstableWithAdvice) {
   Simulation simulation(p);
   run_to_end(simulation);
   const RunResults r = simulation.results();
-  ASSERT_EQ(r.status, RunStatus::unstable);
+  ASSERT_EQ(r.status, RunStatus::overlap_bound) << r.message;
+  EXPECT_NE(r.message.find("validity bound overlap_limit"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("raise S"), std::string::npos) << r.message;
+  // Stopped for good: extend does not reopen it (it would cross the bound again).
+  simulation.extend(2 * p.convergence.max_strain);
+  EXPECT_TRUE(simulation.done());
+  EXPECT_EQ(simulation.results().status, RunStatus::overlap_bound);
   for (const Sample& s : r.series) EXPECT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H));
 }
 

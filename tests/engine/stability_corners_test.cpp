@@ -1,7 +1,9 @@
 // The quick corners of the numerical stability suite (the full one is bench/stability.sh): tiny
-// cells at the edges of the parameter space each have a pinned outcome: run stably -- finite
-// statistics, the wall carrying the imposed pressure, energy accounted for -- or stop `unstable`
-// with a message naming the bound crossed. Never NaN in the results, never a run that does not end.
+// cells at the edges of the parameter space each have a pinned outcome, status and message: run
+// stably to max_strain -- finite statistics, the wall carrying the imposed pressure, energy
+// accounted for -- or stop `overlap_bound` at the linear law's validity bound with a message
+// naming it. No corner may end `unstable` (NaN, a grain through a wall, the wall running away):
+// that is a numerical failure. Never NaN in the results, never a run that does not end.
 #include <cmath>
 #include <string>
 
@@ -15,7 +17,7 @@ struct Corner {
   const char* name;
   void (*apply)(RunParameters&);
   // What the corner must do: run stably to max_strain (`unconverged`, rel_tol 0) or stop
-  // `unstable`, with a message naming what it crossed (`message_has`).
+  // `overlap_bound`, with a message naming what it crossed (`message_has`).
   RunStatus expected = RunStatus::unconverged;
   const char* message_has = "max_strain";
 };
@@ -40,7 +42,7 @@ void long_window(RunParameters& p) {
 
 class StabilityCorner : public ::testing::TestWithParam<Corner> {};
 
-TEST_P(StabilityCorner, RunsStablyOrStopsUnstableWithAMessage) {
+TEST_P(StabilityCorner, RunsStablyOrStopsAtTheOverlapBoundWithAMessage) {
   RunParameters p = small_run();
   p.convergence.rel_tol = 0;  // run the whole window
   GetParam().apply(p);
@@ -55,7 +57,11 @@ TEST_P(StabilityCorner, RunsStablyOrStopsUnstableWithAMessage) {
   }
   ASSERT_EQ(r.status, GetParam().expected) << r.message;
   EXPECT_NE(r.message.find(GetParam().message_has), std::string::npos) << r.message;
-  if (r.status == RunStatus::unstable) return;
+  if (r.status == RunStatus::overlap_bound) {
+    // Stopped at the crossing, before max_strain.
+    EXPECT_LT(r.strain, p.convergence.max_strain);
+    return;
+  }
   EXPECT_EQ(r.status, RunStatus::unconverged) << r.message;  // rel_tol 0 runs to max_strain
   for (const Estimate* e : {&r.mu, &r.phi, &r.Z, &r.H, &r.I}) EXPECT_TRUE(std::isfinite(e->mean));
   EXPECT_NEAR(r.wall_pressure_ratio, 1.0, kPressureTolerance);
@@ -67,7 +73,7 @@ INSTANTIATE_TEST_SUITE_P(
     Corners, StabilityCorner,
     ::testing::Values(
         // S = 10 at I = 0.1 overlaps past the linear law's validity bound (0.5 r) within 0.2 strain.
-        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }, RunStatus::unstable,
+        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }, RunStatus::overlap_bound,
                "validity bound overlap_limit 0.5"},
         Corner{"stiff_S1e4",
                [](RunParameters& p) {
@@ -104,7 +110,7 @@ INSTANTIATE_TEST_SUITE_P(
                  p.system.dt_fraction = 0.05;
                  long_window(p);
                },
-               RunStatus::unstable, "validity bound overlap_limit 0.5"}),
+               RunStatus::overlap_bound, "validity bound overlap_limit 0.5"}),
     [](const ::testing::TestParamInfo<Corner>& info) { return std::string(info.param.name); });
 
 }  // namespace

@@ -242,5 +242,23 @@ TEST_F(Campaigns, FailedRunsRetryOnlyWhenAsked) {
   EXPECT_EQ(retried->attempts, 2);
 }
 
+// overlap_bound is a finished run at a physical bound: counted on its own, not as a failure, and
+// not retried (the same run would cross the bound again).
+TEST_F(Campaigns, OverlapBoundRunsAreFinishedAndNotRetried) {
+  Store store = open();
+  const auto c = store.create_campaign("c", "{}", grid({100}, {0.01, 0.1}, 0));
+  const std::string at_bound = finish_next(store, engine::RunStatus::overlap_bound, c.id);
+  finish_next(store, engine::RunStatus::unstable, c.id);
+  const auto campaign = store.find_campaign(c.id);
+  EXPECT_EQ(campaign->progress.overlap_bound, 1);
+  EXPECT_EQ(campaign->progress.failed, 1);
+  EXPECT_EQ(campaign->status, CampaignStatus::done);
+  EXPECT_EQ(store.find_run(at_bound)->state, RunState::overlap_bound);
+  EXPECT_EQ(store.load_results(at_bound)->status, engine::RunStatus::overlap_bound);
+  EXPECT_EQ(store.retry_failed_runs(c.id), 1);
+  EXPECT_EQ(store.find_run(at_bound)->state, RunState::overlap_bound);
+  EXPECT_EQ(store.find_campaign(c.id)->progress.pending, 1);
+}
+
 }  // namespace
 }  // namespace granular::store

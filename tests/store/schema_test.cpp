@@ -159,6 +159,80 @@ TEST_F(Schema, ReaderRefusesAnUnmigratedFileAndAMissingOne) {
   EXPECT_EQ(Store::open_read_only(path_).schema_version(), latest_schema_version());
 }
 
+// Migration 9 rebuilds the runs table for the overlap_bound state: a version-8 file keeps every
+// row and column (one added by complete_columns too), its campaign links and statistics (a DROP
+// TABLE with foreign keys on would cascade them away), the index and the change-counter trigger;
+// engine-4 runs stored `unstable` at the overlap bound become `overlap_bound`.
+TEST_F(Schema, VersionEightFileGetsTheOverlapBoundStateAndKeepsItsRuns) {
+  const auto at_bound = testing::point(20, 0.1, 0);
+  const auto blew_up = testing::point(20, 0.2, 0);
+  const std::string bound_id = engine::run_identity(at_bound), nan_id = engine::run_identity(blew_up);
+  const std::string bound_message =
+      "overlap 0.51 r beyond the validity bound overlap_limit 0.5 r (of the smaller grain) at S=20, strain 2.8";
+  {
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(100));
+    schema::migrate(raw, 8);
+    raw.exec("ALTER TABLE runs ADD COLUMN column_added_on_open DEFAULT 3.5");
+    raw.exec(R"sql(
+INSERT INTO campaigns (id, name, definition, status, created_at, updated_at)
+VALUES (3, 'soft', '{"grid": {}}', 'done', 1, 2);
+)sql");
+    for (const auto& [id, message] : {std::pair{bound_id, bound_message},
+                                      std::pair{nan_id, std::string("grain 4 has a non-finite position")}}) {
+      sqlite::Statement run(raw, R"sql(
+INSERT INTO runs (run_id, engine_version, S, I, mu_p, grains, height, polydispersity,
+  restitution, kt_over_kn, seed, dt_fraction, bulk_margin, wall_mass_ratio, transient_strain,
+  min_strain, max_strain, rel_tol, sample_strain, gamma_pdf, status, message, cost, strain,
+  created_at, updated_at)
+VALUES (?1, 'granular-engine-4', 20, 0.1, 0, 500, 25, 0.2, 0.5, 0.5, 1, 0.02, 5, 1, 2, 5,
+  20, 0.01, 0.01, 1, 'unstable', ?2, 1.0, 2.8, 1, 2)
+)sql");
+      run.bind_all(id, message).run();
+      sqlite::Statement link(raw, "INSERT INTO campaign_runs VALUES (3, ?1)");
+      link.bind_all(id).run();
+      sqlite::Statement stats(raw, R"sql(
+INSERT INTO run_statistics (run_id, status, message, strain, steps, preparation_steps, mu, mu_err)
+VALUES (?1, 'unstable', ?2, 2.8, 1000, 10, 0.16, 0.002)
+)sql");
+      stats.bind_all(id, message).run();
+    }
+  }
+  Store store = open();
+  EXPECT_EQ(store.schema_version(), latest_schema_version());
+  const auto bound = store.find_run(bound_id), nan = store.find_run(nan_id);
+  ASSERT_TRUE(bound && nan);
+  EXPECT_EQ(bound->state, RunState::overlap_bound);
+  EXPECT_EQ(nan->state, RunState::unstable);
+  ASSERT_TRUE(bound->statistics);
+  EXPECT_EQ(bound->statistics->status, engine::RunStatus::overlap_bound);
+  EXPECT_EQ(bound->statistics->mu.mean, 0.16);
+  const auto campaign = store.find_campaign("soft");
+  ASSERT_TRUE(campaign);
+  EXPECT_EQ(campaign->progress.total, 2);
+  EXPECT_EQ(campaign->progress.overlap_bound, 1);
+  EXPECT_EQ(campaign->progress.failed, 1);
+
+  sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(100));
+  {
+    sqlite::Statement kept(raw, "SELECT column_added_on_open FROM runs WHERE run_id = ?1");
+    ASSERT_TRUE(kept.bind_all(bound_id).step());
+    EXPECT_EQ(kept.real(0), 3.5);
+    sqlite::Statement index(raw, "SELECT count(*) FROM sqlite_master WHERE name IN ('runs_by_status', 'run_changed')");
+    ASSERT_TRUE(index.step());
+    EXPECT_EQ(index.integer(0), 2);
+  }
+  // The trigger works on the new table: a run's change moves its campaign's counters.
+  const std::int64_t revision = campaign->revision;
+  {
+    sqlite::Statement touch(raw, "UPDATE runs SET status = 'overlap_bound' WHERE run_id = ?1");
+    touch.bind_all(nan_id).run();
+  }
+  EXPECT_GT(store.find_campaign("soft")->revision, revision);
+  // The CHECK is still there for any other name.
+  sqlite::Statement bogus(raw, "UPDATE runs SET status = 'exploded' WHERE run_id = ?1");
+  EXPECT_THROW(bogus.bind_all(nan_id).run(), StoreError);
+}
+
 TEST_F(Schema, MigrationsAreNumberedInOrder) {
   int expected = 1;
   for (const auto& step : schema::migrations()) EXPECT_EQ(step.version, expected++);

@@ -156,7 +156,10 @@ TEST(AnalysisInsufficient, NaNValuesAndErrorsAreLeftOut) {
   const MuPAnalysis a = analyse_campaign(runs).by_mu_p.at(0);
   EXPECT_FALSE(a.mu_global.fit.insufficient_data) << a.mu_global.fit.reason;
   EXPECT_EQ(a.mu_global.fit.n_points, 5);
-  EXPECT_EQ(a.mu_global.fit.n_excluded, 4);
+  // The run whose μ is NaN measured nothing: left out of every fit (simple_shear.hpp), the three
+  // others only out of the fits their NaN or negative error spoils.
+  EXPECT_EQ(a.n_excluded, 1);
+  EXPECT_EQ(a.mu_global.fit.n_excluded, 3);
   EXPECT_NEAR(a.mu_global.alpha.value, 0.5, 3 * a.mu_global.alpha.error);
 
   // All NaN: flagged, finite.

@@ -44,6 +44,8 @@ export function createCampaignView(root, campaignId) {
       <div class="figures two" id="figures-5"></div>
     </section>
     <section class="panel"><h2>Fits</h2><div id="fits-table"></div></section>
+    <section class="panel" id="exclusions-panel"><h2>Left out of the fits</h2><div id="excluded-runs"></div>
+      <h3>Lines of Fig. 5 not found</h3><div id="lines-not-found"></div></section>
     <section class="panel"><details><summary>Sweep definition</summary><pre id="definition"></pre></details></section>`;
 
   const header = root.querySelector("#campaign-summary");
@@ -147,7 +149,7 @@ export function createCampaignView(root, campaignId) {
       data.allS.map((S) => `<span><i style="background:${stiffnessColour(S, data.allS)}"></i>${plain(S)}</span>`).join("") +
       `<span class="muted sep">symbol = μp</span>` +
       data.allMuP.map((m) => `<span><b class="glyph">${GLYPHS[frictionSymbol(m, data.allMuP)] ?? "?"}</b>${plain(m)}</span>`).join("") +
-      `<span class="muted sep">open symbol = unconverged run · click a point to open its run</span>`;
+      `<span class="muted sep">open symbol = unconverged run · faded = left out of the fits (listed below) · click a point to open its run</span>`;
   }
 
   // One figure per task with a paint in between: Plotly takes tens to hundreds of milliseconds
@@ -188,6 +190,28 @@ export function createCampaignView(root, campaignId) {
       <tbody>${rows.join("") || `<tr><td colspan="6" class="muted">No fits yet.</td></tr>`}</tbody></table>`;
     root.querySelector("#fits-table").innerHTML = table(globalRows, "μ(I) = μc + a·I^α for each μp: one μc for all S, and the collapse (one μc per S, shared a and α) when the server gives it; weighted by the runs' errors") +
       `<details><summary>per-S fits (${perSRows.length})</summary>${table(perSRows, "μ(I) = μc + a·I^α for each S")}</details>`;
+  }
+
+  // The finished runs the fits and crossovers did not use, and the crossover lines not found, each
+  // with the server's reason (the rule and its numbers, docs: README "What reaches a fit").
+  function renderExclusions(data) {
+    const excluded = data.excludedRuns;
+    root.querySelector("#excluded-runs").innerHTML = excluded.length
+      ? `<table class="fits excluded"><caption>${excluded.length} finished run${excluded.length === 1 ? "" : "s"} left out of every fit and crossover</caption>
+        <thead><tr><th>μp</th><th>S</th><th>I target</th><th>I measured</th><th>status</th><th>rule</th><th>reason</th></tr></thead>
+        <tbody>${excluded.map((e) => `<tr class="excluded-run" data-run-id="${escapeHtml(e.run_id)}" data-rule="${escapeHtml(e.rule)}">
+          <td>${plain(e.mu_p)}</td><td>${plain(e.S)}</td><td><a href="#/run/${encodeURIComponent(e.run_id)}">${plain(e.I_target, 3)}</a></td>
+          <td>${isNumber(e.I) ? plain(e.I, 3) : "–"}</td><td>${escapeHtml(e.status)}</td><td><code>${escapeHtml(e.rule)}</code></td>
+          <td class="reason">${escapeHtml(e.reason)}</td></tr>`).join("")}</tbody></table>`
+      : `<p class="muted small">${data.fitsByMuP.size ? "Every finished run entered the fits." : "No fits yet."}</p>`;
+    const lines = fig.linesNotFound(data);
+    root.querySelector("#lines-not-found").innerHTML = lines.length
+      ? `<table class="fits lines-not-found"><thead><tr><th>μp</th><th>line</th><th>shape</th><th>runs</th><th>reason</th></tr></thead>
+        <tbody>${lines.map((l) => `<tr class="line-not-found"><td>${plain(l.muP)}</td><td>${escapeHtml(l.label)}</td><td>${escapeHtml(l.shape ?? "")}</td>
+          <td>${l.runs ?? "–"}</td><td class="reason">${escapeHtml(l.reason)}${l.missing.length
+            ? `<details><summary>no crossing along I at ${l.missing.length} S value${l.missing.length === 1 ? "" : "s"}</summary>${l.missing
+              .map((m) => `S = ${plain(m.S)}: ${escapeHtml(m.reason)}`).join("<br>")}</details>` : ""}</td></tr>`).join("")}</tbody></table>`
+      : `<p class="muted small">${data.crossoversByMuP.size ? "Every line was found and fitted." : "No crossovers yet."}</p>`;
   }
 
   function usableRow(label, f) {
@@ -244,6 +268,7 @@ export function createCampaignView(root, campaignId) {
     const data = fig.campaignData(withHistograms, latest.fits, latest.crossovers);
     renderStiffnessLegend(data);
     renderFits(data);
+    renderExclusions(data);
     await renderFigures(data, latest.notes);
     if (disposed) return;
     drawnRevision = campaign.revision;

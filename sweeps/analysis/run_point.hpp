@@ -1,0 +1,32 @@
+#pragma once
+// One run of a campaign as the analysis sees it: where it is on the grid, its outcome and the
+// statistics the fits, the crossovers and the simple-shear test read.
+#include <limits>
+#include <string>
+
+#include "engine/results.hpp"
+
+namespace granular::analysis {
+
+struct RunPoint {
+  std::string run_id;
+  double S = 0;
+  double I = std::numeric_limits<double>::quiet_NaN();  // the measured bulk inertial number (not
+                                                        // the target)
+  double I_target = 0;
+  double mu_p = 0;
+  std::string status;   // the store's state: converged, unconverged, overlap_bound, unstable, ...
+  std::string message;  // why it stopped
+  engine::Estimate mu, phi, dZ, dEk, Ep;
+  double dEp = std::numeric_limits<double>::quiet_NaN();
+  double dEg = std::numeric_limits<double>::quiet_NaN();
+  double dGamma = std::numeric_limits<double>::quiet_NaN();
+  engine::GammaHistogram gamma_pdf;
+  // The simple-shear diagnostics (sweeps/analysis/simple_shear.hpp); NaN when the run's engine
+  // did not report them.
+  engine::Estimate I_lower, I_upper;  // measured I in the lower and upper halves of the bulk
+  engine::Estimate wall_imbalance;    // μ_top − μ_bot over the measured window
+  engine::Estimate mu_top, mu_bot;    // for runs without wall_imbalance (engines ≤ 3)
+};
+
+}  // namespace granular::analysis
