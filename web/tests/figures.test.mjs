@@ -2,7 +2,7 @@
 import test from "node:test";
 import assert from "node:assert/strict";
 import { blockedStandardError, runningMean } from "../stats.js";
-import { campaignData, figMuI, figAlpha, figCrossovers, figDZ0 } from "../figures.js";
+import { campaignData, figMuI, figAlpha, figCrossovers, figDZ0, linesNotFound } from "../figures.js";
 import { stiffnessColour } from "../colors.js";
 
 // Deterministic normal deviates (Park–Miller + Box–Muller).
@@ -87,6 +87,30 @@ test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {
   assert.deepEqual(points.y, [0.01, 0.0002]);
   assert.ok(Math.abs(line.y[0] - 25 * line.x[0] ** -1.7) < 1e-12);
   assert.match(line.name, /S\^\(−1\.70 ± 0\.10\)/);
+});
+
+test("runs the fits left out are drawn faded, overlap_bound runs are drawn, and unfound lines are listed with their reasons", () => {
+  const runs = [...RUNS, run(6, 100, 0.1, 0.9), run(7, 100, 0.05, 0.31, "overlap_bound")];
+  const fits = { by_mu_p: [], excluded: [{ run_id: "6", S: 100, I: 0.1, I_target: 0.1, mu_p: 0, status: "converged",
+    rule: "walls_disagree", reason: "walls disagree: mu_top - mu_bot = 0.23 +- 0.011" }] };
+  const crossovers = { by_mu_p: [{ mu_p: 0, lines: [
+    { name: "isostatic", shape: "not found", not_found_reason: "no edge of the grid changes sign", points: [], runs: 5,
+      missing: [{ S: 100, reason: "no sign change of dZ over the grid's I" }], fit: { insufficient_data: true, reason: "not fitted" } },
+    { name: "dEk_eq_dEp", shape: "function of S", points: [{ S: 100, I: 0.01, I_err: 0.001 }], runs: 5,
+      fit: { insufficient_data: true, reason: "1 crossing, need 3" } },
+    { name: "dEp_eq_dEg", shape: "function of S", points: [{ S: 100, I: 0.01 }, { S: 1000, I: 0.001 }, { S: 10, I: 0.1 }], runs: 5,
+      fit: { insufficient_data: false, prefactor: 1, exponent: -1 } }] }] };
+  const data = campaignData(runs, fits, crossovers);
+  assert.equal(data.excludedRuns.length, 1);
+  const s100 = figMuI(data).traces.find((t) => t.name === "S=100, μp=0");
+  // By measured I: 0.001, 0.01, 0.05 (overlap_bound), 0.1 (excluded).
+  assert.deepEqual(s100.marker.opacity, [1, 1, 1, 0.25]);
+  assert.match(s100.text[3], /left out of the fits: walls_disagree/);
+  const lines = linesNotFound(data);
+  assert.deepEqual(lines.map((l) => l.label), ["isostatic δZ = 0", "δE_k = δE_p"]);
+  assert.equal(lines[0].reason, "no edge of the grid changes sign");
+  assert.equal(lines[0].missing.length, 1);
+  assert.match(lines[1].reason, /found \(1 point\) but no power law \(1 crossing, need 3\)/);
 });
 
 test("Fig. 5 lists a vertical line with its S* and why it has no power law", () => {
