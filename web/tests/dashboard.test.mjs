@@ -185,6 +185,19 @@ async function main() {
     else console.log(`# Slurm jobs shown: ${jobIds.join(", ") || "none"}`);
     const grid = await page.locator("#grid .cell").count();
     check(first && grid === first.total, "grid shows one cell per run", `${grid} cells, ${first?.total} runs`);
+    // The runs the fits left out and the crossover lines not found, each with a reason (or the
+    // page says there are none).
+    const exclusions = await page.evaluate(() => ({
+      rows: [...document.querySelectorAll("#excluded-runs tr.excluded-run")].map((r) => r.querySelector(".reason")?.textContent ?? ""),
+      runs: document.querySelector("#excluded-runs")?.textContent ?? "",
+      lines: [...document.querySelectorAll("#lines-not-found tr.line-not-found")].map((r) => r.querySelector(".reason")?.textContent ?? ""),
+      linesText: document.querySelector("#lines-not-found")?.textContent ?? "",
+    }));
+    check((exclusions.rows.length > 0 && exclusions.rows.every((r) => r.length > 0)) || /Every finished run entered the fits/.test(exclusions.runs),
+      "campaign page lists the runs left out of the fits with their reasons (or says there are none)", exclusions.runs.slice(0, 300));
+    check((exclusions.lines.length > 0 && exclusions.lines.every((r) => r.length > 0)) || /Every line was found and fitted/.test(exclusions.linesText),
+      "campaign page lists the crossover lines not found with their reasons (or says all were)", exclusions.linesText.slice(0, 300));
+    console.log(`# left out of the fits: ${exclusions.rows.length} runs; lines not found: ${exclusions.lines.length}`);
 
     // 6. Screenshot of the campaign page.
     await sleep(1500); // let Plotly finish its transitions
