@@ -45,7 +45,7 @@ export function createCampaignView(root, campaignId) {
     </section>
     <section class="panel"><h2>Fits</h2><div id="fits-table"></div></section>
     <section class="panel" id="exclusions-panel"><h2>Left out of the fits</h2><div id="excluded-runs"></div>
-      <h3>Lines of Fig. 5 not found</h3><div id="lines-not-found"></div></section>
+      <h3>Lines of Fig. 5 not found or not fitted</h3><div id="lines-not-found"></div></section>
     <section class="panel"><details><summary>Sweep definition</summary><pre id="definition"></pre></details></section>`;
 
   const header = root.querySelector("#campaign-summary");
