@@ -55,6 +55,9 @@ constexpr double kProfileBin = 1.0;
 // (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target).
 constexpr double kRateTolerance = 0.02;
 constexpr std::uint64_t kMaxRateCorrections = 5;
+// The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
+// breathing, measured: see transient_wall_drag).
+constexpr double kTransientWallDamping = 1.0;
 // E_p and δE_k converge to this many times rel_tol (see convergence_verdict).
 constexpr double kFluctuationTolerance = 3.0;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
@@ -277,13 +280,22 @@ struct Simulation::State {
 
   void start_shear() {
     phase = Phase::transient;
-    system.top.drag = 0;
+    system.top.drag = transient_wall_drag();
     system.top.vx = target_rate() * system.height();
     place_wall_grains(system);
     start_from_affine_flow();
     reset_wall_sums();
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
   }
+
+  // During the transient only, the top wall's vertical motion is braked by c = P W / (γ̇ d): a
+  // wall rising one diameter per unit strain costs the whole load. Without it the layer and the
+  // pressure-controlled wall ring after the start: at S 1000, I 0.2 (N 500, H 25) H swings
+  // between 25.4 and 28.5 d with a period of about 4 strain and is still ringing after 15 strain
+  // (φ 0.72-0.79); with c = k P W / (γ̇ d), k = 0.1 still rings, k = 1 settles within 3 strain
+  // without overshoot and k = 3 creeps for 6 (docs/results/steady_state.md, section 5).
+  // Measuring starts with the drag off, so δH and every statistic are those of the free wall.
+  double transient_wall_drag() const { return kTransientWallDamping * load() / target_rate(); }
 
   // Shear starts from the flow it will have, not from rest: every free grain gets the affine
   // velocity on top of its fluctuation, and (with friction) the mean spin of simple shear. From
@@ -315,6 +327,7 @@ struct Simulation::State {
 
   void begin_measuring() {
     phase = Phase::measuring;
+    system.top.drag = 0;
     measuring_start_strain = strain;
     for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
                     &transient_slip_bottom, &transient_I, &transient_momentum})

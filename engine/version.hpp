@@ -4,6 +4,6 @@
 // mistaken for runs of the new one.
 namespace granular::engine {
 
-inline constexpr const char* kEngineVersion = "granular-engine-4";
+inline constexpr const char* kEngineVersion = "granular-engine-5";
 
 }  // namespace granular::engine

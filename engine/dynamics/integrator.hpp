@@ -5,7 +5,9 @@
 namespace granular::engine {
 
 // v += (F/m) dt/2 (and ω += (τ/I) dt/2 when frictional); the top wall: M_w v_y += (F_y − P W −
-// c v_y) dt/2, where c is the wall's drag (nonzero only during preparation).
+// c v_y') dt/2 with the drag c taken at the new velocity v_y' (nonzero only during preparation
+// and the shear transient). Implicit, because the transient's brake c = P W / (γ̇ d) makes
+// c dt / M_w of order dt/I: above 2 an explicit drag would amplify the wall's velocity.
 template <bool Frictional>
 void half_kick(System& s) {
   Bodies& b = s.bodies;
@@ -20,7 +22,8 @@ void half_kick(System& s) {
   }
   TopWall& top = s.top;
   const double load = s.constants.pressure * s.constants.width;
-  top.vy += (top.force_y - load - top.drag * top.vy) / top.mass * half_dt;
+  // v_y' = (v_y + (F_y − P W) dt/(2 M_w)) / (1 + c dt/(2 M_w))
+  top.vy = (top.vy + (top.force_y - load) / top.mass * half_dt) / (1.0 + top.drag / top.mass * half_dt);
 }
 
 // x += v dt (x wrapped into [0, W)); the walls carry their grains along.
