@@ -5,8 +5,9 @@ by region of the grid (docs/perf/campaign_cost.md).
   bench/campaign_cost.py [--out docs/perf/data/campaign_cost.json]
 
 Levers are variants of sweeps/examples/paper_full.json planned with the same model (nothing is
-run): each changes one field of the sweep, and their effect is the ratio of the totals. Regions:
-the total split by decade of I, by S and by mu_p.
+run): each changes one field of the sweep (or a few, together), and their effect is the ratio
+of the totals. Regions: the total split by I, by S and by mu_p, for the grid as defined and for
+the cheapest combination.
 """
 import argparse
 import copy
@@ -36,25 +37,29 @@ def plan(sweep):
 
 def levers(full):
     """(name, sweep) pairs: the full grid as it is, then one change at a time, then together."""
-    def change(section, **values):
-        s = copy.deepcopy(full)
+    def change(base, section, **values):
+        s = copy.deepcopy(base)
         s.setdefault(section, {}).update(values)
         return s
-    out = [("as defined (dt = t_c/50, transient 2, rel_tol 0.01, Γ̇ p.d.f. on)", full),
-           ("dt = t_c/10", change("system", dt_fraction=0.1)),
-           ("transient 1 (instead of 2)", change("convergence", transient_strain=1)),
-           ("Γ̇ p.d.f. off", change("measure", gamma_pdf=False)),
-           ("rel_tol 0.02 (instead of 0.01)", change("convergence", rel_tol=0.02))]
-    both = change("system", dt_fraction=0.1)
-    both["convergence"]["transient_strain"] = 1
-    out.append(("dt = t_c/10 and transient 1", both))
-    return out
+    mu = change(full, "convergence", stopping_statistics=["mu"])
+    mu_dt10 = change(mu, "system", dt_fraction=0.1)
+    return [("as defined (dt t_c/50, transient 2 + automatic steady-state test, rel_tol 0.01, all 7 statistics, Γ̇ on)", full),
+            ("stopping rule on μ only (stopping_statistics [\"mu\"])", mu),
+            ("dt = t_c/20", change(full, "system", dt_fraction=0.05)),
+            ("dt = t_c/10", change(full, "system", dt_fraction=0.1)),
+            ("fixed 2-strain transient (max_transient_strain 0)", change(full, "convergence", max_transient_strain=0)),
+            ("rel_tol 0.02 (instead of 0.01)", change(full, "convergence", rel_tol=0.02)),
+            ("max_strain 25 (instead of 50)", change(full, "convergence", max_strain=25)),
+            ("μ only + dt t_c/20", change(mu, "system", dt_fraction=0.05)),
+            ("μ only + dt t_c/10", mu_dt10),
+            ("μ only + dt t_c/10 + a 2-strain transient (what a warm start along I could approach)",
+             change(mu_dt10, "convergence", max_transient_strain=0))]
 
 
 def regions(result):
     by = {"I": defaultdict(float), "S": defaultdict(float), "mu_p": defaultdict(float)}
     for r in result["per_run"]:
-        by["I"][f"{r['I']:.3g}"] += r["core_hours"]
+        by["I"][f"{r['I']:.2g}"] += r["core_hours"]
         by["S"][f"{r['S']:g}"] += r["core_hours"]
         by["mu_p"][f"{r['mu_p']:g}"] += r["core_hours"]
     return {k: dict(v) for k, v in by.items()}
@@ -85,10 +90,9 @@ def main():
         lever_results.append(dict(lever=name, core_hours=result["core_hours"], regions=regions(result),
                                   longest=result["longest"]))
         print(f"paper_full, {name}: {result['core_hours']:.4g} core-hours, longest {result['longest']['core_hours']:.3g} h")
-    base = lever_results[0]["regions"]
-    print("\nbase by I:", {k: round(v, 1) for k, v in base["I"].items()})
-    print("base by S:", {k: round(v, 1) for k, v in base["S"].items()})
-    print("base by mu_p:", {k: round(v, 1) for k, v in base["mu_p"].items()})
+    for label, lever in (("as defined", lever_results[0]), ("μ only + t_c/10", lever_results[-2])):
+        for axis in ("I", "S", "mu_p"):
+            print(f"{label} by {axis}:", {k: round(v, 1) for k, v in lever["regions"][axis].items()})
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(dict(command="bench/campaign_cost.py", examples=examples, levers=lever_results), f, indent=1)

@@ -2,6 +2,7 @@
 """The cost model of `granular plan` (sweeps/cost.hpp) against measured runs.
 
   bench/cost_model.py calibrate [--out docs/perf/data/cost_calibration.json]
+  bench/cost_model.py validate --db /tmp/v.db --sweep SWEEP.json [--out docs/perf/data/cost_validation.json]
   bench/cost_model.py check SWEEP.json [SWEEP.json ...] [--out docs/perf/data/cost_check.json]
 
 calibrate: runs a calibration set (seed 2, S 100/1000/10000 x I 0.1/0.01 x mu_p 0/0.4, N = 400,
@@ -12,6 +13,14 @@ and fits the model's constants from the measured CPU seconds and statistics:
   - v_mu = (mu_err/mu)^2 (measured strain) = v_k (I/0.01)^q, per kernel k, by least squares in
     logs: the relative error of mu after a measured strain gamma is sqrt(v_mu / gamma);
   - the preparation time per unit height at fall speed 1: preparation_steps dt v_fall(S) / H.
+validate: the stopping rule's statistics and the automatic transient from measured runs: the
+finished runs of a campaign's store (a read-only copy: `cp /work/science/validation.db /tmp/v.db`)
+plus the runs in docs/results (the paper scene, N 2000; the I = 1e-3 counting runs, N 500). Fits,
+per statistic s of the stopping rule, v_s = (relative error of s)^2 x measured strain
+= v_s,k (I/0.01)^q_s (one intercept per kernel k, one slope, least squares in logs), takes the
+median strain at which the steady-state test passed, and sets `granular plan`'s prediction for
+the campaign's sweep (--sweep) against each finished run: strain, particle-steps (load-free) and
+wall seconds (the store's started/finished clock: on a loaded machine, say how loaded).
 check: for every run of the sweeps, `granular plan --json` predicts the strain, particle-steps
 and core-seconds; each run is then simulated alone (its own packing, as `estimate_run`) and
 the measured CPU seconds, strain and steps are set against the prediction, per run and in total.
@@ -141,6 +150,135 @@ def calibrate(args):
                         system=system, measure=measure, runs=runs, fit=fit, residuals=residuals))
 
 
+# The stopping rule's statistics (engine/statistics/convergence.hpp kStoppingStatistics): key,
+# tolerance factor, scale floor.
+STOPPING = (("mu", 1, 0), ("I", 1, 0), ("phi", 1, 0), ("Z", 1, 0), ("dZ", 1, 1), ("Ep", 3, 0), ("dEk", 3, 0))
+RESULTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "results")
+
+
+def store_runs(db):
+    """Finished runs of a store file, statistics included (NaN is stored as an 8-byte blob)."""
+    import sqlite3
+    import struct
+    keys = ["S", "I_target", "mu_p", "grains", "height", "status", "message", "started_at", "finished_at",
+            "transient_strain", "max_transient_strain", "strain", "measuring_start_strain", "steps",
+            "preparation_steps", "dt"] + [k for s in STOPPING for k in (s[0], s[0] + "_err")]
+    columns = ["r.S", "r.I", "r.mu_p", "r.grains", "r.height", "r.status", "r.message", "r.started_at",
+               "r.finished_at", "r.transient_strain", "r.max_transient_strain", "s.strain",
+               "s.measuring_start_strain", "s.steps", "s.preparation_steps", "s.dt"] + \
+              [f"s.{k}" for s in STOPPING for k in (s[0], s[0] + "_err")]
+    connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    rows = connection.execute(f"SELECT {', '.join(columns)} FROM runs r JOIN run_statistics s USING (run_id) "
+                              "WHERE r.status IN ('converged', 'unconverged', 'unstable')").fetchall()
+
+    def value(x):
+        return struct.unpack("<d", x)[0] if isinstance(x, bytes) else x
+    out = []
+    for row in rows:
+        r = dict(zip(keys, (value(x) for x in row)))
+        r["wall"] = (r["finished_at"] - r["started_at"]) / 1000.0
+        r["source"] = os.path.basename(db)
+        out.append(r)
+    return out
+
+
+def result_runs():
+    """The docs/results runs (JSON of `simulate --json`), with the measured strain they had."""
+    out = []
+    for name in ("paper_scene_mu0.4.json", "paper_scene_mu0.json", "data/count_S10000_I0.001_mu0.json",
+                 "data/count_S1000_I0.001_mu0.json", "data/count_S100_I0.001_mu0.4.json",
+                 "data/count_S100_I0.001_mu0.json"):
+        with open(os.path.join(RESULTS, name)) as f:
+            d = json.load(f)
+        d["I_target"], d["source"] = d["I_target"], name
+        # these ran with a fixed transient: measuring began at transient_strain
+        d["measuring_start_strain"] = d.get("measuring_start_strain") or d["transient_strain"]
+        out.append(d)
+    return out
+
+
+def statistic_variances(runs):
+    """v_s per run: (error / max(|value|, floor))^2 x measured strain, for runs that measured."""
+    points = []
+    for r in runs:
+        measured = r["strain"] - r["measuring_start_strain"]
+        if not r["measuring_start_strain"] or measured <= 0 or r.get("mu") is None or math.isnan(r["mu"]):
+            continue
+        v = {}
+        for name, _, floor in STOPPING:
+            x, e = r[name], r[name + "_err"]
+            v[name] = (e / max(abs(x), floor)) ** 2 * measured if x and not math.isnan(e) and e > 0 else None
+        points.append(dict(I=r["I_target"], mu_p=r["mu_p"], S=r["S"], grains=r["grains"], v=v))
+    return points
+
+
+def fit_variances(points):
+    fit = {}
+    for name, _, _ in STOPPING:
+        rows, rhs = [], []
+        for p in points:
+            if p["v"][name]:
+                rows.append([1.0 if p["mu_p"] == 0 else 0.0, 1.0 if p["mu_p"] > 0 else 0.0, math.log(p["I"] / 0.01)])
+                rhs.append(math.log(p["v"][name]))
+        x = least_squares(rows, rhs)
+        residual = [sum(a * b for a, b in zip(row, x)) - y for row, y in zip(rows, rhs)]
+        fit[name] = dict(frictionless=math.exp(x[0]), frictional=math.exp(x[1]), exponent=x[2],
+                         points=len(rows), rms_log_residual=math.sqrt(sum(e * e for e in residual) / len(rows)))
+    return fit
+
+
+def validate(args):
+    runs = store_runs(args.db)
+    others = result_runs()
+    points = statistic_variances(runs + others)
+    fit = fit_variances(points)
+    print("v_s = v_s,k (I/0.01)^q_s  (k: frictionless / frictional)")
+    for name, f in fit.items():
+        print(f"  {name:4s} {f['frictionless']:.2e} / {f['frictional']:.2e}, q {f['exponent']:+.2f} "
+              f"({f['points']} runs, rms residual of ln v {f['rms_log_residual']:.2f})")
+    automatic = [r for r in runs if r["max_transient_strain"] > 0 and r["status"] != "unstable"]
+    steady = sorted(r["measuring_start_strain"] for r in automatic if r["measuring_start_strain"] > 0)
+    never = [(r["S"], r["I_target"], r["mu_p"]) for r in automatic if not r["measuring_start_strain"] > 0]
+    by_I = {}
+    for r in automatic:
+        by_I.setdefault(r["I_target"], [0, 0])[0 if r["measuring_start_strain"] > 0 else 1] += 1
+    print(f"steady-state test passed in {len(steady)} of {len(automatic)} runs, at strain "
+          f"{' '.join(f'{x:.2f}' for x in steady)}: median {statistics.median(steady):.2f}")
+    print("  by I (steady, never steady):", {k: tuple(v) for k, v in sorted(by_I.items())})
+    # the prediction of the model as built (run `granular plan` on the campaign's sweep)
+    out = subprocess.run([peers.GRANULAR, "plan", args.sweep, "--json"], capture_output=True, text=True, check=True)
+    plan = json.loads(out.stdout)
+    predicted = {(p["S"], p["I"], p["mu_p"]): p for p in plan["per_run"]}
+    compared = []
+    for r in sorted(runs, key=lambda r: (r["I_target"], r["S"], r["mu_p"])):
+        p = predicted.get((r["S"], r["I_target"], r["mu_p"]))
+        if not p or r["status"] == "unstable":
+            continue
+        steps = r["grains"] * (r["steps"] + r["preparation_steps"])
+        rate = plan["calibration"]["frictional_rate" if r["mu_p"] > 0 else "frictionless_rate"]
+        own_preparation = r["grains"] * r["preparation_steps"]  # alone, every run prepares its packing
+        predicted_steps = p["particle_steps"] - p["preparation_particle_steps"] + own_preparation
+        c = dict(S=r["S"], I=r["I_target"], mu_p=r["mu_p"], status=r["status"], strain=r["strain"],
+                 measuring_start_strain=r["measuring_start_strain"], predicted_strain=p["strain"],
+                 predicted_transient=p.get("transient_strain"), slowest=p.get("slowest_statistic"),
+                 particle_steps=steps, predicted_particle_steps=predicted_steps,
+                 steps_ratio=predicted_steps / steps, wall=r["wall"], predicted_core_seconds=predicted_steps / rate,
+                 wall_ratio=predicted_steps / rate / r["wall"])
+        compared.append(c)
+        print(f"S {c['S']:6g} I {c['I']:6g} mu_p {c['mu_p']:3g} {c['status']:11s} strain {c['strain']:5.2f} "
+              f"(steady from {c['measuring_start_strain']:5.2f}; predicted {c['predicted_strain']:5.2f}, {c['slowest']}) "
+              f"particle-steps ratio {c['steps_ratio']:.2f}, wall {c['wall']:7.1f} s (predicted {c['predicted_core_seconds']:6.1f}, "
+              f"ratio {c['wall_ratio']:.2f})")
+    ratios = sorted(c["steps_ratio"] for c in compared)
+    if ratios:
+        within = sum(0.7 <= x <= 1.3 for x in ratios)
+        print(f"particle-steps predicted/measured over {len(ratios)} runs: median {statistics.median(ratios):.2f}, "
+              f"range {ratios[0]:.2f}..{ratios[-1]:.2f}, within 30 % in {within}")
+    save(args.out, dict(command=f"bench/cost_model.py validate --db {args.db} --sweep {args.sweep}",
+                        date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), fit=fit, points=points,
+                        steady_strains=steady, never_steady=never, compared=compared))
+
+
 def check(args):
     checked = []
     for sweep_path in args.sweeps:
@@ -185,11 +323,15 @@ def main():
     sub = parser.add_subparsers(dest="command", required=True)
     c = sub.add_parser("calibrate")
     c.add_argument("--out", default="bench/out/cost_calibration.json")
+    v = sub.add_parser("validate")
+    v.add_argument("--db", required=True)
+    v.add_argument("--sweep", required=True)
+    v.add_argument("--out", default="bench/out/cost_validation.json")
     k = sub.add_parser("check")
     k.add_argument("sweeps", nargs="+")
     k.add_argument("--out", default="bench/out/cost_check.json")
     args = parser.parse_args()
-    calibrate(args) if args.command == "calibrate" else check(args)
+    {"calibrate": calibrate, "validate": validate, "check": check}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -42,6 +42,10 @@ struct ConvergenceParameters {
   double min_strain = 5.0;        // measured strain (after the transient) before stopping
   double max_strain = 50.0;       // total shear strain at which the run stops `unconverged`
   double rel_tol = 0.01;          // target relative standard error of μ; 0 runs to max_strain
+  // The statistics the stopping rule holds to rel_tol, as a set of bits: bit k for the k-th of
+  // statistics::kStoppingStatistics (1 μ, 2 I, 4 φ, 8 Z, 16 δZ, 32 E_p, 64 δE_k); 0 means all.
+  // A campaign that needs only μ(I) asks for 1 and stops as soon as μ has converged.
+  std::uint64_t stopping_statistics = 0;
 };
 
 struct MeasureParameters {

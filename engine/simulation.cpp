@@ -2,9 +2,11 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include "engine/checkpoint/archive.hpp"
@@ -55,8 +57,6 @@ constexpr double kProfileBin = 1.0;
 // (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target).
 constexpr double kRateTolerance = 0.02;
 constexpr std::uint64_t kMaxRateCorrections = 5;
-// E_p and δE_k converge to this many times rel_tol (see convergence_verdict).
-constexpr double kFluctuationTolerance = 3.0;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 constexpr double kCoarseGrainingWidth = 1.0;
 
@@ -511,25 +511,37 @@ struct Simulation::State {
       phase = Phase::finished;
       status = RunStatus::converged;
       // μ's figures, then what decided.
-      message = verdict.verdict.reason + "; mu, I, phi, Z, dZ, Ep and dEk all within tolerance and steady";
+      message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
       if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
     } else if (!verdict.statistic.empty()) {
       last_unconverged = verdict.statistic;
     }
   }
 
-  // The stopping rule over every reported statistic, μ first. E_p and δE_k fluctuate about ten
-  // times more from sample to sample than μ does; they are held to kFluctuationTolerance rel_tol
-  // so that they do not multiply the cost of a run (README, "Convergence"). δZ can be near 0: its
-  // error is taken relative to max(|δZ|, 1).
+  // The stopping rule over every statistic of statistics::kStoppingStatistics (μ first, each
+  // with its tolerance factor and scale floor; README, "Convergence").
   statistics::MultiVerdict convergence_verdict() const {
-    const statistics::StatisticSeries all[] = {
-        {"mu", mu},   {"I", inertial},
-        {"phi", phi}, {"Z", Z},
-        {"dZ", dZ, 1.0, 1.0},
-        {"Ep", Ep, kFluctuationTolerance}, {"dEk", dEk, kFluctuationTolerance},
-    };
-    return statistics::check_convergence(all, measured_strain(), parameters.convergence);
+    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series = {
+        &mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
+    std::vector<statistics::StatisticSeries> held;  // the ones the run's stopping_statistics names
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      if (!statistics::stops_on(parameters.convergence.stopping_statistics, k)) continue;
+      const statistics::StoppingStatistic& rule = statistics::kStoppingStatistics[k];
+      held.push_back({rule.name.data(), *series[k], rule.tolerance_factor, rule.scale_floor});
+    }
+    return statistics::check_convergence(held, measured_strain(), parameters.convergence);
+  }
+
+  // "mu, I, phi, Z, dZ, Ep and dEk all" or "mu" / "mu and I": what the stopping rule held.
+  std::string held_statistics_text() const {
+    std::vector<std::string_view> names;
+    for (std::size_t k = 0; k < statistics::kStoppingStatistics.size(); ++k)
+      if (statistics::stops_on(parameters.convergence.stopping_statistics, k))
+        names.push_back(statistics::kStoppingStatistics[k].name);
+    std::string text;
+    for (std::size_t k = 0; k < names.size(); ++k)
+      text.append(k == 0 ? "" : k + 1 == names.size() ? " and " : ", ").append(names[k]);
+    return names.size() == statistics::kStoppingStatistics.size() ? text + " all" : text;
   }
 
   // P_x = Σ m_i v_x,i over the free grains

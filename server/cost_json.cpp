@@ -13,6 +13,8 @@ nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps:
           {"dt", e.dt},
           {"steps_per_strain", e.steps_per_strain},
           {"strain", e.strain},
+          {"transient_strain", e.transient_strain},
+          {"slowest_statistic", e.slowest},
           {"particle_steps", e.particle_steps},
           {"preparation_particle_steps", e.preparation_particle_steps},
           {"core_hours", e.core_seconds / kSecondsPerHour}};
@@ -36,13 +38,20 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
       {"slurm", slots.workers > 0 ? nlohmann::json(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour)
                                   : nlohmann::json(nullptr)}};
   const sweeps::CostCalibration& c = sweeps::measured_calibration();
+  nlohmann::json variance = nlohmann::json::object();
+  for (std::size_t k = 0; k < c.variance.size(); ++k)
+    variance[std::string(engine::statistics::kStoppingStatistics[k].name)] = {
+        {"frictionless", c.variance[k].frictionless},
+        {"frictional", c.variance[k].frictional},
+        {"exponent", c.variance[k].exponent},
+        {"tolerance_factor", engine::statistics::kStoppingStatistics[k].tolerance_factor}};
   out["calibration"] = {{"frictionless_rate", c.frictionless_rate},
                         {"frictional_rate", c.frictional_rate},
                         {"sample_seconds_per_grain", c.sample_seconds_per_grain},
                         {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
-                        {"frictionless_mu_variance", c.frictionless_mu_variance},
-                        {"frictional_mu_variance", c.frictional_mu_variance},
-                        {"mu_variance_exponent", c.mu_variance_exponent},
+                        {"variance", variance},
+                        {"steady_transient_strain", c.steady_transient_strain},
+                        {"unsteady_inertial_number", c.unsteady_inertial_number},
                         {"preparation_time_per_height", c.preparation_time_per_height}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();

@@ -5,7 +5,8 @@
 //    "longest": {"index", "S", "I", "mu_p", "core_hours", ...},
 //    "wall_hours": {"jobs": J, "local": h, "workers": W, "slurm": h|null},
 //    "calibration": {the model's measured constants, sweeps::CostCalibration},
-//    "per_run": [{"S", "I", "mu_p", "grains", "dt", "steps_per_strain", "strain",
+//    "per_run": [{"S", "I", "mu_p", "grains", "dt", "steps_per_strain", "strain", "transient_strain",
+//                 "slowest_statistic" (the one that decides when it stops, "" if none),
 //                 "particle_steps", "preparation_particle_steps", "core_hours"}, ...]}
 #include <nlohmann/json.hpp>
 #include <vector>

@@ -11,27 +11,66 @@
 #include "engine/cost.hpp"
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/identity.hpp"
+#include "engine/statistics/convergence.hpp"
 
 namespace granular::sweeps {
 namespace {
 
-double expected_strain(const engine::RunParameters& run, const CostCalibration& calibration) {
+// The strain before measuring starts (see cost.hpp); `measures` is false when the flow is not
+// expected to become steady at all.
+double expected_transient(const engine::RunParameters& run, const CostCalibration& calibration, bool& measures) {
   const auto& c = run.convergence;
-  if (c.rel_tol <= 0) return c.max_strain;
-  const double at_reference =
-      run.point.friction > 0 ? calibration.frictional_mu_variance : calibration.frictionless_mu_variance;
-  // v_μ(I) = v_μ(0.01) (I/0.01)^q
-  const double variance = at_reference * std::pow(run.point.inertial_number / 0.01, calibration.mu_variance_exponent);
-  // rel_err(μ)² = v_μ / γ_measured  ⇒  γ_measured = v_μ / rel_tol²
-  const double measured = std::max(c.min_strain, variance / (c.rel_tol * c.rel_tol));
-  return std::min(c.max_strain, c.transient_strain + measured);
+  measures = true;
+  if (c.max_transient_strain <= 0) return c.transient_strain;
+  if (run.point.inertial_number > calibration.unsteady_inertial_number) {
+    measures = false;
+    return std::min(c.max_strain, c.max_transient_strain);
+  }
+  return std::min(c.max_transient_strain, std::max(c.transient_strain, calibration.steady_transient_strain));
+}
+
+// The measured strain at which the slowest statistic of the stopping rule meets its tolerance.
+double strain_to_converge(const engine::RunParameters& run, const CostCalibration& calibration, const char*& slowest) {
+  const auto& c = run.convergence;
+  double needed = 0;
+  for (std::size_t k = 0; k < engine::statistics::kStoppingStatistics.size(); ++k) {
+    if (!engine::statistics::stops_on(c.stopping_statistics, k)) continue;  // not asked for
+    const StatisticVariance& v = calibration.variance[k];
+    // v_s(I) = v_s(0.01) (I/0.01)^q_s
+    const double at_reference = run.point.friction > 0 ? v.frictional : v.frictionless;
+    const double variance = at_reference * std::pow(run.point.inertial_number / 0.01, v.exponent);
+    // rel_err(s)² = v_s / γ_measured <= (f_s rel_tol)²  ⇒  γ_measured = v_s / (f_s rel_tol)²
+    const double tolerance = engine::statistics::kStoppingStatistics[k].tolerance_factor * c.rel_tol;
+    const double strain = variance / (tolerance * tolerance);
+    if (strain > needed) {
+      needed = strain;
+      slowest = engine::statistics::kStoppingStatistics[k].name.data();
+    }
+  }
+  return needed;
+}
+
+void expected_strain(const engine::RunParameters& run, const CostCalibration& calibration, RunEstimate& e) {
+  const auto& c = run.convergence;
+  bool measures = true;
+  e.transient_strain = expected_transient(run, calibration, measures);
+  if (!measures) {
+    e.strain = e.transient_strain;
+    return;
+  }
+  if (c.rel_tol <= 0) {
+    e.strain = c.max_strain;
+    return;
+  }
+  const double measured = std::max(c.min_strain, strain_to_converge(run, calibration, e.slowest));
+  e.strain = std::min(c.max_strain, e.transient_strain + measured);
 }
 
 RunEstimate estimate(const engine::RunParameters& run, bool prepares, const CostCalibration& calibration) {
   RunEstimate e;
   e.dt = engine::time_step(run);
   e.steps_per_strain = engine::steps_per_strain(run);
-  e.strain = expected_strain(run, calibration);
+  expected_strain(run, calibration, e);
   const double grains = run.system.grains;
   e.shear_particle_steps = engine::shear_particle_steps(run, e.strain);
   // t_prep = (time per unit height) · H / v_fall(S), in steps of dt
@@ -40,7 +79,7 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
   e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
   e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
   const double rate = run.point.friction > 0 ? calibration.frictional_rate : calibration.frictionless_rate;
-  const double samples = std::max(0.0, e.strain - run.convergence.transient_strain) / run.measure.sample_strain;
+  const double samples = std::max(0.0, e.strain - e.transient_strain) / run.measure.sample_strain;
   const double per_sample = run.measure.gamma_pdf ? calibration.gamma_pdf_sample_seconds_per_grain
                                                   : calibration.sample_seconds_per_grain;
   e.core_seconds = e.particle_steps / rate + samples * grains * per_sample;

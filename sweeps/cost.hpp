@@ -3,23 +3,40 @@
 // examples' core-hour comments. One model, on top of the engine's own step count
 // (engine/cost.hpp: steps per unit strain = 1/(I dt), dt exactly the run's):
 //
-//   strain      = min(γ_max, γ_transient + max(γ_min, v_μ(I) / rel_tol²))          (rel_tol > 0)
-//                 the relative error of μ falls as sqrt(v_μ(I)/γ) with the measured strain γ,
-//                 v_μ(I) = v_μ(0.01) (I/0.01)^q per kernel (measured: about independent of N
-//                 at fixed I), so the run stops when it reaches rel_tol; rel_tol = 0 runs to γ_max
+//   strain      = min(γ_max, γ_transient + max(γ_min, max_s v_s(I) / (f_s rel_tol)²))   (rel_tol > 0)
+//                 the stopping rule holds every statistic s of kStoppingStatistics (μ, I, φ, Z,
+//                 δZ, E_p, δE_k) that the run's stopping_statistics names to f_s rel_tol; the relative error of s falls as sqrt(v_s(I)/γ)
+//                 with the measured strain γ, v_s(I) = v_s(0.01) (I/0.01)^q_s per kernel
+//                 (measured: about independent of N at fixed I), so the run stops when the
+//                 slowest statistic reaches its tolerance; rel_tol = 0 runs to γ_max
+//   γ_transient = transient_strain when the steady-state test is off (max_transient_strain 0);
+//                 with it, min(max_transient_strain, max(transient_strain, γ_steady)), γ_steady
+//                 the measured median strain at which the flow became steady; above
+//                 I_unsteady no measured run became steady: the run lasts
+//                 min(γ_max, max_transient_strain) and measures nothing
 //   preparation = t_prep · H / (v_fall(S) dt) steps, once per prepared packing (shared by the
 //                 runs that differ only in I)
 //   core-seconds = N (shear steps + preparation steps) / rate(kernel)
 //                 + samples · N · (sample cost, with or without the Γ̇ p.d.f.)
 //
-// The constants are measured, not guessed: bench/cost_model.py fits them on a calibration set
-// of runs and checks the prediction on others (docs/perf/cost_model.md).
+// The constants are measured, not guessed: bench/cost_model.py fits them on measured runs and
+// checks the prediction on others (docs/perf/cost_model.md).
+#include <array>
 #include <cstddef>
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "engine/statistics/convergence.hpp"
 
 namespace granular::sweeps {
+
+// v_s(0.01) per kernel and its exponent q_s in I, for one statistic of the stopping rule:
+// (relative error of s, relative to max(|s|, its scale floor))² × measured strain.
+struct StatisticVariance {
+  double frictionless = 0;
+  double frictional = 0;
+  double exponent = 0;
+};
 
 struct CostCalibration {
   // particle-steps per core-second of the shear phase, per contact kernel
@@ -28,15 +45,25 @@ struct CostCalibration {
   // core-seconds per grain per sample (measurements), without and with the Γ̇ p.d.f.
   double sample_seconds_per_grain = 0;
   double gamma_pdf_sample_seconds_per_grain = 0;
-  // v_μ(0.01): (relative error of μ)² × measured strain at I = 0.01, per kernel, and its
-  // exponent in I (convergence of μ)
-  double frictionless_mu_variance = 1.5e-3;
-  double frictional_mu_variance = 1.1e-3;
-  double mu_variance_exponent = 0.6;
+  // v_s(I) of each statistic of engine::statistics::kStoppingStatistics, in its order
+  // (bench/cost_model.py validate on the validation campaign's store and docs/results: 20 runs,
+  // N 500 and 2000, I 1e-3..0.1; a single run scatters about its v_s by a factor 1.5-3.5)
+  std::array<StatisticVariance, engine::statistics::kStoppingStatistics.size()> variance = {{
+      {2.98e-3, 2.27e-3, 0.54},   // mu
+      {4.89e-3, 1.51e-2, -0.55},  // I: the measured rate fluctuates more at low I
+      {1.33e-6, 5.47e-6, 0.63},   // phi
+      {2.84e-5, 5.20e-5, 1.08},   // Z
+      {2.41e-4, 4.94e-4, 0.54},   // dZ (relative to max(|dZ|, 1))
+      {7.16e-4, 1.48e-3, 0.90},   // Ep
+      {3.18e-3, 3.09e-2, -0.28},  // dEk
+  }};
+  // the median strain at which the steady-state test passed (14 runs, 1.3-13.7), and the I above
+  // which no run passed (I = 0.1: 5 of 8 runs steady within 20 strain; I = 0.2: none of 8)
+  double steady_transient_strain = 7.9;
+  double unsteady_inertial_number = 0.15;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
 };
-
 // The constants fitted by bench/cost_model.py on this project's machine.
 const CostCalibration& measured_calibration();
 
@@ -44,6 +71,8 @@ struct RunEstimate {
   double dt = 0;                   // the run's time step (the engine's)
   double steps_per_strain = 0;     // 1/(I dt)
   double strain = 0;               // expected total shear strain at the end of the run
+  double transient_strain = 0;     // of which before measuring
+  const char* slowest = "";        // the statistic that decides when it stops ("" if none does)
   double shear_particle_steps = 0;
   double preparation_particle_steps = 0;  // 0 when another run of the plan prepares its packing
   double particle_steps = 0;       // shear + preparation

@@ -1,5 +1,6 @@
 #include "sweeps/sweep_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -14,6 +15,8 @@
 #include <variant>
 
 #include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
+#include "engine/statistics/convergence.hpp"
 #include "sweeps/spelling.hpp"
 
 namespace granular::sweeps {
@@ -156,6 +159,51 @@ Field table_field(const engine::schema::ParameterField& field) {
           }};
 }
 
+// "stopping_statistics": the statistics the stopping rule must converge, by name
+// (["mu"] or ["mu", "phi"]; the run holds the set as bits of kStoppingStatistics). Each name must
+// be a statistic of the statistic table, and one the stopping rule checks. Written back as the
+// list of names (every one when the run holds the default 0, "all").
+Field stopping_statistics_field(const engine::schema::ParameterField& field) {
+  using engine::statistics::kStoppingStatistics;
+  std::vector<std::string> rule_names;
+  for (const auto& statistic : kStoppingStatistics) rule_names.emplace_back(statistic.name);
+  std::string rule_list;
+  for (const auto& name : rule_names) rule_list += (rule_list.empty() ? "" : ", ") + name;
+  return {std::string(field.name),
+          [rule_names, rule_list](const std::string& path, const json& value, engine::RunParameters& run) {
+            if (!value.is_array()) wrong_type(path, value, "a list of statistics, e.g. [\"mu\"]");
+            if (value.empty()) throw SweepError(path, "[]", "must name at least one of " + rule_list);
+            std::vector<std::string> statistic_keys;
+            for (const auto& statistic : engine::schema::statistic_fields()) statistic_keys.emplace_back(statistic.key);
+            std::uint64_t bits = 0;
+            for (std::size_t k = 0; k < value.size(); ++k) {
+              const std::string item_path = child(path, k);
+              if (!value[k].is_string()) wrong_type(item_path, value[k], "a statistic's name");
+              const std::string name = value[k].get<std::string>();
+              const auto in_rule = std::find(rule_names.begin(), rule_names.end(), name);
+              if (in_rule != rule_names.end()) {
+                bits |= std::uint64_t{1} << (in_rule - rule_names.begin());
+                continue;
+              }
+              if (std::find(statistic_keys.begin(), statistic_keys.end(), name) != statistic_keys.end())
+                throw SweepError(item_path, shown(value[k]),
+                                 "is a statistic the stopping rule does not check (it checks " + rule_list + ")");
+              const std::string hint = closest_name(name, rule_names);
+              throw SweepError(item_path, shown(value[k]),
+                               "is not a statistic" + (hint.empty() ? " (the stopping rule checks " + rule_list + ")"
+                                                                    : " (did you mean \"" + hint + "\"?)"));
+            }
+            // every statistic named is the default, 0
+            run.convergence.stopping_statistics = bits == (std::uint64_t{1} << rule_names.size()) - 1 ? 0 : bits;
+          },
+          [rule_names](const engine::RunParameters& run) {
+            json names = json::array();
+            for (std::size_t k = 0; k < rule_names.size(); ++k)
+              if (engine::statistics::stops_on(run.convergence.stopping_statistics, k)) names.push_back(rule_names[k]);
+            return names;
+          }};
+}
+
 struct SweepSection {
   std::string key;
   std::vector<Field> fields;
@@ -169,7 +217,9 @@ const std::vector<SweepSection>& sections() {
     for (Section section : {Section::system, Section::convergence, Section::measure}) {
       SweepSection entry{std::string(engine::schema::section_name(section)), {}};
       for (const auto& field : engine::schema::parameter_fields())
-        if (field.section == section) entry.fields.push_back(table_field(field));
+        if (field.section == section)
+          entry.fields.push_back(field.name == "stopping_statistics" ? stopping_statistics_field(field)
+                                                                     : table_field(field));
       built.push_back(std::move(entry));
     }
     return built;

@@ -62,6 +62,13 @@ constexpr std::array kFields = {
     ParameterField{"rel_tol", Section::convergence, "",
                    "target relative standard error of mu; 0 runs to max_strain", 0, 1, true, false,
                    "(0 runs to max_strain)", false, true, GRANULAR_MEMBER(convergence.rel_tol)},
+    // Bits of statistics::kStoppingStatistics; the sweep file names them ("stopping_statistics":
+    // ["mu"]). Left out of the identity text while 0 (all), so that runs stored before it existed
+    // keep their ids (engine/identity.cpp).
+    ParameterField{"stopping_statistics", Section::convergence, "",
+                   "statistics the stopping rule holds to rel_tol, bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk; 0: all",
+                   0, 127, true, true, "(bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk)", false, true,
+                   GRANULAR_MEMBER(convergence.stopping_statistics)},
     ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 0, kNone, false, false, "",
                    false, true, GRANULAR_MEMBER(measure.sample_strain)},
     ParameterField{"gamma_pdf", Section::measure, "", "measure the local shear rate Gamma (its p.d.f. and dGamma)", 0,

@@ -1,8 +1,11 @@
 #pragma once
 // When a sheared run may stop: the strain-based convergence rule of docs/design.md §2.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "engine/parameters.hpp"
 
@@ -53,5 +56,31 @@ struct MultiVerdict {
 };
 MultiVerdict check_convergence(std::span<const StatisticSeries> statistics, double measured_strain,
                                const ConvergenceParameters& policy);
+
+// The statistics the stopping rule holds to rel_tol, in the order it checks them (μ first), with
+// each one's tolerance factor and scale floor (StatisticSeries). E_p and δE_k fluctuate about ten
+// times more from sample to sample than μ does: they are held to 3 rel_tol so that they do not
+// multiply the cost of a run. δZ can be near 0: its error is taken relative to max(|δZ|, 1).
+// The simulation checks these; the campaign planner (sweeps/cost.hpp) predicts when they pass.
+struct StoppingStatistic {
+  std::string_view name;  // the statistic's key (engine/schema/statistic_fields.cpp)
+  double tolerance_factor;
+  double scale_floor;
+};
+inline constexpr std::array<StoppingStatistic, 7> kStoppingStatistics = {{
+    {"mu", 1.0, 0.0},
+    {"I", 1.0, 0.0},
+    {"phi", 1.0, 0.0},
+    {"Z", 1.0, 0.0},
+    {"dZ", 1.0, 1.0},
+    {"Ep", 3.0, 0.0},
+    {"dEk", 3.0, 0.0},
+}};
+
+// Whether the k-th statistic of kStoppingStatistics is held to rel_tol under the set of bits
+// ConvergenceParameters::stopping_statistics (0: every statistic).
+constexpr bool stops_on(std::uint64_t stopping_statistics, std::size_t k) {
+  return stopping_statistics == 0 || ((stopping_statistics >> k) & 1u) != 0;
+}
 
 }  // namespace granular::engine::statistics

@@ -36,7 +36,8 @@ std::string hours_text(double hours) {
 int plan(int argc, char** argv) {
   cli::Args args("granular plan SWEEP.json [--jobs J] [--workers W] [--json]",
                  "Estimates what a sweep costs before anything runs: each run's time step, steps per unit strain,\n"
-                 "expected strain (transient + measured strain until mu's relative error reaches rel_tol, at most\n"
+                 "expected strain (the transient, measured steady-state strain when the test is on, + measured\n"
+                 "strain until the slowest statistic of the stopping rule reaches its tolerance, at most\n"
                  "max_strain), particle-steps and core-hours; the longest run; the total; and the wall time on J\n"
                  "local cores, or on W Slurm workers running J runs each. Prepared packings shared by runs that\n"
                  "differ only in I are counted once. The model is calibrated on measured runs\n"

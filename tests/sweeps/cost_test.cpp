@@ -22,21 +22,79 @@ engine::RunParameters run_at(double stiffness, double inertial_number, double fr
   return p;
 }
 
-TEST(CostModel, StrainFollowsTheConvergenceRule) {
+// A calibration where only μ (index 0) and I (index 1) take any strain to converge.
+CostCalibration mu_and_inertial_only(double mu_variance, double mu_exponent, double inertial_variance,
+                                     double inertial_exponent) {
   CostCalibration c;
-  c.frictional_mu_variance = 1e-2;
-  c.mu_variance_exponent = 0.5;
+  for (auto& v : c.variance) v = {};
+  c.variance[0] = {mu_variance, mu_variance, mu_exponent};
+  c.variance[1] = {inertial_variance, inertial_variance, inertial_exponent};
+  return c;
+}
+
+TEST(CostModel, StrainFollowsTheConvergenceRule) {
+  CostCalibration c = mu_and_inertial_only(1e-2, 0.5, 0, 0);
   engine::RunParameters p = run_at(1000, 0.01, 0.4);
   // γ_measured = v_μ/tol² = 1e-2/4e-4 = 25 > 20 − 1: runs to max_strain
   EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 20);
   p.convergence.rel_tol = 0.05;  // 1e-2/2.5e-3 = 4 ≥ min_strain 2
   EXPECT_NEAR(estimate_run(p, c).strain, 1 + 4, 1e-12);
+  EXPECT_STREQ(estimate_run(p, c).slowest, "mu");
   p.point.inertial_number = 0.16;  // v_μ ∝ sqrt(I/0.01) = 4: 16 strain
   EXPECT_NEAR(estimate_run(p, c).strain, 1 + 16, 1e-12);
   p.convergence.rel_tol = 0.5;  // 0.16 < min_strain: stops at transient + min_strain
   EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 1 + 2);
   p.convergence.rel_tol = 0;  // never converges: runs to max_strain
   EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 20);
+}
+
+TEST(CostModel, TheSlowestStatisticDecides) {
+  // v_μ = 1e-3, v_I = 4e-3 (I/0.01)^-1: at I = 0.01 I needs 4e-3/(0.05)² = 1.6 strain, μ 0.4
+  CostCalibration c = mu_and_inertial_only(1e-3, 0, 4e-3, -1);
+  engine::RunParameters p = run_at(1000, 0.01, 0.0);
+  p.convergence.rel_tol = 0.05;
+  p.convergence.min_strain = 0;
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 1.6, 1e-12);
+  EXPECT_STREQ(estimate_run(p, c).slowest, "I");
+  p.point.inertial_number = 0.1;  // v_I = 4e-4: 0.16 strain, μ still 0.4
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 0.4, 1e-12);
+  EXPECT_STREQ(estimate_run(p, c).slowest, "mu");
+  // a run asking for μ alone (stopping_statistics bit 0) is not held back by I at I = 0.01
+  p.point.inertial_number = 0.01;
+  p.convergence.stopping_statistics = 1;
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 0.4, 1e-12);
+  EXPECT_STREQ(estimate_run(p, c).slowest, "mu");
+  p.convergence.stopping_statistics = 0;
+  p.point.inertial_number = 0.1;
+  // E_p is held to 3 rel_tol: v_Ep = 9e-2 takes 9e-2/(0.15)² = 4 strain (36 at 1 rel_tol)
+  c.variance[5] = {9e-2, 9e-2, 0};
+  EXPECT_NEAR(estimate_run(p, c).strain, 1 + 4, 1e-12);
+  EXPECT_STREQ(estimate_run(p, c).slowest, "Ep");
+}
+
+TEST(CostModel, TheAutomaticTransientLastsTheMeasuredSteadyStrain) {
+  CostCalibration c = mu_and_inertial_only(0, 0, 0, 0);
+  c.steady_transient_strain = 8;
+  c.unsteady_inertial_number = 0.15;
+  engine::RunParameters p = run_at(1000, 0.01, 0.4);
+  p.convergence.max_transient_strain = 0;  // the test off: measuring starts at transient_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).transient_strain, 1);
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 1 + 2);
+  p.convergence.max_transient_strain = 25;  // on: the measured median, then min_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).transient_strain, 8);
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 8 + 2);
+  p.convergence.transient_strain = 10;  // never shorter than transient_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 10 + 2);
+  p.convergence.transient_strain = 1;
+  p.convergence.max_transient_strain = 5;  // nor longer than max_transient_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 5 + 2);
+  p.convergence.max_transient_strain = 25;
+  p.point.inertial_number = 0.2;  // no run became steady there: to max_strain, nothing measured
+  const RunEstimate unsteady = estimate_run(p, c);
+  EXPECT_DOUBLE_EQ(unsteady.strain, 20);
+  EXPECT_DOUBLE_EQ(unsteady.transient_strain, 20);
+  p.convergence.max_strain = 40;  // ... or to max_transient_strain, where the engine gives up
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 25);
 }
 
 TEST(CostModel, ShearStepsAreTheEnginesAndCoreSecondsFollowTheRate) {
@@ -49,7 +107,7 @@ TEST(CostModel, ShearStepsAreTheEnginesAndCoreSecondsFollowTheRate) {
   EXPECT_DOUBLE_EQ(e.steps_per_strain, 1 / (0.01 * e.dt));
   EXPECT_DOUBLE_EQ(e.core_seconds, e.particle_steps / c.frictionless_rate);
   // cost ∝ sqrt(S)/I at fixed strain: 4× S and 10× I cost 2/10 as much
-  c.frictionless_mu_variance = 0;  // strain = transient + min_strain for both
+  for (auto& v : c.variance) v = {};  // strain = transient + min_strain for both
   const RunEstimate base = estimate_run(p, c);
   const RunEstimate cheaper = estimate_run(run_at(4000, 0.1, 0.0), c);
   EXPECT_NEAR(cheaper.core_seconds / base.core_seconds, 0.2, 1e-9);

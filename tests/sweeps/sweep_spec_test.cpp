@@ -172,6 +172,35 @@ TEST(SweepSpec, TheCanonicalDefinitionIgnoresLayoutAndKeyOrderAndReparsesToTheSa
   EXPECT_EQ(definition["system"]["grains"], 300);
 }
 
+TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
+  // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
+  auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
+  EXPECT_EQ(mu_only.runs.at(0).convergence.stopping_statistics, 1u);
+  auto mu_phi = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"phi", "mu"})).dump());
+  EXPECT_EQ(mu_phi.runs.at(0).convergence.stopping_statistics, 1u | 4u);
+  // naming all seven is the default (0), so such runs keep the default's identity
+  auto all = parse_sweep(with(kMinimal, "/convergence/stopping_statistics",
+                              json::array({"mu", "I", "phi", "Z", "dZ", "Ep", "dEk"})).dump());
+  EXPECT_EQ(all.runs.at(0).convergence.stopping_statistics, 0u);
+  EXPECT_EQ(parse_sweep(kMinimal.dump()).runs.at(0).convergence.stopping_statistics, 0u);
+  // the canonical definition names them and reparses to the same runs
+  const json canonical = json::parse(mu_phi.definition);
+  EXPECT_EQ(canonical.at("convergence").at("stopping_statistics"), json::array({"mu", "phi"}));
+  EXPECT_EQ(parse_sweep(mu_phi.definition).runs.at(0).convergence.stopping_statistics, 5u);
+  EXPECT_EQ(json::parse(parse_sweep(kMinimal.dump()).definition).at("convergence").at("stopping_statistics").size(), 7u);
+}
+
+TEST(SweepSpecRefusal, StoppingStatisticsMustBeStatisticsTheRuleChecks) {
+  const std::string path = "/convergence/stopping_statistics";
+  EXPECT_EQ(refusal(with(kMinimal, path, json::array({"mew"}))),
+            path + "/0: \"mew\" is not a statistic (did you mean \"mu\"?)");
+  EXPECT_EQ(refusal(with(kMinimal, path, json::array({"mu", "H"}))),
+            path + "/1: \"H\" is a statistic the stopping rule does not check (it checks mu, I, phi, Z, dZ, Ep, dEk)");
+  EXPECT_EQ(refusal(with(kMinimal, path, json::array())), path + ": [] must name at least one of mu, I, phi, Z, dZ, Ep, dEk");
+  EXPECT_EQ(refusal(with(kMinimal, path, "mu")).rfind(path + ": \"mu\" must be a list of statistics", 0), 0u);
+  EXPECT_EQ(refusal(with(kMinimal, path, json::array({1}))).rfind(path + "/0: 1 must be a statistic's name", 0), 0u);
+}
+
 TEST(SweepSpec, ANamelessFileIsNamedAfterItsFile) {
   std::string path = ::testing::TempDir() + "/my_sweep.json";
   std::ofstream(path) << kMinimal.dump();
