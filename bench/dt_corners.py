@@ -124,13 +124,27 @@ def report(args):
                          f"| {S:g} | {I:g} | {mu_p:g} | t_c/{1 / fraction:.0f} | {r['status']} | {number(r.get('strain'), 3)} "
                          f"| {number(r.get('cpu'), 3)} | " + " | ".join(cells) + " | — |")
     text = "\n".join(lines) + "\n"
+    # Two runs at different dt are independent realizations (dt_fraction is a preparation
+    # parameter: another packing), so their difference carries noise sqrt(e^2 + e_ref^2) even with
+    # no bias. Per dt and quantity: the mean of z = diff / sqrt(e^2 + e_ref^2) over the points
+    # (a bias of b e_ref at every point moves it by about b / sqrt(2)) and its standard error.
     for fraction in FRACTIONS:
         if fraction == REFERENCE:
             continue
-        worst = [v for v in verdicts if v[3] == fraction]
-        if worst:
-            text += (f"\nt_c/{1 / fraction:.0f}: {len(worst)} points; largest |bias|/e_ref {max(v[4] for v in worst):.2f}; "
-                     f"within 1/2 at {sum(v[4] <= 0.5 for v in worst)} of {len(worst)}\n")
+        for q in QUANTITIES:
+            zs = []
+            for (S, I, mu_p), by_dt in groups.items():
+                r, ref = by_dt.get(fraction), by_dt.get(REFERENCE)
+                stable = all(x and x["status"] in ("converged", "unconverged") for x in (r, ref))
+                if not (stable and r.get(q) and ref.get(q) and r.get(f"{q}_err") and ref.get(f"{q}_err")):
+                    continue
+                if not (r and ref and r.get(q) and ref.get(q) and r.get(f"{q}_err") and ref.get(f"{q}_err")):
+                    continue
+                zs.append((r[q] - ref[q]) / math.hypot(r[f"{q}_err"], ref[f"{q}_err"]))
+            if zs:
+                mean = sum(zs) / len(zs)
+                text += (f"t_c/{1 / fraction:.0f}, {q}: z = {' '.join(f'{z:+.2f}' for z in zs)}; mean {mean:+.2f} "
+                         f"+- {1 / math.sqrt(len(zs)):.2f} over {len(zs)} points\n")
     print(text)
     if args.md:
         os.makedirs(os.path.dirname(args.md) or ".", exist_ok=True)

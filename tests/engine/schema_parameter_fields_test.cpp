@@ -87,6 +87,17 @@ TEST(ParameterFields, EveryIdentityFieldChangesTheIdAndMaxStrainDoesNot) {
   }
 }
 
+TEST(ParameterFields, StoppingStatisticsEnterTheIdentityOnlyWhenSet) {
+  // 0 (every statistic) is left out, so that runs stored before the field existed keep their ids
+  RunParameters p = small_run();
+  EXPECT_EQ(canonical_text(p).find("stopping_statistics"), std::string::npos);
+  p.convergence.stopping_statistics = 1;  // μ only: another run, stopped on other grounds
+  EXPECT_NE(canonical_text(p).find(";rel_tol=0.01;stopping_statistics=1;sample_strain"), std::string::npos) << canonical_text(p);
+  EXPECT_NE(run_identity(p), run_identity(small_run()));
+  p.convergence.stopping_statistics = 128;  // beyond the seven statistics
+  EXPECT_THROW(validate(p), ParameterError);
+}
+
 TEST(ParameterFields, ACheckpointCarriesEveryField) {
   RunParameters p = small_run();
   for (const auto& field : schema::parameter_fields()) {

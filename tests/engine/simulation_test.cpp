@@ -96,6 +96,27 @@ TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
   EXPECT_TRUE(std::isnan(r.dGamma));  // not asked for, not computed
 }
 
+TEST(Simulation, AStoppingRuleOnMuAloneStopsNoLaterAndSaysSo) {
+  RunParameters p = small_run();
+  p.convergence.max_strain = 8.0;
+  p.convergence.min_strain = 0.5;
+  p.convergence.rel_tol = 0.2;
+  p.measure.sample_strain = 0.005;
+  p.measure.gamma_pdf = false;
+  Simulation every_statistic(p);
+  run_to_end(every_statistic);
+  p.convergence.stopping_statistics = 1;  // μ only
+  Simulation mu_alone(p);
+  run_to_end(mu_alone);
+  const RunResults all = every_statistic.results(), mu = mu_alone.results();
+  ASSERT_EQ(mu.status, RunStatus::converged) << mu.message;
+  // the same trajectory, fewer tests: it can only stop at the same sample or earlier
+  EXPECT_LE(mu.strain, all.strain);
+  EXPECT_LE(mu.mu.error / mu.mu.mean, 0.2);
+  EXPECT_NE(mu.message.find("; mu within tolerance"), std::string::npos) << mu.message;
+  EXPECT_NE(all.message.find("mu, I, phi, Z, dZ, Ep and dEk all within tolerance"), std::string::npos) << all.message;
+}
+
 TEST(Simulation, ShearStartsFromTheAffineFlow) {
   // Right after preparation the grains move with u(y) = V (y − y_bottom)/H: the first sample's
   // measured I is already near the target, not ~0 as for a start from rest.

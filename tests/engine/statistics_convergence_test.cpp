@@ -31,6 +31,16 @@ ConvergenceParameters policy(double rel_tol) {
   return p;
 }
 
+TEST(Convergence, StoppingStatisticsAreBitsOfTheRulesTableAndZeroIsAll) {
+  EXPECT_EQ(kStoppingStatistics[0].name, "mu");  // μ first: its figures are the progress
+  for (std::size_t k = 0; k < kStoppingStatistics.size(); ++k) EXPECT_TRUE(stops_on(0, k));
+  EXPECT_TRUE(stops_on(1, 0));
+  for (std::size_t k = 1; k < kStoppingStatistics.size(); ++k) EXPECT_FALSE(stops_on(1, k));
+  EXPECT_TRUE(stops_on(4 | 64, 2));  // φ
+  EXPECT_TRUE(stops_on(4 | 64, 6));  // δE_k
+  EXPECT_FALSE(stops_on(4 | 64, 1));
+}
+
 TEST(Convergence, StationarySeriesConverges) {
   // 1000 samples, σ = 0.05, correlation time ~ 2 samples: error ≈ 0.05·√(3/1000) = 0.0027, 0.5 %
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
