@@ -143,7 +143,7 @@ def report(args):
                 zs.append((r[q] - ref[q]) / math.hypot(r[f"{q}_err"], ref[f"{q}_err"]))
             if zs:
                 mean = sum(zs) / len(zs)
-                text += (f"t_c/{1 / fraction:.0f}, {q}: z = {' '.join(f'{z:+.2f}' for z in zs)}; mean {mean:+.2f} "
+                text += (f"- t_c/{1 / fraction:.0f}, {q}: z = {' '.join(f'{z:+.2f}' for z in zs)}; mean {mean:+.2f} "
                          f"+- {1 / math.sqrt(len(zs)):.2f} over {len(zs)} points\n")
     print(text)
     if args.md:
