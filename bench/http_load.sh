@@ -39,7 +39,8 @@ auth="Authorization: Bearer $token"
 # wrk over PATHS; prints "req/s p50 p99 non2xx socket_errors requests".
 wrk_row() {  # paths [if-none-match]
   local report
-  report=$(PATHS="$1" TOKEN="$token" IF_NONE_MATCH="${2:-}" wrk -t"$threads" -c"$connections" -d"$duration" --latency \
+  # (--timeout: a full /runs of 10 000 runs is 21 MB; wrk's default 2 s counts it as an error.)
+  report=$(PATHS="$1" TOKEN="$token" IF_NONE_MATCH="${2:-}" wrk -t"$threads" -c"$connections" -d"$duration" --timeout "${WRK_TIMEOUT:-10s}" --latency \
              -s bench/http_load.lua "$base")
   echo "$report" >&2
   local rps p50 p99 non2xx socket requests
@@ -110,10 +111,12 @@ port=$(free_port)
 server=$!
 base=http://127.0.0.1:$port
 for _ in $(seq 100); do curl -sf "$base/api/health" >/dev/null && break; sleep 0.2; done
-local id runs route url etag time size code rps p50 p99 non2xx socket requests
+local id runs route url etag time size code rps p50 p99 non2xx socket requests page_fields
+page_fields=$(sed -n 's/^const RUN_FIELDS = "\(.*\)";$/\1/p' web/views/campaign.js)
 for id in 1 2; do
   runs=$(curl -sf -H "$auth" "$base/api/campaigns/$id" | python3 -c 'import json, sys; print(json.load(sys.stdin)["progress"]["total"])')
-  for route in "" /runs /fits /crossovers /gamma_pdfs; do
+  # /runs?fields=...: the keys the campaign page asks for (web/views/campaign.js RUN_FIELDS).
+  for route in "" /runs "/runs?fields=$page_fields" /fits /crossovers /gamma_pdfs; do
     url="/api/campaigns/$id$route"
     # The first answer: computed (the analysis, the runs' JSON) and then cached per revision.
     read -r code time size < <(curl -s -o /dev/null -H "$auth" -w '%{http_code} %{time_total} %{size_download}\n' "$base$url")
@@ -134,7 +137,7 @@ if command -v node >/dev/null && [[ -d web/node_modules/playwright-core ]]; then
   page=$(IDLE_S=7 node web/tests/campaign_page.test.mjs "$base" "$token" 1,2) || { echo "$page" >&2; failures=1; }
   echo "$page" >&2
   while read -r line; do
-    page_rows+=("$(python3 -c 'import json, sys; t = json.loads(sys.argv[1]); print(f"| {t[\"runs\"]} | {t[\"header_ms\"]} ms | {t[\"grid_ms\"]} ms | {t[\"figures_ms\"]} ms | {t[\"requests\"]} | {t[\"bytes\"] / 1e6:.2f} MB |")' "$line")")
+    page_rows+=("$(python3 -c 'import json, sys; t = json.loads(sys.argv[1]); print("| %s | %s ms | %s ms | %s ms | %s | %.2f MB |" % (t["runs"], t["header_ms"], t["grid_ms"], t["figures_ms"], t["requests"], t["bytes"] / 1e6))' "$line")")
   done < <(sed -n 's/^# timing //p' <<<"$page")
   idle_checks=$(grep -c '^ok - .*idle' <<<"$page" || true)
   idle_failed=$(grep -c '^not ok - .*idle' <<<"$page" || true)

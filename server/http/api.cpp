@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -118,6 +119,25 @@ std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
   return hash % 1000000007;
 }
 
+// ?fields= of /runs: comma-separated keys of the runs' JSON, checked and in a canonical form
+// (sorted, no duplicates) so that one answer is cached and tagged per set of keys. A key no run
+// has is absent from every run, as a statistic is from a pending run.
+std::string run_fields_of(const std::string& text) {
+  std::set<std::string> keys;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string key = text.substr(start, end - start);
+    if (key.empty() || key.size() > 64 || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+      throw HttpError{400, "fields: \"" + key + "\" must be a run key (letters, digits, _), as in fields=run_id,status,mu", "fields"};
+    keys.insert(key);
+    start = end + 1;
+  }
+  if (keys.size() > 128) throw HttpError{400, "fields: at most 128 keys", "fields"};
+  std::string canonical;
+  for (const std::string& key : keys) canonical.append(canonical.empty() ? "" : ",").append(key);
+  return canonical;
+}
+
 // The campaign a route's {id or name} names (GET and POST alike), or 404.
 store::Campaign campaign_or_404(const store::Store& reader, const std::string& id_or_name) {
   auto campaign = reader.find_campaign(std::string_view(id_or_name));
@@ -201,6 +221,11 @@ Api::CachedBodies Api::analysis_of(const store::CampaignRevisions& campaign) {
       const bool has_histogram = run.statistics && histogram != inputs.gamma_pdfs.end();
       const bool usable = has_histogram && analysis::usable_status(store::to_string(run.state));
       points.push_back(run_point(run, usable ? histogram->second : none));
+      if (usable && !histogram->second.density.empty()) {
+        const engine::GammaHistogram& h = histogram->second;
+        points.back().gamma_pdf_fit =
+            gamma_pdf_fits_.get(run.run_id, {h.edges, h.density}, [&] { return analysis::fit_gamma_pdf(h); });
+      }
       if (has_histogram) histograms[run.run_id] = gamma_pdf_json(histogram->second);
     }
     const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
@@ -210,14 +235,35 @@ Api::CachedBodies Api::analysis_of(const store::CampaignRevisions& campaign) {
   });
 }
 
-analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::CampaignRevisions& campaign) {
+analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::CampaignRevisions& campaign,
+                                                               const std::string& fields) {
+  analysis::VersionedCache<std::string>* cache = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(runs_caches_mutex_);
+    auto& slot = runs_caches_[fields];
+    if (!slot) slot = std::make_unique<analysis::VersionedCache<std::string>>();
+    cache = slot.get();
+  }
+  std::vector<std::string> keys;
+  for (std::size_t start = 0; start < fields.size();) {
+    const std::size_t end = std::min(fields.find(',', start), fields.size());
+    keys.push_back(fields.substr(start, end - start));
+    start = end + 1;
+  }
   // campaign.revision was read before the runs: the body is that revision or newer.
-  return runs_cache_.get(campaign.id, campaign.revision, [&] {
+  return cache->get(campaign.id, campaign.revision, [&] {
     json list = json::array();
     for (const auto& run : reader().runs_of_campaign(campaign.id)) {
       json entry = run_json(run);
       entry["campaign_id"] = campaign.id;
-      list.push_back(std::move(entry));
+      if (keys.empty()) {
+        list.push_back(std::move(entry));
+        continue;
+      }
+      json picked = json::object();
+      for (const std::string& key : keys)
+        if (auto it = entry.find(key); it != entry.end()) picked[key] = std::move(*it);
+      list.push_back(std::move(picked));
     }
     return analysis::VersionedCache<std::string>::Entry{campaign.revision, std::make_shared<const std::string>(list.dump())};
   });
@@ -285,8 +331,14 @@ void Api::mount(httplib::Server& server) {
     const auto jobs = reader().list_slurm_jobs();
     const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs));
     if (answered_not_modified(request, response, version_tag(route.c_str(), revisions.id, revisions.revision))) return;
-    auto campaign = reader().find_campaign(revisions.id);
-    if (!campaign) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+    // Kept per revision: counting the progress joins every run (0.2–0.7 s at 10 000 runs on a
+    // loaded machine), and only a change of revision can change it.
+    const auto cached = campaigns_cache_.get(revisions.id, revisions.revision, [&] {
+      auto found = reader().find_campaign(revisions.id);
+      if (!found) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
+      return analysis::VersionedCache<store::Campaign>::Entry{found->revision, std::make_shared<const store::Campaign>(*found)};
+    });
+    const store::Campaign* campaign = cached.value.get();
     set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
     send_json_text(response, campaign_json(*campaign, jobs).dump());
   }));
@@ -320,9 +372,14 @@ void Api::mount(httplib::Server& server) {
       return;
     }
     const auto campaign = revisions_or_404(reader(), request.matches[1]);
-    if (answered_not_modified(request, response, version_tag("runs", campaign.id, campaign.revision))) return;
-    auto body = runs_body_of(campaign);
-    set_etag(response, version_tag("runs", campaign.id, body.version));
+    // ?fields=a,b: each run with only those keys. The grid and the figures need a dozen of the
+    // ~60 (a tenth of the bytes to send and parse at 10 000 runs).
+    const std::string fields = request.has_param("fields") ? run_fields_of(request.get_param_value("fields")) : "";
+    // (A hash of the keys: an ETag with commas would read as a list in If-None-Match.)
+    const std::string route = fields.empty() ? "runs" : "runs." + std::to_string(std::hash<std::string>{}(fields) % 1000000007);
+    if (answered_not_modified(request, response, version_tag(route.c_str(), campaign.id, campaign.revision))) return;
+    auto body = runs_body_of(campaign, fields);
+    set_etag(response, version_tag(route.c_str(), campaign.id, body.version));
     send_json_text(response, *body.value);
   }));
 

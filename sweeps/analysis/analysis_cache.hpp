@@ -8,10 +8,12 @@
 //   and a request a cached entry already satisfies never waits, even while a newer version of
 //   the same campaign is being computed.
 // A failed computation (exception) leaves the previous entry and is retried by the next request.
+// PerRunMemo below keeps what depends on one run only, across the campaign's versions.
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <utility>
 
 namespace granular::analysis {
@@ -60,6 +62,36 @@ class VersionedCache {
 
   std::mutex slots_mutex_;  // only for finding a slot, never held while computing
   std::map<std::int64_t, std::shared_ptr<Slot>> slots_;
+};
+
+// One value per run, computed from an input of that run alone (its Γ̇ histogram -> its p.d.f.
+// fit), kept while the input stays the same: a campaign's new state recomputes only the runs
+// whose input changed, not all of them. The input is compared exactly (a run extended to a
+// longer strain has a new histogram). Computations run outside the lock; two requests may
+// compute the same run at once, and either result is kept (they are equal).
+template <class Input, class Value>
+class PerRunMemo {
+ public:
+  template <class Compute>
+  std::shared_ptr<const Value> get(const std::string& run_id, const Input& input, Compute&& compute) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (auto it = entries_.find(run_id); it != entries_.end() && it->second.first == input) return it->second.second;
+    }
+    auto value = std::make_shared<const Value>(std::forward<Compute>(compute)());
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.insert_or_assign(run_id, std::pair{input, value});
+    return value;
+  }
+
+  std::size_t size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.size();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, std::pair<Input, std::shared_ptr<const Value>>> entries_;
 };
 
 }  // namespace granular::analysis

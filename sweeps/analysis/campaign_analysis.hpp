@@ -7,6 +7,7 @@
 // Weighted fits use 1/σ² from the runs' errors; a run whose error is zero or non-finite is left
 // out of that fit (counted in FitStatus::n_excluded). See fit_types.hpp for the error scaling.
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct RunPoint {
   double dEg = std::numeric_limits<double>::quiet_NaN();
   double dGamma = std::numeric_limits<double>::quiet_NaN();
   engine::GammaHistogram gamma_pdf;
+  // fit_gamma_pdf(gamma_pdf) when the caller already has it (a run's fit depends on its
+  // histogram alone, so the server keeps one per run); null: the analysis fits it.
+  std::shared_ptr<const GammaPdfFit> gamma_pdf_fit;
   std::string status;
 };
 

@@ -267,10 +267,59 @@ TEST_F(ApiReadPath, UnchangedAnswersAre304WithoutABodyAndChangesAreSeen) {
   EXPECT_EQ(json::parse(get_if(base + "/gamma_pdfs", etags["/gamma_pdfs"])->body)["gamma_pdfs"].size(), 3u);
 }
 
+TEST_F(ApiReadPath, RunsWithFieldsAreTheFullRunsCutToThoseKeys) {
+  const std::int64_t id = post("/api/campaigns", kFourRuns, 201)["id"];
+  const std::string base = "/api/campaigns/" + std::to_string(id);
+  finish_next(id, 0);
+  finish_next(id, 0.01);
+  const json full = get(base + "/runs");
+  ASSERT_EQ(full.size(), 4u);
+  // In any order, repeated, and with a key no run has: the same set of keys, sorted.
+  auto cut = get_if(base + "/runs?fields=mu,status,run_id,mu,no_such_key", "");
+  ASSERT_TRUE(cut);
+  ASSERT_EQ(cut->status, 200);
+  const json runs = json::parse(cut->body);
+  ASSERT_EQ(runs.size(), full.size());
+  int finished = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_EQ(runs[k]["run_id"], full[k]["run_id"]);
+    EXPECT_EQ(runs[k]["status"], full[k]["status"]);
+    EXPECT_EQ(runs[k].contains("mu"), full[k].contains("mu"));
+    if (full[k].contains("mu")) {
+      EXPECT_EQ(runs[k]["mu"], full[k]["mu"]);
+    }
+    EXPECT_LE(runs[k].size(), 3u) << runs[k].dump();
+    EXPECT_FALSE(runs[k].contains("no_such_key"));
+    if (full[k]["status"] != "pending") ++finished;
+  }
+  EXPECT_EQ(finished, 2);
+  // Its own tag: 304 for the same keys in another order, not for the full list or other keys.
+  const std::string tag = cut->get_header_value("ETag");
+  EXPECT_EQ(get_if(base + "/runs?fields=run_id,no_such_key,status,mu", tag)->status, 304);
+  EXPECT_EQ(get_if(base + "/runs", tag)->status, 200);
+  EXPECT_EQ(get_if(base + "/runs?fields=run_id,status", tag)->status, 200);
+  // A new result is seen through the cut list too.
+  finish_next(id, 0.02);
+  auto after = get_if(base + "/runs?fields=mu,status,run_id,mu,no_such_key", tag);
+  EXPECT_EQ(after->status, 200);
+  int now_finished = 0;
+  for (const auto& run : json::parse(after->body)) now_finished += run["status"] != "pending";
+  EXPECT_EQ(now_finished, 3);
+  // Keys are names: anything else is refused with the parameter named.
+  for (const std::string bad : {"", "mu,", "mu-status", "a%20b"}) {
+    json error = get(base + "/runs?fields=" + bad, 400);
+    EXPECT_EQ(error["path"], "fields") << bad;
+    EXPECT_NE(error["error"].get<std::string>().find("must be a run key"), std::string::npos) << error.dump();
+  }
+}
+
 TEST_F(ApiReadPath, BulkHistogramsAndCachedFitsAreWhatTheFullResultsGive) {
   const std::int64_t id = post("/api/campaigns", kFourRuns, 201)["id"];
   const std::string base = "/api/campaigns/" + std::to_string(id);
-  for (double shift : {0.0, 0.01, -0.01, 0.02}) finish_next(id, shift);
+  // An analysis at two runs first: the later one reuses these runs' Γ̇ p.d.f. fits.
+  for (double shift : {0.0, 0.01}) finish_next(id, shift);
+  EXPECT_EQ(get(base + "/fits")["by_mu_p"][0]["gamma_pdf"].size(), 2u);
+  for (double shift : {-0.01, 0.02}) finish_next(id, shift);
 
   // One request for every histogram; each equals the one /api/runs/{id} gives.
   json bulk = get(base + "/gamma_pdfs");

@@ -93,5 +93,28 @@ TEST(AnalysisCache, AFailedComputationKeepsThePreviousEntryAndIsRetried) {
   EXPECT_EQ(*cache.get(1, 2, [] { return entry(2, "retried"); }).value, "retried");
 }
 
+TEST(PerRunMemo, ComputesEachRunOnceWhileItsInputStaysTheSame) {
+  PerRunMemo<std::vector<double>, double> memo;
+  int computed = 0;
+  const auto sum_of = [&](const std::string& run, const std::vector<double>& input) {
+    return *memo.get(run, input, [&] {
+      ++computed;
+      double sum = 0;
+      for (double x : input) sum += x;
+      return sum;
+    });
+  };
+  EXPECT_EQ(sum_of("a", {1, 2}), 3);
+  EXPECT_EQ(sum_of("b", {1, 2}), 3);
+  EXPECT_EQ(computed, 2);  // by run, not by value
+  EXPECT_EQ(sum_of("a", {1, 2}), 3);
+  EXPECT_EQ(computed, 2);
+  // A run whose input changed (extended: a new histogram) is computed again, the others not.
+  EXPECT_EQ(sum_of("a", {1, 2, 4}), 7);
+  EXPECT_EQ(sum_of("b", {1, 2}), 3);
+  EXPECT_EQ(computed, 3);
+  EXPECT_EQ(memo.size(), 2u);
+}
+
 }  // namespace
 }  // namespace granular::analysis

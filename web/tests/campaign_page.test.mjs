@@ -18,6 +18,9 @@ const token = process.argv[3] ?? "";
 const campaigns = (process.argv[4] ?? "1").split(",").filter(Boolean);
 const idleMs = Number(process.env.IDLE_S ?? 7) * 1000;
 const POLL_MS = 2000;
+// Until Fig. 1a and Fig. 3 are drawn (FIGURES_TIMEOUT_S; Plotly draws 10 000 runs' points in tens
+// of seconds on a loaded machine).
+const figuresTimeoutMs = Number(process.env.FIGURES_TIMEOUT_S ?? 60) * 1000;
 
 let passed = 0;
 let failed = 0;
@@ -56,14 +59,21 @@ async function followCampaign(context, id) {
   // the end of whatever long task follows the paint, not the paint.)
   await page.evaluate((hash) => {
     const start = performance.now();
+    window.__paintStart = start;
     const marks = (window.__paintMarks = {});
     const painted = (name) => requestAnimationFrame(() => setTimeout(() => { marks[name] = performance.now() - start; }, 0));
+    // Every run is in the grid: one link each, or (large campaigns) one cell of a canvas each.
+    const gridShows = (cells) => {
+      const grid = document.querySelector("#grid");
+      return Number(grid?.dataset.cells) === cells &&
+        (grid.querySelectorAll(".cell").length === cells || grid.querySelectorAll("canvas.grid-canvas").length > 0);
+    };
     const seen = new Set();
     const observer = new MutationObserver(() => {
       const progress = document.querySelector("#campaign-header .progress");
       if (progress && !seen.has("header")) { seen.add("header"); painted("header"); }
       const cells = Number(progress?.dataset.total ?? -1);
-      if (cells > 0 && !seen.has("grid") && document.querySelectorAll("#grid .cell").length === cells) { seen.add("grid"); painted("grid"); }
+      if (cells > 0 && !seen.has("grid") && gridShows(cells)) { seen.add("grid"); painted("grid"); }
       const points = (id) => document.querySelector(`${id} .plot`)?.querySelectorAll(".scatterlayer .point").length ?? 0;
       if (!seen.has("figures") && points("#fig-1a") > 0 && points("#fig-3") > 0) { seen.add("figures"); painted("figures"); }
       if (seen.size === 3) observer.disconnect();
@@ -71,7 +81,7 @@ async function followCampaign(context, id) {
     observer.observe(document.body, { subtree: true, childList: true, attributes: true });
     location.hash = hash;
   }, `#/campaign/${encodeURIComponent(id)}`);
-  await page.waitForFunction(() => window.__paintMarks?.figures !== undefined, null, { timeout: 60000, polling: 100 });
+  await page.waitForFunction(() => window.__paintMarks?.figures !== undefined, null, { timeout: figuresTimeoutMs, polling: 100 });
   const { header, grid, figures, cells } = await page.evaluate(() => ({
     ...Object.fromEntries(Object.entries(window.__paintMarks).map(([k, v]) => [k, Math.round(v)])),
     cells: Number(document.querySelector("#campaign-header .progress").dataset.total),
@@ -89,7 +99,11 @@ async function followCampaign(context, id) {
   check(loadRequests <= 6, `campaign ${id}: the page loads with at most 6 API requests`,
     loaded.map((r) => `${r.url} ${r.status}`).join(", "));
 
-  // Idle: nothing changes on the server while the page keeps polling.
+  // Idle: nothing changes on the server while the page keeps polling. (The page polls again
+  // once it has drawn every figure: at 10 000 runs that is long after Fig. 1a and Fig. 3.)
+  await page.waitForFunction(() => document.querySelector("[data-drawn-revision]") !== null, null, { timeout: figuresTimeoutMs, polling: 200 });
+  const drawn = await page.evaluate(() => Math.round(performance.now() - window.__paintStart));
+  console.log(`# campaign ${id}: every figure drawn at ${drawn} ms`);
   await sleep(POLL_MS + 500);
   const idleStart = Date.now();
   await sleep(idleMs);

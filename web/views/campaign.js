@@ -18,12 +18,23 @@ const FIGURES = [
   ["fig-4b", "Fig. 4b · −δZ0(S)", "The paper finds −δZ0 ∝ S^(−1/2).", fig.figDZ0],
 ];
 
+// The keys of each run the grid and the figures read (?fields= on /runs): a fifth of each run's
+// ~60 keys, so that 10 000 runs are a few MB to send and parse, not 15.
+const RUN_FIELDS = "run_id,status,S,I_target,mu_p,I,mu,mu_err,phi,phi_err,dZ,dZ_err,dEk,dEk_err";
+
+// Above this many runs the grid is drawn on one canvas per μp instead of one link per run, as
+// small squares coloured by status (μ in the tooltip): laying out 10 000 labelled links takes
+// seconds, drawing 10 000 squares milliseconds, and 100 columns still fit the window.
+const CANVAS_GRID_RUNS = 2000;
+const CELL = { width: 12, height: 12, gap: 1, labelWidth: 64, headerHeight: 16 };
+
 // Unicode stand-ins for Plotly's marker symbols, for the legend above the figures.
 const GLYPHS = { circle: "●", square: "■", diamond: "◆", "triangle-up": "▲", "triangle-down": "▼", pentagon: "⬟", star: "★", hexagon: "⬢" };
 
 
 export function createCampaignView(root, campaignId) {
   const base = `/api/campaigns/${encodeURIComponent(campaignId)}`;
+  delete root.dataset.drawnRevision; // set once this view has drawn everything
   root.innerHTML = `
     <p class="crumbs"><a href="#/">← all campaigns</a></p>
     <section class="panel" id="campaign-header">
@@ -110,6 +121,7 @@ export function createCampaignView(root, campaignId) {
 
   function renderGrid(runs) {
     const allS = [...new Set(runs.map((r) => r.S))];
+    const onCanvas = runs.length > CANVAS_GRID_RUNS;
     const byMuP = new Map();
     for (const r of runs) {
       if (!byMuP.has(r.mu_p)) byMuP.set(r.mu_p, []);
@@ -126,6 +138,7 @@ export function createCampaignView(root, campaignId) {
         if (!atCell.has(key)) atCell.set(key, []);
         atCell.get(key).push(r);
       }
+      if (onCanvas) return `<div class="grid-block"><h4>μp = ${plain(muP)}</h4><canvas class="grid-canvas" data-mu-p="${muP}"></canvas></div>`;
       const cell = (S, I) => (atCell.get(`${S}|${I}`) ?? []).map((r) => {
         const label = isNumber(r.mu) && fig.hasStatistics(r) ? plain(r.mu, 3) : r.status?.[0]?.toUpperCase() ?? "?";
         return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
@@ -136,7 +149,11 @@ export function createCampaignView(root, campaignId) {
         <tbody>${Ss.map((S) => `<tr><th><span class="swatch" style="background:${stiffnessColour(S, allS)}"></span>${plain(S)}</th>${Is.map((I) => `<td>${cell(S, I)}</td>`).join("")}</tr>`).join("")}</tbody>
       </table></div>`;
     });
-    root.querySelector("#grid").innerHTML = html.join("") || `<p class="muted">No runs.</p>`;
+    const grid = root.querySelector("#grid");
+    grid.innerHTML = html.join("") || `<p class="muted">No runs.</p>`;
+    // The number of runs the grid shows, as links or as canvas cells.
+    grid.dataset.cells = String(runs.length);
+    if (onCanvas) for (const canvas of grid.querySelectorAll("canvas.grid-canvas")) drawGridCanvas(canvas, byMuP.get(Number(canvas.dataset.muP)), allS);
     root.querySelector("#grid-legend").innerHTML = Object.entries(STATUS_COLOURS)
       .filter(([k]) => k !== "unstable" && k !== "converged")
       .map(([k, c]) => `<span><i style="background:${c}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
@@ -202,6 +219,11 @@ export function createCampaignView(root, campaignId) {
   // when the campaign changed, only the answers whose counter moved are asked for (also
   // conditionally), and the Γ̇ histograms come in one bulk answer.
   async function refresh() {
+    // The first load needs the runs whatever the campaign answer says: asked for together with
+    // it, not one round trip later. (Handled here too, so that a 404 is not also an unhandled
+    // rejection; awaited below.)
+    const firstRuns = drawnRevision === null ? api.getIfChanged(`${base}/runs?fields=${RUN_FIELDS}`) : null;
+    firstRuns?.catch(() => {});
     let answer;
     try {
       answer = await api.getIfChanged(base);
@@ -216,16 +238,16 @@ export function createCampaignView(root, campaignId) {
     const wantResults = drawnResultsRevision !== campaign.results_revision;
     if (!wantRuns && !wantResults) return;
     const ask = (want, path) => (want ? api.getIfChanged(`${base}/${path}`) : Promise.resolve(null));
-    // All four asked for at once; the grid is drawn (and painted) from /runs alone, without
-    // waiting for the analysis answers, which are usually the slow ones.
-    const results = Promise.allSettled([ask(wantResults, "fits"), ask(wantResults, "crossovers"), ask(wantResults, "gamma_pdfs")]);
-    const runs = await ask(wantRuns, "runs");
+    // The grid is drawn (and painted) from /runs alone. The analysis answers are asked for
+    // after that paint: parsing them (16 MB of histograms at 10 000 runs) on this thread would
+    // otherwise hold the grid back, and they are usually the slower ones anyway.
+    const runs = await (wantRuns && firstRuns ? firstRuns : ask(wantRuns, `runs?fields=${RUN_FIELDS}`));
     if (runs) latest.runs = runs.value;
     if (wantRuns) {
       renderGrid(latest.runs);
       await nextPaint();
     }
-    const [fits, crossovers, gammaPdfs] = await results;
+    const [fits, crossovers, gammaPdfs] = await Promise.allSettled([ask(wantResults, "fits"), ask(wantResults, "crossovers"), ask(wantResults, "gamma_pdfs")]);
     let resultsComplete = true;
     if (wantResults) {
       const take = (settled, what) => {
@@ -248,6 +270,7 @@ export function createCampaignView(root, campaignId) {
     if (disposed) return;
     drawnRevision = campaign.revision;
     if (resultsComplete) drawnResultsRevision = campaign.results_revision;
+    root.dataset.drawnRevision = String(campaign.revision); // (the tests wait for the whole page)
   }
 
   return {
@@ -256,6 +279,79 @@ export function createCampaignView(root, campaignId) {
       disposed = true;
     },
   };
+}
+
+// One μp block of a large campaign's grid on a canvas: a row per S, a column per target I, each
+// cell coloured by status with μ of a finished run; a cell's tooltip and link come from the
+// pointer's position (several runs at one (S, I) share the cell side by side).
+function drawGridCanvas(canvas, rows, allS) {
+  const Ss = [...new Set(rows.map((r) => r.S))].sort((a, b) => a - b);
+  const Is = [...new Set(rows.map((r) => r.I_target))].sort((a, b) => a - b);
+  const column = new Map(Is.map((I, k) => [I, k]));
+  const line = new Map(Ss.map((S, k) => [S, k]));
+  const atCell = new Map();
+  for (const r of rows) {
+    const key = line.get(r.S) * Is.length + column.get(r.I_target);
+    if (!atCell.has(key)) atCell.set(key, []);
+    atCell.get(key).push(r);
+  }
+  const { width: w, height: h, gap, labelWidth, headerHeight } = CELL;
+  const ratio = window.devicePixelRatio || 1;
+  const cssWidth = labelWidth + Is.length * (w + gap);
+  const cssHeight = headerHeight + Ss.length * (h + gap);
+  canvas.width = Math.ceil(cssWidth * ratio);
+  canvas.height = Math.ceil(cssHeight * ratio);
+  canvas.style.width = `${cssWidth}px`;
+  canvas.style.height = `${cssHeight}px`;
+  const g = canvas.getContext("2d");
+  g.scale(ratio, ratio);
+  g.font = "600 11px system-ui, sans-serif";
+  g.textAlign = "center";
+  g.textBaseline = "middle";
+  g.fillStyle = "#333";
+  // A label every few columns, so that they do not overlap (about 40 px each).
+  const every = Math.ceil(44 / (w + gap));
+  g.textAlign = "left";
+  Is.forEach((I, k) => { if (k % every === 0) g.fillText(plain(I, 3), labelWidth + k * (w + gap), headerHeight / 2); });
+  g.textAlign = "center";
+  Ss.forEach((S, k) => {
+    const y = headerHeight + k * (h + gap);
+    g.fillStyle = stiffnessColour(S, allS);
+    g.beginPath();
+    g.arc(8, y + h / 2, 4.5, 0, 2 * Math.PI);
+    g.fill();
+    g.fillStyle = "#333";
+    g.textAlign = "right";
+    g.fillText(plain(S), labelWidth - 6, y + h / 2);
+    g.textAlign = "center";
+  });
+  const runAt = (x, y) => {
+    const k = Math.floor((x - labelWidth) / (w + gap));
+    const j = Math.floor((y - headerHeight) / (h + gap));
+    if (x < labelWidth || y < headerHeight || k >= Is.length || j >= Ss.length) return null;
+    const here = atCell.get(j * Is.length + k) ?? [];
+    const slot = Math.floor(((x - labelWidth - k * (w + gap)) / w) * here.length);
+    return here[Math.min(Math.max(slot, 0), here.length - 1)] ?? null;
+  };
+  for (const [key, here] of atCell) {
+    const x0 = labelWidth + (key % Is.length) * (w + gap);
+    const y0 = headerHeight + Math.floor(key / Is.length) * (h + gap);
+    const slice = w / here.length;
+    here.forEach((r, n) => {
+      g.fillStyle = statusColour(r.status);
+      g.fillRect(x0 + n * slice, y0, slice, h);
+    });
+  }
+  const pointed = (event) => runAt(event.offsetX, event.offsetY);
+  canvas.addEventListener("mousemove", (event) => {
+    const r = pointed(event);
+    canvas.title = r ? `run ${r.run_id}: ${r.status}, S=${plain(r.S)}, I=${plain(r.I_target)}, μ=${withError(r.mu, r.mu_err)}` : "";
+    canvas.style.cursor = r ? "pointer" : "default";
+  });
+  canvas.addEventListener("click", (event) => {
+    const r = pointed(event);
+    if (r) location.hash = `#/run/${encodeURIComponent(r.run_id)}`;
+  });
 }
 
 // Resolves once the browser has had the chance to paint what is in the DOM now (the frame after
