@@ -6,16 +6,16 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "engine/simulation.hpp"
 #include "server/cost_json.hpp"
-#include "store/build_info.hpp"
 #include "server/http/api_json.hpp"
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "store/build_info.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/sweep_spec.hpp"
 
@@ -127,8 +127,14 @@ std::string run_fields_of(const std::string& text) {
   for (std::size_t start = 0; start <= text.size();) {
     const std::size_t end = std::min(text.find(',', start), text.size());
     const std::string key = text.substr(start, end - start);
-    if (key.empty() || key.size() > 64 || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
-      throw HttpError{400, "fields: \"" + key + "\" must be a run key (letters, digits, _), as in fields=run_id,status,mu", "fields"};
+    if (key.empty() || key.size() > 64 ||
+        key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+            std::string::npos)
+      throw HttpError{
+          400,
+          "fields: \"" + key +
+              "\" must be a run key (letters, digits, _), as in fields=run_id,status,mu",
+          "fields"};
     keys.insert(key);
     start = end + 1;
   }
@@ -223,8 +229,8 @@ Api::CachedBodies Api::analysis_of(const store::CampaignRevisions& campaign) {
       points.push_back(run_point(run, usable ? histogram->second : none));
       if (usable && !histogram->second.density.empty()) {
         const engine::GammaHistogram& h = histogram->second;
-        points.back().gamma_pdf_fit =
-            gamma_pdf_fits_.get(run.run_id, {h.edges, h.density}, [&] { return analysis::fit_gamma_pdf(h); });
+        points.back().gamma_pdf_fit = gamma_pdf_fits_.get(
+            run.run_id, {h.edges, h.density}, [&] { return analysis::fit_gamma_pdf(h); });
       }
       if (has_histogram) histograms[run.run_id] = gamma_pdf_json(histogram->second);
     }
@@ -235,8 +241,8 @@ Api::CachedBodies Api::analysis_of(const store::CampaignRevisions& campaign) {
   });
 }
 
-analysis::VersionedCache<std::string>::Entry Api::runs_body_of(const store::CampaignRevisions& campaign,
-                                                               const std::string& fields) {
+analysis::VersionedCache<std::string>::Entry Api::runs_body_of(
+    const store::CampaignRevisions& campaign, const std::string& fields) {
   analysis::VersionedCache<std::string>* cache = nullptr;
   {
     std::lock_guard<std::mutex> lock(runs_caches_mutex_);
@@ -336,7 +342,8 @@ void Api::mount(httplib::Server& server) {
     const auto cached = campaigns_cache_.get(revisions.id, revisions.revision, [&] {
       auto found = reader().find_campaign(revisions.id);
       if (!found) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-      return analysis::VersionedCache<store::Campaign>::Entry{found->revision, std::make_shared<const store::Campaign>(*found)};
+      return analysis::VersionedCache<store::Campaign>::Entry{
+          found->revision, std::make_shared<const store::Campaign>(*found)};
     });
     const store::Campaign* campaign = cached.value.get();
     set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
@@ -374,10 +381,15 @@ void Api::mount(httplib::Server& server) {
     const auto campaign = revisions_or_404(reader(), request.matches[1]);
     // ?fields=a,b: each run with only those keys. The grid and the figures need a dozen of the
     // ~60 (a tenth of the bytes to send and parse at 10 000 runs).
-    const std::string fields = request.has_param("fields") ? run_fields_of(request.get_param_value("fields")) : "";
+    const std::string fields =
+        request.has_param("fields") ? run_fields_of(request.get_param_value("fields")) : "";
     // (A hash of the keys: an ETag with commas would read as a list in If-None-Match.)
-    const std::string route = fields.empty() ? "runs" : "runs." + std::to_string(std::hash<std::string>{}(fields) % 1000000007);
-    if (answered_not_modified(request, response, version_tag(route.c_str(), campaign.id, campaign.revision))) return;
+    const std::string route =
+        fields.empty() ? "runs"
+                       : "runs." + std::to_string(std::hash<std::string>{}(fields) % 1000000007);
+    if (answered_not_modified(request, response,
+                              version_tag(route.c_str(), campaign.id, campaign.revision)))
+      return;
     auto body = runs_body_of(campaign, fields);
     set_etag(response, version_tag(route.c_str(), campaign.id, body.version));
     send_json_text(response, *body.value);

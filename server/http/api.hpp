@@ -50,8 +50,8 @@ class Api {
   store::Store& reader();
   CachedBodies analysis_of(const store::CampaignRevisions& campaign);
   // `fields`: the canonical ?fields= list, empty for every key.
-  analysis::VersionedCache<std::string>::Entry runs_body_of(const store::CampaignRevisions& campaign,
-                                                            const std::string& fields);
+  analysis::VersionedCache<std::string>::Entry runs_body_of(
+      const store::CampaignRevisions& campaign, const std::string& fields);
 
   ApiOptions options_;
   store::SharedStore& writer_;
@@ -61,8 +61,10 @@ class Api {
   analysis::VersionedCache<AnalysisBodies> analysis_cache_;  // by results_revision
   // Each run's Γ̇ p.d.f. fit, by its histogram (edges, densities): the bulk of a campaign's
   // analysis (~10 ms a run), redone at a new results_revision only for the runs that changed.
-  analysis::PerRunMemo<std::pair<std::vector<double>, std::vector<double>>, analysis::GammaPdfFit> gamma_pdf_fits_;
-  analysis::VersionedCache<store::Campaign> campaigns_cache_;  // the campaign answer's row, by revision
+  analysis::PerRunMemo<std::pair<std::vector<double>, std::vector<double>>, analysis::GammaPdfFit>
+      gamma_pdf_fits_;
+  analysis::VersionedCache<store::Campaign>
+      campaigns_cache_;  // the campaign answer's row, by revision
   // by revision, one cache per ?fields= list ("" = every key)
   std::mutex runs_caches_mutex_;  // only for finding a list's cache
   std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> runs_caches_;

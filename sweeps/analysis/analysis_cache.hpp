@@ -73,10 +73,12 @@ template <class Input, class Value>
 class PerRunMemo {
  public:
   template <class Compute>
-  std::shared_ptr<const Value> get(const std::string& run_id, const Input& input, Compute&& compute) {
+  std::shared_ptr<const Value> get(const std::string& run_id, const Input& input,
+                                   Compute&& compute) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (auto it = entries_.find(run_id); it != entries_.end() && it->second.first == input) return it->second.second;
+      if (auto it = entries_.find(run_id); it != entries_.end() && it->second.first == input)
+        return it->second.second;
     }
     auto value = std::make_shared<const Value>(std::forward<Compute>(compute)());
     std::lock_guard<std::mutex> lock(mutex_);

@@ -207,7 +207,8 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
 
   for (const RunPoint& r : runs) {
     if (!r.gamma_pdf.density.empty())
-      a.gamma_pdf.push_back({r.S, r.I, r.gamma_pdf_fit ? *r.gamma_pdf_fit : fit_gamma_pdf(r.gamma_pdf)});
+      a.gamma_pdf.push_back(
+          {r.S, r.I, r.gamma_pdf_fit ? *r.gamma_pdf_fit : fit_gamma_pdf(r.gamma_pdf)});
   }
   a.crossovers = crossovers(a, runs);
   return a;

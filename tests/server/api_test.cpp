@@ -309,7 +309,8 @@ TEST_F(ApiReadPath, RunsWithFieldsAreTheFullRunsCutToThoseKeys) {
   for (const std::string bad : {"", "mu,", "mu-status", "a%20b"}) {
     json error = get(base + "/runs?fields=" + bad, 400);
     EXPECT_EQ(error["path"], "fields") << bad;
-    EXPECT_NE(error["error"].get<std::string>().find("must be a run key"), std::string::npos) << error.dump();
+    EXPECT_NE(error["error"].get<std::string>().find("must be a run key"), std::string::npos)
+        << error.dump();
   }
 }
 
