@@ -11,6 +11,7 @@
 // Weighted fits use 1/σ² from the runs' errors; a run whose error is zero or non-finite is left
 // out of that fit (counted in FitStatus::n_excluded). See fit_types.hpp for the error scaling.
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 

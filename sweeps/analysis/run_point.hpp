@@ -2,9 +2,11 @@
 // One run of a campaign as the analysis sees it: where it is on the grid, its outcome and the
 // statistics the fits, the crossovers and the simple-shear test read.
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "engine/results.hpp"
+#include "sweeps/analysis/gamma_pdf_fit.hpp"
 
 namespace granular::analysis {
 
@@ -22,6 +24,9 @@ struct RunPoint {
   double dEg = std::numeric_limits<double>::quiet_NaN();
   double dGamma = std::numeric_limits<double>::quiet_NaN();
   engine::GammaHistogram gamma_pdf;
+  // fit_gamma_pdf(gamma_pdf) when the caller already has it (a run's fit depends on its
+  // histogram alone, so the server keeps one per run); null: the analysis fits it.
+  std::shared_ptr<const GammaPdfFit> gamma_pdf_fit;
   // The simple-shear diagnostics (sweeps/analysis/simple_shear.hpp); NaN when the run's engine
   // did not report them.
   engine::Estimate I_lower, I_upper;  // measured I in the lower and upper halves of the bulk
