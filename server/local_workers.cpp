@@ -30,7 +30,7 @@ void LocalWorkers::work(int index) {
   request.worker = sweeps::local_worker_name("serve", index + 1);
   sweeps::LifecycleOptions lifecycle;
   lifecycle.checkpoint_interval = options_.checkpoint_interval;
-  lifecycle.store_progress_interval = options_.progress_interval;
+  lifecycle.live_progress_interval = options_.progress_interval;
   while (!stopping_) {
     std::optional<store::ClaimedRun> claimed;
     try {

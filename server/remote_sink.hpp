@@ -1,7 +1,8 @@
 #pragma once
-// The RunSink of a remote worker: checkpoints go to the server (and renew the lease), a
-// heartbeat renews it between checkpoints, and the finished state is kept in memory until the
-// worker has delivered it. A server that does not answer never stops the simulation: it keeps
+// The RunHolder of a remote worker (sweeps/run_lifecycle.hpp): the same lifecycle as a local
+// run, held over HTTP. Provenance, checkpoints (which renew the lease) and heartbeats carrying
+// the live strain and μ go to the server; the result, the failure or the release is delivered
+// until the server takes it. A server that does not answer never stops the simulation: it keeps
 // computing, and its lease is renewed as soon as the server is back.
 #include <atomic>
 #include <chrono>
@@ -13,7 +14,7 @@
 
 #include "server/backoff.hpp"
 #include "server/work_client.hpp"
-#include "sweeps/run_executor.hpp"
+#include "sweeps/run_lifecycle.hpp"
 
 namespace granular::server {
 
@@ -36,40 +37,37 @@ auto call_until_reached(Call call, Backoff& backoff, const std::function<bool()>
   }
 }
 
-class RemoteSink : public sweeps::RunSink {
+class RemoteSink : public sweeps::RunHolder {
  public:
-  // `worker_stopping`: the process got SIGTERM; `run_stop` is the executor's stop flag for this
-  // run, raised when the worker stops or the server no longer wants the run.
+  // `worker_stopping`: the process got SIGTERM (also the executor's stop flag): the last
+  // checkpoint and the release are then tried for a limited time only.
   RemoteSink(WorkClient& client, WorkLease lease, const std::atomic<bool>& worker_stopping,
-             std::atomic<bool>& run_stop, std::function<void(const std::string&)> log);
+             std::function<void(const std::string&)> log);
 
+  void record_provenance(const std::string& note) override;
+  void release() override;
   bool checkpoint(double strain, std::span<const std::byte> state) override;
   bool progress(const engine::Progress& progress) override;
   void checkpoint_unusable(const std::string& why) override;
   void finished(const engine::Simulation& simulation) override;
   void failed(const std::string& message) override;
 
-  // The server said the run is no longer this worker's (cancelled, or the lease was lost).
-  bool abandoned() const { return abandoned_; }
   // The run's checkpoint did not restore: it started over.
   bool checkpoint_refused() const { return checkpoint_refused_; }
-  // The last call of this run did not reach the server (the next answer is a recovery).
-  bool server_lost() const { return server_lost_; }
-  // Heartbeats come at most this often: three chances per lease.
-  std::chrono::duration<double> renewal_interval() const { return lease_.lease_length / 3.0; }
-
-  std::optional<std::vector<std::byte>> finished_state;  // the finished simulation's checkpoint
-  std::optional<std::string> failure;
+  // How often the live progress goes to the server: every `live` (the dashboard's pace), and
+  // at least three times per lease (each heartbeat renews it).
+  std::chrono::duration<double> report_interval(std::chrono::duration<double> live) const;
 
  private:
   void note_renewal(const Reply<Renewal>& reply, const char* what);
+  // Sends the final word about the run until the server takes it; after SIGTERM, for a while.
+  void deliver(const std::function<Reply<Renewal>()>& call, const std::string& what);
 
   WorkClient& client_;
   WorkLease lease_;
   const std::atomic<bool>& worker_stopping_;
-  std::atomic<bool>& run_stop_;
   std::function<void(const std::string&)> log_;
-  std::chrono::steady_clock::time_point last_renewal_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_attempt_ = std::chrono::steady_clock::now();
   bool abandoned_ = false;
   bool server_lost_ = false;
   bool checkpoint_refused_ = false;

@@ -1,6 +1,7 @@
 #include "server/work_client.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -68,8 +69,8 @@ Reply<std::optional<WorkLease>> WorkClient::lease() {
   return reply;
 }
 
-Reply<std::optional<std::vector<std::byte>>> WorkClient::checkpoint_of(const std::string& run_id) {
-  Reply<std::optional<std::vector<std::byte>>> reply;
+Reply<std::optional<store::Checkpoint>> WorkClient::checkpoint_of(const std::string& run_id) {
+  Reply<std::optional<store::Checkpoint>> reply;
   auto result = http_.Get("/api/work/" + run_id + "/checkpoint");
   if (result && result->status == 404) {
     reply.reach = Reach::answered;
@@ -77,7 +78,14 @@ Reply<std::optional<std::vector<std::byte>>> WorkClient::checkpoint_of(const std
   }
   if (!classify(result, reply)) return reply;
   const auto* data = reinterpret_cast<const std::byte*>(result->body.data());
-  reply.value = std::vector<std::byte>(data, data + result->body.size());
+  store::Checkpoint checkpoint;
+  checkpoint.data.assign(data, data + result->body.size());
+  try {
+    checkpoint.strain = std::stod(result->get_header_value("X-Strain"));
+  } catch (const std::exception&) {
+    checkpoint.strain = std::numeric_limits<double>::quiet_NaN();  // a server that did not say
+  }
+  reply.value = std::move(checkpoint);
   return reply;
 }
 
@@ -110,6 +118,12 @@ Reply<Renewal> WorkClient::heartbeat(const WorkLease& lease, double strain, doub
   const auto number = [](double value) { return std::isfinite(value) ? json(value) : json(nullptr); };
   const json progress = {{"strain", number(strain)}, {"mu", number(mu)}, {"mu_err", number(mu_err)}};
   return post_for_renewal(lease, "heartbeat", "", progress.dump(), "application/json");
+}
+
+Reply<Renewal> WorkClient::provenance(const WorkLease& lease, const store::Provenance& provenance) {
+  const json record = {{"code_version", provenance.code_version}, {"compiler_flags", provenance.compiler_flags},
+                       {"host", provenance.host}, {"seed", provenance.seed}, {"note", provenance.note}};
+  return post_for_renewal(lease, "provenance", "", record.dump(), "application/json");
 }
 
 Reply<Renewal> WorkClient::result(const WorkLease& lease, std::span<const std::byte> finished_state) {

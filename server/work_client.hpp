@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "store/store.hpp"
 
 namespace granular::server {
 
@@ -61,8 +62,10 @@ class WorkClient {
 
   // A run to do, or none (204) in value. Throws UnauthorizedError.
   Reply<std::optional<WorkLease>> lease();
-  // The run's latest checkpoint; none if the server has none (404).
-  Reply<std::optional<std::vector<std::byte>>> checkpoint_of(const std::string& run_id);
+  // The run's latest checkpoint with its strain; none if the server has none (404).
+  Reply<std::optional<store::Checkpoint>> checkpoint_of(const std::string& run_id);
+  // Records where and with which build this worker executes the run (renews the lease).
+  Reply<Renewal> provenance(const WorkLease& lease, const store::Provenance& provenance);
   Reply<Renewal> checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state);
   // Renews the lease and reports the run's strain and μ ± error (the dashboard's live progress).
   Reply<Renewal> heartbeat(const WorkLease& lease, double strain, double mu, double mu_err);

@@ -37,7 +37,7 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
   try {
     engine::Simulation simulation = start_simulation(parameters, checkpoint, sink);
     bool was_preparing = simulation.progress().phase == engine::Phase::preparing;
-    Clock::time_point last_checkpoint = Clock::now(), last_progress = Clock::time_point{};
+    Clock::time_point last_checkpoint = Clock::now(), last_report = Clock::time_point{};
     while (!simulation.done()) {
       if (stop_requested.load()) {
         sink.checkpoint(simulation.progress().strain, simulation.checkpoint());
@@ -48,20 +48,22 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
         was_preparing = false;
         sink.packing_prepared(simulation.prepared_packing());
       }
+      if (options.on_progress) options.on_progress(progress);
       Clock::time_point now = Clock::now();
-      if (now - last_progress >= options.progress_interval) {
+      if (now - last_report >= options.report_interval) {
         if (!sink.progress(progress)) {
           // Not wanted any more (cancelled): keep the state, should the campaign be resumed.
           if (!simulation.done()) sink.checkpoint(progress.strain, simulation.checkpoint());
           return ExecuteOutcome::abandoned;
         }
-        last_progress = now;
+        last_report = now;
       }
       if (!simulation.done() && now - last_checkpoint >= options.checkpoint_interval) {
         if (!sink.checkpoint(progress.strain, simulation.checkpoint())) return ExecuteOutcome::abandoned;
         last_checkpoint = now;
       }
     }
+    if (options.on_progress) options.on_progress(simulation.progress());
     sink.progress(simulation.progress());
     // An unconverged run may be extended later: keep its end state so it continues from there.
     if (simulation.progress().status == engine::RunStatus::unconverged)

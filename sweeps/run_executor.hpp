@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -27,7 +28,7 @@ class RunSink {
   // Saves the state; returns false when the run is no longer wanted (cancelled, lease lost):
   // the executor then stops without a result.
   virtual bool checkpoint(double strain, std::span<const std::byte> state) = 0;
-  // Live progress, at most every `progress_interval`. Returns false when the run is no longer
+  // Live progress (strain, μ), every `report_interval`. Returns false when the run is no longer
   // wanted: the executor then checkpoints and stops (abandoned).
   virtual bool progress(const engine::Progress& /*progress*/) { return true; }
   // The checkpoint the run was to continue from did not restore (`why`): it starts over.
@@ -40,7 +41,9 @@ class RunSink {
 
 struct ExecuteOptions {
   std::chrono::duration<double> checkpoint_interval{120};
-  std::chrono::duration<double> progress_interval{0.5};
+  std::chrono::duration<double> report_interval{2};  // between two sink.progress() calls
+  // Sees the progress after every chunk (a live display; must be cheap).
+  std::function<void(const engine::Progress&)> on_progress;
   std::uint64_t steps_per_chunk = 2000;  // between two looks at the clock and the stop flag
 };
 

@@ -2,15 +2,24 @@
 
 namespace granular::sweeps {
 
-StoreSink::StoreSink(store::SharedStore& store, store::LeaseRef lease, engine::RunParameters parameters)
+StoreSink::StoreSink(store::SharedStore& store, store::LeaseRef lease,
+                     engine::RunParameters parameters)
     : store_(store), lease_(std::move(lease)), parameters_(std::move(parameters)) {}
 
+void StoreSink::record_provenance(const std::string& note) {
+  store_.with([&](store::Store& s) {
+    s.add_provenance(lease_.run_id, store::local_provenance(parameters_.system.seed, note));
+  });
+}
+
+void StoreSink::release() {
+  store_.with([&](store::Store& s) { return s.release_run(lease_); });
+}
+
 std::optional<std::vector<std::byte>> StoreSink::prepared_packing() {
-  auto packing = store_.with([&](store::Store& s) { return s.load_packing(store::packing_key(parameters_)); });
-  if (packing)
-    store_.with([&](store::Store& s) {
-      s.add_provenance(lease_.run_id, store::local_provenance(parameters_.system.seed, "started from a cached packing"));
-    });
+  auto packing =
+      store_.with([&](store::Store& s) { return s.load_packing(store::packing_key(parameters_)); });
+  if (packing) record_provenance("started from a cached packing");
   return packing;
 }
 
@@ -29,18 +38,17 @@ bool StoreSink::checkpoint(double strain, std::span<const std::byte> state) {
     }
     return saved;
   });
-  if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished) return false;
+  if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished)
+    return false;
   return store_.with([&](store::Store& s) { return s.run_wanted(lease_.run_id); });
 }
 
 bool StoreSink::progress(const engine::Progress& progress) {
-  if (on_progress) on_progress(progress);
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_stored_progress_ < store_progress_interval) return true;
-  last_stored_progress_ = now;
   return store_.with([&](store::Store& s) {
-    const store::WriteOutcome outcome = s.report_progress(lease_, progress.strain, progress.mu, progress.mu_err);
-    if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished) return false;
+    const store::WriteOutcome outcome =
+        s.report_progress(lease_, progress.strain, progress.mu, progress.mu_err);
+    if (outcome == store::WriteOutcome::stale_lease || outcome == store::WriteOutcome::run_finished)
+      return false;
     return s.run_wanted(lease_.run_id);
   });
 }
@@ -49,9 +57,8 @@ void StoreSink::checkpoint_unusable(const std::string& why) {
   store_.with([&](store::Store& s) {
     // Dropped, or the checkpoints of the new start would be refused until they pass its strain.
     s.discard_checkpoint(lease_);
-    s.add_provenance(lease_.run_id, store::local_provenance(parameters_.system.seed,
-                                                            "checkpoint did not restore (" + why + "); started over"));
   });
+  record_provenance("checkpoint did not restore (" + why + "); started over");
 }
 
 void StoreSink::finished(const engine::Simulation& simulation) {

@@ -53,6 +53,7 @@ granular_test_suite(sweeps granular_sweeps
   analysis_power_law_test.cpp
   cost_test.cpp
   plan_test.cpp
+  run_lifecycle_test.cpp
   sweep_spec_test.cpp
   thread_pool_runner_test.cpp)
 

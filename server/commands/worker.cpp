@@ -1,6 +1,6 @@
 // `granular worker`: pulls runs from a `granular serve` over HTTP and computes them. N threads
-// each lease a run (with its latest checkpoint), run it with the same executor as a local run,
-// checkpoint to the server, and deliver the finished state, in a loop. A server that goes away
+// each lease a run (with its latest checkpoint) and take it through the same lifecycle as a
+// local run (provenance, checkpoints, live progress, settled on every outcome), in a loop. A server that goes away
 // is waited for with back-off; a result is kept in memory until the server has taken it.
 // SIGTERM/SIGINT: running runs are checkpointed and handed back, then exit 0.
 #include <signal.h>
@@ -20,15 +20,13 @@
 #include "server/commands.hpp"
 #include "server/remote_sink.hpp"
 #include "server/work_client.hpp"
+#include "sweeps/run_lifecycle.hpp"
 
 namespace granular::commands {
 namespace {
 
 using server::Reach;
 using Clock = std::chrono::steady_clock;
-
-// After SIGTERM, a finished result is still worth delivering for this long.
-constexpr std::chrono::seconds kResultPatienceAfterStop{20};
 
 struct WorkerSettings {
   std::string server_url, token, name;
@@ -108,7 +106,7 @@ class Worker {
     log(name, "leased run " + lease.run_id + " (attempt " + std::to_string(lease.attempts) + ", lease " +
                   std::to_string(lease.lease_length.count()) + " s)");
     Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
-    std::optional<std::vector<std::byte>> checkpoint;
+    std::optional<store::Checkpoint> checkpoint;
     if (lease.has_checkpoint) {
       auto reply = server::call_until_reached([&] { return client.checkpoint_of(lease.run_id); }, backoff,
                                               [&] { return !stopping_.load(); });
@@ -120,50 +118,15 @@ class Worker {
       checkpoint = std::move(reply.value);
     }
 
-    std::atomic<bool> run_stop = false;
-    server::RemoteSink sink(client, lease, stopping_, run_stop, [this, name](const std::string& m) { log(name, m); });
-    sweeps::ExecuteOptions options;
-    options.checkpoint_interval = std::chrono::duration<double>(settings_.checkpoint_seconds);
-    // Progress reports carry the heartbeats (throttled to renewal_interval by the sink) and pass
-    // SIGTERM on to this run: look often.
-    options.progress_interval = std::min(std::chrono::duration<double>(0.05), sink.renewal_interval() / 2);
-    sweeps::ExecuteOutcome outcome = sweeps::execute_run(lease.parameters, checkpoint, sink, run_stop, options);
-    if (checkpoint && !sink.checkpoint_refused()) log(name, "run " + lease.run_id + " continued from its checkpoint");
-
-    // A result that reaches a server the run had lost: say that it answers again.
-    const bool lost = sink.server_lost();
-    switch (outcome) {
-      case sweeps::ExecuteOutcome::finished:
-        deliver(name, lease, [&] { return client.result(lease, *sink.finished_state); }, "result", lost);
-        break;
-      case sweeps::ExecuteOutcome::failed:
-        deliver(name, lease, [&] { return client.fail(lease, *sink.failure); }, "failure", lost);
-        break;
-      // Given back on every other outcome: pending again, or cancelled if no campaign wants it
-      // (a run left `running` would only be noticed when its lease expires, and never claimed).
-      case sweeps::ExecuteOutcome::interrupted:
-      case sweeps::ExecuteOutcome::abandoned:
-        deliver(name, lease, [&] { return client.release(lease); }, "release", lost);
-        break;
-    }
-  }
-
-  // Sends a final word about a run until the server takes it; after SIGTERM, for a while only.
-  template <class Call>
-  void deliver(const std::string& name, const server::WorkLease& lease, Call call, const std::string& what,
-               bool server_was_lost) {
-    Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
-    std::optional<Clock::time_point> deadline;
-    auto reply = server::call_until_reached(call, backoff, [&] {
-      if (!stopping_) return true;
-      if (!deadline) deadline = Clock::now() + kResultPatienceAfterStop;
-      return Clock::now() < *deadline;
-    });
-    if (reply.reach == Reach::answered)
-      log(name, std::string(server_was_lost ? "server answers again; " : "") + what + " of run " + lease.run_id + ": " +
-                    reply.value.outcome);
-    else
-      log(name, what + " of run " + lease.run_id + " not delivered (" + reply.error + ")");
+    // The run's lifecycle is a local run's (sweeps/run_lifecycle.hpp), held over HTTP: SIGTERM
+    // is its stop flag, and the sink settles it with the server on every outcome.
+    const bool resumes = checkpoint.has_value();
+    server::RemoteSink sink(client, lease, stopping_, [this, name](const std::string& m) { log(name, m); });
+    sweeps::LifecycleOptions lifecycle;
+    lifecycle.checkpoint_interval = std::chrono::duration<double>(settings_.checkpoint_seconds);
+    lifecycle.live_progress_interval = sink.report_interval(lifecycle.live_progress_interval);
+    sweeps::execute_claimed_run(lease.parameters, std::move(checkpoint), sink, stopping_, lifecycle);
+    if (resumes && !sink.checkpoint_refused()) log(name, "run " + lease.run_id + " continued from its checkpoint");
   }
 
   WorkerSettings settings_;
@@ -175,12 +138,14 @@ class Worker {
 std::string worker_name() {
   char host[256] = "host";
   gethostname(host, sizeof host - 1);
-  std::string name = std::string(host) + ":" + std::to_string(getpid());
+  // append(), not operator+ chains: GCC 12 -O3 warns falsely about those (PR 105651).
+  std::string name = host;
+  name.append(":").append(std::to_string(getpid()));
   if (const char* job = std::getenv("SLURM_JOB_ID")) {
-    name += ":slurm-" + std::string(job);
+    name.append(":slurm-").append(job);
     if (const char* array_job = std::getenv("SLURM_ARRAY_JOB_ID"))
       if (const char* task = std::getenv("SLURM_ARRAY_TASK_ID"))
-        name += "(" + std::string(array_job) + "_" + std::string(task) + ")";
+        name.append("(").append(array_job).append("_").append(task).append(")");
   }
   return name;
 }

@@ -411,12 +411,8 @@ void Api::mount(httplib::Server& server) {
     store::ClaimRequest claim;
     claim.worker = "remote:" + worker;
     claim.lease = std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease);
-    auto claimed = writer_.with([&](store::Store& s) {
-      auto c = s.claim_next_run(claim);
-      if (c) s.add_provenance(c->lease.run_id, store::local_provenance(c->parameters.system.seed,
-                                                                          "leased by " + claim.worker));
-      return c;
-    });
+    // The worker records its own provenance (its host and build) when it starts the run.
+    auto claimed = writer_.with([&](store::Store& s) { return s.claim_next_run(claim); });
     if (!claimed) {
       response.status = 204;
       return;
@@ -446,11 +442,13 @@ void Api::mount(httplib::Server& server) {
     } catch (const std::exception&) {
       throw HttpError{400, "strain " + request.get_param_value("strain") + ": must be a number", "strain"};
     }
-    // Refuse a blob that is not a checkpoint before it replaces a good one.
-    engine::Simulation::restore(bytes_of(request.body));
+    // Refuse a blob that is not a checkpoint before it replaces a good one; its samples are
+    // the run page's live series, as a local run's checkpoints give them (sweeps/store_sink).
+    const engine::RunResults so_far = engine::Simulation::restore(bytes_of(request.body)).results();
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
       store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
       store::WriteOutcome saved = renewed == store::WriteOutcome::stored ? s.save_checkpoint(lease, strain, bytes_of(request.body)) : renewed;
+      if (saved == store::WriteOutcome::stored) s.append_series(lease, 0, so_far.series);
       return std::pair{saved, s.run_wanted(lease.run_id)};
     });
     send_json(response, outcome_json(outcome, wanted));
@@ -469,6 +467,32 @@ void Api::mount(httplib::Server& server) {
       store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
       if (renewed == store::WriteOutcome::stored && std::isfinite(strain))
         s.report_progress(lease, strain, field("mu"), field("mu_err"));
+      return std::pair{renewed, s.run_wanted(lease.run_id)};
+    });
+    send_json(response, outcome_json(outcome, wanted));
+  }));
+
+  // Body {"note", "host", "code_version", "compiler_flags", "seed"}: where and with which build
+  // the worker executes the run (one provenance record; renews the lease).
+  server.Post(R"(/api/work/([0-9a-f]+)/provenance)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    store::LeaseRef lease = lease_of(request);
+    const json body = parse_body(request);
+    const auto text = [&](const char* key) {
+      if (!body.is_object() || !body.contains(key) || !body[key].is_string())
+        throw HttpError{400, std::string("/") + key + ": must be a string", std::string("/") + key};
+      return body[key].get<std::string>();
+    };
+    store::Provenance provenance;
+    provenance.note = text("note");
+    provenance.host = text("host");
+    provenance.code_version = text("code_version");
+    provenance.compiler_flags = text("compiler_flags");
+    if (!body.contains("seed") || !body["seed"].is_number_unsigned())
+      throw HttpError{400, "/seed: must be an integer >= 0", "/seed"};
+    provenance.seed = body["seed"].get<std::uint64_t>();
+    auto [outcome, wanted] = writer_.with([&](store::Store& s) {
+      store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
+      if (renewed == store::WriteOutcome::stored) s.add_provenance(lease.run_id, provenance);
       return std::pair{renewed, s.run_wanted(lease.run_id)};
     });
     send_json(response, outcome_json(outcome, wanted));

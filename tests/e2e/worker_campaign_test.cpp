@@ -130,4 +130,64 @@ TEST(SlowWorkerCampaign, SigtermCheckpointsReleasesAndTheRunContinuesElsewhere) 
   expect_campaign_matches_reference(w, server);
 }
 
+// One run far longer than the test (max_strain 500), on a remote worker: the dashboard sees its
+// strain and μ move and the worker's provenance; cancelling the campaign gives it back as
+// cancelled at the next heartbeat, so no run is left `running`.
+TEST(SlowWorkerCampaign, CancellingACampaignLeavesNoRunRunningOnARemoteWorker) {
+  Workspace w;
+  std::ofstream(w.sweep()) << R"({"name": "worker-test", "grid": {"S": [1000], "I": [0.1], "mu_p": [0.4]},
+    "system": {"grains": 150, "height": 12, "seed": 5},
+    "convergence": {"transient_strain": 0.2, "min_strain": 0.2, "max_strain": 500, "rel_tol": 0}})";
+  Server server(w, 30);
+  pid_t worker = start_worker(w, server, "worker");
+  // Live progress: two heartbeats (every 2 s) with μ, the strain moving between them.
+  auto running_with_mu = [&](double past_strain) -> json {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+      json runs = server.get("/api/campaigns/1/runs");
+      if (runs.size() == 1 && runs[0]["status"] == "running" && runs[0]["mu"].is_number() &&
+          runs[0]["strain"].get<double>() > past_strain)
+        return runs[0];
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return json();
+  };
+  json first = running_with_mu(0);
+  ASSERT_TRUE(first.is_object()) << slurp(w.path("worker.err"));
+  EXPECT_GT(first["mu"].get<double>(), 0.05);  // a sheared frictional packing: μ ≈ 0.3–0.5
+  EXPECT_LT(first["mu"].get<double>(), 1.0);
+  json later = running_with_mu(first["strain"].get<double>());
+  ASSERT_TRUE(later.is_object()) << slurp(w.path("worker.err"));
+  const std::string run_id = later["run_id"].get<std::string>();
+  // The provenance is the worker's own record of where it computes the run.
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  json provenance = server.get("/api/runs/" + run_id)["provenance"];
+  ASSERT_EQ(provenance.size(), 1u) << provenance.dump();
+  EXPECT_EQ(provenance[0]["note"], "started");
+  EXPECT_EQ(provenance[0]["host"], host);
+
+  server.post("/api/campaigns/1/cancel", "{}");
+  json settled;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    settled = server.get("/api/campaigns/1/runs")[0];
+  } while (settled["status"] == "running" && std::chrono::steady_clock::now() < deadline);
+  EXPECT_EQ(settled["status"], "cancelled") << settled.dump();
+  EXPECT_EQ(server.get("/api/campaigns/1")["progress"]["running"], 0);
+  {
+    // Given back with a checkpoint, should the campaign be resumed.
+    auto store = granular::store::Store::open_read_only(server.db());
+    auto checkpoint = store.load_checkpoint(run_id);
+    ASSERT_TRUE(checkpoint);
+    EXPECT_GT(checkpoint->strain, 0);
+  }
+  kill(worker, SIGTERM);
+  ASSERT_EQ(wait_at_most(worker, std::chrono::seconds(30)), 0) << slurp(w.path("worker.err"));
+  const std::string log = slurp(w.path("worker.err"));
+  EXPECT_NE(log.find("no longer ours: abandoning it"), std::string::npos) << log;
+  EXPECT_NE(log.find("release of run " + run_id + ": stored"), std::string::npos) << log;
+}
+
 }  // namespace

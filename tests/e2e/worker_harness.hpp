@@ -112,6 +112,17 @@ class Server {
     pid_ = -1;
     return rc;
   }
+  // POST with the token; the parsed JSON body.
+  json post(const std::string& path, const std::string& body) const {
+    httplib::Client client("127.0.0.1", port_);
+    client.set_bearer_token_auth(kToken);
+    auto result = client.Post(path, body, "application/json");
+    if (!result || result->status != 200) {
+      ADD_FAILURE() << "POST " << path << " failed";
+      return json();
+    }
+    return json::parse(result->body);
+  }
   std::string url() const { return "http://127.0.0.1:" + std::to_string(port_); }
   std::string db() const { return w_.path("served.db"); }
   // GET with the token; the parsed JSON body.

@@ -114,6 +114,17 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   EXPECT_FALSE(lease["has_checkpoint"].get<bool>());
   engine::RunParameters parameters = run_parameters_from_json(lease["parameters"]);
   EXPECT_EQ(parameters.system.grains, 60);
+  // The worker's own provenance record; one with a lease that is not the run's is refused.
+  const std::string record = R"({"note": "started", "host": "node7", "code_version": "v9", "compiler_flags": "-O3",
+                                 "seed": 1})";
+  EXPECT_EQ(post("/api/work/" + run_id + "/provenance?lease=" + lease_id, record, 200)["outcome"], "stored");
+  EXPECT_EQ(post("/api/work/" + run_id + "/provenance?lease=" + lease_id + "7", record, 200)["outcome"], "stale_lease");
+  post("/api/work/" + run_id + "/provenance?lease=" + lease_id, R"({"note": "started"})", 400);
+  json provenance = get("/api/runs/" + run_id)["provenance"];
+  ASSERT_EQ(provenance.size(), 1u) << provenance.dump();
+  EXPECT_EQ(provenance[0]["host"], "node7");
+  EXPECT_EQ(provenance[0]["code_version"], "v9");
+  EXPECT_EQ(provenance[0]["note"], "started");
 
   engine::Simulation simulation(parameters);
   simulation.advance(3000);

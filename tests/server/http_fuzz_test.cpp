@@ -59,6 +59,8 @@ TEST_F(HttpFuzz, MutatedBodiesNeverGetA5xx) {
       {"/api/work/0123456789abcdef/fail?lease=1", R"({"message": "é"})"},
       {"/api/work/0123456789abcdef/heartbeat?lease=1", R"({"strain": 0.5, "mu": 0.31, "mu_err": null})"},
       {"/api/work/0123456789abcdef/checkpoint?lease=1&strain=0.5", "GRANULAR checkpoint"},
+      {"/api/work/0123456789abcdef/provenance?lease=1",
+       R"({"note": "started", "host": "é", "code_version": "v1", "compiler_flags": "-O3", "seed": 1})"},
   };
   ByteMutator mutator(20261216);
   int answered = 0;
