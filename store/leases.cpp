@@ -46,7 +46,6 @@ RunState state_of(engine::RunStatus status) {
 std::optional<ClaimedRun> Store::claim_next_run(const ClaimRequest& request) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  // Two fixed statements, one per order: the ORDER BY is never built from input.
   static const std::string ready = "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
 FROM runs r
 WHERE (r.status = 'pending'
@@ -56,11 +55,10 @@ WHERE (r.status = 'pending'
                 AND (?2 IS NULL OR c.id = ?2))
   AND (?3 IS NULL OR r.run_id = ?3)
 )sql";
-  static const std::string by_cost = ready + "ORDER BY r.cost, r.run_id LIMIT 1";
-  static const std::string by_priority = ready + "ORDER BY r.priority DESC, r.cost, r.run_id LIMIT 1";
+  static const std::string next = ready + "ORDER BY " + kClaimOrder + " LIMIT 1";
 
   sqlite::Transaction transaction(db);
-  sqlite::Statement select(db, request.order == ClaimOrder::priority ? by_priority : by_cost);
+  sqlite::Statement select(db, next);
   if (!select.bind_all(now, request.campaign, request.run_id).step()) return std::nullopt;
   ClaimedRun claimed;
   claimed.lease.run_id = select.text(0);

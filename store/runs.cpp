@@ -35,11 +35,11 @@ std::optional<RunRecord> Store::find_run(const std::string& run_id) const {
   return read_run_with_statistics(select);
 }
 
-std::vector<RunRecord> Store::runs_of_campaign(std::int64_t campaign_id) const {
-  static const std::string sql = select_runs(
-      "JOIN campaign_runs cr ON cr.run_id = r.run_id WHERE cr.campaign_id = ?1 "
-      "ORDER BY r.S, r.I, r.mu_p, r.run_id");
-  sqlite::Statement select(impl_->database, sql);
+std::vector<RunRecord> Store::runs_of_campaign(std::int64_t campaign_id, RunListing listing) const {
+  static const std::string of_campaign = "JOIN campaign_runs cr ON cr.run_id = r.run_id WHERE cr.campaign_id = ?1 ";
+  static const std::string by_point = select_runs((of_campaign + "ORDER BY r.S, r.I, r.mu_p, r.run_id").c_str());
+  static const std::string by_claim = select_runs((of_campaign + "ORDER BY " + kClaimOrder).c_str());
+  sqlite::Statement select(impl_->database, listing == RunListing::by_claim ? by_claim : by_point);
   select.bind_all(campaign_id);
   return read_all(select);
 }

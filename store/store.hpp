@@ -91,7 +91,7 @@ struct RunRecord {
   std::int64_t created_ms = 0, updated_ms = 0;
   std::optional<std::int64_t> started_ms, finished_ms;
   double strain = 0;                       // latest known: checkpoint or result
-  int priority = 0;                        // higher first with ClaimOrder::priority
+  int priority = 0;                        // higher first in the claim order
   double cost = 0;                         // estimated_cost(parameters)
   // The running run's latest estimate of μ and its error (report_progress); NaN before one.
   double live_mu = std::numeric_limits<double>::quiet_NaN();
@@ -136,9 +136,12 @@ struct ClaimedRun {
   std::optional<Checkpoint> checkpoint;   // continue from here if present
 };
 
-enum class ClaimOrder {
-  cheapest_first,  // by estimated_cost ascending (ties: run_id)
-  priority,        // by priority descending, then cheapest first
+// The one scheduling order: the order claim_next_run takes ready runs in, for every claimer
+// (local threads, remote workers), and the order `granular run`'s plan starts them in
+// (runs_of_campaign with by_claim): higher priority first, then lower cost, then run_id.
+enum class RunListing {
+  by_point,  // by (S, I, μp), then run_id: tables and the dashboard
+  by_claim,  // the claim order
 };
 
 struct ClaimRequest {
@@ -146,7 +149,6 @@ struct ClaimRequest {
   // Lease length. Zero: a local run that never expires (reset_interrupted_runs at start-up
   // hands it out again after a crash). Positive: a remote worker that must renew in time.
   std::chrono::milliseconds lease{0};
-  ClaimOrder order = ClaimOrder::cheapest_first;
   std::optional<std::int64_t> campaign;    // only this campaign's runs (`granular run`)
   // Only this run (`granular run` claims the run its plan scheduled: with several jobs, "the
   // next ready run" would race between its threads).
@@ -261,8 +263,10 @@ class Store {
   // --- runs ----------------------------------------------------------------------------------
 
   std::optional<RunRecord> find_run(const std::string& run_id) const;
-  // The campaign's runs by (S, I, μp) with parameters, state and statistics.
-  std::vector<RunRecord> runs_of_campaign(std::int64_t campaign_id) const;
+  // The campaign's runs with parameters, state and statistics, by (S, I, μp) or in the claim
+  // order (RunListing).
+  std::vector<RunRecord> runs_of_campaign(std::int64_t campaign_id,
+                                          RunListing listing = RunListing::by_point) const;
   std::vector<std::int64_t> campaigns_of_run(const std::string& run_id) const;
   // False once every campaign of the run is cancelled: a running run may stop early.
   bool run_wanted(const std::string& run_id) const;
@@ -283,8 +287,8 @@ class Store {
 
   // --- claiming and leases (local scheduler and remote workers alike) -------------------------
 
-  // Atomically takes the next ready run of an active campaign: pending, or running with an
-  // expired lease (its worker vanished). It becomes running for request.worker with a new
+  // Atomically takes the next ready run of an active campaign in the claim order (RunListing):
+  // pending, or running with an expired lease (its worker vanished). It becomes running for request.worker with a new
   // lease_id and attempts + 1; the latest checkpoint comes with it. None if nothing is ready.
   std::optional<ClaimedRun> claim_next_run(const ClaimRequest& request);
   // Local service start-up: runs left `running` without a lease expiry (local runs of a process

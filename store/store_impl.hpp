@@ -8,6 +8,9 @@
 
 namespace granular::store {
 
+// The claim order (RunListing::by_claim) over `runs r`: the one place it is written.
+inline constexpr const char* kClaimOrder = "r.priority DESC, r.cost, r.run_id";
+
 struct Store::Impl {
   sqlite::Database database;
   StoreOptions options;

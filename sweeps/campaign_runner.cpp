@@ -22,7 +22,7 @@ std::vector<RunDescription> describe_runs(const std::vector<store::RunRecord>& r
   runs.reserve(records.size());
   for (const auto& record : records) {
     RunState state = plan_state(record.state);
-    runs.push_back({record.run_id, record.cost, record.priority, state, state == RunState::failed ? 1 : 0});
+    runs.push_back({record.run_id, state, state == RunState::failed ? 1 : 0});
   }
   return runs;
 }

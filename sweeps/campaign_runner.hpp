@@ -18,8 +18,8 @@ namespace granular::sweeps {
 
 // The scheduling view of a stored run's state.
 RunState plan_state(store::RunState state);
-// One description per stored run: id, the store's cost estimate, priority, state. `attempts`
-// counts failures only (an interruption is not a failed attempt).
+// One description per stored run, in the order given (for a Plan: the store's claim order):
+// id and state. `attempts` counts failures only (an interruption is not a failed attempt).
 std::vector<RunDescription> describe_runs(const std::vector<store::RunRecord>& records);
 
 struct LiveRun {

@@ -32,19 +32,11 @@ bool Plan::is_ready(const RunDescription& run) const {
          run.attempts < options_.max_attempts;
 }
 
-bool Plan::before(const RunDescription& a, const RunDescription& b) const {
-  if (options_.order == Order::priority && a.priority != b.priority) return a.priority > b.priority;
-  if (a.cost != b.cost) return a.cost < b.cost;
-  return a.id < b.id;  // a total order: the same plan always starts runs in the same order
-}
-
 std::optional<RunTicket> Plan::next() {
-  RunDescription* best = nullptr;
-  for (auto& run : runs_)
-    if (is_ready(run) && (best == nullptr || before(run, *best))) best = &run;
-  if (best == nullptr) return std::nullopt;
-  best->state = RunState::running;
-  return RunTicket{best->id, best->attempts + 1};
+  const auto first = std::find_if(runs_.begin(), runs_.end(), [this](const RunDescription& run) { return is_ready(run); });
+  if (first == runs_.end()) return std::nullopt;
+  first->state = RunState::running;
+  return RunTicket{first->id, first->attempts + 1};
 }
 
 void Plan::complete(const std::string& id, Outcome outcome) {

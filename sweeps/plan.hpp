@@ -24,19 +24,11 @@ const char* to_string(RunState state);
 
 struct RunDescription {
   std::string id;       // run identity (content hash): the same id is one run
-  double cost = 1;      // estimated cost, any unit (e.g. particle-steps)
-  int priority = 0;     // higher first when ordering by priority
   RunState state = RunState::pending;
   int attempts = 0;     // starts that ended in a failure so far
 };
 
-enum class Order {
-  cheapest_first,  // short runs first: results early, a good ETA
-  priority,        // highest priority first, then cheapest
-};
-
 struct PlanOptions {
-  Order order = Order::cheapest_first;
   bool retry_failed = false;  // give failed runs another attempt
   int max_attempts = 3;       // a failed run is not retried once it has failed this often
 };
@@ -59,11 +51,13 @@ struct PlanCounts {
 
 class Plan {
  public:
-  // Runs listed twice (same id) are one run; the first description wins. A run found `running`
-  // (a process that died holding it) is pending again.
+  // `runs` in the order they are to start: the store's claim order (store::RunListing::by_claim;
+  // the plan has no order of its own, so that `granular run` starts runs in the order every
+  // other claimer takes them). Runs listed twice (same id) are one run; the first description
+  // wins. A run found `running` (a process that died holding it) is pending again.
   explicit Plan(std::vector<RunDescription> runs, PlanOptions options = {});
 
-  // The next ready run in order, marked running; nullopt when nothing is ready. (Cancelling is
+  // The first ready run in the given order, marked running; nullopt when nothing is ready. (Cancelling is
   // the store's: a cancelled campaign's runs come in as cancelled, or give up while running.)
   std::optional<RunTicket> next();
 
@@ -77,7 +71,6 @@ class Plan {
 
  private:
   bool is_ready(const RunDescription& run) const;
-  bool before(const RunDescription& a, const RunDescription& b) const;
 
   PlanOptions options_;
   std::vector<RunDescription> runs_;

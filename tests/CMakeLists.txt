@@ -51,6 +51,7 @@ granular_test_suite(sweeps granular_sweeps
   analysis_gamma_pdf_test.cpp
   analysis_insufficient_test.cpp
   analysis_power_law_test.cpp
+  campaign_runner_test.cpp
   cost_test.cpp
   plan_test.cpp
   run_lifecycle_test.cpp

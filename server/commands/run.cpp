@@ -242,7 +242,9 @@ int run(int argc, char** argv) {
   std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
             << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
 
-  sweeps::Plan plan(sweeps::describe_runs(records));
+  // The plan starts runs in the store's claim order, the order every claimer takes them in.
+  sweeps::Plan plan(sweeps::describe_runs(
+      shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
   std::map<std::string, double> costs;
   for (const auto& r : records) costs[r.run_id] = r.cost;
 

@@ -208,7 +208,7 @@ class ApiReadPath : public ApiTest {
   // Claims and finishes the next run of `campaign` through the writer; returns its id.
   std::string finish_next(std::int64_t campaign, double shift) {
     return writer_->with([&](store::Store& s) {
-      auto claimed = s.claim_next_run({"test", {}, store::ClaimOrder::cheapest_first, campaign});
+      auto claimed = s.claim_next_run({"test", {}, campaign});
       EXPECT_TRUE(claimed);
       EXPECT_EQ(s.finish_run(claimed->lease, result_for(claimed->parameters, shift)), store::WriteOutcome::stored);
       return claimed->lease.run_id;
@@ -247,7 +247,7 @@ TEST_F(ApiReadPath, UnchangedAnswersAre304WithoutABodyAndChangesAreSeen) {
   // A checkpoint changes the runs (strain) and the campaign, not what the analysis reads.
   std::optional<store::LeaseRef> lease;
   writer_->with([&](store::Store& s) {
-    auto claimed = s.claim_next_run({"test", {}, store::ClaimOrder::cheapest_first, id});
+    auto claimed = s.claim_next_run({"test", {}, id});
     ASSERT_TRUE(claimed);
     lease = claimed->lease;
     const std::vector<std::byte> blob(8, std::byte{1});

@@ -13,7 +13,7 @@ class AnalysisReads : public StoreTest {
  protected:
   // Finishes the campaign's next ready run with `results`; returns its id.
   std::string finish_next(Store& store, std::int64_t campaign, const engine::RunResults& results) {
-    ClaimRequest claim{"w", {}, ClaimOrder::cheapest_first, campaign};
+    ClaimRequest claim{"w", {}, campaign};
     auto claimed = store.claim_next_run(claim);
     EXPECT_TRUE(claimed);
     EXPECT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
@@ -92,7 +92,7 @@ TEST_F(AnalysisReads, RevisionsMoveOnlyWithWhatTheyCover) {
   EXPECT_EQ(at(id), created) << "reading changes nothing";
 
   // A claim (state pending -> running) changes both; a checkpoint only what the page shows.
-  auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, id});
+  auto claimed = store.claim_next_run({"w", {}, id});
   ASSERT_TRUE(claimed);
   const auto running = at(id);
   EXPECT_GT(running.first, created.first);

@@ -13,7 +13,7 @@ class Campaigns : public StoreTest {
  protected:
   // Claims and finishes one ready run of `campaign` with the given engine status.
   std::string finish_next(Store& store, engine::RunStatus status, std::int64_t campaign) {
-    auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, campaign});
+    auto claimed = store.claim_next_run({"w", {}, campaign});
     EXPECT_TRUE(claimed);
     auto results = testing::distinct_results(7);
     results.status = status;
@@ -62,7 +62,7 @@ TEST_F(Campaigns, SharedRunsAreStoredOnceAndSimulatedOnce) {
 
   // Finish everything through a's queue, then b's: the shared runs are not handed out again.
   int claims = 0;
-  while (auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})) {
+  while (auto claimed = store.claim_next_run({"w", {}, {}})) {
     auto results = testing::distinct_results(claims);
     ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
     ++claims;
@@ -130,7 +130,7 @@ TEST_F(Campaigns, FindByIdOrNameAndListWithProgress) {
   finish_next(store, engine::RunStatus::converged, a.id);
   finish_next(store, engine::RunStatus::unconverged, a.id);
   finish_next(store, engine::RunStatus::unstable, a.id);
-  ASSERT_TRUE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id}));
+  ASSERT_TRUE(store.claim_next_run({"w", {}, a.id}));
   const auto list = store.list_campaigns();
   ASSERT_EQ(list.size(), 2u);
   const auto& p = list[0].progress;
@@ -162,11 +162,11 @@ TEST_F(Campaigns, CancelKeepsRunsAnotherActiveCampaignWants) {
   EXPECT_FALSE(store.run_wanted(engine::run_identity(point(100, 0.01, 0))));
   EXPECT_TRUE(store.run_wanted(engine::run_identity(point(1000, 0.01, 0))));
   // Only b's run is handed out.
-  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  const auto claimed = store.claim_next_run({"w", {}, {}});
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->lease.run_id, engine::run_identity(point(1000, 0.01, 0)));
   EXPECT_EQ(store.campaigns_of_run(claimed->lease.run_id), (std::vector<std::int64_t>{a.id, b.id}));
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}}));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, {}}));
   EXPECT_THROW(store.cancel_campaign(999), NotFoundError);
   // Starting the cancelled campaign again reactivates it.
   const auto resumed = store.create_campaign("a", "{}", grid({100, 1000}, {0.01}, 0));
@@ -180,7 +180,7 @@ TEST_F(Campaigns, ExtendReopensUnconvergedRunsWithTheirCheckpoint) {
   const auto c = store.create_campaign("c", "{}", grid({100, 1000}, {0.01}, 0, 20));
   // S = 100 (cheaper) first: converged; S = 1000: unconverged, with a checkpoint at strain 20.
   const auto converged = finish_next(store, engine::RunStatus::converged, c.id);
-  auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id});
+  auto claimed = store.claim_next_run({"w", {}, c.id});
   const std::vector<std::byte> state(100, std::byte{0x5a});
   ASSERT_EQ(store.save_checkpoint(claimed->lease, 20, state), WriteOutcome::stored);
   auto results = testing::distinct_results(1);
@@ -198,7 +198,7 @@ TEST_F(Campaigns, ExtendReopensUnconvergedRunsWithTheirCheckpoint) {
   EXPECT_TRUE(reopened->statistics);  // the old statistics stay visible until replaced
   EXPECT_EQ(store.find_run(converged)->state, RunState::converged);
 
-  const auto again = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id});
+  const auto again = store.claim_next_run({"w", {}, c.id});
   ASSERT_TRUE(again);
   EXPECT_EQ(again->lease.run_id, claimed->lease.run_id);
   EXPECT_EQ(again->parameters.convergence.max_strain, 50);
@@ -228,16 +228,16 @@ TEST_F(Campaigns, FailedRunsRetryOnlyWhenAsked) {
   Store store = open();
   const auto c = store.create_campaign("c", "{}", grid({100}, {0.01, 0.1}, 0));
   finish_next(store, engine::RunStatus::unstable, c.id);
-  auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id});
+  auto claimed = store.claim_next_run({"w", {}, c.id});
   ASSERT_EQ(store.fail_run(claimed->lease, "checkpoint did not restore: bad checksum"),
             WriteOutcome::stored);
   EXPECT_EQ(store.find_run(claimed->lease.run_id)->message,
             "checkpoint did not restore: bad checksum");
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id}));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, c.id}));
   EXPECT_EQ(store.find_campaign(c.id)->progress.failed, 2);
   EXPECT_EQ(store.retry_failed_runs(c.id), 2);
   EXPECT_EQ(store.find_campaign(c.id)->progress.pending, 2);
-  const auto retried = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id});
+  const auto retried = store.claim_next_run({"w", {}, c.id});
   ASSERT_TRUE(retried);
   EXPECT_EQ(retried->attempts, 2);
 }

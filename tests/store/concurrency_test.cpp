@@ -50,7 +50,7 @@ TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
   });
 
   int finished = 0;
-  while (auto claimed = writer.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})) {
+  while (auto claimed = writer.claim_next_run({"w", {}, {}})) {
     for (int k = 1; k <= 3; ++k)
       writer.save_checkpoint(claimed->lease, k, std::vector<std::byte>(4096, std::byte(k)));
     ASSERT_EQ(writer.finish_run(claimed->lease, testing::distinct_results(finished, 100)),
@@ -76,7 +76,7 @@ TEST_F(Concurrency, SharedStoreSerialisesThreads) {
     workers.emplace_back([&, w] {
       for (;;) {
         const auto claimed = shared.with([&](Store& store) {
-          return store.claim_next_run({"local-" + std::to_string(w), {}, ClaimOrder::cheapest_first, {}});
+          return store.claim_next_run({"local-" + std::to_string(w), {}, {}});
         });
         if (!claimed) return;
         ++claims;

@@ -14,7 +14,7 @@ using testing::StoreTest;
 
 class Leases : public StoreTest {};
 
-TEST_F(Leases, CheapestFirstThenByPriority) {
+TEST_F(Leases, ClaimsByPriorityThenCheapestFirst) {
   Store store = open();
   // cost ∝ sqrt(S)/I × grains × max_strain
   const auto expensive = point(10000, 0.001, 0.4);  // 100/0.001 = 1e5
@@ -26,30 +26,47 @@ TEST_F(Leases, CheapestFirstThenByPriority) {
   EXPECT_LT(estimated_cost(cheap), estimated_cost(big));
 
   std::vector<std::string> order;
-  for (int k = 0; k < 2; ++k)
-    order.push_back(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})->lease.run_id);
+  for (int k = 0; k < 2; ++k) order.push_back(store.claim_next_run({"w", {}, {}})->lease.run_id);
   EXPECT_EQ(order[0], engine::run_identity(cheap));
   EXPECT_EQ(order[1], engine::run_identity(big));
 
-  store.create_campaign("urgent", "{}", std::vector{expensive}, 5);  // raises its priority
-  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}})->lease.run_id,
-            engine::run_identity(middle));
-  store.create_campaign("d", "{}", std::vector{point(100, 0.1, 1.0)});  // cheapest of all
-  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::priority, {}})->lease.run_id,
-            engine::run_identity(expensive));
-  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::priority, {}})->lease.run_id,
-            engine::run_identity(point(100, 0.1, 1.0)));
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::priority, {}}));
+  store.create_campaign("urgent", "{}", std::vector{expensive}, 5);      // raises its priority
+  store.create_campaign("d", "{}", std::vector{point(100, 0.1, 1.0)});  // cheapest of all, priority 0
+  EXPECT_EQ(store.claim_next_run({"w", {}, {}})->lease.run_id, engine::run_identity(expensive));
+  EXPECT_EQ(store.claim_next_run({"w", {}, {}})->lease.run_id, engine::run_identity(point(100, 0.1, 1.0)));
+  EXPECT_EQ(store.claim_next_run({"w", {}, {}})->lease.run_id, engine::run_identity(middle));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, {}}));
+}
+
+TEST_F(Leases, ACampaignListedInClaimOrderIsTheOrderItsRunsAreClaimedIn) {
+  Store store = open();
+  std::vector<engine::RunParameters> runs;
+  for (double S : {100.0, 1000.0, 10000.0})
+    for (double I : {0.001, 0.01, 0.1}) runs.push_back(point(S, I, 0.4));
+  const auto c = store.create_campaign("c", "{}", runs);
+  // Two of them are wanted urgently by another campaign (priority 3), one of them twice over.
+  store.create_campaign("urgent", "{}", std::vector{point(10000, 0.001, 0.4), point(100, 0.1, 0.4)}, 3);
+  std::vector<std::string> listed, claimed;
+  for (const auto& run : store.runs_of_campaign(c.id, RunListing::by_claim)) listed.push_back(run.run_id);
+  while (auto next = store.claim_next_run({"w", {}, c.id})) claimed.push_back(next->lease.run_id);
+  EXPECT_EQ(listed, claimed);
+  ASSERT_EQ(claimed.size(), 9u);
+  EXPECT_EQ(claimed[0], engine::run_identity(point(100, 0.1, 0.4)));  // urgent and cheaper
+  EXPECT_EQ(claimed[1], engine::run_identity(point(10000, 0.001, 0.4)));
+  EXPECT_EQ(claimed[2], engine::run_identity(point(1000, 0.1, 0.4)));  // then cheapest first
+  // by_point is (S, I, μp)
+  const auto by_point = store.runs_of_campaign(c.id);
+  EXPECT_EQ(by_point.front().run_id, engine::run_identity(point(100, 0.001, 0.4)));
 }
 
 TEST_F(Leases, ClaimIsLimitedToTheRequestedCampaign) {
   Store store = open();
   const auto a = store.create_campaign("a", "{}", std::vector{point(10000, 0.001, 0)});
   store.create_campaign("b", "{}", std::vector{point(100, 0.1, 0)});
-  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id});
+  const auto claimed = store.claim_next_run({"w", {}, a.id});
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->lease.run_id, engine::run_identity(point(10000, 0.001, 0)));
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, a.id}));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, a.id}));
 }
 
 TEST_F(Leases, ClaimOfOneRunTakesThatRunOrNothing) {
@@ -58,33 +75,33 @@ TEST_F(Leases, ClaimOfOneRunTakesThatRunOrNothing) {
   const auto cheap = point(100, 0.1, 0);
   const auto c = store.create_campaign("c", "{}", std::vector{expensive, cheap});
   // The dearer run, although the cheaper one would come first.
-  const auto dear = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, engine::run_identity(expensive)});
+  const auto dear = store.claim_next_run({"w", {}, c.id, engine::run_identity(expensive)});
   ASSERT_TRUE(dear);
   EXPECT_EQ(dear->lease.run_id, engine::run_identity(expensive));
   // Taken already: nothing (not the next ready run).
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, engine::run_identity(expensive)}));
-  EXPECT_FALSE(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, std::string("no-such-run")}));
-  EXPECT_EQ(store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, c.id, {}})->lease.run_id,
+  EXPECT_FALSE(store.claim_next_run({"w", {}, c.id, engine::run_identity(expensive)}));
+  EXPECT_FALSE(store.claim_next_run({"w", {}, c.id, std::string("no-such-run")}));
+  EXPECT_EQ(store.claim_next_run({"w", {}, c.id, {}})->lease.run_id,
             engine::run_identity(cheap));
 }
 
 TEST_F(Leases, ExpiredLeaseIsHandedToAnotherWorkerWithTheCheckpoint) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
-  const auto first = store.claim_next_run({"node1", 60s, ClaimOrder::cheapest_first, {}});
+  const auto first = store.claim_next_run({"node1", 60s, {}});
   ASSERT_TRUE(first);
   ASSERT_TRUE(first->lease_expires_ms);
   const std::vector<std::byte> state(64, std::byte{1});
   ASSERT_EQ(store.save_checkpoint(first->lease, 3.5, state), WriteOutcome::stored);
 
   advance_clock(59'000);
-  EXPECT_FALSE(store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}}));
+  EXPECT_FALSE(store.claim_next_run({"node2", 60s, {}}));
   EXPECT_EQ(store.renew_lease(first->lease, 60s), WriteOutcome::stored);
   advance_clock(59'000);  // 118 s after the claim, 59 s after the renewal
-  EXPECT_FALSE(store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}}));
+  EXPECT_FALSE(store.claim_next_run({"node2", 60s, {}}));
   advance_clock(2'000);
 
-  const auto second = store.claim_next_run({"node2", 60s, ClaimOrder::cheapest_first, {}});
+  const auto second = store.claim_next_run({"node2", 60s, {}});
   ASSERT_TRUE(second);
   EXPECT_EQ(second->lease.run_id, first->lease.run_id);
   EXPECT_GT(second->lease.lease_id, first->lease.lease_id);
@@ -108,7 +125,7 @@ TEST_F(Leases, ExpiredLeaseIsHandedToAnotherWorkerWithTheCheckpoint) {
 TEST_F(Leases, ResultSentTwiceChangesNothing) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
-  const auto claimed = store.claim_next_run({"w", 60s, ClaimOrder::cheapest_first, {}});
+  const auto claimed = store.claim_next_run({"w", 60s, {}});
   const auto results = testing::distinct_results(5);
   ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
   const auto after_first = store.find_run(claimed->lease.run_id);
@@ -131,7 +148,7 @@ TEST_F(Leases, ResultSentTwiceChangesNothing) {
 TEST_F(Leases, CheckpointIsReplacedAndNeverGoesBack) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
-  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  const auto claimed = store.claim_next_run({"w", {}, {}});
   const std::vector<std::byte> at1(1000, std::byte{1}), at2(10, std::byte{2}), at3(500, std::byte{3});
   EXPECT_EQ(store.save_checkpoint(claimed->lease, 1.0, at1), WriteOutcome::stored);
   EXPECT_EQ(store.save_checkpoint(claimed->lease, 2.0, at2), WriteOutcome::stored);
@@ -151,7 +168,7 @@ TEST_F(Leases, CheckpointIsReplacedAndNeverGoesBack) {
 TEST_F(Leases, ProgressOnlyMovesForwardWithTheLiveEstimateOfMu) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0.4)});
-  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  const auto claimed = store.claim_next_run({"w", {}, {}});
   EXPECT_TRUE(std::isnan(store.find_run(claimed->lease.run_id)->live_mu));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(store.report_progress(claimed->lease, 0.25, nan, nan), WriteOutcome::stored);
@@ -172,8 +189,8 @@ TEST_F(Leases, ARunReleasedAfterItsCampaignWasCancelledIsCancelledNotPending) {
   const auto shared = point(100, 0.01, 0.4), own = point(100, 0.02, 0.4);
   const auto first = store.create_campaign("first", "{}", std::vector{shared, own}).id;
   store.create_campaign("second", "{}", std::vector{shared});
-  const auto a = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}, engine::run_identity(shared)});
-  const auto b = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}, engine::run_identity(own)});
+  const auto a = store.claim_next_run({"w", {}, {}, engine::run_identity(shared)});
+  const auto b = store.claim_next_run({"w", {}, {}, engine::run_identity(own)});
   store.cancel_campaign(first);
   EXPECT_EQ(store.release_run(b->lease), WriteOutcome::stored);
   EXPECT_EQ(store.find_run(b->lease.run_id)->state, RunState::cancelled);
@@ -188,16 +205,16 @@ TEST_F(Leases, LocalRunsAreResetAtStartUpRemoteLeasesAreNot) {
   {
     Store store = open();
     store.create_campaign("c", "{}", std::vector{local_point, remote_point});
-    remote = store.claim_next_run({"node1", 60s, ClaimOrder::cheapest_first, {}})->lease;
+    remote = store.claim_next_run({"node1", 60s, {}})->lease;
     EXPECT_EQ(remote.run_id, engine::run_identity(remote_point));
-    const auto local = store.claim_next_run({"local-1", {}, ClaimOrder::cheapest_first, {}});
+    const auto local = store.claim_next_run({"local-1", {}, {}});
     EXPECT_FALSE(local->lease_expires_ms);
     store.save_checkpoint(local->lease, 1.25, std::vector<std::byte>(8, std::byte{7}));
     // The process dies here.
   }
   Store store = open();
   EXPECT_EQ(store.reset_interrupted_runs(), 1);
-  const auto again = store.claim_next_run({"local-1", {}, ClaimOrder::cheapest_first, {}});
+  const auto again = store.claim_next_run({"local-1", {}, {}});
   ASSERT_TRUE(again);
   EXPECT_EQ(again->lease.run_id, engine::run_identity(local_point));
   EXPECT_EQ(again->checkpoint->strain, 1.25);

@@ -13,7 +13,7 @@ class Results : public StoreTest {
  protected:
   LeaseRef start_one(Store& store, const engine::RunParameters& parameters) {
     store.create_campaign("c", "{}", std::vector{parameters});
-    auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+    auto claimed = store.claim_next_run({"w", {}, {}});
     EXPECT_TRUE(claimed);
     return claimed->lease;
   }

@@ -61,7 +61,7 @@ BEGIN SELECT RAISE(ABORT, 'injected failure'); END
 TEST_F(Transactions, RefusedResultChangesNothing) {
   Store store = open();
   store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0)});
-  const auto claimed = store.claim_next_run({"w", {}, ClaimOrder::cheapest_first, {}});
+  const auto claimed = store.claim_next_run({"w", {}, {}});
   ASSERT_TRUE(claimed);
   auto results = testing::distinct_results(1);
   results.gamma_pdf.density.pop_back();  // edges no longer bins + 1

@@ -1,4 +1,4 @@
-// The scheduling plan driven by a fake runner: no physics, only the order and bookkeeping.
+// The scheduling plan driven by a fake runner: no physics, only the order kept and the bookkeeping.
 #include "sweeps/plan.hpp"
 
 #include <gtest/gtest.h>
@@ -65,33 +65,20 @@ std::vector<std::string> start_order(Plan plan) {
   return ids;
 }
 
-TEST(Plan, StartsCheapestFirstByDefault) {
-  Plan plan({{"c", 30}, {"a", 10}, {"d", 40}, {"b", 20}});
+TEST(Plan, StartsRunsInTheOrderGiven) {
+  // The order is the store's claim order (tests/sweeps/campaign_runner_test.cpp); the plan keeps it.
+  Plan plan({{"c"}, {"a"}, {"d"}, {"b"}});
   FakeRunner runner(1);
   EXPECT_EQ(drive(plan, runner, never), 4u);
-  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"c", "a", "d", "b"}));
   EXPECT_TRUE(plan.done());
   EXPECT_EQ(plan.counts().finished, 4u);
 }
 
-TEST(Plan, OrdersByPriorityThenCost) {
-  Plan plan({{"cheap-low", 1, 0}, {"dear-high", 100, 5}, {"cheap-high", 2, 5}, {"mid", 50, 1}},
-            {.order = Order::priority});
-  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
-  FakeRunner runner(1);
-  drive(plan, runner, never);
-  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"cheap-high", "dear-high", "mid", "cheap-low"}));
-}
-
-TEST(Plan, EqualCostsStartInIdOrderSoThePlanIsReproducible) {
-  Plan plan({{"z", 1}, {"m", 1}, {"a", 1}});
-  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"a", "m", "z"}));
-}
-
 TEST(Plan, IdenticalRunIdsAreOneRun) {
-  Plan plan({{"x", 5}, {"y", 1}, {"x", 1}, {"y", 9}});
+  Plan plan({{"x"}, {"y"}, {"x", RunState::finished}, {"y", RunState::cancelled}});
   EXPECT_EQ(plan.size(), 2u);
-  EXPECT_EQ(plan.run("x").cost, 5);  // the first description wins
+  EXPECT_EQ(plan.run("x").state, RunState::pending);  // the first description wins
   FakeRunner runner(2);
   EXPECT_EQ(drive(plan, runner, never), 2u);
   EXPECT_EQ(runner.finished_count["x"], 1);
@@ -100,7 +87,7 @@ TEST(Plan, IdenticalRunIdsAreOneRun) {
 
 TEST(Plan, NeverRunsMoreThanTheRunnerHasSlots) {
   std::vector<RunDescription> runs;
-  for (int k = 0; k < 10; ++k) runs.push_back({numbered(k), double(k)});
+  for (int k = 0; k < 10; ++k) runs.push_back({numbered(k)});
   Plan plan(runs);
   FakeRunner runner(3);
   drive(plan, runner, never);
@@ -109,7 +96,7 @@ TEST(Plan, NeverRunsMoreThanTheRunnerHasSlots) {
 }
 
 TEST(Plan, FailedRunsAreNotRetriedUnlessAsked) {
-  Plan plan({{"bad", 1}, {"good", 2}});
+  Plan plan({{"bad"}, {"good"}});
   FakeRunner runner(1);
   runner.scripted["bad"] = {Outcome::failed};
   EXPECT_EQ(drive(plan, runner, never), 2u);
@@ -120,7 +107,7 @@ TEST(Plan, FailedRunsAreNotRetriedUnlessAsked) {
 }
 
 TEST(Plan, RetryGivesAFailedRunMoreAttemptsUpToTheMaximum) {
-  Plan plan({{"flaky", 1}, {"hopeless", 2}}, {.retry_failed = true, .max_attempts = 3});
+  Plan plan({{"flaky"}, {"hopeless"}}, {.retry_failed = true, .max_attempts = 3});
   FakeRunner runner(1);
   runner.scripted["flaky"] = {Outcome::failed, Outcome::failed};  // third attempt succeeds
   runner.scripted["hopeless"] = {Outcome::failed, Outcome::failed, Outcome::failed, Outcome::failed};
@@ -135,8 +122,8 @@ TEST(Plan, RetryGivesAFailedRunMoreAttemptsUpToTheMaximum) {
 }
 
 TEST(Plan, RetryAppliesToRunsThatFailedInAnEarlierSession) {
-  std::vector<RunDescription> stored = {{"old-failure", 1, 0, RunState::failed, 1},
-                                        {"exhausted", 1, 0, RunState::failed, 3}};
+  std::vector<RunDescription> stored = {{"old-failure", RunState::failed, 1},
+                                        {"exhausted", RunState::failed, 3}};
   EXPECT_TRUE(start_order(Plan(stored)).empty());
   Plan retrying(stored, {.retry_failed = true, .max_attempts = 3});
   EXPECT_EQ(start_order(retrying), (std::vector<std::string>{"old-failure"}));
@@ -144,13 +131,13 @@ TEST(Plan, RetryAppliesToRunsThatFailedInAnEarlierSession) {
 }
 
 TEST(Plan, CompletingARunThatIsNotRunningIsAProgrammingError) {
-  Plan plan({{"a", 1}});
+  Plan plan({{"a"}});
   EXPECT_THROW(plan.complete("a", Outcome::finished), std::logic_error);
   EXPECT_THROW(plan.complete("nope", Outcome::finished), std::logic_error);
 }
 
 TEST(Plan, StopInterruptsRunningRunsWhichStayPendingWithoutSpendingAnAttempt) {
-  Plan plan({{"a", 1}, {"b", 2}, {"c", 3}, {"d", 4}});
+  Plan plan({{"a"}, {"b"}, {"c"}, {"d"}});
   FakeRunner runner(2);
   std::size_t polls = 0;
   // Stop on the third poll: two runs have finished by then, two are left.
@@ -164,7 +151,7 @@ TEST(Plan, StopInterruptsRunningRunsWhichStayPendingWithoutSpendingAnAttempt) {
 
 TEST(Plan, ResumeAfterInterruptionRunsEveryRunExactlyOnce) {
   std::vector<RunDescription> stored;
-  for (int k = 0; k < 12; ++k) stored.push_back({numbered(k), double(12 - k)});
+  for (int k = 0; k < 12; ++k) stored.push_back({numbered(k)});
   FakeRunner runner(2);
   // Several sessions, each stopped after a few polls; a session rebuilds its plan from the
   // stored states, as `granular run` does after a crash or a SIGTERM.
@@ -184,7 +171,7 @@ TEST(Plan, ResumeAfterInterruptionRunsEveryRunExactlyOnce) {
 }
 
 TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
-  Plan plan({{"orphan", 1, 0, RunState::running}, {"done", 1, 0, RunState::finished}});
+  Plan plan({{"orphan", RunState::running}, {"done", RunState::finished}});
   EXPECT_EQ(start_order(plan), (std::vector<std::string>{"orphan"}));
   EXPECT_EQ(plan.counts().pending, 1u);
   EXPECT_EQ(plan.counts().finished, 1u);

@@ -33,7 +33,7 @@ TEST(ThreadPoolRunner, RunsAsManyTicketsAtOnceAsItHasJobsAndCompletesEachOnce) {
       },
       stop);
   std::vector<RunDescription> runs;
-  for (const char* id : {"a", "b", "c", "d", "e"}) runs.push_back({id, 1});
+  for (const char* id : {"a", "b", "c", "d", "e"}) runs.push_back({id});
   Plan plan(runs);
   drive(plan, pool, [] { return false; });
   EXPECT_EQ(most_inside, 2);
@@ -53,7 +53,7 @@ TEST(ThreadPoolRunner, StopReachesRunningTicketsWhichComeBackInterrupted) {
         return Outcome::interrupted;
       },
       stop);
-  Plan plan({{"a", 1}, {"b", 2}, {"c", 3}});
+  Plan plan({{"a"}, {"b"}, {"c"}});
   // Like a SIGTERM handler: another thread raises the flag while two runs are going.
   std::thread signal([&] {
     while (started < 2) std::this_thread::yield();
@@ -69,7 +69,7 @@ TEST(ThreadPoolRunner, AnExceptionEscapingATicketIsAFailureNotACrash) {
   std::atomic<bool> stop{false};
   ThreadPoolRunner pool(
       1, [](const RunTicket&, const std::atomic<bool>&) -> Outcome { throw std::runtime_error("disk full"); }, stop);
-  Plan plan({{"a", 1}});
+  Plan plan({{"a"}});
   drive(plan, pool, [] { return false; });
   EXPECT_EQ(plan.run("a").state, RunState::failed);
 }
