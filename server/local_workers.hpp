@@ -1,6 +1,6 @@
 #pragma once
 // The service's own workers: `jobs` threads, each claiming the next ready run from the store
-// (cheapest first) and taking it through its lifecycle (sweeps/run_lifecycle.hpp). stop()
+// (in the claim order) and taking it through its lifecycle (sweeps/run_lifecycle.hpp). stop()
 // checkpoints every running run, gives it back and returns once all threads have ended.
 #include <atomic>
 #include <chrono>

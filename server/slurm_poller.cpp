@@ -4,14 +4,6 @@
 
 namespace granular {
 
-namespace {
-// States after which squeue has nothing more to say.
-bool is_final(const std::string& state) {
-  return state == "completed" || state == "failed" || state == "cancelled" || state == "timeout" ||
-         state == "ended" || state == "gone";
-}
-}  // namespace
-
 SlurmPoller::SlurmPoller(store::SharedStore& store, std::chrono::seconds interval)
     : store_(store), interval_(interval) {}
 
@@ -45,7 +37,7 @@ void SlurmPoller::stop() {
 int SlurmPoller::poll_once() {
   std::vector<std::string> ids;
   for (const auto& job : store_.with([](store::Store& s) { return s.list_slurm_jobs(); }))
-    if (!is_final(job.state)) ids.push_back(job.job_id);
+    if (!slurm::is_final_state(job.state)) ids.push_back(job.job_id);
   if (ids.empty()) return 0;
   slurm::PollResult result = client_.poll(ids);
   if (result.outcome != slurm::PollResult::Outcome::polled) return 0;

@@ -133,7 +133,7 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
 }
 
 void insert_run(sqlite::Database& database, const std::string& run_id,
-                const engine::RunParameters& p, int priority, std::int64_t now) {
+                const engine::RunParameters& p, int priority, double cost, std::int64_t now) {
   static const int parameter_count = static_cast<int>(engine::schema::parameter_fields().size());
   static const std::string sql = "INSERT INTO runs (run_id, engine_version, " + parameter_columns("") +
                                  ", status, priority, cost, created_at, updated_at) VALUES (" +
@@ -156,7 +156,7 @@ void insert_run(sqlite::Database& database, const std::string& run_id,
   }
   insert.bind(c++, "pending");
   insert.bind(c++, priority);
-  insert.bind(c++, estimated_cost(p));
+  insert.bind(c++, cost);
   insert.bind(c++, now);
   insert.bind(c++, now);
   insert.run();

@@ -24,7 +24,7 @@ engine::RunParameters read_parameters(const sqlite::Statement& row, int first);
 std::string parameter_columns(std::string_view alias);
 
 void insert_run(sqlite::Database& database, const std::string& run_id,
-                const engine::RunParameters& parameters, int priority, std::int64_t now);
+                const engine::RunParameters& parameters, int priority, double cost, std::int64_t now);
 
 // "a.run_id, a.status, ...": the columns read_statistics expects.
 std::string statistics_columns(std::string_view alias);

@@ -69,6 +69,10 @@ std::int64_t Store::Impl::now() const {
       .count();
 }
 
+double Store::Impl::cost_of(const engine::RunParameters& parameters) const {
+  return options.run_cost ? options.run_cost(parameters) : 0;
+}
+
 void Store::Impl::refresh_campaign(std::optional<std::int64_t> campaign_id) {
   // done <-> active follows whether any run is still pending or running; cancelled stays.
   sqlite::Statement update(database, R"sql(
@@ -183,13 +187,13 @@ WHERE run_id = ?1
     if (!linked.insert(run_id).second) continue;
     find.reset();
     if (!find.bind_all(run_id).step()) {
-      codec::insert_run(db, run_id, parameters, priority, now);
+      codec::insert_run(db, run_id, parameters, priority, impl_->cost_of(parameters), now);
       ++created.new_runs;
     } else {
       auto grown = parameters;
       grown.convergence.max_strain = std::max(find.real(1), parameters.convergence.max_strain);
       raise.reset();
-      raise.bind_all(run_id, grown.convergence.max_strain, estimated_cost(grown), priority, now)
+      raise.bind_all(run_id, grown.convergence.max_strain, impl_->cost_of(grown), priority, now)
           .run();
     }
     link.reset();
@@ -275,7 +279,7 @@ WHERE run_id = ?1
   for (auto& [run_id, parameters] : unconverged) {
     parameters.convergence.max_strain = max_strain;
     reopen.reset();
-    reopen.bind_all(run_id, max_strain, estimated_cost(parameters), now).run();
+    reopen.bind_all(run_id, max_strain, impl_->cost_of(parameters), now).run();
   }
   const int reopened = static_cast<int>(unconverged.size());
   impl_->refresh_campaign(std::nullopt);

@@ -92,7 +92,7 @@ struct RunRecord {
   std::optional<std::int64_t> started_ms, finished_ms;
   double strain = 0;                       // latest known: checkpoint or result
   int priority = 0;                        // higher first in the claim order
-  double cost = 0;                         // estimated_cost(parameters)
+  double cost = 0;                         // its scheduling cost (StoreOptions::run_cost)
   // The running run's latest estimate of μ and its error (report_progress); NaN before one.
   double live_mu = std::numeric_limits<double>::quiet_NaN();
   double live_mu_err = std::numeric_limits<double>::quiet_NaN();
@@ -195,15 +195,15 @@ struct SlurmJob {
 
 struct StoreOptions {
   std::function<std::int64_t()> clock;  // Unix ms; empty: the system clock
+  // A run's scheduling cost, the claim order's second key (lower first, after priority): the
+  // caller's policy (sweeps::scheduling_cost), asked when a run is added or its max_strain
+  // grows; the store only keeps the number. Empty: every run costs 0 (priority, then run id).
+  std::function<double(const engine::RunParameters&)> run_cost;
   std::chrono::milliseconds busy_timeout{5000};
 };
 
 // The series kept per run: at most this many samples (see finish_run / append_series).
 inline constexpr int kMaxSeriesSamples = 2000;
-
-// Particle-steps to max_strain, engine::shear_particle_steps (N γ_max/(I dt), dt the run's own):
-// the order of cheapest_first. The planner's calibrated estimate is sweeps/cost.hpp.
-double estimated_cost(const engine::RunParameters& parameters);
 
 std::string iso8601_utc(std::int64_t unix_ms);  // "2026-12-15T02:13:04.250Z"
 

@@ -17,6 +17,7 @@ struct Store::Impl {
   int schema_version = 0;
 
   std::int64_t now() const;
+  double cost_of(const engine::RunParameters& parameters) const;  // StoreOptions::run_cost, or 0
   // Marks campaigns that contain `run_id` done when none of their runs is pending or running,
   // and done campaigns active again when one is.
   void refresh_campaigns_of_run(const std::string& run_id);

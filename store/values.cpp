@@ -1,11 +1,10 @@
-// The store's plain values: names of states, cost estimate, time format, build provenance.
+// The store's plain values: names of states, time format, build provenance.
 #include <unistd.h>
 
 #include <cmath>
 #include <ctime>
 #include <string>
 
-#include "engine/cost.hpp"
 #include "engine/identity.hpp"
 #include "store/build_info.hpp"
 #include "store/schema.hpp"
@@ -70,12 +69,6 @@ Provenance local_provenance(std::uint64_t seed, std::string note) {
   provenance.seed = seed;
   provenance.note = std::move(note);
   return provenance;
-}
-
-double estimated_cost(const engine::RunParameters& p) {
-  // The particle-steps of the longest the run may take (to max_strain), from the engine's model
-  // (engine/cost.hpp: N γ_max / (I dt) with the run's own dt); only the order matters here.
-  return engine::shear_particle_steps(p, p.convergence.max_strain);
 }
 
 std::string iso8601_utc(std::int64_t unix_ms) {

@@ -54,6 +54,10 @@ const CostCalibration& measured_calibration() {
   return calibration;
 }
 
+double scheduling_cost(const engine::RunParameters& run) {
+  return engine::shear_particle_steps(run, run.convergence.max_strain);
+}
+
 RunEstimate estimate_run(const engine::RunParameters& run, const CostCalibration& calibration) {
   return estimate(run, true, calibration);
 }

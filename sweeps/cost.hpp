@@ -50,6 +50,12 @@ struct RunEstimate {
   double core_seconds = 0;
 };
 
+// The scheduling policy: a run's cost in the claim order (store::StoreOptions::run_cost; lower
+// runs first, after priority): the particle-steps to max_strain, engine::shear_particle_steps
+// with the run's own dt. Only the order matters. Not estimate_run's core-seconds: the stores of
+// existing campaigns hold this number, and a run's share of a packing depends on its campaign.
+double scheduling_cost(const engine::RunParameters& run);
+
 // One run on its own (its packing prepared for it).
 RunEstimate estimate_run(const engine::RunParameters& run, const CostCalibration& calibration = measured_calibration());
 
@@ -65,8 +71,9 @@ struct CampaignEstimate {
 CampaignEstimate estimate_campaign(const std::vector<engine::RunParameters>& runs,
                                    const CostCalibration& calibration = measured_calibration());
 
-// Wall time on `slots` cores running one run each: the runs in the scheduler's order
-// (cheapest first), each started on the first free core (list scheduling).
+// Wall time on `slots` cores running one run each: the runs cheapest first by this estimate (a
+// model of the claim order, which ranks by priority and scheduling_cost), each started on the
+// first free core (list scheduling).
 double wall_seconds(const CampaignEstimate& estimate, int slots);
 
 }  // namespace granular::sweeps

@@ -23,6 +23,7 @@
 #include "store/runner_lock.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
+#include "sweeps/cost.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/thread_pool_runner.hpp"
@@ -223,7 +224,9 @@ int run(int argc, char** argv) {
   }
 
   const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular run " + spec.name);
-  store::SharedStore shared(store::Store::open(args.text("db")));
+  store::StoreOptions store_options;
+  store_options.run_cost = sweeps::scheduling_cost;  // the claim order's cost policy
+  store::SharedStore shared(store::Store::open(args.text("db"), store_options));
   store::CampaignCreated created;
   try {
     created = shared.with([&](store::Store& s) {

@@ -15,6 +15,7 @@
 #include "server/slurm_poller.hpp"
 #include "server/web_root.hpp"
 #include "store/runner_lock.hpp"
+#include "sweeps/cost.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace granular::commands {
@@ -65,7 +66,9 @@ int serve(int argc, char** argv) {
   signal(SIGPIPE, SIG_IGN);
 
   const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular serve");
-  store::SharedStore writer(store::Store::open(args.text("db")));
+  store::StoreOptions store_options;
+  store_options.run_cost = sweeps::scheduling_cost;  // the claim order's cost policy
+  store::SharedStore writer(store::Store::open(args.text("db"), store_options));
   int interrupted = writer.with([](store::Store& s) { return s.reset_interrupted_runs(); });
   if (interrupted > 0) std::cerr << "serve: resuming " << interrupted << " interrupted run(s) from their checkpoints\n";
   if (!args.text("sweep").empty()) {

@@ -23,7 +23,7 @@ TEST_F(Leases, ClaimsByPriorityThenCheapestFirst) {
   auto big = point(100, 0.1, 0.0);                  // as cheap, but 4x the grains
   big.system.grains = 2000;
   store.create_campaign("c", "{}", std::vector{expensive, cheap, middle, big});
-  EXPECT_LT(estimated_cost(cheap), estimated_cost(big));
+  EXPECT_LT(options().run_cost(cheap), options().run_cost(big));
 
   std::vector<std::string> order;
   for (int k = 0; k < 2; ++k) order.push_back(store.claim_next_run({"w", {}, {}})->lease.run_id);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/cost.hpp"
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
 #include "store/store.hpp"
@@ -32,10 +33,12 @@ class StoreTest : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(directory_); }
 
-  // A clock the test moves by hand (Unix ms).
+  // A clock the test moves by hand (Unix ms), and a cost to order claims by: the particle-steps
+  // to max_strain (what sweeps::scheduling_cost gives).
   StoreOptions options() {
     StoreOptions options;
     options.clock = [now = now_] { return now->load(); };
+    options.run_cost = [](const engine::RunParameters& p) { return engine::shear_particle_steps(p, p.convergence.max_strain); };
     return options;
   }
   Store open() { return Store::open(path_, options()); }

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "engine/identity.hpp"
+#include "sweeps/cost.hpp"
 
 namespace granular::sweeps {
 namespace {
@@ -26,7 +27,9 @@ TEST(CampaignPlan, StartsRunsInTheStoresClaimOrder) {
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory);
   {
-    store::Store store = store::Store::open((directory / "test.db").string());
+    store::StoreOptions options;
+    options.run_cost = scheduling_cost;
+    store::Store store = store::Store::open((directory / "test.db").string(), options);
     std::vector<engine::RunParameters> runs;
     for (double S : {100.0, 10000.0})
       for (double I : {0.001, 0.1})

@@ -76,5 +76,27 @@ TEST(CostModel, WallTimeIsListSchedulingOnTheSlots) {
   EXPECT_DOUBLE_EQ(wall_seconds(e, 2), 12);
 }
 
+// The claim order's cost is the particle-steps to max_strain: N γ_max/(I dt) with dt ∝ 1/sqrt(S)
+// (the contact time of a spring k_n = S at fixed restitution).
+TEST(SchedulingCost, GrowsAsGrainsTimesMaxStrainTimesSqrtSOverI) {
+  const engine::RunParameters base = run_at(1000, 0.01, 0.4);
+  const double cost = scheduling_cost(base);
+  EXPECT_GT(cost, 0);
+  auto longer = base;
+  longer.convergence.max_strain *= 2;
+  EXPECT_NEAR(scheduling_cost(longer) / cost, 2, 1e-12);
+  auto bigger = base;
+  bigger.system.grains *= 4;
+  // dt comes from the built cell (its lightest pair), which another N realizes differently: about
+  // N, not exactly.
+  EXPECT_NEAR(scheduling_cost(bigger) / cost, 4, 0.2);
+  auto slower = base;
+  slower.point.inertial_number /= 10;
+  EXPECT_NEAR(scheduling_cost(slower) / cost, 10, 1e-9);
+  auto stiffer = base;
+  stiffer.point.stiffness *= 100;
+  EXPECT_NEAR(scheduling_cost(stiffer) / cost, 10, 1e-9);
+}
+
 }  // namespace
 }  // namespace granular::sweeps
