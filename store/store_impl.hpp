@@ -8,12 +8,16 @@
 
 namespace granular::store {
 
+// The claim order (RunListing::by_claim) over `runs r`: the one place it is written.
+inline constexpr const char* kClaimOrder = "r.priority DESC, r.cost, r.run_id";
+
 struct Store::Impl {
   sqlite::Database database;
   StoreOptions options;
   int schema_version = 0;
 
   std::int64_t now() const;
+  double cost_of(const engine::RunParameters& parameters) const;  // StoreOptions::run_cost, or 0
   // Marks campaigns that contain `run_id` done when none of their runs is pending or running,
   // and done campaigns active again when one is.
   void refresh_campaigns_of_run(const std::string& run_id);

@@ -52,8 +52,10 @@ granular_test_suite(sweeps granular_sweeps
   analysis_insufficient_test.cpp
   analysis_power_law_test.cpp
   analysis_simple_shear_test.cpp
+  campaign_runner_test.cpp
   cost_test.cpp
   plan_test.cpp
+  run_lifecycle_test.cpp
   sweep_spec_test.cpp
   thread_pool_runner_test.cpp)
 

@@ -24,6 +24,7 @@
 #include "store/runner_lock.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
+#include "sweeps/cost.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/thread_pool_runner.hpp"
@@ -227,7 +228,9 @@ int run(int argc, char** argv) {
   }
 
   const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular run " + spec.name);
-  store::SharedStore shared(store::Store::open(args.text("db")));
+  store::StoreOptions store_options;
+  store_options.run_cost = sweeps::scheduling_cost;  // the claim order's cost policy
+  store::SharedStore shared(store::Store::open(args.text("db"), store_options));
   store::CampaignCreated created;
   try {
     created = shared.with([&](store::Store& s) {
@@ -246,7 +249,9 @@ int run(int argc, char** argv) {
   std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
             << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
 
-  sweeps::Plan plan(sweeps::describe_runs(records));
+  // The plan starts runs in the store's claim order, the order every claimer takes them in.
+  sweeps::Plan plan(sweeps::describe_runs(
+      shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
   std::map<std::string, double> costs;
   for (const auto& r : records) costs[r.run_id] = r.cost;
 
