@@ -6,6 +6,7 @@ add_library(granular_engine STATIC
   dynamics/coarse_pairs.cpp
   dynamics/instability.cpp
   dynamics/integrator.cpp
+  dynamics/rescale_shear.cpp
   identity.cpp
   measure/contacts.cpp
   measure/local_shear_rate.cpp

@@ -21,4 +21,11 @@ std::string preparation_text(const RunParameters& parameters);
 // 16 lower-case hex digits: FNV-1a 64 of canonical_text(parameters).
 std::string run_identity(const RunParameters& parameters);
 
+// A warm-started run (Simulation::warm_start) depends on its starting state, so its identity is
+// that of canonical_text(parameters) + "warm_start_from=<source id>;source_max_strain=<x>;": the
+// source's id (which names the source's own source, down the line) and the max_strain the source
+// ran to (an unconverged source's end state depends on it). The same id still gives the same bits.
+std::string warm_start_identity(const RunParameters& parameters, const std::string& source_run_id,
+                                double source_max_strain);
+
 }  // namespace granular::engine

@@ -14,6 +14,7 @@
 #include "engine/dynamics/coarse_pairs.hpp"
 #include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/instability.hpp"
+#include "engine/dynamics/rescale_shear.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
 #include "engine/dynamics/verlet_step.hpp"
@@ -698,15 +699,34 @@ struct Simulation::State {
     start_shear();
   }
 
+  // The warm start: the source's grains, walls and springs at the end of its shear, every
+  // velocity × I/I_source, then this run's own transient from strain 0. V = c I ⟨H⟩ keeps the
+  // source's slip correction c (neighbouring I slip alike), so the corrections that remain are few.
+  void warm_start_from(const State& source) {
+    check_same_preparation(source.parameters, "warm start source");
+    if (source.phase == Phase::preparing) throw CheckpointError("warm start: the source state has not been sheared");
+    system = source.system;
+    random = source.random;
+    built_height = source.built_height;
+    prepared = source.prepared;
+    configure_dynamics(system, parameters);
+    rate_correction = source.rate_correction;
+    rescale_shear(system, target_rate() / source.target_rate());
+    phase = Phase::transient;
+    system.top.drag = 0;
+    reset_wall_sums();
+    if (parameters.convergence.transient_strain <= 0) begin_measuring();
+  }
+
   // Every field the table marks `preparation` must match (grains, height, polydispersity, S,
   // mu_p, seed, e, k_t/k_n, dt_fraction, wall_mass_ratio): the packing was integrated with them.
-  void check_same_preparation(const RunParameters& made_for) const {
+  void check_same_preparation(const RunParameters& made_for, const char* what = "prepared packing") const {
     for (const schema::ParameterField& field : schema::parameter_fields()) {
       if (!field.preparation) continue;
       const double was = schema::value_of(field, made_for), is = schema::value_of(field, parameters);
       if (was == is) continue;
       std::ostringstream out;
-      out << "prepared packing: made with " << field.name << " = " << was << ", this run has " << is;
+      out << what << ": made with " << field.name << " = " << was << ", this run has " << is;
       throw CheckpointError(out.str());
     }
   }
@@ -738,6 +758,15 @@ Simulation Simulation::restore(std::span<const std::byte> blob) {
   auto state = std::make_unique<State>();
   state->fields(r);
   r.expect_end();
+  return Simulation(std::move(state));
+}
+
+Simulation Simulation::warm_start(const RunParameters& parameters, std::span<const std::byte> sheared_end_state) {
+  validate(parameters);
+  const Simulation source = restore(sheared_end_state);
+  auto state = std::make_unique<State>();
+  state->parameters = parameters;
+  state->warm_start_from(*source.state_);
   return Simulation(std::move(state));
 }
 

@@ -12,7 +12,8 @@ add_library(granular_store STATIC
   slurm_jobs.cpp
   sqlite.cpp
   store.cpp
-  values.cpp)
+  values.cpp
+  warm_starts.cpp)
 target_include_directories(granular_store PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_store PUBLIC granular_engine SQLite::SQLite3)
 # Only build_info.cpp sees the version header and the flags: a new commit recompiles that file.

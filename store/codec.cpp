@@ -20,7 +20,7 @@ using engine::Sample;
 constexpr const char* kRunStateColumns[] = {
     "status",     "attempts",   "message",    "worker",      "lease_id", "lease_expires",
     "created_at", "updated_at", "started_at", "finished_at", "strain",   "priority",
-    "cost",       "live_mu",    "live_mu_err",
+    "cost",       "live_mu",    "live_mu_err", "warm_start_from",
 };
 
 template <class Names>
@@ -129,6 +129,8 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
     if (!row.is_null(c)) *live = row.real(c);
     ++c;
   }
+  if (!row.is_null(c)) run.warm_start_from = row.text(c);
+  ++c;
   return c;
 }
 

@@ -55,6 +55,8 @@ WHERE (r.status = 'pending'
               WHERE cr.run_id = r.run_id AND c.status = 'active'
                 AND (?2 IS NULL OR c.id = ?2))
   AND (?3 IS NULL OR r.run_id = ?3)
+  AND (r.warm_start_from IS NULL OR EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id)
+       OR EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'))
 )sql";
   static const std::string by_cost = ready + "ORDER BY r.cost, r.run_id LIMIT 1";
   static const std::string by_priority = ready + "ORDER BY r.priority DESC, r.cost, r.run_id LIMIT 1";
@@ -219,7 +221,8 @@ WriteOutcome Store::append_series(const LeaseRef& lease, std::uint64_t first_ind
   return WriteOutcome::stored;
 }
 
-WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results) {
+WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results,
+                              std::span<const StartState> start_states) {
   const RunState state = state_of(results.status);
   const auto& histogram = results.gamma_pdf;
   if (!(histogram.edges.empty() && histogram.density.empty()) &&
@@ -253,6 +256,7 @@ WHERE run_id = ?1
 )sql");
   finish.bind_all(lease.run_id, to_string(state), results.message, results.strain, stride, now)
       .run();
+  impl_->store_start_states(start_states);
   impl_->refresh_campaigns_of_run(lease.run_id);
   transaction.commit();
   return WriteOutcome::stored;

@@ -231,6 +231,12 @@ ALTER TABLE runs ADD COLUMN live_mu_err REAL;
 ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
 ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
 )sql"},
+    // A warm-started run names the run whose sheared end state it starts from, and the max_strain
+    // that run was asked to reach (its identity includes both: engine::warm_start_identity).
+    {9, "warm start along I: the source run of a warm-started run", R"sql(
+ALTER TABLE runs ADD COLUMN warm_start_from TEXT REFERENCES runs (run_id);
+ALTER TABLE runs ADD COLUMN warm_start_max_strain REAL;
+)sql"},
 };
 
 constexpr int kLatest = static_cast<int>(std::size(kMigrations));

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 #include "engine/identity.hpp"
 #include "engine/version.hpp"
@@ -122,9 +123,42 @@ int Store::schema_version() const { return impl_->schema_version; }
 // ------------------------------------------------------------------------------------------
 // Campaigns.
 
+namespace {
+
+// Run ids in list order; a warm-started run's names its source's (engine::warm_start_identity),
+// so sources are resolved first (the lines are chains, without cycles).
+std::vector<std::string> identities(std::span<const engine::RunParameters> runs,
+                                    std::span<const std::optional<std::size_t>> sources) {
+  std::vector<std::string> ids(runs.size());
+  std::vector<std::size_t> chain;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    // Walk down to the first run whose id is known or that starts cold, then resolve back up.
+    for (std::size_t at = k; ids[at].empty();) {
+      chain.push_back(at);
+      if (sources.empty() || !sources[at] || !ids[*sources[at]].empty()) break;
+      at = *sources[at];
+      if (chain.size() > runs.size()) throw std::invalid_argument("create_campaign: warm start sources form a cycle");
+    }
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const std::size_t at = *it;
+      if (sources.empty() || !sources[at])
+        ids[at] = engine::run_identity(runs[at]);
+      else
+        ids[at] = engine::warm_start_identity(runs[at], ids[*sources[at]], runs[*sources[at]].convergence.max_strain);
+    }
+    chain.clear();
+  }
+  return ids;
+}
+
+}  // namespace
+
 CampaignCreated Store::create_campaign(const std::string& name, const std::string& definition,
-                                       std::span<const engine::RunParameters> runs,
-                                       int priority) {
+                                       std::span<const engine::RunParameters> runs, int priority,
+                                       std::span<const std::optional<std::size_t>> warm_start_sources) {
+  if (!warm_start_sources.empty() && warm_start_sources.size() != runs.size())
+    throw std::invalid_argument("create_campaign: one warm start source (or none) per run");
+  const std::vector<std::string> run_ids = identities(runs, warm_start_sources);
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
@@ -178,13 +212,16 @@ WHERE run_id = ?1
   sqlite::Statement link(db,
                          "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
   std::set<std::string> linked;
-  for (const auto& parameters : runs) {
-    const std::string run_id = engine::run_identity(parameters);
+  std::vector<std::size_t> new_warm_runs;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const engine::RunParameters& parameters = runs[k];
+    const std::string& run_id = run_ids[k];
     if (!linked.insert(run_id).second) continue;
     find.reset();
     if (!find.bind_all(run_id).step()) {
       codec::insert_run(db, run_id, parameters, priority, now);
       ++created.new_runs;
+      if (!warm_start_sources.empty() && warm_start_sources[k]) new_warm_runs.push_back(k);
     } else {
       auto grown = parameters;
       grown.convergence.max_strain = std::max(find.real(1), parameters.convergence.max_strain);
@@ -194,6 +231,13 @@ WHERE run_id = ?1
     }
     link.reset();
     link.bind_all(created.id, run_id).run();
+  }
+  // After every run exists: warm_start_from references the source's row.
+  sqlite::Statement warm(db, "UPDATE runs SET warm_start_from = ?2, warm_start_max_strain = ?3 WHERE run_id = ?1");
+  for (const std::size_t k : new_warm_runs) {
+    const std::size_t source = *warm_start_sources[k];
+    warm.reset();
+    warm.bind_all(run_ids[k], run_ids[source], runs[source].convergence.max_strain).run();
   }
   created.runs = static_cast<int>(linked.size());
   if (created.resumed) {

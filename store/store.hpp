@@ -96,6 +96,8 @@ struct RunRecord {
   // The running run's latest estimate of μ and its error (report_progress); NaN before one.
   double live_mu = std::numeric_limits<double>::quiet_NaN();
   double live_mu_err = std::numeric_limits<double>::quiet_NaN();
+  // Warm start along I: the run whose sheared end state this one starts from ("" for a cold start).
+  std::string warm_start_from;
   // The statistics of the latest result, without series and gamma_pdf (load_results has them).
   // Kept when an unconverged run is extended, until the new result replaces them.
   std::optional<engine::RunResults> statistics;
@@ -151,6 +153,21 @@ struct ClaimRequest {
   // Only this run (`granular run` claims the run its plan scheduled: with several jobs, "the
   // next ready run" would race between its threads).
   std::optional<std::string> run_id = std::nullopt;
+};
+
+// A warm-started run's first state, handed over by its source when the source finishes.
+struct StartState {
+  std::string run_id;
+  std::vector<std::byte> state;  // engine::Simulation::warm_start(...).checkpoint(), at strain 0
+  std::string note;              // provenance note, e.g. "warm start from run 3f2a… (I 0.03 -> 0.01)"
+  std::uint64_t seed = 0;
+};
+
+// A run waiting for its source's end state, and the max_strain its identity names for the source.
+struct WarmStartDependent {
+  std::string run_id;
+  engine::RunParameters parameters;
+  double source_max_strain = 0;
 };
 
 // What a write from a worker did. Anything but `stored` changed nothing.
@@ -238,8 +255,13 @@ class Store {
   // a cancelled campaign and its cancelled runs). Same name, different definition: ConflictError.
   // Pass a canonical definition text (e.g. the parsed sweep dumped again) if whitespace should
   // not matter. `priority` is given to new runs and raises that of existing ones.
+  // `warm_start_sources`, if not empty, has one entry per run: the index in `runs` of the run it
+  // warm-starts from (no cycles), or none; such a run's id is engine::warm_start_identity of its
+  // source's, and claim_next_run holds it back until its source has handed it a starting state
+  // (finish_run) or ended unstable (then it starts cold).
   CampaignCreated create_campaign(const std::string& name, const std::string& definition,
-                                  std::span<const engine::RunParameters> runs, int priority = 0);
+                                  std::span<const engine::RunParameters> runs, int priority = 0,
+                                  std::span<const std::optional<std::size_t>> warm_start_sources = {});
 
   std::optional<Campaign> find_campaign(std::int64_t id) const;
   // By exact name first; otherwise, if the text is a decimal number, by id.
@@ -318,8 +340,21 @@ class Store {
   // refused with std::invalid_argument), message, strain, statistics, gamma_pdf
   // (edges.size() == density.size() + 1, or both empty) and the series, decimated with the same
   // rule as append_series to at most kMaxSeriesSamples. Campaigns whose runs are then all
-  // terminal become done. A result sent twice is a duplicate.
-  WriteOutcome finish_run(const LeaseRef& lease, const engine::RunResults& results);
+  // terminal become done. A result sent twice is a duplicate. `start_states`: the starting
+  // states this run's end state gives the runs that warm-start from it
+  // (sweeps/warm_start_handover.hpp), each stored in the same transaction as that run's first
+  // checkpoint (only for a pending run without one) with a provenance record.
+  WriteOutcome finish_run(const LeaseRef& lease, const engine::RunResults& results,
+                          std::span<const StartState> start_states = {});
+  // The runs that warm-start from `source_run_id` and still wait for a starting state: pending,
+  // without a checkpoint.
+  std::vector<WarmStartDependent> warm_start_dependents(const std::string& source_run_id) const;
+  // The sources (run ids) of the campaign's waiting warm starts that have finished (converged or
+  // unconverged): their end states are their checkpoints (every finished run keeps its last state).
+  std::vector<std::string> finished_warm_start_sources(std::int64_t campaign_id) const;
+  // The same hand-over as finish_run's, for sources that finished before their dependents
+  // existed (a line head shared with an earlier campaign). One transaction.
+  void save_start_states(std::span<const StartState> start_states);
   // The run failed outside the physics (exception, lost checkpoint...): state failed + message.
   WriteOutcome fail_run(const LeaseRef& lease, const std::string& message);
 

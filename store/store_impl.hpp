@@ -1,6 +1,7 @@
 #pragma once
 // What a Store holds; shared by the store/*.cpp files that implement its parts.
 #include <optional>
+#include <span>
 #include <string>
 
 #include "store/sqlite.hpp"
@@ -19,6 +20,9 @@ struct Store::Impl {
   void refresh_campaigns_of_run(const std::string& run_id);
   // The same for one campaign, or for all (none): after writes that may reopen shared runs.
   void refresh_campaign(std::optional<std::int64_t> campaign_id);
+  // Inside the caller's transaction (finish_run): each state becomes its run's checkpoint at
+  // strain 0 if the run is pending without one, with a provenance record (store/warm_starts.cpp).
+  void store_start_states(std::span<const StartState> start_states);
 };
 
 }  // namespace granular::store

@@ -22,7 +22,8 @@ std::vector<RunDescription> describe_runs(const std::vector<store::RunRecord>& r
   runs.reserve(records.size());
   for (const auto& record : records) {
     RunState state = plan_state(record.state);
-    runs.push_back({record.run_id, record.cost, record.priority, state, state == RunState::failed ? 1 : 0});
+    runs.push_back({record.run_id, record.cost, record.priority, state, state == RunState::failed ? 1 : 0,
+                    record.warm_start_from});
   }
   return runs;
 }
@@ -59,6 +60,11 @@ Outcome CampaignExecutor::operator()(const RunTicket& ticket, const std::atomic<
   // campaign's only claimer): that is a conflict, and the campaign stops.
   auto claimed = store_.with([&](store::Store& s) { return s.claim_next_run(request); });
   if (!claimed) {
+    // A warm start whose source ended without a state for it (failed outside the physics, or
+    // extended past the max_strain its identity names) waits: not a conflict.
+    auto record = store_.with([&](store::Store& s) { return s.find_run(ticket.id); });
+    if (record && record->state == store::RunState::pending && !record->warm_start_from.empty())
+      return Outcome::failed;
     conflict_ = true;
     return Outcome::interrupted;
   }

@@ -27,9 +27,22 @@ Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(opt
 }
 
 bool Plan::is_ready(const RunDescription& run) const {
+  if (waits(run)) return false;
   if (run.state == RunState::pending) return true;
   return run.state == RunState::failed && options_.retry_failed &&
          run.attempts < options_.max_attempts;
+}
+
+// Like an edge of ninja's graph: the run starts once what it starts after is settled.
+bool Plan::waits(const RunDescription& run) const {
+  if (run.after.empty()) return false;
+  const auto it = index_.find(run.after);
+  if (it == index_.end()) return false;
+  const RunDescription& source = runs_[it->second];
+  if (source.state == RunState::finished) return false;
+  // A failed source that will not be retried here is settled (its dependent starts cold if it
+  // ended unstable: the store decides).
+  return !(source.state == RunState::failed && !is_ready(source));
 }
 
 bool Plan::before(const RunDescription& a, const RunDescription& b) const {

@@ -28,6 +28,10 @@ struct RunDescription {
   int priority = 0;     // higher first when ordering by priority
   RunState state = RunState::pending;
   int attempts = 0;     // starts that ended in a failure so far
+  // A run this one starts after (warm start: it needs that run's end state): it is not ready
+  // until that run is settled in this plan (finished, or failed and not to be retried). Empty,
+  // or a run the plan does not hold: no wait.
+  std::string after = {};
 };
 
 enum class Order {
@@ -77,6 +81,7 @@ class Plan {
 
  private:
   bool is_ready(const RunDescription& run) const;
+  bool waits(const RunDescription& run) const;
   bool before(const RunDescription& a, const RunDescription& b) const;
 
   PlanOptions options_;

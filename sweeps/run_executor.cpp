@@ -63,8 +63,9 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
       }
     }
     sink.progress(simulation.progress());
-    // An unconverged run may be extended later: keep its end state so it continues from there.
-    if (simulation.progress().status == engine::RunStatus::unconverged)
+    // An unconverged run may be extended later, and any run may be the source of a warm start
+    // created later (sweeps/warm_start_handover.hpp): keep its end state.
+    if (simulation.progress().status != engine::RunStatus::unstable)
       sink.checkpoint(simulation.progress().strain, simulation.checkpoint());
     sink.finished(simulation);
     return ExecuteOutcome::finished;

@@ -1,5 +1,7 @@
 #include "sweeps/store_sink.hpp"
 
+#include "sweeps/warm_start_handover.hpp"
+
 namespace granular::sweeps {
 
 StoreSink::StoreSink(store::SharedStore& store, store::LeaseRef lease, engine::RunParameters parameters)
@@ -55,8 +57,8 @@ void StoreSink::checkpoint_unusable(const std::string& why) {
 }
 
 void StoreSink::finished(const engine::Simulation& simulation) {
-  engine::RunResults results = simulation.results();
-  store_.with([&](store::Store& s) { s.finish_run(lease_, results); });
+  // With the result, the starting states of the runs that warm-start from this one.
+  store_.with([&](store::Store& s) { finish_and_hand_over(s, lease_, simulation); });
 }
 
 void StoreSink::failed(const std::string& message) {

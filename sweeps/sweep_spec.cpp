@@ -178,8 +178,8 @@ const std::vector<SweepSection>& sections() {
 }
 
 const std::vector<std::string> kAxes = {"S", "I", "mu_p"};
-const std::vector<std::string> kRootKeys = {"name",   "comment", "priority",    "grid",
-                                            "points", "system",  "convergence", "measure"};
+const std::vector<std::string> kRootKeys = {"name",   "comment", "priority",    "grid",   "points",
+                                            "system", "convergence", "measure", "warm_start"};
 
 double& axis_value(engine::StatePoint& point, const std::string& axis) {
   if (axis == "S") return point.stiffness;
@@ -338,6 +338,16 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   if (root.contains("priority"))
     spec.priority = static_cast<int>(integer("/priority", root["priority"], -1000000, 1000000));
   canonical["priority"] = spec.priority;
+  if (root.contains("warm_start")) {
+    const json& given = root["warm_start"];
+    const char* rule = "must be \"none\", \"from_high_I\" or \"from_low_I\"";
+    if (!given.is_string()) throw SweepError("/warm_start", shown(given), rule);
+    const auto mode = warm_start_from_string(given.get<std::string>());
+    if (!mode) throw SweepError("/warm_start", shown(given), rule);
+    spec.warm_start = *mode;
+    // Only when on: the definitions of cold sweeps (and so their stored campaigns) are unchanged.
+    if (spec.warm_start != WarmStart::none) canonical["warm_start"] = given;
+  }
 
   // Sections: every key known, every value of the right type; the rules are the engine's.
   engine::RunParameters base = default_sweep_run();
@@ -426,6 +436,7 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   for (const auto& run : runs) validate_run(run);
   spec.runs.reserve(runs.size());
   for (auto& run : runs) spec.runs.push_back(run.parameters);
+  spec.warm_start_sources = warm_start_sources(spec.runs, spec.warm_start);
   spec.definition = canonical.dump(2);
   return spec;
 }

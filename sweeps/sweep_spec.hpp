@@ -5,17 +5,20 @@
 //    "grid": {"S": [100, 1000], "I": {"logspace": [0.001, 0.1], "count": 3}, "mu_p": [0, 0.4]},
 //    "points": [{"S": 1e4, "I": 1e-3, "mu_p": 0.4}],          (optional, added to the grid)
 //    "system": {...}, "convergence": {...}, "measure": {...},  (optional, defaults below)
-//    "priority": 0, "comment": "free text, e.g. the cost in core-hours"}
+//    "priority": 0, "comment": "free text, e.g. the cost in core-hours",
+//    "warm_start": "from_high_I"}                                (optional: none, from_high_I, from_low_I)
 //
 // Nothing runs before the whole file has passed: every value is checked for its type and its
 // rule, every expanded run passes engine::validate(), and the first broken rule is reported as
 // "<JSON pointer>: <value> <rule>", e.g. "/grid/S/1: -5 must be > 0".
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "sweeps/warm_start_lines.hpp"
 
 namespace granular::sweeps {
 
@@ -40,6 +43,10 @@ struct SweepSpec {
   int priority = 0;                         // higher runs first when the scheduler orders by it
   std::vector<engine::RunParameters> runs;  // grid (S outer, I, mu_p inner), then points
   std::string definition;                   // canonical JSON (defaults filled in) for the store
+  // "warm_start" (default none): one entry per run, the index in `runs` of the run it starts
+  // from (sweeps/warm_start_lines.hpp); all none for cold starts.
+  WarmStart warm_start = WarmStart::none;
+  std::vector<std::optional<std::size_t>> warm_start_sources;
 };
 
 // `default_name` is used when the file has no "name" (e.g. the file's stem).

@@ -32,7 +32,8 @@ granular_test_suite(engine granular_engine
   statistics_block_average_test.cpp
   statistics_convergence_test.cpp
   statistics_steady_state_test.cpp
-  wall_control_test.cpp)
+  wall_control_test.cpp
+  warm_start_test.cpp)
 
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
@@ -51,6 +52,7 @@ granular_test_suite(sweeps granular_sweeps
   analysis_gamma_pdf_test.cpp
   analysis_insufficient_test.cpp
   analysis_power_law_test.cpp
+  campaign_warm_start_test.cpp
   cost_test.cpp
   plan_test.cpp
   sweep_spec_test.cpp

@@ -25,6 +25,7 @@
 #include "sweeps/campaign_runner.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/sweep_spec.hpp"
+#include "sweeps/warm_start_handover.hpp"
 #include "sweeps/thread_pool_runner.hpp"
 
 namespace granular::commands {
@@ -227,7 +228,11 @@ int run(int argc, char** argv) {
   store::CampaignCreated created;
   try {
     created = shared.with([&](store::Store& s) {
-      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+      store::CampaignCreated made =
+          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      // Warm starts whose source an earlier campaign finished get its end state now.
+      sweeps::hand_over_finished_sources(s, made.id);
+      return made;
     });
   } catch (const store::ConflictError& error) {
     throw cli::UsageError(std::string(error.what()) + " (rename the sweep, or use another --db)");

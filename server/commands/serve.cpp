@@ -16,6 +16,7 @@
 #include "server/web_root.hpp"
 #include "store/runner_lock.hpp"
 #include "sweeps/sweep_spec.hpp"
+#include "sweeps/warm_start_handover.hpp"
 
 namespace granular::commands {
 namespace {
@@ -71,7 +72,11 @@ int serve(int argc, char** argv) {
   if (!args.text("sweep").empty()) {
     sweeps::SweepSpec spec = sweeps::load_sweep_file(args.text("sweep"));
     auto created = writer.with([&](store::Store& s) {
-      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+      store::CampaignCreated made =
+          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      // Warm starts whose source an earlier campaign finished get its end state now.
+      sweeps::hand_over_finished_sources(s, made.id);
+      return made;
     });
     std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' " << (created.resumed ? "resumed" : "created")
               << ", " << created.runs << " runs\n";

@@ -17,6 +17,7 @@
 #include "server/run_parameters_json.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/sweep_spec.hpp"
+#include "sweeps/warm_start_handover.hpp"
 
 namespace granular::server {
 namespace {
@@ -267,7 +268,11 @@ void Api::mount(httplib::Server& server) {
   server.Post("/api/campaigns", guarded([this](const httplib::Request& request, httplib::Response& response) {
     sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "campaign");
     store::CampaignCreated created = writer_.with([&](store::Store& s) {
-      return s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority);
+      store::CampaignCreated made =
+          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      // Warm starts whose source an earlier campaign finished get its end state now.
+      sweeps::hand_over_finished_sources(s, made.id);
+      return made;
     });
     if (work_added_) work_added_();
     // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
@@ -478,8 +483,10 @@ void Api::mount(httplib::Server& server) {
     store::LeaseRef lease = lease_of(request);
     engine::Simulation finished = engine::Simulation::restore(bytes_of(request.body));
     if (!finished.done()) throw HttpError{400, "the simulation in the body has not finished", "body"};
-    engine::RunResults results = finished.results();
-    store::WriteOutcome outcome = writer_.with([&](store::Store& s) { return s.finish_run(lease, results); });
+    // With the result, the starting states of the runs that warm-start from this one.
+    store::WriteOutcome outcome =
+        writer_.with([&](store::Store& s) { return sweeps::finish_and_hand_over(s, lease, finished); });
+    if (work_added_) work_added_();
     send_json(response, outcome_json(outcome, false));
   }));
 

@@ -186,6 +186,8 @@ json run_json(const store::RunRecord& run) {
   out["attempts"] = run.attempts;
   out["worker"] = run.worker;
   out["max_strain"] = run.parameters.convergence.max_strain;
+  // Warm start along I: the run whose end state this one started from (null: a cold start).
+  out["warm_start_from"] = run.warm_start_from.empty() ? json(nullptr) : json(run.warm_start_from);
   return out;
 }
 

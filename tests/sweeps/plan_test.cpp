@@ -190,5 +190,53 @@ TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
   EXPECT_EQ(plan.counts().finished, 1u);
 }
 
+// Warm start along I: a line a (I high) -> b -> c (I low), each after its neighbour, plus an
+// independent d. The dependency wins over cheapest-first (c is the cheapest of all).
+std::vector<RunDescription> warm_line() {
+  RunDescription a{"a", 3}, b{"b", 2}, c{"c", 1}, d{"d", 5};
+  b.after = "a";
+  c.after = "b";
+  return {a, b, c, d};
+}
+
+TEST(Plan, AWarmStartedRunStartsOnlyAfterItsSourceHasFinished) {
+  Plan plan(warm_line());
+  // Only the line's head and the independent run are ready at first.
+  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"a", "d"}));
+  FakeRunner runner(2);
+  EXPECT_EQ(drive(plan, runner, never), 4u);
+  // With two slots: a and d together; b once a has ended; c once b has (the fake runner ends
+  // the oldest running ticket first: a, then d, then b).
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "d", "b", "c"}));
+  EXPECT_EQ(plan.counts().finished, 4u);
+  EXPECT_TRUE(plan.done());
+}
+
+TEST(Plan, AWarmStartWaitsForItsSourcesRetryAndGoesOnAfterAFinalFailure) {
+  // Retried: the dependent waits for the source's second attempt.
+  Plan retrying(warm_line(), {.retry_failed = true, .max_attempts = 3});
+  FakeRunner runner(1);
+  runner.scripted["a"] = {Outcome::failed, Outcome::finished};
+  drive(retrying, runner, never);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "a", "b", "c", "d"}));
+
+  // Not retried: the failure is settled, and the dependent goes (the store starts it cold if its
+  // source ended unstable, or holds it back).
+  Plan once(warm_line());
+  FakeRunner single(1);
+  single.scripted["a"] = {Outcome::failed};
+  drive(once, single, never);
+  EXPECT_EQ(ids_of(single.started), (std::vector<std::string>{"a", "b", "c", "d"}));
+  EXPECT_EQ(once.counts().failed, 1u);
+  EXPECT_EQ(once.counts().finished, 3u);
+}
+
+TEST(Plan, AWarmStartWhoseSourceIsNotInThePlanDoesNotWait) {
+  RunDescription lone{"lone", 1};
+  lone.after = "elsewhere";
+  Plan plan({lone});
+  EXPECT_EQ(start_order(plan), (std::vector<std::string>{"lone"}));
+}
+
 }  // namespace
 }  // namespace granular::sweeps

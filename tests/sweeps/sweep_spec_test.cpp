@@ -195,7 +195,7 @@ TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
        "/convergence/maxstrain: unknown key (did you mean \"max_strain\"?)"},
       {with(kMinimal, "/grid/mu", json::array({0})), "/grid/mu: unknown key (did you mean \"mu_p\"?)"},
       {with(kMinimal, "/zzzzzz", 1),
-       "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure)"},
+       "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure, warm_start)"},
       {with(kMinimal, "/system/grains", "500"), "/system/grains: \"500\" must be a number, not a string"},
       {with(kMinimal, "/system/grains", 2.5), "/system/grains: 2.5 must be an integer"},
       {with(kMinimal, "/system/grains", -3), "/system/grains: -3 must be >= 1"},

@@ -1,0 +1,31 @@
+#pragma once
+// Warm start along I, at the end of a source run: its end state becomes the starting state of
+// the runs that warm-start from it (engine::Simulation::warm_start), stored with its result in
+// one transaction. Used wherever a result is stored: the local sink and the server's /result.
+#include <string>
+#include <vector>
+
+#include "engine/simulation.hpp"
+#include "store/store.hpp"
+
+namespace granular::sweeps {
+
+// The starting states `finished` (a run that ended) gives its waiting dependents. A dependent
+// gets one only if the end state is the one its identity names: the source converged (its end
+// state is then the same for any max_strain at or above its strain) within the dependent's
+// source_max_strain, or ended unconverged at exactly that max_strain. An unstable source gives
+// none (its dependents then start cold); any other mismatch gives none (the dependent waits).
+std::vector<store::StartState> warm_start_states(const std::vector<store::WarmStartDependent>& dependents,
+                                                 const std::string& source_run_id, const engine::Simulation& finished);
+
+// Hands the end states of the campaign's finished sources (their last checkpoints) to the runs
+// that wait for them: for a line whose head (or any run) was finished by an earlier campaign
+// before its dependents existed. Returns how many runs got a starting state. Called when a
+// campaign is created or resumed (`run`, `serve --sweep`, POST /api/campaigns).
+int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id);
+
+// store.finish_run(lease, results, the start states of the run's dependents).
+store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,
+                                         const engine::Simulation& finished);
+
+}  // namespace granular::sweeps
