@@ -5,7 +5,8 @@
 
 namespace granular::store {
 
-std::vector<WarmStartDependent> Store::warm_start_dependents(const std::string& source_run_id) const {
+std::vector<WarmStartDependent> Store::warm_start_dependents(
+    const std::string& source_run_id) const {
   sqlite::Statement select(impl_->database, "SELECT r.run_id, r.warm_start_max_strain, " +
                                                 codec::parameter_columns("r") + R"sql(
 FROM runs r

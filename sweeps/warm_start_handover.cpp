@@ -9,15 +9,16 @@ namespace {
 bool offers_named_end_state(const engine::RunResults& results, const engine::RunParameters& source,
                             double named_max_strain) {
   if (results.status == engine::RunStatus::converged) return results.strain <= named_max_strain;
-  if (results.status == engine::RunStatus::unconverged) return source.convergence.max_strain == named_max_strain;
+  if (results.status == engine::RunStatus::unconverged)
+    return source.convergence.max_strain == named_max_strain;
   return false;
 }
 
 }  // namespace
 
-std::vector<store::StartState> warm_start_states(const std::vector<store::WarmStartDependent>& dependents,
-                                                 const std::string& source_run_id,
-                                                 const engine::Simulation& finished) {
+std::vector<store::StartState> warm_start_states(
+    const std::vector<store::WarmStartDependent>& dependents, const std::string& source_run_id,
+    const engine::Simulation& finished) {
   std::vector<store::StartState> states;
   if (dependents.empty()) return states;
   const engine::RunResults results = finished.results();
@@ -25,13 +26,15 @@ std::vector<store::StartState> warm_start_states(const std::vector<store::WarmSt
   const std::vector<std::byte> end_state = finished.checkpoint();
   for (const store::WarmStartDependent& dependent : dependents) {
     if (!offers_named_end_state(results, source, dependent.source_max_strain)) continue;
-    const engine::Simulation start = engine::Simulation::warm_start(dependent.parameters, end_state);
+    const engine::Simulation start =
+        engine::Simulation::warm_start(dependent.parameters, end_state);
     std::ostringstream note;
-    note << "warm start from run " << source_run_id << " (I " << source.point.inertial_number << " -> "
-         << dependent.parameters.point.inertial_number << "): its end state at strain " << results.strain << " ("
-         << engine::to_string(results.status) << "), velocities x "
+    note << "warm start from run " << source_run_id << " (I " << source.point.inertial_number
+         << " -> " << dependent.parameters.point.inertial_number << "): its end state at strain "
+         << results.strain << " (" << engine::to_string(results.status) << "), velocities x "
          << dependent.parameters.point.inertial_number / source.point.inertial_number;
-    states.push_back({dependent.run_id, start.checkpoint(), note.str(), dependent.parameters.system.seed});
+    states.push_back(
+        {dependent.run_id, start.checkpoint(), note.str(), dependent.parameters.system.seed});
   }
   return states;
 }

@@ -15,8 +15,9 @@ namespace granular::sweeps {
 // state is then the same for any max_strain at or above its strain) within the dependent's
 // source_max_strain, or ended unconverged at exactly that max_strain. An unstable source gives
 // none (its dependents then start cold); any other mismatch gives none (the dependent waits).
-std::vector<store::StartState> warm_start_states(const std::vector<store::WarmStartDependent>& dependents,
-                                                 const std::string& source_run_id, const engine::Simulation& finished);
+std::vector<store::StartState> warm_start_states(
+    const std::vector<store::WarmStartDependent>& dependents, const std::string& source_run_id,
+    const engine::Simulation& finished);
 
 // Hands the end states of the campaign's finished sources (their last checkpoints) to the runs
 // that wait for them: for a line whose head (or any run) was finished by an earlier campaign

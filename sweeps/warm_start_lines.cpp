@@ -20,9 +20,12 @@ std::vector<double> line_key(const engine::RunParameters& run) {
 
 std::string_view to_string(WarmStart warm_start) {
   switch (warm_start) {
-    case WarmStart::none: return "none";
-    case WarmStart::from_high_I: return "from_high_I";
-    case WarmStart::from_low_I: return "from_low_I";
+    case WarmStart::none:
+      return "none";
+    case WarmStart::from_high_I:
+      return "from_high_I";
+    case WarmStart::from_low_I:
+      return "from_low_I";
   }
   return "none";
 }
@@ -33,8 +36,8 @@ std::optional<WarmStart> warm_start_from_string(std::string_view text) {
   return std::nullopt;
 }
 
-std::vector<std::optional<std::size_t>> warm_start_sources(std::span<const engine::RunParameters> runs,
-                                                           WarmStart warm_start) {
+std::vector<std::optional<std::size_t>> warm_start_sources(
+    std::span<const engine::RunParameters> runs, WarmStart warm_start) {
   std::vector<std::optional<std::size_t>> sources(runs.size());
   if (warm_start == WarmStart::none) return sources;
   // Per line: I -> the first run with that I (a run listed twice is one run).

@@ -22,7 +22,7 @@ std::optional<WarmStart> warm_start_from_string(std::string_view text);
 
 // One entry per run: the index of the run it starts from, or none (a cold start). Runs with the
 // same parameters (the same run) get the same source; a line's first run in the order has none.
-std::vector<std::optional<std::size_t>> warm_start_sources(std::span<const engine::RunParameters> runs,
-                                                           WarmStart warm_start);
+std::vector<std::optional<std::size_t>> warm_start_sources(
+    std::span<const engine::RunParameters> runs, WarmStart warm_start);
 
 }  // namespace granular::sweeps

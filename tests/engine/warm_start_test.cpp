@@ -26,8 +26,8 @@ TEST(RescaleShear, GivesTheAffineProfileAndWallSpeedOfTheNewIAndScalesTheFluctua
   const double y[] = {2.0, 5.0, 8.5}, spin_fluctuation[] = {0.004, -0.02, 0.0};
   std::vector<testing::GrainSpec> grains;
   for (int k = 0; k < 3; ++k)
-    grains.push_back({1.0 + 2.0 * k, y[k], 0.5, old_rate * y[k] + fluctuation_x[k], fluctuation_y[k],
-                      -0.5 * old_rate + spin_fluctuation[k]});
+    grains.push_back({1.0 + 2.0 * k, y[k], 0.5, old_rate * y[k] + fluctuation_x[k],
+                      fluctuation_y[k], -0.5 * old_rate + spin_fluctuation[k]});
   System system = testing::make_system(grains, {}, 10, height, {.friction = 0.4});
   system.top.vx = old_rate * height;
   system.top.vy = 0.002;
@@ -90,7 +90,8 @@ TEST(WarmStart, ContinuesTheSourcesFlowRescaledToTheNewI) {
 TEST(WarmStart, IsDeterministicAndCheckpointsLikeAnyRun) {
   auto [end_state, next, source] = finished_source();
   (void)source;
-  Simulation a = Simulation::warm_start(next, end_state), b = Simulation::warm_start(next, end_state);
+  Simulation a = Simulation::warm_start(next, end_state),
+             b = Simulation::warm_start(next, end_state);
   a.advance(500);
   Simulation resumed = Simulation::restore(a.checkpoint());
   run_to_end(resumed);
@@ -106,7 +107,8 @@ TEST(WarmStart, RefusesASourceOfAnotherPreparationNamingTheField) {
     (void)Simulation::warm_start(next, end_state);
     FAIL() << "no error";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("warm start source: made with S = 100"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("warm start source: made with S = 100"), std::string::npos)
+        << e.what();
   }
   Simulation unsheared(small_run());
   EXPECT_THROW((void)Simulation::warm_start(small_run(), unsheared.checkpoint()), CheckpointError);

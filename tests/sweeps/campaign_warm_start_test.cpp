@@ -32,7 +32,8 @@ constexpr const char* kWarmSweep = R"({
 class WarmCampaign : public ::testing::Test {
  protected:
   void SetUp() override {
-    directory_ = std::filesystem::temp_directory_path() / ("granular-warm-" + std::to_string(::getpid()));
+    directory_ =
+        std::filesystem::temp_directory_path() / ("granular-warm-" + std::to_string(::getpid()));
     std::filesystem::remove_all(directory_);
     std::filesystem::create_directories(directory_);
   }
@@ -47,17 +48,20 @@ class WarmCampaign : public ::testing::Test {
 // states earlier campaigns left, plan, and execute on two threads. Returns the campaign's id.
 std::int64_t run_campaign(store::SharedStore& shared, const SweepSpec& spec) {
   const auto created = shared.with([&](store::Store& s) {
-    auto made = s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+    auto made = s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority,
+                                  spec.warm_start_sources);
     hand_over_finished_sources(s, made.id);
     return made;
   });
-  Plan plan(describe_runs(shared.with([&](store::Store& s) { return s.runs_of_campaign(created.id); })));
+  Plan plan(
+      describe_runs(shared.with([&](store::Store& s) { return s.runs_of_campaign(created.id); })));
   ProgressBoard board;
   CampaignExecutor executor(shared, created.id, board, {});
   std::atomic<bool> stop{false};
   {
-    ThreadPoolRunner pool(2, [&](const RunTicket& t, const std::atomic<bool>& flag) { return executor(t, flag); },
-                          stop);
+    ThreadPoolRunner pool(
+        2, [&](const RunTicket& t, const std::atomic<bool>& flag) { return executor(t, flag); },
+        stop);
     drive(plan, pool, [] { return false; });
   }
   EXPECT_FALSE(executor.conflict());
@@ -81,14 +85,16 @@ TEST_F(WarmCampaign, ALineRunsFromHighToLowIAndEachRunRecordsWhereItStarted) {
   ASSERT_EQ(records.size(), 6u);
   // Per line (μp), by I.
   std::map<double, std::map<double, store::RunRecord>> lines;
-  for (const auto& r : records) lines[r.parameters.point.friction][r.parameters.point.inertial_number] = r;
+  for (const auto& r : records)
+    lines[r.parameters.point.friction][r.parameters.point.inertial_number] = r;
   ASSERT_EQ(lines.size(), 2u);
   for (const auto& [friction, line] : lines) {
     ASSERT_EQ(line.size(), 3u);
-    const store::RunRecord *source = nullptr;
+    const store::RunRecord* source = nullptr;
     for (auto it = line.rbegin(); it != line.rend(); ++it) {  // from high I to low I
       const store::RunRecord& run = it->second;
-      EXPECT_TRUE(run.state == store::RunState::converged || run.state == store::RunState::unconverged)
+      EXPECT_TRUE(run.state == store::RunState::converged ||
+                  run.state == store::RunState::unconverged)
           << run.run_id << ": " << store::to_string(run.state) << " " << run.message;
       const bool noted = has_warm_start_note(shared, run.run_id);
       if (source == nullptr) {
@@ -98,8 +104,9 @@ TEST_F(WarmCampaign, ALineRunsFromHighToLowIAndEachRunRecordsWhereItStarted) {
         EXPECT_EQ(run.run_id, engine::run_identity(run.parameters));
       } else {
         EXPECT_EQ(run.warm_start_from, source->run_id) << "mu_p " << friction;
-        EXPECT_EQ(run.run_id, engine::warm_start_identity(run.parameters, source->run_id,
-                                                          source->parameters.convergence.max_strain));
+        EXPECT_EQ(run.run_id,
+                  engine::warm_start_identity(run.parameters, source->run_id,
+                                              source->parameters.convergence.max_strain));
         EXPECT_TRUE(noted) << run.run_id;
         // It started from its source's end state, so not before the source had finished.
         ASSERT_TRUE(run.started_ms && source->finished_ms);
@@ -114,16 +121,20 @@ TEST_F(WarmCampaign, ALineWhoseHeadAnEarlierCampaignFinishedStartsFromItsEndStat
   // A cold campaign of the line heads alone (I 0.1), then the warm sweep: the heads are shared
   // (same id), not run again, and their kept end states start the I = 0.05 runs.
   std::string heads = kWarmSweep;
-  heads.replace(heads.find(R"("warm_start": "from_high_I",)"), std::string(R"("warm_start": "from_high_I",)").size(), "");
-  heads.replace(heads.find(R"("name": "warm")"), std::string(R"("name": "warm")").size(), R"("name": "heads")");
-  heads.replace(heads.find("[0.1, 0.05, 0.025]"), std::string("[0.1, 0.05, 0.025]").size(), "[0.1]");
+  heads.replace(heads.find(R"("warm_start": "from_high_I",)"),
+                std::string(R"("warm_start": "from_high_I",)").size(), "");
+  heads.replace(heads.find(R"("name": "warm")"), std::string(R"("name": "warm")").size(),
+                R"("name": "heads")");
+  heads.replace(heads.find("[0.1, 0.05, 0.025]"), std::string("[0.1, 0.05, 0.025]").size(),
+                "[0.1]");
   store::SharedStore shared(store::Store::open(path()));
   run_campaign(shared, parse_sweep(heads));
   const std::int64_t warm = run_campaign(shared, parse_sweep(kWarmSweep));
   const auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(warm); });
   ASSERT_EQ(records.size(), 6u);
   for (const auto& run : records) {
-    EXPECT_TRUE(run.state == store::RunState::converged || run.state == store::RunState::unconverged)
+    EXPECT_TRUE(run.state == store::RunState::converged ||
+                run.state == store::RunState::unconverged)
         << run.run_id << ": " << store::to_string(run.state) << " " << run.message;
     if (run.parameters.point.inertial_number == 0.1) {
       EXPECT_EQ(run.attempts, 1) << "a line head was run again";
@@ -135,7 +146,8 @@ TEST_F(WarmCampaign, ALineWhoseHeadAnEarlierCampaignFinishedStartsFromItsEndStat
 
 TEST_F(WarmCampaign, TheSweepOptionIsOffByDefaultAndChecked) {
   std::string cold = kWarmSweep;
-  cold.replace(cold.find(R"("warm_start": "from_high_I",)"), std::string(R"("warm_start": "from_high_I",)").size(), "");
+  cold.replace(cold.find(R"("warm_start": "from_high_I",)"),
+               std::string(R"("warm_start": "from_high_I",)").size(), "");
   const SweepSpec spec = parse_sweep(cold);
   EXPECT_EQ(spec.warm_start, WarmStart::none);
   for (const auto& source : spec.warm_start_sources) EXPECT_FALSE(source.has_value());
