@@ -237,6 +237,12 @@ ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
     // `unstable`: the runs table's status CHECK is rebuilt, and engine-4 runs stored `unstable`
     // at the bound (their message names it) are given the state the engine now reports.
     {9, "run state overlap_bound (runs table rebuilt for its CHECK)", "", add_overlap_bound_state},
+    // A warm-started run names the run whose sheared end state it starts from, and the max_strain
+    // that run was asked to reach (its identity includes both: engine::warm_start_identity).
+    {10, "warm start along I: the source run of a warm-started run", R"sql(
+ALTER TABLE runs ADD COLUMN warm_start_from TEXT REFERENCES runs (run_id);
+ALTER TABLE runs ADD COLUMN warm_start_max_strain REAL;
+)sql"},
 };
 
 // SQLite cannot change a CHECK constraint in place; its documented procedure

@@ -26,6 +26,10 @@ struct RunDescription {
   std::string id;       // run identity (content hash): the same id is one run
   RunState state = RunState::pending;
   int attempts = 0;     // starts that ended in a failure so far
+  // A run this one starts after (warm start: it needs that run's end state): it is not ready
+  // until that run is settled in this plan (finished, or failed and not to be retried). Empty,
+  // or a run the plan does not hold: no wait.
+  std::string after = {};
 };
 
 struct PlanOptions {
@@ -71,6 +75,7 @@ class Plan {
 
  private:
   bool is_ready(const RunDescription& run) const;
+  bool waits(const RunDescription& run) const;
 
   PlanOptions options_;
   std::vector<RunDescription> runs_;
