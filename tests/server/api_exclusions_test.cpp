@@ -48,7 +48,7 @@ TEST_F(ApiTest, FitsAndCrossoversListTheRunsThatAreNotSimpleShear) {
   std::map<double, std::string> run_of;
   for (int k = 0; k < 6; ++k) {
     writer_->with([&](store::Store& s) {
-      auto claimed = s.claim_next_run({"test", {}, store::ClaimOrder::cheapest_first, id});
+      auto claimed = s.claim_next_run({"test", {}, id});
       ASSERT_TRUE(claimed);
       const double I = claimed->parameters.point.inertial_number;
       engine::RunResults r = simple_shear_result(I);

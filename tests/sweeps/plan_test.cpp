@@ -178,9 +178,10 @@ TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
 }
 
 // Warm start along I: a line a (I high) -> b -> c (I low), each after its neighbour, plus an
-// independent d. The dependency wins over cheapest-first (c is the cheapest of all).
+// independent d, given in the store's claim order a, b, c, d: a run that waits for its source
+// lets the next ready one start first.
 std::vector<RunDescription> warm_line() {
-  RunDescription a{"a", 3}, b{"b", 2}, c{"c", 1}, d{"d", 5};
+  RunDescription a{"a"}, b{"b"}, c{"c"}, d{"d"};
   b.after = "a";
   c.after = "b";
   return {a, b, c, d};
@@ -219,7 +220,7 @@ TEST(Plan, AWarmStartWaitsForItsSourcesRetryAndGoesOnAfterAFinalFailure) {
 }
 
 TEST(Plan, AWarmStartWhoseSourceIsNotInThePlanDoesNotWait) {
-  RunDescription lone{"lone", 1};
+  RunDescription lone{"lone"};
   lone.after = "elsewhere";
   Plan plan({lone});
   EXPECT_EQ(start_order(plan), (std::vector<std::string>{"lone"}));

@@ -85,7 +85,11 @@ TEST_F(RunLifecycleTest, AFinishedRunIsSettledWithItsResultsBitIdenticalToTheBar
 }
 
 TEST_F(RunLifecycleTest, AStoppedRunIsGivenBackAndResumesFromItsCheckpointBitIdentically) {
-  const auto run = small_run();
+  // Long enough that the stop lands before the end: one 2000-step chunk is ~0.7 strain here, so
+  // the 0.3 strain of small_run could end within the chunk that crosses 0.1.
+  auto run = small_run();
+  run.convergence.max_strain = 2;
+  run.convergence.rel_tol = 0;
   campaign_of(run);
   store::ClaimedRun claimed = claim();
   const std::string id = claimed.lease.run_id;
