@@ -81,8 +81,10 @@ TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
 
 TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
   RunParameters p = small_run();
-  // Every statistic must pass, I and φ included: a 40-grain cell's bulk I wanders over a strain.
-  p.convergence.max_strain = 8.0;
+  // Every statistic must pass, I and φ included: a 40-grain cell's bulk I wanders over a strain,
+  // and its δE_k halves can disagree for several strain (the sanitizer build's realization: 0.0136
+  // then 0.0177 at strain 8), so it gets 20.
+  p.convergence.max_strain = 20.0;
   p.convergence.min_strain = 0.5;
   p.convergence.rel_tol = 0.2;
   p.measure.sample_strain = 0.005;
@@ -91,14 +93,14 @@ TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
   run_to_end(simulation);
   const RunResults r = simulation.results();
   EXPECT_EQ(r.status, RunStatus::converged) << r.message;
-  EXPECT_LT(r.strain, 8.0);
+  EXPECT_LT(r.strain, 20.0);
   EXPECT_LE(r.mu.error / r.mu.mean, 0.2);
   EXPECT_TRUE(std::isnan(r.dGamma));  // not asked for, not computed
 }
 
 TEST(Simulation, AStoppingRuleOnMuAloneStopsNoLaterAndSaysSo) {
   RunParameters p = small_run();
-  p.convergence.max_strain = 8.0;
+  p.convergence.max_strain = 20.0;  // as above: all seven statistics may need it
   p.convergence.min_strain = 0.5;
   p.convergence.rel_tol = 0.2;
   p.measure.sample_strain = 0.005;
@@ -143,15 +145,16 @@ TEST(Simulation, MeasuringStartsOnceTheTransientIsSteady) {
   p.measure.gamma_pdf = false;
   p.convergence.transient_strain = 0.5;  // a window of 50 samples
   // The strain it takes depends on the realization (Release and sanitizer builds differ in the
-  // last bits, so they shear different realizations): allow 10.
-  p.convergence.max_transient_strain = 10;
-  p.convergence.max_strain = 10.5;
+  // last bits, so they shear different realizations; engine 5's sanitizer realization still had
+  // its gap creeping by 0.2 % at strain 10): allow 20.
+  p.convergence.max_transient_strain = 20;
+  p.convergence.max_strain = 20.5;
   Simulation simulation(p);
   run_to_end(simulation);
   const RunResults r = simulation.results();
   ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
   EXPECT_GE(r.measuring_start_strain, 0.5);
-  EXPECT_LE(r.measuring_start_strain, 10.0 + p.measure.sample_strain);
+  EXPECT_LE(r.measuring_start_strain, 20.0 + p.measure.sample_strain);
   // Samples of the statistics = those after the start of measuring.
   EXPECT_TRUE(std::isfinite(r.mu.mean));
   EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
