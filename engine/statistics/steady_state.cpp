@@ -90,7 +90,7 @@ SteadyVerdict check_steady_state(const TransientWindow& w) {
   // itself).
   const double spread_H = detrended_spread(w.H), spread_phi = detrended_spread(w.phi);
   for (const std::string& failed :
-       {drift("H", w.H, std::max(1e-3 * mean_H, spread_H)),
+       {drift("H", w.H, std::max({1e-3 * mean_H, spread_H, kGapDriftTolerance})),
         drift("phi", w.phi, std::max(1e-3, spread_phi)), drift("slip_top", w.slip_top, 0.01),
         drift("slip_bottom", w.slip_bottom, 0.01),
         drift("I", w.inertial, 0.01 * std::abs(mean_I))}) {

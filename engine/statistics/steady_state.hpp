@@ -14,6 +14,12 @@ inline constexpr double kSteadyAgreement = 2.0;
 // the momentum bound below).
 inline constexpr double kWallBalanceTolerance = 0.02;
 
+// A shift of the gap below this (in d) is not a drift, whatever its error: half the free wall's
+// δH ≈ 0.1 d (the paper's, at every S and I). While the transient's wall brake is on, the gap's
+// own spread is damped, and in a small cell (200 grains, H 10) its slow wandering of 0.02-0.05 d
+// per half window then read as a drift for more than 10 strain.
+inline constexpr double kGapDriftTolerance = 0.05;
+
 // The samples of the last window of the transient, oldest first, all of the same length.
 struct TransientWindow {
   std::span<const double> mu_top, mu_bot;  // μ at each wall
@@ -41,7 +47,7 @@ struct SteadyVerdict {
 //           the spread of P_x about its least-squares line);
 //   drift:  for H, φ, slip_top, slip_bottom and I the two halves of the window agree:
 //           |x̄₁ − x̄₂| <= max(kSteadyAgreement sqrt(e₁² + e₂²), tolerance), with the tolerances
-//           H: max(1e-3 H̄, σ_H), φ: max(1e-3, σ_φ) (σ the samples' spread about their
+//           H: max(1e-3 H̄, σ_H, kGapDriftTolerance), φ: max(1e-3, σ_φ) (σ the samples' spread about their
 //           least-squares line in the window: H and φ wander slowly, and a shift below that
 //           spread is not a drift), slip: 0.01, I: 0.01 Ī.
 // Fewer than 8 samples is never steady.
