@@ -41,7 +41,7 @@ class LocalWorkersTest : public testing::ApiTest {
 
   json only_run() {
     json runs = get("/api/campaigns/long/runs");
-    return runs.size() == 1 ? runs[0] : json();
+    return runs.size() == 1 ? runs[0] : json::object();
   }
 
   // Polls the run until `done(run)` or the limit; returns the last answer.
@@ -54,6 +54,12 @@ class LocalWorkersTest : public testing::ApiTest {
       run = only_run();
     }
     return run;
+  }
+
+  // The run's strain, or -1 when the answer has none (no run yet, or a finished run's record).
+  static double strain_of(const json& run) {
+    return run.is_object() && run.contains("strain") && run["strain"].is_number() ? run["strain"].get<double>()
+                                                                                    : -1.0;
   }
 
   std::unique_ptr<LocalWorkers> workers_;
@@ -75,16 +81,16 @@ TEST_F(LocalWorkersTest, ARunningRunsStrainAndMuMoveBetweenCheckpoints) {
   post("/api/campaigns", kLongSweep, 201);
   // Past the transient (0.1) the run has samples, and an estimate of μ.
   json first = wait_for_run([](const json& run) {
-    return run.value("status", "") == "running" && run["mu"].is_number() && run["strain"].get<double>() > 0.15;
+    return run.value("status", "") == "running" && run["mu"].is_number() && strain_of(run) > 0.15;
   });
   ASSERT_TRUE(first["mu"].is_number()) << first.dump();
-  EXPECT_TRUE(std::isfinite(first["mu_err"].get<double>()) || first["mu_err"].is_null());
+  EXPECT_TRUE(first["mu_err"].is_null() || std::isfinite(first["mu_err"].get<double>()));  // null: too few blocks yet
   EXPECT_GT(first["mu"].get<double>(), 0.05);  // a sheared frictional packing: μ ≈ 0.3–0.5
   EXPECT_LT(first["mu"].get<double>(), 1.0);
-  const double strain = first["strain"].get<double>();
-  json later = wait_for_run([&](const json& run) { return run["strain"].get<double>() > strain; });
-  EXPECT_GT(later["strain"].get<double>(), strain);
-  EXPECT_EQ(later["status"], "running");
+  const double strain = strain_of(first);
+  json later = wait_for_run([&](const json& run) { return strain_of(run) > strain || run.value("status", "") != "running"; });
+  EXPECT_EQ(later["status"], "running") << later.dump();
+  EXPECT_GT(strain_of(later), strain) << later.dump();
   EXPECT_TRUE(get("/api/runs/" + later["run_id"].get<std::string>())["provenance"][0]["note"] == "started");
 }
 
