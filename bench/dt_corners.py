@@ -38,14 +38,18 @@ CORNERS = {
     # the softest point with a flow that stays within it, the low-S high-I corner in practice.
     "cheap": [((10000, 0.1), 2, 12), ((20, 0.01), 2, 12), ((20, 0.1), 2, 12), ((20, 0.001), 2, 6)],
     "stiff": [((10000, 0.001), 0.3, 1.0)],
+    # The middle of the grid (S = 200 ... 5000: 58 % of the full grid's cost under the rule of
+    # dt_rule.md), measured with engine 6 (docs/perf/dt_rule.md, "The middle S").
+    "middle": [((1000, 0.01), 2, 12), ((200, 0.01), 2, 12), ((200, 0.001), 1, 5), ((1000, 0.001), 1, 4),
+               ((5000, 0.001), 0.5, 2)],
 }
 # At (1e4, 1e-3) one unit of strain at t_c/50 costs about 150 CPU seconds of this machine's loaded
 # core: t_c/10 against the reference only.
-TRACK_FRACTIONS = {"cheap": FRACTIONS, "stiff": (0.1, 0.02)}
+TRACK_FRACTIONS = {"cheap": FRACTIONS, "stiff": (0.1, 0.02), "middle": FRACTIONS}
 
 
 def plan(track):
-    tracks = ["cheap", "stiff"] if track == "all" else [track]
+    tracks = ["cheap", "stiff", "middle"] if track == "all" else [track]
     runs = []
     for name in tracks:
         for (S, I), transient, strain in CORNERS[name]:
@@ -156,7 +160,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run")
-    r.add_argument("--track", choices=("cheap", "stiff", "all"), default="all")
+    r.add_argument("--track", choices=("cheap", "stiff", "middle", "all"), default="all")
     r.add_argument("--out", default="bench/out/dt_corners.jsonl")
     p = sub.add_parser("report")
     p.add_argument("--out", default="bench/out/dt_corners.jsonl")

@@ -140,6 +140,14 @@ json line_json(const analysis::CrossoverLine& line, const char* name) {
           {"fit", fit}};
 }
 
+// {"dZ": {per_S, dZ0_vs_S}, "dZ_bulk": ..., "dZ_backbone": ...}: the δZ fits per counting rule.
+json dZ_by_count_json(const std::vector<analysis::DeltaZByCount>& counts) {
+  json out = json::object();
+  for (const auto& c : counts)
+    out[c.count] = {{"per_S", per_S_json(c.per_S, dZ_fit_json)}, {"dZ0_vs_S", power_law_json(c.minus_dZ0_vs_S)}};
+  return out;
+}
+
 }  // namespace
 
 json progress_json(const store::CampaignProgress& p) {
@@ -254,6 +262,8 @@ analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHis
   point.mu = r.mu;
   point.phi = r.phi;
   point.dZ = r.dZ;
+  point.dZ_bulk = r.dZ_bulk;
+  point.dZ_backbone = r.dZ_backbone;
   point.dEk = r.dEk;
   point.Ep = r.Ep;
   point.dEp = r.dEp;
@@ -289,7 +299,8 @@ json fits_json(const analysis::CampaignAnalysis& analysis) {
                   {"per_S", per_S_json(m.mu_per_S, mu_fit_json)}}},
         {"phi_I", {{"per_S", per_S_json(m.phi_per_S, phi_fit_json)}}},
         {"dZ_I", {{"per_S", per_S_json(m.dZ_per_S, dZ_fit_json)},
-                  {"dZ0_vs_S", power_law_json(m.minus_dZ0_vs_S)}}},
+                  {"dZ0_vs_S", power_law_json(m.minus_dZ0_vs_S)},
+                  {"by_count", dZ_by_count_json(m.dZ_by_count)}}},
         {"dEk_I", {{"global", power_law_json(m.dEk_vs_I)}}},
         {"gamma_pdf", gamma},
     });

@@ -56,8 +56,8 @@ PhiFit phi_fit(const std::vector<RunPoint>& runs) {
   return {f.fit, f.offset, {-f.amplitude.value, f.amplitude.error}, f.exponent};
 }
 
-DeltaZFit dZ_fit(const std::vector<RunPoint>& runs) {
-  const auto f = single_offset_fit(against_I(runs, &RunPoint::dZ));
+DeltaZFit dZ_fit(const std::vector<RunPoint>& runs, engine::Estimate RunPoint::*count) {
+  const auto f = single_offset_fit(against_I(runs, count));
   return {f.fit, f.offset, f.amplitude, f.exponent};
 }
 
@@ -206,9 +206,20 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
     const int n = static_cast<int>(at.size());
     a.mu_per_S.push_back({S, n, mu_fit(at)});
     a.phi_per_S.push_back({S, n, phi_fit(at)});
-    a.dZ_per_S.push_back({S, n, dZ_fit(at)});
   }
-  a.minus_dZ0_vs_S = minus_dZ0_law(a.dZ_per_S);
+  for (auto [key, count] : {std::pair{"dZ", &RunPoint::dZ}, {"dZ_bulk", &RunPoint::dZ_bulk},
+                            {"dZ_backbone", &RunPoint::dZ_backbone}}) {
+    DeltaZByCount fits{key, {}, {}};
+    for (double S : a.S_values) {
+      const std::vector<RunPoint> at = runs_at_S(runs, S);
+      fits.per_S.push_back({S, static_cast<int>(at.size()), dZ_fit(at, count)});
+    }
+    fits.minus_dZ0_vs_S = minus_dZ0_law(fits.per_S);
+    a.dZ_by_count.push_back(std::move(fits));
+  }
+  // The paper's count (every free grain) is the one the crossovers and the figures use.
+  a.dZ_per_S = a.dZ_by_count.front().per_S;
+  a.minus_dZ0_vs_S = a.dZ_by_count.front().minus_dZ0_vs_S;
 
   for (const RunPoint& r : runs) {
     if (!r.gamma_pdf.density.empty())

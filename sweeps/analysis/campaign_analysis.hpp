@@ -79,6 +79,13 @@ struct ExcludedRun {
   Exclusion exclusion;
 };
 
+// The δZ(I) fits of one counting rule: δZ = δZ0 + c·I^γ per S, and −δZ0 = K·S^p across S.
+struct DeltaZByCount {
+  std::string count;  // the statistic's key: "dZ", "dZ_bulk" or "dZ_backbone"
+  std::vector<AtS<DeltaZFit>> per_S;
+  PowerLawFit minus_dZ0_vs_S;
+};
+
 struct MuPAnalysis {
   double mu_p = 0;
   int n_runs = 0;     // runs of this μp
@@ -93,6 +100,9 @@ struct MuPAnalysis {
   PowerLawFit dEk_vs_I;                 // δE_k = c·I^p over all S (Fig. 3 inset; paper p = 1)
   std::vector<AtS<DeltaZFit>> dZ_per_S;
   PowerLawFit minus_dZ0_vs_S;           // −δZ0 = K·S^p over the per-S fits (Fig. 4b; paper p = −1/2)
+  // The same two fits for each counting rule, dZ (= the two above), dZ_bulk and dZ_backbone: how
+  // much δZ0(S) depends on which grains are counted (docs/results/counting.md).
+  std::vector<DeltaZByCount> dZ_by_count;
   std::vector<RunGammaPdfFit> gamma_pdf; // per run with a histogram (Fig. 3)
   Crossovers crossovers;
 };

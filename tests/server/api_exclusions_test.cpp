@@ -99,6 +99,14 @@ TEST_F(ApiTest, FitsAndCrossoversListTheRunsThatAreNotSimpleShear) {
   EXPECT_NEAR(global["mu_c"].get<double>(), 0.3, 0.01);
   EXPECT_NEAR(global["alpha"].get<double>(), 0.5, 0.05);
   EXPECT_EQ(m["mu_I"]["per_S"][0]["runs"], 4);
+  // δZ per counting rule: the paper's count is the dZ_I fit itself; every count sees the same runs.
+  const json& by_count = m["dZ_I"]["by_count"];
+  EXPECT_EQ(by_count["dZ"]["per_S"], m["dZ_I"]["per_S"]);
+  for (const char* count : {"dZ", "dZ_bulk", "dZ_backbone"}) {
+    ASSERT_TRUE(by_count.contains(count)) << by_count.dump();
+    EXPECT_EQ(by_count[count]["per_S"][0]["runs"], 4) << count;
+    EXPECT_TRUE(by_count[count].contains("dZ0_vs_S")) << count;
+  }
 
   const json crossovers = get(base + "/crossovers");
   EXPECT_EQ(crossovers["excluded"], fits["excluded"]);
