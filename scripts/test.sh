@@ -12,7 +12,9 @@ eval "$slurm_environment"
 trap scripts/slurm-stop.sh EXIT
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 1200)
 
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DGRANULAR_SANITIZE=ON -DBUILD_TESTING=ON -DGRANULAR_WERROR=ON >/dev/null
+# -g1: line tables only, enough for the sanitizers' reports, and a faster build than -g.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 -DGRANULAR_SANITIZE=ON -DBUILD_TESTING=ON \
+  -DGRANULAR_WERROR=ON >/dev/null
 cmake --build build-asan -j"$(nproc)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -L fast -j"$(nproc)" --timeout 1200)
 echo "all tests passed"

@@ -33,3 +33,5 @@ set_source_files_properties(web_root.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANULAR_INSTALLED_WEB_ROOT=\"${GRANULAR_INSTALLED_WEB_ROOT}\";GRANULAR_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 add_executable(granular main.cpp)
 target_link_libraries(granular PRIVATE granular_server)
+# The JSON and HTTP headers nearly every file here includes, parsed once (tests/CMakeLists.txt).
+target_precompile_headers(granular_server PRIVATE <nlohmann/json.hpp> <httplib.h>)

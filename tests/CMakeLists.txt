@@ -10,6 +10,16 @@ function(granular_test_suite folder libs)
     GRANULAR_BINARY="$<TARGET_FILE:granular>"
     GRANULAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(test_${folder} granular)
+  # Test code is not the hot path (the libraries it links keep -O3): -O1 halves the compile time
+  # of a test file (26 -> 12 s for api_test.cpp), and the CI compiles them all twice.
+  target_compile_options(test_${folder} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # GCC 12 at -O3 reports std::string copies in test bodies as out of bounds (GCC PR 105651, a
+  # false positive of -Warray-bounds and -Wstringop-overflow through inlined char_traits; it
+  # appears or not with the include order). The sanitizer build runs these tests and catches a
+  # real overflow.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(test_${folder} PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+  endif()
   # Tests named Slow* (suite or test) carry the "slow" label; the rest are "fast".
   gtest_discover_tests(test_${folder} TEST_FILTER "-*Slow*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(test_${folder} TEST_FILTER "*Slow*" PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
@@ -84,3 +94,14 @@ granular_test_suite(e2e granular_server
   slurm_campaign_test.cpp
   slurm_submit_test.cpp
   worker_campaign_test.cpp)
+
+# Precompiled headers: GoogleTest in every suite, and the JSON and HTTP headers the server and
+# end-to-end suites include in nearly every file. Parsing them costs ~9 s of the ~20 s a test file
+# takes to compile (-O3); the CI builds everything twice from nothing (Release, then the
+# sanitizers). A header that cannot use the PCH (other flags) is parsed as usual.
+foreach(folder engine store sweeps)
+  target_precompile_headers(test_${folder} PRIVATE <gtest/gtest.h>)
+endforeach()
+foreach(folder server e2e)
+  target_precompile_headers(test_${folder} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <httplib.h>)
+endforeach()
