@@ -62,40 +62,17 @@ for row in db.execute(query):
     print(f"{S:g} | {mu_p:g} | {g(I)} | {status} | {pm(mu, mu_err)} | {g(Ep)} | {g(dEp)} | {g(dEk)} | "
           f"{g(dH)} | {g(st, '.3f')}/{g(sb, '.3f')} | {pm(wi, wie, 2)}")
 
-# The counting rules side by side (issue 12 item 1): δZ = δZ0 + c I^γ per S for each count, by a
-# grid search in γ with weighted linear least squares for (δZ0, c) at each γ (pure Python: the
-# error of δZ0 is the one at the best γ, conditional on it).
-def offset_power_fit(points):
-    best = None
-    for k in range(20, 121):
-        gamma = k / 100
-        sw = sx = sy = sxx = sxy = 0.0
-        for I, y, e in points:
-            w, x = 1 / (e * e), I ** gamma
-            sw += w; sx += w * x; sy += w * y; sxx += w * x * x; sxy += w * x * y
-        det = sw * sxx - sx * sx
-        if det <= 0:
-            continue
-        c = (sw * sxy - sx * sy) / det
-        dZ0 = (sxx * sy - sx * sxy) / det
-        chi2 = sum(((y - dZ0 - c * I ** gamma) / e) ** 2 for I, y, e in points)
-        if best is None or chi2 < best[0]:
-            best = (chi2, dZ0, math.sqrt(sxx / det), c, gamma)
-    return best
-
-print("\n## delta Z0(S) per counting rule (fit dZ = dZ0 + c I^gamma over each S's measured runs)")
-for count in ("dZ", "dZ_bulk", "dZ_backbone"):
-    for mu_p in (0.0, 0.4):
+# The counting rules side by side (issue 12 item 1): the service's own δZ = δZ0 + c I^γ fits per
+# S for each count (/fits: dZ_I.by_count), and −δZ0 = K S^p across S.
+print("\n## delta Z0(S) per counting rule (dZ_I.by_count of /fits)")
+for group in fits["by_mu_p"]:
+    for count, fitted in group["dZ_I"].get("by_count", {}).items():
         cells = []
-        for (S,) in db.execute("select distinct S from runs order by S"):
-            rows = db.execute(f"""select s.I, s.{count}, s.{count}_err from runs r join run_statistics s
-                                  using(run_id) where r.S = ? and r.mu_p = ? and s.mu is not null""",
-                              (S, mu_p)).fetchall()
-            points = [(I, y, max(e, 1e-3)) for I, y, e in rows
-                      if all(isinstance(v, float) and math.isfinite(v) for v in (I, y, e))]
-            if len(points) < 4:
-                cells.append(f"S {S:g}: {len(points)} runs")
-                continue
-            chi2, dZ0, dZ0_err, c, gamma = offset_power_fit(points)
-            cells.append(f"S {S:g}: dZ0 {dZ0:+.3f} ± {dZ0_err:.3f}, gamma {gamma:.2f} ({len(points)} runs)")
-        print(f"{count}, mu_p {mu_p:g}: " + "; ".join(cells))
+        for row in fitted["per_S"]:
+            if row.get("insufficient_data"):
+                cells.append(f"S {row['S']:g}: not fitted ({row.get('runs', '?')} runs)")
+            else:
+                cells.append(f"S {row['S']:g}: dZ0 {pm(row['dZ0'], row['dZ0_err'])}, gamma {pm(row['gamma'], row['gamma_err'])} "
+                             f"(n {row['n']})")
+        print(f"{count}, mu_p {group['mu_p']:g}: " + "; ".join(cells))
+        print("   " + fit_line("-dZ0 vs S: exponent", fitted["dZ0_vs_S"], "exponent", "exponent_err"))
