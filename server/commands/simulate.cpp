@@ -60,7 +60,9 @@ cli::Args declare_flags() {
         [&](auto* member) {
           using Value = std::remove_cvref_t<decltype(*member)>;
           if constexpr (std::is_same_v<Value, bool>)
-            args.flag((*member ? "no-" : "") + flag_name(field), std::string(field.help));
+            // The table's help says what the switch does when on; --no-<name> turns it off.
+            args.flag((*member ? "no-" : "") + flag_name(field),
+                      *member ? "do not " + std::string(field.help) + " (on by default)" : std::string(field.help));
           else if constexpr (std::is_same_v<Value, double>)
             args.option(flag_name(field), shortest(*member), std::string(field.help));
           else

@@ -52,6 +52,9 @@ TEST(SimulateCommand, HelpListsEveryFlagWithItsDefault) {
                            "--rel-tol VALUE  (default 0.01)", "--dt-fraction VALUE  (default 0.02)",
                            "--sample-strain", "--bulk-margin", "--no-gamma-pdf", "--json"})
     EXPECT_NE(result.standard_output.find(flag), std::string::npos) << flag;
+  // An on-by-default switch says what --no- turns off.
+  EXPECT_NE(result.standard_output.find("do not measure the local shear rate"), std::string::npos)
+      << result.standard_output;
 }
 
 TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
