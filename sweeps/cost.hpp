@@ -46,21 +46,24 @@ struct CostCalibration {
   double sample_seconds_per_grain = 0;
   double gamma_pdf_sample_seconds_per_grain = 0;
   // v_s(I) of each statistic of engine::statistics::kStoppingStatistics, in its order
-  // (bench/cost_model.py validate on the validation campaign's store and docs/results: 20 runs,
-  // N 500 and 2000, I 1e-3..0.1; a single run scatters about its v_s by a factor 1.5-3.5)
+  // (bench/cost_model.py validate on the validation campaign's store and docs/results, engine 5:
+  // 42 runs, N 500 and 2000, I 3e-3..0.2; a single run scatters about its v_s by a factor
+  // 1.6-4.4, docs/perf/cost_model.md)
   std::array<StatisticVariance, engine::statistics::kStoppingStatistics.size()> variance = {{
-      {2.98e-3, 2.27e-3, 0.54},   // mu
-      {4.89e-3, 1.51e-2, -0.55},  // I: the measured rate fluctuates more at low I
-      {1.33e-6, 5.47e-6, 0.63},   // phi
-      {2.84e-5, 5.20e-5, 1.08},   // Z
-      {2.41e-4, 4.94e-4, 0.54},   // dZ (relative to max(|dZ|, 1))
-      {7.16e-4, 1.48e-3, 0.90},   // Ep
-      {3.18e-3, 3.09e-2, -0.28},  // dEk
+      {2.84e-3, 2.05e-3, 0.54},   // mu
+      {5.35e-3, 9.73e-3, -0.96},  // I: the measured rate fluctuates more at low I
+      {1.45e-6, 3.78e-6, 0.50},   // phi
+      {3.48e-5, 4.02e-5, 1.04},   // Z
+      {2.50e-4, 3.70e-4, 0.39},   // dZ (relative to max(|dZ|, 1))
+      {7.34e-4, 1.17e-3, 0.72},   // Ep
+      {3.62e-3, 1.69e-2, -0.43},  // dEk
   }};
-  // the median strain at which the steady-state test passed (14 runs, 1.3-13.7), and the I above
-  // which no run passed (I = 0.1: 5 of 8 runs steady within 20 strain; I = 0.2: none of 8)
-  double steady_transient_strain = 7.9;
-  double unsteady_inertial_number = 0.15;
+  // The median strain at which the steady-state test passed (engine 5's transient wall brake:
+  // 33 of 35 stable runs, 1.6-18.8), and the I above which no run is expected to become steady:
+  // above every I measured, since with the brake I = 0.2 became steady in 7 of 8 runs (engine 4:
+  // none of 8, and the threshold was 0.15).
+  double steady_transient_strain = 9.3;
+  double unsteady_inertial_number = 0.25;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
 };
