@@ -105,9 +105,11 @@ def main():
                                   longest=max(a["longest"], b["longest"], key=lambda r: r["core_hours"])))
         print(f"paper_full, {name}: {a['core_hours'] + b['core_hours']:.4g} core-hours, "
               f"longest {lever_results[-1]['longest']['core_hours']:.3g} h")
-    for label, lever in (("as defined", lever_results[0]), ("μ only + t_c/10", lever_results[-5]),
-                         ("μ only + dt rule, every statistic", lever_results[-2]),
-                         ("μ only + dt rule for μ", lever_results[-1])):
+    by_lever = {r["lever"]: r for r in lever_results}
+    dt_rule = "μ only, dt by the rule of dt_rule.md (t_c/10 at S >= {:g}, t_c/50 below)"
+    for label, lever in (("as defined", lever_results[0]), ("μ only + t_c/10", by_lever["μ only + dt t_c/10"]),
+                         ("μ only + dt rule, every statistic", by_lever[dt_rule.format(1e4)]),
+                         ("μ only + dt rule for μ", by_lever[dt_rule.format(200)])):
         for axis in ("I", "S", "mu_p"):
             print(f"{label} by {axis}:", {k: round(v, 1) for k, v in lever["regions"][axis].items()})
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)

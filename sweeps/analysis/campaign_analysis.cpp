@@ -201,19 +201,19 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
   for (const RunPoint& r : runs) dEk.push_back({r.I, r.dEk.mean, r.dEk.error});
   a.dEk_vs_I = fit_power_law(dEk);
 
-  for (double S : a.S_values) {
-    const std::vector<RunPoint> at = runs_at_S(runs, S);
-    const int n = static_cast<int>(at.size());
-    a.mu_per_S.push_back({S, n, mu_fit(at)});
-    a.phi_per_S.push_back({S, n, phi_fit(at)});
+  // Each S's runs, selected once for the μ, φ and three δZ fits.
+  std::vector<std::vector<RunPoint>> runs_by_S;
+  for (double S : a.S_values) runs_by_S.push_back(runs_at_S(runs, S));
+  for (std::size_t k = 0; k < a.S_values.size(); ++k) {
+    const int n = static_cast<int>(runs_by_S[k].size());
+    a.mu_per_S.push_back({a.S_values[k], n, mu_fit(runs_by_S[k])});
+    a.phi_per_S.push_back({a.S_values[k], n, phi_fit(runs_by_S[k])});
   }
   for (auto [key, count] : {std::pair{"dZ", &RunPoint::dZ}, {"dZ_bulk", &RunPoint::dZ_bulk},
                             {"dZ_backbone", &RunPoint::dZ_backbone}}) {
     DeltaZByCount fits{key, {}, {}};
-    for (double S : a.S_values) {
-      const std::vector<RunPoint> at = runs_at_S(runs, S);
-      fits.per_S.push_back({S, static_cast<int>(at.size()), dZ_fit(at, count)});
-    }
+    for (std::size_t k = 0; k < a.S_values.size(); ++k)
+      fits.per_S.push_back({a.S_values[k], static_cast<int>(runs_by_S[k].size()), dZ_fit(runs_by_S[k], count)});
     fits.minus_dZ0_vs_S = minus_dZ0_law(fits.per_S);
     a.dZ_by_count.push_back(std::move(fits));
   }
