@@ -90,21 +90,19 @@ def main():
         lever_results.append(dict(lever=name, core_hours=result["core_hours"], regions=regions(result),
                                   longest=result["longest"]))
         print(f"paper_full, {name}: {result['core_hours']:.4g} core-hours, longest {result['longest']['core_hours']:.3g} h")
-    # dt per point (docs/perf/dt_rule.md): t_c/10 where the measured corners allow it, t_c/50 below.
+    # dt per point (docs/perf/dt_rule.md): t_c/10 where the measured corners allow it, t_c/50 below,
+    # as the sweep file's own "overrides" (sweeps/examples/paper_mu_of_I.json is the last one).
     # Every statistic: S >= 1e4. mu alone (a mu(I) campaign): S >= 200 (the middle-S data).
     for label, base, threshold in (("as defined", full, 1e4), ("μ only", levers(full)[1][1], 1e4),
                                    ("μ only", levers(full)[1][1], 200)):
-        stiff, soft = copy.deepcopy(base), copy.deepcopy(base)
-        stiff["grid"]["S"] = [S for S in base["grid"]["S"] if S >= threshold]
-        soft["grid"]["S"] = [S for S in base["grid"]["S"] if S < threshold]
-        stiff.setdefault("system", {})["dt_fraction"] = 0.1
-        a, b = plan(stiff), plan(soft)
+        ruled = copy.deepcopy(base)
+        ruled["overrides"] = [{"where": {"S": {"min": threshold}}, "system": {"dt_fraction": 0.1}}]
+        result = plan(ruled)
         name = f"{label}, dt by the rule of dt_rule.md (t_c/10 at S >= {threshold:g}, t_c/50 below)"
-        merged = dict(a, per_run=a["per_run"] + b["per_run"])
-        lever_results.append(dict(lever=name, core_hours=a["core_hours"] + b["core_hours"], regions=regions(merged),
-                                  longest=max(a["longest"], b["longest"], key=lambda r: r["core_hours"])))
-        print(f"paper_full, {name}: {a['core_hours'] + b['core_hours']:.4g} core-hours, "
-              f"longest {lever_results[-1]['longest']['core_hours']:.3g} h")
+        lever_results.append(dict(lever=name, core_hours=result["core_hours"], regions=regions(result),
+                                  longest=result["longest"]))
+        print(f"paper_full, {name}: {result['core_hours']:.4g} core-hours, "
+              f"longest {result['longest']['core_hours']:.3g} h")
     by_lever = {r["lever"]: r for r in lever_results}
     dt_rule = "μ only, dt by the rule of dt_rule.md (t_c/10 at S >= {:g}, t_c/50 below)"
     for label, lever in (("as defined", lever_results[0]), ("μ only + t_c/10", by_lever["μ only + dt t_c/10"]),

@@ -134,6 +134,24 @@ TEST(CostModel, WallTimeIsListSchedulingOnTheSlots) {
   EXPECT_DOUBLE_EQ(wall_seconds(e, 2), 12);
 }
 
+// issue 13's target as a sweep file: sweeps/examples/paper_mu_of_I.json (the paper's grid, stopping
+// on mu, t_c/10 at S >= 200 by an override) is planned below 880 core-hours, and its override is
+// the whole difference from the same grid at t_c/50 everywhere: at S >= 200 the steps per strain
+// fall 5x (cost ∝ 1/dt), below it nothing changes.
+TEST(CostModel, TheExampleMuOfICampaignMeetsTheTargetThroughItsDtOverride) {
+  const SweepSpec ruled = load_sweep_file(std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/paper_mu_of_I.json");
+  ASSERT_EQ(ruled.runs.size(), 720u);
+  std::vector<engine::RunParameters> uniform = ruled.runs;
+  for (auto& run : uniform) run.system.dt_fraction = 0.02;
+  const CampaignEstimate with_rule = estimate_campaign(ruled.runs), without = estimate_campaign(uniform);
+  EXPECT_LT(with_rule.core_seconds / 3600, 880);
+  EXPECT_GT(without.core_seconds / 3600, 880);
+  for (std::size_t k = 0; k < ruled.runs.size(); ++k) {
+    const double ratio = without.runs[k].steps_per_strain / with_rule.runs[k].steps_per_strain;
+    EXPECT_NEAR(ratio, ruled.runs[k].point.stiffness >= 200 ? 5.0 : 1.0, 1e-9) << k;
+  }
+}
+
 // The claim order's cost is the particle-steps to max_strain: N γ_max/(I dt) with dt ∝ 1/sqrt(S)
 // (the contact time of a spring k_n = S at fixed restitution).
 TEST(SchedulingCost, GrowsAsGrainsTimesMaxStrainTimesSqrtSOverI) {

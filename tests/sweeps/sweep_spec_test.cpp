@@ -66,7 +66,7 @@ TEST(SweepSpec, TheDemoExpandsToTheGridWithSOuterAndMuPInner) {
 }
 
 TEST(SweepSpec, EveryExampleIsValidAndSaysWhatItCosts) {
-  for (const auto* name : {"demo", "paper_frictionless", "paper_frictional", "paper_full"}) {
+  for (const auto* name : {"demo", "paper_frictionless", "paper_frictional", "paper_full", "paper_mu_of_I"}) {
     SweepSpec spec = load_sweep_file(example_path(name));
     EXPECT_FALSE(spec.runs.empty()) << name;
     EXPECT_NE(spec.comment.find("core-hour"), std::string::npos) << name << ": " << spec.comment;
@@ -201,6 +201,74 @@ TEST(SweepSpecRefusal, StoppingStatisticsMustBeStatisticsTheRuleChecks) {
   EXPECT_EQ(refusal(with(kMinimal, path, json::array({1}))).rfind(path + "/0: 1 must be a statistic's name", 0), 0u);
 }
 
+struct Case {
+  json sweep;
+  std::string message;
+};
+
+// docs/perf/dt_rule.md's rule for a mu(I) campaign, dt t_c/10 where S >= 200, written once.
+const json kDtRuleSweep = json::parse(R"({
+  "grid": {"S": [50, 200, 1000], "I": {"logspace": [1e-3, 0.1], "count": 3}, "mu_p": [0, 0.4]},
+  "system": {"dt_fraction": 0.02},
+  "overrides": [{"where": {"S": {"min": 200}}, "system": {"dt_fraction": 0.1}}]})");
+
+TEST(SweepSpec, AnOverrideSetsItsValuesOnTheRunsItSelectsOnly) {
+  const SweepSpec spec = parse_sweep(kDtRuleSweep.dump());
+  ASSERT_EQ(spec.runs.size(), 18u);
+  for (const auto& run : spec.runs)
+    EXPECT_EQ(run.system.dt_fraction, run.point.stiffness >= 200 ? 0.1 : 0.02) << run.point.stiffness;
+  // the bounds are inclusive, an equality matches a generated logspace value, a later entry wins
+  json sweep = kDtRuleSweep;
+  sweep["overrides"].push_back(json::parse(R"({"where": {"S": 1000, "I": 0.01}, "system": {"dt_fraction": 0.05},
+                                               "convergence": {"max_strain": 7}})"));
+  sweep["overrides"].push_back(json::parse(R"({"where": {"I": {"max": 1e-3}, "mu_p": {"min": 0.1, "max": 0.4}},
+                                               "convergence": {"stopping_statistics": ["mu"]}})"));
+  const SweepSpec layered = parse_sweep(sweep.dump());
+  for (const auto& run : layered.runs) {
+    const bool point = run.point.stiffness == 1000 && std::abs(run.point.inertial_number - 0.01) < 1e-12;
+    EXPECT_EQ(run.system.dt_fraction, point ? 0.05 : run.point.stiffness >= 200 ? 0.1 : 0.02);
+    EXPECT_EQ(run.convergence.max_strain, point ? 7 : 20);
+    const bool mu_only = run.point.inertial_number <= 1e-3 && run.point.friction == 0.4;
+    EXPECT_EQ(run.convergence.stopping_statistics, mu_only ? 1u : 0u);
+  }
+  // the canonical definition keeps the overrides and reparses to the same runs
+  const SweepSpec again = parse_sweep(layered.definition);
+  ASSERT_EQ(again.runs.size(), layered.runs.size());
+  for (std::size_t k = 0; k < again.runs.size(); ++k) {
+    EXPECT_EQ(again.runs[k].system.dt_fraction, layered.runs[k].system.dt_fraction);
+    EXPECT_EQ(again.runs[k].convergence.max_strain, layered.runs[k].convergence.max_strain);
+  }
+  // a sweep without overrides keeps its old definition (no "overrides" key)
+  EXPECT_FALSE(json::parse(parse_sweep(kMinimal.dump()).definition).contains("overrides"));
+}
+
+TEST(SweepSpecRefusal, OverridesAreCheckedLikeSectionsAndNameTheirPath) {
+  const std::vector<Case> cases = {
+      {with(kDtRuleSweep, "/overrides", json::object()),
+       "/overrides: {} must be a list of {\"where\", \"system\"|...}, not an object"},
+      {with(kDtRuleSweep, "/overrides", json::array()), "/overrides: [] must not be empty"},
+      {with(kDtRuleSweep, "/overrides/0/where/S", json::parse(R"({"min": 1e6})")),
+       "/overrides/0/where: {\"S\":{\"min\":1000000.0}} selects no run of the sweep"},
+      {with(kDtRuleSweep, "/overrides/0/where/S", json::parse(R"({"min": 300, "max": 100})")),
+       "/overrides/0/where/S: {\"max\":100,\"min\":300} needs min <= max"},
+      {with(kDtRuleSweep, "/overrides/0/where/S", json::parse(R"({"minimum": 300})")),
+       "/overrides/0/where/S/minimum: unknown key (known keys: min, max)"},
+      {with(kDtRuleSweep, "/overrides/0/where/s", 100), "/overrides/0/where/s: unknown key (did you mean \"S\"?)"},
+      {with(kDtRuleSweep, "/overrides/0/system/dt_fractoin", 0.1),
+       "/overrides/0/system/dt_fractoin: unknown key (did you mean \"dt_fraction\"?)"},
+      {without(kDtRuleSweep, "/overrides/0/where"),
+       "/overrides/0: {\"system\":{\"dt_fraction\":0.1}} needs \"where\": the runs it applies to, e.g. {\"S\": {\"min\": 200}}"},
+      {without(kDtRuleSweep, "/overrides/0/system"),
+       "/overrides/0: {\"where\":{\"S\":{\"min\":200}}} sets nothing: give \"system\", \"convergence\" or \"measure\" values"},
+      {with(kDtRuleSweep, "/overrides/0/system/dt_fraction", "0.1"),
+       "/overrides/0/system/dt_fraction: \"0.1\" must be a number, not a string"},
+  };
+  for (const auto& c : cases) EXPECT_EQ(refusal(c.sweep), c.message) << c.sweep.dump();
+  // the engine's rules are reported at the override's path
+  const std::string message = refusal(with(kDtRuleSweep, "/overrides/0/system/dt_fraction", 5));
+  EXPECT_EQ(message.rfind("/overrides/0/system/dt_fraction: 5 ", 0), 0u) << message;
+}
+
 TEST(SweepSpec, ANamelessFileIsNamedAfterItsFile) {
   std::string path = ::testing::TempDir() + "/my_sweep.json";
   std::ofstream(path) << kMinimal.dump();
@@ -209,11 +277,6 @@ TEST(SweepSpec, ANamelessFileIsNamedAfterItsFile) {
 }
 
 // ---- refusals: path, value, rule ----
-
-struct Case {
-  json sweep;
-  std::string message;
-};
 
 TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
   const std::vector<Case> cases = {
@@ -224,7 +287,8 @@ TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
        "/convergence/maxstrain: unknown key (did you mean \"max_strain\"?)"},
       {with(kMinimal, "/grid/mu", json::array({0})), "/grid/mu: unknown key (did you mean \"mu_p\"?)"},
       {with(kMinimal, "/zzzzzz", 1),
-       "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure, warm_start)"},
+       "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure, "
+       "warm_start, overrides)"},
       {with(kMinimal, "/system/grains", "500"), "/system/grains: \"500\" must be a number, not a string"},
       {with(kMinimal, "/system/grains", 2.5), "/system/grains: 2.5 must be an integer"},
       {with(kMinimal, "/system/grains", -3), "/system/grains: -3 must be >= 1"},
