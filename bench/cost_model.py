@@ -4,6 +4,7 @@
   bench/cost_model.py calibrate [--out docs/perf/data/cost_calibration.json]
   bench/cost_model.py validate --db /tmp/v.db --sweep SWEEP.json [--out docs/perf/data/cost_validation.json]
   bench/cost_model.py check SWEEP.json [SWEEP.json ...] [--out docs/perf/data/cost_check.json]
+  bench/cost_model.py speed
 
 calibrate: runs a calibration set (seed 2, S 100/1000/10000 x I 0.1/0.01 x mu_p 0/0.4, N = 400,
 H = 20, 1 + 2..5 strain, the Gamma-dot p.d.f. on) with `granular simulate --json`, one at a time,
@@ -24,6 +25,10 @@ wall seconds (the store's started/finished clock: on a loaded machine, say how l
 check: for every run of the sweeps, `granular plan --json` predicts the strain, particle-steps
 and core-seconds; each run is then simulated alone (its own packing, as `estimate_run`) and
 the measured CPU seconds, strain and steps are set against the prediction, per run and in total.
+speed: this machine's rate on the calibration scene now over the model's (both kernels): run it
+before and after a measured campaign and pass the mean to `validate --machine-speed`, so that a
+wall time on a host running 3x slower than the idle core the model was calibrated on is set
+against the model at that speed (the host's speed changes from day to day).
 CPU seconds, not wall: the machine is shared (and its two cores are one physical core, so load
 on one slows the other even in CPU time: say so when quoting).
 """
@@ -269,12 +274,27 @@ def validate(args):
               f"(steady from {c['measuring_start_strain']:5.2f}; predicted {c['predicted_strain']:5.2f}, {c['slowest']}) "
               f"particle-steps ratio {c['steps_ratio']:.2f}, wall {c['wall']:7.1f} s (predicted {c['predicted_core_seconds']:6.1f}, "
               f"ratio {c['wall_ratio']:.2f})")
+    walls = sorted(c["wall_ratio"] for c in compared)
+    if walls:
+        line = (f"wall: predicted core-seconds / measured wall over {len(walls)} runs: median "
+                f"{statistics.median(walls):.2f}, range {walls[0]:.2f}..{walls[-1]:.2f}, within 30 % in "
+                f"{sum(0.7 <= x <= 1.3 for x in walls)}")
+        if args.machine_speed:
+            at_speed = sorted(x / args.machine_speed for x in walls)
+            for c in compared:
+                c["wall_ratio_at_machine_speed"] = c["wall_ratio"] / args.machine_speed
+            line += (f"; at the measured machine speed {args.machine_speed:.2f}: median "
+                     f"{statistics.median(at_speed):.2f}, range {at_speed[0]:.2f}..{at_speed[-1]:.2f}, within 30 % "
+                     f"in {sum(0.7 <= x <= 1.3 for x in at_speed)}")
+        print(line)
     ratios = sorted(c["steps_ratio"] for c in compared)
     if ratios:
         within = sum(0.7 <= x <= 1.3 for x in ratios)
         print(f"particle-steps predicted/measured over {len(ratios)} runs: median {statistics.median(ratios):.2f}, "
               f"range {ratios[0]:.2f}..{ratios[-1]:.2f}, within 30 % in {within}")
-    save(args.out, dict(command=f"bench/cost_model.py validate --db {args.db} --sweep {args.sweep}",
+    save(args.out, dict(command=f"bench/cost_model.py validate --db {args.db} --sweep {args.sweep}"
+                        + (f" --machine-speed {args.machine_speed}" if args.machine_speed else ""),
+                        machine_speed=args.machine_speed,
                         date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), fit=fit, points=points,
                         steady_strains=steady, never_steady=never, compared=compared))
 
@@ -311,6 +331,19 @@ def check(args):
                         date=time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), runs=checked))
 
 
+def speed(args):
+    out = subprocess.run([peers.GRANULAR, "plan", os.path.join(RESULTS, "..", "..", "sweeps", "examples", "demo.json"),
+                          "--json"], capture_output=True, text=True, check=True)
+    calibration = json.loads(out.stdout)["calibration"]
+    factors = []
+    for mu_p, key in ((0.0, "frictionless_rate"), (0.4, "frictional_rate")):
+        rate = peers.reference_rate(mu_p)
+        factors.append(rate / calibration[key])
+        print(f"mu_p {mu_p:g}: {rate:.3g} particle-steps per CPU second, the model's {calibration[key]:.3g}: "
+              f"speed {factors[-1]:.2f}")
+    print(f"machine speed {sum(factors) / len(factors):.2f} (load average {os.getloadavg()[0]:.1f})")
+
+
 def save(path, data):
     os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
     with open(path, "w") as f:
@@ -327,11 +360,16 @@ def main():
     v.add_argument("--db", required=True)
     v.add_argument("--sweep", required=True)
     v.add_argument("--out", default="bench/out/cost_validation.json")
+    v.add_argument("--machine-speed", type=float, default=None,
+                   help="this machine's rate over the model's while the campaign ran (`speed`): wall "
+                        "ratios are also given at that speed")
+    m = sub.add_parser("speed", help="this machine's particle-steps per CPU second on the calibration "
+                                     "scene now, over the model's rate")
     k = sub.add_parser("check")
     k.add_argument("sweeps", nargs="+")
     k.add_argument("--out", default="bench/out/cost_check.json")
     args = parser.parse_args()
-    {"calibrate": calibrate, "validate": validate, "check": check}[args.command](args)
+    {"calibrate": calibrate, "validate": validate, "check": check, "speed": speed}[args.command](args)
 
 
 if __name__ == "__main__":

@@ -116,3 +116,15 @@ def ours_simulate(arguments, timeout=3600):
     if result.returncode not in (0, 1):
         raise RuntimeError(f"granular simulate failed ({' '.join(command)}): {result.stderr[-2000:]}")
     return json.loads(result.stdout), seconds, cpu
+
+
+def reference_rate(mu_p):
+    """The cost model's calibration scene (S 1000, I 0.01, N 2000, H 50, dt t_c/50, 20000 shear
+    steps, as bench/lammps_side_by_side.py): this machine's particle-steps per CPU second now, to
+    set a measured time against a model calibrated on an idle core (sweeps/cost.hpp's rates)."""
+    strain = 20000 * 0.01 * time_step(1000)
+    result, _, _ = ours_simulate(["--S", 1000, "--I", 0.01, "--mu-p", mu_p, "--grains", 2000, "--height", 50,
+                                  "--transient-strain", strain / 2, "--max-transient-strain", 0,
+                                  "--min-strain", strain / 4, "--max-strain", strain, "--rel-tol", 0,
+                                  "--sample-strain", strain / 40])
+    return result["particle_steps_per_second"]

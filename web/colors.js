@@ -44,6 +44,6 @@ export const CROSSOVER_STYLE = {
   isostatic: { label: "isostatic δZ = 0", colour: "#2e9b3e", symbol: "triangle-up" },
   dEk_eq_dEp: { label: "δE_k = δE_p", colour: "#d9a400", symbol: "circle" },
   dEp_eq_dEg: { label: "δE_p = δE_g", colour: "#8a3ab9", symbol: "diamond" },
-  gamma_tails: { label: "Γ̇ tails vanish (δΓ̇ = γ̇)", colour: "#2a6fdb", symbol: "square" },
+  gamma_tails: { label: "Γ̇ tails end (weight beyond 3σ = 2× Gaussian)", colour: "#2a6fdb", symbol: "square" },
   mu_eq_2muc: { label: "μ = 2μc", colour: "#d62728", symbol: "diamond-tall" },
 };
