@@ -149,18 +149,22 @@ def main():
         else:
             row["measured_core_seconds"] = preparation_seconds + \
                 predicted["strain"] * predicted["steps_per_strain"] * grains / shear_rate
-        row["ratio"] = predicted_seconds / row["measured_core_seconds"]
+        # a run that ended at a bound (overlap_bound, unstable) before its strain measures no
+        # cost the model could be set against
+        ended_early = full and result["status"] not in ("converged", "unconverged")
+        row["ratio"] = None if ended_early else predicted_seconds / row["measured_core_seconds"]
         out.append(row)
         print(f"  {result['status']}, strain {result['strain']:.4g} (predicted {predicted['strain']:.4g}), dt "
               f"{result['dt']:.4g} (predicted {predicted['dt']:.4g}), {shear_rate:.3g} particle-steps/cpu-s "
               f"(model {rate:.3g}), preparation {preparation_seconds:.1f} s, cpu {cpu:.1f} s, wall {wall:.1f} s; "
               f"{'measured' if full else 'extrapolated'} {row['measured_core_seconds'] / 3600:.4g} core-h against "
-              f"predicted {predicted_seconds / 3600:.4g} (ratio {row['ratio']:.2f})", flush=True)
+              f"predicted {predicted_seconds / 3600:.4g}" +
+              (f" (ratio {row['ratio']:.2f})" if row["ratio"] else f": ended at {result['status']}, no ratio"), flush=True)
     references.append(peers.reference_rate(args.mu_p))
     speed = sum(references) / len(references) / rate
     print(f"reference scene before and after: {references[0]:.3g}, {references[1]:.3g} particle-steps/cpu-s: this "
           f"machine runs at {speed:.2f} of the model's rate now", flush=True)
-    for row in out:
+    for row in [r for r in out if r["ratio"]]:
         row["ratio_at_todays_speed"] = row["ratio"] / speed
         print(f"S {row['S']:g} I {row['I']:g}: predicted / measured core-seconds {row['ratio']:.2f}, "
               f"at the machine's speed of today {row['ratio_at_todays_speed']:.2f}")
