@@ -247,8 +247,10 @@ def validate(args):
     by_I = {}
     for r in automatic:
         by_I.setdefault(r["I_target"], [0, 0])[0 if r["measuring_start_strain"] > 0 else 1] += 1
-    print(f"steady-state test passed in {len(steady)} of {len(automatic)} runs, at strain "
-          f"{' '.join(f'{x:.2f}' for x in steady)}: median {statistics.median(steady):.2f}")
+    if automatic:  # a campaign with a fixed transient (the demo) has none
+        print(f"steady-state test passed in {len(steady)} of {len(automatic)} runs, at strain "
+              f"{' '.join(f'{x:.2f}' for x in steady)}"
+              + (f": median {statistics.median(steady):.2f}" if steady else ""))
     print("  by I (steady, never steady):", {k: tuple(v) for k, v in sorted(by_I.items())})
     # the prediction of the model as built (run `granular plan` on the campaign's sweep)
     out = subprocess.run([peers.GRANULAR, "plan", args.sweep, "--json"], capture_output=True, text=True, check=True)
