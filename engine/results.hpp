@@ -67,6 +67,9 @@ struct RunResults {
   // and the mean over every sampled contact (compare with SystemParameters::overlap_limit).
   double overlap_max = NaN(), overlap_mean = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
+  // V over the nominal V0 = I_target H / sqrt(m/P): the product of the transient's rate
+  // corrections (1: none), so that a delivered I off the target can be traced to them.
+  double wall_speed_factor = 1;
   // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile.
   double slip = NaN();
   double wall_pressure_ratio = NaN();            // <P_wall>/P

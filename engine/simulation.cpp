@@ -619,6 +619,7 @@ struct Simulation::State {
     r.message = message;
     r.strain = strain;
     r.measuring_start_strain = measuring_start_strain;
+    r.wall_speed_factor = rate_correction;
     r.steps = shear_steps;
     r.preparation_steps = preparation_steps;
     r.dt = system.constants.dt;

@@ -53,6 +53,8 @@ const std::array kStatistics = {
     scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
     scalar("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom),
     scalar("slip_top", "", "velocity jump at the top wall / V", &R::slip_top),
+    scalar("wall_speed_factor", "", "V over I_target H sqrt(P/m): the transient's rate corrections (1: none)",
+           &R::wall_speed_factor),
     scalar("wall_pressure_ratio", "", "<P_wall>/P", &R::wall_pressure_ratio),
     scalar("overlap_max", "", "deepest sampled contact overlap / smaller radius", &R::overlap_max),
     scalar("overlap_mean", "", "mean sampled contact overlap / smaller radius", &R::overlap_mean),
