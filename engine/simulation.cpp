@@ -55,8 +55,12 @@ constexpr std::uint64_t kScanSteps = 64;
 // Bin width (in d) of the velocity profile u(y).
 constexpr double kProfileBin = 1.0;
 // The transient ends only when the window's measured I is within kRateTolerance of the target
-// (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target).
+// (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target). An offset
+// counts only when it is also kRateSignificance standard errors of the measured I: at
+// I = 0.003 a 2-strain window knows I to about 9 %, and a 2 % test on it corrected V after
+// noise (the paper scene delivered I 20 % off; docs/results/steady_state.md, section 6).
 constexpr double kRateTolerance = 0.02;
+constexpr double kRateSignificance = 3;
 constexpr std::uint64_t kMaxRateCorrections = 5;
 // The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
 // breathing, measured: see transient_wall_drag).
@@ -127,6 +131,13 @@ struct Simulation::State {
   std::vector<measure::NeighbourPair> neighbours;
   std::vector<double> rates, bulk_rates;
 
+  // Every per-sample series of the measuring window (checkpointed; cleared by restart_transient).
+  std::array<std::vector<double>*, 23> measured_samples() {
+    return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
+            &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
+            &backbone_fraction, &inertial_lower, &inertial_upper};
+  }
+
   template <class A>
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
@@ -140,9 +151,7 @@ struct Simulation::State {
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
     a(energy_at_window_start); a(energy_now);
-    for (auto* v : {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-                    &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
-                    &backbone_fraction, &inertial_lower, &inertial_upper})
+    for (auto* v : measured_samples())
       a(*v);
     a(mean_profile);
     a(series); a(gamma); a(prepared);
@@ -395,7 +404,8 @@ struct Simulation::State {
         {last(transient_mu_top), last(transient_mu_bot), last(transient_H), last(transient_phi),
          last(transient_slip_top), last(transient_slip_bottom), last(transient_I), last(transient_momentum), duration,
          load()});
-    if (verdict.steady && n > 0 && !correct_rate_if_off_target(mean_of_last(transient_I, n))) return begin_measuring();
+    if (verdict.steady && n > 0 && !correct_rate_if_off_target(statistics::block_average(last(transient_I))))
+      return begin_measuring();
     if (verdict.steady) verdict.reason = transient_verdict;
     transient_verdict = verdict.reason;
     if (last_chance) {
@@ -410,9 +420,11 @@ struct Simulation::State {
   // V rescaled by I/Ī, and the grains the matching affine increment, so that the flow stays
   // steady; the window starts again. At most kMaxRateCorrections times, each by a factor within
   // [0.8, 1.25]. Returns whether it corrected.
-  bool correct_rate_if_off_target(double measured_rate) {
-    if (std::abs(measured_rate / target_rate() - 1) <= kRateTolerance || rate_corrections >= kMaxRateCorrections)
+  bool correct_rate_if_off_target(const Estimate& measured) {
+    if (!statistics::rate_off_target(measured, target_rate(), kRateTolerance, kRateSignificance) ||
+        rate_corrections >= kMaxRateCorrections)
       return false;
+    const double measured_rate = measured.mean;
     const double factor = std::clamp(target_rate() / measured_rate, 0.8, 1.25);
     std::ostringstream out;
     out << "measured I " << measured_rate << " off the target " << target_rate() << ": V rescaled by " << factor;
@@ -425,6 +437,40 @@ struct Simulation::State {
     add_affine_flow(system.top.vx - old_speed);
     window_first = transient_H.size();
     return true;
+  }
+
+  // While measuring, the measured I gains the precision a transient window lacks at low I. Every
+  // window's worth of samples it is tested against the target; if it is off (rate_off_target), V
+  // is corrected as in the transient and the run goes back to it: the samples so far are
+  // dropped, and the steady-state tests must pass again before measuring restarts. Only while
+  // the transient has a window left before max_transient_strain. Returns whether it restarted.
+  bool restart_if_rate_off_target() {
+    const std::size_t window = window_samples();
+    const ConvergenceParameters& c = parameters.convergence;
+    if (c.max_transient_strain == 0 || inertial.size() % window != 0) return false;
+    const double window_strain = static_cast<double>(window) * parameters.measure.sample_strain;
+    if (strain + 2 * window_strain > c.max_transient_strain) return false;
+    if (!correct_rate_if_off_target(statistics::block_average(inertial))) return false;
+    restart_transient();
+    return true;
+  }
+
+  // Back to the transient from measuring: every measured sample and accumulator cleared, the
+  // wall brake on again. The series and the corrections made are kept.
+  void restart_transient() {
+    phase = Phase::transient;
+    system.top.drag = transient_wall_drag();
+    measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
+    for (auto* v : measured_samples())
+      v->clear();
+    overlap_deepest = overlap_sum = 0;
+    overlap_contacts = 0;
+    mean_profile = {};
+    gamma = {};
+    window_top_fy_sum = 0;
+    window_steps = 0;
+    wall_work = non_stored_work_sum = 0;
+    window_first = transient_H.size();
   }
 
   // ---- measurements at a sample step -----------------------------------------------------
@@ -494,6 +540,7 @@ struct Simulation::State {
     mu_bulk.push_back(sample_mu_bulk);
     phi.push_back(sample_phi);
     inertial.push_back(sample_rate);
+    if (restart_if_rate_off_target()) return;
     Z.push_back(counts.Z);
     // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
     if (std::isfinite(counts.Z_nr)) Z_nr.push_back(counts.Z_nr);

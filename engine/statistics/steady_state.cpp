@@ -1,6 +1,7 @@
 #include "engine/statistics/steady_state.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -103,6 +104,12 @@ SteadyVerdict check_steady_state(const TransientWindow& w) {
   verdict.reason = format("%s: mu_top - mu_bot = %.3g +- %.2g, no drift of H, phi, slip, I",
                           "steady", balance.mean, balance.error);
   return verdict;
+}
+
+bool rate_off_target(const Estimate& measured, double target, double tolerance, double significance) {
+  assert(target > 0 && tolerance >= 0 && significance >= 0);
+  const double offset = std::abs(measured.mean - target);
+  return offset > tolerance * target && std::isfinite(measured.error) && offset > significance * measured.error;
 }
 
 }  // namespace granular::engine::statistics

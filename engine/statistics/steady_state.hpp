@@ -4,6 +4,8 @@
 #include <span>
 #include <string>
 
+#include "engine/results.hpp"
+
 namespace granular::engine::statistics {
 
 // Two means agree when they differ by at most kSteadyAgreement combined standard errors (about
@@ -52,5 +54,11 @@ struct SteadyVerdict {
 //           spread is not a drift), slip: 0.01, I: 0.01 Ī.
 // Fewer than 8 samples is never steady.
 SteadyVerdict check_steady_state(const TransientWindow& window);
+
+// Whether a measured I is off its target: by more than `tolerance` relative to the target AND by
+// more than `significance` of its standard error. A noisy estimate is not off: at I = 0.003 a
+// 2-strain window knows I to about 9 %, and a 2 % test on it alone corrects V after noise. An
+// estimate without an error (NaN, too few samples) is never off.
+bool rate_off_target(const Estimate& measured, double target, double tolerance, double significance);
 
 }  // namespace granular::engine::statistics

@@ -2,9 +2,11 @@
 // different stresses or a drifting gap, φ, slip or I each fail, and the reason names the test.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "engine/statistics/block_average.hpp"
 #include "engine/statistics/steady_state.hpp"
 
 namespace granular::engine::statistics {
@@ -110,6 +112,35 @@ TEST(SteadyState, TooFewSamplesAreNeverSteady) {
        first(flow.slip_bottom), first(flow.I), first(flow.momentum), 0.5, 40});
   EXPECT_FALSE(v.steady);
   EXPECT_NE(v.reason.find("only 5 samples"), std::string::npos) << v.reason;
+}
+
+// The rate check corrects V only for an offset that is both beyond the 2 % tolerance and 3 of
+// its errors: the paper scene at I = 0.003 (docs/results/steady_state.md, section 6) had a 2-strain
+// window with a 9 % error of I, in which a 2 % test alone chases noise.
+TEST(RateOffTarget, AnOffsetCountsOnlyBeyondTheToleranceAndThreeOfItsErrors) {
+  const double target = 0.003;
+  // 20 % low: off when the error is 5 % (4 sigma), not when it is 9 % (2.2 sigma)
+  EXPECT_TRUE(rate_off_target({0.0024, 0.05 * 0.003}, target, 0.02, 3));
+  EXPECT_FALSE(rate_off_target({0.0024, 0.09 * 0.003}, target, 0.02, 3));
+  // 1.5 % off with a tiny error: within the tolerance
+  EXPECT_FALSE(rate_off_target({0.003045, 1e-7}, target, 0.02, 3));
+  EXPECT_TRUE(rate_off_target({0.00307, 1e-7}, target, 0.02, 3));  // 2.3 %
+  // high as well as low; no error yet is never off
+  EXPECT_TRUE(rate_off_target({0.0036, 0.0001}, target, 0.02, 3));
+  EXPECT_FALSE(rate_off_target({0.0036, std::numeric_limits<double>::quiet_NaN()}, target, 0.02, 3));
+}
+
+// A series 20 % below the target whose noise gives a 200-sample (2-strain) window the 9 % error
+// the paper scene's had at I = 0.003 (white noise of 1.27 I per sample standing for the run's
+// correlated noise): the window cannot call it off; 2000 samples (20 strain) can.
+TEST(RateOffTarget, AWindowTooShortToKnowIIsNotOffAndALongerOneIs) {
+  const double target = 0.003;
+  const auto short_window = series(200, 0.0024, 1.27 * target, 0, 7);
+  const auto long_window = series(2000, 0.0024, 1.27 * target, 0, 7);
+  const Estimate short_estimate = block_average(short_window), long_estimate = block_average(long_window);
+  EXPECT_GT(short_estimate.error / target, 0.07) << short_estimate.error;
+  EXPECT_FALSE(rate_off_target(short_estimate, target, 0.02, 3));
+  EXPECT_TRUE(rate_off_target(long_estimate, target, 0.02, 3));
 }
 
 }  // namespace
