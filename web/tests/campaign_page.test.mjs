@@ -112,8 +112,11 @@ async function followCampaign(context, id) {
   check(idle.length >= 1 && idle.length <= polls, `campaign ${id}: an idle poll is one request`,
     `${idle.length} requests in ${idleMs} ms (≤ ${polls} polls)`);
   // One request per poll: consecutive idle requests are a poll period apart, never two in one.
+  // Two requests of one poll come milliseconds apart; a poll delayed by a loaded machine is
+  // followed by a shorter gap to the next one on schedule (2581 then 1451 ms seen in CI beside
+  // two simulations), so the bound is half a period.
   const gaps = idle.slice(1).map((r, k) => r.at - idle[k].at);
-  check(gaps.every((gap) => gap >= POLL_MS * 0.75), `campaign ${id}: each idle poll makes a single request`,
+  check(gaps.every((gap) => gap >= POLL_MS * 0.5), `campaign ${id}: each idle poll makes a single request`,
     `gaps ${gaps.join(", ")} ms`);
   check(idle.every((r) => r.url === campaignUrl && r.status === 304 && r.bytes === 0),
     `campaign ${id}: every idle request is the campaign's 304 without a body`,
