@@ -456,7 +456,8 @@ struct Simulation::State {
   }
 
   // Back to the transient from measuring: every measured sample and accumulator cleared, the
-  // wall brake on again. The series and the corrections made are kept.
+  // wall brake on again. The series and the corrections made are kept. The window's wall load,
+  // energy sums and mean profile only grow while measuring, and begin_measuring() zeroes them.
   void restart_transient() {
     phase = Phase::transient;
     system.top.drag = transient_wall_drag();
@@ -465,11 +466,7 @@ struct Simulation::State {
       v->clear();
     overlap_deepest = overlap_sum = 0;
     overlap_contacts = 0;
-    mean_profile = {};
     gamma = {};
-    window_top_fy_sum = 0;
-    window_steps = 0;
-    wall_work = non_stored_work_sum = 0;
     window_first = transient_H.size();
   }
 

@@ -236,6 +236,9 @@ double& axis_value(engine::StatePoint& point, const std::string& axis) {
   if (axis == "I") return point.inertial_number;
   return point.friction;
 }
+double axis_value(const engine::StatePoint& point, const std::string& axis) {
+  return axis == "S" ? point.stiffness : axis == "I" ? point.inertial_number : point.friction;
+}
 
 // The values of one grid axis, each with the JSON path it came from (a generated value points
 // at its axis).
@@ -312,6 +315,24 @@ struct SourcedRun {
   Sources sources;  // "S" -> {"/grid/S/1", "-5"}, ...
 };
 
+// The keys a section accepts: its fields'.
+std::vector<std::string> field_keys(const SweepSection& section) {
+  std::vector<std::string> keys;
+  for (const auto& field : section.fields) keys.push_back(field.key);
+  return keys;
+}
+
+// Reads the values `given` at `section_path` (keys already checked) into `run`, each value's
+// source becoming its path: the sweep's own sections and each override's.
+void read_section(const std::string& section_path, const json& given, const SweepSection& section,
+                  engine::RunParameters& run, Sources& sources) {
+  for (const auto& field : section.fields) {
+    if (!given.contains(field.key)) continue;
+    field.read(child(section_path, field.key), given[field.key], run);
+    sources[field.key] = {child(section_path, field.key), shown(given[field.key])};
+  }
+}
+
 // Section paths a ParameterError field maps to when the run's own map does not have it.
 std::string section_path_of(const std::string& field) {
   for (const auto& section : sections())
@@ -355,10 +376,8 @@ bool matches(const AxisCondition& condition, double value) {
 }
 
 bool applies_to(const Override& entry, const engine::StatePoint& point) {
-  for (const auto& condition : entry.where) {
-    engine::StatePoint copy = point;
-    if (!matches(condition, axis_value(copy, condition.axis))) return false;
-  }
+  for (const auto& condition : entry.where)
+    if (!matches(condition, axis_value(point, condition.axis))) return false;
   return true;
 }
 
@@ -389,9 +408,7 @@ Override read_override(const std::string& path, const json& given) {
   bool sets_something = false;
   for (const auto& section : sections()) {
     if (!given.contains(section.key)) continue;
-    std::vector<std::string> field_keys;
-    for (const auto& field : section.fields) field_keys.push_back(field.key);
-    require_object(child(path, section.key), given[section.key], field_keys);
+    require_object(child(path, section.key), given[section.key], field_keys(section));
     entry.sections[section.key] = given[section.key];
     sets_something = sets_something || !given[section.key].empty();
   }
@@ -403,14 +420,8 @@ Override read_override(const std::string& path, const json& given) {
 // Sets an override's values on one run, each value's source becoming the override's path.
 void apply_override(const Override& entry, SourcedRun& run) {
   for (const auto& section : sections()) {
-    if (!entry.sections.contains(section.key)) continue;
-    const std::string section_path = child(entry.path, section.key);
-    const json& given = entry.sections[section.key];
-    for (const auto& field : section.fields) {
-      if (!given.contains(field.key)) continue;
-      field.read(child(section_path, field.key), given[field.key], run.parameters);
-      run.sources[field.key] = {child(section_path, field.key), shown(given[field.key])};
-    }
+    if (entry.sections.contains(section.key))
+      read_section(child(entry.path, section.key), entry.sections[section.key], section, run.parameters, run.sources);
   }
 }
 
@@ -485,17 +496,10 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   engine::RunParameters base = default_sweep_run();
   Sources base_sources;
   for (const auto& section : sections()) {
-    std::vector<std::string> keys;
-    for (const auto& field : section.fields) keys.push_back(field.key);
     const std::string section_path = "/" + section.key;
     if (root.contains(section.key)) {
-      const json& given = root[section.key];
-      require_object(section_path, given, keys);
-      for (const auto& field : section.fields) {
-        if (!given.contains(field.key)) continue;
-        field.read(child(section_path, field.key), given[field.key], base);
-        base_sources[field.key] = {child(section_path, field.key), shown(given[field.key])};
-      }
+      require_object(section_path, root[section.key], field_keys(section));
+      read_section(section_path, root[section.key], section, base, base_sources);
     }
     json filled = json::object();
     for (const auto& field : section.fields) filled[field.key] = field.write(base);
