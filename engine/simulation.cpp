@@ -378,12 +378,25 @@ struct Simulation::State {
   }
 
   // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the samples since the last
-  // correction of c (at most one window).
+  // correction of c (at most one window). The grains get the affine increment of every change of
+  // V: without it a dilating layer (H grows by ~8 % at I = 0.2) leaves the grains' momentum behind
+  // the faster wall, and the walls' imbalance pays that deficit back only over tens of strain,
+  // which showed as a top wall slipping 3-8 x more than the bottom one (the asymmetry moved to
+  // the bottom wall when the bottom was the moving one: docs/results/steady_state.md, section 8).
   void adapt_wall_velocity() {
     const std::size_t since = transient_H.size() - window_first;
     const std::size_t n = std::min(window_samples(), (since + 1) / 2);
     if (n == 0) return;
-    system.top.vx = rate_correction * target_rate() * mean_of_last(transient_H, n);
+    change_wall_speed(rate_correction * target_rate() * mean_of_last(transient_H, n));
+  }
+
+  // V → V' for the top wall and its grains, and u(y) += (V' − V)(y − y_bottom)/H for the free
+  // grains, so that the grains' momentum keeps up with the walls.
+  void change_wall_speed(double speed) {
+    const double old_speed = system.top.vx;
+    system.top.vx = speed;
+    place_wall_grains(system);
+    add_affine_flow(speed - old_speed);
   }
 
   // Measuring starts after transient_strain once the last window is steady and the bulk shears at
@@ -431,10 +444,7 @@ struct Simulation::State {
     transient_verdict = out.str();
     ++rate_corrections;
     rate_correction *= factor;
-    const double old_speed = system.top.vx;
-    system.top.vx *= factor;
-    place_wall_grains(system);
-    add_affine_flow(system.top.vx - old_speed);
+    change_wall_speed(system.top.vx * factor);
     window_first = transient_H.size();
     return true;
   }

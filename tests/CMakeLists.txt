@@ -26,6 +26,7 @@ function(granular_test_suite folder libs)
 endfunction()
 
 granular_test_suite(engine granular_engine
+  cell_builder_test.cpp
   checkpoint_test.cpp
   contact_law_test.cpp
   cost_test.cpp

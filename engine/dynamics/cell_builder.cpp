@@ -16,21 +16,28 @@ struct WallRow {
   std::vector<double> x, diameter;
 };
 
-// Polydisperse wall grains on one centre line, separated by random gaps smaller than the
-// smallest free grain, so free grains nest between them but cannot pass. The gaps are scaled
-// to close the periodic row exactly.
+// Polydisperse wall grains on one centre line, separated by random gaps of at most half the
+// smallest free grain, so free grains nest between them but cannot pass: squeezing a grain of
+// diameter d through a gap g takes an overlap (d − g)/2 ≥ d/4 = half its radius with each wall
+// grain, the default validity bound (overlap_bound ends the run first). The row takes grains
+// until it reaches the width, and the gaps are then shrunk (never widened) to close it exactly:
+// widening them, as engine ≤ 7 did, let gaps reach 0.56 d, and at S = 20 a grain passed through.
 WallRow rough_wall(double width, double polydispersity, Random& random) {
   const double smallest = 1.0 - polydispersity;
   const double widest_gap = 0.5 * smallest;
   std::vector<double> diameter, gap;
   double length = 0;
-  for (;;) {
+  while (length < width || diameter.size() < 2) {
     const double d = random.uniform(1.0 - polydispersity, 1.0 + polydispersity);
     const double g = random.uniform(0.0, widest_gap);
-    if (length + d + g > width && diameter.size() >= 2) break;
     diameter.push_back(d);
     gap.push_back(g);
     length += d + g;
+  }
+  // A row too narrow to hold its last grain even without gaps drops it (cells a few d wide).
+  if (std::accumulate(diameter.begin(), diameter.end(), 0.0) > width && diameter.size() > 2) {
+    diameter.pop_back();
+    gap.pop_back();
   }
   const double total_diameter = std::accumulate(diameter.begin(), diameter.end(), 0.0);
   const double total_gap = std::accumulate(gap.begin(), gap.end(), 0.0);

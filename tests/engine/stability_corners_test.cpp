@@ -72,9 +72,15 @@ TEST_P(StabilityCorner, RunsStablyOrStopsAtTheOverlapBoundWithAMessage) {
 INSTANTIATE_TEST_SUITE_P(
     Corners, StabilityCorner,
     ::testing::Values(
-        // S = 10 at I = 0.1 overlaps past the linear law's validity bound (0.5 r) within 0.2 strain.
-        Corner{"very_soft_S10", [](RunParameters& p) { p.point.stiffness = 10; }, RunStatus::overlap_bound,
-               "validity bound overlap_limit 0.5"},
+        // S = 10 at I = 0.1 overlaps past the linear law's validity bound (0.5 r): this cell at
+        // strain 0.50 (engine 8's tighter wall rows; seeds 2-6 cross at 0-0.34 strain, or, seed
+        // 4, not within 2), so the corner runs up to 2 strain.
+        Corner{"very_soft_S10",
+               [](RunParameters& p) {
+                 p.point.stiffness = 10;
+                 p.convergence.max_strain = 2;
+               },
+               RunStatus::overlap_bound, "validity bound overlap_limit 0.5"},
         Corner{"stiff_S1e4",
                [](RunParameters& p) {
                  p.point.stiffness = 1e4;

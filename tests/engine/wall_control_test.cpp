@@ -71,5 +71,41 @@ TEST(SlowWallControl, WallWorkEqualsDissipationPlusStoredEnergyWithinOnePercent)
   }
 }
 
+
+// The grains keep up with every change of V. During the transient V follows the dilating gap
+// (V = I ⟨H⟩; H grows ~8 % at I = 0.2). Engine ≤ 7 changed V alone, and the grains' momentum,
+// left behind the faster top wall, was paid back by the walls' imbalance over tens of strain:
+// over this window the top wall slipped 0.058 and the bottom one 0.020 (mean of seeds 1-3), and
+// μ_top − μ_bot was +0.018. The asymmetry moved to the bottom wall when the bottom wall was the
+// moving one (docs/results/steady_state.md, section 8), so it was the lagging momentum, not the
+// pressure-controlled wall. N 500, H 25, S 1000, μp 0, I 0.2, a fixed 5-strain transient, 25
+// measured strain.
+TEST(SlowWallControl, TheMovingWallSlipsNoMoreThanTheFixedOneOnceTheLayerHasDilated) {
+  double asymmetry = 0, imbalance = 0;
+  const int seeds = 3;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    RunParameters p;
+    p.point.stiffness = 1000;
+    p.point.inertial_number = 0.2;
+    p.point.friction = 0;
+    p.system.grains = 500;
+    p.system.height = 25;
+    p.system.seed = static_cast<std::uint64_t>(seed);
+    p.convergence.transient_strain = 5;
+    p.convergence.max_transient_strain = 0;
+    p.convergence.max_strain = 30;
+    p.convergence.rel_tol = 0;
+    p.measure.gamma_pdf = false;
+    Simulation simulation(p);
+    run_to_end(simulation);
+    const RunResults r = simulation.results();
+    asymmetry += (r.slip_top - r.slip_bottom) / seeds;
+    imbalance += r.wall_imbalance / seeds;
+  }
+  // Seed to seed the asymmetry scatters by ~0.015 and the imbalance by ~0.01.
+  EXPECT_LT(std::abs(asymmetry), 0.02) << "slip_top - slip_bottom";
+  EXPECT_LT(std::abs(imbalance), 0.01) << "mu_top - mu_bot";
+}
+
 }  // namespace
 }  // namespace granular::engine
