@@ -16,20 +16,23 @@ struct WallRow {
   std::vector<double> x, diameter;
 };
 
-// Polydisperse wall grains on one centre line, separated by random gaps of at most half the
-// smallest free grain, so free grains nest between them but cannot pass: squeezing a grain of
-// diameter d through a gap g takes an overlap (d − g)/2 ≥ d/4 = half its radius with each wall
-// grain, the default validity bound (overlap_bound ends the run first). The row takes grains
-// until it reaches the width, and the gaps are then shrunk (never widened) to close it exactly:
-// widening them, as engine ≤ 7 did, let gaps reach 0.56 d, and at S = 20 a grain passed through.
+// Polydisperse wall grains on one centre line, separated by random gaps between a quarter and a
+// half of the smallest free grain, so free grains nest between them but cannot pass: squeezing a
+// grain of diameter d through a gap g takes an overlap (d − g)/2 ≥ d/4 = half its radius with
+// each wall grain, the default validity bound (overlap_bound ends the run first). The row takes
+// grains until it reaches the width, and the gaps are then shrunk (never widened) to close it
+// exactly. Engine ≤ 7 drew gaps in [0, d_min/2] and widened them to close the row, up to 0.56 d,
+// and at S = 20 a grain passed through; the same draw shrunk instead made the walls smoother
+// and, in a 20-d cell, slip 0.07-0.10 at I 0.03-0.1 (against 0.03-0.05 with these gaps:
+// docs/results/steady_state.md, section 8).
 WallRow rough_wall(double width, double polydispersity, Random& random) {
   const double smallest = 1.0 - polydispersity;
-  const double widest_gap = 0.5 * smallest;
+  const double widest_gap = 0.5 * smallest, narrowest_gap = 0.25 * smallest;
   std::vector<double> diameter, gap;
   double length = 0;
   while (length < width || diameter.size() < 2) {
     const double d = random.uniform(1.0 - polydispersity, 1.0 + polydispersity);
-    const double g = random.uniform(0.0, widest_gap);
+    const double g = random.uniform(narrowest_gap, widest_gap);
     diameter.push_back(d);
     gap.push_back(g);
     length += d + g;

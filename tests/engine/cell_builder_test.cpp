@@ -66,22 +66,27 @@ TEST(WallRows, NoGapIsWiderThanHalfTheSmallestGrainAndEachRowClosesTheCell) {
   }
 }
 
-// The rows are rough: their gaps spread over [0, d_min/2] rather than all closing up.
-TEST(WallRows, GapsSpreadOverTheirRange) {
-  RunParameters p;
-  p.system.grains = 2000;
-  p.system.height = 50;
-  Random random(p.system.seed);
-  const System s = build_cell(p, random);
-  const std::vector<double> gaps = surface_gaps(wall_row(s, s.grains(), s.constants.bottom_grains), s.constants.width);
-  const double widest = 0.5 * (1.0 - p.system.polydispersity);
-  double mean = 0;
-  for (double g : gaps) mean += g;
-  mean /= static_cast<double>(gaps.size());
-  // Uniform on [0, widest], then shrunk by at most one grain's share of the row: mean ≈ widest/2.
-  EXPECT_GT(mean, 0.35 * widest);
-  EXPECT_LT(mean, 0.55 * widest);
-  EXPECT_GT(*std::max_element(gaps.begin(), gaps.end()), 0.8 * widest);
+// The rows are rough: their gaps, drawn in [d_min/4, d_min/2] and shrunk by at most one grain's
+// share of the row, stay spread over most of that range rather than closing up.
+TEST(WallRows, GapsStayBetweenAQuarterAndAHalfOfTheSmallestGrainOnAverage) {
+  for (int grains : {500, 2000}) {
+    RunParameters p;
+    p.system.grains = grains;
+    p.system.height = grains == 500 ? 25 : 50;
+    Random random(p.system.seed);
+    const System s = build_cell(p, random);
+    const std::vector<double> gaps =
+        surface_gaps(wall_row(s, s.grains(), s.constants.bottom_grains), s.constants.width);
+    const double widest = 0.5 * (1.0 - p.system.polydispersity);
+    double mean = 0;
+    for (double g : gaps) mean += g;
+    mean /= static_cast<double>(gaps.size());
+    // Uniform on [widest/2, widest] has mean 0.75 widest; the shrink to close the row takes off
+    // at most (d + g)/Σg of it, under 30 % in a 20-d row.
+    EXPECT_GT(mean, 0.5 * widest) << "N " << grains;
+    EXPECT_LT(mean, 0.76 * widest) << "N " << grains;
+    EXPECT_GT(*std::min_element(gaps.begin(), gaps.end()), 0.3 * widest) << "N " << grains;
+  }
 }
 
 }  // namespace
