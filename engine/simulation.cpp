@@ -117,6 +117,9 @@ struct Simulation::State {
   std::vector<double> inertial_lower, inertial_upper;
   // Overlaps of the window's sampled contacts (in radii of the smaller grain): deepest, sum, count.
   double overlap_deepest = 0, overlap_sum = 0;
+  // Steps of the shear transient with a contact past overlap_limit, and the strain of the first.
+  std::uint64_t transient_overlap_steps = 0;
+  double transient_overlap_strain = std::numeric_limits<double>::quiet_NaN();
   std::uint64_t overlap_contacts = 0;
   // u(y) averaged over the window's samples so far (docs/design.md: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
@@ -145,6 +148,7 @@ struct Simulation::State {
     a(strain); a(samples_taken); a(measuring_start_strain); a(transient_verdict); a(last_unconverged);
     a(rate_correction); a(rate_corrections); a(window_first);
     a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
+    a(transient_overlap_steps); a(transient_overlap_strain);
     for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
                     &transient_slip_bottom, &transient_I, &transient_momentum})
       a(*v);
@@ -241,8 +245,14 @@ struct Simulation::State {
       // Work of the top wall on the grains, at its full-step velocity (see energy_ledger.hpp).
       wall_work -= (system.top.force_x * system.top.vx + system.top.force_y * system.top.vy) * system.constants.dt;
     }
-    if (totals.worst_overlap_excess > 0)
-      return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
+    // The validity bound holds for the packing and for what is measured. The shear transient is
+    // discarded: a contact past the bound there (at S 20, I 0.06 from strain 1.95, under the
+    // transient's wall brake; the steady flow after it stays below 0.497 r) is noted in the
+    // message, not the end of the run.
+    if (totals.worst_overlap_excess > 0) {
+      if (phase != Phase::transient) return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
+      if (transient_overlap_steps++ == 0) transient_overlap_strain = strain;
+    }
     if (steps % kScanSteps == 0) {
       if (auto problem = find_instability(system, stability_context())) fail(*problem);
     }
@@ -667,10 +677,19 @@ struct Simulation::State {
   }
 
   // ---- results ---------------------------------------------------------------------------
+  std::string transient_overlap_note() const {
+    if (transient_overlap_steps == 0) return "";
+    std::ostringstream out;
+    out << "; the transient (discarded) went past the validity bound overlap_limit " << system.constants.overlap_limit
+        << " r on " << transient_overlap_steps << " steps from strain " << shortest(transient_overlap_strain);
+    return out.str();
+  }
+
+
   RunResults results() const {
     RunResults r;
     r.status = status;
-    r.message = message;
+    r.message = message + transient_overlap_note();
     r.strain = strain;
     r.measuring_start_strain = measuring_start_strain;
     r.wall_speed_factor = rate_correction;

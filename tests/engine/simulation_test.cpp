@@ -241,6 +241,34 @@ TEST(Simulation, TooSoftGrainsStopAtTheOverlapBoundWithAdvice) {
   for (const Sample& s : r.series) EXPECT_TRUE(std::isfinite(s.mu) && std::isfinite(s.H));
 }
 
+// The shear transient is discarded, so a contact past the validity bound there is noted, not
+// the end of the run; a crossing while measuring ends it. S 15: this cell's transient crosses
+// 0.5 r from strain 0.59 (95 steps, under the transient's wall brake), and its flow from strain 1
+// to 1.5 stays below 0.43 r.
+TEST(Simulation, ACrossingOfTheOverlapBoundInTheDiscardedTransientIsNotedAndTheRunGoesOn) {
+  RunParameters p = small_run();
+  p.point.stiffness = 15;
+  p.convergence.transient_strain = 1;
+  p.convergence.max_strain = 1.5;
+  p.convergence.rel_tol = 0;
+  Simulation simulation(p);
+  run_to_end(simulation);
+  const RunResults r = simulation.results();
+  EXPECT_EQ(r.status, RunStatus::unconverged) << r.message;
+  EXPECT_NE(r.message.find("the transient (discarded) went past the validity bound overlap_limit 0.5 r"),
+            std::string::npos)
+      << r.message;
+  EXPECT_LT(r.overlap_max, p.system.overlap_limit);
+
+  // A bound the measured flow does cross (its deepest contact is 0.43 r) still ends the run.
+  p.system.overlap_limit = 0.3;
+  Simulation crossing_while_measuring(p);
+  run_to_end(crossing_while_measuring);
+  const RunResults bounded = crossing_while_measuring.results();
+  EXPECT_EQ(bounded.status, RunStatus::overlap_bound) << bounded.message;
+  EXPECT_GE(bounded.measuring_start_strain, 1.0);
+}
+
 struct BadParameter {
   const char* field;
   void (*spoil)(RunParameters&);

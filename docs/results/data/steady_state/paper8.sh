@@ -14,5 +14,3 @@ done; done
 for pt in "20 0.06" "50 0.2" "20 0.1"; do set -- $pt
   "$G" simulate --S $1 --I $2 --mu-p 0 --json > paper8/S$1_I$2_mu0.json || true
 done
-# S 20, I 0.06 with the validity bound raised: does it run to the end in steady state?
-"$G" simulate --S 20 --I 0.06 --mu-p 0 --overlap-limit 0.75 --json > paper8/S20_I0.06_mu0_limit0.75.json
