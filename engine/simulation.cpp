@@ -117,10 +117,10 @@ struct Simulation::State {
   std::vector<double> inertial_lower, inertial_upper;
   // Overlaps of the window's sampled contacts (in radii of the smaller grain): deepest, sum, count.
   double overlap_deepest = 0, overlap_sum = 0;
+  std::uint64_t overlap_contacts = 0;
   // Steps of the shear transient with a contact past overlap_limit, and the strain of the first.
   std::uint64_t transient_overlap_steps = 0;
   double transient_overlap_strain = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t overlap_contacts = 0;
   // u(y) averaged over the window's samples so far (docs/design.md: δE_k and the kinetic stress take
   // velocities relative to the mean profile, not to each snapshot's own profile).
   measure::VelocityProfile mean_profile;
@@ -250,7 +250,8 @@ struct Simulation::State {
     // transient's wall brake; the steady flow after it stays below 0.497 r) is noted in the
     // message, not the end of the run.
     if (totals.worst_overlap_excess > 0) {
-      if (phase != Phase::transient) return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
+      if (phase != Phase::transient)
+        return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
       if (transient_overlap_steps++ == 0) transient_overlap_strain = strain;
     }
     if (steps % kScanSteps == 0) {
@@ -684,7 +685,6 @@ struct Simulation::State {
         << " r on " << transient_overlap_steps << " steps from strain " << shortest(transient_overlap_strain);
     return out.str();
   }
-
 
   RunResults results() const {
     RunResults r;

@@ -1,11 +1,13 @@
 // The cell's wall rows: rough, closed, and tight enough that no free grain passes between two
 // wall grains below the linear law's validity bound.
+#include "engine/dynamics/cell_builder.hpp"
+
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
-#include <gtest/gtest.h>
 #include <vector>
 
-#include "engine/dynamics/cell_builder.hpp"
 #include "engine/rng.hpp"
 
 namespace granular::engine {
@@ -18,7 +20,8 @@ struct WallGrain {
 // The surface gaps of a periodic row, x-sorted: x_{k+1} − x_k − r_k − r_{k+1}, the last one
 // across the periodic boundary.
 std::vector<double> surface_gaps(std::vector<WallGrain> row, double width) {
-  std::sort(row.begin(), row.end(), [](const WallGrain& a, const WallGrain& b) { return a.x < b.x; });
+  std::sort(row.begin(), row.end(),
+            [](const WallGrain& a, const WallGrain& b) { return a.x < b.x; });
   std::vector<double> gaps;
   for (std::size_t k = 0; k < row.size(); ++k) {
     const WallGrain& a = row[k];
@@ -31,7 +34,8 @@ std::vector<double> surface_gaps(std::vector<WallGrain> row, double width) {
 
 std::vector<WallGrain> wall_row(const System& s, int first, int count) {
   std::vector<WallGrain> row;
-  for (int body = first; body < first + count; ++body) row.push_back({s.bodies.x[body], s.bodies.radius[body]});
+  for (int body = first; body < first + count; ++body)
+    row.push_back({s.bodies.x[body], s.bodies.radius[body]});
   return row;
 }
 
@@ -55,7 +59,8 @@ TEST(WallRows, NoGapIsWiderThanHalfTheSmallestGrainAndEachRowClosesTheCell) {
         const std::vector<double> gaps = surface_gaps(row, width);
         double closed = 0;
         for (std::size_t k = 0; k < gaps.size(); ++k) {
-          EXPECT_GE(gaps[k], -1e-12) << "N " << grains << " seed " << seed << ": wall grains overlap";
+          EXPECT_GE(gaps[k], -1e-12)
+              << "N " << grains << " seed " << seed << ": wall grains overlap";
           EXPECT_LE(gaps[k], widest + 1e-12) << "N " << grains << " seed " << seed << " gap " << k;
           closed += gaps[k] + 2 * row[k].radius;
         }
