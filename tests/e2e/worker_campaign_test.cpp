@@ -132,12 +132,16 @@ TEST(SlowWorkerCampaign, SigtermCheckpointsReleasesAndTheRunContinuesElsewhere) 
 
 // One run far longer than the test (max_strain 500), on a remote worker: the dashboard sees its
 // strain and μ move and the worker's provenance; cancelling the campaign gives it back as
-// cancelled at the next heartbeat, so no run is left `running`.
+// cancelled at the next heartbeat, so no run is left `running`. A fixed transient
+// (max_transient_strain 0): with the steady-state tests this 150-grain cell (a 2-d bulk) may
+// never pass the φ drift test and end at strain 25 within seconds (engine 8, seed 5), before
+// the test cancels it.
 TEST(SlowWorkerCampaign, CancellingACampaignLeavesNoRunRunningOnARemoteWorker) {
   Workspace w;
   std::ofstream(w.sweep()) << R"({"name": "worker-test", "grid": {"S": [1000], "I": [0.1], "mu_p": [0.4]},
     "system": {"grains": 150, "height": 12, "seed": 5},
-    "convergence": {"transient_strain": 0.2, "min_strain": 0.2, "max_strain": 500, "rel_tol": 0}})";
+    "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.2, "max_strain": 500,
+                    "rel_tol": 0}})";
   Server server(w, 30);
   pid_t worker = start_worker(w, server, "worker");
   // Live progress: two heartbeats (every 2 s) with μ, the strain moving between them.
