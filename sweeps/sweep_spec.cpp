@@ -231,13 +231,12 @@ const std::vector<std::string> kAxes = {"S", "I", "mu_p"};
 const std::vector<std::string> kRootKeys = {"name",   "comment",     "priority", "grid",       "points",
                                             "system", "convergence", "measure",  "warm_start", "overrides"};
 
-double& axis_value(engine::StatePoint& point, const std::string& axis) {
+// The point's value on one axis: a reference, const for a const point.
+template <class Point>
+auto& axis_value(Point& point, const std::string& axis) {
   if (axis == "S") return point.stiffness;
   if (axis == "I") return point.inertial_number;
   return point.friction;
-}
-double axis_value(const engine::StatePoint& point, const std::string& axis) {
-  return axis == "S" ? point.stiffness : axis == "I" ? point.inertial_number : point.friction;
 }
 
 // The values of one grid axis, each with the JSON path it came from (a generated value points

@@ -37,12 +37,13 @@ WallRow rough_wall(double width, double polydispersity, Random& random) {
     gap.push_back(g);
     length += d + g;
   }
+  double total_diameter = std::accumulate(diameter.begin(), diameter.end(), 0.0);
   // A row too narrow to hold its last grain even without gaps drops it (cells a few d wide).
-  if (std::accumulate(diameter.begin(), diameter.end(), 0.0) > width && diameter.size() > 2) {
+  if (total_diameter > width && diameter.size() > 2) {
     diameter.pop_back();
     gap.pop_back();
+    total_diameter = std::accumulate(diameter.begin(), diameter.end(), 0.0);
   }
-  const double total_diameter = std::accumulate(diameter.begin(), diameter.end(), 0.0);
   const double total_gap = std::accumulate(gap.begin(), gap.end(), 0.0);
   const double leftover = std::max(0.0, width - total_diameter);
   WallRow row;

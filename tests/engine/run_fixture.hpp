@@ -33,6 +33,13 @@ inline void run_to_end(Simulation& simulation) {
   while (!simulation.done()) simulation.advance(1000);
 }
 
+// The results of a whole run, for tests that need nothing else of the simulation.
+inline RunResults results_of(const RunParameters& parameters) {
+  Simulation simulation(parameters);
+  run_to_end(simulation);
+  return simulation.results();
+}
+
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Every number of two results, compared bit for bit (NaN equals NaN of the same bits).

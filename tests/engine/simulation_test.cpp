@@ -10,6 +10,7 @@ namespace granular::engine {
 namespace {
 
 using testing::expect_identical;
+using testing::results_of;
 using testing::run_to_end;
 using testing::small_run;
 
@@ -251,9 +252,7 @@ TEST(Simulation, ACrossingOfTheOverlapBoundInTheDiscardedTransientIsNotedAndTheR
   p.convergence.transient_strain = 1;
   p.convergence.max_strain = 1.5;
   p.convergence.rel_tol = 0;
-  Simulation simulation(p);
-  run_to_end(simulation);
-  const RunResults r = simulation.results();
+  const RunResults r = results_of(p);
   EXPECT_EQ(r.status, RunStatus::unconverged) << r.message;
   EXPECT_NE(r.message.find("the transient (discarded) went past the validity bound overlap_limit 0.5 r"),
             std::string::npos)
@@ -262,9 +261,7 @@ TEST(Simulation, ACrossingOfTheOverlapBoundInTheDiscardedTransientIsNotedAndTheR
 
   // A bound the measured flow does cross (its deepest contact is 0.43 r) still ends the run.
   p.system.overlap_limit = 0.3;
-  Simulation crossing_while_measuring(p);
-  run_to_end(crossing_while_measuring);
-  const RunResults bounded = crossing_while_measuring.results();
+  const RunResults bounded = results_of(p);
   EXPECT_EQ(bounded.status, RunStatus::overlap_bound) << bounded.message;
   EXPECT_GE(bounded.measuring_start_strain, 1.0);
 }

@@ -9,6 +9,7 @@
 namespace granular::engine {
 namespace {
 
+using testing::results_of;
 using testing::run_to_end;
 using testing::small_run;
 
@@ -23,25 +24,31 @@ TEST(WallControl, PreparationEndsWithTheGapNearTheRequestedHeight) {
   EXPECT_GT(r.wall_mass, 0.0);
 }
 
-// A steady shear run of 200 grains at S = 1000, I = 0.03, the default dt.
-RunResults run_steady_shear(double friction) {
+// Shear at S = 1000 and the default dt with a fixed transient (max_transient_strain 0), run to
+// max_strain (rel_tol 0), without the Γ̇ p.d.f.
+RunParameters fixed_window_shear(double inertial_number, double friction, int grains, double height,
+                                 double transient_strain, double max_strain) {
   RunParameters p;
   p.point.stiffness = 1000;
-  p.point.inertial_number = 0.03;
+  p.point.inertial_number = inertial_number;
   p.point.friction = friction;
-  p.system.grains = 200;
-  p.system.height = 10;
-  p.system.bulk_margin = 2;
-  p.convergence.transient_strain = 1;
-  // A fixed transient: the test is about the wall's load and the energy ledger over a 3-strain
-  // window, which the steady-state tests might shorten or never open in a 200-grain cell.
+  p.system.grains = grains;
+  p.system.height = height;
+  p.convergence.transient_strain = transient_strain;
   p.convergence.max_transient_strain = 0;
-  p.convergence.max_strain = 4;
+  p.convergence.max_strain = max_strain;
   p.convergence.rel_tol = 0;
   p.measure.gamma_pdf = false;
-  Simulation simulation(p);
-  run_to_end(simulation);
-  return simulation.results();
+  return p;
+}
+
+// A steady shear run of 200 grains at S = 1000, I = 0.03. A fixed transient: the test is about
+// the wall's load and the energy ledger over a 3-strain window, which the steady-state tests
+// might shorten or never open in a 200-grain cell.
+RunResults run_steady_shear(double friction) {
+  RunParameters p = fixed_window_shear(0.03, friction, 200, 10, 1, 4);
+  p.system.bulk_margin = 2;
+  return results_of(p);
 }
 
 // Both slow tests look at the same two runs: computed once.
@@ -84,21 +91,9 @@ TEST(SlowWallControl, TheMovingWallSlipsNoMoreThanTheFixedOneOnceTheLayerHasDila
   double asymmetry = 0, imbalance = 0;
   const int seeds = 3;
   for (int seed = 1; seed <= seeds; ++seed) {
-    RunParameters p;
-    p.point.stiffness = 1000;
-    p.point.inertial_number = 0.2;
-    p.point.friction = 0;
-    p.system.grains = 500;
-    p.system.height = 25;
+    RunParameters p = fixed_window_shear(0.2, 0, 500, 25, 5, 30);
     p.system.seed = static_cast<std::uint64_t>(seed);
-    p.convergence.transient_strain = 5;
-    p.convergence.max_transient_strain = 0;
-    p.convergence.max_strain = 30;
-    p.convergence.rel_tol = 0;
-    p.measure.gamma_pdf = false;
-    Simulation simulation(p);
-    run_to_end(simulation);
-    const RunResults r = simulation.results();
+    const RunResults r = results_of(p);
     asymmetry += (r.slip_top - r.slip_bottom) / seeds;
     imbalance += r.wall_imbalance / seeds;
   }
