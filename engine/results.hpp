@@ -34,6 +34,8 @@ struct GammaHistogram {
 // One sample of the run's time series (taken every sample_strain).
 struct Sample {
   double strain = 0, mu = 0, mu_bulk = 0, phi = 0, Z = 0, H = 0, Ek = 0, Ep = 0;
+  double I = 0;  // the snapshot's measured bulk I
+  double V = 0;  // the top wall's speed, in d sqrt(P/m)
 };
 
 struct RunResults {
@@ -67,13 +69,14 @@ struct RunResults {
   // and the mean over every sampled contact (compare with SystemParameters::overlap_limit).
   double overlap_max = NaN(), overlap_mean = NaN();
   double slip_bottom = NaN(), slip_top = NaN();  // velocity jump at each wall / V
-  // V over the nominal V0 = I_target H / sqrt(m/P): the product of the transient's rate
-  // corrections (1: none), so that a delivered I off the target can be traced to them.
+  // The final V over the nominal V0 = I_target H / sqrt(m/P): the product of the transient's
+  // rate corrections and the measuring window's rate hold (1: none), so that the slip the
+  // walls took up can be traced.
   double wall_speed_factor = 1;
   // slip = slip_bottom + slip_top: γ̇_bulk H = V (1 − slip) for a linear bulk profile.
   double slip = NaN();
   double wall_pressure_ratio = NaN();            // <P_wall>/P
-  double energy_balance_residual = NaN();        // (W_walls − D − ΔE)/W_walls over the window
+  double energy_balance_residual = NaN();        // (W_walls + W_hold − D − ΔE)/W_walls over the window
   GammaHistogram gamma_pdf;
   std::vector<Sample> series;  // every sample after the start of shear
 

@@ -62,6 +62,15 @@ constexpr double kProfileBin = 1.0;
 constexpr double kRateTolerance = 0.02;
 constexpr double kRateSignificance = 3;
 constexpr std::uint64_t kMaxRateCorrections = 5;
+// While measuring, V is held on the target by an integral control: after every window of
+// samples V → V (I/Ī_window)^kRateHoldGain, the factor within [1/kRateHoldStep, kRateHoldStep].
+// The bulk's shear rate wanders at I ≤ 0.01 as the walls' slip comes and goes over tens of strain;
+// one correction from one 10-strain estimate overshot by 12 % at I = 0.003 (steady_state.md §9).
+// Integral control keeps the mean on target whatever the slip does: the window means' log-offsets
+// sum to ln(V_end/V_start)/gain, so their mean falls like 1/(gain n). A gain of ½ turns a window's
+// noise σ into a jitter of V of σ/√3.
+constexpr double kRateHoldGain = 0.5;
+constexpr double kRateHoldStep = 1.1;
 // The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
 // breathing, measured: see transient_wall_drag).
 constexpr double kTransientWallDamping = 1.0;
@@ -82,8 +91,8 @@ struct Simulation::State {
   std::uint64_t steps = 0, preparation_steps = 0, shear_steps = 0;
 
   // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the transient, the factor c
-  // corrected in steps for the slip at the walls (see end_transient_if_steady), and frozen when
-  // measuring starts.
+  // corrected in steps for the slip at the walls (see end_transient_if_steady); while measuring
+  // V is held on the target I by hold_rate_on_target.
   double strain = 0;
   std::uint64_t samples_taken = 0;
   double measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
@@ -106,6 +115,9 @@ struct Simulation::State {
   double window_top_fy_sum = 0;
   std::uint64_t window_steps = 0;
   double wall_work = 0, non_stored_work_sum = 0;
+  // Kinetic energy the rate hold's changes of V gave the grains and the wall (an external work
+  // like the walls', see hold_rate_on_target).
+  double speed_change_work = 0;
   double energy_at_window_start = 0, energy_now = 0;
 
   // Samples in the measuring window.
@@ -134,7 +146,7 @@ struct Simulation::State {
   std::vector<measure::NeighbourPair> neighbours;
   std::vector<double> rates, bulk_rates;
 
-  // Every per-sample series of the measuring window (checkpointed; cleared by restart_transient).
+  // Every per-sample series of the measuring window (checkpointed).
   std::array<std::vector<double>*, 23> measured_samples() {
     return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
             &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
@@ -154,7 +166,7 @@ struct Simulation::State {
       a(*v);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
-    a(energy_at_window_start); a(energy_now);
+    a(speed_change_work); a(energy_at_window_start); a(energy_now);
     for (auto* v : measured_samples())
       a(*v);
     a(mean_profile);
@@ -355,7 +367,7 @@ struct Simulation::State {
                     &transient_slip_bottom, &transient_I, &transient_momentum})
       *v = {};
     energy_at_window_start = energy_now = total_energy(normal_elastic_energy_now());
-    wall_work = non_stored_work_sum = 0;
+    wall_work = non_stored_work_sum = speed_change_work = 0;
     window_top_fy_sum = 0;
     mean_profile = {};
     window_steps = 0;
@@ -460,35 +472,21 @@ struct Simulation::State {
     return true;
   }
 
-  // While measuring, the measured I gains the precision a transient window lacks at low I. Every
-  // window's worth of samples it is tested against the target; if it is off (rate_off_target), V
-  // is corrected as in the transient and the run goes back to it: the samples so far are
-  // dropped, and the steady-state tests must pass again before measuring restarts. Only while
-  // the transient has a window left before max_transient_strain. Returns whether it restarted.
-  bool restart_if_rate_off_target() {
+  // While measuring, V is held on the target (see kRateHoldGain): after every window of samples
+  // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow
+  // goes on steady and the samples are kept. The kinetic energy this gives is booked as work.
+  // Off with the old protocol (max_transient_strain 0), like every transient test.
+  void hold_rate_on_target() {
     const std::size_t window = window_samples();
-    const ConvergenceParameters& c = parameters.convergence;
-    if (c.max_transient_strain == 0 || inertial.size() % window != 0) return false;
-    const double window_strain = static_cast<double>(window) * parameters.measure.sample_strain;
-    if (strain + 2 * window_strain > c.max_transient_strain) return false;
-    if (!correct_rate_if_off_target(statistics::block_average(inertial))) return false;
-    restart_transient();
-    return true;
-  }
-
-  // Back to the transient from measuring: every measured sample and accumulator cleared, the
-  // wall brake on again. The series and the corrections made are kept. The window's wall load,
-  // energy sums and mean profile only grow while measuring, and begin_measuring() zeroes them.
-  void restart_transient() {
-    phase = Phase::transient;
-    system.top.drag = transient_wall_drag();
-    measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
-    for (auto* v : measured_samples())
-      v->clear();
-    overlap_deepest = overlap_sum = 0;
-    overlap_contacts = 0;
-    gamma = {};
-    window_first = transient_H.size();
+    if (parameters.convergence.max_transient_strain == 0 || inertial.size() % window != 0) return;
+    const double window_rate = mean_of_last(inertial, window);
+    if (!(window_rate > 0)) return;
+    const double factor =
+        std::clamp(std::pow(target_rate() / window_rate, kRateHoldGain), 1 / kRateHoldStep, kRateHoldStep);
+    const double energy_before = kinetic_energy(system);
+    rate_correction *= factor;
+    change_wall_speed(system.top.vx * factor);
+    speed_change_work += kinetic_energy(system) - energy_before;
   }
 
   // ---- measurements at a sample step -----------------------------------------------------
@@ -536,7 +534,8 @@ struct Simulation::State {
         measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, system.constants.kt);
     const measure::WallSlip slip = measure::wall_slip(profile, cell);
     const double height = system.height();
-    series.push_back({strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep});
+    series.push_back(
+        {strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep, sample_rate, system.top.vx});
 
     if (phase == Phase::transient) {
       transient_mu_top.push_back(sample_mu_top);
@@ -558,7 +557,7 @@ struct Simulation::State {
     mu_bulk.push_back(sample_mu_bulk);
     phi.push_back(sample_phi);
     inertial.push_back(sample_rate);
-    if (restart_if_rate_off_target()) return;
+    hold_rate_on_target();
     Z.push_back(counts.Z);
     // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
     if (std::isfinite(counts.Z_nr)) Z_nr.push_back(counts.Z_nr);
@@ -747,7 +746,8 @@ struct Simulation::State {
       // D_dashpot + D_friction = D_non-stored − ΔE_t (friction's work, less what went into the
       // tangential springs) and ΔE_stored = ΔE_k + ΔE_n + ΔE_t: ΔE_t cancels.
       const double stored_change = energy_now - energy_at_window_start;
-      r.energy_balance_residual = (wall_work - non_stored_work_sum - stored_change) / wall_work;
+      r.energy_balance_residual =
+          (wall_work + speed_change_work - non_stored_work_sum - stored_change) / wall_work;
     }
     if (parameters.measure.gamma_pdf && gamma.samples > 0) {
       r.gamma_pdf = measure::histogram(gamma);

@@ -79,11 +79,11 @@ nlohmann::json results_to_json(const engine::RunParameters& parameters,
   return object;
 }
 
-nlohmann::json series_to_json(const engine::RunResults& results) {
+nlohmann::json series_to_json(const std::vector<engine::Sample>& samples) {
   nlohmann::json series = nlohmann::json::object();
   for (const auto& field : engine::schema::sample_fields()) {
     nlohmann::json values = nlohmann::json::array();
-    for (const engine::Sample& sample : results.series) values.push_back(number(sample.*field.member));
+    for (const engine::Sample& sample : samples) values.push_back(number(sample.*field.member));
     series[std::string(field.key)] = std::move(values);
   }
   return series;

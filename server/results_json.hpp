@@ -37,8 +37,8 @@ std::vector<std::string> scalar_keys();
 nlohmann::json results_to_json(const engine::RunParameters& parameters,
                                const engine::RunResults& results, const RunCost& cost);
 
-// The sampled time series (every sample after the start of shear), one array per quantity, all
-// of the same length: {"strain": [...], "mu": [...], "mu_bulk", "phi", "Z", "H", "Ek", "Ep"}.
-nlohmann::json series_to_json(const engine::RunResults& results);
+// The sampled time series (every sample after the start of shear), one array per quantity of
+// engine::schema::sample_fields(), all of the same length: {"strain": [...], "mu": [...], ...}.
+nlohmann::json series_to_json(const std::vector<engine::Sample>& series);
 
 }  // namespace granular::server

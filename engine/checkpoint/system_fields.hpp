@@ -8,6 +8,7 @@
 #include "engine/results.hpp"
 #include "engine/rng.hpp"
 #include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
@@ -33,7 +34,7 @@ template <class A> void serialize_value(A& a, System& s) {
 }
 template <class A> void serialize_value(A& a, Random& r) { for (auto& word : r.state) a(word); }
 template <class A> void serialize_value(A& a, Sample& s) {
-  a(s.strain); a(s.mu); a(s.mu_bulk); a(s.phi); a(s.Z); a(s.H); a(s.Ek); a(s.Ep);
+  for (const schema::SampleField& field : schema::sample_fields()) a(s.*field.member);
 }
 template <class A> void serialize_value(A& a, RunParameters& p) {
   for (const schema::ParameterField& field : schema::parameter_fields())

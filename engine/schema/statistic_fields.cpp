@@ -53,18 +53,19 @@ const std::array kStatistics = {
     scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
     scalar("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom),
     scalar("slip_top", "", "velocity jump at the top wall / V", &R::slip_top),
-    scalar("wall_speed_factor", "", "V over I_target H sqrt(P/m): the transient's rate corrections (1: none)",
+    scalar("wall_speed_factor", "", "final V over I_target H sqrt(P/m): the rate corrections and the rate hold (1: none)",
            &R::wall_speed_factor),
     scalar("wall_pressure_ratio", "", "<P_wall>/P", &R::wall_pressure_ratio),
     scalar("overlap_max", "", "deepest sampled contact overlap / smaller radius", &R::overlap_max),
     scalar("overlap_mean", "", "mean sampled contact overlap / smaller radius", &R::overlap_mean),
-    scalar("energy_balance_residual", "", "(W_walls - D - dE)/W_walls over the window", &R::energy_balance_residual),
+    scalar("energy_balance_residual", "", "(W_walls + W_rate_hold - D - dE)/W_walls over the window", &R::energy_balance_residual),
 };
 
 constexpr std::array kSamples = {
     SampleField{"strain", &Sample::strain}, SampleField{"mu", &Sample::mu}, SampleField{"mu_bulk", &Sample::mu_bulk},
     SampleField{"phi", &Sample::phi},       SampleField{"Z", &Sample::Z},   SampleField{"H", &Sample::H},
-    SampleField{"Ek", &Sample::Ek},         SampleField{"Ep", &Sample::Ep},
+    SampleField{"Ek", &Sample::Ek},         SampleField{"Ep", &Sample::Ep},   SampleField{"I", &Sample::I},
+    SampleField{"V", &Sample::V},
 };
 
 }  // namespace

@@ -46,7 +46,7 @@ std::string shortest(double value) {
 cli::Args declare_flags() {
   engine::RunParameters d;
   cli::Args args(
-      "granular simulate [options] [--json]",
+      "granular simulate [options] [--json [--series]]",
       "Runs one state point (S, I, mu_p) of the 2D plane-shear cell: prepares a packing under the\n"
       "confining pressure P, shears it at the target inertial number, and stops when the\n"
       "relative error of mu is below --rel-tol (status converged) or at --max-strain\n"
@@ -71,6 +71,7 @@ cli::Args declare_flags() {
         field.member(d));
   }
   args.flag("json", "print the statistics as one JSON object on stdout");
+  args.flag("series", "with --json: add every sample of the shear (strain, mu, I, V, ...) as \"series\"");
   return args;
 }
 
@@ -252,7 +253,9 @@ int simulate(int argc, char** argv) {
           parameters.system.grains * static_cast<double>(results.steps) / shear_seconds;
   }
   if (args.is_set("json")) {
-    std::cout << server::results_to_json(parameters, results, cost).dump(2) << "\n";
+    nlohmann::json out = server::results_to_json(parameters, results, cost);
+    if (args.is_set("series")) out["series"] = server::series_to_json(results.series);
+    std::cout << out.dump(2) << "\n";
   } else {
     std::printf("granular simulate: %s\n", engine::to_string(results.status));
     print_table(server::scalar_fields(parameters, results, cost));

@@ -218,20 +218,7 @@ json run_json(const store::RunRecord& run) {
 
 json run_with_series_json(const store::RunRecord& run, const std::vector<engine::Sample>& series) {
   json out = run_json(run);
-  json strain = json::array(), mu = json::array(), mu_bulk = json::array(), phi = json::array(),
-       Z = json::array(), H = json::array(), Ek = json::array(), Ep = json::array();
-  for (const auto& s : series) {
-    strain.push_back(number(s.strain));
-    mu.push_back(number(s.mu));
-    mu_bulk.push_back(number(s.mu_bulk));
-    phi.push_back(number(s.phi));
-    Z.push_back(number(s.Z));
-    H.push_back(number(s.H));
-    Ek.push_back(number(s.Ek));
-    Ep.push_back(number(s.Ep));
-  }
-  out["series"] = {{"strain", strain}, {"mu", mu}, {"mu_bulk", mu_bulk}, {"phi", phi},
-                   {"Z", Z},           {"H", H},   {"Ek", Ek},           {"Ep", Ep}};
+  out["series"] = series_to_json(series);
   out["transient_strain"] = run.parameters.convergence.transient_strain;
   return out;
 }

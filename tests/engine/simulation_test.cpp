@@ -1,6 +1,7 @@
 // Whole runs: determinism, chunking, phases, statuses, validation, prepared packings, extend.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/simulation.hpp"
@@ -11,6 +12,7 @@ namespace {
 
 using testing::expect_identical;
 using testing::results_of;
+using testing::same_bits;
 using testing::run_to_end;
 using testing::small_run;
 
@@ -170,6 +172,49 @@ TEST(Simulation, MeasuringStartsOnceTheTransientIsSteady) {
     EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
   }
   EXPECT_EQ(started, 1) << "no seed of three started measuring within 10 strain";
+}
+
+TEST(Simulation, WhileMeasuringVIsHeldOnTheTargetWindowByWindow) {
+  // After each window of measured samples, V → V (I/Ī_window)^½ (within a factor 1.1) and
+  // nowhere else; the samples are kept, and the work of those changes is booked, so the energy
+  // balance still closes.
+  RunParameters p = small_run();
+  p.point.stiffness = 1000;
+  p.system.grains = 300;
+  p.system.height = 15;
+  p.system.bulk_margin = 3;
+  p.measure.sample_strain = 0.01;
+  p.measure.gamma_pdf = false;
+  p.convergence.transient_strain = 1;  // windows of 100 samples
+  p.convergence.max_transient_strain = 10;
+  p.convergence.max_strain = 8;
+  p.convergence.rel_tol = 0;
+  const RunResults r = results_of(p);
+  ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
+  std::size_t first = 0;
+  while (r.series[first].strain <= r.measuring_start_strain + 0.5 * p.measure.sample_strain) ++first;
+  const std::size_t window = 100;
+  int windows = 0, changes = 0;
+  for (std::size_t start = first; start + window < r.series.size(); start += window, ++windows) {
+    double sum = 0;
+    for (std::size_t k = start; k < start + window; ++k) {
+      EXPECT_TRUE(same_bits(r.series[k].V, r.series[start].V)) << "V changed inside a window at sample " << k;
+      sum += r.series[k].I;
+    }
+    const double window_rate = sum / static_cast<double>(window);
+    const double expected = std::clamp(std::sqrt(p.point.inertial_number / window_rate), 1 / 1.1, 1.1);
+    const double factor = r.series[start + window].V / r.series[start].V;
+    EXPECT_NEAR(factor, expected, 1e-12) << "after the window from sample " << start;
+    if (factor != 1) ++changes;
+  }
+  EXPECT_GE(windows, 3);
+  EXPECT_GE(changes, 1);
+  // Every sample measured was kept: none dropped by a change of V.
+  EXPECT_NEAR(r.strain - r.measuring_start_strain, static_cast<double>(r.series.size() - first) * p.measure.sample_strain,
+              1.5 * p.measure.sample_strain);
+  EXPECT_LT(std::abs(r.energy_balance_residual), 0.01);
+  // wall_speed_factor: the final V over I_target H (H the gap then, within its wander).
+  EXPECT_NEAR(r.wall_speed_factor, r.series.back().V / (p.point.inertial_number * r.series.back().H), 0.03);
 }
 
 TEST(Simulation, ATransientThatNeverTestsSteadyEndsTheRunAndSaysWhy) {

@@ -1,0 +1,91 @@
+"""Prints the engine-9 paper-scene table of docs/results/steady_state.md §9 from paper9.sh's JSONs,
+then, for each run with a series, the measured I and V per 5-strain block, and draws I(strain)
+and V(strain) of the I ≤ 0.01 runs as docs/results/img/rate_hold.svg.
+
+The table's bars are the issue's: walls within max(3σ, 0.02), |slip| ≤ 0.05 at each wall,
+measured I within 5 % of the target.  Usage: python3 paper9.py FOLDER [SVG]
+"""
+import glob
+import json
+import os
+import sys
+
+from paper8 import row
+
+BLOCK = 5.0  # strain per block of the per-block table
+
+
+def blocks(r):
+    """(strain at the block's start, mean I / I_target, mean V / V0) per BLOCK of strain."""
+    s = r["series"]
+    v0 = r["I_target"] * r["height_target"]
+    out = {}
+    for strain, rate, speed in zip(s["strain"], s["I"], s["V"]):
+        out.setdefault(int(strain // BLOCK), []).append((rate, speed))
+    return [(k * BLOCK, sum(a for a, _ in v) / len(v) / r["I_target"], sum(b for _, b in v) / len(v) / v0)
+            for k, v in sorted(out.items())]
+
+
+def svg(runs, path):
+    """I/I_target (solid) and V/V0 (dashed) against strain, 0.25-strain means, one colour per run."""
+    width, height, left, bottom = 640, 320, 50, 30
+    x_max, y_lo, y_hi = 50.0, 0.7, 1.3
+    sx = lambda x: left + (width - left - 10) * x / x_max
+    sy = lambda y: height - bottom - (height - bottom - 10) * (y - y_lo) / (y_hi - y_lo)
+    colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
+    parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="11">',
+             f'<rect width="{width}" height="{height}" fill="white"/>']
+    for y in (0.8, 0.9, 1.0, 1.1, 1.2):
+        parts.append(f'<line x1="{left}" x2="{width - 10}" y1="{sy(y):.1f}" y2="{sy(y):.1f}" stroke="#ddd"/>')
+        parts.append(f'<text x="{left - 5}" y="{sy(y) + 4:.1f}" text-anchor="end">{y:.1f}</text>')
+    for x in range(0, 51, 10):
+        parts.append(f'<text x="{sx(x):.1f}" y="{height - bottom + 15}" text-anchor="middle">{x}</text>')
+    parts.append(f'<text x="{(width + left) / 2}" y="{height - 3}" text-anchor="middle">strain</text>')
+    for n, (name, r) in enumerate(runs):
+        s, colour = r["series"], colours[n % len(colours)]
+        v0 = r["I_target"] * r["height_target"]
+        chunk = 25  # samples per plotted point: 0.25 strain
+        for key, scale, dash in (("I", r["I_target"], ""), ("V", v0, ' stroke-dasharray="4 3"')):
+            points = []
+            for k in range(0, len(s["strain"]) - chunk + 1, chunk):
+                y = sum(s[key][k:k + chunk]) / chunk / scale
+                points.append(f"{sx(s['strain'][k]):.1f},{sy(min(max(y, y_lo), y_hi)):.1f}")
+            parts.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.2"{dash} points="{" ".join(points)}"/>')
+        start = r["measuring_start_strain"]
+        if start is not None:
+            parts.append(f'<line x1="{sx(start):.1f}" x2="{sx(start):.1f}" y1="10" y2="{height - bottom}" stroke="{colour}" stroke-dasharray="1 3"/>')
+        parts.append(f'<text x="{left + 10}" y="{22 + 14 * n}" fill="{colour}">{name}: I/I_target (solid), V/V0 (dashed); dotted: measuring starts</text>')
+    parts.append("</svg>")
+    open(path, "w").write("\n".join(parts) + "\n")
+
+
+def main(folder, svg_path):
+    print("| run | measuring from | total strain, status | μ ± err | μ_top − μ_bot | slip top / bottom "
+          "| measured I (halves) | V/V₀ | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    finished = []
+    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
+        try:
+            r = json.load(open(path))
+        except json.JSONDecodeError:
+            print(f"| {os.path.basename(path)} | not finished | | | | | | | |")
+            continue
+        finished.append((os.path.basename(path)[:-5], r))
+        if r["wall_imbalance"] is None:  # ended before measuring
+            print(f"| S {r['S']:g}, I {r['I_target']:g}, μp {r['mu_p']:g} | — | {r['strain']:.2f}, {r['status']}: "
+                  f"{r['message'][:150]} | | | | | | {r['wall_seconds']:.0f} |")
+            continue
+        print(row(r))
+    for name, r in finished:
+        if "series" not in r or r["I_target"] > 0.01:
+            continue
+        print(f"\n{name}: per {BLOCK:g} strain, I/I_target and V/V0")
+        print(" ".join(f"[{x:g}) {i:.3f}/{v:.3f}" for x, i, v in blocks(r)))
+    low = [(n, r) for n, r in finished if "series" in r and r["I_target"] <= 0.01]
+    if low and svg_path:
+        svg(low, svg_path)
+        print(f"\nwrote {svg_path}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "paper9", sys.argv[2] if len(sys.argv) > 2 else "")
