@@ -1,6 +1,7 @@
 """Prints the engine-9 paper-scene table of docs/results/steady_state.md §9 from paper9.sh's JSONs,
-then, for each run with a series, the measured I and V per 5-strain block, and draws I(strain)
-and V(strain) of the I ≤ 0.01 runs as docs/results/img/rate_hold.svg.
+then, for each I ≤ 0.01 run, the measured I and V per 5-strain block, and draws their I(strain)
+and V(strain) (1-strain means) as docs/results/img/rate_hold.svg. The stored JSONs keep every
+10th sample of the I ≤ 0.01 runs' series (paper9.sh writes them whole; `strip` thins them).
 
 The table's bars are the issue's: walls within max(3σ, 0.02), |slip| ≤ 0.05 at each wall,
 measured I within 5 % of the target.  Usage: python3 paper9.py FOLDER [SVG]
@@ -15,6 +16,14 @@ from paper8 import row
 BLOCK = 5.0  # strain per block of the per-block table
 
 
+def labelled(line, r):
+    """The row with its seed in the first cell when it is not the default 1."""
+    if r["seed"] == 1:
+        return line
+    first, rest = line[2:].split(" | ", 1)
+    return f"| {first}, seed {r['seed']} | {rest}"
+
+
 def blocks(r):
     """(strain at the block's start, mean I / I_target, mean V / V0) per BLOCK of strain."""
     s = r["series"]
@@ -27,15 +36,15 @@ def blocks(r):
 
 
 def svg(runs, path):
-    """I/I_target (solid) and V/V0 (dashed) against strain, 0.25-strain means, one colour per run."""
+    """I/I_target (solid) and V/V0 (dashed) against strain, 1-strain means, one colour per run."""
     width, height, left, bottom = 640, 320, 50, 30
-    x_max, y_lo, y_hi = 50.0, 0.7, 1.3
+    x_max, y_lo, y_hi = 50.0, 0.6, 1.5
     sx = lambda x: left + (width - left - 10) * x / x_max
     sy = lambda y: height - bottom - (height - bottom - 10) * (y - y_lo) / (y_hi - y_lo)
     colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"]
     parts = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" font-size="11">',
              f'<rect width="{width}" height="{height}" fill="white"/>']
-    for y in (0.8, 0.9, 1.0, 1.1, 1.2):
+    for y in (0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4):
         parts.append(f'<line x1="{left}" x2="{width - 10}" y1="{sy(y):.1f}" y2="{sy(y):.1f}" stroke="#ddd"/>')
         parts.append(f'<text x="{left - 5}" y="{sy(y) + 4:.1f}" text-anchor="end">{y:.1f}</text>')
     for x in range(0, 51, 10):
@@ -44,17 +53,16 @@ def svg(runs, path):
     for n, (name, r) in enumerate(runs):
         s, colour = r["series"], colours[n % len(colours)]
         v0 = r["I_target"] * r["height_target"]
-        chunk = 25  # samples per plotted point: 0.25 strain
         for key, scale, dash in (("I", r["I_target"], ""), ("V", v0, ' stroke-dasharray="4 3"')):
-            points = []
-            for k in range(0, len(s["strain"]) - chunk + 1, chunk):
-                y = sum(s[key][k:k + chunk]) / chunk / scale
-                points.append(f"{sx(s['strain'][k]):.1f},{sy(min(max(y, y_lo), y_hi)):.1f}")
+            bins = {}  # 1-strain means
+            for strain, value in zip(s["strain"], s[key]):
+                bins.setdefault(int(strain), []).append(value / scale)
+            points = [f"{sx(b + 0.5):.1f},{sy(min(max(sum(v) / len(v), y_lo), y_hi)):.1f}" for b, v in sorted(bins.items())]
             parts.append(f'<polyline fill="none" stroke="{colour}" stroke-width="1.2"{dash} points="{" ".join(points)}"/>')
         start = r["measuring_start_strain"]
         if start is not None:
             parts.append(f'<line x1="{sx(start):.1f}" x2="{sx(start):.1f}" y1="10" y2="{height - bottom}" stroke="{colour}" stroke-dasharray="1 3"/>')
-        parts.append(f'<text x="{left + 10}" y="{22 + 14 * n}" fill="{colour}">{name}: I/I_target (solid), V/V0 (dashed); dotted: measuring starts</text>')
+        parts.append(f'<text x="{left + 10}" y="{height - bottom - 8 - 14 * n}" fill="{colour}">{name}: I/I_target (solid), V/V0 (dashed); dotted: measuring starts</text>')
     parts.append("</svg>")
     open(path, "w").write("\n".join(parts) + "\n")
 
@@ -75,7 +83,7 @@ def main(folder, svg_path):
             print(f"| S {r['S']:g}, I {r['I_target']:g}, μp {r['mu_p']:g} | — | {r['strain']:.2f}, {r['status']}: "
                   f"{r['message'][:150]} | | | | | | {r['wall_seconds']:.0f} |")
             continue
-        print(row(r))
+        print(labelled(row(r), r))
     for name, r in finished:
         if "series" not in r or r["I_target"] > 0.01:
             continue
@@ -87,5 +95,19 @@ def main(folder, svg_path):
         print(f"\nwrote {svg_path}")
 
 
+def strip(folder):
+    """Keeps every 10th sample of the I <= 0.01 runs' series and drops the others' series."""
+    for path in glob.glob(os.path.join(folder, "*.json")):
+        r = json.load(open(path))
+        if "series" in r:
+            if r["I_target"] <= 0.01:
+                r["series"] = {k: v[::10] for k, v in r["series"].items()}
+            else:
+                del r["series"]
+        json.dump(r, open(path, "w"), indent=1)
+
+
 if __name__ == "__main__":
+    if len(sys.argv) > 2 and sys.argv[1] == "strip":
+        sys.exit(strip(sys.argv[2]))
     main(sys.argv[1] if len(sys.argv) > 1 else "paper9", sys.argv[2] if len(sys.argv) > 2 else "")

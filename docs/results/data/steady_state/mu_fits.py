@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
-"""Prints the engine-8 μ(I) line at S 1000 of docs/results/steady_state.md §8 from the service.
+"""Prints the μ(I) line at S 1000 of docs/results/steady_state.md §9 (engine 9; §8 engine 8) from
+the service: one row per run, then the per-S fits.
 
-usage: mu8_fits.py BASE_URL   (after `granular run mu_of_I_S1000.json --db mu8.db --jobs 2` and
-       `granular serve --db mu8.db --jobs 0 --port P`; BASE_URL http://127.0.0.1:P)"""
-import json, sys, urllib.request
+usage: mu_fits.py BASE_URL [CAMPAIGN]   (after `granular run mu_of_I_S1000.json --db mu9.db --jobs 2`
+       and `granular serve --db mu9.db --jobs 0 --port P`; BASE_URL http://127.0.0.1:P; CAMPAIGN
+       defaults to the name in mu_of_I_S1000.json)"""
+import json, os, sys, urllib.request
 
 base = sys.argv[1]
 get = lambda path: json.load(urllib.request.urlopen(base + path))
-name = "mu_of_I_S1000_engine8"
+sweep = os.path.join(os.path.dirname(os.path.abspath(__file__)), "mu_of_I_S1000.json")
+name = sys.argv[2] if len(sys.argv) > 2 else json.load(open(sweep))["name"]
 fits = get(f"/api/campaigns/{name}/fits")
 runs = get(f"/api/campaigns/{name}/runs")
 runs = runs["runs"] if isinstance(runs, dict) else runs
