@@ -198,6 +198,8 @@ int simulate(int argc, char** argv) {
   const Clock::time_point start = Clock::now();
   cli::Args args = declare_flags();
   if (!args.parse(argc, argv)) return 0;
+  if (args.is_set("series") && !args.is_set("json"))
+    throw cli::UsageError("--series adds the series to the JSON output: it needs --json");
   const engine::RunParameters parameters = read_parameters(args);
   try {
     engine::validate(parameters);

@@ -57,6 +57,25 @@ TEST(SimulateCommand, HelpListsEveryFlagWithItsDefault) {
       << result.standard_output;
 }
 
+TEST(SimulateCommand, SeriesAddsEverySampleOfTheShearToTheJson) {
+  expect_usage_error({"--series"}, "--series adds the series to the JSON output: it needs --json");
+  const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S", "100", "--I",
+                                "0.05", "--transient-strain", "0.2", "--max-transient-strain", "0", "--min-strain",
+                                "0.3", "--max-strain", "0.6", "--sample-strain", "0.01", "--json", "--series"});
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const nlohmann::json json = nlohmann::json::parse(result.standard_output);
+  const nlohmann::json& series = json.at("series");
+  // One sample per 0.01 strain from the start of shear to the end, every quantity as long.
+  const std::size_t samples = series.at("strain").size();
+  EXPECT_NEAR(static_cast<double>(samples), json["strain"].get<double>() / 0.01, 1.5);
+  for (const char* key : {"mu", "mu_bulk", "phi", "Z", "H", "Ek", "Ep", "I", "V"})
+    EXPECT_EQ(series.at(key).size(), samples) << key;
+  // V is the wall speed I_target H (a fixed V in the old protocol), I the bulk's near it.
+  const double V = series["V"].back().get<double>(), H = series["H"].back().get<double>();
+  EXPECT_NEAR(V, 0.05 * H, 0.1 * 0.05 * H);
+  EXPECT_GT(series["I"].back().get<double>(), 0.0);
+}
+
 TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
   const auto result = simulate({"--grains", "200", "--height", "12", "--bulk-margin", "3", "--S",
                                 "100", "--I", "0.05", "--transient-strain", "0.2", "--max-transient-strain", "0", "--min-strain",
