@@ -211,11 +211,15 @@ async function main() {
       const drawn = await waitFor(async () => {
         const s = await page.evaluate(() => ({
           mu: (document.querySelector("#series-mu .plot")?.data ?? []).reduce((n, t) => n + (t.x?.length ?? 0), 0),
+          // The measured I and the wall speed V of every sample (engine 9), finite numbers.
+          I: (document.querySelector("#series-I .plot")?.data ?? []).reduce((n, t) => n + (t.y ?? []).filter(Number.isFinite).length, 0),
+          V: (document.querySelector("#series-V .plot")?.data ?? []).reduce((n, t) => n + (t.y ?? []).filter(Number.isFinite).length, 0),
           convergence: (document.querySelector("#convergence .plot")?.data ?? []).length,
         }));
         return s.mu > 0 ? s : null;
       }, 30000, 500);
       check(Boolean(drawn), "run page draws μ against strain", JSON.stringify(drawn));
+      check(Boolean(drawn) && drawn.I === drawn.mu && drawn.V === drawn.mu, "run page draws the measured I and V at every sample", JSON.stringify(drawn));
     } else {
       check(false, "a finished run to open");
     }

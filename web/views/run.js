@@ -10,6 +10,8 @@ const SERIES = [
   ["phi", "φ", "Packing fraction in the bulk."],
   ["Z", "Z", "Coordination number 2·contacts/grains."],
   ["H", "H", "Gap between the walls; its fluctuations give δE_g."],
+  ["I", "measured I", "The bulk's inertial number at each sample; while measuring, V is held so that its window means meet I_target."],
+  ["V", "V", "Top wall speed (d·sqrt(P/m)): corrected in the transient, held on the target I while measuring."],
 ];
 
 // Keys shown in the statistics table, with their error key where the run has one.
