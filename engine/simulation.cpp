@@ -115,8 +115,8 @@ struct Simulation::State {
   double window_top_fy_sum = 0;
   std::uint64_t window_steps = 0;
   double wall_work = 0, non_stored_work_sum = 0;
-  // Kinetic energy the rate hold's changes of V gave the grains and the wall (an external work
-  // like the walls', see hold_rate_on_target).
+  // Kinetic energy the changes of V while measuring (the rate hold) gave the free grains: an
+  // external work like the walls' (see change_wall_speed).
   double speed_change_work = 0;
   double energy_at_window_start = 0, energy_now = 0;
 
@@ -414,12 +414,22 @@ struct Simulation::State {
   }
 
   // V → V' for the top wall and its grains, and u(y) += (V' − V)(y − y_bottom)/H for the free
-  // grains, so that the grains' momentum keeps up with the walls.
+  // grains, so that the grains' momentum keeps up with the walls. While measuring, the kinetic
+  // energy that increment gives is booked as external work (the energy balance's W_hold).
   void change_wall_speed(double speed) {
+    const bool booked = phase == Phase::measuring;
+    const double energy_before = booked ? kinetic_energy(system) : 0;
     const double old_speed = system.top.vx;
     system.top.vx = speed;
     place_wall_grains(system);
     add_affine_flow(speed - old_speed);
+    if (booked) speed_change_work += kinetic_energy(system) - energy_before;
+  }
+
+  // V → factor·V, and c with it (the rate corrections and the rate hold).
+  void rescale_wall_speed(double factor) {
+    rate_correction *= factor;
+    change_wall_speed(system.top.vx * factor);
   }
 
   // Measuring starts after transient_strain once the last window is steady and the bulk shears at
@@ -466,15 +476,14 @@ struct Simulation::State {
     out << "measured I " << measured_rate << " off the target " << target_rate() << ": V rescaled by " << factor;
     transient_verdict = out.str();
     ++rate_corrections;
-    rate_correction *= factor;
-    change_wall_speed(system.top.vx * factor);
+    rescale_wall_speed(factor);
     window_first = transient_H.size();
     return true;
   }
 
   // While measuring, V is held on the target (see kRateHoldGain): after every window of samples
   // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow
-  // goes on steady and the samples are kept. The kinetic energy this gives is booked as work.
+  // goes on steady and the samples are kept (change_wall_speed books the work of the increment).
   // Off with the old protocol (max_transient_strain 0), like every transient test.
   void hold_rate_on_target() {
     const std::size_t window = window_samples();
@@ -483,10 +492,7 @@ struct Simulation::State {
     if (!(window_rate > 0)) return;
     const double factor =
         std::clamp(std::pow(target_rate() / window_rate, kRateHoldGain), 1 / kRateHoldStep, kRateHoldStep);
-    const double energy_before = kinetic_energy(system);
-    rate_correction *= factor;
-    change_wall_speed(system.top.vx * factor);
-    speed_change_work += kinetic_energy(system) - energy_before;
+    rescale_wall_speed(factor);
   }
 
   // ---- measurements at a sample step -----------------------------------------------------
