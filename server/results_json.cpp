@@ -8,12 +8,11 @@
 #include "engine/schema/statistic_fields.hpp"
 
 namespace granular::server {
-namespace {
-
-// NaN and ±inf have no JSON spelling: null means "not measured".
 nlohmann::json number(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
+
+namespace {
 
 // A parameter's key in the output: its table name, except where a measured statistic or the
 // histogram has that name (the measured I, the gap H, the gamma_pdf histogram).

@@ -19,6 +19,9 @@
 
 namespace granular::server {
 
+// A number as JSON: NaN and ±inf have no JSON spelling, so they are null ("not measured").
+nlohmann::json number(double value);
+
 struct RunCost {
   double wall_seconds = 0;               // whole run, preparation included
   double particle_steps_per_second = 0;  // N × shear steps / wall time of the shear phase

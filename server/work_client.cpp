@@ -1,11 +1,11 @@
 #include "server/work_client.hpp"
 
-#include <cmath>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
 
 namespace granular::server {
@@ -115,7 +115,6 @@ Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std
 
 Reply<Renewal> WorkClient::heartbeat(const WorkLease& lease, double strain, double mu, double mu_err) {
   // NaN (no estimate yet) travels as null.
-  const auto number = [](double value) { return std::isfinite(value) ? json(value) : json(nullptr); };
   const json progress = {{"strain", number(strain)}, {"mu", number(mu)}, {"mu_err", number(mu_err)}};
   return post_for_renewal(lease, "heartbeat", "", progress.dump(), "application/json");
 }

@@ -1,15 +1,11 @@
 #include "server/http/api_json.hpp"
 
-#include <cmath>
-
 #include "server/results_json.hpp"
 
 namespace granular::server {
 namespace {
 
 using nlohmann::json;
-
-json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 // A fit's bookkeeping: points used, χ²/dof, and why it is missing.
 void put_status(json& out, const analysis::FitStatus& fit) {
