@@ -24,21 +24,30 @@ def row(r):
             f"({r['I_lower']:.4g} / {r['I_upper']:.4g}) | {r['wall_speed_factor']:.3f} | {r['wall_seconds']:.0f} |")
 
 
-def main(folder):
+def table(folder, label=lambda line, r: line):
+    """Prints the table of FOLDER's JSONs (each row through `label`); returns the (name, run)
+    of every finished one."""
     print("| run | measuring from | total strain, status | μ ± err | μ_top − μ_bot | slip top / bottom "
           "| measured I (halves) | V/V₀ | wall s |")
     print("|---|---|---|---|---|---|---|---|---|")
+    finished = []
     for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
         try:
             r = json.load(open(path))
         except json.JSONDecodeError:
             print(f"| {os.path.basename(path)} | not finished | | | | | | | |")
             continue
+        finished.append((os.path.basename(path)[:-5], r))
         if r["wall_imbalance"] is None:  # ended before measuring
             print(f"| S {r['S']:g}, I {r['I_target']:g}, μp {r['mu_p']:g} | — | {r['strain']:.2f}, {r['status']}: "
                   f"{r['message'][:150]} | | | | | | {r['wall_seconds']:.0f} |")
             continue
-        print(row(r))
+        print(label(row(r), r))
+    return finished
+
+
+def main(folder):
+    table(folder)
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ import json
 import os
 import sys
 
-from paper8 import row
+from paper8 import row, table
 
 BLOCK = 5.0  # strain per block of the per-block table
 
@@ -68,22 +68,7 @@ def svg(runs, path):
 
 
 def main(folder, svg_path):
-    print("| run | measuring from | total strain, status | μ ± err | μ_top − μ_bot | slip top / bottom "
-          "| measured I (halves) | V/V₀ | wall s |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    finished = []
-    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
-        try:
-            r = json.load(open(path))
-        except json.JSONDecodeError:
-            print(f"| {os.path.basename(path)} | not finished | | | | | | | |")
-            continue
-        finished.append((os.path.basename(path)[:-5], r))
-        if r["wall_imbalance"] is None:  # ended before measuring
-            print(f"| S {r['S']:g}, I {r['I_target']:g}, μp {r['mu_p']:g} | — | {r['strain']:.2f}, {r['status']}: "
-                  f"{r['message'][:150]} | | | | | | {r['wall_seconds']:.0f} |")
-            continue
-        print(labelled(row(r), r))
+    finished = table(folder, labelled)
     for name, r in finished:
         if "series" not in r or r["I_target"] > 0.01:
             continue
