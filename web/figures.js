@@ -335,19 +335,26 @@ export function figDEk(data) {
   return { traces, x: { title: "I", log: true }, y: { title: "δE_k", log: true }, emptyReason: "no finished run yet" };
 }
 
-// The counting the δZ fits and the isostatic line use (key dZ); the bulk counts are per run.
-const COUNTING_NOTE = "δZ counted over all free grains, rattlers and wall layers included (key dZ: 4 − Z or 3 + ζ − Z, " +
-  "a grain–wall contact once); the bulk counts dZ_bulk and dZ_backbone are listed per run.";
+// The counting the δZ fits and the isostatic line use: /fits names it (dZ_I.count, one for every
+// μp); the other counts are per run and in dZ_I.by_count.
+function countingOf(data) {
+  const dZI = data.allMuP.map((muP) => data.fitsByMuP.get(muP)?.dZ_I).find((f) => f?.count);
+  const key = dZI?.count ?? "dZ";
+  const meaning = dZI?.count_meaning ? `: ${dZI.count_meaning}` : "";
+  return { key, note: `δZ is the count ${key}${meaning} (4 − Z or 3 + ζ − Z); the fits and the isostatic line use it.` };
+}
 
 // Fig. 4a: distance to isostaticity δZ against I, with δZ0 + c·I^γ per S; δZ = 0 marked.
 export function figDZ(data) {
   const traces = [];
+  const counting = countingOf(data);
+  const key = counting.key;
   for (const muP of data.allMuP) {
     const perS = new Map((data.fitsByMuP.get(muP)?.dZ_I?.per_S ?? []).map((f) => [f.S, f]));
     for (const S of data.allS) {
-      const rows = runsAt(data, muP, S).filter((r) => isNumber(r.dZ));
+      const rows = runsAt(data, muP, S).filter((r) => isNumber(r[key]));
       if (!rows.length) continue;
-      traces.push(runTrace(data, muP, S, rows, (r) => r.dZ, (r) => r.dZ_err));
+      traces.push(runTrace(data, muP, S, rows, (r) => r[key], (r) => r[`${key}_err`]));
       const fit = perS.get(S);
       const range = rangeOf(rows.map(measuredI));
       if (usable(fit) && ["dZ0", "c", "gamma"].every((key) => isNumber(fit[key])) && range) {
@@ -357,8 +364,8 @@ export function figDZ(data) {
     }
   }
   const shapes = [{ type: "line", xref: "paper", x0: 0, x1: 1, y0: 0, y1: 0, line: { color: "#000", width: 1, dash: "dot" } }];
-  const notes = [COUNTING_NOTE];
-  return { traces, shapes, notes, x: { title: "I", log: true }, y: { title: "δZ" }, emptyReason: "no finished run yet" };
+  const notes = [counting.note];
+  return { traces, shapes, notes, x: { title: "I", log: true }, y: { title: `δZ (${key})` }, emptyReason: "no finished run yet" };
 }
 
 // Fig. 4b: −δZ0 against S per μp, with the power-law fit (the paper finds S^(−1/2)).
@@ -380,7 +387,7 @@ export function figDZ0(data) {
       notes.push(`${muPLabel(muP)}: δZ0(S) law not fitted${why(law)}.`);
     }
   });
-  notes.unshift(COUNTING_NOTE);
+  notes.unshift(countingOf(data).note);
   return { traces, x: { title: "S", log: true }, y: { title: "−δZ0", log: true }, notes, emptyReason: "no δZ(I) fit with δZ0 < 0 yet" };
 }
 

@@ -384,8 +384,9 @@ void Api::mount(httplib::Server& server) {
       return;
     }
     const auto campaign = revisions_or_404(reader(), request.matches[1]);
-    // ?fields=a,b: each run with only those keys. The page's grid and figures read 14 (a sixth
-    // of the bytes to send and parse: 3.6 instead of 21 MB at 10 000 runs).
+    // ?fields=a,b: each run with only those keys. The page's grid and figures read 18 of the
+    // ~90 keys (a fraction of the bytes to send and parse: 3.6 instead of 21 MB at 10 000 runs
+    // with 14 keys).
     const std::string fields =
         request.has_param("fields") ? run_fields_of(request.get_param_value("fields")) : "";
     // (A hash of the keys: an ETag with commas would read as a list in If-None-Match.)

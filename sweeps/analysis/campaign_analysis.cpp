@@ -128,7 +128,8 @@ double log_ratio(double numerator, double denominator) {
 
 Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
   Crossovers c;
-  c.isostatic = named_line("isostatic", "dZ = 0", "g = dZ, errors from the runs");
+  c.isostatic = named_line("isostatic", std::string(fit_count().key) + " = 0",
+                           std::string("g = ") + fit_count().key + " (" + fit_count().meaning + "), errors from the runs");
   c.kinetic_potential = named_line("kinetic_potential", "dEk = dEp",
                          "g = ln(dEk/dEp); dEp is stored without an error, so I* errors are the bracket's resolution");
   c.potential_geometric = named_line("potential_geometric", "dEp = dEg",
@@ -143,7 +144,8 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
   std::vector<GridSample> g_iso, g_kp, g_pg, g_tails, g_mu;
   std::vector<double> S_without_mu_c;
   for (const RunPoint& r : runs) {
-    g_iso.push_back({r.S, r.I, r.dZ.mean, r.dZ.error, 0});
+    const engine::Estimate& dZ = r.*fit_count().value;
+    g_iso.push_back({r.S, r.I, dZ.mean, dZ.error, 0});
     // σ of ln(dEk/dEp) from dEk alone would understate it, so no error is passed: bracket.
     g_kp.push_back({r.S, r.I, log_ratio(r.dEk.mean, r.dEp), 0, 0});
     g_pg.push_back({r.S, r.I, log_ratio(r.dEp, r.dEg), 0, 0});
@@ -209,17 +211,16 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
     a.mu_per_S.push_back({a.S_values[k], n, mu_fit(runs_by_S[k])});
     a.phi_per_S.push_back({a.S_values[k], n, phi_fit(runs_by_S[k])});
   }
-  for (auto [key, count] : {std::pair{"dZ", &RunPoint::dZ}, {"dZ_bulk", &RunPoint::dZ_bulk},
-                            {"dZ_backbone", &RunPoint::dZ_backbone}}) {
-    DeltaZByCount fits{key, {}, {}};
+  for (const CountingRule& rule : kCountingRules) {
+    DeltaZByCount fits{rule.key, {}, {}};
     for (std::size_t k = 0; k < a.S_values.size(); ++k)
-      fits.per_S.push_back({a.S_values[k], static_cast<int>(runs_by_S[k].size()), dZ_fit(runs_by_S[k], count)});
+      fits.per_S.push_back({a.S_values[k], static_cast<int>(runs_by_S[k].size()), dZ_fit(runs_by_S[k], rule.value)});
     fits.minus_dZ0_vs_S = minus_dZ0_law(fits.per_S);
     a.dZ_by_count.push_back(std::move(fits));
   }
-  // The paper's count (every free grain) is the one the crossovers and the figures use.
-  a.dZ_per_S = a.dZ_by_count.front().per_S;
-  a.minus_dZ0_vs_S = a.dZ_by_count.front().minus_dZ0_vs_S;
+  // The chosen count (counting_rules.hpp) is the one the crossovers and the figures use.
+  a.dZ_per_S = a.dZ_by_count[kFitCount].per_S;
+  a.minus_dZ0_vs_S = a.dZ_by_count[kFitCount].minus_dZ0_vs_S;
 
   for (const RunPoint& r : runs) {
     if (!r.gamma_pdf.density.empty())

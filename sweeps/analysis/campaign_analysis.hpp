@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "engine/results.hpp"
+#include "sweeps/analysis/counting_rules.hpp"
 #include "sweeps/analysis/crossovers.hpp"
 #include "sweeps/analysis/fit_types.hpp"
 #include "sweeps/analysis/gamma_pdf_fit.hpp"
@@ -81,7 +82,7 @@ struct ExcludedRun {
 
 // The δZ(I) fits of one counting rule: δZ = δZ0 + c·I^γ per S, and −δZ0 = K·S^p across S.
 struct DeltaZByCount {
-  std::string count;  // the statistic's key: "dZ", "dZ_bulk" or "dZ_backbone"
+  std::string count;  // the statistic's key (CountingRule::key)
   std::vector<AtS<DeltaZFit>> per_S;
   PowerLawFit minus_dZ0_vs_S;
 };
@@ -98,10 +99,11 @@ struct MuPAnalysis {
   std::vector<AtS<MuFit>> mu_per_S;     // μc(S) (Fig. 1b) from independent per-S fits
   std::vector<AtS<PhiFit>> phi_per_S;   // φc(S) (Fig. 2b)
   PowerLawFit dEk_vs_I;                 // δE_k = c·I^p over all S (Fig. 3 inset; paper p = 1)
+  // δZ = δZ0 + c·I^γ per S and −δZ0 = K·S^p (Fig. 4b; paper p = −1/2), by the count fit_count().
   std::vector<AtS<DeltaZFit>> dZ_per_S;
-  PowerLawFit minus_dZ0_vs_S;           // −δZ0 = K·S^p over the per-S fits (Fig. 4b; paper p = −1/2)
-  // The same two fits for each counting rule, dZ (= the two above), dZ_bulk and dZ_backbone: how
-  // much δZ0(S) depends on which grains are counted (docs/results/counting.md).
+  PowerLawFit minus_dZ0_vs_S;
+  // The same two fits for each counting rule of kCountingRules, in its order: how much δZ0(S)
+  // depends on which grains are counted (docs/results/counting.md).
   std::vector<DeltaZByCount> dZ_by_count;
   std::vector<RunGammaPdfFit> gamma_pdf; // per run with a histogram (Fig. 3)
   Crossovers crossovers;

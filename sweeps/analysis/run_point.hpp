@@ -21,8 +21,8 @@ struct RunPoint {
   std::string message;  // why it stopped
   engine::Estimate mu, phi, dZ, dEk, Ep;
   // δZ by the two other counting rules (engine/schema/statistic_fields.cpp): the bulk grains
-  // with and without rattlers. dZ above counts every free grain; the paper's Fig. 4 leaves the
-  // choice open, so the analysis fits all three (MuPAnalysis::dZ_by_count).
+  // with and without rattlers. dZ above counts every free grain. The analysis fits all three
+  // (MuPAnalysis::dZ_by_count); counting_rules.hpp names the one the fits use.
   engine::Estimate dZ_bulk, dZ_backbone;
   double dEp = std::numeric_limits<double>::quiet_NaN();
   double dEg = std::numeric_limits<double>::quiet_NaN();

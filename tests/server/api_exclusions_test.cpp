@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "sweeps/analysis/counting_rules.hpp"
 #include "tests/server/api_server.hpp"
 
 namespace granular::server {
@@ -35,6 +36,8 @@ engine::RunResults simple_shear_result(double I) {
   r.I_lower = {0.99 * I, 0.01 * I};
   r.I_upper = {1.01 * I, 0.01 * I};
   r.dZ = {0.1 + I, 0.01};
+  r.dZ_bulk = {0.05 + I, 0.01};
+  r.dZ_backbone = {I, 0.01};
   r.dEk = {2 * I, 0.01 * I};
   r.dEp = 0.1;
   r.dEg = 0.01;
@@ -99,9 +102,12 @@ TEST_F(ApiTest, FitsAndCrossoversListTheRunsThatAreNotSimpleShear) {
   EXPECT_NEAR(global["mu_c"].get<double>(), 0.3, 0.01);
   EXPECT_NEAR(global["alpha"].get<double>(), 0.5, 0.05);
   EXPECT_EQ(m["mu_I"]["per_S"][0]["runs"], 4);
-  // δZ per counting rule: the paper's count is the dZ_I fit itself; every count sees the same runs.
+  // δZ per counting rule: the chosen count is the dZ_I fit itself, and dZ_I names it; every count
+  // sees the same runs.
   const json& by_count = m["dZ_I"]["by_count"];
-  EXPECT_EQ(by_count["dZ"]["per_S"], m["dZ_I"]["per_S"]);
+  EXPECT_EQ(m["dZ_I"]["count"], analysis::fit_count().key);
+  EXPECT_EQ(m["dZ_I"]["count_meaning"], analysis::fit_count().meaning);
+  EXPECT_EQ(by_count[analysis::fit_count().key]["per_S"], m["dZ_I"]["per_S"]);
   for (const char* count : {"dZ", "dZ_bulk", "dZ_backbone"}) {
     ASSERT_TRUE(by_count.contains(count)) << by_count.dump();
     EXPECT_EQ(by_count[count]["per_S"][0]["runs"], 4) << count;

@@ -188,6 +188,8 @@ engine::RunResults result_for(const engine::RunParameters& parameters, double sh
   r.phi = {0.8 - 0.3 * I, 0.001};
   r.I = {I, 0.001};
   r.dZ = {0.1 + I, 0.01};
+  r.dZ_bulk = {0.05 + I, 0.01};
+  r.dZ_backbone = {I, 0.01};
   r.dEk = {2 * I, 0.01};
   r.dEp = 0.1;
   r.dEg = 0.01;

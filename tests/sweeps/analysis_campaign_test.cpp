@@ -24,6 +24,15 @@ const Rheology kFrictional{0.4, 0.8, 1.0};
 double dZ_of(double S, double I) { return -2 / std::sqrt(S) + 1.5 * std::pow(I, 0.3); }
 double isostatic_I(double S) { return std::pow(2 / 1.5, 1 / 0.3) * std::pow(S, -1 / 0.6); }
 
+// The count the fits use (counting_rules.hpp) follows dZ_of; the two others the same law shifted
+// by known offsets, +0.05 and −1/√S in the order of kCountingRules (a count's δZ0 differs, its
+// exponent in I does not).
+double count_shift(std::size_t rule, double S) {
+  if (rule == kFitCount) return 0;
+  const bool first_other = rule == (kFitCount == 0 ? 1 : 0);
+  return first_other ? 0.05 : -1 / std::sqrt(S);
+}
+
 std::vector<RunPoint> synthetic_campaign(std::mt19937_64& rng) {
   std::normal_distribution<double> unit(0.0, 1.0);
   std::mt19937_64 count_noise(12);
@@ -40,12 +49,12 @@ std::vector<RunPoint> synthetic_campaign(std::mt19937_64& rng) {
         r.mu = {mu + 0.005 * mu * unit(rng), 0.005 * mu};
         const double phi = 0.84 + 0.5 / S - 0.3 * std::pow(I, 0.6);
         r.phi = {phi + 2e-4 * unit(rng), 2e-4};
-        r.dZ = {dZ_of(S, I) + 0.002 * unit(rng), 0.002};
-        // The bulk counts: the same law shifted by known offsets (a count's δZ0 differs, its
-        // exponent in I does not).
-        // (Their own noise stream, so the other statistics keep their realization.)
-        r.dZ_bulk = {dZ_of(S, I) + 0.05 + 0.002 * unit(count_noise), 0.002};
-        r.dZ_backbone = {dZ_of(S, I) - 1 / std::sqrt(S) + 0.002 * unit(count_noise), 0.002};
+        // The fit count draws from rng, the others from their own stream, so that the other
+        // statistics keep their realization whichever count the fits use.
+        for (std::size_t rule = 0; rule < kCountingRules.size(); ++rule) {
+          const double noise = 0.002 * (rule == kFitCount ? unit(rng) : unit(count_noise));
+          r.*kCountingRules[rule].value = {dZ_of(S, I) + count_shift(rule, S) + noise, 0.002};
+        }
         const double dEk = 0.8 * I;  // δE_k ~ P d² I
         r.dEk = {dEk * (1 + 0.03 * unit(rng)), 0.03 * dEk};
         r.Ep = {0.5 / S, 0.01 / S};
@@ -173,24 +182,25 @@ TEST_F(AnalysisCampaign, DistanceToIsostaticityAndInverseSquareRootLaw) {
 
 TEST_F(AnalysisCampaign, EachCountingRuleGetsItsOwnDeltaZ0) {
   const MuPAnalysis& a = of(0.0);
-  ASSERT_EQ(a.dZ_by_count.size(), 3u);
-  EXPECT_EQ(a.dZ_by_count[0].count, "dZ");
-  EXPECT_EQ(a.dZ_by_count[0].per_S.size(), a.dZ_per_S.size());
-  const DeltaZByCount& bulk = a.dZ_by_count[1];
-  const DeltaZByCount& backbone = a.dZ_by_count[2];
-  EXPECT_EQ(bulk.count, "dZ_bulk");
-  EXPECT_EQ(backbone.count, "dZ_backbone");
-  ASSERT_EQ(bulk.per_S.size(), kS.size());
-  for (std::size_t k = 0; k < kS.size(); ++k) {
-    const double S = kS[k];
-    ASSERT_FALSE(bulk.per_S[k].fit.fit.insufficient_data) << bulk.per_S[k].fit.fit.reason;
-    EXPECT_WITHIN_3_ERRORS(bulk.per_S[k].fit.dZ0, -2 / std::sqrt(S) + 0.05);
-    EXPECT_WITHIN_3_ERRORS(backbone.per_S[k].fit.dZ0, -3 / std::sqrt(S));
-    EXPECT_WITHIN_3_ERRORS(backbone.per_S[k].fit.gamma, 0.3);
+  ASSERT_EQ(a.dZ_by_count.size(), kCountingRules.size());
+  for (std::size_t rule = 0; rule < kCountingRules.size(); ++rule) {
+    const DeltaZByCount& count = a.dZ_by_count[rule];
+    SCOPED_TRACE(count.count);
+    EXPECT_EQ(count.count, kCountingRules[rule].key);
+    ASSERT_EQ(count.per_S.size(), kS.size());
+    for (std::size_t k = 0; k < kS.size(); ++k) {
+      const double S = kS[k];
+      ASSERT_FALSE(count.per_S[k].fit.fit.insufficient_data) << count.per_S[k].fit.fit.reason;
+      EXPECT_WITHIN_3_ERRORS(count.per_S[k].fit.dZ0, -2 / std::sqrt(S) + count_shift(rule, S));
+      EXPECT_WITHIN_3_ERRORS(count.per_S[k].fit.gamma, 0.3);
+    }
   }
-  // −δZ0 = 3·S^−1/2 for the backbone count.
-  EXPECT_WITHIN_3_ERRORS(backbone.minus_dZ0_vs_S.exponent, -0.5);
-  EXPECT_WITHIN_3_ERRORS(backbone.minus_dZ0_vs_S.prefactor, 3.0);
+  // The fits of Fig. 4 are the chosen count's; for the count shifted by −1/√S, −δZ0 = 3·S^−1/2.
+  EXPECT_EQ(a.dZ_per_S.size(), a.dZ_by_count[kFitCount].per_S.size());
+  EXPECT_EQ(a.minus_dZ0_vs_S.exponent.value, a.dZ_by_count[kFitCount].minus_dZ0_vs_S.exponent.value);
+  const DeltaZByCount& shifted = a.dZ_by_count[kFitCount == 2 ? 1 : 2];  // the second other
+  EXPECT_WITHIN_3_ERRORS(shifted.minus_dZ0_vs_S.exponent, -0.5);
+  EXPECT_WITHIN_3_ERRORS(shifted.minus_dZ0_vs_S.prefactor, 3.0);
 }
 
 TEST_F(AnalysisCampaign, GammaPdfFittedPerRunWithHistogram) {

@@ -66,7 +66,7 @@ RunPoint good_run(double S, double I) {
   r.status = "converged";
   r.mu = {0.1 + 0.5 * std::sqrt(I), 1e-3};
   r.phi = {0.84 - 0.3 * std::pow(I, 0.6), 1e-4};
-  r.dZ = {-0.1 + std::sqrt(I), 1e-3};
+  r.*fit_count().value = {-0.1 + std::sqrt(I), 1e-3};  // the count the fits use
   r.dEk = {0.8 * I, 0.02 * I};
   r.Ep = {0.5 / S, 0.01 / S};
   r.dEp = 0.3 / S;
@@ -129,7 +129,7 @@ TEST(AnalysisInsufficient, ZeroErrorsAreNotWeights) {
     RunPoint r = good_run(100, I);
     r.mu.error = 0;
     r.phi.error = 0;
-    r.dZ.error = 0;
+    (r.*fit_count().value).error = 0;
     r.dEk.error = 0;
     runs.push_back(r);
   }

@@ -25,7 +25,7 @@ RunPoint clean_run(double S, double I, int k) {
   r.status = "converged";
   r.mu = {0.1 + 0.5 * std::sqrt(I), 1e-3};
   r.phi = {0.84 - 0.3 * std::pow(I, 0.6), 1e-4};
-  r.dZ = {-0.1 + std::sqrt(I), 1e-3};
+  r.*fit_count().value = {-0.1 + std::sqrt(I), 1e-3};  // the count the fits use
   r.dEk = {0.8 * I, 0.02 * I};
   r.Ep = {0.5 / S, 0.01 / S};
   r.dEp = 0.3 / S;
@@ -145,7 +145,7 @@ class SimpleShearCampaign : public ::testing::Test {
     RunPoint walls = clean_run(1000, 0.2, 100);
     walls.run_id = "walls";
     walls.mu = {0.9, 1e-3};
-    walls.dZ = {-0.5, 1e-3};  // a sign change δZ = 0 the clean runs do not have
+    walls.*fit_count().value = {-0.5, 1e-3};  // a sign change δZ = 0 the clean runs do not have
     walls.wall_imbalance = {0.23, 0.011};
     out.push_back(walls);
     RunPoint band = clean_run(1000, 0.15, 101);

@@ -2,7 +2,7 @@
 import test from "node:test";
 import assert from "node:assert/strict";
 import { blockedStandardError, runningMean } from "../stats.js";
-import { campaignData, figMuI, figAlpha, figCrossovers, figDZ0, linesNotFound } from "../figures.js";
+import { campaignData, figMuI, figAlpha, figCrossovers, figDZ, figDZ0, linesNotFound } from "../figures.js";
 import { stiffnessColour } from "../colors.js";
 
 // Deterministic normal deviates (Park–Miller + Box–Muller).
@@ -76,6 +76,20 @@ test("insufficient fits give notes and no points, never a broken figure", () => 
   assert.equal(alpha.traces.length, 0);
   assert.match(alpha.notes.join(" "), /2 runs, need 4/);
   assert.equal(figDZ0(campaignData(RUNS, fits, null)).traces.length, 0);
+});
+
+test("Fig. 4a draws the count /fits names, and says which it is", () => {
+  const runs = RUNS.map((r, k) => ({ ...r, dZ_bulk: [-0.2, -0.21, -0.22, -0.23][k], dZ_bulk_err: 0.001 }));
+  const meaning = "the bulk grains (wall layers excluded), rattlers included";
+  const fits = { by_mu_p: [{ mu_p: 0, dZ_I: { count: "dZ_bulk", count_meaning: meaning, per_S: [] } }] };
+  const figure = figDZ(campaignData(runs, fits, null));
+  const points = figure.traces.filter((t) => !t.isFit).flatMap((t) => t.y);
+  assert.deepEqual(points.sort(), [-0.2, -0.21, -0.22, -0.23].sort());
+  assert.match(figure.notes.join(" "), /dZ_bulk: the bulk grains/);
+  assert.match(figure.y.title, /dZ_bulk/);
+  // Without a named count (an older server) it draws the all-grain dZ.
+  const old = figDZ(campaignData(runs, null, null));
+  assert.deepEqual(old.traces.flatMap((t) => t.y), [-0.1, -0.1, -0.1, -0.1]);
 });
 
 test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {

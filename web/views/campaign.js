@@ -18,9 +18,9 @@ const FIGURES = [
   ["fig-4b", "Fig. 4b · −δZ0(S)", "The paper finds −δZ0 ∝ S^(−1/2).", fig.figDZ0],
 ];
 
-// The keys of each run the grid and the figures read (?fields= on /runs): 10 000 runs are then
-// 3.6 MB to send and parse instead of 21.
-const RUN_FIELDS = "run_id,status,S,I_target,mu_p,I,mu,mu_err,phi,phi_err,dZ,dZ_err,dEk,dEk_err";
+// The keys of each run the grid and the figures read (?fields= on /runs): with 14 of them 10 000
+// runs were 3.6 MB to send and parse instead of 21; the three δZ counts add four.
+const RUN_FIELDS = "run_id,status,S,I_target,mu_p,I,mu,mu_err,phi,phi_err,dZ,dZ_err,dZ_bulk,dZ_bulk_err,dZ_backbone,dZ_backbone_err,dEk,dEk_err";
 
 // Above this many runs the grid is drawn on one canvas per μp instead of one link per run, as
 // small squares coloured by status (μ in the tooltip): laying out 10 000 labelled links takes

@@ -19,6 +19,7 @@ const STATS = [
   ["S", null], ["I_target", null], ["I", "I_err"], ["I_lower", "I_lower_err"], ["I_upper", "I_upper_err"], ["mu_p", null], ["strain", null], ["steps", null],
   ["mu", "mu_err"], ["mu_top", "mu_top_err"], ["mu_bot", "mu_bot_err"], ["mu_bulk", "mu_bulk_err"],
   ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
+  ["Z_bulk", "Z_bulk_err"], ["dZ_bulk", "dZ_bulk_err"], ["Z_backbone", "Z_backbone_err"], ["dZ_backbone", "dZ_backbone_err"], ["backbone_fraction", "backbone_fraction_err"],
   ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", "dEp_err"], ["H", "H_err"], ["dH", "dH_err"], ["dEg", null],
   ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
   ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["overlap_max", null], ["overlap_mean", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],

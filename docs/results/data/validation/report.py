@@ -76,3 +76,53 @@ for group in fits["by_mu_p"]:
                              f"(n {row['n']})")
         print(f"{count}, mu_p {group['mu_p']:g}: " + "; ".join(cells))
         print("   " + fit_line("-dZ0 vs S: exponent", fitted["dZ0_vs_S"], "exponent", "exponent_err"))
+
+# E_p, δE_p ∝ S⁻¹ (paper Fig. 3) and δH ≈ 0.1 d (SI): the service has no fit of these across S,
+# so they are fitted here, per μp and target I, over the runs the service's fits use (a measuring
+# status and not in /fits "excluded"): weighted least squares of ln y = ln c + p ln S.
+excluded = {row["run_id"] for row in fits.get("excluded", [])}
+usable = ("converged", "unconverged", "overlap_bound")
+
+def log_slope(points):
+    """(p, error of p) of ln y = ln c + p ln S; weights 1/σ_ln², σ_ln = error/value (floor 1 %)."""
+    if len(points) < 3:
+        return None
+    w = [1 / max(e / y, 0.01) ** 2 for _, y, e in points]
+    xs = [math.log(S) for S, _, _ in points]
+    ys = [math.log(y) for _, y, _ in points]
+    sw = sum(w)
+    mx = sum(wi * x for wi, x in zip(w, xs)) / sw
+    my = sum(wi * y for wi, y in zip(w, ys)) / sw
+    sxx = sum(wi * (x - mx) ** 2 for wi, x in zip(w, xs))
+    p = sum(wi * (x - mx) * (y - my) for wi, x, y in zip(w, xs, ys)) / sxx
+    chi2 = sum(wi * (y - my - p * (x - mx)) ** 2 for wi, x, y in zip(w, xs, ys))
+    dof = len(points) - 2
+    scale = max(1.0, chi2 / dof) if dof > 0 else 1.0  # inflate the error by √(χ²/dof) when > 1
+    return p, math.sqrt(scale / sxx), chi2 / dof if dof > 0 else float("nan")
+
+print("\n## E_p and dE_p against S at fixed target I (paper: both ∝ S^-1)")
+query = """select r.run_id, r.S, r.I, r.mu_p, r.status, s.Ep, s.Ep_err, s.dEp, s.dEp_err, s.dH, s.dH_err
+           from runs r join run_statistics s using(run_id) where s.Ep is not null"""
+rows = [r for r in db.execute(query) if r[0] not in excluded and r[4] in usable]
+for mu_p in sorted({r[3] for r in rows}):
+    for I in sorted({r[2] for r in rows if r[3] == mu_p}):
+        line = sorted((r for r in rows if r[3] == mu_p and r[2] == I), key=lambda r: r[1])
+        cells = []
+        for name, vi, ei in (("Ep", 5, 6), ("dEp", 7, 8)):
+            pts = [(r[1], r[vi], r[ei]) for r in line
+                   if isinstance(r[vi], float) and isinstance(r[ei], float) and r[vi] > 0]
+            fit = log_slope(pts)
+            cells.append(f"{name} ~ S^{fit[0]:.3f} ± {fit[1]:.3f} (chi2/dof {fit[2]:.1f}, S {pts[0][0]:g}-{pts[-1][0]:g}, n {len(pts)})"
+                         if fit else f"{name}: {len(pts)} S, not fitted")
+        print(f"mu_p {mu_p:g}, I {I:g}: " + "; ".join(cells))
+
+print("\n## dH (standard deviation of the gap, in mean diameters; paper ≈ 0.1 d, independent of S and I)")
+for mu_p in sorted({r[3] for r in rows}):
+    values = sorted((r[9], r[1], r[2]) for r in rows if r[3] == mu_p and isinstance(r[9], float))
+    if values:
+        mid = values[len(values) // 2][0]
+        print(f"mu_p {mu_p:g}: {len(values)} runs, median {mid:.3f}, range {values[0][0]:.3f} (S {values[0][1]:g}, I {values[0][2]:g})"
+              f" – {values[-1][0]:.3f} (S {values[-1][1]:g}, I {values[-1][2]:g})")
+        for I in sorted({v[2] for v in values}):
+            at_I = [v for v in values if v[2] == I]
+            print(f"   I {I:g}: " + ", ".join(f"S {S:g} {dH:.3f}" for dH, S, _ in sorted(at_I, key=lambda v: v[1])))
