@@ -267,6 +267,14 @@ json fits_json(const analysis::CampaignAnalysis& analysis) {
       for (auto [key, p] : {std::pair{"A", g.fit.A}, {"B", g.fit.B}, {"C", g.fit.C}, {"a", g.fit.a}, {"b", g.fit.b}})
         put_parameter(fit, key, p, missing);
       fit["tail_constrained"] = g.fit.tail_constrained;
+      // W/W_G: the tail weight beyond 3σ_core over a Gaussian's (the tails line is where it is 2).
+      fit["tail_weight"] = {{"measured", g.tail.measured},
+                            {"reason", g.tail.reason},
+                            {"sigma_core", number(g.tail.sigma_core)},
+                            {"threshold", number(g.tail.threshold)},
+                            {"weight", number(g.tail.weight)},
+                            {"weight_err", number(g.tail.weight_error)},
+                            {"gaussian_weight", number(g.tail.gaussian_weight)}};
       fit["S"] = number(g.S);
       fit["I"] = number(g.I);
       gamma.push_back(std::move(fit));

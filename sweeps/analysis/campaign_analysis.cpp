@@ -149,10 +149,9 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
     // σ of ln(dEk/dEp) from dEk alone would understate it, so no error is passed: bracket.
     g_kp.push_back({r.S, r.I, log_ratio(r.dEk.mean, r.dEp), 0, 0});
     g_pg.push_back({r.S, r.I, log_ratio(r.dEp, r.dEg), 0, 0});
-    if (!r.gamma_pdf.density.empty()) {
-      const TailWeight tail = tail_weight(r.gamma_pdf);
-      if (tail.measured) g_tails.push_back({r.S, r.I, tail.log_excess, tail.log_excess_error, 0});
-    }
+  }
+  for (const RunGammaPdfFit& g : a.gamma_pdf) {
+    if (g.tail.measured) g_tails.push_back({g.S, g.I, g.tail.log_excess, g.tail.log_excess_error, 0});
   }
   for (double S : a.S_values) {
     Parameter mu_c;
@@ -224,8 +223,8 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
 
   for (const RunPoint& r : runs) {
     if (!r.gamma_pdf.density.empty())
-      a.gamma_pdf.push_back(
-          {r.S, r.I, r.gamma_pdf_fit ? *r.gamma_pdf_fit : fit_gamma_pdf(r.gamma_pdf)});
+      a.gamma_pdf.push_back({r.S, r.I, r.gamma_pdf_fit ? *r.gamma_pdf_fit : fit_gamma_pdf(r.gamma_pdf),
+                             tail_weight(r.gamma_pdf)});
   }
   a.crossovers = crossovers(a, runs);
   return a;

@@ -62,6 +62,7 @@ struct AtS {
 struct RunGammaPdfFit {
   double S = 0, I = 0;
   GammaPdfFit fit;
+  TailWeight tail;  // the weight beyond 3σ_core that the tails line compares with a Gaussian's
 };
 
 struct Crossovers {

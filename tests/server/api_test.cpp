@@ -332,7 +332,18 @@ TEST_F(ApiReadPath, BulkHistogramsAndCachedFitsAreWhatTheFullResultsGive) {
   const std::string base = "/api/campaigns/" + std::to_string(id);
   // An analysis at two runs first: the later one reuses these runs' Γ̇ p.d.f. fits.
   for (double shift : {0.0, 0.01}) finish_next(id, shift);
-  EXPECT_EQ(get(base + "/fits")["by_mu_p"][0]["gamma_pdf"].size(), 2u);
+  const json per_run = get(base + "/fits")["by_mu_p"][0]["gamma_pdf"];
+  EXPECT_EQ(per_run.size(), 2u);
+  // Each run's tail weight, the one the tails line compares: beyond the edge r_t = 10 lies the
+  // last bin alone, W = 0.01·(100 − 10); one tail bin gives no error.
+  for (const json& run : per_run) {
+    ASSERT_TRUE(run.contains("tail_weight")) << run.dump();
+    const json& tail = run["tail_weight"];
+    EXPECT_TRUE(tail["measured"]) << run.dump();
+    EXPECT_EQ(tail["threshold"], 10.0) << run.dump();
+    EXPECT_NEAR(tail["weight"].get<double>(), 0.9, 1e-12) << run.dump();
+    EXPECT_TRUE(tail["weight_err"].is_null()) << run.dump();
+  }
   for (double shift : {-0.01, 0.02}) finish_next(id, shift);
 
   // One request for every histogram; each equals the one /api/runs/{id} gives.
