@@ -234,8 +234,10 @@ analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHis
   point.mu_p = run.parameters.point.friction;
   point.status = store::to_string(run.state);
   point.message = run.message;
+  point.min_strain = run.parameters.convergence.min_strain;
   if (!run.statistics) return point;
   const engine::RunResults& r = *run.statistics;
+  point.measured_strain = r.strain - r.measuring_start_strain;
   point.I = r.I.mean;
   point.I_lower = r.I_lower;
   point.I_upper = r.I_upper;

@@ -36,6 +36,9 @@ struct RunPoint {
   engine::Estimate I_lower, I_upper;  // measured I in the lower and upper halves of the bulk
   engine::Estimate wall_imbalance;    // μ_top − μ_bot over the measured window
   engine::Estimate mu_top, mu_bot;    // for runs without wall_imbalance (engines ≤ 3)
+  // Strain measured after the transient, and the stopping rule's min_strain (NaN: not known).
+  double measured_strain = std::numeric_limits<double>::quiet_NaN();
+  double min_strain = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace granular::analysis

@@ -70,6 +70,8 @@ const char* to_string(ExclusionRule rule) {
       return "failed";
     case ExclusionRule::nothing_measured:
       return "nothing_measured";
+    case ExclusionRule::too_short:
+      return "too_short";
     case ExclusionRule::walls_disagree:
       return "walls_disagree";
     case ExclusionRule::localized:
@@ -97,6 +99,12 @@ std::optional<Exclusion> simple_shear_exclusion(const RunPoint& run) {
                      run.message.find("nothing measured") != std::string::npos
                          ? run.message
                          : "nothing measured: " + because("no steady window")};
+  if (std::isfinite(run.measured_strain) && std::isfinite(run.min_strain) &&
+      run.measured_strain < run.min_strain)
+    return Exclusion{ExclusionRule::too_short,
+                     "too short: measured " + short_number(run.measured_strain) +
+                         " strain, less than min_strain " + short_number(run.min_strain) + " (" +
+                         because("stopped early") + ")"};
   if (auto walls = walls_test(run)) return walls;
   return localization_test(run);
 }

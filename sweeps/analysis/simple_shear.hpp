@@ -28,9 +28,13 @@ inline constexpr double kWallFloor = 0.02;
 inline constexpr double kLocalizationSigmas = 3;
 inline constexpr double kLocalizationTolerance = 0.2;
 
+// Too short when the measured window is shorter than the run's own min_strain: a run stopped
+// early (the overlap bound) after 0.1 strain of measuring has 10 samples, whose block errors
+// cannot be trusted, and the stopping rule never judges a window that short.
+
 // The rule that kept a run out, with a stable name for the API: "unstable", "failed",
-// "nothing_measured", "walls_disagree", "localized".
-enum class ExclusionRule { unstable, failed, nothing_measured, walls_disagree, localized };
+// "nothing_measured", "too_short", "walls_disagree", "localized".
+enum class ExclusionRule { unstable, failed, nothing_measured, too_short, walls_disagree, localized };
 const char* to_string(ExclusionRule rule);
 
 struct Exclusion {
@@ -46,7 +50,8 @@ bool measuring_status(const std::string& status);
 // (cancelled): neither used nor listed.
 bool unfinished_status(const std::string& status);
 
-// Why a finished run is left out, or nothing when its flow is simple shear. The walls' test uses
+// Why a finished run is left out, or nothing when its flow is simple shear. The length test needs
+// measured_strain and min_strain (runs without them are not tested). The walls' test uses
 // wall_imbalance, or μ_top − μ_bot with σ² = σ_top² + σ_bot² for runs of engines that did not
 // report it; a test whose inputs were not measured (NaN) is not applied.
 std::optional<Exclusion> simple_shear_exclusion(const RunPoint& run);

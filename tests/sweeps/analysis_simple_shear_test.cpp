@@ -42,6 +42,26 @@ TEST(SimpleShear, CleanRunIsKept) {
   EXPECT_FALSE(simple_shear_exclusion(clean_run(1000, 0.01, 0)));
 }
 
+TEST(SimpleShear, AWindowShorterThanMinStrainExcludesTheRun) {
+  // The validation campaign's S 20, I 0.2, μp 0.4 run: steady at strain 19.62, overlap bound at
+  // 19.74, so 12 samples, whose μ (0.216, below μc) would have spoilt the collapse fit.
+  RunPoint r = clean_run(20, 0.2, 0);
+  r.status = "overlap_bound";
+  r.message = "overlap 0.5 r beyond the validity bound overlap_limit 0.5 r";
+  r.min_strain = 2;
+  r.measured_strain = 19.74 - 19.62;
+  const auto e = simple_shear_exclusion(r);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->rule, ExclusionRule::too_short);
+  EXPECT_STREQ(to_string(e->rule), "too_short");
+  EXPECT_NE(e->reason.find("measured 0.12 strain, less than min_strain 2"), std::string::npos) << e->reason;
+  EXPECT_NE(e->reason.find("overlap_limit"), std::string::npos) << e->reason;  // why it stopped
+  r.measured_strain = 2;  // exactly min_strain: kept
+  EXPECT_FALSE(simple_shear_exclusion(r));
+  r.measured_strain = std::nan("");  // not known (no statistics): not tested
+  EXPECT_FALSE(simple_shear_exclusion(r));
+}
+
 TEST(SimpleShear, WallsThatDisagreeBeyondThreeSigmaAndTheFloorExcludeTheRun) {
   RunPoint r = clean_run(1000, 0.1, 0);
   r.wall_imbalance = {0.23, 0.011};  // the engine-3 run: 0.506 / 0.276
