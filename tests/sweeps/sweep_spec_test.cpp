@@ -66,11 +66,14 @@ TEST(SweepSpec, TheDemoExpandsToTheGridWithSOuterAndMuPInner) {
 }
 
 TEST(SweepSpec, EveryExampleIsValidAndSaysWhatItCosts) {
-  for (const auto* name : {"demo", "paper_frictionless", "paper_frictional", "paper_full", "paper_mu_of_I"}) {
+  for (const auto* name : {"demo", "paper_frictionless", "paper_frictional", "paper_full", "paper_mu_of_I", "validation"}) {
     SweepSpec spec = load_sweep_file(example_path(name));
     EXPECT_FALSE(spec.runs.empty()) << name;
     EXPECT_NE(spec.comment.find("core-hour"), std::string::npos) << name << ": " << spec.comment;
   }
+  // The validation campaign (docs/results/validation.md): 6 S × 6 I × 2 μp + 14 points.
+  SweepSpec validation = load_sweep_file(example_path("validation"));
+  EXPECT_EQ(validation.runs.size(), 86u);
   SweepSpec full = load_sweep_file(example_path("paper_full"));
   std::set<double> S, I, mu_p;
   for (const auto& run : full.runs) {

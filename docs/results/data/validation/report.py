@@ -126,3 +126,15 @@ for mu_p in sorted({r[3] for r in rows}):
         for I in sorted({v[2] for v in values}):
             at_I = [v for v in values if v[2] == I]
             print(f"   I {I:g}: " + ", ".join(f"S {S:g} {dH:.3f}" for dH, S, _ in sorted(at_I, key=lambda v: v[1])))
+
+# What the campaign cost: every run's own wall time (one core each) and particle-steps (N × steps,
+# preparation included), from the store.
+print("\n## cost (the campaign's runs, from the store)")
+query = """select count(*), sum(r.grains * (s.steps + coalesce(s.preparation_steps, 0))),
+                  sum(r.finished_at - r.started_at) / 1000.0, max(r.finished_at - r.started_at) / 1000.0
+           from runs r join run_statistics s using(run_id)
+           join campaign_runs c using(run_id) join campaigns k on k.id = c.campaign_id
+           where k.name = 'validation' and r.finished_at is not null and r.started_at is not null"""
+n, particle_steps, core_seconds, longest = db.execute(query).fetchone()
+print(f"{n} finished runs: {particle_steps:.3e} particle-steps, {core_seconds / 3600:.2f} core-hours "
+      f"({particle_steps / core_seconds:.3g} particle-steps per core-second), longest run {longest / 60:.1f} min")
