@@ -1,16 +1,17 @@
 #!/usr/bin/env python3
 """Prints docs/results/validation.md's measured rows from a served validation campaign.
 
-usage: report.py BASE_URL DB   (e.g. http://localhost:8080 validation.db; the server must serve
-       the campaign "validation", e.g. `granular serve --db validation.db --jobs 0`)
+usage: report.py BASE_URL DB [CAMPAIGN]   (e.g. http://localhost:8080 validation.db; the server
+       must serve the campaign, "validation" by default, e.g. `granular serve --db validation.db --jobs 0`)
 The fits and crossovers come from the service (/fits, /crossovers); E_p, δE_p, δH and the
 per-run table from the store, read-only."""
 import json, math, sqlite3, sys, urllib.request
 
 base, db_path = sys.argv[1], sys.argv[2]
+campaign = sys.argv[3] if len(sys.argv) > 3 else "validation"
 get = lambda path: json.load(urllib.request.urlopen(base + path))
-fits = get("/api/campaigns/validation/fits")
-crossovers = get("/api/campaigns/validation/crossovers")
+fits = get(f"/api/campaigns/{campaign}/fits")
+crossovers = get(f"/api/campaigns/{campaign}/crossovers")
 db = sqlite3.connect(f"file:{db_path}?mode=ro", uri=True)
 
 def pm(value, error, digits=3):
@@ -54,8 +55,9 @@ print("\n## per-run energies and gap fluctuation (measured runs)")
 print("S | mu_p | I | status | mu ± err | Ep | dEp | dEk | dH | slip top/bot | walls")
 query = """select r.S, r.mu_p, s.I, r.status, s.mu, s.mu_err, s.Ep, s.dEp, s.dEk, s.dH, s.slip_top,
                   s.slip_bottom, s.wall_imbalance, s.wall_imbalance_err
-           from runs r join run_statistics s using(run_id) where s.mu is not null order by r.mu_p, r.S, r.I"""
-for row in db.execute(query):
+           from runs r join run_statistics s using(run_id) where s.mu is not null and r.run_id in (select c.run_id from campaign_runs c join campaigns k on k.id = c.campaign_id where k.name = ?)
+           order by r.mu_p, r.S, r.I"""
+for row in db.execute(query, (campaign,)):
     row = [x if isinstance(x, (int, float, str)) else None for x in row]  # NaN is stored as a blob
     S, mu_p, I, status, mu, mu_err, Ep, dEp, dEk, dH, st, sb, wi, wie = row
     g = lambda x, spec=".3g": "—" if x is None else format(x, spec)
@@ -102,8 +104,8 @@ def log_slope(points):
 
 print("\n## E_p and dE_p against S at fixed target I (paper: both ∝ S^-1)")
 query = """select r.run_id, r.S, r.I, r.mu_p, r.status, s.Ep, s.Ep_err, s.dEp, s.dEp_err, s.dH, s.dH_err
-           from runs r join run_statistics s using(run_id) where s.Ep is not null"""
-rows = [r for r in db.execute(query) if r[0] not in excluded and r[4] in usable]
+           from runs r join run_statistics s using(run_id) where s.Ep is not null and r.run_id in (select c.run_id from campaign_runs c join campaigns k on k.id = c.campaign_id where k.name = ?)"""
+rows = [r for r in db.execute(query, (campaign,)) if r[0] not in excluded and r[4] in usable]
 for mu_p in sorted({r[3] for r in rows}):
     for I in sorted({r[2] for r in rows if r[3] == mu_p}):
         line = sorted((r for r in rows if r[3] == mu_p and r[2] == I), key=lambda r: r[1])
@@ -134,7 +136,7 @@ query = """select count(*), sum(r.grains * (s.steps + coalesce(s.preparation_ste
                   sum(r.finished_at - r.started_at) / 1000.0, max(r.finished_at - r.started_at) / 1000.0
            from runs r join run_statistics s using(run_id)
            join campaign_runs c using(run_id) join campaigns k on k.id = c.campaign_id
-           where k.name = 'validation' and r.finished_at is not null and r.started_at is not null"""
-n, particle_steps, core_seconds, longest = db.execute(query).fetchone()
+           where k.name = ? and r.finished_at is not null and r.started_at is not null"""
+n, particle_steps, core_seconds, longest = db.execute(query, (campaign,)).fetchone()
 print(f"{n} finished runs: {particle_steps:.3e} particle-steps, {core_seconds / 3600:.2f} core-hours "
       f"({particle_steps / core_seconds:.3g} particle-steps per core-second), longest run {longest / 60:.1f} min")
