@@ -13,6 +13,8 @@ get = lambda path: json.load(urllib.request.urlopen(base + path))
 fits = get(f"/api/campaigns/{campaign}/fits")
 crossovers = get(f"/api/campaigns/{campaign}/crossovers")
 db = sqlite3.connect(f"file:{db_path}?mode=ro", uri=True)
+# The store may hold other campaigns: every query below reads this campaign's runs only.
+IN_CAMPAIGN = "r.run_id in (select c.run_id from campaign_runs c join campaigns k on k.id = c.campaign_id where k.name = ?)"
 
 def pm(value, error, digits=3):
     if value is None:
@@ -53,9 +55,9 @@ for group in crossovers["by_mu_p"]:
 
 print("\n## per-run energies and gap fluctuation (measured runs)")
 print("S | mu_p | I | status | mu ± err | Ep | dEp | dEk | dH | slip top/bot | walls")
-query = """select r.S, r.mu_p, s.I, r.status, s.mu, s.mu_err, s.Ep, s.dEp, s.dEk, s.dH, s.slip_top,
+query = f"""select r.S, r.mu_p, s.I, r.status, s.mu, s.mu_err, s.Ep, s.dEp, s.dEk, s.dH, s.slip_top,
                   s.slip_bottom, s.wall_imbalance, s.wall_imbalance_err
-           from runs r join run_statistics s using(run_id) where s.mu is not null and r.run_id in (select c.run_id from campaign_runs c join campaigns k on k.id = c.campaign_id where k.name = ?)
+           from runs r join run_statistics s using(run_id) where s.mu is not null and {IN_CAMPAIGN}
            order by r.mu_p, r.S, r.I"""
 for row in db.execute(query, (campaign,)):
     row = [x if isinstance(x, (int, float, str)) else None for x in row]  # NaN is stored as a blob
@@ -103,8 +105,8 @@ def log_slope(points):
     return p, math.sqrt(scale / sxx), chi2 / dof if dof > 0 else float("nan")
 
 print("\n## E_p and dE_p against S at fixed target I (paper: both ∝ S^-1)")
-query = """select r.run_id, r.S, r.I, r.mu_p, r.status, s.Ep, s.Ep_err, s.dEp, s.dEp_err, s.dH, s.dH_err
-           from runs r join run_statistics s using(run_id) where s.Ep is not null and r.run_id in (select c.run_id from campaign_runs c join campaigns k on k.id = c.campaign_id where k.name = ?)"""
+query = f"""select r.run_id, r.S, r.I, r.mu_p, r.status, s.Ep, s.Ep_err, s.dEp, s.dEp_err, s.dH, s.dH_err
+           from runs r join run_statistics s using(run_id) where s.Ep is not null and {IN_CAMPAIGN}"""
 rows = [r for r in db.execute(query, (campaign,)) if r[0] not in excluded and r[4] in usable]
 for mu_p in sorted({r[3] for r in rows}):
     for I in sorted({r[2] for r in rows if r[3] == mu_p}):
@@ -132,11 +134,10 @@ for mu_p in sorted({r[3] for r in rows}):
 # What the campaign cost: every run's own wall time (one core each) and particle-steps (N × steps,
 # preparation included), from the store.
 print("\n## cost (the campaign's runs, from the store)")
-query = """select count(*), sum(r.grains * (s.steps + coalesce(s.preparation_steps, 0))),
+query = f"""select count(*), sum(r.grains * (s.steps + coalesce(s.preparation_steps, 0))),
                   sum(r.finished_at - r.started_at) / 1000.0, max(r.finished_at - r.started_at) / 1000.0
            from runs r join run_statistics s using(run_id)
-           join campaign_runs c using(run_id) join campaigns k on k.id = c.campaign_id
-           where k.name = ? and r.finished_at is not null and r.started_at is not null"""
+           where {IN_CAMPAIGN} and r.finished_at is not null and r.started_at is not null"""
 n, particle_steps, core_seconds, longest = db.execute(query, (campaign,)).fetchone()
 print(f"{n} finished runs: {particle_steps:.3e} particle-steps, {core_seconds / 3600:.2f} core-hours "
       f"({particle_steps / core_seconds:.3g} particle-steps per core-second), longest run {longest / 60:.1f} min")
