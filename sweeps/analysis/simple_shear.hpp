@@ -28,12 +28,11 @@ inline constexpr double kWallFloor = 0.02;
 inline constexpr double kLocalizationSigmas = 3;
 inline constexpr double kLocalizationTolerance = 0.2;
 
-// Too short when the measured window is shorter than the run's own min_strain: a run stopped
-// early (the overlap bound) after 0.1 strain of measuring has 10 samples, whose block errors
-// cannot be trusted, and the stopping rule never judges a window that short.
-
 // The rule that kept a run out, with a stable name for the API: "unstable", "failed",
-// "nothing_measured", "too_short", "walls_disagree", "localized".
+// "nothing_measured", "too_short", "walls_disagree", "localized". Too short: the measured window
+// is shorter than the run's own min_strain (no threshold of its own). A run stopped early (the
+// overlap bound) after 0.1 strain of measuring has 10 samples, whose block errors cannot be
+// trusted, and the stopping rule never judges a window that short.
 enum class ExclusionRule { unstable, failed, nothing_measured, too_short, walls_disagree, localized };
 const char* to_string(ExclusionRule rule);
 
