@@ -10,6 +10,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# A rebuild of an unchanged file (a second build tree, the sanitizer build of CI) comes from
+# ccache when it is installed; nothing changes without it.
+find_program(GRANULAR_CCACHE ccache)
+if(GRANULAR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GRANULAR_CCACHE})
+endif()
 include(GNUInstallDirs)
 
 # The tests need GoogleTest and the benchmarks Google Benchmark; a user build needs neither (they
