@@ -106,3 +106,15 @@ endforeach()
 foreach(folder server e2e)
   target_precompile_headers(test_${folder} PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <httplib.h>)
 endforeach()
+
+# The hostile-input fuzz against the real `serve` binary on a real store (scripts/fuzz_serve.py,
+# docs/reliability.md): mutated sweep bodies and worker messages, no 5xx, no dropped connection,
+# the server healthy and the store intact after. CI runs a 3000 + 3000 pass (a few seconds; the
+# sanitizer build runs it too); the 10 000 + 10 000 pass of the docs is the same command.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME FuzzServe.MutatedSweepsAndWorkerMessages
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fuzz_serve.py --binary $<TARGET_FILE:granular>
+                   --sweeps 3000 --messages 3000 --seed 2)
+  set_tests_properties(FuzzServe.MutatedSweepsAndWorkerMessages PROPERTIES LABELS fast TIMEOUT 600)
+endif()
