@@ -21,6 +21,7 @@ add_library(granular_engine STATIC
   simulation.cpp
   statistics/block_average.cpp
   statistics/convergence.cpp
+  statistics/equilibration.cpp
   statistics/steady_state.cpp
   validate.cpp)
 target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})

@@ -42,6 +42,7 @@ granular_test_suite(engine granular_engine
   stability_corners_test.cpp
   statistics_block_average_test.cpp
   statistics_convergence_test.cpp
+  statistics_equilibration_test.cpp
   statistics_steady_state_test.cpp
   wall_control_test.cpp
   warm_start_test.cpp)
