@@ -7,6 +7,7 @@ add_library(granular_engine STATIC
   dynamics/instability.cpp
   dynamics/integrator.cpp
   dynamics/rescale_shear.cpp
+  dynamics/wall_backing.cpp
   identity.cpp
   measure/contacts.cpp
   measure/local_shear_rate.cpp

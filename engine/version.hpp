@@ -4,6 +4,6 @@
 // mistaken for runs of the new one.
 namespace granular::engine {
 
-inline constexpr const char* kEngineVersion = "granular-engine-9";
+inline constexpr const char* kEngineVersion = "granular-engine-10";
 
 }  // namespace granular::engine

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/dynamics/wall_backing.hpp"
+
 namespace granular::engine {
 
 void drift(System& s) {
@@ -52,6 +54,7 @@ void wall_forces(System& s) {
   }
   s.top.force_x = fx;
   s.top.force_y = fy;
+  backing_line_forces(s);
 }
 
 double translational_kinetic_energy(const System& s) {

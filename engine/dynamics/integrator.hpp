@@ -30,7 +30,8 @@ void half_kick(System& s) {
 void drift(System& s);
 
 // Sums the contact forces on each wall's grains into the wall (the wall grains' own
-// accelerations are not integrated: they are glued).
+// accelerations are not integrated: they are glued), then adds the walls' backing lines
+// (dynamics/wall_backing.hpp), which only a grain squeezing through a wall row feels.
 void wall_forces(System& s);
 
 // Places the wall grains where their walls are and gives them the walls' velocities.

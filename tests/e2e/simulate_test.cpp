@@ -132,4 +132,20 @@ TEST(SimulateCommand, ShortRunPrintsEveryStatisticAsFiniteJson) {
   EXPECT_LE(integral, 1.0 + 1e-9);
 }
 
+// The grid point where a grain passed through the top wall with engine 9 (issue 22: S 20, I 0.2,
+// μp 0, N 2000, H 50, at strain 5.61 of the transient, whose overlaps the validity bound does not
+// stop): with the walls' backing lines (engine/dynamics/wall_backing.hpp) the run ends without a
+// grain out of the cell. The real binary, because the trajectory depends on the last bits of the
+// Release engine's arithmetic, and this one crossed. About 10 s.
+TEST(SlowSimulateCommand, NoGrainPassesThroughAWallAtS20) {
+  const auto result = simulate({"--S", "20", "--I", "0.2", "--mu-p", "0", "--grains", "2000", "--height", "50",
+                                "--transient-strain", "2", "--min-strain", "4", "--max-strain", "6", "--rel-tol",
+                                "0.02", "--no-gamma-pdf", "--json"});
+  EXPECT_EQ(result.exit_code, 0) << result.standard_error;
+  EXPECT_EQ(result.standard_error.find("left the cell"), std::string::npos) << result.standard_error;
+  const auto out = nlohmann::json::parse(result.standard_output, nullptr, false);
+  ASSERT_TRUE(out.is_object()) << result.standard_output;
+  EXPECT_NE(out.value("status", ""), "unstable") << out.value("message", "");
+}
+
 }  // namespace
