@@ -18,6 +18,9 @@ std::string text(double value) {
   return std::string(buffer, end);
 }
 
+// The fewest samples a run may take over its longest measurement (max_strain - transient_strain).
+constexpr double kMinSamplesPerRun = 8;
+
 void require(bool rule_holds, std::string_view field, double value, const char* rule) {
   if (!rule_holds) throw ParameterError(std::string(field), text(value), rule);
 }
@@ -49,9 +52,12 @@ void validate(const RunParameters& p) {
   require(c.max_transient_strain == 0 || c.max_transient_strain >= c.transient_strain, "max_transient_strain",
           c.max_transient_strain, "must be 0 (fixed transient) or >= transient_strain");
   require(c.max_strain > c.transient_strain, "max_strain", c.max_strain, "must be > transient_strain");
+  // A run that can take fewer than 8 samples measures nothing its stopping rule could judge
+  // (it needs 20 independent ones, statistics/convergence.hpp): a typo in sample_strain.
   const double sample = p.measure.sample_strain;
-  require(sample <= c.max_strain - c.transient_strain, "sample_strain", sample,
-          "must be <= max_strain - transient_strain");
+  // (1e-9: a window written 0.06 - 0.02 is 8 samples of 0.005, not 7.99999.)
+  require(kMinSamplesPerRun * sample <= (c.max_strain - c.transient_strain) * (1 + 1e-9), "sample_strain", sample,
+          "must be <= (max_strain - transient_strain) / 8: a run takes at least 8 samples");
 }
 
 }  // namespace granular::engine

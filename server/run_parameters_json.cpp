@@ -1,11 +1,12 @@
 #include "server/run_parameters_json.hpp"
 
+#include "sweeps/json_input.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace granular::server {
 
 nlohmann::json run_parameters_to_json(const engine::RunParameters& parameters) {
-  return nlohmann::json::parse(sweeps::single_run_sweep(parameters));
+  return sweeps::parse_json(sweeps::single_run_sweep(parameters));
 }
 
 engine::RunParameters run_parameters_from_json(const nlohmann::json& sweep) {

@@ -7,6 +7,7 @@
 
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "sweeps/json_input.hpp"
 
 namespace granular::server {
 namespace {
@@ -52,7 +53,7 @@ Reply<std::optional<WorkLease>> WorkClient::lease() {
   if (!classify(result, reply)) return reply;
   if (result->status == 204) return reply;
   try {
-    json answer = json::parse(result->body);
+    json answer = sweeps::parse_json(result->body);  // bounded: a server answer is input too
     WorkLease lease;
     lease.run_id = answer.at("run_id").get<std::string>();
     lease.lease_id = answer.at("lease_id").get<std::int64_t>();
@@ -96,7 +97,7 @@ Reply<Renewal> WorkClient::post_for_renewal(const WorkLease& lease, const std::s
   auto result = http_.Post(path, body, content_type);
   if (!classify(result, reply)) return reply;
   try {
-    json answer = json::parse(result->body);
+    json answer = sweeps::parse_json(result->body);  // bounded: a server answer is input too
     reply.value.outcome = answer.at("outcome").get<std::string>();
     reply.value.wanted = answer.at("continue").get<bool>();
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@ add_library(granular_sweeps STATIC
   analysis/simple_shear.cpp
   campaign_runner.cpp
   cost.cpp
+  json_input.cpp
   plan.cpp
   run_executor.cpp
   run_lifecycle.cpp

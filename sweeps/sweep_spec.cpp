@@ -3,20 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
-
 #include <type_traits>
 #include <variant>
 
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/schema/statistic_fields.hpp"
 #include "engine/statistics/convergence.hpp"
+#include "sweeps/json_input.hpp"
 #include "sweeps/spelling.hpp"
 
 namespace granular::sweeps {
@@ -118,6 +116,25 @@ std::int64_t integer(const std::string& path, const json& value, std::int64_t mi
 bool boolean(const std::string& path, const json& value) {
   if (!value.is_boolean()) wrong_type(path, value, "true or false");
   return value.get<bool>();
+}
+
+// A name is shown in tables, terminals and file names: printable, one line, at most kMaxNameLength
+// bytes. Control characters (newline, NUL, ESC of an ANSI sequence, DEL) are refused; UTF-8
+// letters are not.
+void check_name(const std::string& path, const std::string& name) {
+  const json value = name;
+  if (name.empty()) throw SweepError(path, "\"\"", "must not be empty");
+  if (name.size() > kMaxNameLength)
+    throw SweepError(path, shown(value), "must be at most " + std::to_string(kMaxNameLength) + " bytes long");
+  for (std::size_t k = 0; k < name.size(); ++k) {
+    const auto c = static_cast<unsigned char>(name[k]);
+    if (c < 0x20 || c == 0x7f)
+      throw SweepError(path, shown(value),
+                       "must be printable: character " + std::to_string(k) + " is a control character (code " +
+                           std::to_string(c) + ")");
+  }
+  if (name.front() == ' ' || name.back() == ' ')
+    throw SweepError(path, shown(value), "must not begin or end with a space");
 }
 
 // One field of a section: its key (also the engine's ParameterError field name), how to read it
@@ -446,16 +463,9 @@ engine::RunParameters default_sweep_run() {
 SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name) {
   json root;
   try {
-    root = json::parse(json_text);
-  } catch (const json::exception& error) {  // syntax errors, and numbers beyond double range
-    std::string what = error.what();
-    // nlohmann: "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
-    if (auto at = what.find("] "); at != std::string::npos) what = what.substr(at + 2);
-    // The message quotes the last bytes read, which may end inside a UTF-8 sequence ("é" cut
-    // after its first byte): replace what is not valid UTF-8 (U+FFFD), so that the message can
-    // be shown and sent as JSON.
-    what = json::parse(json(what).dump(-1, ' ', false, json::error_handler_t::replace)).get<std::string>();
-    throw SweepError("", "", "not valid JSON: " + what);
+    root = parse_json(json_text);
+  } catch (const JsonInputError& error) {  // too large, too deep, a duplicate key, a syntax error
+    throw SweepError(error.path(), "", error.rule());
   }
   require_object("", root, kRootKeys);
 
@@ -467,9 +477,10 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     const json& name = root["name"];
     if (!name.is_string()) wrong_type("/name", name, "a string");
     spec.name = name.get<std::string>();
+    check_name("/name", spec.name);
+  } else if (!spec.name.empty()) {
+    check_name("/name", spec.name);  // the file's stem
   }
-  if (spec.name.empty()) throw SweepError("/name", "\"\"", "must not be empty");
-  if (spec.name.size() > 200) throw SweepError("/name", shown(root["name"]), "must be at most 200 characters");
   canonical["name"] = spec.name;
 
   if (root.contains("comment")) {
@@ -589,6 +600,9 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   }
 
   for (const auto& run : runs) validate_run(run);
+  // Checked last, so that a nameless sweep with another mistake hears of that one first.
+  if (spec.name.empty())
+    throw SweepError("/name", "", "is missing: give the campaign a \"name\" (its name finds it again)");
   spec.runs.reserve(runs.size());
   for (auto& run : runs) spec.runs.push_back(run.parameters);
   spec.warm_start_sources = warm_start_sources(spec.runs, spec.warm_start);
@@ -597,14 +611,16 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
 }
 
 SweepSpec load_sweep_file(const std::string& file_path) {
-  std::ifstream in(file_path, std::ios::binary);
-  if (!in) throw SweepError("", "", "cannot read sweep file " + file_path);
-  std::stringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = read_json_file(file_path);
+  } catch (const JsonInputError& error) {
+    throw SweepError("", "", "cannot read sweep file " + error.rule());
+  }
   std::string stem = file_path;
   if (auto slash = stem.find_last_of('/'); slash != std::string::npos) stem = stem.substr(slash + 1);
   if (auto dot = stem.rfind('.'); dot != std::string::npos && dot > 0) stem = stem.substr(0, dot);
-  return parse_sweep(text.str(), stem.empty() ? "sweep" : stem);
+  return parse_sweep(text, stem.empty() ? "sweep" : stem);
 }
 
 std::string single_run_sweep(const engine::RunParameters& run) {

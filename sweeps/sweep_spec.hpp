@@ -49,10 +49,13 @@ struct SweepSpec {
   std::vector<std::optional<std::size_t>> warm_start_sources;
 };
 
-// `default_name` is used when the file has no "name" (e.g. the file's stem).
+// `default_name` is used when the file has no "name" (e.g. the file's stem); "": the sweep must
+// have one (over HTTP there is no file to name it after). The text is read by parse_json()
+// (sweeps/json_input.hpp): its size, depth and duplicate-key refusals are SweepErrors too.
 SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name = "sweep");
 
-// Reads and parses a file; unreadable files are a SweepError with an empty path.
+// Reads (read_json_file: at most kMaxJsonBytes, regular files and pipes only) and parses a
+// file; unreadable files are a SweepError with an empty path.
 SweepSpec load_sweep_file(const std::string& file_path);
 
 // A sweep file describing exactly this one run ("points" with one point, every section in
@@ -62,5 +65,7 @@ std::string single_run_sweep(const engine::RunParameters& run);
 // Limits that keep a typo (count 1e9) from filling the disk.
 inline constexpr int kMaxAxisCount = 1000;
 inline constexpr std::size_t kMaxRuns = 100000;
+// A campaign's name is a table cell and a command-line argument: printable, one line, short.
+inline constexpr std::size_t kMaxNameLength = 100;
 
 }  // namespace granular::sweeps

@@ -67,6 +67,7 @@ granular_test_suite(sweeps granular_sweeps
   campaign_runner_test.cpp
   campaign_warm_start_test.cpp
   cost_test.cpp
+  json_input_test.cpp
   plan_test.cpp
   run_lifecycle_test.cpp
   sweep_spec_test.cpp
@@ -74,6 +75,7 @@ granular_test_suite(sweeps granular_sweeps
 
 granular_test_suite(server granular_server
   api_exclusions_test.cpp
+  api_input_test.cpp
   api_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp
@@ -89,6 +91,7 @@ granular_test_suite(e2e granular_server
   campaign_page_browser_test.cpp
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
+  hostile_input_test.cpp
   plan_test.cpp
   shared_database_test.cpp
   simulate_test.cpp

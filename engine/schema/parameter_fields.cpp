@@ -16,10 +16,16 @@ constexpr double kNone = kUnbounded;
 // name, section, unit, help, minimum, maximum, minimum inclusive, maximum inclusive, why,
 // preparation, identity, member.
 constexpr std::array kFields = {
-    ParameterField{"S", Section::point, "P", "stiffness S = k_n / P", 0, kNone, false, false, "", true, true,
+    // S ~ d / overlap under P: below 1 grains overlap by more than a diameter, no contact law
+    // holds. The steps per unit strain grow as sqrt(S) / I (dt ~ t_c ~ 1/sqrt(S)): at S = 1e7
+    // and I = 1e-6 a unit strain takes ~1e11 steps, the most a campaign could ever afford; a
+    // larger S or smaller I (1e300, 1e-300) is a typo, refused before it reaches the planner.
+    ParameterField{"S", Section::point, "P", "stiffness S = k_n / P", 1, 1e7, true, true,
+                   "(softer grains overlap by a diameter; stiffer ones cost too many steps)", true, true,
                    GRANULAR_MEMBER(point.stiffness)},
-    ParameterField{"I", Section::point, "", "target inertial number I = shear rate * sqrt(m/P)", 0, 1, false, true,
-                   "(dense flow)", false, true, GRANULAR_MEMBER(point.inertial_number)},
+    ParameterField{"I", Section::point, "", "target inertial number I = shear rate * sqrt(m/P)", 1e-6, 1, true, true,
+                   "(dense flow; slower is quasi-static and costs too many steps)", false, true,
+                   GRANULAR_MEMBER(point.inertial_number)},
     ParameterField{"mu_p", Section::point, "", "grain friction coefficient mu_p (0: frictionless kernel)", 0, kNone,
                    true, false, "", true, true, GRANULAR_MEMBER(point.friction)},
     ParameterField{"grains", Section::system, "", "number N of free grains", 2, 50'000'000, true, true, "", true,
@@ -57,8 +63,10 @@ constexpr std::array kFields = {
                    0, kNone, true, false, "", false, true, GRANULAR_MEMBER(convergence.max_transient_strain)},
     ParameterField{"min_strain", Section::convergence, "", "measured strain before the run may stop", 0, kNone, true,
                    false, "", false, true, GRANULAR_MEMBER(convergence.min_strain)},
+    // A million strain units is beyond any campaign's budget (the demo's runs stop at 6): more
+    // is a typo, refused before the planner prints its cost.
     ParameterField{"max_strain", Section::convergence, "", "total strain at which the run stops unconverged", -kNone,
-                   kNone, false, false, "", false, false, GRANULAR_MEMBER(convergence.max_strain)},
+                   1e6, false, true, "", false, false, GRANULAR_MEMBER(convergence.max_strain)},
     ParameterField{"rel_tol", Section::convergence, "",
                    "target relative standard error of mu; 0 runs to max_strain", 0, 1, true, false,
                    "(0 runs to max_strain)", false, true, GRANULAR_MEMBER(convergence.rel_tol)},
@@ -69,8 +77,10 @@ constexpr std::array kFields = {
                    "statistics the stopping rule holds to rel_tol, bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk; 0: all",
                    0, 127, true, true, "(bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk)", false, true,
                    GRANULAR_MEMBER(convergence.stopping_statistics)},
-    ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 0, kNone, false, false, "",
-                   false, true, GRANULAR_MEMBER(measure.sample_strain)},
+    // Each sample is a row of the run's stored series: 1e-6 is a million rows per unit strain
+    // (finer only fills the store). validate() also asks for at least 8 samples per run.
+    ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 1e-6, kNone, true, false,
+                   "(finer samples only fill the store)", false, true, GRANULAR_MEMBER(measure.sample_strain)},
     ParameterField{"gamma_pdf", Section::measure, "", "measure the local shear rate Gamma (its p.d.f. and dGamma)", 0,
                    1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_pdf)},
 };

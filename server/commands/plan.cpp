@@ -27,7 +27,8 @@ std::string hours_text(double hours) {
   if (hours < 1.0 / 60) std::snprintf(text, sizeof text, "%.0f s", hours * kSecondsPerHour);
   else if (hours < 1) std::snprintf(text, sizeof text, "%.1f min", hours * 60);
   else if (hours < 48) std::snprintf(text, sizeof text, "%.1f h", hours);
-  else std::snprintf(text, sizeof text, "%.1f days", hours / 24);
+  else if (hours < 2 * 8766) std::snprintf(text, sizeof text, "%.1f days", hours / 24);
+  else std::snprintf(text, sizeof text, "%.3g years", hours / 8766);  // %.1f of 1e60 days: 63 digits
   return text;
 }
 

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -245,6 +246,16 @@ int run(int argc, char** argv) {
     throw cli::UsageError(std::string(error.what()) + " (rename the sweep, or use another --db)");
   }
   const std::int64_t campaign = created.id;
+  if (extend_to) {
+    // It only raises: at or below every run's max_strain it would silently do nothing.
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const auto& r : shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); }))
+      lowest = std::min(lowest, r.parameters.convergence.max_strain);
+    if (*extend_to <= lowest)
+      throw cli::UsageError("--extend-max-strain " + args.text("extend-max-strain") +
+                            ": must be above the campaign's max_strain " + number_text(lowest) +
+                            " (it raises max_strain, never lowers it)");
+  }
   shared.with([&](store::Store& s) {
     s.reset_interrupted_runs();
     if (args.is_set("retry-failed")) s.retry_failed_runs(campaign);

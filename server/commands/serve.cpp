@@ -29,7 +29,8 @@ bool is_loopback(const std::string& host) {
 }  // namespace
 
 int serve(int argc, char** argv) {
-  cli::Args args("granular serve [--db granular.db] [--host 127.0.0.1] [--port 8080] [--jobs N] [--token T] [--sweep FILE]",
+  cli::Args args("granular serve [--db granular.db] [--host 127.0.0.1] [--port 8080] [--jobs N] [--token T] [--sweep FILE]\n"
+                 "                      [--web DIR] [--checkpoint-seconds S] [--lease-seconds S]",
                  "Serves the HTTP API (docs/design.md §3) and the dashboard, runs campaigns with local workers, hands\n"
                  "runs to remote workers (granular worker), and resumes unfinished campaigns on start.\n"
                  "SIGINT/SIGTERM: running runs are checkpointed, then the server exits 0.");
@@ -57,6 +58,12 @@ int serve(int argc, char** argv) {
     throw cli::UsageError("--host " + host + ": binding a non-loopback address requires --token");
   double checkpoint_seconds = args.positive("checkpoint-seconds");
   double lease_seconds = args.positive("lease-seconds");
+  // Before anything starts: a wrong --web is a typo, not a missing plotting library.
+  const std::string web = args.text("web");
+  if (std::error_code error; !std::filesystem::is_directory(web, error))
+    throw cli::UsageError("--web " + web + ": no such directory (the dashboard's folder, with index.html)");
+  if (std::error_code error; !std::filesystem::exists(std::filesystem::path(web) / "index.html", error))
+    throw cli::UsageError("--web " + web + ": has no index.html, so it is not the dashboard's folder");
 
   // Signals are taken by one thread (sigwait), so no handler runs inside SQLite or httplib.
   sigset_t stop_signals;
@@ -93,7 +100,7 @@ int serve(int argc, char** argv) {
   server::ApiOptions api_options;
   api_options.db_path = args.text("db");
   api_options.token = token;
-  api_options.web_root = args.text("web");
+  api_options.web_root = web;
   api_options.lease = std::chrono::seconds(static_cast<std::int64_t>(lease_seconds));
   server::Api api(api_options, writer, [&workers] { workers.wake(); });
   httplib::Server http;

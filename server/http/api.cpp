@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -17,6 +18,8 @@
 #include "server/run_parameters_json.hpp"
 #include "store/build_info.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/json_input.hpp"
+#include "sweeps/spelling.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
@@ -120,6 +123,41 @@ std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
   return hash % 1000000007;
 }
 
+// "\"x\" is not one of ...": a value (a key, a query value) the route does not know, with the
+// closest known one (sweeps/spelling.hpp) or the list of them.
+template <class Names>
+std::string unknown_value(const std::string& given, const Names& known) {
+  const std::vector<std::string> names(known.begin(), known.end());
+  const std::string hint = sweeps::closest_name(given, names);
+  if (!hint.empty()) return "\"" + given + "\" is not known (did you mean \"" + hint + "\"?)";
+  std::string list;
+  for (const std::string& name : names) list.append(list.empty() ? "" : ", ").append(name);
+  return "\"" + given + "\" is not known (known: " + list + ")";
+}
+
+// Refuses a body object's keys that are not in `known`: a typo must not be ignored (a misspelt
+// max_strain would extend by the default).
+void require_keys(const json& body, const std::vector<std::string>& known) {
+  for (const auto& [key, value] : body.items())
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw HttpError{400, "/" + key + ": " + unknown_value(key, known), "/" + key};
+}
+
+// Every key a run of /runs can have: a pending run's and a finished run's (run_json).
+const std::set<std::string>& known_run_keys() {
+  static const std::set<std::string> keys = [] {
+    std::set<std::string> all = {"campaign_id"};
+    store::RunRecord run;
+    const json pending = run_json(run);
+    run.statistics = engine::RunResults{};
+    const json finished = run_json(run);
+    for (const json* shape : {&pending, &finished})
+      for (auto it = shape->begin(); it != shape->end(); ++it) all.insert(it.key());
+    return all;
+  }();
+  return keys;
+}
+
 // ?fields= of /runs: comma-separated keys of the runs' JSON, checked and in a canonical form
 // (sorted, no duplicates) so that one answer is cached and tagged per set of keys. A key no run
 // has is absent from every run, as a statistic is from a pending run.
@@ -136,6 +174,7 @@ std::string run_fields_of(const std::string& text) {
           "fields: \"" + key +
               "\" must be a run key (letters, digits, _), as in fields=run_id,status,mu",
           "fields"};
+    if (!known_run_keys().count(key)) throw HttpError{400, "fields: " + unknown_value(key, known_run_keys()), "fields"};
     keys.insert(key);
     start = end + 1;
   }
@@ -152,11 +191,48 @@ store::Campaign campaign_or_404(const store::Store& reader, const std::string& i
   return *campaign;
 }
 
+// A JSON body (empty: {}), read within the limits of sweeps/json_input.hpp.
 json parse_body(const httplib::Request& request) {
   if (request.body.empty()) return json::object();
-  json body = json::parse(request.body, nullptr, /*allow_exceptions=*/false);
-  if (body.is_discarded()) throw HttpError{400, "the body is not valid JSON", ""};
-  return body;
+  try {
+    return sweeps::parse_json(request.body);
+  } catch (const sweeps::JsonInputError& error) {
+    const int status = error.kind() == sweeps::JsonInputError::Kind::too_large ? 413 : 400;
+    throw HttpError{status, "the body" + (error.path().empty() ? "" : " at " + error.path()) + ": " + error.rule(),
+                    error.path()};
+  }
+}
+
+// A heartbeat's body {"strain", "mu", "mu_err"}, each a number or null (no estimate yet): strain
+// in [0, the run's max_strain], mu finite, mu_err >= 0. Anything else is refused (400), not
+// stored: the dashboard would show it as the run's progress.
+struct HeartbeatBody {
+  double strain = std::numeric_limits<double>::quiet_NaN();
+  double mu = std::numeric_limits<double>::quiet_NaN();
+  double mu_err = std::numeric_limits<double>::quiet_NaN();
+};
+
+HeartbeatBody heartbeat_of(const json& body, const std::function<double()>& max_strain) {
+  if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"strain\": 0.5, \"mu\": 0.3}", ""};
+  require_keys(body, {"strain", "mu", "mu_err"});
+  HeartbeatBody out;
+  const auto read = [&](const char* key, double& into) {
+    if (!body.contains(key) || body[key].is_null()) return false;
+    const json& value = body[key];
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      throw HttpError{400, std::string("/") + key + ": " + value.dump() + " must be a finite number or null",
+                      std::string("/") + key};
+    into = value.get<double>();
+    return true;
+  };
+  // (1 %: a run stops on the first step at or past max_strain, so its last strain may be beyond.)
+  if (read("strain", out.strain) && !(out.strain >= 0 && out.strain <= 1.01 * max_strain()))
+    throw HttpError{400, "/strain: " + body["strain"].dump() + " must be in [0, the run's max_strain " +
+                             json(max_strain()).dump() + "]", "/strain"};
+  read("mu", out.mu);
+  if (read("mu_err", out.mu_err) && out.mu_err < 0)
+    throw HttpError{400, "/mu_err: " + body["mu_err"].dump() + " must be >= 0", "/mu_err"};
+  return out;
 }
 
 // The lease a worker write carries: ?lease=N on the URL.
@@ -288,6 +364,15 @@ void Api::mount(httplib::Server& server) {
   // Authentication: with a token, every /api/ route but /api/health needs the bearer header.
   // Static files stay public so that the page can load and ask for the token.
   server.set_pre_routing_handler([this](const httplib::Request& request, httplib::Response& response) {
+    // The API takes no forms: a body is JSON or a checkpoint whatever its Content-Type. httplib
+    // parses an x-www-form-urlencoded body (curl --data-binary's default) as a form and refuses
+    // it above 8 kB (413), a multipart one into parts; it reads the body after this handler, so
+    // the header is dropped here (the request is httplib's own, not const).
+    if (request.path.rfind("/api/", 0) == 0) {
+      const std::string type = request.get_header_value("Content-Type");
+      if (type.rfind("application/x-www-form-urlencoded", 0) == 0 || type.rfind("multipart/", 0) == 0)
+        const_cast<httplib::Request&>(request).headers.erase("Content-Type");
+    }
     if (options_.token.empty() || request.path.rfind("/api/", 0) != 0 || request.path == "/api/health")
       return httplib::Server::HandlerResponse::Unhandled;
     if (request.get_header_value("Authorization") == "Bearer " + options_.token)
@@ -301,6 +386,11 @@ void Api::mount(httplib::Server& server) {
       send_error(response, 413, "request body too large");
     else if (response.status == 404)
       send_error(response, 404, "no such route: " + request.method + " " + request.path);
+    // httplib's answer to a POST with neither Content-Length nor a chunked body (curl -X POST).
+    else if (response.status == 400 && request.method == "POST" && request.body.empty())
+      send_error(response, 400,
+                 std::string("empty body: expected a JSON ") + (request.path == "/api/campaigns" ? "sweep" : "body") +
+                     " (sent with its Content-Length)");
     else
       send_error(response, response.status, "HTTP error " + std::to_string(response.status));
   });
@@ -318,7 +408,13 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Post("/api/campaigns", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "campaign");
+    if (request.body.find_first_not_of(" \t\r\n") == std::string::npos)
+      throw HttpError{400, "empty body: expected a JSON sweep, e.g. {\"name\": \"demo\", \"grid\": {...}}", ""};
+    if (request.body.size() > sweeps::kMaxJsonBytes)
+      throw HttpError{413, "the sweep is " + std::to_string(request.body.size()) + " bytes, more than the limit of " +
+                               std::to_string(sweeps::kMaxJsonBytes), ""};
+    // No default name: a campaign is found by its name, and a body has no file to take one from.
+    sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "");
     store::CampaignCreated created = writer_.with([&](store::Store& s) {
       store::CampaignCreated made =
           s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
@@ -356,7 +452,10 @@ void Api::mount(httplib::Server& server) {
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
-    if (request.get_param_value("format") == "csv") {
+    const std::string format = request.has_param("format") ? request.get_param_value("format") : "json";
+    if (format != "json" && format != "csv")
+      throw HttpError{400, "format: " + unknown_value(format, std::vector<std::string>{"json", "csv"}), "format"};
+    if (format == "csv") {
       auto campaign = campaign_or_404(reader(), request.matches[1]);
       auto runs = reader().runs_of_campaign(campaign.id);
       std::ostringstream csv;
@@ -426,6 +525,7 @@ void Api::mount(httplib::Server& server) {
     const std::int64_t id = campaign_or_404(reader(), request.matches[1]).id;
     json body = parse_body(request);
     if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"max_strain\": 100}", ""};
+    require_keys(body, {"max_strain"});
     std::optional<double> max_strain;
     if (body.contains("max_strain")) {
       const json& value = body["max_strain"];
@@ -533,15 +633,16 @@ void Api::mount(httplib::Server& server) {
   server.Post(R"(/api/work/([0-9a-f]+)/heartbeat)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
     const json body = parse_body(request);
-    const auto field = [&](const char* key) {
-      return body.is_object() && body.contains(key) && body[key].is_number() ? body[key].get<double>()
-                                                                             : std::numeric_limits<double>::quiet_NaN();
+    const auto max_strain = [&] {
+      const auto run = reader().find_run(lease.run_id);
+      return run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
     };
-    const double strain = field("strain");
+    const HeartbeatBody progress = heartbeat_of(body, max_strain);
+    const double strain = progress.strain;
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
       store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
       if (renewed == store::WriteOutcome::stored && std::isfinite(strain))
-        s.report_progress(lease, strain, field("mu"), field("mu_err"));
+        s.report_progress(lease, strain, progress.mu, progress.mu_err);
       return std::pair{renewed, s.run_wanted(lease.run_id)};
     });
     send_json(response, outcome_json(outcome, wanted));

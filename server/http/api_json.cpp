@@ -1,6 +1,7 @@
 #include "server/http/api_json.hpp"
 
 #include "server/results_json.hpp"
+#include "sweeps/json_input.hpp"
 
 namespace granular::server {
 namespace {
@@ -166,7 +167,12 @@ json campaign_summary_json(const store::Campaign& c) {
 
 json campaign_json(const store::Campaign& c, const std::vector<store::SlurmJob>& jobs) {
   json out = campaign_summary_json(c);
-  out["definition"] = json::parse(c.definition, nullptr, /*allow_exceptions=*/false);
+  // The definition the sweep parser wrote; a damaged one shows as null, not as an error.
+  try {
+    out["definition"] = sweeps::parse_json(c.definition);
+  } catch (const sweeps::JsonInputError&) {
+    out["definition"] = nullptr;
+  }
   json slurm = json::array();
   for (const auto& job : jobs)
     slurm.push_back({{"job_id", job.job_id},

@@ -221,7 +221,7 @@ TEST(CampaignRun, ABadSweepIsRefusedWithExitTwoAndItsJsonPath) {
   std::ofstream(w.path("bad.json")) << R"({"grid": {"S": [100, -5]}})";
   int rc = wait_for(spawn({"run", w.path("bad.json"), "--db", w.path("bad.db")}, w.path("out"), w.path("err")));
   EXPECT_EQ(rc, 2);
-  EXPECT_NE(slurp(w.path("err")).find("/grid/S/1: -5 must be > 0"), std::string::npos) << slurp(w.path("err"));
+  EXPECT_NE(slurp(w.path("err")).find("/grid/S/1: -5 must be in [1, 1e+07]"), std::string::npos) << slurp(w.path("err"));
   EXPECT_FALSE(fs::exists(w.path("bad.db")));  // refused before anything was written
 }
 

@@ -48,7 +48,8 @@ TEST(ParameterFields, NamesAndMembersAreUniqueAndTheDefaultsAreValid) {
 }
 
 TEST(ParameterFields, RangeRulesSpeakTheBounds) {
-  EXPECT_EQ(schema::range_rule(*schema::find_parameter("S")), "must be > 0");
+  EXPECT_EQ(schema::range_rule(*schema::find_parameter("S")),
+            "must be in [1, 1e+07] (softer grains overlap by a diameter; stiffer ones cost too many steps)");
   EXPECT_EQ(schema::range_rule(*schema::find_parameter("rel_tol")), "must be in [0, 1) (0 runs to max_strain)");
   EXPECT_EQ(schema::range_rule(*schema::find_parameter("dt_fraction")),
             "must be in (0, 0.1] (at least 10 steps per contact)");

@@ -126,7 +126,7 @@ TEST(Simulation, ShearStartsFromTheAffineFlow) {
   // Right after preparation the grains move with u(y) = V (y − y_bottom)/H: the first sample's
   // measured I is already near the target, not ~0 as for a start from rest.
   RunParameters p = small_run();
-  p.measure.sample_strain = 0.005;
+  p.measure.sample_strain = 0.000625;  // the 8 samples a run must at least take
   p.convergence.transient_strain = 0.005;
   p.convergence.min_strain = 0.005;
   p.convergence.max_strain = 0.01;
@@ -340,6 +340,15 @@ TEST(Validation, NamesTheFieldTheValueAndTheRule) {
       {"max_strain", [](RunParameters& p) { p.convergence.max_strain = 1; }},
       {"rel_tol", [](RunParameters& p) { p.convergence.rel_tol = -0.1; }},
       {"sample_strain", [](RunParameters& p) { p.measure.sample_strain = 0; }},
+      // Range and meaning (issue 21): numbers a typo gives, refused before they reach the planner.
+      {"S", [](RunParameters& p) { p.point.stiffness = 1e300; }},
+      {"S", [](RunParameters& p) { p.point.stiffness = 1.01e7; }},
+      {"S", [](RunParameters& p) { p.point.stiffness = 0.5; }},
+      {"I", [](RunParameters& p) { p.point.inertial_number = 1e-300; }},
+      {"I", [](RunParameters& p) { p.point.inertial_number = 0.99e-6; }},
+      {"sample_strain", [](RunParameters& p) { p.measure.sample_strain = 1e-300; }},
+      // 7 samples between transient_strain and max_strain
+      {"sample_strain", [](RunParameters& p) { p.measure.sample_strain = (p.convergence.max_strain - p.convergence.transient_strain) / 7; }},
   };
   validate(RunParameters{});  // the defaults are valid
   for (const BadParameter& c : cases) {
@@ -357,6 +366,27 @@ TEST(Validation, NamesTheFieldTheValueAndTheRule) {
   RunParameters bad;
   bad.point.stiffness = -5;
   EXPECT_THROW(Simulation{bad}, ParameterError);
+}
+
+TEST(Validation, AcceptsTheBoundsOfSIAndSampleStrain) {
+  RunParameters p;
+  p.point.stiffness = 1e7;
+  p.point.inertial_number = 1e-6;
+  validate(p);
+  p.point.stiffness = 1;
+  p.point.inertial_number = 1;
+  validate(p);
+  // exactly 8 samples, the window written as a difference (0.06 - 0.02 is 0.0399999...)
+  p.convergence.transient_strain = 0.02;
+  p.convergence.max_strain = 0.06;
+  p.convergence.min_strain = 0.02;
+  p.measure.sample_strain = 0.005;
+  validate(p);
+  p.convergence.max_strain = 1e6;
+  p.measure.sample_strain = 1e-6;
+  validate(p);
+  p.convergence.max_strain = 1.01e6;
+  EXPECT_THROW(validate(p), ParameterError);
 }
 
 }  // namespace

@@ -66,7 +66,7 @@ Neighbours finished_source() {
 
 TEST(WarmStart, ContinuesTheSourcesFlowRescaledToTheNewI) {
   auto [end_state, next, source] = finished_source();
-  next.measure.sample_strain = 0.005;
+  next.measure.sample_strain = 0.000625;  // the 8 samples a run must at least take
   next.convergence.transient_strain = 0.005;
   next.convergence.min_strain = 0.005;
   next.convergence.max_strain = 0.01;

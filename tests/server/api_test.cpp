@@ -45,7 +45,7 @@ TEST_F(ApiTest, CreatesListsAndDescribesACampaign) {
 TEST_F(ApiTest, BadSweepIs400WithThePath) {
   json error = post("/api/campaigns", R"({"grid": {"S": [100, -5]}})", 400);
   EXPECT_EQ(error["path"], "/grid/S/1");
-  EXPECT_NE(error["error"].get<std::string>().find("must be > 0"), std::string::npos);
+  EXPECT_NE(error["error"].get<std::string>().find("must be in [1, 1e+07]"), std::string::npos);
   json typo = post("/api/campaigns", R"({"grid": {"S": [100]}, "sytem": {}})", 400);
   EXPECT_NE(typo["error"].get<std::string>().find("did you mean"), std::string::npos);
   json not_json = post("/api/campaigns", "{", 400);

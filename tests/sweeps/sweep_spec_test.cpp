@@ -283,7 +283,7 @@ TEST(SweepSpec, ANamelessFileIsNamedAfterItsFile) {
 
 TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
   const std::vector<Case> cases = {
-      {with(kMinimal, "/grid/S", json::parse("[100, -5]")), "/grid/S/1: -5 must be > 0"},
+      {with(kMinimal, "/grid/S", json::parse("[100, -5]")), "/grid/S/1: -5 must be in [1, 1e+07] (softer grains overlap by a diameter; stiffer ones cost too many steps)"},
       {with(kMinimal, "/gird", 1), "/gird: unknown key (did you mean \"grid\"?)"},
       {with(kMinimal, "/system", {{"grain", 10}}), "/system/grain: unknown key (did you mean \"grains\"?)"},
       {with(kMinimal, "/convergence", {{"maxstrain", 10}}),
@@ -370,6 +370,72 @@ TEST(SweepSpecRefusal, ASyntaxErrorInsideAMultiByteCharacterIsReportedAsValidUtf
   const std::string message = refusal("{\"name\": \"\xc3\xa9\"\xc3\xa9}");
   EXPECT_EQ(message.rfind("/: not valid JSON: parse error at line 1, column 14", 0), 0u) << message;
   EXPECT_NO_THROW(json(message).dump()) << "the message is not valid UTF-8";
+}
+
+TEST(SweepSpecRefusal, NamesArePrintableOneLineAndShort) {
+  EXPECT_EQ(refusal(with(kMinimal, "/name", "two\nlines")),
+            "/name: \"two\\nlines\" must be printable: character 3 is a control character (code 10)");
+  EXPECT_EQ(refusal(with(kMinimal, "/name", "red\x1b[31m")),
+            "/name: \"red\\u001b[31m\" must be printable: character 3 is a control character (code 27)");
+  EXPECT_EQ(refusal(with(kMinimal, "/name", std::string("nul\0byte", 8))),
+            "/name: \"nul\\u0000byte\" must be printable: character 3 is a control character (code 0)");
+  EXPECT_EQ(refusal(with(kMinimal, "/name", " padded")), "/name: \" padded\" must not begin or end with a space");
+  EXPECT_EQ(refusal(with(kMinimal, "/name", std::string(kMaxNameLength, 'x'))), "");
+  EXPECT_EQ(refusal(with(kMinimal, "/name", std::string(kMaxNameLength + 1, 'x'))).rfind("/name: \"xxx", 0), 0u);
+  EXPECT_NE(refusal(with(kMinimal, "/name", std::string(kMaxNameLength + 1, 'x'))).find("must be at most 100 bytes long"),
+            std::string::npos);
+  EXPECT_EQ(refusal(with(kMinimal, "/name", "µ-sweep é 2")), "");  // UTF-8 letters are printable
+}
+
+TEST(SweepSpecRefusal, ANamelessSweepIsRefusedWhenNoDefaultNameIsGiven) {
+  // Over HTTP there is no file to name a sweep after (README, Decisions).
+  try {
+    parse_sweep(kMinimal.dump(), "");
+    ADD_FAILURE() << "accepted";
+  } catch (const SweepError& error) {
+    EXPECT_EQ(error.path(), "/name");
+    EXPECT_NE(std::string(error.what()).find("is missing"), std::string::npos) << error.what();
+  }
+  // another mistake is reported first
+  try {
+    parse_sweep(with(kMinimal, "/grid/S/0", -5).dump(), "");
+    ADD_FAILURE() << "accepted";
+  } catch (const SweepError& error) {
+    EXPECT_EQ(error.path(), "/grid/S/0");
+  }
+  EXPECT_EQ(parse_sweep(with(kMinimal, "/name", "named").dump(), "").name, "named");
+}
+
+TEST(SweepSpecRefusal, DuplicateKeysDeepNestingAndHugeFilesAreRefused) {
+  EXPECT_EQ(refusal(R"({"grid": {"S": [100], "I": [0.01], "mu_p": [0.4], "S": [1000]}})"),
+            "/grid/S: duplicate key (a key may appear once in an object)");
+  const std::string deep = "{\"grid\":" + std::string(70000, '[') + std::string(70000, ']') + "}";
+  EXPECT_EQ(refusal(deep), "/: nested deeper than 64 levels (at byte 71)");
+  const std::string path = ::testing::TempDir() + "/huge_sweep.json";
+  std::ofstream(path) << kMinimal.dump() << std::string(kMaxJsonBytes, ' ');
+  try {
+    load_sweep_file(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const SweepError& error) {
+    EXPECT_NE(std::string(error.what()).find("huge_sweep.json: is "), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("more than the limit of 4194304 bytes"), std::string::npos) << error.what();
+  }
+  std::remove(path.c_str());
+  EXPECT_THROW(load_sweep_file("/dev/zero"), SweepError);
+}
+
+TEST(SweepSpecRefusal, MeaninglessNumbersAreRefused) {
+  // issue 21: accepted before, and `plan` printed a 63-digit wall time
+  for (const auto& [sweep, prefix] : std::vector<std::pair<json, std::string>>{
+           {with(kMinimal, "/grid/S", json::parse("[1e300]")), "/grid/S/0: 1e+300 must be in [1, 1e+07]"},
+           {with(kMinimal, "/grid/I", json::parse("[1e-300]")), "/grid/I/0: 1e-300 must be in [1e-06, 1]"},
+           {with(kMinimal, "/measure", {{"sample_strain", 1e-300}}), "/measure/sample_strain: 1e-300 must be >= 1e-06"},
+           {with(kMinimal, "/measure", {{"sample_strain", 3}}),
+            "/measure/sample_strain: 3 must be <= (max_strain - transient_strain) / 8: a run takes at least 8 samples"},
+       }) {
+    const std::string message = refusal(sweep);
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+  }
 }
 
 // ---- fuzz: thousands of mutated example files ----
