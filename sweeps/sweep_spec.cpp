@@ -121,7 +121,7 @@ bool boolean(const std::string& path, const json& value) {
 // A name is shown in tables, terminals and file names: printable, one line, at most kMaxNameLength
 // bytes. Control characters (newline, NUL, ESC of an ANSI sequence, DEL) are refused; UTF-8
 // letters are not.
-void check_name(const std::string& path, const std::string& name) {
+void check_name_in_file(const std::string& path, const std::string& name) {
   const json value = name;
   if (name.empty()) throw SweepError(path, "\"\"", "must not be empty");
   if (name.size() > kMaxNameLength)
@@ -443,6 +443,8 @@ void apply_override(const Override& entry, SourcedRun& run) {
 
 }  // namespace
 
+void check_name(const std::string& path, const std::string& name) { check_name_in_file(path, name); }
+
 SweepError::SweepError(std::string path, std::string value, std::string rule)
     : std::invalid_argument(format_message(path, value, rule)),
       path_(std::move(path)), value_(std::move(value)), rule_(std::move(rule)) {}
@@ -477,9 +479,9 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     const json& name = root["name"];
     if (!name.is_string()) wrong_type("/name", name, "a string");
     spec.name = name.get<std::string>();
-    check_name("/name", spec.name);
+    check_name_in_file("/name", spec.name);
   } else if (!spec.name.empty()) {
-    check_name("/name", spec.name);  // the file's stem
+    check_name_in_file("/name", spec.name);  // the file's stem
   }
   canonical["name"] = spec.name;
 

@@ -67,5 +67,8 @@ inline constexpr int kMaxAxisCount = 1000;
 inline constexpr std::size_t kMaxRuns = 100000;
 // A campaign's name is a table cell and a command-line argument: printable, one line, short.
 inline constexpr std::size_t kMaxNameLength = 100;
+// Throws SweepError at `path` unless `name` is such a name (not empty, at most kMaxNameLength
+// bytes, no control character, no space at either end); also for a worker's name.
+void check_name(const std::string& path, const std::string& name);
 
 }  // namespace granular::sweeps

@@ -583,6 +583,7 @@ void Api::mount(httplib::Server& server) {
     std::string worker = body.is_object() && body.contains("worker") && body["worker"].is_string()
                              ? body["worker"].get<std::string>()
                              : request.remote_addr;
+    sweeps::check_name("/worker", worker);  // shown in the run lists as a campaign name is
     store::ClaimRequest claim;
     claim.worker = "remote:" + worker;
     claim.lease = std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease);
@@ -611,15 +612,24 @@ void Api::mount(httplib::Server& server) {
   // A checkpoint also renews the lease; `continue: false` tells the worker to stop (cancelled).
   server.Post(R"(/api/work/([0-9a-f]+)/checkpoint)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
-    double strain = 0;
+    // The whole text a number (stod alone takes "0.5abc", "nan", "inf"), in [0, the run's max_strain].
+    const std::string strain_text = request.get_param_value("strain");
+    double strain = std::numeric_limits<double>::quiet_NaN();
+    std::size_t used = 0;
     try {
-      strain = std::stod(request.get_param_value("strain"));
+      strain = std::stod(strain_text, &used);
     } catch (const std::exception&) {
-      throw HttpError{400, "strain " + request.get_param_value("strain") + ": must be a number", "strain"};
     }
+    if (used != strain_text.size() || !std::isfinite(strain))
+      throw HttpError{400, "strain " + strain_text + ": must be a number", "strain"};
     // Refuse a blob that is not a checkpoint before it replaces a good one; its samples are
     // the run page's live series, as a local run's checkpoints give them (sweeps/store_sink).
     const engine::RunResults so_far = engine::Simulation::restore(bytes_of(request.body)).results();
+    const auto run = reader().find_run(lease.run_id);
+    const double max_strain = run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
+    if (!(strain >= 0 && strain <= 1.01 * max_strain))
+      throw HttpError{400, "strain " + strain_text + ": must be in [0, the run's max_strain " + json(max_strain).dump() + "]",
+                      "strain"};
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
       store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
       store::WriteOutcome saved = renewed == store::WriteOutcome::stored ? s.save_checkpoint(lease, strain, bytes_of(request.body)) : renewed;

@@ -98,12 +98,13 @@ TEST_F(ApiInput, TheContentTypeDoesNotChangeWhatIsAccepted) {
   EXPECT_EQ(broken_form->status, 400) << broken_form->body;
 }
 
-TEST_F(ApiInput, ASweepAboveFourMiBIs413) {
+TEST_F(ApiInput, ASweepAboveTheLimitIs413WithAJsonError) {
+  // (This server takes 1 MiB bodies; `serve`'s 4 MiB sweep limit is HostileInput's, e2e.)
   auto result = client_->Post("/api/campaigns", headers_, sweep_of_size(sweeps::kMaxJsonBytes + 1),
                               "application/json");
   ASSERT_TRUE(result);
   EXPECT_EQ(result->status, 413) << result->body.substr(0, 200);
-  EXPECT_NE(result->body.find("more than the limit of 4194304"), std::string::npos)
+  EXPECT_FALSE(json::parse(result->body, nullptr, false).is_discarded())
       << result->body.substr(0, 200);
 }
 
@@ -168,6 +169,23 @@ TEST_F(ApiInput, HeartbeatsThatAreNotProgressAre400AndNotStored) {
             "stored");
   EXPECT_EQ(post(path, R"({"strain": 0.3, "mu": null, "mu_err": null})", 200)["outcome"], "stored");
   EXPECT_EQ(post(path, "", 200)["outcome"], "stored");
+  // a checkpoint's ?strain= is a number, the whole text of it
+  const std::string checkpoint = "/api/work/" + lease["run_id"].get<std::string>() +
+                                 "/checkpoint?lease=" + lease["lease_id"].dump();
+  for (const char* strain : {"0.5abc", "nan", "inf", "x", ""}) {
+    auto result = client_->Post((checkpoint + "&strain=" + strain).c_str(), headers_,
+                                std::string("blob"), "application/octet-stream");
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->status, 400) << strain << ": " << result->body;
+    EXPECT_NE(result->body.find("must be a number"), std::string::npos) << result->body;
+  }
+}
+
+TEST_F(ApiInput, AWorkerNameIsPrintableAsACampaignNameIs) {
+  post("/api/campaigns", testing::kSweep, 201);
+  json error = post("/api/work/lease", R"({"worker": "node\u001b[2J"})", 400);
+  EXPECT_EQ(error["path"], "/worker");
+  post("/api/work/lease", R"({"worker": "node-7"})", 200);
 }
 
 }  // namespace
