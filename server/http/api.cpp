@@ -580,6 +580,7 @@ void Api::mount(httplib::Server& server) {
   // itself, so they are bit-identical to a local run's.
   server.Post("/api/work/lease", guarded([this](const httplib::Request& request, httplib::Response& response) {
     json body = parse_body(request);
+    if (body.is_object()) require_keys(body, {"worker"});
     std::string worker = body.is_object() && body.contains("worker") && body["worker"].is_string()
                              ? body["worker"].get<std::string>()
                              : request.remote_addr;
@@ -663,6 +664,7 @@ void Api::mount(httplib::Server& server) {
   server.Post(R"(/api/work/([0-9a-f]+)/provenance)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
     const json body = parse_body(request);
+    if (body.is_object()) require_keys(body, {"note", "host", "code_version", "compiler_flags", "seed"});
     const auto text = [&](const char* key) {
       if (!body.is_object() || !body.contains(key) || !body[key].is_string())
         throw HttpError{400, std::string("/") + key + ": must be a string", std::string("/") + key};
@@ -705,6 +707,7 @@ void Api::mount(httplib::Server& server) {
   server.Post(R"(/api/work/([0-9a-f]+)/fail)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
     json body = parse_body(request);
+    if (body.is_object()) require_keys(body, {"message"});
     std::string message = body.is_object() && body.contains("message") && body["message"].is_string()
                               ? body["message"].get<std::string>()
                               : "failed on the worker";
@@ -718,6 +721,7 @@ void Api::mount(httplib::Server& server) {
   server.Post("/api/slurm/jobs", guarded([this](const httplib::Request& request, httplib::Response& response) {
     json body = parse_body(request);
     if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"job_id\": \"123\", \"workers\": 2}", ""};
+    require_keys(body, {"job_id", "workers", "detail"});
     store::SlurmJob job;
     const json& job_id = body.value("job_id", json());
     if (!job_id.is_string() || job_id.get<std::string>().empty() ||

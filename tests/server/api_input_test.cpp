@@ -188,5 +188,26 @@ TEST_F(ApiInput, AWorkerNameIsPrintableAsACampaignNameIs) {
   post("/api/work/lease", R"({"worker": "node-7"})", 200);
 }
 
+TEST_F(ApiInput, EveryJsonRouteRefusesKeysItDoesNotKnow) {
+  post("/api/campaigns", testing::kSweep, 201);
+  const struct {
+    std::string path, body, key, hint;
+  } cases[] = {
+      {"/api/work/lease", R"({"wroker": "n"})", "/wroker", "worker"},
+      {"/api/slurm/jobs", R"({"job_id": "12", "worker": 2})", "/worker", "workers"},
+      {"/api/work/0123456789abcdef/fail?lease=1", R"({"mesage": "x"})", "/mesage", "message"},
+      {"/api/work/0123456789abcdef/provenance?lease=1",
+       R"({"note": "n", "host": "h", "code_version": "v", "compiler_flags": "f", "seed": 1, "sede": 2})",
+       "/sede", "seed"},
+  };
+  for (const auto& c : cases) {
+    json error = post(c.path, c.body, 400);
+    EXPECT_EQ(error["path"], c.key) << c.path;
+    EXPECT_NE(error["error"].get<std::string>().find("did you mean \"" + c.hint + "\"?"),
+              std::string::npos)
+        << c.path << ": " << error;
+  }
+}
+
 }  // namespace
 }  // namespace granular::server
