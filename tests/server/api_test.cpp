@@ -287,8 +287,9 @@ TEST_F(ApiReadPath, RunsWithFieldsAreTheFullRunsCutToThoseKeys) {
   finish_next(id, 0.01);
   const json full = get(base + "/runs");
   ASSERT_EQ(full.size(), 4u);
-  // In any order, repeated, and with a key no run has: the same set of keys, sorted.
-  auto cut = get_if(base + "/runs?fields=mu,status,run_id,mu,no_such_key", "");
+  // In any order, repeated: the same set of keys, sorted. (A key no run can have is a 400:
+  // ApiInput.UnknownKeysAndQueryValuesAre400WithADidYouMean.)
+  auto cut = get_if(base + "/runs?fields=mu,status,run_id,mu", "");
   ASSERT_TRUE(cut);
   ASSERT_EQ(cut->status, 200);
   const json runs = json::parse(cut->body);
@@ -302,18 +303,17 @@ TEST_F(ApiReadPath, RunsWithFieldsAreTheFullRunsCutToThoseKeys) {
       EXPECT_EQ(runs[k]["mu"], full[k]["mu"]);
     }
     EXPECT_LE(runs[k].size(), 3u) << runs[k].dump();
-    EXPECT_FALSE(runs[k].contains("no_such_key"));
     if (full[k]["status"] != "pending") ++finished;
   }
   EXPECT_EQ(finished, 2);
   // Its own tag: 304 for the same keys in another order, not for the full list or other keys.
   const std::string tag = cut->get_header_value("ETag");
-  EXPECT_EQ(get_if(base + "/runs?fields=run_id,no_such_key,status,mu", tag)->status, 304);
+  EXPECT_EQ(get_if(base + "/runs?fields=run_id,status,mu", tag)->status, 304);
   EXPECT_EQ(get_if(base + "/runs", tag)->status, 200);
   EXPECT_EQ(get_if(base + "/runs?fields=run_id,status", tag)->status, 200);
   // A new result is seen through the cut list too.
   finish_next(id, 0.02);
-  auto after = get_if(base + "/runs?fields=mu,status,run_id,mu,no_such_key", tag);
+  auto after = get_if(base + "/runs?fields=mu,status,run_id,mu", tag);
   EXPECT_EQ(after->status, 200);
   int now_finished = 0;
   for (const auto& run : json::parse(after->body)) now_finished += run["status"] != "pending";
