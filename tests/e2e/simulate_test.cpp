@@ -28,7 +28,8 @@ void expect_usage_error(const std::vector<std::string>& arguments, const std::st
 }
 
 TEST(SimulateCommand, BadValuesExitTwoNamingFlagValueAndRule) {
-  expect_usage_error({"--S", "-5"}, "--S -5: must be > 0");
+  expect_usage_error({"--S", "-5"}, "--S -5: must be in [1, 1e+07]");
+  expect_usage_error({"--S", "1e300"}, "--S 1e300: must be in [1, 1e+07]");
   expect_usage_error({"--mu-p", "abc"}, "--mu-p abc: not a number");
   expect_usage_error({"--grains", "2.5"}, "--grains 2.5: not an integer");
   // Rules checked by the engine come back under the flag's name, with the value as typed.
