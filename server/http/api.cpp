@@ -123,8 +123,8 @@ std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
   return hash % 1000000007;
 }
 
-// "\"x\" is not one of ...": a value (a key, a query value) the route does not know, with the
-// closest known one (sweeps/spelling.hpp) or the list of them.
+// "\"x\" is not known (did you mean ...)": a value (a key, a query value) the route does not
+// know, with the closest known one (sweeps/spelling.hpp) or else the list of them.
 template <class Names>
 std::string unknown_value(const std::string& given, const Names& known) {
   const std::vector<std::string> names(known.begin(), known.end());
@@ -159,8 +159,8 @@ const std::set<std::string>& known_run_keys() {
 }
 
 // ?fields= of /runs: comma-separated keys of the runs' JSON, checked and in a canonical form
-// (sorted, no duplicates) so that one answer is cached and tagged per set of keys. A key no run
-// has is absent from every run, as a statistic is from a pending run.
+// (sorted, no duplicates) so that one answer is cached and tagged per set of keys. A key a run
+// lacks (a statistic of a pending run) is absent from that run; one no run can have is a typo: 400.
 std::string run_fields_of(const std::string& text) {
   std::set<std::string> keys;
   for (std::size_t start = 0; start <= text.size();) {
@@ -640,7 +640,8 @@ void Api::mount(httplib::Server& server) {
     send_json(response, outcome_json(outcome, wanted));
   }));
 
-  // Body (optional): {"strain", "mu", "mu_err"}, the run's live progress for the dashboard.
+  // Body (optional): {"strain", "mu", "mu_err"}, the run's live progress for the dashboard,
+  // checked by heartbeat_of before the lease is renewed.
   server.Post(R"(/api/work/([0-9a-f]+)/heartbeat)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
     const json body = parse_body(request);
