@@ -13,6 +13,13 @@ class BadFileError : public StoreError {
  public:
   using StoreError::StoreError;
 };
+// The disk or the database engine failed, not the request: a full disk, an I/O error (a failed
+// write or fsync), a lock held past busy_timeout, a file that became read-only. The same
+// request may succeed later (HTTP 503); a run it interrupts is marked failed with this reason.
+class UnavailableError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
 // A campaign or run id that does not exist (HTTP 404).
 class NotFoundError : public StoreError {
  public:

@@ -22,7 +22,9 @@ class Database {
   enum class Mode { read_write_create, read_only };
 
   // Opens the connection with busy_timeout and foreign keys on; read-write connections switch
-  // the file to WAL. BadFileError if the file is not a SQLite database.
+  // the file to WAL. BadFileError if the file is not a SQLite database. A read-only connection
+  // that cannot create the -shm (a read-only file system) opens the file as immutable when no
+  // commit can be waiting in a -wal and nobody can be writing it (see readable_as_immutable).
   Database(const std::string& path, Mode mode, std::chrono::milliseconds busy_timeout);
   Database(Database&& other) noexcept;
   Database& operator=(Database&& other) noexcept;
@@ -41,7 +43,11 @@ class Database {
   // Throws the error for `rc` with SQLite's message, naming the file and what was being done.
   [[noreturn]] void fail(int rc, std::string_view doing) const;
 
+  // PRAGMA quick_check: the problems it finds (at most `limit`), empty for a sound file.
+  std::vector<std::string> quick_check(int limit = 5);
+
  private:
+  void open(const std::string& filename, int flags, Mode mode, std::chrono::milliseconds busy_timeout);
   void close() noexcept;
   sqlite3* handle_ = nullptr;
   std::string path_;

@@ -102,8 +102,36 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 Store::~Store() = default;
 
+namespace {
+
+// A writer resumes runs from the file and adds to it: a damaged file is refused before either.
+// PRAGMA quick_check reads every page and checks every b-tree (not that the indexes agree with
+// their tables, which integrity_check adds at several times the cost); see the README's
+// Reliability section for what it costs on a large store.
+void refuse_damaged(sqlite::Database& database) {
+  std::vector<std::string> problems;
+  try {
+    problems = database.quick_check();
+  } catch (const BadFileError& e) {
+    // So damaged that the check itself stops; its message names the file, said once below.
+    std::string message = e.what();
+    if (message.rfind(database.path() + ": ", 0) == 0) message.erase(0, database.path().size() + 2);
+    problems.push_back("stopped: " + message);
+  }
+  if (problems.empty()) return;
+  std::string found;
+  for (const auto& problem : problems) found.append(found.empty() ? "" : "; ").append(problem);
+  const std::string& path = database.path();
+  throw BadFileError(path + ": the database file is damaged (PRAGMA quick_check: " + found +
+                     "). Refused, so that nothing is resumed from it or added to it: restore it from a backup, or "
+                     "save what is readable with `sqlite3 " + path + " .recover | sqlite3 recovered.db`");
+}
+
+}  // namespace
+
 Store Store::open(const std::string& path, StoreOptions options) {
   sqlite::Database database(path, sqlite::Database::Mode::read_write_create, options.busy_timeout);
+  refuse_damaged(database);
   schema::migrate(database);
   const int version = schema::read_version(database);
   return Store(std::make_unique<Impl>(Impl{std::move(database), std::move(options), version}));

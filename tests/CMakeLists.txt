@@ -53,6 +53,7 @@ granular_test_suite(store granular_store
   leases_test.cpp
   records_test.cpp
   results_test.cpp
+  runner_lock_test.cpp
   schema_test.cpp
   transaction_test.cpp)
 
@@ -90,7 +91,9 @@ granular_test_suite(e2e granular_server
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
   plan_test.cpp
+  server_faults_test.cpp
   shared_database_test.cpp
+  store_faults_test.cpp
   simulate_test.cpp
   slurm_campaign_test.cpp
   slurm_submit_test.cpp
