@@ -12,6 +12,7 @@ add_library(granular_server STATIC
   http/api.cpp
   http/api_json.cpp
   cost_json.cpp
+  listen_socket.cpp
   local_workers.cpp
   remote_sink.cpp
   results_json.cpp

@@ -11,6 +11,7 @@
 #include "server/cli_args.hpp"
 #include "server/commands.hpp"
 #include "server/http/api.hpp"
+#include "server/listen_socket.hpp"
 #include "server/local_workers.hpp"
 #include "server/slurm_poller.hpp"
 #include "server/web_root.hpp"
@@ -66,6 +67,17 @@ int serve(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
+  // The port first: a serve that cannot have it touches no database.
+  httplib::Server http;
+  const server::ListenSocket listen_socket(http);
+  if (!http.bind_to_port(host, static_cast<int>(port))) {
+    std::cerr << "serve: " << server::ListenSocket::bind_failure(host, static_cast<int>(port)) << "\n";
+    return 1;
+  }
+  if (!listen_socket.widen_backlog())
+    std::cerr << "serve: cannot raise the listen backlog to " << server::kListenBacklog
+              << ": a burst of connections may see resets\n";
+
   const store::RunnerLock runner_lock = store::RunnerLock::acquire(args.text("db"), "granular serve");
   store::StoreOptions store_options;
   store_options.run_cost = sweeps::scheduling_cost;  // the claim order's cost policy
@@ -96,13 +108,7 @@ int serve(int argc, char** argv) {
   api_options.web_root = args.text("web");
   api_options.lease = std::chrono::seconds(static_cast<std::int64_t>(lease_seconds));
   server::Api api(api_options, writer, [&workers] { workers.wake(); });
-  httplib::Server http;
   api.mount(http);
-  if (!http.bind_to_port(host, static_cast<int>(port))) {
-    std::cerr << "serve: cannot bind " << host << ":" << port << " (in use, or not an address of this machine)\n";
-    workers.stop();
-    return 1;
-  }
 
   // A build made with cmake alone (no npm install) serves a dashboard without its plotting
   // library: the page says so too, but the operator reads this first.

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -15,6 +17,7 @@
 #include "server/http/api_json.hpp"
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "server/web_root.hpp"
 #include "store/build_info.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/sweep_spec.hpp"
@@ -180,24 +183,47 @@ json outcome_json(store::WriteOutcome outcome, bool wanted) {
                                                                    outcome != store::WriteOutcome::run_finished}};
 }
 
-// Wraps a handler: client errors become their status, store errors their HTTP meaning.
+// A fault of the disk or the database (full, I/O error, locked, corrupt): 503, so that a client
+// (a remote worker, the page) retries later; the service keeps answering what it can read.
+void send_unavailable(httplib::Response& response, const std::string& reason) {
+  response.set_header("Retry-After", "30");
+  send_error(response, 503, "the database cannot serve this request now: " + reason);
+}
+
+// What a handler threw, as its answer: client errors their status, store errors their HTTP
+// meaning, anything else 500 with its message.
+void send_exception(httplib::Response& response, const std::exception_ptr& thrown) {
+  try {
+    std::rethrow_exception(thrown);
+  } catch (const HttpError& e) {
+    send_error(response, e.status, e.message, e.path);
+  } catch (const sweeps::SweepError& e) {
+    send_error(response, 400, e.what(), e.path());
+  } catch (const store::NotFoundError& e) {
+    send_error(response, 404, e.what());
+  } catch (const store::ConflictError& e) {
+    send_error(response, 409, e.what());
+  } catch (const store::UnavailableError& e) {
+    send_unavailable(response, e.what());
+  } catch (const store::BadFileError& e) {
+    send_unavailable(response, e.what());
+  } catch (const engine::CheckpointError& e) {
+    send_error(response, 400, std::string("checkpoint refused: ") + e.what(), "body");
+  } catch (const std::exception& e) {
+    send_error(response, 500, e.what());
+  } catch (...) {
+    send_error(response, 500, "unknown error");
+  }
+}
+
+// Wraps a handler: whatever it throws becomes an answer (send_exception).
 template <class Handler>
 httplib::Server::Handler guarded(Handler handler) {
   return [handler](const httplib::Request& request, httplib::Response& response) {
     try {
       handler(request, response);
-    } catch (const HttpError& e) {
-      send_error(response, e.status, e.message, e.path);
-    } catch (const sweeps::SweepError& e) {
-      send_error(response, 400, e.what(), e.path());
-    } catch (const store::NotFoundError& e) {
-      send_error(response, 404, e.what());
-    } catch (const store::ConflictError& e) {
-      send_error(response, 409, e.what());
-    } catch (const engine::CheckpointError& e) {
-      send_error(response, 400, std::string("checkpoint refused: ") + e.what(), "body");
-    } catch (const std::exception& e) {
-      send_error(response, 500, e.what());
+    } catch (...) {
+      send_exception(response, std::current_exception());
     }
   };
 }
@@ -294,6 +320,11 @@ void Api::mount(httplib::Server& server) {
       return httplib::Server::HandlerResponse::Unhandled;
     send_error(response, 401, "missing or wrong bearer token (Authorization: Bearer <token>)");
     return httplib::Server::HandlerResponse::Handled;
+  });
+  // The last resort for a handler that is not guarded() (and for the error handler below):
+  // httplib would answer 500 with the message in a header and no JSON.
+  server.set_exception_handler([](const httplib::Request&, httplib::Response& response, std::exception_ptr thrown) {
+    send_exception(response, thrown);
   });
   server.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
     if (!response.body.empty()) return;
@@ -626,12 +657,21 @@ void Api::mount(httplib::Server& server) {
   }));
 
   // --- the dashboard ---------------------------------------------------------------------------
-  // Static files only from web/ (httplib refuses ".." in mounted paths) and the plotting library.
-  // Same reason as in send_json: plotly.min.js (4.8 MB) would take ~100 s to compress.
-  server.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");
-  server.set_file_extension_and_mimetype_mapping("mjs", "application/javascript; charset=utf-8");
-  server.set_mount_point("/vendor/plotly", options_.web_root + "/node_modules/plotly.js-dist-min");
-  server.set_mount_point("/", options_.web_root);
+  // Only the files the dashboard loads (an allow-list, server/web_root.hpp), not the folder:
+  // web/ also holds its tests, package files and node_modules. Registered last: every other GET
+  // route comes first. Unknown paths get the error handler's 404.
+  server.Get(R"(/.*)", [this](const httplib::Request& request, httplib::Response& response) {
+    const auto file = dashboard_file(options_.web_root, request.path);
+    std::ifstream in;
+    if (file) in.open(file->path, std::ios::binary);
+    if (!file || !in.is_open()) {
+      response.status = 404;
+      return;
+    }
+    std::ostringstream content;
+    content << in.rdbuf();
+    response.set_content(content.str(), file->content_type);
+  });
 }
 
 }  // namespace granular::server
