@@ -55,6 +55,7 @@ granular_test_suite(store granular_store
   leases_test.cpp
   records_test.cpp
   results_test.cpp
+  runner_lock_test.cpp
   schema_test.cpp
   transaction_test.cpp)
 
@@ -77,6 +78,7 @@ granular_test_suite(sweeps granular_sweeps
 
 granular_test_suite(server granular_server
   api_exclusions_test.cpp
+  api_faults_test.cpp
   api_input_test.cpp
   api_test.cpp
   backoff_test.cpp
@@ -95,7 +97,9 @@ granular_test_suite(e2e granular_server
   dashboard_browser_test.cpp
   hostile_input_test.cpp
   plan_test.cpp
+  server_faults_test.cpp
   shared_database_test.cpp
+  store_faults_test.cpp
   simulate_test.cpp
   slurm_campaign_test.cpp
   slurm_submit_test.cpp
