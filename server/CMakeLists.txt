@@ -13,6 +13,7 @@ add_library(granular_server STATIC
   http/api_json.cpp
   cost_json.cpp
   local_workers.cpp
+  progress_log.cpp
   remote_sink.cpp
   results_json.cpp
   run_parameters_json.cpp

@@ -4,6 +4,7 @@
 
 #include "engine/simulation.hpp"
 #include "store/store.hpp"
+#include "sweeps/progress_report.hpp"
 
 namespace granular::server {
 
@@ -89,11 +90,29 @@ void RemoteSink::checkpoint_unusable(const std::string& why) {
 }
 
 void RemoteSink::finished(const engine::Simulation& simulation) {
+  // The run's line for the worker's log, as `granular run` prints it (issue 21, item 17).
+  store::RunRecord run;
+  run.run_id = lease_.run_id;
+  run.parameters = lease_.parameters;
+  const engine::RunResults results = simulation.results();
+  run.state = results.status == engine::RunStatus::converged       ? store::RunState::converged
+              : results.status == engine::RunStatus::unstable      ? store::RunState::unstable
+              : results.status == engine::RunStatus::overlap_bound ? store::RunState::overlap_bound
+                                                                   : store::RunState::unconverged;
+  run.strain = results.strain;
+  run.statistics = results;
+  run.started_ms = 0;
+  run.finished_ms = static_cast<std::int64_t>(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started_).count());
+  outcome_ = run.state;
+  log_(sweeps::finished_run_line(run));
   const std::vector<std::byte> state = simulation.checkpoint();
   deliver([&] { return client_.result(lease_, state); }, "result");
 }
 
 void RemoteSink::failed(const std::string& message) {
+  outcome_ = store::RunState::failed;
+  log_("run " + lease_.run_id.substr(0, 12) + " failed: " + message);
   deliver([&] { return client_.fail(lease_, message); }, "failure");
 }
 

@@ -14,6 +14,7 @@
 
 #include "server/backoff.hpp"
 #include "server/work_client.hpp"
+#include "store/store.hpp"
 #include "sweeps/run_lifecycle.hpp"
 
 namespace granular::server {
@@ -54,6 +55,8 @@ class RemoteSink : public sweeps::RunHolder {
 
   // The run's checkpoint did not restore: it started over.
   bool checkpoint_refused() const { return checkpoint_refused_; }
+  // How the run ended here (none: handed back or not ended), for the worker's summary.
+  std::optional<store::RunState> outcome() const { return outcome_; }
   // How often the live progress goes to the server: every `live` (the dashboard's pace), and
   // at least three times per lease (each heartbeat renews it).
   std::chrono::duration<double> report_interval(std::chrono::duration<double> live) const;
@@ -71,6 +74,8 @@ class RemoteSink : public sweeps::RunHolder {
   bool abandoned_ = false;
   bool server_lost_ = false;
   bool checkpoint_refused_ = false;
+  std::optional<store::RunState> outcome_;
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace granular::server

@@ -12,6 +12,7 @@ add_library(granular_store STATIC
   slurm_jobs.cpp
   sqlite.cpp
   store.cpp
+  transitions.cpp
   values.cpp
   warm_starts.cpp)
 target_include_directories(granular_store PUBLIC ${CMAKE_SOURCE_DIR})

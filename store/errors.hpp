@@ -24,4 +24,11 @@ class ConflictError : public StoreError {
   using StoreError::StoreError;
 };
 
+// An action the campaign's state does not allow (store/transitions.hpp), e.g. extending a
+// cancelled campaign (HTTP 409 with the reason).
+class TransitionError : public ConflictError {
+ public:
+  using ConflictError::ConflictError;
+};
+
 }  // namespace granular::store

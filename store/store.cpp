@@ -9,6 +9,7 @@
 #include "store/codec.hpp"
 #include "store/schema.hpp"
 #include "store/store_impl.hpp"
+#include "store/transitions.hpp"
 
 namespace granular::store {
 
@@ -53,10 +54,14 @@ Campaign read_campaign(const sqlite::Statement& row) {
   return campaign;
 }
 
-void require_campaign(sqlite::Database& database, std::int64_t id) {
-  sqlite::Statement exists(database, "SELECT 1 FROM campaigns WHERE id = ?1");
-  if (!exists.bind_all(id).step())
+// NotFoundError for an unknown id; TransitionError if the campaign's status does not allow the
+// action (store/transitions.hpp). Inside the action's transaction, so the status cannot change
+// between the check and the write.
+void require_action(sqlite::Database& database, std::int64_t id, CampaignAction action) {
+  sqlite::Statement select(database, "SELECT name, status FROM campaigns WHERE id = ?1");
+  if (!select.bind_all(id).step())
     throw NotFoundError(database.path() + ": no campaign with id " + std::to_string(id));
+  require_campaign_action(campaign_status_from(select.text(1)), action, select.text(0));
 }
 
 }  // namespace
@@ -76,16 +81,18 @@ double Store::Impl::cost_of(const engine::RunParameters& parameters) const {
 }
 
 void Store::Impl::refresh_campaign(std::optional<std::int64_t> campaign_id) {
-  // done <-> active follows whether any run is still pending or running; cancelled stays.
-  sqlite::Statement update(database, R"sql(
-UPDATE campaigns SET
-  status = CASE WHEN EXISTS (SELECT 1 FROM campaign_runs cr JOIN runs r ON r.run_id = cr.run_id
-                             WHERE cr.campaign_id = campaigns.id
-                               AND r.status IN ('pending', 'running'))
-                THEN 'active' ELSE 'done' END,
+  // done <-> active follows whether any run is still pending or running; cancelled stays. The
+  // campaign named is touched (updated_at, hence its revision); of all campaigns (none named)
+  // only those whose status changes, so that submitting one campaign leaves the others' revision
+  // and ETag alone (issue 21, item 15).
+  static const std::string follows = R"sql(
+CASE WHEN EXISTS (SELECT 1 FROM campaign_runs cr JOIN runs r ON r.run_id = cr.run_id
+                  WHERE cr.campaign_id = campaigns.id AND r.status IN ('pending', 'running'))
+     THEN 'active' ELSE 'done' END)sql";
+  sqlite::Statement update(database, "UPDATE campaigns SET status = " + follows + R"sql(,
   updated_at = ?2
-WHERE (?1 IS NULL OR id = ?1) AND status != 'cancelled'
-)sql");
+WHERE (?1 IS NULL OR id = ?1) AND status != 'cancelled' AND (?1 IS NOT NULL OR status != )sql" +
+                                         follows + ")");
   update.bind_all(campaign_id, now()).run();
 }
 
@@ -186,6 +193,7 @@ WHERE cr.campaign_id = ?1 AND r.engine_version != ?2 LIMIT 1
       throw ConflictError(db.path() + ": campaign '" + name + "' was computed by " +
                           other_engine.text(0) + ", this build is " + engine::kEngineVersion +
                           "; its runs would all be simulated again: start it under a new name");
+    require_campaign_action(campaign_status_from(existing.text(2)), CampaignAction::submit, name);
     if (existing.text(2) == "cancelled") {
       sqlite::Statement reactivate(db, R"sql(
 UPDATE runs SET status = 'pending', updated_at = ?2
@@ -206,14 +214,16 @@ VALUES (?1, ?2, 'active', ?3, ?3)
   }
 
   sqlite::Statement find(db, "SELECT status, max_strain, priority FROM runs WHERE run_id = ?1");
-  // An existing run asked for with more strain grows; unconverged/cancelled ones run again.
+  // An existing run asked for with more strain grows; unconverged/cancelled ones run again. A
+  // run this campaign asks nothing new of is not written (its other campaigns' revisions stay).
+  const std::string reopens = "status = 'cancelled' OR (status IN (" +
+                              run_states_sql(RunEvent::submit, RunState::pending) +
+                              ") AND ?2 > max_strain)";
   sqlite::Statement raise(db, R"sql(
 UPDATE runs SET max_strain = max(max_strain, ?2), cost = ?3, priority = max(priority, ?4),
-  status = CASE WHEN status = 'cancelled' OR (status = 'unconverged' AND ?2 > max_strain)
-                THEN 'pending' ELSE status END,
+  status = CASE WHEN )sql" + reopens + R"sql( THEN 'pending' ELSE status END,
   updated_at = ?5
-WHERE run_id = ?1
-)sql");
+WHERE run_id = ?1 AND (max_strain < ?2 OR priority < ?4 OR )sql" + reopens + ")");
   sqlite::Statement link(db,
                          "INSERT OR IGNORE INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
   std::set<std::string> linked;
@@ -250,6 +260,7 @@ WHERE run_id = ?1
     count.bind_all(created.id).step();
     created.runs = static_cast<int>(count.integer(0));
   }
+  impl_->refresh_campaign(created.id);
   impl_->refresh_campaign(std::nullopt);
   transaction.commit();
   return created;
@@ -284,14 +295,14 @@ int Store::cancel_campaign(std::int64_t id) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
-  require_campaign(db, id);
+  require_action(db, id, CampaignAction::cancel);
   sqlite::Statement cancel(db,
                            "UPDATE campaigns SET status = 'cancelled', updated_at = ?2 WHERE id = ?1");
   cancel.bind_all(id, now).run();
   // Pending runs that no other active campaign wants.
   sqlite::Statement runs(db, R"sql(
 UPDATE runs SET status = 'cancelled', message = 'campaign cancelled', updated_at = ?2
-WHERE status = 'pending'
+WHERE status IN ()sql" + run_states_sql(RunEvent::cancel, RunState::cancelled) + R"sql()
   AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
   AND NOT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
                   WHERE cr.run_id = runs.run_id AND c.status = 'active')
@@ -308,10 +319,11 @@ int Store::extend_campaign(std::int64_t id, double max_strain) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
-  require_campaign(db, id);
+  require_action(db, id, CampaignAction::extend);
   sqlite::Statement select(db, "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
 FROM runs r JOIN campaign_runs cr ON cr.run_id = r.run_id
-WHERE cr.campaign_id = ?1 AND r.status = 'unconverged' AND r.max_strain < ?2
+WHERE cr.campaign_id = ?1 AND r.status IN ()sql" + run_states_sql(RunEvent::extend, RunState::pending) + R"sql()
+  AND r.max_strain < ?2
 )sql");
   select.bind_all(id, max_strain);
   std::vector<std::pair<std::string, engine::RunParameters>> unconverged;
@@ -336,10 +348,10 @@ int Store::retry_failed_runs(std::int64_t id) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
-  require_campaign(db, id);
+  require_action(db, id, CampaignAction::retry_failed);
   sqlite::Statement retry(db, R"sql(
 UPDATE runs SET status = 'pending', finished_at = NULL, updated_at = ?2
-WHERE status IN ('unstable', 'failed')
+WHERE status IN ()sql" + run_states_sql(RunEvent::retry_failed, RunState::pending) + R"sql()
   AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
 )sql");
   retry.bind_all(id, now).run();

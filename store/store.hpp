@@ -54,11 +54,16 @@ bool is_terminal(RunState state);
 enum class CampaignStatus { active, cancelled, done };
 const char* to_string(CampaignStatus status);
 
-// Counts of a campaign's runs by state. done = converged; failed = unstable + failed;
-// overlap_bound on its own (finished at the validity bound, not a failure).
+// Counts of a campaign's runs by state, in the words the CLI, the API and the dashboard all use:
+// finished = ended in a final status of its own (converged + unconverged + overlap_bound +
+// failed); converged = finished within rel_tol; failed = unstable + failed; overlap_bound on its
+// own (finished at the validity bound, not a failure); cancelled = never to run. total =
+// pending + running + finished + cancelled. ("done" is only a campaign status: nothing left to
+// run.)
 struct CampaignProgress {
-  int total = 0, pending = 0, running = 0, done = 0, unconverged = 0, failed = 0, cancelled = 0;
+  int total = 0, pending = 0, running = 0, converged = 0, unconverged = 0, failed = 0, cancelled = 0;
   int overlap_bound = 0;
+  int finished() const { return converged + unconverged + overlap_bound + failed; }
 };
 
 struct Campaign {
@@ -274,14 +279,19 @@ class Store {
   std::optional<Campaign> find_campaign(std::string_view id_or_name) const;
   std::vector<Campaign> list_campaigns() const;  // by id, each with progress
 
+  // What each campaign action may do from each status, and which run states it moves, is the
+  // table in store/transitions.hpp; an action it refuses throws TransitionError (a
+  // ConflictError: HTTP 409) with the reason and changes nothing.
+  //
   // Pending runs of the campaign that no other active campaign wants become cancelled; the
   // campaign becomes cancelled. Running runs finish (see run_wanted). Returns the runs
-  // cancelled. NotFoundError for an unknown id.
+  // cancelled. NotFoundError for an unknown id; refused for a done or cancelled campaign.
   int cancel_campaign(std::int64_t id);
   // Raises max_strain to `max_strain` for the campaign's unconverged runs whose max_strain is
   // lower and makes them pending (their checkpoints are kept, so they continue); the campaign
   // becomes active. Returns the runs reopened. NotFoundError for an unknown id; StoreError if
-  // max_strain is not a positive finite number.
+  // max_strain is not a positive finite number; refused for a cancelled campaign (its runs
+  // would stay pending: resume it first).
   int extend_campaign(std::int64_t id, double max_strain);
   // Makes the campaign's unstable and failed runs pending again (retry only when asked). Runs at
   // the overlap bound stay: the same run would cross it again (it is the physics, not a fault).

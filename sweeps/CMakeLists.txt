@@ -10,6 +10,7 @@ add_library(granular_sweeps STATIC
   campaign_runner.cpp
   cost.cpp
   plan.cpp
+  progress_report.cpp
   run_executor.cpp
   run_lifecycle.cpp
   spelling.cpp

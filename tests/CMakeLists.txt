@@ -54,7 +54,8 @@ granular_test_suite(store granular_store
   records_test.cpp
   results_test.cpp
   schema_test.cpp
-  transaction_test.cpp)
+  transaction_test.cpp
+  transitions_test.cpp)
 
 granular_test_suite(sweeps granular_sweeps
   analysis_cache_test.cpp
@@ -68,6 +69,7 @@ granular_test_suite(sweeps granular_sweeps
   campaign_warm_start_test.cpp
   cost_test.cpp
   plan_test.cpp
+  progress_report_test.cpp
   run_lifecycle_test.cpp
   sweep_spec_test.cpp
   thread_pool_runner_test.cpp)
@@ -75,6 +77,7 @@ granular_test_suite(sweeps granular_sweeps
 granular_test_suite(server granular_server
   api_exclusions_test.cpp
   api_test.cpp
+  api_transitions_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp
   local_workers_test.cpp
@@ -90,6 +93,7 @@ granular_test_suite(e2e granular_server
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
   plan_test.cpp
+  progress_log_test.cpp
   shared_database_test.cpp
   simulate_test.cpp
   slurm_campaign_test.cpp

@@ -25,8 +25,7 @@ export function frictionSymbol(muP, allMuP) {
 export const STATUS_COLOURS = {
   pending: "#d5d9de",
   running: "#4a90d9",
-  done: "#3aa655",
-  converged: "#3aa655", // the store's name for done
+  converged: "#3aa655",
   unconverged: "#e0a526",
   failed: "#d64541",
   unstable: "#d64541",

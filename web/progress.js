@@ -1,11 +1,13 @@
-// A campaign's progress as a stacked bar (done, unconverged, overlap_bound, failed, running,
-// pending) with counts.
+// A campaign's progress as a stacked bar (converged, unconverged, overlap_bound, failed, running,
+// pending) with counts, in the words of the API and the CLI: finished = ended in a final status of
+// its own (converged + unconverged + overlap_bound + failed).
 import { statusColour } from "./colors.js";
 
-const ORDER = ["done", "unconverged", "overlap_bound", "failed", "cancelled", "running", "pending"];
+const ORDER = ["converged", "unconverged", "overlap_bound", "failed", "cancelled", "running", "pending"];
 
 export function finishedCount(progress) {
-  return (progress?.done ?? 0) + (progress?.unconverged ?? 0) + (progress?.overlap_bound ?? 0) + (progress?.failed ?? 0);
+  if (progress?.finished !== undefined) return progress.finished;
+  return (progress?.converged ?? 0) + (progress?.unconverged ?? 0) + (progress?.overlap_bound ?? 0) + (progress?.failed ?? 0);
 }
 
 export function progressBar(progress) {

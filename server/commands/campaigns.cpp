@@ -12,13 +12,16 @@ int campaigns(int argc, char** argv) {
   args.option("db", "granular.db", "SQLite database file");
   if (!args.parse(argc, argv)) return 0;
   store::Store db = store::Store::open_read_only(args.text("db"));
-  std::printf("%-4s %-24s %-9s %6s %6s %6s %11s %13s %6s %7s %9s  %s\n", "id", "name", "status", "total", "done",
-              "left", "unconverged", "overlap_bound", "failed", "running", "cancelled", "updated");
+  // The words of store::CampaignProgress, as in the API and on the dashboard: finished = ended
+  // in a final status of its own, of which converged, unconverged, overlap_bound and failed.
+  std::printf("%-4s %-24s %-9s %6s %8s %9s %11s %13s %6s %7s %7s %9s  %s\n", "id", "name", "status", "total",
+              "finished", "converged", "unconverged", "overlap_bound", "failed", "running", "pending", "cancelled",
+              "updated");
   for (const auto& c : db.list_campaigns()) {
     const auto& p = c.progress;
-    std::printf("%-4lld %-24s %-9s %6d %6d %6d %11d %13d %6d %7d %9d  %s\n", static_cast<long long>(c.id),
-                c.name.c_str(), store::to_string(c.status), p.total, p.done, p.pending, p.unconverged,
-                p.overlap_bound, p.failed, p.running, p.cancelled, store::iso8601_utc(c.updated_ms).c_str());
+    std::printf("%-4lld %-24s %-9s %6d %8d %9d %11d %13d %6d %7d %7d %9d  %s\n", static_cast<long long>(c.id),
+                c.name.c_str(), store::to_string(c.status), p.total, p.finished(), p.converged, p.unconverged,
+                p.overlap_bound, p.failed, p.running, p.pending, p.cancelled, store::iso8601_utc(c.updated_ms).c_str());
   }
   return 0;
 }

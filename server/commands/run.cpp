@@ -26,6 +26,7 @@
 #include "sweeps/campaign_runner.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/plan.hpp"
+#include "sweeps/progress_report.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
 #include "sweeps/thread_pool_runner.hpp"
@@ -57,12 +58,16 @@ std::string number_text(double x, int precision = 4) {
 
 // Wraps the pool: while waiting for a completion it redraws the display (at most ~2/s), and it
 // reports each completion. Everything here runs on the main thread, as does the plan.
+// Not at a terminal (a log file, a batch job): a line per finished run and a summary with
+// core-hours and ETA from the plan's cost model every 30 s and at the end (issue 21, item 17).
 class DisplayingRunner : public sweeps::Runner {
  public:
   DisplayingRunner(sweeps::ThreadPoolRunner& pool, const sweeps::Plan& plan, const sweeps::ProgressBoard& board,
-                   std::string name, std::map<std::string, double> costs)
+                   std::string name, std::map<std::string, double> costs, store::SharedStore& store,
+                   std::int64_t campaign)
       : pool_(pool), plan_(plan), board_(board), name_(std::move(name)), costs_(std::move(costs)),
-        tty_(isatty(STDERR_FILENO) == 1), started_(Clock::now()) {
+        store_(store), campaign_(campaign), tty_(isatty(STDERR_FILENO) == 1), started_(Clock::now()) {
+    if (!tty_) spent_at_start_ = model_cost().spent;
     for (const auto& [id, cost] : costs_) {
       total_cost_ += cost;
       auto state = plan_.run(id).state;
@@ -79,6 +84,7 @@ class DisplayingRunner : public sweeps::Runner {
       if (auto completion = pool_.wait_for(std::chrono::milliseconds(500))) {
         if (completion->outcome != sweeps::Outcome::interrupted) done_cost_ += costs_[completion->id];
         if (!tty_) report(*completion);
+        if (!tty_ && Clock::now() - last_plain_ > std::chrono::seconds(30)) plain_status();
         return *completion;
       }
       if (tty_) redraw();
@@ -88,6 +94,7 @@ class DisplayingRunner : public sweeps::Runner {
 
   void finish() {
     if (tty_) clear();
+    else plain_status();  // the last summary: what the campaign cost and what is left
   }
 
  private:
@@ -113,7 +120,7 @@ class DisplayingRunner : public sweeps::Runner {
   std::string counts_line(const std::vector<sweeps::LiveRun>& live) const {
     sweeps::PlanCounts c = plan_.counts();
     std::ostringstream out;
-    out << c.finished + c.failed << "/" << c.total << " done (" << c.failed << " failed), " << c.running
+    out << c.finished + c.failed << "/" << c.total << " finished (" << c.failed << " failed), " << c.running
         << " running, " << c.pending << " pending";
     if (c.cancelled) out << ", " << c.cancelled << " cancelled";
     out << "  elapsed " << duration_text(elapsed()) << "  ETA " << eta(live);
@@ -148,18 +155,29 @@ class DisplayingRunner : public sweeps::Runner {
     lines_drawn_ = 1 + static_cast<int>(live.size());
   }
 
+  sweeps::CostProgress model_cost() const {
+    return sweeps::cost_progress(store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); }));
+  }
+
+  // The campaign as the store has it (running runs at their latest checkpoint), with the
+  // core-hours of the plan's model and the ETA at this process's pace.
   void plain_status() {
     last_plain_ = Clock::now();
-    auto live = board_.running();
-    std::cerr << name_ << ": " << counts_line(live) << "\n";
-    for (const auto& run : live) std::cerr << run_line(run) << "\n";
+    const auto runs = store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); });
+    const sweeps::CostProgress cost = sweeps::cost_progress(runs);
+    const auto eta = sweeps::eta_seconds(cost.left, cost.spent - spent_at_start_, elapsed());
+    std::cerr << name_ << ": " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta) << "  elapsed "
+              << duration_text(elapsed()) << "\n";
+    for (const auto& run : board_.running()) std::cerr << run_line(run) << "\n";
   }
 
   void report(const Completion& completion) {
-    const char* what = completion.outcome == sweeps::Outcome::finished ? "finished"
-                       : completion.outcome == sweeps::Outcome::failed ? "FAILED"
-                                                                       : "interrupted";
-    std::cerr << name_ << ": run " << completion.id << " " << what << "\n";
+    if (completion.outcome == sweeps::Outcome::interrupted) {
+      std::cerr << name_ << ": run " << completion.id << " interrupted\n";
+      return;
+    }
+    const auto record = store_.with([&](store::Store& s) { return s.find_run(completion.id); });
+    if (record) std::cerr << name_ << ": " << sweeps::finished_run_line(*record) << "\n";
   }
 
   sweeps::ThreadPoolRunner& pool_;
@@ -167,7 +185,10 @@ class DisplayingRunner : public sweeps::Runner {
   const sweeps::ProgressBoard& board_;
   std::string name_;
   std::map<std::string, double> costs_;
+  store::SharedStore& store_;
+  std::int64_t campaign_;
   bool tty_;
+  double spent_at_start_ = 0;
   Clock::time_point started_, last_plain_ = Clock::now();
   double total_cost_ = 0, done_cost_ = 0, done_cost_at_start_ = 0;
   int lines_drawn_ = 0;
@@ -273,7 +294,7 @@ int run(int argc, char** argv) {
     sweeps::ThreadPoolRunner pool(
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
-    DisplayingRunner display(pool, plan, board, spec.name, costs);
+    DisplayingRunner display(pool, plan, board, spec.name, costs, shared, campaign);
     sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); });
     display.finish();
   }

@@ -2,8 +2,11 @@
 // one SQLite file of which this process is the only writer.
 #include <httplib.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -12,6 +15,7 @@
 #include "server/commands.hpp"
 #include "server/http/api.hpp"
 #include "server/local_workers.hpp"
+#include "server/progress_log.hpp"
 #include "server/slurm_poller.hpp"
 #include "server/web_root.hpp"
 #include "store/runner_lock.hpp"
@@ -112,6 +116,15 @@ int serve(int argc, char** argv) {
               << "): its figures stay empty until you run `npm install` in " << api_options.web_root << "\n";
 
   SlurmPoller slurm_poller(writer);
+  // Not at a terminal (a log file): finished runs and campaign summaries go to the log.
+  ProgressLogOptions log_options;
+  if (const char* poll = std::getenv("GRANULAR_PROGRESS_LOG_MS")) {  // tests: see it sooner
+    log_options.poll = std::chrono::milliseconds(std::max(100L, std::atol(poll)));
+    log_options.summary = 3 * log_options.poll;
+  }
+  ProgressLog progress_log(args.text("db"), log_options);
+  const bool log_progress = isatty(STDERR_FILENO) != 1;
+  if (log_progress) progress_log.start();
   workers.start();
   slurm_poller.start();
   std::thread http_thread([&http] { http.listen_after_bind(); });
@@ -123,6 +136,7 @@ int serve(int argc, char** argv) {
   std::cerr << "serve: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
             << ": checkpointing running runs and stopping\n";
   slurm_poller.stop();
+  progress_log.stop();
   workers.stop();
   http.stop();
   http_thread.join();

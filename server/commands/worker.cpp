@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
@@ -41,6 +42,21 @@ class Worker {
   void stop() { stopping_ = true; }
   bool stopping() const { return stopping_; }
   bool unauthorized() const { return unauthorized_; }
+  // What this worker did so far, for a log (its campaigns' totals and ETA are the server's:
+  // `granular serve` logs them, the dashboard shows them).
+  std::string summary() {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    char line[200];
+    std::snprintf(line, sizeof line, "%d run(s) finished here (%d converged, %d failed), %d running; core-hours %.3g spent",
+                  finished_, converged_, failed_, running_.load(), core_seconds_ / 3600);
+    return line;
+  }
+  // Why an --idle-exit happened with the server unreachable ("" if it answered): a worker that
+  // never heard "nothing to do" must not exit as if it had (issue 21, item 18).
+  std::string unreachable() {
+    std::lock_guard<std::mutex> lock(log_mutex_);
+    return unreachable_;
+  }
 
   // One thread's loop; `slot` names it in the logs and on the server.
   void run_slot(int slot) {
@@ -73,6 +89,7 @@ class Worker {
     Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(30));
     Clock::time_point idle_since = Clock::now();
     bool reported_unreachable = false;
+    std::string last_error;
     while (!stopping_) {
       if (backoff.ready(Clock::now())) {
         auto reply = client.lease();
@@ -85,6 +102,7 @@ class Worker {
           if (reported_unreachable) log(name, "server answers again");
           reported_unreachable = false;
         } else {
+          last_error = reply.error;
           if (!reported_unreachable || reply.reach == Reach::refused)
             log(name, reply.error + "; retrying with back-off");
           reported_unreachable = true;
@@ -93,6 +111,12 @@ class Worker {
       }
       double idle = std::chrono::duration<double>(Clock::now() - idle_since).count();
       if (settings_.idle_exit_seconds && idle >= *settings_.idle_exit_seconds) {
+        if (reported_unreachable) {
+          log(name, "server unreachable for " + std::to_string(static_cast<int>(idle)) + " s: exiting (--idle-exit)");
+          std::lock_guard<std::mutex> lock(log_mutex_);
+          unreachable_ = last_error;
+          return std::nullopt;
+        }
         log(name, "nothing to lease for " + std::to_string(static_cast<int>(idle)) + " s: exiting (--idle-exit)");
         return std::nullopt;
       }
@@ -125,14 +149,30 @@ class Worker {
     sweeps::LifecycleOptions lifecycle;
     lifecycle.checkpoint_interval = std::chrono::duration<double>(settings_.checkpoint_seconds);
     lifecycle.live_progress_interval = sink.report_interval(lifecycle.live_progress_interval);
+    ++running_;
+    const auto started = Clock::now();
     sweeps::execute_claimed_run(lease.parameters, std::move(checkpoint), sink, stopping_, lifecycle);
+    --running_;
+    {
+      std::lock_guard<std::mutex> lock(log_mutex_);
+      core_seconds_ += std::chrono::duration<double>(Clock::now() - started).count();
+      if (auto outcome = sink.outcome()) {
+        ++finished_;
+        if (*outcome == store::RunState::converged) ++converged_;
+        if (*outcome == store::RunState::failed || *outcome == store::RunState::unstable) ++failed_;
+      }
+    }
     if (resumes && !sink.checkpoint_refused()) log(name, "run " + lease.run_id + " continued from its checkpoint");
   }
 
   WorkerSettings settings_;
+  std::atomic<int> running_ = 0;
+  int finished_ = 0, converged_ = 0, failed_ = 0;  // guarded by log_mutex_
+  double core_seconds_ = 0;                        // of finished or handed-back runs; guarded by log_mutex_
   std::atomic<bool> stopping_ = false;
   std::atomic<bool> unauthorized_ = false;
   std::mutex log_mutex_;
+  std::string unreachable_;  // guarded by log_mutex_
 };
 
 std::string worker_name() {
@@ -158,13 +198,15 @@ int worker(int argc, char** argv) {
                  "with its latest checkpoint, checkpoints to the server (renewing the lease, with heartbeats\n"
                  "in between), uploads the finished state, and asks for the next. If the server goes away it\n"
                  "keeps computing and retries with back-off. SIGINT/SIGTERM: checkpoints running runs, hands\n"
-                 "them back to the server (another worker continues them) and exits 0. Exit 2 on a wrong token.");
+                 "them back to the server (another worker continues them) and exits 0. Exit 2 on a wrong token,\n"
+                 "1 if --idle-exit ran out with the server unreachable (it never said there is nothing to do).");
   unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   args.option("server", "", "URL of the granular serve (http://HOST:PORT)")
       .option("token", "", "the server's token (or env GRANULAR_TOKEN)")
       .option("jobs", std::to_string(cores), "runs computed at once (one thread each)")
       .option("checkpoint-seconds", "120", "wall seconds between checkpoints sent to the server")
-      .option("idle-exit", "", "exit 0 after this many seconds with nothing to lease (default: never)");
+      .option("idle-exit", "", "exit 0 after this many seconds with nothing to lease (default: never); "
+                                 "exit 1 if the server was unreachable all that time");
   if (!args.parse(argc, argv)) return 0;
 
   WorkerSettings settings;
@@ -202,7 +244,14 @@ int worker(int argc, char** argv) {
   // Signals are taken here (sigtimedwait), so the loop also notices the slots ending on their own
   // (--idle-exit, wrong token).
   timespec poll{0, 200'000'000};
+  // Not at a terminal (a batch job's log): a summary every minute and at the end.
+  const bool log_summaries = isatty(STDERR_FILENO) != 1;
+  auto last_summary = Clock::now();
   while (slots_running > 0) {
+    if (log_summaries && Clock::now() - last_summary > std::chrono::seconds(60)) {
+      last_summary = Clock::now();
+      std::cerr << "worker " << settings.name << ": " << worker.summary() << std::endl;
+    }
     int signal_number = sigtimedwait(&stop_signals, nullptr, &poll);
     if (signal_number == SIGINT || signal_number == SIGTERM) {
       std::cerr << "worker " << settings.name << ": " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
@@ -212,9 +261,15 @@ int worker(int argc, char** argv) {
     }
   }
   for (auto& slot : slots) slot.join();
+  if (log_summaries) std::cerr << "worker " << settings.name << ": " << worker.summary() << std::endl;
   if (worker.unauthorized()) {
     std::cerr << "granular worker: 401 from server: wrong or missing token\n";
     return 2;
+  }
+  if (const std::string error = worker.unreachable(); !error.empty()) {
+    std::cerr << "granular worker: cannot reach server " << settings.server_url << ": " << error
+              << " (--idle-exit: gave up; is `granular serve` running there?)\n";
+    return 1;
   }
   std::cerr << "worker " << settings.name << ": stopped\n";
   return 0;

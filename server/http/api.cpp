@@ -17,6 +17,7 @@
 #include "server/run_parameters_json.hpp"
 #include "store/build_info.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/progress_report.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
@@ -351,8 +352,32 @@ void Api::mount(httplib::Server& server) {
           found->revision, std::make_shared<const store::Campaign>(*found)};
     });
     const store::Campaign* campaign = cached.value.get();
+    // Core-hours spent and left by the plan's cost model, and the ETA at the pace since the
+    // campaign's first run started (the same numbers `granular run` logs; issue 21, item 17).
+    const auto cost = campaign_costs_.get(campaign->id, campaign->results_revision, [&] {
+      const auto runs = reader().runs_of_campaign(campaign->id);
+      const sweeps::CostProgress model = sweeps::cost_progress(runs);
+      std::optional<std::int64_t> first_start;
+      for (const auto& run : runs)
+        if (run.started_ms) first_start = std::min(first_start.value_or(*run.started_ms), *run.started_ms);
+      const auto now = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::system_clock::now().time_since_epoch()).count();
+      const auto eta = sweeps::eta_seconds(model.left, model.spent, first_start ? (now - *first_start) / 1000.0 : 0);
+      return analysis::VersionedCache<CampaignCost>::Entry{
+          campaign->results_revision,
+          std::make_shared<const CampaignCost>(CampaignCost{model.spent, model.left, eta.value_or(-1), now})};
+    });
+    json out = campaign_json(*campaign, jobs);
+    out["core_hours_spent"] = cost.value->spent / 3600;
+    out["core_hours_left"] = cost.value->left / 3600;
+    const bool open = campaign->status == store::CampaignStatus::active;
+    out["eta_seconds"] = open && cost.value->eta_seconds >= 0 ? json(cost.value->eta_seconds) : json(nullptr);
+    out["estimated_end"] = open && cost.value->eta_seconds >= 0
+                               ? json(store::iso8601_utc(cost.value->computed_ms +
+                                                         static_cast<std::int64_t>(cost.value->eta_seconds * 1000)))
+                               : json(nullptr);
     set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
-    send_json_text(response, campaign_json(*campaign, jobs).dump());
+    send_json_text(response, out.dump());
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
@@ -447,6 +472,24 @@ void Api::mount(httplib::Server& server) {
     });
     if (work_added_) work_added_();
     send_json(response, {{"id", id}, {"reopened_runs", reopened}});
+  }));
+
+  // Resume: the campaign's own sweep submitted again (as `granular run` with its file does): a
+  // cancelled campaign becomes active and its cancelled runs pending (store/transitions.hpp).
+  server.Post(R"(/api/campaigns/([^/]+)/resume)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    const store::Campaign campaign = campaign_or_404(reader(), request.matches[1]);
+    sweeps::SweepSpec spec = sweeps::parse_sweep(campaign.definition, campaign.name);
+    spec.name = campaign.name;
+    spec.definition = campaign.definition;
+    const store::CampaignCreated resumed = writer_.with([&](store::Store& s) {
+      store::CampaignCreated made =
+          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      sweeps::hand_over_finished_sources(s, made.id);
+      return made;
+    });
+    if (work_added_) work_added_();
+    const auto after = reader().find_campaign(resumed.id);
+    send_json(response, {{"id", resumed.id}, {"status", after ? store::to_string(after->status) : "active"}});
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/retry)", guarded([this](const httplib::Request& request, httplib::Response& response) {

@@ -65,6 +65,14 @@ class Api {
       gamma_pdf_fits_;
   analysis::VersionedCache<store::Campaign>
       campaigns_cache_;  // the campaign answer's row, by revision
+  // The campaign answer's core-hours and ETA (sweeps/progress_report.hpp), by results_revision:
+  // they read every run, and move when a run's state or statistics do.
+  struct CampaignCost {
+    double spent = 0, left = 0;      // core-seconds of the plan's model
+    double eta_seconds = -1;         // < 0: not known yet
+    std::int64_t computed_ms = 0;    // when (the ETA counts from here)
+  };
+  analysis::VersionedCache<CampaignCost> campaign_costs_;
   // by revision, one cache per ?fields= list ("" = every key)
   std::mutex runs_caches_mutex_;  // only for finding a list's cache
   std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> runs_caches_;

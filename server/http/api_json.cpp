@@ -1,5 +1,7 @@
 #include "server/http/api_json.hpp"
 
+#include "store/transitions.hpp"
+
 #include "server/results_json.hpp"
 
 namespace granular::server {
@@ -147,11 +149,30 @@ json dZ_by_count_json(const std::vector<analysis::DeltaZByCount>& counts) {
 }  // namespace
 
 json progress_json(const store::CampaignProgress& p) {
-  return {{"total", p.total},           {"pending", p.pending}, {"running", p.running},
-          {"done", p.done},             {"unconverged", p.unconverged},
-          {"failed", p.failed},         {"cancelled", p.cancelled},
-          {"overlap_bound", p.overlap_bound}};
+  // The words of store::CampaignProgress (README "Statuses"): finished = ended in a final status
+  // of its own; converged is one of those.
+  return {{"total", p.total},         {"pending", p.pending},         {"running", p.running},
+          {"finished", p.finished()}, {"converged", p.converged},     {"unconverged", p.unconverged},
+          {"failed", p.failed},       {"overlap_bound", p.overlap_bound}, {"cancelled", p.cancelled}};
 }
+
+namespace {
+
+// What the campaign's status allows (store/transitions.hpp), by route name (resume = submit
+// again), each true or the reason it would be refused: the dashboard enables its buttons by it.
+json actions_json(store::CampaignStatus status) {
+  json out = json::object();
+  for (const auto& edge : store::campaign_edges()) {
+    if (edge.from != status) continue;
+    const char* route = edge.action == store::CampaignAction::submit         ? "resume"
+                        : edge.action == store::CampaignAction::retry_failed ? "retry"
+                                                                             : store::to_string(edge.action);
+    out[route] = edge.refusal ? json(edge.refusal) : json(true);
+  }
+  return out;
+}
+
+}  // namespace
 
 json campaign_summary_json(const store::Campaign& c) {
   return {{"id", c.id},
@@ -160,6 +181,7 @@ json campaign_summary_json(const store::Campaign& c) {
           {"created", store::iso8601_utc(c.created_ms)},
           {"updated", store::iso8601_utc(c.updated_ms)},
           {"progress", progress_json(c.progress)},
+          {"actions", actions_json(c.status)},
           {"revision", c.revision},
           {"results_revision", c.results_revision}};
 }

@@ -174,7 +174,7 @@ TEST(SlowDashboardBrowser, RealServerAndCampaignDrawTheFiguresLiveAndStopCleanly
     // The campaign the page followed moved on while it was drawn: runs finished.
     nlohmann::json after = server.campaigns();
     ASSERT_TRUE(after.is_array() && after.size() == 1) << after.dump();
-    EXPECT_GT(after[0]["progress"]["done"].get<int>() + after[0]["progress"]["unconverged"].get<int>(), 0)
+    EXPECT_GT(after[0]["progress"]["converged"].get<int>() + after[0]["progress"]["unconverged"].get<int>(), 0)
         << after.dump();
 
     EXPECT_EQ(server.terminate(60s), 0) << server.log();

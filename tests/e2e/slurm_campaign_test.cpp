@@ -89,7 +89,7 @@ TEST(SlowSlurmCampaign, TwoArrayWorkersFinishEveryRunOnceAndACancelledTasksRunCo
   EXPECT_EQ(run_record(server.db(), *run_id).attempts, 2);
 
   json campaign = server.get("/api/campaigns/1");
-  EXPECT_EQ(campaign["progress"]["done"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns)
+  EXPECT_EQ(campaign["progress"]["converged"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns)
       << campaign.dump();
   EXPECT_EQ(server.stop(), 0) << slurp(w.path("serve.err"));
   json rows = exported(w, server.db());

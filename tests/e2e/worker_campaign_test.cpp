@@ -55,7 +55,7 @@ TEST(SlowWorkerCampaign, TwoWorkersFinishEveryRunExactlyOnceBitIdenticalToALocal
   EXPECT_EQ(count(logs, "leased run"), kRuns) << logs;
   EXPECT_EQ(count(logs, ": stored"), kRuns) << logs;
   json campaign = server.get("/api/campaigns/1");
-  EXPECT_EQ(campaign["progress"]["done"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns);
+  EXPECT_EQ(campaign["progress"]["converged"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns);
   for (const auto& run : server.get("/api/campaigns/1/runs")) EXPECT_EQ(run["attempts"], 1) << run.dump();
   expect_campaign_matches_reference(w, server);
 }

@@ -98,9 +98,10 @@ TEST_F(ApiTest, CancelAndExtend) {
 
 TEST_F(ApiTest, PostRoutesTakeACampaignNameAsGetDoes) {
   json created = post("/api/campaigns", kSweep, 201);
-  EXPECT_EQ(post("/api/campaigns/tiny/cancel", "{}", 200)["id"], created["id"]);
   EXPECT_EQ(post("/api/campaigns/tiny/extend", R"({"max_strain": 2})", 200)["id"], created["id"]);
   EXPECT_EQ(post("/api/campaigns/tiny/retry", "{}", 200)["id"], created["id"]);
+  EXPECT_EQ(post("/api/campaigns/tiny/cancel", "{}", 200)["id"], created["id"]);
+  EXPECT_EQ(post("/api/campaigns/tiny/resume", "{}", 200)["id"], created["id"]);
   post("/api/campaigns/nope/cancel", "{}", 404);
 }
 

@@ -68,8 +68,8 @@ TEST_F(Campaigns, SharedRunsAreStoredOnceAndSimulatedOnce) {
     ++claims;
   }
   EXPECT_EQ(claims, 6);
-  EXPECT_EQ(store.find_campaign(a.id)->progress.done, 4);
-  EXPECT_EQ(store.find_campaign(b.id)->progress.done, 4);
+  EXPECT_EQ(store.find_campaign(a.id)->progress.converged, 4);
+  EXPECT_EQ(store.find_campaign(b.id)->progress.converged, 4);
   EXPECT_EQ(store.find_campaign(b.id)->status, CampaignStatus::done);
   const auto shared = engine::run_identity(point(1000, 0.1, 0));
   EXPECT_EQ(store.campaigns_of_run(shared), (std::vector<std::int64_t>{a.id, b.id}));
@@ -138,7 +138,7 @@ TEST_F(Campaigns, FindByIdOrNameAndListWithProgress) {
   EXPECT_EQ(p.total, 4);
   EXPECT_EQ(p.pending, 0);
   EXPECT_EQ(p.running, 1);
-  EXPECT_EQ(p.done, 1);
+  EXPECT_EQ(p.converged, 1);
   EXPECT_EQ(p.unconverged, 1);
   EXPECT_EQ(p.failed, 1);
   EXPECT_EQ(list[1].progress.pending, 1);

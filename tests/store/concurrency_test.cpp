@@ -34,11 +34,11 @@ TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
         const auto listed = store.find_campaign(campaign.id);
         const auto& p = listed->progress;
         // A snapshot: every run counted once, progress never goes back.
-        if (p.total != 40 || p.pending + p.running + p.done != 40)
+        if (p.total != 40 || p.pending + p.running + p.converged != 40)
           throw std::runtime_error("torn progress: " + std::to_string(p.pending) + "/" +
-                                   std::to_string(p.running) + "/" + std::to_string(p.done));
-        if (p.done < last_finished) throw std::runtime_error("progress went back");
-        last_finished = p.done;
+                                   std::to_string(p.running) + "/" + std::to_string(p.converged));
+        if (p.converged < last_finished) throw std::runtime_error("progress went back");
+        last_finished = p.converged;
         for (const auto& run : store.runs_of_campaign(campaign.id))
           if (run.state == RunState::converged && !run.statistics)
             throw std::runtime_error("a converged run without statistics");
@@ -62,7 +62,7 @@ TEST_F(Concurrency, ReaderReadsWhileWriterWritesInALoop) {
   EXPECT_EQ(reader_error, "");
   EXPECT_EQ(finished, 40);
   EXPECT_GE(reads.load(), 20);
-  EXPECT_EQ(writer.find_campaign(campaign.id)->progress.done, 40);
+  EXPECT_EQ(writer.find_campaign(campaign.id)->progress.converged, 40);
 }
 
 TEST_F(Concurrency, SharedStoreSerialisesThreads) {
@@ -88,7 +88,7 @@ TEST_F(Concurrency, SharedStoreSerialisesThreads) {
   for (auto& worker : workers) worker.join();
   EXPECT_EQ(claims.load(), 40);  // every run exactly once
   const auto progress = shared.with([](Store& store) { return store.list_campaigns()[0].progress; });
-  EXPECT_EQ(progress.done, 40);
+  EXPECT_EQ(progress.converged, 40);
 }
 
 }  // namespace

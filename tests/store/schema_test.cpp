@@ -63,7 +63,7 @@ VALUES (?1, 'converged', 'ok', 12.5, 1000, 10, 0.3125, 0.0025)
   ASSERT_TRUE(campaign);
   EXPECT_EQ(campaign->id, 7);
   EXPECT_EQ(campaign->progress.total, 1);
-  EXPECT_EQ(campaign->progress.done, 1);
+  EXPECT_EQ(campaign->progress.converged, 1);
   const auto run = store.find_run(run_id);
   ASSERT_TRUE(run);
   EXPECT_EQ(run->state, RunState::converged);

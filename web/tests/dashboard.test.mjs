@@ -70,11 +70,11 @@ async function progressOf(page) {
     const el = document.querySelector("#campaign-header .progress");
     if (!el) return null;
     const n = (k) => Number(el.dataset[k] ?? 0);
-    return { total: n("total"), done: n("done"), unconverged: n("unconverged"), failed: n("failed"), running: n("running"), pending: n("pending") };
+    return { total: n("total"), converged: n("converged"), unconverged: n("unconverged"), failed: n("failed"), running: n("running"), pending: n("pending") };
   });
 }
 
-const finished = (p) => (p ? p.done + p.unconverged + p.failed : 0);
+const finished = (p) => (p ? p.converged + p.unconverged + p.failed : 0);
 
 // Per figure card: drawn marker points in Plotly's data and in its SVG, and the note it shows.
 async function figureState(page) {

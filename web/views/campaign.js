@@ -26,7 +26,9 @@ const RUN_FIELDS = "run_id,status,S,I_target,mu_p,I,mu,mu_err,phi,phi_err,dZ,dZ_
 // small squares coloured by status (μ in the tooltip): laying out 10 000 labelled links takes
 // seconds, drawing 10 000 squares milliseconds, and 100 columns still fit the window.
 const CANVAS_GRID_RUNS = 2000;
-const CELL = { width: 12, height: 12, gap: 1, labelWidth: 64, headerHeight: 16 };
+// Cells shrink (down to 2 px) so that a block fits its card's width; past that the block
+// scrolls inside the card (.grid-scroll). Labels are drawn only as often as they fit.
+const CELL = { width: 12, height: 12, min: 2, gap: 1, labelWidth: 64, headerHeight: 16 };
 
 // Unicode stand-ins for Plotly's marker symbols, for the legend above the figures.
 const GLYPHS = { circle: "●", square: "■", diamond: "◆", "triangle-up": "▲", "triangle-down": "▼", pentagon: "⬟", star: "★", hexagon: "⬢" };
@@ -41,6 +43,8 @@ export function createCampaignView(root, campaignId) {
       <div id="campaign-summary"><p class="muted">Loading campaign ${escapeHtml(campaignId)}…</p></div>
       <div class="form-row actions">
         <button type="button" id="cancel-button" class="danger">Cancel campaign</button>
+        <button type="button" id="resume-button">Resume campaign</button>
+        <button type="button" id="retry-button">Retry failed runs</button>
         <label>max strain <input type="number" id="extend-max-strain" min="0" step="any" placeholder="e.g. 100"></label>
         <button type="button" id="extend-button">Extend unconverged runs</button>
         <button type="button" id="csv-button" class="secondary">Download runs (CSV)</button>
@@ -73,6 +77,8 @@ export function createCampaignView(root, campaignId) {
       actionResult.textContent = `${label} refused: ${error.message}${error.path ? ` (${error.path})` : ""}`;
     }
   }
+  root.querySelector("#resume-button").addEventListener("click", () => act("resume", {}, "Resume"));
+  root.querySelector("#retry-button").addEventListener("click", () => act("retry", {}, "Retry"));
   root.querySelector("#cancel-button").addEventListener("click", () => {
     if (confirm("Cancel this campaign? Pending runs will not start.")) act("cancel", {}, "Cancel");
   });
@@ -110,7 +116,19 @@ export function createCampaignView(root, campaignId) {
     lastHeader = text;
     header.innerHTML = `<h2>${escapeHtml(campaign.name || "(unnamed)")} <span class="badge status-${escapeHtml(campaign.status)}">${escapeHtml(campaign.status)}</span></h2>
       <p class="muted small">id ${escapeHtml(campaign.id)}${campaign.created ? ` · created ${escapeHtml(campaign.created)}` : ""}</p>
-      ${progressBar(campaign.progress)}`;
+      ${progressBar(campaign.progress)}
+      ${costLine(campaign)}`;
+    // The buttons the campaign's status allows (the server's table: "actions" is true or the
+    // reason it would refuse, shown as the button's tooltip).
+    const buttons = { cancel: "#cancel-button", resume: "#resume-button", retry: "#retry-button", extend: "#extend-button" };
+    for (const [action, selector] of Object.entries(buttons)) {
+      const button = root.querySelector(selector);
+      const verdict = campaign.actions?.[action];
+      button.disabled = verdict !== undefined && verdict !== true;
+      button.title = typeof verdict === "string" ? verdict : "";
+      // Resume only means something for a cancelled campaign.
+      if (action === "resume") button.hidden = campaign.status !== "cancelled";
+    }
     root.querySelector("#definition").textContent = JSON.stringify(campaign.definition ?? {}, null, 2);
     const jobs = campaign.slurm_jobs ?? [];
     root.querySelector("#slurm-panel").hidden = false;
@@ -119,6 +137,20 @@ export function createCampaignView(root, campaignId) {
           .map((j) => `<tr class="slurm-job" data-job-id="${escapeHtml(j.job_id)}"><td><code>${escapeHtml(j.job_id)}</code></td><td>${escapeHtml(j.state)}</td><td>${escapeHtml(j.workers ?? "")}</td></tr>`)
           .join("")}</tbody></table>`
       : `<p class="muted small">No Slurm jobs on this server (runs use the server's local workers or remote workers).</p>`;
+  }
+
+  // Core-hours by the plan's cost model and the ETA, the numbers `granular run` and `serve` log.
+  function costLine(campaign) {
+    if (campaign.core_hours_spent === undefined) return "";
+    const hours = (h) => (h >= 10 ? h.toFixed(0) : h >= 0.1 ? h.toFixed(2) : h.toPrecision(2));
+    let eta = "";
+    if (campaign.estimated_end) {
+      const left = (Date.parse(campaign.estimated_end) - Date.now()) / 1000;
+      eta = ` · ETA <span class="eta" data-eta-seconds="${Math.round(campaign.eta_seconds)}">${escapeHtml(formatDuration(Math.max(0, left)))}</span> (${escapeHtml(new Date(campaign.estimated_end).toLocaleString())})`;
+    } else if (campaign.status === "active") {
+      eta = " · ETA unknown until a run has made progress";
+    }
+    return `<p class="cost small" id="campaign-cost">core-hours ${hours(campaign.core_hours_spent)} spent, ${hours(campaign.core_hours_left)} left${eta}</p>`;
   }
 
   function renderGrid(runs) {
@@ -140,7 +172,7 @@ export function createCampaignView(root, campaignId) {
         if (!atCell.has(key)) atCell.set(key, []);
         atCell.get(key).push(r);
       }
-      if (onCanvas) return `<div class="grid-block"><h4>μp = ${plain(muP)}</h4><canvas class="grid-canvas" data-mu-p="${muP}"></canvas></div>`;
+      if (onCanvas) return `<div class="grid-block wide"><h4>μp = ${plain(muP)} <span class="muted small">${Ss.length} S × ${Is.length} I</span></h4><div class="grid-scroll"><canvas class="grid-canvas" data-mu-p="${muP}"></canvas></div></div>`;
       const cell = (S, I) => (atCell.get(`${S}|${I}`) ?? []).map((r) => {
         const label = isNumber(r.mu) && fig.hasStatistics(r) ? plain(r.mu, 3) : r.status?.[0]?.toUpperCase() ?? "?";
         return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
@@ -157,7 +189,7 @@ export function createCampaignView(root, campaignId) {
     grid.dataset.cells = String(runs.length);
     if (onCanvas) for (const canvas of grid.querySelectorAll("canvas.grid-canvas")) drawGridCanvas(canvas, byMuP.get(Number(canvas.dataset.muP)), allS);
     root.querySelector("#grid-legend").innerHTML = Object.entries(STATUS_COLOURS)
-      .filter(([k]) => k !== "unstable" && k !== "converged")
+      .filter(([k]) => k !== "unstable")
       .map(([k, c]) => `<span><i style="background:${c}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
   }
 
@@ -306,6 +338,14 @@ export function createCampaignView(root, campaignId) {
   };
 }
 
+function formatDuration(seconds) {
+  const s = Math.round(seconds);
+  if (s >= 86400) return `${Math.floor(s / 86400)}d ${Math.floor((s % 86400) / 3600)}h`;
+  if (s >= 3600) return `${Math.floor(s / 3600)}h ${String(Math.floor((s % 3600) / 60)).padStart(2, "0")}m`;
+  if (s >= 60) return `${Math.floor(s / 60)}m ${String(s % 60).padStart(2, "0")}s`;
+  return `${s}s`;
+}
+
 // One μp block of a large campaign's grid on a canvas: a row per S, a column per target I, each
 // cell coloured by status with μ of a finished run; a cell's tooltip and link come from the
 // pointer's position (several runs at one (S, I) share the cell side by side).
@@ -320,7 +360,12 @@ function drawGridCanvas(canvas, rows, allS) {
     if (!atCell.has(key)) atCell.set(key, []);
     atCell.get(key).push(r);
   }
-  const { width: w, height: h, gap, labelWidth, headerHeight } = CELL;
+  const { gap, labelWidth, headerHeight } = CELL;
+  // As wide as the card allows (square cells, 2..12 px), the block then scrolls in the card.
+  const available = Math.max(200, (canvas.closest("#grid")?.clientWidth ?? 800) - 8);
+  const fit = Math.floor((available - labelWidth) / Math.max(Is.length, 1)) - gap;
+  const w = Math.max(CELL.min, Math.min(CELL.width, fit));
+  const h = Math.max(CELL.min, Math.min(CELL.height, w));
   const ratio = window.devicePixelRatio || 1;
   const cssWidth = labelWidth + Is.length * (w + gap);
   const cssHeight = headerHeight + Ss.length * (h + gap);
@@ -334,17 +379,22 @@ function drawGridCanvas(canvas, rows, allS) {
   g.textAlign = "center";
   g.textBaseline = "middle";
   g.fillStyle = "#333";
-  // A label every few columns, so that they do not overlap (about 40 px each).
-  const every = Math.ceil(44 / (w + gap));
+  // A column label every few columns, as far apart as the widest label needs (measured), and a
+  // row label every few rows (13 px each): labels never overlap, whatever the cell size.
+  const widest = Math.max(0, ...Is.map((I) => g.measureText(plain(I, 3)).width));
+  const every = Math.max(1, Math.ceil((widest + 8) / (w + gap)));
+  const everyRow = Math.max(1, Math.ceil(13 / (h + gap)));
   g.textAlign = "left";
-  Is.forEach((I, k) => { if (k % every === 0) g.fillText(plain(I, 3), labelWidth + k * (w + gap), headerHeight / 2); });
+  Is.forEach((I, k) => {
+    const x = labelWidth + k * (w + gap);
+    if (k % every === 0 && x + widest <= cssWidth) g.fillText(plain(I, 3), x, headerHeight / 2);
+  });
   g.textAlign = "center";
   Ss.forEach((S, k) => {
     const y = headerHeight + k * (h + gap);
     g.fillStyle = stiffnessColour(S, allS);
-    g.beginPath();
-    g.arc(8, y + h / 2, 4.5, 0, 2 * Math.PI);
-    g.fill();
+    g.fillRect(4, y, 8, h);
+    if (k % everyRow !== 0) return;
     g.fillStyle = "#333";
     g.textAlign = "right";
     g.fillText(plain(S), labelWidth - 6, y + h / 2);

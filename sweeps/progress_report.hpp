@@ -1,0 +1,44 @@
+#pragma once
+// Progress for people not at a terminal (issue 21, item 17): a campaign's core-hours spent and
+// left by the plan's cost model (sweeps/cost.hpp), the ETA at the pace so far, and the plain
+// lines `run`, `serve` and `worker` print to a log: one per finished run and a summary.
+// The words are store::CampaignProgress's (finished, converged, ...), as in the API and on the
+// dashboard.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/store.hpp"
+
+namespace granular::sweeps {
+
+// The model's core-seconds of a campaign's runs (estimate_campaign: a shared packing paid once),
+// split by the strain each run has reached: a finished run's at its end, a running or pending
+// one's at its latest checkpoint (a run costs its estimate per unit of its expected strain).
+struct CostProgress {
+  double total = 0;  // spent + left
+  double spent = 0;  // every run up to the strain it reached (cancelled ones included)
+  double left = 0;   // pending and running runs, from their strain to the expected end
+};
+CostProgress cost_progress(const std::vector<store::RunRecord>& runs);
+
+// Seconds until `left` core-seconds are done, at the pace of `gained` core-seconds in `elapsed`
+// wall seconds; none before anything was gained.
+std::optional<double> eta_seconds(double left, double gained, double elapsed);
+
+// "1h05m", "3m07s", "12s"; "?" for none.
+std::string duration_text(std::optional<double> seconds);
+
+// A finished run for a log: id, point, status, μ ± err, strain and its wall time, e.g.
+// "run 3f2a9c01 S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in 3m07s".
+std::string finished_run_line(const store::RunRecord& run);
+
+// "3/16 finished (2 converged, 0 failed), 2 running, 11 pending; core-hours 0.41 spent,
+// 1.9 left; ETA 25m10s".
+std::string summary_line(const store::CampaignProgress& progress, const CostProgress& cost,
+                         std::optional<double> eta);
+
+// The campaign's counts from its runs (as the store counts them, store::CampaignProgress).
+store::CampaignProgress progress_of(const std::vector<store::RunRecord>& runs);
+
+}  // namespace granular::sweeps
