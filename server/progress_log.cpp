@@ -16,7 +16,7 @@ struct Seen {
   std::int64_t revision = -1;
   std::int64_t last_finished_ms = 0;  // runs finished up to here are logged
   store::CampaignStatus status = store::CampaignStatus::active;
-  double spent_at_first_sight = -1;   // model core-seconds when serve first saw it
+  double spent_at_first_sight = -1;  // model core-seconds when serve first saw it
   Clock::time_point first_sight = Clock::now(), last_summary = Clock::now();
 };
 
@@ -27,7 +27,9 @@ ProgressLog::ProgressLog(std::string db_path, ProgressLogOptions options)
 
 ProgressLog::~ProgressLog() { stop(); }
 
-void ProgressLog::start() { thread_ = std::thread([this] { loop(); }); }
+void ProgressLog::start() {
+  thread_ = std::thread([this] { loop(); });
+}
 
 void ProgressLog::stop() {
   stopping_ = true;
@@ -43,32 +45,41 @@ void ProgressLog::loop() {
       store::Store reader = store::Store::open_read_only(db_path_);
       for (const auto& campaign : reader.list_campaigns()) {
         Seen& known = seen[campaign.id];
-        if (known.revision == campaign.revision && Clock::now() - known.last_summary < options_.summary) continue;
+        if (known.revision == campaign.revision &&
+            Clock::now() - known.last_summary < options_.summary)
+          continue;
         const bool first_sight = known.revision < 0;
         if (first_sight) known.status = campaign.status;
         const auto runs = reader.runs_of_campaign(campaign.id);
         std::int64_t newest = known.last_finished_ms;
         for (const auto& run : runs) {
-          if (!run.finished_ms || !store::is_terminal(run.state) || run.state == store::RunState::cancelled) continue;
+          if (!run.finished_ms || !store::is_terminal(run.state) ||
+              run.state == store::RunState::cancelled)
+            continue;
           // The first look only marks where the log starts: what finished before is not news.
           if (!first_pass && !first_sight && *run.finished_ms > known.last_finished_ms)
-            std::cerr << "serve: " << campaign.name << ": " << sweeps::finished_run_line(run) << "\n";
+            std::cerr << "serve: " << campaign.name << ": " << sweeps::finished_run_line(run)
+                      << "\n";
           newest = std::max(newest, *run.finished_ms);
         }
         known.last_finished_ms = newest;
         known.revision = campaign.revision;
         const sweeps::CostProgress cost = sweeps::cost_progress(runs);
-        if (known.spent_at_first_sight < 0) known.spent_at_first_sight = cost.spent, known.first_sight = Clock::now();
+        if (known.spent_at_first_sight < 0)
+          known.spent_at_first_sight = cost.spent, known.first_sight = Clock::now();
         const bool ended = campaign.status != known.status;
         known.status = campaign.status;
         const bool due = campaign.status == store::CampaignStatus::active &&
                          Clock::now() - known.last_summary >= options_.summary;
         if (!ended && !due) continue;
         known.last_summary = Clock::now();
-        const double elapsed = std::chrono::duration<double>(Clock::now() - known.first_sight).count();
-        const auto eta = sweeps::eta_seconds(cost.left, cost.spent - known.spent_at_first_sight, elapsed);
+        const double elapsed =
+            std::chrono::duration<double>(Clock::now() - known.first_sight).count();
+        const auto eta =
+            sweeps::eta_seconds(cost.left, cost.spent - known.spent_at_first_sight, elapsed);
         std::cerr << "serve: " << campaign.name << " (" << store::to_string(campaign.status)
-                  << "): " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta) << std::endl;
+                  << "): " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta)
+                  << std::endl;
       }
       first_pass = false;
     } catch (const std::exception& e) {

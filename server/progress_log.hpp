@@ -14,7 +14,7 @@
 namespace granular {
 
 struct ProgressLogOptions {
-  std::chrono::milliseconds poll{10000};     // how often the store is looked at
+  std::chrono::milliseconds poll{10000};      // how often the store is looked at
   std::chrono::milliseconds summary{300000};  // a summary per active campaign this often
 };
 

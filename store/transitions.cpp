@@ -9,7 +9,8 @@ using enum CampaignStatus;
 using enum CampaignAction;
 
 constexpr char kResumeFirst[] =
-    "the campaign is cancelled: its runs would stay pending; resume it first (the dashboard's Resume, "
+    "the campaign is cancelled: its runs would stay pending; resume it first (the dashboard's "
+    "Resume, "
     "POST /api/campaigns/<name>/resume, or `granular run` with its sweep)";
 
 // Every (status, action) pair, allowed or with its reason: no pair is left to chance.
@@ -34,7 +35,8 @@ constexpr RunEdge kRunEdges[] = {
     // The user's campaign actions.
     {RunState::cancelled, RunEvent::submit, RunState::pending},
     {RunState::unconverged, RunEvent::submit, RunState::pending},  // if it asks for more strain
-    {RunState::pending, RunEvent::cancel, RunState::cancelled},    // unless another active campaign wants it
+    {RunState::pending, RunEvent::cancel,
+     RunState::cancelled},  // unless another active campaign wants it
     {RunState::unconverged, RunEvent::extend, RunState::pending},  // if max_strain grows
     {RunState::unstable, RunEvent::retry_failed, RunState::pending},
     {RunState::failed, RunEvent::retry_failed, RunState::pending},
@@ -55,25 +57,38 @@ constexpr RunEdge kRunEdges[] = {
 
 const char* to_string(CampaignAction action) {
   switch (action) {
-    case submit: return "submit";
-    case cancel: return "cancel";
-    case extend: return "extend";
-    case retry_failed: return "retry_failed";
+    case submit:
+      return "submit";
+    case cancel:
+      return "cancel";
+    case extend:
+      return "extend";
+    case retry_failed:
+      return "retry_failed";
   }
   return "unknown";
 }
 
 const char* to_string(RunEvent event) {
   switch (event) {
-    case RunEvent::submit: return "submit";
-    case RunEvent::cancel: return "cancel";
-    case RunEvent::extend: return "extend";
-    case RunEvent::retry_failed: return "retry_failed";
-    case RunEvent::claim: return "claim";
-    case RunEvent::finish: return "finish";
-    case RunEvent::fail: return "fail";
-    case RunEvent::release: return "release";
-    case RunEvent::reset: return "reset";
+    case RunEvent::submit:
+      return "submit";
+    case RunEvent::cancel:
+      return "cancel";
+    case RunEvent::extend:
+      return "extend";
+    case RunEvent::retry_failed:
+      return "retry_failed";
+    case RunEvent::claim:
+      return "claim";
+    case RunEvent::finish:
+      return "finish";
+    case RunEvent::fail:
+      return "fail";
+    case RunEvent::release:
+      return "release";
+    case RunEvent::reset:
+      return "reset";
   }
   return "unknown";
 }
@@ -87,13 +102,16 @@ bool campaign_action_allowed(CampaignStatus status, CampaignAction action) {
   return false;
 }
 
-void require_campaign_action(CampaignStatus status, CampaignAction action, const std::string& campaign) {
+void require_campaign_action(CampaignStatus status, CampaignAction action,
+                             const std::string& campaign) {
   for (const auto& edge : kCampaignEdges) {
     if (edge.from != status || edge.action != action) continue;
     if (edge.refusal == nullptr) return;
-    throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign + "' refused: " + edge.refusal);
+    throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign +
+                          "' refused: " + edge.refusal);
   }
-  throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign + "' refused: not in the table");
+  throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign +
+                        "' refused: not in the table");
 }
 
 bool run_edge(RunState from, RunEvent event, RunState to) {
@@ -105,7 +123,8 @@ bool run_edge(RunState from, RunEvent event, RunState to) {
 std::string run_states_sql(RunEvent event, RunState to) {
   std::string list;
   for (const auto& edge : kRunEdges)
-    if (edge.event == event && edge.to == to) list.append(list.empty() ? "'" : ", '").append(to_string(edge.from)).append("'");
+    if (edge.event == event && edge.to == to)
+      list.append(list.empty() ? "'" : ", '").append(to_string(edge.from)).append("'");
   return list.empty() ? "NULL" : list;
 }
 

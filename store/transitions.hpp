@@ -41,11 +41,13 @@ std::span<const RunEdge> run_edges();
 
 // The edge for (status, action); throws TransitionError naming the campaign and the reason if it
 // is refused.
-void require_campaign_action(CampaignStatus status, CampaignAction action, const std::string& campaign);
+void require_campaign_action(CampaignStatus status, CampaignAction action,
+                             const std::string& campaign);
 bool campaign_action_allowed(CampaignStatus status, CampaignAction action);
 // True if the table moves `from` to `to` on `event`.
 bool run_edge(RunState from, RunEvent event, RunState to);
-// The states `event` moves to `to`, as an SQL list for `status IN (...)`: e.g. "'unstable', 'failed'".
+// The states `event` moves to `to`, as an SQL list for `status IN (...)`: e.g. "'unstable',
+// 'failed'".
 std::string run_states_sql(RunEvent event, RunState to);
 
 }  // namespace granular::store

@@ -32,7 +32,8 @@ CostProgress cost_progress(const std::vector<store::RunRecord>& runs) {
     const store::RunRecord& run = runs[k];
     const double per_strain = e.strain > 0 ? e.core_seconds / e.strain : 0;
     const double reached = std::isfinite(run.strain) ? std::max(0.0, run.strain) : 0;
-    const bool open = run.state == store::RunState::pending || run.state == store::RunState::running;
+    const bool open =
+        run.state == store::RunState::pending || run.state == store::RunState::running;
     // A finished run cost what it ran (more or less than expected); an open one at least so far.
     const double spent = per_strain > 0 ? per_strain * reached : (open ? 0 : e.core_seconds);
     cost.spent += spent;
@@ -65,23 +66,28 @@ std::string finished_run_line(const store::RunRecord& run) {
   std::ostringstream out;
   out << "run " << run.run_id.substr(0, 12) << " S=" << number_text(run.parameters.point.stiffness)
       << " I=" << number_text(run.parameters.point.inertial_number)
-      << " mu_p=" << number_text(run.parameters.point.friction) << " " << store::to_string(run.state);
+      << " mu_p=" << number_text(run.parameters.point.friction) << " "
+      << store::to_string(run.state);
   if (run.statistics)
-    out << " mu " << number_text(run.statistics->mu.mean) << " +- " << number_text(run.statistics->mu.error, 2);
+    out << " mu " << number_text(run.statistics->mu.mean) << " +- "
+        << number_text(run.statistics->mu.error, 2);
   out << " strain " << number_text(run.strain, 3);
-  if (run.started_ms && run.finished_ms) out << " in " << duration_text((*run.finished_ms - *run.started_ms) / 1000.0);
-  if ((run.state == store::RunState::failed || run.state == store::RunState::unstable) && !run.message.empty())
+  if (run.started_ms && run.finished_ms)
+    out << " in " << duration_text((*run.finished_ms - *run.started_ms) / 1000.0);
+  if ((run.state == store::RunState::failed || run.state == store::RunState::unstable) &&
+      !run.message.empty())
     out << ": " << run.message;
   return out.str();
 }
 
-std::string summary_line(const store::CampaignProgress& p, const CostProgress& cost, std::optional<double> eta) {
+std::string summary_line(const store::CampaignProgress& p, const CostProgress& cost,
+                         std::optional<double> eta) {
   std::ostringstream out;
-  out << p.finished() << "/" << p.total << " finished (" << p.converged << " converged, " << p.failed
-      << " failed), " << p.running << " running, " << p.pending << " pending";
+  out << p.finished() << "/" << p.total << " finished (" << p.converged << " converged, "
+      << p.failed << " failed), " << p.running << " running, " << p.pending << " pending";
   if (p.cancelled) out << ", " << p.cancelled << " cancelled";
-  out << "; core-hours " << number_text(cost.spent / 3600, 3) << " spent, " << number_text(cost.left / 3600, 3)
-      << " left; ETA " << duration_text(eta);
+  out << "; core-hours " << number_text(cost.spent / 3600, 3) << " spent, "
+      << number_text(cost.left / 3600, 3) << " left; ETA " << duration_text(eta);
   return out.str();
 }
 
@@ -90,14 +96,28 @@ store::CampaignProgress progress_of(const std::vector<store::RunRecord>& runs) {
   p.total = static_cast<int>(runs.size());
   for (const auto& run : runs) {
     switch (run.state) {
-      case store::RunState::pending: ++p.pending; break;
-      case store::RunState::running: ++p.running; break;
-      case store::RunState::converged: ++p.converged; break;
-      case store::RunState::unconverged: ++p.unconverged; break;
+      case store::RunState::pending:
+        ++p.pending;
+        break;
+      case store::RunState::running:
+        ++p.running;
+        break;
+      case store::RunState::converged:
+        ++p.converged;
+        break;
+      case store::RunState::unconverged:
+        ++p.unconverged;
+        break;
       case store::RunState::unstable:
-      case store::RunState::failed: ++p.failed; break;
-      case store::RunState::overlap_bound: ++p.overlap_bound; break;
-      case store::RunState::cancelled: ++p.cancelled; break;
+      case store::RunState::failed:
+        ++p.failed;
+        break;
+      case store::RunState::overlap_bound:
+        ++p.overlap_bound;
+        break;
+      case store::RunState::cancelled:
+        ++p.cancelled;
+        break;
     }
   }
   return p;

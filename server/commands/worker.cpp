@@ -267,7 +267,9 @@ int worker(int argc, char** argv) {
     return 2;
   }
   if (const std::string error = worker.unreachable(); !error.empty()) {
-    std::cerr << "granular worker: cannot reach server " << settings.server_url << ": " << error
+    const std::string prefix = "cannot reach the server: ";
+    std::cerr << "granular worker: cannot reach server " << settings.server_url << ": "
+              << (error.rfind(prefix, 0) == 0 ? error.substr(prefix.size()) : error)
               << " (--idle-exit: gave up; is `granular serve` running there?)\n";
     return 1;
   }

@@ -91,7 +91,9 @@ TEST_F(ApiTransitions, EveryRouteAnswersAsTheActionsSay) {
       const std::string body = std::string(route) == "extend" ? R"({"max_strain": 50})" : "{}";
       json answer = post("/api/campaigns/tiny/" + std::string(route), body, allowed ? 200 : 409);
       if (!allowed) {
-        EXPECT_EQ(answer["error"].get<std::string>().find(route == std::string("retry") ? "retry_failed" : route), 0u)
+        EXPECT_EQ(answer["error"].get<std::string>().find(
+                      route == std::string("retry") ? "retry_failed" : route),
+                  0u)
             << answer.dump();
         EXPECT_EQ(get("/api/campaigns/tiny")["status"], status);
         continue;

@@ -3,6 +3,7 @@
 // every run state moves on each campaign action exactly as the run table says.
 #include "store/transitions.hpp"
 
+#include "engine/identity.hpp"
 #include "store/sqlite.hpp"
 #include "store_fixture.hpp"
 
@@ -12,20 +13,24 @@ namespace {
 using testing::point;
 using testing::StoreTest;
 
-constexpr RunState kAllRunStates[] = {RunState::pending,     RunState::running,       RunState::converged,
-                                      RunState::unconverged, RunState::unstable,      RunState::overlap_bound,
-                                      RunState::failed,      RunState::cancelled};
+constexpr RunState kAllRunStates[] = {
+    RunState::pending,  RunState::running,       RunState::converged, RunState::unconverged,
+    RunState::unstable, RunState::overlap_bound, RunState::failed,    RunState::cancelled};
 constexpr CampaignStatus kAllCampaignStatuses[] = {CampaignStatus::active, CampaignStatus::done,
                                                    CampaignStatus::cancelled};
-constexpr CampaignAction kAllActions[] = {CampaignAction::submit, CampaignAction::cancel, CampaignAction::extend,
-                                          CampaignAction::retry_failed};
+constexpr CampaignAction kAllActions[] = {CampaignAction::submit, CampaignAction::cancel,
+                                          CampaignAction::extend, CampaignAction::retry_failed};
 
 RunEvent event_of(CampaignAction action) {
   switch (action) {
-    case CampaignAction::submit: return RunEvent::submit;
-    case CampaignAction::cancel: return RunEvent::cancel;
-    case CampaignAction::extend: return RunEvent::extend;
-    case CampaignAction::retry_failed: return RunEvent::retry_failed;
+    case CampaignAction::submit:
+      return RunEvent::submit;
+    case CampaignAction::cancel:
+      return RunEvent::cancel;
+    case CampaignAction::extend:
+      return RunEvent::extend;
+    case CampaignAction::retry_failed:
+      return RunEvent::retry_failed;
   }
   return RunEvent::submit;
 }
@@ -40,19 +45,31 @@ class Transitions : public StoreTest {
     return store;
   }
   void set_state(RunState state, std::optional<CampaignStatus> campaign = std::nullopt) {
-    sqlite::Database db(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(1000));
+    sqlite::Database db(path_, sqlite::Database::Mode::read_write_create,
+                        std::chrono::milliseconds(1000));
     sqlite::Statement(db, "UPDATE runs SET status = ?1").bind_all(to_string(state)).run();
-    if (campaign) sqlite::Statement(db, "UPDATE campaigns SET status = ?1").bind_all(to_string(*campaign)).run();
+    if (campaign)
+      sqlite::Statement(db, "UPDATE campaigns SET status = ?1")
+          .bind_all(to_string(*campaign))
+          .run();
   }
   // The action as the CLI and the API call it: submit = the same campaign again, asking for
   // more strain (so that an unconverged run has a reason to run again).
   void act(Store& store, CampaignAction action) {
     const std::int64_t id = store.find_campaign("c")->id;
     switch (action) {
-      case CampaignAction::submit: store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0, 40)}); break;
-      case CampaignAction::cancel: store.cancel_campaign(id); break;
-      case CampaignAction::extend: store.extend_campaign(id, 50); break;
-      case CampaignAction::retry_failed: store.retry_failed_runs(id); break;
+      case CampaignAction::submit:
+        store.create_campaign("c", "{}", std::vector{point(100, 0.01, 0, 40)});
+        break;
+      case CampaignAction::cancel:
+        store.cancel_campaign(id);
+        break;
+      case CampaignAction::extend:
+        store.extend_campaign(id, 50);
+        break;
+      case CampaignAction::retry_failed:
+        store.retry_failed_runs(id);
+        break;
     }
   }
   std::string run_id() const { return engine::run_identity(point(100, 0.01, 0)); }
@@ -98,7 +115,9 @@ TEST_F(Transitions, EveryCampaignEdgeIsDecidedByTheTable) {
         EXPECT_EQ(after.status, to_do ? CampaignStatus::active : CampaignStatus::done);
       }
       // No dead end: a pending run is always claimable.
-      if (after.progress.pending > 0) EXPECT_TRUE(store.claim_next_run({"w", {}, after.id}));
+      if (after.progress.pending > 0) {
+        EXPECT_TRUE(store.claim_next_run({"w", {}, after.id}));
+      }
     }
   }
   EXPECT_EQ(cases, static_cast<int>(campaign_edges().size()));
@@ -135,7 +154,9 @@ TEST_F(Transitions, EveryRunStateMovesOnlyAlongTheRunTable) {
       for (const RunEdge& edge : run_edges())
         if (edge.from == state && edge.event == event_of(action)) expected = edge.to;
       EXPECT_EQ(to_string(after), to_string(expected.value_or(state)));
-      if (after != state) EXPECT_TRUE(run_edge(state, event_of(action), after));
+      if (after != state) {
+        EXPECT_TRUE(run_edge(state, event_of(action), after));
+      }
     }
   }
 }
@@ -157,7 +178,8 @@ TEST_F(Transitions, SubmittingACampaignLeavesOtherCampaignsUnchanged) {
   const Campaign b = store.find_campaign("b").value();
   advance_clock(5000);
   store.create_campaign("third", "{}", std::vector{point(100, 0.1, 0)});
-  store.create_campaign("b", "{}", std::vector{point(1000, 0.01, 0)});  // b resumed: a still unchanged
+  store.create_campaign("b", "{}",
+                        std::vector{point(1000, 0.01, 0)});  // b resumed: a still unchanged
   // A campaign sharing a's run without asking more of it: a unchanged too.
   store.create_campaign("shares", "{}", std::vector{point(100, 0.01, 0)});
   const Campaign a_after = store.find_campaign("a").value();

@@ -30,8 +30,10 @@ TEST(ProgressReport, CostSplitsTheModelByTheStrainReached) {
   const CampaignEstimate model = estimate_campaign(parameters);
   const CostProgress cost = cost_progress(runs);
   EXPECT_NEAR(cost.total, model.core_seconds, 1e-9 * model.core_seconds);
-  EXPECT_NEAR(cost.spent, model.runs[0].core_seconds + model.runs[1].core_seconds / 4, 1e-9 * model.core_seconds);
-  EXPECT_NEAR(cost.left, model.runs[1].core_seconds * 3 / 4 + model.runs[2].core_seconds, 1e-9 * model.core_seconds);
+  EXPECT_NEAR(cost.spent, model.runs[0].core_seconds + model.runs[1].core_seconds / 4,
+              1e-9 * model.core_seconds);
+  EXPECT_NEAR(cost.left, model.runs[1].core_seconds * 3 / 4 + model.runs[2].core_seconds,
+              1e-9 * model.core_seconds);
 }
 
 TEST(ProgressReport, EtaAtThePaceSoFar) {
@@ -49,12 +51,16 @@ TEST(ProgressReport, LinesUseTheWordsOfTheProgressCounts) {
   run.statistics->mu = {0.3812, 0.0021};
   run.started_ms = 0;
   run.finished_ms = 187'000;
-  EXPECT_EQ(finished_run_line(run), "run 0123456789ab S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in 3m07s");
-  const auto progress = progress_of({run, record(0.1, store::RunState::unconverged, 20), record(0.1, store::RunState::pending, 0)});
+  EXPECT_EQ(
+      finished_run_line(run),
+      "run 0123456789ab S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in 3m07s");
+  const auto progress = progress_of({run, record(0.1, store::RunState::unconverged, 20),
+                                     record(0.1, store::RunState::pending, 0)});
   EXPECT_EQ(progress.finished(), 2);
   EXPECT_EQ(progress.converged, 1);
   EXPECT_EQ(summary_line(progress, {7200, 3600, 3600}, 1800.0),
-            "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1 spent, 1 left; ETA 30m00s");
+            "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1 spent, 1 "
+            "left; ETA 30m00s");
 }
 
 }  // namespace
