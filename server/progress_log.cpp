@@ -28,6 +28,11 @@ ProgressLog::ProgressLog(std::string db_path, ProgressLogOptions options)
 ProgressLog::~ProgressLog() { stop(); }
 
 void ProgressLog::start() {
+  // What finished before the log started is not news; what finished since is, even if the first
+  // look comes after it (the store's clock: Unix ms). Taken here, before any worker starts.
+  log_start_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -39,7 +44,6 @@ void ProgressLog::stop() {
 
 void ProgressLog::loop() {
   std::map<std::int64_t, Seen> seen;
-  bool first_pass = true;
   while (!stopping_) {
     try {
       store::Store reader = store::Store::open_read_only(db_path_);
@@ -49,20 +53,25 @@ void ProgressLog::loop() {
             Clock::now() - known.last_summary < options_.summary)
           continue;
         const bool first_sight = known.revision < 0;
-        if (first_sight) known.status = campaign.status;
         const auto runs = reader.runs_of_campaign(campaign.id);
-        std::int64_t newest = known.last_finished_ms;
+        const std::int64_t logged_up_to = std::max(known.last_finished_ms, log_start_ms_);
+        std::int64_t newest = logged_up_to;
+        int news = 0;
         for (const auto& run : runs) {
           if (!run.finished_ms || !store::is_terminal(run.state) ||
               run.state == store::RunState::cancelled)
             continue;
-          // The first look only marks where the log starts: what finished before is not news.
-          if (!first_pass && !first_sight && *run.finished_ms > known.last_finished_ms)
+          if (*run.finished_ms > logged_up_to) {
+            ++news;
             std::cerr << "serve: " << campaign.name << ": " << sweeps::finished_run_line(run)
                       << "\n";
+          }
           newest = std::max(newest, *run.finished_ms);
         }
         known.last_finished_ms = newest;
+        // First seen already ended, but with runs that ended since the log started: it ended
+        // under our eyes, and gets its summary.
+        if (first_sight) known.status = news > 0 ? store::CampaignStatus::active : campaign.status;
         known.revision = campaign.revision;
         const sweeps::CostProgress cost = sweeps::cost_progress(runs);
         if (known.spent_at_first_sight < 0)
@@ -81,7 +90,6 @@ void ProgressLog::loop() {
                   << "): " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta)
                   << std::endl;
       }
-      first_pass = false;
     } catch (const std::exception& e) {
       std::cerr << "serve: progress log: " << e.what() << "\n";
     }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <string>
@@ -30,6 +31,7 @@ class ProgressLog {
 
   std::string db_path_;
   ProgressLogOptions options_;
+  std::int64_t log_start_ms_ = 0;
   std::thread thread_;
   std::atomic<bool> stopping_{false};
   std::mutex mutex_;
