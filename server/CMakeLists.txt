@@ -11,6 +11,7 @@ add_library(granular_server STATIC
   commands/worker.cpp
   http/api.cpp
   http/api_json.cpp
+  http/campaign_costs.cpp
   cost_json.cpp
   local_workers.cpp
   progress_log.cpp

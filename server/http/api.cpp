@@ -341,7 +341,13 @@ void Api::mount(httplib::Server& server) {
     // and runs: revision; the Slurm jobs it lists).
     const auto revisions = revisions_or_404(reader(), request.matches[1]);
     const auto jobs = reader().list_slurm_jobs();
-    const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs));
+    // Core-hours spent and left by the plan's cost model, and the ETA at the pace since the
+    // campaign's first run started (what `granular run` and `serve` log; issue 21, item 17): a
+    // small campaign's come with this answer, a huge one's with a later poll (the tag names them).
+    const CampaignCosts::Cost cost =
+        campaign_costs_.get(revisions.id, revisions.results_revision, std::chrono::milliseconds(500));
+    const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs)) + "." +
+                              std::to_string(cost.results_revision);
     if (answered_not_modified(request, response, version_tag(route.c_str(), revisions.id, revisions.revision))) return;
     // Kept per revision: counting the progress joins every run (0.2–0.7 s at 10 000 runs on a
     // loaded machine), and only a change of revision can change it.
@@ -352,30 +358,15 @@ void Api::mount(httplib::Server& server) {
           found->revision, std::make_shared<const store::Campaign>(*found)};
     });
     const store::Campaign* campaign = cached.value.get();
-    // Core-hours spent and left by the plan's cost model, and the ETA at the pace since the
-    // campaign's first run started (the same numbers `granular run` logs; issue 21, item 17).
-    const auto cost = campaign_costs_.get(campaign->id, campaign->results_revision, [&] {
-      const auto runs = reader().runs_of_campaign(campaign->id);
-      const sweeps::CostProgress model = sweeps::cost_progress(runs);
-      std::optional<std::int64_t> first_start;
-      for (const auto& run : runs)
-        if (run.started_ms) first_start = std::min(first_start.value_or(*run.started_ms), *run.started_ms);
-      const auto now = std::chrono::duration_cast<std::chrono::milliseconds>(
-                           std::chrono::system_clock::now().time_since_epoch()).count();
-      const auto eta = sweeps::eta_seconds(model.left, model.spent, first_start ? (now - *first_start) / 1000.0 : 0);
-      return analysis::VersionedCache<CampaignCost>::Entry{
-          campaign->results_revision,
-          std::make_shared<const CampaignCost>(CampaignCost{model.spent, model.left, eta.value_or(-1), now})};
-    });
     json out = campaign_json(*campaign, jobs);
-    out["core_hours_spent"] = cost.value->spent / 3600;
-    out["core_hours_left"] = cost.value->left / 3600;
-    const bool open = campaign->status == store::CampaignStatus::active;
-    out["eta_seconds"] = open && cost.value->eta_seconds >= 0 ? json(cost.value->eta_seconds) : json(nullptr);
-    out["estimated_end"] = open && cost.value->eta_seconds >= 0
-                               ? json(store::iso8601_utc(cost.value->computed_ms +
-                                                         static_cast<std::int64_t>(cost.value->eta_seconds * 1000)))
-                               : json(nullptr);
+    const bool known = cost.results_revision >= 0;
+    const bool eta = known && campaign->status == store::CampaignStatus::active && cost.eta_seconds >= 0;
+    out["core_hours_spent"] = known ? json(cost.spent / 3600) : json(nullptr);
+    out["core_hours_left"] = known ? json(cost.left / 3600) : json(nullptr);
+    out["eta_seconds"] = eta ? json(cost.eta_seconds) : json(nullptr);
+    out["estimated_end"] =
+        eta ? json(store::iso8601_utc(cost.computed_ms + static_cast<std::int64_t>(cost.eta_seconds * 1000)))
+            : json(nullptr);
     set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
     send_json_text(response, out.dump());
   }));

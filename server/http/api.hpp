@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "server/http/campaign_costs.hpp"
 #include "store/store.hpp"
 #include "sweeps/analysis/analysis_cache.hpp"
 #include "sweeps/analysis/gamma_pdf_fit.hpp"
@@ -65,14 +66,8 @@ class Api {
       gamma_pdf_fits_;
   analysis::VersionedCache<store::Campaign>
       campaigns_cache_;  // the campaign answer's row, by revision
-  // The campaign answer's core-hours and ETA (sweeps/progress_report.hpp), by results_revision:
-  // they read every run, and move when a run's state or statistics do.
-  struct CampaignCost {
-    double spent = 0, left = 0;      // core-seconds of the plan's model
-    double eta_seconds = -1;         // < 0: not known yet
-    std::int64_t computed_ms = 0;    // when (the ETA counts from here)
-  };
-  analysis::VersionedCache<CampaignCost> campaign_costs_;
+  // The campaign answer's core-hours and ETA, off the request path (campaign_costs.hpp).
+  CampaignCosts campaign_costs_{options_.db_path};
   // by revision, one cache per ?fields= list ("" = every key)
   std::mutex runs_caches_mutex_;  // only for finding a list's cache
   std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> runs_caches_;

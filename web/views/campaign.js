@@ -141,7 +141,7 @@ export function createCampaignView(root, campaignId) {
 
   // Core-hours by the plan's cost model and the ETA, the numbers `granular run` and `serve` log.
   function costLine(campaign) {
-    if (campaign.core_hours_spent === undefined) return "";
+    if (campaign.core_hours_spent == null) return ""; // not computed yet (a huge campaign: next poll)
     const hours = (h) => (h >= 10 ? h.toFixed(0) : h >= 0.1 ? h.toFixed(2) : h.toPrecision(2));
     let eta = "";
     if (campaign.estimated_end) {
