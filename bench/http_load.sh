@@ -76,7 +76,7 @@ id=$(curl -sf -H "$auth" "$base/api/campaigns" | python3 -c 'import json, sys; p
 # Finished runs and total, from the progress route.
 finished() {
   curl -sf -H "$auth" "$base/api/campaigns/$id" |
-    python3 -c 'import json, sys; p = json.load(sys.stdin)["progress"]; print(p["done"] + p["unconverged"] + p["failed"], p["total"])'
+    python3 -c 'import json, sys; p = json.load(sys.stdin)["progress"]; print(p["finished"], p["total"])'
 }
 # Let a few runs finish so fits and runs have data to serialise.
 for _ in $(seq 300); do read -r done_runs _ < <(finished); ((done_runs >= 4)) && break; sleep 1; done
