@@ -54,6 +54,10 @@ TEST(SlowWorkerCampaign, TwoWorkersFinishEveryRunExactlyOnceBitIdenticalToALocal
   EXPECT_GE(count(slurp(w.path("second.err")), "leased run"), 1);
   EXPECT_EQ(count(logs, "leased run"), kRuns) << logs;
   EXPECT_EQ(count(logs, ": stored"), kRuns) << logs;
+  // A line per finished run (id, point, status, μ ± err, strain, time) and a closing summary
+  // each, for a log file (issue 21, item 17).
+  EXPECT_EQ(count(logs, " mu_p="), kRuns) << logs;
+  EXPECT_EQ(count(logs, "run(s) finished here"), 2) << logs;
   json campaign = server.get("/api/campaigns/1");
   EXPECT_EQ(campaign["progress"]["converged"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns);
   for (const auto& run : server.get("/api/campaigns/1/runs")) EXPECT_EQ(run["attempts"], 1) << run.dump();
