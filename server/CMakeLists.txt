@@ -11,9 +11,11 @@ add_library(granular_server STATIC
   commands/worker.cpp
   http/api.cpp
   http/api_json.cpp
+  http/campaign_costs.cpp
   cost_json.cpp
   listen_socket.cpp
   local_workers.cpp
+  progress_log.cpp
   remote_sink.cpp
   results_json.cpp
   run_parameters_json.cpp

@@ -11,6 +11,7 @@ add_library(granular_sweeps STATIC
   cost.cpp
   json_input.cpp
   plan.cpp
+  progress_report.cpp
   run_executor.cpp
   run_lifecycle.cpp
   spelling.cpp

@@ -57,7 +57,8 @@ granular_test_suite(store granular_store
   results_test.cpp
   runner_lock_test.cpp
   schema_test.cpp
-  transaction_test.cpp)
+  transaction_test.cpp
+  transitions_test.cpp)
 
 granular_test_suite(sweeps granular_sweeps
   analysis_cache_test.cpp
@@ -72,6 +73,7 @@ granular_test_suite(sweeps granular_sweeps
   cost_test.cpp
   json_input_test.cpp
   plan_test.cpp
+  progress_report_test.cpp
   run_lifecycle_test.cpp
   sweep_spec_test.cpp
   thread_pool_runner_test.cpp)
@@ -81,6 +83,7 @@ granular_test_suite(server granular_server
   api_faults_test.cpp
   api_input_test.cpp
   api_test.cpp
+  api_transitions_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp
   local_workers_test.cpp
@@ -97,6 +100,7 @@ granular_test_suite(e2e granular_server
   dashboard_browser_test.cpp
   hostile_input_test.cpp
   plan_test.cpp
+  progress_log_test.cpp
   server_faults_test.cpp
   shared_database_test.cpp
   store_faults_test.cpp

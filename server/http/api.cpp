@@ -22,6 +22,7 @@
 #include "store/build_info.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/json_input.hpp"
+#include "sweeps/progress_report.hpp"
 #include "sweeps/spelling.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
@@ -467,7 +468,13 @@ void Api::mount(httplib::Server& server) {
     // and runs: revision; the Slurm jobs it lists).
     const auto revisions = revisions_or_404(reader(), request.matches[1]);
     const auto jobs = reader().list_slurm_jobs();
-    const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs));
+    // Core-hours spent and left by the plan's cost model, and the ETA at the pace since the
+    // campaign's first run started (what `granular run` and `serve` log; issue 21, item 17): a
+    // small campaign's come with this answer, a huge one's with a later poll (the tag names them).
+    const CampaignCosts::Cost cost =
+        campaign_costs_.get(revisions.id, revisions.results_revision, std::chrono::milliseconds(500));
+    const std::string route = "campaign." + std::to_string(slurm_jobs_hash(jobs)) + "." +
+                              std::to_string(cost.results_revision);
     if (answered_not_modified(request, response, version_tag(route.c_str(), revisions.id, revisions.revision))) return;
     // Kept per revision: counting the progress joins every run (0.2–0.7 s at 10 000 runs on a
     // loaded machine), and only a change of revision can change it.
@@ -478,8 +485,17 @@ void Api::mount(httplib::Server& server) {
           found->revision, std::make_shared<const store::Campaign>(*found)};
     });
     const store::Campaign* campaign = cached.value.get();
+    json out = campaign_json(*campaign, jobs);
+    const bool known = cost.results_revision >= 0;
+    const bool eta = known && campaign->status == store::CampaignStatus::active && cost.eta_seconds >= 0;
+    out["core_hours_spent"] = known ? json(cost.spent / 3600) : json(nullptr);
+    out["core_hours_left"] = known ? json(cost.left / 3600) : json(nullptr);
+    out["eta_seconds"] = eta ? json(cost.eta_seconds) : json(nullptr);
+    out["estimated_end"] =
+        eta ? json(store::iso8601_utc(cost.computed_ms + static_cast<std::int64_t>(cost.eta_seconds * 1000)))
+            : json(nullptr);
     set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
-    send_json_text(response, campaign_json(*campaign, jobs).dump());
+    send_json_text(response, out.dump());
   }));
 
   server.Get(R"(/api/campaigns/([^/]+)/runs)", guarded([this](const httplib::Request& request, httplib::Response& response) {
@@ -578,6 +594,24 @@ void Api::mount(httplib::Server& server) {
     });
     if (work_added_) work_added_();
     send_json(response, {{"id", id}, {"reopened_runs", reopened}});
+  }));
+
+  // Resume: the campaign's own sweep submitted again (as `granular run` with its file does): a
+  // cancelled campaign becomes active and its cancelled runs pending (store/transitions.hpp).
+  server.Post(R"(/api/campaigns/([^/]+)/resume)", guarded([this](const httplib::Request& request, httplib::Response& response) {
+    const store::Campaign campaign = campaign_or_404(reader(), request.matches[1]);
+    sweeps::SweepSpec spec = sweeps::parse_sweep(campaign.definition, campaign.name);
+    spec.name = campaign.name;
+    spec.definition = campaign.definition;
+    const store::CampaignCreated resumed = writer_.with([&](store::Store& s) {
+      store::CampaignCreated made =
+          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      sweeps::hand_over_finished_sources(s, made.id);
+      return made;
+    });
+    if (work_added_) work_added_();
+    const auto after = reader().find_campaign(resumed.id);
+    send_json(response, {{"id", resumed.id}, {"status", after ? store::to_string(after->status) : "active"}});
   }));
 
   server.Post(R"(/api/campaigns/([^/]+)/retry)", guarded([this](const httplib::Request& request, httplib::Response& response) {

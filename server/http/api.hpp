@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "server/http/campaign_costs.hpp"
 #include "store/store.hpp"
 #include "sweeps/analysis/analysis_cache.hpp"
 #include "sweeps/analysis/gamma_pdf_fit.hpp"
@@ -65,6 +66,8 @@ class Api {
       gamma_pdf_fits_;
   analysis::VersionedCache<store::Campaign>
       campaigns_cache_;  // the campaign answer's row, by revision
+  // The campaign answer's core-hours and ETA, off the request path (campaign_costs.hpp).
+  CampaignCosts campaign_costs_{options_.db_path};
   // by revision, one cache per ?fields= list ("" = every key)
   std::mutex runs_caches_mutex_;  // only for finding a list's cache
   std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> runs_caches_;
