@@ -154,7 +154,10 @@ json progress_json(const store::CampaignProgress& p) {
   // of its own; converged is one of those.
   return {{"total", p.total},         {"pending", p.pending},         {"running", p.running},
           {"finished", p.finished()}, {"converged", p.converged},     {"unconverged", p.unconverged},
-          {"failed", p.failed},       {"overlap_bound", p.overlap_bound}, {"cancelled", p.cancelled}};
+          {"failed", p.failed},       {"overlap_bound", p.overlap_bound}, {"cancelled", p.cancelled},
+          // Deprecated: the old key, which meant converged; kept so that existing clients read
+          // what they read before (README "HTTP API").
+          {"done", p.converged}};
 }
 
 namespace {
