@@ -2,6 +2,8 @@
 
 #include <httplib.h>
 #include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -14,6 +16,10 @@ ListenSocket::ListenSocket(httplib::Server& server) {
   server.set_socket_options([socket = socket_](int descriptor) {
     int yes = 1;
     setsockopt(descriptor, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    // Replacing httplib's socket options also dropped its TCP_NODELAY (set_tcp_nodelay): every
+    // keep-alive answer then waited ~40 ms for the client's delayed ACK (Nagle). Accepted
+    // connections inherit it from the listening socket.
+    setsockopt(descriptor, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
     // httplib tries the host's addresses in turn and keeps the first that binds: the last
     // socket configured is the one that listens.
     socket->store(descriptor);
