@@ -484,10 +484,12 @@ struct Simulation::State {
   // While measuring, V is held on the target (see kRateHoldGain): after every window of samples
   // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow
   // goes on steady and the samples are kept (change_wall_speed books the work of the increment).
-  // Off with the old protocol (max_transient_strain 0), like every transient test.
+  // A control of the measuring phase, so on whatever the transient did: max_transient_strain 0
+  // turns off the transient's steady-state test only (engine ≤ 9 also turned this off, and the
+  // demo's runs measured up to 34 % off their target I).
   void hold_rate_on_target() {
     const std::size_t window = window_samples();
-    if (parameters.convergence.max_transient_strain == 0 || inertial.size() % window != 0) return;
+    if (inertial.size() % window != 0) return;
     const double window_rate = mean_of_last(inertial, window);
     if (!(window_rate > 0)) return;
     const double factor =

@@ -1,9 +1,10 @@
 #pragma once
 // The engine's version as it enters every run's identity (engine/identity.hpp): bump it whenever
 // a change to the engine can change a result, so that stored runs of the old engine are not
-// mistaken for runs of the new one.
+// mistaken for runs of the new one. 10: the rate hold also with max_transient_strain 0 (the
+// steady-state test off; README, "Protocol").
 namespace granular::engine {
 
-inline constexpr const char* kEngineVersion = "granular-engine-9";
+inline constexpr const char* kEngineVersion = "granular-engine-10";
 
 }  // namespace granular::engine

@@ -217,6 +217,29 @@ TEST(Simulation, WhileMeasuringVIsHeldOnTheTargetWindowByWindow) {
   EXPECT_NEAR(r.wall_speed_factor, r.series.back().V / (p.point.inertial_number * r.series.back().H), 0.03);
 }
 
+TEST(Simulation, TheRateHoldWorksWithTheSteadyStateTestOff) {
+  // max_transient_strain 0 turns off the transient's steady-state test, not the measuring
+  // phase's rate hold (engine ≤ 9 turned both off, and the demo measured up to 34 % off its I):
+  // after each window of measured samples V → V (I/Ī_window)^½, within a factor 1.1.
+  RunParameters p = small_run();  // windows of 5 samples, 10 measured
+  ASSERT_EQ(p.convergence.max_transient_strain, 0);
+  p.convergence.rel_tol = 0;
+  const RunResults r = results_of(p);
+  std::size_t first = 0;
+  while (r.series[first].strain <= p.convergence.transient_strain + 0.5 * p.measure.sample_strain) ++first;
+  const std::size_t window = 5;
+  int changes = 0;
+  for (std::size_t start = first; start + window < r.series.size(); start += window) {
+    double sum = 0;
+    for (std::size_t k = start; k < start + window; ++k) sum += r.series[k].I;
+    const double expected =
+        std::clamp(std::sqrt(p.point.inertial_number / (sum / static_cast<double>(window))), 1 / 1.1, 1.1);
+    EXPECT_NEAR(r.series[start + window].V / r.series[start].V, expected, 1e-12) << "after sample " << start;
+    if (r.series[start + window].V != r.series[start].V) ++changes;
+  }
+  EXPECT_GE(changes, 1);
+}
+
 TEST(Simulation, ATransientThatNeverTestsSteadyEndsTheRunAndSaysWhy) {
   // A window of 5 samples can never pass (the tests need 8): the run ends at
   // max_transient_strain with nothing measured and the failing test in the message.
