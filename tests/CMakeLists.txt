@@ -74,6 +74,7 @@ granular_test_suite(sweeps granular_sweeps
 
 granular_test_suite(server granular_server
   api_exclusions_test.cpp
+  api_json_test.cpp
   api_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp

@@ -53,7 +53,7 @@ constexpr std::array kFields = {
     ParameterField{"transient_strain", Section::convergence, "", "least shear strain discarded before measuring (measuring starts once the flow is steady)", 0, kNone,
                    true, false, "", false, true, GRANULAR_MEMBER(convergence.transient_strain)},
     ParameterField{"max_transient_strain", Section::convergence, "",
-                   "strain at which a flow still not steady ends the run; 0: measure from transient_strain on, untested",
+                   "strain at which a flow still not steady ends the run; 0: the steady-state test off (measure from transient_strain on)",
                    0, kNone, true, false, "", false, true, GRANULAR_MEMBER(convergence.max_transient_strain)},
     ParameterField{"min_strain", Section::convergence, "", "measured strain before the run may stop", 0, kNone, true,
                    false, "", false, true, GRANULAR_MEMBER(convergence.min_strain)},

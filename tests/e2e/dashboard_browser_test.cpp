@@ -164,7 +164,7 @@ TEST(SlowDashboardBrowser, RealServerAndCampaignDrawTheFiguresLiveAndStopCleanly
     auto browser = granular::process::run({{"node", (web / "tests" / "dashboard.test.mjs").string(), server.url(), kToken},
                                  "",
                                  {{"CAMPAIGN", campaign}, {"SCREENSHOT", screenshot.string()},
-                                  {"TIMEOUT_S", "300"}},
+                                  {"TIMEOUT_S", "300"}, {"STEADY_TEST_OFF", "1"}},  // kSweep: max_transient_strain 0
                                  std::chrono::milliseconds(420s)});
     EXPECT_EQ(browser.exit_code, 0) << (browser.timed_out ? "timed out\n" : "") << browser.standard_output
                                     << browser.standard_error << "\nserver log:\n" << server.log();

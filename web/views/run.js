@@ -23,9 +23,18 @@ const STATS = [
   ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", "dEp_err"], ["H", "H_err"], ["dH", "dH_err"], ["dEg", null],
   ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
   ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["overlap_max", null], ["overlap_mean", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
-  ["transient_strain", null], ["max_transient_strain", null], ["measuring_start_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
+  ["transient_strain", null], ["max_transient_strain", null], ["steady_test", null], ["measuring_start_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
 ];
 
+
+// A run with the steady-state test off (max_transient_strain 0) measured from transient_strain
+// whatever its flow did then: said where its measured I is, not left to a 0 in the table.
+function steadyTestNote(run) {
+  if (run.steady_test !== false) return "";
+  const from = isNumber(run.transient_strain) ? ` ${plain(run.transient_strain)}` : "";
+  return `<p class="muted" id="steady-test-note">steady-state test off: measured from transient_strain${from}
+    (max_transient_strain 0); V held on the target I while measuring</p>`;
+}
 
 function line(name, x, y, colour) {
   return { type: "scatter", mode: "lines", name, x, y, line: { color: colour, width: 1.2 } };
@@ -53,6 +62,7 @@ export function createRunView(root, runId) {
         <span class="badge" style="background:${statusColour(run.status)}">${escapeHtml(run.status)}</span></h2>
       <p>S = ${plain(run.S)} · I = ${plain(run.I_target)} (measured ${withError(run.I, run.I_err)}) · μp = ${plain(run.mu_p)}
         · strain ${plain(run.strain)} · μ = ${withError(run.mu, run.mu_err)}</p>
+      ${steadyTestNote(run)}
       ${run.message ? `<p class="error-text">${escapeHtml(run.message)}</p>` : ""}`;
     root.querySelector("#run-stats").innerHTML = `<dl class="stats">${STATS.filter(([k]) => run[k] !== undefined && run[k] !== null)
       .map(([k, e]) => `<div><dt>${k}</dt><dd>${e && isNumber(run[e]) ? withError(run[k], run[e]) : isNumber(run[k]) ? plain(run[k], 6) : escapeHtml(run[k])}</dd></div>`)
