@@ -90,6 +90,7 @@ granular_test_suite(e2e granular_server
   campaign_page_browser_test.cpp
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
+  demo_delivery_test.cpp
   plan_test.cpp
   shared_database_test.cpp
   simulate_test.cpp
