@@ -1,7 +1,7 @@
 // The demo measures what it says (issue 21, item 11): sweeps/examples/demo.json, the campaign
 // scripts/start.sh serves to a new user, run through the real binary, delivers every run's target
 // I within 5 % (engine ≤ 9 turned the rate hold off with the steady-state test, and 10 of its 16
-// runs measured 16–34 % off). The whole demo is ~3 core-minutes; this runs its runs that were
+// runs measured 16–34 % off). The whole demo is ~5 core-minutes; this runs its runs that were
 // off by the most (S 100 at I 10⁻³, 0.022 and 0.1 for both μp; S 1000 at I 10⁻³, μp 0.4), with
 // every other setting taken from the file itself, so that the test follows the demo as it changes.
 #include <gtest/gtest.h>
@@ -23,13 +23,18 @@ using e2e_process::slurp;
 using e2e_process::spawn;
 using e2e_process::wait_for;
 
-// The demo's grid values of I (a logspace of 4 from 10⁻³ to 0.1), as the sweep computes them.
-double demo_I(int k) { return 0.001 * std::pow(100.0, k / 3.0); }
+// The demo's grid values of I (a logspace of 4 from 10⁻³ to 0.1), bit for bit as the sweep
+// computes them (sweeps/sweep_spec.cpp: exact endpoints, a (b/a)^t inside), so that the points
+// are the demo's runs.
+double demo_I(int k) {
+  const double a = 0.001, b = 0.1;
+  return k == 0 ? a : k == 3 ? b : a * std::pow(b / a, static_cast<double>(k) / 3.0);
+}
 
-// DISABLED: not met yet. With engine 10 and the demo of this commit, 10 of its 16 runs deliver
-// within 5 % and S 100 at I 10⁻³ (μp 0.4) is −5.4 %, at I 0.022 (μp 0.4) −14.4 %, S 1000 at
-// I 10⁻³ (μp 0.4) −7.3 %: a 400-grain cell's I wanders by more than the hold removes in 8 strain
-// (README, "Not done yet"). Enable it when the demo meets it (issue 22).
+// DISABLED: not met yet. With engine 10 and the demo of this commit, 13 of its 16 runs deliver
+// within 5 %; of the runs here S 100 at I 10⁻³ (μp 0.4) is +8.2 %: a 400-grain cell's I wanders
+// by more than the hold removes in 12 strain (README, "Not done yet"). Enable it when the demo
+// meets it.
 TEST(SlowDemo, DISABLED_TheDemosHardestRunsDeliverTheirTargetIWithinFivePercent) {
   const fs::path dir = fs::temp_directory_path() / ("granular_demo_" + std::to_string(getpid()));
   fs::remove_all(dir);
