@@ -82,6 +82,7 @@ granular_test_suite(server granular_server
   api_exclusions_test.cpp
   api_faults_test.cpp
   api_input_test.cpp
+  api_json_test.cpp
   api_test.cpp
   api_transitions_test.cpp
   backoff_test.cpp
@@ -98,6 +99,7 @@ granular_test_suite(e2e granular_server
   campaign_page_browser_test.cpp
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
+  demo_delivery_test.cpp
   hostile_input_test.cpp
   plan_test.cpp
   progress_log_test.cpp
