@@ -190,8 +190,11 @@ class Fuzzer:
         if status == 200:
             answer = json.loads(data)
             return answer["run_id"], answer["lease_id"]
-        # Nothing ready: give the base campaign more strain, and its runs come back.
-        self.request("POST", "/api/campaigns/fuzz-base/extend", b'{"max_strain": 1000}')
+        # Nothing ready: the base campaign back (the fuzz cancels it now and then) with more
+        # strain, and its runs come back.
+        self.request("POST", "/api/campaigns/fuzz-base/resume", b"{}")
+        self.max_strain = getattr(self, "max_strain", 4) + 1
+        self.request("POST", "/api/campaigns/fuzz-base/extend", json.dumps({"max_strain": self.max_strain}).encode())
         return None
 
     def sweeps(self, count):
@@ -217,6 +220,7 @@ class Fuzzer:
             "lease": {"worker": "fuzz"},
             "extend": {"max_strain": 8},
             "cancel": {},
+            "resume": {},
             "retry": {},
             "checkpoint": None,
         }
@@ -241,7 +245,7 @@ class Fuzzer:
                 run_id = self.rng.choice(["0", "f" * 64, "0123456789abcdef"])
             if kind == "lease":
                 path = "/api/work/lease"
-            elif kind in ("extend", "cancel", "retry"):
+            elif kind in ("extend", "cancel", "retry", "resume"):
                 path = f"/api/campaigns/{self.rng.choice(['fuzz-base', 'fuzz-1', '1', 'nosuch'])}/{kind}"
             else:
                 query = f"?lease={lease_id}"
