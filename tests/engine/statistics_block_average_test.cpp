@@ -6,22 +6,12 @@
 #include <vector>
 
 #include "engine/statistics/block_average.hpp"
+#include "synthetic_series.hpp"
 
 namespace granular::engine::statistics {
 namespace {
 
-// x_t = φ x_{t−1} + ε_t, ε ~ N(0, 1), started in the stationary distribution.
-std::vector<double> ar1_series(double phi, std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<double> x(n);
-  double value = noise(rng) / std::sqrt(1.0 - phi * phi);
-  for (auto& v : x) {
-    value = phi * value + noise(rng);
-    v = value;
-  }
-  return x;
-}
+using testing::ar1_series;
 
 // Exact standard deviation of the mean of n samples of the stationary AR(1) process:
 //   Var(x̄) = σ²/n [ (1+φ)/(1−φ) − 2φ(1−φⁿ)/(n(1−φ)²) ],  σ² = 1/(1−φ²)

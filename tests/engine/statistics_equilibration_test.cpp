@@ -8,23 +8,12 @@
 
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/equilibration.hpp"
+#include "synthetic_series.hpp"
 
 namespace granular::engine::statistics {
 namespace {
 
-// x_t = φ x_{t−1} + ε_t, ε ~ N(0, 1), started in the stationary distribution: its statistical
-// inefficiency is g = (1 + φ) / (1 − φ) and its variance 1 / (1 − φ²).
-std::vector<double> ar1_series(double phi, std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<double> x(n);
-  double value = noise(rng) / std::sqrt(1.0 - phi * phi);
-  for (auto& v : x) {
-    value = phi * value + noise(rng);
-    v = value;
-  }
-  return x;
-}
+using testing::ar1_series;
 
 // The same with a decaying transient A exp(−t/τ) on top: the mean of the steady part is 0.
 std::vector<double> with_transient(std::vector<double> x, double amplitude, double decay) {
