@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ TEST(PlanCommand, JsonHasEveryRunTheLongestTheTotalAndTheWallTime) {
   const auto result = plan({kDemo, "--json", "--jobs", "2", "--workers", "4"});
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   const auto out = nlohmann::json::parse(result.standard_output);
+  std::ifstream demo_file(kDemo);
+  const nlohmann::json demo_convergence = nlohmann::json::parse(demo_file)["convergence"];
   ASSERT_EQ(out["runs"], 16);  // 2 S × 4 I × 2 μp
   ASSERT_EQ(out["per_run"].size(), 16u);
   double sum = 0, longest = 0;
@@ -32,8 +35,10 @@ TEST(PlanCommand, JsonHasEveryRunTheLongestTheTotalAndTheWallTime) {
     // steps per unit strain = 1/(I dt)
     EXPECT_NEAR(run["steps_per_strain"].get<double>(), 1 / (run["I"].get<double>() * run["dt"].get<double>()),
                 1e-9 * run["steps_per_strain"].get<double>());
-    EXPECT_GE(run["strain"].get<double>(), 1 + 2);  // transient + min_strain
-    EXPECT_LE(run["strain"].get<double>(), 6);      // max_strain
+    // transient + min_strain <= strain <= max_strain, from the demo file itself
+    EXPECT_GE(run["strain"].get<double>(), demo_convergence["transient_strain"].get<double>() +
+                                               demo_convergence["min_strain"].get<double>());
+    EXPECT_LE(run["strain"].get<double>(), demo_convergence["max_strain"].get<double>());
     sum += run["core_hours"].get<double>();
     longest = std::max(longest, run["core_hours"].get<double>());
   }

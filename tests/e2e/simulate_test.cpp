@@ -71,9 +71,10 @@ TEST(SimulateCommand, SeriesAddsEverySampleOfTheShearToTheJson) {
   EXPECT_NEAR(static_cast<double>(samples), json["strain"].get<double>() / 0.01, 1.5);
   for (const char* key : {"mu", "mu_bulk", "phi", "Z", "H", "Ek", "Ep", "I", "V"})
     EXPECT_EQ(series.at(key).size(), samples) << key;
-  // V is the wall speed I_target H (a fixed V in the old protocol), I the bulk's near it.
+  // V is the wall speed I_target H, held on the target while measuring (engine 10: also with the
+  // steady-state test off) by at most ×1.1 per window: 2 windows here.
   const double V = series["V"].back().get<double>(), H = series["H"].back().get<double>();
-  EXPECT_NEAR(V, 0.05 * H, 0.1 * 0.05 * H);
+  EXPECT_NEAR(V, 0.05 * H, 0.25 * 0.05 * H);
   EXPECT_GT(series["I"].back().get<double>(), 0.0);
 }
 
