@@ -26,7 +26,8 @@ TEST(PlanCommand, JsonHasEveryRunTheLongestTheTotalAndTheWallTime) {
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   const auto out = nlohmann::json::parse(result.standard_output);
   std::ifstream demo_file(kDemo);
-  const nlohmann::json demo_convergence = nlohmann::json::parse(demo_file)["convergence"];
+  const nlohmann::json demo = nlohmann::json::parse(demo_file);
+  const nlohmann::json& demo_convergence = demo["convergence"];
   ASSERT_EQ(out["runs"], 16);  // 2 S × 4 I × 2 μp
   ASSERT_EQ(out["per_run"].size(), 16u);
   double sum = 0, longest = 0;
@@ -44,7 +45,8 @@ TEST(PlanCommand, JsonHasEveryRunTheLongestTheTotalAndTheWallTime) {
   }
   EXPECT_NEAR(out["core_hours"].get<double>(), sum, 1e-9 * sum);
   EXPECT_DOUBLE_EQ(out["longest"]["core_hours"].get<double>(), longest);
-  EXPECT_EQ(out["longest"]["I"], 0.001);  // the slowest flow takes the most steps
+  // the slowest flow (the demo's lowest I) takes the most steps
+  EXPECT_EQ(out["longest"]["I"], demo["grid"]["I"]["logspace"][0]);
   const auto& wall = out["wall_hours"];
   EXPECT_EQ(wall["jobs"], 2);
   // two cores: at least half the total and the longest run, at most the total
