@@ -95,10 +95,7 @@ void RemoteSink::finished(const engine::Simulation& simulation) {
   run.run_id = lease_.run_id;
   run.parameters = lease_.parameters;
   const engine::RunResults results = simulation.results();
-  run.state = results.status == engine::RunStatus::converged       ? store::RunState::converged
-              : results.status == engine::RunStatus::unstable      ? store::RunState::unstable
-              : results.status == engine::RunStatus::overlap_bound ? store::RunState::overlap_bound
-                                                                   : store::RunState::unconverged;
+  run.state = store::state_of(results.status);
   run.strain = results.strain;
   run.statistics = results;
   run.started_ms = 0;

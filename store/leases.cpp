@@ -31,17 +31,6 @@ LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease) {
   return check;
 }
 
-RunState state_of(engine::RunStatus status) {
-  switch (status) {
-    case engine::RunStatus::converged: return RunState::converged;
-    case engine::RunStatus::unconverged: return RunState::unconverged;
-    case engine::RunStatus::unstable: return RunState::unstable;
-    case engine::RunStatus::overlap_bound: return RunState::overlap_bound;
-    case engine::RunStatus::running: break;
-  }
-  throw std::invalid_argument("finish_run: the results say the run is still running");
-}
-
 }  // namespace
 
 std::optional<ClaimedRun> Store::claim_next_run(const ClaimRequest& request) {

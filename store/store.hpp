@@ -50,6 +50,8 @@ enum class RunState { pending, running, converged, unconverged, unstable, overla
 const char* to_string(RunState state);
 RunState run_state_from_string(std::string_view text);  // throws StoreError on an unknown name
 bool is_terminal(RunState state);
+// The store state of a finished run's engine status; std::invalid_argument for a running one.
+RunState state_of(engine::RunStatus status);
 
 enum class CampaignStatus { active, cancelled, done };
 const char* to_string(CampaignStatus status);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <ctime>
+#include <stdexcept>
 #include <string>
 
 #include "engine/identity.hpp"
@@ -38,6 +39,17 @@ RunState run_state_from_string(std::string_view text) {
 
 bool is_terminal(RunState state) {
   return state != RunState::pending && state != RunState::running;
+}
+
+RunState state_of(engine::RunStatus status) {
+  switch (status) {
+    case engine::RunStatus::converged: return RunState::converged;
+    case engine::RunStatus::unconverged: return RunState::unconverged;
+    case engine::RunStatus::unstable: return RunState::unstable;
+    case engine::RunStatus::overlap_bound: return RunState::overlap_bound;
+    case engine::RunStatus::running: break;
+  }
+  throw std::invalid_argument("the results say the run is still running");
 }
 
 const char* to_string(CampaignStatus status) {
