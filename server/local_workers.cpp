@@ -30,19 +30,20 @@ void LocalWorkers::stop() {
 
 namespace {
 
-// Marks the run failed with `reason`; false (and says why on stderr) when the store cannot take
-// even that write (the disk is still full).
+// Marks the run failed with `reason`; false when the store cannot take even that write (the disk
+// is still full), said on stderr the first time (`first_try`), not on every later retry.
 bool record_failure(store::SharedStore& store, const std::string& worker,
-                    const store::LeaseRef& lease, const std::string& reason) {
+                    const store::LeaseRef& lease, const std::string& reason, bool first_try) {
   try {
     store.with([&](store::Store& s) { s.fail_run(lease, reason); });
     std::cerr << "serve: " << worker << ": run " << lease.run_id << " failed: " << reason << "\n";
     return true;
   } catch (const std::exception& e) {
-    std::cerr << "serve: " << worker << ": run " << lease.run_id << " stopped (" << reason
-              << ") and cannot be marked failed yet (" << e.what()
-              << "); retried while this server runs, else it resumes from its last checkpoint at "
-                 "the next start\n";
+    if (first_try)
+      std::cerr << "serve: " << worker << ": run " << lease.run_id << " stopped (" << reason
+                << ") and cannot be marked failed yet (" << e.what()
+                << "); retried while this server runs, else it resumes from its last checkpoint at "
+                   "the next start\n";
     return false;
   }
 }
@@ -60,14 +61,7 @@ void LocalWorkers::work(int index) {
   std::string last_claim_error;
   while (!stopping_) {
     std::erase_if(unrecorded, [&](const auto& run) {
-      try {
-        store_.with([&](store::Store& s) { s.fail_run(run.first, run.second); });
-        std::cerr << "serve: " << request.worker << ": run " << run.first.run_id
-                  << " marked failed: " << run.second << "\n";
-        return true;
-      } catch (const std::exception&) {
-        return false;
-      }
+      return record_failure(store_, request.worker, run.first, run.second, /*first_try=*/false);
     });
     std::optional<store::ClaimedRun> claimed;
     try {
@@ -91,7 +85,7 @@ void LocalWorkers::work(int index) {
       // The run's own failures are recorded inside; this is the store failing under it (a full
       // disk, an I/O error), which must not end the thread and with it the service.
       const std::string reason = std::string("the database failed while running it: ") + e.what();
-      if (!record_failure(store_, request.worker, lease, reason))
+      if (!record_failure(store_, request.worker, lease, reason, /*first_try=*/true))
         unrecorded.emplace_back(lease, reason);
     }
   }
