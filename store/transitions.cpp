@@ -96,22 +96,26 @@ const char* to_string(RunEvent event) {
 std::span<const CampaignEdge> campaign_edges() { return kCampaignEdges; }
 std::span<const RunEdge> run_edges() { return kRunEdges; }
 
-bool campaign_action_allowed(CampaignStatus status, CampaignAction action) {
+namespace {
+
+// The reason the table refuses (status, action); nullptr if it allows it.
+const char* refusal_of(CampaignStatus status, CampaignAction action) {
   for (const auto& edge : kCampaignEdges)
-    if (edge.from == status && edge.action == action) return edge.refusal == nullptr;
-  return false;
+    if (edge.from == status && edge.action == action) return edge.refusal;
+  return "not in the table";
+}
+
+}  // namespace
+
+bool campaign_action_allowed(CampaignStatus status, CampaignAction action) {
+  return refusal_of(status, action) == nullptr;
 }
 
 void require_campaign_action(CampaignStatus status, CampaignAction action,
                              const std::string& campaign) {
-  for (const auto& edge : kCampaignEdges) {
-    if (edge.from != status || edge.action != action) continue;
-    if (edge.refusal == nullptr) return;
+  if (const char* refusal = refusal_of(status, action))
     throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign +
-                          "' refused: " + edge.refusal);
-  }
-  throw TransitionError(std::string(to_string(action)) + " of campaign '" + campaign +
-                        "' refused: not in the table");
+                          "' refused: " + refusal);
 }
 
 bool run_edge(RunState from, RunEvent event, RunState to) {
