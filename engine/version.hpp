@@ -2,7 +2,8 @@
 // The engine's version as it enters every run's identity (engine/identity.hpp): bump it whenever
 // a change to the engine can change a result, so that stored runs of the old engine are not
 // mistaken for runs of the new one. 10: the rate hold also with max_transient_strain 0 (the
-// steady-state test off; README, "Protocol").
+// steady-state test off; README, "Protocol"), and the walls' backing lines
+// (dynamics/wall_backing.hpp; README, "Walls").
 namespace granular::engine {
 
 inline constexpr const char* kEngineVersion = "granular-engine-10";

@@ -63,7 +63,7 @@ constexpr std::array kFields = {
                    0, kNone, true, false, "", false, true, GRANULAR_MEMBER(convergence.max_transient_strain)},
     ParameterField{"min_strain", Section::convergence, "", "measured strain before the run may stop", 0, kNone, true,
                    false, "", false, true, GRANULAR_MEMBER(convergence.min_strain)},
-    // A million strain units is beyond any campaign's budget (the demo's runs stop at 6): more
+    // A million strain units is beyond any campaign's budget (the demo's runs stop at 12): more
     // is a typo, refused before the planner prints its cost.
     ParameterField{"max_strain", Section::convergence, "", "total strain at which the run stops unconverged", -kNone,
                    1e6, false, true, "", false, false, GRANULAR_MEMBER(convergence.max_strain)},
