@@ -10,16 +10,13 @@
 #include "sweeps/cost.hpp"
 
 namespace granular::sweeps {
-namespace {
 
-std::string number_text(double x, int precision = 4) {
+std::string number_text(double x, int precision) {
   if (!std::isfinite(x)) return "-";
   std::ostringstream out;
   out << std::setprecision(precision) << x;
   return out.str();
 }
-
-}  // namespace
 
 CostProgress cost_progress(const std::vector<store::RunRecord>& runs) {
   std::vector<engine::RunParameters> parameters;

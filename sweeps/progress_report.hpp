@@ -26,6 +26,9 @@ CostProgress cost_progress(const std::vector<store::RunRecord>& runs);
 // wall seconds; none before anything was gained.
 std::optional<double> eta_seconds(double left, double gained, double elapsed);
 
+// x with `precision` significant digits; "-" when not finite.
+std::string number_text(double x, int precision = 4);
+
 // "1h05m", "3m07s", "12s"; "?" for none.
 std::string duration_text(std::optional<double> seconds);
 

@@ -65,4 +65,12 @@ store::WriteOutcome finish_and_hand_over(store::Store& store, const store::Lease
   return store.finish_run(lease, finished.results(), states);
 }
 
+store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec) {
+  store::CampaignCreated created =
+      store.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+  // Warm starts whose source an earlier campaign finished get its end state now.
+  hand_over_finished_sources(store, created.id);
+  return created;
+}
+
 }  // namespace granular::sweeps

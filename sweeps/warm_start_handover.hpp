@@ -7,6 +7,7 @@
 
 #include "engine/simulation.hpp"
 #include "store/store.hpp"
+#include "sweeps/sweep_spec.hpp"
 
 namespace granular::sweeps {
 
@@ -24,6 +25,11 @@ std::vector<store::StartState> warm_start_states(
 // before its dependents existed. Returns how many runs got a starting state. Called when a
 // campaign is created or resumed (`run`, `serve --sweep`, POST /api/campaigns).
 int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id);
+
+// Creates the sweep's campaign, or resumes it (the same name and definition), then hands it the
+// end states of its finished sources (hand_over_finished_sources): what `run`, `serve --sweep`,
+// POST /api/campaigns and its /resume all do on submitting a sweep.
+store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec);
 
 // store.finish_run(lease, results, the start states of the run's dependents).
 store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,

@@ -40,22 +40,8 @@ void request_stop(int) { g_stop_requested = true; }
 
 using Clock = std::chrono::steady_clock;
 
-std::string duration_text(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  long s = std::lround(seconds);
-  std::ostringstream out;
-  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
-  else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
-  else out << s << "s";
-  return out.str();
-}
-
-std::string number_text(double x, int precision = 4) {
-  if (!std::isfinite(x)) return "-";
-  std::ostringstream out;
-  out << std::setprecision(precision) << x;
-  return out.str();
-}
+using sweeps::duration_text;
+using sweeps::number_text;
 
 // Wraps the pool: while waiting for a completion it redraws the display (at most ~2/s), and it
 // reports each completion. Everything here runs on the main thread, as does the plan.
@@ -256,13 +242,7 @@ int run(int argc, char** argv) {
   store::SharedStore shared(store::Store::open(args.text("db"), store_options));
   store::CampaignCreated created;
   try {
-    created = shared.with([&](store::Store& s) {
-      store::CampaignCreated made =
-          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
-      // Warm starts whose source an earlier campaign finished get its end state now.
-      sweeps::hand_over_finished_sources(s, made.id);
-      return made;
-    });
+    created = shared.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
   } catch (const store::ConflictError& error) {
     throw cli::UsageError(std::string(error.what()) + " (rename the sweep, or use another --db)");
   }

@@ -97,13 +97,7 @@ int serve(int argc, char** argv) {
   if (interrupted > 0) std::cerr << "serve: resuming " << interrupted << " interrupted run(s) from their checkpoints\n";
   if (!args.text("sweep").empty()) {
     sweeps::SweepSpec spec = sweeps::load_sweep_file(args.text("sweep"));
-    auto created = writer.with([&](store::Store& s) {
-      store::CampaignCreated made =
-          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
-      // Warm starts whose source an earlier campaign finished get its end state now.
-      sweeps::hand_over_finished_sources(s, made.id);
-      return made;
-    });
+    auto created = writer.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
     std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' " << (created.resumed ? "resumed" : "created")
               << ", " << created.runs << " runs\n";
   }

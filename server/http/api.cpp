@@ -216,6 +216,21 @@ struct HeartbeatBody {
   double mu_err = std::numeric_limits<double>::quiet_NaN();
 };
 
+// A run stops on the first step at or past its max_strain, so a worker's last strain may pass
+// it by that step: 1 % is allowed beyond it, no more.
+constexpr double kStrainOvershoot = 1.01;
+
+// The max_strain of the run (infinite for a run the store does not know: the lease check that
+// follows refuses it).
+double max_strain_of(const store::Store& reader, const std::string& run_id) {
+  const auto run = reader.find_run(run_id);
+  return run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
+}
+
+bool strain_within_run(double strain, double max_strain) {
+  return strain >= 0 && strain <= kStrainOvershoot * max_strain;
+}
+
 HeartbeatBody heartbeat_of(const json& body, const std::function<double()>& max_strain) {
   if (!body.is_object()) throw HttpError{400, "the body must be an object like {\"strain\": 0.5, \"mu\": 0.3}", ""};
   require_keys(body, {"strain", "mu", "mu_err"});
@@ -229,8 +244,7 @@ HeartbeatBody heartbeat_of(const json& body, const std::function<double()>& max_
     into = value.get<double>();
     return true;
   };
-  // (1 %: a run stops on the first step at or past max_strain, so its last strain may be beyond.)
-  if (read("strain", out.strain) && !(out.strain >= 0 && out.strain <= 1.01 * max_strain()))
+  if (read("strain", out.strain) && !strain_within_run(out.strain, max_strain()))
     throw HttpError{400, "/strain: " + body["strain"].dump() + " must be in [0, the run's max_strain " +
                              json(max_strain()).dump() + "]", "/strain"};
   read("mu", out.mu);
@@ -447,13 +461,7 @@ void Api::mount(httplib::Server& server) {
                                std::to_string(sweeps::kMaxJsonBytes), ""};
     // No default name: a campaign is found by its name, and a body has no file to take one from.
     sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "");
-    store::CampaignCreated created = writer_.with([&](store::Store& s) {
-      store::CampaignCreated made =
-          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
-      // Warm starts whose source an earlier campaign finished get its end state now.
-      sweeps::hand_over_finished_sources(s, made.id);
-      return made;
-    });
+    store::CampaignCreated created = writer_.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
     if (work_added_) work_added_();
     // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
     // without the per-run list.
@@ -603,12 +611,7 @@ void Api::mount(httplib::Server& server) {
     sweeps::SweepSpec spec = sweeps::parse_sweep(campaign.definition, campaign.name);
     spec.name = campaign.name;
     spec.definition = campaign.definition;
-    const store::CampaignCreated resumed = writer_.with([&](store::Store& s) {
-      store::CampaignCreated made =
-          s.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
-      sweeps::hand_over_finished_sources(s, made.id);
-      return made;
-    });
+    const store::CampaignCreated resumed = writer_.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
     if (work_added_) work_added_();
     const auto after = reader().find_campaign(resumed.id);
     send_json(response, {{"id", resumed.id}, {"status", after ? store::to_string(after->status) : "active"}});
@@ -691,9 +694,8 @@ void Api::mount(httplib::Server& server) {
     // Refuse a blob that is not a checkpoint before it replaces a good one; its samples are
     // the run page's live series, as a local run's checkpoints give them (sweeps/store_sink).
     const engine::RunResults so_far = engine::Simulation::restore(bytes_of(request.body)).results();
-    const auto run = reader().find_run(lease.run_id);
-    const double max_strain = run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
-    if (!(strain >= 0 && strain <= 1.01 * max_strain))
+    const double max_strain = max_strain_of(reader(), lease.run_id);
+    if (!strain_within_run(strain, max_strain))
       throw HttpError{400, "strain " + strain_text + ": must be in [0, the run's max_strain " + json(max_strain).dump() + "]",
                       "strain"};
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
@@ -710,11 +712,7 @@ void Api::mount(httplib::Server& server) {
   server.Post(R"(/api/work/([0-9a-f]+)/heartbeat)", guarded([this](const httplib::Request& request, httplib::Response& response) {
     store::LeaseRef lease = lease_of(request);
     const json body = parse_body(request);
-    const auto max_strain = [&] {
-      const auto run = reader().find_run(lease.run_id);
-      return run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
-    };
-    const HeartbeatBody progress = heartbeat_of(body, max_strain);
+    const HeartbeatBody progress = heartbeat_of(body, [&] { return max_strain_of(reader(), lease.run_id); });
     const double strain = progress.strain;
     auto [outcome, wanted] = writer_.with([&](store::Store& s) {
       store::WriteOutcome renewed = s.renew_lease(lease, std::chrono::duration_cast<std::chrono::milliseconds>(options_.lease));
