@@ -14,24 +14,10 @@ using nlohmann::json;
 class ApiFaultsTest : public testing::ApiTest {
  protected:
   void SetUp() override {
-    start("");
-    // The service's writer again, with a short busy_timeout (5 s by default), on the same file.
-    http_->stop();
-    thread_.join();
+    // The service's writer with a short busy_timeout (5 s by default).
     store::StoreOptions options;
     options.busy_timeout = std::chrono::milliseconds(200);
-    api_.reset();
-    writer_ = std::make_unique<store::SharedStore>(store::Store::open(db_path_, options));
-    ApiOptions api_options;
-    api_options.db_path = db_path_;
-    api_options.web_root = GRANULAR_SOURCE_DIR "/web";
-    api_ = std::make_unique<Api>(api_options, *writer_, [] {});
-    http_ = std::make_unique<httplib::Server>();
-    api_->mount(*http_);
-    port_ = http_->bind_to_any_port("127.0.0.1");
-    thread_ = std::thread([this] { http_->listen_after_bind(); });
-    while (!http_->is_running()) std::this_thread::yield();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    start("", [] {}, options);
   }
 };
 

@@ -30,11 +30,13 @@ class ApiTest : public ::testing::Test {
   void SetUp() override { start(""); }
   void TearDown() override { shutdown(); }
 
-  // `work_added`: what the service does when work is added (serve wakes its local workers).
-  void start(const std::string& token, std::function<void()> work_added = [] {}) {
+  // `work_added`: what the service does when work is added (serve wakes its local workers);
+  // `store_options`: the writer's (e.g. a short busy_timeout).
+  void start(const std::string& token, std::function<void()> work_added = [] {},
+             store::StoreOptions store_options = {}) {
     db_path_ = (std::filesystem::temp_directory_path() / ("granular_api_" + std::to_string(getpid()) + ".db")).string();
     std::filesystem::remove(db_path_);
-    writer_ = std::make_unique<store::SharedStore>(store::Store::open(db_path_));
+    writer_ = std::make_unique<store::SharedStore>(store::Store::open(db_path_, std::move(store_options)));
     ApiOptions options;
     options.db_path = db_path_;
     options.token = token;
