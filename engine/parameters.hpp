@@ -32,14 +32,15 @@ struct SystemParameters {
 };
 
 struct ConvergenceParameters {
-  // The transient lasts at least transient_strain; it ends at the first sample after that where
-  // the last transient_strain of strain is steady (walls balance, no drift of H, φ, slip and the
-  // measured I: see engine/statistics/steady_state.hpp). 0 measures from the start of shear.
+  // The first transient_strain of shear is discarded: the top wall is braked there while the layer
+  // settles (the run's V = c I ⟨H⟩). Every sample after it is recorded, and where the steady part
+  // begins is decided from the whole record (engine/statistics/steady_state.hpp). 0 records from
+  // the start of shear.
   double transient_strain = 2.0;
-  // A transient still not steady at this strain ends the run `unconverged`, naming the test that
-  // never passed. 0 turns the tests off: measuring starts at transient_strain (the old protocol).
+  // The steady part begins at this strain at the latest (the truncation is capped there). 0 turns
+  // the truncation off: the record from transient_strain on is the measurement.
   double max_transient_strain = 25.0;
-  double min_strain = 5.0;        // measured strain (after the transient) before stopping
+  double min_strain = 5.0;        // strain of the steady part before the run may stop
   double max_strain = 50.0;       // total shear strain at which the run stops `unconverged`
   double rel_tol = 0.01;          // target relative standard error of μ; 0 runs to max_strain
   // The statistics the stopping rule holds to rel_tol, as a set of bits: bit k for the k-th of

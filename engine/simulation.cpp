@@ -40,6 +40,14 @@ std::string shortest(double value) {
   return out.str();
 }
 
+// The finite values of a series (a count some samples do not have is NaN there).
+std::vector<double> finite(std::span<const double> samples) {
+  std::vector<double> kept;
+  for (double v : samples)
+    if (std::isfinite(v)) kept.push_back(v);
+  return kept;
+}
+
 // Preparation is over when the packing is at rest: translational kinetic energy per grain
 // below kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); rotation is left out
 // because a spinning rattler keeps its spin forever), the wall nearly still and carrying P W
@@ -54,16 +62,12 @@ constexpr double kMaxPreparationTime = 2000.0;
 constexpr std::uint64_t kScanSteps = 64;
 // Bin width (in d) of the velocity profile u(y).
 constexpr double kProfileBin = 1.0;
-// The transient ends only when the window's measured I is within kRateTolerance of the target
-// (after at most kMaxRateCorrections rescalings of V: see correct_rate_if_off_target). An offset
-// counts only when it is also kRateSignificance standard errors of the measured I: at
-// I = 0.003 a 2-strain window knows I to about 9 %, and a 2 % test on it corrected V after
-// noise (the paper scene delivered I 20 % off; docs/results/steady_state.md, section 6).
-constexpr double kRateTolerance = 0.02;
-constexpr double kRateSignificance = 3;
-constexpr std::uint64_t kMaxRateCorrections = 5;
-// While measuring, V is held on the target by an integral control: after every window of
-// samples V → V (I/Ī_window)^kRateHoldGain, the factor within [1/kRateHoldStep, kRateHoldStep].
+// From the end of the braked transient on, V is held on the target by an integral control: after
+// every kRateHoldStrain of samples V → V (I/Ī_window)^kRateHoldGain, the factor within
+// [1/kRateHoldStep, kRateHoldStep]. It also takes up the slip at the walls that the transient's
+// V = c I ⟨H⟩ leaves (10-30 % at low I): 0.5-strain windows correct that within about 2 strain,
+// which the truncation then leaves out (engine ≤ 10 corrected it in the transient's steady test,
+// which at low I never passed; issue 22).
 // The bulk's shear rate wanders at I ≤ 0.01 as the walls' slip comes and goes over tens of strain;
 // one correction from one 10-strain estimate overshot by 12 % at I = 0.003 (steady_state.md §9).
 // Integral control keeps the mean on target whatever the slip does: the window means' log-offsets
@@ -71,11 +75,30 @@ constexpr std::uint64_t kMaxRateCorrections = 5;
 // noise σ into a jitter of V of σ/√3.
 constexpr double kRateHoldGain = 0.5;
 constexpr double kRateHoldStep = 1.1;
+constexpr double kRateHoldStrain = 0.5;
+// Where the steady part begins is decided again every kTruncationEvery samples, and every 5 % of
+// the record once that is longer (the decision costs O(n) per candidate start), and always before
+// the run stops.
+constexpr std::size_t kTruncationEvery = 25;
 // The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
 // breathing, measured: see transient_wall_drag).
 constexpr double kTransientWallDamping = 1.0;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 constexpr double kCoarseGrainingWidth = 1.0;
+
+// The energy ledger's running sums after a sample (and at the start of the record): the window
+// from sample t0 on takes the differences from mark t0 to the last one, so the energy balance
+// and the wall load are those of the steady part whatever start the truncation picks.
+struct LedgerMark {
+  double wall_work = 0, non_stored_work = 0, speed_change_work = 0;
+  double energy = 0;       // kinetic plus normal springs' energy at the mark
+  double top_fy_sum = 0;   // Σ F_y of the top wall over the recorded steps
+  double steps = 0;        // recorded steps
+};
+template <class A>
+void serialize_value(A& a, LedgerMark& m) {
+  a(m.wall_work); a(m.non_stored_work); a(m.speed_change_work); a(m.energy); a(m.top_fy_sum); a(m.steps);
+}
 
 }  // namespace
 
@@ -90,51 +113,60 @@ struct Simulation::State {
   std::string message;
   std::uint64_t steps = 0, preparation_steps = 0, shear_steps = 0;
 
-  // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the transient, the factor c
-  // corrected in steps for the slip at the walls (see end_transient_if_steady); while measuring
-  // V is held on the target I by hold_rate_on_target.
+  // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the braked transient; from
+  // transient_strain on V is held on the target I by hold_rate_on_target (c follows).
   double strain = 0;
   std::uint64_t samples_taken = 0;
+  // Where the steady part of the record begins (decide_steady_start): the strain, the sample
+  // (an index into the recorded series), and why.
   double measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
-  std::string transient_verdict;  // the last steady-state test's reason
-  std::string last_unconverged;   // the statistic that failed the stopping rule most recently
-  double rate_correction = 1;     // c
-  std::uint64_t rate_corrections = 0;
-  std::uint64_t window_first = 0;  // the first transient sample the steady-state window may use
+  std::uint64_t steady_first = 0;
+  std::uint64_t next_truncation_at = 0;
+  std::string steady_note;
+  double record_start_strain = std::numeric_limits<double>::quiet_NaN();
+  std::string last_unconverged;  // the statistic that failed the stopping rule most recently
+  std::string steady_reason;     // the physical test's last failure
+  double rate_correction = 1;    // c
 
-  // Samples of the transient, for the steady-state tests and the wall velocity.
-  std::vector<double> transient_mu_top, transient_mu_bot, transient_H, transient_phi, transient_slip_top,
-      transient_slip_bottom, transient_I, transient_momentum;
+  // The gap during the transient, for V = c I ⟨H⟩.
+  std::vector<double> transient_H;
 
   // Wall forces summed over the steps since the last sample.
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
   std::uint64_t wall_sum_steps = 0;
 
-  // The measuring window: wall load and the energy balance. The energies are kinetic plus the
-  // normal springs' (the tangential springs' energy cancels out of the balance: see results()).
+  // The record's running sums: wall load and the energy balance (marked after every sample in
+  // `ledger`). The energies are kinetic plus the normal springs' (the tangential springs' energy
+  // cancels out of the balance: see results()).
   double window_top_fy_sum = 0;
   std::uint64_t window_steps = 0;
   double wall_work = 0, non_stored_work_sum = 0;
-  // Kinetic energy the changes of V while measuring (the rate hold) gave the free grains: an
+  // Kinetic energy the changes of V while recording (the rate hold) gave the free grains: an
   // external work like the walls' (see change_wall_speed).
   double speed_change_work = 0;
-  double energy_at_window_start = 0, energy_now = 0;
+  double energy_now = 0;
+  std::vector<LedgerMark> ledger;
 
-  // Samples in the measuring window.
+  // Samples of the record, from transient_strain on, one entry per sample in every series (a
+  // count a sample does not have, such as Z_nr without a backbone, is NaN and left out).
   std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
   // Maxwell counts on the bulk grains (measure::count_set), rattlers in and out.
   std::vector<double> Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
   // Measured I in the lower and upper halves of the bulk: equal in simple shear.
   std::vector<double> inertial_lower, inertial_upper;
-  // Overlaps of the window's sampled contacts (in radii of the smaller grain): deepest, sum, count.
+  // The grains' x momentum (the walls' momentum-balance bound) and the strain of each sample.
+  std::vector<double> momentum, recorded_strain;
+  // Overlaps of the record's sampled contacts (in radii of the smaller grain): deepest, sum, count.
   double overlap_deepest = 0, overlap_sum = 0;
   std::uint64_t overlap_contacts = 0;
   // Steps of the shear transient with a contact past overlap_limit, and the strain of the first.
   std::uint64_t transient_overlap_steps = 0;
   double transient_overlap_strain = std::numeric_limits<double>::quiet_NaN();
-  // u(y) averaged over the window's samples so far (docs/design.md: δE_k and the kinetic stress take
-  // velocities relative to the mean profile, not to each snapshot's own profile).
+  // u(y) averaged over the record's samples so far (docs/design.md: δE_k and the kinetic stress take
+  // velocities relative to the mean profile, not to each snapshot's own profile). The overlaps,
+  // the profile and the Γ̇ histogram are running sums over the whole record, not cut at the
+  // steady start: the rate hold keeps u(y) on target from the record's first windows on.
   measure::VelocityProfile mean_profile;
   std::vector<Sample> series;
   measure::GammaAccumulator gamma;
@@ -147,26 +179,24 @@ struct Simulation::State {
   std::vector<double> rates, bulk_rates;
 
   // Every per-sample series of the measuring window (checkpointed).
-  std::array<std::vector<double>*, 23> measured_samples() {
+  std::array<std::vector<double>*, 25> measured_samples() {
     return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
             &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
-            &backbone_fraction, &inertial_lower, &inertial_upper};
+            &backbone_fraction, &inertial_lower, &inertial_upper, &momentum, &recorded_strain};
   }
 
   template <class A>
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
-    a(strain); a(samples_taken); a(measuring_start_strain); a(transient_verdict); a(last_unconverged);
-    a(rate_correction); a(rate_corrections); a(window_first);
+    a(strain); a(samples_taken); a(measuring_start_strain); a(steady_first); a(next_truncation_at);
+    a(steady_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate_correction);
     a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
     a(transient_overlap_steps); a(transient_overlap_strain);
-    for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
-                    &transient_slip_bottom, &transient_I, &transient_momentum})
-      a(*v);
+    a(transient_H);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
-    a(speed_change_work); a(energy_at_window_start); a(energy_now);
+    a(speed_change_work); a(energy_now); a(ledger);
     for (auto* v : measured_samples())
       a(*v);
     a(mean_profile);
@@ -278,28 +308,30 @@ struct Simulation::State {
       if (preparation_steps % check_every == 0 && (at_rest() || system.time >= kMaxPreparationTime)) finish_preparation();
       return;
     }
-    if (phase == Phase::transient && strain >= parameters.convergence.max_strain) {
-      phase = Phase::finished;
-      status = RunStatus::unconverged;
-      message = "reached max_strain " + shortest(parameters.convergence.max_strain) +
-                " before the flow was steady (nothing measured); " + transient_verdict;
-      return;
-    }
     if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) {
+      // What the truncation gives, under a status that says the stopping rule was not met.
+      decide_steady_start();
       phase = Phase::finished;
       status = RunStatus::unconverged;
       std::ostringstream out;
       out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
       if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-      out << "; " << convergence_verdict().verdict.reason;
+      out << "; " << convergence_verdict().verdict.reason << "; " << steady_verdict().reason << "; " << steady_note;
       message = out.str();
     }
   }
 
-  // The strain the window's samples stand for, one sample_strain each: the window starts at the
-  // first sample at or after transient_strain, so the raw strain difference can fall a step
-  // short of min_strain even when the window holds min_strain/sample_strain samples.
-  double measured_strain() const { return static_cast<double>(mu.size()) * parameters.measure.sample_strain; }
+  // The steady part of a recorded series.
+  std::span<const double> steady(const std::vector<double>& v) const {
+    return std::span<const double>(v).subspan(std::min<std::size_t>(steady_first, v.size()));
+  }
+
+  // The strain the steady part's samples stand for, one sample_strain each (the raw strain
+  // difference can fall a step short of min_strain when the part holds min_strain/sample_strain
+  // samples).
+  double measured_strain() const {
+    return static_cast<double>(steady(mu).size()) * parameters.measure.sample_strain;
+  }
 
   bool at_rest() const {
     const double kinetic_per_grain = translational_kinetic_energy(system) / system.grains();
@@ -359,18 +391,26 @@ struct Simulation::State {
 
   double total_energy(double normal_elastic) const { return kinetic_energy(system) + normal_elastic; }
 
+  // The record starts with the wall brake off: every sample from here on is kept, and where the
+  // steady part begins is decided from them afterwards (decide_steady_start).
   void begin_measuring() {
     phase = Phase::measuring;
     system.top.drag = 0;
-    measuring_start_strain = strain;
-    for (auto* v : {&transient_mu_top, &transient_mu_bot, &transient_H, &transient_phi, &transient_slip_top,
-                    &transient_slip_bottom, &transient_I, &transient_momentum})
-      *v = {};
-    energy_at_window_start = energy_now = total_energy(normal_elastic_energy_now());
+    measuring_start_strain = record_start_strain = strain;
+    steady_first = 0;
+    steady_note = "measured from the start of the record";
+    transient_H = {};
+    energy_now = total_energy(normal_elastic_energy_now());
     wall_work = non_stored_work_sum = speed_change_work = 0;
     window_top_fy_sum = 0;
     mean_profile = {};
     window_steps = 0;
+    ledger = {ledger_mark()};
+  }
+
+  LedgerMark ledger_mark() const {
+    return {wall_work, non_stored_work_sum, speed_change_work, energy_now, window_top_fy_sum,
+            static_cast<double>(window_steps)};
   }
 
   // Energy in the normal springs of the current positions (used at the window start).
@@ -388,9 +428,15 @@ struct Simulation::State {
     return energy;
   }
 
-  // The samples of the steady-state window: the last transient_strain of strain (at least one).
+  // The samples of the transient's mean gap: the last transient_strain of strain (at least one).
   std::size_t window_samples() const {
     const double samples = std::round(parameters.convergence.transient_strain / parameters.measure.sample_strain);
+    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
+  }
+
+  // The samples of one window of the rate hold: kRateHoldStrain of strain (at least one).
+  std::size_t hold_window_samples() const {
+    const double samples = std::round(kRateHoldStrain / parameters.measure.sample_strain);
     return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
   }
 
@@ -400,21 +446,20 @@ struct Simulation::State {
     return sum / static_cast<double>(n);
   }
 
-  // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the samples since the last
-  // correction of c (at most one window). The grains get the affine increment of every change of
-  // V: without it a dilating layer (H grows by ~8 % at I = 0.2) leaves the grains' momentum behind
-  // the faster wall, and the walls' imbalance pays that deficit back only over tens of strain,
-  // which showed as a top wall slipping 3-8 x more than the bottom one (the asymmetry moved to
-  // the bottom wall when the bottom was the moving one: docs/results/steady_state.md, section 8).
+  // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the transient's samples (at most
+  // one window). The grains get the affine increment of every change of V: without it a dilating
+  // layer (H grows by ~8 % at I = 0.2) leaves the grains' momentum behind the faster wall, and the
+  // walls' imbalance pays that deficit back only over tens of strain, which showed as a top wall
+  // slipping 3-8 x more than the bottom one (the asymmetry moved to the bottom wall when the
+  // bottom was the moving one: docs/results/steady_state.md, section 8).
   void adapt_wall_velocity() {
-    const std::size_t since = transient_H.size() - window_first;
-    const std::size_t n = std::min(window_samples(), (since + 1) / 2);
+    const std::size_t n = std::min(window_samples(), (transient_H.size() + 1) / 2);
     if (n == 0) return;
     change_wall_speed(rate_correction * target_rate() * mean_of_last(transient_H, n));
   }
 
   // V → V' for the top wall and its grains, and u(y) += (V' − V)(y − y_bottom)/H for the free
-  // grains, so that the grains' momentum keeps up with the walls. While measuring, the kinetic
+  // grains, so that the grains' momentum keeps up with the walls. While recording, the kinetic
   // energy that increment gives is booked as external work (the energy balance's W_hold).
   void change_wall_speed(double speed) {
     const bool booked = phase == Phase::measuring;
@@ -426,75 +471,71 @@ struct Simulation::State {
     if (booked) speed_change_work += kinetic_energy(system) - energy_before;
   }
 
-  // V → factor·V, and c with it (the rate corrections and the rate hold).
+  // V → factor·V, and c with it (the rate hold).
   void rescale_wall_speed(double factor) {
     rate_correction *= factor;
     change_wall_speed(system.top.vx * factor);
   }
 
-  // Measuring starts after transient_strain once the last window is steady and the bulk shears at
-  // the target I; a transient that never gets there ends the run at max_transient_strain, naming
-  // the test that kept failing.
-  void end_transient_if_steady() {
-    const ConvergenceParameters& c = parameters.convergence;
-    if (strain < c.transient_strain) return;
-    if (c.max_transient_strain == 0) return begin_measuring();
-    const bool last_chance = strain >= c.max_transient_strain;
-    const std::size_t since = transient_H.size() - window_first;
-    if (since < window_samples() && !last_chance) return;
-    const std::size_t n = std::min(window_samples(), since);
-    auto last = [n](const std::vector<double>& v) { return std::span<const double>(v).last(n); };
-    // T = n sample_strain / γ̇
-    const double duration = static_cast<double>(n) * parameters.measure.sample_strain / target_rate();
-    statistics::SteadyVerdict verdict = statistics::check_steady_state(
-        {last(transient_mu_top), last(transient_mu_bot), last(transient_H), last(transient_phi),
-         last(transient_slip_top), last(transient_slip_bottom), last(transient_I), last(transient_momentum), duration,
-         load()});
-    if (verdict.steady && n > 0 && !correct_rate_if_off_target(statistics::block_average(last(transient_I))))
-      return begin_measuring();
-    if (verdict.steady) verdict.reason = transient_verdict;
-    transient_verdict = verdict.reason;
-    if (last_chance) {
-      phase = Phase::finished;
-      status = RunStatus::unconverged;
-      message = "not steady by max_transient_strain " + shortest(c.max_transient_strain) +
-                " (nothing measured): " + transient_verdict;
-    }
-  }
-
-  // A steady flow whose bulk shears off the target (part of V is taken up at the walls: slip) gets
-  // V rescaled by I/Ī, and the grains the matching affine increment, so that the flow stays
-  // steady; the window starts again. At most kMaxRateCorrections times, each by a factor within
-  // [0.8, 1.25]. Returns whether it corrected.
-  bool correct_rate_if_off_target(const Estimate& measured) {
-    if (!statistics::rate_off_target(measured, target_rate(), kRateTolerance, kRateSignificance) ||
-        rate_corrections >= kMaxRateCorrections)
-      return false;
-    const double measured_rate = measured.mean;
-    const double factor = std::clamp(target_rate() / measured_rate, 0.8, 1.25);
-    std::ostringstream out;
-    out << "measured I " << measured_rate << " off the target " << target_rate() << ": V rescaled by " << factor;
-    transient_verdict = out.str();
-    ++rate_corrections;
-    rescale_wall_speed(factor);
-    window_first = transient_H.size();
-    return true;
-  }
-
-  // While measuring, V is held on the target (see kRateHoldGain): after every window of samples
-  // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow
-  // goes on steady and the samples are kept (change_wall_speed books the work of the increment).
-  // A control of the measuring phase, so on whatever the transient did: max_transient_strain 0
-  // turns off the transient's steady-state test only (engine ≤ 9 also turned this off, and the
-  // demo's runs measured up to 34 % off their target I).
+  // While recording, V is held on the target (see kRateHoldGain): after every window of samples
+  // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow goes
+  // on steady and the samples are kept (change_wall_speed books the work of the increment).
   void hold_rate_on_target() {
-    const std::size_t window = window_samples();
+    const std::size_t window = hold_window_samples();
     if (inertial.size() % window != 0) return;
     const double window_rate = mean_of_last(inertial, window);
     if (!(window_rate > 0)) return;
     const double factor =
         std::clamp(std::pow(target_rate() / window_rate, kRateHoldGain), 1 / kRateHoldStep, kRateHoldStep);
     rescale_wall_speed(factor);
+  }
+
+  // ---- where the steady part begins ----------------------------------------------------
+  // t0 = the latest of the steady starts (statistics::steady_start, Chodera's rule) of the
+  // statistics the run stops on, and always of the measured I (the control's target) and H (the
+  // compaction), at most at max_transient_strain (0: no truncation, the record from
+  // transient_strain on is the measurement). Decided from the whole record so far.
+  void decide_steady_start() {
+    const std::size_t n = mu.size();
+    next_truncation_at = n + std::max(kTruncationEvery, n / 20);
+    const double cap = parameters.convergence.max_transient_strain;
+    std::size_t latest = 0;
+    if (cap > 0) latest = static_cast<std::size_t>(std::upper_bound(recorded_strain.begin(), recorded_strain.end(), cap) -
+                                                    recorded_strain.begin());
+    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping = stopping_series();
+    std::vector<std::span<const double>> candidates;
+    std::vector<std::string_view> names;
+    for (std::size_t k = 0; k < stopping.size(); ++k) {
+      if (!statistics::stops_on(parameters.convergence.stopping_statistics, k) && stopping[k] != &inertial) continue;
+      candidates.emplace_back(*stopping[k]);
+      names.push_back(statistics::kStoppingStatistics[k].name);
+    }
+    candidates.emplace_back(H);
+    names.push_back("H");
+    const statistics::SteadyStart start = statistics::steady_start(candidates, latest);
+    steady_first = start.start;
+    measuring_start_strain = steady_first == 0 ? record_start_strain : recorded_strain[steady_first - 1];
+    std::ostringstream out;
+    out << "measured from strain " << shortest(measuring_start_strain) << " (";
+    if (steady_first == 0)
+      out << "every statistic steady from the start of the record at " << shortest(record_start_strain) << ")";
+    else if (start.capped == statistics::SteadyStart::Cap::latest)
+      out << names[start.deciding] << " settles later: capped at max_transient_strain " << shortest(cap) << ")";
+    else if (start.capped == statistics::SteadyStart::Cap::half)
+      out << names[start.deciding] << " settles later: capped at half the record)";
+    else
+      out << names[start.deciding] << " the last to settle)";
+    steady_note = out.str();
+  }
+
+  // The physical test of the steady part (statistics::check_steady_window).
+  statistics::SteadyVerdict steady_verdict() const {
+    const std::span<const double> samples = steady(H);
+    // T = n sample_strain / γ̇
+    const double duration = static_cast<double>(samples.size()) * parameters.measure.sample_strain / target_rate();
+    return statistics::check_steady_window(
+        {steady(mu_top), steady(mu_bot), samples, steady(momentum), duration, load(),
+         2 * statistics::block_average(steady(mu)).error});
   }
 
   // ---- measurements at a sample step -----------------------------------------------------
@@ -546,16 +587,9 @@ struct Simulation::State {
         {strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep, sample_rate, system.top.vx});
 
     if (phase == Phase::transient) {
-      transient_mu_top.push_back(sample_mu_top);
-      transient_mu_bot.push_back(sample_mu_bot);
       transient_H.push_back(height);
-      transient_phi.push_back(sample_phi);
-      transient_slip_top.push_back(slip.top);
-      transient_slip_bottom.push_back(slip.bottom);
-      transient_I.push_back(sample_rate);
-      transient_momentum.push_back(total_momentum_x());
       adapt_wall_velocity();
-      end_transient_if_steady();
+      if (strain >= parameters.convergence.transient_strain) begin_measuring();
       return;
     }
 
@@ -568,15 +602,15 @@ struct Simulation::State {
     hold_rate_on_target();
     Z.push_back(counts.Z);
     // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
-    if (std::isfinite(counts.Z_nr)) Z_nr.push_back(counts.Z_nr);
+    Z_nr.push_back(counts.Z_nr);
     non_rattler_fraction.push_back(counts.non_rattler_fraction);
     zeta.push_back(counts.zeta);
     dZ.push_back(sample_dZ);
     Z_bulk.push_back(bulk_counts.Z);
     dZ_bulk.push_back(bulk_counts.dZ);
     // Like Z_nr: a sample whose bulk backbone dissolved has no count (left out).
-    if (std::isfinite(backbone_counts.Z)) Z_backbone.push_back(backbone_counts.Z);
-    if (std::isfinite(backbone_counts.dZ)) dZ_backbone.push_back(backbone_counts.dZ);
+    Z_backbone.push_back(backbone_counts.Z);
+    dZ_backbone.push_back(backbone_counts.dZ);
     backbone_fraction.push_back(backbone_counts.fraction);
     dEk.push_back(sample_dEk);
     Ep.push_back(sample_Ep);
@@ -586,6 +620,8 @@ struct Simulation::State {
     const auto [rate_lower, rate_upper] = bulk_half_rates(profile, cell);
     inertial_lower.push_back(rate_lower);
     inertial_upper.push_back(rate_upper);
+    momentum.push_back(total_momentum_x());
+    recorded_strain.push_back(strain);
     accumulate_overlaps();
     // k_t = 0: the normal springs' part of E_p only.
     energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
@@ -593,28 +629,51 @@ struct Simulation::State {
     // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
     if (parameters.measure.gamma_pdf && sample_rate > 0) measure_local_shear_rates(grains, cell, sample_rate);
 
-    const statistics::MultiVerdict verdict = convergence_verdict();
+    ledger.push_back(ledger_mark());
+    stop_if_converged();
+  }
+
+  // The run stops once the steady part passes the stopping rule (every statistic it holds) and
+  // the physical test; where the part begins is decided again on the whole record first.
+  void stop_if_converged() {
+    if (mu.size() >= next_truncation_at) decide_steady_start();
+    statistics::MultiVerdict verdict = convergence_verdict();
     if (verdict.verdict.converged) {
-      phase = Phase::finished;
-      status = RunStatus::converged;
-      // μ's figures, then what decided.
-      message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
-      if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
-    } else if (!verdict.statistic.empty()) {
-      last_unconverged = verdict.statistic;
+      decide_steady_start();
+      verdict = convergence_verdict();
     }
+    if (!verdict.verdict.converged) {
+      if (!verdict.statistic.empty()) last_unconverged = verdict.statistic;
+      return;
+    }
+    const statistics::SteadyVerdict steady = steady_verdict();
+    if (!steady.steady) {
+      last_unconverged = "the steady test";
+      steady_reason = steady.reason;
+      return;
+    }
+    phase = Phase::finished;
+    status = RunStatus::converged;
+    // μ's figures, then what decided.
+    message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
+    if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
+    message += "; " + steady.reason + "; " + steady_note;
+  }
+
+  // The recorded series of statistics::kStoppingStatistics, in its order.
+  std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping_series() const {
+    return {&mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
   }
 
   // The stopping rule over every statistic of statistics::kStoppingStatistics (μ first, each
   // with its tolerance factor and scale floor; README, "Convergence").
   statistics::MultiVerdict convergence_verdict() const {
-    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series = {
-        &mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
+    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series = stopping_series();
     std::vector<statistics::StatisticSeries> held;  // the ones the run's stopping_statistics names
     for (std::size_t k = 0; k < series.size(); ++k) {
       if (!statistics::stops_on(parameters.convergence.stopping_statistics, k)) continue;
       const statistics::StoppingStatistic& rule = statistics::kStoppingStatistics[k];
-      held.push_back({rule.name.data(), *series[k], rule.tolerance_factor, rule.scale_floor});
+      held.push_back({rule.name.data(), steady(*series[k]), rule.tolerance_factor, rule.scale_floor});
     }
     return statistics::check_convergence(held, measured_strain(), parameters.convergence);
   }
@@ -705,57 +764,63 @@ struct Simulation::State {
     r.dt = system.constants.dt;
     r.wall_mass = system.top.mass;
     using statistics::block_average;
-    r.mu = block_average(mu);
-    r.mu_top = block_average(mu_top);
-    r.mu_bot = block_average(mu_bot);
-    r.mu_bulk = block_average(mu_bulk);
-    r.phi = block_average(phi);
-    r.I = block_average(inertial);
-    r.Z = block_average(Z);
-    r.Z_nr = block_average(Z_nr);
-    r.non_rattler_fraction = block_average(non_rattler_fraction);
-    r.zeta = block_average(zeta);
-    r.dZ = block_average(dZ);
-    r.Z_bulk = block_average(Z_bulk);
-    r.dZ_bulk = block_average(dZ_bulk);
-    r.Z_backbone = block_average(Z_backbone);
-    r.dZ_backbone = block_average(dZ_backbone);
-    r.backbone_fraction = block_average(backbone_fraction);
-    r.dEk = block_average(dEk);
-    r.Ep = block_average(Ep);
-    r.H = block_average(H);
+    r.mu = block_average(steady(mu));
+    r.mu_top = block_average(steady(mu_top));
+    r.mu_bot = block_average(steady(mu_bot));
+    r.mu_bulk = block_average(steady(mu_bulk));
+    r.phi = block_average(steady(phi));
+    r.I = block_average(steady(inertial));
+    r.Z = block_average(steady(Z));
+    r.Z_nr = block_average(finite(steady(Z_nr)));
+    r.non_rattler_fraction = block_average(steady(non_rattler_fraction));
+    r.zeta = block_average(steady(zeta));
+    r.dZ = block_average(steady(dZ));
+    r.Z_bulk = block_average(steady(Z_bulk));
+    r.dZ_bulk = block_average(steady(dZ_bulk));
+    r.Z_backbone = block_average(finite(steady(Z_backbone)));
+    r.dZ_backbone = block_average(finite(steady(dZ_backbone)));
+    r.backbone_fraction = block_average(steady(backbone_fraction));
+    r.dEk = block_average(steady(dEk));
+    r.Ep = block_average(steady(Ep));
+    r.H = block_average(steady(H));
     if (overlap_contacts > 0) {
       r.overlap_max = overlap_deepest;
       r.overlap_mean = overlap_sum / static_cast<double>(overlap_contacts);
     }
-    r.I_lower = block_average(inertial_lower);
-    r.I_upper = block_average(inertial_upper);
+    r.I_lower = block_average(steady(inertial_lower));
+    r.I_upper = block_average(steady(inertial_upper));
     if (!H.empty()) {
-      const Estimate dEp = statistics::fluctuation_amplitude(Ep), dH = statistics::fluctuation_amplitude(H);
+      const Estimate dEp = statistics::fluctuation_amplitude(steady(Ep)), dH = statistics::fluctuation_amplitude(steady(H));
       r.dEp = dEp.mean;
       r.dEp_err = dEp.error;
       r.dH = dH.mean;
       r.dH_err = dH.error;
       // δE_g = P W δH / N
       r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
-      std::vector<double> imbalance(mu_top.size());
-      for (std::size_t k = 0; k < mu_top.size(); ++k) imbalance[k] = mu_top[k] - mu_bot[k];
+      const std::span<const double> top = steady(mu_top), bottom = steady(mu_bot);
+      std::vector<double> imbalance(top.size());
+      for (std::size_t k = 0; k < top.size(); ++k) imbalance[k] = top[k] - bottom[k];
       const Estimate balance = block_average(imbalance);
       // The walls' momentum balance: μ_top − μ_bot, 0 in steady simple shear.
       r.wall_imbalance = balance.mean;
       r.wall_imbalance_err = balance.error;
-      r.slip_bottom = block_average(slip_bottom).mean;
-      r.slip_top = block_average(slip_top).mean;
+      r.slip_bottom = block_average(steady(slip_bottom)).mean;
+      r.slip_top = block_average(steady(slip_top)).mean;
       r.slip = r.slip_bottom + r.slip_top;
     }
-    if (window_steps > 0) {
-      r.wall_pressure_ratio = window_top_fy_sum / static_cast<double>(window_steps) / load();
+    if (!ledger.empty() && ledger.back().steps > ledger[std::min<std::size_t>(steady_first, ledger.size() - 1)].steps) {
+      // The steady part's sums: from the mark before its first sample to the last one.
+      const LedgerMark& from = ledger[std::min<std::size_t>(steady_first, ledger.size() - 1)];
+      const LedgerMark& to = ledger.back();
+      r.wall_pressure_ratio = (to.top_fy_sum - from.top_fy_sum) / (to.steps - from.steps) / load();
       // (W_walls − D_dashpot − D_friction − ΔE_stored)/W_walls over the window, where
       // D_dashpot + D_friction = D_non-stored − ΔE_t (friction's work, less what went into the
       // tangential springs) and ΔE_stored = ΔE_k + ΔE_n + ΔE_t: ΔE_t cancels.
-      const double stored_change = energy_now - energy_at_window_start;
-      r.energy_balance_residual =
-          (wall_work + speed_change_work - non_stored_work_sum - stored_change) / wall_work;
+      const double walls = to.wall_work - from.wall_work;
+      const double stored_change = to.energy - from.energy;
+      r.energy_balance_residual = (walls + (to.speed_change_work - from.speed_change_work) -
+                                   (to.non_stored_work - from.non_stored_work) - stored_change) /
+                                  walls;
     }
     if (parameters.measure.gamma_pdf && gamma.samples > 0) {
       r.gamma_pdf = measure::histogram(gamma);
@@ -772,7 +837,7 @@ struct Simulation::State {
     p.strain = strain;
     p.target_strain = parameters.convergence.max_strain;
     p.steps = steps;
-    const Estimate e = statistics::block_average(mu);
+    const Estimate e = statistics::block_average(steady(mu));
     p.mu = e.mean;
     p.mu_err = e.error;
     return p;

@@ -3,9 +3,12 @@
 // a change to the engine can change a result, so that stored runs of the old engine are not
 // mistaken for runs of the new one. 10: the rate hold also with max_transient_strain 0 (the
 // steady-state test off; README, "Protocol"), and the walls' backing lines
-// (dynamics/wall_backing.hpp; README, "Walls").
+// (dynamics/wall_backing.hpp; README, "Walls"). 11: the transient's steady-state tests replaced by
+// the truncation of the whole record, decided afterwards, and one physical test of the steady
+// part (statistics/steady_state.hpp; README, "Protocol"); the rate hold acts from the end of the
+// braked transient every 0.5 strain.
 namespace granular::engine {
 
-inline constexpr const char* kEngineVersion = "granular-engine-10";
+inline constexpr const char* kEngineVersion = "granular-engine-11";
 
 }  // namespace granular::engine

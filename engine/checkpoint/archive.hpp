@@ -16,7 +16,7 @@
 
 namespace granular::engine::checkpoint {
 
-inline constexpr std::uint32_t kFormatVersion = 8;  // 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series
+inline constexpr std::uint32_t kFormatVersion = 9;  // 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and the steady start in place of the transient's series
 enum class Kind : std::uint32_t { full_state = 1, prepared_packing = 2 };
 
 std::uint64_t fnv1a(std::span<const std::byte> bytes);

@@ -138,46 +138,64 @@ TEST(Simulation, ShearStartsFromTheAffineFlow) {
   EXPECT_NEAR(r.I.mean, p.point.inertial_number, 0.3 * p.point.inertial_number);
 }
 
-TEST(Simulation, MeasuringStartsOnceTheTransientIsSteady) {
-  // 40 grains are too few: their gap wanders by 3 % over a strain, a drift the test rightly sees.
-  // 200 grains pass, but whether one given realization does within a bounded strain is a matter
-  // of its luck (Release and sanitizer builds differ in the last bits, so they shear different
-  // realizations: engine 5's sanitizer realization of seed 1 still had its walls 0.11 ± 0.05
-  // apart at strain 20). So: every realization either starts measuring after a steady window or
-  // ends naming the test it kept failing, and of three seeds at least one starts measuring.
-  int started = 0;
-  for (std::uint64_t seed = 1; seed <= 3 && started == 0; ++seed) {
-    RunParameters p = small_run();
-    p.system.seed = seed;
-    p.system.grains = 200;
-    p.system.height = 10;
-    p.system.bulk_margin = 2;
-    p.measure.sample_strain = 0.01;
-    p.measure.gamma_pdf = false;
-    p.convergence.transient_strain = 0.5;  // a window of 50 samples
-    p.convergence.max_transient_strain = 10;
-    p.convergence.max_strain = 10.5;
-    Simulation simulation(p);
-    run_to_end(simulation);
-    const RunResults r = simulation.results();
-    if (!std::isfinite(r.measuring_start_strain)) {
-      EXPECT_NE(r.message.find("not steady by max_transient_strain 10"), std::string::npos) << r.message;
-      continue;
-    }
-    ++started;
-    EXPECT_GE(r.measuring_start_strain, 0.5);
-    EXPECT_LE(r.measuring_start_strain, 10.0 + p.measure.sample_strain);
-    // Samples of the statistics = those after the start of measuring.
-    EXPECT_TRUE(std::isfinite(r.mu.mean));
-    EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
-  }
-  EXPECT_EQ(started, 1) << "no seed of three started measuring within 10 strain";
+// The mean of a sampled series over the samples after `from` (in strain).
+double mean_after(const std::vector<Sample>& series, double from, double Sample::*field) {
+  double sum = 0;
+  int count = 0;
+  for (const Sample& s : series)
+    if (s.strain > from + 1e-9) sum += s.*field, ++count;
+  return count > 0 ? sum / count : std::nan("");
 }
 
-TEST(Simulation, WhileMeasuringVIsHeldOnTheTargetWindowByWindow) {
-  // After each window of measured samples, V → V (I/Ī_window)^½ (within a factor 1.1) and
-  // nowhere else; the samples are kept, and the work of those changes is booked, so the energy
-  // balance still closes.
+TEST(Simulation, TheSteadyPartIsDecidedFromTheWholeRecordAndEveryStatisticIsItsMean) {
+  // A cell of 200 grains sheared 6 strain: every sample from transient_strain on is recorded,
+  // the steady part starts where the truncation puts it (within the first half of the record),
+  // the message says where and why, and μ, I and H are the means of the series from there.
+  RunParameters p = small_run();
+  p.system.grains = 200;
+  p.system.height = 10;
+  p.system.bulk_margin = 2;
+  p.measure.sample_strain = 0.01;
+  p.measure.gamma_pdf = false;
+  p.convergence.transient_strain = 0.5;
+  p.convergence.max_transient_strain = 10;
+  p.convergence.max_strain = 6;
+  p.convergence.rel_tol = 0;
+  const RunResults r = results_of(p);
+  EXPECT_EQ(r.status, RunStatus::unconverged);
+  ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
+  EXPECT_GE(r.measuring_start_strain, 0.5);
+  EXPECT_LE(r.measuring_start_strain, 0.5 + 0.5 * (6 - 0.5) + p.measure.sample_strain);
+  EXPECT_NE(r.message.find("measured from strain"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("reached max_strain 6"), std::string::npos) << r.message;
+  EXPECT_NEAR(r.mu.mean, mean_after(r.series, r.measuring_start_strain, &Sample::mu), 1e-12);
+  EXPECT_NEAR(r.I.mean, mean_after(r.series, r.measuring_start_strain, &Sample::I), 1e-12);
+  EXPECT_NEAR(r.H.mean, mean_after(r.series, r.measuring_start_strain, &Sample::H), 1e-12);
+  EXPECT_TRUE(std::isfinite(r.wall_imbalance) && std::isfinite(r.dH_err) && std::isfinite(r.I_lower.mean));
+  // The energy ledger is cut at the same sample: the balance of the steady part closes.
+  EXPECT_LT(std::abs(r.energy_balance_residual), 0.01);
+}
+
+TEST(Simulation, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
+  RunParameters p = small_run();
+  p.system.grains = 200;
+  p.system.height = 10;
+  p.system.bulk_margin = 2;
+  p.measure.sample_strain = 0.01;
+  p.measure.gamma_pdf = false;
+  p.convergence.transient_strain = 0.5;
+  p.convergence.max_transient_strain = 0.6;
+  p.convergence.max_strain = 4;
+  p.convergence.rel_tol = 0;
+  const RunResults r = results_of(p);
+  ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
+  EXPECT_LE(r.measuring_start_strain, 0.6 + 1e-9) << r.message;
+}
+
+TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
+  // From the end of the braked transient on, after each 0.5 strain of samples
+  // V → V (I/Ī_window)^½ (within a factor 1.1) and nowhere else; the samples are kept, and the
+  // work of those changes is booked, so the energy balance still closes.
   RunParameters p = small_run();
   p.point.stiffness = 1000;
   p.system.grains = 300;
@@ -185,15 +203,15 @@ TEST(Simulation, WhileMeasuringVIsHeldOnTheTargetWindowByWindow) {
   p.system.bulk_margin = 3;
   p.measure.sample_strain = 0.01;
   p.measure.gamma_pdf = false;
-  p.convergence.transient_strain = 1;  // windows of 100 samples
+  p.convergence.transient_strain = 1;
   p.convergence.max_transient_strain = 10;
-  p.convergence.max_strain = 8;
+  p.convergence.max_strain = 5.2;  // not at a window's end, where V changes after the last sample
   p.convergence.rel_tol = 0;
   const RunResults r = results_of(p);
   ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
   std::size_t first = 0;
-  while (r.series[first].strain <= r.measuring_start_strain + 0.5 * p.measure.sample_strain) ++first;
-  const std::size_t window = 100;
+  while (r.series[first].strain <= p.convergence.transient_strain + 0.5 * p.measure.sample_strain) ++first;
+  const std::size_t window = 50;  // 0.5 strain
   int windows = 0, changes = 0;
   for (std::size_t start = first; start + window < r.series.size(); start += window, ++windows) {
     double sum = 0;
@@ -207,53 +225,22 @@ TEST(Simulation, WhileMeasuringVIsHeldOnTheTargetWindowByWindow) {
     EXPECT_NEAR(factor, expected, 1e-12) << "after the window from sample " << start;
     if (factor != 1) ++changes;
   }
-  EXPECT_GE(windows, 3);
+  EXPECT_GE(windows, 6);
   EXPECT_GE(changes, 1);
-  // Every sample measured was kept: none dropped by a change of V.
-  EXPECT_NEAR(r.strain - r.measuring_start_strain, static_cast<double>(r.series.size() - first) * p.measure.sample_strain,
-              1.5 * p.measure.sample_strain);
   EXPECT_LT(std::abs(r.energy_balance_residual), 0.01);
   // wall_speed_factor: the final V over I_target H (H the gap then, within its wander).
   EXPECT_NEAR(r.wall_speed_factor, r.series.back().V / (p.point.inertial_number * r.series.back().H), 0.03);
 }
 
-TEST(Simulation, TheRateHoldWorksWithTheSteadyStateTestOff) {
-  // max_transient_strain 0 turns off the transient's steady-state test, not the measuring
-  // phase's rate hold (engine ≤ 9 turned both off, and the demo measured up to 34 % off its I):
-  // after each window of measured samples V → V (I/Ī_window)^½, within a factor 1.1.
-  RunParameters p = small_run();  // windows of 5 samples, 10 measured
+TEST(Simulation, MaxTransientStrainZeroMeasuresTheWholeRecord) {
+  // The truncation off: the steady part is every sample after transient_strain.
+  RunParameters p = small_run();
   ASSERT_EQ(p.convergence.max_transient_strain, 0);
   p.convergence.rel_tol = 0;
   const RunResults r = results_of(p);
-  std::size_t first = 0;
-  while (r.series[first].strain <= p.convergence.transient_strain + 0.5 * p.measure.sample_strain) ++first;
-  const std::size_t window = 5;
-  int changes = 0;
-  for (std::size_t start = first; start + window < r.series.size(); start += window) {
-    double sum = 0;
-    for (std::size_t k = start; k < start + window; ++k) sum += r.series[k].I;
-    const double expected =
-        std::clamp(std::sqrt(p.point.inertial_number / (sum / static_cast<double>(window))), 1 / 1.1, 1.1);
-    EXPECT_NEAR(r.series[start + window].V / r.series[start].V, expected, 1e-12) << "after sample " << start;
-    if (r.series[start + window].V != r.series[start].V) ++changes;
-  }
-  EXPECT_GE(changes, 1);
-}
-
-TEST(Simulation, ATransientThatNeverTestsSteadyEndsTheRunAndSaysWhy) {
-  // A window of 5 samples can never pass (the tests need 8): the run ends at
-  // max_transient_strain with nothing measured and the failing test in the message.
-  RunParameters p = small_run();
-  p.convergence.max_transient_strain = 0.2;
-  Simulation simulation(p);
-  run_to_end(simulation);
-  const RunResults r = simulation.results();
-  EXPECT_EQ(r.status, RunStatus::unconverged);
-  EXPECT_TRUE(std::isnan(r.measuring_start_strain));
-  EXPECT_TRUE(std::isnan(r.mu.mean));
-  EXPECT_NE(r.message.find("max_transient_strain 0.2"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("only 5 samples"), std::string::npos) << r.message;
-  EXPECT_LT(r.strain, 0.25);
+  EXPECT_NEAR(r.measuring_start_strain, p.convergence.transient_strain, p.measure.sample_strain);
+  EXPECT_NEAR(r.mu.mean, mean_after(r.series, r.measuring_start_strain, &Sample::mu), 1e-12);
+  EXPECT_NE(r.message.find("every statistic steady from the start of the record"), std::string::npos) << r.message;
 }
 
 TEST(Simulation, ExtendingAFinishedRunEqualsRunningLongerFromTheStart) {

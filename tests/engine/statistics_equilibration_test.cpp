@@ -14,13 +14,7 @@ namespace granular::engine::statistics {
 namespace {
 
 using testing::ar1_series;
-
-// The same with a decaying transient A exp(−t/τ) on top: the mean of the steady part is 0.
-std::vector<double> with_transient(std::vector<double> x, double amplitude, double decay) {
-  for (std::size_t t = 0; t < x.size(); ++t)
-    x[t] += amplitude * std::exp(-static_cast<double>(t) / decay);
-  return x;
-}
+using testing::with_transient;
 
 double mean_from(const std::vector<double>& x, std::size_t start) {
   double sum = 0;

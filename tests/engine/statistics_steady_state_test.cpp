@@ -1,146 +1,177 @@
-// The end-of-transient tests on constructed series: a stationary window passes, walls that carry
-// different stresses or a drifting gap, φ, slip or I each fail, and the reason names the test.
+// Where a run's steady part begins and its physical test (engine/statistics/steady_state.hpp), on
+// synthetic series whose transient, error and drift are known: the truncation cuts a decaying
+// transient off so that the remaining mean is honest within its own error, the latest statistic
+// decides, the caps hold; the physical test passes a steady flow at its stated false-alarm rate
+// and fails walls that carry different stresses or a gap that compacts, each by an effect that
+// matters.
 #include <gtest/gtest.h>
 
-#include <limits>
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/steady_state.hpp"
+#include "synthetic_series.hpp"
 
 namespace granular::engine::statistics {
 namespace {
 
-// x_t = mean + drift·t/n + white noise of amplitude sigma.
-std::vector<double> series(std::size_t n, double mean, double sigma, double drift,
-                           std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  std::vector<double> x(n);
-  for (std::size_t t = 0; t < n; ++t)
-    x[t] = mean + drift * static_cast<double>(t) / static_cast<double>(n) + sigma * noise(rng);
+using testing::ar1_series;
+using testing::with_transient;
+
+std::vector<double> scaled(std::vector<double> x, double mean, double sigma) {
+  for (double& v : x) v = mean + sigma * v;
   return x;
 }
 
-// A window of 200 samples of a steady flow: μ 0.35 ± 0.05 at both walls, H 50 ± 0.05, φ 0.8,
-// slips 0.02, I 0.1 ± 0.005.
-struct Flow {
-  std::vector<double> mu_top = series(200, 0.35, 0.05, 0, 1),
-                      mu_bot = series(200, 0.35, 0.05, 0, 2);
-  std::vector<double> H = series(200, 50, 0.05, 0, 3), phi = series(200, 0.8, 0.002, 0, 4);
-  std::vector<double> slip_top = series(200, 0.02, 0.01, 0, 5),
-                      slip_bottom = series(200, 0.02, 0.01, 0, 6);
-  std::vector<double> I = series(200, 0.1, 0.005, 0, 7);
-  std::vector<double> momentum = series(200, 5000, 1, 0, 8);
-  TransientWindow window() const {
-    return {mu_top, mu_bot, H, phi, slip_top, slip_bottom, I, momentum, 20, 40};
-  }
-};
-
-TEST(SteadyState, StationaryFlowIsSteady) {
-  const Flow flow;
-  const SteadyVerdict v = check_steady_state(flow.window());
-  EXPECT_TRUE(v.steady) << v.reason;
+std::vector<double> with_drift(std::vector<double> x, double total) {
+  for (std::size_t t = 0; t < x.size(); ++t) x[t] += total * static_cast<double>(t) / static_cast<double>(x.size() - 1);
+  return x;
 }
 
-TEST(SteadyState, WallsCarryingDifferentStressesAreNotSteady) {
+// AR(1) with φ = 0.9 (statistical inefficiency 19, spread 2.3 × the noise): 1000 samples of a
+// steady flow's walls (error of the imbalance ≈ 0.0009) and gap (δH ≈ 0.046).
+struct Flow {
+  std::uint64_t seed = 1;
+  std::size_t n = 1000;
+  std::vector<double> mu_top = scaled(ar1_series(0.9, n, 10 * seed + 1), 0.35, 0.002);
+  std::vector<double> mu_bot = scaled(ar1_series(0.9, n, 10 * seed + 2), 0.35, 0.002);
+  std::vector<double> H = scaled(ar1_series(0.9, n, 10 * seed + 3), 50, 0.02);
+  std::vector<double> momentum = scaled(ar1_series(0.9, n, 10 * seed + 4), 0, 1);
+  SteadyWindow window() const { return {mu_top, mu_bot, H, momentum, 100, 40, 0.001}; }
+};
+
+TEST(SteadyStart, CutsADecayingTransientSoThatTheMeanIsHonestWithinItsError) {
+  // AR(1) with φ = 0.8 has variance 1/(1 − φ²) and statistical inefficiency g = (1 + φ)/(1 − φ),
+  // so the mean of m samples has the known error sqrt(g / ((1 − φ²) m)). Over 100 records the
+  // truncated mean falls within 2 known errors of the true mean 0 about 95 % of the time, and its
+  // block error (what the run reports) is that known error within 25 % on average; without the
+  // cut, the transient's bias of about 4.7 known errors leaves no record honest.
+  const double phi = 0.8, g = (1 + phi) / (1 - phi), variance = 1 / (1 - phi * phi);
+  const auto known_error = [&](std::size_t m) { return std::sqrt(g * variance / static_cast<double>(m)); };
+  int honest = 0, honest_uncut = 0;
+  double error_ratio_sum = 0;
+  const int records = 100;
+  for (int seed = 1; seed <= records; ++seed) {
+    const std::vector<double> x = with_transient(ar1_series(phi, 4000, seed), 10.0, 150);
+    const std::vector<std::span<const double>> series = {x};
+    const SteadyStart start = steady_start(series, x.size());
+    EXPECT_GT(start.start, 150u) << "seed " << seed;
+    const std::size_t kept = x.size() - start.start;
+    const Estimate cut = block_average(std::span<const double>(x).subspan(start.start));
+    if (std::abs(cut.mean) < 2 * known_error(kept)) ++honest;
+    if (std::abs(block_average(x).mean) < 2 * known_error(x.size())) ++honest_uncut;
+    error_ratio_sum += cut.error / known_error(kept);
+  }
+  EXPECT_GE(honest, 88) << honest;
+  EXPECT_EQ(honest_uncut, 0) << honest_uncut;
+  EXPECT_NEAR(error_ratio_sum / records, 1.0, 0.25);
+}
+
+TEST(SteadyStart, AStationaryRecordKeepsMostOfItself) {
+  int early = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const std::vector<double> x = ar1_series(0.8, 4000, seed);
+    const std::vector<std::span<const double>> series = {x};
+    if (steady_start(series, x.size()).start < 800) ++early;
+  }
+  EXPECT_GE(early, 17);
+}
+
+TEST(SteadyStart, TheLatestStatisticDecides) {
+  const std::vector<double> fast = with_transient(ar1_series(0.5, 4000, 1), 10.0, 20);
+  const std::vector<double> slow = with_transient(ar1_series(0.5, 4000, 2), 10.0, 200);
+  const std::vector<std::span<const double>> series = {fast, slow};
+  const SteadyStart start = steady_start(series, 4000);
+  EXPECT_EQ(start.deciding, 1u);
+  EXPECT_GT(start.start, 600u);
+  EXPECT_EQ(start.capped, SteadyStart::Cap::none);
+}
+
+TEST(SteadyStart, IsCappedAtTheLatestAllowedAndAtHalfTheRecord) {
+  const std::vector<double> slow = with_transient(ar1_series(0.5, 4000, 2), 10.0, 200);
+  const std::vector<std::span<const double>> series = {slow};
+  const SteadyStart capped = steady_start(series, 100);
+  EXPECT_EQ(capped.start, 100u);
+  EXPECT_EQ(capped.capped, SteadyStart::Cap::latest);
+  // A transient over 3/4 of the record: the steady part keeps half.
+  const std::vector<double> late = with_transient(ar1_series(0.5, 4000, 3), 10.0, 1500);
+  const std::vector<std::span<const double>> late_series = {late};
+  const SteadyStart half = steady_start(late_series, 4000);
+  EXPECT_EQ(half.start, 2000u);
+  EXPECT_EQ(half.capped, SteadyStart::Cap::half);
+}
+
+TEST(SteadyStart, TooShortARecordStartsAtZero) {
+  const std::vector<double> x = {5, 4, 3, 2, 1, 1, 1, 1, 1, 1};
+  const std::vector<std::span<const double>> series = {x};
+  EXPECT_EQ(steady_start(series, 10).start, 0u);
+}
+
+TEST(SteadyWindow, ASteadyFlowPassesAtTheStatedFalseAlarmRate) {
+  int alarms = 0;
+  const int flows = 200;
+  for (int seed = 1; seed <= flows; ++seed) {
+    Flow flow{static_cast<std::uint64_t>(seed)};
+    const SteadyVerdict v = check_steady_window(flow.window());
+    if (!v.steady) ++alarms;
+  }
+  // kSteadyFalseAlarm = 5 %: 10 of 200 expected; allow the binomial spread (and the estimators').
+  EXPECT_LE(alarms, 25) << alarms << " false alarms in " << flows;
+  const SteadyVerdict v = check_steady_window(Flow{2}.window());
+  ASSERT_TRUE(v.steady) << v.reason;
+  EXPECT_NE(v.reason.find("walls agree"), std::string::npos) << v.reason;
+}
+
+TEST(SteadyWindow, WallsThatCarryDifferentStressesFail) {
   Flow flow;
-  // The unsettled run: μ_top 0.5, μ_bot 0.28 (an accelerating flow).
-  flow.mu_top = series(200, 0.50, 0.05, 0, 1);
-  flow.mu_bot = series(200, 0.28, 0.05, 0, 2);
-  const SteadyVerdict v = check_steady_state(flow.window());
+  for (double& v : flow.mu_top) v += 0.02;
+  const SteadyVerdict v = check_steady_window(flow.window());
   EXPECT_FALSE(v.steady);
   EXPECT_NE(v.reason.find("walls disagree"), std::string::npos) << v.reason;
 }
 
-TEST(SteadyState, AnImbalanceWithinTheMomentumFluctuationsIsSteady) {
-  // The walls differ by 0.2 (many block errors), but over T = 10 the grains' momentum wanders by
-  // σ = 200: ΔP/(T P W) up to 2 sqrt(2) 200 / (10 · 40) = 1.4, so no acceleration is proven.
+TEST(SteadyWindow, AnImbalanceBelowTheEffectThatMattersPasses) {
+  // 0.005 apart: about 5 standard errors after 1000 samples, but below an effect of 0.01 in μ.
   Flow flow;
-  flow.mu_top = series(200, 0.45, 0.01, 0, 1);
-  flow.mu_bot = series(200, 0.25, 0.01, 0, 2);
-  flow.momentum = series(200, 5000, 200, 0, 8);
-  TransientWindow w = flow.window();
-  w.duration = 10;
-  EXPECT_TRUE(check_steady_state(w).steady);
-  w.momentum =
-      std::span<const double>(flow.H);  // σ 0.05: the same imbalance is now an acceleration
-  EXPECT_FALSE(check_steady_state(w).steady);
-  // A momentum that trends (the flow accelerating) widens nothing: its spread about the trend is
-  // small.
-  const std::vector<double> accelerating = series(200, 5000, 1, 800, 9);
-  w.momentum = accelerating;
-  EXPECT_FALSE(check_steady_state(w).steady);
+  for (double& v : flow.mu_top) v += 0.005;
+  SteadyWindow w = flow.window();
+  EXPECT_FALSE(check_steady_window(w).steady);
+  w.wall_effect = 0.01;
+  EXPECT_TRUE(check_steady_window(w).steady) << check_steady_window(w).reason;
 }
 
-TEST(SteadyState, ASmallSystematicWallDifferenceBelowTheToleranceIsSteady) {
+TEST(SteadyWindow, AnImbalanceTheMomentumFluctuationExplainsPasses) {
+  // A short window (T = 1) of a flow whose momentum wanders by 1 in units of P W = 40: the walls
+  // may differ by up to z sqrt(2) σ(P_x) / (T P W) ≈ 0.08 without any acceleration.
   Flow flow;
-  // 0.01 apart with errors of 0.0005: many σ but below kWallBalanceTolerance.
-  flow.mu_top = series(200, 0.355, 0.005, 0, 1);
-  flow.mu_bot = series(200, 0.345, 0.005, 0, 2);
-  EXPECT_TRUE(check_steady_state(flow.window()).steady);
+  for (double& v : flow.mu_top) v += 0.05;
+  SteadyWindow w = flow.window();
+  w.duration = 1;
+  EXPECT_TRUE(check_steady_window(w).steady) << check_steady_window(w).reason;
 }
 
-TEST(SteadyState, EachDriftIsCaughtAndNamed) {
-  struct Case {
-    const char* name;
-    std::vector<double> Flow::*member;
-    std::vector<double> drifting;
-  };
-  const Case cases[] = {
-      {"H", &Flow::H, series(200, 50, 0.05, 0.5, 3)},  // the cell still dilating by 1 %
-      {"phi", &Flow::phi, series(200, 0.8, 0.002, -0.01, 4)},
-      {"slip_top", &Flow::slip_top, series(200, 0.02, 0.01, 0.1, 5)},
-      {"slip_bottom", &Flow::slip_bottom, series(200, 0.02, 0.01, 0.1, 6)},
-      {"I", &Flow::I, series(200, 0.1, 0.005, 0.01, 7)},
-  };
-  for (const Case& c : cases) {
-    Flow flow;
-    flow.*c.member = c.drifting;
-    const SteadyVerdict v = check_steady_state(flow.window());
-    EXPECT_FALSE(v.steady) << c.name;
-    EXPECT_EQ(v.reason.rfind(std::string(c.name) + " drifts", 0), 0u) << c.name << ": " << v.reason;
-  }
-}
-
-TEST(SteadyState, TooFewSamplesAreNeverSteady) {
-  const Flow flow;
-  auto first = [](const std::vector<double>& v) { return std::span<const double>(v).first(5); };
-  const SteadyVerdict v = check_steady_state(
-      {first(flow.mu_top), first(flow.mu_bot), first(flow.H), first(flow.phi), first(flow.slip_top),
-       first(flow.slip_bottom), first(flow.I), first(flow.momentum), 0.5, 40});
+TEST(SteadyWindow, AGapThatCompactsByMoreThanHalfItsSpreadFails) {
+  // (an effect of 0.01 in μ takes the walls out of this test)
+  Flow flow;
+  flow.H = with_drift(flow.H, -0.15);  // 3 δH over the window
+  SteadyWindow w = flow.window();
+  w.wall_effect = 0.01;
+  const SteadyVerdict v = check_steady_window(w);
   EXPECT_FALSE(v.steady);
-  EXPECT_NE(v.reason.find("only 5 samples"), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find("H drifts"), std::string::npos) << v.reason;
+  // A drift well within δH is no compaction that matters.
+  Flow small;
+  small.H = with_drift(small.H, -0.005);
+  SteadyWindow within = small.window();
+  within.wall_effect = 0.01;
+  EXPECT_TRUE(check_steady_window(within).steady) << check_steady_window(within).reason;
 }
 
-// The rate check corrects V only for an offset that is both beyond the 2 % tolerance and 3 of
-// its errors: the paper scene at I = 0.003 (docs/results/steady_state.md, section 6) had a 2-strain
-// window with a 9 % error of I, in which a 2 % test alone chases noise.
-TEST(RateOffTarget, AnOffsetCountsOnlyBeyondTheToleranceAndThreeOfItsErrors) {
-  const double target = 0.003;
-  // 20 % low: off when the error is 5 % (4 sigma), not when it is 9 % (2.2 sigma)
-  EXPECT_TRUE(rate_off_target({0.0024, 0.05 * 0.003}, target, 0.02, 3));
-  EXPECT_FALSE(rate_off_target({0.0024, 0.09 * 0.003}, target, 0.02, 3));
-  // 1.5 % off with a tiny error: within the tolerance
-  EXPECT_FALSE(rate_off_target({0.003045, 1e-7}, target, 0.02, 3));
-  EXPECT_TRUE(rate_off_target({0.00307, 1e-7}, target, 0.02, 3));  // 2.3 %
-  // high as well as low; no error yet is never off
-  EXPECT_TRUE(rate_off_target({0.0036, 0.0001}, target, 0.02, 3));
-  EXPECT_FALSE(rate_off_target({0.0036, std::numeric_limits<double>::quiet_NaN()}, target, 0.02, 3));
-}
-
-// A series 20 % below the target whose noise gives a 200-sample (2-strain) window the 9 % error
-// the paper scene's had at I = 0.003 (white noise of 1.27 I per sample standing for the run's
-// correlated noise): the window cannot call it off; 2000 samples (20 strain) can.
-TEST(RateOffTarget, AWindowTooShortToKnowIIsNotOffAndALongerOneIs) {
-  const double target = 0.003;
-  const auto short_window = series(200, 0.0024, 1.27 * target, 0, 7);
-  const auto long_window = series(2000, 0.0024, 1.27 * target, 0, 7);
-  const Estimate short_estimate = block_average(short_window), long_estimate = block_average(long_window);
-  EXPECT_GT(short_estimate.error / target, 0.07) << short_estimate.error;
-  EXPECT_FALSE(rate_off_target(short_estimate, target, 0.02, 3));
-  EXPECT_TRUE(rate_off_target(long_estimate, target, 0.02, 3));
+TEST(SteadyWindow, TooFewSamplesAreNeverSteady) {
+  const std::vector<double> x = {1, 1, 1};
+  EXPECT_FALSE(check_steady_window({x, x, x, x, 1, 1, 0}).steady);
 }
 
 }  // namespace

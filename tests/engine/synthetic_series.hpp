@@ -21,4 +21,10 @@ inline std::vector<double> ar1_series(double phi, std::size_t n, std::uint64_t s
   return x;
 }
 
+// The same with a decaying transient A exp(−t/τ) on top: the mean of the steady part is 0.
+inline std::vector<double> with_transient(std::vector<double> x, double amplitude, double decay) {
+  for (std::size_t t = 0; t < x.size(); ++t) x[t] += amplitude * std::exp(-static_cast<double>(t) / decay);
+  return x;
+}
+
 }  // namespace granular::engine::testing
