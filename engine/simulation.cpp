@@ -83,6 +83,17 @@ constexpr std::size_t kTruncationEvery = 25;
 // The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
 // breathing, measured: see transient_wall_drag).
 constexpr double kTransientWallDamping = 1.0;
+// The brake is released (and the record starts) once transient_strain is done and the layer has
+// stopped dilating or compacting: H's least-squares slope over the last kSettleStrain of the
+// transient (at most transient_strain) within kSettledSlope d per unit strain, i.e. the brake
+// carries at most 10 % of the load on average (its force is c dH/dt = P W dH/dγ). Released while
+// the layer still dilates, the free wall overshoots and the gap rings for tens of strain: at S 200,
+// I 0.2, N 2000 released at strain 2 (H rising 1.5 d per strain) the gap went 50.1 → 52.8 → 49.8 d
+// over the next 8 strain, and no part of a 10-strain run was steady (issue 22). A layer that has
+// not settled by half of max_strain (or by max_transient_strain) is released there, so that half
+// the run is recorded.
+constexpr double kSettleStrain = 1.0;
+constexpr double kSettledSlope = 0.1;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 constexpr double kCoarseGrainingWidth = 1.0;
 
@@ -126,6 +137,7 @@ struct Simulation::State {
   double record_start_strain = std::numeric_limits<double>::quiet_NaN();
   std::string last_unconverged;  // the statistic that failed the stopping rule most recently
   std::string steady_reason;     // the physical test's last failure
+  std::string brake_note;        // when and why the transient's wall brake was released
   double rate_correction = 1;    // c
 
   // The gap during the transient, for V = c I ⟨H⟩.
@@ -190,7 +202,7 @@ struct Simulation::State {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
     a(strain); a(samples_taken); a(measuring_start_strain); a(steady_first); a(next_truncation_at);
-    a(steady_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate_correction);
+    a(steady_note); a(brake_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate_correction);
     a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
     a(transient_overlap_steps); a(transient_overlap_strain);
     a(transient_H);
@@ -317,6 +329,7 @@ struct Simulation::State {
       out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
       if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
       out << "; " << convergence_verdict().verdict.reason << "; " << steady_verdict().reason << "; " << steady_note;
+      if (!brake_note.empty()) out << "; " << brake_note;
       message = out.str();
     }
   }
@@ -490,6 +503,37 @@ struct Simulation::State {
     rescale_wall_speed(factor);
   }
 
+  // The end of the braked transient (see kSettledSlope).
+  void release_brake_if_settled() {
+    const ConvergenceParameters& c = parameters.convergence;
+    if (strain < c.transient_strain) return;
+    // With the truncation off (max_transient_strain 0) the record starts at transient_strain.
+    if (c.max_transient_strain <= 0) return begin_measuring();
+    const double slope = gap_slope_per_strain();
+    const bool settled = std::abs(slope) <= kSettledSlope;
+    const bool half_run = strain >= 0.5 * (c.transient_strain + c.max_strain);
+    const bool cap = strain >= c.max_transient_strain;
+    if (!settled && !half_run && !cap) return;
+    std::ostringstream out;
+    out << "wall brake released at strain " << shortest(strain)
+        << (settled    ? " (the layer settled: H moves "
+            : half_run ? " (half of max_strain: H still moves "
+                       : " (max_transient_strain: H still moves ")
+        << shortest(slope) << " d per strain)";
+    brake_note = out.str();
+    begin_measuring();
+  }
+
+  // dH/dγ over the last kSettleStrain of the transient (at most all of it), by least squares.
+  double gap_slope_per_strain() const {
+    const double window_strain = std::min(kSettleStrain, parameters.convergence.transient_strain);
+    const auto wanted = static_cast<std::size_t>(std::round(window_strain / parameters.measure.sample_strain));
+    const std::size_t n = std::min(transient_H.size(), std::max<std::size_t>(8, wanted));
+    if (n < 2) return 0;
+    // b per sample, / sample_strain per unit strain
+    return statistics::trend_slope(std::span<const double>(transient_H).last(n)) / parameters.measure.sample_strain;
+  }
+
   // ---- where the steady part begins ----------------------------------------------------
   // t0 = the latest of the steady starts (statistics::steady_start, Chodera's rule) of the
   // statistics the run stops on, and always of the measured I (the control's target) and H (the
@@ -589,7 +633,7 @@ struct Simulation::State {
     if (phase == Phase::transient) {
       transient_H.push_back(height);
       adapt_wall_velocity();
-      if (strain >= parameters.convergence.transient_strain) begin_measuring();
+      release_brake_if_settled();
       return;
     }
 
@@ -658,6 +702,7 @@ struct Simulation::State {
     message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
     if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
     message += "; " + steady.reason + "; " + steady_note;
+    if (!brake_note.empty()) message += "; " + brake_note;
   }
 
   // The recorded series of statistics::kStoppingStatistics, in its order.

@@ -40,7 +40,7 @@ class Simulation {
   // Warm start along I: starts this run's shear from the sheared end state of another run (a
   // checkpoint of it, normally its neighbour in I) with every velocity rescaled to this run's I
   // (engine/dynamics/rescale_shear.hpp) and the source's wall-slip correction of V kept. The run
-  // then goes through its own transient (the steady-state tests decide when measuring starts)
+  // then goes through its own transient (the truncation of its record decides where measuring starts)
   // from strain 0. Throws CheckpointError if the blob does not restore, has not been sheared, or
   // was made with another value of a preparation field (named).
   static Simulation warm_start(const RunParameters& parameters, std::span<const std::byte> sheared_end_state);

@@ -109,6 +109,7 @@ granular_test_suite(e2e granular_server
   simulate_test.cpp
   slurm_campaign_test.cpp
   slurm_submit_test.cpp
+  wall_impermeability_test.cpp
   worker_campaign_test.cpp)
 
 # Precompiled headers: GoogleTest in every suite, and the JSON and HTTP headers the server and

@@ -64,23 +64,28 @@ EffectiveEstimate effective_estimate(std::span<const double> samples) {
   return result;
 }
 
-Equilibration detect_equilibration(std::span<const double> samples, std::size_t candidates,
-                                   std::size_t min_tail) {
-  Equilibration best;
+std::vector<Equilibration> equilibration_profile(std::span<const double> samples, std::size_t candidates,
+                                                 std::size_t min_tail) {
+  std::vector<Equilibration> profile;
   const std::size_t n = samples.size();
-  if (n < min_tail || n < 2) {
-    best.independent_samples = static_cast<double>(n);
-    return best;
-  }
+  if (n < min_tail || n < 2) return profile;
   const std::size_t stride = std::max<std::size_t>(1, n / std::max<std::size_t>(1, candidates));
-  best.independent_samples = -1;
   for (std::size_t start = 0; start + min_tail <= n; start += stride) {
     const std::span<const double> tail = samples.subspan(start);
     const double g = statistical_inefficiency(tail);
     // n_eff(t0) = (n − t0) / g(t0)
-    const double independent = static_cast<double>(tail.size()) / g;
-    if (independent > best.independent_samples) best = Equilibration{start, g, independent};
+    profile.push_back({start, g, static_cast<double>(tail.size()) / g});
   }
+  return profile;
+}
+
+Equilibration detect_equilibration(std::span<const double> samples, std::size_t candidates,
+                                   std::size_t min_tail) {
+  const std::vector<Equilibration> profile = equilibration_profile(samples, candidates, min_tail);
+  if (profile.empty()) return Equilibration{0, 1, static_cast<double>(samples.size())};
+  Equilibration best = profile.front();
+  for (const Equilibration& e : profile)
+    if (e.independent_samples > best.independent_samples) best = e;
   return best;
 }
 

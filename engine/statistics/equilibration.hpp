@@ -10,6 +10,7 @@
 // Cole and Michel, J. Chem. Theory Comput. 2024, recommend for this use).
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "engine/results.hpp"
 
@@ -36,6 +37,10 @@ struct Equilibration {
   double inefficiency = 1;         // g(t0)
   double independent_samples = 0;  // n_eff(t0) = (n − t0) / g(t0)
 };
+
+// n_eff(t0) at every candidate start t0 = 0, s, 2s, ... (as detect_equilibration searches them).
+std::vector<Equilibration> equilibration_profile(std::span<const double> samples, std::size_t candidates = 200,
+                                                 std::size_t min_tail = 8);
 
 // Chodera's rule over the candidate starts t0 = 0, s, 2s, ... with s = max(1, n / candidates),
 // never later than n − min_tail (the steady part keeps at least min_tail samples; with fewer

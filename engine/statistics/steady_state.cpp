@@ -62,6 +62,24 @@ std::vector<double> batch_means(std::span<const double> x, std::size_t batch) {
   return means;
 }
 
+// Chodera's start is the maximum of n_eff(t0), but n_eff is itself an estimate: g from a tail of
+// n_eff independent samples has a relative error of about 2/sqrt(n_eff) (Sokal 1997 for the
+// integrated autocorrelation time), so on a steady but strongly correlated record the maximum
+// wanders to late starts by chance and cuts a steady record short. The start taken is the
+// earliest whose n_eff is within 1/sqrt(n_eff) of the maximum (half that error): a real
+// transient inflates g(t0) far beyond it, a flat profile keeps its early start. (Within the whole
+// 2/sqrt(n_eff), a transient's tail was left in: 86 of 100 synthetic records were honest within
+// 2 errors instead of ≥ 88; tests/engine/statistics_steady_state_test.cpp.)
+std::size_t earliest_near_best(const std::vector<Equilibration>& profile) {
+  if (profile.empty()) return 0;
+  double best = 0;
+  for (const Equilibration& e : profile) best = std::max(best, e.independent_samples);
+  const double tolerance = best > 4 ? 1.0 / std::sqrt(best) : 1.0;
+  for (const Equilibration& e : profile)
+    if (e.independent_samples >= best * (1 - tolerance)) return e.start;
+  return profile.back().start;
+}
+
 }  // namespace
 
 SteadyStart steady_start(std::span<const std::span<const double>> series, std::size_t latest) {
@@ -71,8 +89,7 @@ SteadyStart steady_start(std::span<const std::span<const double>> series, std::s
     if (x.size() < 2 * kMinSteadyBatches) continue;
     const std::size_t batch = (x.size() + kTruncationBatches - 1) / kTruncationBatches;
     const std::vector<double> means = batch_means(x, batch);
-    const Equilibration e = detect_equilibration(means, means.size(), kMinSteadyBatches);
-    const std::size_t start = e.start * batch;
+    const std::size_t start = earliest_near_best(equilibration_profile(means, means.size(), kMinSteadyBatches)) * batch;
     if (start > result.start) {
       result.start = start;
       result.deciding = s;
@@ -120,5 +137,7 @@ SteadyVerdict check_steady_window(const SteadyWindow& w) {
   return {true, format("walls agree (%.2g +- %.2g), H steady (drift %.2g +- %.2g)", balance.mean, balance.error, drift,
                        drift_error)};
 }
+
+double trend_slope(std::span<const double> x) { return x.size() < 2 ? 0.0 : trend_of(x).slope; }
 
 }  // namespace granular::engine::statistics

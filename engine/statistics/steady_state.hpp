@@ -28,7 +28,9 @@ struct SteadyStart {
   enum class Cap { none, latest, half } capped = Cap::none;
 };
 
-// The latest of the series' own steady starts, at most `latest` and at most n/2 (the steady part
+// Each series' own steady start is the earliest t0 whose n_eff(t0) is within 1/sqrt(n_eff) of
+// Chodera's maximum (half the estimate's own error: see steady_state.cpp). The latest of the series' own steady
+// starts, at most `latest` and at most n/2 (the steady part
 // keeps at least half the record). Every series has the same length n (the record); with fewer
 // than 2 kMinSteadyBatches samples the start is 0.
 SteadyStart steady_start(std::span<const std::span<const double>> series, std::size_t latest);
@@ -72,5 +74,8 @@ struct SteadyVerdict {
 //               δH the spread of H about its line;
 // with z = kSteadySigmas. Fewer than 8 samples is never steady.
 SteadyVerdict check_steady_window(const SteadyWindow& window);
+
+// The least-squares slope of x_k against k (per sample); 0 for fewer than 2 samples.
+double trend_slope(std::span<const double> x);
 
 }  // namespace granular::engine::statistics

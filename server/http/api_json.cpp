@@ -238,8 +238,8 @@ json run_json(const store::RunRecord& run) {
   out["attempts"] = run.attempts;
   out["worker"] = run.worker;
   out["max_strain"] = run.parameters.convergence.max_strain;
-  // max_transient_strain 0 turns the transient's steady-state test off: measuring starts at
-  // transient_strain whatever the flow does. Said by name, so that no reader has to know what a
+  // max_transient_strain 0 turns the truncation off: measuring starts at transient_strain
+  // whatever the flow does. Said by name, so that no reader has to know what a
   // 0 there means (the run page shows it beside the measured I).
   out["steady_test"] = run.parameters.convergence.max_transient_strain > 0;
   // Warm start along I: the run whose end state this one started from (null: a cold start).

@@ -189,7 +189,7 @@ TEST(Simulation, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
   p.convergence.rel_tol = 0;
   const RunResults r = results_of(p);
   ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
-  EXPECT_LE(r.measuring_start_strain, 0.6 + 1e-9) << r.message;
+  EXPECT_LE(r.measuring_start_strain, 0.6 + p.measure.sample_strain) << r.message;
 }
 
 TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
@@ -204,7 +204,7 @@ TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
   p.measure.sample_strain = 0.01;
   p.measure.gamma_pdf = false;
   p.convergence.transient_strain = 1;
-  p.convergence.max_transient_strain = 10;
+  p.convergence.max_transient_strain = 1;  // the record starts at strain 1 whatever the layer does
   p.convergence.max_strain = 5.2;  // not at a window's end, where V changes after the last sample
   p.convergence.rel_tol = 0;
   const RunResults r = results_of(p);

@@ -85,7 +85,7 @@ TEST(SteadyStart, TheLatestStatisticDecides) {
   const std::vector<std::span<const double>> series = {fast, slow};
   const SteadyStart start = steady_start(series, 4000);
   EXPECT_EQ(start.deciding, 1u);
-  EXPECT_GT(start.start, 600u);
+  EXPECT_GT(start.start, 400u);  // two decay times of the slow one
   EXPECT_EQ(start.capped, SteadyStart::Cap::none);
 }
 

@@ -8,7 +8,7 @@
 namespace granular::server {
 namespace {
 
-// max_transient_strain 0 turns the steady-state test off; a run says so by name, finished or not
+// max_transient_strain 0 turns the truncation off; a run says so by name, finished or not
 // (issue 21: the demo ran with it off and nothing on the run page said so).
 TEST(ApiJson, EveryRunSaysWhetherItsSteadyStateTestWasOn) {
   store::RunRecord run;

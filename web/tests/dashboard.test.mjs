@@ -14,7 +14,7 @@
 //   REQUIRE_FITS=1      also require the fitted figures (1b, 1c, 2a, 2b, 4b) to have data
 //   EXPECT_SLURM_JOBS=1 require the campaign page to list at least one Slurm job id
 //   STEADY_TEST_OFF=1   the campaign's runs have max_transient_strain 0: their run page must say
-//                       "steady-state test off" (and, without it, must not)
+//                       "truncation off" (and, without it, must not)
 //   CHROMIUM            browser binary (default /usr/bin/chromium)
 import { chromium } from "playwright-core";
 import fs from "node:fs";
@@ -224,7 +224,7 @@ async function main() {
       check(Boolean(drawn) && drawn.I === drawn.mu && drawn.V === drawn.mu, "run page draws the measured I and V at every sample", JSON.stringify(drawn));
       const note = await page.evaluate(() => document.querySelector("#steady-test-note")?.textContent ?? "");
       const steadyTestOff = process.env.STEADY_TEST_OFF === "1";
-      check(steadyTestOff ? /steady-state test off: measured from transient_strain/.test(note) : note === "",
+      check(steadyTestOff ? /truncation off: measured from transient_strain/.test(note) : note === "",
         steadyTestOff ? "run page says the steady-state test is off" : "run page has no steady-test note", note.trim());
     } else {
       check(false, "a finished run to open");

@@ -27,13 +27,13 @@ const STATS = [
 ];
 
 
-// A run with the steady-state test off (max_transient_strain 0) measured from transient_strain
-// whatever its flow did then: said where its measured I is, not left to a 0 in the table.
+// A run with the truncation off (max_transient_strain 0) measured from transient_strain whatever
+// its flow did then: said where its measured I is, not left to a 0 in the table.
 function steadyTestNote(run) {
   if (run.steady_test !== false) return "";
   const from = isNumber(run.transient_strain) ? ` ${plain(run.transient_strain)}` : "";
-  return `<p class="muted" id="steady-test-note">steady-state test off: measured from transient_strain${from}
-    (max_transient_strain 0); V held on the target I while measuring</p>`;
+  return `<p class="muted" id="steady-test-note">truncation off: measured from transient_strain${from}
+    (max_transient_strain 0), not from where the record is steady; V held on the target I</p>`;
 }
 
 function line(name, x, y, colour) {

@@ -1,0 +1,59 @@
+// Walls no grain can cross (issue 22, item 4): at the softest S of the grid, S 20, over
+// I 10⁻³–0.2 for both μp, no grain leaves the cell. The real binary and store, a 12-run campaign
+// (N 300, H 15, 2 strain) with overlap_limit 1 so that the validity bound stops no run before a
+// grain could squeeze through a wall row (with engine ≤ 9 one did, at S 20, I 0.2, μp 0: the
+// walls' backing lines of engine 10 stop it; SlowSimulateCommand.NoGrainPassesThroughAWallAtS20
+// reruns that very run). About 90 s on 2 cores.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <unistd.h>
+
+#include "tests/e2e/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using e2e_process::slurp;
+using e2e_process::spawn;
+using e2e_process::wait_for;
+
+TEST(SlowWalls, NoGrainLeavesTheCellAtS20OverIFrom1e3To0p2ForBothMuP) {
+  const fs::path dir = fs::temp_directory_path() / ("granular_walls_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const json sweep = json::parse(R"({
+    "name": "walls-S20",
+    "grid": {"S": [20], "I": [0.001, 0.003, 0.01, 0.03, 0.1, 0.2], "mu_p": [0, 0.4]},
+    "system": {"grains": 300, "height": 15, "overlap_limit": 1},
+    "convergence": {"transient_strain": 0.5, "min_strain": 1, "max_strain": 2, "rel_tol": 0},
+    "measure": {"sample_strain": 0.01, "gamma_pdf": false}
+  })");
+  std::ofstream(dir / "sweep.json") << sweep.dump(2);
+  const std::string db = (dir / "walls.db").string();
+  // Exit 1 would mean a run ended unstable or failed; the export below says which and why.
+  const int exit_code = wait_for(spawn({"run", (dir / "sweep.json").string(), "--db", db, "--jobs", "2"},
+                                       (dir / "run.out").string(), (dir / "run.err").string()));
+  ASSERT_EQ(wait_for(spawn({"export", "--db", db, "--campaign", "walls-S20", "--format", "json"},
+                           (dir / "export.json").string(), (dir / "export.err").string())),
+            0)
+      << slurp((dir / "export.err").string());
+  const json runs = json::parse(slurp((dir / "export.json").string()));
+  ASSERT_EQ(runs.size(), 12u);
+  for (const json& run : runs) {
+    const std::string point = "S 20, I " + run["I_target"].dump() + ", mu_p " + run["mu_p"].dump() + ": " +
+                              run["message"].get<std::string>();
+    EXPECT_EQ(run["message"].get<std::string>().find("left the cell"), std::string::npos) << point;
+    EXPECT_NE(run["status"], "unstable") << point;
+    EXPECT_NE(run["status"], "failed") << point;
+    EXPECT_TRUE(run["mu"].is_number()) << point;
+  }
+  EXPECT_EQ(exit_code, 0) << slurp((dir / "run.err").string());
+  fs::remove_all(dir);
+}
+
+}  // namespace
