@@ -65,17 +65,15 @@ constexpr double kProfileBin = 1.0;
 // From the end of the braked transient on, V is held on the target by an integral control: after
 // every kRateHoldStrain of samples V → V (I/Ī_window)^kRateHoldGain, the factor within
 // [1/kRateHoldStep, kRateHoldStep]. It also takes up the slip at the walls that the transient's
-// V = c I ⟨H⟩ leaves (10-30 % at low I): 0.5-strain windows correct that within about 2 strain,
-// which the truncation then leaves out (engine ≤ 10 corrected it in the transient's steady test,
-// which at low I never passed; issue 22).
-// The bulk's shear rate wanders at I ≤ 0.01 as the walls' slip comes and goes over tens of strain;
-// one correction from one 10-strain estimate overshot by 12 % at I = 0.003 (steady_state.md §9).
-// Integral control keeps the mean on target whatever the slip does: the window means' log-offsets
-// sum to ln(V_end/V_start)/gain, so their mean falls like 1/(gain n). A gain of ½ turns a window's
-// noise σ into a jitter of V of σ/√3.
+// V = c I ⟨H⟩ leaves (10-30 % at low I), within about 2 strain, which the truncation then leaves
+// out (engine ≤ 10 corrected it in the transient's steady test, which at low I rarely passed;
+// issue 22). 0.25 strain, measured on the demo's 16 runs (N 400, H 20, 30 strain): windows of 0.5
+// strain left the slip's wander uncorrected within them (2 runs 5.6-6.2 % off their I, 9 of 16
+// converged), 0.25 delivered all 16 within 3.1 % (12 converged), and 0.1 as well (15 converged)
+// but its jitter of V raised δE_k by up to 40 % and δH by 30 % at I 0.027.
 constexpr double kRateHoldGain = 0.5;
 constexpr double kRateHoldStep = 1.1;
-constexpr double kRateHoldStrain = 0.5;
+constexpr double kRateHoldStrain = 0.25;
 // Where the steady part begins is decided again every kTruncationEvery samples, and every 5 % of
 // the record once that is longer (the decision costs O(n) per candidate start), and always before
 // the run stops.

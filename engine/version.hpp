@@ -6,7 +6,7 @@
 // (dynamics/wall_backing.hpp; README, "Walls"). 11: the transient's steady-state tests replaced by
 // the truncation of the whole record, decided afterwards, and one physical test of the steady
 // part (statistics/steady_state.hpp; README, "Protocol"); the rate hold acts from the end of the
-// braked transient every 0.5 strain.
+// braked transient every 0.25 strain; the wall brake released once the layer has settled.
 namespace granular::engine {
 
 inline constexpr const char* kEngineVersion = "granular-engine-11";

@@ -72,7 +72,7 @@ TEST(SimulateCommand, SeriesAddsEverySampleOfTheShearToTheJson) {
   for (const char* key : {"mu", "mu_bulk", "phi", "Z", "H", "Ek", "Ep", "I", "V"})
     EXPECT_EQ(series.at(key).size(), samples) << key;
   // V is the wall speed I_target H, held on the target from the end of the transient (also with
-  // the truncation off) by at most ×1.1 per 0.5-strain window: none ends within this record.
+  // the truncation off) by at most ×1.1 per 0.25-strain window: one ends within this record.
   const double V = series["V"].back().get<double>(), H = series["H"].back().get<double>();
   EXPECT_NEAR(V, 0.05 * H, 0.25 * 0.05 * H);
   EXPECT_GT(series["I"].back().get<double>(), 0.0);

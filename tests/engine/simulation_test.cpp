@@ -193,7 +193,7 @@ TEST(Simulation, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
 }
 
 TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
-  // From the end of the braked transient on, after each 0.5 strain of samples
+  // From the end of the braked transient on, after each 0.25 strain of samples
   // V → V (I/Ī_window)^½ (within a factor 1.1) and nowhere else; the samples are kept, and the
   // work of those changes is booked, so the energy balance still closes.
   RunParameters p = small_run();
@@ -211,7 +211,7 @@ TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
   ASSERT_TRUE(std::isfinite(r.measuring_start_strain)) << r.message;
   std::size_t first = 0;
   while (r.series[first].strain <= p.convergence.transient_strain + 0.5 * p.measure.sample_strain) ++first;
-  const std::size_t window = 50;  // 0.5 strain
+  const std::size_t window = 25;  // 0.25 strain
   int windows = 0, changes = 0;
   for (std::size_t start = first; start + window < r.series.size(); start += window, ++windows) {
     double sum = 0;
@@ -225,7 +225,7 @@ TEST(Simulation, WhileRecordingVIsHeldOnTheTargetWindowByWindow) {
     EXPECT_NEAR(factor, expected, 1e-12) << "after the window from sample " << start;
     if (factor != 1) ++changes;
   }
-  EXPECT_GE(windows, 6);
+  EXPECT_GE(windows, 12);
   EXPECT_GE(changes, 1);
   EXPECT_LT(std::abs(r.energy_balance_residual), 0.01);
   // wall_speed_factor: the final V over I_target H (H the gap then, within its wander).
