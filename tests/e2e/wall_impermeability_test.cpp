@@ -3,7 +3,7 @@
 // (N 300, H 15, 2 strain) with overlap_limit 1 so that the validity bound stops no run before a
 // grain could squeeze through a wall row (with engine ≤ 9 one did, at S 20, I 0.2, μp 0: the
 // walls' backing lines of engine 10 stop it; SlowSimulateCommand.NoGrainPassesThroughAWallAtS20
-// reruns that very run). About 90 s on 2 cores.
+// reruns that very run). A few seconds on 2 cores.
 #include <gtest/gtest.h>
 
 #include <filesystem>
