@@ -273,9 +273,13 @@ struct Simulation::State {
   }
 
   void fail(std::string why, RunStatus how = RunStatus::unstable) {
+    // The statistics recorded before the end are kept: their steady part is decided on all of them.
+    const bool recorded = phase == Phase::measuring && !mu.empty();
+    if (recorded) decide_steady_start();
     status = how;
     phase = Phase::finished;
     message = std::move(why);
+    if (recorded && how == RunStatus::overlap_bound) message += "; " + steady_note;
   }
 
   void account(const PairLoopTotals& totals, double strain_increment) {
