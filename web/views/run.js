@@ -6,12 +6,12 @@ import { drawFigure, figureCard as card } from "../plot.js";
 import { runningMean } from "../stats.js";
 
 const SERIES = [
-  ["mu", "μ", "Macroscopic friction τ/P from the wall forces; grey: the transient."],
+  ["mu", "μ", "Macroscopic friction τ/P from the wall forces; grey: before the steady part (the braked transient and what the truncation left out)."],
   ["phi", "φ", "Packing fraction in the bulk."],
   ["Z", "Z", "Coordination number 2·contacts/grains."],
   ["H", "H", "Gap between the walls; its fluctuations give δE_g."],
-  ["I", "measured I", "The bulk's inertial number at each sample; while measuring, V is held so that its window means meet I_target."],
-  ["V", "V", "Top wall speed (d·sqrt(P/m)): corrected in the transient, held on the target I while measuring."],
+  ["I", "measured I", "The bulk's inertial number at each sample; from the wall brake's release on, V is held so that its 0.25-strain window means meet I_target."],
+  ["V", "V", "Top wall speed (d·sqrt(P/m)): V = c·I·H in the braked transient, then held on the target I."],
 ];
 
 // Keys shown in the statistics table, with their error key where the run has one.
@@ -73,8 +73,8 @@ export function createRunView(root, runId) {
     const series = run.series ?? {};
     const strain = series.strain ?? [];
     // Samples start with the shear, transient included; the statistics (and so the running mean)
-    // use only the samples after measuring_start_strain (the end of the transient, found from the
-    // data; transient_strain for runs that do not report it).
+    // use only the samples after measuring_start_strain (where the steady part of the record
+    // begins, decided from the data; transient_strain for runs that do not report it).
     const transient = isNumber(run.measuring_start_strain) ? run.measuring_start_strain
       : isNumber(run.transient_strain) ? run.transient_strain : null;
     const transientShade = transient !== null && strain.length && strain[0] < transient

@@ -86,7 +86,7 @@ def fits_summary(get):
                 continue
             fit = line["fit"]
             points = ", ".join(f"(S {p['S']:g}, I {p['I']:.3g})" for p in line["points"] if "S" in p and "I" in p)
-            lines.append(f"  crossover {line['name']}: points {points or '—'}; beta {pm(fit.get('beta'), fit.get('beta_err'))} "
+            lines.append(f"  mu_p {group['mu_p']:g} crossover {line['name']}: points {points or '—'}; beta {pm(fit.get('beta'), fit.get('beta_err'))} "
                          f"{line.get('not_found_reason', '')}")
     return lines, excluded
 
