@@ -6,6 +6,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "engine/hash.hpp"
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/version.hpp"
 
@@ -52,20 +53,6 @@ std::string field_text(const RunParameters& p, Included included) {
   return text;
 }
 
-// 16 lower-case hex digits of FNV-1a 64.
-std::string hex_hash(const std::string& text) {
-  // FNV-1a 64: h = (h XOR byte) × 1099511628211, from the offset basis 14695981039346656037.
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const char c : text) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 1099511628211ull;
-  }
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string id(16, '0');
-  for (int i = 15; i >= 0; --i, hash >>= 4) id[static_cast<std::size_t>(i)] = kHex[hash & 0xf];
-  return id;
-}
-
 }  // namespace
 
 std::string canonical_text(const RunParameters& p) {
@@ -76,14 +63,14 @@ std::string preparation_text(const RunParameters& p) {
   return field_text(p, [](const schema::ParameterField& field) { return field.preparation; });
 }
 
-std::string run_identity(const RunParameters& parameters) { return hex_hash(canonical_text(parameters)); }
+std::string run_identity(const RunParameters& parameters) { return hex16(fnv1a(canonical_text(parameters))); }
 
 std::string warm_start_identity(const RunParameters& parameters, const std::string& source_run_id,
                                 double source_max_strain) {
   std::string text = canonical_text(parameters);
   text.append("warm_start_from=").append(source_run_id).append(";");
   append(text, "source_max_strain", source_max_strain);
-  return hex_hash(text);
+  return hex16(fnv1a(text));
 }
 
 }  // namespace granular::engine

@@ -30,6 +30,7 @@ granular_test_suite(engine granular_engine
   checkpoint_test.cpp
   contact_law_test.cpp
   cost_test.cpp
+  hash_test.cpp
   measure_contacts_test.cpp
   measure_local_shear_rate_test.cpp
   measure_profile_test.cpp

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "engine/hash.hpp"
+
 namespace granular::engine::checkpoint {
 namespace {
 constexpr std::array<char, 8> kMagic{'G', 'R', 'N', 'L', 'S', 'T', 'A', 'T'};
@@ -19,15 +21,6 @@ T read_at(std::span<const std::byte> blob, std::size_t offset) {
   return value;
 }
 }  // namespace
-
-std::uint64_t fnv1a(std::span<const std::byte> bytes) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (std::byte b : bytes) {
-    hash ^= static_cast<std::uint64_t>(b);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
 
 std::vector<std::byte> Writer::finish(Kind kind) const {
   std::vector<std::byte> out;

@@ -2,7 +2,8 @@
 // Byte archives for checkpoints: one field list (a `serialize(Archive&)` function) drives both
 // directions, so writing and reading cannot drift apart. The blob is
 //   magic "GRNLSTAT" | format version u32 | kind u32 | payload size u64 | FNV-1a 64 of payload | payload
-// with raw little-endian values (bit-exact doubles, so a restored run continues bit-identically).
+// with raw little-endian values (bit-exact doubles, so a restored run continues bit-identically)
+// and the hash of engine/hash.hpp.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -18,8 +19,6 @@ namespace granular::engine::checkpoint {
 
 inline constexpr std::uint32_t kFormatVersion = 9;  // 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and the steady start in place of the transient's series
 enum class Kind : std::uint32_t { full_state = 1, prepared_packing = 2 };
-
-std::uint64_t fnv1a(std::span<const std::byte> bytes);
 
 // Numbers and enums are copied as raw bytes; structs go through their serialize_value (found by
 // argument-dependent lookup), field by field, so padding never enters the blob.
