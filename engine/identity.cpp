@@ -48,7 +48,7 @@ std::string field_text(const RunParameters& p, Included included) {
           else
             append(text, field.name, static_cast<std::uint64_t>(*member));
         },
-        field.member(const_cast<RunParameters&>(p)));
+        field.const_member(p));
   }
   return text;
 }

@@ -40,7 +40,7 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
           else
             fields.emplace_back(output_key(field), *member);
         },
-        field.member(const_cast<engine::RunParameters&>(parameters)));
+        field.const_member(parameters));
   }
   fields.emplace_back("status", engine::to_string(results.status));
   fields.emplace_back("message", results.message);

@@ -155,7 +155,7 @@ void insert_run(sqlite::Database& database, const std::string& run_id,
           else
             insert.bind(c, static_cast<std::int64_t>(*member));
         },
-        field.member(const_cast<engine::RunParameters&>(p)));
+        field.const_member(p));
     ++c;
   }
   insert.bind(c++, "pending");

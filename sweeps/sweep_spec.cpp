@@ -151,6 +151,7 @@ Field table_field(const engine::schema::ParameterField& field) {
   // Counts above kMaxCount are refused here: their conversion to int must be defined.
   constexpr std::int64_t kMaxCount = 2'000'000'000;
   auto member = field.member;
+  auto const_member = field.const_member;
   return {std::string(field.name),
           [member](const std::string& path, const json& value, engine::RunParameters& run) {
             std::visit(
@@ -170,9 +171,8 @@ Field table_field(const engine::schema::ParameterField& field) {
                 },
                 member(run));
           },
-          [member](const engine::RunParameters& run) {
-            return std::visit([](auto* source) { return json(*source); },
-                              member(const_cast<engine::RunParameters&>(run)));
+          [const_member](const engine::RunParameters& run) {
+            return std::visit([](auto* source) { return json(*source); }, const_member(run));
           }};
 }
 

@@ -24,32 +24,39 @@ enum class Kind : std::uint32_t { full_state = 1, prepared_packing = 2 };
 // argument-dependent lookup), field by field, so padding never enters the blob.
 template <class T>
 inline constexpr bool kRaw = std::is_arithmetic_v<T> || std::is_enum_v<T>;
+template <class T>
+inline constexpr bool kVector = false;
+template <class T>
+inline constexpr bool kVector<std::vector<T>> = true;
 
 class Writer {
  public:
+  // Numbers, enums, strings and vectors of them may be const. A struct is written by the same
+  // serialize_value the Reader fills it with, which takes it by non-const reference: a const
+  // struct does not compile here (copy it first) rather than being cast.
   template <class T>
-  void operator()(const T& value) {
-    if constexpr (kRaw<T>) {
-      const auto* p = reinterpret_cast<const std::byte*>(&value);
-      bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  void operator()(T&& value) {
+    using Value = std::remove_cvref_t<T>;
+    if constexpr (kRaw<Value>) {
+      put(&value, sizeof(Value));
+    } else if constexpr (std::is_same_v<Value, std::string>) {
+      (*this)(static_cast<std::uint64_t>(value.size()));
+      put(value.data(), value.size());
+    } else if constexpr (kVector<Value>) {
+      using Element = typename Value::value_type;
+      (*this)(static_cast<std::uint64_t>(value.size()));
+      if constexpr (std::is_same_v<Element, bool>) {
+        for (const bool v : value) (*this)(v);
+      } else if constexpr (kRaw<Element>) {
+        put(value.data(), sizeof(Element) * value.size());
+      } else {
+        for (auto& v : value) (*this)(v);
+      }
     } else {
-      serialize_value(*this, const_cast<T&>(value));
+      static_assert(!std::is_const_v<std::remove_reference_t<T>>,
+                    "serialize_value takes the struct by non-const reference: write a copy of a const one");
+      serialize_value(*this, value);
     }
-  }
-  template <class T>
-  void operator()(const std::vector<T>& values) {
-    (*this)(static_cast<std::uint64_t>(values.size()));
-    if constexpr (kRaw<T> && !std::is_same_v<T, bool>) {
-      const auto* p = reinterpret_cast<const std::byte*>(values.data());
-      bytes_.insert(bytes_.end(), p, p + sizeof(T) * values.size());
-    } else {
-      for (const auto& v : values) (*this)(v);
-    }
-  }
-  void operator()(const std::string& text) {
-    (*this)(static_cast<std::uint64_t>(text.size()));
-    const auto* p = reinterpret_cast<const std::byte*>(text.data());
-    bytes_.insert(bytes_.end(), p, p + text.size());
   }
   static constexpr bool reading = false;
 
@@ -57,6 +64,10 @@ class Writer {
   std::vector<std::byte> finish(Kind kind) const;
 
  private:
+  void put(const void* data, std::size_t size) {
+    const auto* p = static_cast<const std::byte*>(data);
+    bytes_.insert(bytes_.end(), p, p + size);
+  }
   std::vector<std::byte> bytes_;
 };
 

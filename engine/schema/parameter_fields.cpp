@@ -10,11 +10,13 @@ namespace {
 
 constexpr double kNone = kUnbounded;
 
-// A field's member, as a captureless lambda the table can hold.
-#define GRANULAR_MEMBER(path) [](RunParameters& p) -> ValueRef { return &p.path; }
+// A field's member, as the two captureless lambdas the table holds (to set it and to read it).
+#define GRANULAR_MEMBER(path)                          \
+  [](RunParameters& p) -> ValueRef { return &p.path; }, \
+  [](const RunParameters& p) -> ConstValueRef { return &p.path; }
 
 // name, section, unit, help, minimum, maximum, minimum inclusive, maximum inclusive, why,
-// preparation, identity, member.
+// preparation, identity, member and const_member.
 constexpr std::array kFields = {
     // S ~ d / overlap under P: below 1 grains overlap by more than a diameter, no contact law
     // holds. The steps per unit strain grow as sqrt(S) / I (dt ~ t_c ~ 1/sqrt(S)): at S = 1e7
@@ -120,9 +122,7 @@ bool is_real(const ParameterField& field) {
 }
 
 double value_of(const ParameterField& field, const RunParameters& parameters) {
-  // The accessor hands out a mutable reference; reading through it leaves `parameters` as it is.
-  return std::visit([](auto* member) { return static_cast<double>(*member); },
-                    field.member(const_cast<RunParameters&>(parameters)));
+  return std::visit([](auto* member) { return static_cast<double>(*member); }, field.const_member(parameters));
 }
 
 std::string range_rule(const ParameterField& field) {

@@ -20,8 +20,10 @@ namespace granular::engine::schema {
 enum class Section { point, system, convergence, measure };
 std::string_view section_name(Section section);
 
-// A reference to the field's member, typed: real numbers, counts, the seed, on/off flags.
+// A reference to the field's member, typed: real numbers, counts, the seed, on/off flags; and
+// the same for reading a const RunParameters.
 using ValueRef = std::variant<double*, int*, std::uint64_t*, bool*>;
+using ConstValueRef = std::variant<const double*, const int*, const std::uint64_t*, const bool*>;
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
@@ -36,7 +38,8 @@ struct ParameterField {
   std::string_view why;  // appended to the range rule, e.g. "(dense flow)"
   bool preparation;      // the prepared packing depends on it (packing key and check)
   bool identity;         // part of the run identity (all but max_strain: see engine/identity.hpp)
-  ValueRef (*member)(RunParameters&);
+  ValueRef (*member)(RunParameters&);                   // the member, to set it
+  ConstValueRef (*const_member)(const RunParameters&);  // the same member, to read it
 };
 
 // Every parameter, in the order of the identity text and the checkpoint.

@@ -47,6 +47,17 @@ TEST(ParameterFields, NamesAndMembersAreUniqueAndTheDefaultsAreValid) {
   EXPECT_NO_THROW(validate(RunParameters{}));
 }
 
+// The const accessor reads the very member the mutable one sets, of the same type.
+TEST(ParameterFields, TheConstMemberIsTheMember) {
+  RunParameters p;
+  const RunParameters& read_only = p;
+  for (const auto& field : schema::parameter_fields()) {
+    const schema::ConstValueRef set =
+        std::visit([](auto* member) -> schema::ConstValueRef { return member; }, field.member(p));
+    EXPECT_EQ(set, field.const_member(read_only)) << field.name;
+  }
+}
+
 TEST(ParameterFields, RangeRulesSpeakTheBounds) {
   EXPECT_EQ(schema::range_rule(*schema::find_parameter("S")),
             "must be in [1, 1e+07] (softer grains overlap by a diameter; stiffer ones cost too many steps)");
