@@ -18,6 +18,7 @@ add_library(granular_engine STATIC
   neighbour/verlet_list.cpp
   results.cpp
   schema/parameter_fields.cpp
+  schema/run_statuses.cpp
   schema/statistic_fields.cpp
   simulation.cpp
   statistics/block_average.cpp

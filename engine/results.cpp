@@ -1,16 +1,12 @@
 #include "engine/results.hpp"
 
+#include "engine/schema/run_statuses.hpp"
+
 namespace granular::engine {
 
 const char* to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::running: return "running";
-    case RunStatus::converged: return "converged";
-    case RunStatus::unconverged: return "unconverged";
-    case RunStatus::unstable: return "unstable";
-    case RunStatus::overlap_bound: return "overlap_bound";
-  }
-  return "unknown";
+  const schema::RunStatusRow* row = schema::find_run_status(status);
+  return row ? row->name : "unknown";
 }
 
 const char* to_string(Phase phase) {

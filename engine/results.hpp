@@ -12,7 +12,8 @@ namespace granular::engine {
 // unstable: the integration broke down (NaN/inf, a grain through a wall, the wall running away).
 // overlap_bound: a contact went past the linear law's validity bound (SystemParameters::
 // overlap_limit): the physics left the model's range, the statistics measured before are kept.
-// (Appended last: a checkpoint stores the status as its number.)
+// (Appended last: a checkpoint stores the status as its number.) Names, meanings and the store's
+// states of the same names: engine/schema/run_statuses.hpp.
 enum class RunStatus { running, converged, unconverged, unstable, overlap_bound };
 const char* to_string(RunStatus status);
 

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/run_statuses.hpp"
 #include "engine/schema/statistic_fields.hpp"
 #include "engine/version.hpp"
 
@@ -60,24 +61,11 @@ std::vector<std::string> parameter_names() {
   return names;
 }
 
+// run_statistics.status: the engine's outcome, by the status table's names.
 engine::RunStatus result_status_from(std::string_view text) {
-  if (text == "converged") return engine::RunStatus::converged;
-  if (text == "unconverged") return engine::RunStatus::unconverged;
-  if (text == "unstable") return engine::RunStatus::unstable;
-  if (text == "overlap_bound") return engine::RunStatus::overlap_bound;
-  if (text == "running") return engine::RunStatus::running;
-  throw StoreError("unknown result status '" + std::string(text) + "' in run_statistics");
-}
-
-const char* result_status_name(engine::RunStatus status) {
-  switch (status) {
-    case engine::RunStatus::running: return "running";
-    case engine::RunStatus::converged: return "converged";
-    case engine::RunStatus::unconverged: return "unconverged";
-    case engine::RunStatus::unstable: return "unstable";
-    case engine::RunStatus::overlap_bound: return "overlap_bound";
-  }
-  return "running";
+  const auto* row = engine::schema::find_run_status(text);
+  if (!row || !row->engine) throw StoreError("unknown result status '" + std::string(text) + "' in run_statistics");
+  return *row->engine;
 }
 
 }  // namespace
@@ -196,7 +184,7 @@ void write_statistics(sqlite::Database& database, const std::string& run_id,
   sqlite::Statement insert(database, sql);
   int c = 1;
   insert.bind(c++, run_id);
-  insert.bind(c++, result_status_name(results.status));
+  insert.bind(c++, engine::to_string(results.status));
   insert.bind(c++, results.message);
   insert.bind(c++, static_cast<std::int64_t>(results.steps));
   insert.bind(c++, static_cast<std::int64_t>(results.preparation_steps));

@@ -36,6 +36,7 @@
 
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
+#include "engine/schema/run_statuses.hpp"
 #include "store/errors.hpp"
 
 namespace granular::store {
@@ -43,10 +44,10 @@ namespace granular::store {
 // ---------------------------------------------------------------------------------------------
 // Values.
 
-// The life of a run in the store. Terminal: converged, unconverged, unstable, overlap_bound
-// (engine::RunStatus::overlap_bound: a physical validity bound, statistics kept, not retried),
-// failed, cancelled.
-enum class RunState { pending, running, converged, unconverged, unstable, overlap_bound, failed, cancelled };
+// The life of a run in the store: its names, meanings and kinds are the rows of the run status
+// table (engine/schema/run_statuses.hpp). Terminal: converged, unconverged, unstable,
+// overlap_bound (a physical validity bound, statistics kept, not retried), failed, cancelled.
+using RunState = engine::schema::RunState;
 const char* to_string(RunState state);
 RunState run_state_from_string(std::string_view text);  // throws StoreError on an unknown name
 bool is_terminal(RunState state);

@@ -13,43 +13,21 @@
 
 namespace granular::store {
 
-const char* to_string(RunState state) {
-  switch (state) {
-    case RunState::pending: return "pending";
-    case RunState::running: return "running";
-    case RunState::converged: return "converged";
-    case RunState::unconverged: return "unconverged";
-    case RunState::unstable: return "unstable";
-    case RunState::overlap_bound: return "overlap_bound";
-    case RunState::failed: return "failed";
-    case RunState::cancelled: return "cancelled";
-  }
-  return "unknown";
-}
+const char* to_string(RunState state) { return engine::schema::run_status(state).name; }
 
 RunState run_state_from_string(std::string_view text) {
-  for (RunState state : {RunState::pending, RunState::running, RunState::converged,
-                         RunState::unconverged, RunState::unstable, RunState::overlap_bound,
-                         RunState::failed, RunState::cancelled})
-    if (text == to_string(state)) return state;
-  throw StoreError("unknown run state '" + std::string(text) +
-                   "' (pending, running, converged, unconverged, unstable, overlap_bound, failed, "
-                   "cancelled)");
+  if (const auto* row = engine::schema::find_run_status(text)) return row->state;
+  std::string names;
+  for (const auto& row : engine::schema::run_statuses()) names.append(names.empty() ? "" : ", ").append(row.name);
+  throw StoreError("unknown run state '" + std::string(text) + "' (" + names + ")");
 }
 
-bool is_terminal(RunState state) {
-  return state != RunState::pending && state != RunState::running;
-}
+bool is_terminal(RunState state) { return engine::schema::run_status(state).terminal; }
 
 RunState state_of(engine::RunStatus status) {
-  switch (status) {
-    case engine::RunStatus::converged: return RunState::converged;
-    case engine::RunStatus::unconverged: return RunState::unconverged;
-    case engine::RunStatus::unstable: return RunState::unstable;
-    case engine::RunStatus::overlap_bound: return RunState::overlap_bound;
-    case engine::RunStatus::running: break;
-  }
-  throw std::invalid_argument("the results say the run is still running");
+  const auto* row = engine::schema::find_run_status(status);
+  if (!row || !row->terminal) throw std::invalid_argument("the results say the run is still running");
+  return row->state;
 }
 
 const char* to_string(CampaignStatus status) {

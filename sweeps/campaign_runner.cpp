@@ -1,20 +1,15 @@
 #include "sweeps/campaign_runner.hpp"
 
+#include "engine/schema/run_statuses.hpp"
 #include "sweeps/run_lifecycle.hpp"
 
 namespace granular::sweeps {
 
 RunState plan_state(store::RunState state) {
-  switch (state) {
-    case store::RunState::pending:
-    case store::RunState::running: return RunState::pending;  // running: left by a dead process
-    case store::RunState::converged:
-    case store::RunState::unconverged:
-    case store::RunState::overlap_bound: return RunState::finished;  // physics: not retried
-    case store::RunState::unstable:
-    case store::RunState::failed: return RunState::failed;
-    case store::RunState::cancelled: return RunState::cancelled;
-  }
+  const auto& row = engine::schema::run_status(state);
+  if (!row.terminal) return RunState::pending;  // running: left by a dead process
+  if (row.measured) return RunState::finished;  // physics: not retried
+  if (row.failure) return RunState::failed;
   return RunState::cancelled;
 }
 

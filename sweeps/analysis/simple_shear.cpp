@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/schema/run_statuses.hpp"
+
 namespace granular::analysis {
 namespace {
 
@@ -81,11 +83,13 @@ const char* to_string(ExclusionRule rule) {
 }
 
 bool measuring_status(const std::string& status) {
-  return status == "converged" || status == "unconverged" || status == "overlap_bound";
+  const auto* row = engine::schema::find_run_status(status);
+  return row && row->measured;
 }
 
 bool unfinished_status(const std::string& status) {
-  return status == "pending" || status == "running" || status == "cancelled";
+  const auto* row = engine::schema::find_run_status(status);
+  return row && !row->finished;
 }
 
 std::optional<Exclusion> simple_shear_exclusion(const RunPoint& run) {

@@ -5,6 +5,7 @@
 
 #include "engine/identity.hpp"
 #include "engine/schema/parameter_fields.hpp"
+#include "engine/schema/run_statuses.hpp"
 #include "engine/schema/statistic_fields.hpp"
 #include "store/schema.hpp"
 #include "store/sqlite.hpp"
@@ -231,6 +232,45 @@ VALUES (?1, 'unstable', ?2, 2.8, 1000, 10, 0.16, 0.002)
   // The CHECK is still there for any other name.
   sqlite::Statement bogus(raw, "UPDATE runs SET status = 'exploded' WHERE run_id = ?1");
   EXPECT_THROW(bogus.bind_all(nan_id).run(), StoreError);
+}
+
+// The names in the runs table's `status IN (...)` CHECK, in their order. The migrations write
+// that list literally (a file's CHECK changes only by a migration), so it is held to the status
+// table here.
+std::vector<std::string> status_check(const std::string& path) {
+  sqlite::Database raw(path, sqlite::Database::Mode::read_only, std::chrono::milliseconds(100));
+  sqlite::Statement select(raw, "SELECT sql FROM sqlite_master WHERE type = 'table' AND name = 'runs'");
+  if (!select.step()) return {};
+  const std::string sql = select.text(0), open = "CHECK (status IN (";
+  const std::size_t start = sql.find(open);
+  if (start == std::string::npos) return {};
+  std::vector<std::string> names;
+  std::string name;
+  bool quoted = false;
+  for (std::size_t k = start + open.size(); k < sql.size() && (quoted || sql[k] != ')'); ++k) {
+    if (sql[k] == '\'') {
+      if (quoted) names.push_back(name);
+      name.clear();
+      quoted = !quoted;
+    } else if (quoted) {
+      name += sql[k];
+    }
+  }
+  return names;
+}
+
+TEST_F(Schema, TheRunsStatusCheckListsEveryStatusOfTheTable) {
+  std::vector<std::string> table;
+  for (const auto& row : engine::schema::run_statuses()) table.emplace_back(row.name);
+  { Store store = open(); }
+  EXPECT_EQ(status_check(path_), table) << "a new file";
+  path_ += ".from-1";
+  {
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(100));
+    schema::migrate(raw, 1);
+  }
+  { Store store = open(); }
+  EXPECT_EQ(status_check(path_), table) << "a file migrated from schema 1";
 }
 
 TEST_F(Schema, MigrationsAreNumberedInOrder) {

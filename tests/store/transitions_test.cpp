@@ -3,7 +3,10 @@
 // every run state moves on each campaign action exactly as the run table says.
 #include "store/transitions.hpp"
 
+#include <stdexcept>
+
 #include "engine/identity.hpp"
+#include "engine/schema/run_statuses.hpp"
 #include "store/sqlite.hpp"
 #include "store_fixture.hpp"
 
@@ -158,6 +161,31 @@ TEST_F(Transitions, EveryRunStateMovesOnlyAlongTheRunTable) {
         EXPECT_TRUE(run_edge(state, event_of(action), after));
       }
     }
+  }
+}
+
+// The store's names and kinds of its states are the status table's rows.
+TEST(RunStates, NamesAndKindsAreTheStatusTables) {
+  ASSERT_EQ(std::size(kAllRunStates), engine::schema::run_statuses().size());
+  for (RunState state : kAllRunStates) {
+    const auto& row = engine::schema::run_status(state);
+    EXPECT_STREQ(to_string(state), row.name);
+    EXPECT_EQ(run_state_from_string(row.name), state) << row.name;
+    EXPECT_EQ(is_terminal(state), row.terminal) << row.name;
+    EXPECT_EQ(run_edge(state, RunEvent::retry_failed, RunState::pending), row.failure) << row.name;
+    if (row.engine && row.terminal) {
+      EXPECT_EQ(state_of(*row.engine), state) << row.name;
+    } else if (row.engine) {
+      EXPECT_THROW(state_of(*row.engine), std::invalid_argument) << row.name;
+    }
+  }
+  try {
+    run_state_from_string("exploded");
+    FAIL() << "an unknown state was read";
+  } catch (const StoreError& e) {
+    EXPECT_STREQ(e.what(),
+                 "unknown run state 'exploded' (pending, running, converged, unconverged, unstable, overlap_bound, "
+                 "failed, cancelled)");
   }
 }
 
