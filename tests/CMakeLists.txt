@@ -30,12 +30,14 @@ granular_test_suite(engine granular_engine
   checkpoint_test.cpp
   contact_law_test.cpp
   cost_test.cpp
+  hash_test.cpp
   measure_contacts_test.cpp
   measure_local_shear_rate_test.cpp
   measure_profile_test.cpp
   measure_stress_test.cpp
   pair_loop_test.cpp
   preparation_test.cpp
+  run_statuses_test.cpp
   schema_parameter_fields_test.cpp
   simulation_test.cpp
   spatial_order_test.cpp
