@@ -50,8 +50,7 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
                         {"sample_seconds_per_grain", c.sample_seconds_per_grain},
                         {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
                         {"variance", variance},
-                        {"steady_transient_strain", c.steady_transient_strain},
-                        {"unsteady_inertial_number", c.unsteady_inertial_number},
+                        {"steady_start_after_transient", c.steady_start_after_transient},
                         {"preparation_time_per_height", c.preparation_time_per_height}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();

@@ -16,17 +16,11 @@
 namespace granular::sweeps {
 namespace {
 
-// The strain before measuring starts (see cost.hpp); `measures` is false when the flow is not
-// expected to become steady at all.
-double expected_transient(const engine::RunParameters& run, const CostCalibration& calibration, bool& measures) {
+// The strain before the steady part begins (see cost.hpp).
+double expected_transient(const engine::RunParameters& run, const CostCalibration& calibration) {
   const auto& c = run.convergence;
-  measures = true;
   if (c.max_transient_strain <= 0) return c.transient_strain;
-  if (run.point.inertial_number > calibration.unsteady_inertial_number) {
-    measures = false;
-    return std::min(c.max_strain, c.max_transient_strain);
-  }
-  return std::min(c.max_transient_strain, std::max(c.transient_strain, calibration.steady_transient_strain));
+  return std::min(c.max_transient_strain, c.transient_strain + calibration.steady_start_after_transient);
 }
 
 // The measured strain at which the slowest statistic of the stopping rule meets its tolerance.
@@ -52,12 +46,7 @@ double strain_to_converge(const engine::RunParameters& run, const CostCalibratio
 
 void expected_strain(const engine::RunParameters& run, const CostCalibration& calibration, RunEstimate& e) {
   const auto& c = run.convergence;
-  bool measures = true;
-  e.transient_strain = expected_transient(run, calibration, measures);
-  if (!measures) {
-    e.strain = e.transient_strain;
-    return;
-  }
+  e.transient_strain = expected_transient(run, calibration);
   if (c.rel_tol <= 0) {
     e.strain = c.max_strain;
     return;

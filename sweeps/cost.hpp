@@ -9,11 +9,10 @@
 //                 with the measured strain γ, v_s(I) = v_s(0.01) (I/0.01)^q_s per kernel
 //                 (measured: about independent of N at fixed I), so the run stops when the
 //                 slowest statistic reaches its tolerance; rel_tol = 0 runs to γ_max
-//   γ_transient = transient_strain when the steady-state test is off (max_transient_strain 0);
-//                 with it, min(max_transient_strain, max(transient_strain, γ_steady)), γ_steady
-//                 the measured median strain at which the flow became steady; above
-//                 I_unsteady no measured run became steady: the run lasts
-//                 min(γ_max, max_transient_strain) and measures nothing
+//   γ_transient = transient_strain when the truncation is off (max_transient_strain 0); with it,
+//                 min(max_transient_strain, transient_strain + γ_settle), γ_settle the measured
+//                 median strain from transient_strain to the start of the steady part (engine
+//                 11: the brake's release and the truncation; every run measures)
 //   preparation = t_prep · H / (v_fall(S) dt) steps, once per prepared packing (shared by the
 //                 runs that differ only in I)
 //   core-seconds = N (shear steps + preparation steps) / rate(kernel)
@@ -58,12 +57,11 @@ struct CostCalibration {
       {7.34e-4, 1.17e-3, 0.72},   // Ep
       {3.62e-3, 1.69e-2, -0.43},  // dEk
   }};
-  // The median strain at which the steady-state test passed (engine 5's transient wall brake:
-  // 33 of 35 stable runs, 1.6-18.8), and the I above which no run is expected to become steady:
-  // above every I measured, since with the brake I = 0.2 became steady in 7 of 8 runs (engine 4:
-  // none of 8, and the threshold was 0.15).
-  double steady_transient_strain = 9.3;
-  double unsteady_inertial_number = 0.25;
+  // The median strain from transient_strain to the start of the steady part: engine 11 on 44 runs
+  // (docs/results/steady_detection.md: the paper's cell with a 10-strain budget, 28 runs, and the
+  // demo, 16), quartiles 0.2 and 3.5, longest at I 0.2 (1.4-5.7). Engines ≤ 10 measured from a
+  // median 9.3 strain (engine 5) and some runs never, above I 0.25.
+  double steady_start_after_transient = 1.8;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
 };

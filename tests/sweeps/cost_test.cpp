@@ -72,29 +72,24 @@ TEST(CostModel, TheSlowestStatisticDecides) {
   EXPECT_STREQ(estimate_run(p, c).slowest, "Ep");
 }
 
-TEST(CostModel, TheAutomaticTransientLastsTheMeasuredSteadyStrain) {
+TEST(CostModel, TheSteadyPartStartsTheMeasuredStrainAfterTheTransient) {
   CostCalibration c = mu_and_inertial_only(0, 0, 0, 0);
-  c.steady_transient_strain = 8;
-  c.unsteady_inertial_number = 0.15;
+  c.steady_start_after_transient = 1.5;
   engine::RunParameters p = run_at(1000, 0.01, 0.4);
-  p.convergence.max_transient_strain = 0;  // the test off: measuring starts at transient_strain
+  p.convergence.max_transient_strain = 0;  // the truncation off: measuring starts at transient_strain
   EXPECT_DOUBLE_EQ(estimate_run(p, c).transient_strain, 1);
   EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 1 + 2);
-  p.convergence.max_transient_strain = 25;  // on: the measured median, then min_strain
-  EXPECT_DOUBLE_EQ(estimate_run(p, c).transient_strain, 8);
-  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 8 + 2);
-  p.convergence.transient_strain = 10;  // never shorter than transient_strain
-  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 10 + 2);
+  p.convergence.max_transient_strain = 25;  // on: the measured median after transient_strain, then min_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).transient_strain, 2.5);
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 2.5 + 2);
+  p.convergence.transient_strain = 10;
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 11.5 + 2);
   p.convergence.transient_strain = 1;
-  p.convergence.max_transient_strain = 5;  // nor longer than max_transient_strain
-  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 5 + 2);
+  p.convergence.max_transient_strain = 2;  // never later than max_transient_strain
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 2 + 2);
   p.convergence.max_transient_strain = 25;
-  p.point.inertial_number = 0.2;  // no run became steady there: to max_strain, nothing measured
-  const RunEstimate unsteady = estimate_run(p, c);
-  EXPECT_DOUBLE_EQ(unsteady.strain, 20);
-  EXPECT_DOUBLE_EQ(unsteady.transient_strain, 20);
-  p.convergence.max_strain = 40;  // ... or to max_transient_strain, where the engine gives up
-  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 25);
+  p.point.inertial_number = 0.2;  // every run measures (engine 11), at any I
+  EXPECT_DOUBLE_EQ(estimate_run(p, c).strain, 2.5 + 2);
 }
 
 TEST(CostModel, ShearStepsAreTheEnginesAndCoreSecondsFollowTheRate) {
