@@ -13,6 +13,7 @@ add_library(granular_server STATIC
   http/api_json.cpp
   http/campaign_costs.cpp
   cost_json.cpp
+  json_fields.cpp
   listen_socket.cpp
   local_workers.cpp
   progress_log.cpp

@@ -87,6 +87,7 @@ granular_test_suite(server granular_server
   api_transitions_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp
+  json_fields_test.cpp
   local_workers_test.cpp
   results_json_test.cpp
   slurm_client_test.cpp

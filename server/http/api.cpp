@@ -16,6 +16,7 @@
 #include "engine/simulation.hpp"
 #include "server/cost_json.hpp"
 #include "server/http/api_json.hpp"
+#include "server/json_fields.hpp"
 #include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
 #include "server/web_root.hpp"
@@ -23,7 +24,6 @@
 #include "sweeps/cost.hpp"
 #include "sweeps/json_input.hpp"
 #include "sweeps/progress_report.hpp"
-#include "sweeps/spelling.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
@@ -127,26 +127,6 @@ std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
   return hash % 1000000007;
 }
 
-// "\"x\" is not known (did you mean ...)": a value (a key, a query value) the route does not
-// know, with the closest known one (sweeps/spelling.hpp) or else the list of them.
-template <class Names>
-std::string unknown_value(const std::string& given, const Names& known) {
-  const std::vector<std::string> names(known.begin(), known.end());
-  const std::string hint = sweeps::closest_name(given, names);
-  if (!hint.empty()) return "\"" + given + "\" is not known (did you mean \"" + hint + "\"?)";
-  std::string list;
-  for (const std::string& name : names) list.append(list.empty() ? "" : ", ").append(name);
-  return "\"" + given + "\" is not known (known: " + list + ")";
-}
-
-// Refuses a body object's keys that are not in `known`: a typo must not be ignored (a misspelt
-// max_strain would extend by the default).
-void require_keys(const json& body, const std::vector<std::string>& known) {
-  for (const auto& [key, value] : body.items())
-    if (std::find(known.begin(), known.end(), key) == known.end())
-      throw HttpError{400, "/" + key + ": " + unknown_value(key, known), "/" + key};
-}
-
 // Every key a run of /runs can have: a pending run's and a finished run's (run_json).
 const std::set<std::string>& known_run_keys() {
   static const std::set<std::string> keys = [] {
@@ -178,7 +158,10 @@ std::string run_fields_of(const std::string& text) {
           "fields: \"" + key +
               "\" must be a run key (letters, digits, _), as in fields=run_id,status,mu",
           "fields"};
-    if (!known_run_keys().count(key)) throw HttpError{400, "fields: " + unknown_value(key, known_run_keys()), "fields"};
+    if (!known_run_keys().count(key)) {
+      const std::vector<std::string> known(known_run_keys().begin(), known_run_keys().end());
+      throw HttpError{400, "fields: " + unknown_value(key, known), "fields"};
+    }
     keys.insert(key);
     start = end + 1;
   }
@@ -288,6 +271,8 @@ void send_exception(httplib::Response& response, const std::exception_ptr& throw
     std::rethrow_exception(thrown);
   } catch (const HttpError& e) {
     send_error(response, e.status, e.message, e.path);
+  } catch (const FieldError& e) {
+    send_error(response, 400, e.what(), e.path());
   } catch (const sweeps::SweepError& e) {
     send_error(response, 400, e.what(), e.path());
   } catch (const store::NotFoundError& e) {
