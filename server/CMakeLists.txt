@@ -9,9 +9,16 @@ add_library(granular_server STATIC
   commands/simulate.cpp
   commands/slurm.cpp
   commands/worker.cpp
+  http/analysis_routes.cpp
   http/api.cpp
   http/api_json.cpp
   http/campaign_costs.cpp
+  http/campaign_routes.cpp
+  http/dashboard_routes.cpp
+  http/route_helpers.cpp
+  http/run_routes.cpp
+  http/slurm_routes.cpp
+  http/work_routes.cpp
   cost_json.cpp
   json_fields.cpp
   listen_socket.cpp

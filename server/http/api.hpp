@@ -1,21 +1,15 @@
 #pragma once
-// The HTTP API of docs/design.md §3 as one route table (cpp-httplib, regex routes). Reads use a
-// read-only SQLite connection per server thread (WAL: they never block the campaign); writes go
-// through the service's one writer connection.
+// The HTTP API of docs/design.md §3: one route table (cpp-httplib, regex routes) over the route
+// modules of this folder, one per concern: campaigns, runs, analysis, the worker protocol, Slurm
+// jobs and the dashboard's files. Reads use a read-only SQLite connection per server thread (WAL:
+// they never block the campaign); writes go through the service's one writer connection.
 #include <chrono>
 #include <cstddef>
 #include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <utility>
-#include <vector>
 
-#include "server/http/campaign_costs.hpp"
 #include "store/store.hpp"
-#include "sweeps/analysis/analysis_cache.hpp"
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
 
 namespace httplib {
 class Server;
@@ -32,45 +26,53 @@ struct ApiOptions {
   double default_extend_factor = 2;               // POST /extend without max_strain: ×2
 };
 
+// What every route module works with: the options, the service's one writer connection, a
+// read-only connection per server thread, and the hook that wakes local workers.
+class ApiContext {
+ public:
+  ApiContext(ApiOptions options, store::SharedStore& writer, std::function<void()> work_added)
+      : options_(std::move(options)), writer_(writer), work_added_(std::move(work_added)) {}
+
+  const ApiOptions& options() const { return options_; }
+  store::SharedStore& writer() const { return writer_; }
+  // This server thread's read-only connection to the database.
+  store::Store& reader() const;
+  // Called after a campaign was created, extended, resumed or retried, and after a remote
+  // worker handed a run back or finished it (wakes local workers).
+  void work_added() const {
+    if (work_added_) work_added_();
+  }
+
+ private:
+  ApiOptions options_;
+  store::SharedStore& writer_;
+  std::function<void()> work_added_;
+};
+
+// What the route modules keep between requests (server/http/routes.hpp), for the Api's life.
+struct CampaignCaches;
+struct RunCaches;
+struct AnalysisCaches;
+
 class Api {
  public:
   // `work_added` is called after a campaign was created, extended or retried (wakes local
   // workers).
   Api(ApiOptions options, store::SharedStore& writer, std::function<void()> work_added);
+  ~Api();
+  // The route modules hold on to this Api's context: it stays where it was built.
+  Api(const Api&) = delete;
+  Api& operator=(const Api&) = delete;
+
   void mount(httplib::Server& server);
 
-  const ApiOptions& options() const { return options_; }
+  const ApiOptions& options() const { return context_.options(); }
 
  private:
-  // What the analysis routes answer, serialised once per campaign results_revision.
-  struct AnalysisBodies {
-    std::string fits, crossovers, gamma_pdfs;
-  };
-  using CachedBodies = analysis::VersionedCache<AnalysisBodies>::Entry;
-
-  store::Store& reader();
-  CachedBodies analysis_of(const store::CampaignRevisions& campaign);
-  // `fields`: the canonical ?fields= list, empty for every key.
-  analysis::VersionedCache<std::string>::Entry runs_body_of(
-      const store::CampaignRevisions& campaign, const std::string& fields);
-
-  ApiOptions options_;
-  store::SharedStore& writer_;
-  std::function<void()> work_added_;
-
-  // Per campaign, keyed by its change counters; no lock is shared between campaigns.
-  analysis::VersionedCache<AnalysisBodies> analysis_cache_;  // by results_revision
-  // Each run's Γ̇ p.d.f. fit, by its histogram (edges, densities): the bulk of a campaign's
-  // analysis (~10 ms a run), redone at a new results_revision only for the runs that changed.
-  analysis::PerRunMemo<std::pair<std::vector<double>, std::vector<double>>, analysis::GammaPdfFit>
-      gamma_pdf_fits_;
-  analysis::VersionedCache<store::Campaign>
-      campaigns_cache_;  // the campaign answer's row, by revision
-  // The campaign answer's core-hours and ETA, off the request path (campaign_costs.hpp).
-  CampaignCosts campaign_costs_{options_.db_path};
-  // by revision, one cache per ?fields= list ("" = every key)
-  std::mutex runs_caches_mutex_;  // only for finding a list's cache
-  std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> runs_caches_;
+  ApiContext context_;
+  std::unique_ptr<CampaignCaches> campaigns_;
+  std::unique_ptr<RunCaches> runs_;
+  std::unique_ptr<AnalysisCaches> analysis_;
 };
 
 }  // namespace granular::server
