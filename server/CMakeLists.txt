@@ -33,7 +33,8 @@ add_library(granular_server STATIC
   slurm_squeue.cpp
   subprocess.cpp
   web_root.cpp
-  work_client.cpp)
+  work_client.cpp
+  worker_protocol.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 target_link_libraries(granular_server PUBLIC granular_sweeps granular_store granular_engine

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "server/results_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "server/worker_protocol.hpp"
 #include "sweeps/json_input.hpp"
 
 namespace granular::server {
@@ -49,18 +49,20 @@ WorkClient::WorkClient(const std::string& server_url, const std::string& token, 
 
 Reply<std::optional<WorkLease>> WorkClient::lease() {
   Reply<std::optional<WorkLease>> reply;
-  auto result = http_.Post("/api/work/lease", json{{"worker", worker_name_}}.dump(), "application/json");
+  auto result =
+      http_.Post("/api/work/lease", json(LeaseRequest{worker_name_}).dump(), "application/json");
   if (!classify(result, reply)) return reply;
   if (result->status == 204) return reply;
   try {
-    json answer = sweeps::parse_json(result->body);  // bounded: a server answer is input too
+    // Within sweeps/json_input.hpp's limits: a server answer is input too.
+    const LeaseGrant grant = sweeps::parse_json(result->body).get<LeaseGrant>();
     WorkLease lease;
-    lease.run_id = answer.at("run_id").get<std::string>();
-    lease.lease_id = answer.at("lease_id").get<std::int64_t>();
-    lease.attempts = answer.at("attempts").get<int>();
-    lease.lease_length = std::chrono::seconds(answer.at("lease_seconds").get<std::int64_t>());
-    lease.has_checkpoint = answer.at("has_checkpoint").get<bool>();
-    lease.parameters = run_parameters_from_json(answer.at("parameters"));
+    lease.run_id = grant.run_id;
+    lease.lease_id = grant.lease_id;
+    lease.attempts = grant.attempts;
+    lease.lease_length = std::chrono::seconds(grant.lease_seconds);
+    lease.has_checkpoint = grant.has_checkpoint;
+    lease.parameters = run_parameters_from_json(grant.parameters);
     reply.value = std::move(lease);
   } catch (const std::exception& e) {
     // A server of another version: its leases cannot be understood, retrying will not help.
@@ -97,9 +99,8 @@ Reply<Renewal> WorkClient::post_for_renewal(const WorkLease& lease, const std::s
   auto result = http_.Post(path, body, content_type);
   if (!classify(result, reply)) return reply;
   try {
-    json answer = sweeps::parse_json(result->body);  // bounded: a server answer is input too
-    reply.value.outcome = answer.at("outcome").get<std::string>();
-    reply.value.wanted = answer.at("continue").get<bool>();
+    // Within sweeps/json_input.hpp's limits: a server answer is input too.
+    reply.value = sweeps::parse_json(result->body).get<Renewal>();
   } catch (const std::exception& e) {
     reply.reach = Reach::refused;
     reply.error = std::string("cannot read the answer to ") + route + ": " + e.what();
@@ -115,14 +116,13 @@ Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std
 }
 
 Reply<Renewal> WorkClient::heartbeat(const WorkLease& lease, double strain, double mu, double mu_err) {
-  // NaN (no estimate yet) travels as null.
-  const json progress = {{"strain", number(strain)}, {"mu", number(mu)}, {"mu_err", number(mu_err)}};
+  const json progress = Heartbeat{strain, mu, mu_err};  // NaN (no estimate yet) as null
   return post_for_renewal(lease, "heartbeat", "", progress.dump(), "application/json");
 }
 
 Reply<Renewal> WorkClient::provenance(const WorkLease& lease, const store::Provenance& provenance) {
-  const json record = {{"code_version", provenance.code_version}, {"compiler_flags", provenance.compiler_flags},
-                       {"host", provenance.host}, {"seed", provenance.seed}, {"note", provenance.note}};
+  const json record = ProvenanceReport{provenance.note, provenance.host, provenance.code_version,
+                                        provenance.compiler_flags, provenance.seed};
   return post_for_renewal(lease, "provenance", "", record.dump(), "application/json");
 }
 
@@ -135,7 +135,7 @@ Reply<Renewal> WorkClient::release(const WorkLease& lease) {
 }
 
 Reply<Renewal> WorkClient::fail(const WorkLease& lease, const std::string& message) {
-  return post_for_renewal(lease, "fail", "", json{{"message", message}}.dump(), "application/json");
+  return post_for_renewal(lease, "fail", "", json(FailureReport{message}).dump(), "application/json");
 }
 
 }  // namespace granular::server

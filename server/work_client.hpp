@@ -2,7 +2,8 @@
 // The worker's side of the worker protocol (/api/work/..., docs/design.md §3) over HTTP: one call
 // per route, each answering what the server said or that it could not be reached. Retrying is
 // the caller's business (server/backoff.hpp); every write carries the lease, so the server
-// refuses a late or repeated one and a retry is always safe. JSON stays in this file's .cpp.
+// refuses a late or repeated one and a retry is always safe. The messages are
+// server/worker_protocol.hpp's, as the server's routes read and write them.
 #include <httplib.h>
 
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "server/worker_protocol.hpp"
 #include "store/store.hpp"
 
 namespace granular::server {
@@ -48,13 +50,6 @@ struct Reply {
   std::string error;  // what went wrong when not answered
 };
 
-// A lease renewal's answer: `wanted` false means stop this run (cancelled, or the lease was
-// lost to another worker).
-struct Renewal {
-  std::string outcome;
-  bool wanted = true;
-};
-
 class WorkClient {
  public:
   // `server_url`: http://HOST:PORT. One client per thread (httplib::Client is not shared).
@@ -64,6 +59,9 @@ class WorkClient {
   Reply<std::optional<WorkLease>> lease();
   // The run's latest checkpoint with its strain; none if the server has none (404).
   Reply<std::optional<store::Checkpoint>> checkpoint_of(const std::string& run_id);
+
+  // Each write below carries the lease; its answer's `wanted` false means stop this run
+  // (cancelled, or the lease was lost to another worker).
   // Records where and with which build this worker executes the run (renews the lease).
   Reply<Renewal> provenance(const WorkLease& lease, const store::Provenance& provenance);
   Reply<Renewal> checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state);

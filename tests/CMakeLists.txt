@@ -94,7 +94,8 @@ granular_test_suite(server granular_server
   slurm_command_test.cpp
   slurm_script_test.cpp
   slurm_squeue_test.cpp
-  subprocess_test.cpp)
+  subprocess_test.cpp
+  worker_protocol_test.cpp)
 
 granular_test_suite(e2e granular_server
   campaign_page_browser_test.cpp

@@ -60,18 +60,15 @@ struct AnalysisCaches {
 void mount_analysis_routes(httplib::Server& server, const ApiContext& api, AnalysisCaches& caches);
 
 // --- work_routes.cpp -----------------------------------------------------------------------------
-// The worker protocol (issue 6), every write answered {"outcome", "continue"}:
-//   POST /api/work/lease  {"worker"}          -> {"run_id", "lease_id", "attempts",
-//                                                 "lease_seconds", "has_checkpoint",
-//                                                 "parameters"}, or 204 when nothing is ready
+// The worker protocol (issue 6; its messages are server/worker_protocol.hpp's):
+//   POST /api/work/lease                          -> a LeaseGrant, or 204 when nothing is ready
 //   GET  /api/work/{run}/checkpoint               -> the run's latest checkpoint (X-Strain), or 404
-//   POST /api/work/{run}/checkpoint?lease=L&strain=X  body: a checkpoint
-//   POST /api/work/{run}/heartbeat?lease=L        body: {"strain", "mu", "mu_err"} (optional)
-//   POST /api/work/{run}/provenance?lease=L       body: {"note", "host", "code_version",
-//                                                        "compiler_flags", "seed"}
-//   POST /api/work/{run}/result?lease=L           body: the finished checkpoint
-//   POST /api/work/{run}/release?lease=L
-//   POST /api/work/{run}/fail?lease=L             body: {"message"} (optional)
+//   POST /api/work/{run}/checkpoint?lease=L&strain=X  body: a checkpoint          -> Renewal
+//   POST /api/work/{run}/heartbeat?lease=L        body: a Heartbeat (optional)     -> Renewal
+//   POST /api/work/{run}/provenance?lease=L       body: a ProvenanceReport         -> Renewal
+//   POST /api/work/{run}/result?lease=L           body: the finished checkpoint    -> Renewal
+//   POST /api/work/{run}/release?lease=L                                           -> Renewal
+//   POST /api/work/{run}/fail?lease=L             body: a FailureReport (optional) -> Renewal
 // Checkpoints and results travel as the engine's binary blobs: the result is the finished
 // simulation's checkpoint, from which the server reads the statistics itself, so they are
 // bit-identical to a local run's. Every write carries the lease, so the store refuses a late or

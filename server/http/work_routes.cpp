@@ -1,6 +1,5 @@
 #include <cmath>
 #include <exception>
-#include <functional>
 #include <limits>
 #include <span>
 #include <utility>
@@ -8,8 +7,8 @@
 #include "engine/simulation.hpp"
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
-#include "server/json_fields.hpp"
 #include "server/run_parameters_json.hpp"
+#include "server/worker_protocol.hpp"
 #include "sweeps/sweep_spec.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
@@ -40,14 +39,6 @@ std::chrono::milliseconds lease_length(const ApiContext& api) {
   return std::chrono::duration_cast<std::chrono::milliseconds>(api.options().lease);
 }
 
-// A run stops on the first step at or past its max_strain, so a worker's last strain may pass
-// it by that step: 1 % is allowed beyond it, no more.
-constexpr double kStrainOvershoot = 1.01;
-
-bool strain_within_run(double strain, double max_strain) {
-  return strain >= 0 && strain <= kStrainOvershoot * max_strain;
-}
-
 // The max_strain of the run (infinite for a run the store does not know: the lease check that
 // follows refuses it).
 double max_strain_of(const store::Store& reader, const std::string& run_id) {
@@ -55,47 +46,12 @@ double max_strain_of(const store::Store& reader, const std::string& run_id) {
   return run ? run->parameters.convergence.max_strain : std::numeric_limits<double>::infinity();
 }
 
-// A heartbeat's body {"strain", "mu", "mu_err"}, each a number or null (no estimate yet): strain
-// in [0, the run's max_strain], mu finite, mu_err >= 0. Anything else is refused (400), not
-// stored: the dashboard would show it as the run's progress.
-struct HeartbeatBody {
-  double strain = std::numeric_limits<double>::quiet_NaN();
-  double mu = std::numeric_limits<double>::quiet_NaN();
-  double mu_err = std::numeric_limits<double>::quiet_NaN();
-};
-
-HeartbeatBody heartbeat_of(const json& body, const std::function<double()>& max_strain) {
-  if (!body.is_object())
-    throw HttpError{400, "the body must be an object like {\"strain\": 0.5, \"mu\": 0.3}", ""};
-  require_keys(body, {"strain", "mu", "mu_err"});
-  HeartbeatBody out;
-  const auto read = [&](const char* key, double& into) {
-    if (!body.contains(key) || body[key].is_null()) return false;
-    const json& value = body[key];
-    if (!value.is_number() || !std::isfinite(value.get<double>()))
-      throw HttpError{
-          400, std::string("/") + key + ": " + value.dump() + " must be a finite number or null",
-          std::string("/") + key};
-    into = value.get<double>();
-    return true;
-  };
-  if (read("strain", out.strain) && !strain_within_run(out.strain, max_strain()))
-    throw HttpError{400,
-                    "/strain: " + body["strain"].dump() + " must be in [0, the run's max_strain " +
-                        json(max_strain()).dump() + "]",
-                    "/strain"};
-  read("mu", out.mu);
-  if (read("mu_err", out.mu_err) && out.mu_err < 0)
-    throw HttpError{400, "/mu_err: " + body["mu_err"].dump() + " must be >= 0", "/mu_err"};
-  return out;
-}
-
 // The answer to a write: go on unless the run is no longer wanted, the lease was lost or the
 // run has finished.
 void send_renewal(Response& response, store::WriteOutcome outcome, bool wanted) {
-  send_json(response, {{"outcome", store::to_string(outcome)},
-                       {"continue", wanted && outcome != store::WriteOutcome::stale_lease &&
-                                        outcome != store::WriteOutcome::run_finished}});
+  send_json(response, Renewal{store::to_string(outcome),
+                              wanted && outcome != store::WriteOutcome::stale_lease &&
+                                  outcome != store::WriteOutcome::run_finished});
 }
 
 // Renews the lease and, if that was stored, does `also` with the store (its outcome is the
@@ -111,11 +67,8 @@ void renew_and(const ApiContext& api, const store::LeaseRef& lease, Response& re
 }
 
 void grant_lease(const ApiContext& api, const Request& request, Response& response) {
-  json body = parse_body(request);
-  if (body.is_object()) require_keys(body, {"worker"});
-  std::string worker = body.is_object() && body.contains("worker") && body["worker"].is_string()
-                           ? body["worker"].get<std::string>()
-                           : request.remote_addr;
+  const LeaseRequest asked = parse_body(request).get<LeaseRequest>();
+  const std::string worker = asked.worker.value_or(request.remote_addr);
   sweeps::check_name("/worker", worker);  // shown in the run lists as a campaign name is
   store::ClaimRequest claim;
   claim.worker = "remote:" + worker;
@@ -126,12 +79,9 @@ void grant_lease(const ApiContext& api, const Request& request, Response& respon
     response.status = 204;
     return;
   }
-  send_json(response, {{"run_id", claimed->lease.run_id},
-                       {"lease_id", claimed->lease.lease_id},
-                       {"attempts", claimed->attempts},
-                       {"lease_seconds", api.options().lease.count()},
-                       {"has_checkpoint", claimed->checkpoint.has_value()},
-                       {"parameters", run_parameters_to_json(claimed->parameters)}});
+  send_json(response, LeaseGrant{claimed->lease.run_id, claimed->lease.lease_id, claimed->attempts,
+                                 api.options().lease.count(), claimed->checkpoint.has_value(),
+                                 run_parameters_to_json(claimed->parameters)});
 }
 
 void get_checkpoint(const ApiContext& api, const Request& request, Response& response) {
@@ -177,8 +127,8 @@ void save_checkpoint(const ApiContext& api, const Request& request, Response& re
 // The run's live progress for the dashboard, checked before the lease is renewed.
 void record_heartbeat(const ApiContext& api, const Request& request, Response& response) {
   store::LeaseRef lease = lease_of(request);
-  const HeartbeatBody progress =
-      heartbeat_of(parse_body(request), [&] { return max_strain_of(api.reader(), lease.run_id); });
+  const Heartbeat progress = read_heartbeat(
+      parse_body(request), [&] { return max_strain_of(api.reader(), lease.run_id); });
   renew_and(api, lease, response, [&](store::Store& s) {
     if (std::isfinite(progress.strain))
       s.report_progress(lease, progress.strain, progress.mu, progress.mu_err);
@@ -189,22 +139,13 @@ void record_heartbeat(const ApiContext& api, const Request& request, Response& r
 // Where and with which build the worker executes the run (one provenance record).
 void record_provenance(const ApiContext& api, const Request& request, Response& response) {
   store::LeaseRef lease = lease_of(request);
-  const json body = parse_body(request);
-  if (body.is_object())
-    require_keys(body, {"note", "host", "code_version", "compiler_flags", "seed"});
-  const auto text = [&](const char* key) {
-    if (!body.is_object() || !body.contains(key) || !body[key].is_string())
-      throw HttpError{400, std::string("/") + key + ": must be a string", std::string("/") + key};
-    return body[key].get<std::string>();
-  };
+  const ProvenanceReport report = parse_body(request).get<ProvenanceReport>();
   store::Provenance record;
-  record.note = text("note");
-  record.host = text("host");
-  record.code_version = text("code_version");
-  record.compiler_flags = text("compiler_flags");
-  if (!body.contains("seed") || !body["seed"].is_number_unsigned())
-    throw HttpError{400, "/seed: must be an integer >= 0", "/seed"};
-  record.seed = body["seed"].get<std::uint64_t>();
+  record.note = report.note;
+  record.host = report.host;
+  record.code_version = report.code_version;
+  record.compiler_flags = report.compiler_flags;
+  record.seed = report.seed;
   renew_and(api, lease, response, [&](store::Store& s) {
     s.add_provenance(lease.run_id, record);
     return store::WriteOutcome::stored;
@@ -232,13 +173,9 @@ void release_run(const ApiContext& api, const Request& request, Response& respon
 
 void fail_run(const ApiContext& api, const Request& request, Response& response) {
   store::LeaseRef lease = lease_of(request);
-  json body = parse_body(request);
-  if (body.is_object()) require_keys(body, {"message"});
-  std::string message = body.is_object() && body.contains("message") && body["message"].is_string()
-                            ? body["message"].get<std::string>()
-                            : "failed on the worker";
+  const FailureReport failure = parse_body(request).get<FailureReport>();
   store::WriteOutcome outcome =
-      api.writer().with([&](store::Store& s) { return s.fail_run(lease, message); });
+      api.writer().with([&](store::Store& s) { return s.fail_run(lease, failure.message); });
   send_renewal(response, outcome, false);
 }
 
