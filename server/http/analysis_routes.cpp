@@ -1,3 +1,4 @@
+// The analysis routes (routes.hpp lists them): fits, crossovers and Γ̇ p.d.f.s of a campaign.
 #include <memory>
 
 #include "server/http/api_json.hpp"

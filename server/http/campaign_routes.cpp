@@ -1,3 +1,5 @@
+// The campaign routes (routes.hpp lists them): create, list, describe, cancel, extend, resume,
+// retry.
 #include <algorithm>
 #include <optional>
 

@@ -1,3 +1,4 @@
+// The dashboard's files (routes.hpp): the allow-list of server/web_root.hpp, nothing else.
 #include <httplib.h>
 
 #include <fstream>

@@ -1,3 +1,4 @@
+// The run routes (routes.hpp lists them): a campaign's runs as JSON or CSV, and one run.
 #include <algorithm>
 #include <functional>
 #include <set>

@@ -1,3 +1,4 @@
+// The Slurm jobs route (routes.hpp): the job arrays of workers `granular slurm submit` started.
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
 #include "server/json_fields.hpp"

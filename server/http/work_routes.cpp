@@ -1,3 +1,5 @@
+// The worker protocol's routes (routes.hpp lists them; the messages are
+// server/worker_protocol.hpp's).
 #include <cmath>
 #include <exception>
 #include <limits>
