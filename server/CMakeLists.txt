@@ -9,10 +9,18 @@ add_library(granular_server STATIC
   commands/simulate.cpp
   commands/slurm.cpp
   commands/worker.cpp
+  http/analysis_routes.cpp
   http/api.cpp
   http/api_json.cpp
   http/campaign_costs.cpp
+  http/campaign_routes.cpp
+  http/dashboard_routes.cpp
+  http/route_helpers.cpp
+  http/run_routes.cpp
+  http/slurm_routes.cpp
+  http/work_routes.cpp
   cost_json.cpp
+  json_fields.cpp
   listen_socket.cpp
   local_workers.cpp
   progress_log.cpp
@@ -25,7 +33,8 @@ add_library(granular_server STATIC
   slurm_squeue.cpp
   subprocess.cpp
   web_root.cpp
-  work_client.cpp)
+  work_client.cpp
+  worker_protocol.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
 target_link_libraries(granular_server PUBLIC granular_sweeps granular_store granular_engine

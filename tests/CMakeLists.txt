@@ -89,13 +89,15 @@ granular_test_suite(server granular_server
   api_transitions_test.cpp
   backoff_test.cpp
   http_fuzz_test.cpp
+  json_fields_test.cpp
   local_workers_test.cpp
   results_json_test.cpp
   slurm_client_test.cpp
   slurm_command_test.cpp
   slurm_script_test.cpp
   slurm_squeue_test.cpp
-  subprocess_test.cpp)
+  subprocess_test.cpp
+  worker_protocol_test.cpp)
 
 granular_test_suite(e2e granular_server
   campaign_page_browser_test.cpp
