@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "engine/hash.hpp"
 #include "server/cost_json.hpp"
 #include "server/http/api_json.hpp"
 #include "server/http/route_helpers.hpp"
@@ -22,13 +23,13 @@ using nlohmann::json;
 
 // What of the (global) Slurm job list the campaign answer shows, hashed into its tag.
 std::uint64_t slurm_jobs_hash(const std::vector<store::SlurmJob>& jobs) {
-  std::uint64_t hash = 14695981039346656037ull;
+  engine::Fnv1a hash;
   for (const auto& job : jobs)
     for (const std::string& part :
          {job.job_id, job.state, job.detail, std::to_string(job.workers),
           std::to_string(job.submitted_ms), std::to_string(job.updated_ms)})
-      for (unsigned char c : part + '\n') hash = (hash ^ c) * 1099511628211ull;
-  return hash % 1000000007;
+      hash.add(part).add("\n");
+  return hash.value() % 1000000007;
 }
 
 void list_campaigns(const ApiContext& api, const Request& request, Response& response) {

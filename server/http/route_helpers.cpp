@@ -4,6 +4,7 @@
 #include <functional>
 #include <string_view>
 
+#include "engine/hash.hpp"
 #include "engine/simulation.hpp"
 #include "server/json_fields.hpp"
 #include "store/build_info.hpp"
@@ -121,14 +122,7 @@ std::string version_tag(const char* route, std::int64_t campaign_id, std::int64_
   return tag.append("-").append(build).append("\"");
 }
 
-std::string body_tag(const std::string& body) {
-  // FNV-1a, 64 bit.
-  std::uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : body) hash = (hash ^ c) * 1099511628211ull;
-  char text[24];
-  std::snprintf(text, sizeof text, "\"%016llx\"", static_cast<unsigned long long>(hash));
-  return text;
-}
+std::string body_tag(const std::string& body) { return "\"" + engine::hex16(engine::fnv1a(body)) + "\""; }
 
 void set_etag(httplib::Response& response, const std::string& tag) {
   response.headers.erase("ETag");
