@@ -538,8 +538,8 @@ struct Simulation::State {
 
   // ---- where the steady part begins ----------------------------------------------------
   // t0 = the latest of the steady starts (statistics::steady_start, Chodera's rule) of the
-  // statistics the run stops on, and always of the measured I (the control's target) and H (the
-  // compaction), at most at max_transient_strain (0: no truncation, the record from
+  // statistics the run stops on (but δE_k: see below), and always of the measured I (the
+  // control's target) and H (the compaction), at most at max_transient_strain (0: no truncation, the record from
   // transient_strain on is the measurement). Decided from the whole record so far.
   void decide_steady_start() {
     const std::size_t n = mu.size();
@@ -553,6 +553,11 @@ struct Simulation::State {
     std::vector<std::string_view> names;
     for (std::size_t k = 0; k < stopping.size(); ++k) {
       if (!statistics::stops_on(parameters.convergence.stopping_statistics, k) && stopping[k] != &inertial) continue;
+      // δE_k is taken against the record's running mean profile u(y), which is itself still
+      // converging over the record's first samples: its early trend is the reference's, not the
+      // flow's, and it decided the start of 4 of the 13 runs that measured from past 4 strain of
+      // 10 in the paper's cell (docs/results/steady_detection.md). It stays held by the stopping rule.
+      if (stopping[k] == &dEk) continue;
       candidates.emplace_back(*stopping[k]);
       names.push_back(statistics::kStoppingStatistics[k].name);
     }
