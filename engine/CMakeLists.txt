@@ -17,6 +17,8 @@ add_library(granular_engine STATIC
   neighbour/spatial_order.cpp
   neighbour/verlet_list.cpp
   results.cpp
+  run/preparation.cpp
+  run/rate_control.cpp
   schema/parameter_fields.cpp
   schema/statistic_fields.cpp
   simulation.cpp

@@ -25,7 +25,9 @@
 #include "engine/measure/profile.hpp"
 #include "engine/measure/stress.hpp"
 #include "engine/neighbour/verlet_list.hpp"
-#include "engine/schema/parameter_fields.hpp"
+#include "engine/run/preparation.hpp"
+#include "engine/run/rate_control.hpp"
+#include "engine/run/text.hpp"
 #include "engine/statistics/block_average.hpp"
 #include "engine/statistics/convergence.hpp"
 #include "engine/statistics/steady_state.hpp"
@@ -33,12 +35,7 @@
 namespace granular::engine {
 namespace {
 
-// Shortest round-trip text of a number, for messages.
-std::string shortest(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+using run::shortest;
 
 // The finite values of a series (a count some samples do not have is NaN there).
 std::vector<double> finite(std::span<const double> samples) {
@@ -48,50 +45,14 @@ std::vector<double> finite(std::span<const double> samples) {
   return kept;
 }
 
-// Preparation is over when the packing is at rest: translational kinetic energy per grain
-// below kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); rotation is left out
-// because a spinning rattler keeps its spin forever), the wall nearly still and carrying P W
-// within kRestLoadTolerance. Checked every kRestCheckTime (in sqrt(m/P)).
-constexpr double kRestKineticEnergy = 1e-6;
-constexpr double kRestWallSpeed = 1e-4;
-constexpr double kRestLoadTolerance = 1e-3;
-constexpr double kRestCheckTime = 0.5;
-// Preparation gives up waiting for rest after this time and shears what it has.
-constexpr double kMaxPreparationTime = 2000.0;
 // The state is scanned for NaN, escaped grains and a runaway wall every kScanSteps steps.
 constexpr std::uint64_t kScanSteps = 64;
 // Bin width (in d) of the velocity profile u(y).
 constexpr double kProfileBin = 1.0;
-// From the end of the braked transient on, V is held on the target by an integral control: after
-// every kRateHoldStrain of samples V → V (I/Ī_window)^kRateHoldGain, the factor within
-// [1/kRateHoldStep, kRateHoldStep]. It also takes up the slip at the walls that the transient's
-// V = c I ⟨H⟩ leaves (10-30 % at low I), within about 2 strain, which the truncation then leaves
-// out (engine ≤ 10 corrected it in the transient's steady test, which at low I rarely passed;
-// issue 22). 0.25 strain, measured on the demo's 16 runs (N 400, H 20, 30 strain): windows of 0.5
-// strain left the slip's wander uncorrected within them (2 runs 5.6-6.2 % off their I, 9 of 16
-// converged), 0.25 delivered all 16 within 3.1 % (12 converged), and 0.1 as well (15 converged)
-// but its jitter of V raised δE_k by up to 40 % and δH by 30 % at I 0.027.
-constexpr double kRateHoldGain = 0.5;
-constexpr double kRateHoldStep = 1.1;
-constexpr double kRateHoldStrain = 0.25;
 // Where the steady part begins is decided again every kTruncationEvery samples, and every 5 % of
 // the record once that is longer (the decision costs O(n) per candidate start), and always before
 // the run stops.
 constexpr std::size_t kTruncationEvery = 25;
-// The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
-// breathing, measured: see transient_wall_drag).
-constexpr double kTransientWallDamping = 1.0;
-// The brake is released (and the record starts) once transient_strain is done and the layer has
-// stopped dilating or compacting: H's least-squares slope over the last kSettleStrain of the
-// transient (at most transient_strain) within kSettledSlope d per unit strain, i.e. the brake
-// carries at most 10 % of the load on average (its force is c dH/dt = P W dH/dγ). Released while
-// the layer still dilates, the free wall overshoots and the gap rings for tens of strain: at S 200,
-// I 0.2, N 2000 released at strain 2 (H rising 1.5 d per strain) the gap went 50.1 → 52.8 → 49.8 d
-// over the next 8 strain, and no part of a 10-strain run was steady (issue 22). A layer that has
-// not settled by half of max_strain (or by max_transient_strain) is released there, so that half
-// the run is recorded.
-constexpr double kSettleStrain = 1.0;
-constexpr double kSettledSlope = 0.1;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 constexpr double kCoarseGrainingWidth = 1.0;
 
@@ -125,6 +86,7 @@ struct Simulation::State {
   // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the braked transient; from
   // transient_strain on V is held on the target I by hold_rate_on_target (c follows).
   double strain = 0;
+  run::RateControl rate;
   std::uint64_t samples_taken = 0;
   // Where the steady part of the record begins (decide_steady_start): the strain, the sample
   // (an index into the recorded series), and why.
@@ -135,11 +97,6 @@ struct Simulation::State {
   double record_start_strain = std::numeric_limits<double>::quiet_NaN();
   std::string last_unconverged;  // the statistic that failed the stopping rule most recently
   std::string steady_reason;     // the physical test's last failure
-  std::string brake_note;        // when and why the transient's wall brake was released
-  double rate_correction = 1;    // c
-
-  // The gap during the transient, for V = c I ⟨H⟩.
-  std::vector<double> transient_H;
 
   // Wall forces summed over the steps since the last sample.
   double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
@@ -152,7 +109,7 @@ struct Simulation::State {
   std::uint64_t window_steps = 0;
   double wall_work = 0, non_stored_work_sum = 0;
   // Kinetic energy the changes of V while recording (the rate hold) gave the free grains: an
-  // external work like the walls' (see change_wall_speed).
+  // external work like the walls' (see rescale_wall_speed).
   double speed_change_work = 0;
   double energy_now = 0;
   std::vector<LedgerMark> ledger;
@@ -200,10 +157,10 @@ struct Simulation::State {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
     a(strain); a(samples_taken); a(measuring_start_strain); a(steady_first); a(next_truncation_at);
-    a(steady_note); a(brake_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate_correction);
+    a(steady_note); a(rate.brake_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate.correction);
     a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
     a(transient_overlap_steps); a(transient_overlap_strain);
-    a(transient_H);
+    a(rate.transient_H);
     a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
     a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
     a(speed_change_work); a(energy_now); a(ledger);
@@ -318,8 +275,7 @@ struct Simulation::State {
   // ---- phases --------------------------------------------------------------------------
   void next_phase_if_due() {
     if (phase == Phase::preparing) {
-      const auto check_every = static_cast<std::uint64_t>(std::ceil(kRestCheckTime / system.constants.dt));
-      if (preparation_steps % check_every == 0 && (at_rest() || system.time >= kMaxPreparationTime)) finish_preparation();
+      if (run::preparation_over(system, preparation_steps)) finish_preparation();
       return;
     }
     if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) {
@@ -331,7 +287,7 @@ struct Simulation::State {
       out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
       if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
       out << "; " << convergence_verdict().verdict.reason << "; " << steady_verdict().reason << "; " << steady_note;
-      if (!brake_note.empty()) out << "; " << brake_note;
+      if (!rate.brake_note.empty()) out << "; " << rate.brake_note;
       message = out.str();
     }
   }
@@ -348,55 +304,16 @@ struct Simulation::State {
     return static_cast<double>(steady(mu).size()) * parameters.measure.sample_strain;
   }
 
-  bool at_rest() const {
-    const double kinetic_per_grain = translational_kinetic_energy(system) / system.grains();
-    return kinetic_per_grain < kRestKineticEnergy && std::abs(system.top.vy) < kRestWallSpeed &&
-           std::abs(system.top.force_y / load() - 1.0) < kRestLoadTolerance;
-  }
-
   void finish_preparation() {
-    prepared = packing_blob();
+    prepared = run::packing_blob({parameters, system, built_height, preparation_steps});
     start_shear();
   }
 
   void start_shear() {
     phase = Phase::transient;
-    system.top.drag = transient_wall_drag();
-    system.top.vx = target_rate() * system.height();
-    place_wall_grains(system);
-    start_from_affine_flow();
+    run::start_braked_shear(system, target_rate(), load(), frictional());
     reset_wall_sums();
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
-  }
-
-  // During the transient only, the top wall's vertical motion is braked by c = P W / (γ̇ d): a
-  // wall rising one diameter per unit strain costs the whole load. Without it the layer and the
-  // pressure-controlled wall ring after the start: at S 1000, I 0.2 (N 500, H 25) H swings
-  // between 25.4 and 28.5 d with a period of about 4 strain and is still ringing after 15 strain
-  // (φ 0.72-0.79); with c = k P W / (γ̇ d), k = 0.1 still rings, k = 1 settles within 3 strain
-  // without overshoot and k = 3 creeps for 6 (docs/results/steady_state.md, section 5).
-  // Measuring starts with the drag off, so δH and every statistic are those of the free wall.
-  double transient_wall_drag() const { return kTransientWallDamping * load() / target_rate(); }
-
-  // Shear starts from the flow it will have, not from rest: every free grain gets the affine
-  // velocity on top of its fluctuation, and (with friction) the mean spin of simple shear. From
-  // rest, the top wall's jump to V drives a shock into the top layer (overlaps of 0.5 r within
-  // 0.007 strain at S = 20) and momentum must diffuse across the gap, which takes tens of strain
-  // at H = 50 (docs/results/steady_state.md).
-  void start_from_affine_flow() { add_affine_flow(system.top.vx); }
-
-  // Adds the simple shear of wall speed dV to every free grain's velocity.
-  void add_affine_flow(double wall_speed) {
-    Bodies& b = system.bodies;
-    const double height = system.height();
-    // γ̇ = V/H
-    const double rate = wall_speed / height;
-    for (int i = 0; i < system.grains(); ++i) {
-      // u(y) = V (y − y_bottom)/H
-      b.vx[i] += rate * (b.y[i] - system.bottom.y);
-      // ω = ½ (∂v/∂x − ∂u/∂y) = −γ̇/2 (a frictionless grain never rotates)
-      if (frictional()) b.omega[i] += -0.5 * rate;
-    }
   }
 
   void reset_wall_sums() {
@@ -414,7 +331,7 @@ struct Simulation::State {
     measuring_start_strain = record_start_strain = strain;
     steady_first = 0;
     steady_note = "measured from the start of the record";
-    transient_H = {};
+    rate.transient_H = {};
     energy_now = total_energy(normal_elastic_energy_now());
     wall_work = non_stored_work_sum = speed_change_work = 0;
     window_top_fy_sum = 0;
@@ -443,97 +360,10 @@ struct Simulation::State {
     return energy;
   }
 
-  // The samples of the transient's mean gap: the last transient_strain of strain (at least one).
-  std::size_t window_samples() const {
-    const double samples = std::round(parameters.convergence.transient_strain / parameters.measure.sample_strain);
-    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
-  }
-
-  // The samples of one window of the rate hold: kRateHoldStrain of strain (at least one).
-  std::size_t hold_window_samples() const {
-    const double samples = std::round(kRateHoldStrain / parameters.measure.sample_strain);
-    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
-  }
-
-  static double mean_of_last(const std::vector<double>& v, std::size_t n) {
-    double sum = 0;
-    for (std::size_t k = v.size() - n; k < v.size(); ++k) sum += v[k];
-    return sum / static_cast<double>(n);
-  }
-
-  // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the transient's samples (at most
-  // one window). The grains get the affine increment of every change of V: without it a dilating
-  // layer (H grows by ~8 % at I = 0.2) leaves the grains' momentum behind the faster wall, and the
-  // walls' imbalance pays that deficit back only over tens of strain, which showed as a top wall
-  // slipping 3-8 x more than the bottom one (the asymmetry moved to the bottom wall when the
-  // bottom was the moving one: docs/results/steady_state.md, section 8).
-  void adapt_wall_velocity() {
-    const std::size_t n = std::min(window_samples(), (transient_H.size() + 1) / 2);
-    if (n == 0) return;
-    change_wall_speed(rate_correction * target_rate() * mean_of_last(transient_H, n));
-  }
-
-  // V → V' for the top wall and its grains, and u(y) += (V' − V)(y − y_bottom)/H for the free
-  // grains, so that the grains' momentum keeps up with the walls. While recording, the kinetic
-  // energy that increment gives is booked as external work (the energy balance's W_hold).
-  void change_wall_speed(double speed) {
-    const bool booked = phase == Phase::measuring;
-    const double energy_before = booked ? kinetic_energy(system) : 0;
-    const double old_speed = system.top.vx;
-    system.top.vx = speed;
-    place_wall_grains(system);
-    add_affine_flow(speed - old_speed);
-    if (booked) speed_change_work += kinetic_energy(system) - energy_before;
-  }
-
-  // V → factor·V, and c with it (the rate hold).
-  void rescale_wall_speed(double factor) {
-    rate_correction *= factor;
-    change_wall_speed(system.top.vx * factor);
-  }
-
-  // While recording, V is held on the target (see kRateHoldGain): after every window of samples
-  // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow goes
-  // on steady and the samples are kept (change_wall_speed books the work of the increment).
+  // The rate hold (run::rate_hold_factor); the energy ledger books the work of its affine increment.
   void hold_rate_on_target() {
-    const std::size_t window = hold_window_samples();
-    if (inertial.size() % window != 0) return;
-    const double window_rate = mean_of_last(inertial, window);
-    if (!(window_rate > 0)) return;
-    const double factor =
-        std::clamp(std::pow(target_rate() / window_rate, kRateHoldGain), 1 / kRateHoldStep, kRateHoldStep);
-    rescale_wall_speed(factor);
-  }
-
-  // The end of the braked transient (see kSettledSlope).
-  void release_brake_if_settled() {
-    const ConvergenceParameters& c = parameters.convergence;
-    if (strain < c.transient_strain) return;
-    // With the truncation off (max_transient_strain 0) the record starts at transient_strain.
-    if (c.max_transient_strain <= 0) return begin_measuring();
-    const double slope = gap_slope_per_strain();
-    const bool settled = std::abs(slope) <= kSettledSlope;
-    const bool half_run = strain >= 0.5 * (c.transient_strain + c.max_strain);
-    const bool cap = strain >= c.max_transient_strain;
-    if (!settled && !half_run && !cap) return;
-    std::ostringstream out;
-    out << "wall brake released at strain " << shortest(strain)
-        << (settled    ? " (the layer settled: H moves "
-            : half_run ? " (half of max_strain: H still moves "
-                       : " (max_transient_strain: H still moves ")
-        << shortest(slope) << " d per strain)";
-    brake_note = out.str();
-    begin_measuring();
-  }
-
-  // dH/dγ over the last kSettleStrain of the transient (at most all of it), by least squares.
-  double gap_slope_per_strain() const {
-    const double window_strain = std::min(kSettleStrain, parameters.convergence.transient_strain);
-    const auto wanted = static_cast<std::size_t>(std::round(window_strain / parameters.measure.sample_strain));
-    const std::size_t n = std::min(transient_H.size(), std::max<std::size_t>(8, wanted));
-    if (n < 2) return 0;
-    // b per sample, / sample_strain per unit strain
-    return statistics::trend_slope(std::span<const double>(transient_H).last(n)) / parameters.measure.sample_strain;
+    if (const auto factor = run::rate_hold_factor(inertial, target_rate(), parameters.measure.sample_strain))
+      speed_change_work += run::rescale_wall_speed(system, rate, *factor, frictional());
   }
 
   // ---- where the steady part begins ----------------------------------------------------
@@ -633,9 +463,12 @@ struct Simulation::State {
         {strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep, sample_rate, system.top.vx});
 
     if (phase == Phase::transient) {
-      transient_H.push_back(height);
-      adapt_wall_velocity();
-      release_brake_if_settled();
+      rate.transient_H.push_back(height);
+      if (const auto speed = run::transient_wall_speed(rate, parameters)) run::change_wall_speed(system, *speed, frictional());
+      if (auto note = run::brake_release(strain, rate.transient_H, parameters)) {
+        rate.brake_note = std::move(*note);
+        begin_measuring();
+      }
       return;
     }
 
@@ -704,7 +537,7 @@ struct Simulation::State {
     message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
     if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
     message += "; " + steady.reason + "; " + steady_note;
-    if (!brake_note.empty()) message += "; " + brake_note;
+    if (!rate.brake_note.empty()) message += "; " + rate.brake_note;
   }
 
   // The recorded series of statistics::kStoppingStatistics, in its order.
@@ -805,7 +638,7 @@ struct Simulation::State {
     r.message = message + transient_overlap_note();
     r.strain = strain;
     r.measuring_start_strain = measuring_start_strain;
-    r.wall_speed_factor = rate_correction;
+    r.wall_speed_factor = rate.correction;
     r.steps = shear_steps;
     r.preparation_steps = preparation_steps;
     r.dt = system.constants.dt;
@@ -891,28 +724,12 @@ struct Simulation::State {
   }
 
   // ---- packings --------------------------------------------------------------------------
-  std::vector<std::byte> packing_blob() const {
-    checkpoint::Writer w;
-    RunParameters key = parameters;
-    w(key);
-    System packed = system;
-    w(packed);
-    double height = built_height;
-    w(height);
-    std::uint64_t prep = preparation_steps;
-    w(prep);
-    return w.finish(checkpoint::Kind::prepared_packing);
-  }
-
   void load_packing(std::span<const std::byte> blob) {
-    checkpoint::Reader r(blob, checkpoint::Kind::prepared_packing);
-    RunParameters made_for;
-    r(made_for);
-    r(system);
-    r(built_height);
-    r(preparation_steps);
-    r.expect_end();
-    check_same_preparation(made_for);
+    run::PreparedPacking packing = run::read_packing(blob);
+    run::check_same_preparation(packing.made_for, parameters);
+    system = std::move(packing.system);
+    built_height = packing.built_height;
+    preparation_steps = packing.preparation_steps;
     steps = preparation_steps;
     prepared.assign(blob.begin(), blob.end());
     configure_dynamics(system, parameters);
@@ -923,32 +740,19 @@ struct Simulation::State {
   // velocity × I/I_source, then this run's own transient from strain 0. V = c I ⟨H⟩ keeps the
   // source's slip correction c (neighbouring I slip alike), so the corrections that remain are few.
   void warm_start_from(const State& source) {
-    check_same_preparation(source.parameters, "warm start source");
+    run::check_same_preparation(source.parameters, parameters, "warm start source");
     if (source.phase == Phase::preparing) throw CheckpointError("warm start: the source state has not been sheared");
     system = source.system;
     random = source.random;
     built_height = source.built_height;
     prepared = source.prepared;
     configure_dynamics(system, parameters);
-    rate_correction = source.rate_correction;
+    rate.correction = source.rate.correction;
     rescale_shear(system, target_rate() / source.target_rate());
     phase = Phase::transient;
     system.top.drag = 0;
     reset_wall_sums();
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
-  }
-
-  // Every field the table marks `preparation` must match (grains, height, polydispersity, S,
-  // mu_p, seed, e, k_t/k_n, dt_fraction, wall_mass_ratio): the packing was integrated with them.
-  void check_same_preparation(const RunParameters& made_for, const char* what = "prepared packing") const {
-    for (const schema::ParameterField& field : schema::parameter_fields()) {
-      if (!field.preparation) continue;
-      const double was = schema::value_of(field, made_for), is = schema::value_of(field, parameters);
-      if (was == is) continue;
-      std::ostringstream out;
-      out << what << ": made with " << field.name << " = " << was << ", this run has " << is;
-      throw CheckpointError(out.str());
-    }
   }
 };
 
