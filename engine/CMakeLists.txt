@@ -17,8 +17,11 @@ add_library(granular_engine STATIC
   neighbour/spatial_order.cpp
   neighbour/verlet_list.cpp
   results.cpp
+  run/ledger.cpp
   run/preparation.cpp
   run/rate_control.cpp
+  run/record.cpp
+  run/sampler.cpp
   schema/parameter_fields.cpp
   schema/statistic_fields.cpp
   simulation.cpp

@@ -36,8 +36,11 @@ granular_test_suite(engine granular_engine
   measure_stress_test.cpp
   pair_loop_test.cpp
   preparation_test.cpp
+  run_ledger_test.cpp
   run_preparation_test.cpp
   run_rate_control_test.cpp
+  run_record_test.cpp
+  run_sampler_test.cpp
   schema_parameter_fields_test.cpp
   simulation_test.cpp
   spatial_order_test.cpp

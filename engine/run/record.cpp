@@ -1,0 +1,109 @@
+#include "engine/run/record.hpp"
+
+#include <algorithm>
+#include <sstream>
+#include <string_view>
+
+#include "engine/run/text.hpp"
+#include "engine/statistics/block_average.hpp"
+
+namespace granular::engine::run {
+
+void Record::begin(double strain) {
+  measuring_start_strain = record_start_strain = strain;
+  steady_first = 0;
+  steady_note = "measured from the start of the record";
+  mean_profile = {};
+}
+
+void Record::append(const SampleMeasures& sample, double strain) {
+  mu.push_back(sample.mu);
+  mu_top.push_back(sample.mu_top);
+  mu_bot.push_back(sample.mu_bot);
+  mu_bulk.push_back(sample.mu_bulk);
+  phi.push_back(sample.phi);
+  inertial.push_back(sample.I);
+  Z.push_back(sample.counts.Z);
+  // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
+  Z_nr.push_back(sample.counts.Z_nr);
+  non_rattler_fraction.push_back(sample.counts.non_rattler_fraction);
+  zeta.push_back(sample.counts.zeta);
+  dZ.push_back(sample.dZ);
+  Z_bulk.push_back(sample.bulk.Z);
+  dZ_bulk.push_back(sample.bulk.dZ);
+  // Like Z_nr: a sample whose bulk backbone dissolved has no count (left out).
+  Z_backbone.push_back(sample.backbone.Z);
+  dZ_backbone.push_back(sample.backbone.dZ);
+  backbone_fraction.push_back(sample.backbone.fraction);
+  dEk.push_back(sample.dEk);
+  Ep.push_back(sample.Ep);
+  H.push_back(sample.H);
+  slip_bottom.push_back(sample.slip.bottom);
+  slip_top.push_back(sample.slip.top);
+  inertial_lower.push_back(sample.I_lower);
+  inertial_upper.push_back(sample.I_upper);
+  recorded_strain.push_back(strain);
+}
+
+std::span<const double> Record::steady(const std::vector<double>& series) const {
+  return std::span<const double>(series).subspan(std::min<std::size_t>(steady_first, series.size()));
+}
+
+double Record::measured_strain(double sample_strain) const {
+  return static_cast<double>(steady(mu).size()) * sample_strain;
+}
+
+std::array<std::vector<double>*, 25> Record::every_series() {
+  return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
+          &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
+          &backbone_fraction, &inertial_lower, &inertial_upper, &momentum, &recorded_strain};
+}
+
+std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> Record::stopping_series() const {
+  return {&mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
+}
+
+void decide_steady_start(Record& record, const ConvergenceParameters& convergence) {
+  const std::size_t n = record.samples();
+  record.next_truncation_at = n + std::max(kTruncationEvery, n / 20);
+  const double cap = convergence.max_transient_strain;
+  const std::vector<double>& strains = record.recorded_strain;
+  std::size_t latest = 0;
+  if (cap > 0) latest = static_cast<std::size_t>(std::upper_bound(strains.begin(), strains.end(), cap) - strains.begin());
+  const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping = record.stopping_series();
+  std::vector<std::span<const double>> candidates;
+  std::vector<std::string_view> names;
+  for (std::size_t k = 0; k < stopping.size(); ++k) {
+    if (!statistics::stops_on(convergence.stopping_statistics, k) && stopping[k] != &record.inertial) continue;
+    candidates.emplace_back(*stopping[k]);
+    names.push_back(statistics::kStoppingStatistics[k].name);
+  }
+  candidates.emplace_back(record.H);
+  names.push_back("H");
+  const statistics::SteadyStart start = statistics::steady_start(candidates, latest);
+  record.steady_first = start.start;
+  record.measuring_start_strain = record.steady_first == 0 ? record.record_start_strain : strains[record.steady_first - 1];
+  std::ostringstream out;
+  out << "measured from strain " << shortest(record.measuring_start_strain) << " (";
+  if (record.steady_first == 0)
+    out << "every statistic steady from the start of the record at " << shortest(record.record_start_strain) << ")";
+  else if (start.capped == statistics::SteadyStart::Cap::latest)
+    out << names[start.deciding] << " settles later: capped at max_transient_strain " << shortest(cap) << ")";
+  else if (start.capped == statistics::SteadyStart::Cap::half)
+    out << names[start.deciding] << " settles later: capped at half the record)";
+  else
+    out << names[start.deciding] << " the last to settle)";
+  record.steady_note = out.str();
+}
+
+statistics::SteadyVerdict steady_verdict(const Record& record, const RunParameters& parameters, double load) {
+  const std::span<const double> samples = record.steady(record.H);
+  // T = n sample_strain / γ̇
+  const double duration = static_cast<double>(samples.size()) * parameters.measure.sample_strain /
+                          parameters.point.inertial_number;
+  return statistics::check_steady_window(
+      {record.steady(record.mu_top), record.steady(record.mu_bot), samples, record.steady(record.momentum), duration,
+       load, 2 * statistics::block_average(record.steady(record.mu)).error});
+}
+
+}  // namespace granular::engine::run

@@ -1,0 +1,118 @@
+#pragma once
+// One sample of the run (README, "Statistics"): μ at each wall from the wall forces summed since
+// the last sample, and from the snapshot of the sample step (positions, velocities and the
+// contacts that carried force in it) the bulk's μ, φ and measured I, the contact counts, δE_k,
+// E_p, H and the walls' slips, into a plain struct. The run decides what to keep of it.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/dynamics/pair_loop.hpp"
+#include "engine/measure/contacts.hpp"
+#include "engine/measure/local_shear_rate.hpp"
+#include "engine/measure/profile.hpp"
+#include "engine/measure/snapshot.hpp"
+#include "engine/neighbour/cell_grid.hpp"
+#include "engine/parameters.hpp"
+#include "engine/results.hpp"
+#include "engine/system.hpp"
+
+namespace granular::engine::run {
+
+// Bin width (in d) of the velocity profile u(y).
+inline constexpr double kProfileBin = 1.0;
+// κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
+inline constexpr double kCoarseGrainingWidth = 1.0;
+
+// Wall forces summed over the steps since the last sample (checkpointed with the run).
+struct WallForceSums {
+  double top_fx = 0, top_fy = 0, bottom_fx = 0, bottom_fy = 0;
+  std::uint64_t steps = 0;
+
+  void add(const System& system) {
+    top_fx += system.top.force_x;
+    top_fy += system.top.force_y;
+    bottom_fx += system.bottom.force_x;
+    bottom_fy += system.bottom.force_y;
+    ++steps;
+  }
+};
+template <class A>
+void serialize_value(A& a, WallForceSums& w) {
+  a(w.top_fx); a(w.top_fy); a(w.bottom_fx); a(w.bottom_fy); a(w.steps);
+}
+
+// What one sample step measures.
+struct SampleMeasures {
+  double mu = 0, mu_top = 0, mu_bot = 0;  // at the walls, over the steps since the last sample
+  double mu_bulk = 0, phi = 0;
+  double I = 0;                  // the bulk's measured shear rate (γ̇ = I in these units)
+  double I_lower = 0, I_upper = 0;  // the same in the lower and upper halves of the bulk
+  measure::ContactCounts counts;    // Z, Z_nr, ζ and the non-rattler fraction over all free grains
+  double dZ = 0;
+  // Maxwell counts over the bulk grains, all of them and without rattlers.
+  measure::SetCounts bulk, backbone;
+  double dEk = 0, Ep = 0, H = 0;
+  measure::WallSlip slip;
+};
+
+// The sample's entry in the run's time series (RunResults::series), with the wall speed V it
+// was sheared at.
+Sample shear_sample(const SampleMeasures& sample, double strain, double wall_speed);
+
+// The contacts of the sample step and the measurements' scratch (never part of the state).
+class Sampler {
+ public:
+  // Keeps the force-carrying contacts of a sample step for the measurements (the pair loop's
+  // observer, called on every contact of that step).
+  auto contact_recorder(const System& system) {
+    contacts_.clear();
+    return [this, grains = system.grains(), first_top = system.first_top()](const ContactRecord& r) {
+      const int j = r.j < grains ? r.j : (r.j < first_top ? measure::kBottomWall : measure::kTopWall);
+      contacts_.push_back({r.i, j, r.nx, r.ny, r.dx, r.dy, r.fn, r.ft, r.overlap, r.sliding});
+    };
+  }
+
+  // The measurements of the sample step just integrated. While recording, fluctuations are taken
+  // against the record's mean profile (mean_profile, which this sample joins first); in the
+  // transient (mean_profile null) against the snapshot's own profile, as u(y) is still changing
+  // there.
+  SampleMeasures measure(const System& system, const WallForceSums& walls, const RunParameters& parameters,
+                         measure::VelocityProfile* mean_profile) const;
+
+  // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot, into the
+  // histogram.
+  void measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
+                                 measure::GammaAccumulator& gamma);
+
+  // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
+  // the kinetic energy, what the record's energy balance is kept in (RecordLedger).
+  double normal_spring_energy(const System& system) const;
+
+ private:
+  std::vector<measure::Contact> contacts_;
+  CellGrid coarse_grid_;
+  std::vector<measure::NeighbourPair> neighbours_;
+  std::vector<double> rates_, bulk_rates_;
+};
+
+// Energy in the normal springs of the current positions, over the listed pairs (at the record's
+// start, which need not be a sample step).
+double normal_spring_energy_of_pairs(const System& system);
+
+// P_x = Σ m_i v_x,i over the free grains
+double momentum_x(const System& system);
+
+// Overlaps of sampled contacts, in radii of the smaller grain: deepest, sum, count.
+struct OverlapTally {
+  double deepest = 0, sum = 0;
+  std::uint64_t contacts = 0;
+};
+template <class A>
+void serialize_value(A& a, OverlapTally& t) {
+  a(t.deepest); a(t.sum); a(t.contacts);
+}
+// δ / min(r_i, r_j) of every touching listed pair (wall grains included), into the tally.
+void tally_overlaps(const System& system, OverlapTally& tally);
+
+}  // namespace granular::engine::run
