@@ -21,7 +21,9 @@ add_library(granular_engine STATIC
   run/preparation.cpp
   run/rate_control.cpp
   run/record.cpp
+  run/results.cpp
   run/sampler.cpp
+  run/stopping.cpp
   schema/parameter_fields.cpp
   schema/statistic_fields.cpp
   simulation.cpp

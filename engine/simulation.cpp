@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <string_view>
 #include <utility>
 
 #include "engine/checkpoint/archive.hpp"
@@ -24,23 +22,13 @@
 #include "engine/run/preparation.hpp"
 #include "engine/run/rate_control.hpp"
 #include "engine/run/record.hpp"
+#include "engine/run/results.hpp"
 #include "engine/run/sampler.hpp"
-#include "engine/run/text.hpp"
+#include "engine/run/stopping.hpp"
 #include "engine/statistics/block_average.hpp"
-#include "engine/statistics/convergence.hpp"
 
 namespace granular::engine {
 namespace {
-
-using run::shortest;
-
-// The finite values of a series (a count some samples do not have is NaN there).
-std::vector<double> finite(std::span<const double> samples) {
-  std::vector<double> kept;
-  for (double v : samples)
-    if (std::isfinite(v)) kept.push_back(v);
-  return kept;
-}
 
 // The state is scanned for NaN, escaped grains and a runaway wall every kScanSteps steps.
 constexpr std::uint64_t kScanSteps = 64;
@@ -66,11 +54,8 @@ struct Simulation::State {
   run::WallForceSums wall_sums;  // since the last sample
   run::Record record;            // every sample from the brake's release on, and its steady part
   run::RecordLedger ledger;      // the record's energy balance and wall load
-  std::string last_unconverged;  // the statistic that failed the stopping rule most recently
-  std::string steady_reason;     // the physical test's last failure
-  // Steps of the shear transient with a contact past overlap_limit, and the strain of the first.
-  std::uint64_t transient_overlap_steps = 0;
-  double transient_overlap_strain = std::numeric_limits<double>::quiet_NaN();
+  run::StoppingNotes stopping;
+  run::TransientOverlaps transient_overlaps;
   std::vector<Sample> series;       // every sample after the start of shear
   std::vector<std::byte> prepared;  // the packing at the end of preparation
 
@@ -80,16 +65,16 @@ struct Simulation::State {
 
   // The checkpoint, in the order of format 9 (engine/checkpoint/archive.hpp): a unit whose fields
   // stand together there writes itself (its serialize_value); the record's start, the rate
-  // control and the stopping rule's notes are interleaved with others, field by field.
+  // control and the stopping notes are interleaved with others, field by field.
   template <class A>
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
     a(strain); a(samples_taken);
     a(record.measuring_start_strain); a(record.steady_first); a(record.next_truncation_at); a(record.steady_note);
-    a(rate.brake_note); a(record.record_start_strain); a(last_unconverged); a(steady_reason);
+    a(rate.brake_note); a(record.record_start_strain); a(stopping.last_unconverged); a(stopping.steady_reason);
     a(rate.correction);
-    a(record.overlaps); a(transient_overlap_steps); a(transient_overlap_strain); a(rate.transient_H);
+    a(record.overlaps); a(transient_overlaps); a(rate.transient_H);
     a(wall_sums); a(ledger);
     for (auto* v : record.every_series())
       a(*v);
@@ -167,7 +152,7 @@ struct Simulation::State {
     if (totals.worst_overlap_excess > 0) {
       if (phase != Phase::transient)
         return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
-      if (transient_overlap_steps++ == 0) transient_overlap_strain = strain;
+      transient_overlaps.count(strain);
     }
     if (steps % kScanSteps == 0) {
       if (auto problem = find_instability(system, stability_context())) fail(*problem);
@@ -256,72 +241,19 @@ struct Simulation::State {
       ledger.speed_change_work += run::rescale_wall_speed(system, rate, *factor, frictional());
   }
 
-  // The run stops once the steady part passes the stopping rule (every statistic it holds) and
-  // the physical test; where the part begins is decided again on the whole record first.
   void stop_if_converged() {
-    if (record.samples() >= record.next_truncation_at) run::decide_steady_start(record, parameters.convergence);
-    statistics::MultiVerdict verdict = convergence_verdict();
-    if (verdict.verdict.converged) {
-      run::decide_steady_start(record, parameters.convergence);
-      verdict = convergence_verdict();
-    }
-    if (!verdict.verdict.converged) {
-      if (!verdict.statistic.empty()) last_unconverged = verdict.statistic;
-      return;
-    }
-    const statistics::SteadyVerdict steady = run::steady_verdict(record, parameters, load());
-    if (!steady.steady) {
-      last_unconverged = "the steady test";
-      steady_reason = steady.reason;
-      return;
-    }
+    auto converged = run::stop_if_converged(record, stopping, parameters, load(), rate.brake_note);
+    if (!converged) return;
     phase = Phase::finished;
     status = RunStatus::converged;
-    // μ's figures, then what decided.
-    message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
-    if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
-    message += "; " + steady.reason + "; " + record.steady_note;
-    if (!rate.brake_note.empty()) message += "; " + rate.brake_note;
-  }
-
-  // The stopping rule over every statistic of statistics::kStoppingStatistics (μ first, each
-  // with its tolerance factor and scale floor; README, "Convergence").
-  statistics::MultiVerdict convergence_verdict() const {
-    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series = record.stopping_series();
-    std::vector<statistics::StatisticSeries> held;  // the ones the run's stopping_statistics names
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      if (!statistics::stops_on(parameters.convergence.stopping_statistics, k)) continue;
-      const statistics::StoppingStatistic& rule = statistics::kStoppingStatistics[k];
-      held.push_back({rule.name.data(), record.steady(*series[k]), rule.tolerance_factor, rule.scale_floor});
-    }
-    return statistics::check_convergence(held, record.measured_strain(parameters.measure.sample_strain),
-                                         parameters.convergence);
-  }
-
-  // "mu, I, phi, Z, dZ, Ep and dEk all" or "mu" / "mu and I": what the stopping rule held.
-  std::string held_statistics_text() const {
-    std::vector<std::string_view> names;
-    for (std::size_t k = 0; k < statistics::kStoppingStatistics.size(); ++k)
-      if (statistics::stops_on(parameters.convergence.stopping_statistics, k))
-        names.push_back(statistics::kStoppingStatistics[k].name);
-    std::string text;
-    for (std::size_t k = 0; k < names.size(); ++k)
-      text.append(k == 0 ? "" : k + 1 == names.size() ? " and " : ", ").append(names[k]);
-    return names.size() == statistics::kStoppingStatistics.size() ? text + " all" : text;
+    message = std::move(*converged);
   }
 
   // What the truncation gives, under a status that says the stopping rule was not met.
   void stop_at_max_strain() {
-    run::decide_steady_start(record, parameters.convergence);
+    message = run::stop_unconverged(record, parameters, load(), rate.brake_note);
     phase = Phase::finished;
     status = RunStatus::unconverged;
-    std::ostringstream out;
-    out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
-    if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-    out << "; " << convergence_verdict().verdict.reason << "; " << run::steady_verdict(record, parameters, load()).reason
-        << "; " << record.steady_note;
-    if (!rate.brake_note.empty()) out << "; " << rate.brake_note;
-    message = out.str();
   }
 
   void fail(std::string why, RunStatus how = RunStatus::unstable) {
@@ -334,19 +266,11 @@ struct Simulation::State {
     if (recorded && how == RunStatus::overlap_bound) message += "; " + record.steady_note;
   }
 
-  // ---- results ---------------------------------------------------------------------------
-  std::string transient_overlap_note() const {
-    if (transient_overlap_steps == 0) return "";
-    std::ostringstream out;
-    out << "; the transient (discarded) went past the validity bound overlap_limit " << system.constants.overlap_limit
-        << " r on " << transient_overlap_steps << " steps from strain " << shortest(transient_overlap_strain);
-    return out.str();
-  }
-
+  // ---- results -------------------------------------------------------------------------
   RunResults results() const {
-    RunResults r;
+    RunResults r = run::steady_statistics(record, ledger, system.constants, parameters.measure.gamma_pdf);
     r.status = status;
-    r.message = message + transient_overlap_note();
+    r.message = message + run::transient_overlap_note(transient_overlaps, system.constants.overlap_limit);
     r.strain = strain;
     r.measuring_start_strain = record.measuring_start_strain;
     r.wall_speed_factor = rate.correction;
@@ -354,61 +278,6 @@ struct Simulation::State {
     r.preparation_steps = preparation_steps;
     r.dt = system.constants.dt;
     r.wall_mass = system.top.mass;
-    using statistics::block_average;
-    auto steady = [this](const std::vector<double>& series) { return record.steady(series); };
-    r.mu = block_average(steady(record.mu));
-    r.mu_top = block_average(steady(record.mu_top));
-    r.mu_bot = block_average(steady(record.mu_bot));
-    r.mu_bulk = block_average(steady(record.mu_bulk));
-    r.phi = block_average(steady(record.phi));
-    r.I = block_average(steady(record.inertial));
-    r.Z = block_average(steady(record.Z));
-    r.Z_nr = block_average(finite(steady(record.Z_nr)));
-    r.non_rattler_fraction = block_average(steady(record.non_rattler_fraction));
-    r.zeta = block_average(steady(record.zeta));
-    r.dZ = block_average(steady(record.dZ));
-    r.Z_bulk = block_average(steady(record.Z_bulk));
-    r.dZ_bulk = block_average(steady(record.dZ_bulk));
-    r.Z_backbone = block_average(finite(steady(record.Z_backbone)));
-    r.dZ_backbone = block_average(finite(steady(record.dZ_backbone)));
-    r.backbone_fraction = block_average(steady(record.backbone_fraction));
-    r.dEk = block_average(steady(record.dEk));
-    r.Ep = block_average(steady(record.Ep));
-    r.H = block_average(steady(record.H));
-    if (record.overlaps.contacts > 0) {
-      r.overlap_max = record.overlaps.deepest;
-      r.overlap_mean = record.overlaps.sum / static_cast<double>(record.overlaps.contacts);
-    }
-    r.I_lower = block_average(steady(record.inertial_lower));
-    r.I_upper = block_average(steady(record.inertial_upper));
-    if (!record.H.empty()) {
-      const Estimate dEp = statistics::fluctuation_amplitude(steady(record.Ep));
-      const Estimate dH = statistics::fluctuation_amplitude(steady(record.H));
-      r.dEp = dEp.mean;
-      r.dEp_err = dEp.error;
-      r.dH = dH.mean;
-      r.dH_err = dH.error;
-      // δE_g = P W δH / N
-      r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
-      const std::span<const double> top = steady(record.mu_top), bottom = steady(record.mu_bot);
-      std::vector<double> imbalance(top.size());
-      for (std::size_t k = 0; k < top.size(); ++k) imbalance[k] = top[k] - bottom[k];
-      const Estimate balance = block_average(imbalance);
-      // The walls' momentum balance: μ_top − μ_bot, 0 in steady simple shear.
-      r.wall_imbalance = balance.mean;
-      r.wall_imbalance_err = balance.error;
-      r.slip_bottom = block_average(steady(record.slip_bottom)).mean;
-      r.slip_top = block_average(steady(record.slip_top)).mean;
-      r.slip = r.slip_bottom + r.slip_top;
-    }
-    if (const auto balance = run::steady_balance(ledger, record.steady_first, load())) {
-      r.wall_pressure_ratio = balance->wall_pressure_ratio;
-      r.energy_balance_residual = balance->energy_balance_residual;
-    }
-    if (parameters.measure.gamma_pdf && record.gamma.samples > 0) {
-      r.gamma_pdf = measure::histogram(record.gamma);
-      r.dGamma = measure::relative_spread(record.gamma);
-    }
     r.series = series;
     return r;
   }

@@ -40,7 +40,9 @@ granular_test_suite(engine granular_engine
   run_preparation_test.cpp
   run_rate_control_test.cpp
   run_record_test.cpp
+  run_results_test.cpp
   run_sampler_test.cpp
+  run_stopping_test.cpp
   schema_parameter_fields_test.cpp
   simulation_test.cpp
   spatial_order_test.cpp
