@@ -207,7 +207,8 @@ SampleInputs sample_inputs(int grains, double friction) {
   return in;
 }
 
-// Everything engine/simulation.cpp measures at a sample step except Γ̇ (same calls, same order).
+// What engine/run/sampler.cpp measures at a sample step, but Γ̇, the bulk's Maxwell counts and
+// the half-bulk rates (same calls, same order).
 void BM_Stage_MeasureSample(benchmark::State& state) {
   const double friction = friction_of(state);
   const SampleInputs in = sample_inputs(static_cast<int>(state.range(0)), friction);
