@@ -16,6 +16,7 @@
 #include "engine/checkpoint/archive.hpp"
 #include "engine/checkpoint/system_fields.hpp"
 #include "engine/neighbour/verlet_list.hpp"
+#include "engine/run/preparation.hpp"
 #include "engine/simulation.hpp"
 
 namespace granular::bench {
@@ -69,39 +70,12 @@ inline std::vector<std::byte> prepare_packing(const RunParameters& p) {
   return simulation.prepared_packing();
 }
 
-struct Packing {
-  RunParameters made_for;
-  System system;
-  double built_height = 0;
-  std::uint64_t preparation_steps = 0;
-};
-
-inline Packing decode(const std::vector<std::byte>& blob) {
-  checkpoint::Reader r(blob, checkpoint::Kind::prepared_packing);
-  Packing packing;
-  r(packing.made_for);
-  r(packing.system);
-  r(packing.built_height);
-  r(packing.preparation_steps);
-  r.expect_end();
-  return packing;
-}
-
-inline std::vector<std::byte> encode(Packing packing) {
-  checkpoint::Writer w;
-  w(packing.made_for);
-  w(packing.system);
-  w(packing.built_height);
-  w(packing.preparation_steps);
-  return w.finish(checkpoint::Kind::prepared_packing);
-}
-
 // `copies` copies of the packing side by side along x: bodies keep the order free | bottom |
 // top, each group tile after tile; the top wall is one body of `copies` times the mass.
-inline Packing tile(const Packing& base, int copies) {
+inline run::PreparedPacking tile(const run::PreparedPacking& base, int copies) {
   const System& s = base.system;
   const Constants& c = s.constants;
-  Packing out = base;
+  run::PreparedPacking out = base;
   System& t = out.system;
   t.constants.grains = c.grains * copies;
   t.constants.bottom_grains = c.bottom_grains * copies;
@@ -151,7 +125,7 @@ inline const std::vector<std::byte>& packing(int grains, double friction) {
   if (std::filesystem::exists(file)) {
     blob = read_file(file);
   } else if (grains > 4000 && grains % kSceneGrains == 0) {
-    blob = encode(tile(decode(packing(kSceneGrains, friction)), grains / kSceneGrains));
+    blob = run::packing_blob(tile(run::read_packing(packing(kSceneGrains, friction)), grains / kSceneGrains));
     write_file(file, blob);
   } else {
     std::fprintf(stderr, "preparing N = %d, mu_p = %g (cached in %s)\n", grains, friction, file.c_str());

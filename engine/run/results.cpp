@@ -18,6 +18,30 @@ std::vector<double> finite(std::span<const double> samples) {
   return kept;
 }
 
+// A statistic that is the block average of one recorded series over the steady part; a count
+// some samples do not have (NaN there) is averaged over the samples that have it.
+struct SteadyMean {
+  Estimate RunResults::*statistic;
+  std::vector<double> Record::*series;
+  bool finite_only = false;
+};
+constexpr SteadyMean kSteadyMeans[] = {
+    // μ of the walls' forces, at each wall, and of the bulk's stress
+    {&RunResults::mu, &Record::mu}, {&RunResults::mu_top, &Record::mu_top}, {&RunResults::mu_bot, &Record::mu_bot},
+    {&RunResults::mu_bulk, &Record::mu_bulk},
+    // the flow: φ, the measured I of the bulk and of its halves, the gap, δE_k and E_p
+    {&RunResults::phi, &Record::phi}, {&RunResults::I, &Record::inertial},
+    {&RunResults::I_lower, &Record::inertial_lower}, {&RunResults::I_upper, &Record::inertial_upper},
+    {&RunResults::H, &Record::H}, {&RunResults::dEk, &Record::dEk}, {&RunResults::Ep, &Record::Ep},
+    // the contacts of all free grains (Z_nr over the samples with a non-rattler backbone)
+    {&RunResults::Z, &Record::Z}, {&RunResults::Z_nr, &Record::Z_nr, true}, {&RunResults::zeta, &Record::zeta},
+    {&RunResults::dZ, &Record::dZ}, {&RunResults::non_rattler_fraction, &Record::non_rattler_fraction},
+    // Maxwell counts of the bulk grains, rattlers in and out (the latter over the samples that keep a backbone)
+    {&RunResults::Z_bulk, &Record::Z_bulk}, {&RunResults::dZ_bulk, &Record::dZ_bulk},
+    {&RunResults::Z_backbone, &Record::Z_backbone, true}, {&RunResults::dZ_backbone, &Record::dZ_backbone, true},
+    {&RunResults::backbone_fraction, &Record::backbone_fraction},
+};
+
 }  // namespace
 
 RunResults steady_statistics(const Record& record, const RecordLedger& ledger, const Constants& constants,
@@ -25,31 +49,14 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
   RunResults r;
   using statistics::block_average;
   auto steady = [&record](const std::vector<double>& series) { return record.steady(series); };
-  r.mu = block_average(steady(record.mu));
-  r.mu_top = block_average(steady(record.mu_top));
-  r.mu_bot = block_average(steady(record.mu_bot));
-  r.mu_bulk = block_average(steady(record.mu_bulk));
-  r.phi = block_average(steady(record.phi));
-  r.I = block_average(steady(record.inertial));
-  r.Z = block_average(steady(record.Z));
-  r.Z_nr = block_average(finite(steady(record.Z_nr)));
-  r.non_rattler_fraction = block_average(steady(record.non_rattler_fraction));
-  r.zeta = block_average(steady(record.zeta));
-  r.dZ = block_average(steady(record.dZ));
-  r.Z_bulk = block_average(steady(record.Z_bulk));
-  r.dZ_bulk = block_average(steady(record.dZ_bulk));
-  r.Z_backbone = block_average(finite(steady(record.Z_backbone)));
-  r.dZ_backbone = block_average(finite(steady(record.dZ_backbone)));
-  r.backbone_fraction = block_average(steady(record.backbone_fraction));
-  r.dEk = block_average(steady(record.dEk));
-  r.Ep = block_average(steady(record.Ep));
-  r.H = block_average(steady(record.H));
+  for (const SteadyMean& mean : kSteadyMeans) {
+    const std::span<const double> part = steady(record.*mean.series);
+    r.*mean.statistic = mean.finite_only ? block_average(finite(part)) : block_average(part);
+  }
   if (record.overlaps.contacts > 0) {
     r.overlap_max = record.overlaps.deepest;
     r.overlap_mean = record.overlaps.sum / static_cast<double>(record.overlaps.contacts);
   }
-  r.I_lower = block_average(steady(record.inertial_lower));
-  r.I_upper = block_average(steady(record.inertial_upper));
   if (!record.H.empty()) {
     const Estimate dEp = statistics::fluctuation_amplitude(steady(record.Ep));
     const Estimate dH = statistics::fluctuation_amplitude(steady(record.H));
