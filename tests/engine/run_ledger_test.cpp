@@ -3,6 +3,8 @@
 // the mark before its first sample to the last one.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "engine/run/ledger.hpp"
 #include "tests/engine/dem_fixture.hpp"
 
@@ -11,6 +13,11 @@ namespace {
 
 // Marks 0, 1, 2 of a record by hand: wall work, non-stored work, the hold's work, energy, Σ F_y,
 // steps.
+// A mark's sums in LedgerMark's order.
+std::array<double, 6> sums(const LedgerMark& m) {
+  return {m.wall_work, m.non_stored_work, m.speed_change_work, m.energy, m.top_fy_sum, m.steps};
+}
+
 RecordLedger three_marks() {
   RecordLedger ledger;
   ledger.marks = {{0, 0, 0, 5, 0, 0}, {10, 6, 1, 8, 400, 100}, {30, 20, 2, 9, 1250, 300}};
@@ -50,13 +57,7 @@ TEST(Ledger, TheRecordStartsFromZeroSumsWithItsFirstMark) {
   ledger.steps = 7;
   ledger.begin(3.0);
   ASSERT_EQ(ledger.marks.size(), 1u);
-  const LedgerMark& first = ledger.marks[0];
-  EXPECT_EQ(first.energy, 3.0);
-  EXPECT_EQ(first.wall_work, 0);
-  EXPECT_EQ(first.non_stored_work, 0);
-  EXPECT_EQ(first.speed_change_work, 0);
-  EXPECT_EQ(first.top_fy_sum, 0);
-  EXPECT_EQ(first.steps, 0);
+  EXPECT_EQ(sums(ledger.marks[0]), (std::array<double, 6>{0, 0, 0, 3, 0, 0}));
 }
 
 TEST(Ledger, ARecordedStepAddsTheTopWallsLoadAndWork) {
@@ -77,13 +78,8 @@ TEST(Ledger, ARecordedStepAddsTheTopWallsLoadAndWork) {
   ledger.speed_change_work = 0.5;
   ledger.mark(4.0);
   ASSERT_EQ(ledger.marks.size(), 2u);
-  const LedgerMark& mark = ledger.marks[1];
-  EXPECT_EQ(mark.energy, 4.0);
   EXPECT_EQ(ledger.energy_now, 4.0);
-  EXPECT_EQ(mark.steps, 2);
-  EXPECT_EQ(mark.top_fy_sum, 10);
-  EXPECT_EQ(mark.wall_work, ledger.wall_work);
-  EXPECT_EQ(mark.speed_change_work, 0.5);
+  EXPECT_EQ(sums(ledger.marks[1]), (std::array<double, 6>{ledger.wall_work, 0, 0.5, 4, 10, 2}));
 }
 
 }  // namespace

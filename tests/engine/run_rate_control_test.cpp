@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "engine/dynamics/integrator.hpp"
@@ -41,6 +42,11 @@ std::vector<double> gap(std::size_t n, double start, double slope_per_strain, do
   std::vector<double> H(n);
   for (std::size_t k = 0; k < n; ++k) H[k] = start + slope_per_strain * static_cast<double>(k) * sample_strain;
   return H;
+}
+
+// The note of the brake's release at this strain of the transient, or "(braked)" while it goes on.
+std::string release(double strain, const std::vector<double>& transient_H, const RunParameters& parameters) {
+  return brake_release(strain, transient_H, parameters).value_or("(braked)");
 }
 
 TEST(RateControl, AChangeOfWallSpeedGivesEveryFreeGrainTheAffineIncrement) {
@@ -111,31 +117,26 @@ TEST(RateControl, TheGapSlopeIsTakenOverTheLastStrainOfTheTransient) {
 
 TEST(RateControl, TheBrakeIsReleasedOnceTheLayerHasSettledAfterTransientStrain) {
   const RunParameters p = transient_of(1, 25, 10);
-  EXPECT_FALSE(brake_release(0.99, gap(99, 20, 0), p));
-  const auto settled = brake_release(1.0, gap(100, 20, 0.09), p);
-  ASSERT_TRUE(settled);
-  EXPECT_EQ(settled->rfind("wall brake released at strain 1 (the layer settled: H moves 0.09", 0), 0u) << *settled;
-  EXPECT_FALSE(brake_release(1.0, gap(100, 20, 0.11), p));
-  EXPECT_FALSE(brake_release(1.0, gap(100, 20, -0.11), p));
+  EXPECT_EQ(release(0.99, gap(99, 20, 0), p), "(braked)");
+  EXPECT_EQ(release(1.0, gap(100, 20, 0.09), p).rfind("wall brake released at strain 1 (the layer settled: H moves 0.09", 0),
+            0u);
+  EXPECT_EQ(release(1.0, gap(100, 20, 0.11), p), "(braked)");
+  EXPECT_EQ(release(1.0, gap(100, 20, -0.11), p), "(braked)");
 }
 
 TEST(RateControl, ALayerThatDoesNotSettleIsReleasedAtHalfOfMaxStrainOrAtMaxTransientStrain) {
   const RunParameters p = transient_of(1, 25, 10);
-  EXPECT_FALSE(brake_release(5.49, gap(549, 20, 1), p));
-  const auto half = brake_release(5.5, gap(550, 20, 1), p);
-  ASSERT_TRUE(half);
-  EXPECT_EQ(*half, "wall brake released at strain 5.5 (half of max_strain: H still moves 1 d per strain)");
-  const auto cap = brake_release(3, gap(300, 20, 1), transient_of(1, 3, 10));
-  ASSERT_TRUE(cap);
-  EXPECT_EQ(*cap, "wall brake released at strain 3 (max_transient_strain: H still moves 1 d per strain)");
+  EXPECT_EQ(release(5.49, gap(549, 20, 1), p), "(braked)");
+  EXPECT_EQ(release(5.5, gap(550, 20, 1), p),
+            "wall brake released at strain 5.5 (half of max_strain: H still moves 1 d per strain)");
+  EXPECT_EQ(release(3, gap(300, 20, 1), transient_of(1, 3, 10)),
+            "wall brake released at strain 3 (max_transient_strain: H still moves 1 d per strain)");
 }
 
 TEST(RateControl, WithTheTruncationOffTheRecordStartsAtTransientStrainWithoutANote) {
   const RunParameters p = transient_of(1, 0, 10);
-  EXPECT_FALSE(brake_release(0.99, gap(99, 20, 1), p));
-  const auto release = brake_release(1.0, gap(100, 20, 1), p);
-  ASSERT_TRUE(release);
-  EXPECT_EQ(*release, "");
+  EXPECT_EQ(release(0.99, gap(99, 20, 1), p), "(braked)");
+  EXPECT_EQ(release(1.0, gap(100, 20, 1), p), "");
 }
 
 TEST(RateControl, TheRateHoldActsOncePerWindowOfAQuarterStrain) {

@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "engine/run/record.hpp"
-#include "synthetic_series.hpp"
+#include "record_fixture.hpp"
 
 namespace granular::engine::run {
 namespace {
 
-using testing::ar1_series;
+using testing::steady_record;
 using testing::with_transient;
 
 SampleMeasures sample_of(double value) {
@@ -25,30 +25,9 @@ SampleMeasures sample_of(double value) {
   return m;
 }
 
-// mean + sigma x, x AR(1) noise of unit innovations.
-std::vector<double> noisy(double mean, double sigma, std::size_t n, std::uint64_t seed) {
-  std::vector<double> x = ar1_series(0.5, n, seed);
-  for (double& v : x) v = mean + sigma * v;
-  return x;
-}
-
-// A steady record of n samples from strain 1 on (sample_strain 0.01): every series AR(1) noise
-// about its own mean, the walls agreeing and the grains' momentum bounded.
-Record steady_record(std::size_t n) {
-  Record record;
-  record.begin(1.0);
-  for (std::size_t k = 0; k < n; ++k) record.append(sample_of(1.0), 1.0 + 0.01 * static_cast<double>(k + 1));
-  record.mu_top = noisy(0.3, 0.01, n, 1);
-  record.mu_bot = noisy(0.3, 0.01, n, 2);
-  for (std::size_t k = 0; k < n; ++k) record.mu[k] = 0.5 * (record.mu_top[k] + record.mu_bot[k]);
-  record.inertial = noisy(0.1, 0.001, n, 3);
-  record.phi = noisy(0.8, 0.001, n, 4);
-  record.Z = noisy(3.5, 0.01, n, 5);
-  record.dZ = noisy(-0.5, 0.01, n, 6);
-  record.Ep = noisy(1e-3, 1e-5, n, 7);
-  record.dEk = noisy(1e-3, 1e-5, n, 8);
-  record.H = noisy(20, 0.01, n, 9);
-  record.momentum = noisy(0, 1, n, 10);
+// Where the steady part of this record begins, decided.
+Record decided(Record record, const ConvergenceParameters& convergence = {}) {
+  decide_steady_start(record, convergence);
   return record;
 }
 
@@ -105,30 +84,23 @@ TEST(Record, ItBeginsSteadyFromItsStart) {
 
 TEST(Record, ARecordTooShortToJudgeIsMeasuredFromItsStart) {
   // fewer than 2 statistics::kMinSteadyBatches samples
-  Record record = steady_record(15);
-  record.H = with_transient(record.H, 1.0, 5);
-  ConvergenceParameters convergence;
-  decide_steady_start(record, convergence);
+  Record short_record = steady_record(15);
+  short_record.H = with_transient(short_record.H, 1.0, 5);
+  const Record record = decided(short_record);
   EXPECT_EQ(record.steady_first, 0u);
   EXPECT_EQ(record.measuring_start_strain, 1.0);
   EXPECT_EQ(record.steady_note, "measured from strain 1 (every statistic steady from the start of the record at 1)");
 }
 
 TEST(Record, WhereTheSteadyPartBeginsIsDecidedAgainAfter25SamplesOr5PercentOfTheRecord) {
-  ConvergenceParameters convergence;
-  Record record = steady_record(400);
-  decide_steady_start(record, convergence);
-  EXPECT_EQ(record.next_truncation_at, 425u);
-  Record longer = steady_record(1000);
-  decide_steady_start(longer, convergence);
-  EXPECT_EQ(longer.next_truncation_at, 1050u);
+  EXPECT_EQ(decided(steady_record(400)).next_truncation_at, 425u);
+  EXPECT_EQ(decided(steady_record(1000)).next_truncation_at, 1050u);
 }
 
 TEST(Record, TheLastStatisticToSettleDecidesWhereMeasuringStarts) {
-  Record record = steady_record(400);
-  record.H = with_transient(record.H, 1.0, 20);
-  ConvergenceParameters convergence;
-  decide_steady_start(record, convergence);
+  Record settling = steady_record(400);
+  settling.H = with_transient(settling.H, 1.0, 20);
+  const Record record = decided(settling);
   EXPECT_GT(record.steady_first, 20u);
   EXPECT_LT(record.steady_first, 200u);
   EXPECT_EQ(record.measuring_start_strain, record.recorded_strain[record.steady_first - 1]);
@@ -140,28 +112,25 @@ TEST(Record, OnlyTheStatisticsTheRunStopsOnDecideAndAlwaysIAndH) {
   phi_settles_late.phi = with_transient(phi_settles_late.phi, 1.0, 20);
   ConvergenceParameters mu_only;
   mu_only.stopping_statistics = 1;
-  decide_steady_start(phi_settles_late, mu_only);
-  const std::uint64_t without_phi = phi_settles_late.steady_first;
-  EXPECT_EQ(phi_settles_late.steady_note.find("phi"), std::string::npos) << phi_settles_late.steady_note;
-  ConvergenceParameters all;
-  decide_steady_start(phi_settles_late, all);
-  EXPECT_GT(phi_settles_late.steady_first, without_phi);
-  EXPECT_NE(phi_settles_late.steady_note.find("(phi the last to settle)"), std::string::npos)
-      << phi_settles_late.steady_note;
+  const Record without_phi = decided(phi_settles_late, mu_only);
+  EXPECT_EQ(without_phi.steady_note.find("phi"), std::string::npos) << without_phi.steady_note;
+  const Record with_phi = decided(phi_settles_late);
+  EXPECT_GT(with_phi.steady_first, without_phi.steady_first);
+  EXPECT_NE(with_phi.steady_note.find("(phi the last to settle)"), std::string::npos) << with_phi.steady_note;
 
   Record rate_settles_late = steady_record(400);
   rate_settles_late.inertial = with_transient(rate_settles_late.inertial, 0.1, 20);
-  decide_steady_start(rate_settles_late, mu_only);
-  EXPECT_GT(rate_settles_late.steady_first, without_phi);
-  EXPECT_NE(rate_settles_late.steady_note.find("(I the last to settle)"), std::string::npos);
+  const Record with_I = decided(rate_settles_late, mu_only);
+  EXPECT_GT(with_I.steady_first, without_phi.steady_first);
+  EXPECT_NE(with_I.steady_note.find("(I the last to settle)"), std::string::npos) << with_I.steady_note;
 }
 
 TEST(Record, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
-  Record record = steady_record(400);
-  record.H = with_transient(record.H, 1.0, 40);
+  Record settling = steady_record(400);
+  settling.H = with_transient(settling.H, 1.0, 40);
   ConvergenceParameters convergence;
   convergence.max_transient_strain = 1.2;  // the 20th sample
-  decide_steady_start(record, convergence);
+  const Record record = decided(settling, convergence);
   EXPECT_LE(record.steady_first, 20u);
   EXPECT_NE(record.steady_note.find("H settles later: capped at max_transient_strain 1.2)"), std::string::npos)
       << record.steady_note;

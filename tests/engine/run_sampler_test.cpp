@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "engine/run/sampler.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "tests/engine/dem_fixture.hpp"
 
 namespace granular::engine::run {
@@ -92,16 +93,9 @@ TEST(Sampler, TheSeriesEntryKeepsTheSamplesSummaryAndTheWallSpeed) {
   m.Ep = 2e-3;
   m.I = 0.01;
   const Sample sample = shear_sample(m, 2.5, 0.21);
-  EXPECT_EQ(sample.strain, 2.5);
-  EXPECT_EQ(sample.mu, 0.3);
-  EXPECT_EQ(sample.mu_bulk, 0.28);
-  EXPECT_EQ(sample.phi, 0.8);
-  EXPECT_EQ(sample.Z, 3.1);
-  EXPECT_EQ(sample.H, 20);
-  EXPECT_EQ(sample.Ek, 1e-3);
-  EXPECT_EQ(sample.Ep, 2e-3);
-  EXPECT_EQ(sample.I, 0.01);
-  EXPECT_EQ(sample.V, 0.21);
+  const Sample expected{2.5, 0.3, 0.28, 0.8, 3.1, 20, 1e-3, 2e-3, 0.01, 0.21};
+  for (const schema::SampleField& field : schema::sample_fields())
+    EXPECT_EQ(sample.*field.member, expected.*field.member) << field.key;
 }
 
 TEST(Sampler, OverlapsAreTalliedInRadiiOfTheSmallerGrain) {

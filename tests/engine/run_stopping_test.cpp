@@ -6,44 +6,19 @@
 #include <vector>
 
 #include "engine/run/stopping.hpp"
-#include "synthetic_series.hpp"
+#include "record_fixture.hpp"
 
 namespace granular::engine::run {
 namespace {
 
-std::vector<double> noisy(double mean, double sigma, std::size_t n, std::uint64_t seed) {
-  std::vector<double> x = testing::ar1_series(0.3, n, seed);
-  for (double& v : x) v = mean + sigma * v;
-  return x;
-}
+// A steady record whose statistics are all within 1 % but I, whose relative error is about 10 %.
+Record record_with_noisy_I(std::size_t n) { return testing::steady_record(n, 0.1); }
 
-// A steady record of n samples (sample_strain 0.01) whose statistics are all within 1 % but I,
-// whose relative error is about 5 %.
-Record record_with_noisy_I(std::size_t n) {
-  Record record;
-  record.begin(1.0);
-  for (std::size_t k = 0; k < n; ++k) record.append(SampleMeasures{}, 1.0 + 0.01 * static_cast<double>(k + 1));
-  record.mu_top = noisy(0.3, 0.01, n, 1);
-  record.mu_bot = noisy(0.3, 0.01, n, 2);
-  for (std::size_t k = 0; k < n; ++k) record.mu[k] = 0.5 * (record.mu_top[k] + record.mu_bot[k]);
-  record.inertial = noisy(0.1, 0.1, n, 3);
-  record.phi = noisy(0.8, 0.001, n, 4);
-  record.Z = noisy(3.5, 0.01, n, 5);
-  record.dZ = noisy(-0.5, 0.01, n, 6);
-  record.Ep = noisy(1e-3, 1e-6, n, 7);
-  record.dEk = noisy(1e-3, 1e-6, n, 8);
-  record.H = noisy(20, 0.01, n, 9);
-  record.momentum = noisy(0, 1, n, 10);
-  return record;
-}
-
+// I 0.1, sampled every 0.01 strain, held to 2 % from 1 strain of steady part on, until strain 10.
 RunParameters stopping_on(std::uint64_t statistics) {
   RunParameters p;
   p.point.inertial_number = 0.1;
-  p.convergence.min_strain = 1;
-  p.convergence.max_strain = 10;
-  p.convergence.rel_tol = 0.02;
-  p.convergence.stopping_statistics = statistics;
+  p.convergence = {.min_strain = 1, .max_strain = 10, .rel_tol = 0.02, .stopping_statistics = statistics};
   p.measure.sample_strain = 0.01;
   return p;
 }
@@ -67,7 +42,7 @@ TEST(Stopping, TheRuleHoldsOnlyTheStatisticsTheRunNames) {
 TEST(Stopping, TheRuleHoldsTheSteadyPartOnly) {
   Record record = record_with_noisy_I(400);
   // μ was noisy over the first half only.
-  const std::vector<double> early = noisy(0.3, 0.5, 200, 11);
+  const std::vector<double> early = testing::noisy(0.3, 0.5, 200, 11);
   for (std::size_t k = 0; k < 200; ++k) record.mu[k] = early[k];
   EXPECT_FALSE(convergence_verdict(record, stopping_on(1)).verdict.converged);
   record.steady_first = 200;
