@@ -22,7 +22,7 @@ bool preparation_over(const System& system, std::uint64_t preparation_steps) {
   return preparation_steps % check_every == 0 && (at_rest(system) || system.time >= kMaxPreparationTime);
 }
 
-std::vector<std::byte> packing_blob(const PreparedPacking& packing) {
+std::vector<std::byte> packing_blob(PreparedPacking packing) {
   checkpoint::Writer w;
   w(packing.made_for);
   w(packing.system);

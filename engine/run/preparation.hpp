@@ -33,7 +33,8 @@ struct PreparedPacking {
   double built_height = 0;
   std::uint64_t preparation_steps = 0;
 };
-std::vector<std::byte> packing_blob(const PreparedPacking& packing);
+// By value: the archive writes a struct through the same non-const field list it reads into.
+std::vector<std::byte> packing_blob(PreparedPacking packing);
 PreparedPacking read_packing(std::span<const std::byte> blob);  // throws CheckpointError
 
 // Every field the table marks `preparation` must match (grains, height, polydispersity, S,
