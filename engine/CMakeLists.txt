@@ -17,6 +17,13 @@ add_library(granular_engine STATIC
   neighbour/spatial_order.cpp
   neighbour/verlet_list.cpp
   results.cpp
+  run/ledger.cpp
+  run/preparation.cpp
+  run/rate_control.cpp
+  run/record.cpp
+  run/results.cpp
+  run/sampler.cpp
+  run/stopping.cpp
   schema/parameter_fields.cpp
   schema/run_statuses.cpp
   schema/statistic_fields.cpp

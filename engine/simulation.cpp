@@ -1,113 +1,37 @@
-// One shear-cell run: preparation under P, shear at the target I, samples, convergence.
+// One shear-cell run, stage by stage (README, "Protocol" and "Where measuring starts"): the cell
+// prepared under P, the braked transient with V = c I ⟨H⟩, the record with the rate hold, the
+// sample and the stopping rule. Each stage is a unit of engine/run/; this file keeps the state,
+// the step and the order of the stages.
 #include "engine/simulation.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
-#include <sstream>
-#include <string_view>
 #include <utility>
 
 #include "engine/checkpoint/archive.hpp"
-#include "engine/cost.hpp"
 #include "engine/checkpoint/system_fields.hpp"
+#include "engine/cost.hpp"
 #include "engine/dynamics/cell_builder.hpp"
-#include "engine/dynamics/coarse_pairs.hpp"
-#include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/instability.hpp"
-#include "engine/dynamics/rescale_shear.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
+#include "engine/dynamics/rescale_shear.hpp"
 #include "engine/dynamics/verlet_step.hpp"
-#include "engine/measure/contacts.hpp"
-#include "engine/measure/local_shear_rate.hpp"
-#include "engine/measure/profile.hpp"
-#include "engine/measure/stress.hpp"
 #include "engine/neighbour/verlet_list.hpp"
-#include "engine/schema/parameter_fields.hpp"
+#include "engine/run/ledger.hpp"
+#include "engine/run/preparation.hpp"
+#include "engine/run/rate_control.hpp"
+#include "engine/run/record.hpp"
+#include "engine/run/results.hpp"
+#include "engine/run/sampler.hpp"
+#include "engine/run/stopping.hpp"
 #include "engine/statistics/block_average.hpp"
-#include "engine/statistics/convergence.hpp"
-#include "engine/statistics/steady_state.hpp"
 
 namespace granular::engine {
 namespace {
 
-// Shortest round-trip text of a number, for messages.
-std::string shortest(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
-// The finite values of a series (a count some samples do not have is NaN there).
-std::vector<double> finite(std::span<const double> samples) {
-  std::vector<double> kept;
-  for (double v : samples)
-    if (std::isfinite(v)) kept.push_back(v);
-  return kept;
-}
-
-// Preparation is over when the packing is at rest: translational kinetic energy per grain
-// below kRestKineticEnergy (in P d², i.e. velocities ~ 1e-3 sqrt(P/m); rotation is left out
-// because a spinning rattler keeps its spin forever), the wall nearly still and carrying P W
-// within kRestLoadTolerance. Checked every kRestCheckTime (in sqrt(m/P)).
-constexpr double kRestKineticEnergy = 1e-6;
-constexpr double kRestWallSpeed = 1e-4;
-constexpr double kRestLoadTolerance = 1e-3;
-constexpr double kRestCheckTime = 0.5;
-// Preparation gives up waiting for rest after this time and shears what it has.
-constexpr double kMaxPreparationTime = 2000.0;
 // The state is scanned for NaN, escaped grains and a runaway wall every kScanSteps steps.
 constexpr std::uint64_t kScanSteps = 64;
-// Bin width (in d) of the velocity profile u(y).
-constexpr double kProfileBin = 1.0;
-// From the end of the braked transient on, V is held on the target by an integral control: after
-// every kRateHoldStrain of samples V → V (I/Ī_window)^kRateHoldGain, the factor within
-// [1/kRateHoldStep, kRateHoldStep]. It also takes up the slip at the walls that the transient's
-// V = c I ⟨H⟩ leaves (10-30 % at low I), within about 2 strain, which the truncation then leaves
-// out (engine ≤ 10 corrected it in the transient's steady test, which at low I rarely passed;
-// issue 22). 0.25 strain, measured on the demo's 16 runs (N 400, H 20, 30 strain): windows of 0.5
-// strain left the slip's wander uncorrected within them (2 runs 5.6-6.2 % off their I, 9 of 16
-// converged), 0.25 delivered all 16 within 3.1 % (12 converged), and 0.1 as well (15 converged)
-// but its jitter of V raised δE_k by up to 40 % and δH by 30 % at I 0.027.
-constexpr double kRateHoldGain = 0.5;
-constexpr double kRateHoldStep = 1.1;
-constexpr double kRateHoldStrain = 0.25;
-// Where the steady part begins is decided again every kTruncationEvery samples, and every 5 % of
-// the record once that is longer (the decision costs O(n) per candidate start), and always before
-// the run stops.
-constexpr std::size_t kTruncationEvery = 25;
-// The transient's wall brake in units of P W / (γ̇ d) (critical damping of the layer's
-// breathing, measured: see transient_wall_drag).
-constexpr double kTransientWallDamping = 1.0;
-// The brake is released (and the record starts) once transient_strain is done and the layer has
-// stopped dilating or compacting: H's least-squares slope over the last kSettleStrain of the
-// transient (at most transient_strain) within kSettledSlope d per unit strain, i.e. the brake
-// carries at most 10 % of the load on average (its force is c dH/dt = P W dH/dγ). Released while
-// the layer still dilates, the free wall overshoots and the gap rings for tens of strain: at S 200,
-// I 0.2, N 2000 released at strain 2 (H rising 1.5 d per strain) the gap went 50.1 → 52.8 → 49.8 d
-// over the next 8 strain, and no part of a 10-strain run was steady (issue 22). A layer that has
-// not settled by half of max_strain (or by max_transient_strain) is released there, so that half
-// the run is recorded.
-constexpr double kSettleStrain = 1.0;
-constexpr double kSettledSlope = 0.1;
-// κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
-constexpr double kCoarseGrainingWidth = 1.0;
-
-// The energy ledger's running sums after a sample (and at the start of the record): the window
-// from sample t0 on takes the differences from mark t0 to the last one, so the energy balance
-// and the wall load are those of the steady part whatever start the truncation picks.
-struct LedgerMark {
-  double wall_work = 0, non_stored_work = 0, speed_change_work = 0;
-  double energy = 0;       // kinetic plus normal springs' energy at the mark
-  double top_fy_sum = 0;   // Σ F_y of the top wall over the recorded steps
-  double steps = 0;        // recorded steps
-};
-template <class A>
-void serialize_value(A& a, LedgerMark& m) {
-  a(m.wall_work); a(m.non_stored_work); a(m.speed_change_work); a(m.energy); a(m.top_fy_sum); a(m.steps);
-}
 
 }  // namespace
 
@@ -123,100 +47,46 @@ struct Simulation::State {
   std::uint64_t steps = 0, preparation_steps = 0, shear_steps = 0;
 
   // Shear: the bulk's measured I = the target. V = c I ⟨H⟩ during the braked transient; from
-  // transient_strain on V is held on the target I by hold_rate_on_target (c follows).
+  // transient_strain on V is held on the target I by the rate hold (c follows).
   double strain = 0;
   std::uint64_t samples_taken = 0;
-  // Where the steady part of the record begins (decide_steady_start): the strain, the sample
-  // (an index into the recorded series), and why.
-  double measuring_start_strain = std::numeric_limits<double>::quiet_NaN();
-  std::uint64_t steady_first = 0;
-  std::uint64_t next_truncation_at = 0;
-  std::string steady_note;
-  double record_start_strain = std::numeric_limits<double>::quiet_NaN();
-  std::string last_unconverged;  // the statistic that failed the stopping rule most recently
-  std::string steady_reason;     // the physical test's last failure
-  std::string brake_note;        // when and why the transient's wall brake was released
-  double rate_correction = 1;    // c
-
-  // The gap during the transient, for V = c I ⟨H⟩.
-  std::vector<double> transient_H;
-
-  // Wall forces summed over the steps since the last sample.
-  double top_fx_sum = 0, top_fy_sum = 0, bottom_fx_sum = 0, bottom_fy_sum = 0;
-  std::uint64_t wall_sum_steps = 0;
-
-  // The record's running sums: wall load and the energy balance (marked after every sample in
-  // `ledger`). The energies are kinetic plus the normal springs' (the tangential springs' energy
-  // cancels out of the balance: see results()).
-  double window_top_fy_sum = 0;
-  std::uint64_t window_steps = 0;
-  double wall_work = 0, non_stored_work_sum = 0;
-  // Kinetic energy the changes of V while recording (the rate hold) gave the free grains: an
-  // external work like the walls' (see change_wall_speed).
-  double speed_change_work = 0;
-  double energy_now = 0;
-  std::vector<LedgerMark> ledger;
-
-  // Samples of the record, from transient_strain on, one entry per sample in every series (a
-  // count a sample does not have, such as Z_nr without a backbone, is NaN and left out).
-  std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
-  std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
-  // Maxwell counts on the bulk grains (measure::count_set), rattlers in and out.
-  std::vector<double> Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
-  // Measured I in the lower and upper halves of the bulk: equal in simple shear.
-  std::vector<double> inertial_lower, inertial_upper;
-  // The grains' x momentum (the walls' momentum-balance bound) and the strain of each sample.
-  std::vector<double> momentum, recorded_strain;
-  // Overlaps of the record's sampled contacts (in radii of the smaller grain): deepest, sum, count.
-  double overlap_deepest = 0, overlap_sum = 0;
-  std::uint64_t overlap_contacts = 0;
-  // Steps of the shear transient with a contact past overlap_limit, and the strain of the first.
-  std::uint64_t transient_overlap_steps = 0;
-  double transient_overlap_strain = std::numeric_limits<double>::quiet_NaN();
-  // u(y) averaged over the record's samples so far (docs/design.md: δE_k and the kinetic stress take
-  // velocities relative to the mean profile, not to each snapshot's own profile). The overlaps,
-  // the profile and the Γ̇ histogram are running sums over the whole record, not cut at the
-  // steady start: the rate hold keeps u(y) on target from the record's first windows on.
-  measure::VelocityProfile mean_profile;
-  std::vector<Sample> series;
-  measure::GammaAccumulator gamma;
-  std::vector<std::byte> prepared;
+  run::RateControl rate;
+  run::WallForceSums wall_sums;  // since the last sample
+  run::Record record;            // every sample from the brake's release on, and its steady part
+  run::RecordLedger ledger;      // the record's energy balance and wall load
+  run::StoppingNotes stopping;
+  run::TransientOverlaps transient_overlaps;
+  std::vector<Sample> series;       // every sample after the start of shear
+  std::vector<std::byte> prepared;  // the packing at the end of preparation
 
   // Scratch, rebuilt before every use (never part of the state).
-  CellGrid grid, coarse_grid;
-  std::vector<measure::Contact> contacts;
-  std::vector<measure::NeighbourPair> neighbours;
-  std::vector<double> rates, bulk_rates;
+  CellGrid grid;
+  run::Sampler sampler;
 
-  // Every per-sample series of the measuring window (checkpointed).
-  std::array<std::vector<double>*, 25> measured_samples() {
-    return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-            &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
-            &backbone_fraction, &inertial_lower, &inertial_upper, &momentum, &recorded_strain};
-  }
-
+  // The checkpoint, in the order of format 9 (engine/checkpoint/archive.hpp): a unit whose fields
+  // stand together there writes itself (its serialize_value); the record's start, the rate
+  // control and the stopping notes are interleaved with others, field by field.
   template <class A>
   void fields(A& a) {
     a(parameters); a(system); a(random); a(built_height);
     a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
-    a(strain); a(samples_taken); a(measuring_start_strain); a(steady_first); a(next_truncation_at);
-    a(steady_note); a(brake_note); a(record_start_strain); a(last_unconverged); a(steady_reason); a(rate_correction);
-    a(overlap_deepest); a(overlap_sum); a(overlap_contacts);
-    a(transient_overlap_steps); a(transient_overlap_strain);
-    a(transient_H);
-    a(top_fx_sum); a(top_fy_sum); a(bottom_fx_sum); a(bottom_fy_sum); a(wall_sum_steps);
-    a(window_top_fy_sum); a(window_steps); a(wall_work); a(non_stored_work_sum);
-    a(speed_change_work); a(energy_now); a(ledger);
-    for (auto* v : measured_samples())
+    a(strain); a(samples_taken);
+    a(record.measuring_start_strain); a(record.steady_first); a(record.next_truncation_at); a(record.steady_note);
+    a(rate.brake_note); a(record.record_start_strain); a(stopping.last_unconverged); a(stopping.steady_reason);
+    a(rate.correction);
+    a(record.overlaps); a(transient_overlaps); a(rate.transient_H);
+    a(wall_sums); a(ledger);
+    for (auto* v : record.every_series())
       a(*v);
-    a(mean_profile);
-    a(series); a(gamma); a(prepared);
+    a(record.mean_profile);
+    a(series); a(record.gamma); a(prepared);
   }
 
   bool frictional() const { return parameters.point.friction > 0; }
   double load() const { return system.constants.pressure * system.constants.width; }
   double target_rate() const { return parameters.point.inertial_number; }
 
+  // Grains placed without overlap, to be compressed under P with V = 0.
   void start() {
     system = build_cell(parameters, random);
     built_height = system.height();
@@ -239,10 +109,10 @@ struct Simulation::State {
   void step() {
     const double strain_increment = phase == Phase::preparing ? 0.0 : system.top.vx * system.constants.dt / system.height();
     const bool sample_now = phase != Phase::preparing && strain + strain_increment >= next_sample_strain();
-    const PairLoopTotals totals = phase == Phase::measuring ? step_and_account<Frictional, true>(sample_now)
-                                                            : step_and_account<Frictional, false>(sample_now);
+    const PairLoopTotals totals = phase == Phase::measuring ? integrate<Frictional, true>(sample_now)
+                                                            : integrate<Frictional, false>(sample_now);
     account(totals, strain_increment);
-    if (status == RunStatus::running && sample_now) measure_sample<Frictional>();
+    if (status == RunStatus::running && sample_now) take_sample();
     if (status == RunStatus::running) next_phase_if_due();
   }
 
@@ -250,36 +120,19 @@ struct Simulation::State {
     return static_cast<double>(samples_taken + 1) * parameters.measure.sample_strain;
   }
 
-  // The Verlet step; while measuring (Accounting) it also collects the energy ledger's sums.
+  // The Verlet step; while measuring (Accounting) it also collects the energy ledger's sums, and
+  // at a sample step the sampler keeps the step's contacts.
   template <bool Frictional, bool Accounting>
-  PairLoopTotals step_and_account(bool sample_now) {
-    const PairLoopTotals totals = sample_now ? verlet_step<Frictional, Accounting>(system, grid, contact_recorder())
-                                             : verlet_step<Frictional, Accounting>(system, grid);
-    if constexpr (Accounting) non_stored_work_sum += non_stored_work(system);
+  PairLoopTotals integrate(bool sample_now) {
+    const PairLoopTotals totals = sample_now
+                                      ? verlet_step<Frictional, Accounting>(system, grid, sampler.contact_recorder(system))
+                                      : verlet_step<Frictional, Accounting>(system, grid);
+    if constexpr (Accounting) ledger.add_non_stored_work(system);
     return totals;
-  }
-
-  // Keeps the force-carrying contacts of a sample step for the measurements.
-  auto contact_recorder() {
-    contacts.clear();
-    return [this, grains = system.grains(), first_top = system.first_top()](const ContactRecord& r) {
-      const int j = r.j < grains ? r.j : (r.j < first_top ? measure::kBottomWall : measure::kTopWall);
-      contacts.push_back({r.i, j, r.nx, r.ny, r.dx, r.dy, r.fn, r.ft, r.overlap, r.sliding});
-    };
   }
 
   StabilityContext stability_context() const {
     return {parameters.point.stiffness, strain, built_height};
-  }
-
-  void fail(std::string why, RunStatus how = RunStatus::unstable) {
-    // The statistics recorded before the end are kept: their steady part is decided on all of them.
-    const bool recorded = phase == Phase::measuring && !mu.empty();
-    if (recorded) decide_steady_start();
-    status = how;
-    phase = Phase::finished;
-    message = std::move(why);
-    if (recorded && how == RunStatus::overlap_bound) message += "; " + steady_note;
   }
 
   void account(const PairLoopTotals& totals, double strain_increment) {
@@ -290,17 +143,8 @@ struct Simulation::State {
       ++shear_steps;
       strain += strain_increment;
     }
-    top_fx_sum += system.top.force_x;
-    top_fy_sum += system.top.force_y;
-    bottom_fx_sum += system.bottom.force_x;
-    bottom_fy_sum += system.bottom.force_y;
-    ++wall_sum_steps;
-    if (phase == Phase::measuring) {
-      window_top_fy_sum += system.top.force_y;
-      ++window_steps;
-      // Work of the top wall on the grains, at its full-step velocity (see energy_ledger.hpp).
-      wall_work -= (system.top.force_x * system.top.vx + system.top.force_y * system.top.vy) * system.constants.dt;
-    }
+    wall_sums.add(system);
+    if (phase == Phase::measuring) ledger.add_wall_step(system);
     // The validity bound holds for the packing and for what is measured. The shear transient is
     // discarded: a contact past the bound there (at S 20, I 0.06 from strain 1.95, under the
     // transient's wall brake; the steady flow after it stays below 0.497 r) is noted in the
@@ -308,576 +152,132 @@ struct Simulation::State {
     if (totals.worst_overlap_excess > 0) {
       if (phase != Phase::transient)
         return fail(overlap_message(system, stability_context()), RunStatus::overlap_bound);
-      if (transient_overlap_steps++ == 0) transient_overlap_strain = strain;
+      transient_overlaps.count(strain);
     }
     if (steps % kScanSteps == 0) {
       if (auto problem = find_instability(system, stability_context())) fail(*problem);
     }
   }
 
-  // ---- phases --------------------------------------------------------------------------
+  // ---- the protocol (README, "Protocol" and "Where measuring starts"), stage by stage ----
+  // preparing: compressed under P with V = 0 until at rest, the packing kept;
+  // transient: sheared from the affine flow under the braked wall, V = c I ⟨H⟩, until the layer
+  //            has settled;
+  // measuring: every sample recorded with V held on the target, until the record's steady part
+  //            passes the stopping rule and the physical test, or at max_strain.
   void next_phase_if_due() {
     if (phase == Phase::preparing) {
-      const auto check_every = static_cast<std::uint64_t>(std::ceil(kRestCheckTime / system.constants.dt));
-      if (preparation_steps % check_every == 0 && (at_rest() || system.time >= kMaxPreparationTime)) finish_preparation();
+      if (run::preparation_over(system, preparation_steps)) finish_preparation();
       return;
     }
-    if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) {
-      // What the truncation gives, under a status that says the stopping rule was not met.
-      decide_steady_start();
-      phase = Phase::finished;
-      status = RunStatus::unconverged;
-      std::ostringstream out;
-      out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
-      if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-      out << "; " << convergence_verdict().verdict.reason << "; " << steady_verdict().reason << "; " << steady_note;
-      if (!brake_note.empty()) out << "; " << brake_note;
-      message = out.str();
-    }
-  }
-
-  // The steady part of a recorded series.
-  std::span<const double> steady(const std::vector<double>& v) const {
-    return std::span<const double>(v).subspan(std::min<std::size_t>(steady_first, v.size()));
-  }
-
-  // The strain the steady part's samples stand for, one sample_strain each (the raw strain
-  // difference can fall a step short of min_strain when the part holds min_strain/sample_strain
-  // samples).
-  double measured_strain() const {
-    return static_cast<double>(steady(mu).size()) * parameters.measure.sample_strain;
-  }
-
-  bool at_rest() const {
-    const double kinetic_per_grain = translational_kinetic_energy(system) / system.grains();
-    return kinetic_per_grain < kRestKineticEnergy && std::abs(system.top.vy) < kRestWallSpeed &&
-           std::abs(system.top.force_y / load() - 1.0) < kRestLoadTolerance;
+    if (phase == Phase::measuring && strain >= parameters.convergence.max_strain) stop_at_max_strain();
   }
 
   void finish_preparation() {
-    prepared = packing_blob();
+    prepared = run::packing_blob({parameters, system, built_height, preparation_steps});
     start_shear();
   }
 
   void start_shear() {
     phase = Phase::transient;
-    system.top.drag = transient_wall_drag();
-    system.top.vx = target_rate() * system.height();
-    place_wall_grains(system);
-    start_from_affine_flow();
-    reset_wall_sums();
+    run::start_braked_shear(system, target_rate(), load(), frictional());
+    wall_sums = {};
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
   }
 
-  // During the transient only, the top wall's vertical motion is braked by c = P W / (γ̇ d): a
-  // wall rising one diameter per unit strain costs the whole load. Without it the layer and the
-  // pressure-controlled wall ring after the start: at S 1000, I 0.2 (N 500, H 25) H swings
-  // between 25.4 and 28.5 d with a period of about 4 strain and is still ringing after 15 strain
-  // (φ 0.72-0.79); with c = k P W / (γ̇ d), k = 0.1 still rings, k = 1 settles within 3 strain
-  // without overshoot and k = 3 creeps for 6 (docs/results/steady_state.md, section 5).
-  // Measuring starts with the drag off, so δH and every statistic are those of the free wall.
-  double transient_wall_drag() const { return kTransientWallDamping * load() / target_rate(); }
+  // Every sample_strain: the sample, then the transient's or the record's stage.
+  void take_sample() {
+    ++samples_taken;
+    if (auto problem = find_instability(system, stability_context())) return fail(*problem);
+    const bool recording = phase == Phase::measuring;
+    const run::SampleMeasures sample =
+        sampler.measure(system, wall_sums, parameters, recording ? &record.mean_profile : nullptr);
+    wall_sums = {};
+    series.push_back(run::shear_sample(sample, strain, system.top.vx));
+    if (recording)
+      record_sample(sample);
+    else
+      transient_sample(sample);
+  }
 
-  // Shear starts from the flow it will have, not from rest: every free grain gets the affine
-  // velocity on top of its fluctuation, and (with friction) the mean spin of simple shear. From
-  // rest, the top wall's jump to V drives a shock into the top layer (overlaps of 0.5 r within
-  // 0.007 strain at S = 20) and momentum must diffuse across the gap, which takes tens of strain
-  // at H = 50 (docs/results/steady_state.md).
-  void start_from_affine_flow() { add_affine_flow(system.top.vx); }
-
-  // Adds the simple shear of wall speed dV to every free grain's velocity.
-  void add_affine_flow(double wall_speed) {
-    Bodies& b = system.bodies;
-    const double height = system.height();
-    // γ̇ = V/H
-    const double rate = wall_speed / height;
-    for (int i = 0; i < system.grains(); ++i) {
-      // u(y) = V (y − y_bottom)/H
-      b.vx[i] += rate * (b.y[i] - system.bottom.y);
-      // ω = ½ (∂v/∂x − ∂u/∂y) = −γ̇/2 (a frictionless grain never rotates)
-      if (frictional()) b.omega[i] += -0.5 * rate;
+  // In the braked transient: V = c I ⟨H⟩, and the brake released once the layer has settled.
+  void transient_sample(const run::SampleMeasures& sample) {
+    rate.transient_H.push_back(sample.H);
+    if (const auto speed = run::transient_wall_speed(rate, parameters)) run::change_wall_speed(system, *speed, frictional());
+    if (auto note = run::brake_release(strain, rate.transient_H, parameters)) {
+      rate.brake_note = std::move(*note);
+      begin_measuring();
     }
   }
-
-  void reset_wall_sums() {
-    top_fx_sum = top_fy_sum = bottom_fx_sum = bottom_fy_sum = 0;
-    wall_sum_steps = 0;
-  }
-
-  double total_energy(double normal_elastic) const { return kinetic_energy(system) + normal_elastic; }
 
   // The record starts with the wall brake off: every sample from here on is kept, and where the
   // steady part begins is decided from them afterwards (decide_steady_start).
   void begin_measuring() {
     phase = Phase::measuring;
     system.top.drag = 0;
-    measuring_start_strain = record_start_strain = strain;
-    steady_first = 0;
-    steady_note = "measured from the start of the record";
-    transient_H = {};
-    energy_now = total_energy(normal_elastic_energy_now());
-    wall_work = non_stored_work_sum = speed_change_work = 0;
-    window_top_fy_sum = 0;
-    mean_profile = {};
-    window_steps = 0;
-    ledger = {ledger_mark()};
+    record.begin(strain);
+    rate.transient_H = {};
+    ledger.begin(kinetic_energy(system) + run::normal_spring_energy_of_pairs(system));
   }
 
-  LedgerMark ledger_mark() const {
-    return {wall_work, non_stored_work_sum, speed_change_work, energy_now, window_top_fy_sum,
-            static_cast<double>(window_steps)};
-  }
-
-  // Energy in the normal springs of the current positions (used at the window start).
-  double normal_elastic_energy_now() const {
-    const Bodies& b = system.bodies;
-    double energy = 0;
-    for (std::size_t k = 0; k < system.pairs.i.size(); ++k) {
-      const int i = system.pairs.i[k], j = system.pairs.j[k];
-      const double dx = nearest_image(b.x[j] - b.x[i], system.constants.width), dy = b.y[j] - b.y[i];
-      const double overlap = b.radius[i] + b.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (overlap <= 0) continue;
-      // ½ k_n δ²
-      energy += 0.5 * system.constants.kn * overlap * overlap;
-    }
-    return energy;
-  }
-
-  // The samples of the transient's mean gap: the last transient_strain of strain (at least one).
-  std::size_t window_samples() const {
-    const double samples = std::round(parameters.convergence.transient_strain / parameters.measure.sample_strain);
-    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
-  }
-
-  // The samples of one window of the rate hold: kRateHoldStrain of strain (at least one).
-  std::size_t hold_window_samples() const {
-    const double samples = std::round(kRateHoldStrain / parameters.measure.sample_strain);
-    return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
-  }
-
-  static double mean_of_last(const std::vector<double>& v, std::size_t n) {
-    double sum = 0;
-    for (std::size_t k = v.size() - n; k < v.size(); ++k) sum += v[k];
-    return sum / static_cast<double>(n);
-  }
-
-  // During the transient V = c I ⟨H⟩, ⟨H⟩ over the later half of the transient's samples (at most
-  // one window). The grains get the affine increment of every change of V: without it a dilating
-  // layer (H grows by ~8 % at I = 0.2) leaves the grains' momentum behind the faster wall, and the
-  // walls' imbalance pays that deficit back only over tens of strain, which showed as a top wall
-  // slipping 3-8 x more than the bottom one (the asymmetry moved to the bottom wall when the
-  // bottom was the moving one: docs/results/steady_state.md, section 8).
-  void adapt_wall_velocity() {
-    const std::size_t n = std::min(window_samples(), (transient_H.size() + 1) / 2);
-    if (n == 0) return;
-    change_wall_speed(rate_correction * target_rate() * mean_of_last(transient_H, n));
-  }
-
-  // V → V' for the top wall and its grains, and u(y) += (V' − V)(y − y_bottom)/H for the free
-  // grains, so that the grains' momentum keeps up with the walls. While recording, the kinetic
-  // energy that increment gives is booked as external work (the energy balance's W_hold).
-  void change_wall_speed(double speed) {
-    const bool booked = phase == Phase::measuring;
-    const double energy_before = booked ? kinetic_energy(system) : 0;
-    const double old_speed = system.top.vx;
-    system.top.vx = speed;
-    place_wall_grains(system);
-    add_affine_flow(speed - old_speed);
-    if (booked) speed_change_work += kinetic_energy(system) - energy_before;
-  }
-
-  // V → factor·V, and c with it (the rate hold).
-  void rescale_wall_speed(double factor) {
-    rate_correction *= factor;
-    change_wall_speed(system.top.vx * factor);
-  }
-
-  // While recording, V is held on the target (see kRateHoldGain): after every window of samples
-  // V is rescaled by (I/Ī_window)^gain, and the grains get the affine increment, so the flow goes
-  // on steady and the samples are kept (change_wall_speed books the work of the increment).
-  void hold_rate_on_target() {
-    const std::size_t window = hold_window_samples();
-    if (inertial.size() % window != 0) return;
-    const double window_rate = mean_of_last(inertial, window);
-    if (!(window_rate > 0)) return;
-    const double factor =
-        std::clamp(std::pow(target_rate() / window_rate, kRateHoldGain), 1 / kRateHoldStep, kRateHoldStep);
-    rescale_wall_speed(factor);
-  }
-
-  // The end of the braked transient (see kSettledSlope).
-  void release_brake_if_settled() {
-    const ConvergenceParameters& c = parameters.convergence;
-    if (strain < c.transient_strain) return;
-    // With the truncation off (max_transient_strain 0) the record starts at transient_strain.
-    if (c.max_transient_strain <= 0) return begin_measuring();
-    const double slope = gap_slope_per_strain();
-    const bool settled = std::abs(slope) <= kSettledSlope;
-    const bool half_run = strain >= 0.5 * (c.transient_strain + c.max_strain);
-    const bool cap = strain >= c.max_transient_strain;
-    if (!settled && !half_run && !cap) return;
-    std::ostringstream out;
-    out << "wall brake released at strain " << shortest(strain)
-        << (settled    ? " (the layer settled: H moves "
-            : half_run ? " (half of max_strain: H still moves "
-                       : " (max_transient_strain: H still moves ")
-        << shortest(slope) << " d per strain)";
-    brake_note = out.str();
-    begin_measuring();
-  }
-
-  // dH/dγ over the last kSettleStrain of the transient (at most all of it), by least squares.
-  double gap_slope_per_strain() const {
-    const double window_strain = std::min(kSettleStrain, parameters.convergence.transient_strain);
-    const auto wanted = static_cast<std::size_t>(std::round(window_strain / parameters.measure.sample_strain));
-    const std::size_t n = std::min(transient_H.size(), std::max<std::size_t>(8, wanted));
-    if (n < 2) return 0;
-    // b per sample, / sample_strain per unit strain
-    return statistics::trend_slope(std::span<const double>(transient_H).last(n)) / parameters.measure.sample_strain;
-  }
-
-  // ---- where the steady part begins ----------------------------------------------------
-  // t0 = the latest of the steady starts (statistics::steady_start, Chodera's rule) of the
-  // statistics the run stops on (but δE_k: see below), and always of the measured I (the
-  // control's target) and H (the compaction), at most at max_transient_strain (0: no truncation, the record from
-  // transient_strain on is the measurement). Decided from the whole record so far.
-  void decide_steady_start() {
-    const std::size_t n = mu.size();
-    next_truncation_at = n + std::max(kTruncationEvery, n / 20);
-    const double cap = parameters.convergence.max_transient_strain;
-    std::size_t latest = 0;
-    if (cap > 0) latest = static_cast<std::size_t>(std::upper_bound(recorded_strain.begin(), recorded_strain.end(), cap) -
-                                                    recorded_strain.begin());
-    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping = stopping_series();
-    std::vector<std::span<const double>> candidates;
-    std::vector<std::string_view> names;
-    for (std::size_t k = 0; k < stopping.size(); ++k) {
-      if (!statistics::stops_on(parameters.convergence.stopping_statistics, k) && stopping[k] != &inertial) continue;
-      // δE_k is taken against the record's running mean profile u(y), which is itself still
-      // converging over the record's first samples: its early trend is the reference's, not the
-      // flow's, and it decided the start of 4 of the 13 runs that measured from past 4 strain of
-      // 10 in the paper's cell (docs/results/steady_detection.md). It stays held by the stopping rule.
-      if (stopping[k] == &dEk) continue;
-      candidates.emplace_back(*stopping[k]);
-      names.push_back(statistics::kStoppingStatistics[k].name);
-    }
-    candidates.emplace_back(H);
-    names.push_back("H");
-    const statistics::SteadyStart start = statistics::steady_start(candidates, latest);
-    steady_first = start.start;
-    measuring_start_strain = steady_first == 0 ? record_start_strain : recorded_strain[steady_first - 1];
-    std::ostringstream out;
-    out << "measured from strain " << shortest(measuring_start_strain) << " (";
-    if (steady_first == 0)
-      out << "every statistic steady from the start of the record at " << shortest(record_start_strain) << ")";
-    else if (start.capped == statistics::SteadyStart::Cap::latest)
-      out << names[start.deciding] << " settles later: capped at max_transient_strain " << shortest(cap) << ")";
-    else if (start.capped == statistics::SteadyStart::Cap::half)
-      out << names[start.deciding] << " settles later: capped at half the record)";
-    else
-      out << names[start.deciding] << " the last to settle)";
-    steady_note = out.str();
-  }
-
-  // The physical test of the steady part (statistics::check_steady_window).
-  statistics::SteadyVerdict steady_verdict() const {
-    const std::span<const double> samples = steady(H);
-    // T = n sample_strain / γ̇
-    const double duration = static_cast<double>(samples.size()) * parameters.measure.sample_strain / target_rate();
-    return statistics::check_steady_window(
-        {steady(mu_top), steady(mu_bot), samples, steady(momentum), duration, load(),
-         2 * statistics::block_average(steady(mu)).error});
-  }
-
-  // ---- measurements at a sample step -----------------------------------------------------
-  measure::GrainsView grains_view() const {
-    const Bodies& b = system.bodies;
-    const auto n = static_cast<std::size_t>(system.grains());
-    auto first = [n](const std::vector<double>& v) { return std::span<const double>(v.data(), n); };
-    return {first(b.x), first(b.y), first(b.vx), first(b.vy), first(b.omega), first(b.radius), first(b.mass)};
-  }
-
-  measure::CellGeometry cell_geometry() const {
-    const double margin = parameters.system.bulk_margin;
-    return {system.constants.width, system.bottom.y, system.top.y, system.bottom.y + margin, system.top.y - margin,
-            system.top.vx};
-  }
-
-  template <bool Frictional>
-  void measure_sample() {
-    ++samples_taken;
-    if (auto problem = find_instability(system, stability_context())) return fail(*problem);
-
-    const double scale = 1.0 / (load() * static_cast<double>(wall_sum_steps));
-    // μ = τ/P at each wall: the grains drag the top wall back (−x) and the bottom one forward.
-    const double sample_mu_top = -top_fx_sum * scale, sample_mu_bot = bottom_fx_sum * scale;
-    const double sample_mu = 0.5 * (sample_mu_top + sample_mu_bot);
-    reset_wall_sums();
-
-    const measure::GrainsView grains = grains_view();
-    const measure::CellGeometry cell = cell_geometry();
-    const measure::VelocityProfile profile = measure::velocity_profile(grains, cell, kProfileBin);
-    const double sample_rate = measure::bulk_shear_rate(profile, cell);
-    // While measuring, fluctuations are taken against the mean profile of the window (this
-    // sample included); the transient's series uses the snapshot's own profile, as u(y) is
-    // still changing there.
-    if (phase == Phase::measuring) measure::merge_profile(mean_profile, profile);
-    const measure::VelocityProfile& reference = phase == Phase::measuring ? mean_profile : profile;
-    const double sample_dEk = measure::fluctuating_kinetic_energy(grains, reference);
-    const double sample_mu_bulk =
-        measure::bulk_friction(measure::bulk_stress(grains, contacts, cell, reference));
-    const measure::ContactCounts counts = measure::count_contacts(system.grains(), contacts, Frictional);
-    const double sample_dZ = measure::distance_to_isostaticity(counts, Frictional);
-    const auto [bulk_counts, backbone_counts] = bulk_contact_counts(grains, cell);
-    const double sample_phi = measure::bulk_packing_fraction(grains, cell);
-    const double sample_Ep =
-        measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, system.constants.kt);
-    const measure::WallSlip slip = measure::wall_slip(profile, cell);
-    const double height = system.height();
-    series.push_back(
-        {strain, sample_mu, sample_mu_bulk, sample_phi, counts.Z, height, sample_dEk, sample_Ep, sample_rate, system.top.vx});
-
-    if (phase == Phase::transient) {
-      transient_H.push_back(height);
-      adapt_wall_velocity();
-      release_brake_if_settled();
-      return;
-    }
-
-    mu.push_back(sample_mu);
-    mu_top.push_back(sample_mu_top);
-    mu_bot.push_back(sample_mu_bot);
-    mu_bulk.push_back(sample_mu_bulk);
-    phi.push_back(sample_phi);
-    inertial.push_back(sample_rate);
+  // In the record: the sample into every series, the rate hold, what the sample leaves once the
+  // hold has acted (the grains' momentum, the overlaps, Γ̇ and the ledger's mark), the stopping
+  // rule.
+  void record_sample(const run::SampleMeasures& sample) {
+    record.append(sample, strain);
     hold_rate_on_target();
-    Z.push_back(counts.Z);
-    // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
-    Z_nr.push_back(counts.Z_nr);
-    non_rattler_fraction.push_back(counts.non_rattler_fraction);
-    zeta.push_back(counts.zeta);
-    dZ.push_back(sample_dZ);
-    Z_bulk.push_back(bulk_counts.Z);
-    dZ_bulk.push_back(bulk_counts.dZ);
-    // Like Z_nr: a sample whose bulk backbone dissolved has no count (left out).
-    Z_backbone.push_back(backbone_counts.Z);
-    dZ_backbone.push_back(backbone_counts.dZ);
-    backbone_fraction.push_back(backbone_counts.fraction);
-    dEk.push_back(sample_dEk);
-    Ep.push_back(sample_Ep);
-    H.push_back(height);
-    slip_bottom.push_back(slip.bottom);
-    slip_top.push_back(slip.top);
-    const auto [rate_lower, rate_upper] = bulk_half_rates(profile, cell);
-    inertial_lower.push_back(rate_lower);
-    inertial_upper.push_back(rate_upper);
-    momentum.push_back(total_momentum_x());
-    recorded_strain.push_back(strain);
-    accumulate_overlaps();
-    // k_t = 0: the normal springs' part of E_p only.
-    energy_now = total_energy(measure::elastic_energy_per_grain(contacts, system.grains(), system.constants.kn, 0.0) *
-                              system.grains());
+    record.momentum.push_back(run::momentum_x(system));
+    run::tally_overlaps(system, record.overlaps);
     // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
-    if (parameters.measure.gamma_pdf && sample_rate > 0) measure_local_shear_rates(grains, cell, sample_rate);
-
-    ledger.push_back(ledger_mark());
+    if (parameters.measure.gamma_pdf && sample.I > 0)
+      sampler.measure_local_shear_rates(system, parameters.system.bulk_margin, sample.I, record.gamma);
+    ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));
     stop_if_converged();
   }
 
-  // The run stops once the steady part passes the stopping rule (every statistic it holds) and
-  // the physical test; where the part begins is decided again on the whole record first.
+  // The rate hold (run::rate_hold_factor); the ledger books the work of its affine increment.
+  void hold_rate_on_target() {
+    if (const auto factor = run::rate_hold_factor(record.inertial, target_rate(), parameters.measure.sample_strain))
+      ledger.speed_change_work += run::rescale_wall_speed(system, rate, *factor, frictional());
+  }
+
   void stop_if_converged() {
-    if (mu.size() >= next_truncation_at) decide_steady_start();
-    statistics::MultiVerdict verdict = convergence_verdict();
-    if (verdict.verdict.converged) {
-      decide_steady_start();
-      verdict = convergence_verdict();
-    }
-    if (!verdict.verdict.converged) {
-      if (!verdict.statistic.empty()) last_unconverged = verdict.statistic;
-      return;
-    }
-    const statistics::SteadyVerdict steady = steady_verdict();
-    if (!steady.steady) {
-      last_unconverged = "the steady test";
-      steady_reason = steady.reason;
-      return;
-    }
+    auto converged = run::stop_if_converged(record, stopping, parameters, load(), rate.brake_note);
+    if (!converged) return;
     phase = Phase::finished;
     status = RunStatus::converged;
-    // μ's figures, then what decided.
-    message = verdict.verdict.reason + "; " + held_statistics_text() + " within tolerance and steady";
-    if (!last_unconverged.empty()) message += ", " + last_unconverged + " the last to pass";
-    message += "; " + steady.reason + "; " + steady_note;
-    if (!brake_note.empty()) message += "; " + brake_note;
+    message = std::move(*converged);
   }
 
-  // The recorded series of statistics::kStoppingStatistics, in its order.
-  std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping_series() const {
-    return {&mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
+  // What the truncation gives, under a status that says the stopping rule was not met.
+  void stop_at_max_strain() {
+    message = run::stop_unconverged(record, parameters, load(), rate.brake_note);
+    phase = Phase::finished;
+    status = RunStatus::unconverged;
   }
 
-  // The stopping rule over every statistic of statistics::kStoppingStatistics (μ first, each
-  // with its tolerance factor and scale floor; README, "Convergence").
-  statistics::MultiVerdict convergence_verdict() const {
-    const std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series = stopping_series();
-    std::vector<statistics::StatisticSeries> held;  // the ones the run's stopping_statistics names
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      if (!statistics::stops_on(parameters.convergence.stopping_statistics, k)) continue;
-      const statistics::StoppingStatistic& rule = statistics::kStoppingStatistics[k];
-      held.push_back({rule.name.data(), steady(*series[k]), rule.tolerance_factor, rule.scale_floor});
-    }
-    return statistics::check_convergence(held, measured_strain(), parameters.convergence);
+  void fail(std::string why, RunStatus how = RunStatus::unstable) {
+    // The statistics recorded before the end are kept: their steady part is decided on all of them.
+    const bool recorded = phase == Phase::measuring && !record.mu.empty();
+    if (recorded) run::decide_steady_start(record, parameters.convergence);
+    status = how;
+    phase = Phase::finished;
+    message = std::move(why);
+    if (recorded && how == RunStatus::overlap_bound) message += "; " + record.steady_note;
   }
 
-  // "mu, I, phi, Z, dZ, Ep and dEk all" or "mu" / "mu and I": what the stopping rule held.
-  std::string held_statistics_text() const {
-    std::vector<std::string_view> names;
-    for (std::size_t k = 0; k < statistics::kStoppingStatistics.size(); ++k)
-      if (statistics::stops_on(parameters.convergence.stopping_statistics, k))
-        names.push_back(statistics::kStoppingStatistics[k].name);
-    std::string text;
-    for (std::size_t k = 0; k < names.size(); ++k)
-      text.append(k == 0 ? "" : k + 1 == names.size() ? " and " : ", ").append(names[k]);
-    return names.size() == statistics::kStoppingStatistics.size() ? text + " all" : text;
-  }
-
-  // P_x = Σ m_i v_x,i over the free grains
-  double total_momentum_x() const {
-    double sum = 0;
-    for (int i = 0; i < system.grains(); ++i) sum += system.bodies.mass[i] * system.bodies.vx[i];
-    return sum;
-  }
-
-  // δ / min(r_i, r_j) of every touching listed pair (wall grains included).
-  void accumulate_overlaps() {
-    const Bodies& b = system.bodies;
-    for (std::size_t k = 0; k < system.pairs.i.size(); ++k) {
-      const int i = system.pairs.i[k], j = system.pairs.j[k];
-      const double dx = nearest_image(b.x[j] - b.x[i], system.constants.width), dy = b.y[j] - b.y[i];
-      const double overlap = b.radius[i] + b.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (overlap <= 0) continue;
-      const double relative = overlap / std::min(b.radius[i], b.radius[j]);
-      overlap_deepest = std::max(overlap_deepest, relative);
-      overlap_sum += relative;
-      ++overlap_contacts;
-    }
-  }
-
-  // γ̇ fitted in the lower and upper halves of the bulk.
-  static std::pair<double, double> bulk_half_rates(const measure::VelocityProfile& profile,
-                                                   const measure::CellGeometry& cell) {
-    measure::CellGeometry lower = cell, upper = cell;
-    lower.bulk_high = upper.bulk_low = 0.5 * (cell.bulk_low + cell.bulk_high);
-    return {measure::bulk_shear_rate(profile, lower), measure::bulk_shear_rate(profile, upper)};
-  }
-
-  // Maxwell counts over the bulk grains, all of them and without rattlers.
-  std::pair<measure::SetCounts, measure::SetCounts> bulk_contact_counts(const measure::GrainsView& grains,
-                                                                        const measure::CellGeometry& cell) const {
-    std::vector<bool> in_bulk(static_cast<std::size_t>(system.grains()));
-    for (int i = 0; i < system.grains(); ++i) in_bulk[i] = grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high;
-    const std::vector<bool> everyone(in_bulk.size(), true);
-    const std::vector<bool> kept = measure::non_rattlers(system.grains(), contacts, frictional());
-    return {measure::count_set(in_bulk, everyone, contacts, frictional()),
-            measure::count_set(in_bulk, kept, contacts, frictional())};
-  }
-
-  // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot.
-  void measure_local_shear_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell,
-                                 double gamma_dot) {
-    pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid, neighbours);
-    measure::local_shear_rates(grains, neighbours, kCoarseGrainingWidth, rates);
-    bulk_rates.clear();
-    for (int i = 0; i < system.grains(); ++i) {
-      if (grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high) bulk_rates.push_back(rates[i]);
-    }
-    measure::accumulate(gamma, bulk_rates, gamma_dot);
-  }
-
-  // ---- results ---------------------------------------------------------------------------
-  std::string transient_overlap_note() const {
-    if (transient_overlap_steps == 0) return "";
-    std::ostringstream out;
-    out << "; the transient (discarded) went past the validity bound overlap_limit " << system.constants.overlap_limit
-        << " r on " << transient_overlap_steps << " steps from strain " << shortest(transient_overlap_strain);
-    return out.str();
-  }
-
+  // ---- results -------------------------------------------------------------------------
   RunResults results() const {
-    RunResults r;
+    RunResults r = run::steady_statistics(record, ledger, system.constants, parameters.measure.gamma_pdf);
     r.status = status;
-    r.message = message + transient_overlap_note();
+    r.message = message + run::transient_overlap_note(transient_overlaps, system.constants.overlap_limit);
     r.strain = strain;
-    r.measuring_start_strain = measuring_start_strain;
-    r.wall_speed_factor = rate_correction;
+    r.measuring_start_strain = record.measuring_start_strain;
+    r.wall_speed_factor = rate.correction;
     r.steps = shear_steps;
     r.preparation_steps = preparation_steps;
     r.dt = system.constants.dt;
     r.wall_mass = system.top.mass;
-    using statistics::block_average;
-    r.mu = block_average(steady(mu));
-    r.mu_top = block_average(steady(mu_top));
-    r.mu_bot = block_average(steady(mu_bot));
-    r.mu_bulk = block_average(steady(mu_bulk));
-    r.phi = block_average(steady(phi));
-    r.I = block_average(steady(inertial));
-    r.Z = block_average(steady(Z));
-    r.Z_nr = block_average(finite(steady(Z_nr)));
-    r.non_rattler_fraction = block_average(steady(non_rattler_fraction));
-    r.zeta = block_average(steady(zeta));
-    r.dZ = block_average(steady(dZ));
-    r.Z_bulk = block_average(steady(Z_bulk));
-    r.dZ_bulk = block_average(steady(dZ_bulk));
-    r.Z_backbone = block_average(finite(steady(Z_backbone)));
-    r.dZ_backbone = block_average(finite(steady(dZ_backbone)));
-    r.backbone_fraction = block_average(steady(backbone_fraction));
-    r.dEk = block_average(steady(dEk));
-    r.Ep = block_average(steady(Ep));
-    r.H = block_average(steady(H));
-    if (overlap_contacts > 0) {
-      r.overlap_max = overlap_deepest;
-      r.overlap_mean = overlap_sum / static_cast<double>(overlap_contacts);
-    }
-    r.I_lower = block_average(steady(inertial_lower));
-    r.I_upper = block_average(steady(inertial_upper));
-    if (!H.empty()) {
-      const Estimate dEp = statistics::fluctuation_amplitude(steady(Ep)), dH = statistics::fluctuation_amplitude(steady(H));
-      r.dEp = dEp.mean;
-      r.dEp_err = dEp.error;
-      r.dH = dH.mean;
-      r.dH_err = dH.error;
-      // δE_g = P W δH / N
-      r.dEg = system.constants.pressure * system.constants.width * r.dH / system.grains();
-      const std::span<const double> top = steady(mu_top), bottom = steady(mu_bot);
-      std::vector<double> imbalance(top.size());
-      for (std::size_t k = 0; k < top.size(); ++k) imbalance[k] = top[k] - bottom[k];
-      const Estimate balance = block_average(imbalance);
-      // The walls' momentum balance: μ_top − μ_bot, 0 in steady simple shear.
-      r.wall_imbalance = balance.mean;
-      r.wall_imbalance_err = balance.error;
-      r.slip_bottom = block_average(steady(slip_bottom)).mean;
-      r.slip_top = block_average(steady(slip_top)).mean;
-      r.slip = r.slip_bottom + r.slip_top;
-    }
-    if (!ledger.empty() && ledger.back().steps > ledger[std::min<std::size_t>(steady_first, ledger.size() - 1)].steps) {
-      // The steady part's sums: from the mark before its first sample to the last one.
-      const LedgerMark& from = ledger[std::min<std::size_t>(steady_first, ledger.size() - 1)];
-      const LedgerMark& to = ledger.back();
-      r.wall_pressure_ratio = (to.top_fy_sum - from.top_fy_sum) / (to.steps - from.steps) / load();
-      // (W_walls − D_dashpot − D_friction − ΔE_stored)/W_walls over the window, where
-      // D_dashpot + D_friction = D_non-stored − ΔE_t (friction's work, less what went into the
-      // tangential springs) and ΔE_stored = ΔE_k + ΔE_n + ΔE_t: ΔE_t cancels.
-      const double walls = to.wall_work - from.wall_work;
-      const double stored_change = to.energy - from.energy;
-      r.energy_balance_residual = (walls + (to.speed_change_work - from.speed_change_work) -
-                                   (to.non_stored_work - from.non_stored_work) - stored_change) /
-                                  walls;
-    }
-    if (parameters.measure.gamma_pdf && gamma.samples > 0) {
-      r.gamma_pdf = measure::histogram(gamma);
-      r.dGamma = measure::relative_spread(gamma);
-    }
     r.series = series;
     return r;
   }
@@ -889,35 +289,19 @@ struct Simulation::State {
     p.strain = strain;
     p.target_strain = parameters.convergence.max_strain;
     p.steps = steps;
-    const Estimate e = statistics::block_average(steady(mu));
+    const Estimate e = statistics::block_average(record.steady(record.mu));
     p.mu = e.mean;
     p.mu_err = e.error;
     return p;
   }
 
-  // ---- packings --------------------------------------------------------------------------
-  std::vector<std::byte> packing_blob() const {
-    checkpoint::Writer w;
-    RunParameters key = parameters;
-    w(key);
-    System packed = system;
-    w(packed);
-    double height = built_height;
-    w(height);
-    std::uint64_t prep = preparation_steps;
-    w(prep);
-    return w.finish(checkpoint::Kind::prepared_packing);
-  }
-
+  // ---- starts from another run's state -------------------------------------------------
   void load_packing(std::span<const std::byte> blob) {
-    checkpoint::Reader r(blob, checkpoint::Kind::prepared_packing);
-    RunParameters made_for;
-    r(made_for);
-    r(system);
-    r(built_height);
-    r(preparation_steps);
-    r.expect_end();
-    check_same_preparation(made_for);
+    run::PreparedPacking packing = run::read_packing(blob);
+    run::check_same_preparation(packing.made_for, parameters);
+    system = std::move(packing.system);
+    built_height = packing.built_height;
+    preparation_steps = packing.preparation_steps;
     steps = preparation_steps;
     prepared.assign(blob.begin(), blob.end());
     configure_dynamics(system, parameters);
@@ -928,32 +312,19 @@ struct Simulation::State {
   // velocity × I/I_source, then this run's own transient from strain 0. V = c I ⟨H⟩ keeps the
   // source's slip correction c (neighbouring I slip alike), so the corrections that remain are few.
   void warm_start_from(const State& source) {
-    check_same_preparation(source.parameters, "warm start source");
+    run::check_same_preparation(source.parameters, parameters, "warm start source");
     if (source.phase == Phase::preparing) throw CheckpointError("warm start: the source state has not been sheared");
     system = source.system;
     random = source.random;
     built_height = source.built_height;
     prepared = source.prepared;
     configure_dynamics(system, parameters);
-    rate_correction = source.rate_correction;
+    rate.correction = source.rate.correction;
     rescale_shear(system, target_rate() / source.target_rate());
     phase = Phase::transient;
     system.top.drag = 0;
-    reset_wall_sums();
+    wall_sums = {};
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
-  }
-
-  // Every field the table marks `preparation` must match (grains, height, polydispersity, S,
-  // mu_p, seed, e, k_t/k_n, dt_fraction, wall_mass_ratio): the packing was integrated with them.
-  void check_same_preparation(const RunParameters& made_for, const char* what = "prepared packing") const {
-    for (const schema::ParameterField& field : schema::parameter_fields()) {
-      if (!field.preparation) continue;
-      const double was = schema::value_of(field, made_for), is = schema::value_of(field, parameters);
-      if (was == is) continue;
-      std::ostringstream out;
-      out << what << ": made with " << field.name << " = " << was << ", this run has " << is;
-      throw CheckpointError(out.str());
-    }
   }
 };
 
@@ -1028,7 +399,7 @@ void Simulation::extend(double max_strain) {
   const bool stopped = s.status == RunStatus::unstable || s.status == RunStatus::overlap_bound;
   if (s.phase == Phase::finished && !stopped && s.strain < raised.convergence.max_strain) {
     // A run that ended in its transient (nothing measured) goes on with the transient.
-    s.phase = std::isnan(s.measuring_start_strain) ? Phase::transient : Phase::measuring;
+    s.phase = std::isnan(s.record.measuring_start_strain) ? Phase::transient : Phase::measuring;
     s.status = RunStatus::running;
     s.message.clear();
   }
