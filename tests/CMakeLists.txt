@@ -44,7 +44,7 @@ granular_test_suite(engine granular_engine
   run_results_test.cpp
   run_sampler_test.cpp
   run_stopping_test.cpp
-  run_statuses_test.cpp
+  schema_run_statuses_test.cpp
   schema_parameter_fields_test.cpp
   simulation_test.cpp
   spatial_order_test.cpp
