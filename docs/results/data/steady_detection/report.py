@@ -73,7 +73,10 @@ def fits_summary(get):
         mu = group["mu_I"]
         lines.append("  " + fit_line("mu(I) collapse alpha", mu["collapse"], "alpha", "alpha_err"))
         for row in mu["per_S"]:
-            lines.append("  " + fit_line(f"S {row['S']:g} alpha", row, "alpha", "alpha_err"))
+            text = fit_line(f"S {row['S']:g} alpha", row, "alpha", "alpha_err")
+            if not row.get("insufficient_data"):
+                text += f", mu_c {pm(row['mu_c'], row['mu_c_err'])}"
+            lines.append("  " + text)
         for row in group["dZ_I"]["per_S"]:
             text = fit_line(f"dZ(I), S {row['S']:g}: gamma", row, "gamma", "gamma_err")
             if not row.get("insufficient_data"):
@@ -132,7 +135,9 @@ for label, side in (("before", before), ("after", after)):
     statuses = {}
     for r in runs:
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    latest = max((r["start"] for r in runs if r["start"] is not None), default=float("nan"))
     print(f"{label}: {len(shares)} runs {statuses}; nothing measured {nothing}; measuring from beyond 60 % of max_strain {late}; "
+          f"latest start {latest:.2f}; "
           f"a grain through a wall {through}; median share measured {median:.0%}; in the fits "
           f"{len(shares) - len(side['excluded'])}")
 for label, side in (("before", before), ("after", after)):
