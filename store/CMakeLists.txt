@@ -3,6 +3,7 @@ add_library(granular_store STATIC
   analysis_reads.cpp
   build_info.cpp
   campaigns.cpp
+  checkpoints.cpp
   codec.cpp
   leases.cpp
   packings.cpp

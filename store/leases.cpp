@@ -1,22 +1,14 @@
-// Claiming runs and everything a lease holder writes: renew, release, checkpoint, series,
-// result, failure. Each is one transaction; each checks the lease first, so a write sent twice
-// or by a worker that lost the run changes nothing.
+// Claiming runs and what a lease holder writes about its lease: renew, progress, release. Each
+// write is one transaction and checks the lease first (check_lease), so a write sent twice or by a
+// worker that lost the run changes nothing; the checkpoint writes are store/checkpoints.cpp's, the
+// series, result and failure store/runs.cpp's.
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
 
 namespace granular::store {
-
-namespace {
-
-// Where the lease stands, read inside the write transaction.
-struct LeaseCheck {
-  WriteOutcome refusal = WriteOutcome::stored;  // stored: the lease is valid
-  RunState state = RunState::pending;
-};
 
 LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease) {
   sqlite::Statement select(db, "SELECT status, lease_id FROM runs WHERE run_id = ?1");
@@ -30,8 +22,6 @@ LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease) {
     check.refusal = WriteOutcome::stale_lease;
   return check;
 }
-
-}  // namespace
 
 std::optional<ClaimedRun> Store::claim_next_run(const ClaimRequest& request) {
   auto& db = impl_->database;
@@ -146,123 +136,6 @@ FROM (SELECT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = c
 WHERE run_id = ?1
 )sql");
   release.bind_all(lease.run_id, now).run();
-  impl_->refresh_campaigns_of_run(lease.run_id);
-  transaction.commit();
-  return WriteOutcome::stored;
-}
-
-WriteOutcome Store::save_checkpoint(const LeaseRef& lease, double strain,
-                                    std::span<const std::byte> data) {
-  auto& db = impl_->database;
-  const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement stored(db, "SELECT strain FROM checkpoints WHERE run_id = ?1");
-  // Not above the stored strain: the same checkpoint again, or an older one arriving late.
-  if (stored.bind_all(lease.run_id).step() && !(strain > stored.real(0)))
-    return WriteOutcome::duplicate;
-  sqlite::Statement replace(db, R"sql(
-INSERT OR REPLACE INTO checkpoints (run_id, strain, data, saved_at) VALUES (?1, ?2, ?3, ?4)
-)sql");
-  replace.bind_all(lease.run_id, strain, data, now).run();
-  sqlite::Statement progress(db, "UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1");
-  progress.bind_all(lease.run_id, strain, now).run();
-  transaction.commit();
-  return WriteOutcome::stored;
-}
-
-std::optional<Checkpoint> Store::load_checkpoint(const std::string& run_id) const {
-  sqlite::Statement select(impl_->database,
-                           "SELECT strain, data, saved_at FROM checkpoints WHERE run_id = ?1");
-  if (!select.bind_all(run_id).step()) return std::nullopt;
-  return Checkpoint{select.real(0), select.blob(1), select.integer(2)};
-}
-
-WriteOutcome Store::discard_checkpoint(const LeaseRef& lease) {
-  auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement drop(db, "DELETE FROM checkpoints WHERE run_id = ?1");
-  drop.bind_all(lease.run_id).run();
-  const bool dropped = db.changes() > 0;
-  transaction.commit();
-  return dropped ? WriteOutcome::stored : WriteOutcome::duplicate;
-}
-
-WriteOutcome Store::append_series(const LeaseRef& lease, std::uint64_t first_index,
-                                  std::span<const engine::Sample> samples) {
-  auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement stride_of(db, "SELECT series_stride FROM runs WHERE run_id = ?1");
-  stride_of.bind_all(lease.run_id).step();
-  const std::int64_t stride = stride_of.integer(0);
-  if (codec::insert_samples(db, lease.run_id, first_index, samples, stride) == 0)
-    return WriteOutcome::duplicate;
-  const std::int64_t decimated = codec::decimate_series(db, lease.run_id, stride);
-  sqlite::Statement update(db, "UPDATE runs SET series_stride = ?2 WHERE run_id = ?1");
-  update.bind_all(lease.run_id, decimated).run();
-  transaction.commit();
-  return WriteOutcome::stored;
-}
-
-WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results,
-                              std::span<const StartState> start_states) {
-  const RunState state = state_of(results.status);
-  const auto& histogram = results.gamma_pdf;
-  if (!(histogram.edges.empty() && histogram.density.empty()) &&
-      histogram.edges.size() != histogram.density.size() + 1)
-    throw std::invalid_argument("finish_run: gamma_pdf has " +
-                                std::to_string(histogram.edges.size()) + " edges for " +
-                                std::to_string(histogram.density.size()) +
-                                " bins; expected bins + 1");
-  auto& db = impl_->database;
-  const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal == WriteOutcome::run_finished) return WriteOutcome::duplicate;
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-
-  codec::write_statistics(db, lease.run_id, results);
-  codec::write_gamma_pdf(db, lease.run_id, histogram);
-  sqlite::Statement clear(db, "DELETE FROM run_series WHERE run_id = ?1");
-  clear.bind_all(lease.run_id).run();
-  // The smallest power-of-two stride that keeps ceil(n / stride) <= kMaxSeriesSamples, the
-  // stride append_series reaches after the same n samples.
-  std::int64_t stride = 1;
-  while ((static_cast<std::int64_t>(results.series.size()) + stride - 1) / stride > kMaxSeriesSamples)
-    stride *= 2;
-  codec::insert_samples(db, lease.run_id, 0, results.series, stride);
-
-  sqlite::Statement finish(db, R"sql(
-UPDATE runs SET status = ?2, message = ?3, strain = ?4, series_stride = ?5, lease_expires = NULL,
-  finished_at = ?6, updated_at = ?6
-WHERE run_id = ?1
-)sql");
-  finish.bind_all(lease.run_id, to_string(state), results.message, results.strain, stride, now)
-      .run();
-  impl_->store_start_states(start_states);
-  impl_->refresh_campaigns_of_run(lease.run_id);
-  transaction.commit();
-  return WriteOutcome::stored;
-}
-
-WriteOutcome Store::fail_run(const LeaseRef& lease, const std::string& message) {
-  auto& db = impl_->database;
-  const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal == WriteOutcome::run_finished) return WriteOutcome::duplicate;
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement fail(db, R"sql(
-UPDATE runs SET status = 'failed', message = ?2, lease_expires = NULL, finished_at = ?3,
-  updated_at = ?3
-WHERE run_id = ?1
-)sql");
-  fail.bind_all(lease.run_id, message, now).run();
   impl_->refresh_campaigns_of_run(lease.run_id);
   transaction.commit();
   return WriteOutcome::stored;

@@ -12,6 +12,15 @@ namespace granular::store {
 // The claim order (RunListing::by_claim) over `runs r`: the one place it is written.
 inline constexpr const char* kClaimOrder = "r.priority DESC, r.cost, r.run_id";
 
+// Where a lease stands, read inside the lease holder's write transaction (store/leases.cpp).
+struct LeaseCheck {
+  WriteOutcome refusal = WriteOutcome::stored;  // stored: the lease is valid
+  RunState state = RunState::pending;
+};
+// NotFoundError for an unknown run; run_finished at a terminal state; stale_lease unless running
+// under this lease.
+LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease);
+
 struct Store::Impl {
   sqlite::Database database;
   StoreOptions options;
