@@ -1,5 +1,19 @@
 #pragma once
-// What a Store holds; shared by the store/*.cpp files that implement its parts.
+// What a Store holds; shared by the store/*.cpp files that implement its parts, one concern each,
+// all over the one connection (Impl::database) and the one transaction helper
+// (sqlite::Transaction, one per logical write):
+//   store.cpp           opening: the damaged-file check, migration, the read-only version check
+//   campaigns.cpp       campaigns: create/resume, find, list, cancel, extend, retry; their status
+//   runs.cpp            runs: reading them and their results; the series, result, failure writes
+//   leases.cpp          claims and leases: claim, reset, renew, progress, release
+//   checkpoints.cpp     checkpoints: save, load, discard
+//   packings.cpp        prepared packings
+//   warm_starts.cpp     warm-start sources and their start states
+//   provenance.cpp      provenance records
+//   slurm_jobs.cpp      Slurm jobs
+//   analysis_reads.cpp  what the analysis reads (revisions, Γ̇ p.d.f.s, inputs)
+// with codec.* (rows <-> structs), schema.* (tables, migrations), transitions.* (the table of
+// campaign and run transitions).
 #include <optional>
 #include <span>
 #include <string>
@@ -29,7 +43,7 @@ struct Store::Impl {
   std::int64_t now() const;
   double cost_of(const engine::RunParameters& parameters) const;  // StoreOptions::run_cost, or 0
   // Marks campaigns that contain `run_id` done when none of their runs is pending or running,
-  // and done campaigns active again when one is.
+  // and done campaigns active again when one is (these two: store/campaigns.cpp).
   void refresh_campaigns_of_run(const std::string& run_id);
   // The same for one campaign, or for all (none): after writes that may reopen shared runs.
   void refresh_campaign(std::optional<std::int64_t> campaign_id);

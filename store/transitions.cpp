@@ -40,7 +40,7 @@ constexpr RunEdge kRunEdges[] = {
     {RunState::unconverged, RunEvent::extend, RunState::pending},  // if max_strain grows
     {RunState::unstable, RunEvent::retry_failed, RunState::pending},
     {RunState::failed, RunEvent::retry_failed, RunState::pending},
-    // The scheduler's (leases.cpp).
+    // The scheduler's (leases.cpp; finish and fail in runs.cpp).
     {RunState::pending, RunEvent::claim, RunState::running},
     {RunState::running, RunEvent::claim, RunState::running},  // its lease expired
     {RunState::running, RunEvent::finish, RunState::converged},

@@ -17,7 +17,8 @@ enum class CampaignAction { submit, cancel, extend, retry_failed };
 const char* to_string(CampaignAction action);
 
 // What moves a run: the user's campaign actions (submit, cancel, extend, retry_failed) and the
-// scheduler's (claim, finish, fail, release, reset: the lease life in leases.cpp).
+// scheduler's (claim, finish, fail, release, reset: the lease life in leases.cpp,
+// finish and fail in runs.cpp).
 enum class RunEvent { submit, cancel, extend, retry_failed, claim, finish, fail, release, reset };
 const char* to_string(RunEvent event);
 
