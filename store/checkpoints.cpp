@@ -8,21 +8,19 @@ WriteOutcome Store::save_checkpoint(const LeaseRef& lease, double strain,
                                     std::span<const std::byte> data) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement stored(db, "SELECT strain FROM checkpoints WHERE run_id = ?1");
-  // Not above the stored strain: the same checkpoint again, or an older one arriving late.
-  if (stored.bind_all(lease.run_id).step() && !(strain > stored.real(0)))
-    return WriteOutcome::duplicate;
-  sqlite::Statement replace(db, R"sql(
+  return lease_write(db, lease, [&] {
+    sqlite::Statement stored(db, "SELECT strain FROM checkpoints WHERE run_id = ?1");
+    // Not above the stored strain: the same checkpoint again, or an older one arriving late.
+    if (stored.bind_all(lease.run_id).step() && !(strain > stored.real(0)))
+      return WriteOutcome::duplicate;
+    sqlite::Statement replace(db, R"sql(
 INSERT OR REPLACE INTO checkpoints (run_id, strain, data, saved_at) VALUES (?1, ?2, ?3, ?4)
 )sql");
-  replace.bind_all(lease.run_id, strain, data, now).run();
-  sqlite::Statement progress(db, "UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1");
-  progress.bind_all(lease.run_id, strain, now).run();
-  transaction.commit();
-  return WriteOutcome::stored;
+    replace.bind_all(lease.run_id, strain, data, now).run();
+    sqlite::Statement progress(db, "UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1");
+    progress.bind_all(lease.run_id, strain, now).run();
+    return WriteOutcome::stored;
+  });
 }
 
 std::optional<Checkpoint> Store::load_checkpoint(const std::string& run_id) const {
@@ -34,14 +32,12 @@ std::optional<Checkpoint> Store::load_checkpoint(const std::string& run_id) cons
 
 WriteOutcome Store::discard_checkpoint(const LeaseRef& lease) {
   auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement drop(db, "DELETE FROM checkpoints WHERE run_id = ?1");
-  drop.bind_all(lease.run_id).run();
-  const bool dropped = db.changes() > 0;
-  transaction.commit();
-  return dropped ? WriteOutcome::stored : WriteOutcome::duplicate;
+  return lease_write(db, lease, [&] {
+    sqlite::Statement drop(db, "DELETE FROM checkpoints WHERE run_id = ?1");
+    drop.bind_all(lease.run_id).run();
+    const bool dropped = db.changes() > 0;
+    return dropped ? WriteOutcome::stored : WriteOutcome::duplicate;
+  });
 }
 
 }  // namespace granular::store

@@ -90,44 +90,38 @@ WHERE status = 'pending'
 WriteOutcome Store::renew_lease(const LeaseRef& lease, std::chrono::milliseconds duration) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement renew(db, "UPDATE runs SET lease_expires = ?2, updated_at = ?3 WHERE run_id = ?1");
-  const std::optional<std::int64_t> expires =
-      duration.count() > 0 ? std::optional(now + duration.count()) : std::nullopt;
-  renew.bind_all(lease.run_id, expires, now).run();
-  transaction.commit();
-  return WriteOutcome::stored;
+  return lease_write(db, lease, [&] {
+    sqlite::Statement renew(db, "UPDATE runs SET lease_expires = ?2, updated_at = ?3 WHERE run_id = ?1");
+    const std::optional<std::int64_t> expires =
+        duration.count() > 0 ? std::optional(now + duration.count()) : std::nullopt;
+    renew.bind_all(lease.run_id, expires, now).run();
+    return WriteOutcome::stored;
+  });
 }
 
 WriteOutcome Store::report_progress(const LeaseRef& lease, double strain, double mu, double mu_err) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement update(db, R"sql(
+  return lease_write(db, lease, [&] {
+    sqlite::Statement update(db, R"sql(
 UPDATE runs SET strain = ?2, live_mu = ?4, live_mu_err = ?5, updated_at = ?3
 WHERE run_id = ?1 AND strain < ?2
 )sql");
-  // NaN (no estimate yet) is stored as NULL.
-  const auto known = [](double value) { return std::isnan(value) ? std::nullopt : std::optional(value); };
-  update.bind_all(lease.run_id, strain, now, known(mu), known(mu_err)).run();
-  const bool moved = db.changes() > 0;
-  transaction.commit();
-  return moved ? WriteOutcome::stored : WriteOutcome::duplicate;
+    // NaN (no estimate yet) is stored as NULL.
+    const auto known = [](double value) { return std::isnan(value) ? std::nullopt : std::optional(value); };
+    update.bind_all(lease.run_id, strain, now, known(mu), known(mu_err)).run();
+    const bool moved = db.changes() > 0;
+    return moved ? WriteOutcome::stored : WriteOutcome::duplicate;
+  });
 }
 
 WriteOutcome Store::release_run(const LeaseRef& lease) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  // A run that only cancelled campaigns want is cancelled, as cancel_campaign does with pending
-  // ones: released as pending it would stay pending forever, counted as work still to do.
-  sqlite::Statement release(db, R"sql(
+  return lease_write(db, lease, [&] {
+    // A run that only cancelled campaigns want is cancelled, as cancel_campaign does with pending
+    // ones: released as pending it would stay pending forever, counted as work still to do.
+    sqlite::Statement release(db, R"sql(
 UPDATE runs SET lease_expires = NULL, updated_at = ?2,
   status = CASE WHEN wanted THEN 'pending' ELSE 'cancelled' END,
   message = CASE WHEN wanted THEN 'released by ' || worker ELSE 'campaign cancelled' END
@@ -135,10 +129,10 @@ FROM (SELECT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = c
                      WHERE cr.run_id = ?1 AND c.status != 'cancelled') AS wanted)
 WHERE run_id = ?1
 )sql");
-  release.bind_all(lease.run_id, now).run();
-  impl_->refresh_campaigns_of_run(lease.run_id);
-  transaction.commit();
-  return WriteOutcome::stored;
+    release.bind_all(lease.run_id, now).run();
+    impl_->refresh_campaigns_of_run(lease.run_id);
+    return WriteOutcome::stored;
+  });
 }
 
 }  // namespace granular::store

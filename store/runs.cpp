@@ -85,19 +85,17 @@ std::vector<engine::Sample> Store::load_series(const std::string& run_id) const 
 WriteOutcome Store::append_series(const LeaseRef& lease, std::uint64_t first_index,
                                   std::span<const engine::Sample> samples) {
   auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement stride_of(db, "SELECT series_stride FROM runs WHERE run_id = ?1");
-  stride_of.bind_all(lease.run_id).step();
-  const std::int64_t stride = stride_of.integer(0);
-  if (codec::insert_samples(db, lease.run_id, first_index, samples, stride) == 0)
-    return WriteOutcome::duplicate;
-  const std::int64_t decimated = codec::decimate_series(db, lease.run_id, stride);
-  sqlite::Statement update(db, "UPDATE runs SET series_stride = ?2 WHERE run_id = ?1");
-  update.bind_all(lease.run_id, decimated).run();
-  transaction.commit();
-  return WriteOutcome::stored;
+  return lease_write(db, lease, [&] {
+    sqlite::Statement stride_of(db, "SELECT series_stride FROM runs WHERE run_id = ?1");
+    stride_of.bind_all(lease.run_id).step();
+    const std::int64_t stride = stride_of.integer(0);
+    if (codec::insert_samples(db, lease.run_id, first_index, samples, stride) == 0)
+      return WriteOutcome::duplicate;
+    const std::int64_t decimated = codec::decimate_series(db, lease.run_id, stride);
+    sqlite::Statement update(db, "UPDATE runs SET series_stride = ?2 WHERE run_id = ?1");
+    update.bind_all(lease.run_id, decimated).run();
+    return WriteOutcome::stored;
+  });
 }
 
 WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results,
@@ -112,51 +110,44 @@ WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& 
                                 " bins; expected bins + 1");
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal == WriteOutcome::run_finished) return WriteOutcome::duplicate;
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
+  return lease_write(db, lease, WriteOutcome::duplicate, [&] {
+    codec::write_statistics(db, lease.run_id, results);
+    codec::write_gamma_pdf(db, lease.run_id, histogram);
+    sqlite::Statement clear(db, "DELETE FROM run_series WHERE run_id = ?1");
+    clear.bind_all(lease.run_id).run();
+    // The smallest power-of-two stride that keeps ceil(n / stride) <= kMaxSeriesSamples, the
+    // stride append_series reaches after the same n samples.
+    std::int64_t stride = 1;
+    while ((static_cast<std::int64_t>(results.series.size()) + stride - 1) / stride > kMaxSeriesSamples)
+      stride *= 2;
+    codec::insert_samples(db, lease.run_id, 0, results.series, stride);
 
-  codec::write_statistics(db, lease.run_id, results);
-  codec::write_gamma_pdf(db, lease.run_id, histogram);
-  sqlite::Statement clear(db, "DELETE FROM run_series WHERE run_id = ?1");
-  clear.bind_all(lease.run_id).run();
-  // The smallest power-of-two stride that keeps ceil(n / stride) <= kMaxSeriesSamples, the
-  // stride append_series reaches after the same n samples.
-  std::int64_t stride = 1;
-  while ((static_cast<std::int64_t>(results.series.size()) + stride - 1) / stride > kMaxSeriesSamples)
-    stride *= 2;
-  codec::insert_samples(db, lease.run_id, 0, results.series, stride);
-
-  sqlite::Statement finish(db, R"sql(
+    sqlite::Statement finish(db, R"sql(
 UPDATE runs SET status = ?2, message = ?3, strain = ?4, series_stride = ?5, lease_expires = NULL,
   finished_at = ?6, updated_at = ?6
 WHERE run_id = ?1
 )sql");
-  finish.bind_all(lease.run_id, to_string(state), results.message, results.strain, stride, now)
-      .run();
-  impl_->store_start_states(start_states);
-  impl_->refresh_campaigns_of_run(lease.run_id);
-  transaction.commit();
-  return WriteOutcome::stored;
+    finish.bind_all(lease.run_id, to_string(state), results.message, results.strain, stride, now)
+        .run();
+    impl_->store_start_states(start_states);
+    impl_->refresh_campaigns_of_run(lease.run_id);
+    return WriteOutcome::stored;
+  });
 }
 
 WriteOutcome Store::fail_run(const LeaseRef& lease, const std::string& message) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  const auto check = check_lease(db, lease);
-  if (check.refusal == WriteOutcome::run_finished) return WriteOutcome::duplicate;
-  if (check.refusal != WriteOutcome::stored) return check.refusal;
-  sqlite::Statement fail(db, R"sql(
+  return lease_write(db, lease, WriteOutcome::duplicate, [&] {
+    sqlite::Statement fail(db, R"sql(
 UPDATE runs SET status = 'failed', message = ?2, lease_expires = NULL, finished_at = ?3,
   updated_at = ?3
 WHERE run_id = ?1
 )sql");
-  fail.bind_all(lease.run_id, message, now).run();
-  impl_->refresh_campaigns_of_run(lease.run_id);
-  transaction.commit();
-  return WriteOutcome::stored;
+    fail.bind_all(lease.run_id, message, now).run();
+    impl_->refresh_campaigns_of_run(lease.run_id);
+    return WriteOutcome::stored;
+  });
 }
 
 }  // namespace granular::store

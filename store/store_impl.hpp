@@ -17,6 +17,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "store/sqlite.hpp"
 #include "store/store.hpp"
@@ -34,6 +35,26 @@ struct LeaseCheck {
 // NotFoundError for an unknown run; run_finished at a terminal state; stale_lease unless running
 // under this lease.
 LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease);
+
+// A lease holder's write as one transaction: the lease is checked first and a refusal returned
+// with nothing written; otherwise `write()` runs and its outcome is returned, committed (a
+// duplicate has written nothing; an exception rolls back). `at_terminal` is what a run already at
+// a terminal state answers: duplicate for finish and fail (the result is in), else run_finished.
+template <class Write>
+WriteOutcome lease_write(sqlite::Database& db, const LeaseRef& lease, WriteOutcome at_terminal,
+                         Write&& write) {
+  sqlite::Transaction transaction(db);
+  const auto check = check_lease(db, lease);
+  if (check.refusal == WriteOutcome::run_finished) return at_terminal;
+  if (check.refusal != WriteOutcome::stored) return check.refusal;
+  const WriteOutcome outcome = write();
+  transaction.commit();
+  return outcome;
+}
+template <class Write>
+WriteOutcome lease_write(sqlite::Database& db, const LeaseRef& lease, Write&& write) {
+  return lease_write(db, lease, WriteOutcome::run_finished, std::forward<Write>(write));
+}
 
 struct Store::Impl {
   sqlite::Database database;
