@@ -63,6 +63,17 @@ void require_action(sqlite::Database& database, std::int64_t id, CampaignAction 
   require_campaign_action(campaign_status_from(select.text(1)), action, select.text(0));
 }
 
+// A campaign action as one transaction: the action is required first (require_action), then
+// `write()` runs and the count it returns (runs cancelled, reopened, retried) is committed.
+template <class Write>
+int campaign_action(sqlite::Database& db, std::int64_t id, CampaignAction action, Write&& write) {
+  sqlite::Transaction transaction(db);
+  require_action(db, id, action);
+  const int count = write();
+  transaction.commit();
+  return count;
+}
+
 }  // namespace
 
 void Store::Impl::refresh_campaign(std::optional<std::int64_t> campaign_id) {
@@ -248,23 +259,21 @@ std::vector<Campaign> Store::list_campaigns() const {
 int Store::cancel_campaign(std::int64_t id) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  require_action(db, id, CampaignAction::cancel);
-  sqlite::Statement cancel(db,
-                           "UPDATE campaigns SET status = 'cancelled', updated_at = ?2 WHERE id = ?1");
-  cancel.bind_all(id, now).run();
-  // Pending runs that no other active campaign wants.
-  sqlite::Statement runs(db, R"sql(
+  return campaign_action(db, id, CampaignAction::cancel, [&] {
+    sqlite::Statement cancel(db,
+                             "UPDATE campaigns SET status = 'cancelled', updated_at = ?2 WHERE id = ?1");
+    cancel.bind_all(id, now).run();
+    // Pending runs that no other active campaign wants.
+    sqlite::Statement runs(db, R"sql(
 UPDATE runs SET status = 'cancelled', message = 'campaign cancelled', updated_at = ?2
 WHERE status IN ()sql" + run_states_sql(RunEvent::cancel, RunState::cancelled) + R"sql()
   AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
   AND NOT EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
                   WHERE cr.run_id = runs.run_id AND c.status = 'active')
 )sql");
-  runs.bind_all(id, now).run();
-  const int cancelled = static_cast<int>(db.changes());
-  transaction.commit();
-  return cancelled;
+    runs.bind_all(id, now).run();
+    return static_cast<int>(db.changes());
+  });
 }
 
 int Store::extend_campaign(std::int64_t id, double max_strain) {
@@ -272,47 +281,45 @@ int Store::extend_campaign(std::int64_t id, double max_strain) {
     throw StoreError("max_strain " + std::to_string(max_strain) + ": must be a positive number");
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  require_action(db, id, CampaignAction::extend);
-  sqlite::Statement select(db, "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
+  return campaign_action(db, id, CampaignAction::extend, [&] {
+    sqlite::Statement select(db, "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
 FROM runs r JOIN campaign_runs cr ON cr.run_id = r.run_id
 WHERE cr.campaign_id = ?1 AND r.status IN ()sql" + run_states_sql(RunEvent::extend, RunState::pending) + R"sql()
   AND r.max_strain < ?2
 )sql");
-  select.bind_all(id, max_strain);
-  std::vector<std::pair<std::string, engine::RunParameters>> unconverged;
-  while (select.step()) unconverged.emplace_back(select.text(0), codec::read_parameters(select, 1));
-  sqlite::Statement reopen(db, R"sql(
+    select.bind_all(id, max_strain);
+    std::vector<std::pair<std::string, engine::RunParameters>> unconverged;
+    while (select.step()) unconverged.emplace_back(select.text(0), codec::read_parameters(select, 1));
+    sqlite::Statement reopen(db, R"sql(
 UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
   message = 'extended', updated_at = ?4
 WHERE run_id = ?1
 )sql");
-  for (auto& [run_id, parameters] : unconverged) {
-    parameters.convergence.max_strain = max_strain;
-    reopen.reset();
-    reopen.bind_all(run_id, max_strain, impl_->cost_of(parameters), now).run();
-  }
-  const int reopened = static_cast<int>(unconverged.size());
-  impl_->refresh_campaign(std::nullopt);
-  transaction.commit();
-  return reopened;
+    for (auto& [run_id, parameters] : unconverged) {
+      parameters.convergence.max_strain = max_strain;
+      reopen.reset();
+      reopen.bind_all(run_id, max_strain, impl_->cost_of(parameters), now).run();
+    }
+    const int reopened = static_cast<int>(unconverged.size());
+    impl_->refresh_campaign(std::nullopt);
+    return reopened;
+  });
 }
 
 int Store::retry_failed_runs(std::int64_t id) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  sqlite::Transaction transaction(db);
-  require_action(db, id, CampaignAction::retry_failed);
-  sqlite::Statement retry(db, R"sql(
+  return campaign_action(db, id, CampaignAction::retry_failed, [&] {
+    sqlite::Statement retry(db, R"sql(
 UPDATE runs SET status = 'pending', finished_at = NULL, updated_at = ?2
 WHERE status IN ()sql" + run_states_sql(RunEvent::retry_failed, RunState::pending) + R"sql()
   AND run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1)
 )sql");
-  retry.bind_all(id, now).run();
-  const int retried = static_cast<int>(db.changes());
-  impl_->refresh_campaign(std::nullopt);
-  transaction.commit();
-  return retried;
+    retry.bind_all(id, now).run();
+    const int retried = static_cast<int>(db.changes());
+    impl_->refresh_campaign(std::nullopt);
+    return retried;
+  });
 }
 
 }  // namespace granular::store
