@@ -1,8 +1,23 @@
 #pragma once
-// What a Store holds; shared by the store/*.cpp files that implement its parts.
+// What a Store holds; shared by the store/*.cpp files that implement its parts, one concern each,
+// all over the one connection (Impl::database) and the one transaction helper
+// (sqlite::Transaction, one per logical write):
+//   store.cpp           opening: the damaged-file check, migration, the read-only version check
+//   campaigns.cpp       campaigns: create/resume, find, list, cancel, extend, retry; their status
+//   runs.cpp            runs: reading them and their results; the series, result, failure writes
+//   leases.cpp          claims and leases: claim, reset, renew, progress, release
+//   checkpoints.cpp     checkpoints: save, load, discard
+//   packings.cpp        prepared packings
+//   warm_starts.cpp     warm-start sources and their start states
+//   provenance.cpp      provenance records
+//   slurm_jobs.cpp      Slurm jobs
+//   analysis_reads.cpp  what the analysis reads (revisions, Γ̇ p.d.f.s, inputs)
+// with codec.* (rows <-> structs), schema.* (tables, migrations), transitions.* (the table of
+// campaign and run transitions).
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "store/sqlite.hpp"
 #include "store/store.hpp"
@@ -12,6 +27,35 @@ namespace granular::store {
 // The claim order (RunListing::by_claim) over `runs r`: the one place it is written.
 inline constexpr const char* kClaimOrder = "r.priority DESC, r.cost, r.run_id";
 
+// Where a lease stands, read inside the lease holder's write transaction (store/leases.cpp).
+struct LeaseCheck {
+  WriteOutcome refusal = WriteOutcome::stored;  // stored: the lease is valid
+  RunState state = RunState::pending;
+};
+// NotFoundError for an unknown run; run_finished at a terminal state; stale_lease unless running
+// under this lease.
+LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease);
+
+// A lease holder's write as one transaction: the lease is checked first and a refusal returned
+// with nothing written; otherwise `write()` runs and its outcome is returned, committed (a
+// duplicate has written nothing; an exception rolls back). `at_terminal` is what a run already at
+// a terminal state answers: duplicate for finish and fail (the result is in), else run_finished.
+template <class Write>
+WriteOutcome lease_write(sqlite::Database& db, const LeaseRef& lease, WriteOutcome at_terminal,
+                         Write&& write) {
+  sqlite::Transaction transaction(db);
+  const auto check = check_lease(db, lease);
+  if (check.refusal == WriteOutcome::run_finished) return at_terminal;
+  if (check.refusal != WriteOutcome::stored) return check.refusal;
+  const WriteOutcome outcome = write();
+  transaction.commit();
+  return outcome;
+}
+template <class Write>
+WriteOutcome lease_write(sqlite::Database& db, const LeaseRef& lease, Write&& write) {
+  return lease_write(db, lease, WriteOutcome::run_finished, std::forward<Write>(write));
+}
+
 struct Store::Impl {
   sqlite::Database database;
   StoreOptions options;
@@ -20,7 +64,7 @@ struct Store::Impl {
   std::int64_t now() const;
   double cost_of(const engine::RunParameters& parameters) const;  // StoreOptions::run_cost, or 0
   // Marks campaigns that contain `run_id` done when none of their runs is pending or running,
-  // and done campaigns active again when one is.
+  // and done campaigns active again when one is (these two: store/campaigns.cpp).
   void refresh_campaigns_of_run(const std::string& run_id);
   // The same for one campaign, or for all (none): after writes that may reopen shared runs.
   void refresh_campaign(std::optional<std::int64_t> campaign_id);
