@@ -1,11 +1,14 @@
 #include "server/results_json.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <span>
 #include <type_traits>
 #include <variant>
 
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/schema/statistic_fields.hpp"
+#include "engine/statistics/block_average.hpp"
 
 namespace granular::server {
 nlohmann::json number(double value) {
@@ -86,6 +89,34 @@ nlohmann::json series_to_json(const std::vector<engine::Sample>& samples) {
     series[std::string(field.key)] = std::move(values);
   }
   return series;
+}
+
+nlohmann::json running_mean_json(const std::vector<engine::Sample>& series, double from_strain,
+                                 std::size_t max_points) {
+  std::vector<double> strain, mu;
+  for (const engine::Sample& sample : series) {
+    // NaN from_strain (nothing decided yet): every sample.
+    if (sample.strain < from_strain) continue;
+    strain.push_back(sample.strain);
+    mu.push_back(sample.mu);
+  }
+  nlohmann::json out_strain = nlohmann::json::array(), out_mean = nlohmann::json::array(),
+                 out_error = nlohmann::json::array();
+  const std::size_t n = mu.size();
+  const std::size_t step = std::max<std::size_t>(1, n / std::max<std::size_t>(1, max_points));
+  for (std::size_t end = 1; end <= n; ++end) {
+    if (end % step != 0 && end != n) continue;
+    if (end < kRunningMeanMinSamples) continue;
+    const engine::Estimate estimate =
+        engine::statistics::block_average(std::span<const double>(mu.data(), end));
+    out_strain.push_back(number(strain[end - 1]));
+    out_mean.push_back(number(estimate.mean));
+    out_error.push_back(number(estimate.error));
+  }
+  return {{"strain", std::move(out_strain)},
+          {"mean", std::move(out_mean)},
+          {"error", std::move(out_error)},
+          {"from_strain", number(from_strain)}};
 }
 
 }  // namespace granular::server

@@ -9,6 +9,7 @@
 // preparation_steps); every statistic of engine/schema/statistic_fields.hpp (an estimate as
 // `key` and `key_err`); the cost (wall_seconds, particle_steps_per_second over the shear phase);
 // and gamma_pdf {edges, density}. A value that was not measured (NaN) is written as null.
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -43,5 +44,14 @@ nlohmann::json results_to_json(const engine::RunParameters& parameters,
 // The sampled time series (every sample after the start of shear), one array per quantity of
 // engine::schema::sample_fields(), all of the same length: {"strain": [...], "mu": [...], ...}.
 nlohmann::json series_to_json(const std::vector<engine::Sample>& series);
+
+// The running mean of μ over the samples from from_strain on, with its block-averaged standard
+// error (engine::statistics::block_average of each prefix, the convergence rule's estimate), at
+// up to max_points prefixes spread evenly, the last one the whole series; prefixes of fewer
+// than kRunningMeanMinSamples samples are left out. {"strain": [...], "mean": [...],
+// "error": [...], "from_strain": from_strain}, the three arrays of one length.
+inline constexpr std::size_t kRunningMeanMinSamples = 8;
+nlohmann::json running_mean_json(const std::vector<engine::Sample>& series, double from_strain,
+                                 std::size_t max_points = 120);
 
 }  // namespace granular::server

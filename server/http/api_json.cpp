@@ -1,5 +1,7 @@
 #include "server/http/api_json.hpp"
 
+#include <cmath>
+
 #include "store/transitions.hpp"
 
 #include "server/results_json.hpp"
@@ -251,6 +253,12 @@ json run_with_series_json(const store::RunRecord& run, const std::vector<engine:
   json out = run_json(run);
   out["series"] = series_to_json(series);
   out["transient_strain"] = run.parameters.convergence.transient_strain;
+  // The run page's convergence figure: from where the steady part begins (the results' decision,
+  // else the configured transient), the running mean of μ with the engine's block error.
+  const double from = run.statistics && std::isfinite(run.statistics->measuring_start_strain)
+                          ? run.statistics->measuring_start_strain
+                          : run.parameters.convergence.transient_strain;
+  out["mu_running"] = running_mean_json(series, from);
   return out;
 }
 

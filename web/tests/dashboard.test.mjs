@@ -222,6 +222,8 @@ async function main() {
       }, 30000, 500);
       check(Boolean(drawn), "run page draws μ against strain", JSON.stringify(drawn));
       check(Boolean(drawn) && drawn.I === drawn.mu && drawn.V === drawn.mu, "run page draws the measured I and V at every sample", JSON.stringify(drawn));
+      // The running mean ± error band the server computed (mu_running): band edges and the mean.
+      check(Boolean(drawn) && drawn.convergence >= 3, "run page draws the served running mean of μ ± error", JSON.stringify(drawn));
       const note = await page.evaluate(() => document.querySelector("#steady-test-note")?.textContent ?? "");
       const steadyTestOff = process.env.STEADY_TEST_OFF === "1";
       check(steadyTestOff ? /truncation off: measured from transient_strain/.test(note) : note === "",

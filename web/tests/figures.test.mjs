@@ -1,43 +1,12 @@
 // Unit tests of the dashboard's data reduction (no browser): node --test web/tests/figures.test.mjs
 import test from "node:test";
 import assert from "node:assert/strict";
-import { blockedStandardError, runningMean } from "../stats.js";
 import { campaignData, figMuI, figAlpha, figCrossovers, figDZ, figDZ0, linesNotFound } from "../figures.js";
 import { stiffnessColour } from "../colors.js";
 
-// Deterministic normal deviates (Park–Miller + Box–Muller).
-function normals(seed) {
-  let state = seed;
-  const uniform = () => (state = (state * 16807) % 2147483647) / 2147483647;
-  return () => Math.sqrt(-2 * Math.log(uniform())) * Math.cos(2 * Math.PI * uniform());
-}
-
-test("block averaging recovers the error of the mean of a correlated AR(1) series", () => {
-  // x_t = ρ x_{t−1} + ε_t, Var ε = 1: Var x = 1/(1−ρ²), integrated correlation (1+ρ)/(1−ρ), so
-  // σ_mean² ≈ Var x · (1+ρ)/(1−ρ) / n.
-  const rho = 0.9;
-  const n = 1 << 15;
-  const next = normals(12345);
-  const xs = [];
-  let x = 0;
-  for (let i = 0; i < n; ++i) xs.push((x = rho * x + next()));
-  const expected = Math.sqrt(((1 / (1 - rho * rho)) * ((1 + rho) / (1 - rho))) / n);
-  const naive = Math.sqrt(xs.reduce((s, v) => s + v * v, 0) / n / n);
-  const blocked = blockedStandardError(xs);
-  assert.ok(Math.abs(blocked / expected - 1) < 0.25, `blocked ${blocked} vs expected ${expected}`);
-  assert.ok(naive < 0.5 * expected, "the naive error underestimates a correlated series");
-});
-
-test("running mean ends at the mean of the whole series", () => {
-  const strain = Array.from({ length: 500 }, (_, i) => i * 0.01);
-  const next = normals(7);
-  const mu = strain.map(() => 0.3 + 0.01 * next());
-  const running = runningMean(strain, mu);
-  const mean = mu.reduce((s, v) => s + v, 0) / mu.length;
-  assert.equal(running.strain.at(-1), strain.at(-1));
-  assert.ok(Math.abs(running.mean.at(-1) - mean) < 1e-12);
-  assert.ok(running.error.at(-1) > 0 && running.error.at(-1) < running.error[0]);
-});
+// The block-averaged error and the running mean are the server's (engine::statistics::
+// block_average; tests/engine/statistics_block_average_test.cpp checks the AR(1) case,
+// tests/server/api_json_test.cpp the served running mean): no statistics are computed here.
 
 function run(id, S, I, mu, status = "converged") {
   return { run_id: String(id), status, S, I_target: I, I, mu_p: 0, mu, mu_err: 0.001, dZ: -0.1, dEk: I };

@@ -3,7 +3,6 @@ import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { statusColour } from "../colors.js";
 import { drawFigure, figureCard as card } from "../plot.js";
-import { runningMean } from "../stats.js";
 
 const SERIES = [
   ["mu", "μ", "Macroscopic friction τ/P from the wall forces; grey: before the steady part (the braked transient and what the truncation left out)."],
@@ -48,7 +47,7 @@ export function createRunView(root, runId) {
       ${SERIES.map(([key, label, caption]) => card(`series-${key}`, `${label} against strain`, caption)).join("")}
     </div></section>
     <section class="panel"><h2>Convergence</h2><div class="figures wide">
-      ${card("convergence", "Running mean of μ ± standard error", "Block-averaged (Flyvbjerg–Petersen) error of the running mean; the band is the stored result.")}
+      ${card("convergence", "Running mean of μ ± standard error", "Block-averaged error of the running mean (the engine's Flyvbjerg–Petersen blocking with Jonsson's level, computed by the server); the band is the stored result.")}
     </div></section>
     <section class="panel"><h2>Statistics</h2><div id="run-stats"></div></section>`;
 
@@ -80,7 +79,6 @@ export function createRunView(root, runId) {
     const transientShade = transient !== null && strain.length && strain[0] < transient
       ? [{ type: "rect", xref: "x", yref: "paper", x0: strain[0], x1: transient, y0: 0, y1: 1, fillcolor: "rgba(0,0,0,0.06)", line: { width: 0 } }]
       : [];
-    const first = transient === null ? 0 : Math.max(0, strain.findIndex((g) => g >= transient));
     for (const [key, label] of SERIES) {
       const values = series[key] ?? [];
       drawFigure(root.querySelector(`#series-${key}`), {
@@ -92,11 +90,13 @@ export function createRunView(root, runId) {
         emptyReason: "no samples stored for this run yet",
       });
     }
-    // The server may send the running mean itself (series.mu_mean, series.mu_mean_err); otherwise
-    // it is computed here from the samples.
-    const running = series.mu_mean?.length
-      ? { strain: strain.slice(-series.mu_mean.length), mean: series.mu_mean, error: series.mu_mean_err ?? [] }
-      : runningMean(strain.slice(first), (series.mu ?? []).slice(first));
+    // The running mean of μ and its block-averaged error come from the server (mu_running, the
+    // engine's statistics::block_average of each prefix); older servers sent series.mu_mean.
+    const running = run.mu_running?.mean
+      ? run.mu_running
+      : series.mu_mean?.length
+        ? { strain: strain.slice(-series.mu_mean.length), mean: series.mu_mean, error: series.mu_mean_err ?? [] }
+        : { strain: [], mean: [], error: [] };
     const traces = [];
     if (running.mean.length) {
       const upper = running.mean.map((m, i) => m + (running.error[i] ?? 0));
