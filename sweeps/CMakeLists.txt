@@ -2,6 +2,7 @@
 add_library(granular_sweeps STATIC
   analysis/campaign_analysis.cpp
   analysis/crossovers.cpp
+  analysis/fit_curves.cpp
   analysis/gamma_pdf_fit.cpp
   analysis/least_squares.cpp
   analysis/observations.cpp

@@ -90,20 +90,20 @@ function runTrace(data, muP, S, rows, y, yErr, extra = {}) {
   };
 }
 
-function logSpace(lo, hi, count = 60) {
-  const a = Math.log(lo);
-  const b = Math.log(hi);
-  return Array.from({ length: count }, (_, i) => Math.exp(a + ((b - a) * i) / (count - 1)));
+// A fitted model as the server sampled it over the fitted range (a fit's `curve` or
+// `excess_curve`, {x, y}; API_SHAPES.md): drawn as given, no model is evaluated here.
+function hasCurve(curve) {
+  return Array.isArray(curve?.x) && curve.x.length > 0 && curve.x.length === curve.y?.length;
 }
 
-function fitTrace(name, xs, f, colour, dash) {
+function fitTrace(name, curve, colour, dash) {
   return {
     type: "scatter",
     mode: "lines",
     name,
     isFit: true,
-    x: xs,
-    y: xs.map(f),
+    x: curve.x,
+    y: curve.y,
     line: { color: colour, width: 1.5, dash },
     hoverinfo: "name",
   };
@@ -112,10 +112,6 @@ function fitTrace(name, xs, f, colour, dash) {
 function rangeOf(values) {
   const v = values.filter((x) => isNumber(x) && x > 0);
   return v.length ? [Math.min(...v), Math.max(...v)] : null;
-}
-
-function iRange(data, muP) {
-  return rangeOf(data.finished.filter((r) => muP === undefined || r.mu_p === muP).map(measuredI));
 }
 
 // The μ(I) law that reduces the data of one μp: the collapse (one μc per S, shared a and α, as
@@ -150,10 +146,9 @@ export function figMuI(data) {
       const rows = runsAt(data, muP, S);
       if (rows.length && isNumber(muC)) traces.push(runTrace(data, muP, S, rows, (r) => r.mu - muC, (r) => r.mu_err));
     }
-    const range = iRange(data, muP);
-    if (!raw && range && isNumber(law.a) && isNumber(law.alpha)) {
+    if (!raw && hasCurve(law.excess_curve)) {
       traces.push(fitTrace(`${muPLabel(muP)}: a·I^α, α=${withError(law.alpha, law.alpha_err)} (${kind})`,
-        logSpace(range[0], range[1]), (I) => law.a * I ** law.alpha, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+        law.excess_curve, "#222", FIT_DASHES[k % FIT_DASHES.length]));
     }
   });
   if (raw) notes.unshift("μc not fitted yet: showing μ itself.");
@@ -174,8 +169,8 @@ export function figMuC(data) {
     const global = muI?.global;
     const range = rangeOf(data.allS);
     if (usable(global) && isNumber(global.mu_c) && range && perS.length) {
-      traces.push(fitTrace(`${muPLabel(muP)} global μc=${withError(global.mu_c, global.mu_c_err)}`, [range[0], range[1]],
-        () => global.mu_c, "#555", FIT_DASHES[(k + 2) % FIT_DASHES.length]));
+      traces.push(fitTrace(`${muPLabel(muP)} global μc=${withError(global.mu_c, global.mu_c_err)}`,
+        { x: [range[0], range[1]], y: [global.mu_c, global.mu_c] }, "#555", FIT_DASHES[(k + 2) % FIT_DASHES.length]));
     }
     const missing = (muI?.per_S ?? []).filter((f) => !usable(f));
     if (missing.length) notes.push(`${muPLabel(muP)}: no μc for S=${missing.map((f) => plain(f.S)).join(", ")}${why(missing[0])}.`);
@@ -229,10 +224,9 @@ export function figPhiI(data) {
         continue;
       }
       traces.push(runTrace(data, muP, S, rows, (r) => fit.phi_c - r.phi, (r) => r.phi_err));
-      const range = rangeOf(rows.map(measuredI));
-      if (isNumber(fit.b) && isNumber(fit.beta)) {
-        traces.push({ ...fitTrace(`fit S=${plain(S)}, β=${withError(fit.beta, fit.beta_err)}`, logSpace(range[0], range[1]),
-          (I) => fit.b * I ** fit.beta, stiffnessColour(S, data.allS), "solid"), showlegend: false });
+      if (hasCurve(fit.excess_curve)) {
+        traces.push({ ...fitTrace(`fit S=${plain(S)}, β=${withError(fit.beta, fit.beta_err)}`, fit.excess_curve,
+          stiffnessColour(S, data.allS), "solid"), showlegend: false });
       }
     }
     if (unfitted.length) notes.push(`${muPLabel(muP)}: φc not fitted for S=${unfitted.join(", ")}.`);
@@ -253,8 +247,8 @@ export function figPhiC(data) {
   return { traces, x: { title: "S", log: true }, y: { title: "φc" }, emptyReason: "no φ(I) fit yet" };
 }
 
-// Fig. 3: p.d.f. of |Γ̇ − γ̇|/γ̇ per run (log bins), with the appendix fit when the server gives it:
-// f(x) = A·exp(−B·x²)/(1 + C·x^(a/b))^b, x = ln(|Γ̇ − γ̇|/γ̇).
+// Fig. 3: p.d.f. of |Γ̇ − γ̇|/γ̇ per run (log bins), with the appendix fit when the server gives it
+// (its `curve`, sampled by the server: f(x) = A·exp(−B·x²)/(1 + C·x^(a/b))^b, x = ln(|Γ̇ − γ̇|/γ̇)).
 // A large campaign draws at most MAX_PDF_CURVES of them, spread evenly over (μp, S, I).
 export const MAX_PDF_CURVES = 60;
 export function figGammaPdf(data) {
@@ -292,12 +286,8 @@ export function figGammaPdf(data) {
       customdata: x.map(() => r.run_id),
       hovertemplate: `run ${r.run_id}: S=${plain(r.S)} I=${plain(measuredI(r))}<br>x=%{x:.3g} p=%{y:.3g}<extra></extra>`,
     });
-    if (usable(fit) && ["A", "B", "C", "a", "b"].every((k) => isNumber(fit[k]))) {
-      const curve = (v) => {
-        const lx = Math.log(v);
-        return (fit.A * Math.exp(-fit.B * lx * lx)) / (1 + fit.C * Math.abs(lx) ** (fit.a / fit.b)) ** fit.b;
-      };
-      traces.push({ ...fitTrace("fit", logSpace(x[0], x[x.length - 1]), curve, colour, "dot"), showlegend: false });
+    if (usable(fit) && hasCurve(fit.curve)) {
+      traces.push({ ...fitTrace("fit", fit.curve, colour, "dot"), showlegend: false });
     }
   }
   return {
@@ -326,10 +316,9 @@ export function figDEk(data) {
       if (rows.length) traces.push(runTrace(data, muP, S, rows, (r) => r.dEk, (r) => r.dEk_err));
     }
     const fit = data.fitsByMuP.get(muP)?.dEk_I?.global;
-    const range = iRange(data, muP);
-    if (usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range) {
-      traces.push(fitTrace(`${muPLabel(muP)}: δE_k ∝ I^(${withError(fit.exponent, fit.exponent_err)})`, logSpace(range[0], range[1]),
-        (I) => fit.prefactor * I ** fit.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    if (usable(fit) && hasCurve(fit.curve)) {
+      traces.push(fitTrace(`${muPLabel(muP)}: δE_k ∝ I^(${withError(fit.exponent, fit.exponent_err)})`, fit.curve,
+        "#222", FIT_DASHES[k % FIT_DASHES.length]));
     }
   });
   return { traces, x: { title: "I", log: true }, y: { title: "δE_k", log: true }, emptyReason: "no finished run yet" };
@@ -356,10 +345,9 @@ export function figDZ(data) {
       if (!rows.length) continue;
       traces.push(runTrace(data, muP, S, rows, (r) => r[key], (r) => r[`${key}_err`]));
       const fit = perS.get(S);
-      const range = rangeOf(rows.map(measuredI));
-      if (usable(fit) && ["dZ0", "c", "gamma"].every((key) => isNumber(fit[key])) && range) {
-        traces.push({ ...fitTrace(`fit S=${plain(S)}: γ=${withError(fit.gamma, fit.gamma_err)}`, logSpace(range[0], range[1]),
-          (I) => fit.dZ0 + fit.c * I ** fit.gamma, stiffnessColour(S, data.allS), "solid"), showlegend: false });
+      if (usable(fit) && hasCurve(fit.curve)) {
+        traces.push({ ...fitTrace(`fit S=${plain(S)}: γ=${withError(fit.gamma, fit.gamma_err)}`, fit.curve,
+          stiffnessColour(S, data.allS), "solid"), showlegend: false });
       }
     }
   }
@@ -379,10 +367,9 @@ export function figDZ0(data) {
     traces.push(seriesTrace(muPLabel(muP), perS.map((f) => f.S), perS.map((f) => -f.dZ0), perS.map((f) => f.dZ0_err),
       frictionSymbol(muP, data.allMuP), perS.map((f) => stiffnessColour(f.S, data.allS))));
     const law = dZI?.dZ0_vs_S;
-    const range = rangeOf(perS.map((f) => f.S));
-    if (usable(law) && isNumber(law.prefactor) && isNumber(law.exponent) && range) {
-      traces.push(fitTrace(`${muPLabel(muP)}: −δZ0 ∝ S^(${withError(law.exponent, law.exponent_err)})`, logSpace(range[0], range[1]),
-        (S) => law.prefactor * S ** law.exponent, "#222", FIT_DASHES[k % FIT_DASHES.length]));
+    if (usable(law) && hasCurve(law.curve)) {
+      traces.push(fitTrace(`${muPLabel(muP)}: −δZ0 ∝ S^(${withError(law.exponent, law.exponent_err)})`, law.curve,
+        "#222", FIT_DASHES[k % FIT_DASHES.length]));
     } else if (law) {
       notes.push(`${muPLabel(muP)}: δZ0(S) law not fitted${why(law)}.`);
     }
@@ -399,8 +386,7 @@ export function figCrossovers(data, muP) {
     const style = CROSSOVER_STYLE[line.name] ?? { label: line.name, colour: "#444", symbol: "x" };
     const points = (line.points ?? []).filter((p) => isNumber(p.S) && isNumber(p.I) && p.I > 0);
     const fit = line.fit;
-    const range = rangeOf(points.map((p) => p.S).concat(data.allS));
-    const fitted = usable(fit) && isNumber(fit.prefactor) && isNumber(fit.exponent) && range;
+    const fitted = usable(fit) && hasCurve(fit.curve);
     const name = fitted ? `${style.label}: I ∝ S^(${withError(fit.exponent, fit.exponent_err)})` : style.label;
     if (points.length) {
       traces.push({
@@ -417,7 +403,7 @@ export function figCrossovers(data, muP) {
       });
     }
     if (fitted) {
-      traces.push({ ...fitTrace(name, logSpace(range[0], range[1]), (S) => fit.prefactor * S ** fit.exponent, style.colour, "solid"),
+      traces.push({ ...fitTrace(name, fit.curve, style.colour, "solid"),
         legendgroup: line.name, showlegend: !points.length });
     }
     const missing = line.missing ?? [];

@@ -5,6 +5,7 @@
 #include "store/transitions.hpp"
 
 #include "server/results_json.hpp"
+#include "sweeps/analysis/fit_curves.hpp"
 #include "sweeps/json_input.hpp"
 
 namespace granular::server {
@@ -26,6 +27,15 @@ void put_parameter(json& out, const std::string& key, const analysis::Parameter&
   out[key + "_err"] = missing ? json(nullptr) : number(p.error);
 }
 
+// A fitted model sampled over the fitted range (fit_curves.hpp): {"x": [...], "y": [...]},
+// both empty for an insufficient fit.
+json curve_json(const analysis::Curve& curve) {
+  json x = json::array(), y = json::array();
+  for (double v : curve.x) x.push_back(number(v));
+  for (double v : curve.y) y.push_back(number(v));
+  return {{"x", std::move(x)}, {"y", std::move(y)}};
+}
+
 json mu_fit_json(const analysis::MuFit& f) {
   json out;
   put_status(out, f.fit);
@@ -33,6 +43,8 @@ json mu_fit_json(const analysis::MuFit& f) {
   put_parameter(out, "mu_c", f.mu_c, missing);
   put_parameter(out, "a", f.a, missing);
   put_parameter(out, "alpha", f.alpha, missing);
+  out["curve"] = curve_json(analysis::curve_of(f));
+  out["excess_curve"] = curve_json(analysis::excess_curve_of(f));
   return out;
 }
 
@@ -43,6 +55,8 @@ json phi_fit_json(const analysis::PhiFit& f) {
   put_parameter(out, "phi_c", f.phi_c, missing);
   put_parameter(out, "b", f.b, missing);
   put_parameter(out, "beta", f.beta, missing);
+  out["curve"] = curve_json(analysis::curve_of(f));
+  out["excess_curve"] = curve_json(analysis::excess_curve_of(f));
   return out;
 }
 
@@ -53,6 +67,7 @@ json dZ_fit_json(const analysis::DeltaZFit& f) {
   put_parameter(out, "dZ0", f.dZ0, missing);
   put_parameter(out, "c", f.c, missing);
   put_parameter(out, "gamma", f.gamma, missing);
+  out["curve"] = curve_json(analysis::curve_of(f));
   return out;
 }
 
@@ -62,6 +77,7 @@ json power_law_json(const analysis::PowerLawFit& f) {
   bool missing = f.fit.insufficient_data;
   put_parameter(out, "prefactor", f.prefactor, missing);
   put_parameter(out, "exponent", f.exponent, missing);
+  out["curve"] = curve_json(analysis::curve_of(f));
   return out;
 }
 
@@ -87,6 +103,7 @@ json collapse_json(const analysis::MuCollapseFit& f) {
   for (std::size_t k = 0; k < f.S.size() && k < f.mu_c.size(); ++k)
     mu_c.push_back({{"S", number(f.S[k])}, {"mu_c", number(f.mu_c[k].value)}, {"mu_c_err", number(f.mu_c[k].error)}});
   out["mu_c_by_S"] = std::move(mu_c);
+  out["excess_curve"] = curve_json(analysis::excess_curve_of(f));
   return out;
 }
 
@@ -312,6 +329,7 @@ json fits_json(const analysis::CampaignAnalysis& analysis) {
       for (auto [key, p] : {std::pair{"A", g.fit.A}, {"B", g.fit.B}, {"C", g.fit.C}, {"a", g.fit.a}, {"b", g.fit.b}})
         put_parameter(fit, key, p, missing);
       fit["tail_constrained"] = g.fit.tail_constrained;
+      fit["curve"] = curve_json(analysis::curve_of(g.fit));
       // W/W_G: the tail weight beyond 3σ_core over a Gaussian's (the tails line is where it is 2).
       fit["tail_weight"] = {{"measured", g.tail.measured},
                             {"reason", g.tail.reason},

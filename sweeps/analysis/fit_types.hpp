@@ -1,6 +1,7 @@
 #pragma once
 // Plain result types shared by every fit of the analysis: a parameter as value ± standard error,
 // and the bookkeeping a reader needs to judge a fit (points used, χ²/dof, why it is missing).
+#include <limits>
 #include <string>
 
 namespace granular::analysis {
@@ -26,6 +27,10 @@ struct FitStatus {
   // unweighted fits (the residual variance is then the only estimate of the noise).
   double error_scale = 1;
   bool weighted = true;  // false: unit weights, errors estimated from the scatter
+  // The fitted range: least and greatest x of the points that entered (NaN when not fitted),
+  // over which fit_curves.hpp samples the fitted model for the dashboard.
+  double x_min = std::numeric_limits<double>::quiet_NaN();
+  double x_max = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace granular::analysis

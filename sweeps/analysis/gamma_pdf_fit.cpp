@@ -78,6 +78,10 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
   out.fit.n_points = n;
   out.fit.n_excluded = bins.n_excluded;
   out.fit.weighted = false;
+  if (n > 0) {
+    out.fit.x_min = bins.x.minCoeff();
+    out.fit.x_max = bins.x.maxCoeff();
+  }
   if (n < 3) {
     out.fit.reason = "need at least 3 bins with density > 0, have " + std::to_string(n);
     return out;
@@ -121,8 +125,11 @@ GammaPdfFit fit_gamma_pdf(const engine::GammaHistogram& histogram) {
     }
   }
   if (std::isfinite(best.status.chi2)) {
+    const FitStatus bookkeeping = out.fit;
     out.fit = best.status;
     out.fit.n_excluded = bins.n_excluded;
+    out.fit.x_min = bookkeeping.x_min;
+    out.fit.x_max = bookkeeping.x_max;
     const Eigen::VectorXd err = best.covariance.diagonal().cwiseSqrt();
     out.A = exp_parameter(best.theta[0], err[0]);
     out.B = {best.theta[1], err[1]};

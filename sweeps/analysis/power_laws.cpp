@@ -34,7 +34,20 @@ FitStatus refused(const UsableObservations& usable, std::string reason) {
 
 double error_of(const Eigen::MatrixXd& covariance, int i) { return std::sqrt(covariance(i, i)); }
 
+void set_range(FitStatus& status, const std::vector<Observation>& kept) {
+  for (const Observation& p : kept) {
+    if (!(p.x >= status.x_min)) status.x_min = p.x;  // NaN at first
+    if (!(p.x <= status.x_max)) status.x_max = p.x;
+  }
+}
+
 }  // namespace
+
+double power_law_model(double prefactor, double exponent, double x) { return prefactor * std::pow(x, exponent); }
+
+double offset_power_law_model(double offset, double amplitude, double exponent, double x) {
+  return offset + amplitude * std::pow(x, exponent);
+}
 
 PowerLawFit fit_power_law(const std::vector<Observation>& points) {
   const UsableObservations usable = usable_observations(points, /*require_positive_x=*/true);
@@ -82,6 +95,7 @@ PowerLawFit fit_power_law(const std::vector<Observation>& points) {
     out.fit = refused(usable, lsq.status.reason);
     return out;
   }
+  set_range(out.fit, usable.kept);
   const double prefactor = std::exp(lsq.theta[0]);
   out.prefactor = {prefactor, prefactor * error_of(lsq.covariance, 0)};
   out.exponent = {lsq.theta[1], error_of(lsq.covariance, 1)};
@@ -162,6 +176,7 @@ OffsetPowerLawFit fit_offset_power_law(const std::vector<Observation>& points, i
   }
   out.fit = lsq.status;
   out.fit.n_excluded = usable.n_excluded;
+  set_range(out.fit, usable.kept);
   for (int g = 0; g < n_groups; ++g) out.offsets.push_back({lsq.theta[g], error_of(lsq.covariance, g)});
   out.amplitude = {lsq.theta[n_groups], error_of(lsq.covariance, n_groups)};
   const double exponent = std::exp(lsq.theta[n_groups + 1]);

@@ -10,6 +10,11 @@
 
 namespace granular::analysis {
 
+// The two models at one x: what the fits below minimise (they evaluate it in vector form, in
+// their fitted variables ln K and ln p), and what fit_curves.hpp samples for the dashboard.
+double power_law_model(double prefactor, double exponent, double x);                      // K·x^p
+double offset_power_law_model(double offset, double amplitude, double exponent, double x);  // c + a·x^p
+
 struct PowerLawFit {
   FitStatus fit;
   Parameter prefactor;  // K

@@ -87,6 +87,9 @@ async function figureState(page) {
       return [card.id, {
         dataPoints: traces.reduce((n, t) => n + (Array.isArray(t.x) ? t.x.length : 0), 0),
         svgPoints: plot?.querySelectorAll(".scatterlayer .point").length ?? 0,
+        // The fitted curves, drawn from the server's points (/fits `curve`, `excess_curve`).
+        fitPoints: (plot?.data ?? []).filter((t) => t.isFit).reduce((n, t) => n + (Array.isArray(t.x) ? t.x.length : 0), 0),
+        fitsWellFormed: (plot?.data ?? []).filter((t) => t.isFit).every((t) => Array.isArray(t.x) && t.x.length > 0 && t.x.length === t.y?.length),
         note: card.querySelector(".note")?.textContent ?? "",
       }];
     })));
@@ -177,6 +180,11 @@ async function main() {
       check(state[id]?.dataPoints > 0 && state[id]?.svgPoints > 0, `${id} renders data points`,
         `${state[id]?.dataPoints ?? 0} in data, ${state[id]?.svgPoints ?? 0} drawn${state[id]?.note ? `; note: ${state[id].note}` : ""}`);
     }
+    check(Object.values(state).every((s) => s.fitsWellFormed !== false), "every fitted curve is drawn from the served points (x and y of one length)",
+      Object.entries(state).filter(([, s]) => s.fitPoints > 0).map(([id, s]) => `${id}: ${s.fitPoints}`).join(", ") || "no fit drawn yet");
+    const curves = ["fig-1a", "fig-3-inset"].map((id) => state[id]?.fitPoints ?? 0);
+    if (requireFits) check(curves.some((n) => n > 0), "Fig. 1a or the Fig. 3 inset draws a served fit curve", JSON.stringify(curves));
+    else console.log(`# fit curve points drawn: fig-1a ${curves[0]}, fig-3-inset ${curves[1]}`);
     for (const id of FITTED_FIGURES) {
       const s = state[id] ?? {};
       if (requireFits) check(s.dataPoints > 0 && s.svgPoints > 0, `${id} renders fitted data`, s.note);

@@ -1,7 +1,7 @@
 // Unit tests of the dashboard's data reduction (no browser): node --test web/tests/figures.test.mjs
 import test from "node:test";
 import assert from "node:assert/strict";
-import { campaignData, figMuI, figAlpha, figCrossovers, figDZ, figDZ0, linesNotFound } from "../figures.js";
+import { campaignData, figMuI, figAlpha, figCrossovers, figDEk, figDZ, figDZ0, linesNotFound } from "../figures.js";
 import { stiffnessColour } from "../colors.js";
 
 // The block-averaged error and the running mean are the server's (engine::statistics::
@@ -63,13 +63,30 @@ test("Fig. 4a draws the count /fits names, and says which it is", () => {
 
 test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {
   const crossovers = { by_mu_p: [{ mu_p: 0, lines: [{ name: "isostatic", points: [{ S: 100, I: 0.01, I_err: 0.001 }, { S: 1000, I: 0.0002, I_err: 0.00002 }],
-    fit: { insufficient_data: false, prefactor: 25, exponent: -1.7, exponent_err: 0.1 } }] }] };
+    fit: { insufficient_data: false, prefactor: 25, exponent: -1.7, exponent_err: 0.1,
+      // The server's samples of its fitted model (api_json.cpp, fit_curves.hpp).
+      curve: { x: [100, 300, 1000], y: [100, 300, 1000].map((S) => 25 * S ** -1.7) } } }] }] };
   const figure = figCrossovers(campaignData(RUNS, null, crossovers), 0);
   const points = figure.traces.find((t) => !t.isFit);
   const line = figure.traces.find((t) => t.isFit);
   assert.deepEqual(points.y, [0.01, 0.0002]);
   assert.ok(Math.abs(line.y[0] - 25 * line.x[0] ** -1.7) < 1e-12);
   assert.match(line.name, /S\^\(−1\.70 ± 0\.10\)/);
+});
+
+test("fitted curves are the server's points, drawn as given; a fit without them draws no line", () => {
+  const curve = { x: [0.001, 0.003, 0.01], y: [0.0011, 0.0029, 0.0102] };
+  const excess = { x: [0.001, 0.01], y: [0.01, 0.05] };
+  const global = { insufficient_data: false, mu_c: 0.25, a: 1, alpha: 0.5, excess_curve: excess };
+  const fits = { by_mu_p: [{ mu_p: 0, mu_I: { global }, dEk_I: { global: { insufficient_data: false, prefactor: 1, exponent: 1, curve } } }] };
+  const data = campaignData(RUNS, fits, null);
+  const dEk = figDEk(data).traces.find((t) => t.isFit);
+  assert.deepEqual([dEk.x, dEk.y], [curve.x, curve.y]);
+  const mu = figMuI(data).traces.find((t) => t.isFit);
+  assert.deepEqual([mu.x, mu.y], [excess.x, excess.y]);
+  // Parameters alone (an older server): nothing is evaluated here, so no line.
+  const bare = { by_mu_p: [{ mu_p: 0, dEk_I: { global: { insufficient_data: false, prefactor: 1, exponent: 1 } } }] };
+  assert.equal(figDEk(campaignData(RUNS, bare, null)).traces.filter((t) => t.isFit).length, 0);
 });
 
 test("runs the fits left out are drawn faded, overlap_bound runs are drawn, and unfound lines are listed with their reasons", () => {
