@@ -57,11 +57,11 @@ struct CostCalibration {
       {7.34e-4, 1.17e-3, 0.72},   // Ep
       {3.62e-3, 1.69e-2, -0.43},  // dEk
   }};
-  // The median strain from transient_strain to the start of the steady part: engine 11 on 44 runs
-  // (docs/results/steady_detection.md: the paper's cell with a 10-strain budget, 28 runs, and the
-  // demo, 16), quartiles 0.2 and 3.5, longest at I 0.2 (1.4-5.7). Engines ≤ 10 measured from a
-  // median 9.3 strain (engine 5) and some runs never, above I 0.25.
-  double steady_start_after_transient = 1.8;
+  // The median strain from transient_strain to the start of the steady part: engine 11 on 46 runs
+  // (docs/results/steady_detection.md: the paper's cell with a 10-strain budget, 30 runs, and the
+  // demo, 16), quartiles 0 and 2.5, longest at I 0.2. Engines ≤ 10 measured from a median 9.3
+  // strain (engine 5) and some runs never, above I 0.25.
+  double steady_start_after_transient = 0.8;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
 };

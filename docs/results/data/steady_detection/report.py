@@ -143,3 +143,27 @@ for label, side in (("before", before), ("after", after)):
 for label, side in (("before", before), ("after", after)):
     print(f"\n## fits, {label}")
     print("\n".join(side["summary"]))
+
+# The measured I against its target, per run, for the campaigns that hold I (the demo).
+print("\n## delivered I (measured I / target - 1) and its error")
+for label, db in (("before", before_db), ("after", after_db)):
+    connection = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    rows = connection.execute("""select r.S, r.mu_p, r.I, s.I, s.I_err from runs r join run_statistics s using(run_id)
+                                 where s.I is not null order by r.S, r.mu_p, r.I""").fetchall()
+    rows = [r for r in rows if isinstance(r[3], float)]
+    worst = max(rows, key=lambda r: abs(r[3] / r[2] - 1)) if rows else None
+    within = sum(1 for r in rows if abs(r[3] / r[2] - 1) < 0.05)
+    print(f"{label}: {within} of {len(rows)} runs within 5 % of their target I; the farthest S {worst[0]:g}, mu_p {worst[1]:g}, "
+          f"I {worst[2]:.3g}: {100 * (worst[3] / worst[2] - 1):+.1f} % +- {100 * worst[4] / worst[2]:.1f} %")
+
+# The simple-shear checks of the steady part: the walls' balance and the slip at each wall.
+print("\n## walls and slip of the steady part (after)")
+connection = sqlite3.connect(f"file:{after_db}?mode=ro", uri=True)
+rows = connection.execute("""select r.S, r.mu_p, r.I, s.wall_imbalance, s.wall_imbalance_err, s.slip_top, s.slip_bottom
+                             from runs r join run_statistics s using(run_id) order by r.S, r.mu_p, r.I""").fetchall()
+rows = [r for r in rows if all(isinstance(x, float) for x in r[3:])]
+agree = sum(1 for r in rows if abs(r[3]) <= 3 * r[4] or abs(r[3]) <= 0.02)
+worst_slip = max((max(r[5], r[6]) for r in rows), default=float("nan"))
+print(f"{agree} of {len(rows)} runs with the walls agreeing (|mu_top - mu_bot| <= max(3 sigma, 0.02)); largest slip at a wall {worst_slip:.3f}")
+for S, mu_p, I, imbalance, error, top, bottom in rows:
+    print(f"  S {S:g}, mu_p {mu_p:g}, I {I:.3g}: mu_top - mu_bot {imbalance:+.4f} +- {error:.4f}; slip top {top:.3f}, bottom {bottom:.3f}")
