@@ -127,7 +127,9 @@ TEST(ApiJson, ServedFitCurvesAreTheFittedModelAtTheirPoints) {
     EXPECT_DOUBLE_EQ(x.back().get<double>(), x_max) << what;
     for (std::size_t i = 0; i < x.size(); ++i) {
       EXPECT_EQ(y[i].get<double>(), model(x[i].get<double>())) << what << " at " << i;
-      if (i > 0) EXPECT_GT(x[i].get<double>(), x[i - 1].get<double>()) << what;
+      if (i > 0) {
+        EXPECT_GT(x[i].get<double>(), x[i - 1].get<double>()) << what;
+      }
     }
   };
   const auto p = [](const nlohmann::json& fit, const char* key) { return fit.at(key).get<double>(); };
