@@ -106,6 +106,12 @@ void expect_every_run_once(const json& rows) {
 
 TEST(SlowCampaignResume, KilledAtRandomMomentsAndResumedEndsBitIdentical) {
   Workspace w;
+  // At I 0.05-0.1 the four runs took under a second in all on an idle machine (2026-12-24), and
+  // the kills below landed after the campaign had finished; at I 0.01-0.02 it lasts a few seconds.
+  std::string slower = kSweep;
+  const std::string rates = "\"I\": [0.05, 0.1]";
+  slower.replace(slower.find(rates), rates.size(), "\"I\": [0.01, 0.02]");
+  std::ofstream(w.sweep()) << slower;
   auto started = std::chrono::steady_clock::now();
   json reference = reference_export(w);
   const double reference_ms =
