@@ -17,6 +17,7 @@ add_library(granular_server STATIC
   http/dashboard_routes.cpp
   http/route_helpers.cpp
   http/run_routes.cpp
+  http/schema_routes.cpp
   http/slurm_routes.cpp
   http/work_routes.cpp
   cost_json.cpp

@@ -89,6 +89,7 @@ granular_test_suite(sweeps granular_sweeps
 
 granular_test_suite(server granular_server
   api_exclusions_test.cpp
+  api_schema_test.cpp
   api_faults_test.cpp
   api_input_test.cpp
   api_json_test.cpp

@@ -99,6 +99,7 @@ void Api::mount(httplib::Server& server) {
   mount_analysis_routes(server, context_, *analysis_);   // /api/campaigns/{id}/fits, ...
   mount_work_routes(server, context_);                   // /api/work/... (worker protocol)
   mount_slurm_routes(server, context_);                  // /api/slurm/jobs
+  mount_schema_routes(server);                           // GET /api/schema
   mount_dashboard_routes(server, context_);              // GET /.*: last
 }
 

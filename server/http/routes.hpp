@@ -81,6 +81,12 @@ void mount_work_routes(httplib::Server& server, const ApiContext& api);
 // server/slurm_poller.hpp) and the campaign page lists it.
 void mount_slurm_routes(httplib::Server& server, const ApiContext& api);
 
+// --- schema_routes.cpp ---------------------------------------------------------------------------
+// GET /api/schema: the parameter table (name, section, unit, help, range, sweep default), the
+// statistics (key, unit, meaning, reducer) and the run statuses (name, meaning, kinds), from the
+// engine's tables (engine/schema/).
+void mount_schema_routes(httplib::Server& server);
+
 // --- dashboard_routes.cpp ------------------------------------------------------------------------
 // GET of any other path: the file of the dashboard's allow-list (server/web_root.hpp) under
 // ApiOptions::web_root, not the folder: web/ also holds its tests, package files and
