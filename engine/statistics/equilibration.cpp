@@ -89,12 +89,17 @@ Equilibration detect_equilibration(std::span<const double> samples, std::size_t 
   return best;
 }
 
+std::vector<double> batch_means(std::span<const double> samples, std::size_t batch) {
+  std::vector<double> means(samples.size() / batch);
+  for (std::size_t b = 0; b < means.size(); ++b) means[b] = mean_of(samples.subspan(b * batch, batch));
+  return means;
+}
+
 std::size_t mser_start(std::span<const double> samples, std::size_t batch) {
   batch = std::max<std::size_t>(1, batch);
   const std::size_t batches = samples.size() / batch;
   if (batches < 4) return 0;
-  std::vector<double> means(batches);
-  for (std::size_t b = 0; b < batches; ++b) means[b] = mean_of(samples.subspan(b * batch, batch));
+  const std::vector<double> means = batch_means(samples, batch);
   // Suffix sums give every tail's mean and variance in one pass from the end.
   std::size_t best_start = 0;
   double best = std::numeric_limits<double>::infinity();

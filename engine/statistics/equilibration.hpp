@@ -38,6 +38,9 @@ struct Equilibration {
   double independent_samples = 0;  // n_eff(t0) = (n − t0) / g(t0)
 };
 
+// The means of consecutive batches of `batch` samples (a leftover shorter than a batch is dropped).
+std::vector<double> batch_means(std::span<const double> samples, std::size_t batch);
+
 // n_eff(t0) at every candidate start t0 = 0, s, 2s, ... (as detect_equilibration searches them).
 std::vector<Equilibration> equilibration_profile(std::span<const double> samples, std::size_t candidates = 200,
                                                  std::size_t min_tail = 8);

@@ -51,17 +51,6 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0, do
   return buffer;
 }
 
-// The means of the record's equal batches (a leftover shorter than a batch is dropped).
-std::vector<double> batch_means(std::span<const double> x, std::size_t batch) {
-  std::vector<double> means(x.size() / batch);
-  for (std::size_t b = 0; b < means.size(); ++b) {
-    double sum = 0;
-    for (std::size_t k = 0; k < batch; ++k) sum += x[b * batch + k];
-    means[b] = sum / static_cast<double>(batch);
-  }
-  return means;
-}
-
 // Chodera's start is the maximum of n_eff(t0), but n_eff is itself an estimate: g from a tail of
 // n_eff independent samples has a relative error of about 2/sqrt(n_eff) (Sokal 1997 for the
 // integrated autocorrelation time), so on a steady but strongly correlated record the maximum

@@ -7,39 +7,23 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 
+#include "tests/e2e/campaign_export.hpp"
 #include "tests/e2e/process.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
-using e2e_process::slurp;
-using e2e_process::spawn;
-using e2e_process::wait_for;
 
 TEST(SlowDemo, EveryRunOfTheDemoDeliversItsTargetIWithinFivePercent) {
-  const fs::path dir = fs::temp_directory_path() / ("granular_demo_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  json sweep = json::parse(slurp(std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/demo.json"));
+  const json sweep = json::parse(e2e_process::slurp(std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/demo.json"));
   ASSERT_EQ(sweep.at("name"), "demo");
-  std::ofstream(dir / "sweep.json") << sweep.dump(2);
-  const std::string db = (dir / "demo.db").string();
-  ASSERT_EQ(wait_for(spawn({"run", (dir / "sweep.json").string(), "--db", db, "--jobs", "2"},
-                           (dir / "run.out").string(), (dir / "run.err").string())),
-            0)
-      << slurp((dir / "run.err").string());
-  ASSERT_EQ(wait_for(spawn({"export", "--db", db, "--campaign", "demo", "--format", "json"},
-                           (dir / "export.json").string(), (dir / "export.err").string())),
-            0)
-      << slurp((dir / "export.err").string());
-  const json runs = json::parse(slurp((dir / "export.json").string()));
+  const e2e_campaign::Exported campaign = e2e_campaign::run_and_export("demo", sweep);
+  ASSERT_EQ(campaign.run_exit, 0) << campaign.run_err;
+  ASSERT_EQ(campaign.export_exit, 0) << campaign.export_err;
+  const json& runs = campaign.runs;
   ASSERT_EQ(runs.size(), 16u);
   for (const json& run : runs) {
     const std::string point = "S " + run["S"].dump() + ", I " + run["I_target"].dump() + ", mu_p " +
@@ -50,7 +34,6 @@ TEST(SlowDemo, EveryRunOfTheDemoDeliversItsTargetIWithinFivePercent) {
     EXPECT_LT(std::abs(delivered), 0.05) << point << ": measured I " << measured << " +- " << run["I_err"] << " ("
                                          << 100 * delivered << " %)";
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -6,26 +6,16 @@
 // reruns that very run). A few seconds on 2 cores.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <unistd.h>
 
-#include "tests/e2e/process.hpp"
+#include "tests/e2e/campaign_export.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
-using e2e_process::slurp;
-using e2e_process::spawn;
-using e2e_process::wait_for;
 
 TEST(SlowWalls, NoGrainLeavesTheCellAtS20OverIFrom1e3To0p2ForBothMuP) {
-  const fs::path dir = fs::temp_directory_path() / ("granular_walls_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
   const json sweep = json::parse(R"({
     "name": "walls-S20",
     "grid": {"S": [20], "I": [0.001, 0.003, 0.01, 0.03, 0.1, 0.2], "mu_p": [0, 0.4]},
@@ -33,16 +23,10 @@ TEST(SlowWalls, NoGrainLeavesTheCellAtS20OverIFrom1e3To0p2ForBothMuP) {
     "convergence": {"transient_strain": 0.5, "min_strain": 1, "max_strain": 2, "rel_tol": 0},
     "measure": {"sample_strain": 0.01, "gamma_pdf": false}
   })");
-  std::ofstream(dir / "sweep.json") << sweep.dump(2);
-  const std::string db = (dir / "walls.db").string();
   // Exit 1 would mean a run ended unstable or failed; the export below says which and why.
-  const int exit_code = wait_for(spawn({"run", (dir / "sweep.json").string(), "--db", db, "--jobs", "2"},
-                                       (dir / "run.out").string(), (dir / "run.err").string()));
-  ASSERT_EQ(wait_for(spawn({"export", "--db", db, "--campaign", "walls-S20", "--format", "json"},
-                           (dir / "export.json").string(), (dir / "export.err").string())),
-            0)
-      << slurp((dir / "export.err").string());
-  const json runs = json::parse(slurp((dir / "export.json").string()));
+  const e2e_campaign::Exported campaign = e2e_campaign::run_and_export("walls", sweep);
+  ASSERT_EQ(campaign.export_exit, 0) << campaign.export_err;
+  const json& runs = campaign.runs;
   ASSERT_EQ(runs.size(), 12u);
   for (const json& run : runs) {
     const std::string point = "S 20, I " + run["I_target"].dump() + ", mu_p " + run["mu_p"].dump() + ": " +
@@ -52,8 +36,7 @@ TEST(SlowWalls, NoGrainLeavesTheCellAtS20OverIFrom1e3To0p2ForBothMuP) {
     EXPECT_NE(run["status"], "failed") << point;
     EXPECT_TRUE(run["mu"].is_number()) << point;
   }
-  EXPECT_EQ(exit_code, 0) << slurp((dir / "run.err").string());
-  fs::remove_all(dir);
+  EXPECT_EQ(campaign.run_exit, 0) << campaign.run_err;
 }
 
 }  // namespace

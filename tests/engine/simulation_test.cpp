@@ -147,10 +147,9 @@ double mean_after(const std::vector<Sample>& series, double from, double Sample:
   return count > 0 ? sum / count : std::nan("");
 }
 
-TEST(Simulation, TheSteadyPartIsDecidedFromTheWholeRecordAndEveryStatisticIsItsMean) {
-  // A cell of 200 grains sheared 6 strain: every sample from transient_strain on is recorded,
-  // the steady part starts where the truncation puts it (within the first half of the record),
-  // the message says where and why, and μ, I and H are the means of the series from there.
+// 200 grains in a gap of 10, sampled every 0.01 strain after a transient of 0.5:
+// the truncation tests' cell (rel_tol and the strains set by each test).
+RunParameters recorded_cell() {
   RunParameters p = small_run();
   p.system.grains = 200;
   p.system.height = 10;
@@ -158,6 +157,14 @@ TEST(Simulation, TheSteadyPartIsDecidedFromTheWholeRecordAndEveryStatisticIsItsM
   p.measure.sample_strain = 0.01;
   p.measure.gamma_pdf = false;
   p.convergence.transient_strain = 0.5;
+  return p;
+}
+
+TEST(Simulation, TheSteadyPartIsDecidedFromTheWholeRecordAndEveryStatisticIsItsMean) {
+  // A cell of 200 grains sheared 6 strain: every sample from transient_strain on is recorded,
+  // the steady part starts where the truncation puts it (within the first half of the record),
+  // the message says where and why, and μ, I and H are the means of the series from there.
+  RunParameters p = recorded_cell();
   p.convergence.max_transient_strain = 10;
   p.convergence.max_strain = 6;
   p.convergence.rel_tol = 0;
@@ -177,13 +184,7 @@ TEST(Simulation, TheSteadyPartIsDecidedFromTheWholeRecordAndEveryStatisticIsItsM
 }
 
 TEST(Simulation, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
-  RunParameters p = small_run();
-  p.system.grains = 200;
-  p.system.height = 10;
-  p.system.bulk_margin = 2;
-  p.measure.sample_strain = 0.01;
-  p.measure.gamma_pdf = false;
-  p.convergence.transient_strain = 0.5;
+  RunParameters p = recorded_cell();
   p.convergence.max_transient_strain = 0.6;
   p.convergence.max_strain = 4;
   p.convergence.rel_tol = 0;
