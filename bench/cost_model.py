@@ -247,10 +247,14 @@ def validate(args):
     by_I = {}
     for r in automatic:
         by_I.setdefault(r["I_target"], [0, 0])[0 if r["measuring_start_strain"] > 0 else 1] += 1
-    if automatic:  # a campaign with a fixed transient (the demo) has none
-        print(f"steady-state test passed in {len(steady)} of {len(automatic)} runs, at strain "
+    if automatic:  # a campaign with the truncation off (max_transient_strain 0) has none
+        print(f"steady part found in {len(steady)} of {len(automatic)} runs, from strain "
               f"{' '.join(f'{x:.2f}' for x in steady)}"
               + (f": median {statistics.median(steady):.2f}" if steady else ""))
+        # engine 11's calibration (sweeps/cost.hpp steady_start_after_transient)
+        after = [r["measuring_start_strain"] - r["transient_strain"] for r in automatic if r["measuring_start_strain"] > 0]
+        if after:
+            print(f"  steady start after transient_strain: median {statistics.median(after):.2f}")
     print("  by I (steady, never steady):", {k: tuple(v) for k, v in sorted(by_I.items())})
     # the prediction of the model as built (run `granular plan` on the campaign's sweep)
     out = subprocess.run([peers.GRANULAR, "plan", args.sweep, "--json"], capture_output=True, text=True, check=True)
