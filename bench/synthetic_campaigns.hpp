@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "store/store.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::bench {
 

@@ -1,7 +1,7 @@
 #include "server/run_parameters_json.hpp"
 
 #include "sweeps/json_input.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::server {
 

@@ -1,6 +1,6 @@
 #pragma once
 // A run's parameters on the wire (worker protocol): a one-run sweep file, so the worker reads it
-// with the same parser and validation as every sweep (sweeps/sweep_spec.hpp). Doubles survive
+// with the same parser and validation as every sweep (sweeps/sweep_file.hpp). Doubles survive
 // the trip bit-exactly (nlohmann writes the shortest text that reads back the same).
 #include <nlohmann/json.hpp>
 

@@ -17,7 +17,7 @@ add_library(granular_sweeps STATIC
   run_lifecycle.cpp
   spelling.cpp
   store_sink.cpp
-  sweep_spec.cpp
+  sweep_file.cpp
   thread_pool_runner.cpp
   warm_start_handover.cpp
   warm_start_lines.cpp)

@@ -7,7 +7,7 @@
 
 #include "engine/simulation.hpp"
 #include "store/store.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::sweeps {
 

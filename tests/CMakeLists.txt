@@ -84,7 +84,7 @@ granular_test_suite(sweeps granular_sweeps
   plan_test.cpp
   progress_report_test.cpp
   run_lifecycle_test.cpp
-  sweep_spec_test.cpp
+  sweep_file_test.cpp
   thread_pool_runner_test.cpp)
 
 granular_test_suite(server granular_server

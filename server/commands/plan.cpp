@@ -9,7 +9,7 @@
 #include "server/commands.hpp"
 #include "server/cost_json.hpp"
 #include "sweeps/cost.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::commands {
 namespace {

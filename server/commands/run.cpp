@@ -28,7 +28,7 @@
 #include "sweeps/cost.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/progress_report.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/warm_start_handover.hpp"
 #include "sweeps/thread_pool_runner.hpp"
 

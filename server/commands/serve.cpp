@@ -21,7 +21,7 @@
 #include "server/web_root.hpp"
 #include "store/runner_lock.hpp"
 #include "sweeps/cost.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
 namespace granular::commands {

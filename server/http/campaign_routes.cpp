@@ -11,7 +11,7 @@
 #include "server/json_fields.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/json_input.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
 namespace granular::server {

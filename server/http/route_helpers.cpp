@@ -9,7 +9,7 @@
 #include "server/json_fields.hpp"
 #include "store/build_info.hpp"
 #include "sweeps/json_input.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::server {
 namespace {

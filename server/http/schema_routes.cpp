@@ -9,7 +9,7 @@
 #include "engine/schema/statistic_fields.hpp"
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::server {
 namespace {
@@ -20,7 +20,7 @@ using nlohmann::json;
 json bound(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json parameters_json() {
-  // The defaults a sweep file gets for what it leaves out (sweeps/sweep_spec.hpp).
+  // The defaults a sweep file gets for what it leaves out (sweeps/sweep_file.hpp).
   const engine::RunParameters defaults = sweeps::default_sweep_run();
   json rows = json::array();
   for (const engine::schema::ParameterField& field : engine::schema::parameter_fields())

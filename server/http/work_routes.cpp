@@ -11,7 +11,7 @@
 #include "server/http/routes.hpp"
 #include "server/run_parameters_json.hpp"
 #include "server/worker_protocol.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
 namespace granular::server {

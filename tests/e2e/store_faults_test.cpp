@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "store/store.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "tests/e2e/scratch_mount.hpp"
 #include "tests/e2e/worker_harness.hpp"
 

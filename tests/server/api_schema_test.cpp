@@ -10,7 +10,7 @@
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/schema/run_statuses.hpp"
 #include "engine/schema/statistic_fields.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::server {
 namespace {

@@ -11,7 +11,7 @@
 #include "engine/identity.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/thread_pool_runner.hpp"
 #include "sweeps/warm_start_handover.hpp"
 

@@ -4,7 +4,7 @@
 
 #include "engine/cost.hpp"
 #include "sweeps/cost.hpp"
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 namespace granular::sweeps {
 namespace {

@@ -1,4 +1,4 @@
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Sweep files: expansion, defaults, the canonical definition, every refusal rule with its
 // message, and a fuzz pass over mutated example files.
-#include "sweeps/sweep_spec.hpp"
+#include "sweeps/sweep_file.hpp"
 #include "sweeps/json_input.hpp"
 
 #include <gtest/gtest.h>
