@@ -63,6 +63,7 @@ $<$<BOOL:${GRANULAR_SANITIZE}>: -fsanitize=address,undefined>")
 add_subdirectory(engine)
 add_subdirectory(store)
 add_subdirectory(sweeps)
+add_subdirectory(analysis)
 add_subdirectory(server)
 
 if(BUILD_TESTING)

@@ -38,7 +38,7 @@ add_library(granular_server STATIC
   worker_protocol.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
-target_link_libraries(granular_server PUBLIC granular_sweeps granular_store granular_engine
+target_link_libraries(granular_server PUBLIC granular_analysis granular_sweeps granular_store granular_engine
                       nlohmann_json::nlohmann_json ${HTTPLIB_LIBRARY} Threads::Threads)
 # The dashboard of an installed binary, relative to its folder (see web_root.cpp).
 file(RELATIVE_PATH GRANULAR_INSTALLED_WEB_ROOT ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/granular/web)

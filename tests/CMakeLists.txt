@@ -70,13 +70,6 @@ granular_test_suite(store granular_store
   transitions_test.cpp)
 
 granular_test_suite(sweeps granular_sweeps
-  analysis_cache_test.cpp
-  analysis_campaign_test.cpp
-  analysis_crossover_test.cpp
-  analysis_gamma_pdf_test.cpp
-  analysis_insufficient_test.cpp
-  analysis_power_law_test.cpp
-  analysis_simple_shear_test.cpp
   campaign_runner_test.cpp
   campaign_warm_start_test.cpp
   cost_test.cpp
@@ -87,7 +80,16 @@ granular_test_suite(sweeps granular_sweeps
   sweep_file_test.cpp
   thread_pool_runner_test.cpp)
 
+granular_test_suite(analysis granular_analysis
+  campaign_test.cpp
+  crossover_test.cpp
+  gamma_pdf_test.cpp
+  insufficient_test.cpp
+  power_law_test.cpp
+  simple_shear_test.cpp)
+
 granular_test_suite(server granular_server
+  analysis_cache_test.cpp
   api_exclusions_test.cpp
   api_schema_test.cpp
   api_faults_test.cpp
@@ -128,7 +130,7 @@ granular_test_suite(e2e granular_server
 # end-to-end suites include in nearly every file. Parsing them costs ~9 s of the ~20 s a test file
 # takes to compile (-O3); the CI builds everything twice from nothing (Release, then the
 # sanitizers). A header that cannot use the PCH (other flags) is parsed as usual.
-foreach(folder engine store sweeps)
+foreach(folder engine store sweeps analysis)
   target_precompile_headers(test_${folder} PRIVATE <gtest/gtest.h>)
 endforeach()
 foreach(folder server e2e)

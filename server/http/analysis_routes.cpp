@@ -1,6 +1,7 @@
 // The analysis routes (routes.hpp lists them): fits, crossovers and Γ̇ p.d.f.s of a campaign.
 #include <memory>
 
+#include "analysis/store_reader.hpp"
 #include "server/http/api_json.hpp"
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
@@ -9,7 +10,7 @@ namespace granular::server {
 namespace {
 
 using nlohmann::json;
-using CachedBodies = analysis::VersionedCache<AnalysisBodies>::Entry;
+using CachedBodies = VersionedCache<AnalysisBodies>::Entry;
 
 CachedBodies analysis_of(const ApiContext& api, AnalysisCaches& caches,
                          const store::CampaignRevisions& campaign) {
@@ -24,7 +25,7 @@ CachedBodies analysis_of(const ApiContext& api, AnalysisCaches& caches,
       auto histogram = inputs.gamma_pdfs.find(run.run_id);
       const bool has_histogram = run.statistics && histogram != inputs.gamma_pdfs.end();
       const bool usable = has_histogram && analysis::usable_status(store::to_string(run.state));
-      points.push_back(run_point(run, usable ? histogram->second : none));
+      points.push_back(analysis::run_point(run, usable ? histogram->second : none));
       if (usable && !histogram->second.density.empty()) {
         const engine::GammaHistogram& h = histogram->second;
         points.back().gamma_pdf_fit = caches.gamma_pdf_fits.get(

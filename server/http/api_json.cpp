@@ -4,8 +4,8 @@
 
 #include "store/transitions.hpp"
 
+#include "analysis/fit_curves.hpp"
 #include "server/results_json.hpp"
-#include "sweeps/analysis/fit_curves.hpp"
 #include "sweeps/json_input.hpp"
 
 namespace granular::server {
@@ -284,38 +284,6 @@ json gamma_pdf_json(const engine::GammaHistogram& histogram) {
   for (double e : histogram.edges) edges.push_back(number(e));
   for (double d : histogram.density) density.push_back(number(d));
   return {{"edges", std::move(edges)}, {"density", std::move(density)}};
-}
-
-analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf) {
-  analysis::RunPoint point;
-  point.run_id = run.run_id;
-  point.S = run.parameters.point.stiffness;
-  point.I_target = run.parameters.point.inertial_number;
-  point.mu_p = run.parameters.point.friction;
-  point.status = store::to_string(run.state);
-  point.message = run.message;
-  point.min_strain = run.parameters.convergence.min_strain;
-  if (!run.statistics) return point;
-  const engine::RunResults& r = *run.statistics;
-  point.measured_strain = r.strain - r.measuring_start_strain;
-  point.I = r.I.mean;
-  point.I_lower = r.I_lower;
-  point.I_upper = r.I_upper;
-  point.wall_imbalance = {r.wall_imbalance, r.wall_imbalance_err};
-  point.mu_top = r.mu_top;
-  point.mu_bot = r.mu_bot;
-  point.mu = r.mu;
-  point.phi = r.phi;
-  point.dZ = r.dZ;
-  point.dZ_bulk = r.dZ_bulk;
-  point.dZ_backbone = r.dZ_backbone;
-  point.dEk = r.dEk;
-  point.Ep = r.Ep;
-  point.dEp = r.dEp;
-  point.dEg = r.dEg;
-  point.dGamma = r.dGamma;
-  point.gamma_pdf = gamma_pdf;
-  return point;
 }
 
 json fits_json(const analysis::CampaignAnalysis& analysis) {

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "analysis/campaign_analysis.hpp"
 #include "store/store.hpp"
-#include "sweeps/analysis/campaign_analysis.hpp"
 
 namespace granular::server {
 
@@ -21,9 +21,6 @@ nlohmann::json run_with_series_json(const store::RunRecord& run, const std::vect
 
 // {"edges": [...], "density": [...]}, as in a run's results.
 nlohmann::json gamma_pdf_json(const engine::GammaHistogram& histogram);
-
-// What the analysis needs of a stored run.
-analysis::RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf);
 
 nlohmann::json fits_json(const analysis::CampaignAnalysis& analysis);
 nlohmann::json crossovers_json(const analysis::CampaignAnalysis& analysis);

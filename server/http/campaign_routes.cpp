@@ -102,7 +102,7 @@ void get_campaign(const ApiContext& api, CampaignCaches& caches, const Request& 
   const auto cached = caches.rows.get(revisions.id, revisions.revision, [&] {
     auto found = api.reader().find_campaign(revisions.id);
     if (!found) throw HttpError{404, "no campaign " + std::string(request.matches[1]), ""};
-    return analysis::VersionedCache<store::Campaign>::Entry{
+    return VersionedCache<store::Campaign>::Entry{
         found->revision, std::make_shared<const store::Campaign>(*found)};
   });
   const store::Campaign* campaign = cached.value.get();

@@ -9,10 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include "analysis/gamma_pdf_fit.hpp"
+#include "server/http/analysis_cache.hpp"
 #include "server/http/api.hpp"
 #include "server/http/campaign_costs.hpp"
-#include "sweeps/analysis/analysis_cache.hpp"
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
 
 namespace httplib {
 class Server;
@@ -26,7 +26,7 @@ namespace granular::server {
 struct CampaignCaches {
   explicit CampaignCaches(std::string db_path) : costs(std::move(db_path)) {}
   // The campaign answer's row, by revision.
-  analysis::VersionedCache<store::Campaign> rows;
+  VersionedCache<store::Campaign> rows;
   // The campaign answer's core-hours and ETA, off the request path (campaign_costs.hpp).
   CampaignCosts costs;
 };
@@ -37,24 +37,24 @@ void mount_campaign_routes(httplib::Server& server, const ApiContext& api, Campa
 // GET /api/runs/{run_id} (one run with its series, histogram, provenance and campaigns).
 struct RunCaches {
   // A campaign's runs answer by revision, one cache per ?fields= list ("" = every key).
-  std::map<std::string, std::unique_ptr<analysis::VersionedCache<std::string>>> by_fields;
+  std::map<std::string, std::unique_ptr<VersionedCache<std::string>>> by_fields;
   std::mutex mutex;  // only for finding a list's cache
 };
 void mount_run_routes(httplib::Server& server, const ApiContext& api, RunCaches& caches);
 
 // --- analysis_routes.cpp -------------------------------------------------------------------------
 // GET /api/campaigns/{id or name}/fits, /crossovers and /gamma_pdfs: three answers of one
-// computation per campaign results_revision (sweeps/analysis/).
+// computation per campaign results_revision (analysis/).
 struct AnalysisBodies {
   std::string fits, crossovers, gamma_pdfs;
 };
 struct AnalysisCaches {
   // The three answers, serialised once per campaign results_revision; no lock is shared
   // between campaigns.
-  analysis::VersionedCache<AnalysisBodies> bodies;
+  VersionedCache<AnalysisBodies> bodies;
   // Each run's Γ̇ p.d.f. fit, by its histogram (edges, densities): the bulk of a campaign's
   // analysis (~10 ms a run), redone at a new results_revision only for the runs that changed.
-  analysis::PerRunMemo<std::pair<std::vector<double>, std::vector<double>>, analysis::GammaPdfFit>
+  PerRunMemo<std::pair<std::vector<double>, std::vector<double>>, analysis::GammaPdfFit>
       gamma_pdf_fits;
 };
 void mount_analysis_routes(httplib::Server& server, const ApiContext& api, AnalysisCaches& caches);

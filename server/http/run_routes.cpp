@@ -64,14 +64,14 @@ std::string run_fields_of(const std::string& text) {
 
 // The campaign's runs as JSON with only the keys of `fields` (the canonical ?fields= list, empty
 // for every key), serialised once per campaign revision.
-analysis::VersionedCache<std::string>::Entry runs_body_of(const ApiContext& api, RunCaches& caches,
+VersionedCache<std::string>::Entry runs_body_of(const ApiContext& api, RunCaches& caches,
                                                           const store::CampaignRevisions& campaign,
                                                           const std::string& fields) {
-  analysis::VersionedCache<std::string>* cache = nullptr;
+  VersionedCache<std::string>* cache = nullptr;
   {
     std::lock_guard<std::mutex> lock(caches.mutex);
     auto& slot = caches.by_fields[fields];
-    if (!slot) slot = std::make_unique<analysis::VersionedCache<std::string>>();
+    if (!slot) slot = std::make_unique<VersionedCache<std::string>>();
     cache = slot.get();
   }
   std::vector<std::string> keys;
@@ -95,7 +95,7 @@ analysis::VersionedCache<std::string>::Entry runs_body_of(const ApiContext& api,
         if (auto it = entry.find(key); it != entry.end()) picked[key] = std::move(*it);
       list.push_back(std::move(picked));
     }
-    return analysis::VersionedCache<std::string>::Entry{
+    return VersionedCache<std::string>::Entry{
         campaign.revision, std::make_shared<const std::string>(list.dump())};
   });
 }

@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "sweeps/analysis/counting_rules.hpp"
+#include "analysis/counting_rules.hpp"
 #include "tests/server/api_server.hpp"
 
 namespace granular::server {

@@ -9,10 +9,10 @@
 #include <tuple>
 #include <vector>
 
+#include "analysis/campaign_analysis.hpp"
+#include "analysis/fit_curves.hpp"
+#include "analysis/power_laws.hpp"
 #include "engine/statistics/block_average.hpp"
-#include "sweeps/analysis/campaign_analysis.hpp"
-#include "sweeps/analysis/fit_curves.hpp"
-#include "sweeps/analysis/power_laws.hpp"
 
 #include "server/results_json.hpp"
 #include "store/store.hpp"

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "analysis/store_reader.hpp"
 #include "api_server.hpp"
 #include "engine/simulation.hpp"
 #include "server/http/api_json.hpp"
@@ -357,7 +358,7 @@ TEST_F(ApiReadPath, BulkHistogramsAndCachedFitsAreWhatTheFullResultsGive) {
   // results loaded run by run, as the route computed it before.
   auto store = store::Store::open_read_only(db_path_);
   std::vector<analysis::RunPoint> points;
-  for (const auto& run : store.runs_of_campaign(id)) points.push_back(run_point(run, store.load_results(run.run_id)->gamma_pdf));
+  for (const auto& run : store.runs_of_campaign(id)) points.push_back(analysis::run_point(run, store.load_results(run.run_id)->gamma_pdf));
   const analysis::CampaignAnalysis expected = analysis::analyse_campaign(points);
   ASSERT_EQ(expected.by_mu_p.size(), 1u);
   EXPECT_FALSE(expected.by_mu_p[0].mu_global.fit.insufficient_data);

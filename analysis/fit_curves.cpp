@@ -1,4 +1,4 @@
-#include "sweeps/analysis/fit_curves.hpp"
+#include "analysis/fit_curves.hpp"
 
 #include <algorithm>
 #include <cmath>

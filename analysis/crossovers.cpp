@@ -1,4 +1,4 @@
-#include "sweeps/analysis/crossovers.hpp"
+#include "analysis/crossovers.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,8 +5,8 @@
 // Points are weighted by 1/σ²; see observations.hpp for which points enter.
 #include <vector>
 
-#include "sweeps/analysis/fit_types.hpp"
-#include "sweeps/analysis/observations.hpp"
+#include "analysis/fit_types.hpp"
+#include "analysis/observations.hpp"
 
 namespace granular::analysis {
 

@@ -2,8 +2,8 @@
 // honest error, and the line I*(S) = K·S^−β is recovered with its exponent.
 #include <gtest/gtest.h>
 
-#include "sweeps/analysis/crossovers.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/crossovers.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

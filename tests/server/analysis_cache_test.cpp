@@ -1,6 +1,6 @@
 // The per-campaign cache of analyses: one computation per campaign version, none shared
 // between campaigns, and a slow campaign never holds up another.
-#include "sweeps/analysis/analysis_cache.hpp"
+#include "server/http/analysis_cache.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-namespace granular::analysis {
+namespace granular::server {
 namespace {
 
 using Cache = VersionedCache<std::string>;
@@ -117,4 +117,4 @@ TEST(PerRunMemo, ComputesEachRunOnceWhileItsInputStaysTheSame) {
 }
 
 }  // namespace
-}  // namespace granular::analysis
+}  // namespace granular::server

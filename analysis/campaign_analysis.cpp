@@ -1,4 +1,4 @@
-#include "sweeps/analysis/campaign_analysis.hpp"
+#include "analysis/campaign_analysis.hpp"
 
 #include <algorithm>
 #include <cmath>

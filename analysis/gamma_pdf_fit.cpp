@@ -1,11 +1,11 @@
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
+#include "analysis/gamma_pdf_fit.hpp"
 
 #include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
-#include "sweeps/analysis/least_squares.hpp"
+#include "analysis/least_squares.hpp"
 
 namespace granular::analysis {
 namespace {

@@ -2,8 +2,8 @@
 // reason — and never returns NaN or crashes: one point, a single I, zero or NaN errors, no runs.
 #include <gtest/gtest.h>
 
-#include "sweeps/analysis/campaign_analysis.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/campaign_analysis.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

@@ -1,4 +1,4 @@
-#include "sweeps/analysis/least_squares.hpp"
+#include "analysis/least_squares.hpp"
 
 #include <cmath>
 #include <unsupported/Eigen/NonLinearOptimization>

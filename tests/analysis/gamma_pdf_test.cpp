@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/measure/local_shear_rate.hpp"
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/gamma_pdf_fit.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

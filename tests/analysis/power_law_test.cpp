@@ -3,8 +3,8 @@
 // (fit − truth)/error have a standard deviation near 1.
 #include <gtest/gtest.h>
 
-#include "sweeps/analysis/power_laws.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/power_laws.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "sweeps/analysis/run_point.hpp"
+#include "analysis/run_point.hpp"
 
 namespace granular::analysis {
 

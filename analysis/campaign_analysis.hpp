@@ -16,13 +16,13 @@
 #include <vector>
 
 #include "engine/results.hpp"
-#include "sweeps/analysis/counting_rules.hpp"
-#include "sweeps/analysis/crossovers.hpp"
-#include "sweeps/analysis/fit_types.hpp"
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
-#include "sweeps/analysis/power_laws.hpp"
-#include "sweeps/analysis/run_point.hpp"
-#include "sweeps/analysis/simple_shear.hpp"
+#include "analysis/counting_rules.hpp"
+#include "analysis/crossovers.hpp"
+#include "analysis/fit_types.hpp"
+#include "analysis/gamma_pdf_fit.hpp"
+#include "analysis/power_laws.hpp"
+#include "analysis/run_point.hpp"
+#include "analysis/simple_shear.hpp"
 
 namespace granular::analysis {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 #include <functional>
 
-#include "sweeps/analysis/fit_types.hpp"
+#include "analysis/fit_types.hpp"
 
 namespace granular::analysis {
 

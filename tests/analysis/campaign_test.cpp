@@ -3,8 +3,8 @@
 // parameters it was made from.
 #include <gtest/gtest.h>
 
-#include "sweeps/analysis/campaign_analysis.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/campaign_analysis.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

@@ -1,9 +1,9 @@
-#include "sweeps/analysis/power_laws.hpp"
+#include "analysis/power_laws.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "sweeps/analysis/least_squares.hpp"
+#include "analysis/least_squares.hpp"
 
 namespace granular::analysis {
 namespace {

@@ -1,4 +1,4 @@
-// Which runs are simple shear (sweeps/analysis/simple_shear.hpp), and what the campaign's fits and
+// Which runs are simple shear (analysis/simple_shear.hpp), and what the campaign's fits and
 // crossovers do with the others: a run whose walls disagree or whose bulk is localized is left out
 // of μ(I) and listed with its reason; a clean run, and one stopped at the overlap bound after a
 // steady window, are kept.
@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "sweeps/analysis/campaign_analysis.hpp"
-#include "sweeps/analysis/simple_shear.hpp"
-#include "tests/sweeps/analysis_synthetic.hpp"
+#include "analysis/campaign_analysis.hpp"
+#include "analysis/simple_shear.hpp"
+#include "tests/analysis/synthetic_runs.hpp"
 
 namespace granular::analysis {
 namespace {

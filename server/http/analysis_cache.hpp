@@ -16,7 +16,7 @@
 #include <string>
 #include <utility>
 
-namespace granular::analysis {
+namespace granular::server {
 
 template <class Value>
 class VersionedCache {
@@ -96,4 +96,4 @@ class PerRunMemo {
   std::map<std::string, std::pair<Input, std::shared_ptr<const Value>>> entries_;
 };
 
-}  // namespace granular::analysis
+}  // namespace granular::server

@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "sweeps/analysis/fit_types.hpp"
-#include "sweeps/analysis/power_laws.hpp"
+#include "analysis/fit_types.hpp"
+#include "analysis/power_laws.hpp"
 
 namespace granular::analysis {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "engine/results.hpp"
-#include "sweeps/analysis/gamma_pdf_fit.hpp"
+#include "analysis/gamma_pdf_fit.hpp"
 
 namespace granular::analysis {
 
@@ -31,7 +31,7 @@ struct RunPoint {
   // fit_gamma_pdf(gamma_pdf) when the caller already has it (a run's fit depends on its
   // histogram alone, so the server keeps one per run); null: the analysis fits it.
   std::shared_ptr<const GammaPdfFit> gamma_pdf_fit;
-  // The simple-shear diagnostics (sweeps/analysis/simple_shear.hpp); NaN when the run's engine
+  // The simple-shear diagnostics (analysis/simple_shear.hpp); NaN when the run's engine
   // did not report them.
   engine::Estimate I_lower, I_upper;  // measured I in the lower and upper halves of the bulk
   engine::Estimate wall_imbalance;    // μ_top − μ_bot over the measured window

@@ -1,4 +1,4 @@
-#include "sweeps/analysis/observations.hpp"
+#include "analysis/observations.hpp"
 
 #include <algorithm>
 #include <cmath>

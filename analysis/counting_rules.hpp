@@ -5,7 +5,7 @@
 #include <array>
 #include <cstddef>
 
-#include "sweeps/analysis/run_point.hpp"
+#include "analysis/run_point.hpp"
 
 namespace granular::analysis {
 

@@ -5,7 +5,7 @@
 // A fit that is insufficient, or whose range is not finite and positive, gives an empty curve.
 #include <vector>
 
-#include "sweeps/analysis/campaign_analysis.hpp"
+#include "analysis/campaign_analysis.hpp"
 
 namespace granular::analysis {
 

@@ -1,4 +1,4 @@
-#include "sweeps/analysis/simple_shear.hpp"
+#include "analysis/simple_shear.hpp"
 
 #include <algorithm>
 #include <cmath>

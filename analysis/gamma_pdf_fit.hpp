@@ -12,7 +12,7 @@
 #include <string>
 
 #include "engine/results.hpp"
-#include "sweeps/analysis/fit_types.hpp"
+#include "analysis/fit_types.hpp"
 
 namespace granular::analysis {
 
