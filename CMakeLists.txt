@@ -65,6 +65,7 @@ add_subdirectory(store)
 add_subdirectory(sweeps)
 add_subdirectory(analysis)
 add_subdirectory(server)
+add_subdirectory(cli)
 
 if(BUILD_TESTING)
   enable_testing()

@@ -40,7 +40,7 @@ target_include_directories(granular_engine PUBLIC ${CMAKE_SOURCE_DIR})
 # than x86-64-v2 on the paper's scene (bench/engine_step_bench, docs/perf). FMA changes the last
 # bits of results, so a Release and a Debug/sanitizer build do not agree bit for bit; every run
 # of one binary is still bit-reproducible. `granular` checks the CPU at start-up
-# (server/main.cpp). For an older CPU: -DGRANULAR_MARCH=x86-64-v2.
+# (cli/main.cpp). For an older CPU: -DGRANULAR_MARCH=x86-64-v2.
 # The engine's code generation as a target of its own, so that whatever else compiles the
 # engine's header templates (bench/) compiles them the same way.
 add_library(granular_engine_codegen INTERFACE)

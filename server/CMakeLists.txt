@@ -1,14 +1,13 @@
-# The HTTP API and the `granular` executable (CLI subcommands).
+# The one mapping of a run's parameters and results to JSON (results_json.hpp): the HTTP API, the
+# worker protocol and the command line (`simulate --json`, `export`) share it, so it builds
+# without HTTP.
+add_library(granular_results_json STATIC results_json.cpp)
+target_include_directories(granular_results_json PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(granular_results_json PUBLIC granular_engine nlohmann_json::nlohmann_json)
+
+# The HTTP service (the API, the dashboard's files, local workers, Slurm) and both sides of the
+# worker protocol.
 add_library(granular_server STATIC
-  cli_args.cpp
-  commands/campaigns.cpp
-  commands/export.cpp
-  commands/plan.cpp
-  commands/run.cpp
-  commands/serve.cpp
-  commands/simulate.cpp
-  commands/slurm.cpp
-  commands/worker.cpp
   http/analysis_routes.cpp
   http/api.cpp
   http/api_json.cpp
@@ -24,9 +23,7 @@ add_library(granular_server STATIC
   json_fields.cpp
   listen_socket.cpp
   local_workers.cpp
-  progress_log.cpp
   remote_sink.cpp
-  results_json.cpp
   run_parameters_json.cpp
   slurm_client.cpp
   slurm_poller.cpp
@@ -38,13 +35,11 @@ add_library(granular_server STATIC
   worker_protocol.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
 find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
-target_link_libraries(granular_server PUBLIC granular_analysis granular_sweeps granular_store granular_engine
-                      nlohmann_json::nlohmann_json ${HTTPLIB_LIBRARY} Threads::Threads)
+target_link_libraries(granular_server PUBLIC granular_analysis granular_sweeps granular_results_json
+                      granular_store granular_engine nlohmann_json::nlohmann_json ${HTTPLIB_LIBRARY} Threads::Threads)
 # The dashboard of an installed binary, relative to its folder (see web_root.cpp).
 file(RELATIVE_PATH GRANULAR_INSTALLED_WEB_ROOT ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/granular/web)
 set_source_files_properties(web_root.cpp PROPERTIES COMPILE_DEFINITIONS
   "GRANULAR_INSTALLED_WEB_ROOT=\"${GRANULAR_INSTALLED_WEB_ROOT}\";GRANULAR_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
-add_executable(granular main.cpp)
-target_link_libraries(granular PRIVATE granular_server)
 # The JSON and HTTP headers nearly every file here includes, parsed once (tests/CMakeLists.txt).
 target_precompile_headers(granular_server PRIVATE <nlohmann/json.hpp> <httplib.h>)

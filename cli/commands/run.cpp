@@ -20,8 +20,8 @@
 #include <map>
 #include <sstream>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "store/runner_lock.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"

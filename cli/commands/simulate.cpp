@@ -14,11 +14,11 @@
 #include <type_traits>
 #include <variant>
 
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "engine/parameters.hpp"
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/simulation.hpp"
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
 #include "server/results_json.hpp"
 
 namespace granular::commands {

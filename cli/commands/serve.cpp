@@ -11,12 +11,12 @@
 #include <iostream>
 #include <thread>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress_log.hpp"
 #include "server/http/api.hpp"
 #include "server/listen_socket.hpp"
 #include "server/local_workers.hpp"
-#include "server/progress_log.hpp"
 #include "server/slurm_poller.hpp"
 #include "server/web_root.hpp"
 #include "store/runner_lock.hpp"

@@ -1,4 +1,4 @@
-#include "server/progress_log.hpp"
+#include "cli/progress_log.hpp"
 
 #include <iostream>
 #include <optional>

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "server/cost_json.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/sweep_file.hpp"

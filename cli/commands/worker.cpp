@@ -17,8 +17,8 @@
 #include <thread>
 #include <vector>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "server/remote_sink.hpp"
 #include "server/work_client.hpp"
 #include "sweeps/run_lifecycle.hpp"

@@ -3,8 +3,8 @@
 // Only runs that have a result are exported; how many were left out goes to stderr.
 #include <iostream>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "server/results_json.hpp"
 #include "store/store.hpp"
 

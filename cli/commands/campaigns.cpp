@@ -1,8 +1,8 @@
 // `granular campaigns [--db F]`: the store's campaigns with their progress.
 #include <cstdio>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "store/store.hpp"
 
 namespace granular::commands {

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <string>
 
-#include "server/cli_args.hpp"
-#include "server/commands.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
 #include "store/build_info.hpp"
 
 namespace {

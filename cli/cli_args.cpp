@@ -1,4 +1,4 @@
-#include "server/cli_args.hpp"
+#include "cli/cli_args.hpp"
 
 #include "sweeps/spelling.hpp"
 
