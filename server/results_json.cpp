@@ -62,6 +62,12 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   return fields;
 }
 
+void put_state_point(nlohmann::json& out, const engine::RunParameters& parameters) {
+  for (const auto& field : engine::schema::parameter_fields())
+    if (field.section == engine::schema::Section::point)
+      out[output_key(field)] = number(engine::schema::value_of(field, parameters));
+}
+
 std::vector<std::string> scalar_keys() {
   std::vector<std::string> keys;
   for (auto& [key, value] : scalar_fields(engine::RunParameters{}, engine::RunResults{}, RunCost{}))

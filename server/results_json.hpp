@@ -34,6 +34,10 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
     const engine::RunParameters& parameters, const engine::RunResults& results,
     const RunCost& cost);
 
+// The run's state point (the grid's axes: the parameter table's point fields) under the keys
+// scalar_fields gives them, {"S", "I_target", "mu_p"}: what a run without results shows of itself.
+void put_state_point(nlohmann::json& out, const engine::RunParameters& parameters);
+
 // The ordered scalar keys (the CSV header): exactly the keys of scalar_fields.
 std::vector<std::string> scalar_keys();
 

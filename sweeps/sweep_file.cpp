@@ -244,17 +244,46 @@ const std::vector<SweepSection>& sections() {
   return table;
 }
 
-const std::vector<std::string> kAxes = {"S", "I", "mu_p"};
+// The grid's axes are the parameter table's point fields, in its order: the keys of "grid", of a
+// point and of an override's "where", and the order a grid expands in (the first outermost).
+const std::vector<const engine::schema::ParameterField*>& axis_fields() {
+  static const std::vector<const engine::schema::ParameterField*> fields = [] {
+    std::vector<const engine::schema::ParameterField*> out;
+    for (const auto& field : engine::schema::parameter_fields())
+      if (field.section == engine::schema::Section::point) out.push_back(&field);
+    return out;
+  }();
+  return fields;
+}
+
+const std::vector<std::string>& axis_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const auto* field : axis_fields()) out.emplace_back(field->name);
+    return out;
+  }();
+  return keys;
+}
+
+// The axes named in a message: "S, I, mu_p", with `last` before the last one ("S, I and mu_p")
+// and each in quotes when `quoted`.
+std::string axis_list(const std::string& last = ", ", bool quoted = false) {
+  std::string out;
+  const auto& keys = axis_keys();
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (k > 0) out += k + 1 == keys.size() ? last : ", ";
+    out += quoted ? "\"" + keys[k] + "\"" : keys[k];
+  }
+  return out;
+}
+
+// A run's value on one axis, to set it (every axis is a real number).
+double& axis_member(const engine::schema::ParameterField& axis, engine::RunParameters& run) {
+  return *std::get<double*>(axis.member(run));
+}
+
 const std::vector<std::string> kRootKeys = {"name",   "comment",     "priority", "grid",       "points",
                                             "system", "convergence", "measure",  "warm_start", "overrides"};
-
-// The point's value on one axis: a reference, const for a const point.
-template <class Point>
-auto& axis_value(Point& point, const std::string& axis) {
-  if (axis == "S") return point.stiffness;
-  if (axis == "I") return point.inertial_number;
-  return point.friction;
-}
 
 // The values of one grid axis, each with the JSON path it came from (a generated value points
 // at its axis).
@@ -372,7 +401,7 @@ void validate_run(const SourcedRun& run) {
 // One entry of "overrides": the runs it applies to, {"S": {"min": 200}} (bounds inclusive) or
 // {"S": 1000} (that value), and the section values it sets on them.
 struct AxisCondition {
-  std::string axis;
+  const engine::schema::ParameterField* axis;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
 };
@@ -391,9 +420,9 @@ bool matches(const AxisCondition& condition, double value) {
   return value >= condition.min - slack_min && value <= condition.max + slack_max;
 }
 
-bool applies_to(const Override& entry, const engine::StatePoint& point) {
+bool applies_to(const Override& entry, const engine::RunParameters& run) {
   for (const auto& condition : entry.where)
-    if (!matches(condition, axis_value(point, condition.axis))) return false;
+    if (!matches(condition, engine::schema::value_of(*condition.axis, run))) return false;
   return true;
 }
 
@@ -406,10 +435,10 @@ Override read_override(const std::string& path, const json& given) {
     throw SweepError(path, shown(given), "needs \"where\": the runs it applies to, e.g. {\"S\": {\"min\": 200}}");
   const std::string where_path = child(path, "where");
   const json& where = given["where"];
-  require_object(where_path, where, kAxes);
+  require_object(where_path, where, axis_keys());
   for (const auto& [axis, condition] : where.items()) {
     const std::string axis_path = child(where_path, axis);
-    AxisCondition parsed{axis};
+    AxisCondition parsed{engine::schema::find_parameter(axis)};
     if (condition.is_number()) {
       parsed.min = parsed.max = number(axis_path, condition);
     } else {
@@ -439,6 +468,68 @@ void apply_override(const Override& entry, SourcedRun& run) {
     if (entry.sections.contains(section.key))
       read_section(child(entry.path, section.key), entry.sections[section.key], section, run.parameters, run.sources);
   }
+}
+
+// The runs of "grid": every combination of its axes' values, the last axis fastest (S outer,
+// mu_p inner); an axis left out stays at the engine's default state point.
+std::vector<SourcedRun> expand_grid(const json& grid, const SourcedRun& base) {
+  require_object("/grid", grid, axis_keys());
+  if (grid.empty()) throw SweepError("/grid", "{}", "must not be empty: give at least one of " + axis_list());
+  const engine::RunParameters defaults;
+  std::vector<AxisValues> axes;
+  std::size_t total = 1;
+  for (const auto* field : axis_fields()) {
+    const std::string axis(field->name);
+    axes.push_back(grid.contains(axis) ? read_axis("/grid/" + axis, grid[axis])
+                                       : AxisValues{{engine::schema::value_of(*field, defaults)}, {"/grid"}, {""}});
+    total *= axes.back().values.size();
+  }
+  if (total > kMaxRuns)
+    throw SweepError("/grid", "", "expands to " + std::to_string(total) + " runs, more than " +
+                                      std::to_string(kMaxRuns));
+  std::vector<SourcedRun> runs;
+  runs.reserve(total);
+  for (std::size_t index = 0; index < total; ++index) {
+    SourcedRun run = base;
+    std::size_t rest = index;
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      const std::size_t k = rest % axes[a].values.size();
+      rest /= axes[a].values.size();
+      const auto& field = *axis_fields()[a];
+      axis_member(field, run.parameters) = axes[a].values[k];
+      run.sources[std::string(field.name)] = {axes[a].paths[k], axes[a].texts[k]};
+    }
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+// The runs of "points", appended to `runs`: each point gives every axis. Returns the canonical
+// points (the values as numbers).
+json read_points(const json& points, const SourcedRun& base, std::vector<SourcedRun>& runs) {
+  if (!points.is_array()) wrong_type("/points", points, "a list of {" + axis_list(", ", true) + "}");
+  if (points.empty()) throw SweepError("/points", "[]", "must not be empty");
+  if (runs.size() + points.size() > kMaxRuns)
+    throw SweepError("/points", "", "the sweep has more than " + std::to_string(kMaxRuns) + " runs");
+  json canonical_points = json::array();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string path = child("/points", k);
+    require_object(path, points[k], axis_keys());
+    SourcedRun run = base;
+    json canonical_point = json::object();
+    for (const auto* field : axis_fields()) {
+      const std::string axis(field->name);
+      if (!points[k].contains(axis))
+        throw SweepError(path, shown(points[k]), "needs \"" + axis + "\" (a point gives " + axis_list(" and ") + ")");
+      double& value = axis_member(*field, run.parameters);
+      value = number(child(path, axis), points[k][axis]);
+      run.sources[axis] = {child(path, axis), shown(points[k][axis])};
+      canonical_point[axis] = value;
+    }
+    canonical_points.push_back(canonical_point);
+    runs.push_back(std::move(run));
+  }
+  return canonical_points;
 }
 
 }  // namespace
@@ -519,67 +610,15 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   }
 
   if (!root.contains("grid") && !root.contains("points"))
-    throw SweepError("/grid", "", "is missing: give \"grid\" (axes S, I, mu_p) or \"points\"");
+    throw SweepError("/grid", "", "is missing: give \"grid\" (axes " + axis_list() + ") or \"points\"");
 
   std::vector<SourcedRun> runs;
+  const SourcedRun base_run{base, base_sources};
   if (root.contains("grid")) {
-    const json& grid = root["grid"];
-    require_object("/grid", grid, kAxes);
-    if (grid.empty()) throw SweepError("/grid", "{}", "must not be empty: give at least one of S, I, mu_p");
-    std::map<std::string, AxisValues> axes;
-    std::size_t total = 1;
-    json canonical_grid = json::object();
-    for (const auto& axis : kAxes) {
-      if (grid.contains(axis)) {
-        axes[axis] = read_axis("/grid/" + axis, grid[axis]);
-        canonical_grid[axis] = grid[axis];
-      } else {
-        // An axis left out stays at the engine's default state point.
-        engine::StatePoint default_point;
-        axes[axis] = AxisValues{{axis_value(default_point, axis)}, {"/grid"}, {""}};
-      }
-      total *= axes[axis].values.size();
-    }
-    if (total > kMaxRuns)
-      throw SweepError("/grid", "", "expands to " + std::to_string(total) + " runs, more than " +
-                                        std::to_string(kMaxRuns));
-    canonical["grid"] = canonical_grid;
-    const auto &S = axes["S"], &I = axes["I"], &mu_p = axes["mu_p"];
-    for (std::size_t s = 0; s < S.values.size(); ++s)
-      for (std::size_t i = 0; i < I.values.size(); ++i)
-        for (std::size_t m = 0; m < mu_p.values.size(); ++m) {
-          SourcedRun run{base, base_sources};
-          run.parameters.point = {S.values[s], I.values[i], mu_p.values[m]};
-          run.sources["S"] = {S.paths[s], S.texts[s]};
-          run.sources["I"] = {I.paths[i], I.texts[i]};
-          run.sources["mu_p"] = {mu_p.paths[m], mu_p.texts[m]};
-          runs.push_back(std::move(run));
-        }
+    runs = expand_grid(root["grid"], base_run);
+    canonical["grid"] = root["grid"];
   }
-  if (root.contains("points")) {
-    const json& points = root["points"];
-    if (!points.is_array()) wrong_type("/points", points, "a list of {\"S\", \"I\", \"mu_p\"}");
-    if (points.empty()) throw SweepError("/points", "[]", "must not be empty");
-    if (runs.size() + points.size() > kMaxRuns)
-      throw SweepError("/points", "", "the sweep has more than " + std::to_string(kMaxRuns) + " runs");
-    json canonical_points = json::array();
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      const std::string path = child("/points", k);
-      require_object(path, points[k], kAxes);
-      SourcedRun run{base, base_sources};
-      json canonical_point = json::object();
-      for (const auto& axis : kAxes) {
-        if (!points[k].contains(axis))
-          throw SweepError(path, shown(points[k]), "needs \"" + axis + "\" (a point gives S, I and mu_p)");
-        axis_value(run.parameters.point, axis) = number(child(path, axis), points[k][axis]);
-        run.sources[axis] = {child(path, axis), shown(points[k][axis])};
-        canonical_point[axis] = axis_value(run.parameters.point, axis);
-      }
-      canonical_points.push_back(canonical_point);
-      runs.push_back(std::move(run));
-    }
-    canonical["points"] = canonical_points;
-  }
+  if (root.contains("points")) canonical["points"] = read_points(root["points"], base_run, runs);
 
   // "overrides": applied in the order given (a later entry wins), each to the runs it selects;
   // one that selects no run is a typo in its bounds and refused.
@@ -591,7 +630,7 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
       const Override entry = read_override(child("/overrides", k), overrides[k]);
       std::size_t selected = 0;
       for (auto& run : runs)
-        if (applies_to(entry, run.parameters.point)) {
+        if (applies_to(entry, run.parameters)) {
           apply_override(entry, run);
           ++selected;
         }
@@ -635,8 +674,9 @@ std::string single_run_sweep(const engine::RunParameters& run) {
     for (const auto& field : section.fields) values[field.key] = field.write(run);
     sweep[section.key] = values;
   }
-  sweep["points"] = json::array(
-      {{{"S", run.point.stiffness}, {"I", run.point.inertial_number}, {"mu_p", run.point.friction}}});
+  json point = json::object();
+  for (const auto* axis : axis_fields()) point[axis->name] = engine::schema::value_of(*axis, run);
+  sweep["points"] = json::array({point});
   return sweep.dump();
 }
 

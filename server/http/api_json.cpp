@@ -241,9 +241,7 @@ json run_json(const store::RunRecord& run) {
     out = results_to_json(run.parameters, *run.statistics, cost);
     out.erase("gamma_pdf");
   } else {
-    out["S"] = run.parameters.point.stiffness;
-    out["I_target"] = run.parameters.point.inertial_number;
-    out["mu_p"] = run.parameters.point.friction;
+    put_state_point(out, run.parameters);
     out["grains"] = run.parameters.system.grains;
     out["strain"] = run.strain;
     out["message"] = run.message;
