@@ -13,6 +13,8 @@ add_library(granular_sweeps STATIC
   run_lifecycle.cpp
   store_sink.cpp
   sweep_file.cpp
+  sweep_grid.cpp
+  sweep_values.cpp
   thread_pool_runner.cpp
   warm_start_handover.cpp
   warm_start_lines.cpp)
