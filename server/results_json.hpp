@@ -35,7 +35,7 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
     const RunCost& cost);
 
 // The run's state point (the grid's axes: the parameter table's point fields) under the keys
-// scalar_fields gives them, {"S", "I_target", "mu_p"}: what a run without results shows of itself.
+// scalar_fields gives them (I as I_target): what a run without results shows of itself.
 void put_state_point(nlohmann::json& out, const engine::RunParameters& parameters);
 
 // The ordered scalar keys (the CSV header): exactly the keys of scalar_fields.

@@ -31,8 +31,8 @@ const std::vector<std::string>& axis_keys() {
   return keys;
 }
 
-// The axes named in a message: "S, I, mu_p", with `last` before the last one ("S, I and mu_p")
-// and each in quotes when `quoted`.
+// The axes' keys for a message, in the table's order: joined by ", ", with `last` before the
+// last one (" and ": "S, I and ..."), each in quotes when `quoted`.
 std::string axis_list(const std::string& last, bool quoted) {
   std::string out;
   const auto& keys = axis_keys();

@@ -1,6 +1,6 @@
 #pragma once
-// The grid of a sweep file: its axes, which are the parameter table's point fields (S, I, mu_p,
-// engine/schema/parameter_fields.hpp: key, member, range, default), and the runs that "grid"
+// The grid of a sweep file: its axes, which are the parameter table's point fields
+// (engine/schema/parameter_fields.hpp: key, member, range, default), and the runs that "grid"
 // and "points" give, each value with the JSON path it came from. A part of the parser
 // (sweep_file.cpp); nothing else needs it.
 #include <cstddef>
@@ -30,8 +30,8 @@ struct SourcedRun {
 // point and of an override's "where", and the order a grid expands in (the first outermost).
 const std::vector<const engine::schema::ParameterField*>& axis_fields();
 const std::vector<std::string>& axis_keys();
-// The axes named in a message: "S, I, mu_p", with `last` before the last one ("S, I and mu_p")
-// and each in quotes when `quoted`.
+// The axes' keys for a message, in the table's order: joined by ", ", with `last` before the
+// last one (" and ": "S, I and ..."), each in quotes when `quoted`.
 std::string axis_list(const std::string& last = ", ", bool quoted = false);
 // A run's value on one axis, to set it (every axis is a real number).
 double& axis_member(const engine::schema::ParameterField& axis, engine::RunParameters& run);
