@@ -5,6 +5,7 @@ add_library(granular_server STATIC
   commands/export.cpp
   commands/plan.cpp
   commands/run.cpp
+  commands/schema.cpp
   commands/serve.cpp
   commands/simulate.cpp
   commands/slurm.cpp
@@ -28,6 +29,7 @@ add_library(granular_server STATIC
   remote_sink.cpp
   results_json.cpp
   run_parameters_json.cpp
+  schema_json.cpp
   slurm_client.cpp
   slurm_poller.cpp
   slurm_script.cpp

@@ -10,4 +10,5 @@ int export_(int argc, char** argv);    // server/commands/export.cpp
 int serve(int argc, char** argv);      // server/commands/serve.cpp
 int worker(int argc, char** argv);     // server/commands/worker.cpp
 int slurm(int argc, char** argv);      // server/commands/slurm.cpp
+int schema(int argc, char** argv);     // server/commands/schema.cpp
 }  // namespace granular::commands

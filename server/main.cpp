@@ -23,6 +23,7 @@ constexpr Command kCommands[] = {
     {"serve", granular::commands::serve, "HTTP API, dashboard and local workers"},
     {"worker", granular::commands::worker, "pull runs from a server and simulate them"},
     {"slurm", granular::commands::slurm, "submit workers to Slurm"},
+    {"schema", granular::commands::schema, "print the parameter, statistic and status tables (--json: GET /api/schema)"},
 };
 
 void print_usage(std::ostream& out) {

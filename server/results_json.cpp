@@ -19,14 +19,16 @@ namespace {
 
 // A parameter's key in the output: its table name, except where a measured statistic or the
 // histogram has that name (the measured I, the gap H, the gamma_pdf histogram).
-std::string output_key(const engine::schema::ParameterField& field) {
-  if (field.name == "I") return "I_target";
-  if (field.name == "height") return "height_target";
-  if (field.name == "gamma_pdf") return "gamma_pdf_measured";
-  return std::string(field.name);
-}
+std::string output_key(const engine::schema::ParameterField& field) { return parameter_output_key(field.name); }
 
 }  // namespace
+
+std::string parameter_output_key(std::string_view name) {
+  if (name == "I") return "I_target";
+  if (name == "height") return "height_target";
+  if (name == "gamma_pdf") return "gamma_pdf_measured";
+  return std::string(name);
+}
 
 std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
     const engine::RunParameters& parameters, const engine::RunResults& results,

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct RunCost {
 std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
     const engine::RunParameters& parameters, const engine::RunResults& results,
     const RunCost& cost);
+
+// A parameter's key in that JSON: its table name, or I_target, height_target,
+// gamma_pdf_measured (above).
+std::string parameter_output_key(std::string_view name);
 
 // The ordered scalar keys (the CSV header): exactly the keys of scalar_fields.
 std::vector<std::string> scalar_keys();

@@ -3,8 +3,10 @@
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include "engine/identity.hpp"
+#include "engine/schema/run_statuses.hpp"
 #include "engine/version.hpp"
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
@@ -15,28 +17,37 @@ namespace granular::store {
 namespace {
 
 CampaignStatus campaign_status_from(std::string_view text) {
-  for (CampaignStatus status :
-       {CampaignStatus::active, CampaignStatus::cancelled, CampaignStatus::done})
-    if (text == to_string(status)) return status;
+  if (const CampaignStatusRow* row = find_campaign_status(text)) return row->status;
   throw StoreError("unknown campaign status '" + std::string(text) + "'");
 }
 
+// The progress counts in the order of CampaignProgress's members after total, each over the
+// states the run status table counts as it (engine/schema/run_statuses.hpp: unstable is counted
+// in failed).
+std::string progress_counts_sql() {
+  using enum RunState;
+  std::string sql;
+  for (RunState count : {pending, running, converged, unconverged, failed, cancelled, overlap_bound}) {
+    std::string states;
+    for (const auto& row : engine::schema::run_statuses())
+      if (row.counted_as == count) states.append(states.empty() ? "'" : ", '").append(row.name).append("'");
+    sql += "       coalesce(sum(r.status IN (" + states + ")), 0),\n";
+  }
+  return sql;
+}
+
 // id, name, definition, status, created, updated, the eight progress counts, the two revisions.
-constexpr const char* kCampaignSelect = R"sql(
+const std::string& campaign_select() {
+  static const std::string sql = R"sql(
 SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        count(r.run_id),
-       coalesce(sum(r.status = 'pending'), 0),
-       coalesce(sum(r.status = 'running'), 0),
-       coalesce(sum(r.status = 'converged'), 0),
-       coalesce(sum(r.status = 'unconverged'), 0),
-       coalesce(sum(r.status IN ('unstable', 'failed')), 0),
-       coalesce(sum(r.status = 'cancelled'), 0),
-       coalesce(sum(r.status = 'overlap_bound'), 0),
-       c.revision, c.results_revision
+)sql" + progress_counts_sql() + R"sql(       c.revision, c.results_revision
 FROM campaigns c
 LEFT JOIN campaign_runs cr ON cr.campaign_id = c.id
 LEFT JOIN runs r ON r.run_id = cr.run_id
 )sql";
+  return sql;
+}
 
 Campaign read_campaign(const sqlite::Statement& row) {
   Campaign campaign;
@@ -233,14 +244,14 @@ WHERE run_id = ?1 AND (max_strain < ?2 OR priority < ?4 OR )sql" + reopens + ")"
 
 std::optional<Campaign> Store::find_campaign(std::int64_t id) const {
   sqlite::Statement select(impl_->database,
-                           std::string(kCampaignSelect) + "WHERE c.id = ?1 GROUP BY c.id");
+                           campaign_select() + "WHERE c.id = ?1 GROUP BY c.id");
   if (!select.bind_all(id).step()) return std::nullopt;
   return read_campaign(select);
 }
 
 std::optional<Campaign> Store::find_campaign(std::string_view id_or_name) const {
   sqlite::Statement select(impl_->database,
-                           std::string(kCampaignSelect) + "WHERE c.name = ?1 GROUP BY c.id");
+                           campaign_select() + "WHERE c.name = ?1 GROUP BY c.id");
   if (select.bind_all(id_or_name).step()) return read_campaign(select);
   if (id_or_name.empty() || id_or_name.size() > 18 ||
       id_or_name.find_first_not_of("0123456789") != std::string_view::npos)
@@ -250,7 +261,7 @@ std::optional<Campaign> Store::find_campaign(std::string_view id_or_name) const 
 
 std::vector<Campaign> Store::list_campaigns() const {
   sqlite::Statement select(impl_->database,
-                           std::string(kCampaignSelect) + "GROUP BY c.id ORDER BY c.id");
+                           campaign_select() + "GROUP BY c.id ORDER BY c.id");
   std::vector<Campaign> campaigns;
   while (select.step()) campaigns.push_back(read_campaign(select));
   return campaigns;

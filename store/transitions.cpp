@@ -1,12 +1,29 @@
 // The campaign and run state tables (transitions.hpp) and the look-ups the store decides by.
 #include "store/transitions.hpp"
 
+#include <cstddef>
+#include <iterator>
+
 namespace granular::store {
 
 namespace {
 
 using enum CampaignStatus;
 using enum CampaignAction;
+
+constexpr CampaignStatusRow kCampaignStatuses[] = {
+    {active, "active", "a run is left to do (pending or running): workers claim its runs"},
+    {cancelled, "cancelled",
+     "stopped by the user: its pending runs are cancelled and wait until it is resumed (submitted again)"},
+    {done, "done", "every run has ended: nothing left to run until extend or retry_failed reopens some"},
+};
+
+constexpr bool campaign_statuses_in_enum_order() {
+  for (std::size_t k = 0; k < std::size(kCampaignStatuses); ++k)
+    if (static_cast<std::size_t>(kCampaignStatuses[k].status) != k) return false;
+  return true;
+}
+static_assert(campaign_statuses_in_enum_order(), "to_string(CampaignStatus) indexes the table by status");
 
 constexpr char kResumeFirst[] =
     "the campaign is cancelled: its runs would stay pending; resume it first (the dashboard's "
@@ -91,6 +108,19 @@ const char* to_string(RunEvent event) {
       return "reset";
   }
   return "unknown";
+}
+
+std::span<const CampaignStatusRow> campaign_statuses() { return kCampaignStatuses; }
+
+const CampaignStatusRow* find_campaign_status(std::string_view name) {
+  for (const CampaignStatusRow& row : kCampaignStatuses)
+    if (name == row.name) return &row;
+  return nullptr;
+}
+
+const char* to_string(CampaignStatus status) {
+  const auto index = static_cast<std::size_t>(status);
+  return index < std::size(kCampaignStatuses) ? kCampaignStatuses[index].name : "unknown";
 }
 
 std::span<const CampaignEdge> campaign_edges() { return kCampaignEdges; }

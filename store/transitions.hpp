@@ -5,11 +5,24 @@
 // allow is refused (TransitionError, HTTP 409) instead of leaving runs no one will start.
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "store/errors.hpp"
 #include "store/store.hpp"
 
 namespace granular::store {
+
+// The one table of campaign statuses, in the order of CampaignStatus: the name stored in the
+// campaigns table (whose SQL CHECK, written by migration 1, tests/store/schema_test.cpp holds to
+// this table), printed by the CLI and served by the API, and what it means.
+struct CampaignStatusRow {
+  CampaignStatus status;
+  const char* name;
+  std::string_view meaning;  // one line
+};
+std::span<const CampaignStatusRow> campaign_statuses();
+// The row of a name; nullptr when no status has it.
+const CampaignStatusRow* find_campaign_status(std::string_view name);
 
 // What a user (CLI, API, dashboard) asks of a campaign. submit: create it, or resume it with the
 // same name and definition (`granular run` again, POST /api/campaigns again).

@@ -30,15 +30,6 @@ RunState state_of(engine::RunStatus status) {
   return row->state;
 }
 
-const char* to_string(CampaignStatus status) {
-  switch (status) {
-    case CampaignStatus::active: return "active";
-    case CampaignStatus::cancelled: return "cancelled";
-    case CampaignStatus::done: return "done";
-  }
-  return "unknown";
-}
-
 const char* to_string(WriteOutcome outcome) {
   switch (outcome) {
     case WriteOutcome::stored: return "stored";

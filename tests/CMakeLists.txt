@@ -115,6 +115,7 @@ granular_test_suite(e2e granular_server
   hostile_input_test.cpp
   plan_test.cpp
   progress_log_test.cpp
+  schema_command_test.cpp
   server_faults_test.cpp
   shared_database_test.cpp
   store_faults_test.cpp

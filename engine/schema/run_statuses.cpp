@@ -10,31 +10,31 @@ namespace {
 using enum RunState;
 constexpr std::optional<RunStatus> kStoreOnly = std::nullopt;
 
-// state, name, meaning, engine outcome, terminal, finished, measured, failure.
+// state, name, meaning, engine outcome, terminal, finished, measured, failure, counted as, kind.
 constexpr std::array kRows = {
     RunStatusRow{pending, "pending",
                  "waiting for a worker: new, interrupted (it continues from its checkpoint) or reopened", kStoreOnly,
-                 false, false, false, false},
+                 false, false, false, false, pending, "waiting"},
     RunStatusRow{running, "running", "a worker holds its lease and integrates it", RunStatus::running, false, false,
-                 false, false},
+                 false, false, running, "working"},
     RunStatusRow{converged, "converged", "measured until every stopping statistic was within rel_tol",
-                 RunStatus::converged, true, true, true, false},
+                 RunStatus::converged, true, true, true, false, converged, "within_tolerance"},
     RunStatusRow{unconverged, "unconverged",
                  "reached max_strain before rel_tol: its block-averaging errors are honest, only larger",
-                 RunStatus::unconverged, true, true, true, false},
+                 RunStatus::unconverged, true, true, true, false, unconverged, "short_of_tolerance"},
     RunStatusRow{unstable, "unstable",
                  "the integration broke down (NaN or inf, a grain through a wall, the wall running away)",
-                 RunStatus::unstable, true, true, false, true},
+                 RunStatus::unstable, true, true, false, true, failed, "failure"},
     // Physics, not a failure: the same run crosses the bound again, so retry_failed leaves it.
     RunStatusRow{overlap_bound, "overlap_bound",
                  "a contact went past the linear law's validity bound overlap_limit: the statistics measured "
                  "before are kept",
-                 RunStatus::overlap_bound, true, true, true, false},
+                 RunStatus::overlap_bound, true, true, true, false, overlap_bound, "at_bound"},
     RunStatusRow{failed, "failed",
                  "an error outside the physics ended it (bad parameters, a damaged checkpoint: its message says)",
-                 kStoreOnly, true, true, false, true},
+                 kStoreOnly, true, true, false, true, failed, "failure"},
     RunStatusRow{cancelled, "cancelled", "no active campaign wants it: it does not run until one does", kStoreOnly,
-                 true, false, false, false},
+                 true, false, false, false, cancelled, "withdrawn"},
 };
 
 constexpr bool rows_in_enum_order() {

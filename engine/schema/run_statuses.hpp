@@ -33,6 +33,13 @@ struct RunStatusRow {
   bool measured;
   // Counted as failed, planned again only with retry (the planner's `failed`).
   bool failure;
+  // The campaign progress count the run is in (store::CampaignProgress, the API's `progress`
+  // keys): its own state, but an unstable run is counted in `failed`.
+  RunState counted_as;
+  // What the run's state says to someone looking at a campaign, for the dashboard's styles
+  // (one colour per kind): waiting, working, within_tolerance, short_of_tolerance, at_bound,
+  // failure, withdrawn. Two states of one kind look alike (unstable and failed).
+  std::string_view kind;
 };
 
 // Every status, in the order of RunState.

@@ -5,6 +5,7 @@
 #include "store/transitions.hpp"
 
 #include "server/results_json.hpp"
+#include "server/schema_json.hpp"
 #include "sweeps/analysis/fit_curves.hpp"
 #include "sweeps/json_input.hpp"
 
@@ -179,24 +180,6 @@ json progress_json(const store::CampaignProgress& p) {
           {"done", p.converged}};
 }
 
-namespace {
-
-// What the campaign's status allows (store/transitions.hpp), by route name (resume = submit
-// again), each true or the reason it would be refused: the dashboard enables its buttons by it.
-json actions_json(store::CampaignStatus status) {
-  json out = json::object();
-  for (const auto& edge : store::campaign_edges()) {
-    if (edge.from != status) continue;
-    const char* route = edge.action == store::CampaignAction::submit         ? "resume"
-                        : edge.action == store::CampaignAction::retry_failed ? "retry"
-                                                                             : store::to_string(edge.action);
-    out[route] = edge.refusal ? json(edge.refusal) : json(true);
-  }
-  return out;
-}
-
-}  // namespace
-
 json campaign_summary_json(const store::Campaign& c) {
   return {{"id", c.id},
           {"name", c.name},
@@ -204,7 +187,7 @@ json campaign_summary_json(const store::Campaign& c) {
           {"created", store::iso8601_utc(c.created_ms)},
           {"updated", store::iso8601_utc(c.updated_ms)},
           {"progress", progress_json(c.progress)},
-          {"actions", actions_json(c.status)},
+          {"actions", campaign_actions_json(c.status)},
           {"revision", c.revision},
           {"results_revision", c.results_revision}};
 }

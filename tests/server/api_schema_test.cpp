@@ -10,6 +10,10 @@
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/schema/run_statuses.hpp"
 #include "engine/schema/statistic_fields.hpp"
+#include "engine/identity.hpp"
+#include "server/http/api_json.hpp"
+#include "server/schema_json.hpp"
+#include "store/transitions.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace granular::server {
@@ -46,6 +50,15 @@ TEST_F(ApiTest, SchemaServesEveryParameterStatisticAndRunStatusOfTheTables) {
   for (std::size_t k = 0; k < statuses.size(); ++k) {
     EXPECT_EQ(schema["run_statuses"][k].at("name"), statuses[k].name);
     EXPECT_EQ(schema["run_statuses"][k].at("measured"), statuses[k].measured);
+    EXPECT_EQ(schema["run_statuses"][k].at("kind"), std::string(statuses[k].kind));
+    EXPECT_EQ(schema["run_statuses"][k].at("counted_as"), engine::schema::run_status(statuses[k].counted_as).name);
+  }
+  const auto campaign_statuses = store::campaign_statuses();
+  ASSERT_EQ(schema.at("campaign_statuses").size(), campaign_statuses.size());
+  for (std::size_t k = 0; k < campaign_statuses.size(); ++k) {
+    const json& row = schema["campaign_statuses"][k];
+    EXPECT_EQ(row.at("name"), campaign_statuses[k].name);
+    EXPECT_EQ(row.at("actions"), campaign_actions_json(campaign_statuses[k].status)) << row.dump();
   }
   // A second GET with the tag answers 304 (the body is the same for the server's life).
   auto first = client_->Get("/api/schema");
@@ -55,6 +68,42 @@ TEST_F(ApiTest, SchemaServesEveryParameterStatisticAndRunStatusOfTheTables) {
   auto again = client_->Get("/api/schema", {{"If-None-Match", tag}});
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, 304);
+}
+
+// Every progress key a campaign answer has is a run status the table counts a run as, and every
+// status is counted in one of them (the dashboard's progress bar reads them from the schema).
+TEST_F(ApiTest, SchemaStatusesCountedAsAreTheProgressKeys) {
+  const json schema = get("/api/schema");
+  const json progress = progress_json(store::CampaignProgress{});
+  for (const json& row : schema.at("run_statuses"))
+    EXPECT_TRUE(progress.contains(row.at("counted_as").get<std::string>())) << row.dump();
+}
+
+// The example sweep the dashboard inserts is the parser's own canonical text: it parses back to
+// the runs of its grid alone with every section at its default (the same run ids as before the
+// example was served).
+TEST_F(ApiTest, SchemaExampleSweepIsTheGridWithEverySectionAtItsDefault) {
+  const json file = get("/api/schema").at("sweep_file");
+  const sweeps::SweepSpec example = sweeps::parse_sweep(file.at("example").dump());
+  const json grid = file.at("example").at("grid");
+  const sweeps::SweepSpec bare = sweeps::parse_sweep(json{{"name", "demo"}, {"grid", grid}}.dump());
+  ASSERT_EQ(example.runs.size(), 12u);
+  ASSERT_EQ(example.runs.size(), bare.runs.size());
+  for (std::size_t k = 0; k < example.runs.size(); ++k)
+    EXPECT_EQ(engine::run_identity(example.runs[k]), engine::run_identity(bare.runs[k])) << k;
+  // Its sections are the defaults served, and every key of the file is one the parser knows.
+  for (const auto& [section, values] : file.at("defaults").items()) EXPECT_EQ(file["example"][section], values);
+  for (const json& key : file.at("keys")) {
+    json probe = {{"name", "probe"}, {"grid", grid}};
+    const std::string name = key.at("key").get<std::string>();
+    if (file["example"].contains(name)) continue;
+    probe[name] = nullptr;  // a known key may refuse null for its type, never as an unknown key
+    try {
+      sweeps::parse_sweep(probe.dump());
+    } catch (const sweeps::SweepError& error) {
+      EXPECT_NE(error.rule().rfind("unknown key", 0), 0u) << name << ": " << error.what();
+    }
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "engine/schema/statistic_fields.hpp"
 #include "store/schema.hpp"
 #include "store/sqlite.hpp"
+#include "store/transitions.hpp"
 #include "store_fixture.hpp"
 
 namespace granular::store {
@@ -234,12 +235,13 @@ VALUES (?1, 'unstable', ?2, 2.8, 1000, 10, 0.16, 0.002)
   EXPECT_THROW(bogus.bind_all(nan_id).run(), StoreError);
 }
 
-// The names in the runs table's `status IN (...)` CHECK, in their order. The migrations write
-// that list literally (a file's CHECK changes only by a migration), so it is held to the status
-// table here.
-std::vector<std::string> status_check(const std::string& path) {
+// The names in a table's (runs, campaigns) `status IN (...)` CHECK, in their order. The
+// migrations write that list literally (a file's CHECK changes only by a migration), so it is held
+// to the status table here.
+std::vector<std::string> status_check(const std::string& path, const std::string& table = "runs") {
   sqlite::Database raw(path, sqlite::Database::Mode::read_only, std::chrono::milliseconds(100));
-  sqlite::Statement select(raw, "SELECT sql FROM sqlite_master WHERE type = 'table' AND name = 'runs'");
+  sqlite::Statement select(raw, "SELECT sql FROM sqlite_master WHERE type = 'table' AND name = ?1");
+  select.bind_all(table);
   if (!select.step()) return {};
   const std::string sql = select.text(0), open = "CHECK (status IN (";
   const std::size_t start = sql.find(open);
@@ -271,6 +273,13 @@ TEST_F(Schema, TheRunsStatusCheckListsEveryStatusOfTheTable) {
   }
   { Store store = open(); }
   EXPECT_EQ(status_check(path_), table) << "a file migrated from schema 1";
+}
+
+TEST_F(Schema, TheCampaignsStatusCheckListsEveryStatusOfTheTable) {
+  std::vector<std::string> table;
+  for (const auto& row : campaign_statuses()) table.emplace_back(row.name);
+  { Store store = open(); }
+  EXPECT_EQ(status_check(path_, "campaigns"), table);
 }
 
 TEST_F(Schema, MigrationsAreNumberedInOrder) {
