@@ -42,6 +42,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import granular_schema  # noqa: E402
 import peers  # noqa: E402
 
 
@@ -73,13 +74,10 @@ def canonical(sweep_path):
     plan = json.loads(out.stdout)
     with open(sweep_path) as f:
         sweep = json.load(f)
-    defaults_system = {"grains": 500, "height": 25, "polydispersity": 0.2, "restitution": 0.5, "kt_over_kn": 0.5,
-                       "seed": 1, "dt_fraction": 0.02}
-    defaults_convergence = {"transient_strain": 1, "min_strain": 2, "max_strain": 20, "rel_tol": 0.02}
-    defaults_measure = {"sample_strain": 0.01, "gamma_pdf": True}
-    system = dict(defaults_system, **sweep.get("system", {}))
-    convergence = dict(defaults_convergence, **sweep.get("convergence", {}))
-    measure = dict(defaults_measure, **sweep.get("measure", {}))
+    defaults = granular_schema.sweep_defaults()  # the service's own (`granular schema --json`)
+    system = dict(defaults["system"], **sweep.get("system", {}))
+    convergence = dict(defaults["convergence"], **sweep.get("convergence", {}))
+    measure = dict(defaults["measure"], **sweep.get("measure", {}))
     return plan, system, convergence, measure
 
 

@@ -27,15 +27,15 @@ struct Grid {
   std::string name;
 };
 
+// The sweep of a synthetic campaign: what differs from the sweep file's defaults
+// (sweeps::default_sweep_run(), served by `granular schema`), the rest left to them.
 inline std::string sweep_text(const Grid& grid) {
   std::string S = "[", mu_p = "[";
   for (int k = 0; k < grid.S_count; ++k) S += (k ? ", " : "") + std::to_string(std::pow(10.0, 1.3 + 3.0 * k / std::max(1, grid.S_count - 1)));
   for (int k = 0; k < grid.mu_p_count; ++k) mu_p += (k ? ", " : "") + std::to_string(0.8 * k / std::max(1, grid.mu_p_count - 1));
   return R"({"name": ")" + grid.name + R"(", "grid": {"S": )" + S + R"(], "I": {"logspace": [1e-4, 0.2], "count": )" +
          std::to_string(grid.I_count) + R"(}, "mu_p": )" + mu_p +
-         R"(]}, "system": {"grains": 1000, "height": 30, "seed": 3},
-  "convergence": {"transient_strain": 1, "min_strain": 2, "max_strain": 20, "rel_tol": 0.01},
-  "measure": {"sample_strain": 0.01, "gamma_pdf": true}})";
+         R"(]}, "system": {"grains": 1000, "height": 30, "seed": 3}, "convergence": {"rel_tol": 0.01}})";
 }
 
 inline RunResults synthetic_results(const engine::RunParameters& p, std::mt19937_64& random) {

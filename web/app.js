@@ -2,6 +2,7 @@
 import { createListView } from "./views/list.js";
 import { createCampaignView } from "./views/campaign.js";
 import { createRunView } from "./views/run.js";
+import { loadSchema } from "./schema.js";
 
 const POLL_MS = 2000;
 const root = document.getElementById("view");
@@ -44,5 +45,21 @@ function navigate() {
   poll(generation);
 }
 
-window.addEventListener("hashchange", navigate);
-navigate();
+// The views read the server's tables (status names and kinds, statistics, defaults): they are
+// fetched once before the first view, and asked for again until the server answers.
+async function start() {
+  for (;;) {
+    try {
+      await loadSchema();
+      break;
+    } catch (error) {
+      status.textContent = error.status ? `error ${error.status}: ${error.message}` : `server unreachable (${error.message}); retrying`;
+      status.className = "live bad";
+      await new Promise((resolve) => setTimeout(resolve, POLL_MS));
+    }
+  }
+  window.addEventListener("hashchange", navigate);
+  navigate();
+}
+
+start();

@@ -1,4 +1,5 @@
 // Colours and marker symbols shared by all figures.
+import { statusKind } from "./schema.js";
 
 // The paper colours S from red (small, S = 20) to pink (large, S = 2e4) along the spectrum.
 // The position is logarithmic in S between the campaign's smallest and largest stiffness.
@@ -22,19 +23,20 @@ export function frictionSymbol(muP, allMuP) {
   return SYMBOLS[Math.max(0, sorted.indexOf(muP)) % SYMBOLS.length];
 }
 
-export const STATUS_COLOURS = {
-  pending: "#d5d9de",
-  running: "#4a90d9",
-  converged: "#3aa655",
-  unconverged: "#e0a526",
-  failed: "#d64541",
-  unstable: "#d64541",
-  overlap_bound: "#9b59b6", // stopped at the contact law's validity bound: physics, not a failure
-  cancelled: "#8a8f96",
+// One colour per kind of run status (the server's run_statuses[].kind, web/schema.js): two
+// statuses of one kind look alike; a status of a kind not listed here is drawn neutral.
+export const STATUS_KIND_COLOURS = {
+  waiting: "#d5d9de",
+  working: "#4a90d9",
+  within_tolerance: "#3aa655",
+  short_of_tolerance: "#e0a526",
+  failure: "#d64541",
+  at_bound: "#9b59b6", // stopped at the contact law's validity bound: physics, not a failure
+  withdrawn: "#8a8f96",
 };
 
 export function statusColour(status) {
-  return STATUS_COLOURS[status] ?? "#b0b4ba";
+  return STATUS_KIND_COLOURS[statusKind(status)] ?? "#b0b4ba";
 }
 
 // Fig. 5 of the paper: isostatic line green triangles, δE_k = δE_p yellow circles,

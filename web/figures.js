@@ -2,19 +2,18 @@
 // crossovers. Each builder returns {traces, x, y, notes, emptyReason} for plot.js.
 import { stiffnessColour, frictionSymbol, CROSSOVER_STYLE } from "./colors.js";
 import { isNumber, withError, plain } from "./format.js";
+import { isMeasured, statusKind } from "./schema.js";
 
-// Runs with statistics: "converged" is the store's name for "done"; "overlap_bound" stopped at the
-// contact law's validity bound and keeps what it measured before.
-const FINISHED = new Set(["done", "converged", "unconverged", "overlap_bound"]);
-
+// Runs with statistics: those whose status the server's table marks measured (a run stopped at
+// the contact law's validity bound keeps what it measured before).
 export function hasStatistics(run) {
-  return FINISHED.has(run.status);
+  return isMeasured(run.status);
 }
 const FIT_DASHES = ["solid", "dash", "dot", "dashdot", "longdash"];
 
 // The part of the data every figure needs: finished runs grouped by μp and S.
 export function campaignData(runs, fits, crossovers) {
-  const finished = runs.filter((r) => FINISHED.has(r.status) && isNumber(r.mu));
+  const finished = runs.filter((r) => hasStatistics(r) && isNumber(r.mu));
   const allS = [...new Set(runs.map((r) => r.S))].sort((a, b) => a - b);
   const allMuP = [...new Set(runs.map((r) => r.mu_p))].sort((a, b) => a - b);
   const fitsByMuP = new Map((fits?.by_mu_p ?? []).map((f) => [f.mu_p, f]));
@@ -63,7 +62,8 @@ function muPLabel(muP) {
   return `μp=${plain(muP)}`;
 }
 
-// A data trace: one marker per run, error bars, open markers for unconverged runs, click = run page.
+// A data trace: one marker per run, error bars, open markers for runs that ended short of the
+// tolerance (unconverged), click = run page.
 function runTrace(data, muP, S, rows, y, yErr, extra = {}) {
   const symbol = frictionSymbol(muP, data.allMuP);
   const colour = stiffnessColour(S, data.allS);
@@ -78,7 +78,7 @@ function runTrace(data, muP, S, rows, y, yErr, extra = {}) {
     marker: {
       color: colour,
       size: 8,
-      symbol: rows.map((r) => (r.status === "unconverged" ? `${symbol}-open` : symbol)),
+      symbol: rows.map((r) => (statusKind(r.status) === "short_of_tolerance" ? `${symbol}-open` : symbol)),
       // Faded: left out of the fits (listed under "Left out of the fits" with the reason).
       opacity: rows.map((r) => (data.excluded?.has(r.run_id) ? 0.25 : 1)),
       line: { color: colour, width: 1.5 },

@@ -181,7 +181,8 @@ TEST(SlowDashboardBrowser, RealServerAndCampaignDrawTheFiguresLiveAndStopCleanly
     EXPECT_NE(server.log().find("stopped cleanly"), std::string::npos) << server.log();
   }
 
-  auto figures = granular::process::run({{"node", "--test", (web / "tests" / "figures.test.mjs").string()}, "", {}, 120000ms});
+  auto figures = granular::process::run(
+      {{"node", "--test", (web / "tests" / "figures.test.mjs").string()}, "", {{"GRANULAR", GRANULAR_BINARY}}, 120000ms});
   EXPECT_EQ(figures.exit_code, 0) << figures.standard_output << figures.standard_error;
 
   fs::remove_all(dir);

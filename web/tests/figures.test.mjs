@@ -3,6 +3,16 @@ import test from "node:test";
 import assert from "node:assert/strict";
 import { campaignData, figMuI, figAlpha, figCrossovers, figDEk, figDZ, figDZ0, linesNotFound } from "../figures.js";
 import { stiffnessColour } from "../colors.js";
+import { execFileSync } from "node:child_process";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+import { useSchema } from "../schema.js";
+
+// The server's tables, as `granular schema --json` prints them (GET /api/schema's body): the
+// figures read the run statuses from them. GRANULAR: the binary (default build/bin/granular).
+const here = path.dirname(fileURLToPath(import.meta.url));
+const granular = process.env.GRANULAR ?? path.join(here, "..", "..", "build", "bin", "granular");
+useSchema(JSON.parse(execFileSync(granular, ["schema", "--json"], { encoding: "utf8" })));
 
 // The block-averaged error and the running mean are the server's (engine::statistics::
 // block_average; tests/engine/statistics_block_average_test.cpp checks the AR(1) case,

@@ -2,7 +2,8 @@
 import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
-import { stiffnessColour, statusColour, frictionSymbol, STATUS_COLOURS } from "../colors.js";
+import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
+import { errorKeyOf, runStatuses, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
 import * as fig from "../figures.js";
 
@@ -19,8 +20,14 @@ const FIGURES = [
 ];
 
 // The keys of each run the grid and the figures read (?fields= on /runs): with 14 of them 10 000
-// runs were 3.6 MB to send and parse instead of 21; the three δZ counts add four.
-const RUN_FIELDS = "run_id,status,S,I_target,mu_p,I,mu,mu_err,phi,phi_err,dZ,dZ_err,dZ_bulk,dZ_bulk_err,dZ_backbone,dZ_backbone_err,dEk,dEk_err";
+// runs were 3.6 MB to send and parse instead of 21; the δZ counts (the statistics named dZ and
+// dZ_<counting rule> in the server's table, each with its error) add four.
+// The figures place runs by their measured I (no error bar along I).
+function runFields() {
+  const counts = statistics().map((row) => row.key).filter((key) => /^dZ(_|$)/.test(key) && !key.endsWith("_err"));
+  const withErrors = ["mu", "phi", ...counts, "dEk"].flatMap((key) => [key, errorKeyOf(key)]).filter(Boolean);
+  return ["run_id", "status", "S", "I_target", "mu_p", "I", ...withErrors].join(",");
+}
 
 // Above this many runs the grid is drawn on one canvas per μp instead of one link per run, as
 // small squares coloured by status (μ in the tooltip): laying out 10 000 labelled links takes
@@ -35,6 +42,7 @@ const GLYPHS = { circle: "●", square: "■", diamond: "◆", "triangle-up": "�
 
 
 export function createCampaignView(root, campaignId) {
+  const RUN_FIELDS = runFields();
   const base = `/api/campaigns/${encodeURIComponent(campaignId)}`;
   delete root.dataset.drawnRevision; // set once this view has drawn everything
   root.innerHTML = `
@@ -188,9 +196,9 @@ export function createCampaignView(root, campaignId) {
     // The number of runs the grid shows, as links or as canvas cells.
     grid.dataset.cells = String(runs.length);
     if (onCanvas) for (const canvas of grid.querySelectorAll("canvas.grid-canvas")) drawGridCanvas(canvas, byMuP.get(Number(canvas.dataset.muP)), allS);
-    root.querySelector("#grid-legend").innerHTML = Object.entries(STATUS_COLOURS)
-      .filter(([k]) => k !== "unstable")
-      .map(([k, c]) => `<span><i style="background:${c}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
+    // One entry per progress count, in the table's order (the statuses counted as one share its colour).
+    root.querySelector("#grid-legend").innerHTML = [...new Set(runStatuses().map((row) => row.counted_as))]
+      .map((k) => `<span><i style="background:${statusColour(k)}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
   }
 
   function renderStiffnessLegend(data) {

@@ -2,6 +2,7 @@
 import { api, ApiError } from "../api.js";
 import { escapeHtml } from "../format.js";
 import { progressBar } from "../progress.js";
+import { exampleSweep } from "../schema.js";
 
 // The server's cost estimate of the submitted campaign (granular plan's model, sweeps/cost.hpp).
 function estimateText(estimate) {
@@ -10,14 +11,6 @@ function estimateText(estimate) {
   const longest = estimate.longest ? `; longest run ${hours(estimate.longest.core_hours)} (S ${estimate.longest.S}, I ${estimate.longest.I}, μp ${estimate.longest.mu_p})` : "";
   return ` <span id="sweep-estimate">Estimated cost: ${escapeHtml(hours(estimate.core_hours))} in total${escapeHtml(longest)}.</span>`;
 }
-
-const EXAMPLE_SWEEP = {
-  name: "demo",
-  grid: { S: [100, 1000], I: { logspace: [0.001, 0.1], count: 3 }, mu_p: [0.0, 0.4] },
-  system: { grains: 500, height: 25, polydispersity: 0.2, restitution: 0.5, kt_over_kn: 0.5, seed: 1 },
-  convergence: { transient_strain: 1, min_strain: 2, max_strain: 20, rel_tol: 0.02 },
-  measure: { sample_strain: 0.01, gamma_pdf: true },
-};
 
 export function createListView(root) {
   root.innerHTML = `
@@ -48,7 +41,8 @@ export function createListView(root) {
   const result = root.querySelector("#sweep-result");
   const errorBox = root.querySelector("#sweep-error");
   root.querySelector("#sweep-example").addEventListener("click", () => {
-    input.value = JSON.stringify(EXAMPLE_SWEEP, null, 2);
+    // The server's example: its grid, every section at the sweep file's defaults.
+    input.value = JSON.stringify(exampleSweep(), null, 2);
   });
   form.addEventListener("submit", async (event) => {
     event.preventDefault();

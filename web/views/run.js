@@ -2,6 +2,7 @@
 import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { statusColour } from "../colors.js";
+import { errorKeyOf, parameters, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
 
 const SERIES = [
@@ -13,18 +14,26 @@ const SERIES = [
   ["V", "V", "Top wall speed (d·sqrt(P/m)): V = c·I·H in the braked transient, then held on the target I."],
 ];
 
-// Keys shown in the statistics table, with their error key where the run has one.
-const STATS = [
-  ["S", null], ["I_target", null], ["I", "I_err"], ["I_lower", "I_lower_err"], ["I_upper", "I_upper_err"], ["mu_p", null], ["strain", null], ["steps", null],
-  ["mu", "mu_err"], ["mu_top", "mu_top_err"], ["mu_bot", "mu_bot_err"], ["mu_bulk", "mu_bulk_err"],
-  ["phi", "phi_err"], ["Z", "Z_err"], ["Z_nr", "Z_nr_err"], ["zeta", "zeta_err"], ["dZ", "dZ_err"],
-  ["Z_bulk", "Z_bulk_err"], ["dZ_bulk", "dZ_bulk_err"], ["Z_backbone", "Z_backbone_err"], ["dZ_backbone", "dZ_backbone_err"], ["backbone_fraction", "backbone_fraction_err"],
-  ["dEk", "dEk_err"], ["Ep", "Ep_err"], ["dEp", "dEp_err"], ["H", "H_err"], ["dH", "dH_err"], ["dEg", null],
-  ["dGamma", null], ["slip", null], ["slip_bottom", null], ["slip_top", null], ["wall_pressure_ratio", null],
-  ["energy_balance_residual", null], ["wall_imbalance", "wall_imbalance_err"], ["overlap_max", null], ["overlap_mean", null], ["grains", null], ["seed", null], ["dt", null], ["max_strain", null],
-  ["transient_strain", null], ["max_transient_strain", null], ["steady_test", null], ["measuring_start_strain", null], ["attempts", null], ["worker", null], ["wall_seconds", null], ["particle_steps_per_second", null],
-];
+// The statistics table: the state point, every statistic of the server's table (with its
+// error where it has one), the other parameters, then the run's own record; each with its unit
+// and its meaning (as the tooltip) from the schema.
+const RECORD_KEYS = ["steps", "steady_test", "attempts", "worker", "wall_seconds", "particle_steps_per_second"];
 
+function statsRows() {
+  const errorKeys = new Set(statistics().map((row) => errorKeyOf(row.key)).filter(Boolean));
+  const parameter = (p) => ({ key: p.key, error: null, unit: p.unit, meaning: p.help });
+  const point = parameters().filter((p) => p.section === "point").map(parameter);
+  const measured = statistics().filter((row) => !errorKeys.has(row.key))
+    .map((row) => ({ key: row.key, error: errorKeyOf(row.key), unit: row.unit, meaning: row.meaning }));
+  const others = parameters().filter((p) => p.section !== "point").map(parameter);
+  const record = RECORD_KEYS.map((key) => ({ key, error: null, unit: "", meaning: "" }));
+  return [...point, ...measured, ...others, ...record];
+}
+
+function statValue(run, { key, error, unit }) {
+  const value = error && isNumber(run[error]) ? withError(run[key], run[error]) : isNumber(run[key]) ? plain(run[key], 6) : escapeHtml(run[key]);
+  return unit ? `${value} <span class="muted small">${escapeHtml(unit)}</span>` : value;
+}
 
 // A run with the truncation off (max_transient_strain 0) measured from transient_strain whatever
 // its flow did then: said where its measured I is, not left to a 0 in the table.
@@ -63,8 +72,8 @@ export function createRunView(root, runId) {
         · strain ${plain(run.strain)} · μ = ${withError(run.mu, run.mu_err)}</p>
       ${steadyTestNote(run)}
       ${run.message ? `<p class="error-text">${escapeHtml(run.message)}</p>` : ""}`;
-    root.querySelector("#run-stats").innerHTML = `<dl class="stats">${STATS.filter(([k]) => run[k] !== undefined && run[k] !== null)
-      .map(([k, e]) => `<div><dt>${k}</dt><dd>${e && isNumber(run[e]) ? withError(run[k], run[e]) : isNumber(run[k]) ? plain(run[k], 6) : escapeHtml(run[k])}</dd></div>`)
+    root.querySelector("#run-stats").innerHTML = `<dl class="stats">${statsRows().filter(({ key }) => run[key] !== undefined && run[key] !== null)
+      .map((row) => `<div title="${escapeHtml(row.meaning)}"><dt>${row.key}</dt><dd>${statValue(run, row)}</dd></div>`)
       .join("")}</dl>`;
   }
 

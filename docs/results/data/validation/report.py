@@ -85,7 +85,8 @@ for group in fits["by_mu_p"]:
 # so they are fitted here, per μp and target I, over the runs the service's fits use (a measuring
 # status and not in /fits "excluded"): weighted least squares of ln y = ln c + p ln S.
 excluded = {row["run_id"] for row in fits.get("excluded", [])}
-usable = ("converged", "unconverged", "overlap_bound")
+# The measuring statuses are the server's table's (GET /api/schema: run_statuses[].measured).
+usable = tuple(row["name"] for row in get("/api/schema")["run_statuses"] if row["measured"])
 
 def log_slope(points):
     """(p, error of p) of ln y = ln c + p ln S; weights 1/σ_ln², σ_ln = error/value (floor 1 %)."""
