@@ -70,8 +70,11 @@ json run_statuses_json() {
 json campaign_statuses_json() {
   json rows = json::array();
   for (const store::CampaignStatusRow& row : store::campaign_statuses())
-    rows.push_back(
-        {{"name", row.name}, {"meaning", std::string(row.meaning)}, {"actions", campaign_actions_json(row.status)}});
+    rows.push_back({{"name", row.name},
+                    {"meaning", std::string(row.meaning)},
+                    {"open", row.open},
+                    {"follows_runs", row.follows_runs},
+                    {"actions", campaign_actions_json(row.status)}});
   return rows;
 }
 

@@ -12,10 +12,13 @@ using enum CampaignStatus;
 using enum CampaignAction;
 
 constexpr CampaignStatusRow kCampaignStatuses[] = {
-    {active, "active", "a run is left to do (pending or running): workers claim its runs"},
+    // status, name, meaning, open, follows runs.
+    {active, "active", "a run is left to do (pending or running): workers claim its runs", true, true},
     {cancelled, "cancelled",
-     "stopped by the user: its pending runs are cancelled and wait until it is resumed (submitted again)"},
-    {done, "done", "every run has ended: nothing left to run until extend or retry_failed reopens some"},
+     "stopped by the user: its pending runs are cancelled and wait until it is resumed (submitted again)", false,
+     false},
+    {done, "done", "every run has ended: nothing left to run until extend or retry_failed reopens some", false,
+     true},
 };
 
 constexpr bool campaign_statuses_in_enum_order() {

@@ -19,6 +19,11 @@ struct CampaignStatusRow {
   CampaignStatus status;
   const char* name;
   std::string_view meaning;  // one line
+  // Runs are left to do and workers claim them.
+  bool open;
+  // The status follows the campaign's runs (open while one is pending or running, else not:
+  // refresh_campaign); false for a status only the user's action leaves (resume).
+  bool follows_runs;
 };
 std::span<const CampaignStatusRow> campaign_statuses();
 // The row of a name; nullptr when no status has it.

@@ -69,9 +69,10 @@ export function progressKeys() {
   return [...ended, ...open].map((row) => row.name);
 }
 
-// Campaign statuses ({name, meaning, actions}), in the server's table order.
-export function campaignStatuses() {
-  return tables().campaign_statuses ?? [];
+// The row of a campaign status name ({name, meaning, open, follows_runs, actions}), undefined
+// for a name the server does not have.
+export function campaignStatus(name) {
+  return (tables().campaign_statuses ?? []).find((row) => row.name === name);
 }
 
 // Statistics ({key, unit, meaning, reducer}) in the server's table order, and one by key.

@@ -59,6 +59,8 @@ TEST_F(ApiTest, SchemaServesEveryParameterStatisticAndRunStatusOfTheTables) {
     const json& row = schema["campaign_statuses"][k];
     EXPECT_EQ(row.at("name"), campaign_statuses[k].name);
     EXPECT_EQ(row.at("actions"), campaign_actions_json(campaign_statuses[k].status)) << row.dump();
+    EXPECT_EQ(row.at("open"), campaign_statuses[k].open);
+    EXPECT_EQ(row.at("follows_runs"), campaign_statuses[k].follows_runs);
   }
   // A second GET with the tag answers 304 (the body is the same for the server's life).
   auto first = client_->Get("/api/schema");

@@ -3,7 +3,7 @@ import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
 import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
-import { errorKeyOf, runStatuses, statistics } from "../schema.js";
+import { campaignStatus, errorKeyOf, runStatuses, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
 import * as fig from "../figures.js";
 
@@ -134,8 +134,9 @@ export function createCampaignView(root, campaignId) {
       const verdict = campaign.actions?.[action];
       button.disabled = verdict !== undefined && verdict !== true;
       button.title = typeof verdict === "string" ? verdict : "";
-      // Resume only means something for a cancelled campaign.
-      if (action === "resume") button.hidden = campaign.status !== "cancelled";
+      // Resume only means something for a campaign stopped by the user (cancelled: a status
+      // that does not follow its runs).
+      if (action === "resume") button.hidden = campaignStatus(campaign.status)?.follows_runs !== false;
     }
     root.querySelector("#definition").textContent = JSON.stringify(campaign.definition ?? {}, null, 2);
     const jobs = campaign.slurm_jobs ?? [];
@@ -155,7 +156,7 @@ export function createCampaignView(root, campaignId) {
     if (campaign.estimated_end) {
       const left = (Date.parse(campaign.estimated_end) - Date.now()) / 1000;
       eta = ` · ETA <span class="eta" data-eta-seconds="${Math.round(campaign.eta_seconds)}">${escapeHtml(formatDuration(Math.max(0, left)))}</span> (${escapeHtml(new Date(campaign.estimated_end).toLocaleString())})`;
-    } else if (campaign.status === "active") {
+    } else if (campaignStatus(campaign.status)?.open) {
       eta = " · ETA unknown until a run has made progress";
     }
     return `<p class="cost small" id="campaign-cost">core-hours ${hours(campaign.core_hours_spent)} spent, ${hours(campaign.core_hours_left)} left${eta}</p>`;
