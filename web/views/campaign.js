@@ -3,7 +3,7 @@ import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
 import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
-import { campaignStatus, errorKeyOf, runStatuses, statistics } from "../schema.js";
+import { campaignStatus, errorKeyOf, parameters, runStatuses, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
 import * as fig from "../figures.js";
 
@@ -26,7 +26,8 @@ const FIGURES = [
 function runFields() {
   const counts = statistics().map((row) => row.key).filter((key) => /^dZ(_|$)/.test(key) && !key.endsWith("_err"));
   const withErrors = ["mu", "phi", ...counts, "dEk"].flatMap((key) => [key, errorKeyOf(key)]).filter(Boolean);
-  return ["run_id", "status", "S", "I_target", "mu_p", "I", ...withErrors].join(",");
+  const point = parameters().filter((p) => p.section === "point").map((p) => p.key); // S, I_target, mu_p
+  return ["run_id", "status", ...point, "I", ...withErrors].join(",");
 }
 
 // Above this many runs the grid is drawn on one canvas per μp instead of one link per run, as
