@@ -1,7 +1,6 @@
 // Bounded and validated input over HTTP (issue 21): deep, duplicate-keyed, oversized, empty and
 // form-typed bodies, campaign names, unknown keys and query values, and worker heartbeats that
 // are not progress. Each is refused with a 4xx naming what is wrong, and the server keeps serving.
-#include <fstream>
 #include <iterator>
 #include <string>
 
@@ -125,15 +124,16 @@ TEST_F(ApiInput, UnknownKeysAndQueryValuesAre400WithADidYouMean) {
   EXPECT_NE(error["error"].get<std::string>().find("did you mean \"status\"?"), std::string::npos)
       << error;
   EXPECT_EQ(get("/api/campaigns/tiny/runs?fields=run_id,status,mu,mu_err,campaign_id").size(), 2u);
-  // the keys the dashboard asks for are all known
-  std::ifstream page(GRANULAR_SOURCE_DIR "/web/views/campaign.js");
-  const std::string code((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
-  const std::size_t at = code.find("const RUN_FIELDS = \"");
-  ASSERT_NE(at, std::string::npos);
-  const std::size_t from = at + std::string("const RUN_FIELDS = \"").size();
-  const std::string dashboard_fields = code.substr(from, code.find('"', from) - from);
-  EXPECT_EQ(get("/api/campaigns/tiny/runs?fields=" + dashboard_fields).size(), 2u)
-      << dashboard_fields;
+  // The dashboard builds its fields from the schema (web/views/campaign.js): every key the schema
+  // names for a run (each parameter's key, each statistic and its error) is one /runs knows.
+  std::string schema_fields = "run_id,status";
+  const json schema = get("/api/schema");
+  for (const json& parameter : schema.at("parameters")) schema_fields += "," + parameter.at("key").get<std::string>();
+  for (const json& statistic : schema.at("statistics")) {
+    schema_fields += "," + statistic.at("key").get<std::string>();
+    if (statistic.at("reducer") == "mean_with_block_error") schema_fields += "," + statistic.at("key").get<std::string>() + "_err";
+  }
+  EXPECT_EQ(get("/api/campaigns/tiny/runs?fields=" + schema_fields).size(), 2u) << schema_fields;
 
   error = get("/api/campaigns/tiny/runs?format=xml", 400);
   EXPECT_EQ(error["path"], "format");
