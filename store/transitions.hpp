@@ -21,7 +21,7 @@ struct CampaignStatusRow {
   std::string_view meaning;  // one line
   // Runs are left to do and workers claim them.
   bool open;
-  // The status follows the campaign's runs (open while one is pending or running, else not:
+  // The status follows the campaign's runs (open while a run is left to do, else not:
   // refresh_campaign); false for a status only the user's action leaves (resume).
   bool follows_runs;
 };

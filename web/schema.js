@@ -60,7 +60,7 @@ export function isMeasured(name) {
 
 // The keys of a campaign's `progress` counts (each a status name: the statuses counted as it),
 // in the order of the progress bar: the ended ones first (measured, then failures, then the
-// rest), then the open ones from the nearest to done (running before pending).
+// rest), then the open ones from the nearest to done: the one a worker holds before the one waiting for one.
 export function progressKeys() {
   const keys = [...new Set(runStatuses().map((row) => row.counted_as))].map((name) => runStatus(name));
   const rank = (row) => (!row.terminal ? 3 : row.measured ? 0 : row.failure ? 1 : 2);
