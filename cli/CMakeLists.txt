@@ -15,6 +15,7 @@ add_library(granular_commands STATIC
   commands/export.cpp
   commands/plan.cpp
   commands/run.cpp
+  commands/schema.cpp
   commands/serve.cpp
   commands/slurm.cpp
   commands/worker.cpp

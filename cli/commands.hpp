@@ -10,4 +10,5 @@ int export_(int argc, char** argv);    // cli/commands/export.cpp
 int serve(int argc, char** argv);      // cli/commands/serve.cpp
 int worker(int argc, char** argv);     // cli/commands/worker.cpp
 int slurm(int argc, char** argv);      // cli/commands/slurm.cpp
+int schema(int argc, char** argv);     // cli/commands/schema.cpp
 }  // namespace granular::commands

@@ -25,6 +25,7 @@ add_library(granular_server STATIC
   local_workers.cpp
   remote_sink.cpp
   run_parameters_json.cpp
+  schema_json.cpp
   slurm_client.cpp
   slurm_poller.cpp
   slurm_script.cpp

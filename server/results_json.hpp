@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -37,6 +38,10 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
 // The run's state point (the grid's axes: the parameter table's point fields) under the keys
 // scalar_fields gives them (I as I_target): what a run without results shows of itself.
 void put_state_point(nlohmann::json& out, const engine::RunParameters& parameters);
+
+// A parameter's key in that JSON: its table name, or I_target, height_target,
+// gamma_pdf_measured (above).
+std::string parameter_output_key(std::string_view name);
 
 // The ordered scalar keys (the CSV header): exactly the keys of scalar_fields.
 std::vector<std::string> scalar_keys();
