@@ -13,6 +13,7 @@ add_library(granular_server STATIC
   http/api_json.cpp
   http/campaign_costs.cpp
   http/campaign_routes.cpp
+  http/compression.cpp
   http/dashboard_routes.cpp
   http/route_helpers.cpp
   http/run_routes.cpp
@@ -35,9 +36,15 @@ add_library(granular_server STATIC
   work_client.cpp
   worker_protocol.cpp)
 target_include_directories(granular_server PUBLIC ${CMAKE_SOURCE_DIR})
-find_library(HTTPLIB_LIBRARY cpp-httplib REQUIRED)
+# Debian's libcpp-httplib is compiled with OpenSSL, zlib and Brotli support: its pkg-config file
+# hands every user the same CPPHTTPLIB_*_SUPPORT definitions, so that the header's classes have
+# the layout the library was built with, and responses are gzip-compressed for a client that
+# accepts it (a 10 000-run campaign's /fits is 17 MB of JSON).
+find_package(PkgConfig REQUIRED)
+find_package(ZLIB REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(granular_server PUBLIC granular_analysis granular_sweeps granular_results_json
-                      granular_store granular_engine nlohmann_json::nlohmann_json ${HTTPLIB_LIBRARY} Threads::Threads)
+                      granular_store granular_engine nlohmann_json::nlohmann_json PkgConfig::HTTPLIB ZLIB::ZLIB Threads::Threads)
 # The dashboard of an installed binary, relative to its folder (see web_root.cpp).
 file(RELATIVE_PATH GRANULAR_INSTALLED_WEB_ROOT ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/granular/web)
 set_source_files_properties(web_root.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -98,6 +98,7 @@ granular_test_suite(server granular_server
   api_test.cpp
   api_transitions_test.cpp
   backoff_test.cpp
+  compression_test.cpp
   http_fuzz_test.cpp
   json_fields_test.cpp
   local_workers_test.cpp

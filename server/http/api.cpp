@@ -4,6 +4,7 @@
 
 #include <map>
 
+#include "server/http/compression.hpp"
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
 #include "store/build_info.hpp"
@@ -68,6 +69,7 @@ void configure(httplib::Server& server, const ApiOptions& options) {
   server.set_exception_handler([](const httplib::Request&, httplib::Response& response,
                                   std::exception_ptr thrown) { send_exception(response, thrown); });
   server.set_error_handler(send_http_error);
+  server.set_post_routing_handler(compress_large_answer);
 }
 
 }  // namespace
