@@ -7,11 +7,21 @@
 
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 int main(int argc, char** argv) {
   using granular::bench::Grid;
-  if (argc < 2 || (argc - 2) % 4 != 0) {
-    std::fprintf(stderr, "usage: synthetic_campaigns DB [S_COUNT I_COUNT MU_P_COUNT NAME]...\n");
+  const char* usage =
+      "usage: synthetic_campaigns DB [S_COUNT I_COUNT MU_P_COUNT NAME]...\n"
+      "Fills the store DB with synthetic campaigns written through the store's API (default: a 720-run\n"
+      "and a 10 000-run campaign), for bench/http_load.sh and the campaign-page timing.\n";
+  if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::printf("%s", usage);
+    return 0;
+  }
+  // A DB path that starts with '-' is a mistyped option, not a file to create.
+  if (argc < 2 || (argc - 2) % 4 != 0 || argv[1][0] == '-') {
+    std::fprintf(stderr, "%s", usage);
     return 2;
   }
   std::vector<Grid> grids;
