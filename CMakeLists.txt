@@ -61,6 +61,7 @@ $<$<CONFIG:MinSizeRel>: ${CMAKE_CXX_FLAGS_MINSIZEREL}> -fno-math-errno\
 $<$<BOOL:${GRANULAR_SANITIZE}>: -fsanitize=address,undefined>")
 
 add_subdirectory(engine)
+add_subdirectory(sched)
 add_subdirectory(store)
 add_subdirectory(sweeps)
 add_subdirectory(server)

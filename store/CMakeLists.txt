@@ -18,7 +18,7 @@ add_library(granular_store STATIC
   values.cpp
   warm_starts.cpp)
 target_include_directories(granular_store PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granular_store PUBLIC granular_engine SQLite::SQLite3)
+target_link_libraries(granular_store PUBLIC granular_engine granular_sched SQLite::SQLite3)
 # Only build_info.cpp sees the version header and the flags: a new commit recompiles that file.
 add_dependencies(granular_store granular_git_version)
 set_source_files_properties(build_info.cpp PROPERTIES

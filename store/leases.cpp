@@ -4,6 +4,9 @@
 // series, result and failure store/runs.cpp's.
 #include <cmath>
 #include <optional>
+#include <vector>
+
+#include "sched/planner.hpp"
 
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
@@ -23,28 +26,61 @@ LeaseCheck check_lease(sqlite::Database& db, const LeaseRef& lease) {
   return check;
 }
 
+namespace {
+
+// The runs a claim may choose from, as the planner's candidates: every run not settled yet
+// (pending or running) in the claimer's scope, with the facts the readiness rule reads. Which of
+// them is ready, and which comes first, is sched::choose's.
+std::vector<sched::Candidate> read_candidates(sqlite::Database& db, const ClaimRequest& request) {
+  sqlite::Statement select(db, R"sql(
+SELECT r.run_id, r.status, r.lease_expires, r.priority, r.cost, r.warm_start_from IS NOT NULL,
+  EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id),
+  EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'),
+  EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
+          WHERE cr.run_id = r.run_id AND c.status = 'active' AND (?1 IS NULL OR c.id = ?1))
+FROM runs r
+WHERE r.status IN ('pending', 'running')
+  AND (?1 IS NULL OR EXISTS (SELECT 1 FROM campaign_runs cr WHERE cr.run_id = r.run_id AND cr.campaign_id = ?1))
+  AND (?2 IS NULL OR r.run_id = ?2)
+)sql");
+  select.bind_all(request.campaign, request.run_id);
+  std::vector<sched::Candidate> candidates;
+  while (select.step()) {
+    sched::Candidate run;
+    run.id = select.text(0);
+    run.status = select.text(1) == "running" ? sched::Status::running : sched::Status::pending;
+    run.lease_expires_ms = select.optional_integer(2);
+    run.priority = static_cast<int>(select.integer(3));
+    run.cost = select.real(4);
+    // A warm start's source hands it over by saving its starting state as this run's checkpoint.
+    if (select.integer(5) != 0)
+      run.warm_start = select.integer(6) != 0   ? sched::WarmStart::handed_over
+                       : select.integer(7) != 0 ? sched::WarmStart::source_gave_up
+                                                : sched::WarmStart::waiting;
+    run.wanted = select.integer(8) != 0;
+    // failures stays 0: a stored run that failed is settled, and only a campaign's retry
+    // (retry_failed_runs) makes it pending again; claims never retry on their own.
+    candidates.push_back(std::move(run));
+  }
+  return candidates;
+}
+
+}  // namespace
+
 std::optional<ClaimedRun> Store::claim_next_run(const ClaimRequest& request) {
   auto& db = impl_->database;
   const auto now = impl_->now();
-  static const std::string ready = "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(
-FROM runs r
-WHERE (r.status = 'pending'
-       OR (r.status = 'running' AND r.lease_expires IS NOT NULL AND r.lease_expires <= ?1))
-  AND EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
-              WHERE cr.run_id = r.run_id AND c.status = 'active'
-                AND (?2 IS NULL OR c.id = ?2))
-  AND (?3 IS NULL OR r.run_id = ?3)
-  AND (r.warm_start_from IS NULL OR EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id)
-       OR EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'))
-)sql";
-  static const std::string next = ready + "ORDER BY " + kClaimOrder + " LIMIT 1";
-
+  // Choose and take in one write transaction: no other claimer can take the chosen run between.
   sqlite::Transaction transaction(db);
-  sqlite::Statement select(db, next);
-  if (!select.bind_all(now, request.campaign, request.run_id).step()) return std::nullopt;
+  const std::vector<sched::Candidate> candidates = read_candidates(db, request);
+  const auto chosen = sched::choose(candidates, {.now_ms = now});
+  if (!chosen) return std::nullopt;
   ClaimedRun claimed;
-  claimed.lease.run_id = select.text(0);
-  claimed.parameters = codec::read_parameters(select, 1);
+  claimed.lease.run_id = candidates[*chosen].id;
+  static const std::string parameters = "SELECT " + codec::parameter_columns("r") + " FROM runs r WHERE r.run_id = ?1";
+  sqlite::Statement select(db, parameters);
+  select.bind_all(claimed.lease.run_id).step();
+  claimed.parameters = codec::read_parameters(select, 0);
   if (request.lease.count() > 0) claimed.lease_expires_ms = now + request.lease.count();
 
   sqlite::Statement take(db, R"sql(
@@ -61,6 +97,14 @@ RETURNING lease_id, attempts
   claimed.checkpoint = load_checkpoint(claimed.lease.run_id);
   transaction.commit();
   return claimed;
+}
+
+std::vector<sched::Candidate> Store::claim_candidates(std::optional<std::int64_t> campaign) const {
+  auto& db = impl_->database;
+  sqlite::Transaction snapshot(db, sqlite::Transaction::Kind::read);
+  ClaimRequest scope;
+  scope.campaign = campaign;
+  return read_candidates(db, scope);
 }
 
 int Store::reset_interrupted_runs() {

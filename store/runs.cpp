@@ -1,7 +1,10 @@
 // Reading runs: one, a campaign's, by state; their full results and series. Writing what a lease
 // holder measured: the series, the result, the failure (each one transaction, the lease checked
 // first).
+#include <algorithm>
 #include <stdexcept>
+
+#include "sched/planner.hpp"
 
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
@@ -42,10 +45,14 @@ std::optional<RunRecord> Store::find_run(const std::string& run_id) const {
 std::vector<RunRecord> Store::runs_of_campaign(std::int64_t campaign_id, RunListing listing) const {
   static const std::string of_campaign = "JOIN campaign_runs cr ON cr.run_id = r.run_id WHERE cr.campaign_id = ?1 ";
   static const std::string by_point = select_runs((of_campaign + "ORDER BY r.S, r.I, r.mu_p, r.run_id").c_str());
-  static const std::string by_claim = select_runs((of_campaign + "ORDER BY " + kClaimOrder).c_str());
-  sqlite::Statement select(impl_->database, listing == RunListing::by_claim ? by_claim : by_point);
+  sqlite::Statement select(impl_->database, by_point);
   select.bind_all(campaign_id);
-  return read_all(select);
+  std::vector<RunRecord> runs = read_all(select);
+  if (listing == RunListing::by_claim)
+    std::sort(runs.begin(), runs.end(), [](const RunRecord& a, const RunRecord& b) {
+      return sched::claim_order({a.priority, a.cost, a.run_id}, {b.priority, b.cost, b.run_id});
+    });
+  return runs;
 }
 
 std::vector<std::int64_t> Store::campaigns_of_run(const std::string& run_id) const {

@@ -37,6 +37,7 @@
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
 #include "engine/schema/run_statuses.hpp"
+#include "sched/planner.hpp"
 #include "store/errors.hpp"
 
 namespace granular::store {
@@ -150,9 +151,9 @@ struct ClaimedRun {
   std::optional<Checkpoint> checkpoint;   // continue from here if present
 };
 
-// The one scheduling order: the order claim_next_run takes ready runs in, for every claimer
-// (local threads, remote workers), and the order `granular run`'s plan starts them in
-// (runs_of_campaign with by_claim): higher priority first, then lower cost, then run_id.
+// The one scheduling order, sched::claim_order: the order claim_next_run takes ready runs in,
+// for every claimer (local threads, remote workers), and the order `granular run`'s plan starts
+// them in (runs_of_campaign with by_claim): higher priority first, then lower cost, then run_id.
 enum class RunListing {
   by_point,  // by (S, I, μp), then run_id: tables and the dashboard
   by_claim,  // the claim order
@@ -327,10 +328,17 @@ class Store {
 
   // --- claiming and leases (local scheduler and remote workers alike) -------------------------
 
-  // Atomically takes the next ready run of an active campaign in the claim order (RunListing):
-  // pending, or running with an expired lease (its worker vanished). It becomes running for request.worker with a new
-  // lease_id and attempts + 1; the latest checkpoint comes with it. None if nothing is ready.
+  // Atomically takes the next ready run in the claim order, as the one planner
+  // (sched/planner.hpp) chooses it from the store's candidates (claim_candidates, within the
+  // request's campaign and run): wanted by an active campaign; pending, or running with an
+  // expired lease (its worker vanished); a warm start once its source handed it over or ended
+  // unstable. Choice and take are one transaction. It becomes running for request.worker with a
+  // new lease_id and attempts + 1; the latest checkpoint comes with it. None if nothing is ready.
   std::optional<ClaimedRun> claim_next_run(const ClaimRequest& request);
+  // The planner's snapshot: every pending or running run (of `campaign`, if given) with what the
+  // readiness rule and the claim order read. What a claim chooses from; a policy that adds runs
+  // (issue 25) reads it too.
+  std::vector<sched::Candidate> claim_candidates(std::optional<std::int64_t> campaign = std::nullopt) const;
   // Local service start-up: runs left `running` without a lease expiry (local runs of a process
   // that died) become pending again; remote leases are left to expire. Returns how many.
   int reset_interrupted_runs();

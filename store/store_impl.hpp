@@ -24,9 +24,6 @@
 
 namespace granular::store {
 
-// The claim order (RunListing::by_claim) over `runs r`: the one place it is written.
-inline constexpr const char* kClaimOrder = "r.priority DESC, r.cost, r.run_id";
-
 // Where a lease stands, read inside the lease holder's write transaction (store/leases.cpp).
 struct LeaseCheck {
   WriteOutcome refusal = WriteOutcome::stored;  // stored: the lease is valid

@@ -22,5 +22,5 @@ add_library(granular_sweeps STATIC
   warm_start_handover.cpp
   warm_start_lines.cpp)
 target_include_directories(granular_sweeps PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granular_sweeps PUBLIC granular_engine granular_store Eigen3::Eigen
+target_link_libraries(granular_sweeps PUBLIC granular_engine granular_sched granular_store Eigen3::Eigen
                       nlohmann_json::nlohmann_json Threads::Threads)

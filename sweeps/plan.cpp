@@ -5,17 +5,6 @@
 
 namespace granular::sweeps {
 
-const char* to_string(RunState state) {
-  switch (state) {
-    case RunState::pending: return "pending";
-    case RunState::running: return "running";
-    case RunState::finished: return "finished";
-    case RunState::failed: return "failed";
-    case RunState::cancelled: return "cancelled";
-  }
-  return "?";
-}
-
 Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(options) {
   for (auto& run : runs) {
     if (index_.count(run.id)) continue;
@@ -26,23 +15,27 @@ Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(opt
   }
 }
 
+// The planner's rule, on what this plan knows: a run it started is running under a lease that
+// never expires, and a source that finished has handed its dependent a starting state.
 bool Plan::is_ready(const RunDescription& run) const {
-  if (waits(run)) return false;
-  if (run.state == RunState::pending) return true;
-  return run.state == RunState::failed && options_.retry_failed &&
-         run.attempts < options_.max_attempts;
+  sched::Candidate candidate;
+  candidate.status = run.state;
+  candidate.failures = run.attempts;
+  candidate.warm_start = warm_start(run);
+  return sched::is_ready(candidate, {.retry_failed = options_.retry_failed, .max_attempts = options_.max_attempts});
 }
 
-// Like an edge of ninja's graph: the run starts once what it starts after is settled.
-bool Plan::waits(const RunDescription& run) const {
-  if (run.after.empty()) return false;
+// Like an edge of ninja's graph: the run starts once what it starts after is settled. A failed
+// source that will not be retried here is settled too (its dependent starts cold if it ended
+// unstable; otherwise the store holds it back when it is claimed).
+sched::WarmStart Plan::warm_start(const RunDescription& run) const {
+  if (run.after.empty()) return sched::WarmStart::none;
   const auto it = index_.find(run.after);
-  if (it == index_.end()) return false;
+  if (it == index_.end()) return sched::WarmStart::none;
   const RunDescription& source = runs_[it->second];
-  if (source.state == RunState::finished) return false;
-  // A failed source that will not be retried here is settled (its dependent starts cold if it
-  // ended unstable: the store decides).
-  return !(source.state == RunState::failed && !is_ready(source));
+  if (source.state == RunState::finished) return sched::WarmStart::handed_over;
+  if (source.state == RunState::failed && !is_ready(source)) return sched::WarmStart::source_gave_up;
+  return sched::WarmStart::waiting;
 }
 
 std::optional<RunTicket> Plan::next() {

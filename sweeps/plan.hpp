@@ -1,8 +1,10 @@
 #pragma once
 // The scheduling plan of a campaign, in the spirit of ninja's: pure bookkeeping of which runs
-// are ready, in which order they start, what a completion changes. It knows nothing of physics,
-// threads or the store; a Runner executes the tickets and feeds completions back, and drive()
-// keeps the runner's slots busy until nothing is left to do.
+// this process has started and how they ended, for `granular run`. Which run is ready is the one
+// planner's rule (sched/planner.hpp), asked with the plan's own knowledge (a run it started is
+// running with a lease that never expires; a source that finished here has handed over). It
+// knows nothing of physics, threads or the store; a Runner executes the tickets and feeds
+// completions back, and drive() keeps the runner's slots busy until nothing is left to do.
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -10,17 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "sched/planner.hpp"
+
 namespace granular::sweeps {
 
-// Where a run stands, as far as scheduling is concerned.
-enum class RunState {
-  pending,    // never started, or interrupted (a checkpoint may exist): ready
-  running,    // handed to the runner in this plan
-  finished,   // converged or unconverged: has its statistics
-  failed,     // unstable or an error: ready again only with retry
-  cancelled,  // never started again
-};
-const char* to_string(RunState state);
+// Where a run stands, as far as scheduling is concerned: the planner's statuses (in a plan,
+// `running` means handed to the runner by this plan).
+using RunState = sched::Status;
+using sched::to_string;
 
 struct RunDescription {
   std::string id;       // run identity (content hash): the same id is one run
@@ -55,9 +54,9 @@ struct PlanCounts {
 
 class Plan {
  public:
-  // `runs` in the order they are to start: the store's claim order (store::RunListing::by_claim;
-  // the plan has no order of its own, so that `granular run` starts runs in the order every
-  // other claimer takes them). Runs listed twice (same id) are one run; the first description
+  // `runs` in the order they are to start: the planner's claim order (sched::claim_order, as
+  // store::RunListing::by_claim lists them; the plan keeps the order given, so that `granular
+  // run` starts runs in the order every other claimer takes them). Runs listed twice (same id) are one run; the first description
   // wins. A run found `running` (a process that died holding it) is pending again.
   explicit Plan(std::vector<RunDescription> runs, PlanOptions options = {});
 
@@ -75,7 +74,7 @@ class Plan {
 
  private:
   bool is_ready(const RunDescription& run) const;
-  bool waits(const RunDescription& run) const;
+  sched::WarmStart warm_start(const RunDescription& run) const;
 
   PlanOptions options_;
   std::vector<RunDescription> runs_;
