@@ -57,6 +57,9 @@ granular_test_suite(engine granular_engine
   wall_backing_test.cpp
   warm_start_test.cpp)
 
+granular_test_suite(sched granular_sched
+  planner_test.cpp)
+
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
   campaigns_test.cpp
