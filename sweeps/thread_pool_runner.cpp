@@ -42,10 +42,20 @@ Runner::Completion ThreadPoolRunner::wait() {
 
 std::optional<Runner::Completion> ThreadPoolRunner::wait_for(std::chrono::duration<double> limit) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!completion_ready_.wait_for(lock, limit, [this] { return !completions_.empty(); })) return std::nullopt;
+  completion_ready_.wait_for(lock, limit, [this] { return !completions_.empty() || wait_interrupted_; });
+  wait_interrupted_ = false;
+  if (completions_.empty()) return std::nullopt;
   Completion completion = completions_.front();
   completions_.pop_front();
   return completion;
+}
+
+void ThreadPoolRunner::interrupt_wait() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    wait_interrupted_ = true;
+  }
+  completion_ready_.notify_all();
 }
 
 void ThreadPoolRunner::stop() { stop_ = true; }

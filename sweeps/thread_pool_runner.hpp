@@ -1,8 +1,9 @@
 #pragma once
-// A Runner (sweeps/plan.hpp) that executes tickets on a pool of threads, one ticket per thread
-// at a time: `jobs` tickets run at once (one per core by default). What a ticket does is the
+// The one pool of local workers: a Runner (sweeps/plan.hpp) that executes tickets on `jobs`
+// threads, one ticket per thread at a time (one per core by default). What a ticket does is the
 // injected `Execute` function; it is told to stop through the shared flag and reports how the
-// ticket ended.
+// ticket ended. `granular run` feeds it from its Plan (drive()); `granular serve` from the
+// store's claims (server/local_workers.hpp). Nothing else in the project owns worker threads.
 #include <atomic>
 #include <chrono>
 #include <optional>
@@ -28,7 +29,9 @@ class ThreadPoolRunner : public Runner {
   void start(const RunTicket& ticket) override;
   Completion wait() override;
   // wait() with a time limit, so the caller can redraw a display while runs go on.
+  // Also returns (none) early once interrupt_wait() is called: new work may be ready.
   std::optional<Completion> wait_for(std::chrono::duration<double> limit);
+  void interrupt_wait();
   void stop() override;
 
   // One per core (at least 1).
@@ -44,6 +47,7 @@ class ThreadPoolRunner : public Runner {
   std::deque<RunTicket> queue_;
   std::deque<Completion> completions_;
   bool closing_ = false;
+  bool wait_interrupted_ = false;
   std::vector<std::thread> threads_;
 };
 
