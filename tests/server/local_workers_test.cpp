@@ -94,5 +94,19 @@ TEST_F(LocalWorkersTest, ARunningRunsStrainAndMuMoveBetweenCheckpoints) {
   EXPECT_TRUE(get("/api/runs/" + later["run_id"].get<std::string>())["provenance"][0]["note"] == "started");
 }
 
+TEST_F(LocalWorkersTest, StopCheckpointsTheRunningRunAndGivesItBack) {
+  post("/api/campaigns", kLongSweep, 201);
+  json running = wait_for_run([](const json& run) { return run.value("status", "") == "running" && strain_of(run) > 0.15; });
+  ASSERT_EQ(running["status"], "running") << running.dump();
+  workers_->stop();  // what serve does on SIGTERM
+  json released = only_run();
+  EXPECT_EQ(released["status"], "pending") << released.dump();
+  EXPECT_EQ(released["message"].get<std::string>().rfind("released by serve-", 0), 0u) << released.dump();
+  const auto checkpoint =
+      writer_->with([&](store::Store& s) { return s.load_checkpoint(released["run_id"].get<std::string>()); });
+  ASSERT_TRUE(checkpoint);
+  EXPECT_GE(checkpoint->strain, strain_of(running));  // taken at the stop, not an older one
+}
+
 }  // namespace
 }  // namespace granular::server
