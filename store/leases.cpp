@@ -33,14 +33,15 @@ namespace {
 // them is ready, and which comes first, is sched::choose's.
 std::vector<sched::Candidate> read_candidates(sqlite::Database& db, const ClaimRequest& request) {
   sqlite::Statement select(db, R"sql(
-SELECT r.run_id, r.status, r.lease_expires, r.priority, r.cost, r.warm_start_from IS NOT NULL,
-  EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id),
-  EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'),
+SELECT r.run_id, r.status = 'running', r.lease_expires, r.priority, r.cost, r.warm_start_from IS NOT NULL,
+  r.warm_start_from IS NOT NULL AND EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id),
+  r.warm_start_from IS NOT NULL
+    AND EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'),
   EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
           WHERE cr.run_id = r.run_id AND c.status = 'active' AND (?1 IS NULL OR c.id = ?1))
 FROM runs r
 WHERE r.status IN ('pending', 'running')
-  AND (?1 IS NULL OR EXISTS (SELECT 1 FROM campaign_runs cr WHERE cr.run_id = r.run_id AND cr.campaign_id = ?1))
+  AND (?1 IS NULL OR r.run_id IN (SELECT run_id FROM campaign_runs WHERE campaign_id = ?1))
   AND (?2 IS NULL OR r.run_id = ?2)
 )sql");
   select.bind_all(request.campaign, request.run_id);
@@ -48,7 +49,7 @@ WHERE r.status IN ('pending', 'running')
   while (select.step()) {
     sched::Candidate run;
     run.id = select.text(0);
-    run.status = select.text(1) == "running" ? sched::Status::running : sched::Status::pending;
+    run.status = select.integer(1) != 0 ? sched::Status::running : sched::Status::pending;
     run.lease_expires_ms = select.optional_integer(2);
     run.priority = static_cast<int>(select.integer(3));
     run.cost = select.real(4);

@@ -1,6 +1,8 @@
 // Claiming: order, leases that expire and are renewed, idempotent writes, checkpoints.
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
 
 #include "engine/identity.hpp"
 #include "store_fixture.hpp"
@@ -222,6 +224,65 @@ TEST_F(Leases, LocalRunsAreResetAtStartUpRemoteLeasesAreNot) {
   EXPECT_EQ(store.renew_lease(remote, 60s), WriteOutcome::stored);
   EXPECT_EQ(store.release_run(remote), WriteOutcome::stored);
   EXPECT_EQ(store.find_run(remote.run_id)->state, RunState::pending);
+}
+
+// The store only reports facts; the planner (sched/planner.hpp, tests/sched) decides with them.
+TEST_F(Leases, ClaimCandidatesCarryWhatThePlannerReads) {
+  Store store = open();
+  const auto remote_point = point(100, 0.1, 0.4), local_point = point(100, 0.05, 0.4),
+             waiting_point = point(100, 0.02, 0.4);
+  const auto c = store.create_campaign("c", "{}", std::vector{remote_point, local_point, waiting_point}, 2).id;
+  const auto other = store.create_campaign("other", "{}", std::vector{point(1000, 0.1, 0.0)}).id;
+  const auto remote = store.claim_next_run({"node1", 60s, c, engine::run_identity(remote_point)});
+  const auto local = store.claim_next_run({"local-1", {}, c, engine::run_identity(local_point)});
+  const auto abandoned = store.claim_next_run({"local-2", {}, other});
+  store.cancel_campaign(other);  // its running run stays running until its holder notices
+
+  const auto by_id = [](const std::vector<sched::Candidate>& runs) {
+    std::map<std::string, sched::Candidate> out;
+    for (const auto& run : runs) out[run.id] = run;
+    return out;
+  };
+  auto runs = by_id(store.claim_candidates());
+  ASSERT_EQ(runs.size(), 4u);
+  const sched::Candidate& held_remotely = runs.at(remote->lease.run_id);
+  EXPECT_EQ(held_remotely.status, sched::Status::running);
+  EXPECT_EQ(held_remotely.lease_expires_ms, remote->lease_expires_ms);
+  EXPECT_EQ(runs.at(local->lease.run_id).status, sched::Status::running);
+  EXPECT_FALSE(runs.at(local->lease.run_id).lease_expires_ms);  // local: never expires
+  const sched::Candidate& pending = runs.at(engine::run_identity(waiting_point));
+  EXPECT_EQ(pending.status, sched::Status::pending);
+  EXPECT_EQ(pending.priority, 2);
+  EXPECT_EQ(pending.cost, options().run_cost(waiting_point));
+  EXPECT_EQ(pending.warm_start, sched::WarmStart::none);
+  EXPECT_TRUE(pending.wanted);
+  EXPECT_FALSE(runs.at(abandoned->lease.run_id).wanted);  // only a cancelled campaign wants it
+  EXPECT_EQ(by_id(store.claim_candidates(c)).size(), 3u);
+  store.release_run(local->lease);
+  EXPECT_EQ(by_id(store.claim_candidates(c)).at(local->lease.run_id).status, sched::Status::pending);
+}
+
+TEST_F(Leases, AWarmStartWaitsInTheSnapshotUntilItsSourceEndsUnstable) {
+  Store store = open();
+  const std::vector runs{point(100, 0.1, 0.4), point(100, 0.05, 0.4)};
+  const std::vector<std::optional<std::size_t>> sources{std::nullopt, 0};
+  const auto c = store.create_campaign("line", "{}", runs, 0, sources).id;
+  const std::string source_id = engine::run_identity(runs[0]);
+  const auto dependent = [&] {
+    for (const auto& run : store.claim_candidates(c))
+      if (run.id != source_id) return run;
+    return sched::Candidate{};
+  };
+  EXPECT_EQ(dependent().warm_start, sched::WarmStart::waiting);
+  const auto source = store.claim_next_run({"w", {}, c});
+  ASSERT_EQ(source->lease.run_id, source_id);
+  EXPECT_FALSE(store.claim_next_run({"w", {}, c}));  // the dependent is held back
+  engine::RunResults unstable;
+  unstable.status = engine::RunStatus::unstable;
+  unstable.message = "overlap";
+  store.finish_run(source->lease, unstable);
+  EXPECT_EQ(dependent().warm_start, sched::WarmStart::source_gave_up);
+  EXPECT_EQ(store.claim_next_run({"w", {}, c})->lease.run_id, dependent().id);  // it starts cold
 }
 
 }  // namespace
