@@ -14,22 +14,28 @@ LocalWorkers::~LocalWorkers() { stop(); }
 
 void LocalWorkers::start() {
   if (options_.jobs <= 0) return;  // `serve --jobs 0`: remote workers only
-  pool_ = std::make_unique<sweeps::ThreadPoolRunner>(
+  auto pool = std::make_unique<sweeps::ThreadPoolRunner>(
       static_cast<std::size_t>(options_.jobs),
       [this](const sweeps::RunTicket& ticket, const std::atomic<bool>& stop) { return execute(ticket, stop); },
       stopping_);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // wake() may come from an HTTP thread at any time
+    pool_ = std::move(pool);
+  }
   dispatcher_ = std::thread([this] { dispatch(); });
 }
 
 void LocalWorkers::wake() {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (pool_) pool_->interrupt_wait();
 }
 
 void LocalWorkers::stop() {
   stopping_ = true;
-  if (!pool_) return;
-  pool_->interrupt_wait();
+  wake();
   if (dispatcher_.joinable()) dispatcher_.join();  // it collects every running run first
+  // Every run has ended, so no pool thread needs the mutex: joining them under it is safe.
+  std::lock_guard<std::mutex> lock(mutex_);
   pool_.reset();
 }
 

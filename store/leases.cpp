@@ -1,13 +1,13 @@
-// Claiming runs and what a lease holder writes about its lease: renew, progress, release. Each
-// write is one transaction and checks the lease first (check_lease), so a write sent twice or by a
-// worker that lost the run changes nothing; the checkpoint writes are store/checkpoints.cpp's, the
-// series, result and failure store/runs.cpp's.
+// Claiming runs (the store reads the candidates; which one is ready and first is the one
+// planner's, sched/planner.hpp) and what a lease holder writes about its lease: renew, progress,
+// release. Each write is one transaction and checks the lease first (check_lease), so a write
+// sent twice or by a worker that lost the run changes nothing; the checkpoint writes are
+// store/checkpoints.cpp's, the series, result and failure store/runs.cpp's.
 #include <cmath>
 #include <optional>
 #include <vector>
 
 #include "sched/planner.hpp"
-
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
 

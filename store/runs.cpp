@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "sched/planner.hpp"
-
 #include "store/codec.hpp"
 #include "store/store_impl.hpp"
 
