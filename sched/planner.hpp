@@ -8,12 +8,14 @@
 // (sweeps/plan.hpp: its own completions). This library sits below the store (engine, sched →
 // store → sweeps → server), so both can use it.
 //
-// Extension seam (adaptive refinement, issue 25): a refinement policy will read the same
-// snapshot (and the campaign's results) and propose runs to add. It plugs in *before* choose():
-// the caller records the proposed runs (with the provenance saying why) in the store in the same
-// transaction, and they come back as ordinary candidates, ready or waiting by the rule below and
-// ordered by claim_order (a proposal sets its priority and cost). The rule and the order do not
-// change for it; nothing here proposes runs yet.
+// Extension seam (adaptive refinement, issue 25): a refinement policy reads the same snapshot
+// (Store::claim_candidates) and the campaign's results, and proposes runs to add. It plugs in
+// *before* choose(), not inside it: the caller records the proposed runs in the store (one
+// transaction, with the provenance saying why, so a crash between the decision and the run loses
+// nothing), and they come back in the next snapshot as ordinary candidates, ready or waiting by
+// the rule below (a refined run may warm-start: WarmStart) and ordered by claim_order (a
+// proposal sets its priority and cost). The rule and the order do not change for it; nothing
+// here proposes runs yet.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
