@@ -14,7 +14,7 @@ import pathlib
 import re
 import sys
 
-PRODUCTION = ["engine", "store", "sweeps", "analysis", "server", "cli"]
+PRODUCTION = ["engine", "sched", "store", "sweeps", "analysis", "server", "cli"]
 SOURCE = {".cpp", ".hpp"}
 SPELL_FOLDERS = PRODUCTION + ["web", "bench"]
 SPELL_SUFFIXES = {".cpp", ".hpp", ".js", ".py"}
