@@ -57,11 +57,10 @@ void particle_steps(benchmark::State& state, int grains, std::uint64_t steps_per
 // Neighbour-list rebuilds so far (read from the checkpoint, like sheared_system).
 double rebuild_count(const Simulation& simulation) {
   const std::vector<std::byte> blob = simulation.checkpoint();
-  checkpoint::Reader r(blob, checkpoint::Kind::full_state);
-  RunParameters parameters;
+  checkpoint::Reader body(blob, checkpoint::Kind::full_state);
+  checkpoint::KeyedReader keyed(body);
   System system;
-  r(parameters);
-  r(system);
+  keyed("system", system);
   return static_cast<double>(system.pairs.rebuilds);
 }
 

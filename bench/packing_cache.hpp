@@ -142,19 +142,17 @@ inline Simulation sheared_simulation(int grains, double friction, bool gamma_pdf
   return simulation;
 }
 
-// The dynamical state of a sheared run, for the stage benchmarks. The full-state checkpoint
-// begins with the parameters and the System (Simulation::State::fields); the rest is skipped.
+// The dynamical state of a sheared run, for the stage benchmarks: the checkpoint's "system" entry
+// (engine/run/state_fields.hpp); the rest is skipped.
 inline System sheared_system(int grains, double friction) {
   static std::map<std::pair<int, double>, System> systems;
   auto key = std::make_pair(grains, friction);
   if (auto found = systems.find(key); found != systems.end()) return found->second;
   const std::vector<std::byte> blob = sheared_simulation(grains, friction).checkpoint();
-  checkpoint::Reader r(blob, checkpoint::Kind::full_state);
-  RunParameters parameters;
+  checkpoint::Reader body(blob, checkpoint::Kind::full_state);
+  checkpoint::KeyedReader keyed(body);
   System system;
-  r(parameters);
-  r(system);
-  if (system.grains() != grains) std::abort();  // the checkpoint layout changed: fix this reader
+  if (!keyed("system", system) || system.grains() != grains) std::abort();  // the checkpoint changed: fix this reader
   return systems.emplace(key, std::move(system)).first->second;
 }
 

@@ -23,6 +23,7 @@ add_library(granular_engine STATIC
   run/record.cpp
   run/results.cpp
   run/sampler.cpp
+  run/state_fields.cpp
   run/stopping.cpp
   schema/parameter_fields.cpp
   schema/run_statuses.cpp

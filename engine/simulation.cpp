@@ -8,8 +8,6 @@
 #include <cmath>
 #include <utility>
 
-#include "engine/checkpoint/archive.hpp"
-#include "engine/checkpoint/system_fields.hpp"
 #include "engine/cost.hpp"
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/instability.hpp"
@@ -24,6 +22,7 @@
 #include "engine/run/record.hpp"
 #include "engine/run/results.hpp"
 #include "engine/run/sampler.hpp"
+#include "engine/run/state_fields.hpp"
 #include "engine/run/stopping.hpp"
 #include "engine/statistics/block_average.hpp"
 
@@ -62,25 +61,6 @@ struct Simulation::State {
   // Scratch, rebuilt before every use (never part of the state).
   CellGrid grid;
   run::Sampler sampler;
-
-  // The checkpoint, in the order of format 9 (engine/checkpoint/archive.hpp): a unit whose fields
-  // stand together there writes itself (its serialize_value); the record's start, the rate
-  // control and the stopping notes are interleaved with others, field by field.
-  template <class A>
-  void fields(A& a) {
-    a(parameters); a(system); a(random); a(built_height);
-    a(phase); a(status); a(message); a(steps); a(preparation_steps); a(shear_steps);
-    a(strain); a(samples_taken);
-    a(record.measuring_start_strain); a(record.steady_first); a(record.next_truncation_at); a(record.steady_note);
-    a(rate.brake_note); a(record.record_start_strain); a(stopping.last_unconverged); a(stopping.steady_reason);
-    a(rate.correction);
-    a(record.overlaps); a(transient_overlaps); a(rate.transient_H);
-    a(wall_sums); a(ledger);
-    for (auto* v : record.every_series())
-      a(*v);
-    a(record.mean_profile);
-    a(series); a(record.gamma); a(prepared);
-  }
 
   bool frictional() const { return parameters.point.friction > 0; }
   double load() const { return system.constants.pressure * system.constants.width; }
@@ -237,7 +217,7 @@ struct Simulation::State {
 
   // The rate hold (run::rate_hold_factor); the ledger books the work of its affine increment.
   void hold_rate_on_target() {
-    if (const auto factor = run::rate_hold_factor(record.inertial, target_rate(), parameters.measure.sample_strain))
+    if (const auto factor = run::rate_hold_factor(record["I"], target_rate(), parameters.measure.sample_strain))
       ledger.speed_change_work += run::rescale_wall_speed(system, rate, *factor, frictional());
   }
 
@@ -258,7 +238,7 @@ struct Simulation::State {
 
   void fail(std::string why, RunStatus how = RunStatus::unstable) {
     // The statistics recorded before the end are kept: their steady part is decided on all of them.
-    const bool recorded = phase == Phase::measuring && !record.mu.empty();
+    const bool recorded = phase == Phase::measuring && record.samples() > 0;
     if (recorded) run::decide_steady_start(record, parameters.convergence);
     status = how;
     phase = Phase::finished;
@@ -289,7 +269,7 @@ struct Simulation::State {
     p.strain = strain;
     p.target_strain = parameters.convergence.max_strain;
     p.steps = steps;
-    const Estimate e = statistics::block_average(record.steady(record.mu));
+    const Estimate e = statistics::block_average(record.steady(record["mu"]));
     p.mu = e.mean;
     p.mu_err = e.error;
     return p;
@@ -350,10 +330,8 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 Simulation::~Simulation() = default;
 
 Simulation Simulation::restore(std::span<const std::byte> blob) {
-  checkpoint::Reader r(blob, checkpoint::Kind::full_state);
   auto state = std::make_unique<State>();
-  state->fields(r);
-  r.expect_end();
+  run::read_state(blob, *state);
   return Simulation(std::move(state));
 }
 
@@ -367,9 +345,7 @@ Simulation Simulation::warm_start(const RunParameters& parameters, std::span<con
 }
 
 std::vector<std::byte> Simulation::checkpoint() const {
-  checkpoint::Writer w;
-  state_->fields(w);
-  return w.finish(checkpoint::Kind::full_state);
+  return run::write_state(*state_);
 }
 
 std::vector<std::byte> Simulation::prepared_packing() const { return state_->prepared; }

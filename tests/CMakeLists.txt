@@ -57,6 +57,22 @@ granular_test_suite(engine granular_engine
   wall_backing_test.cpp
   warm_start_test.cpp)
 
+# Writes the checkpoint fixtures of checkpoint_format_test.cpp in this build's format
+# (tests/engine/tools/write_checkpoint_fixture.cpp says how the committed format-9 ones were made).
+add_executable(write_checkpoint_fixture engine/tools/write_checkpoint_fixture.cpp)
+target_link_libraries(write_checkpoint_fixture PRIVATE granular_engine granular_engine_codegen GTest::gtest)
+
+# The format-9 fixtures hold the bits of the engine's Release code generation: their test is
+# compiled with it (granular_engine_codegen), alone, so that no header template of the engine
+# is taken from a test object compiled otherwise.
+add_executable(test_checkpoint_format engine/checkpoint_format_test.cpp)
+target_link_libraries(test_checkpoint_format PRIVATE granular_engine granular_engine_codegen GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_checkpoint_format PRIVATE GRANULAR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(test_checkpoint_format PRIVATE -Wno-array-bounds -Wno-stringop-overflow)
+endif()
+gtest_discover_tests(test_checkpoint_format PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
   campaigns_test.cpp

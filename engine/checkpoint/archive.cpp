@@ -39,9 +39,10 @@ Reader::Reader(std::span<const std::byte> blob, Kind kind) {
   for (std::size_t k = 0; k < kMagic.size(); ++k)
     if (blob[k] != static_cast<std::byte>(kMagic[k])) throw CheckpointError("checkpoint: not a granular state blob");
   const auto version = read_at<std::uint32_t>(blob, 8);
-  if (version != kFormatVersion)
+  if (version != kFormatVersion && version != kPositionalFormatVersion)
     throw CheckpointError("checkpoint: format version " + std::to_string(version) + ", this build reads " +
-                          std::to_string(kFormatVersion));
+                          std::to_string(kPositionalFormatVersion) + " and " + std::to_string(kFormatVersion));
+  version_ = version;
   const auto stored_kind = read_at<std::uint32_t>(blob, 12);
   if (stored_kind != static_cast<std::uint32_t>(kind))
     throw CheckpointError(kind == Kind::full_state ? "checkpoint: this is a prepared packing, not a checkpoint"
@@ -54,6 +55,32 @@ Reader::Reader(std::span<const std::byte> blob, Kind kind) {
 
 void Reader::expect_end() const {
   if (remaining() != 0) throw CheckpointError("checkpoint: trailing bytes after the state");
+}
+
+KeyedReader::KeyedReader(Reader& body) {
+  if (body.version() != kFormatVersion)
+    throw CheckpointError("checkpoint: format version " + std::to_string(body.version()) + " is not keyed");
+  while (!body.at_end()) {
+    Entry entry;
+    body(entry.name);
+    std::uint64_t size = 0;
+    body(size);
+    entry.bytes = body.take_bytes(size);
+    if (find(entry.name) != nullptr) throw CheckpointError("checkpoint: field '" + entry.name + "' twice");
+    entries_.push_back(std::move(entry));
+  }
+}
+
+KeyedReader::Entry* KeyedReader::find(std::string_view name) {
+  for (Entry& entry : entries_)
+    if (entry.name == name) return &entry;
+  return nullptr;
+}
+
+void KeyedReader::expect_every_entry_read() const {
+  for (const Entry& entry : entries_)
+    if (!entry.read)
+      throw CheckpointError("checkpoint: unknown field '" + entry.name + "' (written by a newer engine?)");
 }
 
 }  // namespace granular::engine::checkpoint

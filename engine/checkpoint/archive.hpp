@@ -1,23 +1,39 @@
 #pragma once
-// Byte archives for checkpoints: one field list (a `serialize(Archive&)` function) drives both
-// directions, so writing and reading cannot drift apart. The blob is
+// Byte archives for checkpoints: one field list drives both directions, so writing and reading
+// cannot drift apart. The blob is
 //   magic "GRNLSTAT" | format version u32 | kind u32 | payload size u64 | FNV-1a 64 of payload | payload
 // with raw little-endian values (bit-exact doubles, so a restored run continues bit-identically)
 // and the hash of engine/hash.hpp.
+//
+// Format 10 is keyed: the payload is a list of entries, name (string) | value (u64 size + bytes),
+// each value encoded positionally by Writer (a struct through its serialize_value). KeyedWriter
+// writes it, KeyedReader reads it:
+// - an entry the reader asks for and the blob lacks (a field added after the blob was written)
+//   keeps the default the reading code gave it: a run parameter its RunParameters default, a
+//   state field its member initializer, a record column NaN over the record's length (see
+//   engine/run/state_fields.hpp), which its finite-only reducer leaves out;
+// - an entry the reader does not ask for (a field it does not know: written by a newer engine,
+//   or a misspelling) is an error, CheckpointError naming it: a field is never dropped unseen;
+// - a value that does not decode to its field's size is an error naming the field.
+// Format 9 (positional, the field list of engine/run/state_fields.hpp's read_format9) is still
+// read, so that the end states stored before format 10 extend and warm start.
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <span>
 #include <string>
+#include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "engine/simulation.hpp"
 
 namespace granular::engine::checkpoint {
 
-inline constexpr std::uint32_t kFormatVersion = 9;  // 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and the steady start in place of the transient's series
+inline constexpr std::uint32_t kFormatVersion = 10;  // 10: keyed entries (name -> value) in place of positions; 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and the steady start in place of the transient's series
+inline constexpr std::uint32_t kPositionalFormatVersion = 9;  // the last positional format, still read
 enum class Kind : std::uint32_t { full_state = 1, prepared_packing = 2 };
 
 // Numbers and enums are copied as raw bytes; structs go through their serialize_value (found by
@@ -62,6 +78,8 @@ class Writer {
 
   // The framed blob: header + payload.
   std::vector<std::byte> finish(Kind kind) const;
+  // The payload alone (an entry of a keyed archive).
+  const std::vector<std::byte>& bytes() const { return bytes_; }
 
  private:
   void put(const void* data, std::size_t size) {
@@ -73,8 +91,22 @@ class Writer {
 
 class Reader {
  public:
-  // Checks magic, version, kind, size and checksum; throws CheckpointError naming the defect.
+  // Checks magic, version (9 or 10), kind, size and checksum; throws CheckpointError naming the
+  // defect.
   Reader(std::span<const std::byte> blob, Kind kind);
+  // Reads a bare payload (a keyed archive's entry).
+  explicit Reader(std::span<const std::byte> payload) : payload_(payload) {}
+
+  std::uint32_t version() const { return version_; }
+  std::size_t remaining() const { return payload_.size() - position_; }
+  bool at_end() const { return remaining() == 0; }
+  // The next `size` bytes as they are.
+  std::span<const std::byte> take_bytes(std::size_t size) {
+    if (size > remaining()) throw CheckpointError("checkpoint: truncated payload");
+    const std::span<const std::byte> bytes = payload_.subspan(position_, size);
+    position_ += size;
+    return bytes;
+  }
 
   template <class T>
   void operator()(T& value) {
@@ -109,7 +141,6 @@ class Reader {
   void expect_end() const;
 
  private:
-  std::size_t remaining() const { return payload_.size() - position_; }
   void take(void* out, std::size_t size) {
     if (size > remaining()) throw CheckpointError("checkpoint: truncated payload");
     if (size) std::memcpy(out, payload_.data() + position_, size);
@@ -117,6 +148,60 @@ class Reader {
   }
   std::span<const std::byte> payload_;
   std::size_t position_ = 0;
+  std::uint32_t version_ = kFormatVersion;
+};
+
+// Format 10's writer: every field under its name.
+class KeyedWriter {
+ public:
+  // Returns true (the field is written), as KeyedReader returns whether it was there.
+  template <class T>
+  bool operator()(std::string_view name, T&& value) {
+    Writer entry;
+    entry(std::forward<T>(value));
+    body_(std::string(name));
+    body_(entry.bytes());
+    return true;
+  }
+  static constexpr bool reading = false;
+  std::vector<std::byte> finish(Kind kind) const { return body_.finish(kind); }
+
+ private:
+  Writer body_;
+};
+
+// Format 10's reader (the rules in the comment at the top). operator() says whether the blob held
+// the field; expect_every_entry_read names the first entry nothing asked for.
+class KeyedReader {
+ public:
+  // The entries of a format-10 blob whose header `body` has checked.
+  explicit KeyedReader(Reader& body);
+
+  template <class T>
+  bool operator()(std::string_view name, T& value) {
+    Entry* entry = find(name);
+    if (entry == nullptr) return false;
+    entry->read = true;
+    try {
+      Reader decoder(entry->bytes);
+      decoder(value);
+      decoder.expect_end();
+    } catch (const CheckpointError& error) {
+      throw CheckpointError("checkpoint field '" + entry->name + "': " + error.what());
+    }
+    return true;
+  }
+  static constexpr bool reading = true;
+  void expect_every_entry_read() const;
+
+ private:
+  struct Entry {
+    std::string name;
+    std::span<const std::byte> bytes;
+    bool read = false;
+  };
+  Entry* find(std::string_view name);
+  std::vector<Entry> entries_;
 };
 
 }  // namespace granular::engine::checkpoint

@@ -5,6 +5,7 @@
 
 #include "engine/checkpoint/archive.hpp"
 #include "engine/checkpoint/system_fields.hpp"
+#include "engine/run/state_fields.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/schema/parameter_fields.hpp"
 
@@ -23,22 +24,25 @@ bool preparation_over(const System& system, std::uint64_t preparation_steps) {
 }
 
 std::vector<std::byte> packing_blob(PreparedPacking packing) {
-  checkpoint::Writer w;
-  w(packing.made_for);
-  w(packing.system);
-  w(packing.built_height);
-  w(packing.preparation_steps);
+  checkpoint::KeyedWriter w;
+  keyed_packing_fields(w, packing);
   return w.finish(checkpoint::Kind::prepared_packing);
 }
 
 PreparedPacking read_packing(std::span<const std::byte> blob) {
-  checkpoint::Reader r(blob, checkpoint::Kind::prepared_packing);
+  checkpoint::Reader body(blob, checkpoint::Kind::prepared_packing);
   PreparedPacking packing;
-  r(packing.made_for);
-  r(packing.system);
-  r(packing.built_height);
-  r(packing.preparation_steps);
-  r.expect_end();
+  if (body.version() == checkpoint::kPositionalFormatVersion) {
+    read_format9_parameters(body, packing.made_for);
+    body(packing.system);
+    body(packing.built_height);
+    body(packing.preparation_steps);
+    body.expect_end();
+    return packing;
+  }
+  checkpoint::KeyedReader keyed(body);
+  keyed_packing_fields(keyed, packing);
+  keyed.expect_every_entry_read();
   return packing;
 }
 

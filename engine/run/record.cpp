@@ -9,6 +9,13 @@
 
 namespace granular::engine::run {
 
+// Every statistic the run can stop on is a recorded column.
+static_assert([] {
+  for (const statistics::StoppingStatistic& statistic : statistics::kStoppingStatistics)
+    if (column_index(statistic.name) == kColumnCount) return false;
+  return true;
+}());
+
 void Record::begin(double strain) {
   measuring_start_strain = record_start_strain = strain;
   steady_first = 0;
@@ -17,32 +24,13 @@ void Record::begin(double strain) {
 }
 
 void Record::append(const SampleMeasures& sample, double strain) {
-  mu.push_back(sample.mu);
-  mu_top.push_back(sample.mu_top);
-  mu_bot.push_back(sample.mu_bot);
-  mu_bulk.push_back(sample.mu_bulk);
-  phi.push_back(sample.phi);
-  inertial.push_back(sample.I);
-  Z.push_back(sample.counts.Z);
-  // Z_nr exists only for samples with a non-rattler backbone (NaN otherwise, left out).
-  Z_nr.push_back(sample.counts.Z_nr);
-  non_rattler_fraction.push_back(sample.counts.non_rattler_fraction);
-  zeta.push_back(sample.counts.zeta);
-  dZ.push_back(sample.dZ);
-  Z_bulk.push_back(sample.bulk.Z);
-  dZ_bulk.push_back(sample.bulk.dZ);
-  // Like Z_nr: a sample whose bulk backbone dissolved has no count (left out).
-  Z_backbone.push_back(sample.backbone.Z);
-  dZ_backbone.push_back(sample.backbone.dZ);
-  backbone_fraction.push_back(sample.backbone.fraction);
-  dEk.push_back(sample.dEk);
-  Ep.push_back(sample.Ep);
-  H.push_back(sample.H);
-  slip_bottom.push_back(sample.slip.bottom);
-  slip_top.push_back(sample.slip.top);
-  inertial_lower.push_back(sample.I_lower);
-  inertial_upper.push_back(sample.I_upper);
+  for (std::size_t k = 0; k < kColumnCount; ++k) columns[k].push_back(kSampleColumns[k].take(sample));
   recorded_strain.push_back(strain);
+}
+
+const std::vector<double>* Record::find(std::string_view key) const {
+  const std::size_t index = column_index(key);
+  return index < kColumnCount ? &columns[index] : nullptr;
 }
 
 std::span<const double> Record::steady(const std::vector<double>& series) const {
@@ -50,17 +38,13 @@ std::span<const double> Record::steady(const std::vector<double>& series) const 
 }
 
 double Record::measured_strain(double sample_strain) const {
-  return static_cast<double>(steady(mu).size()) * sample_strain;
-}
-
-std::array<std::vector<double>*, 25> Record::every_series() {
-  return {&mu, &mu_top, &mu_bot, &mu_bulk, &phi, &inertial, &Z, &Z_nr, &zeta, &dZ, &dEk, &Ep, &H,
-          &slip_bottom, &slip_top, &non_rattler_fraction, &Z_bulk, &dZ_bulk, &Z_backbone, &dZ_backbone,
-          &backbone_fraction, &inertial_lower, &inertial_upper, &momentum, &recorded_strain};
+  return static_cast<double>(steady((*this)["mu"]).size()) * sample_strain;
 }
 
 std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> Record::stopping_series() const {
-  return {&mu, &inertial, &phi, &Z, &dZ, &Ep, &dEk};
+  std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> series{};
+  for (std::size_t k = 0; k < series.size(); ++k) series[k] = find(statistics::kStoppingStatistics[k].name);
+  return series;
 }
 
 void decide_steady_start(Record& record, const ConvergenceParameters& convergence) {
@@ -74,16 +58,16 @@ void decide_steady_start(Record& record, const ConvergenceParameters& convergenc
   std::vector<std::span<const double>> candidates;
   std::vector<std::string_view> names;
   for (std::size_t k = 0; k < stopping.size(); ++k) {
-    if (!statistics::stops_on(convergence.stopping_statistics, k) && stopping[k] != &record.inertial) continue;
+    if (!statistics::stops_on(convergence.stopping_statistics, k) && stopping[k] != &record["I"]) continue;
     // δE_k is taken against the record's running mean profile u(y), which is itself still
     // converging over the record's first samples: its early trend is the reference's, not the
     // flow's, and it decided the start of 4 of the 13 runs that measured from past 4 strain of
     // 10 in the paper's cell (docs/results/steady_detection.md). It stays held by the stopping rule.
-    if (stopping[k] == &record.dEk) continue;
+    if (stopping[k] == &record["dEk"]) continue;
     candidates.emplace_back(*stopping[k]);
     names.push_back(statistics::kStoppingStatistics[k].name);
   }
-  candidates.emplace_back(record.H);
+  candidates.emplace_back(record["H"]);
   names.push_back("H");
   const statistics::SteadyStart start = statistics::steady_start(candidates, latest);
   record.steady_first = start.start;
@@ -102,13 +86,13 @@ void decide_steady_start(Record& record, const ConvergenceParameters& convergenc
 }
 
 statistics::SteadyVerdict steady_verdict(const Record& record, const RunParameters& parameters, double load) {
-  const std::span<const double> samples = record.steady(record.H);
+  const std::span<const double> samples = record.steady(record["H"]);
   // T = n sample_strain / γ̇
   const double duration = static_cast<double>(samples.size()) * parameters.measure.sample_strain /
                           parameters.point.inertial_number;
   return statistics::check_steady_window(
-      {record.steady(record.mu_top), record.steady(record.mu_bot), samples, record.steady(record.momentum), duration,
-       load, 2 * statistics::block_average(record.steady(record.mu)).error});
+      {record.steady(record["mu_top"]), record.steady(record["mu_bot"]), samples, record.steady(record.momentum), duration,
+       load, 2 * statistics::block_average(record.steady(record["mu"])).error});
 }
 
 }  // namespace granular::engine::run

@@ -9,11 +9,13 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/measure/local_shear_rate.hpp"
 #include "engine/measure/profile.hpp"
 #include "engine/parameters.hpp"
+#include "engine/run/sample_columns.hpp"
 #include "engine/run/sampler.hpp"
 #include "engine/statistics/convergence.hpp"
 #include "engine/statistics/steady_state.hpp"
@@ -26,14 +28,9 @@ namespace granular::engine::run {
 inline constexpr std::size_t kTruncationEvery = 25;
 
 struct Record {
-  // Samples of the record, from transient_strain on, one entry per sample in every series (a
-  // count a sample does not have, such as Z_nr without a backbone, is NaN and left out).
-  std::vector<double> mu, mu_top, mu_bot, mu_bulk, phi, inertial, Z, Z_nr, zeta, dZ, dEk, Ep, H;
-  std::vector<double> slip_bottom, slip_top, non_rattler_fraction;
-  // Maxwell counts on the bulk grains (measure::count_set), rattlers in and out.
-  std::vector<double> Z_bulk, dZ_bulk, Z_backbone, dZ_backbone, backbone_fraction;
-  // Measured I in the lower and upper halves of the bulk: equal in simple shear.
-  std::vector<double> inertial_lower, inertial_upper;
+  // Samples of the record, from transient_strain on, one entry per sample in every column of
+  // kSampleColumns (engine/run/sample_columns.hpp), indexed as that table.
+  std::array<std::vector<double>, kColumnCount> columns;
   // The grains' x momentum (the walls' momentum-balance bound) and the strain of each sample.
   std::vector<double> momentum, recorded_strain;
   // Overlaps of the record's sampled contacts (in radii of the smaller grain): deepest, sum, count.
@@ -55,11 +52,17 @@ struct Record {
 
   // The record starts at this strain, steady from its start until decided otherwise.
   void begin(double strain);
-  // A sample into every series but `momentum`, which the run adds once the rate hold has acted on
-  // the sample (Simulation's record_sample).
+  // A sample into every column and recorded_strain; not into `momentum`, which the run adds once
+  // the rate hold has acted on the sample (Simulation's record_sample).
   void append(const SampleMeasures& sample, double strain);
 
-  std::size_t samples() const { return mu.size(); }
+  // A column by its key: record["mu"]; a key not in kSampleColumns does not compile.
+  std::vector<double>& operator[](ColumnKey key) { return columns[key.index]; }
+  const std::vector<double>& operator[](ColumnKey key) const { return columns[key.index]; }
+  // The same found at run time (null if there is no such column).
+  const std::vector<double>* find(std::string_view key) const;
+
+  std::size_t samples() const { return (*this)["mu"].size(); }
   // The steady part of a recorded series.
   std::span<const double> steady(const std::vector<double>& series) const;
   // The strain the steady part's samples stand for, one sample_strain each (the raw strain
@@ -67,8 +70,6 @@ struct Record {
   // samples).
   double measured_strain(double sample_strain) const;
 
-  // Every per-sample series of the record (checkpointed).
-  std::array<std::vector<double>*, 25> every_series();
   // The recorded series of statistics::kStoppingStatistics, in its order.
   std::array<const std::vector<double>*, statistics::kStoppingStatistics.size()> stopping_series() const;
 };

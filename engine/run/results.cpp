@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "engine/run/text.hpp"
+#include "engine/schema/statistic_fields.hpp"
 #include "engine/statistics/block_average.hpp"
 
 namespace granular::engine::run {
@@ -18,63 +19,51 @@ std::vector<double> finite(std::span<const double> samples) {
   return kept;
 }
 
-// A statistic that is the block average of one recorded series over the steady part; a count
-// some samples do not have (NaN there) is averaged over the samples that have it.
-struct SteadyMean {
-  Estimate RunResults::*statistic;
-  std::vector<double> Record::*series;
-  bool finite_only = false;
-};
-constexpr SteadyMean kSteadyMeans[] = {
-    // μ of the walls' forces, at each wall, and of the bulk's stress
-    {&RunResults::mu, &Record::mu}, {&RunResults::mu_top, &Record::mu_top}, {&RunResults::mu_bot, &Record::mu_bot},
-    {&RunResults::mu_bulk, &Record::mu_bulk},
-    // the flow: φ, the measured I of the bulk and of its halves, the gap, δE_k and E_p
-    {&RunResults::phi, &Record::phi}, {&RunResults::I, &Record::inertial},
-    {&RunResults::I_lower, &Record::inertial_lower}, {&RunResults::I_upper, &Record::inertial_upper},
-    {&RunResults::H, &Record::H}, {&RunResults::dEk, &Record::dEk}, {&RunResults::Ep, &Record::Ep},
-    // the contacts of all free grains (Z_nr over the samples with a non-rattler backbone)
-    {&RunResults::Z, &Record::Z}, {&RunResults::Z_nr, &Record::Z_nr, true}, {&RunResults::zeta, &Record::zeta},
-    {&RunResults::dZ, &Record::dZ}, {&RunResults::non_rattler_fraction, &Record::non_rattler_fraction},
-    // Maxwell counts of the bulk grains, rattlers in and out (the latter over the samples that keep a backbone)
-    {&RunResults::Z_bulk, &Record::Z_bulk}, {&RunResults::dZ_bulk, &Record::dZ_bulk},
-    {&RunResults::Z_backbone, &Record::Z_backbone, true}, {&RunResults::dZ_backbone, &Record::dZ_backbone, true},
-    {&RunResults::backbone_fraction, &Record::backbone_fraction},
-};
+// The statistic's row applied to the steady part of its column.
+void reduce(const schema::StatisticField& field, std::span<const double> part, RunResults& r) {
+  using schema::Reducer;
+  using statistics::block_average;
+  switch (field.reducer) {
+    case Reducer::mean_with_block_error: r.*field.estimate = block_average(part); return;
+    case Reducer::finite_mean_with_block_error: r.*field.estimate = block_average(finite(part)); return;
+    case Reducer::block_mean: r.*field.scalar = block_average(part).mean; return;
+    case Reducer::time_standard_deviation: r.*field.scalar = statistics::fluctuation_amplitude(part).mean; return;
+    case Reducer::time_standard_deviation_error: r.*field.scalar = statistics::fluctuation_amplitude(part).error; return;
+    case Reducer::histogram:
+    case Reducer::scalar: return;
+  }
+}
+
+// Whether the reducer gives a number for an empty record (the means' NaN), or leaves it unset.
+bool reduces_empty_record(schema::Reducer reducer) {
+  return reducer == schema::Reducer::mean_with_block_error || reducer == schema::Reducer::finite_mean_with_block_error;
+}
 
 }  // namespace
 
 RunResults steady_statistics(const Record& record, const RecordLedger& ledger, const Constants& constants,
                              bool gamma_pdf) {
   RunResults r;
-  using statistics::block_average;
   auto steady = [&record](const std::vector<double>& series) { return record.steady(series); };
-  for (const SteadyMean& mean : kSteadyMeans) {
-    const std::span<const double> part = steady(record.*mean.series);
-    r.*mean.statistic = mean.finite_only ? block_average(finite(part)) : block_average(part);
+  // Every statistic of the table reduced from a recorded column.
+  for (const schema::StatisticField& field : schema::statistic_fields()) {
+    if (field.series.empty() || (record.samples() == 0 && !reduces_empty_record(field.reducer))) continue;
+    reduce(field, steady(*record.find(field.series)), r);
   }
   if (record.overlaps.contacts > 0) {
     r.overlap_max = record.overlaps.deepest;
     r.overlap_mean = record.overlaps.sum / static_cast<double>(record.overlaps.contacts);
   }
-  if (!record.H.empty()) {
-    const Estimate dEp = statistics::fluctuation_amplitude(steady(record.Ep));
-    const Estimate dH = statistics::fluctuation_amplitude(steady(record.H));
-    r.dEp = dEp.mean;
-    r.dEp_err = dEp.error;
-    r.dH = dH.mean;
-    r.dH_err = dH.error;
+  if (record.samples() > 0) {
     // δE_g = P W δH / N
     r.dEg = constants.pressure * constants.width * r.dH / constants.grains;
-    const std::span<const double> top = steady(record.mu_top), bottom = steady(record.mu_bot);
+    const std::span<const double> top = steady(record["mu_top"]), bottom = steady(record["mu_bot"]);
     std::vector<double> imbalance(top.size());
     for (std::size_t k = 0; k < top.size(); ++k) imbalance[k] = top[k] - bottom[k];
-    const Estimate balance = block_average(imbalance);
+    const Estimate balance = statistics::block_average(imbalance);
     // The walls' momentum balance: μ_top − μ_bot, 0 in steady simple shear.
     r.wall_imbalance = balance.mean;
     r.wall_imbalance_err = balance.error;
-    r.slip_bottom = block_average(steady(record.slip_bottom)).mean;
-    r.slip_top = block_average(steady(record.slip_top)).mean;
     r.slip = r.slip_bottom + r.slip_top;
   }
   if (const auto balance = steady_balance(ledger, record.steady_first, constants.pressure * constants.width)) {

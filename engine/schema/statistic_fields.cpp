@@ -8,11 +8,23 @@ namespace {
 
 using R = RunResults;
 
+// The block average of the series of the same key, with its error.
 StatisticField estimate(std::string_view key, std::string_view unit, std::string_view meaning, Estimate R::*member) {
-  return {key, unit, meaning, member, nullptr};
+  return {key, unit, meaning, member, nullptr, Reducer::mean_with_block_error, key};
 }
-StatisticField scalar(std::string_view key, std::string_view unit, std::string_view meaning, double R::*member) {
-  return {key, unit, meaning, nullptr, member};
+// The same over the samples that have the count (a NaN sample has none).
+StatisticField finite_estimate(std::string_view key, std::string_view unit, std::string_view meaning,
+                               Estimate R::*member) {
+  return {key, unit, meaning, member, nullptr, Reducer::finite_mean_with_block_error, key};
+}
+// A number with its reducer over the named series.
+StatisticField reduced(std::string_view key, std::string_view unit, std::string_view meaning, double R::*member,
+                       Reducer reducer, std::string_view series) {
+  return {key, unit, meaning, nullptr, member, reducer, series};
+}
+StatisticField scalar(std::string_view key, std::string_view unit, std::string_view meaning, double R::*member,
+                      Reducer reducer = Reducer::scalar) {
+  return {key, unit, meaning, nullptr, member, reducer, ""};
 }
 
 const std::array kStatistics = {
@@ -32,27 +44,29 @@ const std::array kStatistics = {
     estimate("mu_bulk", "", "-sigma_xy/sigma_yy of the bulk's Love-Weber stress", &R::mu_bulk),
     estimate("phi", "", "packing fraction of the bulk", &R::phi),
     estimate("Z", "", "contacts per free grain, all grains", &R::Z),
-    estimate("Z_nr", "", "contacts per grain after rattler removal", &R::Z_nr),
+    finite_estimate("Z_nr", "", "contacts per grain after rattler removal", &R::Z_nr),
     estimate("non_rattler_fraction", "", "share of grains that are not rattlers", &R::non_rattler_fraction),
     estimate("zeta", "", "sliding contacts per grain", &R::zeta),
     estimate("dZ", "", "distance to isostaticity (Maxwell count), all free grains", &R::dZ),
     estimate("Z_bulk", "", "contacts per bulk grain (wall-layer grains left out, rattlers in)", &R::Z_bulk),
     estimate("dZ_bulk", "", "Maxwell count on the bulk grains, rattlers in", &R::dZ_bulk),
-    estimate("Z_backbone", "", "contacts per bulk grain without rattlers", &R::Z_backbone),
-    estimate("dZ_backbone", "", "Maxwell count on the bulk grains without rattlers", &R::dZ_backbone),
+    finite_estimate("Z_backbone", "", "contacts per bulk grain without rattlers", &R::Z_backbone),
+    finite_estimate("dZ_backbone", "", "Maxwell count on the bulk grains without rattlers", &R::dZ_backbone),
     estimate("backbone_fraction", "", "share of bulk grains left after rattler removal", &R::backbone_fraction),
     estimate("dEk", "P d^2", "fluctuating kinetic energy per grain", &R::dEk),
     estimate("Ep", "P d^2", "elastic energy per grain", &R::Ep),
-    scalar("dEp", "P d^2", "standard deviation of Ep in time", &R::dEp),
-    scalar("dEp_err", "P d^2", "error of dEp (blocking of the squared deviations)", &R::dEp_err),
+    reduced("dEp", "P d^2", "standard deviation of Ep in time", &R::dEp, Reducer::time_standard_deviation, "Ep"),
+    reduced("dEp_err", "P d^2", "error of dEp (blocking of the squared deviations)", &R::dEp_err,
+            Reducer::time_standard_deviation_error, "Ep"),
     estimate("H", "d", "gap between the wall rows", &R::H),
-    scalar("dH", "d", "standard deviation of H in time", &R::dH),
-    scalar("dH_err", "d", "error of dH (blocking of the squared deviations)", &R::dH_err),
+    reduced("dH", "d", "standard deviation of H in time", &R::dH, Reducer::time_standard_deviation, "H"),
+    reduced("dH_err", "d", "error of dH (blocking of the squared deviations)", &R::dH_err,
+            Reducer::time_standard_deviation_error, "H"),
     scalar("dEg", "P d^2", "P W dH / N", &R::dEg),
-    scalar("dGamma", "", "std of the local shear rate / shear rate", &R::dGamma),
+    scalar("dGamma", "", "std of the local shear rate / shear rate", &R::dGamma, Reducer::histogram),
     scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
-    scalar("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom),
-    scalar("slip_top", "", "velocity jump at the top wall / V", &R::slip_top),
+    reduced("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom, Reducer::block_mean, "slip_bottom"),
+    reduced("slip_top", "", "velocity jump at the top wall / V", &R::slip_top, Reducer::block_mean, "slip_top"),
     scalar("wall_speed_factor", "", "final V over I_target H sqrt(P/m): the rate corrections and the rate hold (1: none)",
            &R::wall_speed_factor),
     scalar("wall_pressure_ratio", "", "<P_wall>/P", &R::wall_pressure_ratio),
@@ -71,6 +85,25 @@ constexpr std::array kSamples = {
 }  // namespace
 
 std::span<const StatisticField> statistic_fields() { return kStatistics; }
+
+const StatisticField* find_statistic(std::string_view key) {
+  for (const StatisticField& field : kStatistics)
+    if (field.key == key) return &field;
+  return nullptr;
+}
+
+std::string_view reducer_name(Reducer reducer) {
+  switch (reducer) {
+    case Reducer::mean_with_block_error: return "mean_with_block_error";
+    case Reducer::finite_mean_with_block_error: return "finite_mean_with_block_error";
+    case Reducer::block_mean: return "block_mean";
+    case Reducer::time_standard_deviation: return "time_standard_deviation";
+    case Reducer::time_standard_deviation_error: return "time_standard_deviation_error";
+    case Reducer::histogram: return "histogram";
+    case Reducer::scalar: return "scalar";
+  }
+  return "scalar";
+}
 std::span<const SampleField> sample_fields() { return kSamples; }
 
 }  // namespace granular::engine::schema

@@ -45,8 +45,12 @@ json statistics_json() {
     rows.push_back({{"key", std::string(field.key)},
                     {"unit", std::string(field.unit)},
                     {"meaning", std::string(field.meaning)},
-                    // an estimate comes with key + "_err", its block-averaged error
-                    {"reducer", field.estimate != nullptr ? "mean_with_block_error" : "scalar"}});
+                    // an estimate (mean_with_block_error, finite_mean_with_block_error) comes with
+                    // key + "_err", its block-averaged error; "series" is the recorded sample
+                    // column it reduces ("" for one the run computes itself)
+                    {"reducer", std::string(engine::schema::reducer_name(field.reducer))},
+                    {"series", std::string(field.series)},
+                    {"with_error", field.estimate != nullptr}});
   return rows;
 }
 

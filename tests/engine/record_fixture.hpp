@@ -23,16 +23,16 @@ inline run::Record steady_record(std::size_t n, double I_sigma = 0.001) {
   run::Record record;
   record.begin(1.0);
   for (std::size_t k = 0; k < n; ++k) record.append(run::SampleMeasures{}, 1.0 + 0.01 * static_cast<double>(k + 1));
-  record.mu_top = noisy(0.3, 0.01, n, 1);
-  record.mu_bot = noisy(0.3, 0.01, n, 2);
-  for (std::size_t k = 0; k < n; ++k) record.mu[k] = 0.5 * (record.mu_top[k] + record.mu_bot[k]);
-  record.inertial = noisy(0.1, I_sigma, n, 3);
-  record.phi = noisy(0.8, 0.001, n, 4);
-  record.Z = noisy(3.5, 0.01, n, 5);
-  record.dZ = noisy(-0.5, 0.01, n, 6);
-  record.Ep = noisy(1e-3, 1e-5, n, 7);
-  record.dEk = noisy(1e-3, 1e-5, n, 8);
-  record.H = noisy(20, 0.01, n, 9);
+  record["mu_top"] = noisy(0.3, 0.01, n, 1);
+  record["mu_bot"] = noisy(0.3, 0.01, n, 2);
+  for (std::size_t k = 0; k < n; ++k) record["mu"][k] = 0.5 * (record["mu_top"][k] + record["mu_bot"][k]);
+  record["I"] = noisy(0.1, I_sigma, n, 3);
+  record["phi"] = noisy(0.8, 0.001, n, 4);
+  record["Z"] = noisy(3.5, 0.01, n, 5);
+  record["dZ"] = noisy(-0.5, 0.01, n, 6);
+  record["Ep"] = noisy(1e-3, 1e-5, n, 7);
+  record["dEk"] = noisy(1e-3, 1e-5, n, 8);
+  record["H"] = noisy(20, 0.01, n, 9);
   record.momentum = noisy(0, 1, n, 10);
   return record;
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <string_view>
 #include <vector>
 
 #include "engine/run/record.hpp"
@@ -35,21 +36,31 @@ TEST(Record, ASampleGoesIntoEverySeriesButTheMomentumWhichTheRunAddsAfterTheRate
   Record record;
   record.begin(2.0);
   record.append(sample_of(0.5), 2.01);
-  std::set<const std::vector<double>*> distinct;
-  for (std::vector<double>* series : record.every_series()) {
-    distinct.insert(series);
-    EXPECT_EQ(series->size(), series == &record.momentum ? 0u : 1u);
+  for (std::size_t k = 0; k < kColumnCount; ++k) {
+    ASSERT_EQ(record.columns[k].size(), 1u) << kSampleColumns[k].key;
+    EXPECT_EQ(record.columns[k][0], 0.5) << kSampleColumns[k].key;
   }
-  EXPECT_EQ(distinct.size(), 25u);
+  EXPECT_TRUE(record.momentum.empty());
   EXPECT_EQ(record.recorded_strain[0], 2.01);
   EXPECT_EQ(record.samples(), 1u);
+}
+
+TEST(Record, EveryColumnHasItsOwnKeyAndIsFoundByIt) {
+  std::set<std::string_view> keys;
+  Record record;
+  for (std::size_t k = 0; k < kColumnCount; ++k) {
+    EXPECT_TRUE(keys.insert(kSampleColumns[k].key).second) << kSampleColumns[k].key;
+    EXPECT_EQ(record.find(kSampleColumns[k].key), &record.columns[k]);
+  }
+  EXPECT_EQ(record.find("momentum"), nullptr);
+  EXPECT_EQ(&record["I"], &record.columns[column_index("I")]);
 }
 
 TEST(Record, TheStoppingSeriesAreThoseOfTheStoppingStatisticsInTheirOrder) {
   Record record;
   const auto series = record.stopping_series();
-  const std::vector<const std::vector<double>*> expected = {&record.mu, &record.inertial, &record.phi, &record.Z,
-                                                            &record.dZ, &record.Ep, &record.dEk};
+  const std::vector<const std::vector<double>*> expected = {&record["mu"], &record["I"], &record["phi"], &record["Z"],
+                                                            &record["dZ"], &record["Ep"], &record["dEk"]};
   ASSERT_EQ(series.size(), expected.size());
   for (std::size_t k = 0; k < series.size(); ++k) EXPECT_EQ(series[k], expected[k]) << statistics::kStoppingStatistics[k].name;
 }
@@ -59,7 +70,7 @@ TEST(Record, TheSteadyPartIsTheSpanFromItsFirstSampleOn) {
   record.begin(0);
   for (int k = 0; k < 5; ++k) record.append(sample_of(k), 0.01 * (k + 1));
   record.steady_first = 3;
-  const std::span<const double> part = record.steady(record.mu);
+  const std::span<const double> part = record.steady(record["mu"]);
   ASSERT_EQ(part.size(), 2u);
   EXPECT_EQ(part[0], 3);
   EXPECT_EQ(part[1], 4);
@@ -67,7 +78,7 @@ TEST(Record, TheSteadyPartIsTheSpanFromItsFirstSampleOn) {
   // A start past a series' end (the momentum, shorter for a moment) leaves it empty.
   EXPECT_TRUE(record.steady(record.momentum).empty());
   record.steady_first = 10;
-  EXPECT_TRUE(record.steady(record.mu).empty());
+  EXPECT_TRUE(record.steady(record["mu"]).empty());
 }
 
 TEST(Record, ItBeginsSteadyFromItsStart) {
@@ -85,7 +96,7 @@ TEST(Record, ItBeginsSteadyFromItsStart) {
 TEST(Record, ARecordTooShortToJudgeIsMeasuredFromItsStart) {
   // fewer than 2 statistics::kMinSteadyBatches samples
   Record short_record = steady_record(15);
-  short_record.H = with_transient(short_record.H, 1.0, 5);
+  short_record["H"] = with_transient(short_record["H"], 1.0, 5);
   const Record record = decided(short_record);
   EXPECT_EQ(record.steady_first, 0u);
   EXPECT_EQ(record.measuring_start_strain, 1.0);
@@ -99,7 +110,7 @@ TEST(Record, WhereTheSteadyPartBeginsIsDecidedAgainAfter25SamplesOr5PercentOfThe
 
 TEST(Record, TheLastStatisticToSettleDecidesWhereMeasuringStarts) {
   Record settling = steady_record(400);
-  settling.H = with_transient(settling.H, 1.0, 20);
+  settling["H"] = with_transient(settling["H"], 1.0, 20);
   const Record record = decided(settling);
   EXPECT_GT(record.steady_first, 20u);
   EXPECT_LT(record.steady_first, 200u);
@@ -109,7 +120,7 @@ TEST(Record, TheLastStatisticToSettleDecidesWhereMeasuringStarts) {
 
 TEST(Record, OnlyTheStatisticsTheRunStopsOnDecideAndAlwaysIAndH) {
   Record phi_settles_late = steady_record(400);
-  phi_settles_late.phi = with_transient(phi_settles_late.phi, 1.0, 20);
+  phi_settles_late["phi"] = with_transient(phi_settles_late["phi"], 1.0, 20);
   ConvergenceParameters mu_only;
   mu_only.stopping_statistics = 1;
   const Record without_phi = decided(phi_settles_late, mu_only);
@@ -119,7 +130,7 @@ TEST(Record, OnlyTheStatisticsTheRunStopsOnDecideAndAlwaysIAndH) {
   EXPECT_NE(with_phi.steady_note.find("(phi the last to settle)"), std::string::npos) << with_phi.steady_note;
 
   Record rate_settles_late = steady_record(400);
-  rate_settles_late.inertial = with_transient(rate_settles_late.inertial, 0.1, 20);
+  rate_settles_late["I"] = with_transient(rate_settles_late["I"], 0.1, 20);
   const Record with_I = decided(rate_settles_late, mu_only);
   EXPECT_GT(with_I.steady_first, without_phi.steady_first);
   EXPECT_NE(with_I.steady_note.find("(I the last to settle)"), std::string::npos) << with_I.steady_note;
@@ -127,7 +138,7 @@ TEST(Record, OnlyTheStatisticsTheRunStopsOnDecideAndAlwaysIAndH) {
 
 TEST(Record, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
   Record settling = steady_record(400);
-  settling.H = with_transient(settling.H, 1.0, 40);
+  settling["H"] = with_transient(settling["H"], 1.0, 40);
   ConvergenceParameters convergence;
   convergence.max_transient_strain = 1.2;  // the 20th sample
   const Record record = decided(settling, convergence);
@@ -139,7 +150,7 @@ TEST(Record, TheSteadyPartBeginsNoLaterThanMaxTransientStrain) {
 TEST(Record, ThePhysicalTestJudgesTheSteadyPartAlone) {
   Record record = steady_record(400);
   // The walls carry different stresses over the first 300 samples only.
-  for (std::size_t k = 0; k < 300; ++k) record.mu_top[k] += 1.0;
+  for (std::size_t k = 0; k < 300; ++k) record["mu_top"][k] += 1.0;
   RunParameters p;
   p.point.inertial_number = 0.1;
   p.measure.sample_strain = 0.01;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "engine/run/results.hpp"
+#include "engine/schema/statistic_fields.hpp"
 
 namespace granular::engine::run {
 namespace {
@@ -64,11 +65,27 @@ TEST(RunResults, EveryStatisticIsThatOfTheSteadyPart) {
   EXPECT_GT(whole.dH, 0);
 }
 
+TEST(RunResults, EveryStatisticReducedFromTheRecordNamesARecordedColumn) {
+  using schema::Reducer;
+  const Record record;
+  for (const schema::StatisticField& field : schema::statistic_fields()) {
+    const bool estimate =
+        field.reducer == Reducer::mean_with_block_error || field.reducer == Reducer::finite_mean_with_block_error;
+    EXPECT_EQ(field.estimate != nullptr, estimate) << field.key;
+    EXPECT_EQ(field.scalar != nullptr, !estimate) << field.key;
+    const bool from_record = field.reducer != Reducer::scalar && field.reducer != Reducer::histogram;
+    EXPECT_EQ(!field.series.empty(), from_record) << field.key;
+    if (from_record) {
+      EXPECT_NE(record.find(field.series), nullptr) << field.key << " reduces " << field.series;
+    }
+  }
+}
+
 TEST(RunResults, CountsASampleDoesNotHaveAreLeftOut) {
   Record record = two_level_record(6, 0);
-  record.Z_nr = {3, kNaN, 3, 3, kNaN, 3};
-  record.Z_backbone = {kNaN, 4, 4, 4, 4, 4};
-  record.dZ_backbone = {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
+  record["Z_nr"] = {3, kNaN, 3, 3, kNaN, 3};
+  record["Z_backbone"] = {kNaN, 4, 4, 4, 4, 4};
+  record["dZ_backbone"] = {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   const RunResults r = steady_statistics(record, RecordLedger{}, constants_of(1, 10, 50), false);
   EXPECT_EQ(r.Z_nr.mean, 3);
   EXPECT_EQ(r.Z_backbone.mean, 4);
@@ -77,7 +94,7 @@ TEST(RunResults, CountsASampleDoesNotHaveAreLeftOut) {
 
 TEST(RunResults, TheGapsFluctuationGivesDEgAndTheLedgerTheBalance) {
   Record record = two_level_record(4, 0);
-  record.H = {19, 21, 19, 21};
+  record["H"] = {19, 21, 19, 21};
   RecordLedger ledger;
   ledger.marks = {{0, 0, 0, 5, 0, 0}, {10, 6, 1, 8, 400, 100}};
   const RunResults r = steady_statistics(record, ledger, constants_of(2, 10, 50), false);

@@ -43,7 +43,7 @@ TEST(Stopping, TheRuleHoldsTheSteadyPartOnly) {
   Record record = record_with_noisy_I(400);
   // μ was noisy over the first half only.
   const std::vector<double> early = testing::noisy(0.3, 0.5, 200, 11);
-  for (std::size_t k = 0; k < 200; ++k) record.mu[k] = early[k];
+  for (std::size_t k = 0; k < 200; ++k) record["mu"][k] = early[k];
   EXPECT_FALSE(convergence_verdict(record, stopping_on(1)).verdict.converged);
   record.steady_first = 200;
   EXPECT_TRUE(convergence_verdict(record, stopping_on(1)).verdict.converged);
@@ -76,7 +76,7 @@ TEST(Stopping, ARecordThatFailsTheRuleOrThePhysicalTestGoesOnAndTheNotesSayWhy) 
   EXPECT_FALSE(stop_if_converged(record, notes, stopping_on(0), 100, ""));
   EXPECT_EQ(notes.last_unconverged, "I");
   // Walls that carry different stresses fail the physical test.
-  for (double& mu : record.mu_top) mu += 0.1;
+  for (double& mu : record["mu_top"]) mu += 0.1;
   EXPECT_FALSE(stop_if_converged(record, notes, stopping_on(1), 100, ""));
   EXPECT_EQ(notes.last_unconverged, "the steady test");
   EXPECT_NE(notes.steady_reason.find("walls disagree"), std::string::npos) << notes.steady_reason;

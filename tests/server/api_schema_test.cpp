@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "api_server.hpp"
 #include "engine/schema/parameter_fields.hpp"
@@ -38,9 +39,28 @@ TEST_F(ApiTest, SchemaServesEveryParameterStatisticAndRunStatusOfTheTables) {
   ASSERT_EQ(schema.at("statistics").size(), statistics.size());
   for (std::size_t k = 0; k < statistics.size(); ++k) {
     EXPECT_EQ(schema["statistics"][k].at("key"), std::string(statistics[k].key));
-    EXPECT_EQ(schema["statistics"][k].at("reducer"),
-              statistics[k].estimate != nullptr ? "mean_with_block_error" : "scalar");
+    EXPECT_EQ(schema["statistics"][k].at("reducer"), std::string(engine::schema::reducer_name(statistics[k].reducer)));
+    EXPECT_EQ(schema["statistics"][k].at("series"), std::string(statistics[k].series));
+    EXPECT_EQ(schema["statistics"][k].at("with_error"), statistics[k].estimate != nullptr);
   }
+  // The reducers as the run applies them: a mean with its error, the finite samples' mean, a
+  // time standard deviation of a column, a per-run scalar, the Γ̇ histogram.
+  auto row = [&schema](std::string_view key) {
+    for (const json& statistic : schema["statistics"])
+      if (statistic.at("key") == key) return statistic;
+    ADD_FAILURE() << key;
+    return json{};
+  };
+  EXPECT_EQ(row("mu").at("reducer"), "mean_with_block_error");
+  EXPECT_EQ(row("mu").at("series"), "mu");
+  EXPECT_EQ(row("Z_nr").at("reducer"), "finite_mean_with_block_error");
+  EXPECT_EQ(row("dEp").at("reducer"), "time_standard_deviation");
+  EXPECT_EQ(row("dEp").at("series"), "Ep");
+  EXPECT_EQ(row("dH_err").at("reducer"), "time_standard_deviation_error");
+  EXPECT_EQ(row("slip_top").at("reducer"), "block_mean");
+  EXPECT_EQ(row("dGamma").at("reducer"), "histogram");
+  EXPECT_EQ(row("strain").at("reducer"), "scalar");
+  EXPECT_EQ(row("strain").at("series"), "");
   const auto statuses = engine::schema::run_statuses();
   ASSERT_EQ(schema.at("run_statuses").size(), statuses.size());
   for (std::size_t k = 0; k < statuses.size(); ++k) {
