@@ -16,6 +16,7 @@
 
 #include "engine/checkpoint/archive.hpp"
 #include "engine/run/preparation.hpp"
+#include "engine/run/state_fields.hpp"
 #include "engine/simulation.hpp"
 #include "tests/engine/run_fixture.hpp"
 
@@ -84,6 +85,39 @@ bool same_code_generation_as_the_fixtures() {
 #endif
 }
 
+// A column added after format 9: a format-9 state has it NaN over its record.
+bool in_format9(std::string_view column) {
+  return std::find(run::kFormat9Columns.begin(), run::kFormat9Columns.end(), column) != run::kFormat9Columns.end();
+}
+
+// Every number of two results bit for bit, but the statistics of the columns format 9 lacks.
+void expect_identical_but_newer_columns(const RunResults& a, const RunResults& b) {
+  RunResults a_old = a, b_old = b;
+  for (const auto& field : schema::statistic_fields()) {
+    if (field.series.empty() || in_format9(field.series)) continue;
+    if (field.estimate) {
+      a_old.*field.estimate = b_old.*field.estimate = Estimate{};
+    } else {
+      a_old.*field.scalar = b_old.*field.scalar = 0;
+    }
+  }
+  expect_identical(a_old, b_old);
+}
+
+// Every entry of two format-10 states bit for bit, but the columns format 9 lacks.
+void expect_same_state_but_newer_columns(const std::vector<std::byte>& a, const std::vector<std::byte>& b) {
+  const std::vector<Entry> x = entries_of(a, checkpoint::Kind::full_state), y = entries_of(b, checkpoint::Kind::full_state);
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    EXPECT_EQ(x[k].name, y[k].name);
+    const bool newer = x[k].name.starts_with("record.") && run::column_index(x[k].name.substr(7)) < run::kColumnCount &&
+                       !in_format9(x[k].name.substr(7));
+    if (!newer) {
+      EXPECT_EQ(x[k].bytes, y[k].bytes) << x[k].name;
+    }
+  }
+}
+
 // The small run, checkpointed a few samples into its record.
 std::vector<std::byte> mid_record_checkpoint() {
   Simulation simulation(small_run());
@@ -107,9 +141,9 @@ TEST(CheckpointFormat, AFormat9CheckpointOfThePreviousEngineResumesBitIdenticalT
   Simulation uninterrupted(resumed.parameters());
   run_to_end(resumed);
   run_to_end(uninterrupted);
-  expect_identical(resumed.results(), uninterrupted.results());
+  expect_identical_but_newer_columns(resumed.results(), uninterrupted.results());
   // Every field of the state, the record's series among them.
-  EXPECT_EQ(resumed.checkpoint(), uninterrupted.checkpoint());
+  expect_same_state_but_newer_columns(resumed.checkpoint(), uninterrupted.checkpoint());
   EXPECT_EQ(format_of(resumed.checkpoint()), checkpoint::kFormatVersion);
 }
 
@@ -121,8 +155,8 @@ TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRun
   if (!same_code_generation_as_the_fixtures()) GTEST_SKIP() << "not the fixtures' code generation";
   Simulation uninterrupted(old_end.parameters());
   run_to_end(uninterrupted);
-  expect_identical(old_end.results(), uninterrupted.results());
-  EXPECT_EQ(old_end.checkpoint(), uninterrupted.checkpoint());
+  expect_identical_but_newer_columns(old_end.results(), uninterrupted.results());
+  expect_same_state_but_newer_columns(old_end.checkpoint(), uninterrupted.checkpoint());
 }
 
 TEST(CheckpointFormat, AFormat9PackingStartsTheRunItWasMadeFor) {
