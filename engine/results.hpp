@@ -54,6 +54,9 @@ struct RunResults {
   // (0 for a sample with no backbone), says how much of the packing it describes.
   Estimate phi, I, Z, Z_nr, zeta, dZ, dEk, Ep, H;
   Estimate non_rattler_fraction;
+  // The paper's ζ, the fraction of sliding contacts (zeta is sliding contacts per grain), over
+  // the samples that have a contact.
+  Estimate zeta_fraction;
   // Maxwell counts on the bulk (measure::count_set): Z_bulk/dZ_bulk over every bulk grain,
   // Z_backbone/dZ_backbone over the bulk grains left by rattler removal (averaged over the
   // samples that keep one), backbone_fraction the mean share of all grains they are.

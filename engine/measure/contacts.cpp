@@ -18,12 +18,13 @@ ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool
   assert(grains > 0);
   ContactCounts counts;
   std::vector<int> degree(static_cast<std::size_t>(grains), 0);
-  double contact_ends = 0, sliding = 0;
+  double contact_ends = 0, sliding = 0, touching = 0;
   for (const Contact& c : contacts) {
     if (!(c.fn > 0)) continue;
     assert(is_free(c.i) && c.i < grains && c.j < grains);
     ++degree[static_cast<std::size_t>(c.i)];
     contact_ends += 1;
+    touching += 1;
     if (is_free(c.j)) {
       ++degree[static_cast<std::size_t>(c.j)];
       contact_ends += 1;
@@ -34,6 +35,8 @@ ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool
   counts.Z = contact_ends / grains;
   // ζ = N_sliding / N
   counts.zeta = sliding / grains;
+  // ζ_fraction = N_sliding / (N_gg + N_gw)
+  counts.zeta_fraction = touching > 0 ? sliding / touching : std::numeric_limits<double>::quiet_NaN();
 
   // Iterative rattler removal: removing a grain lowers its partners' degrees, which may make
   // them rattlers in turn.

@@ -9,7 +9,9 @@
 // - A grain–grain contact is one contact for each of its two grains; a grain–wall contact
 //   (j = kBottomWall or kTopWall) is one contact for its free grain. So Z is the mean number of
 //   contacts of a free grain:  Z = (2 N_gg + N_gw) / N.
-// - ζ = N_sliding / N, sliding contacts (grain–grain and grain–wall) per free grain.
+// - ζ = N_sliding / N, sliding contacts (grain–grain and grain–wall) per free grain; the
+//   paper's ζ, the fraction of sliding contacts, is ζ_fraction = N_sliding / (N_gg + N_gw), so
+//   ζ = ζ_fraction (N_gg + N_gw) / N = ζ_fraction (Z + N_gw/N) / 2.
 #include <span>
 #include <vector>
 
@@ -21,6 +23,7 @@ struct ContactCounts {
   double Z = 0;      // (2 N_gg + N_gw) / N over all free grains
   double Z_nr = 0;   // the same over the grains left after iterative rattler removal (NaN if none)
   double zeta = 0;   // sliding contacts per free grain
+  double zeta_fraction = 0;  // sliding contacts / contacts (NaN without a contact)
   int rattlers = 0;  // grains removed as rattlers
   double non_rattler_fraction = 0;  // (N − rattlers) / N
 };

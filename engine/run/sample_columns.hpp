@@ -50,6 +50,7 @@ inline constexpr std::array kSampleColumns = {
     // measured I in the lower and upper halves of the bulk
     SampleColumn{"I_lower", [](const SampleMeasures& s) { return s.I_lower; }},
     SampleColumn{"I_upper", [](const SampleMeasures& s) { return s.I_upper; }},
+    SampleColumn{"zeta_fraction", [](const SampleMeasures& s) { return s.counts.zeta_fraction; }},
 };
 inline constexpr std::size_t kColumnCount = kSampleColumns.size();
 

@@ -47,6 +47,7 @@ const std::array kStatistics = {
     finite_estimate("Z_nr", "", "contacts per grain after rattler removal", &R::Z_nr),
     estimate("non_rattler_fraction", "", "share of grains that are not rattlers", &R::non_rattler_fraction),
     estimate("zeta", "", "sliding contacts per grain", &R::zeta),
+    finite_estimate("zeta_fraction", "", "fraction of the contacts that slide (the paper's zeta)", &R::zeta_fraction),
     estimate("dZ", "", "distance to isostaticity (Maxwell count), all free grains", &R::dZ),
     estimate("Z_bulk", "", "contacts per bulk grain (wall-layer grains left out, rattlers in)", &R::Z_bulk),
     estimate("dZ_bulk", "", "Maxwell count on the bulk grains, rattlers in", &R::dZ_bulk),

@@ -85,7 +85,7 @@ bool same_code_generation_as_the_fixtures() {
 #endif
 }
 
-// A column added after format 9: a format-9 state has it NaN over its record.
+// A column added after format 9 (zeta_fraction): a format-9 state has it NaN over its record.
 bool in_format9(std::string_view column) {
   return std::find(run::kFormat9Columns.begin(), run::kFormat9Columns.end(), column) != run::kFormat9Columns.end();
 }
@@ -145,6 +145,8 @@ TEST(CheckpointFormat, AFormat9CheckpointOfThePreviousEngineResumesBitIdenticalT
   // Every field of the state, the record's series among them.
   expect_same_state_but_newer_columns(resumed.checkpoint(), uninterrupted.checkpoint());
   EXPECT_EQ(format_of(resumed.checkpoint()), checkpoint::kFormatVersion);
+  // A column added since (zeta_fraction) is measured from the resumption on.
+  EXPECT_TRUE(std::isfinite(resumed.results().zeta_fraction.mean));
 }
 
 TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRunBitForBit) {
@@ -157,6 +159,8 @@ TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRun
   run_to_end(uninterrupted);
   expect_identical_but_newer_columns(old_end.results(), uninterrupted.results());
   expect_same_state_but_newer_columns(old_end.checkpoint(), uninterrupted.checkpoint());
+  // A column added since has no sample in the old record.
+  EXPECT_TRUE(std::isnan(old_end.results().zeta_fraction.mean));
 }
 
 TEST(CheckpointFormat, AFormat9PackingStartsTheRunItWasMadeFor) {

@@ -116,6 +116,27 @@ TEST(ContactCounting, WallContactsCountOnceForTheirFreeGrainAndSupportIt) {
   EXPECT_EQ(count_contacts(2, contacts, false).rattlers, 2);
 }
 
+TEST(ContactCounting, ZetaFractionIsTheShareOfContactsThatSlide) {
+  // Three grains: 0–1 sliding, 1–2 sticking, 2 on the top wall sliding, 0–2 touching without
+  // force (not a contact). 3 contacts, 2 sliding.
+  Contact clipped = touching(0, 2, true);
+  clipped.fn = 0;
+  const std::vector<Contact> contacts{touching(0, 1, true), touching(1, 2), touching(2, kTopWall, true), clipped};
+  const ContactCounts counts = count_contacts(3, contacts, true);
+  EXPECT_DOUBLE_EQ(counts.zeta_fraction, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(counts.zeta, 2.0 / 3.0);   // 2 sliding over 3 grains
+  EXPECT_DOUBLE_EQ(counts.Z, 5.0 / 3.0);      // (2·2 + 1) / 3
+  // ζ = ζ_fraction (Z + N_gw/N) / 2, with N_gw = 1
+  EXPECT_DOUBLE_EQ(counts.zeta, counts.zeta_fraction * (counts.Z + 1.0 / 3.0) / 2);
+  // Without wall contacts ζ = ζ_fraction Z / 2: every contact of the triangular lattice slides.
+  const ContactCounts lattice = count_contacts(36, triangular_lattice(6, true), true);
+  EXPECT_DOUBLE_EQ(lattice.zeta_fraction, 1.0);
+  EXPECT_DOUBLE_EQ(lattice.zeta, lattice.zeta_fraction * lattice.Z / 2);
+  EXPECT_DOUBLE_EQ(count_contacts(36, triangular_lattice(6, false), true).zeta_fraction, 0.0);
+  // No contact: no fraction.
+  EXPECT_TRUE(std::isnan(count_contacts(3, std::vector<Contact>{clipped}, true).zeta_fraction));
+}
+
 TEST(ContactCounting, ContactsWithoutNormalForceDoNotCount) {
   std::vector<Contact> contacts = square_lattice(4);
   Contact separating = touching(0, 5);

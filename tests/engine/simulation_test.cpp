@@ -79,7 +79,18 @@ TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
   run_to_end(simulation);
   const RunResults r = simulation.results();
   EXPECT_EQ(r.zeta.mean, 0.0);
+  EXPECT_EQ(r.zeta_fraction.mean, 0.0);
   EXPECT_NEAR(r.dZ.mean, 4.0 - r.Z.mean, 1e-12);
+}
+
+TEST(Simulation, TheFractionOfSlidingContactsIsAtMostTwiceZetaOverZ) {
+  // ζ_fraction = 2 ζ / (Z + N_gw/N) per sample: below 2ζ/Z by the wall contacts' share.
+  const RunResults r = testing::results_of(small_run());
+  EXPECT_GT(r.zeta_fraction.mean, 0.0);
+  EXPECT_LT(r.zeta_fraction.mean, 1.0);
+  EXPECT_GT(r.zeta_fraction.error, 0.0);
+  EXPECT_LT(r.zeta_fraction.mean, 2 * r.zeta.mean / r.Z.mean);
+  EXPECT_GT(r.zeta_fraction.mean, 0.5 * 2 * r.zeta.mean / r.Z.mean);
 }
 
 TEST(Simulation, ConvergesWhenTheErrorIsBelowTolerance) {
