@@ -7,8 +7,6 @@
 #include "engine/parameters.hpp"
 #include "engine/results.hpp"
 #include "engine/rng.hpp"
-#include "engine/schema/parameter_fields.hpp"
-#include "engine/schema/statistic_fields.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
@@ -33,13 +31,7 @@ template <class A> void serialize_value(A& a, System& s) {
   a(s.constants); a(s.bodies); a(s.top_wall_x0); a(s.top); a(s.bottom); a(s.pairs); a(s.time);
 }
 template <class A> void serialize_value(A& a, Random& r) { for (auto& word : r.state) a(word); }
-template <class A> void serialize_value(A& a, Sample& s) {
-  for (const schema::SampleField& field : schema::sample_fields()) a(s.*field.member);
-}
-template <class A> void serialize_value(A& a, RunParameters& p) {
-  for (const schema::ParameterField& field : schema::parameter_fields())
-    std::visit([&](auto* member) { a(*member); }, field.member(p));
-}
+// The run parameters and the time series are written by name (engine/run/state_fields.hpp).
 
 namespace measure {
 template <class A> void serialize_value(A& a, VelocityProfile& p) {

@@ -169,12 +169,13 @@ TEST(CheckpointFormat, AFormat9PackingStartsTheRunItWasMadeFor) {
   Simulation reused(small_run(), packing), fresh(small_run());
   run_to_end(reused);
   run_to_end(fresh);
-  expect_identical(reused.results(), fresh.results());
-  // Written again it is keyed, and the same packing.
+  EXPECT_EQ(reused.results().preparation_steps, run::read_packing(packing).preparation_steps);
+  // Written again it is keyed.
   EXPECT_EQ(format_of(fresh.prepared_packing()), checkpoint::kFormatVersion);
-  if (same_code_generation_as_the_fixtures()) {
-    EXPECT_EQ(run::packing_blob(run::read_packing(packing)), fresh.prepared_packing());
-  }
+  if (!same_code_generation_as_the_fixtures()) GTEST_SKIP() << "not the fixtures' code generation";
+  // The same packing as this engine prepares, and the same run from it.
+  expect_identical(reused.results(), fresh.results());
+  EXPECT_EQ(run::packing_blob(run::read_packing(packing)), fresh.prepared_packing());
 }
 
 TEST(CheckpointFormat, AKeyedCheckpointRestoresToTheSameBytesAndNamesEveryField) {
