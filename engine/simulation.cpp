@@ -58,6 +58,8 @@ struct Simulation::State {
   std::vector<Sample> series;       // every sample after the start of shear
   std::vector<std::byte> prepared;  // the packing at the end of preparation
 
+  // Every member above is checkpointed under its name: engine/run/state_fields.hpp.
+
   // Scratch, rebuilt before every use (never part of the state).
   CellGrid grid;
   run::Sampler sampler;
