@@ -32,7 +32,13 @@
 
 namespace granular::engine::checkpoint {
 
-inline constexpr std::uint32_t kFormatVersion = 10;  // 10: keyed entries (name -> value) in place of positions; 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound, non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series, max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and the steady start in place of the transient's series
+// 2: mean velocity profile and non-rattler fractions in the state; 3: skin displacement bound,
+// non-stored work; 4: bulk Maxwell counts; 5: the transient's steady-state series,
+// max_transient_strain, measuring start; 6: stopping_statistics; 7: the transient's overlap-bound
+// crossings; 8: the rate hold's work, I and V in the series; 9: the whole record, its ledger and
+// the steady start in place of the transient's series; 10: keyed entries (name -> value) in
+// place of positions, so that adding a field needs no new format.
+inline constexpr std::uint32_t kFormatVersion = 10;
 inline constexpr std::uint32_t kPositionalFormatVersion = 9;  // the last positional format, still read
 enum class Kind : std::uint32_t { full_state = 1, prepared_packing = 2 };
 

@@ -4,8 +4,6 @@
 // (tests/engine/checkpoint_test.cpp).
 #include "engine/measure/local_shear_rate.hpp"
 #include "engine/measure/profile.hpp"
-#include "engine/parameters.hpp"
-#include "engine/results.hpp"
 #include "engine/rng.hpp"
 #include "engine/system.hpp"
 

@@ -5,8 +5,8 @@
 
 #include "engine/checkpoint/archive.hpp"
 #include "engine/checkpoint/system_fields.hpp"
-#include "engine/run/state_fields.hpp"
 #include "engine/dynamics/integrator.hpp"
+#include "engine/run/state_fields.hpp"
 #include "engine/schema/parameter_fields.hpp"
 
 namespace granular::engine::run {
