@@ -38,7 +38,7 @@ def statuses(**flags):
 
 
 def statistic(key):
-    """A statistic's row {key, unit, meaning, reducer}; KeyError for a key the table lacks."""
+    """A statistic's row {key, unit, meaning, reducer, series, with_error}; KeyError for a key the table lacks."""
     for row in load()["statistics"]:
         if row["key"] == key:
             return row

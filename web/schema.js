@@ -75,7 +75,7 @@ export function campaignStatus(name) {
   return (tables().campaign_statuses ?? []).find((row) => row.name === name);
 }
 
-// Statistics ({key, unit, meaning, reducer}) in the server's table order, and one by key.
+// Statistics ({key, unit, meaning, reducer, series, with_error}) in the server's table order, and one by key.
 export function statistics() {
   return tables().statistics;
 }
@@ -91,7 +91,7 @@ export function errorKeyOf(key) {
   const row = statistic(key);
   if (!row) return null;
   const errorKey = `${key}_err`;
-  return row.reducer === "mean_with_block_error" || statisticByKey.has(errorKey) ? errorKey : null;
+  return row.with_error || statisticByKey.has(errorKey) ? errorKey : null;
 }
 
 // Run parameters ({name, section, unit, help, default, ...}) in the server's table order.
