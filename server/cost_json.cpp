@@ -3,7 +3,22 @@
 namespace granular::server {
 namespace {
 constexpr double kSecondsPerHour = 3600.0;
+
+nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin) {
+  const bool probed = origin.probe_ms != 0;
+  return {{"text", origin.text()},
+          {"frictionless", sweeps::to_string(origin.frictionless)},
+          {"frictional", sweeps::to_string(origin.frictional)},
+          {"frictionless_runs", origin.frictionless_runs},
+          {"frictional_runs", origin.frictional_runs},
+          {"probe", probed ? nlohmann::json{{"host", origin.host},
+                                            {"cpu_model", origin.cpu_model},
+                                            {"measured_at", store::iso8601_utc(origin.probe_ms)},
+                                            {"wall_over_cpu", origin.probe_wall_over_cpu}}
+                           : nlohmann::json(nullptr)}};
 }
+
+}  // namespace
 
 nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& e) {
   return {{"S", run.point.stiffness},
@@ -21,7 +36,8 @@ nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps:
 }
 
 nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& runs,
-                                      const sweeps::CampaignEstimate& estimate, WallTimeSlots slots, bool per_run) {
+                                      const sweeps::CampaignEstimate& estimate, WallTimeSlots slots, bool per_run,
+                                      const sweeps::MachineCalibration& calibration) {
   nlohmann::json out = {{"runs", runs.size()},
                         {"core_hours", estimate.core_seconds / kSecondsPerHour},
                         {"core_seconds", estimate.core_seconds},
@@ -37,7 +53,7 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
       {"workers", slots.workers},
       {"slurm", slots.workers > 0 ? nlohmann::json(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour)
                                   : nlohmann::json(nullptr)}};
-  const sweeps::CostCalibration& c = sweeps::measured_calibration();
+  const sweeps::CostCalibration& c = calibration.constants;
   nlohmann::json variance = nlohmann::json::object();
   for (std::size_t k = 0; k < c.variance.size(); ++k)
     variance[std::string(engine::statistics::kStoppingStatistics[k].name)] = {
@@ -51,7 +67,12 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
                         {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
                         {"variance", variance},
                         {"steady_start_after_transient", c.steady_start_after_transient},
-                        {"preparation_time_per_height", c.preparation_time_per_height}};
+                        {"preparation_time_per_height", c.preparation_time_per_height},
+                        {"rate_reference_stiffness", c.rate_reference_stiffness},
+                        {"frictionless_stiffness_exponent", c.frictionless_stiffness_exponent},
+                        {"frictional_stiffness_exponent", c.frictional_stiffness_exponent},
+                        {"run_overhead_seconds", c.run_overhead_seconds},
+                        {"source", calibration_source_json(calibration.origin)}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t k = 0; k < runs.size(); ++k) list.push_back(run_estimate_json(runs[k], estimate.runs[k]));

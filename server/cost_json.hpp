@@ -4,7 +4,9 @@
 //   {"runs": n, "core_hours", "core_seconds", "particle_steps",
 //    "longest": {"index", "S", "I", "mu_p", "core_hours", ...},
 //    "wall_hours": {"jobs": J, "local": h, "workers": W, "slurm": h|null},
-//    "calibration": {the model's measured constants, sweeps::CostCalibration},
+//    "calibration": {the model's constants, sweeps::CostCalibration, and "source": where its
+//                    rates came from (sweeps/cost_calibration.hpp: "text", per kernel "compiled-in",
+//                    "probe" or "store runs", the probe's host, time and wall/CPU ratio)},
 //    "per_run": [{"S", "I", "mu_p", "grains", "dt", "steps_per_strain", "strain", "transient_strain",
 //                 "slowest_statistic" (the one that decides when it stops, "" if none),
 //                 "particle_steps", "preparation_particle_steps", "core_hours"}, ...]}
@@ -13,6 +15,7 @@
 
 #include "engine/parameters.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/cost_calibration.hpp"
 
 namespace granular::server {
 
@@ -24,6 +27,7 @@ struct WallTimeSlots {
 nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& estimate);
 nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& runs,
                                       const sweeps::CampaignEstimate& estimate, WallTimeSlots slots,
-                                      bool per_run = true);
+                                      bool per_run = true,
+                                      const sweeps::MachineCalibration& calibration = sweeps::compiled_in_calibration());
 
 }  // namespace granular::server

@@ -2,6 +2,7 @@
 add_library(granular_store STATIC
   analysis_reads.cpp
   build_info.cpp
+  calibrations.cpp
   campaigns.cpp
   checkpoints.cpp
   codec.cpp

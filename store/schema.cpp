@@ -243,6 +243,25 @@ ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
 ALTER TABLE runs ADD COLUMN warm_start_from TEXT REFERENCES runs (run_id);
 ALTER TABLE runs ADD COLUMN warm_start_max_strain REAL;
 )sql"},
+    // The cost model's rate probe (sweeps/rate_probe.hpp): one row per measured scene; the rows
+    // of one probe share machine and measured_at.
+    {11, "rate probes of the cost model, per machine and engine version", R"sql(
+CREATE TABLE calibrations (
+  id              INTEGER PRIMARY KEY,
+  host            TEXT NOT NULL,
+  cpu_model       TEXT NOT NULL,
+  engine_version  TEXT NOT NULL,
+  measured_at     INTEGER NOT NULL,
+  mu_p            REAL NOT NULL,
+  S               REAL NOT NULL,
+  I               REAL NOT NULL,
+  grains          INTEGER NOT NULL,
+  particle_steps  REAL NOT NULL,
+  cpu_seconds     REAL NOT NULL,
+  wall_seconds    REAL NOT NULL
+);
+CREATE INDEX calibrations_by_machine ON calibrations (host, cpu_model, engine_version, measured_at);
+)sql"},
 };
 
 // SQLite cannot change a CHECK constraint in place; its documented procedure

@@ -214,6 +214,37 @@ struct Provenance {
 // This build on this host: code version, compiler flags, host name; seed and note as given.
 Provenance local_provenance(std::uint64_t seed, std::string note);
 
+// The machine a rate probe measured (sweeps/rate_probe.hpp): a calibration holds for this host,
+// this CPU and this engine only.
+struct MachineIdentity {
+  std::string host;
+  std::string cpu_model;       // "model name" of /proc/cpuinfo
+  std::string engine_version;  // engine::kEngineVersion
+};
+// One scene of a rate probe: particle-steps of the shear phase, the thread's CPU seconds and the
+// wall seconds they took (wall/CPU > 1: the core was shared).
+struct RateMeasurement {
+  double mu_p = 0, S = 0, I = 0;
+  int grains = 0;
+  double particle_steps = 0, cpu_seconds = 0, wall_seconds = 0;
+};
+struct RateProbeRecord {
+  MachineIdentity machine;
+  std::int64_t measured_ms = 0;  // 0 when recording: now
+  std::vector<RateMeasurement> measurements;
+};
+// A finished run as the cost model's refinement reads it: what it did, how long its claim
+// lasted (started_ms → finished_ms) and on which host (its first provenance record).
+struct FinishedRunTiming {
+  std::string run_id;
+  engine::RunParameters parameters;
+  double strain = 0;
+  std::uint64_t steps = 0, preparation_steps = 0;
+  bool warm_started = false;
+  std::int64_t started_ms = 0, finished_ms = 0;
+  std::vector<std::int64_t> campaigns;  // the campaigns that hold it
+};
+
 struct SlurmJob {
   std::string job_id;           // as printed by sbatch (an array job id)
   int workers = 0;
@@ -390,6 +421,16 @@ class Store {
 
   void add_provenance(const std::string& run_id, const Provenance& provenance);
   std::vector<Provenance> provenance_of(const std::string& run_id) const;  // oldest first
+
+  // --- machine calibrations of the cost model (store/calibrations.cpp) -----------------------
+
+  void record_rate_probe(const RateProbeRecord& probe);
+  // The newest probe of exactly this machine (host, CPU model, engine version), if any.
+  std::optional<RateProbeRecord> latest_rate_probe(const MachineIdentity& machine) const;
+  // Runs of this engine version that ended with statistics (converged, unconverged,
+  // overlap_bound), claimed once (a resumed run's clock spans its interruption), on `host`.
+  std::vector<FinishedRunTiming> finished_run_timings(const std::string& engine_version,
+                                                      const std::string& host) const;
 
   // --- Slurm jobs started by the service ------------------------------------------------------
 

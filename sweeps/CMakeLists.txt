@@ -6,6 +6,9 @@ target_include_directories(granular_spelling PUBLIC ${CMAKE_SOURCE_DIR})
 add_library(granular_sweeps STATIC
   campaign_runner.cpp
   cost.cpp
+  cost_calibration.cpp
+  machine_calibration.cpp
+  rate_probe.cpp
   json_input.cpp
   plan.cpp
   progress_report.cpp

@@ -67,11 +67,15 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
       calibration.preparation_time_per_height * run.system.height / engine::preparation_wall_speed(run.point.stiffness);
   e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
   e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
-  const double rate = run.point.friction > 0 ? calibration.frictional_rate : calibration.frictionless_rate;
+  const bool frictional = run.point.friction > 0;
+  const double exponent =
+      frictional ? calibration.frictional_stiffness_exponent : calibration.frictionless_stiffness_exponent;
+  const double rate = (frictional ? calibration.frictional_rate : calibration.frictionless_rate) *
+                      std::pow(run.point.stiffness / calibration.rate_reference_stiffness, exponent);
   const double samples = std::max(0.0, e.strain - e.transient_strain) / run.measure.sample_strain;
   const double per_sample = run.measure.gamma_pdf ? calibration.gamma_pdf_sample_seconds_per_grain
                                                   : calibration.sample_seconds_per_grain;
-  e.core_seconds = e.particle_steps / rate + samples * grains * per_sample;
+  e.core_seconds = e.particle_steps / rate + samples * grains * per_sample + calibration.run_overhead_seconds;
   return e;
 }
 

@@ -15,7 +15,7 @@
 //                 11: the brake's release and the truncation; every run measures)
 //   preparation = t_prep · H / (v_fall(S) dt) steps, once per prepared packing (shared by the
 //                 runs that differ only in I)
-//   core-seconds = N (shear steps + preparation steps) / rate(kernel)
+//   core-seconds = N (shear steps + preparation steps) / rate(kernel, S) + run overhead
 //                 + samples · N · (sample cost, with or without the Γ̇ p.d.f.)
 //
 // The constants are measured, not guessed: bench/cost_model.py fits them on measured runs and
@@ -64,6 +64,15 @@ struct CostCalibration {
   double steady_start_after_transient = 0.8;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
+  // The rate's dependence on S, per kernel: rate(S) = rate (S / rate_reference_stiffness)^exponent
+  // (softer grains overlap more: more contacts per grain, more work per step). 0 in the compiled-in
+  // calibration; a probe or the store's finished runs measure it (sweeps/cost_calibration.hpp).
+  double rate_reference_stiffness = 1000;
+  double frictionless_stiffness_exponent = 0;
+  double frictional_stiffness_exponent = 0;
+  // Seconds every run costs beyond its particle-steps (start-up, the store's writes); measured
+  // from finished runs, 0 otherwise.
+  double run_overhead_seconds = 0;
 };
 // The constants fitted by bench/cost_model.py on this project's machine.
 const CostCalibration& measured_calibration();

@@ -59,6 +59,7 @@ granular_test_suite(engine granular_engine
 
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
+  calibrations_test.cpp
   campaigns_test.cpp
   concurrency_test.cpp
   leases_test.cpp
@@ -72,6 +73,7 @@ granular_test_suite(store granular_store
 granular_test_suite(sweeps granular_sweeps
   campaign_runner_test.cpp
   campaign_warm_start_test.cpp
+  cost_calibration_test.cpp
   cost_test.cpp
   json_input_test.cpp
   plan_test.cpp

@@ -1,7 +1,9 @@
-// `granular plan SWEEP.json [--jobs J] [--workers W] [--json]`: what a campaign will cost, before
-// anything runs: every run with its estimated particle-steps and core-hours, the longest run, the
-// total, and the wall time on J local cores or W Slurm workers of J runs each. The model and its
-// calibration: sweeps/cost.hpp, docs/perf/cost_model.md. Nothing is written anywhere.
+// `granular plan SWEEP.json [--db FILE [--recalibrate]] [--jobs J] [--workers W] [--json]`: what a
+// campaign will cost, before anything runs: every run with its estimated particle-steps and
+// core-hours, the longest run, the total, and the wall time on J local cores or W Slurm workers of
+// J runs each. The model: sweeps/cost.hpp; its calibration (compiled-in, or with --db this
+// machine's probe refined by the store's finished runs): sweeps/machine_calibration.hpp,
+// docs/perf/cost_model.md. Writes nothing, except the probe's rows in the --db store.
 #include <cstdio>
 #include <iostream>
 
@@ -9,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "server/cost_json.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/sweep_file.hpp"
 
 namespace granular::commands {
@@ -32,21 +35,47 @@ std::string hours_text(double hours) {
   return text;
 }
 
+sweeps::MachineCalibration chosen_calibration(const cli::Args& args) {
+  const bool recalibrate = args.is_set("recalibrate");
+  if (args.text("db").empty()) return recalibrate ? sweeps::probe_calibration() : sweeps::compiled_in_calibration();
+  store::Store store = store::Store::open(args.text("db"));
+  return sweeps::store_calibration(store, recalibrate ? sweeps::ProbePolicy::always : sweeps::ProbePolicy::when_missing);
+}
+
+void print_calibration(const sweeps::MachineCalibration& calibration, bool with_store) {
+  const auto& c = calibration.constants;
+  const auto& origin = calibration.origin;
+  std::printf("calibration: %s%s\n", origin.text().c_str(),
+              with_store || origin.probe_ms != 0 ? "" : " (--db FILE calibrates on this machine)");
+  std::printf("  rates at S %g: frictionless %.3g, frictional %.3g particle-steps per core-second;"
+              " exponents in S %.2f, %.2f; %.2g s per run\n",
+              c.rate_reference_stiffness, c.frictionless_rate, c.frictional_rate, c.frictionless_stiffness_exponent,
+              c.frictional_stiffness_exponent, c.run_overhead_seconds);
+  if (origin.probe_ms != 0)
+    std::printf("  probe: %s on %s (%s), wall/CPU %.2f\n", store::iso8601_utc(origin.probe_ms).c_str(),
+                origin.host.c_str(), origin.cpu_model.c_str(), origin.probe_wall_over_cpu);
+}
+
 }  // namespace
 
 int plan(int argc, char** argv) {
-  cli::Args args("granular plan SWEEP.json [--jobs J] [--workers W] [--json]",
+  cli::Args args("granular plan SWEEP.json [--db FILE [--recalibrate]] [--jobs J] [--workers W] [--json]",
                  "Estimates what a sweep costs before anything runs: each run's time step, steps per unit strain,\n"
                  "expected strain (the transient, measured steady-state strain when the test is on, + measured\n"
                  "strain until the slowest statistic of the stopping rule reaches its tolerance, at most\n"
                  "max_strain), particle-steps and core-hours; the longest run; the total; and the wall time on J\n"
                  "local cores, or on W Slurm workers running J runs each. Prepared packings shared by runs that\n"
                  "differ only in I are counted once. The model is calibrated on measured runs\n"
-                 "(docs/perf/cost_model.md). Writes nothing. With --json: one object, the total in \"core_hours\".");
+                 "(docs/perf/cost_model.md): without --db the compiled-in constants; with --db this machine's\n"
+                 "rates, from a probe of a few seconds at first use (kept in the store, per host and engine\n"
+                 "version) refined by the store's finished runs. Writes nothing else. With --json: one object,\n"
+                 "the total in \"core_hours\", the calibration's source in \"calibration\".\"source\".");
   args.positional("SWEEP.json", "the sweep file")
       .option("jobs", "1", "local cores (or runs per Slurm worker) for the wall-time estimate")
       .option("workers", "0", "Slurm workers for the wall-time estimate (0: local only)")
-      .flag("json", "print one JSON object instead of the table");
+      .flag("json", "print one JSON object instead of the table")
+      .option("db", "", "the store whose machine calibration to use (probed and recorded at first use)")
+      .flag("recalibrate", "probe this machine's rates again (recorded in --db when given)");
   if (!args.parse(argc, argv)) return 0;
   const std::int64_t jobs = args.integer("jobs");
   if (jobs < 1) throw cli::UsageError("--jobs " + args.text("jobs") + ": must be >= 1");
@@ -59,16 +88,19 @@ int plan(int argc, char** argv) {
   } catch (const sweeps::SweepError& error) {
     throw cli::UsageError(args.positionals()[0] + ": " + error.what());
   }
-  const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(spec.runs);
+  const sweeps::MachineCalibration calibration = chosen_calibration(args);
+  const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(spec.runs, calibration.constants);
   const server::WallTimeSlots slots{static_cast<int>(jobs), static_cast<int>(workers)};
   if (args.is_set("json")) {
-    nlohmann::json out = server::campaign_estimate_json(spec.runs, estimate, slots);
+    nlohmann::json out = server::campaign_estimate_json(spec.runs, estimate, slots, true, calibration);
     out["name"] = spec.name;
     std::cout << out.dump(2) << "\n";
     return 0;
   }
 
-  std::printf("sweep \"%s\": %zu runs\n\n", spec.name.c_str(), spec.runs.size());
+  std::printf("sweep \"%s\": %zu runs\n", spec.name.c_str(), spec.runs.size());
+  print_calibration(calibration, !args.text("db").empty());
+  std::printf("\n");
   std::printf("%5s %9s %9s %6s %6s %10s %9s %7s %11s %10s\n", "run", "S", "I", "mu_p", "N", "dt", "steps/str",
               "strain", "part-steps", "core-hours");
   for (std::size_t k = 0; k < spec.runs.size(); ++k) print_run(k, spec.runs[k], estimate.runs[k]);

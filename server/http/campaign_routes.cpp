@@ -11,6 +11,7 @@
 #include "server/json_fields.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/json_input.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/sweep_file.hpp"
 #include "sweeps/warm_start_handover.hpp"
 
@@ -55,9 +56,12 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
       api.writer().with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
   api.work_added();
   // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
-  // without the per-run list.
-  const json estimate =
-      campaign_estimate_json(spec.runs, sweeps::estimate_campaign(spec.runs), {}, false);
+  // without the per-run list, on the same calibration as `plan --db` (never probing here: a
+  // request does not spend seconds of a core; `plan --db` records the probe).
+  const sweeps::MachineCalibration calibration = api.writer().with(
+      [&](store::Store& s) { return sweeps::store_calibration(s, sweeps::ProbePolicy::stored_only); });
+  const json estimate = campaign_estimate_json(spec.runs, sweeps::estimate_campaign(spec.runs, calibration.constants),
+                                               {}, false, calibration);
   send_json(response,
             {{"id", created.id},
              {"runs", created.runs},

@@ -1,7 +1,10 @@
 // `granular plan` as a user runs it: the real binary on the example sweeps, its JSON, its errors.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -60,6 +63,40 @@ TEST(PlanCommand, TableNamesTheLongestRunAndTheTotal) {
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
   for (const char* text : {"16 runs", "longest run:", "total:", "core-hours", "wall time on 1 local core"})
     EXPECT_NE(result.standard_output.find(text), std::string::npos) << text << " in:\n" << result.standard_output;
+}
+
+TEST(PlanCommand, WithoutAStoreTheCalibrationIsTheCompiledInOne) {
+  const auto result = plan({kDemo, "--json"});
+  ASSERT_EQ(result.exit_code, 0) << result.standard_error;
+  const auto source = nlohmann::json::parse(result.standard_output)["calibration"]["source"];
+  EXPECT_EQ(source["text"], "compiled-in");
+  EXPECT_TRUE(source["probe"].is_null());
+}
+
+// A fresh store: the first plan probes this machine and records it, the second reads it back
+// (the same probe, not a new one). No timing is asserted: only where the calibration came from.
+TEST(PlanCommand, OnAFreshStoreTheProbeIsMeasuredOnceAndNamed) {
+  const auto directory = std::filesystem::temp_directory_path() / ("granular-plan-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  const std::string db = (directory / "granular.db").string();
+  const auto first = plan({kDemo, "--db", db, "--json"});
+  ASSERT_EQ(first.exit_code, 0) << first.standard_error;
+  const auto calibration = nlohmann::json::parse(first.standard_output)["calibration"];
+  const auto& source = calibration["source"];
+  EXPECT_EQ(source["frictionless"], "probe");
+  EXPECT_EQ(source["frictional"], "probe");
+  ASSERT_TRUE(source["probe"].is_object());
+  EXPECT_EQ(source["text"].get<std::string>().rfind("probe of ", 0), 0u) << source;
+  EXPECT_GT(calibration["frictionless_rate"].get<double>(), 0);
+  EXPECT_GT(source["probe"]["wall_over_cpu"].get<double>(), 0);
+  const auto second = plan({kDemo, "--db", db});
+  ASSERT_EQ(second.exit_code, 0) << second.standard_error;
+  const std::string measured_at = source["probe"]["measured_at"];
+  EXPECT_NE(second.standard_output.find("calibration: probe of "), std::string::npos)
+      << second.standard_output;
+  EXPECT_NE(second.standard_output.find(measured_at), std::string::npos) << second.standard_output;
+  std::filesystem::remove_all(directory);
 }
 
 TEST(PlanCommand, BadInputExitsTwoWithThePathAndTheRule) {

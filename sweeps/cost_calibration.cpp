@@ -1,0 +1,207 @@
+#include "sweeps/cost_calibration.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "engine/cost.hpp"
+#include "engine/identity.hpp"
+
+namespace granular::sweeps {
+namespace {
+
+constexpr double kReferenceStiffness = 1000;
+
+std::string kernel_text(RateSource source, int runs, const CalibrationOrigin& origin) {
+  switch (source) {
+    case RateSource::compiled_in: return "compiled-in";
+    case RateSource::probe:
+      return "probe of " + store::iso8601_utc(origin.probe_ms) + " on " + origin.host;
+    case RateSource::store_runs: return std::to_string(runs) + " finished runs of the store";
+  }
+  return "";
+}
+
+// The normal equations of weighted least squares, solved by Gauss-Jordan elimination with
+// partial pivoting; columns whose diagonal vanishes (a kernel without points) come out 0.
+template <std::size_t K>
+std::array<double, K> solve(std::array<std::array<double, K + 1>, K> a) {
+  for (std::size_t c = 0; c < K; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < K; ++r)
+      if (std::abs(a[r][c]) > std::abs(a[pivot][c])) pivot = r;
+    std::swap(a[c], a[pivot]);
+    if (std::abs(a[c][c]) < 1e-300) continue;
+    for (std::size_t r = 0; r < K; ++r) {
+      if (r == c) continue;
+      const double f = a[r][c] / a[c][c];
+      for (std::size_t k = c; k <= K; ++k) a[r][k] -= f * a[c][k];
+    }
+  }
+  std::array<double, K> x{};
+  for (std::size_t c = 0; c < K; ++c) x[c] = std::abs(a[c][c]) < 1e-300 ? 0.0 : a[c][K] / a[c][c];
+  return x;
+}
+
+struct LinearFit {
+  std::array<double, 3> coefficients{};  // seconds per particle-step (frictionless, frictional), overhead
+  double misfit = std::numeric_limits<double>::infinity();
+};
+
+// seconds ≈ c_k · P (S/1000)^-b + overhead, minimising Σ (predicted − seconds)² / seconds.
+LinearFit fit_at_exponent(const std::vector<RunCostPoint>& points, double exponent, bool with_overhead) {
+  const auto row = [&](const RunCostPoint& p) {
+    const double scaled = p.particle_steps * std::pow(p.stiffness / kReferenceStiffness, -exponent);
+    return std::array<double, 3>{p.frictional ? 0.0 : scaled, p.frictional ? scaled : 0.0, with_overhead ? 1.0 : 0.0};
+  };
+  std::array<std::array<double, 4>, 3> normal{};
+  for (const auto& p : points) {
+    const auto x = row(p);
+    const double w = 1 / p.seconds;
+    for (std::size_t i = 0; i < 3; ++i) {
+      for (std::size_t j = 0; j < 3; ++j) normal[i][j] += w * x[i] * x[j];
+      normal[i][3] += w * x[i] * p.seconds;
+    }
+  }
+  LinearFit fit;
+  fit.coefficients = solve<3>(normal);
+  fit.misfit = 0;
+  for (const auto& p : points) {
+    const auto x = row(p);
+    const double predicted = x[0] * fit.coefficients[0] + x[1] * fit.coefficients[1] + x[2] * fit.coefficients[2];
+    fit.misfit += (predicted - p.seconds) * (predicted - p.seconds) / p.seconds;
+  }
+  return fit;
+}
+
+// With the overhead when it comes out ≥ 0, else without (a negative start-up cost is noise).
+LinearFit best_at_exponent(const std::vector<RunCostPoint>& points, double exponent) {
+  LinearFit fit = fit_at_exponent(points, exponent, true);
+  if (fit.coefficients[2] < 0) fit = fit_at_exponent(points, exponent, false);
+  return fit;
+}
+
+}  // namespace
+
+const char* to_string(RateSource source) {
+  switch (source) {
+    case RateSource::compiled_in: return "compiled-in";
+    case RateSource::probe: return "probe";
+    case RateSource::store_runs: return "store runs";
+  }
+  return "";
+}
+
+std::string CalibrationOrigin::text() const {
+  const std::string a = kernel_text(frictionless, frictionless_runs, *this);
+  if (frictionless == RateSource::store_runs && frictional == RateSource::store_runs)
+    return std::to_string(frictionless_runs + frictional_runs) + " finished runs of the store (" +
+           std::to_string(frictionless_runs) + " frictionless, " + std::to_string(frictional_runs) + " frictional)";
+  if (frictionless == frictional) return a;
+  return "frictionless: " + a + "; frictional: " + kernel_text(frictional, frictional_runs, *this);
+}
+
+MachineCalibration compiled_in_calibration() { return MachineCalibration{measured_calibration(), {}}; }
+
+MachineCalibration calibration_from_probe(const store::RateProbeRecord& probe, const MachineCalibration& base) {
+  MachineCalibration out = base;
+  double cpu = 0, wall = 0;
+  for (bool frictional : {false, true}) {
+    // Σ particle-steps / Σ CPU seconds per stiffness of this kernel
+    double stiff = 0, soft = std::numeric_limits<double>::infinity();
+    double stiff_steps = 0, stiff_cpu = 0, soft_steps = 0, soft_cpu = 0;
+    for (const auto& m : probe.measurements) {
+      if ((m.mu_p > 0) != frictional || m.cpu_seconds <= 0) continue;
+      stiff = std::max(stiff, m.S), soft = std::min(soft, m.S);
+      cpu += m.cpu_seconds, wall += m.wall_seconds;
+    }
+    if (stiff == 0) continue;
+    for (const auto& m : probe.measurements) {
+      if ((m.mu_p > 0) != frictional || m.cpu_seconds <= 0) continue;
+      if (m.S == stiff) stiff_steps += m.particle_steps, stiff_cpu += m.cpu_seconds;
+      if (m.S == soft) soft_steps += m.particle_steps, soft_cpu += m.cpu_seconds;
+    }
+    const double stiff_rate = stiff_steps / stiff_cpu, soft_rate = soft_steps / soft_cpu;
+    // rate(S) = rate(S_stiff) (S/S_stiff)^b ⇒ b = ln(r_stiff/r_soft) / ln(S_stiff/S_soft)
+    const double exponent = stiff > soft ? std::log(stiff_rate / soft_rate) / std::log(stiff / soft) : 0.0;
+    const double at_reference = stiff_rate * std::pow(kReferenceStiffness / stiff, exponent);
+    (frictional ? out.constants.frictional_rate : out.constants.frictionless_rate) = at_reference;
+    (frictional ? out.constants.frictional_stiffness_exponent : out.constants.frictionless_stiffness_exponent) =
+        exponent;
+    (frictional ? out.origin.frictional : out.origin.frictionless) = RateSource::probe;
+  }
+  out.constants.rate_reference_stiffness = kReferenceStiffness;
+  out.origin.host = probe.machine.host;
+  out.origin.cpu_model = probe.machine.cpu_model;
+  out.origin.probe_ms = probe.measured_ms;
+  out.origin.probe_wall_over_cpu = cpu > 0 ? wall / cpu : 0;
+  return out;
+}
+
+std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTiming>& runs) {
+  std::vector<const store::FinishedRunTiming*> by_start;
+  for (const auto& run : runs) by_start.push_back(&run);
+  std::stable_sort(by_start.begin(), by_start.end(),
+                   [](const auto* a, const auto* b) { return a->started_ms < b->started_ms; });
+  std::set<std::string> prepared;  // the first run of a packing prepared it; the others loaded it
+  std::vector<RunCostPoint> points;
+  for (const auto* run : by_start) {
+    const double seconds = static_cast<double>(run->finished_ms - run->started_ms) / 1000.0;
+    const bool prepares = !run->warm_started && prepared.insert(engine::preparation_text(run->parameters)).second;
+    if (seconds <= 0) continue;
+    const double steps = static_cast<double>(run->steps) + (prepares ? static_cast<double>(run->preparation_steps) : 0.0);
+    points.push_back(RunCostPoint{run->parameters.point.friction > 0, run->parameters.point.stiffness,
+                                  run->parameters.system.grains * steps, seconds});
+  }
+  return points;
+}
+
+RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_exponent) {
+  RunRateFit fit;
+  for (const auto& p : all) ++(p.frictional ? fit.frictional_runs : fit.frictionless_runs);
+  std::vector<RunCostPoint> points;  // the kernels with enough runs
+  for (const auto& p : all)
+    if ((p.frictional ? fit.frictional_runs : fit.frictionless_runs) >= kMinRunsPerKernel) points.push_back(p);
+  if (fit.frictionless_runs < kMinRunsPerKernel) fit.frictionless_runs = 0;
+  if (fit.frictional_runs < kMinRunsPerKernel) fit.frictional_runs = 0;
+  fit.stiffness_exponent = fallback_exponent;
+  if (points.empty()) return fit;
+  double lowest = std::numeric_limits<double>::infinity(), highest = 0;
+  for (const auto& p : points) lowest = std::min(lowest, p.stiffness), highest = std::max(highest, p.stiffness);
+  fit.exponent_fitted = highest >= 3 * lowest;
+  LinearFit best = best_at_exponent(points, fallback_exponent);
+  if (fit.exponent_fitted)
+    for (int k = 0; k <= 150; ++k) {
+      const double exponent = -0.5 + 0.01 * k;
+      const LinearFit trial = best_at_exponent(points, exponent);
+      if (trial.misfit < best.misfit) best = trial, fit.stiffness_exponent = exponent;
+    }
+  if (fit.frictionless_runs > 0 && best.coefficients[0] > 0) fit.frictionless_rate = 1 / best.coefficients[0];
+  if (fit.frictional_runs > 0 && best.coefficients[1] > 0) fit.frictional_rate = 1 / best.coefficients[1];
+  fit.overhead_seconds = std::max(0.0, best.coefficients[2]);
+  return fit;
+}
+
+MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRateFit& fit) {
+  MachineCalibration out = base;
+  if (!fit.frictionless_rate && !fit.frictional_rate) return out;
+  out.constants.rate_reference_stiffness = kReferenceStiffness;
+  out.constants.run_overhead_seconds = fit.overhead_seconds;
+  if (fit.frictionless_rate) {
+    out.constants.frictionless_rate = *fit.frictionless_rate;
+    out.constants.frictionless_stiffness_exponent = fit.stiffness_exponent;
+    out.origin.frictionless = RateSource::store_runs;
+    out.origin.frictionless_runs = fit.frictionless_runs;
+  }
+  if (fit.frictional_rate) {
+    out.constants.frictional_rate = *fit.frictional_rate;
+    out.constants.frictional_stiffness_exponent = fit.stiffness_exponent;
+    out.origin.frictional = RateSource::store_runs;
+    out.origin.frictional_runs = fit.frictional_runs;
+  }
+  return out;
+}
+
+}  // namespace granular::sweeps

@@ -1,0 +1,79 @@
+#pragma once
+// The cost model's calibration on the machine at hand, and where it came from (issue 25):
+//   compiled-in  sweeps::measured_calibration(), constants fitted once by bench/cost_model.py
+//   probe        the rate probe of this machine and engine (sweeps/rate_probe.hpp): per kernel the
+//                shear rate at S 1000 per CPU second, and its exponent in S from S 50
+//   store runs   the store's finished runs of this engine on this host, per kernel with enough of
+//                them: seconds of a run = particle-steps / (rate (S/1000)^b) + overhead, fitted
+//                by least squares weighted by 1/seconds. A run's seconds are its claim's wall time
+//                (started → finished), what a campaign spends of a slot, so a loaded machine's
+//                share of the core is in the rate.
+// A kernel the store has too few runs of keeps the probe's rate (or the compiled-in one). Only the
+// rates, their exponent in S and the overhead are calibrated here; the strain model (v_s,
+// γ_settle) stays the compiled-in one. Pure arithmetic: no clock, no store.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/store.hpp"
+#include "sweeps/cost.hpp"
+
+namespace granular::sweeps {
+
+enum class RateSource { compiled_in, probe, store_runs };
+const char* to_string(RateSource source);  // "compiled-in", "probe", "store runs"
+
+struct CalibrationOrigin {
+  RateSource frictionless = RateSource::compiled_in;
+  RateSource frictional = RateSource::compiled_in;
+  int frictionless_runs = 0, frictional_runs = 0;  // finished runs fitted, per kernel
+  // The probe's, when one was used (or measured); wall/CPU > 1: the core was shared meanwhile.
+  std::string host, cpu_model;
+  std::int64_t probe_ms = 0;
+  double probe_wall_over_cpu = 0;
+  // "compiled-in", "probe of 2026-12-24T05:40:00Z on vm", "31 finished runs of the store", or
+  // one per kernel when they differ: "frictionless: ...; frictional: ..."
+  std::string text() const;
+};
+
+struct MachineCalibration {
+  CostCalibration constants;
+  CalibrationOrigin origin;
+};
+
+// The compiled-in calibration, said so.
+MachineCalibration compiled_in_calibration();
+
+// Per kernel: Σ particle-steps / Σ CPU seconds at the stiffest scene; the exponent in S from the
+// rates at the stiffest and the softest (0 with one S). A kernel without measurements keeps base's.
+MachineCalibration calibration_from_probe(const store::RateProbeRecord& probe,
+                                          const MachineCalibration& base = compiled_in_calibration());
+
+// One finished run as the fit sees it: its particle-steps (preparation counted for the first run
+// of each prepared packing only, as plan counts it) and its seconds.
+struct RunCostPoint {
+  bool frictional = false;
+  double stiffness = 0;
+  double particle_steps = 0;
+  double seconds = 0;
+};
+std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTiming>& runs);
+
+struct RunRateFit {
+  std::optional<double> frictionless_rate, frictional_rate;  // at S 1000; none: too few runs
+  int frictionless_runs = 0, frictional_runs = 0;
+  double stiffness_exponent = 0;  // one for both kernels (the data are thin)
+  bool exponent_fitted = false;   // false: the S range was too narrow, `fallback_exponent` kept
+  double overhead_seconds = 0;
+};
+inline constexpr int kMinRunsPerKernel = 5;
+// The weighted least-squares fit (see the file comment); the exponent by a scan of [-0.5, 1] when
+// the points span a factor 3 in S, else fallback_exponent.
+RunRateFit fit_run_rates(const std::vector<RunCostPoint>& points, double fallback_exponent = 0);
+
+// base with the fitted kernels' rates, exponent and overhead (a kernel not fitted keeps base's
+// rate and exponent and a zero overhead is kept when neither is fitted).
+MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRateFit& fit);
+
+}  // namespace granular::sweeps

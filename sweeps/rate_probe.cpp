@@ -1,0 +1,91 @@
+#include "sweeps/rate_probe.hpp"
+
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "engine/simulation.hpp"
+#include "engine/version.hpp"
+
+namespace granular::sweeps {
+namespace {
+
+double thread_cpu_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+double wall_seconds_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string cpu_model() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto start = line.find_first_not_of(" \t", colon + 1);
+    return start == std::string::npos ? "" : line.substr(start);
+  }
+  return "";
+}
+
+store::RateMeasurement measure(const engine::RunParameters& scene, double particle_steps) {
+  engine::Simulation simulation(scene);
+  // Preparation is not timed: the rate is the shear phase's, as the model charges it.
+  while (!simulation.done() && simulation.progress().phase == engine::Phase::preparing) simulation.advance(5000);
+  const auto steps = static_cast<std::uint64_t>(std::ceil(particle_steps / scene.system.grains));
+  const std::uint64_t before = simulation.progress().steps;
+  const double cpu_start = thread_cpu_seconds(), wall_start = wall_seconds_now();
+  const engine::Progress after = simulation.advance(steps);
+  const double cpu = thread_cpu_seconds() - cpu_start, wall = wall_seconds_now() - wall_start;
+  store::RateMeasurement m;
+  m.mu_p = scene.point.friction;
+  m.S = scene.point.stiffness;
+  m.I = scene.point.inertial_number;
+  m.grains = scene.system.grains;
+  m.particle_steps = static_cast<double>(scene.system.grains) * static_cast<double>(after.steps - before);
+  m.cpu_seconds = cpu;
+  m.wall_seconds = wall;
+  return m;
+}
+
+}  // namespace
+
+std::vector<engine::RunParameters> rate_probe_scenes() {
+  std::vector<engine::RunParameters> scenes;
+  for (double friction : {0.0, 0.4})
+    for (double stiffness : {1000.0, 50.0}) {
+      engine::RunParameters scene;
+      scene.point = {stiffness, 0.01, friction};
+      scene.system.grains = 500;
+      scene.system.height = 25;
+      // Never stops within the probe: no tolerance, a strain far beyond its steps.
+      scene.convergence.rel_tol = 0;
+      scene.convergence.max_strain = 1000;
+      scenes.push_back(scene);
+    }
+  return scenes;
+}
+
+store::MachineIdentity this_machine() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
+  return store::MachineIdentity{host, cpu_model(), engine::kEngineVersion};
+}
+
+std::vector<store::RateMeasurement> run_rate_probe(double particle_steps) {
+  std::vector<store::RateMeasurement> measurements;
+  for (const auto& scene : rate_probe_scenes()) measurements.push_back(measure(scene, particle_steps));
+  return measurements;
+}
+
+}  // namespace granular::sweeps

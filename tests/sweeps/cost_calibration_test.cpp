@@ -1,0 +1,138 @@
+// The calibration arithmetic of the cost model (sweeps/cost_calibration.hpp): pure, no clocks.
+#include "sweeps/cost_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/version.hpp"
+
+namespace granular::sweeps {
+namespace {
+
+store::RateProbeRecord probe(double frictionless_stiff, double frictionless_soft, double frictional_stiff,
+                             double frictional_soft) {
+  // each scene: 1e8 particle-steps; CPU seconds = steps / rate; wall = 1.5 CPU
+  const auto scene = [](double mu_p, double S, double rate) {
+    return store::RateMeasurement{mu_p, S, 0.01, 500, 1e8, 1e8 / rate, 1.5e8 / rate};
+  };
+  return store::RateProbeRecord{{"vm", "CPU", engine::kEngineVersion},
+                                1'800'000'000'000,
+                                {scene(0, 1000, frictionless_stiff), scene(0, 50, frictionless_soft),
+                                 scene(0.4, 1000, frictional_stiff), scene(0.4, 50, frictional_soft)}};
+}
+
+TEST(CostCalibration, CompiledInSaysSo) {
+  const MachineCalibration c = compiled_in_calibration();
+  EXPECT_EQ(c.origin.text(), "compiled-in");
+  EXPECT_EQ(c.constants.frictionless_rate, measured_calibration().frictionless_rate);
+  EXPECT_EQ(c.constants.run_overhead_seconds, 0);
+  EXPECT_EQ(c.constants.frictional_stiffness_exponent, 0);
+}
+
+TEST(CostCalibration, ProbeGivesTheRateAtS1000AndItsExponentInS) {
+  // frictionless: 6e7 at S 1000, 6e7 (1/20)^0.25 at S 50
+  const double soft = 6e7 * std::pow(50.0 / 1000.0, 0.25);
+  const MachineCalibration c = calibration_from_probe(probe(6e7, soft, 5e7, 5e7));
+  EXPECT_NEAR(c.constants.frictionless_rate, 6e7, 1e-6 * 6e7);
+  EXPECT_NEAR(c.constants.frictionless_stiffness_exponent, 0.25, 1e-12);
+  EXPECT_NEAR(c.constants.frictional_rate, 5e7, 1e-6 * 5e7);
+  EXPECT_NEAR(c.constants.frictional_stiffness_exponent, 0, 1e-12);
+  EXPECT_NEAR(c.origin.probe_wall_over_cpu, 1.5, 1e-12);
+  EXPECT_EQ(c.origin.frictionless, RateSource::probe);
+  EXPECT_EQ(c.origin.text(), "probe of 2027-01-15T08:00:00.000Z on vm");
+  // the strain model is not the probe's to change
+  EXPECT_EQ(c.constants.steady_start_after_transient, measured_calibration().steady_start_after_transient);
+}
+
+TEST(CostCalibration, TheRateDependsOnSThroughTheExponentAndEachRunPaysTheOverhead) {
+  engine::RunParameters run;
+  run.point = {100, 0.01, 0};
+  CostCalibration flat;
+  CostCalibration sloped = flat;
+  sloped.frictionless_stiffness_exponent = 0.5;  // S 100: rate / sqrt(10)
+  sloped.run_overhead_seconds = 2;
+  const RunEstimate a = estimate_run(run, flat), b = estimate_run(run, sloped);
+  EXPECT_EQ(a.particle_steps, b.particle_steps);
+  EXPECT_NEAR(b.core_seconds, a.core_seconds * std::sqrt(10.0) + 2, 1e-9 * b.core_seconds);
+}
+
+// Runs made by the model itself: the fit must give its constants back.
+std::vector<RunCostPoint> model_points(double frictionless_rate, double frictional_rate, double exponent,
+                                       double overhead) {
+  std::vector<RunCostPoint> points;
+  for (bool frictional : {false, true})
+    for (double S : {20.0, 100.0, 1000.0})
+      for (double steps : {1e8, 3e8, 1e9, 3e9, 1e10}) {
+        const double rate = (frictional ? frictional_rate : frictionless_rate) * std::pow(S / 1000, exponent);
+        points.push_back({frictional, S, steps, steps / rate + overhead});
+      }
+  return points;
+}
+
+TEST(CostCalibration, FitOfFinishedRunsRecoversTheModelsConstants) {
+  const RunRateFit fit = fit_run_rates(model_points(4e7, 3e7, 0.2, 1.5));
+  ASSERT_TRUE(fit.frictionless_rate && fit.frictional_rate);
+  EXPECT_TRUE(fit.exponent_fitted);
+  EXPECT_NEAR(fit.stiffness_exponent, 0.2, 1e-9);
+  EXPECT_NEAR(*fit.frictionless_rate, 4e7, 1e-6 * 4e7);
+  EXPECT_NEAR(*fit.frictional_rate, 3e7, 1e-6 * 3e7);
+  EXPECT_NEAR(fit.overhead_seconds, 1.5, 1e-6);
+  EXPECT_EQ(fit.frictionless_runs, 15);
+  const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.origin.text(), "30 finished runs of the store (15 frictionless, 15 frictional)");
+  EXPECT_EQ(c.constants.frictional_stiffness_exponent, fit.stiffness_exponent);
+  EXPECT_EQ(c.constants.run_overhead_seconds, fit.overhead_seconds);
+}
+
+TEST(CostCalibration, AKernelWithTooFewRunsKeepsItsProbeRate) {
+  std::vector<RunCostPoint> points = model_points(4e7, 3e7, 0.0, 0.0);
+  std::erase_if(points, [](const RunCostPoint& p) { return p.frictional && p.particle_steps != 1e8; });  // 3 left
+  const RunRateFit fit = fit_run_rates(points, 0.1);
+  EXPECT_FALSE(fit.frictional_rate);
+  ASSERT_TRUE(fit.frictionless_rate);
+  EXPECT_NEAR(*fit.frictionless_rate, 4e7, 1e-6 * 4e7);
+  EXPECT_NEAR(fit.overhead_seconds, 0, 1e-6);
+  const MachineCalibration probed = calibration_from_probe(probe(6e7, 6e7, 5e7, 5e7));
+  const MachineCalibration c = refine_with_runs(probed, fit);
+  EXPECT_EQ(c.constants.frictional_rate, probed.constants.frictional_rate);
+  EXPECT_EQ(c.origin.frictional, RateSource::probe);
+  EXPECT_EQ(c.origin.text(), "frictionless: 15 finished runs of the store; frictional: probe of "
+                             "2027-01-15T08:00:00.000Z on vm");
+}
+
+TEST(CostCalibration, ANarrowRangeOfSKeepsTheFallbackExponent) {
+  std::vector<RunCostPoint> points = model_points(4e7, 3e7, 0.0, 0.0);
+  std::erase_if(points, [](const RunCostPoint& p) { return p.stiffness == 20; });  // S 100..1000 left
+  std::erase_if(points, [](const RunCostPoint& p) { return p.stiffness == 100; });
+  const RunRateFit fit = fit_run_rates(points, 0.3);
+  EXPECT_FALSE(fit.exponent_fitted);
+  EXPECT_EQ(fit.stiffness_exponent, 0.3);
+  EXPECT_TRUE(fit_run_rates({}).frictionless_rate == std::nullopt);
+}
+
+store::FinishedRunTiming timing(double S, double I, std::int64_t started_ms, bool warm) {
+  store::FinishedRunTiming t;
+  t.parameters.point = {S, I, 0};
+  t.parameters.system.grains = 100;
+  t.steps = 1000;
+  t.preparation_steps = 500;
+  t.warm_started = warm;
+  t.started_ms = started_ms;
+  t.finished_ms = started_ms + 4000;
+  return t;
+}
+
+TEST(CostCalibration, APackingsPreparationIsChargedToTheFirstRunThatMadeIt) {
+  // Two runs of one packing (they differ in I only), the later listed first; a warm-started run.
+  const auto points = run_cost_points({timing(100, 0.1, 5000, false), timing(100, 0.01, 1000, false),
+                                       timing(1000, 0.01, 2000, true)});
+  ASSERT_EQ(points.size(), 3u);
+  EXPECT_EQ(points[0].particle_steps, 100 * 1500.0);  // started first: prepared
+  EXPECT_EQ(points[1].particle_steps, 100 * 1000.0);  // warm start: nothing to prepare
+  EXPECT_EQ(points[2].particle_steps, 100 * 1000.0);  // loaded the packing
+  EXPECT_EQ(points[2].seconds, 4.0);
+}
+
+}  // namespace
+}  // namespace granular::sweeps
