@@ -72,6 +72,8 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
                         {"frictionless_stiffness_exponent", c.frictionless_stiffness_exponent},
                         {"frictional_stiffness_exponent", c.frictional_stiffness_exponent},
                         {"run_overhead_seconds", c.run_overhead_seconds},
+                        {"variance_reference_grains", c.variance_reference_grains},
+                        {"variance_grains_exponent", c.variance_grains_exponent},
                         {"source", calibration_source_json(calibration.origin)}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();

@@ -238,7 +238,9 @@ struct RateProbeRecord {
 struct FinishedRunTiming {
   std::string run_id;
   engine::RunParameters parameters;
+  RunState state = RunState::converged;
   double strain = 0;
+  double measuring_start_strain = 0;  // NaN: it never measured
   std::uint64_t steps = 0, preparation_steps = 0;
   bool warm_started = false;
   std::int64_t started_ms = 0, finished_ms = 0;

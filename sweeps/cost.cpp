@@ -30,9 +30,11 @@ double strain_to_converge(const engine::RunParameters& run, const CostCalibratio
   for (std::size_t k = 0; k < engine::statistics::kStoppingStatistics.size(); ++k) {
     if (!engine::statistics::stops_on(c.stopping_statistics, k)) continue;  // not asked for
     const StatisticVariance& v = calibration.variance[k];
-    // v_s(I) = v_s(0.01) (I/0.01)^q_s
+    // v_s(I, N) = v_s(0.01) (I/0.01)^q_s (N/N_ref)^-p
     const double at_reference = run.point.friction > 0 ? v.frictional : v.frictionless;
-    const double variance = at_reference * std::pow(run.point.inertial_number / 0.01, v.exponent);
+    const double variance =
+        at_reference * std::pow(run.point.inertial_number / 0.01, v.exponent) *
+        std::pow(run.system.grains / calibration.variance_reference_grains, -calibration.variance_grains_exponent);
     // rel_err(s)² = v_s / γ_measured <= (f_s rel_tol)²  ⇒  γ_measured = v_s / (f_s rel_tol)²
     const double tolerance = engine::statistics::kStoppingStatistics[k].tolerance_factor * c.rel_tol;
     const double strain = variance / (tolerance * tolerance);
@@ -84,6 +86,12 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
 const CostCalibration& measured_calibration() {
   static const CostCalibration calibration;
   return calibration;
+}
+
+double converging_strain(const engine::RunParameters& run, const CostCalibration& calibration) {
+  if (run.convergence.rel_tol <= 0) return 0;
+  const char* slowest = "";
+  return strain_to_converge(run, calibration, slowest);
 }
 
 double scheduling_cost(const engine::RunParameters& run) {

@@ -57,6 +57,11 @@ struct CostCalibration {
       {7.34e-4, 1.17e-3, 0.72},   // Ep
       {3.62e-3, 1.69e-2, -0.43},  // dEk
   }};
+  // v_s ∝ (N / variance_reference_grains)^-variance_grains_exponent: a larger cell averages over
+  // more grains per strain. 0 in the compiled-in calibration (fitted on N 500 and 2000 of engine 5
+  // as about independent of N); the store's finished runs measure it (engine 11: about 0.8).
+  double variance_reference_grains = 500;
+  double variance_grains_exponent = 0;
   // The median strain from transient_strain to the start of the steady part: engine 11 on 46 runs
   // (docs/results/steady_detection.md: the paper's cell with a 10-strain budget, 30 runs, and the
   // demo, 16), quartiles 0 and 2.5, longest at I 0.2. Engines ≤ 10 measured from a median 9.3
@@ -88,6 +93,10 @@ struct RunEstimate {
   double particle_steps = 0;       // shear + preparation
   double core_seconds = 0;
 };
+
+// The measured strain at which the slowest statistic of the run's stopping rule meets its
+// tolerance, max_s v_s(I) / (f_s rel_tol)², before min_strain and max_strain (0 with rel_tol 0).
+double converging_strain(const engine::RunParameters& run, const CostCalibration& calibration);
 
 // The scheduling policy: a run's cost in the claim order (store::StoreOptions::run_cost; lower
 // runs first, after priority): the particle-steps to max_strain, engine::shear_particle_steps

@@ -95,6 +95,12 @@ const char* to_string(RateSource source) {
 }
 
 std::string CalibrationOrigin::text() const {
+  const std::string strain =
+      strain_runs > 0 ? "; strain model: " + std::to_string(strain_runs) + " finished runs of the store" : "";
+  return rates_text() + strain;
+}
+
+std::string CalibrationOrigin::rates_text() const {
   const std::string a = kernel_text(frictionless, frictionless_runs, *this);
   if (frictionless == RateSource::store_runs && frictional == RateSource::store_runs)
     return std::to_string(frictionless_runs + frictional_runs) + " finished runs of the store (" +
@@ -201,6 +207,125 @@ MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRat
     out.origin.frictional = RateSource::store_runs;
     out.origin.frictional_runs = fit.frictional_runs;
   }
+  return out;
+}
+
+double censored_median(const std::vector<Bounded>& values) {
+  double best = std::nan(""), best_count = std::numeric_limits<double>::infinity();
+  for (const auto& candidate : values)
+    for (double k : {candidate.lower, candidate.upper}) {
+      if (!std::isfinite(k) || k <= 0) continue;
+      int below = 0, above = 0;
+      for (const auto& v : values) below += v.upper < k, above += v.lower > k;
+      const double count = std::max(below, above);
+      if (count < best_count || (count == best_count && k < best)) best = k, best_count = count;
+    }
+  return best;
+}
+
+namespace {
+
+// One run's measured strain over the model's, as a bound (see fit_run_strains), and its grains.
+struct StrainRatio {
+  bool frictional = false;
+  bool exact = false;  // converged past min_strain
+  Bounded ratio;
+  double grains = 0;
+};
+
+std::vector<StrainRatio> strain_ratios(const std::vector<store::FinishedRunTiming>& runs, const CostCalibration& base) {
+  std::vector<StrainRatio> ratios;
+  for (const auto& run : runs) {
+    const auto& c = run.parameters.convergence;
+    if (!std::isfinite(run.measuring_start_strain)) continue;
+    const double model = converging_strain(run.parameters, base);
+    const double measured = run.strain - run.measuring_start_strain;
+    if (model <= 0 || measured <= 0) continue;
+    const double ratio = measured / model;
+    StrainRatio r{run.parameters.point.friction > 0, false, {ratio, ratio}, double(run.parameters.system.grains)};
+    if (run.state == store::RunState::unconverged) r.ratio.upper = std::numeric_limits<double>::infinity();
+    else if (run.state != store::RunState::converged) continue;  // overlap_bound: stopped by the physics
+    else if (measured <= 1.05 * c.min_strain) r.ratio.lower = 0;  // converged by min_strain: at most
+    else r.exact = true;
+    ratios.push_back(r);
+  }
+  return ratios;
+}
+
+// The ratios of one kernel with v_s's exponent in N changed by `extra`: ratio (N/N_ref)^extra.
+std::vector<Bounded> kernel_bounds(const std::vector<StrainRatio>& ratios, bool frictional, double extra,
+                                   double reference_grains) {
+  std::vector<Bounded> bounds;
+  for (const auto& r : ratios) {
+    if (r.frictional != frictional) continue;
+    const double f = std::pow(r.grains / reference_grains, extra);
+    bounds.push_back({r.ratio.lower * f, r.ratio.upper * f});
+  }
+  return bounds;
+}
+
+// Σ |ln(value / median)| over the exact values and the bounds the median breaks.
+double scatter(const std::vector<Bounded>& bounds) {
+  const double median = censored_median(bounds);
+  if (!std::isfinite(median)) return 0;
+  double sum = 0;
+  for (const auto& b : bounds) {
+    if (b.lower > median) sum += std::log(b.lower / median);
+    if (b.upper < median) sum += std::log(median / b.upper);
+  }
+  return sum;
+}
+
+}  // namespace
+
+StrainFit fit_run_strains(const std::vector<store::FinishedRunTiming>& runs, const CostCalibration& base) {
+  StrainFit fit;
+  std::vector<double> settles;
+  for (const auto& run : runs)
+    if (std::isfinite(run.measuring_start_strain) && run.parameters.convergence.max_transient_strain > 0)
+      settles.push_back(std::max(0.0, run.measuring_start_strain - run.parameters.convergence.transient_strain));
+  if (static_cast<int>(settles.size()) >= kMinRunsPerKernel) {
+    std::sort(settles.begin(), settles.end());
+    const std::size_t n = settles.size();
+    fit.steady_start_after_transient = n % 2 ? settles[n / 2] : 0.5 * (settles[n / 2 - 1] + settles[n / 2]);
+    fit.settle_runs = static_cast<int>(n);
+  }
+  const std::vector<StrainRatio> ratios = strain_ratios(runs, base);
+  const double reference = base.variance_reference_grains;
+  double fewest = std::numeric_limits<double>::infinity(), most = 0;
+  for (const auto& r : ratios) fewest = std::min(fewest, r.grains), most = std::max(most, r.grains);
+  double extra = 0;  // the change of v_s's exponent in N
+  if (most >= 2 * fewest) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 30; ++k) {
+      const double trial = 0.05 * k - base.variance_grains_exponent;
+      const double s = scatter(kernel_bounds(ratios, false, trial, reference)) +
+                       scatter(kernel_bounds(ratios, true, trial, reference));
+      if (s < best - 1e-12) best = s, extra = trial;
+    }
+    fit.grains_exponent = base.variance_grains_exponent + extra;
+  }
+  for (bool frictional : {false, true}) {
+    const bool known = std::any_of(ratios.begin(), ratios.end(),
+                                   [&](const StrainRatio& r) { return r.frictional == frictional && r.exact; });
+    const std::vector<Bounded> bounds = kernel_bounds(ratios, frictional, extra, reference);
+    if (!known || static_cast<int>(bounds.size()) < kMinRunsPerKernel) continue;
+    (frictional ? fit.frictional_variance_scale : fit.frictionless_variance_scale) = censored_median(bounds);
+    (frictional ? fit.frictional_runs : fit.frictionless_runs) = static_cast<int>(bounds.size());
+  }
+  return fit;
+}
+
+MachineCalibration refine_with_strains(const MachineCalibration& base, const StrainFit& fit) {
+  MachineCalibration out = base;
+  if (fit.steady_start_after_transient) out.constants.steady_start_after_transient = *fit.steady_start_after_transient;
+  if (fit.grains_exponent && (fit.frictionless_variance_scale || fit.frictional_variance_scale))
+    out.constants.variance_grains_exponent = *fit.grains_exponent;
+  for (auto& v : out.constants.variance) {
+    if (fit.frictionless_variance_scale) v.frictionless *= *fit.frictionless_variance_scale;
+    if (fit.frictional_variance_scale) v.frictional *= *fit.frictional_variance_scale;
+  }
+  out.origin.strain_runs = std::max(fit.settle_runs, fit.frictionless_runs + fit.frictional_runs);
   return out;
 }
 

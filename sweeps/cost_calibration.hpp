@@ -8,9 +8,9 @@
 //                by least squares weighted by 1/seconds. A run's seconds are its claim's wall time
 //                (started → finished), what a campaign spends of a slot, so a loaded machine's
 //                share of the core is in the rate.
-// A kernel the store has too few runs of keeps the probe's rate (or the compiled-in one). Only the
-// rates, their exponent in S and the overhead are calibrated here; the strain model (v_s,
-// γ_settle) stays the compiled-in one. Pure arithmetic: no clock, no store.
+// A kernel the store has too few runs of keeps the probe's rate (or the compiled-in one). The
+// store's runs also refine the strain model (fit_run_strains: γ_settle and a factor on the v_s
+// per kernel). Pure arithmetic: no clock, no store.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,13 +28,16 @@ struct CalibrationOrigin {
   RateSource frictionless = RateSource::compiled_in;
   RateSource frictional = RateSource::compiled_in;
   int frictionless_runs = 0, frictional_runs = 0;  // finished runs fitted, per kernel
+  int strain_runs = 0;  // finished runs that refined the strain model (0: the compiled-in one)
   // The probe's, when one was used (or measured); wall/CPU > 1: the core was shared meanwhile.
   std::string host, cpu_model;
   std::int64_t probe_ms = 0;
   double probe_wall_over_cpu = 0;
   // "compiled-in", "probe of 2026-12-24T05:40:00Z on vm", "31 finished runs of the store", or
-  // one per kernel when they differ: "frictionless: ...; frictional: ..."
+  // one per kernel when they differ: "frictionless: ...; frictional: ...", then "; strain
+  // model: N finished runs of the store" when they refined it
   std::string text() const;
+  std::string rates_text() const;  // the rates' part of text()
 };
 
 struct MachineCalibration {
@@ -72,8 +75,34 @@ inline constexpr int kMinRunsPerKernel = 5;
 // the points span a factor 3 in S, else fallback_exponent.
 RunRateFit fit_run_rates(const std::vector<RunCostPoint>& points, double fallback_exponent = 0);
 
+// The strain model from the same runs: where measuring began after transient_strain (the median
+// over runs with the truncation on) and, per kernel, one factor on every v_s: the median of
+// (measured strain) / (the model's converging_strain) over the runs, a run stopped at max_strain
+// counting as "at least", one stopped at min_strain as "at most" (the median of such bounds, see
+// censored_median), and v_s's exponent in N. A kernel without a run that converged past
+// min_strain keeps base's v_s.
+struct StrainFit {
+  std::optional<double> steady_start_after_transient;
+  std::optional<double> frictionless_variance_scale, frictional_variance_scale;
+  // v_s's exponent in N, when the runs span a factor 2 in N: the one of [0, 1.5] that scatters the
+  // ratios least about their medians (both kernels)
+  std::optional<double> grains_exponent;
+  int settle_runs = 0, frictionless_runs = 0, frictional_runs = 0;
+};
+StrainFit fit_run_strains(const std::vector<store::FinishedRunTiming>& runs, const CostCalibration& base);
+
+// A value known exactly (lower == upper), from below (upper infinite) or from above (lower 0).
+struct Bounded {
+  double lower = 0, upper = 0;
+};
+// The median of values some of which are only bounded: the bound k at which as few values lie
+// surely below k as surely above it (the larger count the smallest); NaN for none.
+double censored_median(const std::vector<Bounded>& values);
+
 // base with the fitted kernels' rates, exponent and overhead (a kernel not fitted keeps base's
 // rate and exponent and a zero overhead is kept when neither is fitted).
 MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRateFit& fit);
+// base with the fitted strain model (what is not fitted stays base's).
+MachineCalibration refine_with_strains(const MachineCalibration& base, const StrainFit& fit);
 
 }  // namespace granular::sweeps

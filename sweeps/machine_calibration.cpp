@@ -17,9 +17,9 @@ MachineCalibration store_calibration(store::Store& store, ProbePolicy policy) {
   const MachineCalibration base = probe ? calibration_from_probe(*probe) : compiled_in_calibration();
   const double probe_exponent = 0.5 * (base.constants.frictionless_stiffness_exponent +
                                        base.constants.frictional_stiffness_exponent);
-  const RunRateFit fit =
-      fit_run_rates(run_cost_points(store.finished_run_timings(machine.engine_version, machine.host)), probe_exponent);
-  return refine_with_runs(base, fit);
+  const auto runs = store.finished_run_timings(machine.engine_version, machine.host);
+  const MachineCalibration rates = refine_with_runs(base, fit_run_rates(run_cost_points(runs), probe_exponent));
+  return refine_with_strains(rates, fit_run_strains(runs, rates.constants));
 }
 
 MachineCalibration probe_calibration() {

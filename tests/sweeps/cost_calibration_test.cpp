@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "engine/version.hpp"
 
@@ -132,6 +133,68 @@ TEST(CostCalibration, APackingsPreparationIsChargedToTheFirstRunThatMadeIt) {
   EXPECT_EQ(points[1].particle_steps, 100 * 1000.0);  // warm start: nothing to prepare
   EXPECT_EQ(points[2].particle_steps, 100 * 1000.0);  // loaded the packing
   EXPECT_EQ(points[2].seconds, 4.0);
+}
+
+TEST(CostCalibration, CensoredMedianCountsBoundsOnTheirSide) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(std::isnan(censored_median({})));
+  EXPECT_EQ(censored_median({{1, 1}, {2, 2}, {3, 3}}), 2);
+  // two "at least 10" push the median up past the exact 2: 1, 2, >=10, >=10 -> between 2 and 10
+  EXPECT_EQ(censored_median({{1, 1}, {2, 2}, {10, inf}, {10, inf}}), 2);
+  EXPECT_EQ(censored_median({{1, 1}, {2, 2}, {10, inf}, {10, inf}, {10, inf}}), 10);
+  // "at most 0.5" counts below whatever the median
+  EXPECT_EQ(censored_median({{0, 0.5}, {0, 0.5}, {3, 3}, {4, 4}, {5, 5}}), 3);
+}
+
+// A run the strain model would need `model` measured strain for, that measured `factor` times that.
+store::FinishedRunTiming strain_run(double I, double mu_p, int grains, double factor, store::RunState state) {
+  store::FinishedRunTiming t;
+  t.parameters.point = {1000, I, mu_p};
+  t.parameters.system.grains = grains;
+  t.parameters.convergence.transient_strain = 1;
+  t.parameters.convergence.rel_tol = 0.02;
+  t.parameters.convergence.min_strain = 0.01;
+  t.parameters.convergence.max_strain = 1e6;
+  t.state = state;
+  t.measuring_start_strain = 1.5;  // 0.5 after transient_strain
+  t.strain = t.measuring_start_strain + factor * converging_strain(t.parameters, measured_calibration());
+  return t;
+}
+
+TEST(CostCalibration, StrainFitScalesTheVariancesPerKernelAndFindsTheirExponentInN) {
+  // v_s ∝ N^-1 on this synthetic store: at N 500 the model's v_s times 2 (frictionless) or 3.
+  std::vector<store::FinishedRunTiming> runs;
+  for (int grains : {250, 500, 1000, 2000})
+    for (double I : {0.003, 0.03, 0.3}) {
+      runs.push_back(strain_run(I, 0, grains, 2.0 * 500 / grains, store::RunState::converged));
+      runs.push_back(strain_run(I, 0.4, grains, 3.0 * 500 / grains, store::RunState::converged));
+    }
+  const StrainFit fit = fit_run_strains(runs, measured_calibration());
+  ASSERT_TRUE(fit.steady_start_after_transient && fit.grains_exponent);
+  EXPECT_NEAR(*fit.steady_start_after_transient, 0.5, 1e-12);
+  EXPECT_NEAR(*fit.grains_exponent, 1.0, 1e-9);
+  ASSERT_TRUE(fit.frictionless_variance_scale && fit.frictional_variance_scale);
+  EXPECT_NEAR(*fit.frictionless_variance_scale, 2.0, 1e-9);
+  EXPECT_NEAR(*fit.frictional_variance_scale, 3.0, 1e-9);
+  const MachineCalibration c = refine_with_strains(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.origin.strain_runs, 24);
+  EXPECT_EQ(c.origin.text(), "compiled-in; strain model: 24 finished runs of the store");
+  // the refined model predicts those runs' measured strain
+  for (const auto& run : runs)
+    EXPECT_NEAR(converging_strain(run.parameters, c.constants), run.strain - run.measuring_start_strain,
+                1e-9 * run.strain);
+}
+
+TEST(CostCalibration, StrainFitNeedsARunThatConvergedOnItsOwn) {
+  // every run stopped at max_strain: only "at least", the v_s stay
+  std::vector<store::FinishedRunTiming> runs;
+  for (double I : {0.001, 0.003, 0.01, 0.03, 0.1, 0.3})
+    runs.push_back(strain_run(I, 0, 500, 2.0, store::RunState::unconverged));
+  const StrainFit fit = fit_run_strains(runs, measured_calibration());
+  EXPECT_FALSE(fit.frictionless_variance_scale);
+  EXPECT_FALSE(fit.grains_exponent);  // one N
+  const MachineCalibration c = refine_with_strains(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.constants.variance[0].frictionless, measured_calibration().variance[0].frictionless);
 }
 
 }  // namespace
