@@ -11,7 +11,8 @@ runs the campaign ran at once (the most claims that overlapped in time):
   - probe:  `granular plan SWEEP --db PROBE.db --json`, PROBE.db a fresh store holding only this
             machine's rate probe (measured once, by the first such plan);
   - store:  the same probe refined by the finished runs of every other campaign given (leave one
-            campaign out): their runs, statistics and provenance copied into a copy of PROBE.db.
+            campaign out): their runs, statistics and provenance copied into a copy of PROBE.db;
+  - all:    the same with every campaign's runs, its own included (what the store says next time).
 and set against the campaign's measured core-hours (the sum over its runs of the claim's wall
 time, started -> finished: what the campaign took of its slots) and its wall time (first start to
 last finish). The copying of rows between stores is the only SQL here, on copies.
@@ -89,6 +90,13 @@ def main():
         with open(sweep, "w") as f:
             f.write(campaigns[0]["definition"])
         plan(sweep, 1, probe_db)
+    # Every campaign's runs, the planned one's included: what a store that ran it would say next time.
+    everything = os.path.join(args.work, "all.db")
+    for suffix in ("", "-wal", "-shm"):
+        if os.path.exists(everything + suffix):
+            os.remove(everything + suffix)
+    copy_store(probe_db, everything)
+    merge(everything, copies)
     rows = []
     for k, campaign in enumerate(campaigns):
         sweep = os.path.join(args.work, campaign["store"] + ".json")
@@ -101,11 +109,11 @@ def main():
         copy_store(probe_db, others)
         merge(others, [c for j, c in enumerate(copies) if j != k])
         row = dict(campaign, before=plan(sweep, campaign["jobs"]), probe=plan(sweep, campaign["jobs"], probe_db),
-                   store=plan(sweep, campaign["jobs"], others))
+                   store=plan(sweep, campaign["jobs"], others), all=plan(sweep, campaign["jobs"], everything))
         rows.append(row)
         print(f"{campaign['name']:40s} jobs {campaign['jobs']}  core-h: before {row['before']['core_hours']:.4f} "
               f"probe {row['probe']['core_hours']:.4f} store {row['store']['core_hours']:.4f} "
-              f"measured {campaign['core_hours']:.4f} | wall-h: before {row['before']['wall_hours']:.4f} "
+              f"all {row['all']['core_hours']:.4f} measured {campaign['core_hours']:.4f} | wall-h: before {row['before']['wall_hours']:.4f} "
               f"probe {row['probe']['wall_hours']:.4f} store {row['store']['wall_hours']:.4f} "
               f"measured {campaign['wall_hours']:.4f}  [{row['store']['source']}]", flush=True)
     if args.out:

@@ -45,42 +45,68 @@ std::array<double, K> solve(std::array<std::array<double, K + 1>, K> a) {
   return x;
 }
 
+// The columns of the fit: seconds per particle-step (frictionless, frictional), per grain-sample
+// (without, with the Γ̇ p.d.f.), and the overhead per run.
+constexpr std::size_t kColumns = 5;
+using Columns = std::array<double, kColumns>;
+
 struct LinearFit {
-  std::array<double, 3> coefficients{};  // seconds per particle-step (frictionless, frictional), overhead
+  Columns coefficients{};
   double misfit = std::numeric_limits<double>::infinity();
 };
 
-// seconds ≈ c_k · P (S/1000)^-b + overhead, minimising Σ (predicted − seconds)² / seconds.
-LinearFit fit_at_exponent(const std::vector<RunCostPoint>& points, double exponent, bool with_overhead) {
-  const auto row = [&](const RunCostPoint& p) {
-    const double scaled = p.particle_steps * std::pow(p.stiffness / kReferenceStiffness, -exponent);
-    return std::array<double, 3>{p.frictional ? 0.0 : scaled, p.frictional ? scaled : 0.0, with_overhead ? 1.0 : 0.0};
-  };
-  std::array<std::array<double, 4>, 3> normal{};
+Columns row_of(const RunCostPoint& p, double exponent) {
+  const double scaled = p.particle_steps * std::pow(p.stiffness / kReferenceStiffness, -exponent);
+  return {p.frictional ? 0.0 : scaled, p.frictional ? scaled : 0.0, p.gamma_pdf ? 0.0 : p.grain_samples,
+          p.gamma_pdf ? p.grain_samples : 0.0, 1.0};
+}
+
+// seconds ≈ Σ_j x_j c_j over the columns in use, minimising Σ (predicted − seconds)² / seconds.
+LinearFit fit_at_exponent(const std::vector<RunCostPoint>& points, double exponent, const std::array<bool, kColumns>& use) {
+  std::array<std::array<double, kColumns + 1>, kColumns> normal{};
   for (const auto& p : points) {
-    const auto x = row(p);
+    Columns x = row_of(p, exponent);
+    for (std::size_t j = 0; j < kColumns; ++j) x[j] = use[j] ? x[j] : 0.0;
     const double w = 1 / p.seconds;
-    for (std::size_t i = 0; i < 3; ++i) {
-      for (std::size_t j = 0; j < 3; ++j) normal[i][j] += w * x[i] * x[j];
-      normal[i][3] += w * x[i] * p.seconds;
+    for (std::size_t i = 0; i < kColumns; ++i) {
+      for (std::size_t j = 0; j < kColumns; ++j) normal[i][j] += w * x[i] * x[j];
+      normal[i][kColumns] += w * x[i] * p.seconds;
     }
   }
+  // Columns of very different sizes (particle-steps ~1e9, the overhead 1): scaled to their
+  // diagonal before elimination.
+  Columns scale{};
+  for (std::size_t j = 0; j < kColumns; ++j) scale[j] = normal[j][j] > 0 ? 1 / std::sqrt(normal[j][j]) : 0.0;
+  for (std::size_t i = 0; i < kColumns; ++i) {
+    for (std::size_t j = 0; j < kColumns; ++j) normal[i][j] *= scale[i] * scale[j];
+    normal[i][kColumns] *= scale[i];
+  }
   LinearFit fit;
-  fit.coefficients = solve<3>(normal);
+  fit.coefficients = solve<kColumns>(normal);
+  for (std::size_t j = 0; j < kColumns; ++j) fit.coefficients[j] *= scale[j];
   fit.misfit = 0;
   for (const auto& p : points) {
-    const auto x = row(p);
-    const double predicted = x[0] * fit.coefficients[0] + x[1] * fit.coefficients[1] + x[2] * fit.coefficients[2];
+    const Columns x = row_of(p, exponent);
+    double predicted = 0;
+    for (std::size_t j = 0; j < kColumns; ++j) predicted += x[j] * fit.coefficients[j];
     fit.misfit += (predicted - p.seconds) * (predicted - p.seconds) / p.seconds;
   }
   return fit;
 }
 
-// With the overhead when it comes out ≥ 0, else without (a negative start-up cost is noise).
+// Without the columns that come out negative (a negative cost is noise), the most negative first.
 LinearFit best_at_exponent(const std::vector<RunCostPoint>& points, double exponent) {
-  LinearFit fit = fit_at_exponent(points, exponent, true);
-  if (fit.coefficients[2] < 0) fit = fit_at_exponent(points, exponent, false);
-  return fit;
+  std::array<bool, kColumns> use;
+  use.fill(true);
+  for (;;) {
+    const LinearFit fit = fit_at_exponent(points, exponent, use);
+    std::size_t worst = kColumns;
+    for (std::size_t j = 2; j < kColumns; ++j)  // the rates' columns are kept (their kernel has runs)
+      if (use[j] && fit.coefficients[j] < 0 && (worst == kColumns || fit.coefficients[j] < fit.coefficients[worst]))
+        worst = j;
+    if (worst == kColumns) return fit;
+    use[worst] = false;
+  }
 }
 
 }  // namespace
@@ -158,8 +184,10 @@ std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTi
     const bool prepares = !run->warm_started && prepared.insert(engine::preparation_text(run->parameters)).second;
     if (seconds <= 0) continue;
     const double steps = static_cast<double>(run->steps) + (prepares ? static_cast<double>(run->preparation_steps) : 0.0);
-    points.push_back(RunCostPoint{run->parameters.point.friction > 0, run->parameters.point.stiffness,
-                                  run->parameters.system.grains * steps, seconds});
+    const auto& p = run->parameters;
+    const double samples = std::max(0.0, run->strain - p.convergence.transient_strain) / p.measure.sample_strain;
+    points.push_back(RunCostPoint{p.point.friction > 0, p.point.stiffness, p.system.grains * steps, seconds,
+                                  p.system.grains * samples, p.measure.gamma_pdf});
   }
   return points;
 }
@@ -186,7 +214,9 @@ RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_e
     }
   if (fit.frictionless_runs > 0 && best.coefficients[0] > 0) fit.frictionless_rate = 1 / best.coefficients[0];
   if (fit.frictional_runs > 0 && best.coefficients[1] > 0) fit.frictional_rate = 1 / best.coefficients[1];
-  fit.overhead_seconds = std::max(0.0, best.coefficients[2]);
+  fit.overhead_seconds = std::max(0.0, best.coefficients[4]);
+  if (best.coefficients[2] > 0) fit.sample_seconds_per_grain = best.coefficients[2];
+  if (best.coefficients[3] > 0) fit.gamma_pdf_sample_seconds_per_grain = best.coefficients[3];
   return fit;
 }
 
@@ -195,6 +225,8 @@ MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRat
   if (!fit.frictionless_rate && !fit.frictional_rate) return out;
   out.constants.rate_reference_stiffness = kReferenceStiffness;
   out.constants.run_overhead_seconds = fit.overhead_seconds;
+  out.constants.sample_seconds_per_grain = fit.sample_seconds_per_grain.value_or(0.0);
+  out.constants.gamma_pdf_sample_seconds_per_grain = fit.gamma_pdf_sample_seconds_per_grain.value_or(0.0);
   if (fit.frictionless_rate) {
     out.constants.frictionless_rate = *fit.frictionless_rate;
     out.constants.frictionless_stiffness_exponent = fit.stiffness_exponent;

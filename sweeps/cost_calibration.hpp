@@ -4,7 +4,8 @@
 //   probe        the rate probe of this machine and engine (sweeps/rate_probe.hpp): per kernel the
 //                shear rate at S 1000 per CPU second, and its exponent in S from S 50
 //   store runs   the store's finished runs of this engine on this host, per kernel with enough of
-//                them: seconds of a run = particle-steps / (rate (S/1000)^b) + overhead, fitted
+//                them: seconds of a run = particle-steps / (rate (S/1000)^b) + N samples c_sample
+//                (one c without, one with the Γ̇ p.d.f.) + overhead, fitted
 //                by least squares weighted by 1/seconds. A run's seconds are its claim's wall time
 //                (started → finished), what a campaign spends of a slot, so a loaded machine's
 //                share of the core is in the rate.
@@ -60,6 +61,8 @@ struct RunCostPoint {
   double stiffness = 0;
   double particle_steps = 0;
   double seconds = 0;
+  double grain_samples = 0;  // N × samples recorded ((strain − transient_strain) / sample_strain)
+  bool gamma_pdf = false;    // whether each sample measured the Γ̇ p.d.f. (costly)
 };
 std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTiming>& runs);
 
@@ -69,6 +72,8 @@ struct RunRateFit {
   double stiffness_exponent = 0;  // one for both kernels (the data are thin)
   bool exponent_fitted = false;   // false: the S range was too narrow, `fallback_exponent` kept
   double overhead_seconds = 0;
+  // seconds per grain per sample, without and with the Γ̇ p.d.f. (none: no such runs, or < 0)
+  std::optional<double> sample_seconds_per_grain, gamma_pdf_sample_seconds_per_grain;
 };
 inline constexpr int kMinRunsPerKernel = 5;
 // The weighted least-squares fit (see the file comment); the exponent by a scan of [-0.5, 1] when

@@ -48,9 +48,13 @@ void print_calibration(const sweeps::MachineCalibration& calibration, bool with_
   std::printf("calibration: %s%s\n", origin.text().c_str(),
               with_store || origin.probe_ms != 0 ? "" : " (--db FILE calibrates on this machine)");
   std::printf("  rates at S %g: frictionless %.3g, frictional %.3g particle-steps per core-second;"
-              " exponents in S %.2f, %.2f; %.2g s per run\n",
+              " exponents in S %.2f, %.2f; %.2g s per run; %.2g s (%.2g with the Gamma p.d.f.) per grain"
+              " per sample\n",
               c.rate_reference_stiffness, c.frictionless_rate, c.frictional_rate, c.frictionless_stiffness_exponent,
-              c.frictional_stiffness_exponent, c.run_overhead_seconds);
+              c.frictional_stiffness_exponent, c.run_overhead_seconds, c.sample_seconds_per_grain,
+              c.gamma_pdf_sample_seconds_per_grain);
+  std::printf("  strain: steady start %.2g after transient_strain; v_s x (N/%g)^-%.2f\n",
+              c.steady_start_after_transient, c.variance_reference_grains, c.variance_grains_exponent);
   if (origin.probe_ms != 0)
     std::printf("  probe: %s on %s (%s), wall/CPU %.2f\n", store::iso8601_utc(origin.probe_ms).c_str(),
                 origin.host.c_str(), origin.cpu_model.c_str(), origin.probe_wall_over_cpu);

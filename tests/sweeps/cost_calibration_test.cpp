@@ -86,6 +86,25 @@ TEST(CostCalibration, FitOfFinishedRunsRecoversTheModelsConstants) {
   EXPECT_EQ(c.constants.run_overhead_seconds, fit.overhead_seconds);
 }
 
+TEST(CostCalibration, FitSeparatesTheCostOfASampleWithAndWithoutTheGammaPdf) {
+  std::vector<RunCostPoint> points = model_points(4e7, 3e7, 0.2, 0.5);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    RunCostPoint& p = points[k];
+    // samples independent of the steps (I varies): 1e4..1e6 grain-samples, every other run with Γ̇
+    p.grain_samples = 1e4 * std::pow(10.0, static_cast<double>(k % 3)) * (1 + static_cast<double>(k % 4));
+    p.gamma_pdf = k % 2 == 0;
+    p.seconds += p.grain_samples * (p.gamma_pdf ? 2e-6 : 5e-7);
+  }
+  const RunRateFit fit = fit_run_rates(points);
+  ASSERT_TRUE(fit.sample_seconds_per_grain && fit.gamma_pdf_sample_seconds_per_grain);
+  EXPECT_NEAR(*fit.sample_seconds_per_grain, 5e-7, 1e-12);
+  EXPECT_NEAR(*fit.gamma_pdf_sample_seconds_per_grain, 2e-6, 1e-12);
+  EXPECT_NEAR(*fit.frictional_rate, 3e7, 1e-6 * 3e7);
+  EXPECT_NEAR(fit.overhead_seconds, 0.5, 1e-6);
+  const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.constants.gamma_pdf_sample_seconds_per_grain, *fit.gamma_pdf_sample_seconds_per_grain);
+}
+
 TEST(CostCalibration, AKernelWithTooFewRunsKeepsItsProbeRate) {
   std::vector<RunCostPoint> points = model_points(4e7, 3e7, 0.0, 0.0);
   std::erase_if(points, [](const RunCostPoint& p) { return p.frictional && p.particle_steps != 1e8; });  // 3 left
