@@ -17,6 +17,7 @@
 #include "engine/simulation.hpp"
 #include "server/http/api_json.hpp"
 #include "server/run_parameters_json.hpp"
+#include "sweeps/rate_probe.hpp"
 
 namespace granular::server {
 namespace {
@@ -41,6 +42,22 @@ TEST_F(ApiTest, CreatesListsAndDescribesACampaign) {
   // Posting the same sweep again resumes it (200, same id).
   json again = post("/api/campaigns", kSweep, 200);
   EXPECT_EQ(again["id"], created["id"]);
+}
+
+// The estimate names its calibration: a request never probes, so a fresh store's is the
+// compiled-in one; once the store holds a probe of this machine, the estimate uses it.
+TEST_F(ApiTest, TheEstimateSaysWhichCalibrationItUsed) {
+  json created = post("/api/campaigns", kSweep, 201);
+  EXPECT_EQ(created["estimate"]["calibration"]["source"]["text"], "compiled-in");
+  store::RateProbeRecord probe{sweeps::this_machine(), 0, {}};
+  for (const auto& scene : sweeps::rate_probe_scenes())
+    probe.measurements.push_back({scene.point.friction, scene.point.stiffness, scene.point.inertial_number,
+                                  scene.system.grains, 1e8, 1.0, 1.0});
+  writer_->with([&](store::Store& s) { s.record_rate_probe(probe); });
+  json again = post("/api/campaigns", kSweep, 200);
+  const json& source = again["estimate"]["calibration"]["source"];
+  EXPECT_EQ(source["frictionless"], "probe") << source;
+  EXPECT_EQ(again["estimate"]["calibration"]["frictional_rate"], 1e8);
 }
 
 TEST_F(ApiTest, BadSweepIs400WithThePath) {
