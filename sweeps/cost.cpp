@@ -30,9 +30,11 @@ double strain_to_converge(const engine::RunParameters& run, const CostCalibratio
   for (std::size_t k = 0; k < engine::statistics::kStoppingStatistics.size(); ++k) {
     if (!engine::statistics::stops_on(c.stopping_statistics, k)) continue;  // not asked for
     const StatisticVariance& v = calibration.variance[k];
-    // v_s(I) = v_s(0.01) (I/0.01)^q_s
+    // v_s(I, N) = v_s(0.01) (I/0.01)^q_s (N/N_ref)^-p
     const double at_reference = run.point.friction > 0 ? v.frictional : v.frictionless;
-    const double variance = at_reference * std::pow(run.point.inertial_number / 0.01, v.exponent);
+    const double variance =
+        at_reference * std::pow(run.point.inertial_number / 0.01, v.exponent) *
+        std::pow(run.system.grains / calibration.variance_reference_grains, -calibration.variance_grains_exponent);
     // rel_err(s)² = v_s / γ_measured <= (f_s rel_tol)²  ⇒  γ_measured = v_s / (f_s rel_tol)²
     const double tolerance = engine::statistics::kStoppingStatistics[k].tolerance_factor * c.rel_tol;
     const double strain = variance / (tolerance * tolerance);
@@ -67,11 +69,15 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
       calibration.preparation_time_per_height * run.system.height / engine::preparation_wall_speed(run.point.stiffness);
   e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
   e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
-  const double rate = run.point.friction > 0 ? calibration.frictional_rate : calibration.frictionless_rate;
+  const bool frictional = run.point.friction > 0;
+  const double exponent =
+      frictional ? calibration.frictional_stiffness_exponent : calibration.frictionless_stiffness_exponent;
+  const double rate = (frictional ? calibration.frictional_rate : calibration.frictionless_rate) *
+                      std::pow(run.point.stiffness / calibration.rate_reference_stiffness, exponent);
   const double samples = std::max(0.0, e.strain - e.transient_strain) / run.measure.sample_strain;
   const double per_sample = run.measure.gamma_pdf ? calibration.gamma_pdf_sample_seconds_per_grain
                                                   : calibration.sample_seconds_per_grain;
-  e.core_seconds = e.particle_steps / rate + samples * grains * per_sample;
+  e.core_seconds = e.particle_steps / rate + samples * grains * per_sample + calibration.run_overhead_seconds;
   return e;
 }
 
@@ -80,6 +86,12 @@ RunEstimate estimate(const engine::RunParameters& run, bool prepares, const Cost
 const CostCalibration& measured_calibration() {
   static const CostCalibration calibration;
   return calibration;
+}
+
+double converging_strain(const engine::RunParameters& run, const CostCalibration& calibration) {
+  if (run.convergence.rel_tol <= 0) return 0;
+  const char* slowest = "";
+  return strain_to_converge(run, calibration, slowest);
 }
 
 double scheduling_cost(const engine::RunParameters& run) {

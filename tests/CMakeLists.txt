@@ -78,6 +78,7 @@ gtest_discover_tests(test_checkpoint_format PROPERTIES LABELS fast DISCOVERY_TIM
 
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
+  calibrations_test.cpp
   campaigns_test.cpp
   concurrency_test.cpp
   leases_test.cpp
@@ -91,6 +92,7 @@ granular_test_suite(store granular_store
 granular_test_suite(sweeps granular_sweeps
   campaign_runner_test.cpp
   campaign_warm_start_test.cpp
+  cost_calibration_test.cpp
   cost_test.cpp
   json_input_test.cpp
   plan_test.cpp
