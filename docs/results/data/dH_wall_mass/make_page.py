@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""docs/results/dH_wall_mass.md from the committed store (issue 24: is delta H's growth with I
+the top wall's?).
+
+    docs/results/data/dH_wall_mass/make_page.py [--binary build/bin/granular] [--check]
+
+Reads the nine campaigns dH_wall_mass_{0p1,1,10}[_seed2|_seed3] of dh.db.gz (next to this script; gunzipped to
+a temporary file) through `granular export --format json`, and writes the page's tables. With
+--check it writes nothing and exits 1 if the committed page differs from what the store gives.
+"""
+import argparse
+import gzip
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+import tempfile
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[3]
+PAGE = ROOT / "docs/results/dH_wall_mass.md"
+RATIOS = [("0p1", 0.1), ("1", 1.0), ("10", 10.0)]
+SEEDS = [("", 1), ("_seed2", 2), ("_seed3", 3)]
+
+
+def export(binary, db, campaign):
+    out = subprocess.run([binary, "export", "--db", db, "--campaign", campaign, "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def number(value, digits=3):
+    return "—" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}g}"
+
+
+def page(runs_by_ratio):
+    lines = [
+        "# δH against the top wall's mass (issue 24)",
+        "",
+        "The seed: \"δH is found to be independent of both S and I, and is on the order of a fraction "
+        "of the grain size: δH ≃ 0.1 d\" (its top wall \"is adjusted at each time-step to keep the "
+        "confining pressure P constant\"). Ours is a massive body (M_w = `wall_mass_ratio` × the mass of "
+        "its grains) under P, braked in the transient. If δH's growth with I were the wall's inertia, δH "
+        "would change with M_w at fixed I.",
+        "",
+        "S 100, μp 0, N 500, H 25 (the validation cell), three realizations per point (seeds 1–3), stopped "
+        "on μ, I and φ at rel_tol 0.02 or 20 strain. `dH` is the time standard deviation of the gap over "
+        "the steady part (README, \"Statistics\"); a cell gives the mean over the realizations ± its "
+        "standard error from their scatter (how many in brackets); each run's own blocking error is in "
+        "the list below.",
+        "",
+        "| I target | " + " | ".join(f"δH (M_w ratio {r:g})" for _, r in RATIOS) + " | max/min over M_w |",
+        "|---|" + "---|" * (len(RATIOS) + 1),
+    ]
+    targets = sorted({run["I_target"] for runs in runs_by_ratio.values() for run in runs})
+    for target in targets:
+        cells, values = [], []
+        for key, _ in RATIOS:
+            found = [r["dH"] for r in runs_by_ratio[key] if r["I_target"] == target and r.get("dH") is not None]
+            if not found:
+                cells.append("—")
+                continue
+            # the mean over the realizations, and its standard error from their scatter
+            mean = sum(found) / len(found)
+            spread = math.sqrt(sum((v - mean) ** 2 for v in found) / (len(found) - 1) / len(found)) if len(found) > 1 else None
+            values.append(mean)
+            cells.append(f"{number(mean)} ± {number(spread, 2)} ({len(found)})")
+        ratio = number(max(values) / min(values)) if len(values) > 1 and min(values) > 0 else "—"
+        lines.append(f"| {target:g} | " + " | ".join(cells) + f" | {ratio} |")
+    lines += ["", "Each run's measured I, μ and status:", "",
+              "| M_w ratio | seed | I target | I measured | μ | H | δH ± blocking error | status | strain |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for key, ratio in RATIOS:
+        for run in sorted(runs_by_ratio[key], key=lambda r: (r["I_target"], r["seed"])):
+            lines.append(f"| {ratio:g} | {run['seed']} | {run['I_target']:g} | {number(run.get('I'))} | "
+                         f"{number(run.get('mu'))} | {number(run.get('H'), 4)} | {number(run.get('dH'))} ± "
+                         f"{number(run.get('dH_err'), 2)} | {run['status']} | {number(run.get('strain'))} |")
+    lines += ["", "Regenerate: `docs/results/data/dH_wall_mass/make_page.py` (the store: "
+              "`docs/results/data/dH_wall_mass/dh.db.gz`; the sweeps beside it, each run with `granular run "
+              "dH_wall_mass_R[_seedK].json --db dh.db`).", ""]
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
+    parser.add_argument("--check", action="store_true", help="exit 1 if the committed page differs")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as work:
+        db = pathlib.Path(work) / "dh.db"
+        with gzip.open(HERE / "dh.db.gz", "rb") as source, open(db, "wb") as target:
+            shutil.copyfileobj(source, target)
+        runs = {key: [run for suffix, _ in SEEDS for run in export(args.binary, str(db), f"dH_wall_mass_{key}{suffix}")]
+                for key, _ in RATIOS}
+    text = page(runs)
+    if args.check:
+        if not PAGE.exists() or PAGE.read_text() != text:
+            print(f"{PAGE} differs from what the store gives: run {sys.argv[0]}", file=sys.stderr)
+            sys.exit(1)
+        return
+    PAGE.write_text(text)
+    print(f"wrote {PAGE}")
+
+
+if __name__ == "__main__":
+    main()
