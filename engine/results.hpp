@@ -57,6 +57,11 @@ struct RunResults {
   // The paper's ζ, the fraction of sliding contacts (zeta is sliding contacts per grain), over
   // the samples that have a contact.
   Estimate zeta_fraction;
+  // The seed's readings beside ours (docs/results/definitions.md): δZ with ζ the fraction of
+  // sliding contacts, over all free grains and over the bulk set; δE_p as the spread of E_p
+  // over the grains (per sample, averaged); φ over the whole cell and with the overlap lenses
+  // counted once.
+  Estimate dZ_zeta_fraction, dZ_bulk_zeta_fraction, dEp_grains, phi_cell, phi_overlap_corrected;
   // Maxwell counts on the bulk (measure::count_set): Z_bulk/dZ_bulk over every bulk grain,
   // Z_backbone/dZ_backbone over the bulk grains left by rattler removal (averaged over the
   // samples that keep one), backbone_fraction the mean share of all grains they are.
@@ -66,6 +71,9 @@ struct RunResults {
   Estimate I_lower, I_upper;
   // δE_p and δH: standard deviations in time; their errors by blocking of the squared deviations.
   double dEp = NaN(), dEp_err = NaN(), dH = NaN(), dH_err = NaN(), dEg = NaN(), dGamma = NaN();
+  // δE_p as the spread of the 1-strain block means of E_p (NaN with fewer than 3 blocks), and
+  // δΓ̇/γ̇ with the coarse-graining width κ = 1.5 d and 2 d (dGamma: κ = d).
+  double dEp_blocks = NaN(), dGamma_kappa1p5 = NaN(), dGamma_kappa2 = NaN();
   // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
   // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
   double wall_imbalance = NaN(), wall_imbalance_err = NaN();

@@ -119,6 +119,7 @@ SetCounts count_set(const std::vector<bool>& in_set, const std::vector<bool>& ke
   out.fraction = grains > 0 ? members / double(grains) : 0.0;
   if (!(members > 0)) {
     out.Z = out.zeta = out.dZ = std::numeric_limits<double>::quiet_NaN();
+    out.zeta_fraction = out.dZ_zeta_fraction = std::numeric_limits<double>::quiet_NaN();
     return out;
   }
   // Z = ends/N_set, ζ = sliding ends/(2 N_set)
@@ -126,12 +127,27 @@ SetCounts count_set(const std::vector<bool>& in_set, const std::vector<bool>& ke
   out.zeta = sliding_ends / (2 * members);
   // δZ = 2D − Z (μp = 0);  δZ = D + 1 + ζ − Z (μp > 0), D = 2
   out.dZ = frictional ? 3.0 + out.zeta - out.Z : 4.0 - out.Z;
+  // The seed: "ζ the fraction of sliding contacts", here the set's share of sliding ends
+  out.zeta_fraction = ends > 0 ? sliding_ends / ends : std::numeric_limits<double>::quiet_NaN();
+  // δZ = D + 1 + ζ − Z with that ζ (μp > 0), 2D − Z (μp = 0)
+  out.dZ_zeta_fraction = maxwell_distance(out.Z, out.zeta_fraction, frictional);
   return out;
 }
 
 double distance_to_isostaticity(const ContactCounts& counts, bool frictional) {
   // δZ = 2D − Z (μp = 0);  δZ = D + 1 + ζ − Z (μp > 0), D = 2
   return frictional ? 3.0 + counts.zeta - counts.Z : 4.0 - counts.Z;
+}
+
+double distance_to_isostaticity_zeta_fraction(const ContactCounts& counts, bool frictional) {
+  // The seed: "δZ = 2D − Z when μp = 0, D + 1 + ζ − Z when μp > 0, where D is the space
+  // dimension (here D = 2) and ζ the fraction of sliding contacts"
+  return maxwell_distance(counts.Z, counts.zeta_fraction, frictional);
+}
+
+double maxwell_distance(double Z, double zeta, bool frictional) {
+  // δZ = 2D − Z (μp = 0);  δZ = D + 1 + ζ − Z (μp > 0), D = 2
+  return frictional ? 3.0 + zeta - Z : 4.0 - Z;
 }
 
 }  // namespace granular::engine::measure

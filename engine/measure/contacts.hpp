@@ -50,10 +50,14 @@ ContactCounts count_contacts(int grains, std::span<const Contact> contacts, bool
 // grains of the set, so that a contact to a grain outside the set is shared half and half:
 //   Z = Σ_{ends at set grains} 1 / N_set,   ζ = Σ_{sliding ends at set grains} 1 / (2 N_set),
 // which over the whole cell without walls is Z = 2N_c/N and ζ = N_s/N. NaN when N_set = 0.
+// The paper's ζ read as a fraction (zeta_fraction of ContactCounts) is, for a set, its own
+// share of sliding contact ends: ζ_fraction = Σ_{sliding ends at set grains} 1 / Σ_{ends at set
+// grains} 1 (NaN without an end), and dZ_zeta_fraction the Maxwell count with it.
 struct SetCounts {
   double Z = 0, zeta = 0;
   double dZ = 0;          // distance_to_isostaticity with this Z and ζ
   double fraction = 0;    // N_set / N
+  double zeta_fraction = 0, dZ_zeta_fraction = 0;
 };
 
 // The grains left by the iterative rattler removal of count_contacts (true = not a rattler).
@@ -67,5 +71,14 @@ SetCounts count_set(const std::vector<bool>& in_set, const std::vector<bool>& ke
 // The paper's Eq. for δZ (D = 2): δZ = 2D − Z = 4 − Z when μp = 0, and D + 1 + ζ − Z = 3 + ζ − Z
 // when μp > 0, with Z and ζ over all free grains (rattlers included, as in the paper).
 double distance_to_isostaticity(const ContactCounts& counts, bool frictional);
+
+// The same Eq. with the paper's ζ read literally, "the fraction of sliding contacts":
+// δZ = 4 − Z (μp = 0), 3 + ζ_fraction − Z (μp > 0), ζ_fraction = N_sliding / (N_gg + N_gw).
+// Equal to distance_to_isostaticity when μp = 0 or nothing slides; NaN without a contact when
+// μp > 0. (docs/results/definitions.md, "δZ and ζ")
+double distance_to_isostaticity_zeta_fraction(const ContactCounts& counts, bool frictional);
+
+// The Maxwell count δZ = 4 − Z (μp = 0) or 3 + ζ − Z (μp > 0) for any Z and ζ.
+double maxwell_distance(double Z, double zeta, bool frictional);
 
 }  // namespace granular::engine::measure

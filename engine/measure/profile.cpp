@@ -146,4 +146,49 @@ double bulk_packing_fraction(const GrainsView& grains, const CellGeometry& cell)
   return area / (cell.width * height);
 }
 
+double cell_packing_fraction(const GrainsView& grains, const CellGeometry& cell) {
+  CellGeometry whole = cell;
+  whole.bulk_low = cell.y_bottom;
+  whole.bulk_high = cell.y_top;
+  // φ_cell = A_disks in [y_bottom, y_top] / (W H)
+  return bulk_packing_fraction(grains, whole);
+}
+
+namespace {
+// The part of a disk of radius r beyond a chord at distance h from its centre:
+//   r² acos(h/r) − h sqrt(r² − h²),  h clamped to [−r, r]
+double segment_area(double r, double h) {
+  h = std::clamp(h, -r, r);
+  return r * r * std::acos(h / r) - h * std::sqrt((r - h) * (r + h));
+}
+}  // namespace
+
+double lens_area(double a, double b, double d) {
+  if (!(d < a + b)) return 0.0;
+  if (d <= std::abs(a - b)) {
+    const double r = std::min(a, b);
+    return std::numbers::pi * r * r;  // one disk inside the other
+  }
+  // The chord lies at x_a = (d² + a² − b²)/(2d) from a's centre and d − x_a from b's.
+  const double from_a = (d * d + a * a - b * b) / (2 * d);
+  return segment_area(a, from_a) + segment_area(b, d - from_a);
+}
+
+double bulk_packing_fraction_overlap_corrected(const GrainsView& grains,
+                                               std::span<const Contact> contacts,
+                                               const CellGeometry& cell) {
+  const double height = cell.bulk_high - cell.bulk_low;
+  double lenses = 0;
+  for (const Contact& c : contacts) {
+    if (c.j < 0 || !(c.overlap > 0)) continue;
+    const double a = grains.radius[c.i], b = grains.radius[c.j];
+    const double d = std::sqrt(c.branch_x * c.branch_x + c.branch_y * c.branch_y);
+    // the chord's centre, x_a along the branch from i's centre
+    const double chord_y = grains.y[c.i] + c.branch_y / d * (d * d + a * a - b * b) / (2 * d);
+    if (chord_y >= cell.bulk_low && chord_y <= cell.bulk_high) lenses += lens_area(a, b, d);
+  }
+  // φ = (A_disks − A_lenses) / (W (y_high − y_low)): the area two grains share counted once
+  return bulk_packing_fraction(grains, cell) - lenses / (cell.width * height);
+}
+
 }  // namespace granular::engine::measure

@@ -2,6 +2,7 @@
 // The mean velocity profile u(y) across the gap and what follows from it: the bulk shear rate
 // (the measured inertial number, I = γ̇ sqrt(m/P) = γ̇ in these units), the fluctuating kinetic
 // energy, the slip at the walls, and the bulk packing fraction.
+#include <span>
 #include <vector>
 
 #include "engine/measure/snapshot.hpp"
@@ -54,5 +55,22 @@ WallSlip wall_slip(const VelocityProfile& profile, const CellGeometry& cell);
 // φ = (area of the disks inside [bulk_low, bulk_high]) / (W (bulk_high − bulk_low)), each disk
 // cut exactly by the two lines (circular segments), so no disk counts all-or-nothing.
 double bulk_packing_fraction(const GrainsView& grains, const CellGeometry& cell);
+
+// φ over the whole cell between the wall rows' centre lines: the free disks' area in
+// [y_bottom, y_top] / (W H). The wall grains' halves inside the strip are not counted (they are
+// the wall, not the packing), so the wall layers' gaps lower it below the bulk's φ.
+double cell_packing_fraction(const GrainsView& grains, const CellGeometry& cell);
+
+// Area of the lens two overlapping disks of radii a and b share at centre distance d
+// (0 if they do not overlap): the two circular segments cut by the common chord.
+double lens_area(double a, double b, double d);
+
+// The bulk φ with the overlap lenses counted once: bulk_packing_fraction minus, for each
+// touching grain–grain pair whose common chord's centre lies in [bulk_low, bulk_high], its lens
+// area over W (bulk_high − bulk_low). (A lens is ~ (δ/d)^(3/2) d² and narrower than sqrt(r δ),
+// so assigning it whole by its chord centre errs only for the few lenses cut by the two lines.)
+double bulk_packing_fraction_overlap_corrected(const GrainsView& grains,
+                                               std::span<const Contact> contacts,
+                                               const CellGeometry& cell);
 
 }  // namespace granular::engine::measure

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <vector>
 
 namespace granular::engine::measure {
 namespace {
@@ -81,6 +82,26 @@ double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, d
     if (kt > 0) energy += 0.5 * c.ft * c.ft / kt;
   }
   return energy / grains;
+}
+
+double elastic_energy_spread_over_grains(std::span<const Contact> contacts, int grains, double kn,
+                                         double kt) {
+  assert(grains > 0 && kn > 0);
+  std::vector<double> energy(static_cast<std::size_t>(grains), 0.0);
+  for (const Contact& c : contacts) {
+    // ½ of (½ k_n δ² + ½ f_t² / k_t) to each grain of the contact (walls are not grains)
+    double half = 0.5 * (0.5 * kn * c.overlap * c.overlap);
+    if (kt > 0) half += 0.5 * (0.5 * c.ft * c.ft / kt);
+    energy[static_cast<std::size_t>(c.i)] += half;
+    if (c.j >= 0) energy[static_cast<std::size_t>(c.j)] += half;
+  }
+  double mean = 0;
+  for (double e : energy) mean += e;
+  mean /= grains;
+  double squares = 0;
+  for (double e : energy) squares += (e - mean) * (e - mean);
+  // σ_E = sqrt((1/N) Σ (e_i − ē)²)
+  return std::sqrt(squares / grains);
 }
 
 }  // namespace granular::engine::measure

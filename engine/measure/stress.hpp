@@ -41,4 +41,12 @@ double bulk_friction(const Stress& stress);
 double elastic_energy_per_grain(std::span<const Contact> contacts, int grains, double kn,
                                 double kt);
 
+// The spread of E_p over the grains (δE_p read as a spread over grains, not in time;
+// docs/results/definitions.md, "δE_p"): each contact's energy ½ k_n δ² + ½ ft²/k_t is shared
+// half to each of its two grains (a grain–wall contact gives its free grain half, the wall
+// grain's half belongs to no free grain), e_i the sum over the contacts of grain i, and
+//   σ_E = sqrt( (1/N) Σ_i (e_i − ē)² ),  ē = (1/N) Σ_i e_i,  over the N free grains.
+double elastic_energy_spread_over_grains(std::span<const Contact> contacts, int grains, double kn,
+                                         double kt);
+
 }  // namespace granular::engine::measure

@@ -41,6 +41,9 @@ struct Record {
   // steady start: the rate hold keeps u(y) on target from the record's first windows on.
   measure::VelocityProfile mean_profile;
   measure::GammaAccumulator gamma;
+  // The same with κ = 1.5 d and 2 d (checkpoint fields of their own: a state written before
+  // them resumes with them empty, measured from the resumption on).
+  measure::GammaAccumulator gamma_kappa1p5, gamma_kappa2;
 
   // Where the steady part of the record begins (decide_steady_start): the strain, the sample
   // (an index into the recorded series), and why.

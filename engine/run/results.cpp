@@ -1,5 +1,6 @@
 #include "engine/run/results.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -19,8 +20,18 @@ std::vector<double> finite(std::span<const double> samples) {
   return kept;
 }
 
-// The statistic's row applied to the steady part of its column.
-void reduce(const schema::StatisticField& field, std::span<const double> part, RunResults& r) {
+// Samples per block of one strain in the steady part, from its strains' mean spacing (0 if it
+// has fewer than two samples).
+std::size_t samples_per_strain(std::span<const double> strains) {
+  if (strains.size() < 2) return 0;
+  const double spacing =
+      (strains.back() - strains.front()) / static_cast<double>(strains.size() - 1);
+  return spacing > 0 ? static_cast<std::size_t>(std::max(1.0, std::round(1.0 / spacing))) : 0;
+}
+
+// The statistic's row applied to the steady part of its column (strains: the part's strains).
+void reduce(const schema::StatisticField& field, std::span<const double> part,
+            std::span<const double> strains, RunResults& r) {
   using schema::Reducer;
   using statistics::block_average;
   switch (field.reducer) {
@@ -29,6 +40,9 @@ void reduce(const schema::StatisticField& field, std::span<const double> part, R
     case Reducer::block_mean: r.*field.scalar = block_average(part).mean; return;
     case Reducer::time_standard_deviation: r.*field.scalar = statistics::fluctuation_amplitude(part).mean; return;
     case Reducer::time_standard_deviation_error: r.*field.scalar = statistics::fluctuation_amplitude(part).error; return;
+    case Reducer::strain_block_standard_deviation:
+      r.*field.scalar = statistics::block_means_spread(part, samples_per_strain(strains), 3);
+      return;
     case Reducer::histogram:
     case Reducer::scalar: return;
   }
@@ -48,7 +62,7 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
   // Every statistic of the table reduced from a recorded column.
   for (const schema::StatisticField& field : schema::statistic_fields()) {
     if (field.series.empty() || (record.samples() == 0 && !reduces_empty_record(field.reducer))) continue;
-    reduce(field, steady(*record.find(field.series)), r);
+    reduce(field, steady(*record.find(field.series)), steady(record.recorded_strain), r);
   }
   if (record.overlaps.contacts > 0) {
     r.overlap_max = record.overlaps.deepest;
@@ -74,6 +88,10 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
     r.gamma_pdf = measure::histogram(record.gamma);
     r.dGamma = measure::relative_spread(record.gamma);
   }
+  if (gamma_pdf && record.gamma_kappa1p5.samples > 0)
+    r.dGamma_kappa1p5 = measure::relative_spread(record.gamma_kappa1p5);
+  if (gamma_pdf && record.gamma_kappa2.samples > 0)
+    r.dGamma_kappa2 = measure::relative_spread(record.gamma_kappa2);
   return r;
 }
 

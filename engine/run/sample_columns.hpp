@@ -51,6 +51,12 @@ inline constexpr std::array kSampleColumns = {
     SampleColumn{"I_lower", [](const SampleMeasures& s) { return s.I_lower; }},
     SampleColumn{"I_upper", [](const SampleMeasures& s) { return s.I_upper; }},
     SampleColumn{"zeta_fraction", [](const SampleMeasures& s) { return s.counts.zeta_fraction; }},
+    // the seed's readings beside ours (docs/results/definitions.md)
+    SampleColumn{"dZ_zeta_fraction", [](const SampleMeasures& s) { return s.dZ_zeta_fraction; }},
+    SampleColumn{"dZ_bulk_zeta_fraction", [](const SampleMeasures& s) { return s.bulk.dZ_zeta_fraction; }},
+    SampleColumn{"dEp_grains", [](const SampleMeasures& s) { return s.dEp_grains; }},
+    SampleColumn{"phi_cell", [](const SampleMeasures& s) { return s.phi_cell; }},
+    SampleColumn{"phi_overlap_corrected", [](const SampleMeasures& s) { return s.phi_overlap_corrected; }},
 };
 inline constexpr std::size_t kColumnCount = kSampleColumns.size();
 

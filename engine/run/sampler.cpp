@@ -85,25 +85,47 @@ SampleMeasures Sampler::measure(const System& system, const WallForceSums& walls
   m.mu_bulk = measure::bulk_friction(measure::bulk_stress(grains, contacts_, cell, reference));
   m.counts = measure::count_contacts(system.grains(), contacts_, frictional);
   m.dZ = measure::distance_to_isostaticity(m.counts, frictional);
+  m.dZ_zeta_fraction = measure::distance_to_isostaticity_zeta_fraction(m.counts, frictional);
   std::tie(m.bulk, m.backbone) = bulk_contact_counts(system.grains(), grains, cell, contacts_, frictional);
   m.phi = measure::bulk_packing_fraction(grains, cell);
+  m.phi_cell = measure::cell_packing_fraction(grains, cell);
+  m.phi_overlap_corrected =
+      measure::bulk_packing_fraction_overlap_corrected(grains, contacts_, cell);
   m.Ep = measure::elastic_energy_per_grain(contacts_, system.grains(), system.constants.kn, system.constants.kt);
+  m.dEp_grains = measure::elastic_energy_spread_over_grains(
+      contacts_, system.grains(), system.constants.kn, system.constants.kt);
   m.slip = measure::wall_slip(profile, cell);
   m.H = system.height();
   return m;
 }
 
+void Sampler::keep_bulk_rates(const measure::GrainsView& grains,
+                              const measure::CellGeometry& cell) {
+  bulk_rates_.clear();
+  for (std::size_t i = 0; i < grains.y.size(); ++i) {
+    if (grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high)
+      bulk_rates_.push_back(rates_[i]);
+  }
+}
+
 void Sampler::measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                        measure::GammaAccumulator& gamma) {
+                                        GammaAccumulators gamma) {
   const measure::GrainsView grains = grains_view(system);
   const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
+  // κ = d from its own pair search, so that its sums keep their order (and dGamma its bits).
   pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_, neighbours_);
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
-  bulk_rates_.clear();
-  for (int i = 0; i < system.grains(); ++i) {
-    if (grains.y[i] >= cell.bulk_low && grains.y[i] <= cell.bulk_high) bulk_rates_.push_back(rates_[i]);
-  }
-  measure::accumulate(gamma, bulk_rates_, gamma_dot);
+  keep_bulk_rates(grains, cell);
+  measure::accumulate(gamma.kappa1, bulk_rates_, gamma_dot);
+  // κ = 1.5 d and 2 d from one search at 3 × 2 d; each width truncates its own Gaussian at 3κ.
+  pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth2), wide_grid_,
+               wide_neighbours_);
+  measure::local_shear_rates(grains, wide_neighbours_, kCoarseGrainingWidth1p5, rates_);
+  keep_bulk_rates(grains, cell);
+  measure::accumulate(gamma.kappa1p5, bulk_rates_, gamma_dot);
+  measure::local_shear_rates(grains, wide_neighbours_, kCoarseGrainingWidth2, rates_);
+  keep_bulk_rates(grains, cell);
+  measure::accumulate(gamma.kappa2, bulk_rates_, gamma_dot);
 }
 
 double Sampler::normal_spring_energy(const System& system) const {

@@ -23,6 +23,10 @@ namespace granular::engine::run {
 inline constexpr double kProfileBin = 1.0;
 // κ of the coarse-grained local shear rate Γ̇ (the paper's κ = d).
 inline constexpr double kCoarseGrainingWidth = 1.0;
+// The wider widths Γ̇ is also measured with (dGamma_kappa1p5, dGamma_kappa2), from one pair
+// search at the widest's cutoff 3κ.
+inline constexpr double kCoarseGrainingWidth1p5 = 1.5;
+inline constexpr double kCoarseGrainingWidth2 = 2.0;
 
 // Wall forces summed over the steps since the last sample (checkpointed with the run).
 struct WallForceSums {
@@ -50,6 +54,9 @@ struct SampleMeasures {
   double I_lower = 0, I_upper = 0;  // the same in the lower and upper halves of the bulk
   measure::ContactCounts counts;    // Z, Z_nr, ζ and the non-rattler fraction over all free grains
   double dZ = 0;
+  double dZ_zeta_fraction = 0;  // δZ with the paper's ζ read as the fraction of sliding contacts
+  double phi_cell = 0, phi_overlap_corrected = 0;  // φ of the whole cell; the bulk's, lenses once
+  double dEp_grains = 0;                           // the spread of E_p over the free grains
   // Maxwell counts over the bulk grains, all of them and without rattlers.
   measure::SetCounts bulk, backbone;
   double dEk = 0, Ep = 0, H = 0;
@@ -81,9 +88,12 @@ class Sampler {
                          measure::VelocityProfile* mean_profile) const;
 
   // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot, into the
-  // histogram.
+  // histogram: with κ = d into gamma, with κ = 1.5 d and 2 d into the other two.
+  struct GammaAccumulators {
+    measure::GammaAccumulator &kappa1, &kappa1p5, &kappa2;
+  };
   void measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                 measure::GammaAccumulator& gamma);
+                                 GammaAccumulators gamma);
 
   // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
   // the kinetic energy, what the record's energy balance is kept in (RecordLedger).
@@ -91,9 +101,12 @@ class Sampler {
 
  private:
   std::vector<measure::Contact> contacts_;
-  CellGrid coarse_grid_;
-  std::vector<measure::NeighbourPair> neighbours_;
+  CellGrid coarse_grid_, wide_grid_;
+  std::vector<measure::NeighbourPair> neighbours_, wide_neighbours_;
   std::vector<double> rates_, bulk_rates_;
+
+  // The bulk grains' entries of rates_ into bulk_rates_.
+  void keep_bulk_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell);
 };
 
 // Energy in the normal springs of the current positions, over the listed pairs (at the record's

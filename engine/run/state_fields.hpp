@@ -90,6 +90,8 @@ void keyed_state_fields(A& a, S& s) {
   keyed_samples(a, s.series);
   a("record.gamma", s.record.gamma);
   a("prepared", s.prepared);
+  a("record.gamma_kappa1p5", s.record.gamma_kappa1p5);
+  a("record.gamma_kappa2", s.record.gamma_kappa2);
 }
 
 template <class A>

@@ -43,14 +43,21 @@ const std::array kStatistics = {
     scalar("wall_imbalance_err", "", "block-averaging error of wall_imbalance", &R::wall_imbalance_err),
     estimate("mu_bulk", "", "-sigma_xy/sigma_yy of the bulk's Love-Weber stress", &R::mu_bulk),
     estimate("phi", "", "packing fraction of the bulk", &R::phi),
+    estimate("phi_cell", "", "packing fraction of the whole cell between the wall rows' centre lines", &R::phi_cell),
+    estimate("phi_overlap_corrected", "", "packing fraction of the bulk, overlap lenses counted once",
+             &R::phi_overlap_corrected),
     estimate("Z", "", "contacts per free grain, all grains", &R::Z),
     finite_estimate("Z_nr", "", "contacts per grain after rattler removal", &R::Z_nr),
     estimate("non_rattler_fraction", "", "share of grains that are not rattlers", &R::non_rattler_fraction),
     estimate("zeta", "", "sliding contacts per grain", &R::zeta),
     finite_estimate("zeta_fraction", "", "fraction of the contacts that slide (the paper's zeta)", &R::zeta_fraction),
     estimate("dZ", "", "distance to isostaticity (Maxwell count), all free grains", &R::dZ),
+    finite_estimate("dZ_zeta_fraction", "", "dZ with zeta the fraction of sliding contacts (the seed's words), all free grains",
+                    &R::dZ_zeta_fraction),
     estimate("Z_bulk", "", "contacts per bulk grain (wall-layer grains left out, rattlers in)", &R::Z_bulk),
     estimate("dZ_bulk", "", "Maxwell count on the bulk grains, rattlers in", &R::dZ_bulk),
+    finite_estimate("dZ_bulk_zeta_fraction", "", "dZ_bulk with zeta the bulk's fraction of sliding contact ends",
+                    &R::dZ_bulk_zeta_fraction),
     finite_estimate("Z_backbone", "", "contacts per bulk grain without rattlers", &R::Z_backbone),
     finite_estimate("dZ_backbone", "", "Maxwell count on the bulk grains without rattlers", &R::dZ_backbone),
     estimate("backbone_fraction", "", "share of bulk grains left after rattler removal", &R::backbone_fraction),
@@ -59,12 +66,18 @@ const std::array kStatistics = {
     reduced("dEp", "P d^2", "standard deviation of Ep in time", &R::dEp, Reducer::time_standard_deviation, "Ep"),
     reduced("dEp_err", "P d^2", "error of dEp (blocking of the squared deviations)", &R::dEp_err,
             Reducer::time_standard_deviation_error, "Ep"),
+    estimate("dEp_grains", "P d^2", "standard deviation of the elastic energy over the grains, per sample", &R::dEp_grains),
+    reduced("dEp_blocks", "P d^2", "standard deviation of the 1-strain block means of Ep", &R::dEp_blocks,
+            Reducer::strain_block_standard_deviation, "Ep"),
     estimate("H", "d", "gap between the wall rows", &R::H),
     reduced("dH", "d", "standard deviation of H in time", &R::dH, Reducer::time_standard_deviation, "H"),
     reduced("dH_err", "d", "error of dH (blocking of the squared deviations)", &R::dH_err,
             Reducer::time_standard_deviation_error, "H"),
     scalar("dEg", "P d^2", "P W dH / N", &R::dEg),
     scalar("dGamma", "", "std of the local shear rate / shear rate", &R::dGamma, Reducer::histogram),
+    scalar("dGamma_kappa1p5", "", "dGamma with the coarse-graining width kappa = 1.5 d", &R::dGamma_kappa1p5,
+           Reducer::histogram),
+    scalar("dGamma_kappa2", "", "dGamma with the coarse-graining width kappa = 2 d", &R::dGamma_kappa2, Reducer::histogram),
     scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
     reduced("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom, Reducer::block_mean, "slip_bottom"),
     reduced("slip_top", "", "velocity jump at the top wall / V", &R::slip_top, Reducer::block_mean, "slip_top"),
@@ -100,6 +113,7 @@ std::string_view reducer_name(Reducer reducer) {
     case Reducer::block_mean: return "block_mean";
     case Reducer::time_standard_deviation: return "time_standard_deviation";
     case Reducer::time_standard_deviation_error: return "time_standard_deviation_error";
+    case Reducer::strain_block_standard_deviation: return "strain_block_standard_deviation";
     case Reducer::histogram: return "histogram";
     case Reducer::scalar: return "scalar";
   }

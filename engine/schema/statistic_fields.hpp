@@ -19,6 +19,7 @@ enum class Reducer {
   block_mean,                    // the block average's mean alone (a scalar)
   time_standard_deviation,       // σ of its series in time (statistics::fluctuation_amplitude)
   time_standard_deviation_error, // the error of that σ (blocking of the squared deviations)
+  strain_block_standard_deviation, // σ of its series' 1-strain block means (NaN under 3 blocks)
   histogram,                     // from the record's Γ̇ histogram
   scalar,                        // one number per run, computed by the run itself
 };

@@ -117,4 +117,15 @@ Estimate fluctuation_amplitude(std::span<const double> samples) {
   return amplitude;
 }
 
+double block_means_spread(std::span<const double> samples, std::size_t per_block,
+                          std::size_t min_blocks) {
+  if (per_block == 0) return kNaN;
+  const std::size_t blocks = samples.size() / per_block;
+  if (blocks < min_blocks || blocks == 0) return kNaN;
+  std::vector<double> means(blocks);
+  for (std::size_t b = 0; b < blocks; ++b)
+    means[b] = mean_of(samples.subspan(b * per_block, per_block));
+  return standard_deviation(means);
+}
+
 }  // namespace granular::engine::statistics

@@ -45,4 +45,9 @@ double standard_deviation(std::span<const double> samples);
 // whose block-averaged error e(σ²) gives e(σ) = e(σ²) / (2σ). NaN error when fewer than 2 samples.
 Estimate fluctuation_amplitude(std::span<const double> samples);
 
+// Population standard deviation of the means of consecutive blocks of per_block samples (a
+// remainder shorter than a block is left out); NaN with fewer than min_blocks blocks.
+double block_means_spread(std::span<const double> samples, std::size_t per_block,
+                          std::size_t min_blocks);
+
 }  // namespace granular::engine::statistics

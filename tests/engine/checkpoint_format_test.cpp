@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -90,11 +91,23 @@ bool in_format9(std::string_view column) {
   return std::find(run::kFormat9Columns.begin(), run::kFormat9Columns.end(), column) != run::kFormat9Columns.end();
 }
 
+// State fields and statistics added after format 9 that are not record columns: Γ̇ with the
+// wider coarse-graining widths (a format-9 state resumes with them empty).
+constexpr std::array<std::string_view, 2> kNewerStateFields = {"record.gamma_kappa1p5",
+                                                               "record.gamma_kappa2"};
+constexpr std::array<std::string_view, 2> kNewerStatistics = {"dGamma_kappa1p5", "dGamma_kappa2"};
+bool newer_statistic(const schema::StatisticField& field) {
+  if (std::find(kNewerStatistics.begin(), kNewerStatistics.end(), field.key) !=
+      kNewerStatistics.end())
+    return true;
+  return !field.series.empty() && !in_format9(field.series);
+}
+
 // Every number of two results bit for bit, but the statistics of the columns format 9 lacks.
 void expect_identical_but_newer_columns(const RunResults& a, const RunResults& b) {
   RunResults a_old = a, b_old = b;
   for (const auto& field : schema::statistic_fields()) {
-    if (field.series.empty() || in_format9(field.series)) continue;
+    if (!newer_statistic(field)) continue;
     if (field.estimate) {
       a_old.*field.estimate = b_old.*field.estimate = Estimate{};
     } else {
@@ -110,8 +123,11 @@ void expect_same_state_but_newer_columns(const std::vector<std::byte>& a, const 
   ASSERT_EQ(x.size(), y.size());
   for (std::size_t k = 0; k < x.size(); ++k) {
     EXPECT_EQ(x[k].name, y[k].name);
-    const bool newer = x[k].name.starts_with("record.") && run::column_index(x[k].name.substr(7)) < run::kColumnCount &&
-                       !in_format9(x[k].name.substr(7));
+    const bool newer = (x[k].name.starts_with("record.") &&
+                        run::column_index(x[k].name.substr(7)) < run::kColumnCount &&
+                        !in_format9(x[k].name.substr(7))) ||
+                       std::find(kNewerStateFields.begin(), kNewerStateFields.end(), x[k].name) !=
+                           kNewerStateFields.end();
     if (!newer) {
       EXPECT_EQ(x[k].bytes, y[k].bytes) << x[k].name;
     }
@@ -147,6 +163,7 @@ TEST(CheckpointFormat, AFormat9CheckpointOfThePreviousEngineResumesBitIdenticalT
   EXPECT_EQ(format_of(resumed.checkpoint()), checkpoint::kFormatVersion);
   // A column added since (zeta_fraction) is measured from the resumption on.
   EXPECT_TRUE(std::isfinite(resumed.results().zeta_fraction.mean));
+  EXPECT_TRUE(std::isfinite(resumed.results().dGamma_kappa2));
 }
 
 TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRunBitForBit) {
@@ -161,6 +178,7 @@ TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRun
   expect_same_state_but_newer_columns(old_end.checkpoint(), uninterrupted.checkpoint());
   // A column added since has no sample in the old record.
   EXPECT_TRUE(std::isnan(old_end.results().zeta_fraction.mean));
+  EXPECT_TRUE(std::isnan(old_end.results().dGamma_kappa2));
 }
 
 TEST(CheckpointFormat, AFormat9PackingStartsTheRunItWasMadeFor) {

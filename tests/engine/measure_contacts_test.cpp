@@ -232,10 +232,80 @@ TEST(MeasureContactSet, WholeLatticeAgreesWithTheAllGrainCount) {
   EXPECT_DOUBLE_EQ(set.dZ, distance_to_isostaticity(counts, true));
 }
 
+// ---- δZ with the seed's ζ, "the fraction of sliding contacts" (docs/results/definitions.md) ----
+
+TEST(SeedZeta, DeltaZWithTheFractionOfSlidingContactsAgainstSlidingContactsPerGrain) {
+  // Three grains: 0–1 sliding, 1–2 sticking, 2 on the top wall sliding, 0–2 clipped (fn = 0).
+  // Z = (2·2 + 1)/3 = 5/3; ζ (ours) = 2 sliding / 3 grains; ζ_fraction = 2 sliding / 3 contacts.
+  Contact clipped = touching(0, 2, true);
+  clipped.fn = 0;
+  const std::vector<Contact> contacts{touching(0, 1, true), touching(1, 2),
+                                      touching(2, kTopWall, true), clipped};
+  const ContactCounts counts = count_contacts(3, contacts, true);
+  // ours: 3 + ζ − Z = 3 + 2/3 − 5/3 = 2;  the seed's words: 3 + ζ_fraction − Z, the same here
+  // because N_gg + N_gw = N (3 contacts, 3 grains)
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity(counts, true), 2.0);
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity_zeta_fraction(counts, true),
+                   3.0 + 2.0 / 3.0 - 5.0 / 3.0);
+  // A triangular lattice with every contact sliding: Z = 6, ζ = 3 per grain, ζ_fraction = 1.
+  // Ours: 3 + 3 − 6 = 0 (isostatic); the seed's words: 3 + 1 − 6 = −2. They differ by
+  // ζ − ζ_fraction = ζ_fraction (Z/2 − 1) (no wall contacts).
+  const ContactCounts lattice = count_contacts(36, triangular_lattice(6, true), true);
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity(lattice, true), 0.0);
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity_zeta_fraction(lattice, true), -2.0);
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity(lattice, true) -
+                       distance_to_isostaticity_zeta_fraction(lattice, true),
+                   lattice.zeta_fraction * (lattice.Z / 2 - 1));
+}
+
+TEST(SeedZeta, BothReadingsCoincideWithoutFrictionOrWithoutSliding) {
+  for (bool sliding : {false, true}) {
+    // μp = 0: δZ = 4 − Z either way (ζ does not enter).
+    const ContactCounts frictionless = count_contacts(36, triangular_lattice(6, sliding), false);
+    EXPECT_EQ(distance_to_isostaticity_zeta_fraction(frictionless, false),
+              distance_to_isostaticity(frictionless, false));
+    EXPECT_DOUBLE_EQ(distance_to_isostaticity_zeta_fraction(frictionless, false), -2.0);
+  }
+  // μp > 0 and nothing sliding: ζ = ζ_fraction = 0, δZ = 3 − Z either way.
+  const ContactCounts sticking = count_contacts(36, triangular_lattice(6, false), true);
+  EXPECT_EQ(distance_to_isostaticity_zeta_fraction(sticking, true),
+            distance_to_isostaticity(sticking, true));
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity(sticking, true), -3.0);
+  // Without a contact the fraction is undefined: NaN with friction, 4 − 0 without.
+  EXPECT_TRUE(std::isnan(distance_to_isostaticity_zeta_fraction(
+      count_contacts(3, std::vector<Contact>{}, true), true)));
+  EXPECT_DOUBLE_EQ(distance_to_isostaticity_zeta_fraction(
+                       count_contacts(3, std::vector<Contact>{}, false), false),
+                   4.0);
+}
+
+TEST(SeedZeta, TheBulkSetsOwnFractionOfSlidingEnds) {
+  const auto contacts = k4_with_rattler_and_wall(true);
+  const SetCounts bulk = count_set(kBulk, kEveryone, contacts, true);
+  // Ends at bulk grains: 17 (see above); sliding ends: (2, 3) one at each, the wall contact two
+  // at grain 0 = 4. ζ_fraction = 4/17; ours ζ = 4/(2·5) = 0.4, Z = 3.4.
+  EXPECT_DOUBLE_EQ(bulk.zeta_fraction, 4.0 / 17.0);
+  EXPECT_DOUBLE_EQ(bulk.dZ, 3.0 + 0.4 - 3.4);
+  EXPECT_DOUBLE_EQ(bulk.dZ_zeta_fraction, 3.0 + 4.0 / 17.0 - 3.4);
+  // μp = 0 (no sliding possible): the two readings are one number.
+  const SetCounts frictionless =
+      count_set(kBulk, kEveryone, k4_with_rattler_and_wall(false), false);
+  EXPECT_EQ(frictionless.dZ_zeta_fraction, frictionless.dZ);
+  EXPECT_DOUBLE_EQ(frictionless.zeta_fraction, 0.0);
+  // Over the whole wall-less lattice the set's fraction is the all-grain fraction.
+  const std::vector<bool> all(36, true);
+  const auto lattice = triangular_lattice(6, true);
+  EXPECT_DOUBLE_EQ(count_set(all, all, lattice, true).zeta_fraction,
+                   count_contacts(36, lattice, true).zeta_fraction);
+  EXPECT_DOUBLE_EQ(count_set(all, all, lattice, true).dZ_zeta_fraction,
+                   distance_to_isostaticity_zeta_fraction(count_contacts(36, lattice, true), true));
+}
+
 TEST(MeasureContactSet, EmptySetHasNoCount) {
   const auto contacts = k4_with_rattler_and_wall(false);
   const SetCounts none = count_set(std::vector<bool>(6, false), kEveryone, contacts, false);
   EXPECT_TRUE(std::isnan(none.Z));
+  EXPECT_TRUE(std::isnan(none.dZ_zeta_fraction));
   EXPECT_DOUBLE_EQ(none.fraction, 0.0);
 }
 

@@ -76,6 +76,36 @@ TEST(LocalShearRate, MatchesTheRatioOfGaussianSumsOnAHandCase) {
   EXPECT_TRUE(std::isnan(rates[2]));
 }
 
+TEST(LocalShearRate, WiderWidthsFromAWiderSearchEqualTheirOwnSearchAndSmoothTheField) {
+  // The sampler takes κ = 1.5 d and 2 d from one pair list cut at 3 × 2 d: each width ignores
+  // the pairs beyond its own 3κ, so κ = 1.5 d from that list is its own search's, bit for bit.
+  const double W = 24, H = 20;
+  Grains g = random_grains(500, W, H, 5);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> agitation(0.0, 0.05);
+  for (std::size_t i = 0; i < g.x.size(); ++i) g.vx[i] = 0.01 * g.y[i] + agitation(rng);
+  const auto wide = pairs_within(g, W, coarse_graining_cutoff(2.0));
+  std::vector<double> from_wide, own, narrow, widest;
+  local_shear_rates(g.view(), wide, 1.5, from_wide);
+  local_shear_rates(g.view(), pairs_within(g, W, coarse_graining_cutoff(1.5)), 1.5, own);
+  for (std::size_t i = 0; i < own.size(); ++i) EXPECT_EQ(from_wide[i], own[i]) << i;
+  // A wider Gaussian averages the agitation over more grains: a smaller spread of Γ̇.
+  local_shear_rates(g.view(), wide, 1.0, narrow);
+  local_shear_rates(g.view(), wide, 2.0, widest);
+  auto spread = [](const std::vector<double>& rates) {
+    double sum = 0, squares = 0;
+    for (double r : rates) sum += r, squares += r * r;
+    const double mean = sum / rates.size();
+    return std::sqrt(squares / rates.size() - mean * mean);
+  };
+  EXPECT_GT(spread(narrow), spread(own));
+  EXPECT_GT(spread(own), spread(widest));
+  // and an affine field is still γ̇ everywhere at κ = 2 d
+  for (std::size_t i = 0; i < g.x.size(); ++i) g.vx[i] = 0.01 * g.y[i];
+  local_shear_rates(g.view(), wide, 2.0, widest);
+  for (double rate : widest) EXPECT_NEAR(rate, 0.01, 1e-13);
+}
+
 TEST(LocalShearRate, IsBlindToAUniformTranslation) {
   const double W = 15, kappa = 1.0;
   Grains g = random_grains(200, W, 15, 5);

@@ -1,6 +1,7 @@
 // Velocity profile, bulk shear rate, wall slip, fluctuating kinetic energy, packing fraction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -141,6 +142,77 @@ TEST(PackingFraction, SquareLatticeOfTouchingDisksIsPiOverFourForAnySlabOfWholeP
     c.bulk_low = low, c.bulk_high = low + 20;
     EXPECT_NEAR(bulk_packing_fraction(grains.view(), c), std::numbers::pi / 4, 1e-12) << low;
   }
+}
+
+// ---- φ two more ways (docs/results/definitions.md, "φ") ----
+
+TEST(PackingFraction, TheWholeCellCountsTheFreeDisksBetweenTheWallCentreLines) {
+  // Three disks of radius 0.5 in a cell W = 20, H = 30: one in the bulk, one in a wall layer,
+  // one centred on the bottom wall's centre line (half of it inside the cell).
+  Grains grains;
+  grains.add(3.0, 12.0, 0.0);
+  grains.add(7.0, 2.0, 0.0);
+  grains.add(11.0, 0.0, 0.0);
+  const double disk = std::numbers::pi / 4;
+  EXPECT_NEAR(cell_packing_fraction(grains.view(), cell(0.3)), 2.5 * disk / (20 * 30), 1e-15);
+  // ours, the bulk slab [5, 25]: the bulk disk alone over W × 20
+  EXPECT_NEAR(bulk_packing_fraction(grains.view(), cell(0.3)), disk / (20 * 20), 1e-15);
+  // A square lattice filling the gap: π/4 either way.
+  Grains lattice;
+  for (int row = 0; row < 30; ++row)
+    for (int col = 0; col < 20; ++col) lattice.add(col + 0.5, row + 0.5, 0.0);
+  EXPECT_NEAR(cell_packing_fraction(lattice.view(), cell(0.3)), std::numbers::pi / 4, 1e-12);
+}
+
+TEST(PackingFraction, LensAreaOfTwoOverlappingDisks) {
+  // Equal radii r at distance d: 2 r² acos(d/2r) − (d/2) sqrt(4r² − d²).
+  for (double d : {1.9, 1.5, 1.0, 0.2}) {
+    EXPECT_NEAR(lens_area(1.0, 1.0, d), 2 * std::acos(d / 2) - d / 2 * std::sqrt(4 - d * d), 1e-13)
+        << d;
+  }
+  EXPECT_EQ(lens_area(1.0, 1.0, 2.0), 0.0);
+  EXPECT_EQ(lens_area(0.5, 0.4, 1.0), 0.0);
+  EXPECT_NEAR(lens_area(1.0, 0.3, 0.5), std::numbers::pi * 0.09, 1e-15);  // the small one inside
+  // Unequal radii against the area integrated along the branch: ∫ 2 min(h_a(x), h_b(x)) dx.
+  const double a = 0.6, b = 0.45, d = 0.9;
+  const int steps = 200000;
+  double integral = 0;
+  for (int k = 0; k < steps; ++k) {
+    const double x = (d - b) + (a - (d - b)) * (k + 0.5) / steps;
+    const double ha = std::sqrt(std::max(0.0, a * a - x * x)),
+                 hb = std::sqrt(std::max(0.0, b * b - (x - d) * (x - d)));
+    integral += 2 * std::min(ha, hb) * (a - (d - b)) / steps;
+  }
+  EXPECT_NEAR(lens_area(a, b, d), integral, 1e-7);
+}
+
+TEST(PackingFraction, OverlapCorrectedCountsTheLensOnceInTheBulk) {
+  // Two disks r = 0.5 at distance 0.9 in the bulk (one lens of known area), two more at the
+  // same distance in the bottom wall layer (their lens lies outside the bulk), and one disk
+  // touching the top wall (a wall contact: not a lens between two of the packing's disks).
+  Grains grains;
+  grains.add(3.0, 12.0, 0.0);
+  grains.add(3.9, 12.0, 0.0);
+  grains.add(8.0, 2.0, 0.0);
+  grains.add(8.0, 2.9, 0.0);
+  grains.add(15.0, 29.2, 0.0);
+  auto contact = [](int i, int j, double bx, double by) {
+    Contact c;
+    c.i = i, c.j = j, c.branch_x = bx, c.branch_y = by, c.fn = 1;
+    c.overlap = 1.0 - std::hypot(bx, by);
+    return c;
+  };
+  const std::vector<Contact> contacts{contact(0, 1, 0.9, 0.0), contact(2, 3, 0.0, 0.9),
+                                      contact(4, kTopWall, 0.0, 0.8)};
+  const double lens = lens_area(0.5, 0.5, 0.9);
+  const double ours = bulk_packing_fraction(grains.view(), cell(0.3));
+  EXPECT_NEAR(ours, 2 * std::numbers::pi / 4 / (20 * 20), 1e-15);  // the lens counted twice
+  EXPECT_NEAR(bulk_packing_fraction_overlap_corrected(grains.view(), contacts, cell(0.3)),
+              (2 * std::numbers::pi / 4 - lens) / (20 * 20), 1e-15);
+  // Without overlaps the two readings are one.
+  EXPECT_EQ(
+      bulk_packing_fraction_overlap_corrected(grains.view(), std::vector<Contact>{}, cell(0.3)),
+      ours);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Love–Weber stress of constructed contact sets and velocity fields.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "engine/measure/stress.hpp"
@@ -109,6 +110,35 @@ TEST(ElasticEnergy, SumsNormalAndTangentialSpringEnergies) {
   // (½ kn (δa² + δb²) + ½ (fta² + ftb²)/kt) / N
   const double expected = (0.5 * kn * (1e-4 + 4e-4) + 0.5 * (0.04 + 0.16) / kt) / 4.0;
   EXPECT_NEAR(elastic_energy_per_grain(std::vector<Contact>{a, b}, 4, kn, kt), expected, 1e-15);
+}
+
+TEST(ElasticEnergy, SpreadOverGrainsSharesEachContactHalfAndHalf) {
+  // Four grains: 0–1 (δ = 0.02), 1–2 (δ = 0.01), 2 on the top wall (δ = 0.02), grain 3 alone;
+  // frictionless (k_t = 0). Contact energies ½ k_n δ²: 0.2, 0.05, 0.2 with k_n = 1000.
+  Contact a = contact(0, 1, 1, 0, 20.0, 0.0), b = contact(1, 2, 1, 0, 10.0, 0.0),
+          wall = contact(2, kTopWall, 0, 1, 20.0, 0.0);
+  a.overlap = 0.02, b.overlap = 0.01, wall.overlap = 0.02;
+  const std::vector<Contact> contacts{a, b, wall};
+  const double kn = 1000;
+  // e_0 = 0.1, e_1 = 0.1 + 0.025, e_2 = 0.025 + 0.1 (the wall's half is no grain's), e_3 = 0
+  const std::vector<double> e{0.1, 0.125, 0.125, 0.0};
+  const double mean = (0.1 + 0.125 + 0.125) / 4;
+  double squares = 0;
+  for (double v : e) squares += (v - mean) * (v - mean);
+  EXPECT_NEAR(elastic_energy_spread_over_grains(contacts, 4, kn, 0.0), std::sqrt(squares / 4),
+              1e-15);
+  // Equal energies on every grain: no spread, whatever E_p is (a ring of 4 equal contacts).
+  std::vector<Contact> ring;
+  for (int g = 0; g < 4; ++g) ring.push_back(contact(g, (g + 1) % 4, 1, 0, 10.0, 0.3));
+  EXPECT_NEAR(elastic_energy_spread_over_grains(ring, 4, kn, 500), 0.0, 1e-15);
+  EXPECT_GT(elastic_energy_per_grain(ring, 4, kn, 500), 0.0);
+  // The tangential spring's energy ½ f_t²/k_t is shared too: one contact between 0 and 1 of
+  // energy ½ k_n δ² + ½ f_t²/k_t over 3 grains gives e = (E/2, E/2, 0).
+  const double E = 0.5 * kn * 0.01 * 0.01 + 0.5 * 0.3 * 0.3 / 500;
+  const double m = E / 3;
+  const double expected = std::sqrt((2 * (E / 2 - m) * (E / 2 - m) + m * m) / 3);
+  EXPECT_NEAR(elastic_energy_spread_over_grains(std::vector<Contact>{ring[0]}, 3, kn, 500),
+              expected, 1e-15);
 }
 
 }  // namespace

@@ -81,6 +81,27 @@ TEST(RunResults, EveryStatisticReducedFromTheRecordNamesARecordedColumn) {
   }
 }
 
+TEST(RunResults, DEpBlocksIsTheSpreadOfTheOneStrainBlockMeansOfEp) {
+  // 5 strain at 0.01 a sample: 5 blocks of 100 samples, E_p = the block's number in block b,
+  // plus a fast alternation that the block means average out.
+  Record record = two_level_record(500, 0);
+  for (std::size_t k = 0; k < 500; ++k)
+    record["Ep"][k] = static_cast<double>(k / 100) + (k % 2 == 0 ? 0.5 : -0.5);
+  const RunResults r = steady_statistics(record, RecordLedger{}, constants_of(1, 10, 50), false);
+  // block means 0, 1, 2, 3, 4: population σ = sqrt(2)
+  EXPECT_NEAR(r.dEp_blocks, std::sqrt(2.0), 1e-12);
+  // ours, the σ of the samples themselves, holds the alternation too: sqrt(2 + 0.25)
+  EXPECT_NEAR(r.dEp, std::sqrt(2.25), 1e-12);
+  // Fewer than 3 whole blocks: no number (2.5 strain).
+  Record short_record = two_level_record(250, 0);
+  EXPECT_TRUE(std::isnan(
+      steady_statistics(short_record, RecordLedger{}, constants_of(1, 10, 50), false).dEp_blocks));
+  // Only the steady part's blocks count: the first 200 samples cut, blocks 2, 3, 4 remain.
+  record.steady_first = 200;
+  EXPECT_NEAR(steady_statistics(record, RecordLedger{}, constants_of(1, 10, 50), false).dEp_blocks,
+              std::sqrt(2.0 / 3.0), 1e-12);
+}
+
 TEST(RunResults, CountsASampleDoesNotHaveAreLeftOut) {
   Record record = two_level_record(6, 0);
   record["Z_nr"] = {3, kNaN, 3, 3, kNaN, 3};

@@ -81,6 +81,33 @@ TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
   EXPECT_EQ(r.zeta.mean, 0.0);
   EXPECT_EQ(r.zeta_fraction.mean, 0.0);
   EXPECT_NEAR(r.dZ.mean, 4.0 - r.Z.mean, 1e-12);
+  // Without friction ζ does not enter δZ: the seed's reading is ours, bit for bit.
+  EXPECT_EQ(r.dZ_zeta_fraction.mean, r.dZ.mean);
+  EXPECT_EQ(r.dZ_bulk_zeta_fraction.mean, r.dZ_bulk.mean);
+}
+
+TEST(Simulation, TheSeedsReadingsAreMeasuredBesideOurs) {
+  // docs/results/definitions.md: each disputed statistic as the seed defines it, next to ours.
+  const RunResults r = testing::results_of(small_run());
+  // δZ with ζ = the fraction of sliding contacts: per sample dZ − dZ_zeta_fraction = ζ −
+  // ζ_fraction.
+  EXPECT_TRUE(std::isfinite(r.dZ_zeta_fraction.mean) &&
+              std::isfinite(r.dZ_bulk_zeta_fraction.mean));
+  EXPECT_NEAR(r.dZ.mean - r.dZ_zeta_fraction.mean, r.zeta.mean - r.zeta_fraction.mean, 1e-12);
+  EXPECT_LT(r.dZ_zeta_fraction.mean, r.dZ.mean);  // ζ_fraction < ζ once Z + N_gw/N > 2
+  // φ: the whole cell, and the bulk's with the overlap lenses counted once (less than ours).
+  EXPECT_GT(r.phi_cell.mean, 0.5);
+  EXPECT_LT(r.phi_cell.mean, 1.0);
+  EXPECT_LT(r.phi_overlap_corrected.mean, r.phi.mean);
+  EXPECT_GT(r.phi_overlap_corrected.mean, r.phi.mean - 0.05);
+  // δE_p over the grains is of the order of E_p per grain; over 1-strain blocks this 0.3-strain
+  // run has none.
+  EXPECT_GT(r.dEp_grains.mean, 0.0);
+  EXPECT_LT(r.dEp_grains.mean, 10 * r.Ep.mean);
+  EXPECT_TRUE(std::isnan(r.dEp_blocks));
+  // Γ̇ with wider Gaussians: measured, and smoother than with κ = d.
+  EXPECT_TRUE(std::isfinite(r.dGamma_kappa1p5) && std::isfinite(r.dGamma_kappa2));
+  EXPECT_LT(r.dGamma_kappa2, r.dGamma);
 }
 
 TEST(Simulation, TheFractionOfSlidingContactsIsAtMostTwiceZetaOverZ) {

@@ -97,5 +97,13 @@ TEST(BlockAverage, StandardDeviationIsThePopulationOne) {
   EXPECT_DOUBLE_EQ(standard_deviation(x), std::sqrt(1.25));
 }
 
+TEST(BlockAverage, BlockMeansSpreadIsThePopulationSigmaOfWholeBlocks) {
+  // Blocks of 2: (1, 3) (5, 7) (9, 11), the trailing 100 left out: means 2, 6, 10, σ = sqrt(32/3).
+  const std::vector<double> x{1, 3, 5, 7, 9, 11, 100};
+  EXPECT_NEAR(block_means_spread(x, 2, 3), std::sqrt(32.0 / 3.0), 1e-12);
+  EXPECT_TRUE(std::isnan(block_means_spread(x, 2, 4)));
+  EXPECT_TRUE(std::isnan(block_means_spread(x, 0, 1)));
+}
+
 }  // namespace
 }  // namespace granular::engine::statistics
