@@ -150,7 +150,8 @@ double cell_packing_fraction(const GrainsView& grains, const CellGeometry& cell)
   CellGeometry whole = cell;
   whole.bulk_low = cell.y_bottom;
   whole.bulk_high = cell.y_top;
-  // φ_cell = A_disks in [y_bottom, y_top] / (W H)
+  // The seed's "packing fraction φ" read over the whole cell ("two rough solid walls distant on
+  // the average by H"): φ_cell = A_disks in [y_bottom, y_top] / (W H)
   return bulk_packing_fraction(grains, whole);
 }
 
@@ -187,7 +188,8 @@ double bulk_packing_fraction_overlap_corrected(const GrainsView& grains,
     const double chord_y = grains.y[c.i] + c.branch_y / d * (d * d + a * a - b * b) / (2 * d);
     if (chord_y >= cell.bulk_low && chord_y <= cell.bulk_high) lenses += lens_area(a, b, d);
   }
-  // φ = (A_disks − A_lenses) / (W (y_high − y_low)): the area two grains share counted once
+  // The seed's "packing fraction φ" read with the area two grains share counted once:
+  // φ = (A_disks − A_lenses) / (W (y_high − y_low))
   return bulk_packing_fraction(grains, cell) - lenses / (cell.width * height);
 }
 

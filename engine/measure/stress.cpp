@@ -89,6 +89,7 @@ double elastic_energy_spread_over_grains(std::span<const Contact> contacts, int 
   assert(grains > 0 && kn > 0);
   std::vector<double> energy(static_cast<std::size_t>(grains), 0.0);
   for (const Contact& c : contacts) {
+    // The seed: "E_p per grain […] and its standard deviation δE_p", over the grains here:
     // ½ of (½ k_n δ² + ½ f_t² / k_t) to each grain of the contact (walls are not grains)
     double half = 0.5 * (0.5 * kn * c.overlap * c.overlap);
     if (kt > 0) half += 0.5 * (0.5 * c.ft * c.ft / kt);

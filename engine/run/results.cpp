@@ -41,6 +41,7 @@ void reduce(const schema::StatisticField& field, std::span<const double> part,
     case Reducer::time_standard_deviation: r.*field.scalar = statistics::fluctuation_amplitude(part).mean; return;
     case Reducer::time_standard_deviation_error: r.*field.scalar = statistics::fluctuation_amplitude(part).error; return;
     case Reducer::strain_block_standard_deviation:
+      // The seed: "the amplitude of its fluctuations δE_p", read over 1-strain blocks of time.
       r.*field.scalar = statistics::block_means_spread(part, samples_per_strain(strains), 3);
       return;
     case Reducer::histogram:

@@ -85,13 +85,18 @@ SampleMeasures Sampler::measure(const System& system, const WallForceSums& walls
   m.mu_bulk = measure::bulk_friction(measure::bulk_stress(grains, contacts_, cell, reference));
   m.counts = measure::count_contacts(system.grains(), contacts_, frictional);
   m.dZ = measure::distance_to_isostaticity(m.counts, frictional);
+  // The seed: "D + 1 + ζ − Z when μp > 0, […] ζ the fraction of sliding contacts"
   m.dZ_zeta_fraction = measure::distance_to_isostaticity_zeta_fraction(m.counts, frictional);
   std::tie(m.bulk, m.backbone) = bulk_contact_counts(system.grains(), grains, cell, contacts_, frictional);
   m.phi = measure::bulk_packing_fraction(grains, cell);
+  // The seed names φ ("the reduced packing fraction φc − φ") without its region or overlaps:
+  // the whole cell, and the bulk with each overlap lens counted once, beside ours.
   m.phi_cell = measure::cell_packing_fraction(grains, cell);
   m.phi_overlap_corrected =
       measure::bulk_packing_fraction_overlap_corrected(grains, contacts_, cell);
   m.Ep = measure::elastic_energy_per_grain(contacts_, system.grains(), system.constants.kn, system.constants.kt);
+  // The seed: "Potential energy per grain E_p (squares) and its standard deviation δE_p", read
+  // as the standard deviation over the grains.
   m.dEp_grains = measure::elastic_energy_spread_over_grains(
       contacts_, system.grains(), system.constants.kn, system.constants.kt);
   m.slip = measure::wall_slip(profile, cell);
@@ -117,7 +122,9 @@ void Sampler::measure_local_shear_rates(const System& system, double bulk_margin
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
   keep_bulk_rates(grains, cell);
   measure::accumulate(gamma.kappa1, bulk_rates_, gamma_dot);
-  // κ = 1.5 d and 2 d from one search at 3 × 2 d; each width truncates its own Gaussian at 3κ.
+  // The seed: "we take for the coarse-graining function a Gaussian of width κ […] In all the
+  // results presented in this paper, we have set κ = d." Its other readings, κ = 1.5 d and 2 d,
+  // from one search at 3 × 2 d; each width truncates its own Gaussian at 3κ.
   pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth2), wide_grid_,
                wide_neighbours_);
   measure::local_shear_rates(grains, wide_neighbours_, kCoarseGrainingWidth1p5, rates_);
