@@ -184,6 +184,7 @@ double bulk_packing_fraction_overlap_corrected(const GrainsView& grains,
     if (c.j < 0 || !(c.overlap > 0)) continue;
     const double a = grains.radius[c.i], b = grains.radius[c.j];
     const double d = std::sqrt(c.branch_x * c.branch_x + c.branch_y * c.branch_y);
+    if (!(d > 0)) continue;  // coincident centres: no chord (never within overlap_limit)
     // the chord's centre, x_a along the branch from i's centre
     const double chord_y = grains.y[c.i] + c.branch_y / d * (d * d + a * a - b * b) / (2 * d);
     if (chord_y >= cell.bulk_low && chord_y <= cell.bulk_high) lenses += lens_area(a, b, d);
