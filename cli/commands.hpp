@@ -11,4 +11,5 @@ int serve(int argc, char** argv);      // cli/commands/serve.cpp
 int worker(int argc, char** argv);     // cli/commands/worker.cpp
 int slurm(int argc, char** argv);      // cli/commands/slurm.cpp
 int schema(int argc, char** argv);     // cli/commands/schema.cpp
+int archive(int argc, char** argv);    // cli/commands/archive.cpp
 }  // namespace granular::commands

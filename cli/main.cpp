@@ -24,6 +24,7 @@ constexpr Command kCommands[] = {
     {"worker", granular::commands::worker, "pull runs from a server and simulate them"},
     {"slurm", granular::commands::slurm, "submit workers to Slurm"},
     {"schema", granular::commands::schema, "print the parameter, statistic and status tables (--json: GET /api/schema)"},
+    {"archive", granular::commands::archive, "copy a store without end states and packings, for reading and serving"},
 };
 
 void print_usage(std::ostream& out) {

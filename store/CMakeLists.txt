@@ -1,6 +1,7 @@
 # SQLite persistence: nothing else in the project talks SQL.
 add_library(granular_store STATIC
   analysis_reads.cpp
+  archive.cpp
   build_info.cpp
   calibrations.cpp
   campaigns.cpp

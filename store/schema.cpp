@@ -371,6 +371,42 @@ void complete_columns(sqlite::Database& database) {
   for (const auto& sql : additions) database.exec(sql.c_str());
 }
 
+}  // namespace
+
+void shadow_missing_columns(sqlite::Database& database) {
+  const auto shadow = [&](const std::string& table, const std::vector<std::string>& missing) {
+    if (missing.empty()) return;
+    // A TEMP view is searched before the main schema by every unqualified name, and a read-only
+    // (even immutable) connection may create one: its own temporary schema is not the file.
+    std::string sql = "CREATE TEMP VIEW " + table + " AS SELECT *";
+    for (const auto& column : missing) sql += ", " + column;
+    sql += " FROM main." + table;
+    database.exec(sql.c_str());
+  };
+  std::vector<std::string> missing;
+  const auto runs = column_names(database, "runs");
+  for (const auto& field : engine::schema::parameter_fields())
+    if (!runs.count(std::string(field.name)))
+      missing.push_back(default_literal(field) + " AS " + std::string(field.name));
+  shadow("runs", missing);
+  missing.clear();
+  const auto statistics = column_names(database, "run_statistics");
+  for (const auto& field : engine::schema::statistic_fields()) {
+    std::vector<std::string> names = {std::string(field.key)};
+    if (field.estimate) names.push_back(std::string(field.key) + "_err");
+    for (const auto& name : names)
+      if (!statistics.count(name)) missing.push_back("NULL AS " + name);
+  }
+  shadow("run_statistics", missing);
+  missing.clear();
+  const auto series = column_names(database, "run_series");
+  for (const auto& field : engine::schema::sample_fields())
+    if (!series.count(std::string(field.key))) missing.push_back("NULL AS " + std::string(field.key));
+  shadow("run_series", missing);
+}
+
+namespace {
+
 // Foreign-key enforcement off for the lifetime of the guard (when `active`).
 class ForeignKeysOff {
  public:

@@ -25,6 +25,12 @@ std::span<const Migration> migrations();
 // granular database).
 int read_version(sqlite::Database& database);
 
+// For a read-only connection to a file of the latest version written before a parameter,
+// statistic or sample column was added to the tables (which a writer's open adds to the file):
+// TEMP views of `runs`, `run_statistics` and `run_series` with each missing column as its
+// default (a parameter) or NULL (not measured), so that every read works unchanged.
+void shadow_missing_columns(sqlite::Database& database);
+
 // Applies the steps up to `target` (default: the last), each in its own write transaction.
 // BadFileError if the file is newer than the last known step.
 void migrate(sqlite::Database& database, int target = -1);

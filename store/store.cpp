@@ -66,6 +66,7 @@ Store Store::open_read_only(const std::string& path, StoreOptions options) {
                        (version < latest_schema_version()
                             ? "; open it once read-write (granular serve/run) to migrate it"
                             : "; use a newer granular"));
+  schema::shadow_missing_columns(database);
   return Store(std::make_unique<Impl>(Impl{std::move(database), std::move(options), version}));
 }
 

@@ -234,6 +234,14 @@ struct RateProbeRecord {
   std::int64_t measured_ms = 0;  // 0 when recording: now
   std::vector<RateMeasurement> measurements;
 };
+// What write_archive wrote.
+struct ArchiveSummary {
+  std::int64_t dropped_checkpoints = 0, dropped_packings = 0;
+  std::int64_t dropped_series = 0;   // sample rows, when written without the series
+  std::int64_t unfinished_runs = 0;  // pending or running: would start over from an archive
+  std::int64_t bytes = 0;            // the archive's size
+};
+
 // A finished run as the cost model's refinement reads it: what it did, how long its claim
 // lasted (started_ms → finished_ms) and on which host (its first provenance record).
 struct FinishedRunTiming {
@@ -431,6 +439,15 @@ class Store {
 
   void add_provenance(const std::string& run_id, const Provenance& provenance);
   std::vector<Provenance> provenance_of(const std::string& run_id) const;  // oldest first
+
+  // --- archives (store/archive.cpp) -----------------------------------------------------------
+
+  // Writes a copy of the store to `path` (a new file) without the runs' end states and the
+  // prepared packings: the campaigns, runs, statistics, series, p.d.f.s and provenance, for
+  // reading and serving (campaigns, export, serve --jobs 0), e.g. to commit a campaign's results.
+  // Extend, warm starts and resume need what it leaves out. Without `with_series` the runs'
+  // sample series (their time plots; most of what is left) are left out too.
+  ArchiveSummary write_archive(const std::string& path, bool with_series = true) const;
 
   // --- machine calibrations of the cost model (store/calibrations.cpp) -----------------------
 

@@ -78,6 +78,7 @@ gtest_discover_tests(test_checkpoint_format PROPERTIES LABELS fast DISCOVERY_TIM
 
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
+  archive_test.cpp
   calibrations_test.cpp
   campaigns_test.cpp
   concurrency_test.cpp
@@ -170,4 +171,9 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/fuzz_serve.py --binary $<TARGET_FILE:granular>
                    --sweeps 3000 --messages 3000 --seed 2)
   set_tests_properties(FuzzServe.MutatedSweepsAndWorkerMessages PROPERTIES LABELS fast TIMEOUT 600)
+  # A results page generated from its committed store: the page must be what the store gives.
+  add_test(NAME DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
 endif()

@@ -69,7 +69,19 @@ def page(runs_by_ratio):
             cells.append(f"{number(mean)} ± {number(spread, 2)} ({len(found)})")
         ratio = number(max(values) / min(values)) if len(values) > 1 and min(values) > 0 else "—"
         lines.append(f"| {target:g} | " + " | ".join(cells) + f" | {ratio} |")
-    lines += ["", "Each run's measured I, μ and status:", "",
+    # The verdict, from the table: δH's growth over the I range at each wall mass, against its
+    # change with the wall mass at each I.
+    means = {key: {t: sum(v) / len(v) for t in targets
+                   if (v := [r["dH"] for r in runs_by_ratio[key] if r["I_target"] == t and r.get("dH") is not None])}
+             for key, _ in RATIOS}
+    growth = [means[key][targets[-1]] / means[key][targets[0]] for key, _ in RATIOS]
+    by_mass = [max(means[k][t] for k, _ in RATIOS) / min(means[k][t] for k, _ in RATIOS) for t in targets]
+    verdict = ("so the growth with I is not the wall's: a wall 100× heavier or lighter moves δH less than I does"
+               if max(by_mass) < min(growth) else "so the wall's mass accounts for a part of the growth with I")
+    lines += ["", f"From I {targets[0]:g} to {targets[-1]:g}, δH grows ×{min(growth):.2f}–{max(growth):.2f} at each "
+              f"wall mass; at a fixed I the wall mass changes it by ×{max(by_mass):.2f} at most, {verdict}. "
+              "This cell's δH is 0.05–0.15 d, the seed's \"≃ 0.1 d\" in magnitude, but not independent of I.",
+              "", "Each run's measured I, μ and status:", "",
               "| M_w ratio | seed | I target | I measured | μ | H | δH ± blocking error | status | strain |",
               "|---|---|---|---|---|---|---|---|---|"]
     for key, ratio in RATIOS:

@@ -1,0 +1,40 @@
+// `granular archive --db F --out A`: a copy of the store for reading and serving, without the
+// runs' end states and prepared packings (store/store.hpp, write_archive).
+#include <cstdio>
+
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
+#include "store/store.hpp"
+
+namespace granular::commands {
+
+int archive(int argc, char** argv) {
+  cli::Args args("granular archive [--db granular.db] --out ARCHIVE.db [--no-series]",
+                 "Writes a copy of the store without the runs' end states (checkpoints) and prepared packings:\n"
+                 "campaigns, runs, statistics, series, Γ̇ p.d.f.s and provenance, for `campaigns`, `export` and\n"
+                 "`serve --jobs 0` (e.g. a campaign's results committed beside the page computed from them).\n"
+                 "Extending a campaign, warm starts and resuming need what it leaves out: an unfinished run\n"
+                 "would start over. --no-series leaves out the runs' sample series too (their time plots; the\n"
+                 "statistics, fits and crossovers do not need them). The store is read, not changed; ARCHIVE.db\n"
+                 "must not exist.");
+  args.option("db", "granular.db", "SQLite database file to archive")
+      .option("out", "", "the archive to write (a new file)")
+      .flag("no-series", "leave out the runs' sample series");
+  if (!args.parse(argc, argv)) return 0;
+  if (args.text("out").empty()) {
+    std::fprintf(stderr, "granular archive: --out ARCHIVE.db is required\n");
+    return 2;
+  }
+  const store::Store db = store::Store::open_read_only(args.text("db"));
+  const store::ArchiveSummary summary = db.write_archive(args.text("out"), !args.is_set("no-series"));
+  std::printf("%s: %lld bytes; left out %lld end states, %lld prepared packings and %lld series samples\n",
+              args.text("out").c_str(), static_cast<long long>(summary.bytes),
+              static_cast<long long>(summary.dropped_checkpoints), static_cast<long long>(summary.dropped_packings),
+              static_cast<long long>(summary.dropped_series));
+  if (summary.unfinished_runs > 0)
+    std::fprintf(stderr, "granular archive: %lld runs are pending or running; from the archive they would start over\n",
+                 static_cast<long long>(summary.unfinished_runs));
+  return 0;
+}
+
+}  // namespace granular::commands

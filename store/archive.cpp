@@ -1,0 +1,46 @@
+// A store's archive: a copy for reading and serving, without what only continuing needs.
+#include <chrono>
+#include <filesystem>
+
+#include "store/store_impl.hpp"
+
+namespace granular::store {
+
+ArchiveSummary Store::write_archive(const std::string& path, bool with_series) const {
+  if (std::filesystem::exists(path)) throw StoreError(path + ": exists (an archive is written to a new file)");
+  auto& db = impl_->database;
+  ArchiveSummary summary;
+  {
+    sqlite::Statement unfinished(db, "SELECT count(*) FROM runs WHERE status IN ('pending', 'running')");
+    unfinished.step();
+    summary.unfinished_runs = unfinished.integer(0);
+  }
+  // VACUUM INTO: a consistent snapshot of the whole file, whatever is writing to it meanwhile.
+  sqlite::Statement copy(db, "VACUUM INTO ?1");
+  copy.bind_all(path).run();
+  // The end states and prepared packings are what extend, warm starts and resume need, and most
+  // of a finished store's bytes (28 of 38 MB for 36 runs at N 500).
+  sqlite::Database archive(path, sqlite::Database::Mode::read_write_create, std::chrono::seconds(5));
+  {
+    sqlite::Transaction transaction(archive);
+    sqlite::Statement drop_checkpoints(archive, "DELETE FROM checkpoints");
+    drop_checkpoints.run();
+    summary.dropped_checkpoints = archive.changes();
+    sqlite::Statement drop_packings(archive, "DELETE FROM prepared_packings");
+    drop_packings.run();
+    summary.dropped_packings = archive.changes();
+    if (!with_series) {
+      sqlite::Statement drop_series(archive, "DELETE FROM run_series");
+      drop_series.run();
+      summary.dropped_series = archive.changes();
+    }
+    transaction.commit();
+  }
+  archive.exec("VACUUM");
+  // One self-contained file (no -wal beside it), to be committed or copied as it is.
+  archive.exec("PRAGMA journal_mode=DELETE");
+  summary.bytes = static_cast<std::int64_t>(std::filesystem::file_size(path));
+  return summary;
+}
+
+}  // namespace granular::store

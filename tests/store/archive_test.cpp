@@ -1,0 +1,86 @@
+// A store's archive (Store::write_archive) and the reads of a file written before a statistic
+// column existed (schema::shadow_missing_columns).
+#include <sqlite3.h>
+
+#include "store_fixture.hpp"
+
+namespace granular::store {
+namespace {
+
+using testing::all_bits;
+using testing::bits;
+using testing::point;
+using testing::StoreTest;
+
+class Archive : public StoreTest {
+ protected:
+  // Two runs: one finished (with an end state), one still running with a checkpoint.
+  void fill(Store& store) {
+    store.create_campaign("c", "{}", std::vector{point(1000, 0.01, 0.4), point(1000, 0.03, 0.4)});
+    auto first = store.claim_next_run({"w", {}, {}});
+    auto second = store.claim_next_run({"w", {}, {}});
+    ASSERT_TRUE(first && second);
+    const std::vector<std::byte> state(4096, std::byte{7});
+    ASSERT_EQ(store.save_checkpoint(first->lease, 1.0, state), WriteOutcome::stored);
+    ASSERT_EQ(store.save_checkpoint(second->lease, 1.0, state), WriteOutcome::stored);
+    ASSERT_EQ(store.finish_run(first->lease, testing::distinct_results(3)), WriteOutcome::stored);
+    finished_ = first->lease.run_id;
+    running_ = second->lease.run_id;
+  }
+  std::string finished_, running_;
+};
+
+TEST_F(Archive, KeepsTheResultsAndLeavesOutTheEndStatesLeavingTheStoreAsItWas) {
+  Store store = open();
+  fill(store);
+  const std::string archive = (directory_ / "archive.db").string();
+  const ArchiveSummary summary = Store::open_read_only(path_).write_archive(archive);
+  EXPECT_EQ(summary.dropped_checkpoints, 2);
+  EXPECT_EQ(summary.unfinished_runs, 1);
+  EXPECT_EQ(summary.dropped_series, 0);
+  EXPECT_EQ(summary.bytes, static_cast<std::int64_t>(std::filesystem::file_size(archive)));
+  EXPECT_FALSE(std::filesystem::exists(archive + "-wal"));
+
+  const Store read = Store::open_read_only(archive);
+  EXPECT_EQ(all_bits(*read.load_results(finished_)), all_bits(*store.load_results(finished_)));
+  EXPECT_EQ(read.list_campaigns().size(), 1u);
+  EXPECT_FALSE(read.load_checkpoint(finished_));
+  EXPECT_FALSE(read.load_checkpoint(running_));
+  // The store itself is unchanged.
+  EXPECT_TRUE(store.load_checkpoint(running_));
+}
+
+TEST_F(Archive, WithoutSeriesLeavesOutTheSamplesAndRefusesAnExistingFile) {
+  Store store = open();
+  fill(store);
+  const std::string archive = (directory_ / "archive.db").string();
+  const ArchiveSummary summary = store.write_archive(archive, false);
+  EXPECT_GT(summary.dropped_series, 0);
+  EXPECT_TRUE(Store::open_read_only(archive).load_results(finished_)->series.empty());
+  EXPECT_FALSE(store.load_results(finished_)->series.empty());
+  EXPECT_THROW(store.write_archive(archive), StoreError);
+}
+
+TEST_F(Archive, AReaderOfAFileWithoutTheNewestStatisticColumnSeesThemAsNotMeasured) {
+  {
+    Store store = open();
+    fill(store);
+  }
+  // The file as an engine before zeta_fraction wrote it: the column (and its error) dropped.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
+                             "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  const Store read = Store::open_read_only(path_);
+  const auto results = read.load_results(finished_);
+  ASSERT_TRUE(results);
+  EXPECT_TRUE(std::isnan(results->zeta_fraction.mean));
+  EXPECT_EQ(bits(results->mu.mean), bits(testing::distinct_results(3).mu.mean));
+  EXPECT_TRUE(read.find_run(finished_)->statistics);
+}
+
+}  // namespace
+}  // namespace granular::store
