@@ -162,6 +162,11 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
     }
     for (const RunPoint& r : runs_at_S(runs, S)) g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error});
   }
+  c.isostatic.samples = g_iso;
+  c.kinetic_potential.samples = g_kp;
+  c.potential_geometric.samples = g_pg;
+  c.gamma_tails.samples = g_tails;
+  c.mu_doubling.samples = g_mu;
   locate_contour(c.isostatic, g_iso);
   locate_contour(c.kinetic_potential, g_kp);
   locate_contour(c.potential_geometric, g_pg);

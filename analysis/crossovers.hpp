@@ -55,6 +55,15 @@ struct CrossingSearch {
 // I* = e^{u*}, σ_I = I* σ_u. Runs with a non-finite g or I ≤ 0 are ignored.
 CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, double common_error = 0);
 
+// One run's value of the compared quantity on the (S, I) grid.
+struct GridSample {
+  double S = 0;
+  double I = 0;
+  double g = 0;
+  double g_error = 0;       // standard error of g; 0 or non-finite: edges use the bracket's resolution
+  double common_error = 0;  // error of a constant shared by every run at this S (e.g. 2σ_μc)
+};
+
 struct MissingCrossing {
   double S = 0;
   std::string reason;
@@ -67,6 +76,10 @@ struct CrossoverLine {
   std::vector<CrossingPoint> points;
   std::vector<MissingCrossing> missing;
   int n_runs = 0;   // runs with a finite value of the compared quantity: what the line was located from
+  // The compared quantity at every run it was located from, as given to locate_contour (the
+  // refinement policy, analysis/refinement.hpp, reads where g changes sign and where it is
+  // still one-signed).
+  std::vector<GridSample> samples;
   PowerLawFit fit;  // I* = K·S^p over points (weighted by I_error); fit.fit says if insufficient
   Parameter beta;   // β = −p, so that I* ∝ S^−β
   // How the line runs over the grid: "function of S" (at most one crossing along I at every S,
@@ -92,14 +105,6 @@ inline CrossoverLine named_line(std::string name, std::string definition, std::s
   return line;
 }
 
-// One run's value of the compared quantity on the (S, I) grid.
-struct GridSample {
-  double S = 0;
-  double I = 0;
-  double g = 0;
-  double g_error = 0;       // standard error of g; 0 or non-finite: edges use the bracket's resolution
-  double common_error = 0;  // error of a constant shared by every run at this S (e.g. 2σ_μc)
-};
 
 // Locates the contour g = 0 over the grid: fills line.points (along I and along S), line.missing
 // (per S without a crossing along I), the shape, S* of a vertical part, and the power law over

@@ -20,6 +20,7 @@ add_library(granular_server STATIC
   http/schema_routes.cpp
   http/slurm_routes.cpp
   http/work_routes.cpp
+  campaign_refinement.cpp
   cost_json.cpp
   json_fields.cpp
   listen_socket.cpp

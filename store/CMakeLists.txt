@@ -8,6 +8,7 @@ add_library(granular_store STATIC
   leases.cpp
   packings.cpp
   provenance.cpp
+  refinements.cpp
   runner_lock.cpp
   runs.cpp
   schema.cpp

@@ -215,6 +215,23 @@ struct Provenance {
 // This build on this host: code version, compiler flags, host name; seed and note as given.
 Provenance local_provenance(std::uint64_t seed, std::string note);
 
+// A run a campaign's refinement adds (issue 25), and why: the target, the bracket and the
+// predicted cost, in words (the provenance note).
+struct RefinedRun {
+  engine::RunParameters parameters;
+  std::string why;
+};
+struct RefinedRunsAdded {
+  int new_runs = 0;                  // of which did not exist in the store before
+  std::vector<std::string> run_ids;  // linked to the campaign by this call, in the order given
+};
+// A refinement decision as recorded: the run it added and why.
+struct RefinementRecord {
+  std::string run_id;
+  std::string why;
+  std::int64_t recorded_ms = 0;
+};
+
 struct SlurmJob {
   std::string job_id;           // as printed by sbatch (an array job id)
   int workers = 0;
@@ -387,6 +404,16 @@ class Store {
   void save_start_states(std::span<const StartState> start_states);
   // The run failed outside the physics (exception, lost checkpoint...): state failed + message.
   WriteOutcome fail_run(const LeaseRef& lease, const std::string& message);
+
+  // --- refinement (issue 25) -----------------------------------------------------------------
+
+  // One transaction: each run (a cold start, its id engine::run_identity) created if new and
+  // linked to the campaign, with a provenance record of why; the campaign becomes active. A run
+  // already in the campaign changes nothing, so a decision replayed from the same state adds
+  // nothing twice. Refused (TransitionError) for a cancelled campaign, as extend is.
+  RefinedRunsAdded add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority = 0);
+  // The campaign's refinement decisions, oldest first.
+  std::vector<RefinementRecord> refinements_of_campaign(std::int64_t campaign_id) const;
 
   // --- prepared packings ----------------------------------------------------------------------
 

@@ -14,6 +14,7 @@ add_library(granular_sweeps STATIC
   store_sink.cpp
   sweep_file.cpp
   sweep_grid.cpp
+  sweep_refine.cpp
   sweep_values.cpp
   thread_pool_runner.cpp
   warm_start_handover.cpp

@@ -17,6 +17,7 @@
 #include "sweeps/json_input.hpp"
 #include "sweeps/spelling.hpp"
 #include "sweeps/sweep_grid.hpp"
+#include "sweeps/sweep_refine.hpp"
 #include "sweeps/sweep_values.hpp"
 
 namespace granular::sweeps {
@@ -161,7 +162,8 @@ const std::vector<SweepSection>& sections() {
 
 
 const std::vector<std::string> kRootKeys = {"name",   "comment",     "priority", "grid",       "points",
-                                            "system", "convergence", "measure",  "warm_start", "overrides"};
+                                            "system", "convergence", "measure",  "warm_start", "overrides",
+                                            "refine"};
 
 
 // The keys a section accepts: its fields'.
@@ -363,6 +365,7 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   }
   if (root.contains("points")) canonical["points"] = read_points(root["points"], base_run, runs);
 
+  std::vector<Override> override_entries;
   // "overrides": applied in the order given (a later entry wins), each to the runs it selects;
   // one that selects no run is a typo in its bounds and refused.
   if (root.contains("overrides")) {
@@ -370,7 +373,7 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     if (!overrides.is_array()) wrong_type("/overrides", overrides, "a list of {\"where\", \"system\"|...}");
     if (overrides.empty()) throw SweepError("/overrides", "[]", "must not be empty");
     for (std::size_t k = 0; k < overrides.size(); ++k) {
-      const Override entry = read_override(child("/overrides", k), overrides[k]);
+      const Override& entry = override_entries.emplace_back(read_override(child("/overrides", k), overrides[k]));
       std::size_t selected = 0;
       for (auto& run : runs)
         if (applies_to(entry, run.parameters)) {
@@ -383,6 +386,13 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     canonical["overrides"] = overrides;
   }
 
+  // "refine": part of the definition (the same sweep is the same campaign), not of any run's
+  // identity; only when given, so the definitions of fixed grids are unchanged.
+  if (root.contains("refine")) {
+    spec.refine = read_refine(root["refine"]);
+    canonical["refine"] = root["refine"];
+  }
+
   for (const auto& run : runs) validate_run(run);
   // Checked last, so that a nameless sweep with another mistake hears of that one first.
   if (spec.name.empty())
@@ -391,6 +401,15 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   for (auto& run : runs) spec.runs.push_back(run.parameters);
   spec.warm_start_sources = warm_start_sources(spec.runs, spec.warm_start);
   spec.definition = canonical.dump(2);
+  spec.run_at = [base_run, override_entries](double S, double I, double mu_p) {
+    SourcedRun run = base_run;
+    for (const auto& [key, value] : {std::pair{"S", S}, std::pair{"I", I}, std::pair{"mu_p", mu_p}})
+      axis_member(*engine::schema::find_parameter(key), run.parameters) = value;
+    for (const auto& entry : override_entries)
+      if (applies_to(entry, run.parameters)) apply_override(entry, run);
+    validate_run(run);
+    return run.parameters;
+  };
   return spec;
 }
 

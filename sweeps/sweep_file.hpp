@@ -6,11 +6,14 @@
 //    "points": [{"S": 1e4, "I": 1e-3, "mu_p": 0.4}],          (optional, added to the grid)
 //    "system": {...}, "convergence": {...}, "measure": {...},  (optional, defaults below)
 //    "priority": 0, "comment": "free text, e.g. the cost in core-hours",
-//    "warm_start": "from_high_I"}                                (optional: none, from_high_I, from_low_I)
+//    "warm_start": "from_high_I",                                (optional: none, from_high_I, from_low_I)
+//    "refine": {"budget_core_hours": 2, "targets": [...], "bounds": {"I": [lo, hi]}}}
+//                                                                 (optional: sweeps/sweep_refine.hpp)
 //
 // Nothing runs before the whole file has passed: every value is checked for its type and its
 // rule, every expanded run passes engine::validate(), and the first broken rule is reported as
 // "<JSON pointer>: <value> <rule>", e.g. "/grid/S/1: -5 must be > 0".
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "engine/parameters.hpp"
+#include "sched/refine_spec.hpp"
 #include "sweeps/warm_start_lines.hpp"
 
 namespace granular::sweeps {
@@ -47,6 +51,13 @@ struct SweepSpec {
   // from (sweeps/warm_start_lines.hpp); all none for cold starts.
   WarmStart warm_start = WarmStart::none;
   std::vector<std::optional<std::size_t>> warm_start_sources;
+  // "refine" (issue 25): the targets the planner adds runs toward, within the budget; none for a
+  // fixed grid.
+  std::optional<sched::RefineSpec> refine;
+  // The run this sweep makes at a point (S, I, μp) that is not on its grid: the sections and the
+  // overrides that select it, as a grid run there would have; what a refined run is. Throws
+  // SweepError if that run breaks a rule.
+  std::function<engine::RunParameters(double S, double I, double mu_p)> run_at;
 };
 
 // `default_name` is used when the file has no "name" (e.g. the file's stem); "": the sweep must

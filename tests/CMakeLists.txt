@@ -82,6 +82,7 @@ granular_test_suite(store granular_store
   concurrency_test.cpp
   leases_test.cpp
   records_test.cpp
+  refinements_test.cpp
   results_test.cpp
   runner_lock_test.cpp
   schema_test.cpp
@@ -105,6 +106,7 @@ granular_test_suite(analysis granular_analysis
   gamma_pdf_test.cpp
   insufficient_test.cpp
   power_law_test.cpp
+  refinement_test.cpp
   simple_shear_test.cpp)
 
 granular_test_suite(server granular_server
@@ -137,6 +139,7 @@ granular_test_suite(e2e granular_server
   hostile_input_test.cpp
   plan_test.cpp
   progress_log_test.cpp
+  refine_campaign_test.cpp
   schema_command_test.cpp
   server_faults_test.cpp
   shared_database_test.cpp

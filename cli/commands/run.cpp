@@ -22,6 +22,7 @@
 
 #include "cli/cli_args.hpp"
 #include "cli/commands.hpp"
+#include "server/campaign_refinement.hpp"
 #include "store/runner_lock.hpp"
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
@@ -204,6 +205,21 @@ void print_summary(const std::vector<store::RunRecord>& records) {
                   number_text(r.parameters.point.friction).c_str(), store::to_string(r.state), r.message.c_str());
 }
 
+// A refinement round on stderr: the runs added and why; once it adds none, where each target
+// stands and the budget.
+void report_refinement(const std::string& name, const refinement::RoundResult& round) {
+  for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
+    std::cerr << name << ": refine: added run " << round.added.run_ids[k] << ": "
+              << refinement::why_text(round.added_proposals[k]) << "\n";
+  if (!round.finished()) return;
+  for (const auto& c : round.decision.columns)
+    std::cerr << name << ": refine: " << c.target << " mu_p " << number_text(c.mu_p) << " S " << number_text(c.S)
+              << ": " << c.state << " (" << number_text(c.now, 3) << "): " << c.reason << "\n";
+  std::cerr << name << ": refine: " << (round.decision.all_met() ? "every target met" : "stopped") << "; committed "
+            << number_text(round.committed_core_hours, 3) << " of " << number_text(round.budget_core_hours, 3)
+            << " core-hours" << (round.decision.budget_exhausted ? " (budget spent)" : "") << "\n";
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -262,15 +278,8 @@ int run(int argc, char** argv) {
     if (args.is_set("retry-failed")) s.retry_failed_runs(campaign);
     if (extend_to) s.extend_campaign(campaign, *extend_to);
   });
-  auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
   std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
             << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
-
-  // The plan starts runs in the store's claim order, the order every claimer takes them in.
-  sweeps::Plan plan(sweeps::describe_runs(
-      shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
-  std::map<std::string, double> costs;
-  for (const auto& r : records) costs[r.run_id] = r.cost;
 
   sweeps::CampaignRunOptions options;
   options.jobs = static_cast<std::size_t>(jobs_flag);
@@ -281,13 +290,25 @@ int run(int argc, char** argv) {
   g_stop_requested = false;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  {
+  // The plan, then (with "refine") the runs the refinement adds, round by round, until it adds
+  // none: every target met, or the budget spent.
+  for (;;) {
+    // The plan starts runs in the store's claim order, the order every claimer takes them in.
+    sweeps::Plan plan(sweeps::describe_runs(
+        shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+    std::map<std::string, double> costs;
+    for (const auto& r : shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); }))
+      costs[r.run_id] = r.cost;
     sweeps::ThreadPoolRunner pool(
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
     DisplayingRunner display(pool, plan, board, spec.name, costs, shared, campaign);
     sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); });
     display.finish();
+    if (!spec.refine || g_stop_requested || executor.conflict()) break;
+    const auto round = shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
+    report_refinement(spec.name, round);
+    if (round.finished()) break;
   }
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
@@ -296,7 +317,7 @@ int run(int argc, char** argv) {
     std::cerr << "granular run: another process is running campaign " << campaign << "; stopped\n";
     return 1;
   }
-  records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
+  const auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
   print_summary(records);
   if (g_stop_requested) {
     std::cerr << "interrupted: running runs checkpointed; run the same command again to resume\n";

@@ -2,6 +2,7 @@
 // message, and a fuzz pass over mutated example files.
 #include "sweeps/sweep_file.hpp"
 #include "sweeps/json_input.hpp"
+#include "engine/identity.hpp"
 
 #include <gtest/gtest.h>
 
@@ -292,7 +293,7 @@ TEST(SweepSpecRefusal, EveryRuleNamesThePathTheValueAndTheRule) {
       {with(kMinimal, "/grid/mu", json::array({0})), "/grid/mu: unknown key (did you mean \"mu_p\"?)"},
       {with(kMinimal, "/zzzzzz", 1),
        "/zzzzzz: unknown key (known keys: name, comment, priority, grid, points, system, convergence, measure, "
-       "warm_start, overrides)"},
+       "warm_start, overrides, refine)"},
       {with(kMinimal, "/system/grains", "500"), "/system/grains: \"500\" must be a number, not a string"},
       {with(kMinimal, "/system/grains", 2.5), "/system/grains: 2.5 must be an integer"},
       {with(kMinimal, "/system/grains", -3), "/system/grains: -3 must be >= 1"},
@@ -552,6 +553,75 @@ TEST(SweepSpecFuzz, MutatedExamplesAreAcceptedOrRefusedWithAJsonPath) {
   }
   EXPECT_GT(accepted, 100u);
   EXPECT_GT(refused, 1000u);
+}
+
+}  // namespace
+}  // namespace granular::sweeps
+
+namespace granular::sweeps {
+namespace {
+
+const json kRefine = json::parse(R"({"budget_core_hours": 2,
+  "targets": [{"line": "isostatic", "precision": 0.1}, {"fit": "mu_c", "error": 0.003}],
+  "bounds": {"I": [1e-4, 0.3], "S": [20, 2000]}})");
+
+TEST(SweepRefine, TheSectionIsReadAndKeptInTheDefinitionWithoutChangingTheRuns) {
+  const SweepSpec fixed = parse_sweep(kMinimal.dump());
+  const SweepSpec refined = parse_sweep(with(kMinimal, "/refine", kRefine).dump());
+  ASSERT_TRUE(refined.refine);
+  EXPECT_FALSE(fixed.refine);
+  EXPECT_EQ(refined.refine->budget_core_hours, 2);
+  ASSERT_EQ(refined.refine->targets.size(), 2u);
+  EXPECT_EQ(refined.refine->targets[0].kind, sched::RefineTarget::Kind::line);
+  EXPECT_EQ(refined.refine->targets[0].name, "isostatic");
+  EXPECT_EQ(refined.refine->targets[1].kind, sched::RefineTarget::Kind::fit);
+  EXPECT_EQ(refined.refine->targets[1].tolerance, 0.003);
+  EXPECT_EQ(refined.refine->I_bounds, std::make_pair(1e-4, 0.3));
+  ASSERT_TRUE(refined.refine->S_bounds);
+  // The same runs; the definition (the campaign) differs, and a fixed grid's is unchanged.
+  ASSERT_EQ(fixed.runs.size(), refined.runs.size());
+  EXPECT_EQ(engine::run_identity(fixed.runs[0]), engine::run_identity(refined.runs[0]));
+  EXPECT_NE(fixed.definition, refined.definition);
+  EXPECT_FALSE(json::parse(fixed.definition).contains("refine"));
+  EXPECT_EQ(json::parse(refined.definition)["refine"], kRefine);
+  EXPECT_EQ(parse_sweep(with(kMinimal, "/refine", kRefine).dump()).definition, refined.definition);
+}
+
+TEST(SweepRefine, RunAtMakesTheGridsRunAtAPointWithItsOverrides) {
+  json sweep = with(kMinimal, "/grid/I", json::array({0.01, 0.1}));
+  sweep["overrides"] = json::parse(R"([{"where": {"I": {"max": 0.02}}, "convergence": {"max_strain": 7}}])");
+  const SweepSpec spec = parse_sweep(sweep.dump());
+  EXPECT_EQ(engine::run_identity(spec.run_at(1000, 0.01, 0.4)), engine::run_identity(spec.runs[0]));
+  EXPECT_EQ(engine::run_identity(spec.run_at(1000, 0.1, 0.4)), engine::run_identity(spec.runs[1]));
+  EXPECT_EQ(spec.run_at(1000, 0.005, 0.4).convergence.max_strain, 7);
+  EXPECT_EQ(spec.run_at(1000, 0.05, 0.4).convergence.max_strain, 20);
+  EXPECT_THROW(spec.run_at(1000, 5, 0.4), SweepError);
+}
+
+TEST(SweepRefine, EveryBrokenRuleNamesItsPointer) {
+  auto refused = [](const std::string& pointer, const json& value) {
+    return refusal(with(with(kMinimal, "/refine", kRefine), pointer, value));
+  };
+  EXPECT_EQ(refused("/refine/budget_core_hours", 0), "/refine/budget_core_hours: 0 must be > 0");
+  EXPECT_EQ(refused("/refine/budget_core_hours", "2"), "/refine/budget_core_hours: \"2\" must be a number, not a string");
+  EXPECT_EQ(refused("/refine/targets", json::array()), "/refine/targets: [] must not be empty");
+  EXPECT_NE(refused("/refine/targets/0/line", "isostatik").find("/refine/targets/0/line: \"isostatik\" is not a known line"),
+            std::string::npos);
+  EXPECT_NE(refused("/refine/targets/0/line", "isostatik").find("did you mean \"isostatic\""), std::string::npos);
+  EXPECT_EQ(refused("/refine/targets/0/precision", -0.1), "/refine/targets/0/precision: -0.1 must be > 0");
+  EXPECT_EQ(refused("/refine/targets/1/error", 0), "/refine/targets/1/error: 0 must be > 0");
+  EXPECT_NE(refused("/refine/targets/1/fit", "beta").find("/refine/targets/1/fit: \"beta\" is not a known fit"),
+            std::string::npos);
+  EXPECT_NE(refused("/refine/targets/0/error", 0.1).find("/refine/targets/0/error"), std::string::npos);
+  EXPECT_NE(refused("/refine/targets/1", json::parse(R"({"line": "isostatic", "precision": 0.2})")).find("given before"),
+            std::string::npos);
+  EXPECT_NE(refused("/refine/bounds/I/0", 0).find("/refine/bounds/I/0: 0 must be"), std::string::npos);
+  EXPECT_NE(refused("/refine/bounds/I/1", 2).find("/refine/bounds/I/1: 2 must be"), std::string::npos);
+  EXPECT_EQ(refused("/refine/bounds/I", json::array({0.1, 0.01})), "/refine/bounds/I: [0.1,0.01] needs lo < hi");
+  EXPECT_NE(refused("/refine/bounds/S/0", 0.5).find("/refine/bounds/S/0"), std::string::npos);
+  EXPECT_NE(refused("/refine/bounds", json::object()).find("/refine/bounds: {} needs \"I\""), std::string::npos);
+  EXPECT_NE(refused("/refine/budget", 1).find("/refine/budget: unknown key"), std::string::npos);
+  EXPECT_NE(refusal(with(kMinimal, "/refine", without(kRefine, "/targets"))).find("/refine: "), std::string::npos);
 }
 
 }  // namespace

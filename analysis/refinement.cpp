@@ -1,0 +1,317 @@
+#include "analysis/refinement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <tuple>
+
+namespace granular::analysis {
+namespace {
+
+constexpr double kSqrt10 = 3.1622776601683795;
+constexpr double kSameRun = 5e-3;  // relative: a proposal this close to a run repeats it
+
+bool same_S(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+std::string text(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
+}
+
+bool repeats(double I, const std::vector<double>& existing_I) {
+  return std::any_of(existing_I.begin(), existing_I.end(),
+                     [&](double e) { return std::abs(I - e) <= kSameRun * std::max(I, e); });
+}
+
+bool within(double I, IRange bounds) { return I >= bounds.lo * (1 - 1e-9) && I <= bounds.hi * (1 + 1e-9); }
+
+ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>::infinity()) {
+  ColumnStep step;
+  step.kind = ColumnStep::Kind::stalled;
+  step.now = now;
+  step.reason = std::move(reason);
+  return step;
+}
+
+// A run to add at I (rounded), unless it leaves the bounds or repeats a run of the column.
+ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<double>& existing_I) {
+  I = round_significant(std::clamp(I, bounds.lo, bounds.hi));
+  if (!within(I, bounds)) return stalled("I " + text(I) + " is outside the bounds", step.now);
+  if (repeats(I, existing_I)) return stalled(step.reason + ": would repeat the run at I " + text(I), step.now);
+  step.kind = ColumnStep::Kind::add;
+  step.I_next = I;
+  return step;
+}
+
+// No sign change among the column's runs: extend past the end nearer to g = 0.
+ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
+                  const std::function<double(double)>& cost_of_I, const std::vector<double>& existing_I) {
+  const CrossingSample &low = samples.front(), &high = samples.back();
+  ColumnStep step;
+  const std::string sign = low.g > 0 ? "g > 0" : "g < 0";
+  if (samples.size() == 1) {
+    const double up = std::min(low.I * kSqrt10, bounds.hi), down = std::max(low.I / kSqrt10, bounds.lo);
+    const bool up_open = up > low.I * (1 + kSameRun), down_open = down < low.I * (1 - kSameRun);
+    if (!up_open && !down_open) return stalled("one run, and no room within the I bounds");
+    const bool go_up = up_open && (!down_open || cost_of_I(up) <= cost_of_I(down));
+    step.bracket_lo = step.bracket_hi = low.I;
+    step.reason = "extend " + std::string(go_up ? "up" : "down") + " from the one run at I " + text(low.I) + " (" + sign +
+                  "; the cheaper side first)";
+    return add_at(step, go_up ? up : down, bounds, existing_I);
+  }
+  const bool go_down = std::abs(low.g) < std::abs(high.g);
+  const CrossingSample& end = go_down ? low : high;
+  const double span = std::log(high.I / low.I);
+  const double slope = span > 0 ? (high.g - low.g) / span : 0;
+  // Distance in ln I to the extrapolated zero, beyond the end, 25 % past it.
+  double distance = std::log(kSqrt10);
+  if (slope != 0) {
+    const double to_zero = -end.g / slope;  // signed: > 0 toward higher I
+    if ((to_zero < 0) == go_down) distance = 1.25 * std::abs(to_zero);
+  }
+  distance = std::clamp(distance, std::log(2.0), std::log(10.0));
+  const double edge = go_down ? bounds.lo : bounds.hi;
+  if (std::abs(std::log(end.I / edge)) < kSameRun)
+    return stalled("no crossing within the I bounds: " + sign + " at every run, nearest zero at the bound I " + text(edge));
+  step.bracket_lo = step.bracket_hi = end.I;
+  step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" + sign +
+                " at every run, |g| smaller at that end)";
+  return add_at(step, end.I * std::exp(go_down ? -distance : distance), bounds, existing_I);
+}
+
+const CrossoverLine* line_of(const Crossovers& c, std::string_view name) {
+  if (name == "isostatic") return &c.isostatic;
+  if (name == "dEk_eq_dEp") return &c.kinetic_potential;
+  if (name == "dEp_eq_dEg") return &c.potential_geometric;
+  if (name == "gamma_tails") return &c.gamma_tails;
+  if (name == "mu_eq_2muc") return &c.mu_doubling;
+  return nullptr;
+}
+
+std::vector<double> existing_at(const std::vector<ExistingPoint>& existing, double mu_p, double S) {
+  std::vector<double> I;
+  for (const auto& point : existing)
+    if (same_S(point.mu_p, mu_p) && same_S(point.S, S)) I.push_back(point.I_target);
+  std::sort(I.begin(), I.end());
+  return I;
+}
+
+// One column's step for one target, as the decision records it.
+struct Candidate {
+  std::size_t target_index = 0;
+  TargetColumn column;
+  ColumnStep step;
+  double S_run = 0;  // where the run goes (column.S, except for α: NaN there)
+};
+
+void crossing_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
+                      const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing, IRange bounds,
+                      const RunCost& cost, std::vector<Candidate>& out) {
+  const CrossoverLine* line = line_of(a.crossovers, target.name);
+  for (double S : S_values) {
+    std::vector<CrossingSample> samples;
+    double common_error = 0;
+    for (const GridSample& g : line->samples)
+      if (same_S(g.S, S) && std::isfinite(g.g) && g.I > 0) {
+        samples.push_back({g.I, g.g, g.g_error});
+        common_error = g.common_error;
+      }
+    auto cost_of_I = [&](double I) { return cost(a.mu_p, S, I); };
+    ColumnStep step = samples.empty()
+                          ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S" : "no run with g at this S")
+                          : crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
+                                          existing_at(existing, a.mu_p, S));
+    out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, step.I_star, "", step.reason}, step, S});
+  }
+}
+
+template <class Fit>
+void error_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
+                   const std::vector<AtS<Fit>>& per_S, Parameter Fit::*quantity, const std::vector<double>& S_values,
+                   const std::vector<ExistingPoint>& existing, IRange bounds, std::vector<Candidate>& out) {
+  for (double S : S_values) {
+    double error = std::numeric_limits<double>::infinity();  // no fit at this S yet
+    for (const auto& at : per_S)
+      if (same_S(at.S, S) && !at.fit.fit.insufficient_data) error = (at.fit.*quantity).error;
+    ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
+    out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, {}, "", step.reason}, step, S});
+  }
+}
+
+// α is shared by the S values of a μp: one lower-I run, at the S where it is cheapest.
+void alpha_column(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
+                  const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing, IRange bounds,
+                  const RunCost& cost, std::vector<Candidate>& out) {
+  const double error = a.mu_collapse.fit.insufficient_data ? std::numeric_limits<double>::infinity()
+                                                           : a.mu_collapse.alpha.error;
+  std::optional<Candidate> best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (double S : S_values) {
+    ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
+    const double c = step.kind == ColumnStep::Kind::add ? cost(a.mu_p, S, step.I_next) : std::numeric_limits<double>::infinity();
+    if (!best || c < best_cost) {
+      best_cost = c;
+      best = Candidate{index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, {}, "", step.reason}, step, S};
+    }
+  }
+  if (best) {
+    best->column.S = std::numeric_limits<double>::quiet_NaN();
+    out.push_back(*best);
+  }
+}
+
+}  // namespace
+
+const char* to_string(ColumnStep::Kind kind) {
+  switch (kind) {
+    case ColumnStep::Kind::met: return "met";
+    case ColumnStep::Kind::add: return "add";
+    case ColumnStep::Kind::stalled: return "stalled";
+  }
+  return "?";
+}
+
+double round_significant(double x, int digits) {
+  if (!(x > 0) || !std::isfinite(x)) return x;
+  const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(x))));
+  return std::round(x * scale) / scale;
+}
+
+bool RefinementDecision::all_met() const {
+  return !columns.empty() && std::all_of(columns.begin(), columns.end(), [](const TargetColumn& c) { return c.met; });
+}
+
+ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, double common_error, double precision,
+                         IRange bounds, const std::function<double(double I)>& cost_of_I,
+                         const std::vector<double>& existing_I) {
+  std::vector<CrossingSample> samples;
+  for (const auto& s : given)
+    if (std::isfinite(s.g) && s.I > 0) samples.push_back(s);
+  if (samples.empty()) return stalled("no run with a finite g");
+  std::sort(samples.begin(), samples.end(), [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
+  const CrossingSearch search = locate_crossing(S, samples, common_error);
+  if (!search.found) return extend(samples, bounds, cost_of_I, existing_I);
+
+  const CrossingPoint& p = search.point;
+  ColumnStep step;
+  step.I_star = p.I;
+  step.now = std::isfinite(p.I_error) ? p.I_error / p.I : std::numeric_limits<double>::infinity();
+  step.bracket_lo = p.I_below;
+  step.bracket_hi = p.I_above;
+  if (step.now <= precision) {
+    step.kind = ColumnStep::Kind::met;
+    step.reason = "I* " + text(p.I) + " +- " + text(100 * step.now) + " %";
+    return step;
+  }
+  const double lo = std::log(p.I_below), hi = std::log(p.I_above), width = hi - lo;
+  if (width <= precision) {
+    step.kind = ColumnStep::Kind::stalled;
+    step.reason = "bracket [" + text(p.I_below) + ", " + text(p.I_above) +
+                  "] is narrower than the precision: the error is the runs' noise (more strain, not more points)";
+    return step;
+  }
+  const bool bisect = p.poorly_resolved || p.error_from_bracket;
+  const double u = bisect ? 0.5 * (lo + hi) : std::clamp(std::log(p.I), lo + 0.25 * width, hi - 0.25 * width);
+  step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" + text(p.I_below) + ", " +
+                text(p.I_above) + "] (I* " + text(p.I) + " +- " + text(100 * step.now) + " %)";
+  return add_at(step, std::exp(u), bounds, existing_I);
+}
+
+ColumnStep error_step(double error_now, double tolerance, IRange bounds, const std::vector<double>& existing_I) {
+  ColumnStep step;
+  step.now = error_now;
+  if (error_now <= tolerance) {
+    step.kind = ColumnStep::Kind::met;
+    step.reason = "error " + text(error_now);
+    return step;
+  }
+  if (existing_I.empty()) return stalled("no run in the column", error_now);
+  const double lowest = *std::min_element(existing_I.begin(), existing_I.end());
+  if (lowest <= bounds.lo * (1 + kSameRun))
+    return stalled("error " + text(error_now) + " with a run at the lower I bound already", error_now);
+  step.bracket_lo = step.bracket_hi = lowest;
+  step.reason = "error " + text(error_now) + " > " + text(tolerance) + ": a lower I than " + text(lowest);
+  return add_at(step, std::max(lowest / kSqrt10, bounds.lo), bounds, existing_I);
+}
+
+RefinementDecision decide_refinement(const sched::RefineSpec& spec, const CampaignAnalysis& analysis,
+                                     const std::vector<ExistingPoint>& existing, double committed_core_hours,
+                                     const RunCost& cost) {
+  const IRange bounds{spec.I_bounds.first, spec.I_bounds.second};
+  // The columns are the campaign's (μp, S), whether or not the analysis could use their runs:
+  // a target is not met where nothing was measured.
+  std::vector<std::pair<double, double>> points;
+  for (const auto& p : existing) points.push_back({p.mu_p, p.S});
+  std::sort(points.begin(), points.end());
+  std::vector<MuPAnalysis> by_mu_p;
+  std::vector<std::vector<double>> S_of;
+  for (const auto& [mu_p, S] : points) {
+    if (by_mu_p.empty() || !same_S(by_mu_p.back().mu_p, mu_p)) {
+      MuPAnalysis none;
+      none.mu_p = mu_p;
+      const auto found = std::find_if(analysis.by_mu_p.begin(), analysis.by_mu_p.end(),
+                                      [&](const MuPAnalysis& a) { return same_S(a.mu_p, mu_p); });
+      by_mu_p.push_back(found != analysis.by_mu_p.end() ? *found : none);
+      S_of.emplace_back();
+    }
+    if (S_of.back().empty() || !same_S(S_of.back().back(), S)) S_of.back().push_back(S);
+  }
+  std::vector<Candidate> candidates;
+  for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+    const sched::RefineTarget& target = spec.targets[t];
+    for (std::size_t m = 0; m < by_mu_p.size(); ++m) {
+      const MuPAnalysis& a = by_mu_p[m];
+      if (target.kind == sched::RefineTarget::Kind::line)
+        crossing_columns(target, t, a, S_of[m], existing, bounds, cost, candidates);
+      else if (target.name == "mu_c")
+        error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds, candidates);
+      else if (target.name == "dZ0")
+        error_columns(target, t, a, a.dZ_per_S, &DeltaZFit::dZ0, S_of[m], existing, bounds, candidates);
+      else if (target.name == "alpha")
+        alpha_column(target, t, a, S_of[m], existing, bounds, cost, candidates);
+    }
+  }
+
+  // Cheapest first, then the target's order, μp and S: the same inputs, the same order.
+  std::vector<std::pair<double, std::size_t>> adding;
+  for (std::size_t k = 0; k < candidates.size(); ++k)
+    if (candidates[k].step.kind == ColumnStep::Kind::add)
+      adding.push_back({cost(candidates[k].column.mu_p, candidates[k].S_run, candidates[k].step.I_next), k});
+  std::stable_sort(adding.begin(), adding.end(), [&](const auto& l, const auto& r) {
+    const Candidate &a = candidates[l.second], &b = candidates[r.second];
+    return std::tie(l.first, a.target_index, a.column.mu_p, a.S_run) <
+           std::tie(r.first, b.target_index, b.column.mu_p, b.S_run);
+  });
+  RefinementDecision decision;
+  double committed = committed_core_hours;
+  std::vector<ExistingPoint> proposed;
+  for (const auto& [run_cost, k] : adding) {
+    Candidate& c = candidates[k];
+    const bool twice = std::any_of(proposed.begin(), proposed.end(), [&](const ExistingPoint& p) {
+      return same_S(p.mu_p, c.column.mu_p) && same_S(p.S, c.S_run) &&
+             std::abs(p.I_target - c.step.I_next) <= kSameRun * p.I_target;
+    });
+    if (twice) {
+      c.column.state = "add";  // another target's run at the same point serves it too
+      continue;
+    }
+    if (committed + run_cost > spec.budget_core_hours) {
+      c.column.state = "budget";
+      decision.budget_exhausted = true;
+      continue;
+    }
+    committed += run_cost;
+    proposed.push_back({c.column.mu_p, c.S_run, c.step.I_next});
+    decision.runs.push_back({c.column.target, c.column.mu_p, c.S_run, c.step.I_next, c.step.bracket_lo,
+                             c.step.bracket_hi, run_cost, c.step.reason});
+  }
+  for (auto& c : candidates) {
+    if (c.column.state.empty()) c.column.state = to_string(c.step.kind);
+    decision.columns.push_back(c.column);
+  }
+  return decision;
+}
+
+}  // namespace granular::analysis

@@ -1,0 +1,103 @@
+#pragma once
+// The refinement policy (issue 25): from a campaign's analysis, which runs to add next so that
+// its targets (sched/refine_spec.hpp: crossings to a relative precision in I*, fits to an error)
+// are met within its budget. Pure: the analysis, the runs that exist and a cost function in, the
+// decision out; no SQL, threads or clock. The same inputs give the same decision, so a campaign
+// resumed from the same store state decides the same runs (the store dedups them by id).
+//
+// Per target and per column (μp, S) of the campaign's runs (`existing`: a column whose runs the
+// analysis could not use is not met, and a fit there has an infinite error):
+// - a crossing g = 0 (g the compared quantity /crossovers locates, CrossoverLine::samples):
+//   * no sign change yet: extend I past the end whose |g| is smaller, by the linear extrapolation
+//     of g in ln I (25 % beyond it, one step between a factor 2 and 10); from a single run, the
+//     cheaper of ×√10 and ÷√10 (cheapest informative point first). Stalled at the bounds.
+//   * a sign change: met when I_err/I* ≤ precision (locate_crossing's I_err, as /crossovers);
+//     else a safeguarded secant step in ln I (the interpolated I*, kept within the middle half
+//     of the bracket; the bracket's midpoint when the step is poorly resolved). Stalled once the
+//     bracket is narrower than the precision itself: the error is then the runs' noise, which
+//     more strain would reduce, not another point.
+// - a fit (μc and δZ₀ per S, α per μp): met when its error ≤ the target; else a run at the
+//   lowest I of the column ÷√10 (α: at the S where that run is cheapest). Stalled at the bound.
+// A proposed I is rounded to 3 significant digits (stable, readable run ids); one that would
+// repeat a run of the column (within 0.5 %) stalls the column instead.
+// Budget: the proposals, cheapest first (then target, μp, S), are admitted while the campaign's
+// committed core-hours (spent + left of the runs it has) plus theirs stay within the budget.
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "analysis/campaign_analysis.hpp"
+#include "analysis/crossovers.hpp"
+#include "sched/refine_spec.hpp"
+
+namespace granular::analysis {
+
+struct IRange {
+  double lo = 0, hi = 0;
+};
+
+// One column's next step toward its target.
+struct ColumnStep {
+  enum class Kind { met, add, stalled };
+  Kind kind = Kind::stalled;
+  double I_next = 0;                     // add: the target I of the run to add
+  double bracket_lo = 0, bracket_hi = 0;  // the bracket narrowed, or [end, end] extended from
+  double now = std::numeric_limits<double>::infinity();  // I_err/I* (crossing) or the error (fit)
+  double I_star = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;
+};
+const char* to_string(ColumnStep::Kind kind);
+
+// Toward g = 0 at one S (samples: that column's; common_error as locate_crossing's). `cost_of_I`
+// ranks the two directions from a single run. `existing_I`: the target I of the column's runs.
+ColumnStep crossing_step(double S, const std::vector<CrossingSample>& samples, double common_error,
+                         double precision, IRange bounds, const std::function<double(double I)>& cost_of_I,
+                         const std::vector<double>& existing_I);
+
+// Toward a fitted quantity's error ≤ tolerance by a lower-I run. `existing_I` as above.
+ColumnStep error_step(double error_now, double tolerance, IRange bounds, const std::vector<double>& existing_I);
+
+// A run the policy adds, and why.
+struct Proposal {
+  std::string target;  // the target's name, e.g. "isostatic" or "mu_c"
+  double mu_p = 0, S = 0, I = 0;
+  double bracket_lo = 0, bracket_hi = 0;
+  double predicted_core_hours = 0;
+  std::string reason;
+};
+
+// Where one target stands at one column (S NaN for α, which is per μp).
+struct TargetColumn {
+  std::string target;
+  double mu_p = 0, S = 0;
+  bool met = false;
+  double now = std::numeric_limits<double>::infinity();  // precision_now or error_now
+  double I_star = std::numeric_limits<double>::quiet_NaN();
+  std::string state;   // met, add, stalled, budget
+  std::string reason;
+};
+
+struct RefinementDecision {
+  std::vector<Proposal> runs;         // admitted, in the order decided
+  std::vector<TargetColumn> columns;  // every target at every column
+  bool budget_exhausted = false;      // a proposal did not fit in what is left
+  bool all_met() const;
+};
+
+// A point of the campaign that already has a run (any state): proposals never repeat one.
+struct ExistingPoint {
+  double mu_p = 0, S = 0, I_target = 0;
+};
+
+// Core-hours of a run the sweep would make at (μp, S, I), by the cost model.
+using RunCost = std::function<double(double mu_p, double S, double I)>;
+
+RefinementDecision decide_refinement(const sched::RefineSpec& spec, const CampaignAnalysis& analysis,
+                                     const std::vector<ExistingPoint>& existing, double committed_core_hours,
+                                     const RunCost& cost);
+
+// "x" with 3 significant digits, as a proposed I is rounded.
+double round_significant(double x, int digits = 3);
+
+}  // namespace granular::analysis

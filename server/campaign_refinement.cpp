@@ -1,0 +1,80 @@
+#include "server/campaign_refinement.hpp"
+
+#include <cstdio>
+#include <limits>
+
+#include "engine/identity.hpp"
+
+#include "analysis/store_reader.hpp"
+#include "sweeps/cost.hpp"
+#include "sweeps/progress_report.hpp"
+
+namespace granular::refinement {
+
+namespace {
+
+std::vector<analysis::RunPoint> run_points(const store::CampaignAnalysisInputs& inputs) {
+  const engine::GammaHistogram none;
+  std::vector<analysis::RunPoint> points;
+  for (const auto& run : inputs.runs) {
+    auto histogram = inputs.gamma_pdfs.find(run.run_id);
+    const bool usable = run.statistics && histogram != inputs.gamma_pdfs.end() &&
+                        analysis::usable_status(store::to_string(run.state));
+    points.push_back(analysis::run_point(run, usable ? histogram->second : none));
+  }
+  return points;
+}
+
+}  // namespace
+
+std::string why_text(const analysis::Proposal& p) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer,
+                "target %s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g core-hours; %s",
+                p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi, p.predicted_core_hours,
+                p.reason.c_str());
+  return buffer;
+}
+
+RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec) {
+  RoundResult round;
+  if (!spec.refine) return round;
+  const store::CampaignAnalysisInputs inputs = store.analysis_inputs_of_campaign(campaign_id);
+  const analysis::CampaignAnalysis analysis = analysis::analyse_campaign(run_points(inputs));
+  std::vector<analysis::ExistingPoint> existing;
+  for (const auto& run : inputs.runs)
+    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness, run.parameters.point.inertial_number});
+  const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs);
+  round.budget_core_hours = spec.refine->budget_core_hours;
+  round.spent_core_hours = cost.spent / 3600;
+  round.committed_core_hours = cost.total / 3600;
+  // A run the sweep would make there, on its own (its packing prepared for it: an upper bound
+  // when it shares a packing with the column).
+  const analysis::RunCost run_cost = [&](double mu_p, double S, double I) {
+    try {
+      return sweeps::estimate_run(spec.run_at(S, I, mu_p)).core_seconds / 3600;
+    } catch (const sweeps::SweepError&) {
+      return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never admitted
+    }
+  };
+  round.decision = analysis::decide_refinement(*spec.refine, analysis, existing, round.committed_core_hours, run_cost);
+  return round;
+}
+
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec) {
+  RoundResult round = assess(store, campaign_id, spec);
+  std::vector<store::RefinedRun> runs;
+  for (const auto& proposal : round.decision.runs)
+    runs.push_back({spec.run_at(proposal.S, proposal.I, proposal.mu_p), why_text(proposal)});
+  if (runs.empty()) return round;
+  round.added = store.add_refined_runs(campaign_id, runs, spec.priority);
+  for (const std::string& id : round.added.run_ids)
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (engine::run_identity(runs[k].parameters) == id) {
+        round.added_proposals.push_back(round.decision.runs[k]);
+        break;
+      }
+  return round;
+}
+
+}  // namespace granular::refinement

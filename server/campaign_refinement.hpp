@@ -1,0 +1,38 @@
+#pragma once
+// A campaign's refinement round (issue 25): the store's state in, the policy's decision
+// (analysis/refinement.hpp) out, the runs it proposes recorded in the store (one transaction,
+// with the provenance saying why: store::Store::add_refined_runs). Here because it joins the
+// three layers that may not use one another: the store, the analysis and the sweep (its
+// cost model and the run it makes at a point). Every claimer refines through it: `granular run`
+// once its plan is done; the decision is derived from the store alone, so a round replayed
+// after a crash proposes the same runs and adds none twice.
+#include <cstdint>
+#include <vector>
+
+#include "analysis/refinement.hpp"
+#include "store/store.hpp"
+#include "sweeps/sweep_file.hpp"
+
+namespace granular::refinement {
+
+struct RoundResult {
+  analysis::RefinementDecision decision;
+  store::RefinedRunsAdded added;
+  std::vector<analysis::Proposal> added_proposals;  // the proposals behind added.run_ids, in its order
+  double budget_core_hours = 0;
+  double spent_core_hours = 0;      // the campaign's runs up to the strain they reached (cost model)
+  double committed_core_hours = 0;  // spent + what its open runs are predicted to cost still
+  // Nothing more to do: every target met, the budget spent, or no proposal added a run.
+  bool finished() const { return added.run_ids.empty(); }
+};
+
+// Decides from the campaign's stored runs, without writing (what /api/campaigns/{id} reports).
+RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec);
+
+// Decides and records the proposed runs. `spec.refine` must be set.
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec);
+
+// The provenance note of a proposal: target, column, bracket, predicted cost and reason.
+std::string why_text(const analysis::Proposal& proposal);
+
+}  // namespace granular::refinement

@@ -1,0 +1,80 @@
+// Runs a campaign's refinement adds (issue 25): the run, its link to the campaign and the
+// provenance saying why, in one transaction, so a crash between a decision and its run loses
+// nothing (the next decision, from the same state, proposes the same runs) and duplicates
+// nothing (the same parameters are the same run id; a run already in the campaign is left alone).
+#include <set>
+
+#include "engine/identity.hpp"
+#include "store/codec.hpp"
+#include "store/store_impl.hpp"
+#include "store/transitions.hpp"
+
+namespace granular::store {
+
+namespace {
+
+// The provenance note of a refinement decision names its campaign: a run shared by two
+// campaigns may be added by both, each for its own reason.
+std::string refinement_prefix(std::int64_t campaign_id) { return "refine[" + std::to_string(campaign_id) + "]: "; }
+
+}  // namespace
+
+RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority) {
+  auto& db = impl_->database;
+  const auto now = impl_->now();
+  sqlite::Transaction transaction(db);
+  sqlite::Statement campaign(db, "SELECT name, status FROM campaigns WHERE id = ?1");
+  if (!campaign.bind_all(campaign_id).step())
+    throw NotFoundError(db.path() + ": no campaign with id " + std::to_string(campaign_id));
+  const CampaignStatusRow* status = find_campaign_status(campaign.text(1));
+  if (!status) throw StoreError("unknown campaign status '" + campaign.text(1) + "'");
+  require_campaign_action(status->status, CampaignAction::extend, campaign.text(0));
+
+  sqlite::Statement linked(db, "SELECT 1 FROM campaign_runs WHERE campaign_id = ?1 AND run_id = ?2");
+  sqlite::Statement exists(db, "SELECT 1 FROM runs WHERE run_id = ?1");
+  sqlite::Statement link(db, "INSERT INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
+  sqlite::Statement why(db, R"sql(
+INSERT INTO provenance (run_id, recorded_at, code_version, compiler_flags, host, seed, note)
+VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
+)sql");
+  RefinedRunsAdded added;
+  std::set<std::string> seen;
+  for (const RefinedRun& run : runs) {
+    const std::string run_id = engine::run_identity(run.parameters);
+    if (!seen.insert(run_id).second) continue;
+    linked.reset();
+    if (linked.bind_all(campaign_id, run_id).step()) continue;  // decided before: nothing to do
+    exists.reset();
+    if (!exists.bind_all(run_id).step()) {
+      codec::insert_run(db, run_id, run.parameters, priority, impl_->cost_of(run.parameters), now);
+      ++added.new_runs;
+    }
+    link.reset();
+    link.bind_all(campaign_id, run_id).run();
+    const Provenance here = local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
+    why.reset();
+    why.bind_all(run_id, now, here.code_version, here.compiler_flags, here.host, static_cast<std::int64_t>(here.seed),
+                 here.note)
+        .run();
+    added.run_ids.push_back(run_id);
+  }
+  if (!added.run_ids.empty()) impl_->refresh_campaign(campaign_id);
+  transaction.commit();
+  return added;
+}
+
+std::vector<RefinementRecord> Store::refinements_of_campaign(std::int64_t campaign_id) const {
+  const std::string prefix = refinement_prefix(campaign_id);
+  sqlite::Statement select(impl_->database, R"sql(
+SELECT p.run_id, substr(p.note, ?2), p.recorded_at FROM provenance p
+JOIN campaign_runs cr ON cr.run_id = p.run_id AND cr.campaign_id = ?1
+WHERE substr(p.note, 1, ?3) = ?4 ORDER BY p.id
+)sql");
+  select.bind_all(campaign_id, static_cast<std::int64_t>(prefix.size() + 1), static_cast<std::int64_t>(prefix.size()),
+                  prefix);
+  std::vector<RefinementRecord> records;
+  while (select.step()) records.push_back({select.text(0), select.text(1), select.integer(2)});
+  return records;
+}
+
+}  // namespace granular::store

@@ -1,0 +1,203 @@
+// The refinement policy on synthetic campaigns: a known crossing with noise, located to the
+// precision asked for; never over the budget; the same inputs, the same decisions; fits
+// pinned by lower-I runs; stalls at the bounds and at the noise floor.
+#include "analysis/refinement.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <cstdint>
+
+namespace granular::analysis {
+namespace {
+
+// I*(S) = 0.1 S^-0.5; g = ln(I*/I) + noise (g > 0 below the line), noise from a hash of the
+// point so that a run repeated gives the same value, as a deterministic engine does.
+double true_I_star(double S) { return 0.1 / std::sqrt(S); }
+double noise(double S, double I, double sigma) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (double x : {S, I}) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    h = (h ^ bits) * 1099511628211ull;
+  }
+  const double u1 = ((h >> 11) & 0xFFFFF) / double(0x100000) + 1e-7, u2 = (h >> 40) / double(1ull << 24);
+  return sigma * std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+struct Synthetic {
+  double sigma = 0.02;
+  double mu_p = 0;
+  std::vector<GridSample> runs;  // g of the isostatic line
+  double spent = 0;
+  RunCost cost = [](double, double S, double I) { return 1e-4 * std::sqrt(S) / I; };
+
+  void run(double S, double I) {
+    runs.push_back({S, I, std::log(true_I_star(S) / I) + noise(S, I, sigma), sigma, 0});
+    spent += cost(mu_p, S, I);
+  }
+  CampaignAnalysis analysis() const {
+    MuPAnalysis a;
+    a.mu_p = mu_p;
+    for (const auto& r : runs)
+      if (std::find(a.S_values.begin(), a.S_values.end(), r.S) == a.S_values.end()) a.S_values.push_back(r.S);
+    std::sort(a.S_values.begin(), a.S_values.end());
+    a.crossovers.isostatic.samples = runs;
+    CampaignAnalysis c;
+    c.by_mu_p.push_back(a);
+    return c;
+  }
+  std::vector<ExistingPoint> existing() const {
+    std::vector<ExistingPoint> points;
+    for (const auto& r : runs) points.push_back({mu_p, r.S, r.I});
+    return points;
+  }
+};
+
+sched::RefineSpec spec(double precision, double budget) {
+  sched::RefineSpec s;
+  s.budget_core_hours = budget;
+  s.targets = {{sched::RefineTarget::Kind::line, "isostatic", precision}};
+  s.I_bounds = {1e-4, 0.3};
+  return s;
+}
+
+// Rounds until the policy adds nothing; returns the last decision.
+RefinementDecision refine(Synthetic& campaign, const sched::RefineSpec& s, int* rounds = nullptr) {
+  RefinementDecision decision;
+  for (int round = 0; round < 100; ++round) {
+    decision = decide_refinement(s, campaign.analysis(), campaign.existing(), campaign.spent, campaign.cost);
+    if (rounds) *rounds = round;
+    if (decision.runs.empty()) return decision;
+    for (const auto& p : decision.runs) campaign.run(p.S, p.I);
+  }
+  ADD_FAILURE() << "no end after 100 rounds";
+  return decision;
+}
+
+TEST(Refinement, BracketsFromAboveThenLocatesTheCrossingWithinPrecision) {
+  Synthetic campaign;
+  for (double S : {100.0, 1000.0})
+    for (double I : {0.3, 0.1}) campaign.run(S, I);  // the grid: above the line at both S
+  const auto s = spec(0.05, 10);
+  int rounds = 0;
+  const RefinementDecision last = refine(campaign, s, &rounds);
+  EXPECT_TRUE(last.all_met());
+  ASSERT_EQ(last.columns.size(), 2u);
+  for (const auto& c : last.columns) {
+    EXPECT_EQ(c.state, "met") << c.S << ": " << c.reason;
+    EXPECT_LE(c.now, 0.05);
+    // Within three of its own standard errors of the truth (and the error within precision).
+    EXPECT_NEAR(std::log(c.I_star / true_I_star(c.S)), 0, 3 * c.now) << c.S;
+  }
+  EXPECT_LE(campaign.spent, s.budget_core_hours);
+  EXPECT_LT(campaign.runs.size(), 16u) << "runs used";
+}
+
+TEST(Refinement, NeverExceedsTheBudgetAndSaysSo) {
+  Synthetic campaign;
+  for (double S : {100.0, 1000.0})
+    for (double I : {0.3, 0.1}) campaign.run(S, I);
+  const double budget = campaign.spent + 0.05;  // room for a few cheap runs only
+  const RefinementDecision last = refine(campaign, spec(0.01, budget));
+  EXPECT_LE(campaign.spent, budget);
+  EXPECT_FALSE(last.all_met());
+  EXPECT_TRUE(last.budget_exhausted);
+  bool budget_column = false;
+  for (const auto& c : last.columns) budget_column = budget_column || c.state == "budget";
+  EXPECT_TRUE(budget_column);
+}
+
+TEST(Refinement, SameInputsSameDecisions) {
+  Synthetic a, b;
+  for (auto* c : {&a, &b})
+    for (double S : {100.0, 1000.0})
+      for (double I : {0.3, 0.1, 0.01}) c->run(S, I);
+  const auto s = spec(0.05, 10);
+  const auto first = decide_refinement(s, a.analysis(), a.existing(), a.spent, a.cost);
+  const auto again = decide_refinement(s, b.analysis(), b.existing(), b.spent, b.cost);
+  ASSERT_EQ(first.runs.size(), again.runs.size());
+  ASSERT_FALSE(first.runs.empty());
+  for (std::size_t k = 0; k < first.runs.size(); ++k) {
+    EXPECT_EQ(first.runs[k].I, again.runs[k].I);
+    EXPECT_EQ(first.runs[k].S, again.runs[k].S);
+    EXPECT_EQ(first.runs[k].reason, again.runs[k].reason);
+  }
+  // Whole campaigns replayed from the start make the same runs in the same order.
+  refine(a, s);
+  refine(b, s);
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (std::size_t k = 0; k < a.runs.size(); ++k) EXPECT_EQ(a.runs[k].I, b.runs[k].I);
+}
+
+TEST(Refinement, ProposalsAreRoundedAndNeverRepeatARun) {
+  Synthetic campaign;
+  for (double I : {0.3, 0.1, 0.01}) campaign.run(25, I);  // I* = 0.02
+  const auto decision = decide_refinement(spec(0.005, 10), campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const double I = decision.runs[0].I;
+  EXPECT_EQ(I, round_significant(I));
+  EXPECT_GT(I, 0.01);
+  EXPECT_LT(I, 0.1);
+  EXPECT_EQ(decision.runs[0].bracket_lo, campaign.runs[2].I);
+  EXPECT_EQ(decision.runs[0].bracket_hi, campaign.runs[1].I);
+  // The same column with that run already there (failed, so not in the samples): stalled, not repeated.
+  auto existing = campaign.existing();
+  existing.push_back({0, 25, I});
+  const auto again = decide_refinement(spec(0.005, 10), campaign.analysis(), existing, 0, campaign.cost);
+  EXPECT_TRUE(again.runs.empty());
+  EXPECT_EQ(again.columns.at(0).state, "stalled");
+}
+
+TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
+  const IRange bounds{0.05, 0.3};
+  auto cost = [](double I) { return 1 / I; };
+  // g > 0 and growing downward... falling toward low I, but the bound is reached.
+  std::vector<CrossingSample> above = {{0.05, 0.5, 0.01}, {0.3, 2, 0.01}};
+  EXPECT_EQ(crossing_step(100, above, 0, 0.1, bounds, cost, {0.05, 0.3}).kind, ColumnStep::Kind::stalled);
+  // Very noisy runs across a tight bracket: no point helps.
+  std::vector<CrossingSample> noisy = {{0.1, 0.05, 1}, {0.104, -0.05, 1}};
+  const ColumnStep step = crossing_step(100, noisy, 0, 0.1, {1e-4, 1}, cost, {0.1, 0.104});
+  EXPECT_EQ(step.kind, ColumnStep::Kind::stalled) << step.reason;
+  EXPECT_NE(step.reason.find("noise"), std::string::npos);
+}
+
+TEST(Refinement, OneRunExtendsToTheCheaperSideFirst) {
+  auto cheap_high = [](double I) { return 1 / I; };
+  const ColumnStep step = crossing_step(100, {{0.01, 1, 0.1}}, 0, 0.1, {1e-4, 1}, cheap_high, {0.01});
+  ASSERT_EQ(step.kind, ColumnStep::Kind::add);
+  EXPECT_GT(step.I_next, 0.01);
+}
+
+TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
+  MuPAnalysis a;
+  a.mu_p = 0.4;
+  a.S_values = {100};
+  AtS<MuFit> fit;
+  fit.S = 100;
+  fit.fit.fit.insufficient_data = false;
+  fit.fit.mu_c = {0.3, 0.01};
+  a.mu_per_S.push_back(fit);
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  sched::RefineSpec s;
+  s.budget_core_hours = 100;
+  s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
+  s.I_bounds = {1e-3, 0.3};
+  RunCost cost = [](double, double, double I) { return 1e-3 / I; };
+  const auto decision = decide_refinement(s, c, {{0.4, 100, 0.01}, {0.4, 100, 0.1}}, 0, cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].target, "mu_c");
+  EXPECT_NEAR(decision.runs[0].I, 0.00316, 1e-9);
+  const auto at_bound = decide_refinement(s, c, {{0.4, 100, 0.001}}, 0, cost);
+  EXPECT_TRUE(at_bound.runs.empty());
+  c.by_mu_p[0].mu_per_S[0].fit.mu_c.error = 0.002;
+  const auto met = decide_refinement(s, c, {{0.4, 100, 0.01}}, 0, cost);
+  EXPECT_TRUE(met.runs.empty());
+  EXPECT_TRUE(met.all_met());
+}
+
+}  // namespace
+}  // namespace granular::analysis

@@ -1,0 +1,102 @@
+// `granular run` with a "refine" section, end to end with the real binary on a tiny campaign:
+// once the grid is done the planner adds runs, each with its reason in its provenance, until
+// every target is met or stalled or the budget is spent; run again, it decides the same runs
+// from the same store and adds none twice.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "store/store.hpp"
+#include "tests/e2e/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using e2e_process::slurp;
+using e2e_process::spawn;
+using e2e_process::wait_for;
+
+// Two cheap grid runs (60 grains, strain 0.6). μc to 1e-6 cannot be met: lower-I runs are added
+// down to the bound I 0.02, then the target stalls; the isostatic line is bracketed within
+// [0.02, 0.2] if it can be.
+std::string sweep(const std::string& name, const std::string& budget) {
+  return R"({"name": ")" + name + R"(", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                  "rel_tol": 0},
+  "refine": {"budget_core_hours": )" + budget + R"(,
+             "targets": [{"fit": "mu_c", "error": 1e-6}, {"line": "isostatic", "precision": 0.1}],
+             "bounds": {"I": [0.02, 0.2]}}})";
+}
+
+class RefineCampaign : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("granular_refine_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  int run(const std::string& text) {
+    std::ofstream(path("sweep.json")) << text;
+    fs::remove(path("run.err"));
+    return wait_for(spawn({"run", path("sweep.json"), "--db", path("g.db"), "--jobs", "2"}, path("run.out"),
+                          path("run.err")));
+  }
+  fs::path dir_;
+};
+
+TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
+  ASSERT_EQ(run(sweep("adaptive", "1")), 0) << slurp(path("run.err"));
+  const std::string log = slurp(path("run.err"));
+  EXPECT_NE(log.find("refine: added run"), std::string::npos) << log;
+  EXPECT_NE(log.find("target mu_c"), std::string::npos) << log;
+  EXPECT_NE(log.find("refine: mu_c mu_p 0.4 S 1000: stalled"), std::string::npos) << log;
+
+  std::size_t runs = 0, decisions = 0;
+  {
+    auto store = granular::store::Store::open_read_only(path("g.db"));
+    const auto campaign = store.find_campaign("adaptive");
+    ASSERT_TRUE(campaign);
+    EXPECT_EQ(campaign->status, granular::store::CampaignStatus::done);
+    runs = store.runs_of_campaign(campaign->id).size();
+    const auto refinements = store.refinements_of_campaign(campaign->id);
+    decisions = refinements.size();
+    EXPECT_GT(runs, 2u);
+    EXPECT_EQ(decisions, runs - 2);
+    bool lowest = false;
+    for (const auto& r : store.runs_of_campaign(campaign->id)) {
+      lowest = lowest || r.parameters.point.inertial_number == 0.02;
+      EXPECT_TRUE(r.state == granular::store::RunState::converged || r.state == granular::store::RunState::unconverged)
+          << granular::store::to_string(r.state);
+    }
+    EXPECT_TRUE(lowest) << "mu_c's runs reach the lower bound";
+    for (const auto& r : refinements) {
+      EXPECT_NE(r.why.find("target "), std::string::npos);
+      EXPECT_NE(r.why.find("bracket ["), std::string::npos);
+      EXPECT_NE(r.why.find("core-hours"), std::string::npos);
+    }
+  }
+  // The same file again: the same store state, the same decisions, nothing added.
+  ASSERT_EQ(run(sweep("adaptive", "1")), 0) << slurp(path("run.err"));
+  EXPECT_EQ(slurp(path("run.err")).find("refine: added run"), std::string::npos) << slurp(path("run.err"));
+  auto store = granular::store::Store::open_read_only(path("g.db"));
+  const auto campaign = store.find_campaign("adaptive");
+  EXPECT_EQ(store.runs_of_campaign(campaign->id).size(), runs);
+  EXPECT_EQ(store.refinements_of_campaign(campaign->id).size(), decisions);
+}
+
+TEST_F(RefineCampaign, ABudgetTheGridSpendsAddsNothing) {
+  ASSERT_EQ(run(sweep("poor", "1e-9")), 0) << slurp(path("run.err"));
+  const std::string log = slurp(path("run.err"));
+  EXPECT_EQ(log.find("refine: added run"), std::string::npos) << log;
+  EXPECT_NE(log.find("(budget spent)"), std::string::npos) << log;
+  auto store = granular::store::Store::open_read_only(path("g.db"));
+  EXPECT_EQ(store.runs_of_campaign(store.find_campaign("poor")->id).size(), 2u);
+}
+
+}  // namespace

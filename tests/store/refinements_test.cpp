@@ -1,0 +1,68 @@
+// Runs added by a campaign's refinement: one transaction with the provenance saying why; the
+// same decision recorded twice (a replay after a crash) adds nothing; the campaign reopens.
+#include "engine/identity.hpp"
+#include "store_fixture.hpp"
+
+namespace granular::store {
+namespace {
+
+using testing::point;
+using testing::StoreTest;
+
+class Refinements : public StoreTest {};
+
+TEST_F(Refinements, AddedRunsAreOrdinaryRunsWithTheirReasonAndAReplayAddsNothing) {
+  Store store = open();
+  const std::vector<engine::RunParameters> grid = {point(100, 0.1, 0), point(100, 0.01, 0)};
+  const auto created = store.create_campaign("adaptive", "{}", grid);
+  auto claimed = store.claim_next_run({"w", {}, created.id});
+  while (claimed) {
+    auto results = testing::distinct_results(3);
+    results.status = engine::RunStatus::converged;
+    ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+    claimed = store.claim_next_run({"w", {}, created.id});
+  }
+  ASSERT_EQ(store.find_campaign(created.id)->status, CampaignStatus::done);
+
+  const std::vector<RefinedRun> decision = {{point(100, 0.00316, 0), "target isostatic; bracket [0.00316, 0.01]"},
+                                            {point(100, 0.1, 0), "a point the grid has"}};
+  const RefinedRunsAdded first = store.add_refined_runs(created.id, decision);
+  ASSERT_EQ(first.run_ids.size(), 1u);  // the grid's run is already in the campaign
+  EXPECT_EQ(first.new_runs, 1);
+  EXPECT_EQ(first.run_ids[0], engine::run_identity(decision[0].parameters));
+  const auto campaign = store.find_campaign(created.id);
+  EXPECT_EQ(campaign->status, CampaignStatus::active);
+  EXPECT_EQ(campaign->progress.total, 3);
+  EXPECT_EQ(campaign->progress.pending, 1);
+  const auto provenance = store.provenance_of(first.run_ids[0]);
+  ASSERT_EQ(provenance.size(), 1u);
+  EXPECT_EQ(provenance[0].note, "refine[" + std::to_string(created.id) + "]: target isostatic; bracket [0.00316, 0.01]");
+
+  // Replayed (the process died after the decision's commit and decided again): nothing new.
+  const RefinedRunsAdded again = store.add_refined_runs(created.id, decision);
+  EXPECT_TRUE(again.run_ids.empty());
+  EXPECT_EQ(store.find_campaign(created.id)->progress.total, 3);
+  EXPECT_EQ(store.provenance_of(first.run_ids[0]).size(), 1u);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].run_id, first.run_ids[0]);
+  EXPECT_EQ(records[0].why, "target isostatic; bracket [0.00316, 0.01]");
+
+  // The added run is claimed like any other.
+  const auto next = store.claim_next_run({"w", {}, created.id});
+  ASSERT_TRUE(next);
+  EXPECT_EQ(next->lease.run_id, first.run_ids[0]);
+}
+
+TEST_F(Refinements, ACancelledCampaignIsNotRefinedAndAnUnknownOneIsNotFound) {
+  Store store = open();
+  const auto created = store.create_campaign("adaptive", "{}", std::vector{point(100, 0.1, 0)});
+  store.cancel_campaign(created.id);
+  const std::vector<RefinedRun> decision = {{point(100, 0.01, 0), "why"}};
+  EXPECT_THROW(store.add_refined_runs(created.id, decision), ConflictError);
+  EXPECT_THROW(store.add_refined_runs(created.id + 1, decision), NotFoundError);
+  EXPECT_EQ(store.find_campaign(created.id)->progress.total, 1);
+}
+
+}  // namespace
+}  // namespace granular::store
