@@ -1,6 +1,7 @@
 #include "server/campaign_refinement.hpp"
 
 #include <cstdio>
+#include <iostream>
 #include <limits>
 
 #include "engine/identity.hpp"
@@ -75,6 +76,39 @@ RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sw
         break;
       }
   return round;
+}
+
+bool refine_idle_campaigns(store::SharedStore& shared, std::map<std::int64_t, std::int64_t>& decided) {
+  bool added = false;
+  try {
+    for (const store::Campaign& campaign : shared.with([](store::Store& s) { return s.list_campaigns(); })) {
+      if (campaign.status != store::CampaignStatus::done) continue;
+      if (campaign.definition.find("\"refine\"") == std::string::npos) continue;  // cheap: no parse
+      if (auto it = decided.find(campaign.id); it != decided.end() && it->second == campaign.results_revision) continue;
+      decided[campaign.id] = campaign.results_revision;
+      sweeps::SweepSpec spec;
+      try {
+        spec = sweeps::parse_sweep(campaign.definition, campaign.name);
+      } catch (const sweeps::SweepError&) {
+        continue;  // a definition this build does not read: nothing to refine by
+      }
+      if (!spec.refine) continue;
+      const RoundResult round = shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
+      for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: added run "
+                  << round.added.run_ids[k] << ": " << why_text(round.added_proposals[k]) << "\n";
+      if (round.finished())
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
+                  << (round.decision.all_met() ? "every target met" : "nothing more to add") << "; committed "
+                  << round.committed_core_hours << " of " << round.budget_core_hours << " core-hours\n";
+      added = added || !round.finished();
+    }
+  } catch (const std::exception& e) {
+    static thread_local std::string last;
+    if (last != e.what()) std::cerr << "serve: refinement: " << e.what() << "\n";
+    last = e.what();
+  }
+  return added;
 }
 
 }  // namespace granular::refinement

@@ -7,6 +7,8 @@
 // once its plan is done; the decision is derived from the store alone, so a round replayed
 // after a crash proposes the same runs and adds none twice.
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "analysis/refinement.hpp"
@@ -31,6 +33,12 @@ RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sw
 
 // Decides and records the proposed runs. `spec.refine` must be set.
 RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec);
+
+// `serve`'s round (LocalWorkerOptions::when_idle): every campaign with a "refine" section whose
+// runs have all ended and whose results changed since it was last decided (`decided`: campaign
+// id -> results_revision) gets a round; each run added is said on stderr. True if any was added.
+// A store fault is said once and adds nothing (the next idle poll tries again).
+bool refine_idle_campaigns(store::SharedStore& store, std::map<std::int64_t, std::int64_t>& decided);
 
 // The provenance note of a proposal: target, column, bracket, predicted cost and reason.
 std::string why_text(const analysis::Proposal& proposal);

@@ -69,10 +69,14 @@ void LocalWorkers::dispatch() {
   std::size_t running = 0;
   while (!stopping_) {
     retry_unrecorded_failures();
+    bool nothing_ready = false;
     for (std::size_t slot = 0; slot < slots && !stopping_; ++slot) {
       if (!slot_runs[slot].empty()) continue;
       auto held = claim(slot);
-      if (!held) break;
+      if (!held) {
+        nothing_ready = true;
+        break;
+      }
       const sweeps::RunTicket ticket{held->claimed.lease.run_id, held->claimed.attempts};
       slot_runs[slot] = ticket.id;
       {
@@ -82,6 +86,7 @@ void LocalWorkers::dispatch() {
       pool_->start(ticket);
       ++running;
     }
+    if (nothing_ready && !stopping_ && options_.when_idle && options_.when_idle()) continue;
     if (auto completion = pool_->wait_for(options_.idle_poll)) {
       std::replace(slot_runs.begin(), slot_runs.end(), completion->id, std::string());
       --running;

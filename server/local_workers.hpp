@@ -6,6 +6,7 @@
 // returns once all of them have ended.
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,10 @@ struct LocalWorkerOptions {
   std::chrono::duration<double> checkpoint_interval{120};
   std::chrono::duration<double> progress_interval{2};  // live strain and μ to the store
   std::chrono::duration<double> idle_poll{2};  // how often an idle worker looks for new runs
+  // Asked when a slot is free and no run is ready (at most once per idle_poll or wake-up): may
+  // add runs (a campaign's refinement round, server/campaign_refinement.hpp); true if it did,
+  // and the dispatcher claims again at once. Empty: nothing is asked.
+  std::function<bool()> when_idle;
 };
 
 class LocalWorkers {

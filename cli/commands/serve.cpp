@@ -9,11 +9,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "cli/cli_args.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress_log.hpp"
+#include "server/campaign_refinement.hpp"
 #include "server/http/api.hpp"
 #include "server/listen_socket.hpp"
 #include "server/local_workers.hpp"
@@ -105,6 +107,10 @@ int serve(int argc, char** argv) {
   LocalWorkerOptions worker_options;
   worker_options.jobs = static_cast<int>(jobs);
   worker_options.checkpoint_interval = std::chrono::duration<double>(checkpoint_seconds);
+  // Campaigns with a "refine" section get their next runs once their runs have all ended.
+  worker_options.when_idle = [&writer, decided = std::map<std::int64_t, std::int64_t>()]() mutable {
+    return refinement::refine_idle_campaigns(writer, decided);
+  };
   LocalWorkers workers(writer, worker_options);
 
   server::ApiOptions api_options;

@@ -4,7 +4,9 @@
 #include <optional>
 
 #include "engine/hash.hpp"
+#include "server/campaign_refinement.hpp"
 #include "server/cost_json.hpp"
+#include "server/results_json.hpp"
 #include "server/http/api_json.hpp"
 #include "server/http/route_helpers.hpp"
 #include "server/http/routes.hpp"
@@ -81,6 +83,49 @@ void add_costs(json& out, const CampaignCosts::Cost& cost, const store::Campaign
           : json(nullptr);
 }
 
+// The "refine" of a campaign whose sweep has the section (DESIGN, "Sweep file"): the budget, the
+// core-hours spent and committed, each target (met everywhere, its worst precision or error
+// now, and each column), and the runs added with why.
+json refinement_json(const store::Store& reader, const store::Campaign& campaign) {
+  sweeps::SweepSpec spec;
+  try {
+    spec = sweeps::parse_sweep(campaign.definition, campaign.name);
+  } catch (const sweeps::SweepError&) {
+    return nullptr;
+  }
+  if (!spec.refine) return nullptr;
+  const refinement::RoundResult round = refinement::assess(reader, campaign.id, spec);
+  json targets = json::array();
+  for (const sched::RefineTarget& target : spec.refine->targets) {
+    const bool line = target.kind == sched::RefineTarget::Kind::line;
+    json entry = line ? json{{"line", target.name}, {"precision", target.tolerance}}
+                      : json{{"fit", target.name}, {"error", target.tolerance}};
+    json columns = json::array();
+    bool met = true;
+    double worst = 0;
+    for (const auto& c : round.decision.columns) {
+      if (c.target != target.name) continue;
+      met = met && c.met;
+      worst = std::max(worst, c.now);
+      columns.push_back({{"mu_p", c.mu_p}, {"S", number(c.S)}, {"met", c.met}, {line ? "precision_now" : "error_now", number(c.now)},
+                         {"I_star", number(c.I_star)}, {"state", c.state}, {"reason", c.reason}});
+    }
+    entry["met"] = met && !columns.empty();
+    entry[line ? "precision_now" : "error_now"] = columns.empty() ? json(nullptr) : number(worst);
+    entry["columns"] = std::move(columns);
+    targets.push_back(std::move(entry));
+  }
+  json added = json::array();
+  for (const auto& record : reader.refinements_of_campaign(campaign.id))
+    added.push_back({{"run_id", record.run_id}, {"why", record.why}});
+  return {{"budget_core_hours", spec.refine->budget_core_hours},
+          {"spent_core_hours", round.spent_core_hours},
+          {"committed_core_hours", round.committed_core_hours},
+          {"left_core_hours", std::max(0.0, spec.refine->budget_core_hours - round.committed_core_hours)},
+          {"targets", std::move(targets)},
+          {"added_runs", std::move(added)}};
+}
+
 void get_campaign(const ApiContext& api, CampaignCaches& caches, const Request& request,
                   Response& response) {
   // The page's poll: 304 without a body while nothing it shows changed (the campaign's row
@@ -108,6 +153,13 @@ void get_campaign(const ApiContext& api, CampaignCaches& caches, const Request& 
   const store::Campaign* campaign = cached.value.get();
   json out = campaign_json(*campaign, jobs);
   add_costs(out, cost, *campaign);
+  if (campaign->definition.find("\"refine\"") != std::string::npos) {
+    const auto refine = caches.refinement.get(campaign->id, campaign->results_revision, [&] {
+      return VersionedCache<json>::Entry{campaign->results_revision,
+                                         std::make_shared<const json>(refinement_json(api.reader(), *campaign))};
+    });
+    if (!refine.value->is_null()) out["refine"] = *refine.value;
+  }
   set_etag(response, version_tag(route.c_str(), campaign->id, campaign->revision));
   send_json_text(response, out.dump());
 }

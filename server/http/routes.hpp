@@ -29,6 +29,9 @@ struct CampaignCaches {
   VersionedCache<store::Campaign> rows;
   // The campaign answer's core-hours and ETA, off the request path (campaign_costs.hpp).
   CampaignCosts costs;
+  // A refined campaign's "refine" (the policy's assessment, server/campaign_refinement.hpp), by
+  // results_revision: it runs the analysis.
+  VersionedCache<nlohmann::json> refinement;
 };
 void mount_campaign_routes(httplib::Server& server, const ApiContext& api, CampaignCaches& caches);
 

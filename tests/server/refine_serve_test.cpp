@@ -1,0 +1,83 @@
+// `serve`'s refinement: local workers that run a campaign's grid, then (idle) its refinement
+// round (server/campaign_refinement.hpp), behind the real API: the runs are added with their
+// reasons, the campaign ends, and /api/campaigns/{id} reports "refine".
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "api_server.hpp"
+#include "server/campaign_refinement.hpp"
+#include "server/local_workers.hpp"
+
+namespace granular::server {
+namespace {
+
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+// Two cheap grid runs; μc to 1e-6 cannot be met, so runs are added down to the bound I 0.02.
+const char* kRefineSweep = R"({"name": "adaptive", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                  "rel_tol": 0},
+  "refine": {"budget_core_hours": 1, "targets": [{"fit": "mu_c", "error": 1e-6}], "bounds": {"I": [0.02, 0.2]}}})";
+
+class RefineServe : public testing::ApiTest {
+ protected:
+  void SetUp() override {
+    start("", [this] {
+      if (workers_) workers_->wake();
+    });
+    LocalWorkerOptions options;
+    options.jobs = 2;
+    options.idle_poll = 50ms;
+    options.when_idle = [this] { return refinement::refine_idle_campaigns(*writer_, decided_); };
+    workers_ = std::make_unique<LocalWorkers>(*writer_, options);
+    workers_->start();
+  }
+  void TearDown() override {
+    workers_->stop();
+    workers_.reset();
+    shutdown();
+  }
+  std::map<std::int64_t, std::int64_t> decided_;
+  std::unique_ptr<LocalWorkers> workers_;
+};
+
+TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
+  const json created = post("/api/campaigns", kRefineSweep, 201);
+  const std::string path = "/api/campaigns/" + created["id"].dump();
+  json campaign;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  do {
+    std::this_thread::sleep_for(50ms);
+    campaign = get(path);
+  } while (!(campaign.value("status", "") == "done" && campaign["progress"]["total"] == 3) &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(campaign["status"], "done") << campaign.dump();
+  ASSERT_EQ(campaign["progress"]["total"], 3) << campaign.dump();
+  ASSERT_TRUE(campaign.contains("refine")) << campaign.dump();
+  const json& refine = campaign["refine"];
+  EXPECT_EQ(refine["budget_core_hours"], 1);
+  EXPECT_GT(refine["spent_core_hours"].get<double>(), 0);
+  EXPECT_LE(refine["committed_core_hours"].get<double>(), 1);
+  ASSERT_EQ(refine["targets"].size(), 1u);
+  EXPECT_EQ(refine["targets"][0]["fit"], "mu_c");
+  EXPECT_EQ(refine["targets"][0]["met"], false);
+  ASSERT_EQ(refine["targets"][0]["columns"].size(), 1u);
+  EXPECT_EQ(refine["targets"][0]["columns"][0]["state"], "stalled");
+  ASSERT_EQ(refine["added_runs"].size(), 1u);
+  EXPECT_NE(refine["added_runs"][0]["why"].get<std::string>().find("target mu_c; mu_p 0.4 S 1000; I 0.02"),
+            std::string::npos);
+  // Idle again: nothing more is added.
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(get(path)["progress"]["total"], 3);
+}
+
+TEST_F(RefineServe, AFixedGridHasNoRefine) {
+  const json created = post("/api/campaigns", testing::kSweep, 201);
+  EXPECT_FALSE(get("/api/campaigns/" + created["id"].dump()).contains("refine"));
+}
+
+}  // namespace
+}  // namespace granular::server
