@@ -297,6 +297,11 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec, const Campai
       c.column.state = "add";  // another target's run at the same point serves it too
       continue;
     }
+    if (!std::isfinite(run_cost)) {
+      c.column.state = "stalled";  // the sweep's rules refuse a run there (RunCost's infinity)
+      c.column.reason += ": the sweep refuses a run at I " + text(c.step.I_next);
+      continue;
+    }
     if (committed + run_cost > spec.budget_core_hours) {
       c.column.state = "budget";
       decision.budget_exhausted = true;

@@ -8,6 +8,7 @@
 // after a crash proposes the same runs and adds none twice.
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,23 @@ RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sw
 // id -> results_revision) gets a round; each run added is said on stderr. True if any was added.
 // A store fault is said once and adds nothing (the next idle poll tries again).
 bool refine_idle_campaigns(store::SharedStore& store, std::map<std::int64_t, std::int64_t>& decided);
+
+// refine_idle_campaigns with its memory, for every idle claimer of one service: serve's local
+// workers (LocalWorkerOptions::when_idle) and a remote worker's lease that finds nothing ready
+// (server::ApiOptions::when_idle), so `worker` and Slurm campaigns refine too. Thread-safe.
+class IdleRefinement {
+ public:
+  explicit IdleRefinement(store::SharedStore& store) : store_(store) {}
+  bool operator()() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return refine_idle_campaigns(store_, decided_);
+  }
+
+ private:
+  store::SharedStore& store_;
+  std::mutex mutex_;
+  std::map<std::int64_t, std::int64_t> decided_;
+};
 
 // The provenance note of a proposal: target, column, bracket, predicted cost and reason.
 std::string why_text(const analysis::Proposal& proposal);

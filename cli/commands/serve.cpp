@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <thread>
 
 #include "cli/cli_args.hpp"
@@ -107,10 +106,10 @@ int serve(int argc, char** argv) {
   LocalWorkerOptions worker_options;
   worker_options.jobs = static_cast<int>(jobs);
   worker_options.checkpoint_interval = std::chrono::duration<double>(checkpoint_seconds);
-  // Campaigns with a "refine" section get their next runs once their runs have all ended.
-  worker_options.when_idle = [&writer, decided = std::map<std::int64_t, std::int64_t>()]() mutable {
-    return refinement::refine_idle_campaigns(writer, decided);
-  };
+  // Campaigns with a "refine" section get their next runs once their runs have all ended, found
+  // by an idle local worker or a remote worker's lease.
+  refinement::IdleRefinement refine_idle(writer);
+  worker_options.when_idle = [&refine_idle] { return refine_idle(); };
   LocalWorkers workers(writer, worker_options);
 
   server::ApiOptions api_options;
@@ -118,6 +117,7 @@ int serve(int argc, char** argv) {
   api_options.token = token;
   api_options.web_root = web;
   api_options.lease = std::chrono::seconds(static_cast<std::int64_t>(lease_seconds));
+  api_options.when_idle = [&refine_idle] { return refine_idle(); };
   server::Api api(api_options, writer, [&workers] { workers.wake(); });
   api.mount(http);
 

@@ -24,6 +24,9 @@ struct ApiOptions {
   std::size_t max_body_bytes = 64 * 1024 * 1024;  // larger bodies get 413 (checkpoints are MBs)
   std::chrono::seconds lease{180};                // a remote worker must renew within this
   double default_extend_factor = 2;               // POST /extend without max_strain: ×2
+  // Asked when a remote worker's lease finds no run ready: may add runs (a campaign's
+  // refinement round, refinement::IdleRefinement); true if it did, and the claim is tried again.
+  std::function<bool()> when_idle;
 };
 
 // What every route module works with: the options, the service's one writer connection, a

@@ -77,6 +77,8 @@ void grant_lease(const ApiContext& api, const Request& request, Response& respon
   claim.lease = lease_length(api);
   // The worker records its own provenance (its host and build) when it starts the run.
   auto claimed = api.writer().with([&](store::Store& s) { return s.claim_next_run(claim); });
+  if (!claimed && api.options().when_idle && api.options().when_idle())
+    claimed = api.writer().with([&](store::Store& s) { return s.claim_next_run(claim); });
   if (!claimed) {
     response.status = 204;
     return;

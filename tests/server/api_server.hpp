@@ -33,7 +33,7 @@ class ApiTest : public ::testing::Test {
   // `work_added`: what the service does when work is added (serve wakes its local workers);
   // `store_options`: the writer's (e.g. a short busy_timeout).
   void start(const std::string& token, std::function<void()> work_added = [] {},
-             store::StoreOptions store_options = {}) {
+             store::StoreOptions store_options = {}, std::function<void(ApiOptions&)> configure = {}) {
     db_path_ = (std::filesystem::temp_directory_path() / ("granular_api_" + std::to_string(getpid()) + ".db")).string();
     std::filesystem::remove(db_path_);
     writer_ = std::make_unique<store::SharedStore>(store::Store::open(db_path_, std::move(store_options)));
@@ -42,6 +42,7 @@ class ApiTest : public ::testing::Test {
     options.token = token;
     options.web_root = GRANULAR_SOURCE_DIR "/web";
     options.max_body_bytes = 1 << 20;
+    if (configure) configure(options);
     api_ = std::make_unique<Api>(options, *writer_, std::move(work_added));
     http_ = std::make_unique<httplib::Server>();
     api_->mount(*http_);

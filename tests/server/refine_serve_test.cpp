@@ -74,6 +74,33 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
   EXPECT_EQ(get(path)["progress"]["total"], 3);
 }
 
+// A remote worker's lease that finds nothing ready asks for a refinement round first
+// (ApiOptions::when_idle): the worker protocol refines too.
+class RefineLease : public testing::ApiTest {
+ protected:
+  void SetUp() override {
+    start("", [] {}, {}, [this](ApiOptions& options) { options.when_idle = [this] { return (*refine_)(); }; });
+    refine_ = std::make_unique<refinement::IdleRefinement>(*writer_);
+  }
+  std::unique_ptr<refinement::IdleRefinement> refine_;
+};
+
+TEST_F(RefineLease, ALeaseAfterTheGridGetsTheAddedRun) {
+  post("/api/campaigns", kRefineSweep, 201);
+  for (int k = 0; k < 2; ++k) {
+    const json lease = post("/api/work/lease", R"({"worker": "t"})", 200);
+    engine::RunResults results;
+    results.status = engine::RunStatus::unconverged;
+    results.strain = 0.6;
+    writer_->with([&](store::Store& s) {
+      return s.finish_run({lease["run_id"].get<std::string>(), lease["lease_id"].get<std::int64_t>()}, results);
+    });
+  }
+  const json added = post("/api/work/lease", R"({"worker": "t"})", 200);
+  EXPECT_EQ(added["parameters"]["points"][0]["I"], 0.02) << added.dump();
+  EXPECT_EQ(get("/api/campaigns/adaptive")["progress"]["total"], 3);
+}
+
 TEST_F(RefineServe, AFixedGridHasNoRefine) {
   const json created = post("/api/campaigns", testing::kSweep, 201);
   EXPECT_FALSE(get("/api/campaigns/" + created["id"].dump()).contains("refine"));
