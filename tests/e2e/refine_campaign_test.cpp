@@ -1,12 +1,21 @@
 // `granular run` with a "refine" section, end to end with the real binary on a tiny campaign:
 // once the grid is done the planner adds runs, each with its reason in its provenance, until
 // every target is met or stalled or the budget is spent; run again, it decides the same runs
-// from the same store and adds none twice.
+// from the same store and adds none twice; killed with SIGKILL right after a decision, it resumes
+// to the same runs and the same decisions as a campaign never interrupted.
+#include <signal.h>
+#include <sys/wait.h>
+
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "store/store.hpp"
 #include "tests/e2e/process.hpp"
@@ -97,6 +106,62 @@ TEST_F(RefineCampaign, ABudgetTheGridSpendsAddsNothing) {
   EXPECT_NE(log.find("(budget spent)"), std::string::npos) << log;
   auto store = granular::store::Store::open_read_only(path("g.db"));
   EXPECT_EQ(store.runs_of_campaign(store.find_campaign("poor")->id).size(), 2u);
+}
+
+// Three rounds of 150-grain runs (about 2 s in all): μc's runs down to I 0.005 and the
+// isostatic line's extension.
+constexpr const char* kKilledSweep = R"({"name": "killed", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 150, "height": 12, "seed": 3},
+  "convergence": {"transient_strain": 0.5, "min_strain": 0.5, "max_strain": 1.5, "rel_tol": 0.001},
+  "refine": {"budget_core_hours": 1, "targets": [{"fit": "mu_c", "error": 1e-6}, {"line": "isostatic", "precision": 0.05}],
+             "bounds": {"I": [0.005, 0.2]}}})";
+
+class SlowRefineCampaign : public RefineCampaign {
+ protected:
+  pid_t start(const std::string& db) {
+    std::ofstream(path("killed.json")) << kKilledSweep;
+    return spawn({"run", path("killed.json"), "--db", path(db), "--jobs", "2", "--checkpoint-seconds", "0.1"},
+                 path(db + ".out"), path(db + ".err"));
+  }
+  // The campaign's runs (id, state) and its decisions (run, why), in the store's order.
+  std::pair<std::set<std::string>, std::vector<std::string>> outcome(const std::string& db) {
+    auto store = granular::store::Store::open_read_only(path(db));
+    const auto campaign = store.find_campaign("killed");
+    EXPECT_TRUE(campaign);
+    std::set<std::string> runs;
+    for (const auto& r : store.runs_of_campaign(campaign->id)) runs.insert(r.run_id + " " + granular::store::to_string(r.state));
+    std::vector<std::string> decisions;
+    for (const auto& r : store.refinements_of_campaign(campaign->id)) decisions.push_back(r.run_id + ": " + r.why);
+    EXPECT_EQ(campaign->status, granular::store::CampaignStatus::done);
+    return {runs, decisions};
+  }
+};
+
+TEST_F(SlowRefineCampaign, KilledAfterEachDecisionResumesToTheSameDecisionsAndRuns) {
+  ASSERT_EQ(wait_for(start("reference.db")), 0) << slurp(path("reference.db.err"));
+  const auto reference = outcome("reference.db");
+  ASSERT_GE(reference.second.size(), 2u) << "at least two rounds to interrupt";
+  // Killed with SIGKILL as soon as the n-th decision is logged (its transaction committed, its
+  // runs not finished), then run again; once more for the next decision.
+  for (std::size_t n = 1; n <= 2; ++n) {
+    const pid_t pid = start("killed.db");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    std::size_t logged = 0;
+    while (std::chrono::steady_clock::now() < deadline && waitpid(pid, nullptr, WNOHANG) == 0) {
+      const std::string log = slurp(path("killed.db.err"));
+      logged = 0;
+      for (auto at = log.find("refine: added run"); at != std::string::npos; at = log.find("refine: added run", at + 1))
+        ++logged;
+      if (logged >= n) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  ASSERT_EQ(wait_for(start("killed.db")), 0) << slurp(path("killed.db.err"));
+  const auto resumed = outcome("killed.db");
+  EXPECT_EQ(resumed.first, reference.first);
+  EXPECT_EQ(resumed.second, reference.second);
 }
 
 }  // namespace
