@@ -73,12 +73,16 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
   }
   distance = std::clamp(distance, std::log(2.0), std::log(10.0));
   const double edge = go_down ? bounds.lo : bounds.hi;
-  if (std::abs(std::log(end.I / edge)) < kSameRun)
-    return stalled("no crossing within the I bounds: " + sign + " at every run, nearest zero at the bound I " + text(edge));
+  const double next = std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
+  // At the bound already: the run there measured its I (near, not at, its target) and was used.
+  const bool at_edge = std::abs(std::log(end.I / edge)) < kSameRun ||
+                       (std::abs(std::log(next / edge)) < kSameRun && repeats(round_significant(edge), existing_I));
+  if (at_edge)
+    return stalled("no crossing within the I bounds: " + sign + " at every run, as far as the run at the bound I " + text(edge));
   step.bracket_lo = step.bracket_hi = end.I;
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" + sign +
                 " at every run, |g| smaller at that end)";
-  return add_at(step, end.I * std::exp(go_down ? -distance : distance), bounds, existing_I);
+  return add_at(step, next, bounds, existing_I);
 }
 
 const CrossoverLine* line_of(const Crossovers& c, std::string_view name) {

@@ -201,3 +201,17 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
 
 }  // namespace
 }  // namespace granular::analysis
+
+namespace granular::analysis {
+namespace {
+
+TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
+  // The run at the lower bound's target measured a slightly higher I; g keeps its sign there.
+  const std::vector<CrossingSample> samples = {{0.00107, 0.3, 0.01}, {0.01, 0.8, 0.01}};
+  const ColumnStep step = crossing_step(1000, samples, 0, 0.1, {0.001, 0.3}, [](double I) { return 1 / I; }, {0.001, 0.01});
+  EXPECT_EQ(step.kind, ColumnStep::Kind::stalled);
+  EXPECT_NE(step.reason.find("no crossing within the I bounds"), std::string::npos) << step.reason;
+}
+
+}  // namespace
+}  // namespace granular::analysis
