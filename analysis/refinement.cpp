@@ -39,7 +39,11 @@ ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>:
 ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<double>& existing_I) {
   I = round_significant(std::clamp(I, bounds.lo, bounds.hi));
   if (!within(I, bounds)) return stalled("I " + text(I) + " is outside the bounds", step.now);
-  if (repeats(I, existing_I)) return stalled(step.reason + ": would repeat the run at I " + text(I), step.now);
+  if (repeats(I, existing_I)) {
+    ColumnStep repeated = stalled(step.reason + ": would repeat the run at I " + text(I), step.now);
+    repeated.repeated_I = I;
+    return repeated;
+  }
   step.kind = ColumnStep::Kind::add;
   step.I_next = I;
   return step;
@@ -102,6 +106,17 @@ std::vector<double> existing_at(const std::vector<ExistingPoint>& existing, doub
   return I;
 }
 
+// A step that stalls on a run the column has, told why that run did not help when the analysis
+// left it out (e.g. its flow localized).
+ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing, double mu_p, double S) {
+  if (step.repeated_I <= 0) return step;
+  for (const auto& point : existing)
+    if (same_S(point.mu_p, mu_p) && same_S(point.S, S) && !point.left_out.empty() &&
+        std::abs(point.I_target - step.repeated_I) <= kSameRun * step.repeated_I)
+      step.reason += " (left out of the analysis: " + point.left_out + ")";
+  return step;
+}
+
 // One column's step for one target, as the decision records it.
 struct Candidate {
   std::size_t target_index = 0;
@@ -125,8 +140,9 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
     auto cost_of_I = [&](double I) { return cost(a.mu_p, S, I); };
     ColumnStep step = samples.empty()
                           ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S" : "no run with g at this S")
-                          : crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
-                                          existing_at(existing, a.mu_p, S));
+                          : explained(crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
+                                                    existing_at(existing, a.mu_p, S)),
+                                      existing, a.mu_p, S);
     out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, step.I_star, "", step.reason}, step, S});
   }
 }
@@ -139,7 +155,8 @@ void error_columns(const sched::RefineTarget& target, std::size_t index, const M
     double error = std::numeric_limits<double>::infinity();  // no fit at this S yet
     for (const auto& at : per_S)
       if (same_S(at.S, S) && !at.fit.fit.insufficient_data) error = (at.fit.*quantity).error;
-    ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
+    ColumnStep step =
+        explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)), existing, a.mu_p, S);
     out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, {}, "", step.reason}, step, S});
   }
 }

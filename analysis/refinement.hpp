@@ -46,6 +46,7 @@ struct ColumnStep {
   double now = std::numeric_limits<double>::infinity();  // I_err/I* (crossing) or the error (fit)
   double I_star = std::numeric_limits<double>::quiet_NaN();
   std::string reason;
+  double repeated_I = 0;  // stalled because a run at this target I exists already (0: not so)
 };
 const char* to_string(ColumnStep::Kind kind);
 
@@ -88,6 +89,7 @@ struct RefinementDecision {
 // A point of the campaign that already has a run (any state): proposals never repeat one.
 struct ExistingPoint {
   double mu_p = 0, S = 0, I_target = 0;
+  std::string left_out = "";  // why the analysis does not use it (e.g. "localized"), "" if it does or it has not run
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), by the cost model.

@@ -42,9 +42,14 @@ RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sw
   if (!spec.refine) return round;
   const store::CampaignAnalysisInputs inputs = store.analysis_inputs_of_campaign(campaign_id);
   const analysis::CampaignAnalysis analysis = analysis::analyse_campaign(run_points(inputs));
+  std::map<std::string, std::string> left_out;
+  for (const auto& excluded : analysis.excluded) left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
   std::vector<analysis::ExistingPoint> existing;
-  for (const auto& run : inputs.runs)
-    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness, run.parameters.point.inertial_number});
+  for (const auto& run : inputs.runs) {
+    const auto why = left_out.find(run.run_id);
+    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness, run.parameters.point.inertial_number,
+                        why != left_out.end() ? why->second : ""});
+  }
   const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs);
   round.budget_core_hours = spec.refine->budget_core_hours;
   round.spent_core_hours = cost.spent / 3600;
