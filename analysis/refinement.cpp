@@ -227,6 +227,12 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
     return step;
   }
   const double lo = std::log(p.I_below), hi = std::log(p.I_above), width = hi - lo;
+  if (p.sign_changes > 1) {
+    step.kind = ColumnStep::Kind::stalled;
+    step.reason = "g changes sign " + std::to_string(p.sign_changes) + " times among the runs (I* " + text(p.I) + " +- " +
+                  text(100 * step.now) + " %): the runs' noise, not their spacing, sets the error (more strain, not more points)";
+    return step;
+  }
   if (width <= precision) {
     step.kind = ColumnStep::Kind::stalled;
     step.reason = "bracket [" + text(p.I_below) + ", " + text(p.I_above) +

@@ -14,8 +14,9 @@
 //   * a sign change: met when I_err/I* ≤ precision (locate_crossing's I_err, as /crossovers);
 //     else a safeguarded secant step in ln I (the interpolated I*, kept within the middle half
 //     of the bracket; the bracket's midpoint when the step is poorly resolved). Stalled once the
-//     bracket is narrower than the precision itself: the error is then the runs' noise, which
-//     more strain would reduce, not another point.
+//     bracket is narrower than the precision itself, or once g changes sign more than once
+//     among the runs: the error is then the runs' noise, which more strain would reduce, not
+//     another point.
 // - a fit (μc and δZ₀ per S, α per μp): met when its error ≤ the target; else a run at the
 //   lowest I of the column ÷√10 (α: at the S where that run is cheapest). Stalled at the bound.
 // A proposed I is rounded to 3 significant digits (stable, readable run ids); one that would

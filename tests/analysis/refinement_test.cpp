@@ -143,12 +143,15 @@ TEST(Refinement, ProposalsAreRoundedAndNeverRepeatARun) {
   EXPECT_LT(I, 0.1);
   EXPECT_EQ(decision.runs[0].bracket_lo, campaign.runs[2].I);
   EXPECT_EQ(decision.runs[0].bracket_hi, campaign.runs[1].I);
-  // The same column with that run already there (failed, so not in the samples): stalled, not repeated.
+  // The same column with that run already there (left out, so not in the samples): stalled, not
+  // repeated, and told why that run did not help.
   auto existing = campaign.existing();
-  existing.push_back({0, 25, I});
+  existing.push_back({0, 25, I, "localized"});
   const auto again = decide_refinement(spec(0.005, 10), campaign.analysis(), existing, 0, campaign.cost);
   EXPECT_TRUE(again.runs.empty());
   EXPECT_EQ(again.columns.at(0).state, "stalled");
+  EXPECT_NE(again.columns.at(0).reason.find("would repeat the run at I"), std::string::npos);
+  EXPECT_NE(again.columns.at(0).reason.find("(left out of the analysis: localized)"), std::string::npos);
 }
 
 TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
@@ -162,6 +165,14 @@ TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
   const ColumnStep step = crossing_step(100, noisy, 0, 0.1, {1e-4, 1}, cost, {0.1, 0.104});
   EXPECT_EQ(step.kind, ColumnStep::Kind::stalled) << step.reason;
   EXPECT_NE(step.reason.find("noise"), std::string::npos);
+}
+
+TEST(Refinement, ANonMonotoneColumnIsTheNoiseFloor) {
+  // g + − + − across the column: no further point resolves it.
+  const std::vector<CrossingSample> noisy = {{0.01, 0.3, 0.2}, {0.012, -0.1, 0.2}, {0.014, 0.1, 0.2}, {0.02, -0.4, 0.2}};
+  const ColumnStep step = crossing_step(100, noisy, 0, 0.01, {1e-4, 1}, [](double I) { return 1 / I; }, {0.01, 0.012, 0.014, 0.02});
+  EXPECT_EQ(step.kind, ColumnStep::Kind::stalled);
+  EXPECT_NE(step.reason.find("changes sign 3 times"), std::string::npos) << step.reason;
 }
 
 TEST(Refinement, OneRunExtendsToTheCheaperSideFirst) {
