@@ -12,7 +12,9 @@ namespace {
 constexpr double kSqrt10 = 3.1622776601683795;
 constexpr double kSameRun = 5e-3;  // relative: a proposal this close to a run repeats it
 
-bool same_S(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+bool same_S(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
 
 std::string text(double x) {
   char buffer[32];
@@ -25,7 +27,9 @@ bool repeats(double I, const std::vector<double>& existing_I) {
                      [&](double e) { return std::abs(I - e) <= kSameRun * std::max(I, e); });
 }
 
-bool within(double I, IRange bounds) { return I >= bounds.lo * (1 - 1e-9) && I <= bounds.hi * (1 + 1e-9); }
+bool within(double I, IRange bounds) {
+  return I >= bounds.lo * (1 - 1e-9) && I <= bounds.hi * (1 + 1e-9);
+}
 
 ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>::infinity()) {
   ColumnStep step;
@@ -51,18 +55,20 @@ ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<do
 
 // No sign change among the column's runs: extend past the end nearer to g = 0.
 ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
-                  const std::function<double(double)>& cost_of_I, const std::vector<double>& existing_I) {
+                  const std::function<double(double)>& cost_of_I,
+                  const std::vector<double>& existing_I) {
   const CrossingSample &low = samples.front(), &high = samples.back();
   ColumnStep step;
   const std::string sign = low.g > 0 ? "g > 0" : "g < 0";
   if (samples.size() == 1) {
-    const double up = std::min(low.I * kSqrt10, bounds.hi), down = std::max(low.I / kSqrt10, bounds.lo);
+    const double up = std::min(low.I * kSqrt10, bounds.hi),
+                 down = std::max(low.I / kSqrt10, bounds.lo);
     const bool up_open = up > low.I * (1 + kSameRun), down_open = down < low.I * (1 - kSameRun);
     if (!up_open && !down_open) return stalled("one run, and no room within the I bounds");
     const bool go_up = up_open && (!down_open || cost_of_I(up) <= cost_of_I(down));
     step.bracket_lo = step.bracket_hi = low.I;
-    step.reason = "extend " + std::string(go_up ? "up" : "down") + " from the one run at I " + text(low.I) + " (" + sign +
-                  "; the cheaper side first)";
+    step.reason = "extend " + std::string(go_up ? "up" : "down") + " from the one run at I " +
+                  text(low.I) + " (" + sign + "; the cheaper side first)";
     return add_at(step, go_up ? up : down, bounds, existing_I);
   }
   const bool go_down = std::abs(low.g) < std::abs(high.g);
@@ -77,15 +83,18 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
   }
   distance = std::clamp(distance, std::log(2.0), std::log(10.0));
   const double edge = go_down ? bounds.lo : bounds.hi;
-  const double next = std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
+  const double next =
+      std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
   // At the bound already: the run there measured its I (near, not at, its target) and was used.
-  const bool at_edge = std::abs(std::log(end.I / edge)) < kSameRun ||
-                       (std::abs(std::log(next / edge)) < kSameRun && repeats(round_significant(edge), existing_I));
+  const bool at_edge =
+      std::abs(std::log(end.I / edge)) < kSameRun ||
+      (std::abs(std::log(next / edge)) < kSameRun && repeats(round_significant(edge), existing_I));
   if (at_edge)
-    return stalled("no crossing within the I bounds: " + sign + " at every run, as far as the run at the bound I " + text(edge));
+    return stalled("no crossing within the I bounds: " + sign +
+                   " at every run, as far as the run at the bound I " + text(edge));
   step.bracket_lo = step.bracket_hi = end.I;
-  step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" + sign +
-                " at every run, |g| smaller at that end)";
+  step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
+                sign + " at every run, |g| smaller at that end)";
   return add_at(step, next, bounds, existing_I);
 }
 
@@ -108,7 +117,8 @@ std::vector<double> existing_at(const std::vector<ExistingPoint>& existing, doub
 
 // A step that stalls on a run the column has, told why that run did not help when the analysis
 // left it out (e.g. its flow localized).
-ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing, double mu_p, double S) {
+ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing, double mu_p,
+                     double S) {
   if (step.repeated_I <= 0) return step;
   for (const auto& point : existing)
     if (same_S(point.mu_p, mu_p) && same_S(point.S, S) && !point.left_out.empty() &&
@@ -126,7 +136,8 @@ struct Candidate {
 };
 
 void crossing_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
-                      const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing, IRange bounds,
+                      const std::vector<double>& S_values,
+                      const std::vector<ExistingPoint>& existing, IRange bounds,
                       const RunCost& cost, std::vector<Candidate>& out) {
   const CrossoverLine* line = line_of(a.crossovers, target.name);
   for (double S : S_values) {
@@ -138,43 +149,72 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
         common_error = g.common_error;
       }
     auto cost_of_I = [&](double I) { return cost(a.mu_p, S, I); };
-    ColumnStep step = samples.empty()
-                          ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S" : "no run with g at this S")
-                          : explained(crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
-                                                    existing_at(existing, a.mu_p, S)),
-                                      existing, a.mu_p, S);
-    out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, step.I_star, "", step.reason}, step, S});
+    ColumnStep step =
+        samples.empty()
+            ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S"
+                                                        : "no run with g at this S")
+            : explained(crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
+                                      existing_at(existing, a.mu_p, S)),
+                        existing, a.mu_p, S);
+    out.push_back({index,
+                   {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now,
+                    step.I_star, "", step.reason},
+                   step,
+                   S});
   }
 }
 
 template <class Fit>
 void error_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
-                   const std::vector<AtS<Fit>>& per_S, Parameter Fit::*quantity, const std::vector<double>& S_values,
-                   const std::vector<ExistingPoint>& existing, IRange bounds, std::vector<Candidate>& out) {
+                   const std::vector<AtS<Fit>>& per_S, Parameter Fit::*quantity,
+                   const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing,
+                   IRange bounds, std::vector<Candidate>& out) {
   for (double S : S_values) {
     double error = std::numeric_limits<double>::infinity();  // no fit at this S yet
     for (const auto& at : per_S)
       if (same_S(at.S, S) && !at.fit.fit.insufficient_data) error = (at.fit.*quantity).error;
     ColumnStep step =
-        explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)), existing, a.mu_p, S);
-    out.push_back({index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, {}, "", step.reason}, step, S});
+        explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)),
+                  existing, a.mu_p, S);
+    out.push_back({index,
+                   {target.name,
+                    a.mu_p,
+                    S,
+                    step.kind == ColumnStep::Kind::met,
+                    step.now,
+                    {},
+                    "",
+                    step.reason},
+                   step,
+                   S});
   }
 }
 
 // α is shared by the S values of a μp: one lower-I run, at the S where it is cheapest.
 void alpha_column(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
-                  const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing, IRange bounds,
-                  const RunCost& cost, std::vector<Candidate>& out) {
+                  const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing,
+                  IRange bounds, const RunCost& cost, std::vector<Candidate>& out) {
   const double error = a.mu_collapse.fit.insufficient_data ? std::numeric_limits<double>::infinity()
                                                            : a.mu_collapse.alpha.error;
   std::optional<Candidate> best;
   double best_cost = std::numeric_limits<double>::infinity();
   for (double S : S_values) {
     ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
-    const double c = step.kind == ColumnStep::Kind::add ? cost(a.mu_p, S, step.I_next) : std::numeric_limits<double>::infinity();
+    const double c = step.kind == ColumnStep::Kind::add ? cost(a.mu_p, S, step.I_next)
+                                                        : std::numeric_limits<double>::infinity();
     if (!best || c < best_cost) {
       best_cost = c;
-      best = Candidate{index, {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now, {}, "", step.reason}, step, S};
+      best = Candidate{index,
+                       {target.name,
+                        a.mu_p,
+                        S,
+                        step.kind == ColumnStep::Kind::met,
+                        step.now,
+                        {},
+                        "",
+                        step.reason},
+                       step,
+                       S};
     }
   }
   if (best) {
@@ -187,9 +227,12 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
 
 const char* to_string(ColumnStep::Kind kind) {
   switch (kind) {
-    case ColumnStep::Kind::met: return "met";
-    case ColumnStep::Kind::add: return "add";
-    case ColumnStep::Kind::stalled: return "stalled";
+    case ColumnStep::Kind::met:
+      return "met";
+    case ColumnStep::Kind::add:
+      return "add";
+    case ColumnStep::Kind::stalled:
+      return "stalled";
   }
   return "?";
 }
@@ -201,17 +244,20 @@ double round_significant(double x, int digits) {
 }
 
 bool RefinementDecision::all_met() const {
-  return !columns.empty() && std::all_of(columns.begin(), columns.end(), [](const TargetColumn& c) { return c.met; });
+  return !columns.empty() &&
+         std::all_of(columns.begin(), columns.end(), [](const TargetColumn& c) { return c.met; });
 }
 
-ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, double common_error, double precision,
-                         IRange bounds, const std::function<double(double I)>& cost_of_I,
+ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, double common_error,
+                         double precision, IRange bounds,
+                         const std::function<double(double I)>& cost_of_I,
                          const std::vector<double>& existing_I) {
   std::vector<CrossingSample> samples;
   for (const auto& s : given)
     if (std::isfinite(s.g) && s.I > 0) samples.push_back(s);
   if (samples.empty()) return stalled("no run with a finite g");
-  std::sort(samples.begin(), samples.end(), [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
+  std::sort(samples.begin(), samples.end(),
+            [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
   const CrossingSearch search = locate_crossing(S, samples, common_error);
   if (!search.found) return extend(samples, bounds, cost_of_I, existing_I);
 
@@ -229,24 +275,30 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   const double lo = std::log(p.I_below), hi = std::log(p.I_above), width = hi - lo;
   if (p.sign_changes > 1) {
     step.kind = ColumnStep::Kind::stalled;
-    step.reason = "g changes sign " + std::to_string(p.sign_changes) + " times among the runs (I* " + text(p.I) + " +- " +
-                  text(100 * step.now) + " %): the runs' noise, not their spacing, sets the error (more strain, not more points)";
+    step.reason =
+        "g changes sign " + std::to_string(p.sign_changes) + " times among the runs (I* " +
+        text(p.I) + " +- " + text(100 * step.now) +
+        " %): the runs' noise, not their spacing, sets the error (more strain, not more points)";
     return step;
   }
   if (width <= precision) {
     step.kind = ColumnStep::Kind::stalled;
     step.reason = "bracket [" + text(p.I_below) + ", " + text(p.I_above) +
-                  "] is narrower than the precision: the error is the runs' noise (more strain, not more points)";
+                  "] is narrower than the precision: the error is the runs' noise (more strain, "
+                  "not more points)";
     return step;
   }
   const bool bisect = p.poorly_resolved || p.error_from_bracket;
-  const double u = bisect ? 0.5 * (lo + hi) : std::clamp(std::log(p.I), lo + 0.25 * width, hi - 0.25 * width);
-  step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" + text(p.I_below) + ", " +
-                text(p.I_above) + "] (I* " + text(p.I) + " +- " + text(100 * step.now) + " %)";
+  const double u =
+      bisect ? 0.5 * (lo + hi) : std::clamp(std::log(p.I), lo + 0.25 * width, hi - 0.25 * width);
+  step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" +
+                text(p.I_below) + ", " + text(p.I_above) + "] (I* " + text(p.I) + " +- " +
+                text(100 * step.now) + " %)";
   return add_at(step, std::exp(u), bounds, existing_I);
 }
 
-ColumnStep error_step(double error_now, double tolerance, IRange bounds, const std::vector<double>& existing_I) {
+ColumnStep error_step(double error_now, double tolerance, IRange bounds,
+                      const std::vector<double>& existing_I) {
   ColumnStep step;
   step.now = error_now;
   if (error_now <= tolerance) {
@@ -257,15 +309,18 @@ ColumnStep error_step(double error_now, double tolerance, IRange bounds, const s
   if (existing_I.empty()) return stalled("no run in the column", error_now);
   const double lowest = *std::min_element(existing_I.begin(), existing_I.end());
   if (lowest <= bounds.lo * (1 + kSameRun))
-    return stalled("error " + text(error_now) + " with a run at the lower I bound already", error_now);
+    return stalled("error " + text(error_now) + " with a run at the lower I bound already",
+                   error_now);
   step.bracket_lo = step.bracket_hi = lowest;
-  step.reason = "error " + text(error_now) + " > " + text(tolerance) + ": a lower I than " + text(lowest);
+  step.reason =
+      "error " + text(error_now) + " > " + text(tolerance) + ": a lower I than " + text(lowest);
   return add_at(step, std::max(lowest / kSqrt10, bounds.lo), bounds, existing_I);
 }
 
-RefinementDecision decide_refinement(const sched::RefineSpec& spec, const CampaignAnalysis& analysis,
-                                     const std::vector<ExistingPoint>& existing, double committed_core_hours,
-                                     const RunCost& cost) {
+RefinementDecision decide_refinement(const sched::RefineSpec& spec,
+                                     const CampaignAnalysis& analysis,
+                                     const std::vector<ExistingPoint>& existing,
+                                     double committed_core_hours, const RunCost& cost) {
   const IRange bounds{spec.I_bounds.first, spec.I_bounds.second};
   // The columns are the campaign's (μp, S), whether or not the analysis could use their runs:
   // a target is not met where nothing was measured.
@@ -293,9 +348,11 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec, const Campai
       if (target.kind == sched::RefineTarget::Kind::line)
         crossing_columns(target, t, a, S_of[m], existing, bounds, cost, candidates);
       else if (target.name == "mu_c")
-        error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds, candidates);
+        error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,
+                      candidates);
       else if (target.name == "dZ0")
-        error_columns(target, t, a, a.dZ_per_S, &DeltaZFit::dZ0, S_of[m], existing, bounds, candidates);
+        error_columns(target, t, a, a.dZ_per_S, &DeltaZFit::dZ0, S_of[m], existing, bounds,
+                      candidates);
       else if (target.name == "alpha")
         alpha_column(target, t, a, S_of[m], existing, bounds, cost, candidates);
     }
@@ -305,7 +362,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec, const Campai
   std::vector<std::pair<double, std::size_t>> adding;
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (candidates[k].step.kind == ColumnStep::Kind::add)
-      adding.push_back({cost(candidates[k].column.mu_p, candidates[k].S_run, candidates[k].step.I_next), k});
+      adding.push_back(
+          {cost(candidates[k].column.mu_p, candidates[k].S_run, candidates[k].step.I_next), k});
   std::stable_sort(adding.begin(), adding.end(), [&](const auto& l, const auto& r) {
     const Candidate &a = candidates[l.second], &b = candidates[r.second];
     return std::tie(l.first, a.target_index, a.column.mu_p, a.S_run) <
@@ -336,8 +394,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec, const Campai
     }
     committed += run_cost;
     proposed.push_back({c.column.mu_p, c.S_run, c.step.I_next});
-    decision.runs.push_back({c.column.target, c.column.mu_p, c.S_run, c.step.I_next, c.step.bracket_lo,
-                             c.step.bracket_hi, run_cost, c.step.reason});
+    decision.runs.push_back({c.column.target, c.column.mu_p, c.S_run, c.step.I_next,
+                             c.step.bracket_lo, c.step.bracket_hi, run_cost, c.step.reason});
   }
   for (auto& c : candidates) {
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);

@@ -42,7 +42,7 @@ struct IRange {
 struct ColumnStep {
   enum class Kind { met, add, stalled };
   Kind kind = Kind::stalled;
-  double I_next = 0;                     // add: the target I of the run to add
+  double I_next = 0;                      // add: the target I of the run to add
   double bracket_lo = 0, bracket_hi = 0;  // the bracket narrowed, or [end, end] extended from
   double now = std::numeric_limits<double>::infinity();  // I_err/I* (crossing) or the error (fit)
   double I_star = std::numeric_limits<double>::quiet_NaN();
@@ -54,11 +54,13 @@ const char* to_string(ColumnStep::Kind kind);
 // Toward g = 0 at one S (samples: that column's; common_error as locate_crossing's). `cost_of_I`
 // ranks the two directions from a single run. `existing_I`: the target I of the column's runs.
 ColumnStep crossing_step(double S, const std::vector<CrossingSample>& samples, double common_error,
-                         double precision, IRange bounds, const std::function<double(double I)>& cost_of_I,
+                         double precision, IRange bounds,
+                         const std::function<double(double I)>& cost_of_I,
                          const std::vector<double>& existing_I);
 
 // Toward a fitted quantity's error ≤ tolerance by a lower-I run. `existing_I` as above.
-ColumnStep error_step(double error_now, double tolerance, IRange bounds, const std::vector<double>& existing_I);
+ColumnStep error_step(double error_now, double tolerance, IRange bounds,
+                      const std::vector<double>& existing_I);
 
 // A run the policy adds, and why.
 struct Proposal {
@@ -76,7 +78,7 @@ struct TargetColumn {
   bool met = false;
   double now = std::numeric_limits<double>::infinity();  // precision_now or error_now
   double I_star = std::numeric_limits<double>::quiet_NaN();
-  std::string state;   // met, add, stalled, budget
+  std::string state;  // met, add, stalled, budget
   std::string reason;
 };
 
@@ -90,15 +92,17 @@ struct RefinementDecision {
 // A point of the campaign that already has a run (any state): proposals never repeat one.
 struct ExistingPoint {
   double mu_p = 0, S = 0, I_target = 0;
-  std::string left_out = "";  // why the analysis does not use it (e.g. "localized"), "" if it does or it has not run
+  // Why the analysis does not use it (e.g. "localized"); "" if it does or it has not run.
+  std::string left_out = "";
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), by the cost model.
 using RunCost = std::function<double(double mu_p, double S, double I)>;
 
-RefinementDecision decide_refinement(const sched::RefineSpec& spec, const CampaignAnalysis& analysis,
-                                     const std::vector<ExistingPoint>& existing, double committed_core_hours,
-                                     const RunCost& cost);
+RefinementDecision decide_refinement(const sched::RefineSpec& spec,
+                                     const CampaignAnalysis& analysis,
+                                     const std::vector<ExistingPoint>& existing,
+                                     double committed_core_hours, const RunCost& cost);
 
 // "x" with 3 significant digits, as a proposed I is rounded.
 double round_significant(double x, int digits = 3);

@@ -11,7 +11,8 @@
 namespace granular::sched {
 
 // The crossings of the phase diagram a target may locate: the names GET /crossovers uses.
-inline constexpr const char* kRefineLines[] = {"isostatic", "dEk_eq_dEp", "dEp_eq_dEg", "gamma_tails", "mu_eq_2muc"};
+inline constexpr const char* kRefineLines[] = {"isostatic", "dEk_eq_dEp", "dEp_eq_dEg",
+                                               "gamma_tails", "mu_eq_2muc"};
 // The fitted quantities a target may pin: μc and δZ₀ per S, α per μp.
 inline constexpr const char* kRefineFits[] = {"mu_c", "alpha", "dZ0"};
 

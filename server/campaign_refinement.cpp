@@ -4,9 +4,8 @@
 #include <iostream>
 #include <limits>
 
-#include "engine/identity.hpp"
-
 #include "analysis/store_reader.hpp"
+#include "engine/identity.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/progress_report.hpp"
 
@@ -30,24 +29,28 @@ std::vector<analysis::RunPoint> run_points(const store::CampaignAnalysisInputs& 
 
 std::string why_text(const analysis::Proposal& p) {
   char buffer[512];
-  std::snprintf(buffer, sizeof buffer,
-                "target %s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g core-hours; %s",
-                p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi, p.predicted_core_hours,
-                p.reason.c_str());
+  std::snprintf(
+      buffer, sizeof buffer,
+      "target %s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g core-hours; %s",
+      p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi, p.predicted_core_hours,
+      p.reason.c_str());
   return buffer;
 }
 
-RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec) {
+RoundResult assess(const store::Store& store, std::int64_t campaign_id,
+                   const sweeps::SweepSpec& spec) {
   RoundResult round;
   if (!spec.refine) return round;
   const store::CampaignAnalysisInputs inputs = store.analysis_inputs_of_campaign(campaign_id);
   const analysis::CampaignAnalysis analysis = analysis::analyse_campaign(run_points(inputs));
   std::map<std::string, std::string> left_out;
-  for (const auto& excluded : analysis.excluded) left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
+  for (const auto& excluded : analysis.excluded)
+    left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
   std::vector<analysis::ExistingPoint> existing;
   for (const auto& run : inputs.runs) {
     const auto why = left_out.find(run.run_id);
-    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness, run.parameters.point.inertial_number,
+    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
+                        run.parameters.point.inertial_number,
                         why != left_out.end() ? why->second : ""});
   }
   const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs);
@@ -60,14 +63,17 @@ RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sw
     try {
       return sweeps::estimate_run(spec.run_at(S, I, mu_p)).core_seconds / 3600;
     } catch (const sweeps::SweepError&) {
-      return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never admitted
+      return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never
+                                                       // admitted
     }
   };
-  round.decision = analysis::decide_refinement(*spec.refine, analysis, existing, round.committed_core_hours, run_cost);
+  round.decision = analysis::decide_refinement(*spec.refine, analysis, existing,
+                                               round.committed_core_hours, run_cost);
   return round;
 }
 
-RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec) {
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
+                         const sweeps::SweepSpec& spec) {
   RoundResult round = assess(store, campaign_id, spec);
   std::vector<store::RefinedRun> runs;
   for (const auto& proposal : round.decision.runs)
@@ -83,13 +89,17 @@ RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sw
   return round;
 }
 
-bool refine_idle_campaigns(store::SharedStore& shared, std::map<std::int64_t, std::int64_t>& decided) {
+bool refine_idle_campaigns(store::SharedStore& shared,
+                           std::map<std::int64_t, std::int64_t>& decided) {
   bool added = false;
   try {
-    for (const store::Campaign& campaign : shared.with([](store::Store& s) { return s.list_campaigns(); })) {
+    for (const store::Campaign& campaign :
+         shared.with([](store::Store& s) { return s.list_campaigns(); })) {
       if (campaign.status != store::CampaignStatus::done) continue;
       if (campaign.definition.find("\"refine\"") == std::string::npos) continue;  // cheap: no parse
-      if (auto it = decided.find(campaign.id); it != decided.end() && it->second == campaign.results_revision) continue;
+      if (auto it = decided.find(campaign.id);
+          it != decided.end() && it->second == campaign.results_revision)
+        continue;
       decided[campaign.id] = campaign.results_revision;
       sweeps::SweepSpec spec;
       try {
@@ -98,14 +108,17 @@ bool refine_idle_campaigns(store::SharedStore& shared, std::map<std::int64_t, st
         continue;  // a definition this build does not read: nothing to refine by
       }
       if (!spec.refine) continue;
-      const RoundResult round = shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
+      const RoundResult round =
+          shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
       for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
-        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: added run "
-                  << round.added.run_ids[k] << ": " << why_text(round.added_proposals[k]) << "\n";
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name
+                  << "': refine: added run " << round.added.run_ids[k] << ": "
+                  << why_text(round.added_proposals[k]) << "\n";
       if (round.finished())
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
-                  << (round.decision.all_met() ? "every target met" : "nothing more to add") << "; committed "
-                  << round.committed_core_hours << " of " << round.budget_core_hours << " core-hours\n";
+                  << (round.decision.all_met() ? "every target met" : "nothing more to add")
+                  << "; committed " << round.committed_core_hours << " of "
+                  << round.budget_core_hours << " core-hours\n";
       added = added || !round.finished();
     }
   } catch (const std::exception& e) {

@@ -21,25 +21,29 @@ namespace granular::refinement {
 struct RoundResult {
   analysis::RefinementDecision decision;
   store::RefinedRunsAdded added;
-  std::vector<analysis::Proposal> added_proposals;  // the proposals behind added.run_ids, in its order
+  std::vector<analysis::Proposal>
+      added_proposals;  // the proposals behind added.run_ids, in its order
   double budget_core_hours = 0;
-  double spent_core_hours = 0;      // the campaign's runs up to the strain they reached (cost model)
+  double spent_core_hours = 0;  // the campaign's runs up to the strain they reached (cost model)
   double committed_core_hours = 0;  // spent + what its open runs are predicted to cost still
   // Nothing more to do: every target met, the budget spent, or no proposal added a run.
   bool finished() const { return added.run_ids.empty(); }
 };
 
 // Decides from the campaign's stored runs, without writing (what /api/campaigns/{id} reports).
-RoundResult assess(const store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec);
+RoundResult assess(const store::Store& store, std::int64_t campaign_id,
+                   const sweeps::SweepSpec& spec);
 
 // Decides and records the proposed runs. `spec.refine` must be set.
-RoundResult refine_round(store::Store& store, std::int64_t campaign_id, const sweeps::SweepSpec& spec);
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
+                         const sweeps::SweepSpec& spec);
 
 // `serve`'s round (LocalWorkerOptions::when_idle): every campaign with a "refine" section whose
 // runs have all ended and whose results changed since it was last decided (`decided`: campaign
 // id -> results_revision) gets a round; each run added is said on stderr. True if any was added.
 // A store fault is said once and adds nothing (the next idle poll tries again).
-bool refine_idle_campaigns(store::SharedStore& store, std::map<std::int64_t, std::int64_t>& decided);
+bool refine_idle_campaigns(store::SharedStore& store,
+                           std::map<std::int64_t, std::int64_t>& decided);
 
 // refine_idle_campaigns with its memory, for every idle claimer of one service: serve's local
 // workers (LocalWorkerOptions::when_idle) and a remote worker's lease that finds nothing ready

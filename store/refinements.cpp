@@ -15,11 +15,14 @@ namespace {
 
 // The provenance note of a refinement decision names its campaign: a run shared by two
 // campaigns may be added by both, each for its own reason.
-std::string refinement_prefix(std::int64_t campaign_id) { return "refine[" + std::to_string(campaign_id) + "]: "; }
+std::string refinement_prefix(std::int64_t campaign_id) {
+  return "refine[" + std::to_string(campaign_id) + "]: ";
+}
 
 }  // namespace
 
-RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority) {
+RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs,
+                                         int priority) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   sqlite::Transaction transaction(db);
@@ -30,7 +33,8 @@ RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<con
   if (!status) throw StoreError("unknown campaign status '" + campaign.text(1) + "'");
   require_campaign_action(status->status, CampaignAction::extend, campaign.text(0));
 
-  sqlite::Statement linked(db, "SELECT 1 FROM campaign_runs WHERE campaign_id = ?1 AND run_id = ?2");
+  sqlite::Statement linked(db,
+                           "SELECT 1 FROM campaign_runs WHERE campaign_id = ?1 AND run_id = ?2");
   sqlite::Statement exists(db, "SELECT 1 FROM runs WHERE run_id = ?1");
   sqlite::Statement link(db, "INSERT INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
   sqlite::Statement why(db, R"sql(
@@ -51,10 +55,11 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
     }
     link.reset();
     link.bind_all(campaign_id, run_id).run();
-    const Provenance here = local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
+    const Provenance here =
+        local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
     why.reset();
-    why.bind_all(run_id, now, here.code_version, here.compiler_flags, here.host, static_cast<std::int64_t>(here.seed),
-                 here.note)
+    why.bind_all(run_id, now, here.code_version, here.compiler_flags, here.host,
+                 static_cast<std::int64_t>(here.seed), here.note)
         .run();
     added.run_ids.push_back(run_id);
   }
@@ -70,8 +75,8 @@ SELECT p.run_id, substr(p.note, ?2), p.recorded_at FROM provenance p
 JOIN campaign_runs cr ON cr.run_id = p.run_id AND cr.campaign_id = ?1
 WHERE substr(p.note, 1, ?3) = ?4 ORDER BY p.id
 )sql");
-  select.bind_all(campaign_id, static_cast<std::int64_t>(prefix.size() + 1), static_cast<std::int64_t>(prefix.size()),
-                  prefix);
+  select.bind_all(campaign_id, static_cast<std::int64_t>(prefix.size() + 1),
+                  static_cast<std::int64_t>(prefix.size()), prefix);
   std::vector<RefinementRecord> records;
   while (select.step()) records.push_back({select.text(0), select.text(1), select.integer(2)});
   return records;

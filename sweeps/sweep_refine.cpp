@@ -33,11 +33,15 @@ sched::RefineTarget read_target(const std::string& path, const json& given) {
   require_object(path, given, {"line", "precision", "fit", "error"});
   const bool is_line = given.contains("line"), is_fit = given.contains("fit");
   if (is_line == is_fit)
-    throw SweepError(path, shown(given), "must name either a \"line\" (with \"precision\") or a \"fit\" (with \"error\")");
+    throw SweepError(
+        path, shown(given),
+        "must name either a \"line\" (with \"precision\") or a \"fit\" (with \"error\")");
   sched::RefineTarget target;
   target.kind = is_line ? sched::RefineTarget::Kind::line : sched::RefineTarget::Kind::fit;
-  const std::string name_key = is_line ? "line" : "fit", tolerance_key = is_line ? "precision" : "error";
-  const std::vector<std::string> known = is_line ? names(sched::kRefineLines) : names(sched::kRefineFits);
+  const std::string name_key = is_line ? "line" : "fit",
+                    tolerance_key = is_line ? "precision" : "error";
+  const std::vector<std::string> known =
+      is_line ? names(sched::kRefineLines) : names(sched::kRefineFits);
   const std::string name_path = child(path, name_key);
   const json& name = given[name_key];
   if (!name.is_string()) wrong_type(name_path, name, "a string");
@@ -51,25 +55,28 @@ sched::RefineTarget read_target(const std::string& path, const json& given) {
   const std::string other_key = is_line ? "error" : "precision";
   if (given.contains(other_key))
     throw SweepError(child(path, other_key), shown(given[other_key]),
-                     "belongs to a " + std::string(is_line ? "fit" : "line") + " target; a " + name_key +
-                         " takes \"" + tolerance_key + "\"");
+                     "belongs to a " + std::string(is_line ? "fit" : "line") + " target; a " +
+                         name_key + " takes \"" + tolerance_key + "\"");
   if (!given.contains(tolerance_key))
     throw SweepError(path, shown(given), "needs \"" + tolerance_key + "\"");
   const std::string tolerance_path = child(path, tolerance_key);
   target.tolerance = number(tolerance_path, given[tolerance_key]);
-  if (!(target.tolerance > 0)) throw SweepError(tolerance_path, shown(given[tolerance_key]), "must be > 0");
+  if (!(target.tolerance > 0))
+    throw SweepError(tolerance_path, shown(given[tolerance_key]), "must be > 0");
   return target;
 }
 
 // [lo, hi] of one axis, both within the parameter table's range of that axis.
-std::pair<double, double> read_bounds(const std::string& path, const json& given, const std::string& axis) {
+std::pair<double, double> read_bounds(const std::string& path, const json& given,
+                                      const std::string& axis) {
   if (!given.is_array() || given.size() != 2) wrong_type(path, given, "a pair [lo, hi]");
   const double lo = number(child(path, 0), given[0]), hi = number(child(path, 1), given[1]);
   const auto* field = engine::schema::find_parameter(axis);
   for (std::size_t k = 0; k < 2; ++k) {
     const double value = k == 0 ? lo : hi;
     if (field && !engine::schema::within_range(*field, value))
-      throw SweepError(child(path, k), shown(given[k]), engine::schema::range_rule(*field) + " (the range of " + axis + ")");
+      throw SweepError(child(path, k), shown(given[k]),
+                       engine::schema::range_rule(*field) + " (the range of " + axis + ")");
   }
   if (!(lo < hi)) throw SweepError(path, shown(given), "needs lo < hi");
   return {lo, hi};
@@ -82,12 +89,15 @@ sched::RefineSpec read_refine(const json& given) {
   sched::RefineSpec spec;
   const std::string budget_path = child(kPath, "budget_core_hours");
   if (!given.contains("budget_core_hours"))
-    throw SweepError(kPath, shown(given), "needs \"budget_core_hours\": the whole campaign's cap, grid included");
+    throw SweepError(kPath, shown(given),
+                     "needs \"budget_core_hours\": the whole campaign's cap, grid included");
   spec.budget_core_hours = number(budget_path, given["budget_core_hours"]);
-  if (!(spec.budget_core_hours > 0)) throw SweepError(budget_path, shown(given["budget_core_hours"]), "must be > 0");
+  if (!(spec.budget_core_hours > 0))
+    throw SweepError(budget_path, shown(given["budget_core_hours"]), "must be > 0");
 
   const std::string targets_path = child(kPath, "targets");
-  if (!given.contains("targets")) throw SweepError(kPath, shown(given), "needs \"targets\": what to refine toward");
+  if (!given.contains("targets"))
+    throw SweepError(kPath, shown(given), "needs \"targets\": what to refine toward");
   const json& targets = given["targets"];
   if (!targets.is_array()) wrong_type(targets_path, targets, "a list of targets");
   if (targets.empty()) throw SweepError(targets_path, "[]", "must not be empty");
@@ -100,7 +110,8 @@ sched::RefineSpec read_refine(const json& given) {
 
   const std::string bounds_path = child(kPath, "bounds");
   if (!given.contains("bounds"))
-    throw SweepError(kPath, shown(given), "needs \"bounds\": {\"I\": [lo, hi]} (and \"S\" if S values may be added)");
+    throw SweepError(kPath, shown(given),
+                     "needs \"bounds\": {\"I\": [lo, hi]} (and \"S\" if S values may be added)");
   const json& bounds = given["bounds"];
   require_object(bounds_path, bounds, {"I", "S"});
   if (!bounds.contains("I")) throw SweepError(bounds_path, shown(bounds), "needs \"I\": [lo, hi]");

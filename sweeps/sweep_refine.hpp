@@ -9,8 +9,8 @@
 namespace granular::sweeps::detail {
 
 //   "refine": {"budget_core_hours": 2,
-//              "targets": [{"line": "isostatic", "precision": 0.1}, {"fit": "mu_c", "error": 0.003}],
-//              "bounds": {"I": [1e-4, 0.3], "S": [20, 2000]}}
+//              "targets": [{"line": "isostatic", "precision": 0.1}, {"fit": "mu_c", "error":
+//              0.003}], "bounds": {"I": [1e-4, 0.3], "S": [20, 2000]}}
 // budget > 0; at least one target, each a known line with precision > 0 or a known fit with
 // error > 0, no target twice; bounds.I required, lo < hi, both within the parameter table's
 // range of I (bounds.S likewise, optional).

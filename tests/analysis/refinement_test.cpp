@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 
 namespace granular::analysis {
 namespace {
@@ -23,7 +23,8 @@ double noise(double S, double I, double sigma) {
     std::memcpy(&bits, &x, sizeof bits);
     h = (h ^ bits) * 1099511628211ull;
   }
-  const double u1 = ((h >> 11) & 0xFFFFF) / double(0x100000) + 1e-7, u2 = (h >> 40) / double(1ull << 24);
+  const double u1 = ((h >> 11) & 0xFFFFF) / double(0x100000) + 1e-7,
+               u2 = (h >> 40) / double(1ull << 24);
   return sigma * std::sqrt(-2 * std::log(u1)) * std::cos(6.283185307179586 * u2);
 }
 
@@ -42,7 +43,8 @@ struct Synthetic {
     MuPAnalysis a;
     a.mu_p = mu_p;
     for (const auto& r : runs)
-      if (std::find(a.S_values.begin(), a.S_values.end(), r.S) == a.S_values.end()) a.S_values.push_back(r.S);
+      if (std::find(a.S_values.begin(), a.S_values.end(), r.S) == a.S_values.end())
+        a.S_values.push_back(r.S);
     std::sort(a.S_values.begin(), a.S_values.end());
     a.crossovers.isostatic.samples = runs;
     CampaignAnalysis c;
@@ -68,7 +70,8 @@ sched::RefineSpec spec(double precision, double budget) {
 RefinementDecision refine(Synthetic& campaign, const sched::RefineSpec& s, int* rounds = nullptr) {
   RefinementDecision decision;
   for (int round = 0; round < 100; ++round) {
-    decision = decide_refinement(s, campaign.analysis(), campaign.existing(), campaign.spent, campaign.cost);
+    decision = decide_refinement(s, campaign.analysis(), campaign.existing(), campaign.spent,
+                                 campaign.cost);
     if (rounds) *rounds = round;
     if (decision.runs.empty()) return decision;
     for (const auto& p : decision.runs) campaign.run(p.S, p.I);
@@ -135,7 +138,8 @@ TEST(Refinement, SameInputsSameDecisions) {
 TEST(Refinement, ProposalsAreRoundedAndNeverRepeatARun) {
   Synthetic campaign;
   for (double I : {0.3, 0.1, 0.01}) campaign.run(25, I);  // I* = 0.02
-  const auto decision = decide_refinement(spec(0.005, 10), campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto decision = decide_refinement(spec(0.005, 10), campaign.analysis(), campaign.existing(),
+                                          0, campaign.cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   const double I = decision.runs[0].I;
   EXPECT_EQ(I, round_significant(I));
@@ -147,11 +151,13 @@ TEST(Refinement, ProposalsAreRoundedAndNeverRepeatARun) {
   // repeated, and told why that run did not help.
   auto existing = campaign.existing();
   existing.push_back({0, 25, I, "localized"});
-  const auto again = decide_refinement(spec(0.005, 10), campaign.analysis(), existing, 0, campaign.cost);
+  const auto again =
+      decide_refinement(spec(0.005, 10), campaign.analysis(), existing, 0, campaign.cost);
   EXPECT_TRUE(again.runs.empty());
   EXPECT_EQ(again.columns.at(0).state, "stalled");
   EXPECT_NE(again.columns.at(0).reason.find("would repeat the run at I"), std::string::npos);
-  EXPECT_NE(again.columns.at(0).reason.find("(left out of the analysis: localized)"), std::string::npos);
+  EXPECT_NE(again.columns.at(0).reason.find("(left out of the analysis: localized)"),
+            std::string::npos);
 }
 
 TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
@@ -159,7 +165,8 @@ TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
   auto cost = [](double I) { return 1 / I; };
   // g > 0 and growing downward... falling toward low I, but the bound is reached.
   std::vector<CrossingSample> above = {{0.05, 0.5, 0.01}, {0.3, 2, 0.01}};
-  EXPECT_EQ(crossing_step(100, above, 0, 0.1, bounds, cost, {0.05, 0.3}).kind, ColumnStep::Kind::stalled);
+  EXPECT_EQ(crossing_step(100, above, 0, 0.1, bounds, cost, {0.05, 0.3}).kind,
+            ColumnStep::Kind::stalled);
   // Very noisy runs across a tight bracket: no point helps.
   std::vector<CrossingSample> noisy = {{0.1, 0.05, 1}, {0.104, -0.05, 1}};
   const ColumnStep step = crossing_step(100, noisy, 0, 0.1, {1e-4, 1}, cost, {0.1, 0.104});
@@ -169,15 +176,18 @@ TEST(Refinement, StallsAtTheBoundsAndAtTheNoiseFloor) {
 
 TEST(Refinement, ANonMonotoneColumnIsTheNoiseFloor) {
   // g + − + − across the column: no further point resolves it.
-  const std::vector<CrossingSample> noisy = {{0.01, 0.3, 0.2}, {0.012, -0.1, 0.2}, {0.014, 0.1, 0.2}, {0.02, -0.4, 0.2}};
-  const ColumnStep step = crossing_step(100, noisy, 0, 0.01, {1e-4, 1}, [](double I) { return 1 / I; }, {0.01, 0.012, 0.014, 0.02});
+  const std::vector<CrossingSample> noisy = {
+      {0.01, 0.3, 0.2}, {0.012, -0.1, 0.2}, {0.014, 0.1, 0.2}, {0.02, -0.4, 0.2}};
+  const ColumnStep step = crossing_step(100, noisy, 0, 0.01, {1e-4, 1},
+                                        [](double I) { return 1 / I; }, {0.01, 0.012, 0.014, 0.02});
   EXPECT_EQ(step.kind, ColumnStep::Kind::stalled);
   EXPECT_NE(step.reason.find("changes sign 3 times"), std::string::npos) << step.reason;
 }
 
 TEST(Refinement, OneRunExtendsToTheCheaperSideFirst) {
   auto cheap_high = [](double I) { return 1 / I; };
-  const ColumnStep step = crossing_step(100, {{0.01, 1, 0.1}}, 0, 0.1, {1e-4, 1}, cheap_high, {0.01});
+  const ColumnStep step =
+      crossing_step(100, {{0.01, 1, 0.1}}, 0, 0.1, {1e-4, 1}, cheap_high, {0.01});
   ASSERT_EQ(step.kind, ColumnStep::Kind::add);
   EXPECT_GT(step.I_next, 0.01);
 }
@@ -219,7 +229,8 @@ namespace {
 TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
   // The run at the lower bound's target measured a slightly higher I; g keeps its sign there.
   const std::vector<CrossingSample> samples = {{0.00107, 0.3, 0.01}, {0.01, 0.8, 0.01}};
-  const ColumnStep step = crossing_step(1000, samples, 0, 0.1, {0.001, 0.3}, [](double I) { return 1 / I; }, {0.001, 0.01});
+  const ColumnStep step = crossing_step(1000, samples, 0, 0.1, {0.001, 0.3},
+                                        [](double I) { return 1 / I; }, {0.001, 0.01});
   EXPECT_EQ(step.kind, ColumnStep::Kind::stalled);
   EXPECT_NE(step.reason.find("no crossing within the I bounds"), std::string::npos) << step.reason;
 }

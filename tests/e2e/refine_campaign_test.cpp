@@ -3,10 +3,9 @@
 // every target is met or stalled or the budget is spent; run again, it decides the same runs
 // from the same store and adds none twice; killed with SIGKILL right after a decision, it resumes
 // to the same runs and the same decisions as a campaign never interrupted.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
@@ -35,7 +34,8 @@ std::string sweep(const std::string& name, const std::string& budget) {
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
   "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
                   "rel_tol": 0},
-  "refine": {"budget_core_hours": )" + budget + R"(,
+  "refine": {"budget_core_hours": )" +
+         budget + R"(,
              "targets": [{"fit": "mu_c", "error": 1e-6}, {"line": "isostatic", "precision": 0.1}],
              "bounds": {"I": [0.02, 0.2]}}})";
 }
@@ -43,8 +43,9 @@ std::string sweep(const std::string& name, const std::string& budget) {
 class RefineCampaign : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("granular_refine_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("granular_refine_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -53,8 +54,8 @@ class RefineCampaign : public ::testing::Test {
   int run(const std::string& text) {
     std::ofstream(path("sweep.json")) << text;
     fs::remove(path("run.err"));
-    return wait_for(spawn({"run", path("sweep.json"), "--db", path("g.db"), "--jobs", "2"}, path("run.out"),
-                          path("run.err")));
+    return wait_for(spawn({"run", path("sweep.json"), "--db", path("g.db"), "--jobs", "2"},
+                          path("run.out"), path("run.err")));
   }
   fs::path dir_;
 };
@@ -80,7 +81,8 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
     bool lowest = false;
     for (const auto& r : store.runs_of_campaign(campaign->id)) {
       lowest = lowest || r.parameters.point.inertial_number == 0.02;
-      EXPECT_TRUE(r.state == granular::store::RunState::converged || r.state == granular::store::RunState::unconverged)
+      EXPECT_TRUE(r.state == granular::store::RunState::converged ||
+                  r.state == granular::store::RunState::unconverged)
           << granular::store::to_string(r.state);
     }
     EXPECT_TRUE(lowest) << "mu_c's runs reach the lower bound";
@@ -92,7 +94,8 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
   }
   // The same file again: the same store state, the same decisions, nothing added.
   ASSERT_EQ(run(sweep("adaptive", "1")), 0) << slurp(path("run.err"));
-  EXPECT_EQ(slurp(path("run.err")).find("refine: added run"), std::string::npos) << slurp(path("run.err"));
+  EXPECT_EQ(slurp(path("run.err")).find("refine: added run"), std::string::npos)
+      << slurp(path("run.err"));
   auto store = granular::store::Store::open_read_only(path("g.db"));
   const auto campaign = store.find_campaign("adaptive");
   EXPECT_EQ(store.runs_of_campaign(campaign->id).size(), runs);
@@ -110,7 +113,8 @@ TEST_F(RefineCampaign, ABudgetTheGridSpendsAddsNothing) {
 
 // Three rounds of 150-grain runs (about 2 s in all): μc's runs down to I 0.005 and the
 // isostatic line's extension.
-constexpr const char* kKilledSweep = R"({"name": "killed", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+constexpr const char* kKilledSweep =
+    R"({"name": "killed", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
   "system": {"grains": 150, "height": 12, "seed": 3},
   "convergence": {"transient_strain": 0.5, "min_strain": 0.5, "max_strain": 1.5, "rel_tol": 0.001},
   "refine": {"budget_core_hours": 1, "targets": [{"fit": "mu_c", "error": 1e-6}, {"line": "isostatic", "precision": 0.05}],
@@ -120,7 +124,8 @@ class SlowRefineCampaign : public RefineCampaign {
  protected:
   pid_t start(const std::string& db) {
     std::ofstream(path("killed.json")) << kKilledSweep;
-    return spawn({"run", path("killed.json"), "--db", path(db), "--jobs", "2", "--checkpoint-seconds", "0.1"},
+    return spawn({"run", path("killed.json"), "--db", path(db), "--jobs", "2",
+                  "--checkpoint-seconds", "0.1"},
                  path(db + ".out"), path(db + ".err"));
   }
   // The campaign's runs (id, state) and its decisions (run, why), in the store's order.
@@ -129,9 +134,11 @@ class SlowRefineCampaign : public RefineCampaign {
     const auto campaign = store.find_campaign("killed");
     EXPECT_TRUE(campaign);
     std::set<std::string> runs;
-    for (const auto& r : store.runs_of_campaign(campaign->id)) runs.insert(r.run_id + " " + granular::store::to_string(r.state));
+    for (const auto& r : store.runs_of_campaign(campaign->id))
+      runs.insert(r.run_id + " " + granular::store::to_string(r.state));
     std::vector<std::string> decisions;
-    for (const auto& r : store.refinements_of_campaign(campaign->id)) decisions.push_back(r.run_id + ": " + r.why);
+    for (const auto& r : store.refinements_of_campaign(campaign->id))
+      decisions.push_back(r.run_id + ": " + r.why);
     EXPECT_EQ(campaign->status, granular::store::CampaignStatus::done);
     return {runs, decisions};
   }
@@ -150,7 +157,8 @@ TEST_F(SlowRefineCampaign, KilledAfterEachDecisionResumesToTheSameDecisionsAndRu
     while (std::chrono::steady_clock::now() < deadline && waitpid(pid, nullptr, WNOHANG) == 0) {
       const std::string log = slurp(path("killed.db.err"));
       logged = 0;
-      for (auto at = log.find("refine: added run"); at != std::string::npos; at = log.find("refine: added run", at + 1))
+      for (auto at = log.find("refine: added run"); at != std::string::npos;
+           at = log.find("refine: added run", at + 1))
         ++logged;
       if (logged >= n) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));

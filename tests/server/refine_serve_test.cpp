@@ -16,7 +16,8 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 
 // Two cheap grid runs; μc to 1e-6 cannot be met, so runs are added down to the bound I 0.02.
-const char* kRefineSweep = R"({"name": "adaptive", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+const char* kRefineSweep =
+    R"({"name": "adaptive", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
   "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
                   "rel_tol": 0},
@@ -67,7 +68,8 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
   ASSERT_EQ(refine["targets"][0]["columns"].size(), 1u);
   EXPECT_EQ(refine["targets"][0]["columns"][0]["state"], "stalled");
   ASSERT_EQ(refine["added_runs"].size(), 1u);
-  EXPECT_NE(refine["added_runs"][0]["why"].get<std::string>().find("target mu_c; mu_p 0.4 S 1000; I 0.02"),
+  EXPECT_NE(refine["added_runs"][0]["why"].get<std::string>().find(
+                "target mu_c; mu_p 0.4 S 1000; I 0.02"),
             std::string::npos);
   // Idle again: nothing more is added.
   std::this_thread::sleep_for(300ms);
@@ -79,7 +81,9 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
 class RefineLease : public testing::ApiTest {
  protected:
   void SetUp() override {
-    start("", [] {}, {}, [this](ApiOptions& options) { options.when_idle = [this] { return (*refine_)(); }; });
+    start(
+        "", [] {}, {},
+        [this](ApiOptions& options) { options.when_idle = [this] { return (*refine_)(); }; });
     refine_ = std::make_unique<refinement::IdleRefinement>(*writer_);
   }
   std::unique_ptr<refinement::IdleRefinement> refine_;
@@ -93,7 +97,8 @@ TEST_F(RefineLease, ALeaseAfterTheGridGetsTheAddedRun) {
     results.status = engine::RunStatus::unconverged;
     results.strain = 0.6;
     writer_->with([&](store::Store& s) {
-      return s.finish_run({lease["run_id"].get<std::string>(), lease["lease_id"].get<std::int64_t>()}, results);
+      return s.finish_run(
+          {lease["run_id"].get<std::string>(), lease["lease_id"].get<std::int64_t>()}, results);
     });
   }
   const json added = post("/api/work/lease", R"({"worker": "t"})", 200);

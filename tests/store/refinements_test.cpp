@@ -24,8 +24,9 @@ TEST_F(Refinements, AddedRunsAreOrdinaryRunsWithTheirReasonAndAReplayAddsNothing
   }
   ASSERT_EQ(store.find_campaign(created.id)->status, CampaignStatus::done);
 
-  const std::vector<RefinedRun> decision = {{point(100, 0.00316, 0), "target isostatic; bracket [0.00316, 0.01]"},
-                                            {point(100, 0.1, 0), "a point the grid has"}};
+  const std::vector<RefinedRun> decision = {
+      {point(100, 0.00316, 0), "target isostatic; bracket [0.00316, 0.01]"},
+      {point(100, 0.1, 0), "a point the grid has"}};
   const RefinedRunsAdded first = store.add_refined_runs(created.id, decision);
   ASSERT_EQ(first.run_ids.size(), 1u);  // the grid's run is already in the campaign
   EXPECT_EQ(first.new_runs, 1);
@@ -36,7 +37,8 @@ TEST_F(Refinements, AddedRunsAreOrdinaryRunsWithTheirReasonAndAReplayAddsNothing
   EXPECT_EQ(campaign->progress.pending, 1);
   const auto provenance = store.provenance_of(first.run_ids[0]);
   ASSERT_EQ(provenance.size(), 1u);
-  EXPECT_EQ(provenance[0].note, "refine[" + std::to_string(created.id) + "]: target isostatic; bracket [0.00316, 0.01]");
+  EXPECT_EQ(provenance[0].note, "refine[" + std::to_string(created.id) +
+                                    "]: target isostatic; bracket [0.00316, 0.01]");
 
   // Replayed (the process died after the decision's commit and decided again): nothing new.
   const RefinedRunsAdded again = store.add_refined_runs(created.id, decision);
