@@ -107,11 +107,16 @@ json refinement_json(const store::Store& reader, const store::Campaign& campaign
       if (c.target != target.name) continue;
       met = met && c.met;
       worst = std::max(worst, c.now);
-      columns.push_back({{"mu_p", c.mu_p}, {"S", number(c.S)}, {"met", c.met}, {line ? "precision_now" : "error_now", number(c.now)},
-                         {"I_star", number(c.I_star)}, {"state", c.state}, {"reason", c.reason}});
+      json column = {{"mu_p", c.mu_p}, {"S", number(c.S)}, {"met", c.met}, {"precision_now", number(c.now)},
+                     {"I_star", number(c.I_star)}, {"state", c.state}, {"reason", c.reason}};
+      if (!line) column["error_now"] = number(c.now);
+      columns.push_back(std::move(column));
     }
     entry["met"] = met && !columns.empty();
-    entry[line ? "precision_now" : "error_now"] = columns.empty() ? json(nullptr) : number(worst);
+    // precision_now as DESIGN names it for every target: I_err/I* for a line, the error for a fit
+    // (also as error_now).
+    entry["precision_now"] = columns.empty() ? json(nullptr) : number(worst);
+    if (!line) entry["error_now"] = entry["precision_now"];
     entry["columns"] = std::move(columns);
     targets.push_back(std::move(entry));
   }

@@ -65,6 +65,8 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
   ASSERT_EQ(refine["targets"].size(), 1u);
   EXPECT_EQ(refine["targets"][0]["fit"], "mu_c");
   EXPECT_EQ(refine["targets"][0]["met"], false);
+  EXPECT_TRUE(refine["targets"][0]["precision_now"].is_null());  // an infinite error: no fit yet
+  EXPECT_TRUE(refine["targets"][0].contains("error_now"));
   ASSERT_EQ(refine["targets"][0]["columns"].size(), 1u);
   EXPECT_EQ(refine["targets"][0]["columns"][0]["state"], "stalled");
   ASSERT_EQ(refine["added_runs"].size(), 1u);
