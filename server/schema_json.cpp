@@ -103,6 +103,10 @@ constexpr std::array kSweepKeys = {
     SweepKey{"overrides", "a list of {\"where\": {axis: {\"min\", \"max\"}}, section: {...}} changing the sections' "
                           "values for some runs",
              ""},
+    SweepKey{"refine", "{\"budget_core_hours\", \"targets\": [{\"line\", \"precision\"} | {\"fit\", \"error\"}], "
+                       "\"bounds\": {\"I\": [lo, hi]}}: runs added after the grid until every target is met or the "
+                       "budget is spent",
+             ""},
 };
 
 // The example the docs and the dashboard's "Insert example" show: a 2 x 3 x 2 grid with every
