@@ -93,10 +93,10 @@ bool refine_idle_campaigns(store::SharedStore& shared,
                            std::map<std::int64_t, std::int64_t>& decided) {
   bool added = false;
   try {
-    for (const store::Campaign& campaign :
-         shared.with([](store::Store& s) { return s.list_campaigns(); })) {
-      if (campaign.status != store::CampaignStatus::done) continue;
-      if (campaign.definition.find("\"refine\"") == std::string::npos) continue;  // cheap: no parse
+    // Cheap: no join over the runs, no parse of a campaign without the section.
+    const auto done =
+        shared.with([](store::Store& s) { return s.done_campaigns_mentioning("\"refine\""); });
+    for (const store::Store::DoneCampaign& campaign : done) {
       if (auto it = decided.find(campaign.id);
           it != decided.end() && it->second == campaign.results_revision)
         continue;

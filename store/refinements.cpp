@@ -68,6 +68,17 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
   return added;
 }
 
+std::vector<Store::DoneCampaign> Store::done_campaigns_mentioning(std::string_view text) const {
+  sqlite::Statement select(impl_->database, R"sql(
+SELECT id, name, definition, results_revision FROM campaigns
+WHERE status = 'done' AND instr(definition, ?1) > 0 ORDER BY id
+)sql");
+  select.bind_all(text);
+  std::vector<DoneCampaign> campaigns;
+  while (select.step()) campaigns.push_back({select.integer(0), select.text(1), select.text(2), select.integer(3)});
+  return campaigns;
+}
+
 std::vector<RefinementRecord> Store::refinements_of_campaign(std::int64_t campaign_id) const {
   const std::string prefix = refinement_prefix(campaign_id);
   sqlite::Statement select(impl_->database, R"sql(

@@ -412,6 +412,15 @@ class Store {
   // already in the campaign changes nothing, so a decision replayed from the same state adds
   // nothing twice. Refused (TransitionError) for a cancelled campaign, as extend is.
   RefinedRunsAdded add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority = 0);
+  // The done campaigns (every run ended) whose definition contains `text` (e.g. the key of a
+  // section), with their name, definition and change counters but without the progress counts:
+  // a cheap poll (no join over the runs) for an idle claimer looking for a campaign to refine.
+  struct DoneCampaign {
+    std::int64_t id = 0;
+    std::string name, definition;
+    std::int64_t results_revision = 0;
+  };
+  std::vector<DoneCampaign> done_campaigns_mentioning(std::string_view text) const;
   // The campaign's refinement decisions, oldest first.
   std::vector<RefinementRecord> refinements_of_campaign(std::int64_t campaign_id) const;
 
