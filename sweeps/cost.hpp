@@ -15,7 +15,7 @@
 //                 11: the brake's release and the truncation; every run measures)
 //   preparation = t_prep · H / (v_fall(S) dt) steps, once per prepared packing (shared by the
 //                 runs that differ only in I)
-//   core-seconds = N (shear steps + preparation steps) / rate(kernel)
+//   core-seconds = N (shear steps + preparation steps) / rate(kernel, S) + run overhead
 //                 + samples · N · (sample cost, with or without the Γ̇ p.d.f.)
 //
 // The constants are measured, not guessed: bench/cost_model.py fits them on measured runs and
@@ -57,6 +57,11 @@ struct CostCalibration {
       {7.34e-4, 1.17e-3, 0.72},   // Ep
       {3.62e-3, 1.69e-2, -0.43},  // dEk
   }};
+  // v_s ∝ (N / variance_reference_grains)^-variance_grains_exponent: a larger cell averages over
+  // more grains per strain. 0 in the compiled-in calibration (fitted on N 500 and 2000 of engine 5
+  // as about independent of N); the store's finished runs measure it (engine 11: about 0.8).
+  double variance_reference_grains = 500;
+  double variance_grains_exponent = 0;
   // The median strain from transient_strain to the start of the steady part: engine 11 on 46 runs
   // (docs/results/steady_detection.md: the paper's cell with a 10-strain budget, 30 runs, and the
   // demo, 16), quartiles 0 and 2.5, longest at I 0.2. Engines ≤ 10 measured from a median 9.3
@@ -64,6 +69,15 @@ struct CostCalibration {
   double steady_start_after_transient = 0.8;
   // preparation time per unit height at a fall speed of 1 (sqrt(m/P) per d)
   double preparation_time_per_height = 3.5;
+  // The rate's dependence on S, per kernel: rate(S) = rate (S / rate_reference_stiffness)^exponent
+  // (softer grains overlap more: more contacts per grain, more work per step). 0 in the compiled-in
+  // calibration; a probe or the store's finished runs measure it (sweeps/cost_calibration.hpp).
+  double rate_reference_stiffness = 1000;
+  double frictionless_stiffness_exponent = 0;
+  double frictional_stiffness_exponent = 0;
+  // Seconds every run costs beyond its particle-steps (start-up, the store's writes); measured
+  // from finished runs, 0 otherwise.
+  double run_overhead_seconds = 0;
 };
 // The constants fitted by bench/cost_model.py on this project's machine.
 const CostCalibration& measured_calibration();
@@ -79,6 +93,10 @@ struct RunEstimate {
   double particle_steps = 0;       // shear + preparation
   double core_seconds = 0;
 };
+
+// The measured strain at which the slowest statistic of the run's stopping rule meets its
+// tolerance, max_s v_s(I) / (f_s rel_tol)², before min_strain and max_strain (0 with rel_tol 0).
+double converging_strain(const engine::RunParameters& run, const CostCalibration& calibration);
 
 // The scheduling policy: a run's cost in the claim order (store::StoreOptions::run_cost; lower
 // runs first, after priority): the particle-steps to max_strain, engine::shear_particle_steps
