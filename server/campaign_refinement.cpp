@@ -7,6 +7,7 @@
 #include "analysis/store_reader.hpp"
 #include "engine/identity.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/progress_report.hpp"
 
 namespace granular::refinement {
@@ -37,7 +38,7 @@ std::string why_text(const analysis::Proposal& p) {
   return buffer;
 }
 
-RoundResult assess(const store::Store& store, std::int64_t campaign_id,
+RoundResult assess(store::Store& store, std::int64_t campaign_id,
                    const sweeps::SweepSpec& spec) {
   RoundResult round;
   if (!spec.refine) return round;
@@ -53,7 +54,11 @@ RoundResult assess(const store::Store& store, std::int64_t campaign_id,
                         run.parameters.point.inertial_number,
                         why != left_out.end() ? why->second : ""});
   }
-  const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs);
+  // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
+  // a decision must not spend a core's seconds), for both what is committed and what is added.
+  const sweeps::CostCalibration calibration =
+      sweeps::store_calibration(store, sweeps::ProbePolicy::stored_only).constants;
+  const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs, calibration);
   round.budget_core_hours = spec.refine->budget_core_hours;
   round.spent_core_hours = cost.spent / 3600;
   round.committed_core_hours = cost.total / 3600;
@@ -61,7 +66,7 @@ RoundResult assess(const store::Store& store, std::int64_t campaign_id,
   // when it shares a packing with the column).
   const analysis::RunCost run_cost = [&](double mu_p, double S, double I) {
     try {
-      return sweeps::estimate_run(spec.run_at(S, I, mu_p)).core_seconds / 3600;
+      return sweeps::estimate_run(spec.run_at(S, I, mu_p), calibration).core_seconds / 3600;
     } catch (const sweeps::SweepError&) {
       return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never
                                                        // admitted

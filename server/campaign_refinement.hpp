@@ -31,7 +31,7 @@ struct RoundResult {
 };
 
 // Decides from the campaign's stored runs, without writing (what /api/campaigns/{id} reports).
-RoundResult assess(const store::Store& store, std::int64_t campaign_id,
+RoundResult assess(store::Store& store, std::int64_t campaign_id,
                    const sweeps::SweepSpec& spec);
 
 // Decides and records the proposed runs. `spec.refine` must be set.

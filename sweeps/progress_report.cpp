@@ -18,11 +18,11 @@ std::string number_text(double x, int precision) {
   return out.str();
 }
 
-CostProgress cost_progress(const std::vector<store::RunRecord>& runs) {
+CostProgress cost_progress(const std::vector<store::RunRecord>& runs, const CostCalibration& calibration) {
   std::vector<engine::RunParameters> parameters;
   parameters.reserve(runs.size());
   for (const auto& run : runs) parameters.push_back(run.parameters);
-  const CampaignEstimate estimate = estimate_campaign(parameters);
+  const CampaignEstimate estimate = estimate_campaign(parameters, calibration);
   CostProgress cost;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunEstimate& e = estimate.runs[k];

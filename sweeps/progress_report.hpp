@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "store/store.hpp"
+#include "sweeps/cost.hpp"
 
 namespace granular::sweeps {
 
@@ -20,7 +21,8 @@ struct CostProgress {
   double spent = 0;  // every run up to the strain it reached (cancelled ones included)
   double left = 0;   // pending and running runs, from their strain to the expected end
 };
-CostProgress cost_progress(const std::vector<store::RunRecord>& runs);
+CostProgress cost_progress(const std::vector<store::RunRecord>& runs,
+                           const CostCalibration& calibration = measured_calibration());
 
 // Seconds until `left` core-seconds are done, at the pace of `gained` core-seconds in `elapsed`
 // wall seconds; none before anything was gained.

@@ -90,7 +90,7 @@ void add_costs(json& out, const CampaignCosts::Cost& cost, const store::Campaign
 // The "refine" of a campaign whose sweep has the section (DESIGN, "Sweep file"): the budget, the
 // core-hours spent and committed, each target (met everywhere, its worst precision or error
 // now, and each column), and the runs added with why.
-json refinement_json(const store::Store& reader, const store::Campaign& campaign) {
+json refinement_json(store::Store& reader, const store::Campaign& campaign) {
   sweeps::SweepSpec spec;
   try {
     spec = sweeps::parse_sweep(campaign.definition, campaign.name);
