@@ -4,6 +4,7 @@
 // J runs each. The model: sweeps/cost.hpp; its calibration (compiled-in, or with --db this
 // machine's probe refined by the store's finished runs): sweeps/machine_calibration.hpp,
 // docs/perf/cost_model.md. Writes nothing, except the probe's rows in the --db store.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -98,6 +99,11 @@ int plan(int argc, char** argv) {
   if (args.is_set("json")) {
     nlohmann::json out = server::campaign_estimate_json(spec.runs, estimate, slots, true, calibration);
     out["name"] = spec.name;
+    if (spec.refine) {
+      const double grid = estimate.core_seconds / kSecondsPerHour, budget = spec.refine->budget_core_hours;
+      out["refine"] = {{"budget_core_hours", budget}, {"grid_core_hours", grid},
+                       {"left_for_refinement_core_hours", std::max(0.0, budget - grid)}};
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -122,6 +128,12 @@ int plan(int argc, char** argv) {
     std::printf("wall time on %lld Slurm workers x %lld runs each: %s\n", static_cast<long long>(workers),
                 static_cast<long long>(jobs),
                 hours_text(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour).c_str());
+  // The "refine" section's budget is the whole campaign's, this grid included (issue 25).
+  if (spec.refine) {
+    const double grid = estimate.core_seconds / kSecondsPerHour, budget = spec.refine->budget_core_hours;
+    std::printf("refine: budget %.4g core-hours, the grid %.4g, left for refinement %.4g%s\n", budget, grid,
+                std::max(0.0, budget - grid), grid > budget ? " (the grid alone is over the budget: nothing is added)" : "");
+  }
   return 0;
 }
 

@@ -65,6 +65,22 @@ TEST(PlanCommand, TableNamesTheLongestRunAndTheTotal) {
     EXPECT_NE(result.standard_output.find(text), std::string::npos) << text << " in:\n" << result.standard_output;
 }
 
+TEST(PlanCommand, ARefinedSweepSaysItsBudgetTheGridsShareAndWhatIsLeft) {
+  const auto file = std::filesystem::temp_directory_path() / ("granular_plan_refine_" + std::to_string(getpid()) + ".json");
+  std::ofstream(file) << R"({"name": "refined", "grid": {"S": [1000], "I": [0.1, 0.01], "mu_p": [0.4]},
+    "refine": {"budget_core_hours": 5, "targets": [{"line": "isostatic", "precision": 0.1}], "bounds": {"I": [1e-3, 0.3]}}})";
+  const auto table = plan({file.string()});
+  ASSERT_EQ(table.exit_code, 0) << table.standard_error;
+  EXPECT_NE(table.standard_output.find("refine: budget 5 core-hours, the grid "), std::string::npos) << table.standard_output;
+  const auto json = plan({file.string(), "--json"});
+  std::filesystem::remove(file);
+  ASSERT_EQ(json.exit_code, 0) << json.standard_error;
+  const auto refine = nlohmann::json::parse(json.standard_output)["refine"];
+  EXPECT_EQ(refine["budget_core_hours"], 5);
+  EXPECT_GT(refine["grid_core_hours"].get<double>(), 0);
+  EXPECT_NEAR(refine["left_for_refinement_core_hours"].get<double>(), 5 - refine["grid_core_hours"].get<double>(), 1e-12);
+}
+
 TEST(PlanCommand, WithoutAStoreTheCalibrationIsTheCompiledInOne) {
   const auto result = plan({kDemo, "--json"});
   ASSERT_EQ(result.exit_code, 0) << result.standard_error;
