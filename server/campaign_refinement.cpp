@@ -1,0 +1,137 @@
+#include "server/campaign_refinement.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <limits>
+
+#include "analysis/store_reader.hpp"
+#include "engine/identity.hpp"
+#include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
+#include "sweeps/progress_report.hpp"
+
+namespace granular::refinement {
+
+namespace {
+
+std::vector<analysis::RunPoint> run_points(const store::CampaignAnalysisInputs& inputs) {
+  const engine::GammaHistogram none;
+  std::vector<analysis::RunPoint> points;
+  for (const auto& run : inputs.runs) {
+    auto histogram = inputs.gamma_pdfs.find(run.run_id);
+    const bool usable = run.statistics && histogram != inputs.gamma_pdfs.end() &&
+                        analysis::usable_status(store::to_string(run.state));
+    points.push_back(analysis::run_point(run, usable ? histogram->second : none));
+  }
+  return points;
+}
+
+}  // namespace
+
+std::string why_text(const analysis::Proposal& p) {
+  char buffer[512];
+  std::snprintf(
+      buffer, sizeof buffer,
+      "target %s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g core-hours; %s",
+      p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi, p.predicted_core_hours,
+      p.reason.c_str());
+  return buffer;
+}
+
+RoundResult assess(store::Store& store, std::int64_t campaign_id,
+                   const sweeps::SweepSpec& spec) {
+  RoundResult round;
+  if (!spec.refine) return round;
+  const store::CampaignAnalysisInputs inputs = store.analysis_inputs_of_campaign(campaign_id);
+  const analysis::CampaignAnalysis analysis = analysis::analyse_campaign(run_points(inputs));
+  std::map<std::string, std::string> left_out;
+  for (const auto& excluded : analysis.excluded)
+    left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
+  std::vector<analysis::ExistingPoint> existing;
+  for (const auto& run : inputs.runs) {
+    const auto why = left_out.find(run.run_id);
+    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
+                        run.parameters.point.inertial_number,
+                        why != left_out.end() ? why->second : ""});
+  }
+  // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
+  // a decision must not spend a core's seconds), for both what is committed and what is added.
+  const sweeps::CostCalibration calibration =
+      sweeps::store_calibration(store, sweeps::ProbePolicy::stored_only).constants;
+  const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs, calibration);
+  round.budget_core_hours = spec.refine->budget_core_hours;
+  round.spent_core_hours = cost.spent / 3600;
+  round.committed_core_hours = cost.total / 3600;
+  // A run the sweep would make there, on its own (its packing prepared for it: an upper bound
+  // when it shares a packing with the column).
+  const analysis::RunCost run_cost = [&](double mu_p, double S, double I) {
+    try {
+      return sweeps::estimate_run(spec.run_at(S, I, mu_p), calibration).core_seconds / 3600;
+    } catch (const sweeps::SweepError&) {
+      return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never
+                                                       // admitted
+    }
+  };
+  round.decision = analysis::decide_refinement(*spec.refine, analysis, existing,
+                                               round.committed_core_hours, run_cost);
+  return round;
+}
+
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
+                         const sweeps::SweepSpec& spec) {
+  RoundResult round = assess(store, campaign_id, spec);
+  std::vector<store::RefinedRun> runs;
+  for (const auto& proposal : round.decision.runs)
+    runs.push_back({spec.run_at(proposal.S, proposal.I, proposal.mu_p), why_text(proposal)});
+  if (runs.empty()) return round;
+  round.added = store.add_refined_runs(campaign_id, runs, spec.priority);
+  for (const std::string& id : round.added.run_ids)
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (engine::run_identity(runs[k].parameters) == id) {
+        round.added_proposals.push_back(round.decision.runs[k]);
+        break;
+      }
+  return round;
+}
+
+bool refine_idle_campaigns(store::SharedStore& shared,
+                           std::map<std::int64_t, std::int64_t>& decided) {
+  bool added = false;
+  try {
+    // Cheap: no join over the runs, no parse of a campaign without the section.
+    const auto done =
+        shared.with([](store::Store& s) { return s.done_campaigns_mentioning("\"refine\""); });
+    for (const store::Store::DoneCampaign& campaign : done) {
+      if (auto it = decided.find(campaign.id);
+          it != decided.end() && it->second == campaign.results_revision)
+        continue;
+      decided[campaign.id] = campaign.results_revision;
+      sweeps::SweepSpec spec;
+      try {
+        spec = sweeps::parse_sweep(campaign.definition, campaign.name);
+      } catch (const sweeps::SweepError&) {
+        continue;  // a definition this build does not read: nothing to refine by
+      }
+      if (!spec.refine) continue;
+      const RoundResult round =
+          shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
+      for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name
+                  << "': refine: added run " << round.added.run_ids[k] << ": "
+                  << why_text(round.added_proposals[k]) << "\n";
+      if (round.finished())
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
+                  << (round.decision.all_met() ? "every target met" : "nothing more to add")
+                  << "; committed " << round.committed_core_hours << " of "
+                  << round.budget_core_hours << " core-hours\n";
+      added = added || !round.finished();
+    }
+  } catch (const std::exception& e) {
+    static thread_local std::string last;
+    if (last != e.what()) std::cerr << "serve: refinement: " << e.what() << "\n";
+    last = e.what();
+  }
+  return added;
+}
+
+}  // namespace granular::refinement

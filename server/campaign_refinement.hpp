@@ -1,0 +1,68 @@
+#pragma once
+// A campaign's refinement round (issue 25): the store's state in, the policy's decision
+// (analysis/refinement.hpp) out, the runs it proposes recorded in the store (one transaction,
+// with the provenance saying why: store::Store::add_refined_runs). Here because it joins the
+// three layers that may not use one another: the store, the analysis and the sweep (its
+// cost model and the run it makes at a point). Every claimer refines through it: `granular run`
+// once its plan is done; the decision is derived from the store alone, so a round replayed
+// after a crash proposes the same runs and adds none twice.
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "analysis/refinement.hpp"
+#include "store/store.hpp"
+#include "sweeps/sweep_file.hpp"
+
+namespace granular::refinement {
+
+struct RoundResult {
+  analysis::RefinementDecision decision;
+  store::RefinedRunsAdded added;
+  std::vector<analysis::Proposal>
+      added_proposals;  // the proposals behind added.run_ids, in its order
+  double budget_core_hours = 0;
+  double spent_core_hours = 0;  // the campaign's runs up to the strain they reached (cost model)
+  double committed_core_hours = 0;  // spent + what its open runs are predicted to cost still
+  // Nothing more to do: every target met, the budget spent, or no proposal added a run.
+  bool finished() const { return added.run_ids.empty(); }
+};
+
+// Decides from the campaign's stored runs, without writing (what /api/campaigns/{id} reports).
+RoundResult assess(store::Store& store, std::int64_t campaign_id,
+                   const sweeps::SweepSpec& spec);
+
+// Decides and records the proposed runs. `spec.refine` must be set.
+RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
+                         const sweeps::SweepSpec& spec);
+
+// `serve`'s round (LocalWorkerOptions::when_idle): every campaign with a "refine" section whose
+// runs have all ended and whose results changed since it was last decided (`decided`: campaign
+// id -> results_revision) gets a round; each run added is said on stderr. True if any was added.
+// A store fault is said once and adds nothing (the next idle poll tries again).
+bool refine_idle_campaigns(store::SharedStore& store,
+                           std::map<std::int64_t, std::int64_t>& decided);
+
+// refine_idle_campaigns with its memory, for every idle claimer of one service: serve's local
+// workers (LocalWorkerOptions::when_idle) and a remote worker's lease that finds nothing ready
+// (server::ApiOptions::when_idle), so `worker` and Slurm campaigns refine too. Thread-safe.
+class IdleRefinement {
+ public:
+  explicit IdleRefinement(store::SharedStore& store) : store_(store) {}
+  bool operator()() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return refine_idle_campaigns(store_, decided_);
+  }
+
+ private:
+  store::SharedStore& store_;
+  std::mutex mutex_;
+  std::map<std::int64_t, std::int64_t> decided_;
+};
+
+// The provenance note of a proposal: target, column, bracket, predicted cost and reason.
+std::string why_text(const analysis::Proposal& proposal);
+
+}  // namespace granular::refinement
