@@ -1,5 +1,6 @@
 #include "store/schema.hpp"
 
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -347,62 +348,53 @@ std::string default_literal(const engine::schema::ParameterField& field) {
   return out.str();
 }
 
-// The columns the tables (engine/schema/) name that the file lacks: parameters in `runs`,
-// statistics in `run_statistics`, sample columns in `run_series`. A field added to a table
-// becomes a column here, with no migration of its own. Names come from the fixed tables only.
-void complete_columns(sqlite::Database& database) {
-  std::vector<std::string> additions;
+// A column the tables (engine/schema/) name that the file lacks, with the value its rows take:
+// a parameter's default (RunParameters{}), NULL for a statistic or a sample (not measured).
+struct MissingColumn {
+  std::string table, name, value;
+};
+
+// The missing columns: parameters in `runs`, statistics in `run_statistics`, sample columns in
+// `run_series`. Names come from the fixed tables only.
+std::vector<MissingColumn> missing_columns(sqlite::Database& database) {
+  std::vector<MissingColumn> missing;
   const auto runs = column_names(database, "runs");
   for (const auto& field : engine::schema::parameter_fields())
-    if (!runs.count(std::string(field.name)))
-      additions.push_back("ALTER TABLE runs ADD COLUMN " + std::string(field.name) + " DEFAULT " +
-                          default_literal(field));
+    if (!runs.count(std::string(field.name))) missing.push_back({"runs", std::string(field.name), default_literal(field)});
   const auto statistics = column_names(database, "run_statistics");
   for (const auto& field : engine::schema::statistic_fields()) {
     std::vector<std::string> names = {std::string(field.key)};
     if (field.estimate) names.push_back(std::string(field.key) + "_err");
     for (const auto& name : names)
-      if (!statistics.count(name)) additions.push_back("ALTER TABLE run_statistics ADD COLUMN " + name);
+      if (!statistics.count(name)) missing.push_back({"run_statistics", name, "NULL"});
   }
   const auto series = column_names(database, "run_series");
   for (const auto& field : engine::schema::sample_fields())
-    if (!series.count(std::string(field.key)))
-      additions.push_back("ALTER TABLE run_series ADD COLUMN " + std::string(field.key));
-  for (const auto& sql : additions) database.exec(sql.c_str());
+    if (!series.count(std::string(field.key))) missing.push_back({"run_series", std::string(field.key), "NULL"});
+  return missing;
+}
+
+// A field added to a table becomes a column of the file, with no migration of its own.
+void complete_columns(sqlite::Database& database) {
+  for (const MissingColumn& column : missing_columns(database)) {
+    std::string sql = "ALTER TABLE " + column.table + " ADD COLUMN " + column.name;
+    if (column.value != "NULL") sql += " DEFAULT " + column.value;
+    database.exec(sql.c_str());
+  }
 }
 
 }  // namespace
 
 void shadow_missing_columns(sqlite::Database& database) {
-  const auto shadow = [&](const std::string& table, const std::vector<std::string>& missing) {
-    if (missing.empty()) return;
-    // A TEMP view is searched before the main schema by every unqualified name, and a read-only
-    // (even immutable) connection may create one: its own temporary schema is not the file.
-    std::string sql = "CREATE TEMP VIEW " + table + " AS SELECT *";
-    for (const auto& column : missing) sql += ", " + column;
-    sql += " FROM main." + table;
+  std::map<std::string, std::string> views;  // table -> its TEMP view's extra columns
+  for (const MissingColumn& column : missing_columns(database))
+    views[column.table] += ", " + column.value + " AS " + column.name;
+  // A TEMP view is searched before the main schema by every unqualified name, and a read-only
+  // (even immutable) connection may create one: its own temporary schema is not the file.
+  for (const auto& [table, extra] : views) {
+    const std::string sql = "CREATE TEMP VIEW " + table + " AS SELECT *" + extra + " FROM main." + table;
     database.exec(sql.c_str());
-  };
-  std::vector<std::string> missing;
-  const auto runs = column_names(database, "runs");
-  for (const auto& field : engine::schema::parameter_fields())
-    if (!runs.count(std::string(field.name)))
-      missing.push_back(default_literal(field) + " AS " + std::string(field.name));
-  shadow("runs", missing);
-  missing.clear();
-  const auto statistics = column_names(database, "run_statistics");
-  for (const auto& field : engine::schema::statistic_fields()) {
-    std::vector<std::string> names = {std::string(field.key)};
-    if (field.estimate) names.push_back(std::string(field.key) + "_err");
-    for (const auto& name : names)
-      if (!statistics.count(name)) missing.push_back("NULL AS " + name);
   }
-  shadow("run_statistics", missing);
-  missing.clear();
-  const auto series = column_names(database, "run_series");
-  for (const auto& field : engine::schema::sample_fields())
-    if (!series.count(std::string(field.key))) missing.push_back("NULL AS " + std::string(field.key));
-  shadow("run_series", missing);
 }
 
 namespace {
