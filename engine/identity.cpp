@@ -31,7 +31,8 @@ void append(std::string& text, std::string_view key, std::uint64_t value) {
 // Fields added to the table after runs were stored with this engine: they enter the text only
 // when set (not 0), so that every run stored before keeps its identity.
 bool left_out_while_zero(const schema::ParameterField& field, const RunParameters& p) {
-  return field.name == "stopping_statistics" && schema::value_of(field, p) == 0;
+  return (field.name == "stopping_statistics" || field.name == "gamma_wide_kernels") &&
+         schema::value_of(field, p) == 0;
 }
 
 // "key=value;" for every field of the table that `included` selects, in the table's order.

@@ -52,6 +52,10 @@ struct ConvergenceParameters {
 struct MeasureParameters {
   double sample_strain = 0.01;  // strain between two samples
   bool gamma_pdf = true;        // measure the local shear rate Γ̇ (costly)
+  // With gamma_pdf, Γ̇'s spread also at κ = 1.5 d and 2 d (dGamma_kappa1p5, dGamma_kappa2): the
+  // seed's κ = d read more widely, for docs/results/definitions.md. It makes a sample's Γ̇ 4–5×
+  // dearer (a whole run +21 % at I 0.1, +2 % at I 0.01), so it is asked for, not on by default.
+  bool gamma_wide_kernels = false;
 };
 
 struct RunParameters {

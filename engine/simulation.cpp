@@ -213,7 +213,8 @@ struct Simulation::State {
     // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
     if (parameters.measure.gamma_pdf && sample.I > 0)
       sampler.measure_local_shear_rates(system, parameters.system.bulk_margin, sample.I,
-                                        {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2});
+                                        {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2},
+                                        parameters.measure.gamma_wide_kernels);
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));
     stop_if_converged();
   }

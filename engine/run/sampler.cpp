@@ -114,7 +114,7 @@ void Sampler::keep_bulk_rates(const measure::GrainsView& grains,
 }
 
 void Sampler::measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                        GammaAccumulators gamma) {
+                                        GammaAccumulators gamma, bool wide_kernels) {
   const measure::GrainsView grains = grains_view(system);
   const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
   // κ = d from its own pair search, so that its sums keep their order (and dGamma its bits).
@@ -122,6 +122,7 @@ void Sampler::measure_local_shear_rates(const System& system, double bulk_margin
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
   keep_bulk_rates(grains, cell);
   measure::accumulate(gamma.kappa1, bulk_rates_, gamma_dot);
+  if (!wide_kernels) return;
   // The seed: "we take for the coarse-graining function a Gaussian of width κ […] In all the
   // results presented in this paper, we have set κ = d." Its other readings, κ = 1.5 d and 2 d,
   // from one search at 3 × 2 d; each width truncates its own Gaussian at 3κ.

@@ -88,12 +88,13 @@ class Sampler {
                          measure::VelocityProfile* mean_profile) const;
 
   // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot, into the
-  // histogram: with κ = d into gamma, with κ = 1.5 d and 2 d into the other two.
+  // histogram: with κ = d into gamma, and with `wide_kernels` (MeasureParameters::
+  // gamma_wide_kernels) with κ = 1.5 d and 2 d into the other two.
   struct GammaAccumulators {
     measure::GammaAccumulator &kappa1, &kappa1p5, &kappa2;
   };
   void measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                 GammaAccumulators gamma);
+                                 GammaAccumulators gamma, bool wide_kernels);
 
   // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
   // the kinetic energy, what the record's energy balance is kept in (RecordLedger).

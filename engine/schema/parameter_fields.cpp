@@ -85,6 +85,10 @@ constexpr std::array kFields = {
                    "(finer samples only fill the store)", false, true, GRANULAR_MEMBER(measure.sample_strain)},
     ParameterField{"gamma_pdf", Section::measure, "", "measure the local shear rate Gamma (its p.d.f. and dGamma)", 0,
                    1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_pdf)},
+    ParameterField{"gamma_wide_kernels", Section::measure, "",
+                   "with gamma_pdf, Gamma's spread also at kappa 1.5 d and 2 d (dGamma_kappa1p5, dGamma_kappa2)", 0, 1,
+                   true, true, "(a sample's Gamma 4-5x dearer)", false, true,
+                   GRANULAR_MEMBER(measure.gamma_wide_kernels)},
 };
 
 #undef GRANULAR_MEMBER

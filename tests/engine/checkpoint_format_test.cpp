@@ -161,9 +161,10 @@ TEST(CheckpointFormat, AFormat9CheckpointOfThePreviousEngineResumesBitIdenticalT
   // Every field of the state, the record's series among them.
   expect_same_state_but_newer_columns(resumed.checkpoint(), uninterrupted.checkpoint());
   EXPECT_EQ(format_of(resumed.checkpoint()), checkpoint::kFormatVersion);
-  // A column added since (zeta_fraction) is measured from the resumption on.
+  // A column added since (zeta_fraction) is measured from the resumption on; the wider Γ̇
+  // kernels, not asked for by the old parameters (gamma_wide_kernels takes its default), not.
   EXPECT_TRUE(std::isfinite(resumed.results().zeta_fraction.mean));
-  EXPECT_TRUE(std::isfinite(resumed.results().dGamma_kappa2));
+  EXPECT_TRUE(std::isnan(resumed.results().dGamma_kappa2));
 }
 
 TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRunBitForBit) {

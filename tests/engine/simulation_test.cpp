@@ -87,8 +87,11 @@ TEST(Simulation, FrictionlessRunHasNoSlidingContacts) {
 }
 
 TEST(Simulation, TheSeedsReadingsAreMeasuredBesideOurs) {
-  // docs/results/definitions.md: each disputed statistic as the seed defines it, next to ours.
-  const RunResults r = testing::results_of(small_run());
+  // docs/results/definitions.md: each disputed statistic as the seed defines it, next to ours
+  // (the wider Γ̇ kernels only when asked for).
+  RunParameters asked = small_run();
+  asked.measure.gamma_wide_kernels = true;
+  const RunResults r = testing::results_of(asked);
   // δZ with ζ = the fraction of sliding contacts: per sample dZ − dZ_zeta_fraction = ζ −
   // ζ_fraction.
   EXPECT_TRUE(std::isfinite(r.dZ_zeta_fraction.mean) &&
@@ -108,6 +111,11 @@ TEST(Simulation, TheSeedsReadingsAreMeasuredBesideOurs) {
   // Γ̇ with wider Gaussians: measured, and smoother than with κ = d.
   EXPECT_TRUE(std::isfinite(r.dGamma_kappa1p5) && std::isfinite(r.dGamma_kappa2));
   EXPECT_LT(r.dGamma_kappa2, r.dGamma);
+  // Not asked for, they are not measured, and nothing else changes by a bit.
+  const RunResults plain = testing::results_of(small_run());
+  EXPECT_TRUE(std::isnan(plain.dGamma_kappa1p5) && std::isnan(plain.dGamma_kappa2));
+  EXPECT_EQ(plain.dGamma, r.dGamma);
+  EXPECT_EQ(plain.mu.mean, r.mu.mean);
 }
 
 TEST(Simulation, TheFractionOfSlidingContactsIsAtMostTwiceZetaOverZ) {
