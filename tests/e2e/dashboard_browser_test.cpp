@@ -181,9 +181,13 @@ TEST(SlowDashboardBrowser, RealServerAndCampaignDrawTheFiguresLiveAndStopCleanly
     EXPECT_NE(server.log().find("stopped cleanly"), std::string::npos) << server.log();
   }
 
-  auto figures = granular::process::run(
-      {{"node", "--test", (web / "tests" / "figures.test.mjs").string()}, "", {{"GRANULAR", GRANULAR_BINARY}}, 120000ms});
-  EXPECT_EQ(figures.exit_code, 0) << figures.standard_output << figures.standard_error;
+  // The dashboard's unit tests without a browser: the figures' data reduction and the
+  // refinement panel.
+  for (const char* unit : {"figures.test.mjs", "refine.test.mjs"}) {
+    auto figures = granular::process::run(
+        {{"node", "--test", (web / "tests" / unit).string()}, "", {{"GRANULAR", GRANULAR_BINARY}}, 120000ms});
+    EXPECT_EQ(figures.exit_code, 0) << unit << ": " << figures.standard_output << figures.standard_error;
+  }
 
   fs::remove_all(dir);
 }

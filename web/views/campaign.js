@@ -2,6 +2,7 @@
 import { api } from "../api.js";
 import { escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
+import { refinePanel } from "../refine.js";
 import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
 import { campaignStatus, errorKeyOf, parameters, runStatuses, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
@@ -62,6 +63,7 @@ export function createCampaignView(root, campaignId) {
     </section>
     <section class="panel" id="slurm-panel"><h2>Slurm jobs of this server</h2>
       <p class="muted small">Slurm workers serve every campaign of this server, not only this one.</p><div id="slurm-jobs"></div></section>
+    <section class="panel" id="refine-panel" hidden><h2>Refinement</h2><div id="refine"></div></section>
     <section class="panel"><h2>Grid</h2><div id="grid-legend" class="legend"></div><div id="grid"></div></section>
     <section class="panel"><h2>Figures</h2><div id="stiffness-legend" class="legend"></div>
       <div class="figures" id="figures">${FIGURES.map(([id, title, caption]) => card(id, title, caption)).join("")}</div>
@@ -140,6 +142,9 @@ export function createCampaignView(root, campaignId) {
       if (action === "resume") button.hidden = campaignStatus(campaign.status)?.follows_runs !== false;
     }
     root.querySelector("#definition").textContent = JSON.stringify(campaign.definition ?? {}, null, 2);
+    // A sweep with a "refine" section: the budget, its targets and the runs the planner added.
+    root.querySelector("#refine-panel").hidden = !campaign.refine;
+    root.querySelector("#refine").innerHTML = refinePanel(campaign.refine);
     const jobs = campaign.slurm_jobs ?? [];
     root.querySelector("#slurm-panel").hidden = false;
     root.querySelector("#slurm-jobs").innerHTML = jobs.length
