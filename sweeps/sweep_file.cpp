@@ -137,6 +137,13 @@ Field stopping_statistics_field(const engine::schema::ParameterField& field) {
           }};
 }
 
+// Fields added to the table after campaigns were stored enter the canonical definition only
+// when on, as they enter the run identity (engine/identity.cpp): a campaign stored before keeps
+// its definition, so the same sweep file resumes it after the upgrade.
+bool left_out_while_off(const std::string& key, const engine::RunParameters& run) {
+  return key == "gamma_wide_kernels" && !run.measure.gamma_wide_kernels;
+}
+
 struct SweepSection {
   std::string key;
   std::vector<Field> fields;
@@ -350,7 +357,8 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
       read_section(section_path, root[section.key], section, base, base_sources);
     }
     json filled = json::object();
-    for (const auto& field : section.fields) filled[field.key] = field.write(base);
+    for (const auto& field : section.fields)
+      if (!left_out_while_off(field.key, base)) filled[field.key] = field.write(base);
     canonical[section.key] = filled;
   }
 

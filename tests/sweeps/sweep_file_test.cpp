@@ -177,6 +177,17 @@ TEST(SweepSpec, TheCanonicalDefinitionIgnoresLayoutAndKeyOrderAndReparsesToTheSa
   EXPECT_EQ(definition["system"]["grains"], 300);
 }
 
+TEST(SweepSpec, AFieldAddedAfterCampaignsWereStoredEntersTheDefinitionOnlyWhenOn) {
+  // gamma_wide_kernels came after campaigns were stored with every measure key written out: off,
+  // it leaves the definition as it was (the same sweep file resumes the stored campaign).
+  const json off = json::parse(parse_sweep(kMinimal.dump()).definition);
+  EXPECT_EQ(off["measure"], json({{"gamma_pdf", true}, {"sample_strain", 0.01}}));
+  auto on = parse_sweep(with(kMinimal, "/measure/gamma_wide_kernels", true).dump());
+  EXPECT_EQ(json::parse(on.definition)["measure"]["gamma_wide_kernels"], true);
+  EXPECT_TRUE(on.runs.at(0).measure.gamma_wide_kernels);
+  EXPECT_EQ(parse_sweep(on.definition).definition, on.definition);
+}
+
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
   // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
   auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
