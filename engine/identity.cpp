@@ -28,11 +28,11 @@ void append(std::string& text, std::string_view key, std::uint64_t value) {
   text.append(key).append("=").append(buffer, end).append(";");
 }
 
-// Fields added to the table after runs were stored with this engine: they enter the text only
-// when set (not 0), so that every run stored before keeps its identity.
+// Fields added to the table after runs were stored with this engine (ParameterField::
+// only_when_set): they enter the text only when set (not 0), so that every run stored before
+// keeps its identity.
 bool left_out_while_zero(const schema::ParameterField& field, const RunParameters& p) {
-  return (field.name == "stopping_statistics" || field.name == "gamma_wide_kernels") &&
-         schema::value_of(field, p) == 0;
+  return field.only_when_set && schema::value_of(field, p) == 0;
 }
 
 // "key=value;" for every field of the table that `included` selects, in the table's order.

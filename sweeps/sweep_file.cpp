@@ -59,6 +59,12 @@ struct Field {
   std::string key;
   std::function<void(const std::string&, const json&, engine::RunParameters&)> read;
   std::function<json(const engine::RunParameters&)> write;
+  // The table field when it enters the canonical definition only when set (ParameterField::
+  // only_when_set): a campaign stored before it existed keeps its definition.
+  const engine::schema::ParameterField* only_when_set = nullptr;
+  bool written(const engine::RunParameters& run) const {
+    return only_when_set == nullptr || engine::schema::value_of(*only_when_set, run) != 0;
+  }
 };
 
 // The JSON reading of one table field, by its type: numbers, counts, the seed, flags. The
@@ -89,7 +95,8 @@ Field table_field(const engine::schema::ParameterField& field) {
           },
           [const_member](const engine::RunParameters& run) {
             return std::visit([](auto* source) { return json(*source); }, const_member(run));
-          }};
+          },
+          field.only_when_set ? &field : nullptr};
 }
 
 // "stopping_statistics": the statistics the stopping rule must converge, by name
@@ -135,13 +142,6 @@ Field stopping_statistics_field(const engine::schema::ParameterField& field) {
               if (engine::statistics::stops_on(run.convergence.stopping_statistics, k)) names.push_back(rule_names[k]);
             return names;
           }};
-}
-
-// Fields added to the table after campaigns were stored enter the canonical definition only
-// when on, as they enter the run identity (engine/identity.cpp): a campaign stored before keeps
-// its definition, so the same sweep file resumes it after the upgrade.
-bool left_out_while_off(const std::string& key, const engine::RunParameters& run) {
-  return key == "gamma_wide_kernels" && !run.measure.gamma_wide_kernels;
 }
 
 struct SweepSection {
@@ -358,7 +358,7 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
     }
     json filled = json::object();
     for (const auto& field : section.fields)
-      if (!left_out_while_off(field.key, base)) filled[field.key] = field.write(base);
+      if (field.written(base)) filled[field.key] = field.write(base);
     canonical[section.key] = filled;
   }
 

@@ -74,11 +74,12 @@ constexpr std::array kFields = {
                    "(0 runs to max_strain)", false, true, GRANULAR_MEMBER(convergence.rel_tol)},
     // Bits of statistics::kStoppingStatistics; the sweep file names them ("stopping_statistics":
     // ["mu"]). Left out of the identity text while 0 (all), so that runs stored before it existed
-    // keep their ids (engine/identity.cpp).
+    // keep their ids (engine/identity.cpp); the sweep file writes its own names for it, and its
+    // definitions have always listed them.
     ParameterField{"stopping_statistics", Section::convergence, "",
                    "statistics the stopping rule holds to rel_tol, bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk; 0: all",
                    0, 127, true, true, "(bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk)", false, true,
-                   GRANULAR_MEMBER(convergence.stopping_statistics)},
+                   GRANULAR_MEMBER(convergence.stopping_statistics), true},
     // Each sample is a row of the run's stored series: 1e-6 is a million rows per unit strain
     // (finer only fills the store). validate() also asks for at least 8 samples per run.
     ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 1e-6, kNone, true, false,
@@ -88,7 +89,7 @@ constexpr std::array kFields = {
     ParameterField{"gamma_wide_kernels", Section::measure, "",
                    "with gamma_pdf, Gamma's spread also at kappa 1.5 d and 2 d (dGamma_kappa1p5, dGamma_kappa2)", 0, 1,
                    true, true, "(a sample's Gamma 4-5x dearer)", false, true,
-                   GRANULAR_MEMBER(measure.gamma_wide_kernels)},
+                   GRANULAR_MEMBER(measure.gamma_wide_kernels), true},
 };
 
 #undef GRANULAR_MEMBER

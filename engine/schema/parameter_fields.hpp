@@ -40,6 +40,10 @@ struct ParameterField {
   bool identity;         // part of the run identity (all but max_strain: see engine/identity.hpp)
   ValueRef (*member)(RunParameters&);                   // the member, to set it
   ConstValueRef (*const_member)(const RunParameters&);  // the same member, to read it
+  // Added after runs and campaigns were stored: the field enters the run identity (engine/
+  // identity.cpp) and the sweep's canonical definition (sweeps/sweep_file.cpp) only when set
+  // (not 0), so that what was stored before keeps its id and its definition.
+  bool only_when_set = false;
 };
 
 // Every parameter, in the order of the identity text and the checkpoint.
