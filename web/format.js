@@ -35,6 +35,13 @@ function plainAscii(value, digits) {
   return Number(value.toPrecision(digits)).toString();
 }
 
+// Core-hours as the header and the refinement panel show them: whole above 10, two decimals
+// above 0.1, two significant digits below; "?" when not known.
+export function coreHours(hours) {
+  if (hours == null) return "?";
+  return hours >= 10 ? hours.toFixed(0) : hours >= 0.1 ? hours.toFixed(2) : hours.toPrecision(2);
+}
+
 export function escapeHtml(text) {
   return String(text ?? "").replace(/[&<>"']/g, (c) =>
     ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);

@@ -1,9 +1,8 @@
 // The campaign's adaptive refinement (issue 25; GET /api/campaigns/{id} "refine", web/API_SHAPES.md):
 // the budget, each target with its columns (met or not, with the precision now), and the runs
 // the planner added with why. The numbers are the server's; this only lays them out.
-import { escapeHtml, plain } from "./format.js";
+import { coreHours as hours, escapeHtml, plain } from "./format.js";
 
-const hours = (h) => (h == null ? "?" : h >= 10 ? h.toFixed(0) : h >= 0.1 ? h.toFixed(2) : h.toPrecision(2));
 const share = (p) => (p == null ? "not known yet" : `${(100 * p).toPrecision(2)} %`);
 const number = (x) => (x == null ? "—" : plain(x, 3));
 

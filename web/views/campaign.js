@@ -1,6 +1,6 @@
 // A campaign: progress, actions, Slurm jobs, the grid's state and the paper's figures, live.
 import { api } from "../api.js";
-import { escapeHtml, isNumber, plain, withError } from "../format.js";
+import { coreHours as hours, escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
 import { refinePanel } from "../refine.js";
 import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
@@ -157,7 +157,6 @@ export function createCampaignView(root, campaignId) {
   // Core-hours by the plan's cost model and the ETA, the numbers `granular run` and `serve` log.
   function costLine(campaign) {
     if (campaign.core_hours_spent == null) return ""; // not computed yet (a huge campaign: next poll)
-    const hours = (h) => (h >= 10 ? h.toFixed(0) : h >= 0.1 ? h.toFixed(2) : h.toPrecision(2));
     let eta = "";
     if (campaign.estimated_end) {
       const left = (Date.parse(campaign.estimated_end) - Date.now()) / 1000;
