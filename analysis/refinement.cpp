@@ -135,6 +135,13 @@ struct Candidate {
   double S_run = 0;  // where the run goes (column.S, except for α: NaN there)
 };
 
+// The candidate of one column: the target's state there and the run its step asks for at S.
+Candidate column_candidate(const sched::RefineTarget& target, std::size_t index, double mu_p, double S,
+                           const ColumnStep& step, double I_star) {
+  return {index, {target.name, mu_p, S, step.kind == ColumnStep::Kind::met, step.now, I_star, "", step.reason},
+          step, S};
+}
+
 void crossing_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
                       const std::vector<double>& S_values,
                       const std::vector<ExistingPoint>& existing, IRange bounds,
@@ -156,11 +163,7 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
             : explained(crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
                                       existing_at(existing, a.mu_p, S)),
                         existing, a.mu_p, S);
-    out.push_back({index,
-                   {target.name, a.mu_p, S, step.kind == ColumnStep::Kind::met, step.now,
-                    step.I_star, "", step.reason},
-                   step,
-                   S});
+    out.push_back(column_candidate(target, index, a.mu_p, S, step, step.I_star));
   }
 }
 
@@ -176,17 +179,7 @@ void error_columns(const sched::RefineTarget& target, std::size_t index, const M
     ColumnStep step =
         explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)),
                   existing, a.mu_p, S);
-    out.push_back({index,
-                   {target.name,
-                    a.mu_p,
-                    S,
-                    step.kind == ColumnStep::Kind::met,
-                    step.now,
-                    {},
-                    "",
-                    step.reason},
-                   step,
-                   S});
+    out.push_back(column_candidate(target, index, a.mu_p, S, step, 0.0));
   }
 }
 
@@ -204,17 +197,7 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
                                                         : std::numeric_limits<double>::infinity();
     if (!best || c < best_cost) {
       best_cost = c;
-      best = Candidate{index,
-                       {target.name,
-                        a.mu_p,
-                        S,
-                        step.kind == ColumnStep::Kind::met,
-                        step.now,
-                        {},
-                        "",
-                        step.reason},
-                       step,
-                       S};
+      best = column_candidate(target, index, a.mu_p, S, step, 0.0);
     }
   }
   if (best) {
