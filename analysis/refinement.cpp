@@ -137,7 +137,8 @@ struct Candidate {
 
 // The candidate of one column: the target's state there and the run its step asks for at S.
 Candidate column_candidate(const sched::RefineTarget& target, std::size_t index, double mu_p, double S,
-                           const ColumnStep& step, double I_star) {
+                           const ColumnStep& step,
+                           double I_star = std::numeric_limits<double>::quiet_NaN()) {  // a fit's: none
   return {index, {target.name, mu_p, S, step.kind == ColumnStep::Kind::met, step.now, I_star, "", step.reason},
           step, S};
 }
@@ -179,7 +180,7 @@ void error_columns(const sched::RefineTarget& target, std::size_t index, const M
     ColumnStep step =
         explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)),
                   existing, a.mu_p, S);
-    out.push_back(column_candidate(target, index, a.mu_p, S, step, 0.0));
+    out.push_back(column_candidate(target, index, a.mu_p, S, step));
   }
 }
 
@@ -197,7 +198,7 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
                                                         : std::numeric_limits<double>::infinity();
     if (!best || c < best_cost) {
       best_cost = c;
-      best = column_candidate(target, index, a.mu_p, S, step, 0.0);
+      best = column_candidate(target, index, a.mu_p, S, step);
     }
   }
   if (best) {

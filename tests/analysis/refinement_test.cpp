@@ -218,6 +218,9 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   const auto met = decide_refinement(s, c, {{0.4, 100, 0.01}}, 0, cost);
   EXPECT_TRUE(met.runs.empty());
   EXPECT_TRUE(met.all_met());
+  // A fit's column has no crossing: its I_star is not known (null in the API, web/API_SHAPES.md).
+  ASSERT_EQ(met.columns.size(), 1u);
+  EXPECT_TRUE(std::isnan(met.columns[0].I_star));
 }
 
 }  // namespace
