@@ -36,12 +36,14 @@ std::string progress_counts_sql() {
   return sql;
 }
 
-// id, name, definition, status, created, updated, the eight progress counts, the two revisions.
+// id, name, definition, status, created, updated, the eight progress counts, the two revisions,
+// the runs' measured CPU seconds and how many runs have one.
 const std::string& campaign_select() {
   static const std::string sql = R"sql(
 SELECT c.id, c.name, c.definition, c.status, c.created_at, c.updated_at,
        count(r.run_id),
-)sql" + progress_counts_sql() + R"sql(       c.revision, c.results_revision
+)sql" + progress_counts_sql() + R"sql(       c.revision, c.results_revision,
+       coalesce(sum(r.cpu_seconds), 0), count(r.cpu_seconds)
 FROM campaigns c
 LEFT JOIN campaign_runs cr ON cr.campaign_id = c.id
 LEFT JOIN runs r ON r.run_id = cr.run_id
@@ -61,6 +63,8 @@ Campaign read_campaign(const sqlite::Statement& row) {
   campaign.progress = {count(6), count(7), count(8), count(9), count(10), count(11), count(12), count(13)};
   campaign.revision = row.integer(14);
   campaign.results_revision = row.integer(15);
+  campaign.cpu_seconds = row.real(16);
+  campaign.cpu_measured_runs = count(17);
   return campaign;
 }
 

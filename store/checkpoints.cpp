@@ -5,7 +5,7 @@
 namespace granular::store {
 
 WriteOutcome Store::save_checkpoint(const LeaseRef& lease, double strain,
-                                    std::span<const std::byte> data) {
+                                    std::span<const std::byte> data, double cpu_seconds) {
   auto& db = impl_->database;
   const auto now = impl_->now();
   return lease_write(db, lease, [&] {
@@ -19,6 +19,7 @@ INSERT OR REPLACE INTO checkpoints (run_id, strain, data, saved_at) VALUES (?1, 
     replace.bind_all(lease.run_id, strain, data, now).run();
     sqlite::Statement progress(db, "UPDATE runs SET strain = ?2, updated_at = ?3 WHERE run_id = ?1");
     progress.bind_all(lease.run_id, strain, now).run();
+    add_cpu_seconds(db, lease.run_id, cpu_seconds);
     return WriteOutcome::stored;
   });
 }

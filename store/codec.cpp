@@ -21,7 +21,7 @@ using engine::Sample;
 constexpr const char* kRunStateColumns[] = {
     "status",     "attempts",   "message",    "worker",      "lease_id", "lease_expires",
     "created_at", "updated_at", "started_at", "finished_at", "strain",   "priority",
-    "cost",       "live_mu",    "live_mu_err", "warm_start_from",
+    "cost",       "live_mu",    "live_mu_err", "warm_start_from", "cpu_seconds",
 };
 
 template <class Names>
@@ -120,6 +120,8 @@ int read_run(const sqlite::Statement& row, int first, RunRecord& run) {
     ++c;
   }
   if (!row.is_null(c)) run.warm_start_from = row.text(c);
+  ++c;
+  if (!row.is_null(c)) run.cpu_seconds = row.real(c);
   ++c;
   return c;
 }

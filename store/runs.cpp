@@ -2,6 +2,7 @@
 // holder measured: the series, the result, the failure (each one transaction, the lease checked
 // first).
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "sched/planner.hpp"
@@ -104,8 +105,14 @@ WriteOutcome Store::append_series(const LeaseRef& lease, std::uint64_t first_ind
   });
 }
 
+void add_cpu_seconds(sqlite::Database& db, const std::string& run_id, double cpu_seconds) {
+  if (!(cpu_seconds > 0) || !std::isfinite(cpu_seconds)) return;
+  sqlite::Statement add(db, "UPDATE runs SET cpu_seconds = coalesce(cpu_seconds, 0) + ?2 WHERE run_id = ?1");
+  add.bind_all(run_id, cpu_seconds).run();
+}
+
 WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results,
-                              std::span<const StartState> start_states) {
+                              std::span<const StartState> start_states, double cpu_seconds) {
   const RunState state = state_of(results.status);
   const auto& histogram = results.gamma_pdf;
   if (!(histogram.edges.empty() && histogram.density.empty()) &&
@@ -135,6 +142,7 @@ WHERE run_id = ?1
 )sql");
     finish.bind_all(lease.run_id, to_string(state), results.message, results.strain, stride, now)
         .run();
+    add_cpu_seconds(db, lease.run_id, cpu_seconds);
     impl_->store_start_states(start_states);
     impl_->refresh_campaigns_of_run(lease.run_id);
     return WriteOutcome::stored;

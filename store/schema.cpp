@@ -263,6 +263,12 @@ CREATE TABLE calibrations (
 );
 CREATE INDEX calibrations_by_machine ON calibrations (host, cpu_model, engine_version, measured_at);
 )sql"},
+    // The thread CPU seconds a run's simulation used, summed over its claims (each checkpoint and
+    // the result add what was spent since the holder's previous one). NULL: not measured (a run of
+    // an older build, or of a worker that does not send it).
+    {12, "measured CPU time of each run", R"sql(
+ALTER TABLE runs ADD COLUMN cpu_seconds REAL;
+)sql"},
 };
 
 // SQLite cannot change a CHECK constraint in place; its documented procedure

@@ -156,8 +156,10 @@ class Store {
 
   // Replaces the run's checkpoint (one per run) and records its strain. A checkpoint at a
   // strain not above the stored one is a duplicate (sent twice or out of order) and ignored.
+  // `cpu_seconds`: the thread CPU seconds the holder's simulation used since its previous
+  // recorded write, added to the run's (RunRecord::cpu_seconds) when stored; 0: not measured.
   WriteOutcome save_checkpoint(const LeaseRef& lease, double strain,
-                               std::span<const std::byte> data);
+                               std::span<const std::byte> data, double cpu_seconds = 0);
   std::optional<Checkpoint> load_checkpoint(const std::string& run_id) const;
   // Drops the run's checkpoint (it failed to restore): the run starts over from its packing.
   WriteOutcome discard_checkpoint(const LeaseRef& lease);
@@ -176,9 +178,10 @@ class Store {
   // terminal become done. A result sent twice is a duplicate. `start_states`: the starting
   // states this run's end state gives the runs that warm-start from it
   // (sweeps/warm_start_handover.hpp), each stored in the same transaction as that run's first
-  // checkpoint (only for a pending run without one) with a provenance record.
+  // checkpoint (only for a pending run without one) with a provenance record. `cpu_seconds` as
+  // save_checkpoint's (a duplicate adds nothing).
   WriteOutcome finish_run(const LeaseRef& lease, const engine::RunResults& results,
-                          std::span<const StartState> start_states = {});
+                          std::span<const StartState> start_states = {}, double cpu_seconds = 0);
   // The runs that warm-start from `source_run_id` and still wait for a starting state: pending,
   // without a checkpoint.
   std::vector<WarmStartDependent> warm_start_dependents(const std::string& source_run_id) const;

@@ -53,6 +53,11 @@ WriteOutcome lease_write(sqlite::Database& db, const LeaseRef& lease, Write&& wr
   return lease_write(db, lease, WriteOutcome::run_finished, std::forward<Write>(write));
 }
 
+// Inside a lease holder's write (checkpoint, result): adds the thread CPU seconds it spent since
+// its previous recorded write to the run's cpu_seconds; nothing for 0 (not measured: the column
+// stays NULL for a run no holder measured). store/runs.cpp.
+void add_cpu_seconds(sqlite::Database& db, const std::string& run_id, double cpu_seconds);
+
 struct Store::Impl {
   sqlite::Database database;
   StoreOptions options;

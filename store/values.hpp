@@ -60,6 +60,9 @@ struct Campaign {
   // campaign page shows (a run's row or statistics, the campaign's status); `results_revision`
   // only on what the analysis reads (statistics, Γ̇ histograms, run states, the set of runs).
   std::int64_t revision = 0, results_revision = 0;
+  // The thread CPU seconds its runs measured (RunRecord::cpu_seconds), over the runs that have one.
+  double cpu_seconds = 0;
+  int cpu_measured_runs = 0;
 };
 
 struct CampaignCreated {
@@ -90,6 +93,10 @@ struct RunRecord {
   double live_mu_err = std::numeric_limits<double>::quiet_NaN();
   // Warm start along I: the run whose sheared end state this one starts from ("" for a cold start).
   std::string warm_start_from;
+  // The thread CPU seconds its simulation used, over every claim (checkpoints and the result add
+  // theirs: a claim's work after its last checkpoint that ends without a result is not counted);
+  // none: not measured (an older build or worker).
+  std::optional<double> cpu_seconds;
   // The statistics of the latest result, without series and gamma_pdf (load_results has them).
   // Kept when an unconverged run is extended, until the new result replaces them.
   std::optional<engine::RunResults> statistics;

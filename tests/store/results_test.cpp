@@ -42,6 +42,27 @@ TEST_F(Results, RunResultsRoundTripBitExact) {
   EXPECT_EQ(reader.find_run(lease.run_id)->state, RunState::converged);
 }
 
+TEST_F(Results, CpuSecondsAddUpOverCheckpointsAndClaimsAndADuplicateAddsNothing) {
+  Store store = open();
+  const auto parameters = point(1000, 0.01, 0.4);
+  auto lease = start_one(store, parameters);
+  EXPECT_FALSE(store.find_run(lease.run_id)->cpu_seconds);  // not measured yet
+  const std::vector<std::byte> state(4);
+  ASSERT_EQ(store.save_checkpoint(lease, 1.0, state, 2.5), WriteOutcome::stored);
+  ASSERT_EQ(store.save_checkpoint(lease, 1.0, state, 7.0), WriteOutcome::duplicate);
+  EXPECT_EQ(store.find_run(lease.run_id)->cpu_seconds, 2.5);
+  // Resumed by another claim: its seconds add to the first's.
+  ASSERT_EQ(store.release_run(lease), WriteOutcome::stored);
+  lease = store.claim_next_run({"w", {}, {}})->lease;
+  ASSERT_EQ(store.save_checkpoint(lease, 2.0, state, 0.0), WriteOutcome::stored);  // 0: not measured
+  ASSERT_EQ(store.finish_run(lease, testing::distinct_results(3), {}, 1.25), WriteOutcome::stored);
+  ASSERT_EQ(store.finish_run(lease, testing::distinct_results(3), {}, 1.25), WriteOutcome::duplicate);
+  EXPECT_EQ(store.find_run(lease.run_id)->cpu_seconds, 3.75);
+  const auto campaign = store.find_campaign("c");
+  EXPECT_EQ(campaign->cpu_seconds, 3.75);
+  EXPECT_EQ(campaign->cpu_measured_runs, 1);
+}
+
 TEST_F(Results, UnmeasuredStatisticsStayNaNAndEmptyHistogramStaysEmpty) {
   Store store = open();
   const auto lease = start_one(store, point(100, 0.1, 0));

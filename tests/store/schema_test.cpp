@@ -235,6 +235,42 @@ VALUES (?1, 'unstable', ?2, 2.8, 1000, 10, 0.16, 0.002)
   EXPECT_THROW(bogus.bind_all(nan_id).run(), StoreError);
 }
 
+TEST_F(Schema, VersionElevenFileGainsCpuSecondsNullForItsRuns) {
+  const auto parameters = testing::point(1000, 0.01, 0.4);
+  const std::string run_id = engine::run_identity(parameters);
+  {
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(100));
+    schema::migrate(raw, 11);
+    raw.exec(R"sql(
+INSERT INTO campaigns (id, name, definition, status, created_at, updated_at)
+VALUES (4, 'before', '{"grid": {}}', 'done', 1, 2);
+)sql");
+    sqlite::Statement run(raw, R"sql(
+INSERT INTO runs (run_id, engine_version, S, I, mu_p, grains, height, polydispersity,
+  restitution, kt_over_kn, seed, dt_fraction, bulk_margin, wall_mass_ratio, transient_strain,
+  min_strain, max_strain, rel_tol, sample_strain, gamma_pdf, status, cost, strain, created_at,
+  updated_at)
+VALUES (?1, 'granular-engine-5', 1000, 0.01, 0.4, 500, 25, 0.2, 0.5, 0.5, 1, 0.02, 5, 1, 2, 5,
+  20, 0.01, 0.01, 1, 'converged', 1.0, 12.5, 1, 2)
+)sql");
+    run.bind_all(run_id).run();
+    sqlite::Statement link(raw, "INSERT INTO campaign_runs VALUES (4, ?1)");
+    link.bind_all(run_id).run();
+  }
+  Store store = open();
+  EXPECT_EQ(store.schema_version(), latest_schema_version());
+  const auto run = store.find_run(run_id);
+  ASSERT_TRUE(run);
+  EXPECT_FALSE(run->cpu_seconds);  // measured by no one
+  const auto campaign = store.find_campaign("before");
+  EXPECT_EQ(campaign->cpu_measured_runs, 0);
+  EXPECT_EQ(campaign->cpu_seconds, 0);
+  sqlite::Database raw(path_, sqlite::Database::Mode::read_only, std::chrono::milliseconds(100));
+  sqlite::Statement value(raw, "SELECT cpu_seconds IS NULL FROM runs WHERE run_id = ?1");
+  ASSERT_TRUE(value.bind_all(run_id).step());
+  EXPECT_EQ(value.integer(0), 1);
+}
+
 // The names in a table's (runs, campaigns) `status IN (...)` CHECK, in their order. The
 // migrations write that list literally (a file's CHECK changes only by a migration), so it is held
 // to the status table here.
