@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "store/store.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/progress_report.hpp"
 
 namespace granular {
@@ -73,7 +74,8 @@ void ProgressLog::loop() {
         // under our eyes, and gets its summary.
         if (first_sight) known.status = news > 0 ? store::CampaignStatus::active : campaign.status;
         known.revision = campaign.revision;
-        const sweeps::CostProgress cost = sweeps::cost_progress(runs);
+        const sweeps::CostProgress cost =
+            sweeps::cost_progress(runs, sweeps::cached_store_calibration(reader).constants);
         if (known.spent_at_first_sight < 0)
           known.spent_at_first_sight = cost.spent, known.first_sight = Clock::now();
         const bool ended = campaign.status != known.status;

@@ -56,8 +56,7 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.
-  const sweeps::CostCalibration calibration =
-      sweeps::store_calibration(store, sweeps::ProbePolicy::stored_only).constants;
+  const sweeps::CostCalibration calibration = sweeps::cached_store_calibration(store).constants;
   const sweeps::CostProgress cost = sweeps::cost_progress(inputs.runs, calibration);
   round.budget_core_hours = spec.refine->budget_core_hours;
   round.spent_core_hours = cost.spent / 3600;

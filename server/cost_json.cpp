@@ -3,6 +3,7 @@
 namespace granular::server {
 namespace {
 constexpr double kSecondsPerHour = 3600.0;
+}  // namespace
 
 nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin) {
   const bool probed = origin.probe_ms != 0;
@@ -17,8 +18,6 @@ nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin) 
                                             {"wall_over_cpu", origin.probe_wall_over_cpu}}
                            : nlohmann::json(nullptr)}};
 }
-
-}  // namespace
 
 nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& e) {
   return {{"S", run.point.stiffness},

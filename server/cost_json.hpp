@@ -24,6 +24,12 @@ struct WallTimeSlots {
   int workers = 0;  // Slurm workers, each running `jobs` runs; 0 = not asked
 };
 
+// Where the calibration's rates came from: {"text", "frictionless", "frictional" (each
+// "compiled-in", "probe" or "store runs"), "frictionless_runs", "frictional_runs", "probe": {"host",
+// "cpu_model", "measured_at", "wall_over_cpu"} or null} (the "source" above; the campaign answer's
+// "calibration").
+nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin);
+
 nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& estimate);
 nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& runs,
                                       const sweeps::CampaignEstimate& estimate, WallTimeSlots slots,

@@ -55,17 +55,20 @@ void RemoteSink::release() {
 }
 
 bool RemoteSink::checkpoint(double strain, std::span<const std::byte> state) {
+  const double cpu_seconds = cpu_used_ - cpu_recorded_;
   Reply<Renewal> reply;
   if (worker_stopping_) {
     // The checkpoint another worker will continue from: retry while the server restarts.
     Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(4));
     auto deadline = std::chrono::steady_clock::now() + kFinalCheckpointPatience;
-    reply = call_until_reached([&] { return client_.checkpoint(lease_, strain, state); }, backoff,
+    reply = call_until_reached([&] { return client_.checkpoint(lease_, strain, state, cpu_seconds); }, backoff,
                                [&] { return std::chrono::steady_clock::now() < deadline; });
   } else {
     // One try: if the server is away the simulation goes on and the next checkpoint is sent.
-    reply = client_.checkpoint(lease_, strain, state);
+    reply = client_.checkpoint(lease_, strain, state, cpu_seconds);
   }
+  if (reply.reach == Reach::answered && reply.value.outcome == store::to_string(store::WriteOutcome::stored))
+    cpu_recorded_ = cpu_used_;
   last_attempt_ = std::chrono::steady_clock::now();
   note_renewal(reply, "checkpoint");
   return !abandoned_;
@@ -98,13 +101,15 @@ void RemoteSink::finished(const engine::Simulation& simulation) {
   run.state = store::state_of(results.status);
   run.strain = results.strain;
   run.statistics = results;
+  run.cpu_seconds = cpu_used_;
   run.started_ms = 0;
   run.finished_ms = static_cast<std::int64_t>(
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started_).count());
   outcome_ = run.state;
   log_(sweeps::finished_run_line(run));
   const std::vector<std::byte> state = simulation.checkpoint();
-  deliver([&] { return client_.result(lease_, state); }, "result");
+  const double cpu_seconds = cpu_used_ - cpu_recorded_;
+  deliver([&] { return client_.result(lease_, state, cpu_seconds); }, "result");
 }
 
 void RemoteSink::failed(const std::string& message) {

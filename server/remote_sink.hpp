@@ -47,6 +47,7 @@ class RemoteSink : public sweeps::RunHolder {
 
   void record_provenance(const std::string& note) override;
   void release() override;
+  void cpu_time_used(double seconds) override { cpu_used_ = seconds; }
   bool checkpoint(double strain, std::span<const std::byte> state) override;
   bool progress(const engine::Progress& progress) override;
   void checkpoint_unusable(const std::string& why) override;
@@ -76,6 +77,9 @@ class RemoteSink : public sweeps::RunHolder {
   bool checkpoint_refused_ = false;
   std::optional<store::RunState> outcome_;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  // This execution's CPU seconds (cpu_time_used) and how many of them the server stored: each
+  // checkpoint and the result carry the difference, so one the server did not take is sent again.
+  double cpu_used_ = 0, cpu_recorded_ = 0;
 };
 
 }  // namespace granular::server

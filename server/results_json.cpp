@@ -61,6 +61,7 @@ std::vector<std::pair<std::string, nlohmann::json>> scalar_fields(
   }
   fields.emplace_back("wall_seconds", number(cost.wall_seconds));
   fields.emplace_back("particle_steps_per_second", number(cost.particle_steps_per_second));
+  fields.emplace_back("cpu_seconds", number(cost.cpu_seconds));
   return fields;
 }
 

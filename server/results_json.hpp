@@ -7,9 +7,11 @@
 // (I and height as I_target and height_target, the gamma_pdf flag as gamma_pdf_measured, since
 // the measured I, H and the histogram own those names); the outcome (status, message, steps,
 // preparation_steps); every statistic of engine/schema/statistic_fields.hpp (an estimate as
-// `key` and `key_err`); the cost (wall_seconds, particle_steps_per_second over the shear phase);
+// `key` and `key_err`); the cost (wall_seconds, particle_steps_per_second over the shear phase,
+// cpu_seconds);
 // and gamma_pdf {edges, density}. A value that was not measured (NaN) is written as null.
 #include <cstddef>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -27,6 +29,9 @@ nlohmann::json number(double value);
 struct RunCost {
   double wall_seconds = 0;               // whole run, preparation included
   double particle_steps_per_second = 0;  // N × shear steps / wall time of the shear phase
+  // The thread CPU seconds its simulation used, over every claim (store::RunRecord::cpu_seconds);
+  // NaN (null): not measured.
+  double cpu_seconds = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The scalar columns in their display/CSV order, with their values (numbers, or strings for

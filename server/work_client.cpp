@@ -108,10 +108,11 @@ Reply<Renewal> WorkClient::post_for_renewal(const WorkLease& lease, const std::s
   return reply;
 }
 
-Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state) {
+Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state,
+                                      double cpu_seconds) {
   std::ostringstream query;
   query.precision(17);
-  query << "&strain=" << strain;
+  query << "&strain=" << strain << cpu_seconds_query(cpu_seconds);
   return post_for_renewal(lease, "checkpoint", query.str(), bytes_as_body(state), "application/octet-stream");
 }
 
@@ -126,8 +127,10 @@ Reply<Renewal> WorkClient::provenance(const WorkLease& lease, const store::Prove
   return post_for_renewal(lease, "provenance", "", record.dump(), "application/json");
 }
 
-Reply<Renewal> WorkClient::result(const WorkLease& lease, std::span<const std::byte> finished_state) {
-  return post_for_renewal(lease, "result", "", bytes_as_body(finished_state), "application/octet-stream");
+Reply<Renewal> WorkClient::result(const WorkLease& lease, std::span<const std::byte> finished_state,
+                                  double cpu_seconds) {
+  return post_for_renewal(lease, "result", cpu_seconds_query(cpu_seconds), bytes_as_body(finished_state),
+                          "application/octet-stream");
 }
 
 Reply<Renewal> WorkClient::release(const WorkLease& lease) {

@@ -64,11 +64,14 @@ class WorkClient {
   // (cancelled, or the lease was lost to another worker).
   // Records where and with which build this worker executes the run (renews the lease).
   Reply<Renewal> provenance(const WorkLease& lease, const store::Provenance& provenance);
-  Reply<Renewal> checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state);
+  // `cpu_seconds` (checkpoint, result): the thread CPU seconds spent on the run since the last
+  // write the server stored (?cpu_seconds=, worker_protocol.hpp); 0 sends none.
+  Reply<Renewal> checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state,
+                            double cpu_seconds = 0);
   // Renews the lease and reports the run's strain and μ ± error (the dashboard's live progress).
   Reply<Renewal> heartbeat(const WorkLease& lease, double strain, double mu, double mu_err);
   // `finished_state`: the finished simulation's checkpoint (the server reads the results).
-  Reply<Renewal> result(const WorkLease& lease, std::span<const std::byte> finished_state);
+  Reply<Renewal> result(const WorkLease& lease, std::span<const std::byte> finished_state, double cpu_seconds = 0);
   Reply<Renewal> release(const WorkLease& lease);
   Reply<Renewal> fail(const WorkLease& lease, const std::string& message);
 

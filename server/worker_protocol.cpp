@@ -1,6 +1,8 @@
 #include "server/worker_protocol.hpp"
 
 #include <cmath>
+#include <exception>
+#include <sstream>
 
 #include "server/json_fields.hpp"
 #include "server/results_json.hpp"
@@ -33,6 +35,28 @@ void from_json(const json& in, Renewal& renewal) {
 
 bool strain_within_run(double strain, double max_strain) {
   return strain >= 0 && strain <= kStrainOvershoot * max_strain;
+}
+
+std::string cpu_seconds_query(double cpu_seconds) {
+  if (!(cpu_seconds > 0) || !std::isfinite(cpu_seconds)) return "";
+  std::ostringstream query;
+  query.precision(17);
+  query << "&cpu_seconds=" << cpu_seconds;
+  return query.str();
+}
+
+double read_cpu_seconds(const std::string& text) {
+  if (text.empty()) return 0;
+  // The whole text a number (stod alone takes "0.5abc", "nan", "inf").
+  double seconds = std::numeric_limits<double>::quiet_NaN();
+  std::size_t used = 0;
+  try {
+    seconds = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || !std::isfinite(seconds) || seconds < 0)
+    throw FieldError("cpu_seconds " + text + ": must be a number >= 0 (thread CPU seconds)", "cpu_seconds");
+  return seconds;
 }
 
 void to_json(json& out, const Heartbeat& heartbeat) {

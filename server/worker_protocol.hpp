@@ -58,6 +58,15 @@ inline constexpr double kStrainOvershoot = 1.01;
 // A strain a worker reports (a heartbeat's, a checkpoint's): in [0, 1.01 × the run's max_strain].
 bool strain_within_run(double strain, double max_strain);
 
+// ?cpu_seconds= on POST /api/work/{run}/checkpoint and /result: the thread CPU seconds the
+// worker's simulation used on the run since the previous write the server stored, added to the
+// run's (store::RunRecord::cpu_seconds). Optional: a worker of an older build sends none, and its
+// runs stay unmeasured. cpu_seconds_query gives "&cpu_seconds=X" ("" for 0: nothing measured);
+// read_cpu_seconds reads the parameter's text ("" reads as 0) and throws FieldError unless it is
+// a finite number >= 0.
+std::string cpu_seconds_query(double cpu_seconds);
+double read_cpu_seconds(const std::string& text);
+
 // POST /api/work/{run}/heartbeat: the run's live progress for the dashboard (it renews the lease
 // too; an empty body only renews it). Each is a number or null (NaN here: no estimate yet): the
 // strain within the run (strain_within_run), μ finite, its error >= 0.

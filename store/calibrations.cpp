@@ -44,6 +44,17 @@ ORDER BY id
   return probe;
 }
 
+CalibrationStamp Store::calibration_stamp(const MachineIdentity& machine) const {
+  sqlite::Statement select(impl_->database, R"sql(
+SELECT (SELECT coalesce(max(measured_at), 0) FROM calibrations
+        WHERE host = ?1 AND cpu_model = ?2 AND engine_version = ?3),
+       count(*), coalesce(max(finished_at), 0)
+FROM runs WHERE status IN ('converged', 'unconverged', 'overlap_bound')
+)sql");
+  select.bind_all(machine.host, machine.cpu_model, machine.engine_version).step();
+  return CalibrationStamp{select.integer(0), select.integer(1), select.integer(2)};
+}
+
 std::vector<FinishedRunTiming> Store::finished_run_timings(const std::string& engine_version,
                                                            const std::string& host) const {
   static const std::string sql = "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(,

@@ -242,6 +242,9 @@ class Store {
   // overlap_bound), claimed once (a resumed run's clock spans its interruption), on `host`.
   std::vector<FinishedRunTiming> finished_run_timings(const std::string& engine_version,
                                                       const std::string& host) const;
+  // The machine's newest probe time, and how many runs ended with statistics and when the last
+  // did: three cheap counts that change whenever the two reads above may give something new.
+  CalibrationStamp calibration_stamp(const MachineIdentity& machine) const;
 
   // --- Slurm jobs started by the service ------------------------------------------------------
 

@@ -237,6 +237,13 @@ struct RateProbeRecord {
   std::int64_t measured_ms = 0;  // 0 when recording: now
   std::vector<RateMeasurement> measurements;
 };
+// What a machine's calibration is computed from, in a few numbers: a change of any says it may
+// differ (a new probe, a run finished or finished again); Store::calibration_stamp.
+struct CalibrationStamp {
+  std::int64_t newest_probe_ms = 0;
+  std::int64_t finished_runs = 0, last_finished_ms = 0;
+  bool operator==(const CalibrationStamp&) const = default;
+};
 // What write_archive wrote.
 struct ArchiveSummary {
   std::int64_t dropped_checkpoints = 0, dropped_packings = 0;

@@ -16,6 +16,13 @@ enum class ProbePolicy {
 
 MachineCalibration store_calibration(store::Store& store, ProbePolicy policy);
 
+// store_calibration(store, stored_only) (never probing), computed again only when what it reads
+// changed (Store::calibration_stamp: a new probe, a run finished), per store file: what the live
+// cost reports use (the campaign answer's core-hours and ETA, the logs of `run` and `serve`, the
+// refinement's budget), so they price what is left as `plan --db` does without fitting the store's
+// runs again every few seconds. Safe from any thread.
+MachineCalibration cached_store_calibration(const store::Store& store);
+
 // A probe now, not recorded (`plan --recalibrate` without a store).
 MachineCalibration probe_calibration();
 

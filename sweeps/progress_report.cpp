@@ -35,6 +35,8 @@ CostProgress cost_progress(const std::vector<store::RunRecord>& runs, const Cost
     const double spent = per_strain > 0 ? per_strain * reached : (open ? 0 : e.core_seconds);
     cost.spent += spent;
     if (open) cost.left += std::max(0.0, e.core_seconds - spent);
+    cost.spent_measured += run.cpu_seconds ? *run.cpu_seconds : spent;
+    if (run.cpu_seconds) ++cost.measured_runs;
   }
   cost.total = cost.spent + cost.left;
   return cost;
@@ -71,6 +73,7 @@ std::string finished_run_line(const store::RunRecord& run) {
   out << " strain " << number_text(run.strain, 3);
   if (run.started_ms && run.finished_ms)
     out << " in " << duration_text((*run.finished_ms - *run.started_ms) / 1000.0);
+  if (run.cpu_seconds) out << " (CPU " << duration_text(*run.cpu_seconds) << ")";
   if ((run.state == store::RunState::failed || run.state == store::RunState::unstable) &&
       !run.message.empty())
     out << ": " << run.message;
@@ -83,8 +86,9 @@ std::string summary_line(const store::CampaignProgress& p, const CostProgress& c
   out << p.finished() << "/" << p.total << " finished (" << p.converged << " converged, "
       << p.failed << " failed), " << p.running << " running, " << p.pending << " pending";
   if (p.cancelled) out << ", " << p.cancelled << " cancelled";
-  out << "; core-hours " << number_text(cost.spent / 3600, 3) << " spent, "
-      << number_text(cost.left / 3600, 3) << " left; ETA " << duration_text(eta);
+  out << "; core-hours " << number_text(cost.spent_measured / 3600, 3) << " spent";
+  if (cost.measured_runs > 0) out << " (CPU time of " << cost.measured_runs << " runs)";
+  out << ", " << number_text(cost.left / 3600, 3) << " left; ETA " << duration_text(eta);
   return out.str();
 }
 

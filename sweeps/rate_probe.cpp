@@ -1,6 +1,5 @@
 #include "sweeps/rate_probe.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,15 +10,10 @@
 
 #include "engine/simulation.hpp"
 #include "engine/version.hpp"
+#include "sweeps/thread_cpu_time.hpp"
 
 namespace granular::sweeps {
 namespace {
-
-double thread_cpu_seconds() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
 
 double wall_seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

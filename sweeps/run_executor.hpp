@@ -31,6 +31,10 @@ class RunSink {
   // Live progress (strain, μ), every `report_interval`. Returns false when the run is no longer
   // wanted: the executor then checkpoints and stops (abandoned).
   virtual bool progress(const engine::Progress& /*progress*/) { return true; }
+  // The thread CPU seconds this execution's simulation has used so far (restore or preparation,
+  // the steps, the checkpoints' serialisation; not the sink's own writes), told before each
+  // checkpoint() and before finished(): a sink records, with that write, what it has not yet.
+  virtual void cpu_time_used(double /*seconds*/) {}
   // The checkpoint the run was to continue from did not restore (`why`): it starts over.
   virtual void checkpoint_unusable(const std::string& /*why*/) {}
   // The run ended (converged, unconverged or unstable): store its results.

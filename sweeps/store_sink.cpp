@@ -31,7 +31,8 @@ void StoreSink::packing_prepared(std::span<const std::byte> packing) {
 
 bool StoreSink::checkpoint(double strain, std::span<const std::byte> state) {
   store::WriteOutcome outcome = store_.with([&](store::Store& s) {
-    store::WriteOutcome saved = s.save_checkpoint(lease_, strain, state);
+    store::WriteOutcome saved = s.save_checkpoint(lease_, strain, state, cpu_used_ - cpu_recorded_);
+    if (saved == store::WriteOutcome::stored) cpu_recorded_ = cpu_used_;
     if (live_series && saved == store::WriteOutcome::stored) {
       // Restoring the blob we just wrote gives the samples so far without touching the
       // running simulation.
@@ -65,7 +66,8 @@ void StoreSink::checkpoint_unusable(const std::string& why) {
 
 void StoreSink::finished(const engine::Simulation& simulation) {
   // With the result, the starting states of the runs that warm-start from this one.
-  store_.with([&](store::Store& s) { finish_and_hand_over(s, lease_, simulation); });
+  store_.with([&](store::Store& s) { finish_and_hand_over(s, lease_, simulation, cpu_used_ - cpu_recorded_); });
+  cpu_recorded_ = cpu_used_;
 }
 
 void StoreSink::failed(const std::string& message) {

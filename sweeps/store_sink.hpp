@@ -17,6 +17,7 @@ class StoreSink : public RunHolder {
   void release() override;
   std::optional<std::vector<std::byte>> prepared_packing() override;
   void packing_prepared(std::span<const std::byte> packing) override;
+  void cpu_time_used(double seconds) override { cpu_used_ = seconds; }
   bool checkpoint(double strain, std::span<const std::byte> state) override;
   bool progress(const engine::Progress& progress) override;
   void checkpoint_unusable(const std::string& why) override;
@@ -30,6 +31,9 @@ class StoreSink : public RunHolder {
   store::SharedStore& store_;
   store::LeaseRef lease_;
   engine::RunParameters parameters_;
+  // This execution's CPU seconds (cpu_time_used) and how many of them the store has: each
+  // stored write carries the difference.
+  double cpu_used_ = 0, cpu_recorded_ = 0;
 };
 
 }  // namespace granular::sweeps

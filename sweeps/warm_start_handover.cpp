@@ -59,10 +59,10 @@ int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id) {
 }
 
 store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,
-                                         const engine::Simulation& finished) {
+                                         const engine::Simulation& finished, double cpu_seconds) {
   const std::vector<store::StartState> states =
       warm_start_states(store.warm_start_dependents(lease.run_id), lease.run_id, finished);
-  return store.finish_run(lease, finished.results(), states);
+  return store.finish_run(lease, finished.results(), states, cpu_seconds);
 }
 
 store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec) {

@@ -31,8 +31,8 @@ int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id);
 // POST /api/campaigns and its /resume all do on submitting a sweep.
 store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec);
 
-// store.finish_run(lease, results, the start states of the run's dependents).
+// store.finish_run(lease, results, the start states of the run's dependents, cpu_seconds).
 store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,
-                                         const engine::Simulation& finished);
+                                         const engine::Simulation& finished, double cpu_seconds = 0);
 
 }  // namespace granular::sweeps

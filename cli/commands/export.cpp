@@ -19,9 +19,11 @@ std::string csv_cell(const nlohmann::json& value) {
   return quoted + "\"";
 }
 
-// Wall time from the store's timestamps: first start to finish, interruptions included.
+// Wall time from the store's timestamps: first start to finish, interruptions included; the
+// measured CPU time.
 server::RunCost cost_of(const store::RunRecord& record, const engine::RunResults& results) {
   server::RunCost cost;
+  if (record.cpu_seconds) cost.cpu_seconds = *record.cpu_seconds;
   if (record.started_ms && record.finished_ms) {
     cost.wall_seconds = static_cast<double>(*record.finished_ms - *record.started_ms) / 1000.0;
     if (cost.wall_seconds > 0)
@@ -36,7 +38,8 @@ server::RunCost cost_of(const store::RunRecord& record, const engine::RunResults
 int export_(int argc, char** argv) {
   cli::Args args("granular export --db granular.db --campaign ID|NAME [--format csv|json]",
                  "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, and run_id).\n"
-                 "wall_seconds and particle_steps_per_second span from the run's first start to its end.");
+                 "wall_seconds and particle_steps_per_second span from the run's first start to its end;\n"
+                 "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not measured).");
   args.option("db", "granular.db", "SQLite database file")
       .option("campaign", "", "campaign id or name")
       .option("format", "json", "csv or json");

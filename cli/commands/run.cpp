@@ -27,6 +27,7 @@
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/progress_report.hpp"
 #include "sweeps/sweep_file.hpp"
@@ -143,8 +144,14 @@ class DisplayingRunner : public sweeps::Runner {
     lines_drawn_ = 1 + static_cast<int>(live.size());
   }
 
+  // On the machine's calibration, as `plan --db` prices the campaign.
+  sweeps::CostProgress cost_of(const std::vector<store::RunRecord>& runs) const {
+    const auto calibration = store_.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
+    return sweeps::cost_progress(runs, calibration.constants);
+  }
+
   sweeps::CostProgress model_cost() const {
-    return sweeps::cost_progress(store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); }));
+    return cost_of(store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); }));
   }
 
   // The campaign as the store has it (running runs at their latest checkpoint), with the
@@ -152,7 +159,7 @@ class DisplayingRunner : public sweeps::Runner {
   void plain_status() {
     last_plain_ = Clock::now();
     const auto runs = store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); });
-    const sweeps::CostProgress cost = sweeps::cost_progress(runs);
+    const sweeps::CostProgress cost = cost_of(runs);
     const auto eta = sweeps::eta_seconds(cost.left, cost.spent - spent_at_start_, elapsed());
     std::cerr << name_ << ": " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta) << "  elapsed "
               << duration_text(elapsed()) << "\n";

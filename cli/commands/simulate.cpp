@@ -20,6 +20,7 @@
 #include "engine/schema/parameter_fields.hpp"
 #include "engine/simulation.hpp"
 #include "server/results_json.hpp"
+#include "sweeps/thread_cpu_time.hpp"
 
 namespace granular::commands {
 namespace {
@@ -196,6 +197,7 @@ void print_table(const std::vector<std::pair<std::string, nlohmann::json>>& fiel
 
 int simulate(int argc, char** argv) {
   const Clock::time_point start = Clock::now();
+  const double cpu_start = sweeps::thread_cpu_seconds();
   cli::Args args = declare_flags();
   if (!args.parse(argc, argv)) return 0;
   if (args.is_set("series") && !args.is_set("json"))
@@ -241,6 +243,7 @@ int simulate(int argc, char** argv) {
   const engine::RunResults results = simulation.results();
   server::RunCost cost;
   cost.wall_seconds = seconds_between(start, end);
+  cost.cpu_seconds = sweeps::thread_cpu_seconds() - cpu_start;
   if (shear_start && straddle_last_step > straddle_first_step) {
     // t_shear = t_later + t_straddle · (shear steps in the straddling chunk / its steps)
     const double straddle_shear_steps =

@@ -217,6 +217,7 @@ json run_json(const store::RunRecord& run) {
   if (run.statistics) {
     // Wall time from the store's clock (claims to result, across resumptions).
     RunCost cost;
+    if (run.cpu_seconds) cost.cpu_seconds = *run.cpu_seconds;
     if (run.started_ms && run.finished_ms) cost.wall_seconds = (*run.finished_ms - *run.started_ms) / 1000.0;
     if (cost.wall_seconds > 0)
       cost.particle_steps_per_second =
@@ -231,6 +232,8 @@ json run_json(const store::RunRecord& run) {
     // A running run's latest estimate (report_progress), between checkpoints.
     out["mu"] = number(run.live_mu);
     out["mu_err"] = number(run.live_mu_err);
+    // Up to its latest checkpoint (null: not measured).
+    out["cpu_seconds"] = run.cpu_seconds ? number(*run.cpu_seconds) : json(nullptr);
   }
   // The store's state is the run's status (pending, running, converged, ...).
   out["status"] = store::to_string(run.state);

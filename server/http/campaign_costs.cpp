@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "store/store.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/progress_report.hpp"
 
 namespace granular::server {
@@ -53,7 +54,8 @@ void CampaignCosts::loop() {
       // The revision before the runs: the cost is of that revision or newer.
       const auto revisions = reader->find_campaign_revisions(std::to_string(campaign));
       const auto runs = reader->runs_of_campaign(campaign);
-      const sweeps::CostProgress model = sweeps::cost_progress(runs);
+      const sweeps::MachineCalibration calibration = sweeps::cached_store_calibration(*reader);
+      const sweeps::CostProgress model = sweeps::cost_progress(runs, calibration.constants);
       std::optional<std::int64_t> first_start;
       for (const auto& run : runs)
         if (run.started_ms)
@@ -61,10 +63,13 @@ void CampaignCosts::loop() {
       cost.computed_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                              std::chrono::system_clock::now().time_since_epoch())
                              .count();
-      // At the pace since the campaign's first run started.
+      // At the pace since the campaign's first run started, in the model's core-seconds (those of
+      // `left`: a model off by a factor is off by it in both).
       const auto eta = sweeps::eta_seconds(
           model.left, model.spent, first_start ? (cost.computed_ms - *first_start) / 1000.0 : 0);
-      cost.spent = model.spent;
+      cost.spent = model.spent_measured;
+      cost.measured_runs = model.measured_runs;
+      cost.calibration = calibration.origin;
       cost.left = model.left;
       cost.eta_seconds = eta.value_or(-1);
       cost.results_revision = std::max(asked, revisions ? revisions->results_revision : asked);

@@ -2,7 +2,9 @@
 // The campaign answer's core-hours and ETA (sweeps/progress_report.hpp), computed off the request
 // path: they read every run of the campaign and run the plan's cost model on each (seconds at
 // 100 000 runs), so one thread computes them, once per results_revision (a run's state or
-// statistics changed), on its own read-only connection, and the answer carries the latest.
+// statistics changed), on its own read-only connection, and the answer carries the latest. The
+// model is priced on the calibration `plan --db` would choose for the store
+// (sweeps::cached_store_calibration), named in the answer.
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -11,13 +13,19 @@
 #include <string>
 #include <thread>
 
+#include "sweeps/cost_calibration.hpp"
+
 namespace granular::server {
 
 class CampaignCosts {
  public:
   struct Cost {
     std::int64_t results_revision = -1;  // what it was computed from; -1: nothing yet
-    double spent = 0, left = 0;          // core-seconds of the plan's model
+    // core-seconds: spent measured where runs have their CPU time (measured_runs of them), the
+    // model's elsewhere; left by the model
+    double spent = 0, left = 0;
+    int measured_runs = 0;
+    sweeps::CalibrationOrigin calibration;  // the model's
     double eta_seconds = -1;             // < 0: unknown (nothing has progressed yet)
     std::int64_t computed_ms = 0;        // Unix ms: the ETA counts from here
   };

@@ -60,8 +60,8 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
   // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
   // without the per-run list, on the same calibration as `plan --db` (never probing here: a
   // request does not spend seconds of a core; `plan --db` records the probe).
-  const sweeps::MachineCalibration calibration = api.writer().with(
-      [&](store::Store& s) { return sweeps::store_calibration(s, sweeps::ProbePolicy::stored_only); });
+  const sweeps::MachineCalibration calibration =
+      api.writer().with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
   const json estimate = campaign_estimate_json(spec.runs, sweeps::estimate_campaign(spec.runs, calibration.constants),
                                                {}, false, calibration);
   send_json(response,
@@ -73,13 +73,16 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
             created.resumed ? 200 : 201);
 }
 
-// The campaign's core-hours spent and left and its ETA, null while not known.
+// The campaign's core-hours spent (measured where runs have their CPU time) and left, its ETA and
+// the calibration they were priced with, null while not known.
 void add_costs(json& out, const CampaignCosts::Cost& cost, const store::Campaign& campaign) {
   const bool known = cost.results_revision >= 0;
   const bool eta =
       known && campaign.status == store::CampaignStatus::active && cost.eta_seconds >= 0;
   out["core_hours_spent"] = known ? json(cost.spent / 3600) : json(nullptr);
+  out["core_hours_spent_measured_runs"] = known ? json(cost.measured_runs) : json(nullptr);
   out["core_hours_left"] = known ? json(cost.left / 3600) : json(nullptr);
+  out["calibration"] = known ? calibration_source_json(cost.calibration) : json(nullptr);
   out["eta_seconds"] = eta ? json(cost.eta_seconds) : json(nullptr);
   out["estimated_end"] =
       eta ? json(store::iso8601_utc(cost.computed_ms +

@@ -114,6 +114,7 @@ void save_checkpoint(const ApiContext& api, const Request& request, Response& re
     throw HttpError{400, "strain " + strain_text + ": must be a number", "strain"};
   // Refuse a blob that is not a checkpoint before it replaces a good one; its samples are
   // the run page's live series, as a local run's checkpoints give them (sweeps/store_sink).
+  const double cpu_seconds = read_cpu_seconds(request.get_param_value("cpu_seconds"));
   const engine::RunResults so_far = engine::Simulation::restore(bytes_of(request.body)).results();
   const double max_strain = max_strain_of(api.reader(), lease.run_id);
   if (!strain_within_run(strain, max_strain))
@@ -122,7 +123,7 @@ void save_checkpoint(const ApiContext& api, const Request& request, Response& re
                         json(max_strain).dump() + "]",
                     "strain"};
   renew_and(api, lease, response, [&](store::Store& s) {
-    store::WriteOutcome saved = s.save_checkpoint(lease, strain, bytes_of(request.body));
+    store::WriteOutcome saved = s.save_checkpoint(lease, strain, bytes_of(request.body), cpu_seconds);
     if (saved == store::WriteOutcome::stored) s.append_series(lease, 0, so_far.series);
     return saved;
   });
@@ -158,11 +159,12 @@ void record_provenance(const ApiContext& api, const Request& request, Response& 
 
 void take_result(const ApiContext& api, const Request& request, Response& response) {
   store::LeaseRef lease = lease_of(request);
+  const double cpu_seconds = read_cpu_seconds(request.get_param_value("cpu_seconds"));
   engine::Simulation finished = engine::Simulation::restore(bytes_of(request.body));
   if (!finished.done()) throw HttpError{400, "the simulation in the body has not finished", "body"};
   // With the result, the starting states of the runs that warm-start from this one.
   store::WriteOutcome outcome = api.writer().with(
-      [&](store::Store& s) { return sweeps::finish_and_hand_over(s, lease, finished); });
+      [&](store::Store& s) { return sweeps::finish_and_hand_over(s, lease, finished, cpu_seconds); });
   api.work_added();
   send_renewal(response, outcome, false);
 }

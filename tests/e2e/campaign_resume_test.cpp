@@ -63,7 +63,7 @@ int run_to_end(const Workspace& w, const std::string& db) {
                         w.path("run.out"), w.path("run.err")));
 }
 
-// The exported statistics without the wall-clock fields (they differ from run to run).
+// The exported statistics without the clock fields (they differ from run to run).
 json exported(const Workspace& w, const std::string& db) {
   fs::remove(w.path("export.json"));  // spawn appends
   int rc = wait_for(spawn({"export", "--db", db, "--campaign", "resume-test", "--format", "json"},
@@ -73,6 +73,7 @@ json exported(const Workspace& w, const std::string& db) {
   for (auto& row : rows) {
     row.erase("wall_seconds");
     row.erase("particle_steps_per_second");
+    row.erase("cpu_seconds");
   }
   return rows;
 }

@@ -66,7 +66,7 @@ class ProgressLog : public ::testing::Test {
 };
 
 // `granular run` with its output in files: a line per finished run (id, point, status, μ ± err,
-// strain, time) and a summary with core-hours spent and left and the ETA.
+// strain, wall and CPU time) and a summary with core-hours spent (measured) and left and the ETA.
 TEST_F(ProgressLog, RunLogsEachFinishedRunAndASummaryWhenNotATerminal) {
   std::ofstream(path("sweep.json")) << kTinySweep;
   const auto result =
@@ -75,14 +75,14 @@ TEST_F(ProgressLog, RunLogsEachFinishedRunAndASummaryWhenNotATerminal) {
   const std::string err = slurp(path("err.txt"));
   ASSERT_EQ(result.exit_code, 0) << err;
   const std::regex run_line(
-      R"(logged: run [0-9a-f]{12} S=1000 I=0\.(05|1) mu_p=0\.4 (converged|unconverged) mu -?[0-9.e-]+ \+- [0-9.e-]+ strain [0-9.]+ in [0-9]+s)");
+      R"(logged: run [0-9a-f]{12} S=1000 I=0\.(05|1) mu_p=0\.4 (converged|unconverged) mu -?[0-9.e-]+ \+- [0-9.e-]+ strain [0-9.]+ in [0-9]+s \(CPU [0-9]+s\))");
   int lines = 0;
   for (auto it = std::sregex_iterator(err.begin(), err.end(), run_line);
        it != std::sregex_iterator(); ++it)
     ++lines;
   EXPECT_EQ(lines, 2) << err;
   const std::regex summary(
-      R"(logged: 2/2 finished \([0-9]+ converged, 0 failed\), 0 running, 0 pending; core-hours [0-9.e-]+ spent, 0 left; ETA 0s)");
+      R"(logged: 2/2 finished \([0-9]+ converged, 0 failed\), 0 running, 0 pending; core-hours [0-9.e-]+ spent \(CPU time of 2 runs\), 0 left; ETA 0s)");
   EXPECT_TRUE(std::regex_search(err, summary)) << err;
   EXPECT_EQ(err.find("\x1b["), std::string::npos) << "terminal escapes in a log file";
   EXPECT_NE(slurp(path("out.txt")).find("mu +- err"), std::string::npos);  // the summary table

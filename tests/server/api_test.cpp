@@ -158,6 +158,8 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   auto fetched = client_->Get(("/api/work/" + run_id + "/checkpoint").c_str(), headers_);
   ASSERT_TRUE(fetched);
   EXPECT_EQ(fetched->body, blob);
+  // A worker that sends no CPU time (an older build): the run's stays unmeasured.
+  EXPECT_TRUE(get("/api/runs/" + run_id).at("cpu_seconds").is_null());
   // Garbage is not a checkpoint.
   auto garbage = client_->Post(("/api/work/" + run_id + "/checkpoint?lease=" + lease_id + "&strain=99").c_str(),
                                headers_, std::string("not a checkpoint"), "application/octet-stream");
@@ -168,6 +170,14 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   std::vector<std::byte> final_state = simulation.checkpoint();
   std::string final_blob(reinterpret_cast<const char*>(final_state.data()), final_state.size());
   std::string result_path = "/api/work/" + run_id + "/result?lease=" + lease_id;
+  // A CPU time that is not a number >= 0 is refused before anything is stored.
+  for (const char* bad : {"-1", "abc", "nan", "2s"}) {
+    auto refused = client_->Post((result_path + "&cpu_seconds=" + bad).c_str(), headers_, final_blob,
+                                 "application/octet-stream");
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->status, 400) << bad;
+  }
+  result_path += "&cpu_seconds=2.5";
   auto first = client_->Post(result_path.c_str(), headers_, final_blob, "application/octet-stream");
   ASSERT_TRUE(first);
   EXPECT_EQ(json::parse(first->body)["outcome"], "stored");
@@ -185,6 +195,18 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   EXPECT_EQ(run["mu"].get<double>(), expected.mu.mean);
   EXPECT_EQ(run["status"], engine::to_string(expected.status));
   EXPECT_FALSE(run["series"]["strain"].empty());
+  EXPECT_EQ(run["cpu_seconds"].get<double>(), 2.5);  // once: the duplicate added nothing
+  // The campaign's spent core-hours are that measured CPU time, priced on the store's calibration
+  // (computed off the request path: a later poll has them).
+  json campaign;
+  for (int k = 0; k < 100; ++k) {
+    campaign = get("/api/campaigns/tiny");
+    if (campaign["core_hours_spent_measured_runs"] == 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(campaign["core_hours_spent_measured_runs"], 1) << campaign.dump();
+  EXPECT_GE(campaign["core_hours_spent"].get<double>(), 2.5 / 3600);
+  EXPECT_TRUE(campaign["calibration"]["text"].is_string()) << campaign.dump();
 }
 
 TEST_F(ApiTest, FitsAndCrossoversAnswerWithInsufficientDataOnATinyCampaign) {

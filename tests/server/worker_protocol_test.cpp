@@ -133,6 +133,23 @@ TEST(WorkerProtocol, AProvenanceReportRoundTripsAndNeedsEveryKey) {
   EXPECT_EQ(refused_at<ProvenanceReport>(typo.dump()), "/sede");
 }
 
+TEST(WorkerProtocol, CpuSecondsAreOptionalAndANumberAtLeastZeroWhenGiven) {
+  EXPECT_EQ(cpu_seconds_query(0), "");  // nothing measured: nothing sent, as an older worker
+  EXPECT_EQ(cpu_seconds_query(std::nan("")), "");
+  EXPECT_EQ(cpu_seconds_query(2.5), "&cpu_seconds=2.5");
+  EXPECT_EQ(read_cpu_seconds(""), 0);  // an older worker's checkpoint or result
+  EXPECT_EQ(read_cpu_seconds("2.5"), 2.5);
+  EXPECT_EQ(read_cpu_seconds("0"), 0);
+  for (const char* bad : {"-1", "nan", "inf", "1e400", "2.5s", "x"}) {
+    try {
+      read_cpu_seconds(bad);
+      ADD_FAILURE() << bad << " was read";
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.path(), "cpu_seconds") << bad;
+    }
+  }
+}
+
 TEST(WorkerProtocol, AFailureReportCarriesItsMessageOrSaysWhere) {
   EXPECT_EQ(round_trip(FailureReport{"diverged at step 12"}).message, "diverged at step 12");
   EXPECT_EQ(json::object().get<FailureReport>().message, "failed on the worker");

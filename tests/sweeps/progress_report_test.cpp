@@ -1,9 +1,16 @@
-// Core-hours, ETA and the plain progress lines (sweeps/progress_report.hpp).
+// Core-hours (measured and by the model on the store's calibration), ETA and the plain progress
+// lines (sweeps/progress_report.hpp).
 #include "sweeps/progress_report.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
 
 #include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
+#include "sweeps/rate_probe.hpp"
 
 namespace granular::sweeps {
 namespace {
@@ -36,6 +43,56 @@ TEST(ProgressReport, CostSplitsTheModelByTheStrainReached) {
               1e-9 * model.core_seconds);
 }
 
+TEST(ProgressReport, SpentIsTheMeasuredCpuTimeWhereRunsHaveItAndTheModelElsewhere) {
+  std::vector<store::RunRecord> runs = {record(0.01, store::RunState::converged, 20),
+                                        record(0.1, store::RunState::running, 5),
+                                        record(0.03, store::RunState::converged, 20)};
+  runs[0].cpu_seconds = 123.0;
+  runs[1].cpu_seconds = 4.5;  // up to its latest checkpoint
+  const CostProgress model = cost_progress(std::vector{runs[0], runs[1], runs[2]});
+  std::vector<engine::RunParameters> parameters;
+  for (const auto& run : runs) parameters.push_back(run.parameters);
+  const CampaignEstimate estimate = estimate_campaign(parameters);
+  EXPECT_EQ(model.measured_runs, 2);
+  EXPECT_NEAR(model.spent_measured, 123.0 + 4.5 + estimate.runs[2].core_seconds, 1e-9 * estimate.core_seconds);
+  // The model's split is unchanged by what was measured.
+  EXPECT_NEAR(model.spent, estimate.runs[0].core_seconds + estimate.runs[1].core_seconds / 4 +
+                               estimate.runs[2].core_seconds,
+              1e-9 * estimate.core_seconds);
+}
+
+// The live reports price what is left on the calibration `plan --db` chooses for the store: its
+// stored probe of this machine when it has one (cached until a newer probe or run comes).
+TEST(ProgressReport, CostIsPricedOnTheStoresCalibrationOfThisMachineWhenItHasOne) {
+  const auto directory = std::filesystem::temp_directory_path() /
+                         ("granular-progress-calibration-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(directory);
+  std::filesystem::create_directories(directory);
+  {
+    store::Store store = store::Store::open((directory / "g.db").string());
+    const MachineCalibration none = cached_store_calibration(store);
+    EXPECT_EQ(none.origin.frictional, RateSource::compiled_in);
+    EXPECT_EQ(none.constants.frictional_rate, measured_calibration().frictional_rate);
+    // A probe at a tenth of the compiled-in frictional rate, at S 1000 and S 50.
+    const double rate = measured_calibration().frictional_rate / 10;
+    const store::RateProbeRecord probe{this_machine(), 0,
+                                       {store::RateMeasurement{0.4, 1000, 0.01, 500, rate, 1.0, 1.0},
+                                        store::RateMeasurement{0.4, 50, 0.01, 500, rate, 1.0, 1.0}}};
+    store.record_rate_probe(probe);
+    const MachineCalibration stored = cached_store_calibration(store);
+    EXPECT_EQ(stored.origin.frictional, RateSource::probe);
+    EXPECT_NE(stored.origin.text().find("probe of "), std::string::npos) << stored.origin.text();
+    EXPECT_DOUBLE_EQ(stored.constants.frictional_rate, rate);
+    EXPECT_EQ(stored.constants.frictional_rate,
+              store_calibration(store, ProbePolicy::stored_only).constants.frictional_rate);
+    // What is left costs ten times the compiled-in model's (the frictional kernel's rate).
+    const std::vector<store::RunRecord> runs = {record(0.1, store::RunState::pending, 0)};
+    const CostProgress priced = cost_progress(runs, stored.constants), compiled = cost_progress(runs);
+    EXPECT_GT(priced.left, 5 * compiled.left);
+  }
+  std::filesystem::remove_all(directory);
+}
+
 TEST(ProgressReport, EtaAtThePaceSoFar) {
   EXPECT_FALSE(eta_seconds(10, 0, 100));
   EXPECT_DOUBLE_EQ(*eta_seconds(30, 10, 100), 300);
@@ -58,9 +115,17 @@ TEST(ProgressReport, LinesUseTheWordsOfTheProgressCounts) {
                                      record(0.1, store::RunState::pending, 0)});
   EXPECT_EQ(progress.finished(), 2);
   EXPECT_EQ(progress.converged, 1);
-  EXPECT_EQ(summary_line(progress, {7200, 3600, 3600}, 1800.0),
+  EXPECT_EQ(summary_line(progress, {7200, 3600, 3600, 3600, 0}, 1800.0),
             "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1 spent, 1 "
             "left; ETA 30m00s");
+  // Measured CPU time where runs have it.
+  EXPECT_EQ(summary_line(progress, {7200, 3600, 3600, 5400, 2}, 1800.0),
+            "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1.5 spent (CPU time of 2 "
+            "runs), 1 left; ETA 30m00s");
+  run.cpu_seconds = 181;
+  EXPECT_EQ(finished_run_line(run),
+            "run 0123456789ab S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in 3m07s (CPU "
+            "3m01s)");
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
 // One run's lifecycle (claimed, executed, settled) against a real store file: every outcome
 // settles the run (never left `running`), the provenance says how it started, the live strain
-// and μ reach the store while it runs, and a run given back and resumed finishes bit-identical
-// to one that never stopped.
+// and μ reach the store while it runs, a run given back and resumed finishes bit-identical
+// to one that never stopped, and its thread CPU time is recorded, summed over its claims.
 #include "sweeps/run_lifecycle.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 
@@ -73,12 +74,18 @@ TEST_F(RunLifecycleTest, AFinishedRunIsSettledWithItsResultsBitIdenticalToTheBar
   store::ClaimedRun claimed = claim();
   const std::string id = claimed.lease.run_id;
   const std::atomic<bool> stop = false;
+  const auto wall_start = std::chrono::steady_clock::now();
   EXPECT_EQ(execute_claimed_run(*store_, std::move(claimed), stop, {}), ExecuteOutcome::finished);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto settled = record(id);
   EXPECT_TRUE(settled.state == store::RunState::converged ||
               settled.state == store::RunState::unconverged)
       << store::to_string(settled.state);
   EXPECT_EQ(notes(id), std::vector<std::string>{"started"});
+  // Its thread's CPU time: some, and no more than the wall time of its one thread.
+  ASSERT_TRUE(settled.cpu_seconds);
+  EXPECT_GT(*settled.cpu_seconds, 0);
+  EXPECT_LE(*settled.cpu_seconds, wall * 1 + 1e-3);
   auto stored = store_->with([&](store::Store& s) { return s.load_results(id); });
   ASSERT_TRUE(stored);
   engine::testing::expect_identical(*stored, reference_results(run));
@@ -104,11 +111,16 @@ TEST_F(RunLifecycleTest, AStoppedRunIsGivenBackAndResumesFromItsCheckpointBitIde
   const auto checkpoint = store_->with([&](store::Store& s) { return s.load_checkpoint(id); });
   ASSERT_TRUE(checkpoint);
   EXPECT_GT(checkpoint->strain, 0.1);
+  const std::optional<double> first_cpu = record(id).cpu_seconds;
+  ASSERT_TRUE(first_cpu);
+  EXPECT_GT(*first_cpu, 0);
 
   stop = false;
   store::ClaimedRun again = claim();
   ASSERT_TRUE(again.checkpoint);
   EXPECT_EQ(execute_claimed_run(*store_, std::move(again), stop, {}), ExecuteOutcome::finished);
+  // The resumed claim's CPU time adds to the first's.
+  EXPECT_GT(record(id).cpu_seconds.value_or(0), *first_cpu);
   ASSERT_EQ(notes(id).size(), 2u);
   EXPECT_EQ(notes(id)[1], "resumed at strain " + std::to_string(checkpoint->strain));
   auto stored = store_->with([&](store::Store& s) { return s.load_results(id); });
