@@ -3,10 +3,15 @@
 // core-hours, the longest run, the total, and the wall time on J local cores or W Slurm workers of
 // J runs each. The model: sweeps/cost.hpp; its calibration (compiled-in, or with --db this
 // machine's probe refined by the store's finished runs): sweeps/machine_calibration.hpp,
-// docs/perf/cost_model.md. Writes nothing, except the probe's rows in the --db store.
+// docs/perf/cost_model.md. With --db, when the store has the sweep's campaign with finished runs
+// that measured their CPU time: planned against measured over those runs. Writes nothing, except
+// the probe's rows in the --db store.
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "cli/cli_args.hpp"
 #include "cli/commands.hpp"
@@ -36,11 +41,56 @@ std::string hours_text(double hours) {
   return text;
 }
 
-sweeps::MachineCalibration chosen_calibration(const cli::Args& args) {
+sweeps::MachineCalibration chosen_calibration(const cli::Args& args, std::optional<store::Store>& store) {
   const bool recalibrate = args.is_set("recalibrate");
-  if (args.text("db").empty()) return recalibrate ? sweeps::probe_calibration() : sweeps::compiled_in_calibration();
-  store::Store store = store::Store::open(args.text("db"));
-  return sweeps::store_calibration(store, recalibrate ? sweeps::ProbePolicy::always : sweeps::ProbePolicy::when_missing);
+  if (!store) return recalibrate ? sweeps::probe_calibration() : sweeps::compiled_in_calibration();
+  return sweeps::store_calibration(*store, recalibrate ? sweeps::ProbePolicy::always : sweeps::ProbePolicy::when_missing);
+}
+
+// The plan against what was measured: the sweep's campaign in the store, over its finished runs
+// that recorded their CPU time, each priced as plan prices it before it runs (its expected strain).
+struct PlannedAgainstMeasured {
+  int runs = 0;
+  double planned = 0, compiled_in = 0;  // core-seconds: this calibration's, the compiled-in one's
+  double cpu = 0, wall = 0;             // measured CPU seconds; wall seconds from claim to end
+};
+
+std::optional<PlannedAgainstMeasured> planned_against_measured(const store::Store& store, const std::string& name,
+                                                               const sweeps::CostCalibration& calibration) {
+  const auto campaign = store.find_campaign(std::string_view(name));
+  if (!campaign) return std::nullopt;
+  PlannedAgainstMeasured out;
+  std::vector<engine::RunParameters> finished;
+  for (const store::RunRecord& run : store.runs_of_campaign(campaign->id)) {
+    const bool ended_with_statistics = run.state == store::RunState::converged ||
+                                       run.state == store::RunState::unconverged ||
+                                       run.state == store::RunState::overlap_bound;
+    if (!ended_with_statistics || !run.cpu_seconds) continue;
+    finished.push_back(run.parameters);
+    out.cpu += *run.cpu_seconds;
+    if (run.started_ms && run.finished_ms) out.wall += static_cast<double>(*run.finished_ms - *run.started_ms) / 1000;
+  }
+  if (finished.empty()) return std::nullopt;
+  out.runs = static_cast<int>(finished.size());
+  out.planned = sweeps::estimate_campaign(finished, calibration).core_seconds;
+  out.compiled_in = sweeps::estimate_campaign(finished, sweeps::measured_calibration()).core_seconds;
+  return out;
+}
+
+nlohmann::json planned_against_measured_json(const PlannedAgainstMeasured& p) {
+  return {{"runs", p.runs},
+          {"planned_core_hours", p.planned / kSecondsPerHour},
+          {"compiled_in_core_hours", p.compiled_in / kSecondsPerHour},
+          {"measured_cpu_core_hours", p.cpu / kSecondsPerHour},
+          {"wall_hours", p.wall / kSecondsPerHour},
+          {"measured_over_planned", p.planned > 0 ? nlohmann::json(p.cpu / p.planned) : nlohmann::json(nullptr)}};
+}
+
+void print_planned_against_measured(const PlannedAgainstMeasured& p, const std::string& name) {
+  std::printf("planned vs measured over the %d finished runs of campaign \"%s\" in the store: planned %.4g"
+              " core-hours (%.4g compiled-in), measured %.4g CPU core-hours (wall %.4g h); measured/planned %.3g\n",
+              p.runs, name.c_str(), p.planned / kSecondsPerHour, p.compiled_in / kSecondsPerHour,
+              p.cpu / kSecondsPerHour, p.wall / kSecondsPerHour, p.planned > 0 ? p.cpu / p.planned : 0.0);
 }
 
 void print_calibration(const sweeps::MachineCalibration& calibration, bool with_store) {
@@ -74,7 +124,9 @@ int plan(int argc, char** argv) {
                  "(docs/perf/cost_model.md): without --db the compiled-in constants; with --db this machine's\n"
                  "rates, from a probe of a few seconds at first use (kept in the store, per host and engine\n"
                  "version) refined by the store's finished runs. Writes nothing else. With --json: one object,\n"
-                 "the total in \"core_hours\", the calibration's source in \"calibration\".\"source\".");
+                 "the total in \"core_hours\", the calibration's source in \"calibration\".\"source\". With --db, when the\n"
+                 "store has the sweep's campaign with finished runs: their planned core-hours against their measured\n"
+                 "CPU time (\"planned_vs_measured\").");
   args.positional("SWEEP.json", "the sweep file")
       .option("jobs", "1", "local cores (or runs per Slurm worker) for the wall-time estimate")
       .option("workers", "0", "Slurm workers for the wall-time estimate (0: local only)")
@@ -93,8 +145,11 @@ int plan(int argc, char** argv) {
   } catch (const sweeps::SweepError& error) {
     throw cli::UsageError(args.positionals()[0] + ": " + error.what());
   }
-  const sweeps::MachineCalibration calibration = chosen_calibration(args);
+  std::optional<store::Store> store;
+  if (!args.text("db").empty()) store.emplace(store::Store::open(args.text("db")));
+  const sweeps::MachineCalibration calibration = chosen_calibration(args, store);
   const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(spec.runs, calibration.constants);
+  const auto measured = store ? planned_against_measured(*store, spec.name, calibration.constants) : std::nullopt;
   const server::WallTimeSlots slots{static_cast<int>(jobs), static_cast<int>(workers)};
   if (args.is_set("json")) {
     nlohmann::json out = server::campaign_estimate_json(spec.runs, estimate, slots, true, calibration);
@@ -104,6 +159,7 @@ int plan(int argc, char** argv) {
       out["refine"] = {{"budget_core_hours", budget}, {"grid_core_hours", grid},
                        {"left_for_refinement_core_hours", std::max(0.0, budget - grid)}};
     }
+    out["planned_vs_measured"] = measured ? planned_against_measured_json(*measured) : nlohmann::json(nullptr);
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -134,6 +190,7 @@ int plan(int argc, char** argv) {
     std::printf("refine: budget %.4g core-hours, the grid %.4g, left for refinement %.4g%s\n", budget, grid,
                 std::max(0.0, budget - grid), grid > budget ? " (the grid alone is over the budget: nothing is added)" : "");
   }
+  if (measured) print_planned_against_measured(*measured, spec.name);
   return 0;
 }
 

@@ -60,7 +60,11 @@ TEST(SlowWorkerCampaign, TwoWorkersFinishEveryRunExactlyOnceBitIdenticalToALocal
   EXPECT_EQ(count(logs, "run(s) finished here"), 2) << logs;
   json campaign = server.get("/api/campaigns/1");
   EXPECT_EQ(campaign["progress"]["converged"].get<int>() + campaign["progress"]["unconverged"].get<int>(), kRuns);
-  for (const auto& run : server.get("/api/campaigns/1/runs")) EXPECT_EQ(run["attempts"], 1) << run.dump();
+  for (const auto& run : server.get("/api/campaigns/1/runs")) {
+    EXPECT_EQ(run["attempts"], 1) << run.dump();
+    // The worker's thread CPU time reached the store with its checkpoints and result.
+    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0) << run.dump();
+  }
   expect_campaign_matches_reference(w, server);
 }
 
@@ -103,7 +107,11 @@ TEST(SlowWorkerCampaign, WorkersWaitForARestartedServerAndCarryOn) {
   EXPECT_NE(logs.find("cannot reach the server"), std::string::npos) << logs;
   EXPECT_NE(logs.find("server answers again"), std::string::npos) << logs;
   // The restart cost no lease (shorter than the lease): every run was leased once.
-  for (const auto& run : server.get("/api/campaigns/1/runs")) EXPECT_EQ(run["attempts"], 1) << run.dump();
+  for (const auto& run : server.get("/api/campaigns/1/runs")) {
+    EXPECT_EQ(run["attempts"], 1) << run.dump();
+    // The worker's thread CPU time reached the store with its checkpoints and result.
+    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0) << run.dump();
+  }
   expect_campaign_matches_reference(w, server);
 }
 
