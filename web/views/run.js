@@ -17,7 +17,7 @@ const SERIES = [
 // The statistics table: the state point, every statistic of the server's table (with its
 // error where it has one), the other parameters, then the run's own record; each with its unit
 // and its meaning (as the tooltip) from the schema.
-const RECORD_KEYS = ["steps", "steady_test", "attempts", "worker", "wall_seconds", "particle_steps_per_second"];
+const RECORD_KEYS = ["steps", "steady_test", "attempts", "worker", "wall_seconds", "cpu_seconds", "particle_steps_per_second"];
 
 function statsRows() {
   const errorKeys = new Set(statistics().map((row) => errorKeyOf(row.key)).filter(Boolean));
