@@ -154,7 +154,8 @@ export function createCampaignView(root, campaignId) {
       : `<p class="muted small">No Slurm jobs on this server (runs use the server's local workers or remote workers).</p>`;
   }
 
-  // Core-hours by the plan's cost model and the ETA, the numbers `granular run` and `serve` log.
+  // Core-hours spent (measured) and left by the plan's cost model and the ETA, the numbers
+  // `granular run` and `serve` log.
   function costLine(campaign) {
     if (campaign.core_hours_spent == null) return ""; // not computed yet (a huge campaign: next poll)
     let eta = "";
@@ -164,7 +165,10 @@ export function createCampaignView(root, campaignId) {
     } else if (campaignStatus(campaign.status)?.open) {
       eta = " · ETA unknown until a run has made progress";
     }
-    return `<p class="cost small" id="campaign-cost">core-hours ${hours(campaign.core_hours_spent)} spent, ${hours(campaign.core_hours_left)} left${eta}</p>`;
+    // Spent: the runs' measured CPU time where they have it; left: the model on the store's calibration.
+    const measured = campaign.core_hours_spent_measured_runs > 0 ? ` (CPU time of ${campaign.core_hours_spent_measured_runs} runs)` : "";
+    const calibration = campaign.calibration?.text ? ` title="cost model calibration: ${escapeHtml(campaign.calibration.text)}"` : "";
+    return `<p class="cost small" id="campaign-cost"${calibration}>core-hours ${hours(campaign.core_hours_spent)} spent${measured}, ${hours(campaign.core_hours_left)} left${eta}</p>`;
   }
 
   function renderGrid(runs) {
