@@ -56,6 +56,8 @@ class RemoteSink : public sweeps::RunHolder {
 
   // The run's checkpoint did not restore: it started over.
   bool checkpoint_refused() const { return checkpoint_refused_; }
+  // The thread CPU seconds the run's simulation used here (this claim), for the worker's summary.
+  double cpu_seconds() const { return cpu_used_; }
   // How the run ended here (none: handed back or not ended), for the worker's summary.
   std::optional<store::RunState> outcome() const { return outcome_; }
   // How often the live progress goes to the server: every `live` (the dashboard's pace), and

@@ -46,9 +46,11 @@ class Worker {
   // `granular serve` logs them, the dashboard shows them).
   std::string summary() {
     std::lock_guard<std::mutex> lock(log_mutex_);
-    char line[200];
-    std::snprintf(line, sizeof line, "%d run(s) finished here (%d converged, %d failed), %d running; core-hours %.3g spent",
-                  finished_, converged_, failed_, running_.load(), core_seconds_ / 3600);
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "%d run(s) finished here (%d converged, %d failed), %d running; core-hours %.3g spent (CPU time;"
+                  " %.3g h of wall time in its slots)",
+                  finished_, converged_, failed_, running_.load(), cpu_seconds_ / 3600, core_seconds_ / 3600);
     return line;
   }
   // Why an --idle-exit happened with the server unreachable ("" if it answered): a worker that
@@ -156,6 +158,7 @@ class Worker {
     {
       std::lock_guard<std::mutex> lock(log_mutex_);
       core_seconds_ += std::chrono::duration<double>(Clock::now() - started).count();
+      cpu_seconds_ += sink.cpu_seconds();
       if (auto outcome = sink.outcome()) {
         ++finished_;
         if (*outcome == store::RunState::converged) ++converged_;
@@ -169,6 +172,7 @@ class Worker {
   std::atomic<int> running_ = 0;
   int finished_ = 0, converged_ = 0, failed_ = 0;  // guarded by log_mutex_
   double core_seconds_ = 0;                        // of finished or handed-back runs; guarded by log_mutex_
+  double cpu_seconds_ = 0;                         // their simulations' thread CPU time; the same
   std::atomic<bool> stopping_ = false;
   std::atomic<bool> unauthorized_ = false;
   std::mutex log_mutex_;
