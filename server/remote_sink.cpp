@@ -61,13 +61,15 @@ bool RemoteSink::checkpoint(double strain, std::span<const std::byte> state) {
     // The checkpoint another worker will continue from: retry while the server restarts.
     Backoff backoff(std::chrono::milliseconds(500), std::chrono::seconds(4));
     auto deadline = std::chrono::steady_clock::now() + kFinalCheckpointPatience;
-    reply = call_until_reached([&] { return client_.checkpoint(lease_, strain, state, cpu_seconds); }, backoff,
-                               [&] { return std::chrono::steady_clock::now() < deadline; });
+    reply =
+        call_until_reached([&] { return client_.checkpoint(lease_, strain, state, cpu_seconds); },
+                           backoff, [&] { return std::chrono::steady_clock::now() < deadline; });
   } else {
     // One try: if the server is away the simulation goes on and the next checkpoint is sent.
     reply = client_.checkpoint(lease_, strain, state, cpu_seconds);
   }
-  if (reply.reach == Reach::answered && reply.value.outcome == store::to_string(store::WriteOutcome::stored))
+  if (reply.reach == Reach::answered &&
+      reply.value.outcome == store::to_string(store::WriteOutcome::stored))
     cpu_recorded_ = cpu_used_;
   last_attempt_ = std::chrono::steady_clock::now();
   note_renewal(reply, "checkpoint");

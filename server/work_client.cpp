@@ -108,8 +108,8 @@ Reply<Renewal> WorkClient::post_for_renewal(const WorkLease& lease, const std::s
   return reply;
 }
 
-Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain, std::span<const std::byte> state,
-                                      double cpu_seconds) {
+Reply<Renewal> WorkClient::checkpoint(const WorkLease& lease, double strain,
+                                      std::span<const std::byte> state, double cpu_seconds) {
   std::ostringstream query;
   query.precision(17);
   query << "&strain=" << strain << cpu_seconds_query(cpu_seconds);
@@ -129,8 +129,8 @@ Reply<Renewal> WorkClient::provenance(const WorkLease& lease, const store::Prove
 
 Reply<Renewal> WorkClient::result(const WorkLease& lease, std::span<const std::byte> finished_state,
                                   double cpu_seconds) {
-  return post_for_renewal(lease, "result", cpu_seconds_query(cpu_seconds), bytes_as_body(finished_state),
-                          "application/octet-stream");
+  return post_for_renewal(lease, "result", cpu_seconds_query(cpu_seconds),
+                          bytes_as_body(finished_state), "application/octet-stream");
 }
 
 Reply<Renewal> WorkClient::release(const WorkLease& lease) {

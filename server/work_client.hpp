@@ -71,7 +71,8 @@ class WorkClient {
   // Renews the lease and reports the run's strain and μ ± error (the dashboard's live progress).
   Reply<Renewal> heartbeat(const WorkLease& lease, double strain, double mu, double mu_err);
   // `finished_state`: the finished simulation's checkpoint (the server reads the results).
-  Reply<Renewal> result(const WorkLease& lease, std::span<const std::byte> finished_state, double cpu_seconds = 0);
+  Reply<Renewal> result(const WorkLease& lease, std::span<const std::byte> finished_state,
+                        double cpu_seconds = 0);
   Reply<Renewal> release(const WorkLease& lease);
   Reply<Renewal> fail(const WorkLease& lease, const std::string& message);
 

@@ -55,7 +55,8 @@ double read_cpu_seconds(const std::string& text) {
   } catch (const std::exception&) {
   }
   if (used != text.size() || !std::isfinite(seconds) || seconds < 0)
-    throw FieldError("cpu_seconds " + text + ": must be a number >= 0 (thread CPU seconds)", "cpu_seconds");
+    throw FieldError("cpu_seconds " + text + ": must be a number >= 0 (thread CPU seconds)",
+                     "cpu_seconds");
   return seconds;
 }
 

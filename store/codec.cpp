@@ -19,8 +19,8 @@ using engine::RunResults;
 using engine::Sample;
 
 constexpr const char* kRunStateColumns[] = {
-    "status",     "attempts",   "message",    "worker",      "lease_id", "lease_expires",
-    "created_at", "updated_at", "started_at", "finished_at", "strain",   "priority",
+    "status",     "attempts",   "message",     "worker",          "lease_id",    "lease_expires",
+    "created_at", "updated_at", "started_at",  "finished_at",     "strain",      "priority",
     "cost",       "live_mu",    "live_mu_err", "warm_start_from", "cpu_seconds",
 };
 

@@ -107,12 +107,13 @@ WriteOutcome Store::append_series(const LeaseRef& lease, std::uint64_t first_ind
 
 void add_cpu_seconds(sqlite::Database& db, const std::string& run_id, double cpu_seconds) {
   if (!(cpu_seconds > 0) || !std::isfinite(cpu_seconds)) return;
-  sqlite::Statement add(db, "UPDATE runs SET cpu_seconds = coalesce(cpu_seconds, 0) + ?2 WHERE run_id = ?1");
+  sqlite::Statement add(
+      db, "UPDATE runs SET cpu_seconds = coalesce(cpu_seconds, 0) + ?2 WHERE run_id = ?1");
   add.bind_all(run_id, cpu_seconds).run();
 }
 
 WriteOutcome Store::finish_run(const LeaseRef& lease, const engine::RunResults& results,
-                              std::span<const StartState> start_states, double cpu_seconds) {
+                               std::span<const StartState> start_states, double cpu_seconds) {
   const RunState state = state_of(results.status);
   const auto& histogram = results.gamma_pdf;
   if (!(histogram.edges.empty() && histogram.density.empty()) &&

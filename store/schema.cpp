@@ -230,7 +230,10 @@ ALTER TABLE runs ADD COLUMN live_mu_err REAL;
     // Runs of older engines measured from transient_strain on: max_transient_strain 0 says so
     // (complete_columns would give them the new default). The new statistics' columns are
     // completed from the statistics table.
-    {8, "steady state before measuring (engine 4): max_transient_strain and overlap_limit of older runs", R"sql(
+    {8,
+     "steady state before measuring (engine 4): max_transient_strain and overlap_limit of older "
+     "runs",
+     R"sql(
 ALTER TABLE runs ADD COLUMN max_transient_strain REAL NOT NULL DEFAULT 0;
 ALTER TABLE runs ADD COLUMN overlap_limit REAL NOT NULL DEFAULT 0.5;
 )sql"},
@@ -262,12 +265,6 @@ CREATE TABLE calibrations (
   wall_seconds    REAL NOT NULL
 );
 CREATE INDEX calibrations_by_machine ON calibrations (host, cpu_model, engine_version, measured_at);
-)sql"},
-    // The thread CPU seconds a run's simulation used, summed over its claims (each checkpoint and
-    // the result add what was spent since the holder's previous one). NULL: not measured (a run of
-    // an older build, or of a worker that does not send it).
-    {12, "measured CPU time of each run", R"sql(
-ALTER TABLE runs ADD COLUMN cpu_seconds REAL;
 )sql"},
 };
 
@@ -354,17 +351,29 @@ std::string default_literal(const engine::schema::ParameterField& field) {
   return out.str();
 }
 
-// A column the tables (engine/schema/) name that the file lacks, with the value its rows take:
-// a parameter's default (RunParameters{}), NULL for a statistic or a sample (not measured).
+// A column the tables (engine/schema/) or kRecordedRunColumns name that the file lacks, with the
+// value its rows take: a parameter's default (RunParameters{}), NULL for a statistic, a sample or
+// a recorded column (not measured).
 struct MissingColumn {
   std::string table, name, value;
 };
 
-// The missing columns: parameters in `runs`, statistics in `run_statistics`, sample columns in
-// `run_series`. Names come from the fixed tables only.
+// Nullable columns of `runs` the store records beside the tables' fields, added after schema 11
+// the same way (NULL: not recorded): a file gains them on a writer's open and a reader of an
+// older file sees them NULL, so that committed archives stay readable with no new schema version
+// (a version bump would make every reader refuse them until a writer migrated them).
+//   cpu_seconds  the thread CPU seconds a run's simulation used, summed over its claims (each
+//                stored checkpoint and the result add what was spent since the holder's previous
+//                one); NULL: not measured (a run of an older build or worker)
+constexpr const char* kRecordedRunColumns[] = {"cpu_seconds"};
+
+// The missing columns: parameters and recorded columns in `runs`, statistics in
+// `run_statistics`, sample columns in `run_series`. Names come from the fixed tables only.
 std::vector<MissingColumn> missing_columns(sqlite::Database& database) {
   std::vector<MissingColumn> missing;
   const auto runs = column_names(database, "runs");
+  for (const char* name : kRecordedRunColumns)
+    if (!runs.count(name)) missing.push_back({"runs", name, "NULL"});
   for (const auto& field : engine::schema::parameter_fields())
     if (!runs.count(std::string(field.name))) missing.push_back({"runs", std::string(field.name), default_literal(field)});
   const auto statistics = column_names(database, "run_statistics");

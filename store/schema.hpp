@@ -26,7 +26,8 @@ std::span<const Migration> migrations();
 int read_version(sqlite::Database& database);
 
 // For a read-only connection to a file of the latest version written before a parameter,
-// statistic or sample column was added to the tables (which a writer's open adds to the file):
+// statistic or sample column was added to the tables, or a recorded column to `runs`
+// (cpu_seconds), which a writer's open adds to the file:
 // TEMP views of `runs`, `run_statistics` and `run_series` with each missing column as its
 // default (a parameter) or NULL (not measured), so that every read works unchanged.
 void shadow_missing_columns(sqlite::Database& database);

@@ -13,13 +13,16 @@ namespace granular::sweeps {
 namespace {
 
 // The probe (or the compiled-in constants) refined by the store's finished runs on this machine.
-MachineCalibration refined_by_store_runs(const store::Store& store, const store::MachineIdentity& machine,
+MachineCalibration refined_by_store_runs(const store::Store& store,
+                                         const store::MachineIdentity& machine,
                                          const std::optional<store::RateProbeRecord>& probe) {
-  const MachineCalibration base = probe ? calibration_from_probe(*probe) : compiled_in_calibration();
+  const MachineCalibration base =
+      probe ? calibration_from_probe(*probe) : compiled_in_calibration();
   const double probe_exponent = 0.5 * (base.constants.frictionless_stiffness_exponent +
                                        base.constants.frictional_stiffness_exponent);
   const auto runs = store.finished_run_timings(machine.engine_version, machine.host);
-  const MachineCalibration rates = refine_with_runs(base, fit_run_rates(run_cost_points(runs), probe_exponent));
+  const MachineCalibration rates =
+      refine_with_runs(base, fit_run_rates(run_cost_points(runs), probe_exponent));
   return refine_with_strains(rates, fit_run_strains(runs, rates.constants));
 }
 
@@ -47,11 +50,13 @@ MachineCalibration cached_store_calibration(const store::Store& store) {
   const store::CalibrationStamp stamp = store.calibration_stamp(machine);
   {
     std::lock_guard<std::mutex> lock(mutex);
-    if (const auto found = by_path.find(store.path()); found != by_path.end() && found->second.stamp == stamp)
+    if (const auto found = by_path.find(store.path());
+        found != by_path.end() && found->second.stamp == stamp)
       return found->second.calibration;
   }
   // Computed outside the lock (another thread may compute the same meanwhile: the same result).
-  MachineCalibration calibration = refined_by_store_runs(store, machine, store.latest_rate_probe(machine));
+  MachineCalibration calibration =
+      refined_by_store_runs(store, machine, store.latest_rate_probe(machine));
   std::lock_guard<std::mutex> lock(mutex);
   by_path[store.path()] = Cached{stamp, calibration};
   return calibration;

@@ -45,7 +45,8 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
     return result;
   };
   try {
-    engine::Simulation simulation = timed([&] { return start_simulation(parameters, checkpoint, sink); });
+    engine::Simulation simulation =
+        timed([&] { return start_simulation(parameters, checkpoint, sink); });
     // The sink hears the CPU time so far with every checkpoint (and the result).
     const auto save = [&](double strain) {
       const std::vector<std::byte> state = timed([&] { return simulation.checkpoint(); });
@@ -59,7 +60,8 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
         save(simulation.progress().strain);
         return ExecuteOutcome::interrupted;
       }
-      engine::Progress progress = timed([&] { return simulation.advance(options.steps_per_chunk); });
+      engine::Progress progress =
+          timed([&] { return simulation.advance(options.steps_per_chunk); });
       if (was_preparing && progress.phase != engine::Phase::preparing) {
         was_preparing = false;
         sink.packing_prepared(simulation.prepared_packing());
@@ -83,7 +85,8 @@ ExecuteOutcome execute_run(const engine::RunParameters& parameters,
     sink.progress(simulation.progress());
     // An unconverged run may be extended later, and any run may be the source of a warm start
     // created later (sweeps/warm_start_handover.hpp): keep its end state.
-    if (simulation.progress().status != engine::RunStatus::unstable) save(simulation.progress().strain);
+    if (simulation.progress().status != engine::RunStatus::unstable)
+      save(simulation.progress().strain);
     sink.cpu_time_used(simulation_cpu);
     sink.finished(simulation);
     return ExecuteOutcome::finished;

@@ -66,7 +66,9 @@ void StoreSink::checkpoint_unusable(const std::string& why) {
 
 void StoreSink::finished(const engine::Simulation& simulation) {
   // With the result, the starting states of the runs that warm-start from this one.
-  store_.with([&](store::Store& s) { finish_and_hand_over(s, lease_, simulation, cpu_used_ - cpu_recorded_); });
+  store_.with([&](store::Store& s) {
+    finish_and_hand_over(s, lease_, simulation, cpu_used_ - cpu_recorded_);
+  });
   cpu_recorded_ = cpu_used_;
 }
 

@@ -33,6 +33,7 @@ store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spe
 
 // store.finish_run(lease, results, the start states of the run's dependents, cpu_seconds).
 store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,
-                                         const engine::Simulation& finished, double cpu_seconds = 0);
+                                         const engine::Simulation& finished,
+                                         double cpu_seconds = 0);
 
 }  // namespace granular::sweeps

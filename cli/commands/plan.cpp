@@ -41,10 +41,12 @@ std::string hours_text(double hours) {
   return text;
 }
 
-sweeps::MachineCalibration chosen_calibration(const cli::Args& args, std::optional<store::Store>& store) {
+sweeps::MachineCalibration chosen_calibration(const cli::Args& args,
+                                              std::optional<store::Store>& store) {
   const bool recalibrate = args.is_set("recalibrate");
   if (!store) return recalibrate ? sweeps::probe_calibration() : sweeps::compiled_in_calibration();
-  return sweeps::store_calibration(*store, recalibrate ? sweeps::ProbePolicy::always : sweeps::ProbePolicy::when_missing);
+  return sweeps::store_calibration(
+      *store, recalibrate ? sweeps::ProbePolicy::always : sweeps::ProbePolicy::when_missing);
 }
 
 // The plan against what was measured: the sweep's campaign in the store, over its finished runs
@@ -55,8 +57,9 @@ struct PlannedAgainstMeasured {
   double cpu = 0, wall = 0;             // measured CPU seconds; wall seconds from claim to end
 };
 
-std::optional<PlannedAgainstMeasured> planned_against_measured(const store::Store& store, const std::string& name,
-                                                               const sweeps::CostCalibration& calibration) {
+std::optional<PlannedAgainstMeasured> planned_against_measured(
+    const store::Store& store, const std::string& name,
+    const sweeps::CostCalibration& calibration) {
   const auto campaign = store.find_campaign(std::string_view(name));
   if (!campaign) return std::nullopt;
   PlannedAgainstMeasured out;
@@ -68,12 +71,14 @@ std::optional<PlannedAgainstMeasured> planned_against_measured(const store::Stor
     if (!ended_with_statistics || !run.cpu_seconds) continue;
     finished.push_back(run.parameters);
     out.cpu += *run.cpu_seconds;
-    if (run.started_ms && run.finished_ms) out.wall += static_cast<double>(*run.finished_ms - *run.started_ms) / 1000;
+    if (run.started_ms && run.finished_ms)
+      out.wall += static_cast<double>(*run.finished_ms - *run.started_ms) / 1000;
   }
   if (finished.empty()) return std::nullopt;
   out.runs = static_cast<int>(finished.size());
   out.planned = sweeps::estimate_campaign(finished, calibration).core_seconds;
-  out.compiled_in = sweeps::estimate_campaign(finished, sweeps::measured_calibration()).core_seconds;
+  out.compiled_in =
+      sweeps::estimate_campaign(finished, sweeps::measured_calibration()).core_seconds;
   return out;
 }
 
@@ -83,14 +88,17 @@ nlohmann::json planned_against_measured_json(const PlannedAgainstMeasured& p) {
           {"compiled_in_core_hours", p.compiled_in / kSecondsPerHour},
           {"measured_cpu_core_hours", p.cpu / kSecondsPerHour},
           {"wall_hours", p.wall / kSecondsPerHour},
-          {"measured_over_planned", p.planned > 0 ? nlohmann::json(p.cpu / p.planned) : nlohmann::json(nullptr)}};
+          {"measured_over_planned",
+           p.planned > 0 ? nlohmann::json(p.cpu / p.planned) : nlohmann::json(nullptr)}};
 }
 
 void print_planned_against_measured(const PlannedAgainstMeasured& p, const std::string& name) {
-  std::printf("planned vs measured over the %d finished runs of campaign \"%s\" in the store: planned %.4g"
-              " core-hours (%.4g compiled-in), measured %.4g CPU core-hours (wall %.4g h); measured/planned %.3g\n",
-              p.runs, name.c_str(), p.planned / kSecondsPerHour, p.compiled_in / kSecondsPerHour,
-              p.cpu / kSecondsPerHour, p.wall / kSecondsPerHour, p.planned > 0 ? p.cpu / p.planned : 0.0);
+  std::printf(
+      "planned vs measured over the %d finished runs of campaign \"%s\" in the store: planned %.4g"
+      " core-hours (%.4g compiled-in), measured %.4g CPU core-hours (wall %.4g h); "
+      "measured/planned %.3g\n",
+      p.runs, name.c_str(), p.planned / kSecondsPerHour, p.compiled_in / kSecondsPerHour,
+      p.cpu / kSecondsPerHour, p.wall / kSecondsPerHour, p.planned > 0 ? p.cpu / p.planned : 0.0);
 }
 
 void print_calibration(const sweeps::MachineCalibration& calibration, bool with_store) {
@@ -149,7 +157,8 @@ int plan(int argc, char** argv) {
   if (!args.text("db").empty()) store.emplace(store::Store::open(args.text("db")));
   const sweeps::MachineCalibration calibration = chosen_calibration(args, store);
   const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(spec.runs, calibration.constants);
-  const auto measured = store ? planned_against_measured(*store, spec.name, calibration.constants) : std::nullopt;
+  const auto measured =
+      store ? planned_against_measured(*store, spec.name, calibration.constants) : std::nullopt;
   const server::WallTimeSlots slots{static_cast<int>(jobs), static_cast<int>(workers)};
   if (args.is_set("json")) {
     nlohmann::json out = server::campaign_estimate_json(spec.runs, estimate, slots, true, calibration);
@@ -159,7 +168,8 @@ int plan(int argc, char** argv) {
       out["refine"] = {{"budget_core_hours", budget}, {"grid_core_hours", grid},
                        {"left_for_refinement_core_hours", std::max(0.0, budget - grid)}};
     }
-    out["planned_vs_measured"] = measured ? planned_against_measured_json(*measured) : nlohmann::json(nullptr);
+    out["planned_vs_measured"] =
+        measured ? planned_against_measured_json(*measured) : nlohmann::json(nullptr);
     std::cout << out.dump(2) << "\n";
     return 0;
   }

@@ -31,8 +31,8 @@
 #include "sweeps/plan.hpp"
 #include "sweeps/progress_report.hpp"
 #include "sweeps/sweep_file.hpp"
-#include "sweeps/warm_start_handover.hpp"
 #include "sweeps/thread_pool_runner.hpp"
+#include "sweeps/warm_start_handover.hpp"
 
 namespace granular::commands {
 namespace {
@@ -146,7 +146,8 @@ class DisplayingRunner : public sweeps::Runner {
 
   // On the machine's calibration, as `plan --db` prices the campaign.
   sweeps::CostProgress cost_of(const std::vector<store::RunRecord>& runs) const {
-    const auto calibration = store_.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
+    const auto calibration =
+        store_.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
     return sweeps::cost_progress(runs, calibration.constants);
   }
 

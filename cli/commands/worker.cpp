@@ -48,9 +48,11 @@ class Worker {
     std::lock_guard<std::mutex> lock(log_mutex_);
     char line[240];
     std::snprintf(line, sizeof line,
-                  "%d run(s) finished here (%d converged, %d failed), %d running; core-hours %.3g spent (CPU time;"
+                  "%d run(s) finished here (%d converged, %d failed), %d running; core-hours %.3g "
+                  "spent (CPU time;"
                   " %.3g h of wall time in its slots)",
-                  finished_, converged_, failed_, running_.load(), cpu_seconds_ / 3600, core_seconds_ / 3600);
+                  finished_, converged_, failed_, running_.load(), cpu_seconds_ / 3600,
+                  core_seconds_ / 3600);
     return line;
   }
   // Why an --idle-exit happened with the server unreachable ("" if it answered): a worker that

@@ -123,7 +123,8 @@ void save_checkpoint(const ApiContext& api, const Request& request, Response& re
                         json(max_strain).dump() + "]",
                     "strain"};
   renew_and(api, lease, response, [&](store::Store& s) {
-    store::WriteOutcome saved = s.save_checkpoint(lease, strain, bytes_of(request.body), cpu_seconds);
+    store::WriteOutcome saved =
+        s.save_checkpoint(lease, strain, bytes_of(request.body), cpu_seconds);
     if (saved == store::WriteOutcome::stored) s.append_series(lease, 0, so_far.series);
     return saved;
   });
@@ -163,8 +164,9 @@ void take_result(const ApiContext& api, const Request& request, Response& respon
   engine::Simulation finished = engine::Simulation::restore(bytes_of(request.body));
   if (!finished.done()) throw HttpError{400, "the simulation in the body has not finished", "body"};
   // With the result, the starting states of the runs that warm-start from this one.
-  store::WriteOutcome outcome = api.writer().with(
-      [&](store::Store& s) { return sweeps::finish_and_hand_over(s, lease, finished, cpu_seconds); });
+  store::WriteOutcome outcome = api.writer().with([&](store::Store& s) {
+    return sweeps::finish_and_hand_over(s, lease, finished, cpu_seconds);
+  });
   api.work_added();
   send_renewal(response, outcome, false);
 }

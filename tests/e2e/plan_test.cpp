@@ -118,17 +118,21 @@ TEST(PlanCommand, OnAFreshStoreTheProbeIsMeasuredOnceAndNamed) {
 // A sweep whose campaign ran in the store: plan --db sets what it planned for the finished runs
 // against the CPU time they measured.
 TEST(PlanCommand, WithTheSweepsCampaignInTheStorePlannedIsSetAgainstMeasured) {
-  const auto directory = std::filesystem::temp_directory_path() / ("granular-plan-measured-" + std::to_string(::getpid()));
+  const auto directory = std::filesystem::temp_directory_path() /
+                         ("granular-plan-measured-" + std::to_string(::getpid()));
   std::filesystem::remove_all(directory);
   std::filesystem::create_directories(directory);
-  const std::string db = (directory / "granular.db").string(), sweep = (directory / "tiny.json").string();
-  std::ofstream(sweep) << R"({"name": "measured", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  const std::string db = (directory / "granular.db").string(),
+                    sweep = (directory / "tiny.json").string();
+  std::ofstream(sweep)
+      << R"({"name": "measured", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
   "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
                   "rel_tol": 0}})";
   const auto before = plan({sweep, "--db", db, "--json"});
   ASSERT_EQ(before.exit_code, 0) << before.standard_error;
-  EXPECT_TRUE(nlohmann::json::parse(before.standard_output)["planned_vs_measured"].is_null());  // nothing ran
+  EXPECT_TRUE(nlohmann::json::parse(before.standard_output)["planned_vs_measured"]
+                  .is_null());  // nothing ran
   granular::process::Request run;
   run.argv = {GRANULAR_BINARY, "run", sweep, "--db", db, "--jobs", "1"};
   run.timeout = std::chrono::minutes(2);
@@ -142,9 +146,12 @@ TEST(PlanCommand, WithTheSweepsCampaignInTheStorePlannedIsSetAgainstMeasured) {
   EXPECT_GT(measured["planned_core_hours"].get<double>(), 0);
   EXPECT_GT(measured["measured_cpu_core_hours"].get<double>(), 0);
   EXPECT_NEAR(measured["measured_over_planned"].get<double>(),
-              measured["measured_cpu_core_hours"].get<double>() / measured["planned_core_hours"].get<double>(), 1e-9);
+              measured["measured_cpu_core_hours"].get<double>() /
+                  measured["planned_core_hours"].get<double>(),
+              1e-9);
   const auto table = plan({sweep, "--db", db});
-  EXPECT_NE(table.standard_output.find("planned vs measured over the 2 finished runs of campaign \"measured\""),
+  EXPECT_NE(table.standard_output.find(
+                "planned vs measured over the 2 finished runs of campaign \"measured\""),
             std::string::npos)
       << table.standard_output;
   std::filesystem::remove_all(directory);

@@ -63,7 +63,8 @@ TEST(SlowWorkerCampaign, TwoWorkersFinishEveryRunExactlyOnceBitIdenticalToALocal
   for (const auto& run : server.get("/api/campaigns/1/runs")) {
     EXPECT_EQ(run["attempts"], 1) << run.dump();
     // The worker's thread CPU time reached the store with its checkpoints and result.
-    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0) << run.dump();
+    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0)
+        << run.dump();
   }
   expect_campaign_matches_reference(w, server);
 }
@@ -110,7 +111,8 @@ TEST(SlowWorkerCampaign, WorkersWaitForARestartedServerAndCarryOn) {
   for (const auto& run : server.get("/api/campaigns/1/runs")) {
     EXPECT_EQ(run["attempts"], 1) << run.dump();
     // The worker's thread CPU time reached the store with its checkpoints and result.
-    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0) << run.dump();
+    EXPECT_TRUE(run["cpu_seconds"].is_number() && run["cpu_seconds"].get<double>() > 0)
+        << run.dump();
   }
   expect_campaign_matches_reference(w, server);
 }

@@ -191,7 +191,8 @@ inline json exported(const Workspace& w, const std::string& db) {
     std::vector<std::string> fields = csv_fields(line);
     json row = json::object();
     for (std::size_t k = 0; k < header.size() && k < fields.size(); ++k)
-      if (header[k] != "wall_seconds" && header[k] != "particle_steps_per_second" && header[k] != "cpu_seconds")
+      if (header[k] != "wall_seconds" && header[k] != "particle_steps_per_second" &&
+          header[k] != "cpu_seconds")
         row[header[k]] = fields[k];
     rows.push_back(std::move(row));
   }

@@ -172,8 +172,8 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   std::string result_path = "/api/work/" + run_id + "/result?lease=" + lease_id;
   // A CPU time that is not a number >= 0 is refused before anything is stored.
   for (const char* bad : {"-1", "abc", "nan", "2s"}) {
-    auto refused = client_->Post((result_path + "&cpu_seconds=" + bad).c_str(), headers_, final_blob,
-                                 "application/octet-stream");
+    auto refused = client_->Post((result_path + "&cpu_seconds=" + bad).c_str(), headers_,
+                                 final_blob, "application/octet-stream");
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->status, 400) << bad;
   }

@@ -54,9 +54,11 @@ TEST_F(Results, CpuSecondsAddUpOverCheckpointsAndClaimsAndADuplicateAddsNothing)
   // Resumed by another claim: its seconds add to the first's.
   ASSERT_EQ(store.release_run(lease), WriteOutcome::stored);
   lease = store.claim_next_run({"w", {}, {}})->lease;
-  ASSERT_EQ(store.save_checkpoint(lease, 2.0, state, 0.0), WriteOutcome::stored);  // 0: not measured
+  ASSERT_EQ(store.save_checkpoint(lease, 2.0, state, 0.0),
+            WriteOutcome::stored);  // 0: not measured
   ASSERT_EQ(store.finish_run(lease, testing::distinct_results(3), {}, 1.25), WriteOutcome::stored);
-  ASSERT_EQ(store.finish_run(lease, testing::distinct_results(3), {}, 1.25), WriteOutcome::duplicate);
+  ASSERT_EQ(store.finish_run(lease, testing::distinct_results(3), {}, 1.25),
+            WriteOutcome::duplicate);
   EXPECT_EQ(store.find_run(lease.run_id)->cpu_seconds, 3.75);
   const auto campaign = store.find_campaign("c");
   EXPECT_EQ(campaign->cpu_seconds, 3.75);

@@ -235,12 +235,14 @@ VALUES (?1, 'unstable', ?2, 2.8, 1000, 10, 0.16, 0.002)
   EXPECT_THROW(bogus.bind_all(nan_id).run(), StoreError);
 }
 
-TEST_F(Schema, VersionElevenFileGainsCpuSecondsNullForItsRuns) {
+// A file written before runs recorded their CPU time (no cpu_seconds column): a reader sees its
+// runs unmeasured, and a writer's open adds the column, NULL for those runs.
+TEST_F(Schema, AFileWithoutCpuSecondsIsReadWithItNullAndGainsItOnAWritersOpen) {
   const auto parameters = testing::point(1000, 0.01, 0.4);
   const std::string run_id = engine::run_identity(parameters);
   {
     sqlite::Database raw(path_, sqlite::Database::Mode::read_write_create, std::chrono::milliseconds(100));
-    schema::migrate(raw, 11);
+    schema::migrate(raw);
     raw.exec(R"sql(
 INSERT INTO campaigns (id, name, definition, status, created_at, updated_at)
 VALUES (4, 'before', '{"grid": {}}', 'done', 1, 2);
@@ -256,9 +258,25 @@ VALUES (?1, 'granular-engine-5', 1000, 0.01, 0.4, 500, 25, 0.2, 0.5, 0.5, 1, 0.0
     run.bind_all(run_id).run();
     sqlite::Statement link(raw, "INSERT INTO campaign_runs VALUES (4, ?1)");
     link.bind_all(run_id).run();
+    raw.exec("ALTER TABLE runs DROP COLUMN cpu_seconds");  // as the file was before it existed
   }
+  const auto column_count = [&] {
+    sqlite::Database raw(path_, sqlite::Database::Mode::read_only, std::chrono::milliseconds(100));
+    sqlite::Statement count(raw, "SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'cpu_seconds'");
+    count.step();
+    return count.integer(0);
+  };
+  ASSERT_EQ(column_count(), 0);
+  {
+    const Store reader = Store::open_read_only(path_);  // the version is the latest: no migration
+    const auto run = reader.find_run(run_id);
+    ASSERT_TRUE(run);
+    EXPECT_FALSE(run->cpu_seconds);
+    EXPECT_EQ(reader.find_campaign("before")->cpu_measured_runs, 0);
+  }
+  EXPECT_EQ(column_count(), 0);  // the reader changed nothing
   Store store = open();
-  EXPECT_EQ(store.schema_version(), latest_schema_version());
+  EXPECT_EQ(column_count(), 1);
   const auto run = store.find_run(run_id);
   ASSERT_TRUE(run);
   EXPECT_FALSE(run->cpu_seconds);  // measured by no one

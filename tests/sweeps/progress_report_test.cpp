@@ -54,10 +54,12 @@ TEST(ProgressReport, SpentIsTheMeasuredCpuTimeWhereRunsHaveItAndTheModelElsewher
   for (const auto& run : runs) parameters.push_back(run.parameters);
   const CampaignEstimate estimate = estimate_campaign(parameters);
   EXPECT_EQ(model.measured_runs, 2);
-  EXPECT_NEAR(model.spent_measured, 123.0 + 4.5 + estimate.runs[2].core_seconds, 1e-9 * estimate.core_seconds);
+  EXPECT_NEAR(model.spent_measured, 123.0 + 4.5 + estimate.runs[2].core_seconds,
+              1e-9 * estimate.core_seconds);
   // The model's split is unchanged by what was measured.
-  EXPECT_NEAR(model.spent, estimate.runs[0].core_seconds + estimate.runs[1].core_seconds / 4 +
-                               estimate.runs[2].core_seconds,
+  EXPECT_NEAR(model.spent,
+              estimate.runs[0].core_seconds + estimate.runs[1].core_seconds / 4 +
+                  estimate.runs[2].core_seconds,
               1e-9 * estimate.core_seconds);
 }
 
@@ -75,9 +77,11 @@ TEST(ProgressReport, CostIsPricedOnTheStoresCalibrationOfThisMachineWhenItHasOne
     EXPECT_EQ(none.constants.frictional_rate, measured_calibration().frictional_rate);
     // A probe at a tenth of the compiled-in frictional rate, at S 1000 and S 50.
     const double rate = measured_calibration().frictional_rate / 10;
-    const store::RateProbeRecord probe{this_machine(), 0,
-                                       {store::RateMeasurement{0.4, 1000, 0.01, 500, rate, 1.0, 1.0},
-                                        store::RateMeasurement{0.4, 50, 0.01, 500, rate, 1.0, 1.0}}};
+    const store::RateProbeRecord probe{
+        this_machine(),
+        0,
+        {store::RateMeasurement{0.4, 1000, 0.01, 500, rate, 1.0, 1.0},
+         store::RateMeasurement{0.4, 50, 0.01, 500, rate, 1.0, 1.0}}};
     store.record_rate_probe(probe);
     const MachineCalibration stored = cached_store_calibration(store);
     EXPECT_EQ(stored.origin.frictional, RateSource::probe);
@@ -87,7 +91,8 @@ TEST(ProgressReport, CostIsPricedOnTheStoresCalibrationOfThisMachineWhenItHasOne
               store_calibration(store, ProbePolicy::stored_only).constants.frictional_rate);
     // What is left costs ten times the compiled-in model's (the frictional kernel's rate).
     const std::vector<store::RunRecord> runs = {record(0.1, store::RunState::pending, 0)};
-    const CostProgress priced = cost_progress(runs, stored.constants), compiled = cost_progress(runs);
+    const CostProgress priced = cost_progress(runs, stored.constants),
+                       compiled = cost_progress(runs);
     EXPECT_GT(priced.left, 5 * compiled.left);
   }
   std::filesystem::remove_all(directory);
@@ -120,11 +125,13 @@ TEST(ProgressReport, LinesUseTheWordsOfTheProgressCounts) {
             "left; ETA 30m00s");
   // Measured CPU time where runs have it.
   EXPECT_EQ(summary_line(progress, {7200, 3600, 3600, 5400, 2}, 1800.0),
-            "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1.5 spent (CPU time of 2 "
+            "2/3 finished (1 converged, 0 failed), 0 running, 1 pending; core-hours 1.5 spent (CPU "
+            "time of 2 "
             "runs), 1 left; ETA 30m00s");
   run.cpu_seconds = 181;
   EXPECT_EQ(finished_run_line(run),
-            "run 0123456789ab S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in 3m07s (CPU "
+            "run 0123456789ab S=1000 I=0.01 mu_p=0.4 converged mu 0.3812 +- 0.0021 strain 12.5 in "
+            "3m07s (CPU "
             "3m01s)");
 }
 

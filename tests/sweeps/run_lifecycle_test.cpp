@@ -76,7 +76,8 @@ TEST_F(RunLifecycleTest, AFinishedRunIsSettledWithItsResultsBitIdenticalToTheBar
   const std::atomic<bool> stop = false;
   const auto wall_start = std::chrono::steady_clock::now();
   EXPECT_EQ(execute_claimed_run(*store_, std::move(claimed), stop, {}), ExecuteOutcome::finished);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const auto settled = record(id);
   EXPECT_TRUE(settled.state == store::RunState::converged ||
               settled.state == store::RunState::unconverged)
