@@ -9,6 +9,7 @@ add_library(granular_analysis STATIC
   least_squares.cpp
   observations.cpp
   power_laws.cpp
+  readings.cpp
   refinement.cpp
   simple_shear.cpp
   store_reader.cpp)

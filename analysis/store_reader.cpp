@@ -1,5 +1,7 @@
 #include "analysis/store_reader.hpp"
 
+#include "analysis/campaign_analysis.hpp"
+
 namespace granular::analysis {
 
 RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& gamma_pdf) {
@@ -32,6 +34,21 @@ RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& ga
   point.dGamma = r.dGamma;
   point.gamma_pdf = gamma_pdf;
   return point;
+}
+
+std::vector<RunPoint> run_points(const store::CampaignAnalysisInputs& inputs,
+                                 const std::vector<const Reading*>& chosen_readings) {
+  const engine::GammaHistogram none;
+  std::vector<RunPoint> points;
+  points.reserve(inputs.runs.size());
+  for (const auto& run : inputs.runs) {
+    auto histogram = inputs.gamma_pdfs.find(run.run_id);
+    const bool usable = run.statistics && histogram != inputs.gamma_pdfs.end() &&
+                        usable_status(store::to_string(run.state));
+    points.push_back(run_point(run, usable ? histogram->second : none));
+    if (run.statistics) apply_readings(points.back(), *run.statistics, chosen_readings);
+  }
+  return points;
 }
 
 }  // namespace granular::analysis

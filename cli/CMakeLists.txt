@@ -11,6 +11,7 @@ target_link_libraries(granular_simulate_command PUBLIC granular_cli_args granula
 
 # The commands over campaigns, the store and the service.
 add_library(granular_commands STATIC
+  commands/analyse.cpp
   commands/archive.cpp
   commands/campaigns.cpp
   commands/export.cpp

@@ -7,6 +7,7 @@ int run(int argc, char** argv);        // cli/commands/run.cpp
 int plan(int argc, char** argv);       // cli/commands/plan.cpp
 int campaigns(int argc, char** argv);  // cli/commands/campaigns.cpp
 int export_(int argc, char** argv);    // cli/commands/export.cpp
+int analyse(int argc, char** argv);    // cli/commands/analyse.cpp
 int serve(int argc, char** argv);      // cli/commands/serve.cpp
 int worker(int argc, char** argv);     // cli/commands/worker.cpp
 int slurm(int argc, char** argv);      // cli/commands/slurm.cpp

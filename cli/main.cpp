@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
     {"run", granular::commands::run, "run or resume a campaign from a sweep file"},
     {"campaigns", granular::commands::campaigns, "list campaigns with progress"},
     {"export", granular::commands::export_, "export a campaign's per-run statistics (csv|json)"},
+    {"analyse", granular::commands::analyse, "print a campaign's fits and crossovers (JSON), without a server"},
     {"serve", granular::commands::serve, "HTTP API, dashboard and local workers"},
     {"worker", granular::commands::worker, "pull runs from a server and simulate them"},
     {"slurm", granular::commands::slurm, "submit workers to Slurm"},

@@ -109,6 +109,7 @@ granular_test_suite(analysis granular_analysis
   gamma_pdf_test.cpp
   insufficient_test.cpp
   power_law_test.cpp
+  readings_test.cpp
   refinement_test.cpp
   simple_shear_test.cpp)
 
@@ -136,6 +137,7 @@ granular_test_suite(server granular_server
   worker_protocol_test.cpp)
 
 granular_test_suite(e2e granular_server
+  analyse_command_test.cpp
   campaign_page_browser_test.cpp
   campaign_resume_test.cpp
   dashboard_browser_test.cpp

@@ -18,20 +18,18 @@ CachedBodies analysis_of(const ApiContext& api, AnalysisCaches& caches,
     // Statistics and histograms in one snapshot, no series: the analysis needs neither the
     // series nor one query per run.
     store::CampaignAnalysisInputs inputs = api.reader().analysis_inputs_of_campaign(campaign.id);
-    const engine::GammaHistogram none;
-    std::vector<analysis::RunPoint> points;
+    std::vector<analysis::RunPoint> points = analysis::run_points(inputs);
+    for (analysis::RunPoint& point : points) {
+      const engine::GammaHistogram& h = point.gamma_pdf;
+      if (h.density.empty()) continue;
+      point.gamma_pdf_fit = caches.gamma_pdf_fits.get(
+          point.run_id, {h.edges, h.density}, [&] { return analysis::fit_gamma_pdf(h); });
+    }
     json histograms = json::object();
     for (const auto& run : inputs.runs) {
       auto histogram = inputs.gamma_pdfs.find(run.run_id);
-      const bool has_histogram = run.statistics && histogram != inputs.gamma_pdfs.end();
-      const bool usable = has_histogram && analysis::usable_status(store::to_string(run.state));
-      points.push_back(analysis::run_point(run, usable ? histogram->second : none));
-      if (usable && !histogram->second.density.empty()) {
-        const engine::GammaHistogram& h = histogram->second;
-        points.back().gamma_pdf_fit = caches.gamma_pdf_fits.get(
-            run.run_id, {h.edges, h.density}, [&] { return analysis::fit_gamma_pdf(h); });
-      }
-      if (has_histogram) histograms[run.run_id] = gamma_pdf_json(histogram->second);
+      if (run.statistics && histogram != inputs.gamma_pdfs.end())
+        histograms[run.run_id] = gamma_pdf_json(histogram->second);
     }
     const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
     AnalysisBodies bodies{

@@ -1,0 +1,47 @@
+#include "analysis/readings.hpp"
+
+#include <array>
+#include <stdexcept>
+
+namespace granular::analysis {
+namespace {
+
+const std::array<Reading, 6> kReadings{{
+    // "ζ the fraction of sliding contacts": ζ = N_sliding / N_contacts, not per grain.
+    {"dZ", "dZ_zeta_fraction", "zeta the fraction of sliding contacts",
+     [](RunPoint& p, const engine::RunResults& r) { p.dZ = r.dZ_zeta_fraction; }},
+    {"dZ_bulk", "dZ_bulk_zeta_fraction", "zeta the fraction of sliding contacts",
+     [](RunPoint& p, const engine::RunResults& r) { p.dZ_bulk = r.dZ_bulk_zeta_fraction; }},
+    // "Reduced packing fraction φc − φ": the seed does not say over which region, nor how an
+    // overlap is counted.
+    {"phi", "phi_cell", "packing fraction (of the cell, walls to wall)",
+     [](RunPoint& p, const engine::RunResults& r) { p.phi = r.phi_cell; }},
+    {"phi", "phi_overlap_corrected", "packing fraction (overlap lenses counted once)",
+     [](RunPoint& p, const engine::RunResults& r) { p.phi = r.phi_overlap_corrected; }},
+    // "δE_p": the seed's "typical variation" of the energy stored between plastic events.
+    {"dEp", "dEp_grains", "the spread of E_p over the grains",
+     [](RunPoint& p, const engine::RunResults& r) { p.dEp = r.dEp_grains.mean; }},
+    {"dEp", "dEp_blocks", "the spread of E_p over 1-strain blocks",
+     [](RunPoint& p, const engine::RunResults& r) { p.dEp = r.dEp_blocks; }},
+}};
+
+}  // namespace
+
+std::span<const Reading> readings() { return kReadings; }
+
+const Reading& reading_named(const std::string& text) {
+  std::string known;
+  for (const Reading& reading : kReadings) {
+    const std::string name = std::string(reading.statistic) + "=" + reading.key;
+    if (name == text) return reading;
+    known += (known.empty() ? "" : ", ") + name;
+  }
+  throw std::invalid_argument("reading " + text + ": not one of the seed's readings (" + known + ")");
+}
+
+void apply_readings(RunPoint& point, const engine::RunResults& results,
+                    const std::vector<const Reading*>& chosen) {
+  for (const Reading* reading : chosen) reading->apply(point, results);
+}
+
+}  // namespace granular::analysis

@@ -1,0 +1,102 @@
+// `granular analyse --db F --campaign ID|NAME [--with DB:CAMPAIGN,...] [--reading S=KEY,...]`:
+// the fits and crossovers of a campaign, the bodies of GET /api/campaigns/{id}/fits and
+// /crossovers in one JSON object, without a server. --with adds the runs of other campaigns,
+// from the same store or another (a run in two of them counts once), so that a campaign run
+// elsewhere joins the analysis; --reading analyses the seed's reading of a statistic in place
+// of ours (analysis/readings.hpp). The results pages are generated from this output.
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "analysis/campaign_analysis.hpp"
+#include "analysis/store_reader.hpp"
+#include "cli/cli_args.hpp"
+#include "cli/commands.hpp"
+#include "server/http/api_json.hpp"
+#include "store/store.hpp"
+
+namespace granular::commands {
+namespace {
+
+std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+struct Source {
+  std::string db, campaign;
+};
+
+// "DB:CAMPAIGN" (the campaign an id or a name; the last ':' separates them).
+Source source_named(const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+    throw cli::UsageError("--with " + text + ": must be DB:CAMPAIGN (a store file and a campaign id or name)");
+  return {text.substr(0, colon), text.substr(colon + 1)};
+}
+
+std::vector<analysis::RunPoint> points_of(const Source& source,
+                                          const std::vector<const analysis::Reading*>& chosen) {
+  store::Store db = store::Store::open_read_only(source.db);
+  auto campaign = db.find_campaign(std::string_view(source.campaign));
+  if (!campaign)
+    throw cli::UsageError("--campaign " + source.campaign + ": no such campaign in " + source.db);
+  return analysis::run_points(db.analysis_inputs_of_campaign(campaign->id), chosen);
+}
+
+}  // namespace
+
+int analyse(int argc, char** argv) {
+  cli::Args args("granular analyse --db granular.db --campaign ID|NAME [--with DB:CAMPAIGN,...] "
+                 "[--reading STATISTIC=KEY,...]",
+                 "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the bodies\n"
+                 "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the store.");
+  std::string known;
+  for (const auto& reading : analysis::readings())
+    known += std::string(known.empty() ? "" : ", ") + reading.statistic + "=" + reading.key;
+  args.option("db", "granular.db", "SQLite database file (read only)")
+      .option("campaign", "", "campaign id or name")
+      .option("with", "", "more campaigns whose runs join the analysis, DB:CAMPAIGN, comma-separated")
+      .option("reading", "", "the seed's readings analysed in place of ours, comma-separated: " + known);
+  if (!args.parse(argc, argv)) return 0;
+  if (args.text("campaign").empty()) throw cli::UsageError("--campaign: needed (an id or a name)");
+
+  std::vector<const analysis::Reading*> chosen;
+  for (const std::string& name : comma_list(args.text("reading"))) {
+    try {
+      chosen.push_back(&analysis::reading_named(name));
+    } catch (const std::invalid_argument& error) {
+      throw cli::UsageError(std::string("--") + error.what());
+    }
+  }
+  std::vector<Source> sources{{args.text("db"), args.text("campaign")}};
+  for (const std::string& text : comma_list(args.text("with"))) sources.push_back(source_named(text));
+
+  std::vector<analysis::RunPoint> points;
+  std::set<std::string> seen;
+  nlohmann::json from = nlohmann::json::array();
+  for (const Source& source : sources) {
+    int added = 0;
+    for (analysis::RunPoint& point : points_of(source, chosen))
+      if (seen.insert(point.run_id).second) {
+        points.push_back(std::move(point));
+        ++added;
+      }
+    from.push_back({{"db", source.db}, {"campaign", source.campaign}, {"runs", added}});
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto* reading : chosen) names.push_back(std::string(reading->statistic) + "=" + reading->key);
+  const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
+  std::cout << nlohmann::json{{"sources", from},
+                              {"readings", names},
+                              {"fits", server::fits_json(result)},
+                              {"crossovers", server::crossovers_json(result)}}
+                   .dump(1)
+            << "\n";
+  return 0;
+}
+
+}  // namespace granular::commands

@@ -1,0 +1,62 @@
+// The seed's readings (analysis/readings.hpp): each replaces exactly its statistic with the
+// stored key it names, leaves every other statistic alone, and an unknown reading is refused
+// with the readings there are.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "analysis/readings.hpp"
+
+namespace granular::analysis {
+namespace {
+
+engine::RunResults results_with_every_reading() {
+  engine::RunResults r;
+  r.phi = {0.80, 1e-3};
+  r.phi_cell = {0.77, 1e-3};
+  r.phi_overlap_corrected = {0.79, 1e-3};
+  r.dZ = {0.30, 1e-2};
+  r.dZ_zeta_fraction = {0.11, 1e-2};
+  r.dZ_bulk = {0.23, 1e-2};
+  r.dZ_bulk_zeta_fraction = {0.04, 1e-2};
+  r.dEp = 2e-3;
+  r.dEp_grains = {5e-3, 1e-4};
+  r.dEp_blocks = 7e-4;
+  return r;
+}
+
+TEST(Readings, EachReplacesItsStatisticByItsKeyAndNothingElse) {
+  const engine::RunResults r = results_with_every_reading();
+  RunPoint ours;
+  ours.phi = r.phi;
+  ours.dZ = r.dZ;
+  ours.dZ_bulk = r.dZ_bulk;
+  ours.dEp = r.dEp;
+  for (const Reading& reading : readings()) {
+    RunPoint point = ours;
+    apply_readings(point, r, {&reading});
+    const std::string statistic = reading.statistic, key = reading.key;
+    SCOPED_TRACE(statistic + "=" + key);
+    const double want_phi = key == "phi_cell" ? 0.77 : key == "phi_overlap_corrected" ? 0.79 : 0.80;
+    EXPECT_EQ(point.phi.mean, want_phi);
+    EXPECT_EQ(point.dZ.mean, key == "dZ_zeta_fraction" ? 0.11 : 0.30);
+    EXPECT_EQ(point.dZ_bulk.mean, key == "dZ_bulk_zeta_fraction" ? 0.04 : 0.23);
+    EXPECT_EQ(point.dEp, key == "dEp_grains" ? 5e-3 : key == "dEp_blocks" ? 7e-4 : 2e-3);
+  }
+}
+
+TEST(Readings, AnUnknownReadingIsRefusedWithTheReadingsThereAre) {
+  EXPECT_EQ(std::string(reading_named("phi=phi_cell").key), "phi_cell");
+  try {
+    reading_named("phi=phi_bulk");
+    FAIL() << "an unknown reading was accepted";
+  } catch (const std::invalid_argument& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("phi=phi_bulk"), std::string::npos) << message;
+    EXPECT_NE(message.find("dEp=dEp_grains"), std::string::npos) << message;
+  }
+  EXPECT_THROW(reading_named("phi_cell"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace granular::analysis
