@@ -36,7 +36,8 @@ const Reading& reading_named(const std::string& text) {
     if (name == text) return reading;
     known += (known.empty() ? "" : ", ") + name;
   }
-  throw std::invalid_argument("reading " + text + ": not one of the seed's readings (" + known + ")");
+  throw std::invalid_argument("reading " + text + ": not one of the seed's readings (" + known +
+                              ")");
 }
 
 void apply_readings(RunPoint& point, const engine::RunResults& results,

@@ -34,7 +34,8 @@ struct Source {
 Source source_named(const std::string& text) {
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
-    throw cli::UsageError("--with " + text + ": must be DB:CAMPAIGN (a store file and a campaign id or name)");
+    throw cli::UsageError("--with " + text +
+                          ": must be DB:CAMPAIGN (a store file and a campaign id or name)");
   return {text.substr(0, colon), text.substr(colon + 1)};
 }
 
@@ -50,17 +51,22 @@ std::vector<analysis::RunPoint> points_of(const Source& source,
 }  // namespace
 
 int analyse(int argc, char** argv) {
-  cli::Args args("granular analyse --db granular.db --campaign ID|NAME [--with DB:CAMPAIGN,...] "
-                 "[--reading STATISTIC=KEY,...]",
-                 "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the bodies\n"
-                 "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the store.");
+  cli::Args args(
+      "granular analyse --db granular.db --campaign ID|NAME [--with DB:CAMPAIGN,...] "
+      "[--reading STATISTIC=KEY,...]",
+      "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the "
+      "bodies\n"
+      "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the "
+      "store.");
   std::string known;
   for (const auto& reading : analysis::readings())
     known += std::string(known.empty() ? "" : ", ") + reading.statistic + "=" + reading.key;
   args.option("db", "granular.db", "SQLite database file (read only)")
       .option("campaign", "", "campaign id or name")
-      .option("with", "", "more campaigns whose runs join the analysis, DB:CAMPAIGN, comma-separated")
-      .option("reading", "", "the seed's readings analysed in place of ours, comma-separated: " + known);
+      .option("with", "",
+              "more campaigns whose runs join the analysis, DB:CAMPAIGN, comma-separated")
+      .option("reading", "",
+              "the seed's readings analysed in place of ours, comma-separated: " + known);
   if (!args.parse(argc, argv)) return 0;
   if (args.text("campaign").empty()) throw cli::UsageError("--campaign: needed (an id or a name)");
 
@@ -73,7 +79,8 @@ int analyse(int argc, char** argv) {
     }
   }
   std::vector<Source> sources{{args.text("db"), args.text("campaign")}};
-  for (const std::string& text : comma_list(args.text("with"))) sources.push_back(source_named(text));
+  for (const std::string& text : comma_list(args.text("with")))
+    sources.push_back(source_named(text));
 
   std::vector<analysis::RunPoint> points;
   std::set<std::string> seen;
@@ -88,7 +95,8 @@ int analyse(int argc, char** argv) {
     from.push_back({{"db", source.db}, {"campaign", source.campaign}, {"runs", added}});
   }
   nlohmann::json names = nlohmann::json::array();
-  for (const auto* reading : chosen) names.push_back(std::string(reading->statistic) + "=" + reading->key);
+  for (const auto* reading : chosen)
+    names.push_back(std::string(reading->statistic) + "=" + reading->key);
   const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
   std::cout << nlohmann::json{{"sources", from},
                               {"readings", names},

@@ -1,11 +1,11 @@
 // The seed's readings (analysis/readings.hpp): each replaces exactly its statistic with the
 // stored key it names, leaves every other statistic alone, and an unknown reading is refused
 // with the readings there are.
+#include "analysis/readings.hpp"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
-
-#include "analysis/readings.hpp"
 
 namespace granular::analysis {
 namespace {

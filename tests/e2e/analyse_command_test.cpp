@@ -2,10 +2,9 @@
 // docs/results/data/dH_wall_mass/dh.db.gz), its fits and crossovers are exactly what the real
 // server answers on GET /fits and /crossovers; a seed reading changes the fits of its statistic
 // and nothing else; --with joins a second campaign's runs; bad flags exit 2 naming the flag.
+#include <gtest/gtest.h>
 #include <httplib.h>
 #include <signal.h>
-
-#include <gtest/gtest.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -36,7 +35,9 @@ class AnalyseCommand : public ::testing::Test {
     db_ = (dir_ / "dh.db").string();
     granular::process::Request gunzip;
     gunzip.argv = {"/bin/sh", "-c",
-                   "gzip -dc '" GRANULAR_SOURCE_DIR "/docs/results/data/dH_wall_mass/dh.db.gz' > '" + db_ + "'"};
+                   "gzip -dc '" GRANULAR_SOURCE_DIR
+                   "/docs/results/data/dH_wall_mass/dh.db.gz' > '" +
+                       db_ + "'"};
     ASSERT_EQ(granular::process::run(gunzip).exit_code, 0);
   }
   void TearDown() override {
@@ -55,8 +56,9 @@ class AnalyseCommand : public ::testing::Test {
 
 TEST_F(AnalyseCommand, GivesExactlyWhatTheServerAnswers) {
   const int port = worker_harness::free_port();
-  const pid_t server = e2e_process::spawn({"serve", "--db", db_, "--port", std::to_string(port), "--jobs", "0"},
-                                          (dir_ / "serve.out").string(), (dir_ / "serve.err").string());
+  const pid_t server =
+      e2e_process::spawn({"serve", "--db", db_, "--port", std::to_string(port), "--jobs", "0"},
+                         (dir_ / "serve.out").string(), (dir_ / "serve.err").string());
   httplib::Client client("127.0.0.1", port);
   bool up = false;
   for (int poll = 0; poll < 200 && !up; ++poll) {
@@ -101,15 +103,20 @@ TEST_F(AnalyseCommand, WithJoinsAnotherCampaignsRunsOnce) {
 }
 
 TEST_F(AnalyseCommand, BadFlagsExitTwoNamingTheFlag) {
-  auto unknown = granular_run({"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--reading", "phi=phi_bulk"});
+  auto unknown = granular_run(
+      {"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--reading", "phi=phi_bulk"});
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_NE(unknown.standard_error.find("--reading phi=phi_bulk"), std::string::npos) << unknown.standard_error;
+  EXPECT_NE(unknown.standard_error.find("--reading phi=phi_bulk"), std::string::npos)
+      << unknown.standard_error;
   auto no_campaign = granular_run({"analyse", "--db", db_, "--campaign", "nope"});
   EXPECT_EQ(no_campaign.exit_code, 2);
-  EXPECT_NE(no_campaign.standard_error.find("nope"), std::string::npos) << no_campaign.standard_error;
-  auto bad_with = granular_run({"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--with", "just-a-file"});
+  EXPECT_NE(no_campaign.standard_error.find("nope"), std::string::npos)
+      << no_campaign.standard_error;
+  auto bad_with = granular_run(
+      {"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--with", "just-a-file"});
   EXPECT_EQ(bad_with.exit_code, 2);
-  EXPECT_NE(bad_with.standard_error.find("--with just-a-file"), std::string::npos) << bad_with.standard_error;
+  EXPECT_NE(bad_with.standard_error.find("--with just-a-file"), std::string::npos)
+      << bad_with.standard_error;
   auto help = granular_run({"analyse", "--help"});
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.standard_output.find("--reading"), std::string::npos);
