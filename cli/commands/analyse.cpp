@@ -3,10 +3,14 @@
 // /crossovers in one JSON object, without a server. --with adds the runs of other campaigns,
 // from the same store or another (a run in two of them counts once), so that a campaign run
 // elsewhere joins the analysis; --reading analyses the seed's reading of a statistic in place
-// of ours (analysis/readings.hpp). The results pages are generated from this output.
+// of ours (analysis/readings.hpp); --I-range keeps the runs of a range of target I (how a fitted
+// exponent depends on the fit's range). The results pages are generated from this output.
 #include <iostream>
+#include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
 #include "analysis/campaign_analysis.hpp"
 #include "analysis/store_reader.hpp"
@@ -48,12 +52,30 @@ std::vector<analysis::RunPoint> points_of(const Source& source,
   return analysis::run_points(db.analysis_inputs_of_campaign(campaign->id), chosen);
 }
 
+// "LOW:HIGH" of --I-range, both > 0 and LOW <= HIGH; empty: every I.
+std::pair<double, double> I_range(const std::string& text) {
+  if (text.empty()) return {0.0, std::numeric_limits<double>::infinity()};
+  const auto colon = text.find(':');
+  const std::string rule = ": must be LOW:HIGH with 0 < LOW <= HIGH (target I)";
+  if (colon == std::string::npos) throw cli::UsageError("--I-range " + text + rule);
+  try {
+    std::size_t end_low = 0, end_high = 0;
+    const double low = std::stod(text.substr(0, colon), &end_low);
+    const double high = std::stod(text.substr(colon + 1), &end_high);
+    if (end_low != colon || end_high != text.size() - colon - 1 || !(low > 0) || !(low <= high))
+      throw std::invalid_argument(text);
+    return {low, high};
+  } catch (const std::logic_error&) {
+    throw cli::UsageError("--I-range " + text + rule);
+  }
+}
+
 }  // namespace
 
 int analyse(int argc, char** argv) {
   cli::Args args(
       "granular analyse --db granular.db --campaign ID|NAME [--with DB:CAMPAIGN,...] "
-      "[--reading STATISTIC=KEY,...]",
+      "[--reading STATISTIC=KEY,...] [--I-range LOW:HIGH]",
       "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the "
       "bodies\n"
       "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the "
@@ -66,7 +88,9 @@ int analyse(int argc, char** argv) {
       .option("with", "",
               "more campaigns whose runs join the analysis, DB:CAMPAIGN, comma-separated")
       .option("reading", "",
-              "the seed's readings analysed in place of ours, comma-separated: " + known);
+              "the seed's readings analysed in place of ours, comma-separated: " + known)
+      .option("I-range", "",
+              "only the runs whose target I is in LOW:HIGH (inclusive), e.g. 0.001:0.1");
   if (!args.parse(argc, argv)) return 0;
   if (args.text("campaign").empty()) throw cli::UsageError("--campaign: needed (an id or a name)");
 
@@ -78,6 +102,7 @@ int analyse(int argc, char** argv) {
       throw cli::UsageError(std::string("--") + error.what());
     }
   }
+  const auto [I_low, I_high] = I_range(args.text("I-range"));
   std::vector<Source> sources{{args.text("db"), args.text("campaign")}};
   for (const std::string& text : comma_list(args.text("with")))
     sources.push_back(source_named(text));
@@ -88,7 +113,7 @@ int analyse(int argc, char** argv) {
   for (const Source& source : sources) {
     int added = 0;
     for (analysis::RunPoint& point : points_of(source, chosen))
-      if (seen.insert(point.run_id).second) {
+      if (point.I_target >= I_low && point.I_target <= I_high && seen.insert(point.run_id).second) {
         points.push_back(std::move(point));
         ++added;
       }
@@ -100,6 +125,7 @@ int analyse(int argc, char** argv) {
   const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
   std::cout << nlohmann::json{{"sources", from},
                               {"readings", names},
+                              {"I_range", {I_low, I_high}},
                               {"fits", server::fits_json(result)},
                               {"crossovers", server::crossovers_json(result)}}
                    .dump(1)

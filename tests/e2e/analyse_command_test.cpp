@@ -102,6 +102,17 @@ TEST_F(AnalyseCommand, WithJoinsAnotherCampaignsRunsOnce) {
   EXPECT_EQ(two["fits"]["runs"].get<int>(), first + two["sources"][1]["runs"].get<int>());
 }
 
+TEST_F(AnalyseCommand, AnIRangeKeepsTheRunsOfThoseTargetsOnly) {
+  const json all = analyse({});
+  const json low = analyse({"--I-range", "0.001:0.01"});
+  EXPECT_EQ(low["I_range"], json::array({0.001, 0.01}));
+  const int kept = low["sources"][0]["runs"].get<int>();
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, all["sources"][0]["runs"].get<int>());
+  for (const json& group : low["fits"]["by_mu_p"])
+    for (const json& row : group["mu_I"]["per_S"]) EXPECT_LE(row["runs"].get<int>(), kept);
+}
+
 TEST_F(AnalyseCommand, BadFlagsExitTwoNamingTheFlag) {
   auto unknown = granular_run(
       {"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--reading", "phi=phi_bulk"});
@@ -117,6 +128,13 @@ TEST_F(AnalyseCommand, BadFlagsExitTwoNamingTheFlag) {
   EXPECT_EQ(bad_with.exit_code, 2);
   EXPECT_NE(bad_with.standard_error.find("--with just-a-file"), std::string::npos)
       << bad_with.standard_error;
+  for (const char* range : {"0.1:0.01", "0:0.1", "0.1", "a:b"}) {
+    auto bad_range =
+        granular_run({"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--I-range", range});
+    EXPECT_EQ(bad_range.exit_code, 2) << range;
+    EXPECT_NE(bad_range.standard_error.find(std::string("--I-range ") + range), std::string::npos)
+        << bad_range.standard_error;
+  }
   auto help = granular_run({"analyse", "--help"});
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.standard_output.find("--reading"), std::string::npos);
