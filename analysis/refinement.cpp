@@ -42,9 +42,18 @@ ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>:
 // A run to add at I (rounded), unless it leaves the bounds or repeats a run of the column.
 ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<double>& existing_I) {
   I = round_significant(std::clamp(I, bounds.lo, bounds.hi));
-  if (!within(I, bounds)) return stalled("I " + text(I) + " is outside the bounds", step.now);
+  // A stalled step keeps what is located (I*, its bracket): the dashboard draws them.
+  const auto keeping_location = [&](ColumnStep stopped) {
+    stopped.I_star = step.I_star;
+    stopped.bracket_lo = step.bracket_lo;
+    stopped.bracket_hi = step.bracket_hi;
+    return stopped;
+  };
+  if (!within(I, bounds))
+    return keeping_location(stalled("I " + text(I) + " is outside the bounds", step.now));
   if (repeats(I, existing_I)) {
-    ColumnStep repeated = stalled(step.reason + ": would repeat the run at I " + text(I), step.now);
+    ColumnStep repeated =
+        keeping_location(stalled(step.reason + ": would repeat the run at I " + text(I), step.now));
     repeated.repeated_I = I;
     return repeated;
   }
@@ -139,8 +148,20 @@ struct Candidate {
 Candidate column_candidate(const sched::RefineTarget& target, std::size_t index, double mu_p, double S,
                            const ColumnStep& step,
                            double I_star = std::numeric_limits<double>::quiet_NaN()) {  // a fit's: none
-  return {index, {target.name, mu_p, S, step.kind == ColumnStep::Kind::met, step.now, I_star, "", step.reason},
-          step, S};
+  TargetColumn column;
+  column.target = target.name;
+  column.mu_p = mu_p;
+  column.S = S;
+  column.met = step.kind == ColumnStep::Kind::met;
+  column.now = step.now;
+  column.I_star = I_star;
+  column.reason = step.reason;
+  if (std::isfinite(I_star)) {  // a located crossing: its bracket and I*'s error
+    column.I_low = step.bracket_lo;
+    column.I_high = step.bracket_hi;
+    if (std::isfinite(step.now)) column.I_err = step.now * I_star;
+  }
+  return {index, column, step, S};
 }
 
 void crossing_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,

@@ -78,6 +78,11 @@ struct TargetColumn {
   bool met = false;
   double now = std::numeric_limits<double>::infinity();  // precision_now or error_now
   double I_star = std::numeric_limits<double>::quiet_NaN();
+  // A crossing's bracket now, [I_low, I_high] (the runs either side of the sign change), and
+  // I*'s error; NaN before the crossing is bracketed and for a fit.
+  double I_low = std::numeric_limits<double>::quiet_NaN();
+  double I_high = std::numeric_limits<double>::quiet_NaN();
+  double I_err = std::numeric_limits<double>::quiet_NaN();
   std::string state;  // met, add, stalled, budget
   std::string reason;
 };

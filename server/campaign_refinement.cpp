@@ -38,6 +38,21 @@ std::string why_text(const analysis::Proposal& p) {
   return buffer;
 }
 
+std::optional<analysis::Proposal> parse_why(const std::string& why) {
+  analysis::Proposal p;
+  char target[64] = {};
+  int reason_at = -1;
+  const int read = std::sscanf(
+      why.c_str(),
+      "target %63[^;]; mu_p %lf S %lf; I %lf; bracket [%lf, %lf]; predicted %lf core-hours; %n",
+      target, &p.mu_p, &p.S, &p.I, &p.bracket_lo, &p.bracket_hi, &p.predicted_core_hours,
+      &reason_at);
+  if (read != 7 || reason_at < 0) return std::nullopt;
+  p.target = target;
+  p.reason = why.substr(static_cast<std::size_t>(reason_at));
+  return p;
+}
+
 RoundResult assess(store::Store& store, std::int64_t campaign_id,
                    const sweeps::SweepSpec& spec) {
   RoundResult round;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,5 +65,8 @@ class IdleRefinement {
 
 // The provenance note of a proposal: target, column, bracket, predicted cost and reason.
 std::string why_text(const analysis::Proposal& proposal);
+// A note why_text wrote, read back (the dashboard marks the added runs with it); nullopt for a
+// note of another form.
+std::optional<analysis::Proposal> parse_why(const std::string& why);
 
 }  // namespace granular::refinement

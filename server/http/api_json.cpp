@@ -5,6 +5,7 @@
 #include "store/transitions.hpp"
 
 #include "analysis/fit_curves.hpp"
+#include "server/campaign_refinement.hpp"
 #include "server/results_json.hpp"
 #include "server/schema_json.hpp"
 #include "sweeps/json_input.hpp"
@@ -209,6 +210,21 @@ json campaign_json(const store::Campaign& c, const std::vector<store::SlurmJob>&
                      {"submitted", store::iso8601_utc(job.submitted_ms)},
                      {"updated", store::iso8601_utc(job.updated_ms)}});
   out["slurm_jobs"] = std::move(slurm);
+  return out;
+}
+
+json refinement_decision_json(const std::string& why) {
+  json out = {{"why", why}};
+  const std::optional<analysis::Proposal> p = refinement::parse_why(why);
+  if (!p) return out;
+  out.update({{"target", p->target},
+              {"mu_p", number(p->mu_p)},
+              {"S", number(p->S)},
+              {"I", number(p->I)},
+              {"I_low", number(p->bracket_lo)},
+              {"I_high", number(p->bracket_hi)},
+              {"predicted_core_hours", number(p->predicted_core_hours)},
+              {"reason", p->reason}});
   return out;
 }
 

@@ -22,6 +22,11 @@ nlohmann::json run_with_series_json(const store::RunRecord& run, const std::vect
 // {"edges": [...], "density": [...]}, as in a run's results.
 nlohmann::json gamma_pdf_json(const engine::GammaHistogram& histogram);
 
+// A refinement decision as its run's provenance records it (server/campaign_refinement.hpp
+// why_text): {"target", "mu_p", "S", "I", "I_low", "I_high", "predicted_core_hours", "reason"}
+// read back from the note, and "why", the note itself (alone for a note of another form).
+nlohmann::json refinement_decision_json(const std::string& why);
+
 nlohmann::json fits_json(const analysis::CampaignAnalysis& analysis);
 nlohmann::json crossovers_json(const analysis::CampaignAnalysis& analysis);
 

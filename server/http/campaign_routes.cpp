@@ -113,7 +113,13 @@ json refinement_json(store::Store& reader, const store::Campaign& campaign) {
       worst = std::max(worst, c.now);
       json column = {{"mu_p", c.mu_p}, {"S", number(c.S)}, {"met", c.met}, {"precision_now", number(c.now)},
                      {"I_star", number(c.I_star)}, {"state", c.state}, {"reason", c.reason}};
-      if (!line) column["error_now"] = number(c.now);
+      if (line) {  // the bracket [I_low, I_high] of a located crossing and I*'s error
+        column["I_low"] = number(c.I_low);
+        column["I_high"] = number(c.I_high);
+        column["I_err"] = number(c.I_err);
+      } else {
+        column["error_now"] = number(c.now);
+      }
       columns.push_back(std::move(column));
     }
     entry["met"] = met && !columns.empty();
@@ -125,8 +131,11 @@ json refinement_json(store::Store& reader, const store::Campaign& campaign) {
     targets.push_back(std::move(entry));
   }
   json added = json::array();
-  for (const auto& record : reader.refinements_of_campaign(campaign.id))
-    added.push_back({{"run_id", record.run_id}, {"why", record.why}});
+  for (const auto& record : reader.refinements_of_campaign(campaign.id)) {
+    json entry = {{"run_id", record.run_id}};
+    entry.update(refinement_decision_json(record.why));
+    added.push_back(std::move(entry));
+  }
   return {{"budget_core_hours", spec.refine->budget_core_hours},
           {"spent_core_hours", round.spent_core_hours},
           {"committed_core_hours", round.committed_core_hours},

@@ -1,6 +1,7 @@
 // The run routes (routes.hpp lists them): a campaign's runs as JSON or CSV, and one run.
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -21,7 +22,7 @@ using nlohmann::json;
 // Every key a run of /runs can have: a pending run's and a finished run's (run_json).
 const std::set<std::string>& known_run_keys() {
   static const std::set<std::string> keys = [] {
-    std::set<std::string> all = {"campaign_id"};
+    std::set<std::string> all = {"campaign_id", "refinement"};
     store::RunRecord run;
     const json pending = run_json(run);
     run.statistics = engine::RunResults{};
@@ -82,10 +83,16 @@ VersionedCache<std::string>::Entry runs_body_of(const ApiContext& api, RunCaches
   }
   // campaign.revision was read before the runs: the body is that revision or newer.
   return cache->get(campaign.id, campaign.revision, [&] {
+    // Why the campaign's refinement added a run, from its provenance (a grid run has none).
+    std::map<std::string, std::string> added;
+    for (const auto& record : api.reader().refinements_of_campaign(campaign.id))
+      added[record.run_id] = record.why;
     json list = json::array();
     for (const auto& run : api.reader().runs_of_campaign(campaign.id)) {
       json entry = run_json(run);
       entry["campaign_id"] = campaign.id;
+      if (auto why = added.find(run.run_id); why != added.end())
+        entry["refinement"] = refinement_decision_json(why->second);
       if (keys.empty()) {
         list.push_back(std::move(entry));
         continue;

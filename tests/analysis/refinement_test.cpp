@@ -99,6 +99,25 @@ TEST(Refinement, BracketsFromAboveThenLocatesTheCrossingWithinPrecision) {
   EXPECT_LT(campaign.runs.size(), 16u) << "runs used";
 }
 
+TEST(Refinement, ALocatedCrossingCarriesItsBracketAndItsError) {
+  // What the dashboard draws per column (web/figures.js): the bracket [I_low, I_high] about I*.
+  Synthetic campaign;
+  for (double S : {100.0, 1000.0})
+    for (double I : {0.3, 0.1}) campaign.run(S, I);
+  const RefinementDecision before =
+      decide_refinement(spec(0.05, 10), campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  for (const auto& c : before.columns) {  // no sign change yet: nothing bracketed
+    EXPECT_TRUE(std::isnan(c.I_low) && std::isnan(c.I_high) && std::isnan(c.I_err)) << c.S;
+  }
+  const RefinementDecision last = refine(campaign, spec(0.05, 10));
+  ASSERT_EQ(last.columns.size(), 2u);
+  for (const auto& c : last.columns) {
+    EXPECT_LT(c.I_low, c.I_star) << c.S;
+    EXPECT_LT(c.I_star, c.I_high) << c.S;
+    EXPECT_NEAR(c.I_err, c.now * c.I_star, 1e-12 * c.I_star) << c.S;
+  }
+}
+
 TEST(Refinement, NeverExceedsTheBudgetAndSaysSo) {
   Synthetic campaign;
   for (double S : {100.0, 1000.0})
@@ -221,6 +240,7 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   // A fit's column has no crossing: its I_star is not known (null in the API, web/API_SHAPES.md).
   ASSERT_EQ(met.columns.size(), 1u);
   EXPECT_TRUE(std::isnan(met.columns[0].I_star));
+  EXPECT_TRUE(std::isnan(met.columns[0].I_low));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "api_server.hpp"
 #include "server/campaign_refinement.hpp"
+#include "server/http/api_json.hpp"
 #include "server/local_workers.hpp"
 
 namespace granular::server {
@@ -73,6 +74,27 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
   EXPECT_NE(refine["added_runs"][0]["why"].get<std::string>().find(
                 "target mu_c; mu_p 0.4 S 1000; I 0.02"),
             std::string::npos);
+  // The decision read back from the provenance note (the dashboard's grid marks the run by it).
+  const json& decision = refine["added_runs"][0];
+  EXPECT_EQ(decision["target"], "mu_c");
+  EXPECT_EQ(decision["I"], 0.02);
+  EXPECT_EQ(decision["I_low"], 0.05);  // a fit's lower-I step starts from its lowest run
+  EXPECT_EQ(decision["I_high"], 0.05);
+  EXPECT_GT(decision["predicted_core_hours"].get<double>(), 0);
+  EXPECT_FALSE(decision["reason"].get<std::string>().empty());
+  // /runs carries it on the added run only, also when asked for by ?fields=.
+  for (const std::string& runs : {path + "/runs", path + "/runs?fields=run_id,refinement"}) {
+    int marked = 0;
+    for (const json& run : get(runs)) {
+      if (!run.contains("refinement")) continue;
+      ++marked;
+      EXPECT_EQ(run["run_id"], decision["run_id"]) << runs;
+      EXPECT_EQ(run["refinement"]["target"], "mu_c") << runs;
+      EXPECT_EQ(run["refinement"]["predicted_core_hours"], decision["predicted_core_hours"])
+          << runs;
+    }
+    EXPECT_EQ(marked, 1) << runs;
+  }
   // Idle again: nothing more is added.
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(get(path)["progress"]["total"], 3);
@@ -106,6 +128,24 @@ TEST_F(RefineLease, ALeaseAfterTheGridGetsTheAddedRun) {
   const json added = post("/api/work/lease", R"({"worker": "t"})", 200);
   EXPECT_EQ(added["parameters"]["points"][0]["I"], 0.02) << added.dump();
   EXPECT_EQ(get("/api/campaigns/adaptive")["progress"]["total"], 3);
+}
+
+TEST(RefineWhy, TheProvenanceNoteReadsBackAsTheDecision) {
+  analysis::Proposal p{"isostatic", 0.4, 1000, 0.00316, 0.001, 0.01, 0.0123,
+                       "bisect the bracket [0.001, 0.01] (I* 0.003 +- 40 %)"};
+  const auto back = refinement::parse_why(refinement::why_text(p));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->target, p.target);
+  EXPECT_EQ(back->mu_p, p.mu_p);
+  EXPECT_EQ(back->S, p.S);
+  EXPECT_EQ(back->I, p.I);
+  EXPECT_EQ(back->bracket_lo, p.bracket_lo);
+  EXPECT_EQ(back->bracket_hi, p.bracket_hi);
+  EXPECT_EQ(back->predicted_core_hours, p.predicted_core_hours);
+  EXPECT_EQ(back->reason, p.reason);
+  EXPECT_FALSE(refinement::parse_why("target isostatic; bracket [0.00316, 0.01]").has_value());
+  const json unread = refinement_decision_json("hand-written note");
+  EXPECT_EQ(unread, json({{"why", "hand-written note"}}));
 }
 
 TEST_F(RefineServe, AFixedGridHasNoRefine) {
