@@ -2,6 +2,7 @@
 // crossovers. Each builder returns {traces, x, y, notes, emptyReason} for plot.js.
 import { stiffnessColour, frictionSymbol, CROSSOVER_STYLE } from "./colors.js";
 import { isNumber, withError, plain } from "./format.js";
+import { bracketTraces } from "./refine.js";
 import { isMeasured, statusKind } from "./schema.js";
 
 // Runs with statistics: those whose status the server's table marks measured (a run stopped at
@@ -378,8 +379,10 @@ export function figDZ0(data) {
   return { traces, x: { title: "S", log: true }, y: { title: "−δZ0", log: true }, notes, emptyReason: "no δZ(I) fit with δZ0 < 0 yet" };
 }
 
-// Fig. 5: crossover lines in the (S, I) plane for one μp, each with its fit I = prefactor·S^exponent.
-export function figCrossovers(data, muP) {
+// Fig. 5: crossover lines in the (S, I) plane for one μp, each with its fit I = prefactor·S^exponent;
+// with `brackets` (refine.js crossingBrackets: a refined campaign's), each target crossing's
+// bracket now and its located I*.
+export function figCrossovers(data, muP, brackets = []) {
   const traces = [];
   const notes = [];
   for (const line of data.crossoversByMuP.get(muP)?.lines ?? []) {
@@ -415,6 +418,7 @@ export function figCrossovers(data, muP) {
       : "";
     if (unfitted || misses || shape || vertical) notes.push(`${style.label}:${shape}${vertical}${unfitted}${misses}`);
   }
+  traces.push(...bracketTraces(brackets, (name) => CROSSOVER_STYLE[name] ?? { label: name, colour: "#444", symbol: "x" }));
   return {
     traces, notes, emptyReason: "no crossover located yet",
     x: { title: "S", log: true }, y: { title: "I", log: true },

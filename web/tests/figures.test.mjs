@@ -84,6 +84,17 @@ test("Fig. 5 draws the crossover points and the power law I = K·S^p", () => {
   assert.match(line.name, /S\^\(−1\.70 ± 0\.10\)/);
 });
 
+test("Fig. 5 of a refined campaign adds each target crossing's bracket and located I*, in the line's colour", () => {
+  const brackets = [{ line: "isostatic", S: 100, I_low: 0.005, I_high: 0.02, I_star: 0.01, I_err: 0.001, met: true, state: "met" }];
+  const plainFigure = figCrossovers(campaignData(RUNS, null, null), 0);
+  assert.equal(plainFigure.traces.length, 0);
+  const figure = figCrossovers(campaignData(RUNS, null, null), 0, brackets);
+  assert.deepEqual(figure.traces.map((t) => t.refinement), ["bracket", "located"]);
+  assert.deepEqual(figure.traces[0].y, [0.005, 0.02, null]);
+  assert.equal(figure.traces[0].line.color, "#2e9b3e"); // colors.js CROSSOVER_STYLE.isostatic
+  assert.match(figure.traces[1].name, /isostatic δZ = 0: I\* located/);
+});
+
 test("fitted curves are the server's points, drawn as given; a fit without them draws no line", () => {
   const curve = { x: [0.001, 0.003, 0.01], y: [0.0011, 0.0029, 0.0102] };
   const excess = { x: [0.001, 0.01], y: [0.01, 0.05] };

@@ -2,7 +2,7 @@
 import { api } from "../api.js";
 import { coreHours as hours, escapeHtml, isNumber, plain, withError } from "../format.js";
 import { progressBar } from "../progress.js";
-import { refinePanel } from "../refine.js";
+import { addedRunsCaption, crossingBrackets, refinedRunMark, refinePanel } from "../refine.js";
 import { stiffnessColour, statusColour, frictionSymbol } from "../colors.js";
 import { campaignStatus, errorKeyOf, parameters, runStatuses, statistics } from "../schema.js";
 import { drawFigure, figureCard as card } from "../plot.js";
@@ -23,12 +23,13 @@ const FIGURES = [
 // The keys of each run the grid and the figures read (?fields= on /runs): with 14 of them 10 000
 // runs were 3.6 MB to send and parse instead of 21; the δZ counts (the statistics named dZ and
 // dZ_<counting rule> in the server's table, each with its error) add four.
-// The figures place runs by their measured I (no error bar along I).
+// The figures place runs by their measured I (no error bar along I); `refinement`: why the
+// campaign's refinement added a run (the grid marks it).
 function runFields() {
   const counts = statistics().map((row) => row.key).filter((key) => /^dZ(_|$)/.test(key) && !key.endsWith("_err"));
   const withErrors = ["mu", "phi", ...counts, "dEk"].flatMap((key) => [key, errorKeyOf(key)]).filter(Boolean);
   const point = parameters().filter((p) => p.section === "point").map((p) => p.key); // S, I_target, mu_p
-  return ["run_id", "status", ...point, "I", ...withErrors].join(",");
+  return ["run_id", "status", ...point, "I", ...withErrors, "refinement"].join(",");
 }
 
 // Above this many runs the grid is drawn on one canvas per μp instead of one link per run, as
@@ -116,6 +117,7 @@ export function createCampaignView(root, campaignId) {
   let drawnRevision = null;
   let drawnResultsRevision = null;
   let latest = { runs: [], fits: null, crossovers: null, gammaPdfs: {}, notes: {} };
+  let refine = null; // the campaign answer's "refine" (null: a fixed grid)
 
   let lastHeader = "";
   let disposed = false; // set on navigation: a drawing in progress stops at its next figure
@@ -145,6 +147,7 @@ export function createCampaignView(root, campaignId) {
     // A sweep with a "refine" section: the budget, its targets and the runs the planner added.
     root.querySelector("#refine-panel").hidden = !campaign.refine;
     root.querySelector("#refine").innerHTML = refinePanel(campaign.refine);
+    refine = campaign.refine ?? null;
     const jobs = campaign.slurm_jobs ?? [];
     root.querySelector("#slurm-panel").hidden = false;
     root.querySelector("#slurm-jobs").innerHTML = jobs.length
@@ -189,8 +192,9 @@ export function createCampaignView(root, campaignId) {
       if (onCanvas) return `<div class="grid-block wide"><h4>μp = ${plain(muP)} <span class="muted small">${Ss.length} S × ${Is.length} I</span></h4><div class="grid-scroll"><canvas class="grid-canvas" data-mu-p="${muP}"></canvas></div></div>`;
       const cell = (S, I) => (atCell.get(`${S}|${I}`) ?? []).map((r) => {
         const label = isNumber(r.mu) && fig.hasStatistics(r) ? plain(r.mu, 3) : r.status?.[0]?.toUpperCase() ?? "?";
-        return `<a class="cell" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"
-          style="background:${statusColour(r.status)}" title="run ${escapeHtml(r.run_id)}: ${escapeHtml(r.status)}, S=${plain(S)}, I=${plain(I)}, μ=${withError(r.mu, r.mu_err)}">${escapeHtml(label)}</a>`;
+        const mark = refinedRunMark(r.refinement); // a run the refinement added: outlined, with why
+        return `<a class="cell${mark ? " refined" : ""}" href="#/run/${encodeURIComponent(r.run_id)}" data-run-id="${escapeHtml(r.run_id)}" data-status="${escapeHtml(r.status)}"${mark ? ` data-refine-target="${escapeHtml(mark.target)}"` : ""}
+          style="background:${statusColour(r.status)}" title="run ${escapeHtml(r.run_id)}: ${escapeHtml(r.status)}, S=${plain(S)}, I=${plain(I)}, μ=${withError(r.mu, r.mu_err)}${mark ? `\n${escapeHtml(mark.title)}` : ""}">${escapeHtml(label)}</a>`;
       }).join("");
       return `<div class="grid-block"><h4>μp = ${plain(muP)}</h4><table class="grid">
         <thead><tr><th>S \\ I</th>${Is.map((I) => `<th>${plain(I, 3)}</th>`).join("")}</tr></thead>
@@ -204,7 +208,9 @@ export function createCampaignView(root, campaignId) {
     if (onCanvas) for (const canvas of grid.querySelectorAll("canvas.grid-canvas")) drawGridCanvas(canvas, byMuP.get(Number(canvas.dataset.muP)), allS);
     // One entry per progress count, in the table's order (the statuses counted as one share its colour).
     root.querySelector("#grid-legend").innerHTML = [...new Set(runStatuses().map((row) => row.counted_as))]
-      .map((k) => `<span><i style="background:${statusColour(k)}"></i>${k}</span>`).join("") + `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
+      .map((k) => `<span><i style="background:${statusColour(k)}"></i>${k}</span>`).join("") +
+      (runs.some((r) => r.refinement) ? `<span><i class="refined-key"></i>added by refinement (hover: target, bracket, predicted cost)</span>` : "") +
+      `<span class="muted">cells show μ of finished runs; click a cell for its time series</span>`;
   }
 
   function renderStiffnessLegend(data) {
@@ -232,11 +238,27 @@ export function createCampaignView(root, campaignId) {
       }
       await nextPaint();
       if (disposed) return;
-      const figure = fig.figCrossovers(data, muP);
+      const figure = fig.figCrossovers(data, muP, crossingBrackets(refine, muP));
       if (notes.crossovers) figure.notes = [notes.crossovers, ...(figure.notes ?? [])];
-      drawFigure(container.querySelector(`#${id}`), figure);
+      const figureCard = container.querySelector(`#${id}`);
+      drawFigure(figureCard, figure);
+      refinementCaption(figureCard, addedRunsCaption(refine, muP));
     }
     if (notes.fits) root.querySelector("#fits-table").insertAdjacentHTML("afterbegin", `<p class="note">${escapeHtml(notes.fits)}</p>`);
+  }
+
+  // A refined campaign's Fig. 5 caption: the shading and the added runs.
+  function refinementCaption(figureCard, added) {
+    let line = figureCard.querySelector(".refine-caption");
+    if (!refine) {
+      line?.remove();
+      return;
+    }
+    if (!line) {
+      figureCard.querySelector("figcaption").insertAdjacentHTML("beforeend", `<p class="muted small refine-caption"></p>`);
+      line = figureCard.querySelector(".refine-caption");
+    }
+    line.textContent = `Shaded: each refinement target's bracket [I_low, I_high] now at each S; open marker: its located I* ± error. ${added || "No run added by refinement yet."}`;
   }
 
   function renderFits(data) {
@@ -429,12 +451,17 @@ function drawGridCanvas(canvas, rows, allS) {
     here.forEach((r, n) => {
       g.fillStyle = statusColour(r.status);
       g.fillRect(x0 + n * slice, y0, slice, h);
+      if (r.refinement) { // added by refinement: a dark corner
+        g.fillStyle = "#111";
+        g.fillRect(x0 + n * slice, y0, Math.max(1, slice / 3), Math.max(1, h / 3));
+      }
     });
   }
   const pointed = (event) => runAt(event.offsetX, event.offsetY);
   canvas.addEventListener("mousemove", (event) => {
     const r = pointed(event);
-    canvas.title = r ? `run ${r.run_id}: ${r.status}, S=${plain(r.S)}, I=${plain(r.I_target)}, μ=${withError(r.mu, r.mu_err)}` : "";
+    const mark = r && refinedRunMark(r.refinement);
+    canvas.title = r ? `run ${r.run_id}: ${r.status}, S=${plain(r.S)}, I=${plain(r.I_target)}, μ=${withError(r.mu, r.mu_err)}${mark ? `\n${mark.title}` : ""}` : "";
     canvas.style.cursor = r ? "pointer" : "default";
   });
   canvas.addEventListener("click", (event) => {
