@@ -24,7 +24,10 @@
 #include <thread>
 #include <vector>
 
+#include "bench/synthetic_campaigns.hpp"
+#include "server/campaign_refinement.hpp"
 #include "server/subprocess.hpp"
+#include "tests/e2e/process.hpp"
 
 extern char** environ;
 
@@ -189,6 +192,91 @@ TEST(SlowDashboardBrowser, RealServerAndCampaignDrawTheFiguresLiveAndStopCleanly
     EXPECT_EQ(figures.exit_code, 0) << unit << ": " << figures.standard_output << figures.standard_error;
   }
 
+  fs::remove_all(dir);
+}
+
+// A refined campaign as the store holds it after two refinement rounds, written through the
+// store's own API with synthetic results (bench/synthetic_campaigns.hpp: δZ = −2/√S + 4·I^0.6,
+// which crosses 0 at I* ≈ 0.0068 for S 100) and decided by the real planner
+// (refinement::refine_round): the grid's two runs bracket the isostatic line, the first added
+// run narrows the bracket and has finished, the second is pending. Returns the campaign's id.
+std::int64_t seed_refined_campaign(const std::string& db) {
+  const char* sweep = R"({"name": "refined-browser", "grid": {"S": [100], "I": [0.001, 0.1], "mu_p": [0.4]},
+    "system": {"grains": 150, "height": 12, "seed": 5},
+    "refine": {"budget_core_hours": 100, "targets": [{"line": "isostatic", "precision": 0.001}],
+               "bounds": {"I": [0.0005, 0.2]}}})";
+  auto store = granular::store::Store::open(db);
+  const auto spec = granular::sweeps::parse_sweep(sweep);
+  const std::int64_t id = store.create_campaign(spec.name, spec.definition, spec.runs).id;
+  std::mt19937_64 random(11);
+  const auto finish_all = [&] {
+    granular::store::ClaimRequest claim;
+    claim.worker = "synthetic";
+    claim.campaign = id;
+    while (auto run = store.claim_next_run(claim)) {
+      auto results = granular::bench::synthetic_results(run->parameters, random);
+      results.status = granular::engine::RunStatus::converged;  // (no random failures here)
+      results.dZ_bulk = results.dZ;                             // the count the line uses
+      store.finish_run(run->lease, results);
+    }
+  };
+  finish_all();
+  EXPECT_EQ(granular::refinement::refine_round(store, id, spec).added.run_ids.size(), 1u);
+  finish_all();
+  EXPECT_EQ(granular::refinement::refine_round(store, id, spec).added.run_ids.size(), 1u);
+  return id;
+}
+
+// The dashboard of a refined campaign (issue 25): Fig. 5 carries each target crossing's bracket
+// and its located I*, its caption names the runs the refinement added, and the grid marks them
+// with why (web/tests/refined_campaign.test.mjs), against the real `serve` with no workers (the
+// campaign stays as written).
+TEST(SlowDashboardBrowser, ARefinedCampaignDrawsItsBracketsAndMarksTheRunsItAdded) {
+  const fs::path web = fs::path(GRANULAR_SOURCE_DIR) / "web";
+  if (std::string missing = missing_browser_tools(web); !missing.empty())
+    GTEST_SKIP() << missing << " is missing: run scripts/setup.sh";
+  const fs::path dir = fs::temp_directory_path() / ("granular_refined_dashboard_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::int64_t id = seed_refined_campaign((dir / "refined.db").string());
+
+  const int port = free_port();
+  const pid_t server = e2e_process::spawn({"serve", "--db", (dir / "refined.db").string(), "--port", std::to_string(port),
+                                           "--jobs", "0", "--token", kToken},
+                                          (dir / "serve.out").string(), (dir / "serve.err").string());
+  httplib::Client client("127.0.0.1", port);
+  bool healthy = false;
+  for (int k = 0; k < 150 && !healthy; ++k) {
+    auto answer = client.Get("/api/health");
+    healthy = answer && answer->status == 200;
+    if (!healthy) std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_TRUE(healthy) << e2e_process::slurp(dir / "serve.err");
+  // What the page draws, as served: the column's bracket about I*, and the runs' decisions.
+  const httplib::Headers auth = {{"Authorization", std::string("Bearer ") + kToken}};
+  auto answer = client.Get("/api/campaigns/" + std::to_string(id), auth);
+  ASSERT_TRUE(answer && answer->status == 200);
+  const nlohmann::json refine = nlohmann::json::parse(answer->body)["refine"];
+  const nlohmann::json& column = refine["targets"][0]["columns"][0];
+  ASSERT_TRUE(column["I_low"].is_number() && column["I_high"].is_number()) << refine.dump();
+  EXPECT_LT(column["I_low"].get<double>(), column["I_star"].get<double>()) << refine.dump();
+  EXPECT_LT(column["I_star"].get<double>(), column["I_high"].get<double>()) << refine.dump();
+  EXPECT_GT(column["I_err"].get<double>(), 0) << refine.dump();
+  ASSERT_EQ(refine["added_runs"].size(), 2u) << refine.dump();
+  EXPECT_EQ(refine["added_runs"][0]["target"], "isostatic") << refine.dump();
+
+  const char* screenshot = std::getenv("REFINED_SCREENSHOT");  // e.g. for docs/results/refinement.md
+  auto browser = granular::process::run(
+      {{"node", (web / "tests" / "refined_campaign.test.mjs").string(), "http://127.0.0.1:" + std::to_string(port),
+        kToken, std::to_string(id)},
+       "",
+       {{"SCREENSHOT", screenshot ? screenshot : ""}},
+       std::chrono::milliseconds(120s)});
+  EXPECT_EQ(browser.exit_code, 0) << (browser.timed_out ? "timed out\n" : "") << browser.standard_output
+                                  << browser.standard_error;
+  std::cout << browser.standard_output;
+  kill(server, SIGTERM);
+  EXPECT_EQ(e2e_process::wait_at_most(server, 60s), std::optional<int>(0)) << e2e_process::slurp(dir / "serve.err");
   fs::remove_all(dir);
 }
 
