@@ -182,4 +182,10 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
+  # docs/results/validation.md, counting.md's table and the README's law summary from their
+  # committed stores (docs/results/data/validation_e11/): no number typed by hand.
+  add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 300)
 endif()

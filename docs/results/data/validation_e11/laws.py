@@ -1,0 +1,146 @@
+"""One row per law of the seed: its sentence, our value ± error from the committed stores, the
+verdict by the page's rule (values.TWO_SIGMA) and the experiment behind it. Every number comes
+from `granular analyse` / `granular export` on the committed stores (stores.py)."""
+import math
+import statistics
+
+from stores import N2000, N500, by_mu_p, finite, line, usable_runs
+from values import crossing_of_one, g, log_slope, line_fit, pm, sigmas, weighted_mean, within
+
+MU_PS = (0.0, 0.4)
+
+
+def mu_p_name(mu_p):
+    return f"μp {mu_p:g}"
+
+
+def fitted(rows, key):
+    """(S, value, error) of the per-S fits that have one."""
+    return [(r["S"], r[key], r[key + "_err"]) for r in rows
+            if not r.get("insufficient_data") and finite(r.get(key)) and finite(r.get(key + "_err"))]
+
+
+def list_per_S(points, digits=3):
+    return ", ".join(f"{pm(v, e, digits)} (S {s:g})" for s, v, e in points)
+
+
+class Row:
+    """verdict: "agrees", "differs" (why names the experiment that shows the cause) or "open"
+    (settle: the experiment that would decide it, and its cost)."""
+
+    def __init__(self, law, seed, ours, verdict, why, settle=None):
+        self.law, self.seed, self.ours, self.verdict, self.why, self.settle = law, seed, ours, verdict, why, settle
+
+
+class Laws:
+    """The analyses every row reads, computed once."""
+
+    def __init__(self, stores):
+        self.stores = stores
+        self.A = stores.analysis()  # the validation campaign joined with the stiff corner and low I
+        self.validation_only = stores.analysis(("validation",))
+        self.runs = [r for name in N500 for r in usable_runs(stores, name, self.A)]
+        # The N 2000 cell (the seed's N) on its own.
+        self.size = stores.analysis(N2000) if stores.has("size") else None
+        self.size_runs = [r for name in N2000 for r in usable_runs(stores, name, self.size)] if self.size else []
+
+    def reading(self, name):
+        return self.stores.analysis(reading=name)
+
+    def fits(self, mu_p, analysis=None):
+        return by_mu_p(analysis or self.A, "fits", mu_p)
+
+    def runs_of(self, mu_p, runs=None):
+        return [r for r in (self.runs if runs is None else runs) if abs(r["mu_p"] - mu_p) < 1e-12]
+
+    # ---- μ(I) ---------------------------------------------------------------------------------
+    def alpha(self, mu_p, paper):
+        collapse = self.fits(mu_p)["mu_I"]["collapse"]
+        per_S = fitted(self.fits(mu_p)["mu_I"]["per_S"], "alpha")
+        agreeing = [s for s, v, e in per_S if within(v, e, paper)]
+        narrow = self.fits(mu_p, self.stores.analysis(I_range=(1e-3, 0.1)))["mu_I"]["collapse"]
+        ours = (f"collapse **{pm(collapse['alpha'], collapse['alpha_err'])}** ({collapse['n']} runs, "
+                f"χ²/dof {g(collapse['chi2_dof'], 2)}); per S {list_per_S(per_S)}; over I 10⁻³–0.1 only "
+                f"{pm(narrow['alpha'], narrow['alpha_err'])}")
+        s = sigmas(collapse["alpha"], collapse["alpha_err"], paper)
+        verdict = "agrees" if s <= 2 else "differs"
+        why = (f"{s:.1f}σ; per S within 2σ at S {', '.join(f'{x:g}' for x in agreeing) or 'none'} of "
+               f"{len(per_S)}; over I 10⁻³–0.1 {sigmas(narrow['alpha'], narrow['alpha_err'], paper):.1f}σ")
+        return collapse, narrow, per_S, verdict, why
+
+    def mu_c(self, mu_p):
+        """μc per S from the collapse, the rise at small S and the step above S 10³."""
+        rows = [(r["S"], r["mu_c"], r["mu_c_err"]) for r in self.fits(mu_p)["mu_I"]["collapse"]["mu_c_by_S"]]
+        by_S = {s: (v, e) for s, v, e in rows}
+
+        def step(a, b):
+            if a not in by_S or b not in by_S:
+                return None
+            (va, ea), (vb, eb) = by_S[a], by_S[b]
+            return vb - va, math.hypot(ea, eb)
+
+        return rows, step(20.0, 100.0), step(1000.0, 10000.0), step(500.0, 1000.0)
+
+    # ---- φ --------------------------------------------------------------------------------------
+    def phi_exponents(self, mu_p, analysis=None):
+        per_S = fitted(self.fits(mu_p, analysis)["phi_I"]["per_S"], "beta")
+        return per_S, weighted_mean([v for _, v, _ in per_S], [e for _, _, e in per_S])
+
+    # ---- δZ -------------------------------------------------------------------------------------
+    def dZ(self, mu_p, analysis=None):
+        group = self.fits(mu_p, analysis)["dZ_I"]
+        per_S = [r for r in group["per_S"] if not r.get("insufficient_data")]
+        gammas = fitted(per_S, "gamma")
+        # γ against log10 S: the seed's "increases slightly but systematically with S" is a
+        # positive slope. S values whose δZ0 error exceeds |δZ0| are left out (an unconstrained
+        # plateau trades γ against δZ0).
+        constrained = [(s, v, e) for (s, v, e), r in zip(gammas, per_S) if abs(r["dZ0_err"]) < abs(r["dZ0"])]
+        trend = line_fit([math.log10(s) for s, _, _ in constrained], [v for _, v, _ in constrained],
+                         [e for _, _, e in constrained])
+        return group, per_S, gammas, constrained, trend
+
+    def measured_negative(self, mu_p, key="dZ_bulk"):
+        """S values where some run measured δZ below zero by more than 2σ, and the most
+        negative such run at each."""
+        found = {}
+        for r in self.runs_of(mu_p):
+            v, e = r.get(key), r.get(key + "_err")
+            if finite(v) and finite(e) and v + 2 * e < 0:
+                if r["S"] not in found or v < found[r["S"]][0]:
+                    found[r["S"]] = (v, e, r["I"])
+        return dict(sorted(found.items()))
+
+    # ---- energies -------------------------------------------------------------------------------
+    def slope_over_S(self, mu_p, key, I_target, error_key=None, runs=None):
+        """d ln X / d ln S over the runs at one target I."""
+        points = [(r["S"], r.get(key), r.get(error_key) if error_key else None)
+                  for r in self.runs_of(mu_p, runs) if abs(r["I_target"] - I_target) < 1e-12]
+        return log_slope(points)
+
+    def slope_over_I(self, mu_p, key, I_range, error_key=None):
+        points = [(r["I"], r.get(key), r.get(error_key) if error_key else None)
+                  for r in self.runs_of(mu_p) if I_range[0] <= r["I_target"] <= I_range[1]]
+        return log_slope(points)
+
+    def targets(self, mu_p):
+        return sorted({r["I_target"] for r in self.runs_of(mu_p)})
+
+    # ---- δΓ̇ ------------------------------------------------------------------------------------
+    def tails_end(self, mu_p, key):
+        """Per S, the I where δΓ̇/γ̇ (key) crosses 1: the seed's "δΓ̇ = γ̇"."""
+        S_values = sorted({r["S"] for r in self.runs_of(mu_p)})
+        return [(s, crossing_of_one([(r["I"], r.get(key)) for r in self.runs_of(mu_p) if r["S"] == s]))
+                for s in S_values]
+
+    # ---- δH -------------------------------------------------------------------------------------
+    def dH(self, mu_p):
+        runs = [r for r in self.runs_of(mu_p) if finite(r.get("dH"))]
+        by_S = {}
+        for r in runs:
+            by_S.setdefault(r["S"], []).append((r["I_target"], r["dH"]))
+        growth = {s: max(v for _, v in rows) / min(v for _, v in rows) for s, rows in by_S.items() if len(rows) > 1}
+        by_I = {}
+        for r in runs:
+            by_I.setdefault(r["I_target"], []).append(r["dH"])
+        spread_over_S = {i: max(v) / min(v) for i, v in by_I.items() if len(v) > 1}
+        return statistics.median(r["dH"] for r in runs), growth, spread_over_S, runs

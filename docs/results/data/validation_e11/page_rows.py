@@ -1,0 +1,460 @@
+"""The law table of docs/results/validation.md: one row per law of the seed (laws.Row). Each
+"differs" names the experiment that shows why, with a guard: when the committed data stop showing
+it, the row turns "open" and says so, instead of keeping an explanation the data no longer give."""
+import math
+
+from laws import MU_PS, Row, fitted, list_per_S, mu_p_name
+from stores import by_mu_p, finite, line
+from values import g, log_slope, pm, sigmas, weighted_mean, within
+
+SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
+
+
+def q(text):
+    return f"“{text}”"
+
+
+def cost(laws, points, grains=500, height=25):
+    return f"{g(laws.stores.plan(points, grains, height), 2)} core-hours by `granular plan`"
+
+
+def particle_steps(runs):
+    return sum(r["steps"] * r["grains"] for r in runs)
+
+
+def alpha_rows(laws):
+    rows = []
+    for mu_p, paper in ((0.0, 0.5), (0.4, 1.0)):
+        collapse, narrow, per_S, verdict, sigma_text = laws.alpha(mu_p, paper)
+        ours = (f"collapse **{pm(collapse['alpha'], collapse['alpha_err'])}** ({collapse['n']} runs, χ²/dof "
+                f"{g(collapse['chi2_dof'], 2)}); per S {list_per_S(per_S)}; over I 10⁻³–0.1 "
+                f"{pm(narrow['alpha'], narrow['alpha_err'])}")
+        settle = None
+        if verdict == "agrees":
+            why = sigma_text
+        elif within(narrow["alpha"], narrow["alpha_err"], paper):
+            why = (f"{sigma_text}: μ(I) bends at I = 0.2, so one power law over 10⁻³–0.2 misses it; the fit over "
+                   f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
+        else:
+            size = size_alpha(laws)
+            verdict = "open"
+            why = (f"{sigma_text}. Not the fit range (10⁻³–0.1 above); not the cell: at N 2000 α = {size} "
+                   f"(section System size)")
+            grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
+            settle = ("the seed's own fit range is not stated; its cell (N 2000) over this grid's S > 100 "
+                      f"would settle whether α = 0.5 holds there ({len(grid)} runs, "
+                      f"{cost(laws, grid, grains=2000, height=50)})")
+        rows.append(Row(f"μ(I) = μc + a·I^α, {mu_p_name(mu_p)}: α = {paper:g}",
+                        q("the exponent α sharply changes around μp = 0.04 from 0.5 in the frictionless limit "
+                          "(μp = 0) to 1 in the frictional case"), ours, verdict, why, settle))
+    return rows
+
+
+def size_alpha(laws):
+    if not laws.size:
+        return "— (the N 2000 store is not committed)"
+    per_S = fitted(by_mu_p(laws.size, "fits", 0.0)["mu_I"]["per_S"], "alpha")
+    return list_per_S(per_S) or "—"
+
+
+def mu_c_rows(laws):
+    rows = []
+    for mu_p in MU_PS:
+        by_S, rise, beyond, before = laws.mu_c(mu_p)
+        rises = rise is not None and rise[0] > 2 * rise[1]
+        saturates = beyond is not None and abs(beyond[0]) <= 2 * beyond[1]
+        ours = (", ".join(f"{pm(v, e)} (S {s:g})" for s, v, e in by_S) +
+                f"; S 20 → 100: {pm(*rise)}" + (f"; S 10³ → 10⁴: {pm(*beyond)}" if beyond else ""))
+        at_10k = [r for r in laws.runs_of(mu_p) if r["S"] == 10000.0]
+        low_10k = min((r["I_target"] for r in at_10k), default=math.nan)
+        test = (f"test: rises S 20 → 100 by > 2σ ({'yes' if rises else 'no'}), and S 10³ → 10⁴ within 2σ "
+                f"({'yes' if saturates else 'no'})")
+        settle = None
+        if rises and saturates:
+            verdict, why = "agrees", test
+        else:
+            verdict = "open"
+            why = (f"{test}. μc(10⁴) rests on {len(at_10k)} runs at I ≥ {g(low_10k)} only (the collapse "
+                   f"extrapolates it a decade and more); between S 500 and 10³, both measured down to "
+                   f"I 10⁻⁴–3·10⁻⁴, it moves by {pm(*before)}. A peer code on the same scene: "
+                   "[mu_c_peer.md](mu_c_peer.md)")
+            settle = f"S 10⁴ at I 10⁻³ and 3·10⁻⁴ for this μp (2 runs, {cost(laws, [(1e4, 1e-3, mu_p), (1e4, 3e-4, mu_p)])})"
+        rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
+                        q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
+                        settle))
+    return rows
+
+
+def phi_rows(laws):
+    rows = []
+    for mu_p, paper in ((0.0, 0.6), (0.4, 0.8)):
+        per_S, full = laws.phi_exponents(mu_p)
+        variants = []
+        for label, reading, I_range in (("whole cell (`phi_cell`)", "phi=phi_cell", None),
+                                        ("overlaps once (`phi_overlap_corrected`)", "phi=phi_overlap_corrected", None),
+                                        ("I ≤ 0.03", None, (1e-5, 0.03)),
+                                        ("I ≥ 0.01", None, (0.01, 1.0)),
+                                        ("whole cell, I ≤ 0.1", "phi=phi_cell", (1e-5, 0.1))):
+            _, mean = laws.phi_exponents(mu_p, laws.stores.analysis(reading=reading, I_range=I_range))
+            if mean and mean[2] >= 2:
+                variants.append((label, mean))
+        ours = (f"per S {list_per_S(per_S)}; mean over S **{pm(full[0], full[1])}**; " +
+                "; ".join(f"{label}: {pm(m[0], m[1])} ({m[2]} S)" for label, m in variants))
+        low = next((m for label, m in variants if label == "I ≤ 0.03"), None)
+        high = next((m for label, m in variants if label == "I ≥ 0.01"), None)
+        settle = None
+        if within(full[0], full[1], paper):
+            verdict, why = "agrees", f"{sigmas(full[0], full[1], paper):.1f}σ"
+        elif low and high and abs(low[0] - paper) < abs(full[0] - paper) and low[0] < high[0] - 2 * math.hypot(low[1], high[1]):
+            verdict = "differs"
+            why = (f"{sigmas(full[0], full[1], paper):.1f}σ over the whole range: φc − φ is not one power law here; "
+                   f"its exponent rises with I, {pm(low[0], low[1])} over I ≤ 0.03 against {pm(high[0], high[1])} over "
+                   f"I ≥ 0.01 (`granular analyse --I-range`), so the value depends on the range fitted and comes "
+                   f"nearer the seed's at low I. Not the reading of φ (the readings beside it) nor the cell (N 2000: "
+                   f"section System size)")
+        else:
+            verdict = "open"
+            why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
+                   "(beside); not the cell (N 2000: section System size)")
+            points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
+            settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data would settle it. Here: "
+                      f"the readings at I 3·10⁻⁴ for S 200–1000 ({len(points)} runs, {cost(laws, points)})")
+        rows.append(Row(f"φc − φ ∝ I^b, {mu_p_name(mu_p)}: b = {paper:g}",
+                        q(f"Solid lines: power laws with exponents 0.6 and 0.8, respectively for frictionless and "
+                          f"frictional particles") + " (Fig. 2)", ours, verdict, why, settle))
+    return rows
+
+
+def dZ_exponent_rows(laws):
+    rows = []
+    seeds = {0.0: ("δZ … increases as a power law of I whose exponent, close to 0.5, increases slightly but "
+                   "systematically with S", 0.5),
+             0.4: ("The exponent of the law δZ(I) is close to 0.7, i.e. a bit larger than its value in the "
+                   "frictionless case, with a slight increasing trend with S", 0.7)}
+    for mu_p in MU_PS:
+        text, paper = seeds[mu_p]
+        _, per_S, gammas, constrained, trend = laws.dZ(mu_p)
+        mean = weighted_mean([v for _, v, _ in constrained], [e for _, _, e in constrained])
+        _, _, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.reading("dZ_bulk=dZ_bulk_zeta_fraction"))
+        zeta_mean = weighted_mean([v for _, v, _ in zeta_constrained], [e for _, _, e in zeta_constrained])
+        # The stiff corner's effect at S 1000: γ with and without its runs at I ≤ 3·10⁻⁴.
+        alone = {s: (v, e) for s, v, e in laws.dZ(mu_p, laws.validation_only)[2]}
+        joined = {s: (v, e) for s, v, e in gammas}
+        shift = None
+        if 1000.0 in alone and 1000.0 in joined:
+            shift = (alone[1000.0], joined[1000.0])
+        ours = (f"`dZ_bulk` per S {list_per_S(gammas)}; mean **{pm(mean[0], mean[1])}**, trend "
+                f"**{pm(trend[0], trend[1]) if trend else '—'}** per decade of S; ζ as the fraction of sliding "
+                f"contacts: mean {pm(zeta_mean[0], zeta_mean[1])}, trend {pm(*zeta_trend[:2]) if zeta_trend else '—'}")
+        close = within(mean[0], mean[1], paper)
+        increasing = trend is not None and trend[0] > -2 * trend[1]
+        test = (f"test: mean within 2σ of {paper:g} ({'yes' if close else 'no'}); trend not negative beyond 2σ "
+                f"({'yes' if increasing else 'no'})")
+        moved = shift is not None and shift[1][0] - shift[0][0] > 2 * math.hypot(shift[0][1], shift[1][1])
+        settle = None
+        if close and increasing:
+            verdict, why = "agrees", test
+        elif moved:
+            verdict = "differs"
+            why = (f"{test}. γ depends on how far below the isostatic crossing the I range reaches, and at large S "
+                   f"ours does not reach the plateau: the stiff corner's runs at I 10⁻⁴–3·10⁻⁴ moved γ at S 1000 "
+                   f"from {pm(*shift[0])} to {pm(*shift[1])} (section The stiff corner)")
+            smallest = zeta_gammas[0] if zeta_gammas else None
+            if mu_p > 0 and smallest:
+                why += (f"; at S {smallest[0]:g}, where the plateau is reached, the seed's ζ gives "
+                        f"{pm(smallest[1], smallest[2])}")
+        else:
+            verdict = "open"
+            why = test
+            points = [(S, 1e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
+            settle = f"I 10⁻⁴ at S 200–1000 for this μp ({len(points)} runs, {cost(laws, points)})"
+        rows.append(Row(f"δZ = δZ₀ + c·I^γ, {mu_p_name(mu_p)}: γ", q(text), ours, verdict, why, settle))
+    return rows
+
+
+def dZ0_row(laws):
+    parts, verdicts = [], []
+    for mu_p in MU_PS:
+        fit = laws.fits(mu_p)["dZ_I"]["dZ0_vs_S"]
+        negative = laws.measured_negative(mu_p)
+        ok = within(fit["exponent"], fit["exponent_err"], -0.5)
+        verdicts.append(ok)
+        parts.append(f"{mu_p_name(mu_p)}: −δZ₀ ∝ S^(**{pm(fit['exponent'], fit['exponent_err'])}**) "
+                     f"(χ²/dof {g(fit['chi2_dof'], 2)}); a run with `dZ_bulk` < 0 by more than 2σ at S "
+                     + ", ".join(f"{s:g} ({pm(v, e, 2)} at I {g(i, 2)})" for s, (v, e, i) in negative.items()))
+    largest = {mu_p: max((r for r in laws.runs_of(mu_p) if r["S"] == max(x["S"] for x in laws.runs_of(mu_p) if x["S"] <= 1000)),
+                         key=lambda r: -r["I_target"] if False else 1 / r["I_target"]) for mu_p in MU_PS}
+    lowest = "; ".join(f"at S {r['S']:g} ({mu_p_name(mu_p)}) the lowest I, {g(r['I'], 2)}, gives {pm(r['dZ_bulk'], r['dZ_bulk_err'], 2)}"
+                       for mu_p, r in largest.items())
+    return Row("−δZ₀ ∝ S^(−1/2), δZ₀ < 0",
+               q("In the limit I → 0, δZ tends to a negative constant δZ₀ … it varies as −δZ₀ ∼ S^(−1/2) for both "
+                 "frictional and frictionless grains"),
+               "; ".join(parts), "agrees" if all(verdicts) else "differs",
+               ("exponent within 2σ for both μp; δZ₀ < 0 is measured directly (not extrapolated) at every S listed; "
+                + lowest) if all(verdicts) else "exponent beyond 2σ")
+
+
+def isostatic_row(laws):
+    fits = {mu_p: line(laws.A, mu_p, "isostatic")["fit"] for mu_p in MU_PS}
+    ranges = {mu_p: sorted(p["S"] for p in line(laws.A, mu_p, "isostatic")["points"] if p.get("along") == "I")
+              for mu_p in MU_PS}
+    each = {mu_p: within(f["beta"], f["beta_err"], 1.7) for mu_p, f in fits.items()}
+    a, b = fits[0.0], fits[0.4]
+    difference = abs(a["beta"] - b["beta"]) / math.hypot(a["beta_err"], b["beta_err"])
+    ours = "; ".join(f"{mu_p_name(m)}: β = **{pm(f['beta'], f['beta_err'])}** (crossings along I at S "
+                     f"{', '.join(f'{s:g}' for s in ranges[m])})" for m, f in fits.items())
+    ours += f"; the two differ by {difference:.1f}σ"
+    # The line's local slope between the largest S with a crossing and S 1000, where no run crosses:
+    # the crossing at S 1000 is below the lowest I run there, so the local β exceeds a bound.
+    bounds = []
+    for mu_p in MU_PS:
+        points = [p for p in line(laws.A, mu_p, "isostatic")["points"] if p.get("along") == "I"]
+        runs_1000 = [r for r in laws.runs_of(mu_p) if r["S"] == 1000.0 and finite(r.get("dZ_bulk"))]
+        if points and runs_1000 and all(r["dZ_bulk"] > 0 for r in runs_1000):
+            last = max(points, key=lambda p: p["S"])
+            lowest_I = min(r["I"] for r in runs_1000)
+            bounds.append((mu_p, last, lowest_I, math.log(last["I"] / lowest_I) / math.log(1000.0 / last["S"])))
+    test = (f"test: each β within 2σ of 1.7 ({', '.join(mu_p_name(m) + (' yes' if ok else ' no') for m, ok in each.items())}); "
+            f"the two within 2σ of each other ({'yes' if difference <= 2 else 'no'})")
+    if all(each.values()) and difference <= 2:
+        return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+                   ours, "agrees", test)
+    # The μp whose β disagrees: does its line steepen beyond the S range of its crossings?
+    failing = [m for m, ok in each.items() if not ok]
+    steep = [b for b in bounds if b[0] in failing and b[3] > fits[b[0]]["beta"] + 2 * fits[b[0]]["beta_err"]]
+    if failing and len(steep) == len(failing):
+        why = (f"{test}. The line steepens with S: at S 1000 no run crosses zero, so the crossing there is below "
+               "the lowest I run, and the local β from the largest S with a crossing exceeds the fitted one by "
+               "more than 2σ: "
+               + "; ".join(f"{mu_p_name(m)} > {bound:.2f} (S {last['S']:g} → 1000, I* {g(last['I'], 2)} → < {g(low, 2)})"
+                           for m, last, low, bound in steep)
+               + ". Our crossings span S 50–500; the seed's S run from 20 to 2·10⁴ (its Fig. 1 caption), "
+                 "where a steepening line gives a larger β (the stiff corner, section below)")
+        return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+                   ours, "differs", why)
+    return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+               ours, "open", test,
+               f"I 3·10⁻⁵ at S 1000 for both μp (2 runs, {cost(laws, [(1000.0, 3e-5, 0.0), (1000.0, 3e-5, 0.4)])})")
+
+
+def dEk_row(laws):
+    rows = []
+    for mu_p in MU_PS:
+        fit = laws.fits(mu_p)["dEk_I"]["global"]
+        low = laws.slope_over_I(mu_p, "dEk", (1e-5, 0.03), "dEk_err")
+        high = laws.slope_over_I(mu_p, "dEk", (0.03, 1.0), "dEk_err")
+        ours = (f"**{pm(fit['exponent'], fit['exponent_err'])}** ({fit['n']} runs); over I ≤ 0.03 "
+                f"{pm(low[0], low[1]) if low else '—'}, over I ≥ 0.03 {pm(high[0], high[1]) if high else '—'}")
+        s = sigmas(fit["exponent"], fit["exponent_err"], 1.0)
+        if s <= 2:
+            rows.append(Row(f"δE_k ∝ I, {mu_p_name(mu_p)}", q("This argument therefore gives δE_k ∼ d²PI, a "
+                            "prediction nicely obeyed by our measurements"), ours, "agrees", f"{s:.1f}σ"))
+            continue
+        frictional_runs = [r for r in laws.runs_of(mu_p) if r["I_target"] <= 0.03]
+        rows.append(Row(f"δE_k ∝ I, {mu_p_name(mu_p)}", q("This argument therefore gives δE_k ∼ d²PI, a prediction "
+                        "nicely obeyed by our measurements"), ours, "open",
+                        f"{s:.1f}σ: δE_k follows I at I ≥ 0.03 and falls faster below; not the localized runs (left out "
+                        "of every fit) and not the cell (the frictionless δE_k of the same cells follows I)",
+                        "δE_k with each grain's rotational energy beside the translational one (a new reading, engine "
+                        f"work), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
+                        f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
+                        "faster than I"))
+    return rows
+
+
+def energy_rows(laws):
+    rows = []
+    lowest = {mu_p: min(I for I in laws.targets(mu_p) if laws.slope_over_S(mu_p, "Ep", I, "Ep_err")) for mu_p in MU_PS}
+    slopes = {mu_p: [(I, laws.slope_over_S(mu_p, "Ep", I, "Ep_err")) for I in laws.targets(mu_p)] for mu_p in MU_PS}
+    ours = "; ".join(f"{mu_p_name(m)}: " + ", ".join(f"{pm(s[0], s[1])} (I {g(I)})" for I, s in slopes[m] if s)
+                     for m in MU_PS)
+    at_lowest = {m: laws.slope_over_S(m, "Ep", lowest[m], "Ep_err") for m in MU_PS}
+    agrees = all(within(s[0], s[1], -1.0) for s in at_lowest.values())
+    falling = all(all(a[1][0] <= b[1][0] + 2 * math.hypot(a[1][1], b[1][1])
+                      for a, b in zip([x for x in slopes[m] if x[1]], [x for x in slopes[m] if x[1]][1:]))
+                  for m in MU_PS)
+    if agrees:
+        rows.append(Row("E_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
+                        ours, "agrees", "the slope at our lowest I within 2σ of −1"))
+    else:
+        rows.append(Row("E_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
+                        ours, "differs" if falling else "open",
+                        ("the slope steepens towards −1 as I falls at every step of I (within 2σ) and reaches "
+                         + ", ".join(f"{pm(s[0], s[1])} at I {g(lowest[m])} ({mu_p_name(m)})" for m, s in at_lowest.items())
+                         + ": the seed's “at least in the limit of small I”; our lowest I is not that limit for E_p "
+                           "(the per-I slopes, same runs)") if falling else "the slope does not steepen as I falls",
+                        None if falling else
+                        f"I 10⁻⁴ at S 20–200 (4 runs, {cost(laws, [(S, 1e-4, 0.0) for S in (20.0, 50.0, 100.0, 200.0)])})"))
+    return rows
+
+
+def dEp_rows(laws):
+    """δE_p ∝ S⁻¹ with the three readings, and the δE_k = δE_p and δE_p = δE_g lines."""
+    readings = (("`dEp` (ours: σ in time of the cell's E_p per grain)", "dEp", "dEp_err"),
+                ("`dEp_grains` (σ over the grains)", "dEp_grains", "dEp_grains_err"),
+                ("`dEp_blocks` (σ of 1-strain block means)", "dEp_blocks", None))
+    rows = []
+    text = []
+    best = None
+    for label, key, error_key in readings:
+        per_I = {m: [(I, laws.slope_over_S(m, key, I, error_key)) for I in laws.targets(m) if I <= 0.01] for m in MU_PS}
+        per_I = {m: [(I, s) for I, s in v if s] for m, v in per_I.items()}
+        values = [s for v in per_I.values() for _, s in v]
+        text.append(f"{label}: " + ", ".join(f"{pm(s[0], s[1])} (I {g(I)}, {mu_p_name(m)})" for m in MU_PS for I, s in per_I[m]))
+        hits = sum(1 for s in values if within(s[0], s[1], -1.0))
+        if best is None or hits > best[1]:
+            best = (label, hits, len(values))
+    ratio = size_ratio(laws)
+    verdict = "open" if best[1] == 0 else "differs"
+    rows.append(Row("δE_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
+                    "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else ""), verdict,
+                    ("no reading of δE_p scales as S⁻¹ at I ≤ 0.01 (slopes −0.4 … −0.9, beside); the cell's δE_p "
+                     "falls with N (section System size), the spread over grains does not" if verdict == "open" else
+                     f"the reading {best[0]} gives −1 within 2σ at {best[1]} of {best[2]} points"),
+                    "the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; its Fig. SI data, or "
+                    "the N 2000 cell at S 200–1000, I 10⁻³ (3 runs, "
+                    f"{cost(laws, [(S, 1e-3, 0.0) for S in (200.0, 500.0, 1000.0)], grains=2000, height=50)}), "
+                    "would say which reading and whether S⁻¹ holds at its N" if verdict == "open" else None))
+    for mu_p in MU_PS:
+        ours_fit = line(laws.A, mu_p, "dEk_eq_dEp")["fit"]
+        grains_fit = line(laws.reading("dEp=dEp_grains"), mu_p, "dEk_eq_dEp")["fit"]
+        ours = (f"`dEp`: β = **{pm(ours_fit.get('beta'), ours_fit.get('beta_err'))}**; `dEp_grains`: "
+                f"{pm(grains_fit.get('beta'), grains_fit.get('beta_err'))}")
+        s = sigmas(ours_fit.get("beta"), ours_fit.get("beta_err"), 1.0)
+        seed = q("The crossover from a potential energy dominated regime to a kinetic energy dominated regime "
+                 "occurs for δE_k = δE_p. According to the scaling laws discussed above, it scales as I ∝ S⁻¹")
+        if s <= 2:
+            rows.append(Row(f"δE_k = δE_p line ∝ S⁻¹, {mu_p_name(mu_p)}", seed, ours, "agrees", f"{s:.1f}σ"))
+        elif within(grains_fit.get("beta"), grains_fit.get("beta_err"), 1.0):
+            rows.append(Row(f"δE_k = δE_p line ∝ S⁻¹, {mu_p_name(mu_p)}", seed, ours, "differs",
+                            f"{s:.1f}σ, because our δE_p does not scale as S⁻¹ (row above); with δE_p read as the "
+                            f"spread over grains the line is within 2σ "
+                            f"({sigmas(grains_fit['beta'], grains_fit['beta_err'], 1.0):.1f}σ; `--reading dEp=dEp_grains`)"))
+        else:
+            rows.append(Row(f"δE_k = δE_p line ∝ S⁻¹, {mu_p_name(mu_p)}", seed, ours, "open", f"{s:.1f}σ with every reading",
+                            "as the δE_p row"))
+    # δE_p = δE_g at small I: where the line is at I ≤ 0.03 (the grid's S are a factor 2–2.5 apart).
+    points = {m: [p for p in line(laws.A, m, "dEp_eq_dEg")["points"] if p.get("I", 1) <= 0.03] for m in MU_PS}
+    found = [p["S"] for v in points.values() for p in v]
+    near = bool(found) and all(15 <= s <= 60 for s in found)
+    rows.append(Row("δE_p = δE_g at S ≈ 30 (small I)",
+                    q("occurs when δE_p = δE_g, which is, for this system size, around S ≃ 30 at small I"),
+                    "; ".join(f"{mu_p_name(m)}: " + (", ".join(f"S {g(p['S'], 2)} at I {g(p['I'], 2)}" for p in v) or "none at I ≤ 0.03")
+                              for m, v in points.items()),
+                    "agrees" if near else "open",
+                    "test: every crossing at I ≤ 0.03 within a factor 2 of S 30 (the seed's “around”, on grids "
+                    "whose S are a factor 2–2.5 apart) " + ("yes" if near else "no") +
+                    "; with δE_p read over grains the line moves to S ≈ 10³ (section The readings)",
+                    None if near else "the N 2000 cell (the seed's size) at S 20–100, I ≤ 0.01"))
+    return rows
+
+
+def size_ratio(laws):
+    if not laws.size_runs:
+        return ""
+    pairs = []
+    for r in laws.size_runs:
+        twin = next((x for x in laws.runs_of(0.0) if x["S"] == r["S"] and x["I_target"] == r["I_target"]), None)
+        if twin and finite(twin.get("dEp")) and finite(r.get("dEp")):
+            pairs.append((r["dEp"] / twin["dEp"], r["dEp_grains"] / twin["dEp_grains"]))
+    if not pairs:
+        return ""
+    return (f"`dEp` × {g(min(p[0] for p in pairs), 2)}–{g(max(p[0] for p in pairs), 2)}, "
+            f"`dEp_grains` × {g(min(p[1] for p in pairs), 2)}–{g(max(p[1] for p in pairs), 2)} ({len(pairs)} points)")
+
+
+def dH_row(laws):
+    parts = []
+    growth_all = []
+    for mu_p in MU_PS:
+        median, growth, spread, _ = laws.dH(mu_p)
+        growth_all += list(growth.values())
+        slope = laws.slope_over_I(mu_p, "dH", (1e-5, 1.0), "dH_err")
+        parts.append(f"{mu_p_name(mu_p)}: median **{g(median, 2)} d**; grows × {g(min(growth.values()), 2)}–"
+                     f"{g(max(growth.values()), 2)} over I at fixed S (d ln δH / d ln I = {pm(slope[0], slope[1])}); "
+                     f"max/min over S at fixed I {g(min(spread.values()), 2)}–{g(max(spread.values()), 2)}")
+    return Row("δH ≈ 0.1 d, independent of S and I",
+               q("δH is found to be independent of both S and I, and is on the order of a fraction of the grain size: "
+                 "δH ≃ 0.1 d"),
+               "; ".join(parts), "open",
+               "size: yes (a fraction of d); independent of I: no. Not the top wall's inertia: a wall 100× heavier "
+               "or lighter moves δH ×1.2 at most while I moves it ×2–3 ([dH_wall_mass.md](dH_wall_mass.md), from "
+               "its committed store); not the cell (N 2000: section System size)",
+               "the seed's wall, “adjusted at each time-step to keep the confining pressure P constant”, as a wall "
+               "mode beside ours (engine work), and the S 100 line again with it (4 runs, "
+               f"{cost(laws, [(100.0, I, 0.0) for I in (3e-3, 1e-2, 3e-2, 0.1)])})")
+
+
+def tails_row(laws):
+    parts, all_crossings = [], []
+    for mu_p in MU_PS:
+        for label, key in (("κ d", "dGamma"), ("κ 1.5 d", "dGamma_kappa1p5"), ("κ 2 d", "dGamma_kappa2")):
+            crossings = [(s, x) for s, x in laws.tails_end(mu_p, key) if x]
+            if key == "dGamma":
+                all_crossings += [x for _, x in crossings]
+            if crossings:
+                parts.append(f"{mu_p_name(mu_p)}, {label}: I* {g(min(x for _, x in crossings), 2)}–"
+                             f"{g(max(x for _, x in crossings), 2)} over S {g(crossings[0][0])}–{g(crossings[-1][0])}")
+    tails = {m: line(laws.A, m, "gamma_tails")["fit"] for m in MU_PS}
+    near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
+    flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
+    return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
+               q("when the standard deviation is on the order of the mean: δΓ̇ = γ̇ … this corresponds to a value of "
+                 "I around 2·10⁻³, independently of S"),
+               "; ".join(parts) + "; the tail-weight line `W(r > 3σ) = 2 W_G`: " +
+               "; ".join(f"{mu_p_name(m)} β = {pm(f.get('beta'), f.get('beta_err'))}" for m, f in tails.items()),
+               "agrees" if near else "open",
+               (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
+                f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
+                "as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; not the cell (N 2000, section System "
+                "size); the appendix's tail amplitude and the tail weight put it at I ≥ 0.02 too"),
+               "the seed's Fig. 3 (p.d.f.s at S 50, 200, 2000) read against ours at the same S and I, in its cell: if "
+               "its δΓ̇ is the width of the p.d.f.'s core rather than the raw standard deviation, the two differ by "
+               "the tails' weight; one run per S of its figure at I 10⁻³ and 10⁻² (6 runs, "
+               f"{cost(laws, [(S, I, 0.0) for S in (50.0, 200.0, 2000.0) for I in (1e-3, 1e-2)], grains=2000, height=50)})")
+
+
+def statistics_median(values):
+    ordered = sorted(values)
+    return ordered[len(ordered) // 2] if ordered else math.nan
+
+
+def doubling_row(laws):
+    lines = {m: line(laws.A, m, "mu_eq_2muc") for m in MU_PS}
+    parts = []
+    for m, l in lines.items():
+        along_I = [p for p in l["points"] if p.get("along") == "I"]
+        if along_I:
+            parts.append(f"{mu_p_name(m)}: I* {g(min(p['I'] for p in along_I), 2)}–{g(max(p['I'] for p in along_I), 2)} "
+                         f"over S {g(min(p['S'] for p in along_I))}–{g(max(p['S'] for p in along_I))} "
+                         f"(β = {pm(l['fit'].get('beta'), l['fit'].get('beta_err'))})")
+        else:
+            top = max((r["mu"] for r in laws.runs_of(m)), default=math.nan)
+            parts.append(f"{mu_p_name(m)}: μ < 2μc at every run (μ ≤ {g(top)} up to I 0.2)")
+    frictionless = [p["I"] for p in lines[0.0]["points"] if p.get("along") == "I"]
+    bracket = frictionless and max(frictionless) < 0.08 / 2 and not [p for p in lines[0.4]["points"] if p.get("along") == "I"]
+    return Row("μ = 2μc at I ≃ 8·10⁻², independent of S",
+               q("also found to be at a constant value of I ≃ 8·10⁻². This line rather corresponds to the typical "
+                 "value of I for which μ doubles with respect to μc"),
+               "; ".join(parts), "differs" if bracket else "open",
+               ("the line depends on μp, which the seed's sentence does not give: below I 0.04 for μp 0 and above "
+                "I 0.2 for μp 0.4, so the seed's 8·10⁻² lies between our two μp (both lines from the same campaign)"
+                if bracket else "test: within a factor 2 of 8·10⁻²"),
+               None if bracket else
+               f"μp 0.1 at S 100 and 1000, I 0.03 and 0.1 (4 runs, {cost(laws, [(S, I, 0.1) for S in (100.0, 1000.0) for I in (0.03, 0.1)])})")
+
+
+def law_rows(laws):
+    return (alpha_rows(laws) + mu_c_rows(laws) + phi_rows(laws) + dZ_exponent_rows(laws) + [dZ0_row(laws),
+            isostatic_row(laws)] + dEk_row(laws) + energy_rows(laws) + dEp_rows(laws) + [dH_row(laws),
+            tails_row(laws), doubling_row(laws)])
+
+
+def open_rows(rows):
+    still = [r for r in rows if r.verdict == "open"]
+    if not still:
+        return "No row is open."
+    lines = [f"## The open rows ({len(still)}) and what would settle each", ""]
+    for r in still:
+        lines.append(f"- **{r.law}**: {r.settle}.")
+    return "\n".join(lines)

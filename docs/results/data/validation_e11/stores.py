@@ -1,0 +1,128 @@
+"""The committed stores the results pages are computed from, and what the product computes from
+them: `granular analyse` (the fits and crossovers of the service, with the seed's readings) and
+`granular export` (each run's statistics). Nothing here fits or estimates on its own; the few
+numbers the product does not compute (slopes of a statistic across S, where a per-run ratio
+crosses 1) are in laws.py, each with its definition."""
+import gzip
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import tempfile
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+# name -> (committed archive next to this file, the campaign in it, what it is)
+STORES = {
+    "validation": ("validation_e11.db.gz", "validation_e11",
+                   "sweeps/examples/validation_e11.json: the validation grid, engine 11, every seed reading"),
+    "corner": ("stiff_corner.db.gz", "stiff_corner",
+               "sweeps/examples/stiff_corner.json: μp 0 at S 500, 1000 with I 3·10⁻⁴, 10⁻⁴; μp 0.4 at S 1000, I 3·10⁻⁴"),
+    "low_I": ("validation_e11_low_I.db.gz", "validation_e11_low_I",
+              "sweeps/examples/validation_e11_low_I.json: S 10⁴ at I 10⁻³ (both μp) and 3·10⁻⁴ (μp 0); μp 0.4 at "
+              "S 200, 500 with I 3·10⁻⁴"),
+    "size": ("size_N2000_e11.db.gz", "size_N2000_e11",
+             "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
+    "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
+                   "sweeps/examples/size_N2000_e11_stiff.json: N 2000, H 50 at S 200 and 500, I 10⁻³, μp 0"),
+}
+# The N 500 campaigns analysed together (the page's default), and the N 2000 ones.
+N500 = ("validation", "corner", "low_I")
+N2000 = ("size", "size_stiff")
+
+# The seed's readings the pages put beside ours (analysis/readings.hpp).
+READINGS = ["dZ_bulk=dZ_bulk_zeta_fraction", "phi=phi_cell", "phi=phi_overlap_corrected",
+            "dEp=dEp_grains", "dEp=dEp_blocks"]
+
+
+def finite(value):
+    return value is not None and isinstance(value, (int, float)) and math.isfinite(value)
+
+
+class Stores:
+    """The committed archives gunzipped into a temporary folder, read by the given binary."""
+
+    def __init__(self, binary):
+        self.binary = binary
+        self.folder = pathlib.Path(tempfile.mkdtemp(prefix="granular_pages_"))
+        self.paths = {}
+        for name, (archive, _, _) in STORES.items():
+            source = HERE / archive
+            if not source.exists():
+                continue
+            target = self.folder / archive[:-3]
+            with gzip.open(source, "rb") as packed, open(target, "wb") as out:
+                shutil.copyfileobj(packed, out)
+            self.paths[name] = str(target)
+        self._analyses = {}
+        self._exports = {}
+
+    def close(self):
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+    def has(self, name):
+        return name in self.paths
+
+    def archive_size(self, name):
+        return (HERE / STORES[name][0]).stat().st_size
+
+    def _granular(self, *arguments):
+        return subprocess.run([self.binary, *arguments], check=True, capture_output=True, text=True).stdout
+
+    def analysis(self, joined=N500, reading=None, I_range=None):
+        """`granular analyse` over the runs of the joined stores' campaigns, with one reading
+        and over one range of target I (low, high) when given."""
+        joined = tuple(name for name in joined if self.has(name))
+        key = (joined, reading, I_range)
+        if key not in self._analyses:
+            first, *rest = joined
+            arguments = ["analyse", "--db", self.paths[first], "--campaign", STORES[first][1]]
+            if rest:
+                arguments += ["--with", ",".join(f"{self.paths[n]}:{STORES[n][1]}" for n in rest)]
+            if reading:
+                arguments += ["--reading", reading]
+            if I_range:
+                arguments += ["--I-range", f"{I_range[0]:g}:{I_range[1]:g}"]
+            self._analyses[key] = json.loads(self._granular(*arguments))
+        return self._analyses[key]
+
+    def plan(self, points, grains=500, height=25):
+        """Core-hours `granular plan` predicts for runs at these (S, I, μp) in the validation
+        campaign's set-up (its compiled-in calibration, so that the page does not depend on the
+        machine that regenerates it)."""
+        sweep = {"name": "cost", "points": [{"S": S, "I": I, "mu_p": mu_p} for S, I, mu_p in points],
+                 "system": {"grains": grains, "height": height, "polydispersity": 0.2, "restitution": 0.5,
+                            "kt_over_kn": 0.5, "seed": 1},
+                 "convergence": {"transient_strain": 1, "min_strain": 2, "max_strain": 20, "rel_tol": 0.02}}
+        path = self.folder / "cost.json"
+        path.write_text(json.dumps(sweep))
+        return json.loads(self._granular("plan", str(path), "--json"))["core_hours"]
+
+    def runs(self, name):
+        """Every run of the store's campaign that has a result, as `granular export` gives it."""
+        if name not in self._exports:
+            self._exports[name] = json.loads(self._granular(
+                "export", "--db", self.paths[name], "--campaign", STORES[name][1], "--format", "json")) \
+                if self.has(name) else []
+        return self._exports[name]
+
+
+def by_mu_p(analysis, part, mu_p):
+    """One μp's group of /fits (part "fits") or /crossovers (part "crossovers")."""
+    for group in analysis[part]["by_mu_p"]:
+        if abs(group["mu_p"] - mu_p) < 1e-12:
+            return group
+    return None
+
+
+def line(analysis, mu_p, name):
+    group = by_mu_p(analysis, "crossovers", mu_p)
+    return next((l for l in group["lines"] if l["name"] == name), None) if group else None
+
+
+def usable_runs(stores, name, analysis):
+    """The runs of a store that entered the fits: a measuring status and not in `excluded`."""
+    excluded = {row["run_id"] for row in analysis["fits"]["excluded"]}
+    return [r for r in stores.runs(name)
+            if r["status"] in ("converged", "unconverged", "overlap_bound") and r["run_id"] not in excluded]
