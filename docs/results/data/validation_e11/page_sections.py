@@ -50,7 +50,7 @@ def readings_section(laws):
     out = ["## The seed's readings side by side, on the same runs", "",
            "Each reading replaces one statistic before the service's fits run (`granular analyse --reading`, "
            "analysis/readings.hpp); docs/results/definitions.md quotes the seed for each. Which one the product "
-           "uses by default, and why: README, \"Decisions\".", ""]
+           "uses by default, and why: README, \"Decisions where the design is silent\".", ""]
     # ζ: only μp > 0 can move (at μp 0 the two readings are the same number).
     zeta = laws.reading("dZ_bulk=dZ_bulk_zeta_fraction")
     out += ["### ζ: sliding contacts per grain (ours) against the fraction of sliding contacts (μp 0.4)", "",
