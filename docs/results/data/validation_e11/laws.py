@@ -126,11 +126,11 @@ class Laws:
         return sorted({r["I_target"] for r in self.runs_of(mu_p)})
 
     # ---- δΓ̇ ------------------------------------------------------------------------------------
-    def tails_end(self, mu_p, key):
+    def tails_end(self, mu_p, key, runs=None):
         """Per S, the I where δΓ̇/γ̇ (key) crosses 1: the seed's "δΓ̇ = γ̇"."""
-        S_values = sorted({r["S"] for r in self.runs_of(mu_p)})
-        return [(s, crossing_of_one([(r["I"], r.get(key)) for r in self.runs_of(mu_p) if r["S"] == s]))
-                for s in S_values]
+        runs = self.runs_of(mu_p, runs)
+        S_values = sorted({r["S"] for r in runs})
+        return [(s, crossing_of_one([(r["I"], r.get(key)) for r in runs if r["S"] == s])) for s in S_values]
 
     # ---- δH -------------------------------------------------------------------------------------
     def dH(self, mu_p):
@@ -144,3 +144,59 @@ class Laws:
             by_I.setdefault(r["I_target"], []).append(r["dH"])
         spread_over_S = {i: max(v) / min(v) for i, v in by_I.items() if len(v) > 1}
         return statistics.median(r["dH"] for r in runs), growth, spread_over_S, runs
+
+
+def same_within(a, b, k=2.0):
+    """Two (value, error) within k combined σ of each other."""
+    return finite(a[0]) and finite(b[0]) and abs(a[0] - b[0]) <= k * math.hypot(a[1], b[1])
+
+
+class SizeCheck:
+    """What the N 2000 cell says about a row: each method returns (holds, text), holds None when
+    the N 2000 store has nothing to say."""
+
+    def __init__(self, laws):
+        self.laws = laws
+
+    def _per_S(self, part, key):
+        if not self.laws.size:
+            return {}, {}
+        large = {s: (v, e) for s, v, e in fitted(by_mu_p(self.laws.size, "fits", 0.0)[part]["per_S"], key)}
+        small = {s: (v, e) for s, v, e in fitted(by_mu_p(self.laws.A, "fits", 0.0)[part]["per_S"], key)}
+        return small, large
+
+    def fit_unchanged(self, part, key, name):
+        small, large = self._per_S(part, key)
+        common = sorted(set(small) & set(large))
+        if not common:
+            return None, "N 2000 not measured"
+        same = all(same_within(small[s], large[s]) for s in common)
+        values = ", ".join(f"{pm(*large[s])} at S {s:g} (N 500 {pm(*small[s])})" for s in common)
+        return same, (f"not the cell: at N 2000 {name} = {values}, within 2σ at every S" if same else
+                      f"the cell matters: at N 2000 {name} = {values}")
+
+    def dH_grows(self):
+        runs = self.laws.size_runs
+        by_S = {}
+        for r in runs:
+            if finite(r.get("dH")):
+                by_S.setdefault(r["S"], []).append(r["dH"])
+        growth = {s: max(v) / min(v) for s, v in by_S.items() if len(v) > 2}
+        if not growth:
+            return None, "N 2000 not measured"
+        grows = all(x >= 1.5 for x in growth.values())
+        text = ", ".join(f"× {g(x, 2)} at S {s:g}" for s, x in sorted(growth.items()))
+        return grows, (f"not the cell: at N 2000 δH grows over I too ({text})" if grows else
+                       f"at N 2000 δH varies over I by {text} only")
+
+    def tails_unchanged(self):
+        if not self.laws.size_runs:
+            return None, "N 2000 not measured"
+        large = dict(self.laws.tails_end(0.0, "dGamma", runs=self.laws.size_runs))
+        small = dict(self.laws.tails_end(0.0, "dGamma"))
+        common = [s for s in sorted(large) if large[s] and small.get(s)]
+        if not common:
+            return None, "N 2000 not measured"
+        same = all(0.67 <= large[s] / small[s] <= 1.5 for s in common)
+        text = ", ".join(f"I* {g(large[s], 2)} at S {s:g} (N 500 {g(small[s], 2)})" for s in common)
+        return same, (f"not the cell: at N 2000 {text}, within 1.5×" if same else f"the cell moves it: at N 2000 {text}")

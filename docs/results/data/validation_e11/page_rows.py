@@ -3,7 +3,7 @@
 it, the row turns "open" and says so, instead of keeping an explanation the data no longer give."""
 import math
 
-from laws import MU_PS, Row, fitted, list_per_S, mu_p_name
+from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
 from stores import by_mu_p, finite, line
 from values import g, log_slope, pm, sigmas, weighted_mean, within
 
@@ -36,10 +36,9 @@ def alpha_rows(laws):
             why = (f"{sigma_text}: μ(I) bends at I = 0.2, so one power law over 10⁻³–0.2 misses it; the fit over "
                    f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
         else:
-            size = size_alpha(laws)
+            _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
             verdict = "open"
-            why = (f"{sigma_text}. Not the fit range (10⁻³–0.1 above); not the cell: at N 2000 α = {size} "
-                   f"(section System size)")
+            why = f"{sigma_text}. Not the fit range (10⁻³–0.1 above)" + (f"; {cell} (section System size)" if cell else "")
             grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
             settle = ("the seed's own fit range is not stated; its cell (N 2000) over this grid's S > 100 "
                       f"would settle whether α = 0.5 holds there ({len(grid)} runs, "
@@ -48,13 +47,6 @@ def alpha_rows(laws):
                         q("the exponent α sharply changes around μp = 0.04 from 0.5 in the frictionless limit "
                           "(μp = 0) to 1 in the frictional case"), ours, verdict, why, settle))
     return rows
-
-
-def size_alpha(laws):
-    if not laws.size:
-        return "— (the N 2000 store is not committed)"
-    per_S = fitted(by_mu_p(laws.size, "fits", 0.0)["mu_I"]["per_S"], "alpha")
-    return list_per_S(per_S) or "—"
 
 
 def mu_c_rows(laws):
@@ -110,12 +102,11 @@ def phi_rows(laws):
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ over the whole range: φc − φ is not one power law here; "
                    f"its exponent rises with I, {pm(low[0], low[1])} over I ≤ 0.03 against {pm(high[0], high[1])} over "
                    f"I ≥ 0.01 (`granular analyse --I-range`), so the value depends on the range fitted and comes "
-                   f"nearer the seed's at low I. Not the reading of φ (the readings beside it) nor the cell (N 2000: "
-                   f"section System size)")
+                   f"nearer the seed's at low I; not the reading of φ (the readings beside it)" + phi_cell_text(laws, mu_p))
         else:
             verdict = "open"
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
-                   "(beside); not the cell (N 2000: section System size)")
+                   "(beside)" + phi_cell_text(laws, mu_p))
             points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
             settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data would settle it. Here: "
                       f"the readings at I 3·10⁻⁴ for S 200–1000 ({len(points)} runs, {cost(laws, points)})")
@@ -123,6 +114,14 @@ def phi_rows(laws):
                         q(f"Solid lines: power laws with exponents 0.6 and 0.8, respectively for frictionless and "
                           f"frictional particles") + " (Fig. 2)", ours, verdict, why, settle))
     return rows
+
+
+def phi_cell_text(laws, mu_p):
+    """The N 2000 cell's φ exponents (μp 0 only)."""
+    if mu_p != 0:
+        return ""
+    _, text = SizeCheck(laws).fit_unchanged("phi_I", "beta", "b")
+    return f"; {text} (section System size)"
 
 
 def dZ_exponent_rows(laws):
@@ -308,8 +307,8 @@ def dEp_rows(laws):
     verdict = "open" if best[1] == 0 else "differs"
     rows.append(Row("δE_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
                     "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else ""), verdict,
-                    ("no reading of δE_p scales as S⁻¹ at I ≤ 0.01 (slopes −0.4 … −0.9, beside); the cell's δE_p "
-                     "falls with N (section System size), the spread over grains does not" if verdict == "open" else
+                    (f"no reading of δE_p scales as S⁻¹ at I ≤ 0.01 (the slopes beside); at N 2000 {ratio or 'not measured'} "
+                     "of their N 500 values (section System size)" if verdict == "open" else
                      f"the reading {best[0]} gives −1 within 2σ at {best[1]} of {best[2]} points"),
                     "the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; its Fig. SI data, or "
                     "the N 2000 cell at S 200–1000, I 10⁻³ (3 runs, "
@@ -379,7 +378,7 @@ def dH_row(laws):
                "; ".join(parts), "open",
                "size: yes (a fraction of d); independent of I: no. Not the top wall's inertia: a wall 100× heavier "
                "or lighter moves δH ×1.2 at most while I moves it ×2–3 ([dH_wall_mass.md](dH_wall_mass.md), from "
-               "its committed store); not the cell (N 2000: section System size)",
+               f"its committed store); {SizeCheck(laws).dH_grows()[1]} (section System size)",
                "the seed's wall, “adjusted at each time-step to keep the confining pressure P constant”, as a wall "
                "mode beside ours (engine work), and the S 100 line again with it (4 runs, "
                f"{cost(laws, [(100.0, I, 0.0) for I in (3e-3, 1e-2, 3e-2, 0.1)])})")
@@ -406,8 +405,8 @@ def tails_row(laws):
                "agrees" if near else "open",
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
                 f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
-                "as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; not the cell (N 2000, section System "
-                "size); the appendix's tail amplitude and the tail weight put it at I ≥ 0.02 too"),
+                f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {SizeCheck(laws).tails_unchanged()[1]} "
+                "(section System size)"),
                "the seed's Fig. 3 (p.d.f.s at S 50, 200, 2000) read against ours at the same S and I, in its cell: if "
                "its δΓ̇ is the width of the p.d.f.'s core rather than the raw standard deviation, the two differ by "
                "the tails' weight; one run per S of its figure at I 10⁻³ and 10⁻² (6 runs, "
