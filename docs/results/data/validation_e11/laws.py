@@ -132,6 +132,13 @@ class Laws:
         S_values = sorted({r["S"] for r in runs})
         return [(s, crossing_of_one([(r["I"], r.get(key)) for r in runs if r["S"] == s])) for s in S_values]
 
+    def core_width_end(self, mu_p):
+        """Per S, the I where the p.d.f.'s core width σ_core (median(|Γ̇ − γ̇|/γ̇)/0.6745, which
+        the tails cannot inflate; /fits gamma_pdf tail_weight) crosses 1."""
+        rows = [(r["S"], r["I"], r["tail_weight"].get("sigma_core")) for r in self.fits(mu_p)["gamma_pdf"]
+                if r.get("tail_weight", {}).get("measured")]
+        return [(s, crossing_of_one([(I, w) for S, I, w in rows if S == s])) for s in sorted({r[0] for r in rows})]
+
     # ---- δH -------------------------------------------------------------------------------------
     def dH(self, mu_p):
         runs = [r for r in self.runs_of(mu_p) if finite(r.get("dH"))]

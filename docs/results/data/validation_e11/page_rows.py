@@ -14,8 +14,8 @@ def q(text):
     return f"“{text}”"
 
 
-def cost(laws, points, grains=500, height=25):
-    return f"{g(laws.stores.plan(points, grains, height), 2)} core-hours by `granular plan`"
+def cost(laws, points, grains=500, height=25, max_strain=20):
+    return f"{g(laws.stores.plan(points, grains, height, max_strain), 2)} core-hours by `granular plan`"
 
 
 def particle_steps(runs):
@@ -395,6 +395,9 @@ def tails_row(laws):
                 parts.append(f"{mu_p_name(mu_p)}, {label}: I* {g(min(x for _, x in crossings), 2)}–"
                              f"{g(max(x for _, x in crossings), 2)} over S {g(crossings[0][0])}–{g(crossings[-1][0])}")
     tails = {m: line(laws.A, m, "gamma_tails")["fit"] for m in MU_PS}
+    core = [x for m in MU_PS for _, x in laws.core_width_end(m) if x]
+    core_text = (f"not the tails inflating the standard deviation: the p.d.f.'s core width (median-based σ_core, "
+                 f"which the tails cannot inflate) equals γ̇ at I {g(min(core), 2)}–{g(max(core), 2)}" if core else "")
     near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
     flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
     return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
@@ -405,12 +408,12 @@ def tails_row(laws):
                "agrees" if near else "open",
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
                 f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
-                f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {SizeCheck(laws).tails_unchanged()[1]} "
-                "(section System size)"),
-               "the seed's Fig. 3 (p.d.f.s at S 50, 200, 2000) read against ours at the same S and I, in its cell: if "
-               "its δΓ̇ is the width of the p.d.f.'s core rather than the raw standard deviation, the two differ by "
-               "the tails' weight; one run per S of its figure at I 10⁻³ and 10⁻² (6 runs, "
-               f"{cost(laws, [(S, I, 0.0) for S in (50.0, 200.0, 2000.0) for I in (1e-3, 1e-2)], grains=2000, height=50)})")
+                f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {core_text}; "
+                f"{SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
+               "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
+               "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
+               "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
+               f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})")
 
 
 def statistics_median(values):

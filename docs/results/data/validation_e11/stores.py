@@ -87,14 +87,14 @@ class Stores:
             self._analyses[key] = json.loads(self._granular(*arguments))
         return self._analyses[key]
 
-    def plan(self, points, grains=500, height=25):
+    def plan(self, points, grains=500, height=25, max_strain=20):
         """Core-hours `granular plan` predicts for runs at these (S, I, μp) in the validation
         campaign's set-up (its compiled-in calibration, so that the page does not depend on the
         machine that regenerates it)."""
         sweep = {"name": "cost", "points": [{"S": S, "I": I, "mu_p": mu_p} for S, I, mu_p in points],
                  "system": {"grains": grains, "height": height, "polydispersity": 0.2, "restitution": 0.5,
                             "kt_over_kn": 0.5, "seed": 1},
-                 "convergence": {"transient_strain": 1, "min_strain": 2, "max_strain": 20, "rel_tol": 0.02}}
+                 "convergence": {"transient_strain": 1, "min_strain": 2, "max_strain": max_strain, "rel_tol": 0.02}}
         path = self.folder / "cost.json"
         path.write_text(json.dumps(sweep))
         return json.loads(self._granular("plan", str(path), "--json"))["core_hours"]
