@@ -109,6 +109,7 @@ granular_test_suite(analysis granular_analysis
   gamma_pdf_test.cpp
   insufficient_test.cpp
   power_law_test.cpp
+  readings_test.cpp
   refinement_test.cpp
   simple_shear_test.cpp)
 
@@ -136,6 +137,7 @@ granular_test_suite(server granular_server
   worker_protocol_test.cpp)
 
 granular_test_suite(e2e granular_server
+  analyse_command_test.cpp
   campaign_page_browser_test.cpp
   campaign_resume_test.cpp
   dashboard_browser_test.cpp
@@ -180,4 +182,10 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
+  # docs/results/validation.md, counting.md's table and the README's law summary from their
+  # committed stores (docs/results/data/validation_e11/): no number typed by hand.
+  add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 300)
 endif()
