@@ -189,6 +189,8 @@ json campaign_summary_json(const store::Campaign& c) {
           {"updated", store::iso8601_utc(c.updated_ms)},
           {"progress", progress_json(c.progress)},
           {"actions", campaign_actions_json(c.status)},
+          // The CPU time its runs measured (null: none did), as `granular campaigns` lists it.
+          {"cpu_hours", c.cpu_measured_runs > 0 ? json(c.cpu_seconds / 3600) : json(nullptr)},
           {"revision", c.revision},
           {"results_revision", c.results_revision}};
 }

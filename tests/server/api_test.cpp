@@ -207,6 +207,8 @@ TEST_F(ApiTest, WorkerProtocolLeaseCheckpointResult) {
   ASSERT_EQ(campaign["core_hours_spent_measured_runs"], 1) << campaign.dump();
   EXPECT_GE(campaign["core_hours_spent"].get<double>(), 2.5 / 3600);
   EXPECT_TRUE(campaign["calibration"]["text"].is_string()) << campaign.dump();
+  EXPECT_DOUBLE_EQ(campaign["cpu_hours"].get<double>(), 2.5 / 3600);
+  EXPECT_DOUBLE_EQ(get("/api/campaigns")[0]["cpu_hours"].get<double>(), 2.5 / 3600);
 }
 
 TEST_F(ApiTest, FitsAndCrossoversAnswerWithInsufficientDataOnATinyCampaign) {
