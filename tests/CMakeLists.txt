@@ -128,6 +128,7 @@ granular_test_suite(server granular_server
   json_fields_test.cpp
   local_workers_test.cpp
   refine_serve_test.cpp
+  remote_sink_test.cpp
   results_json_test.cpp
   slurm_client_test.cpp
   slurm_command_test.cpp
