@@ -1,12 +1,13 @@
 // A remote worker's run held over HTTP (server/remote_sink.hpp) against an in-process server: its
 // thread CPU time reaches the store with its checkpoints and result, summed over its claims, no
 // more than the wall time its one thread had.
+#include "server/remote_sink.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 
-#include "server/remote_sink.hpp"
 #include "server/work_client.hpp"
 #include "sweeps/run_lifecycle.hpp"
 #include "tests/server/api_server.hpp"
@@ -14,9 +15,9 @@
 namespace granular::server {
 namespace {
 
+using nlohmann::json;
 using testing::ApiTest;
 using testing::kSweep;
-using nlohmann::json;
 
 class RemoteSinkTest : public ApiTest {
  protected:
