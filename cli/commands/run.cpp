@@ -304,9 +304,16 @@ int run(int argc, char** argv) {
     // The plan starts runs in the store's claim order, the order every claimer takes them in.
     sweeps::Plan plan(sweeps::describe_runs(
         shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+    // The display's ETA weighs each run by the plan's core-seconds on this machine's calibration
+    // (a packing its runs share counted once, as plan counts it).
+    const sweeps::CostCalibration calibration =
+        shared.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); }).constants;
+    const auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
+    std::vector<engine::RunParameters> parameters;
+    for (const auto& r : records) parameters.push_back(r.parameters);
+    const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(parameters, calibration);
     std::map<std::string, double> costs;
-    for (const auto& r : shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); }))
-      costs[r.run_id] = r.cost;
+    for (std::size_t k = 0; k < records.size(); ++k) costs[records[k].run_id] = estimate.runs[k].core_seconds;
     sweeps::ThreadPoolRunner pool(
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
