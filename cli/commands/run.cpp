@@ -313,7 +313,8 @@ int run(int argc, char** argv) {
     for (const auto& r : records) parameters.push_back(r.parameters);
     const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(parameters, calibration);
     std::map<std::string, double> costs;
-    for (std::size_t k = 0; k < records.size(); ++k) costs[records[k].run_id] = estimate.runs[k].core_seconds;
+    for (std::size_t k = 0; k < records.size(); ++k)
+      costs[records[k].run_id] = estimate.runs[k].core_seconds;
     sweeps::ThreadPoolRunner pool(
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
