@@ -11,6 +11,8 @@ add_library(granular_analysis STATIC
   power_laws.cpp
   readings.cpp
   refinement.cpp
+  refinement_new_S.cpp
+  refinement_proposal.cpp
   simple_shear.cpp
   store_reader.cpp)
 target_include_directories(granular_analysis PUBLIC ${CMAKE_SOURCE_DIR})

@@ -6,6 +6,9 @@
 #include <optional>
 #include <tuple>
 
+#include "analysis/refinement_new_S.hpp"
+#include "analysis/refinement_proposal.hpp"
+
 namespace granular::analysis {
 namespace {
 
@@ -177,7 +180,9 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
         samples.push_back({g.I, g.g, g.g_error});
         common_error = g.common_error;
       }
-    auto cost_of_I = [&](double I) { return cost(a.mu_p, S, I); };
+    auto cost_of_I = [&](double I) {
+      return cost(a.mu_p, S, I, sched::stopping_statistics_for(target.name));
+    };
     ColumnStep step =
         samples.empty()
             ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S"
@@ -215,8 +220,9 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
   double best_cost = std::numeric_limits<double>::infinity();
   for (double S : S_values) {
     ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
-    const double c = step.kind == ColumnStep::Kind::add ? cost(a.mu_p, S, step.I_next)
-                                                        : std::numeric_limits<double>::infinity();
+    const double c = step.kind == ColumnStep::Kind::add
+                         ? cost(a.mu_p, S, step.I_next, sched::stopping_statistics_for(target.name))
+                         : std::numeric_limits<double>::infinity();
     if (!best || c < best_cost) {
       best_cost = c;
       best = column_candidate(target, index, a.mu_p, S, step);
@@ -226,6 +232,45 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
     best->column.S = std::numeric_limits<double>::quiet_NaN();
     out.push_back(*best);
   }
+}
+
+// The new S values a line target asks for at one μp, from its columns' candidates.
+struct NewSCandidate {
+  std::size_t target_index = 0;
+  double mu_p = 0;
+  NewSStep step;
+};
+void new_S_candidates(const sched::RefineSpec& spec, std::size_t index, double mu_p,
+                      const std::vector<Candidate>& candidates, std::size_t first,
+                      std::vector<NewSCandidate>& out) {
+  if (!spec.S_bounds) return;
+  std::vector<LineColumn> columns;
+  for (std::size_t k = first; k < candidates.size(); ++k) {
+    const Candidate& c = candidates[k];
+    columns.push_back({c.column.S, c.step.I_star, c.step.now,
+                       c.step.kind != ColumnStep::Kind::add});
+  }
+  for (NewSStep& step : new_S_steps(columns, spec.targets[index].tolerance, spec.max_S_ratio,
+                                    {spec.S_bounds->first, spec.S_bounds->second},
+                                    {spec.I_bounds.first, spec.I_bounds.second}))
+    out.push_back({index, mu_p, std::move(step)});
+}
+
+// The union of the statistics every target asks for at candidate k's run (one run serves them
+// all, so it stops on what each needs).
+std::uint64_t statistics_at(const std::vector<Candidate>& candidates, std::size_t k,
+                            const sched::RefineSpec& spec) {
+  const Candidate& of = candidates[k];
+  std::uint64_t bits = 0;
+  for (const Candidate& c : candidates)
+    if (c.step.kind == ColumnStep::Kind::add && same_S(c.column.mu_p, of.column.mu_p) &&
+        same_S(c.S_run, of.S_run) &&
+        std::abs(c.step.I_next - of.step.I_next) <= kSameRun * of.step.I_next) {
+      const std::uint64_t needed = sched::stopping_statistics_for(spec.targets[c.target_index].name);
+      if (needed == 0) return 0;  // every statistic
+      bits |= needed;
+    }
+  return bits;
 }
 
 }  // namespace
@@ -346,13 +391,16 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     if (S_of.back().empty() || !same_S(S_of.back().back(), S)) S_of.back().push_back(S);
   }
   std::vector<Candidate> candidates;
+  std::vector<NewSCandidate> new_S;
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
     const sched::RefineTarget& target = spec.targets[t];
     for (std::size_t m = 0; m < by_mu_p.size(); ++m) {
       const MuPAnalysis& a = by_mu_p[m];
-      if (target.kind == sched::RefineTarget::Kind::line)
+      const std::size_t first = candidates.size();
+      if (target.kind == sched::RefineTarget::Kind::line) {
         crossing_columns(target, t, a, S_of[m], existing, bounds, cost, candidates);
-      else if (target.name == "mu_c")
+        new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
+      } else if (target.name == "mu_c")
         error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,
                       candidates);
       else if (target.name == "dZ0")
@@ -364,20 +412,26 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   }
 
   // Cheapest first, then the target's order, μp and S: the same inputs, the same order.
-  std::vector<std::pair<double, std::size_t>> adding;
+  struct Adding {
+    double cost = 0;
+    std::size_t k = 0;
+    std::uint64_t statistics = 0;
+  };
+  std::vector<Adding> adding;
   for (std::size_t k = 0; k < candidates.size(); ++k)
-    if (candidates[k].step.kind == ColumnStep::Kind::add)
-      adding.push_back(
-          {cost(candidates[k].column.mu_p, candidates[k].S_run, candidates[k].step.I_next), k});
-  std::stable_sort(adding.begin(), adding.end(), [&](const auto& l, const auto& r) {
-    const Candidate &a = candidates[l.second], &b = candidates[r.second];
-    return std::tie(l.first, a.target_index, a.column.mu_p, a.S_run) <
-           std::tie(r.first, b.target_index, b.column.mu_p, b.S_run);
+    if (const Candidate& c = candidates[k]; c.step.kind == ColumnStep::Kind::add) {
+      const std::uint64_t statistics = statistics_at(candidates, k, spec);
+      adding.push_back({cost(c.column.mu_p, c.S_run, c.step.I_next, statistics), k, statistics});
+    }
+  std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
+    const Candidate &a = candidates[l.k], &b = candidates[r.k];
+    return std::tie(l.cost, a.target_index, a.column.mu_p, a.S_run) <
+           std::tie(r.cost, b.target_index, b.column.mu_p, b.S_run);
   });
   RefinementDecision decision;
   double committed = committed_core_hours;
   std::vector<ExistingPoint> proposed;
-  for (const auto& [run_cost, k] : adding) {
+  for (const auto& [run_cost, k, statistics] : adding) {
     Candidate& c = candidates[k];
     const bool twice = std::any_of(proposed.begin(), proposed.end(), [&](const ExistingPoint& p) {
       return same_S(p.mu_p, c.column.mu_p) && same_S(p.S, c.S_run) &&
@@ -399,12 +453,32 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     }
     committed += run_cost;
     proposed.push_back({c.column.mu_p, c.S_run, c.step.I_next});
-    decision.runs.push_back({c.column.target, c.column.mu_p, c.S_run, c.step.I_next,
-                             c.step.bracket_lo, c.step.bracket_hi, run_cost, c.step.reason});
+    decision.runs.push_back(with_stopping_and_start(
+        {c.column.target, c.column.mu_p, c.S_run, c.step.I_next, c.step.bracket_lo,
+         c.step.bracket_hi, run_cost, c.step.reason, statistics},
+        spec.warm_start, existing));
   }
   for (auto& c : candidates) {
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);
     decision.columns.push_back(c.column);
+  }
+  // New S values after every column's own step, each S's runs together or none of them.
+  for (const NewSCandidate& n : new_S) {
+    const sched::RefineTarget& target = spec.targets[n.target_index];
+    const std::uint64_t statistics = sched::stopping_statistics_for(target.name);
+    double S_cost = 0;
+    for (double I : n.step.I_runs) S_cost += cost(n.mu_p, n.step.S_mid, I, statistics);
+    if (!std::isfinite(S_cost)) continue;  // the sweep refuses a run there
+    if (committed + S_cost > spec.budget_core_hours) {
+      decision.budget_exhausted = true;
+      continue;
+    }
+    committed += S_cost;
+    for (double I : n.step.I_runs)
+      decision.runs.push_back(with_stopping_and_start(
+          {target.name, n.mu_p, n.step.S_mid, I, n.step.I_runs.front(), n.step.I_runs.back(),
+           cost(n.mu_p, n.step.S_mid, I, statistics), n.step.reason, statistics},
+          spec.warm_start, existing));
   }
   return decision;
 }

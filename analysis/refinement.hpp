@@ -23,6 +23,13 @@
 // repeat a run of the column (within 0.5 %) stalls the column instead.
 // Budget: the proposals, cheapest first (then target, μp, S), are admitted while the campaign's
 // committed core-hours (spent + left of the runs it has) plus theirs stay within the budget.
+// Then, with bounds on S, the new S values a line asks for (analysis/refinement_new_S.hpp), by
+// target, μp and S, each S's runs admitted together within what is left.
+// Each run stops on what its target needs (sched::stopping_statistics_for; the union where
+// several targets ask for the same run) and is priced so. With the section's warm_start, it
+// starts from the end state of the run of its (μp, S) nearest in I that finished and was used
+// (the higher I on a tie); a run at a new S starts cold. Both are said in its reason.
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -69,6 +76,9 @@ struct Proposal {
   double bracket_lo = 0, bracket_hi = 0;
   double predicted_core_hours = 0;
   std::string reason;
+  std::uint64_t stopping_statistics = 0;  // what the run stops on (0: every statistic)
+  std::string warm_start_from = "";       // the run whose end state it starts from ("": cold)
+  double warm_start_I = 0;                // that run's target I
 };
 
 // Where one target stands at one column (S NaN for α, which is per μp).
@@ -99,10 +109,14 @@ struct ExistingPoint {
   double mu_p = 0, S = 0, I_target = 0;
   // Why the analysis does not use it (e.g. "localized"); "" if it does or it has not run.
   std::string left_out = "";
+  std::string run_id = "";
+  bool has_end_state = false;  // it ended converged or unconverged and kept its end state
 };
 
-// Core-hours of a run the sweep would make at (μp, S, I), by the cost model.
-using RunCost = std::function<double(double mu_p, double S, double I)>;
+// Core-hours of a run the sweep would make at (μp, S, I), stopping on `stopping_statistics`
+// (ConvergenceParameters' bits), by the cost model.
+using RunCost =
+    std::function<double(double mu_p, double S, double I, std::uint64_t stopping_statistics)>;
 
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,

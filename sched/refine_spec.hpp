@@ -3,10 +3,15 @@
 // budget, targets and the bounds new runs stay within. Plain values, shared by the sweep parser
 // (sweeps/, which reads them) and the refinement policy (analysis/refinement.hpp, which acts on
 // them); neither layer may use the other, so the vocabulary sits below both.
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
+
+#include "engine/statistics/convergence.hpp"
 
 namespace granular::sched {
 
@@ -15,6 +20,39 @@ inline constexpr const char* kRefineLines[] = {"isostatic", "dEk_eq_dEp", "dEp_e
                                                "gamma_tails", "mu_eq_2muc"};
 // The fitted quantities a target may pin: μc and δZ₀ per S, α per μp.
 inline constexpr const char* kRefineFits[] = {"mu_c", "alpha", "dZ0"};
+
+// What a run added for a target stops on (its stopping_statistics): the statistics of the
+// stopping rule (engine::statistics::kStoppingStatistics) that the target's quantity is made
+// of, so that the run does not go on for statistics nobody asked for. A line's I* is read on
+// the measured I, so a line holds I too; a fit reads its quantity (μ(I) is fitted on μ alone,
+// as paper_mu_of_I.json's runs stop). Where the quantity is not in the rule's set, its nearest:
+// δZ (every grain) for the δZ_bulk the fits and the isostatic line use; E_p for δE_p (its
+// spread in time); I alone where nothing the rule holds measures it (δE_g from H's spread, the
+// Γ̇ p.d.f.'s tail).
+struct TargetStatistics {
+  std::string_view target;
+  std::array<std::string_view, 3> statistics;  // "" pads
+};
+inline constexpr TargetStatistics kTargetStatistics[] = {
+    {"isostatic", {"dZ", "I", ""}},     {"dEk_eq_dEp", {"dEk", "Ep", "I"}},
+    {"dEp_eq_dEg", {"Ep", "I", ""}},    {"gamma_tails", {"I", "", ""}},
+    {"mu_eq_2muc", {"mu", "I", ""}},    {"mu_c", {"mu", "", ""}},
+    {"alpha", {"mu", "", ""}},          {"dZ0", {"dZ", "", ""}},
+};
+
+// The stopping_statistics bits (ConvergenceParameters) of a run added for `target`; 0 (every
+// statistic) for a name the table does not have.
+inline std::uint64_t stopping_statistics_for(std::string_view target) {
+  std::uint64_t bits = 0;
+  for (const TargetStatistics& row : kTargetStatistics) {
+    if (row.target != target) continue;
+    for (std::string_view name : row.statistics)
+      for (std::size_t k = 0; k < engine::statistics::kStoppingStatistics.size(); ++k)
+        if (!name.empty() && engine::statistics::kStoppingStatistics[k].name == name)
+          bits |= std::uint64_t{1} << k;
+  }
+  return bits;
+}
 
 struct RefineTarget {
   enum class Kind { line, fit };
@@ -29,6 +67,12 @@ struct RefineSpec {
   std::vector<RefineTarget> targets;
   std::pair<double, double> I_bounds;                 // new runs keep lo <= I <= hi
   std::optional<std::pair<double, double>> S_bounds;  // none: no S is added
+  // With S_bounds: a line's interpolation between two neighbouring S is also poor where
+  // S_high/S_low exceeds this (none: only where its slope changes; analysis/refinement_new_S.hpp).
+  std::optional<double> max_S_ratio;
+  // An added run warm-starts from the finished run of its (S, μp) nearest in I (off by default:
+  // on the one line measured the saving was nil, docs/results/warm_start.md).
+  bool warm_start = false;
 };
 
 }  // namespace granular::sched

@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <set>
 
 #include "analysis/store_reader.hpp"
 #include "engine/identity.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/machine_calibration.hpp"
 #include "sweeps/progress_report.hpp"
+#include "sweeps/warm_start_handover.hpp"
 
 namespace granular::refinement {
 
@@ -62,12 +64,20 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   std::map<std::string, std::string> left_out;
   for (const auto& excluded : analysis.excluded)
     left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
+  // A warm start's possible sources: the runs that ended with their end state kept.
+  std::set<std::string> with_end_state;
+  if (spec.refine->warm_start)
+    for (std::string& id : store.campaign_runs_with_checkpoint(campaign_id))
+      with_end_state.insert(std::move(id));
   std::vector<analysis::ExistingPoint> existing;
   for (const auto& run : inputs.runs) {
     const auto why = left_out.find(run.run_id);
+    const bool ended = run.state == store::RunState::converged ||
+                       run.state == store::RunState::unconverged;
     existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
                         run.parameters.point.inertial_number,
-                        why != left_out.end() ? why->second : ""});
+                        why != left_out.end() ? why->second : "", run.run_id,
+                        ended && with_end_state.count(run.run_id) > 0});
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.
@@ -78,9 +88,14 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   round.committed_core_hours = cost.total / 3600;
   // A run the sweep would make there, on its own (its packing prepared for it: an upper bound
   // when it shares a packing with the column).
-  const analysis::RunCost run_cost = [&](double mu_p, double S, double I) {
+  const analysis::RunCost run_cost = [&](double mu_p, double S, double I,
+                                        std::uint64_t stopping_statistics) {
     try {
-      return sweeps::estimate_run(spec.run_at(S, I, mu_p), calibration).core_seconds / 3600;
+      return sweeps::estimate_run(refined_parameters(spec, {"", mu_p, S, I, 0, 0, 0, "",
+                                                            stopping_statistics}),
+                                  calibration)
+                 .core_seconds /
+             3600;
     } catch (const sweeps::SweepError&) {
       return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never
                                                        // admitted
@@ -91,17 +106,34 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   return round;
 }
 
+engine::RunParameters refined_parameters(const sweeps::SweepSpec& spec,
+                                         const analysis::Proposal& proposal) {
+  engine::RunParameters parameters = spec.run_at(proposal.S, proposal.I, proposal.mu_p);
+  parameters.convergence.stopping_statistics = proposal.stopping_statistics;
+  return parameters;
+}
+
 RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
                          const sweeps::SweepSpec& spec) {
   RoundResult round = assess(store, campaign_id, spec);
   std::vector<store::RefinedRun> runs;
-  for (const auto& proposal : round.decision.runs)
-    runs.push_back({spec.run_at(proposal.S, proposal.I, proposal.mu_p), why_text(proposal)});
-  if (runs.empty()) return round;
-  round.added = store.add_refined_runs(campaign_id, runs, spec.priority);
+  for (const auto& proposal : round.decision.runs) {
+    store::RefinedRun run{refined_parameters(spec, proposal), why_text(proposal)};
+    if (!proposal.warm_start_from.empty())
+      if (const auto source = store.find_run(proposal.warm_start_from);
+          source && engine::preparation_text(source->parameters) ==
+                        engine::preparation_text(run.parameters)) {
+        run.warm_start_from = proposal.warm_start_from;
+        run.source_max_strain = source->parameters.convergence.max_strain;
+      }  // else its cell differs (an override by I): it starts cold
+    runs.push_back(std::move(run));
+  }
+  if (!runs.empty()) round.added = store.add_refined_runs(campaign_id, runs, spec.priority);
+  // The warm starts' starting states, also those decided before a crash that came before this.
+  if (spec.refine->warm_start) sweeps::hand_over_finished_sources(store, campaign_id);
   for (const std::string& id : round.added.run_ids)
     for (std::size_t k = 0; k < runs.size(); ++k)
-      if (engine::run_identity(runs[k].parameters) == id) {
+      if (store::refined_run_identity(runs[k]) == id) {
         round.added_proposals.push_back(round.decision.runs[k]);
         break;
       }

@@ -35,7 +35,14 @@ struct RoundResult {
 RoundResult assess(store::Store& store, std::int64_t campaign_id,
                    const sweeps::SweepSpec& spec);
 
-// Decides and records the proposed runs. `spec.refine` must be set.
+// The run a proposal adds: the sweep's run at its point (overrides included), stopping on what
+// its target needs (proposal.stopping_statistics). A grid run's parameters are spec.runs'.
+engine::RunParameters refined_parameters(const sweeps::SweepSpec& spec,
+                                         const analysis::Proposal& proposal);
+
+// Decides and records the proposed runs, each warm start (the section's warm_start) from its
+// source when that run's cell is the added run's, then hands the sources' end states over.
+// `spec.refine` must be set.
 RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
                          const sweeps::SweepSpec& spec);
 

@@ -21,6 +21,13 @@ std::string refinement_prefix(std::int64_t campaign_id) {
 
 }  // namespace
 
+std::string refined_run_identity(const RefinedRun& run) {
+  return run.warm_start_from.empty()
+             ? engine::run_identity(run.parameters)
+             : engine::warm_start_identity(run.parameters, run.warm_start_from,
+                                           run.source_max_strain);
+}
+
 RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs,
                                          int priority) {
   auto& db = impl_->database;
@@ -37,6 +44,8 @@ RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<con
                            "SELECT 1 FROM campaign_runs WHERE campaign_id = ?1 AND run_id = ?2");
   sqlite::Statement exists(db, "SELECT 1 FROM runs WHERE run_id = ?1");
   sqlite::Statement link(db, "INSERT INTO campaign_runs (campaign_id, run_id) VALUES (?1, ?2)");
+  sqlite::Statement warm(
+      db, "UPDATE runs SET warm_start_from = ?2, warm_start_max_strain = ?3 WHERE run_id = ?1");
   sqlite::Statement why(db, R"sql(
 INSERT INTO provenance (run_id, recorded_at, code_version, compiler_flags, host, seed, note)
 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
@@ -44,7 +53,7 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
   RefinedRunsAdded added;
   std::set<std::string> seen;
   for (const RefinedRun& run : runs) {
-    const std::string run_id = engine::run_identity(run.parameters);
+    const std::string run_id = refined_run_identity(run);
     if (!seen.insert(run_id).second) continue;
     linked.reset();
     if (linked.bind_all(campaign_id, run_id).step()) continue;  // decided before: nothing to do
@@ -52,6 +61,10 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
     if (!exists.bind_all(run_id).step()) {
       codec::insert_run(db, run_id, run.parameters, priority, impl_->cost_of(run.parameters), now);
       ++added.new_runs;
+      if (!run.warm_start_from.empty()) {  // its source exists: it finished in the store
+        warm.reset();
+        warm.bind_all(run_id, run.warm_start_from, run.source_max_strain).run();
+      }
     }
     link.reset();
     link.bind_all(campaign_id, run_id).run();
@@ -77,6 +90,17 @@ WHERE status = 'done' AND instr(definition, ?1) > 0 ORDER BY id
   std::vector<DoneCampaign> campaigns;
   while (select.step()) campaigns.push_back({select.integer(0), select.text(1), select.text(2), select.integer(3)});
   return campaigns;
+}
+
+std::vector<std::string> Store::campaign_runs_with_checkpoint(std::int64_t campaign_id) const {
+  sqlite::Statement select(impl_->database, R"sql(
+SELECT k.run_id FROM checkpoints k JOIN campaign_runs cr ON cr.run_id = k.run_id
+WHERE cr.campaign_id = ?1 ORDER BY k.run_id
+)sql");
+  select.bind_all(campaign_id);
+  std::vector<std::string> ids;
+  while (select.step()) ids.push_back(select.text(0));
+  return ids;
 }
 
 std::vector<RefinementRecord> Store::refinements_of_campaign(std::int64_t campaign_id) const {

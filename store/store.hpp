@@ -196,8 +196,10 @@ class Store {
 
   // --- refinement (issue 25) -----------------------------------------------------------------
 
-  // One transaction: each run (a cold start, its id engine::run_identity) created if new and
-  // linked to the campaign, with a provenance record of why; the campaign becomes active. A run
+  // One transaction: each run (a cold start, its id engine::run_identity, or a warm start from a
+  // run of the store, its id engine::warm_start_identity: refined_run_identity) created if new
+  // and linked to the campaign, with a provenance record of why; the campaign becomes active.
+  // A warm start waits for its source's end state (hand_over_finished_sources gives it). A run
   // already in the campaign changes nothing, so a decision replayed from the same state adds
   // nothing twice. Refused (TransitionError) for a cancelled campaign, as extend is.
   RefinedRunsAdded add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority = 0);
@@ -210,6 +212,9 @@ class Store {
     std::int64_t results_revision = 0;
   };
   std::vector<DoneCampaign> done_campaigns_mentioning(std::string_view text) const;
+  // The campaign's runs that have a checkpoint (for a finished run: its end state), by id; the
+  // blobs are not read.
+  std::vector<std::string> campaign_runs_with_checkpoint(std::int64_t campaign_id) const;
   // The campaign's refinement decisions, oldest first.
   std::vector<RefinementRecord> refinements_of_campaign(std::int64_t campaign_id) const;
 

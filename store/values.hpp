@@ -206,7 +206,13 @@ Provenance local_provenance(std::uint64_t seed, std::string note);
 struct RefinedRun {
   engine::RunParameters parameters;
   std::string why;
+  // A warm start (README, "Warm start"): the run whose end state it starts from ("": cold) and
+  // that run's max_strain; its id is then engine::warm_start_identity.
+  std::string warm_start_from = "";
+  double source_max_strain = 0;
 };
+// The id a RefinedRun is stored under.
+std::string refined_run_identity(const RefinedRun& run);
 struct RefinedRunsAdded {
   int new_runs = 0;                  // of which did not exist in the store before
   std::vector<std::string> run_ids;  // linked to the campaign by this call, in the order given

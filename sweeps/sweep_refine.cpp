@@ -85,7 +85,8 @@ std::pair<double, double> read_bounds(const std::string& path, const json& given
 }  // namespace
 
 sched::RefineSpec read_refine(const json& given) {
-  require_object(kPath, given, {"budget_core_hours", "targets", "bounds"});
+  require_object(kPath, given,
+                 {"budget_core_hours", "targets", "bounds", "max_S_ratio", "warm_start"});
   sched::RefineSpec spec;
   const std::string budget_path = child(kPath, "budget_core_hours");
   if (!given.contains("budget_core_hours"))
@@ -117,6 +118,17 @@ sched::RefineSpec read_refine(const json& given) {
   if (!bounds.contains("I")) throw SweepError(bounds_path, shown(bounds), "needs \"I\": [lo, hi]");
   spec.I_bounds = read_bounds(child(bounds_path, "I"), bounds["I"], "I");
   if (bounds.contains("S")) spec.S_bounds = read_bounds(child(bounds_path, "S"), bounds["S"], "S");
+  if (given.contains("max_S_ratio")) {
+    const std::string ratio_path = child(kPath, "max_S_ratio");
+    const double ratio = number(ratio_path, given["max_S_ratio"]);
+    if (!(ratio > 1)) throw SweepError(ratio_path, shown(given["max_S_ratio"]), "must be > 1");
+    if (!spec.S_bounds)
+      throw SweepError(ratio_path, shown(given["max_S_ratio"]),
+                       "adds S values: needs \"bounds\": {\"S\": [lo, hi]}");
+    spec.max_S_ratio = ratio;
+  }
+  if (given.contains("warm_start"))
+    spec.warm_start = boolean(child(kPath, "warm_start"), given["warm_start"]);
   return spec;
 }
 

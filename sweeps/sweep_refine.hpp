@@ -13,7 +13,8 @@ namespace granular::sweeps::detail {
 //              0.003}], "bounds": {"I": [1e-4, 0.3], "S": [20, 2000]}}
 // budget > 0; at least one target, each a known line with precision > 0 or a known fit with
 // error > 0, no target twice; bounds.I required, lo < hi, both within the parameter table's
-// range of I (bounds.S likewise, optional).
+// range of I (bounds.S likewise, optional: S values may be added within it); "max_S_ratio" > 1
+// (needs bounds.S) and "warm_start" (a boolean, default false), both optional.
 sched::RefineSpec read_refine(const nlohmann::json& given);
 
 }  // namespace granular::sweeps::detail

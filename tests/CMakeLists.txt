@@ -110,6 +110,7 @@ granular_test_suite(analysis granular_analysis
   insufficient_test.cpp
   power_law_test.cpp
   readings_test.cpp
+  refinement_additions_test.cpp
   refinement_test.cpp
   simple_shear_test.cpp)
 

@@ -33,11 +33,11 @@ struct Synthetic {
   double mu_p = 0;
   std::vector<GridSample> runs;  // g of the isostatic line
   double spent = 0;
-  RunCost cost = [](double, double S, double I) { return 1e-4 * std::sqrt(S) / I; };
+  RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-4 * std::sqrt(S) / I; };
 
   void run(double S, double I) {
     runs.push_back({S, I, std::log(true_I_star(S) / I) + noise(S, I, sigma), sigma, 0});
-    spent += cost(mu_p, S, I);
+    spent += cost(mu_p, S, I, 0);
   }
   CampaignAnalysis analysis() const {
     MuPAnalysis a;
@@ -226,7 +226,7 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   s.budget_core_hours = 100;
   s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
   s.I_bounds = {1e-3, 0.3};
-  RunCost cost = [](double, double, double I) { return 1e-3 / I; };
+  RunCost cost = [](double, double, double I, std::uint64_t) { return 1e-3 / I; };
   const auto decision = decide_refinement(s, c, {{0.4, 100, 0.01}, {0.4, 100, 0.1}}, 0, cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_EQ(decision.runs[0].target, "mu_c");

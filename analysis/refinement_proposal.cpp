@@ -1,0 +1,56 @@
+#include "analysis/refinement_proposal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/statistics/convergence.hpp"
+
+namespace granular::analysis {
+namespace {
+
+bool same_value(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
+
+}  // namespace
+
+std::string stopping_text(std::uint64_t bits) {
+  std::string names;
+  for (std::size_t k = 0; k < engine::statistics::kStoppingStatistics.size(); ++k)
+    if (engine::statistics::stops_on(bits, k))
+      names += (names.empty() ? "" : ", ") +
+               std::string(engine::statistics::kStoppingStatistics[k].name);
+  return names;
+}
+
+Proposal with_stopping_and_start(Proposal p, bool warm_start,
+                                 const std::vector<ExistingPoint>& existing) {
+  p.reason += "; stops on " + stopping_text(p.stopping_statistics);
+  if (!warm_start) return p;
+  const ExistingPoint* source = nullptr;
+  double best = 0;
+  for (const ExistingPoint& e : existing) {
+    if (!e.has_end_state || e.run_id.empty() || !e.left_out.empty() ||
+        !same_value(e.mu_p, p.mu_p) || !same_value(e.S, p.S) || !(e.I_target > 0))
+      continue;
+    const double distance = std::abs(std::log(e.I_target / p.I));
+    if (!source || distance < best - 1e-12 ||
+        (distance <= best + 1e-12 && e.I_target > source->I_target)) {
+      source = &e;
+      best = distance;
+    }
+  }
+  if (!source) {
+    p.reason += "; cold start (no finished run at this S to start from)";
+    return p;
+  }
+  p.warm_start_from = source->run_id;
+  p.warm_start_I = source->I_target;
+  char I[32];
+  std::snprintf(I, sizeof I, "%.3g", source->I_target);
+  p.reason += "; warm start from run " + source->run_id + " (I " + I + ")";
+  return p;
+}
+
+}  // namespace granular::analysis

@@ -1,0 +1,264 @@
+// The refinement's additions (issue 25): a new S where a line's log-log interpolation is poor
+// (analysis/refinement_new_S.hpp), a warm start from the nearest finished run when the sweep
+// asks for it, and each added run stopping on what its target needs (sched/refine_spec.hpp),
+// on synthetic columns and campaigns (no physics, no store).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "analysis/refinement.hpp"
+#include "analysis/refinement_new_S.hpp"
+#include "analysis/refinement_proposal.hpp"
+
+namespace granular::analysis {
+namespace {
+
+// A line that bends at S 100: I* ∝ S^−0.5 below, S^−1.5 above.
+double bent_I_star(double S) {
+  return S <= 100 ? 0.1 / std::sqrt(S) : 0.01 * std::pow(S / 100, -1.5);
+}
+
+std::vector<LineColumn> columns_of(const std::vector<double>& S, double ln_error,
+                                   double (*I_star)(double)) {
+  std::vector<LineColumn> columns;
+  for (double s : S) columns.push_back({s, I_star(s), ln_error, true});
+  return columns;
+}
+
+const IRange kS{10, 10000}, kI{1e-5, 0.3};
+
+TEST(RefinementNewS, ABendAddsTheGeometricMeanBracketingTheInterpolatedCrossing) {
+  const auto steps = new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.05,
+                                 std::nullopt, kS, kI);
+  ASSERT_EQ(steps.size(), 2u);  // both intervals of the bend
+  const NewSStep& wide = steps[1];
+  EXPECT_EQ(wide.S_low, 100);
+  EXPECT_EQ(wide.S_high, 1000);
+  EXPECT_EQ(wide.S_mid, 316);  // √(100·1000), 3 significant digits
+  EXPECT_NEAR(wide.I_predicted, std::sqrt(bent_I_star(100) * bent_I_star(1000)), 1e-12);
+  // The slope changes by 1 over (ln 100/30 + ln 10)/2: the chord's error ln 10²·|c|/8.
+  const double c = 2.0 / (std::log(100.0 / 30) + std::log(10.0));
+  EXPECT_NEAR(wide.predicted_error, c * std::pow(std::log(10.0), 2) / 8, 1e-9);
+  ASSERT_EQ(wide.I_runs.size(), 2u);
+  EXPECT_LT(wide.I_runs[0], wide.I_predicted);
+  EXPECT_GT(wide.I_runs[1], wide.I_predicted);
+  // The true I* at S_mid is inside the bracket the two runs make.
+  EXPECT_LT(wide.I_runs[0], bent_I_star(316));
+  EXPECT_GT(wide.I_runs[1], bent_I_star(316));
+  EXPECT_NE(wide.reason.find("the line bends"), std::string::npos) << wide.reason;
+  EXPECT_NE(wide.reason.find("> the precision 5 %"), std::string::npos) << wide.reason;
+}
+
+TEST(RefinementNewS, AStraightLineOrANoisyBendOrAWideOneWithinPrecisionAddsNothing) {
+  auto straight = [](double S) { return 0.1 / std::sqrt(S); };
+  EXPECT_TRUE(new_S_steps(columns_of({30, 100, 1000}, 0.02, +straight), 0.05, std::nullopt, kS,
+                          kI)
+                  .empty());
+  // The same bend measured to ±50 %: the slopes do not differ by twice their error.
+  EXPECT_TRUE(
+      new_S_steps(columns_of({30, 100, 1000}, 0.5, bent_I_star), 0.05, std::nullopt, kS, kI)
+          .empty());
+  // A precision looser than the chord's error.
+  EXPECT_TRUE(
+      new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.5, std::nullopt, kS, kI)
+          .empty());
+  // Two columns: no slope to compare with.
+  EXPECT_TRUE(
+      new_S_steps(columns_of({100, 1000}, 0.02, bent_I_star), 0.05, std::nullopt, kS, kI).empty());
+}
+
+TEST(RefinementNewS, AGapWiderThanMaxSRatioAddsItsMidpoint) {
+  auto straight = [](double S) { return 0.1 / std::sqrt(S); };
+  const auto steps = new_S_steps(columns_of({20, 2000}, 0.02, +straight), 0.05, 4.0, kS, kI);
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(steps[0].S_mid, 200);
+  EXPECT_EQ(steps[0].predicted_error, 0);
+  EXPECT_NE(steps[0].reason.find("S ratio 100 > max_S_ratio 4"), std::string::npos)
+      << steps[0].reason;
+  EXPECT_TRUE(new_S_steps(columns_of({20, 2000}, 0.02, +straight), 0.05, 200.0, kS, kI).empty());
+}
+
+TEST(RefinementNewS, OnlyBetweenLocatedSettledColumnsAndWithinTheSBounds) {
+  auto columns = columns_of({30, 100, 1000}, 0.02, bent_I_star);
+  EXPECT_EQ(new_S_steps(columns, 0.05, std::nullopt, {10, 200}, kI).size(), 1u);  // 316 is out
+  columns[2].settled = false;  // S 1000 still being narrowed
+  EXPECT_EQ(new_S_steps(columns, 0.05, std::nullopt, kS, kI).size(), 0u);
+  columns[2].settled = true;
+  columns[1].I_star = std::nan("");  // no crossing located at S 100
+  EXPECT_TRUE(new_S_steps(columns, 0.05, 2.0, kS, kI).empty());
+  // Columns too close for a distinct S between them.
+  EXPECT_TRUE(new_S_steps(columns_of({100, 100.5}, 0.02, bent_I_star), 0.05, 1.001, kS, kI).empty());
+}
+
+// A campaign of the isostatic line over a synthetic g = ln(I/I*(S)) with a small error.
+struct Campaign {
+  std::vector<GridSample> runs;
+  double spent = 0;
+  RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-5 * std::sqrt(S) / I; };
+  void run(double S, double I) {
+    runs.push_back({S, I, std::log(I / bent_I_star(S)), 0.01, 0});
+    spent += cost(0, S, I, 0);
+  }
+  CampaignAnalysis analysis() const {
+    MuPAnalysis a;
+    for (const auto& r : runs)
+      if (std::find(a.S_values.begin(), a.S_values.end(), r.S) == a.S_values.end())
+        a.S_values.push_back(r.S);
+    std::sort(a.S_values.begin(), a.S_values.end());
+    a.crossovers.isostatic.samples = runs;
+    CampaignAnalysis c;
+    c.by_mu_p.push_back(a);
+    return c;
+  }
+  std::vector<ExistingPoint> existing() const {
+    std::vector<ExistingPoint> points;
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      points.push_back({0, runs[k].S, runs[k].I, "", "run" + std::to_string(k), true});
+    return points;
+  }
+};
+
+sched::RefineSpec line_spec(bool S_bounds) {
+  sched::RefineSpec s;
+  s.budget_core_hours = 100;
+  s.targets = {{sched::RefineTarget::Kind::line, "isostatic", 0.05}};
+  s.I_bounds = {1e-5, 0.3};
+  if (S_bounds) s.S_bounds = {{10, 10000}};
+  return s;
+}
+
+std::vector<Proposal> refine_all(Campaign& campaign, const sched::RefineSpec& s) {
+  std::vector<Proposal> added;
+  for (int round = 0; round < 60; ++round) {
+    const auto decision =
+        decide_refinement(s, campaign.analysis(), campaign.existing(), campaign.spent, campaign.cost);
+    if (decision.runs.empty()) {
+      EXPECT_TRUE(decision.all_met());
+      return added;
+    }
+    for (const auto& p : decision.runs) {
+      campaign.run(p.S, p.I);
+      added.push_back(p);
+    }
+  }
+  ADD_FAILURE() << "no end after 60 rounds";
+  return added;
+}
+
+TEST(RefinementNewS, ACampaignAddsSWhereTheLineBendsAndLocatesItThereToo) {
+  Campaign campaign;
+  for (double S : {30.0, 100.0, 1000.0})
+    for (double I : {0.1, 1e-4}) campaign.run(S, I);
+  Campaign without = campaign;
+  const auto added = refine_all(campaign, line_spec(true));
+  std::vector<double> new_S;
+  for (const auto& p : added)
+    if (p.reason.rfind("new S", 0) == 0) new_S.push_back(p.S);
+  ASSERT_FALSE(new_S.empty());
+  EXPECT_NE(std::find(new_S.begin(), new_S.end(), 316.0), new_S.end());
+  // Every S of the campaign located to the precision at the end (refine_all: all met).
+  const auto last = decide_refinement(line_spec(true), campaign.analysis(), campaign.existing(),
+                                      campaign.spent, campaign.cost);
+  for (const auto& column : last.columns)
+    EXPECT_NEAR(std::log(column.I_star / bent_I_star(column.S)), 0, 3 * column.now) << column.S;
+  // Without bounds on S no S is added.
+  for (const auto& p : refine_all(without, line_spec(false)))
+    EXPECT_TRUE(p.S == 30 || p.S == 100 || p.S == 1000) << p.S;
+}
+
+TEST(RefinementNewS, ANewSWhoseRunsDoNotFitTheBudgetIsNotHalfAdded) {
+  // Every column met; the new S's two runs together cost more than is left.
+  Campaign campaign;
+  for (double S : {30.0, 100.0, 1000.0}) {
+    const double I = bent_I_star(S);
+    for (double f : {0.98, 1.02}) campaign.run(S, I * f);
+  }
+  auto s = line_spec(true);
+  const auto open = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(open.runs.size(), 4u);  // two new S, two runs each
+  const double one_pair = open.runs[2].predicted_core_hours + open.runs[3].predicted_core_hours;
+  s.budget_core_hours = one_pair * 0.99;
+  const auto tight = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  for (const auto& p : tight.runs) EXPECT_NE(p.S, 316) << "half a pair admitted";
+  EXPECT_TRUE(tight.budget_exhausted);
+}
+
+TEST(RefinementWarmStart, FromTheFinishedUsedRunNearestInIOnlyWhenAsked) {
+  const std::vector<ExistingPoint> existing = {
+      {0.4, 100, 0.1, "", "high", true},      {0.4, 100, 0.01, "", "low", true},
+      {0.4, 100, 0.02, "localized", "loc", true}, {0.4, 100, 0.015, "", "pending", false},
+      {0.4, 200, 0.03, "", "other S", true},  {0, 100, 0.03, "", "other mu_p", true}};
+  Proposal p{"isostatic", 0.4, 100, 0.03, 0.01, 0.1, 1, "bisect", 0};
+  const Proposal cold = with_stopping_and_start(p, false, existing);
+  EXPECT_TRUE(cold.warm_start_from.empty());
+  EXPECT_EQ(cold.reason, "bisect; stops on mu, I, phi, Z, dZ, Ep, dEk");
+  const Proposal warm = with_stopping_and_start(p, true, existing);
+  EXPECT_EQ(warm.warm_start_from, "low");  // |ln(0.03/0.01)| < |ln(0.1/0.03)|
+  EXPECT_EQ(warm.warm_start_I, 0.01);
+  EXPECT_NE(warm.reason.find("; warm start from run low (I 0.01)"), std::string::npos);
+  p.I = std::sqrt(0.1 * 0.01);  // equally near both: the higher I
+  EXPECT_EQ(with_stopping_and_start(p, true, existing).warm_start_from, "high");
+  p.S = 300;
+  const Proposal nothing = with_stopping_and_start(p, true, existing);
+  EXPECT_TRUE(nothing.warm_start_from.empty());
+  EXPECT_NE(nothing.reason.find("cold start"), std::string::npos);
+}
+
+TEST(RefinementWarmStart, TheDecisionNamesItsSourceAndTheSameInputsTheSameSource) {
+  Campaign campaign;
+  for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down
+  auto s = line_spec(false);
+  s.warm_start = true;
+  const auto first = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto again = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(first.runs.size(), 1u);
+  EXPECT_FALSE(first.runs[0].warm_start_from.empty());
+  EXPECT_EQ(first.runs[0].warm_start_from, again.runs[0].warm_start_from);
+  EXPECT_EQ(first.runs[0].reason, again.runs[0].reason);
+  s.warm_start = false;
+  EXPECT_TRUE(decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost)
+                  .runs[0]
+                  .warm_start_from.empty());
+}
+
+TEST(RefinementStopping, EveryTargetHasItsStatisticsAndTheRunIsPricedOnThem) {
+  std::vector<std::string> targets(std::begin(sched::kRefineLines), std::end(sched::kRefineLines));
+  targets.insert(targets.end(), std::begin(sched::kRefineFits), std::end(sched::kRefineFits));
+  for (const auto& target : targets) {
+    const std::uint64_t bits = sched::stopping_statistics_for(target);
+    EXPECT_NE(bits, 0u) << target;  // never "every statistic"
+    EXPECT_LT(bits, std::uint64_t{1} << engine::statistics::kStoppingStatistics.size()) << target;
+    for (const auto& row : sched::kTargetStatistics) {  // every name is one the rule holds
+      if (row.target != target) continue;
+      for (auto name : row.statistics) {
+        EXPECT_TRUE(name.empty() || std::any_of(engine::statistics::kStoppingStatistics.begin(),
+                                                engine::statistics::kStoppingStatistics.end(),
+                                                [&](const auto& s) { return s.name == name; }))
+            << target << ": " << name;
+      }
+    }
+  }
+  EXPECT_EQ(stopping_text(sched::stopping_statistics_for("isostatic")), "I, dZ");
+  EXPECT_EQ(stopping_text(sched::stopping_statistics_for("dEk_eq_dEp")), "I, Ep, dEk");
+  EXPECT_EQ(stopping_text(sched::stopping_statistics_for("mu_c")), "mu");
+  EXPECT_EQ(sched::stopping_statistics_for("no such target"), 0u);
+
+  // The decision carries the bits and the cost of a run stopping on them.
+  Campaign campaign;
+  campaign.cost = [](double, double, double I, std::uint64_t bits) {
+    return (bits == 0 ? 2e-3 : 1e-3) / I;
+  };
+  for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down
+  const auto decision =
+      decide_refinement(line_spec(false), campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& p = decision.runs[0];
+  EXPECT_EQ(p.stopping_statistics, sched::stopping_statistics_for("isostatic"));
+  EXPECT_DOUBLE_EQ(p.predicted_core_hours, 1e-3 / p.I);
+  EXPECT_NE(p.reason.find("; stops on I, dZ"), std::string::npos) << p.reason;
+}
+
+}  // namespace
+}  // namespace granular::analysis
