@@ -128,6 +128,7 @@ granular_test_suite(server granular_server
   http_fuzz_test.cpp
   json_fields_test.cpp
   local_workers_test.cpp
+  refine_round_test.cpp
   refine_serve_test.cpp
   remote_sink_test.cpp
   results_json_test.cpp

@@ -56,6 +56,32 @@ TEST_F(Refinements, AddedRunsAreOrdinaryRunsWithTheirReasonAndAReplayAddsNothing
   EXPECT_EQ(next->lease.run_id, first.run_ids[0]);
 }
 
+TEST_F(Refinements, AWarmStartedRunNamesItsSourceAndWaitsForItsEndState) {
+  Store store = open();
+  const std::vector<engine::RunParameters> grid = {point(100, 0.1, 0)};
+  const auto created = store.create_campaign("adaptive", "{}", grid);
+  auto claimed = store.claim_next_run({"w", {}, created.id});
+  ASSERT_TRUE(claimed);
+  const std::string source = claimed->lease.run_id;
+  const std::vector<std::byte> end_state(8, std::byte{1});
+  ASSERT_EQ(store.save_checkpoint(claimed->lease, 3, end_state), WriteOutcome::stored);
+  auto results = testing::distinct_results(3);
+  results.status = engine::RunStatus::converged;
+  ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  EXPECT_EQ(store.campaign_runs_with_checkpoint(created.id), std::vector<std::string>{source});
+
+  RefinedRun warm{point(100, 0.0316, 0), "target isostatic; warm", source, 20};
+  const RefinedRunsAdded added = store.add_refined_runs(created.id, std::vector<RefinedRun>{warm});
+  ASSERT_EQ(added.run_ids.size(), 1u);
+  EXPECT_EQ(added.run_ids[0], engine::warm_start_identity(warm.parameters, source, 20));
+  EXPECT_EQ(added.run_ids[0], refined_run_identity(warm));
+  EXPECT_NE(added.run_ids[0], engine::run_identity(warm.parameters));
+  EXPECT_EQ(store.find_run(added.run_ids[0])->warm_start_from, source);
+  EXPECT_EQ(store.warm_start_dependents(source).size(), 1u);
+  EXPECT_FALSE(store.claim_next_run({"w", {}, created.id}));  // no starting state yet
+  EXPECT_TRUE(store.add_refined_runs(created.id, std::vector<RefinedRun>{warm}).run_ids.empty());
+}
+
 TEST_F(Refinements, ACancelledCampaignIsNotRefinedAndAnUnknownOneIsNotFound) {
   Store store = open();
   const auto created = store.create_campaign("adaptive", "{}", std::vector{point(100, 0.1, 0)});

@@ -635,5 +635,25 @@ TEST(SweepRefine, EveryBrokenRuleNamesItsPointer) {
   EXPECT_NE(refusal(with(kMinimal, "/refine", without(kRefine, "/targets"))).find("/refine: "), std::string::npos);
 }
 
+TEST(SweepRefine, NewSValuesAndWarmStartsAreAskedForInTheSection) {
+  const SweepSpec plain = parse_sweep(with(kMinimal, "/refine", kRefine).dump());
+  EXPECT_FALSE(plain.refine->warm_start);  // off unless asked: the measured saving was nil
+  EXPECT_FALSE(plain.refine->max_S_ratio);
+  json asked = with(with(kMinimal, "/refine", kRefine), "/refine/max_S_ratio", 4);
+  asked = with(asked, "/refine/warm_start", true);
+  const SweepSpec spec = parse_sweep(asked.dump());
+  EXPECT_TRUE(spec.refine->warm_start);
+  EXPECT_EQ(spec.refine->max_S_ratio, 4.0);
+  EXPECT_EQ(engine::run_identity(spec.runs[0]), engine::run_identity(plain.runs[0]));
+  auto refused = [](const std::string& pointer, const json& value) {
+    return refusal(with(with(kMinimal, "/refine", kRefine), pointer, value));
+  };
+  EXPECT_EQ(refused("/refine/max_S_ratio", 1), "/refine/max_S_ratio: 1 must be > 1");
+  EXPECT_NE(refused("/refine/warm_start", "yes").find("/refine/warm_start: \"yes\""), std::string::npos);
+  const json no_S = with(without(kRefine, "/bounds/S"), "/max_S_ratio", 4);
+  EXPECT_NE(refusal(with(kMinimal, "/refine", no_S)).find("/refine/max_S_ratio: 4 adds S values: needs"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace granular::sweeps

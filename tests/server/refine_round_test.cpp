@@ -1,0 +1,175 @@
+// A campaign's refinement round through the real store (server/campaign_refinement.hpp) on
+// synthetic results (no physics): the new S values a bent isostatic line asks for, the added
+// runs stopping on what the line needs (grid runs' ids unchanged), a warm start recorded with
+// its source, and the same store state deciding the same runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <set>
+#include <unistd.h>
+
+#include "bench/synthetic_campaigns.hpp"
+#include "engine/identity.hpp"
+#include "server/campaign_refinement.hpp"
+#include "sweeps/warm_start_handover.hpp"
+
+namespace granular::refinement {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The line bends at S 100: I* ∝ S^−0.5 below, S^−1.5 above; δZ_bulk = ½ ln(I/I*).
+double bent_I_star(double S) {
+  return S <= 100 ? 0.1 / std::sqrt(S) : 0.01 * std::pow(S / 100, -1.5);
+}
+
+const char* kBentSweep = R"({"name": "bent", "grid": {"S": [30, 100, 1000], "I": [0.1, 0.0001], "mu_p": [0]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                  "rel_tol": 0},
+  "refine": {"budget_core_hours": 100000, "targets": [{"line": "isostatic", "precision": 0.05}],
+             "bounds": {"I": [1e-5, 0.3], "S": [10, 5000]}}})";
+
+class RefineRound : public testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (fs::temp_directory_path() /
+             ("granular_refine_round_" + std::to_string(getpid()) + ".db"))
+                .string();
+    fs::remove(path_);
+  }
+  void TearDown() override {
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path_ + suffix);
+  }
+  // Finishes every ready run with synthetic results on the bent line, each with an end state
+  // (a stand-in checkpoint) when `end_states`.
+  void finish_all(store::Store& store, std::int64_t campaign, bool end_states = false) {
+    store::ClaimRequest claim;
+    claim.worker = "synthetic";
+    claim.campaign = campaign;
+    while (auto run = store.claim_next_run(claim)) {
+      const auto& p = run->parameters.point;
+      auto results = bench::synthetic_results(run->parameters, random_);
+      results.status = engine::RunStatus::converged;
+      results.I = {p.inertial_number, 1e-4 * p.inertial_number};
+      results.dZ_bulk = {0.5 * std::log(p.inertial_number / bent_I_star(p.stiffness)), 0.005};
+      if (end_states) {
+        const std::vector<std::byte> state(16, std::byte{7});
+        ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
+                  store::WriteOutcome::stored);
+      }
+      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
+    }
+  }
+  std::string path_;
+  std::mt19937_64 random_{3};
+};
+
+TEST_F(RefineRound, ABentLineGetsNewSValuesAndAddedRunsStopOnWhatTheLineNeeds) {
+  store::Store store = store::Store::open(path_);
+  const sweeps::SweepSpec spec = sweeps::parse_sweep(kBentSweep);
+  const auto created = sweeps::submit_campaign(store, spec);
+  // Grid runs keep the ids they always had (every statistic: stopping_statistics 0).
+  std::set<std::string> grid;
+  for (const auto& p : spec.runs) {
+    EXPECT_EQ(p.convergence.stopping_statistics, 0u);
+    grid.insert(engine::run_identity(p));
+  }
+  std::set<std::string> stored;
+  for (const auto& run : store.runs_of_campaign(created.id)) stored.insert(run.run_id);
+  EXPECT_EQ(stored, grid);
+
+  const std::uint64_t line_bits = sched::stopping_statistics_for("isostatic");
+  std::vector<std::string> reasons;
+  std::set<double> S_added;
+  for (int round = 0; round < 30; ++round) {
+    finish_all(store, created.id);
+    // The same store state decides the same runs (assess writes nothing).
+    const RoundResult first = assess(store, created.id, spec), again = assess(store, created.id, spec);
+    ASSERT_EQ(first.decision.runs.size(), again.decision.runs.size());
+    for (std::size_t k = 0; k < first.decision.runs.size(); ++k)
+      EXPECT_EQ(why_text(first.decision.runs[k]), why_text(again.decision.runs[k]));
+    const RoundResult done = refine_round(store, created.id, spec);
+    ASSERT_EQ(done.decision.runs.size(), first.decision.runs.size());
+    ASSERT_EQ(done.added.run_ids.size(), first.decision.runs.size());
+    for (std::size_t k = 0; k < done.added.run_ids.size(); ++k) {
+      const analysis::Proposal& p = first.decision.runs[k];
+      const auto run = store.find_run(done.added.run_ids[k]);
+      ASSERT_TRUE(run);
+      EXPECT_EQ(run->parameters.convergence.stopping_statistics, line_bits);
+      EXPECT_EQ(done.added.run_ids[k], engine::run_identity(refined_parameters(spec, p)));
+      EXPECT_NE(done.added.run_ids[k], engine::run_identity(spec.run_at(p.S, p.I, p.mu_p)));
+      EXPECT_EQ(grid.count(done.added.run_ids[k]), 0u);
+      reasons.push_back(p.reason);
+      if (p.reason.rfind("new S", 0) == 0) S_added.insert(p.S);
+    }
+    // Decided again at once (a kill -9 after the commit): nothing twice.
+    EXPECT_TRUE(refine_round(store, created.id, spec).added.run_ids.empty());
+    if (done.finished()) {
+      EXPECT_TRUE(done.decision.all_met());
+      break;
+    }
+  }
+  EXPECT_EQ(S_added.count(316), 1u) << "new S values: " << S_added.size();
+  EXPECT_EQ(S_added.count(54.8), 1u);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), reasons.size());
+  for (std::size_t k = 0; k < records.size(); ++k)
+    EXPECT_NE(records[k].why.find(reasons[k]), std::string::npos) << records[k].why;
+  // The grid's runs are as they were.
+  for (const std::string& id : grid)
+    EXPECT_EQ(store.find_run(id)->parameters.convergence.stopping_statistics, 0u);
+}
+
+TEST_F(RefineRound, AWarmStartIsRecordedWithItsSourceAndOnlyWhenAsked) {
+  const std::string cold_text = R"({"name": "warm", "grid": {"S": [100], "I": [0.3, 0.1], "mu_p": [0]},
+    "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+    "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                    "rel_tol": 0},
+    "refine": {"budget_core_hours": 1000, "targets": [{"line": "isostatic", "precision": 0.05}],
+               "bounds": {"I": [1e-5, 0.3]}WARM}})";
+  const auto sweep = [&](const std::string& warm) {
+    std::string text = cold_text;
+    text.replace(text.find("WARM"), 4, warm);
+    return sweeps::parse_sweep(text);
+  };
+  store::Store store = store::Store::open(path_);
+  const sweeps::SweepSpec cold = sweep(""), warm = sweep(R"(, "warm_start": true)");
+  EXPECT_EQ(cold.definition.find("warm_start"), std::string::npos);
+  const auto created = sweeps::submit_campaign(store, warm);
+  finish_all(store, created.id, true);
+  ASSERT_EQ(store.campaign_runs_with_checkpoint(created.id).size(), 2u);
+  // The same state without the flag: a cold run.
+  const RoundResult without = assess(store, created.id, cold);
+  ASSERT_EQ(without.decision.runs.size(), 1u);
+  EXPECT_TRUE(without.decision.runs[0].warm_start_from.empty());
+
+  const RoundResult round = refine_round(store, created.id, warm);
+  ASSERT_EQ(round.added.run_ids.size(), 1u);
+  const analysis::Proposal& p = round.added_proposals.at(0);
+  const std::string source = engine::run_identity(warm.runs[1]);  // I 0.1, nearest below
+  ASSERT_EQ(warm.runs[1].point.inertial_number, 0.1);
+  EXPECT_LT(p.I, 0.1);
+  EXPECT_EQ(p.warm_start_from, source);
+  EXPECT_EQ(round.added.run_ids[0],
+            engine::warm_start_identity(refined_parameters(warm, p), source, 0.6));
+  const auto run = store.find_run(round.added.run_ids[0]);
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->warm_start_from, source);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_NE(records[0].why.find("; warm start from run " + source + " (I 0.1)"), std::string::npos)
+      << records[0].why;
+  // It waits for its source's end state (this stand-in does not restore, so it stays waiting).
+  store::ClaimRequest claim;
+  claim.worker = "w";
+  claim.campaign = created.id;
+  EXPECT_FALSE(store.claim_next_run(claim).has_value());
+  // Replayed: the same run, nothing twice.
+  EXPECT_TRUE(refine_round(store, created.id, warm).added.run_ids.empty());
+}
+
+}  // namespace
+}  // namespace granular::refinement
