@@ -247,8 +247,8 @@ void new_S_candidates(const sched::RefineSpec& spec, std::size_t index, double m
   std::vector<LineColumn> columns;
   for (std::size_t k = first; k < candidates.size(); ++k) {
     const Candidate& c = candidates[k];
-    columns.push_back({c.column.S, c.step.I_star, c.step.now,
-                       c.step.kind != ColumnStep::Kind::add});
+    columns.push_back(
+        {c.column.S, c.step.I_star, c.step.now, c.step.kind != ColumnStep::Kind::add});
   }
   for (NewSStep& step : new_S_steps(columns, spec.targets[index].tolerance, spec.max_S_ratio,
                                     {spec.S_bounds->first, spec.S_bounds->second},
@@ -266,7 +266,8 @@ std::uint64_t statistics_at(const std::vector<Candidate>& candidates, std::size_
     if (c.step.kind == ColumnStep::Kind::add && same_S(c.column.mu_p, of.column.mu_p) &&
         same_S(c.S_run, of.S_run) &&
         std::abs(c.step.I_next - of.step.I_next) <= kSameRun * of.step.I_next) {
-      const std::uint64_t needed = sched::stopping_statistics_for(spec.targets[c.target_index].name);
+      const std::uint64_t needed =
+          sched::stopping_statistics_for(spec.targets[c.target_index].name);
       if (needed == 0) return 0;  // every statistic
       bits |= needed;
     }

@@ -36,8 +36,8 @@ struct LineColumn {
 struct NewSStep {
   double S_low = 0, S_high = 0, S_mid = 0;
   double I_predicted = 0;
-  std::vector<double> I_runs;   // the runs at S_mid, ascending: one or two
-  double predicted_error = 0;   // in ln I*: the bend's chord error (0 for a gap alone)
+  std::vector<double> I_runs;  // the runs at S_mid, ascending: one or two
+  double predicted_error = 0;  // in ln I*: the bend's chord error (0 for a gap alone)
   std::string reason;
 };
 

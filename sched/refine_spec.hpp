@@ -34,10 +34,10 @@ struct TargetStatistics {
   std::array<std::string_view, 3> statistics;  // "" pads
 };
 inline constexpr TargetStatistics kTargetStatistics[] = {
-    {"isostatic", {"dZ", "I", ""}},     {"dEk_eq_dEp", {"dEk", "Ep", "I"}},
-    {"dEp_eq_dEg", {"Ep", "I", ""}},    {"gamma_tails", {"I", "", ""}},
-    {"mu_eq_2muc", {"mu", "I", ""}},    {"mu_c", {"mu", "", ""}},
-    {"alpha", {"mu", "", ""}},          {"dZ0", {"dZ", "", ""}},
+    {"isostatic", {"dZ", "I", ""}},  {"dEk_eq_dEp", {"dEk", "Ep", "I"}},
+    {"dEp_eq_dEg", {"Ep", "I", ""}}, {"gamma_tails", {"I", "", ""}},
+    {"mu_eq_2muc", {"mu", "I", ""}}, {"mu_c", {"mu", "", ""}},
+    {"alpha", {"mu", "", ""}},       {"dZ0", {"dZ", "", ""}},
 };
 
 // The stopping_statistics bits (ConvergenceParameters) of a run added for `target`; 0 (every

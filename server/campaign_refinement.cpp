@@ -72,8 +72,8 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   std::vector<analysis::ExistingPoint> existing;
   for (const auto& run : inputs.runs) {
     const auto why = left_out.find(run.run_id);
-    const bool ended = run.state == store::RunState::converged ||
-                       run.state == store::RunState::unconverged;
+    const bool ended =
+        run.state == store::RunState::converged || run.state == store::RunState::unconverged;
     existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
                         run.parameters.point.inertial_number,
                         why != left_out.end() ? why->second : "", run.run_id,
@@ -89,11 +89,11 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   // A run the sweep would make there, on its own (its packing prepared for it: an upper bound
   // when it shares a packing with the column).
   const analysis::RunCost run_cost = [&](double mu_p, double S, double I,
-                                        std::uint64_t stopping_statistics) {
+                                         std::uint64_t stopping_statistics) {
     try {
-      return sweeps::estimate_run(refined_parameters(spec, {"", mu_p, S, I, 0, 0, 0, "",
-                                                            stopping_statistics}),
-                                  calibration)
+      return sweeps::estimate_run(
+                 refined_parameters(spec, {"", mu_p, S, I, 0, 0, 0, "", stopping_statistics}),
+                 calibration)
                  .core_seconds /
              3600;
     } catch (const sweeps::SweepError&) {

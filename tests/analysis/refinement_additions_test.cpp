@@ -30,8 +30,8 @@ std::vector<LineColumn> columns_of(const std::vector<double>& S, double ln_error
 const IRange kS{10, 10000}, kI{1e-5, 0.3};
 
 TEST(RefinementNewS, ABendAddsTheGeometricMeanBracketingTheInterpolatedCrossing) {
-  const auto steps = new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.05,
-                                 std::nullopt, kS, kI);
+  const auto steps =
+      new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.05, std::nullopt, kS, kI);
   ASSERT_EQ(steps.size(), 2u);  // both intervals of the bend
   const NewSStep& wide = steps[1];
   EXPECT_EQ(wide.S_low, 100);
@@ -53,17 +53,14 @@ TEST(RefinementNewS, ABendAddsTheGeometricMeanBracketingTheInterpolatedCrossing)
 
 TEST(RefinementNewS, AStraightLineOrANoisyBendOrAWideOneWithinPrecisionAddsNothing) {
   auto straight = [](double S) { return 0.1 / std::sqrt(S); };
-  EXPECT_TRUE(new_S_steps(columns_of({30, 100, 1000}, 0.02, +straight), 0.05, std::nullopt, kS,
-                          kI)
+  EXPECT_TRUE(new_S_steps(columns_of({30, 100, 1000}, 0.02, +straight), 0.05, std::nullopt, kS, kI)
                   .empty());
   // The same bend measured to ±50 %: the slopes do not differ by twice their error.
-  EXPECT_TRUE(
-      new_S_steps(columns_of({30, 100, 1000}, 0.5, bent_I_star), 0.05, std::nullopt, kS, kI)
-          .empty());
+  EXPECT_TRUE(new_S_steps(columns_of({30, 100, 1000}, 0.5, bent_I_star), 0.05, std::nullopt, kS, kI)
+                  .empty());
   // A precision looser than the chord's error.
-  EXPECT_TRUE(
-      new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.5, std::nullopt, kS, kI)
-          .empty());
+  EXPECT_TRUE(new_S_steps(columns_of({30, 100, 1000}, 0.02, bent_I_star), 0.5, std::nullopt, kS, kI)
+                  .empty());
   // Two columns: no slope to compare with.
   EXPECT_TRUE(
       new_S_steps(columns_of({100, 1000}, 0.02, bent_I_star), 0.05, std::nullopt, kS, kI).empty());
@@ -89,7 +86,8 @@ TEST(RefinementNewS, OnlyBetweenLocatedSettledColumnsAndWithinTheSBounds) {
   columns[1].I_star = std::nan("");  // no crossing located at S 100
   EXPECT_TRUE(new_S_steps(columns, 0.05, 2.0, kS, kI).empty());
   // Columns too close for a distinct S between them.
-  EXPECT_TRUE(new_S_steps(columns_of({100, 100.5}, 0.02, bent_I_star), 0.05, 1.001, kS, kI).empty());
+  EXPECT_TRUE(
+      new_S_steps(columns_of({100, 100.5}, 0.02, bent_I_star), 0.05, 1.001, kS, kI).empty());
 }
 
 // A campaign of the isostatic line over a synthetic g = ln(I/I*(S)) with a small error.
@@ -132,8 +130,8 @@ sched::RefineSpec line_spec(bool S_bounds) {
 std::vector<Proposal> refine_all(Campaign& campaign, const sched::RefineSpec& s) {
   std::vector<Proposal> added;
   for (int round = 0; round < 60; ++round) {
-    const auto decision =
-        decide_refinement(s, campaign.analysis(), campaign.existing(), campaign.spent, campaign.cost);
+    const auto decision = decide_refinement(s, campaign.analysis(), campaign.existing(),
+                                            campaign.spent, campaign.cost);
     if (decision.runs.empty()) {
       EXPECT_TRUE(decision.all_met());
       return added;
@@ -176,20 +174,22 @@ TEST(RefinementNewS, ANewSWhoseRunsDoNotFitTheBudgetIsNotHalfAdded) {
     for (double f : {0.98, 1.02}) campaign.run(S, I * f);
   }
   auto s = line_spec(true);
-  const auto open = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto open =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(open.runs.size(), 4u);  // two new S, two runs each
   const double one_pair = open.runs[2].predicted_core_hours + open.runs[3].predicted_core_hours;
   s.budget_core_hours = one_pair * 0.99;
-  const auto tight = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto tight =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   for (const auto& p : tight.runs) EXPECT_NE(p.S, 316) << "half a pair admitted";
   EXPECT_TRUE(tight.budget_exhausted);
 }
 
 TEST(RefinementWarmStart, FromTheFinishedUsedRunNearestInIOnlyWhenAsked) {
   const std::vector<ExistingPoint> existing = {
-      {0.4, 100, 0.1, "", "high", true},      {0.4, 100, 0.01, "", "low", true},
+      {0.4, 100, 0.1, "", "high", true},          {0.4, 100, 0.01, "", "low", true},
       {0.4, 100, 0.02, "localized", "loc", true}, {0.4, 100, 0.015, "", "pending", false},
-      {0.4, 200, 0.03, "", "other S", true},  {0, 100, 0.03, "", "other mu_p", true}};
+      {0.4, 200, 0.03, "", "other S", true},      {0, 100, 0.03, "", "other mu_p", true}};
   Proposal p{"isostatic", 0.4, 100, 0.03, 0.01, 0.1, 1, "bisect", 0};
   const Proposal cold = with_stopping_and_start(p, false, existing);
   EXPECT_TRUE(cold.warm_start_from.empty());
@@ -211,8 +211,10 @@ TEST(RefinementWarmStart, TheDecisionNamesItsSourceAndTheSameInputsTheSameSource
   for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down
   auto s = line_spec(false);
   s.warm_start = true;
-  const auto first = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
-  const auto again = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto first =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto again =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(first.runs.size(), 1u);
   EXPECT_FALSE(first.runs[0].warm_start_from.empty());
   EXPECT_EQ(first.runs[0].warm_start_from, again.runs[0].warm_start_from);
@@ -251,8 +253,8 @@ TEST(RefinementStopping, EveryTargetHasItsStatisticsAndTheRunIsPricedOnThem) {
     return (bits == 0 ? 2e-3 : 1e-3) / I;
   };
   for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down
-  const auto decision =
-      decide_refinement(line_spec(false), campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto decision = decide_refinement(line_spec(false), campaign.analysis(),
+                                          campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   const Proposal& p = decision.runs[0];
   EXPECT_EQ(p.stopping_statistics, sched::stopping_statistics_for("isostatic"));

@@ -3,12 +3,12 @@
 // runs stopping on what the line needs (grid runs' ids unchanged), a warm start recorded with
 // its source, and the same store state deciding the same runs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <random>
 #include <set>
-#include <unistd.h>
 
 #include "bench/synthetic_campaigns.hpp"
 #include "engine/identity.hpp"
@@ -25,7 +25,8 @@ double bent_I_star(double S) {
   return S <= 100 ? 0.1 / std::sqrt(S) : 0.01 * std::pow(S / 100, -1.5);
 }
 
-const char* kBentSweep = R"({"name": "bent", "grid": {"S": [30, 100, 1000], "I": [0.1, 0.0001], "mu_p": [0]},
+const char* kBentSweep =
+    R"({"name": "bent", "grid": {"S": [30, 100, 1000], "I": [0.1, 0.0001], "mu_p": [0]},
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
   "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
                   "rel_tol": 0},
@@ -35,9 +36,9 @@ const char* kBentSweep = R"({"name": "bent", "grid": {"S": [30, 100, 1000], "I":
 class RefineRound : public testing::Test {
  protected:
   void SetUp() override {
-    path_ = (fs::temp_directory_path() /
-             ("granular_refine_round_" + std::to_string(getpid()) + ".db"))
-                .string();
+    path_ =
+        (fs::temp_directory_path() / ("granular_refine_round_" + std::to_string(getpid()) + ".db"))
+            .string();
     fs::remove(path_);
   }
   void TearDown() override {
@@ -87,7 +88,8 @@ TEST_F(RefineRound, ABentLineGetsNewSValuesAndAddedRunsStopOnWhatTheLineNeeds) {
   for (int round = 0; round < 30; ++round) {
     finish_all(store, created.id);
     // The same store state decides the same runs (assess writes nothing).
-    const RoundResult first = assess(store, created.id, spec), again = assess(store, created.id, spec);
+    const RoundResult first = assess(store, created.id, spec),
+                      again = assess(store, created.id, spec);
     ASSERT_EQ(first.decision.runs.size(), again.decision.runs.size());
     for (std::size_t k = 0; k < first.decision.runs.size(); ++k)
       EXPECT_EQ(why_text(first.decision.runs[k]), why_text(again.decision.runs[k]));
@@ -124,7 +126,8 @@ TEST_F(RefineRound, ABentLineGetsNewSValuesAndAddedRunsStopOnWhatTheLineNeeds) {
 }
 
 TEST_F(RefineRound, AWarmStartIsRecordedWithItsSourceAndOnlyWhenAsked) {
-  const std::string cold_text = R"({"name": "warm", "grid": {"S": [100], "I": [0.3, 0.1], "mu_p": [0]},
+  const std::string cold_text =
+      R"({"name": "warm", "grid": {"S": [100], "I": [0.3, 0.1], "mu_p": [0]},
     "system": {"grains": 60, "height": 8, "bulk_margin": 2},
     "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
                     "rel_tol": 0},

@@ -649,10 +649,12 @@ TEST(SweepRefine, NewSValuesAndWarmStartsAreAskedForInTheSection) {
     return refusal(with(with(kMinimal, "/refine", kRefine), pointer, value));
   };
   EXPECT_EQ(refused("/refine/max_S_ratio", 1), "/refine/max_S_ratio: 1 must be > 1");
-  EXPECT_NE(refused("/refine/warm_start", "yes").find("/refine/warm_start: \"yes\""), std::string::npos);
-  const json no_S = with(without(kRefine, "/bounds/S"), "/max_S_ratio", 4);
-  EXPECT_NE(refusal(with(kMinimal, "/refine", no_S)).find("/refine/max_S_ratio: 4 adds S values: needs"),
+  EXPECT_NE(refused("/refine/warm_start", "yes").find("/refine/warm_start: \"yes\""),
             std::string::npos);
+  const json no_S = with(without(kRefine, "/bounds/S"), "/max_S_ratio", 4);
+  EXPECT_NE(
+      refusal(with(kMinimal, "/refine", no_S)).find("/refine/max_S_ratio: 4 adds S values: needs"),
+      std::string::npos);
 }
 
 }  // namespace
