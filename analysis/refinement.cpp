@@ -463,8 +463,13 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);
     decision.columns.push_back(c.column);
   }
-  // New S values after every column's own step, each S's runs together or none of them.
+  // New S values after every column's own step, each S's runs together or none of them; an S
+  // another line added already is a column next round, where this line refines its own way.
   for (const NewSCandidate& n : new_S) {
+    if (std::any_of(decision.runs.begin(), decision.runs.end(), [&](const Proposal& p) {
+          return same_S(p.mu_p, n.mu_p) && same_S(p.S, n.step.S_mid);
+        }))
+      continue;
     const sched::RefineTarget& target = spec.targets[n.target_index];
     const std::uint64_t statistics = sched::stopping_statistics_for(target.name);
     double S_cost = 0;

@@ -185,6 +185,21 @@ TEST(RefinementNewS, ANewSWhoseRunsDoNotFitTheBudgetIsNotHalfAdded) {
   EXPECT_TRUE(tight.budget_exhausted);
 }
 
+TEST(RefinementNewS, TwoLinesAskingForTheSameSAddItOnce) {
+  Campaign campaign;
+  for (double S : {30.0, 100.0, 1000.0}) {
+    const double I = bent_I_star(S);
+    for (double f : {0.98, 1.02}) campaign.run(S, I * f);
+  }
+  CampaignAnalysis analysis = campaign.analysis();
+  analysis.by_mu_p[0].crossovers.gamma_tails.samples = campaign.runs;  // the same line twice
+  auto s = line_spec(true);
+  s.targets.push_back({sched::RefineTarget::Kind::line, "gamma_tails", 0.05});
+  const auto decision = decide_refinement(s, analysis, campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(decision.runs.size(), 4u);  // S 54.8 and 316, two runs each, for the first target
+  for (const auto& p : decision.runs) EXPECT_EQ(p.target, "isostatic");
+}
+
 TEST(RefinementWarmStart, FromTheFinishedUsedRunNearestInIOnlyWhenAsked) {
   const std::vector<ExistingPoint> existing = {
       {0.4, 100, 0.1, "", "high", true},          {0.4, 100, 0.01, "", "low", true},
