@@ -7,7 +7,7 @@
 //    "system": {...}, "convergence": {...}, "measure": {...},  (optional, defaults below)
 //    "priority": 0, "comment": "free text, e.g. the cost in core-hours",
 //    "warm_start": "from_high_I",                                (optional: none, from_high_I, from_low_I)
-//    "refine": {"budget_core_hours": 2, "targets": [...], "bounds": {"I": [lo, hi]}}}
+//    "refine": {"budget_core_hours": 2, "targets": [...], "bounds": {"I": [lo, hi], "S": [lo, hi]}}}
 //                                                                 (optional: sweeps/sweep_refine.hpp)
 //
 // Nothing runs before the whole file has passed: every value is checked for its type and its
