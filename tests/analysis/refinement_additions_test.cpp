@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <random>
 
 #include "analysis/refinement.hpp"
 #include "analysis/refinement_new_S.hpp"
@@ -64,6 +65,24 @@ TEST(RefinementNewS, AStraightLineOrANoisyBendOrAWideOneWithinPrecisionAddsNothi
   // Two columns: no slope to compare with.
   EXPECT_TRUE(
       new_S_steps(columns_of({100, 1000}, 0.02, bent_I_star), 0.05, std::nullopt, kS, kI).empty());
+}
+
+TEST(RefinementNewS, AStraightLineMetToItsPrecisionRarelyAsksForAnS) {
+  // Columns a decade apart, each I* off the line by its own error (σ = the precision, as a
+  // column just met has): how often the noise alone reads as a bend worth an S.
+  std::mt19937_64 random(5);
+  std::normal_distribution<double> normal(0, 1);
+  const double precision = 0.05;
+  int intervals = 0, added = 0;
+  for (int draw = 0; draw < 500; ++draw) {
+    std::vector<LineColumn> columns;
+    for (double S : {10.0, 100.0, 1000.0, 10000.0})
+      columns.push_back({S, 0.1 / std::pow(S, 1.5) * std::exp(precision * normal(random)),
+                         precision, true});
+    intervals += 3;
+    added += static_cast<int>(new_S_steps(columns, precision, std::nullopt, {1, 1e5}, kI).size());
+  }
+  EXPECT_LT(added, intervals / 100) << added << " of " << intervals;  // under 1 %
 }
 
 TEST(RefinementNewS, AGapWiderThanMaxSRatioAddsItsMidpoint) {
