@@ -69,9 +69,8 @@ TEST_F(Archive, AReaderOfAFileWithoutTheNewestStatisticColumnSeesThemAsNotMeasur
   // The file as an engine before zeta_fraction wrote it: the column (and its error) dropped.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
-                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
+  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
+                             "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
