@@ -56,6 +56,10 @@ struct MeasureParameters {
   // seed's κ = d read more widely, for docs/results/definitions.md. It makes a sample's Γ̇ 4–5×
   // dearer (a whole run +21 % at I 0.1, +2 % at I 0.01), so it is asked for, not on by default.
   bool gamma_wide_kernels = false;
+  // With gamma_pdf, Γ̇'s spread over the flow's mean rate, every sample in (dGamma_mean_rate): the
+  // seed's normalisation beside ours (docs/results/definitions.md). Costs nothing but the Γ̇ of
+  // the samples sheared backwards; asked for, so that the sweeps without it keep their run ids.
+  bool gamma_mean_rate = false;
 };
 
 struct RunParameters {

@@ -72,8 +72,9 @@ struct RunResults {
   // δE_p and δH: standard deviations in time; their errors by blocking of the squared deviations.
   double dEp = NaN(), dEp_err = NaN(), dH = NaN(), dH_err = NaN(), dEg = NaN(), dGamma = NaN();
   // δE_p as the spread of the 1-strain block means of E_p (NaN with fewer than 3 blocks), and
-  // δΓ̇/γ̇ with the coarse-graining width κ = 1.5 d and 2 d (dGamma: κ = d).
-  double dEp_blocks = NaN(), dGamma_kappa1p5 = NaN(), dGamma_kappa2 = NaN();
+  // δΓ̇/γ̇ with the coarse-graining width κ = 1.5 d and 2 d (dGamma: κ = d), and δΓ̇ over the
+  // record's mean bulk rate rather than each sample's (dGamma_mean_rate, the seed's γ̇).
+  double dEp_blocks = NaN(), dGamma_kappa1p5 = NaN(), dGamma_kappa2 = NaN(), dGamma_mean_rate = NaN();
   // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
   // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
   double wall_imbalance = NaN(), wall_imbalance_err = NaN();

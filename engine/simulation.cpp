@@ -210,11 +210,14 @@ struct Simulation::State {
     hold_rate_on_target();
     record.momentum.push_back(run::momentum_x(system));
     run::tally_overlaps(system, record.overlaps);
-    // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
-    if (parameters.measure.gamma_pdf && sample.I > 0)
-      sampler.measure_local_shear_rates(system, parameters.system.bulk_margin, sample.I,
-                                        {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2},
-                                        parameters.measure.gamma_wide_kernels);
+    // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none), and
+    // with gamma_mean_rate every sample's Γ̇ for the record's mean rate.
+    const MeasureParameters& asked = parameters.measure;
+    if (asked.gamma_pdf && (sample.I > 0 || asked.gamma_mean_rate))
+      sampler.measure_local_shear_rates(
+          system, parameters.system.bulk_margin, sample.I,
+          {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2, record.gamma_mean_rate},
+          {asked.gamma_wide_kernels, asked.gamma_mean_rate});
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));
     stop_if_converged();
   }

@@ -39,6 +39,9 @@ template <class A> void serialize_value(A& a, GammaAccumulator& g) {
   a(g.log10_min); a(g.log10_max); a(g.bins_per_decade); a(g.counts); a(g.below); a(g.above);
   a(g.samples); a(g.sum); a(g.sum_squares);
 }
+template <class A> void serialize_value(A& a, AbsoluteGammaSums& g) {
+  a(g.values); a(g.sum); a(g.sum_squares); a(g.snapshots); a(g.rate_sum);
+}
 }  // namespace measure
 
 }  // namespace granular::engine

@@ -86,4 +86,27 @@ double relative_spread(const GammaAccumulator& accumulator) {
   return std::sqrt(std::max(variance, 0.0));
 }
 
+void accumulate_absolute(AbsoluteGammaSums& sums, std::span<const double> rates, double snapshot_rate) {
+  for (double rate : rates) {
+    if (!std::isfinite(rate)) continue;
+    sums.values += 1;
+    sums.sum += rate;
+    sums.sum_squares += rate * rate;
+  }
+  sums.snapshots += 1;
+  sums.rate_sum += snapshot_rate;
+}
+
+double spread_over_mean_rate(const AbsoluteGammaSums& sums) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!(sums.values > 0) || !(sums.snapshots > 0)) return nan;
+  // ⟨γ̇⟩ = Σ γ̇_s / n_s over the snapshots that entered
+  const double mean_rate = sums.rate_sum / sums.snapshots;
+  if (!(mean_rate > 0)) return nan;
+  const double mean = sums.sum / sums.values;
+  // δΓ̇ = sqrt(⟨Γ̇²⟩ − ⟨Γ̇⟩²) over grains and samples, clamped at 0 against rounding
+  const double variance = sums.sum_squares / sums.values - mean * mean;
+  return std::sqrt(std::max(variance, 0.0)) / mean_rate;
+}
+
 }  // namespace granular::engine::measure

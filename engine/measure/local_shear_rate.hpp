@@ -45,6 +45,24 @@ struct GammaAccumulator {
 // the shear the grains actually undergo, not from the target.
 void accumulate(GammaAccumulator& accumulator, std::span<const double> rates, double gamma_dot);
 
+// The seed's normalisation of Γ̇ (its § "Local shear rate distribution": "rescaled by γ̇ […] By
+// construction, its time average is everywhere equal to γ̇"): Γ̇ in absolute units over the
+// bulk grains and the samples, every sample's snapshot included (one sheared backwards too), and
+// the snapshots' measured bulk rates, so that the spread is divided by the flow's mean rate, not
+// by each snapshot's own. Plain data (checkpointable).
+struct AbsoluteGammaSums {
+  double values = 0;                // finite Γ̇ accumulated, over grains and samples
+  double sum = 0, sum_squares = 0;  // of Γ̇
+  double snapshots = 0;             // samples accumulated
+  double rate_sum = 0;              // of the snapshots' measured bulk rates γ̇_s
+};
+
+// Adds the finite rates of one snapshot and its measured bulk rate (any sign).
+void accumulate_absolute(AbsoluteGammaSums& sums, std::span<const double> rates, double snapshot_rate);
+
+// δΓ̇/⟨γ̇⟩ = sqrt(⟨Γ̇²⟩ − ⟨Γ̇⟩²) / (Σ γ̇_s / n_s); NaN without values or with a mean rate ≤ 0.
+double spread_over_mean_rate(const AbsoluteGammaSums& sums);
+
 // p.d.f. of x: density[k] = counts[k] / (samples · (edges[k+1] − edges[k])), so that the
 // integral over the range is the fraction of values in range (1 minus the out-of-range share).
 GammaHistogram histogram(const GammaAccumulator& accumulator);

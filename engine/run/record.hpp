@@ -44,6 +44,9 @@ struct Record {
   // The same with κ = 1.5 d and 2 d (checkpoint fields of their own: a state written before
   // them resumes with them empty, measured from the resumption on).
   measure::GammaAccumulator gamma_kappa1p5, gamma_kappa2;
+  // Γ̇ in absolute units and the snapshots' bulk rates, every sample in (with gamma_mean_rate):
+  // dGamma_mean_rate, the seed's normalisation by the flow's rate (a field of its own too).
+  measure::AbsoluteGammaSums gamma_mean_rate;
 
   // Where the steady part of the record begins (decide_steady_start): the strain, the sample
   // (an index into the recorded series), and why.

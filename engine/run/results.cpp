@@ -93,6 +93,10 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
     r.dGamma_kappa1p5 = measure::relative_spread(record.gamma_kappa1p5);
   if (gamma_pdf && record.gamma_kappa2.samples > 0)
     r.dGamma_kappa2 = measure::relative_spread(record.gamma_kappa2);
+  // The seed: "We display in Fig. 3 the probability distribution function of Γ̇, rescaled by γ̇
+  // […] By construction, its time average is everywhere equal to γ̇": δΓ̇ over the flow's rate.
+  if (gamma_pdf && record.gamma_mean_rate.values > 0)
+    r.dGamma_mean_rate = measure::spread_over_mean_rate(record.gamma_mean_rate);
   return r;
 }
 

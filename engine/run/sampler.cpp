@@ -114,15 +114,20 @@ void Sampler::keep_bulk_rates(const measure::GrainsView& grains,
 }
 
 void Sampler::measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                        GammaAccumulators gamma, bool wide_kernels) {
+                                        GammaAccumulators gamma, GammaReadings readings) {
   const measure::GrainsView grains = grains_view(system);
   const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
   // κ = d from its own pair search, so that its sums keep their order (and dGamma its bits).
   pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_, neighbours_);
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
   keep_bulk_rates(grains, cell);
+  // The seed: "rescaled by γ̇ […] By construction, its time average is everywhere equal to γ̇":
+  // Γ̇ kept in absolute units with this snapshot's γ̇, to be divided by the record's mean γ̇.
+  if (readings.mean_rate) measure::accumulate_absolute(gamma.mean_rate, bulk_rates_, gamma_dot);
+  // Ours: Γ̇/γ̇ with this snapshot's own γ̇ (none for a snapshot sheared backwards).
+  if (!(gamma_dot > 0)) return;
   measure::accumulate(gamma.kappa1, bulk_rates_, gamma_dot);
-  if (!wide_kernels) return;
+  if (!readings.wide_kernels) return;
   // The seed: "we take for the coarse-graining function a Gaussian of width κ […] In all the
   // results presented in this paper, we have set κ = d." Its other readings, κ = 1.5 d and 2 d,
   // from one search at 3 × 2 d; each width truncates its own Gaussian at 3κ.

@@ -87,14 +87,20 @@ class Sampler {
   SampleMeasures measure(const System& system, const WallForceSums& walls, const RunParameters& parameters,
                          measure::VelocityProfile* mean_profile) const;
 
-  // Γ̇ of the bulk grains, against the measured bulk shear rate γ̇ of the same snapshot, into the
-  // histogram: with κ = d into gamma, and with `wide_kernels` (MeasureParameters::
-  // gamma_wide_kernels) with κ = 1.5 d and 2 d into the other two.
+  // Γ̇ of the bulk grains. Against the measured bulk shear rate γ̇ of the same snapshot (when it
+  // is > 0) into the histograms: with κ = d into kappa1, and with `wide_kernels`
+  // (MeasureParameters::gamma_wide_kernels) with κ = 1.5 d and 2 d into the next two. With
+  // `mean_rate` (MeasureParameters::gamma_mean_rate), whatever γ̇'s sign, the κ = d values in
+  // absolute units and γ̇ itself into mean_rate.
   struct GammaAccumulators {
     measure::GammaAccumulator &kappa1, &kappa1p5, &kappa2;
+    measure::AbsoluteGammaSums& mean_rate;
+  };
+  struct GammaReadings {
+    bool wide_kernels = false, mean_rate = false;
   };
   void measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
-                                 GammaAccumulators gamma, bool wide_kernels);
+                                 GammaAccumulators gamma, GammaReadings readings);
 
   // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
   // the kinetic energy, what the record's energy balance is kept in (RecordLedger).

@@ -92,6 +92,7 @@ void keyed_state_fields(A& a, S& s) {
   a("prepared", s.prepared);
   a("record.gamma_kappa1p5", s.record.gamma_kappa1p5);
   a("record.gamma_kappa2", s.record.gamma_kappa2);
+  a("record.gamma_mean_rate", s.record.gamma_mean_rate);
 }
 
 template <class A>

@@ -90,6 +90,9 @@ constexpr std::array kFields = {
                    "with gamma_pdf, Gamma's spread also at kappa 1.5 d and 2 d (dGamma_kappa1p5, dGamma_kappa2)", 0, 1,
                    true, true, "(a sample's Gamma 4-5x dearer)", false, true,
                    GRANULAR_MEMBER(measure.gamma_wide_kernels), true},
+    ParameterField{"gamma_mean_rate", Section::measure, "",
+                   "with gamma_pdf, Gamma's spread over the record's mean bulk rate, every sample in (dGamma_mean_rate)", 0,
+                   1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_mean_rate), true},
 };
 
 #undef GRANULAR_MEMBER

@@ -78,6 +78,8 @@ const std::array kStatistics = {
     scalar("dGamma_kappa1p5", "", "dGamma with the coarse-graining width kappa = 1.5 d", &R::dGamma_kappa1p5,
            Reducer::histogram),
     scalar("dGamma_kappa2", "", "dGamma with the coarse-graining width kappa = 2 d", &R::dGamma_kappa2, Reducer::histogram),
+    scalar("dGamma_mean_rate", "", "std of the local shear rate / the record's mean bulk shear rate, every sample in",
+           &R::dGamma_mean_rate, Reducer::histogram),
     scalar("slip", "", "share of V not taken up by the bulk (slip_bottom + slip_top)", &R::slip),
     reduced("slip_bottom", "", "velocity jump at the bottom wall / V", &R::slip_bottom, Reducer::block_mean, "slip_bottom"),
     reduced("slip_top", "", "velocity jump at the top wall / V", &R::slip_top, Reducer::block_mean, "slip_top"),

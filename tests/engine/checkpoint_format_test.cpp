@@ -93,9 +93,10 @@ bool in_format9(std::string_view column) {
 
 // State fields and statistics added after format 9 that are not record columns: Γ̇ with the
 // wider coarse-graining widths (a format-9 state resumes with them empty).
-constexpr std::array<std::string_view, 2> kNewerStateFields = {"record.gamma_kappa1p5",
-                                                               "record.gamma_kappa2"};
-constexpr std::array<std::string_view, 2> kNewerStatistics = {"dGamma_kappa1p5", "dGamma_kappa2"};
+constexpr std::array<std::string_view, 3> kNewerStateFields = {"record.gamma_kappa1p5", "record.gamma_kappa2",
+                                                               "record.gamma_mean_rate"};
+constexpr std::array<std::string_view, 3> kNewerStatistics = {"dGamma_kappa1p5", "dGamma_kappa2",
+                                                              "dGamma_mean_rate"};
 bool newer_statistic(const schema::StatisticField& field) {
   if (std::find(kNewerStatistics.begin(), kNewerStatistics.end(), field.key) !=
       kNewerStatistics.end())
@@ -165,6 +166,7 @@ TEST(CheckpointFormat, AFormat9CheckpointOfThePreviousEngineResumesBitIdenticalT
   // kernels, not asked for by the old parameters (gamma_wide_kernels takes its default), not.
   EXPECT_TRUE(std::isfinite(resumed.results().zeta_fraction.mean));
   EXPECT_TRUE(std::isnan(resumed.results().dGamma_kappa2));
+  EXPECT_TRUE(std::isnan(resumed.results().dGamma_mean_rate));
 }
 
 TEST(CheckpointFormat, ThePreviousEnginesFinalStateIsThisEnginesUninterruptedRunBitForBit) {

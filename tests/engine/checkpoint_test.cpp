@@ -2,6 +2,7 @@
 // refused with a reason.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 #include "engine/simulation.hpp"
@@ -49,6 +50,26 @@ TEST(Checkpoint, RestoredRunFinishesBitIdenticalFromAnyStopPoint) {
     EXPECT_EQ(restored.checkpoint(), final_state) << "stop " << stop << " phase " << to_string(first.progress().phase);
     expect_identical(restored.results(), reference.results());
   }
+}
+
+TEST(Checkpoint, TheSeedsGammaReadingResumesBitIdentical) {
+  // gamma_mean_rate's sums (record.gamma_mean_rate) are part of the state.
+  RunParameters parameters = small_run();
+  parameters.measure.gamma_mean_rate = true;
+  Simulation reference(parameters);
+  run_to_end(reference);
+  Simulation first(parameters);
+  while (first.progress().phase != Phase::measuring) first.advance(1);
+  first.advance(123);
+  ASSERT_FALSE(first.done());
+  const std::vector<std::byte> blob = first.checkpoint();
+  Simulation restored = Simulation::restore(blob);
+  EXPECT_EQ(restored.checkpoint(), blob);
+  EXPECT_TRUE(restored.parameters().measure.gamma_mean_rate);
+  run_to_end(restored);
+  EXPECT_EQ(restored.checkpoint(), reference.checkpoint());
+  ASSERT_TRUE(std::isfinite(reference.results().dGamma_mean_rate));
+  expect_identical(restored.results(), reference.results());
 }
 
 TEST(Checkpoint, DamagedBlobsAreRefused) {

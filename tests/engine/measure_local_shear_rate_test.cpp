@@ -159,5 +159,23 @@ TEST(GammaHistogram, AffineFlowHasNoSpread) {
   EXPECT_TRUE(std::isnan(relative_spread(GammaAccumulator{})));
 }
 
+TEST(GammaMeanRate, IsTheSpreadOfGammaInAbsoluteUnitsOverTheMeanOfTheSnapshotsRates) {
+  // Two snapshots: Γ̇ {0.02, 0.04, NaN (skipped)} at measured rate 0.03, {−0.01} at −0.005 (a
+  // snapshot sheared backwards is in).
+  AbsoluteGammaSums sums;
+  accumulate_absolute(sums, std::vector<double>{0.02, 0.04, std::nan("")}, 0.03);
+  accumulate_absolute(sums, std::vector<double>{-0.01}, -0.005);
+  EXPECT_EQ(sums.values, 3.0);
+  EXPECT_EQ(sums.snapshots, 2.0);
+  // Γ̇ = {0.02, 0.04, −0.01}: mean 0.05/3, ⟨Γ̇²⟩ = 0.0021/3; ⟨γ̇⟩ = 0.025/2
+  const double mean = 0.05 / 3, variance = 0.0021 / 3 - mean * mean;
+  EXPECT_NEAR(spread_over_mean_rate(sums), std::sqrt(variance) / 0.0125, 1e-12);
+  // No value, or a mean rate that is not a forward shear: no reading.
+  EXPECT_TRUE(std::isnan(spread_over_mean_rate(AbsoluteGammaSums{})));
+  AbsoluteGammaSums backwards;
+  accumulate_absolute(backwards, std::vector<double>{0.01}, -0.001);
+  EXPECT_TRUE(std::isnan(spread_over_mean_rate(backwards)));
+}
+
 }  // namespace
 }  // namespace granular::engine::measure

@@ -131,6 +131,55 @@ TEST(Sampler, TheNormalSpringsEnergyIsTheSameFromThePairsAndFromTheSampleStepsCo
   EXPECT_EQ(normal_spring_energy_of_pairs(s), 0.0);
 }
 
+// A square lattice of free grains 12 wide and 20 tall (spacing 1 d, no contact), no wall grains.
+System lattice_cell() {
+  std::vector<testing::GrainSpec> grains;
+  for (int row = 0; row < 20; ++row)
+    for (int column = 0; column < 12; ++column) grains.push_back({column + 0.5, row + 0.5, 0.4});
+  return make_system(grains, {}, 12, 20, {});
+}
+
+TEST(Sampler, TheSeedsGammaReadingDividesByTheRecordsMeanRateAndLeavesOursAsItWas) {
+  // Three snapshots of affine shear, Γ̇ = a_k at every grain (exact for an affine field), each
+  // with a measured bulk rate s_k that is not a_k, the last one sheared backwards.
+  const double a[] = {0.02, 0.006, -0.002}, s[] = {0.018, 0.004, -0.001};
+  const double bulk_margin = 5;
+  System cell = lattice_cell();
+  Sampler seeds, plain;
+  measure::GammaAccumulator ours, ours_before, unused[4];
+  measure::AbsoluteGammaSums mean_rate, untouched;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < cell.grains(); ++i) cell.bodies.vx[i] = a[k] * cell.bodies.y[i];
+    seeds.measure_local_shear_rates(cell, bulk_margin, s[k], {ours, unused[0], unused[1], mean_rate},
+                                    {false, true});
+    // The engine before the seed's reading: no call for a snapshot sheared backwards.
+    if (s[k] > 0)
+      plain.measure_local_shear_rates(cell, bulk_margin, s[k], {ours_before, unused[2], unused[3], untouched},
+                                      {false, false});
+  }
+  // Bulk grains: rows with centres in [5, 15], 10 rows of 12.
+  const double bulk = 120;
+  EXPECT_EQ(mean_rate.values, 3 * bulk);
+  EXPECT_EQ(mean_rate.snapshots, 3.0);
+  // δΓ̇/⟨γ̇⟩ = sqrt(⟨a²⟩ − ⟨a⟩²) / ⟨s⟩, every grain of a snapshot at a_k
+  const double mean = (a[0] + a[1] + a[2]) / 3, squares = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]) / 3;
+  const double expected = std::sqrt(squares - mean * mean) / ((s[0] + s[1] + s[2]) / 3);
+  EXPECT_NEAR(measure::spread_over_mean_rate(mean_rate), expected, 1e-9 * expected);
+  // Ours: Γ̇/s_k of the two forward snapshots, {a_0/s_0, a_1/s_1} over as many grains each.
+  const double r0 = a[0] / s[0], r1 = a[1] / s[1];
+  EXPECT_EQ(ours.samples, 2 * bulk);
+  EXPECT_NEAR(measure::relative_spread(ours), 0.5 * std::abs(r0 - r1), 1e-9);
+  // and bit for bit what it was without the seed's reading.
+  EXPECT_EQ(ours.counts, ours_before.counts);
+  EXPECT_EQ(ours.below, ours_before.below);
+  EXPECT_EQ(ours.above, ours_before.above);
+  EXPECT_EQ(ours.samples, ours_before.samples);
+  EXPECT_EQ(ours.sum, ours_before.sum);
+  EXPECT_EQ(ours.sum_squares, ours_before.sum_squares);
+  EXPECT_EQ(untouched.values, 0.0);
+  EXPECT_EQ(unused[0].samples, 0.0);
+}
+
 TEST(Sampler, MomentumIsThatOfTheFreeGrainsAlongX) {
   const System s = small_cell();
   // P_x = Σ m v_x with m = d²: 1·0.3 + 1·(−0.1) + 1·0.2 + 0.64·0.5

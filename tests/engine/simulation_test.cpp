@@ -118,6 +118,21 @@ TEST(Simulation, TheSeedsReadingsAreMeasuredBesideOurs) {
   EXPECT_EQ(plain.mu.mean, r.mu.mean);
 }
 
+TEST(Simulation, TheSeedsGammaNormalisationIsMeasuredWhenAskedAndChangesNothingElse) {
+  RunParameters asked = small_run();
+  asked.measure.gamma_mean_rate = true;
+  const RunResults r = testing::results_of(asked), plain = testing::results_of(small_run());
+  EXPECT_TRUE(std::isnan(plain.dGamma_mean_rate));
+  // At I 0.1 the snapshots' rates vary little: the two normalisations are close.
+  ASSERT_TRUE(std::isfinite(r.dGamma_mean_rate));
+  EXPECT_GT(r.dGamma_mean_rate, 0.5 * r.dGamma);
+  EXPECT_LT(r.dGamma_mean_rate, 2 * r.dGamma);
+  // Every other number, the histogram and the series, bit for bit.
+  RunResults without = r;
+  without.dGamma_mean_rate = plain.dGamma_mean_rate;
+  testing::expect_identical(without, plain);
+}
+
 TEST(Simulation, TheFractionOfSlidingContactsIsAtMostTwiceZetaOverZ) {
   // ζ_fraction = 2 ζ / (Z + N_gw/N) per sample: below 2ζ/Z by the wall contacts' share.
   const RunResults r = testing::results_of(small_run());

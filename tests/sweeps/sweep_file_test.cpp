@@ -188,6 +188,19 @@ TEST(SweepSpec, AFieldAddedAfterCampaignsWereStoredEntersTheDefinitionOnlyWhenOn
   EXPECT_EQ(parse_sweep(on.definition).definition, on.definition);
 }
 
+TEST(SweepSpec, GammaMeanRateEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
+  // The seed's normalisation of Γ̇ (dGamma_mean_rate), added after campaigns were stored.
+  const auto off = parse_sweep(kMinimal.dump());
+  EXPECT_FALSE(json::parse(off.definition)["measure"].contains("gamma_mean_rate"));
+  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/gamma_mean_rate", false).dump()).definition, off.definition);
+  auto on = parse_sweep(with(kMinimal, "/measure/gamma_mean_rate", true).dump());
+  EXPECT_EQ(json::parse(on.definition)["measure"]["gamma_mean_rate"], true);
+  EXPECT_TRUE(on.runs.at(0).measure.gamma_mean_rate);
+  EXPECT_FALSE(off.runs.at(0).measure.gamma_mean_rate);
+  EXPECT_EQ(engine::canonical_text(off.runs.at(0)).find("gamma_mean_rate"), std::string::npos);
+  EXPECT_NE(engine::run_identity(on.runs.at(0)), engine::run_identity(off.runs.at(0)));
+}
+
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
   // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
   auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
