@@ -188,4 +188,8 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 300)
+  # docs/results/definitions.md's dGamma_mean_rate tables from their committed store.
+  add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)
+  set_tests_properties(DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 60)
 endif()
