@@ -27,11 +27,12 @@
 #include "store/store.hpp"
 #include "sweeps/campaign_runner.hpp"
 #include "sweeps/cost.hpp"
+#include "sweeps/machine_calibration.hpp"
 #include "sweeps/plan.hpp"
 #include "sweeps/progress_report.hpp"
 #include "sweeps/sweep_file.hpp"
-#include "sweeps/warm_start_handover.hpp"
 #include "sweeps/thread_pool_runner.hpp"
+#include "sweeps/warm_start_handover.hpp"
 
 namespace granular::commands {
 namespace {
@@ -143,8 +144,15 @@ class DisplayingRunner : public sweeps::Runner {
     lines_drawn_ = 1 + static_cast<int>(live.size());
   }
 
+  // On the machine's calibration, as `plan --db` prices the campaign.
+  sweeps::CostProgress cost_of(const std::vector<store::RunRecord>& runs) const {
+    const auto calibration =
+        store_.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
+    return sweeps::cost_progress(runs, calibration.constants);
+  }
+
   sweeps::CostProgress model_cost() const {
-    return sweeps::cost_progress(store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); }));
+    return cost_of(store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); }));
   }
 
   // The campaign as the store has it (running runs at their latest checkpoint), with the
@@ -152,7 +160,7 @@ class DisplayingRunner : public sweeps::Runner {
   void plain_status() {
     last_plain_ = Clock::now();
     const auto runs = store_.with([&](store::Store& s) { return s.runs_of_campaign(campaign_); });
-    const sweeps::CostProgress cost = sweeps::cost_progress(runs);
+    const sweeps::CostProgress cost = cost_of(runs);
     const auto eta = sweeps::eta_seconds(cost.left, cost.spent - spent_at_start_, elapsed());
     std::cerr << name_ << ": " << sweeps::summary_line(sweeps::progress_of(runs), cost, eta) << "  elapsed "
               << duration_text(elapsed()) << "\n";
@@ -296,9 +304,17 @@ int run(int argc, char** argv) {
     // The plan starts runs in the store's claim order, the order every claimer takes them in.
     sweeps::Plan plan(sweeps::describe_runs(
         shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+    // The display's ETA weighs each run by the plan's core-seconds on this machine's calibration
+    // (a packing its runs share counted once, as plan counts it).
+    const sweeps::CostCalibration calibration =
+        shared.with([&](store::Store& s) { return sweeps::cached_store_calibration(s); }).constants;
+    const auto records = shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); });
+    std::vector<engine::RunParameters> parameters;
+    for (const auto& r : records) parameters.push_back(r.parameters);
+    const sweeps::CampaignEstimate estimate = sweeps::estimate_campaign(parameters, calibration);
     std::map<std::string, double> costs;
-    for (const auto& r : shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign); }))
-      costs[r.run_id] = r.cost;
+    for (std::size_t k = 0; k < records.size(); ++k)
+      costs[records[k].run_id] = estimate.runs[k].core_seconds;
     sweeps::ThreadPoolRunner pool(
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
