@@ -5,7 +5,7 @@ import math
 
 from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
 from stores import by_mu_p, finite, line
-from values import g, log_slope, pm, sigmas, weighted_mean, within
+from values import crossing_of_one, g, log_slope, pm, sigmas, weighted_mean, within
 
 SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
 
@@ -398,6 +398,16 @@ def tails_row(laws):
     core = [x for m in MU_PS for _, x in laws.core_width_end(m) if x]
     core_text = (f"not the tails inflating the standard deviation: the p.d.f.'s core width (median-based σ_core, "
                  f"which the tails cannot inflate) equals γ̇ at I {g(min(core), 2)}–{g(max(core), 2)}" if core else "")
+    mean_rate = [r for r in laws.stores.runs("mean_rate") if r["status"] in ("converged", "unconverged")]
+    mean_rate_ends = [(s, crossing_of_one([(r["I"], r.get(key)) for r in mean_rate if r["S"] == s]))
+                      for key in ("dGamma", "dGamma_mean_rate") for s in sorted({r["S"] for r in mean_rate})]
+    normalisation_text = ("not the normalisation: over the flow's mean rate, every sample in (`dGamma_mean_rate`, the "
+                          "seed's “rescaled by γ̇”), δΓ̇ = γ̇ at I " +
+                          ", ".join(f"{g(x, 2)} at S {s:g}" for s, x in mean_rate_ends[len(mean_rate_ends) // 2:]) +
+                          " against ours (each sample's own rate) " +
+                          ", ".join(f"{g(x, 2)}" for s, x in mean_rate_ends[:len(mean_rate_ends) // 2]) +
+                          " on the same runs (docs/results/definitions.md)"
+                          if mean_rate and all(x for _, x in mean_rate_ends) else "")
     near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
     flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
     return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
@@ -409,11 +419,18 @@ def tails_row(laws):
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
                 f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
                 f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {core_text}; "
+                + (f"{normalisation_text}; " if normalisation_text else "") +
                 f"{SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
-               "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
-               "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
-               "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
-               f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})")
+               ("every term of the estimator where ours could differ from the seed's is measured (κ, the normalisation, "
+                "the core width against the standard deviation; and the cell) and none brings the end within a factor 2 of "
+                f"2·10⁻³ (the nearest, the core width, ends at I {g(min(core), 2) if core else '—'}), so the gap is not "
+                "in the terms of the estimator compared; the next candidate is the seed's wall, “adjusted at each time-step”, the experiment "
+                "of the δH row"
+                if normalisation_text else
+                "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
+                "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
+                "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
+                f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})"))
 
 
 def statistics_median(values):

@@ -26,6 +26,9 @@ STORES = {
              "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
     "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
                    "sweeps/examples/size_N2000_e11_stiff.json: N 2000, H 50 at S 200 and 500, I 10⁻³, μp 0"),
+    "mean_rate": ("gamma_mean_rate.db.gz", "gamma_mean_rate",
+                  "sweeps/examples/gamma_mean_rate.json: Γ̇ over the flow's mean rate (`dGamma_mean_rate`) beside ours, "
+                  "μp 0, S 100 and 1000, I 10⁻³–0.03, `max_strain` 6 (read by the tails row only)"),
 }
 # The N 500 campaigns analysed together (the page's default), and the N 2000 ones.
 N500 = ("validation", "corner", "low_I")
