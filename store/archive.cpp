@@ -2,25 +2,36 @@
 #include <chrono>
 #include <filesystem>
 
+#include "store/schema.hpp"
 #include "store/store_impl.hpp"
 
 namespace granular::store {
 
 ArchiveSummary Store::write_archive(const std::string& path, bool with_series) const {
-  if (std::filesystem::exists(path)) throw StoreError(path + ": exists (an archive is written to a new file)");
+  if (std::filesystem::exists(path))
+    throw StoreError(path + ": exists (an archive is written to a new file)");
   auto& db = impl_->database;
   ArchiveSummary summary;
   {
-    sqlite::Statement unfinished(db, "SELECT count(*) FROM runs WHERE status IN ('pending', 'running')");
+    sqlite::Statement unfinished(
+        db, "SELECT count(*) FROM runs WHERE status IN ('pending', 'running')");
     unfinished.step();
     summary.unfinished_runs = unfinished.integer(0);
   }
   // VACUUM INTO: a consistent snapshot of the whole file, whatever is writing to it meanwhile.
-  sqlite::Statement copy(db, "VACUUM INTO ?1");
-  copy.bind_all(path).run();
+  // A file written before a column existed is read through TEMP views that add it; they stand
+  // in the copy's way for the time of the copy, and the archive gains the columns below.
+  schema::drop_shadows(db);
+  {
+    sqlite::Statement copy(db, "VACUUM INTO ?1");
+    copy.bind_all(path).run();
+  }
+  schema::shadow_missing_columns(db);
   // The end states and prepared packings are what extend, warm starts and resume need, and most
   // of a finished store's bytes (28 of 38 MB for 36 runs at N 500).
-  sqlite::Database archive(path, sqlite::Database::Mode::read_write_create, std::chrono::seconds(5));
+  sqlite::Database archive(path, sqlite::Database::Mode::read_write_create,
+                           std::chrono::seconds(5));
+  schema::migrate(archive);  // the columns a file older than this build lacks (no-op otherwise)
   {
     sqlite::Transaction transaction(archive);
     sqlite::Statement drop_checkpoints(archive, "DELETE FROM checkpoints");

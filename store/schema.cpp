@@ -412,6 +412,19 @@ void shadow_missing_columns(sqlite::Database& database) {
   }
 }
 
+void drop_shadows(sqlite::Database& database) {
+  // By the temporary schema's own list: with the views in place, the tables' columns look complete.
+  std::vector<std::string> views;
+  {
+    sqlite::Statement list(database, "SELECT name FROM temp.sqlite_master WHERE type = 'view'");
+    while (list.step()) views.push_back(list.text(0));
+  }
+  for (const std::string& view : views) {
+    const std::string sql = "DROP VIEW temp." + view;
+    database.exec(sql.c_str());
+  }
+}
+
 namespace {
 
 // Foreign-key enforcement off for the lifetime of the guard (when `active`).

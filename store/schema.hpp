@@ -31,6 +31,9 @@ int read_version(sqlite::Database& database);
 // TEMP views of `runs`, `run_statistics` and `run_series` with each missing column as its
 // default (a parameter) or NULL (not measured), so that every read works unchanged.
 void shadow_missing_columns(sqlite::Database& database);
+// Drops the TEMP views shadow_missing_columns made (VACUUM INTO resolves an index's table by its
+// name, and a view of that name in front of it stops the copy).
+void drop_shadows(sqlite::Database& database);
 
 // Applies the steps up to `target` (default: the last), each in its own write transaction.
 // BadFileError if the file is newer than the last known step.

@@ -2,6 +2,8 @@
 // column existed (schema::shadow_missing_columns).
 #include <sqlite3.h>
 
+#include <cstdlib>
+
 #include "store_fixture.hpp"
 
 namespace granular::store {
@@ -69,8 +71,9 @@ TEST_F(Archive, AReaderOfAFileWithoutTheNewestStatisticColumnSeesThemAsNotMeasur
   // The file as an engine before zeta_fraction wrote it: the column (and its error) dropped.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
-                             "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
+  ASSERT_EQ(sqlite3_exec(db,
+                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
+                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);
@@ -80,6 +83,43 @@ TEST_F(Archive, AReaderOfAFileWithoutTheNewestStatisticColumnSeesThemAsNotMeasur
   EXPECT_TRUE(std::isnan(results->zeta_fraction.mean));
   EXPECT_EQ(bits(results->mu.mean), bits(testing::distinct_results(3).mu.mean));
   EXPECT_TRUE(read.find_run(finished_)->statistics);
+}
+
+TEST_F(Archive, AFileWithoutTheNewestColumnsIsArchivedAndTheArchiveHasThem) {
+  {
+    Store store = open();
+    fill(store);
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db,
+                         "ALTER TABLE runs DROP COLUMN cpu_seconds; "
+                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  // Read only, as `granular archive` reads a store another process is writing.
+  const Store read = Store::open_read_only(path_);
+  const std::string archive = (directory_ / "archive.db").string();
+  read.write_archive(archive, false);
+  EXPECT_TRUE(read.load_results(finished_)) << "the source is still readable after the copy";
+  ASSERT_EQ(sqlite3_open(archive.c_str(), &db), SQLITE_OK);
+  int columns = 0;
+  sqlite3_exec(
+      db,
+      "SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'cpu_seconds' UNION ALL "
+      "SELECT count(*) FROM pragma_table_info('run_statistics') WHERE name = 'zeta_fraction'",
+      [](void* total, int, char** values, char**) {
+        *static_cast<int*>(total) += std::atoi(values[0]);
+        return 0;
+      },
+      &columns, nullptr);
+  sqlite3_close(db);
+  EXPECT_EQ(columns, 2) << "the archive lacks a column this build writes";
+  const auto results = Store::open_read_only(archive).load_results(finished_);
+  ASSERT_TRUE(results);
+  EXPECT_TRUE(std::isnan(results->zeta_fraction.mean));
+  EXPECT_EQ(bits(results->mu.mean), bits(testing::distinct_results(3).mu.mean));
 }
 
 }  // namespace
