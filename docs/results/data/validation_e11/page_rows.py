@@ -37,6 +37,12 @@ def alpha_rows(laws):
                    f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
         else:
             _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
+            if mu_p == 0 and laws.size:
+                large = by_mu_p(laws.size, "fits", 0.0)["mu_I"]["collapse"]
+                S_values = ", ".join(f"{r['S']:g}" for r in large["mu_c_by_S"])
+                cell += (f"; the N 2000 collapse (S {S_values}) gives "
+                         f"{pm(large['alpha'], large['alpha_err'])}, {sigmas(large['alpha'], large['alpha_err'], paper):.1f}σ "
+                         "from the seed's, but its S are the two where N 500 is nearest too")
             verdict = "open"
             why = f"{sigma_text}. Not the fit range (10⁻³–0.1 above)" + (f"; {cell} (section System size)" if cell else "")
             grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
