@@ -8,6 +8,7 @@ add_library(granular_engine STATIC
   dynamics/integrator.cpp
   dynamics/rescale_shear.cpp
   dynamics/wall_backing.cpp
+  dynamics/wall_feedback.cpp
   identity.cpp
   measure/contacts.cpp
   measure/local_shear_rate.cpp

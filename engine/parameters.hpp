@@ -16,6 +16,10 @@ struct StatePoint {
   double friction = 0.4;          // μp, Coulomb coefficient of grain-grain and grain-wall contacts
 };
 
+// The values of SystemParameters::wall_control, and their names in sweep files and flags.
+inline constexpr int kInertialWall = 0;
+inline constexpr int kPressureFeedbackWall = 1;
+
 struct SystemParameters {
   int grains = 2000;               // N free grains
   double height = 50.0;            // H / d, gap between the centre lines of the wall rows
@@ -26,6 +30,12 @@ struct SystemParameters {
   double dt_fraction = 0.02;       // dt = dt_fraction * t_c(lightest pair)
   double bulk_margin = 5.0;        // width (in d) next to each wall excluded from the bulk
   double wall_mass_ratio = 1.0;    // M_w / (sum of the masses of the top wall's grains)
+  // How the top wall keeps the pressure P once shear starts (kWallControlNames): 0, ours, a
+  // massive body under the load P W; 1, the seed's "adjusted at each time-step to keep the
+  // confining pressure P constant", a wall without inertia moved each step by a first-order
+  // feedback on the pressure error (engine/dynamics/wall_feedback.hpp). The packing is prepared
+  // under the massive wall in both.
+  int wall_control = 0;
   // Validity bound of the linear contact law: a contact deeper than overlap_limit × the smaller
   // radius ends the run (the grains are too soft for this flow). In (0, 1].
   double overlap_limit = 0.5;

@@ -15,6 +15,7 @@
 #include "engine/dynamics/pair_loop.hpp"
 #include "engine/dynamics/rescale_shear.hpp"
 #include "engine/dynamics/verlet_step.hpp"
+#include "engine/dynamics/wall_feedback.hpp"
 #include "engine/neighbour/verlet_list.hpp"
 #include "engine/run/ledger.hpp"
 #include "engine/run/preparation.hpp"
@@ -162,6 +163,7 @@ struct Simulation::State {
 
   void start_shear() {
     phase = Phase::transient;
+    apply_wall_control(system, parameters);
     run::start_braked_shear(system, target_rate(), load(), frictional());
     wall_sums = {};
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
@@ -303,6 +305,7 @@ struct Simulation::State {
     built_height = source.built_height;
     prepared = source.prepared;
     configure_dynamics(system, parameters);
+    apply_wall_control(system, parameters);
     rate.correction = source.rate.correction;
     rescale_shear(system, target_rate() / source.target_rate());
     phase = Phase::transient;

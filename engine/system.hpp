@@ -26,7 +26,9 @@ struct Bodies {
   }
 };
 
-// The top wall: rigid, imposed x velocity, y from M_w Ÿ = F_y − P W.
+// The top wall: rigid, imposed x velocity, y from M_w Ÿ = F_y − P W (the inertial wall), or,
+// with a feedback coefficient ζ_w > 0 (wall_control pressure_feedback, from the start of shear),
+// without inertia: v_y = (F_y − P W)/(ζ_w + c) each step (engine/dynamics/wall_feedback.hpp).
 struct TopWall {
   double y = 0;            // centre line of its grains
   double vy = 0;
@@ -35,6 +37,10 @@ struct TopWall {
   double mass = 0;         // M_w
   double force_x = 0, force_y = 0;  // from the grains, this step
   double drag = 0;         // viscous coefficient c of the wall's y motion
+  // ζ_w of the pressure-feedback wall; 0: the inertial wall. Checkpointed under its own key
+  // ("top.feedback", engine/run/state_fields.hpp), not in the wall's positional fields, so that
+  // the states and packings stored before it read as they were (an inertial wall).
+  double feedback = 0;
 };
 
 struct BottomWall {

@@ -25,8 +25,8 @@ json parameters_json() {
   // The defaults a sweep file gets for what it leaves out (sweeps/sweep_file.hpp).
   const engine::RunParameters defaults = sweeps::default_sweep_run();
   json rows = json::array();
-  for (const engine::schema::ParameterField& field : engine::schema::parameter_fields())
-    rows.push_back({{"name", std::string(field.name)},
+  for (const engine::schema::ParameterField& field : engine::schema::parameter_fields()) {
+    json row = {{"name", std::string(field.name)},
                     {"key", parameter_output_key(field.name)},  // in a run's JSON and CSV
                     {"section", std::string(engine::schema::section_name(field.section))},
                     {"unit", std::string(field.unit)},
@@ -38,7 +38,15 @@ json parameters_json() {
                     {"real", engine::schema::is_real(field)},
                     {"default", engine::schema::value_of(field, defaults)},
                     {"preparation", field.preparation},
-                    {"identity", field.identity}});
+                    {"identity", field.identity}};
+    // A named field (wall_control): its values' names, value k the k-th; sweep files take them.
+    if (!field.value_names.empty()) {
+      json names = json::array();
+      for (std::string_view name : field.value_names) names.push_back(std::string(name));
+      row["values"] = names;
+    }
+    rows.push_back(std::move(row));
+  }
   return rows;
 }
 

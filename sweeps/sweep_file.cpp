@@ -144,6 +144,37 @@ Field stopping_statistics_field(const engine::schema::ParameterField& field) {
           }};
 }
 
+// A field whose values are named (ParameterField::value_names: "wall_control":
+// "pressure_feedback"): read by name, written back by name.
+Field named_field(const engine::schema::ParameterField& field) {
+  std::vector<std::string> names(field.value_names.begin(), field.value_names.end());
+  const std::string rule = "must be one of " + engine::schema::value_names_text(field);
+  auto member = field.member;
+  auto const_member = field.const_member;
+  return {std::string(field.name),
+          [names, rule, member, &field](const std::string& path, const json& value, engine::RunParameters& run) {
+            if (!value.is_string()) wrong_type(path, value, "one of the names " + engine::schema::value_names_text(field));
+            const std::string name = value.get<std::string>();
+            const auto code = engine::schema::named_value(field, name);
+            if (!code) {
+              const std::string hint = closest_name(name, names);
+              throw SweepError(path, shown(value), rule + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+            }
+            std::visit(
+                [&](auto* target) {
+                  using Value = std::remove_cvref_t<decltype(*target)>;
+                  *target = static_cast<Value>(*code);
+                },
+                member(run));
+          },
+          [names, const_member](const engine::RunParameters& run) {
+            const double code = std::visit([](auto* source) { return static_cast<double>(*source); }, const_member(run));
+            const auto k = static_cast<std::size_t>(code);
+            return k < names.size() ? json(names[k]) : json(code);
+          },
+          field.only_when_set ? &field : nullptr};
+}
+
 struct SweepSection {
   std::string key;
   std::vector<Field> fields;
@@ -159,6 +190,7 @@ const std::vector<SweepSection>& sections() {
       for (const auto& field : engine::schema::parameter_fields())
         if (field.section == section)
           entry.fields.push_back(field.name == "stopping_statistics" ? stopping_statistics_field(field)
+                                 : !field.value_names.empty()        ? named_field(field)
                                                                      : table_field(field));
       built.push_back(std::move(entry));
     }

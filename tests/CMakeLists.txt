@@ -54,6 +54,7 @@ granular_test_suite(engine granular_engine
   statistics_equilibration_test.cpp
   statistics_steady_state_test.cpp
   wall_control_test.cpp
+  wall_feedback_test.cpp
   wall_backing_test.cpp
   warm_start_test.cpp)
 

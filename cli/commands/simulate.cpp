@@ -56,6 +56,13 @@ cli::Args declare_flags() {
   // One flag per parameter of the table (engine/schema/parameter_fields.hpp): --dt-fraction for
   // dt_fraction; an on-by-default switch becomes --no-<name>.
   for (const auto& field : engine::schema::parameter_fields()) {
+    if (!field.value_names.empty()) {
+      // A named field takes its value's name: --wall-control pressure_feedback.
+      const auto code = static_cast<std::size_t>(engine::schema::value_of(field, d));
+      args.option(flag_name(field), std::string(field.value_names[code]),
+                  std::string(field.help) + " (one of " + engine::schema::value_names_text(field) + ")");
+      continue;
+    }
     std::visit(
         [&](auto* member) {
           using Value = std::remove_cvref_t<decltype(*member)>;
@@ -79,6 +86,15 @@ engine::RunParameters read_parameters(const cli::Args& args) {
   engine::RunParameters p;
   for (const auto& field : engine::schema::parameter_fields()) {
     const std::string flag = flag_name(field);
+    if (!field.value_names.empty()) {
+      const auto code = engine::schema::named_value(field, args.text(flag));
+      if (!code)
+        throw cli::UsageError("--" + flag + " " + args.text(flag) + ": must be one of " +
+                              engine::schema::value_names_text(field));
+      std::visit([&](auto* member) { *member = static_cast<std::remove_cvref_t<decltype(*member)>>(*code); },
+                 field.member(p));
+      continue;
+    }
     std::visit(
         [&](auto* member) {
           using Value = std::remove_cvref_t<decltype(*member)>;

@@ -54,6 +54,13 @@ constexpr std::array kFields = {
     ParameterField{"wall_mass_ratio", Section::system, "",
                    "top wall mass over the mass of its grains (delta H depends on it)", 0, kNone, false, false, "",
                    true, true, GRANULAR_MEMBER(system.wall_mass_ratio)},
+    // Entered in the run identity and the sweep's definition only when not the default (0, our
+    // massive wall), so that every run stored before keeps its id.
+    ParameterField{"wall_control", Section::system, "",
+                   "top wall's pressure control: inertial (a massive wall under P W) or pressure_feedback (no "
+                   "inertia, moved each step by the pressure error)",
+                   0, 1, true, true, "(0 inertial, 1 pressure_feedback)", false, true,
+                   GRANULAR_MEMBER(system.wall_control), true, kWallControlNames},
     // Beyond one radius the centres of two grains can pass each other's: no contact law holds there.
     ParameterField{"overlap_limit", Section::system, "",
                    "validity bound: deepest contact allowed, as a fraction of the smaller radius", 0, 1, false, true,
@@ -152,6 +159,18 @@ bool within_range(const ParameterField& field, double value) {
   const bool above = field.minimum_inclusive ? value >= field.minimum : value > field.minimum;
   const bool below = field.maximum_inclusive ? value <= field.maximum : value < field.maximum;
   return above && below;
+}
+
+std::optional<int> named_value(const ParameterField& field, std::string_view name) {
+  for (std::size_t k = 0; k < field.value_names.size(); ++k)
+    if (field.value_names[k] == name) return static_cast<int>(k);
+  return std::nullopt;
+}
+
+std::string value_names_text(const ParameterField& field) {
+  std::string text;
+  for (std::string_view name : field.value_names) text.append(text.empty() ? "" : ", ").append(name);
+  return text;
 }
 
 }  // namespace granular::engine::schema

@@ -4,7 +4,9 @@
 // check, the store's columns, the sweep file's sections, the CLI flags and the JSON/CSV output
 // all walk this table, so adding a parameter is one line here plus its member in
 // engine/parameters.hpp (which holds the default) and its physics.
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <limits>
 #include <span>
 #include <string>
@@ -44,7 +46,14 @@ struct ParameterField {
   // identity.cpp) and the sweep's canonical definition (sweeps/sweep_file.cpp) only when set
   // (not 0), so that what was stored before keeps its id and its definition.
   bool only_when_set = false;
+  // A field whose values are named (wall_control: 0 "inertial", 1 "pressure_feedback"): value k
+  // is value_names[k]. The sweep file and the flags take and write the names; the run identity,
+  // the store and the checkpoint hold the number. Empty for a plain number.
+  std::span<const std::string_view> value_names = {};
 };
+
+// The names of SystemParameters::wall_control's values (kInertialWall, kPressureFeedbackWall).
+inline constexpr std::array<std::string_view, 2> kWallControlNames = {"inertial", "pressure_feedback"};
 
 // Every parameter, in the order of the identity text and the checkpoint.
 std::span<const ParameterField> parameter_fields();
@@ -58,5 +67,9 @@ double value_of(const ParameterField& field, const RunParameters& parameters);
 std::string range_rule(const ParameterField& field);
 // Whether `value` keeps the field's range rule (and is finite for real fields).
 bool within_range(const ParameterField& field, double value);
+// A named field's value by its name (nullopt for a name it lacks), and the list of its names in
+// words ("inertial, pressure_feedback") for the rule of an error.
+std::optional<int> named_value(const ParameterField& field, std::string_view name);
+std::string value_names_text(const ParameterField& field);
 
 }  // namespace granular::engine::schema

@@ -188,6 +188,30 @@ TEST(SweepSpec, AFieldAddedAfterCampaignsWereStoredEntersTheDefinitionOnlyWhenOn
   EXPECT_EQ(parse_sweep(on.definition).definition, on.definition);
 }
 
+TEST(SweepSpec, TheWallControlIsNamedAndEntersTheDefinitionAndTheRunOnlyWhenNotTheDefault) {
+  // wall_control came after campaigns were stored: our wall (the default) leaves the definition
+  // and every run id as they were; the seed's wall is written by name and reaches every run.
+  const SweepSpec plain = parse_sweep(kMinimal.dump());
+  EXPECT_FALSE(json::parse(plain.definition)["system"].contains("wall_control"));
+  const SweepSpec inertial = parse_sweep(with(kMinimal, "/system/wall_control", "inertial").dump());
+  EXPECT_EQ(inertial.definition, plain.definition);
+  EXPECT_EQ(engine::run_identity(inertial.runs.at(0)), engine::run_identity(plain.runs.at(0)));
+  const SweepSpec feedback = parse_sweep(with(kMinimal, "/system/wall_control", "pressure_feedback").dump());
+  EXPECT_EQ(feedback.runs.at(0).system.wall_control, engine::kPressureFeedbackWall);
+  EXPECT_EQ(json::parse(feedback.definition)["system"]["wall_control"], "pressure_feedback");
+  EXPECT_EQ(parse_sweep(feedback.definition).definition, feedback.definition);
+  EXPECT_NE(engine::run_identity(feedback.runs.at(0)), engine::run_identity(plain.runs.at(0)));
+}
+
+TEST(SweepSpecRefusal, TheWallControlMustBeOneOfItsNames) {
+  const std::string path = "/system/wall_control";
+  EXPECT_EQ(refusal(with(kMinimal, path, "pressure_feedbak")),
+            path + ": \"pressure_feedbak\" must be one of inertial, pressure_feedback (did you mean "
+                   "\"pressure_feedback\"?)");
+  EXPECT_EQ(refusal(with(kMinimal, path, 1)).rfind(path + ": 1 must be one of the names inertial, pressure_feedback", 0),
+            0u);
+}
+
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
   // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
   auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
