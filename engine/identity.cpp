@@ -28,19 +28,14 @@ void append(std::string& text, std::string_view key, std::uint64_t value) {
   text.append(key).append("=").append(buffer, end).append(";");
 }
 
-// Fields added to the table after runs were stored with this engine (ParameterField::
-// only_when_set): they enter the text only when set (not 0), so that every run stored before
-// keeps its identity.
-bool left_out_while_zero(const schema::ParameterField& field, const RunParameters& p) {
-  return field.only_when_set && schema::value_of(field, p) == 0;
-}
-
 // "key=value;" for every field of the table that `included` selects, in the table's order.
 template <class Included>
 std::string field_text(const RunParameters& p, Included included) {
   std::string text = std::string(kEngineVersion) + ";";
   for (const schema::ParameterField& field : schema::parameter_fields()) {
-    if (!included(field) || left_out_while_zero(field, p)) continue;
+    // Fields added to the table after runs were stored with this engine (ParameterField::
+    // only_when_set) enter the text only when set, so that every run stored before keeps its id.
+    if (!included(field) || schema::left_out_at_default(field, p)) continue;
     std::visit(
         [&](auto* member) {
           using Value = std::remove_cvref_t<decltype(*member)>;

@@ -36,6 +36,11 @@ struct SystemParameters {
   // feedback on the pressure error (engine/dynamics/wall_feedback.hpp). The packing is prepared
   // under the massive wall in both.
   int wall_control = 0;
+  // The pressure-feedback wall's gain as the time, in sqrt(m/k_n), in which it relaxes a force
+  // error on its own contacts: ζ_w = wall_feedback_time × (W/d) sqrt(k_n m̄). 1, the default, is
+  // the impedance of the columns of grains under it (wall_feedback.hpp); other values measure
+  // what the gain does to δH.
+  double wall_feedback_time = 1.0;
   // Validity bound of the linear contact law: a contact deeper than overlap_limit × the smaller
   // radius ends the run (the grains are too soft for this flow). In (0, 1].
   double overlap_limit = 0.5;

@@ -48,6 +48,23 @@ void validate(const RunParameters& p) {
   require(width >= 4.0 * (1.0 + s.polydispersity + kSkin), "grains", s.grains,
           "too few for this height: the cell must be at least 4 d_max wide (raise grains or lower height)");
 
+  // The feedback wall's gain acts on that wall only: set with ours it would change the run's id
+  // and nothing else.
+  require(s.wall_control == kPressureFeedbackWall ||
+              s.wall_feedback_time == SystemParameters{}.wall_feedback_time,
+          "wall_feedback_time", s.wall_feedback_time,
+          "applies to wall_control pressure_feedback only (leave it at 1)");
+  // The wall's update multiplies a force error on its contacts by 1 − dt k_wall/ζ_w per step,
+  // k_wall <= 3 k_n W/d (three contacts per wall grain): at τ >= 3 dt sqrt(k_n/m) the factor
+  // stays >= 0, the error relaxes without overshoot (wall_feedback.hpp; m = 1).
+  if (s.wall_control == kPressureFeedbackWall) {
+    const double shortest = 3 * time_step(p) * std::sqrt(p.point.stiffness);
+    if (!(s.wall_feedback_time >= shortest))
+      throw ParameterError("wall_feedback_time", text(s.wall_feedback_time),
+                           "must be >= 3 dt sqrt(k_n/m) = " + text(shortest) +
+                               " at this S and dt_fraction (a shorter one overshoots each step)");
+  }
+
   const ConvergenceParameters& c = p.convergence;
   require(c.max_transient_strain == 0 || c.max_transient_strain >= c.transient_strain, "max_transient_strain",
           c.max_transient_strain, "must be 0 (fixed transient) or >= transient_strain");

@@ -27,18 +27,18 @@ json parameters_json() {
   json rows = json::array();
   for (const engine::schema::ParameterField& field : engine::schema::parameter_fields()) {
     json row = {{"name", std::string(field.name)},
-                    {"key", parameter_output_key(field.name)},  // in a run's JSON and CSV
-                    {"section", std::string(engine::schema::section_name(field.section))},
-                    {"unit", std::string(field.unit)},
-                    {"help", std::string(field.help)},
-                    {"minimum", bound(field.minimum)},
-                    {"minimum_inclusive", field.minimum_inclusive},
-                    {"maximum", bound(field.maximum)},
-                    {"maximum_inclusive", field.maximum_inclusive},
-                    {"real", engine::schema::is_real(field)},
-                    {"default", engine::schema::value_of(field, defaults)},
-                    {"preparation", field.preparation},
-                    {"identity", field.identity}};
+                {"key", parameter_output_key(field.name)},  // in a run's JSON and CSV
+                {"section", std::string(engine::schema::section_name(field.section))},
+                {"unit", std::string(field.unit)},
+                {"help", std::string(field.help)},
+                {"minimum", bound(field.minimum)},
+                {"minimum_inclusive", field.minimum_inclusive},
+                {"maximum", bound(field.maximum)},
+                {"maximum_inclusive", field.maximum_inclusive},
+                {"real", engine::schema::is_real(field)},
+                {"default", engine::schema::value_of(field, defaults)},
+                {"preparation", field.preparation},
+                {"identity", field.identity}};
     // A named field (wall_control): its values' names, value k the k-th; sweep files take them.
     if (!field.value_names.empty()) {
       json names = json::array();

@@ -63,7 +63,7 @@ struct Field {
   // only_when_set): a campaign stored before it existed keeps its definition.
   const engine::schema::ParameterField* only_when_set = nullptr;
   bool written(const engine::RunParameters& run) const {
-    return only_when_set == nullptr || engine::schema::value_of(*only_when_set, run) != 0;
+    return only_when_set == nullptr || !engine::schema::left_out_at_default(*only_when_set, run);
   }
 };
 
@@ -152,13 +152,17 @@ Field named_field(const engine::schema::ParameterField& field) {
   auto member = field.member;
   auto const_member = field.const_member;
   return {std::string(field.name),
-          [names, rule, member, &field](const std::string& path, const json& value, engine::RunParameters& run) {
-            if (!value.is_string()) wrong_type(path, value, "one of the names " + engine::schema::value_names_text(field));
+          [names, rule, member, &field](const std::string& path, const json& value,
+                                        engine::RunParameters& run) {
+            if (!value.is_string())
+              wrong_type(path, value,
+                         "one of the names " + engine::schema::value_names_text(field));
             const std::string name = value.get<std::string>();
             const auto code = engine::schema::named_value(field, name);
             if (!code) {
               const std::string hint = closest_name(name, names);
-              throw SweepError(path, shown(value), rule + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
+              throw SweepError(path, shown(value),
+                               rule + (hint.empty() ? "" : " (did you mean \"" + hint + "\"?)"));
             }
             std::visit(
                 [&](auto* target) {
@@ -168,7 +172,8 @@ Field named_field(const engine::schema::ParameterField& field) {
                 member(run));
           },
           [names, const_member](const engine::RunParameters& run) {
-            const double code = std::visit([](auto* source) { return static_cast<double>(*source); }, const_member(run));
+            const double code = std::visit(
+                [](auto* source) { return static_cast<double>(*source); }, const_member(run));
             const auto k = static_cast<std::size_t>(code);
             return k < names.size() ? json(names[k]) : json(code);
           },
@@ -189,9 +194,10 @@ const std::vector<SweepSection>& sections() {
       SweepSection entry{std::string(engine::schema::section_name(section)), {}};
       for (const auto& field : engine::schema::parameter_fields())
         if (field.section == section)
-          entry.fields.push_back(field.name == "stopping_statistics" ? stopping_statistics_field(field)
-                                 : !field.value_names.empty()        ? named_field(field)
-                                                                     : table_field(field));
+          entry.fields.push_back(field.name == "stopping_statistics"
+                                     ? stopping_statistics_field(field)
+                                 : !field.value_names.empty() ? named_field(field)
+                                                              : table_field(field));
       built.push_back(std::move(entry));
     }
     return built;

@@ -59,8 +59,9 @@ cli::Args declare_flags() {
     if (!field.value_names.empty()) {
       // A named field takes its value's name: --wall-control pressure_feedback.
       const auto code = static_cast<std::size_t>(engine::schema::value_of(field, d));
-      args.option(flag_name(field), std::string(field.value_names[code]),
-                  std::string(field.help) + " (one of " + engine::schema::value_names_text(field) + ")");
+      args.option(
+          flag_name(field), std::string(field.value_names[code]),
+          std::string(field.help) + " (one of " + engine::schema::value_names_text(field) + ")");
       continue;
     }
     std::visit(
@@ -91,8 +92,11 @@ engine::RunParameters read_parameters(const cli::Args& args) {
       if (!code)
         throw cli::UsageError("--" + flag + " " + args.text(flag) + ": must be one of " +
                               engine::schema::value_names_text(field));
-      std::visit([&](auto* member) { *member = static_cast<std::remove_cvref_t<decltype(*member)>>(*code); },
-                 field.member(p));
+      std::visit(
+          [&](auto* member) {
+            *member = static_cast<std::remove_cvref_t<decltype(*member)>>(*code);
+          },
+          field.member(p));
       continue;
     }
     std::visit(

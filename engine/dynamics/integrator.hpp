@@ -6,8 +6,9 @@ namespace granular::engine {
 
 // v += (F/m) dt/2 (and ω += (τ/I) dt/2 when frictional); the top wall: M_w v_y += (F_y − P W −
 // c v_y') dt/2 with the drag c taken at the new velocity v_y' (nonzero only during preparation
-// and the shear transient), or, the pressure-feedback wall, v_y = (F_y − P W)/(ζ_w + c). Implicit, because the transient's brake c = P W / (γ̇ d) makes
-// c dt / M_w of order dt/I: above 2 an explicit drag would amplify the wall's velocity.
+// and the shear transient), or, the pressure-feedback wall, v_y = (F_y − P W)/(ζ_w + c). Implicit,
+// because the transient's brake c = P W / (γ̇ d) makes c dt / M_w of order dt/I: above 2 an explicit
+// drag would amplify the wall's velocity.
 template <bool Frictional>
 void half_kick(System& s) {
   Bodies& b = s.bodies;
@@ -24,7 +25,8 @@ void half_kick(System& s) {
   const double load = s.constants.pressure * s.constants.width;
   if (top.feedback > 0) {
     // The wall without inertia (wall_feedback.hpp): its drag and the brake balance the load's
-    // error, (ζ_w + c) v_y = F_y − P W, so that the drift moves it by ΔH = dt (P_wall − P) W/(ζ_w + c).
+    // error, (ζ_w + c) v_y = F_y − P W, so that the drift moves it by ΔH = dt (P_wall − P) W/(ζ_w +
+    // c).
     top.vy = (top.force_y - load) / (top.feedback + top.drag);
     return;
   }

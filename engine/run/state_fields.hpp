@@ -70,8 +70,8 @@ void keyed_samples(A& a, std::vector<Sample>& series) {
 template <class A, class S>
 void keyed_state_fields(A& a, S& s) {
   keyed_parameters(a, "parameters.", s.parameters);
-  a("system", s.system); a("top.feedback", s.system.top.feedback);
-  a("random", s.random); a("built_height", s.built_height);
+  a("system", s.system); a("random", s.random); a("built_height", s.built_height);
+  a("top.feedback", s.system.top.feedback);
   a("phase", s.phase); a("status", s.status); a("message", s.message);
   a("steps", s.steps); a("preparation_steps", s.preparation_steps); a("shear_steps", s.shear_steps);
   a("strain", s.strain); a("samples_taken", s.samples_taken);

@@ -61,6 +61,10 @@ constexpr std::array kFields = {
                    "inertia, moved each step by the pressure error)",
                    0, 1, true, true, "(0 inertial, 1 pressure_feedback)", false, true,
                    GRANULAR_MEMBER(system.wall_control), true, kWallControlNames},
+    ParameterField{"wall_feedback_time", Section::system, "sqrt(m/k_n)",
+                   "pressure_feedback wall: time to relax a force error on its contacts (1: the grain columns' "
+                   "impedance)",
+                   0, kNone, false, false, "", false, true, GRANULAR_MEMBER(system.wall_feedback_time), true},
     // Beyond one radius the centres of two grains can pass each other's: no contact law holds there.
     ParameterField{"overlap_limit", Section::system, "",
                    "validity bound: deepest contact allowed, as a fraction of the smaller radius", 0, 1, false, true,
@@ -159,6 +163,10 @@ bool within_range(const ParameterField& field, double value) {
   const bool above = field.minimum_inclusive ? value >= field.minimum : value > field.minimum;
   const bool below = field.maximum_inclusive ? value <= field.maximum : value < field.maximum;
   return above && below;
+}
+
+bool left_out_at_default(const ParameterField& field, const RunParameters& parameters) {
+  return field.only_when_set && value_of(field, parameters) == value_of(field, RunParameters{});
 }
 
 std::optional<int> named_value(const ParameterField& field, std::string_view name) {

@@ -6,8 +6,8 @@
 // engine/parameters.hpp (which holds the default) and its physics.
 #include <array>
 #include <cstdint>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -44,7 +44,8 @@ struct ParameterField {
   ConstValueRef (*const_member)(const RunParameters&);  // the same member, to read it
   // Added after runs and campaigns were stored: the field enters the run identity (engine/
   // identity.cpp) and the sweep's canonical definition (sweeps/sweep_file.cpp) only when set
-  // (not 0), so that what was stored before keeps its id and its definition.
+  // (not its default, RunParameters{}'s: 0 for all but wall_feedback_time), so that what was
+  // stored before keeps its id and its definition.
   bool only_when_set = false;
   // A field whose values are named (wall_control: 0 "inertial", 1 "pressure_feedback"): value k
   // is value_names[k]. The sweep file and the flags take and write the names; the run identity,
@@ -53,7 +54,8 @@ struct ParameterField {
 };
 
 // The names of SystemParameters::wall_control's values (kInertialWall, kPressureFeedbackWall).
-inline constexpr std::array<std::string_view, 2> kWallControlNames = {"inertial", "pressure_feedback"};
+inline constexpr std::array<std::string_view, 2> kWallControlNames = {"inertial",
+                                                                      "pressure_feedback"};
 
 // Every parameter, in the order of the identity text and the checkpoint.
 std::span<const ParameterField> parameter_fields();
@@ -65,6 +67,9 @@ bool is_real(const ParameterField& field);
 double value_of(const ParameterField& field, const RunParameters& parameters);
 // The range rule in words: "must be > 0", "must be in (0, 0.1] (at least 10 steps per contact)".
 std::string range_rule(const ParameterField& field);
+// Whether the field is left out of the run identity and the sweep's definition: an only_when_set
+// field at its default.
+bool left_out_at_default(const ParameterField& field, const RunParameters& parameters);
 // Whether `value` keeps the field's range rule (and is finite for real fields).
 bool within_range(const ParameterField& field, double value);
 // A named field's value by its name (nullopt for a name it lacks), and the list of its names in

@@ -1,12 +1,13 @@
 // The seed's top wall (wall_control pressure_feedback, engine/dynamics/wall_feedback.hpp): no
 // inertia, moved each step by ΔH = dt (P_wall − P) W / ζ_w; ours (the default) untouched.
+#include "engine/dynamics/wall_feedback.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "engine/dynamics/verlet_step.hpp"
-#include "engine/dynamics/wall_feedback.hpp"
 #include "engine/identity.hpp"
 #include "engine/run/preparation.hpp"
 #include "engine/simulation.hpp"
@@ -45,14 +46,22 @@ TEST(WallFeedback, TheGainIsTheImpedanceOfTheColumnsUnderTheWall) {
   double mass = 0;
   for (int i = 0; i < system.grains(); ++i) mass += system.bodies.mass[i];
   // ζ_w = (W/d) sqrt(k_n m̄)
-  EXPECT_DOUBLE_EQ(system.top.feedback,
-                   system.constants.width * std::sqrt(system.constants.kn * mass / system.grains()));
+  const double impedance =
+      system.constants.width * std::sqrt(system.constants.kn * mass / system.grains());
+  EXPECT_DOUBLE_EQ(system.top.feedback, impedance);
+  // wall_feedback_time scales it
+  RunParameters slower = feedback_run();
+  slower.system.wall_feedback_time = 5;
+  System scaled = system;
+  apply_wall_control(scaled, slower);
+  EXPECT_DOUBLE_EQ(scaled.top.feedback, 5 * impedance);
   System inertial = system;
   apply_wall_control(inertial, small_run());
   EXPECT_EQ(inertial.top.feedback, 0.0);
 }
 
-TEST(WallFeedback, EachStepMovesTheWallByDtTimesThePressureErrorOverTheGainAndKeepsNewtonsThirdLaw) {
+TEST(WallFeedback,
+     EachStepMovesTheWallByDtTimesThePressureErrorOverTheGainAndKeepsNewtonsThirdLaw) {
   const RunParameters p = feedback_run();
   System system = sheared_packing(p);
   CellGrid grid;
@@ -71,7 +80,8 @@ TEST(WallFeedback, EachStepMovesTheWallByDtTimesThePressureErrorOverTheGainAndKe
     }
     verlet_step<true>(system, grid);
     // ΔH = dt (F_y − P W)/ζ_w, F_y the grains' force on the wall at the step's start
-    ASSERT_NEAR(system.top.y - y_before, dt * (f_before - load) / system.top.feedback, 1e-12 * system.height())
+    ASSERT_NEAR(system.top.y - y_before, dt * (f_before - load) / system.top.feedback,
+                1e-12 * system.height())
         << "step " << step;
     // and the wall's velocity is that of the new forces
     ASSERT_EQ(system.top.vy, (system.top.force_y - load) / system.top.feedback);
@@ -82,8 +92,10 @@ TEST(WallFeedback, EachStepMovesTheWallByDtTimesThePressureErrorOverTheGainAndKe
       qy += system.bodies.mass[i] * system.bodies.vy[i];
     }
     const double scale = 1e-9 * (load * dt + std::abs(px) + std::abs(py));
-    ASSERT_NEAR(qx - px, -0.5 * dt * (wall_x + system.top.force_x + system.bottom.force_x), scale) << "step " << step;
-    ASSERT_NEAR(qy - py, -0.5 * dt * (wall_y + system.top.force_y + system.bottom.force_y), scale) << "step " << step;
+    ASSERT_NEAR(qx - px, -0.5 * dt * (wall_x + system.top.force_x + system.bottom.force_x), scale)
+        << "step " << step;
+    ASSERT_NEAR(qy - py, -0.5 * dt * (wall_y + system.top.force_y + system.bottom.force_y), scale)
+        << "step " << step;
   }
 }
 
@@ -129,7 +141,8 @@ TEST(WallFeedback, ACheckpointResumesBitIdenticalInEveryPhase) {
   }
   ASSERT_GT(transient, 0u);
   ASSERT_GT(measuring, transient);
-  for (std::uint64_t stop : {transient / 2, transient + 7, (transient + measuring) / 2, measuring + 123}) {
+  for (std::uint64_t stop :
+       {transient / 2, transient + 7, (transient + measuring) / 2, measuring + 123}) {
     Simulation first(feedback_run());
     first.advance(stop);
     const std::vector<std::byte> blob = first.checkpoint();
@@ -161,6 +174,33 @@ TEST(WallFeedback, TheDefaultLeavesTheIdentityAsItWasAndTheFeedbackWallEntersIt)
   EXPECT_NE(run_identity(feedback_run()), run_identity(ours));
   // Not a preparation field: both walls shear the same packing.
   EXPECT_EQ(preparation_text(feedback_run()), preparation_text(ours));
+}
+
+TEST(WallFeedback, TheGainIsRefusedWithOurWallAndWhereItWouldOvershoot) {
+  RunParameters p = small_run();
+  p.system.wall_feedback_time = 2;
+  try {
+    validate(p);
+    ADD_FAILURE() << "wall_feedback_time with the inertial wall accepted";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.field(), "wall_feedback_time");
+    EXPECT_EQ(error.rule(), "applies to wall_control pressure_feedback only (leave it at 1)");
+  }
+  p.system.wall_control = kPressureFeedbackWall;
+  EXPECT_NO_THROW(validate(p));
+  // dt sqrt(k_n/m) ≈ 0.037 here: 3 × that is the shortest
+  p.system.wall_feedback_time = 0.1;
+  try {
+    validate(p);
+    ADD_FAILURE() << "an overshooting gain accepted";
+  } catch (const ParameterError& error) {
+    EXPECT_EQ(error.field(), "wall_feedback_time");
+    EXPECT_EQ(error.rule().rfind("must be >= 3 dt sqrt(k_n/m) = 0.1", 0), 0u) << error.rule();
+  }
+  // Left at its default it leaves the identity as it was; set, it enters it.
+  EXPECT_EQ(canonical_text(feedback_run()).find("wall_feedback_time"), std::string::npos);
+  p.system.wall_feedback_time = 5;
+  EXPECT_NE(canonical_text(p).find("wall_feedback_time=5;"), std::string::npos);
 }
 
 TEST(WallFeedback, AValueThatNamesNoWallIsRefusedWithFieldValueAndRule) {

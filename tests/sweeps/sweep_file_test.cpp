@@ -196,7 +196,8 @@ TEST(SweepSpec, TheWallControlIsNamedAndEntersTheDefinitionAndTheRunOnlyWhenNotT
   const SweepSpec inertial = parse_sweep(with(kMinimal, "/system/wall_control", "inertial").dump());
   EXPECT_EQ(inertial.definition, plain.definition);
   EXPECT_EQ(engine::run_identity(inertial.runs.at(0)), engine::run_identity(plain.runs.at(0)));
-  const SweepSpec feedback = parse_sweep(with(kMinimal, "/system/wall_control", "pressure_feedback").dump());
+  const SweepSpec feedback =
+      parse_sweep(with(kMinimal, "/system/wall_control", "pressure_feedback").dump());
   EXPECT_EQ(feedback.runs.at(0).system.wall_control, engine::kPressureFeedbackWall);
   EXPECT_EQ(json::parse(feedback.definition)["system"]["wall_control"], "pressure_feedback");
   EXPECT_EQ(parse_sweep(feedback.definition).definition, feedback.definition);
@@ -206,9 +207,11 @@ TEST(SweepSpec, TheWallControlIsNamedAndEntersTheDefinitionAndTheRunOnlyWhenNotT
 TEST(SweepSpecRefusal, TheWallControlMustBeOneOfItsNames) {
   const std::string path = "/system/wall_control";
   EXPECT_EQ(refusal(with(kMinimal, path, "pressure_feedbak")),
-            path + ": \"pressure_feedbak\" must be one of inertial, pressure_feedback (did you mean "
-                   "\"pressure_feedback\"?)");
-  EXPECT_EQ(refusal(with(kMinimal, path, 1)).rfind(path + ": 1 must be one of the names inertial, pressure_feedback", 0),
+            path +
+                ": \"pressure_feedbak\" must be one of inertial, pressure_feedback (did you mean "
+                "\"pressure_feedback\"?)");
+  EXPECT_EQ(refusal(with(kMinimal, path, 1))
+                .rfind(path + ": 1 must be one of the names inertial, pressure_feedback", 0),
             0u);
 }
 
