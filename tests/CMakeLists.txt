@@ -183,6 +183,11 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
+  # docs/results/dH_wall_control.md (δH under the seed's pressure-feedback wall) from its committed stores.
+  add_test(NAME DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/dH_wall_control_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 120)
   # docs/results/validation.md, counting.md's table and the README's law summary from their
   # committed stores (docs/results/data/validation_e11/): no number typed by hand.
   add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
