@@ -4,7 +4,7 @@ it, the row turns "open" and says so, instead of keeping an explanation the data
 import math
 
 from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
-from stores import by_mu_p, finite, line
+from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, by_mu_p, finite, line
 from values import g, log_slope, pm, sigmas, weighted_mean, within
 
 SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
@@ -362,6 +362,46 @@ def size_ratio(laws):
             f"`dEp_grains` × {g(min(p[1] for p in pairs), 2)}–{g(max(p[1] for p in pairs), 2)} ({len(pairs)} points)")
 
 
+def mean_dH_by_I(runs):
+    """δH's mean over the runs at each target I."""
+    by_I = {}
+    for r in runs:
+        if finite(r.get("dH")):
+            by_I.setdefault(r["I_target"], []).append(r["dH"])
+    return {i: sum(v) / len(v) for i, v in sorted(by_I.items())}
+
+
+def wall_control_check(laws):
+    """What the seed's wall (docs/results/dH_wall_control.md) says about δH's growth with I:
+    (flat, text), flat None when the store is not committed."""
+    stores = laws.stores
+    if not stores.has("wall_control"):
+        return None, ""
+    means = mean_dH_by_I([r for c in WALL_CONTROL_SEEDS for r in stores.campaign_runs("wall_control", c)])
+    if len(means) < 2:
+        return None, ""
+    values = list(means.values())
+    span = max(values) / min(values)
+    ours = laws.dH(0.0)[1].get(100.0)
+    gains = []
+    for tau, campaign in sorted(WALL_CONTROL_GAINS.items()):
+        m = mean_dH_by_I(stores.campaign_runs("wall_control", campaign))
+        if len(m) > 1:
+            first, last = list(m.values())[0], list(m.values())[-1]
+            gains.append(f"× {g(last / first, 2)} at τ_w {g(tau, 2)}")
+    low, high = min(means), max(means)
+    # flat: within the factor 1.5 the N 2000 check calls no growth
+    flat = span < 1.5
+    text = (f"the wall's control: under the seed's wall (`wall_control` pressure_feedback, no inertia, its default "
+            f"gain; the same S 100 cell, {len(WALL_CONTROL_SEEDS)} seeds) δH is {g(min(values), 2)}–{g(max(values), 2)} d "
+            f"over I {g(low, 2)}–{g(high, 2)} (max/min {g(span, 2)}), where ours varies × {g(ours, 2)} at S 100; a "
+            f"faster or slower feedback changes it from I {g(low, 2)} to {g(high, 2)} by {', '.join(gains)} "
+            "([dH_wall_control.md](dH_wall_control.md)): δH's dependence on I is the speed of the pressure "
+            "control, which the seed does not give" +
+            (", and its \"≃ 0.1 d\" is larger than this cell's under that wall" if max(values) < 0.1 else ""))
+    return flat, text
+
+
 def dH_row(laws):
     parts = []
     growth_all = []
@@ -372,6 +412,16 @@ def dH_row(laws):
         parts.append(f"{mu_p_name(mu_p)}: median **{g(median, 2)} d**; grows × {g(min(growth.values()), 2)}–"
                      f"{g(max(growth.values()), 2)} over I at fixed S (d ln δH / d ln I = {pm(slope[0], slope[1])}); "
                      f"max/min over S at fixed I {g(min(spread.values()), 2)}–{g(max(spread.values()), 2)}")
+    flat, control = wall_control_check(laws)
+    if flat:
+        return Row("δH ≈ 0.1 d, independent of S and I",
+                   q("δH is found to be independent of both S and I, and is on the order of a fraction of the grain "
+                     "size: δH ≃ 0.1 d"),
+                   "; ".join(parts), "differs",
+                   "size: a fraction of d (the medians beside); independent of I: not under our wall. Not the top wall's "
+                   "inertia: a wall 100× heavier or lighter moves δH ×1.2 at most while I moves it ×2–3 "
+                   f"([dH_wall_mass.md](dH_wall_mass.md)); {control}; {SizeCheck(laws).dH_grows()[1]} (section "
+                   "System size)")
     return Row("δH ≈ 0.1 d, independent of S and I",
                q("δH is found to be independent of both S and I, and is on the order of a fraction of the grain size: "
                  "δH ≃ 0.1 d"),

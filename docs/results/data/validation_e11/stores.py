@@ -26,7 +26,15 @@ STORES = {
              "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
     "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
                    "sweeps/examples/size_N2000_e11_stiff.json: N 2000, H 50 at S 200 and 500, I 10⁻³, μp 0"),
+    "wall_control": ("dH_wall_control.db.gz", "dH_wall_control",
+                     "sweeps/examples/dH_wall_control.json: S 100, μp 0, I 0.003–0.1 under the seed's top wall "
+                     "(`wall_control` pressure_feedback), with its seeds 2 and 3 and the gains τ_w 0.2 and 5 as "
+                     "campaigns of the same store ([dH_wall_control.md](dH_wall_control.md))"),
 }
+# The campaigns of the wall_control store beside its own: the realizations at the default gain, and
+# the gains (docs/results/dH_wall_control.md).
+WALL_CONTROL_SEEDS = ("dH_wall_control", "dH_wall_control_seed2", "dH_wall_control_seed3")
+WALL_CONTROL_GAINS = {0.2: "dH_wall_control_tau0p2", 5.0: "dH_wall_control_tau5"}
 # The N 500 campaigns analysed together (the page's default), and the N 2000 ones.
 N500 = ("validation", "corner", "low_I")
 N2000 = ("size", "size_stiff")
@@ -98,6 +106,15 @@ class Stores:
         path = self.folder / "cost.json"
         path.write_text(json.dumps(sweep))
         return json.loads(self._granular("plan", str(path), "--json"))["core_hours"]
+
+    def campaign_runs(self, name, campaign):
+        """Every run of another campaign of the store `name`, as `granular export` gives it."""
+        key = (name, campaign)
+        if key not in self._exports:
+            self._exports[key] = json.loads(self._granular(
+                "export", "--db", self.paths[name], "--campaign", campaign, "--format", "json")) \
+                if self.has(name) else []
+        return self._exports[key]
 
     def runs(self, name):
         """Every run of the store's campaign that has a result, as `granular export` gives it."""
