@@ -26,6 +26,8 @@ ROOT = HERE.parents[3]
 PAGE = ROOT / "docs/results/dH_wall_control.md"
 STORE = HERE / "dH_wall_control.db.gz"
 INERTIAL_STORE = ROOT / "docs/results/data/dH_wall_mass/dh.db.gz"
+# Our wall at S 1000 on the same cell and seed: the validation campaign's μp 0 line.
+VALIDATION_STORE = HERE / "validation_e11.db.gz"
 # (column title, store, campaign): our wall first, then the feedback wall by its gain.
 WALLS = [
     ("ours (inertial, M_w ratio 1)", "inertial", "dH_wall_mass_1"),
@@ -81,7 +83,7 @@ def growth(runs):
 def verdict_of(slope, error):
     if slope is None:
         return "not measured"
-    return "grows with I" if slope > 2 * error else ("falls with I" if slope < -2 * error else "flat within 2σ")
+    return "grows with I" if slope > 2 * error else ("falls with I" if slope < -2 * error else "is flat within 2σ")
 
 
 def seed_mean(runs_by_seed, target, key="dH"):
@@ -155,11 +157,50 @@ def gain_section(by_wall):
         slope, error = log_slope(runs)
         ratio, ratio_error = growth(runs) if len(runs) > 1 else (None, None)
         verdicts[campaign] = verdict_of(slope, error)
-        slope_cells.append(f"{number(slope, 2)} ± {number(error, 2)} ({verdicts[campaign]})")
+        slope_cells.append(f"{number(slope, 2)} ± {number(error, 2)} ({verdicts[campaign].removeprefix('is ')})")
         growth_cells.append(f"×{number(ratio)} ± {number(ratio_error, 2)}")
     lines += [f"| δH({targets[-1]:g})/δH({targets[0]:g}) | " + " | ".join(growth_cells) + " |",
               "| d ln δH / d ln I | " + " | ".join(slope_cells) + " |", ""]
     return lines, verdicts
+
+
+def stiffness_section(stiff_feedback, stiff_ours, soft_feedback):
+    """S 1000 under both walls (seed 1), and the feedback wall's δH at S 1000 over its δH at S 100."""
+    targets = sorted(r["I_target"] for r in stiff_feedback)
+    lines = ["## S 1000 (seed 1; our wall: the validation campaign's line, the same cell and seed)", "",
+             "| I target | δH, ours | δH, feedback | δH feedback, S 1000 / S 100 | μ, ours | μ, feedback | φ, ours | "
+             "φ, feedback |",
+             "|---|---|---|---|---|---|---|---|"]
+    ratios, s_apart = [], []
+    for target in targets:
+        f = next(r for r in stiff_feedback if r["I_target"] == target)
+        o = next((r for r in stiff_ours if abs(r["I_target"] - target) < 1e-12), None)
+        s = next((r for r in soft_feedback if r["I_target"] == target), None)
+        ratio = f["dH"] / s["dH"] if s and s.get("dH") else None
+        if ratio:
+            ratios.append(ratio)
+            # how far S 1000 is from S 100 at this I, in the two runs' errors combined
+            s_apart.append(abs(f["dH"] - s["dH"]) / math.hypot(f["dH_err"], s["dH_err"]))
+        cell = (lambda r, key, digits=3: f"{number(r.get(key), digits)} ± {number(r.get(key + '_err'), 2)}"
+                if r else "—")
+        lines.append(f"| {target:g} | {cell(o, 'dH')} | {cell(f, 'dH')} | {number(ratio)} | {cell(o, 'mu')} | "
+                     f"{cell(f, 'mu')} | {cell(o, 'phi', 4)} | {cell(f, 'phi', 4)} |")
+    feedback_runs = sorted(stiff_feedback, key=lambda r: r["I_target"])
+    ours_runs = sorted(stiff_ours, key=lambda r: r["I_target"])
+    values = [r["dH"] for r in feedback_runs]
+    # μ and φ of the two walls at each I, in units of the two runs' errors combined
+    apart = max(abs(f[key] - o[key]) / math.hypot(f[key + "_err"], o[key + "_err"])
+                for f in feedback_runs for o in ours_runs if abs(f["I_target"] - o["I_target"]) < 1e-12
+                for key in ("mu", "phi"))
+    summary = {"feedback": growth(feedback_runs)[0], "ours": growth(ours_runs)[0] if len(ours_runs) > 1 else None,
+               "verdict": verdict_of(*log_slope(feedback_runs)), "ours_verdict": verdict_of(*log_slope(ours_runs)),
+               "low": min(values), "high": max(values), "ratio_low": min(ratios), "ratio_high": max(ratios),
+               "apart": apart, "S_apart": max(s_apart)}
+    lines += ["", f"Under the feedback wall δH at S 1000 is {number(min(values))}–{number(max(values))} d over the "
+              f"four I (max/min {number(max(values) / min(values))}), × {number(min(ratios))}–{number(max(ratios))} "
+              f"its value at S 100 at the same I; μ and φ of the two walls differ by at most {number(apart, 2)}σ "
+              "(σ: the two runs' errors combined).", ""]
+    return lines, summary
 
 
 def runs_section(by_wall, feedback_seeds):
@@ -176,7 +217,7 @@ def runs_section(by_wall, feedback_seeds):
     return lines
 
 
-def page(by_wall, inertial_seeds, feedback_seeds):
+def page(by_wall, inertial_seeds, feedback_seeds, stiff):
     lines = [
         "# δH under the seed's top wall (issue 24)",
         "",
@@ -202,46 +243,60 @@ def page(by_wall, inertial_seeds, feedback_seeds):
     lines += gains
     growths = {campaign: growth(sorted(by_wall[campaign], key=lambda r: r["I_target"]))[0] for _, _, campaign in WALLS}
     low = {campaign: sorted(by_wall[campaign], key=lambda r: r["I_target"])[0]["dH"] for _, _, campaign in WALLS}
+    stiff_summary = None
+    if stiff:
+        section, stiff_summary = stiffness_section(*stiff)
+        lines += section
+        within = within and stiff_summary["apart"] < 2
     lines += [
         "## What it shows",
         "",
-        f"- Under our wall δH {verdicts['dH_wall_mass_1']} (seed 1: ×{number(growths['dH_wall_mass_1'])} from I "
-        f"0.003 to 0.1); under the feedback wall at its default gain it is {verdicts[DEFAULT_FEEDBACK]} "
+        f"- At S 100, under our wall δH {verdicts['dH_wall_mass_1']} (seed 1: ×{number(growths['dH_wall_mass_1'])} "
+        f"from I 0.003 to 0.1); under the feedback wall at its default gain it {verdicts[DEFAULT_FEEDBACK]} "
         f"(×{number(growths[DEFAULT_FEEDBACK])}), and its three-realization mean stays within "
         f"{number(min(means['feedback']))}–{number(max(means['feedback']))} d over the four I, against "
-        f"{number(min(means['ours']))}–{number(max(means['ours']))} d under ours. The seed's \"independent of "
-        "I\" is what this wall gives; its \"≃ 0.1 d\" is not (this cell's is smaller, at N 500 and H 25 "
-        "against the seed's N 2000 and H ≈ 50).",
-        f"- How δH depends on I is set by how fast the wall follows the gap's load, not by its inertia: from I "
-        f"0.003 to 0.1 it changes ×{number(growths['dH_wall_control_tau0p2'])} with the stiffer feedback (τ_w "
-        f"0.2), ×{number(growths[DEFAULT_FEEDBACK])} at τ_w 1 and ×{number(growths['dH_wall_control_tau5'])} "
-        f"with the softer one (τ_w 5; the slopes and their verdicts in the table above). Even at I 0.003, where every wall follows the flow's dilatancy "
-        f"(lag ≤ {number(lag(5, 0.003), 2)} strain), δH falls with the gain ({number(low['dH_wall_mass_1'])} d ours, "
-        f"{number(low['dH_wall_control_tau0p2'])}, {number(low[DEFAULT_FEEDBACK])}, "
-        f"{number(low['dH_wall_control_tau5'])} d at τ_w 0.2, 1, 5), which points to a part of our δH being the gap's fast, "
-        "elastic fluctuation (the layer's compression, on its wave-crossing time (H/d) sqrt(m/k_n)), which a "
-        "massive wall of any mass follows and a wall that relaxes on that time or slower damps. That part is "
-        f"what grows with I under our wall. At τ_w 5 the wall lags the flow itself at high I ({number(lag(5, 0.1), 3)} "
-        "strain at I 0.1) and damps the dilatancy's fluctuations too, so its δH drops at the highest I.",
+        f"{number(min(means['ours']))}–{number(max(means['ours']))} d under ours. So δH's growth with I is not "
+        "the layer's alone: on the same packings a wall without inertia removes it.",
+        f"- The gain decides what is left: from I 0.003 to 0.1 δH changes ×{number(growths['dH_wall_control_tau0p2'])} "
+        f"with a 5× faster feedback (τ_w 0.2), ×{number(growths[DEFAULT_FEEDBACK])} at τ_w 1 and "
+        f"×{number(growths['dH_wall_control_tau5'])} with a 5× slower one (τ_w 5; slopes and verdicts in the gain "
+        f"table). At I 0.003 too, where every one of these walls relaxes within {number(lag(5, 0.003), 2)} strain, "
+        f"δH falls with the gain ({number(low['dH_wall_mass_1'])} d ours, {number(low['dH_wall_control_tau0p2'])}, "
+        f"{number(low[DEFAULT_FEEDBACK])}, {number(low['dH_wall_control_tau5'])} d at τ_w 0.2, 1, 5): a damped wall "
+        "takes out a part of the gap's fluctuation at every I, a fast one (ours, of any mass) follows it, and "
+        "the part a fast wall follows is the part that grows with I.",
+    ]
+    if stiff_summary:
+        lines.append(
+            f"- At S 1000 the feedback wall's δH {stiff_summary['verdict']} (×{number(stiff_summary['feedback'])} from "
+            f"I 0.003 to 0.1, {number(stiff_summary['low'])}–{number(stiff_summary['high'])} d) where ours "
+            f"{stiff_summary['ours_verdict']} (×{number(stiff_summary['ours'])}), and it is "
+            f"×{number(stiff_summary['ratio_low'])}–{number(stiff_summary['ratio_high'])} its S 100 value at the same "
+            f"I (up to {number(stiff_summary['S_apart'], 2)}σ apart, σ the two runs' blocking errors combined)" +
+            (": under the seed's wall δH depends on S at fixed I, so neither wall gives the seed's \"independent of "
+             "both S and I\" on this cell." if stiff_summary["S_apart"] > 2 else
+             ": under the seed's wall δH does not depend on S within 2σ at any I."))
+    lines += [
         "- The feedback wall's P_wall/P is 1 + ζ_w ΔH/(P W T) by construction (ΔH the gap's net change over the "
         "steady part, T its duration): its offset from 1 (largest at I 0.1, where ζ_w/(P W T) per unit of ΔH is "
         "largest) is the gap's drift across the window, not an error of the control; under our wall the "
         "offset is M_w's mean acceleration, ≈ 0.",
-        "- The seed does not say how fast its wall followed P, so its δH's independence of I cannot be read as "
-        "a property of the layer: at the default gain (the columns' impedance: the gap's load relaxes on "
-        "the layer's wave-crossing time) this cell gives it too, and a faster or slower control does not.",
-        ("- μ and φ agree between the walls within 2σ at every I (first table), and so does the measured I (every "
-         "run below): the rheology is the same under both walls, only the gap's fluctuation is the wall's."
+        "- The seed does not say how fast its wall followed P, and δH's dependence on I changes with that speed, "
+        "so the seed's δH is a property of its wall control as much as of its layer. Its \"≃ 0.1 d\" is larger "
+        "than this cell's under the feedback wall (N 500, H 25 here; N 2000, H ≈ 50 in the seed).",
+        ("- μ and φ agree between the walls within 2σ at every I and both S (the tables above), and so does the "
+         "measured I (every run below): the rheology is the same under both walls, only the gap's fluctuation is "
+         "the wall's."
          if within else
-         "- μ or φ differ between the walls by more than 2σ at some I (first table): the wall changes the rheology "
-         "there, not only the gap's fluctuation."),
+         "- μ or φ differ between the walls by more than 2σ at some I (the tables above): the wall changes the "
+         "rheology there, not only the gap's fluctuation."),
         "",
     ]
     lines += runs_section(by_wall, feedback_seeds)
     lines += ["", "Regenerate: `docs/results/data/validation_e11/dH_wall_control_page.py` (the stores: "
               "`docs/results/data/validation_e11/dH_wall_control.db.gz`, made with `granular run "
-              "sweeps/examples/dH_wall_control[_tau0p2|_tau5|_seed2|_seed3].json --db wall.db`, and "
-              "`docs/results/data/dH_wall_mass/dh.db.gz` for our wall).", ""]
+              "sweeps/examples/dH_wall_control[_tau0p2|_tau5|_seed2|_seed3|_S1000].json --db wall.db`, and "
+              "`docs/results/data/dH_wall_mass/dh.db.gz` and `validation_e11.db.gz` for our wall).", ""]
     return "\n".join(lines)
 
 
@@ -265,7 +320,13 @@ def main():
                           for suffix in ("", "_seed2", "_seed3")]
         feedback_seeds = [export(args.binary, stores["feedback"], f"dH_wall_control{suffix}")
                           for suffix in ("", "_seed2", "_seed3")]
-    text = page(by_wall, inertial_seeds, feedback_seeds)
+        stiff_feedback = export(args.binary, stores["feedback"], "dH_wall_control_S1000")
+        stiff = None
+        if stiff_feedback and VALIDATION_STORE.exists():
+            validation = export(args.binary, unpacked(VALIDATION_STORE, work), "validation_e11")
+            stiff_ours = [r for r in validation if r["S"] == 1000 and r["mu_p"] == 0 and r.get("dH") is not None]
+            stiff = (stiff_feedback, stiff_ours, by_wall[DEFAULT_FEEDBACK])
+    text = page(by_wall, inertial_seeds, feedback_seeds, stiff)
     if args.check:
         if not PAGE.exists() or PAGE.read_text() != text:
             print(f"{PAGE} differs from what the stores give: run {sys.argv[0]}", file=sys.stderr)

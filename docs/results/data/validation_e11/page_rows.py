@@ -4,7 +4,7 @@ it, the row turns "open" and says so, instead of keeping an explanation the data
 import math
 
 from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
-from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, by_mu_p, finite, line
+from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, WALL_CONTROL_STIFF, by_mu_p, finite, line
 from values import g, log_slope, pm, sigmas, weighted_mean, within
 
 SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
@@ -389,15 +389,22 @@ def wall_control_check(laws):
         if len(m) > 1:
             first, last = list(m.values())[0], list(m.values())[-1]
             gains.append(f"× {g(last / first, 2)} at τ_w {g(tau, 2)}")
+    stiff = mean_dH_by_I(stores.campaign_runs("wall_control", WALL_CONTROL_STIFF))
+    stiff_text = ""
+    if len(stiff) > 1:
+        first, last = list(stiff.values())[0], list(stiff.values())[-1]
+        stiff_text = (f"; at S 1000 the same wall's δH changes × {g(last / first, 2)} from I {g(min(stiff), 2)} to "
+                      f"{g(max(stiff), 2)} ({g(min(stiff.values()), 2)}–{g(max(stiff.values()), 2)} d), so it "
+                      "depends on S at high I")
     low, high = min(means), max(means)
     # flat: within the factor 1.5 the N 2000 check calls no growth
     flat = span < 1.5
     text = (f"the wall's control: under the seed's wall (`wall_control` pressure_feedback, no inertia, its default "
             f"gain; the same S 100 cell, {len(WALL_CONTROL_SEEDS)} seeds) δH is {g(min(values), 2)}–{g(max(values), 2)} d "
             f"over I {g(low, 2)}–{g(high, 2)} (max/min {g(span, 2)}), where ours varies × {g(ours, 2)} at S 100; a "
-            f"faster or slower feedback changes it from I {g(low, 2)} to {g(high, 2)} by {', '.join(gains)} "
-            "([dH_wall_control.md](dH_wall_control.md)): δH's dependence on I is the speed of the pressure "
-            "control, which the seed does not give" +
+            f"faster or slower feedback changes it from I {g(low, 2)} to {g(high, 2)} by {', '.join(gains)}{stiff_text} "
+            "([dH_wall_control.md](dH_wall_control.md)): δH's dependence on I is the pressure control's (its "
+            "speed, which the seed does not give), not the layer's alone" +
             (", and its \"≃ 0.1 d\" is larger than this cell's under that wall" if max(values) < 0.1 else ""))
     return flat, text
 

@@ -28,13 +28,14 @@ STORES = {
                    "sweeps/examples/size_N2000_e11_stiff.json: N 2000, H 50 at S 200 and 500, I 10⁻³, μp 0"),
     "wall_control": ("dH_wall_control.db.gz", "dH_wall_control",
                      "sweeps/examples/dH_wall_control.json: S 100, μp 0, I 0.003–0.1 under the seed's top wall "
-                     "(`wall_control` pressure_feedback), with its seeds 2 and 3 and the gains τ_w 0.2 and 5 as "
+                     "(`wall_control` pressure_feedback), with its seeds 2 and 3, the gains τ_w 0.2 and 5 and S 1000 as "
                      "campaigns of the same store ([dH_wall_control.md](dH_wall_control.md))"),
 }
 # The campaigns of the wall_control store beside its own: the realizations at the default gain, and
 # the gains (docs/results/dH_wall_control.md).
 WALL_CONTROL_SEEDS = ("dH_wall_control", "dH_wall_control_seed2", "dH_wall_control_seed3")
 WALL_CONTROL_GAINS = {0.2: "dH_wall_control_tau0p2", 5.0: "dH_wall_control_tau5"}
+WALL_CONTROL_STIFF = "dH_wall_control_S1000"  # the default gain at S 1000, seed 1
 # The N 500 campaigns analysed together (the page's default), and the N 2000 ones.
 N500 = ("validation", "corner", "low_I")
 N2000 = ("size", "size_stiff")
