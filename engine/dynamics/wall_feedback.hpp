@@ -27,9 +27,10 @@ namespace granular::engine {
 // A smaller gain (a faster wall) would track the load's error within fewer steps but move the
 // wall faster than the grains under it can follow; a larger one lags the dilatancy of the flow
 // (the lag in strain is γ̇ (H/d) sqrt(m/k_n) = (H/d) I/sqrt(S): 0.008–0.25 for H 25, S 100,
-// I 0.003–0.1).
-// wall_feedback_time τ scales it (ζ_w τ, the relaxation times above τ times theirs): validate()
-// keeps τ >= 3 dt sqrt(k_n/m), where a local error still relaxes monotonically (factor >= 0).
+// I 0.003–0.1). The gain is not neutral for δH: what it does, measured against ours on the same
+// packings, is in docs/results/dH_wall_control.md.
+// wall_feedback_time τ scales it (ζ_w × τ, every relaxation time above × τ): validate() keeps
+// τ >= 3 dt sqrt(k_n/m), where a local error still relaxes monotonically (factor >= 0).
 double pressure_feedback_gain(const System& system, double wall_feedback_time);
 
 // From the start of shear: ζ_w on the top wall for wall_control pressure_feedback, 0 (the
