@@ -128,3 +128,8 @@ def reference_rate(mu_p):
                                   "--min-strain", strain / 4, "--max-strain", strain, "--rel-tol", 0,
                                   "--sample-strain", strain / 40])
     return result["particle_steps_per_second"]
+
+
+def lammps_version():
+    """The version line of `lmp -h` (e.g. "... - 29 Sep 2021 - Update 2")."""
+    return subprocess.run([LAMMPS, "-h"], capture_output=True, text=True).stdout.splitlines()[1].strip()

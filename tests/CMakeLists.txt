@@ -182,4 +182,8 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
+  # The LAMMPS side by side of mu(S) at mu_p 0: the page from its committed JSON (runs no simulation).
+  add_test(NAME DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/mu_peer/make_page.py --check)
+  set_tests_properties(DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives PROPERTIES LABELS fast TIMEOUT 60)
 endif()
