@@ -3,7 +3,7 @@
 is muc(S)'s rise at mu_p 0 the linear spring-dashpot model's, or our engine's?).
 
   bench/mu_of_S_peer.py [--points 20:0.01,100:0.01,1000:0.01,20:0.001,100:0.001]
-                        [--codes lammps,ours] [--transient 2 --measured 8]
+                        [--codes lammps,lammps_per_pair,lammps_clipped,ours] [--transient 2 --measured 8]
                         [--json docs/results/data/mu_peer/mu_peer.json]
 
 The scene of the validation campaign: N 500, H 25, w 0.2, e 0.5, kt/kn 0.5, mu_p 0, seed 1,
@@ -14,9 +14,12 @@ from each code's series of sample means (one per 0.01 strain) by the same estima
 LAMMPS: bench/lammps/shear_cell.in, the packing of make_packing.py compressed under P in the
 deck's `prepare` mode, then `shear` at V = I H0 with the wall-force series (every 10th step
 averaged into a line): mu = (F_x(bottom) - F_x(top)) / (2 P W), as bench/time_to_accuracy.py.
-For mu_p 0 the deck runs pair gran/hooke with fix nve (no tangential force, so no rotation is
-needed; the same dynamics as gran/hooke/history, faster). Its dashpot is LAMMPS's: one
-gamma_n per unit effective mass, set so that e = 0.5 for the mean pair (the deck's header).
+Three LAMMPS set-ups (--codes), all with fix nve (no tangential force at mu_p 0, so no rotation):
+  lammps           the deck's default gran/hooke: one gamma_n per unit effective mass, e = 0.5
+                   for the mean pair only (the deck's header);
+  lammps_per_pair  -var damping per_pair: pair granular, e = 0.5 for every pair, unclipped;
+  lammps_clipped   -var damping per_pair_clipped: ours' law exactly, e = 0.5 for every pair
+                   with the force clipped at zero (limit_damping) and ours' zeta.
 Ours: `granular simulate --json --series --rel-tol 0 --max-transient-strain 0 --no-gamma-pdf`.
 Each point is merged into the JSON as it finishes (a rerun of a point replaces it), so points
 can be run one invocation at a time. The page: docs/results/data/mu_peer/make_page.py.
@@ -158,7 +161,7 @@ def main():
                              kt_over_kn=0.5, mu_p=0, seed=args.seed, dt_fraction=0.02,
                              transient_strain=args.transient, measured_strain=args.measured,
                              sample_strain=SAMPLE_STRAIN),
-                  machine=f"{platform.node()} ({platform.processor() or platform.machine()}, {os.cpu_count()} cores)",
+                  machine=machine(),
                   lammps=peers.lammps_version())
     for S, I in parse_points(args.points):
         for code in args.codes.split(","):
@@ -169,6 +172,15 @@ def main():
             merge(args.json, header, result)
             print(f"{code} S={S:g} I={I:g}: mu={result['mu']:.4f} +- {result['mu_err']:.4f} "
                   f"(cpu {result['cpu_seconds']:.0f} s)", file=sys.stderr, flush=True)
+
+
+def machine():
+    """Host name, CPU model and core count."""
+    model = platform.processor() or platform.machine()
+    if os.path.exists("/proc/cpuinfo"):
+        names = [line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")]
+        model = names[0] if names else model
+    return f"{platform.node()} ({model}, {os.cpu_count()} cores)"
 
 
 def merge(path, header, result):

@@ -32,7 +32,8 @@ def difference(a, b):
 
 
 def signed(value, digits=4):
-    return f"{value:+.{digits}f}"
+    # no "-0.0000": what rounds to zero is printed as +0
+    return f"{0.0 if abs(value) < 0.5 * 10 ** -digits else value:+.{digits}f}"
 
 
 def rises(by_point, code, I, S_values):
@@ -46,13 +47,15 @@ def verdict(by_point, codes, lammps_code):
     lines = []
     significant, same = [], []
     for I in sorted({I for (_, _, I) in by_point}, reverse=True):
-        S_values = sorted({S for (c, S, i) in by_point if i == I and all((k, S, I) in by_point for k, _ in codes)})
+        # the S range both the reference LAMMPS set-up and ours cover; the other set-ups where they do
+        S_values = sorted({S for (c, S, i) in by_point if i == I and c == "ours" and (lammps_code, S, I) in by_point})
         if len(S_values) < 2:
             continue
         parts = []
         for code, _ in codes:
-            delta, sigma, z = rises(by_point, code, I, S_values)
-            parts.append(f"{SHORT[code]} {signed(delta)} ± {sigma:.4f} ({z:.1f}σ)")
+            if rises(by_point, code, I, S_values):
+                delta, sigma, z = rises(by_point, code, I, S_values)
+                parts.append(f"{SHORT[code]} {signed(delta)} ± {sigma:.4f} ({z:.1f}σ)")
         lammps_rise = rises(by_point, lammps_code, I, S_values)
         ours_rise = rises(by_point, "ours", I, S_values)
         apart = abs(lammps_rise[0] - ours_rise[0]) / math.hypot(lammps_rise[1], ours_rise[1])
@@ -61,9 +64,9 @@ def verdict(by_point, codes, lammps_code):
         lines.append(f"- I {I:g}, S {min(S_values):g} → {max(S_values):g}: μ rises by " + ", ".join(parts)
                      + f"; {SHORT[lammps_code]} and ours rise by amounts {apart:.1f}σ apart.")
     if not significant:
-        return ["No verdict yet: no I has two S values measured by every code."]
+        return [f"No verdict yet: no I has two S values measured by {SHORT[lammps_code]} and ours."]
     if all(significant) and all(same):
-        head = (f"**Yes: LAMMPS's μ rises with S as ours does.** At every I measured, {SHORT[lammps_code]}'s μ "
+        head = (f"**Yes: LAMMPS's μ rises with S as ours does.** At each I below, {SHORT[lammps_code]}'s μ "
                 f"rises from the softest to the stiffest S by more than {AGREEMENT_SIGMAS:g}σ, and by the same "
                 f"amount as ours within {AGREEMENT_SIGMAS:g}σ. So μc(S)'s rise for frictionless grains is a "
                 "property of the linear spring-dashpot model on this scene, not of our engine.")
@@ -112,12 +115,13 @@ def saturation_lines(by_point, codes):
 def rate_mismatch_lines(by_point, lammps_code):
     """How much of ours − LAMMPS the two codes' different measured I can explain: ours' slope
     dmu/dln I between the two I at that S, times ln(I_ours / I_lammps)."""
-    effects, ratios = [], []
+    effects, ratios, gaps = [], [], []
     for (code, S, I), lammps in by_point.items():
         ours = by_point.get(("ours", S, I))
         if code != lammps_code or not ours:
             continue
         ratios.append(ours["I_measured"] / lammps["I_measured"])
+        gaps.append(ours["H"] / lammps["H"])
         others = [p for (c, s, i), p in by_point.items() if c == "ours" and s == S and i != I]
         if others:
             other = others[0]
@@ -130,7 +134,9 @@ def rate_mismatch_lines(by_point, lammps_code):
     if effects:
         line += (f"; times ours' slope dμ/d ln I at that S, this accounts for {signed(min(effects))} to "
                  f"{signed(max(effects))} of ours − LAMMPS")
-    return [line + "."]
+    return [line + ".", f"- The gap: ours' H / {SHORT[lammps_code]}'s is {min(gaps):.3f}–{max(gaps):.3f} at the same N "
+            "(the two cells' widths and wall rows are drawn by different builders; N 2000, H 50 gives ours the same μ "
+            "as N 500, H 25, docs/results/validation.md)."]
 
 
 def page(report):
@@ -148,7 +154,7 @@ def page(report):
     lines += [
         "",
         "The seed: μc \"gently increases at small S, and saturates above S ≃ 10³\". Our validation campaign "
-        "(docs/results/validation.md) finds μ at fixed I rising with S at μp 0 without saturating. Here the "
+        "(docs/results/validation.md) finds μc(S) at μp 0 rising from S 20 to 10⁴, and μ at fixed I with it. Here the "
         "same scene is sheared by LAMMPS (Debian's `lmp`, " + report["lammps"] + ", deck "
         "`bench/lammps/shear_cell.in`) and by `granular simulate`, the same strain each, and μ is read from "
         "each code's wall forces by the same estimator.",
