@@ -199,4 +199,8 @@ if(Python3_FOUND)
   add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)
   set_tests_properties(DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 60)
+  # The LAMMPS side by side of mu(S) at mu_p 0: the page from its committed JSON (runs no simulation).
+  add_test(NAME DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/mu_peer/make_page.py --check)
+  set_tests_properties(DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives PROPERTIES LABELS fast TIMEOUT 60)
 endif()
