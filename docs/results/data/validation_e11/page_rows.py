@@ -72,10 +72,20 @@ def mu_c_rows(laws):
             verdict, why = "agrees", test
         else:
             verdict = "open"
+            steps = []
+            for I in sorted({r["I_target"] for r in at_10k}):
+                a = next((r for r in laws.runs_of(mu_p) if r["S"] == 1000.0 and r["I_target"] == I), None)
+                b = next((r for r in at_10k if r["I_target"] == I), None)
+                if a and b:
+                    steps.append((I, b["mu"] - a["mu"], math.hypot(a["mu_err"], b["mu_err"])))
+            flat = sum(1 for _, d, e in steps if abs(d) <= 2 * e)
             why = (f"{test}. μc(10⁴) rests on {len(at_10k)} runs at I ≥ {g(low_10k)} only (the collapse "
-                   f"extrapolates it a decade and more); between S 500 and 10³, both measured down to "
-                   f"I 10⁻⁴–3·10⁻⁴, it moves by {pm(*before)}. A peer code on the same scene: "
-                   "[mu_c_peer.md](mu_c_peer.md)")
+                   f"extrapolates it a decade and more); μ itself, at each I run at both S 10³ and 10⁴, moves by "
+                   + ", ".join(f"{pm(d, e, 2)} (I {g(I)})" for I, d, e in steps)
+                   + f": within 2σ at {flat} of {len(steps)}. Between S 500 and 10³, both measured down to "
+                   f"I 10⁻⁴–3·10⁻⁴, μc moves by {pm(*before)}. LAMMPS on the same scene and contact law gives "
+                   "our μ and its rise with S ([mu_c_peer.md](mu_c_peer.md)), so the rise is the model's, not "
+                   "our engine's")
             settle = f"S 10⁴ at I 10⁻³ and 3·10⁻⁴ for this μp (2 runs, {cost(laws, [(1e4, 1e-3, mu_p), (1e4, 3e-4, mu_p)])})"
         rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
                         q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
