@@ -15,6 +15,7 @@
 #include "engine/dynamics/pair_loop.hpp"
 #include "engine/dynamics/rescale_shear.hpp"
 #include "engine/dynamics/verlet_step.hpp"
+#include "engine/dynamics/wall_feedback.hpp"
 #include "engine/neighbour/verlet_list.hpp"
 #include "engine/run/ledger.hpp"
 #include "engine/run/preparation.hpp"
@@ -162,6 +163,7 @@ struct Simulation::State {
 
   void start_shear() {
     phase = Phase::transient;
+    apply_wall_control(system, parameters);
     run::start_braked_shear(system, target_rate(), load(), frictional());
     wall_sums = {};
     if (parameters.convergence.transient_strain <= 0) begin_measuring();
@@ -210,11 +212,14 @@ struct Simulation::State {
     hold_rate_on_target();
     record.momentum.push_back(run::momentum_x(system));
     run::tally_overlaps(system, record.overlaps);
-    // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none).
-    if (parameters.measure.gamma_pdf && sample.I > 0)
-      sampler.measure_local_shear_rates(system, parameters.system.bulk_margin, sample.I,
-                                        {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2},
-                                        parameters.measure.gamma_wide_kernels);
+    // Γ̇ against this sample's measured bulk rate (a snapshot sheared backwards has none), and
+    // with gamma_mean_rate every sample's Γ̇ for the record's mean rate.
+    const MeasureParameters& asked = parameters.measure;
+    if (asked.gamma_pdf && (sample.I > 0 || asked.gamma_mean_rate))
+      sampler.measure_local_shear_rates(
+          system, parameters.system.bulk_margin, sample.I,
+          {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2, record.gamma_mean_rate},
+          {asked.gamma_wide_kernels, asked.gamma_mean_rate});
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));
     stop_if_converged();
   }
@@ -303,6 +308,7 @@ struct Simulation::State {
     built_height = source.built_height;
     prepared = source.prepared;
     configure_dynamics(system, parameters);
+    apply_wall_control(system, parameters);
     rate.correction = source.rate.correction;
     rescale_shear(system, target_rate() / source.target_rate());
     phase = Phase::transient;

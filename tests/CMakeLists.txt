@@ -54,6 +54,7 @@ granular_test_suite(engine granular_engine
   statistics_equilibration_test.cpp
   statistics_steady_state_test.cpp
   wall_control_test.cpp
+  wall_feedback_test.cpp
   wall_backing_test.cpp
   warm_start_test.cpp)
 
@@ -185,10 +186,23 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/dH_wall_mass/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHAgainstWallMassIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 120)
+  # docs/results/dH_wall_control.md (δH under the seed's pressure-feedback wall) from its committed stores.
+  add_test(NAME DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/dH_wall_control_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 120)
   # docs/results/validation.md, counting.md's table and the README's law summary from their
   # committed stores (docs/results/data/validation_e11/): no number typed by hand.
   add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 300)
+  # docs/results/definitions.md's dGamma_mean_rate tables from their committed store.
+  add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)
+  set_tests_properties(DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 60)
+  # The LAMMPS side by side of mu(S) at mu_p 0: the page from its committed JSON (runs no simulation).
+  add_test(NAME DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/mu_peer/make_page.py --check)
+  set_tests_properties(DocsPages.MuOfSAgainstLammpsIsWhatItsCommittedJsonGives PROPERTIES LABELS fast TIMEOUT 60)
 endif()

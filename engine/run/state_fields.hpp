@@ -71,6 +71,7 @@ template <class A, class S>
 void keyed_state_fields(A& a, S& s) {
   keyed_parameters(a, "parameters.", s.parameters);
   a("system", s.system); a("random", s.random); a("built_height", s.built_height);
+  a("top.feedback", s.system.top.feedback);
   a("phase", s.phase); a("status", s.status); a("message", s.message);
   a("steps", s.steps); a("preparation_steps", s.preparation_steps); a("shear_steps", s.shear_steps);
   a("strain", s.strain); a("samples_taken", s.samples_taken);
@@ -92,6 +93,7 @@ void keyed_state_fields(A& a, S& s) {
   a("prepared", s.prepared);
   a("record.gamma_kappa1p5", s.record.gamma_kappa1p5);
   a("record.gamma_kappa2", s.record.gamma_kappa2);
+  a("record.gamma_mean_rate", s.record.gamma_mean_rate);
 }
 
 template <class A>

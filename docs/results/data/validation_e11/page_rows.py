@@ -4,8 +4,8 @@ it, the row turns "open" and says so, instead of keeping an explanation the data
 import math
 
 from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
-from stores import by_mu_p, finite, line
-from values import g, log_slope, pm, sigmas, weighted_mean, within
+from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, WALL_CONTROL_STIFF, by_mu_p, finite, line
+from values import crossing_of_one, g, log_slope, pm, sigmas, weighted_mean, within
 
 SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
 
@@ -37,6 +37,12 @@ def alpha_rows(laws):
                    f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
         else:
             _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
+            if mu_p == 0 and laws.size:
+                large = by_mu_p(laws.size, "fits", 0.0)["mu_I"]["collapse"]
+                S_values = ", ".join(f"{r['S']:g}" for r in large["mu_c_by_S"])
+                cell += (f"; the N 2000 collapse (S {S_values}) gives "
+                         f"{pm(large['alpha'], large['alpha_err'])}, {sigmas(large['alpha'], large['alpha_err'], paper):.1f}σ "
+                         "from the seed's")
             verdict = "open"
             why = f"{sigma_text}. Not the fit range (10⁻³–0.1 above)" + (f"; {cell} (section System size)" if cell else "")
             grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
@@ -66,10 +72,20 @@ def mu_c_rows(laws):
             verdict, why = "agrees", test
         else:
             verdict = "open"
+            steps = []
+            for I in sorted({r["I_target"] for r in at_10k}):
+                a = next((r for r in laws.runs_of(mu_p) if r["S"] == 1000.0 and r["I_target"] == I), None)
+                b = next((r for r in at_10k if r["I_target"] == I), None)
+                if a and b:
+                    steps.append((I, b["mu"] - a["mu"], math.hypot(a["mu_err"], b["mu_err"])))
+            flat = sum(1 for _, d, e in steps if abs(d) <= 2 * e)
             why = (f"{test}. μc(10⁴) rests on {len(at_10k)} runs at I ≥ {g(low_10k)} only (the collapse "
-                   f"extrapolates it a decade and more); between S 500 and 10³, both measured down to "
-                   f"I 10⁻⁴–3·10⁻⁴, it moves by {pm(*before)}. A peer code on the same scene: "
-                   "[mu_c_peer.md](mu_c_peer.md)")
+                   f"extrapolates it a decade and more); μ itself, at each I run at both S 10³ and 10⁴, moves by "
+                   + ", ".join(f"{pm(d, e, 2)} (I {g(I)})" for I, d, e in steps)
+                   + f": within 2σ at {flat} of {len(steps)}. Between S 500 and 10³, both measured down to "
+                   f"I 10⁻⁴–3·10⁻⁴, μc moves by {pm(*before)}. LAMMPS on the same scene and contact law gives "
+                   "our μ and its rise with S ([mu_c_peer.md](mu_c_peer.md)), so the rise is the model's, not "
+                   "our engine's")
             settle = f"S 10⁴ at I 10⁻³ and 3·10⁻⁴ for this μp (2 runs, {cost(laws, [(1e4, 1e-3, mu_p), (1e4, 3e-4, mu_p)])})"
         rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
                         q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
@@ -362,6 +378,53 @@ def size_ratio(laws):
             f"`dEp_grains` × {g(min(p[1] for p in pairs), 2)}–{g(max(p[1] for p in pairs), 2)} ({len(pairs)} points)")
 
 
+def mean_dH_by_I(runs):
+    """δH's mean over the runs at each target I."""
+    by_I = {}
+    for r in runs:
+        if finite(r.get("dH")):
+            by_I.setdefault(r["I_target"], []).append(r["dH"])
+    return {i: sum(v) / len(v) for i, v in sorted(by_I.items())}
+
+
+def wall_control_check(laws):
+    """What the seed's wall (docs/results/dH_wall_control.md) says about δH's growth with I:
+    (flat, text), flat None when the store is not committed."""
+    stores = laws.stores
+    if not stores.has("wall_control"):
+        return None, ""
+    means = mean_dH_by_I([r for c in WALL_CONTROL_SEEDS for r in stores.campaign_runs("wall_control", c)])
+    if len(means) < 2:
+        return None, ""
+    values = list(means.values())
+    span = max(values) / min(values)
+    ours = laws.dH(0.0)[1].get(100.0)
+    gains = []
+    for tau, campaign in sorted(WALL_CONTROL_GAINS.items()):
+        m = mean_dH_by_I(stores.campaign_runs("wall_control", campaign))
+        if len(m) > 1:
+            first, last = list(m.values())[0], list(m.values())[-1]
+            gains.append(f"× {g(last / first, 2)} at τ_w {g(tau, 2)}")
+    stiff = mean_dH_by_I(stores.campaign_runs("wall_control", WALL_CONTROL_STIFF))
+    stiff_text = ""
+    if len(stiff) > 1:
+        first, last = list(stiff.values())[0], list(stiff.values())[-1]
+        stiff_text = (f"; at S 1000 the same wall's δH changes × {g(last / first, 2)} from I {g(min(stiff), 2)} to "
+                      f"{g(max(stiff), 2)} ({g(min(stiff.values()), 2)}–{g(max(stiff.values()), 2)} d), so it "
+                      "depends on S at high I")
+    low, high = min(means), max(means)
+    # flat: within the factor 1.5 the N 2000 check calls no growth
+    flat = span < 1.5
+    text = (f"the wall's control: under the seed's wall (`wall_control` pressure_feedback, no inertia, its default "
+            f"gain; the same S 100 cell, {len(WALL_CONTROL_SEEDS)} seeds) δH is {g(min(values), 2)}–{g(max(values), 2)} d "
+            f"over I {g(low, 2)}–{g(high, 2)} (max/min {g(span, 2)}), where ours varies × {g(ours, 2)} at S 100; a "
+            f"faster or slower feedback changes it from I {g(low, 2)} to {g(high, 2)} by {', '.join(gains)}{stiff_text} "
+            "([dH_wall_control.md](dH_wall_control.md)): δH's dependence on I is the pressure control's (its "
+            "speed, which the seed does not give), not the layer's alone" +
+            (", and its \"≃ 0.1 d\" is larger than this cell's under that wall" if max(values) < 0.1 else ""))
+    return flat, text
+
+
 def dH_row(laws):
     parts = []
     growth_all = []
@@ -372,6 +435,16 @@ def dH_row(laws):
         parts.append(f"{mu_p_name(mu_p)}: median **{g(median, 2)} d**; grows × {g(min(growth.values()), 2)}–"
                      f"{g(max(growth.values()), 2)} over I at fixed S (d ln δH / d ln I = {pm(slope[0], slope[1])}); "
                      f"max/min over S at fixed I {g(min(spread.values()), 2)}–{g(max(spread.values()), 2)}")
+    flat, control = wall_control_check(laws)
+    if flat:
+        return Row("δH ≈ 0.1 d, independent of S and I",
+                   q("δH is found to be independent of both S and I, and is on the order of a fraction of the grain "
+                     "size: δH ≃ 0.1 d"),
+                   "; ".join(parts), "differs",
+                   "size: a fraction of d (the medians beside); independent of I: not under our wall. Not the top wall's "
+                   "inertia: a wall 100× heavier or lighter moves δH ×1.2 at most while I moves it ×2–3 "
+                   f"([dH_wall_mass.md](dH_wall_mass.md)); {control}; {SizeCheck(laws).dH_grows()[1]} (section "
+                   "System size)")
     return Row("δH ≈ 0.1 d, independent of S and I",
                q("δH is found to be independent of both S and I, and is on the order of a fraction of the grain size: "
                  "δH ≃ 0.1 d"),
@@ -398,6 +471,16 @@ def tails_row(laws):
     core = [x for m in MU_PS for _, x in laws.core_width_end(m) if x]
     core_text = (f"not the tails inflating the standard deviation: the p.d.f.'s core width (median-based σ_core, "
                  f"which the tails cannot inflate) equals γ̇ at I {g(min(core), 2)}–{g(max(core), 2)}" if core else "")
+    mean_rate = [r for r in laws.stores.runs("mean_rate") if r["status"] in ("converged", "unconverged")]
+    mean_rate_ends = [(s, crossing_of_one([(r["I"], r.get(key)) for r in mean_rate if r["S"] == s]))
+                      for key in ("dGamma", "dGamma_mean_rate") for s in sorted({r["S"] for r in mean_rate})]
+    normalisation_text = ("not the normalisation: over the flow's mean rate, every sample in (`dGamma_mean_rate`, the "
+                          "seed's “rescaled by γ̇”), δΓ̇ = γ̇ at I " +
+                          ", ".join(f"{g(x, 2)} at S {s:g}" for s, x in mean_rate_ends[len(mean_rate_ends) // 2:]) +
+                          " against ours (each sample's own rate) " +
+                          ", ".join(f"{g(x, 2)}" for s, x in mean_rate_ends[:len(mean_rate_ends) // 2]) +
+                          " on the same runs (docs/results/definitions.md)"
+                          if mean_rate and all(x for _, x in mean_rate_ends) else "")
     near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
     flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
     return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
@@ -409,11 +492,18 @@ def tails_row(laws):
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
                 f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
                 f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {core_text}; "
+                + (f"{normalisation_text}; " if normalisation_text else "") +
                 f"{SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
-               "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
-               "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
-               "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
-               f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})")
+               ("every term of the estimator where ours could differ from the seed's is measured (κ, the normalisation, "
+                "the core width against the standard deviation; and the cell) and none brings the end within a factor 2 of "
+                f"2·10⁻³ (the nearest, the core width, ends at I {g(min(core), 2) if core else '—'}), so the gap is not "
+                "in the terms of the estimator compared; the next candidate is the seed's wall, “adjusted at each time-step”, the experiment "
+                "of the δH row"
+                if normalisation_text else
+                "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
+                "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
+                "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
+                f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})"))
 
 
 def statistics_median(values):
