@@ -31,13 +31,14 @@ std::vector<analysis::RunPoint> run_points(const store::CampaignAnalysisInputs& 
 }  // namespace
 
 std::string why_text(const analysis::Proposal& p) {
-  char buffer[512];
-  std::snprintf(
-      buffer, sizeof buffer,
-      "target %s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g core-hours; %s",
-      p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi, p.predicted_core_hours,
-      p.reason.c_str());
-  return buffer;
+  // The reason is appended, not formatted: a new S's is long and must not be cut.
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer,
+                "target %.63s; mu_p %.6g S %.6g; I %.6g; bracket [%.6g, %.6g]; predicted %.4g "
+                "core-hours; ",
+                p.target.c_str(), p.mu_p, p.S, p.I, p.bracket_lo, p.bracket_hi,
+                p.predicted_core_hours);
+  return buffer + p.reason;
 }
 
 std::optional<analysis::Proposal> parse_why(const std::string& why) {

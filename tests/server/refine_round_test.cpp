@@ -118,8 +118,11 @@ TEST_F(RefineRound, ABentLineGetsNewSValuesAndAddedRunsStopOnWhatTheLineNeeds) {
   EXPECT_EQ(S_added.count(54.8), 1u);
   const auto records = store.refinements_of_campaign(created.id);
   ASSERT_EQ(records.size(), reasons.size());
-  for (std::size_t k = 0; k < records.size(); ++k)
-    EXPECT_NE(records[k].why.find(reasons[k]), std::string::npos) << records[k].why;
+  for (std::size_t k = 0; k < records.size(); ++k) {  // whole, however long (a new S's is)
+    const auto decision = parse_why(records[k].why);
+    ASSERT_TRUE(decision) << records[k].why;
+    EXPECT_EQ(decision->reason, reasons[k]);
+  }
   // The grid's runs are as they were.
   for (const std::string& id : grid)
     EXPECT_EQ(store.find_run(id)->parameters.convergence.stopping_statistics, 0u);
