@@ -179,7 +179,7 @@ class SizeCheck:
             return None, "N 2000 not measured"
         same = all(same_within(small[s], large[s]) for s in common)
         values = ", ".join(f"{pm(*large[s])} at S {s:g} (N 500 {pm(*small[s])})" for s in common)
-        return same, (f"not the cell: at N 2000 {name} = {values}, within 2σ at every S" if same else
+        return same, (f"at N 2000 {name} = {values}, within 2σ of N 500's at every S" if same else
                       f"the cell matters: at N 2000 {name} = {values}")
 
     def dH_grows(self):

@@ -40,9 +40,9 @@ def alpha_rows(laws):
             if mu_p == 0 and laws.size:
                 large = by_mu_p(laws.size, "fits", 0.0)["mu_I"]["collapse"]
                 S_values = ", ".join(f"{r['S']:g}" for r in large["mu_c_by_S"])
-                cell += (f"; the N 2000 collapse (S {S_values}) gives "
+                cell += (f"; the N 2000 collapse (S {S_values}; the seed's N) gives "
                          f"{pm(large['alpha'], large['alpha_err'])}, {sigmas(large['alpha'], large['alpha_err'], paper):.1f}σ "
-                         "from the seed's")
+                         "from the seed's: whether the cell is the cause is not resolved by these errors")
             verdict = "open"
             why = f"{sigma_text}. Not the fit range (10⁻³–0.1 above)" + (f"; {cell} (section System size)" if cell else "")
             grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
@@ -320,11 +320,23 @@ def dEp_rows(laws):
         if best is None or hits > best[1]:
             best = (label, hits, len(values))
     ratio = size_ratio(laws)
-    verdict = "open" if best[1] == 0 else "differs"
+    # The seed's cell is N 2000: the S-slope of each reading there, at the one I run over S 20–500.
+    large = []
+    for label, key, error_key in readings:
+        slope = laws.slope_over_S(0.0, key, 1e-3, error_key, runs=laws.size_runs)
+        if slope:
+            large.append((label.split(" ")[0], slope))
+    large_text = ("; at N 2000, I 10⁻³, μp 0 (S " + ", ".join(f"{r['S']:g}" for r in laws.size_runs if r["I_target"] == 1e-3)
+                  + "): " + ", ".join(f"{name} {pm(s[0], s[1])}" for name, s in large)) if large else ""
+    explained = [name for name, s in large if within(s[0], s[1], -1.0)]
+    verdict = "differs" if explained or best[1] > best[2] / 2 else "open"
     rows.append(Row("δE_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
-                    "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else ""), verdict,
-                    (f"no reading of δE_p scales as S⁻¹ at I ≤ 0.01 (the slopes beside); at N 2000 {ratio or 'not measured'} "
-                     "of their N 500 values (section System size)" if verdict == "open" else
+                    "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else "") + large_text, verdict,
+                    (f"no reading of δE_p scales as S⁻¹ at I ≤ 0.01 at N 500 (the slopes beside; the best, {best[0]}, "
+                     f"at {best[1]} of {best[2]} points), nor at N 2000 (beside); at N 2000 the readings are "
+                     f"{ratio or 'not measured'} their N 500 values (section System size)" if verdict == "open" else
+                     f"at the seed's N (2000) {', '.join(explained)} scales as S⁻¹ within 2σ, where at N 500 it does not: "
+                     "δE_p depends on the cell (section System size)" if explained else
                      f"the reading {best[0]} gives −1 within 2σ at {best[1]} of {best[2]} points"),
                     "the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; its Fig. SI data, or "
                     "the N 2000 cell at S 200–1000, I 10⁻³ (3 runs, "

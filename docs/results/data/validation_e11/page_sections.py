@@ -7,13 +7,11 @@ from laws import MU_PS, fitted, mu_p_name
 from stores import STORES, READINGS, by_mu_p, finite, line
 from values import g, pm, weighted_mean, within
 
-REGENERATE = """    granular run sweeps/examples/validation_e11.json --db val.db --jobs 2
-    granular run sweeps/examples/stiff_corner.json --db corner.db --jobs 2
-    granular run sweeps/examples/size_N2000_e11.json --db size.db --jobs 2
-    for s in val:validation_e11 corner:stiff_corner size:size_N2000_e11; do
-      granular archive --db ${s%%:*}.db --out ${s#*:}.db --no-series && gzip -9 -n ${s#*:}.db
-    done
-    mv validation_e11.db.gz stiff_corner.db.gz size_N2000_e11.db.gz docs/results/data/validation_e11/
+REGENERATE = """    granular run sweeps/examples/validation_e11.json --db val.db --jobs 2     # and likewise each
+    granular run sweeps/examples/stiff_corner.json --db corner.db --jobs 2      # sweep of the list
+    ...                                                                         # above, one store each
+    granular archive --db val.db --out validation_e11.db --no-series && gzip -9 -n validation_e11.db
+    ...                                                  # each store, into docs/results/data/validation_e11/
     python3 docs/results/data/validation_e11/make_page.py      # --check: what CI runs"""
 
 
