@@ -493,6 +493,16 @@ def tails_row(laws):
                           ", ".join(f"{g(x, 2)}" for s, x in mean_rate_ends[:len(mean_rate_ends) // 2]) +
                           " on the same runs (docs/results/definitions.md)"
                           if mean_rate and all(x for _, x in mean_rate_ends) else "")
+    # Under the seed's wall (the δH row's experiment), on the same S 100 cell.
+    walled = [r for r in laws.stores.runs("wall_control") if r["status"] in ("converged", "unconverged")]
+    wall_end = crossing_of_one([(r["I"], r.get("dGamma")) for r in walled if r["S"] == 100.0]) if walled else None
+    wall_text = (f"not the wall: under the seed's wall (`pressure_feedback`, S 100) δΓ̇ = γ̇ at I {g(wall_end, 2)}"
+                 if wall_end else "")
+    # κ: how far the widest kernel moves the end, at each S where both cross.
+    kappa_ratios = [a / b for m in MU_PS for (s, a), (_, b) in zip(laws.tails_end(m, "dGamma"), laws.tails_end(m, "dGamma_kappa2"))
+                    if a and b]
+    kappa_text = (f"not κ: a kernel twice as wide (`dGamma_kappa2`) moves the end down by × {g(min(kappa_ratios), 2)}–"
+                  f"{g(max(kappa_ratios), 2)}" if kappa_ratios else "")
     near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
     flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
     return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
@@ -502,20 +512,26 @@ def tails_row(laws):
                "; ".join(f"{mu_p_name(m)} β = {pm(f.get('beta'), f.get('beta_err'))}" for m, f in tails.items()),
                "agrees" if near else "open",
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
-                f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). Not κ: a kernel twice "
-                f"as wide lowers δΓ̇/γ̇ and moves the end down by less than 2×; {core_text}; "
-                + (f"{normalisation_text}; " if normalisation_text else "") +
-                f"{SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
+                f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). "
+                + capitalized("; ".join(t for t in (kappa_text, core_text, normalisation_text, wall_text) if t)) +
+                f"; {SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
                ("every term of the estimator where ours could differ from the seed's is measured (κ, the normalisation, "
                 "the core width against the standard deviation; and the cell) and none brings the end within a factor 2 of "
                 f"2·10⁻³ (the nearest, the core width, ends at I {g(min(core), 2) if core else '—'}), so the gap is not "
-                "in the terms of the estimator compared; the next candidate is the seed's wall, “adjusted at each time-step”, the experiment "
-                "of the δH row"
+                "in the terms of the estimator compared, nor in the cell or the wall" + (f" (the seed's wall: I {g(wall_end, 2)})" if wall_end else "")
+                + ". What remains is the seed's own data: its Fig. 3 p.d.f.s (S 50, 200, 2000; not in its LaTeX source) "
+                "read against ours at the same S and I in its cell (N 2000), one run per (S, I) at I 10⁻³ and 10⁻² "
+                f"(6 runs, {cost(laws, [(S, I, 0.0) for S in (50.0, 200.0, 2000.0) for I in (1e-3, 1e-2)], grains=2000, height=50)}) "
+                "once the figure is digitized"
                 if normalisation_text else
                 "the one term of the estimator where ours differs from the seed's (docs/results/definitions.md): we "
                 "rescale each sample's Γ̇ by that snapshot's bulk rate, which at low I fluctuates by more than its "
                 "mean, the seed by the flow's γ̇. Γ̇ over the mean rate on the S 100 and 1000 lines at I 10⁻³–0.03 "
                 f"would settle it (8 runs to 6 strain, {cost(laws, [(S, I, 0.0) for S in (100.0, 1000.0) for I in (1e-3, 3e-3, 1e-2, 3e-2)], max_strain=6)})"))
+
+
+def capitalized(text):
+    return text[:1].upper() + text[1:]
 
 
 def statistics_median(values):
