@@ -86,7 +86,12 @@ def mu_c_rows(laws):
                    f"I 10⁻⁴–3·10⁻⁴, μc moves by {pm(*before)}. LAMMPS on the same scene and contact law gives "
                    "our μ and its rise with S ([mu_c_peer.md](mu_c_peer.md)), so the rise is the model's, not "
                    "our engine's")
-            settle = f"S 10⁴ at I 10⁻³ and 3·10⁻⁴ for this μp (2 runs, {cost(laws, [(1e4, 1e-3, mu_p), (1e4, 3e-4, mu_p)])})"
+            missing = [(1e4, I, mu_p) for I in (1e-3, 3e-4) if not any(r["I_target"] == I for r in at_10k)]
+            settle = (f"S 10⁴ at I {' and '.join(g(I) for _, I, _ in missing)} for this μp ({len(missing)} "
+                      f"run{'s' if len(missing) > 1 else ''}, {cost(laws, missing)})" if missing else
+                      "LAMMPS at S 10⁴, I 10⁻³ beside ours (`bench/mu_of_S_peer.py --points 10000:0.001`, 10 strain: "
+                      f"ours {cost(laws, [(1e4, 1e-3, mu_p)], max_strain=10)}, LAMMPS about 3× that, docs/perf): whether "
+                      "the rise above S 10³ at low I is the model's, as it is below")
         rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
                         q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
                         settle))
