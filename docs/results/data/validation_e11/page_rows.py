@@ -271,14 +271,22 @@ def dEk_row(laws):
                             "prediction nicely obeyed by our measurements"), ours, "agrees", f"{s:.1f}σ"))
             continue
         frictional_runs = [r for r in laws.runs_of(mu_p) if r["I_target"] <= 0.03]
+        ranges = (f"over I ≤ 0.03 the exponent is {pm(low[0], low[1]) if low else '—'} "
+                  f"({sigmas(low[0], low[1], 1.0):.1f}σ), over I ≥ 0.03 {pm(high[0], high[1]) if high else '—'} "
+                  f"({sigmas(high[0], high[1], 1.0):.1f}σ)" if low and high else "")
+        other = laws.fits(0.0)["dEk_I"]["global"]
         rows.append(Row(f"δE_k ∝ I, {mu_p_name(mu_p)}", q("This argument therefore gives δE_k ∼ d²PI, a prediction "
                         "nicely obeyed by our measurements"), ours, "open",
-                        f"{s:.1f}σ: δE_k follows I at I ≥ 0.03 and falls faster below; not the localized runs (left out "
-                        "of every fit) and not the cell (the frictionless δE_k of the same cells follows I)",
-                        "δE_k with each grain's rotational energy beside the translational one (a new reading, engine "
-                        f"work), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
-                        f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
-                        "faster than I"))
+                        f"{s:.1f}σ: {ranges}; the localized runs are left out of every fit" + (
+                            f"; the frictionless runs of the same cells give {pm(other['exponent'], other['exponent_err'])}"
+                            if mu_p > 0 else ""),
+                        ("δE_k with each grain's rotational energy beside the translational one (a new reading, engine "
+                         f"work), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
+                         f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
+                         "faster than I") if mu_p > 0 else
+                        ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent 2 % from 1 "
+                         f"with errors from one realization ({2 * len(frictional_runs)} runs, "
+                         f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs] * 2)})")))
     return rows
 
 
@@ -557,13 +565,14 @@ def doubling_row(laws):
             top = max((r["mu"] for r in laws.runs_of(m)), default=math.nan)
             parts.append(f"{mu_p_name(m)}: μ < 2μc at every run (μ ≤ {g(top)} up to I 0.2)")
     frictionless = [p["I"] for p in lines[0.0]["points"] if p.get("along") == "I"]
-    bracket = frictionless and max(frictionless) < 0.08 / 2 and not [p for p in lines[0.4]["points"] if p.get("along") == "I"]
+    # The seed's 8·10⁻² between our two μp: every frictionless crossing below it, none frictional up to I 0.2.
+    bracket = frictionless and max(frictionless) < 0.08 and not [p for p in lines[0.4]["points"] if p.get("along") == "I"]
     return Row("μ = 2μc at I ≃ 8·10⁻², independent of S",
                q("also found to be at a constant value of I ≃ 8·10⁻². This line rather corresponds to the typical "
                  "value of I for which μ doubles with respect to μc"),
                "; ".join(parts), "differs" if bracket else "open",
-               ("the line depends on μp, which the seed's sentence does not give: below I 0.04 for μp 0 and above "
-                "I 0.2 for μp 0.4, so the seed's 8·10⁻² lies between our two μp (both lines from the same campaign)"
+               (f"the line depends on μp, which the seed's sentence does not give: at I ≤ {g(max(frictionless), 2)} for μp 0 and "
+                "above I 0.2 for μp 0.4, so the seed's 8·10⁻² lies between our two μp (both lines from the same campaign)"
                 if bracket else "test: within a factor 2 of 8·10⁻²"),
                None if bracket else
                f"μp 0.1 at S 100 and 1000, I 0.03 and 0.1 (4 runs, {cost(laws, [(S, I, 0.1) for S in (100.0, 1000.0) for I in (0.03, 0.1)])})")
