@@ -284,8 +284,8 @@ def dEk_row(laws):
                          f"work), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
                          f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
                          "faster than I") if mu_p > 0 else
-                        ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent 2 % from 1 "
-                         f"with errors from one realization ({2 * len(frictional_runs)} runs, "
+                        ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent "
+                         f"{abs(fit['exponent'] - 1) * 100:.0f} % from 1 with errors from one realization ({2 * len(frictional_runs)} runs, "
                          f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs] * 2)})")))
     return rows
 
