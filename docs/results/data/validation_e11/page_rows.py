@@ -128,9 +128,12 @@ def phi_rows(laws):
             verdict = "open"
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
                    "(beside)" + phi_cell_text(laws, mu_p))
-            points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
-            settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data would settle it. Here: "
-                      f"the readings at I 3·10⁻⁴ for S 200–1000 ({len(points)} runs, {cost(laws, points)})")
+            points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)
+                      if not any(r["S"] == S and r["I_target"] == 3e-4 for r in laws.runs_of(mu_p))]
+            settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data (not in its LaTeX source) "
+                      "would settle it" + (f". Here: the readings at I 3·10⁻⁴ for S {', '.join(f'{S:g}' for S, _, _ in points)} "
+                                           f"({len(points)} runs, {cost(laws, points)})" if points else
+                                           "; the runs down to I 3·10⁻⁴ at S 200–1000 are in and did not bring it nearer"))
         rows.append(Row(f"φc − φ ∝ I^b, {mu_p_name(mu_p)}: b = {paper:g}",
                         q(f"Solid lines: power laws with exponents 0.6 and 0.8, respectively for frictionless and "
                           f"frictional particles") + " (Fig. 2)", ours, verdict, why, settle))
@@ -351,10 +354,13 @@ def dEp_rows(laws):
                      f"at the seed's N (2000) {', '.join(explained)} scales as S⁻¹ within 2σ, where at N 500 it does not: "
                      "δE_p depends on the cell (section System size)" if explained else
                      f"the reading {best[0]} gives −1 within 2σ at {best[1]} of {best[2]} points"),
-                    "the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; its Fig. SI data, or "
-                    "the N 2000 cell at S 200–1000, I 10⁻³ (3 runs, "
-                    f"{cost(laws, [(S, 1e-3, 0.0) for S in (200.0, 500.0, 1000.0)], grains=2000, height=50)}), "
-                    "would say which reading and whether S⁻¹ holds at its N" if verdict == "open" else None))
+                    ("the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; no reading scales as "
+                     "S⁻¹ in its cell either (N 2000, S 20–500, beside), so only its Fig. SI data (not in its LaTeX "
+                     "source) would say which quantity it plotted" if large else
+                     "the seed's δE_p is not defined beyond “the amplitude of its fluctuations”; its Fig. SI data, or "
+                     "the N 2000 cell at S 200–1000, I 10⁻³ (3 runs, "
+                     f"{cost(laws, [(S, 1e-3, 0.0) for S in (200.0, 500.0, 1000.0)], grains=2000, height=50)}), "
+                     "would say which reading and whether S⁻¹ holds at its N") if verdict == "open" else None))
     for mu_p in MU_PS:
         ours_fit = line(laws.A, mu_p, "dEk_eq_dEp")["fit"]
         grains_fit = line(laws.reading("dEp=dEp_grains"), mu_p, "dEk_eq_dEp")["fit"]
