@@ -4,7 +4,7 @@ it, the row turns "open" and says so, instead of keeping an explanation the data
 import math
 
 from laws import MU_PS, Row, SizeCheck, fitted, list_per_S, mu_p_name
-from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, WALL_CONTROL_STIFF, by_mu_p, finite, line
+from stores import N500, WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, WALL_CONTROL_STIFF, by_mu_p, finite, line
 from values import crossing_of_one, g, log_slope, pm, sigmas, weighted_mean, within
 
 SEED = "[seed]"  # /work/shared/seed/000_394f6e463a5860b3.txt, quoted in docs/results/definitions.md
@@ -129,11 +129,13 @@ def phi_rows(laws):
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
                    "(beside)" + phi_cell_text(laws, mu_p))
             points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)
-                      if not any(r["S"] == S and r["I_target"] == 3e-4 for r in laws.runs_of(mu_p))]
+                      if not any(r["S"] == S and r["I_target"] == 3e-4 and r["mu_p"] == mu_p
+                                 for name in N500 for r in laws.stores.runs(name))]
             settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data (not in its LaTeX source) "
                       "would settle it" + (f". Here: the readings at I 3·10⁻⁴ for S {', '.join(f'{S:g}' for S, _, _ in points)} "
                                            f"({len(points)} runs, {cost(laws, points)})" if points else
-                                           "; the runs down to I 3·10⁻⁴ at S 200–1000 are in and did not bring it nearer"))
+                                           "; the runs down to I 3·10⁻⁴ at S 200–1000 ran and did not bring it nearer (any left out of the fits "
+                                           "are listed under Runs left out)"))
         rows.append(Row(f"φc − φ ∝ I^b, {mu_p_name(mu_p)}: b = {paper:g}",
                         q(f"Solid lines: power laws with exponents 0.6 and 0.8, respectively for frictionless and "
                           f"frictional particles") + " (Fig. 2)", ours, verdict, why, settle))
