@@ -192,11 +192,12 @@ if(Python3_FOUND)
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 120)
   # docs/results/validation.md, counting.md's table and the README's law summary from their
-  # committed stores (docs/results/data/validation_e11/): no number typed by hand.
+  # committed stores (docs/results/data/validation_e11/): no number typed by hand. About 3 s in
+  # Release, 150 s under the sanitizers (some 35 analyses, each fitting every run's Γ̇ p.d.f.).
   add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
-  set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 300)
+  set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 900)
   # docs/results/definitions.md's dGamma_mean_rate tables from their committed store.
   add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)
