@@ -1,0 +1,247 @@
+"""The law table's rows of μ(I), μc(S), φ, δZ and the isostatic line (page_rows.py assembles them)."""
+import math
+
+from laws import MU_PS, Row, SizeCheck, list_per_S, mu_p_name
+from stores import N500, by_mu_p, finite, line
+from values import g, pm, sigmas, weighted_mean, within
+from row_texts import cost, q
+
+
+def alpha_rows(laws):
+    rows = []
+    for mu_p, paper in ((0.0, 0.5), (0.4, 1.0)):
+        collapse, narrow, per_S, verdict, sigma_text = laws.alpha(mu_p, paper)
+        ours = (f"collapse **{pm(collapse['alpha'], collapse['alpha_err'])}** ({collapse['n']} runs, χ²/dof "
+                f"{g(collapse['chi2_dof'], 2)}); per S {list_per_S(per_S)}; over I 10⁻³–0.1 "
+                f"{pm(narrow['alpha'], narrow['alpha_err'])}")
+        settle = None
+        if verdict == "agrees":
+            why = sigma_text
+        elif within(narrow["alpha"], narrow["alpha_err"], paper):
+            why = (f"{sigma_text}: μ(I) bends at I = 0.2, so one power law over 10⁻³–0.2 misses it; the fit over "
+                   f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
+        else:
+            _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
+            if mu_p == 0 and laws.size:
+                large = by_mu_p(laws.size, "fits", 0.0)["mu_I"]["collapse"]
+                S_values = ", ".join(f"{r['S']:g}" for r in large["mu_c_by_S"])
+                cell += (f"; the N 2000 collapse (S {S_values}; the seed's N) gives "
+                         f"{pm(large['alpha'], large['alpha_err'])}, {sigmas(large['alpha'], large['alpha_err'], paper):.1f}σ "
+                         "from the seed's: whether the cell is the cause is not resolved by these errors")
+            verdict = "open"
+            why = f"{sigma_text}. Not the fit range (10⁻³–0.1 above)" + (f"; {cell} (section System size)" if cell else "")
+            grid = sorted({(r["S"], r["I_target"], 0.0) for r in laws.runs_of(0.0) if r["S"] > 100})
+            settle = ("the seed's own fit range is not stated; its cell (N 2000) over this grid's S > 100 "
+                      f"would settle whether α = 0.5 holds there ({len(grid)} runs, "
+                      f"{cost(laws, grid, grains=2000, height=50)})")
+        rows.append(Row(f"μ(I) = μc + a·I^α, {mu_p_name(mu_p)}: α = {paper:g}",
+                        q("the exponent α sharply changes around μp = 0.04 from 0.5 in the frictionless limit "
+                          "(μp = 0) to 1 in the frictional case"), ours, verdict, why, settle))
+    return rows
+
+
+def mu_c_rows(laws):
+    rows = []
+    for mu_p in MU_PS:
+        by_S, rise, beyond, before = laws.mu_c(mu_p)
+        rises = rise is not None and rise[0] > 2 * rise[1]
+        saturates = beyond is not None and abs(beyond[0]) <= 2 * beyond[1]
+        ours = (", ".join(f"{pm(v, e)} (S {s:g})" for s, v, e in by_S) +
+                f"; S 20 → 100: {pm(*rise)}" + (f"; S 10³ → 10⁴: {pm(*beyond)}" if beyond else ""))
+        at_10k = [r for r in laws.runs_of(mu_p) if r["S"] == 10000.0]
+        low_10k = min((r["I_target"] for r in at_10k), default=math.nan)
+        test = (f"test: rises S 20 → 100 by > 2σ ({'yes' if rises else 'no'}), and S 10³ → 10⁴ within 2σ "
+                f"({'yes' if saturates else 'no'})")
+        settle = None
+        if rises and saturates:
+            verdict, why = "agrees", test
+        else:
+            verdict = "open"
+            steps = []
+            for I in sorted({r["I_target"] for r in at_10k}):
+                a = next((r for r in laws.runs_of(mu_p) if r["S"] == 1000.0 and r["I_target"] == I), None)
+                b = next((r for r in at_10k if r["I_target"] == I), None)
+                if a and b:
+                    steps.append((I, b["mu"] - a["mu"], math.hypot(a["mu_err"], b["mu_err"])))
+            flat = sum(1 for _, d, e in steps if abs(d) <= 2 * e)
+            why = (f"{test}. μc(10⁴) rests on {len(at_10k)} runs at I ≥ {g(low_10k)} only (the collapse "
+                   f"extrapolates it a decade and more); μ itself, at each I run at both S 10³ and 10⁴, moves by "
+                   + ", ".join(f"{pm(d, e, 2)} (I {g(I)})" for I, d, e in steps)
+                   + f": within 2σ at {flat} of {len(steps)}. Between S 500 and 10³, both measured down to "
+                   f"I 10⁻⁴–3·10⁻⁴, μc moves by {pm(*before)}. LAMMPS on the same scene and contact law gives "
+                   "our μ and its rise with S ([mu_c_peer.md](mu_c_peer.md)), so the rise is the model's, not "
+                   "our engine's")
+            missing = [(1e4, I, mu_p) for I in (1e-3, 3e-4) if not any(r["I_target"] == I for r in at_10k)]
+            settle = (f"S 10⁴ at I {' and '.join(g(I) for _, I, _ in missing)} for this μp ({len(missing)} "
+                      f"run{'s' if len(missing) > 1 else ''}, {cost(laws, missing)})" if missing else
+                      "LAMMPS at S 10⁴, I 10⁻³ beside ours (`bench/mu_of_S_peer.py --points 10000:0.001`, 10 strain: "
+                      f"ours {cost(laws, [(1e4, 1e-3, mu_p)], max_strain=10)}, LAMMPS about 3× that, docs/perf): whether "
+                      "the rise above S 10³ at low I is the model's, as it is below")
+        rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
+                        q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
+                        settle))
+    return rows
+
+
+def phi_rows(laws):
+    rows = []
+    for mu_p, paper in ((0.0, 0.6), (0.4, 0.8)):
+        per_S, full = laws.phi_exponents(mu_p)
+        variants = []
+        for label, reading, I_range in (("whole cell (`phi_cell`)", "phi=phi_cell", None),
+                                        ("overlaps once (`phi_overlap_corrected`)", "phi=phi_overlap_corrected", None),
+                                        ("I ≤ 0.03", None, (1e-5, 0.03)),
+                                        ("I ≥ 0.01", None, (0.01, 1.0)),
+                                        ("whole cell, I ≤ 0.1", "phi=phi_cell", (1e-5, 0.1))):
+            _, mean = laws.phi_exponents(mu_p, laws.stores.analysis(reading=reading, I_range=I_range))
+            if mean and mean[2] >= 2:
+                variants.append((label, mean))
+        ours = (f"per S {list_per_S(per_S)}; mean over S **{pm(full[0], full[1])}**; " +
+                "; ".join(f"{label}: {pm(m[0], m[1])} ({m[2]} S)" for label, m in variants))
+        low = next((m for label, m in variants if label == "I ≤ 0.03"), None)
+        high = next((m for label, m in variants if label == "I ≥ 0.01"), None)
+        settle = None
+        if within(full[0], full[1], paper):
+            verdict, why = "agrees", f"{sigmas(full[0], full[1], paper):.1f}σ"
+        elif low and high and abs(low[0] - paper) < abs(full[0] - paper) and low[0] < high[0] - 2 * math.hypot(low[1], high[1]):
+            verdict = "differs"
+            why = (f"{sigmas(full[0], full[1], paper):.1f}σ over the whole range: φc − φ is not one power law here; "
+                   f"its exponent rises with I, {pm(low[0], low[1])} over I ≤ 0.03 against {pm(high[0], high[1])} over "
+                   f"I ≥ 0.01 (`granular analyse --I-range`), so the value depends on the range fitted and comes "
+                   f"nearer the seed's at low I; not the reading of φ (the readings beside it)" + phi_cell_text(laws, mu_p))
+        else:
+            verdict = "open"
+            why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
+                   "(beside)" + phi_cell_text(laws, mu_p))
+            points = [(S, 3e-4, mu_p) for S in (200.0, 500.0, 1000.0)
+                      if not any(r["S"] == S and r["I_target"] == 3e-4 and r["mu_p"] == mu_p
+                                 for name in N500 for r in laws.stores.runs(name))]
+            settle = ("the seed's φ region and fit range are not stated; its Fig. 2 data (not in its LaTeX source) "
+                      "would settle it" + (f". Here: the readings at I 3·10⁻⁴ for S {', '.join(f'{S:g}' for S, _, _ in points)} "
+                                           f"({len(points)} runs, {cost(laws, points)})" if points else
+                                           "; the runs down to I 3·10⁻⁴ at S 200–1000 ran and did not bring it nearer (any left out of the fits "
+                                           "are listed under Runs left out)"))
+        rows.append(Row(f"φc − φ ∝ I^b, {mu_p_name(mu_p)}: b = {paper:g}",
+                        q(f"Solid lines: power laws with exponents 0.6 and 0.8, respectively for frictionless and "
+                          f"frictional particles") + " (Fig. 2)", ours, verdict, why, settle))
+    return rows
+
+
+def phi_cell_text(laws, mu_p):
+    """The N 2000 cell's φ exponents (μp 0 only)."""
+    if mu_p != 0:
+        return ""
+    _, text = SizeCheck(laws).fit_unchanged("phi_I", "beta", "b")
+    return f"; {text} (section System size)"
+
+
+def dZ_exponent_rows(laws):
+    rows = []
+    seeds = {0.0: ("δZ … increases as a power law of I whose exponent, close to 0.5, increases slightly but "
+                   "systematically with S", 0.5),
+             0.4: ("The exponent of the law δZ(I) is close to 0.7, i.e. a bit larger than its value in the "
+                   "frictionless case, with a slight increasing trend with S", 0.7)}
+    for mu_p in MU_PS:
+        text, paper = seeds[mu_p]
+        _, per_S, gammas, constrained, trend = laws.dZ(mu_p)
+        mean = weighted_mean([v for _, v, _ in constrained], [e for _, _, e in constrained])
+        _, _, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.reading("dZ_bulk=dZ_bulk_zeta_fraction"))
+        zeta_mean = weighted_mean([v for _, v, _ in zeta_constrained], [e for _, _, e in zeta_constrained])
+        # The stiff corner's effect at S 1000: γ with and without its runs at I ≤ 3·10⁻⁴.
+        alone = {s: (v, e) for s, v, e in laws.dZ(mu_p, laws.validation_only)[2]}
+        joined = {s: (v, e) for s, v, e in gammas}
+        shift = None
+        if 1000.0 in alone and 1000.0 in joined:
+            shift = (alone[1000.0], joined[1000.0])
+        ours = (f"`dZ_bulk` per S {list_per_S(gammas)}; mean **{pm(mean[0], mean[1])}**, trend "
+                f"**{pm(trend[0], trend[1]) if trend else '—'}** per decade of S; ζ as the fraction of sliding "
+                f"contacts: mean {pm(zeta_mean[0], zeta_mean[1])}, trend {pm(*zeta_trend[:2]) if zeta_trend else '—'}")
+        close = within(mean[0], mean[1], paper)
+        increasing = trend is not None and trend[0] > -2 * trend[1]
+        test = (f"test: mean within 2σ of {paper:g} ({'yes' if close else 'no'}); trend not negative beyond 2σ "
+                f"({'yes' if increasing else 'no'})")
+        moved = shift is not None and shift[1][0] - shift[0][0] > 2 * math.hypot(shift[0][1], shift[1][1])
+        settle = None
+        if close and increasing:
+            verdict, why = "agrees", test
+        elif moved:
+            verdict = "differs"
+            why = (f"{test}. γ depends on how far below the isostatic crossing the I range reaches, and at large S "
+                   f"ours does not reach the plateau: the stiff corner's runs at I 10⁻⁴–3·10⁻⁴ moved γ at S 1000 "
+                   f"from {pm(*shift[0])} to {pm(*shift[1])} (section The stiff corner)")
+            smallest = zeta_gammas[0] if zeta_gammas else None
+            if mu_p > 0 and smallest:
+                why += (f"; at S {smallest[0]:g}, where the plateau is reached, the seed's ζ gives "
+                        f"{pm(smallest[1], smallest[2])}")
+        else:
+            verdict = "open"
+            why = test
+            points = [(S, 1e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
+            settle = f"I 10⁻⁴ at S 200–1000 for this μp ({len(points)} runs, {cost(laws, points)})"
+        rows.append(Row(f"δZ = δZ₀ + c·I^γ, {mu_p_name(mu_p)}: γ", q(text), ours, verdict, why, settle))
+    return rows
+
+
+def dZ0_row(laws):
+    parts, verdicts = [], []
+    for mu_p in MU_PS:
+        fit = laws.fits(mu_p)["dZ_I"]["dZ0_vs_S"]
+        negative = laws.measured_negative(mu_p)
+        ok = within(fit["exponent"], fit["exponent_err"], -0.5)
+        verdicts.append(ok)
+        parts.append(f"{mu_p_name(mu_p)}: −δZ₀ ∝ S^(**{pm(fit['exponent'], fit['exponent_err'])}**) "
+                     f"(χ²/dof {g(fit['chi2_dof'], 2)}); a run with `dZ_bulk` < 0 by more than 2σ at S "
+                     + ", ".join(f"{s:g} ({pm(v, e, 2)} at I {g(i, 2)})" for s, (v, e, i) in negative.items()))
+    largest = {mu_p: max((r for r in laws.runs_of(mu_p) if r["S"] == max(x["S"] for x in laws.runs_of(mu_p) if x["S"] <= 1000)),
+                         key=lambda r: -r["I_target"] if False else 1 / r["I_target"]) for mu_p in MU_PS}
+    lowest = "; ".join(f"at S {r['S']:g} ({mu_p_name(mu_p)}) the lowest I, {g(r['I'], 2)}, gives {pm(r['dZ_bulk'], r['dZ_bulk_err'], 2)}"
+                       for mu_p, r in largest.items())
+    return Row("−δZ₀ ∝ S^(−1/2), δZ₀ < 0",
+               q("In the limit I → 0, δZ tends to a negative constant δZ₀ … it varies as −δZ₀ ∼ S^(−1/2) for both "
+                 "frictional and frictionless grains"),
+               "; ".join(parts), "agrees" if all(verdicts) else "differs",
+               ("exponent within 2σ for both μp; δZ₀ < 0 is measured directly (not extrapolated) at every S listed; "
+                + lowest) if all(verdicts) else "exponent beyond 2σ")
+
+
+def isostatic_row(laws):
+    fits = {mu_p: line(laws.A, mu_p, "isostatic")["fit"] for mu_p in MU_PS}
+    ranges = {mu_p: sorted(p["S"] for p in line(laws.A, mu_p, "isostatic")["points"] if p.get("along") == "I")
+              for mu_p in MU_PS}
+    each = {mu_p: within(f["beta"], f["beta_err"], 1.7) for mu_p, f in fits.items()}
+    a, b = fits[0.0], fits[0.4]
+    difference = abs(a["beta"] - b["beta"]) / math.hypot(a["beta_err"], b["beta_err"])
+    ours = "; ".join(f"{mu_p_name(m)}: β = **{pm(f['beta'], f['beta_err'])}** (crossings along I at S "
+                     f"{', '.join(f'{s:g}' for s in ranges[m])})" for m, f in fits.items())
+    ours += f"; the two differ by {difference:.1f}σ"
+    # The line's local slope between the largest S with a crossing and S 1000, where no run crosses:
+    # the crossing at S 1000 is below the lowest I run there, so the local β exceeds a bound.
+    bounds = []
+    for mu_p in MU_PS:
+        points = [p for p in line(laws.A, mu_p, "isostatic")["points"] if p.get("along") == "I"]
+        runs_1000 = [r for r in laws.runs_of(mu_p) if r["S"] == 1000.0 and finite(r.get("dZ_bulk"))]
+        if points and runs_1000 and all(r["dZ_bulk"] > 0 for r in runs_1000):
+            last = max(points, key=lambda p: p["S"])
+            lowest_I = min(r["I"] for r in runs_1000)
+            bounds.append((mu_p, last, lowest_I, math.log(last["I"] / lowest_I) / math.log(1000.0 / last["S"])))
+    test = (f"test: each β within 2σ of 1.7 ({', '.join(mu_p_name(m) + (' yes' if ok else ' no') for m, ok in each.items())}); "
+            f"the two within 2σ of each other ({'yes' if difference <= 2 else 'no'})")
+    if all(each.values()) and difference <= 2:
+        return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+                   ours, "agrees", test)
+    # The μp whose β disagrees: does its line steepen beyond the S range of its crossings?
+    failing = [m for m, ok in each.items() if not ok]
+    steep = [b for b in bounds if b[0] in failing and b[3] > fits[b[0]]["beta"] + 2 * fits[b[0]]["beta_err"]]
+    if failing and len(steep) == len(failing):
+        why = (f"{test}. The line steepens with S: at S 1000 no run crosses zero, so the crossing there is below "
+               "the lowest I run, and the local β from the largest S with a crossing exceeds the fitted one by "
+               "more than 2σ: "
+               + "; ".join(f"{mu_p_name(m)} > {bound:.2f} (S {last['S']:g} → 1000, I* {g(last['I'], 2)} → < {g(low, 2)})"
+                           for m, last, low, bound in steep)
+               + ". Our crossings span S 50–500; the seed's S run from 20 to 2·10⁴ (its Fig. 1 caption), "
+                 "where a steepening line gives a larger β (the stiff corner, section below)")
+        return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+                   ours, "differs", why)
+    return Row("isostatic line I* ∝ S^(−β)", q("The exponent β ≃ 1.7 is found to be independent of μp, within error bars"),
+               ours, "open", test,
+               f"I 3·10⁻⁵ at S 1000 for both μp (2 runs, {cost(laws, [(1000.0, 3e-5, 0.0), (1000.0, 3e-5, 0.4)])})")
