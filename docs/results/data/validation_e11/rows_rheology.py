@@ -2,7 +2,7 @@
 import math
 
 from laws import MU_PS, Row, SizeCheck, list_per_S, mu_p_name
-from stores import N500, by_mu_p, finite, line
+from stores import N500, by_mu_p, finite, line, peer_points
 from values import g, pm, sigmas, weighted_mean, within
 from row_texts import cost, q
 
@@ -53,8 +53,21 @@ def mu_c_rows(laws):
         test = (f"test: rises S 20 → 100 by > 2σ ({'yes' if rises else 'no'}), and S 10³ → 10⁴ within 2σ "
                 f"({'yes' if saturates else 'no'})")
         settle = None
+        # LAMMPS on our contact law from S 10³ to 10⁴ at I 10⁻³, where ours still rises (μp 0 only).
+        peer = peer_points()
+        lammps, own = peer.get("lammps_clipped", {}), peer.get("ours", {})
+        peer_step = None
+        if mu_p == 0 and all(k in lammps and k in own for k in ((1000.0, 1e-3), (1e4, 1e-3))):
+            peer_step = tuple((c[(1e4, 1e-3)][0] - c[(1000.0, 1e-3)][0],
+                               math.hypot(c[(1e4, 1e-3)][1], c[(1000.0, 1e-3)][1])) for c in (lammps, own))
         if rises and saturates:
             verdict, why = "agrees", test
+        elif peer_step and peer_step[0][0] > 2 * peer_step[0][1]:
+            verdict = "differs"
+            why = (f"{test}. Above S 10³ at low I the linear spring–dashpot law on this scene keeps rising: LAMMPS "
+                   f"with our contact law, I 10⁻³, S 10³ → 10⁴: μ {pm(*peer_step[0], 2)}, ours in the same set-up "
+                   f"{pm(*peer_step[1], 2)} ([mu_c_peer.md](mu_c_peer.md)); the seed's saturation is not this model's "
+                   "on this cell")
         else:
             verdict = "open"
             steps = []
@@ -71,12 +84,18 @@ def mu_c_rows(laws):
                    f"I 10⁻⁴–3·10⁻⁴, μc moves by {pm(*before)}. LAMMPS on the same scene and contact law gives "
                    "our μ and its rise with S ([mu_c_peer.md](mu_c_peer.md)), so the rise is the model's, not "
                    "our engine's")
+            if peer_step:
+                why += (f". LAMMPS with our contact law, I 10⁻³, S 10³ → 10⁴: μ {pm(*peer_step[0], 2)} (ours in the "
+                        f"same set-up {pm(*peer_step[1], 2)})")
             missing = [(1e4, I, mu_p) for I in (1e-3, 3e-4) if not any(r["I_target"] == I for r in at_10k)]
+            if peer_step:
+                missing = []
             settle = (f"S 10⁴ at I {' and '.join(g(I) for _, I, _ in missing)} for this μp ({len(missing)} "
                       f"run{'s' if len(missing) > 1 else ''}, {cost(laws, missing)})" if missing else
-                      "LAMMPS at S 10⁴, I 10⁻³ beside ours (`bench/mu_of_S_peer.py --points 10000:0.001`, 10 strain: "
+                      ("second realizations (seeds 2, 3) at S 10³ and 10⁴, I 10⁻³ in both codes: whether the "
+                       "two codes part above S 10³" if peer_step else "LAMMPS at S 10⁴, I 10⁻³ beside ours (`bench/mu_of_S_peer.py --points 10000:0.001`, 10 strain: "
                       f"ours {cost(laws, [(1e4, 1e-3, mu_p)], max_strain=10)}, LAMMPS about 3× that, docs/perf): whether "
-                      "the rise above S 10³ at low I is the model's, as it is below")
+                      "the rise above S 10³ at low I is the model's, as it is below"))
         rows.append(Row(f"μc(S), {mu_p_name(mu_p)}",
                         q("It also gently increases at small S, and saturates above S ≃ 10³"), ours, verdict, why,
                         settle))

@@ -48,6 +48,17 @@ READINGS = ["dZ_bulk=dZ_bulk_zeta_fraction", "phi=phi_cell", "phi=phi_overlap_co
             "dEp=dEp_grains", "dEp=dEp_blocks"]
 
 
+def peer_points():
+    """LAMMPS against ours on the same scene (docs/results/data/mu_peer/mu_peer.json; its page
+    docs/results/mu_c_peer.md): code -> {(S, I): (μ, error)}."""
+    path = HERE.parent / "mu_peer" / "mu_peer.json"
+    points = {}
+    if path.exists():
+        for p in json.loads(path.read_text())["points"]:
+            points.setdefault(p["code"], {})[(p["S"], p["I"])] = (p["mu"], p["mu_err"])
+    return points
+
+
 def finite(value):
     return value is not None and isinstance(value, (int, float)) and math.isfinite(value)
 
