@@ -29,6 +29,13 @@ class Archive : public StoreTest {
     finished_ = first->lease.run_id;
     running_ = second->lease.run_id;
   }
+  // The file as an older build wrote it: `sql` (ALTER TABLE ... DROP COLUMN) run on it directly.
+  void as_an_older_build_wrote_it(const char* sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
   std::string finished_, running_;
 };
 
@@ -69,14 +76,9 @@ TEST_F(Archive, AReaderOfAFileWithoutTheNewestStatisticColumnSeesThemAsNotMeasur
     fill(store);
   }
   // The file as an engine before zeta_fraction wrote it: the column (and its error) dropped.
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
-                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  as_an_older_build_wrote_it(
+      "ALTER TABLE run_statistics DROP COLUMN zeta_fraction; "
+      "ALTER TABLE run_statistics DROP COLUMN zeta_fraction_err;");
   const Store read = Store::open_read_only(path_);
   const auto results = read.load_results(finished_);
   ASSERT_TRUE(results);
@@ -90,19 +92,15 @@ TEST_F(Archive, AFileWithoutTheNewestColumnsIsArchivedAndTheArchiveHasThem) {
     Store store = open();
     fill(store);
   }
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db,
-                         "ALTER TABLE runs DROP COLUMN cpu_seconds; "
-                         "ALTER TABLE run_statistics DROP COLUMN zeta_fraction;",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  as_an_older_build_wrote_it(
+      "ALTER TABLE runs DROP COLUMN cpu_seconds; "
+      "ALTER TABLE run_statistics DROP COLUMN zeta_fraction;");
   // Read only, as `granular archive` reads a store another process is writing.
   const Store read = Store::open_read_only(path_);
   const std::string archive = (directory_ / "archive.db").string();
   read.write_archive(archive, false);
   EXPECT_TRUE(read.load_results(finished_)) << "the source is still readable after the copy";
+  sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(archive.c_str(), &db), SQLITE_OK);
   int columns = 0;
   sqlite3_exec(
