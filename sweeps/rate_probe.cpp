@@ -32,14 +32,17 @@ std::string cpu_model() {
   return "";
 }
 
-store::RateMeasurement measure(const engine::RunParameters& scene, double particle_steps) {
+store::RateMeasurement measure(const engine::RunParameters& scene, double particle_steps, double cpu_seconds) {
   engine::Simulation simulation(scene);
   // Preparation is not timed: the rate is the shear phase's, as the model charges it.
   while (!simulation.done() && simulation.progress().phase == engine::Phase::preparing) simulation.advance(5000);
   const auto steps = static_cast<std::uint64_t>(std::ceil(particle_steps / scene.system.grains));
+  const std::uint64_t chunk = std::max<std::uint64_t>(1, steps / 50);
   const std::uint64_t before = simulation.progress().steps;
   const double cpu_start = thread_cpu_seconds(), wall_start = wall_seconds_now();
-  const engine::Progress after = simulation.advance(steps);
+  engine::Progress after = simulation.progress();
+  while (!simulation.done() && after.steps - before < steps && thread_cpu_seconds() - cpu_start < cpu_seconds)
+    after = simulation.advance(std::min(chunk, steps - (after.steps - before)));
   const double cpu = thread_cpu_seconds() - cpu_start, wall = wall_seconds_now() - wall_start;
   store::RateMeasurement m;
   m.mu_p = scene.point.friction;
@@ -76,9 +79,9 @@ store::MachineIdentity this_machine() {
   return store::MachineIdentity{host, cpu_model(), engine::kEngineVersion};
 }
 
-std::vector<store::RateMeasurement> run_rate_probe(double particle_steps) {
+std::vector<store::RateMeasurement> run_rate_probe(double particle_steps, double cpu_seconds) {
   std::vector<store::RateMeasurement> measurements;
-  for (const auto& scene : rate_probe_scenes()) measurements.push_back(measure(scene, particle_steps));
+  for (const auto& scene : rate_probe_scenes()) measurements.push_back(measure(scene, particle_steps, cpu_seconds));
   return measurements;
 }
 

@@ -13,14 +13,19 @@
 namespace granular::sweeps {
 
 // The scenes: N 500, H 25 (the validation campaign's cell), I 0.01, μp 0 and 0.4, S 1000 and 50,
-// each for this many shear particle-steps after its preparation (about 1 s of a core each).
+// each for this many shear particle-steps after its preparation (about 1 s of a core each), or
+// for this much of the thread's CPU time if that comes first: on a slow build (a sanitizer's,
+// 20-30x slower) the probe stays a probe, and a rate needs only enough steps to be steady.
 inline constexpr double kProbeParticleSteps = 5.0e7;
+inline constexpr double kProbeCpuSeconds = 1.5;
 std::vector<engine::RunParameters> rate_probe_scenes();
 
 // This host, its CPU ("model name" of /proc/cpuinfo, "" if unreadable) and this engine.
 store::MachineIdentity this_machine();
 
-// Runs every scene on the calling thread: `particle_steps` of shear each, timed.
-std::vector<store::RateMeasurement> run_rate_probe(double particle_steps = kProbeParticleSteps);
+// Runs every scene on the calling thread: `particle_steps` of shear each, or `cpu_seconds` of
+// them, whichever ends first (checked between chunks of a fiftieth of the steps), timed.
+std::vector<store::RateMeasurement> run_rate_probe(double particle_steps = kProbeParticleSteps,
+                                                   double cpu_seconds = kProbeCpuSeconds);
 
 }  // namespace granular::sweeps

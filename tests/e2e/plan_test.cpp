@@ -14,11 +14,14 @@
 
 namespace {
 
+// A plan with --db on a fresh store probes the machine first: four scenes prepared and sheared
+// for at most kProbeCpuSeconds each, a few seconds in Release and a few minutes under the
+// sanitizers' Debug build on a loaded machine (CI once needed more than two).
 granular::process::Result plan(std::vector<std::string> arguments) {
   granular::process::Request request;
   request.argv = {GRANULAR_BINARY, "plan"};
   request.argv.insert(request.argv.end(), arguments.begin(), arguments.end());
-  request.timeout = std::chrono::minutes(2);
+  request.timeout = std::chrono::minutes(8);
   return granular::process::run(request);
 }
 
