@@ -1,10 +1,15 @@
-// `granular export --db F --campaign ID|NAME [--format csv|json]`: the per-run statistics of a
-// campaign with the keys of `granular simulate --json` (server/results_json.hpp), plus run_id.
-// Only runs that have a result are exported; how many were left out goes to stderr.
+// `granular export --db F --campaign ID|NAME [--format csv|json] [--decisions]`: the per-run
+// statistics of a campaign with the keys of `granular simulate --json` (server/results_json.hpp),
+// plus run_id. Only runs that have a result are exported; how many were left out goes to stderr.
+// --decisions: instead, the runs its refinement added, in the order it decided them, each with
+// its decision read back from its provenance (the shape of /api/campaigns/{id} refine.added_runs).
 #include <iostream>
+#include <iterator>
+#include <map>
 
 #include "cli/cli_args.hpp"
 #include "cli/commands.hpp"
+#include "server/http/api_json.hpp"
 #include "server/results_json.hpp"
 #include "store/store.hpp"
 
@@ -33,16 +38,46 @@ server::RunCost cost_of(const store::RunRecord& record, const engine::RunResults
   return cost;
 }
 
+// The refinement's decisions in their order, with the added run's state now.
+int export_decisions(const store::Store& db, const store::Campaign& campaign, const std::string& format) {
+  std::map<std::string, std::string> status;
+  for (const auto& record : db.runs_of_campaign(campaign.id)) status[record.run_id] = store::to_string(record.state);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& record : db.refinements_of_campaign(campaign.id)) {
+    nlohmann::json row = {{"run_id", record.run_id}, {"decided_at", store::iso8601_utc(record.recorded_ms)},
+                          {"status", status.count(record.run_id) ? status[record.run_id] : "unknown"}};
+    row.update(server::refinement_decision_json(record.why));
+    rows.push_back(std::move(row));
+  }
+  if (format == "json") {
+    std::cout << rows.dump(2) << "\n";
+    return 0;
+  }
+  const char* columns[] = {"run_id", "decided_at", "status", "target", "mu_p", "S", "I", "I_low", "I_high",
+                           "predicted_core_hours", "reason", "why"};
+  for (std::size_t k = 0; k < std::size(columns); ++k) std::cout << (k ? "," : "") << columns[k];
+  std::cout << "\n";
+  for (const auto& row : rows) {
+    for (std::size_t k = 0; k < std::size(columns); ++k)
+      std::cout << (k ? "," : "") << csv_cell(row.contains(columns[k]) ? row[columns[k]] : nlohmann::json());
+    std::cout << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int export_(int argc, char** argv) {
-  cli::Args args("granular export --db granular.db --campaign ID|NAME [--format csv|json]",
+  cli::Args args("granular export --db granular.db --campaign ID|NAME [--format csv|json] [--decisions]",
                  "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, and run_id).\n"
                  "wall_seconds and particle_steps_per_second span from the run's first start to its end;\n"
-                 "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not measured).");
+                 "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not measured).\n"
+                 "--decisions prints instead the runs the campaign's refinement added, in the order it decided\n"
+                 "them: the target, the bracket narrowed, the predicted cost and the reason, and the run's state.");
   args.option("db", "granular.db", "SQLite database file")
       .option("campaign", "", "campaign id or name")
-      .option("format", "json", "csv or json");
+      .option("format", "json", "csv or json")
+      .flag("decisions", "the refinement's decisions log instead of the runs' statistics");
   if (!args.parse(argc, argv)) return 0;
   const std::string format = args.text("format");
   if (format != "csv" && format != "json") throw cli::UsageError("--format " + format + ": must be csv or json");
@@ -51,6 +86,7 @@ int export_(int argc, char** argv) {
   store::Store db = store::Store::open_read_only(args.text("db"));
   auto campaign = db.find_campaign(std::string_view(args.text("campaign")));
   if (!campaign) throw cli::UsageError("--campaign " + args.text("campaign") + ": no such campaign in " + args.text("db"));
+  if (args.is_set("decisions")) return export_decisions(db, *campaign, format);
 
   nlohmann::json rows = nlohmann::json::array();
   int skipped = 0;

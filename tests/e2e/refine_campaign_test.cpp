@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "store/store.hpp"
 #include "tests/e2e/process.hpp"
 
@@ -90,6 +92,25 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
       EXPECT_NE(r.why.find("target "), std::string::npos);
       EXPECT_NE(r.why.find("bracket ["), std::string::npos);
       EXPECT_NE(r.why.find("core-hours"), std::string::npos);
+    }
+  }
+  // The decisions log: export --decisions lists the added runs in the order decided, each with
+  // its target, bracket, predicted cost and the run's state now.
+  ASSERT_EQ(wait_for(spawn({"export", "--db", path("g.db"), "--campaign", "adaptive", "--decisions"},
+                           path("decisions.json"), path("decisions.err"))),
+            0)
+      << slurp(path("decisions.err"));
+  {
+    const auto log_rows = nlohmann::json::parse(slurp(path("decisions.json")));
+    auto store = granular::store::Store::open_read_only(path("g.db"));
+    const auto refinements = store.refinements_of_campaign(store.find_campaign("adaptive")->id);
+    ASSERT_EQ(log_rows.size(), refinements.size());
+    for (std::size_t k = 0; k < refinements.size(); ++k) {
+      EXPECT_EQ(log_rows[k]["run_id"], refinements[k].run_id);
+      EXPECT_EQ(log_rows[k]["why"], refinements[k].why);
+      EXPECT_TRUE(log_rows[k]["target"] == "mu_c" || log_rows[k]["target"] == "isostatic") << log_rows[k];
+      EXPECT_GT(log_rows[k]["predicted_core_hours"].get<double>(), 0);
+      EXPECT_TRUE(log_rows[k]["status"] == "converged" || log_rows[k]["status"] == "unconverged") << log_rows[k];
     }
   }
   // The same file again: the same store state, the same decisions, nothing added.
