@@ -13,6 +13,7 @@ add_library(granular_server STATIC
   http/api_json.cpp
   http/campaign_costs.cpp
   http/campaign_routes.cpp
+  http/refinement_json.cpp
   http/compression.cpp
   http/dashboard_routes.cpp
   http/route_helpers.cpp

@@ -4,7 +4,10 @@
 // from the same store or another (a run in two of them counts once), so that a campaign run
 // elsewhere joins the analysis; --reading analyses the seed's reading of a statistic in place
 // of ours (analysis/readings.hpp); --I-range keeps the runs of a range of target I (how a fitted
-// exponent depends on the fit's range). The results pages are generated from this output.
+// exponent depends on the fit's range). For a campaign whose sweep has a "refine" section it also
+// prints "refine", the refinement's state as GET /api/campaigns/{id} has it (budget spent and
+// left, each target per column, the runs added and why), from the campaign's own store; null
+// otherwise. The results pages are generated from this output.
 #include <iostream>
 #include <limits>
 #include <set>
@@ -17,6 +20,7 @@
 #include "cli/cli_args.hpp"
 #include "cli/commands.hpp"
 #include "server/http/api_json.hpp"
+#include "server/http/refinement_json.hpp"
 #include "store/store.hpp"
 
 namespace granular::commands {
@@ -79,7 +83,10 @@ int analyse(int argc, char** argv) {
       "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the "
       "bodies\n"
       "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the "
-      "store.");
+      "store;\n"
+      "for a refined campaign also \"refine\", its refinement state as GET /api/campaigns/{id} has "
+      "it\n"
+      "(budget spent and left, each target per column, the runs added and why; null otherwise).");
   std::string known;
   for (const auto& reading : analysis::readings())
     known += std::string(known.empty() ? "" : ", ") + reading.statistic + "=" + reading.key;
@@ -123,7 +130,14 @@ int analyse(int argc, char** argv) {
   for (const auto* reading : chosen)
     names.push_back(std::string(reading->statistic) + "=" + reading->key);
   const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
+  nlohmann::json refine;
+  {
+    store::Store db = store::Store::open_read_only(sources.front().db);
+    if (auto campaign = db.find_campaign(std::string_view(sources.front().campaign)))
+      refine = server::refinement_json(db, *campaign);
+  }
   std::cout << nlohmann::json{{"sources", from},
+                              {"refine", refine},
                               {"readings", names},
                               {"I_range", {I_low, I_high}},
                               {"fits", server::fits_json(result)},

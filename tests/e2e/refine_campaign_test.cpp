@@ -113,6 +113,24 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
       EXPECT_TRUE(log_rows[k]["status"] == "converged" || log_rows[k]["status"] == "unconverged") << log_rows[k];
     }
   }
+  // analyse prints the refinement's state beside the fits: the budget, each target per column,
+  // the added runs (the shape of /api/campaigns/{id} refine).
+  ASSERT_EQ(wait_for(spawn({"analyse", "--db", path("g.db"), "--campaign", "adaptive"}, path("analyse.json"),
+                           path("analyse.err"))),
+            0)
+      << slurp(path("analyse.err"));
+  {
+    const auto refine = nlohmann::json::parse(slurp(path("analyse.json")))["refine"];
+    ASSERT_TRUE(refine.is_object()) << refine;
+    EXPECT_EQ(refine["budget_core_hours"], 1);
+    EXPECT_GT(refine["spent_core_hours"].get<double>(), 0);
+    EXPECT_EQ(refine["added_runs"].size(), decisions);
+    ASSERT_EQ(refine["targets"].size(), 2u);
+    EXPECT_EQ(refine["targets"][0]["fit"], "mu_c");
+    EXPECT_FALSE(refine["targets"][0]["met"]);  // 1e-6 cannot be met
+    EXPECT_EQ(refine["targets"][0]["columns"][0]["state"], "stalled");
+    EXPECT_EQ(refine["targets"][1]["line"], "isostatic");
+  }
   // The same file again: the same store state, the same decisions, nothing added.
   ASSERT_EQ(run(sweep("adaptive", "1")), 0) << slurp(path("run.err"));
   EXPECT_EQ(slurp(path("run.err")).find("refine: added run"), std::string::npos)

@@ -118,16 +118,27 @@ def phi_rows(laws):
         ours = (f"per S {list_per_S(per_S)}; mean over S **{pm(full[0], full[1])}**; " +
                 "; ".join(f"{label}: {pm(m[0], m[1])} ({m[2]} S)" for label, m in variants))
         low = next((m for label, m in variants if label == "I ≤ 0.03"), None)
+        # The upper range's exponent; where too few I lie above 0.01 per S for φc free (μp 0.4's
+        # I 0.2 runs localize), the whole range's, which the upper decades dominate.
         high = next((m for label, m in variants if label == "I ≥ 0.01"), None)
+        high_label = "I ≥ 0.01"
+        if high is None:
+            high, high_label = full, "the whole range (too few runs above I 0.01 per S to fit it alone)"
         settle = None
+        # The law bends when the low range's exponent lies more than 2σ below the upper one's; the
+        # bend explains the seed's number when that lies between the two, or nearer the low one.
+        bends = low and low[0] < high[0] - 2 * math.hypot(low[1], high[1])
+        between = low and (low[0] <= paper <= high[0] or abs(low[0] - paper) < abs(full[0] - paper))
         if within(full[0], full[1], paper):
             verdict, why = "agrees", f"{sigmas(full[0], full[1], paper):.1f}σ"
-        elif low and high and abs(low[0] - paper) < abs(full[0] - paper) and low[0] < high[0] - 2 * math.hypot(low[1], high[1]):
+        elif bends and between:
             verdict = "differs"
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ over the whole range: φc − φ is not one power law here; "
                    f"its exponent rises with I, {pm(low[0], low[1])} over I ≤ 0.03 against {pm(high[0], high[1])} over "
-                   f"I ≥ 0.01 (`granular analyse --I-range`), so the value depends on the range fitted and comes "
-                   f"nearer the seed's at low I; not the reading of φ (the readings beside it)" + phi_cell_text(laws, mu_p))
+                   f"{high_label} (`granular analyse --I-range`), so the value depends on the range fitted, and the "
+                   f"seed's {paper:g} lies {'between them' if low[0] <= paper <= high[0] else 'nearer the low range'}; "
+                   f"the seed does not state its range; not the reading of φ (the readings beside it)" +
+                   phi_cell_text(laws, mu_p))
         else:
             verdict = "open"
             why = (f"{sigmas(full[0], full[1], paper):.1f}σ; no reading of φ and no range of I gives {paper:g} "
