@@ -198,6 +198,12 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.ValidationPageIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 900)
+  # docs/results/isostatic_refine.md and its figure (issue 25: the lines found by refinement) from
+  # the refined campaign's committed store.
+  add_test(NAME DocsPages.IsostaticRefinePageIsWhatItsCommittedStoreGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/isostatic_refine/make_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.IsostaticRefinePageIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 300)
   # docs/results/definitions.md's dGamma_mean_rate tables from their committed store.
   add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)

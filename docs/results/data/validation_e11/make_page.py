@@ -19,7 +19,7 @@ from page_rows import law_rows, open_rows  # noqa: E402
 from page_sections import (counting_table, corner_section, exclusions, header,  # noqa: E402
                            readings_section, readme_summary, size_section)
 from laws import Laws  # noqa: E402
-from stores import Stores  # noqa: E402
+from stores import Stores, write_pages  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
@@ -136,17 +136,7 @@ def main():
         }
     finally:
         stores.close()
-    stale = [path for path, text in pages.items() if not path.exists() or path.read_text() != text]
-    if args.check:
-        for path in stale:
-            print(f"{path.relative_to(ROOT)} differs from what the committed stores give; run {__file__}",
-                  file=sys.stderr)
-        return 1 if stale else 0
-    for path in stale:
-        path.write_text(pages[path])
-        print(f"wrote {path.relative_to(ROOT)}")
-    return 0
-
+    return write_pages(pages, args.check, __file__, ROOT)
 
 if __name__ == "__main__":
     sys.exit(main())

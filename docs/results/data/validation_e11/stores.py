@@ -9,6 +9,7 @@ import math
 import pathlib
 import shutil
 import subprocess
+import sys
 import tempfile
 
 HERE = pathlib.Path(__file__).resolve().parent
@@ -64,14 +65,18 @@ def finite(value):
 
 
 class Stores:
-    """The committed archives gunzipped into a temporary folder, read by the given binary."""
+    """The committed archives gunzipped into a temporary folder, read by the given binary: the
+    table STORES next to this file, or another page's (name -> (archive, campaign, what it is))
+    in the folder `here`."""
 
-    def __init__(self, binary):
+    def __init__(self, binary, table=None, here=None):
         self.binary = binary
+        self.table = table if table is not None else STORES
+        self.here = here if here is not None else HERE
         self.folder = pathlib.Path(tempfile.mkdtemp(prefix="granular_pages_"))
         self.paths = {}
-        for name, (archive, _, _) in STORES.items():
-            source = HERE / archive
+        for name, (archive, _, _) in self.table.items():
+            source = self.here / archive
             if not source.exists():
                 continue
             target = self.folder / archive[:-3]
@@ -88,7 +93,7 @@ class Stores:
         return name in self.paths
 
     def archive_size(self, name):
-        return (HERE / STORES[name][0]).stat().st_size
+        return (self.here / self.table[name][0]).stat().st_size
 
     def _granular(self, *arguments):
         return subprocess.run([self.binary, *arguments], check=True, capture_output=True, text=True).stdout
@@ -100,9 +105,9 @@ class Stores:
         key = (joined, reading, I_range)
         if key not in self._analyses:
             first, *rest = joined
-            arguments = ["analyse", "--db", self.paths[first], "--campaign", STORES[first][1]]
+            arguments = ["analyse", "--db", self.paths[first], "--campaign", self.table[first][1]]
             if rest:
-                arguments += ["--with", ",".join(f"{self.paths[n]}:{STORES[n][1]}" for n in rest)]
+                arguments += ["--with", ",".join(f"{self.paths[n]}:{self.table[n][1]}" for n in rest)]
             if reading:
                 arguments += ["--reading", reading]
             if I_range:
@@ -135,9 +140,24 @@ class Stores:
         """Every run of the store's campaign that has a result, as `granular export` gives it."""
         if name not in self._exports:
             self._exports[name] = json.loads(self._granular(
-                "export", "--db", self.paths[name], "--campaign", STORES[name][1], "--format", "json")) \
+                "export", "--db", self.paths[name], "--campaign", self.table[name][1], "--format", "json")) \
                 if self.has(name) else []
         return self._exports[name]
+
+
+def write_pages(pages, check, script, root):
+    """Writes each page (path -> text) that differs from its committed file; with `check`, writes
+    nothing and returns 1 if any differs (the CI test), naming the script that regenerates it."""
+    stale = [path for path, text in pages.items() if not path.exists() or path.read_text() != text]
+    if check:
+        for path in stale:
+            print(f"{path.relative_to(root)} differs from what the committed stores give; run {script}",
+                  file=sys.stderr)
+        return 1 if stale else 0
+    for path in stale:
+        path.write_text(pages[path])
+        print(f"wrote {path.relative_to(root)}")
+    return 0
 
 
 def by_mu_p(analysis, part, mu_p):

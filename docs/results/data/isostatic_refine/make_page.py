@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""docs/results/isostatic_refine.md and its figure, from the committed store next to this script
+(issue 25: the isostatic line, μc(S) and the tails line found by refinement; no number typed by
+hand).
+
+    docs/results/data/isostatic_refine/make_page.py [--binary build/bin/granular] [--check]
+
+The store (isostatic_refine.db.gz, `granular archive --no-series` of the campaign's store) is
+read through `granular analyse` (the fits, the crossovers and the refinement's state, as the
+service computes them), `granular export` (each run, and `--decisions`: the decisions log) and
+`granular plan` (what a grid would cost, on the compiled-in calibration so that the page does
+not depend on the machine that regenerates it). The kill -9 section reads the two logs committed
+beside the store. With --check nothing is written: it exits 1 if the page differs (CI:
+DocsPages.IsostaticRefinePageIsWhatItsCommittedStoreGives).
+"""
+import argparse
+import json
+import math
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[3]
+sys.path.insert(0, str(HERE.parent / "validation_e11"))
+sys.path.insert(0, str(HERE))
+
+from stores import Stores, by_mu_p, finite, write_pages  # noqa: E402
+from figure import crossing_figure  # noqa: E402
+
+PAGE = ROOT / "docs/results/isostatic_refine.md"
+FIGURE = ROOT / "docs/results/img/isostatic_refine.svg"
+SWEEP = ROOT / "sweeps/examples/isostatic_refine.json"
+TABLE = {"refine": ("isostatic_refine.db.gz", "isostatic_refine",
+                    "sweeps/examples/isostatic_refine.json, run in a copy of the validation_e11 store")}
+MU_P = (0.0, 0.4)
+
+
+def pm(value, error, digits=3):
+    if not finite(value):
+        return "—"
+    if not finite(error):
+        return f"{value:.{digits}g}"
+    return f"{value:.{digits}g} ± {error:.2g}"
+
+
+def percent(x):
+    return "—" if not finite(x) else f"{100 * x:.3g} %"
+
+
+def cell(text):
+    """Text for a table cell: a '|' (as in |g|) would end the cell."""
+    return str(text).replace("|", "\\|")
+
+
+def target_name(target):
+    return target.get("line") or target.get("fit")
+
+
+def target_goal(target):
+    return f"±{100 * target['precision']:g} % in I*" if "line" in target else f"±{target['error']:g}"
+
+
+def budget_section(refine, added, runs_by_id):
+    measured = [runs_by_id[d["run_id"]]["cpu_seconds"] for d in added
+                if d["run_id"] in runs_by_id and finite(runs_by_id[d["run_id"]].get("cpu_seconds"))]
+    unfinished = [d for d in added if d["status"] in ("pending", "running")]
+    return [
+        "## The budget",
+        "",
+        f"Budget **{refine['budget_core_hours']:g} core-hours** for the whole campaign, grid included, as the cost "
+        f"model counts it. Spent {refine['spent_core_hours']:.3g}; committed (spent + predicted for what is still to run) "
+        f"{refine['committed_core_hours']:.3g}; left {refine['left_core_hours']:.3g}. The grid's runs were the "
+        "validation campaign's (the same parameters, so the same run ids in the same store): they cost nothing new, and "
+        "the model prices them without measured CPU time (that campaign ran before runs recorded it).",
+        "",
+        f"The refinement added **{len(added)} runs**: {len(measured)} finished with **{sum(measured) / 3600:.3g} CPU "
+        f"core-hours** measured, predicted {sum(d['predicted_core_hours'] for d in added if finite(d.get('predicted_core_hours'))):.3g} "
+        f"for all {len(added)}" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "") + ".",
+        "",
+    ]
+
+
+def targets_section(refine):
+    out = ["## Every target, per (μp, S)", "",
+           "`state`: met, add (a run is to be added), stalled (nothing the bounds allow would help; the reason says "
+           "why), budget (the budget is spent). For a line, I* with its error from `/crossovers` and the bracket "
+           "[I_low, I_high] of the two runs it lies between; for a fit, its error now.", ""]
+    for target in refine["targets"]:
+        met = sum(1 for c in target["columns"] if c["met"])
+        out += [f"### {target_name(target)}: {target_goal(target)} — met in {met} of {len(target['columns'])} columns",
+                "", "| μp | S | state | now | I* | bracket | why |", "|---|---|---|---|---|---|---|"]
+        for c in target["columns"]:
+            now = percent(c["precision_now"]) if "line" in target else pm(c.get("error_now"), None)
+            bracket = (f"[{c['I_low']:.3g}, {c['I_high']:.3g}]" if finite(c.get("I_low")) and finite(c.get("I_high"))
+                       else "—")
+            out.append(f"| {c['mu_p']:g} | {c['S']:g} | {c['state']} | {now} | {pm(c.get('I_star'), c.get('I_err'))} "
+                       f"| {bracket} | {cell(c['reason'])} |")
+        out.append("")
+    return out
+
+
+def line_named(analysis, mu_p, name):
+    group = by_mu_p(analysis, "crossovers", mu_p)
+    return next((l for l in group["lines"] if l["name"] == name), None) if group else None
+
+
+def along_I(line):
+    return sorted((p for p in line["points"] if p["along"] == "I"), key=lambda p: p["S"])
+
+
+def lines_section(analysis):
+    out = ["## The lines and μc(S) they give", "",
+           "From `granular analyse` on the campaign (its crossovers: each crossing along I at a grid S, and the "
+           "power law I* ∝ S^(−β) fitted through them).", "",
+           "| line | μp | crossings along I (S: I* ± error) | β ± error | χ²/dof |", "|---|---|---|---|---|"]
+    for name, label in (("isostatic", "isostatic (δZ_bulk = 0)"), ("gamma_tails", "Γ̇ tails (W(r > 3σ) = 2 W_G)")):
+        for mu_p in MU_P:
+            line = line_named(analysis, mu_p, name)
+            if not line:
+                continue
+            points = ", ".join(f"{p['S']:g}: {pm(p['I'], p['I_err'])}" for p in along_I(line))
+            fit = line["fit"]
+            beta = "—" if fit.get("insufficient_data") else pm(fit.get("beta"), fit.get("beta_err"))
+            chi = "—" if fit.get("insufficient_data") else f"{fit.get('chi2_dof'):.3g}"
+            out.append(f"| {label} | {mu_p:g} | {points} | {beta} | {chi} |")
+    out += ["", "| μp | μc per S (S: μc ± error) |", "|---|---|"]
+    for mu_p in MU_P:
+        group = by_mu_p(analysis, "fits", mu_p)
+        per_S = group["mu_I"]["per_S"] if group else []
+        out.append(f"| {mu_p:g} | " + ", ".join(f"{p['S']:g}: {pm(p.get('mu_c'), p.get('mu_c_err'))}" for p in per_S) + " |")
+    out.append("")
+    return out
+
+
+def grid_sweep(sweep, grid=None, points=None):
+    """The campaign's sweep without its refine section, on another set of runs, for `plan`."""
+    out = {k: v for k, v in sweep.items() if k not in ("refine", "grid", "points", "comment")}
+    out["name"] = "priced"
+    if grid:
+        out["grid"] = grid
+    if points:
+        out["points"] = points
+    return out
+
+
+def plan_core_hours(stores, sweep):
+    path = stores.folder / "priced.json"
+    path.write_text(json.dumps(sweep))
+    return json.loads(stores._granular("plan", str(path), "--json"))["core_hours"]
+
+
+def uniform_section(stores, sweep, runs, refine):
+    """The campaign's runs priced by plan, against two uniform grids over the same S that pin the
+    same crossings at least as tightly."""
+    S_values = sorted({r["S"] for r in runs})
+    used = [{"S": r["S"], "I": r["I_target"], "mu_p": r["mu_p"]} for r in runs]
+    ours = plan_core_hours(stores, grid_sweep(sweep, points=used))
+    # Union: every I any run of that μp used, at every S.
+    union_points = [{"S": S, "I": I, "mu_p": mu_p} for mu_p in MU_P
+                    for I in sorted({round(r["I_target"], 12) for r in runs if r["mu_p"] == mu_p}) for S in S_values]
+    union = plan_core_hours(stores, grid_sweep(sweep, points=union_points))
+    # Log-uniform: the widest bracket among the met line columns, as a constant ratio over the bounds.
+    lo, hi = sweep["refine"]["bounds"]["I"]
+    ratios = [c["I_high"] / c["I_low"] for t in refine["targets"] if "line" in t for c in t["columns"]
+              if c["met"] and finite(c.get("I_low")) and finite(c.get("I_high")) and c["I_low"] > 0]
+    ratio = max(ratios) if ratios else 10.0
+    count = max(2, math.ceil(math.log(hi / lo) / math.log(ratio)) + 1)
+    log_uniform = plan_core_hours(stores, grid_sweep(sweep, grid={
+        "S": S_values, "I": {"logspace": [lo, hi], "count": count}, "mu_p": list(MU_P)}))
+    return [
+        "## Against a uniform grid",
+        "",
+        "Each priced by `granular plan` (compiled-in calibration, every statistic converging: the added runs, which "
+        "stop on their target's statistics, are priced as full runs here, so the refinement's own figure is an upper "
+        "bound).",
+        "",
+        "| campaign | runs | core-hours (plan) | × the refinement's |",
+        "|---|---|---|---|",
+        f"| the refinement: the grid and the runs it added | {len(used)} | {ours:.3g} | 1 |",
+        f"| every I the campaign used for a μp, at every S | {len(union_points)} | {union:.3g} | {union / ours:.2g} |",
+        f"| I log-uniform over the bounds [{lo:g}, {hi:g}] at the widest met bracket's ratio {ratio:.3g} "
+        f"({count} I), at every S | {count * len(S_values) * len(MU_P)} | {log_uniform:.3g} | {log_uniform / ours:.2g} |",
+        "",
+    ]
+
+
+def decisions_section(decisions):
+    out = ["## The decisions log", "",
+           "`granular export --db isostatic_refine.db --campaign isostatic_refine --decisions`: every run the "
+           "refinement added, in the order decided, with the target it serves, the bracket it narrows, its predicted "
+           "cost, the reason, and its state in the store.", "",
+           "| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
+    for k, d in enumerate(decisions, 1):
+        out.append(f"| {k} | {d.get('target', '')} | {d.get('mu_p', 0):g} | {d.get('S', 0):g} | {d.get('I', 0):.3g} | "
+                   f"[{d.get('I_low', 0):.3g}, {d.get('I_high', 0):.3g}] | {d.get('predicted_core_hours', 0):.3g} | "
+                   f"{d['status']} | {cell(d.get('reason', ''))} |")
+    out.append("")
+    return out
+
+
+def kill_section():
+    """The kill -9 experiment, from the two committed logs (the run killed, the run resumed)."""
+    killed, resumed = HERE / "killed.log", HERE / "resumed.log"
+    if not killed.exists() or not resumed.exists():
+        return []
+    before = [l for l in killed.read_text().splitlines() if "refine: added run" in l]
+    after = [l for l in resumed.read_text().splitlines() if "refine: added run" in l]
+    resumed_runs = [l for l in resumed.read_text().splitlines() if "resum" in l.lower()][:6]
+    ids_before = [l.split("added run ")[1].split(":")[0] for l in before]
+    ids_after = [l.split("added run ")[1].split(":")[0] for l in after]
+    repeated = sorted(set(ids_before) & set(ids_after))
+    return ["## Killed with SIGKILL mid-campaign, and resumed", "",
+            "`kill -9` of `granular run` while the refinement's runs were in flight, then the same command again "
+            "(logs: `killed.log`, `resumed.log` beside the store).", "",
+            f"- Decisions before the kill: {len(before)}; after the resume: {len(after)} new ones; decided twice: "
+            f"{len(repeated)}" + (f" ({', '.join(repeated)})" if repeated else "") + ".",
+            "- What the resumed run said about the runs in flight:", ""] + \
+        [f"      {l.strip()}" for l in resumed_runs] + [""]
+
+
+def page(stores, sweep):
+    analysis = stores.analysis(("refine",))
+    refine = analysis["refine"]
+    decisions = json.loads(stores._granular("export", "--db", stores.paths["refine"], "--campaign",
+                                            TABLE["refine"][1], "--decisions"))
+    runs = stores.runs("refine")
+    runs_by_id = {r["run_id"]: r for r in runs}
+    size_kb = stores.archive_size("refine") / 1000
+    parts = [
+        "# The isostatic line, μc(S) and the tails line, by refinement (issue 25)",
+        "",
+        "Generated by `docs/results/data/isostatic_refine/make_page.py` from the committed store "
+        f"`docs/results/data/isostatic_refine/isostatic_refine.db.gz` ({size_kb:.0f} kB): edit the script, not this "
+        "page; CI regenerates it and fails if it differs.",
+        "",
+        "The campaign: `sweeps/examples/isostatic_refine.json`, the validation grid (μp 0 and 0.4; S 20, 50, 100, 200, "
+        "500, 1000; I 10⁻³ to 0.2, and 3·10⁻⁴ at S ≤ 100; N 500, H 25) with a `refine` section: the isostatic line "
+        "and the Γ̇ tails line to ±10 % in I* at every S, μc per S to ±0.003, new runs within I [10⁻⁴, 0.3], "
+        f"a budget of {sweep['refine']['budget_core_hours']:g} core-hours. Run as "
+        "`nice -n 19 granular run sweeps/examples/isostatic_refine.json --db iso.db --jobs 2` in a copy of the "
+        "validation store, on this 2-core machine.",
+        "",
+        "![I* against S: the crossings with their brackets](img/isostatic_refine.svg)",
+        "",
+    ]
+    parts += budget_section(refine, decisions, runs_by_id)
+    parts += lines_section(analysis)
+    parts += targets_section(refine)
+    parts += uniform_section(stores, sweep, runs, refine)
+    parts += kill_section()
+    parts += decisions_section(decisions)
+    return "\n".join(parts), crossing_figure(analysis, refine)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
+    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if the committed page differs")
+    args = parser.parse_args()
+    stores = Stores(args.binary, TABLE, HERE)
+    try:
+        text, svg = page(stores, json.loads(SWEEP.read_text()))
+    finally:
+        stores.close()
+    return write_pages({PAGE: text, FIGURE: svg}, args.check, __file__, ROOT)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
