@@ -117,6 +117,13 @@ class Laws:
                   for r in self.runs_of(mu_p, runs) if abs(r["I_target"] - I_target) < 1e-12]
         return log_slope(points)
 
+    def ratio_slope_over_S(self, mu_p, numerator, denominator, I_target):
+        """d ln(X/Y) / d ln S over the runs at one target I (the fit's scatter sets its error)."""
+        points = [(r["S"], r[numerator] / r[denominator], None) for r in self.runs_of(mu_p)
+                  if abs(r["I_target"] - I_target) < 1e-12 and finite(r.get(numerator)) and finite(r.get(denominator))
+                  and r[denominator] > 0]
+        return log_slope(points)
+
     def slope_over_I(self, mu_p, key, I_range, error_key=None):
         points = [(r["I"], r.get(key), r.get(error_key) if error_key else None)
                   for r in self.runs_of(mu_p) if I_range[0] <= r["I_target"] <= I_range[1]]

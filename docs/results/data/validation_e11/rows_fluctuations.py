@@ -40,17 +40,27 @@ def dEk_row(laws):
     return rows
 
 
+def falls_as_I_falls(per_I):
+    """Whether slopes [(I, (slope, error, ...))] in ascending I never rise by more than 2σ from one
+    I to the next lower one (the slope falls, or stays, as I falls)."""
+    known = [x for x in per_I if x[1]]
+    return all(a[1][0] <= b[1][0] + 2 * math.hypot(a[1][1], b[1][1]) for a, b in zip(known, known[1:]))
+
+
+def Ep_slopes(laws):
+    """E_p's S-slope per target I, per μp."""
+    return {mu_p: [(I, laws.slope_over_S(mu_p, "Ep", I, "Ep_err")) for I in laws.targets(mu_p)] for mu_p in MU_PS}
+
+
 def energy_rows(laws):
     rows = []
     lowest = {mu_p: min(I for I in laws.targets(mu_p) if laws.slope_over_S(mu_p, "Ep", I, "Ep_err")) for mu_p in MU_PS}
-    slopes = {mu_p: [(I, laws.slope_over_S(mu_p, "Ep", I, "Ep_err")) for I in laws.targets(mu_p)] for mu_p in MU_PS}
+    slopes = Ep_slopes(laws)
     ours = "; ".join(f"{mu_p_name(m)}: " + ", ".join(f"{pm(s[0], s[1])} (I {g(I)})" for I, s in slopes[m] if s)
                      for m in MU_PS)
     at_lowest = {m: laws.slope_over_S(m, "Ep", lowest[m], "Ep_err") for m in MU_PS}
     agrees = all(within(s[0], s[1], -1.0) for s in at_lowest.values())
-    falling = all(all(a[1][0] <= b[1][0] + 2 * math.hypot(a[1][1], b[1][1])
-                      for a, b in zip([x for x in slopes[m] if x[1]], [x for x in slopes[m] if x[1]][1:]))
-                  for m in MU_PS)
+    falling = all(falls_as_I_falls(slopes[m]) for m in MU_PS)
     if agrees:
         rows.append(Row("E_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
                         ours, "agrees", "the slope at our lowest I within 2σ of −1"))
@@ -93,9 +103,21 @@ def dEp_rows(laws):
                   + "): " + ", ".join(f"{name} {pm(s[0], s[1])}" for name, s in large)) if large else ""
     explained = [name for name, s in large if within(s[0], s[1], -1.0)]
     verdict = "differs" if explained or best[1] > best[2] / 2 else "open"
+    follows, follows_text = follows_Ep(laws)
+    if verdict == "open" and follows:
+        verdict = "follows"
     rows.append(Row("δE_p ∝ S⁻¹ (small I)", q("Both are found to scale as S⁻¹, at least in the limit of small I"),
-                    "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else "") + large_text, verdict,
-                    (f"no reading of δE_p scales as S⁻¹ at I ≤ 0.01 at N 500 (the slopes beside; the best, {best[0]}, "
+                    "; ".join(text) + (f"; N 2000 against N 500: {ratio}" if ratio else "") + large_text + follows_text,
+                    "differs" if verdict == "follows" else verdict,
+                    (f"read as E_p's “standard deviation” over the grains (the seed's Fig. SI5 caption; `dEp_grains`, the "
+                     f"reading that does not change with the cell: N 2000 against N 500, {ratio}), δE_p "
+                     "follows E_p as the seed says (“a fraction of E_p, following the same scaling in the limit I → 0”): "
+                     "the S-slope of `dEp_grains`/E_p falls towards 0 as I falls at every step of I (within 2σ; beside), "
+                     "so δE_p takes E_p's scaling as I falls, and E_p itself is not yet ∝ S⁻¹ at our lowest I "
+                     "(row E_p above: its slope steepens towards −1 as I falls); no reading scales as S⁻¹ at I ≤ 0.01 "
+                     f"(the best, {best[0]}, at {best[1]} of {best[2]} points) because E_p does not there"
+                     if verdict == "follows" else
+                     f"no reading of δE_p scales as S⁻¹ at I ≤ 0.01 at N 500 (the slopes beside; the best, {best[0]}, "
                      f"at {best[1]} of {best[2]} points), nor at N 2000 (beside); at N 2000 the readings are "
                      f"{ratio or 'not measured'} their N 500 values (section System size)" if verdict == "open" else
                      f"at the seed's N (2000) {', '.join(explained)} scales as S⁻¹ within 2σ, where at N 500 it does not: "
@@ -140,6 +162,21 @@ def dEp_rows(laws):
                     "; with δE_p read over grains the line moves to S ≈ 10³ (section The readings)",
                     None if near else "the N 2000 cell (the seed's size) at S 20–100, I ≤ 0.01"))
     return rows
+
+
+def follows_Ep(laws):
+    """Whether δE_p over the grains follows E_p's scaling as I falls, as the seed says: the S-slope
+    of dEp_grains/E_p falls as I falls at every step (within 2σ), ends more than 2σ below where it
+    starts, for both μp, and E_p's own slope steepens as I falls (the E_p row). Returns (bool, text)."""
+    ratio = {m: [(I, laws.ratio_slope_over_S(m, "dEp_grains", "Ep", I)) for I in laws.targets(m)] for m in MU_PS}
+    ratio = {m: [(I, s) for I, s in v if s] for m, v in ratio.items()}
+    Ep = Ep_slopes(laws)
+    ok = all(len(ratio[m]) >= 3 and falls_as_I_falls(ratio[m]) and falls_as_I_falls(Ep[m]) and
+             ratio[m][0][1][0] < ratio[m][-1][1][0] - 2 * math.hypot(ratio[m][0][1][1], ratio[m][-1][1][1])
+             for m in MU_PS)
+    text = ("; the S-slope of `dEp_grains`/E_p: " +
+            "; ".join(f"{mu_p_name(m)} " + ", ".join(f"{pm(s[0], s[1])} (I {g(I)})" for I, s in ratio[m]) for m in MU_PS))
+    return ok, text
 
 
 def size_ratio(laws):
