@@ -9,26 +9,17 @@ a temporary file) through `granular export --format json`, and writes the page's
 --check it writes nothing and exits 1 if the committed page differs from what the store gives.
 """
 import argparse
-import gzip
-import json
 import math
 import pathlib
-import shutil
-import subprocess
 import sys
-import tempfile
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
 PAGE = ROOT / "docs/results/dH_wall_mass.md"
+sys.path.insert(0, str(HERE.parent / "validation_e11"))
+from stores import Stores, write_pages  # noqa: E402
 RATIOS = [("0p1", 0.1), ("1", 1.0), ("10", 10.0)]
 SEEDS = [("", 1), ("_seed2", 2), ("_seed3", 3)]
-
-
-def export(binary, db, campaign):
-    out = subprocess.run([binary, "export", "--db", db, "--campaign", campaign, "--format", "json"],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
 
 
 def number(value, digits=3):
@@ -100,21 +91,13 @@ def main():
     parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
     parser.add_argument("--check", action="store_true", help="exit 1 if the committed page differs")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as work:
-        db = pathlib.Path(work) / "dh.db"
-        with gzip.open(HERE / "dh.db.gz", "rb") as source, open(db, "wb") as target:
-            shutil.copyfileobj(source, target)
-        runs = {key: [run for suffix, _ in SEEDS for run in export(args.binary, str(db), f"dH_wall_mass_{key}{suffix}")]
+    stores = Stores(args.binary, {"dh": ("dh.db.gz", "dH_wall_mass_1", "the wall-mass campaigns")}, HERE)
+    try:
+        runs = {key: [run for suffix, _ in SEEDS for run in stores.campaign_runs("dh", f"dH_wall_mass_{key}{suffix}")]
                 for key, _ in RATIOS}
-    text = page(runs)
-    if args.check:
-        if not PAGE.exists() or PAGE.read_text() != text:
-            print(f"{PAGE} differs from what the store gives: run {sys.argv[0]}", file=sys.stderr)
-            sys.exit(1)
-        return
-    PAGE.write_text(text)
-    print(f"wrote {PAGE}")
-
+    finally:
+        stores.close()
+    return write_pages({PAGE: page(runs)}, args.check, __file__, ROOT)
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

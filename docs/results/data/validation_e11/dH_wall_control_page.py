@@ -12,22 +12,18 @@ export --format json`, and writes the page's tables and verdicts. With --check i
 and exits 1 if the committed page differs from what the stores give.
 """
 import argparse
-import gzip
-import json
 import math
 import pathlib
-import shutil
-import subprocess
 import sys
-import tempfile
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
 PAGE = ROOT / "docs/results/dH_wall_control.md"
 STORE = HERE / "dH_wall_control.db.gz"
-INERTIAL_STORE = ROOT / "docs/results/data/dH_wall_mass/dh.db.gz"
 # Our wall at S 1000 on the same cell and seed: the validation campaign's μp 0 line.
 VALIDATION_STORE = HERE / "validation_e11.db.gz"
+sys.path.insert(0, str(HERE))
+from stores import Stores, write_pages  # noqa: E402
 # (column title, store, campaign): our wall first, then the feedback wall by its gain.
 WALLS = [
     ("ours (inertial, M_w ratio 1)", "inertial", "dH_wall_mass_1"),
@@ -44,12 +40,6 @@ HEIGHT, STIFFNESS = 25, 100
 def lag(tau, inertial_number):
     """How far the feedback wall lags the flow, in strain: τ_w (H/d) I / sqrt(S)."""
     return tau * HEIGHT * inertial_number / math.sqrt(STIFFNESS)
-
-
-def export(binary, db, campaign):
-    out = subprocess.run([binary, "export", "--db", db, "--campaign", campaign, "--format", "json"],
-                         check=True, capture_output=True, text=True).stdout
-    return json.loads(out)
 
 
 def number(value, digits=3):
@@ -300,11 +290,10 @@ def page(by_wall, inertial_seeds, feedback_seeds, stiff):
     return "\n".join(lines)
 
 
-def unpacked(gz, directory):
-    db = pathlib.Path(directory) / gz.name.removesuffix(".gz")
-    with gzip.open(gz, "rb") as source, open(db, "wb") as target:
-        shutil.copyfileobj(source, target)
-    return str(db)
+# The three committed stores this page reads (stores.Stores: gunzipped, read by `granular export`).
+TABLE = {"feedback": (STORE.name, "dH_wall_control", "the seed's wall"),
+         "inertial": ("../dH_wall_mass/dh.db.gz", "dH_wall_mass_1", "our wall"),
+         "validation": (VALIDATION_STORE.name, "validation_e11", "the validation campaign")}
 
 
 def main():
@@ -312,29 +301,21 @@ def main():
     parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
     parser.add_argument("--check", action="store_true", help="exit 1 if the committed page differs")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as work:
-        stores = {"feedback": unpacked(STORE, work), "inertial": unpacked(INERTIAL_STORE, work)}
-        by_wall = {campaign: sorted(export(args.binary, stores[store], campaign), key=lambda r: r["I_target"])
+    stores = Stores(args.binary, TABLE, HERE)
+    try:
+        by_wall = {campaign: sorted(stores.campaign_runs(store, campaign), key=lambda r: r["I_target"])
                    for _, store, campaign in WALLS}
-        inertial_seeds = [export(args.binary, stores["inertial"], f"dH_wall_mass_1{suffix}")
-                          for suffix in ("", "_seed2", "_seed3")]
-        feedback_seeds = [export(args.binary, stores["feedback"], f"dH_wall_control{suffix}")
-                          for suffix in ("", "_seed2", "_seed3")]
-        stiff_feedback = export(args.binary, stores["feedback"], "dH_wall_control_S1000")
+        inertial_seeds = [stores.campaign_runs("inertial", f"dH_wall_mass_1{suffix}") for suffix in ("", "_seed2", "_seed3")]
+        feedback_seeds = [stores.campaign_runs("feedback", f"dH_wall_control{suffix}") for suffix in ("", "_seed2", "_seed3")]
+        stiff_feedback = stores.campaign_runs("feedback", "dH_wall_control_S1000")
         stiff = None
-        if stiff_feedback and VALIDATION_STORE.exists():
-            validation = export(args.binary, unpacked(VALIDATION_STORE, work), "validation_e11")
+        if stiff_feedback and stores.has("validation"):
+            validation = stores.campaign_runs("validation", "validation_e11")
             stiff_ours = [r for r in validation if r["S"] == 1000 and r["mu_p"] == 0 and r.get("dH") is not None]
             stiff = (stiff_feedback, stiff_ours, by_wall[DEFAULT_FEEDBACK])
-    text = page(by_wall, inertial_seeds, feedback_seeds, stiff)
-    if args.check:
-        if not PAGE.exists() or PAGE.read_text() != text:
-            print(f"{PAGE} differs from what the stores give: run {sys.argv[0]}", file=sys.stderr)
-            sys.exit(1)
-        return
-    PAGE.write_text(text)
-    print(f"wrote {PAGE}")
-
+    finally:
+        stores.close()
+    return write_pages({PAGE: page(by_wall, inertial_seeds, feedback_seeds, stiff)}, args.check, __file__, ROOT)
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -79,7 +79,7 @@ class Stores:
             source = self.here / archive
             if not source.exists():
                 continue
-            target = self.folder / archive[:-3]
+            target = self.folder / pathlib.Path(archive).name[:-3]
             with gzip.open(source, "rb") as packed, open(target, "wb") as out:
                 shutil.copyfileobj(packed, out)
             self.paths[name] = str(target)
