@@ -7,6 +7,7 @@
 #include "tests/e2e/worker_harness.hpp"
 
 #include "server/subprocess.hpp"
+#include "store/store.hpp"
 
 namespace {
 
@@ -95,6 +96,61 @@ TEST(SlowSlurmCampaign, TwoArrayWorkersFinishEveryRunOnceAndACancelledTasksRunCo
   json rows = exported(w, server.db());
   expect_every_run_finished_once(rows);
   EXPECT_EQ(rows.dump(), reference_statistics().dump());
+}
+
+// A refined campaign served to Slurm's workers: the server's refinement round adds runs as the
+// workers claim them, and the campaign ends with the decisions (the same added runs, the same
+// reasons) that a local `granular run` of the same file makes: every claimer refines through the
+// one planner.
+constexpr const char* kRefinedSweep = R"({"name": "worker-test", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 0.6,
+                  "rel_tol": 0},
+  "refine": {"budget_core_hours": 1,
+             "targets": [{"fit": "mu_c", "error": 1e-6}, {"line": "isostatic", "precision": 0.1}],
+             "bounds": {"I": [0.02, 0.2]}}})";
+
+// The campaign's decisions (added run: why), in the order made.
+std::vector<std::string> decisions_of(const std::string& db) {
+  auto store = granular::store::Store::open_read_only(db);
+  const auto campaign = store.find_campaign("worker-test");
+  std::vector<std::string> out;
+  if (!campaign) return out;
+  for (const auto& r : store.refinements_of_campaign(campaign->id)) out.push_back(r.run_id + ": " + r.why);
+  return out;
+}
+
+TEST(SlowSlurmCampaign, ARefinedCampaignRefinesThroughTheServerAndDecidesAsALocalRun) {
+  std::string why;
+  if (!slurm_available(why)) GTEST_SKIP() << why;
+  Workspace reference("_refined_reference");
+  std::ofstream(reference.sweep()) << kRefinedSweep;
+  ASSERT_EQ(wait_for(spawn({"run", reference.sweep(), "--db", reference.path("local.db"), "--jobs", "2"},
+                           reference.path("run.out"), reference.path("run.err"))),
+            0)
+      << slurp(reference.path("run.err"));
+  const auto local = decisions_of(reference.path("local.db"));
+  ASSERT_GE(local.size(), 2u) << slurp(reference.path("run.err"));
+
+  Workspace w;
+  std::ofstream(w.sweep()) << kRefinedSweep;
+  Server server(w, 30);
+  pid_t submit = spawn({"slurm", "submit", "--server", server.url(), "--token", kToken, "--workers", "2", "--jobs",
+                        "1", "--idle-exit", "10", "--logs", w.path("slurm-logs")},
+                       w.path("submit.out"), w.path("submit.err"));
+  ASSERT_EQ(wait_for(submit), 0) << slurp(w.path("submit.err"));
+  std::string job_id = slurp(w.path("submit.out"));
+  while (!job_id.empty() && std::isspace(static_cast<unsigned char>(job_id.back()))) job_id.pop_back();
+  ASSERT_FALSE(job_id.empty());
+  const auto deadline = std::chrono::steady_clock::now() + 300s;
+  while (std::chrono::steady_clock::now() < deadline && !squeue_of(job_id).empty()) std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(squeue_of(job_id).empty()) << squeue_of(job_id);
+
+  const json campaign = server.get("/api/campaigns/1");
+  EXPECT_EQ(campaign["status"], "done") << campaign.dump();
+  EXPECT_EQ(campaign["refine"]["added_runs"].size(), local.size()) << campaign["refine"].dump();
+  EXPECT_EQ(server.stop(), 0) << slurp(w.path("serve.err"));
+  EXPECT_EQ(decisions_of(server.db()), local);
 }
 
 }  // namespace
