@@ -198,24 +198,43 @@ def decisions_section(decisions):
     return out
 
 
+def live_strains(text):
+    """The progress lines of runs in flight, "  S=500 I=0.000255 mu_p=0  measuring  strain 3.14/20 ...":
+    run (S, I, μp) -> the strains it was seen at, in order."""
+    seen = {}
+    for l in text.splitlines():
+        parts = l.split()
+        if len(parts) >= 5 and parts[0].startswith("S=") and "strain" in parts:
+            seen.setdefault(" ".join(parts[:3]), []).append(parts[parts.index("strain") + 1])
+    return seen
+
+
 def kill_section():
     """The kill -9 experiment, from the two committed logs (the run killed, the run resumed)."""
     killed, resumed = HERE / "killed.log", HERE / "resumed.log"
     if not killed.exists() or not resumed.exists():
         return []
-    before = [l for l in killed.read_text().splitlines() if "refine: added run" in l]
-    after = [l for l in resumed.read_text().splitlines() if "refine: added run" in l]
-    resumed_runs = [l for l in resumed.read_text().splitlines() if "resum" in l.lower()][:6]
-    ids_before = [l.split("added run ")[1].split(":")[0] for l in before]
-    ids_after = [l.split("added run ")[1].split(":")[0] for l in after]
-    repeated = sorted(set(ids_before) & set(ids_after))
-    return ["## Killed with SIGKILL mid-campaign, and resumed", "",
-            "`kill -9` of `granular run` while the refinement's runs were in flight, then the same command again "
-            "(logs: `killed.log`, `resumed.log` beside the store).", "",
-            f"- Decisions before the kill: {len(before)}; after the resume: {len(after)} new ones; decided twice: "
-            f"{len(repeated)}" + (f" ({', '.join(repeated)})" if repeated else "") + ".",
-            "- What the resumed run said about the runs in flight:", ""] + \
-        [f"      {l.strip()}" for l in resumed_runs] + [""]
+    before_text, after_text = killed.read_text(), resumed.read_text()
+    before = [l.split("added run ")[1].split(":")[0] for l in before_text.splitlines() if "refine: added run" in l]
+    after = [l.split("added run ")[1].split(":")[0] for l in after_text.splitlines() if "refine: added run" in l]
+    repeated = sorted(set(before) & set(after))
+    strains_before, strains_after = live_strains(before_text), live_strains(after_text)
+    in_flight = [(run, strains_before[run][-1], strains_after[run][0]) for run in strains_before if run in strains_after]
+    out = ["## Killed with SIGKILL mid-campaign, and resumed", "",
+           "`kill -9` of `granular run` while the runs of a refinement round were in flight, then the same command "
+           "again (its two logs, `killed.log` and `resumed.log`, are committed beside the store).", "",
+           f"- Decisions before the kill: {len(before)}; after the resume: {len(after)} new ones; decided twice: "
+           f"{len(repeated)}" + (f" ({', '.join(repeated)})" if repeated else "") + ".",
+           f"- The first line of the resumed run: `{after_text.splitlines()[0].strip()}`." if after_text else "",
+           "- The runs in flight at the kill, each resumed from its last checkpoint (the strain it was last seen at "
+           "before the kill, and first after):", ""]
+    out += [f"  - `{run}`: {last} before, {first} after" for run, last, first in in_flight]
+    return out + ["", "An uninterrupted twin of this campaign would cost as much again, so the claim that the resumed "
+                  "campaign decides as an uninterrupted one rests on the decisions being a function of the store "
+                  "alone, and on the test that kills a small refined campaign after each of its decisions and "
+                  "compares every decision and run with a campaign never interrupted "
+                  "(`SlowRefineCampaign.KilledAfterEachDecisionResumesToTheSameDecisionsAndRuns`, "
+                  "tests/e2e/refine_campaign_test.cpp).", ""]
 
 
 def page(stores, sweep):
