@@ -15,11 +15,28 @@ def alpha_rows(laws):
                 f"{g(collapse['chi2_dof'], 2)}); per S {list_per_S(per_S)}; over I 10⁻³–0.1 "
                 f"{pm(narrow['alpha'], narrow['alpha_err'])}")
         settle = None
+        # The collapse over the lower and the upper decades (the φ rows' two ranges): a law that
+        # bends has exponents more than 2σ apart; the seed's number between them says the range it
+        # was fitted over decides it.
+        low = laws.fits(mu_p, laws.stores.analysis(I_range=(1e-5, 0.03)))["mu_I"]["collapse"]
+        high = laws.fits(mu_p, laws.stores.analysis(I_range=(0.01, 1.0)))["mu_I"]["collapse"]
+        ranges = [c for c in (low, high) if finite(c.get("alpha")) and finite(c.get("alpha_err"))]
+        bends = (len(ranges) == 2 and abs(low["alpha"] - high["alpha"]) > 2 * math.hypot(low["alpha_err"], high["alpha_err"])
+                 and min(low["alpha"], high["alpha"]) <= paper <= max(low["alpha"], high["alpha"]))
         if verdict == "agrees":
             why = sigma_text
         elif within(narrow["alpha"], narrow["alpha_err"], paper):
             why = (f"{sigma_text}: μ(I) bends at I = 0.2, so one power law over 10⁻³–0.2 misses it; the fit over "
                    f"I 10⁻³–0.1 agrees (`granular analyse --I-range 0.001:0.1`)")
+        elif bends:
+            verdict = "differs"
+            _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
+            why = (f"{sigma_text}. μ(I) − μc is not one power law over our range: its exponent "
+                   f"{'falls' if high['alpha'] < low['alpha'] else 'rises'} with I, {pm(low['alpha'], low['alpha_err'])} "
+                   f"over I ≤ 0.03 against {pm(high['alpha'], high['alpha_err'])} over I ≥ 0.01 (collapses, "
+                   f"`granular analyse --I-range`), {sigmas(low['alpha'] - high['alpha'], math.hypot(low['alpha_err'], high['alpha_err']), 0):.1f}σ "
+                   f"apart, and the seed's {paper:g} lies between them: the value depends on the range fitted, which "
+                   "the seed does not state" + (f"; {cell} (section System size)" if cell else ""))
         else:
             _, cell = SizeCheck(laws).fit_unchanged("mu_I", "alpha", "α") if mu_p == 0 else (None, "")
             if mu_p == 0 and laws.size:
