@@ -193,7 +193,8 @@ if(Python3_FOUND)
   set_tests_properties(DocsPages.DeltaHUnderTheFeedbackWallIsWhatItsCommittedStoresGive PROPERTIES LABELS fast TIMEOUT 120)
   # docs/results/validation.md, counting.md's table and the README's law summary from their
   # committed stores (docs/results/data/validation_e11/): no number typed by hand. About 3 s in
-  # Release, 150 s under the sanitizers (some 35 analyses, each fitting every run's Γ̇ p.d.f.).
+  # Release; under the sanitizers 150 s while each of its some 35 analyses fitted every run's Γ̇
+  # p.d.f., now only the one that reads them does (analyse --no-gamma-pdf for the others).
   add_test(NAME DocsPages.ValidationPageIsWhatItsCommittedStoresGive
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/make_page.py
                    --binary $<TARGET_FILE:granular> --check)

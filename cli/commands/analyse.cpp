@@ -79,7 +79,7 @@ std::pair<double, double> I_range(const std::string& text) {
 int analyse(int argc, char** argv) {
   cli::Args args(
       "granular analyse --db granular.db --campaign ID|NAME [--with DB:CAMPAIGN,...] "
-      "[--reading STATISTIC=KEY,...] [--I-range LOW:HIGH]",
+      "[--reading STATISTIC=KEY,...] [--I-range LOW:HIGH] [--no-gamma-pdf]",
       "Prints a campaign's fits and crossovers as JSON: {\"fits\": ..., \"crossovers\": ...}, the "
       "bodies\n"
       "of GET /api/campaigns/{id}/fits and /crossovers (web/API_SHAPES.md), computed from the "
@@ -97,7 +97,10 @@ int analyse(int argc, char** argv) {
       .option("reading", "",
               "the seed's readings analysed in place of ours, comma-separated: " + known)
       .option("I-range", "",
-              "only the runs whose target I is in LOW:HIGH (inclusive), e.g. 0.001:0.1");
+              "only the runs whose target I is in LOW:HIGH (inclusive), e.g. 0.001:0.1")
+      .flag("no-gamma-pdf",
+            "leave the runs' Gamma p.d.f.s out: no Fig. 3 fits and no tails line, for analyses that do not "
+            "need them (each p.d.f. fit costs more than all the other fits together)");
   if (!args.parse(argc, argv)) return 0;
   if (args.text("campaign").empty()) throw cli::UsageError("--campaign: needed (an id or a name)");
 
@@ -121,6 +124,7 @@ int analyse(int argc, char** argv) {
     int added = 0;
     for (analysis::RunPoint& point : points_of(source, chosen))
       if (point.I_target >= I_low && point.I_target <= I_high && seen.insert(point.run_id).second) {
+        if (args.is_set("no-gamma-pdf")) point.gamma_pdf = {};
         points.push_back(std::move(point));
         ++added;
       }

@@ -113,6 +113,27 @@ TEST_F(AnalyseCommand, AnIRangeKeepsTheRunsOfThoseTargetsOnly) {
     for (const json& row : group["mu_I"]["per_S"]) EXPECT_LE(row["runs"].get<int>(), kept);
 }
 
+// --no-gamma-pdf leaves the Γ̇ p.d.f.s out: no Fig. 3 fits and no tails line; every other fit and
+// line is the same.
+TEST_F(AnalyseCommand, WithoutTheGammaPdfsOnlyTheirFitsAndTheTailsLineGo) {
+  const json all = analyse({});
+  const json without = analyse({"--no-gamma-pdf"});
+  const json& a = all["fits"]["by_mu_p"][0];
+  const json& b = without["fits"]["by_mu_p"][0];
+  ASSERT_FALSE(a["gamma_pdf"].empty());
+  EXPECT_TRUE(b["gamma_pdf"].empty());
+  for (const char* fit : {"mu_I", "phi_I", "dZ_I", "dEk_I"}) EXPECT_EQ(a[fit], b[fit]) << fit;
+  const json& lines_all = all["crossovers"]["by_mu_p"][0]["lines"];
+  const json& lines_without = without["crossovers"]["by_mu_p"][0]["lines"];
+  ASSERT_EQ(lines_all.size(), lines_without.size());
+  for (std::size_t k = 0; k < lines_all.size(); ++k) {
+    if (lines_all[k]["name"] == "gamma_tails")
+      EXPECT_TRUE(lines_without[k]["points"].empty()) << lines_without[k];
+    else
+      EXPECT_EQ(lines_all[k], lines_without[k]) << lines_all[k]["name"];
+  }
+}
+
 TEST_F(AnalyseCommand, BadFlagsExitTwoNamingTheFlag) {
   auto unknown = granular_run(
       {"analyse", "--db", db_, "--campaign", "dH_wall_mass_1", "--reading", "phi=phi_bulk"});

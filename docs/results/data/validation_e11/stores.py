@@ -98,11 +98,16 @@ class Stores:
     def _granular(self, *arguments):
         return subprocess.run([self.binary, *arguments], check=True, capture_output=True, text=True).stdout
 
-    def analysis(self, joined=N500, reading=None, I_range=None):
+    def analysis(self, joined=N500, reading=None, I_range=None, gamma=None):
         """`granular analyse` over the runs of the joined stores' campaigns, with one reading
-        and over one range of target I (low, high) when given."""
+        and over one range of target I (low, high) when given. `gamma`: with the runs' Γ̇
+        p.d.f.s (their fits and the tails line), by default only for the analysis of every I
+        with our readings (the pages read Γ̇ only there; leaving them out is most of the time
+        of the other analyses)."""
         joined = tuple(name for name in joined if self.has(name))
-        key = (joined, reading, I_range)
+        if gamma is None:
+            gamma = reading is None and I_range is None
+        key = (joined, reading, I_range, gamma)
         if key not in self._analyses:
             first, *rest = joined
             arguments = ["analyse", "--db", self.paths[first], "--campaign", self.table[first][1]]
@@ -112,6 +117,8 @@ class Stores:
                 arguments += ["--reading", reading]
             if I_range:
                 arguments += ["--I-range", f"{I_range[0]:g}:{I_range[1]:g}"]
+            if not gamma:
+                arguments += ["--no-gamma-pdf"]
             self._analyses[key] = json.loads(self._granular(*arguments))
         return self._analyses[key]
 
