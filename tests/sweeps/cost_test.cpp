@@ -2,7 +2,11 @@
 // engine's step count, packings shared across I, and the wall time of list scheduling.
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
 #include "engine/cost.hpp"
+#include "engine/identity.hpp"
 #include "sweeps/cost.hpp"
 #include "sweeps/sweep_file.hpp"
 
@@ -144,6 +148,33 @@ TEST(CostModel, TheExampleMuOfICampaignMeetsTheTargetThroughItsDtOverride) {
   for (std::size_t k = 0; k < ruled.runs.size(); ++k) {
     const double ratio = without.runs[k].steps_per_strain / with_rule.runs[k].steps_per_strain;
     EXPECT_NEAR(ratio, ruled.runs[k].point.stiffness >= 200 ? 5.0 : 1.0, 1e-9) << k;
+  }
+}
+
+// issue 25, item 5: sweeps/examples/paper_full_refined.json, the paper's results on a coarse grid
+// plus a refine section. Its grid is planned, and its budget set, within the 880 core-hours target;
+// its grid runs hold every statistic to paper_full.json's own rule, and below S 1e4 (where no dt
+// override applies) each is one of paper_full.json's runs, the same id: a uniform-grid campaign
+// already in the store is reused, and its error bars are today's by construction.
+TEST(CostModel, TheRefinedFullCampaignPlansItsGridAndItsBudgetWithinTheTarget) {
+  const std::string examples = std::string(GRANULAR_SOURCE_DIR) + "/sweeps/examples/";
+  const SweepSpec refined = load_sweep_file(examples + "paper_full_refined.json");
+  const SweepSpec full = load_sweep_file(examples + "paper_full.json");
+  ASSERT_TRUE(refined.refine.has_value());
+  EXPECT_LE(refined.refine->budget_core_hours, 880);
+  const double grid_core_hours = estimate_campaign(refined.runs).core_seconds / 3600;
+  EXPECT_LE(grid_core_hours, refined.refine->budget_core_hours);
+  EXPECT_GT(estimate_campaign(full.runs).core_seconds / 3600, 880);  // the uniform grid does not fit
+  std::set<std::string> full_ids;
+  for (const auto& run : full.runs) full_ids.insert(engine::run_identity(run));
+  for (const auto& run : refined.runs) {
+    EXPECT_EQ(run.convergence.stopping_statistics, 0u);  // every statistic, as paper_full.json
+    EXPECT_EQ(run.convergence.rel_tol, full.runs.front().convergence.rel_tol);
+    EXPECT_EQ(run.convergence.max_strain, full.runs.front().convergence.max_strain);
+    if (run.point.stiffness < 1e4)
+      EXPECT_TRUE(full_ids.count(engine::run_identity(run))) << run.point.stiffness << " " << run.point.inertial_number;
+    else
+      EXPECT_DOUBLE_EQ(run.system.dt_fraction, 0.1);  // dt_rule.md: t_c/10 at S >= 1e4
   }
 }
 
