@@ -1,0 +1,345 @@
+#!/usr/bin/env python3
+"""The paper's full grid under 880 core-hours (issue 25, item 5): `granular plan` on
+sweeps/examples/paper_full.json and on sweeps/examples/paper_full_refined.json, by lever and by
+region, and an a-priori estimate of what the refined file's refinement adds.
+
+  GRANULAR=build/bin/granular python3 bench/paper_full_refined.py \
+      [--out docs/perf/data/paper_full_refined.json]
+
+Nothing runs. Every core-hour printed is `granular plan`'s (compiled-in calibration). What is the
+model's a-priori guess, not plan's, is which runs the refinement will add: per (mu_p, S) column
+of the refined grid and per target, the runs the policy of analysis/refinement.hpp would need
+(its extension and narrowing rules, counted below), placed at the line's expected I*(S). I*(S)
+comes from the crossings `granular analyse` measures in the committed validation store
+(docs/results/data/validation_e11/validation_e11.db.gz), extrapolated by the power laws it fits;
+those runs are then priced by `granular plan` on a points sweep per target, each stopping on its
+target's statistics (sched/refine_spec.hpp kTargetStatistics, read from the header).
+"""
+import argparse
+import copy
+import gzip
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from collections import defaultdict
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import peers  # noqa: E402
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+EXAMPLES = os.path.join(ROOT, "sweeps", "examples")
+STORE = os.path.join(ROOT, "docs", "results", "data", "validation_e11", "validation_e11.db.gz")
+ALL = ["mu", "I", "phi", "Z", "dZ", "Ep", "dEk"]  # engine::statistics::kStoppingStatistics, in order
+CHEAP = ["mu", "phi", "Z", "dZ", "Ep"]  # converge within min_strain at low I (cost_model.md)
+DT_RULE = [{"where": {"S": {"min": 1e4}}, "system": {"dt_fraction": 0.1}}]  # dt_rule.md, every statistic
+NARROWING_RUNS = 2  # per located crossing: a secant step and its safeguard (refinement.md: 0-1 measured)
+
+
+def plan(sweep):
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(sweep, f)
+    try:
+        out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json"], capture_output=True, text=True)
+    finally:
+        os.unlink(f.name)
+    if out.returncode != 0:
+        raise SystemExit(f"granular plan refused the sweep: {out.stderr}")
+    return json.loads(out.stdout)
+
+
+def target_statistics():
+    """kTargetStatistics of sched/refine_spec.hpp: what a run added for each target stops on."""
+    with open(os.path.join(ROOT, "sched", "refine_spec.hpp")) as f:
+        text = f.read()
+    table = text[text.index("kTargetStatistics[] = {"):]
+    table = table[:table.index("};")]
+    rows = re.findall(r'\{"(\w+)", \{"(\w*)", "(\w*)", "(\w*)"\}\}', table)
+    return {row[0]: [s for s in row[1:] if s] for row in rows}
+
+
+def I_band(I):
+    return ("I < 1e-4" if I < 1e-4 * 0.999 else "1e-4 <= I < 1e-3" if I < 1e-3 * 0.999
+            else "1e-3 <= I < 1e-2" if I < 1e-2 * 0.999 else "I >= 1e-2")
+
+
+def S_band(S):
+    return "S 20-100" if S <= 100 else "S 200-1000" if S <= 1000 else "S 2000-5000" if S <= 5000 else "S 1e4-2e4"
+
+
+def mu_p_group(mu_p):
+    return "mu_p 0, 0.4" if mu_p in (0.0, 0.4) else "mu_p 1, 4" if mu_p >= 1 else "mu_p 0.01-0.2"
+
+
+def regions(per_run):
+    by_cell, by_mu_p = defaultdict(float), defaultdict(float)
+    for r in per_run:
+        by_cell[f"{I_band(r['I'])} | {S_band(r['S'])}"] += r["core_hours"]
+        by_mu_p[mu_p_group(r["mu_p"])] += r["core_hours"]
+    return dict(by_cell), dict(by_mu_p)
+
+
+# ---- the lines' expected I*(S), from the committed validation store ----
+
+def measured_lines(analyse):
+    """{(mu_p, line): {"at_S": {S: I*}, "law": (prefactor, exponent) or None}}."""
+    lines = {}
+    for column in analyse["crossovers"]["by_mu_p"]:
+        for line in column["lines"]:
+            fit = line.get("fit") or {}
+            law = (fit["prefactor"], fit["exponent"]) if fit.get("exponent") is not None else None
+            at_S = {}
+            for p in line["points"]:
+                if p["along"] == "I":
+                    at_S.setdefault(p["S"], []).append(p["I"])
+            at_S = {S: math.exp(sum(map(math.log, v)) / len(v)) for S, v in at_S.items()}
+            lines[(column["mu_p"], line["name"])] = {"at_S": at_S, "law": law}
+    return lines
+
+
+def measured_mu_p(mu_p):
+    """Assumption: a mu_p the validation did not run follows the nearer of the two it did."""
+    return 0.0 if mu_p < 0.1 else 0.4
+
+
+def expected_I_star(lines, line, mu_p, S):
+    """(I*, how): measured at that S, else the fitted power law, else (no law) the geometric mean
+    of the crossings measured at other S (a line flat in S); None where no crossing was found at
+    that mu_p: the column then extends toward the end where g is nearer zero (high I for these,
+    validation_e11's runs), to the bound."""
+    entry = lines[(measured_mu_p(mu_p), line)]
+    if S in entry["at_S"]:
+        return entry["at_S"][S], "measured"
+    if entry["law"]:
+        prefactor, exponent = entry["law"]
+        return prefactor * S ** exponent, "power law"
+    if entry["at_S"]:
+        values = list(entry["at_S"].values())
+        return math.exp(sum(map(math.log, values)) / len(values)), "flat (mean of measured)"
+    return None, "no crossing measured: extends up to the bound"
+
+
+def round3(I):
+    return float(f"{I:.3g}")
+
+
+def crossing_runs(I_grid, I_star, lo, hi):
+    """The runs the policy adds to locate one crossing (analysis/refinement.hpp): bracketed by the
+    grid, NARROWING_RUNS at I*; outside it, extension steps of 1.25 x the distance to the
+    extrapolated zero, clamped to a factor 2..10 and to the bounds, then the narrowing runs; at a
+    bound without a crossing, the column stalls after its run there."""
+    low, high = min(I_grid), max(I_grid)
+    if I_star is None:  # no crossing along I: one run at the upper bound, then stalled
+        return [(round3(hi), "extend up to the bound, stalls")] if high < hi else []
+    runs, end = [], None
+    if I_star < low:
+        end, step_sign, edge = low, -1, lo
+    elif I_star > high:
+        end, step_sign, edge = high, +1, hi
+    while end is not None:
+        distance = min(max(1.25 * abs(math.log(I_star / end)), math.log(2)), math.log(10))
+        nxt = end * math.exp(step_sign * distance)
+        nxt = max(nxt, edge) if step_sign < 0 else min(nxt, edge)
+        runs.append((round3(nxt), "extend"))
+        if (step_sign < 0 and nxt <= I_star) or (step_sign > 0 and nxt >= I_star):
+            break
+        if nxt == edge:
+            return runs + [(None, "stalled at the bound")]
+        end = nxt
+    return runs + [(round3(I_star), "narrow")] * NARROWING_RUNS
+
+
+def fit_runs(target, I_grid, lo, I_iso):
+    """mu_c and alpha: one run at the column's lowest I / sqrt(10) (the policy's step; at N 2000
+    the grid's own mu(I) is assumed to leave at most one step to the target). dZ0: the plateau of
+    dZ lies below the isostatic line: steps of 1/sqrt(10) down to I*_iso / 10, or the bound."""
+    low = min(I_grid)
+    if target in ("mu_c", "alpha"):
+        I = max(low / math.sqrt(10), lo)
+        return [(round3(I), "a lower I")] if I < low * 0.99 else []
+    runs, I = [], low
+    goal = max(lo, (I_iso or low) / 10)
+    while I > goal * 1.01:
+        I = max(I / math.sqrt(10), lo)
+        runs.append((round3(I), "a lower I"))
+    return runs
+
+
+def columns_of(sweep):
+    """{(mu_p, S): [I...]} of the sweep's grid and points."""
+    columns = defaultdict(set)
+    grid = sweep.get("grid", {})
+    if grid:
+        for m in grid["mu_p"]:
+            for S in grid["S"]:
+                for I in grid["I"]:
+                    columns[(m, S)].add(I)
+    for p in sweep.get("points", []):
+        columns[(p["mu_p"], p["S"])].add(p["I"])
+    return {k: sorted(v) for k, v in columns.items()}
+
+
+def a_priori_refinement(refined, lines, stats, lower_beyond=1.0):
+    """The points the refinement is expected to add, per target, and their price by plan. A point
+    two targets ask for is one run stopping on the union of their statistics (as the policy
+    merges them); its cost is shared equally among them. `lower_beyond` divides an isostatic I*
+    extrapolated beyond the measured S (the sensitivity to a line steeper than its fit)."""
+    spec = refined["refine"]
+    lo, hi = spec["bounds"]["I"]
+    columns = columns_of(refined)
+    wanted = defaultdict(set)  # (mu_p, S, I) -> targets
+    detail = []
+    for target in spec["targets"]:
+        name = target.get("line") or target.get("fit")
+        if name == "alpha":
+            for m in sorted({m for m, _ in columns}):
+                S = min(S for mm, S in columns if mm == m)  # the cheapest S (cost ∝ sqrt(S))
+                for I, _ in fit_runs(name, columns[(m, S)], lo, None):
+                    wanted[(m, S, I)].add(name)
+            continue
+        for (m, S), I_grid in sorted(columns.items()):
+            I_star, how = expected_I_star(lines, name if "line" in target else "isostatic", m, S)
+            if I_star is not None and how == "power law" and (name == "isostatic" or "fit" in target):
+                I_star /= lower_beyond
+            runs = crossing_runs(I_grid, I_star, lo, hi) if "line" in target else fit_runs(name, I_grid, lo, I_star)
+            detail.append(dict(target=name, mu_p=m, S=S, I_star=I_star, I_star_from=how,
+                               runs=[I for I, _ in runs if I is not None]))
+            for I, _ in runs:
+                if I is not None:
+                    wanted[(m, S, I)].add(name)
+    groups = defaultdict(list)  # the union of the targets' statistics -> points
+    for point, targets in wanted.items():
+        union = {x for t in targets for x in stats[t]}
+        groups[tuple(x for x in ALL if x in union)].append(point)
+    per_run, by_target = [], defaultdict(lambda: dict(runs=0, core_hours=0.0))
+    for stops_on, points in sorted(groups.items()):
+        sweep = copy.deepcopy({k: refined[k] for k in ("system", "convergence", "measure")})
+        sweep.update(name="a_priori_" + "_".join(stops_on),
+                     points=[{"S": S, "I": I, "mu_p": m} for m, S, I in sorted(points)])
+        sweep["convergence"]["stopping_statistics"] = list(stops_on)
+        if any(S >= 1e4 for _, S, _ in points):
+            sweep["overrides"] = copy.deepcopy(DT_RULE)
+        for r in plan(sweep)["per_run"]:
+            targets = wanted[(r["mu_p"], r["S"], round3(r["I"]))]
+            r["targets"], r["stops_on"] = sorted(targets), list(stops_on)
+            per_run.append(r)
+            for t in targets:
+                by_target[t]["runs"] += 1
+                by_target[t]["core_hours"] += r["core_hours"] / len(targets)
+    for t, row in by_target.items():
+        row["stops_on"] = stats[t]
+    return per_run, dict(by_target), detail
+
+
+def per_point_stopping(sweep, lines, stats):
+    """Stopping on what each run of the uniform grid is for: the laws' cheap statistics
+    everywhere, and a line's statistics (I, dEk, ...) where that line is expected within a factor
+    sqrt(10) of the run's I; at I >= 0.01 every statistic (cheap there)."""
+    s = copy.deepcopy(sweep)
+    s["convergence"]["stopping_statistics"] = CHEAP
+    overrides = s.setdefault("overrides", [])
+    for m in sweep["grid"]["mu_p"]:
+        for S in sweep["grid"]["S"]:
+            for I in grid_I(sweep):
+                wanted = set(ALL) if I >= 0.01 * 0.999 else set(CHEAP)
+                for line in ("isostatic", "dEk_eq_dEp", "dEp_eq_dEg", "gamma_tails", "mu_eq_2muc"):
+                    I_star, _ = expected_I_star(lines, line, m, S)
+                    if I_star is not None and abs(math.log(I / I_star)) <= math.log(math.sqrt(10)) + 1e-9:
+                        wanted |= set(stats[line])
+                if wanted != set(CHEAP):
+                    overrides.append({"where": {"S": S, "I": I, "mu_p": m},
+                                      "convergence": {"stopping_statistics": [x for x in ALL if x in wanted]}})
+    return s
+
+
+def grid_I(sweep):
+    I = sweep["grid"]["I"]
+    if isinstance(I, dict):
+        a, b = I["logspace"]
+        n = I["count"]
+        return [a * (b / a) ** (k / (n - 1)) for k in range(n)]
+    return I
+
+
+def analyse_store(workdir):
+    db = os.path.join(workdir, "validation_e11.db")
+    with gzip.open(STORE) as src, open(db, "wb") as dst:
+        shutil.copyfileobj(src, dst)
+    out = subprocess.run([peers.GRANULAR, "analyse", "--db", db, "--campaign", "validation_e11"],
+                         capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)
+
+
+def show(label, result_or_runs, total=None):
+    per_run = result_or_runs["per_run"] if isinstance(result_or_runs, dict) else result_or_runs
+    total = total if total is not None else sum(r["core_hours"] for r in per_run)
+    cells, groups = regions(per_run)
+    print(f"\n{label}: {len(per_run)} runs, {total:.1f} core-hours")
+    for k in sorted(cells):
+        print(f"   {k:40s} {cells[k]:9.1f}")
+    print("   by mu_p: " + ", ".join(f"{k} {v:.1f}" for k, v in sorted(groups.items())))
+    return dict(label=label, runs=len(per_run), core_hours=total, by_region=cells, by_mu_p=groups)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default="bench/out/paper_full_refined.json")
+    args = parser.parse_args()
+    with open(os.path.join(EXAMPLES, "paper_full.json")) as f:
+        full = json.load(f)
+    with open(os.path.join(EXAMPLES, "paper_full_refined.json")) as f:
+        refined = json.load(f)
+    stats = target_statistics()
+    workdir = tempfile.mkdtemp(prefix="paper_full_refined_")
+    try:
+        lines = measured_lines(analyse_store(workdir))
+    finally:
+        shutil.rmtree(workdir)
+    dt_ruled = copy.deepcopy(full)
+    dt_ruled["overrides"] = copy.deepcopy(DT_RULE)
+    rows = [show("paper_full.json as defined (plan)", plan(full)),
+            show("+ dt rule: t_c/10 at S >= 1e4 (plan)", plan(dt_ruled)),
+            show("+ stopping on each run's purpose (plan)", plan(per_point_stopping(dt_ruled, lines, stats)))]
+    grid = plan(refined)
+    rows.append(show("paper_full_refined.json, its grid (plan)", grid))
+    added, by_target, detail = a_priori_refinement(refined, lines, stats)
+    print("\nthe refinement, a priori (runs: the model's count; core-hours: plan's price of those runs;"
+          " a run two targets share counts for both, its cost split)")
+    for name, row in by_target.items():
+        print(f"   {name:12s} {row['runs']:4d} runs  {row['core_hours']:8.1f} core-hours  stops on {', '.join(row['stops_on'])}")
+    rows.append(show("its refinement, a priori (model's runs, plan's prices)", added))
+    total = grid["core_hours"] + sum(r["core_hours"] for r in added)
+    rows.append(show("paper_full_refined.json, grid + refinement", grid["per_run"] + added, total))
+    print(f"\nbudget_core_hours {refined['refine']['budget_core_hours']}: grid {grid['core_hours']:.1f} "
+          f"+ refinement a priori {total - grid['core_hours']:.1f} = {total:.1f}")
+    # Sensitivity: the stiff corner store measured dZ_bulk > 0 at S 1000, I 1e-4 (mu_p 0), so the
+    # isostatic line there lies below the S 50-200 power law's 2.7e-4: try it 3x lower beyond.
+    steeper, _, _ = a_priori_refinement(refined, lines, stats, lower_beyond=3.0)
+    steeper_total = grid["core_hours"] + sum(r["core_hours"] for r in steeper)
+    rows.append(show("grid + refinement, isostatic I* 3x below its power law where extrapolated",
+                     grid["per_run"] + steeper, steeper_total))
+    # Toward the stretch target (300): what the corner costs, as two variants of the file's refine
+    # section (not the file: each gives up a result the paper reports).
+    for label, change in (("refine bounds.I from 1e-4 (the lines below it bounded, not located)",
+                           lambda r: r["bounds"].update(I=[1e-4, r["bounds"]["I"][1]])),
+                          ("without the dZ0 target (dZ0 from the grid's own runs)",
+                           lambda r: r.update(targets=[t for t in r["targets"] if t.get("fit") != "dZ0"]))):
+        variant = copy.deepcopy(refined)
+        change(variant["refine"])
+        runs, _, _ = a_priori_refinement(variant, lines, stats)
+        rows.append(show(f"grid + refinement, {label}", grid["per_run"] + runs,
+                         grid["core_hours"] + sum(r["core_hours"] for r in runs)))
+    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
+    with open(args.out, "w") as f:
+        json.dump(dict(command="bench/paper_full_refined.py", rows=rows,
+                       refinement=by_target,
+                       columns=detail), f, indent=1)
+    print("wrote", args.out)
+
+
+if __name__ == "__main__":
+    main()
