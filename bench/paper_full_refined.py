@@ -285,6 +285,32 @@ def show(label, result_or_runs, total=None):
     return dict(label=label, runs=len(per_run), core_hours=total, by_region=cells, by_mu_p=groups)
 
 
+def markdown(rows, by_target, added):
+    """The tables of docs/perf/campaign_cost.md, "Every statistic under 880 core-hours"."""
+    main_rows = rows[:6]
+    short = ["as defined", "+ dt rule", "+ stopping on purpose", "refined: grid", "refined: refinement (a priori)",
+             "refined: total"]
+    print("\n| lever | runs | core-hours | mu_p 0, 0.4 | mu_p 0.01-0.2 | mu_p 1, 4 |\n|---|---:|---:|---:|---:|---:|")
+    for row in rows:
+        g = row["by_mu_p"]
+        print(f"| {row['label']} | {row['runs']} | {row['core_hours']:.1f} | " +
+              " | ".join(f"{g.get(k, 0):.1f}" for k in ("mu_p 0, 0.4", "mu_p 0.01-0.2", "mu_p 1, 4")) + " |")
+    cells = sorted({c for row in main_rows for c in row["by_region"]},
+                   key=lambda c: (["I < 1e-4", "1e-4 <= I < 1e-3", "1e-3 <= I < 1e-2", "I >= 1e-2"].index(c.split(" | ")[0]),
+                                  ["S 20-100", "S 200-1000", "S 2000-5000", "S 1e4-2e4"].index(c.split(" | ")[1])))
+    print("\n| I | S | " + " | ".join(short) + " |\n|---|---|" + "---:|" * len(short))
+    for c in cells:
+        print(f"| {c} | " + " | ".join(f"{row['by_region'].get(c, 0):.1f}" for row in main_rows) + " |")
+    print("\n| target | runs | core-hours | stops on |\n|---|---:|---:|---|")
+    for name, row in by_target.items():
+        print(f"| {name} | {row['runs']} | {row['core_hours']:.1f} | {', '.join(row['stops_on'])} |")
+    early = [r for r in added if "I" not in r["stops_on"]]
+    print(f"\nadded runs that do not hold I (fits only): {len(early)}, strain {min(r['strain'] for r in early):.3g}"
+          f"-{max(r['strain'] for r in early):.3g}; those that do: {len(added) - len(early)}, strain "
+          f"{min(r['strain'] for r in added if 'I' in r['stops_on']):.3g}-"
+          f"{max(r['strain'] for r in added if 'I' in r['stops_on']):.3g}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="bench/out/paper_full_refined.json")
@@ -333,6 +359,7 @@ def main():
         runs, _, _ = a_priori_refinement(variant, lines, stats)
         rows.append(show(f"grid + refinement, {label}", grid["per_run"] + runs,
                          grid["core_hours"] + sum(r["core_hours"] for r in runs)))
+    markdown(rows, by_target, added)
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(dict(command="bench/paper_full_refined.py", rows=rows,
