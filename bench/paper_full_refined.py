@@ -33,7 +33,8 @@ import peers  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 EXAMPLES = os.path.join(ROOT, "sweeps", "examples")
-STORE = os.path.join(ROOT, "docs", "results", "data", "validation_e11", "validation_e11.db.gz")
+STORES = [os.path.join(ROOT, "docs", "results", "data", "validation_e11", name + ".db.gz")
+          for name in ("validation_e11", "stiff_corner", "validation_e11_low_I")]
 ALL = ["mu", "I", "phi", "Z", "dZ", "Ep", "dEk"]  # engine::statistics::kStoppingStatistics, in order
 CHEAP = ["mu", "phi", "Z", "dZ", "Ep"]  # converge within min_strain at low I (cost_model.md)
 DT_RULE = [{"where": {"S": {"min": 1e4}}, "system": {"dt_fraction": 0.1}}]  # dt_rule.md, every statistic
@@ -127,30 +128,65 @@ def round3(I):
     return float(f"{I:.3g}")
 
 
-def crossing_runs(I_grid, I_star, lo, hi):
-    """The runs the policy adds to locate one crossing (analysis/refinement.hpp): bracketed by the
-    grid, NARROWING_RUNS at I*; outside it, extension steps of 1.25 x the distance to the
-    extrapolated zero, clamped to a factor 2..10 and to the bounds, then the narrowing runs; at a
-    bound without a crossing, the column stalls after its run there."""
-    low, high = min(I_grid), max(I_grid)
-    if I_star is None:  # no crossing along I: one run at the upper bound, then stalled
-        return [(round3(hi), "extend up to the bound, stalls")] if high < hi else []
-    runs, end = [], None
-    if I_star < low:
-        end, step_sign, edge = low, -1, lo
-    elif I_star > high:
-        end, step_sign, edge = high, +1, hi
-    while end is not None:
-        distance = min(max(1.25 * abs(math.log(I_star / end)), math.log(2)), math.log(10))
-        nxt = end * math.exp(step_sign * distance)
-        nxt = max(nxt, edge) if step_sign < 0 else min(nxt, edge)
-        runs.append((round3(nxt), "extend"))
-        if (step_sign < 0 and nxt <= I_star) or (step_sign > 0 and nxt >= I_star):
-            break
-        if nxt == edge:
-            return runs + [(None, "stalled at the bound")]
-        end = nxt
-    return runs + [(round3(I_star), "narrow")] * NARROWING_RUNS
+def g_model(line, I, I_star, shape):
+    """The compared quantity g of a line near its crossing, up to a scale (which the policy's
+    extension and secant steps do not see). isostatic: dZ_bulk = -dZ0 ((I/I*)^p - 1), convex in
+    ln I and flat toward its plateau at low I (p fitted on the committed stores, isostatic_shape);
+    the others: ln(I/I*), as their g are logarithms (ln(dEk/dEp), ...; those measured are about
+    straight in ln I)."""
+    return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
+
+
+def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, local_slope=False):
+    """The runs the policy adds to locate one crossing (analysis/refinement.cpp, extend): while g
+    has one sign over the column, a run past the end with the smaller |g|, at 1.25 x the zero of
+    the straight line through the column's two end runs (a factor 2..10, within the bounds; a
+    run at the bound already: stalled); once bracketed, `narrowing` runs about I* (secant steps
+    from both sides: I* x 0.95, x 1.05). `local_slope`: the straight line through the end run and
+    its neighbour instead (not the policy: what it would save)."""
+    if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
+        return [(round3(hi), "extend up to the bound, stalls")] if max(I_grid) < hi else []
+    runs, column = [], sorted(I_grid)
+    while True:
+        g = [g_model(line, I, I_star, shape) for I in column]
+        if min(g) < 0 < max(g):
+            return runs + [(round3(I_star * f), "narrow") for f in (0.95, 1.05, 1.0)[:narrowing]]
+        low, high = column[0], column[-1]
+        go_down = abs(g[0]) < abs(g[-1])
+        end, g_end = (low, g[0]) if go_down else (high, g[-1])
+        a, b = (0, -1) if not local_slope or len(column) < 2 else (0, 1) if go_down else (-2, -1)
+        slope = (g[b] - g[a]) / math.log(column[b] / column[a]) if column[b] > column[a] else 0
+        distance = math.log(math.sqrt(10))
+        if slope != 0:
+            to_zero = -g_end / slope
+            if (to_zero < 0) == go_down:
+                distance = 1.25 * abs(to_zero)
+        distance = min(max(distance, math.log(2)), math.log(10))
+        edge = lo if go_down else hi
+        if abs(math.log(end / edge)) < 5e-3:
+            return runs  # no crossing within the bounds: stalled at the run at the bound
+        nxt = round3(min(max(end * math.exp(-distance if go_down else distance), lo), hi))
+        runs.append((nxt, "extend"))
+        column = sorted(column + [nxt])
+
+
+def isostatic_shape(analyse, exports):
+    """p of g = (I/I*)^p - 1 for the isostatic line: the median over the runs of the columns with a
+    crossing along I, with -dZ0 = the fitted power law of dZ_bulk's plateau at that mu_p."""
+    estimates = []
+    for fits, crossings in zip(analyse["fits"]["by_mu_p"], analyse["crossovers"]["by_mu_p"]):
+        plateau = fits["dZ_I"]["by_count"]["dZ_bulk"]["dZ0_vs_S"]
+        line = next(L for L in crossings["lines"] if L["name"] == "isostatic")
+        for point in (p for p in line["points"] if p["along"] == "I"):
+            depth = plateau["prefactor"] * point["S"] ** plateau["exponent"]
+            for r in exports:
+                if r["mu_p"] != crossings["mu_p"] or r["S"] != point["S"] or r.get("dZ_bulk") is None:
+                    continue
+                x, y = r["I"] / point["I"], r["dZ_bulk"] / depth + 1
+                if y > 0 and abs(math.log(x)) > 0.5:
+                    estimates.append(math.log(y) / math.log(x))
+    estimates.sort()
+    return estimates[len(estimates) // 2], len(estimates)
 
 
 def fit_runs(target, I_grid, lo, I_iso):
@@ -183,7 +219,8 @@ def columns_of(sweep):
     return {k: sorted(v) for k, v in columns.items()}
 
 
-def a_priori_refinement(refined, lines, stats, lower_beyond=1.0):
+def a_priori_refinement(refined, lines, stats, shape, lower_beyond=1.0, narrowing=NARROWING_RUNS,
+                        local_slope=False):
     """The points the refinement is expected to add, per target, and their price by plan. A point
     two targets ask for is one run stopping on the union of their statistics (as the policy
     merges them); its cost is shared equally among them. `lower_beyond` divides an isostatic I*
@@ -205,7 +242,8 @@ def a_priori_refinement(refined, lines, stats, lower_beyond=1.0):
             I_star, how = expected_I_star(lines, name if "line" in target else "isostatic", m, S)
             if I_star is not None and how == "power law" and (name == "isostatic" or "fit" in target):
                 I_star /= lower_beyond
-            runs = crossing_runs(I_grid, I_star, lo, hi) if "line" in target else fit_runs(name, I_grid, lo, I_star)
+            runs = (crossing_runs(name, I_grid, I_star, lo, hi, shape, narrowing, local_slope) if "line" in target
+                    else fit_runs(name, I_grid, lo, I_star))
             detail.append(dict(target=name, mu_p=m, S=S, I_star=I_star, I_star_from=how,
                                runs=[I for I, _ in runs if I is not None]))
             for I, _ in runs:
@@ -265,13 +303,24 @@ def grid_I(sweep):
     return I
 
 
-def analyse_store(workdir):
-    db = os.path.join(workdir, "validation_e11.db")
-    with gzip.open(STORE) as src, open(db, "wb") as dst:
-        shutil.copyfileobj(src, dst)
-    out = subprocess.run([peers.GRANULAR, "analyse", "--db", db, "--campaign", "validation_e11"],
-                         capture_output=True, text=True, check=True)
-    return json.loads(out.stdout)
+def committed_stores(workdir):
+    """`granular analyse` of the validation store alone and joined with its two low-I companions
+    (the same cell, engine 11: stiff_corner, validation_e11_low_I), and their runs (`export`)."""
+    names = [os.path.basename(path)[:-len(".db.gz")] for path in STORES]
+    db = {name: os.path.join(workdir, name + ".db") for name in names}
+    for name, path in zip(names, STORES):
+        with gzip.open(path) as src, open(db[name], "wb") as dst:
+            shutil.copyfileobj(src, dst)
+
+    def granular(*args):
+        out = subprocess.run([peers.GRANULAR, *args], capture_output=True, text=True, check=True)
+        return json.loads(out.stdout)
+    first = names[0]
+    alone = granular("analyse", "--db", db[first], "--campaign", first)
+    joined = granular("analyse", "--db", db[first], "--campaign", first, "--with",
+                      ",".join(f"{db[n]}:{n}" for n in names[1:]))
+    runs = [r for n in names for r in granular("export", "--db", db[n], "--campaign", n, "--format", "json")]
+    return alone, joined, runs
 
 
 def show(label, result_or_runs, total=None):
@@ -311,6 +360,39 @@ def markdown(rows, by_target, added):
           f"{max(r['strain'] for r in added if 'I' in r['stops_on']):.3g}")
 
 
+def sensitivities(refined, grid, lines, lines_alone, stats, shape):
+    """The a-priori total under other assumptions, and toward the stretch target (300) two variants
+    of the file's refine section (not the file: each gives up a result the paper reports)."""
+    def variant(change):
+        v = copy.deepcopy(refined)
+        change(v["refine"])
+        return v
+    cases = [
+        ("lines from validation_e11 alone (no low-I companions)", refined, dict(lines=lines_alone)),
+        # The stiff corner measured dZ_bulk > 0 at S 1000, I 1e-4 (mu_p 0): the line lies below its
+        # power law's 1.4e-4 there.
+        ("isostatic I* 3x below its power law where extrapolated", refined, dict(lower_beyond=3.0)),
+        ("isostatic g straight in ln I (p -> 0: the chord's extension is exact)", refined, dict(shape=1e-6)),
+        ("1 narrowing run per crossing, not 2", refined, dict(narrowing=1)),
+        ("if the policy extended on the slope of the end run and its neighbour, not of the column's two ends",
+         refined, dict(local_slope=True)),
+        ("refine bounds.I from 1e-5, the paper's lowest I",
+         variant(lambda r: r["bounds"].update(I=[1e-5, r["bounds"]["I"][1]])), {}),
+        ("refine bounds.I from 1e-4 (the lines below it bounded, not located)",
+         variant(lambda r: r["bounds"].update(I=[1e-4, r["bounds"]["I"][1]])), {}),
+        ("without the dZ0 target (dZ0 from the grid's own runs)",
+         variant(lambda r: r.update(targets=[t for t in r["targets"] if t.get("fit") != "dZ0"])), {}),
+    ]
+    rows = []
+    for label, sweep, change in cases:
+        kwargs = dict(lines=lines, shape=shape)
+        kwargs.update(change)
+        runs, _, _ = a_priori_refinement(sweep, kwargs.pop("lines"), stats, kwargs.pop("shape"), **kwargs)
+        rows.append(show(f"grid + refinement, {label}", grid["per_run"] + runs,
+                         grid["core_hours"] + sum(r["core_hours"] for r in runs)))
+    return rows
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default="bench/out/paper_full_refined.json")
@@ -322,9 +404,12 @@ def main():
     stats = target_statistics()
     workdir = tempfile.mkdtemp(prefix="paper_full_refined_")
     try:
-        lines = measured_lines(analyse_store(workdir))
+        alone, joined, runs = committed_stores(workdir)
     finally:
         shutil.rmtree(workdir)
+    lines, lines_alone = measured_lines(joined), measured_lines(alone)
+    shape, shape_runs = isostatic_shape(joined, runs)
+    print(f"isostatic g = dZ_bulk ~ (I/I*)^p - 1: p = {shape:.3f} (median over {shape_runs} runs)")
     dt_ruled = copy.deepcopy(full)
     dt_ruled["overrides"] = copy.deepcopy(DT_RULE)
     rows = [show("paper_full.json as defined (plan)", plan(full)),
@@ -332,7 +417,7 @@ def main():
             show("+ stopping on each run's purpose (plan)", plan(per_point_stopping(dt_ruled, lines, stats)))]
     grid = plan(refined)
     rows.append(show("paper_full_refined.json, its grid (plan)", grid))
-    added, by_target, detail = a_priori_refinement(refined, lines, stats)
+    added, by_target, detail = a_priori_refinement(refined, lines, stats, shape)
     print("\nthe refinement, a priori (runs: the model's count; core-hours: plan's price of those runs;"
           " a run two targets share counts for both, its cost split)")
     for name, row in by_target.items():
@@ -342,23 +427,7 @@ def main():
     rows.append(show("paper_full_refined.json, grid + refinement", grid["per_run"] + added, total))
     print(f"\nbudget_core_hours {refined['refine']['budget_core_hours']}: grid {grid['core_hours']:.1f} "
           f"+ refinement a priori {total - grid['core_hours']:.1f} = {total:.1f}")
-    # Sensitivity: the stiff corner store measured dZ_bulk > 0 at S 1000, I 1e-4 (mu_p 0), so the
-    # isostatic line there lies below the S 50-200 power law's 2.7e-4: try it 3x lower beyond.
-    steeper, _, _ = a_priori_refinement(refined, lines, stats, lower_beyond=3.0)
-    steeper_total = grid["core_hours"] + sum(r["core_hours"] for r in steeper)
-    rows.append(show("grid + refinement, isostatic I* 3x below its power law where extrapolated",
-                     grid["per_run"] + steeper, steeper_total))
-    # Toward the stretch target (300): what the corner costs, as two variants of the file's refine
-    # section (not the file: each gives up a result the paper reports).
-    for label, change in (("refine bounds.I from 1e-4 (the lines below it bounded, not located)",
-                           lambda r: r["bounds"].update(I=[1e-4, r["bounds"]["I"][1]])),
-                          ("without the dZ0 target (dZ0 from the grid's own runs)",
-                           lambda r: r.update(targets=[t for t in r["targets"] if t.get("fit") != "dZ0"]))):
-        variant = copy.deepcopy(refined)
-        change(variant["refine"])
-        runs, _, _ = a_priori_refinement(variant, lines, stats)
-        rows.append(show(f"grid + refinement, {label}", grid["per_run"] + runs,
-                         grid["core_hours"] + sum(r["core_hours"] for r in runs)))
+    rows += sensitivities(refined, grid, lines, lines_alone, stats, shape)
     markdown(rows, by_target, added)
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
