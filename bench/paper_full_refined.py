@@ -11,9 +11,11 @@ model's a-priori guess, not plan's, is which runs the refinement will add: per (
 of the refined grid and per target, the runs the policy of analysis/refinement.hpp would need
 (its extension and narrowing rules, counted below), placed at the line's expected I*(S). I*(S)
 comes from the crossings `granular analyse` measures in the committed validation store
-(docs/results/data/validation_e11/validation_e11.db.gz), extrapolated by the power laws it fits;
-those runs are then priced by `granular plan` on a points sweep per target, each stopping on its
-target's statistics (sched/refine_spec.hpp kTargetStatistics, read from the header).
+(docs/results/data/validation_e11/validation_e11.db.gz), joined with the same cell's two low-I
+stores (stiff_corner, validation_e11_low_I), extrapolated by the power laws it fits; those runs
+are then priced by `granular plan` on a points sweep per set of stopping statistics, each run
+stopping on its targets' statistics (sched/refine_spec.hpp kTargetStatistics, read from the
+header). The per-column runs are in the output's "columns".
 """
 import argparse
 import copy
