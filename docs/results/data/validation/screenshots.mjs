@@ -1,5 +1,6 @@
 // Dashboard screenshots of the paper's figures (Figs. 1-5) for docs/results/validation.md: the
-// campaign page of a running `granular serve`, one PNG per figure card.
+// campaign page of a running `granular serve`, one PNG per figure card (and the Refinement panel
+// of a refined campaign, refine-panel.png).
 //
 //   node docs/results/data/validation/screenshots.mjs URL CAMPAIGN_ID OUT_DIR
 //   (e.g. granular serve --db copy.db --jobs 0 --port 8123, then
@@ -47,6 +48,12 @@ try {
     await sleep(2000);
   }
   await sleep(1500); // Plotly's transitions
+  // A refined campaign's Refinement panel (budget, each target per column, the added runs).
+  if (await page.locator("#refine-panel").isVisible()) {
+    const file = path.join(outDir, "refine-panel.png");
+    await page.locator("#refine-panel").screenshot({ path: file });
+    console.log(file);
+  }
   for (const { id, drawn } of cards) {
     if (!id.startsWith("fig-")) continue;
     const file = path.join(outDir, `${id}.png`);
