@@ -12,6 +12,8 @@ nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin) 
           {"frictional", sweeps::to_string(origin.frictional)},
           {"frictionless_runs", origin.frictionless_runs},
           {"frictional_runs", origin.frictional_runs},
+          {"frictionless_cpu_runs", origin.frictionless_cpu_runs},
+          {"frictional_cpu_runs", origin.frictional_cpu_runs},
           {"probe", probed ? nlohmann::json{{"host", origin.host},
                                             {"cpu_model", origin.cpu_model},
                                             {"measured_at", store::iso8601_utc(origin.probe_ms)},

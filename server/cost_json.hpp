@@ -25,9 +25,10 @@ struct WallTimeSlots {
 };
 
 // Where the calibration's rates came from: {"text", "frictionless", "frictional" (each
-// "compiled-in", "probe" or "store runs"), "frictionless_runs", "frictional_runs", "probe":
-// {"host", "cpu_model", "measured_at", "wall_over_cpu"} or null} (the "source" above; the campaign
-// answer's "calibration").
+// "compiled-in", "probe" or "store runs"), "frictionless_runs", "frictional_runs" (the finished
+// runs fitted), "frictionless_cpu_runs", "frictional_cpu_runs" (of them, those fitted by their CPU
+// seconds; the others by their claim's wall time), "probe": {"host", "cpu_model", "measured_at",
+// "wall_over_cpu"} or null} (the "source" above; the campaign answer's "calibration").
 nlohmann::json calibration_source_json(const sweeps::CalibrationOrigin& origin);
 
 nlohmann::json run_estimate_json(const engine::RunParameters& run, const sweeps::RunEstimate& estimate);

@@ -59,7 +59,7 @@ std::vector<FinishedRunTiming> Store::finished_run_timings(const std::string& en
                                                            const std::string& host) const {
   static const std::string sql = "SELECT r.run_id, " + codec::parameter_columns("r") + R"sql(,
   s.strain, s.steps, s.preparation_steps, r.warm_start_from IS NOT NULL, r.started_at, r.finished_at,
-  r.status, s.measuring_start_strain
+  r.status, s.measuring_start_strain, r.cpu_seconds
 FROM runs r JOIN run_statistics s ON s.run_id = r.run_id
 WHERE r.engine_version = ?1 AND r.status IN ('converged', 'unconverged', 'overlap_bound')
   AND r.attempts = 1 AND r.started_at IS NOT NULL AND r.finished_at IS NOT NULL
@@ -83,6 +83,7 @@ ORDER BY r.started_at, r.run_id
     run.finished_ms = select.integer(next + 5);
     run.state = run_state_from_string(select.text(next + 6));
     run.measuring_start_strain = select.real(next + 7);
+    if (!select.is_null(next + 8)) run.cpu_seconds = select.real(next + 8);
     runs.push_back(std::move(run));
   }
   sqlite::Statement campaigns(db, "SELECT run_id, campaign_id FROM campaign_runs ORDER BY campaign_id");

@@ -259,7 +259,8 @@ struct ArchiveSummary {
 };
 
 // A finished run as the cost model's refinement reads it: what it did, how long its claim
-// lasted (started_ms → finished_ms) and on which host (its first provenance record).
+// lasted (started_ms → finished_ms), the CPU time it measured and on which host (its first
+// provenance record).
 struct FinishedRunTiming {
   std::string run_id;
   engine::RunParameters parameters;
@@ -269,6 +270,7 @@ struct FinishedRunTiming {
   std::uint64_t steps = 0, preparation_steps = 0;
   bool warm_started = false;
   std::int64_t started_ms = 0, finished_ms = 0;
+  std::optional<double> cpu_seconds;    // RunRecord::cpu_seconds; none: not measured
   std::vector<std::int64_t> campaigns;  // the campaigns that hold it
 };
 

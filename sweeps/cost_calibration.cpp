@@ -14,12 +14,20 @@ namespace {
 
 constexpr double kReferenceStiffness = 1000;
 
-std::string kernel_text(RateSource source, int runs, const CalibrationOrigin& origin) {
+// Which seconds the fitted runs counted: "CPU time of 25, wall time of 6".
+std::string seconds_text(int runs, int cpu_runs) {
+  const std::string cpu = cpu_runs > 0 ? "CPU time of " + std::to_string(cpu_runs) : "";
+  const std::string wall = runs > cpu_runs ? "wall time of " + std::to_string(runs - cpu_runs) : "";
+  return cpu + (!cpu.empty() && !wall.empty() ? ", " : "") + wall;
+}
+
+std::string kernel_text(RateSource source, int runs, int cpu_runs, const CalibrationOrigin& origin) {
   switch (source) {
     case RateSource::compiled_in: return "compiled-in";
     case RateSource::probe:
       return "probe of " + store::iso8601_utc(origin.probe_ms) + " on " + origin.host;
-    case RateSource::store_runs: return std::to_string(runs) + " finished runs of the store";
+    case RateSource::store_runs:
+      return std::to_string(runs) + " finished runs of the store (" + seconds_text(runs, cpu_runs) + ")";
   }
   return "";
 }
@@ -127,12 +135,14 @@ std::string CalibrationOrigin::text() const {
 }
 
 std::string CalibrationOrigin::rates_text() const {
-  const std::string a = kernel_text(frictionless, frictionless_runs, *this);
+  const std::string a = kernel_text(frictionless, frictionless_runs, frictionless_cpu_runs, *this);
   if (frictionless == RateSource::store_runs && frictional == RateSource::store_runs)
     return std::to_string(frictionless_runs + frictional_runs) + " finished runs of the store (" +
-           std::to_string(frictionless_runs) + " frictionless, " + std::to_string(frictional_runs) + " frictional)";
+           std::to_string(frictionless_runs) + " frictionless, " + std::to_string(frictional_runs) +
+           " frictional; " +
+           seconds_text(frictionless_runs + frictional_runs, frictionless_cpu_runs + frictional_cpu_runs) + ")";
   if (frictionless == frictional) return a;
-  return "frictionless: " + a + "; frictional: " + kernel_text(frictional, frictional_runs, *this);
+  return "frictionless: " + a + "; frictional: " + kernel_text(frictional, frictional_runs, frictional_cpu_runs, *this);
 }
 
 MachineCalibration compiled_in_calibration() { return MachineCalibration{measured_calibration(), {}}; }
@@ -180,26 +190,33 @@ std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTi
   std::set<std::string> prepared;  // the first run of a packing prepared it; the others loaded it
   std::vector<RunCostPoint> points;
   for (const auto* run : by_start) {
-    const double seconds = static_cast<double>(run->finished_ms - run->started_ms) / 1000.0;
+    // The CPU seconds are the run's cost to a core; the claim's wall time also holds whatever
+    // else the machine ran meanwhile (a campaign at nice 19, other claimers, builds).
+    const bool cpu_time = run->cpu_seconds && *run->cpu_seconds > 0;
+    const double seconds =
+        cpu_time ? *run->cpu_seconds : static_cast<double>(run->finished_ms - run->started_ms) / 1000.0;
     const bool prepares = !run->warm_started && prepared.insert(engine::preparation_text(run->parameters)).second;
     if (seconds <= 0) continue;
     const double steps = static_cast<double>(run->steps) + (prepares ? static_cast<double>(run->preparation_steps) : 0.0);
     const auto& p = run->parameters;
     const double samples = std::max(0.0, run->strain - p.convergence.transient_strain) / p.measure.sample_strain;
     points.push_back(RunCostPoint{p.point.friction > 0, p.point.stiffness, p.system.grains * steps, seconds,
-                                  p.system.grains * samples, p.measure.gamma_pdf});
+                                  cpu_time, p.system.grains * samples, p.measure.gamma_pdf});
   }
   return points;
 }
 
 RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_exponent) {
   RunRateFit fit;
-  for (const auto& p : all) ++(p.frictional ? fit.frictional_runs : fit.frictionless_runs);
+  for (const auto& p : all) {
+    ++(p.frictional ? fit.frictional_runs : fit.frictionless_runs);
+    if (p.cpu_time) ++(p.frictional ? fit.frictional_cpu_runs : fit.frictionless_cpu_runs);
+  }
   std::vector<RunCostPoint> points;  // the kernels with enough runs
   for (const auto& p : all)
     if ((p.frictional ? fit.frictional_runs : fit.frictionless_runs) >= kMinRunsPerKernel) points.push_back(p);
-  if (fit.frictionless_runs < kMinRunsPerKernel) fit.frictionless_runs = 0;
-  if (fit.frictional_runs < kMinRunsPerKernel) fit.frictional_runs = 0;
+  if (fit.frictionless_runs < kMinRunsPerKernel) fit.frictionless_runs = fit.frictionless_cpu_runs = 0;
+  if (fit.frictional_runs < kMinRunsPerKernel) fit.frictional_runs = fit.frictional_cpu_runs = 0;
   fit.stiffness_exponent = fallback_exponent;
   if (points.empty()) return fit;
   double lowest = std::numeric_limits<double>::infinity(), highest = 0;
@@ -232,12 +249,14 @@ MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRat
     out.constants.frictionless_stiffness_exponent = fit.stiffness_exponent;
     out.origin.frictionless = RateSource::store_runs;
     out.origin.frictionless_runs = fit.frictionless_runs;
+    out.origin.frictionless_cpu_runs = fit.frictionless_cpu_runs;
   }
   if (fit.frictional_rate) {
     out.constants.frictional_rate = *fit.frictional_rate;
     out.constants.frictional_stiffness_exponent = fit.stiffness_exponent;
     out.origin.frictional = RateSource::store_runs;
     out.origin.frictional_runs = fit.frictional_runs;
+    out.origin.frictional_cpu_runs = fit.frictional_cpu_runs;
   }
   return out;
 }

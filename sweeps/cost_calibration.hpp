@@ -6,9 +6,10 @@
 //   store runs   the store's finished runs of this engine on this host, per kernel with enough of
 //                them: seconds of a run = particle-steps / (rate (S/1000)^b) + N samples c_sample
 //                (one c without, one with the Γ̇ p.d.f.) + overhead, fitted
-//                by least squares weighted by 1/seconds. A run's seconds are its claim's wall time
-//                (started → finished), what a campaign spends of a slot, so a loaded machine's
-//                share of the core is in the rate.
+//                by least squares weighted by 1/seconds. A run's seconds are the CPU seconds its
+//                simulation measured (cpu_seconds), what it costs a core whatever else the machine
+//                ran meanwhile; a run without them (an older build's) counts its claim's wall time
+//                (started → finished), which on a loaded machine also holds the others' share.
 // A kernel the store has too few runs of keeps the probe's rate (or the compiled-in one). The
 // store's runs also refine the strain model (fit_run_strains: γ_settle and a factor on the v_s
 // per kernel). Pure arithmetic: no clock, no store.
@@ -29,14 +30,15 @@ struct CalibrationOrigin {
   RateSource frictionless = RateSource::compiled_in;
   RateSource frictional = RateSource::compiled_in;
   int frictionless_runs = 0, frictional_runs = 0;  // finished runs fitted, per kernel
+  int frictionless_cpu_runs = 0, frictional_cpu_runs = 0;  // of them, fitted by their CPU time
   int strain_runs = 0;  // finished runs that refined the strain model (0: the compiled-in one)
   // The probe's, when one was used (or measured); wall/CPU > 1: the core was shared meanwhile.
   std::string host, cpu_model;
   std::int64_t probe_ms = 0;
   double probe_wall_over_cpu = 0;
-  // "compiled-in", "probe of 2026-12-24T05:40:00Z on vm", "31 finished runs of the store", or
-  // one per kernel when they differ: "frictionless: ...; frictional: ...", then "; strain
-  // model: N finished runs of the store" when they refined it
+  // "compiled-in", "probe of 2026-12-24T05:40:00Z on vm", "31 finished runs of the store (CPU
+  // time of 25, wall time of 6)", or one per kernel when they differ: "frictionless: ...;
+  // frictional: ...", then "; strain model: N finished runs of the store" when they refined it
   std::string text() const;
   std::string rates_text() const;  // the rates' part of text()
 };
@@ -55,12 +57,14 @@ MachineCalibration calibration_from_probe(const store::RateProbeRecord& probe,
                                           const MachineCalibration& base = compiled_in_calibration());
 
 // One finished run as the fit sees it: its particle-steps (preparation counted for the first run
-// of each prepared packing only, as plan counts it) and its seconds.
+// of each prepared packing only, as plan counts it) and its seconds: its CPU seconds when it
+// measured them, else its claim's wall time.
 struct RunCostPoint {
   bool frictional = false;
   double stiffness = 0;
   double particle_steps = 0;
   double seconds = 0;
+  bool cpu_time = false;     // seconds are the run's CPU seconds (else its claim's wall time)
   double grain_samples = 0;  // N × samples recorded ((strain − transient_strain) / sample_strain)
   bool gamma_pdf = false;    // whether each sample measured the Γ̇ p.d.f. (costly)
 };
@@ -69,6 +73,7 @@ std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTi
 struct RunRateFit {
   std::optional<double> frictionless_rate, frictional_rate;  // at S 1000; none: too few runs
   int frictionless_runs = 0, frictional_runs = 0;
+  int frictionless_cpu_runs = 0, frictional_cpu_runs = 0;  // of them, with their CPU seconds
   double stiffness_exponent = 0;  // one for both kernels (the data are thin)
   bool exponent_fitted = false;   // false: the S range was too narrow, `fallback_exponent` kept
   double overhead_seconds = 0;

@@ -42,11 +42,11 @@ TEST_F(Calibrations, TheNewestProbeOfTheSameMachineAndEngineIsRead) {
   for (const auto& other : {other_host, other_cpu, other_engine}) EXPECT_FALSE(store.latest_rate_probe(other));
 }
 
-TEST_F(Calibrations, FinishedRunTimingsAreThisEnginesRunsClaimedOnceOnThisHost) {
+TEST_F(Calibrations, FinishedRunTimingsAreThisEnginesRunsClaimedOnceOnThisHostWithTheirCpuTime) {
   Store store = open();
   const auto a = point(1000, 0.01, 0.4), b = point(100, 0.1, 0), unfinished = point(100, 0.01, 0);
   store.create_campaign("c", "{}", std::vector{a, b, unfinished});
-  const auto finish = [&](const std::string& host, std::uint64_t steps) {
+  const auto finish = [&](const std::string& host, std::uint64_t steps, double cpu_seconds) {
     auto claimed = store.claim_next_run({"w", {}, {}});
     EXPECT_TRUE(claimed);
     store.add_provenance(claimed->lease.run_id, {"v", "f", host, 1, "started", 0});
@@ -56,10 +56,11 @@ TEST_F(Calibrations, FinishedRunTimingsAreThisEnginesRunsClaimedOnceOnThisHost) 
     results.strain = 7;
     results.steps = steps;
     results.preparation_steps = 10;
-    EXPECT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+    EXPECT_EQ(store.finish_run(claimed->lease, results, {}, cpu_seconds), WriteOutcome::stored);
     return claimed->lease.run_id;
   };
-  const std::string first = finish("vm", 1000), second = finish("elsewhere", 2000);
+  // the first measured its CPU time, the second did not (an older build's worker)
+  const std::string first = finish("vm", 1000, 1.25), second = finish("elsewhere", 2000, 0);
   const auto timings = store.finished_run_timings(engine::kEngineVersion, "vm");
   ASSERT_EQ(timings.size(), 1u);
   EXPECT_EQ(timings[0].run_id, first);
@@ -67,10 +68,14 @@ TEST_F(Calibrations, FinishedRunTimingsAreThisEnginesRunsClaimedOnceOnThisHost) 
   EXPECT_EQ(timings[0].preparation_steps, 10u);
   EXPECT_EQ(timings[0].strain, 7);
   EXPECT_EQ(timings[0].finished_ms - timings[0].started_ms, 2500);
+  EXPECT_EQ(timings[0].cpu_seconds, 1.25);
   EXPECT_FALSE(timings[0].warm_started);
   EXPECT_EQ(timings[0].campaigns.size(), 1u);
   EXPECT_EQ(engine::run_identity(timings[0].parameters), first);
-  EXPECT_EQ(store.finished_run_timings(engine::kEngineVersion, "elsewhere").size(), 1u);
+  const auto elsewhere = store.finished_run_timings(engine::kEngineVersion, "elsewhere");
+  ASSERT_EQ(elsewhere.size(), 1u);
+  EXPECT_EQ(elsewhere[0].run_id, second);
+  EXPECT_FALSE(elsewhere[0].cpu_seconds);
   EXPECT_TRUE(store.finished_run_timings("granular-engine-1", "vm").empty());
 }
 

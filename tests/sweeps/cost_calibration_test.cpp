@@ -81,7 +81,7 @@ TEST(CostCalibration, FitOfFinishedRunsRecoversTheModelsConstants) {
   EXPECT_NEAR(fit.overhead_seconds, 1.5, 1e-6);
   EXPECT_EQ(fit.frictionless_runs, 15);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
-  EXPECT_EQ(c.origin.text(), "30 finished runs of the store (15 frictionless, 15 frictional)");
+  EXPECT_EQ(c.origin.text(), "30 finished runs of the store (15 frictionless, 15 frictional; wall time of 30)");
   EXPECT_EQ(c.constants.frictional_stiffness_exponent, fit.stiffness_exponent);
   EXPECT_EQ(c.constants.run_overhead_seconds, fit.overhead_seconds);
 }
@@ -117,7 +117,7 @@ TEST(CostCalibration, AKernelWithTooFewRunsKeepsItsProbeRate) {
   const MachineCalibration c = refine_with_runs(probed, fit);
   EXPECT_EQ(c.constants.frictional_rate, probed.constants.frictional_rate);
   EXPECT_EQ(c.origin.frictional, RateSource::probe);
-  EXPECT_EQ(c.origin.text(), "frictionless: 15 finished runs of the store; frictional: probe of "
+  EXPECT_EQ(c.origin.text(), "frictionless: 15 finished runs of the store (wall time of 15); frictional: probe of "
                              "2027-01-15T08:00:00.000Z on vm");
 }
 
@@ -152,6 +152,59 @@ TEST(CostCalibration, APackingsPreparationIsChargedToTheFirstRunThatMadeIt) {
   EXPECT_EQ(points[1].particle_steps, 100 * 1000.0);  // warm start: nothing to prepare
   EXPECT_EQ(points[2].particle_steps, 100 * 1000.0);  // loaded the packing
   EXPECT_EQ(points[2].seconds, 4.0);
+  EXPECT_FALSE(points[2].cpu_time);
+}
+
+// Finished runs of one kernel whose CPU seconds the model at `rate` gives, each claim taking
+// `load` times as long (a machine shared with other work); with `some_unmeasured`, three of them
+// (one of each S and of each length) of an older build, without CPU time.
+std::vector<store::FinishedRunTiming> loaded_runs(double rate, double load, bool some_unmeasured) {
+  std::vector<store::FinishedRunTiming> runs;
+  std::int64_t start = 0;
+  for (double S : {20.0, 100.0, 1000.0})
+    for (std::uint64_t steps : {1'000'000u, 3'000'000u, 10'000'000u}) {
+      store::FinishedRunTiming t = timing(S, 0.01 * static_cast<double>(runs.size() + 1), start, true);
+      t.steps = steps;
+      const double cpu = 100.0 * static_cast<double>(steps) / rate;
+      t.finished_ms = start + static_cast<std::int64_t>(std::llround(1000 * load * cpu));
+      if (!some_unmeasured || runs.size() % 4 != 0) t.cpu_seconds = cpu;  // one of each S and size
+      start = t.finished_ms;
+      runs.push_back(t);
+    }
+  return runs;
+}
+
+TEST(CostCalibration, RunsWithTheirCpuTimeAreFittedByItNotByTheirClaimsWallTime) {
+  // 4e7 particle-steps per CPU second, the claims 2.5x as long: the rate per core is 4e7, not 1.6e7
+  const auto points = run_cost_points(loaded_runs(4e7, 2.5, false));
+  ASSERT_EQ(points.size(), 9u);
+  EXPECT_TRUE(points[0].cpu_time);
+  EXPECT_NEAR(points[0].seconds, 100 * 1e6 / 4e7, 1e-12);
+  const RunRateFit fit = fit_run_rates(points);
+  ASSERT_TRUE(fit.frictionless_rate);
+  EXPECT_NEAR(*fit.frictionless_rate, 4e7, 1e-6 * 4e7);
+  EXPECT_EQ(fit.frictionless_cpu_runs, 9);
+  const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.origin.frictionless_cpu_runs, 9);
+  EXPECT_EQ(c.origin.text(), "frictionless: 9 finished runs of the store (CPU time of 9); frictional: compiled-in");
+}
+
+TEST(CostCalibration, RunsWithoutCpuTimeFallBackToTheirClaimsWallTime) {
+  const auto points = run_cost_points(loaded_runs(4e7, 2.5, true));
+  ASSERT_EQ(points.size(), 9u);
+  EXPECT_FALSE(points[0].cpu_time);  // the 1st, 5th and 9th have no CPU time
+  EXPECT_NEAR(points[0].seconds, 2.5 * 100 * 1e6 / 4e7, 1e-3);
+  EXPECT_TRUE(points[1].cpu_time);
+  const RunRateFit fit = fit_run_rates(points);
+  EXPECT_EQ(fit.frictionless_runs, 9);
+  EXPECT_EQ(fit.frictionless_cpu_runs, 6);
+  ASSERT_TRUE(fit.frictionless_rate);
+  // between the CPU rate and the claims' (1.6e7): a third of the seconds carry the load
+  EXPECT_LT(*fit.frictionless_rate, 4e7);
+  EXPECT_GT(*fit.frictionless_rate, 1.6e7);
+  const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
+  EXPECT_EQ(c.origin.rates_text(),
+            "frictionless: 9 finished runs of the store (CPU time of 6, wall time of 3); frictional: compiled-in");
 }
 
 TEST(CostCalibration, CensoredMedianCountsBoundsOnTheirSide) {
