@@ -50,7 +50,7 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
   }
   out["wall_hours"] = {
       {"jobs", slots.jobs},
-      {"local", sweeps::wall_seconds(estimate, slots.jobs) / kSecondsPerHour},
+      {"local", sweeps::wall_seconds(estimate, slots.jobs, calibration.constants.claim_over_cpu) / kSecondsPerHour},
       {"workers", slots.workers},
       {"slurm", slots.workers > 0 ? nlohmann::json(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour)
                                   : nlohmann::json(nullptr)}};
@@ -73,6 +73,7 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
                         {"frictionless_stiffness_exponent", c.frictionless_stiffness_exponent},
                         {"frictional_stiffness_exponent", c.frictional_stiffness_exponent},
                         {"run_overhead_seconds", c.run_overhead_seconds},
+                        {"claim_over_cpu", c.claim_over_cpu},
                         {"variance_reference_grains", c.variance_reference_grains},
                         {"variance_grains_exponent", c.variance_grains_exponent},
                         {"source", calibration_source_json(calibration.origin)}};

@@ -117,9 +117,9 @@ CampaignEstimate estimate_campaign(const std::vector<engine::RunParameters>& run
   return total;
 }
 
-double wall_seconds(const CampaignEstimate& estimate, int slots) {
+double wall_seconds(const CampaignEstimate& estimate, int slots, double claim_over_cpu) {
   std::vector<double> order;
-  for (const auto& run : estimate.runs) order.push_back(run.core_seconds);
+  for (const auto& run : estimate.runs) order.push_back(run.core_seconds * claim_over_cpu);
   std::sort(order.begin(), order.end());
   // each core's finishing time; the next run starts on the core that frees first
   std::priority_queue<double, std::vector<double>, std::greater<>> cores;

@@ -78,6 +78,11 @@ struct CostCalibration {
   // Seconds every run costs beyond its particle-steps (start-up, the store's writes); measured
   // from finished runs, 0 otherwise.
   double run_overhead_seconds = 0;
+  // Wall seconds of a claim per CPU second of its run, as the store's finished runs on this host
+  // measured them: the share of a core a campaign's run gets here (a loaded machine: > 1). The
+  // rates are per CPU second; the wall time on local cores is the core-seconds times this. 1
+  // without such runs (compiled-in, the probe's idle-core rates, or rates fitted to claim time).
+  double claim_over_cpu = 1;
 };
 // The constants fitted by bench/cost_model.py on this project's machine.
 const CostCalibration& measured_calibration();
@@ -121,7 +126,8 @@ CampaignEstimate estimate_campaign(const std::vector<engine::RunParameters>& run
 
 // Wall time on `slots` cores running one run each: the runs cheapest first by this estimate (a
 // model of the claim order, which ranks by priority and scheduling_cost), each started on the
-// first free core (list scheduling).
-double wall_seconds(const CampaignEstimate& estimate, int slots);
+// first free core (list scheduling); each run's core-seconds times `claim_over_cpu` (the local
+// machine's load, CostCalibration::claim_over_cpu; 1 for other machines, e.g. Slurm nodes).
+double wall_seconds(const CampaignEstimate& estimate, int slots, double claim_over_cpu = 1);
 
 }  // namespace granular::sweeps

@@ -193,15 +193,15 @@ std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTi
     // The CPU seconds are the run's cost to a core; the claim's wall time also holds whatever
     // else the machine ran meanwhile (a campaign at nice 19, other claimers, builds).
     const bool cpu_time = run->cpu_seconds && *run->cpu_seconds > 0;
-    const double seconds =
-        cpu_time ? *run->cpu_seconds : static_cast<double>(run->finished_ms - run->started_ms) / 1000.0;
+    const double claim = static_cast<double>(run->finished_ms - run->started_ms) / 1000.0;
+    const double seconds = cpu_time ? *run->cpu_seconds : claim;
     const bool prepares = !run->warm_started && prepared.insert(engine::preparation_text(run->parameters)).second;
     if (seconds <= 0) continue;
     const double steps = static_cast<double>(run->steps) + (prepares ? static_cast<double>(run->preparation_steps) : 0.0);
     const auto& p = run->parameters;
     const double samples = std::max(0.0, run->strain - p.convergence.transient_strain) / p.measure.sample_strain;
     points.push_back(RunCostPoint{p.point.friction > 0, p.point.stiffness, p.system.grains * steps, seconds,
-                                  cpu_time, p.system.grains * samples, p.measure.gamma_pdf});
+                                  cpu_time, p.system.grains * samples, p.measure.gamma_pdf, claim});
   }
   return points;
 }
@@ -234,6 +234,11 @@ RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_e
   fit.overhead_seconds = std::max(0.0, best.coefficients[4]);
   if (best.coefficients[2] > 0) fit.sample_seconds_per_grain = best.coefficients[2];
   if (best.coefficients[3] > 0) fit.gamma_pdf_sample_seconds_per_grain = best.coefficients[3];
+  double claim = 0, cpu = 0;
+  for (const auto& p : points)
+    if (p.cpu_time) claim += p.claim_seconds, cpu += p.seconds;
+  if (fit.frictionless_cpu_runs + fit.frictional_cpu_runs >= kMinRunsPerKernel && cpu > 0 && claim > 0)
+    fit.claim_over_cpu = claim / cpu;
   return fit;
 }
 
@@ -244,6 +249,7 @@ MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRat
   out.constants.run_overhead_seconds = fit.overhead_seconds;
   out.constants.sample_seconds_per_grain = fit.sample_seconds_per_grain.value_or(0.0);
   out.constants.gamma_pdf_sample_seconds_per_grain = fit.gamma_pdf_sample_seconds_per_grain.value_or(0.0);
+  out.constants.claim_over_cpu = fit.claim_over_cpu.value_or(1.0);
   if (fit.frictionless_rate) {
     out.constants.frictionless_rate = *fit.frictionless_rate;
     out.constants.frictionless_stiffness_exponent = fit.stiffness_exponent;

@@ -67,6 +67,7 @@ struct RunCostPoint {
   bool cpu_time = false;     // seconds are the run's CPU seconds (else its claim's wall time)
   double grain_samples = 0;  // N × samples recorded ((strain − transient_strain) / sample_strain)
   bool gamma_pdf = false;    // whether each sample measured the Γ̇ p.d.f. (costly)
+  double claim_seconds = 0;  // the claim's wall time (started → finished)
 };
 std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTiming>& runs);
 
@@ -79,6 +80,9 @@ struct RunRateFit {
   double overhead_seconds = 0;
   // seconds per grain per sample, without and with the Γ̇ p.d.f. (none: no such runs, or < 0)
   std::optional<double> sample_seconds_per_grain, gamma_pdf_sample_seconds_per_grain;
+  // Σ claim seconds / Σ CPU seconds over the fitted runs that measured their CPU time (none: fewer
+  // than kMinRunsPerKernel of them): the load the wall-time estimate carries
+  std::optional<double> claim_over_cpu;
 };
 inline constexpr int kMinRunsPerKernel = 5;
 // The weighted least-squares fit (see the file comment); the exponent by a scan of [-0.5, 1] when
@@ -109,8 +113,8 @@ struct Bounded {
 // surely below k as surely above it (the larger count the smallest); NaN for none.
 double censored_median(const std::vector<Bounded>& values);
 
-// base with the fitted kernels' rates, exponent and overhead (a kernel not fitted keeps base's
-// rate and exponent and a zero overhead is kept when neither is fitted).
+// base with the fitted kernels' rates, exponent, overhead and claim/CPU ratio (a kernel not fitted
+// keeps base's rate and exponent and a zero overhead is kept when neither is fitted).
 MachineCalibration refine_with_runs(const MachineCalibration& base, const RunRateFit& fit);
 // base with the fitted strain model (what is not fitted stays base's).
 MachineCalibration refine_with_strains(const MachineCalibration& base, const StrainFit& fit);

@@ -84,6 +84,8 @@ TEST(CostCalibration, FitOfFinishedRunsRecoversTheModelsConstants) {
   EXPECT_EQ(c.origin.text(), "30 finished runs of the store (15 frictionless, 15 frictional; wall time of 30)");
   EXPECT_EQ(c.constants.frictional_stiffness_exponent, fit.stiffness_exponent);
   EXPECT_EQ(c.constants.run_overhead_seconds, fit.overhead_seconds);
+  EXPECT_FALSE(fit.claim_over_cpu);  // no run measured its CPU time: the rates carry the load
+  EXPECT_EQ(c.constants.claim_over_cpu, 1);
 }
 
 TEST(CostCalibration, FitSeparatesTheCostOfASampleWithAndWithoutTheGammaPdf) {
@@ -184,8 +186,11 @@ TEST(CostCalibration, RunsWithTheirCpuTimeAreFittedByItNotByTheirClaimsWallTime)
   ASSERT_TRUE(fit.frictionless_rate);
   EXPECT_NEAR(*fit.frictionless_rate, 4e7, 1e-6 * 4e7);
   EXPECT_EQ(fit.frictionless_cpu_runs, 9);
+  ASSERT_TRUE(fit.claim_over_cpu);  // the load, for the wall time
+  EXPECT_NEAR(*fit.claim_over_cpu, 2.5, 1e-3);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
   EXPECT_EQ(c.origin.frictionless_cpu_runs, 9);
+  EXPECT_EQ(c.constants.claim_over_cpu, *fit.claim_over_cpu);
   EXPECT_EQ(c.origin.text(), "frictionless: 9 finished runs of the store (CPU time of 9); frictional: compiled-in");
 }
 
@@ -202,6 +207,8 @@ TEST(CostCalibration, RunsWithoutCpuTimeFallBackToTheirClaimsWallTime) {
   // between the CPU rate and the claims' (1.6e7): a third of the seconds carry the load
   EXPECT_LT(*fit.frictionless_rate, 4e7);
   EXPECT_GT(*fit.frictionless_rate, 1.6e7);
+  ASSERT_TRUE(fit.claim_over_cpu);  // from the six with CPU time
+  EXPECT_NEAR(*fit.claim_over_cpu, 2.5, 1e-3);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
   EXPECT_EQ(c.origin.rates_text(),
             "frictionless: 9 finished runs of the store (CPU time of 6, wall time of 3); frictional: compiled-in");

@@ -127,6 +127,8 @@ TEST(CostModel, WallTimeIsListSchedulingOnTheSlots) {
   EXPECT_DOUBLE_EQ(wall_seconds(e, 4), 10);  // as many cores as runs: the longest
   // two cores, cheapest first: 1 | 2, then 3 on the first (ends 4), 10 on the second (ends 12)
   EXPECT_DOUBLE_EQ(wall_seconds(e, 2), 12);
+  // a loaded machine: each claim 2.5x its CPU seconds
+  EXPECT_DOUBLE_EQ(wall_seconds(e, 2, 2.5), 30);
 }
 
 // issue 13's target as a sweep file: sweeps/examples/paper_mu_of_I.json (the paper's grid, stopping
