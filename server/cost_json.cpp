@@ -50,7 +50,8 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
   }
   out["wall_hours"] = {
       {"jobs", slots.jobs},
-      {"local", sweeps::wall_seconds(estimate, slots.jobs, calibration.constants.claim_over_cpu) / kSecondsPerHour},
+      {"local", sweeps::wall_seconds(estimate, slots.jobs, calibration.constants.claim_over_cpu) /
+                    kSecondsPerHour},
       {"workers", slots.workers},
       {"slurm", slots.workers > 0 ? nlohmann::json(sweeps::wall_seconds(estimate, slots.workers * slots.jobs) / kSecondsPerHour)
                                   : nlohmann::json(nullptr)}};

@@ -21,13 +21,15 @@ std::string seconds_text(int runs, int cpu_runs) {
   return cpu + (!cpu.empty() && !wall.empty() ? ", " : "") + wall;
 }
 
-std::string kernel_text(RateSource source, int runs, int cpu_runs, const CalibrationOrigin& origin) {
+std::string kernel_text(RateSource source, int runs, int cpu_runs,
+                        const CalibrationOrigin& origin) {
   switch (source) {
     case RateSource::compiled_in: return "compiled-in";
     case RateSource::probe:
       return "probe of " + store::iso8601_utc(origin.probe_ms) + " on " + origin.host;
     case RateSource::store_runs:
-      return std::to_string(runs) + " finished runs of the store (" + seconds_text(runs, cpu_runs) + ")";
+      return std::to_string(runs) + " finished runs of the store (" + seconds_text(runs, cpu_runs) +
+             ")";
   }
   return "";
 }
@@ -140,9 +142,12 @@ std::string CalibrationOrigin::rates_text() const {
     return std::to_string(frictionless_runs + frictional_runs) + " finished runs of the store (" +
            std::to_string(frictionless_runs) + " frictionless, " + std::to_string(frictional_runs) +
            " frictional; " +
-           seconds_text(frictionless_runs + frictional_runs, frictionless_cpu_runs + frictional_cpu_runs) + ")";
+           seconds_text(frictionless_runs + frictional_runs,
+                        frictionless_cpu_runs + frictional_cpu_runs) +
+           ")";
   if (frictionless == frictional) return a;
-  return "frictionless: " + a + "; frictional: " + kernel_text(frictional, frictional_runs, frictional_cpu_runs, *this);
+  return "frictionless: " + a +
+         "; frictional: " + kernel_text(frictional, frictional_runs, frictional_cpu_runs, *this);
 }
 
 MachineCalibration compiled_in_calibration() { return MachineCalibration{measured_calibration(), {}}; }
@@ -200,8 +205,9 @@ std::vector<RunCostPoint> run_cost_points(const std::vector<store::FinishedRunTi
     const double steps = static_cast<double>(run->steps) + (prepares ? static_cast<double>(run->preparation_steps) : 0.0);
     const auto& p = run->parameters;
     const double samples = std::max(0.0, run->strain - p.convergence.transient_strain) / p.measure.sample_strain;
-    points.push_back(RunCostPoint{p.point.friction > 0, p.point.stiffness, p.system.grains * steps, seconds,
-                                  cpu_time, p.system.grains * samples, p.measure.gamma_pdf, claim});
+    points.push_back(RunCostPoint{p.point.friction > 0, p.point.stiffness, p.system.grains * steps,
+                                  seconds, cpu_time, p.system.grains * samples, p.measure.gamma_pdf,
+                                  claim});
   }
   return points;
 }
@@ -215,7 +221,8 @@ RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_e
   std::vector<RunCostPoint> points;  // the kernels with enough runs
   for (const auto& p : all)
     if ((p.frictional ? fit.frictional_runs : fit.frictionless_runs) >= kMinRunsPerKernel) points.push_back(p);
-  if (fit.frictionless_runs < kMinRunsPerKernel) fit.frictionless_runs = fit.frictionless_cpu_runs = 0;
+  if (fit.frictionless_runs < kMinRunsPerKernel)
+    fit.frictionless_runs = fit.frictionless_cpu_runs = 0;
   if (fit.frictional_runs < kMinRunsPerKernel) fit.frictional_runs = fit.frictional_cpu_runs = 0;
   fit.stiffness_exponent = fallback_exponent;
   if (points.empty()) return fit;
@@ -237,7 +244,8 @@ RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_e
   double claim = 0, cpu = 0;
   for (const auto& p : points)
     if (p.cpu_time) claim += p.claim_seconds, cpu += p.seconds;
-  if (fit.frictionless_cpu_runs + fit.frictional_cpu_runs >= kMinRunsPerKernel && cpu > 0 && claim > 0)
+  if (fit.frictionless_cpu_runs + fit.frictional_cpu_runs >= kMinRunsPerKernel && cpu > 0 &&
+      claim > 0)
     fit.claim_over_cpu = claim / cpu;
   return fit;
 }

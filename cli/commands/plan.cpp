@@ -113,9 +113,10 @@ void print_calibration(const sweeps::MachineCalibration& calibration, bool with_
               c.frictional_stiffness_exponent, c.run_overhead_seconds, c.sample_seconds_per_grain,
               c.gamma_pdf_sample_seconds_per_grain);
   if (c.claim_over_cpu != 1)
-    std::printf("  load: the store's runs took %.2f wall seconds of their claim per CPU second (the local"
-                " wall time counts it)\n",
-                c.claim_over_cpu);
+    std::printf(
+        "  load: the store's runs took %.2f wall seconds of their claim per CPU second (the local"
+        " wall time counts it)\n",
+        c.claim_over_cpu);
   std::printf("  strain: steady start %.2g after transient_strain; v_s x (N/%g)^-%.2f\n",
               c.steady_start_after_transient, c.variance_reference_grains, c.variance_grains_exponent);
   if (origin.probe_ms != 0)
@@ -192,10 +193,10 @@ int plan(int argc, char** argv) {
               hours_text(longest.core_seconds / kSecondsPerHour).c_str());
   std::printf("total: %.3e particle-steps, %.4g core-hours\n", estimate.particle_steps,
               estimate.core_seconds / kSecondsPerHour);
+  // this machine's load counts on local cores (a Slurm node's is its own)
+  const double local_wall = sweeps::wall_seconds(estimate, slots.jobs, calibration.constants.claim_over_cpu);
   std::printf("wall time on %lld local core%s: %s\n", static_cast<long long>(jobs), jobs == 1 ? "" : "s",
-              hours_text(sweeps::wall_seconds(estimate, slots.jobs, calibration.constants.claim_over_cpu) /
-                         kSecondsPerHour)
-                  .c_str());
+              hours_text(local_wall / kSecondsPerHour).c_str());
   if (workers > 0)
     std::printf("wall time on %lld Slurm workers x %lld runs each: %s\n", static_cast<long long>(workers),
                 static_cast<long long>(jobs),

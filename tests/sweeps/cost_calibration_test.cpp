@@ -81,7 +81,8 @@ TEST(CostCalibration, FitOfFinishedRunsRecoversTheModelsConstants) {
   EXPECT_NEAR(fit.overhead_seconds, 1.5, 1e-6);
   EXPECT_EQ(fit.frictionless_runs, 15);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
-  EXPECT_EQ(c.origin.text(), "30 finished runs of the store (15 frictionless, 15 frictional; wall time of 30)");
+  EXPECT_EQ(c.origin.text(),
+            "30 finished runs of the store (15 frictionless, 15 frictional; wall time of 30)");
   EXPECT_EQ(c.constants.frictional_stiffness_exponent, fit.stiffness_exponent);
   EXPECT_EQ(c.constants.run_overhead_seconds, fit.overhead_seconds);
   EXPECT_FALSE(fit.claim_over_cpu);  // no run measured its CPU time: the rates carry the load
@@ -119,8 +120,9 @@ TEST(CostCalibration, AKernelWithTooFewRunsKeepsItsProbeRate) {
   const MachineCalibration c = refine_with_runs(probed, fit);
   EXPECT_EQ(c.constants.frictional_rate, probed.constants.frictional_rate);
   EXPECT_EQ(c.origin.frictional, RateSource::probe);
-  EXPECT_EQ(c.origin.text(), "frictionless: 15 finished runs of the store (wall time of 15); frictional: probe of "
-                             "2027-01-15T08:00:00.000Z on vm");
+  EXPECT_EQ(c.origin.text(),
+            "frictionless: 15 finished runs of the store (wall time of 15); frictional: probe of "
+            "2027-01-15T08:00:00.000Z on vm");
 }
 
 TEST(CostCalibration, ANarrowRangeOfSKeepsTheFallbackExponent) {
@@ -165,7 +167,8 @@ std::vector<store::FinishedRunTiming> loaded_runs(double rate, double load, bool
   std::int64_t start = 0;
   for (double S : {20.0, 100.0, 1000.0})
     for (std::uint64_t steps : {1'000'000u, 3'000'000u, 10'000'000u}) {
-      store::FinishedRunTiming t = timing(S, 0.01 * static_cast<double>(runs.size() + 1), start, true);
+      store::FinishedRunTiming t =
+          timing(S, 0.01 * static_cast<double>(runs.size() + 1), start, true);
       t.steps = steps;
       const double cpu = 100.0 * static_cast<double>(steps) / rate;
       t.finished_ms = start + static_cast<std::int64_t>(std::llround(1000 * load * cpu));
@@ -191,7 +194,8 @@ TEST(CostCalibration, RunsWithTheirCpuTimeAreFittedByItNotByTheirClaimsWallTime)
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
   EXPECT_EQ(c.origin.frictionless_cpu_runs, 9);
   EXPECT_EQ(c.constants.claim_over_cpu, *fit.claim_over_cpu);
-  EXPECT_EQ(c.origin.text(), "frictionless: 9 finished runs of the store (CPU time of 9); frictional: compiled-in");
+  EXPECT_EQ(c.origin.text(),
+            "frictionless: 9 finished runs of the store (CPU time of 9); frictional: compiled-in");
 }
 
 TEST(CostCalibration, RunsWithoutCpuTimeFallBackToTheirClaimsWallTime) {
@@ -211,7 +215,8 @@ TEST(CostCalibration, RunsWithoutCpuTimeFallBackToTheirClaimsWallTime) {
   EXPECT_NEAR(*fit.claim_over_cpu, 2.5, 1e-3);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
   EXPECT_EQ(c.origin.rates_text(),
-            "frictionless: 9 finished runs of the store (CPU time of 6, wall time of 3); frictional: compiled-in");
+            "frictionless: 9 finished runs of the store (CPU time of 6, wall time of 3); "
+            "frictional: compiled-in");
 }
 
 TEST(CostCalibration, CensoredMedianCountsBoundsOnTheirSide) {
