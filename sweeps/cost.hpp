@@ -81,7 +81,8 @@ struct CostCalibration {
   // Wall seconds of a claim per CPU second of its run, as the store's finished runs on this host
   // measured them: the share of a core a campaign's run gets here (a loaded machine: > 1). The
   // rates are per CPU second; the wall time on local cores is the core-seconds times this. 1
-  // without such runs (compiled-in, the probe's idle-core rates, or rates fitted to claim time).
+  // without such runs (compiled-in, the probe's rates, or rates fitted to claim time only); in a
+  // store whose older runs have no CPU time, those count 1 (their rates already hold the load).
   double claim_over_cpu = 1;
 };
 // The constants fitted by bench/cost_model.py on this project's machine.

@@ -241,12 +241,12 @@ RunRateFit fit_run_rates(const std::vector<RunCostPoint>& all, double fallback_e
   fit.overhead_seconds = std::max(0.0, best.coefficients[4]);
   if (best.coefficients[2] > 0) fit.sample_seconds_per_grain = best.coefficients[2];
   if (best.coefficients[3] > 0) fit.gamma_pdf_sample_seconds_per_grain = best.coefficients[3];
-  double claim = 0, cpu = 0;
-  for (const auto& p : points)
-    if (p.cpu_time) claim += p.claim_seconds, cpu += p.seconds;
-  if (fit.frictionless_cpu_runs + fit.frictional_cpu_runs >= kMinRunsPerKernel && cpu > 0 &&
-      claim > 0)
-    fit.claim_over_cpu = claim / cpu;
+  // Over every fitted run: one without CPU time counts its claim on both sides (its seconds
+  // already hold the load), so the ratio turns the fit's seconds into claim time in a mixed store.
+  double claim = 0, fitted = 0;
+  for (const auto& p : points) claim += p.claim_seconds, fitted += p.seconds;
+  if (fit.frictionless_cpu_runs + fit.frictional_cpu_runs > 0 && fitted > 0 && claim > 0)
+    fit.claim_over_cpu = claim / fitted;
   return fit;
 }
 

@@ -80,8 +80,8 @@ struct RunRateFit {
   double overhead_seconds = 0;
   // seconds per grain per sample, without and with the Γ̇ p.d.f. (none: no such runs, or < 0)
   std::optional<double> sample_seconds_per_grain, gamma_pdf_sample_seconds_per_grain;
-  // Σ claim seconds / Σ CPU seconds over the fitted runs that measured their CPU time (none: fewer
-  // than kMinRunsPerKernel of them): the load the wall-time estimate carries
+  // Σ claim seconds / Σ seconds fitted over the fitted runs (a run without CPU time: its claim on
+  // both sides), none when no fitted run measured its CPU time: the load the wall time carries
   std::optional<double> claim_over_cpu;
 };
 inline constexpr int kMinRunsPerKernel = 5;

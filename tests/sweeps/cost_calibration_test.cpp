@@ -211,8 +211,10 @@ TEST(CostCalibration, RunsWithoutCpuTimeFallBackToTheirClaimsWallTime) {
   // between the CPU rate and the claims' (1.6e7): a third of the seconds carry the load
   EXPECT_LT(*fit.frictionless_rate, 4e7);
   EXPECT_GT(*fit.frictionless_rate, 1.6e7);
-  ASSERT_TRUE(fit.claim_over_cpu);  // from the six with CPU time
-  EXPECT_NEAR(*fit.claim_over_cpu, 2.5, 1e-3);
+  // the load over what the fit counted: the six's CPU seconds (28 of 42 parts) at 2.5, the three
+  // claims (14 parts, already 2.5x) at 1: 2.5 x 42 / (28 + 2.5 x 14) = 5/3
+  ASSERT_TRUE(fit.claim_over_cpu);
+  EXPECT_NEAR(*fit.claim_over_cpu, 5.0 / 3.0, 1e-3);
   const MachineCalibration c = refine_with_runs(compiled_in_calibration(), fit);
   EXPECT_EQ(c.origin.rates_text(),
             "frictionless: 9 finished runs of the store (CPU time of 6, wall time of 3); "
