@@ -75,6 +75,10 @@ struct MeasureParameters {
   // seed's normalisation beside ours (docs/results/definitions.md). Costs nothing but the Γ̇ of
   // the samples sheared backwards; asked for, so that the sweeps without it keep their run ids.
   bool gamma_mean_rate = false;
+  // Each grain's fluctuating rotational kinetic energy beside the translational δE_k (dEk_rot):
+  // the experiment issue 24 names for the frictional δE_k ∝ I row. Asked for, so that the sweeps
+  // without it keep their run ids; without it the column is NaN.
+  bool rotational_energy = false;
 };
 
 struct RunParameters {

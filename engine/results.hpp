@@ -62,6 +62,9 @@ struct RunResults {
   // over the grains (per sample, averaged); φ over the whole cell and with the overlap lenses
   // counted once.
   Estimate dZ_zeta_fraction, dZ_bulk_zeta_fraction, dEp_grains, phi_cell, phi_overlap_corrected;
+  // δE_k's rotational part, ½ J (ω − ω̄)² per grain with ω̄ = −γ̇/2 (with rotational_energy; NaN
+  // without): beside dEk, which is translational only.
+  Estimate dEk_rot;
   // Maxwell counts on the bulk (measure::count_set): Z_bulk/dZ_bulk over every bulk grain,
   // Z_backbone/dZ_backbone over the bulk grains left by rattler removal (averaged over the
   // samples that keep one), backbone_fraction the mean share of all grains they are.

@@ -113,6 +113,21 @@ double fluctuating_kinetic_energy(const GrainsView& grains, const VelocityProfil
   return sum / static_cast<double>(n);
 }
 
+double fluctuating_rotational_energy(const GrainsView& grains, double shear_rate) {
+  const std::size_t n = grains.omega.size();
+  if (n == 0) return 0.0;
+  // ω̄ = −γ̇/2: the mean flow u = γ̇ y e_x's rotation rate (half its vorticity −γ̇)
+  const double mean_rotation = -0.5 * shear_rate;
+  double sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // ½ J (ω − ω̄)², J = ½ m r² as engine/dynamics/cell_builder.cpp gives a frictional grain
+    const double inertia = 0.5 * grains.mass[i] * grains.radius[i] * grains.radius[i];
+    const double spin = grains.omega[i] - mean_rotation;
+    sum += 0.5 * inertia * spin * spin;
+  }
+  return sum / static_cast<double>(n);
+}
+
 WallSlip wall_slip(const VelocityProfile& profile, const CellGeometry& cell) {
   assert(cell.wall_velocity != 0);
   const LinearFit fit = bulk_linear_fit(profile, cell);

@@ -43,6 +43,13 @@ double bulk_shear_rate(const VelocityProfile& profile, const CellGeometry& cell)
 // δE_k = (1/N) Σ_i ½ m_i |v_i − u(y_i) e_x|²  (translational, u from profile_velocity)
 double fluctuating_kinetic_energy(const GrainsView& grains, const VelocityProfile& profile);
 
+// The rotational part, about the mean flow's rotation: u = γ̇ y e_x has vorticity ∂u_y/∂x −
+// ∂u_x/∂y = −γ̇, so it turns at ω̄ = −γ̇/2 (ω counter-clockwise positive, as the engine's torques):
+//   δE_k,rot = (1/N) Σ_i ½ J_i (ω_i − ω̄)²,  J_i = ½ m_i r_i²  (a uniform disk)
+// J from mass and radius, not from the bodies' inverse inertia, which is 0 for frictionless grains
+// (no torque acts on them, so ω stays 0 and each contributes ½ J (γ̇/2)²).
+double fluctuating_rotational_energy(const GrainsView& grains, double shear_rate);
+
 // Velocity jump at each wall over V, from the bulk line extrapolated to the wall centre lines:
 //   bottom = (u_fit(y_bottom) − 0) / V,   top = (V − u_fit(y_top)) / V.
 // 0 for a linear profile that meets both walls; positive when the flow lags the moving wall or

@@ -57,6 +57,8 @@ inline constexpr std::array kSampleColumns = {
     SampleColumn{"dEp_grains", [](const SampleMeasures& s) { return s.dEp_grains; }},
     SampleColumn{"phi_cell", [](const SampleMeasures& s) { return s.phi_cell; }},
     SampleColumn{"phi_overlap_corrected", [](const SampleMeasures& s) { return s.phi_overlap_corrected; }},
+    // each grain's rotational part of δE_k (NaN unless MeasureParameters::rotational_energy)
+    SampleColumn{"dEk_rot", [](const SampleMeasures& s) { return s.dEk_rot; }},
 };
 inline constexpr std::size_t kColumnCount = kSampleColumns.size();
 

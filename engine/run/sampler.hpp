@@ -4,6 +4,7 @@
 // contacts that carried force in it) the bulk's μ, φ and measured I, the contact counts, δE_k,
 // E_p, H and the walls' slips, into a plain struct. The run decides what to keep of it.
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -60,6 +61,8 @@ struct SampleMeasures {
   // Maxwell counts over the bulk grains, all of them and without rattlers.
   measure::SetCounts bulk, backbone;
   double dEk = 0, Ep = 0, H = 0;
+  // δE_k's rotational part (MeasureParameters::rotational_energy; NaN when not asked for)
+  double dEk_rot = std::numeric_limits<double>::quiet_NaN();
   measure::WallSlip slip;
 };
 

@@ -104,6 +104,9 @@ constexpr std::array kFields = {
     ParameterField{"gamma_mean_rate", Section::measure, "",
                    "with gamma_pdf, Gamma's spread over the record's mean bulk rate, every sample in (dGamma_mean_rate)", 0,
                    1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_mean_rate), true},
+    ParameterField{"rotational_energy", Section::measure, "",
+                   "each grain's fluctuating rotational kinetic energy about the mean flow's rotation (dEk_rot)", 0,
+                   1, true, true, "", false, true, GRANULAR_MEMBER(measure.rotational_energy), true},
 };
 
 #undef GRANULAR_MEMBER

@@ -72,6 +72,26 @@ TEST(Checkpoint, TheSeedsGammaReadingResumesBitIdentical) {
   expect_identical(restored.results(), reference.results());
 }
 
+TEST(Checkpoint, TheRotationalEnergyResumesBitIdentical) {
+  // rotational_energy's column (record.dEk_rot) is part of the state.
+  RunParameters parameters = small_run();
+  parameters.measure.rotational_energy = true;
+  Simulation reference(parameters);
+  run_to_end(reference);
+  Simulation first(parameters);
+  while (first.progress().phase != Phase::measuring) first.advance(1);
+  first.advance(123);
+  ASSERT_FALSE(first.done());
+  const std::vector<std::byte> blob = first.checkpoint();
+  Simulation restored = Simulation::restore(blob);
+  EXPECT_EQ(restored.checkpoint(), blob);
+  EXPECT_TRUE(restored.parameters().measure.rotational_energy);
+  run_to_end(restored);
+  EXPECT_EQ(restored.checkpoint(), reference.checkpoint());
+  ASSERT_TRUE(std::isfinite(reference.results().dEk_rot.mean));
+  expect_identical(restored.results(), reference.results());
+}
+
 TEST(Checkpoint, DamagedBlobsAreRefused) {
   Simulation simulation(small_run());
   simulation.advance(100);

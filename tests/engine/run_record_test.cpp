@@ -21,7 +21,7 @@ SampleMeasures sample_of(double value) {
   m.mu = m.mu_top = m.mu_bot = m.mu_bulk = m.phi = m.I = m.I_lower = m.I_upper = value;
   m.counts.Z = m.counts.Z_nr = m.counts.zeta = m.counts.zeta_fraction = m.counts.non_rattler_fraction = value;
   m.dZ = m.dEk = m.Ep = m.H = value;
-  m.dZ_zeta_fraction = m.dEp_grains = m.phi_cell = m.phi_overlap_corrected = value;
+  m.dZ_zeta_fraction = m.dEp_grains = m.phi_cell = m.phi_overlap_corrected = m.dEk_rot = value;
   m.bulk.dZ_zeta_fraction = value;
   m.bulk.Z = m.bulk.dZ = m.backbone.Z = m.backbone.dZ = m.backbone.fraction = value;
   m.slip.bottom = m.slip.top = value;

@@ -180,6 +180,42 @@ TEST(Sampler, TheSeedsGammaReadingDividesByTheRecordsMeanRateAndLeavesOursAsItWa
   EXPECT_EQ(unused[0].samples, 0.0);
 }
 
+// The lattice under affine shear u = γ̇ y (its measured bulk rate is γ̇), every grain spinning at
+// ω, sampled with rotational_energy as asked.
+SampleMeasures spinning_lattice_sample(double gamma_dot, double omega, bool rotational_energy) {
+  System cell = lattice_cell();
+  cell.constants.pressure = 1;
+  cell.top.vx = gamma_dot * 20;
+  for (int i = 0; i < cell.grains(); ++i) {
+    cell.bodies.vx[i] = gamma_dot * cell.bodies.y[i];
+    cell.bodies.omega[i] = omega;
+  }
+  CellGrid grid;
+  testing::prime<false>(cell, grid);
+  RunParameters p;
+  p.system.bulk_margin = 5;
+  p.measure.rotational_energy = rotational_energy;
+  return Sampler().measure(cell, WallForceSums{0, 0, 0, 0, 1}, p, nullptr);
+}
+
+TEST(Sampler, TheRotationalEnergyIsEachGrainsSpinAboutTheMeanFlowsRotation) {
+  // 240 grains of radius 0.4 (m = 4 r² = 0.64, J = ½ m r² = 0.0512); ω̄ = −γ̇/2 = −0.005.
+  const double gamma_dot = 0.01, J = 0.5 * 0.64 * 0.4 * 0.4;
+  const SampleMeasures spinning = spinning_lattice_sample(gamma_dot, 0.003, true);
+  EXPECT_NEAR(spinning.I, gamma_dot, 1e-14);
+  // ½ J (ω − ω̄)² = ½ J (0.003 + 0.005)², the same for every grain
+  EXPECT_NEAR(spinning.dEk_rot, 0.5 * J * 0.008 * 0.008, 1e-18);
+  // Turning with the flow (ω = ω̄): no fluctuation.
+  EXPECT_NEAR(spinning_lattice_sample(gamma_dot, -0.005, true).dEk_rot, 0.0, 1e-20);
+  // A frictionless flow: no torque acts, ω stays 0, and each grain counts ½ J (γ̇/2)².
+  EXPECT_NEAR(spinning_lattice_sample(gamma_dot, 0.0, true).dEk_rot, 0.5 * J * 0.005 * 0.005, 1e-18);
+  // Not asked for: NaN, and the translational δE_k (0 for the affine field) as it was.
+  const SampleMeasures plain = spinning_lattice_sample(gamma_dot, 0.003, false);
+  EXPECT_TRUE(std::isnan(plain.dEk_rot));
+  EXPECT_EQ(plain.dEk, spinning.dEk);
+  EXPECT_NEAR(plain.dEk, 0.0, 1e-18);
+}
+
 TEST(Sampler, MomentumIsThatOfTheFreeGrainsAlongX) {
   const System s = small_cell();
   // P_x = Σ m v_x with m = d²: 1·0.3 + 1·(−0.1) + 1·0.2 + 0.64·0.5

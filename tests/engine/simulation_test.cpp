@@ -133,6 +133,32 @@ TEST(Simulation, TheSeedsGammaNormalisationIsMeasuredWhenAskedAndChangesNothingE
   testing::expect_identical(without, plain);
 }
 
+TEST(Simulation, TheRotationalEnergyIsMeasuredWhenAskedAndChangesNothingElse) {
+  RunParameters asked = small_run();
+  asked.measure.rotational_energy = true;
+  const RunResults r = testing::results_of(asked), plain = testing::results_of(small_run());
+  EXPECT_TRUE(std::isnan(plain.dEk_rot.mean));
+  ASSERT_TRUE(std::isfinite(r.dEk_rot.mean));
+  EXPECT_GT(r.dEk_rot.mean, 0);
+  EXPECT_TRUE(std::isfinite(r.dEk_rot.error));
+  // Every other number and the series, bit for bit.
+  RunResults without = r;
+  without.dEk_rot = plain.dEk_rot;
+  testing::expect_identical(without, plain);
+}
+
+TEST(Simulation, FrictionlessGrainsDoNotTurnSoTheirRotationalEnergyIsTheMeanFlowsOwn) {
+  // μp = 0: ω stays 0, so a sample's dEk_rot is ⟨½ J⟩ (γ̇_s/2)², J = ½ m r², between the smallest
+  // and the largest grain's ½ J times (γ̇_s/2)²; averaged, it is near ⟨½ J⟩ (I/2)².
+  RunParameters asked = small_run(0.0);
+  asked.measure.rotational_energy = true;
+  const RunResults r = testing::results_of(asked);
+  ASSERT_TRUE(std::isfinite(r.dEk_rot.mean));
+  const double I = r.I.mean, mean_grain_half_J = 0.5 * 0.5 * 0.5 * 0.5;  // m 1, r 0.5 for the mean grain
+  EXPECT_GT(r.dEk_rot.mean, 0.5 * mean_grain_half_J * (I / 2) * (I / 2));
+  EXPECT_LT(r.dEk_rot.mean, 2.0 * mean_grain_half_J * (I / 2) * (I / 2));
+}
+
 TEST(Simulation, TheFractionOfSlidingContactsIsAtMostTwiceZetaOverZ) {
   // ζ_fraction = 2 ζ / (Z + N_gw/N) per sample: below 2ζ/Z by the wall contacts' share.
   const RunResults r = testing::results_of(small_run());
