@@ -1,12 +1,13 @@
 #include "analysis/readings.hpp"
 
 #include <array>
+#include <cmath>
 #include <stdexcept>
 
 namespace granular::analysis {
 namespace {
 
-const std::array<Reading, 6> kReadings{{
+const std::array<Reading, 7> kReadings{{
     // "ζ the fraction of sliding contacts": ζ = N_sliding / N_contacts, not per grain.
     {"dZ", "dZ_zeta_fraction", "zeta the fraction of sliding contacts",
      [](RunPoint& p, const engine::RunResults& r) { p.dZ = r.dZ_zeta_fraction; }},
@@ -23,6 +24,14 @@ const std::array<Reading, 6> kReadings{{
      [](RunPoint& p, const engine::RunResults& r) { p.dEp = r.dEp_grains.mean; }},
     {"dEp", "dEp_blocks", "the spread of E_p over 1-strain blocks",
      [](RunPoint& p, const engine::RunResults& r) { p.dEp = r.dEp_blocks; }},
+    // "The average fluctuating kinetic energy per grain (related to the so-called granular
+    // temperature)": the seed does not say translational only. dEk_total is no stored key but
+    // δE_k + δE_k,rot (dEk + dEk_rot), their errors added in quadrature; NaN for a run measured
+    // without rotational_energy.
+    {"dEk", "dEk_total", "the fluctuating kinetic energy, translational and rotational",
+     [](RunPoint& p, const engine::RunResults& r) {
+       p.dEk = {r.dEk.mean + r.dEk_rot.mean, std::hypot(r.dEk.error, r.dEk_rot.error)};
+     }},
 }};
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace granular::analysis {
@@ -22,6 +23,8 @@ engine::RunResults results_with_every_reading() {
   r.dEp = 2e-3;
   r.dEp_grains = {5e-3, 1e-4};
   r.dEp_blocks = 7e-4;
+  r.dEk = {3e-4, 3e-6};
+  r.dEk_rot = {1e-4, 4e-6};
   return r;
 }
 
@@ -32,6 +35,7 @@ TEST(Readings, EachReplacesItsStatisticByItsKeyAndNothingElse) {
   ours.dZ = r.dZ;
   ours.dZ_bulk = r.dZ_bulk;
   ours.dEp = r.dEp;
+  ours.dEk = r.dEk;
   for (const Reading& reading : readings()) {
     RunPoint point = ours;
     apply_readings(point, r, {&reading});
@@ -42,7 +46,21 @@ TEST(Readings, EachReplacesItsStatisticByItsKeyAndNothingElse) {
     EXPECT_EQ(point.dZ.mean, key == "dZ_zeta_fraction" ? 0.11 : 0.30);
     EXPECT_EQ(point.dZ_bulk.mean, key == "dZ_bulk_zeta_fraction" ? 0.04 : 0.23);
     EXPECT_EQ(point.dEp, key == "dEp_grains" ? 5e-3 : key == "dEp_blocks" ? 7e-4 : 2e-3);
+    EXPECT_EQ(point.dEk.mean, key == "dEk_total" ? 3e-4 + 1e-4 : 3e-4);
+    EXPECT_EQ(point.dEk.error, key == "dEk_total" ? std::hypot(3e-6, 4e-6) : 3e-6);
   }
+}
+
+TEST(Readings, TheTotalKineticEnergyIsTranslationalPlusRotationalWithErrorsInQuadrature) {
+  engine::RunResults r = results_with_every_reading();
+  RunPoint point;
+  apply_readings(point, r, {&reading_named("dEk=dEk_total")});
+  EXPECT_DOUBLE_EQ(point.dEk.mean, 4e-4);
+  EXPECT_DOUBLE_EQ(point.dEk.error, 5e-6);
+  // A run measured without rotational_energy has no total: NaN, not δE_k alone.
+  r.dEk_rot = {};
+  apply_readings(point, r, {&reading_named("dEk=dEk_total")});
+  EXPECT_TRUE(std::isnan(point.dEk.mean));
 }
 
 TEST(Readings, AnUnknownReadingIsRefusedWithTheReadingsThereAre) {

@@ -228,6 +228,21 @@ TEST(SweepSpecRefusal, TheWallControlMustBeOneOfItsNames) {
             0u);
 }
 
+TEST(SweepSpec, RotationalEnergyEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
+  // Each grain's rotational part of δE_k (dEk_rot), added after campaigns were stored.
+  const auto off = parse_sweep(kMinimal.dump());
+  EXPECT_FALSE(json::parse(off.definition)["measure"].contains("rotational_energy"));
+  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).definition, off.definition);
+  EXPECT_EQ(engine::run_identity(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).runs.at(0)),
+            engine::run_identity(off.runs.at(0)));
+  auto on = parse_sweep(with(kMinimal, "/measure/rotational_energy", true).dump());
+  EXPECT_EQ(json::parse(on.definition)["measure"]["rotational_energy"], true);
+  EXPECT_TRUE(on.runs.at(0).measure.rotational_energy);
+  EXPECT_FALSE(off.runs.at(0).measure.rotational_energy);
+  EXPECT_EQ(engine::canonical_text(off.runs.at(0)).find("rotational_energy"), std::string::npos);
+  EXPECT_NE(engine::run_identity(on.runs.at(0)), engine::run_identity(off.runs.at(0)));
+}
+
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
   // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
   auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
