@@ -14,7 +14,7 @@
 namespace granular::analysis {
 
 struct Reading {
-  const char* statistic;  // the RunPoint statistic replaced, by its key (phi, dZ, dZ_bulk, dEp, dEk)
+  const char* statistic;  // the RunPoint statistic replaced, by key (phi, dZ, dZ_bulk, dEp, dEk)
   const char* key;        // the stored statistic read in its place (dEk_total: dEk + dEk_rot)
   const char* seed;       // the seed's words this reading takes literally
   void (*apply)(RunPoint& point, const engine::RunResults& results);

@@ -84,7 +84,8 @@ SampleMeasures Sampler::measure(const System& system, const WallForceSums& walls
   m.dEk = measure::fluctuating_kinetic_energy(grains, reference);
   // Issue 24's experiment for the frictional δE_k ∝ I row, per sample:
   //   dEk_rot = (1/N) Σ_i ½ J_i (ω_i − ω̄)²,  ω̄ = −γ̇/2, γ̇ this snapshot's measured bulk rate
-  if (parameters.measure.rotational_energy) m.dEk_rot = measure::fluctuating_rotational_energy(grains, m.I);
+  if (parameters.measure.rotational_energy)
+    m.dEk_rot = measure::fluctuating_rotational_energy(grains, m.I);
   m.mu_bulk = measure::bulk_friction(measure::bulk_stress(grains, contacts_, cell, reference));
   m.counts = measure::count_contacts(system.grains(), contacts_, frictional);
   m.dZ = measure::distance_to_isostaticity(m.counts, frictional);

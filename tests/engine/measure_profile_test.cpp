@@ -124,10 +124,11 @@ TEST(FluctuatingKineticEnergy, MeasuredAgainstTheMeanProfileOfManySnapshots) {
 TEST(FluctuatingRotationalEnergy, IsHalfJTimesTheSpinAboutMinusHalfTheShearRateSquared) {
   // Two disks, r 0.5 (m 1) and 0.25 (m 0.25): J = ½ m r² = 0.125 and 0.0078125; γ̇ = 0.2, so
   // ω̄ = −0.1: ω 0.3 spins 0.4 about it, ω −0.1 none.
-  const double x[] = {1, 2}, y[] = {1, 2}, v[] = {0, 0}, omega[] = {0.3, -0.1}, radius[] = {0.5, 0.25},
-               mass[] = {1, 0.25};
+  const double x[] = {1, 2}, y[] = {1, 2}, v[] = {0, 0}, omega[] = {0.3, -0.1},
+               radius[] = {0.5, 0.25}, mass[] = {1, 0.25};
   const GrainsView grains{x, y, v, v, omega, radius, mass};
-  EXPECT_NEAR(fluctuating_rotational_energy(grains, 0.2), (0.5 * 0.125 * 0.4 * 0.4 + 0.0) / 2, 1e-15);
+  EXPECT_NEAR(fluctuating_rotational_energy(grains, 0.2), (0.5 * 0.125 * 0.4 * 0.4 + 0.0) / 2,
+              1e-15);
   // Backwards shear turns the mean flow the other way: ω̄ = +0.1.
   EXPECT_NEAR(fluctuating_rotational_energy(grains, -0.2),
               (0.5 * 0.125 * 0.2 * 0.2 + 0.5 * 0.0078125 * 0.2 * 0.2) / 2, 1e-15);

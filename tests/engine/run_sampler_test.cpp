@@ -208,7 +208,8 @@ TEST(Sampler, TheRotationalEnergyIsEachGrainsSpinAboutTheMeanFlowsRotation) {
   // Turning with the flow (ω = ω̄): no fluctuation.
   EXPECT_NEAR(spinning_lattice_sample(gamma_dot, -0.005, true).dEk_rot, 0.0, 1e-20);
   // A frictionless flow: no torque acts, ω stays 0, and each grain counts ½ J (γ̇/2)².
-  EXPECT_NEAR(spinning_lattice_sample(gamma_dot, 0.0, true).dEk_rot, 0.5 * J * 0.005 * 0.005, 1e-18);
+  EXPECT_NEAR(spinning_lattice_sample(gamma_dot, 0.0, true).dEk_rot, 0.5 * J * 0.005 * 0.005,
+              1e-18);
   // Not asked for: NaN, and the translational δE_k (0 for the affine field) as it was.
   const SampleMeasures plain = spinning_lattice_sample(gamma_dot, 0.003, false);
   EXPECT_TRUE(std::isnan(plain.dEk_rot));

@@ -154,7 +154,8 @@ TEST(Simulation, FrictionlessGrainsDoNotTurnSoTheirRotationalEnergyIsTheMeanFlow
   asked.measure.rotational_energy = true;
   const RunResults r = testing::results_of(asked);
   ASSERT_TRUE(std::isfinite(r.dEk_rot.mean));
-  const double I = r.I.mean, mean_grain_half_J = 0.5 * 0.5 * 0.5 * 0.5;  // m 1, r 0.5 for the mean grain
+  const double I = r.I.mean,
+               mean_grain_half_J = 0.5 * 0.5 * 0.5 * 0.5;  // m 1, r 0.5 for the mean grain
   EXPECT_GT(r.dEk_rot.mean, 0.5 * mean_grain_half_J * (I / 2) * (I / 2));
   EXPECT_LT(r.dEk_rot.mean, 2.0 * mean_grain_half_J * (I / 2) * (I / 2));
 }

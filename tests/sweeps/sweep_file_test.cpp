@@ -232,8 +232,10 @@ TEST(SweepSpec, RotationalEnergyEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
   // Each grain's rotational part of δE_k (dEk_rot), added after campaigns were stored.
   const auto off = parse_sweep(kMinimal.dump());
   EXPECT_FALSE(json::parse(off.definition)["measure"].contains("rotational_energy"));
-  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).definition, off.definition);
-  EXPECT_EQ(engine::run_identity(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).runs.at(0)),
+  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).definition,
+            off.definition);
+  EXPECT_EQ(engine::run_identity(
+                parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).runs.at(0)),
             engine::run_identity(off.runs.at(0)));
   auto on = parse_sweep(with(kMinimal, "/measure/rotational_energy", true).dump());
   EXPECT_EQ(json::parse(on.definition)["measure"]["rotational_energy"], true);
