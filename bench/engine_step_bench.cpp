@@ -89,6 +89,30 @@ BENCHMARK(BM_ShearStep)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0);
 
+// The same in the steady flow (the record's phase: the step also keeps the energy ledger), from
+// a cached checkpoint 1 strain into the record; what a run spends most of its steps on.
+void BM_SteadyShearStep(benchmark::State& state) {
+  const int grains = static_cast<int>(state.range(0));
+  const double friction = static_cast<double>(state.range(1)) / 1000.0;
+  Simulation simulation = steady_simulation(grains, friction, state.range(2) != 0);
+  const double rebuilds_before = rebuild_count(simulation);
+  for (auto _ : state) {
+    const Progress p = simulation.advance(kStepsPerIteration);
+    benchmark::DoNotOptimize(p.strain);
+    if (simulation.done()) state.SkipWithError("the run ended during the benchmark");
+  }
+  const double steps = static_cast<double>(state.iterations() * kStepsPerIteration);
+  state.counters["steps_per_rebuild"] = steps / std::max(1.0, rebuild_count(simulation) - rebuilds_before);
+  particle_steps(state, grains, kStepsPerIteration);
+}
+BENCHMARK(BM_SteadyShearStep)
+    ->ArgNames({"N", "mu_p_x1000", "gamma_pdf"})
+    ->Args({kSceneGrains, 400, 1})
+    ->Args({kSceneGrains, 400, 0})
+    ->Args({500, 400, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0);
+
 // Scaling with N at fixed H = 50 d (W grows with N); Γ̇ off so that only the dynamics scale.
 BENCHMARK(BM_ShearStep)
     ->Name("BM_ShearStepScaling")

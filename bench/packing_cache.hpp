@@ -142,6 +142,24 @@ inline Simulation sheared_simulation(int grains, double friction, bool gamma_pdf
   return simulation;
 }
 
+// A run in its steady flow: sheared from the prepared packing until it measures (the record's
+// phase, where the step also keeps the energy ledger), then kSteadyStrain more, the state cached
+// on disk as a checkpoint (the warm-up is minutes under valgrind). The benchmarks that start
+// from sheared_simulation time the braked transient instead, whose step skips the ledger.
+inline constexpr double kSteadyStrain = 1.0;
+inline Simulation steady_simulation(int grains, double friction, bool gamma_pdf = true) {
+  char name[96];
+  std::snprintf(name, sizeof name, "N%d_S1000_mu%g_gamma%d_steady.checkpoint", grains, friction, gamma_pdf ? 1 : 0);
+  const std::filesystem::path file = cache_directory() / name;
+  if (std::filesystem::exists(file)) return Simulation::restore(read_file(file));
+  Simulation simulation(scene(grains, friction, gamma_pdf), packing(grains, friction));
+  while (simulation.progress().phase != Phase::measuring && !simulation.done()) simulation.advance(1000);
+  const double measuring_from = simulation.progress().strain;
+  while (simulation.progress().strain < measuring_from + kSteadyStrain && !simulation.done()) simulation.advance(1000);
+  write_file(file, simulation.checkpoint());
+  return simulation;
+}
+
 // The dynamical state of a sheared run, for the stage benchmarks: the checkpoint's "system" entry
 // (engine/run/state_fields.hpp); the rest is skipped.
 inline System sheared_system(int grains, double friction) {
