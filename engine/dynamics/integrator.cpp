@@ -2,21 +2,61 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "engine/dynamics/wall_backing.hpp"
 
 namespace granular::engine {
 
+namespace {
+
+// Four doubles as one AVX register (GCC's vector extension): drift_grains's loop, which gcc does
+// not vectorize by itself (under -ftrapping-math it if-converts neither the wrap nor the maximum).
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+constexpr int kLanes = 4;
+Lanes load_lanes(const double* from) {
+  Lanes v;
+  std::memcpy(&v, from, sizeof v);
+  return v;
+}
+void store_lanes(double* to, Lanes v) { std::memcpy(to, &v, sizeof v); }
+
+// x += v dt for the free grains, x wrapped into [0, W); returns max(fastest2, max |v|²). Four
+// grains at a time with the values of the plain loop: each operation is the scalar one lane by
+// lane, wrap's branches are selects between values both computed, and the running maximum is
+// kept per lane (std::max's a < b ? b : a), the lanes' maximum then being the whole one's (max is
+// exact, and std::max skips a NaN |v|² in a lane as in one running maximum).
+double drift_grains(int n, double dt, double width, double* __restrict x, double* __restrict y,
+                    const double* __restrict vx, const double* __restrict vy, double fastest2) {
+  const Lanes dt4 = {dt, dt, dt, dt}, width4 = {width, width, width, width}, zero4 = {0, 0, 0, 0};
+  Lanes lane = {fastest2, fastest2, fastest2, fastest2};
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    const Lanes u = load_lanes(vx + i), v = load_lanes(vy + i);
+    const Lanes moved = load_lanes(x + i) + u * dt4;
+    const Lanes back = moved - width4, forward = moved + width4;
+    const Lanes unless_beyond = moved < zero4 ? forward : moved;
+    store_lanes(x + i, moved >= width4 ? back : unless_beyond);
+    store_lanes(y + i, load_lanes(y + i) + v * dt4);
+    const Lanes speed2 = u * u + v * v;
+    lane = lane < speed2 ? speed2 : lane;
+  }
+  for (; i < n; ++i) {
+    x[i] = wrap(x[i] + vx[i] * dt, width);
+    y[i] += vy[i] * dt;
+    fastest2 = std::max(fastest2, vx[i] * vx[i] + vy[i] * vy[i]);
+  }
+  for (int l = 0; l < kLanes; ++l) fastest2 = std::max(fastest2, lane[l]);
+  return fastest2;
+}
+
+}  // namespace
+
 void drift(System& s) {
   Bodies& b = s.bodies;
   const double dt = s.constants.dt, width = s.constants.width;
-  const int n = s.grains();
-  double fastest2 = s.top.vx * s.top.vx + s.top.vy * s.top.vy;
-  for (int i = 0; i < n; ++i) {
-    b.x[i] = wrap(b.x[i] + b.vx[i] * dt, width);
-    b.y[i] += b.vy[i] * dt;
-    fastest2 = std::max(fastest2, b.vx[i] * b.vx[i] + b.vy[i] * b.vy[i]);
-  }
+  const double fastest2 = drift_grains(s.grains(), dt, width, b.x.data(), b.y.data(), b.vx.data(), b.vy.data(),
+                                       s.top.vx * s.top.vx + s.top.vy * s.top.vy);
   // No body moved farther than max|v| dt this step (the Verlet list's skin bound).
   s.pairs.displacement_bound += std::sqrt(fastest2) * dt;
   s.top.y += s.top.vy * dt;
