@@ -34,8 +34,6 @@ struct IgnoreContacts {
 
 struct PairLoopTotals {
   double worst_overlap_excess = -std::numeric_limits<double>::infinity();  // max δ − limit·r_min
-  // D of the step (energy_ledger.hpp), from an accounting verlet_step; 0 otherwise.
-  double non_stored_work = 0;
 };
 
 // F = 0 (and τ = 0) on every body, before the pair loop adds the contact forces.

@@ -1,6 +1,5 @@
 #pragma once
 // One velocity-Verlet step of the shear cell, stage by stage.
-#include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
 #include "engine/neighbour/spatial_order.hpp"
@@ -19,12 +18,9 @@ PairLoopTotals verlet_step(System& system, CellGrid& grid, Observer&& observe = 
   half_kick<Frictional>(system);
   drift(system);
   if (may_have_moved_beyond_skin(system) && moved_beyond_skin(system)) renumber_and_rebuild_pairs(system, grid);
-  PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
+  const PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
   wall_forces(system);
-  if constexpr (Accounting)
-    totals.non_stored_work = half_kick_and_non_stored_work<Frictional>(system);
-  else
-    half_kick<Frictional>(system);
+  half_kick<Frictional>(system);
   return totals;
 }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <map>
 
-#include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/verlet_step.hpp"
 #include "engine/rng.hpp"
 #include "tests/engine/dem_fixture.hpp"
@@ -184,48 +183,6 @@ TEST(PairLoop, FrictionlessKernelHasNoTangentialForcesOrRotation) {
   EXPECT_EQ(largest_tangential, 0.0);
   for (int i = 0; i < s.grains(); ++i) EXPECT_EQ(s.bodies.omega[i], 0.0);
   for (double spring : s.pairs.spring) EXPECT_EQ(spring, 0.0);
-}
-
-// The accounting step's fused second half kick and D give, bit for bit, what half_kick then
-// non_stored_work give (both compiled here, with the same flags). 61 grains, so that vectorized
-// loops also run their tails. (drift's four-at-a-time loop against the plain one is checked
-// against the previous engine's checkpoints instead: the engine's FMA flags are not the tests'.)
-template <bool Frictional>
-void expect_fused_kick_matches_kick_then_ledger(double friction) {
-  RunParameters parameters;
-  parameters.point.friction = friction;
-  parameters.point.stiffness = 1000;
-  parameters.system.grains = 61;
-  parameters.system.height = 8;
-  Random random(parameters.system.seed);
-  System s = build_cell(parameters, random);
-  s.top.vx = 0.5;
-  CellGrid grid;
-  testing::prime<Frictional>(s, grid);
-  for (int step = 0; step < 3000; ++step) {
-    System plain = s;
-    CellGrid plain_grid = grid;
-    const PairLoopTotals totals = verlet_step<Frictional, true>(s, grid);
-
-    half_kick<Frictional>(plain);
-    drift(plain);
-    if (may_have_moved_beyond_skin(plain) && moved_beyond_skin(plain)) renumber_and_rebuild_pairs(plain, plain_grid);
-    contact_forces<Frictional, true>(plain);
-    wall_forces(plain);
-    half_kick<Frictional>(plain);
-    ASSERT_EQ(totals.non_stored_work, non_stored_work(plain)) << "step " << step;
-    for (int i = 0; i < plain.grains(); ++i) {
-      ASSERT_EQ(s.bodies.vx[i], plain.bodies.vx[i]);
-      ASSERT_EQ(s.bodies.vy[i], plain.bodies.vy[i]);
-      ASSERT_EQ(s.bodies.omega[i], plain.bodies.omega[i]);
-    }
-    ASSERT_EQ(s.top.vy, plain.top.vy);
-  }
-}
-
-TEST(PairLoop, FusedSecondHalfKickAndLedgerMatchKickThenLedgerBitForBit) {
-  expect_fused_kick_matches_kick_then_ledger<true>(0.4);
-  expect_fused_kick_matches_kick_then_ledger<false>(0.0);
 }
 
 // A closed box (two glued rows, periodic in x) of elastic frictionless grains.
