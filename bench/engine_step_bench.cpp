@@ -102,7 +102,8 @@ void BM_SteadyShearStep(benchmark::State& state) {
     if (simulation.done()) state.SkipWithError("the run ended during the benchmark");
   }
   const double steps = static_cast<double>(state.iterations() * kStepsPerIteration);
-  state.counters["steps_per_rebuild"] = steps / std::max(1.0, rebuild_count(simulation) - rebuilds_before);
+  state.counters["steps_per_rebuild"] =
+      steps / std::max(1.0, rebuild_count(simulation) - rebuilds_before);
   particle_steps(state, grains, kStepsPerIteration);
 }
 BENCHMARK(BM_SteadyShearStep)

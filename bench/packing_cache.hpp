@@ -149,13 +149,16 @@ inline Simulation sheared_simulation(int grains, double friction, bool gamma_pdf
 inline constexpr double kSteadyStrain = 1.0;
 inline Simulation steady_simulation(int grains, double friction, bool gamma_pdf = true) {
   char name[96];
-  std::snprintf(name, sizeof name, "N%d_S1000_mu%g_gamma%d_steady.checkpoint", grains, friction, gamma_pdf ? 1 : 0);
+  std::snprintf(name, sizeof name, "N%d_S1000_mu%g_gamma%d_steady.checkpoint", grains, friction,
+                gamma_pdf ? 1 : 0);
   const std::filesystem::path file = cache_directory() / name;
   if (std::filesystem::exists(file)) return Simulation::restore(read_file(file));
   Simulation simulation(scene(grains, friction, gamma_pdf), packing(grains, friction));
-  while (simulation.progress().phase != Phase::measuring && !simulation.done()) simulation.advance(1000);
+  while (simulation.progress().phase != Phase::measuring && !simulation.done())
+    simulation.advance(1000);
   const double measuring_from = simulation.progress().strain;
-  while (simulation.progress().strain < measuring_from + kSteadyStrain && !simulation.done()) simulation.advance(1000);
+  while (simulation.progress().strain < measuring_from + kSteadyStrain && !simulation.done())
+    simulation.advance(1000);
   write_file(file, simulation.checkpoint());
   return simulation;
 }

@@ -1,6 +1,7 @@
 // A fixed amount of shear for instruction counting under callgrind, where load from other
 // processes on a shared machine does not matter (bench/profile.sh):
-//   valgrind --tool=callgrind --toggle-collect='*measured_shear*' shear_instructions N MU_P STEPS [steady]
+//   valgrind --tool=callgrind --toggle-collect='*measured_shear*'
+//     shear_instructions N MU_P STEPS [steady]
 // prints N × STEPS, the particle-steps inside measured_shear (the only collected function), so
 // that instructions per particle-step = callgrind's total Ir / that number. The run starts
 // from the cached prepared packing (bench/packing_cache.hpp) sheared past kWarmUpStrain (in the
@@ -29,8 +30,9 @@ int main(int argc, char** argv) {
   const int grains = std::atoi(argv[1]);
   const double friction = std::atof(argv[2]);
   const auto steps = static_cast<std::uint64_t>(std::atoll(argv[3]));
-  granular::engine::Simulation simulation = steady ? granular::bench::steady_simulation(grains, friction, true)
-                                                   : granular::bench::sheared_simulation(grains, friction, true);
+  granular::engine::Simulation simulation =
+      steady ? granular::bench::steady_simulation(grains, friction, true)
+             : granular::bench::sheared_simulation(grains, friction, true);
   const double strain = measured_shear(simulation, steps);
   std::printf("particle_steps %llu strain %.6f\n", static_cast<unsigned long long>(grains) * steps, strain);
   return 0;

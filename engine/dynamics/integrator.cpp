@@ -55,8 +55,8 @@ double drift_grains(int n, double dt, double width, double* __restrict x, double
 void drift(System& s) {
   Bodies& b = s.bodies;
   const double dt = s.constants.dt, width = s.constants.width;
-  const double fastest2 = drift_grains(s.grains(), dt, width, b.x.data(), b.y.data(), b.vx.data(), b.vy.data(),
-                                       s.top.vx * s.top.vx + s.top.vy * s.top.vy);
+  const double fastest2 = drift_grains(s.grains(), dt, width, b.x.data(), b.y.data(), b.vx.data(),
+                                       b.vy.data(), s.top.vx * s.top.vx + s.top.vy * s.top.vy);
   // No body moved farther than max|v| dt this step (the Verlet list's skin bound).
   s.pairs.displacement_bound += std::sqrt(fastest2) * dt;
   s.top.y += s.top.vy * dt;

@@ -14,8 +14,8 @@ double depth_above(double r, double y, double top) { return r - (top - y); }
 // Whether any grain reaches a line (or has a NaN depth, which the force loop also visits):
 // without branches, so that it vectorizes. In a valid flow no grain does, and the force loop,
 // one branch per grain, is skipped.
-bool any_grain_reaches_a_line(const double* __restrict y, const double* __restrict radius, int grains,
-                              double bottom, double top) {
+bool any_grain_reaches_a_line(const double* __restrict y, const double* __restrict radius,
+                              int grains, double bottom, double top) {
   int any = 0;  // (an int and | rather than ||: gcc vectorizes only the branch-free form)
   for (int i = 0; i < grains; ++i)
     any |= static_cast<int>(!(depth_below(radius[i], y[i], bottom) <= 0)) |
