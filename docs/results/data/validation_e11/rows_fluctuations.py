@@ -25,19 +25,43 @@ def dEk_row(laws):
                   f"({sigmas(low[0], low[1], 1.0):.1f}σ), over I ≥ 0.03 {pm(high[0], high[1]) if high else '—'} "
                   f"({sigmas(high[0], high[1], 1.0):.1f}σ)" if low and high else "")
         other = laws.fits(0.0)["dEk_I"]["global"]
+        rotation = rotation_text(laws) if mu_p > 0 else ""
+        line_S = [(100.0, r["I_target"], mu_p) for r in laws.runs_of(mu_p) if r["S"] == 100.0 and r["I_target"] <= 0.03]
         rows.append(Row(f"δE_k ∝ I, {mu_p_name(mu_p)}", q("This argument therefore gives δE_k ∼ d²PI, a prediction "
                         "nicely obeyed by our measurements"), ours, "open",
                         f"{s:.1f}σ: {ranges}; the localized runs are left out of every fit" + (
                             f"; the frictionless runs of the same cells give {pm(other['exponent'], other['exponent_err'])}"
-                            if mu_p > 0 else ""),
-                        ("δE_k with each grain's rotational energy beside the translational one (a new reading, engine "
-                         f"work), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
-                         f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
-                         "faster than I") if mu_p > 0 else
+                            if mu_p > 0 else "") + rotation,
+                        (("the cell: the S 100 line at I ≤ 0.03 in the seed's N 2000 cell "
+                          f"({len(line_S)} runs, {cost(laws, line_S, grains=2000, height=50)})" if rotation else
+                          "δE_k with each grain's rotational energy beside the translational one (`dEk_rot`, measure "
+                          f"key `rotational_energy`), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
+                          f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
+                          "faster than I")) if mu_p > 0 else
                         ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent "
                          f"{abs(fit['exponent'] - 1) * 100:.0f} % from 1 with errors from one realization ({2 * len(frictional_runs)} runs, "
                          f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs] * 2)})")))
     return rows
+
+
+def rotation_text(laws):
+    """The rotational-energy experiment (the rotation store): δE_k's exponent over I ≤ 0.03 with
+    each grain's rotational fluctuating energy added (`--reading dEk=dEk_total`) against the
+    translational one, on the same runs; "" without the store."""
+    if not laws.stores.has("rotation"):
+        return ""
+    low = (1e-5, 0.03)
+    translational = laws.fits(0.4, laws.stores.analysis(("rotation",), I_range=low))["dEk_I"]["global"]
+    total = laws.fits(0.4, laws.stores.analysis(("rotation",), reading="dEk=dEk_total", I_range=low))["dEk_I"]["global"]
+    runs = [r for r in laws.stores.runs("rotation") if r["I_target"] <= 0.03 and finite(r.get("dEk_rot"))]
+    shares = [r["dEk_rot"] / r["dEk"] for r in runs if r["dEk"] > 0]
+    if not shares or not finite(total.get("exponent")):
+        return ""
+    return (f". Not the rotation: the S 100 line again with each grain's rotational energy (`dEk_rot`, "
+            f"sweeps/examples/dEk_rotation.json, the same trajectories) gives over I ≤ 0.03 "
+            f"{pm(total['exponent'], total['exponent_err'])} for δE_k + δE_k,rot (`--reading dEk=dEk_total`) against "
+            f"{pm(translational['exponent'], translational['exponent_err'])} for δE_k alone on the same {len(runs)} runs; "
+            f"the spins hold {g(min(shares), 2)}–{g(max(shares), 2)} of the translational part there")
 
 
 def falls_as_I_falls(per_I):

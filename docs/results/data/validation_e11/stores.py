@@ -34,6 +34,9 @@ STORES = {
                      "sweeps/examples/dH_wall_control.json: S 100, μp 0, I 0.003–0.1 under the seed's top wall "
                      "(`wall_control` pressure_feedback), with its seeds 2 and 3, the gains τ_w 0.2 and 5 and S 1000 as "
                      "campaigns of the same store ([dH_wall_control.md](dH_wall_control.md))"),
+    "rotation": ("dEk_rotation.db.gz", "dEk_rotation",
+                 "sweeps/examples/dEk_rotation.json: the S 100 line of μp 0.4 again with each grain's rotational "
+                 "kinetic energy (`dEk_rot`; the same trajectories, `dEk` bit for bit; read by the δE_k row only)"),
 }
 # The campaigns of the wall_control store beside its own: the realizations at the default gain, and
 # the gains (docs/results/dH_wall_control.md).
