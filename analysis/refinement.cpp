@@ -85,8 +85,19 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
   }
   const bool go_down = std::abs(low.g) < std::abs(high.g);
   const CrossingSample& end = go_down ? low : high;
-  const double span = std::log(high.I / low.I);
-  const double slope = span > 0 ? (high.g - low.g) / span : 0;
+  // The slope at that end: of the end run and its neighbour, where g(ln I) bends (δZ_bulk
+  // flattens toward low I, so the chord through the column's two ends overstates the slope there
+  // and each extension falls short, creeping by the minimum factor 2); the chord when the
+  // neighbour's slope does not point to a zero beyond the end (noise).
+  const CrossingSample& next_to_end = go_down ? samples[1] : samples[samples.size() - 2];
+  const auto slope_between = [](const CrossingSample& a, const CrossingSample& b) {
+    const double span = std::log(b.I / a.I);
+    return span != 0 ? (b.g - a.g) / span : 0.0;
+  };
+  const double chord = slope_between(low, high);
+  const double local = slope_between(go_down ? end : next_to_end, go_down ? next_to_end : end);
+  const auto points_beyond = [&](double s) { return s != 0 && ((-end.g / s) < 0) == go_down; };
+  const double slope = points_beyond(local) ? local : chord;
   // Distance in ln I to the extrapolated zero, beyond the end, 25 % past it.
   double distance = std::log(kSqrt10);
   if (slope != 0) {

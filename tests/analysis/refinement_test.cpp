@@ -249,6 +249,30 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
 namespace granular::analysis {
 namespace {
 
+// δZ_bulk flattens toward low I: g = (I/I*)^0.47 − 1 (the shape fitted on the validation
+// campaign's runs). The extension reads the slope at the low end (its run and its neighbour),
+// which points further than the chord through the column's two ends; the chord's step there is
+// 1.25 × 0.39 in ln I, clamped to a factor 2 (I 5·10⁻⁴), the local slope's 1.25 × 0.78 (I 3.8·10⁻⁴).
+TEST(Refinement, AnExtensionReadsTheSlopeAtItsEndWhereTheColumnBends) {
+  const double I_star = 1e-4;
+  const auto g = [&](double I) { return std::pow(I / I_star, 0.47) - 1; };
+  std::vector<GridSample> runs;
+  for (double I : {0.1, 0.01, 0.001}) runs.push_back({1000, I, -g(I), 0.01, 0});
+  MuPAnalysis a;
+  a.S_values = {1000};
+  a.crossovers.isostatic.samples = runs;
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  std::vector<ExistingPoint> existing;
+  for (const auto& r : runs) existing.push_back({0, r.S, r.I});
+  const RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-6 * std::sqrt(S) / I; };
+  const auto decision = decide_refinement(spec(0.1, 10), c, existing, 0, cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_NE(decision.runs[0].reason.find("extend down"), std::string::npos) << decision.runs[0].reason;
+  EXPECT_LT(decision.runs[0].I, 4.5e-4) << "the chord's step (a factor 2, I 5e-4)";
+  EXPECT_GT(decision.runs[0].I, I_star) << "not past the crossing in one step";
+}
+
 TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
   // The run at the lower bound's target measured a slightly higher I; g keeps its sign there.
   const std::vector<CrossingSample> samples = {{0.00107, 0.3, 0.01}, {0.01, 0.8, 0.01}};
