@@ -139,13 +139,14 @@ def g_model(line, I, I_star, shape):
     return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
 
 
-def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, local_slope=False):
+def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, local_slope=True):
     """The runs the policy adds to locate one crossing (analysis/refinement.cpp, extend): while g
     has one sign over the column, a run past the end with the smaller |g|, at 1.25 x the zero of
-    the straight line through the column's two end runs (a factor 2..10, within the bounds; a
-    run at the bound already: stalled); once bracketed, `narrowing` runs about I* (secant steps
-    from both sides: I* x 0.95, x 1.05). `local_slope`: the straight line through the end run and
-    its neighbour instead (not the policy: what it would save)."""
+    the straight line through the end run and its neighbour (the chord through the column's two
+    end runs when that slope points nowhere; a factor 2..10, within the bounds; a run at the
+    bound already: stalled); once bracketed, `narrowing` runs about I* (secant steps from both
+    sides: I* x 0.95, x 1.05). `local_slope` False: the chord always (the policy before it read
+    the end's slope)."""
     if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
         return [(round3(hi), "extend up to the bound, stalls")] if max(I_grid) < hi else []
     runs, column = [], sorted(I_grid)
@@ -156,8 +157,16 @@ def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS,
         low, high = column[0], column[-1]
         go_down = abs(g[0]) < abs(g[-1])
         end, g_end = (low, g[0]) if go_down else (high, g[-1])
-        a, b = (0, -1) if not local_slope or len(column) < 2 else (0, 1) if go_down else (-2, -1)
-        slope = (g[b] - g[a]) / math.log(column[b] / column[a]) if column[b] > column[a] else 0
+        def slope_of(a, b):
+            return (g[b] - g[a]) / math.log(column[b] / column[a]) if column[b] > column[a] else 0
+
+        def beyond(s):
+            return s != 0 and ((-g_end / s) < 0) == go_down
+
+        slope = slope_of(0, -1)
+        if local_slope and len(column) > 2:
+            local = slope_of(0, 1) if go_down else slope_of(-2, -1)
+            slope = local if beyond(local) else slope
         distance = math.log(math.sqrt(10))
         if slope != 0:
             to_zero = -g_end / slope
@@ -222,7 +231,7 @@ def columns_of(sweep):
 
 
 def a_priori_refinement(refined, lines, stats, shape, lower_beyond=1.0, narrowing=NARROWING_RUNS,
-                        local_slope=False):
+                        local_slope=True):
     """The points the refinement is expected to add, per target, and their price by plan. A point
     two targets ask for is one run stopping on the union of their statistics (as the policy
     merges them); its cost is shared equally among them. `lower_beyond` divides an isostatic I*
@@ -376,8 +385,8 @@ def sensitivities(refined, grid, lines, lines_alone, stats, shape):
         ("isostatic I* 3x below its power law where extrapolated", refined, dict(lower_beyond=3.0)),
         ("isostatic g straight in ln I (p -> 0: the chord's extension is exact)", refined, dict(shape=1e-6)),
         ("1 narrowing run per crossing, not 2", refined, dict(narrowing=1)),
-        ("if the policy extended on the slope of the end run and its neighbour, not of the column's two ends",
-         refined, dict(local_slope=True)),
+        ("if the policy extended on the chord through the column's two ends (before it read the end's slope)",
+         refined, dict(local_slope=False)),
         ("refine bounds.I from 1e-5, the paper's lowest I",
          variant(lambda r: r["bounds"].update(I=[1e-5, r["bounds"]["I"][1]])), {}),
         ("refine bounds.I from 1e-4 (the lines below it bounded, not located)",
