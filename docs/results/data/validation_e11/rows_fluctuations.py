@@ -3,7 +3,7 @@ import math
 
 from laws import MU_PS, Row, SizeCheck, mu_p_name
 from stores import WALL_CONTROL_GAINS, WALL_CONTROL_SEEDS, WALL_CONTROL_STIFF, finite, line
-from values import crossing_of_one, g, pm, sigmas, within
+from values import crossing_of_one, g, log_slope, pm, sigmas, within
 from row_texts import capitalized, cost, q, statistics_median
 
 
@@ -26,21 +26,34 @@ def dEk_row(laws):
                   f"({sigmas(high[0], high[1], 1.0):.1f}σ)" if low and high else "")
         other = laws.fits(0.0)["dEk_I"]["global"]
         rotation = rotation_text(laws) if mu_p > 0 else ""
+        cell, cell_explains = frictional_cell(laws) if mu_p > 0 else frictionless_cell(laws)
         line_S = [(100.0, r["I_target"], mu_p) for r in laws.runs_of(mu_p) if r["S"] == 100.0 and r["I_target"] <= 0.03]
+        if mu_p == 0 and cell_explains:
+            settle = None
+        elif mu_p == 0:
+            settle = ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent "
+                      f"{abs(fit['exponent'] - 1) * 100:.0f} % from 1 with errors from one realization "
+                      f"({2 * len(frictional_runs)} runs, "
+                      f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs] * 2)})")
+        elif cell_explains:
+            settle = None
+        elif cell:
+            settle = ("the seed's Fig. 3 inset data (not in its LaTeX source): neither the spins nor the cell make "
+                      "the frictional δE_k follow I here")
+        elif rotation:
+            settle = ("the cell: the S 100 line at I ≤ 0.03 in the seed's N 2000 cell "
+                      f"({len(line_S)} runs, {cost(laws, line_S, grains=2000, height=50)})")
+        else:
+            settle = ("δE_k with each grain's rotational energy beside the translational one (`dEk_rot`, measure key "
+                      f"`rotational_energy`), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
+                      f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
+                      "faster than I")
         rows.append(Row(f"δE_k ∝ I, {mu_p_name(mu_p)}", q("This argument therefore gives δE_k ∼ d²PI, a prediction "
-                        "nicely obeyed by our measurements"), ours, "open",
+                        "nicely obeyed by our measurements"), ours, "differs" if cell_explains else "open",
                         f"{s:.1f}σ: {ranges}; the localized runs are left out of every fit" + (
                             f"; the frictionless runs of the same cells give {pm(other['exponent'], other['exponent_err'])}"
-                            if mu_p > 0 else "") + rotation,
-                        (("the cell: the S 100 line at I ≤ 0.03 in the seed's N 2000 cell "
-                          f"({len(line_S)} runs, {cost(laws, line_S, grains=2000, height=50)})" if rotation else
-                          "δE_k with each grain's rotational energy beside the translational one (`dEk_rot`, measure "
-                          f"key `rotational_energy`), on this μp's runs at I ≤ 0.03 again ({len(frictional_runs)} runs, "
-                          f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs])}): which part falls "
-                          "faster than I")) if mu_p > 0 else
-                        ("two more realizations (seeds 2 and 3) of this μp's runs at I ≤ 0.03: an exponent "
-                         f"{abs(fit['exponent'] - 1) * 100:.0f} % from 1 with errors from one realization ({2 * len(frictional_runs)} runs, "
-                         f"{cost(laws, [(r['S'], r['I_target'], mu_p) for r in frictional_runs] * 2)})")))
+                            if mu_p > 0 else "") + rotation + cell,
+                        settle))
     return rows
 
 
@@ -62,6 +75,50 @@ def rotation_text(laws):
             f"{pm(total['exponent'], total['exponent_err'])} for δE_k + δE_k,rot (`--reading dEk=dEk_total`) against "
             f"{pm(translational['exponent'], translational['exponent_err'])} for δE_k alone on the same {len(runs)} runs; "
             f"the spins hold {g(min(shares), 2)}–{g(max(shares), 2)} of the translational part there")
+
+
+def frictionless_cell(laws):
+    """The frictionless δE_k exponent on the N 2000 runs (size stores) against the N 500 runs at
+    the same (S, target I), each a weighted fit of ln δE_k on ln I (values.log_slope); (text,
+    whether the two differ by more than 2σ with 1 between them: the cell sets the exponent at that
+    level)."""
+    large = [r for r in laws.size_runs if r["mu_p"] == 0 and finite(r.get("dEk"))]
+    keys = {(r["S"], r["I_target"]) for r in large}
+    small = [r for r in laws.runs_of(0.0) if (r["S"], r["I_target"]) in keys and finite(r.get("dEk"))]
+    if len(large) < 3 or len(small) < 3:
+        return "", False
+    a = log_slope([(r["I"], r["dEk"], r.get("dEk_err")) for r in small])
+    b = log_slope([(r["I"], r["dEk"], r.get("dEk_err")) for r in large])
+    if not (a and b):
+        return "", False
+    apart = abs(a[0] - b[0]) > 2 * math.hypot(a[1], b[1])
+    explains = apart and min(a[0], b[0]) <= 1.0 <= max(a[0], b[0])
+    S_values = ", ".join(f"{S:g}" for S in sorted({r["S"] for r in large}))
+    text = (f"; {'the cell: ' if explains else ''}on the same (S, I) points (S {S_values}, {len(large)} runs) "
+            f"N 500 gives {pm(a[0], a[1])} and the seed's N 2000 {pm(b[0], b[1])} (fits of ln δE_k on ln I)"
+            + (", more than 2σ apart on either side of 1: the cell moves the exponent by more than its "
+               "distance from 1, which one cell's error does not show" if explains else ""))
+    return text, explains
+
+
+def frictional_cell(laws):
+    """The N 2000 experiment of the frictional δE_k (the size_frictional store): its exponent over
+    I ≤ 0.03 against the N 500 S 100 line's (the rotation store: the validation runs' trajectories);
+    (text, whether N 2000 follows I within 2σ where N 500 does not)."""
+    if not (laws.stores.has("size_frictional") and laws.stores.has("rotation")):
+        return "", False
+    low = (1e-5, 0.03)
+    large = laws.fits(0.4, laws.stores.analysis(("size_frictional",), I_range=low))["dEk_I"]["global"]
+    small = laws.fits(0.4, laws.stores.analysis(("rotation",), I_range=low))["dEk_I"]["global"]
+    if not (finite(large.get("exponent")) and finite(small.get("exponent"))):
+        return "", False
+    explains = within(large["exponent"], large["exponent_err"], 1.0) and not within(small["exponent"], small["exponent_err"], 1.0)
+    text = (f"; {'the cell: ' if explains else 'not the cell: '}in the seed's N 2000 cell (H 50, "
+            f"sweeps/examples/size_N2000_e11_frictional.json) the S 100 line gives over I ≤ 0.03 "
+            f"{pm(large['exponent'], large['exponent_err'])} ({large['n']} runs), against "
+            f"{pm(small['exponent'], small['exponent_err'])} at N 500"
+            + (", within 2σ of 1 where N 500 is not: δE_k's fall at small I is the small cell's" if explains else ""))
+    return text, explains
 
 
 def falls_as_I_falls(per_I):

@@ -37,6 +37,9 @@ STORES = {
     "rotation": ("dEk_rotation.db.gz", "dEk_rotation",
                  "sweeps/examples/dEk_rotation.json: the S 100 line of μp 0.4 again with each grain's rotational "
                  "kinetic energy (`dEk_rot`; the same trajectories, `dEk` bit for bit; read by the δE_k row only)"),
+    "size_frictional": ("size_N2000_e11_frictional.db.gz", "size_N2000_e11_frictional",
+                        "sweeps/examples/size_N2000_e11_frictional.json: the S 100 line of μp 0.4 at I ≤ 0.03 in the "
+                        "N 2000, H 50 cell, with `dEk_rot` (read by the δE_k row only)"),
 }
 # The campaigns of the wall_control store beside its own: the realizations at the default gain, and
 # the gains (docs/results/dH_wall_control.md).
