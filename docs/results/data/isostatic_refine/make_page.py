@@ -185,11 +185,19 @@ def uniform_section(stores, sweep, runs, refine):
 
 
 def decisions_section(decisions):
+    policy_log = HERE / "new_policy.log"
+    later = ([l.split("added run ")[1].split(":")[0] for l in policy_log.read_text().splitlines()
+              if "refine: added run" in l] if policy_log.exists() else [])
     out = ["## The decisions log", "",
            "`granular export --db isostatic_refine.db --campaign isostatic_refine --decisions`: every run the "
            "refinement added, in the order decided, with the target it serves, the bracket it narrows, its predicted "
-           "cost, the reason, and its state in the store.", "",
-           "| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
+           "cost, the reason, and its state in the store.", ""]
+    if later:
+        out += [f"The last {len(later)} decisions (from run {later[0]} on) were made after the campaign was stopped "
+                "(SIGTERM) and resumed with a newer build whose extension of an unbracketed column reads the slope at "
+                "its end rather than the chord through its two ends (README, the sweep reference's `refine`; its log "
+                "`new_policy.log` beside the store). Every decision before them is the earlier rule's.", ""]
+    out += ["| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
     for k, d in enumerate(decisions, 1):
         out.append(f"| {k} | {d.get('target', '')} | {d.get('mu_p', 0):g} | {d.get('S', 0):g} | {d.get('I', 0):.3g} | "
                    f"[{d.get('I_low', 0):.3g}, {d.get('I_high', 0):.3g}] | {d.get('predicted_core_hours', 0):.3g} | "
@@ -262,6 +270,12 @@ def page(stores, sweep):
         "![I* against S: the crossings with their brackets](img/isostatic_refine.svg)",
         "",
     ]
+    parts += ["The same store on the dashboard (`granular serve --db <the store, gunzipped> --jobs 0 --port 8578`, then "
+              "`node docs/results/data/validation/screenshots.mjs http://127.0.0.1:8578 2 <folder>`): the Refinement "
+              "panel, and Fig. 5 with each target's bracket now shaded and the added runs listed.", "",
+              "| | |", "|---|---|",
+              "| ![Fig. 5, μp 0](img/isostatic_refine/fig-5-0.png) | ![Fig. 5, μp 0.4](img/isostatic_refine/fig-5-0_4.png) |",
+              "", "![The Refinement panel](img/isostatic_refine/refine-panel.png)", ""]
     parts += budget_section(refine, decisions, runs_by_id)
     parts += lines_section(analysis)
     parts += targets_section(refine)
