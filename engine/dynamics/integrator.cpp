@@ -12,14 +12,11 @@ namespace {
 
 // Four doubles as one AVX register (GCC's vector extension): drift_grains's loop, which gcc does
 // not vectorize by itself (under -ftrapping-math it if-converts neither the wrap nor the maximum).
+// Loads and stores are memcpy in place, not helper functions: a function taking or returning a
+// Lanes by value has an ABI that depends on -march (gcc's -Wpsabi, an error in the sanitizers'
+// build, which has no -march).
 using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
 constexpr int kLanes = 4;
-Lanes load_lanes(const double* from) {
-  Lanes v;
-  std::memcpy(&v, from, sizeof v);
-  return v;
-}
-void store_lanes(double* to, Lanes v) { std::memcpy(to, &v, sizeof v); }
 
 // x += v dt for the free grains, x wrapped into [0, W); returns max(fastest2, max |v|²). Four
 // grains at a time with the values of the plain loop: each operation is the scalar one lane by
@@ -32,12 +29,17 @@ double drift_grains(int n, double dt, double width, double* __restrict x, double
   Lanes lane = {fastest2, fastest2, fastest2, fastest2};
   int i = 0;
   for (; i + kLanes <= n; i += kLanes) {
-    const Lanes u = load_lanes(vx + i), v = load_lanes(vy + i);
-    const Lanes moved = load_lanes(x + i) + u * dt4;
+    Lanes u, v, x_now, y_now;
+    std::memcpy(&u, vx + i, sizeof u);
+    std::memcpy(&v, vy + i, sizeof v);
+    std::memcpy(&x_now, x + i, sizeof x_now);
+    std::memcpy(&y_now, y + i, sizeof y_now);
+    const Lanes moved = x_now + u * dt4;
     const Lanes back = moved - width4, forward = moved + width4;
     const Lanes unless_beyond = moved < zero4 ? forward : moved;
-    store_lanes(x + i, moved >= width4 ? back : unless_beyond);
-    store_lanes(y + i, load_lanes(y + i) + v * dt4);
+    const Lanes x_next = moved >= width4 ? back : unless_beyond, y_next = y_now + v * dt4;
+    std::memcpy(x + i, &x_next, sizeof x_next);
+    std::memcpy(y + i, &y_next, sizeof y_next);
     const Lanes speed2 = u * u + v * v;
     lane = lane < speed2 ? speed2 : lane;
   }
