@@ -66,10 +66,8 @@ double rebuild_count(const Simulation& simulation) {
 
 // ---- the whole step ------------------------------------------------------------------------
 // range(0) = N, range(1) = 1000 μp, range(2) = Γ̇ measured (1) or not (0).
-void BM_ShearStep(benchmark::State& state) {
-  const int grains = static_cast<int>(state.range(0));
-  const double friction = static_cast<double>(state.range(1)) / 1000.0;
-  Simulation simulation = sheared_simulation(grains, friction, state.range(2) != 0);
+// Times kStepsPerIteration steps of the scene per iteration, with its steps per neighbour rebuild.
+void time_whole_steps(benchmark::State& state, Simulation& simulation, int grains) {
   const double rebuilds_before = rebuild_count(simulation);
   for (auto _ : state) {
     const Progress p = simulation.advance(kStepsPerIteration);
@@ -79,6 +77,13 @@ void BM_ShearStep(benchmark::State& state) {
   const double steps = static_cast<double>(state.iterations() * kStepsPerIteration);
   state.counters["steps_per_rebuild"] = steps / std::max(1.0, rebuild_count(simulation) - rebuilds_before);
   particle_steps(state, grains, kStepsPerIteration);
+}
+
+void BM_ShearStep(benchmark::State& state) {
+  const int grains = static_cast<int>(state.range(0));
+  const double friction = static_cast<double>(state.range(1)) / 1000.0;
+  Simulation simulation = sheared_simulation(grains, friction, state.range(2) != 0);
+  time_whole_steps(state, simulation, grains);
 }
 BENCHMARK(BM_ShearStep)
     ->ArgNames({"N", "mu_p_x1000", "gamma_pdf"})
@@ -95,16 +100,7 @@ void BM_SteadyShearStep(benchmark::State& state) {
   const int grains = static_cast<int>(state.range(0));
   const double friction = static_cast<double>(state.range(1)) / 1000.0;
   Simulation simulation = steady_simulation(grains, friction, state.range(2) != 0);
-  const double rebuilds_before = rebuild_count(simulation);
-  for (auto _ : state) {
-    const Progress p = simulation.advance(kStepsPerIteration);
-    benchmark::DoNotOptimize(p.strain);
-    if (simulation.done()) state.SkipWithError("the run ended during the benchmark");
-  }
-  const double steps = static_cast<double>(state.iterations() * kStepsPerIteration);
-  state.counters["steps_per_rebuild"] =
-      steps / std::max(1.0, rebuild_count(simulation) - rebuilds_before);
-  particle_steps(state, grains, kStepsPerIteration);
+  time_whole_steps(state, simulation, grains);
 }
 BENCHMARK(BM_SteadyShearStep)
     ->ArgNames({"N", "mu_p_x1000", "gamma_pdf"})

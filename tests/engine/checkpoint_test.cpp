@@ -52,44 +52,43 @@ TEST(Checkpoint, RestoredRunFinishesBitIdenticalFromAnyStopPoint) {
   }
 }
 
-TEST(Checkpoint, TheSeedsGammaReadingResumesBitIdentical) {
-  // gamma_mean_rate's sums (record.gamma_mean_rate) are part of the state.
-  RunParameters parameters = small_run();
-  parameters.measure.gamma_mean_rate = true;
+// A run with a measure key whose record field is part of the state, interrupted 123 steps into
+// the record: the blob round-trips, the key survives it, and the resumed run ends bit-identical
+// to the uninterrupted one; returns the uninterrupted run's results for the field's own check.
+RunResults expect_keyed_record_resumes_bit_identical(const RunParameters& parameters,
+                                                     bool MeasureParameters::*key) {
   Simulation reference(parameters);
   run_to_end(reference);
   Simulation first(parameters);
   while (first.progress().phase != Phase::measuring) first.advance(1);
   first.advance(123);
-  ASSERT_FALSE(first.done());
+  EXPECT_FALSE(first.done());
   const std::vector<std::byte> blob = first.checkpoint();
   Simulation restored = Simulation::restore(blob);
   EXPECT_EQ(restored.checkpoint(), blob);
-  EXPECT_TRUE(restored.parameters().measure.gamma_mean_rate);
+  EXPECT_TRUE(restored.parameters().measure.*key);
   run_to_end(restored);
   EXPECT_EQ(restored.checkpoint(), reference.checkpoint());
-  ASSERT_TRUE(std::isfinite(reference.results().dGamma_mean_rate));
   expect_identical(restored.results(), reference.results());
+  return reference.results();
+}
+
+TEST(Checkpoint, TheSeedsGammaReadingResumesBitIdentical) {
+  // gamma_mean_rate's sums (record.gamma_mean_rate) are part of the state.
+  RunParameters parameters = small_run();
+  parameters.measure.gamma_mean_rate = true;
+  const RunResults reference =
+      expect_keyed_record_resumes_bit_identical(parameters, &MeasureParameters::gamma_mean_rate);
+  EXPECT_TRUE(std::isfinite(reference.dGamma_mean_rate));
 }
 
 TEST(Checkpoint, TheRotationalEnergyResumesBitIdentical) {
   // rotational_energy's column (record.dEk_rot) is part of the state.
   RunParameters parameters = small_run();
   parameters.measure.rotational_energy = true;
-  Simulation reference(parameters);
-  run_to_end(reference);
-  Simulation first(parameters);
-  while (first.progress().phase != Phase::measuring) first.advance(1);
-  first.advance(123);
-  ASSERT_FALSE(first.done());
-  const std::vector<std::byte> blob = first.checkpoint();
-  Simulation restored = Simulation::restore(blob);
-  EXPECT_EQ(restored.checkpoint(), blob);
-  EXPECT_TRUE(restored.parameters().measure.rotational_energy);
-  run_to_end(restored);
-  EXPECT_EQ(restored.checkpoint(), reference.checkpoint());
-  ASSERT_TRUE(std::isfinite(reference.results().dEk_rot.mean));
-  expect_identical(restored.results(), reference.results());
+  const RunResults reference =
+      expect_keyed_record_resumes_bit_identical(parameters, &MeasureParameters::rotational_energy);
+  EXPECT_TRUE(std::isfinite(reference.dEk_rot.mean));
 }
 
 TEST(Checkpoint, DamagedBlobsAreRefused) {

@@ -188,17 +188,25 @@ TEST(SweepSpec, AFieldAddedAfterCampaignsWereStoredEntersTheDefinitionOnlyWhenOn
   EXPECT_EQ(parse_sweep(on.definition).definition, on.definition);
 }
 
+// A boolean measure key added after campaigns were stored: off (absent or false) it leaves the
+// definition and every run id as they were; on, it is written and reaches the runs.
+void expect_measure_key_only_when_on(const std::string& key, bool engine::MeasureParameters::*member) {
+  const auto off = parse_sweep(kMinimal.dump());
+  EXPECT_FALSE(json::parse(off.definition)["measure"].contains(key));
+  const auto written_off = parse_sweep(with(kMinimal, "/measure/" + key, false).dump());
+  EXPECT_EQ(written_off.definition, off.definition);
+  EXPECT_EQ(engine::run_identity(written_off.runs.at(0)), engine::run_identity(off.runs.at(0)));
+  auto on = parse_sweep(with(kMinimal, "/measure/" + key, true).dump());
+  EXPECT_EQ(json::parse(on.definition)["measure"][key], true);
+  EXPECT_TRUE(on.runs.at(0).measure.*member);
+  EXPECT_FALSE(off.runs.at(0).measure.*member);
+  EXPECT_EQ(engine::canonical_text(off.runs.at(0)).find(key), std::string::npos);
+  EXPECT_NE(engine::run_identity(on.runs.at(0)), engine::run_identity(off.runs.at(0)));
+}
+
 TEST(SweepSpec, GammaMeanRateEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
   // The seed's normalisation of Γ̇ (dGamma_mean_rate), added after campaigns were stored.
-  const auto off = parse_sweep(kMinimal.dump());
-  EXPECT_FALSE(json::parse(off.definition)["measure"].contains("gamma_mean_rate"));
-  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/gamma_mean_rate", false).dump()).definition, off.definition);
-  auto on = parse_sweep(with(kMinimal, "/measure/gamma_mean_rate", true).dump());
-  EXPECT_EQ(json::parse(on.definition)["measure"]["gamma_mean_rate"], true);
-  EXPECT_TRUE(on.runs.at(0).measure.gamma_mean_rate);
-  EXPECT_FALSE(off.runs.at(0).measure.gamma_mean_rate);
-  EXPECT_EQ(engine::canonical_text(off.runs.at(0)).find("gamma_mean_rate"), std::string::npos);
-  EXPECT_NE(engine::run_identity(on.runs.at(0)), engine::run_identity(off.runs.at(0)));
+  expect_measure_key_only_when_on("gamma_mean_rate", &engine::MeasureParameters::gamma_mean_rate);
 }
 
 TEST(SweepSpec, TheWallControlIsNamedAndEntersTheDefinitionAndTheRunOnlyWhenNotTheDefault) {
@@ -230,19 +238,7 @@ TEST(SweepSpecRefusal, TheWallControlMustBeOneOfItsNames) {
 
 TEST(SweepSpec, RotationalEnergyEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
   // Each grain's rotational part of δE_k (dEk_rot), added after campaigns were stored.
-  const auto off = parse_sweep(kMinimal.dump());
-  EXPECT_FALSE(json::parse(off.definition)["measure"].contains("rotational_energy"));
-  EXPECT_EQ(parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).definition,
-            off.definition);
-  EXPECT_EQ(engine::run_identity(
-                parse_sweep(with(kMinimal, "/measure/rotational_energy", false).dump()).runs.at(0)),
-            engine::run_identity(off.runs.at(0)));
-  auto on = parse_sweep(with(kMinimal, "/measure/rotational_energy", true).dump());
-  EXPECT_EQ(json::parse(on.definition)["measure"]["rotational_energy"], true);
-  EXPECT_TRUE(on.runs.at(0).measure.rotational_energy);
-  EXPECT_FALSE(off.runs.at(0).measure.rotational_energy);
-  EXPECT_EQ(engine::canonical_text(off.runs.at(0)).find("rotational_energy"), std::string::npos);
-  EXPECT_NE(engine::run_identity(on.runs.at(0)), engine::run_identity(off.runs.at(0)));
+  expect_measure_key_only_when_on("rotational_energy", &engine::MeasureParameters::rotational_energy);
 }
 
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
