@@ -8,7 +8,6 @@ Reads the nine campaigns dH_wall_mass_{0p1,1,10}[_seed2|_seed3] of dh.db.gz (nex
 a temporary file) through `granular export --format json`, and writes the page's tables. With
 --check it writes nothing and exits 1 if the committed page differs from what the store gives.
 """
-import argparse
 import math
 import pathlib
 import sys
@@ -17,7 +16,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
 PAGE = ROOT / "docs/results/dH_wall_mass.md"
 sys.path.insert(0, str(HERE.parent / "validation_e11"))
-from stores import Stores, write_pages  # noqa: E402
+from stores import Stores, page_arguments, write_pages  # noqa: E402
 RATIOS = [("0p1", 0.1), ("1", 1.0), ("10", 10.0)]
 SEEDS = [("", 1), ("_seed2", 2), ("_seed3", 3)]
 
@@ -87,10 +86,7 @@ def page(runs_by_ratio):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
-    parser.add_argument("--check", action="store_true", help="exit 1 if the committed page differs")
-    args = parser.parse_args()
+    args = page_arguments(__doc__, ROOT)
     stores = Stores(args.binary, {"dh": ("dh.db.gz", "dH_wall_mass_1", "the wall-mass campaigns")}, HERE)
     try:
         runs = {key: [run for suffix, _ in SEEDS for run in stores.campaign_runs("dh", f"dH_wall_mass_{key}{suffix}")]

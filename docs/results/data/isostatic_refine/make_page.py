@@ -13,7 +13,6 @@ not depend on the machine that regenerates it). The kill -9 section reads the tw
 beside the store. With --check nothing is written: it exits 1 if the page differs (CI:
 DocsPages.IsostaticRefinePageIsWhatItsCommittedStoreGives).
 """
-import argparse
 import json
 import math
 import pathlib
@@ -24,7 +23,7 @@ ROOT = HERE.parents[3]
 sys.path.insert(0, str(HERE.parent / "validation_e11"))
 sys.path.insert(0, str(HERE))
 
-from stores import Stores, by_mu_p, finite, write_pages  # noqa: E402
+from stores import Stores, by_mu_p, finite, page_arguments, write_pages  # noqa: E402
 from figure import crossing_figure  # noqa: E402
 
 PAGE = ROOT / "docs/results/isostatic_refine.md"
@@ -143,29 +142,23 @@ def grid_sweep(sweep, grid=None, points=None):
     return out
 
 
-def plan_core_hours(stores, sweep):
-    path = stores.folder / "priced.json"
-    path.write_text(json.dumps(sweep))
-    return json.loads(stores._granular("plan", str(path), "--json"))["core_hours"]
-
-
 def uniform_section(stores, sweep, runs, refine):
     """The campaign's runs priced by plan, against two uniform grids over the same S that pin the
     same crossings at least as tightly."""
     S_values = sorted({r["S"] for r in runs})
     used = [{"S": r["S"], "I": r["I_target"], "mu_p": r["mu_p"]} for r in runs]
-    ours = plan_core_hours(stores, grid_sweep(sweep, points=used))
+    ours = stores.plan_sweep(grid_sweep(sweep, points=used))
     # Union: every I any run of that μp used, at every S.
     union_points = [{"S": S, "I": I, "mu_p": mu_p} for mu_p in MU_P
                     for I in sorted({round(r["I_target"], 12) for r in runs if r["mu_p"] == mu_p}) for S in S_values]
-    union = plan_core_hours(stores, grid_sweep(sweep, points=union_points))
+    union = stores.plan_sweep(grid_sweep(sweep, points=union_points))
     # Log-uniform: the widest bracket among the met line columns, as a constant ratio over the bounds.
     lo, hi = sweep["refine"]["bounds"]["I"]
     ratios = [c["I_high"] / c["I_low"] for t in refine["targets"] if "line" in t for c in t["columns"]
               if c["met"] and finite(c.get("I_low")) and finite(c.get("I_high")) and c["I_low"] > 0]
     ratio = max(ratios) if ratios else 10.0
     count = max(2, math.ceil(math.log(hi / lo) / math.log(ratio)) + 1)
-    log_uniform = plan_core_hours(stores, grid_sweep(sweep, grid={
+    log_uniform = stores.plan_sweep(grid_sweep(sweep, grid={
         "S": S_values, "I": {"logspace": [lo, hi], "count": count}, "mu_p": list(MU_P)}))
     return [
         "## Against a uniform grid",
@@ -248,8 +241,7 @@ def kill_section():
 def page(stores, sweep):
     analysis = stores.analysis(("refine",))
     refine = analysis["refine"]
-    decisions = json.loads(stores._granular("export", "--db", stores.paths["refine"], "--campaign",
-                                            TABLE["refine"][1], "--decisions"))
+    decisions = stores.decisions("refine")
     runs = stores.runs("refine")
     runs_by_id = {r["run_id"]: r for r in runs}
     size_kb = stores.archive_size("refine") / 1000
@@ -286,10 +278,7 @@ def page(stores, sweep):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
-    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if the committed page differs")
-    args = parser.parse_args()
+    args = page_arguments(__doc__, ROOT)
     stores = Stores(args.binary, TABLE, HERE)
     try:
         text, svg = page(stores, json.loads(SWEEP.read_text()))

@@ -11,7 +11,6 @@ seed and packing, dH_wall_mass_1 of docs/results/data/dH_wall_mass/dh.db.gz, thr
 export --format json`, and writes the page's tables and verdicts. With --check it writes nothing
 and exits 1 if the committed page differs from what the stores give.
 """
-import argparse
 import math
 import pathlib
 import sys
@@ -23,7 +22,7 @@ STORE = HERE / "dH_wall_control.db.gz"
 # Our wall at S 1000 on the same cell and seed: the validation campaign's μp 0 line.
 VALIDATION_STORE = HERE / "validation_e11.db.gz"
 sys.path.insert(0, str(HERE))
-from stores import Stores, write_pages  # noqa: E402
+from stores import Stores, page_arguments, write_pages  # noqa: E402
 # (column title, store, campaign): our wall first, then the feedback wall by its gain.
 WALLS = [
     ("ours (inertial, M_w ratio 1)", "inertial", "dH_wall_mass_1"),
@@ -297,10 +296,7 @@ TABLE = {"feedback": (STORE.name, "dH_wall_control", "the seed's wall"),
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
-    parser.add_argument("--check", action="store_true", help="exit 1 if the committed page differs")
-    args = parser.parse_args()
+    args = page_arguments(__doc__, ROOT)
     stores = Stores(args.binary, TABLE, HERE)
     try:
         by_wall = {campaign: sorted(stores.campaign_runs(store, campaign), key=lambda r: r["I_target"])

@@ -9,7 +9,6 @@ The stores (stores.py) are gunzipped to a temporary folder and read through `gra
 `granular export`. With --check nothing is written: it exits 1 if a committed page differs from
 what the stores give (CI runs it: DocsPages.ValidationPageIsWhatItsCommittedStoresGive).
 """
-import argparse
 import pathlib
 import sys
 
@@ -19,7 +18,7 @@ from page_rows import law_rows, open_rows  # noqa: E402
 from page_sections import (counting_table, corner_section, exclusions, header,  # noqa: E402
                            readings_section, readme_summary, size_section)
 from laws import Laws  # noqa: E402
-from stores import Stores, write_pages  # noqa: E402
+from stores import Stores, page_arguments, write_pages  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[3]
@@ -119,10 +118,7 @@ def replace_block(text, block, anchor):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--binary", default=str(ROOT / "build/bin/granular"))
-    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a committed page differs")
-    args = parser.parse_args()
+    args = page_arguments(__doc__, ROOT)
     stores = Stores(args.binary)
     try:
         laws = Laws(stores)

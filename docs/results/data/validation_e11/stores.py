@@ -3,6 +3,7 @@ them: `granular analyse` (the fits and crossovers of the service, with the seed'
 `granular export` (each run's statistics). Nothing here fits or estimates on its own; the few
 numbers the product does not compute (slopes of a statistic across S, where a per-run ratio
 crosses 1) are in laws.py, each with its definition."""
+import argparse
 import gzip
 import json
 import math
@@ -136,9 +137,19 @@ class Stores:
                  "system": {"grains": grains, "height": height, "polydispersity": 0.2, "restitution": 0.5,
                             "kt_over_kn": 0.5, "seed": 1},
                  "convergence": {"transient_strain": 1, "min_strain": 2, "max_strain": max_strain, "rel_tol": 0.02}}
+        return self.plan_sweep(sweep)
+
+    def plan_sweep(self, sweep):
+        """Core-hours `granular plan` predicts for a whole sweep (a dict), on its compiled-in
+        calibration."""
         path = self.folder / "cost.json"
         path.write_text(json.dumps(sweep))
         return json.loads(self._granular("plan", str(path), "--json"))["core_hours"]
+
+    def decisions(self, name):
+        """The refinement's decisions log of the store's campaign (`granular export --decisions`)."""
+        return json.loads(self._granular("export", "--db", self.paths[name], "--campaign", self.table[name][1],
+                                         "--decisions"))
 
     def campaign_runs(self, name, campaign):
         """Every run of another campaign of the store `name`, as `granular export` gives it."""
@@ -156,6 +167,15 @@ class Stores:
                 "export", "--db", self.paths[name], "--campaign", self.table[name][1], "--format", "json")) \
                 if self.has(name) else []
         return self._exports[name]
+
+
+def page_arguments(description, root):
+    """The command line every page generator takes: --binary (the granular to read the stores
+    with) and --check (write nothing; exit 1 if a committed page differs)."""
+    parser = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--binary", default=str(root / "build/bin/granular"))
+    parser.add_argument("--check", action="store_true", help="write nothing; exit 1 if a committed page differs")
+    return parser.parse_args()
 
 
 def write_pages(pages, check, script, root):
