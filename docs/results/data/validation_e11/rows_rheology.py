@@ -3,7 +3,7 @@ import math
 
 from laws import MU_PS, Row, SizeCheck, list_per_S, mu_p_name
 from stores import N500, by_mu_p, finite, line, peer_points
-from values import g, pm, sigmas, weighted_mean, within
+from values import g, line_fit, pm, sigmas, weighted_mean, within
 from row_texts import cost, q
 
 
@@ -182,6 +182,51 @@ def phi_cell_text(laws, mu_p):
     return f"; {text} (section System size)"
 
 
+def lowest_run(laws, mu_p, S):
+    runs = [r for r in laws.runs_of(mu_p) if r["S"] == S and finite(r.get("dZ_bulk"))]
+    return min(runs, key=lambda r: r["I"]) if runs else None
+
+
+def on_plateau(fit, lowest):
+    """The S reaches its plateau when its lowest-I run measures `dZ_bulk` nearer δZ₀ than the
+    crossing: below δZ₀/2 (the fit's δZ₀ < 0), so δZ₀ is pinned by a measurement, not traded
+    against γ by the fit."""
+    return (lowest is not None and finite(fit.get("dZ0")) and fit["dZ0"] < 0
+            and lowest["dZ_bulk"] < fit["dZ0"] / 2)
+
+
+def pointwise_exponents(laws, mu_p, fit, top_I=0.03):
+    """d ln(δZ − δZ₀)/d ln I between neighbouring runs of one S, with the fit's δZ₀, at I ≤ top_I
+    (above it δZ nears its ceiling 2D, Z → 0): the exponent the runs themselves give, fit by fit."""
+    runs = sorted((r for r in laws.runs_of(mu_p) if r["S"] == fit["S"] and finite(r.get("dZ_bulk"))
+                   and r["I"] <= top_I * 1.05), key=lambda r: r["I"])
+    out = []
+    for a, b in zip(runs, runs[1:]):
+        da, db = a["dZ_bulk"] - fit["dZ0"], b["dZ_bulk"] - fit["dZ0"]
+        if da > 0 and db > 0 and b["I"] > a["I"] * 1.5:
+            out.append(math.log(db / da) / math.log(b["I"] / a["I"]))
+    return out
+
+
+def plateau_trend(laws, mu_p, per_S):
+    """γ and its trend with log10 S over the S that reach their plateau and whose law fits
+    (χ²/dof ≤ 10)."""
+    chosen = [r for r in per_S if r["S"] <= 1000 and finite(r.get("gamma")) and r.get("chi2_dof", math.inf) <= 10
+              and on_plateau(r, lowest_run(laws, mu_p, r["S"]))]
+    trend = line_fit([math.log10(r["S"]) for r in chosen], [r["gamma"] for r in chosen],
+                     [r["gamma_err"] for r in chosen])
+    return chosen, trend
+
+
+def size_gammas(laws, mu_p):
+    """γ per S of the N 2000 cell (the seed's N), where it has a fitted line."""
+    group = by_mu_p(laws.size, "fits", mu_p) if laws.size else None
+    if not group:
+        return []
+    return [(r["S"], r["gamma"], r["gamma_err"]) for r in group["dZ_I"]["per_S"]
+            if not r.get("insufficient_data") and finite(r.get("gamma"))]
+
+
 def dZ_exponent_rows(laws):
     rows = []
     seeds = {0.0: ("δZ … increases as a power law of I whose exponent, close to 0.5, increases slightly but "
@@ -194,12 +239,6 @@ def dZ_exponent_rows(laws):
         mean = weighted_mean([v for _, v, _ in constrained], [e for _, _, e in constrained])
         _, _, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.reading("dZ_bulk=dZ_bulk_zeta_fraction"))
         zeta_mean = weighted_mean([v for _, v, _ in zeta_constrained], [e for _, _, e in zeta_constrained])
-        # The stiff corner's effect at S 1000: γ with and without its runs at I ≤ 3·10⁻⁴.
-        alone = {s: (v, e) for s, v, e in laws.dZ(mu_p, laws.validation_only)[2]}
-        joined = {s: (v, e) for s, v, e in gammas}
-        shift = None
-        if 1000.0 in alone and 1000.0 in joined:
-            shift = (alone[1000.0], joined[1000.0])
         ours = (f"`dZ_bulk` per S {list_per_S(gammas)}; mean **{pm(mean[0], mean[1])}**, trend "
                 f"**{pm(trend[0], trend[1]) if trend else '—'}** per decade of S; ζ as the fraction of sliding "
                 f"contacts: mean {pm(zeta_mean[0], zeta_mean[1])}, trend {pm(*zeta_trend[:2]) if zeta_trend else '—'}")
@@ -207,19 +246,32 @@ def dZ_exponent_rows(laws):
         increasing = trend is not None and trend[0] > -2 * trend[1]
         test = (f"test: mean within 2σ of {paper:g} ({'yes' if close else 'no'}); trend not negative beyond 2σ "
                 f"({'yes' if increasing else 'no'})")
-        moved = shift is not None and shift[1][0] - shift[0][0] > 2 * math.hypot(shift[0][1], shift[1][1])
         settle = None
+        # The experiment: every S whose lowest run is on its plateau (the stiff corner and
+        # sweeps/examples/dZ_plateau.json took S 200-500 down to I 10⁻⁴), the law fitting there, and
+        # the seed's cell (N 2000); then the exponent read run by run instead of fit by fit.
+        chosen, on_trend = plateau_trend(laws, mu_p, per_S)
+        falls = on_trend is not None and on_trend[0] < -2 * on_trend[1]
+        large = size_gammas(laws, mu_p)
+        size_falls = len(large) >= 2 and large[-1][1] + 2 * large[-1][2] < large[0][1] - 2 * large[0][2]
+        pointwise = {r["S"]: pointwise_exponents(laws, mu_p, r) for r in chosen}
         if close and increasing:
             verdict, why = "agrees", test
-        elif moved:
+        elif falls:
             verdict = "differs"
-            why = (f"{test}. γ depends on how far below the isostatic crossing the I range reaches, and at large S "
-                   f"ours does not reach the plateau: the stiff corner's runs at I 10⁻⁴–3·10⁻⁴ moved γ at S 1000 "
-                   f"from {pm(*shift[0])} to {pm(*shift[1])} (section The stiff corner)")
-            smallest = zeta_gammas[0] if zeta_gammas else None
-            if mu_p > 0 and smallest:
-                why += (f"; at S {smallest[0]:g}, where the plateau is reached, the seed's ζ gives "
-                        f"{pm(smallest[1], smallest[2])}")
+            lowest = {r["S"]: lowest_run(laws, mu_p, r["S"]) for r in chosen}
+            why = (f"{test}. γ falls with S in the flows themselves, not in the fit's reach: over the S whose "
+                   f"lowest run sits on its plateau (`dZ_bulk` below δZ₀/2: "
+                   + ", ".join(f"S {s:g} at I {g(lowest[s]['I'], 2)}" for s in lowest)
+                   + ("; the runs at I ≤ 10⁻⁴ are the stiff corner's and `sweeps/examples/dZ_plateau.json`'s"
+                      if any(r["I"] < 1.5e-4 for r in lowest.values()) else "")
+                   + f") and whose law fits (χ²/dof ≤ 10), the trend is {pm(*on_trend[:2])} per decade; read run by run "
+                   f"(d ln(δZ − δZ₀)/d ln I between neighbouring runs at I ≤ 0.03) the exponent is "
+                   + "; ".join(f"{g(min(v), 2)}–{g(max(v), 2)} at S {s:g}" for s, v in pointwise.items() if v))
+            if large:
+                why += (f"; in the seed's cell (N 2000) {'it falls too' if size_falls else 'the same S give'}: "
+                        + ", ".join(f"{pm(v, e)} (S {s:g})" for s, v, e in large))
+            why += ". Not the count or ζ's reading (the same fall in each, above and section The seed's readings)"
         else:
             verdict = "open"
             why = test

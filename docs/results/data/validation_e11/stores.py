@@ -24,6 +24,9 @@ STORES = {
     "low_I": ("validation_e11_low_I.db.gz", "validation_e11_low_I",
               "sweeps/examples/validation_e11_low_I.json: S 10⁴ at I 10⁻³ (both μp) and 3·10⁻⁴ (μp 0); μp 0.4 at "
               "S 200, 500 with I 3·10⁻⁴"),
+    "plateau": ("dZ_plateau.db.gz", "dZ_plateau",
+                "sweeps/examples/dZ_plateau.json: I 10⁻⁴ where the others stop above it at S 200 and 500 (μp 0 at S "
+                "200 with I 3·10⁻⁴ and 10⁻⁴; μp 0.4 at S 200 and 500), so every S to 500 reaches its plateau δZ₀"),
     "size": ("size_N2000_e11.db.gz", "size_N2000_e11",
              "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
     "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
@@ -48,7 +51,7 @@ WALL_CONTROL_SEEDS = ("dH_wall_control", "dH_wall_control_seed2", "dH_wall_contr
 WALL_CONTROL_GAINS = {0.2: "dH_wall_control_tau0p2", 5.0: "dH_wall_control_tau5"}
 WALL_CONTROL_STIFF = "dH_wall_control_S1000"  # the default gain at S 1000, seed 1
 # The N 500 campaigns analysed together (the page's default), and the N 2000 ones.
-N500 = ("validation", "corner", "low_I")
+N500 = ("validation", "corner", "low_I", "plateau")
 N2000 = ("size", "size_stiff")
 
 # The seed's readings the pages put beside ours (analysis/readings.hpp).
