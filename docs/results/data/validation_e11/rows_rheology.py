@@ -182,17 +182,17 @@ def phi_cell_text(laws, mu_p):
     return f"; {text} (section System size)"
 
 
-def lowest_run(laws, mu_p, S):
-    runs = [r for r in laws.runs_of(mu_p) if r["S"] == S and finite(r.get("dZ_bulk"))]
+def lowest_run(laws, mu_p, S, key="dZ_bulk"):
+    runs = [r for r in laws.runs_of(mu_p) if r["S"] == S and finite(r.get(key))]
     return min(runs, key=lambda r: r["I"]) if runs else None
 
 
-def on_plateau(fit, lowest):
-    """The S reaches its plateau when its lowest-I run measures `dZ_bulk` nearer δZ₀ than the
-    crossing: below δZ₀/2 (the fit's δZ₀ < 0), so δZ₀ is pinned by a measurement, not traded
-    against γ by the fit."""
+def on_plateau(fit, lowest, key="dZ_bulk"):
+    """The S reaches its plateau when its lowest-I run measures δZ nearer δZ₀ than the crossing:
+    below δZ₀/2 (the fit's δZ₀ < 0), so δZ₀ is pinned by a measurement, not traded against γ by
+    the fit."""
     return (lowest is not None and finite(fit.get("dZ0")) and fit["dZ0"] < 0
-            and lowest["dZ_bulk"] < fit["dZ0"] / 2)
+            and lowest[key] < fit["dZ0"] / 2)
 
 
 def pointwise_exponents(laws, mu_p, fit, top_I=0.03):
@@ -208,11 +208,11 @@ def pointwise_exponents(laws, mu_p, fit, top_I=0.03):
     return out
 
 
-def plateau_trend(laws, mu_p, per_S):
-    """γ and its trend with log10 S over the S that reach their plateau and whose law fits
-    (χ²/dof ≤ 10)."""
+def plateau_trend(laws, mu_p, per_S, key="dZ_bulk"):
+    """γ and its trend with log10 S over the S that reach their plateau in the count `key` and
+    whose law fits (χ²/dof ≤ 10)."""
     chosen = [r for r in per_S if r["S"] <= 1000 and finite(r.get("gamma")) and r.get("chi2_dof", math.inf) <= 10
-              and on_plateau(r, lowest_run(laws, mu_p, r["S"]))]
+              and on_plateau(r, lowest_run(laws, mu_p, r["S"], key), key)]
     trend = line_fit([math.log10(r["S"]) for r in chosen], [r["gamma"] for r in chosen],
                      [r["gamma_err"] for r in chosen])
     return chosen, trend
@@ -271,7 +271,16 @@ def dZ_exponent_rows(laws):
             if large:
                 why += (f"; in the seed's cell (N 2000) {'it falls too' if size_falls else 'the same S give'}: "
                         + ", ".join(f"{pm(v, e)} (S {s:g})" for s, v, e in large))
-            why += ". Not the count or ζ's reading (the same fall in each, above and section The seed's readings)"
+            counts = laws.fits(mu_p)["dZ_I"]["by_count"]
+            others = []
+            for key, name in (("dZ", "every grain"), ("dZ_backbone", "the backbone")):
+                if key in counts:
+                    on, t = plateau_trend(laws, mu_p, [r for r in counts[key]["per_S"] if not r.get("insufficient_data")], key)
+                    over = ", ".join(f"{r['S']:g}" for r in on)
+                    others.append(f"{name} (`{key}`) {pm(*t[:2]) if t else '—'} per decade over S {over}")
+            why += ("; the same trend on the plateau in the other counts: " + "; ".join(others)
+                    + (f"; and ζ as the fraction of sliding contacts, over every S: {pm(*zeta_trend[:2])}"
+                       if zeta_trend and mu_p > 0 else ""))
         else:
             verdict = "open"
             why = test
