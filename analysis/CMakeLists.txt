@@ -11,6 +11,7 @@ add_library(granular_analysis STATIC
   power_laws.cpp
   readings.cpp
   refinement.cpp
+  refinement_extension.cpp
   refinement_new_S.cpp
   refinement_proposal.cpp
   simple_shear.cpp

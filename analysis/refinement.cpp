@@ -6,6 +6,7 @@
 #include <optional>
 #include <tuple>
 
+#include "analysis/refinement_extension.hpp"
 #include "analysis/refinement_new_S.hpp"
 #include "analysis/refinement_proposal.hpp"
 
@@ -65,10 +66,12 @@ ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<do
   return step;
 }
 
-// No sign change among the column's runs: extend past the end nearer to g = 0.
+// No sign change among the column's runs: extend past the end nearer to g = 0, 25 % past the
+// zero predicted there (analysis/refinement_extension.hpp: on the line's shape, the end's slope
+// or the chord), by a factor 2 to 10 in I.
 ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
                   const std::function<double(double)>& cost_of_I,
-                  const std::vector<double>& existing_I) {
+                  const std::vector<double>& existing_I, std::optional<double> shape_exponent) {
   const CrossingSample &low = samples.front(), &high = samples.back();
   ColumnStep step;
   const std::string sign = low.g > 0 ? "g > 0" : "g < 0";
@@ -85,26 +88,9 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
   }
   const bool go_down = std::abs(low.g) < std::abs(high.g);
   const CrossingSample& end = go_down ? low : high;
-  // The slope at that end: of the end run and its neighbour, where g(ln I) bends (δZ_bulk
-  // flattens toward low I, so the chord through the column's two ends overstates the slope there
-  // and each extension falls short, creeping by the minimum factor 2); the chord when the
-  // neighbour's slope does not point to a zero beyond the end (noise).
-  const CrossingSample& next_to_end = go_down ? samples[1] : samples[samples.size() - 2];
-  const auto slope_between = [](const CrossingSample& a, const CrossingSample& b) {
-    const double span = std::log(b.I / a.I);
-    return span != 0 ? (b.g - a.g) / span : 0.0;
-  };
-  const double chord = slope_between(low, high);
-  const double local = slope_between(go_down ? end : next_to_end, go_down ? next_to_end : end);
-  const auto points_beyond = [&](double s) { return s != 0 && ((-end.g / s) < 0) == go_down; };
-  const double slope = points_beyond(local) ? local : chord;
-  // Distance in ln I to the extrapolated zero, beyond the end, 25 % past it.
-  double distance = std::log(kSqrt10);
-  if (slope != 0) {
-    const double to_zero = -end.g / slope;  // signed: > 0 toward higher I
-    if ((to_zero < 0) == go_down) distance = 1.25 * std::abs(to_zero);
-  }
-  distance = std::clamp(distance, std::log(2.0), std::log(10.0));
+  const PredictedZero zero = zero_beyond_end(samples, go_down, shape_exponent);
+  const double distance = std::clamp(zero.found ? 1.25 * zero.log_distance : std::log(kSqrt10),
+                                     std::log(2.0), std::log(10.0));
   const double edge = go_down ? bounds.lo : bounds.hi;
   const double next =
       std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
@@ -116,8 +102,12 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
     return stalled("no crossing within the I bounds: " + sign +
                    " at every run, as far as the run at the bound I " + text(edge));
   step.bracket_lo = step.bracket_hi = end.I;
+  const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
-                sign + " at every run, |g| smaller at that end)";
+                sign + " at every run, |g| smaller at that end; " +
+                (zero.found ? "g = 0 near I " + text(predicted) + " on " + zero.rule
+                            : "no rule points to a zero beyond the end: a factor 3.16") +
+                ")";
   return add_at(step, next, bounds, existing_I);
 }
 
@@ -198,9 +188,10 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
         samples.empty()
             ? stalled(line == &a.crossovers.mu_doubling ? "no fitted mu_c at this S"
                                                         : "no run with g at this S")
-            : explained(crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
-                                      existing_at(existing, a.mu_p, S)),
-                        existing, a.mu_p, S);
+            : explained(
+                  crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
+                                existing_at(existing, a.mu_p, S), shape_exponent_of(target.name)),
+                  existing, a.mu_p, S);
     out.push_back(column_candidate(target, index, a.mu_p, S, step, step.I_star));
   }
 }
@@ -313,7 +304,8 @@ bool RefinementDecision::all_met() const {
 ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, double common_error,
                          double precision, IRange bounds,
                          const std::function<double(double I)>& cost_of_I,
-                         const std::vector<double>& existing_I) {
+                         const std::vector<double>& existing_I,
+                         std::optional<double> shape_exponent) {
   std::vector<CrossingSample> samples;
   for (const auto& s : given)
     if (std::isfinite(s.g) && s.I > 0) samples.push_back(s);
@@ -321,7 +313,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   std::sort(samples.begin(), samples.end(),
             [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
   const CrossingSearch search = locate_crossing(S, samples, common_error);
-  if (!search.found) return extend(samples, bounds, cost_of_I, existing_I);
+  if (!search.found) return extend(samples, bounds, cost_of_I, existing_I, shape_exponent);
 
   const CrossingPoint& p = search.point;
   ColumnStep step;

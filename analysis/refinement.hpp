@@ -8,9 +8,12 @@
 // Per target and per column (μp, S) of the campaign's runs (`existing`: a column whose runs the
 // analysis could not use is not met, and a fit there has an infinite error):
 // - a crossing g = 0 (g the compared quantity /crossovers locates, CrossoverLine::samples):
-//   * no sign change yet: extend I past the end whose |g| is smaller, by the linear extrapolation
-//     of g in ln I (25 % beyond it, one step between a factor 2 and 10); from a single run, the
-//     cheaper of ×√10 and ÷√10 (cheapest informative point first). Stalled at the bounds.
+//   * no sign change yet: extend I past the end whose |g| is smaller, 25 % beyond the zero
+//     predicted there (one step between a factor 2 and 10): on the line's shape, known a priori
+//     (isostatic: g ∝ (I/I*)^0.47 − 1, solved from the end run and its neighbour), else on the
+//     slope in ln I of those two runs, else on the chord through the column's two ends
+//     (analysis/refinement_extension.hpp); from a single run, the cheaper of ×√10 and ÷√10
+//     (cheapest informative point first). Stalled at the bounds.
 //   * a sign change: met when I_err/I* ≤ precision (locate_crossing's I_err, as /crossovers);
 //     else a safeguarded secant step in ln I (the interpolated I*, kept within the middle half
 //     of the bracket; the bracket's midpoint when the step is poorly resolved). Stalled once the
@@ -32,6 +35,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,10 +64,13 @@ const char* to_string(ColumnStep::Kind kind);
 
 // Toward g = 0 at one S (samples: that column's; common_error as locate_crossing's). `cost_of_I`
 // ranks the two directions from a single run. `existing_I`: the target I of the column's runs.
+// `shape_exponent`: γ of the line's shape g = A((I/I*)^γ − 1), which an extension reads first
+// (shape_exponent_of, analysis/refinement_extension.hpp); none: the end's slope in ln I.
 ColumnStep crossing_step(double S, const std::vector<CrossingSample>& samples, double common_error,
                          double precision, IRange bounds,
                          const std::function<double(double I)>& cost_of_I,
-                         const std::vector<double>& existing_I);
+                         const std::vector<double>& existing_I,
+                         std::optional<double> shape_exponent = std::nullopt);
 
 // Toward a fitted quantity's error ≤ tolerance by a lower-I run. `existing_I` as above.
 ColumnStep error_step(double error_now, double tolerance, IRange bounds,

@@ -139,14 +139,37 @@ def g_model(line, I, I_star, shape):
     return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
 
 
-def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, local_slope=True):
+def policy_shape_exponent():
+    """kIsostaticShapeExponent of analysis/refinement_extension.hpp: the gamma of the shape
+    g = A((I/I*)^gamma - 1) the policy reads for the isostatic line (the measured p, rounded)."""
+    with open(os.path.join(ROOT, "analysis", "refinement_extension.hpp")) as f:
+        return float(re.search(r"kIsostaticShapeExponent = ([0-9.]+);", f.read()).group(1))
+
+
+def zero_through(end, g_end, other, g_other, gamma):
+    """ln(I_zero / I_end) on the straight line through two runs in tau = ((I/I_end)^gamma - 1)/gamma
+    (ln(I/I_end) at gamma 0), as analysis/refinement_extension.cpp; None where they give no zero."""
+    ratio = other / end
+    tau = (ratio ** gamma - 1) / gamma if gamma > 0 else math.log(ratio)
+    if tau == 0 or g_other == g_end:
+        return None
+    tau_zero = -g_end * tau / (g_other - g_end)
+    if gamma == 0:
+        return tau_zero
+    power_at_zero = 1 + gamma * tau_zero
+    return math.log(power_at_zero) / gamma if power_at_zero > 0 else None
+
+
+def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, rule="shape",
+                  policy_gamma=None):
     """The runs the policy adds to locate one crossing (analysis/refinement.cpp, extend): while g
-    has one sign over the column, a run past the end with the smaller |g|, at 1.25 x the zero of
-    the straight line through the end run and its neighbour (the chord through the column's two
-    end runs when that slope points nowhere; a factor 2..10, within the bounds; a run at the
-    bound already: stalled); once bracketed, `narrowing` runs about I* (secant steps from both
-    sides: I* x 0.95, x 1.05). `local_slope` False: the chord always (the policy before it read
-    the end's slope)."""
+    has one sign over the column, a run past the end with the smaller |g|, 1.25 x past the zero
+    predicted there (a factor 2..10, within the bounds; a run at the bound already: stalled): on
+    the line's shape g = A((I/I*)^policy_gamma - 1) through the end run and its neighbour
+    (isostatic only), else on the straight line in ln I through those two runs, else on the
+    chord through the column's two end runs; once bracketed, `narrowing` runs about I* (secant
+    steps from both sides: I* x 0.95, x 1.05). `rule` "slope": no shape (the policy before it
+    read the isostatic shape); "chord": the chord always (before it read the end's slope)."""
     if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
         return [(round3(hi), "extend up to the bound, stalls")] if max(I_grid) < hi else []
     runs, column = [], sorted(I_grid)
@@ -154,25 +177,19 @@ def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS,
         g = [g_model(line, I, I_star, shape) for I in column]
         if min(g) < 0 < max(g):
             return runs + [(round3(I_star * f), "narrow") for f in (0.95, 1.05, 1.0)[:narrowing]]
-        low, high = column[0], column[-1]
         go_down = abs(g[0]) < abs(g[-1])
-        end, g_end = (low, g[0]) if go_down else (high, g[-1])
-        def slope_of(a, b):
-            return (g[b] - g[a]) / math.log(column[b] / column[a]) if column[b] > column[a] else 0
-
-        def beyond(s):
-            return s != 0 and ((-g_end / s) < 0) == go_down
-
-        slope = slope_of(0, -1)
-        if local_slope and len(column) > 2:
-            local = slope_of(0, 1) if go_down else slope_of(-2, -1)
-            slope = local if beyond(local) else slope
+        e, n, o = (0, 1, -1) if go_down else (-1, -2, 0)  # the end, its neighbour, the other end
+        rules = [(o, 0.0)] if rule == "chord" else [(n, 0.0), (o, 0.0)]
+        if rule == "shape" and line == "isostatic":
+            rules.insert(0, (n, policy_gamma))
         distance = math.log(math.sqrt(10))
-        if slope != 0:
-            to_zero = -g_end / slope
-            if (to_zero < 0) == go_down:
+        for through, gamma in rules:
+            to_zero = zero_through(column[e], g[e], column[through], g[through], gamma)
+            if to_zero is not None and to_zero != 0 and (to_zero < 0) == go_down:
                 distance = 1.25 * abs(to_zero)
+                break
         distance = min(max(distance, math.log(2)), math.log(10))
+        end = column[e]
         edge = lo if go_down else hi
         if abs(math.log(end / edge)) < 5e-3:
             return runs  # no crossing within the bounds: stalled at the run at the bound
@@ -231,13 +248,14 @@ def columns_of(sweep):
 
 
 def a_priori_refinement(refined, lines, stats, shape, lower_beyond=1.0, narrowing=NARROWING_RUNS,
-                        local_slope=True):
+                        rule="shape"):
     """The points the refinement is expected to add, per target, and their price by plan. A point
     two targets ask for is one run stopping on the union of their statistics (as the policy
     merges them); its cost is shared equally among them. `lower_beyond` divides an isostatic I*
     extrapolated beyond the measured S (the sensitivity to a line steeper than its fit)."""
     spec = refined["refine"]
     lo, hi = spec["bounds"]["I"]
+    policy_gamma = policy_shape_exponent()
     columns = columns_of(refined)
     wanted = defaultdict(set)  # (mu_p, S, I) -> targets
     detail = []
@@ -253,7 +271,8 @@ def a_priori_refinement(refined, lines, stats, shape, lower_beyond=1.0, narrowin
             I_star, how = expected_I_star(lines, name if "line" in target else "isostatic", m, S)
             if I_star is not None and how == "power law" and (name == "isostatic" or "fit" in target):
                 I_star /= lower_beyond
-            runs = (crossing_runs(name, I_grid, I_star, lo, hi, shape, narrowing, local_slope) if "line" in target
+            runs = (crossing_runs(name, I_grid, I_star, lo, hi, shape, narrowing, rule, policy_gamma)
+                    if "line" in target
                     else fit_runs(name, I_grid, lo, I_star))
             detail.append(dict(target=name, mu_p=m, S=S, I_star=I_star, I_star_from=how,
                                runs=[I for I, _ in runs if I is not None]))
@@ -383,10 +402,13 @@ def sensitivities(refined, grid, lines, lines_alone, stats, shape):
         # The stiff corner measured dZ_bulk > 0 at S 1000, I 1e-4 (mu_p 0): the line lies below its
         # power law's 1.4e-4 there.
         ("isostatic I* 3x below its power law where extrapolated", refined, dict(lower_beyond=3.0)),
-        ("isostatic g straight in ln I (p -> 0: the chord's extension is exact)", refined, dict(shape=1e-6)),
+        ("isostatic g straight in ln I (p -> 0: the end's slope is exact, the policy's shape wrong)", refined,
+         dict(shape=1e-6)),
         ("1 narrowing run per crossing, not 2", refined, dict(narrowing=1)),
+        ("if the policy extended on the end's slope in ln I (before it read the isostatic shape)",
+         refined, dict(rule="slope")),
         ("if the policy extended on the chord through the column's two ends (before it read the end's slope)",
-         refined, dict(local_slope=False)),
+         refined, dict(rule="chord")),
         ("refine bounds.I from 1e-5, the paper's lowest I",
          variant(lambda r: r["bounds"].update(I=[1e-5, r["bounds"]["I"][1]])), {}),
         ("refine bounds.I from 1e-4 (the lines below it bounded, not located)",
@@ -420,7 +442,8 @@ def main():
         shutil.rmtree(workdir)
     lines, lines_alone = measured_lines(joined), measured_lines(alone)
     shape, shape_runs = isostatic_shape(joined, runs)
-    print(f"isostatic g = dZ_bulk ~ (I/I*)^p - 1: p = {shape:.3f} (median over {shape_runs} runs)")
+    print(f"isostatic g = dZ_bulk ~ (I/I*)^p - 1: p = {shape:.3f} (median over {shape_runs} runs); "
+          f"the policy reads gamma {policy_shape_exponent()} (kIsostaticShapeExponent)")
     dt_ruled = copy.deepcopy(full)
     dt_ruled["overrides"] = copy.deepcopy(DT_RULE)
     rows = [show("paper_full.json as defined (plan)", plan(full)),

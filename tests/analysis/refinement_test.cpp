@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "analysis/refinement_extension.hpp"
+
 namespace granular::analysis {
 namespace {
 
@@ -250,27 +252,94 @@ namespace granular::analysis {
 namespace {
 
 // δZ_bulk flattens toward low I: g = (I/I*)^0.47 − 1 (the shape fitted on the validation
-// campaign's runs). The extension reads the slope at the low end (its run and its neighbour),
-// which points further than the chord through the column's two ends; the chord's step there is
-// 1.25 × 0.39 in ln I, clamped to a factor 2 (I 5·10⁻⁴), the local slope's 1.25 × 0.78 (I 3.8·10⁻⁴).
-TEST(Refinement, AnExtensionReadsTheSlopeAtItsEndWhereTheColumnBends) {
-  const double I_star = 1e-4;
-  const auto g = [&](double I) { return std::pow(I / I_star, 0.47) - 1; };
+// campaign's runs), sampled at S 1000 on the grid I 0.1, 0.01, 0.001, on the line `line` of the
+// analysis.
+CampaignAnalysis convex_column(double I_star, CrossoverLine Crossovers::*line,
+                               std::vector<ExistingPoint>& existing) {
   std::vector<GridSample> runs;
-  for (double I : {0.1, 0.01, 0.001}) runs.push_back({1000, I, -g(I), 0.01, 0});
+  for (double I : {0.1, 0.01, 0.001})
+    runs.push_back({1000, I, -(std::pow(I / I_star, 0.47) - 1), 0.01, 0});
   MuPAnalysis a;
   a.S_values = {1000};
-  a.crossovers.isostatic.samples = runs;
+  (a.crossovers.*line).samples = runs;
   CampaignAnalysis c;
   c.by_mu_p.push_back(a);
-  std::vector<ExistingPoint> existing;
   for (const auto& r : runs) existing.push_back({0, r.S, r.I});
-  const RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-6 * std::sqrt(S) / I; };
-  const auto decision = decide_refinement(spec(0.1, 10), c, existing, 0, cost);
+  return c;
+}
+const RunCost kCheapHighI = [](double, double S, double I, std::uint64_t) {
+  return 1e-6 * std::sqrt(S) / I;
+};
+
+// A line without a shape (here δE_k = δE_p, whose g are logarithms) extends on the slope at its
+// low end (its run and its neighbour), which points further than the chord through the column's
+// two ends; the chord's step there is 1.25 × 0.39 in ln I, clamped to a factor 2 (I 5·10⁻⁴), the
+// local slope's 1.25 × 0.78 (I 3.8·10⁻⁴). (Before the isostatic line read its shape this test
+// ran on it.)
+TEST(Refinement, AnExtensionReadsTheSlopeAtItsEndWhereTheColumnBends) {
+  const double I_star = 1e-4;
+  std::vector<ExistingPoint> existing;
+  const CampaignAnalysis c = convex_column(I_star, &Crossovers::kinetic_potential, existing);
+  auto s = spec(0.1, 10);
+  s.targets = {{sched::RefineTarget::Kind::line, "dEk_eq_dEp", 0.1}};
+  const auto decision = decide_refinement(s, c, existing, 0, kCheapHighI);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_NE(decision.runs[0].reason.find("extend down"), std::string::npos) << decision.runs[0].reason;
+  EXPECT_NE(decision.runs[0].reason.find("on the slope in ln I"), std::string::npos);
   EXPECT_LT(decision.runs[0].I, 4.5e-4) << "the chord's step (a factor 2, I 5e-4)";
   EXPECT_GT(decision.runs[0].I, I_star) << "not past the crossing in one step";
+}
+
+// The isostatic line reads its shape, g = A((I/I*)^0.47 − 1), solved for A and I* from the end
+// run and its neighbour: from I 10⁻³ the next run lands 25 % past the zero (ln 5 × 1.25: I
+// 1.34·10⁻⁴) and brackets the crossing at 2·10⁻⁴ in one step, where the end's slope in ln I
+// (I 4.57·10⁻⁴) would still be above it and creep down.
+TEST(Refinement, AnIsostaticExtensionReadsTheLineShapeAndBracketsInOneStep) {
+  const double I_star = 2e-4;
+  std::vector<ExistingPoint> existing;
+  const CampaignAnalysis c = convex_column(I_star, &Crossovers::isostatic, existing);
+  const auto decision = decide_refinement(spec(0.1, 10), c, existing, 0, kCheapHighI);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& run = decision.runs[0];
+  EXPECT_NE(run.reason.find("extend down from I 0.001"), std::string::npos) << run.reason;
+  EXPECT_NE(run.reason.find("g = 0 near I 0.0002 on the line's shape (I/I*)^0.47 - 1"),
+            std::string::npos)
+      << run.reason;
+  EXPECT_LT(run.I, I_star) << "bracketed in one step";
+  EXPECT_NEAR(std::log(run.I / I_star), -0.25 * std::log(5.0), 0.01) << "25 % past the zero";
+
+  // The same runs without the shape: the slope's step stays above the crossing.
+  std::vector<CrossingSample> samples;
+  for (const auto& r : c.by_mu_p[0].crossovers.isostatic.samples)
+    samples.push_back({r.I, r.g, r.g_error});
+  const ColumnStep by_slope = crossing_step(1000, samples, 0, 0.1, {1e-4, 0.3},
+                                            [](double I) { return 1 / I; }, {0.001, 0.01, 0.1});
+  ASSERT_EQ(by_slope.kind, ColumnStep::Kind::add);
+  EXPECT_GT(by_slope.I_next, I_star);
+}
+
+// Where the shape gives no zero beyond the end (a g that does not follow it, or noise), the end's
+// slope; where that points nowhere either, the chord. The reason says which.
+TEST(Refinement, AnExtensionFallsBackFromTheShapeToTheSlopeToTheChord) {
+  const auto cost = [](double I) { return 1 / I; };
+  const auto step_of = [&](std::vector<CrossingSample> samples) {
+    std::vector<double> I;
+    for (const auto& s : samples) I.push_back(s.I);
+    return crossing_step(1000, samples, 0, 0.1, {1e-6, 0.3}, cost, I, kIsostaticShapeExponent);
+  };
+  // g straight in ln I, its zero at 10⁻⁵: the shape's plateau would stay above zero.
+  const ColumnStep slope =
+      step_of({{0.001, std::log(100.0), 0.01}, {0.01, std::log(1000.0), 0.01}});
+  ASSERT_EQ(slope.kind, ColumnStep::Kind::add);
+  EXPECT_NE(slope.reason.find("g = 0 near I 1e-05 on the slope in ln I"), std::string::npos)
+      << slope.reason;
+  EXPECT_NEAR(slope.I_next, 1e-4, 1e-12) << "a factor 10 at most";
+  // The end run and its neighbour point upward (noise); the column's ends point down.
+  const ColumnStep chord = step_of({{0.001, 1, 0.01}, {0.01, 0.9, 0.01}, {0.1, 3, 0.01}});
+  ASSERT_EQ(chord.kind, ColumnStep::Kind::add);
+  EXPECT_NE(chord.reason.find("on the chord through the column's two ends"), std::string::npos)
+      << chord.reason;
+  EXPECT_LT(chord.I_next, 0.001);
 }
 
 TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
