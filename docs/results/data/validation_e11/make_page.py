@@ -16,7 +16,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 
 from page_rows import law_rows, open_rows  # noqa: E402
 from page_sections import (counting_table, corner_section, exclusions, header,  # noqa: E402
-                           readings_section, readme_summary, size_section)
+                           plateau_section, readings_section, readme_summary, size_section)
 from laws import Laws  # noqa: E402
 from stores import Stores, page_arguments, write_pages  # noqa: E402
 
@@ -87,6 +87,8 @@ def validation_page(laws, rows):
         counting_table(laws),
         "",
         corner_section(laws),
+        "",
+        plateau_section(laws),
         "",
         size_section(laws),
         "",

@@ -4,7 +4,7 @@ and the README's summary. Every number from the committed stores (stores.py)."""
 import math
 
 from laws import MU_PS, fitted, mu_p_name
-from stores import STORES, READINGS, by_mu_p, finite, line
+from stores import N500, STORES, READINGS, by_mu_p, finite, line
 from values import g, pm, weighted_mean, within
 
 REGENERATE = """    granular run sweeps/examples/validation_e11.json --db val.db --jobs 2     # and likewise each
@@ -160,6 +160,31 @@ def corner_section(laws):
     out += ["", "δZ₀ < 0 is measured directly (a run with `dZ_bulk` below zero by more than 2σ) at S " +
             "; ".join(f"{', '.join(f'{s:g}' for s in v)} ({mu_p_name(m)})" for m, v in negative.items()) +
             ". At S 1000 every run is above zero, the lowest I included: the plateau there is below I 10⁻⁴."]
+    return "\n".join(out)
+
+
+def plateau_section(laws):
+    """The dZ_plateau runs and what they changed in δZ's fits (the N 500 stores without them →
+    with them)."""
+    out = ["## The plateau runs (`sweeps/examples/dZ_plateau.json`)", ""]
+    if not laws.stores.has("plateau"):
+        return "\n".join(out + ["The store is not committed yet."])
+    runs = laws.stores.runs("plateau")
+    out += ["| S | μp | I target | I measured | status | strain | `dZ_bulk` | `dZ` | μ |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(runs, key=lambda r: (r["mu_p"], r["S"], r["I_target"])):
+        out.append(f"| {r['S']:g} | {r['mu_p']:g} | {g(r['I_target'])} | {g(r['I'])} | {r['status']} | {g(r['strain'], 3)} | "
+                   f"{pm(r['dZ_bulk'], r['dZ_bulk_err'])} | {pm(r['dZ'], r['dZ_err'])} | {pm(r['mu'], r['mu_err'])} |")
+    without = laws.stores.analysis(tuple(n for n in N500 if n != "plateau"), gamma=False)
+    out += ["", "What they changed in δZ = δZ₀ + c·I^γ (`dZ_bulk`; without them → with them):", "",
+            "| μp | S | γ | δZ₀ | χ²/dof |", "|---|---|---|---|---|"]
+    for mu_p in MU_PS:
+        before = {r["S"]: r for r in by_mu_p(without, "fits", mu_p)["dZ_I"]["per_S"] if not r.get("insufficient_data")}
+        after = {r["S"]: r for r in by_mu_p(laws.A, "fits", mu_p)["dZ_I"]["per_S"] if not r.get("insufficient_data")}
+        for S in sorted({r["S"] for r in runs if r["mu_p"] == mu_p}):
+            a, b = before.get(S, {}), after.get(S, {})
+            out.append(f"| {mu_p:g} | {S:g} | {pm(a.get('gamma'), a.get('gamma_err'))} → {pm(b.get('gamma'), b.get('gamma_err'))} | "
+                       f"{pm(a.get('dZ0'), a.get('dZ0_err'))} → {pm(b.get('dZ0'), b.get('dZ0_err'))} | "
+                       f"{g(a.get('chi2_dof'), 2)} → {g(b.get('chi2_dof'), 2)} |")
     return "\n".join(out)
 
 
