@@ -62,13 +62,14 @@ struct PairList {
 };
 
 // Per-body sums of the non-stored contact forces of the last step (scratch for the energy
-// ledger, recomputed every accounting step, not part of the state).
+// ledger, recomputed every accounting step, not part of the state). Interleaved, x then y of
+// each body side by side: the pair loop adds a contact's two components as one 2-lane operation
+// (the same two additions), one address stream instead of two.
 struct DissipativeForces {
-  std::vector<double> x, y;
-  void clear(int bodies) {
-    x.assign(static_cast<std::size_t>(bodies), 0.0);
-    y.assign(static_cast<std::size_t>(bodies), 0.0);
-  }
+  std::vector<double> xy;  // x of body b at 2b, y at 2b + 1
+  void clear(int bodies) { xy.assign(2 * static_cast<std::size_t>(bodies), 0.0); }
+  double x(int body) const { return xy[2 * static_cast<std::size_t>(body)]; }
+  double y(int body) const { return xy[2 * static_cast<std::size_t>(body) + 1]; }
 };
 
 // The listed pairs that overlap at this step, with their geometry (scratch of the pair loop,

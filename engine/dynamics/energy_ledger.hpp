@@ -22,12 +22,12 @@ inline double non_stored_work(const System& s) {
   const DissipativeForces& u = s.dissipative;
   double power = 0;
   for (int i = 0; i < s.grains(); ++i)
-    power += u.x[i] * b.vx[i] + u.y[i] * b.vy[i] - b.torque[i] * b.omega[i];
+    power += u.x(i) * b.vx[i] + u.y(i) * b.vy[i] - b.torque[i] * b.omega[i];
   // Wall grains do not rotate; the bottom wall is at rest and the top wall moves as one body.
   double top_x = 0, top_y = 0;
   for (int body = s.first_top(); body < s.body_count(); ++body) {
-    top_x += u.x[body];
-    top_y += u.y[body];
+    top_x += u.x(body);
+    top_y += u.y(body);
   }
   power += top_x * s.top.vx + top_y * s.top.vy;
   return power * s.constants.dt;

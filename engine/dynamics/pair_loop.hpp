@@ -12,6 +12,7 @@
 // pairs overlap in the pipeline.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/contact/cundall_strack.hpp"
@@ -102,6 +103,23 @@ inline void contact_normals(std::size_t count, double* __restrict x, double* __r
 
 inline void contact_normals(TouchingPairs& t) { contact_normals(t.count, t.nx.data(), t.ny.data(), t.r.data()); }
 
+// Two doubles as one SSE register (GCC's vector extension), for the energy ledger's interleaved
+// per-body sums: lane by lane the scalar additions. memcpy in place, no function taking a Pair by
+// value (its ABI would depend on -march: gcc's -Wpsabi).
+using Pair = double __attribute__((vector_size(2 * sizeof(double))));
+inline void add_to_pair(double* __restrict sum, const Pair& term) {
+  Pair now;
+  std::memcpy(&now, sum, sizeof now);
+  now += term;
+  std::memcpy(sum, &now, sizeof now);
+}
+inline void subtract_from_pair(double* __restrict sum, const Pair& term) {
+  Pair now;
+  std::memcpy(&now, sum, sizeof now);
+  now -= term;
+  std::memcpy(sum, &now, sizeof now);
+}
+
 // Accounting = true also collects, per body, the non-stored part of the contact forces, which
 // engine/dynamics/energy_ledger.hpp turns into the energy dissipated at full-step velocities
 // (used while measuring the energy balance).
@@ -125,8 +143,7 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
   double* __restrict fx = b.fx.data();
   double* __restrict fy = b.fy.data();
   double* __restrict torque = b.torque.data();
-  double* __restrict ux = ledger.x.data();
-  double* __restrict uy = ledger.y.data();
+  double* __restrict u = ledger.xy.data();
   const std::int32_t* __restrict pi = s.pairs.i.data();
   const std::int32_t* __restrict pj = s.pairs.j.data();
   const double* __restrict damping = s.pairs.damping.data();
@@ -174,10 +191,9 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
       // normal spring; see energy_ledger.hpp.
       const double dashpot = fn - normal.kn * overlap;
       const double wx = dashpot * nx - ft * ny, wy = dashpot * ny + ft * nx;
-      ux[i] += wx;
-      uy[i] += wy;
-      ux[j] -= wx;
-      uy[j] -= wy;
+      const Pair w{wx, wy};
+      add_to_pair(u + 2 * static_cast<std::ptrdiff_t>(i), w);
+      subtract_from_pair(u + 2 * static_cast<std::ptrdiff_t>(j), w);
     }
     observe(ContactRecord{i, j, nx, ny, nx * touching.r[n], ny * touching.r[n], fn, ft, overlap,
                           Frictional ? spring[k] : 0.0, sliding});
