@@ -110,7 +110,8 @@ struct Simulation::State {
     const PairLoopTotals totals = sample_now
                                       ? verlet_step<Frictional, Accounting>(system, grid, sampler.contact_recorder(system))
                                       : verlet_step<Frictional, Accounting>(system, grid);
-    if constexpr (Accounting) ledger.add_non_stored_work(system);
+    if constexpr (Accounting)
+      ledger.add_non_stored_work(totals.non_stored_power, system.constants.dt);
     return totals;
   }
 

@@ -12,12 +12,18 @@
 // (friction is the only torque). D includes the work friction's force puts into the
 // tangential springs; that part is stored, not dissipated, and it cancels against the springs'
 // energy in the energy balance (Simulation's results, energy_balance_residual).
+#include <cstring>
+
+#include "engine/dynamics/integrator.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
 
-// D of the last step; call after the second half kick, forces of the step still in place.
-inline double non_stored_work(const System& s) {
+// D/dt of the last step; call after the second half kick, forces of the step still in place.
+// The definition; the recorded step computes it with its second half kick
+// (half_kick_and_non_stored_power below), the same bits. D/dt, not D: the record's ledger
+// multiplies by dt in its own sum (RecordLedger::add_non_stored_work), one fused multiply-add.
+inline double non_stored_power(const System& s) {
   const Bodies& b = s.bodies;
   const DissipativeForces& u = s.dissipative;
   double power = 0;
@@ -29,8 +35,74 @@ inline double non_stored_work(const System& s) {
     top_x += u.x(body);
     top_y += u.y(body);
   }
-  power += top_x * s.top.vx + top_y * s.top.vy;
-  return power * s.constants.dt;
+  return power + (top_x * s.top.vx + top_y * s.top.vy);
+}
+
+// Four doubles as one AVX register (GCC's vector extension, as drift_grains in integrator.cpp);
+// memcpy in place for loads and stores, no function taking a Quad by value (gcc's -Wpsabi).
+using Quad = double __attribute__((vector_size(4 * sizeof(double))));
+using QuadIndex = long long __attribute__((vector_size(4 * sizeof(long long))));
+
+// The second half kick and D/dt of the step in one pass over the grains: the operations of
+// half_kick<Frictional> then non_stored_power, each lane the scalar one, and D's terms summed grain
+// after grain as there, so the same bits; the one pass saves reloading the velocities and
+// overlaps the sum's serial additions with the kick's independent work.
+template <bool Frictional>
+double half_kick_and_non_stored_power(System& s) {
+  Bodies& b = s.bodies;
+  const int n = s.grains();
+  const double half_dt = 0.5 * s.constants.dt;
+  const Quad half_dt4 = {half_dt, half_dt, half_dt, half_dt};
+  double* __restrict vx = b.vx.data();
+  double* __restrict vy = b.vy.data();
+  double* __restrict omega = b.omega.data();
+  const double* __restrict fx = b.fx.data();
+  const double* __restrict fy = b.fy.data();
+  const double* __restrict torque = b.torque.data();
+  const double* __restrict inverse_mass = b.inverse_mass.data();
+  const double* __restrict inverse_inertia = b.inverse_inertia.data();
+  const double* __restrict u = s.dissipative.xy.data();
+  double power = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Quad u_x, u_y, w, f_x, f_y, tau, mass_inverse, u_low, u_high;
+    std::memcpy(&u_x, vx + i, sizeof u_x);
+    std::memcpy(&u_y, vy + i, sizeof u_y);
+    std::memcpy(&f_x, fx + i, sizeof f_x);
+    std::memcpy(&f_y, fy + i, sizeof f_y);
+    std::memcpy(&tau, torque + i, sizeof tau);
+    std::memcpy(&mass_inverse, inverse_mass + i, sizeof mass_inverse);
+    std::memcpy(&w, omega + i, sizeof w);
+    u_x += f_x * mass_inverse * half_dt4;
+    u_y += f_y * mass_inverse * half_dt4;
+    std::memcpy(vx + i, &u_x, sizeof u_x);
+    std::memcpy(vy + i, &u_y, sizeof u_y);
+    if constexpr (Frictional) {
+      Quad inertia_inverse;
+      std::memcpy(&inertia_inverse, inverse_inertia + i, sizeof inertia_inverse);
+      w += tau * inertia_inverse * half_dt4;
+      std::memcpy(omega + i, &w, sizeof w);
+    }
+    std::memcpy(&u_low, u + 2 * i, sizeof u_low);
+    std::memcpy(&u_high, u + 2 * i + 4, sizeof u_high);
+    const Quad sum_x = __builtin_shuffle(u_low, u_high, QuadIndex{0, 2, 4, 6});
+    const Quad sum_y = __builtin_shuffle(u_low, u_high, QuadIndex{1, 3, 5, 7});
+    const Quad term = sum_x * u_x + sum_y * u_y - tau * w;
+    for (int lane = 0; lane < 4; ++lane) power += term[lane];
+  }
+  for (; i < n; ++i) {
+    vx[i] += fx[i] * inverse_mass[i] * half_dt;
+    vy[i] += fy[i] * inverse_mass[i] * half_dt;
+    if constexpr (Frictional) omega[i] += torque[i] * inverse_inertia[i] * half_dt;
+    power += u[2 * i] * vx[i] + u[2 * i + 1] * vy[i] - torque[i] * omega[i];
+  }
+  half_kick_top_wall(s);
+  double top_x = 0, top_y = 0;
+  for (int body = s.first_top(); body < s.body_count(); ++body) {
+    top_x += s.dissipative.x(body);
+    top_y += s.dissipative.y(body);
+  }
+  return power + (top_x * s.top.vx + top_y * s.top.vy);
 }
 
 }  // namespace granular::engine

@@ -4,11 +4,28 @@
 
 namespace granular::engine {
 
-// v += (F/m) dt/2 (and ω += (τ/I) dt/2 when frictional); the top wall: M_w v_y += (F_y − P W −
-// c v_y') dt/2 with the drag c taken at the new velocity v_y' (nonzero only during preparation
-// and the shear transient), or, the pressure-feedback wall, v_y = (F_y − P W)/(ζ_w + c). Implicit,
-// because the transient's brake c = P W / (γ̇ d) makes c dt / M_w of order dt/I: above 2 an explicit
-// drag would amplify the wall's velocity.
+// The top wall's half kick: M_w v_y += (F_y − P W − c v_y') dt/2 with the drag c taken at the
+// new velocity v_y' (nonzero only during preparation and the shear transient), or, the
+// pressure-feedback wall, v_y = (F_y − P W)/(ζ_w + c). Implicit, because the transient's brake
+// c = P W / (γ̇ d) makes c dt / M_w of order dt/I: above 2 an explicit drag would amplify the
+// wall's velocity.
+inline void half_kick_top_wall(System& s) {
+  TopWall& top = s.top;
+  const double half_dt = 0.5 * s.constants.dt;
+  const double load = s.constants.pressure * s.constants.width;
+  if (top.feedback > 0) {
+    // The wall without inertia (wall_feedback.hpp): its drag and the brake balance the load's
+    // error, (ζ_w + c) v_y = F_y − P W, so that the drift moves it by ΔH = dt (P_wall − P) W/(ζ_w +
+    // c).
+    top.vy = (top.force_y - load) / (top.feedback + top.drag);
+    return;
+  }
+  // v_y' = (v_y + (F_y − P W) dt/(2 M_w)) / (1 + c dt/(2 M_w))
+  top.vy =
+      (top.vy + (top.force_y - load) / top.mass * half_dt) / (1.0 + top.drag / top.mass * half_dt);
+}
+
+// v += (F/m) dt/2 (and ω += (τ/I) dt/2 when frictional) for the free grains, then the top wall's.
 template <bool Frictional>
 void half_kick(System& s) {
   Bodies& b = s.bodies;
@@ -21,17 +38,7 @@ void half_kick(System& s) {
   if constexpr (Frictional) {
     for (int i = 0; i < n; ++i) b.omega[i] += b.torque[i] * b.inverse_inertia[i] * half_dt;
   }
-  TopWall& top = s.top;
-  const double load = s.constants.pressure * s.constants.width;
-  if (top.feedback > 0) {
-    // The wall without inertia (wall_feedback.hpp): its drag and the brake balance the load's
-    // error, (ζ_w + c) v_y = F_y − P W, so that the drift moves it by ΔH = dt (P_wall − P) W/(ζ_w +
-    // c).
-    top.vy = (top.force_y - load) / (top.feedback + top.drag);
-    return;
-  }
-  // v_y' = (v_y + (F_y − P W) dt/(2 M_w)) / (1 + c dt/(2 M_w))
-  top.vy = (top.vy + (top.force_y - load) / top.mass * half_dt) / (1.0 + top.drag / top.mass * half_dt);
+  half_kick_top_wall(s);
 }
 
 // x += v dt (x wrapped into [0, W)); the walls carry their grains along.

@@ -35,6 +35,8 @@ struct IgnoreContacts {
 
 struct PairLoopTotals {
   double worst_overlap_excess = -std::numeric_limits<double>::infinity();  // max δ − limit·r_min
+  // D/dt of the step (energy_ledger.hpp), when the step accounted for it; 0 otherwise.
+  double non_stored_power = 0;
 };
 
 // F = 0 (and τ = 0) on every body, before the pair loop adds the contact forces.

@@ -1,5 +1,6 @@
 #pragma once
 // One velocity-Verlet step of the shear cell, stage by stage.
+#include "engine/dynamics/energy_ledger.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
 #include "engine/neighbour/spatial_order.hpp"
@@ -13,14 +14,19 @@ inline void renumber_and_rebuild_pairs(System& system, CellGrid& grid) {
   rebuild_pairs(system, grid);
 }
 
+// Accounting: the step also sums D/dt, the power of the non-stored forces (energy_ledger.hpp),
+// into its totals.
 template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
 PairLoopTotals verlet_step(System& system, CellGrid& grid, Observer&& observe = {}) {
   half_kick<Frictional>(system);
   drift(system);
   if (may_have_moved_beyond_skin(system) && moved_beyond_skin(system)) renumber_and_rebuild_pairs(system, grid);
-  const PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
+  PairLoopTotals totals = contact_forces<Frictional, Accounting>(system, observe);
   wall_forces(system);
-  half_kick<Frictional>(system);
+  if constexpr (Accounting)
+    totals.non_stored_power = half_kick_and_non_stored_power<Frictional>(system);
+  else
+    half_kick<Frictional>(system);
   return totals;
 }
 

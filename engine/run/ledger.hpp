@@ -42,11 +42,12 @@ struct RecordLedger {
 
   // The record starts with this energy and its first mark.
   void begin(double energy);
-  // The dashpots' and friction's work in a recorded step, which its pair loop accounted for;
-  // after the second half kick, the step's forces still in place (see energy_ledger.hpp). Summed
-  // apart from add_wall_step: in one function GCC pairs the two sums into one vector operation
-  // without the fused multiply-add of wall_work, whose last bit then differs from engine 11's.
-  void add_non_stored_work(const System& system) { non_stored_work_sum += non_stored_work(system); }
+  // The dashpots' and friction's work D = power × dt in a recorded step, which its pair loop
+  // accounted for and its second half kick evaluated at the full-step velocities (the step's
+  // totals; see energy_ledger.hpp); one fused multiply-add, as engine 11 summed it. Summed apart
+  // from add_wall_step: in one function GCC pairs the two sums into one vector operation without
+  // the fused multiply-add of wall_work, whose last bit then differs from engine 11's.
+  void add_non_stored_work(double power, double dt) { non_stored_work_sum += power * dt; }
   // The top wall's load and work in a recorded step.
   void add_wall_step(const System& system) {
     top_fy_sum += system.top.force_y;

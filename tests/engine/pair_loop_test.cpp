@@ -2,7 +2,10 @@
 // frictionless kernel, and energy conservation of elastic frictionless contacts.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <map>
 
 #include "engine/dynamics/verlet_step.hpp"
@@ -86,10 +89,10 @@ struct Packing {
   RunParameters parameters;
   System system;
   CellGrid grid;
-  explicit Packing(double friction) {
+  explicit Packing(double friction, int grains = 60) {
     parameters.point.friction = friction;
     parameters.point.stiffness = 1000;
-    parameters.system.grains = 60;
+    parameters.system.grains = grains;
     parameters.system.height = 8;
     Random random(parameters.system.seed);
     system = build_cell(parameters, random);
@@ -183,6 +186,46 @@ TEST(PairLoop, FrictionlessKernelHasNoTangentialForcesOrRotation) {
   EXPECT_EQ(largest_tangential, 0.0);
   for (int i = 0; i < s.grains(); ++i) EXPECT_EQ(s.bodies.omega[i], 0.0);
   for (double spring : s.pairs.spring) EXPECT_EQ(spring, 0.0);
+}
+
+// The recorded step's second half kick fused with D (energy_ledger.hpp) is the kick then D, bit
+// for bit: every velocity and D itself, frictional and frictionless, with a grain count that
+// leaves a tail after the four-grain lanes.
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+template <bool Frictional>
+void expect_fused_kick_and_ledger_bit_identical(double friction) {
+  Packing packing(friction, 61);
+  System& s = packing.system;
+  ASSERT_NE(s.grains() % 4, 0);
+  for (int step = 0; step < 3000; ++step) verlet_step<Frictional>(s, packing.grid);  // into contact
+  int dissipating = 0;
+  for (int step = 0; step < 200; ++step) {
+    half_kick<Frictional>(s);
+    drift(s);
+    if (moved_beyond_skin(s)) rebuild_pairs(s, packing.grid);
+    contact_forces<Frictional, true>(s);
+    wall_forces(s);
+    System apart = s;
+    half_kick<Frictional>(apart);
+    const double expected = non_stored_power(apart);
+    const double fused = half_kick_and_non_stored_power<Frictional>(s);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(fused), std::bit_cast<std::uint64_t>(expected))
+        << "step " << step;
+    ASSERT_TRUE(same_bits(s.bodies.vx, apart.bodies.vx));
+    ASSERT_TRUE(same_bits(s.bodies.vy, apart.bodies.vy));
+    ASSERT_TRUE(same_bits(s.bodies.omega, apart.bodies.omega));
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(s.top.vy), std::bit_cast<std::uint64_t>(apart.top.vy));
+    dissipating += fused != 0.0;
+  }
+  EXPECT_EQ(dissipating, 200);
+}
+
+TEST(PairLoop, RecordedStepsFusedKickAndLedgerAreTheKickThenTheLedgerBitForBit) {
+  expect_fused_kick_and_ledger_bit_identical<true>(0.4);
+  expect_fused_kick_and_ledger_bit_identical<false>(0.0);
 }
 
 // A closed box (two glued rows, periodic in x) of elastic frictionless grains.
