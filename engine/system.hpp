@@ -5,6 +5,7 @@
 // Body indices: free grains [0, N), bottom wall grains [N, N + n_bottom), top wall grains
 // [N + n_bottom, bodies). Wall grains are glued (inverse mass 0); their positions follow the
 // walls. Every pair has i < j, so i is always a free grain and wall–wall pairs never appear.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -67,7 +68,11 @@ struct PairList {
 // (the same two additions), one address stream instead of two.
 struct DissipativeForces {
   std::vector<double> xy;  // x of body b at 2b, y at 2b + 1
-  void clear(int bodies) { xy.assign(2 * static_cast<std::size_t>(bodies), 0.0); }
+  // resize then fill with the literal 0.0, which gcc turns into memset (assign's fill is a loop)
+  void clear(int bodies) {
+    xy.resize(2 * static_cast<std::size_t>(bodies));
+    std::fill(xy.begin(), xy.end(), 0.0);
+  }
   double x(int body) const { return xy[2 * static_cast<std::size_t>(body)]; }
   double y(int body) const { return xy[2 * static_cast<std::size_t>(body) + 1]; }
 };
