@@ -65,29 +65,30 @@ double half_kick_and_non_stored_power(System& s) {
   double power = 0;
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    Quad u_x, u_y, w, f_x, f_y, tau, mass_inverse, u_low, u_high;
-    std::memcpy(&u_x, vx + i, sizeof u_x);
-    std::memcpy(&u_y, vy + i, sizeof u_y);
+    Quad v_x, v_y, spin, f_x, f_y, tau, mass_inverse, ledger_low, ledger_high;
+    std::memcpy(&v_x, vx + i, sizeof v_x);
+    std::memcpy(&v_y, vy + i, sizeof v_y);
     std::memcpy(&f_x, fx + i, sizeof f_x);
     std::memcpy(&f_y, fy + i, sizeof f_y);
     std::memcpy(&tau, torque + i, sizeof tau);
     std::memcpy(&mass_inverse, inverse_mass + i, sizeof mass_inverse);
-    std::memcpy(&w, omega + i, sizeof w);
-    u_x += f_x * mass_inverse * half_dt4;
-    u_y += f_y * mass_inverse * half_dt4;
-    std::memcpy(vx + i, &u_x, sizeof u_x);
-    std::memcpy(vy + i, &u_y, sizeof u_y);
+    std::memcpy(&spin, omega + i, sizeof spin);
+    v_x += f_x * mass_inverse * half_dt4;
+    v_y += f_y * mass_inverse * half_dt4;
+    std::memcpy(vx + i, &v_x, sizeof v_x);
+    std::memcpy(vy + i, &v_y, sizeof v_y);
     if constexpr (Frictional) {
       Quad inertia_inverse;
       std::memcpy(&inertia_inverse, inverse_inertia + i, sizeof inertia_inverse);
-      w += tau * inertia_inverse * half_dt4;
-      std::memcpy(omega + i, &w, sizeof w);
+      spin += tau * inertia_inverse * half_dt4;
+      std::memcpy(omega + i, &spin, sizeof spin);
     }
-    std::memcpy(&u_low, u + 2 * i, sizeof u_low);
-    std::memcpy(&u_high, u + 2 * i + 4, sizeof u_high);
-    const Quad sum_x = __builtin_shuffle(u_low, u_high, QuadIndex{0, 2, 4, 6});
-    const Quad sum_y = __builtin_shuffle(u_low, u_high, QuadIndex{1, 3, 5, 7});
-    const Quad term = sum_x * u_x + sum_y * u_y - tau * w;
+    // U of the four grains: x0 y0 x1 y1 | x2 y2 x3 y3, taken apart into x0..x3 and y0..y3
+    std::memcpy(&ledger_low, u + 2 * i, sizeof ledger_low);
+    std::memcpy(&ledger_high, u + 2 * i + 4, sizeof ledger_high);
+    const Quad u_x = __builtin_shuffle(ledger_low, ledger_high, QuadIndex{0, 2, 4, 6});
+    const Quad u_y = __builtin_shuffle(ledger_low, ledger_high, QuadIndex{1, 3, 5, 7});
+    const Quad term = u_x * v_x + u_y * v_y - tau * spin;
     for (int lane = 0; lane < 4; ++lane) power += term[lane];
   }
   for (; i < n; ++i) {
