@@ -5,6 +5,7 @@
 // Body indices: free grains [0, N), bottom wall grains [N, N + n_bottom), top wall grains
 // [N + n_bottom, bodies). Wall grains are glued (inverse mass 0); their positions follow the
 // walls. Every pair has i < j, so i is always a free grain and wall–wall pairs never appear.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -62,13 +63,18 @@ struct PairList {
 };
 
 // Per-body sums of the non-stored contact forces of the last step (scratch for the energy
-// ledger, recomputed every accounting step, not part of the state).
+// ledger, recomputed every accounting step, not part of the state). Interleaved, x then y of
+// each body side by side: the pair loop adds a contact's two components as one 2-lane operation
+// (the same two additions), one address stream instead of two.
 struct DissipativeForces {
-  std::vector<double> x, y;
+  std::vector<double> xy;  // x of body b at 2b, y at 2b + 1
+  // resize then fill with the literal 0.0, which gcc turns into memset (assign's fill is a loop)
   void clear(int bodies) {
-    x.assign(static_cast<std::size_t>(bodies), 0.0);
-    y.assign(static_cast<std::size_t>(bodies), 0.0);
+    xy.resize(2 * static_cast<std::size_t>(bodies));
+    std::fill(xy.begin(), xy.end(), 0.0);
   }
+  double x(int body) const { return xy[2 * static_cast<std::size_t>(body)]; }
+  double y(int body) const { return xy[2 * static_cast<std::size_t>(body) + 1]; }
 };
 
 // The listed pairs that overlap at this step, with their geometry (scratch of the pair loop,
