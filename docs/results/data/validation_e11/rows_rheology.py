@@ -2,7 +2,7 @@
 import math
 
 from laws import MU_PS, Row, SizeCheck, list_per_S, mu_p_name
-from stores import N500, by_mu_p, finite, line, peer_points
+from stores import N500, by_mu_p, finite, line, peer_points, usable_runs
 from values import g, line_fit, pm, sigmas, weighted_mean, within
 from row_texts import cost, q
 
@@ -182,9 +182,9 @@ def phi_cell_text(laws, mu_p):
     return f"; {text} (section System size)"
 
 
-def lowest_run(laws, mu_p, S, key="dZ_bulk"):
-    runs = [r for r in laws.runs_of(mu_p) if r["S"] == S and finite(r.get(key))]
-    return min(runs, key=lambda r: r["I"]) if runs else None
+def lowest_run(runs, S, key="dZ_bulk"):
+    at_S = [r for r in runs if r["S"] == S and finite(r.get(key))]
+    return min(at_S, key=lambda r: r["I"]) if at_S else None
 
 
 def on_plateau(fit, lowest, key="dZ_bulk"):
@@ -195,24 +195,24 @@ def on_plateau(fit, lowest, key="dZ_bulk"):
             and lowest[key] < fit["dZ0"] / 2)
 
 
-def pointwise_exponents(laws, mu_p, fit, top_I=0.03):
+def pointwise_exponents(runs, fit, key="dZ_bulk", top_I=0.03):
     """d ln(δZ − δZ₀)/d ln I between neighbouring runs of one S, with the fit's δZ₀, at I ≤ top_I
     (above it δZ nears its ceiling 2D, Z → 0): the exponent the runs themselves give, fit by fit."""
-    runs = sorted((r for r in laws.runs_of(mu_p) if r["S"] == fit["S"] and finite(r.get("dZ_bulk"))
-                   and r["I"] <= top_I * 1.05), key=lambda r: r["I"])
+    line_runs = sorted((r for r in runs if r["S"] == fit["S"] and finite(r.get(key)) and r["I"] <= top_I * 1.05),
+                       key=lambda r: r["I"])
     out = []
-    for a, b in zip(runs, runs[1:]):
-        da, db = a["dZ_bulk"] - fit["dZ0"], b["dZ_bulk"] - fit["dZ0"]
+    for a, b in zip(line_runs, line_runs[1:]):
+        da, db = a[key] - fit["dZ0"], b[key] - fit["dZ0"]
         if da > 0 and db > 0 and b["I"] > a["I"] * 1.5:
             out.append(math.log(db / da) / math.log(b["I"] / a["I"]))
     return out
 
 
-def plateau_trend(laws, mu_p, per_S, key="dZ_bulk"):
+def plateau_trend(runs, per_S, key="dZ_bulk"):
     """γ and its trend with log10 S over the S that reach their plateau in the count `key` and
     whose law fits (χ²/dof ≤ 10)."""
     chosen = [r for r in per_S if r["S"] <= 1000 and finite(r.get("gamma")) and r.get("chi2_dof", math.inf) <= 10
-              and on_plateau(r, lowest_run(laws, mu_p, r["S"], key), key)]
+              and on_plateau(r, lowest_run(runs, r["S"], key), key)]
     trend = line_fit([math.log10(r["S"]) for r in chosen], [r["gamma"] for r in chosen],
                      [r["gamma_err"] for r in chosen])
     return chosen, trend
@@ -227,19 +227,42 @@ def size_gammas(laws, mu_p):
             if not r.get("insufficient_data") and finite(r.get("gamma"))]
 
 
+def plateau_evidence(runs, per_S, key, name):
+    """Whether γ falls with S beyond 2σ over the S on their plateau in the count `key` (and whose
+    law fits), with the sentence that shows it: where each S's lowest run sits, γ per S, the trend,
+    and the exponent read run by run."""
+    chosen, trend = plateau_trend(runs, per_S, key)
+    if trend is None:
+        return False, False, f"{name}: fewer than 3 S on their plateau"
+    lowest = {r["S"]: lowest_run(runs, r["S"], key) for r in chosen}
+    pointwise = {r["S"]: pointwise_exponents(runs, r, key) for r in chosen}
+    text = (f"{name} (`{key}`): over the S whose lowest run sits on its plateau (below δZ₀/2: "
+            + ", ".join(f"S {s:g} at I {g(lowest[s]['I'], 2)}" for s in lowest)
+            + ") and whose law fits (χ²/dof ≤ 10), γ " + ", ".join(f"{pm(r['gamma'], r['gamma_err'])} (S {r['S']:g})" for r in chosen)
+            + f", trend **{pm(*trend[:2])}** per decade; read run by run (d ln(δZ − δZ₀)/d ln I between neighbouring "
+            "runs at I ≤ 0.03) " + "; ".join(f"{g(min(v), 2)}–{g(max(v), 2)} at S {s:g}" for s, v in pointwise.items() if v))
+    return trend[0] < -2 * trend[1], trend[0] > 2 * trend[1], text
+
+
 def dZ_exponent_rows(laws):
     rows = []
     seeds = {0.0: ("δZ … increases as a power law of I whose exponent, close to 0.5, increases slightly but "
                    "systematically with S", 0.5),
              0.4: ("The exponent of the law δZ(I) is close to 0.7, i.e. a bit larger than its value in the "
                    "frictionless case, with a slight increasing trend with S", 0.7)}
+    zeta = "dZ_bulk=dZ_bulk_zeta_fraction"
     for mu_p in MU_PS:
         text, paper = seeds[mu_p]
-        _, per_S, gammas, constrained, trend = laws.dZ(mu_p)
+        # With friction, the second realization of the S 20-100 lines joins the row when committed.
+        joined = N500 + ("seed2",) if mu_p > 0 and laws.stores.has("seed2") else N500
+        analysis = laws.stores.analysis(joined, gamma=False)
+        runs = laws.runs_of(mu_p, [r for name in joined for r in usable_runs(laws.stores, name, analysis)])
+        _, per_S, gammas, constrained, trend = laws.dZ(mu_p, analysis)
         mean = weighted_mean([v for _, v, _ in constrained], [e for _, _, e in constrained])
-        _, _, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.reading("dZ_bulk=dZ_bulk_zeta_fraction"))
+        _, zeta_per_S, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.stores.analysis(joined, reading=zeta))
         zeta_mean = weighted_mean([v for _, v, _ in zeta_constrained], [e for _, _, e in zeta_constrained])
-        ours = (f"`dZ_bulk` per S {list_per_S(gammas)}; mean **{pm(mean[0], mean[1])}**, trend "
+        ours = (("with the second realization of S 20–100 (seed 2, `sweeps/examples/dZ_frictional_seed2.json`): "
+                 if "seed2" in joined else "") + f"`dZ_bulk` per S {list_per_S(gammas)}; mean **{pm(mean[0], mean[1])}**, trend "
                 f"**{pm(trend[0], trend[1]) if trend else '—'}** per decade of S; ζ as the fraction of sliding "
                 f"contacts: mean {pm(zeta_mean[0], zeta_mean[1])}, trend {pm(*zeta_trend[:2]) if zeta_trend else '—'}")
         close = within(mean[0], mean[1], paper)
@@ -248,44 +271,40 @@ def dZ_exponent_rows(laws):
                 f"({'yes' if increasing else 'no'})")
         settle = None
         # The experiment: every S whose lowest run is on its plateau (the stiff corner and
-        # sweeps/examples/dZ_plateau.json took S 200-500 down to I 10⁻⁴), the law fitting there, and
-        # the seed's cell (N 2000); then the exponent read run by run instead of fit by fit.
-        chosen, on_trend = plateau_trend(laws, mu_p, per_S)
-        falls = on_trend is not None and on_trend[0] < -2 * on_trend[1]
+        # sweeps/examples/dZ_plateau.json took S 200-500 down to I 10⁻⁴), the law fitting there, in
+        # our count and, with friction, in the seed's ζ (the fraction of sliding contacts); the
+        # exponent read run by run instead of fit by fit; and the seed's cell (N 2000).
+        readings = [(per_S, "dZ_bulk", "ours")]
+        if mu_p > 0:
+            readings.append(([r for r in zeta_per_S], "dZ_bulk_zeta_fraction", "the seed's ζ, the fraction of sliding contacts"))
+        evidence = [plateau_evidence(runs, [r for r in rs if not r.get("insufficient_data")], key, name)
+                    for rs, key, name in readings]
+        falls = any(f for f, _, _ in evidence) and not any(r for _, r, _ in evidence)
         large = size_gammas(laws, mu_p)
         size_falls = len(large) >= 2 and large[-1][1] + 2 * large[-1][2] < large[0][1] - 2 * large[0][2]
-        pointwise = {r["S"]: pointwise_exponents(laws, mu_p, r) for r in chosen}
         if close and increasing:
             verdict, why = "agrees", test
         elif falls:
             verdict = "differs"
-            lowest = {r["S"]: lowest_run(laws, mu_p, r["S"]) for r in chosen}
-            why = (f"{test}. γ falls with S in the flows themselves, not in the fit's reach: over the S whose "
-                   f"lowest run sits on its plateau (`dZ_bulk` below δZ₀/2: "
-                   + ", ".join(f"S {s:g} at I {g(lowest[s]['I'], 2)}" for s in lowest)
-                   + ("; the runs at I ≤ 10⁻⁴ are the stiff corner's and `sweeps/examples/dZ_plateau.json`'s"
-                      if any(r["I"] < 1.5e-4 for r in lowest.values()) else "")
-                   + f") and whose law fits (χ²/dof ≤ 10), the trend is {pm(*on_trend[:2])} per decade; read run by run "
-                   f"(d ln(δZ − δZ₀)/d ln I between neighbouring runs at I ≤ 0.03) the exponent is "
-                   + "; ".join(f"{g(min(v), 2)}–{g(max(v), 2)} at S {s:g}" for s, v in pointwise.items() if v))
+            why = (f"{test}. γ falls with S in the flows themselves, not in the fit's reach (the runs at I ≤ 10⁻⁴ are the "
+                   "stiff corner's and `sweeps/examples/dZ_plateau.json`'s): " + "; ".join(t for _, _, t in evidence))
             if large:
                 why += (f"; in the seed's cell (N 2000) {'it falls too' if size_falls else 'the same S give'}: "
                         + ", ".join(f"{pm(v, e)} (S {s:g})" for s, v, e in large))
-            counts = laws.fits(mu_p)["dZ_I"]["by_count"]
+            counts = by_mu_p(analysis, "fits", mu_p)["dZ_I"]["by_count"]
             others = []
             for key, name in (("dZ", "every grain"), ("dZ_backbone", "the backbone")):
                 if key in counts:
-                    on, t = plateau_trend(laws, mu_p, [r for r in counts[key]["per_S"] if not r.get("insufficient_data")], key)
+                    on, t = plateau_trend(runs, [r for r in counts[key]["per_S"] if not r.get("insufficient_data")], key)
                     over = ", ".join(f"{r['S']:g}" for r in on)
                     others.append(f"{name} (`{key}`) {pm(*t[:2]) if t else '—'} per decade over S {over}")
-            why += ("; the same trend on the plateau in the other counts: " + "; ".join(others)
-                    + (f"; and ζ as the fraction of sliding contacts, over every S: {pm(*zeta_trend[:2])}"
-                       if zeta_trend and mu_p > 0 else ""))
+            why += "; the trend on the plateau in the other counts: " + "; ".join(others)
         else:
             verdict = "open"
-            why = test
-            points = [(S, 1e-4, mu_p) for S in (200.0, 500.0, 1000.0)]
-            settle = f"I 10⁻⁴ at S 200–1000 for this μp ({len(points)} runs, {cost(laws, points)})"
+            why = test + ". " + "; ".join(t for _, _, t in evidence)
+            points = [(S, 1e-3, mu_p) for S in (20.0, 50.0, 100.0)] + [(S, 3e-3, mu_p) for S in (20.0, 50.0, 100.0)]
+            settle = (f"a second realization (seed 2) of the S 20–100 lines at I 10⁻³ and 3·10⁻³, to halve γ's errors "
+                      f"where the law fits ({len(points)} runs, {cost(laws, points)})")
         rows.append(Row(f"δZ = δZ₀ + c·I^γ, {mu_p_name(mu_p)}: γ", q(text), ours, verdict, why, settle))
     return rows
 

@@ -27,6 +27,9 @@ STORES = {
     "plateau": ("dZ_plateau.db.gz", "dZ_plateau",
                 "sweeps/examples/dZ_plateau.json: I 10⁻⁴ where the others stop above it at S 200 and 500 (μp 0 at S "
                 "200 with I 3·10⁻⁴ and 10⁻⁴; μp 0.4 at S 200 and 500), so every S to 500 reaches its plateau δZ₀"),
+    "seed2": ("dZ_frictional_seed2.db.gz", "dZ_frictional_seed2",
+              "sweeps/examples/dZ_frictional_seed2.json: a second realization (seed 2) of the S 20-100 lines of μp 0.4, "
+              "I 3·10⁻⁴–0.2 (read by the row of δZ's exponent with friction only)"),
     "size": ("size_N2000_e11.db.gz", "size_N2000_e11",
              "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
     "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
