@@ -79,6 +79,11 @@ struct MeasureParameters {
   // the experiment issue 24 names for the frictional δE_k ∝ I row. Asked for, so that the sweeps
   // without it keep their run ids; without it the column is NaN.
   bool rotational_energy = false;
+  // With gamma_pdf, Γ̇ also from each grain's displacement since the previous sample
+  // (dGamma_displacement): the seed's "u_i the horizontal velocity of grain i at time t" read as
+  // the velocity between two saved snapshots, beside ours (instantaneous). Asked for, so that the
+  // sweeps without it keep their run ids; it adds one pass over the grains per step.
+  bool gamma_displacement = false;
 };
 
 struct RunParameters {

@@ -203,6 +203,14 @@ struct Simulation::State {
     record.begin(strain);
     rate.transient_H = {};
     ledger.begin(kinetic_energy(system) + run::normal_spring_energy_of_pairs(system));
+    if (parameters.measure.gamma_pdf && parameters.measure.gamma_displacement) start_travel();
+  }
+
+  // The grains' x displacements (Bodies::x_travel) from zero, and the time they start at: the
+  // drift adds v_x dt to them every step from here on.
+  void start_travel() {
+    system.bodies.x_travel.assign(static_cast<std::size_t>(system.grains()), 0.0);
+    record.travel_start_time = system.time;
   }
 
   // In the record: the sample into every series, the rate hold, what the sample leaves once the
@@ -221,6 +229,13 @@ struct Simulation::State {
           system, parameters.system.bulk_margin, sample.I,
           {record.gamma, record.gamma_kappa1p5, record.gamma_kappa2, record.gamma_mean_rate},
           {asked.gamma_wide_kernels, asked.gamma_mean_rate});
+    // With gamma_displacement, Γ̇ again with u_i = Δx_i/Δt over the time since the previous sample
+    // (the seed's "u_i the horizontal velocity of grain i at time t" as a snapshot velocity).
+    if (asked.gamma_pdf && asked.gamma_displacement) {
+      sampler.measure_displacement_shear_rates(system, parameters.system.bulk_margin,
+                                               system.time - record.travel_start_time, record.gamma_displacement);
+      start_travel();
+    }
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));
     stop_if_converged();
   }
@@ -305,6 +320,8 @@ struct Simulation::State {
     run::check_same_preparation(source.parameters, parameters, "warm start source");
     if (source.phase == Phase::preparing) throw CheckpointError("warm start: the source state has not been sheared");
     system = source.system;
+    // The source's displacements are its own record's; this run starts its own with its record.
+    system.bodies.x_travel.clear();
     random = source.random;
     built_height = source.built_height;
     prepared = source.prepared;

@@ -18,6 +18,11 @@ struct Bodies {
   std::vector<double> fx, fy, torque;
   std::vector<double> radius, mass;
   std::vector<double> inverse_mass, inverse_inertia;  // 0 for wall grains
+  // Σ v_x dt of each free grain since it was last zeroed: its unwrapped x displacement, kept only
+  // while MeasureParameters::gamma_displacement measures (sized to N then, empty otherwise, so
+  // that a run without it steps, renumbers and checkpoints as before). Not in resize() nor in
+  // the positional fields; checkpointed under its own key when asked for.
+  std::vector<double> x_travel;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n) {

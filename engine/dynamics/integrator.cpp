@@ -61,6 +61,9 @@ void drift(System& s) {
                                        b.vy.data(), s.top.vx * s.top.vx + s.top.vy * s.top.vy);
   // No body moved farther than max|v| dt this step (the Verlet list's skin bound).
   s.pairs.displacement_bound += std::sqrt(fastest2) * dt;
+  // The drift's own increments, unwrapped: Σ v_x dt is the grain's displacement along x.
+  if (!b.x_travel.empty())
+    for (int i = 0; i < s.grains(); ++i) b.x_travel[i] += b.vx[i] * dt;
   s.top.y += s.top.vy * dt;
   s.top.x_shift += s.top.vx * dt;
   s.time += dt;

@@ -34,6 +34,8 @@ void sort_grains_by_cell(System& s, CellGrid& grid) {
   for (auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.omega, &b.fx, &b.fy, &b.torque, &b.radius, &b.mass, &b.inverse_mass,
                   &b.inverse_inertia})
     permute(*v, order, scratch);
+  // A grain's displacement since the last sample follows it to its new number.
+  if (!b.x_travel.empty()) permute(b.x_travel, order, scratch);
 
   // The springs of touching pairs, under the new numbers and again sorted by (i, j), for
   // rebuild_pairs to carry over. Swapping a pair's ends leaves ξ as it is: n and t flip, and

@@ -47,6 +47,11 @@ struct Record {
   // Γ̇ in absolute units and the snapshots' bulk rates, every sample in (with gamma_mean_rate):
   // dGamma_mean_rate, the seed's normalisation by the flow's rate (a field of its own too).
   measure::AbsoluteGammaSums gamma_mean_rate;
+  // Γ̇/γ̇ from the grains' displacements between samples (with gamma_displacement:
+  // dGamma_displacement), and the time the displacements (Bodies::x_travel) were last zeroed.
+  // Both checkpointed under their own keys, and only when asked for.
+  measure::GammaAccumulator gamma_displacement;
+  double travel_start_time = std::numeric_limits<double>::quiet_NaN();
 
   // Where the steady part of the record begins (decide_steady_start): the strain, the sample
   // (an index into the recorded series), and why.

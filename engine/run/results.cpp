@@ -97,6 +97,10 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
   // […] By construction, its time average is everywhere equal to γ̇": δΓ̇ over the flow's rate.
   if (gamma_pdf && record.gamma_mean_rate.values > 0)
     r.dGamma_mean_rate = measure::spread_over_mean_rate(record.gamma_mean_rate);
+  // The seed's u_i, "the horizontal velocity of grain i at time t", read as the velocity between
+  // two saved snapshots: Γ̇ of the displacements since the previous sample (sampler.hpp).
+  if (gamma_pdf && record.gamma_displacement.samples > 0)
+    r.dGamma_displacement = measure::relative_spread(record.gamma_displacement);
   return r;
 }
 

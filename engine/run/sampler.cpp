@@ -145,6 +145,25 @@ void Sampler::measure_local_shear_rates(const System& system, double bulk_margin
   measure::accumulate(gamma.kappa2, bulk_rates_, gamma_dot);
 }
 
+void Sampler::measure_displacement_shear_rates(const System& system, double bulk_margin, double elapsed,
+                                               measure::GammaAccumulator& displacement) {
+  const auto n = static_cast<std::size_t>(system.grains());
+  const std::vector<double>& travel = system.bodies.x_travel;
+  if (!(elapsed > 0) || travel.size() != n) return;
+  // u_i = Δx_i / Δt
+  displacement_velocities_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) displacement_velocities_[i] = travel[i] / elapsed;
+  measure::GrainsView grains = grains_view(system);
+  grains.vx = displacement_velocities_;
+  const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
+  const double rate = measure::bulk_shear_rate(measure::velocity_profile(grains, cell, kProfileBin), cell);
+  if (!(rate > 0)) return;
+  pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_, neighbours_);
+  measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
+  keep_bulk_rates(grains, cell);
+  measure::accumulate(displacement, bulk_rates_, rate);
+}
+
 double Sampler::normal_spring_energy(const System& system) const {
   // k_t = 0: the normal springs' part of E_p only.
   return measure::elastic_energy_per_grain(contacts_, system.grains(), system.constants.kn, 0.0) * system.grains();

@@ -105,6 +105,21 @@ class Sampler {
   void measure_local_shear_rates(const System& system, double bulk_margin, double gamma_dot,
                                  GammaAccumulators gamma, GammaReadings readings);
 
+  // The seed's Γ̇ (its Eq. for Γ̇(r_i, t), docs/results/definitions.md), "with u_i the horizontal
+  // velocity of grain i at time t", read as the velocity between two saved snapshots:
+  //
+  //            Σ_j (u_i − u_j)(y_i − y_j) exp(−|Δr|²/2κ²)
+  //   Γ̇_i = ───────────────────────────────────────────────,   u_i = Δx_i / Δt,
+  //              Σ_j (y_i − y_j)² exp(−|Δr|²/2κ²)
+  //
+  // Δx_i the grain's unwrapped x displacement since the previous sample (Bodies::x_travel), Δt =
+  // `elapsed` the time since then, the positions this sample's, κ = d. Against the bulk rate of
+  // the same velocities (the slope of their profile, as dGamma takes the snapshot's own), when it
+  // is > 0, into `displacement`. Averaging u over Δt removes the fast part of the velocity
+  // fluctuations, which at low I dominate δΓ̇ (∝ √I against γ̇ ∝ I).
+  void measure_displacement_shear_rates(const System& system, double bulk_margin, double elapsed,
+                                        measure::GammaAccumulator& displacement);
+
   // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
   // the kinetic energy, what the record's energy balance is kept in (RecordLedger).
   double normal_spring_energy(const System& system) const;
@@ -113,7 +128,7 @@ class Sampler {
   std::vector<measure::Contact> contacts_;
   CellGrid coarse_grid_, wide_grid_;
   std::vector<measure::NeighbourPair> neighbours_, wide_neighbours_;
-  std::vector<double> rates_, bulk_rates_;
+  std::vector<double> rates_, bulk_rates_, displacement_velocities_;
 
   // The bulk grains' entries of rates_ into bulk_rates_.
   void keep_bulk_rates(const measure::GrainsView& grains, const measure::CellGeometry& cell);

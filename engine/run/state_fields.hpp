@@ -94,6 +94,13 @@ void keyed_state_fields(A& a, S& s) {
   a("record.gamma_kappa1p5", s.record.gamma_kappa1p5);
   a("record.gamma_kappa2", s.record.gamma_kappa2);
   a("record.gamma_mean_rate", s.record.gamma_mean_rate);
+  // Only with gamma_displacement (read above with the parameters), so that a state without it is
+  // written as before, bit for bit.
+  if (s.parameters.measure.gamma_displacement) {
+    a("bodies.x_travel", s.system.bodies.x_travel);
+    a("record.gamma_displacement", s.record.gamma_displacement);
+    a("record.travel_start_time", s.record.travel_start_time);
+  }
 }
 
 template <class A>

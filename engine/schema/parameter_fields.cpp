@@ -107,6 +107,10 @@ constexpr std::array kFields = {
     ParameterField{"rotational_energy", Section::measure, "",
                    "each grain's fluctuating rotational kinetic energy about the mean flow's rotation (dEk_rot)", 0,
                    1, true, true, "", false, true, GRANULAR_MEMBER(measure.rotational_energy), true},
+    ParameterField{"gamma_displacement", Section::measure, "",
+                   "with gamma_pdf, Gamma's spread also from each grain's displacement since the previous sample "
+                   "(dGamma_displacement)",
+                   0, 1, true, true, "", false, true, GRANULAR_MEMBER(measure.gamma_displacement), true},
 };
 
 #undef GRANULAR_MEMBER

@@ -91,6 +91,27 @@ TEST(Checkpoint, TheRotationalEnergyResumesBitIdentical) {
   EXPECT_TRUE(std::isfinite(reference.dEk_rot.mean));
 }
 
+TEST(Checkpoint, TheDisplacementGammaResumesBitIdentical) {
+  // gamma_displacement's grain displacements (bodies.x_travel, 123 steps into a sample
+  // interval here), their start time and their Γ̇ histogram are part of the state.
+  RunParameters parameters = small_run();
+  parameters.measure.gamma_displacement = true;
+  const RunResults reference =
+      expect_keyed_record_resumes_bit_identical(parameters, &MeasureParameters::gamma_displacement);
+  EXPECT_TRUE(std::isfinite(reference.dGamma_displacement));
+}
+
+TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {
+  Simulation simulation(small_run());
+  while (simulation.progress().phase != Phase::measuring) simulation.advance(1);
+  simulation.advance(123);
+  const std::vector<std::byte> blob = simulation.checkpoint();
+  const std::string text(reinterpret_cast<const char*>(blob.data()), blob.size());
+  EXPECT_EQ(text.find("x_travel"), std::string::npos);
+  EXPECT_EQ(text.find("travel_start_time"), std::string::npos);
+  EXPECT_EQ(text.find("record.gamma_displacement"), std::string::npos);
+}
+
 TEST(Checkpoint, DamagedBlobsAreRefused) {
   Simulation simulation(small_run());
   simulation.advance(100);

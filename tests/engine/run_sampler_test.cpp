@@ -180,6 +180,32 @@ TEST(Sampler, TheSeedsGammaReadingDividesByTheRecordsMeanRateAndLeavesOursAsItWa
   EXPECT_EQ(unused[0].samples, 0.0);
 }
 
+TEST(Sampler, AnAffineDisplacementGivesGammaEqualToTheShearRateAtEveryGrain) {
+  // Every grain displaced by Δx = γ̇ y Δt since the previous sample: u = Δx/Δt is affine, so
+  // Γ̇ = γ̇ exactly at every grain and the bulk rate of those velocities is γ̇: Γ̇/γ̇ = 1, no spread,
+  // whatever the instantaneous velocities (here noise of ±1, which the reading never sees).
+  const double gamma_dot = 0.004, elapsed = 25, bulk_margin = 5;
+  System cell = lattice_cell();
+  cell.bodies.x_travel.resize(static_cast<std::size_t>(cell.grains()));
+  for (int i = 0; i < cell.grains(); ++i) {
+    cell.bodies.x_travel[i] = gamma_dot * cell.bodies.y[i] * elapsed;
+    cell.bodies.vx[i] = i % 2 ? 1.0 : -1.0;
+  }
+  Sampler sampler;
+  measure::GammaAccumulator displacement;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  EXPECT_EQ(displacement.samples, 120.0);  // the bulk grains: 10 rows of 12
+  EXPECT_NEAR(measure::relative_mean(displacement), 1.0, 1e-9);
+  EXPECT_NEAR(measure::relative_spread(displacement), 0.0, 1e-6);
+  // No time elapsed, no displacements kept, or a bulk sheared backwards: nothing accumulated.
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, 0.0, displacement);
+  for (double& travel : cell.bodies.x_travel) travel = -travel;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  cell.bodies.x_travel.clear();
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  EXPECT_EQ(displacement.samples, 120.0);
+}
+
 // The lattice under affine shear u = γ̇ y (its measured bulk rate is γ̇), every grain spinning at
 // ω, sampled with rotational_energy as asked.
 SampleMeasures spinning_lattice_sample(double gamma_dot, double omega, bool rotational_energy) {

@@ -133,6 +133,30 @@ TEST(Simulation, TheSeedsGammaNormalisationIsMeasuredWhenAskedAndChangesNothingE
   testing::expect_identical(without, plain);
 }
 
+TEST(Simulation, TheDisplacementGammaIsMeasuredWhenAskedAndChangesNothingElse) {
+  RunParameters asked = small_run();
+  asked.measure.gamma_displacement = true;
+  const RunResults r = testing::results_of(asked), plain = testing::results_of(small_run());
+  EXPECT_TRUE(std::isnan(plain.dGamma_displacement));
+  ASSERT_TRUE(std::isfinite(r.dGamma_displacement));
+  // Every other number, the histogram and the series, bit for bit.
+  RunResults without = r;
+  without.dGamma_displacement = plain.dGamma_displacement;
+  testing::expect_identical(without, plain);
+}
+
+TEST(Simulation, AtLowIVelocitiesAveragedBetweenSamplesSpreadGammaLessThanInstantaneousOnes) {
+  // Frictionless, S 100, I 3·10⁻³: Δt between samples = sample_strain/I ≈ 6.7 T. The fast
+  // velocity fluctuations (∝ √I) average out over Δt, the shear (∝ I) does not: the spread of
+  // Γ̇/γ̇ falls.
+  RunParameters slow = small_run(0.0);
+  slow.point.inertial_number = 3e-3;
+  slow.measure.gamma_displacement = true;
+  const RunResults r = testing::results_of(slow);
+  ASSERT_TRUE(std::isfinite(r.dGamma) && std::isfinite(r.dGamma_displacement));
+  EXPECT_LT(r.dGamma_displacement, r.dGamma);
+}
+
 TEST(Simulation, TheRotationalEnergyIsMeasuredWhenAskedAndChangesNothingElse) {
   RunParameters asked = small_run();
   asked.measure.rotational_energy = true;

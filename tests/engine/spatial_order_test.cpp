@@ -43,6 +43,9 @@ using Key = std::pair<double, double>;
 
 TEST(SpatialOrder, RenumberingKeepsEveryGrainSpringAndForce) {
   System original = sheared_packing();
+  // gamma_displacement's per-grain displacements, one distinct value per grain.
+  original.bodies.x_travel.resize(static_cast<std::size_t>(original.grains()));
+  for (int i = 0; i < original.grains(); ++i) original.bodies.x_travel[i] = 1e-3 * i;
   System sorted = original;
   CellGrid grid_a, grid_b;
   rebuild_pairs(original, grid_a);
@@ -67,6 +70,7 @@ TEST(SpatialOrder, RenumberingKeepsEveryGrainSpringAndForce) {
     EXPECT_EQ(sorted.bodies.vx[i], original.bodies.vx[found->second]);
     EXPECT_EQ(sorted.bodies.omega[i], original.bodies.omega[found->second]);
     EXPECT_EQ(sorted.bodies.radius[i], original.bodies.radius[found->second]);
+    EXPECT_EQ(sorted.bodies.x_travel[i], original.bodies.x_travel[found->second]);
   }
   EXPECT_TRUE(renumbered);
 
@@ -113,6 +117,28 @@ TEST(SpatialOrder, GrainsEndUpInCellOrder) {
     }
   }
   EXPECT_EQ(next, s.grains());
+}
+
+TEST(SpatialOrder, WithoutTheDisplacementsTheRenumberingLeavesThemEmpty) {
+  System sorted = sheared_packing();
+  CellGrid grid;
+  sort_grains_by_cell(sorted, grid);
+  EXPECT_TRUE(sorted.bodies.x_travel.empty());
+}
+
+TEST(Drift, TheDisplacementsAreEachGrainsUnwrappedXTravel) {
+  // Two grains moving along x, one across the periodic edge many times: x wraps, x_travel does not.
+  System s = testing::make_system({{1, 2, 0.5, 0.7}, {5, 4, 0.5, -0.3}}, {}, 8, 6, {});
+  s.bodies.x_travel.assign(2, 0.0);
+  const int steps = 20000;
+  for (int step = 0; step < steps; ++step) drift(s);
+  const double elapsed = steps * s.constants.dt;
+  EXPECT_NEAR(s.bodies.x_travel[0], 0.7 * elapsed, 1e-9 * elapsed);
+  EXPECT_NEAR(s.bodies.x_travel[1], -0.3 * elapsed, 1e-9 * elapsed);
+  ASSERT_GT(0.7 * elapsed, 8.0);  // wrapped at least once
+  EXPECT_NEAR(wrap(1 + s.bodies.x_travel[0] - 8 * std::floor((1 + s.bodies.x_travel[0]) / 8), 8), s.bodies.x[0], 1e-9);
+  EXPECT_GE(s.bodies.x[0], 0.0);
+  EXPECT_LT(s.bodies.x[0], 8.0);
 }
 
 }  // namespace
