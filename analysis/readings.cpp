@@ -7,7 +7,7 @@
 namespace granular::analysis {
 namespace {
 
-const std::array<Reading, 7> kReadings{{
+const std::array<Reading, 8> kReadings{{
     // "ζ the fraction of sliding contacts": ζ = N_sliding / N_contacts, not per grain.
     {"dZ", "dZ_zeta_fraction", "zeta the fraction of sliding contacts",
      [](RunPoint& p, const engine::RunResults& r) { p.dZ = r.dZ_zeta_fraction; }},
@@ -32,6 +32,10 @@ const std::array<Reading, 7> kReadings{{
      [](RunPoint& p, const engine::RunResults& r) {
        p.dEk = {r.dEk.mean + r.dEk_rot.mean, std::hypot(r.dEk.error, r.dEk_rot.error)};
      }},
+    // "u_i the horizontal velocity of grain i at time t": read as the velocity between two saved
+    // snapshots (NaN for a run measured without gamma_displacement).
+    {"dGamma", "dGamma_displacement", "Gamma from each grain's displacement since the previous sample",
+     [](RunPoint& p, const engine::RunResults& r) { p.dGamma = r.dGamma_displacement; }},
 }};
 
 }  // namespace

@@ -25,6 +25,8 @@ engine::RunResults results_with_every_reading() {
   r.dEp_blocks = 7e-4;
   r.dEk = {3e-4, 3e-6};
   r.dEk_rot = {1e-4, 4e-6};
+  r.dGamma = 2.5;
+  r.dGamma_displacement = 0.9;
   return r;
 }
 
@@ -36,6 +38,7 @@ TEST(Readings, EachReplacesItsStatisticByItsKeyAndNothingElse) {
   ours.dZ_bulk = r.dZ_bulk;
   ours.dEp = r.dEp;
   ours.dEk = r.dEk;
+  ours.dGamma = r.dGamma;
   for (const Reading& reading : readings()) {
     RunPoint point = ours;
     apply_readings(point, r, {&reading});
@@ -48,6 +51,7 @@ TEST(Readings, EachReplacesItsStatisticByItsKeyAndNothingElse) {
     EXPECT_EQ(point.dEp, key == "dEp_grains" ? 5e-3 : key == "dEp_blocks" ? 7e-4 : 2e-3);
     EXPECT_EQ(point.dEk.mean, key == "dEk_total" ? 3e-4 + 1e-4 : 3e-4);
     EXPECT_EQ(point.dEk.error, key == "dEk_total" ? std::hypot(3e-6, 4e-6) : 3e-6);
+    EXPECT_EQ(point.dGamma, key == "dGamma_displacement" ? 0.9 : 2.5);
   }
 }
 

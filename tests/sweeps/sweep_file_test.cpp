@@ -241,6 +241,12 @@ TEST(SweepSpec, RotationalEnergyEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
   expect_measure_key_only_when_on("rotational_energy", &engine::MeasureParameters::rotational_energy);
 }
 
+TEST(SweepSpec, GammaDisplacementEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
+  // Γ̇ from the grains' displacements between samples (dGamma_displacement), added after
+  // campaigns were stored.
+  expect_measure_key_only_when_on("gamma_displacement", &engine::MeasureParameters::gamma_displacement);
+}
+
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
   // bits of engine::statistics::kStoppingStatistics: mu 1, I 2, phi 4, Z 8, dZ 16, Ep 32, dEk 64
   auto mu_only = parse_sweep(with(kMinimal, "/convergence/stopping_statistics", json::array({"mu"})).dump());
