@@ -80,8 +80,9 @@ struct RunResults {
   double dEp_blocks = NaN(), dGamma_kappa1p5 = NaN(), dGamma_kappa2 = NaN(), dGamma_mean_rate = NaN();
   // δΓ̇/γ̇ with u_i each grain's x displacement since the previous sample over the time between
   // them, γ̇ the bulk rate of those velocities (dGamma_displacement; NaN without
-  // gamma_displacement): the seed's velocities read as those of its saved snapshots.
-  double dGamma_displacement = NaN();
+  // gamma_displacement): the seed's velocities read as those of its saved snapshots; and the same
+  // Γ̇ over the record's mean rate of those velocities, every sample in (as dGamma_mean_rate).
+  double dGamma_displacement = NaN(), dGamma_displacement_mean_rate = NaN();
   // μ_top − μ_bot over the window and its block-averaged error: 0 in steady flow (the grains'
   // momentum is bounded), so |wall_imbalance| / wall_imbalance_err > ~3 means still accelerating.
   double wall_imbalance = NaN(), wall_imbalance_err = NaN();

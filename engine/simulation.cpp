@@ -233,7 +233,8 @@ struct Simulation::State {
     // (the seed's "u_i the horizontal velocity of grain i at time t" as a snapshot velocity).
     if (asked.gamma_pdf && asked.gamma_displacement) {
       sampler.measure_displacement_shear_rates(system, parameters.system.bulk_margin,
-                                               system.time - record.travel_start_time, record.gamma_displacement);
+                                               system.time - record.travel_start_time,
+                                               {record.gamma_displacement, record.gamma_displacement_mean_rate});
       start_travel();
     }
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));

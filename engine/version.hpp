@@ -9,7 +9,8 @@
 // braked transient every 0.25 strain; the wall brake released once the layer has settled.
 // A statistic added as a new output column (zeta_fraction; the seed's readings dZ_zeta_fraction,
 // dZ_bulk_zeta_fraction, phi_cell, phi_overlap_corrected, dEp_grains, dEp_blocks, dGamma_kappa1p5,
-// dGamma_kappa2, dGamma_mean_rate, dEk_rot, dGamma_displacement: docs/results/definitions.md)
+// dGamma_kappa2, dGamma_mean_rate, dEk_rot, dGamma_displacement,
+// dGamma_displacement_mean_rate: docs/results/definitions.md)
 // changes no bit of the others and is not a bump: the run ids stay, and a run stored before it
 // reads the column as null.
 namespace granular::engine {

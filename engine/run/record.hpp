@@ -49,8 +49,11 @@ struct Record {
   measure::AbsoluteGammaSums gamma_mean_rate;
   // Γ̇/γ̇ from the grains' displacements between samples (with gamma_displacement:
   // dGamma_displacement), and the time the displacements (Bodies::x_travel) were last zeroed.
-  // Both checkpointed under their own keys, and only when asked for.
+  // Checkpointed under their own keys, and only when asked for.
   measure::GammaAccumulator gamma_displacement;
+  // The same Γ̇ in absolute units with the bulk rates of those velocities, every sample in:
+  // dGamma_displacement_mean_rate, over the record's mean rate (as dGamma_mean_rate).
+  measure::AbsoluteGammaSums gamma_displacement_mean_rate;
   double travel_start_time = std::numeric_limits<double>::quiet_NaN();
 
   // Where the steady part of the record begins (decide_steady_start): the strain, the sample

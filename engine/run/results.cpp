@@ -101,6 +101,8 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
   // two saved snapshots: Γ̇ of the displacements since the previous sample (sampler.hpp).
   if (gamma_pdf && record.gamma_displacement.samples > 0)
     r.dGamma_displacement = measure::relative_spread(record.gamma_displacement);
+  if (gamma_pdf && record.gamma_displacement_mean_rate.values > 0)
+    r.dGamma_displacement_mean_rate = measure::spread_over_mean_rate(record.gamma_displacement_mean_rate);
   return r;
 }
 

@@ -146,7 +146,7 @@ void Sampler::measure_local_shear_rates(const System& system, double bulk_margin
 }
 
 void Sampler::measure_displacement_shear_rates(const System& system, double bulk_margin, double elapsed,
-                                               measure::GammaAccumulator& displacement) {
+                                               DisplacementGamma gamma) {
   const auto n = static_cast<std::size_t>(system.grains());
   const std::vector<double>& travel = system.bodies.x_travel;
   if (!(elapsed > 0) || travel.size() != n) return;
@@ -157,11 +157,11 @@ void Sampler::measure_displacement_shear_rates(const System& system, double bulk
   grains.vx = displacement_velocities_;
   const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
   const double rate = measure::bulk_shear_rate(measure::velocity_profile(grains, cell, kProfileBin), cell);
-  if (!(rate > 0)) return;
   pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_, neighbours_);
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
   keep_bulk_rates(grains, cell);
-  measure::accumulate(displacement, bulk_rates_, rate);
+  measure::accumulate_absolute(gamma.mean_rate, bulk_rates_, rate);
+  if (rate > 0) measure::accumulate(gamma.per_sample, bulk_rates_, rate);
 }
 
 double Sampler::normal_spring_energy(const System& system) const {

@@ -115,10 +115,15 @@ class Sampler {
   // Δx_i the grain's unwrapped x displacement since the previous sample (Bodies::x_travel), Δt =
   // `elapsed` the time since then, the positions this sample's, κ = d. Against the bulk rate of
   // the same velocities (the slope of their profile, as dGamma takes the snapshot's own), when it
-  // is > 0, into `displacement`. Averaging u over Δt removes the fast part of the velocity
+  // is > 0, into `per_sample`; whatever its sign, in absolute units with that rate into
+  // `mean_rate` (as dGamma_mean_rate). Averaging u over Δt removes the fast part of the velocity
   // fluctuations, which at low I dominate δΓ̇ (∝ √I against γ̇ ∝ I).
+  struct DisplacementGamma {
+    measure::GammaAccumulator& per_sample;
+    measure::AbsoluteGammaSums& mean_rate;
+  };
   void measure_displacement_shear_rates(const System& system, double bulk_margin, double elapsed,
-                                        measure::GammaAccumulator& displacement);
+                                        DisplacementGamma gamma);
 
   // The normal springs' energy of the sample step's contacts (E_p with k_t = 0, times N): with
   // the kinetic energy, what the record's energy balance is kept in (RecordLedger).

@@ -99,6 +99,7 @@ void keyed_state_fields(A& a, S& s) {
   if (s.parameters.measure.gamma_displacement) {
     a("bodies.x_travel", s.system.bodies.x_travel);
     a("record.gamma_displacement", s.record.gamma_displacement);
+    a("record.gamma_displacement_mean_rate", s.record.gamma_displacement_mean_rate);
     a("record.travel_start_time", s.record.travel_start_time);
   }
 }

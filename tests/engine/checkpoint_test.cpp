@@ -98,7 +98,7 @@ TEST(Checkpoint, TheDisplacementGammaResumesBitIdentical) {
   parameters.measure.gamma_displacement = true;
   const RunResults reference =
       expect_keyed_record_resumes_bit_identical(parameters, &MeasureParameters::gamma_displacement);
-  EXPECT_TRUE(std::isfinite(reference.dGamma_displacement));
+  EXPECT_TRUE(std::isfinite(reference.dGamma_displacement) && std::isfinite(reference.dGamma_displacement_mean_rate));
 }
 
 TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {
@@ -109,6 +109,7 @@ TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {
   const std::string text(reinterpret_cast<const char*>(blob.data()), blob.size());
   EXPECT_EQ(text.find("x_travel"), std::string::npos);
   EXPECT_EQ(text.find("travel_start_time"), std::string::npos);
+  EXPECT_EQ(text.find("gamma_displacement_mean_rate"), std::string::npos);
   EXPECT_EQ(text.find("record.gamma_displacement"), std::string::npos);
 }
 

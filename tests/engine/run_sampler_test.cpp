@@ -193,17 +193,29 @@ TEST(Sampler, AnAffineDisplacementGivesGammaEqualToTheShearRateAtEveryGrain) {
   }
   Sampler sampler;
   measure::GammaAccumulator displacement;
-  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  measure::AbsoluteGammaSums mean_rate;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
   EXPECT_EQ(displacement.samples, 120.0);  // the bulk grains: 10 rows of 12
   EXPECT_NEAR(measure::relative_mean(displacement), 1.0, 1e-9);
   EXPECT_NEAR(measure::relative_spread(displacement), 0.0, 1e-6);
-  // No time elapsed, no displacements kept, or a bulk sheared backwards: nothing accumulated.
-  sampler.measure_displacement_shear_rates(cell, bulk_margin, 0.0, displacement);
-  for (double& travel : cell.bodies.x_travel) travel = -travel;
-  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  EXPECT_EQ(mean_rate.values, 120.0);
+  EXPECT_NEAR(mean_rate.sum / mean_rate.values, gamma_dot, 1e-12);
+  EXPECT_NEAR(mean_rate.rate_sum, gamma_dot, 1e-12);
+  EXPECT_NEAR(measure::spread_over_mean_rate(mean_rate), 0.0, 1e-6);
+  // No time elapsed or no displacements kept: nothing accumulated.
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, 0.0, {displacement, mean_rate});
+  const std::vector<double> kept = cell.bodies.x_travel;
   cell.bodies.x_travel.clear();
-  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, displacement);
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
   EXPECT_EQ(displacement.samples, 120.0);
+  EXPECT_EQ(mean_rate.snapshots, 1.0);
+  // A bulk sheared backwards: into the absolute sums (every sample in), not the per-sample ratio.
+  cell.bodies.x_travel = kept;
+  for (double& travel : cell.bodies.x_travel) travel = -travel;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
+  EXPECT_EQ(displacement.samples, 120.0);
+  EXPECT_EQ(mean_rate.values, 240.0);
+  EXPECT_NEAR(mean_rate.rate_sum, 0.0, 1e-12);
 }
 
 // The lattice under affine shear u = γ̇ y (its measured bulk rate is γ̇), every grain spinning at
