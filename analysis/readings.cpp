@@ -34,7 +34,8 @@ const std::array<Reading, 8> kReadings{{
      }},
     // "u_i the horizontal velocity of grain i at time t": read as the velocity between two saved
     // snapshots (NaN for a run measured without gamma_displacement).
-    {"dGamma", "dGamma_displacement", "Gamma from each grain's displacement since the previous sample",
+    {"dGamma", "dGamma_displacement",
+     "Gamma from each grain's displacement since the previous sample",
      [](RunPoint& p, const engine::RunResults& r) { p.dGamma = r.dGamma_displacement; }},
 }};
 

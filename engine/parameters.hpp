@@ -82,7 +82,7 @@ struct MeasureParameters {
   // With gamma_pdf, Γ̇ also from each grain's displacement since the previous sample
   // (dGamma_displacement): the seed's "u_i the horizontal velocity of grain i at time t" read as
   // the velocity between two saved snapshots, beside ours (instantaneous). Asked for, so that the
-  // sweeps without it keep their run ids; it adds one pass over the grains per step.
+  // sweeps without it keep their run ids; it adds one pass over the grains per step (a run +3–6 %).
   bool gamma_displacement = false;
 };
 

@@ -232,9 +232,9 @@ struct Simulation::State {
     // With gamma_displacement, Γ̇ again with u_i = Δx_i/Δt over the time since the previous sample
     // (the seed's "u_i the horizontal velocity of grain i at time t" as a snapshot velocity).
     if (asked.gamma_pdf && asked.gamma_displacement) {
-      sampler.measure_displacement_shear_rates(system, parameters.system.bulk_margin,
-                                               system.time - record.travel_start_time,
-                                               {record.gamma_displacement, record.gamma_displacement_mean_rate});
+      sampler.measure_displacement_shear_rates(
+          system, parameters.system.bulk_margin, system.time - record.travel_start_time,
+          {record.gamma_displacement, record.gamma_displacement_mean_rate});
       start_travel();
     }
     ledger.mark(kinetic_energy(system) + sampler.normal_spring_energy(system));

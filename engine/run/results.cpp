@@ -102,7 +102,8 @@ RunResults steady_statistics(const Record& record, const RecordLedger& ledger, c
   if (gamma_pdf && record.gamma_displacement.samples > 0)
     r.dGamma_displacement = measure::relative_spread(record.gamma_displacement);
   if (gamma_pdf && record.gamma_displacement_mean_rate.values > 0)
-    r.dGamma_displacement_mean_rate = measure::spread_over_mean_rate(record.gamma_displacement_mean_rate);
+    r.dGamma_displacement_mean_rate =
+        measure::spread_over_mean_rate(record.gamma_displacement_mean_rate);
   return r;
 }
 

@@ -145,8 +145,8 @@ void Sampler::measure_local_shear_rates(const System& system, double bulk_margin
   measure::accumulate(gamma.kappa2, bulk_rates_, gamma_dot);
 }
 
-void Sampler::measure_displacement_shear_rates(const System& system, double bulk_margin, double elapsed,
-                                               DisplacementGamma gamma) {
+void Sampler::measure_displacement_shear_rates(const System& system, double bulk_margin,
+                                               double elapsed, DisplacementGamma gamma) {
   const auto n = static_cast<std::size_t>(system.grains());
   const std::vector<double>& travel = system.bodies.x_travel;
   if (!(elapsed > 0) || travel.size() != n) return;
@@ -156,8 +156,10 @@ void Sampler::measure_displacement_shear_rates(const System& system, double bulk
   measure::GrainsView grains = grains_view(system);
   grains.vx = displacement_velocities_;
   const measure::CellGeometry cell = cell_geometry(system, bulk_margin);
-  const double rate = measure::bulk_shear_rate(measure::velocity_profile(grains, cell, kProfileBin), cell);
-  pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_, neighbours_);
+  const double rate =
+      measure::bulk_shear_rate(measure::velocity_profile(grains, cell, kProfileBin), cell);
+  pairs_within(system, measure::coarse_graining_cutoff(kCoarseGrainingWidth), coarse_grid_,
+               neighbours_);
   measure::local_shear_rates(grains, neighbours_, kCoarseGrainingWidth, rates_);
   keep_bulk_rates(grains, cell);
   measure::accumulate_absolute(gamma.mean_rate, bulk_rates_, rate);

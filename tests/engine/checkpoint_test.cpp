@@ -98,7 +98,8 @@ TEST(Checkpoint, TheDisplacementGammaResumesBitIdentical) {
   parameters.measure.gamma_displacement = true;
   const RunResults reference =
       expect_keyed_record_resumes_bit_identical(parameters, &MeasureParameters::gamma_displacement);
-  EXPECT_TRUE(std::isfinite(reference.dGamma_displacement) && std::isfinite(reference.dGamma_displacement_mean_rate));
+  EXPECT_TRUE(std::isfinite(reference.dGamma_displacement) &&
+              std::isfinite(reference.dGamma_displacement_mean_rate));
 }
 
 TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {

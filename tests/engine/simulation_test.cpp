@@ -137,8 +137,10 @@ TEST(Simulation, TheDisplacementGammaIsMeasuredWhenAskedAndChangesNothingElse) {
   RunParameters asked = small_run();
   asked.measure.gamma_displacement = true;
   const RunResults r = testing::results_of(asked), plain = testing::results_of(small_run());
-  EXPECT_TRUE(std::isnan(plain.dGamma_displacement) && std::isnan(plain.dGamma_displacement_mean_rate));
-  ASSERT_TRUE(std::isfinite(r.dGamma_displacement) && std::isfinite(r.dGamma_displacement_mean_rate));
+  EXPECT_TRUE(std::isnan(plain.dGamma_displacement) &&
+              std::isnan(plain.dGamma_displacement_mean_rate));
+  ASSERT_TRUE(std::isfinite(r.dGamma_displacement) &&
+              std::isfinite(r.dGamma_displacement_mean_rate));
   // Every other number, the histogram and the series, bit for bit.
   RunResults without = r;
   without.dGamma_displacement = plain.dGamma_displacement;

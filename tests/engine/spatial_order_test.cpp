@@ -136,7 +136,8 @@ TEST(Drift, TheDisplacementsAreEachGrainsUnwrappedXTravel) {
   EXPECT_NEAR(s.bodies.x_travel[0], 0.7 * elapsed, 1e-9 * elapsed);
   EXPECT_NEAR(s.bodies.x_travel[1], -0.3 * elapsed, 1e-9 * elapsed);
   ASSERT_GT(0.7 * elapsed, 8.0);  // wrapped at least once
-  EXPECT_NEAR(wrap(1 + s.bodies.x_travel[0] - 8 * std::floor((1 + s.bodies.x_travel[0]) / 8), 8), s.bodies.x[0], 1e-9);
+  EXPECT_NEAR(wrap(1 + s.bodies.x_travel[0] - 8 * std::floor((1 + s.bodies.x_travel[0]) / 8), 8),
+              s.bodies.x[0], 1e-9);
   EXPECT_GE(s.bodies.x[0], 0.0);
   EXPECT_LT(s.bodies.x[0], 8.0);
 }

@@ -244,7 +244,8 @@ TEST(SweepSpec, RotationalEnergyEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
 TEST(SweepSpec, GammaDisplacementEntersTheDefinitionAndTheRunIdsOnlyWhenOn) {
   // Γ̇ from the grains' displacements between samples (dGamma_displacement), added after
   // campaigns were stored.
-  expect_measure_key_only_when_on("gamma_displacement", &engine::MeasureParameters::gamma_displacement);
+  expect_measure_key_only_when_on("gamma_displacement",
+                                  &engine::MeasureParameters::gamma_displacement);
 }
 
 TEST(SweepSpec, StoppingStatisticsAreNamedAndReachEveryRunAsTheEnginesBits) {
