@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "engine/checkpoint/archive.hpp"
 #include "engine/dynamics/rescale_shear.hpp"
 #include "engine/identity.hpp"
 #include "engine/simulation.hpp"
@@ -97,6 +100,56 @@ TEST(WarmStart, IsDeterministicAndCheckpointsLikeAnyRun) {
   run_to_end(resumed);
   run_to_end(b);
   expect_identical(resumed.results(), b.results());
+}
+
+// The named entries of a format-10 state, in their order.
+std::vector<std::pair<std::string, std::vector<std::byte>>> entries_of(
+    const std::vector<std::byte>& blob) {
+  checkpoint::Reader body(blob, checkpoint::Kind::full_state);
+  std::vector<std::pair<std::string, std::vector<std::byte>>> entries;
+  while (!body.at_end()) {
+    auto& entry = entries.emplace_back();
+    body(entry.first);
+    body(entry.second);
+  }
+  return entries;
+}
+
+TEST(WarmStart, StartsItsOwnDisplacementsWhateverTheSourceMeasured) {
+  // A source measured with gamma_displacement ends with its grains' displacements in its state;
+  // a warm start drops them: without the key it runs bit for bit as from a source without it,
+  // with the key it measures from its own record's start, and resumes like any run.
+  RunParameters measured = small_run();
+  measured.measure.gamma_displacement = true;
+  Simulation source(measured);
+  run_to_end(source);
+  auto [plain_end_state, next, plain_source] = finished_source();
+  (void)plain_source;
+  Simulation from_measured = Simulation::warm_start(next, source.checkpoint()),
+             from_plain = Simulation::warm_start(next, plain_end_state);
+  run_to_end(from_measured);
+  run_to_end(from_plain);
+  expect_identical(from_measured.results(), from_plain.results());
+  // Their states differ only in the prepared packing they carry, which names the parameters it
+  // was made for, the source's key among them.
+  const auto measured_entries = entries_of(from_measured.checkpoint()),
+             plain_entries = entries_of(from_plain.checkpoint());
+  ASSERT_EQ(measured_entries.size(), plain_entries.size());
+  for (std::size_t k = 0; k < plain_entries.size(); ++k) {
+    EXPECT_EQ(measured_entries[k].first, plain_entries[k].first);
+    if (plain_entries[k].first == "prepared") continue;
+    EXPECT_EQ(measured_entries[k].second, plain_entries[k].second) << plain_entries[k].first;
+  }
+
+  next.measure.gamma_displacement = true;
+  Simulation a = Simulation::warm_start(next, source.checkpoint()),
+             b = Simulation::warm_start(next, source.checkpoint());
+  a.advance(500);
+  Simulation resumed = Simulation::restore(a.checkpoint());
+  run_to_end(resumed);
+  run_to_end(b);
+  expect_identical(resumed.results(), b.results());
+  EXPECT_TRUE(std::isfinite(b.results().dGamma_displacement));
 }
 
 TEST(WarmStart, RefusesASourceOfAnotherPreparationNamingTheField) {
