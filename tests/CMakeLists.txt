@@ -46,6 +46,7 @@ granular_test_suite(engine granular_engine
   run_stopping_test.cpp
   schema_run_statuses_test.cpp
   schema_parameter_fields_test.cpp
+  simulation_gamma_displacement_test.cpp
   simulation_test.cpp
   spatial_order_test.cpp
   stability_corners_test.cpp
