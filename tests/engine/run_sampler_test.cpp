@@ -180,6 +180,44 @@ TEST(Sampler, TheSeedsGammaReadingDividesByTheRecordsMeanRateAndLeavesOursAsItWa
   EXPECT_EQ(unused[0].samples, 0.0);
 }
 
+TEST(Sampler, AnAffineDisplacementGivesGammaEqualToTheShearRateAtEveryGrain) {
+  // Every grain displaced by Δx = γ̇ y Δt since the previous sample: u = Δx/Δt is affine, so
+  // Γ̇ = γ̇ exactly at every grain and the bulk rate of those velocities is γ̇: Γ̇/γ̇ = 1, no spread,
+  // whatever the instantaneous velocities (here noise of ±1, which the reading never sees).
+  const double gamma_dot = 0.004, elapsed = 25, bulk_margin = 5;
+  System cell = lattice_cell();
+  cell.bodies.x_travel.resize(static_cast<std::size_t>(cell.grains()));
+  for (int i = 0; i < cell.grains(); ++i) {
+    cell.bodies.x_travel[i] = gamma_dot * cell.bodies.y[i] * elapsed;
+    cell.bodies.vx[i] = i % 2 ? 1.0 : -1.0;
+  }
+  Sampler sampler;
+  measure::GammaAccumulator displacement;
+  measure::AbsoluteGammaSums mean_rate;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
+  EXPECT_EQ(displacement.samples, 120.0);  // the bulk grains: 10 rows of 12
+  EXPECT_NEAR(measure::relative_mean(displacement), 1.0, 1e-9);
+  EXPECT_NEAR(measure::relative_spread(displacement), 0.0, 1e-6);
+  EXPECT_EQ(mean_rate.values, 120.0);
+  EXPECT_NEAR(mean_rate.sum / mean_rate.values, gamma_dot, 1e-12);
+  EXPECT_NEAR(mean_rate.rate_sum, gamma_dot, 1e-12);
+  EXPECT_NEAR(measure::spread_over_mean_rate(mean_rate), 0.0, 1e-6);
+  // No time elapsed or no displacements kept: nothing accumulated.
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, 0.0, {displacement, mean_rate});
+  const std::vector<double> kept = cell.bodies.x_travel;
+  cell.bodies.x_travel.clear();
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
+  EXPECT_EQ(displacement.samples, 120.0);
+  EXPECT_EQ(mean_rate.snapshots, 1.0);
+  // A bulk sheared backwards: into the absolute sums (every sample in), not the per-sample ratio.
+  cell.bodies.x_travel = kept;
+  for (double& travel : cell.bodies.x_travel) travel = -travel;
+  sampler.measure_displacement_shear_rates(cell, bulk_margin, elapsed, {displacement, mean_rate});
+  EXPECT_EQ(displacement.samples, 120.0);
+  EXPECT_EQ(mean_rate.values, 240.0);
+  EXPECT_NEAR(mean_rate.rate_sum, 0.0, 1e-12);
+}
+
 // The lattice under affine shear u = γ̇ y (its measured bulk rate is γ̇), every grain spinning at
 // ω, sampled with rotational_energy as asked.
 SampleMeasures spinning_lattice_sample(double gamma_dot, double omega, bool rotational_energy) {
