@@ -353,6 +353,52 @@ def dH_row(laws):
                f"{cost(laws, [(100.0, I, 0.0) for I in (3e-3, 1e-2, 3e-2, 0.1)])})")
 
 
+DISPLACEMENT_WINDOWS = ((0.01, "disp_w0p01"), (0.03, "disp_w0p03"), (0.1, "disp_w0p1"))
+
+
+def displacement_ends(laws):
+    """Per snapshot window (strain) and S: where δΓ̇/γ̇ crosses 1 with u_i the instantaneous velocity
+    and with u_i each grain's displacement since the previous snapshot over the time between them,
+    both over the flow's mean rate (`dGamma_mean_rate`, `dGamma_displacement_mean_rate`; None where
+    the ratio stays on one side of 1), and the displacement ratios at I ≤ 3·10⁻³ (its low-I level)."""
+    out = []
+    for window, name in DISPLACEMENT_WINDOWS:
+        if not laws.stores.has(name):
+            continue
+        runs = [r for r in laws.stores.runs(name) if r["status"] in ("converged", "unconverged")]
+        for S in sorted({r["S"] for r in runs}):
+            line_runs = [r for r in runs if r["S"] == S]
+            out.append((window, S,
+                        crossing_of_one([(r["I"], r.get("dGamma_mean_rate")) for r in line_runs]),
+                        crossing_of_one([(r["I"], r.get("dGamma_displacement_mean_rate")) for r in line_runs]),
+                        [r["dGamma_displacement_mean_rate"] for r in line_runs
+                         if r["I_target"] <= 3e-3 and finite(r.get("dGamma_displacement_mean_rate"))]))
+    return out
+
+
+def displacement_text(ends):
+    """The sentence of the window experiment, and whether one window reproduces the seed: at every S
+    a crossing within a factor 2 of 2·10⁻³ with the ratio clearly above 1 (≥ 1.2) below it, so
+    that the crossing is not the noise of a ratio that stays near 1."""
+    if not ends:
+        return "", False
+    parts, reproduces = [], False
+    for window in sorted({e[0] for e in ends}):
+        at = [e for e in ends if e[0] == window]
+        parts.append(f"{window:g} strain apart: " + ", ".join(
+            f"{'I* ' + g(d, 2) if d else 'no crossing'} at S {S:g} (level {g(min(low), 2)}–{g(max(low), 2)} at I ≤ 3·10⁻³)"
+            for _, S, _, d, low in at if low))
+        reproduces = reproduces or all(d and 1e-3 <= d <= 4e-3 and low and max(low) >= 1.2 for _, _, _, d, low in at)
+    instantaneous = [e[2] for e in ends if e[2]]
+    text = ("not the velocities' time window: with u_i each grain's displacement between snapshots instead of its velocity "
+            "“at time t” (`dGamma_displacement_mean_rate`, `sweeps/examples/gamma_displacement*.json`, μp 0) δΓ̇/γ̇ stops "
+            "growing as I falls and levels off at a value the window sets, so the end moves from I* "
+            + (f"{g(min(instantaneous), 2)}–{g(max(instantaneous), 2)}" if instantaneous else "—")
+            + " (instantaneous, the same runs) only to: " + "; ".join(parts)
+            + "; no window gives a crossing at 2·10⁻³ with tails (a level above 1) below it")
+    return text, reproduces
+
+
 def tails_row(laws):
     parts, all_crossings = [], []
     for mu_p in MU_PS:
@@ -387,6 +433,7 @@ def tails_row(laws):
                     if a and b]
     kappa_text = (f"not κ: a kernel twice as wide (`dGamma_kappa2`) moves the end down by × {g(min(kappa_ratios), 2)}–"
                   f"{g(max(kappa_ratios), 2)}" if kappa_ratios else "")
+    window_text, window_spans = displacement_text(displacement_ends(laws))
     near = all_crossings and all(1e-3 <= x <= 4e-3 for x in all_crossings)
     flat = all(abs(x - statistics_median(all_crossings)) / statistics_median(all_crossings) < 1 for x in all_crossings)
     return Row("Γ̇ tails end (δΓ̇ = γ̇) at I ≈ 2·10⁻³, independent of S",
@@ -394,13 +441,15 @@ def tails_row(laws):
                  "I around 2·10⁻³, independently of S"),
                "; ".join(parts) + "; the tail-weight line `W(r > 3σ) = 2 W_G`: " +
                "; ".join(f"{mu_p_name(m)} β = {pm(f.get('beta'), f.get('beta_err'))}" for m, f in tails.items()),
-               "agrees" if near else "open",
+               "agrees" if near else "differs" if window_spans else "open",
                (f"test: every crossing within a factor 2 of 2·10⁻³ ({'yes' if near else 'no'}); independent of S "
                 f"(every crossing within a factor 2 of their median) ({'yes' if flat else 'no'}). "
+                + (f"A snapshot window the seed does not state reproduces its 2·10⁻³: {window_text}. " if window_spans else "")
                 + capitalized("; ".join(t for t in (kappa_text, core_text, normalisation_text, wall_text) if t)) +
-                f"; {SizeCheck(laws).tails_unchanged()[1]} (section System size)"),
-               ("every term of the estimator where ours could differ from the seed's is measured (κ, the normalisation, "
-                "the core width against the standard deviation; and the cell) and none brings the end within a factor 2 of "
+                f"; {SizeCheck(laws).tails_unchanged()[1]} (section System size)"
+                + (f"; {window_text}" if window_text and not window_spans else "")),
+               None if window_spans else ("every term of the estimator where ours could differ from the seed's is measured (κ, the normalisation, "
+                "the core width against the standard deviation, the velocities' time window; and the cell) and none brings the end within a factor 2 of "
                 f"2·10⁻³ (the nearest, the core width, ends at I {g(min(core), 2) if core else '—'}), so the gap is not "
                 "in the terms of the estimator compared, nor in the cell or the wall" + (f" (the seed's wall: I {g(wall_end, 2)})" if wall_end else "")
                 + ". What remains is the seed's own data: its Fig. 3 p.d.f.s (S 50, 200, 2000; not in its LaTeX source) "

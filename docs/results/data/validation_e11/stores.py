@@ -30,6 +30,15 @@ STORES = {
     "seed2": ("dZ_frictional_seed2.db.gz", "dZ_frictional_seed2",
               "sweeps/examples/dZ_frictional_seed2.json: a second realization (seed 2) of the S 20-100 lines of μp 0.4, "
               "I 3·10⁻⁴–0.2 (read by the row of δZ's exponent with friction only)"),
+    # One store, three campaigns: the same runs' Γ̇ from displacements between snapshots every 0.01,
+    # 0.03 and 0.1 strain (read by the tails row only).
+    "disp_w0p01": ("gamma_displacement.db.gz", "gamma_displacement",
+                   "sweeps/examples/gamma_displacement.json: Γ̇ with u_i from each grain's displacement between "
+                   "snapshots 0.01 strain apart (`dGamma_displacement_mean_rate`) beside the instantaneous one, μp 0, S 100 "
+                   "and 1000, I 10⁻³–0.03, `max_strain` 6; the same store holds the windows 0.03 and 0.1 "
+                   "(`gamma_displacement_w0p03.json`, `gamma_displacement_w0p1.json`)"),
+    "disp_w0p03": ("gamma_displacement.db.gz", "gamma_displacement_w0p03", "the window 0.03 strain"),
+    "disp_w0p1": ("gamma_displacement.db.gz", "gamma_displacement_w0p1", "the window 0.1 strain"),
     "size": ("size_N2000_e11.db.gz", "size_N2000_e11",
              "sweeps/examples/size_N2000_e11.json: the S 20 and 100 lines of μp 0 at N 2000, H 50"),
     "size_stiff": ("size_N2000_e11_stiff.db.gz", "size_N2000_e11_stiff",
