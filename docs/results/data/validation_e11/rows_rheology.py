@@ -302,9 +302,22 @@ def dZ_exponent_rows(laws):
         else:
             verdict = "open"
             why = test + ". " + "; ".join(t for _, _, t in evidence)
-            points = [(S, 1e-3, mu_p) for S in (20.0, 50.0, 100.0)] + [(S, 3e-3, mu_p) for S in (20.0, 50.0, 100.0)]
-            settle = (f"a second realization (seed 2) of the S 20–100 lines at I 10⁻³ and 3·10⁻³, to halve γ's errors "
-                      f"where the law fits ({len(points)} runs, {cost(laws, points)})")
+            if "seed2" in joined:
+                # Done: the second realization. What is left is the seed's cell, where the law may fit further in S.
+                first_S20 = next(((r["gamma"], r["gamma_err"]) for r in laws.dZ(mu_p)[1] if r["S"] == 20.0), (None, None))
+                both_S20 = next(((r["gamma"], r["gamma_err"]) for r in per_S if r["S"] == 20.0), (None, None))
+                points = [(S, I, mu_p) for S in (50.0, 100.0, 200.0) for I in (3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.2)]
+                settle = ("at N 500 the law fits only at S ≤ 200 (χ²/dof " + ", ".join(
+                    f"{g(r['chi2_dof'], 2)} at S {r['S']:g}" for r in per_S if r["S"] >= 500 and r["S"] <= 1000)
+                    + " above), and over S 20–200 the trend is not resolved even with a second realization "
+                    f"(S 20: γ {pm(*first_S20)} from the first realization alone, {pm(*both_S20)} with the second, "
+                    f"over {next((r['n'] for r in per_S if r['S'] == 20.0), 0)} runs); the seed's cell (N 2000, H 50) "
+                    f"on the S 50–200 lines, I 3·10⁻⁴–0.2 ({len(points)} runs, "
+                    f"{cost(laws, points, grains=2000, height=50)}), would test both")
+            else:
+                points = [(S, I, mu_p) for S in (20.0, 50.0, 100.0) for I in (3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.2)]
+                settle = (f"a second realization (seed 2) of the S 20–100 lines, to halve γ's errors where the law fits "
+                          f"({len(points)} runs, {cost(laws, points)})")
         rows.append(Row(f"δZ = δZ₀ + c·I^γ, {mu_p_name(mu_p)}: γ", q(text), ours, verdict, why, settle))
     return rows
 
