@@ -185,11 +185,20 @@ def decisions_section(decisions):
            "`granular export --db isostatic_refine.db --campaign isostatic_refine --decisions`: every run the "
            "refinement added, in the order decided, with the target it serves, the bracket it narrows, its predicted "
            "cost, the reason, and its state in the store.", ""]
+    shape_log = HERE / "shape_policy.log"
+    latest = ([l.split("added run ")[1].split(":")[0] for l in shape_log.read_text().splitlines()
+               if "refine: added run" in l] if shape_log.exists() else [])
+    later = [run for run in later if run not in latest]
     if later:
-        out += [f"The last {len(later)} decisions (from run {later[0]} on) were made after the campaign was stopped "
+        out += [f"{len(later)} decisions (from run {later[0]} on) were made after the campaign was stopped "
                 "(SIGTERM) and resumed with a newer build whose extension of an unbracketed column reads the slope at "
-                "its end rather than the chord through its two ends (README, the sweep reference's `refine`; its log "
-                "`new_policy.log` beside the store). Every decision before them is the earlier rule's.", ""]
+                "its end rather than the chord through its two ends (its log `new_policy.log` beside the store). Every "
+                "decision before them is the chord's.", ""]
+    if latest:
+        out += [f"The last {len(latest)} (from run {latest[0]} on) were made after a second stop and resume, with the "
+                "build whose extension of an unbracketed isostatic column reads the line's shape, δZ_bulk = "
+                "A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep reference's `refine`; its "
+                "log `shape_policy.log`); each reason says which rule it used.", ""]
     out += ["| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
     for k, d in enumerate(decisions, 1):
         out.append(f"| {k} | {d.get('target', '')} | {d.get('mu_p', 0):g} | {d.get('S', 0):g} | {d.get('I', 0):.3g} | "
@@ -238,6 +247,28 @@ def kill_section():
                   "tests/e2e/refine_campaign_test.cpp).", ""]
 
 
+def below_bound_section(refine, runs):
+    """The isostatic columns whose runs are all above zero down to the lower I bound: the crossing
+    lies below it, and the line's next campaign (sweeps/examples/isostatic_stiff.json, bounds from
+    10⁻⁵) takes it there."""
+    target = next((t for t in refine["targets"] if t.get("line") == "isostatic"), None)
+    stalled = [c for c in (target["columns"] if target else []) if c["state"] == "stalled" and "g > 0" in c["reason"]
+               and "bound" in c["reason"]]
+    if not stalled:
+        return []
+    parts = []
+    for c in stalled:
+        column = [r for r in runs if r["mu_p"] == c["mu_p"] and r["S"] == c["S"] and finite(r.get("dZ_bulk"))
+                  and r["status"] in ("converged", "unconverged")]
+        lowest = min(column, key=lambda r: r["I"]) if column else None
+        if lowest:
+            parts.append(f"μp {c['mu_p']:g}, S {c['S']:g}: `dZ_bulk` {pm(lowest['dZ_bulk'], lowest.get('dZ_bulk_err'))} "
+                         f"at I {lowest['I']:.3g}, its lowest finished run")
+    return ["**Below the bound.** " + "; ".join(parts) + ". There the isostatic crossing lies below the lower I bound, "
+            "so the column stalls; `sweeps/examples/isostatic_stiff.json` (S 1000 and 2000, bounds from 10⁻⁵) continues "
+            "the line there.", ""]
+
+
 def page(stores, sweep):
     analysis = stores.analysis(("refine",))
     refine = analysis["refine"]
@@ -270,6 +301,7 @@ def page(stores, sweep):
               "", "![The Refinement panel](img/isostatic_refine/refine-panel.png)", ""]
     parts += budget_section(refine, decisions, runs_by_id)
     parts += lines_section(analysis)
+    parts += below_bound_section(refine, runs)
     parts += targets_section(refine)
     parts += uniform_section(stores, sweep, runs, refine)
     parts += kill_section()
