@@ -312,8 +312,8 @@ def dZ_exponent_rows(laws):
                     + " above), and over S 20–200 the trend is not resolved even with a second realization "
                     f"(S 20: γ {pm(*first_S20)} from the first realization alone, {pm(*both_S20)} with the second, "
                     f"over {next((r['n'] for r in per_S if r['S'] == 20.0), 0)} runs); the seed's cell (N 2000, H 50) "
-                    f"on the S 50–200 lines, I 3·10⁻⁴–0.2 ({len(points)} runs, "
-                    f"{cost(laws, points, grains=2000, height=50)}), would test both")
+                    f"on the S 50–200 lines, I 3·10⁻⁴–0.2 (`sweeps/examples/size_N2000_e11_frictional_lines.json`, "
+                    f"{len(points)} runs, {cost(laws, points, grains=2000, height=50)}), would test both")
             else:
                 points = [(S, I, mu_p) for S in (20.0, 50.0, 100.0) for I in (3e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.2)]
                 settle = (f"a second realization (seed 2) of the S 20–100 lines, to halve γ's errors where the law fits "
