@@ -15,9 +15,25 @@
 #include <cstring>
 
 #include "engine/dynamics/integrator.hpp"
+#include "engine/dynamics/lanes.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
+
+// The top wall's grains' non-stored forces, summed: wall grains do not rotate; the bottom wall is
+// at rest and the top wall moves as one body, so its part of D/dt is this sum times the wall's
+// velocity.
+struct TopWallForce {
+  double x = 0, y = 0;
+};
+inline TopWallForce top_wall_non_stored_force(const System& s) {
+  TopWallForce sum;
+  for (int body = s.first_top(); body < s.body_count(); ++body) {
+    sum.x += s.dissipative.x(body);
+    sum.y += s.dissipative.y(body);
+  }
+  return sum;
+}
 
 // D/dt of the last step; call after the second half kick, forces of the step still in place.
 // The definition; the recorded step computes it with its second half kick
@@ -29,19 +45,9 @@ inline double non_stored_power(const System& s) {
   double power = 0;
   for (int i = 0; i < s.grains(); ++i)
     power += u.x(i) * b.vx[i] + u.y(i) * b.vy[i] - b.torque[i] * b.omega[i];
-  // Wall grains do not rotate; the bottom wall is at rest and the top wall moves as one body.
-  double top_x = 0, top_y = 0;
-  for (int body = s.first_top(); body < s.body_count(); ++body) {
-    top_x += u.x(body);
-    top_y += u.y(body);
-  }
-  return power + (top_x * s.top.vx + top_y * s.top.vy);
+  const TopWallForce top = top_wall_non_stored_force(s);
+  return power + (top.x * s.top.vx + top.y * s.top.vy);
 }
-
-// Four doubles as one AVX register (GCC's vector extension, as drift_grains in integrator.cpp);
-// memcpy in place for loads and stores, no function taking a Quad by value (gcc's -Wpsabi).
-using Quad = double __attribute__((vector_size(4 * sizeof(double))));
-using QuadIndex = long long __attribute__((vector_size(4 * sizeof(long long))));
 
 // The second half kick and D/dt of the step in one pass over the grains: the operations of
 // half_kick<Frictional> then non_stored_power, each lane the scalar one, and D's terms summed grain
@@ -52,7 +58,7 @@ double half_kick_and_non_stored_power(System& s) {
   Bodies& b = s.bodies;
   const int n = s.grains();
   const double half_dt = 0.5 * s.constants.dt;
-  const Quad half_dt4 = {half_dt, half_dt, half_dt, half_dt};
+  const Lanes half_dt4 = {half_dt, half_dt, half_dt, half_dt};
   double* __restrict vx = b.vx.data();
   double* __restrict vy = b.vy.data();
   double* __restrict omega = b.omega.data();
@@ -64,8 +70,8 @@ double half_kick_and_non_stored_power(System& s) {
   const double* __restrict u = s.dissipative.xy.data();
   double power = 0;
   int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    Quad v_x, v_y, spin, f_x, f_y, tau, mass_inverse, ledger_low, ledger_high;
+  for (; i + kLanes <= n; i += kLanes) {
+    Lanes v_x, v_y, spin, f_x, f_y, tau, mass_inverse, ledger_low, ledger_high;
     std::memcpy(&v_x, vx + i, sizeof v_x);
     std::memcpy(&v_y, vy + i, sizeof v_y);
     std::memcpy(&f_x, fx + i, sizeof f_x);
@@ -78,7 +84,7 @@ double half_kick_and_non_stored_power(System& s) {
     std::memcpy(vx + i, &v_x, sizeof v_x);
     std::memcpy(vy + i, &v_y, sizeof v_y);
     if constexpr (Frictional) {
-      Quad inertia_inverse;
+      Lanes inertia_inverse;
       std::memcpy(&inertia_inverse, inverse_inertia + i, sizeof inertia_inverse);
       spin += tau * inertia_inverse * half_dt4;
       std::memcpy(omega + i, &spin, sizeof spin);
@@ -86,10 +92,10 @@ double half_kick_and_non_stored_power(System& s) {
     // U of the four grains: x0 y0 x1 y1 | x2 y2 x3 y3, taken apart into x0..x3 and y0..y3
     std::memcpy(&ledger_low, u + 2 * i, sizeof ledger_low);
     std::memcpy(&ledger_high, u + 2 * i + 4, sizeof ledger_high);
-    const Quad u_x = __builtin_shuffle(ledger_low, ledger_high, QuadIndex{0, 2, 4, 6});
-    const Quad u_y = __builtin_shuffle(ledger_low, ledger_high, QuadIndex{1, 3, 5, 7});
-    const Quad term = u_x * v_x + u_y * v_y - tau * spin;
-    for (int lane = 0; lane < 4; ++lane) power += term[lane];
+    const Lanes u_x = __builtin_shuffle(ledger_low, ledger_high, LaneIndex{0, 2, 4, 6});
+    const Lanes u_y = __builtin_shuffle(ledger_low, ledger_high, LaneIndex{1, 3, 5, 7});
+    const Lanes term = u_x * v_x + u_y * v_y - tau * spin;
+    for (int lane = 0; lane < kLanes; ++lane) power += term[lane];
   }
   for (; i < n; ++i) {
     vx[i] += fx[i] * inverse_mass[i] * half_dt;
@@ -98,12 +104,8 @@ double half_kick_and_non_stored_power(System& s) {
     power += u[2 * i] * vx[i] + u[2 * i + 1] * vy[i] - torque[i] * omega[i];
   }
   half_kick_top_wall(s);
-  double top_x = 0, top_y = 0;
-  for (int body = s.first_top(); body < s.body_count(); ++body) {
-    top_x += s.dissipative.x(body);
-    top_y += s.dissipative.y(body);
-  }
-  return power + (top_x * s.top.vx + top_y * s.top.vy);
+  const TopWallForce top = top_wall_non_stored_force(s);
+  return power + (top.x * s.top.vx + top.y * s.top.vy);
 }
 
 }  // namespace granular::engine

@@ -4,25 +4,20 @@
 #include <cmath>
 #include <cstring>
 
+#include "engine/dynamics/lanes.hpp"
 #include "engine/dynamics/wall_backing.hpp"
 
 namespace granular::engine {
 
 namespace {
 
-// Four doubles as one AVX register (GCC's vector extension): drift_grains's loop, which gcc does
-// not vectorize by itself (under -ftrapping-math it if-converts neither the wrap nor the maximum).
-// Loads and stores are memcpy in place, not helper functions: a function taking or returning a
-// Lanes by value has an ABI that depends on -march (gcc's -Wpsabi, an error in the sanitizers'
-// build, which has no -march).
-using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
-constexpr int kLanes = 4;
-
-// x += v dt for the free grains, x wrapped into [0, W); returns max(fastest2, max |v|²). Four
-// grains at a time with the values of the plain loop: each operation is the scalar one lane by
-// lane, wrap's branches are selects between values both computed, and the running maximum is
-// kept per lane (std::max's a < b ? b : a), the lanes' maximum then being the whole one's (max is
-// exact, and std::max skips a NaN |v|² in a lane as in one running maximum).
+// x += v dt for the free grains, x wrapped into [0, W); returns max(fastest2, max |v|²). A loop
+// gcc does not vectorize by itself (under -ftrapping-math it if-converts neither the wrap nor the
+// maximum), so four grains at a time (lanes.hpp) with the values of the plain loop: each
+// operation is the scalar one lane by lane, wrap's branches are selects between values both
+// computed, and the running maximum is kept per lane (std::max's a < b ? b : a), the lanes'
+// maximum then being the whole one's (max is exact, and std::max skips a NaN |v|² in a lane as
+// in one running maximum).
 double drift_grains(int n, double dt, double width, double* __restrict x, double* __restrict y,
                     const double* __restrict vx, const double* __restrict vy, double fastest2) {
   const Lanes dt4 = {dt, dt, dt, dt}, width4 = {width, width, width, width}, zero4 = {0, 0, 0, 0};
