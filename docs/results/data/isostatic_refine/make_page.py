@@ -177,18 +177,20 @@ def uniform_section(stores, sweep, runs, refine):
     ]
 
 
+def runs_added_in(log):
+    """The run ids a committed `granular run` log says the refinement added, in order."""
+    path = HERE / log
+    return ([l.split("added run ")[1].split(":")[0] for l in path.read_text().splitlines()
+             if "refine: added run" in l] if path.exists() else [])
+
+
 def decisions_section(decisions):
-    policy_log = HERE / "new_policy.log"
-    later = ([l.split("added run ")[1].split(":")[0] for l in policy_log.read_text().splitlines()
-              if "refine: added run" in l] if policy_log.exists() else [])
+    latest = runs_added_in("shape_policy.log")
+    later = [run for run in runs_added_in("new_policy.log") if run not in latest]
     out = ["## The decisions log", "",
            "`granular export --db isostatic_refine.db --campaign isostatic_refine --decisions`: every run the "
            "refinement added, in the order decided, with the target it serves, the bracket it narrows, its predicted "
            "cost, the reason, and its state in the store.", ""]
-    shape_log = HERE / "shape_policy.log"
-    latest = ([l.split("added run ")[1].split(":")[0] for l in shape_log.read_text().splitlines()
-               if "refine: added run" in l] if shape_log.exists() else [])
-    later = [run for run in later if run not in latest]
     if later:
         out += [f"{len(later)} decisions (from run {later[0]} on) were made after the campaign was stopped "
                 "(SIGTERM) and resumed with a newer build whose extension of an unbracketed column reads the slope at "

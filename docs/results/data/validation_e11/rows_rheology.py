@@ -253,10 +253,14 @@ def dZ_exponent_rows(laws):
     zeta = "dZ_bulk=dZ_bulk_zeta_fraction"
     for mu_p in MU_PS:
         text, paper = seeds[mu_p]
-        # With friction, the second realization of the S 20-100 lines joins the row when committed.
+        # With friction, the second realization of the S 20-100 lines joins the row when committed;
+        # otherwise the page's own analysis and runs.
         joined = N500 + ("seed2",) if mu_p > 0 and laws.stores.has("seed2") else N500
-        analysis = laws.stores.analysis(joined, gamma=False)
-        runs = laws.runs_of(mu_p, [r for name in joined for r in usable_runs(laws.stores, name, analysis)])
+        if joined == N500:
+            analysis, runs = laws.A, laws.runs_of(mu_p)
+        else:
+            analysis = laws.stores.analysis(joined, gamma=False)
+            runs = laws.runs_of(mu_p, [r for name in joined for r in usable_runs(laws.stores, name, analysis)])
         _, per_S, gammas, constrained, trend = laws.dZ(mu_p, analysis)
         mean = weighted_mean([v for _, v, _ in constrained], [e for _, _, e in constrained])
         _, zeta_per_S, zeta_gammas, zeta_constrained, zeta_trend = laws.dZ(mu_p, laws.stores.analysis(joined, reading=zeta))
@@ -274,11 +278,11 @@ def dZ_exponent_rows(laws):
         # sweeps/examples/dZ_plateau.json took S 200-500 down to I 10⁻⁴), the law fitting there, in
         # our count and, with friction, in the seed's ζ (the fraction of sliding contacts); the
         # exponent read run by run instead of fit by fit; and the seed's cell (N 2000).
+        # (laws.dZ's per_S are the fitted S already)
         readings = [(per_S, "dZ_bulk", "ours")]
         if mu_p > 0:
-            readings.append(([r for r in zeta_per_S], "dZ_bulk_zeta_fraction", "the seed's ζ, the fraction of sliding contacts"))
-        evidence = [plateau_evidence(runs, [r for r in rs if not r.get("insufficient_data")], key, name)
-                    for rs, key, name in readings]
+            readings.append((zeta_per_S, "dZ_bulk_zeta_fraction", "the seed's ζ, the fraction of sliding contacts"))
+        evidence = [plateau_evidence(runs, rs, key, name) for rs, key, name in readings]
         falls = any(f for f, _, _ in evidence) and not any(r for _, r, _ in evidence)
         large = size_gammas(laws, mu_p)
         size_falls = len(large) >= 2 and large[-1][1] + 2 * large[-1][2] < large[0][1] - 2 * large[0][2]

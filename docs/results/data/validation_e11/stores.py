@@ -102,8 +102,9 @@ class Stores:
             if not source.exists():
                 continue
             target = self.folder / pathlib.Path(archive).name[:-3]
-            with gzip.open(source, "rb") as packed, open(target, "wb") as out:
-                shutil.copyfileobj(packed, out)
+            if not target.exists():  # one archive may hold several campaigns of the table
+                with gzip.open(source, "rb") as packed, open(target, "wb") as out:
+                    shutil.copyfileobj(packed, out)
             self.paths[name] = str(target)
         self._analyses = {}
         self._exports = {}
