@@ -10,6 +10,7 @@
 // otherwise. The results pages are generated from this output.
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -47,13 +48,16 @@ Source source_named(const std::string& text) {
   return {text.substr(0, colon), text.substr(colon + 1)};
 }
 
-std::vector<analysis::RunPoint> points_of(const Source& source,
-                                          const std::vector<const analysis::Reading*>& chosen) {
-  store::Store db = store::Store::open_read_only(source.db);
+store::Campaign campaign_of(store::Store& db, const Source& source) {
   auto campaign = db.find_campaign(std::string_view(source.campaign));
   if (!campaign)
     throw cli::UsageError("--campaign " + source.campaign + ": no such campaign in " + source.db);
-  return analysis::run_points(db.analysis_inputs_of_campaign(campaign->id), chosen);
+  return *campaign;
+}
+
+std::vector<analysis::RunPoint> points_of(store::Store& db, const Source& source,
+                                          const std::vector<const analysis::Reading*>& chosen) {
+  return analysis::run_points(db.analysis_inputs_of_campaign(campaign_of(db, source).id), chosen);
 }
 
 // "LOW:HIGH" of --I-range, both > 0 and LOW <= HIGH; empty: every I.
@@ -120,9 +124,13 @@ int analyse(int argc, char** argv) {
   std::vector<analysis::RunPoint> points;
   std::set<std::string> seen;
   nlohmann::json from = nlohmann::json::array();
+  // The main store stays open for the refinement state below; the others only while read.
+  store::Store main_db = store::Store::open_read_only(sources.front().db);
   for (const Source& source : sources) {
     int added = 0;
-    for (analysis::RunPoint& point : points_of(source, chosen))
+    std::optional<store::Store> other;
+    if (&source != &sources.front()) other.emplace(store::Store::open_read_only(source.db));
+    for (analysis::RunPoint& point : points_of(other ? *other : main_db, source, chosen))
       if (point.I_target >= I_low && point.I_target <= I_high && seen.insert(point.run_id).second) {
         if (args.is_set("no-gamma-pdf")) point.gamma_pdf = {};
         points.push_back(std::move(point));
@@ -134,12 +142,8 @@ int analyse(int argc, char** argv) {
   for (const auto* reading : chosen)
     names.push_back(std::string(reading->statistic) + "=" + reading->key);
   const analysis::CampaignAnalysis result = analysis::analyse_campaign(points);
-  nlohmann::json refine;
-  {
-    store::Store db = store::Store::open_read_only(sources.front().db);
-    if (auto campaign = db.find_campaign(std::string_view(sources.front().campaign)))
-      refine = server::refinement_json(db, *campaign);
-  }
+  const nlohmann::json refine =
+      server::refinement_json(main_db, campaign_of(main_db, sources.front()));
   std::cout << nlohmann::json{{"sources", from},
                               {"refine", refine},
                               {"readings", names},
