@@ -394,6 +394,14 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     }
     if (S_of.back().empty() || !same_S(S_of.back().back(), S)) S_of.back().push_back(S);
   }
+  std::vector<std::pair<double, double>> busy;  // columns with a run still to end
+  for (const auto& p : existing)
+    if (!p.settled) busy.push_back({p.mu_p, p.S});
+  const auto waits = [&](double mu_p, double S) {  // S NaN: a target over every S of the μp
+    return std::any_of(busy.begin(), busy.end(), [&](const auto& b) {
+      return same_S(b.first, mu_p) && (std::isnan(S) || same_S(b.second, S));
+    });
+  };
   std::vector<Candidate> candidates;
   std::vector<NewSCandidate> new_S;
   for (std::size_t t = 0; t < spec.targets.size(); ++t) {
@@ -403,7 +411,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       const std::size_t first = candidates.size();
       if (target.kind == sched::RefineTarget::Kind::line) {
         crossing_columns(target, t, a, S_of[m], existing, bounds, cost, candidates);
-        new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
+        if (busy.empty()) new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
       } else if (target.name == "mu_c")
         error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,
                       candidates);
@@ -414,6 +422,12 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
         alpha_column(target, t, a, S_of[m], existing, bounds, cost, candidates);
     }
   }
+  for (Candidate& c : candidates)
+    if (c.step.kind != ColumnStep::Kind::met && waits(c.column.mu_p, c.column.S)) {
+      c.step.kind = ColumnStep::Kind::stalled;  // not added; its state says why
+      c.column.state = "waiting";
+      c.column.reason = "a run of this column is still to end";
+    }
 
   // Cheapest first, then the target's order, μp and S: the same inputs, the same order.
   struct Adding {
@@ -464,6 +478,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   }
   for (auto& c : candidates) {
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);
+    if (c.column.state == "waiting") ++decision.waiting;
     decision.columns.push_back(c.column);
   }
   // New S values after every column's own step, each S's runs together or none of them; an S

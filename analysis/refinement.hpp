@@ -28,6 +28,13 @@
 // committed core-hours (spent + left of the runs it has) plus theirs stay within the budget.
 // Then, with bounds on S, the new S values a line asks for (analysis/refinement_new_S.hpp), by
 // target, μp and S, each S's runs admitted together within what is left.
+// A column (μp, S) with a run still to finish (pending or running) is not decided: its targets
+// are `waiting`, with no proposal, and so are the targets that read several columns (α, new S
+// values) while any column waits. A column is decided only from its settled runs, so its
+// decisions are the same whether they are taken the moment its own runs end (a free core while
+// another column's run goes on) or once the whole campaign's have: per column the same runs
+// follow from the same results, in whatever order the columns finish. (Where the budget binds,
+// which column's run is admitted last can follow that order.)
 // Each run stops on what its target needs (sched::stopping_statistics_for; the union where
 // several targets ask for the same run) and is priced so. With the section's warm_start, it
 // starts from the end state of the run of its (μp, S) nearest in I that finished and was used
@@ -100,7 +107,7 @@ struct TargetColumn {
   double I_low = std::numeric_limits<double>::quiet_NaN();
   double I_high = std::numeric_limits<double>::quiet_NaN();
   double I_err = std::numeric_limits<double>::quiet_NaN();
-  std::string state;  // met, add, stalled, budget
+  std::string state;  // met, add, stalled, budget, waiting (a run of its column still to end)
   std::string reason;
 };
 
@@ -108,6 +115,7 @@ struct RefinementDecision {
   std::vector<Proposal> runs;         // admitted, in the order decided
   std::vector<TargetColumn> columns;  // every target at every column
   bool budget_exhausted = false;      // a proposal did not fit in what is left
+  std::size_t waiting = 0;            // target columns not decided: a run of theirs still to end
   bool all_met() const;
 };
 
@@ -118,6 +126,7 @@ struct ExistingPoint {
   std::string left_out = "";
   std::string run_id = "";
   bool has_end_state = false;  // it ended converged or unconverged and kept its end state
+  bool settled = true;  // it has ended (finished, failed or cancelled): not pending or running
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), stopping on `stopping_statistics`

@@ -75,10 +75,12 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
     const auto why = left_out.find(run.run_id);
     const bool ended =
         run.state == store::RunState::converged || run.state == store::RunState::unconverged;
+    const bool settled =
+        run.state != store::RunState::pending && run.state != store::RunState::running;
     existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
                         run.parameters.point.inertial_number,
                         why != left_out.end() ? why->second : "", run.run_id,
-                        ended && with_end_state.count(run.run_id) > 0});
+                        ended && with_end_state.count(run.run_id) > 0, settled});
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.
@@ -147,8 +149,8 @@ bool refine_idle_campaigns(store::SharedStore& shared,
   try {
     // Cheap: no join over the runs, no parse of a campaign without the section.
     const auto done =
-        shared.with([](store::Store& s) { return s.done_campaigns_mentioning("\"refine\""); });
-    for (const store::Store::DoneCampaign& campaign : done) {
+        shared.with([](store::Store& s) { return s.refinable_campaigns_mentioning("\"refine\""); });
+    for (const store::Store::RefinableCampaign& campaign : done) {
       if (auto it = decided.find(campaign.id);
           it != decided.end() && it->second == campaign.results_revision)
         continue;
@@ -166,7 +168,7 @@ bool refine_idle_campaigns(store::SharedStore& shared,
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name
                   << "': refine: added run " << round.added.run_ids[k] << ": "
                   << why_text(round.added_proposals[k]) << "\n";
-      if (round.finished())
+      if (round.finished() && round.settled())
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
                   << (round.decision.all_met() ? "every target met" : "nothing more to add")
                   << "; committed " << round.committed_core_hours << " of "

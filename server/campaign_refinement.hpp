@@ -4,7 +4,9 @@
 // with the provenance saying why: store::Store::add_refined_runs). Here because it joins the
 // three layers that may not use one another: the store, the analysis and the sweep (its
 // cost model and the run it makes at a point). Every claimer refines through it: `granular run`
-// once its plan is done; the decision is derived from the store alone, so a round replayed
+// whenever a core is free and its plan has nothing ready (the columns whose runs have all
+// ended are decided; the others wait, analysis/refinement.hpp) and once its plan is done;
+// serve whenever a worker finds nothing to claim; the decision is derived from the store alone, so a round replayed
 // after a crash proposes the same runs and adds none twice.
 #include <cstdint>
 #include <map>
@@ -27,8 +29,11 @@ struct RoundResult {
   double budget_core_hours = 0;
   double spent_core_hours = 0;  // the campaign's runs up to the strain they reached (cost model)
   double committed_core_hours = 0;  // spent + what its open runs are predicted to cost still
-  // Nothing more to do: every target met, the budget spent, or no proposal added a run.
+  // No run added: every target met, the budget spent, no proposal added a run, or (unless
+  // settled) the columns that could add one still wait for their runs.
   bool finished() const { return added.run_ids.empty(); }
+  // Every column was decided: none had a run still to end.
+  bool settled() const { return decision.waiting == 0; }
 };
 
 // Decides from the campaign's stored runs, without writing (what /api/campaigns/{id} reports).
@@ -46,8 +51,9 @@ engine::RunParameters refined_parameters(const sweeps::SweepSpec& spec,
 RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
                          const sweeps::SweepSpec& spec);
 
-// `serve`'s round (LocalWorkerOptions::when_idle): every campaign with a "refine" section whose
-// runs have all ended and whose results changed since it was last decided (`decided`: campaign
+// `serve`'s round (LocalWorkerOptions::when_idle): every active or done campaign with a "refine"
+// section whose results changed since it was last decided (its columns whose runs have all
+// ended are decided, analysis/refinement.hpp) (`decided`: campaign
 // id -> results_revision) gets a round; each run added is said on stderr. True if any was added.
 // A store fault is said once and adds nothing (the next idle poll tries again).
 bool refine_idle_campaigns(store::SharedStore& store,

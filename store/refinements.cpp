@@ -81,13 +81,14 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
   return added;
 }
 
-std::vector<Store::DoneCampaign> Store::done_campaigns_mentioning(std::string_view text) const {
+std::vector<Store::RefinableCampaign> Store::refinable_campaigns_mentioning(
+    std::string_view text) const {
   sqlite::Statement select(impl_->database, R"sql(
 SELECT id, name, definition, results_revision FROM campaigns
-WHERE status = 'done' AND instr(definition, ?1) > 0 ORDER BY id
+WHERE status IN ('active', 'done') AND instr(definition, ?1) > 0 ORDER BY id
 )sql");
   select.bind_all(text);
-  std::vector<DoneCampaign> campaigns;
+  std::vector<RefinableCampaign> campaigns;
   while (select.step()) campaigns.push_back({select.integer(0), select.text(1), select.text(2), select.integer(3)});
   return campaigns;
 }

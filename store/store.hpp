@@ -203,15 +203,16 @@ class Store {
   // already in the campaign changes nothing, so a decision replayed from the same state adds
   // nothing twice. Refused (TransitionError) for a cancelled campaign, as extend is.
   RefinedRunsAdded add_refined_runs(std::int64_t campaign_id, std::span<const RefinedRun> runs, int priority = 0);
-  // The done campaigns (every run ended) whose definition contains `text` (e.g. the key of a
-  // section), with their name, definition and change counters but without the progress counts:
-  // a cheap poll (no join over the runs) for an idle claimer looking for a campaign to refine.
-  struct DoneCampaign {
+  // The active and done campaigns (not cancelled) whose definition contains `text` (e.g. the
+  // key of a section), with their name, definition and change counters but without the progress
+  // counts: a cheap poll (no join over the runs) for an idle claimer looking for a campaign to
+  // refine (a column of it may be decided while another's runs go on).
+  struct RefinableCampaign {
     std::int64_t id = 0;
     std::string name, definition;
     std::int64_t results_revision = 0;
   };
-  std::vector<DoneCampaign> done_campaigns_mentioning(std::string_view text) const;
+  std::vector<RefinableCampaign> refinable_campaigns_mentioning(std::string_view text) const;
   // The campaign's runs that have a checkpoint (for a finished run: its end state), by id; the
   // blobs are not read.
   std::vector<std::string> campaign_runs_with_checkpoint(std::int64_t campaign_id) const;

@@ -6,13 +6,20 @@
 namespace granular::sweeps {
 
 Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(options) {
+  add(std::move(runs));
+}
+
+std::size_t Plan::add(std::vector<RunDescription> runs) {
+  std::size_t added = 0;
   for (auto& run : runs) {
     if (index_.count(run.id)) continue;
     // A run still marked running belongs to a process that is gone: it resumes.
     if (run.state == RunState::running) run.state = RunState::pending;
     index_[run.id] = runs_.size();
     runs_.push_back(std::move(run));
+    ++added;
   }
+  return added;
 }
 
 // The planner's rule, on what this plan knows: a run it started is running under a lease that

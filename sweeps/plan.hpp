@@ -60,6 +60,11 @@ class Plan {
   // wins. A run found `running` (a process that died holding it) is pending again.
   explicit Plan(std::vector<RunDescription> runs, PlanOptions options = {});
 
+  // Runs found while the plan is driven (like ninja's dyndep: a refinement's runs, decided
+  // once a column's runs have ended), after those it holds, in the order given; a run it holds
+  // already is left as it is. Returns how many were new.
+  std::size_t add(std::vector<RunDescription> runs);
+
   // The first ready run in the given order, marked running; nullopt when nothing is ready. (Cancelling is
   // the store's: a cancelled campaign's runs come in as cancelled, or give up while running.)
   std::optional<RunTicket> next();
@@ -99,11 +104,14 @@ class Runner {
 
 // Starts ready runs while slots are free, feeds completions back, until the plan is done or
 // `stop_requested()` turns true (then it stops the runner and collects what is running).
-// Returns the number of tickets started.
-template <typename StopRequested>
-std::size_t drive(Plan& plan, Runner& runner, StopRequested stop_requested) {
+// `when_idle(plan)` is asked, at most once after each completion, when a slot is free, nothing
+// is ready and a run is still going: it may add runs to the plan (Plan::add), which then start
+// in the free slot. With nothing running the drive ends instead (the caller decides what comes
+// next with every run ended). Returns the number of tickets started.
+template <typename StopRequested, typename WhenIdle>
+std::size_t drive(Plan& plan, Runner& runner, StopRequested stop_requested, WhenIdle when_idle) {
   std::size_t started = 0, running = 0;
-  bool stopping = false;
+  bool stopping = false, may_ask = true;
   for (;;) {
     if (!stopping && stop_requested()) {
       stopping = true;
@@ -111,6 +119,11 @@ std::size_t drive(Plan& plan, Runner& runner, StopRequested stop_requested) {
     }
     while (!stopping && running < runner.slots()) {
       auto ticket = plan.next();
+      if (!ticket && may_ask && running > 0) {
+        may_ask = false;
+        when_idle(plan);
+        ticket = plan.next();
+      }
       if (!ticket) break;
       runner.start(*ticket);
       ++started, ++running;
@@ -119,8 +132,14 @@ std::size_t drive(Plan& plan, Runner& runner, StopRequested stop_requested) {
     Runner::Completion completion = runner.wait();
     --running;
     plan.complete(completion.id, completion.outcome);
+    may_ask = true;
   }
   return started;
+}
+
+template <typename StopRequested>
+std::size_t drive(Plan& plan, Runner& runner, StopRequested stop_requested) {
+  return drive(plan, runner, stop_requested, [](Plan&) {});
 }
 
 }  // namespace granular::sweeps

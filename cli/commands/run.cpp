@@ -81,6 +81,12 @@ class DisplayingRunner : public sweeps::Runner {
     }
   }
 
+  // Runs the plan gained while driven (a refinement's), with their predicted core-seconds.
+  void add_runs(const std::map<std::string, double>& costs) {
+    for (const auto& [id, cost] : costs)
+      if (costs_.emplace(id, cost).second) total_cost_ += cost;
+  }
+
   void finish() {
     if (tty_) clear();
     else plain_status();  // the last summary: what the campaign cost and what is left
@@ -319,7 +325,29 @@ int run(int argc, char** argv) {
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
     DisplayingRunner display(pool, plan, board, spec.name, costs, shared, campaign);
-    sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); });
+    // A core free with nothing ready while a run goes on: the columns whose runs have all ended
+    // are decided now (the others wait for theirs), so the core does not idle until the last
+    // run of the round ends. The same decisions as at the round's end (analysis/refinement.hpp).
+    const auto refine_ended_columns = [&](sweeps::Plan& driven) {
+      if (!spec.refine) return;
+      try {
+        const auto round =
+            shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
+        if (round.finished()) return;
+        report_refinement(spec.name, round);
+        std::map<std::string, double> added;
+        for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
+          added[round.added.run_ids[k]] = round.added_proposals[k].predicted_core_hours * 3600;
+        display.add_runs(added);
+        driven.add(sweeps::describe_runs(
+            shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+      } catch (const std::exception& e) {
+        // Nothing added: the round once the plan is done tries again.
+        std::cerr << spec.name << ": refine: " << e.what() << "\n";
+      }
+    };
+    sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); },
+                  refine_ended_columns);
     display.finish();
     if (!spec.refine || g_stop_requested || executor.conflict()) break;
     const auto round = shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 
 #include "analysis/refinement_extension.hpp"
 
@@ -154,6 +155,77 @@ TEST(Refinement, SameInputsSameDecisions) {
   refine(b, s);
   ASSERT_EQ(a.runs.size(), b.runs.size());
   for (std::size_t k = 0; k < a.runs.size(); ++k) EXPECT_EQ(a.runs[k].I, b.runs[k].I);
+}
+
+TEST(Refinement, AColumnWithARunStillToEndWaitsAndTheOtherIsDecidedAsWithEveryRunEnded) {
+  Synthetic campaign;
+  for (double S : {100.0, 1000.0})
+    for (double I : {0.3, 0.1}) campaign.run(S, I);
+  const auto s = spec(0.05, 10);
+  const auto settled = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(settled.runs.size(), 2u);  // one per column
+  EXPECT_EQ(settled.waiting, 0u);
+  auto existing = campaign.existing();
+  ExistingPoint going{0, 1000, 0.05};  // S 1000's run still running: no sample yet
+  going.settled = false;
+  existing.push_back(going);
+  const auto partial = decide_refinement(s, campaign.analysis(), existing, 0, campaign.cost);
+  ASSERT_EQ(partial.runs.size(), 1u);
+  EXPECT_EQ(partial.runs[0].S, 100);
+  const auto at_100 = std::find_if(settled.runs.begin(), settled.runs.end(),
+                                   [](const Proposal& p) { return p.S == 100; });
+  ASSERT_NE(at_100, settled.runs.end());
+  EXPECT_EQ(partial.runs[0].I, at_100->I);
+  EXPECT_EQ(partial.runs[0].reason, at_100->reason);
+  EXPECT_EQ(partial.waiting, 1u);
+  for (const auto& c : partial.columns)
+    EXPECT_EQ(c.state, c.S == 1000 ? "waiting" : "add") << c.S << ": " << c.reason;
+}
+
+TEST(Refinement, AColumnDecidedOnItsOwnRunsGivesTheSameRunsInWhateverOrderTheColumnsFinish) {
+  // Round by round (every run ended before each decision) against a decision after each single
+  // run's end with the other column's run still going, in two opposite finishing orders.
+  const auto s = spec(0.02, 100);
+  const auto grid = [](Synthetic& c) {
+    for (double S : {100.0, 1000.0})
+      for (double I : {0.3, 0.1}) c.run(S, I);
+  };
+  const auto per_S = [](const Synthetic& c) {
+    std::map<double, std::vector<double>> I;
+    for (const auto& r : c.runs) I[r.S].push_back(r.I);
+    for (auto& [S, values] : I) std::sort(values.begin(), values.end());
+    return I;
+  };
+  Synthetic by_rounds;
+  grid(by_rounds);
+  refine(by_rounds, s);
+  for (double first : {100.0, 1000.0}) {
+    Synthetic one_by_one;
+    grid(one_by_one);
+    std::vector<std::pair<double, double>> going;  // (S, I) of the runs not ended yet
+    for (int ends = 0; ends < 200; ++ends) {
+      auto existing = one_by_one.existing();
+      double committed = one_by_one.spent;
+      for (const auto& [S, I] : going) {
+        ExistingPoint point{0, S, I};
+        point.settled = false;
+        existing.push_back(point);
+        committed += one_by_one.cost(0, S, I, 0);
+      }
+      for (const auto& p : decide_refinement(s, one_by_one.analysis(), existing, committed,
+                                             one_by_one.cost).runs)
+        going.push_back({p.S, p.I});
+      if (going.empty()) break;
+      // The run of the column `first` ends first whenever that column has one going.
+      auto ending = std::find_if(going.begin(), going.end(), [&](const auto& g) { return g.first == first; });
+      if (ending == going.end()) ending = going.begin();
+      one_by_one.run(ending->first, ending->second);
+      going.erase(ending);
+    }
+    EXPECT_TRUE(going.empty());
+    EXPECT_EQ(per_S(one_by_one), per_S(by_rounds)) << "S " << first << " first";
+  }
+  EXPECT_GT(by_rounds.runs.size(), 6u);  // both columns needed several steps
 }
 
 TEST(Refinement, ProposalsAreRoundedAndNeverRepeatARun) {

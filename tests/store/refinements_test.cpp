@@ -92,21 +92,26 @@ TEST_F(Refinements, ACancelledCampaignIsNotRefinedAndAnUnknownOneIsNotFound) {
   EXPECT_EQ(store.find_campaign(created.id)->progress.total, 1);
 }
 
-TEST_F(Refinements, DoneCampaignsMentioningAreTheEndedOnesWithTheText) {
+TEST_F(Refinements, RefinableCampaignsMentioningAreTheActiveAndDoneOnesWithTheText) {
   Store store = open();
   const auto refined = store.create_campaign("refined", R"({"refine": {}})", std::vector{point(100, 0.1, 0)});
   store.create_campaign("fixed", "{}", std::vector{point(100, 0.01, 0)});
-  EXPECT_TRUE(store.done_campaigns_mentioning("\"refine\"").empty());  // its run is pending
+  const auto cancelled = store.create_campaign("gone", R"({"refine": {}})", std::vector{point(200, 0.1, 0)});
+  store.cancel_campaign(cancelled.id);
+  // Active (its run pending): a column whose runs have ended may be decided meanwhile.
+  auto listed = store.refinable_campaigns_mentioning("\"refine\"");
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].id, refined.id);
   while (auto claimed = store.claim_next_run({"w", {}, {}})) {
     auto results = testing::distinct_results(3);
     results.status = engine::RunStatus::converged;
     store.finish_run(claimed->lease, results);
   }
-  const auto done = store.done_campaigns_mentioning("\"refine\"");
-  ASSERT_EQ(done.size(), 1u);
-  EXPECT_EQ(done[0].id, refined.id);
-  EXPECT_EQ(done[0].name, "refined");
-  EXPECT_EQ(done[0].results_revision, store.find_campaign(refined.id)->results_revision);
+  listed = store.refinable_campaigns_mentioning("\"refine\"");  // done now
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].id, refined.id);
+  EXPECT_EQ(listed[0].name, "refined");
+  EXPECT_EQ(listed[0].results_revision, store.find_campaign(refined.id)->results_revision);
 }
 
 }  // namespace

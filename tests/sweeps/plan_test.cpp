@@ -170,6 +170,38 @@ TEST(Plan, ResumeAfterInterruptionRunsEveryRunExactlyOnce) {
   }
 }
 
+TEST(Plan, AFreeSlotWithNothingReadyAsksForRunsWhileAnotherRunGoesOn) {
+  // Two columns' runs a and b; a ends first (the fake runner ends the oldest first). Its free
+  // slot finds nothing ready, so when_idle is asked while b is still going, and the run it adds
+  // (a's next, a refinement decided on a's column alone) starts beside b, not after it.
+  Plan plan({{"a"}, {"b"}});
+  FakeRunner runner(2);
+  std::vector<std::size_t> running_when_asked;
+  const auto when_idle = [&](Plan& p) {
+    running_when_asked.push_back(p.counts().running);
+    if (running_when_asked.size() == 1) {
+      EXPECT_EQ(p.add({{"a2"}, {"a"}}), 1u);  // a: held already
+    }
+  };
+  EXPECT_EQ(drive(plan, runner, never, when_idle), 3u);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "b", "a2"}));
+  // Asked once when a ended (b running), once when b ended (a2 running); never with nothing
+  // running (the drive ends then, and its caller decides with every run ended), and never
+  // twice without a completion between.
+  EXPECT_EQ(running_when_asked, (std::vector<std::size_t>{1, 1}));
+  EXPECT_EQ(runner.max_concurrent, 2u);
+  EXPECT_EQ(plan.counts().finished, 3u);
+  EXPECT_TRUE(plan.done());
+}
+
+TEST(Plan, NothingIsAskedWhileARunIsReady) {
+  Plan plan({{"a"}, {"b"}, {"c"}});
+  FakeRunner runner(1);
+  std::size_t asked = 0;
+  drive(plan, runner, never, [&](Plan&) { ++asked; });
+  EXPECT_EQ(asked, 0u);  // one slot: each completion found the next run ready, the last none running
+}
+
 TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
   Plan plan({{"orphan", RunState::running}, {"done", RunState::finished}});
   EXPECT_EQ(start_order(plan), (std::vector<std::string>{"orphan"}));

@@ -254,20 +254,29 @@ def below_bound_section(refine, runs):
     lies below it, and the line's next campaign (sweeps/examples/isostatic_stiff.json, bounds from
     10⁻⁵) takes it there."""
     target = next((t for t in refine["targets"] if t.get("line") == "isostatic"), None)
-    stalled = [c for c in (target["columns"] if target else []) if c["state"] == "stalled" and "g > 0" in c["reason"]
-               and "bound" in c["reason"]]
+    def finished(c):
+        return [r for r in runs if r["mu_p"] == c["mu_p"] and r["S"] == c["S"] and finite(r.get("dZ_bulk"))
+                and r["status"] in ("converged", "unconverged")]
+    # Stalled at the bound, or waiting for a run still to end with every finished one above zero.
+    stalled = [c for c in (target["columns"] if target else [])
+               if (c["state"] == "stalled" and "g > 0" in c["reason"] and "bound" in c["reason"])
+               or (c["state"] == "waiting" and finished(c) and all(r["dZ_bulk"] > 0 for r in finished(c)))]
     if not stalled:
         return []
     parts = []
     for c in stalled:
-        column = [r for r in runs if r["mu_p"] == c["mu_p"] and r["S"] == c["S"] and finite(r.get("dZ_bulk"))
-                  and r["status"] in ("converged", "unconverged")]
+        column = finished(c)
         lowest = min(column, key=lambda r: r["I"]) if column else None
+        with_results = {r["run_id"] for r in runs}  # `granular export` lists the runs with a result
+        open_runs = sorted(d["I"] for d in refine["added_runs"] if d.get("mu_p") == c["mu_p"]
+                           and d.get("S") == c["S"] and d["run_id"] not in with_results)
         if lowest:
             parts.append(f"μp {c['mu_p']:g}, S {c['S']:g}: `dZ_bulk` {pm(lowest['dZ_bulk'], lowest.get('dZ_bulk_err'))} "
-                         f"at I {lowest['I']:.3g}, its lowest finished run")
-    return ["**Below the bound.** " + "; ".join(parts) + ". There the isostatic crossing lies below the lower I bound, "
-            "so the column stalls; `sweeps/examples/isostatic_stiff.json` (S 1000 and 2000, bounds from 10⁻⁵) continues "
+                         f"at I {lowest['I']:.3g}, its lowest finished run"
+                         + (f" (its run at I {', '.join(f'{i:.3g}' for i in open_runs)} was still to end when the "
+                            "store was archived)" if open_runs else ""))
+    return ["**Below the bound.** " + "; ".join(parts) + ". There the isostatic crossing lies below the lower I bound of 10⁻⁴ "
+            "(the column stalls, or waits for its run at the bound); `sweeps/examples/isostatic_stiff.json` (S 1000 and 2000, bounds from 10⁻⁵) continues "
             "the line there.", ""]
 
 
