@@ -6,8 +6,8 @@
 // cost model and the run it makes at a point). Every claimer refines through it: `granular run`
 // whenever a core is free and its plan has nothing ready (the columns whose runs have all
 // ended are decided; the others wait, analysis/refinement.hpp) and once its plan is done;
-// serve whenever a worker finds nothing to claim; the decision is derived from the store alone, so a round replayed
-// after a crash proposes the same runs and adds none twice.
+// serve whenever a worker finds nothing to claim; the decision is derived from the store alone, so
+// a round replayed after a crash proposes the same runs and adds none twice.
 #include <cstdint>
 #include <map>
 #include <mutex>

@@ -331,23 +331,25 @@ int run(int argc, char** argv) {
     const auto refine_ended_columns = [&](sweeps::Plan& driven) {
       if (!spec.refine) return;
       try {
-        const auto round =
-            shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
+        const auto round = shared.with(
+            [&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
         if (round.finished()) return;
         report_refinement(spec.name, round);
         std::map<std::string, double> added;
         for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
           added[round.added.run_ids[k]] = round.added_proposals[k].predicted_core_hours * 3600;
         display.add_runs(added);
-        driven.add(sweeps::describe_runs(
-            shared.with([&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+        driven.add(sweeps::describe_runs(shared.with([&](store::Store& s) {
+          return s.runs_of_campaign(campaign, store::RunListing::by_claim);
+        })));
       } catch (const std::exception& e) {
         // Nothing added: the round once the plan is done tries again.
         std::cerr << spec.name << ": refine: " << e.what() << "\n";
       }
     };
-    sweeps::drive(plan, display, [&] { return g_stop_requested.load() || executor.conflict(); },
-                  refine_ended_columns);
+    sweeps::drive(
+        plan, display, [&] { return g_stop_requested.load() || executor.conflict(); },
+        refine_ended_columns);
     display.finish();
     if (!spec.refine || g_stop_requested || executor.conflict()) break;
     const auto round = shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });

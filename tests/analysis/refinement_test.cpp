@@ -162,7 +162,8 @@ TEST(Refinement, AColumnWithARunStillToEndWaitsAndTheOtherIsDecidedAsWithEveryRu
   for (double S : {100.0, 1000.0})
     for (double I : {0.3, 0.1}) campaign.run(S, I);
   const auto s = spec(0.05, 10);
-  const auto settled = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto settled =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(settled.runs.size(), 2u);  // one per column
   EXPECT_EQ(settled.waiting, 0u);
   auto existing = campaign.existing();
@@ -212,12 +213,13 @@ TEST(Refinement, AColumnDecidedOnItsOwnRunsGivesTheSameRunsInWhateverOrderTheCol
         existing.push_back(point);
         committed += one_by_one.cost(0, S, I, 0);
       }
-      for (const auto& p : decide_refinement(s, one_by_one.analysis(), existing, committed,
-                                             one_by_one.cost).runs)
+      for (const auto& p :
+           decide_refinement(s, one_by_one.analysis(), existing, committed, one_by_one.cost).runs)
         going.push_back({p.S, p.I});
       if (going.empty()) break;
       // The run of the column `first` ends first whenever that column has one going.
-      auto ending = std::find_if(going.begin(), going.end(), [&](const auto& g) { return g.first == first; });
+      auto ending =
+          std::find_if(going.begin(), going.end(), [&](const auto& g) { return g.first == first; });
       if (ending == going.end()) ending = going.begin();
       one_by_one.run(ending->first, ending->second);
       going.erase(ending);

@@ -96,7 +96,8 @@ TEST_F(Refinements, RefinableCampaignsMentioningAreTheActiveAndDoneOnesWithTheTe
   Store store = open();
   const auto refined = store.create_campaign("refined", R"({"refine": {}})", std::vector{point(100, 0.1, 0)});
   store.create_campaign("fixed", "{}", std::vector{point(100, 0.01, 0)});
-  const auto cancelled = store.create_campaign("gone", R"({"refine": {}})", std::vector{point(200, 0.1, 0)});
+  const auto cancelled =
+      store.create_campaign("gone", R"({"refine": {}})", std::vector{point(200, 0.1, 0)});
   store.cancel_campaign(cancelled.id);
   // Active (its run pending): a column whose runs have ended may be decided meanwhile.
   auto listed = store.refinable_campaigns_mentioning("\"refine\"");

@@ -199,7 +199,8 @@ TEST(Plan, NothingIsAskedWhileARunIsReady) {
   FakeRunner runner(1);
   std::size_t asked = 0;
   drive(plan, runner, never, [&](Plan&) { ++asked; });
-  EXPECT_EQ(asked, 0u);  // one slot: each completion found the next run ready, the last none running
+  EXPECT_EQ(asked,
+            0u);  // one slot: each completion found the next run ready, the last none running
 }
 
 TEST(Plan, ARunLeftRunningByADeadProcessIsReadyAgain) {
