@@ -334,6 +334,8 @@ int run(int argc, char** argv) {
         const auto round = shared.with(
             [&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
         if (round.finished()) return;
+        std::cerr << spec.name << ": refine: a core is free, " << driven.counts().running
+                  << " running: the columns whose runs have all ended are decided\n";
         report_refinement(spec.name, round);
         std::map<std::string, double> added;
         for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
