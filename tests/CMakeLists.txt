@@ -206,6 +206,12 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/isostatic_refine/make_page.py
                    --binary $<TARGET_FILE:granular> --check)
   set_tests_properties(DocsPages.IsostaticRefinePageIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 300)
+  # docs/results/isostatic_stiff.md and its figure (issue 25: the line at S 1000 and 2000, and β
+  # over S 20-2000) from its campaign's committed store and logs.
+  add_test(NAME DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/isostatic_stiff/make_page.py
+                   --binary $<TARGET_FILE:granular> --check)
+  set_tests_properties(DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives PROPERTIES LABELS fast TIMEOUT 300)
   # docs/results/definitions.md's dGamma_mean_rate tables from their committed store.
   add_test(NAME DocsPages.GammaMeanRateTableIsWhatItsCommittedStoreGives
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/results/data/validation_e11/gamma_mean_rate.py --check)

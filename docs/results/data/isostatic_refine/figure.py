@@ -7,7 +7,7 @@ from stores import by_mu_p, finite
 
 WIDTH, HEIGHT = 640, 440
 LEFT, RIGHT, TOP, BOTTOM = 70, 170, 20, 50
-S_RANGE = (10.0, 2000.0)
+S_RANGE = (10.0, 3500.0)
 I_RANGE = (1e-5, 1.0)
 COLOURS = {0.0: "#1f77b4", 0.4: "#d62728"}
 LINES = (("isostatic", "isostatic", "none"), ("gamma_tails", "Γ̇ tails", "4 3"))
@@ -75,10 +75,21 @@ def line_marks(analysis, refine, name, dash, mu_p):
     return out
 
 
-def legend():
+def below_marks(below):
+    """Where every run of a column is above zero down to its lowest (S, I, μp): I* lies below that
+    I, drawn as a triangle pointing down."""
+    out = []
+    for S, I, mu_p in below:
+        x, y = x_of(S), y_of(I)
+        out.append(f'<path d="M {x - 5:.1f} {y - 4:.1f} L {x + 5:.1f} {y - 4:.1f} L {x:.1f} {y + 5:.1f} Z" '
+                   f'fill="white" stroke="{COLOURS[mu_p]}"/>')
+    return out
+
+
+def legend(lines=LINES, below=False):
     out, y = [], TOP + 10
     for mu_p, colour in COLOURS.items():
-        for name, label, dash in LINES:
+        for name, label, dash in lines:
             fill = colour if name == "isostatic" else "white"
             x = WIDTH - RIGHT + 12
             out.append(f'<line x1="{x}" y1="{y}" x2="{x + 22}" y2="{y}" stroke="{colour}" stroke-dasharray="{dash}"/>')
@@ -89,15 +100,23 @@ def legend():
     out.append(f'<line x1="{x + 11}" y1="{y - 6}" x2="{x + 11}" y2="{y + 8}" stroke="#888" stroke-width="6" '
                'stroke-opacity="0.35"/>')
     out.append(f'<text x="{x + 28}" y="{y + 4}" font-size="11">bracket now</text>')
+    if below:
+        y += 18
+        out.append(f'<path d="M {x + 6} {y - 4} L {x + 16} {y - 4} L {x + 11} {y + 5} Z" fill="white" '
+                   'stroke="#333"/>')
+        out.append(f'<text x="{x + 28}" y="{y + 4}" font-size="11">I* below (g &gt; 0 to here)</text>')
     return out
 
 
-def crossing_figure(analysis, refine):
+def crossing_figure(analysis, refine, lines=LINES, below=()):
+    """`lines`: the lines drawn, (name, label, dash); `below`: (S, I, μp) of the columns not yet
+    bracketed whose runs are all above zero down to that I."""
     body = axes()
     for mu_p in COLOURS:
-        for name, _, dash in LINES:
+        for name, _, dash in lines:
             body += line_marks(analysis, refine, name, dash, mu_p)
-    body += legend()
+    body += below_marks(below)
+    body += legend(lines, bool(below))
     return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" '
             f'font-family="sans-serif">\n<rect width="100%" height="100%" fill="white"/>\n' +
             "\n".join(body) + "\n</svg>\n")

@@ -82,7 +82,7 @@ def budget_section(refine, added, runs_by_id):
 def targets_section(refine):
     out = ["## Every target, per (μp, S)", "",
            "`state`: met, add (a run is to be added), stalled (nothing the bounds allow would help; the reason says "
-           "why), budget (the budget is spent). For a line, I* with its error from `/crossovers` and the bracket "
+           "why), budget (the budget is spent), waiting (a run of the column is still to end). For a line, I* with its error from `/crossovers` and the bracket "
            "[I_low, I_high] of the two runs it lies between; for a fit, its error now.", ""]
     for target in refine["targets"]:
         met = sum(1 for c in target["columns"] if c["met"])
@@ -201,7 +201,12 @@ def decisions_section(decisions):
                 "build whose extension of an unbracketed isostatic column reads the line's shape, δZ_bulk = "
                 "A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep reference's `refine`; its "
                 "log `shape_policy.log`); each reason says which rule it used.", ""]
-    out += ["| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
+    return out + decisions_table(decisions)
+
+
+def decisions_table(decisions):
+    """The decisions log as a table: each added run, in the order decided."""
+    out = ["| # | target | μp | S | I | bracket | predicted core-h | state | reason |", "|---|---|---|---|---|---|---|---|---|"]
     for k, d in enumerate(decisions, 1):
         out.append(f"| {k} | {d.get('target', '')} | {d.get('mu_p', 0):g} | {d.get('S', 0):g} | {d.get('I', 0):.3g} | "
                    f"[{d.get('I_low', 0):.3g}, {d.get('I_high', 0):.3g}] | {d.get('predicted_core_hours', 0):.3g} | "

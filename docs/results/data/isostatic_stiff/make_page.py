@@ -1,0 +1,207 @@
+#!/usr/bin/env python3
+"""docs/results/isostatic_stiff.md and its figure, from the committed store next to this script
+(issue 25: the isostatic line at S 1000 and 2000 by refinement, and β over S 20-2000 with
+isostatic_refine's crossings; no number typed by hand).
+
+    docs/results/data/isostatic_stiff/make_page.py [--binary build/bin/granular] [--check]
+
+The store (isostatic_stiff.db.gz, `granular archive --no-series` of the campaign's store, which
+began as a copy of isostatic_refine's, so it holds that campaign too) is read through `granular
+analyse` (the two campaigns joined: the crossings and β over every S; the refinement's state),
+`granular export` (each run; `--decisions`) and `granular plan` (what a grid would cost, on the
+compiled-in calibration). The campaign's own `granular run` logs beside the store give the
+decisions a free core took while another run went on. With --check nothing is written: it exits
+1 if the page differs (CI: DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives).
+"""
+import importlib.util
+import json
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[3]
+REFINE_DIR = HERE.parent / "isostatic_refine"
+sys.path.insert(0, str(HERE.parent / "validation_e11"))
+sys.path.insert(0, str(REFINE_DIR))
+
+from stores import Stores, finite, page_arguments, write_pages  # noqa: E402
+from figure import crossing_figure  # noqa: E402
+
+# isostatic_refine's page: its sections read a refined campaign and are reused here.
+_spec = importlib.util.spec_from_file_location("isostatic_refine_page", REFINE_DIR / "make_page.py")
+refine_page = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(refine_page)
+
+PAGE = ROOT / "docs/results/isostatic_stiff.md"
+FIGURE = ROOT / "docs/results/img/isostatic_stiff.svg"
+SWEEP = ROOT / "sweeps/examples/isostatic_stiff.json"
+ARCHIVE = "isostatic_stiff.db.gz"
+TABLE = {"stiff": (ARCHIVE, "isostatic_stiff", "sweeps/examples/isostatic_stiff.json"),
+         "refine": (ARCHIVE, "isostatic_refine", "sweeps/examples/isostatic_refine.json, the same store")}
+LOGS = sorted(HERE.glob("run_*.log"))  # the campaign's `granular run` stderr, one per session
+MU_P = refine_page.MU_P
+pm, cell = refine_page.pm, refine_page.cell
+
+
+def isostatic(refine):
+    return next((t for t in refine["targets"] if t.get("line") == "isostatic"), {"columns": []})
+
+
+def lowest_above_zero(column, runs):
+    """The lowest-I finished run of a column whose finished runs all have dZ_bulk > 0, else None."""
+    finished = [r for r in runs if r["mu_p"] == column["mu_p"] and r["S"] == column["S"]
+                and finite(r.get("dZ_bulk")) and r["status"] in ("converged", "unconverged")]
+    if not finished or any(r["dZ_bulk"] <= 0 for r in finished):
+        return None
+    return min(finished, key=lambda r: r["I"])
+
+
+def budget_section(refine, decisions, runs_by_id, grid_runs):
+    measured = [runs_by_id[d["run_id"]]["cpu_seconds"] for d in decisions
+                if d["run_id"] in runs_by_id and finite(runs_by_id[d["run_id"]].get("cpu_seconds"))]
+    grid_cpu = [r["cpu_seconds"] for r in grid_runs if finite(r.get("cpu_seconds"))]
+    unfinished = [d for d in decisions if d["run_id"] not in runs_by_id]
+    return [
+        "## The budget", "",
+        f"Budget **{refine['budget_core_hours']:g} core-hours** for the whole campaign, grid included, as the cost "
+        f"model counts it. Spent {refine['spent_core_hours']:.3g}; committed (spent + predicted for what is still to "
+        f"run) {refine['committed_core_hours']:.3g}; left {refine['left_core_hours']:.3g}.", "",
+        f"The grid's new runs (S 2000; its S 1000 runs are isostatic_refine's, in the same store): {len(grid_cpu)} "
+        f"with **{sum(grid_cpu) / 3600:.3g} CPU core-hours** measured. The refinement added **{len(decisions)} runs**: "
+        f"{len(measured)} finished with **{sum(measured) / 3600:.3g} CPU core-hours** measured, predicted "
+        f"{sum(d['predicted_core_hours'] for d in decisions if finite(d.get('predicted_core_hours'))):.3g} for all "
+        f"{len(decisions)}" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "")
+        + ".", ""]
+
+
+def line_section(joined, alone, refine, runs):
+    """The isostatic crossings over every S (both campaigns), β there and over isostatic_refine's S
+    alone, and the columns not located yet."""
+    out = ["## The isostatic line over S 20–2000", "",
+           "From `granular analyse --campaign isostatic_stiff --with <the same store>:isostatic_refine`: each crossing "
+           "δZ_bulk = 0 along I at an S, and the power law I* ∝ S^(−β) fitted through them; beside it, β from "
+           "isostatic_refine's campaign alone.", "",
+           "| μp | crossings along I (S: I* ± error) | β ± error (every S) | χ²/dof | β ± error (isostatic_refine alone) |",
+           "|---|---|---|---|---|"]
+    for mu_p in MU_P:
+        line = refine_page.line_named(joined, mu_p, "isostatic")
+        before = refine_page.line_named(alone, mu_p, "isostatic")
+        if not line:
+            continue
+        points = ", ".join(f"{p['S']:g}: {pm(p['I'], p['I_err'])}" for p in refine_page.along_I(line))
+
+        def beta(l):
+            fit = l["fit"] if l else {"insufficient_data": True}
+            return "—" if fit.get("insufficient_data") else pm(fit.get("beta"), fit.get("beta_err"))
+        chi = "—" if line["fit"].get("insufficient_data") else f"{line['fit'].get('chi2_dof'):.3g}"
+        out.append(f"| {mu_p:g} | {points} | {beta(line)} | {chi} | {beta(before)} |")
+    out.append("")
+    open_columns = [c for c in isostatic(refine)["columns"] if not c["met"]]
+    if open_columns:
+        out += ["Not located yet at this campaign's S:", ""]
+        for c in open_columns:
+            lowest = lowest_above_zero(c, runs)
+            where = (f"`dZ_bulk` {pm(lowest['dZ_bulk'], lowest.get('dZ_bulk_err'))} at I {lowest['I']:.3g}, its lowest "
+                     "finished run: I* lies below it" if lowest else "not within its precision yet")
+            out.append(f"- μp {c['mu_p']:g}, S {c['S']:g} ({c['state']}): {where}. Next: {cell(c['reason'])}.")
+        out.append("")
+    return out
+
+
+def idle_core_section():
+    """The decisions a free core took while another run went on, from the committed run logs."""
+    if not LOGS:
+        return []
+    events, current = [], None
+    for log in LOGS:
+        for line in log.read_text().splitlines():
+            if "refine: a core is free" in line:
+                current = {"log": log.name, "running": line.split("free, ")[1].split(" running")[0], "added": []}
+                events.append(current)
+            elif "refine: added run" in line and current is not None:
+                current["added"].append(line.split("added run ")[1].split(":")[0])
+            elif "refine:" not in line:
+                current = None
+    out = ["## A free core decides the columns whose runs have ended", "",
+           "A column (μp, S) is decided once its own runs have ended, also while another column's run goes on "
+           "(README, the sweep reference's `refine`); before, the campaign decided only once every run of a round had "
+           "ended, and one core idled meanwhile. The campaign's `granular run` logs, committed beside the store "
+           f"({', '.join(f'`{log.name}`' for log in LOGS)}), say each time it happened:", ""]
+    if not events:
+        return out + ["- none yet in these logs.", ""]
+    out += [f"- `{e['log']}`: with {e['running']} run(s) going on, added {', '.join(f'`{r}`' for r in e['added'])}"
+            for e in events]
+    return out + ["", "Per column the decisions are the same in whatever order the columns finish "
+                  "(`Refinement.AColumnDecidedOnItsOwnRunsGivesTheSameRunsInWhateverOrderTheColumnsFinish`); where the "
+                  "budget binds, which column's run is admitted last can follow that order.", ""]
+
+
+def merged_refine(refine, alone_refine):
+    """The campaign's refinement state, with isostatic_refine's isostatic columns at the S this
+    campaign does not have (the figure draws every bracket)."""
+    S_here = {(c["mu_p"], c["S"]) for c in isostatic(refine)["columns"]}
+    extra = [c for c in isostatic(alone_refine)["columns"] if (c["mu_p"], c["S"]) not in S_here]
+    targets = [dict(t, columns=t["columns"] + extra) if t.get("line") == "isostatic" else t
+               for t in refine["targets"]]
+    return dict(refine, targets=targets)
+
+
+def page(stores, sweep):
+    joined = stores.analysis(("stiff", "refine"), gamma=False)
+    alone = stores.analysis(("refine",), gamma=False)
+    stiff = stores.analysis(("stiff",), gamma=False)
+    refine = stiff["refine"]
+    decisions = stores.decisions("stiff")
+    runs = stores.runs("stiff")
+    runs_by_id = {r["run_id"]: r for r in runs}
+    added_ids = {d["run_id"] for d in decisions}
+    earlier = {r["run_id"] for r in stores.runs("refine")}
+    grid_runs = [r for r in runs if r["run_id"] not in added_ids and r["run_id"] not in earlier]
+    size_kb = stores.archive_size("stiff") / 1000
+    lo, hi = sweep["refine"]["bounds"]["I"]
+    below = [(c["S"], lowest["I"], c["mu_p"]) for c in isostatic(refine)["columns"] if not c["met"]
+             for lowest in [lowest_above_zero(c, runs)] if lowest]
+    parts = [
+        "# The isostatic line at S 1000 and 2000, and β over S 20–2000, by refinement (issue 25)", "",
+        "Generated by `docs/results/data/isostatic_stiff/make_page.py` from the committed store "
+        f"`docs/results/data/isostatic_stiff/{ARCHIVE}` ({size_kb:.0f} kB): edit the script, not this page; CI "
+        "regenerates it and fails if it differs.", "",
+        f"The campaign: `sweeps/examples/isostatic_stiff.json`, S {', '.join(f'{S:g}' for S in sweep['grid']['S'])}, "
+        f"μp 0 and 0.4, the grid's I {', '.join(f'{I:g}' for I in sweep['grid']['I'])} (N 500, H 25), with a `refine` "
+        f"section: the isostatic line to ±{100 * sweep['refine']['targets'][0]['precision']:g} % in I* at every S, new "
+        f"runs within I [{lo:g}, {hi:g}] (isostatic_refine stopped at 10⁻⁴), warm starts, a budget of "
+        f"{sweep['refine']['budget_core_hours']:g} core-hours. Run as `nice -n 19 granular run "
+        "sweeps/examples/isostatic_stiff.json --db stiff.db --jobs 2` in a copy of isostatic_refine's store "
+        "([isostatic_refine.md](isostatic_refine.md)), whose S 1000 runs are this grid's, on this 2-core machine, "
+        "stopped with SIGTERM and resumed between sessions.", "",
+        "![I* against S: the crossings with their brackets](img/isostatic_stiff.svg)", ""]
+    parts += budget_section(refine, decisions, runs_by_id, grid_runs)
+    parts += line_section(joined, alone, refine, runs)
+    parts += refine_page.targets_section(refine)
+    if any(c["met"] for c in isostatic(refine)["columns"]):
+        parts += refine_page.uniform_section(stores, sweep, runs, refine)
+    else:  # a uniform grid's spacing is set by the precision the met brackets reached
+        parts += ["## Against a uniform grid", "", "No column of this campaign is met yet, so there is no precision "
+                  "reached to price a uniform grid at; [isostatic_refine.md](isostatic_refine.md) has the comparison "
+                  "for S 20–1000.", ""]
+    parts += idle_core_section()
+    parts += ["## The decisions log", "",
+              "`granular export --db isostatic_stiff.db --campaign isostatic_stiff --decisions`: every run the "
+              "refinement added, in the order decided.", ""]
+    parts += refine_page.decisions_table(decisions)
+    lines = (("isostatic", "isostatic", "none"),)
+    return "\n".join(parts), crossing_figure(joined, merged_refine(refine, alone["refine"]), lines, below)
+
+
+def main():
+    args = page_arguments(__doc__, ROOT)
+    stores = Stores(args.binary, TABLE, HERE)
+    try:
+        text, svg = page(stores, json.loads(SWEEP.read_text()))
+    finally:
+        stores.close()
+    return write_pages({PAGE: text, FIGURE: svg}, args.check, __file__, ROOT)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
