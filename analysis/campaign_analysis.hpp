@@ -61,6 +61,7 @@ struct AtS {
 
 struct RunGammaPdfFit {
   double S = 0, I = 0;
+  double I_error = 0;  // the run's measured I and its standard error
   GammaPdfFit fit;
   TailWeight tail;  // the weight beyond 3σ_core that the tails line compares with a Gaussian's
 };

@@ -10,6 +10,18 @@ namespace {
 
 bool has_error(double e) { return std::isfinite(e) && e > 0; }
 
+// The relative error σ_I/I of a run's measured I (0 when it has none).
+double relative_I_error(double I, double I_error) {
+  return has_error(I_error) && I > 0 ? I_error / I : 0;
+}
+
+// σ_u of u* = (1 − t)u₁ + t u₂ from the ends' own ln I errors ε₁, ε₂ (t at the interpolated zero;
+// clamped to the bracket for a zero it places outside): σ² = (1 − t)²ε₁² + t²ε₂².
+double abscissa_error(double t, double epsilon_1, double epsilon_2) {
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot((1 - t) * epsilon_1, t * epsilon_2);
+}
+
 std::string range_text(double lo, double hi) {
   std::ostringstream s;
   s << "[" << lo << ", " << hi << "]";
@@ -59,6 +71,9 @@ CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, do
   const bool poorly_resolved =
       propagated && std::abs(d) < 2 * std::sqrt(lo.g_error * lo.g_error + hi.g_error * hi.g_error);
   if (poorly_resolved) sigma_u = std::max(sigma_u, delta / std::sqrt(12.0));
+  // The two runs' own errors of ln I, in quadrature with the error from g.
+  sigma_u = std::hypot(sigma_u, abscissa_error(lo.g / d, relative_I_error(lo.I, lo.I_error),
+                                               relative_I_error(hi.I, hi.I_error)));
   if (changes.size() > 1) {
     // Several sign changes: the crossing is only known to lie within all of them.
     const double span = std::log(samples[changes.back() + 1].I) - u1;
@@ -132,9 +147,11 @@ CrossingPoint edge_point(const GridSample& a, const GridSample& b, bool along_S)
   p.along_S = along_S;
   p.S = std::exp(s1 + t * (s2 - s1));
   p.I = std::exp(u1 + t * (u2 - u1));
-  // σ_S = S*·|Δs|σ_t, σ_I = I*·|Δu|σ_t
+  // σ_S = S*·|Δs|σ_t, σ_I = I*·|Δu|σ_t, with the two runs' own errors of ln I in quadrature
   p.S_error = p.S * std::abs(s2 - s1) * sigma_t;
-  p.I_error = p.I * std::abs(u2 - u1) * sigma_t;
+  p.I_error = p.I * std::hypot(std::abs(u2 - u1) * sigma_t,
+                               abscissa_error(t, relative_I_error(a.I, a.I_error),
+                                              relative_I_error(b.I, b.I_error)));
   p.S_below = a.S;
   p.S_above = b.S;
   p.I_below = a.I;

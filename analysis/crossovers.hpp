@@ -19,12 +19,15 @@ struct CrossingSample {
   double I = 0;
   double g = 0;
   double g_error = 0;  // standard error of g; 0 or non-finite when the run stores none
+  // Standard error of the run's measured I (0 or non-finite: none). A run's I is measured as g
+  // is, so where g = 0 lies in ln I carries both: an error of ln I at either end moves I*.
+  double I_error = 0;
 };
 
 struct CrossingPoint {
   double S = 0;
   double I = 0;        // I* where g = 0
-  double I_error = 0;  // standard error of I*
+  double I_error = 0;  // standard error of I*: from g's errors and the two runs' own I errors
   double I_below = 0;  // the two runs that bracket the sign change
   double I_above = 0;
   // true when the compared quantity has no stored error at the bracketing runs (δE_p, δE_g, δΓ̇
@@ -62,6 +65,7 @@ struct GridSample {
   double g = 0;
   double g_error = 0;       // standard error of g; 0 or non-finite: edges use the bracket's resolution
   double common_error = 0;  // error of a constant shared by every run at this S (e.g. 2σ_μc)
+  double I_error = 0;       // standard error of the run's measured I (CrossingSample::I_error)
 };
 
 struct MissingCrossing {

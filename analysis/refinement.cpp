@@ -178,7 +178,7 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
     double common_error = 0;
     for (const GridSample& g : line->samples)
       if (same_S(g.S, S) && std::isfinite(g.g) && g.I > 0) {
-        samples.push_back({g.I, g.g, g.g_error});
+        samples.push_back({g.I, g.g, g.g_error, g.I_error});
         common_error = g.common_error;
       }
     auto cost_of_I = [&](double I) {

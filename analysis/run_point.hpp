@@ -15,6 +15,7 @@ struct RunPoint {
   double S = 0;
   double I = std::numeric_limits<double>::quiet_NaN();  // the measured bulk inertial number (not
                                                         // the target)
+  double I_error = std::numeric_limits<double>::quiet_NaN();  // its standard error
   double I_target = 0;
   double mu_p = 0;
   std::string status;   // the store's state: converged, unconverged, overlap_bound, unstable, ...

@@ -17,6 +17,7 @@ RunPoint run_point(const store::RunRecord& run, const engine::GammaHistogram& ga
   const engine::RunResults& r = *run.statistics;
   point.measured_strain = r.strain - r.measuring_start_strain;
   point.I = r.I.mean;
+  point.I_error = r.I.error;
   point.I_lower = r.I_lower;
   point.I_upper = r.I_upper;
   point.wall_imbalance = {r.wall_imbalance, r.wall_imbalance_err};

@@ -64,6 +64,28 @@ TEST(AnalysisPullsSlow, CrossingCommonOffsetErrorIsPropagated) {
   expect_honest_pulls(pulls, "I* with a common offset error", 0.4);
 }
 
+TEST(AnalysisPullsSlow, CrossingErrorCarriesTheRunsOwnIErrors) {
+  // Each run measures its I with a 5 % error, and g at its true I with a small one: the error of
+  // ln I at the two bracketing runs, not g's, sets where g = 0 lies. Without it in I_error the
+  // pulls' spread would be about 3.
+  std::mt19937_64 rng(34);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double I_star = 3e-4, slope = 0.3, sigma_g = 0.005, epsilon = 0.05;
+  std::vector<double> pulls;
+  for (int replica = 0; replica < 200; ++replica) {
+    std::vector<CrossingSample> samples;
+    for (double I : logspace(1e-7, 1e-1, 13)) {
+      const double measured = I * std::exp(epsilon * unit(rng));
+      samples.push_back({measured, slope * std::log(I / I_star) + sigma_g * unit(rng), sigma_g,
+                         epsilon * measured});
+    }
+    const CrossingSearch search = locate_crossing(100, samples);
+    ASSERT_TRUE(search.found) << search.reason;
+    pulls.push_back(std::log(search.point.I / I_star) / (search.point.I_error / search.point.I));
+  }
+  expect_honest_pulls(pulls, "I* with the runs' I errors");
+}
+
 TEST(AnalysisCrossover, WithoutStoredErrorsUsesTheBracket) {
   std::mt19937_64 rng(2);
   const CrossingSearch search = locate_crossing(100, linear_in_log_I(3e-4, 0.3, 0.0, rng, false));
@@ -151,6 +173,18 @@ TEST(AnalysisContour, SteepLineIsAFunctionOfSWithItsExponent) {
   // across rows as well as crossing each column.
   EXPECT_GT(along_S, 0);
   EXPECT_EQ(line.points.size() - along_S, kGridS.size());
+}
+
+TEST(AnalysisContour, ACrossingAlongICarriesItsRunsOwnIErrors) {
+  // g exact at both runs, each I measured to 5 %: g = 0 halfway in ln I, so
+  // σ_lnI* = √(0.5²·0.05² + 0.5²·0.05²).
+  CrossoverLine line;
+  locate_contour(line, {{100, 1e-3, 0.1, 1e-9, 0, 5e-5}, {100, 1e-2, -0.1, 1e-9, 0, 5e-4}});
+  ASSERT_EQ(line.points.size(), 1u);
+  const CrossingPoint& p = line.points[0];
+  EXPECT_FALSE(p.along_S);
+  EXPECT_NEAR(p.I, std::sqrt(1e-3 * 1e-2), 1e-12);
+  EXPECT_NEAR(p.I_error / p.I, std::hypot(0.5 * 0.05, 0.5 * 0.05), 1e-6);
 }
 
 TEST(AnalysisContour, FlatLineHasZeroExponent) {

@@ -110,7 +110,7 @@ TEST(ApiJson, ServedFitCurvesAreTheFittedModelAtTheirPoints) {
     const double x = std::log(std::sqrt(histogram.edges[k] * histogram.edges[k + 1]));
     histogram.density.push_back(0.8 * std::exp(-0.3 * x * x) / std::pow(1 + 0.5 * std::abs(x), 2.0) * (1 + 0.02 * std::sin(k)));
   }
-  m.gamma_pdf.push_back({100, 0.01, analysis::fit_gamma_pdf(histogram), {}});
+  m.gamma_pdf.push_back({100, 0.01, 0, analysis::fit_gamma_pdf(histogram), {}});
   ASSERT_FALSE(m.gamma_pdf[0].fit.fit.insufficient_data);
   analysis::CampaignAnalysis campaign;
   campaign.by_mu_p.push_back(m);
