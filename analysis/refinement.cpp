@@ -140,6 +140,44 @@ ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing
   return step;
 }
 
+// A fit's column stalled at the lower I bound: its error there is its lowest runs' noise, so the
+// same I again with half the tightest rel_tol among the runs there (σ ∝ 1/√strain: about 4× the
+// strain, half the error), unless that run reached its max_strain or the finest tolerance.
+ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint>& existing,
+                                double mu_p, double S) {
+  constexpr double kFinestRelTol = 0.0025;
+  const ExistingPoint* lowest = nullptr;
+  for (const auto& p : existing)
+    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.I_target > 0 &&
+        (!lowest || p.I_target < lowest->I_target * (1 - kSameRun)))
+      lowest = &p;
+  if (!lowest) return step;
+  const ExistingPoint* tightest = nullptr;
+  for (const auto& p : existing)
+    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.rel_tol > 0 &&
+        std::abs(p.I_target - lowest->I_target) <= kSameRun * lowest->I_target &&
+        (!tightest || p.rel_tol < tightest->rel_tol))
+      tightest = &p;
+  if (!tightest) return step;
+  if (tightest->reached_max_strain) {
+    step.reason += ": its run there at rel_tol " + text(tightest->rel_tol) +
+                   " reached its max_strain, which caps the strain a run may have";
+    return step;
+  }
+  const double rel_tol = tightest->rel_tol / 2;
+  if (rel_tol < kFinestRelTol * (1 - 1e-9)) {
+    step.reason += ": its run there has rel_tol " + text(tightest->rel_tol) + " already";
+    return step;
+  }
+  step.kind = ColumnStep::Kind::add;
+  step.I_next = tightest->I_target;
+  step.rel_tol = rel_tol;
+  step.bracket_lo = step.bracket_hi = tightest->I_target;
+  step.reason += ": the same I again with rel_tol " + text(rel_tol) + " (half its run's " +
+                 text(tightest->rel_tol) + "): more strain, not more points";
+  return step;
+}
+
 // One column's step for one target, as the decision records it.
 struct Candidate {
   std::size_t target_index = 0;
@@ -182,7 +220,7 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
         common_error = g.common_error;
       }
     auto cost_of_I = [&](double I) {
-      return cost(a.mu_p, S, I, sched::stopping_statistics_for(target.name));
+      return cost(a.mu_p, S, I, sched::stopping_statistics_for(target.name), 0);
     };
     ColumnStep step =
         samples.empty()
@@ -208,6 +246,7 @@ void error_columns(const sched::RefineTarget& target, std::size_t index, const M
     ColumnStep step =
         explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)),
                   existing, a.mu_p, S);
+    if (step.at_lower_bound) step = more_strain_at_bound(step, existing, a.mu_p, S);
     out.push_back(column_candidate(target, index, a.mu_p, S, step));
   }
 }
@@ -222,9 +261,10 @@ void alpha_column(const sched::RefineTarget& target, std::size_t index, const Mu
   double best_cost = std::numeric_limits<double>::infinity();
   for (double S : S_values) {
     ColumnStep step = error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S));
-    const double c = step.kind == ColumnStep::Kind::add
-                         ? cost(a.mu_p, S, step.I_next, sched::stopping_statistics_for(target.name))
-                         : std::numeric_limits<double>::infinity();
+    const double c =
+        step.kind == ColumnStep::Kind::add
+            ? cost(a.mu_p, S, step.I_next, sched::stopping_statistics_for(target.name), 0)
+            : std::numeric_limits<double>::infinity();
     if (!best || c < best_cost) {
       best_cost = c;
       best = column_candidate(target, index, a.mu_p, S, step);
@@ -362,9 +402,12 @@ ColumnStep error_step(double error_now, double tolerance, IRange bounds,
   }
   if (existing_I.empty()) return stalled("no run in the column", error_now);
   const double lowest = *std::min_element(existing_I.begin(), existing_I.end());
-  if (lowest <= bounds.lo * (1 + kSameRun))
-    return stalled("error " + text(error_now) + " with a run at the lower I bound already",
-                   error_now);
+  if (lowest <= bounds.lo * (1 + kSameRun)) {
+    ColumnStep at_bound =
+        stalled("error " + text(error_now) + " with a run at the lower I bound already", error_now);
+    at_bound.at_lower_bound = true;
+    return at_bound;
+  }
   step.bracket_lo = step.bracket_hi = lowest;
   step.reason =
       "error " + text(error_now) + " > " + text(tolerance) + ": a lower I than " + text(lowest);
@@ -439,7 +482,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (const Candidate& c = candidates[k]; c.step.kind == ColumnStep::Kind::add) {
       const std::uint64_t statistics = statistics_at(candidates, k, spec);
-      adding.push_back({cost(c.column.mu_p, c.S_run, c.step.I_next, statistics), k, statistics});
+      adding.push_back(
+          {cost(c.column.mu_p, c.S_run, c.step.I_next, statistics, c.step.rel_tol), k, statistics});
     }
   std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
     const Candidate &a = candidates[l.k], &b = candidates[r.k];
@@ -471,10 +515,11 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     }
     committed += run_cost;
     proposed.push_back({c.column.mu_p, c.S_run, c.step.I_next});
-    decision.runs.push_back(with_stopping_and_start(
-        {c.column.target, c.column.mu_p, c.S_run, c.step.I_next, c.step.bracket_lo,
-         c.step.bracket_hi, run_cost, c.step.reason, statistics},
-        spec.warm_start, existing));
+    Proposal proposal{c.column.target, c.column.mu_p,     c.S_run,
+                      c.step.I_next,   c.step.bracket_lo, c.step.bracket_hi,
+                      run_cost,        c.step.reason,     statistics};
+    proposal.rel_tol = c.step.rel_tol;
+    decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
   }
   for (auto& c : candidates) {
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);
@@ -491,7 +536,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     const sched::RefineTarget& target = spec.targets[n.target_index];
     const std::uint64_t statistics = sched::stopping_statistics_for(target.name);
     double S_cost = 0;
-    for (double I : n.step.I_runs) S_cost += cost(n.mu_p, n.step.S_mid, I, statistics);
+    for (double I : n.step.I_runs) S_cost += cost(n.mu_p, n.step.S_mid, I, statistics, 0);
     if (!std::isfinite(S_cost)) continue;  // the sweep refuses a run there
     if (committed + S_cost > spec.budget_core_hours) {
       decision.budget_exhausted = true;
@@ -501,7 +546,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     for (double I : n.step.I_runs)
       decision.runs.push_back(with_stopping_and_start(
           {target.name, n.mu_p, n.step.S_mid, I, n.step.I_runs.front(), n.step.I_runs.back(),
-           cost(n.mu_p, n.step.S_mid, I, statistics), n.step.reason, statistics},
+           cost(n.mu_p, n.step.S_mid, I, statistics, 0), n.step.reason, statistics},
           spec.warm_start, existing));
   }
   return decision;

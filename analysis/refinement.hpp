@@ -21,7 +21,11 @@
 //     among the runs: the error is then the runs' noise, which more strain would reduce, not
 //     another point.
 // - a fit (μc and δZ₀ per S, α per μp): met when its error ≤ the target; else a run at the
-//   lowest I of the column ÷√10 (α: at the S where that run is cheapest). Stalled at the bound.
+//   lowest I of the column ÷√10 (α: at the S where that run is cheapest). At the lower I bound
+//   (μc, δZ₀) the error is the lowest runs' noise: the same I again with half the rel_tol of the
+//   tightest run there, warm-started from it where the section asks (about 4× its strain, so
+//   about half its error), down to rel_tol 0.0025; stalled once the run there reached its
+//   max_strain (the sweep caps its strain) or that finest tolerance (α: stalled at the bound).
 // A proposed I is rounded to 3 significant digits (stable, readable run ids); one that would
 // repeat a run of the column (within 0.5 %) stalls the column instead.
 // Budget: the proposals, cheapest first (then target, μp, S), are admitted while the campaign's
@@ -66,6 +70,8 @@ struct ColumnStep {
   double I_star = std::numeric_limits<double>::quiet_NaN();
   std::string reason;
   double repeated_I = 0;  // stalled because a run at this target I exists already (0: not so)
+  bool at_lower_bound = false;  // a fit's step stalled with a run at the lower I bound already
+  double rel_tol = 0;  // add: the run's rel_tol (0: the sweep's; a smaller one asks more strain)
 };
 const char* to_string(ColumnStep::Kind kind);
 
@@ -93,6 +99,7 @@ struct Proposal {
   std::uint64_t stopping_statistics = 0;  // what the run stops on (0: every statistic)
   std::string warm_start_from = "";       // the run whose end state it starts from ("": cold)
   double warm_start_I = 0;                // that run's target I
+  double rel_tol = 0;  // the run's rel_tol (0: the sweep's): a run again at an I, for more strain
 };
 
 // Where one target stands at one column (S NaN for α, which is per μp).
@@ -127,12 +134,14 @@ struct ExistingPoint {
   std::string run_id = "";
   bool has_end_state = false;  // it ended converged or unconverged and kept its end state
   bool settled = true;  // it has ended (finished, failed or cancelled): not pending or running
+  double rel_tol = 0;   // its stopping rule's rel_tol (0: not known)
+  bool reached_max_strain = false;  // it ended unconverged, at its max_strain
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), stopping on `stopping_statistics`
-// (ConvergenceParameters' bits), by the cost model.
-using RunCost =
-    std::function<double(double mu_p, double S, double I, std::uint64_t stopping_statistics)>;
+// (ConvergenceParameters' bits) with `rel_tol` (0: the sweep's), by the cost model.
+using RunCost = std::function<double(double mu_p, double S, double I,
+                                     std::uint64_t stopping_statistics, double rel_tol)>;
 
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,

@@ -77,10 +77,11 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
         run.state == store::RunState::converged || run.state == store::RunState::unconverged;
     const bool settled =
         run.state != store::RunState::pending && run.state != store::RunState::running;
-    existing.push_back({run.parameters.point.friction, run.parameters.point.stiffness,
-                        run.parameters.point.inertial_number,
-                        why != left_out.end() ? why->second : "", run.run_id,
-                        ended && with_end_state.count(run.run_id) > 0, settled});
+    existing.push_back(
+        {run.parameters.point.friction, run.parameters.point.stiffness,
+         run.parameters.point.inertial_number, why != left_out.end() ? why->second : "", run.run_id,
+         ended && with_end_state.count(run.run_id) > 0, settled, run.parameters.convergence.rel_tol,
+         run.state == store::RunState::unconverged});
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.
@@ -92,13 +93,11 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   // A run the sweep would make there, on its own (its packing prepared for it: an upper bound
   // when it shares a packing with the column).
   const analysis::RunCost run_cost = [&](double mu_p, double S, double I,
-                                         std::uint64_t stopping_statistics) {
+                                         std::uint64_t stopping_statistics, double rel_tol) {
     try {
-      return sweeps::estimate_run(
-                 refined_parameters(spec, {"", mu_p, S, I, 0, 0, 0, "", stopping_statistics}),
-                 calibration)
-                 .core_seconds /
-             3600;
+      analysis::Proposal at{"", mu_p, S, I, 0, 0, 0, "", stopping_statistics};
+      at.rel_tol = rel_tol;
+      return sweeps::estimate_run(refined_parameters(spec, at), calibration).core_seconds / 3600;
     } catch (const sweeps::SweepError&) {
       return std::numeric_limits<double>::infinity();  // a run the sweep's rules refuse: never
                                                        // admitted
@@ -113,6 +112,7 @@ engine::RunParameters refined_parameters(const sweeps::SweepSpec& spec,
                                          const analysis::Proposal& proposal) {
   engine::RunParameters parameters = spec.run_at(proposal.S, proposal.I, proposal.mu_p);
   parameters.convergence.stopping_statistics = proposal.stopping_statistics;
+  if (proposal.rel_tol > 0) parameters.convergence.rel_tol = proposal.rel_tol;
   return parameters;
 }
 

@@ -113,10 +113,12 @@ TEST(RefinementNewS, OnlyBetweenLocatedSettledColumnsAndWithinTheSBounds) {
 struct Campaign {
   std::vector<GridSample> runs;
   double spent = 0;
-  RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-5 * std::sqrt(S) / I; };
+  RunCost cost = [](double, double S, double I, std::uint64_t, double) {
+    return 1e-5 * std::sqrt(S) / I;
+  };
   void run(double S, double I) {
     runs.push_back({S, I, std::log(I / bent_I_star(S)), 0.01, 0});
-    spent += cost(0, S, I, 0);
+    spent += cost(0, S, I, 0, 0);
   }
   CampaignAnalysis analysis() const {
     MuPAnalysis a;
@@ -283,7 +285,7 @@ TEST(RefinementStopping, EveryTargetHasItsStatisticsAndTheRunIsPricedOnThem) {
 
   // The decision carries the bits and the cost of a run stopping on them.
   Campaign campaign;
-  campaign.cost = [](double, double, double I, std::uint64_t bits) {
+  campaign.cost = [](double, double, double I, std::uint64_t bits, double) {
     return (bits == 0 ? 2e-3 : 1e-3) / I;
   };
   for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down

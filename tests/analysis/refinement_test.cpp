@@ -36,11 +36,13 @@ struct Synthetic {
   double mu_p = 0;
   std::vector<GridSample> runs;  // g of the isostatic line
   double spent = 0;
-  RunCost cost = [](double, double S, double I, std::uint64_t) { return 1e-4 * std::sqrt(S) / I; };
+  RunCost cost = [](double, double S, double I, std::uint64_t, double) {
+    return 1e-4 * std::sqrt(S) / I;
+  };
 
   void run(double S, double I) {
     runs.push_back({S, I, std::log(true_I_star(S) / I) + noise(S, I, sigma), sigma, 0});
-    spent += cost(mu_p, S, I, 0);
+    spent += cost(mu_p, S, I, 0, 0);
   }
   CampaignAnalysis analysis() const {
     MuPAnalysis a;
@@ -211,7 +213,7 @@ TEST(Refinement, AColumnDecidedOnItsOwnRunsGivesTheSameRunsInWhateverOrderTheCol
         ExistingPoint point{0, S, I};
         point.settled = false;
         existing.push_back(point);
-        committed += one_by_one.cost(0, S, I, 0);
+        committed += one_by_one.cost(0, S, I, 0, 0);
       }
       for (const auto& p :
            decide_refinement(s, one_by_one.analysis(), existing, committed, one_by_one.cost).runs)
@@ -302,7 +304,7 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   s.budget_core_hours = 100;
   s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
   s.I_bounds = {1e-3, 0.3};
-  RunCost cost = [](double, double, double I, std::uint64_t) { return 1e-3 / I; };
+  RunCost cost = [](double, double, double I, std::uint64_t, double) { return 1e-3 / I; };
   const auto decision = decide_refinement(s, c, {{0.4, 100, 0.01}, {0.4, 100, 0.1}}, 0, cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_EQ(decision.runs[0].target, "mu_c");
@@ -317,6 +319,65 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   ASSERT_EQ(met.columns.size(), 1u);
   EXPECT_TRUE(std::isnan(met.columns[0].I_star));
   EXPECT_TRUE(std::isnan(met.columns[0].I_low));
+}
+
+TEST(Refinement, AFitAtTheLowerBoundAsksTheSameIAgainWithHalfTheTolerance) {
+  // μc's error 0.01 > 0.003 with its lowest run at the bound: the error there is that run's noise.
+  MuPAnalysis a;
+  a.mu_p = 0.4;
+  a.S_values = {100};
+  AtS<MuFit> fit;
+  fit.S = 100;
+  fit.fit.fit.insufficient_data = false;
+  fit.fit.mu_c = {0.3, 0.01};
+  a.mu_per_S.push_back(fit);
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  sched::RefineSpec s;
+  s.budget_core_hours = 100;
+  s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
+  s.I_bounds = {1e-3, 0.3};
+  s.warm_start = true;
+  // σ ∝ 1/√strain: a run's strain, and so its cost, ∝ 1/rel_tol² (rel_tol 0: the sweep's 0.02).
+  RunCost cost = [](double, double, double I, std::uint64_t, double rel_tol) {
+    const double r = rel_tol > 0 ? rel_tol : 0.02;
+    return 1e-3 / I * (0.02 / r) * (0.02 / r);
+  };
+  ExistingPoint at_bound{0.4, 100, 0.001, "", "run-at-bound", true, true, 0.02, false};
+  const ExistingPoint higher{0.4, 100, 0.01, "", "run-higher", true, true, 0.02, false};
+  auto decision = decide_refinement(s, c, {higher, at_bound}, 0, cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& again = decision.runs[0];
+  EXPECT_EQ(again.I, 0.001);
+  EXPECT_EQ(again.rel_tol, 0.01);
+  EXPECT_NEAR(again.predicted_core_hours, 4.0, 1e-9);  // priced at its own tolerance
+  EXPECT_EQ(again.warm_start_from, "run-at-bound");
+  EXPECT_NE(again.reason.find("the same I again with rel_tol 0.01"), std::string::npos)
+      << again.reason;
+
+  // Once that run exists it is the tightest there: the next asks half of its tolerance.
+  ExistingPoint tighter{0.4, 100, 0.001, "", "run-tighter", true, true, 0.01, false};
+  decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].rel_tol, 0.005);
+  // Stalled: the tightest run there ran to its max_strain (more strain is not the sweep's to give),
+  tighter.reached_max_strain = true;
+  decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
+  EXPECT_TRUE(decision.runs.empty());
+  ASSERT_EQ(decision.columns.size(), 1u);
+  EXPECT_EQ(decision.columns[0].state, "stalled");
+  EXPECT_NE(decision.columns[0].reason.find("reached its max_strain"), std::string::npos);
+  // or it has the finest tolerance the policy asks for already,
+  tighter.reached_max_strain = false;
+  tighter.rel_tol = 0.004;
+  decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
+  EXPECT_TRUE(decision.runs.empty());
+  // and while it runs, the column waits.
+  tighter.rel_tol = 0.01;
+  tighter.settled = false;
+  decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_EQ(decision.columns[0].state, "waiting");
 }
 
 }  // namespace
@@ -341,7 +402,7 @@ CampaignAnalysis convex_column(double I_star, CrossoverLine Crossovers::*line,
   for (const auto& r : runs) existing.push_back({0, r.S, r.I});
   return c;
 }
-const RunCost kCheapHighI = [](double, double S, double I, std::uint64_t) {
+const RunCost kCheapHighI = [](double, double S, double I, std::uint64_t, double) {
   return 1e-6 * std::sqrt(S) / I;
 };
 
