@@ -142,7 +142,7 @@ ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing
 
 // A fit's column stalled at the lower I bound: its error there is its lowest runs' noise, so the
 // same I again with half the tightest rel_tol among the runs there (σ ∝ 1/√strain: about 4× the
-// strain, half the error), unless that run reached its max_strain or the finest tolerance.
+// strain, half the error), unless that run ended without converging or has the finest tolerance.
 ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint>& existing,
                                 double mu_p, double S) {
   constexpr double kFinestRelTol = 0.0025;
@@ -159,9 +159,10 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
         (!tightest || p.rel_tol < tightest->rel_tol))
       tightest = &p;
   if (!tightest) return step;
-  if (tightest->reached_max_strain) {
+  if (tightest->strain_capped) {
     step.reason += ": its run there at rel_tol " + text(tightest->rel_tol) +
-                   " reached its max_strain, which caps the strain a run may have";
+                   " ended without converging (at its max_strain or overlap bound): more strain is "
+                   "not to be had there";
     return step;
   }
   const double rel_tol = tightest->rel_tol / 2;

@@ -24,8 +24,9 @@
 //   lowest I of the column ÷√10 (α: at the S where that run is cheapest). At the lower I bound
 //   (μc, δZ₀) the error is the lowest runs' noise: the same I again with half the rel_tol of the
 //   tightest run there, warm-started from it where the section asks (about 4× its strain, so
-//   about half its error), down to rel_tol 0.0025; stalled once the run there reached its
-//   max_strain (the sweep caps its strain) or that finest tolerance (α: stalled at the bound).
+//   about half its error), down to rel_tol 0.0025; stalled once the run there ended without
+//   converging (at its max_strain or its overlap bound) or has that finest tolerance (α:
+//   stalled at the bound).
 // A proposed I is rounded to 3 significant digits (stable, readable run ids); one that would
 // repeat a run of the column (within 0.5 %) stalls the column instead.
 // Budget: the proposals, cheapest first (then target, μp, S), are admitted while the campaign's
@@ -135,7 +136,9 @@ struct ExistingPoint {
   bool has_end_state = false;  // it ended converged or unconverged and kept its end state
   bool settled = true;  // it has ended (finished, failed or cancelled): not pending or running
   double rel_tol = 0;   // its stopping rule's rel_tol (0: not known)
-  bool reached_max_strain = false;  // it ended unconverged, at its max_strain
+  // It ended without converging, at its max_strain or its overlap bound: more strain is not to
+  // be had there (the same run again stops where it stopped).
+  bool strain_capped = false;
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), stopping on `stopping_statistics`

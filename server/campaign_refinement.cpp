@@ -81,7 +81,7 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
         {run.parameters.point.friction, run.parameters.point.stiffness,
          run.parameters.point.inertial_number, why != left_out.end() ? why->second : "", run.run_id,
          ended && with_end_state.count(run.run_id) > 0, settled, run.parameters.convergence.rel_tol,
-         run.state == store::RunState::unconverged});
+         run.state == store::RunState::unconverged || run.state == store::RunState::overlap_bound});
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.

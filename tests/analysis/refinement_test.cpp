@@ -360,15 +360,16 @@ TEST(Refinement, AFitAtTheLowerBoundAsksTheSameIAgainWithHalfTheTolerance) {
   decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_EQ(decision.runs[0].rel_tol, 0.005);
-  // Stalled: the tightest run there ran to its max_strain (more strain is not the sweep's to give),
-  tighter.reached_max_strain = true;
+  // Stalled: the tightest run there ended without converging (at its max_strain or its overlap
+  // bound: the same run again stops where it stopped),
+  tighter.strain_capped = true;
   decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
   EXPECT_TRUE(decision.runs.empty());
   ASSERT_EQ(decision.columns.size(), 1u);
   EXPECT_EQ(decision.columns[0].state, "stalled");
-  EXPECT_NE(decision.columns[0].reason.find("reached its max_strain"), std::string::npos);
+  EXPECT_NE(decision.columns[0].reason.find("ended without converging"), std::string::npos);
   // or it has the finest tolerance the policy asks for already,
-  tighter.reached_max_strain = false;
+  tighter.strain_capped = false;
   tighter.rel_tol = 0.004;
   decision = decide_refinement(s, c, {higher, at_bound, tighter}, 0, cost);
   EXPECT_TRUE(decision.runs.empty());

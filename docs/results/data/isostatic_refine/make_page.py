@@ -196,11 +196,17 @@ def decisions_section(decisions):
                 "(SIGTERM) and resumed with a newer build whose extension of an unbracketed column reads the slope at "
                 "its end rather than the chord through its two ends (its log `new_policy.log` beside the store). Every "
                 "decision before them is the chord's.", ""]
+    tightened = [run for run in runs_added_in("tighten_policy.log") if run not in latest and run not in later]
     if latest:
-        out += [f"The last {len(latest)} (from run {latest[0]} on) were made after a second stop and resume, with the "
-                "build whose extension of an unbracketed isostatic column reads the line's shape, δZ_bulk = "
-                "A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep reference's `refine`; its "
-                "log `shape_policy.log`); each reason says which rule it used.", ""]
+        out += [f"{'The last' if not tightened else 'Then'} {len(latest)} (from run {latest[0]} on) were made after a "
+                "second stop and resume, with the build whose extension of an unbracketed isostatic column reads the "
+                "line's shape, δZ_bulk = A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep "
+                "reference's `refine`; its log `shape_policy.log`); each reason says which rule it used.", ""]
+    if tightened:
+        out += [f"The last {len(tightened)} (from run {tightened[0]} on) were made after a third resume, with the build "
+                "that decides a column as soon as its own runs have ended (a core free while another run goes on) and "
+                "whose μc and δZ₀ fits at the lower I bound ask the same I again with half the tolerance (more strain, "
+                "not more points; its log `tighten_policy.log`).", ""]
     return out + decisions_table(decisions)
 
 
