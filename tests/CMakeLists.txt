@@ -78,6 +78,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 gtest_discover_tests(test_checkpoint_format PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 
+# The narrow phase's lanes against its scalar pairs: only the engine's Release code generation
+# has the lanes (AVX2 and FMA).
+add_executable(test_narrow_phase engine/narrow_phase_test.cpp)
+target_link_libraries(test_narrow_phase PRIVATE granular_engine granular_engine_codegen GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_narrow_phase PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+
 granular_test_suite(store granular_store
   analysis_reads_test.cpp
   archive_test.cpp

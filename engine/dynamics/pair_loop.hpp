@@ -5,11 +5,11 @@
 // contact; the default one does nothing and compiles away (it is used only at sample steps).
 //
 // Three passes, because about half of the listed pairs touch and which half is unpredictable:
-// a narrow phase keeps the touching pairs (branch-free: the "does it touch" test would be
-// mispredicted every other pair); a geometry pass takes their square roots and divisions over
-// contiguous arrays (it vectorizes); then the force pass, without data-dependent branches, runs
-// over the touching pairs only. Each pass is a short dependency chain per pair, so successive
-// pairs overlap in the pipeline.
+// a narrow phase keeps the touching pairs (narrow_phase.hpp: branch-free, as the "does it
+// touch" test would be mispredicted every other pair); a geometry pass takes their square roots
+// and divisions over contiguous arrays (it vectorizes); then the force pass, without
+// data-dependent branches, runs over the touching pairs only. Each pass is a short dependency
+// chain per pair, so successive pairs overlap in the pipeline.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -17,6 +17,7 @@
 
 #include "engine/contact/cundall_strack.hpp"
 #include "engine/contact/normal_spring_dashpot.hpp"
+#include "engine/dynamics/narrow_phase.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {
@@ -46,47 +47,6 @@ inline void clear_forces(System& s) {
   std::fill_n(b.fx.begin(), bodies, 0.0);
   std::fill_n(b.fy.begin(), bodies, 0.0);
   std::fill_n(b.torque.begin(), bodies, 0.0);
-}
-
-// Narrow phase: the listed pairs that overlap now, into s.touching. A pair that separated loses
-// its tangential history (ξ = 0).
-template <bool Frictional>
-void find_touching_pairs(System& s) {
-  const Bodies& b = s.bodies;
-  const double* __restrict x = b.x.data();
-  const double* __restrict y = b.y.data();
-  const double* __restrict radius = b.radius.data();
-  const std::int32_t* __restrict pi = s.pairs.i.data();
-  const std::int32_t* __restrict pj = s.pairs.j.data();
-  double* __restrict spring = s.pairs.spring.data();
-  const std::size_t pairs = s.pairs.i.size();
-  TouchingPairs& t = s.touching;
-  t.resize(pairs);
-  std::int32_t* __restrict index = t.pair.data();
-  double* __restrict tdx = t.nx.data();
-  double* __restrict tdy = t.ny.data();
-  double* __restrict tr2 = t.r.data();
-  const double width = s.constants.width, half_width = 0.5 * width;
-
-  std::size_t count = 0;
-  for (std::size_t k = 0; k < pairs; ++k) {
-    const int i = pi[k], j = pj[k];
-    double dx = x[j] - x[i];
-    dx = dx > half_width ? dx - width : (dx < -half_width ? dx + width : dx);
-    const double dy = y[j] - y[i];
-    const double reach = radius[i] + radius[j];
-    const double r2 = dx * dx + dy * dy;
-    const bool touching = r2 < reach * reach;
-    // ξ × 0 or ξ × 1, a multiplication rather than a select: gcc turns the select into a branch.
-    if constexpr (Frictional) spring[k] *= static_cast<double>(touching);
-    // Written unconditionally, kept only when touching (the slot is reused otherwise).
-    index[count] = static_cast<std::int32_t>(k);
-    tdx[count] = dx;
-    tdy[count] = dy;
-    tr2[count] = r2;
-    count += touching ? 1 : 0;
-  }
-  t.count = count;
 }
 
 // n = (r_j − r_i)/r and r for the touching pairs, in place: independent iterations over

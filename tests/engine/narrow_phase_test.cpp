@@ -1,0 +1,87 @@
+// The narrow phase's four-pair lanes (engine/dynamics/narrow_phase.hpp) are its scalar pairs, bit
+// for bit: the touching pairs, their geometry and every spring, over a sheared periodic packing
+// whose list has pairs across the periodic seam, separating pairs and a tail after the lanes.
+// Compiled with the engine's Release code generation (tests/CMakeLists.txt), as the lanes exist
+// only with AVX2 and FMA; skipped in a build without them.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include "engine/dynamics/cell_builder.hpp"
+#include "engine/dynamics/verlet_step.hpp"
+#include "engine/rng.hpp"
+
+namespace granular::engine {
+namespace {
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b, std::size_t count) {
+  return a.size() >= count && b.size() >= count &&
+         std::memcmp(a.data(), b.data(), count * sizeof(T)) == 0;
+}
+
+// The narrow phase done by test_pair alone, pair after pair.
+template <bool Frictional>
+void scalar_narrow_phase(System& s) {
+  TouchingPairs& t = s.touching;
+  t.resize(s.pairs.i.size());
+  const narrow_phase::Arrays a{s.bodies.x.data(), s.bodies.y.data(), s.bodies.radius.data(),
+                               s.pairs.i.data(),  s.pairs.j.data(),  s.pairs.spring.data(),
+                               t.pair.data(),     t.nx.data(),       t.ny.data(),
+                               t.r.data(),        s.constants.width, 0.5 * s.constants.width};
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < s.pairs.i.size(); ++k)
+    count = narrow_phase::test_pair<Frictional>(a, k, count);
+  t.count = count;
+}
+
+TEST(NarrowPhase, FourPairLanesAreTheScalarPairsBitForBit) {
+#ifndef GRANULAR_NARROW_PHASE_LANES
+  GTEST_SKIP() << "built without AVX2 and FMA: the narrow phase has no lanes";
+#endif
+  RunParameters parameters;
+  parameters.point.friction = 0.4;
+  parameters.point.stiffness = 1000;
+  parameters.system.grains = 61;
+  parameters.system.height = 8;
+  Random random(parameters.system.seed);
+  System s = build_cell(parameters, random);
+  s.top.vx = 0.5;  // shear while it falls: contacts form, slide and separate
+  CellGrid grid;
+  rebuild_pairs(s, grid);
+  int across_seam = 0, separated = 0, with_tail = 0;
+  for (int step = 0; step < 3000; ++step) {
+    // verlet_step's stages, the narrow phase compared where contact_forces would start it
+    half_kick<true>(s);
+    drift(s);
+    if (may_have_moved_beyond_skin(s) && moved_beyond_skin(s)) renumber_and_rebuild_pairs(s, grid);
+    System lanes = s, scalar = s;
+    find_touching_pairs<true>(lanes);
+    scalar_narrow_phase<true>(scalar);
+    ASSERT_EQ(lanes.touching.count, scalar.touching.count) << "step " << step;
+    const std::size_t count = lanes.touching.count, pairs = s.pairs.i.size();
+    ASSERT_TRUE(same_bits(lanes.touching.pair, scalar.touching.pair, count)) << "step " << step;
+    ASSERT_TRUE(same_bits(lanes.touching.nx, scalar.touching.nx, count)) << "step " << step;
+    ASSERT_TRUE(same_bits(lanes.touching.ny, scalar.touching.ny, count)) << "step " << step;
+    ASSERT_TRUE(same_bits(lanes.touching.r, scalar.touching.r, count)) << "step " << step;
+    ASSERT_TRUE(same_bits(lanes.pairs.spring, scalar.pairs.spring, pairs)) << "step " << step;
+    for (std::size_t n = 0; n < count; ++n) {
+      const std::size_t k = static_cast<std::size_t>(lanes.touching.pair[n]);
+      across_seam +=
+          std::abs(s.bodies.x[s.pairs.j[k]] - s.bodies.x[s.pairs.i[k]]) > 0.5 * s.constants.width;
+    }
+    for (std::size_t k = 0; k < pairs; ++k)
+      separated += s.pairs.spring[k] != 0.0 && lanes.pairs.spring[k] == 0.0;
+    with_tail += pairs % 4 != 0;
+    contact_forces<true>(s);
+    wall_forces(s);
+    half_kick<true>(s);
+  }
+  EXPECT_GT(across_seam, 0);
+  EXPECT_GT(separated, 0);
+  EXPECT_GT(with_tail, 0);
+}
+
+}  // namespace
+}  // namespace granular::engine
