@@ -2,15 +2,18 @@
 // Tangential contact law: Cundall–Strack spring with a Coulomb cap (MercuryDPM
 // SlidingFrictionInteraction; LAMMPS gran/hooke/history). In 2D the spring ξ is a signed scalar
 // along t = (−n_y, n_x), so the projection onto a rotating contact plane is automatic.
-#include <algorithm>
 #include <cmath>
+
+#include "engine/dynamics/lanes.hpp"
 
 namespace granular::engine::contact {
 
+// For one contact (T = double) or for the pair loop's four-contact lanes
+// (engine/dynamics/lanes.hpp).
+template <class T>
 struct TangentialResult {
-  double force;    // along t, acting on j (−force on i)
-  double spring;   // ξ after the step
-  bool sliding;    // |F_t| >= μp F_n (1 − 1e-9)
+  T force;   // along t, acting on j (−force on i)
+  T spring;  // ξ after the step
 };
 
 struct CundallStrack {
@@ -23,14 +26,22 @@ struct CundallStrack {
   // Written without branches (whether a contact slides is unpredictable): F_t is the trial force
   // clamped to ±μp F_n, and ξ = ξ_trial + (F_trial − F_t)/k_t, which is −F_t/k_t when the cap
   // acts and exactly ξ_trial when it does not.
-  TangentialResult update(double spring, double tangential_velocity, double normal_force) const {
-    const double stretched = spring + tangential_velocity * dt;
-    const double trial = -kt * stretched;
+  template <class T>
+  TangentialResult<T> update(const T& spring, const T& tangential_velocity,
+                             const T& normal_force) const {
+    const T stretched = fused_multiply_add(tangential_velocity, splat<T>(dt), spring);
+    const T trial = -kt * stretched;
+    const T cap = friction * normal_force;
+    const T ft = smaller(larger(trial, -cap), cap);
+    const T xi = fused_multiply_add(trial - ft, splat<T>(inverse_kt), stretched);
+    return {ft, xi};
+  }
+
+  // |F_t| >= μp F_n (1 − 1e-9). A contact without normal force carries no friction and is not
+  // counted as sliding.
+  bool sliding(double ft, double normal_force) const {
     const double cap = friction * normal_force;
-    const double ft = std::min(std::max(trial, -cap), cap);
-    const double xi = stretched + (trial - ft) * inverse_kt;
-    // A contact without normal force carries no friction and is not counted as sliding.
-    return {ft, xi, cap > 0.0 && std::abs(ft) >= cap * (1.0 - 1e-9)};
+    return cap > 0.0 && std::abs(ft) >= cap * (1.0 - 1e-9);
   }
 };
 

@@ -1,5 +1,8 @@
 #pragma once
-// Normal contact law: linear spring-dashpot without attraction.
+// Normal contact law: linear spring-dashpot without attraction. For one contact (double) or for
+// the pair loop's four-contact lanes (engine/dynamics/lanes.hpp), the same roundings.
+#include "engine/dynamics/lanes.hpp"
+
 namespace granular::engine::contact {
 
 struct NormalSpringDashpot {
@@ -9,9 +12,20 @@ struct NormalSpringDashpot {
   // the dashpot's pull at the end of a collision: no attraction. It would raise the restitution
   // above the unclipped formula's; engine/contact/restitution.hpp picks γ_n for the clipped law,
   // and tests/engine/contact_law_test.cpp measures the e and t_c a collision actually gets.
-  double force(double overlap, double overlap_rate, double gamma_n) const {
-    const double f = kn * overlap + gamma_n * overlap_rate;
-    return f > 0.0 ? f : 0.0;
+  //
+  // With FMA, k_n δ + γ_n δ̇ is rounded once, keeping one of its products exact: the spring's
+  // where gcc fused it (k_n δ used only here), the dashpot's where the energy ledger reuses k_n δ
+  // (Fused::dashpot), as gcc compiled the scalar lines; the pair loop's lanes round the same way
+  // (engine/dynamics/pair_loop.hpp).
+  enum class Fused { spring, dashpot };
+  template <Fused Kept = Fused::spring, class T>
+  T force(const T& overlap, const T& overlap_rate, const T& gamma_n) const {
+    T f;
+    if constexpr (Kept == Fused::spring)
+      f = fused_multiply_add(splat<T>(kn), overlap, gamma_n * overlap_rate);
+    else
+      f = fused_multiply_add(gamma_n, overlap_rate, kn * overlap);
+    return f > 0.0 ? f : T{};
   }
 };
 

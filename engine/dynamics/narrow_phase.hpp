@@ -12,12 +12,8 @@
 // (tests/engine: PairLoop). The scalar pair does the tail, and the whole list elsewhere.
 #include <cstdint>
 
+#include "engine/dynamics/lanes.hpp"
 #include "engine/system.hpp"
-
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#define GRANULAR_NARROW_PHASE_LANES 1
-#endif
 
 namespace granular::engine {
 
@@ -57,7 +53,7 @@ inline std::size_t test_pair(const Arrays& a, std::size_t k, std::size_t count) 
   return count + (touching ? 1 : 0);
 }
 
-#ifdef GRANULAR_NARROW_PHASE_LANES
+#ifdef GRANULAR_LANES
 // For each 4-bit mask of touching lanes, the lanes in order, touching ones first: as 32-bit
 // element indices of a 4-double register (two per double) and of a 4-int register.
 struct PackingTable {
@@ -135,7 +131,7 @@ void find_touching_pairs(System& s) {
                                t.pair.data(),    t.nx.data(),       t.ny.data(),
                                t.r.data(),       s.constants.width, 0.5 * s.constants.width};
   std::size_t count = 0, k = 0;
-#ifdef GRANULAR_NARROW_PHASE_LANES
+#ifdef GRANULAR_LANES
   for (; k + 4 <= pairs; k += 4) count = narrow_phase::test_four_pairs<Frictional>(a, k, count);
 #endif
   for (; k < pairs; ++k) count = narrow_phase::test_pair<Frictional>(a, k, count);

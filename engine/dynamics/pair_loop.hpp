@@ -14,9 +14,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "engine/contact/cundall_strack.hpp"
 #include "engine/contact/normal_spring_dashpot.hpp"
+#include "engine/dynamics/lanes.hpp"
 #include "engine/dynamics/narrow_phase.hpp"
 #include "engine/system.hpp"
 
@@ -82,9 +84,42 @@ inline void subtract_from_pair(double* __restrict sum, const Pair& term) {
   std::memcpy(sum, &now, sizeof now);
 }
 
+// The inputs of contacts c = 0 … (1 or 4) − 1: a double, or four lanes, from contiguous arrays
+// (p[c]) or gathered through the contacts' body or pair indices (base[index[c]]).
+template <class T>
+T contiguous_values(const double* p) {
+  if constexpr (sizeof(T) == sizeof(double)) {
+    return *p;
+  } else {
+    T v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+}
+template <class T, class Index>
+T indexed_values(const double* base, const Index* index) {
+  if constexpr (sizeof(T) == sizeof(double))
+    return base[index[0]];
+  else
+    return T{base[index[0]], base[index[1]], base[index[2]], base[index[3]]};
+}
+inline double lane_value(double v, int) { return v; }
+#ifdef GRANULAR_LANES
+inline double lane_value(const Lanes& v, int c) { return v[c]; }
+#endif
+
 // Accounting = true also collects, per body, the non-stored part of the contact forces, which
 // engine/dynamics/energy_ledger.hpp turns into the energy dissipated at full-step velocities
 // (used while measuring the energy balance).
+//
+// The force pass takes four contacts at a time where the target has AVX2 and FMA (Lanes,
+// engine/dynamics/lanes.hpp), unless an observer is to see each contact's record; the other
+// contacts one by one. Both are the one body below, for T = Lanes or double: each lane does the
+// single contact's operations. Where a product meets a sum, the fused multiply-add is written
+// out (fused_multiply_add), as gcc fused the scalar lines before the lanes existed: gcc picks
+// which of two products it fuses, and picks otherwise for vectors. So the lanes agree with the
+// single contacts bit for bit (tests/engine/narrow_phase_test.cpp), and both with the engine
+// before them (the checkpoint hashes of bench/shear_instructions).
 template <bool Frictional, bool Accounting = false, class Observer = IgnoreContacts>
 PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
   const Constants& c = s.constants;
@@ -111,54 +146,111 @@ PairLoopTotals contact_forces(System& s, Observer&& observe = {}) {
   const double* __restrict damping = s.pairs.damping.data();
   double* __restrict spring = s.pairs.spring.data();
   const TouchingPairs& touching = s.touching;
+  using Fused = contact::NormalSpringDashpot::Fused;
 
-  double worst_excess = -std::numeric_limits<double>::infinity();
-  for (std::size_t n = 0; n < touching.count; ++n) {
-    const std::size_t k = static_cast<std::size_t>(touching.pair[n]);
-    const int i = pi[k], j = pj[k];
-    const double nx = touching.nx[n], ny = touching.ny[n];
-    const double overlap = radius[i] + radius[j] - touching.r[n];
-    worst_excess = std::max(worst_excess, overlap - c.overlap_limit * std::min(radius[i], radius[j]));
+  // Touching contacts n … n + (1 or 4) − 1, whose pairs are k[c] and bodies i[c], j[c]. Always
+  // inlined: as a call, its pointers lose their restrict and the sums are reloaded.
+  const auto contacts = [&]<class T>(std::size_t n, const std::size_t* k, const int* i,
+                                     const int* j, T& worst) __attribute__((always_inline)) {
+    const T nx = contiguous_values<T>(touching.nx.data() + n),
+            ny = contiguous_values<T>(touching.ny.data() + n);
+    const T distance = contiguous_values<T>(touching.r.data() + n);
+    const T radius_i = indexed_values<T>(radius, i), radius_j = indexed_values<T>(radius, j);
+    const T overlap = radius_i + radius_j - distance;
+    // δ − overlap_limit × the smaller radius
+    worst = larger(worst, fused_multiply_add(splat<T>(-c.overlap_limit),
+                                             smaller(radius_i, radius_j), overlap));
 
-    const double vrx = vx[j] - vx[i], vry = vy[j] - vy[i];
+    const T vrx = indexed_values<T>(vx, j) - indexed_values<T>(vx, i);
+    const T vry = indexed_values<T>(vy, j) - indexed_values<T>(vy, i);
     // δ̇ = −(v_j − v_i)·n
-    const double overlap_rate = -(vrx * nx + vry * ny);
-    const double fn = normal.force(overlap, overlap_rate, damping[k]);
-    double force_x = fn * nx, force_y = fn * ny;  // on j
-
-    double ft = 0.0;
-    bool sliding = false;
+    const T overlap_rate = fused_multiply_add(-vrx, nx, -(vry * ny));
+    const T fn = normal.force < Accounting
+                     ? Fused::dashpot
+                     : Fused::spring > (overlap, overlap_rate, indexed_values<T>(damping, k));
+    T force_x = fn * nx, force_y = fn * ny;  // on j
+    T ft{}, arm_i{}, arm_j{}, spring_after{};
     if constexpr (Frictional) {
       // Lever arms to the contact point (LAMMPS pair granular): R − δ/2.
-      const double arm_i = radius[i] - 0.5 * overlap;
-      const double arm_j = radius[j] - 0.5 * overlap;
+      arm_i = fused_multiply_add(splat<T>(-0.5), overlap, radius_i);
+      arm_j = fused_multiply_add(splat<T>(-0.5), overlap, radius_j);
       // v_t = (v_j − v_i)·t − (a_i ω_i + a_j ω_j), t = (−n_y, n_x)
-      const double tangential_velocity = (-vrx * ny + vry * nx) - (arm_i * omega[i] + arm_j * omega[j]);
-      const contact::TangentialResult t = tangential.update(spring[k], tangential_velocity, fn);
-      spring[k] = t.spring;
+      const T tangential_velocity = fused_multiply_add(-vrx, ny, vry * nx) -
+                                    fused_multiply_add(arm_i, indexed_values<T>(omega, i),
+                                                       arm_j * indexed_values<T>(omega, j));
+      const contact::TangentialResult<T> t =
+          tangential.update(indexed_values<T>(spring, k), tangential_velocity, fn);
       ft = t.force;
-      sliding = t.sliding;
-      force_x -= ft * ny;
-      force_y += ft * nx;
-      // τ = r × F with r = ±a n and F = ±F_t t: both grains get −a F_t.
-      torque[i] -= arm_i * ft;
-      torque[j] -= arm_j * ft;
+      spring_after = t.spring;
+      force_x = fused_multiply_add(-ft, ny, force_x);
+      force_y = fused_multiply_add(ft, nx, force_y);
     }
-    fx[i] -= force_x;
-    fy[i] -= force_y;
-    fx[j] += force_x;
-    fy[j] += force_y;
+    T w_x{}, w_y{};
     if constexpr (Accounting) {
       // w = (F_n − k_n δ) n + F_t t, the part of the force on j whose work is not stored in the
       // normal spring; see energy_ledger.hpp.
-      const double dashpot = fn - normal.kn * overlap;
-      const double wx = dashpot * nx - ft * ny, wy = dashpot * ny + ft * nx;
-      const Pair w{wx, wy};
-      add_to_pair(u + 2 * static_cast<std::ptrdiff_t>(i), w);
-      subtract_from_pair(u + 2 * static_cast<std::ptrdiff_t>(j), w);
+      const T dashpot = fn - normal.kn * overlap;
+      w_x = fused_multiply_add(-ft, ny, dashpot * nx);
+      w_y = fused_multiply_add(ft, nx, dashpot * ny);
     }
-    observe(ContactRecord{i, j, nx, ny, nx * touching.r[n], ny * touching.r[n], fn, ft, overlap,
-                          Frictional ? spring[k] : 0.0, sliding});
+    constexpr int lanes = static_cast<int>(sizeof(T) / sizeof(double));
+    if constexpr (Frictional)
+      for (int l = 0; l < lanes; ++l) spring[k[l]] = lane_value(spring_after, l);
+    // Into the bodies' sums, contact after contact as the list has them.
+    for (int l = 0; l < lanes; ++l) {
+      const int a = i[l], z = j[l];
+      if constexpr (Frictional) {
+        // τ = r × F with r = ±a n and F = ±F_t t: both grains get −a F_t.
+        torque[a] = fused_multiply_add(-lane_value(arm_i, l), lane_value(ft, l), torque[a]);
+        torque[z] = fused_multiply_add(-lane_value(arm_j, l), lane_value(ft, l), torque[z]);
+        fx[a] -= lane_value(force_x, l);
+        fy[a] -= lane_value(force_y, l);
+        fx[z] += lane_value(force_x, l);
+        fy[z] += lane_value(force_y, l);
+      } else {  // F = F_n n, fused into the sums as gcc did
+        fx[a] = fused_multiply_add(-lane_value(fn, l), lane_value(nx, l), fx[a]);
+        fy[a] = fused_multiply_add(-lane_value(fn, l), lane_value(ny, l), fy[a]);
+        fx[z] = fused_multiply_add(lane_value(fn, l), lane_value(nx, l), fx[z]);
+        fy[z] = fused_multiply_add(lane_value(fn, l), lane_value(ny, l), fy[z]);
+      }
+      if constexpr (Accounting) {
+        const Pair w{lane_value(w_x, l), lane_value(w_y, l)};
+        add_to_pair(u + 2 * static_cast<std::ptrdiff_t>(a), w);
+        subtract_from_pair(u + 2 * static_cast<std::ptrdiff_t>(z), w);
+      }
+      if constexpr (!std::is_same_v<std::decay_t<Observer>, IgnoreContacts>) {
+        const double r = touching.r[n + static_cast<std::size_t>(l)];
+        const double n_x = lane_value(nx, l), n_y = lane_value(ny, l), f_t = lane_value(ft, l),
+                     f_n = lane_value(fn, l);
+        observe(ContactRecord{a, z, n_x, n_y, n_x * r, n_y * r, f_n, f_t, lane_value(overlap, l),
+                              Frictional ? lane_value(spring_after, l) : 0.0,
+                              Frictional && tangential.sliding(f_t, f_n)});
+      }
+    }
+  };
+
+  double worst_excess = -std::numeric_limits<double>::infinity();
+  std::size_t n = 0;
+#ifdef GRANULAR_LANES
+  if constexpr (std::is_same_v<std::decay_t<Observer>, IgnoreContacts>) {
+    Lanes worst = splat<Lanes>(worst_excess);
+    for (; n + kLanes <= touching.count; n += kLanes) {
+      std::size_t k[kLanes];
+      int i[kLanes], j[kLanes];
+      for (int l = 0; l < kLanes; ++l) {
+        k[l] = static_cast<std::size_t>(touching.pair[n + l]);
+        i[l] = pi[k[l]];
+        j[l] = pj[k[l]];
+      }
+      contacts(n, k, i, j, worst);
+    }
+    for (int l = 0; l < kLanes; ++l) worst_excess = larger(worst_excess, worst[l]);
+  }
+#endif
+  for (; n < touching.count; ++n) {
+    const std::size_t k = static_cast<std::size_t>(touching.pair[n]);
+    const int i = pi[k], j = pj[k];
+    contacts(n, &k, &i, &j, worst_excess);
   }
   PairLoopTotals totals;
   totals.worst_overlap_excess = worst_excess;

@@ -37,7 +37,7 @@ void scalar_narrow_phase(System& s) {
 }
 
 TEST(NarrowPhase, FourPairLanesAreTheScalarPairsBitForBit) {
-#ifndef GRANULAR_NARROW_PHASE_LANES
+#ifndef GRANULAR_LANES
   GTEST_SKIP() << "built without AVX2 and FMA: the narrow phase has no lanes";
 #endif
   RunParameters parameters;
@@ -81,6 +81,58 @@ TEST(NarrowPhase, FourPairLanesAreTheScalarPairsBitForBit) {
   EXPECT_GT(across_seam, 0);
   EXPECT_GT(separated, 0);
   EXPECT_GT(with_tail, 0);
+}
+
+// The force pass's four-contact lanes against its scalar contacts: an observer that does
+// nothing but is not IgnoreContacts takes the scalar path.
+struct ScalarPath {
+  void operator()(const ContactRecord&) const {}
+};
+
+template <bool Frictional, bool Accounting>
+void expect_force_lanes_are_scalar_contacts(double friction) {
+#ifndef GRANULAR_LANES
+  GTEST_SKIP() << "built without AVX2 and FMA: the pair loop has no lanes";
+#endif
+  RunParameters parameters;
+  parameters.point.friction = friction;
+  parameters.point.stiffness = 1000;
+  parameters.system.grains = 61;
+  parameters.system.height = 8;
+  Random random(parameters.system.seed);
+  System s = build_cell(parameters, random);
+  s.top.vx = 0.5;
+  CellGrid grid;
+  rebuild_pairs(s, grid);
+  for (int step = 0; step < 3000; ++step) {
+    half_kick<Frictional>(s);
+    drift(s);
+    if (may_have_moved_beyond_skin(s) && moved_beyond_skin(s)) renumber_and_rebuild_pairs(s, grid);
+    System scalar = s;
+    const PairLoopTotals lanes_totals = contact_forces<Frictional, Accounting>(s);
+    const PairLoopTotals scalar_totals =
+        contact_forces<Frictional, Accounting>(scalar, ScalarPath{});
+    const std::size_t bodies = static_cast<std::size_t>(s.body_count());
+    ASSERT_TRUE(same_bits(s.bodies.fx, scalar.bodies.fx, bodies)) << "step " << step;
+    ASSERT_TRUE(same_bits(s.bodies.fy, scalar.bodies.fy, bodies)) << "step " << step;
+    ASSERT_TRUE(same_bits(s.bodies.torque, scalar.bodies.torque, bodies)) << "step " << step;
+    ASSERT_TRUE(same_bits(s.pairs.spring, scalar.pairs.spring, s.pairs.spring.size()))
+        << "step " << step;
+    if (Accounting) {
+      ASSERT_TRUE(same_bits(s.dissipative.xy, scalar.dissipative.xy, 2 * bodies))
+          << "step " << step;
+    }
+    ASSERT_EQ(lanes_totals.worst_overlap_excess > 0, scalar_totals.worst_overlap_excess > 0);
+    wall_forces(s);
+    half_kick<Frictional>(s);
+  }
+}
+
+TEST(NarrowPhase, ForcePassLanesAreTheScalarContactsBitForBit) {
+  expect_force_lanes_are_scalar_contacts<true, true>(0.4);
+  expect_force_lanes_are_scalar_contacts<true, false>(0.4);
+  expect_force_lanes_are_scalar_contacts<false, true>(0.0);
+  expect_force_lanes_are_scalar_contacts<false, false>(0.0);
 }
 
 }  // namespace
