@@ -4,12 +4,12 @@
 // along t = (−n_y, n_x), so the projection onto a rotating contact plane is automatic.
 #include <cmath>
 
-#include "engine/dynamics/lanes.hpp"
+#include "engine/lanes.hpp"
 
 namespace granular::engine::contact {
 
 // For one contact (T = double) or for the pair loop's four-contact lanes
-// (engine/dynamics/lanes.hpp).
+// (engine/lanes.hpp).
 template <class T>
 struct TangentialResult {
   T force;   // along t, acting on j (−force on i)

@@ -1,7 +1,7 @@
 #pragma once
 // Normal contact law: linear spring-dashpot without attraction. For one contact (double) or for
-// the pair loop's four-contact lanes (engine/dynamics/lanes.hpp), the same roundings.
-#include "engine/dynamics/lanes.hpp"
+// the pair loop's four-contact lanes (engine/lanes.hpp), the same roundings.
+#include "engine/lanes.hpp"
 
 namespace granular::engine::contact {
 

@@ -15,7 +15,7 @@
 #include <cstring>
 
 #include "engine/dynamics/integrator.hpp"
-#include "engine/dynamics/lanes.hpp"
+#include "engine/lanes.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "engine/dynamics/lanes.hpp"
+#include "engine/lanes.hpp"
 #include "engine/dynamics/wall_backing.hpp"
 
 namespace granular::engine {

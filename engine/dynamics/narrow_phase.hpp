@@ -12,7 +12,7 @@
 // (tests/engine: PairLoop). The scalar pair does the tail, and the whole list elsewhere.
 #include <cstdint>
 
-#include "engine/dynamics/lanes.hpp"
+#include "engine/lanes.hpp"
 #include "engine/system.hpp"
 
 namespace granular::engine {

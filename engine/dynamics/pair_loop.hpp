@@ -18,7 +18,7 @@
 
 #include "engine/contact/cundall_strack.hpp"
 #include "engine/contact/normal_spring_dashpot.hpp"
-#include "engine/dynamics/lanes.hpp"
+#include "engine/lanes.hpp"
 #include "engine/dynamics/narrow_phase.hpp"
 #include "engine/system.hpp"
 
@@ -113,7 +113,7 @@ inline double lane_value(const Lanes& v, int c) { return v[c]; }
 // (used while measuring the energy balance).
 //
 // The force pass takes four contacts at a time where the target has AVX2 and FMA (Lanes,
-// engine/dynamics/lanes.hpp), unless an observer is to see each contact's record; the other
+// engine/lanes.hpp), unless an observer is to see each contact's record; the other
 // contacts one by one. Both are the one body below, for T = Lanes or double: each lane does the
 // single contact's operations. Where a product meets a sum, the fused multiply-add is written
 // out (fused_multiply_add), as gcc fused the scalar lines before the lanes existed: gcc picks
