@@ -14,6 +14,7 @@ add_library(granular_analysis STATIC
   refinement_extension.cpp
   refinement_new_S.cpp
   refinement_proposal.cpp
+  refinement_steps.cpp
   simple_shear.cpp
   store_reader.cpp)
 target_include_directories(granular_analysis PUBLIC ${CMAKE_SOURCE_DIR})

@@ -9,107 +9,13 @@
 #include "analysis/refinement_extension.hpp"
 #include "analysis/refinement_new_S.hpp"
 #include "analysis/refinement_proposal.hpp"
+#include "analysis/refinement_steps.hpp"
 
 namespace granular::analysis {
+
+using namespace refinement_steps;
+
 namespace {
-
-constexpr double kSqrt10 = 3.1622776601683795;
-constexpr double kSameRun = 5e-3;  // relative: a proposal this close to a run repeats it
-
-bool same_S(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
-}
-
-std::string text(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.3g", x);
-  return buffer;
-}
-
-bool repeats(double I, const std::vector<double>& existing_I) {
-  return std::any_of(existing_I.begin(), existing_I.end(),
-                     [&](double e) { return std::abs(I - e) <= kSameRun * std::max(I, e); });
-}
-
-bool within(double I, IRange bounds) {
-  return I >= bounds.lo * (1 - 1e-9) && I <= bounds.hi * (1 + 1e-9);
-}
-
-ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>::infinity()) {
-  ColumnStep step;
-  step.kind = ColumnStep::Kind::stalled;
-  step.now = now;
-  step.reason = std::move(reason);
-  return step;
-}
-
-// A run to add at I (rounded), unless it leaves the bounds or repeats a run of the column.
-ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<double>& existing_I) {
-  I = round_significant(std::clamp(I, bounds.lo, bounds.hi));
-  // A stalled step keeps what is located (I*, its bracket): the dashboard draws them.
-  const auto keeping_location = [&](ColumnStep stopped) {
-    stopped.I_star = step.I_star;
-    stopped.bracket_lo = step.bracket_lo;
-    stopped.bracket_hi = step.bracket_hi;
-    return stopped;
-  };
-  if (!within(I, bounds))
-    return keeping_location(stalled("I " + text(I) + " is outside the bounds", step.now));
-  if (repeats(I, existing_I)) {
-    ColumnStep repeated =
-        keeping_location(stalled(step.reason + ": would repeat the run at I " + text(I), step.now));
-    repeated.repeated_I = I;
-    return repeated;
-  }
-  step.kind = ColumnStep::Kind::add;
-  step.I_next = I;
-  return step;
-}
-
-// No sign change among the column's runs: extend past the end nearer to g = 0, 25 % past the
-// zero predicted there (analysis/refinement_extension.hpp: on the line's shape, the end's slope
-// or the chord), by a factor 2 to 10 in I.
-ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
-                  const std::function<double(double)>& cost_of_I,
-                  const std::vector<double>& existing_I, std::optional<double> shape_exponent) {
-  const CrossingSample &low = samples.front(), &high = samples.back();
-  ColumnStep step;
-  const std::string sign = low.g > 0 ? "g > 0" : "g < 0";
-  if (samples.size() == 1) {
-    const double up = std::min(low.I * kSqrt10, bounds.hi),
-                 down = std::max(low.I / kSqrt10, bounds.lo);
-    const bool up_open = up > low.I * (1 + kSameRun), down_open = down < low.I * (1 - kSameRun);
-    if (!up_open && !down_open) return stalled("one run, and no room within the I bounds");
-    const bool go_up = up_open && (!down_open || cost_of_I(up) <= cost_of_I(down));
-    step.bracket_lo = step.bracket_hi = low.I;
-    step.reason = "extend " + std::string(go_up ? "up" : "down") + " from the one run at I " +
-                  text(low.I) + " (" + sign + "; the cheaper side first)";
-    return add_at(step, go_up ? up : down, bounds, existing_I);
-  }
-  const bool go_down = std::abs(low.g) < std::abs(high.g);
-  const CrossingSample& end = go_down ? low : high;
-  const PredictedZero zero = zero_beyond_end(samples, go_down, shape_exponent);
-  const double distance = std::clamp(zero.found ? 1.25 * zero.log_distance : std::log(kSqrt10),
-                                     std::log(2.0), std::log(10.0));
-  const double edge = go_down ? bounds.lo : bounds.hi;
-  const double next =
-      std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
-  // At the bound already: the run there measured its I (near, not at, its target) and was used.
-  const bool at_edge =
-      std::abs(std::log(end.I / edge)) < kSameRun ||
-      (std::abs(std::log(next / edge)) < kSameRun && repeats(round_significant(edge), existing_I));
-  if (at_edge)
-    return stalled("no crossing within the I bounds: " + sign +
-                   " at every run, as far as the run at the bound I " + text(edge));
-  step.bracket_lo = step.bracket_hi = end.I;
-  const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
-  step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
-                sign + " at every run, |g| smaller at that end; " +
-                (zero.found ? "g = 0 near I " + text(predicted) + " on " + zero.rule
-                            : "no rule points to a zero beyond the end: a factor 3.16") +
-                ")";
-  return add_at(step, next, bounds, existing_I);
-}
 
 const CrossoverLine* line_of(const Crossovers& c, std::string_view name) {
   if (name == "isostatic") return &c.isostatic;
@@ -140,44 +46,6 @@ ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing
   return step;
 }
 
-// A fit's column stalled at the lower I bound: its error there is its lowest runs' noise, so the
-// same I again with half the tightest rel_tol among the runs there (σ ∝ 1/√strain: about 4× the
-// strain, half the error), unless that run ended without converging or has the finest tolerance.
-ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint>& existing,
-                                double mu_p, double S) {
-  constexpr double kFinestRelTol = 0.0025;
-  const ExistingPoint* lowest = nullptr;
-  for (const auto& p : existing)
-    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.I_target > 0 &&
-        (!lowest || p.I_target < lowest->I_target * (1 - kSameRun)))
-      lowest = &p;
-  if (!lowest) return step;
-  const ExistingPoint* tightest = nullptr;
-  for (const auto& p : existing)
-    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.rel_tol > 0 &&
-        std::abs(p.I_target - lowest->I_target) <= kSameRun * lowest->I_target &&
-        (!tightest || p.rel_tol < tightest->rel_tol))
-      tightest = &p;
-  if (!tightest) return step;
-  if (tightest->strain_capped) {
-    step.reason += ": its run there at rel_tol " + text(tightest->rel_tol) +
-                   " ended without converging (at its max_strain or overlap bound): more strain is "
-                   "not to be had there";
-    return step;
-  }
-  const double rel_tol = tightest->rel_tol / 2;
-  if (rel_tol < kFinestRelTol * (1 - 1e-9)) {
-    step.reason += ": its run there has rel_tol " + text(tightest->rel_tol) + " already";
-    return step;
-  }
-  step.kind = ColumnStep::Kind::add;
-  step.I_next = tightest->I_target;
-  step.rel_tol = rel_tol;
-  step.bracket_lo = step.bracket_hi = tightest->I_target;
-  step.reason += ": the same I again with rel_tol " + text(rel_tol) + " (half its run's " +
-                 text(tightest->rel_tol) + "): more strain, not more points";
-  return step;
-}
 
 // One column's step for one target, as the decision records it.
 struct Candidate {
@@ -319,101 +187,6 @@ std::uint64_t statistics_at(const std::vector<Candidate>& candidates, std::size_
 
 }  // namespace
 
-const char* to_string(ColumnStep::Kind kind) {
-  switch (kind) {
-    case ColumnStep::Kind::met:
-      return "met";
-    case ColumnStep::Kind::add:
-      return "add";
-    case ColumnStep::Kind::stalled:
-      return "stalled";
-  }
-  return "?";
-}
-
-double round_significant(double x, int digits) {
-  if (!(x > 0) || !std::isfinite(x)) return x;
-  const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(x))));
-  return std::round(x * scale) / scale;
-}
-
-bool RefinementDecision::all_met() const {
-  return !columns.empty() &&
-         std::all_of(columns.begin(), columns.end(), [](const TargetColumn& c) { return c.met; });
-}
-
-ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, double common_error,
-                         double precision, IRange bounds,
-                         const std::function<double(double I)>& cost_of_I,
-                         const std::vector<double>& existing_I,
-                         std::optional<double> shape_exponent) {
-  std::vector<CrossingSample> samples;
-  for (const auto& s : given)
-    if (std::isfinite(s.g) && s.I > 0) samples.push_back(s);
-  if (samples.empty()) return stalled("no run with a finite g");
-  std::sort(samples.begin(), samples.end(),
-            [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
-  const CrossingSearch search = locate_crossing(S, samples, common_error);
-  if (!search.found) return extend(samples, bounds, cost_of_I, existing_I, shape_exponent);
-
-  const CrossingPoint& p = search.point;
-  ColumnStep step;
-  step.I_star = p.I;
-  step.now = std::isfinite(p.I_error) ? p.I_error / p.I : std::numeric_limits<double>::infinity();
-  step.bracket_lo = p.I_below;
-  step.bracket_hi = p.I_above;
-  if (step.now <= precision) {
-    step.kind = ColumnStep::Kind::met;
-    step.reason = "I* " + text(p.I) + " +- " + text(100 * step.now) + " %";
-    return step;
-  }
-  const double lo = std::log(p.I_below), hi = std::log(p.I_above), width = hi - lo;
-  if (p.sign_changes > 1) {
-    step.kind = ColumnStep::Kind::stalled;
-    step.reason =
-        "g changes sign " + std::to_string(p.sign_changes) + " times among the runs (I* " +
-        text(p.I) + " +- " + text(100 * step.now) +
-        " %): the runs' noise, not their spacing, sets the error (more strain, not more points)";
-    return step;
-  }
-  if (width <= precision) {
-    step.kind = ColumnStep::Kind::stalled;
-    step.reason = "bracket [" + text(p.I_below) + ", " + text(p.I_above) +
-                  "] is narrower than the precision: the error is the runs' noise (more strain, "
-                  "not more points)";
-    return step;
-  }
-  const bool bisect = p.poorly_resolved || p.error_from_bracket;
-  const double u =
-      bisect ? 0.5 * (lo + hi) : std::clamp(std::log(p.I), lo + 0.25 * width, hi - 0.25 * width);
-  step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" +
-                text(p.I_below) + ", " + text(p.I_above) + "] (I* " + text(p.I) + " +- " +
-                text(100 * step.now) + " %)";
-  return add_at(step, std::exp(u), bounds, existing_I);
-}
-
-ColumnStep error_step(double error_now, double tolerance, IRange bounds,
-                      const std::vector<double>& existing_I) {
-  ColumnStep step;
-  step.now = error_now;
-  if (error_now <= tolerance) {
-    step.kind = ColumnStep::Kind::met;
-    step.reason = "error " + text(error_now);
-    return step;
-  }
-  if (existing_I.empty()) return stalled("no run in the column", error_now);
-  const double lowest = *std::min_element(existing_I.begin(), existing_I.end());
-  if (lowest <= bounds.lo * (1 + kSameRun)) {
-    ColumnStep at_bound =
-        stalled("error " + text(error_now) + " with a run at the lower I bound already", error_now);
-    at_bound.at_lower_bound = true;
-    return at_bound;
-  }
-  step.bracket_lo = step.bracket_hi = lowest;
-  step.reason =
-      "error " + text(error_now) + " > " + text(tolerance) + ": a lower I than " + text(lowest);
-  return add_at(step, std::max(lowest / kSqrt10, bounds.lo), bounds, existing_I);
-}
 
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,

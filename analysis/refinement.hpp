@@ -3,7 +3,8 @@
 // its targets (sched/refine_spec.hpp: crossings to a relative precision in I*, fits to an error)
 // are met within its budget. Pure: the analysis, the runs that exist and a cost function in, the
 // decision out; no SQL, threads or clock. The same inputs give the same decision, so a campaign
-// resumed from the same store state decides the same runs (the store dedups them by id).
+// resumed from the same store state decides the same runs (the store dedups them by id). The
+// steps at one column are analysis/refinement_steps.cpp; refinement.cpp assembles the decision.
 //
 // Per target and per column (μp, S) of the campaign's runs (`existing`: a column whose runs the
 // analysis could not use is not met, and a fit there has an infinite error):

@@ -234,6 +234,30 @@ void report_refinement(const std::string& name, const refinement::RoundResult& r
             << " core-hours" << (round.decision.budget_exhausted ? " (budget spent)" : "") << "\n";
 }
 
+// A core free with nothing ready while a run goes on: the columns whose runs have all ended are
+// decided now (the others wait for theirs), so the core does not idle until the last run of the
+// round ends; the runs added join the driven plan. The same decisions as at the round's end
+// (analysis/refinement.hpp). A fault adds nothing: the round once the plan is done tries again.
+void refine_ended_columns(sweeps::Plan& driven, DisplayingRunner& display, store::SharedStore& shared,
+                          std::int64_t campaign, const sweeps::SweepSpec& spec) {
+  try {
+    const auto round =
+        shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
+    if (round.finished()) return;
+    std::cerr << spec.name << ": refine: a core is free, " << driven.counts().running
+              << " running: the columns whose runs have all ended are decided\n";
+    report_refinement(spec.name, round);
+    std::map<std::string, double> added;
+    for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
+      added[round.added.run_ids[k]] = round.added_proposals[k].predicted_core_hours * 3600;
+    display.add_runs(added);
+    driven.add(sweeps::describe_runs(shared.with(
+        [&](store::Store& s) { return s.runs_of_campaign(campaign, store::RunListing::by_claim); })));
+  } catch (const std::exception& e) {
+    std::cerr << spec.name << ": refine: " << e.what() << "\n";
+  }
+}
+
 }  // namespace
 
 int run(int argc, char** argv) {
@@ -325,33 +349,13 @@ int run(int argc, char** argv) {
         options.jobs, [&](const sweeps::RunTicket& t, const std::atomic<bool>& stop) { return executor(t, stop); },
         g_stop_requested);
     DisplayingRunner display(pool, plan, board, spec.name, costs, shared, campaign);
-    // A core free with nothing ready while a run goes on: the columns whose runs have all ended
-    // are decided now (the others wait for theirs), so the core does not idle until the last
-    // run of the round ends. The same decisions as at the round's end (analysis/refinement.hpp).
-    const auto refine_ended_columns = [&](sweeps::Plan& driven) {
-      if (!spec.refine) return;
-      try {
-        const auto round = shared.with(
-            [&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
-        if (round.finished()) return;
-        std::cerr << spec.name << ": refine: a core is free, " << driven.counts().running
-                  << " running: the columns whose runs have all ended are decided\n";
-        report_refinement(spec.name, round);
-        std::map<std::string, double> added;
-        for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
-          added[round.added.run_ids[k]] = round.added_proposals[k].predicted_core_hours * 3600;
-        display.add_runs(added);
-        driven.add(sweeps::describe_runs(shared.with([&](store::Store& s) {
-          return s.runs_of_campaign(campaign, store::RunListing::by_claim);
-        })));
-      } catch (const std::exception& e) {
-        // Nothing added: the round once the plan is done tries again.
-        std::cerr << spec.name << ": refine: " << e.what() << "\n";
-      }
+    // A core free with nothing ready while a run goes on (refine_ended_columns).
+    const auto refine_on_a_free_core = [&](sweeps::Plan& driven) {
+      if (spec.refine) refine_ended_columns(driven, display, shared, campaign, spec);
     };
     sweeps::drive(
         plan, display, [&] { return g_stop_requested.load() || executor.conflict(); },
-        refine_ended_columns);
+        refine_on_a_free_core);
     display.finish();
     if (!spec.refine || g_stop_requested || executor.conflict()) break;
     const auto round = shared.with([&](store::Store& s) { return refinement::refine_round(s, campaign, spec); });
