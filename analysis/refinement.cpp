@@ -46,7 +46,6 @@ ColumnStep explained(ColumnStep step, const std::vector<ExistingPoint>& existing
   return step;
 }
 
-
 // One column's step for one target, as the decision records it.
 struct Candidate {
   std::size_t target_index = 0;

@@ -4,16 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/refinement_steps.hpp"
 #include "engine/statistics/convergence.hpp"
 
 namespace granular::analysis {
-namespace {
 
-bool same_value(double a, double b) {
-  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
-}
-
-}  // namespace
+using refinement_steps::same_S;
 
 std::string stopping_text(std::uint64_t bits) {
   std::string names;
@@ -32,7 +28,7 @@ Proposal with_stopping_and_start(Proposal p, bool warm_start,
   double best = 0;
   for (const ExistingPoint& e : existing) {
     if (!e.has_end_state || e.run_id.empty() || !e.left_out.empty() ||
-        !same_value(e.mu_p, p.mu_p) || !same_value(e.S, p.S) || !(e.I_target > 0))
+        !same_S(e.mu_p, p.mu_p) || !same_S(e.S, p.S) || !(e.I_target > 0))
       continue;
     const double distance = std::abs(std::log(e.I_target / p.I));
     if (!source || distance < best - 1e-12 ||

@@ -148,9 +148,9 @@ bool refine_idle_campaigns(store::SharedStore& shared,
   bool added = false;
   try {
     // Cheap: no join over the runs, no parse of a campaign without the section.
-    const auto done =
+    const auto refinable =
         shared.with([](store::Store& s) { return s.refinable_campaigns_mentioning("\"refine\""); });
-    for (const store::Store::RefinableCampaign& campaign : done) {
+    for (const store::Store::RefinableCampaign& campaign : refinable) {
       if (auto it = decided.find(campaign.id);
           it != decided.end() && it->second == campaign.results_revision)
         continue;

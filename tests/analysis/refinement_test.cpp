@@ -289,7 +289,8 @@ TEST(Refinement, OneRunExtendsToTheCheaperSideFirst) {
   EXPECT_GT(step.I_next, 0.01);
 }
 
-TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
+// μp 0.4, S 100 with μc fitted to ±0.01, and a μc target of ±0.003 within I [10⁻³, 0.3].
+CampaignAnalysis mu_c_at_S_100() {
   MuPAnalysis a;
   a.mu_p = 0.4;
   a.S_values = {100};
@@ -300,10 +301,20 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
   a.mu_per_S.push_back(fit);
   CampaignAnalysis c;
   c.by_mu_p.push_back(a);
+  return c;
+}
+
+sched::RefineSpec mu_c_target() {
   sched::RefineSpec s;
   s.budget_core_hours = 100;
   s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
   s.I_bounds = {1e-3, 0.3};
+  return s;
+}
+
+TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
+  CampaignAnalysis c = mu_c_at_S_100();
+  sched::RefineSpec s = mu_c_target();
   RunCost cost = [](double, double, double I, std::uint64_t, double) { return 1e-3 / I; };
   const auto decision = decide_refinement(s, c, {{0.4, 100, 0.01}, {0.4, 100, 0.1}}, 0, cost);
   ASSERT_EQ(decision.runs.size(), 1u);
@@ -323,20 +334,8 @@ TEST(Refinement, MuCErrorAddsLowerIUntilMetOrAtTheBound) {
 
 TEST(Refinement, AFitAtTheLowerBoundAsksTheSameIAgainWithHalfTheTolerance) {
   // μc's error 0.01 > 0.003 with its lowest run at the bound: the error there is that run's noise.
-  MuPAnalysis a;
-  a.mu_p = 0.4;
-  a.S_values = {100};
-  AtS<MuFit> fit;
-  fit.S = 100;
-  fit.fit.fit.insufficient_data = false;
-  fit.fit.mu_c = {0.3, 0.01};
-  a.mu_per_S.push_back(fit);
-  CampaignAnalysis c;
-  c.by_mu_p.push_back(a);
-  sched::RefineSpec s;
-  s.budget_core_hours = 100;
-  s.targets = {{sched::RefineTarget::Kind::fit, "mu_c", 0.003}};
-  s.I_bounds = {1e-3, 0.3};
+  CampaignAnalysis c = mu_c_at_S_100();
+  sched::RefineSpec s = mu_c_target();
   s.warm_start = true;
   // σ ∝ 1/√strain: a run's strain, and so its cost, ∝ 1/rel_tol² (rel_tol 0: the sweep's 0.02).
   RunCost cost = [](double, double, double I, std::uint64_t, double rel_tol) {

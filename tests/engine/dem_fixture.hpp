@@ -7,6 +7,8 @@
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/integrator.hpp"
 #include "engine/dynamics/pair_loop.hpp"
+#include "engine/parameters.hpp"
+#include "engine/rng.hpp"
 #include "engine/neighbour/verlet_list.hpp"
 #include "engine/system.hpp"
 
@@ -68,6 +70,20 @@ void prime(System& s, CellGrid& grid) {
   rebuild_pairs(s, grid);
   contact_forces<Frictional>(s);
   wall_forces(s);
+}
+
+// The engine's own cell (build_cell) of `grains` grains, `height` tall, at S 1000 and this μp, its
+// top wall moving at 0.5: sheared while it falls, so contacts form, slide and separate.
+inline System shearing_cell(double friction, int grains, double height) {
+  RunParameters parameters;
+  parameters.point.friction = friction;
+  parameters.point.stiffness = 1000;
+  parameters.system.grains = grains;
+  parameters.system.height = height;
+  Random random(parameters.system.seed);
+  System s = build_cell(parameters, random);
+  s.top.vx = 0.5;
+  return s;
 }
 
 }  // namespace granular::engine::testing

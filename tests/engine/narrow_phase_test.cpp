@@ -10,7 +10,7 @@
 
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/verlet_step.hpp"
-#include "engine/rng.hpp"
+#include "tests/engine/dem_fixture.hpp"
 
 namespace granular::engine {
 namespace {
@@ -40,14 +40,7 @@ TEST(NarrowPhase, FourPairLanesAreTheScalarPairsBitForBit) {
 #ifndef GRANULAR_LANES
   GTEST_SKIP() << "built without AVX2 and FMA: the narrow phase has no lanes";
 #endif
-  RunParameters parameters;
-  parameters.point.friction = 0.4;
-  parameters.point.stiffness = 1000;
-  parameters.system.grains = 61;
-  parameters.system.height = 8;
-  Random random(parameters.system.seed);
-  System s = build_cell(parameters, random);
-  s.top.vx = 0.5;  // shear while it falls: contacts form, slide and separate
+  System s = testing::shearing_cell(0.4, 61, 8);
   CellGrid grid;
   rebuild_pairs(s, grid);
   int across_seam = 0, separated = 0, with_tail = 0;
@@ -94,14 +87,7 @@ void expect_force_lanes_are_scalar_contacts(double friction) {
 #ifndef GRANULAR_LANES
   GTEST_SKIP() << "built without AVX2 and FMA: the pair loop has no lanes";
 #endif
-  RunParameters parameters;
-  parameters.point.friction = friction;
-  parameters.point.stiffness = 1000;
-  parameters.system.grains = 61;
-  parameters.system.height = 8;
-  Random random(parameters.system.seed);
-  System s = build_cell(parameters, random);
-  s.top.vx = 0.5;
+  System s = testing::shearing_cell(friction, 61, 8);
   CellGrid grid;
   rebuild_pairs(s, grid);
   for (int step = 0; step < 3000; ++step) {

@@ -9,7 +9,6 @@
 #include "engine/dynamics/cell_builder.hpp"
 #include "engine/dynamics/verlet_step.hpp"
 #include "engine/neighbour/spatial_order.hpp"
-#include "engine/rng.hpp"
 #include "tests/engine/dem_fixture.hpp"
 
 namespace granular::engine {
@@ -17,14 +16,7 @@ namespace {
 
 // A sheared, falling 120-grain packing with loaded contact springs, numbered as built.
 System sheared_packing() {
-  RunParameters parameters;
-  parameters.point.friction = 0.4;
-  parameters.point.stiffness = 1000;
-  parameters.system.grains = 120;
-  parameters.system.height = 10;
-  Random random(parameters.system.seed);
-  System s = build_cell(parameters, random);
-  s.top.vx = 0.5;
+  System s = testing::shearing_cell(0.4, 120, 10);
   CellGrid grid;
   testing::prime<true>(s, grid);
   for (int step = 0; step < 4000; ++step) {
