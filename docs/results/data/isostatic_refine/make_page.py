@@ -260,32 +260,35 @@ def kill_section():
                   "tests/e2e/refine_campaign_test.cpp).", ""]
 
 
+def lowest_above_zero(column, runs):
+    """The lowest-I finished run of a column whose finished runs all have dZ_bulk > 0, else None."""
+    finished = [r for r in runs if r["mu_p"] == column["mu_p"] and r["S"] == column["S"]
+                and finite(r.get("dZ_bulk")) and r["status"] in ("converged", "unconverged")]
+    if not finished or any(r["dZ_bulk"] <= 0 for r in finished):
+        return None
+    return min(finished, key=lambda r: r["I"])
+
+
 def below_bound_section(refine, runs):
     """The isostatic columns whose runs are all above zero down to the lower I bound: the crossing
     lies below it, and the line's next campaign (sweeps/examples/isostatic_stiff.json, bounds from
     10⁻⁵) takes it there."""
     target = next((t for t in refine["targets"] if t.get("line") == "isostatic"), None)
-    def finished(c):
-        return [r for r in runs if r["mu_p"] == c["mu_p"] and r["S"] == c["S"] and finite(r.get("dZ_bulk"))
-                and r["status"] in ("converged", "unconverged")]
-    # Stalled at the bound, or waiting for a run still to end with every finished one above zero.
-    stalled = [c for c in (target["columns"] if target else [])
+    # Stalled at the bound, or waiting for a run still to end, with every finished run above zero.
+    stalled = [(c, lowest) for c in (target["columns"] if target else [])
                if (c["state"] == "stalled" and "g > 0" in c["reason"] and "bound" in c["reason"])
-               or (c["state"] == "waiting" and finished(c) and all(r["dZ_bulk"] > 0 for r in finished(c)))]
+               or c["state"] == "waiting" for lowest in [lowest_above_zero(c, runs)] if lowest]
     if not stalled:
         return []
+    with_results = {r["run_id"] for r in runs}  # `granular export` lists the runs with a result
     parts = []
-    for c in stalled:
-        column = finished(c)
-        lowest = min(column, key=lambda r: r["I"]) if column else None
-        with_results = {r["run_id"] for r in runs}  # `granular export` lists the runs with a result
+    for c, lowest in stalled:
         open_runs = sorted(d["I"] for d in refine["added_runs"] if d.get("mu_p") == c["mu_p"]
                            and d.get("S") == c["S"] and d["run_id"] not in with_results)
-        if lowest:
-            parts.append(f"μp {c['mu_p']:g}, S {c['S']:g}: `dZ_bulk` {pm(lowest['dZ_bulk'], lowest.get('dZ_bulk_err'))} "
-                         f"at I {lowest['I']:.3g}, its lowest finished run"
-                         + (f" (its run at I {', '.join(f'{i:.3g}' for i in open_runs)} was still to end when the "
-                            "store was archived)" if open_runs else ""))
+        parts.append(f"μp {c['mu_p']:g}, S {c['S']:g}: `dZ_bulk` {pm(lowest['dZ_bulk'], lowest.get('dZ_bulk_err'))} "
+                     f"at I {lowest['I']:.3g}, its lowest finished run"
+                     + (f" (its run at I {', '.join(f'{i:.3g}' for i in open_runs)} was still to end when the "
+                        "store was archived)" if open_runs else ""))
     return ["**Below the bound.** " + "; ".join(parts) + ". There the isostatic crossing lies below the lower I bound of 10⁻⁴ "
             "(the column stalls, or waits for its run at the bound); `sweeps/examples/isostatic_stiff.json` (S 1000 and 2000, bounds from 10⁻⁵) continues "
             "the line there.", ""]
@@ -331,14 +334,21 @@ def page(stores, sweep):
     return "\n".join(parts), crossing_figure(analysis, refine)
 
 
-def main():
-    args = page_arguments(__doc__, ROOT)
-    stores = Stores(args.binary, TABLE, HERE)
+def write_page(doc, script, table, here, sweep, page_of, page, figure):
+    """A refined campaign's page and its figure: the stores of `table` (in `here`) read by the
+    binary the command line names, `page_of(stores, the sweep)` -> (text, svg), written to `page`
+    and `figure` (with --check, compared only)."""
+    args = page_arguments(doc, ROOT)
+    stores = Stores(args.binary, table, here)
     try:
-        text, svg = page(stores, json.loads(SWEEP.read_text()))
+        text, svg = page_of(stores, json.loads(sweep.read_text()))
     finally:
         stores.close()
-    return write_pages({PAGE: text, FIGURE: svg}, args.check, __file__, ROOT)
+    return write_pages({page: text, figure: svg}, args.check, script, ROOT)
+
+
+def main():
+    return write_page(__doc__, __file__, TABLE, HERE, SWEEP, page, PAGE, FIGURE)
 
 
 if __name__ == "__main__":

@@ -14,7 +14,6 @@ decisions a free core took while another run went on. With --check nothing is wr
 1 if the page differs (CI: DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives).
 """
 import importlib.util
-import json
 import pathlib
 import sys
 
@@ -24,7 +23,7 @@ REFINE_DIR = HERE.parent / "isostatic_refine"
 sys.path.insert(0, str(HERE.parent / "validation_e11"))
 sys.path.insert(0, str(REFINE_DIR))
 
-from stores import Stores, finite, page_arguments, write_pages  # noqa: E402
+from stores import finite  # noqa: E402
 from figure import crossing_figure  # noqa: E402
 
 # isostatic_refine's page: its sections read a refined campaign and are reused here.
@@ -40,20 +39,11 @@ TABLE = {"stiff": (ARCHIVE, "isostatic_stiff", "sweeps/examples/isostatic_stiff.
          "refine": (ARCHIVE, "isostatic_refine", "sweeps/examples/isostatic_refine.json, the same store")}
 LOGS = sorted(HERE.glob("run_*.log"))  # the campaign's `granular run` stderr, one per session
 MU_P = refine_page.MU_P
-pm, cell = refine_page.pm, refine_page.cell
+pm, cell, lowest_above_zero = refine_page.pm, refine_page.cell, refine_page.lowest_above_zero
 
 
 def isostatic(refine):
     return next((t for t in refine["targets"] if t.get("line") == "isostatic"), {"columns": []})
-
-
-def lowest_above_zero(column, runs):
-    """The lowest-I finished run of a column whose finished runs all have dZ_bulk > 0, else None."""
-    finished = [r for r in runs if r["mu_p"] == column["mu_p"] and r["S"] == column["S"]
-                and finite(r.get("dZ_bulk")) and r["status"] in ("converged", "unconverged")]
-    if not finished or any(r["dZ_bulk"] <= 0 for r in finished):
-        return None
-    return min(finished, key=lambda r: r["I"])
 
 
 def budget_section(refine, decisions, runs_by_id, grid_runs):
@@ -194,13 +184,7 @@ def page(stores, sweep):
 
 
 def main():
-    args = page_arguments(__doc__, ROOT)
-    stores = Stores(args.binary, TABLE, HERE)
-    try:
-        text, svg = page(stores, json.loads(SWEEP.read_text()))
-    finally:
-        stores.close()
-    return write_pages({PAGE: text, FIGURE: svg}, args.check, __file__, ROOT)
+    return refine_page.write_page(__doc__, __file__, TABLE, HERE, SWEEP, page, PAGE, FIGURE)
 
 
 if __name__ == "__main__":
