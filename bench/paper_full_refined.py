@@ -7,15 +7,23 @@ region, and an a-priori estimate of what the refined file's refinement adds.
       [--out docs/perf/data/paper_full_refined.json]
 
 Nothing runs. Every core-hour printed is `granular plan`'s (compiled-in calibration). What is the
-model's a-priori guess, not plan's, is which runs the refinement will add: per (mu_p, S) column
-of the refined grid and per target, the runs the policy of analysis/refinement.hpp would need
-(its extension and narrowing rules, counted below), placed at the line's expected I*(S). I*(S)
-comes from the crossings `granular analyse` measures in the committed validation store
+model's a-priori estimate, not plan's, is which runs the refinement will add: per (mu_p, S) column
+of the refined grid and per target, the runs the policy of analysis/refinement.hpp adds until
+its own stopping criteria hold on a model of the column's data (bench/refined_columns.py, the
+rules in bench/policy_simulation.py): extension toward the line's expected I*(S), then narrowing
+while the located crossing's expected error exceeds the line's precision; for mu_c, alpha and dZ0
+a lower I while the fit's expected error (the linearised covariance of analysis's weighted least
+squares, on the fitted laws) exceeds the target's. I*(S) comes from the crossings `granular
+analyse` measures in the committed validation store
 (docs/results/data/validation_e11/validation_e11.db.gz), joined with the same cell's two low-I
-stores (stiff_corner, validation_e11_low_I), extrapolated by the power laws it fits; those runs
-are then priced by `granular plan` on a points sweep per set of stopping statistics, each run
-stopping on its targets' statistics (sched/refine_spec.hpp kTargetStatistics, read from the
-header). The per-column runs are in the output's "columns".
+stores (stiff_corner, validation_e11_low_I), extrapolated by the power laws it fits. Each run's
+errors: a noise model fitted on those stores' N 500 runs (policy_simulation.NoiseModel),
+scaled to N 2000 and to the strain plan gives the run, checked against the N 2000 runs of the
+size study. No random draws: the estimate is deterministic. Those runs are then priced by
+`granular plan` on a points sweep per set of stopping statistics and rel_tol, each run stopping
+on its targets' statistics (sched/refine_spec.hpp kTargetStatistics, read from the header). The
+per-column runs, and how each column ends, are in the output's "columns"; the old fixed guesses
+(2 narrowing runs per crossing; fits by fixed steps) are a sensitivity row.
 """
 import argparse
 import copy
@@ -28,19 +36,24 @@ import shutil
 import subprocess
 import sys
 import tempfile
-from collections import defaultdict
+from collections import Counter, defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peers  # noqa: E402
+from policy_simulation import group_of, replica_check, round3  # noqa: E402
+from refined_columns import Context, alpha_runs, fit_runs, line_runs, old_fit_runs  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 EXAMPLES = os.path.join(ROOT, "sweeps", "examples")
 STORES = [os.path.join(ROOT, "docs", "results", "data", "validation_e11", name + ".db.gz")
           for name in ("validation_e11", "stiff_corner", "validation_e11_low_I")]
+# The N 2000 runs of the size study (engine 11, the same cell): the noise model's check.
+CHECK_STORES = [os.path.join(ROOT, "docs", "results", "data", "validation_e11", name + ".db.gz")
+                for name in ("size_N2000_e11", "size_N2000_e11_frictional", "size_N2000_e11_stiff")]
 ALL = ["mu", "I", "phi", "Z", "dZ", "Ep", "dEk"]  # engine::statistics::kStoppingStatistics, in order
 CHEAP = ["mu", "phi", "Z", "dZ", "Ep"]  # converge within min_strain at low I (cost_model.md)
 DT_RULE = [{"where": {"S": {"min": 1e4}}, "system": {"dt_fraction": 0.1}}]  # dt_rule.md, every statistic
-NARROWING_RUNS = 2  # per located crossing: a secant step and its safeguard (refinement.md: 0-1 measured)
+OLD_NARROWING_RUNS = 2  # the old guess per located crossing: a secant step and its safeguard
 
 
 def plan(sweep):
@@ -104,17 +117,12 @@ def measured_lines(analyse):
     return lines
 
 
-def measured_mu_p(mu_p):
-    """Assumption: a mu_p the validation did not run follows the nearer of the two it did."""
-    return 0.0 if mu_p < 0.1 else 0.4
-
-
 def expected_I_star(lines, line, mu_p, S):
     """(I*, how): measured at that S, else the fitted power law, else (no law) the geometric mean
     of the crossings measured at other S (a line flat in S); None where no crossing was found at
     that mu_p: the column then extends toward the end where g is nearer zero (high I for these,
     validation_e11's runs), to the bound."""
-    entry = lines[(measured_mu_p(mu_p), line)]
+    entry = lines[(group_of(mu_p), line)]  # a mu_p not run: the nearer of 0, 0.4
     if S in entry["at_S"]:
         return entry["at_S"][S], "measured"
     if entry["law"]:
@@ -126,76 +134,11 @@ def expected_I_star(lines, line, mu_p, S):
     return None, "no crossing measured: extends up to the bound"
 
 
-def round3(I):
-    return float(f"{I:.3g}")
-
-
-def g_model(line, I, I_star, shape):
-    """The compared quantity g of a line near its crossing, up to a scale (which the policy's
-    extension and secant steps do not see). isostatic: dZ_bulk = -dZ0 ((I/I*)^p - 1), convex in
-    ln I and flat toward its plateau at low I (p fitted on the committed stores, isostatic_shape);
-    the others: ln(I/I*), as their g are logarithms (ln(dEk/dEp), ...; those measured are about
-    straight in ln I)."""
-    return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
-
-
 def policy_shape_exponent():
     """kIsostaticShapeExponent of analysis/refinement_extension.hpp: the gamma of the shape
     g = A((I/I*)^gamma - 1) the policy reads for the isostatic line (the measured p, rounded)."""
     with open(os.path.join(ROOT, "analysis", "refinement_extension.hpp")) as f:
         return float(re.search(r"kIsostaticShapeExponent = ([0-9.]+);", f.read()).group(1))
-
-
-def zero_through(end, g_end, other, g_other, gamma):
-    """ln(I_zero / I_end) on the straight line through two runs in tau = ((I/I_end)^gamma - 1)/gamma
-    (ln(I/I_end) at gamma 0), as analysis/refinement_extension.cpp; None where they give no zero."""
-    ratio = other / end
-    tau = (ratio ** gamma - 1) / gamma if gamma > 0 else math.log(ratio)
-    if tau == 0 or g_other == g_end:
-        return None
-    tau_zero = -g_end * tau / (g_other - g_end)
-    if gamma == 0:
-        return tau_zero
-    power_at_zero = 1 + gamma * tau_zero
-    return math.log(power_at_zero) / gamma if power_at_zero > 0 else None
-
-
-def crossing_runs(line, I_grid, I_star, lo, hi, shape, narrowing=NARROWING_RUNS, rule="shape",
-                  policy_gamma=None):
-    """The runs the policy adds to locate one crossing (analysis/refinement.cpp, extend): while g
-    has one sign over the column, a run past the end with the smaller |g|, 1.25 x past the zero
-    predicted there (a factor 2..10, within the bounds; a run at the bound already: stalled): on
-    the line's shape g = A((I/I*)^policy_gamma - 1) through the end run and its neighbour
-    (isostatic only), else on the straight line in ln I through those two runs, else on the
-    chord through the column's two end runs; once bracketed, `narrowing` runs about I* (secant
-    steps from both sides: I* x 0.95, x 1.05). `rule` "slope": no shape (the policy before it
-    read the isostatic shape); "chord": the chord always (before it read the end's slope)."""
-    if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
-        return [(round3(hi), "extend up to the bound, stalls")] if max(I_grid) < hi else []
-    runs, column = [], sorted(I_grid)
-    while True:
-        g = [g_model(line, I, I_star, shape) for I in column]
-        if min(g) < 0 < max(g):
-            return runs + [(round3(I_star * f), "narrow") for f in (0.95, 1.05, 1.0)[:narrowing]]
-        go_down = abs(g[0]) < abs(g[-1])
-        e, n, o = (0, 1, -1) if go_down else (-1, -2, 0)  # the end, its neighbour, the other end
-        rules = [(o, 0.0)] if rule == "chord" else [(n, 0.0), (o, 0.0)]
-        if rule == "shape" and line == "isostatic":
-            rules.insert(0, (n, policy_gamma))
-        distance = math.log(math.sqrt(10))
-        for through, gamma in rules:
-            to_zero = zero_through(column[e], g[e], column[through], g[through], gamma)
-            if to_zero is not None and to_zero != 0 and (to_zero < 0) == go_down:
-                distance = 1.25 * abs(to_zero)
-                break
-        distance = min(max(distance, math.log(2)), math.log(10))
-        end = column[e]
-        edge = lo if go_down else hi
-        if abs(math.log(end / edge)) < 5e-3:
-            return runs  # no crossing within the bounds: stalled at the run at the bound
-        nxt = round3(min(max(end * math.exp(-distance if go_down else distance), lo), hi))
-        runs.append((nxt, "extend"))
-        column = sorted(column + [nxt])
 
 
 def isostatic_shape(analyse, exports):
@@ -217,22 +160,6 @@ def isostatic_shape(analyse, exports):
     return estimates[len(estimates) // 2], len(estimates)
 
 
-def fit_runs(target, I_grid, lo, I_iso):
-    """mu_c and alpha: one run at the column's lowest I / sqrt(10) (the policy's step; at N 2000
-    the grid's own mu(I) is assumed to leave at most one step to the target). dZ0: the plateau of
-    dZ lies below the isostatic line: steps of 1/sqrt(10) down to I*_iso / 10, or the bound."""
-    low = min(I_grid)
-    if target in ("mu_c", "alpha"):
-        I = max(low / math.sqrt(10), lo)
-        return [(round3(I), "a lower I")] if I < low * 0.99 else []
-    runs, I = [], low
-    goal = max(lo, (I_iso or low) / 10)
-    while I > goal * 1.01:
-        I = max(I / math.sqrt(10), lo)
-        runs.append((round3(I), "a lower I"))
-    return runs
-
-
 def columns_of(sweep):
     """{(mu_p, S): [I...]} of the sweep's grid and points."""
     columns = defaultdict(set)
@@ -247,59 +174,93 @@ def columns_of(sweep):
     return {k: sorted(v) for k, v in columns.items()}
 
 
-def a_priori_refinement(refined, lines, stats, shape, lower_beyond=1.0, narrowing=NARROWING_RUNS,
-                        rule="shape"):
-    """The points the refinement is expected to add, per target, and their price by plan. A point
-    two targets ask for is one run stopping on the union of their statistics (as the policy
-    merges them); its cost is shared equally among them. `lower_beyond` divides an isostatic I*
-    extrapolated beyond the measured S (the sensitivity to a line steeper than its fit)."""
+def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, narrowing=None, rule="shape",
+                        fits="simulated"):
+    """The points the refinement is expected to add, per target, and their price by plan. The lines
+    first, each on the grid's runs of its column; then the fits on the grid's runs and those the
+    lines (and the fits before them) add to the column: dZ0 (its runs are the lowest), mu_c, then
+    alpha over a mu_p's S (the policy decides every target on every run of the column, round by
+    round; here one target after another). A point two targets ask for is one run stopping on
+    the union of their statistics (as the policy merges them); its cost is shared equally among
+    them. `lower_beyond` divides an isostatic I* extrapolated beyond the measured S (the
+    sensitivity to a line steeper than its fit). `narrowing` (an int) and `fits` "old": the old
+    guesses instead of the simulated criteria."""
     spec = refined["refine"]
     lo, hi = spec["bounds"]["I"]
     policy_gamma = policy_shape_exponent()
     columns = columns_of(refined)
-    wanted = defaultdict(set)  # (mu_p, S, I) -> targets
+    targets = {t.get("line") or t.get("fit"): t for t in spec["targets"]}
+    wanted = defaultdict(set)  # (mu_p, S, I, rel_tol) -> targets
+    added = defaultdict(list)  # (mu_p, S) -> the runs added there so far
     detail = []
-    for target in spec["targets"]:
-        name = target.get("line") or target.get("fit")
-        if name == "alpha":
-            for m in sorted({m for m, _ in columns}):
-                S = min(S for mm, S in columns if mm == m)  # the cheapest S (cost ∝ sqrt(S))
-                for I, _ in fit_runs(name, columns[(m, S)], lo, None):
-                    wanted[(m, S, I)].add(name)
-            continue
+
+    def I_star_of(name, m, S, is_line):
+        I_star, how = expected_I_star(lines, name if is_line else "isostatic", m, S)
+        if I_star is not None and how == "power law" and (name == "isostatic" or not is_line):
+            I_star /= lower_beyond
+        return I_star, how
+
+    def record(name, m, S, runs, why, I_star=None, how=None, error=None):
+        detail.append(dict(target=name, mu_p=m, S=S, I_star=I_star, I_star_from=how, ends=why, error=error,
+                           runs=[r["I"] for r in runs], rel_tol=[r["rel_tol"] for r in runs],
+                           narrowing=sum(r.get("step") == "narrow" for r in runs)))
+        for r in runs:
+            wanted[(m, S, r["I"], r["rel_tol"])].add(name)
+        added[(m, S)].extend(runs)
+
+    for name, target in targets.items():
+        if "line" in target:
+            for (m, S), I_grid in sorted(columns.items()):
+                I_star, how = I_star_of(name, m, S, True)
+                runs, why = line_runs(ctx, name, m, S, I_grid, I_star, (lo, hi), target["precision"], shape,
+                                      narrowing, rule, policy_gamma)
+                record(name, m, S, runs, why, I_star, how)
+    for name in (n for n in ("dZ0", "mu_c") if n in targets):
         for (m, S), I_grid in sorted(columns.items()):
-            I_star, how = expected_I_star(lines, name if "line" in target else "isostatic", m, S)
-            if I_star is not None and how == "power law" and (name == "isostatic" or "fit" in target):
-                I_star /= lower_beyond
-            runs = (crossing_runs(name, I_grid, I_star, lo, hi, shape, narrowing, rule, policy_gamma)
-                    if "line" in target
-                    else fit_runs(name, I_grid, lo, I_star))
-            detail.append(dict(target=name, mu_p=m, S=S, I_star=I_star, I_star_from=how,
-                               runs=[I for I, _ in runs if I is not None]))
-            for I, _ in runs:
-                if I is not None:
-                    wanted[(m, S, I)].add(name)
-    groups = defaultdict(list)  # the union of the targets' statistics -> points
-    for point, targets in wanted.items():
-        union = {x for t in targets for x in stats[t]}
-        groups[tuple(x for x in ALL if x in union)].append(point)
+            I_iso, how = I_star_of(name, m, S, False)
+            if fits == "old":
+                runs, why, error = [ctx.run(m, S, I, stats[name]) for I in old_fit_runs(name, I_grid, lo, I_iso)], \
+                    "old guess", None
+            else:
+                column = [ctx.run(m, S, I) for I in I_grid] + added[(m, S)]
+                runs, why, error = fit_runs(ctx, name, m, S, column, targets[name]["error"], lo, I_iso, shape)
+            record(name, m, S, runs, why, I_iso, how, error)
+    for m in sorted({m for m, _ in columns}) if "alpha" in targets else []:
+        S_of = sorted(S for mm, S in columns if mm == m)
+        if fits == "old":  # at the cheapest S (cost ~ sqrt(S))
+            record("alpha", m, S_of[0], [ctx.run(m, S_of[0], I, stats["alpha"])
+                                         for I in old_fit_runs("alpha", columns[(m, S_of[0])], lo, None)], "old guess")
+            continue
+        S_runs = {S: [ctx.run(m, S, I) for I in columns[(m, S)]] + added[(m, S)] for S in S_of}
+        runs, why, error = alpha_runs(ctx, m, S_runs, targets["alpha"]["error"], lo)
+        for S in sorted({S for S, _ in runs}) or [None]:
+            record("alpha", m, S, [r for s, r in runs if s == S], why, error=error)
+    groups = defaultdict(list)  # (the union of the targets' statistics, rel_tol) -> points
+    for point, names in wanted.items():
+        union = {x for t in names for x in stats[t]}
+        groups[(tuple(x for x in ALL if x in union), point[3])].append(point)
     per_run, by_target = [], defaultdict(lambda: dict(runs=0, core_hours=0.0))
-    for stops_on, points in sorted(groups.items()):
+    for (stops_on, rel_tol), points in sorted(groups.items()):
         sweep = copy.deepcopy({k: refined[k] for k in ("system", "convergence", "measure")})
         sweep.update(name="a_priori_" + "_".join(stops_on),
-                     points=[{"S": S, "I": I, "mu_p": m} for m, S, I in sorted(points)])
-        sweep["convergence"]["stopping_statistics"] = list(stops_on)
-        if any(S >= 1e4 for _, S, _ in points):
+                     points=[{"S": S, "I": I, "mu_p": m} for m, S, I, _ in sorted(points)])
+        sweep["convergence"].update(stopping_statistics=list(stops_on), rel_tol=rel_tol)
+        if any(S >= 1e4 for _, S, _, _ in points):
             sweep["overrides"] = copy.deepcopy(DT_RULE)
         for r in plan(sweep)["per_run"]:
-            targets = wanted[(r["mu_p"], r["S"], round3(r["I"]))]
-            r["targets"], r["stops_on"] = sorted(targets), list(stops_on)
+            names = wanted[(r["mu_p"], r["S"], round3(r["I"]), rel_tol)]
+            r["targets"], r["stops_on"], r["rel_tol"] = sorted(names), list(stops_on), rel_tol
             per_run.append(r)
-            for t in targets:
+            for t in names:
                 by_target[t]["runs"] += 1
-                by_target[t]["core_hours"] += r["core_hours"] / len(targets)
+                by_target[t]["core_hours"] += r["core_hours"] / len(names)
     for t, row in by_target.items():
         row["stops_on"] = stats[t]
+        row["columns_end"] = dict(Counter(d["ends"].split(":")[0] for d in detail if d["target"] == t))
+        located = [d["narrowing"] for d in detail
+                   if d["target"] == t and d["I_star"] and d["ends"].startswith(("met", "stalled:"))]
+        if any(t == (x.get("line")) for x in refined["refine"]["targets"]):
+            row["narrowing_runs_per_located_crossing"] = dict(sorted(Counter(located).items()))
     return per_run, dict(by_target), detail
 
 
@@ -350,7 +311,42 @@ def committed_stores(workdir):
     joined = granular("analyse", "--db", db[first], "--campaign", first, "--with",
                       ",".join(f"{db[n]}:{n}" for n in names[1:]))
     runs = [r for n in names for r in granular("export", "--db", db[n], "--campaign", n, "--format", "json")]
-    return alone, joined, runs
+    checks = []
+    for path in CHECK_STORES:
+        name = os.path.basename(path)[:-len(".db.gz")]
+        with gzip.open(path) as src, open(os.path.join(workdir, name + ".db"), "wb") as dst:
+            shutil.copyfileobj(src, dst)
+        checks += granular("export", "--db", os.path.join(workdir, name + ".db"), "--campaign", name,
+                           "--format", "json")
+    return alone, joined, runs, checks
+
+
+def noise_summary(ctx, checks):
+    noise = ctx.noise
+    return dict(law="ln(sigma sqrt(N m)) = b0 + b1 ln I + b2 ln S (I: sigma_I / I)",
+                runs=noise.n_runs, laws={f"mu_p {g}, {name}": list(v) for (g, name), v in noise.laws.items()},
+                check_N2000_measured_over_model=noise.check(checks),
+                replica_check=replica_check(ctx.joined, ctx.runs))
+
+
+def show_noise(ctx, checks):
+    summary = noise_summary(ctx, checks)
+    print(f"\nnoise model, {summary['law']}, fitted on the N 500 runs of the three stores "
+          f"(mu_p 0: {summary['runs'][0.0]}, mu_p 0.4: {summary['runs'][0.4]} runs):")
+    for key, v in summary["laws"].items():
+        print(f"   {key:22s} " + ("tails: median sigma_g sqrt(N m) %.3g, |dg/dln I| %.3g, over %d runs" % tuple(v)
+                                   if key.endswith("tails") else "b0 %.3f  b1 %.3f  b2 %.3f" % tuple(v)))
+    print("   e.g. at N 2000, S 1000, mu_p 0, over 47.2 measuring strain (a run holding I) / 5 (a fit's run):")
+    for I in (2e-5, 1e-4, 1e-3, 1e-2):
+        print(f"     I {I:7.0e}: " + ", ".join(
+            f"{name} {ctx.noise.sigma(name, 0.0, 1000, I, 2000, 47.2):.2g} / "
+            f"{ctx.noise.sigma(name, 0.0, 1000, I, 2000, 5):.2g}"
+            for name in ("mu", "dZ_bulk", "I")))
+    print("   the fit and crossing errors copied from analysis/, on the committed runs against analyse's: " + "; ".join(
+        f"{what} {n} columns, within {100 * worst:.2g} %" for what, (n, worst) in summary["replica_check"].items()))
+    print("   check, measured / model sigma on the N 2000 runs of the size study: " + "; ".join(
+        f"{k} median {v['median']:.2f} ({v['min']:.2f}-{v['max']:.2f}, {v['runs']} runs)"
+        for k, v in summary["check_N2000_measured_over_model"].items()))
 
 
 def show(label, result_or_runs, total=None):
@@ -384,27 +380,44 @@ def markdown(rows, by_target, added):
     for name, row in by_target.items():
         print(f"| {name} | {row['runs']} | {row['core_hours']:.1f} | {', '.join(row['stops_on'])} |")
     early = [r for r in added if "I" not in r["stops_on"]]
-    print(f"\nadded runs that do not hold I (fits only): {len(early)}, strain {min(r['strain'] for r in early):.3g}"
-          f"-{max(r['strain'] for r in early):.3g}; those that do: {len(added) - len(early)}, strain "
-          f"{min(r['strain'] for r in added if 'I' in r['stops_on']):.3g}-"
-          f"{max(r['strain'] for r in added if 'I' in r['stops_on']):.3g}")
+    holding = [r for r in added if "I" in r["stops_on"]]
+    for label, these in (("added runs that do not hold I (fits only)", early), ("those that do", holding)):
+        print(f"\n{label}: {len(these)}" + (f", strain {min(r['strain'] for r in these):.3g}-"
+                                             f"{max(r['strain'] for r in these):.3g}" if these else ""))
 
 
-def sensitivities(refined, grid, lines, lines_alone, stats, shape):
-    """The a-priori total under other assumptions, and toward the stretch target (300) two variants
-    of the file's refine section (not the file: each gives up a result the paper reports)."""
+def sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx):
+    """The a-priori total under other assumptions (the old guesses among them), and toward the
+    stretch target (300) two variants of the file's refine section (not the file: each gives up a
+    result the paper reports)."""
     def variant(change):
         v = copy.deepcopy(refined)
         change(v["refine"])
         return v
+
+    def context(**change):
+        c = copy.copy(ctx)
+        c.__dict__.update(change)
+        return c
     cases = [
+        ("the old guesses: 2 narrowing runs per located crossing, mu_c and alpha one run lower, dZ0 down to "
+         "I*_iso/10", refined, dict(narrowing=OLD_NARROWING_RUNS, fits="old")),
+        ("the old guess for the fits only (narrowing simulated)", refined, dict(fits="old")),
+        ("the old guess for the narrowing only (fits simulated)", refined, dict(narrowing=OLD_NARROWING_RUNS)),
+        ("every run's noise 2x the noise model's", refined, dict(ctx=context(noise_scale=2.0))),
+        ("every run's noise 0.5x the noise model's", refined, dict(ctx=context(noise_scale=0.5))),
+        ("the fits' errors scaled by the committed fits' misfit, sqrt(chi2/dof) at the nearest S (at N 500)",
+         refined, dict(ctx=context(misfit="relative"))),
+        ("the committed fits' misfit kept at its size while the noise shrinks to N 2000's",
+         refined, dict(ctx=context(misfit="absolute"))),
+        ("dZ_bulk's c, gamma from the isostatic shape (c = -dZ0/I*^p, gamma = p), not the per-S fits",
+         refined, dict(ctx=context(dZ_shape="isostatic shape"))),
         ("lines from validation_e11 alone (no low-I companions)", refined, dict(lines=lines_alone)),
         # The stiff corner measured dZ_bulk > 0 at S 1000, I 1e-4 (mu_p 0): the line lies below its
         # power law's 1.4e-4 there.
         ("isostatic I* 3x below its power law where extrapolated", refined, dict(lower_beyond=3.0)),
         ("isostatic g straight in ln I (p -> 0: the end's slope is exact, the policy's shape wrong)", refined,
          dict(shape=1e-6)),
-        ("1 narrowing run per crossing, not 2", refined, dict(narrowing=1)),
         ("if the policy extended on the end's slope in ln I (before it read the isostatic shape)",
          refined, dict(rule="slope")),
         ("if the policy extended on the chord through the column's two ends (before it read the end's slope)",
@@ -418,11 +431,13 @@ def sensitivities(refined, grid, lines, lines_alone, stats, shape):
     ]
     rows = []
     for label, sweep, change in cases:
-        kwargs = dict(lines=lines, shape=shape)
+        kwargs = dict(lines=lines, shape=shape, ctx=ctx)
         kwargs.update(change)
-        runs, _, _ = a_priori_refinement(sweep, kwargs.pop("lines"), stats, kwargs.pop("shape"), **kwargs)
+        runs, by_target, _ = a_priori_refinement(sweep, kwargs.pop("lines"), stats, kwargs.pop("shape"),
+                                                 kwargs.pop("ctx"), **kwargs)
         rows.append(show(f"grid + refinement, {label}", grid["per_run"] + runs,
                          grid["core_hours"] + sum(r["core_hours"] for r in runs)))
+        rows[-1]["refinement"] = by_target
     return rows
 
 
@@ -437,7 +452,7 @@ def main():
     stats = target_statistics()
     workdir = tempfile.mkdtemp(prefix="paper_full_refined_")
     try:
-        alone, joined, runs = committed_stores(workdir)
+        alone, joined, runs, checks = committed_stores(workdir)
     finally:
         shutil.rmtree(workdir)
     lines, lines_alone = measured_lines(joined), measured_lines(alone)
@@ -451,22 +466,27 @@ def main():
             show("+ stopping on each run's purpose (plan)", plan(per_point_stopping(dt_ruled, lines, stats)))]
     grid = plan(refined)
     rows.append(show("paper_full_refined.json, its grid (plan)", grid))
-    added, by_target, detail = a_priori_refinement(refined, lines, stats, shape)
+    ctx = Context(refined, joined, runs, grid, stats, shape)
+    show_noise(ctx, checks)
+    added, by_target, detail = a_priori_refinement(refined, lines, stats, shape, ctx)
     print("\nthe refinement, a priori (runs: the model's count; core-hours: plan's price of those runs;"
           " a run two targets share counts for both, its cost split)")
     for name, row in by_target.items():
-        print(f"   {name:12s} {row['runs']:4d} runs  {row['core_hours']:8.1f} core-hours  stops on {', '.join(row['stops_on'])}")
+        print(f"   {name:12s} {row['runs']:4d} runs  {row['core_hours']:8.1f} core-hours  stops on "
+              f"{', '.join(row['stops_on'])}; columns end {row['columns_end']}" +
+              (f"; narrowing runs per located crossing (count: columns) {row['narrowing_runs_per_located_crossing']}"
+               if "narrowing_runs_per_located_crossing" in row else ""))
     rows.append(show("its refinement, a priori (model's runs, plan's prices)", added))
     total = grid["core_hours"] + sum(r["core_hours"] for r in added)
     rows.append(show("paper_full_refined.json, grid + refinement", grid["per_run"] + added, total))
     print(f"\nbudget_core_hours {refined['refine']['budget_core_hours']}: grid {grid['core_hours']:.1f} "
           f"+ refinement a priori {total - grid['core_hours']:.1f} = {total:.1f}")
-    rows += sensitivities(refined, grid, lines, lines_alone, stats, shape)
+    rows += sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx)
     markdown(rows, by_target, added)
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(dict(command="bench/paper_full_refined.py", rows=rows,
-                       refinement=by_target,
+                       refinement=by_target, noise=noise_summary(ctx, checks),
                        columns=detail), f, indent=1)
     print("wrote", args.out)
 

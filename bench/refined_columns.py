@@ -1,0 +1,266 @@
+"""The runs the refinement policy adds to one column of sweeps/examples/paper_full_refined.json,
+for bench/paper_full_refined.py: the policy's rules (bench/policy_simulation.py) on a model of the
+column's data. The model's values are the laws `granular analyse` fits on the committed stores
+(the lines' expected I*(S) and g shapes, mu = mu_c + a I^alpha of the collapse fit, dZ_bulk =
+dZ0 + c I^gamma with -dZ0 the power law in S and c, gamma the per-S fits' trend in ln S); its
+errors are NoiseModel's at the strain `granular plan` gives each run."""
+import copy
+import json
+import statistics
+import math
+import os
+import subprocess
+import tempfile
+
+import peers
+import policy_simulation as policy
+from policy_simulation import SQRT10, group_of, round3
+
+
+def g_model(line, I, I_star, shape):
+    """The compared quantity g of a line near its crossing, up to a scale (which the policy's
+    extension and secant steps do not see). isostatic: dZ_bulk = -dZ0 ((I/I*)^p - 1), convex in
+    ln I and flat toward its plateau at low I (p fitted on the committed stores, isostatic_shape);
+    the others: ln(I/I*), as their g are logarithms (ln(dEk/dEp), ...; those measured are about
+    straight in ln I)."""
+    return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
+
+
+class Context:
+    """What the simulation reads: the noise model, the fitted laws, plan's strains."""
+
+    def __init__(self, refined, joined, runs, grid_plan, stats, shape, noise_scale=1.0, dZ_shape="per-S fits",
+                 misfit=None):
+        self.noise = policy.NoiseModel(runs, joined)
+        self.joined, self.runs = joined, runs
+        # None: the laws fit the runs (chi2/dof 1, the analysis's error scale 1); "relative": the
+        # committed fit's chi2/dof at the nearest S (N 500) scales the error, as analysis does;
+        # "absolute": that misfit keeps its size while the noise shrinks to N 2000's
+        self.misfit = misfit
+        self.misfit_noise_ratio = refined["system"]["grains"] * refined["convergence"]["max_strain"] / (
+            500 * statistics.median(policy.measuring_strain(r) for r in runs if r["grains"] == 500))
+        self.shape = shape  # the isostatic shape p measured: dZ_bulk's slope at I* is depth x p
+        self.noise_scale, self.dZ_shape, self.stats = noise_scale, dZ_shape, stats
+        self.grains = refined["system"]["grains"]
+        self.max_strain = refined["convergence"]["max_strain"]
+        self.base = {k: refined[k] for k in ("system", "convergence", "measure")}
+        self.tables = {}
+        self.grid = {(r["mu_p"], r["S"], round3(r["I"])): (r["strain"], r["transient_strain"])
+                     for r in grid_plan["per_run"]}
+        self.laws = {}
+        for fits in joined["fits"]["by_mu_p"]:
+            collapse, depth = fits["mu_I"]["collapse"], fits["dZ_I"]["dZ0_vs_S"]
+            per_S = [f for f in fits["dZ_I"]["per_S"] if not f["insufficient_data"] and f["S"] <= 1000]
+            self.laws[fits["mu_p"]] = dict(a=collapse["a"], alpha=collapse["alpha"],
+                                           chi2_dof=dict(alpha=[(0, collapse["chi2_dof"])],
+                                                         mu_c=[(f["S"], f["chi2_dof"]) for f in fits["mu_I"]["per_S"]
+                                                               if not f["insufficient_data"]],
+                                                         dZ0=[(f["S"], f["chi2_dof"]) for f in fits["dZ_I"]["per_S"]
+                                                              if not f["insufficient_data"]]),
+                                           depth=(depth["prefactor"], depth["exponent"]),
+                                           gamma=line_in_log_S([(f["S"], f["gamma"]) for f in per_S]),
+                                           log_c=line_in_log_S([(f["S"], math.log(f["c"])) for f in per_S]))
+
+    def error_scale(self, target, mu_p, S):
+        """The analysis's sqrt(max(1, chi2/dof)) under the misfit assumption."""
+        if self.misfit is None:
+            return 1.0
+        at = self.laws[group_of(mu_p)]["chi2_dof"][target]
+        _, chi2 = min(at, key=lambda a: abs(math.log(a[0] / S)) if a[0] > 0 else 0)
+        return math.sqrt(max(1.0, chi2 * (self.misfit_noise_ratio if self.misfit == "absolute" else 1.0)))
+
+    def depth(self, mu_p, S):
+        """-dZ0(S), the plateau's depth: the power law of the per-S fits' dZ0."""
+        prefactor, exponent = self.laws[group_of(mu_p)]["depth"]
+        return prefactor * S ** exponent
+
+    def dZ_law(self, mu_p, S, I_iso, shape):
+        """(c, gamma) of dZ_bulk = dZ0 + c I^gamma at S."""
+        law = self.laws[group_of(mu_p)]
+        if self.dZ_shape == "isostatic shape":
+            return self.depth(mu_p, S) / I_iso ** shape, shape
+        return math.exp(law["log_c"](S)), law["gamma"](S)
+
+    def strain(self, stops_on, rel_tol, mu_p, I):
+        """(strain, transient) of a run, from `granular plan` (it depends on I, mu_p = 0 or not,
+        the stopping statistics and rel_tol, not on S): a table in ln I, interpolated."""
+        key = (tuple(stops_on), rel_tol)
+        if key not in self.tables:
+            self.tables[key] = self._table(stops_on, rel_tol)
+        rows = self.tables[key][0.0 if mu_p == 0 else 0.4]
+        u = math.log(I)
+        for (u1, s1, t1), (u2, s2, t2) in zip(rows, rows[1:]):
+            if u1 <= u <= u2:
+                w = (u - u1) / (u2 - u1)
+                return s1 + w * (s2 - s1), t1 + w * (t2 - t1)
+        return rows[0][1:] if u < rows[0][0] else rows[-1][1:]
+
+    def _table(self, stops_on, rel_tol):
+        Is = [1e-5 * (0.5 / 1e-5) ** (k / 63) for k in range(64)]
+        sweep = copy.deepcopy(self.base)
+        sweep.update(name="strain_table", points=[{"S": 1000, "I": I, "mu_p": m} for I in Is for m in (0.0, 0.4)])
+        sweep["convergence"].update(stopping_statistics=list(stops_on), rel_tol=rel_tol)
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+            json.dump(sweep, f)
+        try:
+            out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json"], capture_output=True, text=True, check=True)
+        finally:
+            os.unlink(f.name)
+        table = {0.0: [], 0.4: []}
+        for r in json.loads(out.stdout)["per_run"]:
+            table[r["mu_p"]].append((math.log(r["I"]), r["strain"], r["transient_strain"]))
+        return {m: sorted(rows) for m, rows in table.items()}
+
+    def run(self, mu_p, S, I, stops_on=None, rel_tol=0.01):
+        """A run of the column: a grid run (stops_on None: every statistic, plan's grid strain)
+        or an added one."""
+        strain, transient = (self.grid[(mu_p, S, round3(I))] if stops_on is None
+                             else self.strain(stops_on, rel_tol, mu_p, I))
+        return dict(I=I, rel_tol=rel_tol, strain=strain, measuring=strain - transient, added=stops_on is not None)
+
+    def sigma(self, name, mu_p, S, run):
+        return self.noise_scale * self.noise.sigma(name, mu_p, S, run["I"], self.grains, run["measuring"])
+
+
+def line_in_log_S(points):
+    """y = y0 + y1 ln S through the (S, y) of the per-S fits (least squares), as a function."""
+    y0, y1 = policy.least_squares([[1, math.log(S)] for S, _ in points], [y for _, y in points])
+    return lambda S: y0 + y1 * math.log(S)
+
+
+# ---- a line's column ----
+
+def line_samples(ctx, line, mu_p, S, runs, I_star, shape):
+    """(samples for locate, the common error) on the model, with each run's expected errors."""
+    law = ctx.laws[group_of(mu_p)]
+    common = 0.0
+    if line == "mu_eq_2muc":  # 2 sigma of the per-S mu_c, from the column's runs
+        fit = policy.offset_power_law_errors([[(r["I"], ctx.sigma("mu", mu_p, S, r)) for r in runs]],
+                                             law["a"], law["alpha"])
+        common = 2 * fit[0][0] if fit else 0.0
+    samples = []
+    for r in sorted(runs, key=lambda r: r["I"]):
+        I = r["I"]
+        if line == "isostatic":
+            g = ctx.depth(mu_p, S) * ctx.shape / shape * g_model(line, I, I_star, shape)
+            error = ctx.sigma("dZ_bulk", mu_p, S, r)
+        elif line == "mu_eq_2muc":
+            g, error = law["a"] * (I ** law["alpha"] - I_star ** law["alpha"]), ctx.sigma("mu", mu_p, S, r)
+        elif line == "gamma_tails":
+            g, error = -ctx.noise.laws[(group_of(mu_p), "tails")][1] * g_model(line, I, I_star, shape), \
+                ctx.sigma("tails", mu_p, S, r)
+        else:  # dEk_eq_dEp, dEp_eq_dEg: stored without errors, the bracket's resolution
+            g, error = g_model(line, I, I_star, shape), 0.0
+        samples.append((I, g, error, ctx.sigma("I", mu_p, S, r)))
+    return samples, common
+
+
+def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narrowing=None, rule="shape",
+              policy_gamma=None):
+    """The runs the policy adds to locate one crossing (analysis/refinement.cpp): extension while
+    g has one sign over the column (policy.extension_step; the isostatic shape only for that line
+    and rule "shape"), then narrowing while the located crossing's expected error exceeds the
+    precision (narrowing None), or `narrowing` runs at I* x 0.95, x 1.05 (the old guess).
+    Returns ([run], why it ends)."""
+    lo, hi = bounds
+    stops_on = ctx.stats[line]
+    if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
+        return ([ctx.run(mu_p, S, round3(hi), stops_on)], "extends up to the bound, stalls") \
+            if max(I_grid) < hi else ([], "stalled at the bound")
+    runs = [ctx.run(mu_p, S, I) for I in I_grid]
+    added = []
+    for _ in range(40):
+        column = sorted(r["I"] for r in runs)
+        g = [g_model(line, I, I_star, shape) for I in column]
+        if min(g) < 0 < max(g):
+            if narrowing is not None:
+                return added + [dict(ctx.run(mu_p, S, round3(I_star * f), stops_on), step="narrow")
+                                for f in (0.95, 1.05, 1.0)[:narrowing]], "met (old guess)"
+            samples, common = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
+            I, why = policy.narrowing_step(policy.locate(samples, common), precision, lo, hi, column)
+        else:
+            gamma = policy_gamma if rule == "shape" and line == "isostatic" else None
+            I = policy.extension_step(column, g, lo, hi, rule, gamma)
+            why = "stalled at the bound"
+        if I is None:
+            return added, why
+        added.append(dict(ctx.run(mu_p, S, I, stops_on), step="narrow" if min(g) < 0 < max(g) else "extend"))
+        runs.append(added[-1])
+    return added, "stopped after 40 runs"
+
+
+# ---- a fit's column ----
+
+def fit_error(ctx, target, mu_p, S_runs, I_iso, shape):
+    """The expected error of mu_c or dZ0 at one S (S_runs {S: runs}, one S), or alpha over the
+    mu_p's S: the linearised covariance of analysis's offset power law on the model."""
+    law = ctx.laws[group_of(mu_p)]
+    if target in ("mu_c", "alpha"):
+        groups = [[(r["I"], ctx.sigma("mu", mu_p, S, r)) for r in runs] for S, runs in sorted(S_runs.items())]
+        fit = policy.offset_power_law_errors(groups, law["a"], law["alpha"])
+        if fit is None:
+            return None
+        return fit[0][0] * ctx.error_scale("mu_c", mu_p, min(S_runs)) if target == "mu_c" else \
+            fit[2] * ctx.error_scale("alpha", mu_p, 1)
+    (S, runs), = S_runs.items()
+    c, gamma = ctx.dZ_law(mu_p, S, I_iso, shape)
+    fit = policy.offset_power_law_errors([[(r["I"], ctx.sigma("dZ_bulk", mu_p, S, r)) for r in runs]], c, gamma)
+    return None if fit is None else fit[0][0] * ctx.error_scale("dZ0", mu_p, S)
+
+
+def fit_runs(ctx, target, mu_p, S, runs, tolerance, lo, I_iso, shape):
+    """The runs the policy adds for mu_c or dZ0 at one column: while the error exceeds the
+    tolerance, a run at the lowest I / sqrt(10); at the bound, the same I with half the rel_tol.
+    Returns ([run], why, the error at the end)."""
+    runs, added = list(runs), []
+    for _ in range(20):
+        error = fit_error(ctx, target, mu_p, {S: runs}, I_iso, shape)
+        step, why = policy.fit_step(error, tolerance, [(r["I"], r["rel_tol"], r["strain"]) for r in runs],
+                                    lo, ctx.max_strain)
+        if step is None:
+            return added, why, error
+        added.append(ctx.run(mu_p, S, step[0], ctx.stats[target], step[1] or 0.01))
+        runs.append(added[-1])
+    return added, "stopped after 20 runs", error
+
+
+def alpha_runs(ctx, mu_p, S_runs, tolerance, lo):
+    """alpha is shared by a mu_p's S: while its error exceeds the tolerance, one run at the S
+    where the policy's step is cheapest (cost ~ sqrt(S) x strain / I). Returns ([(S, run)], why,
+    the error at the end)."""
+    S_runs = {S: list(runs) for S, runs in S_runs.items()}
+    added = []
+    for _ in range(20):
+        error = fit_error(ctx, "alpha", mu_p, S_runs, None, None)
+        best = None
+        for S, runs in sorted(S_runs.items()):
+            step, why = policy.fit_step(error, tolerance, [(r["I"], r["rel_tol"], r["strain"]) for r in runs],
+                                        lo, ctx.max_strain)
+            if step is None:
+                if why == "met":
+                    return added, why, error
+                continue
+            run = ctx.run(mu_p, S, step[0], ctx.stats["alpha"], step[1] or 0.01)
+            cost = math.sqrt(S) * run["strain"] / run["I"]
+            if best is None or cost < best[0]:
+                best = (cost, S, run)
+        if best is None:
+            return added, "stalled at every S", error
+        added.append(best[1:])
+        S_runs[best[1]].append(best[2])
+    return added, "stopped after 20 runs", error
+
+
+def old_fit_runs(target, I_grid, lo, I_iso):
+    """The old guess (before the fits were simulated): mu_c and alpha: one run at the column's
+    lowest I / sqrt(10); dZ0: steps of 1/sqrt(10) down to I*_iso / 10, or the bound."""
+    low = min(I_grid)
+    if target in ("mu_c", "alpha"):
+        I = max(low / SQRT10, lo)
+        return [round3(I)] if I < low * 0.99 else []
+    runs, I = [], low
+    goal = max(lo, (I_iso or low) / 10)
+    while I > goal * 1.01:
+        I = max(I / SQRT10, lo)
+        runs.append(round3(I))
+    return runs
