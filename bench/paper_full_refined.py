@@ -251,7 +251,7 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
             names = wanted[(r["mu_p"], r["S"], round3(r["I"]), rel_tol)]
             r["targets"], r["stops_on"], r["rel_tol"] = sorted(names), list(stops_on), rel_tol
             per_run.append(r)
-            for t in names:
+            for t in sorted(names):
                 by_target[t]["runs"] += 1
                 by_target[t]["core_hours"] += r["core_hours"] / len(names)
     for t, row in by_target.items():
@@ -457,6 +457,9 @@ def main():
         shutil.rmtree(workdir)
     lines, lines_alone = measured_lines(joined), measured_lines(alone)
     shape, shape_runs = isostatic_shape(joined, runs)
+    for (m, name), entry in sorted(lines.items()):
+        if entry["law"]:
+            print(f"I*(S) of {name} at mu_p {m}: {entry['law'][0]:.3g} S^{entry['law'][1]:.3g}")
     print(f"isostatic g = dZ_bulk ~ (I/I*)^p - 1: p = {shape:.3f} (median over {shape_runs} runs); "
           f"the policy reads gamma {policy_shape_exponent()} (kIsostaticShapeExponent)")
     dt_ruled = copy.deepcopy(full)
