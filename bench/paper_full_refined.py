@@ -40,8 +40,9 @@ from collections import Counter, defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peers  # noqa: E402
-from policy_simulation import group_of, replica_check, round3  # noqa: E402
-from refined_columns import Context, alpha_runs, fit_runs, line_runs, old_fit_runs  # noqa: E402
+from policy_simulation import group_of, round3  # noqa: E402
+from refined_columns import (Context, alpha_runs, fit_runs, line_runs, noise_summary,  # noqa: E402
+                             old_fit_runs, show_noise)
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 EXAMPLES = os.path.join(ROOT, "sweeps", "examples")
@@ -319,34 +320,6 @@ def committed_stores(workdir):
         checks += granular("export", "--db", os.path.join(workdir, name + ".db"), "--campaign", name,
                            "--format", "json")
     return alone, joined, runs, checks
-
-
-def noise_summary(ctx, checks):
-    noise = ctx.noise
-    return dict(law="ln(sigma sqrt(N m)) = b0 + b1 ln I + b2 ln S (I: sigma_I / I)",
-                runs=noise.n_runs, laws={f"mu_p {g}, {name}": list(v) for (g, name), v in noise.laws.items()},
-                check_N2000_measured_over_model=noise.check(checks),
-                replica_check=replica_check(ctx.joined, ctx.runs))
-
-
-def show_noise(ctx, checks):
-    summary = noise_summary(ctx, checks)
-    print(f"\nnoise model, {summary['law']}, fitted on the N 500 runs of the three stores "
-          f"(mu_p 0: {summary['runs'][0.0]}, mu_p 0.4: {summary['runs'][0.4]} runs):")
-    for key, v in summary["laws"].items():
-        print(f"   {key:22s} " + ("tails: median sigma_g sqrt(N m) %.3g, |dg/dln I| %.3g, over %d runs" % tuple(v)
-                                   if key.endswith("tails") else "b0 %.3f  b1 %.3f  b2 %.3f" % tuple(v)))
-    print("   e.g. at N 2000, S 1000, mu_p 0, over 47.2 measuring strain (a run holding I) / 5 (a fit's run):")
-    for I in (2e-5, 1e-4, 1e-3, 1e-2):
-        print(f"     I {I:7.0e}: " + ", ".join(
-            f"{name} {ctx.noise.sigma(name, 0.0, 1000, I, 2000, 47.2):.2g} / "
-            f"{ctx.noise.sigma(name, 0.0, 1000, I, 2000, 5):.2g}"
-            for name in ("mu", "dZ_bulk", "I")))
-    print("   the fit and crossing errors copied from analysis/, on the committed runs against analyse's: " + "; ".join(
-        f"{what} {n} columns, within {100 * worst:.2g} %" for what, (n, worst) in summary["replica_check"].items()))
-    print("   check, measured / model sigma on the N 2000 runs of the size study: " + "; ".join(
-        f"{k} median {v['median']:.2f} ({v['min']:.2f}-{v['max']:.2f}, {v['runs']} runs)"
-        for k, v in summary["check_N2000_measured_over_model"].items()))
 
 
 def show(label, result_or_runs, total=None):

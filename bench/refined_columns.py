@@ -6,8 +6,8 @@ dZ0 + c I^gamma with -dZ0 the power law in S and c, gamma the per-S fits' trend 
 errors are NoiseModel's at the strain `granular plan` gives each run."""
 import copy
 import json
-import statistics
 import math
+import statistics
 import os
 import subprocess
 import tempfile
@@ -264,3 +264,46 @@ def old_fit_runs(target, I_grid, lo, I_iso):
         I = max(I / SQRT10, lo)
         runs.append(round3(I))
     return runs
+
+
+# ---- what the noise model is, printed ----
+
+def noise_summary(ctx, checks):
+    """The noise model, its check on `checks` (other runs) and the copies' check against analyse."""
+    noise = ctx.noise
+    measuring = [r for r in checks if r["status"] in policy.MEASURING_STATUSES]
+    return dict(law="ln(sigma sqrt(N m)) = b0 + b1 ln I + b2 ln S (I: sigma_I / I)",
+                runs=noise.n_runs, laws={f"mu_p {g}, {name}": list(v) for (g, name), v in noise.laws.items()},
+                check_N2000_measured_over_model=noise.check(checks),
+                replica_check=policy.replica_check(ctx.joined, ctx.runs),
+                check_runs=", ".join(f"{k} {min(v):g}-{max(v):g}" for k, v in (
+                    ("N", [r["grains"] for r in measuring]), ("S", [r["S"] for r in measuring]),
+                    ("I", [r["I_target"] for r in measuring]),
+                    ("strain", [round(r["strain"], 1) for r in measuring]))))
+
+
+def show_noise(ctx, checks):
+    summary = noise_summary(ctx, checks)
+    print(f"\nnoise model, {summary['law']}, fitted on the N 500 runs of the three stores "
+          f"(mu_p 0: {summary['runs'][0.0]}, mu_p 0.4: {summary['runs'][0.4]} runs):")
+    for key, v in summary["laws"].items():
+        print(f"   {key:22s} " + ("tails: median sigma_g sqrt(N m) %.3g, |dg/dln I| %.3g, over %d runs" % tuple(v)
+                                   if key.endswith("tails") else "b0 %.3f  b1 %.3f  b2 %.3f" % tuple(v)))
+    print("   e.g. at N 2000, S 1000, mu_p 0, over 47.2 measuring strain (a run holding I) / 5 (a fit's run):")
+    for I in (2e-5, 1e-4, 1e-3, 1e-2):
+        print(f"     I {I:7.0e}: " + ", ".join(
+            f"{name} {ctx.noise.sigma(name, 0.0, 1000, I, 2000, 47.2):.2g} / "
+            f"{ctx.noise.sigma(name, 0.0, 1000, I, 2000, 5):.2g}"
+            for name in ("mu", "dZ_bulk", "I")))
+    for group, law in sorted(ctx.laws.items()):
+        print(f"   model at mu_p {group}: mu = mu_c + {law['a']:.3g} I^{law['alpha']:.3g}; -dZ0 = "
+              f"{law['depth'][0]:.3g} S^{law['depth'][1]:.3g}; dZ_bulk's c, gamma at S 20 / 2e4: "
+              f"{math.exp(law['log_c'](20)):.3g}, {law['gamma'](20):.3g} / {math.exp(law['log_c'](2e4)):.3g}, "
+              f"{law['gamma'](2e4):.3g}; committed chi2/dof (N 500) of the per-S dZ fits: "
+              + ", ".join(f"S {S:g} {c:.2g}" for S, c in law["chi2_dof"]["dZ0"]))
+    print("   the fit and crossing errors copied from analysis/, on the committed runs against analyse's: " + "; ".join(
+        f"{what} {n} columns, within {100 * worst:.2g} %" for what, (n, worst) in summary["replica_check"].items()))
+    print(f"   check runs: {summary['check_runs']}")
+    print("   check, measured / model sigma on the N 2000 runs of the size study: " + "; ".join(
+        f"{k} median {v['median']:.2f} ({v['min']:.2f}-{v['max']:.2f}, {v['runs']} runs)"
+        for k, v in summary["check_N2000_measured_over_model"].items()))
