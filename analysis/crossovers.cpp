@@ -28,6 +28,46 @@ std::string range_text(double lo, double hi) {
   return s.str();
 }
 
+// The interpolation's error of the chord's zero u_chord in ln I: g is not straight in u = ln I
+// (δZ_bulk is convex, so the chord's zero lies low by up to 14 % of I* at a factor-3 bracket on
+// the committed stores), and the difference between the chord's zero and the zero of the
+// parabola through the bracket's runs and a third run is the size of that error. The parabola,
+// by divided differences, with x = u − u₁ and Δ = u₂ − u₁:
+//   g(x) = g₁ + x [s₁₂ + c (x − Δ)],  s₁₂ = (g₂ − g₁)/Δ,  c = (s₂₃ − s₁₂)/(u₃ − u₁),
+// has exactly one zero in the bracket (g₁, g₂ of opposite signs), found by bisection.
+double parabola_minus_chord(double u1, double g1, double u2, double g2, double u3, double g3,
+                            double u_chord) {
+  const double s12 = (g2 - g1) / (u2 - u1), s23 = (g3 - g2) / (u3 - u2);
+  const double c = (s23 - s12) / (u3 - u1);
+  auto g = [&](double x) { return g1 + x * (s12 + c * (x - (u2 - u1))); };
+  double a = 0, b = u2 - u1;
+  for (int k = 0; k < 60; ++k) {
+    const double m = 0.5 * (a + b);
+    if ((g(a) < 0) == (g(m) < 0))
+      a = m;
+    else
+      b = m;
+  }
+  return std::abs(u1 + 0.5 * (a + b) - u_chord);
+}
+
+// The same for a bracket (k, k + 1) of a column sorted by I: the larger of the two parabolas', each
+// through the bracket and its neighbour on one side (on the isostatic shape, noise-free, one side's
+// alone can fall to 0.4 of the chord's bias and the larger stays 1.3-3 times it); 0 when the
+// column has only the bracket.
+template <class Sample>
+double interpolation_error(const std::vector<Sample>& column, std::size_t k, double u_chord) {
+  const double u1 = std::log(column[k].I), u2 = std::log(column[k + 1].I);
+  double error = 0;
+  for (std::size_t third : {k - 1, k + 2}) {
+    if (third >= column.size()) continue;  // k − 1 wraps when k = 0
+    error = std::max(error, parabola_minus_chord(u1, column[k].g, u2, column[k + 1].g,
+                                                 std::log(column[third].I), column[third].g,
+                                                 u_chord));
+  }
+  return error;
+}
+
 }  // namespace
 
 CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, double common_error) {
@@ -74,6 +114,8 @@ CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, do
   // The two runs' own errors of ln I, in quadrature with the error from g.
   sigma_u = std::hypot(sigma_u, abscissa_error(lo.g / d, relative_I_error(lo.I, lo.I_error),
                                                relative_I_error(hi.I, hi.I_error)));
+  const double interpolation = interpolation_error(samples, changes.front(), u_star);
+  sigma_u = std::hypot(sigma_u, interpolation);
   if (changes.size() > 1) {
     // Several sign changes: the crossing is only known to lie within all of them.
     const double span = std::log(samples[changes.back() + 1].I) - u1;
@@ -89,6 +131,7 @@ CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, do
   out.point.error_from_bracket = !propagated;
   out.point.sign_changes = static_cast<int>(changes.size());
   out.point.poorly_resolved = poorly_resolved;
+  out.point.interpolation_error = interpolation;
   return out;
 }
 
@@ -256,6 +299,9 @@ void locate_contour(CrossoverLine& line, const std::vector<GridSample>& all_samp
       if (negative(column[k]) == negative(column[k + 1])) continue;
       CrossingPoint p = edge_point(column[k], column[k + 1], false);
       p.S = S;
+      // σ_I/I = hypot(what edge_point gives, the interpolation's error in ln I)
+      p.interpolation_error = interpolation_error(column, k, std::log(p.I));
+      p.I_error = p.I * std::hypot(p.I_error / p.I, p.interpolation_error);
       p.sign_changes = 0;  // set below, once they are counted
       line.points.push_back(p);
       ++changes;

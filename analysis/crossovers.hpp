@@ -27,7 +27,11 @@ struct CrossingSample {
 struct CrossingPoint {
   double S = 0;
   double I = 0;        // I* where g = 0
-  double I_error = 0;  // standard error of I*: from g's errors and the two runs' own I errors
+  double I_error = 0;  // standard error of I*: g's errors, the runs' own I errors, the interpolation
+  // The interpolation's part of I_error, in ln I (along I only; 0 along S or with no third run):
+  // the chord's zero against the zero of the parabola through the bracket and a neighbouring run,
+  // the larger of the two sides (g bends in ln I: δZ_bulk is convex, so the chord's zero lies low).
+  double interpolation_error = 0;
   double I_below = 0;  // the two runs that bracket the sign change
   double I_above = 0;
   // true when the compared quantity has no stored error at the bracketing runs (δE_p, δE_g, δΓ̇
@@ -54,7 +58,8 @@ struct CrossingSearch {
 // Locates the sign change of g(I) at one S. With u = ln I and the bracketing runs (u₁, g₁),
 // (u₂, g₂): u* = u₁ + g₁(u₂ − u₁)/(g₁ − g₂), and with D = g₁ − g₂, Δ = u₂ − u₁,
 //   σ_u² = Δ²/D⁴ (g₂²σ₁² + g₁²σ₂²) + (Δ/D)² σ_c²,
-// where σ_c is the error of a constant common to every g (e.g. 2σ_μc in μ − 2μc).
+// where σ_c is the error of a constant common to every g (e.g. 2σ_μc in μ − 2μc), and in quadrature
+// with it the two runs' own ln I errors and the interpolation's (CrossingPoint::interpolation_error).
 // I* = e^{u*}, σ_I = I* σ_u. Runs with a non-finite g or I ≤ 0 are ignored.
 CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, double common_error = 0);
 

@@ -166,6 +166,30 @@ def offset_power_law_errors(groups, amplitude, exponent):
 
 # ---- a located crossing's expected error (analysis/crossovers.cpp locate_crossing) ----
 
+def parabola_minus_chord(u1, g1, u2, g2, u3, g3, u_chord):
+    """|zero of the parabola through three runs - the chord's zero| in ln I, the zero taken in the
+    bracket [u1, u2] (analysis/crossovers.cpp parabola_minus_chord)."""
+    s12, s23 = (g2 - g1) / (u2 - u1), (g3 - g2) / (u3 - u2)
+    c = (s23 - s12) / (u3 - u1)
+    g = lambda x: g1 + x * (s12 + c * (x - (u2 - u1)))
+    a, b = 0.0, u2 - u1
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        if (g(a) < 0) == (g(m) < 0):
+            a = m
+        else:
+            b = m
+    return abs(u1 + 0.5 * (a + b) - u_chord)
+
+
+def interpolation_error(samples, k, u_chord):
+    """The larger of the two sides' parabola_minus_chord for the bracket (k, k + 1)."""
+    u1, u2 = math.log(samples[k][0]), math.log(samples[k + 1][0])
+    return max([parabola_minus_chord(u1, samples[k][1], u2, samples[k + 1][1],
+                                     math.log(samples[j][0]), samples[j][1], u_chord)
+                for j in (k - 1, k + 2) if 0 <= j < len(samples)] or [0.0])
+
+
 def locate(samples, common_error=0.0):
     """samples: [(I, g, g_error, I_rel_error)] ascending in I. None without a sign change, else
     dict(I, sigma_u, below, above, bisect)."""
@@ -187,6 +211,7 @@ def locate(samples, common_error=0.0):
         sigma_u = max(sigma_u, delta / math.sqrt(12))
     t = min(max(g1 / d, 0.0), 1.0)
     sigma_u = math.hypot(sigma_u, math.hypot((1 - t) * e1, t * e2))
+    sigma_u = math.hypot(sigma_u, interpolation_error(samples, changes[0], u_star))
     if len(changes) > 1:
         sigma_u = max(sigma_u, (math.log(samples[changes[-1] + 1][0]) - u1) / math.sqrt(12))
     return dict(I=math.exp(u_star), sigma_u=sigma_u, below=I1, above=I2, bisect=poorly or not propagated)

@@ -130,6 +130,7 @@ json line_json(const analysis::CrossoverLine& line, const char* name) {
     points.push_back({{"S", number(p.S)},
                       {"I", number(p.I)},
                       {"I_err", number(p.I_error)},
+                      {"interpolation_err", number(p.interpolation_error)},
                       {"I_below", number(p.I_below)},
                       {"I_above", number(p.I_above)},
                       {"along", p.along_S ? "S" : "I"},

@@ -86,6 +86,61 @@ TEST(AnalysisPullsSlow, CrossingErrorCarriesTheRunsOwnIErrors) {
   expect_honest_pulls(pulls, "I* with the runs' I errors");
 }
 
+// The isostatic line's shape near its zero (docs/perf/campaign_cost.md): δZ_bulk = A((I/I*)^0.47 − 1),
+// convex in ln I, so the chord between two runs a factor 10 apart (a run between them left out, as
+// localized runs are) has its zero below I*.
+std::vector<CrossingSample> isostatic_shape(double I_star, double noise, std::mt19937_64& rng) {
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<CrossingSample> samples;
+  for (double I : logspace(1e-7, 1e-1, 7))
+    samples.push_back({I, 0.3 * (std::pow(I / I_star, 0.47) - 1) + noise * unit(rng),
+                       std::max(noise, 1e-9)});  // an error, so that it is propagated
+  return samples;
+}
+
+TEST(AnalysisCrossover, AStraightGHasNoInterpolationError) {
+  std::mt19937_64 rng(5);
+  const CrossingSearch search = locate_crossing(100, linear_in_log_I(3e-4, 0.3, 0.0, rng));
+  ASSERT_TRUE(search.found);
+  EXPECT_NEAR(search.point.interpolation_error, 0, 1e-9);
+}
+
+TEST(AnalysisCrossover, ABendingGCarriesTheInterpolationsErrorWhichCoversTheChordsBias) {
+  // Noise-free, so the chord's bias is the whole error: the interpolation's error must cover it,
+  // and not by more than a factor 3 (1.5-2.3 on this shape at brackets a factor 10 wide).
+  std::mt19937_64 rng(6);
+  for (double I_star : {2e-4, 5e-4, 3e-3}) {
+    const CrossingSearch search = locate_crossing(100, isostatic_shape(I_star, 0.0, rng));
+    ASSERT_TRUE(search.found);
+    const double bias = std::abs(std::log(search.point.I / I_star));
+    EXPECT_GT(bias, 0.05) << I_star;  // the chord is off: what the term is for
+    EXPECT_GE(search.point.interpolation_error, bias) << I_star;
+    EXPECT_LE(search.point.interpolation_error, 3 * bias) << I_star;
+    EXPECT_NEAR(search.point.I_error / search.point.I, search.point.interpolation_error, 1e-9);
+  }
+}
+
+TEST(AnalysisPullsSlow, ABendingGsCrossingIsCoveredByItsError) {
+  // With noise as well, the located I* lies within 2 of its errors of the truth in at least 90 %
+  // of replicas (a Gaussian's 2σ: 95 %); with the error of g and of I alone, in few of them.
+  std::mt19937_64 rng(41);
+  int covered = 0, covered_without = 0;
+  const int replicas = 200;
+  for (int replica = 0; replica < replicas; ++replica) {
+    const CrossingSearch search = locate_crossing(100, isostatic_shape(3e-4, 0.005, rng));
+    ASSERT_TRUE(search.found) << search.reason;
+    const double miss = std::abs(std::log(search.point.I / 3e-4));
+    const double sigma = search.point.I_error / search.point.I;
+    const double interpolation = search.point.interpolation_error;
+    covered += miss <= 2 * sigma;
+    covered_without += miss <= 2 * std::sqrt(sigma * sigma - interpolation * interpolation);
+  }
+  std::cout << "within 2 errors: " << covered << " of " << replicas << " (" << covered_without
+            << " without the interpolation's)\n";
+  EXPECT_GE(covered, 0.9 * replicas);
+  EXPECT_LT(covered_without, 0.5 * replicas);
+}
+
 TEST(AnalysisCrossover, WithoutStoredErrorsUsesTheBracket) {
   std::mt19937_64 rng(2);
   const CrossingSearch search = locate_crossing(100, linear_in_log_I(3e-4, 0.3, 0.0, rng, false));
@@ -185,6 +240,23 @@ TEST(AnalysisContour, ACrossingAlongICarriesItsRunsOwnIErrors) {
   EXPECT_FALSE(p.along_S);
   EXPECT_NEAR(p.I, std::sqrt(1e-3 * 1e-2), 1e-12);
   EXPECT_NEAR(p.I_error / p.I, std::hypot(0.5 * 0.05, 0.5 * 0.05), 1e-6);
+}
+
+TEST(AnalysisContour, ACrossingAlongIOfABendingGCarriesTheInterpolationsError) {
+  // The contour's along-I point and locate_crossing give the same crossing and the same error.
+  std::mt19937_64 rng(7);
+  const std::vector<CrossingSample> column = isostatic_shape(5e-4, 0.0, rng);
+  std::vector<GridSample> grid;
+  for (const CrossingSample& s : column) grid.push_back({100, s.I, s.g, 1e-9, 0, 0});
+  CrossoverLine line;
+  locate_contour(line, grid);
+  ASSERT_EQ(line.points.size(), 1u);
+  const CrossingSearch search = locate_crossing(100, column);
+  EXPECT_NEAR(line.points[0].I, search.point.I, 1e-12);
+  EXPECT_GT(line.points[0].interpolation_error, 0.05);
+  EXPECT_NEAR(line.points[0].interpolation_error, search.point.interpolation_error, 1e-9);
+  EXPECT_NEAR(line.points[0].I_error / line.points[0].I, search.point.I_error / search.point.I,
+              1e-6);
 }
 
 TEST(AnalysisContour, FlatLineHasZeroExponent) {
