@@ -61,9 +61,9 @@ double interpolation_error(const std::vector<Sample>& column, std::size_t k, dou
   double error = 0;
   for (std::size_t third : {k - 1, k + 2}) {
     if (third >= column.size()) continue;  // k − 1 wraps when k = 0
-    error = std::max(error, parabola_minus_chord(u1, column[k].g, u2, column[k + 1].g,
-                                                 std::log(column[third].I), column[third].g,
-                                                 u_chord));
+    error =
+        std::max(error, parabola_minus_chord(u1, column[k].g, u2, column[k + 1].g,
+                                             std::log(column[third].I), column[third].g, u_chord));
   }
   return error;
 }

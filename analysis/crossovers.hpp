@@ -59,8 +59,8 @@ struct CrossingSearch {
 // (u₂, g₂): u* = u₁ + g₁(u₂ − u₁)/(g₁ − g₂), and with D = g₁ − g₂, Δ = u₂ − u₁,
 //   σ_u² = Δ²/D⁴ (g₂²σ₁² + g₁²σ₂²) + (Δ/D)² σ_c²,
 // where σ_c is the error of a constant common to every g (e.g. 2σ_μc in μ − 2μc), and in quadrature
-// with it the two runs' own ln I errors and the interpolation's (CrossingPoint::interpolation_error).
-// I* = e^{u*}, σ_I = I* σ_u. Runs with a non-finite g or I ≤ 0 are ignored.
+// with it the two runs' own ln I errors and the interpolation's (CrossingPoint's
+// interpolation_error). I* = e^{u*}, σ_I = I* σ_u. Runs with a non-finite g or I ≤ 0 are ignored.
 CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, double common_error = 0);
 
 // One run's value of the compared quantity on the (S, I) grid.

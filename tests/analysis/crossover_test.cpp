@@ -86,9 +86,9 @@ TEST(AnalysisPullsSlow, CrossingErrorCarriesTheRunsOwnIErrors) {
   expect_honest_pulls(pulls, "I* with the runs' I errors");
 }
 
-// The isostatic line's shape near its zero (docs/perf/campaign_cost.md): δZ_bulk = A((I/I*)^0.47 − 1),
-// convex in ln I, so the chord between two runs a factor 10 apart (a run between them left out, as
-// localized runs are) has its zero below I*.
+// The isostatic line's shape near its zero (docs/perf/campaign_cost.md):
+// δZ_bulk = A((I/I*)^0.47 − 1), convex in ln I, so the chord between two runs a factor 10 apart (a
+// run between them left out, as localized runs are) has its zero below I*.
 std::vector<CrossingSample> isostatic_shape(double I_star, double noise, std::mt19937_64& rng) {
   std::normal_distribution<double> unit(0.0, 1.0);
   std::vector<CrossingSample> samples;
