@@ -52,19 +52,31 @@ double parabola_minus_chord(double u1, double g1, double u2, double g2, double u
 }
 
 // The same for a bracket (k, k + 1) of a column sorted by I: the larger of the two parabolas', each
-// through the bracket and its neighbour on one side (on the isostatic shape, noise-free, one side's
-// alone can fall to 0.4 of the chord's bias and the larger stays 1.3-3 times it); 0 when the
-// column has only the bracket.
+// through the bracket and a run on one side (on the isostatic shape, noise-free, one side's alone
+// can fall to 0.4 of the chord's bias and the larger stays 1.3-3 times it); 0 when no run
+// qualifies. The run on a side is the nearest at least half the bracket's width Δ from it: the
+// parabola's zero moves with that run's g by its Lagrange weight, Δ²/(4(Δ + h)h) at the bracket's
+// middle for a run h beyond its end, at most 1/6 for h ≥ Δ/2 against ~1/2 for each of the two
+// bracketing runs, so that the term measures the bend, not one run's noise (at h = Δ/7 the weight
+// is 1.6).
 template <class Sample>
 double interpolation_error(const std::vector<Sample>& column, std::size_t k, double u_chord) {
-  const double u1 = std::log(column[k].I), u2 = std::log(column[k + 1].I);
+  const double u1 = std::log(column[k].I), u2 = std::log(column[k + 1].I), half = (u2 - u1) / 2;
+  auto parabola_with = [&](const Sample& third) {
+    return parabola_minus_chord(u1, column[k].g, u2, column[k + 1].g, std::log(third.I), third.g,
+                                u_chord);
+  };
   double error = 0;
-  for (std::size_t third : {k - 1, k + 2}) {
-    if (third >= column.size()) continue;  // k − 1 wraps when k = 0
-    error =
-        std::max(error, parabola_minus_chord(u1, column[k].g, u2, column[k + 1].g,
-                                             std::log(column[third].I), column[third].g, u_chord));
-  }
+  for (std::size_t j = k; j-- > 0;)
+    if (u1 - std::log(column[j].I) >= half) {
+      error = parabola_with(column[j]);
+      break;
+    }
+  for (std::size_t j = k + 2; j < column.size(); ++j)
+    if (std::log(column[j].I) - u2 >= half) {
+      error = std::max(error, parabola_with(column[j]));
+      break;
+    }
   return error;
 }
 

@@ -29,7 +29,7 @@ struct CrossingPoint {
   double I = 0;        // I* where g = 0
   double I_error = 0;  // standard error of I*: g's and I's noise and the interpolation
   // The interpolation's part of I_error, in ln I (along I only; 0 along S or with no third run):
-  // the chord's zero against the zero of the parabola through the bracket and a neighbouring run,
+  // the chord's zero against the zero of the parabola through the bracket and a run beyond it,
   // the larger of the two sides (g bends in ln I: δZ_bulk is convex, so the chord's zero lies low).
   double interpolation_error = 0;
   double I_below = 0;  // the two runs that bracket the sign change

@@ -183,11 +183,15 @@ def parabola_minus_chord(u1, g1, u2, g2, u3, g3, u_chord):
 
 
 def interpolation_error(samples, k, u_chord):
-    """The larger of the two sides' parabola_minus_chord for the bracket (k, k + 1)."""
+    """The larger of the two sides' parabola_minus_chord for the bracket (k, k + 1), each side's
+    third run the nearest at least half the bracket's width beyond it (crossovers.cpp)."""
     u1, u2 = math.log(samples[k][0]), math.log(samples[k + 1][0])
+    half = (u2 - u1) / 2
+    below = next((j for j in range(k - 1, -1, -1) if u1 - math.log(samples[j][0]) >= half), None)
+    above = next((j for j in range(k + 2, len(samples)) if math.log(samples[j][0]) - u2 >= half), None)
     return max([parabola_minus_chord(u1, samples[k][1], u2, samples[k + 1][1],
                                      math.log(samples[j][0]), samples[j][1], u_chord)
-                for j in (k - 1, k + 2) if 0 <= j < len(samples)] or [0.0])
+                for j in (below, above) if j is not None] or [0.0])
 
 
 def locate(samples, common_error=0.0):

@@ -120,6 +120,20 @@ TEST(AnalysisCrossover, ABendingGCarriesTheInterpolationsErrorWhichCoversTheChor
   }
 }
 
+TEST(AnalysisCrossover, ARunJustBeyondTheBracketDoesNotSetTheInterpolationsError) {
+  // g straight through the bracket [1e-3, 1e-2]; a run 10 % beyond it, off the line by its noise,
+  // would bend a parabola through the three by a lot: it is too close to measure a bend (its
+  // Lagrange weight there is 5), so no side qualifies. A run a factor 4 beyond does.
+  const CrossingSearch near = locate_crossing(100, {{1e-3, -0.1, 0.01}, {1e-2, 0.1, 0.01},
+                                                    {1.1e-2, 0.13, 0.01}});
+  ASSERT_TRUE(near.found);
+  EXPECT_EQ(near.point.interpolation_error, 0);
+  const CrossingSearch far = locate_crossing(100, {{1e-3, -0.1, 0.01}, {1e-2, 0.1, 0.01},
+                                                   {1.1e-2, 0.13, 0.01}, {4e-2, 0.3, 0.01}});
+  ASSERT_TRUE(far.found);
+  EXPECT_GT(far.point.interpolation_error, 0);
+}
+
 TEST(AnalysisPullsSlow, ABendingGsCrossingIsCoveredByItsError) {
   // With noise as well, the located I* lies within 2 of its errors of the truth in at least 90 %
   // of replicas (a Gaussian's 2σ: 95 %); with the error of g and of I alone, in few of them.
