@@ -453,6 +453,23 @@ TEST(Refinement, AnIsostaticExtensionReadsTheLineShapeAndBracketsInOneStep) {
   EXPECT_GT(by_slope.I_next, I_star);
 }
 
+// A bracket a decade wide on the bending isostatic line: the chord's zero lies 30 % below I*
+// (2.2·10⁻³ for 3·10⁻³), which g's errors (0.01 each) alone would call ±2 % and met. With the
+// interpolation's error the column's error covers that and the column is narrowed, not met.
+TEST(Refinement, AWideBracketOnABendingLineIsNarrowedNotMet) {
+  const double I_star = 3e-3;
+  std::vector<ExistingPoint> existing;
+  const CampaignAnalysis c = convex_column(I_star, &Crossovers::isostatic, existing);
+  const auto decision = decide_refinement(spec(0.1, 10), c, existing, 0, kCheapHighI);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& run = decision.runs[0];
+  EXPECT_NE(run.reason.find("in the bracket [0.001, 0.01]"), std::string::npos) << run.reason;
+  ASSERT_EQ(decision.columns.size(), 1u);
+  const double chord_bias = std::log(I_star / decision.columns[0].I_star);
+  EXPECT_GT(chord_bias, 0.2);
+  EXPECT_GE(decision.columns[0].now, chord_bias);
+}
+
 // Where the shape gives no zero beyond the end (a g that does not follow it, or noise), the end's
 // slope; where that points nowhere either, the chord. The reason says which.
 TEST(Refinement, AnExtensionFallsBackFromTheShapeToTheSlopeToTheChord) {
