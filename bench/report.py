@@ -55,10 +55,12 @@ def step_section(report):
         return [(name, v) for name, v in table.items() if name.startswith(prefix)]
 
     lines += ["**Whole step** (1000 steps per iteration, sample steps and their measurements included; "
-              "medians of the repetitions where the benchmark was repeated):", "",
+              "BM_ShearStep from the start of shear (the braked transient), BM_SteadyShearStep from a state "
+              "1 strain into the record (the energy ledger kept); medians of the repetitions where the "
+              "benchmark was repeated):", "",
               "| benchmark | ns / particle-step | M particle-steps / CPU s | steps per rebuild |",
               "|---|---:|---:|---:|"]
-    for name, (ns, b) in pick("BM_ShearStep/"):
+    for name, (ns, b) in pick("BM_ShearStep/") + pick("BM_SteadyShearStep/"):
         lines.append(f"| {name} | {b['ns_per_particle_step']:.1f} | {b['particle_steps_per_s'] / 1e6:.1f} | "
                      f"{b.get('steps_per_rebuild', float('nan')):.0f} |")
     scaling = pick("BM_ShearStepScaling/")
