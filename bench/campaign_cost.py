@@ -13,9 +13,7 @@ import argparse
 import copy
 import json
 import os
-import subprocess
 import sys
-import tempfile
 from collections import defaultdict
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -25,14 +23,7 @@ EXAMPLES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "sweep
 
 
 def plan(sweep):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(sweep, f)
-    try:
-        out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json", "--jobs", "4", "--workers", "20"],
-                             capture_output=True, text=True, check=True)
-    finally:
-        os.unlink(f.name)
-    return json.loads(out.stdout)
+    return peers.granular_plan(sweep, "--jobs", "4", "--workers", "20")
 
 
 def levers(full):

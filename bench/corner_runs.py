@@ -21,9 +21,7 @@ import argparse
 import copy
 import json
 import os
-import subprocess
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -70,14 +68,7 @@ def run_sections(canonical, point):
     return sections
 
 
-def plan(sweep):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(sweep, f)
-    try:
-        out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json"], capture_output=True, text=True, check=True)
-    finally:
-        os.unlink(f.name)
-    return json.loads(out.stdout)
+plan = peers.granular_plan
 
 
 def grid_axis(axis):

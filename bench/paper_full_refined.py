@@ -57,16 +57,7 @@ DT_RULE = [{"where": {"S": {"min": 1e4}}, "system": {"dt_fraction": 0.1}}]  # dt
 OLD_NARROWING_RUNS = 2  # the old guess per located crossing: a secant step and its safeguard
 
 
-def plan(sweep):
-    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-        json.dump(sweep, f)
-    try:
-        out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json"], capture_output=True, text=True)
-    finally:
-        os.unlink(f.name)
-    if out.returncode != 0:
-        raise SystemExit(f"granular plan refused the sweep: {out.stderr}")
-    return json.loads(out.stdout)
+plan = peers.granular_plan
 
 
 def target_statistics():

@@ -6,6 +6,7 @@ import os
 import re
 import resource
 import subprocess
+import tempfile
 import time
 
 BENCH = os.path.dirname(os.path.abspath(__file__))
@@ -133,3 +134,18 @@ def reference_rate(mu_p):
 def lammps_version():
     """The version line of `lmp -h` (e.g. "... - 29 Sep 2021 - Update 2")."""
     return subprocess.run([LAMMPS, "-h"], capture_output=True, text=True).stdout.splitlines()[1].strip()
+
+
+def granular_plan(sweep, *options):
+    """`granular plan --json` on a sweep given as a dict (written to a temporary file), its JSON;
+    `options` are plan's own (e.g. "--jobs", "4"). A sweep plan refuses ends the script with
+    plan's message."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
+        json.dump(sweep, f)
+    try:
+        out = subprocess.run([GRANULAR, "plan", f.name, "--json", *options], capture_output=True, text=True)
+    finally:
+        os.unlink(f.name)
+    if out.returncode != 0:
+        raise SystemExit(f"granular plan refused the sweep: {out.stderr}")
+    return json.loads(out.stdout)

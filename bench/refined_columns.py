@@ -5,12 +5,8 @@ column's data. The model's values are the laws `granular analyse` fits on the co
 dZ0 + c I^gamma with -dZ0 the power law in S and c, gamma the per-S fits' trend in ln S); its
 errors are NoiseModel's at the strain `granular plan` gives each run."""
 import copy
-import json
 import math
 import statistics
-import os
-import subprocess
-import tempfile
 
 import peers
 import policy_simulation as policy
@@ -100,14 +96,8 @@ class Context:
         sweep = copy.deepcopy(self.base)
         sweep.update(name="strain_table", points=[{"S": 1000, "I": I, "mu_p": m} for I in Is for m in (0.0, 0.4)])
         sweep["convergence"].update(stopping_statistics=list(stops_on), rel_tol=rel_tol)
-        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
-            json.dump(sweep, f)
-        try:
-            out = subprocess.run([peers.GRANULAR, "plan", f.name, "--json"], capture_output=True, text=True, check=True)
-        finally:
-            os.unlink(f.name)
         table = {0.0: [], 0.4: []}
-        for r in json.loads(out.stdout)["per_run"]:
+        for r in peers.granular_plan(sweep)["per_run"]:
             table[r["mu_p"]].append((math.log(r["I"]), r["strain"], r["transient_strain"]))
         return {m: sorted(rows) for m, rows in table.items()}
 
