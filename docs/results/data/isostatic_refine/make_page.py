@@ -202,11 +202,24 @@ def decisions_section(decisions):
                 "second stop and resume, with the build whose extension of an unbracketed isostatic column reads the "
                 "line's shape, δZ_bulk = A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep "
                 "reference's `refine`; its log `shape_policy.log`); each reason says which rule it used.", ""]
+    interpolated = [run for run in runs_added_in("interpolation_policy.log")
+                    if run not in latest and run not in later and run not in tightened]
     if tightened:
-        out += [f"The last {len(tightened)} (from run {tightened[0]} on) were made after a third resume, with the build "
+        out += [f"{'The last' if not interpolated else 'Then'} {len(tightened)} (from run {tightened[0]} on) were made "
+                "after a third resume, with the build "
                 "that decides a column as soon as its own runs have ended (a core free while another run goes on) and "
                 "whose μc and δZ₀ fits at the lower I bound ask the same I again with half the tolerance (more strain, "
                 "not more points; its log `tighten_policy.log`).", ""]
+    if interpolated:
+        out += [f"The last {len(interpolated)} (from run {interpolated[0]} on) were made after a fourth resume, with the "
+                "build whose crossings carry the interpolation's error (README, \"Crossovers\": the chord's zero against "
+                "a parabola's, since δZ_bulk bends in ln I). The isostatic crossings at μp 0.4 whose brackets were a "
+                "factor 3–10 wide (the localized runs at I 0.01 left out) were no longer met, and each got a secant "
+                "step; the tails at S 50 and 1000 likewise. The first of these resumes took its third run nearest the "
+                "bracket, and one decision (the isostatic column at μp 0, S 50) came from a tails run just beyond a "
+                "bracket end, its noise read as a bend; the build after it takes the nearest run at least half the "
+                "bracket's width away, and decided the last one (both resumes' logs, in order, are "
+                "`interpolation_policy.log`).", ""]
     return out + decisions_table(decisions)
 
 
