@@ -6,7 +6,8 @@ isostatic_refine's crossings; no number typed by hand).
     docs/results/data/isostatic_stiff/make_page.py [--binary build/bin/granular] [--check]
 
 The store (isostatic_stiff.db.gz, `granular archive --no-series` of the campaign's store, which
-began as a copy of isostatic_refine's, so it holds that campaign too) is read through `granular
+began as a copy of isostatic_refine's) and isostatic_refine's own committed store (its campaign
+as it has gone on since, ../isostatic_refine/isostatic_refine.db.gz) are read through `granular
 analyse` (the two campaigns joined: the crossings and β over every S; the refinement's state),
 `granular export` (each run; `--decisions`) and `granular plan` (what a grid would cost, on the
 compiled-in calibration). The campaign's own `granular run` logs beside the store give the
@@ -36,7 +37,8 @@ FIGURE = ROOT / "docs/results/img/isostatic_stiff.svg"
 SWEEP = ROOT / "sweeps/examples/isostatic_stiff.json"
 ARCHIVE = "isostatic_stiff.db.gz"
 TABLE = {"stiff": (ARCHIVE, "isostatic_stiff", "sweeps/examples/isostatic_stiff.json"),
-         "refine": (ARCHIVE, "isostatic_refine", "sweeps/examples/isostatic_refine.json, the same store")}
+         "refine": ("../isostatic_refine/isostatic_refine.db.gz", "isostatic_refine",
+                    "sweeps/examples/isostatic_refine.json, its own committed store")}
 LOGS = sorted(HERE.glob("run_*.log"))  # the campaign's `granular run` stderr, one per session
 MU_P = refine_page.MU_P
 pm, cell, lowest_above_zero = refine_page.pm, refine_page.cell, refine_page.lowest_above_zero
@@ -56,7 +58,7 @@ def budget_section(refine, decisions, runs_by_id, grid_runs):
         f"Budget **{refine['budget_core_hours']:g} core-hours** for the whole campaign, grid included, as the cost "
         f"model counts it. Spent {refine['spent_core_hours']:.3g}; committed (spent + predicted for what is still to "
         f"run) {refine['committed_core_hours']:.3g}; left {refine['left_core_hours']:.3g}.", "",
-        f"The grid's new runs (S 2000; its S 1000 runs are isostatic_refine's, in the same store): {len(grid_cpu)} "
+        f"The grid's new runs (S 2000; its S 1000 runs are isostatic_refine's, the same runs in both stores): {len(grid_cpu)} "
         f"with **{sum(grid_cpu) / 3600:.3g} CPU core-hours** measured. The refinement added **{len(decisions)} runs**: "
         f"{len(measured)} finished with **{sum(measured) / 3600:.3g} CPU core-hours** measured, predicted "
         f"{sum(d['predicted_core_hours'] for d in decisions if finite(d.get('predicted_core_hours'))):.3g} for all "
@@ -68,7 +70,7 @@ def line_section(joined, alone, refine, runs):
     """The isostatic crossings over every S (both campaigns), β there and over isostatic_refine's S
     alone, and the columns not located yet."""
     out = ["## The isostatic line over S 20–2000", "",
-           "From `granular analyse --campaign isostatic_stiff --with <the same store>:isostatic_refine`: each crossing "
+           "From `granular analyse --campaign isostatic_stiff --with <isostatic_refine's store>:isostatic_refine`: each crossing "
            "δZ_bulk = 0 along I at an S, and the power law I* ∝ S^(−β) fitted through them; beside it, β from "
            "isostatic_refine's campaign alone.", "",
            "| μp | crossings along I (S: I* ± error) | β ± error (every S) | χ²/dof | β ± error (isostatic_refine alone) |",
