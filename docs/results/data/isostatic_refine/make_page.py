@@ -184,42 +184,50 @@ def runs_added_in(log):
              if "refine: added run" in l] if path.exists() else [])
 
 
+# The campaign's resumes with a newer policy, in the order they happened: each one's `granular run`
+# log beside the store, and what its paragraph says of the runs it added ({lead}: "The last" for
+# the last paragraph, else "Then").
+RESUMES = [
+    ("new_policy.log",
+     "{n} decisions (from run {first} on) were made after the campaign was stopped (SIGTERM) and resumed with a "
+     "newer build whose extension of an unbracketed column reads the slope at its end rather than the chord "
+     "through its two ends (its log `new_policy.log` beside the store). Every decision before them is the chord's."),
+    ("shape_policy.log",
+     "{lead} {n} (from run {first} on) were made after a second stop and resume, with the build whose extension of "
+     "an unbracketed isostatic column reads the line's shape, δZ_bulk = A((I/I*)^0.47 − 1) through the end run and "
+     "its neighbour (README, the sweep reference's `refine`; its log `shape_policy.log`); each reason says which "
+     "rule it used."),
+    ("tighten_policy.log",
+     "{lead} {n} (from run {first} on) were made after a third resume, with the build that decides a column as soon "
+     "as its own runs have ended (a core free while another run goes on) and whose μc and δZ₀ fits at the lower I "
+     "bound ask the same I again with half the tolerance (more strain, not more points; its log "
+     "`tighten_policy.log`)."),
+    ("interpolation_policy.log",
+     "{lead} {n} (from run {first} on) were made after a fourth resume, with the build whose crossings carry the "
+     "interpolation's error (README, \"Crossovers\": the chord's zero against a parabola's, since δZ_bulk bends in "
+     "ln I). The isostatic crossings at μp 0.4 whose brackets were a factor 3–10 wide (the localized runs at I 0.01 "
+     "left out) were no longer met, and each got a secant step; the tails at S 50 and 1000 likewise. The first of "
+     "these resumes took its third run nearest the bracket, and one decision (the isostatic column at μp 0, S 50) "
+     "came from a tails run just beyond a bracket end, its noise read as a bend; the build after it takes the "
+     "nearest run at least half the bracket's width away, and decided the last one (both resumes' logs, in order, "
+     "are `interpolation_policy.log`)."),
+]
+
+
 def decisions_section(decisions):
-    latest = runs_added_in("shape_policy.log")
-    later = [run for run in runs_added_in("new_policy.log") if run not in latest]
     out = ["## The decisions log", "",
            "`granular export --db isostatic_refine.db --campaign isostatic_refine --decisions`: every run the "
            "refinement added, in the order decided, with the target it serves, the bracket it narrows, its predicted "
            "cost, the reason, and its state in the store.", ""]
-    if later:
-        out += [f"{len(later)} decisions (from run {later[0]} on) were made after the campaign was stopped "
-                "(SIGTERM) and resumed with a newer build whose extension of an unbracketed column reads the slope at "
-                "its end rather than the chord through its two ends (its log `new_policy.log` beside the store). Every "
-                "decision before them is the chord's.", ""]
-    tightened = [run for run in runs_added_in("tighten_policy.log") if run not in latest and run not in later]
-    if latest:
-        out += [f"{'The last' if not tightened else 'Then'} {len(latest)} (from run {latest[0]} on) were made after a "
-                "second stop and resume, with the build whose extension of an unbracketed isostatic column reads the "
-                "line's shape, δZ_bulk = A((I/I*)^0.47 − 1) through the end run and its neighbour (README, the sweep "
-                "reference's `refine`; its log `shape_policy.log`); each reason says which rule it used.", ""]
-    interpolated = [run for run in runs_added_in("interpolation_policy.log")
-                    if run not in latest and run not in later and run not in tightened]
-    if tightened:
-        out += [f"{'The last' if not interpolated else 'Then'} {len(tightened)} (from run {tightened[0]} on) were made "
-                "after a third resume, with the build "
-                "that decides a column as soon as its own runs have ended (a core free while another run goes on) and "
-                "whose μc and δZ₀ fits at the lower I bound ask the same I again with half the tolerance (more strain, "
-                "not more points; its log `tighten_policy.log`).", ""]
-    if interpolated:
-        out += [f"The last {len(interpolated)} (from run {interpolated[0]} on) were made after a fourth resume, with the "
-                "build whose crossings carry the interpolation's error (README, \"Crossovers\": the chord's zero against "
-                "a parabola's, since δZ_bulk bends in ln I). The isostatic crossings at μp 0.4 whose brackets were a "
-                "factor 3–10 wide (the localized runs at I 0.01 left out) were no longer met, and each got a secant "
-                "step; the tails at S 50 and 1000 likewise. The first of these resumes took its third run nearest the "
-                "bracket, and one decision (the isostatic column at μp 0, S 50) came from a tails run just beyond a "
-                "bracket end, its noise read as a bend; the build after it takes the nearest run at least half the "
-                "bracket's width away, and decided the last one (both resumes' logs, in order, are "
-                "`interpolation_policy.log`).", ""]
+    seen, resumes = set(), []
+    for log, text in RESUMES:
+        added = [run for run in runs_added_in(log) if run not in seen]
+        seen.update(added)
+        if added:
+            resumes.append((text, added))
+    for k, (text, added) in enumerate(resumes):
+        lead = "The last" if k == len(resumes) - 1 else "Then"
+        out += [text.format(lead=lead, n=len(added), first=added[0]), ""]
     return out + decisions_table(decisions)
 
 
