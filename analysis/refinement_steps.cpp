@@ -104,10 +104,37 @@ ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<do
   return step;
 }
 
+// The best relative precision in I* a crossing beyond the column's end could be located to, when
+// g is at zero within its noise there (|g| <= 2σ). A crossing between two runs of noise σ_g, a
+// fraction x of the way in ln I, has σ_ln I* = σ_g √(x² + (1 − x)²) / |dg/d ln I|, at least
+// σ_g / (√2 |dg/d ln I|) (midway); the steepest slope the end run and its neighbour allow is
+// their slope plus twice its error. Beyond the end no slope is steeper
+// on a line convex toward its end (the isostatic shape flattens toward its plateau at low I), and
+// a new run there is as noisy as the end's (the same max_strain), so no placement does better.
+// NaN where the end is not at zero within its noise or a run stores no error.
+struct BestBeyond {
+  double precision = std::numeric_limits<double>::quiet_NaN();
+  double steepest_slope = 0;  // |dg/d ln I| at most, the two runs' slope + 2σ
+};
+BestBeyond best_precision_beyond(const CrossingSample& end, const CrossingSample& neighbour) {
+  const bool errors = end.g_error > 0 && neighbour.g_error > 0 && std::isfinite(end.g_error) &&
+                      std::isfinite(neighbour.g_error);
+  if (!errors || std::abs(end.g) > 2 * end.g_error) return {};
+  const double log_span = std::abs(std::log(neighbour.I / end.I));
+  const double slope = std::abs(neighbour.g - end.g) / log_span;
+  const double slope_error = std::hypot(end.g_error, neighbour.g_error) / log_span;
+  BestBeyond best;
+  best.steepest_slope = slope + 2 * slope_error;
+  // σ_ln I* >= σ_g / (√2 |dg/d ln I|)
+  best.precision = end.g_error / (std::sqrt(2.0) * best.steepest_slope);
+  return best;
+}
+
 // No sign change among the column's runs: extend past the end nearer to g = 0, 25 % past the
 // zero predicted there (analysis/refinement_extension.hpp: on the line's shape, the end's slope
-// or the chord), by a factor 2 to 10 in I.
-ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
+// or the chord), by a factor 2 to 10 in I; stalled where g is flat at zero within its noise at
+// that end, so flat that no run beyond it could locate I* to the precision.
+ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, IRange bounds,
                   const std::function<double(double)>& cost_of_I,
                   const std::vector<double>& existing_I, std::optional<double> shape_exponent) {
   const CrossingSample &low = samples.front(), &high = samples.back();
@@ -139,6 +166,15 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, IRange bounds,
   if (at_edge)
     return stalled("no crossing within the I bounds: " + sign +
                    " at every run, as far as the run at the bound I " + text(edge));
+  const CrossingSample& neighbour = go_down ? samples[1] : samples[samples.size() - 2];
+  if (const BestBeyond best = best_precision_beyond(end, neighbour); best.precision > precision)
+    return stalled("g is at zero within its noise at I " + text(end.I) + " (" + text(end.g) +
+                   " +- " + text(end.g_error) + ") and changes by at most " +
+                   text(best.steepest_slope) + " per e-fold in I toward I " + text(neighbour.I) +
+                   " (" + text(neighbour.g) + " +- " + text(neighbour.g_error) +
+                   "): a crossing beyond it is located to +- " + text(100 * best.precision) +
+                   " % at best (its noise over sqrt 2 times that), not " + text(100 * precision) +
+                   " %: less noise, not more points");
   step.bracket_lo = step.bracket_hi = end.I;
   const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
@@ -186,7 +222,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   std::sort(samples.begin(), samples.end(),
             [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
   const CrossingSearch search = locate_crossing(S, samples, common_error);
-  if (!search.found) return extend(samples, bounds, cost_of_I, existing_I, shape_exponent);
+  if (!search.found) return extend(samples, precision, bounds, cost_of_I, existing_I, shape_exponent);
 
   const CrossingPoint& p = search.point;
   ColumnStep step;

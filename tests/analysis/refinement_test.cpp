@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "analysis/refinement_extension.hpp"
@@ -492,6 +493,52 @@ TEST(Refinement, AnExtensionFallsBackFromTheShapeToTheSlopeToTheChord) {
   EXPECT_NE(chord.reason.find("on the chord through the column's two ends"), std::string::npos)
       << chord.reason;
   EXPECT_LT(chord.I_next, 0.001);
+}
+
+// isostatic_stiff's μp 0.4, S 1000 column at its low end: δZ_bulk 0.0041 ± 0.0056 at I 5.55·10⁻⁵
+// and 0.0025 ± 0.005 at 9.7·10⁻⁵, at zero within the noise and flat. The steepest slope the two
+// runs allow is 0.030 per e-fold, so a crossing below is located to ±13 % at best (midway
+// between two runs of that noise): stalled, where the same end with a steep neighbour extends.
+// The claim is checked: on a line with that slope, a run a factor 1.5–10 below, as noisy, gives
+// a median I_err/I* (locate_crossing's error) above 10 % at every factor.
+TEST(Refinement, AnExtensionStallsWhereGIsFlatAtZeroWithinItsNoise) {
+  const auto cost = [](double I) { return 1 / I; };
+  const CrossingSample end{5.55e-5, 0.0041, 0.0056}, flat{9.7e-5, 0.0025, 0.005},
+      steep{9.7e-5, 0.06, 0.005}, far{1e-3, 0.095, 0.0046};
+  const auto step_of = [&](std::vector<CrossingSample> samples) {
+    std::vector<double> I;
+    for (const auto& s : samples) I.push_back(s.I);
+    return crossing_step(1000, samples, 0, 0.1, {1e-5, 0.3}, cost, I, kIsostaticShapeExponent);
+  };
+  const ColumnStep stalled = step_of({end, flat, far});
+  EXPECT_EQ(stalled.kind, ColumnStep::Kind::stalled) << stalled.reason;
+  EXPECT_NE(stalled.reason.find("at zero within its noise at I 5.55e-05"), std::string::npos)
+      << stalled.reason;
+  EXPECT_NE(stalled.reason.find("+- 13.3 % at best (its noise over sqrt 2 times that), not 10 %"), std::string::npos)
+      << stalled.reason;
+  // The same end with a steep neighbour: a crossing below is resolvable, so extend.
+  EXPECT_EQ(step_of({end, steep, far}).kind, ColumnStep::Kind::add);
+  // Runs that store no error extend (an end far from zero does too: the chord test above).
+  EXPECT_EQ(step_of({{end.I, end.g, 0}, {flat.I, flat.g, 0}, {far.I, far.g, 0}}).kind,
+            ColumnStep::Kind::add);
+
+  // The claim: g = s ln(I/I₀) with the steepest slope allowed, s = 0.030, its zero midway in ln I
+  // between the end and the new run, runs of σ 0.0056.
+  const double s = 0.0300, sigma = 0.0056;
+  for (double factor : {1.5, 2.0, 3.0, 5.0, 10.0}) {
+    const double I_new = end.I / factor, I0 = end.I / std::sqrt(factor);
+    std::vector<double> precision;
+    for (int replica = 0; replica < 101; ++replica) {
+      const double g_end = s * std::log(end.I / I0) + noise(1, end.I + replica, sigma),
+                   g_new = s * std::log(I_new / I0) + noise(2, I_new + replica, sigma);
+      const CrossingSearch search =
+          locate_crossing(1000, {{I_new, g_new, sigma}, {end.I, g_end, sigma}}, 0);
+      precision.push_back(search.found ? search.point.I_error / search.point.I
+                                       : std::numeric_limits<double>::infinity());
+    }
+    std::nth_element(precision.begin(), precision.begin() + 50, precision.end());
+    EXPECT_GT(precision[50], 0.1) << "a factor " << factor << " below";
+  }
 }
 
 TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
