@@ -222,7 +222,8 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   std::sort(samples.begin(), samples.end(),
             [](const auto& l, const auto& r) { return std::tie(l.I, l.g) < std::tie(r.I, r.g); });
   const CrossingSearch search = locate_crossing(S, samples, common_error);
-  if (!search.found) return extend(samples, precision, bounds, cost_of_I, existing_I, shape_exponent);
+  if (!search.found)
+    return extend(samples, precision, bounds, cost_of_I, existing_I, shape_exponent);
 
   const CrossingPoint& p = search.point;
   ColumnStep step;

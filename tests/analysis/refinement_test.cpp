@@ -514,7 +514,8 @@ TEST(Refinement, AnExtensionStallsWhereGIsFlatAtZeroWithinItsNoise) {
   EXPECT_EQ(stalled.kind, ColumnStep::Kind::stalled) << stalled.reason;
   EXPECT_NE(stalled.reason.find("at zero within its noise at I 5.55e-05"), std::string::npos)
       << stalled.reason;
-  EXPECT_NE(stalled.reason.find("+- 13.3 % at best (its noise over sqrt 2 times that), not 10 %"), std::string::npos)
+  EXPECT_NE(stalled.reason.find("+- 13.3 % at best (its noise over sqrt 2 times that), not 10 %"),
+            std::string::npos)
       << stalled.reason;
   // The same end with a steep neighbour: a crossing below is resolvable, so extend.
   EXPECT_EQ(step_of({end, steep, far}).kind, ColumnStep::Kind::add);
