@@ -87,8 +87,9 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
         samples.push_back({g.I, g.g, g.g_error, g.I_error});
         common_error = g.common_error;
       }
+    const double rel_tol = sched::rel_tol_for(target.name, target.tolerance);
     auto cost_of_I = [&](double I) {
-      return cost(a.mu_p, S, I, sched::stopping_statistics_for(target.name), 0);
+      return cost(a.mu_p, S, I, sched::stopping_statistics_for(target.name), rel_tol);
     };
     ColumnStep step =
         samples.empty()
@@ -98,6 +99,7 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
                   crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
                                 existing_at(existing, a.mu_p, S), shape_exponent_of(target.name)),
                   existing, a.mu_p, S);
+    if (step.kind == ColumnStep::Kind::add) step.rel_tol = rel_tol;
     out.push_back(column_candidate(target, index, a.mu_p, S, step, step.I_star));
   }
 }
@@ -168,20 +170,32 @@ void new_S_candidates(const sched::RefineSpec& spec, std::size_t index, double m
 
 // The union of the statistics every target asks for at candidate k's run (one run serves them
 // all, so it stops on what each needs).
-std::uint64_t statistics_at(const std::vector<Candidate>& candidates, std::size_t k,
-                            const sched::RefineSpec& spec) {
+// The run at candidate k's point serves every target that asks for it: it stops on the union
+// of their statistics, at the tightest of their rel_tol (0, the sweep's, where one asks for it).
+struct Stopping {
+  std::uint64_t statistics = 0;  // 0: every statistic
+  double rel_tol = 0;            // 0: the sweep's
+};
+Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
+                     const sched::RefineSpec& spec) {
   const Candidate& of = candidates[k];
-  std::uint64_t bits = 0;
+  Stopping stopping{0, of.step.rel_tol};
+  bool every_statistic = false;
   for (const Candidate& c : candidates)
     if (c.step.kind == ColumnStep::Kind::add && same_S(c.column.mu_p, of.column.mu_p) &&
         same_S(c.S_run, of.S_run) &&
         std::abs(c.step.I_next - of.step.I_next) <= kSameRun * of.step.I_next) {
       const std::uint64_t needed =
           sched::stopping_statistics_for(spec.targets[c.target_index].name);
-      if (needed == 0) return 0;  // every statistic
-      bits |= needed;
+      every_statistic = every_statistic || needed == 0;
+      stopping.statistics |= needed;
+      if (c.step.rel_tol == 0 || stopping.rel_tol == 0)
+        stopping.rel_tol = 0;
+      else
+        stopping.rel_tol = std::min(stopping.rel_tol, c.step.rel_tol);
     }
-  return bits;
+  if (every_statistic) stopping.statistics = 0;
+  return stopping;
 }
 
 }  // namespace
@@ -249,14 +263,15 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   struct Adding {
     double cost = 0;
     std::size_t k = 0;
-    std::uint64_t statistics = 0;
+    Stopping stopping;
   };
   std::vector<Adding> adding;
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (const Candidate& c = candidates[k]; c.step.kind == ColumnStep::Kind::add) {
-      const std::uint64_t statistics = statistics_at(candidates, k, spec);
-      adding.push_back(
-          {cost(c.column.mu_p, c.S_run, c.step.I_next, statistics, c.step.rel_tol), k, statistics});
+      const Stopping stopping = stopping_at(candidates, k, spec);
+      adding.push_back({cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics,
+                             stopping.rel_tol),
+                        k, stopping});
     }
   std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
     const Candidate &a = candidates[l.k], &b = candidates[r.k];
@@ -266,7 +281,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   RefinementDecision decision;
   double committed = committed_core_hours;
   std::vector<ExistingPoint> proposed;
-  for (const auto& [run_cost, k, statistics] : adding) {
+  for (const auto& [run_cost, k, stopping] : adding) {
     Candidate& c = candidates[k];
     const bool twice = std::any_of(proposed.begin(), proposed.end(), [&](const ExistingPoint& p) {
       return same_S(p.mu_p, c.column.mu_p) && same_S(p.S, c.S_run) &&
@@ -290,8 +305,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     proposed.push_back({c.column.mu_p, c.S_run, c.step.I_next});
     Proposal proposal{c.column.target, c.column.mu_p,     c.S_run,
                       c.step.I_next,   c.step.bracket_lo, c.step.bracket_hi,
-                      run_cost,        c.step.reason,     statistics};
-    proposal.rel_tol = c.step.rel_tol;
+                      run_cost,        c.step.reason,     stopping.statistics};
+    proposal.rel_tol = stopping.rel_tol;
     decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
   }
   for (auto& c : candidates) {
@@ -308,19 +323,28 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       continue;
     const sched::RefineTarget& target = spec.targets[n.target_index];
     const std::uint64_t statistics = sched::stopping_statistics_for(target.name);
+    const double rel_tol = sched::rel_tol_for(target.name, target.tolerance);
     double S_cost = 0;
-    for (double I : n.step.I_runs) S_cost += cost(n.mu_p, n.step.S_mid, I, statistics, 0);
+    for (double I : n.step.I_runs) S_cost += cost(n.mu_p, n.step.S_mid, I, statistics, rel_tol);
     if (!std::isfinite(S_cost)) continue;  // the sweep refuses a run there
     if (committed + S_cost > spec.budget_core_hours) {
       decision.budget_exhausted = true;
       continue;
     }
     committed += S_cost;
-    for (double I : n.step.I_runs)
-      decision.runs.push_back(with_stopping_and_start(
-          {target.name, n.mu_p, n.step.S_mid, I, n.step.I_runs.front(), n.step.I_runs.back(),
-           cost(n.mu_p, n.step.S_mid, I, statistics, 0), n.step.reason, statistics},
-          spec.warm_start, existing));
+    for (double I : n.step.I_runs) {
+      Proposal proposal{target.name,
+                        n.mu_p,
+                        n.step.S_mid,
+                        I,
+                        n.step.I_runs.front(),
+                        n.step.I_runs.back(),
+                        cost(n.mu_p, n.step.S_mid, I, statistics, rel_tol),
+                        n.step.reason,
+                        statistics};
+      proposal.rel_tol = rel_tol;
+      decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
+    }
   }
   return decision;
 }

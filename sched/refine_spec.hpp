@@ -62,6 +62,28 @@ struct RefineTarget {
   double tolerance = 0;
 };
 
+// What a run added for a line holds its statistics to, as a fraction of the line's precision
+// (its rel_tol; a line not listed: the sweep's). The isostatic line's runs stop on I and δZ
+// (kTargetStatistics); δZ's held error is absolute (scale floor 1) and, at 0.03, far above its
+// noise (about 0.005 at 20 strain and N 500), so I's error alone decides when such a run stops.
+// I* carries its bracketing runs' I errors in quadrature (analysis/crossovers.hpp), a fraction
+// x and 1 − x each, so I to a third of the precision takes at most a third of it and leaves 94 %
+// (√(1 − 1/9)) to g's noise and the interpolation. The other lines' g are held by the rule too
+// (μ, E_p, δE_k), where a looser tolerance would widen the crossing itself: they keep the
+// sweep's.
+struct TargetRelTol {
+  std::string_view target;
+  double of_precision;
+};
+inline constexpr TargetRelTol kTargetRelTol[] = {{"isostatic", 1.0 / 3}};
+
+// The rel_tol of a run added for `target` at its precision (0: the sweep's).
+inline double rel_tol_for(std::string_view target, double precision) {
+  for (const TargetRelTol& row : kTargetRelTol)
+    if (row.target == target) return row.of_precision * precision;
+  return 0;
+}
+
 struct RefineSpec {
   double budget_core_hours = 0;  // the whole campaign, grid included, as the cost model counts it
   std::vector<RefineTarget> targets;

@@ -298,5 +298,43 @@ TEST(RefinementStopping, EveryTargetHasItsStatisticsAndTheRunIsPricedOnThem) {
   EXPECT_NE(p.reason.find("; stops on I, dZ"), std::string::npos) << p.reason;
 }
 
+// A run added for the isostatic line holds I (and δZ) to a third of the line's precision, and is
+// priced at it; a line whose g the rule holds keeps the sweep's (0); a run two targets share
+// stops at the tighter of theirs (0, the sweep's, where one of them asks for it).
+TEST(RefinementStopping, AnIsostaticRunHoldsItsStatisticsToAThirdOfThePrecision) {
+  EXPECT_DOUBLE_EQ(sched::rel_tol_for("isostatic", 0.1), 0.1 / 3);
+  EXPECT_EQ(sched::rel_tol_for("dEk_eq_dEp", 0.1), 0);
+  EXPECT_EQ(sched::rel_tol_for("mu_c", 0.003), 0);
+
+  Campaign campaign;
+  std::vector<double> priced_at;
+  campaign.cost = [&](double, double, double I, std::uint64_t, double rel_tol) {
+    priced_at.push_back(rel_tol);
+    return (rel_tol > 0 ? 1e-3 : 2e-3) / I;
+  };
+  for (double I : {0.3, 0.1}) campaign.run(100, I);  // above the line: extend down
+  priced_at.clear();
+  auto s = line_spec(false);  // precision 0.05
+  const auto decision =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_DOUBLE_EQ(decision.runs[0].rel_tol, 0.05 / 3);
+  EXPECT_DOUBLE_EQ(decision.runs[0].predicted_core_hours, 1e-3 / decision.runs[0].I);
+  EXPECT_TRUE(std::all_of(priced_at.begin(), priced_at.end(),
+                          [](double r) { return r == 0.05 / 3; }));
+
+  // δE_k = δE_p on the same straight g extends to the same I (neither line's shape applies):
+  // one run serves both, on the union of their statistics and at the sweep's rel_tol, which
+  // δE_k = δE_p keeps.
+  s.targets.push_back({sched::RefineTarget::Kind::line, "dEk_eq_dEp", 0.05});
+  CampaignAnalysis both = campaign.analysis();
+  both.by_mu_p[0].crossovers.kinetic_potential.samples = campaign.runs;
+  const auto shared = decide_refinement(s, both, campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(shared.runs.size(), 1u);
+  EXPECT_EQ(shared.runs[0].stopping_statistics, sched::stopping_statistics_for("isostatic") |
+                                                    sched::stopping_statistics_for("dEk_eq_dEp"));
+  EXPECT_EQ(shared.runs[0].rel_tol, 0);
+}
+
 }  // namespace
 }  // namespace granular::analysis
