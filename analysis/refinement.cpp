@@ -269,9 +269,9 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (const Candidate& c = candidates[k]; c.step.kind == ColumnStep::Kind::add) {
       const Stopping stopping = stopping_at(candidates, k, spec);
-      adding.push_back({cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics,
-                             stopping.rel_tol),
-                        k, stopping});
+      adding.push_back(
+          {cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics, stopping.rel_tol), k,
+           stopping});
     }
   std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
     const Candidate &a = candidates[l.k], &b = candidates[r.k];

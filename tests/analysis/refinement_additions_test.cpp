@@ -320,8 +320,8 @@ TEST(RefinementStopping, AnIsostaticRunHoldsItsStatisticsToAThirdOfThePrecision)
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_DOUBLE_EQ(decision.runs[0].rel_tol, 0.05 / 3);
   EXPECT_DOUBLE_EQ(decision.runs[0].predicted_core_hours, 1e-3 / decision.runs[0].I);
-  EXPECT_TRUE(std::all_of(priced_at.begin(), priced_at.end(),
-                          [](double r) { return r == 0.05 / 3; }));
+  EXPECT_TRUE(
+      std::all_of(priced_at.begin(), priced_at.end(), [](double r) { return r == 0.05 / 3; }));
 
   // δE_k = δE_p on the same straight g extends to the same I (neither line's shape applies):
   // one run serves both, on the union of their statistics and at the sweep's rel_tol, which
