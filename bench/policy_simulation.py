@@ -23,7 +23,12 @@ The rules copied (C++ is the reference; keep in step):
     bracket's resolution, with their own ln I errors in quadrature; met at sigma_u <= precision;
     else a secant step clamped to the bracket's middle half, or a bisection where the error is
     the bracket's or the difference of g is under 2 sigma; stalled once the bracket is narrower
-    than the precision.
+    than the precision;
+  - a crossing not yet bracketed (refinement_steps.cpp extend, refinement_extension.cpp): a run
+    1.25 x past the zero predicted beyond the end nearer g = 0 (the line's shape, else the end's
+    slope, else the chord), a factor 2..10; stalled at the bound, and where g at that end is at
+    zero within 2 sigma and so flat toward its neighbour that sigma_g / (sqrt 2 x the steepest
+    slope the two runs allow, theirs + 2 sigma) exceeds the precision (best_precision_beyond).
 """
 import math
 import statistics
@@ -273,12 +278,28 @@ def zero_through(end, g_end, other, g_other, gamma):
     return math.log(power_at_zero) / gamma if power_at_zero > 0 else None
 
 
-def extension_step(column, g, lo, hi, rule, shape_gamma):
+def best_precision_beyond(end, neighbour):
+    """The best relative precision in I* a crossing beyond the column's end could be located to,
+    where g is at zero within 2 sigma there: sigma_g / (sqrt 2 x the steepest slope in ln I the end
+    run and its neighbour allow, their slope + 2 sigma of it) (refinement_steps.cpp
+    best_precision_beyond). end, neighbour: (I, g, g_error); None where the end is not at zero
+    within its noise or a run has no error."""
+    (I_end, g_end, s_end), (I_next, g_next, s_next) = end, neighbour
+    if not (s_end > 0 and s_next > 0) or abs(g_end) > 2 * s_end:
+        return None
+    steepest = (abs(g_next - g_end) + 2 * math.hypot(s_end, s_next)) / abs(math.log(I_next / I_end))
+    return s_end / (math.sqrt(2) * steepest)
+
+
+def extension_step(column, g, lo, hi, rule, shape_gamma, samples=None, precision=None):
     """The run past the end with the smaller |g| while g has one sign over the column: 1.25 x past
     the zero predicted there (a factor 2..10, within the bounds): on the line's shape
     g = A((I/I*)^shape_gamma - 1) through the end run and its neighbour (shape_gamma None: no
     shape), else on the straight line in ln I through those two runs, else on the chord through
-    the column's two end runs. `rule` "chord": the chord always. None: stalled at the bound."""
+    the column's two end runs. `rule` "chord": the chord always. `samples`: the column's runs as
+    refined_columns.line_samples models them, (I, g, g_error, ...), g at its scale with its
+    errors (`g` is up to a scale, without errors): for the stall where g is flat at zero within
+    its noise. Returns (I to add, "extend") or (None, why it stalls)."""
     go_down = abs(g[0]) < abs(g[-1])
     e, n, o = (0, 1, -1) if go_down else (-1, -2, 0)  # the end, its neighbour, the other end
     rules = [(o, 0.0)] if rule == "chord" else [(n, 0.0), (o, 0.0)]
@@ -293,8 +314,11 @@ def extension_step(column, g, lo, hi, rule, shape_gamma):
     distance = min(max(distance, math.log(2)), math.log(10))
     end = column[e]
     if abs(math.log(end / (lo if go_down else hi))) < SAME_RUN:
-        return None
-    return round3(min(max(end * math.exp(-distance if go_down else distance), lo), hi))
+        return None, "stalled at the bound"
+    best = samples and best_precision_beyond(samples[e][:3], samples[n][:3])
+    if best and best > precision:
+        return None, f"stalled at zero within its noise: flat toward its neighbour, +-{100 * best:.3g} % at best"
+    return round3(min(max(end * math.exp(-distance if go_down else distance), lo), hi)), "extend"
 
 
 def replica_check(analyse, runs):

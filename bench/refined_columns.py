@@ -149,7 +149,7 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
               policy_gamma=None):
     """The runs the policy adds to locate one crossing (analysis/refinement.cpp): extension while
     g has one sign over the column (policy.extension_step; the isostatic shape only for that line
-    and rule "shape"), then narrowing while the located crossing's expected error exceeds the
+    and rule "shape"; stalled at a bound or where g is flat at zero within its noise), then narrowing while the located crossing's expected error exceeds the
     precision (narrowing None), or `narrowing` runs at I* x 0.95, x 1.05 (the old guess).
     Returns ([run], why it ends)."""
     lo, hi = bounds
@@ -170,8 +170,8 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
             I, why = policy.narrowing_step(policy.locate(samples, common), precision, lo, hi, column)
         else:
             gamma = policy_gamma if rule == "shape" and line == "isostatic" else None
-            I = policy.extension_step(column, g, lo, hi, rule, gamma)
-            why = "stalled at the bound"
+            samples, _ = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
+            I, why = policy.extension_step(column, g, lo, hi, rule, gamma, samples, precision)
         if I is None:
             return added, why
         added.append(dict(ctx.run(mu_p, S, I, stops_on), step="narrow" if min(g) < 0 < max(g) else "extend"))
