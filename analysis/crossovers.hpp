@@ -61,6 +61,9 @@ struct CrossingSearch {
 // where σ_c is the error of a constant common to every g (e.g. 2σ_μc in μ − 2μc), and in quadrature
 // with it the two runs' own ln I errors and the interpolation's (CrossingPoint's
 // interpolation_error). I* = e^{u*}, σ_I = I* σ_u. Runs with a non-finite g or I ≤ 0 are ignored.
+// The first sign change's edge is computed as the contour's along-I points are (one function), so
+// the refinement and GET /crossovers agree by construction; several sign changes widen σ_u to
+// their span (the contour gives each its own point instead).
 CrossingSearch locate_crossing(double S, std::vector<CrossingSample> samples, double common_error = 0);
 
 // One run's value of the compared quantity on the (S, I) grid.
