@@ -24,7 +24,7 @@ REFINE_DIR = HERE.parent / "isostatic_refine"
 sys.path.insert(0, str(HERE.parent / "validation_e11"))
 sys.path.insert(0, str(REFINE_DIR))
 
-from stores import finite  # noqa: E402
+from stores import by_mu_p, finite  # noqa: E402
 from figure import crossing_figure  # noqa: E402
 
 # isostatic_refine's page: its sections read a refined campaign and are reused here.
@@ -100,6 +100,41 @@ def line_section(joined, alone, refine, runs):
     return out
 
 
+def plateau_section(joined, refine):
+    """Where the line's crossing is decided: δZ_bulk's plateau δZ₀ at each S (analyse's per-S fit
+    δZ_bulk = δZ₀ + c I^γ) against the law −δZ₀ ∝ S^exponent analyse fits through them (the
+    seed's S^(−1/2)), for the S where a column stalled."""
+    stalled = [c for c in isostatic(refine)["columns"] if c["state"] == "stalled"]
+    out = ["## Where the crossing is decided: δZ_bulk's plateau", "",
+           "The crossing lies where δZ_bulk = δZ₀ + c I^γ reaches zero, I* = (−δZ₀/c)^(1/γ), so it is decided by the "
+           "plateau δZ₀ (the seed: −δZ₀ ∝ S^(−1/2)). Per S, analyse's fit of δZ_bulk over the runs of both campaigns, "
+           "and the power law −δZ₀ = A S^(−k) analyse fits through every S's δZ₀:", "",
+           "| μp | S | δZ₀ ± error (χ²/dof) | on the law | (δZ₀ − law)/error |", "|---|---|---|---|---|"]
+    for mu_p in MU_P:
+        fits = by_mu_p(joined, "fits", mu_p)
+        counted = fits["dZ_I"]["by_count"].get("dZ_bulk") if fits else None
+        if not counted:
+            continue
+        law = counted["dZ0_vs_S"]
+        for row in counted["per_S"]:
+            if row.get("insufficient_data") or not finite(row.get("dZ0")):
+                continue
+            on_law = -law["prefactor"] * row["S"] ** law["exponent"] if not law.get("insufficient_data") else None
+            pull = (row["dZ0"] - on_law) / row["dZ0_err"] if on_law is not None and row["dZ0_err"] else None
+            out.append(f"| {mu_p:g} | {row['S']:g} | {pm(row['dZ0'], row['dZ0_err'])} ({row['chi2_dof']:.2g}) | "
+                       f"{'—' if on_law is None else f'{on_law:.3g}'} | {'—' if pull is None else f'{pull:+.1f}'} |")
+        if not law.get("insufficient_data"):
+            out.append(f"| {mu_p:g} | law | A = {pm(law['prefactor'], law['prefactor_err'])}, "
+                       f"k = {pm(-law['exponent'], law['exponent_err'])} (χ²/dof {law['chi2_dof']:.2g}) | | |")
+    out.append("")
+    for c in stalled:
+        out.append(f"- μp {c['mu_p']:g}, S {c['S']:g} stalled: {cell(c['reason'])}. Where δZ_bulk has levelled off "
+                   "at zero within the runs' noise, the crossing is not resolved at this N and strain: a lower I "
+                   "measures the plateau again. The table gives, per S, how far the fitted plateau lies from the law "
+                   "through every S.")
+    return out + [""] if stalled else out
+
+
 def idle_core_section():
     """The decisions a free core took while another run went on, from the committed run logs."""
     if not LOGS:
@@ -169,6 +204,7 @@ def page(stores, sweep):
         "![I* against S: the crossings with their brackets](img/isostatic_stiff.svg)", ""]
     parts += budget_section(refine, decisions, runs_by_id, grid_runs)
     parts += line_section(joined, alone, refine, runs)
+    parts += plateau_section(joined, refine)
     parts += refine_page.targets_section(refine)
     if any(c["met"] for c in isostatic(refine)["columns"]):
         parts += refine_page.uniform_section(stores, sweep, runs, refine)
