@@ -21,7 +21,10 @@ errors: a noise model fitted on those stores' N 500 runs (policy_simulation.Nois
 scaled to N 2000 and to the strain plan gives the run, checked against the N 2000 runs of the
 size study. No random draws: the estimate is deterministic. Those runs are then priced by
 `granular plan` on a points sweep per set of stopping statistics and rel_tol, each run stopping
-on its targets' statistics (sched/refine_spec.hpp kTargetStatistics, read from the header). The
+on its targets' statistics (sched/refine_spec.hpp kTargetStatistics, read from the header) at
+their rel_tol (kTargetRelTol, read the same way: the isostatic line's a third of its precision;
+a run two targets share at the tighter, the sweep's where one keeps it); its noise is modelled
+at that rel_tol's strain. The
 per-column runs, and how each column ends, are in the output's "columns"; the old fixed guesses
 (2 narrowing runs per crossing; fits by fixed steps) are a sensitivity row.
 """
@@ -68,6 +71,17 @@ def target_statistics():
     table = table[:table.index("};")]
     rows = re.findall(r'\{"(\w+)", \{"(\w*)", "(\w*)", "(\w*)"\}\}', table)
     return {row[0]: [s for s in row[1:] if s] for row in rows}
+
+
+def target_rel_tol():
+    """kTargetRelTol of sched/refine_spec.hpp: {target: of_precision}, the rel_tol of a run added
+    for that line as a fraction of its precision (a line not listed: the sweep's)."""
+    with open(os.path.join(ROOT, "sched", "refine_spec.hpp")) as f:
+        text = f.read()
+    table = text[text.index("kTargetRelTol[] = {"):]
+    table = table[:table.index("};")]
+    rows = re.findall(r'\{"(\w+)", ([0-9.]+)(?: / ([0-9.]+))?\}', table)
+    return {name: float(a) / float(b or 1) for name, a, b in rows}
 
 
 def I_band(I):
@@ -182,7 +196,9 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
     policy_gamma = policy_shape_exponent()
     columns = columns_of(refined)
     targets = {t.get("line") or t.get("fit"): t for t in spec["targets"]}
-    wanted = defaultdict(set)  # (mu_p, S, I, rel_tol) -> targets
+    # (mu_p, S, I, None) -> {target: rel_tol} of the runs the targets ask for there; a fit's run
+    # again at half the rel_tol, a later round's, is its own run: (mu_p, S, I, its rel_tol)
+    wanted = defaultdict(dict)
     added = defaultdict(list)  # (mu_p, S) -> the runs added there so far
     detail = []
 
@@ -197,7 +213,7 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
                            runs=[r["I"] for r in runs], rel_tol=[r["rel_tol"] for r in runs],
                            narrowing=sum(r.get("step") == "narrow" for r in runs)))
         for r in runs:
-            wanted[(m, S, r["I"], r["rel_tol"])].add(name)
+            wanted[(m, S, r["I"], r["rel_tol"] if r.get("again") else None)][name] = r["rel_tol"]
         added[(m, S)].extend(runs)
 
     for name, target in targets.items():
@@ -227,8 +243,14 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
         runs, why, error = alpha_runs(ctx, m, S_runs, targets["alpha"]["error"], lo)
         for S in sorted({S for S, _ in runs}) or [None]:
             record("alpha", m, S, [r for s, r in runs if s == S], why, error=error)
+    # One run per point, at the tightest of its targets' rel_tol, the sweep's where one keeps it
+    # (analysis/refinement.cpp stopping_at)
+    at = defaultdict(set)  # (mu_p, S, I, rel_tol) -> targets
+    for (m, S, I, _), asked in wanted.items():
+        rel_tols = set(asked.values())
+        at[(m, S, I, ctx.rel_tol if ctx.rel_tol in rel_tols else min(rel_tols))] |= set(asked)
     groups = defaultdict(list)  # (the union of the targets' statistics, rel_tol) -> points
-    for point, names in wanted.items():
+    for point, names in at.items():
         union = {x for t in names for x in stats[t]}
         groups[(tuple(x for x in ALL if x in union), point[3])].append(point)
     per_run, by_target = [], defaultdict(lambda: dict(runs=0, core_hours=0.0))
@@ -240,7 +262,7 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
         if any(S >= 1e4 for _, S, _, _ in points):
             sweep["overrides"] = copy.deepcopy(DT_RULE)
         for r in plan(sweep)["per_run"]:
-            names = wanted[(r["mu_p"], r["S"], round3(r["I"]), rel_tol)]
+            names = at[(r["mu_p"], r["S"], round3(r["I"]), rel_tol)]
             r["targets"], r["stops_on"], r["rel_tol"] = sorted(names), list(stops_on), rel_tol
             per_run.append(r)
             for t in sorted(names):
@@ -433,7 +455,7 @@ def main():
             show("+ stopping on each run's purpose (plan)", plan(per_point_stopping(dt_ruled, lines, stats)))]
     grid = plan(refined)
     rows.append(show("paper_full_refined.json, its grid (plan)", grid))
-    ctx = Context(refined, joined, runs, grid, stats, shape)
+    ctx = Context(refined, joined, runs, grid, stats, shape, target_rel_tol())
     show_noise(ctx, checks)
     added, by_target, detail = a_priori_refinement(refined, lines, stats, shape, ctx)
     print("\nthe refinement, a priori (runs: the model's count; core-hours: plan's price of those runs;"

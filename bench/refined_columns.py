@@ -25,8 +25,8 @@ def g_model(line, I, I_star, shape):
 class Context:
     """What the simulation reads: the noise model, the fitted laws, plan's strains."""
 
-    def __init__(self, refined, joined, runs, grid_plan, stats, shape, noise_scale=1.0, dZ_shape="per-S fits",
-                 misfit=None):
+    def __init__(self, refined, joined, runs, grid_plan, stats, shape, of_precision=None, noise_scale=1.0,
+                 dZ_shape="per-S fits", misfit=None):
         self.noise = policy.NoiseModel(runs, joined)
         self.joined, self.runs = joined, runs
         # None: the laws fit the runs (chi2/dof 1, the analysis's error scale 1); "relative": the
@@ -39,6 +39,8 @@ class Context:
         self.noise_scale, self.dZ_shape, self.stats = noise_scale, dZ_shape, stats
         self.grains = refined["system"]["grains"]
         self.max_strain = refined["convergence"]["max_strain"]
+        self.rel_tol = refined["convergence"]["rel_tol"]  # the sweep's
+        self.of_precision = of_precision or {}  # sched::kTargetRelTol
         self.base = {k: refined[k] for k in ("system", "convergence", "measure")}
         self.tables = {}
         self.grid = {(r["mu_p"], r["S"], round3(r["I"])): (r["strain"], r["transient_strain"])
@@ -101,9 +103,15 @@ class Context:
             table[r["mu_p"]].append((math.log(r["I"]), r["strain"], r["transient_strain"]))
         return {m: sorted(rows) for m, rows in table.items()}
 
-    def run(self, mu_p, S, I, stops_on=None, rel_tol=0.01):
+    def line_rel_tol(self, line, precision):
+        """The rel_tol of a run added for `line` (sched::rel_tol_for): precision x its
+        kTargetRelTol fraction, else the sweep's."""
+        return self.of_precision[line] * precision if line in self.of_precision else self.rel_tol
+
+    def run(self, mu_p, S, I, stops_on=None, rel_tol=None):
         """A run of the column: a grid run (stops_on None: every statistic, plan's grid strain)
-        or an added one."""
+        or an added one (rel_tol None: the sweep's)."""
+        rel_tol = rel_tol or self.rel_tol
         strain, transient = (self.grid[(mu_p, S, round3(I))] if stops_on is None
                              else self.strain(stops_on, rel_tol, mu_p, I))
         return dict(I=I, rel_tol=rel_tol, strain=strain, measuring=strain - transient, added=stops_on is not None)
@@ -150,12 +158,13 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
     """The runs the policy adds to locate one crossing (analysis/refinement.cpp): extension while
     g has one sign over the column (policy.extension_step; the isostatic shape only for that line
     and rule "shape"; stalled at a bound or where g is flat at zero within its noise), then narrowing while the located crossing's expected error exceeds the
-    precision (narrowing None), or `narrowing` runs at I* x 0.95, x 1.05 (the old guess).
+    precision (narrowing None), or `narrowing` runs at I* x 0.95, x 1.05 (the old guess). Each
+    added run stops on the line's statistics at its rel_tol (ctx.line_rel_tol).
     Returns ([run], why it ends)."""
     lo, hi = bounds
-    stops_on = ctx.stats[line]
+    stops_on, rel_tol = ctx.stats[line], ctx.line_rel_tol(line, precision)
     if I_star is None:  # no crossing along I: g nearest zero at high I, so one run at the bound
-        return ([ctx.run(mu_p, S, round3(hi), stops_on)], "extends up to the bound, stalls") \
+        return ([ctx.run(mu_p, S, round3(hi), stops_on, rel_tol)], "extends up to the bound, stalls") \
             if max(I_grid) < hi else ([], "stalled at the bound")
     runs = [ctx.run(mu_p, S, I) for I in I_grid]
     added = []
@@ -164,7 +173,7 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
         g = [g_model(line, I, I_star, shape) for I in column]
         if min(g) < 0 < max(g):
             if narrowing is not None:
-                return added + [dict(ctx.run(mu_p, S, round3(I_star * f), stops_on), step="narrow")
+                return added + [dict(ctx.run(mu_p, S, round3(I_star * f), stops_on, rel_tol), step="narrow")
                                 for f in (0.95, 1.05, 1.0)[:narrowing]], "met (old guess)"
             samples, common = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
             I, why = policy.narrowing_step(policy.locate(samples, common), precision, lo, hi, column)
@@ -174,7 +183,7 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
             I, why = policy.extension_step(column, g, lo, hi, rule, gamma, samples, precision)
         if I is None:
             return added, why
-        added.append(dict(ctx.run(mu_p, S, I, stops_on), step="narrow" if min(g) < 0 < max(g) else "extend"))
+        added.append(dict(ctx.run(mu_p, S, I, stops_on, rel_tol), step="narrow" if min(g) < 0 < max(g) else "extend"))
         runs.append(added[-1])
     return added, "stopped after 40 runs"
 
@@ -209,7 +218,7 @@ def fit_runs(ctx, target, mu_p, S, runs, tolerance, lo, I_iso, shape):
                                     lo, ctx.max_strain)
         if step is None:
             return added, why, error
-        added.append(ctx.run(mu_p, S, step[0], ctx.stats[target], step[1] or 0.01))
+        added.append(dict(ctx.run(mu_p, S, step[0], ctx.stats[target], step[1]), again=step[1] is not None))
         runs.append(added[-1])
     return added, "stopped after 20 runs", error
 
@@ -230,7 +239,7 @@ def alpha_runs(ctx, mu_p, S_runs, tolerance, lo):
                 if why == "met":
                     return added, why, error
                 continue
-            run = ctx.run(mu_p, S, step[0], ctx.stats["alpha"], step[1] or 0.01)
+            run = dict(ctx.run(mu_p, S, step[0], ctx.stats["alpha"], step[1]), again=step[1] is not None)
             cost = math.sqrt(S) * run["strain"] / run["I"]
             if best is None or cost < best[0]:
                 best = (cost, S, run)
