@@ -390,6 +390,8 @@ def sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx):
          "I*_iso/10", refined, dict(narrowing=OLD_NARROWING_RUNS, fits="old")),
         ("the old guess for the fits only (narrowing simulated)", refined, dict(fits="old")),
         ("the old guess for the narrowing only (fits simulated)", refined, dict(narrowing=OLD_NARROWING_RUNS)),
+        ("the isostatic line's added runs at the sweep's rel_tol (before kTargetRelTol: precision/3)", refined,
+         dict(ctx=context(of_precision={}))),
         ("every run's noise 2x the noise model's", refined, dict(ctx=context(noise_scale=2.0))),
         ("every run's noise 0.5x the noise model's", refined, dict(ctx=context(noise_scale=0.5))),
         ("the fits' errors scaled by the committed fits' misfit, sqrt(chi2/dof) at the nearest S (at N 500)",
