@@ -43,6 +43,8 @@ class Laws:
         # The N 2000 cell (the seed's N) on its own.
         self.size = stores.analysis(N2000) if stores.has("size") else None
         self.size_runs = [r for name in N2000 for r in usable_runs(stores, name, self.size)] if self.size else []
+        # The isostatic line located by refinement (issue 25), each crossing to its precision.
+        self.refined = stores.analysis(("refined", "refined_stiff"), gamma=False) if stores.has("refined") else None
 
     def reading(self, name):
         return self.stores.analysis(reading=name)

@@ -2,6 +2,7 @@
 readings side by side, the counting rules, the stiff corner, the N 2000 cell, the runs left out,
 and the README's summary. Every number from the committed stores (stores.py)."""
 import math
+import posixpath
 
 from laws import MU_PS, fitted, mu_p_name
 from stores import N500, STORES, READINGS, by_mu_p, finite, line
@@ -32,7 +33,8 @@ def header(laws):
         for r in runs:
             statuses[r["status"]] = statuses.get(r["status"], 0) + 1
         engines = sorted({r.get("engine_version") for r in runs if r.get("engine_version") is not None})
-        lines.append(f"- [`{archive}`](data/validation_e11/{archive}), "
+        link = posixpath.normpath(f"data/validation_e11/{archive}")
+        lines.append(f"- [`{link.removeprefix('data/validation_e11/').removeprefix('data/')}`]({link}), "
                      f"{stores.archive_size(name) / 1024:.0f} KiB, campaign `{campaign}`: {what}. {len(runs)} runs with "
                      f"a result (" + ", ".join(f"{n} {s}" for s, n in sorted(statuses.items())) +
                      f"), {g(steps(runs), 3)} particle-steps")

@@ -56,6 +56,15 @@ STORES = {
     "size_frictional": ("size_N2000_e11_frictional.db.gz", "size_N2000_e11_frictional",
                         "sweeps/examples/size_N2000_e11_frictional.json: the S 100 line of μp 0.4 at I ≤ 0.03 in the "
                         "N 2000, H 50 cell, with `dEk_rot` (read by the δE_k row only)"),
+    # The refined campaigns of issue 25: the isostatic line located by refinement, each crossing to
+    # ±10 % in I* (read by the isostatic row only). The stiff store began as a copy of the refined
+    # one, so its S 1000 runs are the same runs (analyse counts each once).
+    "refined": ("../isostatic_refine/isostatic_refine.db.gz", "isostatic_refine",
+                "sweeps/examples/isostatic_refine.json: the isostatic line (with μc and the tails line) by "
+                "refinement, S 20–1000, μp 0 and 0.4 ([isostatic_refine.md](isostatic_refine.md))"),
+    "refined_stiff": ("../isostatic_stiff/isostatic_stiff.db.gz", "isostatic_stiff",
+                      "sweeps/examples/isostatic_stiff.json: its stiff end by refinement, S 1000 and 2000 "
+                      "([isostatic_stiff.md](isostatic_stiff.md))"),
 }
 # The campaigns of the wall_control store beside its own: the realizations at the default gain, and
 # the gains (docs/results/dH_wall_control.md).
