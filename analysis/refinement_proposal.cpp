@@ -23,6 +23,11 @@ std::string stopping_text(std::uint64_t bits) {
 Proposal with_stopping_and_start(Proposal p, bool warm_start,
                                  const std::vector<ExistingPoint>& existing) {
   p.reason += "; stops on " + stopping_text(p.stopping_statistics);
+  if (p.rel_tol > 0) {  // not the sweep's (a line's third of its precision, a fit's half)
+    char tolerance[32];
+    std::snprintf(tolerance, sizeof tolerance, "%.3g", p.rel_tol);
+    p.reason += std::string(" at rel_tol ") + tolerance;
+  }
   if (!warm_start) return p;
   const ExistingPoint* source = nullptr;
   double best = 0;

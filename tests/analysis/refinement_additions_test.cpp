@@ -319,6 +319,8 @@ TEST(RefinementStopping, AnIsostaticRunHoldsItsStatisticsToAThirdOfThePrecision)
       decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_DOUBLE_EQ(decision.runs[0].rel_tol, 0.05 / 3);
+  EXPECT_NE(decision.runs[0].reason.find("; stops on I, dZ at rel_tol 0.0167"), std::string::npos)
+      << decision.runs[0].reason;
   EXPECT_DOUBLE_EQ(decision.runs[0].predicted_core_hours, 1e-3 / decision.runs[0].I);
   EXPECT_TRUE(
       std::all_of(priced_at.begin(), priced_at.end(), [](double r) { return r == 0.05 / 3; }));
