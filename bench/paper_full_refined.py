@@ -44,8 +44,8 @@ from collections import Counter, defaultdict
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import peers  # noqa: E402
 from policy_simulation import group_of, round3  # noqa: E402
-from refined_columns import (Context, alpha_runs, fit_runs, line_runs, noise_summary,  # noqa: E402
-                             old_fit_runs, show_noise)
+from refined_columns import (Context, alpha_runs, bound_runs, fit_runs, line_runs, noise_summary,  # noqa: E402
+                             old_fit_runs, show_bound_runs, show_noise)
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 EXAMPLES = os.path.join(ROOT, "sweeps", "examples")
@@ -57,6 +57,7 @@ CHECK_STORES = [os.path.join(ROOT, "docs", "results", "data", "validation_e11", 
 ALL = ["mu", "I", "phi", "Z", "dZ", "Ep", "dEk"]  # engine::statistics::kStoppingStatistics, in order
 CHEAP = ["mu", "phi", "Z", "dZ", "Ep"]  # converge within min_strain at low I (cost_model.md)
 DT_RULE = [{"where": {"S": {"min": 1e4}}, "system": {"dt_fraction": 0.1}}]  # dt_rule.md, every statistic
+STRETCH_TARGET = 300  # core-hours, issue 13's stretch target (campaign_cost.md)
 OLD_NARROWING_RUNS = 2  # the old guess per located crossing: a secant step and its safeguard
 
 
@@ -472,13 +473,16 @@ def main():
     rows.append(show("paper_full_refined.json, grid + refinement", grid["per_run"] + added, total))
     print(f"\nbudget_core_hours {refined['refine']['budget_core_hours']}: grid {grid['core_hours']:.1f} "
           f"+ refinement a priori {total - grid['core_hours']:.1f} = {total:.1f}")
+    at_bound = bound_runs(ctx, detail, added, refined["refine"]["bounds"]["I"], shape, grid["core_hours"],
+                          STRETCH_TARGET)
+    show_bound_runs(at_bound)
     rows += sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx)
     markdown(rows, by_target, added)
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(dict(command="bench/paper_full_refined.py", rows=rows,
                        refinement=by_target, noise=noise_summary(ctx, checks),
-                       columns=detail), f, indent=1)
+                       columns=detail, bound_runs=at_bound), f, indent=1)
     print("wrote", args.out)
 
 

@@ -306,3 +306,67 @@ def show_noise(ctx, checks):
     print("   check, measured / model sigma on the N 2000 runs of the size study: " + "; ".join(
         f"{k} median {v['median']:.2f} ({v['min']:.2f}-{v['max']:.2f}, {v['runs']} runs)"
         for k, v in summary["check_N2000_measured_over_model"].items()))
+
+
+# ---- the runs at a bound that only show g's sign ----
+
+def bound_runs(ctx, detail, per_run, bounds, shape, grid_core_hours, stretch):
+    """The runs of the line columns that end "stalled at the bound" which sit at that bound: they
+    bracket no crossing and are there only to show that g keeps its sign up to the bound. Their
+    price is plan's (per_run, the main estimate's), and a priori what a "sign-only stop" would
+    save: the run stopping once its modelled g is at 3 sigma of zero. Assumed: sigma ~ 1/sqrt(the
+    measuring strain) (the noise model's law, ctx.sigma), g the model the column's line uses
+    (line_samples), and at fixed I a run's particle-steps past its preparation ~ its strain (plan's
+    steps per strain do not change with strain); the stop keeps at least the sweep's min_strain and
+    plan's transient. A run another target also asks for (the policy merges them) keeps its strain.
+    The 1/sqrt law is checked at N 2000 over 5.4-20 strain only; where min_strain sets the stop, the
+    run still measures for min_strain less the transient, and g's margin there is reported.
+    Not a stopping mode today: it needs the sign of dZ_bulk, and kStoppingStatistics has dZ."""
+    min_strain = ctx.base["convergence"]["min_strain"]
+    at_bound = {round3(b) for b in bounds}
+    refinement = sum(r["core_hours"] for r in per_run)
+    rows = []
+    for d in detail:
+        if d["ends"] != "stalled at the bound" or d["I_star"] is None:
+            continue
+        for I in (I for I in d["runs"] if I in at_bound):
+            r = next(r for r in per_run if (r["mu_p"], r["S"], round3(r["I"])) == (d["mu_p"], d["S"], I)
+                     and d["target"] in r["targets"])
+            run = dict(I=r["I"], measuring=r["strain"] - r["transient_strain"])
+            (_, g, error, _), = line_samples(ctx, d["target"], d["mu_p"], d["S"], [run], d["I_star"], shape)[0]
+            # |g| = 3 sigma(m), sigma(m) = error sqrt(measuring / m)
+            measuring_3sigma = run["measuring"] * (3 * error / abs(g)) ** 2 if g else math.inf
+            strain = min(r["strain"], max(min_strain, r["transient_strain"] + measuring_3sigma)) \
+                if r["targets"] == [d["target"]] else r["strain"]
+            preparation = r["preparation_particle_steps"]
+            stopped = r["core_hours"] * (preparation + (r["particle_steps"] - preparation) * strain / r["strain"]) \
+                / r["particle_steps"]
+            rows.append(dict(target=d["target"], mu_p=d["mu_p"], S=d["S"], I=r["I"], I_star=d["I_star"],
+                             targets=r["targets"], strain=r["strain"], core_hours=r["core_hours"], g=g,
+                             g_error=error, g_over_sigma=abs(g) / error if error else None,
+                             strain_at_3sigma=r["transient_strain"] + measuring_3sigma, sign_only_strain=strain,
+                             g_over_sigma_at_sign_only_stop=abs(g) / error * math.sqrt(
+                                 (strain - r["transient_strain"]) / run["measuring"]) if error else None,
+                             sign_only_core_hours=stopped))
+    cost = sum(x["core_hours"] for x in rows)
+    saved = cost - sum(x["sign_only_core_hours"] for x in rows)
+    total = grid_core_hours + refinement
+    return dict(runs=len(rows), core_hours=cost, share_of_refinement=cost / refinement, share_of_total=cost / total,
+                sign_only_core_hours=cost - saved, sign_only_saves=saved, total=total,
+                total_if_sign_only=total - saved, stretch_target=stretch,
+                under_stretch_target_if_sign_only=total - saved <= stretch, per_run=rows)
+
+
+def show_bound_runs(report):
+    print(f"\nruns at a bound that only show g's sign (columns stalled at the bound): {report['runs']} runs, "
+          f"{report['core_hours']:.1f} core-hours, {100 * report['share_of_refinement']:.0f} % of the refinement, "
+          f"{100 * report['share_of_total']:.0f} % of the total {report['total']:.1f}")
+    for x in report["per_run"]:
+        at_plan, at_stop = x["g_over_sigma"] or math.inf, x["g_over_sigma_at_sign_only_stop"] or math.inf
+        print(f"   {x['target']} mu_p {x['mu_p']:g} S {x['S']:g} I {x['I']:.3g} (I* {x['I_star']:.2g}): "
+              f"{x['core_hours']:.1f} core-hours over {x['strain']:.3g} strain; g {x['g']:.3g}, |g|/sigma "
+              f"{at_plan:.1f} at that strain, 3 sigma at {x['strain_at_3sigma']:.3g} strain; a sign-only stop at "
+              f"{x['sign_only_strain']:.3g} (|g|/sigma {at_stop:.1f}): {x['sign_only_core_hours']:.1f}")
+    print(f"   a sign-only stop (not implemented): {report['sign_only_core_hours']:.1f} core-hours for these runs, "
+          f"saves {report['sign_only_saves']:.1f}: total {report['total_if_sign_only']:.1f} against the stretch "
+          f"target {report['stretch_target']} ({'under' if report['under_stretch_target_if_sign_only'] else 'over'})")
