@@ -168,8 +168,6 @@ void new_S_candidates(const sched::RefineSpec& spec, std::size_t index, double m
     out.push_back({index, mu_p, std::move(step)});
 }
 
-// The union of the statistics every target asks for at candidate k's run (one run serves them
-// all, so it stops on what each needs).
 // The run at candidate k's point serves every target that asks for it: it stops on the union
 // of their statistics, at the tightest of their rel_tol (0, the sweep's, where one asks for it).
 struct Stopping {

@@ -16,8 +16,8 @@
 //     (analysis/refinement_extension.hpp); from a single run, the cheaper of ×√10 and ÷√10
 //     (cheapest informative point first). Stalled at the bounds, and where g is at zero within
 //     2σ at that end and so flat toward its neighbour that a crossing beyond could be located to
-//     no better than the precision: σ_g over the steepest slope in ln I the two runs allow
-//     (their slope + 2σ) exceeds it; a run beyond, as noisy, would not help (less noise would).
+//     no better than the precision: σ_g / (√2 × the steepest slope in ln I the two runs allow,
+//     their slope + 2σ) exceeds it; a run beyond, as noisy, would not help (less noise would).
 //   * a sign change: met when I_err/I* ≤ precision (locate_crossing's I_err, as /crossovers);
 //     else a safeguarded secant step in ln I (the interpolated I*, kept within the middle half
 //     of the bracket; the bracket's midpoint when the step is poorly resolved). Stalled once the

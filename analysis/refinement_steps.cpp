@@ -108,9 +108,9 @@ ColumnStep add_at(ColumnStep step, double I, IRange bounds, const std::vector<do
 // g is at zero within its noise there (|g| <= 2σ). A crossing between two runs of noise σ_g, a
 // fraction x of the way in ln I, has σ_ln I* = σ_g √(x² + (1 − x)²) / |dg/d ln I|, at least
 // σ_g / (√2 |dg/d ln I|) (midway); the steepest slope the end run and its neighbour allow is
-// their slope plus twice its error. Beyond the end no slope is steeper
-// on a line convex toward its end (the isostatic shape flattens toward its plateau at low I), and
-// a new run there is as noisy as the end's (the same max_strain), so no placement does better.
+// their slope plus twice its error. Beyond the end no slope is steeper on a line convex toward
+// its end (the isostatic shape flattens toward its plateau at low I), and a new run there is at
+// least as noisy as the end's (the same max_strain), so no placement does better.
 // NaN where the end is not at zero within its noise or a run stores no error.
 struct BestBeyond {
   double precision = std::numeric_limits<double>::quiet_NaN();
@@ -174,7 +174,7 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
                    " (" + text(neighbour.g) + " +- " + text(neighbour.g_error) +
                    "): a crossing beyond it is located to +- " + text(100 * best.precision) +
                    " % at best (its noise over sqrt 2 times that), not " + text(100 * precision) +
-                   " %: less noise, not more points");
+                   " %: less noise (more strain or more grains), not more points");
   step.bracket_lo = step.bracket_hi = end.I;
   const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
