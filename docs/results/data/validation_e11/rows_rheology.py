@@ -348,37 +348,40 @@ def dZ0_row(laws):
                 + lowest) if all(verdicts) else "exponent beyond 2σ")
 
 
-def refined_isostatic(laws):
-    """β from the refined campaigns (isostatic_refine joined with isostatic_stiff), whose crossings
-    were each located to ±10 % in I*, and the same test on it: (value text, test text), or None."""
-    if not laws.refined:
-        return None
+def isostatic_betas(analysis):
+    """β per μp of one analysis's isostatic line, the S of its crossings along I, whether each is
+    within 2σ of the seed's 1.7, and the two μp's difference in σ: (fits, ranges, each,
+    difference), or None where a μp has no fitted line."""
     fits, ranges = {}, {}
     for mu_p in MU_PS:
-        found = line(laws.refined, mu_p, "isostatic")
-        if found and not found["fit"].get("insufficient_data"):
-            fits[mu_p] = found["fit"]
-            ranges[mu_p] = sorted(p["S"] for p in found["points"] if p.get("along") == "I")
-    if len(fits) < len(MU_PS):
-        return None
-    a, b = fits[0.0], fits[0.4]
-    difference = abs(a["beta"] - b["beta"]) / math.hypot(a["beta_err"], b["beta_err"])
-    value = ("refined ([isostatic_refine.md](isostatic_refine.md), [isostatic_stiff.md](isostatic_stiff.md)): "
-             + ", ".join(f"{mu_p_name(m)} β = {pm(f['beta'], f['beta_err'])} (S {', '.join(f'{s:g}' for s in ranges[m])})"
-                         for m, f in fits.items()) + f", {difference:.1f}σ apart")
-    each = ", ".join(mu_p_name(m) + (" yes" if within(f["beta"], f["beta_err"], 1.7) else " no")
-                     for m, f in fits.items())
-    return value, (f"on the refined β: each within 2σ of 1.7 ({each}), the two within 2σ of each other "
-                   f"({'yes' if difference <= 2 else 'no'})")
-
-
-def isostatic_row(laws):
-    fits = {mu_p: line(laws.A, mu_p, "isostatic")["fit"] for mu_p in MU_PS}
-    ranges = {mu_p: sorted(p["S"] for p in line(laws.A, mu_p, "isostatic")["points"] if p.get("along") == "I")
-              for mu_p in MU_PS}
+        found = line(analysis, mu_p, "isostatic")
+        if not found or found["fit"].get("insufficient_data"):
+            return None
+        fits[mu_p] = found["fit"]
+        ranges[mu_p] = sorted(p["S"] for p in found["points"] if p.get("along") == "I")
     each = {mu_p: within(f["beta"], f["beta_err"], 1.7) for mu_p, f in fits.items()}
     a, b = fits[0.0], fits[0.4]
     difference = abs(a["beta"] - b["beta"]) / math.hypot(a["beta_err"], b["beta_err"])
+    return fits, ranges, each, difference
+
+
+def refined_isostatic(laws):
+    """β from the refined campaigns (isostatic_refine joined with isostatic_stiff, whose crossings
+    the refinement placed, each toward ±10 % in I*), and the row's test on it: (value text, test
+    text), or None."""
+    betas = isostatic_betas(laws.refined) if laws.refined else None
+    if not betas:
+        return None
+    fits, ranges, each, difference = betas
+    value = ("refined ([isostatic_refine.md](isostatic_refine.md), [isostatic_stiff.md](isostatic_stiff.md)): "
+             + ", ".join(f"{mu_p_name(m)} β = {pm(f['beta'], f['beta_err'])} (S {', '.join(f'{s:g}' for s in ranges[m])})"
+                         for m, f in fits.items()) + f", {difference:.1f}σ apart")
+    return value, (f"on the refined β: each within 2σ of 1.7 ({', '.join(mu_p_name(m) + (' yes' if ok else ' no') for m, ok in each.items())}), "
+                   f"the two within 2σ of each other ({'yes' if difference <= 2 else 'no'})")
+
+
+def isostatic_row(laws):
+    fits, ranges, each, difference = isostatic_betas(laws.A)
     ours = "; ".join(f"{mu_p_name(m)}: β = **{pm(f['beta'], f['beta_err'])}** (crossings along I at S "
                      f"{', '.join(f'{s:g}' for s in ranges[m])})" for m, f in fits.items())
     ours += f"; the two differ by {difference:.1f}σ"

@@ -56,8 +56,8 @@ STORES = {
     "size_frictional": ("size_N2000_e11_frictional.db.gz", "size_N2000_e11_frictional",
                         "sweeps/examples/size_N2000_e11_frictional.json: the S 100 line of μp 0.4 at I ≤ 0.03 in the "
                         "N 2000, H 50 cell, with `dEk_rot` (read by the δE_k row only)"),
-    # The refined campaigns of issue 25: the isostatic line located by refinement, each crossing to
-    # ±10 % in I* (read by the isostatic row only). The stiff store began as a copy of the refined
+    # The refined campaigns of issue 25: the isostatic line located by refinement, each crossing
+    # narrowed toward ±10 % in I* (read by the isostatic row only). The stiff store began as a copy of the refined
     # one, so its S 1000 runs are the same runs (analyse counts each once).
     "refined": ("../isostatic_refine/isostatic_refine.db.gz", "isostatic_refine",
                 "sweeps/examples/isostatic_refine.json: the isostatic line (with μc and the tails line) by "
