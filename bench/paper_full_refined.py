@@ -64,24 +64,25 @@ OLD_NARROWING_RUNS = 2  # the old guess per located crossing: a secant step and 
 plan = peers.granular_plan
 
 
-def target_statistics():
-    """kTargetStatistics of sched/refine_spec.hpp: what a run added for each target stops on."""
+def refine_spec_table(name):
+    """The text of the constexpr table `name` in sched/refine_spec.hpp, from its opening brace to
+    its closing "};", for the readers below (so that the script and the C++ stay in step)."""
     with open(os.path.join(ROOT, "sched", "refine_spec.hpp")) as f:
         text = f.read()
-    table = text[text.index("kTargetStatistics[] = {"):]
-    table = table[:table.index("};")]
-    rows = re.findall(r'\{"(\w+)", \{"(\w*)", "(\w*)", "(\w*)"\}\}', table)
+    table = text[text.index(name + "[] = {"):]
+    return table[:table.index("};")]
+
+
+def target_statistics():
+    """kTargetStatistics of sched/refine_spec.hpp: what a run added for each target stops on."""
+    rows = re.findall(r'\{"(\w+)", \{"(\w*)", "(\w*)", "(\w*)"\}\}', refine_spec_table("kTargetStatistics"))
     return {row[0]: [s for s in row[1:] if s] for row in rows}
 
 
 def target_rel_tol():
     """kTargetRelTol of sched/refine_spec.hpp: {target: of_precision}, the rel_tol of a run added
     for that line as a fraction of its precision (a line not listed: the sweep's)."""
-    with open(os.path.join(ROOT, "sched", "refine_spec.hpp")) as f:
-        text = f.read()
-    table = text[text.index("kTargetRelTol[] = {"):]
-    table = table[:table.index("};")]
-    rows = re.findall(r'\{"(\w+)", ([0-9.]+)(?: / ([0-9.]+))?\}', table)
+    rows = re.findall(r'\{"(\w+)", ([0-9.]+)(?: / ([0-9.]+))?\}', refine_spec_table("kTargetRelTol"))
     return {name: float(a) / float(b or 1) for name, a, b in rows}
 
 

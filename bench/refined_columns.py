@@ -349,10 +349,11 @@ def bound_runs(ctx, detail, per_run, bounds, shape, grid_core_hours, stretch):
                                  (strain - r["transient_strain"]) / run["measuring"]) if error else None,
                              sign_only_core_hours=stopped))
     cost = sum(x["core_hours"] for x in rows)
-    saved = cost - sum(x["sign_only_core_hours"] for x in rows)
+    sign_only = sum(x["sign_only_core_hours"] for x in rows)
+    saved = cost - sign_only
     total = grid_core_hours + refinement
     return dict(runs=len(rows), core_hours=cost, share_of_refinement=cost / refinement, share_of_total=cost / total,
-                sign_only_core_hours=cost - saved, sign_only_saves=saved, total=total,
+                sign_only_core_hours=sign_only, sign_only_saves=saved, total=total,
                 total_if_sign_only=total - saved, stretch_target=stretch,
                 under_stretch_target_if_sign_only=total - saved <= stretch, per_run=rows)
 
