@@ -100,6 +100,8 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
                                 existing_at(existing, a.mu_p, S), shape_exponent_of(target.name)),
                   existing, a.mu_p, S);
     if (step.kind == ColumnStep::Kind::add) step.rel_tol = rel_tol;
+    // Only a line with a sign rule stops on its sign.
+    step.sign_only = step.sign_only && sched::sign_stop_for(target.name) != engine::kSignStopNone;
     out.push_back(column_candidate(target, index, a.mu_p, S, step, step.I_star));
   }
 }
@@ -169,15 +171,17 @@ void new_S_candidates(const sched::RefineSpec& spec, std::size_t index, double m
 }
 
 // The run at candidate k's point serves every target that asks for it: it stops on the union
-// of their statistics, at the tightest of their rel_tol (0, the sweep's, where one asks for it).
+// of their statistics, at the tightest of their rel_tol (0, the sweep's, where one asks for it),
+// and on a sign only where every one of them needs only that sign.
 struct Stopping {
   std::uint64_t statistics = 0;  // 0: every statistic
   double rel_tol = 0;            // 0: the sweep's
+  int sign_stop = 0;             // ConvergenceParameters::sign_stop
 };
 Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
                      const sched::RefineSpec& spec) {
   const Candidate& of = candidates[k];
-  Stopping stopping{0, of.step.rel_tol};
+  Stopping stopping{0, of.step.rel_tol, sched::sign_stop_for(spec.targets[of.target_index].name)};
   bool every_statistic = false;
   for (const Candidate& c : candidates)
     if (c.step.kind == ColumnStep::Kind::add && same_S(c.column.mu_p, of.column.mu_p) &&
@@ -187,6 +191,9 @@ Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
           sched::stopping_statistics_for(spec.targets[c.target_index].name);
       every_statistic = every_statistic || needed == 0;
       stopping.statistics |= needed;
+      if (!c.step.sign_only ||
+          sched::sign_stop_for(spec.targets[c.target_index].name) != stopping.sign_stop)
+        stopping.sign_stop = engine::kSignStopNone;
       if (c.step.rel_tol == 0 || stopping.rel_tol == 0)
         stopping.rel_tol = 0;
       else
@@ -305,6 +312,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                       c.step.I_next,   c.step.bracket_lo, c.step.bracket_hi,
                       run_cost,        c.step.reason,     stopping.statistics};
     proposal.rel_tol = stopping.rel_tol;
+    proposal.sign_stop = stopping.sign_stop;
     decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
   }
   for (auto& c : candidates) {

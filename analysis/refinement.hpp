@@ -77,6 +77,9 @@ struct ColumnStep {
   double repeated_I = 0;  // stalled because a run at this target I exists already (0: not so)
   bool at_lower_bound = false;  // a fit's step stalled with a run at the lower I bound already
   double rel_tol = 0;  // add: the run's rel_tol (0: the sweep's; a smaller one asks more strain)
+  // add: an extension to the I bound, where only g's sign decides (the crossing bracketed, or
+  // none within the bounds); the run stops on it where the line has a sign rule (sign_stop_for)
+  bool sign_only = false;
 };
 const char* to_string(ColumnStep::Kind kind);
 
@@ -105,6 +108,7 @@ struct Proposal {
   std::string warm_start_from = "";       // the run whose end state it starts from ("": cold)
   double warm_start_I = 0;                // that run's target I
   double rel_tol = 0;  // the run's rel_tol (0: the sweep's): a run again at an I, for more strain
+  int sign_stop = 0;   // ConvergenceParameters::sign_stop: it stops also once its g's sign is clear
 };
 
 // Where one target stands at one column (S NaN for α, which is per μp).

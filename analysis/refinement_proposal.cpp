@@ -28,6 +28,8 @@ Proposal with_stopping_and_start(Proposal p, bool warm_start,
     std::snprintf(tolerance, sizeof tolerance, "%.3g", p.rel_tol);
     p.reason += std::string(" at rel_tol ") + tolerance;
   }
+  if (p.sign_stop == engine::kSignStopDZBulk)
+    p.reason += ", or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)";
   if (!warm_start) return p;
   const ExistingPoint* source = nullptr;
   double best = 0;

@@ -176,12 +176,14 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
                    " % at best (its noise over sqrt 2 times that), not " + text(100 * precision) +
                    " %: less noise (more strain or more grains), not more points");
   step.bracket_lo = step.bracket_hi = end.I;
+  // To the bound: the run there brackets the crossing or rules it out, by g's sign alone.
+  step.sign_only = std::abs(std::log(next / edge)) < kSameRun;
   const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
                 sign + " at every run, |g| smaller at that end; " +
                 (zero.found ? "g = 0 near I " + text(predicted) + " on " + zero.rule
                             : "no rule points to a zero beyond the end: a factor 3.16") +
-                ")";
+                ")" + (step.sign_only ? "; at the I bound, where g's sign decides" : "");
   return add_at(step, next, bounds, existing_I);
 }
 

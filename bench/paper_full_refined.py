@@ -477,6 +477,12 @@ def main():
     at_bound = bound_runs(ctx, detail, added, refined["refine"]["bounds"]["I"], shape, grid["core_hours"],
                           STRETCH_TARGET)
     show_bound_runs(at_bound)
+    # The policy stops those runs on dZ_bulk's sign (sign_stop, sched::kTargetSignStop): the total
+    # with them at the strain their sign needs.
+    stopped_on_sign = {(x["mu_p"], x["S"], x["I"]): x["sign_only_core_hours"] for x in at_bound["per_run"]}
+    signed = [dict(r, core_hours=stopped_on_sign.get((r["mu_p"], r["S"], r["I"]), r["core_hours"])) for r in added]
+    rows.append(show("+ sign stop at the I bound (a priori)", grid["per_run"] + signed,
+                     grid["core_hours"] + sum(r["core_hours"] for r in signed)))
     rows += sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx)
     markdown(rows, by_target, added)
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)

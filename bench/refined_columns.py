@@ -321,7 +321,9 @@ def bound_runs(ctx, detail, per_run, bounds, shape, grid_core_hours, stretch):
     plan's transient. A run another target also asks for (the policy merges them) keeps its strain.
     The 1/sqrt law is checked at N 2000 over 5.4-20 strain only; where min_strain sets the stop, the
     run still measures for min_strain less the transient, and g's margin there is reported.
-    Not a stopping mode today: it needs the sign of dZ_bulk, and kStoppingStatistics has dZ."""
+    The policy asks these runs for the stopping mode sign_stop (dZ_bulk 3 block errors clear of 0,
+    engine/statistics/convergence.hpp check_sign); the engine's rule also wants 20 independent
+    samples and agreeing halves, which this model does not check."""
     min_strain = ctx.base["convergence"]["min_strain"]
     at_bound = {round3(b) for b in bounds}
     refinement = sum(r["core_hours"] for r in per_run)
@@ -368,6 +370,6 @@ def show_bound_runs(report):
               f"{x['core_hours']:.1f} core-hours over {x['strain']:.3g} strain; g {x['g']:.3g}, |g|/sigma "
               f"{at_plan:.1f} at that strain, 3 sigma at {x['strain_at_3sigma']:.3g} strain; a sign-only stop at "
               f"{x['sign_only_strain']:.3g} (|g|/sigma {at_stop:.1f}): {x['sign_only_core_hours']:.1f}")
-    print(f"   a sign-only stop (not implemented): {report['sign_only_core_hours']:.1f} core-hours for these runs, "
+    print(f"   stopped on dZ_bulk's sign (sign_stop): {report['sign_only_core_hours']:.1f} core-hours for these runs, "
           f"saves {report['sign_only_saves']:.1f}: total {report['total_if_sign_only']:.1f} against the stretch "
           f"target {report['stretch_target']} ({'under' if report['under_stretch_target_if_sign_only'] else 'over'})")

@@ -62,7 +62,15 @@ struct ConvergenceParameters {
   // statistics::kStoppingStatistics (1 μ, 2 I, 4 φ, 8 Z, 16 δZ, 32 E_p, 64 δE_k); 0 means all.
   // A campaign that needs only μ(I) asks for 1 and stops as soon as μ has converged.
   std::uint64_t stopping_statistics = 0;
+  // A run placed only to show a statistic's sign (a refinement's run at the edge of its I bounds,
+  // where the isostatic crossing is bracketed or ruled out by δZ_bulk's sign alone) also stops
+  // once that sign is settled (statistics::check_sign): 0 never, kSignStopDZBulk on δZ_bulk.
+  // Asked for, so that runs without it keep their ids.
+  int sign_stop = 0;
 };
+
+inline constexpr int kSignStopNone = 0;
+inline constexpr int kSignStopDZBulk = 1;
 
 struct MeasureParameters {
   double sample_strain = 0.01;  // strain between two samples

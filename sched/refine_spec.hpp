@@ -84,6 +84,26 @@ inline double rel_tol_for(std::string_view target, double precision) {
   return 0;
 }
 
+// The statistic whose sign alone a line's run at the edge of the I bounds must show
+// (ConvergenceParameters::sign_stop; a line not listed: none). An extension to the bound
+// (analysis/refinement_steps.cpp) either brackets the crossing or rules it out within the
+// bounds; either way its sign decides, and a run 3 errors clear of zero stops there rather than
+// at its rel_tol (bench/paper_full_refined.py, "bound_runs": 136.5 of paper_full's 365.9
+// core-hours went to five such isostatic runs at I 2e-5). Only δZ_bulk, the isostatic line's g,
+// has the rule.
+struct TargetSignStop {
+  std::string_view target;
+  int sign_stop;
+};
+inline constexpr TargetSignStop kTargetSignStop[] = {{"isostatic", engine::kSignStopDZBulk}};
+
+// The sign_stop of a run added for `target` at the I bound (0: none).
+inline int sign_stop_for(std::string_view target) {
+  for (const TargetSignStop& row : kTargetSignStop)
+    if (row.target == target) return row.sign_stop;
+  return engine::kSignStopNone;
+}
+
 struct RefineSpec {
   double budget_core_hours = 0;  // the whole campaign, grid included, as the cost model counts it
   std::vector<RefineTarget> targets;

@@ -113,6 +113,7 @@ engine::RunParameters refined_parameters(const sweeps::SweepSpec& spec,
   engine::RunParameters parameters = spec.run_at(proposal.S, proposal.I, proposal.mu_p);
   parameters.convergence.stopping_statistics = proposal.stopping_statistics;
   if (proposal.rel_tol > 0) parameters.convergence.rel_tol = proposal.rel_tol;
+  parameters.convergence.sign_stop = proposal.sign_stop;
   return parameters;
 }
 

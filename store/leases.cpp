@@ -36,7 +36,10 @@ std::vector<sched::Candidate> read_candidates(sqlite::Database& db, const ClaimR
 SELECT r.run_id, r.status = 'running', r.lease_expires, r.priority, r.cost, r.warm_start_from IS NOT NULL,
   r.warm_start_from IS NOT NULL AND EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id),
   r.warm_start_from IS NOT NULL
-    AND EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from AND s.status = 'unstable'),
+    AND EXISTS (SELECT 1 FROM runs s WHERE s.run_id = r.warm_start_from
+                AND (s.status = 'unstable'
+                     OR (s.status NOT IN ('pending', 'running')
+                         AND NOT EXISTS (SELECT 1 FROM checkpoints e WHERE e.run_id = s.run_id)))),
   EXISTS (SELECT 1 FROM campaign_runs cr JOIN campaigns c ON c.id = cr.campaign_id
           WHERE cr.run_id = r.run_id AND c.status = 'active' AND (?1 IS NULL OR c.id = ?1))
 FROM runs r
@@ -54,6 +57,9 @@ WHERE r.status IN ('pending', 'running')
     run.priority = static_cast<int>(select.integer(3));
     run.cost = select.real(4);
     // A warm start's source hands it over by saving its starting state as this run's checkpoint.
+    // A source that ended unstable, or ended and no longer has its end state (an archive leaves
+    // end states out; every run that ends saves its own before it ends, run_executor.cpp), can
+    // never hand one over: its dependent starts cold instead of waiting for good.
     if (select.integer(5) != 0)
       run.warm_start = select.integer(6) != 0   ? sched::WarmStart::handed_over
                        : select.integer(7) != 0 ? sched::WarmStart::source_gave_up

@@ -375,10 +375,21 @@ int run(int argc, char** argv) {
     std::cerr << "interrupted: running runs checkpointed; run the same command again to resume\n";
     return 0;
   }
+  // A run still pending here never became ready: a warm start whose source keeps an end state
+  // that does not offer it one (sweeps/warm_start_handover.cpp). Said, not left silent.
+  std::vector<std::string> never_started;
+  for (const store::RunRecord& r : records)
+    if (r.state == store::RunState::pending) never_started.push_back(r.run_id);
+  if (!never_started.empty()) {
+    std::cerr << "granular run: " << never_started.size()
+              << " run(s) did not start: each waits for a warm start's state that its source cannot give";
+    for (const std::string& id : never_started) std::cerr << ' ' << id.substr(0, 12);
+    std::cerr << "\n";
+  }
   bool any_failed = std::any_of(records.begin(), records.end(), [](const store::RunRecord& r) {
     return r.state == store::RunState::unstable || r.state == store::RunState::failed;
   });
-  return any_failed ? 1 : 0;
+  return any_failed || !never_started.empty() ? 1 : 0;
 }
 
 }  // namespace granular::commands

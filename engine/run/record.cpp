@@ -67,6 +67,11 @@ void decide_steady_start(Record& record, const ConvergenceParameters& convergenc
     candidates.emplace_back(*stopping[k]);
     names.push_back(statistics::kStoppingStatistics[k].name);
   }
+  // A run that may stop on δZ_bulk's sign measures it from where it is steady too.
+  if (convergence.sign_stop == kSignStopDZBulk) {
+    candidates.emplace_back(record["dZ_bulk"]);
+    names.push_back("dZ_bulk");
+  }
   candidates.emplace_back(record["H"]);
   names.push_back("H");
   const statistics::SteadyStart start = statistics::steady_start(candidates, latest);

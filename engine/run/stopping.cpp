@@ -28,13 +28,50 @@ std::string held_statistics_text(std::uint64_t stopping_statistics) {
   return names.size() == statistics::kStoppingStatistics.size() ? text + " all" : text;
 }
 
+namespace {
+
+// The stopping rule's verdict, or with sign_stop the sign's where that passes first: a run placed
+// only to show δZ_bulk's sign stops once it is settled (statistics::check_sign), its other
+// statistics where they are.
+struct StopVerdict {
+  statistics::MultiVerdict verdict;
+  std::optional<statistics::ConvergenceVerdict> sign;  // set when the sign decided
+};
+StopVerdict stopping_verdict(const Record& record, const RunParameters& parameters) {
+  StopVerdict stop{convergence_verdict(record, parameters), std::nullopt};
+  if (stop.verdict.verdict.converged || parameters.convergence.sign_stop != kSignStopDZBulk) return stop;
+  statistics::ConvergenceVerdict sign =
+      statistics::check_sign("dZ_bulk", record.steady(record["dZ_bulk"]),
+                             record.measured_strain(parameters.measure.sample_strain), parameters.convergence);
+  if (sign.converged) stop.sign = std::move(sign);
+  return stop;
+}
+bool stops(const StopVerdict& stop) { return stop.verdict.verdict.converged || stop.sign.has_value(); }
+
+}  // namespace
+
 std::optional<std::string> stop_if_converged(Record& record, StoppingNotes& notes, const RunParameters& parameters,
                                              double load, const std::string& brake_note) {
   if (record.samples() >= record.next_truncation_at) decide_steady_start(record, parameters.convergence);
-  statistics::MultiVerdict verdict = convergence_verdict(record, parameters);
-  if (verdict.verdict.converged) {
+  StopVerdict stop = stopping_verdict(record, parameters);
+  if (stops(stop)) {
     decide_steady_start(record, parameters.convergence);
-    verdict = convergence_verdict(record, parameters);
+    stop = stopping_verdict(record, parameters);
+  }
+  const statistics::MultiVerdict& verdict = stop.verdict;
+  if (stop.sign) {
+    const statistics::SteadyVerdict steady = steady_verdict(record, parameters, load);
+    if (!steady.steady) {
+      notes.last_unconverged = "the steady test";
+      notes.steady_reason = steady.reason;
+      return std::nullopt;
+    }
+    std::string message = stop.sign->reason + " and steady (sign_stop dZ_bulk: " +
+                          held_statistics_text(parameters.convergence.stopping_statistics) +
+                          " not held to rel_tol; " + verdict.verdict.reason + "); " + steady.reason + "; " +
+                          record.steady_note;
+    if (!brake_note.empty()) message += "; " + brake_note;
+    return message;
   }
   if (!verdict.verdict.converged) {
     if (!verdict.statistic.empty()) notes.last_unconverged = verdict.statistic;

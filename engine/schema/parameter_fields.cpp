@@ -91,6 +91,12 @@ constexpr std::array kFields = {
                    "statistics the stopping rule holds to rel_tol, bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk; 0: all",
                    0, 127, true, true, "(bits 1 mu, 2 I, 4 phi, 8 Z, 16 dZ, 32 Ep, 64 dEk)", false, true,
                    GRANULAR_MEMBER(convergence.stopping_statistics), true},
+    // Added after runs were stored: only_when_set keeps their ids.
+    ParameterField{"sign_stop", Section::convergence, "",
+                   "also stop once this statistic's steady mean is 3 block errors clear of zero: none, or dZ_bulk "
+                   "(a run that must show only the isostatic crossing's sign)",
+                   0, 1, true, true, "(0 none, 1 dZ_bulk)", false, true, GRANULAR_MEMBER(convergence.sign_stop), true,
+                   kSignStopNames},
     // Each sample is a row of the run's stored series: 1e-6 is a million rows per unit strain
     // (finer only fills the store). validate() also asks for at least 8 samples per run.
     ParameterField{"sample_strain", Section::measure, "", "strain between two samples", 1e-6, kNone, true, false,

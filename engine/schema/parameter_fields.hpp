@@ -57,6 +57,9 @@ struct ParameterField {
 inline constexpr std::array<std::string_view, 2> kWallControlNames = {"inertial",
                                                                       "pressure_feedback"};
 
+// The names of ConvergenceParameters::sign_stop's values (kSignStopNone, kSignStopDZBulk).
+inline constexpr std::array<std::string_view, 2> kSignStopNames = {"none", "dZ_bulk"};
+
 // Every parameter, in the order of the identity text and the checkpoint.
 std::span<const ParameterField> parameter_fields();
 const ParameterField* find_parameter(std::string_view name);

@@ -16,6 +16,20 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0, do
   return buffer;
 }
 
+// Rule 5 of check_convergence: the window's halves agree within kHalvesAgreement errors. The
+// reason on disagreement; empty when they agree.
+std::string halves_disagreement(std::span<const double> samples, const std::string& name) {
+  const std::size_t half = samples.size() / 2;
+  const Estimate first = block_average(samples.first(half));
+  const Estimate second = block_average(samples.subspan(half));
+  // |x̄₁ − x̄₂| <= z sqrt(e₁² + e₂²)
+  const double difference = std::abs(first.mean - second.mean);
+  const double combined = std::hypot(first.error, second.error);
+  if (difference <= kHalvesAgreement * combined) return "";
+  return "halves disagree: " + name +
+         format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean, second.error);
+}
+
 ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_strain,
                              const ConvergenceParameters& policy) {
   const std::span<const double> samples = statistic.samples;
@@ -52,25 +66,59 @@ ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_s
                      format(" (< %.0f)", kMinIndependentSamples);
     return verdict;
   }
-  const std::size_t half = samples.size() / 2;
-  const Estimate first = block_average(samples.first(half));
-  const Estimate second = block_average(samples.subspan(half));
-  // |x̄₁ − x̄₂| <= z sqrt(e₁² + e₂²)
-  const double difference = std::abs(first.mean - second.mean);
-  const double combined = std::hypot(first.error, second.error);
-  if (!(difference <= kHalvesAgreement * combined)) {
-    verdict.reason = "halves disagree: " + name +
-                     format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean, second.error);
+  if (std::string halves = halves_disagreement(samples, name); !halves.empty()) {
+    verdict.reason = halves;
     return verdict;
   }
+  const std::size_t half = samples.size() / 2;
+  const double first = block_average(samples.first(half)).mean, second = block_average(samples.subspan(half)).mean;
   verdict.converged = true;
   verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples",
                           verdict.relative_error, tolerance, whole.independent_samples) +
-                   format(", halves %.4g and %.4g agree", first.mean, second.mean);
+                   format(", halves %.4g and %.4g agree", first, second);
   return verdict;
 }
 
 }  // namespace
+
+ConvergenceVerdict check_sign(const char* name, std::span<const double> samples, double measured_strain,
+                              const ConvergenceParameters& policy) {
+  ConvergenceVerdict verdict;
+  const BlockAnalysis whole = analyse_blocks(samples);
+  verdict.independent_samples = whole.independent_samples;
+  verdict.relative_error = whole.estimate.error / std::abs(whole.estimate.mean);
+  const std::string label = name;
+  if (!(measured_strain >= policy.min_strain)) {
+    verdict.reason = format("measured strain %.3g < min_strain %.3g", measured_strain, policy.min_strain);
+    return verdict;
+  }
+  if (samples.size() < 4) {
+    verdict.reason = format("only %.0f samples of ", static_cast<double>(samples.size())) + label;
+    return verdict;
+  }
+  // |x̄| / e(x̄): how many errors the mean lies from 0
+  const double clearance = std::abs(whole.estimate.mean) / whole.estimate.error;
+  if (!(clearance >= kSignClearance)) {
+    verdict.reason = label + format("'s sign unsettled: %.4g +- %.2g, %.3g errors from 0 < %.0f", whole.estimate.mean,
+                                    whole.estimate.error, clearance, kSignClearance);
+    return verdict;
+  }
+  if (!(whole.independent_samples >= kMinIndependentSamples)) {
+    verdict.reason = format("only %.1f independent samples of ", whole.independent_samples) + label +
+                     format(" (< %.0f)", kMinIndependentSamples);
+    return verdict;
+  }
+  if (std::string halves = halves_disagreement(samples, label); !halves.empty()) {
+    verdict.reason = halves;
+    return verdict;
+  }
+  verdict.converged = true;
+  verdict.reason = label +
+                   format("'s sign settled: %.4g +- %.2g, %.3g errors from 0 >= %.0f", whole.estimate.mean,
+                          whole.estimate.error, clearance, kSignClearance) +
+                   format(", %.0f independent samples", whole.independent_samples);
+  return verdict;
+}
 
 ConvergenceVerdict check_convergence(std::span<const double> mu_samples, double measured_strain,
                                      const ConvergenceParameters& policy) {

@@ -57,6 +57,17 @@ struct MultiVerdict {
 MultiVerdict check_convergence(std::span<const StatisticSeries> statistics, double measured_strain,
                                const ConvergenceParameters& policy);
 
+// A run that must show only a statistic's sign (ConvergenceParameters::sign_stop) may stop once
+// the sign is settled, iff, in this order,
+//   1. measured_strain >= policy.min_strain,
+//   2. |x̄| >= kSignClearance · e(x̄) (block averaging of the window),
+//   3. n_eff >= kMinIndependentSamples (the error bar is trusted),
+//   4. the two halves of the window agree (as check_convergence's rule 5: no drift through 0).
+// At 3 errors a Gaussian mean has the wrong sign with probability 0.13 %.
+inline constexpr double kSignClearance = 3.0;
+ConvergenceVerdict check_sign(const char* name, std::span<const double> samples, double measured_strain,
+                              const ConvergenceParameters& policy);
+
 // The statistics the stopping rule holds to rel_tol, in the order it checks them (μ first), with
 // each one's tolerance factor and scale floor (StatisticSeries). E_p and δE_k fluctuate about ten
 // times more from sample to sample than μ does: they are held to 3 rel_tol so that they do not

@@ -338,5 +338,40 @@ TEST(RefinementStopping, AnIsostaticRunHoldsItsStatisticsToAThirdOfThePrecision)
   EXPECT_EQ(shared.runs[0].rel_tol, 0);
 }
 
+// An isostatic extension that reaches the I bound needs only δZ_bulk's sign there (the crossing
+// bracketed, or none within the bounds): its run asks for sign_stop, and says so. An extension
+// short of the bound, and a run at the bound another line shares, stop on their rel_tol only.
+TEST(RefinementStopping, AnIsostaticExtensionToTheIBoundStopsOnTheSignOnly) {
+  EXPECT_EQ(sched::sign_stop_for("isostatic"), engine::kSignStopDZBulk);
+  EXPECT_EQ(sched::sign_stop_for("dEk_eq_dEp"), engine::kSignStopNone);
+  Campaign campaign;
+  for (double I : {0.3, 0.1}) campaign.run(100, I);  // I* 0.01 below: extend down
+  auto s = line_spec(false);
+  const auto short_of_bound = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(short_of_bound.runs.size(), 1u);
+  EXPECT_GT(short_of_bound.runs[0].I, s.I_bounds.first);
+  EXPECT_EQ(short_of_bound.runs[0].sign_stop, engine::kSignStopNone);
+  EXPECT_EQ(short_of_bound.runs[0].reason.find("sign"), std::string::npos) << short_of_bound.runs[0].reason;
+
+  s.I_bounds = {0.02, 0.3};  // the crossing lies beyond the bound
+  const auto at_bound = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(at_bound.runs.size(), 1u);
+  EXPECT_DOUBLE_EQ(at_bound.runs[0].I, 0.02);
+  EXPECT_EQ(at_bound.runs[0].sign_stop, engine::kSignStopDZBulk);
+  EXPECT_NE(at_bound.runs[0].reason.find("; at the I bound, where g's sign decides"), std::string::npos)
+      << at_bound.runs[0].reason;
+  EXPECT_NE(at_bound.runs[0].reason.find(", or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"),
+            std::string::npos)
+      << at_bound.runs[0].reason;
+
+  // δE_k = δE_p extends to the same bound: the shared run must measure both lines' g, not a sign.
+  s.targets.push_back({sched::RefineTarget::Kind::line, "dEk_eq_dEp", 0.05});
+  CampaignAnalysis both = campaign.analysis();
+  both.by_mu_p[0].crossovers.kinetic_potential.samples = campaign.runs;
+  const auto shared = decide_refinement(s, both, campaign.existing(), 0, campaign.cost);
+  ASSERT_EQ(shared.runs.size(), 1u);
+  EXPECT_EQ(shared.runs[0].sign_stop, engine::kSignStopNone);
+}
+
 }  // namespace
 }  // namespace granular::analysis

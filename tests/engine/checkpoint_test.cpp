@@ -114,6 +114,32 @@ TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {
   EXPECT_EQ(text.find("record.gamma_displacement"), std::string::npos);
 }
 
+TEST(Checkpoint, ASignStopRunResumesBitIdenticalAndStillStopsOnTheSign) {
+  // sign_stop is a parameter of the state: interrupted in its record, the run resumes, keeps the
+  // field and stops where the uninterrupted one stops.
+  RunParameters p = small_run();
+  p.convergence.transient_strain = 0.2;
+  p.convergence.min_strain = 0.5;
+  p.convergence.max_strain = 4.0;
+  p.convergence.rel_tol = 1e-4;
+  p.measure.sample_strain = 0.005;
+  p.measure.gamma_pdf = false;
+  p.convergence.sign_stop = kSignStopDZBulk;
+  Simulation reference(p);
+  run_to_end(reference);
+  ASSERT_EQ(reference.results().status, RunStatus::converged) << reference.results().message;
+  Simulation first(p);
+  while (first.progress().phase != Phase::measuring) first.advance(1);
+  first.advance((reference.progress().steps - first.progress().steps) / 2);  // midway in its record
+  ASSERT_FALSE(first.done());
+  const std::vector<std::byte> blob = first.checkpoint();
+  Simulation restored = Simulation::restore(blob);
+  EXPECT_EQ(restored.parameters().convergence.sign_stop, kSignStopDZBulk);
+  run_to_end(restored);
+  EXPECT_EQ(restored.checkpoint(), reference.checkpoint());
+  expect_identical(restored.results(), reference.results());
+}
+
 TEST(Checkpoint, DamagedBlobsAreRefused) {
   Simulation simulation(small_run());
   simulation.advance(100);

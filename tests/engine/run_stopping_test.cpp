@@ -97,5 +97,32 @@ TEST(Stopping, AtMaxStrainTheMessageSaysWhatWasNotMetAndWhereItMeasuredFrom) {
   EXPECT_EQ(asked.substr(asked.size() - 33), "; wall brake released at strain 1");
 }
 
+// sign_stop: the run placed only to show δZ_bulk's sign stops once it is settled, though I
+// (10 % noisy) is not within rel_tol; not while δZ_bulk is within 3 errors of 0; and never
+// without the field.
+TEST(Stopping, ASignStopRunStopsOnceDZBulksSignIsSettledAndSaysSo) {
+  RunParameters p = stopping_on(0);
+  Record clear = record_with_noisy_I(400);
+  clear["dZ_bulk"] = testing::noisy(0.02, 0.01, 400, 12);  // about 20 errors above 0
+  Record at_zero = record_with_noisy_I(400);
+  at_zero["dZ_bulk"] = testing::noisy(0.0, 0.01, 400, 13);
+  StoppingNotes notes;
+  EXPECT_FALSE(stop_if_converged(clear, notes, p, 100, ""));  // without the field: I decides
+  p.convergence.sign_stop = kSignStopDZBulk;
+  const auto message = stop_if_converged(clear, notes, p, 100, "");
+  ASSERT_TRUE(message);
+  EXPECT_EQ(message->rfind("dZ_bulk's sign settled: 0.02", 0), 0u) << *message;
+  EXPECT_NE(message->find("and steady (sign_stop dZ_bulk: mu, I, phi, Z, dZ, Ep and dEk all not held to rel_tol; "
+                          "relative error of I "),
+            std::string::npos)
+      << *message;
+  EXPECT_NE(message->find("walls agree"), std::string::npos) << *message;
+  EXPECT_FALSE(stop_if_converged(at_zero, notes, p, 100, ""));
+  // The steady test still holds it: walls that disagree keep a settled sign running.
+  for (double& mu : clear["mu_top"]) mu += 0.1;
+  EXPECT_FALSE(stop_if_converged(clear, notes, p, 100, ""));
+  EXPECT_EQ(notes.last_unconverged, "the steady test");
+}
+
 }  // namespace
 }  // namespace granular::engine::run

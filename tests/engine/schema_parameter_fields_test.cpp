@@ -110,6 +110,17 @@ TEST(ParameterFields, StoppingStatisticsEnterTheIdentityOnlyWhenSet) {
   EXPECT_THROW(validate(p), ParameterError);
 }
 
+TEST(ParameterFields, SignStopEntersTheIdentityOnlyWhenSet) {
+  // none (0) is left out: every run stored before the field existed keeps its id
+  RunParameters p = small_run();
+  EXPECT_EQ(canonical_text(p).find("sign_stop"), std::string::npos);
+  p.convergence.sign_stop = kSignStopDZBulk;
+  EXPECT_NE(canonical_text(p).find(";sign_stop=1;"), std::string::npos) << canonical_text(p);
+  EXPECT_NE(run_identity(p), run_identity(small_run()));
+  p.convergence.sign_stop = 2;  // no third statistic
+  EXPECT_THROW(validate(p), ParameterError);
+}
+
 TEST(ParameterFields, ACheckpointCarriesEveryField) {
   RunParameters p = small_run();
   for (const auto& field : schema::parameter_fields()) {

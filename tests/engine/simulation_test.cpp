@@ -210,6 +210,35 @@ TEST(Simulation, AStoppingRuleOnMuAloneStopsNoLaterAndSaysSo) {
   EXPECT_NE(all.message.find("mu, I, phi, Z, dZ, Ep and dEk all within tolerance"), std::string::npos) << all.message;
 }
 
+// The paper's small cell at S 100, I 0.1, where δZ_bulk is far from zero: held to an
+// unreachable rel_tol it runs to max_strain; with sign_stop it stops once δZ_bulk is 3 errors
+// clear, converged, on the same trajectory up to there.
+RunParameters sign_stop_scene() {
+  RunParameters p = small_run();
+  p.convergence.transient_strain = 0.2;
+  p.convergence.min_strain = 0.5;
+  p.convergence.max_strain = 4.0;
+  p.convergence.rel_tol = 1e-4;
+  p.measure.sample_strain = 0.005;
+  p.measure.gamma_pdf = false;
+  return p;
+}
+
+TEST(Simulation, ASignStopRunStopsOnceDZBulksSignIsThreeErrorsClear) {
+  RunParameters p = sign_stop_scene();
+  const RunResults held = results_of(p);
+  p.convergence.sign_stop = kSignStopDZBulk;
+  const RunResults sign = results_of(p);
+  ASSERT_EQ(held.status, RunStatus::unconverged) << held.message;
+  ASSERT_EQ(sign.status, RunStatus::converged) << sign.message;
+  EXPECT_LT(sign.strain, held.strain);
+  EXPECT_GE(std::abs(sign.dZ_bulk.mean), 3 * sign.dZ_bulk.error);
+  EXPECT_EQ(sign.message.rfind("dZ_bulk's sign settled: ", 0), 0u) << sign.message;
+  // Its error is honest, only larger: the same sign as the full run's, within their errors.
+  EXPECT_GT(sign.dZ_bulk.mean * held.dZ_bulk.mean, 0);
+  EXPECT_LE(std::abs(sign.dZ_bulk.mean - held.dZ_bulk.mean), 3 * std::hypot(sign.dZ_bulk.error, held.dZ_bulk.error));
+}
+
 TEST(Simulation, ShearStartsFromTheAffineFlow) {
   // Right after preparation the grains move with u(y) = V (y − y_bottom)/H: the first sample's
   // measured I is already near the target, not ~0 as for a start from rest.

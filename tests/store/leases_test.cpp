@@ -285,5 +285,46 @@ TEST_F(Leases, AWarmStartWaitsInTheSnapshotUntilItsSourceEndsUnstable) {
   EXPECT_EQ(store.claim_next_run({"w", {}, c})->lease.run_id, dependent().id);  // it starts cold
 }
 
+// A source that ended without its end state (an archive leaves end states out) can never hand
+// one over: before this rule its dependent waited for good and `granular run` on an archive
+// ended with it still pending. A source that still has its end state keeps it waiting, for the
+// handover a campaign's submission makes (hand_over_finished_sources).
+TEST_F(Leases, AWarmStartStartsColdWhenItsFinishedSourceNoLongerHasItsEndState) {
+  const std::vector<std::optional<std::size_t>> sources{std::nullopt, 0};
+  Store store = open();
+  for (const bool end_state_kept : {true, false}) {
+    SCOPED_TRACE(end_state_kept ? "end state kept" : "end state gone");
+    // One store, a campaign of its own runs for each case.
+    const double S = end_state_kept ? 100 : 200;
+    const std::vector runs{point(S, 0.1, 0.4), point(S, 0.05, 0.4)};
+    const std::string source_id = engine::run_identity(runs[0]);
+    const auto c = store.create_campaign(end_state_kept ? "kept" : "gone", "{}", runs, 0, sources).id;
+    const auto source = store.claim_next_run({"w", {}, c});
+    ASSERT_EQ(source->lease.run_id, source_id);
+    if (end_state_kept) {
+      const std::vector<std::byte> state(16, std::byte{7});
+      ASSERT_EQ(store.save_checkpoint(source->lease, 2.0, state), WriteOutcome::stored);
+    }
+    engine::RunResults converged;
+    converged.status = engine::RunStatus::converged;
+    converged.strain = 2.0;
+    store.finish_run(source->lease, converged);
+    std::optional<sched::Candidate> dependent;
+    for (const auto& run : store.claim_candidates(c))
+      if (run.id != source_id) dependent = run;
+    ASSERT_TRUE(dependent);
+    if (end_state_kept) {
+      EXPECT_EQ(dependent->warm_start, sched::WarmStart::waiting);
+      EXPECT_FALSE(store.claim_next_run({"w", {}, c}));
+    } else {
+      EXPECT_EQ(dependent->warm_start, sched::WarmStart::source_gave_up);
+      const auto claimed = store.claim_next_run({"w", {}, c});
+      ASSERT_TRUE(claimed);
+      EXPECT_EQ(claimed->lease.run_id, dependent->id);
+      EXPECT_FALSE(claimed->checkpoint);  // it starts cold
+    }
+  }
+}
+
 }  // namespace
 }  // namespace granular::store
