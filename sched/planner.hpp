@@ -41,8 +41,8 @@ enum class WarmStart {
   none,            // a cold start (or its source is not among what the snapshot knows)
   waiting,         // the source has not handed over a starting state yet: not ready
   handed_over,     // the source finished and left this run its starting state
-  source_gave_up,  // the source ended without a state (unstable, failed for good, or its end state is
-                   // gone, as in an archive): start cold
+  source_gave_up,  // the source ended without a state (unstable, failed for good, or its end state
+                   // is gone, as in an archive): start cold
 };
 
 struct Candidate {

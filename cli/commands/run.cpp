@@ -381,8 +381,9 @@ int run(int argc, char** argv) {
   for (const store::RunRecord& r : records)
     if (r.state == store::RunState::pending) never_started.push_back(r.run_id);
   if (!never_started.empty()) {
-    std::cerr << "granular run: " << never_started.size()
-              << " run(s) did not start: each waits for a warm start's state that its source cannot give";
+    std::cerr
+        << "granular run: " << never_started.size()
+        << " run(s) did not start: each waits for a warm start's state that its source cannot give";
     for (const std::string& id : never_started) std::cerr << ' ' << id.substr(0, 12);
     std::cerr << "\n";
   }

@@ -39,14 +39,17 @@ struct StopVerdict {
 };
 StopVerdict stopping_verdict(const Record& record, const RunParameters& parameters) {
   StopVerdict stop{convergence_verdict(record, parameters), std::nullopt};
-  if (stop.verdict.verdict.converged || parameters.convergence.sign_stop != kSignStopDZBulk) return stop;
-  statistics::ConvergenceVerdict sign =
-      statistics::check_sign("dZ_bulk", record.steady(record["dZ_bulk"]),
-                             record.measured_strain(parameters.measure.sample_strain), parameters.convergence);
+  if (stop.verdict.verdict.converged || parameters.convergence.sign_stop != kSignStopDZBulk)
+    return stop;
+  statistics::ConvergenceVerdict sign = statistics::check_sign(
+      "dZ_bulk", record.steady(record["dZ_bulk"]),
+      record.measured_strain(parameters.measure.sample_strain), parameters.convergence);
   if (sign.converged) stop.sign = std::move(sign);
   return stop;
 }
-bool stops(const StopVerdict& stop) { return stop.verdict.verdict.converged || stop.sign.has_value(); }
+bool stops(const StopVerdict& stop) {
+  return stop.verdict.verdict.converged || stop.sign.has_value();
+}
 
 }  // namespace
 
@@ -68,8 +71,8 @@ std::optional<std::string> stop_if_converged(Record& record, StoppingNotes& note
     }
     std::string message = stop.sign->reason + " and steady (sign_stop dZ_bulk: " +
                           held_statistics_text(parameters.convergence.stopping_statistics) +
-                          " not held to rel_tol; " + verdict.verdict.reason + "); " + steady.reason + "; " +
-                          record.steady_note;
+                          " not held to rel_tol; " + verdict.verdict.reason + "); " +
+                          steady.reason + "; " + record.steady_note;
     if (!brake_note.empty()) message += "; " + brake_note;
     return message;
   }

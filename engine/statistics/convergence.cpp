@@ -27,7 +27,8 @@ std::string halves_disagreement(std::span<const double> samples, const std::stri
   const double combined = std::hypot(first.error, second.error);
   if (difference <= kHalvesAgreement * combined) return "";
   return "halves disagree: " + name +
-         format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean, second.error);
+         format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean,
+                second.error);
 }
 
 ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_strain,
@@ -71,7 +72,8 @@ ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_s
     return verdict;
   }
   const std::size_t half = samples.size() / 2;
-  const double first = block_average(samples.first(half)).mean, second = block_average(samples.subspan(half)).mean;
+  const double first = block_average(samples.first(half)).mean,
+               second = block_average(samples.subspan(half)).mean;
   verdict.converged = true;
   verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples",
                           verdict.relative_error, tolerance, whole.independent_samples) +
@@ -81,15 +83,16 @@ ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_s
 
 }  // namespace
 
-ConvergenceVerdict check_sign(const char* name, std::span<const double> samples, double measured_strain,
-                              const ConvergenceParameters& policy) {
+ConvergenceVerdict check_sign(const char* name, std::span<const double> samples,
+                              double measured_strain, const ConvergenceParameters& policy) {
   ConvergenceVerdict verdict;
   const BlockAnalysis whole = analyse_blocks(samples);
   verdict.independent_samples = whole.independent_samples;
   verdict.relative_error = whole.estimate.error / std::abs(whole.estimate.mean);
   const std::string label = name;
   if (!(measured_strain >= policy.min_strain)) {
-    verdict.reason = format("measured strain %.3g < min_strain %.3g", measured_strain, policy.min_strain);
+    verdict.reason =
+        format("measured strain %.3g < min_strain %.3g", measured_strain, policy.min_strain);
     return verdict;
   }
   if (samples.size() < 4) {
@@ -99,13 +102,14 @@ ConvergenceVerdict check_sign(const char* name, std::span<const double> samples,
   // |x̄| / e(x̄): how many errors the mean lies from 0
   const double clearance = std::abs(whole.estimate.mean) / whole.estimate.error;
   if (!(clearance >= kSignClearance)) {
-    verdict.reason = label + format("'s sign unsettled: %.4g +- %.2g, %.3g errors from 0 < %.0f", whole.estimate.mean,
-                                    whole.estimate.error, clearance, kSignClearance);
+    verdict.reason =
+        label + format("'s sign unsettled: %.4g +- %.2g, %.3g errors from 0 < %.0f",
+                       whole.estimate.mean, whole.estimate.error, clearance, kSignClearance);
     return verdict;
   }
   if (!(whole.independent_samples >= kMinIndependentSamples)) {
-    verdict.reason = format("only %.1f independent samples of ", whole.independent_samples) + label +
-                     format(" (< %.0f)", kMinIndependentSamples);
+    verdict.reason = format("only %.1f independent samples of ", whole.independent_samples) +
+                     label + format(" (< %.0f)", kMinIndependentSamples);
     return verdict;
   }
   if (std::string halves = halves_disagreement(samples, label); !halves.empty()) {
@@ -114,8 +118,8 @@ ConvergenceVerdict check_sign(const char* name, std::span<const double> samples,
   }
   verdict.converged = true;
   verdict.reason = label +
-                   format("'s sign settled: %.4g +- %.2g, %.3g errors from 0 >= %.0f", whole.estimate.mean,
-                          whole.estimate.error, clearance, kSignClearance) +
+                   format("'s sign settled: %.4g +- %.2g, %.3g errors from 0 >= %.0f",
+                          whole.estimate.mean, whole.estimate.error, clearance, kSignClearance) +
                    format(", %.0f independent samples", whole.independent_samples);
   return verdict;
 }

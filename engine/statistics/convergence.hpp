@@ -65,8 +65,8 @@ MultiVerdict check_convergence(std::span<const StatisticSeries> statistics, doub
 //   4. the two halves of the window agree (as check_convergence's rule 5: no drift through 0).
 // At 3 errors a Gaussian mean has the wrong sign with probability 0.13 %.
 inline constexpr double kSignClearance = 3.0;
-ConvergenceVerdict check_sign(const char* name, std::span<const double> samples, double measured_strain,
-                              const ConvergenceParameters& policy);
+ConvergenceVerdict check_sign(const char* name, std::span<const double> samples,
+                              double measured_strain, const ConvergenceParameters& policy);
 
 // The statistics the stopping rule holds to rel_tol, in the order it checks them (μ first), with
 // each one's tolerance factor and scale floor (StatisticSeries). E_p and δE_k fluctuate about ten

@@ -347,21 +347,26 @@ TEST(RefinementStopping, AnIsostaticExtensionToTheIBoundStopsOnTheSignOnly) {
   Campaign campaign;
   for (double I : {0.3, 0.1}) campaign.run(100, I);  // I* 0.01 below: extend down
   auto s = line_spec(false);
-  const auto short_of_bound = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto short_of_bound =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(short_of_bound.runs.size(), 1u);
   EXPECT_GT(short_of_bound.runs[0].I, s.I_bounds.first);
   EXPECT_EQ(short_of_bound.runs[0].sign_stop, engine::kSignStopNone);
-  EXPECT_EQ(short_of_bound.runs[0].reason.find("sign"), std::string::npos) << short_of_bound.runs[0].reason;
+  EXPECT_EQ(short_of_bound.runs[0].reason.find("sign"), std::string::npos)
+      << short_of_bound.runs[0].reason;
 
   s.I_bounds = {0.02, 0.3};  // the crossing lies beyond the bound
-  const auto at_bound = decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
+  const auto at_bound =
+      decide_refinement(s, campaign.analysis(), campaign.existing(), 0, campaign.cost);
   ASSERT_EQ(at_bound.runs.size(), 1u);
   EXPECT_DOUBLE_EQ(at_bound.runs[0].I, 0.02);
   EXPECT_EQ(at_bound.runs[0].sign_stop, engine::kSignStopDZBulk);
-  EXPECT_NE(at_bound.runs[0].reason.find("; at the I bound, where g's sign decides"), std::string::npos)
-      << at_bound.runs[0].reason;
-  EXPECT_NE(at_bound.runs[0].reason.find(", or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"),
+  EXPECT_NE(at_bound.runs[0].reason.find("; at the I bound, where g's sign decides"),
             std::string::npos)
+      << at_bound.runs[0].reason;
+  EXPECT_NE(
+      at_bound.runs[0].reason.find(", or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"),
+      std::string::npos)
       << at_bound.runs[0].reason;
 
   // δE_k = δE_p extends to the same bound: the shared run must measure both lines' g, not a sign.

@@ -112,9 +112,11 @@ TEST(Stopping, ASignStopRunStopsOnceDZBulksSignIsSettledAndSaysSo) {
   const auto message = stop_if_converged(clear, notes, p, 100, "");
   ASSERT_TRUE(message);
   EXPECT_EQ(message->rfind("dZ_bulk's sign settled: 0.02", 0), 0u) << *message;
-  EXPECT_NE(message->find("and steady (sign_stop dZ_bulk: mu, I, phi, Z, dZ, Ep and dEk all not held to rel_tol; "
-                          "relative error of I "),
-            std::string::npos)
+  EXPECT_NE(
+      message->find(
+          "and steady (sign_stop dZ_bulk: mu, I, phi, Z, dZ, Ep and dEk all not held to rel_tol; "
+          "relative error of I "),
+      std::string::npos)
       << *message;
   EXPECT_NE(message->find("walls agree"), std::string::npos) << *message;
   EXPECT_FALSE(stop_if_converged(at_zero, notes, p, 100, ""));

@@ -236,7 +236,8 @@ TEST(Simulation, ASignStopRunStopsOnceDZBulksSignIsThreeErrorsClear) {
   EXPECT_EQ(sign.message.rfind("dZ_bulk's sign settled: ", 0), 0u) << sign.message;
   // Its error is honest, only larger: the same sign as the full run's, within their errors.
   EXPECT_GT(sign.dZ_bulk.mean * held.dZ_bulk.mean, 0);
-  EXPECT_LE(std::abs(sign.dZ_bulk.mean - held.dZ_bulk.mean), 3 * std::hypot(sign.dZ_bulk.error, held.dZ_bulk.error));
+  EXPECT_LE(std::abs(sign.dZ_bulk.mean - held.dZ_bulk.mean),
+            3 * std::hypot(sign.dZ_bulk.error, held.dZ_bulk.error));
 }
 
 TEST(Simulation, ShearStartsFromTheAffineFlow) {

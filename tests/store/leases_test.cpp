@@ -298,7 +298,8 @@ TEST_F(Leases, AWarmStartStartsColdWhenItsFinishedSourceNoLongerHasItsEndState) 
     const double S = end_state_kept ? 100 : 200;
     const std::vector runs{point(S, 0.1, 0.4), point(S, 0.05, 0.4)};
     const std::string source_id = engine::run_identity(runs[0]);
-    const auto c = store.create_campaign(end_state_kept ? "kept" : "gone", "{}", runs, 0, sources).id;
+    const auto c =
+        store.create_campaign(end_state_kept ? "kept" : "gone", "{}", runs, 0, sources).id;
     const auto source = store.claim_next_run({"w", {}, c});
     ASSERT_EQ(source->lease.run_id, source_id);
     if (end_state_kept) {
