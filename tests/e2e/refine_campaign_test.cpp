@@ -141,6 +141,43 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
   EXPECT_EQ(store.refinements_of_campaign(campaign->id).size(), decisions);
 }
 
+// The isostatic line alone, its crossing (near I 1e-4 at S 1000) far below the bound 0.02: the
+// extension down reaches the bound, where only δZ_bulk's sign decides. The run there asks for
+// sign_stop, stops converged once the sign is 3 errors clear, well before the max_strain the
+// other runs reach at their unreachable rel_tol, and the column stalls with no crossing within
+// the bounds.
+TEST_F(RefineCampaign, AnExtensionToTheIBoundStopsOnDZBulksSignAndTheColumnStalls) {
+  const std::string text = R"({"name": "sign", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+  "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 1.5,
+                  "rel_tol": 0.001},
+  "measure": {"sample_strain": 0.002, "gamma_pdf": false},
+  "refine": {"budget_core_hours": 1, "targets": [{"line": "isostatic", "precision": 0.1}],
+             "bounds": {"I": [0.02, 0.2]}}})";
+  ASSERT_EQ(run(text), 0) << slurp(path("run.err"));
+  const std::string log = slurp(path("run.err"));
+  EXPECT_NE(log.find("at the I bound, where g's sign decides"), std::string::npos) << log;
+  EXPECT_NE(log.find("or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"), std::string::npos) << log;
+  EXPECT_NE(log.find("stalled (-): no crossing within the I bounds"), std::string::npos) << log;
+  auto store = granular::store::Store::open_read_only(path("g.db"));
+  const auto campaign = store.find_campaign("sign");
+  ASSERT_TRUE(campaign);
+  int at_bound = 0;
+  for (const auto& r : store.runs_of_campaign(campaign->id)) {
+    if (r.parameters.point.inertial_number != 0.02) {
+      EXPECT_EQ(r.parameters.convergence.sign_stop, 0) << r.parameters.point.inertial_number;
+      EXPECT_EQ(r.state, granular::store::RunState::unconverged) << r.message;
+      continue;
+    }
+    ++at_bound;
+    EXPECT_EQ(r.parameters.convergence.sign_stop, 1);
+    EXPECT_EQ(r.state, granular::store::RunState::converged) << r.message;
+    EXPECT_EQ(r.message.rfind("dZ_bulk's sign settled: ", 0), 0u) << r.message;
+    EXPECT_LT(r.strain, 1.5);
+  }
+  EXPECT_EQ(at_bound, 1);
+}
+
 TEST_F(RefineCampaign, ABudgetTheGridSpendsAddsNothing) {
   ASSERT_EQ(run(sweep("poor", "1e-9")), 0) << slurp(path("run.err"));
   const std::string log = slurp(path("run.err"));
