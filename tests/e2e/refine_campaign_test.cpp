@@ -147,7 +147,8 @@ TEST_F(RefineCampaign, AddsRunsWithTheirReasonsEndsAndAReplayAddsNothing) {
 // other runs reach at their unreachable rel_tol, and the column stalls with no crossing within
 // the bounds.
 TEST_F(RefineCampaign, AnExtensionToTheIBoundStopsOnDZBulksSignAndTheColumnStalls) {
-  const std::string text = R"({"name": "sign", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
+  const std::string text =
+      R"({"name": "sign", "grid": {"S": [1000], "I": [0.05, 0.1], "mu_p": [0.4]},
   "system": {"grains": 60, "height": 8, "bulk_margin": 2},
   "convergence": {"transient_strain": 0.2, "max_transient_strain": 0, "min_strain": 0.3, "max_strain": 1.5,
                   "rel_tol": 0.001},
@@ -157,7 +158,9 @@ TEST_F(RefineCampaign, AnExtensionToTheIBoundStopsOnDZBulksSignAndTheColumnStall
   ASSERT_EQ(run(text), 0) << slurp(path("run.err"));
   const std::string log = slurp(path("run.err"));
   EXPECT_NE(log.find("at the I bound, where g's sign decides"), std::string::npos) << log;
-  EXPECT_NE(log.find("or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"), std::string::npos) << log;
+  EXPECT_NE(log.find("or once dZ_bulk's sign is 3 errors clear of 0 (sign_stop)"),
+            std::string::npos)
+      << log;
   EXPECT_NE(log.find("stalled (-): no crossing within the I bounds"), std::string::npos) << log;
   auto store = granular::store::Store::open_read_only(path("g.db"));
   const auto campaign = store.find_campaign("sign");
