@@ -408,9 +408,9 @@ def isostatic_row(laws):
     failing = [m for m, ok in each.items() if not ok]
     steep = [b for b in bounds if b[0] in failing and b[3] > fits[b[0]]["beta"] + 2 * fits[b[0]]["beta_err"]]
     if failing and len(steep) == len(failing):
-        why = (f"{test}. The line steepens with S: at S 1000 no run crosses zero, so the crossing there is below "
-               "the lowest I run, and the local β from the largest S with a crossing exceeds the fitted one by "
-               "more than 2σ: "
+        why = (f"{test}. The line steepens with S: at S 1000 no grid run crosses zero, so the crossing there is "
+               "below the grid's lowest I (the refined runs locate it there, isostatic_stiff.md), and the local β "
+               "from the largest S with a grid crossing exceeds the fitted one by more than 2σ: "
                + "; ".join(f"{mu_p_name(m)} > {bound:.2f} (S {last['S']:g} → 1000, I* {g(last['I'], 2)} → < {g(low, 2)})"
                            for m, last, low, bound in steep)
                + ". Our crossings span S 50–500; the seed's S run from 20 to 2·10⁴ (its Fig. 1 caption), "
