@@ -7,7 +7,7 @@
 
 namespace granular::store {
 
-ArchiveSummary Store::write_archive(const std::string& path, bool with_series) const {
+ArchiveSummary Store::write_archive(const std::string& path, bool with_series, bool resumable) const {
   if (std::filesystem::exists(path))
     throw StoreError(path + ": exists (an archive is written to a new file)");
   auto& db = impl_->database;
@@ -34,12 +34,28 @@ ArchiveSummary Store::write_archive(const std::string& path, bool with_series) c
   schema::migrate(archive);  // the columns a file older than this build lacks (no-op otherwise)
   {
     sqlite::Transaction transaction(archive);
-    sqlite::Statement drop_checkpoints(archive, "DELETE FROM checkpoints");
+    // Resumable: an unfinished run keeps its checkpoint (a warm start's handed-over state too).
+    sqlite::Statement drop_checkpoints(
+        archive, resumable ? "DELETE FROM checkpoints WHERE run_id NOT IN "
+                             "(SELECT run_id FROM runs WHERE status IN ('pending', 'running'))"
+                           : "DELETE FROM checkpoints");
     drop_checkpoints.run();
     summary.dropped_checkpoints = archive.changes();
-    sqlite::Statement drop_packings(archive, "DELETE FROM prepared_packings");
-    drop_packings.run();
-    summary.dropped_packings = archive.changes();
+    if (!resumable) {
+      sqlite::Statement drop_packings(archive, "DELETE FROM prepared_packings");
+      drop_packings.run();
+      summary.dropped_packings = archive.changes();
+    }
+    // An unfinished run left without its checkpoint starts over: its row says so, not the strain
+    // it had reached.
+    sqlite::Statement restart(archive, R"sql(
+UPDATE runs SET strain = 0, message = 'archived without its checkpoint: starts over'
+WHERE status IN ('pending', 'running') AND run_id NOT IN (SELECT run_id FROM checkpoints)
+)sql");
+    restart.run();
+    sqlite::Statement kept(archive, "SELECT count(*) FROM checkpoints");
+    kept.step();
+    summary.kept_checkpoints = kept.integer(0);
     if (!with_series) {
       sqlite::Statement drop_series(archive, "DELETE FROM run_series");
       drop_series.run();

@@ -236,8 +236,11 @@ class Store {
   // prepared packings: the campaigns, runs, statistics, series, p.d.f.s and provenance, for
   // reading and serving (campaigns, export, serve --jobs 0), e.g. to commit a campaign's results.
   // Extend, warm starts and resume need what it leaves out. Without `with_series` the runs'
-  // sample series (their time plots; most of what is left) are left out too.
-  ArchiveSummary write_archive(const std::string& path, bool with_series = true) const;
+  // sample series (their time plots; most of what is left) are left out too. With `resumable`
+  // the unfinished runs' checkpoints and the prepared packings stay: on another machine the
+  // campaign resumes where it stopped (the finished runs' end states, most of the bytes, are
+  // still left out: an extension or a warm start from them starts over).
+  ArchiveSummary write_archive(const std::string& path, bool with_series = true, bool resumable = false) const;
 
   // --- machine calibrations of the cost model (store/calibrations.cpp) -----------------------
 

@@ -255,6 +255,7 @@ struct ArchiveSummary {
   std::int64_t dropped_checkpoints = 0, dropped_packings = 0;
   std::int64_t dropped_series = 0;   // sample rows, when written without the series
   std::int64_t unfinished_runs = 0;  // pending or running: would start over from an archive
+  std::int64_t kept_checkpoints = 0;  // resumable: the unfinished runs' checkpoints kept
   std::int64_t bytes = 0;            // the archive's size
 };
 

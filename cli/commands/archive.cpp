@@ -9,29 +9,35 @@
 namespace granular::commands {
 
 int archive(int argc, char** argv) {
-  cli::Args args("granular archive [--db granular.db] --out ARCHIVE.db [--no-series]",
+  cli::Args args("granular archive [--db granular.db] --out ARCHIVE.db [--no-series] [--resumable]",
                  "Writes a copy of the store without the runs' end states (checkpoints) and prepared packings:\n"
                  "campaigns, runs, statistics, series, Γ̇ p.d.f.s and provenance, for `campaigns`, `export` and\n"
                  "`serve --jobs 0` (e.g. a campaign's results committed beside the page computed from them).\n"
                  "Extending a campaign, warm starts and resuming need what it leaves out: an unfinished run\n"
                  "would start over. --no-series leaves out the runs' sample series too (their time plots; the\n"
-                 "statistics, fits and crossovers do not need them). The store is read, not changed; ARCHIVE.db\n"
-                 "must not exist.");
+                 "statistics, fits and crossovers do not need them). --resumable keeps the unfinished runs'\n"
+                 "checkpoints and the prepared packings: `run` on a copy of the archive on another machine resumes\n"
+                 "the campaign where it stopped. The store is read, not changed; ARCHIVE.db must not exist.");
   args.option("db", "granular.db", "SQLite database file to archive")
       .option("out", "", "the archive to write (a new file)")
-      .flag("no-series", "leave out the runs' sample series");
+      .flag("no-series", "leave out the runs' sample series")
+      .flag("resumable", "keep the unfinished runs' checkpoints and the prepared packings");
   if (!args.parse(argc, argv)) return 0;
   if (args.text("out").empty()) {
     std::fprintf(stderr, "granular archive: --out ARCHIVE.db is required\n");
     return 2;
   }
   const store::Store db = store::Store::open_read_only(args.text("db"));
-  const store::ArchiveSummary summary = db.write_archive(args.text("out"), !args.is_set("no-series"));
+  const bool resumable = args.is_set("resumable");
+  const store::ArchiveSummary summary = db.write_archive(args.text("out"), !args.is_set("no-series"), resumable);
   std::printf("%s: %lld bytes; left out %lld end states, %lld prepared packings and %lld series samples\n",
               args.text("out").c_str(), static_cast<long long>(summary.bytes),
               static_cast<long long>(summary.dropped_checkpoints), static_cast<long long>(summary.dropped_packings),
               static_cast<long long>(summary.dropped_series));
-  if (summary.unfinished_runs > 0)
+  if (resumable)
+    std::printf("kept %lld checkpoints of the %lld unfinished runs: `run` on the archive resumes them\n",
+                static_cast<long long>(summary.kept_checkpoints), static_cast<long long>(summary.unfinished_runs));
+  else if (summary.unfinished_runs > 0)
     std::fprintf(stderr, "granular archive: %lld runs are pending or running; from the archive they would start over\n",
                  static_cast<long long>(summary.unfinished_runs));
   return 0;

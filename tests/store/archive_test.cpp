@@ -59,6 +59,33 @@ TEST_F(Archive, KeepsTheResultsAndLeavesOutTheEndStatesLeavingTheStoreAsItWas) {
   EXPECT_TRUE(store.load_checkpoint(running_));
 }
 
+// Resumable: the running run keeps its checkpoint (a copy on another machine resumes it there),
+// the finished run's end state is left out as before; without it the unfinished run's row says
+// it starts over.
+TEST_F(Archive, AResumableArchiveKeepsTheUnfinishedRunsCheckpointsOnly) {
+  Store store = open();
+  fill(store);
+  const std::string resumable = (directory_ / "resumable.db").string();
+  const ArchiveSummary summary = store.write_archive(resumable, true, true);
+  EXPECT_EQ(summary.dropped_checkpoints, 1);
+  EXPECT_EQ(summary.kept_checkpoints, 1);
+  EXPECT_EQ(summary.unfinished_runs, 1);
+  {
+    const Store read = Store::open_read_only(resumable);
+    EXPECT_FALSE(read.load_checkpoint(finished_));
+    const auto kept = read.load_checkpoint(running_);
+    ASSERT_TRUE(kept);
+    EXPECT_EQ(kept->strain, 1.0);
+    EXPECT_EQ(read.find_run(running_)->strain, 1.0);
+  }
+  const std::string plain = (directory_ / "plain.db").string();
+  store.write_archive(plain);
+  const Store read = Store::open_read_only(plain);
+  EXPECT_FALSE(read.load_checkpoint(running_));
+  EXPECT_EQ(read.find_run(running_)->strain, 0);
+  EXPECT_EQ(read.find_run(running_)->message, "archived without its checkpoint: starts over");
+}
+
 TEST_F(Archive, WithoutSeriesLeavesOutTheSamplesAndRefusesAnExistingFile) {
   Store store = open();
   fill(store);
