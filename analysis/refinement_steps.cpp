@@ -157,8 +157,11 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
   const double distance = std::clamp(zero.found ? 1.25 * zero.log_distance : std::log(kSqrt10),
                                      std::log(2.0), std::log(10.0));
   const double edge = go_down ? bounds.lo : bounds.hi;
-  const double next =
-      std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
+  double next = std::clamp(end.I * std::exp(go_down ? -distance : distance), bounds.lo, bounds.hi);
+  // Within 25 % of the bound (the margin the step keeps past the zero), to the bound itself:
+  // where g keeps its sign there, the next extension would be the bound, a second dear run a few
+  // per cent from the first; at the bound g's sign alone decides (sign_only).
+  if (std::abs(std::log(next / edge)) < std::log(1.25)) next = edge;
   // At the bound already: the run there measured its I (near, not at, its target) and was used.
   const bool at_edge =
       std::abs(std::log(end.I / edge)) < kSameRun ||

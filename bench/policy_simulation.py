@@ -318,7 +318,12 @@ def extension_step(column, g, lo, hi, rule, shape_gamma, samples=None, precision
     best = samples and best_precision_beyond(samples[e][:3], samples[n][:3])
     if best and best > precision:
         return None, f"stalled at zero within its noise: flat toward its neighbour, +-{100 * best:.3g} % at best"
-    return round3(min(max(end * math.exp(-distance if go_down else distance), lo), hi)), "extend"
+    edge = lo if go_down else hi
+    nxt = min(max(end * math.exp(-distance if go_down else distance), lo), hi)
+    # within 25 % of the bound: to the bound (refinement_steps.cpp)
+    if abs(math.log(nxt / edge)) < math.log(1.25):
+        nxt = edge
+    return round3(nxt), "extend"
 
 
 def replica_check(analyse, runs):

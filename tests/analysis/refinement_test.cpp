@@ -551,5 +551,25 @@ TEST(Refinement, AnExtensionToARunAtTheBoundStallsAsNoCrossingWithinTheBounds) {
   EXPECT_NE(step.reason.find("no crossing within the I bounds"), std::string::npos) << step.reason;
 }
 
+// An extension that would land within 25 % of the I bound goes to the bound itself, where only
+// g's sign decides (sign_only): not a run at 1.15e-3 and then, g keeping its sign, a second dear
+// one at the bound 1e-3. Farther from the bound it lands where the slope puts it.
+TEST(Refinement, AnExtensionWithin25PercentOfTheBoundGoesToTheBoundOnTheSign) {
+  // g straight in ln I: zero 1.73 e-folds below I 0.01, the step 1.25 x that: I 1.15e-3.
+  const double slope = 0.8 / 1.73;
+  const std::vector<CrossingSample> samples = {{0.01, 0.8, 0.01}, {0.03, 0.8 + slope * std::log(3.0), 0.01}};
+  const auto cost = [](double I) { return 1 / I; };
+  const ColumnStep far = crossing_step(1000, samples, 0, 0.1, {5e-4, 0.3}, cost, {0.01, 0.03});
+  ASSERT_EQ(far.kind, ColumnStep::Kind::add) << far.reason;
+  EXPECT_NEAR(far.I_next, 1.15e-3, 0.01e-3);
+  EXPECT_FALSE(far.sign_only);
+  EXPECT_EQ(far.reason.find("at the I bound"), std::string::npos) << far.reason;
+  const ColumnStep near = crossing_step(1000, samples, 0, 0.1, {1e-3, 0.3}, cost, {0.01, 0.03});
+  ASSERT_EQ(near.kind, ColumnStep::Kind::add) << near.reason;
+  EXPECT_DOUBLE_EQ(near.I_next, 1e-3);
+  EXPECT_TRUE(near.sign_only);
+  EXPECT_NE(near.reason.find("; at the I bound, where g's sign decides"), std::string::npos) << near.reason;
+}
+
 }  // namespace
 }  // namespace granular::analysis
