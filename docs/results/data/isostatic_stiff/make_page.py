@@ -36,6 +36,7 @@ PAGE = ROOT / "docs/results/isostatic_stiff.md"
 FIGURE = ROOT / "docs/results/img/isostatic_stiff.svg"
 SWEEP = ROOT / "sweeps/examples/isostatic_stiff.json"
 ARCHIVE = "isostatic_stiff.db.gz"
+RESUMABLE = "isostatic_stiff_resumable.db.gz"  # `granular archive --resumable`: resumes the campaign
 TABLE = {"stiff": (ARCHIVE, "isostatic_stiff", "sweeps/examples/isostatic_stiff.json"),
          "refine": ("../isostatic_refine/isostatic_refine.db.gz", "isostatic_refine",
                     "sweeps/examples/isostatic_refine.json, its own committed store")}
@@ -200,7 +201,12 @@ def page(stores, sweep):
         f"{sweep['refine']['budget_core_hours']:g} core-hours. Run as `nice -n 19 granular run "
         "sweeps/examples/isostatic_stiff.json --db stiff.db --jobs 2` in a copy of isostatic_refine's store "
         "([isostatic_refine.md](isostatic_refine.md)), whose S 1000 runs are this grid's, on this 2-core machine, "
-        "stopped with SIGTERM and resumed between sessions.", "",
+        "stopped with SIGTERM and resumed between sessions."
+        + (f" `{RESUMABLE}` beside the store is the same store as `granular archive --resumable --no-series` wrote "
+           "it at the last stop, the unfinished runs' checkpoints kept: `gunzip -c` it to `stiff.db` and the same "
+           "command resumes the campaign where it stopped, on any machine (a new machine starts without the working "
+           "store: this campaign's two running runs once started over from nothing)."
+           if (HERE / RESUMABLE).exists() else ""), "",
         "![I* against S: the crossings with their brackets](img/isostatic_stiff.svg)", ""]
     parts += budget_section(refine, decisions, runs_by_id, grid_runs)
     parts += line_section(joined, alone, refine, runs)
