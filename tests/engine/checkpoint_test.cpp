@@ -117,13 +117,7 @@ TEST(Checkpoint, WithoutTheDisplacementGammaTheStateHoldsNoneOfItsFields) {
 TEST(Checkpoint, ASignStopRunResumesBitIdenticalAndStillStopsOnTheSign) {
   // sign_stop is a parameter of the state: interrupted in its record, the run resumes, keeps the
   // field and stops where the uninterrupted one stops.
-  RunParameters p = small_run();
-  p.convergence.transient_strain = 0.2;
-  p.convergence.min_strain = 0.5;
-  p.convergence.max_strain = 4.0;
-  p.convergence.rel_tol = 1e-4;
-  p.measure.sample_strain = 0.005;
-  p.measure.gamma_pdf = false;
+  RunParameters p = testing::sign_stop_scene();
   p.convergence.sign_stop = kSignStopDZBulk;
   Simulation reference(p);
   run_to_end(reference);

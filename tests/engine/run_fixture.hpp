@@ -29,6 +29,20 @@ inline RunParameters small_run(double friction = 0.4) {
   return p;
 }
 
+// The small cell at S 100, I 0.1, where δZ_bulk is far from zero, held to an unreachable
+// rel_tol: it runs to max_strain 4 unless a sign_stop ends it (sampled every 0.005, enough
+// independent samples of δZ_bulk within a strain).
+inline RunParameters sign_stop_scene() {
+  RunParameters p = small_run();
+  p.convergence.transient_strain = 0.2;
+  p.convergence.min_strain = 0.5;
+  p.convergence.max_strain = 4.0;
+  p.convergence.rel_tol = 1e-4;
+  p.measure.sample_strain = 0.005;
+  p.measure.gamma_pdf = false;
+  return p;
+}
+
 inline void run_to_end(Simulation& simulation) {
   while (!simulation.done()) simulation.advance(1000);
 }

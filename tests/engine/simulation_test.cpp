@@ -210,22 +210,10 @@ TEST(Simulation, AStoppingRuleOnMuAloneStopsNoLaterAndSaysSo) {
   EXPECT_NE(all.message.find("mu, I, phi, Z, dZ, Ep and dEk all within tolerance"), std::string::npos) << all.message;
 }
 
-// The paper's small cell at S 100, I 0.1, where δZ_bulk is far from zero: held to an
-// unreachable rel_tol it runs to max_strain; with sign_stop it stops once δZ_bulk is 3 errors
-// clear, converged, on the same trajectory up to there.
-RunParameters sign_stop_scene() {
-  RunParameters p = small_run();
-  p.convergence.transient_strain = 0.2;
-  p.convergence.min_strain = 0.5;
-  p.convergence.max_strain = 4.0;
-  p.convergence.rel_tol = 1e-4;
-  p.measure.sample_strain = 0.005;
-  p.measure.gamma_pdf = false;
-  return p;
-}
-
+// Held to an unreachable rel_tol the scene runs to max_strain; with sign_stop it stops once
+// δZ_bulk is 3 errors clear, converged, on the same trajectory up to there.
 TEST(Simulation, ASignStopRunStopsOnceDZBulksSignIsThreeErrorsClear) {
-  RunParameters p = sign_stop_scene();
+  RunParameters p = testing::sign_stop_scene();
   const RunResults held = results_of(p);
   p.convergence.sign_stop = kSignStopDZBulk;
   const RunResults sign = results_of(p);
