@@ -101,8 +101,14 @@ std::string stop_unconverged(Record& record, const RunParameters& parameters, do
   std::ostringstream out;
   out << "reached max_strain " << parameters.convergence.max_strain << " without converging";
   if (parameters.convergence.rel_tol == 0) out << " (rel_tol 0: ran to max_strain as asked)";
-  out << "; " << convergence_verdict(record, parameters).verdict.reason << "; "
-      << steady_verdict(record, parameters, load).reason << "; " << record.steady_note;
+  out << "; " << convergence_verdict(record, parameters).verdict.reason;
+  // A sign_stop run that reached max_strain: why the sign did not settle either.
+  if (parameters.convergence.sign_stop == kSignStopDZBulk)
+    out << "; "
+        << statistics::check_sign("dZ_bulk", record.steady(record["dZ_bulk"]),
+                                  record.measured_strain(parameters.measure.sample_strain), parameters.convergence)
+               .reason;
+  out << "; " << steady_verdict(record, parameters, load).reason << "; " << record.steady_note;
   if (!brake_note.empty()) out << "; " << brake_note;
   return out.str();
 }

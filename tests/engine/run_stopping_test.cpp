@@ -120,6 +120,9 @@ TEST(Stopping, ASignStopRunStopsOnceDZBulksSignIsSettledAndSaysSo) {
       << *message;
   EXPECT_NE(message->find("walls agree"), std::string::npos) << *message;
   EXPECT_FALSE(stop_if_converged(at_zero, notes, p, 100, ""));
+  // At max_strain its message says why the sign did not settle either.
+  const std::string unsettled = stop_unconverged(at_zero, p, 100, "");
+  EXPECT_NE(unsettled.find("; dZ_bulk's sign unsettled: "), std::string::npos) << unsettled;
   // The steady test still holds it: walls that disagree keep a settled sign running.
   for (double& mu : clear["mu_top"]) mu += 0.1;
   EXPECT_FALSE(stop_if_converged(clear, notes, p, 100, ""));
