@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 
+#include "engine/identity.hpp"
 #include "server/json_fields.hpp"
 #include "server/run_parameters_json.hpp"
 
@@ -49,6 +50,17 @@ TEST(WorkerProtocol, ALeaseGrantRoundTripsWithTheRunsParameters) {
   EXPECT_EQ(back.lease_seconds, 180);
   EXPECT_TRUE(back.has_checkpoint);
   EXPECT_EQ(run_parameters_from_json(back.parameters).point.inertial_number, 0.0125);
+}
+
+// A refined run's stopping mode reaches a remote worker: the lease carries sign_stop by name.
+TEST(WorkerProtocol, ALeaseGrantCarriesASignStopByName) {
+  engine::RunParameters parameters;
+  parameters.convergence.sign_stop = engine::kSignStopDZBulk;
+  const json sent = run_parameters_to_json(parameters);
+  EXPECT_EQ(sent["convergence"]["sign_stop"], "dZ_bulk") << sent;
+  const engine::RunParameters back = run_parameters_from_json(sent);
+  EXPECT_EQ(back.convergence.sign_stop, engine::kSignStopDZBulk);
+  EXPECT_EQ(engine::run_identity(back), engine::run_identity(parameters));
 }
 
 TEST(WorkerProtocol, ALeaseGrantWithoutAKeyIsNotRead) {
