@@ -37,13 +37,16 @@ struct StopVerdict {
   statistics::MultiVerdict verdict;
   std::optional<statistics::ConvergenceVerdict> sign;  // set when the sign decided
 };
+// The sign rule on the record's steady δZ_bulk.
+statistics::ConvergenceVerdict sign_verdict(const Record& record, const RunParameters& parameters) {
+  return statistics::check_sign("dZ_bulk", record.steady(record["dZ_bulk"]),
+                                record.measured_strain(parameters.measure.sample_strain), parameters.convergence);
+}
 StopVerdict stopping_verdict(const Record& record, const RunParameters& parameters) {
   StopVerdict stop{convergence_verdict(record, parameters), std::nullopt};
   if (stop.verdict.verdict.converged || parameters.convergence.sign_stop != kSignStopDZBulk)
     return stop;
-  statistics::ConvergenceVerdict sign = statistics::check_sign(
-      "dZ_bulk", record.steady(record["dZ_bulk"]),
-      record.measured_strain(parameters.measure.sample_strain), parameters.convergence);
+  statistics::ConvergenceVerdict sign = sign_verdict(record, parameters);
   if (sign.converged) stop.sign = std::move(sign);
   return stop;
 }
@@ -62,21 +65,7 @@ std::optional<std::string> stop_if_converged(Record& record, StoppingNotes& note
     stop = stopping_verdict(record, parameters);
   }
   const statistics::MultiVerdict& verdict = stop.verdict;
-  if (stop.sign) {
-    const statistics::SteadyVerdict steady = steady_verdict(record, parameters, load);
-    if (!steady.steady) {
-      notes.last_unconverged = "the steady test";
-      notes.steady_reason = steady.reason;
-      return std::nullopt;
-    }
-    std::string message = stop.sign->reason + " and steady (sign_stop dZ_bulk: " +
-                          held_statistics_text(parameters.convergence.stopping_statistics) +
-                          " not held to rel_tol; " + verdict.verdict.reason + "); " +
-                          steady.reason + "; " + record.steady_note;
-    if (!brake_note.empty()) message += "; " + brake_note;
-    return message;
-  }
-  if (!verdict.verdict.converged) {
+  if (!stops(stop)) {
     if (!verdict.statistic.empty()) notes.last_unconverged = verdict.statistic;
     return std::nullopt;
   }
@@ -86,10 +75,15 @@ std::optional<std::string> stop_if_converged(Record& record, StoppingNotes& note
     notes.steady_reason = steady.reason;
     return std::nullopt;
   }
-  // μ's figures, then what decided.
-  std::string message = verdict.verdict.reason + "; " + held_statistics_text(parameters.convergence.stopping_statistics) +
-                        " within tolerance and steady";
-  if (!notes.last_unconverged.empty()) message += ", " + notes.last_unconverged + " the last to pass";
+  const std::string held = held_statistics_text(parameters.convergence.stopping_statistics);
+  std::string message;
+  if (stop.sign) {  // the sign's figures, then what the stopping rule had not met
+    message = stop.sign->reason + " and steady (sign_stop dZ_bulk: " + held + " not held to rel_tol; " +
+              verdict.verdict.reason + ")";
+  } else {  // μ's figures, then what decided
+    message = verdict.verdict.reason + "; " + held + " within tolerance and steady";
+    if (!notes.last_unconverged.empty()) message += ", " + notes.last_unconverged + " the last to pass";
+  }
   message += "; " + steady.reason + "; " + record.steady_note;
   if (!brake_note.empty()) message += "; " + brake_note;
   return message;
@@ -104,10 +98,7 @@ std::string stop_unconverged(Record& record, const RunParameters& parameters, do
   out << "; " << convergence_verdict(record, parameters).verdict.reason;
   // A sign_stop run that reached max_strain: why the sign did not settle either.
   if (parameters.convergence.sign_stop == kSignStopDZBulk)
-    out << "; "
-        << statistics::check_sign("dZ_bulk", record.steady(record["dZ_bulk"]),
-                                  record.measured_strain(parameters.measure.sample_strain), parameters.convergence)
-               .reason;
+    out << "; " << sign_verdict(record, parameters).reason;
   out << "; " << steady_verdict(record, parameters, load).reason << "; " << record.steady_note;
   if (!brake_note.empty()) out << "; " << brake_note;
   return out.str();

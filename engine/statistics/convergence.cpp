@@ -16,19 +16,23 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0, do
   return buffer;
 }
 
-// Rule 5 of check_convergence: the window's halves agree within kHalvesAgreement errors. The
-// reason on disagreement; empty when they agree.
-std::string halves_disagreement(std::span<const double> samples, const std::string& name) {
+// Rule 5 of check_convergence: the window's halves, each block-averaged on its own, agree within
+// kHalvesAgreement errors. `disagreement` is the reason when they do not, empty when they do.
+struct Halves {
+  Estimate first, second;
+  std::string disagreement;
+};
+Halves compare_halves(std::span<const double> samples, const std::string& name) {
   const std::size_t half = samples.size() / 2;
-  const Estimate first = block_average(samples.first(half));
-  const Estimate second = block_average(samples.subspan(half));
+  Halves halves{block_average(samples.first(half)), block_average(samples.subspan(half)), ""};
   // |x̄₁ − x̄₂| <= z sqrt(e₁² + e₂²)
-  const double difference = std::abs(first.mean - second.mean);
-  const double combined = std::hypot(first.error, second.error);
-  if (difference <= kHalvesAgreement * combined) return "";
-  return "halves disagree: " + name +
-         format(" %.4g +- %.2g then %.4g +- %.2g", first.mean, first.error, second.mean,
-                second.error);
+  const double difference = std::abs(halves.first.mean - halves.second.mean);
+  const double combined = std::hypot(halves.first.error, halves.second.error);
+  if (!(difference <= kHalvesAgreement * combined))
+    halves.disagreement = "halves disagree: " + name +
+                          format(" %.4g +- %.2g then %.4g +- %.2g", halves.first.mean, halves.first.error,
+                                 halves.second.mean, halves.second.error);
+  return halves;
 }
 
 ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_strain,
@@ -67,17 +71,15 @@ ConvergenceVerdict check_one(const StatisticSeries& statistic, double measured_s
                      format(" (< %.0f)", kMinIndependentSamples);
     return verdict;
   }
-  if (std::string halves = halves_disagreement(samples, name); !halves.empty()) {
-    verdict.reason = halves;
+  const Halves halves = compare_halves(samples, name);
+  if (!halves.disagreement.empty()) {
+    verdict.reason = halves.disagreement;
     return verdict;
   }
-  const std::size_t half = samples.size() / 2;
-  const double first = block_average(samples.first(half)).mean,
-               second = block_average(samples.subspan(half)).mean;
   verdict.converged = true;
   verdict.reason = format("converged: relative error %.3g <= %.3g, %.0f independent samples",
                           verdict.relative_error, tolerance, whole.independent_samples) +
-                   format(", halves %.4g and %.4g agree", first, second);
+                   format(", halves %.4g and %.4g agree", halves.first.mean, halves.second.mean);
   return verdict;
 }
 
@@ -112,8 +114,8 @@ ConvergenceVerdict check_sign(const char* name, std::span<const double> samples,
                      label + format(" (< %.0f)", kMinIndependentSamples);
     return verdict;
   }
-  if (std::string halves = halves_disagreement(samples, label); !halves.empty()) {
-    verdict.reason = halves;
+  if (const Halves halves = compare_halves(samples, label); !halves.disagreement.empty()) {
+    verdict.reason = halves.disagreement;
     return verdict;
   }
   verdict.converged = true;
