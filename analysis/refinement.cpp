@@ -77,7 +77,7 @@ Candidate column_candidate(const sched::RefineTarget& target, std::size_t index,
 void crossing_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
                       const std::vector<double>& S_values,
                       const std::vector<ExistingPoint>& existing, IRange bounds,
-                      const RunCost& cost, std::vector<Candidate>& out) {
+                      const RunCost& cost, double max_strain_cap, std::vector<Candidate>& out) {
   const CrossoverLine* line = line_of(a.crossovers, target.name);
   for (double S : S_values) {
     std::vector<CrossingSample> samples;
@@ -99,7 +99,9 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
                   crossing_step(S, samples, common_error, target.tolerance, bounds, cost_of_I,
                                 existing_at(existing, a.mu_p, S), shape_exponent_of(target.name)),
                   existing, a.mu_p, S);
-    if (step.kind == ColumnStep::Kind::add) step.rel_tol = rel_tol;
+    // Its error the runs' noise: more strain on the noisiest, where runs may be continued.
+    if (max_strain_cap > 0) step = more_strain_on_run(step, existing, a.mu_p, S, max_strain_cap);
+    if (step.kind == ColumnStep::Kind::add && step.continue_run.empty()) step.rel_tol = rel_tol;
     // Only a line with a sign rule stops on its sign.
     step.sign_only = step.sign_only && sched::sign_stop_for(target.name) != engine::kSignStopNone;
     out.push_back(column_candidate(target, index, a.mu_p, S, step, step.I_star));
@@ -209,8 +211,11 @@ Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,
                                      const std::vector<ExistingPoint>& existing,
-                                     double committed_core_hours, const RunCost& cost) {
+                                     double committed_core_hours, const RunCost& cost,
+                                     const ContinuationCost& continuation) {
   const IRange bounds{spec.I_bounds.first, spec.I_bounds.second};
+  // No continuation priced: no run is continued (its column stalls on its noise, as it says).
+  const double max_strain_cap = continuation ? spec.max_strain : 0;
   // The columns are the campaign's (μp, S), whether or not the analysis could use their runs:
   // a target is not met where nothing was measured.
   std::vector<std::pair<double, double>> points;
@@ -245,7 +250,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       const MuPAnalysis& a = by_mu_p[m];
       const std::size_t first = candidates.size();
       if (target.kind == sched::RefineTarget::Kind::line) {
-        crossing_columns(target, t, a, S_of[m], existing, bounds, cost, candidates);
+        crossing_columns(target, t, a, S_of[m], existing, bounds, cost, max_strain_cap,
+                         candidates);
         if (busy.empty()) new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
       } else if (target.name == "mu_c")
         error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,
@@ -271,8 +277,16 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     Stopping stopping;
   };
   std::vector<Adding> adding;
+  const auto continued = [&](const ColumnStep& step) {
+    return std::find_if(existing.begin(), existing.end(),
+                        [&](const ExistingPoint& p) { return p.run_id == step.continue_run; });
+  };
   for (std::size_t k = 0; k < candidates.size(); ++k)
     if (const Candidate& c = candidates[k]; c.step.kind == ColumnStep::Kind::add) {
+      if (!c.step.continue_run.empty()) {  // more strain on a run: it keeps its own stopping
+        adding.push_back({continuation(*continued(c.step), c.step.continue_to_max_strain), k, {}});
+        continue;
+      }
       const Stopping stopping = stopping_at(candidates, k, spec);
       adding.push_back(
           {cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics, stopping.rel_tol), k,
@@ -313,6 +327,14 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                       run_cost,        c.step.reason,     stopping.statistics};
     proposal.rel_tol = stopping.rel_tol;
     proposal.sign_stop = stopping.sign_stop;
+    if (!c.step.continue_run.empty()) {  // the run as it is, with more strain
+      const ExistingPoint& run = *continued(c.step);
+      proposal.continues_run = run.run_id;
+      proposal.max_strain = c.step.continue_to_max_strain;
+      proposal.rel_tol = run.rel_tol;
+      decision.runs.push_back(proposal);
+      continue;
+    }
     decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
   }
   for (auto& c : candidates) {

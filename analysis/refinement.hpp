@@ -24,6 +24,9 @@
 //     bracket is narrower than the precision itself, or once g changes sign more than once
 //     among the runs: the error is then the runs' noise, which more strain would reduce, not
 //     another point.
+//   * stalled on the runs' noise (either way above), with a ContinuationCost and
+//     spec.max_strain > 0: the noisiest run goes on to a larger max_strain instead
+//     (refinement_steps.hpp more_strain_on_run), priced from where it goes on.
 // - a fit (μc and δZ₀ per S, α per μp): met when its error ≤ the target; else a run at the
 //   lowest I of the column ÷√10 (α: at the S where that run is cheapest). At the lower I bound
 //   (μc, δZ₀) the error is the lowest runs' noise: the same I again with half the rel_tol of the
@@ -80,6 +83,14 @@ struct ColumnStep {
   // add: an extension to the I bound, where only g's sign decides (the crossing bracketed, or
   // none within the bounds); the run stops on it where the line has a sign rule (sign_stop_for)
   bool sign_only = false;
+  // stalled on the runs' noise: the (measured) I of the run whose noise sets the error, and how
+  // many times its measured strain would bring the error within the precision (σ ∝ 1/√strain)
+  double noisy_I = 0;
+  double strain_factor = 0;
+  // add: not a new run but more strain on the column's run `continue_run` (at I_next), its
+  // max_strain raised to continue_to_max_strain
+  std::string continue_run = "";
+  double continue_to_max_strain = 0;
 };
 const char* to_string(ColumnStep::Kind kind);
 
@@ -109,6 +120,10 @@ struct Proposal {
   double warm_start_I = 0;                // that run's target I
   double rel_tol = 0;  // the run's rel_tol (0: the sweep's): a run again at an I, for more strain
   int sign_stop = 0;   // ConvergenceParameters::sign_stop: it stops also once its g's sign is clear
+  // More strain on a run the campaign has, not a new run: that run ("": a new run) goes on to
+  // this max_strain (it keeps its own stopping rule and start).
+  std::string continues_run = "";
+  double max_strain = 0;
 };
 
 // Where one target stands at one column (S NaN for α, which is per μp).
@@ -147,6 +162,13 @@ struct ExistingPoint {
   // It ended without converging, at its max_strain or its overlap bound: more strain is not to
   // be had there (the same run again stops where it stopped).
   bool strain_capped = false;
+  // For more strain on the run itself: its strain reached, the strain it began measuring at and
+  // its max_strain; `continuable`: it ended unconverged at its max_strain (the store reopens it
+  // with a higher one: it goes on from its checkpoint or, without one, runs again from its
+  // start), not converged, failed or at its overlap bound.
+  double strain = 0, measuring_start_strain = 0, max_strain = 0;
+  bool continuable = false;
+  bool checkpointed = false;  // it keeps its last state: more strain goes on from there
 };
 
 // Core-hours of a run the sweep would make at (μp, S, I), stopping on `stopping_statistics`
@@ -154,10 +176,17 @@ struct ExistingPoint {
 using RunCost = std::function<double(double mu_p, double S, double I,
                                      std::uint64_t stopping_statistics, double rel_tol)>;
 
+// Core-hours of taking the campaign's run `run` on to `max_strain` (from its checkpoint, or from
+// the start without one).
+using ContinuationCost = std::function<double(const ExistingPoint& run, double max_strain)>;
+
+// `continuation`: how dear more strain on a run is; none: a crossing whose error is its runs'
+// noise stalls (no run is continued).
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,
                                      const std::vector<ExistingPoint>& existing,
-                                     double committed_core_hours, const RunCost& cost);
+                                     double committed_core_hours, const RunCost& cost,
+                                     const ContinuationCost& continuation = nullptr);
 
 // "x" with 3 significant digits, as a proposed I is rounded.
 double round_significant(double x, int digits = 3);

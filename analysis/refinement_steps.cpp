@@ -64,6 +64,49 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
   return step;
 }
 
+ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>& existing,
+                              double mu_p, double S, double max_strain_cap) {
+  if (step.kind != ColumnStep::Kind::stalled || !(step.noisy_I > 0) || !(step.strain_factor > 1))
+    return step;
+  const ExistingPoint* run = nullptr;  // the run whose measured I is noisy_I: nearest in ln I
+  for (const auto& p : existing)
+    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.I_target > 0 && !p.run_id.empty() &&
+        (!run || std::abs(std::log(p.I_target / step.noisy_I)) <
+                     std::abs(std::log(run->I_target / step.noisy_I))))
+      run = &p;
+  if (!run) return step;
+  const std::string which = "its run at I " + text(run->I_target);
+  if (!run->continuable || !run->left_out.empty()) {
+    step.reason += "; " + which + " cannot go on (" +
+                   (run->left_out.empty() ? std::string("it did not end at its max_strain")
+                                          : "left out of the analysis: " + run->left_out) +
+                   ")";
+    return step;
+  }
+  const double measured = run->strain - run->measuring_start_strain;
+  if (!(measured > 0)) return step;
+  // σ ∝ 1/√(measured strain): strain_factor times the measured strain, the same start
+  const double wanted = std::ceil(run->measuring_start_strain + step.strain_factor * measured);
+  const double max_strain = std::min(wanted, max_strain_cap);
+  if (max_strain < run->max_strain + 1) {
+    step.reason += "; " + which + " has max_strain " + text(run->max_strain) +
+                   ", the refinement's most (refine.max_strain " + text(max_strain_cap) + ")";
+    return step;
+  }
+  const double factor = (max_strain - run->measuring_start_strain) / measured;
+  step.kind = ColumnStep::Kind::add;
+  step.I_next = run->I_target;
+  step.continue_run = run->run_id;
+  step.continue_to_max_strain = max_strain;
+  step.reason += "; so " + which + " goes on to max_strain " + text(max_strain) + " (" +
+                 text(factor) + " x its measured strain " + text(measured) + ", its noise / " +
+                 text(std::sqrt(factor)) + ")" +
+                 (max_strain < wanted ? ", the refinement's most (refine.max_strain)" : "") +
+                 (run->checkpointed ? ", from its checkpoint at strain " + text(run->strain)
+                                    : ", from the start: its checkpoint was not kept");
+  return step;
+}
+
 }  // namespace refinement_steps
 
 using namespace refinement_steps;
@@ -130,6 +173,22 @@ BestBeyond best_precision_beyond(const CrossingSample& end, const CrossingSample
   return best;
 }
 
+// How many times the end run's measured strain would let a crossing beyond it be located to the
+// precision (σ_g ∝ 1/√strain, the neighbour as it is): the smallest factor 1.25^k, at most 16,
+// after which the end is no longer at zero within its noise or best_precision_beyond is within.
+double strain_factor_beyond(const CrossingSample& end, const CrossingSample& neighbour,
+                            double precision) {
+  double factor = 1;
+  while (factor < 16) {
+    factor *= 1.25;
+    CrossingSample quieter = end;
+    quieter.g_error = end.g_error / std::sqrt(factor);
+    const BestBeyond best = best_precision_beyond(quieter, neighbour);
+    if (!(best.precision > precision)) break;  // NaN: no longer at zero within its noise
+  }
+  return std::min(factor, 16.0);
+}
+
 // No sign change among the column's runs: extend past the end nearer to g = 0, 25 % past the
 // zero predicted there (analysis/refinement_extension.hpp: on the line's shape, the end's slope
 // or the chord), by a factor 2 to 10 in I; stalled where g is flat at zero within its noise at
@@ -170,14 +229,18 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
     return stalled("no crossing within the I bounds: " + sign +
                    " at every run, as far as the run at the bound I " + text(edge));
   const CrossingSample& neighbour = go_down ? samples[1] : samples[samples.size() - 2];
-  if (const BestBeyond best = best_precision_beyond(end, neighbour); best.precision > precision)
-    return stalled("g is at zero within its noise at I " + text(end.I) + " (" + text(end.g) +
+  if (const BestBeyond best = best_precision_beyond(end, neighbour); best.precision > precision) {
+    ColumnStep noisy = stalled("g is at zero within its noise at I " + text(end.I) + " (" + text(end.g) +
                    " +- " + text(end.g_error) + ") and changes by at most " +
                    text(best.steepest_slope) + " per e-fold in I toward I " + text(neighbour.I) +
                    " (" + text(neighbour.g) + " +- " + text(neighbour.g_error) +
                    "): a crossing beyond it is located to +- " + text(100 * best.precision) +
                    " % at best (its noise over sqrt 2 times that), not " + text(100 * precision) +
                    " %: less noise (more strain or more grains), not more points");
+    noisy.noisy_I = end.I;
+    noisy.strain_factor = strain_factor_beyond(end, neighbour, precision);
+    return noisy;
+  }
   step.bracket_lo = step.bracket_hi = end.I;
   // To the bound: the run there brackets the crossing or rules it out, by g's sign alone.
   step.sign_only = std::abs(std::log(next / edge)) < kSameRun;
@@ -242,20 +305,35 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
     return step;
   }
   const double lo = std::log(p.I_below), hi = std::log(p.I_above), width = hi - lo;
+  // A bracket whose error is its runs' noise: the noisier of its two runs, with (twice the
+  // square of error now over precision) times its measured strain (σ ∝ 1/√strain; twice, as
+  // the other run keeps its noise), 2 to 16 times.
+  const auto noise_limited = [&](ColumnStep s) {
+    const CrossingSample* noisier = nullptr;
+    for (const auto& sample : samples)
+      if ((sample.I == p.I_below || sample.I == p.I_above) &&
+          (!noisier || sample.g_error > noisier->g_error))
+        noisier = &sample;
+    if (noisier && noisier->g_error > 0) {
+      s.noisy_I = noisier->I;
+      s.strain_factor = std::clamp(2 * (s.now / precision) * (s.now / precision), 2.0, 16.0);
+    }
+    return s;
+  };
   if (p.sign_changes > 1) {
     step.kind = ColumnStep::Kind::stalled;
     step.reason =
         "g changes sign " + std::to_string(p.sign_changes) + " times among the runs (I* " +
         text(p.I) + " +- " + text(100 * step.now) +
         " %): the runs' noise, not their spacing, sets the error (more strain, not more points)";
-    return step;
+    return noise_limited(step);
   }
   if (width <= precision) {
     step.kind = ColumnStep::Kind::stalled;
     step.reason = "bracket [" + text(p.I_below) + ", " + text(p.I_above) +
                   "] is narrower than the precision: the error is the runs' noise (more strain, "
                   "not more points)";
-    return step;
+    return noise_limited(step);
   }
   const bool bisect = p.poorly_resolved || p.error_from_bracket;
   const double u =

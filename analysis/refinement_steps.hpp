@@ -23,4 +23,12 @@ ColumnStep stalled(std::string reason, double now = std::numeric_limits<double>:
 ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint>& existing,
                                 double mu_p, double S);
 
+// A crossing's column stalled on its runs' noise (the step's noisy_I and strain_factor): the run
+// there (the column's nearest in I to noisy_I) goes on to a larger max_strain, so that its
+// measured strain grows by strain_factor (σ ∝ 1/√strain), rounded up to a whole strain and at
+// most `max_strain_cap`; still stalled, and saying why, where that run cannot go on (it
+// converged, crossed its overlap bound, failed or was left out) or is at the cap already.
+ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>& existing,
+                              double mu_p, double S, double max_strain_cap);
+
 }  // namespace granular::analysis::refinement_steps

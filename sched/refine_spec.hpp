@@ -115,6 +115,14 @@ struct RefineSpec {
   // An added run warm-starts from the finished run of its (S, μp) nearest in I (off by default:
   // on the one line measured the saving was nil, docs/results/warm_start.md).
   bool warm_start = false;
+  // Where a crossing's error is its runs' noise, the refinement takes the noisiest run on to a
+  // larger max_strain, up to this (the sweep file's refine.max_strain; by default 4 × the sweep's
+  // max_strain, set by the parser; 0: never).
+  double max_strain = 0;
 };
+
+// refine.max_strain's default, as a multiple of the sweep's max_strain: 4× the strain, half the
+// noise.
+inline constexpr double kDefaultMoreStrainFactor = 4;
 
 }  // namespace granular::sched

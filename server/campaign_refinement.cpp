@@ -66,10 +66,12 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   for (const auto& excluded : analysis.excluded)
     left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
   // A warm start's possible sources: the runs that ended with their end state kept.
-  std::set<std::string> with_end_state;
-  if (spec.refine->warm_start)
-    for (std::string& id : store.campaign_runs_with_checkpoint(campaign_id))
-      with_end_state.insert(std::move(id));
+  // A warm start's possible sources (with warm_start) and where more strain on a run goes on
+  // from: the runs that ended with their end state kept.
+  std::set<std::string> checkpointed, with_end_state;
+  for (std::string& id : store.campaign_runs_with_checkpoint(campaign_id))
+    checkpointed.insert(std::move(id));
+  if (spec.refine->warm_start) with_end_state = checkpointed;
   std::vector<analysis::ExistingPoint> existing;
   for (const auto& run : inputs.runs) {
     const auto why = left_out.find(run.run_id);
@@ -77,11 +79,18 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
         run.state == store::RunState::converged || run.state == store::RunState::unconverged;
     const bool settled =
         run.state != store::RunState::pending && run.state != store::RunState::running;
-    existing.push_back(
-        {run.parameters.point.friction, run.parameters.point.stiffness,
-         run.parameters.point.inertial_number, why != left_out.end() ? why->second : "", run.run_id,
-         ended && with_end_state.count(run.run_id) > 0, settled, run.parameters.convergence.rel_tol,
-         run.state == store::RunState::unconverged || run.state == store::RunState::overlap_bound});
+    analysis::ExistingPoint point{
+        run.parameters.point.friction, run.parameters.point.stiffness,
+        run.parameters.point.inertial_number, why != left_out.end() ? why->second : "", run.run_id,
+        ended && with_end_state.count(run.run_id) > 0, settled, run.parameters.convergence.rel_tol,
+        run.state == store::RunState::unconverged || run.state == store::RunState::overlap_bound};
+    point.strain = run.strain;
+    point.measuring_start_strain =
+        run.statistics ? run.statistics->measuring_start_strain : run.strain;
+    point.max_strain = run.parameters.convergence.max_strain;
+    point.continuable = run.state == store::RunState::unconverged && run.statistics;
+    point.checkpointed = checkpointed.count(run.run_id) > 0;
+    existing.push_back(point);
   }
   // The machine's calibration, as `plan --db` and POST /api/campaigns use it (never a probe here:
   // a decision must not spend a core's seconds), for both what is committed and what is added.
@@ -103,8 +112,24 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
                                                        // admitted
     }
   };
+  // More strain on a run: its shear's cost per strain, from where it goes on (its checkpoint, or
+  // the start without one) to the new max_strain.
+  const analysis::ContinuationCost continuation_cost = [&](const analysis::ExistingPoint& point,
+                                                           double max_strain) {
+    for (const auto& run : inputs.runs)
+      if (run.run_id == point.run_id) {
+        engine::RunParameters longer = run.parameters;
+        longer.convergence.max_strain = max_strain;
+        const sweeps::RunEstimate estimate = sweeps::estimate_run(longer, calibration);
+        const double shear_share = estimate.shear_particle_steps / estimate.particle_steps;
+        const double per_strain = estimate.core_seconds * shear_share / estimate.strain;
+        return per_strain * (max_strain - (point.checkpointed ? point.strain : 0)) / 3600;
+      }
+    return std::numeric_limits<double>::infinity();
+  };
   round.decision = analysis::decide_refinement(*spec.refine, analysis, existing,
-                                               round.committed_core_hours, run_cost);
+                                               round.committed_core_hours, run_cost,
+                                               continuation_cost);
   return round;
 }
 
@@ -122,6 +147,13 @@ RoundResult refine_round(store::Store& store, std::int64_t campaign_id,
   RoundResult round = assess(store, campaign_id, spec);
   std::vector<store::RefinedRun> runs;
   for (const auto& proposal : round.decision.runs) {
+    if (!proposal.continues_run.empty()) {  // more strain on a run the campaign has
+      store::RefinedRun run{{}, why_text(proposal)};
+      run.continue_run_id = proposal.continues_run;
+      run.max_strain = proposal.max_strain;
+      runs.push_back(std::move(run));
+      continue;
+    }
     store::RefinedRun run{refined_parameters(spec, proposal), why_text(proposal)};
     if (!proposal.warm_start_from.empty())
       if (const auto source = store.find_run(proposal.warm_start_from);

@@ -112,7 +112,7 @@ constexpr std::array kSweepKeys = {
                           "values for some runs",
              ""},
     SweepKey{"refine", "{\"budget_core_hours\", \"targets\": [{\"line\", \"precision\"} | {\"fit\", \"error\"}], "
-                       "\"bounds\": {\"I\": [lo, hi], \"S\": [lo, hi]}, \"max_S_ratio\", \"warm_start\"}: runs "
+                       "\"bounds\": {\"I\": [lo, hi], \"S\": [lo, hi]}, \"max_S_ratio\", \"warm_start\", \"max_strain\"}: runs "
                        "added after the grid (and at new S within bounds.S) until every target is met or the "
                        "budget is spent",
              ""},

@@ -22,6 +22,7 @@ std::string refinement_prefix(std::int64_t campaign_id) {
 }  // namespace
 
 std::string refined_run_identity(const RefinedRun& run) {
+  if (!run.continue_run_id.empty()) return run.continue_run_id;
   return run.warm_start_from.empty()
              ? engine::run_identity(run.parameters)
              : engine::warm_start_identity(run.parameters, run.warm_start_from,
@@ -50,11 +51,45 @@ RefinedRunsAdded Store::add_refined_runs(std::int64_t campaign_id, std::span<con
 INSERT INTO provenance (run_id, recorded_at, code_version, compiler_flags, host, seed, note)
 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
 )sql");
+  sqlite::Statement continued(db, "SELECT r.max_strain, " + codec::parameter_columns("r") + R"sql(
+FROM runs r WHERE r.run_id = ?1 AND r.status IN ()sql" + run_states_sql(RunEvent::extend, RunState::pending) + ")");
+  sqlite::Statement reopen(db, R"sql(
+UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
+  message = 'more strain (refinement)', updated_at = ?4
+WHERE run_id = ?1
+)sql");
+  const auto record_why = [&](const std::string& run_id, const RefinedRun& run) {
+    const Provenance here =
+        local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
+    why.reset();
+    why.bind_all(run_id, now, here.code_version, here.compiler_flags, here.host,
+                 static_cast<std::int64_t>(here.seed), here.note)
+        .run();
+  };
   RefinedRunsAdded added;
   std::set<std::string> seen;
   for (const RefinedRun& run : runs) {
     const std::string run_id = refined_run_identity(run);
     if (!seen.insert(run_id).second) continue;
+    if (!run.continue_run_id.empty()) {  // more strain: reopened with a larger max_strain
+      linked.reset();
+      if (!linked.bind_all(campaign_id, run_id).step())
+        throw StoreError("run " + run_id + " is not in campaign " + std::to_string(campaign_id) +
+                         ": a refinement continues only its own runs");
+      continued.reset();
+      // Decided before (its max_strain is there already) or no longer unconverged: nothing to do.
+      if (!continued.bind_all(run_id).step() || continued.real(0) >= run.max_strain) continue;
+      engine::RunParameters parameters = codec::read_parameters(continued, 1);
+      parameters.convergence.max_strain = run.max_strain;
+      reopen.reset();
+      reopen.bind_all(run_id, run.max_strain, impl_->cost_of(parameters), now).run();
+      RefinedRun stored = run;
+      stored.parameters = parameters;
+      record_why(run_id, stored);
+      added.run_ids.push_back(run_id);
+      impl_->refresh_campaigns_of_run(run_id);  // it may be another campaign's too
+      continue;
+    }
     linked.reset();
     if (linked.bind_all(campaign_id, run_id).step()) continue;  // decided before: nothing to do
     exists.reset();
@@ -68,12 +103,7 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
     }
     link.reset();
     link.bind_all(campaign_id, run_id).run();
-    const Provenance here =
-        local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
-    why.reset();
-    why.bind_all(run_id, now, here.code_version, here.compiler_flags, here.host,
-                 static_cast<std::int64_t>(here.seed), here.note)
-        .run();
+    record_why(run_id, run);
     added.run_ids.push_back(run_id);
   }
   if (!added.run_ids.empty()) impl_->refresh_campaign(campaign_id);

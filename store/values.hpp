@@ -210,6 +210,10 @@ struct RefinedRun {
   // that run's max_strain; its id is then engine::warm_start_identity.
   std::string warm_start_from = "";
   double source_max_strain = 0;
+  // More strain on a run the campaign has, not a new run: that run's id (`parameters` are then
+  // not used) and the max_strain it goes on to.
+  std::string continue_run_id = "";
+  double max_strain = 0;
 };
 // The id a RefinedRun is stored under.
 std::string refined_run_identity(const RefinedRun& run);

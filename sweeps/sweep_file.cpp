@@ -436,6 +436,8 @@ SweepSpec parse_sweep(std::string_view json_text, const std::string& default_nam
   // identity; only when given, so the definitions of fixed grids are unchanged.
   if (root.contains("refine")) {
     spec.refine = read_refine(root["refine"]);
+    if (spec.refine->max_strain < 0)
+      spec.refine->max_strain = sched::kDefaultMoreStrainFactor * base.convergence.max_strain;
     canonical["refine"] = root["refine"];
   }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <cmath>
 #include <set>
 #include <string>
 #include <utility>
@@ -86,7 +87,7 @@ std::pair<double, double> read_bounds(const std::string& path, const json& given
 
 sched::RefineSpec read_refine(const json& given) {
   require_object(kPath, given,
-                 {"budget_core_hours", "targets", "bounds", "max_S_ratio", "warm_start"});
+                 {"budget_core_hours", "targets", "bounds", "max_S_ratio", "warm_start", "max_strain"});
   sched::RefineSpec spec;
   const std::string budget_path = child(kPath, "budget_core_hours");
   if (!given.contains("budget_core_hours"))
@@ -129,6 +130,15 @@ sched::RefineSpec read_refine(const json& given) {
   }
   if (given.contains("warm_start"))
     spec.warm_start = boolean(child(kPath, "warm_start"), given["warm_start"]);
+  if (given.contains("max_strain")) {
+    const std::string strain_path = child(kPath, "max_strain");
+    spec.max_strain = number(strain_path, given["max_strain"]);
+    if (!(spec.max_strain >= 0) || !std::isfinite(spec.max_strain))
+      throw SweepError(strain_path, shown(given["max_strain"]),
+                       "must be >= 0 (0: never more strain on a run than the sweep's max_strain)");
+  } else {
+    spec.max_strain = -1;  // the sweep's max_strain times kDefaultMoreStrainFactor (parse_sweep)
+  }
   return spec;
 }
 

@@ -14,7 +14,9 @@ namespace granular::sweeps::detail {
 // budget > 0; at least one target, each a known line with precision > 0 or a known fit with
 // error > 0, no target twice; bounds.I required, lo < hi, both within the parameter table's
 // range of I (bounds.S likewise, optional: S values may be added within it); "max_S_ratio" > 1
-// (needs bounds.S) and "warm_start" (a boolean, default false), both optional.
+// (needs bounds.S), "warm_start" (a boolean, default false) and "max_strain" (>= 0: how far a
+// noisy run may be taken on; absent: -1 here, 4 × the sweep's max_strain once parse_sweep knows
+// it), all optional.
 sched::RefineSpec read_refine(const nlohmann::json& given);
 
 }  // namespace granular::sweeps::detail

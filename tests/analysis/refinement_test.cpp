@@ -573,3 +573,162 @@ TEST(Refinement, AnExtensionWithin25PercentOfTheBoundGoesToTheBoundOnTheSign) {
 
 }  // namespace
 }  // namespace granular::analysis
+
+namespace granular::analysis {
+namespace {
+
+// The μp 0.4, S 1000 column of isostatic_stiff: δZ_bulk at zero within its noise at its lowest
+// run and flat toward its neighbour, so no run below could locate I* to 10 %
+// (AnExtensionStallsWhereGIsFlatAtZeroWithinItsNoise). With a price for more strain the policy
+// takes that lowest run on to a larger max_strain instead: just enough measured strain
+// (1.25^k times) that, its noise ∝ 1/√strain, the same rule no longer stalls.
+struct NoisyColumn {
+  const CrossingSample end{5.55e-5, 0.0041, 0.0056}, flat{9.7e-5, 0.0025, 0.005},
+      far{1e-3, 0.095, 0.0046};
+  CampaignAnalysis analysis;
+  std::vector<ExistingPoint> existing;
+  NoisyColumn() {
+    MuPAnalysis a;
+    a.mu_p = 0.4;
+    a.S_values = {1000};
+    for (const CrossingSample& s : {end, flat, far})
+      a.crossovers.isostatic.samples.push_back({1000, s.I, s.g, s.g_error, 0, 0});
+    analysis.by_mu_p.push_back(a);
+    for (auto [I, id] : {std::pair{5.33e-5, "lowest"}, {1e-4, "middle"}, {1e-3, "grid"}}) {
+      ExistingPoint p{0.4, 1000, I, "", id, false, true, 0.033, true};
+      p.strain = 20;
+      p.measuring_start_strain = 2;
+      p.max_strain = 20;
+      p.continuable = true;
+      p.checkpointed = true;
+      existing.push_back(p);
+    }
+  }
+  // The column's step with the lowest run's noise divided by √factor.
+  ColumnStep step_with_lowest_quieter(double factor) const {
+    std::vector<CrossingSample> samples = {end, flat, far};
+    samples[0].g_error /= std::sqrt(factor);
+    return crossing_step(1000, samples, 0, 0.1, {1e-5, 0.3}, [](double I) { return 1 / I; },
+                         {5.33e-5, 1e-4, 1e-3}, kIsostaticShapeExponent);
+  }
+};
+
+sched::RefineSpec noisy_spec(double max_strain) {
+  sched::RefineSpec s = spec(0.1, 100);
+  s.I_bounds = {1e-5, 0.3};
+  s.max_strain = max_strain;
+  return s;
+}
+
+// Core-hours: 0.05 per strain from where the run goes on.
+const ContinuationCost kPerStrain = [](const ExistingPoint& run, double max_strain) {
+  return 0.05 * (max_strain - (run.checkpointed ? run.strain : 0));
+};
+
+TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
+  NoisyColumn column;
+  RefinementDecision decision = decide_refinement(noisy_spec(80), column.analysis,
+                                                  column.existing, 0, kCheapHighI, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& more = decision.runs[0];
+  EXPECT_EQ(more.continues_run, "lowest");
+  EXPECT_EQ(more.I, 5.33e-5);
+  ASSERT_GT(more.max_strain, 20);
+  EXPECT_EQ(more.max_strain, std::ceil(more.max_strain));  // a whole strain
+  EXPECT_NEAR(more.predicted_core_hours, 0.05 * (more.max_strain - 20), 1e-12);
+  EXPECT_NE(more.reason.find("so its run at I 5.33e-05 goes on to max_strain"), std::string::npos)
+      << more.reason;
+  EXPECT_NE(more.reason.find("from its checkpoint at strain 20"), std::string::npos) << more.reason;
+  // Enough: with its measured strain that many times, its noise ÷ √ of it, the column no longer
+  // stalls on the noise; with a factor 1.25 less it would.
+  const double factor = (more.max_strain - 2) / 18;
+  EXPECT_NE(column.step_with_lowest_quieter(factor).kind, ColumnStep::Kind::stalled);
+  EXPECT_EQ(column.step_with_lowest_quieter(factor / 1.25 / 1.06).kind, ColumnStep::Kind::stalled);
+  ASSERT_EQ(decision.columns.size(), 1u);
+  EXPECT_EQ(decision.columns[0].state, "add");
+
+  // Without its checkpoint it runs again from the start: priced from strain 0.
+  column.existing[0].checkpointed = false;
+  decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 0, kCheapHighI,
+                               kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_NEAR(decision.runs[0].predicted_core_hours, 0.05 * decision.runs[0].max_strain, 1e-12);
+  EXPECT_NE(decision.runs[0].reason.find("from the start: its checkpoint was not kept"),
+            std::string::npos);
+  column.existing[0].checkpointed = true;
+
+  // Within the budget only: the column's state says so.
+  decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 99.9,
+                               kCheapHighI, kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_EQ(decision.columns[0].state, "budget");
+}
+
+TEST(Refinement, MoreStrainStopsAtRefineMaxStrainAndOnlyForARunThatCanGoOn) {
+  NoisyColumn column;
+  // Capped at refine.max_strain, and said so.
+  RefinementDecision decision = decide_refinement(noisy_spec(30), column.analysis,
+                                                  column.existing, 0, kCheapHighI, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].max_strain, 30);
+  EXPECT_NE(decision.runs[0].reason.find("the refinement's most (refine.max_strain)"),
+            std::string::npos)
+      << decision.runs[0].reason;
+  // At the cap already: stalled.
+  column.existing[0].max_strain = column.existing[0].strain = 30;
+  decision = decide_refinement(noisy_spec(30), column.analysis, column.existing, 0, kCheapHighI,
+                               kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_EQ(decision.columns[0].state, "stalled");
+  EXPECT_NE(decision.columns[0].reason.find("has max_strain 30, the refinement's most"),
+            std::string::npos)
+      << decision.columns[0].reason;
+  // A run that converged or crossed its overlap bound does not go on.
+  column.existing[0].max_strain = column.existing[0].strain = 20;
+  column.existing[0].continuable = false;
+  decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 0, kCheapHighI,
+                               kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_NE(decision.columns[0].reason.find("cannot go on"), std::string::npos);
+  // refine.max_strain 0, or no price for more strain: the column stalls on its noise as before.
+  column.existing[0].continuable = true;
+  for (const auto& [cap, price] : {std::pair{0.0, kPerStrain}, {80.0, ContinuationCost{}}}) {
+    decision =
+        decide_refinement(noisy_spec(cap), column.analysis, column.existing, 0, kCheapHighI, price);
+    EXPECT_TRUE(decision.runs.empty());
+    EXPECT_EQ(decision.columns[0].state, "stalled");
+    EXPECT_EQ(decision.columns[0].reason.find("goes on"), std::string::npos);
+  }
+}
+
+// A bracket narrower than the precision has its noisier run go on: 2 (error / precision)²
+// times its measured strain.
+TEST(Refinement, ABracketNarrowerThanThePrecisionTakesItsNoisierRunOnToMoreStrain) {
+  MuPAnalysis a;
+  a.mu_p = 0;
+  a.S_values = {100};
+  // g = ln(I*/I) with I* 0.0104, runs 8 % apart, the one below the noisier, both noisy enough
+  // that I* is known to worse than 10 %.
+  a.crossovers.isostatic.samples = {{100, 0.0100, 0.04, 0.3, 0, 0},
+                                    {100, 0.0108, -0.04, 0.2, 0, 0},
+                                    {100, 0.03, -1.0, 0.02, 0, 0}};
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  std::vector<ExistingPoint> existing;
+  for (auto [I, id] : {std::pair{0.01, "below"}, {0.0108, "above"}, {0.03, "grid"}}) {
+    ExistingPoint p{0, 100, I, "", id, false, true, 0.033, true};
+    p.strain = p.max_strain = 20;
+    p.measuring_start_strain = 0;
+    p.continuable = p.checkpointed = true;
+    existing.push_back(p);
+  }
+  const RefinementDecision decision =
+      decide_refinement(noisy_spec(80), c, existing, 0, kCheapHighI, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u) << decision.columns[0].reason;
+  EXPECT_EQ(decision.runs[0].continues_run, "below");
+  EXPECT_GE(decision.runs[0].max_strain, 40);  // at least twice
+  EXPECT_NE(decision.runs[0].reason.find("narrower than the precision"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace granular::analysis

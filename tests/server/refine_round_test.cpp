@@ -177,5 +177,85 @@ TEST_F(RefineRound, AWarmStartIsRecordedWithItsSourceAndOnlyWhenAsked) {
   EXPECT_TRUE(refine_round(store, created.id, warm).added.run_ids.empty());
 }
 
+// A crossing whose error is its runs' noise, through the real store: δZ_bulk at zero within its
+// noise at the lowest I and flat toward its neighbour (isostatic_stiff's μp 0.4, S 1000). The
+// round takes the lowest run on to a larger max_strain (refine.max_strain by default 4× the
+// sweep's 0.6): the run reopens, goes on from its checkpoint, and once it has ended quieter the
+// column extends below it. Replayed, the round continues nothing twice.
+TEST_F(RefineRound, ACrossingStalledOnItsNoiseContinuesItsNoisiestRunThenExtends) {
+  const sweeps::SweepSpec spec = sweeps::parse_sweep(
+      R"({"name": "noisy", "grid": {"S": [1000], "I": [0.001, 0.0001, 0.00005], "mu_p": [0.4]},
+    "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+    "convergence": {"transient_strain": 0.1, "max_transient_strain": 0, "min_strain": 0.3,
+                    "max_strain": 0.6, "rel_tol": 0},
+    "refine": {"budget_core_hours": 100000, "targets": [{"line": "isostatic", "precision": 0.1}],
+               "bounds": {"I": [1e-5, 0.3]}}})");
+  ASSERT_TRUE(spec.refine);
+  EXPECT_EQ(spec.refine->max_strain, 2.4);  // 4 x the sweep's max_strain
+  EXPECT_EQ(spec.definition.find("max_strain\": 2.4"), std::string::npos);
+  store::Store store = store::Store::open(path_);
+  const auto created = sweeps::submit_campaign(store, spec);
+  // δZ_bulk ± error by target I; the lowest run's error ÷ √factor once it has more strain.
+  const auto finish = [&](double lowest_factor) {
+    store::ClaimRequest claim;
+    claim.worker = "synthetic";
+    claim.campaign = created.id;
+    while (auto run = store.claim_next_run(claim)) {
+      const double I = run->parameters.point.inertial_number;
+      auto results = bench::synthetic_results(run->parameters, random_);
+      results.status = engine::RunStatus::unconverged;
+      results.strain = run->parameters.convergence.max_strain;
+      results.measuring_start_strain = 0.1;
+      results.I = {I, 1e-4 * I};
+      results.dZ_bulk = I < 7e-5    ? engine::Estimate{0.0041, 0.0056 / std::sqrt(lowest_factor)}
+                        : I < 5e-4 ? engine::Estimate{0.0025, 0.005}
+                                   : engine::Estimate{0.095, 0.0046};
+      const std::vector<std::byte> state(16, std::byte{7});
+      ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
+                store::WriteOutcome::stored);
+      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
+    }
+  };
+  finish(1);
+  const std::string lowest = engine::run_identity(spec.run_at(1000, 0.00005, 0.4));
+
+  const RoundResult round = refine_round(store, created.id, spec);
+  ASSERT_EQ(round.decision.runs.size(), 1u);
+  const analysis::Proposal& more = round.decision.runs[0];
+  EXPECT_EQ(more.continues_run, lowest);
+  ASSERT_EQ(round.added.run_ids, std::vector<std::string>{lowest});
+  EXPECT_GT(more.max_strain, 0.6);
+  EXPECT_LE(more.max_strain, 2.4);
+  EXPECT_GT(more.predicted_core_hours, 0);
+  const auto reopened = store.find_run(lowest);
+  EXPECT_EQ(reopened->state, store::RunState::pending);
+  EXPECT_EQ(reopened->parameters.convergence.max_strain, more.max_strain);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_NE(records[0].why.find("goes on to max_strain"), std::string::npos) << records[0].why;
+  EXPECT_NE(records[0].why.find("from its checkpoint at strain 0.6"), std::string::npos);
+  // Decided again at once (a kill -9 after the commit): the run is pending, the column waits.
+  EXPECT_TRUE(refine_round(store, created.id, spec).added.run_ids.empty());
+
+  // It goes on from its checkpoint and ends quieter: the column now extends below it.
+  store::ClaimRequest claim;
+  claim.worker = "synthetic";
+  claim.campaign = created.id;
+  {
+    auto run = store.claim_next_run(claim);
+    ASSERT_TRUE(run);
+    EXPECT_EQ(run->lease.run_id, lowest);
+    ASSERT_TRUE(run->checkpoint);
+    EXPECT_EQ(run->checkpoint->strain, 0.6);
+    store.release_run(run->lease);
+  }
+  finish((more.max_strain - 0.1) / 0.5);
+  const RoundResult next = refine_round(store, created.id, spec);
+  ASSERT_EQ(next.decision.runs.size(), 1u) << next.decision.columns.at(0).reason;
+  EXPECT_TRUE(next.decision.runs[0].continues_run.empty());
+  EXPECT_LT(next.decision.runs[0].I, 5e-5);
+  EXPECT_EQ(store.refinements_of_campaign(created.id).size(), 2u);
+}
+
 }  // namespace
 }  // namespace granular::refinement

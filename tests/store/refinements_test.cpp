@@ -82,6 +82,54 @@ TEST_F(Refinements, AWarmStartedRunNamesItsSourceAndWaitsForItsEndState) {
   EXPECT_TRUE(store.add_refined_runs(created.id, std::vector<RefinedRun>{warm}).run_ids.empty());
 }
 
+// More strain on a run the campaign has (a crossing whose error is its runs' noise): the
+// unconverged run reopens with the larger max_strain and goes on from its checkpoint, with the
+// reason in its provenance; replayed, nothing changes; a run of another campaign is refused.
+TEST_F(Refinements, MoreStrainReopensTheUnconvergedRunFromItsCheckpointOnceWithItsReason) {
+  Store store = open();
+  const auto created = store.create_campaign("adaptive", "{}", std::vector{point(100, 0.01, 0)});
+  auto claimed = store.claim_next_run({"w", {}, created.id});
+  ASSERT_TRUE(claimed);
+  const std::string run_id = claimed->lease.run_id;
+  const std::vector<std::byte> end_state(8, std::byte{3});
+  ASSERT_EQ(store.save_checkpoint(claimed->lease, 20, end_state), WriteOutcome::stored);
+  auto results = testing::distinct_results(3);
+  results.status = engine::RunStatus::unconverged;
+  ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  ASSERT_EQ(store.find_campaign(created.id)->status, CampaignStatus::done);
+
+  RefinedRun more{{}, "target isostatic; more strain"};
+  more.continue_run_id = run_id;
+  more.max_strain = 47;
+  const RefinedRunsAdded added = store.add_refined_runs(created.id, std::vector<RefinedRun>{more});
+  ASSERT_EQ(added.run_ids, std::vector<std::string>{run_id});
+  EXPECT_EQ(added.new_runs, 0);
+  const auto reopened = store.find_run(run_id);
+  EXPECT_EQ(reopened->state, RunState::pending);
+  EXPECT_EQ(reopened->parameters.convergence.max_strain, 47);
+  EXPECT_EQ(store.find_campaign(created.id)->status, CampaignStatus::active);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records[0].run_id, run_id);
+  EXPECT_EQ(records[0].why, "target isostatic; more strain");
+
+  // Replayed: its max_strain is there already.
+  EXPECT_TRUE(store.add_refined_runs(created.id, std::vector<RefinedRun>{more}).run_ids.empty());
+  EXPECT_EQ(store.refinements_of_campaign(created.id).size(), 1u);
+
+  // It goes on from its checkpoint, with its run id and the new max_strain.
+  const auto again = store.claim_next_run({"w", {}, created.id});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->lease.run_id, run_id);
+  EXPECT_EQ(again->parameters.convergence.max_strain, 47);
+  ASSERT_TRUE(again->checkpoint);
+  EXPECT_EQ(again->checkpoint->strain, 20);
+
+  // Not the campaign's run: refused, nothing written.
+  const auto other = store.create_campaign("other", "{}", std::vector{point(100, 0.1, 0)});
+  EXPECT_THROW(store.add_refined_runs(other.id, std::vector<RefinedRun>{more}), StoreError);
+}
+
 TEST_F(Refinements, ACancelledCampaignIsNotRefinedAndAnUnknownOneIsNotFound) {
   Store store = open();
   const auto created = store.create_campaign("adaptive", "{}", std::vector{point(100, 0.1, 0)});

@@ -695,6 +695,27 @@ TEST(SweepRefine, EveryBrokenRuleNamesItsPointer) {
   EXPECT_NE(refusal(with(kMinimal, "/refine", without(kRefine, "/targets"))).find("/refine: "), std::string::npos);
 }
 
+// refine.max_strain: how far the refinement may take a noisy run on; by default 4 × the sweep's
+// max_strain, not written into the definition (a section without it is the campaign it was).
+TEST(SweepRefine, MaxStrainDefaultsToFourTimesTheSweepsAndIsCheckedAtItsPath) {
+  const SweepSpec plain = parse_sweep(with(kMinimal, "/refine", kRefine).dump());
+  EXPECT_EQ(plain.refine->max_strain, 4 * plain.runs[0].convergence.max_strain);
+  EXPECT_FALSE(json::parse(plain.definition)["refine"].contains("max_strain"));
+  const SweepSpec given =
+      parse_sweep(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", 50).dump());
+  EXPECT_EQ(given.refine->max_strain, 50);
+  EXPECT_EQ(
+      parse_sweep(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", 0).dump())
+          .refine->max_strain,
+      0);  // never
+  EXPECT_EQ(refusal(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", -1)),
+            "/refine/max_strain: -1 must be >= 0 (0: never more strain on a run than the sweep's "
+            "max_strain)");
+  EXPECT_NE(refusal(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", "80"))
+                .find("/refine/max_strain: \"80\" must be a number"),
+            std::string::npos);
+}
+
 TEST(SweepRefine, NewSValuesAndWarmStartsAreAskedForInTheSection) {
   const SweepSpec plain = parse_sweep(with(kMinimal, "/refine", kRefine).dump());
   EXPECT_FALSE(plain.refine->warm_start);  // off unless asked: the measured saving was nil
