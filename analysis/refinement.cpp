@@ -207,7 +207,6 @@ Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
 
 }  // namespace
 
-
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,
                                      const std::vector<ExistingPoint>& existing,
@@ -250,8 +249,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       const MuPAnalysis& a = by_mu_p[m];
       const std::size_t first = candidates.size();
       if (target.kind == sched::RefineTarget::Kind::line) {
-        crossing_columns(target, t, a, S_of[m], existing, bounds, cost, max_strain_cap,
-                         candidates);
+        crossing_columns(target, t, a, S_of[m], existing, bounds, cost, max_strain_cap, candidates);
         if (busy.empty()) new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
       } else if (target.name == "mu_c")
         error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,

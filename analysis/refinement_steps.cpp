@@ -230,13 +230,13 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
                    " at every run, as far as the run at the bound I " + text(edge));
   const CrossingSample& neighbour = go_down ? samples[1] : samples[samples.size() - 2];
   if (const BestBeyond best = best_precision_beyond(end, neighbour); best.precision > precision) {
-    ColumnStep noisy = stalled("g is at zero within its noise at I " + text(end.I) + " (" + text(end.g) +
-                   " +- " + text(end.g_error) + ") and changes by at most " +
-                   text(best.steepest_slope) + " per e-fold in I toward I " + text(neighbour.I) +
-                   " (" + text(neighbour.g) + " +- " + text(neighbour.g_error) +
-                   "): a crossing beyond it is located to +- " + text(100 * best.precision) +
-                   " % at best (its noise over sqrt 2 times that), not " + text(100 * precision) +
-                   " %: less noise (more strain or more grains), not more points");
+    ColumnStep noisy = stalled(
+        "g is at zero within its noise at I " + text(end.I) + " (" + text(end.g) + " +- " +
+        text(end.g_error) + ") and changes by at most " + text(best.steepest_slope) +
+        " per e-fold in I toward I " + text(neighbour.I) + " (" + text(neighbour.g) + " +- " +
+        text(neighbour.g_error) + "): a crossing beyond it is located to +- " +
+        text(100 * best.precision) + " % at best (its noise over sqrt 2 times that), not " +
+        text(100 * precision) + " %: less noise (more strain or more grains), not more points");
     noisy.noisy_I = end.I;
     noisy.strain_factor = strain_factor_beyond(end, neighbour, precision);
     return noisy;

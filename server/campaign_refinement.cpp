@@ -80,9 +80,14 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
     const bool settled =
         run.state != store::RunState::pending && run.state != store::RunState::running;
     analysis::ExistingPoint point{
-        run.parameters.point.friction, run.parameters.point.stiffness,
-        run.parameters.point.inertial_number, why != left_out.end() ? why->second : "", run.run_id,
-        ended && with_end_state.count(run.run_id) > 0, settled, run.parameters.convergence.rel_tol,
+        run.parameters.point.friction,
+        run.parameters.point.stiffness,
+        run.parameters.point.inertial_number,
+        why != left_out.end() ? why->second : "",
+        run.run_id,
+        ended && with_end_state.count(run.run_id) > 0,
+        settled,
+        run.parameters.convergence.rel_tol,
         run.state == store::RunState::unconverged || run.state == store::RunState::overlap_bound};
     point.strain = run.strain;
     point.measuring_start_strain =
@@ -127,9 +132,8 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
       }
     return std::numeric_limits<double>::infinity();
   };
-  round.decision = analysis::decide_refinement(*spec.refine, analysis, existing,
-                                               round.committed_core_hours, run_cost,
-                                               continuation_cost);
+  round.decision = analysis::decide_refinement(
+      *spec.refine, analysis, existing, round.committed_core_hours, run_cost, continuation_cost);
   return round;
 }
 

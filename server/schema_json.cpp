@@ -101,21 +101,30 @@ constexpr std::array kSweepKeys = {
     SweepKey{"name", "the campaign's name (the file's stem when left out on the command line)", ""},
     SweepKey{"comment", "free text, e.g. the cost in core-hours", ""},
     SweepKey{"priority", "higher runs first when the scheduler orders by it (default 0)", ""},
-    SweepKey{"grid", "the axes S, I, mu_p: a list of values, or {\"logspace\"|\"linspace\": [a, b], \"count\": n}",
+    SweepKey{"grid",
+             "the axes S, I, mu_p: a list of values, or {\"logspace\"|\"linspace\": [a, b], "
+             "\"count\": n}",
              "point"},
     SweepKey{"points", "single state points {\"S\", \"I\", \"mu_p\"}, added to the grid", "point"},
     SweepKey{"system", "the cell and its grains", "system"},
     SweepKey{"convergence", "when a run measures and when it stops", "convergence"},
     SweepKey{"measure", "what a run samples", "measure"},
-    SweepKey{"warm_start", "none, from_high_I or from_low_I: a run starts from its neighbour's sheared end state", ""},
-    SweepKey{"overrides", "a list of {\"where\": {axis: {\"min\", \"max\"}}, section: {...}} changing the sections' "
-                          "values for some runs",
+    SweepKey{"warm_start",
+             "none, from_high_I or from_low_I: a run starts from its neighbour's sheared end state",
              ""},
-    SweepKey{"refine", "{\"budget_core_hours\", \"targets\": [{\"line\", \"precision\"} | {\"fit\", \"error\"}], "
-                       "\"bounds\": {\"I\": [lo, hi], \"S\": [lo, hi]}, \"max_S_ratio\", \"warm_start\", \"max_strain\"}: runs "
-                       "added after the grid (and at new S within bounds.S) until every target is met or the "
-                       "budget is spent",
-             ""},
+    SweepKey{
+        "overrides",
+        "a list of {\"where\": {axis: {\"min\", \"max\"}}, section: {...}} changing the sections' "
+        "values for some runs",
+        ""},
+    SweepKey{
+        "refine",
+        "{\"budget_core_hours\", \"targets\": [{\"line\", \"precision\"} | {\"fit\", \"error\"}], "
+        "\"bounds\": {\"I\": [lo, hi], \"S\": [lo, hi]}, \"max_S_ratio\", \"warm_start\", "
+        "\"max_strain\"}: runs "
+        "added after the grid (and at new S within bounds.S) until every target is met or the "
+        "budget is spent",
+        ""},
 };
 
 // The example the docs and the dashboard's "Insert example" show: a 2 x 3 x 2 grid with every

@@ -52,7 +52,8 @@ INSERT INTO provenance (run_id, recorded_at, code_version, compiler_flags, host,
 VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
 )sql");
   sqlite::Statement continued(db, "SELECT r.max_strain, " + codec::parameter_columns("r") + R"sql(
-FROM runs r WHERE r.run_id = ?1 AND r.status IN ()sql" + run_states_sql(RunEvent::extend, RunState::pending) + ")");
+FROM runs r WHERE r.run_id = ?1 AND r.status IN ()sql" +
+                                      run_states_sql(RunEvent::extend, RunState::pending) + ")");
   sqlite::Statement reopen(db, R"sql(
 UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
   message = 'more strain (refinement)', updated_at = ?4

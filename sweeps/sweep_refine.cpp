@@ -1,8 +1,8 @@
 #include "sweeps/sweep_refine.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <cmath>
+#include <iterator>
 #include <set>
 #include <string>
 #include <utility>
@@ -86,8 +86,9 @@ std::pair<double, double> read_bounds(const std::string& path, const json& given
 }  // namespace
 
 sched::RefineSpec read_refine(const json& given) {
-  require_object(kPath, given,
-                 {"budget_core_hours", "targets", "bounds", "max_S_ratio", "warm_start", "max_strain"});
+  require_object(
+      kPath, given,
+      {"budget_core_hours", "targets", "bounds", "max_S_ratio", "warm_start", "max_strain"});
   sched::RefineSpec spec;
   const std::string budget_path = child(kPath, "budget_core_hours");
   if (!given.contains("budget_core_hours"))

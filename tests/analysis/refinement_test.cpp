@@ -608,8 +608,9 @@ struct NoisyColumn {
   ColumnStep step_with_lowest_quieter(double factor) const {
     std::vector<CrossingSample> samples = {end, flat, far};
     samples[0].g_error /= std::sqrt(factor);
-    return crossing_step(1000, samples, 0, 0.1, {1e-5, 0.3}, [](double I) { return 1 / I; },
-                         {5.33e-5, 1e-4, 1e-3}, kIsostaticShapeExponent);
+    return crossing_step(
+        1000, samples, 0, 0.1, {1e-5, 0.3}, [](double I) { return 1 / I; }, {5.33e-5, 1e-4, 1e-3},
+        kIsostaticShapeExponent);
   }
 };
 
@@ -627,8 +628,8 @@ const ContinuationCost kPerStrain = [](const ExistingPoint& run, double max_stra
 
 TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
   NoisyColumn column;
-  RefinementDecision decision = decide_refinement(noisy_spec(80), column.analysis,
-                                                  column.existing, 0, kCheapHighI, kPerStrain);
+  RefinementDecision decision = decide_refinement(noisy_spec(80), column.analysis, column.existing,
+                                                  0, kCheapHighI, kPerStrain);
   ASSERT_EQ(decision.runs.size(), 1u);
   const Proposal& more = decision.runs[0];
   EXPECT_EQ(more.continues_run, "lowest");
@@ -658,8 +659,8 @@ TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
   column.existing[0].checkpointed = true;
 
   // Within the budget only: the column's state says so.
-  decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 99.9,
-                               kCheapHighI, kPerStrain);
+  decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 99.9, kCheapHighI,
+                               kPerStrain);
   EXPECT_TRUE(decision.runs.empty());
   EXPECT_EQ(decision.columns[0].state, "budget");
 }
@@ -667,8 +668,8 @@ TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
 TEST(Refinement, MoreStrainStopsAtRefineMaxStrainAndOnlyForARunThatCanGoOn) {
   NoisyColumn column;
   // Capped at refine.max_strain, and said so.
-  RefinementDecision decision = decide_refinement(noisy_spec(30), column.analysis,
-                                                  column.existing, 0, kCheapHighI, kPerStrain);
+  RefinementDecision decision = decide_refinement(noisy_spec(30), column.analysis, column.existing,
+                                                  0, kCheapHighI, kPerStrain);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_EQ(decision.runs[0].max_strain, 30);
   EXPECT_NE(decision.runs[0].reason.find("the refinement's most (refine.max_strain)"),

@@ -207,7 +207,7 @@ TEST_F(RefineRound, ACrossingStalledOnItsNoiseContinuesItsNoisiestRunThenExtends
       results.strain = run->parameters.convergence.max_strain;
       results.measuring_start_strain = 0.1;
       results.I = {I, 1e-4 * I};
-      results.dZ_bulk = I < 7e-5    ? engine::Estimate{0.0041, 0.0056 / std::sqrt(lowest_factor)}
+      results.dZ_bulk = I < 7e-5   ? engine::Estimate{0.0041, 0.0056 / std::sqrt(lowest_factor)}
                         : I < 5e-4 ? engine::Estimate{0.0025, 0.005}
                                    : engine::Estimate{0.095, 0.0046};
       const std::vector<std::byte> state(16, std::byte{7});

@@ -704,10 +704,9 @@ TEST(SweepRefine, MaxStrainDefaultsToFourTimesTheSweepsAndIsCheckedAtItsPath) {
   const SweepSpec given =
       parse_sweep(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", 50).dump());
   EXPECT_EQ(given.refine->max_strain, 50);
-  EXPECT_EQ(
-      parse_sweep(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", 0).dump())
-          .refine->max_strain,
-      0);  // never
+  EXPECT_EQ(parse_sweep(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", 0).dump())
+                .refine->max_strain,
+            0);  // never
   EXPECT_EQ(refusal(with(with(kMinimal, "/refine", kRefine), "/refine/max_strain", -1)),
             "/refine/max_strain: -1 must be >= 0 (0: never more strain on a run than the sweep's "
             "max_strain)");
