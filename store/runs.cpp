@@ -13,17 +13,21 @@ namespace granular::store {
 
 namespace {
 
-// Runs with their statistics: "SELECT <run columns>, <statistics columns> FROM runs r LEFT JOIN
-// run_statistics s ..." followed by the caller's join / WHERE / ORDER BY text.
+// Runs with their checkpoint's strain and their statistics: "SELECT <run columns>, k.strain,
+// <statistics columns> FROM runs r LEFT JOIN checkpoints k ... LEFT JOIN run_statistics s ..."
+// followed by the caller's join / WHERE / ORDER BY text (the checkpoint's data is not read).
 std::string select_runs(const char* rest) {
-  return "SELECT " + codec::run_columns("r") + ", " + codec::statistics_columns("s") +
-         " FROM runs r LEFT JOIN run_statistics s ON s.run_id = r.run_id " + rest;
+  return "SELECT " + codec::run_columns("r") + ", k.strain, " + codec::statistics_columns("s") +
+         " FROM runs r LEFT JOIN checkpoints k ON k.run_id = r.run_id"
+         " LEFT JOIN run_statistics s ON s.run_id = r.run_id " +
+         rest;
 }
 
 RunRecord read_run_with_statistics(const sqlite::Statement& row) {
   RunRecord run;
   const int next = codec::read_run(row, 0, run);
-  run.statistics = codec::read_statistics(row, next);
+  if (!row.is_null(next)) run.checkpoint_strain = row.real(next);
+  run.statistics = codec::read_statistics(row, next + 1);
   return run;
 }
 

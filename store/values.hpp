@@ -86,6 +86,9 @@ struct RunRecord {
   std::int64_t created_ms = 0, updated_ms = 0;
   std::optional<std::int64_t> started_ms, finished_ms;
   double strain = 0;                       // latest known: checkpoint or result
+  // The strain of its checkpoint, where it goes on from when claimed (none: it has none, and a
+  // pending run starts from the beginning).
+  std::optional<double> checkpoint_strain;
   int priority = 0;                        // higher first in the claim order
   double cost = 0;                         // its scheduling cost (StoreOptions::run_cost)
   // The running run's latest estimate of μ and its error (report_progress); NaN before one.

@@ -34,7 +34,12 @@ CostProgress cost_progress(const std::vector<store::RunRecord>& runs, const Cost
     // A finished run cost what it ran (more or less than expected); an open one at least so far.
     const double spent = per_strain > 0 ? per_strain * reached : (open ? 0 : e.core_seconds);
     cost.spent += spent;
-    if (open) cost.left += std::max(0.0, e.core_seconds - spent);
+    // What an open run has still to run: from where it is (running) or from where it will go on
+    // (pending: its checkpoint, or the start without one; what it ran before is spent again).
+    const double from = run.state == store::RunState::running ? spent
+                        : per_strain > 0 ? per_strain * run.checkpoint_strain.value_or(0)
+                                         : 0;
+    if (open) cost.left += std::max(0.0, e.core_seconds - from);
     cost.spent_measured += run.cpu_seconds ? *run.cpu_seconds : spent;
     if (run.cpu_seconds) ++cost.measured_runs;
   }

@@ -107,6 +107,7 @@ TEST_F(Refinements, MoreStrainReopensTheUnconvergedRunFromItsCheckpointOnceWithI
   const auto reopened = store.find_run(run_id);
   EXPECT_EQ(reopened->state, RunState::pending);
   EXPECT_EQ(reopened->parameters.convergence.max_strain, 47);
+  EXPECT_EQ(reopened->checkpoint_strain, 20);  // where it goes on from (the budget reads it)
   EXPECT_EQ(store.find_campaign(created.id)->status, CampaignStatus::active);
   const auto records = store.refinements_of_campaign(created.id);
   ASSERT_EQ(records.size(), 1u);

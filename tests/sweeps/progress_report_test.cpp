@@ -43,6 +43,23 @@ TEST(ProgressReport, CostSplitsTheModelByTheStrainReached) {
               1e-9 * model.core_seconds);
 }
 
+// A pending run goes on from its checkpoint, or from the start without one: a run reopened for
+// more strain after its checkpoint was lost (a plain archive) has all of it still to run, and
+// what it ran before stays spent.
+TEST(ProgressReport, APendingRunHasLeftWhatLiesBeyondItsCheckpointOrAllOfItWithoutOne) {
+  std::vector<store::RunRecord> runs = {record(0.03, store::RunState::pending, 20),
+                                        record(0.03, store::RunState::pending, 20)};
+  runs[0].parameters.convergence.max_strain = runs[1].parameters.convergence.max_strain = 40;
+  runs[0].checkpoint_strain = 20;  // reopened with its checkpoint: goes on from 20
+  const CampaignEstimate model = estimate_campaign({runs[0].parameters});
+  const double per_strain = model.runs[0].core_seconds / 40;
+  const CostProgress with = cost_progress({runs[0]}), without = cost_progress({runs[1]});
+  EXPECT_NEAR(with.spent, 20 * per_strain, 1e-9 * model.core_seconds);
+  EXPECT_NEAR(with.left, 20 * per_strain, 1e-9 * model.core_seconds);
+  EXPECT_NEAR(without.spent, 20 * per_strain, 1e-9 * model.core_seconds);
+  EXPECT_NEAR(without.left, 40 * per_strain, 1e-9 * model.core_seconds);
+}
+
 TEST(ProgressReport, SpentIsTheMeasuredCpuTimeWhereRunsHaveItAndTheModelElsewhere) {
   std::vector<store::RunRecord> runs = {record(0.01, store::RunState::converged, 20),
                                         record(0.1, store::RunState::running, 5),
