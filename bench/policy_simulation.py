@@ -29,6 +29,12 @@ The rules copied (C++ is the reference; keep in step):
     slope, else the chord), a factor 2..10; stalled at the bound, and where g at that end is at
     zero within 2 sigma and so flat toward its neighbour that sigma_g / (sqrt 2 x the steepest
     slope the two runs allow, theirs + 2 sigma) exceeds the precision (best_precision_beyond).
+  - a crossing stalled on its runs' noise (either stall above; refinement_steps.cpp
+    more_strain_on_run): the noisiest run goes on to a larger max_strain, but only a run that
+    ended at its max_strain (unconverged); one that converged cannot go on and the column stays
+    stalled. The model's noise stalls are all gamma_tails', whose runs stop on I and converge
+    (about 8 of 50 strain at I 0.1-0.2), so refined_columns.line_runs checks that and refuses
+    to go on quietly where a run would be continued: the model does not price more strain.
 """
 import math
 import statistics

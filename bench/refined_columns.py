@@ -182,6 +182,21 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
             samples, _ = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
             I, why = policy.extension_step(column, g, lo, hi, rule, gamma, samples, precision)
         if I is None:
+            if why.startswith(("stalled: bracket narrower", "stalled at zero within its noise")):
+                # more_strain_on_run: the noisiest run (of the bracket, the noisier; else the end
+                # nearer g = 0) goes on, if it reached its max_strain
+                if why.startswith("stalled: bracket"):
+                    found = policy.locate(samples, common)
+                    ends = [x for x in samples if x[0] in (found["below"], found["above"])]
+                    noisiest = max(ends, key=lambda x: x[2])[0]
+                else:
+                    noisiest = column[0] if abs(g[0]) < abs(g[-1]) else column[-1]
+                run = next(r for r in runs if r["I"] == noisiest)
+                if run["strain"] >= ctx.max_strain * (1 - 1e-9):
+                    raise NotImplementedError(f"{line} mu_p {mu_p} S {S}: a noise-stalled column whose runs "
+                                              "reached max_strain would go on (more_strain_on_run); the model "
+                                              "does not price more strain on a run")
+                why += f"; its run at I {noisiest:.3g} converged at strain {run['strain']:.3g}: it cannot go on"
             return added, why
         added.append(dict(ctx.run(mu_p, S, I, stops_on, rel_tol), step="narrow" if min(g) < 0 < max(g) else "extend"))
         runs.append(added[-1])
