@@ -330,6 +330,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       proposal.continues_run = run.run_id;
       proposal.max_strain = c.step.continue_to_max_strain;
       proposal.rel_tol = run.rel_tol;
+      // The decision's own words say it continues a run (parse_why reads the max_strain back).
+      proposal.reason = more_strain_prefix(proposal.max_strain) + proposal.reason;
       decision.runs.push_back(proposal);
       continue;
     }

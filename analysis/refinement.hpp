@@ -191,4 +191,9 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
 // "x" with 3 significant digits, as a proposed I is rounded.
 double round_significant(double x, int digits = 3);
 
+// How the reason of more strain on a run begins: "more strain (max_strain 59): ".
+std::string more_strain_prefix(double max_strain);
+// The max_strain a reason beginning so names; none for a reason of another form.
+std::optional<double> more_strain_of(const std::string& reason);
+
 }  // namespace granular::analysis

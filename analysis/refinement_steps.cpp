@@ -267,6 +267,21 @@ const char* to_string(ColumnStep::Kind kind) {
   return "?";
 }
 
+std::string more_strain_prefix(double max_strain) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "more strain (max_strain %.6g): ", max_strain);
+  return buffer;
+}
+
+std::optional<double> more_strain_of(const std::string& reason) {
+  double max_strain = 0;
+  int end = -1;
+  if (std::sscanf(reason.c_str(), "more strain (max_strain %lf): %n", &max_strain, &end) != 1 ||
+      end < 0)
+    return std::nullopt;
+  return max_strain;
+}
+
 double round_significant(double x, int digits) {
   if (!(x > 0) || !std::isfinite(x)) return x;
   const double scale = std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(x))));

@@ -53,6 +53,7 @@ std::optional<analysis::Proposal> parse_why(const std::string& why) {
   if (read != 7 || reason_at < 0) return std::nullopt;
   p.target = target;
   p.reason = why.substr(static_cast<std::size_t>(reason_at));
+  if (const auto max_strain = analysis::more_strain_of(p.reason)) p.max_strain = *max_strain;
   return p;
 }
 

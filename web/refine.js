@@ -31,8 +31,12 @@ export function refinePanel(refine) {
           <tbody>${columns}</tbody></table></div>`;
   });
   const added = refine.added_runs ?? [];
+  // A decision with max_strain took a run the campaign had on to more strain: not a run added.
+  const longer = added.filter((r) => r.max_strain).length, fresh = added.length - longer;
+  const decided = `${fresh} run${fresh === 1 ? "" : "s"} added by the planner` +
+    (longer ? `, ${longer} taken on to more strain` : "");
   const runs = added.length
-    ? `<details><summary>${added.length} run${added.length === 1 ? "" : "s"} added by the planner</summary><ul class="refine-added">${added
+    ? `<details><summary>${decided}</summary><ul class="refine-added">${added
         .map((r) => `<li><a href="#/run/${encodeURIComponent(r.run_id)}"><code>${escapeHtml(r.run_id)}</code></a>: ${escapeHtml(r.why)}</li>`)
         .join("")}</ul></details>`
     : `<p class="muted small">No run added yet: the grid's runs come first.</p>`;
@@ -124,6 +128,11 @@ export function addedRunsCaption(refine, muP) {
 export function refinedRunMark(refinement) {
   if (!refinement) return null;
   if (!refinement.target) return { target: "", title: `added by refinement: ${refinement.why ?? ""}` };
+  if (refinement.max_strain)
+    return {
+      target: refinement.target,
+      title: `taken on to max_strain ${plain(refinement.max_strain)} by refinement for ${refinement.target} at S=${plain(refinement.S)}; predicted ${hours(refinement.predicted_core_hours)} core-hours; ${refinement.reason ?? ""}`,
+    };
   const from = sameNumber(refinement.I_low, refinement.I_high)
     ? `from I ${plain(refinement.I_low, 3)}`
     : `narrows the bracket [${plain(refinement.I_low, 3)}, ${plain(refinement.I_high, 3)}]`;

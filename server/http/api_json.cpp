@@ -228,6 +228,8 @@ json refinement_decision_json(const std::string& why) {
               {"I_high", number(p->bracket_hi)},
               {"predicted_core_hours", number(p->predicted_core_hours)},
               {"reason", p->reason}});
+  // More strain on a run the campaign had (not a new run): the max_strain it goes on to.
+  if (p->max_strain > 0) out["max_strain"] = number(p->max_strain);
   return out;
 }
 

@@ -640,6 +640,9 @@ TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
   EXPECT_NE(more.reason.find("so its run at I 5.33e-05 goes on to max_strain"), std::string::npos)
       << more.reason;
   EXPECT_NE(more.reason.find("from its checkpoint at strain 20"), std::string::npos) << more.reason;
+  EXPECT_EQ(more.reason.rfind(more_strain_prefix(more.max_strain), 0), 0u) << more.reason;
+  EXPECT_EQ(more_strain_of(more.reason), more.max_strain);
+  EXPECT_FALSE(more_strain_of("secant step in the bracket"));
   // Enough: with its measured strain that many times, its noise ÷ √ of it, the column no longer
   // stalls on the noise; with a factor 1.25 less it would.
   const double factor = (more.max_strain - 2) / 18;

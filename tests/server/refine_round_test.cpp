@@ -234,6 +234,9 @@ TEST_F(RefineRound, ACrossingStalledOnItsNoiseContinuesItsNoisiestRunThenExtends
   ASSERT_EQ(records.size(), 1u);
   EXPECT_NE(records[0].why.find("goes on to max_strain"), std::string::npos) << records[0].why;
   EXPECT_NE(records[0].why.find("from its checkpoint at strain 0.6"), std::string::npos);
+  const auto read_back = parse_why(records[0].why);  // the decisions log reads it as more strain
+  ASSERT_TRUE(read_back);
+  EXPECT_EQ(read_back->max_strain, more.max_strain);
   // Decided again at once (a kill -9 after the commit): the run is pending, the column waits.
   EXPECT_TRUE(refine_round(store, created.id, spec).added.run_ids.empty());
 

@@ -146,6 +146,11 @@ TEST(RefineWhy, TheProvenanceNoteReadsBackAsTheDecision) {
   EXPECT_FALSE(refinement::parse_why("target isostatic; bracket [0.00316, 0.01]").has_value());
   const json unread = refinement_decision_json("hand-written note");
   EXPECT_EQ(unread, json({{"why", "hand-written note"}}));
+  EXPECT_FALSE(refinement_decision_json(refinement::why_text(p)).contains("max_strain"));
+  // More strain on a run: its decision carries the max_strain the run goes on to.
+  analysis::Proposal longer = p;
+  longer.reason = analysis::more_strain_prefix(59) + "g is at zero within its noise";
+  EXPECT_EQ(refinement_decision_json(refinement::why_text(longer))["max_strain"], 59);
 }
 
 TEST_F(RefineServe, AFixedGridHasNoRefine) {

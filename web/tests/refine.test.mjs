@@ -110,3 +110,14 @@ test("an added run's grid mark says its target, its bracket and its predicted co
   assert.match(refinedRunMark(REFINED.added_runs[1]).title, /for mu_c at S=100: from I 0\.05; predicted 0\.0040 core-hours/);
   assert.deepEqual(refinedRunMark({ why: "a note of another form" }), { target: "", title: "added by refinement: a note of another form" });
 });
+
+test("a decision that took a run on to more strain is counted and marked as such, not as a run added", () => {
+  const longer = { run_id: "76daac875a7c949a", why: "…", target: "isostatic", mu_p: 0.4, S: 1000, I: 5.33e-5,
+    I_low: 5.55e-5, I_high: 5.55e-5, predicted_core_hours: 3.1, max_strain: 59,
+    reason: "more strain (max_strain 59): g is at zero within its noise …" };
+  const panel = refinePanel({ ...REFINE, added_runs: [...REFINE.added_runs, longer] });
+  assert.match(panel, /1 run added by the planner, 1 taken on to more strain/);
+  const mark = refinedRunMark(longer);
+  assert.equal(mark.target, "isostatic");
+  assert.match(mark.title, /^taken on to max_strain 59 by refinement for isostatic at S=1000; predicted 3\.10 core-hours; more strain/);
+});
