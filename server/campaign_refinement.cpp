@@ -57,6 +57,10 @@ std::optional<analysis::Proposal> parse_why(const std::string& why) {
   return p;
 }
 
+std::string decision_verb(const analysis::Proposal& proposal, const std::string& run_id) {
+  return (proposal.continues_run.empty() ? "added run " : "more strain on run ") + run_id;
+}
+
 RoundResult assess(store::Store& store, std::int64_t campaign_id,
                    const sweeps::SweepSpec& spec) {
   RoundResult round;
@@ -204,8 +208,8 @@ bool refine_idle_campaigns(store::SharedStore& shared,
           shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
       for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name
-                  << "': refine: added run " << round.added.run_ids[k] << ": "
-                  << why_text(round.added_proposals[k]) << "\n";
+                  << "': refine: " << decision_verb(round.added_proposals[k], round.added.run_ids[k])
+                  << ": " << why_text(round.added_proposals[k]) << "\n";
       if (round.finished() && round.settled())
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
                   << (round.decision.all_met() ? "every target met" : "nothing more to add")

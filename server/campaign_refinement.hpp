@@ -82,4 +82,8 @@ std::string why_text(const analysis::Proposal& proposal);
 // note of another form.
 std::optional<analysis::Proposal> parse_why(const std::string& why);
 
+// How a log names a decision: "added run ID" for a new run, "more strain on run ID" for a run
+// the campaign had, taken on to a larger max_strain.
+std::string decision_verb(const analysis::Proposal& proposal, const std::string& run_id);
+
 }  // namespace granular::refinement

@@ -223,7 +223,8 @@ void print_summary(const std::vector<store::RunRecord>& records) {
 // stands and the budget.
 void report_refinement(const std::string& name, const refinement::RoundResult& round) {
   for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
-    std::cerr << name << ": refine: added run " << round.added.run_ids[k] << ": "
+    std::cerr << name << ": refine: "
+              << refinement::decision_verb(round.added_proposals[k], round.added.run_ids[k]) << ": "
               << refinement::why_text(round.added_proposals[k]) << "\n";
   if (!round.finished()) return;
   for (const auto& c : round.decision.columns)

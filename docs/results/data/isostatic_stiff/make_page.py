@@ -148,6 +148,8 @@ def idle_core_section():
                 events.append(current)
             elif "refine: added run" in line and current is not None:
                 current["added"].append(line.split("added run ")[1].split(":")[0])
+            elif "refine: more strain on run" in line and current is not None:
+                current["added"].append(line.split("more strain on run ")[1].split(":")[0] + " (more strain)")
             elif "refine:" not in line:
                 current = None
     out = ["## A free core decides the columns whose runs have ended", "",
