@@ -207,9 +207,9 @@ bool refine_idle_campaigns(store::SharedStore& shared,
       const RoundResult round =
           shared.with([&](store::Store& s) { return refine_round(s, campaign.id, spec); });
       for (std::size_t k = 0; k < round.added.run_ids.size(); ++k)
-        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name
-                  << "': refine: " << decision_verb(round.added_proposals[k], round.added.run_ids[k])
-                  << ": " << why_text(round.added_proposals[k]) << "\n";
+        std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
+                  << decision_verb(round.added_proposals[k], round.added.run_ids[k]) << ": "
+                  << why_text(round.added_proposals[k]) << "\n";
       if (round.finished() && round.settled())
         std::cerr << "serve: campaign " << campaign.id << " '" << campaign.name << "': refine: "
                   << (round.decision.all_met() ? "every target met" : "nothing more to add")

@@ -199,7 +199,8 @@ TEST_F(RefineCampaign, ACrossingStalledOnItsNoiseTakesItsNoisierRunOnToMoreStrai
   const std::string log = slurp(path("run.err"));
   const std::size_t more = log.find("refine: more strain on run ");
   ASSERT_NE(more, std::string::npos) << log;
-  EXPECT_NE(log.find("more strain (max_strain 2.4): g changes sign", more), std::string::npos) << log;
+  EXPECT_NE(log.find("more strain (max_strain 2.4): g changes sign", more), std::string::npos)
+      << log;
   EXPECT_NE(log.find("from its checkpoint at strain 0.6", more), std::string::npos) << log;
   EXPECT_NE(log.find("the refinement's most (refine.max_strain 2.4)"), std::string::npos) << log;
 
