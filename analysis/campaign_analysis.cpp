@@ -145,14 +145,14 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
   std::vector<double> S_without_mu_c;
   for (const RunPoint& r : runs) {
     const engine::Estimate& dZ = r.*fit_count().value;
-    g_iso.push_back({r.S, r.I, dZ.mean, dZ.error, 0, r.I_error});
+    g_iso.push_back({r.S, r.I, dZ.mean, dZ.error, 0, r.I_error, r.I_target});
     // σ of ln(dEk/dEp) from dEk alone would understate it, so no error is passed: bracket.
-    g_kp.push_back({r.S, r.I, log_ratio(r.dEk.mean, r.dEp), 0, 0, r.I_error});
-    g_pg.push_back({r.S, r.I, log_ratio(r.dEp, r.dEg), 0, 0, r.I_error});
+    g_kp.push_back({r.S, r.I, log_ratio(r.dEk.mean, r.dEp), 0, 0, r.I_error, r.I_target});
+    g_pg.push_back({r.S, r.I, log_ratio(r.dEp, r.dEg), 0, 0, r.I_error, r.I_target});
   }
   for (const RunGammaPdfFit& g : a.gamma_pdf) {
     if (g.tail.measured)
-      g_tails.push_back({g.S, g.I, g.tail.log_excess, g.tail.log_excess_error, 0, g.I_error});
+      g_tails.push_back({g.S, g.I, g.tail.log_excess, g.tail.log_excess_error, 0, g.I_error, g.I_target});
   }
   for (double S : a.S_values) {
     Parameter mu_c;
@@ -162,7 +162,7 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
       continue;
     }
     for (const RunPoint& r : runs_at_S(runs, S))
-      g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error, r.I_error});
+      g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error, r.I_error, r.I_target});
   }
   c.isostatic.samples = g_iso;
   c.kinetic_potential.samples = g_kp;
@@ -232,7 +232,7 @@ MuPAnalysis analyse_mu_p(double mu_p, const std::vector<RunPoint>& all_runs) {
     if (!r.gamma_pdf.density.empty())
       a.gamma_pdf.push_back({r.S, r.I, r.I_error,
                              r.gamma_pdf_fit ? *r.gamma_pdf_fit : fit_gamma_pdf(r.gamma_pdf),
-                             tail_weight(r.gamma_pdf)});
+                             tail_weight(r.gamma_pdf), r.I_target});
   }
   a.crossovers = crossovers(a, runs);
   return a;

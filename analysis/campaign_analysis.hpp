@@ -64,6 +64,7 @@ struct RunGammaPdfFit {
   double I_error = 0;  // the run's measured I and its standard error
   GammaPdfFit fit;
   TailWeight tail;  // the weight beyond 3σ_core that the tails line compares with a Gaussian's
+  double I_target = 0;  // the run's target I
 };
 
 struct Crossovers {

@@ -22,6 +22,7 @@ struct CrossingSample {
   // Standard error of the run's measured I (0 or non-finite: none). A run's I is measured as g
   // is, so where g = 0 lies in ln I carries both: an error of ln I at either end moves I*.
   double I_error = 0;
+  double I_target = 0;  // the run's target I (0: not known): which run it is
 };
 
 struct CrossingPoint {
@@ -74,6 +75,7 @@ struct GridSample {
   double g_error = 0;       // standard error of g; 0 or non-finite: edges use the bracket's resolution
   double common_error = 0;  // error of a constant shared by every run at this S (e.g. 2σ_μc)
   double I_error = 0;       // standard error of the run's measured I (CrossingSample::I_error)
+  double I_target = 0;      // the run's target I (0: not known)
 };
 
 struct MissingCrossing {

@@ -84,7 +84,7 @@ void crossing_columns(const sched::RefineTarget& target, std::size_t index, cons
     double common_error = 0;
     for (const GridSample& g : line->samples)
       if (same_S(g.S, S) && std::isfinite(g.g) && g.I > 0) {
-        samples.push_back({g.I, g.g, g.g_error, g.I_error});
+        samples.push_back({g.I, g.g, g.g_error, g.I_error, g.I_target});
         common_error = g.common_error;
       }
     const double rel_tol = sched::rel_tol_for(target.name, target.tolerance);

@@ -83,8 +83,9 @@ struct ColumnStep {
   // add: an extension to the I bound, where only g's sign decides (the crossing bracketed, or
   // none within the bounds); the run stops on it where the line has a sign rule (sign_stop_for)
   bool sign_only = false;
-  // stalled on the runs' noise: the (measured) I of the run whose noise sets the error, and how
-  // many times its measured strain would bring the error within the precision (σ ∝ 1/√strain)
+  // stalled on the runs' noise: the run whose noise sets the error, by its target I (its measured
+  // I where the target is not known), and how many times its measured strain would bring the
+  // error within the precision (σ ∝ 1/√strain)
   double noisy_I = 0;
   double strain_factor = 0;
   // add: not a new run but more strain on the column's run `continue_run` (at I_next), its

@@ -68,7 +68,7 @@ ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>&
                               double mu_p, double S, double max_strain_cap) {
   if (step.kind != ColumnStep::Kind::stalled || !(step.noisy_I > 0) || !(step.strain_factor > 1))
     return step;
-  const ExistingPoint* run = nullptr;  // the run whose measured I is noisy_I: nearest in ln I
+  const ExistingPoint* run = nullptr;  // the run at noisy_I: the nearest target I in ln I
   for (const auto& p : existing)
     if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.I_target > 0 && !p.run_id.empty() &&
         (!run || std::abs(std::log(p.I_target / step.noisy_I)) <
@@ -237,7 +237,8 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
         text(neighbour.g_error) + "): a crossing beyond it is located to +- " +
         text(100 * best.precision) + " % at best (its noise over sqrt 2 times that), not " +
         text(100 * precision) + " %: less noise (more strain or more grains), not more points");
-    noisy.noisy_I = end.I;
+    noisy.noisy_I = end.I_target > 0 ? end.I_target : end.I;
+    noisy.bracket_lo = noisy.bracket_hi = end.I;  // extended from, as an extension would be
     noisy.strain_factor = strain_factor_beyond(end, neighbour, precision);
     return noisy;
   }
@@ -330,7 +331,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
           (!noisier || sample.g_error > noisier->g_error))
         noisier = &sample;
     if (noisier && noisier->g_error > 0) {
-      s.noisy_I = noisier->I;
+      s.noisy_I = noisier->I_target > 0 ? noisier->I_target : noisier->I;
       s.strain_factor = std::clamp(2 * (s.now / precision) * (s.now / precision), 2.0, 16.0);
     }
     return s;

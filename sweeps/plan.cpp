@@ -12,7 +12,14 @@ Plan::Plan(std::vector<RunDescription> runs, PlanOptions options) : options_(opt
 std::size_t Plan::add(std::vector<RunDescription> runs) {
   std::size_t added = 0;
   for (auto& run : runs) {
-    if (index_.count(run.id)) continue;
+    if (const auto held = index_.find(run.id); held != index_.end()) {
+      RunDescription& known = runs_[held->second];
+      if (known.state == RunState::finished && run.state == RunState::pending) {
+        known.state = RunState::pending;  // reopened by the store: it goes on
+        ++added;
+      }
+      continue;
+    }
     // A run still marked running belongs to a process that is gone: it resumes.
     if (run.state == RunState::running) run.state = RunState::pending;
     index_[run.id] = runs_.size();

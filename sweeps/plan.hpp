@@ -62,7 +62,9 @@ class Plan {
 
   // Runs found while the plan is driven (like ninja's dyndep: a refinement's runs, decided
   // once a column's runs have ended), after those it holds, in the order given; a run it holds
-  // already is left as it is. Returns how many were new.
+  // already is left as it is, except one it holds as finished that comes in pending: the store
+  // reopened it (a refinement's more strain on it), so it is pending here again. Returns how
+  // many were new or reopened.
   std::size_t add(std::vector<RunDescription> runs);
 
   // The first ready run in the given order, marked running; nullopt when nothing is ready. (Cancelling is

@@ -591,8 +591,8 @@ struct NoisyColumn {
     MuPAnalysis a;
     a.mu_p = 0.4;
     a.S_values = {1000};
-    for (const CrossingSample& s : {end, flat, far})
-      a.crossovers.isostatic.samples.push_back({1000, s.I, s.g, s.g_error, 0, 0});
+    for (auto [s, target] : {std::pair{end, 5.33e-5}, {flat, 1e-4}, {far, 1e-3}})
+      a.crossovers.isostatic.samples.push_back({1000, s.I, s.g, s.g_error, 0, 0, target});
     analysis.by_mu_p.push_back(a);
     for (auto [I, id] : {std::pair{5.33e-5, "lowest"}, {1e-4, "middle"}, {1e-3, "grid"}}) {
       ExistingPoint p{0.4, 1000, I, "", id, false, true, 0.033, true};
@@ -660,6 +660,17 @@ TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
   EXPECT_NE(decision.runs[0].reason.find("from the start: its checkpoint was not kept"),
             std::string::npos);
   column.existing[0].checkpointed = true;
+
+  // The run is the sample's by its target I, not the nearest target to its measured I: here
+  // the middle run's target, 5.6e-5, lies nearer the lowest's measured 5.55e-5.
+  NoisyColumn moved;
+  moved.existing[1].I_target = 5.6e-5;
+  moved.analysis.by_mu_p[0].crossovers.isostatic.samples[1].I_target = 5.6e-5;
+  decision = decide_refinement(noisy_spec(80), moved.analysis, moved.existing, 0, kCheapHighI,
+                               kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].continues_run, "lowest");
+  EXPECT_EQ(decision.runs[0].bracket_lo, 5.55e-5);  // extended from, as an extension's
 
   // Within the budget only: the column's state says so.
   decision = decide_refinement(noisy_spec(80), column.analysis, column.existing, 99.9, kCheapHighI,

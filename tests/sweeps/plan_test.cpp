@@ -180,7 +180,7 @@ TEST(Plan, AFreeSlotWithNothingReadyAsksForRunsWhileAnotherRunGoesOn) {
   const auto when_idle = [&](Plan& p) {
     running_when_asked.push_back(p.counts().running);
     if (running_when_asked.size() == 1) {
-      EXPECT_EQ(p.add({{"a2"}, {"a"}}), 1u);  // a: held already
+      EXPECT_EQ(p.add({{"a2"}, {"a", RunState::finished}}), 1u);  // a: held already
     }
   };
   EXPECT_EQ(drive(plan, runner, never, when_idle), 3u);
@@ -191,6 +191,25 @@ TEST(Plan, AFreeSlotWithNothingReadyAsksForRunsWhileAnotherRunGoesOn) {
   EXPECT_EQ(running_when_asked, (std::vector<std::size_t>{1, 1}));
   EXPECT_EQ(runner.max_concurrent, 2u);
   EXPECT_EQ(plan.counts().finished, 3u);
+  EXPECT_TRUE(plan.done());
+}
+
+// A run the plan finished that the store has reopened (a refinement's more strain on it, decided
+// on a free slot while another run goes on) comes back pending: it starts again in that slot.
+// One that comes back finished, or running, is left as it is.
+TEST(Plan, AFinishedRunTheStoreReopenedRunsAgain) {
+  Plan plan({{"a"}, {"b"}});
+  FakeRunner runner(2);
+  int asked = 0;
+  const auto when_idle = [&](Plan& p) {
+    if (++asked == 1) {
+      EXPECT_EQ(p.add({{"a", RunState::finished}, {"b", RunState::pending}}), 0u);
+      EXPECT_EQ(p.add({{"a", RunState::pending}}), 1u);  // reopened
+    }
+  };
+  EXPECT_EQ(drive(plan, runner, never, when_idle), 3u);
+  EXPECT_EQ(ids_of(runner.started), (std::vector<std::string>{"a", "b", "a"}));
+  EXPECT_EQ(plan.counts().finished, 2u);
   EXPECT_TRUE(plan.done());
 }
 
