@@ -152,7 +152,8 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
   }
   for (const RunGammaPdfFit& g : a.gamma_pdf) {
     if (g.tail.measured)
-      g_tails.push_back({g.S, g.I, g.tail.log_excess, g.tail.log_excess_error, 0, g.I_error, g.I_target});
+      g_tails.push_back(
+          {g.S, g.I, g.tail.log_excess, g.tail.log_excess_error, 0, g.I_error, g.I_target});
   }
   for (double S : a.S_values) {
     Parameter mu_c;
@@ -162,7 +163,8 @@ Crossovers crossovers(const MuPAnalysis& a, const std::vector<RunPoint>& runs) {
       continue;
     }
     for (const RunPoint& r : runs_at_S(runs, S))
-      g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error, r.I_error, r.I_target});
+      g_mu.push_back({r.S, r.I, r.mu.mean - 2 * mu_c.value, r.mu.error, 2 * mu_c.error, r.I_error,
+                      r.I_target});
   }
   c.isostatic.samples = g_iso;
   c.kinetic_potential.samples = g_kp;

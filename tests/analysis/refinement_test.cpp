@@ -666,8 +666,8 @@ TEST(Refinement, ACrossingStalledOnItsNoiseTakesItsNoisiestRunOnToMoreStrain) {
   NoisyColumn moved;
   moved.existing[1].I_target = 5.6e-5;
   moved.analysis.by_mu_p[0].crossovers.isostatic.samples[1].I_target = 5.6e-5;
-  decision = decide_refinement(noisy_spec(80), moved.analysis, moved.existing, 0, kCheapHighI,
-                               kPerStrain);
+  decision =
+      decide_refinement(noisy_spec(80), moved.analysis, moved.existing, 0, kCheapHighI, kPerStrain);
   ASSERT_EQ(decision.runs.size(), 1u);
   EXPECT_EQ(decision.runs[0].continues_run, "lowest");
   EXPECT_EQ(decision.runs[0].bracket_lo, 5.55e-5);  // extended from, as an extension's

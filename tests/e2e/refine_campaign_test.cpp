@@ -215,8 +215,8 @@ TEST_F(RefineCampaign, ACrossingStalledOnItsNoiseTakesARunOnToMoreStrain) {
   const auto decisions = store.refinements_of_campaign(campaign->id);
   bool recorded = false;
   for (const auto& d : decisions)
-    recorded = recorded || (d.run_id == continued && d.why.find("; more strain (max_strain ") !=
-                                                         std::string::npos);
+    recorded = recorded || (d.run_id == continued &&
+                            d.why.find("; more strain (max_strain ") != std::string::npos);
   EXPECT_TRUE(recorded);
   for (const auto& r : store.runs_of_campaign(campaign->id)) {
     EXPECT_LE(r.parameters.convergence.max_strain, 2.4);
