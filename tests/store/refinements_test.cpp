@@ -60,14 +60,9 @@ TEST_F(Refinements, AWarmStartedRunNamesItsSourceAndWaitsForItsEndState) {
   Store store = open();
   const std::vector<engine::RunParameters> grid = {point(100, 0.1, 0)};
   const auto created = store.create_campaign("adaptive", "{}", grid);
-  auto claimed = store.claim_next_run({"w", {}, created.id});
-  ASSERT_TRUE(claimed);
-  const std::string source = claimed->lease.run_id;
-  const std::vector<std::byte> end_state(8, std::byte{1});
-  ASSERT_EQ(store.save_checkpoint(claimed->lease, 3, end_state), WriteOutcome::stored);
-  auto results = testing::distinct_results(3);
-  results.status = engine::RunStatus::converged;
-  ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  const std::string source =
+      testing::finish_next_with_end_state(store, created.id, engine::RunStatus::converged, 3);
+  ASSERT_FALSE(source.empty());
   EXPECT_EQ(store.campaign_runs_with_checkpoint(created.id), std::vector<std::string>{source});
 
   RefinedRun warm{point(100, 0.0316, 0), "target isostatic; warm", source, 20};
@@ -88,14 +83,9 @@ TEST_F(Refinements, AWarmStartedRunNamesItsSourceAndWaitsForItsEndState) {
 TEST_F(Refinements, MoreStrainReopensTheUnconvergedRunFromItsCheckpointOnceWithItsReason) {
   Store store = open();
   const auto created = store.create_campaign("adaptive", "{}", std::vector{point(100, 0.01, 0)});
-  auto claimed = store.claim_next_run({"w", {}, created.id});
-  ASSERT_TRUE(claimed);
-  const std::string run_id = claimed->lease.run_id;
-  const std::vector<std::byte> end_state(8, std::byte{3});
-  ASSERT_EQ(store.save_checkpoint(claimed->lease, 20, end_state), WriteOutcome::stored);
-  auto results = testing::distinct_results(3);
-  results.status = engine::RunStatus::unconverged;
-  ASSERT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  const std::string run_id =
+      testing::finish_next_with_end_state(store, created.id, engine::RunStatus::unconverged, 20);
+  ASSERT_FALSE(run_id.empty());
   ASSERT_EQ(store.find_campaign(created.id)->status, CampaignStatus::done);
 
   RefinedRun more{{}, "target isostatic; more strain"};

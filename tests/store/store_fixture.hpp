@@ -137,4 +137,20 @@ inline std::vector<std::uint64_t> all_bits(const engine::RunResults& r) {
   return out;
 }
 
+// Claims the campaign's next run, saves an end state (`fill` repeated) at `strain` and finishes
+// it with `status`, as a run that keeps its last state ends; returns its id ("" if none ready).
+inline std::string finish_next_with_end_state(Store& store, std::int64_t campaign,
+                                              engine::RunStatus status, double strain,
+                                              std::byte fill = std::byte{1}) {
+  auto claimed = store.claim_next_run({"w", {}, campaign});
+  EXPECT_TRUE(claimed);
+  if (!claimed) return "";
+  const std::vector<std::byte> end_state(8, fill);
+  EXPECT_EQ(store.save_checkpoint(claimed->lease, strain, end_state), WriteOutcome::stored);
+  auto results = distinct_results(3);
+  results.status = status;
+  EXPECT_EQ(store.finish_run(claimed->lease, results), WriteOutcome::stored);
+  return claimed->lease.run_id;
+}
+
 }  // namespace granular::store::testing
