@@ -50,20 +50,25 @@ def isostatic(refine):
 
 
 def budget_section(refine, decisions, runs_by_id, grid_runs):
-    measured = [runs_by_id[d["run_id"]]["cpu_seconds"] for d in decisions
-                if d["run_id"] in runs_by_id and finite(runs_by_id[d["run_id"]].get("cpu_seconds"))]
+    # A decision with max_strain took a run the campaign had on to more strain: not a run added.
+    added = [d for d in decisions if not d.get("max_strain")]
+    longer = len(decisions) - len(added)
+    decided = list(dict.fromkeys(d["run_id"] for d in decisions))  # each run once
+    ended = [i for i in decided if i in runs_by_id and runs_by_id[i].get("status") not in ("pending", "running")]
+    measured = [runs_by_id[i]["cpu_seconds"] for i in ended if finite(runs_by_id[i].get("cpu_seconds"))]
     grid_cpu = [r["cpu_seconds"] for r in grid_runs if finite(r.get("cpu_seconds"))]
-    unfinished = [d for d in decisions if d["run_id"] not in runs_by_id]
+    unfinished = [i for i in decided if i not in ended]
     return [
         "## The budget", "",
         f"Budget **{refine['budget_core_hours']:g} core-hours** for the whole campaign, grid included, as the cost "
         f"model counts it. Spent {refine['spent_core_hours']:.3g}; committed (spent + predicted for what is still to "
         f"run) {refine['committed_core_hours']:.3g}; left {refine['left_core_hours']:.3g}.", "",
         f"The grid's new runs (S 2000; its S 1000 runs are isostatic_refine's, the same runs in both stores): {len(grid_cpu)} "
-        f"with **{sum(grid_cpu) / 3600:.3g} CPU core-hours** measured. The refinement added **{len(decisions)} runs**: "
+        f"with **{sum(grid_cpu) / 3600:.3g} CPU core-hours** measured. The refinement added **{len(added)} runs**"
+        + (f" and took {longer} on to more strain" if longer else "") + ": "
         f"{len(measured)} finished with **{sum(measured) / 3600:.3g} CPU core-hours** measured, predicted "
         f"{sum(d['predicted_core_hours'] for d in decisions if finite(d.get('predicted_core_hours'))):.3g} for all "
-        f"{len(decisions)}" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "")
+        f"{len(decisions)} decisions" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "")
         + ".", ""]
 
 
