@@ -211,7 +211,8 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,
                                      const std::vector<ExistingPoint>& existing,
                                      double committed_core_hours, const RunCost& cost,
-                                     const ContinuationCost& continuation) {
+                                     const ContinuationCost& continuation,
+                                     const SignStopCost& sign_cost) {
   const IRange bounds{spec.I_bounds.first, spec.I_bounds.second};
   // No continuation priced: no run is continued (its column stalls on its noise, as it says).
   const double max_strain_cap = continuation ? spec.max_strain : 0;
@@ -273,6 +274,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
     double cost = 0;
     std::size_t k = 0;
     Stopping stopping;
+    double sign_strain = 0;  // priced for this measured strain, its sign's predicted need
   };
   std::vector<Adding> adding;
   const auto continued = [&](const ColumnStep& step) {
@@ -286,9 +288,28 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
         continue;
       }
       const Stopping stopping = stopping_at(candidates, k, spec);
-      adding.push_back(
-          {cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics, stopping.rel_tol), k,
-           stopping});
+      double price =
+          cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics, stopping.rel_tol);
+      double sign_strain = 0;
+      // A sign-stop run at the strain its sign is predicted to need (the end run's measured strain
+      // times the step's factor), at most the full run's.
+      if (stopping.sign_stop != engine::kSignStopNone && sign_cost &&
+          c.step.sign_strain_factor > 0)
+        for (const ExistingPoint& end : existing)
+          if (same_S(end.mu_p, c.column.mu_p) && same_S(end.S, c.S_run) &&
+              std::abs(end.I_target - c.step.sign_end_I) <= kSameRun * end.I_target &&
+              end.strain - end.measuring_start_strain > 0) {
+            const double measured =
+                c.step.sign_strain_factor * (end.strain - end.measuring_start_strain);
+            const double at_sign = sign_cost(c.column.mu_p, c.S_run, c.step.I_next,
+                                             stopping.statistics, stopping.rel_tol, measured);
+            if (at_sign < price) {
+              price = at_sign;
+              sign_strain = measured;
+            }
+            break;
+          }
+      adding.push_back({price, k, stopping, sign_strain});
     }
   std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
     const Candidate &a = candidates[l.k], &b = candidates[r.k];
@@ -298,7 +319,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
   RefinementDecision decision;
   double committed = committed_core_hours;
   std::vector<ExistingPoint> proposed;
-  for (const auto& [run_cost, k, stopping] : adding) {
+  for (const auto& [run_cost, k, stopping, sign_strain] : adding) {
     Candidate& c = candidates[k];
     const bool twice = std::any_of(proposed.begin(), proposed.end(), [&](const ExistingPoint& p) {
       return same_S(p.mu_p, c.column.mu_p) && same_S(p.S, c.S_run) &&
@@ -336,6 +357,10 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       continue;
     }
     decision.runs.push_back(with_stopping_and_start(proposal, spec.warm_start, existing));
+    if (sign_strain > 0)
+      decision.runs.back().reason += "; priced for its sign: " + text(sign_strain) +
+                                     " measured strain for 3 errors (the end run's noise, g on the "
+                                     "extension's rule; min_strain if more)";
   }
   for (auto& c : candidates) {
     if (c.column.state.empty()) c.column.state = to_string(c.step.kind);

@@ -83,6 +83,12 @@ struct ColumnStep {
   // add: an extension to the I bound, where only g's sign decides (the crossing bracketed, or
   // none within the bounds); the run stops on it where the line has a sign rule (sign_stop_for)
   bool sign_only = false;
+  // sign_only: the end run extended from (its target I, else its measured I) and how many times
+  // its measured strain a run at I_next needs for g's sign to be 3 errors clear, g there
+  // predicted by the extension's rule and its noise the end run's (σ ∝ 1/√strain); 0: no
+  // prediction (priced as a full run)
+  double sign_end_I = 0;
+  double sign_strain_factor = 0;
   // stalled on the runs' noise: the run whose noise sets the error, by its target I (its measured
   // I where the target is not known), and how many times its measured strain would bring the
   // error within the precision (σ ∝ 1/√strain)
@@ -181,13 +187,21 @@ using RunCost = std::function<double(double mu_p, double S, double I,
 // the start without one).
 using ContinuationCost = std::function<double(const ExistingPoint& run, double max_strain)>;
 
+// Core-hours of a run the sweep would make at (μp, S, I), as RunCost, that stops on its sign
+// once it has measured `measured_strain` (at most the full run's).
+using SignStopCost = std::function<double(double mu_p, double S, double I,
+                                          std::uint64_t stopping_statistics, double rel_tol,
+                                          double measured_strain)>;
+
 // `continuation`: how dear more strain on a run is; none: a crossing whose error is its runs'
-// noise stalls (no run is continued).
+// noise stalls (no run is continued). `sign_cost`: a sign-stop run's price at the strain its
+// sign is predicted to need; none: priced as a full run.
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
                                      const CampaignAnalysis& analysis,
                                      const std::vector<ExistingPoint>& existing,
                                      double committed_core_hours, const RunCost& cost,
-                                     const ContinuationCost& continuation = nullptr);
+                                     const ContinuationCost& continuation = nullptr,
+                                     const SignStopCost& sign_cost = nullptr);
 
 // "x" with 3 significant digits, as a proposed I is rounded.
 double round_significant(double x, int digits = 3);

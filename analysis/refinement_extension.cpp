@@ -52,7 +52,7 @@ PredictedZero zero_beyond_end(const std::vector<CrossingSample>& samples, bool g
   for (const Rule& rule : rules) {
     const std::optional<double> to_zero = zero_through(end, *rule.through, rule.gamma);
     if (to_zero && std::isfinite(*to_zero) && *to_zero != 0 && (*to_zero < 0) == go_down)
-      return {true, std::abs(*to_zero), rule.name};
+      return {true, std::abs(*to_zero), rule.name, rule.gamma};
   }
   return {};
 }

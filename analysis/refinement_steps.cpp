@@ -245,6 +245,19 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
   step.bracket_lo = step.bracket_hi = end.I;
   // To the bound: the run there brackets the crossing or rules it out, by g's sign alone.
   step.sign_only = std::abs(std::log(next / edge)) < kSameRun;
+  if (step.sign_only && zero.found && end.g_error > 0 && std::isfinite(end.g_error)) {
+    // g is straight in τ = ((I/I_end)^γ − 1)/γ along the rule: g(I) = g_end (1 − τ(I)/τ_zero)
+    const auto tau = [&](double ratio) {
+      return zero.gamma > 0 ? (std::pow(ratio, zero.gamma) - 1) / zero.gamma : std::log(ratio);
+    };
+    const double tau_zero = tau(std::exp(go_down ? -zero.log_distance : zero.log_distance));
+    const double g_there = end.g * (1 - tau(next / end.I) / tau_zero);
+    // 3σ(s) <= |g| with σ(s) = σ_end √(s_end / s): s >= s_end (3 σ_end / g)²
+    if (g_there * end.g > 0) {
+      step.sign_end_I = end.I_target > 0 ? end.I_target : end.I;
+      step.sign_strain_factor = std::pow(3 * end.g_error / g_there, 2);
+    }
+  }
   const double predicted = end.I * std::exp(go_down ? -zero.log_distance : zero.log_distance);
   step.reason = "extend " + std::string(go_down ? "down" : "up") + " from I " + text(end.I) + " (" +
                 sign + " at every run, |g| smaller at that end; " +

@@ -137,8 +137,31 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
       }
     return std::numeric_limits<double>::infinity();
   };
-  round.decision = analysis::decide_refinement(
-      *spec.refine, analysis, existing, round.committed_core_hours, run_cost, continuation_cost);
+  // A sign-stop run: its transient and at least min_strain measured, then as much as its sign is
+  // predicted to need, at the run's cost per strain (at most the full run's).
+  const analysis::SignStopCost sign_cost = [&](double mu_p, double S, double I,
+                                               std::uint64_t stopping_statistics, double rel_tol,
+                                               double measured_strain) {
+    try {
+      analysis::Proposal at{"", mu_p, S, I, 0, 0, 0, "", stopping_statistics};
+      at.rel_tol = rel_tol;
+      const engine::RunParameters parameters = refined_parameters(spec, at);
+      const sweeps::RunEstimate estimate = sweeps::estimate_run(parameters, calibration);
+      const double per_strain = estimate.core_seconds *
+                                (estimate.shear_particle_steps / estimate.particle_steps) /
+                                estimate.strain;
+      const double preparation = estimate.core_seconds - per_strain * estimate.strain;
+      const double strain = std::min(
+          estimate.strain, estimate.transient_strain +
+                               std::max(parameters.convergence.min_strain, measured_strain));
+      return (preparation + per_strain * strain) / 3600;
+    } catch (const sweeps::SweepError&) {
+      return std::numeric_limits<double>::infinity();
+    }
+  };
+  round.decision =
+      analysis::decide_refinement(*spec.refine, analysis, existing, round.committed_core_hours,
+                                  run_cost, continuation_cost, sign_cost);
   return round;
 }
 

@@ -747,3 +747,64 @@ TEST(Refinement, ABracketNarrowerThanThePrecisionTakesItsNoisierRunOnToMoreStrai
 
 }  // namespace
 }  // namespace granular::analysis
+
+namespace granular::analysis {
+namespace {
+
+// isostatic_stiff's μp 0, S 2000 column at this session's stop: δZ_bulk +0.0678 ± 0.0018 at its
+// lowest run (measured I 2.06e-5, 19 measured strain), +0.128 at 1.32e-4. Its extension goes to
+// the I bound 1e-5 on the sign; a full run there costs 5.4 core-hours, more than was left. The
+// slope in ln I of the two runs puts g near +0.044 at the bound, so 3 errors of the end run's
+// noise need 19 × (3 × 0.0018 / 0.044)² ≈ 0.28 measured strain: the run is priced at that (the
+// sign cost adds the transient and min_strain), not at its full rel_tol's strain.
+TEST(Refinement, ASignStopRunAtTheBoundIsPricedAtTheStrainItsSignIsPredictedToNeed) {
+  MuPAnalysis a;
+  a.mu_p = 0;
+  a.S_values = {2000};
+  a.crossovers.isostatic.samples = {{2000, 2.06e-5, 0.0678, 0.0018, 0, 0, 2.43e-5},
+                                    {2000, 1.32e-4, 0.128, 0.0026, 0, 0, 1.26e-4},
+                                    {2000, 1.02e-3, 0.25, 0.003, 0, 0, 1e-3}};
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  std::vector<ExistingPoint> existing;
+  for (double I : {2.43e-5, 1.26e-4, 1e-3}) {
+    ExistingPoint p{0, 2000, I, "", "run" + std::to_string(I), false, true, 0.033, true};
+    p.strain = p.max_strain = 20;
+    p.measuring_start_strain = 1.03;
+    existing.push_back(p);
+  }
+  sched::RefineSpec s = spec(0.1, 100);
+  s.I_bounds = {1e-5, 0.3};
+  const RunCost full = [](double, double, double, std::uint64_t, double) { return 5.4; };
+  double asked = 0;
+  const SignStopCost at_sign = [&](double, double, double I, std::uint64_t, double,
+                                   double measured) {
+    EXPECT_EQ(I, 1e-5);
+    asked = measured;
+    return 0.5 + 0.1 * measured;
+  };
+  RefinementDecision decision = decide_refinement(s, c, existing, 0, full, nullptr, at_sign);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& bound = decision.runs[0];
+  EXPECT_EQ(bound.I, 1e-5);
+  EXPECT_EQ(bound.sign_stop, engine::kSignStopDZBulk);
+  // g at the bound on the slope through the two lowest runs, and 3 of the end's errors there
+  const double slope = (0.128 - 0.0678) / std::log(1.32e-4 / 2.06e-5);
+  const double g_there = 0.0678 - slope * std::log(2.06e-5 / 1e-5);
+  EXPECT_NEAR(asked, (20 - 1.03) * std::pow(3 * 0.0018 / g_there, 2), 1e-3);
+  EXPECT_NEAR(bound.predicted_core_hours, 0.5 + 0.1 * asked, 1e-12);
+  EXPECT_NE(bound.reason.find("; priced for its sign: "), std::string::npos) << bound.reason;
+  // Never above the full run's price, and without a sign cost, the full run's.
+  decision = decide_refinement(s, c, existing, 0, full, nullptr,
+                               [](double, double, double, std::uint64_t, double, double) { return 9.0; });
+  EXPECT_EQ(decision.runs.at(0).predicted_core_hours, 5.4);
+  EXPECT_EQ(decision.runs[0].reason.find("priced for its sign"), std::string::npos);
+  decision = decide_refinement(s, c, existing, 0, full);
+  EXPECT_EQ(decision.runs.at(0).predicted_core_hours, 5.4);
+  // Within what is left only at the sign's price: 5.4 does not fit in 4.8, 0.53 does.
+  EXPECT_EQ(decide_refinement(s, c, existing, 95.2, full).runs.size(), 0u);
+  EXPECT_EQ(decide_refinement(s, c, existing, 95.2, full, nullptr, at_sign).runs.size(), 1u);
+}
+
+}  // namespace
+}  // namespace granular::analysis
