@@ -293,8 +293,7 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
       double sign_strain = 0;
       // A sign-stop run at the strain its sign is predicted to need (the end run's measured strain
       // times the step's factor), at most the full run's.
-      if (stopping.sign_stop != engine::kSignStopNone && sign_cost &&
-          c.step.sign_strain_factor > 0)
+      if (stopping.sign_stop != engine::kSignStopNone && sign_cost && c.step.sign_strain_factor > 0)
         for (const ExistingPoint& end : existing)
           if (same_S(end.mu_p, c.column.mu_p) && same_S(end.S, c.S_run) &&
               std::abs(end.I_target - c.step.sign_end_I) <= kSameRun * end.I_target &&

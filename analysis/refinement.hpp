@@ -189,9 +189,9 @@ using ContinuationCost = std::function<double(const ExistingPoint& run, double m
 
 // Core-hours of a run the sweep would make at (μp, S, I), as RunCost, that stops on its sign
 // once it has measured `measured_strain` (at most the full run's).
-using SignStopCost = std::function<double(double mu_p, double S, double I,
-                                          std::uint64_t stopping_statistics, double rel_tol,
-                                          double measured_strain)>;
+using SignStopCost =
+    std::function<double(double mu_p, double S, double I, std::uint64_t stopping_statistics,
+                         double rel_tol, double measured_strain)>;
 
 // `continuation`: how dear more strain on a run is; none: a crossing whose error is its runs'
 // noise stalls (no run is continued). `sign_cost`: a sign-stop run's price at the strain its

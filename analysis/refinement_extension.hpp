@@ -29,7 +29,7 @@ struct PredictedZero {
   bool found = false;       // false: no rule points to a zero beyond the end
   double log_distance = 0;  // |ln(I_zero / I_end)| (found)
   std::string rule;         // which rule predicted it, as the decision's reason says
-  double gamma = 0;         // g is straight in τ = ((I/I_end)^γ − 1)/γ along that rule (0: ln I)
+  double gamma = 0;  // g is straight in τ = ((I/I_end)^γ − 1)/γ along that rule (0: ln I)
 };
 
 // `samples`: the column's runs sorted by I, at least two, g of one sign. `go_down`: the end is the

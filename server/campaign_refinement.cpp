@@ -152,8 +152,8 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
                                 estimate.strain;
       const double preparation = estimate.core_seconds - per_strain * estimate.strain;
       const double strain = std::min(
-          estimate.strain, estimate.transient_strain +
-                               std::max(parameters.convergence.min_strain, measured_strain));
+          estimate.strain,
+          estimate.transient_strain + std::max(parameters.convergence.min_strain, measured_strain));
       return (preparation + per_strain * strain) / 3600;
     } catch (const sweeps::SweepError&) {
       return std::numeric_limits<double>::infinity();

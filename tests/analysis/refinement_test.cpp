@@ -795,8 +795,9 @@ TEST(Refinement, ASignStopRunAtTheBoundIsPricedAtTheStrainItsSignIsPredictedToNe
   EXPECT_NEAR(bound.predicted_core_hours, 0.5 + 0.1 * asked, 1e-12);
   EXPECT_NE(bound.reason.find("; priced for its sign: "), std::string::npos) << bound.reason;
   // Never above the full run's price, and without a sign cost, the full run's.
-  decision = decide_refinement(s, c, existing, 0, full, nullptr,
-                               [](double, double, double, std::uint64_t, double, double) { return 9.0; });
+  decision =
+      decide_refinement(s, c, existing, 0, full, nullptr,
+                        [](double, double, double, std::uint64_t, double, double) { return 9.0; });
   EXPECT_EQ(decision.runs.at(0).predicted_core_hours, 5.4);
   EXPECT_EQ(decision.runs[0].reason.find("priced for its sign"), std::string::npos);
   decision = decide_refinement(s, c, existing, 0, full);
