@@ -54,7 +54,10 @@ def budget_section(refine, decisions, runs_by_id, grid_runs):
     added = [d for d in decisions if not d.get("max_strain")]
     longer = len(decisions) - len(added)
     decided = list(dict.fromkeys(d["run_id"] for d in decisions))  # each run once
-    ended = [i for i in decided if i in runs_by_id and runs_by_id[i].get("status") not in ("pending", "running")]
+    # The store's state now (the decisions log's; export's status is its latest result's, which a
+    # run reopened for more strain keeps until it ends again)
+    state = {d["run_id"]: d.get("status") for d in decisions}
+    ended = [i for i in decided if i in runs_by_id and state[i] not in ("pending", "running")]
     measured = [runs_by_id[i]["cpu_seconds"] for i in ended if finite(runs_by_id[i].get("cpu_seconds"))]
     grid_cpu = [r["cpu_seconds"] for r in grid_runs if finite(r.get("cpu_seconds"))]
     unfinished = [i for i in decided if i not in ended]
