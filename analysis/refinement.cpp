@@ -205,6 +205,29 @@ Stopping stopping_at(const std::vector<Candidate>& candidates, std::size_t k,
   return stopping;
 }
 
+// A sign-stop run priced at the strain its sign is predicted to need (the end run's measured
+// strain times the step's factor) where that is below the full run's price `full`;
+// measured_strain 0: priced as the full run.
+struct SignPrice {
+  double core_hours = 0;
+  double measured_strain = 0;
+};
+SignPrice sign_stop_price(const Candidate& c, const Stopping& stopping, double full,
+                          const std::vector<ExistingPoint>& existing, const SignStopCost& sign_cost) {
+  if (stopping.sign_stop == engine::kSignStopNone || !sign_cost || !(c.step.sign_strain_factor > 0))
+    return {full};
+  for (const ExistingPoint& end : existing)
+    if (same_S(end.mu_p, c.column.mu_p) && same_S(end.S, c.S_run) &&
+        std::abs(end.I_target - c.step.sign_end_I) <= kSameRun * end.I_target &&
+        end.strain - end.measuring_start_strain > 0) {
+      const double measured = c.step.sign_strain_factor * (end.strain - end.measuring_start_strain);
+      const double at_sign = sign_cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics,
+                                       stopping.rel_tol, measured);
+      return at_sign < full ? SignPrice{at_sign, measured} : SignPrice{full};
+    }
+  return {full};
+}
+
 }  // namespace
 
 RefinementDecision decide_refinement(const sched::RefineSpec& spec,
@@ -288,27 +311,10 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
         continue;
       }
       const Stopping stopping = stopping_at(candidates, k, spec);
-      double price =
+      const double full =
           cost(c.column.mu_p, c.S_run, c.step.I_next, stopping.statistics, stopping.rel_tol);
-      double sign_strain = 0;
-      // A sign-stop run at the strain its sign is predicted to need (the end run's measured strain
-      // times the step's factor), at most the full run's.
-      if (stopping.sign_stop != engine::kSignStopNone && sign_cost && c.step.sign_strain_factor > 0)
-        for (const ExistingPoint& end : existing)
-          if (same_S(end.mu_p, c.column.mu_p) && same_S(end.S, c.S_run) &&
-              std::abs(end.I_target - c.step.sign_end_I) <= kSameRun * end.I_target &&
-              end.strain - end.measuring_start_strain > 0) {
-            const double measured =
-                c.step.sign_strain_factor * (end.strain - end.measuring_start_strain);
-            const double at_sign = sign_cost(c.column.mu_p, c.S_run, c.step.I_next,
-                                             stopping.statistics, stopping.rel_tol, measured);
-            if (at_sign < price) {
-              price = at_sign;
-              sign_strain = measured;
-            }
-            break;
-          }
-      adding.push_back({price, k, stopping, sign_strain});
+      const SignPrice at_sign = sign_stop_price(c, stopping, full, existing, sign_cost);
+      adding.push_back({at_sign.core_hours, k, stopping, at_sign.measured_strain});
     }
   std::stable_sort(adding.begin(), adding.end(), [&](const Adding& l, const Adding& r) {
     const Candidate &a = candidates[l.k], &b = candidates[r.k];

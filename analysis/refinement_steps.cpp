@@ -120,6 +120,11 @@ bool repeats(double I, const std::vector<double>& existing_I) {
                      [&](double e) { return std::abs(I - e) <= kSameRun * std::max(I, e); });
 }
 
+// Which run a sample is, by I: its target I, its measured I where the target is not known.
+double run_I(const CrossingSample& sample) {
+  return sample.I_target > 0 ? sample.I_target : sample.I;
+}
+
 bool within(double I, IRange bounds) {
   return I >= bounds.lo * (1 - 1e-9) && I <= bounds.hi * (1 + 1e-9);
 }
@@ -237,7 +242,7 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
         text(neighbour.g_error) + "): a crossing beyond it is located to +- " +
         text(100 * best.precision) + " % at best (its noise over sqrt 2 times that), not " +
         text(100 * precision) + " %: less noise (more strain or more grains), not more points");
-    noisy.noisy_I = end.I_target > 0 ? end.I_target : end.I;
+    noisy.noisy_I = run_I(end);
     noisy.bracket_lo = noisy.bracket_hi = end.I;  // extended from, as an extension would be
     noisy.strain_factor = strain_factor_beyond(end, neighbour, precision);
     return noisy;
@@ -254,7 +259,7 @@ ColumnStep extend(const std::vector<CrossingSample>& samples, double precision, 
     const double g_there = end.g * (1 - tau(next / end.I) / tau_zero);
     // 3σ(s) <= |g| with σ(s) = σ_end √(s_end / s): s >= s_end (3 σ_end / g)²
     if (g_there * end.g > 0) {
-      step.sign_end_I = end.I_target > 0 ? end.I_target : end.I;
+      step.sign_end_I = run_I(end);
       step.sign_strain_factor = std::pow(3 * end.g_error / g_there, 2);
     }
   }
@@ -344,7 +349,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
           (!noisier || sample.g_error > noisier->g_error))
         noisier = &sample;
     if (noisier && noisier->g_error > 0) {
-      s.noisy_I = noisier->I_target > 0 ? noisier->I_target : noisier->I;
+      s.noisy_I = run_I(*noisier);
       s.strain_factor = std::clamp(2 * (s.now / precision) * (s.now / precision), 2.0, 16.0);
     }
     return s;

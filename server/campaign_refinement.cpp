@@ -70,7 +70,6 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
   std::map<std::string, std::string> left_out;
   for (const auto& excluded : analysis.excluded)
     left_out[excluded.run_id] = analysis::to_string(excluded.exclusion.rule);
-  // A warm start's possible sources: the runs that ended with their end state kept.
   // A warm start's possible sources (with warm_start) and where more strain on a run goes on
   // from: the runs that ended with their end state kept.
   std::set<std::string> checkpointed, with_end_state;
@@ -130,9 +129,8 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
       if (run.run_id == point.run_id) {
         engine::RunParameters longer = run.parameters;
         longer.convergence.max_strain = max_strain;
-        const sweeps::RunEstimate estimate = sweeps::estimate_run(longer, calibration);
-        const double shear_share = estimate.shear_particle_steps / estimate.particle_steps;
-        const double per_strain = estimate.core_seconds * shear_share / estimate.strain;
+        const double per_strain =
+            sweeps::estimate_run(longer, calibration).shear_core_seconds_per_strain();
         return per_strain * (max_strain - (point.checkpointed ? point.strain : 0)) / 3600;
       }
     return std::numeric_limits<double>::infinity();
@@ -147,9 +145,7 @@ RoundResult assess(store::Store& store, std::int64_t campaign_id,
       at.rel_tol = rel_tol;
       const engine::RunParameters parameters = refined_parameters(spec, at);
       const sweeps::RunEstimate estimate = sweeps::estimate_run(parameters, calibration);
-      const double per_strain = estimate.core_seconds *
-                                (estimate.shear_particle_steps / estimate.particle_steps) /
-                                estimate.strain;
+      const double per_strain = estimate.shear_core_seconds_per_strain();
       const double preparation = estimate.core_seconds - per_strain * estimate.strain;
       const double strain = std::min(
           estimate.strain,

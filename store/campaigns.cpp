@@ -291,6 +291,18 @@ WHERE status IN ()sql" + run_states_sql(RunEvent::cancel, RunState::cancelled) +
   });
 }
 
+void Store::Impl::reopen_with_max_strain(const std::string& run_id,
+                                         engine::RunParameters parameters, double max_strain,
+                                         const char* message, std::int64_t now) {
+  parameters.convergence.max_strain = max_strain;
+  sqlite::Statement reopen(database, R"sql(
+UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
+  message = ?4, updated_at = ?5
+WHERE run_id = ?1
+)sql");
+  reopen.bind_all(run_id, max_strain, cost_of(parameters), std::string(message), now).run();
+}
+
 int Store::extend_campaign(std::int64_t id, double max_strain) {
   if (!std::isfinite(max_strain) || max_strain <= 0)
     throw StoreError("max_strain " + std::to_string(max_strain) + ": must be a positive number");
@@ -305,16 +317,8 @@ WHERE cr.campaign_id = ?1 AND r.status IN ()sql" + run_states_sql(RunEvent::exte
     select.bind_all(id, max_strain);
     std::vector<std::pair<std::string, engine::RunParameters>> unconverged;
     while (select.step()) unconverged.emplace_back(select.text(0), codec::read_parameters(select, 1));
-    sqlite::Statement reopen(db, R"sql(
-UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
-  message = 'extended', updated_at = ?4
-WHERE run_id = ?1
-)sql");
-    for (auto& [run_id, parameters] : unconverged) {
-      parameters.convergence.max_strain = max_strain;
-      reopen.reset();
-      reopen.bind_all(run_id, max_strain, impl_->cost_of(parameters), now).run();
-    }
+    for (const auto& [run_id, parameters] : unconverged)
+      impl_->reopen_with_max_strain(run_id, parameters, max_strain, "extended", now);
     const int reopened = static_cast<int>(unconverged.size());
     impl_->refresh_campaign(std::nullopt);
     return reopened;

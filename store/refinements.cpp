@@ -54,11 +54,6 @@ VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)
   sqlite::Statement continued(db, "SELECT r.max_strain, " + codec::parameter_columns("r") + R"sql(
 FROM runs r WHERE r.run_id = ?1 AND r.status IN ()sql" +
                                       run_states_sql(RunEvent::extend, RunState::pending) + ")");
-  sqlite::Statement reopen(db, R"sql(
-UPDATE runs SET max_strain = ?2, cost = ?3, status = 'pending', finished_at = NULL,
-  message = 'more strain (refinement)', updated_at = ?4
-WHERE run_id = ?1
-)sql");
   const auto record_why = [&](const std::string& run_id, const RefinedRun& run) {
     const Provenance here =
         local_provenance(run.parameters.system.seed, refinement_prefix(campaign_id) + run.why);
@@ -80,12 +75,10 @@ WHERE run_id = ?1
       continued.reset();
       // Decided before (its max_strain is there already) or no longer unconverged: nothing to do.
       if (!continued.bind_all(run_id).step() || continued.real(0) >= run.max_strain) continue;
-      engine::RunParameters parameters = codec::read_parameters(continued, 1);
-      parameters.convergence.max_strain = run.max_strain;
-      reopen.reset();
-      reopen.bind_all(run_id, run.max_strain, impl_->cost_of(parameters), now).run();
       RefinedRun stored = run;
-      stored.parameters = parameters;
+      stored.parameters = codec::read_parameters(continued, 1);
+      impl_->reopen_with_max_strain(run_id, stored.parameters, run.max_strain,
+                                    "more strain (refinement)", now);
       record_why(run_id, stored);
       added.run_ids.push_back(run_id);
       impl_->refresh_campaigns_of_run(run_id);  // it may be another campaign's too

@@ -70,6 +70,11 @@ struct Store::Impl {
   void refresh_campaigns_of_run(const std::string& run_id);
   // The same for one campaign, or for all (none): after writes that may reopen shared runs.
   void refresh_campaign(std::optional<std::int64_t> campaign_id);
+  // An unconverged run given the larger `max_strain` and made pending again, its checkpoint and
+  // statistics kept so that it goes on from where it was, `message` saying why: campaign extend
+  // and a refinement's more strain (store/campaigns.cpp). Inside the caller's transaction.
+  void reopen_with_max_strain(const std::string& run_id, engine::RunParameters parameters,
+                              double max_strain, const char* message, std::int64_t now);
   // Inside the caller's transaction (finish_run): each state becomes its run's checkpoint at
   // strain 0 if the run is pending without one, with a provenance record (store/warm_starts.cpp).
   void store_start_states(std::span<const StartState> start_states);

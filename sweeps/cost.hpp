@@ -98,6 +98,11 @@ struct RunEstimate {
   double preparation_particle_steps = 0;  // 0 when another run of the plan prepares its packing
   double particle_steps = 0;       // shear + preparation
   double core_seconds = 0;
+  // The shear's core-seconds per unit strain (the preparation left out): what more strain on the
+  // run, or less of it, costs.
+  double shear_core_seconds_per_strain() const {
+    return strain > 0 ? core_seconds * (shear_particle_steps / particle_steps) / strain : 0;
+  }
 };
 
 // The measured strain at which the slowest statistic of the run's stopping rule meets its
