@@ -213,7 +213,8 @@ struct SignPrice {
   double measured_strain = 0;
 };
 SignPrice sign_stop_price(const Candidate& c, const Stopping& stopping, double full,
-                          const std::vector<ExistingPoint>& existing, const SignStopCost& sign_cost) {
+                          const std::vector<ExistingPoint>& existing,
+                          const SignStopCost& sign_cost) {
   if (stopping.sign_stop == engine::kSignStopNone || !sign_cost || !(c.step.sign_strain_factor > 0))
     return {full};
   for (const ExistingPoint& end : existing)
