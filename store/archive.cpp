@@ -34,11 +34,17 @@ ArchiveSummary Store::write_archive(const std::string& path, bool with_series, b
   schema::migrate(archive);  // the columns a file older than this build lacks (no-op otherwise)
   {
     sqlite::Transaction transaction(archive);
-    // Resumable: an unfinished run keeps its checkpoint (a warm start's handed-over state too).
-    sqlite::Statement drop_checkpoints(
-        archive, resumable ? "DELETE FROM checkpoints WHERE run_id NOT IN "
-                             "(SELECT run_id FROM runs WHERE status IN ('pending', 'running'))"
-                           : "DELETE FROM checkpoints");
+    // Resumable: an unfinished run keeps its checkpoint (a warm start's handed-over state too),
+    // and a finished run keeps its end state while a pending run is still to warm-start from it
+    // (without it that run would start cold on the machine that resumes the copy).
+    sqlite::Statement drop_checkpoints(archive, resumable ? R"sql(
+DELETE FROM checkpoints
+WHERE run_id NOT IN (SELECT run_id FROM runs WHERE status IN ('pending', 'running'))
+  AND run_id NOT IN (SELECT r.warm_start_from FROM runs r
+                     WHERE r.status = 'pending' AND r.warm_start_from IS NOT NULL
+                       AND NOT EXISTS (SELECT 1 FROM checkpoints k WHERE k.run_id = r.run_id))
+)sql"
+                                                          : "DELETE FROM checkpoints");
     drop_checkpoints.run();
     summary.dropped_checkpoints = archive.changes();
     if (!resumable) {

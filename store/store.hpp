@@ -94,9 +94,10 @@ class Store {
   // campaign becomes cancelled. Running runs finish (see run_wanted). Returns the runs
   // cancelled. NotFoundError for an unknown id; refused for a done or cancelled campaign.
   int cancel_campaign(std::int64_t id);
-  // Raises max_strain to `max_strain` for the campaign's unconverged runs whose max_strain is
-  // lower and makes them pending (their checkpoints are kept, so they continue); the campaign
-  // becomes active. Returns the runs reopened. NotFoundError for an unknown id; StoreError if
+  // Raises max_strain to `max_strain` for the campaign's unconverged and pending runs whose
+  // max_strain is lower and makes them pending (their checkpoints are kept, so they continue);
+  // a running run keeps the max_strain its worker runs to. The campaign becomes active. Returns
+  // the runs reopened or raised. NotFoundError for an unknown id; StoreError if
   // max_strain is not a positive finite number; refused for a cancelled campaign (its runs
   // would stay pending: resume it first).
   int extend_campaign(std::int64_t id, double max_strain);
@@ -238,8 +239,9 @@ class Store {
   // Extend, warm starts and resume need what it leaves out. Without `with_series` the runs'
   // sample series (their time plots; most of what is left) are left out too. With `resumable`
   // the unfinished runs' checkpoints and the prepared packings stay: on another machine the
-  // campaign resumes where it stopped (the finished runs' end states, most of the bytes, are
-  // still left out: an extension or a warm start from them starts over).
+  // campaign resumes where it stopped. A finished run's end state stays only while a pending
+  // run is still to warm-start from it; the others, most of the bytes, are left out (an
+  // extension or more strain on such a run starts over).
   ArchiveSummary write_archive(const std::string& path, bool with_series = true, bool resumable = false) const;
 
   // --- machine calibrations of the cost model (store/calibrations.cpp) -----------------------

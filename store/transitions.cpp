@@ -58,6 +58,9 @@ constexpr RunEdge kRunEdges[] = {
     {RunState::pending, RunEvent::cancel,
      RunState::cancelled},  // unless another active campaign wants it
     {RunState::unconverged, RunEvent::extend, RunState::pending},  // if max_strain grows
+    // A run still to run (or to go on from its checkpoint) gets the larger max_strain too: a
+    // second extend before the first's runs have run, or an extend of a resumed campaign.
+    {RunState::pending, RunEvent::extend, RunState::pending},
     {RunState::unstable, RunEvent::retry_failed, RunState::pending},
     {RunState::failed, RunEvent::retry_failed, RunState::pending},
     // The scheduler's (leases.cpp; finish and fail in runs.cpp).

@@ -1,6 +1,7 @@
 // `granular export --db F --campaign ID|NAME [--format csv|json] [--decisions]`: the per-run
 // statistics of a campaign with the keys of `granular simulate --json` (server/results_json.hpp),
-// plus run_id. Only runs that have a result are exported; how many were left out goes to stderr.
+// plus run_id and state (the run's state in the store now: a run reopened for more strain is
+// pending or running while its result, and its `status`, are still the last end's). Only runs that have a result are exported; how many were left out goes to stderr.
 // --decisions: instead, the runs its refinement added, in the order it decided them, each with
 // its decision read back from its provenance (the shape of /api/campaigns/{id} refine.added_runs).
 #include <iostream>
@@ -69,7 +70,9 @@ int export_decisions(const store::Store& db, const store::Campaign& campaign, co
 
 int export_(int argc, char** argv) {
   cli::Args args("granular export --db granular.db --campaign ID|NAME [--format csv|json] [--decisions]",
-                 "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, and run_id).\n"
+                 "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, run_id, and state:\n"
+                 "the run's state in the store now, pending or running for a run reopened by extend or for more\n"
+                 "strain, whose statistics and status are still those of its last end).\n"
                  "wall_seconds and particle_steps_per_second span from the run's first start to its end;\n"
                  "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not measured).\n"
                  "--decisions prints instead the runs the campaign's refinement added, in the order it decided\n"
@@ -91,7 +94,7 @@ int export_(int argc, char** argv) {
   nlohmann::json rows = nlohmann::json::array();
   int skipped = 0;
   if (format == "csv") {
-    std::cout << "run_id";
+    std::cout << "run_id,state";
     for (const auto& key : server::scalar_keys()) std::cout << "," << key;
     std::cout << "\n";
   }
@@ -105,9 +108,10 @@ int export_(int argc, char** argv) {
     if (format == "json") {
       nlohmann::json row = server::results_to_json(record.parameters, *results, cost);
       row["run_id"] = record.run_id;
+      row["state"] = store::to_string(record.state);
       rows.push_back(std::move(row));
     } else {
-      std::cout << record.run_id;
+      std::cout << record.run_id << "," << store::to_string(record.state);
       for (const auto& [key, value] : server::scalar_fields(record.parameters, *results, cost))
         std::cout << "," << csv_cell(value);
       std::cout << "\n";

@@ -206,6 +206,19 @@ TEST(SlowCampaignResume, ExtendingUnconvergedRunsEqualsRunningToTheLargerStrainA
   Workspace w;
   const std::string extended = w.path("extended.db");
   ASSERT_EQ(run_to_end(w, extended), 0) << slurp(w.path("run.err"));
+  // Reopened (to 2.0, then by `run` to 2.5 before any run goes on) and not yet run on:
+  // `export` gives each run's last result, its status that result's, and its state in the store.
+  {
+    auto store = granular::store::Store::open(extended);
+    ASSERT_EQ(store.extend_campaign(store.find_campaign(std::string_view("resume-test"))->id, 2.0), 4);
+  }
+  const json reopened = exported(w, extended);
+  ASSERT_EQ(reopened.size(), 4u);
+  for (const auto& row : reopened) {
+    EXPECT_EQ(row["state"], "pending") << row.dump();
+    EXPECT_EQ(row["status"], "unconverged") << row.dump();
+    EXPECT_LT(row["strain"].get<double>(), 1.6);
+  }
   ASSERT_EQ(wait_for(spawn({"run", w.sweep(), "--db", extended, "--jobs", "2", "--extend-max-strain", "2.5"},
                            w.path("run.out"), w.path("run.err"))),
             0)
@@ -219,7 +232,10 @@ TEST(SlowCampaignResume, ExtendingUnconvergedRunsEqualsRunningToTheLargerStrainA
   ASSERT_EQ(run_to_end(w, w.path("direct.db")), 0) << slurp(w.path("run.err"));
   json direct = exported(w, w.path("direct.db"));
   ASSERT_EQ(continued.size(), 4u);
-  for (const auto& row : continued) EXPECT_GT(row["strain"].get<double>(), 2.4);
+  for (const auto& row : continued) {
+    EXPECT_GT(row["strain"].get<double>(), 2.4);
+    EXPECT_EQ(row["state"], row["status"]) << row.dump();
+  }
   EXPECT_EQ(continued.dump(), direct.dump());
 }
 

@@ -86,6 +86,52 @@ TEST_F(Archive, AResumableArchiveKeepsTheUnfinishedRunsCheckpointsOnly) {
   EXPECT_EQ(read.find_run(running_)->message, "archived without its checkpoint: starts over");
 }
 
+// A run that is still to warm-start from a finished run (the refinement decides a warm start
+// from a run that ended before the decision) needs that run's end state where the copy resumes:
+// the resumable archive keeps it, a plain archive does not, and once the pending run has its
+// starting state the source's end state is left out like any other.
+TEST_F(Archive, AResumableArchiveKeepsTheEndStateAPendingWarmStartStillWaitsFor) {
+  Store store = open();
+  const std::vector runs{point(1000, 0.01, 0.4), point(1000, 0.005, 0.4), point(1000, 0.1, 0.4)};
+  const std::vector<std::optional<std::size_t>> sources{std::nullopt, 0, std::nullopt};
+  const auto campaign = store.create_campaign("c", "{}", runs, 0, sources);
+  // The two cold runs finish (the dependent is held back until it has a starting state);
+  // nothing hands it one.
+  std::string source = testing::finish_next_with_end_state(
+      store, campaign.id, engine::RunStatus::unconverged, 20, std::byte{3});
+  std::string other = testing::finish_next_with_end_state(
+      store, campaign.id, engine::RunStatus::unconverged, 20, std::byte{3});
+  if (store.find_run(source)->parameters.point.inertial_number != 0.01) std::swap(source, other);
+  ASSERT_EQ(store.find_run(source)->parameters.point.inertial_number, 0.01);
+  const std::string resumable = (directory_ / "resumable.db").string();
+  const ArchiveSummary summary = store.write_archive(resumable, false, true);
+  EXPECT_EQ(summary.kept_checkpoints, 1);
+  EXPECT_EQ(summary.dropped_checkpoints, 1);
+  {
+    const Store read = Store::open_read_only(resumable);
+    const auto kept = read.load_checkpoint(source);
+    ASSERT_TRUE(kept) << "the pending warm start would start cold on the resuming machine";
+    EXPECT_EQ(kept->data, std::vector<std::byte>(8, std::byte{3}));
+    EXPECT_FALSE(read.load_checkpoint(other));
+    EXPECT_EQ(read.finished_warm_start_sources(campaign.id), std::vector<std::string>{source});
+  }
+  const std::string plain = (directory_ / "plain.db").string();
+  store.write_archive(plain, false);
+  EXPECT_FALSE(Store::open_read_only(plain).load_checkpoint(source));
+
+  // Handed over: the dependent has its own starting state, the source's is no longer needed.
+  const auto dependents = store.warm_start_dependents(source);
+  ASSERT_EQ(dependents.size(), 1u);
+  store.save_start_states(
+      std::vector{StartState{dependents[0].run_id, std::vector<std::byte>(8, std::byte{5}), "start", 1}});
+  const std::string after = (directory_ / "after.db").string();
+  const ArchiveSummary handed = store.write_archive(after, false, true);
+  EXPECT_EQ(handed.kept_checkpoints, 1);
+  const Store read = Store::open_read_only(after);
+  EXPECT_FALSE(read.load_checkpoint(source));
+  EXPECT_TRUE(read.load_checkpoint(dependents[0].run_id));
+}
+
 TEST_F(Archive, WithoutSeriesLeavesOutTheSamplesAndRefusesAnExistingFile) {
   Store store = open();
   fill(store);

@@ -208,6 +208,34 @@ TEST_F(Campaigns, ExtendReopensUnconvergedRunsWithTheirCheckpoint) {
   EXPECT_THROW(store.extend_campaign(c.id, -1), StoreError);
 }
 
+// Extended twice before its runs have run again (or extended with runs still to run): every
+// run still to run gets the larger max_strain, not only the ones that had ended; a running run
+// keeps the max_strain its worker runs to, and a converged one stays as it is.
+TEST_F(Campaigns, ExtendRaisesTheRunsStillToRunToo) {
+  Store store = open();
+  const auto c = store.create_campaign("c", "{}", grid({100, 1000, 2000}, {0.01}, 0, 20));
+  const auto converged = finish_next(store, engine::RunStatus::converged, c.id);
+  const auto unconverged = finish_next(store, engine::RunStatus::unconverged, c.id);
+  EXPECT_EQ(store.extend_campaign(c.id, 30), 2) << "the unconverged run and the one never run";
+  // One of the two pending runs runs.
+  const auto running = store.claim_next_run({"w", {}, c.id});
+  ASSERT_TRUE(running);
+  const double running_max_strain = running->parameters.convergence.max_strain;
+  EXPECT_FALSE(unconverged.empty());
+  std::string still_to_run;
+  for (const auto& run : store.runs_of_campaign(c.id))
+    if (run.state == RunState::pending) still_to_run = run.run_id;
+  ASSERT_FALSE(still_to_run.empty());
+  EXPECT_EQ(store.extend_campaign(c.id, 40), 1) << "the run still to run";
+  EXPECT_EQ(store.find_run(still_to_run)->state, RunState::pending);
+  EXPECT_EQ(store.find_run(still_to_run)->parameters.convergence.max_strain, 40);
+  EXPECT_EQ(store.find_run(running->lease.run_id)->state, RunState::running);
+  EXPECT_EQ(running_max_strain, 30);
+  EXPECT_EQ(store.find_run(running->lease.run_id)->parameters.convergence.max_strain, 30);
+  EXPECT_EQ(store.find_run(converged)->parameters.convergence.max_strain, 20);
+  EXPECT_EQ(store.extend_campaign(c.id, 40), 0) << "nothing is below 40 that can grow";
+}
+
 TEST_F(Campaigns, CampaignAskingForMoreStrainGrowsASharedUnconvergedRun) {
   Store store = open();
   const auto a = store.create_campaign("a", "{}", grid({100}, {0.01}, 0, 20));

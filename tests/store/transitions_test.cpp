@@ -191,7 +191,7 @@ TEST(RunStates, NamesAndKindsAreTheStatusTables) {
 
 TEST_F(Transitions, SqlListsComeFromTheTable) {
   EXPECT_EQ(run_states_sql(RunEvent::retry_failed, RunState::pending), "'unstable', 'failed'");
-  EXPECT_EQ(run_states_sql(RunEvent::extend, RunState::pending), "'unconverged'");
+  EXPECT_EQ(run_states_sql(RunEvent::extend, RunState::pending), "'unconverged', 'pending'");
   EXPECT_EQ(run_states_sql(RunEvent::cancel, RunState::cancelled), "'pending'");
   EXPECT_EQ(run_states_sql(RunEvent::cancel, RunState::failed), "NULL");
 }
