@@ -1,7 +1,8 @@
 // `granular export --db F --campaign ID|NAME [--format csv|json] [--decisions]`: the per-run
 // statistics of a campaign with the keys of `granular simulate --json` (server/results_json.hpp),
 // plus run_id and state (the run's state in the store now: a run reopened for more strain is
-// pending or running while its result, and its `status`, are still the last end's). Only runs that have a result are exported; how many were left out goes to stderr.
+// pending or running while its result, and its `status`, are still the last end's). Only runs that
+// have a result are exported; how many were left out goes to stderr.
 // --decisions: instead, the runs its refinement added, in the order it decided them, each with
 // its decision read back from its provenance (the shape of /api/campaigns/{id} refine.added_runs).
 #include <iostream>
@@ -69,14 +70,20 @@ int export_decisions(const store::Store& db, const store::Campaign& campaign, co
 }  // namespace
 
 int export_(int argc, char** argv) {
-  cli::Args args("granular export --db granular.db --campaign ID|NAME [--format csv|json] [--decisions]",
-                 "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, run_id, and state:\n"
-                 "the run's state in the store now, pending or running for a run reopened by extend or for more\n"
-                 "strain, whose statistics and status are still those of its last end).\n"
-                 "wall_seconds and particle_steps_per_second span from the run's first start to its end;\n"
-                 "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not measured).\n"
-                 "--decisions prints instead the runs the campaign's refinement added, in the order it decided\n"
-                 "them: the target, the bracket narrowed, the predicted cost and the reason, and the run's state.");
+  cli::Args args(
+      "granular export --db granular.db --campaign ID|NAME [--format csv|json] [--decisions]",
+      "Prints a campaign's per-run statistics (the keys of `granular simulate --json`, run_id, and "
+      "state:\n"
+      "the run's state in the store now, pending or running for a run reopened by extend or for "
+      "more\n"
+      "strain, whose statistics and status are still those of its last end).\n"
+      "wall_seconds and particle_steps_per_second span from the run's first start to its end;\n"
+      "cpu_seconds is the thread CPU time its simulation used, over every claim (empty: not "
+      "measured).\n"
+      "--decisions prints instead the runs the campaign's refinement added, in the order it "
+      "decided\n"
+      "them: the target, the bracket narrowed, the predicted cost and the reason, and the run's "
+      "state.");
   args.option("db", "granular.db", "SQLite database file")
       .option("campaign", "", "campaign id or name")
       .option("format", "json", "csv or json")

@@ -210,7 +210,8 @@ TEST(SlowCampaignResume, ExtendingUnconvergedRunsEqualsRunningToTheLargerStrainA
   // `export` gives each run's last result, its status that result's, and its state in the store.
   {
     auto store = granular::store::Store::open(extended);
-    ASSERT_EQ(store.extend_campaign(store.find_campaign(std::string_view("resume-test"))->id, 2.0), 4);
+    ASSERT_EQ(store.extend_campaign(store.find_campaign(std::string_view("resume-test"))->id, 2.0),
+              4);
   }
   const json reopened = exported(w, extended);
   ASSERT_EQ(reopened.size(), 4u);

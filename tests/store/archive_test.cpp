@@ -122,8 +122,8 @@ TEST_F(Archive, AResumableArchiveKeepsTheEndStateAPendingWarmStartStillWaitsFor)
   // Handed over: the dependent has its own starting state, the source's is no longer needed.
   const auto dependents = store.warm_start_dependents(source);
   ASSERT_EQ(dependents.size(), 1u);
-  store.save_start_states(
-      std::vector{StartState{dependents[0].run_id, std::vector<std::byte>(8, std::byte{5}), "start", 1}});
+  store.save_start_states(std::vector{
+      StartState{dependents[0].run_id, std::vector<std::byte>(8, std::byte{5}), "start", 1}});
   const std::string after = (directory_ / "after.db").string();
   const ArchiveSummary handed = store.write_archive(after, false, true);
   EXPECT_EQ(handed.kept_checkpoints, 1);
