@@ -112,7 +112,7 @@ template <class Fit>
 void error_columns(const sched::RefineTarget& target, std::size_t index, const MuPAnalysis& a,
                    const std::vector<AtS<Fit>>& per_S, Parameter Fit::*quantity,
                    const std::vector<double>& S_values, const std::vector<ExistingPoint>& existing,
-                   IRange bounds, std::vector<Candidate>& out) {
+                   IRange bounds, double max_strain_cap, std::vector<Candidate>& out) {
   for (double S : S_values) {
     double error = std::numeric_limits<double>::infinity();  // no fit at this S yet
     for (const auto& at : per_S)
@@ -121,6 +121,8 @@ void error_columns(const sched::RefineTarget& target, std::size_t index, const M
         explained(error_step(error, target.tolerance, bounds, existing_at(existing, a.mu_p, S)),
                   existing, a.mu_p, S);
     if (step.at_lower_bound) step = more_strain_at_bound(step, existing, a.mu_p, S);
+    // No new run there would help: more strain on the column's lowest run that can go on.
+    step = more_strain_for_fit(step, existing, a.mu_p, S, target.tolerance, max_strain_cap);
     out.push_back(column_candidate(target, index, a.mu_p, S, step));
   }
 }
@@ -278,10 +280,10 @@ RefinementDecision decide_refinement(const sched::RefineSpec& spec,
         if (busy.empty()) new_S_candidates(spec, t, a.mu_p, candidates, first, new_S);
       } else if (target.name == "mu_c")
         error_columns(target, t, a, a.mu_per_S, &MuFit::mu_c, S_of[m], existing, bounds,
-                      candidates);
+                      max_strain_cap, candidates);
       else if (target.name == "dZ0")
         error_columns(target, t, a, a.dZ_per_S, &DeltaZFit::dZ0, S_of[m], existing, bounds,
-                      candidates);
+                      max_strain_cap, candidates);
       else if (target.name == "alpha")
         alpha_column(target, t, a, S_of[m], existing, bounds, cost, candidates);
     }

@@ -45,9 +45,13 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
       tightest = &p;
   if (!tightest) return step;
   if (tightest->strain_capped) {
+    // A new run at that I would stop where it stopped; one that reached its max_strain can go
+    // on instead (more_strain_for_fit).
     step.reason += ": its run there at rel_tol " + text(tightest->rel_tol) +
-                   " ended without converging (at its max_strain or overlap bound): more strain is "
-                   "not to be had there";
+                   (tightest->continuable
+                        ? std::string(" reached its max_strain without converging")
+                        : std::string(" ended without converging (at its max_strain or overlap "
+                                      "bound): more strain is not to be had there"));
     return step;
   }
   const double rel_tol = tightest->rel_tol / 2;
@@ -64,6 +68,42 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
   return step;
 }
 
+namespace {
+
+// `run` goes on to a larger max_strain, so that its measured strain grows by `factor`.
+ColumnStep go_on(ColumnStep step, const ExistingPoint& run, double factor, double max_strain_cap) {
+  const std::string which = "its run at I " + text(run.I_target);
+  const double measured = run.strain - run.measuring_start_strain;
+  if (!(measured > 0)) return step;
+  // σ ∝ 1/√(measured strain): factor times the measured strain, the same start
+  const double wanted = std::ceil(run.measuring_start_strain + factor * measured);
+  const double max_strain = std::min(wanted, max_strain_cap);
+  if (max_strain < run.max_strain + 1) {
+    step.reason += "; " + which + " has max_strain " + text(run.max_strain) +
+                   ", the refinement's most (refine.max_strain " + text(max_strain_cap) + ")";
+    return step;
+  }
+  const double reached = (max_strain - run.measuring_start_strain) / measured;
+  step.kind = ColumnStep::Kind::add;
+  step.I_next = run.I_target;
+  step.continue_run = run.run_id;
+  step.continue_to_max_strain = max_strain;
+  step.reason += "; so " + which + " goes on to max_strain " + text(max_strain) + " (" +
+                 text(reached) + " x its measured strain " + text(measured) + ", its noise / " +
+                 text(std::sqrt(reached)) + ")" +
+                 (max_strain < wanted ? ", the refinement's most (refine.max_strain)" : "") +
+                 (run.checkpointed ? ", from its checkpoint at strain " + text(run.strain)
+                                   : ", from the start: its checkpoint was not kept");
+  return step;
+}
+
+std::string cannot_go_on(const ExistingPoint& run) {
+  return run.left_out.empty() ? std::string("it did not end at its max_strain")
+                              : "left out of the analysis: " + run.left_out;
+}
+
+}  // namespace
+
 ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>& existing,
                               double mu_p, double S, double max_strain_cap) {
   if (step.kind != ColumnStep::Kind::stalled || !(step.noisy_I > 0) || !(step.strain_factor > 1))
@@ -75,36 +115,36 @@ ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>&
                      std::abs(std::log(run->I_target / step.noisy_I))))
       run = &p;
   if (!run) return step;
-  const std::string which = "its run at I " + text(run->I_target);
   if (!run->continuable || !run->left_out.empty()) {
-    step.reason += "; " + which + " cannot go on (" +
-                   (run->left_out.empty() ? std::string("it did not end at its max_strain")
-                                          : "left out of the analysis: " + run->left_out) +
-                   ")";
+    step.reason += "; its run at I " + text(run->I_target) + " cannot go on (" +
+                   cannot_go_on(*run) + ")";
     return step;
   }
-  const double measured = run->strain - run->measuring_start_strain;
-  if (!(measured > 0)) return step;
-  // σ ∝ 1/√(measured strain): strain_factor times the measured strain, the same start
-  const double wanted = std::ceil(run->measuring_start_strain + step.strain_factor * measured);
-  const double max_strain = std::min(wanted, max_strain_cap);
-  if (max_strain < run->max_strain + 1) {
-    step.reason += "; " + which + " has max_strain " + text(run->max_strain) +
-                   ", the refinement's most (refine.max_strain " + text(max_strain_cap) + ")";
+  const double factor = step.strain_factor;
+  return go_on(std::move(step), *run, factor, max_strain_cap);
+}
+
+ColumnStep more_strain_for_fit(ColumnStep step, const std::vector<ExistingPoint>& existing,
+                               double mu_p, double S, double tolerance, double max_strain_cap) {
+  if (step.kind != ColumnStep::Kind::stalled || !step.at_lower_bound || !(max_strain_cap > 0) ||
+      !(step.now > tolerance) || !std::isfinite(step.now))
+    return step;
+  const ExistingPoint* lowest = nullptr;  // the lowest-I run of the column that can go on
+  for (const auto& p : existing)
+    if (same_S(p.mu_p, mu_p) && same_S(p.S, S) && p.I_target > 0 && !p.run_id.empty() &&
+        p.continuable && p.left_out.empty() && (!lowest || p.I_target < lowest->I_target))
+      lowest = &p;
+  if (!lowest) {
+    step.reason += "; no run of the column can go on to more strain";
     return step;
   }
-  const double factor = (max_strain - run->measuring_start_strain) / measured;
-  step.kind = ColumnStep::Kind::add;
-  step.I_next = run->I_target;
-  step.continue_run = run->run_id;
-  step.continue_to_max_strain = max_strain;
-  step.reason += "; so " + which + " goes on to max_strain " + text(max_strain) + " (" +
-                 text(factor) + " x its measured strain " + text(measured) + ", its noise / " +
-                 text(std::sqrt(factor)) + ")" +
-                 (max_strain < wanted ? ", the refinement's most (refine.max_strain)" : "") +
-                 (run->checkpointed ? ", from its checkpoint at strain " + text(run->strain)
-                                    : ", from the start: its checkpoint was not kept");
-  return step;
+  // σ ∝ 1/√strain, and the fit's error is more than one run's: twice the strain that would
+  // bring one run's error from now to the tolerance, 2 to 16 times its measured strain.
+  const double factor = std::clamp(2 * (step.now / tolerance) * (step.now / tolerance), 2.0, 16.0);
+  step.noisy_I = lowest->I_target;
+  step.strain_factor = factor;
+  step.bracket_lo = step.bracket_hi = lowest->I_target;  // a fit's "bracket": the run it reads
+  return go_on(std::move(step), *lowest, factor, max_strain_cap);
 }
 
 }  // namespace refinement_steps

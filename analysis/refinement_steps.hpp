@@ -31,4 +31,13 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
 ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>& existing,
                               double mu_p, double S, double max_strain_cap);
 
+// A fit's column still stalled at the lower I bound (more_strain_at_bound could not tighten the
+// run there: it ended at its max_strain or its overlap bound): the column's lowest-I run that
+// ended unconverged at its max_strain goes on, its measured strain 2 (error/tolerance)² times
+// (2 to 16; the fit's error is set by its low-I runs, μc's and δZ₀'s by the plateau), rounded
+// up to a whole strain, at most `max_strain_cap` (0: never); still stalled, saying why, where
+// no run of the column can go on.
+ColumnStep more_strain_for_fit(ColumnStep step, const std::vector<ExistingPoint>& existing,
+                               double mu_p, double S, double tolerance, double max_strain_cap);
+
 }  // namespace granular::analysis::refinement_steps

@@ -225,6 +225,9 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
                 runs, why = line_runs(ctx, name, m, S, I_grid, I_star, (lo, hi), target["precision"], shape,
                                       narrowing, rule, policy_gamma)
                 record(name, m, S, runs, why, I_star, how)
+    # A grid run a fit took on to more strain keeps it for the next target: (mu_p, S, I) -> run
+    grown = {}
+    continued = []  # (target, run, from strain, to strain)
     for name in (n for n in ("dZ0", "mu_c") if n in targets):
         for (m, S), I_grid in sorted(columns.items()):
             I_iso, how = I_star_of(name, m, S, False)
@@ -232,8 +235,15 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
                 runs, why, error = [ctx.run(m, S, I, stats[name]) for I in old_fit_runs(name, I_grid, lo, I_iso)], \
                     "old guess", None
             else:
-                column = [ctx.run(m, S, I) for I in I_grid] + added[(m, S)]
-                runs, why, error = fit_runs(ctx, name, m, S, column, targets[name]["error"], lo, I_iso, shape)
+                column = [grown.get((m, S, I)) or ctx.run(m, S, I) for I in I_grid] + added[(m, S)]
+                runs, why, error, more = fit_runs(ctx, name, m, S, column, targets[name]["error"], lo, I_iso, shape)
+                for run, before, after in more:
+                    if not run["added"]:
+                        grown[(m, S, run["I"])] = run
+                    continued.append(dict(target=name, mu_p=m, S=S, I=run["I"], from_strain=before,
+                                          to_strain=after, stops_on=stats[name] if run["added"] else None))
+                if more:
+                    why += "; " + ", ".join(f"its run at I {r['I']:.3g} on to max_strain {a:g}" for r, _, a in more)
             record(name, m, S, runs, why, I_iso, how, error)
     for m in sorted({m for m, _ in columns}) if "alpha" in targets else []:
         S_of = sorted(S for mm, S in columns if mm == m)
@@ -270,6 +280,24 @@ def a_priori_refinement(refined, lines, stats, shape, ctx, lower_beyond=1.0, nar
             for t in sorted(names):
                 by_target[t]["runs"] += 1
                 by_target[t]["core_hours"] += r["core_hours"] / len(names)
+    # More strain on a run: plan's price of the run to its new max_strain less its price to the
+    # old, both run to max_strain (rel_tol 0: a continued run is one that did not converge)
+    for c in continued:
+        prices = []
+        for max_strain in (c["to_strain"], c["from_strain"]):
+            sweep = copy.deepcopy({k: refined[k] for k in ("system", "convergence", "measure")})
+            sweep.update(name="a_priori_more_strain", points=[{"S": c["S"], "I": c["I"], "mu_p": c["mu_p"]}])
+            sweep["convergence"].update(max_strain=max_strain, rel_tol=0)
+            if c["S"] >= 1e4:
+                sweep["overrides"] = copy.deepcopy(DT_RULE)
+            prices.append(plan(sweep)["per_run"][0])
+        r = dict(prices[0], core_hours=prices[0]["core_hours"] - prices[1]["core_hours"], targets=[c["target"]],
+                 stops_on=list(prices[0].get("stops_on") or c["stops_on"] or ALL), rel_tol=0,
+                 more_strain=dict(from_strain=c["from_strain"], to_strain=c["to_strain"]))
+        per_run.append(r)
+        by_target[c["target"]]["runs"] += 1
+        by_target[c["target"]]["core_hours"] += r["core_hours"]
+        by_target[c["target"]]["more_strain_on_runs"] = by_target[c["target"]].get("more_strain_on_runs", 0) + 1
     for t, row in by_target.items():
         row["stops_on"] = stats[t]
         row["columns_end"] = dict(Counter(d["ends"].split(":")[0] for d in detail if d["target"] == t))
@@ -480,7 +508,8 @@ def main():
     # The policy stops those runs on dZ_bulk's sign (sign_stop, sched::kTargetSignStop): the total
     # with them at the strain their sign needs.
     stopped_on_sign = {(x["mu_p"], x["S"], x["I"]): x["sign_only_core_hours"] for x in at_bound["per_run"]}
-    signed = [dict(r, core_hours=stopped_on_sign.get((r["mu_p"], r["S"], r["I"]), r["core_hours"])) for r in added]
+    signed = [dict(r, core_hours=r["core_hours"] if "more_strain" in r else
+                   stopped_on_sign.get((r["mu_p"], r["S"], r["I"]), r["core_hours"])) for r in added]
     rows.append(show("+ sign stop at the I bound (a priori)", grid["per_run"] + signed,
                      grid["core_hours"] + sum(r["core_hours"] for r in signed)))
     rows += sensitivities(refined, grid, lines, lines_alone, stats, shape, ctx)

@@ -17,7 +17,9 @@ The rules copied (C++ is the reference; keep in step):
     analysis/power_laws.cpp fit_offset_power_law, y = c_g + a I^p, no chi2 scaling: a model
     fitted to itself) exceeds the tolerance, a run at the column's lowest I / sqrt(10) within
     bounds.I; at the bound, the same I again with half its run's rel_tol, to 0.0025, unless that
-    run reached its max_strain;
+    run reached its max_strain (a sign-stopped run there converged: it does not), and then the
+    column's lowest run that reached its max_strain goes on to more strain
+    (refinement_steps.cpp more_strain_for_fit; refined_columns.more_strain_for_fit);
   - a located crossing (analysis/crossovers.cpp locate_crossing, refinement_steps.cpp
     crossing_step): sigma_u from the bracketing runs' g errors (and a common error) or the
     bracket's resolution, with their own ln I errors in quadrature; met at sigma_u <= precision;

@@ -6,6 +6,8 @@ dZ0 + c I^gamma with -dZ0 the power law in S and c, gamma the per-S fits' trend 
 errors are NoiseModel's at the strain `granular plan` gives each run."""
 import copy
 import math
+import os
+import re
 import statistics
 
 import peers
@@ -20,6 +22,12 @@ def g_model(line, I, I_star, shape):
     the others: ln(I/I*), as their g are logarithms (ln(dEk/dEp), ...; those measured are about
     straight in ln I)."""
     return (I / I_star) ** shape - 1 if line == "isostatic" else math.log(I / I_star)
+
+
+def default_more_strain_factor():
+    """sched/refine_spec.hpp kDefaultMoreStrainFactor."""
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "sched", "refine_spec.hpp")) as f:
+        return float(re.search(r"kDefaultMoreStrainFactor = ([0-9.]+);", f.read()).group(1))
 
 
 class Context:
@@ -39,6 +47,9 @@ class Context:
         self.noise_scale, self.dZ_shape, self.stats = noise_scale, dZ_shape, stats
         self.grains = refined["system"]["grains"]
         self.max_strain = refined["convergence"]["max_strain"]
+        # refine.max_strain, the most strain a run is taken on to; absent: sched::kDefaultMoreStrainFactor
+        # times the sweep's (read from the header, so that the script and the C++ stay in step)
+        self.more_strain_cap = refined.get("refine", {}).get("max_strain", default_more_strain_factor() * self.max_strain)
         self.rel_tol = refined["convergence"]["rel_tol"]  # the sweep's
         self.of_precision = of_precision or {}  # sched::kTargetRelTol
         self.base = {k: refined[k] for k in ("system", "convergence", "measure")}
@@ -199,6 +210,8 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
                 why += f"; its run at I {noisiest:.3g} converged at strain {run['strain']:.3g}: it cannot go on"
             return added, why
         added.append(dict(ctx.run(mu_p, S, I, stops_on, rel_tol), step="narrow" if min(g) < 0 < max(g) else "extend"))
+        # At the I bound the isostatic line's run stops on dZ_bulk's sign (sched::kTargetSignStop)
+        added[-1]["sign"] = line == "isostatic" and abs(math.log(I / lo)) < policy.SAME_RUN
         runs.append(added[-1])
     return added, "stopped after 40 runs"
 
@@ -222,20 +235,51 @@ def fit_error(ctx, target, mu_p, S_runs, I_iso, shape):
     return None if fit is None else fit[0][0] * ctx.error_scale("dZ0", mu_p, S)
 
 
+def more_strain_for_fit(ctx, runs, error, tolerance):
+    """analysis/refinement_steps.cpp more_strain_for_fit: a fit stalled at the lower I bound takes
+    the column's lowest run that reached its max_strain on to more strain, its measuring strain
+    2 (error/tolerance)^2 times (2 to 16), rounded up to a whole strain, at most ctx.more_strain_cap.
+    A sign-stop run at the bound (the isostatic line's, "sign") stops on its sign, converged in
+    C++: it cannot go on. Returns (run, its new max_strain), or None where no run can go on."""
+    able = [r for r in runs if r["strain"] >= r.get("max_strain", ctx.max_strain) * (1 - 1e-9)
+            and not r.get("sign")]
+    if not able or not (error is not None and error > tolerance):
+        return None
+    run = min(able, key=lambda r: r["I"])
+    factor = min(max(2 * (error / tolerance) ** 2, 2.0), 16.0)
+    transient = run["strain"] - run["measuring"]
+    new = min(math.ceil(transient + factor * run["measuring"]), ctx.more_strain_cap)
+    if new < run.get("max_strain", ctx.max_strain) + 1:
+        return None
+    return run, new
+
+
 def fit_runs(ctx, target, mu_p, S, runs, tolerance, lo, I_iso, shape):
     """The runs the policy adds for mu_c or dZ0 at one column: while the error exceeds the
-    tolerance, a run at the lowest I / sqrt(10); at the bound, the same I with half the rel_tol.
-    Returns ([run], why, the error at the end)."""
-    runs, added = list(runs), []
+    tolerance, a run at the lowest I / sqrt(10); at the bound, the same I with half the rel_tol;
+    where that run reached its max_strain, more strain on the column's lowest run that can go on
+    (more_strain_for_fit: the run's dict grows in place, its strain and max_strain).
+    Returns ([run], why, the error at the end, [(run, from strain, to strain)])."""
+    runs, added, continued = list(runs), [], []
     for _ in range(20):
         error = fit_error(ctx, target, mu_p, {S: runs}, I_iso, shape)
-        step, why = policy.fit_step(error, tolerance, [(r["I"], r["rel_tol"], r["strain"]) for r in runs],
-                                    lo, ctx.max_strain)
+        # A sign-stop run ends on its sign, converged (C++ strain_capped false): not at max_strain
+        step, why = policy.fit_step(error, tolerance, [(r["I"], r["rel_tol"], 0 if r.get("sign") else r["strain"])
+                                                       for r in runs], lo, ctx.max_strain)
         if step is None:
-            return added, why, error
+            if not why.startswith("stalled at the bound: its run there reached max_strain"):
+                return added, why, error, continued
+            more = more_strain_for_fit(ctx, runs, error, tolerance)
+            if more is None:
+                return added, why + "; no run can go on to more strain", error, continued
+            run, new = more
+            continued.append((run, run["strain"], new))
+            transient = run["strain"] - run["measuring"]
+            run.update(strain=new, measuring=new - transient, max_strain=new)
+            continue
         added.append(dict(ctx.run(mu_p, S, step[0], ctx.stats[target], step[1]), again=step[1] is not None))
         runs.append(added[-1])
-    return added, "stopped after 20 runs", error
+    return added, "stopped after 20 runs", error, continued
 
 
 def alpha_runs(ctx, mu_p, S_runs, tolerance, lo):

@@ -807,5 +807,79 @@ TEST(Refinement, ASignStopRunAtTheBoundIsPricedAtTheStrainItsSignIsPredictedToNe
   EXPECT_EQ(decide_refinement(s, c, existing, 95.2, full, nullptr, at_sign).runs.size(), 1u);
 }
 
+// A fit stalled at the lower I bound whose run there crossed its overlap bound (μc at μp 0.4,
+// S 20 in isostatic_refine: 0.00334 against 0.003): the column's lowest run that reached its
+// max_strain goes on, its measured strain 2 (error/tolerance)² times; the run at the bound
+// itself where it can go on; stalled, saying why, where none can or more strain is not priced.
+TEST(Refinement, AFitStalledAtTheBoundTakesItsLowestRunThatCanGoOnToMoreStrain) {
+  CampaignAnalysis c = mu_c_at_S_100();
+  c.by_mu_p[0].mu_per_S[0].fit.mu_c.error = 0.00334;
+  sched::RefineSpec s = mu_c_target();
+  s.max_strain = 80;
+  const RunCost cost = [](double, double, double I, std::uint64_t, double) { return 1e-3 / I; };
+  const auto run = [](const char* id, double I, double strain, bool continuable) {
+    ExistingPoint p{0.4, 100, I, "", id, true, true, 0.02, true};
+    p.strain = strain;
+    p.measuring_start_strain = 2;
+    p.max_strain = 20;
+    p.continuable = continuable;
+    p.checkpointed = true;
+    return p;
+  };
+  std::vector<ExistingPoint> existing{run("bound", 0.001, 4.7, false), run("next", 0.003, 20, true),
+                                      run("higher", 0.01, 20, true)};
+  auto decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const Proposal& more = decision.runs[0];
+  EXPECT_EQ(more.target, "mu_c");
+  EXPECT_EQ(more.continues_run, "next");
+  EXPECT_EQ(more.I, 0.003);
+  // 2 (0.00334/0.003)² = 2.48 times its measured 18 strain from strain 2: 46.6, a whole 47.
+  EXPECT_EQ(more.max_strain, 47);
+  EXPECT_EQ(more.bracket_lo, 0.003);
+  EXPECT_EQ(more.bracket_hi, 0.003);
+  EXPECT_NEAR(more.predicted_core_hours, 0.05 * (47 - 20), 1e-12);
+  EXPECT_EQ(more_strain_of(more.reason), 47);
+  EXPECT_NE(more.reason.find("more strain is not to be had there; so its run at I 0.003 goes on"),
+            std::string::npos)
+      << more.reason;
+
+  // The run at the bound reached its max_strain: it is the one that goes on.
+  existing[0] = run("bound", 0.001, 20, true);
+  decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].continues_run, "bound");
+  EXPECT_NE(decision.runs[0].reason.find("reached its max_strain without converging; so its run"),
+            std::string::npos)
+      << decision.runs[0].reason;
+  // A run left out of the analysis does not go on; the next one does.
+  existing[0].left_out = "localized";
+  decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  EXPECT_EQ(decision.runs[0].continues_run, "next");
+
+  // None can go on, or more strain is not priced or capped at 0: stalled as before.
+  for (auto& p : existing) p.continuable = false;
+  decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_EQ(decision.columns[0].state, "stalled");
+  EXPECT_NE(decision.columns[0].reason.find("no run of the column can go on to more strain"),
+            std::string::npos)
+      << decision.columns[0].reason;
+  for (auto& p : existing) p.continuable = true;
+  s.max_strain = 0;
+  decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  s.max_strain = 80;
+  decision = decide_refinement(s, c, existing, 0, cost);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_EQ(decision.columns[0].state, "stalled");
+  // Met: nothing goes on.
+  c.by_mu_p[0].mu_per_S[0].fit.mu_c.error = 0.0029;
+  decision = decide_refinement(s, c, existing, 0, cost, kPerStrain);
+  EXPECT_TRUE(decision.runs.empty());
+  EXPECT_TRUE(decision.all_met());
+}
+
 }  // namespace
 }  // namespace granular::analysis
