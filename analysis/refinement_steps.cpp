@@ -116,8 +116,8 @@ ColumnStep more_strain_on_run(ColumnStep step, const std::vector<ExistingPoint>&
       run = &p;
   if (!run) return step;
   if (!run->continuable || !run->left_out.empty()) {
-    step.reason += "; its run at I " + text(run->I_target) + " cannot go on (" +
-                   cannot_go_on(*run) + ")";
+    step.reason +=
+        "; its run at I " + text(run->I_target) + " cannot go on (" + cannot_go_on(*run) + ")";
     return step;
   }
   const double factor = step.strain_factor;
