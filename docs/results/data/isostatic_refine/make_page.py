@@ -59,10 +59,13 @@ def target_goal(target):
     return f"±{100 * target['precision']:g} % in I*" if "line" in target else f"±{target['error']:g}"
 
 
-def budget_section(refine, added, runs_by_id):
+def budget_section(refine, decisions, runs_by_id):
+    # A decision with max_strain took a run the campaign had on to more strain: not a run added.
+    added = [d for d in decisions if not d.get("max_strain")]
+    longer = len(decisions) - len(added)
     measured = [runs_by_id[d["run_id"]]["cpu_seconds"] for d in added
                 if d["run_id"] in runs_by_id and finite(runs_by_id[d["run_id"]].get("cpu_seconds"))]
-    unfinished = [d for d in added if d["status"] in ("pending", "running")]
+    unfinished = [d for d in decisions if d["status"] in ("pending", "running")]
     return [
         "## The budget",
         "",
@@ -72,9 +75,10 @@ def budget_section(refine, added, runs_by_id):
         "validation campaign's (the same parameters, so the same run ids in the same store): they cost nothing new, and "
         "the model prices them without measured CPU time (that campaign ran before runs recorded it).",
         "",
-        f"The refinement added **{len(added)} runs**: {len(measured)} finished with **{sum(measured) / 3600:.3g} CPU "
-        f"core-hours** measured, predicted {sum(d['predicted_core_hours'] for d in added if finite(d.get('predicted_core_hours'))):.3g} "
-        f"for all {len(added)}" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "") + ".",
+        f"The refinement added **{len(added)} runs**" + (f" and took {longer} on to more strain" if longer else "") +
+        f": {len(measured)} added runs finished with **{sum(measured) / 3600:.3g} CPU "
+        f"core-hours** measured, predicted {sum(d['predicted_core_hours'] for d in decisions if finite(d.get('predicted_core_hours'))):.3g} "
+        f"for all {len(decisions)} decisions" + (f"; {len(unfinished)} still to run when the store was archived" if unfinished else "") + ".",
         "",
     ]
 
@@ -181,7 +185,9 @@ def runs_added_in(log):
     """The run ids a committed `granular run` log says the refinement added, in order."""
     path = HERE / log
     return ([l.split("added run ")[1].split(":")[0] for l in path.read_text().splitlines()
-             if "refine: added run" in l] if path.exists() else [])
+             if "refine: added run" in l] +
+            [l.split("more strain on run ")[1].split(":")[0] for l in path.read_text().splitlines()
+             if "refine: more strain on run" in l] if path.exists() else [])
 
 
 # The campaign's resumes with a newer policy, in the order they happened: each one's `granular run`
@@ -211,6 +217,13 @@ RESUMES = [
      "came from a tails run just beyond a bracket end, its noise read as a bend; the build after it takes the "
      "nearest run at least half the bracket's width away, and decided the last one (both resumes' logs, in order, "
      "are `interpolation_policy.log`)."),
+    ("fit_more_strain.log",
+     "{lead} decision (run {first}) was made on 2026-12-25, resumed from the committed store with the build whose fits "
+     "stalled at the lower I bound take their column's lowest run that ended at its max_strain on to more strain "
+     "(README, the sweep reference's `refine`, `more_strain_for_fit`): μc at μp 0.4, S 20 (0.00334 against 0.003; "
+     "its runs at the bound I 10⁻⁴ crossed their overlap bound, its run at 3·10⁻⁴ is left out as localized) took the grid's run "
+     "at I 0.003 from 20 to 42 strain, run again from its start (the plain archive had not kept its end state), "
+     "and met it (its log `fit_more_strain.log`)."),
 ]
 
 
