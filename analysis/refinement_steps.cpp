@@ -154,6 +154,7 @@ using namespace refinement_steps;
 namespace {
 
 constexpr double kSqrt10 = 3.1622776601683795;
+constexpr double kTargetOffsetChased = 0.05;  // |ln(target / measured)| above which a step maps
 
 bool repeats(double I, const std::vector<double>& existing_I) {
   return std::any_of(existing_I.begin(), existing_I.end(),
@@ -163,6 +164,23 @@ bool repeats(double I, const std::vector<double>& existing_I) {
 // Which run a sample is, by I: its target I, its measured I where the target is not known.
 double run_I(const CrossingSample& sample) {
   return sample.I_target > 0 ? sample.I_target : sample.I;
+}
+
+// The target I to ask a run for, so that it measures I about `measured`: a run measures I off its
+// target (by up to 15 % at I < 1e-4 and N 500 in isostatic_stiff, by 45 % at 60 grains), and the
+// secant's I is a measured one. ln(target / measured) is interpolated in ln I between the bracket's two runs
+// (`below`, `above`: their measured I); `measured` itself where a run's target is not known.
+double target_for_measured(const std::vector<CrossingSample>& samples, double below, double above,
+                           double measured) {
+  const CrossingSample *lo = nullptr, *hi = nullptr;
+  for (const auto& sample : samples) {
+    if (sample.I == below) lo = &sample;
+    if (sample.I == above) hi = &sample;
+  }
+  if (!lo || !hi || !(lo->I_target > 0) || !(hi->I_target > 0) || !(hi->I > lo->I)) return measured;
+  const double x = std::log(measured / lo->I) / std::log(hi->I / lo->I);
+  const double offset_lo = std::log(lo->I_target / lo->I), offset_hi = std::log(hi->I_target / hi->I);
+  return measured * std::exp(offset_lo + x * (offset_hi - offset_lo));
 }
 
 bool within(double I, IRange bounds) {
@@ -415,7 +433,17 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" +
                 text(p.I_below) + ", " + text(p.I_above) + "] (I* " + text(p.I) + " +- " +
                 text(100 * step.now) + " %)";
-  return add_at(step, std::exp(u), bounds, existing_I);
+  // The bracket and the step are in measured I; the run is asked for by its target, where the
+  // runs measure I more than 5 % off their targets (a measured I's own error is a few per cent:
+  // a smaller offset is not chased, and a run left out a few per cent away is still repeated).
+  const double measured = std::exp(u);
+  double target = target_for_measured(samples, p.I_below, p.I_above, measured);
+  if (std::abs(std::log(target / measured)) <= kTargetOffsetChased)
+    target = measured;
+  else
+    step.reason += "; asked at I " + text(round_significant(target)) + " to measure I " +
+                   text(measured) + " (the bracket's runs measure I off their targets)";
+  return add_at(step, target, bounds, existing_I);
 }
 
 ColumnStep error_step(double error_now, double tolerance, IRange bounds,

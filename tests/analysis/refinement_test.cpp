@@ -745,6 +745,49 @@ TEST(Refinement, ABracketNarrowerThanThePrecisionTakesItsNoisierRunOnToMoreStrai
   EXPECT_NE(decision.runs[0].reason.find("narrower than the precision"), std::string::npos);
 }
 
+// The runs measure I 10 % below their targets (as at I < 1e-4 and N 500; by 45 % at 60
+// grains): the secant step is in measured I, and the run it adds is asked for by the target that
+// measures there. Before, the measured I was asked for as a target: a run measuring 10 % lower,
+// and where that value was a run's target already (a run left out, here), "would repeat the run".
+TEST(Refinement, ASecantStepAsksForTheTargetThatMeasuresWhereTheStepIs) {
+  MuPAnalysis a;
+  a.mu_p = 0;
+  a.S_values = {100};
+  // g = ln(I*/I) with I* at measured 0.03: the secant's zero (within the middle half of the
+  // bracket in ln I) is at measured 0.03.
+  a.crossovers.isostatic.samples = {{100, 0.009, std::log(0.03 / 0.009), 0.3, 0, 0, 0.01},
+                                    {100, 0.09, std::log(0.03 / 0.09), 0.3, 0, 0, 0.1}};
+  CampaignAnalysis c;
+  c.by_mu_p.push_back(a);
+  std::vector<ExistingPoint> existing{{0, 100, 0.01}, {0, 100, 0.1}, {0, 100, 0.03, "localized"}};
+  const RefinementDecision decision = decide_refinement(spec(0.1, 100), c, existing, 0, kCheapHighI);
+  ASSERT_EQ(decision.runs.size(), 1u) << decision.columns[0].reason;
+  const Proposal& secant = decision.runs[0];
+  // measured 0.03 is target 0.03 / 0.9 = 0.0333
+  EXPECT_EQ(secant.I, 0.0333);
+  EXPECT_NE(secant.reason.find("secant step in the bracket [0.009, 0.09]"), std::string::npos)
+      << secant.reason;
+  EXPECT_NE(secant.reason.find("asked at I 0.0333 to measure I 0.03"), std::string::npos)
+      << secant.reason;
+  EXPECT_EQ(secant.bracket_lo, 0.009);  // the bracket stays the measured one
+
+  // Runs that measure within 5 % of their targets (3 % here, within a measured I's own error):
+  // asked at the measured I, and said nothing of; a run left out there is repeated as before.
+  a.crossovers.isostatic.samples[0].I_target = 0.009 * 1.03;
+  a.crossovers.isostatic.samples[1].I_target = 0.09 * 1.03;
+  c.by_mu_p[0] = a;
+  const RefinementDecision on_target = decide_refinement(
+      spec(0.1, 100), c, {{0, 100, 0.00927}, {0, 100, 0.0927}}, 0, kCheapHighI);
+  ASSERT_EQ(on_target.runs.size(), 1u);
+  EXPECT_EQ(on_target.runs[0].I, 0.03);
+  EXPECT_EQ(on_target.runs[0].reason.find("asked at"), std::string::npos);
+  const RefinementDecision left_out = decide_refinement(
+      spec(0.1, 100), c, {{0, 100, 0.00927}, {0, 100, 0.0927}, {0, 100, 0.03, "localized"}}, 0,
+      kCheapHighI);
+  EXPECT_TRUE(left_out.runs.empty());
+  EXPECT_NE(left_out.columns[0].reason.find("would repeat the run at I 0.03"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace granular::analysis
 

@@ -10,11 +10,13 @@ began as a copy of isostatic_refine's) and isostatic_refine's own committed stor
 as it has gone on since, ../isostatic_refine/isostatic_refine.db.gz) are read through `granular
 analyse` (the two campaigns joined: the crossings and β over every S; the refinement's state),
 `granular export` (each run; `--decisions`) and `granular plan` (what a grid would cost, on the
-compiled-in calibration). The campaign's own `granular run` logs beside the store give the
+compiled-in calibration). stiff_fits.db.gz beside it is the store of stiff_fits, the same grid at S 2000
+with isostatic_refine's μc and tails targets, read the same way. The campaign's own `granular run` logs beside the store give the
 decisions a free core took while another run went on. With --check nothing is written: it exits
 1 if the page differs (CI: DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives).
 """
 import importlib.util
+import json
 import pathlib
 import sys
 
@@ -39,7 +41,9 @@ ARCHIVE = "isostatic_stiff.db.gz"
 RESUMABLE = "isostatic_stiff_resumable.db.gz"  # `granular archive --resumable`: resumes the campaign
 TABLE = {"stiff": (ARCHIVE, "isostatic_stiff", "sweeps/examples/isostatic_stiff.json"),
          "refine": ("../isostatic_refine/isostatic_refine.db.gz", "isostatic_refine",
-                    "sweeps/examples/isostatic_refine.json, its own committed store")}
+                    "sweeps/examples/isostatic_refine.json, its own committed store"),
+         "fits": ("stiff_fits.db.gz", "stiff_fits", "sweeps/examples/stiff_fits.json")}
+FITS_SWEEP = ROOT / "sweeps/examples/stiff_fits.json"
 LOGS = sorted(HERE.glob("run_*.log"))  # the campaign's `granular run` stderr, one per session
 MU_P = refine_page.MU_P
 pm, cell, lowest_above_zero = refine_page.pm, refine_page.cell, refine_page.lowest_above_zero
@@ -174,6 +178,61 @@ def idle_core_section():
                   "budget binds, which column's run is admitted last can follow that order.", ""]
 
 
+def fits_section(stores):
+    """μc(S) and the Γ̇ tails line over S 20–2000: stiff_fits (isostatic_refine's μc and tails
+    targets at S 2000, its own store) joined with isostatic_refine (S 20–1000)."""
+    if not stores.has("fits"):
+        return []
+    sweep = json.loads(FITS_SWEEP.read_text())
+    joined = stores.analysis(("fits", "refine"), gamma=True)
+    fits_refine = stores.analysis(("fits",), gamma=True)["refine"]
+    decisions = stores.decisions("fits")
+    targets = {t.get("fit") or t.get("line"): t for t in sweep["refine"]["targets"]}
+    tolerance, precision = targets["mu_c"]["error"], targets["gamma_tails"]["precision"]
+    lo, hi = sweep["refine"]["bounds"]["I"]
+    out = ["## μc(S) and the Γ̇ tails line over S 20–2000", "",
+           f"isostatic_refine's other two targets, μc per S to ±{tolerance:g} and the Γ̇ tails line to "
+           f"±{100 * precision:g} % in I*, at the S this campaign adds: `sweeps/examples/stiff_fits.json`, S 2000, the "
+           "same grid, system and convergence as this campaign's S 2000 (so the same runs, the same ids and, the "
+           f"engine being deterministic, the same results), new runs within I [{lo:g}, {hi:g}], a budget of "
+           f"{sweep['refine']['budget_core_hours']:g} core-hours; run as `nice -n 19 granular run "
+           "sweeps/examples/stiff_fits.json --db fits.db --jobs 1` in a store of its own while this campaign ran (one "
+           "`run` per store), archived beside this one (`stiff_fits.db.gz`). Spent "
+           f"{fits_refine['spent_core_hours']:.3g} core-hours by the cost model, {len(decisions)} decisions. From "
+           "`granular analyse --campaign stiff_fits --with <isostatic_refine's store>:isostatic_refine`:", "",
+           "| μp | μc per S (S: μc ± error) | within ±%g |" % tolerance, "|---|---|---|"]
+    for mu_p in MU_P:
+        group = by_mu_p(joined, "fits", mu_p)
+        per_S = [p for p in (group["mu_I"]["per_S"] if group else []) if not p.get("insufficient_data")]
+        met = sum(1 for p in per_S if finite(p.get("mu_c_err")) and p["mu_c_err"] <= tolerance)
+        out.append(f"| {mu_p:g} | " + ", ".join(f"{p['S']:g}: {pm(p.get('mu_c'), p.get('mu_c_err'))}" for p in per_S)
+                   + f" | {met} of {len(per_S)} S |")
+    out += ["", "| μp | Γ̇ tails crossings along I (S: I* ± error) | within ±%g %% | β ± error | χ²/dof |" % (100 * precision),
+            "|---|---|---|---|---|"]
+    for mu_p in MU_P:
+        line = refine_page.line_named(joined, mu_p, "gamma_tails")
+        if not line:
+            continue
+        points = refine_page.along_I(line)
+        met = sum(1 for p in points if finite(p.get("I_err")) and p["I_err"] <= precision * p["I"])
+        fit = line["fit"]
+        beta = "—" if fit.get("insufficient_data") else pm(fit.get("beta"), fit.get("beta_err"))
+        chi = "—" if fit.get("insufficient_data") else f"{fit.get('chi2_dof'):.3g}"
+        out.append(f"| {mu_p:g} | " + ", ".join(f"{p['S']:g}: {pm(p['I'], p['I_err'])}" for p in points)
+                   + f" | {met} of {len(points)} S | {beta} | {chi} |")
+    out.append("")
+    missing = [(mu_p, m) for mu_p in MU_P for line in [refine_page.line_named(joined, mu_p, "gamma_tails")] if line
+               for m in line["missing"]]
+    out += [f"- no tails crossing at μp {mu_p:g}, S {m['S']:g}: {cell(m['reason'])}." for mu_p, m in missing]
+    out += [""] if missing else []
+    targets_table = refine_page.targets_section(fits_refine)
+    targets_table[0] = "### stiff_fits: every target at S 2000"
+    out += targets_table
+    out += ["### stiff_fits: the decisions log", "",
+            "`granular export --db stiff_fits.db --campaign stiff_fits --decisions`.", ""]
+    return out + (refine_page.decisions_table(decisions) if decisions else ["No run was added.", ""])
+
+
 def merged_refine(refine, alone_refine):
     """The campaign's refinement state, with isostatic_refine's isostatic columns at the S this
     campaign does not have (the figure draws every bracket)."""
@@ -200,7 +259,8 @@ def page(stores, sweep):
     below = [(c["S"], lowest["I"], c["mu_p"]) for c in isostatic(refine)["columns"] if not c["met"]
              for lowest in [lowest_above_zero(c, runs)] if lowest]
     parts = [
-        "# The isostatic line at S 1000 and 2000, and β over S 20–2000, by refinement (issue 25)", "",
+        "# The isostatic line at S 1000 and 2000, β over S 20–2000, and μc(S) and the tails line to S 2000, by "
+        "refinement (issue 25)", "",
         "Generated by `docs/results/data/isostatic_stiff/make_page.py` from the committed store "
         f"`docs/results/data/isostatic_stiff/{ARCHIVE}` ({size_kb:.0f} kB): edit the script, not this page; CI "
         "regenerates it and fails if it differs.", "",
@@ -228,6 +288,7 @@ def page(stores, sweep):
         parts += ["## Against a uniform grid", "", "No column of this campaign is met yet, so there is no precision "
                   "reached to price a uniform grid at; [isostatic_refine.md](isostatic_refine.md) has the comparison "
                   "for S 20–1000.", ""]
+    parts += fits_section(stores)
     parts += idle_core_section()
     parts += ["## The decisions log", "",
               "`granular export --db isostatic_stiff.db --campaign isostatic_stiff --decisions`: every run the "
