@@ -168,7 +168,8 @@ double run_I(const CrossingSample& sample) {
 
 // The target I to ask a run for, so that it measures I about `measured`: a run measures I off its
 // target (by up to 15 % at I < 1e-4 and N 500 in isostatic_stiff, by 45 % at 60 grains), and the
-// secant's I is a measured one. ln(target / measured) is interpolated in ln I between the bracket's two runs
+// secant's I is a measured one. ln(target / measured) is interpolated in ln I between the bracket's
+// two runs
 // (`below`, `above`: their measured I); `measured` itself where a run's target is not known.
 double target_for_measured(const std::vector<CrossingSample>& samples, double below, double above,
                            double measured) {
@@ -179,7 +180,8 @@ double target_for_measured(const std::vector<CrossingSample>& samples, double be
   }
   if (!lo || !hi || !(lo->I_target > 0) || !(hi->I_target > 0) || !(hi->I > lo->I)) return measured;
   const double x = std::log(measured / lo->I) / std::log(hi->I / lo->I);
-  const double offset_lo = std::log(lo->I_target / lo->I), offset_hi = std::log(hi->I_target / hi->I);
+  const double offset_lo = std::log(lo->I_target / lo->I),
+               offset_hi = std::log(hi->I_target / hi->I);
   return measured * std::exp(offset_lo + x * (offset_hi - offset_lo));
 }
 

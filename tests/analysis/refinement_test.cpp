@@ -760,7 +760,8 @@ TEST(Refinement, ASecantStepAsksForTheTargetThatMeasuresWhereTheStepIs) {
   CampaignAnalysis c;
   c.by_mu_p.push_back(a);
   std::vector<ExistingPoint> existing{{0, 100, 0.01}, {0, 100, 0.1}, {0, 100, 0.03, "localized"}};
-  const RefinementDecision decision = decide_refinement(spec(0.1, 100), c, existing, 0, kCheapHighI);
+  const RefinementDecision decision =
+      decide_refinement(spec(0.1, 100), c, existing, 0, kCheapHighI);
   ASSERT_EQ(decision.runs.size(), 1u) << decision.columns[0].reason;
   const Proposal& secant = decision.runs[0];
   // measured 0.03 is target 0.03 / 0.9 = 0.0333
@@ -776,8 +777,8 @@ TEST(Refinement, ASecantStepAsksForTheTargetThatMeasuresWhereTheStepIs) {
   a.crossovers.isostatic.samples[0].I_target = 0.009 * 1.03;
   a.crossovers.isostatic.samples[1].I_target = 0.09 * 1.03;
   c.by_mu_p[0] = a;
-  const RefinementDecision on_target = decide_refinement(
-      spec(0.1, 100), c, {{0, 100, 0.00927}, {0, 100, 0.0927}}, 0, kCheapHighI);
+  const RefinementDecision on_target =
+      decide_refinement(spec(0.1, 100), c, {{0, 100, 0.00927}, {0, 100, 0.0927}}, 0, kCheapHighI);
   ASSERT_EQ(on_target.runs.size(), 1u);
   EXPECT_EQ(on_target.runs[0].I, 0.03);
   EXPECT_EQ(on_target.runs[0].reason.find("asked at"), std::string::npos);
