@@ -224,7 +224,19 @@ def fits_section(stores):
     missing = [(mu_p, m) for mu_p in MU_P for line in [refine_page.line_named(joined, mu_p, "gamma_tails")] if line
                for m in line["missing"]]
     out += [f"- no tails crossing at μp {mu_p:g}, S {m['S']:g}: {cell(m['reason'])}." for mu_p, m in missing]
-    out += [""] if missing else []
+    # How long the added tails runs measured: they stop on I (sched::kTargetStatistics), and the
+    # tail's weight is read from the Γ̇ p.d.f. over that window alone.
+    fits_runs = {r["run_id"]: r for r in stores.runs("fits")}
+    tails = [fits_runs[d["run_id"]] for d in decisions if d.get("target") == "gamma_tails" and d["run_id"] in fits_runs]
+    measured = [r["strain"] - r["measuring_start_strain"] for r in tails
+                if finite(r.get("strain")) and finite(r.get("measuring_start_strain"))]
+    if measured:
+        out.append(f"- the {len(measured)} tails runs stiff_fits added stop on I, as every tails run the refinement adds "
+                   f"(isostatic_refine's too), and measured {min(measured):.2g}–{max(measured):.2g} strain: the tail's "
+                   "weight W(r > 3σ) is read from the Γ̇ p.d.f. of that window, and its error from the tail's "
+                   "bin-to-bin scatter. The line is not a power law in S over S 20–2000 (χ²/dof above): the "
+                   "crossings move by more than their errors from one S to the next.")
+    out += [""] if missing or measured else []
     targets_table = refine_page.targets_section(fits_refine)
     targets_table[0] = "### stiff_fits: every target at S 2000"
     out += targets_table
