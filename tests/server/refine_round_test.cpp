@@ -260,5 +260,78 @@ TEST_F(RefineRound, ACrossingStalledOnItsNoiseContinuesItsNoisiestRunThenExtends
   EXPECT_EQ(store.refinements_of_campaign(created.id).size(), 2u);
 }
 
+// A fit stalled at the lower I bound, through the real store: μc at S 100 (μ = 0.25 + 0.5 √I)
+// with its run at the bound I 0.001 ended at its overlap bound, so no run there can tighten it
+// (μc at μp 0.4, S 20 in isostatic_refine). The round takes the column's lowest run that ended at
+// its max_strain (I 0.003) on to more strain; it reopens from its checkpoint, and once it has
+// ended quieter μc's error is smaller. Replayed, the round continues nothing twice.
+TEST_F(RefineRound, AFitStalledAtTheBoundTakesItsLowestRunThatCanGoOnToMoreStrain) {
+  const sweeps::SweepSpec spec = sweeps::parse_sweep(
+      R"({"name": "fit", "grid": {"S": [100], "I": [0.001, 0.003, 0.01, 0.03, 0.1], "mu_p": [0.4]},
+    "system": {"grains": 60, "height": 8, "bulk_margin": 2},
+    "convergence": {"transient_strain": 0.1, "max_transient_strain": 0, "min_strain": 0.3,
+                    "max_strain": 0.6, "rel_tol": 0},
+    "refine": {"budget_core_hours": 100000, "targets": [{"fit": "mu_c", "error": 0.003}],
+               "bounds": {"I": [0.001, 0.3]}}})");
+  ASSERT_TRUE(spec.refine);
+  store::Store store = store::Store::open(path_);
+  const auto created = sweeps::submit_campaign(store, spec);
+  // μ ± error by target I; the run at 0.003 ÷ √factor once it has more strain.
+  const auto finish = [&](double factor_at_0003) {
+    store::ClaimRequest claim;
+    claim.worker = "synthetic";
+    claim.campaign = created.id;
+    while (auto run = store.claim_next_run(claim)) {
+      const double I = run->parameters.point.inertial_number;
+      auto results = bench::synthetic_results(run->parameters, random_);
+      const bool at_bound = I < 0.002;
+      results.status = at_bound ? engine::RunStatus::overlap_bound : engine::RunStatus::unconverged;
+      results.strain = at_bound ? 0.5 : run->parameters.convergence.max_strain;
+      results.measuring_start_strain = 0.1;
+      results.I = {I, 1e-4 * I};
+      const double error = I > 0.002 && I < 0.005 ? 0.006 / std::sqrt(factor_at_0003) : 0.006;
+      results.mu = {0.25 + 0.5 * std::sqrt(I), error};
+      const std::vector<std::byte> state(16, std::byte{7});
+      ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
+                store::WriteOutcome::stored);
+      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
+    }
+  };
+  finish(1);
+  const std::string next_lowest = engine::run_identity(spec.run_at(100, 0.003, 0.4));
+
+  const RoundResult round = refine_round(store, created.id, spec);
+  ASSERT_EQ(round.decision.runs.size(), 1u) << round.decision.columns.at(0).reason;
+  const analysis::Proposal& more = round.decision.runs[0];
+  EXPECT_EQ(more.target, "mu_c");
+  EXPECT_EQ(more.continues_run, next_lowest);
+  ASSERT_EQ(round.added.run_ids, std::vector<std::string>{next_lowest});
+  EXPECT_GT(more.max_strain, 0.6);
+  EXPECT_LE(more.max_strain, 2.4);
+  const double error_before = round.decision.columns.at(0).now;
+  EXPECT_GT(error_before, 0.003);
+  const auto reopened = store.find_run(next_lowest);
+  EXPECT_EQ(reopened->state, store::RunState::pending);
+  EXPECT_EQ(reopened->parameters.convergence.max_strain, more.max_strain);
+  const auto records = store.refinements_of_campaign(created.id);
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_NE(records[0].why.find("so its run at I 0.003 goes on to max_strain"), std::string::npos)
+      << records[0].why;
+  EXPECT_NE(records[0].why.find("from its checkpoint at strain 0.6"), std::string::npos);
+  // Decided again at once (a kill -9 after the commit): the run is pending, the column waits.
+  EXPECT_TRUE(refine_round(store, created.id, spec).added.run_ids.empty());
+
+  // It goes on and ends quieter: μc's error falls (here still above the target, with the run at
+  // refine.max_strain, 4 × the sweep's: the column stalls and says so).
+  finish((more.max_strain - 0.1) / 0.5);
+  const RoundResult next = refine_round(store, created.id, spec);
+  EXPECT_LT(next.decision.columns.at(0).now, error_before);
+  if (more.max_strain == 2.4) {
+    EXPECT_TRUE(next.decision.runs.empty());
+    EXPECT_NE(next.decision.columns.at(0).reason.find("the refinement's most"), std::string::npos)
+        << next.decision.columns.at(0).reason;
+  }
+}
+
 }  // namespace
 }  // namespace granular::refinement
