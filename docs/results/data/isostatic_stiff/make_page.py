@@ -237,6 +237,42 @@ def fits_section(stores):
                    "bin-to-bin scatter. The line is not a power law in S over S 20–2000 (χ²/dof above): the "
                    "crossings move by more than their errors from one S to the next.")
     out += [""] if missing or measured else []
+    # The tails' g at S 2000 run by run: W beyond 3σ_core (snapped to a bin edge) over twice the
+    # Gaussian's weight there; its error needs 3 or more non-empty bins beyond the threshold.
+    fits_alone = stores.analysis(("fits",), gamma=True)
+    out += ["The tail's weight against the line's criterion at S 2000, run by run (analyse's Γ̇ p.d.f. fits: W = "
+            "the weight beyond r_t, the first bin edge at or above 3σ_core, W_G the Gaussian's; g = ln(W/2W_G), > 0 "
+            "below the line; no error where fewer than 3 bins beyond r_t hold counts, and there the crossing's error "
+            "is the bracket's resolution):", "", "| μp | I: W/(2 W_G) ± error |", "|---|---|"]
+    for mu_p in MU_P:
+        group = by_mu_p(fits_alone, "fits", mu_p)
+        rows = []
+        for f in sorted(group["gamma_pdf"] if group else [], key=lambda f: f["I"]):
+            tail = f.get("tail_weight") or {}
+            if not tail.get("measured") or not finite(tail.get("gaussian_weight")) or not tail["gaussian_weight"] > 0:
+                continue
+            ratio = tail["weight"] / (2 * tail["gaussian_weight"])
+            error = tail.get("weight_err")
+            rows.append(f"{f['I']:.3g}: {ratio:.2f}" + (f" ± {error / (2 * tail['gaussian_weight']):.2f}"
+                                                         if finite(error) else " (no error)"))
+        out.append(f"| {mu_p:g} | {', '.join(rows)} |")
+    out.append("")
+    # Where the runs past the crossing carry no error, say what the crossing's error is.
+    for mu_p in MU_P:
+        line = refine_page.line_named(fits_alone, mu_p, "gamma_tails")
+        group = by_mu_p(fits_alone, "fits", mu_p)
+        for point in refine_page.along_I(line) if line and group else []:
+            past = [f["tail_weight"] for f in group["gamma_pdf"] if f["I"] >= point["I_above"] * (1 - 1e-9)
+                    and (f.get("tail_weight") or {}).get("measured") and f["tail_weight"]["gaussian_weight"] > 0]
+            bare = [t["weight"] / (2 * t["gaussian_weight"]) for t in past if not finite(t.get("weight_err"))]
+            if past and len(bare) == len(past) and point.get("error_from_bracket"):
+                out += [f"At μp {mu_p:g}, S {point['S']:g} every run from the crossing's upper run on (I "
+                        f"{point['I_above']:.3g} and above) has no error and W/(2 W_G) {min(bare):.2f}–"
+                        f"{max(bare):.2f}: the tail sits near the line's criterion over that whole range, and the "
+                        f"crossing's ±{100 * point['I_err'] / point['I']:.2g} % is the bracket's resolution, not a "
+                        "measure of where in that band W = 2 W_G holds. The policy reads a bracket without errors as "
+                        "resolved to its width, so it asks for no more strain there; more strain or more grains on "
+                        "those runs would give their tails an error.", ""]
     targets_table = refine_page.targets_section(fits_refine)
     targets_table[0] = "### stiff_fits: every target at S 2000"
     out += targets_table
