@@ -64,6 +64,28 @@ class RefineRound : public testing::Test {
       ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
     }
   }
+  // Finishes every ready run unconverged at its max_strain (measuring from strain 0.1), its I on
+  // target, with an end state; `fill(I, results)` sets what the test reads (and may change the
+  // status and strain).
+  template <class Fill>
+  void finish_unconverged(store::Store& store, std::int64_t campaign, Fill fill) {
+    store::ClaimRequest claim;
+    claim.worker = "synthetic";
+    claim.campaign = campaign;
+    while (auto run = store.claim_next_run(claim)) {
+      const double I = run->parameters.point.inertial_number;
+      auto results = bench::synthetic_results(run->parameters, random_);
+      results.status = engine::RunStatus::unconverged;
+      results.strain = run->parameters.convergence.max_strain;
+      results.measuring_start_strain = 0.1;
+      results.I = {I, 1e-4 * I};
+      fill(I, results);
+      const std::vector<std::byte> state(16, std::byte{7});
+      ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
+                store::WriteOutcome::stored);
+      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
+    }
+  }
   std::string path_;
   std::mt19937_64 random_{3};
 };
@@ -197,24 +219,11 @@ TEST_F(RefineRound, ACrossingStalledOnItsNoiseContinuesItsNoisiestRunThenExtends
   const auto created = sweeps::submit_campaign(store, spec);
   // δZ_bulk ± error by target I; the lowest run's error ÷ √factor once it has more strain.
   const auto finish = [&](double lowest_factor) {
-    store::ClaimRequest claim;
-    claim.worker = "synthetic";
-    claim.campaign = created.id;
-    while (auto run = store.claim_next_run(claim)) {
-      const double I = run->parameters.point.inertial_number;
-      auto results = bench::synthetic_results(run->parameters, random_);
-      results.status = engine::RunStatus::unconverged;
-      results.strain = run->parameters.convergence.max_strain;
-      results.measuring_start_strain = 0.1;
-      results.I = {I, 1e-4 * I};
+    finish_unconverged(store, created.id, [&](double I, engine::RunResults& results) {
       results.dZ_bulk = I < 7e-5   ? engine::Estimate{0.0041, 0.0056 / std::sqrt(lowest_factor)}
                         : I < 5e-4 ? engine::Estimate{0.0025, 0.005}
                                    : engine::Estimate{0.095, 0.0046};
-      const std::vector<std::byte> state(16, std::byte{7});
-      ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
-                store::WriteOutcome::stored);
-      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
-    }
+    });
   };
   finish(1);
   const std::string lowest = engine::run_identity(spec.run_at(1000, 0.00005, 0.4));
@@ -278,24 +287,14 @@ TEST_F(RefineRound, AFitStalledAtTheBoundTakesItsLowestRunThatCanGoOnToMoreStrai
   const auto created = sweeps::submit_campaign(store, spec);
   // μ ± error by target I; the run at 0.003 ÷ √factor once it has more strain.
   const auto finish = [&](double factor_at_0003) {
-    store::ClaimRequest claim;
-    claim.worker = "synthetic";
-    claim.campaign = created.id;
-    while (auto run = store.claim_next_run(claim)) {
-      const double I = run->parameters.point.inertial_number;
-      auto results = bench::synthetic_results(run->parameters, random_);
-      const bool at_bound = I < 0.002;
-      results.status = at_bound ? engine::RunStatus::overlap_bound : engine::RunStatus::unconverged;
-      results.strain = at_bound ? 0.5 : run->parameters.convergence.max_strain;
-      results.measuring_start_strain = 0.1;
-      results.I = {I, 1e-4 * I};
+    finish_unconverged(store, created.id, [&](double I, engine::RunResults& results) {
+      if (I < 0.002) {  // the run at the bound crossed its overlap bound
+        results.status = engine::RunStatus::overlap_bound;
+        results.strain = 0.5;
+      }
       const double error = I > 0.002 && I < 0.005 ? 0.006 / std::sqrt(factor_at_0003) : 0.006;
       results.mu = {0.25 + 0.5 * std::sqrt(I), error};
-      const std::vector<std::byte> state(16, std::byte{7});
-      ASSERT_EQ(store.save_checkpoint(run->lease, results.strain, state),
-                store::WriteOutcome::stored);
-      ASSERT_EQ(store.finish_run(run->lease, results), store::WriteOutcome::stored);
-    }
+    });
   };
   finish(1);
   const std::string next_lowest = engine::run_identity(spec.run_at(100, 0.003, 0.4));
