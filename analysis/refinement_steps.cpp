@@ -167,10 +167,10 @@ double run_I(const CrossingSample& sample) {
 }
 
 // The target I to ask a run for, so that it measures I about `measured`: a run measures I off its
-// target (by up to about 20 % at I < 1e-4 and N 500 in isostatic_stiff, by 45 % at 60 grains), and the
-// secant's I is a measured one. ln(target / measured) is interpolated in ln I between the bracket's
-// two runs
-// (`below`, `above`: their measured I); `measured` itself where a run's target is not known.
+// target (by up to about 20 % at I < 1e-4 and N 500 in isostatic_stiff, by 45 % at 60 grains),
+// and the secant's I is a measured one. ln(target / measured) is interpolated in ln I between the
+// bracket's two runs (`below`, `above`: their measured I); `measured` itself where a run's target
+// is not known.
 double target_for_measured(const std::vector<CrossingSample>& samples, double below, double above,
                            double measured) {
   const CrossingSample *lo = nullptr, *hi = nullptr;

@@ -73,7 +73,8 @@ FROM runs r WHERE r.run_id = ?1 AND r.status IN ()sql" +
         throw StoreError("run " + run_id + " is not in campaign " + std::to_string(campaign_id) +
                          ": a refinement continues only its own runs");
       continued.reset();
-      // Decided before (its max_strain is there already) or no longer unconverged: nothing to do.
+      // Decided before (its max_strain is there already), or neither unconverged nor still to run
+      // (the states extend raises: RunEvent::extend): nothing to do.
       if (!continued.bind_all(run_id).step() || continued.real(0) >= run.max_strain) continue;
       RefinedRun stored = run;
       stored.parameters = codec::read_parameters(continued, 1);

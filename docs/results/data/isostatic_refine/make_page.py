@@ -59,10 +59,15 @@ def target_goal(target):
     return f"±{100 * target['precision']:g} % in I*" if "line" in target else f"±{target['error']:g}"
 
 
-def budget_section(refine, decisions, runs_by_id):
-    # A decision with max_strain took a run the campaign had on to more strain: not a run added.
+def runs_added(decisions):
+    """The decisions that added a run, and how many took a run the campaign had on to more strain
+    (a decision with max_strain: not a run added)."""
     added = [d for d in decisions if not d.get("max_strain")]
-    longer = len(decisions) - len(added)
+    return added, len(decisions) - len(added)
+
+
+def budget_section(refine, decisions, runs_by_id):
+    added, longer = runs_added(decisions)
     measured = [runs_by_id[d["run_id"]]["cpu_seconds"] for d in added
                 if d["run_id"] in runs_by_id and finite(runs_by_id[d["run_id"]].get("cpu_seconds"))]
     unfinished = [d for d in decisions if d["status"] in ("pending", "running")]
@@ -184,10 +189,9 @@ def uniform_section(stores, sweep, runs, refine):
 def runs_added_in(log):
     """The run ids a committed `granular run` log says the refinement added, in order."""
     path = HERE / log
-    return ([l.split("added run ")[1].split(":")[0] for l in path.read_text().splitlines()
-             if "refine: added run" in l] +
-            [l.split("more strain on run ")[1].split(":")[0] for l in path.read_text().splitlines()
-             if "refine: more strain on run" in l] if path.exists() else [])
+    lines = path.read_text().splitlines() if path.exists() else []
+    return ([l.split("added run ")[1].split(":")[0] for l in lines if "refine: added run" in l] +
+            [l.split("more strain on run ")[1].split(":")[0] for l in lines if "refine: more strain on run" in l])
 
 
 # The campaign's resumes with a newer policy, in the order they happened: each one's `granular run`

@@ -54,9 +54,7 @@ def isostatic(refine):
 
 
 def budget_section(refine, decisions, runs_by_id, grid_runs):
-    # A decision with max_strain took a run the campaign had on to more strain: not a run added.
-    added = [d for d in decisions if not d.get("max_strain")]
-    longer = len(decisions) - len(added)
+    added, longer = refine_page.runs_added(decisions)
     decided = list(dict.fromkeys(d["run_id"] for d in decisions))  # each run once
     # The store's state now (the decisions log's; export's status is its latest result's, which a
     # run reopened for more strain keeps until it ends again)
@@ -178,6 +176,22 @@ def idle_core_section():
                   "budget binds, which column's run is admitted last can follow that order.", ""]
 
 
+def tail_ratios(analysis, mu_p):
+    """The tails' g at each run, by I: W beyond 3σ_core (snapped to a bin edge) over twice the
+    Gaussian's weight there, with its error (None: it needs 3 or more non-empty bins beyond the
+    threshold), from analyse's Γ̇ p.d.f. fits: [(I, W/(2 W_G), error)]."""
+    group = by_mu_p(analysis, "fits", mu_p)
+    out = []
+    for f in sorted(group["gamma_pdf"] if group else [], key=lambda f: f["I"]):
+        tail = f.get("tail_weight") or {}
+        if not tail.get("measured") or not finite(tail.get("gaussian_weight")) or not tail["gaussian_weight"] > 0:
+            continue
+        twice = 2 * tail["gaussian_weight"]
+        error = tail.get("weight_err")
+        out.append((f["I"], tail["weight"] / twice, error / twice if finite(error) else None))
+    return out
+
+
 def fits_section(stores):
     """μc(S) and the Γ̇ tails line over S 20–2000: stiff_fits (isostatic_refine's μc and tails
     targets at S 2000, its own store) joined with isostatic_refine (S 20–1000)."""
@@ -185,7 +199,8 @@ def fits_section(stores):
         return []
     sweep = json.loads(FITS_SWEEP.read_text())
     joined = stores.analysis(("fits", "refine"), gamma=True)
-    fits_refine = stores.analysis(("fits",), gamma=True)["refine"]
+    fits_alone = stores.analysis(("fits",), gamma=True)
+    fits_refine = fits_alone["refine"]
     decisions = stores.decisions("fits")
     targets = {t.get("fit") or t.get("line"): t for t in sweep["refine"]["targets"]}
     tolerance, precision = targets["mu_c"]["error"], targets["gamma_tails"]["precision"]
@@ -237,34 +252,22 @@ def fits_section(stores):
                    "bin-to-bin scatter. The line is not a power law in S over S 20–2000 (χ²/dof above): the "
                    "crossings move by more than their errors from one S to the next.")
     out += [""] if missing or measured else []
-    # The tails' g at S 2000 run by run: W beyond 3σ_core (snapped to a bin edge) over twice the
-    # Gaussian's weight there; its error needs 3 or more non-empty bins beyond the threshold.
-    fits_alone = stores.analysis(("fits",), gamma=True)
     out += ["The tail's weight against the line's criterion at S 2000, run by run (analyse's Γ̇ p.d.f. fits: W = "
             "the weight beyond r_t, the first bin edge at or above 3σ_core, W_G the Gaussian's; g = ln(W/2W_G), > 0 "
             "below the line; no error where fewer than 3 bins beyond r_t hold counts, and there the crossing's error "
             "is the bracket's resolution):", "", "| μp | I: W/(2 W_G) ± error |", "|---|---|"]
     for mu_p in MU_P:
-        group = by_mu_p(fits_alone, "fits", mu_p)
-        rows = []
-        for f in sorted(group["gamma_pdf"] if group else [], key=lambda f: f["I"]):
-            tail = f.get("tail_weight") or {}
-            if not tail.get("measured") or not finite(tail.get("gaussian_weight")) or not tail["gaussian_weight"] > 0:
-                continue
-            ratio = tail["weight"] / (2 * tail["gaussian_weight"])
-            error = tail.get("weight_err")
-            rows.append(f"{f['I']:.3g}: {ratio:.2f}" + (f" ± {error / (2 * tail['gaussian_weight']):.2f}"
-                                                         if finite(error) else " (no error)"))
+        rows = [f"{I:.3g}: {ratio:.2f}" + (f" ± {error:.2f}" if finite(error) else " (no error)")
+                for I, ratio, error in tail_ratios(fits_alone, mu_p)]
         out.append(f"| {mu_p:g} | {', '.join(rows)} |")
     out.append("")
     # Where the runs past the crossing carry no error, say what the crossing's error is.
     for mu_p in MU_P:
         line = refine_page.line_named(fits_alone, mu_p, "gamma_tails")
-        group = by_mu_p(fits_alone, "fits", mu_p)
-        for point in refine_page.along_I(line) if line and group else []:
-            past = [f["tail_weight"] for f in group["gamma_pdf"] if f["I"] >= point["I_above"] * (1 - 1e-9)
-                    and (f.get("tail_weight") or {}).get("measured") and f["tail_weight"]["gaussian_weight"] > 0]
-            bare = [t["weight"] / (2 * t["gaussian_weight"]) for t in past if not finite(t.get("weight_err"))]
+        for point in refine_page.along_I(line) if line else []:
+            past = [(ratio, error) for I, ratio, error in tail_ratios(fits_alone, mu_p)
+                    if I >= point["I_above"] * (1 - 1e-9)]
+            bare = [ratio for ratio, error in past if not finite(error)]
             if past and len(bare) == len(past) and point.get("error_from_bracket"):
                 out += [f"At μp {mu_p:g}, S {point['S']:g} every run from the crossing's upper run on (I "
                         f"{point['I_above']:.3g} and above) has no error and W/(2 W_G) {min(bare):.2f}–"
