@@ -432,6 +432,45 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   const bool bisect = p.poorly_resolved || p.error_from_bracket;
   const double u =
       bisect ? 0.5 * (lo + hi) : std::clamp(std::log(p.I), lo + 0.25 * width, hi - 0.25 * width);
+  // The bracket's runs measure I with relative errors ε of their own, and I* carries
+  // (1 − t)ε₁ ⊕ tε₂ of them. The run added at u pairs with the run on I*'s side of the
+  // bracket's middle, and wherever I* then lies between the two it leaves
+  // ε_near ε_new / (ε_near ⊕ ε_new) at least, ε_new the two runs' ε interpolated in ln I to u
+  // (the same max_strain; ε grows toward low I). Above the precision no placement meets it
+  // (isostatic_stiff, μp 0, S 1000: ε 19 % at the run below I*, 9 % above): more strain on the
+  // run whose ε weighs most.
+  const CrossingSample *below = nullptr, *above = nullptr;
+  for (const auto& sample : samples) {
+    if (sample.I == p.I_below) below = &sample;
+    if (sample.I == p.I_above) above = &sample;
+  }
+  const auto epsilon = [](const CrossingSample* s) {
+    return s && s->I_error > 0 && std::isfinite(s->I_error) ? s->I_error / s->I : 0.0;
+  };
+  const double epsilon_below = epsilon(below), epsilon_above = epsilon(above);
+  if (epsilon_below > 0 && epsilon_above > 0) {
+    const double t = std::clamp(std::log(p.I / p.I_below) / width, 0.0, 1.0);
+    const double x = (u - lo) / width;
+    // ln ε_new = (1 − x) ln ε_below + x ln ε_above
+    const double epsilon_new = std::exp((1 - x) * std::log(epsilon_below) + x * std::log(epsilon_above));
+    const double epsilon_near = t < 0.5 ? epsilon_below : epsilon_above;
+    // min over the pair's t of (1 − t)ε_near ⊕ tε_new
+    const double best = epsilon_near * epsilon_new / std::hypot(epsilon_near, epsilon_new);
+    if (best > precision) {
+      const CrossingSample* heavier = (1 - t) * epsilon_below >= t * epsilon_above ? below : above;
+      step.kind = ColumnStep::Kind::stalled;
+      step.reason = "the bracket [" + text(p.I_below) + ", " + text(p.I_above) +
+                    "]'s runs measure I to +- " + text(100 * epsilon_below) + " % and " +
+                    text(100 * epsilon_above) + " % (I* " + text(p.I) + " +- " +
+                    text(100 * step.now) + " %): a run added at I " + text(std::exp(u)) +
+                    " leaves +- " + text(100 * best) + " % at best, not " + text(100 * precision) +
+                    " %: the measured I's noise sets the error (more strain, not more points)";
+      step.noisy_I = run_I(*heavier);
+      step.strain_factor =
+          std::clamp(2 * (step.now / precision) * (step.now / precision), 2.0, 16.0);
+      return step;
+    }
+  }
   step.reason = std::string(bisect ? "bisect" : "secant step in") + " the bracket [" +
                 text(p.I_below) + ", " + text(p.I_above) + "] (I* " + text(p.I) + " +- " +
                 text(100 * step.now) + " %)";

@@ -927,3 +927,76 @@ TEST(Refinement, AFitStalledAtTheBoundTakesItsLowestRunThatCanGoOnToMoreStrain) 
 
 }  // namespace
 }  // namespace granular::analysis
+
+namespace granular::analysis {
+namespace {
+
+// isostatic_stiff's μp 0, S 1000 column at this session's start: δZ_bulk −0.0027 ± 0.0025 at
+// measured I 4.0531e-5 (ε = I_err/I 19 %: 9.5 measured strain of an intermittent flow), +0.031 at
+// 1.02e-4 (ε 9 %): I* 4.36e-5 ± 19 %, nearly all of it the lower run's ε (t 0.08). A secant step
+// at a quarter of the bracket would pair with that run, ε 16 % interpolated there: ±12 % at
+// best. So not another run but more strain on the lower run, 2 (19/10)² = 7.3 times its
+// measured strain: from strain 10.5, max_strain 80 (refine.max_strain).
+struct MeasuredINoiseColumn {
+  CampaignAnalysis analysis;
+  std::vector<ExistingPoint> existing;
+  MeasuredINoiseColumn(double epsilon_scale = 1) {
+    MuPAnalysis a;
+    a.mu_p = 0;
+    a.S_values = {1000};
+    struct Run {
+      const char* id;
+      double target, I, I_error, g, g_error, start;
+    };
+    for (const Run& r : {Run{"3.62e-5", 3.62e-5, 3.424e-5, 5.546e-6, -0.0045, 0.00227, 5.32},
+                         Run{"4.5e-5", 4.5e-5, 4.0529e-5, 4.725e-6, -0.00136, 0.00198, 1.4},
+                         Run{"5.11e-5", 5.11e-5, 4.0531e-5, 7.806e-6, -0.00266, 0.00249, 10.5},
+                         Run{"9.9e-5", 9.9e-5, 1.02e-4, 9.235e-6, 0.031, 0.00197, 3.8},
+                         Run{"1e-3", 1e-3, 9.897e-4, 4.627e-5, 0.215, 0.00375, 9.56}}) {
+      a.crossovers.isostatic.samples.push_back(
+          {1000, r.I, r.g, r.g_error, 0, r.I_error * epsilon_scale, r.target});
+      ExistingPoint p{0, 1000, r.target, "", r.id, true, true, 0.0333, true};
+      p.strain = p.max_strain = 20;
+      p.measuring_start_strain = r.start;
+      p.continuable = p.checkpointed = true;
+      existing.push_back(p);
+    }
+    analysis.by_mu_p.push_back(a);
+  }
+};
+
+TEST(Refinement, ACrossingWhoseErrorIsTheMeasuredINoiseTakesItsRunOnToMoreStrain) {
+  const MeasuredINoiseColumn column;
+  sched::RefineSpec s = noisy_spec(80);
+  RefinementDecision decision =
+      decide_refinement(s, column.analysis, column.existing, 0, kCheapHighI, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u) << decision.columns[0].reason;
+  const Proposal& more = decision.runs[0];
+  EXPECT_EQ(more.continues_run, "5.11e-5");
+  EXPECT_EQ(more.max_strain, 80);
+  EXPECT_NE(more.reason.find("measure I to +- 19.3 % and 9.05 %"), std::string::npos) << more.reason;
+  EXPECT_NE(more.reason.find("the measured I's noise sets the error"), std::string::npos);
+
+  // Below the cap it asks 2 (now/precision)² times the measured strain, a whole strain.
+  s.max_strain = 200;
+  decision = decide_refinement(s, column.analysis, column.existing, 0, kCheapHighI, kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u);
+  const double now = decision.columns[0].now;
+  EXPECT_NEAR(now, 0.191, 0.002);
+  EXPECT_EQ(decision.runs[0].max_strain, std::ceil(10.5 + 2 * (now / 0.1) * (now / 0.1) * 9.5));
+
+  // Measuring I to half those errors (I* then still worse than 10 %), a run in the bracket can
+  // meet the precision: the secant step, as before.
+  const MeasuredINoiseColumn quieter(0.5);
+  decision = decide_refinement(noisy_spec(80), quieter.analysis, quieter.existing, 0, kCheapHighI,
+                               kPerStrain);
+  ASSERT_EQ(decision.runs.size(), 1u) << decision.columns[0].reason;
+  EXPECT_GT(decision.columns[0].now, 0.1);
+  EXPECT_TRUE(decision.runs[0].continues_run.empty());
+  EXPECT_NE(decision.runs[0].reason.find("secant step in the bracket [4.05e-05, 0.000102]"),
+            std::string::npos)
+      << decision.runs[0].reason;
+}
+
+}  // namespace
+}  // namespace granular::analysis
