@@ -452,7 +452,8 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
     const double t = std::clamp(std::log(p.I / p.I_below) / width, 0.0, 1.0);
     const double x = (u - lo) / width;
     // ln ε_new = (1 − x) ln ε_below + x ln ε_above
-    const double epsilon_new = std::exp((1 - x) * std::log(epsilon_below) + x * std::log(epsilon_above));
+    const double epsilon_new =
+        std::exp((1 - x) * std::log(epsilon_below) + x * std::log(epsilon_above));
     const double epsilon_near = t < 0.5 ? epsilon_below : epsilon_above;
     // min over the pair's t of (1 − t)ε_near ⊕ tε_new
     const double best = epsilon_near * epsilon_new / std::hypot(epsilon_near, epsilon_new);

@@ -974,7 +974,8 @@ TEST(Refinement, ACrossingWhoseErrorIsTheMeasuredINoiseTakesItsRunOnToMoreStrain
   const Proposal& more = decision.runs[0];
   EXPECT_EQ(more.continues_run, "5.11e-5");
   EXPECT_EQ(more.max_strain, 80);
-  EXPECT_NE(more.reason.find("measure I to +- 19.3 % and 9.05 %"), std::string::npos) << more.reason;
+  EXPECT_NE(more.reason.find("measure I to +- 19.3 % and 9.05 %"), std::string::npos)
+      << more.reason;
   EXPECT_NE(more.reason.find("the measured I's noise sets the error"), std::string::npos);
 
   // Below the cap it asks 2 (now/precision)² times the measured strain, a whole strain.
