@@ -231,7 +231,8 @@ def locate(samples, common_error=0.0):
     sigma_u = math.hypot(sigma_u, interpolation_error(samples, changes[0], u_star))
     if len(changes) > 1:
         sigma_u = max(sigma_u, (math.log(samples[changes[-1] + 1][0]) - u1) / math.sqrt(12))
-    return dict(I=math.exp(u_star), sigma_u=sigma_u, below=I1, above=I2, bisect=poorly or not propagated)
+    return dict(I=math.exp(u_star), sigma_u=sigma_u, below=I1, above=I2, bisect=poorly or not propagated,
+                t=t, epsilon_below=e1, epsilon_above=e2)
 
 
 def narrowing_step(found, precision, lo, hi, existing):
@@ -243,6 +244,15 @@ def narrowing_step(found, precision, lo, hi, existing):
     if width <= precision:
         return None, "stalled: bracket narrower than the precision (the runs' noise)"
     u = 0.5 * (a + b) if found["bisect"] else min(max(math.log(found["I"]), a + 0.25 * width), b - 0.25 * width)
+    # The bracket's runs' measured-I noise: a run added at u pairs with the run on I*'s side and
+    # leaves e_near e_new / (e_near (+) e_new) at best, e_new interpolated in ln I to u
+    e1, e2 = found["epsilon_below"], found["epsilon_above"]
+    if e1 > 0 and e2 > 0:
+        x = (u - a) / width
+        e_new = math.exp((1 - x) * math.log(e1) + x * math.log(e2))
+        e_near = e1 if found["t"] < 0.5 else e2
+        if e_near * e_new / math.hypot(e_near, e_new) > precision:
+            return None, "stalled: the measured I's noise sets the error"
     I = round3(min(max(math.exp(u), lo), hi))
     if any(abs(I - e) <= SAME_RUN * max(I, e) for e in existing):
         return None, "stalled: would repeat a run"

@@ -193,10 +193,16 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
             samples, _ = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
             I, why = policy.extension_step(column, g, lo, hi, rule, gamma, samples, precision)
         if I is None:
-            if why.startswith(("stalled: bracket narrower", "stalled at zero within its noise")):
-                # more_strain_on_run: the noisiest run (of the bracket, the noisier; else the end
-                # nearer g = 0) goes on, if it reached its max_strain
-                if why.startswith("stalled: bracket"):
+            if why.startswith(("stalled: bracket narrower", "stalled at zero within its noise",
+                               "stalled: the measured I's noise")):
+                # more_strain_on_run: the noisiest run (of the bracket, the noisier; for the
+                # measured I's noise the one whose noise weighs most; else the end nearer g = 0)
+                # goes on, if it reached its max_strain
+                if why.startswith("stalled: the measured I"):
+                    found = policy.locate(samples, common)
+                    below = (1 - found["t"]) * found["epsilon_below"] >= found["t"] * found["epsilon_above"]
+                    noisiest = found["below"] if below else found["above"]
+                elif why.startswith("stalled: bracket"):
                     found = policy.locate(samples, common)
                     ends = [x for x in samples if x[0] in (found["below"], found["above"])]
                     noisiest = max(ends, key=lambda x: x[2])[0]
