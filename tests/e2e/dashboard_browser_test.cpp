@@ -217,6 +217,9 @@ std::int64_t seed_refined_campaign(const std::string& db) {
       auto results = granular::bench::synthetic_results(run->parameters, random);
       results.status = granular::engine::RunStatus::converged;  // (no random failures here)
       results.dZ_bulk = results.dZ;                             // the count the line uses
+      // I measured exactly: with its synthetic 1 % noise the planner would stall on the measured
+      // I's noise (a precision of 0.001 cannot be met) instead of narrowing the bracket.
+      results.I.error = 0;
       store.finish_run(run->lease, results);
     }
   };
