@@ -15,6 +15,7 @@ with isostatic_refine's μc and tails targets, read the same way. The campaign's
 decisions a free core took while another run went on. With --check nothing is written: it exits
 1 if the page differs (CI: DocsPages.IsostaticStiffPageIsWhatItsCommittedStoreGives).
 """
+import math
 import importlib.util
 import json
 import pathlib
@@ -99,6 +100,7 @@ def line_section(joined, alone, refine, runs):
         chi = "—" if line["fit"].get("insufficient_data") else f"{line['fit'].get('chi2_dof'):.3g}"
         out.append(f"| {mu_p:g} | {points} | {beta(line)} | {chi} | {beta(before)} |")
     out.append("")
+    out += local_slopes(joined)
     open_columns = [c for c in isostatic(refine)["columns"] if not c["met"]]
     if open_columns:
         out += ["Not located yet at this campaign's S:", ""]
@@ -108,6 +110,41 @@ def line_section(joined, alone, refine, runs):
                      "finished run: I* lies below it" if lowest else "not within its precision yet")
             out.append(f"- μp {c['mu_p']:g}, S {c['S']:g} ({c['state']}): {where}. Next: {cell(c['reason'])}.")
         out.append("")
+    return out
+
+
+def local_slopes(joined):
+    """β between neighbouring S, the two crossings' errors in quadrature: where one power law
+    through every S fits badly (χ²/dof), whether the line steepens or flattens."""
+    out = ["The seed fits one power law: the isostatic line \"follows the empirical power law I ∝ S^−β\" with "
+           "\"β ≃ 1.7 … independent of μp, within error bars\" (its Sec. \"Cross-overs between regimes\"). The local slope "
+           "between neighbouring S, β_k = ln(I*_k/I*_k+1)/ln(S_k+1/S_k), its error the two "
+           "crossings' relative errors in quadrature over ln(S_k+1/S_k), shows where one power law holds:", "",
+           "| μp | S | β_k ± error |", "|---|---|---|"]
+    verdicts = []
+    for mu_p in MU_P:
+        line = refine_page.line_named(joined, mu_p, "isostatic")
+        points = sorted(refine_page.along_I(line), key=lambda p: p["S"]) if line else []
+        slopes = []
+        for a, b in zip(points, points[1:]):
+            span = math.log(b["S"] / a["S"])
+            slope = math.log(a["I"] / b["I"]) / span
+            error = math.hypot(a["I_err"] / a["I"], b["I_err"] / b["I"]) / span
+            slopes.append((a["S"], b["S"], slope, error))
+            out.append(f"| {mu_p:g} | {a['S']:g}–{b['S']:g} | {pm(slope, error)} |")
+        if len(slopes) >= 2:
+            first, last = slopes[0], slopes[-1]
+            gap = (last[2] - first[2]) / math.hypot(first[3], last[3])
+            rising = all(b[2] > a[2] for a, b in zip(slopes, slopes[1:]))
+            verdicts.append(
+                f"μp {mu_p:g}: β_k goes from {first[2]:.3g} (S {first[0]:g}–{first[1]:g}) to {last[2]:.3g} "
+                f"(S {last[0]:g}–{last[1]:g}), {abs(gap):.2g} errors apart"
+                + (", rising at every step: the line steepens with S, and one power law does not describe it"
+                   if rising and gap > 3 else
+                   ": within 3 errors, one power law is not ruled out" if abs(gap) <= 3 else ""))
+    out.append("")
+    if verdicts:
+        out += ["; ".join(verdicts) + ".", ""]
     return out
 
 
