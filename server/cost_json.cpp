@@ -63,6 +63,10 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
         {"frictional", c.variance[k].frictional},
         {"exponent", c.variance[k].exponent},
         {"tolerance_factor", engine::statistics::kStoppingStatistics[k].tolerance_factor}};
+  // steps per strain over 1/(I dt): f(I) = at_reference (I/0.01)^exponent, per kernel
+  const nlohmann::json steps_factor = {
+      {"frictionless", {{"at_reference", c.frictionless_steps.at_reference}, {"exponent", c.frictionless_steps.exponent}}},
+      {"frictional", {{"at_reference", c.frictional_steps.at_reference}, {"exponent", c.frictional_steps.exponent}}}};
   out["calibration"] = {{"frictionless_rate", c.frictionless_rate},
                         {"frictional_rate", c.frictional_rate},
                         {"sample_seconds_per_grain", c.sample_seconds_per_grain},
@@ -77,6 +81,7 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
                         {"claim_over_cpu", c.claim_over_cpu},
                         {"variance_reference_grains", c.variance_reference_grains},
                         {"variance_grains_exponent", c.variance_grains_exponent},
+                        {"steps_factor", steps_factor},
                         {"source", calibration_source_json(calibration.origin)}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();

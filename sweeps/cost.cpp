@@ -60,16 +60,18 @@ void expected_strain(const engine::RunParameters& run, const CostCalibration& ca
 RunEstimate estimate(const engine::RunParameters& run, bool prepares, const CostCalibration& calibration) {
   RunEstimate e;
   e.dt = engine::time_step(run);
-  e.steps_per_strain = engine::steps_per_strain(run);
+  const bool frictional = run.point.friction > 0;
+  // steps per strain = f(I) / (I dt)
+  const double steps_factor = calibration.steps_factor(frictional, run.point.inertial_number);
+  e.steps_per_strain = engine::steps_per_strain(run) * steps_factor;
   expected_strain(run, calibration, e);
   const double grains = run.system.grains;
-  e.shear_particle_steps = engine::shear_particle_steps(run, e.strain);
+  e.shear_particle_steps = engine::shear_particle_steps(run, e.strain) * steps_factor;
   // t_prep = (time per unit height) · H / v_fall(S), in steps of dt
   const double preparation_time =
       calibration.preparation_time_per_height * run.system.height / engine::preparation_wall_speed(run.point.stiffness);
   e.preparation_particle_steps = prepares ? grains * preparation_time / e.dt : 0.0;
   e.particle_steps = e.shear_particle_steps + e.preparation_particle_steps;
-  const bool frictional = run.point.friction > 0;
   const double exponent =
       frictional ? calibration.frictional_stiffness_exponent : calibration.frictionless_stiffness_exponent;
   const double rate = (frictional ? calibration.frictional_rate : calibration.frictionless_rate) *

@@ -13,6 +13,8 @@
 //                 min(max_transient_strain, transient_strain + γ_settle), γ_settle the measured
 //                 median strain from transient_strain to the start of the steady part (engine
 //                 11: the brake's release and the truncation; every run measures)
+//   shear steps = strain f(I) / (I dt), f the measured steps per strain over 1/(I dt) (the top
+//                 wall's speed: CostCalibration::steps_factor)
 //   preparation = t_prep · H / (v_fall(S) dt) steps, once per prepared packing (shared by the
 //                 runs that differ only in I)
 //   core-seconds = N (shear steps + preparation steps) / rate(kernel, S) + run overhead
@@ -21,6 +23,7 @@
 // The constants are measured, not guessed: bench/cost_model.py fits them on measured runs and
 // checks the prediction on others (docs/perf/cost_model.md).
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -75,6 +78,21 @@ struct CostCalibration {
   double rate_reference_stiffness = 1000;
   double frictionless_stiffness_exponent = 0;
   double frictional_stiffness_exponent = 0;
+  // The shear's steps per unit strain over the engine's 1/(I dt), per kernel: f(I) =
+  // f(0.01) (I/0.01)^q. A run's strain is the top wall's, and the rate hold sets the wall's speed
+  // so that the bulk measures I: where the wall moves slower than I H, the run takes more steps
+  // per strain than 1/(I dt) (isostatic_stiff, μp 0, S 1000-2000, I 2.4-5.1e-5: the final V
+  // 0.6 I H, 1.1-1.6 times the steps). 1 in the compiled-in calibration; the store's finished
+  // runs measure it (sweeps/cost_calibration.hpp fit_run_strains).
+  struct StepsFactor {
+    double at_reference = 1;  // f(0.01)
+    double exponent = 0;      // q
+  };
+  StepsFactor frictionless_steps, frictional_steps;
+  double steps_factor(bool frictional, double inertial_number) const {
+    const StepsFactor& f = frictional ? frictional_steps : frictionless_steps;
+    return f.at_reference * std::pow(inertial_number / 0.01, f.exponent);
+  }
   // Seconds every run costs beyond its particle-steps (start-up, the store's writes); measured
   // from finished runs, 0 otherwise.
   double run_overhead_seconds = 0;
@@ -90,7 +108,7 @@ const CostCalibration& measured_calibration();
 
 struct RunEstimate {
   double dt = 0;                   // the run's time step (the engine's)
-  double steps_per_strain = 0;     // 1/(I dt)
+  double steps_per_strain = 0;     // 1/(I dt) times the calibration's steps_factor
   double strain = 0;               // expected total shear strain at the end of the run
   double transient_strain = 0;     // of which before measuring
   const char* slowest = "";        // the statistic that decides when it stops ("" if none does)

@@ -341,10 +341,43 @@ double scatter(const std::vector<Bounded>& bounds) {
   return sum;
 }
 
+// One kernel's shear steps per strain over 1/(I dt) (see StrainFit::frictionless_steps).
+std::optional<CostCalibration::StepsFactor> fit_steps_factor(const std::vector<store::FinishedRunTiming>& runs,
+                                                             bool frictional, int& fitted) {
+  std::vector<std::pair<double, double>> points;  // (ln(I/0.01), ln f)
+  for (const auto& run : runs) {
+    const auto& p = run.parameters;
+    if ((p.point.friction > 0) != frictional || run.strain < 1 || run.steps == 0) continue;
+    if (run.state != store::RunState::converged && run.state != store::RunState::unconverged) continue;
+    // f = steps / (strain / (I dt))
+    const double f = static_cast<double>(run.steps) / (run.strain * engine::steps_per_strain(p));
+    points.emplace_back(std::log(p.point.inertial_number / 0.01), std::log(f));
+  }
+  if (static_cast<int>(points.size()) < kMinRunsPerKernel) return std::nullopt;
+  fitted += static_cast<int>(points.size());
+  double lowest = points.front().first, highest = lowest;
+  for (const auto& [x, y] : points) lowest = std::min(lowest, x), highest = std::max(highest, x);
+  std::array<std::array<double, 3>, 2> normal{};
+  for (const auto& [x, y] : points) {
+    normal[0][0] += 1, normal[0][1] += x, normal[0][2] += y;
+    normal[1][0] += x, normal[1][1] += x * x, normal[1][2] += x * y;
+  }
+  CostCalibration::StepsFactor factor;
+  if (highest - lowest >= std::log(10.0)) {
+    const auto [intercept, slope] = solve<2>(normal);
+    factor.at_reference = std::exp(intercept), factor.exponent = slope;
+  } else {
+    factor.at_reference = std::exp(normal[0][2] / normal[0][0]);  // the mean of ln f
+  }
+  return factor;
+}
+
 }  // namespace
 
 StrainFit fit_run_strains(const std::vector<store::FinishedRunTiming>& runs, const CostCalibration& base) {
   StrainFit fit;
+  fit.frictionless_steps = fit_steps_factor(runs, false, fit.steps_runs);
+  fit.frictional_steps = fit_steps_factor(runs, true, fit.steps_runs);
   std::vector<double> settles;
   for (const auto& run : runs)
     if (std::isfinite(run.measuring_start_strain) && run.parameters.convergence.max_transient_strain > 0)
@@ -384,13 +417,15 @@ StrainFit fit_run_strains(const std::vector<store::FinishedRunTiming>& runs, con
 MachineCalibration refine_with_strains(const MachineCalibration& base, const StrainFit& fit) {
   MachineCalibration out = base;
   if (fit.steady_start_after_transient) out.constants.steady_start_after_transient = *fit.steady_start_after_transient;
+  if (fit.frictionless_steps) out.constants.frictionless_steps = *fit.frictionless_steps;
+  if (fit.frictional_steps) out.constants.frictional_steps = *fit.frictional_steps;
   if (fit.grains_exponent && (fit.frictionless_variance_scale || fit.frictional_variance_scale))
     out.constants.variance_grains_exponent = *fit.grains_exponent;
   for (auto& v : out.constants.variance) {
     if (fit.frictionless_variance_scale) v.frictionless *= *fit.frictionless_variance_scale;
     if (fit.frictional_variance_scale) v.frictional *= *fit.frictional_variance_scale;
   }
-  out.origin.strain_runs = std::max(fit.settle_runs, fit.frictionless_runs + fit.frictional_runs);
+  out.origin.strain_runs = std::max({fit.settle_runs, fit.frictionless_runs + fit.frictional_runs, fit.steps_runs});
   return out;
 }
 

@@ -90,7 +90,8 @@ inline constexpr int kMinRunsPerKernel = 5;
 RunRateFit fit_run_rates(const std::vector<RunCostPoint>& points, double fallback_exponent = 0);
 
 // The strain model from the same runs: where measuring began after transient_strain (the median
-// over runs with the truncation on) and, per kernel, one factor on every v_s: the median of
+// over runs with the truncation on), per kernel the steps per strain (steps_factor), and, per
+// kernel, one factor on every v_s: the median of
 // (measured strain) / (the model's converging_strain) over the runs, a run stopped at max_strain
 // counting as "at least", one stopped at min_strain as "at most" (the median of such bounds, see
 // censored_median), and v_s's exponent in N. A kernel without a run that converged past
@@ -101,6 +102,11 @@ struct StrainFit {
   // v_s's exponent in N, when the runs span a factor 2 in N: the one of [0, 1.5] that scatters the
   // ratios least about their medians (both kernels)
   std::optional<double> grains_exponent;
+  // Per kernel with kMinRunsPerKernel runs that sheared at least one strain: their shear steps per
+  // strain over 1/(I dt), ln f = ln f(0.01) + q ln(I/0.01) by least squares (q only when their I
+  // span a decade, else 0)
+  std::optional<CostCalibration::StepsFactor> frictionless_steps, frictional_steps;
+  int steps_runs = 0;
   int settle_runs = 0, frictionless_runs = 0, frictional_runs = 0;
 };
 StrainFit fit_run_strains(const std::vector<store::FinishedRunTiming>& runs, const CostCalibration& base);

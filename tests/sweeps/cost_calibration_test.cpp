@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/cost.hpp"
 #include "engine/version.hpp"
 
 namespace granular::sweeps {
@@ -281,6 +282,50 @@ TEST(CostCalibration, StrainFitNeedsARunThatConvergedOnItsOwn) {
   EXPECT_FALSE(fit.grains_exponent);  // one N
   const MachineCalibration c = refine_with_strains(compiled_in_calibration(), fit);
   EXPECT_EQ(c.constants.variance[0].frictionless, measured_calibration().variance[0].frictionless);
+}
+
+// The top wall moves slower than I H at low I (the rate hold keeps the bulk on I): a run takes f(I)
+// times the engine's 1/(I dt) steps per strain. Fitted per kernel as f(0.01) (I/0.01)^q over the
+// runs that sheared a strain or more; plan's shear steps follow it.
+TEST(CostCalibration, StrainFitMeasuresTheStepsPerStrainAndPlanChargesThem) {
+  const auto with_steps = [](double I, double mu_p, double f, store::RunState state, double strain = 20) {
+    store::FinishedRunTiming t = strain_run(I, mu_p, 500, 1.0, state);
+    t.strain = strain;
+    // steps = f strain / (I dt)
+    t.steps = static_cast<std::uint64_t>(std::llround(f * strain * engine::steps_per_strain(t.parameters)));
+    return t;
+  };
+  std::vector<store::FinishedRunTiming> runs;
+  // frictionless: f = 1.2 (I/0.01)^-0.05 over I 1e-4..0.1; frictional: 0.9 over less than a decade (no q)
+  for (double I : {1e-4, 1e-3, 1e-2, 0.1}) runs.push_back(with_steps(I, 0, 1.2 * std::pow(I / 0.01, -0.05), store::RunState::unconverged));
+  runs.push_back(with_steps(3e-3, 0, 1.2 * std::pow(0.3, -0.05), store::RunState::converged));
+  for (double I : {0.01, 0.02, 0.03, 0.05, 0.08}) runs.push_back(with_steps(I, 0.4, 0.9, store::RunState::converged));
+  // not counted: under a strain, failed, or with no steps
+  runs.push_back(with_steps(1e-3, 0, 5.0, store::RunState::converged, 0.5));
+  runs.push_back(with_steps(1e-3, 0, 5.0, store::RunState::failed));
+  runs.push_back(with_steps(1e-3, 0.4, 0.0, store::RunState::converged));
+  const StrainFit fit = fit_run_strains(runs, measured_calibration());
+  ASSERT_TRUE(fit.frictionless_steps && fit.frictional_steps);
+  EXPECT_EQ(fit.steps_runs, 10);
+  EXPECT_NEAR(fit.frictionless_steps->at_reference, 1.2, 1e-6);
+  EXPECT_NEAR(fit.frictionless_steps->exponent, -0.05, 1e-6);
+  EXPECT_NEAR(fit.frictional_steps->at_reference, 0.9, 1e-6);
+  EXPECT_EQ(fit.frictional_steps->exponent, 0);  // its I span less than a decade
+  const MachineCalibration c = refine_with_strains(compiled_in_calibration(), fit);
+  const engine::RunParameters& low = runs.front().parameters;  // I 1e-4, frictionless
+  StrainFit without_steps = fit;
+  without_steps.frictionless_steps.reset();
+  const RunEstimate planned = estimate_run(low, c.constants),
+                    before = estimate_run(low, refine_with_strains(compiled_in_calibration(), without_steps).constants);
+  const double f = 1.2 * std::pow(0.01, -0.05);
+  EXPECT_NEAR(planned.steps_per_strain, f * engine::steps_per_strain(low), 1e-6 * planned.steps_per_strain);
+  EXPECT_NEAR(planned.shear_particle_steps, f * engine::shear_particle_steps(low, planned.strain),
+              1e-6 * planned.shear_particle_steps);
+  EXPECT_EQ(planned.strain, before.strain);  // the strain is the wall's, as before
+  // Too few runs of a kernel: 1 kept.
+  const StrainFit thin = fit_run_strains({runs[0], runs[1]}, measured_calibration());
+  EXPECT_FALSE(thin.frictionless_steps);
+  EXPECT_EQ(compiled_in_calibration().constants.steps_factor(false, 1e-4), 1.0);
 }
 
 }  // namespace
