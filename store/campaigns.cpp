@@ -145,6 +145,19 @@ std::vector<std::string> identities(std::span<const engine::RunParameters> runs,
 
 }  // namespace
 
+void Store::set_campaign_definition(std::int64_t id, const std::string& definition) {
+  auto& db = impl_->database;
+  sqlite::Transaction transaction(db);
+  // revision grows by the campaign_changed trigger; results_revision here: the refinement's state
+  // (its budget) is read with the analysis
+  sqlite::Statement update(db, R"sql(
+UPDATE campaigns SET definition = ?2, updated_at = ?3, results_revision = results_revision + 1 WHERE id = ?1
+)sql");
+  update.bind_all(id, definition, impl_->now()).run();
+  if (db.changes() == 0) throw StoreError(db.path() + ": no campaign with id " + std::to_string(id));
+  transaction.commit();
+}
+
 CampaignCreated Store::create_campaign(const std::string& name, const std::string& definition,
                                        std::span<const engine::RunParameters> runs, int priority,
                                        std::span<const std::optional<std::size_t>> warm_start_sources) {

@@ -81,6 +81,11 @@ class Store {
                                   std::span<const engine::RunParameters> runs, int priority = 0,
                                   std::span<const std::optional<std::size_t>> warm_start_sources = {});
 
+  // Replaces a campaign's definition text (one transaction; both change counters grow): for a
+  // change the caller's policy allows on resume (sweeps::submit_campaign: a refined campaign's
+  // budget). StoreError for an unknown id.
+  void set_campaign_definition(std::int64_t id, const std::string& definition);
+
   std::optional<Campaign> find_campaign(std::int64_t id) const;
   // By exact name first; otherwise, if the text is a decimal number, by id.
   std::optional<Campaign> find_campaign(std::string_view id_or_name) const;

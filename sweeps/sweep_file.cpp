@@ -343,6 +343,23 @@ engine::RunParameters default_sweep_run() {
   return run;
 }
 
+std::optional<BudgetChange> budget_change(const std::string& stored_definition, const std::string& definition) {
+  nlohmann::json stored = nlohmann::json::parse(stored_definition, nullptr, false);
+  const nlohmann::json given = nlohmann::json::parse(definition, nullptr, false);
+  const auto budget_of = [](const nlohmann::json& d) -> const nlohmann::json* {
+    if (!d.is_object() || !d.contains("refine") || !d["refine"].is_object()) return nullptr;
+    const auto found = d["refine"].find("budget_core_hours");
+    return found != d["refine"].end() && found->is_number() ? &*found : nullptr;
+  };
+  const nlohmann::json *from = budget_of(stored), *to = budget_of(given);
+  if (!from || !to) return std::nullopt;
+  const BudgetChange change{from->get<double>(), to->get<double>()};
+  if (change.from == change.to) return std::nullopt;
+  stored["refine"]["budget_core_hours"] = *to;
+  if (stored != given) return std::nullopt;
+  return change;
+}
+
 SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name) {
   json root;
   try {

@@ -65,8 +65,14 @@ store::WriteOutcome finish_and_hand_over(store::Store& store, const store::Lease
   return store.finish_run(lease, finished.results(), states, cpu_seconds);
 }
 
-store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec) {
-  store::CampaignCreated created =
+Submission submit_campaign(store::Store& store, const SweepSpec& spec) {
+  Submission created;
+  if (const auto existing = store.find_campaign(spec.name);
+      existing && existing->name == spec.name && existing->definition != spec.definition) {
+    created.budget_changed = budget_change(existing->definition, spec.definition);
+    if (created.budget_changed) store.set_campaign_definition(existing->id, spec.definition);
+  }
+  static_cast<store::CampaignCreated&>(created) =
       store.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
   // Warm starts whose source an earlier campaign finished get its end state now.
   hand_over_finished_sources(store, created.id);

@@ -28,8 +28,14 @@ int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id);
 
 // Creates the sweep's campaign, or resumes it (the same name and definition), then hands it the
 // end states of its finished sources (hand_over_finished_sources): what `run`, `serve --sweep`,
-// POST /api/campaigns and its /resume all do on submitting a sweep.
-store::CampaignCreated submit_campaign(store::Store& store, const SweepSpec& spec);
+// POST /api/campaigns and its /resume all do on submitting a sweep. A refined campaign given
+// again with only its refine.budget_core_hours changed resumes with the new budget (its stored
+// definition takes it, `budget_changed` says from what); any other change is the store's
+// ConflictError.
+struct Submission : store::CampaignCreated {
+  std::optional<BudgetChange> budget_changed;
+};
+Submission submit_campaign(store::Store& store, const SweepSpec& spec);
 
 // store.finish_run(lease, results, the start states of the run's dependents, cpu_seconds).
 store::WriteOutcome finish_and_hand_over(store::Store& store, const store::LeaseRef& lease,

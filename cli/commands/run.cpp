@@ -295,7 +295,7 @@ int run(int argc, char** argv) {
   store::StoreOptions store_options;
   store_options.run_cost = sweeps::scheduling_cost;  // the claim order's cost policy
   store::SharedStore shared(store::Store::open(args.text("db"), store_options));
-  store::CampaignCreated created;
+  sweeps::Submission created;
   try {
     created = shared.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
   } catch (const store::ConflictError& error) {
@@ -319,6 +319,9 @@ int run(int argc, char** argv) {
   });
   std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
             << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
+  if (created.budget_changed)
+    std::cerr << "campaign " << campaign << ": refine budget changed from " << number_text(created.budget_changed->from)
+              << " to " << number_text(created.budget_changed->to) << " core-hours (the rest of its sweep is unchanged)\n";
 
   sweeps::CampaignRunOptions options;
   options.jobs = static_cast<std::size_t>(jobs_flag);

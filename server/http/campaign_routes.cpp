@@ -55,7 +55,7 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
                     ""};
   // No default name: a campaign is found by its name, and a body has no file to take one from.
   sweeps::SweepSpec spec = sweeps::parse_sweep(request.body, "");
-  store::CampaignCreated created =
+  const sweeps::Submission created =
       api.writer().with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
   api.work_added();
   // What the whole campaign costs (sweeps/cost.hpp), the same object as `granular plan --json`
@@ -65,13 +65,15 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
       api.writer().with([&](store::Store& s) { return sweeps::cached_store_calibration(s); });
   const json estimate = campaign_estimate_json(spec.runs, sweeps::estimate_campaign(spec.runs, calibration.constants),
                                                {}, false, calibration);
-  send_json(response,
-            {{"id", created.id},
-             {"runs", created.runs},
-             {"new_runs", created.new_runs},
-             {"resumed", created.resumed},
-             {"estimate", estimate}},
-            created.resumed ? 200 : 201);
+  json body = {{"id", created.id},
+               {"runs", created.runs},
+               {"new_runs", created.new_runs},
+               {"resumed", created.resumed},
+               {"estimate", estimate}};
+  // A refined campaign resumed with only its budget changed
+  if (created.budget_changed)
+    body["budget_changed"] = {{"from", created.budget_changed->from}, {"to", created.budget_changed->to}};
+  send_json(response, body, created.resumed ? 200 : 201);
 }
 
 // The campaign's core-hours spent (measured where runs have their CPU time) and left, its ETA and

@@ -334,3 +334,57 @@ TEST_F(RefineRound, AFitStalledAtTheBoundTakesItsLowestRunThatCanGoOnToMoreStrai
 
 }  // namespace
 }  // namespace granular::refinement
+
+namespace granular::refinement {
+namespace {
+
+// A refined campaign whose budget is spent, given again with only refine.budget_core_hours
+// raised, resumes under the new budget: the store keeps the new definition and the next round
+// adds runs. Any other change is still a conflict, a budget lowered is taken as given.
+TEST_F(RefineRound, ACampaignResumedWithOnlyItsBudgetChangedGoesOnUnderTheNewBudget) {
+  const auto with_budget = [](const std::string& budget, const std::string& precision = "0.05") {
+    std::string text = kBentSweep;
+    text.replace(text.find("100000"), 6, budget);
+    text.replace(text.find("0.05"), 4, precision);
+    return sweeps::parse_sweep(text);
+  };
+  store::Store store = store::Store::open(path_);
+  const sweeps::SweepSpec tight = with_budget("1e-6");
+  const auto created = sweeps::submit_campaign(store, tight);
+  EXPECT_FALSE(created.budget_changed);
+  finish_all(store, created.id);
+  EXPECT_TRUE(refine_round(store, created.id, tight).added.run_ids.empty());  // the budget is spent
+
+  const sweeps::SweepSpec raised = with_budget("100000");
+  const auto resumed = sweeps::submit_campaign(store, raised);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_EQ(resumed.id, created.id);
+  ASSERT_TRUE(resumed.budget_changed);
+  EXPECT_EQ(resumed.budget_changed->from, 1e-6);
+  EXPECT_EQ(resumed.budget_changed->to, 100000);
+  EXPECT_EQ(store.find_campaign(created.id)->definition, raised.definition);
+  EXPECT_FALSE(refine_round(store, created.id, raised).added.run_ids.empty());
+  // Given again as it now is: no change.
+  EXPECT_FALSE(sweeps::submit_campaign(store, raised).budget_changed);
+
+  // The budget and anything else: the store's conflict, the stored definition kept.
+  EXPECT_THROW(sweeps::submit_campaign(store, with_budget("200000", "0.06")), store::ConflictError);
+  EXPECT_THROW(sweeps::submit_campaign(store, with_budget("100000", "0.06")), store::ConflictError);
+  EXPECT_EQ(store.find_campaign(created.id)->definition, raised.definition);
+  // Lowered: taken as given (the refinement stops sooner).
+  const auto lowered = sweeps::submit_campaign(store, with_budget("5"));
+  ASSERT_TRUE(lowered.budget_changed);
+  EXPECT_EQ(lowered.budget_changed->to, 5);
+
+  // budget_change itself: only between two refined definitions that differ in nothing else.
+  EXPECT_FALSE(sweeps::budget_change(raised.definition, raised.definition + " "));  // the same budget
+  EXPECT_TRUE(sweeps::budget_change(raised.definition, with_budget("7").definition));
+  const sweeps::SweepSpec plain = sweeps::parse_sweep(
+      R"({"name": "bent", "grid": {"S": [30], "I": [0.1], "mu_p": [0]},
+          "system": {"grains": 60, "height": 8, "bulk_margin": 2}})");
+  EXPECT_FALSE(sweeps::budget_change(plain.definition, raised.definition));
+  EXPECT_FALSE(sweeps::budget_change("not json", raised.definition));
+}
+
+}  // namespace
+}  // namespace granular::refinement
