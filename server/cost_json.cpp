@@ -64,25 +64,29 @@ nlohmann::json campaign_estimate_json(const std::vector<engine::RunParameters>& 
         {"exponent", c.variance[k].exponent},
         {"tolerance_factor", engine::statistics::kStoppingStatistics[k].tolerance_factor}};
   // steps per strain over 1/(I dt): f(I) = at_reference (I/0.01)^exponent, per kernel
-  const nlohmann::json steps_factor = {
-      {"frictionless", {{"at_reference", c.frictionless_steps.at_reference}, {"exponent", c.frictionless_steps.exponent}}},
-      {"frictional", {{"at_reference", c.frictional_steps.at_reference}, {"exponent", c.frictional_steps.exponent}}}};
-  out["calibration"] = {{"frictionless_rate", c.frictionless_rate},
-                        {"frictional_rate", c.frictional_rate},
-                        {"sample_seconds_per_grain", c.sample_seconds_per_grain},
-                        {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
-                        {"variance", variance},
-                        {"steady_start_after_transient", c.steady_start_after_transient},
-                        {"preparation_time_per_height", c.preparation_time_per_height},
-                        {"rate_reference_stiffness", c.rate_reference_stiffness},
-                        {"frictionless_stiffness_exponent", c.frictionless_stiffness_exponent},
-                        {"frictional_stiffness_exponent", c.frictional_stiffness_exponent},
-                        {"run_overhead_seconds", c.run_overhead_seconds},
-                        {"claim_over_cpu", c.claim_over_cpu},
-                        {"variance_reference_grains", c.variance_reference_grains},
-                        {"variance_grains_exponent", c.variance_grains_exponent},
-                        {"steps_factor", steps_factor},
-                        {"source", calibration_source_json(calibration.origin)}};
+  const nlohmann::json steps_factor = {{"frictionless",
+                                        {{"at_reference", c.frictionless_steps.at_reference},
+                                         {"exponent", c.frictionless_steps.exponent}}},
+                                       {"frictional",
+                                        {{"at_reference", c.frictional_steps.at_reference},
+                                         {"exponent", c.frictional_steps.exponent}}}};
+  out["calibration"] = {
+      {"frictionless_rate", c.frictionless_rate},
+      {"frictional_rate", c.frictional_rate},
+      {"sample_seconds_per_grain", c.sample_seconds_per_grain},
+      {"gamma_pdf_sample_seconds_per_grain", c.gamma_pdf_sample_seconds_per_grain},
+      {"variance", variance},
+      {"steady_start_after_transient", c.steady_start_after_transient},
+      {"preparation_time_per_height", c.preparation_time_per_height},
+      {"rate_reference_stiffness", c.rate_reference_stiffness},
+      {"frictionless_stiffness_exponent", c.frictionless_stiffness_exponent},
+      {"frictional_stiffness_exponent", c.frictional_stiffness_exponent},
+      {"run_overhead_seconds", c.run_overhead_seconds},
+      {"claim_over_cpu", c.claim_over_cpu},
+      {"variance_reference_grains", c.variance_reference_grains},
+      {"variance_grains_exponent", c.variance_grains_exponent},
+      {"steps_factor", steps_factor},
+      {"source", calibration_source_json(calibration.origin)}};
   if (per_run) {
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t k = 0; k < runs.size(); ++k) list.push_back(run_estimate_json(runs[k], estimate.runs[k]));

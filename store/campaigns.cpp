@@ -154,7 +154,8 @@ void Store::set_campaign_definition(std::int64_t id, const std::string& definiti
 UPDATE campaigns SET definition = ?2, updated_at = ?3, results_revision = results_revision + 1 WHERE id = ?1
 )sql");
   update.bind_all(id, definition, impl_->now()).run();
-  if (db.changes() == 0) throw StoreError(db.path() + ": no campaign with id " + std::to_string(id));
+  if (db.changes() == 0)
+    throw StoreError(db.path() + ": no campaign with id " + std::to_string(id));
   transaction.commit();
 }
 

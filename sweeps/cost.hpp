@@ -3,12 +3,14 @@
 // examples' core-hour comments. One model, on top of the engine's own step count
 // (engine/cost.hpp: steps per unit strain = 1/(I dt), dt exactly the run's):
 //
-//   strain      = min(γ_max, γ_transient + max(γ_min, max_s v_s(I) / (f_s rel_tol)²))   (rel_tol > 0)
+//   strain      = min(γ_max, γ_transient + max(γ_min, max_s v_s(I) / (f_s rel_tol)²))   (rel_tol >
+//   0)
 //                 the stopping rule holds every statistic s of kStoppingStatistics (μ, I, φ, Z,
-//                 δZ, E_p, δE_k) that the run's stopping_statistics names to f_s rel_tol; the relative error of s falls as sqrt(v_s(I)/γ)
-//                 with the measured strain γ, v_s(I) = v_s(0.01) (I/0.01)^q_s per kernel
-//                 (measured: about independent of N at fixed I), so the run stops when the
-//                 slowest statistic reaches its tolerance; rel_tol = 0 runs to γ_max
+//                 δZ, E_p, δE_k) that the run's stopping_statistics names to f_s rel_tol; the
+//                 relative error of s falls as sqrt(v_s(I)/γ) with the measured strain γ, v_s(I) =
+//                 v_s(0.01) (I/0.01)^q_s per kernel (measured: about independent of N at fixed I),
+//                 so the run stops when the slowest statistic reaches its tolerance; rel_tol = 0
+//                 runs to γ_max
 //   γ_transient = transient_strain when the truncation is off (max_transient_strain 0); with it,
 //                 min(max_transient_strain, transient_strain + γ_settle), γ_settle the measured
 //                 median strain from transient_strain to the start of the steady part (engine

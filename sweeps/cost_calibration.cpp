@@ -342,13 +342,14 @@ double scatter(const std::vector<Bounded>& bounds) {
 }
 
 // One kernel's shear steps per strain over 1/(I dt) (see StrainFit::frictionless_steps).
-std::optional<CostCalibration::StepsFactor> fit_steps_factor(const std::vector<store::FinishedRunTiming>& runs,
-                                                             bool frictional, int& fitted) {
+std::optional<CostCalibration::StepsFactor> fit_steps_factor(
+    const std::vector<store::FinishedRunTiming>& runs, bool frictional, int& fitted) {
   std::vector<std::pair<double, double>> points;  // (ln(I/0.01), ln f)
   for (const auto& run : runs) {
     const auto& p = run.parameters;
     if ((p.point.friction > 0) != frictional || run.strain < 1 || run.steps == 0) continue;
-    if (run.state != store::RunState::converged && run.state != store::RunState::unconverged) continue;
+    if (run.state != store::RunState::converged && run.state != store::RunState::unconverged)
+      continue;
     // f = steps / (strain / (I dt))
     const double f = static_cast<double>(run.steps) / (run.strain * engine::steps_per_strain(p));
     points.emplace_back(std::log(p.point.inertial_number / 0.01), std::log(f));
@@ -425,7 +426,8 @@ MachineCalibration refine_with_strains(const MachineCalibration& base, const Str
     if (fit.frictionless_variance_scale) v.frictionless *= *fit.frictionless_variance_scale;
     if (fit.frictional_variance_scale) v.frictional *= *fit.frictional_variance_scale;
   }
-  out.origin.strain_runs = std::max({fit.settle_runs, fit.frictionless_runs + fit.frictional_runs, fit.steps_runs});
+  out.origin.strain_runs =
+      std::max({fit.settle_runs, fit.frictionless_runs + fit.frictional_runs, fit.steps_runs});
   return out;
 }
 

@@ -343,7 +343,8 @@ engine::RunParameters default_sweep_run() {
   return run;
 }
 
-std::optional<BudgetChange> budget_change(const std::string& stored_definition, const std::string& definition) {
+std::optional<BudgetChange> budget_change(const std::string& stored_definition,
+                                          const std::string& definition) {
   nlohmann::json stored = nlohmann::json::parse(stored_definition, nullptr, false);
   const nlohmann::json given = nlohmann::json::parse(definition, nullptr, false);
   const auto budget_of = [](const nlohmann::json& d) -> const nlohmann::json* {

@@ -75,11 +75,13 @@ std::string single_run_sweep(const engine::RunParameters& run);
 
 // Two definitions (canonical, as SweepSpec::definition) of a refined campaign that differ only in
 // refine.budget_core_hours: the stored one's budget and the given one's. None where the budgets
-// are the same, for any other difference, or where either is not a refined sweep. What submit_campaign lets a resume change.
+// are the same, for any other difference, or where either is not a refined sweep. What
+// submit_campaign lets a resume change.
 struct BudgetChange {
   double from = 0, to = 0;
 };
-std::optional<BudgetChange> budget_change(const std::string& stored_definition, const std::string& definition);
+std::optional<BudgetChange> budget_change(const std::string& stored_definition,
+                                          const std::string& definition);
 
 // Limits that keep a typo (count 1e9) from filling the disk.
 inline constexpr int kMaxAxisCount = 1000;

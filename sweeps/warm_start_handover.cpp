@@ -72,8 +72,8 @@ Submission submit_campaign(store::Store& store, const SweepSpec& spec) {
     created.budget_changed = budget_change(existing->definition, spec.definition);
     if (created.budget_changed) store.set_campaign_definition(existing->id, spec.definition);
   }
-  static_cast<store::CampaignCreated&>(created) =
-      store.create_campaign(spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+  static_cast<store::CampaignCreated&>(created) = store.create_campaign(
+      spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
   // Warm starts whose source an earlier campaign finished get its end state now.
   hand_over_finished_sources(store, created.id);
   return created;

@@ -119,9 +119,11 @@ void print_calibration(const sweeps::MachineCalibration& calibration, bool with_
         c.claim_over_cpu);
   std::printf("  strain: steady start %.2g after transient_strain; v_s x (N/%g)^-%.2f\n",
               c.steady_start_after_transient, c.variance_reference_grains, c.variance_grains_exponent);
-  std::printf("  steps per strain: 1/(I dt) x %.3g (I/0.01)^%.3g frictionless, x %.3g (I/0.01)^%.3g frictional\n",
-              c.frictionless_steps.at_reference, c.frictionless_steps.exponent, c.frictional_steps.at_reference,
-              c.frictional_steps.exponent);
+  std::printf(
+      "  steps per strain: 1/(I dt) x %.3g (I/0.01)^%.3g frictionless, x %.3g (I/0.01)^%.3g "
+      "frictional\n",
+      c.frictionless_steps.at_reference, c.frictionless_steps.exponent,
+      c.frictional_steps.at_reference, c.frictional_steps.exponent);
   if (origin.probe_ms != 0)
     std::printf("  probe: %s on %s (%s), wall/CPU %.2f\n", store::iso8601_utc(origin.probe_ms).c_str(),
                 origin.host.c_str(), origin.cpu_model.c_str(), origin.probe_wall_over_cpu);

@@ -99,8 +99,8 @@ int serve(int argc, char** argv) {
   if (!args.text("sweep").empty()) {
     sweeps::SweepSpec spec = sweeps::load_sweep_file(args.text("sweep"));
     auto created = writer.with([&](store::Store& s) { return sweeps::submit_campaign(s, spec); });
-    std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' " << (created.resumed ? "resumed" : "created")
-              << ", " << created.runs << " runs";
+    std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' "
+              << (created.resumed ? "resumed" : "created") << ", " << created.runs << " runs";
     if (created.budget_changed)
       std::cerr << "; its refine budget changed from " << created.budget_changed->from << " to "
                 << created.budget_changed->to << " core-hours";

@@ -72,7 +72,8 @@ void create_campaign(const ApiContext& api, const Request& request, Response& re
                {"estimate", estimate}};
   // A refined campaign resumed with only its budget changed
   if (created.budget_changed)
-    body["budget_changed"] = {{"from", created.budget_changed->from}, {"to", created.budget_changed->to}};
+    body["budget_changed"] = {{"from", created.budget_changed->from},
+                              {"to", created.budget_changed->to}};
   send_json(response, body, created.resumed ? 200 : 201);
 }
 

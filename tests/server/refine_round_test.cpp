@@ -377,7 +377,8 @@ TEST_F(RefineRound, ACampaignResumedWithOnlyItsBudgetChangedGoesOnUnderTheNewBud
   EXPECT_EQ(lowered.budget_changed->to, 5);
 
   // budget_change itself: only between two refined definitions that differ in nothing else.
-  EXPECT_FALSE(sweeps::budget_change(raised.definition, raised.definition + " "));  // the same budget
+  EXPECT_FALSE(
+      sweeps::budget_change(raised.definition, raised.definition + " "));  // the same budget
   EXPECT_TRUE(sweeps::budget_change(raised.definition, with_budget("7").definition));
   const sweeps::SweepSpec plain = sweeps::parse_sweep(
       R"({"name": "bent", "grid": {"S": [30], "I": [0.1], "mu_p": [0]},

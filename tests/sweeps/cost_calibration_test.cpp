@@ -288,18 +288,23 @@ TEST(CostCalibration, StrainFitNeedsARunThatConvergedOnItsOwn) {
 // times the engine's 1/(I dt) steps per strain. Fitted per kernel as f(0.01) (I/0.01)^q over the
 // runs that sheared a strain or more; plan's shear steps follow it.
 TEST(CostCalibration, StrainFitMeasuresTheStepsPerStrainAndPlanChargesThem) {
-  const auto with_steps = [](double I, double mu_p, double f, store::RunState state, double strain = 20) {
+  const auto with_steps = [](double I, double mu_p, double f, store::RunState state,
+                             double strain = 20) {
     store::FinishedRunTiming t = strain_run(I, mu_p, 500, 1.0, state);
     t.strain = strain;
     // steps = f strain / (I dt)
-    t.steps = static_cast<std::uint64_t>(std::llround(f * strain * engine::steps_per_strain(t.parameters)));
+    t.steps = static_cast<std::uint64_t>(
+        std::llround(f * strain * engine::steps_per_strain(t.parameters)));
     return t;
   };
   std::vector<store::FinishedRunTiming> runs;
-  // frictionless: f = 1.2 (I/0.01)^-0.05 over I 1e-4..0.1; frictional: 0.9 over less than a decade (no q)
-  for (double I : {1e-4, 1e-3, 1e-2, 0.1}) runs.push_back(with_steps(I, 0, 1.2 * std::pow(I / 0.01, -0.05), store::RunState::unconverged));
+  // frictionless: f = 1.2 (I/0.01)^-0.05 over I 1e-4..0.1; frictional: 0.9 over less than a decade
+  // (no q)
+  for (double I : {1e-4, 1e-3, 1e-2, 0.1})
+    runs.push_back(with_steps(I, 0, 1.2 * std::pow(I / 0.01, -0.05), store::RunState::unconverged));
   runs.push_back(with_steps(3e-3, 0, 1.2 * std::pow(0.3, -0.05), store::RunState::converged));
-  for (double I : {0.01, 0.02, 0.03, 0.05, 0.08}) runs.push_back(with_steps(I, 0.4, 0.9, store::RunState::converged));
+  for (double I : {0.01, 0.02, 0.03, 0.05, 0.08})
+    runs.push_back(with_steps(I, 0.4, 0.9, store::RunState::converged));
   // not counted: under a strain, failed, or with no steps
   runs.push_back(with_steps(1e-3, 0, 5.0, store::RunState::converged, 0.5));
   runs.push_back(with_steps(1e-3, 0, 5.0, store::RunState::failed));
@@ -316,9 +321,12 @@ TEST(CostCalibration, StrainFitMeasuresTheStepsPerStrainAndPlanChargesThem) {
   StrainFit without_steps = fit;
   without_steps.frictionless_steps.reset();
   const RunEstimate planned = estimate_run(low, c.constants),
-                    before = estimate_run(low, refine_with_strains(compiled_in_calibration(), without_steps).constants);
+                    before = estimate_run(
+                        low,
+                        refine_with_strains(compiled_in_calibration(), without_steps).constants);
   const double f = 1.2 * std::pow(0.01, -0.05);
-  EXPECT_NEAR(planned.steps_per_strain, f * engine::steps_per_strain(low), 1e-6 * planned.steps_per_strain);
+  EXPECT_NEAR(planned.steps_per_strain, f * engine::steps_per_strain(low),
+              1e-6 * planned.steps_per_strain);
   EXPECT_NEAR(planned.shear_particle_steps, f * engine::shear_particle_steps(low, planned.strain),
               1e-6 * planned.shear_particle_steps);
   EXPECT_EQ(planned.strain, before.strain);  // the strain is the wall's, as before
