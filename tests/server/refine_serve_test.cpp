@@ -98,6 +98,20 @@ TEST_F(RefineServe, TheGridThenTheAddedRunsThenDoneWithRefineReported) {
   // Idle again: nothing more is added.
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(get(path)["progress"]["total"], 3);
+
+  // Posted again with only its budget changed: resumed under the new one, and said so; with
+  // anything else changed: the conflict, the budget kept.
+  std::string raised = kRefineSweep;
+  raised.replace(raised.find("\"budget_core_hours\": 1"), 22, "\"budget_core_hours\": 2");
+  const json resumed = post("/api/campaigns", raised, 200);
+  EXPECT_EQ(resumed["id"], created["id"]);
+  EXPECT_EQ(resumed["budget_changed"], json({{"from", 1.0}, {"to", 2.0}})) << resumed.dump();
+  EXPECT_EQ(get(path)["refine"]["budget_core_hours"], 2);
+  EXPECT_FALSE(post("/api/campaigns", raised, 200).contains("budget_changed"));
+  std::string other = raised;
+  other.replace(other.find("1e-6"), 4, "2e-6");
+  post("/api/campaigns", other, 409);
+  EXPECT_EQ(get(path)["refine"]["budget_core_hours"], 2);
 }
 
 // A remote worker's lease that finds nothing ready asks for a refinement round first
