@@ -145,23 +145,10 @@ std::vector<std::string> identities(std::span<const engine::RunParameters> runs,
 
 }  // namespace
 
-void Store::set_campaign_definition(std::int64_t id, const std::string& definition) {
-  auto& db = impl_->database;
-  sqlite::Transaction transaction(db);
-  // revision grows by the campaign_changed trigger; results_revision here: the refinement's state
-  // (its budget) is read with the analysis
-  sqlite::Statement update(db, R"sql(
-UPDATE campaigns SET definition = ?2, updated_at = ?3, results_revision = results_revision + 1 WHERE id = ?1
-)sql");
-  update.bind_all(id, definition, impl_->now()).run();
-  if (db.changes() == 0)
-    throw StoreError(db.path() + ": no campaign with id " + std::to_string(id));
-  transaction.commit();
-}
-
 CampaignCreated Store::create_campaign(const std::string& name, const std::string& definition,
                                        std::span<const engine::RunParameters> runs, int priority,
-                                       std::span<const std::optional<std::size_t>> warm_start_sources) {
+                                       std::span<const std::optional<std::size_t>> warm_start_sources,
+                                       OtherDefinition on_other_definition) {
   if (!warm_start_sources.empty() && warm_start_sources.size() != runs.size())
     throw std::invalid_argument("create_campaign: one warm start source (or none) per run");
   const std::vector<std::string> run_ids = identities(runs, warm_start_sources);
@@ -173,7 +160,14 @@ CampaignCreated Store::create_campaign(const std::string& name, const std::strin
   sqlite::Statement existing(db, "SELECT id, definition, status FROM campaigns WHERE name = ?1");
   if (existing.bind_all(name).step()) {
     created.id = existing.integer(0);
-    if (existing.text(1) != definition)
+    if (existing.text(1) != definition && on_other_definition == OtherDefinition::replace) {
+      // results_revision too: the refinement's state (its budget) is read with the analysis;
+      // revision grows by the campaign_changed trigger
+      sqlite::Statement replace(db, R"sql(
+UPDATE campaigns SET definition = ?2, updated_at = ?3, results_revision = results_revision + 1 WHERE id = ?1
+)sql");
+      replace.bind_all(created.id, definition, now).run();
+    } else if (existing.text(1) != definition)
       throw ConflictError(db.path() + ": a campaign named '" + name + "' (id " +
                           std::to_string(created.id) +
                           ") exists with a different definition; choose another name, or resume "

@@ -77,14 +77,14 @@ class Store {
   // warm-starts from (no cycles), or none; such a run's id is engine::warm_start_identity of its
   // source's, and claim_next_run holds it back until its source has handed it a starting state
   // (finish_run) or ended unstable (then it starts cold).
+  // `on_other_definition` replace: the same name with a different definition resumes and the
+  // stored definition becomes this one (in the same transaction; both change counters grow), for
+  // a change the caller's policy allows (sweeps::submit_campaign: a refined campaign's budget).
+  enum class OtherDefinition { conflict, replace };
   CampaignCreated create_campaign(const std::string& name, const std::string& definition,
                                   std::span<const engine::RunParameters> runs, int priority = 0,
-                                  std::span<const std::optional<std::size_t>> warm_start_sources = {});
-
-  // Replaces a campaign's definition text (one transaction; both change counters grow): for a
-  // change the caller's policy allows on resume (sweeps::submit_campaign: a refined campaign's
-  // budget). StoreError for an unknown id.
-  void set_campaign_definition(std::int64_t id, const std::string& definition);
+                                  std::span<const std::optional<std::size_t>> warm_start_sources = {},
+                                  OtherDefinition on_other_definition = OtherDefinition::conflict);
 
   std::optional<Campaign> find_campaign(std::int64_t id) const;
   // By exact name first; otherwise, if the text is a decimal number, by id.

@@ -68,12 +68,13 @@ store::WriteOutcome finish_and_hand_over(store::Store& store, const store::Lease
 Submission submit_campaign(store::Store& store, const SweepSpec& spec) {
   Submission created;
   if (const auto existing = store.find_campaign(spec.name);
-      existing && existing->name == spec.name && existing->definition != spec.definition) {
+      existing && existing->name == spec.name && existing->definition != spec.definition)
     created.budget_changed = budget_change(existing->definition, spec.definition);
-    if (created.budget_changed) store.set_campaign_definition(existing->id, spec.definition);
-  }
+  // Only a budget change replaces the stored definition; any other is the store's conflict.
   static_cast<store::CampaignCreated&>(created) = store.create_campaign(
-      spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources);
+      spec.name, spec.definition, spec.runs, spec.priority, spec.warm_start_sources,
+      created.budget_changed ? store::Store::OtherDefinition::replace
+                             : store::Store::OtherDefinition::conflict);
   // Warm starts whose source an earlier campaign finished get its end state now.
   hand_over_finished_sources(store, created.id);
   return created;

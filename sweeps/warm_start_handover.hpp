@@ -30,8 +30,8 @@ int hand_over_finished_sources(store::Store& store, std::int64_t campaign_id);
 // end states of its finished sources (hand_over_finished_sources): what `run`, `serve --sweep`,
 // POST /api/campaigns and its /resume all do on submitting a sweep. A refined campaign given
 // again with only its refine.budget_core_hours changed resumes with the new budget (its stored
-// definition takes it, `budget_changed` says from what); any other change is the store's
-// ConflictError.
+// definition takes it in the same transaction, `budget_changed` says from what); any other
+// change is the store's ConflictError.
 struct Submission : store::CampaignCreated {
   std::optional<BudgetChange> budget_changed;
 };

@@ -92,6 +92,16 @@ TEST_F(Campaigns, SameNameSameDefinitionResumesDifferentDefinitionConflicts) {
     EXPECT_NE(std::string(error.what()).find("'demo'"), std::string::npos) << error.what();
   }
   EXPECT_EQ(store.list_campaigns().size(), 1u);
+  // Asked to replace it (the caller's policy allowed the change): resumed, the definition taken
+  // and both change counters grown, in the same transaction.
+  const auto before = *store.find_campaign(first.id);
+  const auto replaced = store.create_campaign("demo", "{\"grid\":3}", runs, 0, {}, Store::OtherDefinition::replace);
+  EXPECT_TRUE(replaced.resumed);
+  EXPECT_EQ(replaced.id, first.id);
+  const auto after = *store.find_campaign(first.id);
+  EXPECT_EQ(after.definition, "{\"grid\":3}");
+  EXPECT_GT(after.revision, before.revision);
+  EXPECT_GT(after.results_revision, before.results_revision);
 }
 
 TEST_F(Campaigns, ResumingRunsOfAnotherEngineVersionIsRefused) {
