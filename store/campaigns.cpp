@@ -145,10 +145,11 @@ std::vector<std::string> identities(std::span<const engine::RunParameters> runs,
 
 }  // namespace
 
-CampaignCreated Store::create_campaign(const std::string& name, const std::string& definition,
-                                       std::span<const engine::RunParameters> runs, int priority,
-                                       std::span<const std::optional<std::size_t>> warm_start_sources,
-                                       OtherDefinition on_other_definition) {
+CampaignCreated Store::create_campaign(
+    const std::string& name, const std::string& definition,
+    std::span<const engine::RunParameters> runs, int priority,
+    std::span<const std::optional<std::size_t>> warm_start_sources,
+    OtherDefinition on_other_definition) {
   if (!warm_start_sources.empty() && warm_start_sources.size() != runs.size())
     throw std::invalid_argument("create_campaign: one warm start source (or none) per run");
   const std::vector<std::string> run_ids = identities(runs, warm_start_sources);

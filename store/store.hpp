@@ -81,10 +81,11 @@ class Store {
   // stored definition becomes this one (in the same transaction; both change counters grow), for
   // a change the caller's policy allows (sweeps::submit_campaign: a refined campaign's budget).
   enum class OtherDefinition { conflict, replace };
-  CampaignCreated create_campaign(const std::string& name, const std::string& definition,
-                                  std::span<const engine::RunParameters> runs, int priority = 0,
-                                  std::span<const std::optional<std::size_t>> warm_start_sources = {},
-                                  OtherDefinition on_other_definition = OtherDefinition::conflict);
+  CampaignCreated create_campaign(
+      const std::string& name, const std::string& definition,
+      std::span<const engine::RunParameters> runs, int priority = 0,
+      std::span<const std::optional<std::size_t>> warm_start_sources = {},
+      OtherDefinition on_other_definition = OtherDefinition::conflict);
 
   std::optional<Campaign> find_campaign(std::int64_t id) const;
   // By exact name first; otherwise, if the text is a decimal number, by id.

@@ -95,7 +95,8 @@ TEST_F(Campaigns, SameNameSameDefinitionResumesDifferentDefinitionConflicts) {
   // Asked to replace it (the caller's policy allowed the change): resumed, the definition taken
   // and both change counters grown, in the same transaction.
   const auto before = *store.find_campaign(first.id);
-  const auto replaced = store.create_campaign("demo", "{\"grid\":3}", runs, 0, {}, Store::OtherDefinition::replace);
+  const auto replaced =
+      store.create_campaign("demo", "{\"grid\":3}", runs, 0, {}, Store::OtherDefinition::replace);
   EXPECT_TRUE(replaced.resumed);
   EXPECT_EQ(replaced.id, first.id);
   const auto after = *store.find_campaign(first.id);
