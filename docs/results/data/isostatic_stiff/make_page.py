@@ -141,7 +141,10 @@ def local_slopes(joined):
                 f"(S {last[0]:g}–{last[1]:g}), {abs(gap):.2g} errors apart"
                 + (", rising at every step: the line steepens with S, and one power law does not describe it"
                    if rising and gap > 3 else
-                   ": within 3 errors, one power law is not ruled out" if abs(gap) <= 3 else ""))
+                   ": steeper at the largest S than at the smallest, and one power law does not describe it"
+                   if gap > 3 else
+                   ": shallower at the largest S than at the smallest, and one power law does not describe it"
+                   if gap < -3 else ": within 3 errors, one power law is not ruled out"))
     out.append("")
     if verdicts:
         out += ["; ".join(verdicts) + ".", ""]
