@@ -70,6 +70,13 @@ ColumnStep more_strain_at_bound(ColumnStep step, const std::vector<ExistingPoint
 
 namespace {
 
+// How many times its measured strain a run whose noise sets an error `now` goes on for, against
+// the target `wanted`: twice the square of their ratio (σ ∝ 1/√strain; twice, as the error is
+// more than that one run's), 2 to 16 times.
+double noise_strain_factor(double now, double wanted) {
+  return std::clamp(2 * (now / wanted) * (now / wanted), 2.0, 16.0);
+}
+
 // `run` goes on to a larger max_strain, so that its measured strain grows by `factor`.
 ColumnStep go_on(ColumnStep step, const ExistingPoint& run, double factor, double max_strain_cap) {
   const std::string which = "its run at I " + text(run.I_target);
@@ -140,7 +147,7 @@ ColumnStep more_strain_for_fit(ColumnStep step, const std::vector<ExistingPoint>
   }
   // σ ∝ 1/√strain, and the fit's error is more than one run's: twice the strain that would
   // bring one run's error from now to the tolerance, 2 to 16 times its measured strain.
-  const double factor = std::clamp(2 * (step.now / tolerance) * (step.now / tolerance), 2.0, 16.0);
+  const double factor = noise_strain_factor(step.now, tolerance);
   step.noisy_I = lowest->I_target;
   step.strain_factor = factor;
   step.bracket_lo = step.bracket_hi = lowest->I_target;  // a fit's "bracket": the run it reads
@@ -166,6 +173,20 @@ double run_I(const CrossingSample& sample) {
   return sample.I_target > 0 ? sample.I_target : sample.I;
 }
 
+// The samples of the bracket's two runs, by their measured I (none where a run is not there).
+struct BracketRuns {
+  const CrossingSample* below = nullptr;
+  const CrossingSample* above = nullptr;
+};
+BracketRuns bracket_runs(const std::vector<CrossingSample>& samples, double below, double above) {
+  BracketRuns runs;
+  for (const auto& sample : samples) {
+    if (sample.I == below) runs.below = &sample;
+    if (sample.I == above) runs.above = &sample;
+  }
+  return runs;
+}
+
 // The target I to ask a run for, so that it measures I about `measured`: a run measures I off its
 // target (by up to about 20 % at I < 1e-4 and N 500 in isostatic_stiff, by 45 % at 60 grains),
 // and the secant's I is a measured one. ln(target / measured) is interpolated in ln I between the
@@ -173,11 +194,7 @@ double run_I(const CrossingSample& sample) {
 // is not known.
 double target_for_measured(const std::vector<CrossingSample>& samples, double below, double above,
                            double measured) {
-  const CrossingSample *lo = nullptr, *hi = nullptr;
-  for (const auto& sample : samples) {
-    if (sample.I == below) lo = &sample;
-    if (sample.I == above) hi = &sample;
-  }
+  const auto [lo, hi] = bracket_runs(samples, below, above);
   if (!lo || !hi || !(lo->I_target > 0) || !(hi->I_target > 0) || !(hi->I > lo->I)) return measured;
   const double x = std::log(measured / lo->I) / std::log(hi->I / lo->I);
   const double offset_lo = std::log(lo->I_target / lo->I),
@@ -410,7 +427,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
         noisier = &sample;
     if (noisier && noisier->g_error > 0) {
       s.noisy_I = run_I(*noisier);
-      s.strain_factor = std::clamp(2 * (s.now / precision) * (s.now / precision), 2.0, 16.0);
+      s.strain_factor = noise_strain_factor(s.now, precision);
     }
     return s;
   };
@@ -439,11 +456,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
   // (the same max_strain; ε grows toward low I). Above the precision no placement meets it
   // (isostatic_stiff, μp 0, S 1000: ε 19 % at the run below I*, 9 % above): more strain on the
   // run whose ε weighs most.
-  const CrossingSample *below = nullptr, *above = nullptr;
-  for (const auto& sample : samples) {
-    if (sample.I == p.I_below) below = &sample;
-    if (sample.I == p.I_above) above = &sample;
-  }
+  const auto [below, above] = bracket_runs(samples, p.I_below, p.I_above);
   const auto epsilon = [](const CrossingSample* s) {
     return s && s->I_error > 0 && std::isfinite(s->I_error) ? s->I_error / s->I : 0.0;
   };
@@ -467,8 +480,7 @@ ColumnStep crossing_step(double S, const std::vector<CrossingSample>& given, dou
                     " leaves +- " + text(100 * best) + " % at best, not " + text(100 * precision) +
                     " %: the measured I's noise sets the error (more strain, not more points)";
       step.noisy_I = run_I(*heavier);
-      step.strain_factor =
-          std::clamp(2 * (step.now / precision) * (step.now / precision), 2.0, 16.0);
+      step.strain_factor = noise_strain_factor(step.now, precision);
       return step;
     }
   }

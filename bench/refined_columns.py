@@ -187,7 +187,8 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
                 return added + [dict(ctx.run(mu_p, S, round3(I_star * f), stops_on, rel_tol), step="narrow")
                                 for f in (0.95, 1.05, 1.0)[:narrowing]], "met (old guess)"
             samples, common = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
-            I, why = policy.narrowing_step(policy.locate(samples, common), precision, lo, hi, column)
+            found = policy.locate(samples, common)
+            I, why = policy.narrowing_step(found, precision, lo, hi, column)
         else:
             gamma = policy_gamma if rule == "shape" and line == "isostatic" else None
             samples, _ = line_samples(ctx, line, mu_p, S, runs, I_star, shape)
@@ -199,11 +200,9 @@ def line_runs(ctx, line, mu_p, S, I_grid, I_star, bounds, precision, shape, narr
                 # measured I's noise the one whose noise weighs most; else the end nearer g = 0)
                 # goes on, if it reached its max_strain
                 if why.startswith("stalled: the measured I"):
-                    found = policy.locate(samples, common)
                     below = (1 - found["t"]) * found["epsilon_below"] >= found["t"] * found["epsilon_above"]
                     noisiest = found["below"] if below else found["above"]
                 elif why.startswith("stalled: bracket"):
-                    found = policy.locate(samples, common)
                     ends = [x for x in samples if x[0] in (found["below"], found["above"])]
                     noisiest = max(ends, key=lambda x: x[2])[0]
                 else:

@@ -161,18 +161,19 @@ CampaignCreated Store::create_campaign(
   sqlite::Statement existing(db, "SELECT id, definition, status FROM campaigns WHERE name = ?1");
   if (existing.bind_all(name).step()) {
     created.id = existing.integer(0);
-    if (existing.text(1) != definition && on_other_definition == OtherDefinition::replace) {
+    if (existing.text(1) != definition) {
+      if (on_other_definition == OtherDefinition::conflict)
+        throw ConflictError(db.path() + ": a campaign named '" + name + "' (id " +
+                            std::to_string(created.id) +
+                            ") exists with a different definition; choose another name, or resume "
+                            "it with its original file");
       // results_revision too: the refinement's state (its budget) is read with the analysis;
       // revision grows by the campaign_changed trigger
       sqlite::Statement replace(db, R"sql(
 UPDATE campaigns SET definition = ?2, updated_at = ?3, results_revision = results_revision + 1 WHERE id = ?1
 )sql");
       replace.bind_all(created.id, definition, now).run();
-    } else if (existing.text(1) != definition)
-      throw ConflictError(db.path() + ": a campaign named '" + name + "' (id " +
-                          std::to_string(created.id) +
-                          ") exists with a different definition; choose another name, or resume "
-                          "it with its original file");
+    }
     created.resumed = true;
     sqlite::Statement other_engine(db, R"sql(
 SELECT r.engine_version FROM runs r JOIN campaign_runs cr ON cr.run_id = r.run_id

@@ -3,8 +3,8 @@
 // examples' core-hour comments. One model, on top of the engine's own step count
 // (engine/cost.hpp: steps per unit strain = 1/(I dt), dt exactly the run's):
 //
-//   strain      = min(γ_max, γ_transient + max(γ_min, max_s v_s(I) / (f_s rel_tol)²))   (rel_tol >
-//   0)
+//   strain      = min(γ_max, γ_transient + max(γ_min, max_s v_s(I) / (f_s rel_tol)²))
+//                 (rel_tol > 0)
 //                 the stopping rule holds every statistic s of kStoppingStatistics (μ, I, φ, Z,
 //                 δZ, E_p, δE_k) that the run's stopping_statistics names to f_s rel_tol; the
 //                 relative error of s falls as sqrt(v_s(I)/γ) with the measured strain γ, v_s(I) =

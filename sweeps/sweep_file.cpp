@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <map>
@@ -359,6 +360,13 @@ std::optional<BudgetChange> budget_change(const std::string& stored_definition,
   stored["refine"]["budget_core_hours"] = *to;
   if (stored != given) return std::nullopt;
   return change;
+}
+
+std::string describe(const BudgetChange& change) {
+  char text[96];
+  std::snprintf(text, sizeof text, "refine budget changed from %.6g to %.6g core-hours", change.from,
+                change.to);
+  return text;
 }
 
 SweepSpec parse_sweep(std::string_view json_text, const std::string& default_name) {

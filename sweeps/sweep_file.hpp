@@ -82,6 +82,8 @@ struct BudgetChange {
 };
 std::optional<BudgetChange> budget_change(const std::string& stored_definition,
                                           const std::string& definition);
+// "refine budget changed from 20 to 30 core-hours", as `run` and `serve --sweep` say it.
+std::string describe(const BudgetChange& change);
 
 // Limits that keep a typo (count 1e9) from filling the disk.
 inline constexpr int kMaxAxisCount = 1000;

@@ -320,10 +320,8 @@ int run(int argc, char** argv) {
   std::cerr << "campaign " << campaign << " \"" << spec.name << "\": " << created.runs << " runs ("
             << (created.resumed ? "resumed" : "new") << ", " << created.new_runs << " not in the store before)\n";
   if (created.budget_changed)
-    std::cerr << "campaign " << campaign << ": refine budget changed from "
-              << number_text(created.budget_changed->from) << " to "
-              << number_text(created.budget_changed->to)
-              << " core-hours (the rest of its sweep is unchanged)\n";
+    std::cerr << "campaign " << campaign << ": " << sweeps::describe(*created.budget_changed)
+              << " (the rest of its sweep is unchanged)\n";
 
   sweeps::CampaignRunOptions options;
   options.jobs = static_cast<std::size_t>(jobs_flag);

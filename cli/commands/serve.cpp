@@ -102,8 +102,7 @@ int serve(int argc, char** argv) {
     std::cerr << "serve: campaign " << created.id << " '" << spec.name << "' "
               << (created.resumed ? "resumed" : "created") << ", " << created.runs << " runs";
     if (created.budget_changed)
-      std::cerr << "; its refine budget changed from " << created.budget_changed->from << " to "
-                << created.budget_changed->to << " core-hours";
+      std::cerr << "; " << sweeps::describe(*created.budget_changed);
     std::cerr << "\n";
   }
 

@@ -362,6 +362,8 @@ TEST_F(RefineRound, ACampaignResumedWithOnlyItsBudgetChangedGoesOnUnderTheNewBud
   ASSERT_TRUE(resumed.budget_changed);
   EXPECT_EQ(resumed.budget_changed->from, 1e-6);
   EXPECT_EQ(resumed.budget_changed->to, 100000);
+  EXPECT_EQ(sweeps::describe(*resumed.budget_changed),
+            "refine budget changed from 1e-06 to 100000 core-hours");
   EXPECT_EQ(store.find_campaign(created.id)->definition, raised.definition);
   EXPECT_FALSE(refine_round(store, created.id, raised).added.run_ids.empty());
   // Given again as it now is: no change.
